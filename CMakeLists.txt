@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.18)
+project(taxis VERSION 0.1.0 LANGUAGES C)
+
+# taxis: agent-particle taxis aggregation (Dembele & Cambier 2012), simulated
+# and rendered headless. The core builds without GL or libav.
+
+option(TAXIS_CORE_ONLY "Build only the simulation core and its unit tests (no GL, no libav)" OFF)
+option(TAXIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_C_FLAGS_RELEASE "-O2")
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+if(TAXIS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+
+# --- core: model, neighbours, signal, detection, scene, CSV output ---------
+add_library(taxis_core STATIC
+  src/scene.c src/kernel.c src/neighbours.c src/signal.c src/sim.c
+  src/detect.c src/output.c src/snapshot.c src/series.c)
+target_include_directories(taxis_core PUBLIC include)
+target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
+
+enable_testing()
+
+if(NOT TAXIS_CORE_ONLY)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  pkg_check_modules(EGL IMPORTED_TARGET egl)
+  pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+  pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+
+  # --- image: PNG I/O and comparison (libpng only) -----------------------
+  add_library(taxis_image STATIC src/image.c)
+  target_include_directories(taxis_image PUBLIC include)
+  target_link_libraries(taxis_image PUBLIC PkgConfig::PNG m)
+
+  # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
+  add_library(taxis_gfx STATIC src/glctx.c src/render.c src/text.c src/colormap.c)
+  target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
+  target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
+    TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+  # Link only OSMesa for GL: it exports the gl* entry points (RENDERING-NOTES).
+  target_link_libraries(taxis_gfx PUBLIC taxis_core PkgConfig::OSMESA PkgConfig::FREETYPE m)
+  if(EGL_FOUND)
+    target_compile_definitions(taxis_gfx PRIVATE TAXIS_HAVE_EGL=1)
+    target_link_libraries(taxis_gfx PUBLIC PkgConfig::EGL)
+  endif()
+
+  # --- video: in-process H.264 ------------------------------------------
+  add_library(taxis_video STATIC src/video.c)
+  target_include_directories(taxis_video PUBLIC include)
+  target_link_libraries(taxis_video PUBLIC PkgConfig::AV)
+
+  # --- the taxis command -------------------------------------------------
+  add_executable(taxis src/main.c src/run.c src/figure.c src/progress.c)
+  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
+
+  add_executable(taxis_bench bench/bench.c)
+  target_link_libraries(taxis_bench PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+else()
+  add_executable(taxis_bench bench/bench.c)
+  target_link_libraries(taxis_bench PRIVATE taxis_core)
+  target_compile_definitions(taxis_bench PRIVATE TAXIS_CORE_ONLY=1)
+endif()
+
+# Tests: one .cmake file per area, each registering small C programs with
+# CTest and a label (unit, render, video, golden, cli).
+file(GLOB TAXIS_TEST_CMAKE ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cmake)
+list(SORT TAXIS_TEST_CMAKE)
+foreach(f ${TAXIS_TEST_CMAKE})
+  include(${f})
+endforeach()

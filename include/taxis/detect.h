@@ -1,0 +1,72 @@
+/* detect: the Hopfield network of agents (MODEL.md section 6): states,
+ * Hebbian links, structures as connected components, and their tracking. */
+#ifndef TAXIS_DETECT_H
+#define TAXIS_DETECT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+struct taxis_scene;
+
+/* What detection reads from phase 1 of a step. Read-only. */
+struct taxis_zone_view {
+    size_t n;
+    const double *x, *y;        /* positions before the move */
+    const double *u;            /* density u_i */
+    const double *h;            /* zone radius h_i */
+    const size_t *nbr_start;    /* CSR: the other agents j != i with |xi-xj| <= h_i */
+    const int *nbr;             /* are nbr[nbr_start[i] .. nbr_start[i+1]), ascending j */
+    double half_width;
+    int periodic;
+};
+
+struct taxis_structure {
+    int id;                     /* persistent id */
+    int members;                /* number of agents */
+    double cx, cy;              /* centroid (periodic-aware, inside the domain) */
+    double area;                /* occupied-cell area */
+    double mean_weight, max_weight;
+    long birth_step;
+};
+
+enum taxis_event_kind { TAXIS_EVENT_BIRTH = 0, TAXIS_EVENT_DEATH, TAXIS_EVENT_MERGE, TAXIS_EVENT_SPLIT };
+
+struct taxis_event {
+    long step;
+    enum taxis_event_kind kind;
+    int id;                     /* structure concerned (after the event) */
+    int other;                  /* merge: the id absorbed; split: the id split from; else -1 */
+};
+
+struct taxis_detect;
+
+struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
+void taxis_detect_free(struct taxis_detect *d);
+
+/* Phases 2 and 3 of step `step` (0-based): inputs, synchronous state update
+ * using the previous step's links and states, then learning and structures.
+ * Returns 0, or -1 (out of memory). */
+int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z, long step);
+
+const int *taxis_detect_states(const struct taxis_detect *d);      /* E_i, n */
+const int *taxis_detect_structure_of(const struct taxis_detect *d);/* id or -1, n */
+size_t taxis_detect_active(const struct taxis_detect *d);          /* sum E_i */
+double taxis_detect_theta(const struct taxis_detect *d);           /* theta used in the last update */
+double taxis_detect_input(const struct taxis_detect *d, size_t i);  /* I_i of the last update */
+
+/* Links, i < j, ordered by (i, j). */
+size_t taxis_detect_link_count(const struct taxis_detect *d);
+void taxis_detect_links(const struct taxis_detect *d, int *li, int *lj, double *w);
+double taxis_detect_link_weight(const struct taxis_detect *d, int i, int j); /* 0 if unlinked */
+
+/* Structures of the last update, ordered by id. */
+size_t taxis_detect_structure_count(const struct taxis_detect *d);
+const struct taxis_structure *taxis_detect_structures(const struct taxis_detect *d);
+
+/* Events of the last update. */
+size_t taxis_detect_event_count(const struct taxis_detect *d);
+const struct taxis_event *taxis_detect_events(const struct taxis_detect *d);
+
+const char *taxis_event_name(enum taxis_event_kind k);
+
+#endif

@@ -1,0 +1,44 @@
+/* image: PNG writing and reading (libpng) and image comparison metrics. */
+#ifndef TAXIS_IMAGE_H
+#define TAXIS_IMAGE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+struct taxis_image {
+    int width, height;
+    uint8_t *rgb;               /* width*height*3, row 0 at the top */
+};
+
+/* Write rows of RGBA (stride width*4, row 0 at the top) as 8-bit RGB PNG,
+ * to path.tmp then renamed. level: zlib level (1 fast). Returns 0 or -1. */
+int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height,
+                         int level, char *err, size_t errlen);
+int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height,
+                        int level, char *err, size_t errlen);
+int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen);
+void taxis_image_free(struct taxis_image *img);
+
+struct taxis_diff_tolerance {
+    double min_psnr;            /* dB, default 40 */
+    double min_ssim;            /* default 0.99 */
+    int pixel_threshold;        /* a pixel "differs" if a channel differs by more, default 16 */
+    double max_fraction;        /* allowed share of differing pixels, default 0.001 */
+};
+
+struct taxis_diff_result {
+    double psnr;                /* dB over all channels, INFINITY if identical */
+    double ssim;                /* mean SSIM on luminance (BT.709), 8x8 windows */
+    int max_diff;               /* largest channel difference */
+    double fraction;            /* share of pixels beyond pixel_threshold */
+    int pass;
+};
+
+void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
+/* Compare two images of equal size; diff_rgb (may be NULL) receives an
+ * amplified difference image. Returns 0, or -1 if sizes differ. */
+int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b,
+                        const struct taxis_diff_tolerance *t, struct taxis_diff_result *r,
+                        uint8_t *diff_rgb);
+
+#endif

@@ -1,0 +1,143 @@
+/* scene: every parameter of a run, its defaults, loading from YAML with
+ * validation (file:line: key: what is wrong) and writing it back resolved. */
+#ifndef TAXIS_SCENE_H
+#define TAXIS_SCENE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define TAXIS_MAX_DISKS 64
+#define TAXIS_MAX_MONTAGE 16
+#define TAXIS_PATH_MAX 1024
+
+enum taxis_boundary { TAXIS_PERIODIC = 0, TAXIS_REFLECT = 1 };
+enum taxis_init { TAXIS_INIT_UNIFORM = 0, TAXIS_INIT_DISKS, TAXIS_INIT_FILE };
+enum taxis_kernel_kind { TAXIS_KERNEL_CUBIC = 0, TAXIS_KERNEL_WENDLAND, TAXIS_KERNEL_GAUSSIAN };
+enum taxis_scheme { TAXIS_SCHEME_NETLOGO = 0, TAXIS_SCHEME_PDE };
+enum taxis_gradient { TAXIS_GRADIENT_PLAIN = 0, TAXIS_GRADIENT_DIFFERENCE };
+enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
+enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
+enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
+enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
+enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFERNO, TAXIS_CMAP_GREYS };
+enum taxis_scale { TAXIS_SCALE_LINEAR = 0, TAXIS_SCALE_LOG };
+enum taxis_color_by { TAXIS_COLOR_SINGLE = 0, TAXIS_COLOR_DENSITY, TAXIS_COLOR_STATE, TAXIS_COLOR_STRUCTURE };
+
+/* Bits of render.layers, in drawing order. */
+enum taxis_layer {
+    TAXIS_LAYER_SIGNAL = 1 << 0,
+    TAXIS_LAYER_DENSITY = 1 << 1,
+    TAXIS_LAYER_LINKS = 1 << 2,
+    TAXIS_LAYER_PARTICLES = 1 << 3,
+    TAXIS_LAYER_OVERLAYS = 1 << 4
+};
+
+struct taxis_disk { double x, y, r; };
+
+struct taxis_scene {
+    char name[256];                 /* scene file's base name without extension */
+    char path[TAXIS_PATH_MAX];      /* file the scene was read from ("" if none) */
+
+    /* domain */
+    double half_width;              /* domain.half_width a = 0.5 */
+    enum taxis_boundary boundary;   /* domain.boundary = periodic */
+
+    /* agents */
+    long count;                     /* agents.count N = 2500 */
+    double mass;                    /* agents.mass m = 4e-4 */
+    double diffusivity;             /* agents.diffusivity Da = 1e-2 */
+    double sensitivity;             /* agents.sensitivity chi = 0.1 */
+    int neighbours;                 /* agents.neighbours nu = 20 */
+    double h_min;                   /* agents.h_min = 0 */
+    enum taxis_kernel_kind kernel;  /* agents.kernel = cubic */
+    enum taxis_init init;           /* agents.init = uniform */
+    char init_file[TAXIS_PATH_MAX]; /* agents.init_file = "" (resolved against the scene's dir) */
+    int ndisks;                     /* agents.disks: list of [x, y, r] */
+    struct taxis_disk disks[TAXIS_MAX_DISKS];
+
+    /* signal */
+    int patches;                    /* signal.patches P = 100 */
+    enum taxis_scheme scheme;       /* signal.scheme = netlogo */
+    double signal_diffusivity;      /* signal.diffusivity Ds = 0.2 */
+    double production;              /* signal.production alpha = 0.3 */
+    double evaporation;             /* signal.evaporation beta = 0.1 */
+    enum taxis_gradient gradient;   /* signal.gradient = plain */
+
+    /* detection */
+    int detection;                  /* detection.enabled = false */
+    int learning;                   /* detection.learning = true */
+    long learn_after;               /* detection.learn_after = 40 */
+    double lambda;                  /* detection.lambda = 1 */
+    double rho;                     /* detection.rho = 0.3 */
+    double rho_prime;               /* detection.rho_prime = 0.1 */
+    enum taxis_threshold_count threshold_count; /* detection.threshold_count = nu */
+    enum taxis_zone_rule zone_rule; /* detection.zone_rule = max (|xi-xj| <= max(hi,hj)) */
+
+    /* time */
+    double dt;                      /* time.dt = 1e-3 */
+    long steps;                     /* time.steps = 1000 */
+    unsigned long seed;             /* time.seed = 1 */
+    double cfl_limit;               /* time.cfl_limit = 1 */
+    enum taxis_cfl_action cfl_action; /* time.cfl_action = stop */
+
+    /* render */
+    int render;                     /* render.enabled = true */
+    int width, height;              /* render.width/height = 512 x 512 */
+    long every;                     /* render.every = 10 */
+    unsigned layers;                /* render.layers = signal,links,particles,overlays */
+    enum taxis_backend backend;     /* render.backend = osmesa (env TAXIS_GL_BACKEND overrides) */
+    int png;                        /* render.png = true: write frames/NNNNNN.png */
+    enum taxis_colormap colormap;   /* render.colormap = viridis (heatmap) */
+    enum taxis_scale scale;         /* render.scale = linear */
+    int range_auto;                 /* render.range = auto, or [lo, hi] */
+    double range_lo, range_hi;
+    double particle_radius;         /* render.particle_radius = 0.004 (domain units) */
+    enum taxis_color_by color_by;   /* render.particle_color = structure */
+    double particle_rgb[3];         /* render.particle_rgb = [1, 1, 1] */
+    enum taxis_colormap link_colormap; /* render.link_colormap = greys */
+    double link_width;              /* render.link_width = 1.5 (pixels) */
+    char font[TAXIS_PATH_MAX];      /* render.font = "" (DejaVu Sans, found at run time) */
+    char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (build-time default) */
+
+    /* video */
+    int video;                      /* video.enabled = true */
+    int fps;                        /* video.fps = 30 */
+    int crf;                        /* video.crf = 23 */
+    char preset[32];                /* video.preset = veryfast */
+    char codec[32];                 /* video.codec = libx264 */
+
+    /* output */
+    long dump_every;                /* output.dump_every = 0 */
+
+    /* figure (montage) */
+    int nmontage;                   /* figure.steps = [] */
+    long montage_steps[TAXIS_MAX_MONTAGE];
+    int montage_columns;            /* figure.columns = 0 (auto) */
+    char caption[512];              /* figure.caption = "" (auto from key parameters) */
+    int plots;                      /* figure.plots = true: series plots as PNG */
+};
+
+/* Fill every field with MODEL.md / INTERFACE.md defaults. */
+void taxis_scene_defaults(struct taxis_scene *s);
+
+/* Load a YAML scene file, then apply "key=value" overrides in order.
+ * Returns 0, or -1 with err filled as "file:line: key: what is wrong". */
+int taxis_scene_load(struct taxis_scene *s, const char *path,
+                     const char *const *sets, int nsets, char *err, size_t errlen);
+
+/* Apply one "key=value" override (same validation as the file). */
+int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, size_t errlen);
+
+/* Cross-key validation (discs inside the domain, init file readable, ...). */
+int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
+
+/* Write the scene, every key, as YAML that taxis_scene_load reads back. */
+int taxis_scene_write(const struct taxis_scene *s, FILE *f);
+
+/* Derived numbers (MODEL.md): patch size, pde sub-steps, theta, zone radius. */
+double taxis_scene_patch_size(const struct taxis_scene *s);
+int taxis_scene_pde_substeps(const struct taxis_scene *s);
+double taxis_scene_theta(const struct taxis_scene *s, long learning_steps);
+double taxis_scene_expected_zone_radius(const struct taxis_scene *s);
+
+#endif

@@ -1,0 +1,38 @@
+/* snapshot: a read-only copy of what one frame shows, handed from the
+ * simulation to the renderer so that drawing never touches the live state. */
+#ifndef TAXIS_SNAPSHOT_H
+#define TAXIS_SNAPSHOT_H
+
+#include <stddef.h>
+
+struct taxis_snapshot {
+    long step;                 /* step number after which this was taken */
+    double time;               /* step * dt */
+    double half_width;         /* domain is [-a, a]^2 */
+    int periodic;              /* 1: torus (links crossing an edge are split) */
+
+    size_t n;                  /* agents */
+    double *x, *y;             /* positions, n each */
+    double *u;                 /* SPH density u_i */
+    int *state;                /* detection state E_i (0/1), may be NULL */
+    int *structure;            /* structure id or -1, may be NULL */
+
+    int patches;               /* P: the grid is P x P */
+    double *signal;            /* P*P, index iy*P + ix, iy = 0 at y = -a (bottom) */
+    double *density_field;     /* P*P SPH density sampled at patch centres, may be NULL */
+
+    size_t nlinks;             /* detected-structure links */
+    int *link_i, *link_j;      /* agent indices, n each */
+    double *link_w;            /* weights P_ij */
+
+    int structures;            /* number of structures at this step */
+    double mean_density;       /* N m / (2a)^2, for colour ranges */
+};
+
+/* Allocate arrays for n agents, P patches and nlinks links (fields set to 0). */
+struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks);
+/* Grow the link arrays to hold at least nlinks links. Returns 0 or -1. */
+int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks);
+void taxis_snapshot_free(struct taxis_snapshot *s);
+
+#endif
