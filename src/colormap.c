@@ -1,0 +1,2 @@
+/* placeholder: colormap is being written */
+typedef int taxis_placeholder_colormap;

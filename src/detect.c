@@ -1,0 +1,2 @@
+/* placeholder: detect is being written */
+typedef int taxis_placeholder_detect;

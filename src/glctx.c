@@ -1,0 +1,2 @@
+/* placeholder: glctx is being written */
+typedef int taxis_placeholder_glctx;

@@ -1,0 +1,2 @@
+/* placeholder: image is being written */
+typedef int taxis_placeholder_image;

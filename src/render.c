@@ -1,0 +1,2 @@
+/* placeholder: render is being written */
+typedef int taxis_placeholder_render;

@@ -1,0 +1,2 @@
+/* placeholder: scene is being written */
+typedef int taxis_placeholder_scene;

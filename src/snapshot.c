@@ -1,0 +1,53 @@
+/* snapshot: allocation of the read-only frame copy handed to the renderer. */
+#include "taxis/snapshot.h"
+
+#include <stdlib.h>
+
+struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks)
+{
+    struct taxis_snapshot *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    size_t np = (size_t)patches * (size_t)patches;
+    s->n = n;
+    s->patches = patches;
+    s->x = calloc(n ? n : 1, sizeof *s->x);
+    s->y = calloc(n ? n : 1, sizeof *s->y);
+    s->u = calloc(n ? n : 1, sizeof *s->u);
+    s->state = calloc(n ? n : 1, sizeof *s->state);
+    s->structure = calloc(n ? n : 1, sizeof *s->structure);
+    s->signal = calloc(np ? np : 1, sizeof *s->signal);
+    s->density_field = calloc(np ? np : 1, sizeof *s->density_field);
+    if (!s->x || !s->y || !s->u || !s->state || !s->structure || !s->signal ||
+        !s->density_field || taxis_snapshot_reserve_links(s, nlinks) != 0) {
+        taxis_snapshot_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks)
+{
+    /* Capacity is kept in a hidden prefix-free way: we simply reallocate to
+     * the requested size when it grows; nlinks itself is set by the caller. */
+    static const size_t min_cap = 16;
+    size_t cap = nlinks < min_cap ? min_cap : nlinks;
+    int *li = realloc(s->link_i, cap * sizeof *li);
+    if (!li) return -1;
+    s->link_i = li;
+    int *lj = realloc(s->link_j, cap * sizeof *lj);
+    if (!lj) return -1;
+    s->link_j = lj;
+    double *w = realloc(s->link_w, cap * sizeof *w);
+    if (!w) return -1;
+    s->link_w = w;
+    return 0;
+}
+
+void taxis_snapshot_free(struct taxis_snapshot *s)
+{
+    if (!s) return;
+    free(s->x); free(s->y); free(s->u); free(s->state); free(s->structure);
+    free(s->signal); free(s->density_field);
+    free(s->link_i); free(s->link_j); free(s->link_w);
+    free(s);
+}

@@ -1,0 +1,2 @@
+/* placeholder: text is being written */
+typedef int taxis_placeholder_text;

@@ -1,0 +1,2 @@
+/* placeholder: video is being written */
+typedef int taxis_placeholder_video;
