@@ -1,2 +1,449 @@
-/* placeholder: video is being written */
-typedef int taxis_placeholder_video;
+/* video: RGBA frames -> BT.709 yuv420p -> H.264 (libx264, with fallbacks) ->
+ * fragmented MP4, following FFmpeg's doc/examples/mux.c and encode_video.c. */
+#include "taxis/video.h"
+
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/avutil.h>
+#include <libavutil/error.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define DEFAULT_CODEC "libx264"
+#define DEFAULT_PRESET "veryfast"
+#define DEFAULT_CRF 20
+/* mpeg4 fallback: fixed quantiser (2 best .. 31 worst). */
+#define MPEG4_QSCALE 4
+/* libopenh264 fallback: bits per pixel per frame (it has no CRF). */
+#define OPENH264_BPP 0.1
+
+struct taxis_video {
+    AVFormatContext *fmt;
+    AVCodecContext *enc;
+    AVStream *st;
+    AVFrame *frame;             /* the one reusable yuv420p frame */
+    AVPacket *pkt;
+    struct SwsContext *sws;
+    uint8_t *pad;               /* even-sized RGBA copy, only for odd input sizes */
+    int in_w, in_h;             /* caller's size */
+    int w, h;                   /* encoded (even) size */
+    int64_t next_pts;           /* in enc->time_base, one tick a frame */
+    long packets;
+    int header_written;
+    int flushed;                /* NULL frame sent */
+    double convert_ms, encode_ms;
+    char codec_name[64];
+};
+
+/* av_err2str uses a compound literal in a macro argument; this is the same in
+ * plain C11 with a caller-owned buffer. */
+static const char *averr(int code, char buf[AV_ERROR_MAX_STRING_SIZE])
+{
+    return av_make_error_string(buf, AV_ERROR_MAX_STRING_SIZE, code);
+}
+
+static void seterr(char *err, size_t errlen, const char *fmt, ...)
+{
+    va_list ap;
+    if (!err || errlen == 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(err, errlen, fmt, ap);
+    va_end(ap);
+}
+
+/* err = "what: libav's message" */
+static void seterr_av(char *err, size_t errlen, int code, const char *what)
+{
+    char buf[AV_ERROR_MAX_STRING_SIZE];
+    seterr(err, errlen, "%s: %s", what, averr(code, buf));
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+static void quiet_libav(void)
+{
+    const char *lv = getenv("TAXIS_AV_LOG");
+    if (!lv) {
+        av_log_set_level(AV_LOG_ERROR);
+        return;
+    }
+    char *end;
+    long n = strtol(lv, &end, 10);
+    if (end != lv && *end == '\0')
+        av_log_set_level((int)n);
+}
+
+/* Configure and open one encoder into v->enc. Returns 0, or an AVERROR with
+ * why filled; v->enc is NULL on failure. */
+static int open_encoder(struct taxis_video *v, const char *name, const struct taxis_video_params *p,
+                        char *why, size_t whylen)
+{
+    char eb[AV_ERROR_MAX_STRING_SIZE];
+    const AVCodec *codec = avcodec_find_encoder_by_name(name);
+    int ret;
+
+    if (!codec) {
+        seterr(why, whylen, "encoder '%s' is not available in this libavcodec", name);
+        return AVERROR_ENCODER_NOT_FOUND;
+    }
+    if (codec->type != AVMEDIA_TYPE_VIDEO) {
+        seterr(why, whylen, "'%s' is not a video encoder", name);
+        return AVERROR(EINVAL);
+    }
+    AVCodecContext *c = avcodec_alloc_context3(codec);
+    if (!c) {
+        seterr(why, whylen, "encoder '%s': out of memory", name);
+        return AVERROR(ENOMEM);
+    }
+    c->width = v->w;
+    c->height = v->h;
+    c->time_base = (AVRational){1, p->fps};
+    c->framerate = (AVRational){p->fps, 1};
+    c->sample_aspect_ratio = (AVRational){1, 1};
+    c->pix_fmt = AV_PIX_FMT_YUV420P;
+    c->gop_size = p->fps;       /* 1 s GOP = 1 s fragments (x264 defaults to 250) */
+    c->color_range = AVCOL_RANGE_MPEG;
+    c->color_primaries = AVCOL_PRI_BT709;
+    c->color_trc = AVCOL_TRC_BT709;
+    c->colorspace = AVCOL_SPC_BT709;
+    c->thread_count = p->threads > 0 ? p->threads : 0;
+    if (v->fmt->oformat->flags & AVFMT_GLOBALHEADER)
+        c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+
+    ret = 0;
+    if (strcmp(name, "libx264") == 0) {
+        char crf[16];
+        snprintf(crf, sizeof crf, "%d", p->crf > 0 ? p->crf : DEFAULT_CRF);
+        const char *preset = p->preset ? p->preset : DEFAULT_PRESET;
+        if ((ret = av_opt_set(c->priv_data, "preset", preset, 0)) < 0)
+            seterr(why, whylen, "libx264: preset '%s': %s", preset, averr(ret, eb));
+        else if ((ret = av_opt_set(c->priv_data, "crf", crf, 0)) < 0)
+            seterr(why, whylen, "libx264: crf %s: %s", crf, averr(ret, eb));
+    } else if (strcmp(name, "mpeg4") == 0) {
+        c->flags |= AV_CODEC_FLAG_QSCALE;
+        c->global_quality = FF_QP2LAMBDA * MPEG4_QSCALE;
+    } else if (strcmp(name, "libopenh264") == 0) {
+        c->bit_rate = (int64_t)(OPENH264_BPP * v->w * v->h * p->fps);
+    }
+    if (ret >= 0 && (ret = avcodec_open2(c, codec, NULL)) < 0)
+        seterr(why, whylen, "encoder '%s' failed to open: %s", name, averr(ret, eb));
+    if (ret < 0) {
+        avcodec_free_context(&c);
+        return ret;
+    }
+    v->enc = c;
+    snprintf(v->codec_name, sizeof v->codec_name, "%s", codec->name);
+    return 0;
+}
+
+/* Try the requested encoder, then libx264, libopenh264, mpeg4. */
+static int open_some_encoder(struct taxis_video *v, const struct taxis_video_params *p,
+                             char *note, size_t notelen, char *err, size_t errlen)
+{
+    const char *wanted = p->codec && *p->codec ? p->codec : DEFAULT_CODEC;
+    const char *order[] = {wanted, "libx264", "libopenh264", "mpeg4"};
+    char first_why[256] = "", why[256], all[1024] = "";
+
+    for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
+        int dup = 0;
+        for (size_t j = 0; j < i; j++)
+            dup |= strcmp(order[i], order[j]) == 0;
+        if (dup)
+            continue;
+        why[0] = '\0';
+        if (open_encoder(v, order[i], p, why, sizeof why) == 0) {
+            if (i > 0 && note && notelen)
+                snprintf(note, notelen, "video: %s; using %s instead%s.", first_why, v->codec_name,
+                         strcmp(v->codec_name, "mpeg4") == 0 ? " (MPEG-4 Part 2, not H.264)" : "");
+            return 0;
+        }
+        if (i == 0)
+            snprintf(first_why, sizeof first_why, "%s", why);
+        size_t n = strlen(all);
+        snprintf(all + n, sizeof all - n, "%s%s", n ? "; " : "", why);
+    }
+    seterr(err, errlen, "no usable video encoder (%s)", all);
+    return -1;
+}
+
+static void video_free(struct taxis_video *v)
+{
+    if (!v)
+        return;
+    if (v->fmt && !(v->fmt->oformat->flags & AVFMT_NOFILE))
+        avio_closep(&v->fmt->pb);
+    avformat_free_context(v->fmt);
+    avcodec_free_context(&v->enc);
+    av_frame_free(&v->frame);
+    av_packet_free(&v->pkt);
+    sws_freeContext(v->sws);
+    free(v->pad);
+    free(v);
+}
+
+struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p,
+                                     char *note, size_t notelen, char *err, size_t errlen)
+{
+    char eb[AV_ERROR_MAX_STRING_SIZE];
+    AVDictionary *opts = NULL;
+    struct taxis_video *v = NULL;
+    int ret;
+
+    if (note && notelen)
+        note[0] = '\0';
+    quiet_libav();
+    if (!path || !p || p->width <= 0 || p->height <= 0 || p->fps <= 0) {
+        seterr(err, errlen, "video: invalid parameters (size %dx%d, fps %d)", p ? p->width : 0,
+               p ? p->height : 0, p ? p->fps : 0);
+        return NULL;
+    }
+    v = calloc(1, sizeof *v);
+    if (!v) {
+        seterr(err, errlen, "video: out of memory");
+        return NULL;
+    }
+    v->in_w = p->width;
+    v->in_h = p->height;
+    v->w = (p->width + 1) & ~1;
+    v->h = (p->height + 1) & ~1;
+
+    ret = avformat_alloc_output_context2(&v->fmt, NULL, NULL, path);
+    if (ret < 0 || !v->fmt) {
+        seterr(err, errlen, "%s: cannot deduce a container from the name: %s", path,
+               averr(ret < 0 ? ret : AVERROR_MUXER_NOT_FOUND, eb));
+        goto end;
+    }
+    if (open_some_encoder(v, p, note, notelen, err, errlen) < 0)
+        goto end;
+
+    v->st = avformat_new_stream(v->fmt, NULL);
+    if (!v->st) {
+        seterr(err, errlen, "%s: cannot add a stream", path);
+        goto end;
+    }
+    v->st->time_base = v->enc->time_base;
+    v->st->avg_frame_rate = v->enc->framerate;
+    if ((ret = avcodec_parameters_from_context(v->st->codecpar, v->enc)) < 0) {
+        seterr_av(err, errlen, ret, "video: stream parameters");
+        goto end;
+    }
+
+    v->frame = av_frame_alloc();
+    v->pkt = av_packet_alloc();
+    if (!v->frame || !v->pkt) {
+        seterr(err, errlen, "video: out of memory");
+        goto end;
+    }
+    v->frame->format = v->enc->pix_fmt;
+    v->frame->width = v->w;
+    v->frame->height = v->h;
+    v->frame->color_range = v->enc->color_range;
+    v->frame->color_primaries = v->enc->color_primaries;
+    v->frame->color_trc = v->enc->color_trc;
+    v->frame->colorspace = v->enc->colorspace;
+    if ((ret = av_frame_get_buffer(v->frame, 0)) < 0) {
+        seterr_av(err, errlen, ret, "video: frame buffer");
+        goto end;
+    }
+
+    if (v->w != v->in_w || v->h != v->in_h) {
+        v->pad = malloc((size_t)v->w * v->h * 4);
+        if (!v->pad) {
+            seterr(err, errlen, "video: out of memory");
+            goto end;
+        }
+    }
+    /* Same size in and out: swscale only converts (and subsamples chroma). */
+    v->sws = sws_getContext(v->w, v->h, AV_PIX_FMT_RGBA, v->w, v->h, AV_PIX_FMT_YUV420P,
+                            SWS_BILINEAR, NULL, NULL, NULL);
+    if (!v->sws) {
+        seterr(err, errlen, "video: cannot create the RGBA -> yuv420p converter");
+        goto end;
+    }
+    /* swscale defaults to BT.601: convert with BT.709, full-range RGB in,
+     * limited-range YUV out, matching the stream's tags. */
+    ret = sws_setColorspaceDetails(v->sws, sws_getCoefficients(SWS_CS_ITU709), 1,
+                                   sws_getCoefficients(SWS_CS_ITU709), 0, 0, 1 << 16, 1 << 16);
+    if (ret < 0) {
+        seterr(err, errlen, "video: swscale refused BT.709 colour details");
+        goto end;
+    }
+
+    if (!(v->fmt->oformat->flags & AVFMT_NOFILE)) {
+        if ((ret = avio_open(&v->fmt->pb, path, AVIO_FLAG_WRITE)) < 0) {
+            seterr_av(err, errlen, ret, path);
+            goto end;
+        }
+    }
+    /* Fragmented MP4, one fragment per keyframe (1 s GOP), each flushed as
+     * it closes: the file is playable mid-run and after a kill. */
+    av_dict_set(&opts, "movflags", "frag_keyframe+empty_moov+default_base_moof", 0);
+    av_dict_set(&opts, "flush_packets", "1", 0);
+    if ((ret = avformat_write_header(v->fmt, &opts)) < 0) {
+        seterr_av(err, errlen, ret, "video: writing the header");
+        goto end;
+    }
+    v->header_written = 1;
+    if (av_dict_count(opts) > 0) {
+        const AVDictionaryEntry *e = av_dict_get(opts, "", NULL, AV_DICT_IGNORE_SUFFIX);
+        seterr(err, errlen, "video: muxer ignored option '%s'", e ? e->key : "?");
+        goto end;
+    }
+    av_dict_free(&opts);
+    return v;
+
+end:
+    av_dict_free(&opts);
+    video_free(v);
+    return NULL;
+}
+
+/* Send frame (NULL = flush) and mux every packet the encoder has ready. */
+static int encode(struct taxis_video *v, AVFrame *frame, char *err, size_t errlen)
+{
+    int ret = avcodec_send_frame(v->enc, frame);
+    if (ret < 0) {
+        seterr_av(err, errlen, ret, frame ? "video: sending a frame to the encoder"
+                                          : "video: flushing the encoder");
+        return -1;
+    }
+    for (;;) {
+        ret = avcodec_receive_packet(v->enc, v->pkt);
+        if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF)
+            return 0;
+        if (ret < 0) {
+            seterr_av(err, errlen, ret, "video: encoding");
+            return -1;
+        }
+        v->pkt->duration = 1; /* one tick of 1/fps, rescaled below */
+        av_packet_rescale_ts(v->pkt, v->enc->time_base, v->st->time_base);
+        v->pkt->stream_index = v->st->index;
+        ret = av_interleaved_write_frame(v->fmt, v->pkt); /* takes the packet's reference */
+        if (ret < 0) {
+            seterr_av(err, errlen, ret, "video: writing a packet");
+            return -1;
+        }
+        v->packets++;
+    }
+}
+
+/* RGBA into the padded buffer, replicating the last column and row. */
+static const uint8_t *pad_rgba(struct taxis_video *v, const uint8_t *rgba)
+{
+    size_t in_stride = (size_t)v->in_w * 4, stride = (size_t)v->w * 4;
+    for (int y = 0; y < v->h; y++) {
+        int sy = y < v->in_h ? y : v->in_h - 1;
+        uint8_t *row = v->pad + y * stride;
+        memcpy(row, rgba + sy * in_stride, in_stride);
+        if (v->w > v->in_w)
+            memcpy(row + in_stride, row + in_stride - 4, 4);
+    }
+    return v->pad;
+}
+
+int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, size_t errlen)
+{
+    char eb[AV_ERROR_MAX_STRING_SIZE];
+    int ret;
+
+    if (!v || !rgba || v->flushed) {
+        seterr(err, errlen, "video: write on a %s movie", v ? "closed" : "NULL");
+        return -1;
+    }
+    double t0 = now_ms();
+    /* The encoder may still hold a reference to the last frame's buffers. */
+    if ((ret = av_frame_make_writable(v->frame)) < 0) {
+        seterr(err, errlen, "video: frame not writable: %s", averr(ret, eb));
+        return -1;
+    }
+    const uint8_t *src = v->pad ? pad_rgba(v, rgba) : rgba;
+    const uint8_t *const planes[1] = {src};
+    const int strides[1] = {v->w * 4};
+    ret = sws_scale(v->sws, planes, strides, 0, v->h, v->frame->data, v->frame->linesize);
+    if (ret != v->h) {
+        seterr(err, errlen, "video: colour conversion returned %d rows of %d", ret, v->h);
+        return -1;
+    }
+    v->frame->pts = v->next_pts++;
+    double t1 = now_ms();
+    ret = encode(v, v->frame, err, errlen);
+    double t2 = now_ms();
+    v->convert_ms = t1 - t0;
+    v->encode_ms = t2 - t1;
+    return ret;
+}
+
+int taxis_video_close(struct taxis_video *v, char *err, size_t errlen)
+{
+    char eb[AV_ERROR_MAX_STRING_SIZE];
+    int status = 0, ret;
+
+    if (!v)
+        return 0;
+    if (v->header_written) {
+        if (!v->flushed) {
+            v->flushed = 1;
+            if (encode(v, NULL, err, errlen) < 0)
+                status = -1;
+        }
+        /* The trailer is written even after an encode error: it closes the
+         * last fragment and what was muxed before stays playable. */
+        if ((ret = av_write_trailer(v->fmt)) < 0) {
+            if (status == 0)
+                seterr(err, errlen, "video: writing the trailer: %s", averr(ret, eb));
+            status = -1;
+        }
+    }
+    if (v->fmt && v->fmt->pb && !(v->fmt->oformat->flags & AVFMT_NOFILE)) {
+        if ((ret = avio_closep(&v->fmt->pb)) < 0 && status == 0) {
+            seterr(err, errlen, "video: closing the file: %s", averr(ret, eb));
+            status = -1;
+        }
+    }
+    video_free(v);
+    return status;
+}
+
+const char *taxis_video_codec_name(const struct taxis_video *v)
+{
+    return v ? v->codec_name : "";
+}
+
+long taxis_video_frames(const struct taxis_video *v)
+{
+    return v ? (long)v->next_pts : 0;
+}
+
+long taxis_video_packets(const struct taxis_video *v)
+{
+    return v ? v->packets : 0;
+}
+
+void taxis_video_size(const struct taxis_video *v, int *width, int *height)
+{
+    if (width)
+        *width = v ? v->w : 0;
+    if (height)
+        *height = v ? v->h : 0;
+}
+
+void taxis_video_last_timing(const struct taxis_video *v, double *convert_ms, double *encode_ms)
+{
+    if (convert_ms)
+        *convert_ms = v ? v->convert_ms : 0;
+    if (encode_ms)
+        *encode_ms = v ? v->encode_ms : 0;
+}
