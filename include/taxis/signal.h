@@ -1,0 +1,44 @@
+/* signal: the P x P grid of patches holding the gathering signal s_p and
+ * its two discretisations, netlogo and pde (MODEL.md section 3). */
+#ifndef TAXIS_SIGNAL_H
+#define TAXIS_SIGNAL_H
+
+#include <stddef.h>
+
+struct taxis_signal {
+    int P;                      /* patches per side */
+    double a;                   /* domain half width */
+    double delta;               /* patch size 2a/P */
+    double vol;                 /* patch area delta^2 */
+    int periodic;               /* 1: the grid wraps; 0: zero-flux walls */
+    double *s;                  /* P*P, index iy*P + ix, iy = 0 at y = -a */
+    double *tmp;                /* scratch of the same size */
+};
+
+struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic);
+void taxis_signal_free(struct taxis_signal *g);
+
+/* Index of the patch holding (x, y). */
+size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y);
+/* Centre of patch (ix, iy). */
+double taxis_signal_centre(const struct taxis_signal *g, int i);
+
+/* netlogo production: each agent adds alpha u_i to its patch. */
+void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
+                                  const double *y, const double *u, double alpha);
+/* pde production: s_p += dt alpha ubar_p, ubar_p = (mass on p) / vol_p. */
+void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
+                              const double *y, double mass, double alpha, double dt);
+/* NetLogo's `diffuse s Ds`: keep (1 - Ds), give Ds/8 to each of the 8
+ * neighbours; at a wall the share that would leave stays. */
+void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds);
+/* k explicit sub-steps of dt/k of ds/dt = Ds Laplacian(s), 5-point stencil. */
+void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int k);
+/* Smallest k >= 1 with (dt/k) Ds / delta^2 <= 1/4. */
+int taxis_signal_pde_substeps(double Ds, double dt, double delta);
+/* s <- factor s (evaporation: 1 - beta, or 1 - beta dt). */
+void taxis_signal_evaporate(struct taxis_signal *g, double factor);
+/* Sum of s_p (netlogo quantity) in a fixed order. */
+double taxis_signal_total(const struct taxis_signal *g);
+
+#endif

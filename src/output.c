@@ -1,0 +1,155 @@
+/* output: CSV data files of a run, each under `NAME.part` until complete. */
+#include "taxis/output.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "taxis/detect.h"
+#include "taxis/sim.h"
+
+int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
+{
+    snprintf(tf->path, sizeof tf->path, "%s", path);
+    snprintf(tf->part, sizeof tf->part, "%s.part", path);
+    tf->f = fopen(tf->part, "w");
+    if (!tf->f) {
+        snprintf(err, errlen, "%s: cannot write: %s", tf->part, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen)
+{
+    if (!tf->f) return 0;
+    int bad = ferror(tf->f);
+    if (fclose(tf->f) != 0) bad = 1;
+    tf->f = NULL;
+    if (bad) {
+        snprintf(err, errlen, "%s: write failed", tf->part);
+        return -1;
+    }
+    if (rename(tf->part, tf->path) != 0) {
+        snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->part, tf->path, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int taxis_mkdirs(const char *dir, char *err, size_t errlen)
+{
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (char *p = buf + 1; ; p++) {
+        char c = *p;
+        if (c == '/' || c == 0) {
+            *p = 0;
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+                snprintf(err, errlen, "%s: cannot create directory: %s", buf, strerror(errno));
+                return -1;
+            }
+            *p = c;
+        }
+        if (!c) break;
+    }
+    return 0;
+}
+
+int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen)
+{
+    char path[1200];
+    memset(o, 0, sizeof *o);
+    snprintf(o->dir, sizeof o->dir, "%s", dir);
+    o->detection = detection;
+    snprintf(path, sizeof path, "%s/series.csv", dir);
+    if (taxis_file_open(&o->series, path, err, errlen)) return -1;
+    fprintf(o->series.f, "step,time,structures,active,mass,max_density,signal_total,cfl,clamped\n");
+    snprintf(path, sizeof path, "%s/structures.csv", dir);
+    if (taxis_file_open(&o->structures, path, err, errlen)) return -1;
+    fprintf(o->structures.f, "step,id,members,cx,cy,area,mean_weight,max_weight,birth_step\n");
+    snprintf(path, sizeof path, "%s/events.csv", dir);
+    if (taxis_file_open(&o->events, path, err, errlen)) return -1;
+    fprintf(o->events.f, "step,event,id,other\n");
+    return 0;
+}
+
+int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st)
+{
+    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld\n", st->step, st->time,
+            st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl,
+            st->clamped);
+    return ferror(o->series.f) ? -1 : 0;
+}
+
+int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim)
+{
+    if (!sim->detect) return 0;
+    size_t ns = taxis_detect_structure_count(sim->detect);
+    const struct taxis_structure *st = taxis_detect_structures(sim->detect);
+    for (size_t k = 0; k < ns; k++)
+        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", sim->step,
+                st[k].id, st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight,
+                st[k].max_weight, st[k].birth_step);
+    return ferror(o->structures.f) ? -1 : 0;
+}
+
+int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
+{
+    if (!sim->detect) return 0;
+    size_t ne = taxis_detect_event_count(sim->detect);
+    const struct taxis_event *ev = taxis_detect_events(sim->detect);
+    for (size_t k = 0; k < ne; k++)
+        fprintf(o->events.f, "%ld,%s,%d,%d\n", ev[k].step, taxis_event_name(ev[k].kind), ev[k].id,
+                ev[k].other);
+    return ferror(o->events.f) ? -1 : 0;
+}
+
+int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char *err, size_t errlen)
+{
+    char dir[1100], path[1200];
+    struct taxis_file tf;
+    snprintf(dir, sizeof dir, "%s/particles", o->dir);
+    if (taxis_mkdirs(dir, err, errlen)) return -1;
+    snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
+    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    const int *state = sim->detect ? taxis_detect_states(sim->detect) : NULL;
+    const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
+    fprintf(tf.f, "id,x,y,u,h,vx,vy,ax,ay,state,structure\n");
+    for (size_t i = 0; i < sim->n; i++)
+        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", i, sim->x[i],
+                sim->y[i], sim->u[i], sim->h[i], sim->vx[i], sim->vy[i], sim->ax[i], sim->ay[i],
+                state ? state[i] : 0, sid ? sid[i] : -1);
+    if (taxis_file_commit(&tf, err, errlen)) return -1;
+
+    snprintf(dir, sizeof dir, "%s/links", o->dir);
+    if (taxis_mkdirs(dir, err, errlen)) return -1;
+    snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
+    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    fprintf(tf.f, "i,j,weight\n");
+    if (sim->detect) {
+        size_t nl = taxis_detect_link_count(sim->detect);
+        int *li = malloc((nl ? nl : 1) * sizeof *li), *lj = malloc((nl ? nl : 1) * sizeof *lj);
+        double *w = malloc((nl ? nl : 1) * sizeof *w);
+        if (!li || !lj || !w) {
+            free(li); free(lj); free(w);
+            fclose(tf.f);
+            snprintf(err, errlen, "out of memory writing %s", path);
+            return -1;
+        }
+        taxis_detect_links(sim->detect, li, lj, w);
+        for (size_t k = 0; k < nl; k++) fprintf(tf.f, "%d,%d,%.17g\n", li[k], lj[k], w[k]);
+        free(li); free(lj); free(w);
+    }
+    return taxis_file_commit(&tf, err, errlen);
+}
+
+int taxis_output_close(struct taxis_output *o, char *err, size_t errlen)
+{
+    int rc = 0;
+    if (taxis_file_commit(&o->series, err, errlen)) rc = -1;
+    if (taxis_file_commit(&o->structures, err, errlen)) rc = -1;
+    if (taxis_file_commit(&o->events, err, errlen)) rc = -1;
+    return rc;
+}

@@ -1,0 +1,167 @@
+/* signal: the patch grid and its schemes (MODEL.md section 3). Row iy = 0 is
+ * the bottom of the domain (y = -a); deposits are serial so the result is
+ * bit-identical for any thread count, stencils are parallel over rows. */
+#include "taxis/signal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic)
+{
+    struct taxis_signal *g = calloc(1, sizeof *g);
+    if (!g) return NULL;
+    g->P = P;
+    g->a = half_width;
+    g->delta = 2.0 * half_width / P;
+    g->vol = g->delta * g->delta;
+    g->periodic = periodic;
+    size_t np = (size_t)P * (size_t)P;
+    g->s = calloc(np, sizeof *g->s);
+    g->tmp = calloc(np, sizeof *g->tmp);
+    if (!g->s || !g->tmp) {
+        taxis_signal_free(g);
+        return NULL;
+    }
+    return g;
+}
+
+void taxis_signal_free(struct taxis_signal *g)
+{
+    if (!g) return;
+    free(g->s);
+    free(g->tmp);
+    free(g);
+}
+
+static int coord(const struct taxis_signal *g, double v)
+{
+    int i = (int)floor((v + g->a) / g->delta);
+    if (i < 0) i = 0;
+    if (i >= g->P) i = g->P - 1;
+    return i;
+}
+
+size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y)
+{
+    return (size_t)coord(g, y) * (size_t)g->P + (size_t)coord(g, x);
+}
+
+double taxis_signal_centre(const struct taxis_signal *g, int i)
+{
+    return -g->a + (i + 0.5) * g->delta;
+}
+
+void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
+                                  const double *y, const double *u, double alpha)
+{
+    for (size_t i = 0; i < n; i++)
+        g->s[taxis_signal_patch_of(g, x[i], y[i])] += alpha * u[i];
+}
+
+void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
+                              const double *y, double mass, double alpha, double dt)
+{
+    size_t np = (size_t)g->P * (size_t)g->P;
+    memset(g->tmp, 0, np * sizeof *g->tmp);
+    for (size_t i = 0; i < n; i++) g->tmp[taxis_signal_patch_of(g, x[i], y[i])] += mass;
+    double f = dt * alpha / g->vol;
+    for (size_t p = 0; p < np; p++) g->s[p] += f * g->tmp[p];
+}
+
+static void swap(struct taxis_signal *g)
+{
+    double *t = g->s;
+    g->s = g->tmp;
+    g->tmp = t;
+}
+
+void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
+{
+    const int P = g->P;
+    const double *s = g->s;
+    double *out = g->tmp;
+    const double share = Ds / 8.0;
+    #pragma omp parallel for schedule(static)
+    for (int iy = 0; iy < P; iy++) {
+        for (int ix = 0; ix < P; ix++) {
+            double gathered = 0.0;
+            int kept_shares = 0;          /* shares that would leave the domain */
+            for (int dy = -1; dy <= 1; dy++) {
+                for (int dx = -1; dx <= 1; dx++) {
+                    if (!dx && !dy) continue;
+                    int jx = ix + dx, jy = iy + dy;
+                    if (jx < 0 || jx >= P || jy < 0 || jy >= P) {
+                        if (!g->periodic) { kept_shares++; continue; }
+                        jx = (jx + P) % P;
+                        jy = (jy + P) % P;
+                    }
+                    gathered += s[(size_t)jy * P + jx];
+                }
+            }
+            double own = s[(size_t)iy * P + ix];
+            out[(size_t)iy * P + ix] = own * (1.0 - Ds) + own * share * kept_shares +
+                                       share * gathered;
+        }
+    }
+    swap(g);
+}
+
+int taxis_signal_pde_substeps(double Ds, double dt, double delta)
+{
+    if (Ds <= 0.0) return 1;
+    double k = ceil(dt * Ds / (delta * delta) / 0.25);
+    /* guard against rounding that would leave the ratio just above 1/4 */
+    while (k > 1 && (dt / (k - 1)) * Ds / (delta * delta) <= 0.25) k--;
+    while ((dt / k) * Ds / (delta * delta) > 0.25) k++;
+    return k < 1 ? 1 : (int)k;
+}
+
+void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int k)
+{
+    const int P = g->P;
+    const double c = (dt / k) * Ds / (g->delta * g->delta);
+    for (int sub = 0; sub < k; sub++) {
+        const double *s = g->s;
+        double *out = g->tmp;
+        #pragma omp parallel for schedule(static)
+        for (int iy = 0; iy < P; iy++) {
+            for (int ix = 0; ix < P; ix++) {
+                double own = s[(size_t)iy * P + ix];
+                int xs[2] = { ix - 1, ix + 1 }, ys[2] = { iy - 1, iy + 1 };
+                double sum = 0.0;
+                /* zero flux at a wall: the missing neighbour mirrors the patch */
+                for (int t = 0; t < 2; t++) {
+                    int jx = xs[t];
+                    if (jx < 0 || jx >= P) {
+                        if (g->periodic) jx = (jx + P) % P; else jx = ix;
+                    }
+                    sum += s[(size_t)iy * P + jx];
+                }
+                for (int t = 0; t < 2; t++) {
+                    int jy = ys[t];
+                    if (jy < 0 || jy >= P) {
+                        if (g->periodic) jy = (jy + P) % P; else jy = iy;
+                    }
+                    sum += s[(size_t)jy * P + ix];
+                }
+                out[(size_t)iy * P + ix] = own + c * (sum - 4.0 * own);
+            }
+        }
+        swap(g);
+    }
+}
+
+void taxis_signal_evaporate(struct taxis_signal *g, double factor)
+{
+    size_t np = (size_t)g->P * (size_t)g->P;
+    for (size_t p = 0; p < np; p++) g->s[p] *= factor;
+}
+
+double taxis_signal_total(const struct taxis_signal *g)
+{
+    size_t np = (size_t)g->P * (size_t)g->P;
+    double t = 0.0;
+    for (size_t p = 0; p < np; p++) t += g->s[p];
+    return t;
+}

@@ -1,0 +1,695 @@
+/* sim: the state struct, initial conditions and the eight phases of a time
+ * step (MODEL.md sections 2-5b). Every per-agent loop writes only its own
+ * slots and every scatter is serial, so results are bit-identical for any
+ * number of threads. */
+#include "taxis/sim.h"
+
+#include <errno.h>
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "taxis/detect.h"
+#include "taxis/kernel.h"
+#include "taxis/neighbours.h"
+#include "taxis/signal.h"
+
+/* ---- random numbers: splitmix64 seeding xoshiro256** ------------------- */
+
+static unsigned long long splitmix64(unsigned long long *x)
+{
+    unsigned long long z = (*x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+void taxis_rng_seed(struct taxis_rng *r, unsigned long long seed)
+{
+    for (int k = 0; k < 4; k++) r->s[k] = splitmix64(&seed);
+}
+
+static unsigned long long rotl(unsigned long long x, int k) { return (x << k) | (x >> (64 - k)); }
+
+double taxis_rng_uniform(struct taxis_rng *r)
+{
+    unsigned long long *s = r->s;
+    unsigned long long result = rotl(s[1] * 5, 7) * 9;
+    unsigned long long t = s[1] << 17;
+    s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return (double)(result >> 11) * 0x1.0p-53;
+}
+
+/* ---- initial conditions -------------------------------------------------- */
+
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t' || *s == '"') s++;
+    size_t l = strlen(s);
+    while (l && (s[l - 1] == ' ' || s[l - 1] == '\t' || s[l - 1] == '"' ||
+                 s[l - 1] == '\r' || s[l - 1] == '\n'))
+        s[--l] = 0;
+    return s;
+}
+
+long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    char line[4096];
+    int cx = -1, cy = -1;
+    long count = 0, cap = 1024, lineno = 0;
+    double *x = malloc(cap * sizeof *x), *y = malloc(cap * sizeof *y);
+    if (!x || !y) goto oom;
+    if (!fgets(line, sizeof line, f)) {
+        snprintf(err, errlen, "%s:1: empty file, expected a header with x,y columns", path);
+        goto fail;
+    }
+    lineno = 1;
+    {
+        int col = 0;
+        char *save = NULL;
+        for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
+            char *t = trim(tok);
+            if (!strcmp(t, "x")) cx = col;
+            if (!strcmp(t, "y")) cy = col;
+        }
+    }
+    if (cx < 0 || cy < 0) {
+        snprintf(err, errlen, "%s:1: header has no x and y columns", path);
+        goto fail;
+    }
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        char *t = trim(line);
+        if (!*t) continue;
+        double vx = NAN, vy = NAN;
+        int col = 0, seen = 0;
+        char *save = NULL;
+        for (char *tok = strtok_r(t, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
+            if (col != cx && col != cy) continue;
+            char *end;
+            char *v = trim(tok);
+            double d = strtod(v, &end);
+            if (end == v || *end || !isfinite(d)) {
+                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%s'", path, lineno,
+                         col == cx ? "x" : "y", v);
+                goto fail;
+            }
+            if (col == cx) vx = d; else vy = d;
+            seen++;
+        }
+        if (seen < 2) {
+            snprintf(err, errlen, "%s:%ld: missing x or y value", path, lineno);
+            goto fail;
+        }
+        if (count == cap) {
+            cap *= 2;
+            double *nx = realloc(x, cap * sizeof *x);
+            if (!nx) goto oom;
+            x = nx;
+            double *ny = realloc(y, cap * sizeof *y);
+            if (!ny) goto oom;
+            y = ny;
+        }
+        x[count] = vx;
+        y[count] = vy;
+        count++;
+    }
+    fclose(f);
+    *px = x;
+    *py = y;
+    return count;
+oom:
+    snprintf(err, errlen, "%s: out of memory", path);
+fail:
+    fclose(f);
+    free(x);
+    free(y);
+    return -1;
+}
+
+static void init_uniform(struct taxis_sim *sim, struct taxis_rng *rng)
+{
+    double a = sim->scene.half_width;
+    for (size_t i = 0; i < sim->n; i++) {
+        sim->x[i] = -a + 2.0 * a * taxis_rng_uniform(rng);
+        sim->y[i] = -a + 2.0 * a * taxis_rng_uniform(rng);
+    }
+}
+
+/* Agents split between the discs in proportion to their areas (largest
+ * remainders get the leftover agents), uniform inside each disc. */
+static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
+{
+    const struct taxis_scene *s = &sim->scene;
+    double total = 0.0;
+    for (int k = 0; k < s->ndisks; k++) total += s->disks[k].r * s->disks[k].r;
+    size_t share[TAXIS_MAX_DISKS];
+    double frac[TAXIS_MAX_DISKS];
+    size_t given = 0;
+    for (int k = 0; k < s->ndisks; k++) {
+        double exact = (double)sim->n * s->disks[k].r * s->disks[k].r / total;
+        share[k] = (size_t)floor(exact);
+        frac[k] = exact - floor(exact);
+        given += share[k];
+    }
+    while (given < sim->n) {
+        int best = 0;
+        for (int k = 1; k < s->ndisks; k++) if (frac[k] > frac[best]) best = k;
+        share[best]++;
+        frac[best] = -1.0;
+        given++;
+    }
+    size_t i = 0;
+    for (int k = 0; k < s->ndisks; k++) {
+        const struct taxis_disk *d = &s->disks[k];
+        for (size_t c = 0; c < share[k]; c++, i++) {
+            double px, py;
+            do {
+                px = 2.0 * taxis_rng_uniform(rng) - 1.0;
+                py = 2.0 * taxis_rng_uniform(rng) - 1.0;
+            } while (px * px + py * py > 1.0);
+            sim->x[i] = d->x + d->r * px;
+            sim->y[i] = d->y + d->r * py;
+        }
+    }
+}
+
+static int alloc_agents(struct taxis_sim *sim)
+{
+    size_t n = sim->n;
+    double **arrs[] = { &sim->x, &sim->y, &sim->u, &sim->h, &sim->gx, &sim->gy,
+                        &sim->vx, &sim->vy, &sim->ax, &sim->ay };
+    for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
+        *arrs[k] = calloc(n, sizeof(double));
+        if (!*arrs[k]) return -1;
+    }
+    return 0;
+}
+
+struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen)
+{
+    struct taxis_sim *sim = calloc(1, sizeof *sim);
+    if (!sim) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    sim->scene = *s;
+    double *fx = NULL, *fy = NULL;
+    if (s->init == TAXIS_INIT_FILE) {
+        long cnt = taxis_read_positions(s->init_file, &fx, &fy, err, errlen);
+        if (cnt < 0) goto fail;
+        if (cnt < 1) {
+            snprintf(err, errlen, "%s: agents.init_file: no agents in the file", s->init_file);
+            goto fail;
+        }
+        for (long i = 0; i < cnt; i++) {
+            if (fabs(fx[i]) > s->half_width || fabs(fy[i]) > s->half_width) {
+                snprintf(err, errlen, "%s:%ld: agent %ld at (%g, %g) is outside the domain [-%g, %g]^2",
+                         s->init_file, i + 2, i, fx[i], fy[i], s->half_width, s->half_width);
+                goto fail;
+            }
+        }
+        sim->scene.count = cnt;
+    }
+    sim->n = (size_t)sim->scene.count;
+    if (alloc_agents(sim) != 0) goto oom;
+    struct taxis_rng rng;
+    taxis_rng_seed(&rng, s->seed);
+    switch (s->init) {
+    case TAXIS_INIT_FILE:
+        memcpy(sim->x, fx, sim->n * sizeof *fx);
+        memcpy(sim->y, fy, sim->n * sizeof *fy);
+        break;
+    case TAXIS_INIT_DISKS: init_disks(sim, &rng); break;
+    default: init_uniform(sim, &rng); break;
+    }
+    free(fx); fx = NULL;
+    free(fy); fy = NULL;
+
+    int periodic = s->boundary == TAXIS_PERIODIC;
+    sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
+    sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
+    sim->nthreads = omp_get_max_threads();
+    sim->scratch = calloc((size_t)sim->nthreads, sizeof *sim->scratch);
+    if (!sim->signal || !sim->nb || !sim->scratch) goto oom;
+    if (s->detection) {
+        sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
+        if (!sim->detect) goto fail;
+        sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
+        if (!sim->nbr_start) goto oom;
+    }
+    /* Last step's zone radius picks the search level: start from the radius
+     * expected at the mean density. */
+    double h0 = taxis_scene_expected_zone_radius(&sim->scene);
+    for (size_t i = 0; i < sim->n; i++) sim->h[i] = h0;
+    return sim;
+oom:
+    snprintf(err, errlen, "out of memory for %zu agents", sim->n);
+fail:
+    free(fx);
+    free(fy);
+    taxis_sim_free(sim);
+    return NULL;
+}
+
+void taxis_sim_free(struct taxis_sim *sim)
+{
+    if (!sim) return;
+    free(sim->x); free(sim->y); free(sim->u); free(sim->h); free(sim->gx); free(sim->gy);
+    free(sim->vx); free(sim->vy); free(sim->ax); free(sim->ay);
+    taxis_signal_free(sim->signal);
+    taxis_neighbours_free(sim->nb);
+    taxis_detect_free(sim->detect);
+    free(sim->nbr_start);
+    free(sim->nbr);
+    if (sim->scratch)
+        for (int t = 0; t < sim->nthreads; t++) taxis_zone_result_free(&sim->scratch[t]);
+    free(sim->scratch);
+    free(sim);
+}
+
+/* ---- phase 1: neighbours, h_i, u_i --------------------------------------- */
+
+/* Per-thread list storage for the CSR zone lists (detection only). */
+struct list_buf { int *v; size_t len, cap; };
+
+static int list_push(struct list_buf *b, const int *src, size_t k)
+{
+    if (b->len + k > b->cap) {
+        size_t cap = b->cap ? b->cap : 4096;
+        while (cap < b->len + k) cap *= 2;
+        int *v = realloc(b->v, cap * sizeof *v);
+        if (!v) return -1;
+        b->v = v;
+        b->cap = cap;
+    }
+    memcpy(b->v + b->len, src, k * sizeof *src);
+    b->len += k;
+    return 0;
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
+ * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
+static void density_and_gradient_sum(enum taxis_kernel_kind k, double m,
+                                     const struct taxis_zone_result *z,
+                                     double *u, double *gx, double *gy)
+{
+    double w, dw;
+    taxis_kernel_eval(k, 0.0, z->h, &w, &dw);
+    double su = m * w, sx = 0.0, sy = 0.0;
+    for (size_t c = 0; c < z->count; c++) {
+        taxis_kernel_eval(k, z->r[c], z->h, &w, &dw);
+        su += m * w;
+        if (z->r[c] > 0.0) {
+            double f = m * dw / z->r[c];
+            sx += f * z->dx[c];
+            sy += f * z->dy[c];
+        }
+    }
+    *u = su;
+    *gx = sx;
+    *gy = sy;
+}
+
+static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
+    size_t n = sim->n;
+    int want_lists = sim->detect != NULL;
+    taxis_neighbours_build(sim->nb, sim->x, sim->y);
+    int nthreads = sim->nthreads;
+    struct list_buf *bufs = NULL;
+    size_t *src_off = NULL;
+    int *src_thr = NULL;
+    int failed = 0;
+    if (want_lists) {
+        bufs = calloc((size_t)nthreads, sizeof *bufs);
+        src_off = malloc(n * sizeof *src_off);
+        src_thr = malloc(n * sizeof *src_thr);
+        if (!bufs || !src_off || !src_thr) failed = 1;
+    }
+    if (!failed) {
+        #pragma omp parallel num_threads(nthreads)
+        {
+            int t = omp_get_thread_num();
+            struct taxis_zone_result *z = &sim->scratch[t];
+            #pragma omp for schedule(dynamic, 512)
+            for (size_t r = 0; r < n; r++) {
+                int i = taxis_neighbours_id(sim->nb, r);
+                if (taxis_neighbours_zone(sim->nb, r, s->neighbours, s->h_min, sim->h[i], z) != 0) {
+                    #pragma omp atomic write
+                    failed = 1;
+                    continue;
+                }
+                sim->h[i] = z->h;
+                density_and_gradient_sum(s->kernel, s->mass, z, &sim->u[i], &sim->gx[i], &sim->gy[i]);
+                if (want_lists) {
+                    src_thr[i] = t;
+                    src_off[i] = bufs[t].len;
+                    sim->nbr_start[i + 1] = z->count;
+                    if (list_push(&bufs[t], z->idx, z->count) != 0) {
+                        #pragma omp atomic write
+                        failed = 1;
+                    }
+                }
+            }
+        }
+    }
+    if (!failed && want_lists) {
+        /* Gather the per-thread lists into one CSR in agent order, each list
+         * ascending: the same bytes whatever the threads did. */
+        sim->nbr_start[0] = 0;
+        for (size_t i = 0; i < n; i++) sim->nbr_start[i + 1] += sim->nbr_start[i];
+        size_t total = sim->nbr_start[n];
+        if (total > sim->nbr_cap) {
+            int *v = realloc(sim->nbr, total * sizeof *v);
+            if (!v) failed = 1;
+            else { sim->nbr = v; sim->nbr_cap = total; }
+        }
+        if (!failed) {
+            #pragma omp parallel for schedule(static)
+            for (size_t i = 0; i < n; i++) {
+                size_t k = sim->nbr_start[i + 1] - sim->nbr_start[i];
+                int *dst = sim->nbr + sim->nbr_start[i];
+                memcpy(dst, bufs[src_thr[i]].v + src_off[i], k * sizeof *dst);
+                qsort(dst, k, sizeof *dst, cmp_int);
+            }
+        }
+    }
+    if (bufs) for (int t = 0; t < nthreads; t++) free(bufs[t].v);
+    free(bufs);
+    free(src_off);
+    free(src_thr);
+    if (failed) {
+        snprintf(err, errlen, "step %ld: out of memory in the neighbour search", sim->step + 1);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- phase 6: chemotactic velocity ---------------------------------------- */
+
+/* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
+ * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}. */
+static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *vx, double *vy)
+{
+    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_signal *g = sim->signal;
+    double xi = sim->x[i], yi = sim->y[i], hi = sim->h[i];
+    double a = g->a, d = g->delta;
+    int P = g->P;
+    double s_own = 0.0;
+    if (s->gradient == TAXIS_GRADIENT_DIFFERENCE) s_own = g->s[taxis_signal_patch_of(g, xi, yi)];
+    int ix0 = (int)floor((xi - hi + a) / d - 0.5), ix1 = (int)floor((xi + hi + a) / d - 0.5) + 1;
+    int iy0 = (int)floor((yi - hi + a) / d - 0.5), iy1 = (int)floor((yi + hi + a) / d - 0.5) + 1;
+    int periodic = g->periodic;
+    if (!periodic) {
+        if (ix0 < 0) ix0 = 0;
+        if (iy0 < 0) iy0 = 0;
+        if (ix1 > P - 1) ix1 = P - 1;
+        if (iy1 > P - 1) iy1 = P - 1;
+    }
+    double sx = 0.0, sy = 0.0, w, dw;
+    for (int iy = iy0; iy <= iy1; iy++) {
+        double dy = yi - (-a + (iy + 0.5) * d);
+        int wy = periodic ? ((iy % P) + P) % P : iy;
+        for (int ix = ix0; ix <= ix1; ix++) {
+            double dx = xi - (-a + (ix + 0.5) * d);
+            double r = sqrt(dx * dx + dy * dy);
+            if (r > hi || r == 0.0) continue;
+            int wx = periodic ? ((ix % P) + P) % P : ix;
+            taxis_kernel_eval(s->kernel, r, hi, &w, &dw);
+            double f = (g->s[(size_t)wy * P + wx] - s_own) * g->vol * dw / r;
+            sx += f * dx;
+            sy += f * dy;
+        }
+    }
+    *vx = s->sensitivity * sx;
+    *vy = s->sensitivity * sy;
+}
+
+/* ---- phase 8: diffusion velocity, motion, boundaries ---------------------- */
+
+/* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (MODEL.md 2). */
+static void diffusion_velocity(const struct taxis_sim *sim, size_t i, double *ax, double *ay)
+{
+    double f = -sim->scene.diffusivity / sim->u[i];
+    *ax = f * sim->gx[i];
+    *ay = f * sim->gy[i];
+}
+
+/* Periodic: wrap into [-a, a). Reflect: mirror at the walls into [-a, a]. */
+static double apply_boundary(double v, double a, int periodic)
+{
+    double L = 2.0 * a;
+    if (v >= -a && v < a) return v;
+    if (periodic) {
+        double t = fmod(v + a, L);
+        if (t < 0.0) t += L;
+        if (t >= L) t = 0.0;
+        return -a + t;
+    }
+    double t = fmod(v + a, 2.0 * L);
+    if (t < 0.0) t += 2.0 * L;
+    if (t > L) t = 2.0 * L - t;
+    return -a + t;
+}
+
+static int check_finite(const struct taxis_sim *sim, const double *v, size_t n,
+                        const char *what, const char *unit, char *err, size_t errlen)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(v[i])) {
+            snprintf(err, errlen, "step %ld: non-finite %s at %s %zu (value %g); "
+                     "the run is stopped (try a smaller time.dt or a larger agents.h_min)",
+                     sim->step + 1, what, unit, i, v[i]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
+    size_t n = sim->n;
+    double dt = s->dt, a = s->half_width;
+    int periodic = s->boundary == TAXIS_PERIODIC;
+    double cfl = 0.0;
+    #pragma omp parallel for schedule(static) reduction(max:cfl)
+    for (size_t i = 0; i < n; i++) {
+        diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
+        double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
+        double c = sqrt(dx * dx + dy * dy) / sim->h[i];
+        if (c > cfl || c != c) cfl = c != c ? INFINITY : c;
+    }
+    sim->stats.cfl = cfl;
+    sim->stats.clamped = 0;
+    if (cfl > s->cfl_limit) {
+        /* The agent with the largest Courant number (smallest id on ties). */
+        size_t worst = 0;
+        double wc = -1.0;
+        for (size_t i = 0; i < n; i++) {
+            double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
+            double c = sqrt(dx * dx + dy * dy) / sim->h[i];
+            if (c > wc || c != c) { wc = c; worst = i; if (c != c) break; }
+        }
+        if (s->cfl_action == TAXIS_CFL_STOP) {
+            snprintf(err, errlen,
+                     "step %ld: Courant number %.3g at agent %zu exceeds time.cfl_limit = %g "
+                     "(|V+A| = %.3g, h = %.3g): the agent would jump past its zone. "
+                     "Reduce time.dt, raise agents.h_min, reduce agents.sensitivity, or set "
+                     "time.cfl_action = clamp",
+                     sim->step + 1, wc, worst, s->cfl_limit,
+                     hypot(sim->vx[worst] + sim->ax[worst], sim->vy[worst] + sim->ay[worst]),
+                     sim->h[worst]);
+            return -1;
+        }
+        if (s->cfl_action == TAXIS_CFL_WARN && !sim->cfl_warned) {
+            snprintf(sim->warning, sizeof sim->warning,
+                     "warning: step %ld: Courant number %.3g at agent %zu exceeds time.cfl_limit = %g "
+                     "(reported once)", sim->step + 1, wc, worst, s->cfl_limit);
+            sim->cfl_warned = 1;
+        }
+    }
+    int clamp = s->cfl_action == TAXIS_CFL_CLAMP;
+    long clamped = 0;
+    #pragma omp parallel for schedule(static) reduction(+:clamped)
+    for (size_t i = 0; i < n; i++) {
+        double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
+        if (clamp) {
+            double len = sqrt(dx * dx + dy * dy), lim = s->cfl_limit * sim->h[i];
+            if (len > lim) {
+                dx *= lim / len;
+                dy *= lim / len;
+                clamped++;
+            }
+        }
+        sim->x[i] = apply_boundary(sim->x[i] + dx, a, periodic);
+        sim->y[i] = apply_boundary(sim->y[i] + dy, a, periodic);
+    }
+    sim->stats.clamped = clamped;
+    if (check_finite(sim, sim->x, n, "position x", "agent", err, errlen) ||
+        check_finite(sim, sim->y, n, "position y", "agent", err, errlen))
+        return -1;
+    return 0;
+}
+
+/* ---- the step ------------------------------------------------------------ */
+
+int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
+    size_t n = sim->n;
+    double t0 = omp_get_wtime(), t1;
+#define LAP(phase) (t1 = omp_get_wtime(), sim->phase_seconds[phase] += t1 - t0, t0 = t1)
+
+    /* 1. neighbours, h_i, u_i */
+    if (phase_zones(sim, err, errlen) != 0) return -1;
+    if (check_finite(sim, sim->u, n, "density u", "agent", err, errlen)) return -1;
+    LAP(TAXIS_PHASE_NEIGHBOURS);
+
+    /* 2-3. detection input and state, then learning */
+    if (sim->detect) {
+        struct taxis_zone_view zv = {
+            .n = n, .x = sim->x, .y = sim->y, .u = sim->u, .h = sim->h,
+            .nbr_start = sim->nbr_start, .nbr = sim->nbr,
+            .half_width = s->half_width, .periodic = s->boundary == TAXIS_PERIODIC,
+        };
+        if (taxis_detect_update(sim->detect, &zv, sim->step) != 0) {
+            snprintf(err, errlen, "step %ld: out of memory in detection", sim->step + 1);
+            return -1;
+        }
+    }
+    LAP(TAXIS_PHASE_DETECT);
+
+    /* 4. agents produce signal on their patch */
+    if (s->scheme == TAXIS_SCHEME_NETLOGO)
+        taxis_signal_produce_netlogo(sim->signal, n, sim->x, sim->y, sim->u, s->production);
+    else
+        taxis_signal_produce_pde(sim->signal, n, sim->x, sim->y, s->mass, s->production, s->dt);
+    LAP(TAXIS_PHASE_PRODUCE);
+
+    /* 5. patches diffuse */
+    if (s->scheme == TAXIS_SCHEME_NETLOGO)
+        taxis_signal_diffuse_netlogo(sim->signal, s->signal_diffusivity);
+    else
+        taxis_signal_diffuse_pde(sim->signal, s->signal_diffusivity, s->dt,
+                                 taxis_signal_pde_substeps(s->signal_diffusivity, s->dt,
+                                                           sim->signal->delta));
+    LAP(TAXIS_PHASE_DIFFUSE);
+
+    /* 6. agents read the gradient */
+    #pragma omp parallel for schedule(dynamic, 512)
+    for (size_t i = 0; i < n; i++) chemotactic_velocity(sim, i, &sim->vx[i], &sim->vy[i]);
+    LAP(TAXIS_PHASE_GRADIENT);
+
+    /* 7. patches evaporate */
+    taxis_signal_evaporate(sim->signal, s->scheme == TAXIS_SCHEME_NETLOGO
+                                            ? 1.0 - s->evaporation
+                                            : 1.0 - s->evaporation * s->dt);
+    size_t np = (size_t)s->patches * (size_t)s->patches;
+    if (check_finite(sim, sim->signal->s, np, "signal", "patch", err, errlen)) return -1;
+    LAP(TAXIS_PHASE_EVAPORATE);
+
+    /* 8. agents compute A_i and move */
+    if (phase_move(sim, err, errlen) != 0) return -1;
+    LAP(TAXIS_PHASE_MOVE);
+#undef LAP
+
+    sim->step++;
+    struct taxis_step_stats *st = &sim->stats;
+    st->step = sim->step;
+    st->time = sim->step * s->dt;
+    st->mass = (double)n * s->mass;
+    double umax = 0.0;
+    for (size_t i = 0; i < n; i++) if (sim->u[i] > umax) umax = sim->u[i];
+    st->max_density = umax;
+    st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;
+    st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
+    st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
+    return 0;
+}
+
+/* ---- snapshots ------------------------------------------------------------ */
+
+struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim)
+{
+    return taxis_snapshot_create(sim->n, sim->scene.patches, 0);
+}
+
+/* SPH density sampled at the patch centres, scatter form with each agent's
+ * own h_j (serial: deterministic). */
+static void density_field(const struct taxis_sim *sim, double *out)
+{
+    const struct taxis_signal *g = sim->signal;
+    int P = g->P, periodic = g->periodic;
+    double a = g->a, d = g->delta;
+    memset(out, 0, (size_t)P * P * sizeof *out);
+    for (size_t j = 0; j < sim->n; j++) {
+        double xj = sim->x[j], yj = sim->y[j], hj = sim->h[j];
+        int ix0 = (int)floor((xj - hj + a) / d - 0.5), ix1 = (int)floor((xj + hj + a) / d - 0.5) + 1;
+        int iy0 = (int)floor((yj - hj + a) / d - 0.5), iy1 = (int)floor((yj + hj + a) / d - 0.5) + 1;
+        for (int iy = iy0; iy <= iy1; iy++) {
+            if (!periodic && (iy < 0 || iy >= P)) continue;
+            double dy = -a + (iy + 0.5) * d - yj;
+            int wy = ((iy % P) + P) % P;
+            for (int ix = ix0; ix <= ix1; ix++) {
+                if (!periodic && (ix < 0 || ix >= P)) continue;
+                double dx = -a + (ix + 0.5) * d - xj;
+                double r = sqrt(dx * dx + dy * dy);
+                if (r > hj) continue;
+                int wx = ((ix % P) + P) % P;
+                out[(size_t)wy * P + wx] += sim->scene.mass * taxis_kernel_w(sim->scene.kernel, r, hj);
+            }
+        }
+    }
+}
+
+int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
+{
+    size_t n = sim->n;
+    snap->step = sim->step;
+    snap->time = sim->step * sim->scene.dt;
+    snap->half_width = sim->scene.half_width;
+    snap->periodic = sim->scene.boundary == TAXIS_PERIODIC;
+    snap->n = n;
+    memcpy(snap->x, sim->x, n * sizeof *snap->x);
+    memcpy(snap->y, sim->y, n * sizeof *snap->y);
+    memcpy(snap->u, sim->u, n * sizeof *snap->u);
+    size_t np = (size_t)sim->scene.patches * sim->scene.patches;
+    memcpy(snap->signal, sim->signal->s, np * sizeof *snap->signal);
+    if (sim->scene.layers & TAXIS_LAYER_DENSITY) density_field(sim, snap->density_field);
+    snap->mean_density = (double)n * sim->scene.mass /
+                         (4.0 * sim->scene.half_width * sim->scene.half_width);
+    snap->nlinks = 0;
+    snap->structures = 0;
+    if (sim->detect) {
+        memcpy(snap->state, taxis_detect_states(sim->detect), n * sizeof *snap->state);
+        memcpy(snap->structure, taxis_detect_structure_of(sim->detect), n * sizeof *snap->structure);
+        size_t nl = taxis_detect_link_count(sim->detect);
+        if (taxis_snapshot_reserve_links(snap, nl) != 0) return -1;
+        taxis_detect_links(sim->detect, snap->link_i, snap->link_j, snap->link_w);
+        snap->nlinks = nl;
+        snap->structures = (int)taxis_detect_structure_count(sim->detect);
+    } else {
+        memset(snap->state, 0, n * sizeof *snap->state);
+        for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
+    }
+    return 0;
+}
