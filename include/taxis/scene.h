@@ -9,6 +9,11 @@
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
 #define TAXIS_PATH_MAX 1024
+#define TAXIS_SCENE_NKEYS 64        /* room for every dotted key (scene.c checks) */
+
+/* Where a key was last set, in taxis_scene.key_line[]: 0 = default,
+ * > 0 = that 1-based line of taxis_scene.path, TAXIS_LINE_SET = by --set. */
+#define TAXIS_LINE_SET (-1)
 
 enum taxis_boundary { TAXIS_PERIODIC = 0, TAXIS_REFLECT = 1 };
 enum taxis_init { TAXIS_INIT_UNIFORM = 0, TAXIS_INIT_DISKS, TAXIS_INIT_FILE };
@@ -115,6 +120,13 @@ struct taxis_scene {
     int montage_columns;            /* figure.columns = 0 (auto) */
     char caption[512];              /* figure.caption = "" (auto from key parameters) */
     int plots;                      /* figure.plots = true: series plots as PNG */
+
+    /* Bookkeeping for error messages, not scene keys (not written, not
+     * compared): where each key, disk and figure step was last set (see
+     * TAXIS_LINE_SET). Filled by taxis_scene_load/_set, zero by _defaults. */
+    int key_line[TAXIS_SCENE_NKEYS];
+    int disk_line[TAXIS_MAX_DISKS];
+    int montage_line[TAXIS_MAX_MONTAGE];
 };
 
 /* Fill every field with MODEL.md / INTERFACE.md defaults. */
