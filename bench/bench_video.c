@@ -1,6 +1,8 @@
 /* bench_video [FRAMES] [OUTDIR]: encodes synthetic 1920x1080 frames with
- * x264 ultrafast, veryfast and medium and prints the median ms a frame of
- * the colour conversion and of the encode (send + receive + mux), and the
+ * x264 ultrafast, veryfast and medium (threads auto, plus ultrafast on one
+ * thread) and prints the median ms a frame of the colour conversion and of
+ * the encode (send + receive + mux), the mean encode ms (x264 returns at once
+ * for most frames and blocks for some, so the median alone misleads), and the
  * overall rate including the final flush. */
 #include "taxis/video.h"
 
@@ -61,7 +63,8 @@ int main(int argc, char **argv)
 {
     int n = argc > 1 ? atoi(argv[1]) : 60;
     const char *dir = argc > 2 ? argv[2] : "/tmp";
-    const char *presets[] = {"ultrafast", "veryfast", "medium"};
+    const struct { const char *preset; int threads; } runs[] = {
+        {"ultrafast", 0}, {"veryfast", 0}, {"medium", 0}, {"ultrafast", 1}};
     uint8_t **frames = malloc(sizeof *frames * (size_t)n);
     double *conv = malloc(sizeof *conv * (size_t)n), *enc = malloc(sizeof *enc * (size_t)n);
     char err[512], note[256], path[1024];
@@ -74,13 +77,14 @@ int main(int argc, char **argv)
             return 2;
         make_frame(frames[i], i);
     }
-    printf("%dx%d, %d frames, crf 20, threads auto\n", W, H, n);
-    printf("%-10s %12s %12s %12s %10s %10s\n", "preset", "convert ms", "encode ms", "total ms", "fps",
-           "MB");
-    for (size_t k = 0; k < sizeof presets / sizeof presets[0]; k++) {
-        snprintf(path, sizeof path, "%s/bench_video_%s.mp4", dir, presets[k]);
+    printf("%dx%d, %d frames, crf 20 (ms a frame; wall includes the flush)\n", W, H, n);
+    printf("%-10s %7s %11s %11s %11s %9s %6s %7s\n", "preset", "threads", "convert med", "encode med",
+           "encode mean", "wall", "fps", "MB");
+    for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+        snprintf(path, sizeof path, "%s/bench_video_%s.mp4", dir, runs[k].preset);
         struct taxis_video_params p = {.width = W, .height = H, .fps = 30, .crf = 20,
-                                       .preset = presets[k], .codec = "libx264"};
+                                       .preset = runs[k].preset, .codec = "libx264",
+                                       .threads = runs[k].threads};
         struct taxis_video *v = taxis_video_open(path, &p, note, sizeof note, err, sizeof err);
         if (!v) {
             fprintf(stderr, "bench_video: %s\n", err);
@@ -99,15 +103,18 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_video: %s\n", err);
             return 1;
         }
-        double total = now_ms() - t0;
+        double total = now_ms() - t0, enc_mean = 0;
+        for (int i = 0; i < n; i++)
+            enc_mean += enc[i] / n;
         FILE *f = fopen(path, "rb");
         long size = 0;
         if (f && fseek(f, 0, SEEK_END) == 0)
             size = ftell(f);
         if (f)
             fclose(f);
-        printf("%-10s %12.2f %12.2f %12.2f %10.1f %10.2f\n", presets[k], median(conv, n), median(enc, n),
-               total / n, n * 1e3 / total, size / 1e6);
+        printf("%-10s %7s %11.2f %11.2f %11.2f %9.2f %6.1f %7.2f\n", runs[k].preset,
+               runs[k].threads ? "1" : "auto", median(conv, n), median(enc, n), enc_mean, total / n,
+               n * 1e3 / total, size / 1e6);
         remove(path);
     }
     for (int i = 0; i < n; i++)

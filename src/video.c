@@ -132,6 +132,9 @@ static int open_encoder(struct taxis_video *v, const char *name, const struct ta
             seterr(why, whylen, "libx264: preset '%s': %s", preset, averr(ret, eb));
         else if ((ret = av_opt_set(c->priv_data, "crf", crf, 0)) < 0)
             seterr(why, whylen, "libx264: crf %s: %s", crf, averr(ret, eb));
+    } else if (strcmp(name, "libx265") == 0 && !getenv("TAXIS_AV_LOG")) {
+        /* x265 logs to stderr itself, not through av_log. */
+        av_opt_set(c->priv_data, "x265-params", "log-level=error", 0);
     } else if (strcmp(name, "mpeg4") == 0) {
         c->flags |= AV_CODEC_FLAG_QSCALE;
         c->global_quality = FF_QP2LAMBDA * MPEG4_QSCALE;
@@ -149,6 +152,18 @@ static int open_encoder(struct taxis_video *v, const char *name, const struct ta
     return 0;
 }
 
+/* x264's presets (x264_preset_names, without depending on x264.h): a typo
+ * is the caller's error, not a reason to fall back to another encoder. */
+static int x264_preset_known(const char *preset)
+{
+    static const char *const names[] = {"ultrafast", "superfast", "veryfast", "faster", "fast",
+                                        "medium",    "slow",      "slower",   "veryslow", "placebo"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcmp(preset, names[i]) == 0)
+            return 1;
+    return 0;
+}
+
 /* Try the requested encoder, then libx264, libopenh264, mpeg4. */
 static int open_some_encoder(struct taxis_video *v, const struct taxis_video_params *p,
                              char *note, size_t notelen, char *err, size_t errlen)
@@ -156,6 +171,18 @@ static int open_some_encoder(struct taxis_video *v, const struct taxis_video_par
     const char *wanted = p->codec && *p->codec ? p->codec : DEFAULT_CODEC;
     const char *order[] = {wanted, "libx264", "libopenh264", "mpeg4"};
     char first_why[256] = "", why[256], all[1024] = "";
+
+    if (p->crf < 0 || p->crf > 51) {
+        seterr(err, errlen, "video: crf %d is outside 1..51 (0 = default %d)", p->crf, DEFAULT_CRF);
+        return -1;
+    }
+    if (p->preset && !x264_preset_known(p->preset)) {
+        seterr(err, errlen,
+               "video: unknown x264 preset '%s' (ultrafast, superfast, veryfast, faster, fast, "
+               "medium, slow, slower, veryslow, placebo)",
+               p->preset);
+        return -1;
+    }
 
     for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
         int dup = 0;

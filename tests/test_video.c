@@ -395,6 +395,19 @@ static void case_errors(const char *dir)
     CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "bad container");
     printf("bad container: %s\n", err);
 
+    snprintf(path, sizeof path, "%s/errors.mp4", dir);
+    p.preset = "bogus";
+    err[0] = '\0';
+    CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && strstr(err, "bogus"),
+          "bad preset: '%s'", err);
+    printf("bad preset: %s\n", err);
+    p.preset = NULL;
+    p.crf = 60;
+    err[0] = '\0';
+    CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "crf 60 accepted");
+    printf("crf 60: %s\n", err);
+    p.crf = 0;
+
     CHECK(taxis_video_close(NULL, err, sizeof err) == 0, "close(NULL)");
 
     /* Open then close at once: an empty but valid movie. */
