@@ -550,6 +550,12 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
     return 0;
 }
 
+int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    if (phase_zones(sim, err, errlen) != 0) return -1;
+    return check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
+}
+
 /* ---- the step ------------------------------------------------------------ */
 
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)

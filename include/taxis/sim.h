@@ -63,6 +63,10 @@ struct taxis_sim {
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
 void taxis_sim_free(struct taxis_sim *sim);
 
+/* Phase 1 only (zones, h_i, u_i) at the current positions, so that the
+ * initial state can be drawn and dumped; moves nothing. */
+int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
+
 /* One step: the eight phases of MODEL.md section 5. Returns 0; -1 with err
  * filled (naming the step) on a CFL stop, a non-finite value or no memory. */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);

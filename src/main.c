@@ -1,0 +1,153 @@
+/* main: the taxis command line (INTERFACE.md). Only this file decides the
+ * exit status. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "run.h"
+#include "taxis/image.h"
+
+#ifndef TAXIS_VERSION
+#define TAXIS_VERSION "0"
+#endif
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
+            "                 [--reference DIR]\n"
+            "       taxis info SCENE [--set KEY=VALUE]...\n"
+            "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
+            "                 [--pixel-threshold N] [--max-fraction F]\n"
+            "       taxis --help | --version\n"
+            "\n"
+            "Simulates the agent-particle taxis aggregation model of Dembele & Cambier (2012)\n"
+            "and renders it headless into PNG frames and an H.264 movie.\n"
+            "Exit status: 0 success, 1 run failure, 2 bad command line or scene, 130 interrupted.\n");
+}
+
+static int parse_double(const char *s, double *v)
+{
+    char *end;
+    *v = strtod(s, &end);
+    return end != s && !*end;
+}
+
+static int cmd_diff(int argc, char **argv)
+{
+    const char *files[2] = { NULL, NULL };
+    const char *out = NULL;
+    int nfiles = 0;
+    struct taxis_diff_tolerance tol;
+    taxis_diff_tolerance_defaults(&tol);
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        double v;
+        if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
+        else if (!strcmp(a, "--min-psnr") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.min_psnr = v; i++; }
+        else if (!strcmp(a, "--min-ssim") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.min_ssim = v; i++; }
+        else if (!strcmp(a, "--pixel-threshold") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.pixel_threshold = (int)v; i++; }
+        else if (!strcmp(a, "--max-fraction") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.max_fraction = v; i++; }
+        else if (a[0] != '-' && nfiles < 2) files[nfiles++] = a;
+        else {
+            fprintf(stderr, "taxis diff: bad argument '%s'\n", a);
+            return 2;
+        }
+    }
+    if (nfiles != 2) {
+        fprintf(stderr, "taxis diff: needs two PNG files\n");
+        return 2;
+    }
+    char err[1024];
+    struct taxis_image a = { 0 }, b = { 0 };
+    if (taxis_png_read(files[0], &a, err, sizeof err) || taxis_png_read(files[1], &b, err, sizeof err)) {
+        fprintf(stderr, "taxis diff: %s\n", err);
+        taxis_image_free(&a);
+        taxis_image_free(&b);
+        return 2;
+    }
+    if (a.width != b.width || a.height != b.height) {
+        fprintf(stderr, "taxis diff: sizes differ: %s is %dx%d, %s is %dx%d\n", files[0], a.width,
+                a.height, files[1], b.width, b.height);
+        taxis_image_free(&a);
+        taxis_image_free(&b);
+        return 1;
+    }
+    unsigned char *diff = out ? malloc((size_t)a.width * a.height * 3) : NULL;
+    struct taxis_diff_result r;
+    taxis_image_compare(&a, &b, &tol, &r, diff);
+    printf("psnr_db %.4f\nssim %.6f\nmax_channel_diff %d\ndiffering_fraction %.6f "
+           "(pixels with a channel differing by more than %d)\nresult %s "
+           "(tolerance: psnr >= %g dB, ssim >= %g, differing fraction <= %g)\n",
+           r.psnr, r.ssim, r.max_diff, r.fraction, tol.pixel_threshold, r.pass ? "pass" : "FAIL",
+           tol.min_psnr, tol.min_ssim, tol.max_fraction);
+    int rc = r.pass ? 0 : 1;
+    if (diff && taxis_png_write_rgb(out, diff, a.width, a.height, 6, err, sizeof err)) {
+        fprintf(stderr, "taxis diff: %s\n", err);
+        rc = 2;
+    }
+    free(diff);
+    taxis_image_free(&a);
+    taxis_image_free(&b);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version")) {
+        printf("taxis %s\n", TAXIS_VERSION);
+        return 0;
+    }
+    if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
+    if (strcmp(cmd, "run") && strcmp(cmd, "info")) {
+        fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
+        usage(stderr);
+        return 2;
+    }
+    struct taxis_run_args a = { 0 };
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    if (!sets) return 1;
+    a.sets = sets;
+    for (int i = 2; i < argc; i++) {
+        const char *s = argv[i];
+        if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
+        else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
+        else if (!strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
+        else if (!strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
+        else if (!strcmp(s, "--threads") && i + 1 < argc) {
+            char *end;
+            long t = strtol(argv[++i], &end, 10);
+            if (*end || t < 1 || t > 1024) {
+                fprintf(stderr, "taxis: --threads: expected a positive integer, got '%s'\n", argv[i]);
+                free(sets);
+                return 2;
+            }
+            a.threads = (int)t;
+        } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;
+        else if (s[0] != '-' && !a.scene) a.scene = s;
+        else {
+            fprintf(stderr, "taxis %s: bad argument '%s'\n", cmd, s);
+            usage(stderr);
+            free(sets);
+            return 2;
+        }
+    }
+    if (!a.scene) {
+        fprintf(stderr, "taxis %s: no scene file given\n", cmd);
+        free(sets);
+        return 2;
+    }
+    int rc = !strcmp(cmd, "run") ? taxis_run(&a) : taxis_info(&a);
+    free(sets);
+    return rc;
+}

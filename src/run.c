@@ -1,0 +1,477 @@
+/* run: `taxis run` and `taxis info`. The pipeline reads top to bottom in
+ * taxis_run: scene -> simulation -> step -> snapshot -> render -> PNG and
+ * video (on a worker thread, overlapping the next steps) -> data files. */
+#include "run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <omp.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "figure.h"
+#include "progress.h"
+#include "taxis/detect.h"
+#include "taxis/image.h"
+#include "taxis/output.h"
+#include "taxis/render.h"
+#include "taxis/scene.h"
+#include "taxis/signal.h"
+#include "taxis/sim.h"
+#include "taxis/video.h"
+
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+/* ---- the frame sink: PNG, movie and reference comparison on a thread ---- */
+
+enum { SLOTS = 3 };
+
+struct frame_slot {
+    uint8_t *rgba;
+    long step;
+    int full;
+};
+
+struct reference_summary {
+    long compared, failed, missing;
+    long worst_step;
+    struct taxis_diff_result worst;
+};
+
+struct frame_sink {
+    int width, height;
+    const char *frames_dir;     /* NULL: no PNG */
+    struct taxis_video *video;  /* NULL: no movie */
+    const char *reference;      /* NULL: no comparison */
+    struct taxis_diff_tolerance tol;
+    struct reference_summary ref;
+    struct frame_slot slot[SLOTS];
+    int head, tail;             /* next slot to fill / to drain */
+    int done;                   /* producer finished */
+    int failed;
+    char err[2048];
+    long written;
+    double png_seconds, video_seconds;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    pthread_t thread;
+    uint8_t *rgb;               /* scratch for the reference comparison */
+    uint8_t *diff;
+};
+
+static void compare_reference(struct frame_sink *k, const struct frame_slot *s)
+{
+    char path[1200], err[1024];
+    snprintf(path, sizeof path, "%s/%06ld.png", k->reference, s->step);
+    struct taxis_image ref = { 0 };
+    if (taxis_png_read(path, &ref, err, sizeof err) != 0) {
+        k->ref.missing++;
+        k->ref.failed++;
+        fprintf(stderr, "taxis: reference: %s\n", err);
+        return;
+    }
+    size_t np = (size_t)k->width * k->height;
+    for (size_t p = 0; p < np; p++) memcpy(k->rgb + 3 * p, s->rgba + 4 * p, 3);
+    struct taxis_image act = { k->width, k->height, k->rgb };
+    struct taxis_diff_result r;
+    if (taxis_image_compare(&act, &ref, &k->tol, &r, k->diff) != 0) {
+        fprintf(stderr, "taxis: reference: %s is %dx%d, frames are %dx%d\n", path, ref.width,
+                ref.height, k->width, k->height);
+        k->ref.failed++;
+        taxis_image_free(&ref);
+        return;
+    }
+    taxis_image_free(&ref);
+    k->ref.compared++;
+    if (k->ref.compared == 1 || r.psnr < k->ref.worst.psnr || (!r.pass && k->ref.worst.pass)) {
+        if (!(k->ref.worst.pass == 0 && r.pass && k->ref.compared > 1)) {
+            k->ref.worst = r;
+            k->ref.worst_step = s->step;
+        }
+    }
+    if (!r.pass) {
+        k->ref.failed++;
+        if (k->frames_dir) {
+            snprintf(path, sizeof path, "%s/%06ld.diff.png", k->frames_dir, s->step);
+            if (taxis_png_write_rgb(path, k->diff, k->width, k->height, 1, err, sizeof err))
+                fprintf(stderr, "taxis: %s\n", err);
+        }
+    }
+}
+
+static void *sink_main(void *arg)
+{
+    struct frame_sink *k = arg;
+    char err[1024];
+    for (;;) {
+        pthread_mutex_lock(&k->mu);
+        while (!k->slot[k->tail].full && !k->done) pthread_cond_wait(&k->cv, &k->mu);
+        if (!k->slot[k->tail].full && k->done) {
+            pthread_mutex_unlock(&k->mu);
+            break;
+        }
+        struct frame_slot *s = &k->slot[k->tail];
+        pthread_mutex_unlock(&k->mu);
+
+        if (!k->failed) {
+            double t0 = taxis_now();
+            if (k->frames_dir) {
+                char path[1200];
+                snprintf(path, sizeof path, "%s/%06ld.png", k->frames_dir, s->step);
+                if (taxis_png_write_rgba(path, s->rgba, k->width, k->height, 1, err, sizeof err)) {
+                    k->failed = 1;
+                    snprintf(k->err, sizeof k->err, "frame of step %ld: %s", s->step, err);
+                }
+            }
+            double t1 = taxis_now();
+            if (!k->failed && k->video && taxis_video_write(k->video, s->rgba, err, sizeof err)) {
+                k->failed = 1;
+                snprintf(k->err, sizeof k->err, "movie, frame of step %ld: %s", s->step, err);
+            }
+            double t2 = taxis_now();
+            k->png_seconds += t1 - t0;
+            k->video_seconds += t2 - t1;
+            if (!k->failed && k->reference) compare_reference(k, s);
+            if (!k->failed) k->written++;
+        }
+
+        pthread_mutex_lock(&k->mu);
+        s->full = 0;
+        k->tail = (k->tail + 1) % SLOTS;
+        pthread_cond_broadcast(&k->cv);
+        pthread_mutex_unlock(&k->mu);
+    }
+    return NULL;
+}
+
+static int sink_start(struct frame_sink *k)
+{
+    size_t bytes = (size_t)k->width * k->height * 4;
+    for (int i = 0; i < SLOTS; i++) {
+        k->slot[i].rgba = malloc(bytes);
+        if (!k->slot[i].rgba) return -1;
+    }
+    if (k->reference) {
+        k->rgb = malloc(bytes);
+        k->diff = malloc(bytes);
+        if (!k->rgb || !k->diff) return -1;
+    }
+    pthread_mutex_init(&k->mu, NULL);
+    pthread_cond_init(&k->cv, NULL);
+    return pthread_create(&k->thread, NULL, sink_main, k) ? -1 : 0;
+}
+
+/* Hand a frame to the sink, waiting for a free slot. */
+static int sink_push(struct frame_sink *k, long step, const uint8_t *rgba)
+{
+    pthread_mutex_lock(&k->mu);
+    while (k->slot[k->head].full) pthread_cond_wait(&k->cv, &k->mu);
+    struct frame_slot *s = &k->slot[k->head];
+    pthread_mutex_unlock(&k->mu);
+    memcpy(s->rgba, rgba, (size_t)k->width * k->height * 4);
+    s->step = step;
+    pthread_mutex_lock(&k->mu);
+    s->full = 1;
+    k->head = (k->head + 1) % SLOTS;
+    pthread_cond_broadcast(&k->cv);
+    pthread_mutex_unlock(&k->mu);
+    return k->failed ? -1 : 0;
+}
+
+/* Drain every queued frame and stop the thread. */
+static void sink_finish(struct frame_sink *k)
+{
+    pthread_mutex_lock(&k->mu);
+    k->done = 1;
+    pthread_cond_broadcast(&k->cv);
+    pthread_mutex_unlock(&k->mu);
+    pthread_join(k->thread, NULL);
+    pthread_mutex_destroy(&k->mu);
+    pthread_cond_destroy(&k->cv);
+}
+
+static void sink_free(struct frame_sink *k)
+{
+    for (int i = 0; i < SLOTS; i++) free(k->slot[i].rgba);
+    free(k->rgb);
+    free(k->diff);
+}
+
+/* ---- scene loading shared by run and info -------------------------------- */
+
+static int load_scene(const struct taxis_run_args *a, struct taxis_scene *s)
+{
+    char err[2048];
+    if (taxis_scene_load(s, a->scene, a->sets, a->nsets, err, sizeof err) != 0) {
+        fprintf(stderr, "taxis: %s\n", err);
+        return 2;
+    }
+    return 0;
+}
+
+static int is_montage_step(const struct taxis_scene *s, long step)
+{
+    for (int k = 0; k < s->nmontage; k++) if (s->montage_steps[k] == step) return 1;
+    return 0;
+}
+
+/* ---- taxis run ----------------------------------------------------------- */
+
+int taxis_run(const struct taxis_run_args *a)
+{
+    struct taxis_scene scene;
+    int rc = load_scene(a, &scene);
+    if (rc) return rc;
+    if (a->threads > 0) omp_set_num_threads(a->threads);
+
+    char dir[1024], path[1200], err[2048], note[512];
+    if (a->out) snprintf(dir, sizeof dir, "%s", a->out);
+    else snprintf(dir, sizeof dir, "out/%s", scene.name);
+
+    struct taxis_sim *sim = NULL;
+    struct taxis_renderer *ren = NULL;
+    struct taxis_snapshot *snap = NULL;
+    struct taxis_figure *fig = NULL;
+    struct taxis_output out;
+    struct frame_sink sink;
+    int out_open = 0, sink_running = 0;
+    const char *status = "done";
+    char frames_dir[1100];
+    memset(&sink, 0, sizeof sink);
+    memset(&out, 0, sizeof out);
+
+    /* The simulation first: a bad init file is a scene error (exit 2),
+     * reported before anything is written. */
+    sim = taxis_sim_create(&scene, err, sizeof err);
+    if (!sim) {
+        fprintf(stderr, "taxis: %s\n", err);
+        return 2;
+    }
+    scene.count = sim->scene.count;  /* an init file fixes the count */
+
+    if (taxis_mkdirs(dir, err, sizeof err)) goto fail;
+    {
+        struct taxis_file tf;
+        snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
+        if (taxis_file_open(&tf, path, err, sizeof err)) goto fail;
+        taxis_scene_write(&sim->scene, tf.f);
+        if (taxis_file_commit(&tf, err, sizeof err)) goto fail;
+    }
+    if (taxis_output_open(&out, dir, scene.detection, err, sizeof err)) goto fail;
+    out_open = 1;
+
+    int drawing = scene.render && (scene.png || scene.video || a->reference || scene.nmontage);
+    if (drawing) {
+        struct taxis_render_options ro;
+        taxis_render_options_from_scene(&ro, &scene);
+        ren = taxis_renderer_create(&ro, err, sizeof err);
+        if (!ren) goto fail;
+        snap = taxis_sim_snapshot_create(sim);
+        if (!snap) { snprintf(err, sizeof err, "out of memory for the snapshot"); goto fail; }
+        sink.width = scene.width;
+        sink.height = scene.height;
+        if (scene.png || a->reference) {
+            snprintf(frames_dir, sizeof frames_dir, "%s/frames", dir);
+            if (taxis_mkdirs(frames_dir, err, sizeof err)) goto fail;
+            sink.frames_dir = scene.png ? frames_dir : NULL;
+        }
+        if (scene.video) {
+            struct taxis_video_params vp = { .width = scene.width, .height = scene.height,
+                                             .fps = scene.fps, .crf = scene.crf,
+                                             .preset = scene.preset, .codec = scene.codec };
+            snprintf(path, sizeof path, "%s/movie.mp4", dir);
+            note[0] = 0;
+            sink.video = taxis_video_open(path, &vp, note, sizeof note, err, sizeof err);
+            if (!sink.video) goto fail;
+            if (note[0] && !a->quiet) fprintf(stderr, "taxis: %s\n", note);
+        }
+        if (a->reference) {
+            sink.reference = a->reference;
+            taxis_diff_tolerance_defaults(&sink.tol);
+        }
+        if (scene.nmontage) {
+            fig = taxis_figure_create(&scene, scene.width, scene.height);
+            if (!fig) { snprintf(err, sizeof err, "out of memory for the figure"); goto fail; }
+        }
+        if (sink_start(&sink)) { snprintf(err, sizeof err, "cannot start the frame writer"); goto fail; }
+        sink_running = 1;
+    }
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    struct taxis_progress prog;
+    taxis_progress_begin(&prog, scene.steps, a->quiet);
+    long frames = 0;
+    double render_seconds = 0.0;
+    for (long step = 0; step <= scene.steps; step++) {
+        if (interrupted) { status = "interrupted"; break; }
+        if (step > 0) {
+            if (taxis_sim_step(sim, err, sizeof err) != 0) { status = "failed"; break; }
+            if (sim->warning[0]) {
+                if (!a->quiet) fprintf(stderr, "\ntaxis: %s\n", sim->warning);
+                sim->warning[0] = 0;
+            }
+            if (taxis_output_series(&out, &sim->stats) || taxis_output_events(&out, sim)) {
+                snprintf(err, sizeof err, "step %ld: writing series.csv/events.csv failed", step);
+                status = "failed";
+                break;
+            }
+        } else if (taxis_sim_prepare(sim, err, sizeof err) != 0) {
+            status = "failed";
+            break;
+        }
+        int dump = scene.dump_every > 0 && step % scene.dump_every == 0;
+        int frame = drawing && step % scene.every == 0 && (scene.png || scene.video || a->reference);
+        int capture = fig && is_montage_step(&scene, step);
+        if (dump && taxis_output_dump(&out, sim, err, sizeof err)) { status = "failed"; break; }
+        if (step > 0 && (dump || (scene.dump_every == 0 && step % scene.every == 0)))
+            taxis_output_structures(&out, sim);
+        if (frame || capture) {
+            const uint8_t *rgba;
+            double t0 = taxis_now();
+            if (taxis_sim_snapshot(sim, snap) != 0 ||
+                taxis_render_frame(ren, snap, &rgba, err, sizeof err) != 0) {
+                if (!err[0]) snprintf(err, sizeof err, "out of memory for the snapshot");
+                status = "failed";
+                break;
+            }
+            render_seconds += taxis_now() - t0;
+            if (capture) taxis_figure_capture(fig, step, rgba);
+            if (frame) {
+                if (sink_push(&sink, step, rgba) != 0) {
+                    snprintf(err, sizeof err, "%s", sink.err);
+                    status = "failed";
+                    break;
+                }
+                frames++;
+            }
+        }
+        taxis_progress_update(&prog, step, frames);
+    }
+
+    /* Finalise whatever happened: every finished frame, a playable movie
+     * and the data files stay. */
+    if (sink_running) {
+        sink_finish(&sink);
+        if (sink.failed && strcmp(status, "failed")) {
+            snprintf(err, sizeof err, "%s", sink.err);
+            status = "failed";
+        }
+    }
+    char err2[1024];
+    if (sink.video && taxis_video_close(sink.video, err2, sizeof err2)) {
+        fprintf(stderr, "taxis: movie: %s\n", err2);
+        if (strcmp(status, "failed")) { status = "failed"; snprintf(err, sizeof err, "%s", err2); }
+    }
+    sink.video = NULL;
+    if (out_open && taxis_output_close(&out, err2, sizeof err2)) {
+        fprintf(stderr, "taxis: %s\n", err2);
+        if (strcmp(status, "failed")) { status = "failed"; snprintf(err, sizeof err, "%s", err2); }
+    }
+    out_open = 0;
+    if (fig && !strcmp(status, "done")) {
+        snprintf(path, sizeof path, "%s/figure.png", dir);
+        if (taxis_figure_write(fig, path, err2, sizeof err2))
+            fprintf(stderr, "taxis: figure: %s\n", err2);
+    }
+    if (scene.plots && scene.render) {
+        char series[1200];
+        snprintf(series, sizeof series, "%s/series.csv", dir);
+        if (taxis_plot_series(series, dir, scene.font, err2, sizeof err2))
+            fprintf(stderr, "taxis: plots: %s\n", err2);
+    }
+    taxis_progress_end(&prog, sim->step, frames, status);
+    if (!a->quiet && frames && getenv("TAXIS_TIMING"))
+        fprintf(stderr, "taxis: per frame: render %.2f ms, png %.2f ms, encode %.2f ms\n",
+                1e3 * render_seconds / frames, 1e3 * sink.png_seconds / frames,
+                1e3 * sink.video_seconds / frames);
+    if (a->reference) {
+        fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing",
+                a->reference, sink.ref.compared, sink.ref.failed, sink.ref.missing);
+        if (sink.ref.compared)
+            fprintf(stderr, "; worst frame %06ld: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ",
+                    sink.ref.worst_step, sink.ref.worst.psnr, sink.ref.worst.ssim,
+                    sink.ref.worst.max_diff, 100.0 * sink.ref.worst.fraction);
+        fprintf(stderr, "\n");
+    }
+    if (!strcmp(status, "failed")) {
+        fprintf(stderr, "taxis: %s\n", err);
+        rc = 1;
+    } else if (!strcmp(status, "interrupted")) {
+        rc = 130;
+    } else {
+        rc = (a->reference && (sink.ref.failed || sink.ref.compared == 0)) ? 1 : 0;
+    }
+    goto cleanup;
+
+fail:
+    fprintf(stderr, "taxis: %s\n", err);
+    rc = 1;
+    if (sink_running) sink_finish(&sink);
+    if (sink.video) taxis_video_close(sink.video, err, sizeof err);
+    if (out_open) taxis_output_close(&out, err, sizeof err);
+cleanup:
+    sink_free(&sink);
+    taxis_figure_free(fig);
+    taxis_snapshot_free(snap);
+    taxis_renderer_free(ren);
+    taxis_sim_free(sim);
+    return rc;
+}
+
+/* ---- taxis info ---------------------------------------------------------- */
+
+int taxis_info(const struct taxis_run_args *a)
+{
+    struct taxis_scene s;
+    int rc = load_scene(a, &s);
+    if (rc) return rc;
+    printf("# scene %s, resolved\n", s.path);
+    taxis_scene_write(&s, stdout);
+    double delta = taxis_scene_patch_size(&s);
+    double area = 4.0 * s.half_width * s.half_width;
+    printf("\n# derived\n");
+    printf("# patch size delta = 2a/P          %.6g\n", delta);
+    printf("# patch area                       %.6g\n", delta * delta);
+    printf("# mean agent density N m / (2a)^2  %.6g\n", s.count * s.mass / area);
+    printf("# expected zone radius at mean     %.6g (holds nu = %d others; h_min = %g)\n",
+           taxis_scene_expected_zone_radius(&s), s.neighbours, s.h_min);
+    if (s.scheme == TAXIS_SCHEME_NETLOGO) {
+        printf("# signal scheme netlogo: per step keep 1-Ds = %g, give Ds/8 = %g to each neighbour, "
+               "evaporate factor 1-beta = %g (stable for 0 <= Ds, beta <= 1)\n",
+               1.0 - s.signal_diffusivity, s.signal_diffusivity / 8.0, 1.0 - s.evaporation);
+    } else {
+        int k = taxis_scene_pde_substeps(&s);
+        printf("# signal scheme pde: dt Ds / delta^2 = %.6g; sub-steps k = %d, "
+               "(dt/k) Ds / delta^2 = %.6g <= 1/4; evaporate factor 1 - beta dt = %g\n",
+               s.dt * s.signal_diffusivity / (delta * delta), k,
+               s.dt / k * s.signal_diffusivity / (delta * delta), 1.0 - s.evaporation * s.dt);
+    }
+    if (s.detection) {
+        printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));
+        if (s.learning)
+            printf("# threshold theta while learning   %.6g (nu (lambda rho + rho'))\n",
+                   taxis_scene_theta(&s, 1));
+    } else {
+        printf("# detection off (theta would be %.6g)\n", taxis_scene_theta(&s, 0));
+    }
+    long frames = s.render ? s.steps / s.every + 1 : 0;
+    printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width,
+           s.height, s.every);
+    return 0;
+}

@@ -1,0 +1,20 @@
+/* run: the pipeline of `taxis run` and `taxis info`, read top to bottom:
+ * scene -> simulation -> step -> snapshot -> render -> PNG and video -> data. */
+#ifndef TAXIS_RUN_H
+#define TAXIS_RUN_H
+
+struct taxis_run_args {
+    const char *scene;          /* scene file */
+    const char *out;            /* output directory, NULL = out/<scene name> */
+    const char *const *sets;    /* KEY=VALUE overrides */
+    int nsets;
+    int threads;                /* 0 = OpenMP default */
+    int quiet;
+    const char *reference;      /* directory of reference frames, or NULL */
+};
+
+/* Each returns the process exit status (0, 1, 2 or 130). */
+int taxis_run(const struct taxis_run_args *a);
+int taxis_info(const struct taxis_run_args *a);
+
+#endif
