@@ -684,7 +684,7 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
 {
     const struct key *k = &keys[i];
     char buf[8192];
-    static struct item it[MAX_ITEMS + 1];
+    struct item it[MAX_ITEMS + 1];
     char *t;
 
     if (strlen(value) >= sizeof buf)
@@ -706,8 +706,8 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
             return fail(c, line, k->name, "too many entries");
         return apply_list(s, i, it, n, line, c);
     }
-    static struct item d[TAXIS_MAX_DISKS + 1][3];
-    static struct item parts[TAXIS_MAX_DISKS + 2];
+    struct item d[TAXIS_MAX_DISKS + 1][3];
+    struct item parts[TAXIS_MAX_DISKS + 2];
     int dline[TAXIS_MAX_DISKS + 1];
     int nd = split(t, ';', parts, TAXIS_MAX_DISKS + 1, line);
     if (nd > TAXIS_MAX_DISKS)
@@ -800,7 +800,8 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
 
     int n = (int)(v->data.sequence.items.top - v->data.sequence.items.start);
     if (k->type == K_DISKS) {
-        static struct item d[TAXIS_MAX_DISKS][3];
+        struct item d[TAXIS_MAX_DISKS][3];
+        char text[TAXIS_MAX_DISKS][256]; /* disks written as one scalar "x, y, r" */
         int dline[TAXIS_MAX_DISKS];
         if (n > TAXIS_MAX_DISKS)
             return fail(c, line, k->name, "at most %d disks, got %d", TAXIS_MAX_DISKS, n);
@@ -809,9 +810,8 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
             int r = disk_from_node(doc, e, d[j], j, k->name, c);
             if (r == -2) {
                 struct item xyz[4];
-                static char buf[TAXIS_MAX_DISKS][256];
-                snprintf(buf[j], sizeof buf[j], "%s", node_str(e));
-                if (split(buf[j], ',', xyz, 3, node_line(e)) != 3)
+                snprintf(text[j], sizeof text[j], "%s", node_str(e));
+                if (split(text[j], ',', xyz, 3, node_line(e)) != 3)
                     return fail(c, node_line(e), k->name, "disk %d: expected [x, y, r], got '%s'",
                                 j + 1, node_str(e));
                 memcpy(d[j], xyz, sizeof d[j]);
@@ -823,7 +823,7 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
         return apply_disks(s, i, d, dline, n, line, c);
     }
 
-    static struct item it[MAX_ITEMS];
+    struct item it[MAX_ITEMS];
     if (n > MAX_ITEMS)
         return fail(c, line, k->name, "too many entries");
     for (int j = 0; j < n; j++) {
@@ -1009,7 +1009,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
     struct ctx c = {s->path, err, errlen};
     char key[256];
     const char *eq = strchr(assignment, '=');
-    static struct taxis_scene tmp;   /* large: not on the stack */
+    struct taxis_scene tmp;
     int i, rc;
 
     if (!eq || eq == assignment)

@@ -240,6 +240,11 @@ static void test_roundtrip(void)
     CHECK(rc == 0 && sa.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS)
               && sa.nmontage == 2 && sa.montage_steps[1] == 20,
           "misc: %s", err);
+    path = write_file("misc.yaml", "agents:\n  disks:\n    - 0.1, 0.1, 0.05\n    - {r: 0.1, x: 0, y: 0}\n");
+    rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
+    CHECK(rc == 0 && sa.ndisks == 2 && sa.disks[0].r == 0.05 && sa.disks[1].r == 0.1
+              && sa.disk_line[1] == 4,
+          "disks as text: %s", err);
 }
 
 static void test_errors(void)
