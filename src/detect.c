@@ -1,2 +1,789 @@
-/* placeholder: detect is being written */
-typedef int taxis_placeholder_detect;
+/* detect: the Hopfield network of agents of MODEL.md section 6 -- inputs,
+ * states, Hebbian links, structures as connected components, and their
+ * tracking from step to step.
+ *
+ * Readings of MODEL.md section 6 taken here (the paper is ambiguous on them):
+ *
+ * - Zone of a pair. The input I_i sums over i's own zone (the CSR list of i).
+ *   Learning works on unordered pairs "within each other's zone": with
+ *   detection.zone_rule = max, |xi - xj| <= max(hi, hj), i.e. the pair is in
+ *   i's list or in j's; with zone_rule = min, <= min(hi, hj), in both lists.
+ * - When links form. Links are created, strengthened and removed only on
+ *   learning steps, step >= learn_after, whether detection.learning is on or
+ *   off; before that no link exists, so there is no structure either. This
+ *   keeps the with/without learning runs comparable (paper Fig. 5): they find
+ *   structures from the same step and differ only in the weights.
+ * - Learning off (mu = 0). Links form and disappear by the same rules, but a
+ *   link's weight is R = S_ij of the current step, not an accumulation: every
+ *   link then weighs about the same, which is what the paper reports for its
+ *   mu = 0 run. The counter n stays 0 and theta = lambda rho nu.
+ * - Learning on (mu = 1/n). A link that survives gets P_ij += R, a new one
+ *   P_ij = R, R = S_ij of this step, once per unordered pair (the paper's
+ *   R/2 from each side). n counts the steps on which learning ran; the input
+ *   of step t uses mu = 1/n with n the learning steps before t (mu = 0 while
+ *   n = 0), and the links left by step t-1.
+ * - Threshold. theta = lambda rho c + mu rho' c n with c = nu, or with
+ *   threshold_count = zone c = n_i, agent i's own count of others in its zone.
+ *
+ * Determinism: every parallel loop runs over agents and writes only that
+ * agent's slots; sums run in a fixed order (ascending neighbour index), and
+ * the serial passes (transpose, prefix sums, union-find, structure statistics)
+ * scan agents in ascending order. Results are bit-identical for any number of
+ * threads.
+ */
+#include "taxis/detect.h"
+#include "taxis/scene.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct taxis_detect {
+    /* parameters, copied from the scene */
+    size_t n;
+    int learning;                       /* detection.learning */
+    long learn_after;                   /* detection.learn_after */
+    double lambda, rho, rho_prime;      /* lambda, rho, rho' */
+    int nu;                             /* agents.neighbours */
+    enum taxis_threshold_count threshold_count;
+    enum taxis_zone_rule zone_rule;
+    int patches;                        /* P, for the occupied-cell area */
+
+    /* network state */
+    long learning_steps;                /* n: steps on which Hebbian learning ran */
+    double mu, theta, umax;             /* of the last update */
+    int *state;                         /* E_i */
+    double *input;                      /* I_i */
+    double *theta_i;                    /* theta of agent i (threshold_count = zone) */
+    size_t active;
+
+    /* links: symmetric CSR (each link in both rows), rows ascending */
+    size_t *link_start;
+    int *link_j;
+    double *link_w;
+    size_t link_cap;
+    size_t *next_start;                 /* the links being built, swapped in */
+    int *next_j;
+    double *next_w;
+    size_t next_cap;
+    size_t nlinks;                      /* unordered */
+
+    /* scratch of the learning rule */
+    size_t *tr_start, *tr_fill;         /* transpose of the zone lists */
+    int *tr;
+    size_t tr_cap;
+    int *partner;                       /* zone partners of i that are active */
+    size_t partner_cap;
+    size_t *partner_count;
+
+    /* scratch of the structures */
+    int *parent;                        /* union-find */
+    int *comp;                          /* component of agent i, -1 if unlinked */
+    size_t *comp_start;                 /* members of c: member[comp_start[c] .. [c+1]) */
+    int *member;
+    double *trig;                       /* cos, sin of x and y, periodic centroid */
+    uint32_t *patch_stamp;
+    uint32_t stamp;
+    double *wsum;                       /* per component: link weight sum and max */
+    double *wmax;
+    size_t *nlink_comp;
+
+    /* structures and tracking */
+    struct taxis_structure *st;         /* this update, ordered by id */
+    size_t nst;
+    int *structure_of;
+    int *comp_id;                       /* id given to component c */
+    int *comp_continued;                /* c kept a previous id */
+    int *best_prev, *best_count;        /* per component: prev index sharing most */
+    int *tally, *touched;               /* per previous structure */
+    int *claim;                         /* component that keeps prev p's id */
+    int *pbest_comp, *pbest_count;      /* per prev: component holding most of it */
+    struct taxis_structure *prev;       /* previous update, ordered by id */
+    size_t nprev;
+    int *prev_sidx;                     /* index into prev of agent i, or -1 */
+    int *rank;                          /* sorted position of component c */
+    struct taxis_event *ev;
+    size_t nev;
+    int next_id;
+};
+
+/* ---------------------------------------------------------------------- */
+
+static void *xcalloc(size_t count, size_t size)
+{
+    return calloc(count ? count : 1, size);
+}
+
+static const double PI = 3.14159265358979323846;
+
+/* Grow buffer p of *cap elements of size sz to hold need (amortised
+ * doubling, never shrinks): the buffer, or NULL if out of memory (p is then
+ * still valid and *cap unchanged). */
+static void *grow_buffer(void *p, size_t *cap, size_t need, size_t sz)
+{
+    if (p && need <= *cap)
+        return p;
+    size_t c = *cap > 1024 ? *cap : 1024;
+    while (c < need)
+        c *= 2;
+    void *q = realloc(p, c * sz);
+    if (q)
+        *cap = c;
+    return q;
+}
+
+struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen)
+{
+    if (s->patches < 1 || !(s->half_width > 0) || s->neighbours < 0 || n > (size_t)INT32_MAX) {
+        if (err && errlen)
+            snprintf(err, errlen, "detect: invalid parameters (signal.patches = %d, domain.half_width = %g, "
+                     "agents.neighbours = %d, %zu agents)", s->patches, s->half_width, s->neighbours, n);
+        return NULL;
+    }
+    struct taxis_detect *d = calloc(1, sizeof *d);
+    if (!d)
+        goto oom;
+    d->n = n;
+    d->learning = s->learning;
+    d->learn_after = s->learn_after;
+    d->lambda = s->lambda;
+    d->rho = s->rho;
+    d->rho_prime = s->rho_prime;
+    d->nu = s->neighbours;
+    d->threshold_count = s->threshold_count;
+    d->zone_rule = s->zone_rule;
+    d->patches = s->patches;
+
+    size_t half = n / 2 + 1;            /* a structure has >= 2 members */
+    d->state = xcalloc(n, sizeof *d->state);
+    d->input = xcalloc(n, sizeof *d->input);
+    d->theta_i = xcalloc(n, sizeof *d->theta_i);
+    d->link_start = xcalloc(n + 1, sizeof *d->link_start);
+    d->next_start = xcalloc(n + 1, sizeof *d->next_start);
+    d->tr_start = xcalloc(n + 1, sizeof *d->tr_start);
+    d->tr_fill = xcalloc(n + 1, sizeof *d->tr_fill);
+    d->partner_count = xcalloc(n, sizeof *d->partner_count);
+    d->parent = xcalloc(n, sizeof *d->parent);
+    d->comp = xcalloc(n, sizeof *d->comp);
+    d->comp_start = xcalloc(half + 1, sizeof *d->comp_start);
+    d->member = xcalloc(n, sizeof *d->member);
+    d->trig = xcalloc(4 * n, sizeof *d->trig);
+    d->patch_stamp = xcalloc((size_t)s->patches * (size_t)s->patches, sizeof *d->patch_stamp);
+    d->wsum = xcalloc(half, sizeof *d->wsum);
+    d->wmax = xcalloc(half, sizeof *d->wmax);
+    d->nlink_comp = xcalloc(half, sizeof *d->nlink_comp);
+    d->st = xcalloc(half, sizeof *d->st);
+    d->structure_of = xcalloc(n, sizeof *d->structure_of);
+    d->comp_id = xcalloc(half, sizeof *d->comp_id);
+    d->comp_continued = xcalloc(half, sizeof *d->comp_continued);
+    d->best_prev = xcalloc(half, sizeof *d->best_prev);
+    d->best_count = xcalloc(half, sizeof *d->best_count);
+    d->tally = xcalloc(half, sizeof *d->tally);
+    d->touched = xcalloc(half, sizeof *d->touched);
+    d->claim = xcalloc(half, sizeof *d->claim);
+    d->pbest_comp = xcalloc(half, sizeof *d->pbest_comp);
+    d->pbest_count = xcalloc(half, sizeof *d->pbest_count);
+    d->prev = xcalloc(half, sizeof *d->prev);
+    d->prev_sidx = xcalloc(n, sizeof *d->prev_sidx);
+    d->rank = xcalloc(half, sizeof *d->rank);
+    d->ev = xcalloc(2 * half, sizeof *d->ev);
+    if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->tr_start ||
+        !d->tr_fill || !d->partner_count || !d->parent || !d->comp || !d->comp_start || !d->member ||
+        !d->trig || !d->patch_stamp || !d->wsum || !d->wmax || !d->nlink_comp || !d->st ||
+        !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
+        !d->tally || !d->touched || !d->claim || !d->pbest_comp || !d->pbest_count || !d->prev ||
+        !d->prev_sidx || !d->rank || !d->ev)
+        goto oom;
+    for (size_t i = 0; i < n; i++) {
+        d->structure_of[i] = -1;
+        d->prev_sidx[i] = -1;
+    }
+    d->theta = d->lambda * d->rho * d->nu;
+    return d;
+oom:
+    taxis_detect_free(d);
+    if (err && errlen)
+        snprintf(err, errlen, "detect: out of memory for %zu agents", n);
+    return NULL;
+}
+
+void taxis_detect_free(struct taxis_detect *d)
+{
+    if (!d)
+        return;
+    free(d->state); free(d->input); free(d->theta_i);
+    free(d->link_start); free(d->link_j); free(d->link_w);
+    free(d->next_start); free(d->next_j); free(d->next_w);
+    free(d->tr_start); free(d->tr_fill); free(d->tr);
+    free(d->partner); free(d->partner_count);
+    free(d->parent); free(d->comp); free(d->comp_start); free(d->member); free(d->trig);
+    free(d->patch_stamp); free(d->wsum); free(d->wmax); free(d->nlink_comp);
+    free(d->st); free(d->structure_of); free(d->comp_id); free(d->comp_continued);
+    free(d->best_prev); free(d->best_count); free(d->tally); free(d->touched); free(d->claim);
+    free(d->pbest_comp); free(d->pbest_count); free(d->prev); free(d->prev_sidx); free(d->rank);
+    free(d->ev);
+    free(d);
+}
+
+/* ---------------------------------------------------------------------- */
+
+/* Instantaneous similarity, MODEL.md 6 (paper eq. 4):
+ * S_ij = ((u_i + u_j) / 2) / max_k u_k. Symmetric bit for bit, since
+ * floating-point addition commutes; 0 if no agent has a positive density. */
+static inline double similarity(double ui, double uj, double umax)
+{
+    return umax > 0 ? ((ui + uj) / 2) / umax : 0.0;
+}
+
+/* Input, MODEL.md 6 (paper eq. 3, Algorithm 1):
+ * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
+ * with the links left by the previous step. Both lists are ascending, so the
+ * linked test is a merge walk. */
+static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
+{
+    const long n = (long)d->n;
+    const double umax = d->umax, lambda = d->lambda, mu = d->mu;
+    const size_t *ls = d->link_start;
+    const int *lj = d->link_j;
+    const double *lw = d->link_w;
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; i++) {
+        const double ui = z->u[i];
+        double sum_s = 0, sum_p = 0;
+        size_t l = ls[i];
+        const size_t le = ls[i + 1];
+        for (size_t k = z->nbr_start[i]; k < z->nbr_start[i + 1]; k++) {
+            const int j = z->nbr[k];
+            sum_s += similarity(ui, z->u[j], umax);
+            if (mu == 0)
+                continue;
+            while (l < le && lj[l] < j)
+                l++;
+            if (l < le && lj[l] == j)
+                sum_p += lw[l];
+        }
+        d->input[i] = lambda * sum_s + mu * sum_p;
+    }
+}
+
+/* Threshold, MODEL.md 6 (paper eq. 6): theta = lambda rho c + mu rho' c n,
+ * c = nu, or c = n_i (others in i's zone) with threshold_count = zone.
+ * For mu = 1/n this is c (lambda rho + rho'); for mu = 0, lambda rho c. */
+static double threshold(const struct taxis_detect *d, double count)
+{
+    return d->lambda * d->rho * count + d->mu * d->rho_prime * count * (double)d->learning_steps;
+}
+
+static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
+{
+    d->theta = threshold(d, (double)d->nu);
+    const long n = (long)d->n;
+    if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < n; i++)
+            d->theta_i[i] = threshold(d, (double)(z->nbr_start[i + 1] - z->nbr_start[i]));
+    } else {
+        for (long i = 0; i < n; i++)
+            d->theta_i[i] = d->theta;
+    }
+}
+
+/* State update, MODEL.md 6 (paper Algorithm 2), synchronous: all inputs are
+ * computed before any state changes, E_i = [I_i > theta]. */
+static void update_states(struct taxis_detect *d)
+{
+    const long n = (long)d->n;
+    long active = 0;
+#pragma omp parallel for schedule(static) reduction(+:active)
+    for (long i = 0; i < n; i++) {
+        d->state[i] = d->input[i] > d->theta_i[i];
+        active += d->state[i];
+    }
+    d->active = (size_t)active;
+}
+
+/* Transpose of the zone lists: tr[tr_start[i] ..] = the agents j with i in
+ * zone(j), ascending (filled by ascending j). Serial, O(N nu). */
+static int zone_transpose(struct taxis_detect *d, const struct taxis_zone_view *z)
+{
+    const size_t n = d->n, nnz = z->nbr_start[n];
+    int *tr = grow_buffer(d->tr, &d->tr_cap, nnz, sizeof *d->tr);
+    if (!tr)
+        return -1;
+    d->tr = tr;
+    memset(d->tr_fill, 0, (n + 1) * sizeof *d->tr_fill);
+    for (size_t k = 0; k < nnz; k++)
+        d->tr_fill[z->nbr[k]]++;
+    size_t acc = 0;
+    for (size_t i = 0; i < n; i++) {
+        d->tr_start[i] = acc;
+        acc += d->tr_fill[i];
+        d->tr_fill[i] = d->tr_start[i];
+    }
+    d->tr_start[n] = acc;
+    for (size_t j = 0; j < n; j++)
+        for (size_t k = z->nbr_start[j]; k < z->nbr_start[j + 1]; k++)
+            d->tr[d->tr_fill[z->nbr[k]]++] = (int)j;
+    return 0;
+}
+
+static int in_list(const int *a, size_t len, int v)
+{
+    size_t lo = 0, hi = len;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (a[mid] < v)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < len && a[lo] == v;
+}
+
+/* The active zone partners of an active agent i ("within each other's zone",
+ * zone_rule max: the union of i's list and its transpose; min: the j of i's
+ * list that also have i in theirs), ascending, into out. Returns the count. */
+static size_t active_partners(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i, int *out)
+{
+    const int *a = z->nbr + z->nbr_start[i];
+    const size_t na = z->nbr_start[i + 1] - z->nbr_start[i];
+    size_t m = 0;
+    if (d->zone_rule == TAXIS_ZONE_MIN) {
+        for (size_t k = 0; k < na; k++) {
+            const int j = a[k];
+            if (d->state[j] && in_list(z->nbr + z->nbr_start[j], z->nbr_start[j + 1] - z->nbr_start[j], (int)i))
+                out[m++] = j;
+        }
+        return m;
+    }
+    const int *b = d->tr + d->tr_start[i];
+    const size_t nb = d->tr_start[i + 1] - d->tr_start[i];
+    size_t ka = 0, kb = 0;
+    while (ka < na || kb < nb) {
+        int j;
+        if (kb == nb || (ka < na && a[ka] < b[kb]))
+            j = a[ka++];
+        else if (ka == na || b[kb] < a[ka])
+            j = b[kb++];
+        else {
+            j = a[ka++];
+            kb++;
+        }
+        if (d->state[j])
+            out[m++] = j;
+    }
+    return m;
+}
+
+/* Learning, MODEL.md 6 (Hebb's rule, paper Algorithm 3), on unordered pairs:
+ * a link whose ends are not both active or not within each other's zone is
+ * removed; a remaining link gets P_ij += R; an unlinked pair in zone with
+ * E_i = E_j = 1 gets P_ij = R; R = S_ij of this step. So the links after the
+ * step are exactly the active pairs in zone. With learning off every link
+ * weighs R (see the file comment). Rows are rebuilt, never an N x N matrix. */
+static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
+{
+    const size_t n = d->n;
+    const size_t nnz = z->nbr_start[n];
+    const int max_rule = d->zone_rule != TAXIS_ZONE_MIN;
+    if (max_rule && zone_transpose(d, z))
+        return -1;
+    int *partner = grow_buffer(d->partner, &d->partner_cap, max_rule ? 2 * nnz : nnz, sizeof *d->partner);
+    if (!partner)
+        return -1;
+    d->partner = partner;
+
+    /* active partners of each agent, at a fixed offset per agent */
+    const long ln = (long)n;
+#pragma omp parallel for schedule(dynamic, 512)
+    for (long i = 0; i < ln; i++) {
+        const size_t off = z->nbr_start[i] + (max_rule ? d->tr_start[i] : 0);
+        d->partner_count[i] = d->state[i] ? active_partners(d, z, (size_t)i, d->partner + off) : 0;
+    }
+    size_t acc = 0;
+    for (size_t i = 0; i < n; i++) {
+        d->next_start[i] = acc;
+        acc += d->partner_count[i];
+    }
+    d->next_start[n] = acc;
+    size_t cap_j = d->next_cap, cap_w = d->next_cap;
+    int *nj = grow_buffer(d->next_j, &cap_j, acc, sizeof *d->next_j);
+    if (nj)
+        d->next_j = nj;
+    double *nw = nj ? grow_buffer(d->next_w, &cap_w, acc, sizeof *d->next_w) : NULL;
+    if (nw)
+        d->next_w = nw;
+    d->next_cap = cap_j < cap_w ? cap_j : cap_w;
+    if (!nj || !nw)
+        return -1;
+
+    const double umax = d->umax;
+    const int accumulate = d->learning;
+#pragma omp parallel for schedule(dynamic, 512)
+    for (long i = 0; i < ln; i++) {
+        const size_t off = z->nbr_start[i] + (max_rule ? d->tr_start[i] : 0);
+        const int *p = d->partner + off;
+        const size_t dst = d->next_start[i];
+        size_t l = d->link_start[i];
+        const size_t le = d->link_start[i + 1];
+        const double ui = z->u[i];
+        for (size_t k = 0; k < d->partner_count[i]; k++) {
+            const int j = p[k];
+            const double r = similarity(ui, z->u[j], umax);   /* R = S_ij */
+            double w = r;
+            if (accumulate) {
+                while (l < le && d->link_j[l] < j)
+                    l++;
+                if (l < le && d->link_j[l] == j)
+                    w = d->link_w[l] + r;                   /* P_ij += R */
+            }
+            d->next_j[dst + k] = j;
+            d->next_w[dst + k] = w;
+        }
+    }
+
+    /* swap the new rows in */
+    size_t *ts = d->link_start; d->link_start = d->next_start; d->next_start = ts;
+    int *tj = d->link_j; d->link_j = d->next_j; d->next_j = tj;
+    double *tw = d->link_w; d->link_w = d->next_w; d->next_w = tw;
+    size_t tc = d->link_cap; d->link_cap = d->next_cap; d->next_cap = tc;
+    d->nlinks = acc / 2;
+    if (d->learning)
+        d->learning_steps++;
+    return 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+static int uf_find(int *parent, int i)
+{
+    while (parent[i] != i) {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    return i;
+}
+
+/* Structures, MODEL.md 6: connected components of the link graph (agents
+ * with at least one link, so two or more members), numbered by their
+ * smallest member; members grouped by component in ascending order. */
+static size_t link_components(struct taxis_detect *d)
+{
+    const size_t n = d->n;
+    for (size_t i = 0; i < n; i++)
+        d->parent[i] = (int)i;
+    for (size_t i = 0; i < n; i++)
+        for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++) {
+            const int j = d->link_j[l];
+            if ((size_t)j <= i)
+                continue;
+            int a = uf_find(d->parent, (int)i), b = uf_find(d->parent, j);
+            if (a != b) {               /* smaller index is the root */
+                if (a < b)
+                    d->parent[b] = a;
+                else
+                    d->parent[a] = b;
+            }
+        }
+    /* label roots in order of their smallest member; the root is that member */
+    size_t ncomp = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (d->link_start[i] == d->link_start[i + 1]) {
+            d->comp[i] = -1;
+            continue;
+        }
+        const int r = uf_find(d->parent, (int)i);
+        d->comp[i] = (size_t)r == i ? (int)ncomp++ : d->comp[r];
+    }
+    memset(d->comp_start, 0, (ncomp + 1) * sizeof *d->comp_start);
+    for (size_t i = 0; i < n; i++)
+        if (d->comp[i] >= 0)
+            d->comp_start[d->comp[i] + 1]++;
+    for (size_t c = 0; c < ncomp; c++)
+        d->comp_start[c + 1] += d->comp_start[c];
+    size_t *fill = d->tr_fill;          /* free scratch here, n + 1 long */
+    memcpy(fill, d->comp_start, (ncomp + 1) * sizeof *fill);
+    for (size_t i = 0; i < n; i++)
+        if (d->comp[i] >= 0)
+            d->member[fill[d->comp[i]]++] = (int)i;
+    return ncomp;
+}
+
+/* Circular mean on [-a, a): the centroid of a periodic axis, inside the
+ * structure even when it straddles the edge, wrapped into the domain. */
+static double circular_mean(double sc, double ss, double a)
+{
+    double phi = atan2(ss, sc);
+    if (phi < 0)
+        phi += 2 * PI;
+    double x = -a + a * phi / PI;
+    return x >= a ? x - 2 * a : x;
+}
+
+/* The reified structure of each component: members, centroid, occupied-cell
+ * area (distinct patches times Delta^2, Delta = 2a/P), link weights. */
+static void structure_stats(struct taxis_detect *d, const struct taxis_zone_view *z, size_t ncomp, long step)
+{
+    const double a = z->half_width;
+    const int P = d->patches;
+    const double delta = 2 * a / P;
+    const long n = (long)d->n;
+    if (z->periodic) {
+        const double k = PI / a;
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < n; i++)
+            if (d->comp[i] >= 0) {
+                d->trig[4 * i + 0] = cos((z->x[i] + a) * k);
+                d->trig[4 * i + 1] = sin((z->x[i] + a) * k);
+                d->trig[4 * i + 2] = cos((z->y[i] + a) * k);
+                d->trig[4 * i + 3] = sin((z->y[i] + a) * k);
+            }
+    }
+    for (size_t c = 0; c < ncomp; c++) {
+        d->wsum[c] = 0;
+        d->wmax[c] = 0;
+        d->nlink_comp[c] = 0;
+    }
+    for (size_t i = 0; i < d->n; i++)
+        for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++)
+            if ((size_t)d->link_j[l] > i) {
+                const int c = d->comp[i];
+                const double w = d->link_w[l];
+                d->wsum[c] += w;
+                if (w > d->wmax[c])
+                    d->wmax[c] = w;
+                d->nlink_comp[c]++;
+            }
+    for (size_t c = 0; c < ncomp; c++) {
+        struct taxis_structure *s = &d->st[c];
+        const size_t b = d->comp_start[c], e = d->comp_start[c + 1];
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        size_t cells = 0;
+        if (++d->stamp == 0) {          /* wrapped: forget every stamp */
+            memset(d->patch_stamp, 0, (size_t)P * (size_t)P * sizeof *d->patch_stamp);
+            d->stamp = 1;
+        }
+        for (size_t k = b; k < e; k++) {
+            const int i = d->member[k];
+            if (z->periodic) {
+                s0 += d->trig[4 * (size_t)i + 0];
+                s1 += d->trig[4 * (size_t)i + 1];
+                s2 += d->trig[4 * (size_t)i + 2];
+                s3 += d->trig[4 * (size_t)i + 3];
+            } else {
+                s0 += z->x[i];
+                s2 += z->y[i];
+            }
+            long px = (long)floor((z->x[i] + a) / delta), py = (long)floor((z->y[i] + a) / delta);
+            px = px < 0 ? 0 : px >= P ? P - 1 : px;
+            py = py < 0 ? 0 : py >= P ? P - 1 : py;
+            uint32_t *cell = &d->patch_stamp[(size_t)py * (size_t)P + (size_t)px];
+            if (*cell != d->stamp) {
+                *cell = d->stamp;
+                cells++;
+            }
+        }
+        const double m = (double)(e - b);
+        s->members = (int)(e - b);
+        s->cx = z->periodic ? circular_mean(s0, s1, a) : s0 / m;
+        s->cy = z->periodic ? circular_mean(s2, s3, a) : s2 / m;
+        s->area = (double)cells * delta * delta;
+        s->mean_weight = d->nlink_comp[c] ? d->wsum[c] / (double)d->nlink_comp[c] : 0;
+        s->max_weight = d->wmax[c];
+        s->birth_step = step;
+        s->id = -1;
+    }
+}
+
+static void add_event(struct taxis_detect *d, long step, enum taxis_event_kind kind, int id, int other)
+{
+    struct taxis_event *e = &d->ev[d->nev++];
+    e->step = step;
+    e->kind = kind;
+    e->id = id;
+    e->other = other;
+}
+
+static int by_id(const void *pa, const void *pb)
+{
+    const struct taxis_structure *a = pa, *b = pb;
+    return (a->id > b->id) - (a->id < b->id);
+}
+
+/* Tracking, MODEL.md 6: a structure keeps the id of the previous structure
+ * with which it shares most members (ties: smaller id). When several claim
+ * the same id, the one sharing more members keeps it (ties: smaller smallest
+ * member), the others get fresh ids and a SPLIT. A previous structure not
+ * continued whose members mostly (more than half) went into one structure
+ * that kept another id is a MERGE into it; otherwise a DEATH. A structure
+ * sharing no member with the previous step is a BIRTH. Events are recorded
+ * BIRTH/SPLIT in order of components, then MERGE/DEATH in order of old ids. */
+static void track_structures(struct taxis_detect *d, size_t ncomp, long step)
+{
+    const size_t nprev = d->nprev;
+    for (size_t p = 0; p < nprev; p++) {
+        d->tally[p] = 0;
+        d->claim[p] = -1;
+        d->pbest_comp[p] = -1;
+        d->pbest_count[p] = 0;
+    }
+    for (size_t c = 0; c < ncomp; c++) {
+        size_t ntouched = 0;
+        for (size_t k = d->comp_start[c]; k < d->comp_start[c + 1]; k++) {
+            const int p = d->prev_sidx[d->member[k]];
+            if (p < 0)
+                continue;
+            if (d->tally[p]++ == 0)
+                d->touched[ntouched++] = p;
+        }
+        int best = -1, best_count = 0;
+        for (size_t t = 0; t < ntouched; t++) {
+            const int p = d->touched[t];
+            if (d->tally[p] > best_count || (d->tally[p] == best_count && p < best)) {
+                best = p;
+                best_count = d->tally[p];
+            }
+            if (d->tally[p] > d->pbest_count[p]) {   /* c ascending: ties keep the first */
+                d->pbest_count[p] = d->tally[p];
+                d->pbest_comp[p] = (int)c;
+            }
+            d->tally[p] = 0;
+        }
+        d->best_prev[c] = best;
+        d->best_count[c] = best_count;
+        if (best >= 0 && (d->claim[best] < 0 || best_count > d->best_count[d->claim[best]]))
+            d->claim[best] = (int)c;
+    }
+    d->nev = 0;
+    for (size_t c = 0; c < ncomp; c++) {
+        const int b = d->best_prev[c];
+        d->comp_continued[c] = b >= 0 && d->claim[b] == (int)c;
+        if (d->comp_continued[c]) {
+            d->comp_id[c] = d->prev[b].id;
+            d->st[c].birth_step = d->prev[b].birth_step;
+        } else {
+            d->comp_id[c] = d->next_id++;
+            add_event(d, step, b < 0 ? TAXIS_EVENT_BIRTH : TAXIS_EVENT_SPLIT, d->comp_id[c],
+                      b < 0 ? -1 : d->prev[b].id);
+        }
+        d->st[c].id = d->comp_id[c];
+    }
+    for (size_t p = 0; p < nprev; p++) {
+        if (d->claim[p] >= 0)
+            continue;
+        const int q = d->pbest_comp[p];
+        if (q >= 0 && d->comp_continued[q] && 2 * d->pbest_count[p] > d->prev[p].members)
+            add_event(d, step, TAXIS_EVENT_MERGE, d->comp_id[q], d->prev[p].id);
+        else
+            add_event(d, step, TAXIS_EVENT_DEATH, d->prev[p].id, -1);
+    }
+
+    /* order by id; remember this step as the previous one */
+    qsort(d->st, ncomp, sizeof *d->st, by_id);
+    /* position of component c in the sorted order: ids are unique, search */
+    for (size_t c = 0; c < ncomp; c++) {
+        size_t lo = 0, hi = ncomp;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (d->st[mid].id < d->comp_id[c])
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        d->rank[c] = (int)lo;
+    }
+    memcpy(d->prev, d->st, ncomp * sizeof *d->st);
+    d->nprev = d->nst = ncomp;
+    for (size_t i = 0; i < d->n; i++) {
+        const int c = d->comp[i];
+        d->structure_of[i] = c >= 0 ? d->comp_id[c] : -1;
+        d->prev_sidx[i] = c >= 0 ? d->rank[c] : -1;
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z, long step)
+{
+    if (z->n != d->n)
+        return -1;
+    const long n = (long)d->n;
+    double umax = 0;
+#pragma omp parallel for schedule(static) reduction(max:umax)
+    for (long i = 0; i < n; i++)
+        if (z->u[i] > umax)
+            umax = z->u[i];
+    d->umax = umax;
+    /* mu = 1/n after n learning steps, 0 before learning or with it off */
+    d->mu = d->learning && d->learning_steps > 0 ? 1.0 / (double)d->learning_steps : 0.0;
+
+    zone_input(d, z);
+    thresholds(d, z);
+    update_states(d);
+    if (step >= d->learn_after && learn_links(d, z))
+        return -1;
+    const size_t ncomp = link_components(d);
+    structure_stats(d, z, ncomp, step);
+    track_structures(d, ncomp, step);
+    return 0;
+}
+
+const int *taxis_detect_states(const struct taxis_detect *d) { return d->state; }
+const int *taxis_detect_structure_of(const struct taxis_detect *d) { return d->structure_of; }
+size_t taxis_detect_active(const struct taxis_detect *d) { return d->active; }
+double taxis_detect_theta(const struct taxis_detect *d) { return d->theta; }
+double taxis_detect_input(const struct taxis_detect *d, size_t i) { return d->input[i]; }
+double taxis_detect_theta_of(const struct taxis_detect *d, size_t i) { return d->theta_i[i]; }
+long taxis_detect_learning_steps(const struct taxis_detect *d) { return d->learning_steps; }
+double taxis_detect_mu(const struct taxis_detect *d) { return d->mu; }
+
+size_t taxis_detect_link_count(const struct taxis_detect *d) { return d->nlinks; }
+
+void taxis_detect_links(const struct taxis_detect *d, int *li, int *lj, double *w)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < d->n; i++)
+        for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++)
+            if ((size_t)d->link_j[l] > i) {
+                if (li)
+                    li[m] = (int)i;
+                if (lj)
+                    lj[m] = d->link_j[l];
+                if (w)
+                    w[m] = d->link_w[l];
+                m++;
+            }
+}
+
+double taxis_detect_link_weight(const struct taxis_detect *d, int i, int j)
+{
+    if (i < 0 || j < 0 || (size_t)i >= d->n || (size_t)j >= d->n)
+        return 0;
+    const size_t b = d->link_start[i], e = d->link_start[i + 1];
+    size_t lo = b, hi = e;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (d->link_j[mid] < j)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < e && d->link_j[lo] == j ? d->link_w[lo] : 0;
+}
+
+size_t taxis_detect_structure_count(const struct taxis_detect *d) { return d->nst; }
+const struct taxis_structure *taxis_detect_structures(const struct taxis_detect *d) { return d->st; }
+size_t taxis_detect_event_count(const struct taxis_detect *d) { return d->nev; }
+const struct taxis_event *taxis_detect_events(const struct taxis_detect *d) { return d->ev; }
+
+const char *taxis_event_name(enum taxis_event_kind k)
+{
+    switch (k) {
+    case TAXIS_EVENT_BIRTH: return "birth";
+    case TAXIS_EVENT_DEATH: return "death";
+    case TAXIS_EVENT_MERGE: return "merge";
+    case TAXIS_EVENT_SPLIT: return "split";
+    }
+    return "unknown";
+}
