@@ -301,7 +301,7 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     } else {
         l = LEVELS;
     }
-    double h2 = 0.0;
+    double h = 0.0;
     for (;;) {
         /* A 3x3 block of a periodic grid narrower than 3 cells would visit
          * cells twice: take the whole domain instead. */
@@ -315,20 +315,23 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
             memcpy(res->r, res->sel, res->count * sizeof *res->r);
             dnu2 = select_kth(res->r, res->count, need - 1);
         }
-        h2 = dnu2 > h_min * h_min ? dnu2 : h_min * h_min;
+        h = sqrt(dnu2);
+        if (h < h_min) h = h_min;
         /* The block covers a disc of radius `cell` around the agent. */
-        if (!whole && h2 > cell * cell) { l--; continue; }
+        if (!whole && h > cell) { l--; continue; }
         break;
     }
-    res->h = sqrt(h2);
+    /* The zone is r <= h with r and h both correctly rounded square roots,
+     * so the nu-th neighbour (r = h exactly) is always inside. */
+    res->h = h;
     size_t k = 0;
     for (size_t c = 0; c < res->count; c++) {
-        double d2 = res->sel[c];
-        if (d2 <= h2) {
+        double r = sqrt(res->sel[c]);
+        if (r <= h) {
             res->idx[k] = res->idx[c];
             res->dx[k] = res->dx[c];
             res->dy[k] = res->dy[c];
-            res->r[k] = sqrt(d2);
+            res->r[k] = r;
             k++;
         }
     }

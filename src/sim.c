@@ -399,6 +399,16 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         snprintf(err, errlen, "step %ld: out of memory in the neighbour search", sim->step + 1);
         return -1;
     }
+    /* nu + 1 agents on one point: the zone has no size and the density is
+     * infinite (the collapse of MODEL.md 5b) -- stop rather than divide by 0. */
+    for (size_t i = 0; i < n; i++) {
+        if (!(sim->h[i] > 0.0)) {
+            snprintf(err, errlen, "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
+                     "one point), the density is infinite; set agents.h_min > 0 or reduce time.dt",
+                     sim->step + 1, i, sim->h[i], s->neighbours);
+            return -1;
+        }
+    }
     return 0;
 }
 

@@ -1,0 +1,442 @@
+/* test_model: the SPH model against exact results: kernel normalisation and
+ * gradients, lattice densities and zone radii, a hand-computed three-agent
+ * case, the neighbour search against brute force, signal conservation, the
+ * pde sub-step rule, the 4 Da t spreading law, domain containment, and
+ * bit-identical results across thread counts. */
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "taxis/detect.h"
+#include "taxis/kernel.h"
+#include "taxis/neighbours.h"
+#include "taxis/scene.h"
+#include "taxis/signal.h"
+#include "taxis/sim.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static char err[2048];
+
+/* int_0^h W(r, h) 2 pi r dr by composite Simpson with 2e5 intervals. */
+static void test_kernel_normalisation(void)
+{
+    enum taxis_kernel_kind kinds[] = { TAXIS_KERNEL_CUBIC, TAXIS_KERNEL_WENDLAND, TAXIS_KERNEL_GAUSSIAN };
+    double hs[] = { 0.01, 0.3, 2.0 };
+    for (size_t k = 0; k < 3; k++) {
+        for (size_t t = 0; t < 3; t++) {
+            double h = hs[t];
+            int n = 200000;
+            double dr = h / n, sum = 0.0;
+            for (int i = 0; i <= n; i++) {
+                double r = i * dr;
+                double f = taxis_kernel_w(kinds[k], r, h) * 2.0 * M_PI * r;
+                sum += f * (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2));
+            }
+            sum *= dr / 3.0;
+            CHECK_NEAR(sum, 1.0, 1e-6);
+            CHECK(taxis_kernel_w(kinds[k], 1.0001 * h, h) == 0.0);
+        }
+    }
+}
+
+/* dW/dr against central differences, away from the q = 1/2 seam. */
+static void test_kernel_gradient(void)
+{
+    enum taxis_kernel_kind kinds[] = { TAXIS_KERNEL_CUBIC, TAXIS_KERNEL_WENDLAND, TAXIS_KERNEL_GAUSSIAN };
+    double h = 0.2;
+    for (size_t k = 0; k < 3; k++) {
+        for (double q = 0.05; q < 0.99; q += 0.07) {
+            double r = q * h, e = 1e-7;
+            double fd = (taxis_kernel_w(kinds[k], r + e, h) - taxis_kernel_w(kinds[k], r - e, h)) / (2 * e);
+            double an = taxis_kernel_dwdr(kinds[k], r, h);
+            CHECK_NEAR(an, fd, 1e-5 * (fabs(fd) + 1.0));
+        }
+    }
+}
+
+static void scene_base(struct taxis_scene *s)
+{
+    taxis_scene_defaults(s);
+    s->render = 0;
+    s->video = 0;
+    s->detection = 0;
+}
+
+/* Agents on a periodic L x L lattice of spacing d: h_i is the nu-th
+ * neighbour distance (square lattice shells: 4 at d, 4 at sqrt2 d, 4 at 2d,
+ * 8 at sqrt5 d), and u_i the lattice mass density m/d^2 up to the kernel's
+ * lattice-sum error. */
+static void test_lattice(void)
+{
+    int L = 40;
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = L * L;
+    s.mass = 1.0 / (L * L);
+    s.boundary = TAXIS_PERIODIC;
+    struct { int nu; double shell; } cases[] = { { 4, 1.0 }, { 8, sqrt(2.0) }, { 12, 2.0 }, { 20, sqrt(5.0) } };
+    for (size_t c = 0; c < 4; c++) {
+        s.neighbours = cases[c].nu;
+        struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+        CHECK(sim != NULL);
+        if (!sim) return;
+        double d = 2.0 * s.half_width / L;
+        for (int iy = 0; iy < L; iy++)
+            for (int ix = 0; ix < L; ix++) {
+                sim->x[iy * L + ix] = -s.half_width + (ix + 0.5) * d;
+                sim->y[iy * L + ix] = -s.half_width + (iy + 0.5) * d;
+            }
+        CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
+        double hmax = 0, hmin = 1e9, umax = 0, umin = 1e9;
+        for (size_t i = 0; i < sim->n; i++) {
+            hmax = fmax(hmax, sim->h[i]); hmin = fmin(hmin, sim->h[i]);
+            umax = fmax(umax, sim->u[i]); umin = fmin(umin, sim->u[i]);
+        }
+        CHECK_REL(hmin, cases[c].shell * d, 1e-9);
+        CHECK_REL(hmax, cases[c].shell * d, 1e-9);
+        if (cases[c].nu == 20) {
+            /* h = sqrt5 d: the cubic spline's lattice sum is within 1% */
+            CHECK_REL(umin, s.mass / (d * d), 0.01);
+            CHECK_REL(umax, s.mass / (d * d), 0.01);
+        }
+        taxis_sim_free(sim);
+    }
+}
+
+/* Three agents, hand-computed. h_min = 0.25 > every pair distance fixes
+ * h_i = 0.25; a = 0.5, reflecting walls, P = 10 (patch size 0.1), m = 1e-3,
+ * Da = 0.01, chi = 0.1, alpha = Ds = beta = 0 so the signal set by hand is
+ * what phase 6 reads. A = (0.05, 0.05), B = (0.15, 0.05), C = (0.05, 0.15);
+ * one patch, (6, 6) centred at (0.15, 0.15), holds s = 2.
+ *   sigma = 40 / (7 pi 0.25^2) = 29.102618165375148
+ *   |AB| = |AC| = 0.1: q = 0.4, W = sigma (1 - 6q^2 + 6q^3) = 0.424 sigma,
+ *                      dW/dq = sigma (-12q + 18q^2) = -1.92 sigma
+ *   |BC| = 0.1 sqrt2: q = 0.565685, W = 2 sigma (1-q)^3 = 0.163848778 sigma,
+ *                      dW/dq = -6 sigma (1-q)^2 = -1.131774901 sigma
+ *   u_A = m sigma (1 + 2 * 0.424) = 0.05378163836961327
+ *   u_B = u_C = m sigma (1 + 0.424 + 0.163848778) = 0.04621055670030084
+ *   A_A = -(Da/u_A) m (1.92 sigma / h) (1, 1) = -Da 1.92 / (1.848 h) (1, 1)
+ *       = (-0.04155844155844155, -0.04155844155844155)
+ *   V_A = chi s vol (-dW/dq / h) sigma (1/sqrt2) (1, 1), patch at distance
+ *         0.1 sqrt2 toward +x,+y: = (0.18632327483163405, same)
+ *   A_B: from A (x_B - x_A = (0.1, 0)): m (-1.92 sigma/h)(1, 0);
+ *        from C (x_B - x_C = (0.1, -0.1), r = 0.141421): m (-1.131775 sigma/h)(0.707107, -0.707107)
+ *        sum = m sigma / h (-1.92 - 0.800284, 0.800284);
+ *        A_B = -(Da / u_B) * that = Da / (h (1.587848778)) (2.720284, -0.800284)
+ */
+static void test_hand_case(void)
+{
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = 3;
+    s.mass = 1e-3;
+    s.boundary = TAXIS_REFLECT;
+    s.neighbours = 1;
+    s.h_min = 0.25;
+    s.patches = 10;
+    s.diffusivity = 0.01;
+    s.sensitivity = 0.1;
+    s.production = 0.0;
+    s.signal_diffusivity = 0.0;
+    s.evaporation = 0.0;
+    s.dt = 1e-3;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    CHECK(sim != NULL);
+    if (!sim) return;
+    double px[3] = { 0.05, 0.15, 0.05 }, py[3] = { 0.05, 0.05, 0.15 };
+    memcpy(sim->x, px, sizeof px);
+    memcpy(sim->y, py, sizeof py);
+    sim->signal->s[6 * 10 + 6] = 2.0;
+    CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
+    double sigma = 40.0 / (7.0 * M_PI * 0.0625);
+    CHECK_NEAR(sigma, 29.102618165375148, 1e-12);
+    CHECK_REL(sim->u[0], 0.05378163836961327, 1e-12);
+    CHECK_REL(sim->u[1], 0.04621055670030084, 1e-12);
+    CHECK_REL(sim->u[2], 0.04621055670030084, 1e-12);
+    CHECK_REL(sim->ax[0], -0.04155844155844155, 1e-12);
+    CHECK_REL(sim->ay[0], -0.04155844155844155, 1e-12);
+    CHECK_REL(sim->vx[0], 0.18632327483163405, 1e-9);
+    CHECK_REL(sim->vy[0], 0.18632327483163405, 1e-9);
+    double wbc = 1.131774900609143 * sqrt(0.5);
+    double ub = 1.0 + 0.424 + 0.16384877833705944;
+    CHECK_REL(sim->ax[1], 0.01 / (0.25 * ub) * (1.92 + wbc), 1e-9);
+    CHECK_REL(sim->ay[1], 0.01 / (0.25 * ub) * (-wbc), 1e-9);
+    /* the move: x = x_before + dt (V + A) */
+    CHECK_NEAR(sim->x[0], 0.05 + 1e-3 * (0.18632327483163405 - 0.04155844155844155), 1e-15);
+    taxis_sim_free(sim);
+}
+
+/* Zone lists of the Morton search against brute force, on a uniform and a
+ * strongly clustered configuration, both boundaries. */
+static void test_neighbours_brute_force(void)
+{
+    for (int periodic = 0; periodic <= 1; periodic++) {
+        for (int clustered = 0; clustered <= 1; clustered++) {
+            size_t n = 3000;
+            double a = 0.5, *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+            struct taxis_rng rng;
+            taxis_rng_seed(&rng, 7 + clustered);
+            for (size_t i = 0; i < n; i++) {
+                if (clustered && i % 3) {
+                    /* three tight clumps, one across the corner of the torus */
+                    double cx = (i % 3 == 1) ? 0.49 : -0.2, cy = (i % 3 == 1) ? 0.49 : 0.1;
+                    x[i] = cx + 0.004 * (taxis_rng_uniform(&rng) - 0.5);
+                    y[i] = cy + 0.004 * (taxis_rng_uniform(&rng) - 0.5);
+                    if (x[i] >= a) x[i] -= periodic ? 2 * a : 0.02;
+                    if (y[i] >= a) y[i] -= periodic ? 2 * a : 0.02;
+                } else {
+                    x[i] = -a + 2 * a * taxis_rng_uniform(&rng);
+                    y[i] = -a + 2 * a * taxis_rng_uniform(&rng);
+                }
+            }
+            struct taxis_neighbours *nb = taxis_neighbours_create(n, a, periodic);
+            taxis_neighbours_build(nb, x, y);
+            struct taxis_zone_result z;
+            memset(&z, 0, sizeof z);
+            double *d2 = malloc(n * sizeof *d2);
+            int bad_h = 0, bad_set = 0;
+            for (size_t r = 0; r < n; r++) {
+                int i = taxis_neighbours_id(nb, r);
+                CHECK(taxis_neighbours_zone(nb, r, 20, 0.0, 0.01, &z) == 0);
+                size_t m = 0;
+                for (size_t j = 0; j < n; j++) {
+                    if ((int)j == i) continue;
+                    double dx = x[i] - x[j], dy = y[i] - y[j];
+                    if (periodic) { dx -= 2 * a * round(dx / (2 * a)); dy -= 2 * a * round(dy / (2 * a)); }
+                    d2[m++] = dx * dx + dy * dy;
+                }
+                /* 20th smallest by partial selection sort */
+                for (size_t k = 0; k < 20; k++)
+                    for (size_t j = k + 1; j < m; j++)
+                        if (d2[j] < d2[k]) { double t = d2[k]; d2[k] = d2[j]; d2[j] = t; }
+                double h = sqrt(d2[19]);
+                if (fabs(z.h - h) > 1e-15) bad_h++;
+                size_t within = 0;
+                for (size_t j = 0; j < m; j++) if (sqrt(d2[j]) <= z.h) within++;
+                if (within != z.count) bad_set++;
+            }
+            CHECK(bad_h == 0);
+            CHECK(bad_set == 0);
+            free(d2);
+            taxis_zone_result_free(&z);
+            taxis_neighbours_free(nb);
+            free(x);
+            free(y);
+        }
+    }
+}
+
+/* NetLogo diffusion conserves the total with beta = 0 and no agents, for
+ * both boundaries; a spike hands exactly Ds/8 to each neighbour. */
+static void test_netlogo_conservation(void)
+{
+    for (int periodic = 0; periodic <= 1; periodic++) {
+        struct taxis_signal *g = taxis_signal_create(37, 0.5, periodic);
+        struct taxis_rng rng;
+        taxis_rng_seed(&rng, 3);
+        for (int p = 0; p < 37 * 37; p++) g->s[p] = taxis_rng_uniform(&rng);
+        g->s[0] = 50.0;              /* a corner spike exercises the walls */
+        double before = taxis_signal_total(g);
+        for (int k = 0; k < 200; k++) taxis_signal_diffuse_netlogo(g, 0.2);
+        CHECK_REL(taxis_signal_total(g), before, 1e-12);
+        taxis_signal_free(g);
+    }
+    struct taxis_signal *g = taxis_signal_create(9, 0.5, 0);
+    g->s[4 * 9 + 4] = 8.0;
+    taxis_signal_diffuse_netlogo(g, 0.2);
+    CHECK_NEAR(g->s[4 * 9 + 4], 8.0 * 0.8, 1e-15);
+    CHECK_NEAR(g->s[3 * 9 + 3], 8.0 * 0.2 / 8.0, 1e-15);
+    CHECK_NEAR(g->s[4 * 9 + 5], 8.0 * 0.2 / 8.0, 1e-15);
+    CHECK_NEAR(g->s[4 * 9 + 6], 0.0, 0.0);
+    /* corner with walls: 5 of its 8 shares stay */
+    memset(g->s, 0, 81 * sizeof *g->s);
+    g->s[0] = 8.0;
+    taxis_signal_diffuse_netlogo(g, 0.2);
+    CHECK_NEAR(g->s[0], 8.0 * (0.8 + 5 * 0.025), 1e-15);
+    CHECK_NEAR(g->s[1], 0.2, 1e-15);
+    taxis_signal_free(g);
+    /* pde diffusion conserves too (zero-flux walls, and the torus) */
+    for (int periodic = 0; periodic <= 1; periodic++) {
+        struct taxis_signal *q = taxis_signal_create(20, 0.5, periodic);
+        q->s[0] = 1.0;
+        q->s[55] = 3.0;
+        double before = taxis_signal_total(q);
+        taxis_signal_diffuse_pde(q, 0.2, 1e-3, taxis_signal_pde_substeps(0.2, 1e-3, q->delta));
+        CHECK_REL(taxis_signal_total(q), before, 1e-12);
+        taxis_signal_free(q);
+    }
+}
+
+/* k = smallest integer with (dt/k) Ds / delta^2 <= 1/4. */
+static void test_pde_substeps(void)
+{
+    /* dt Ds / delta^2 = 1e-3 * 0.2 / 1e-4 = 2 -> k = 8 */
+    CHECK(taxis_signal_pde_substeps(0.2, 1e-3, 0.01) == 8);
+    /* 1e-3 * 0.2 / 4e-4 = 0.5 -> 2 */
+    CHECK(taxis_signal_pde_substeps(0.2, 1e-3, 0.02) == 2);
+    /* P = 33: delta = 1/33, ratio 0.2178 -> 1 */
+    CHECK(taxis_signal_pde_substeps(0.2, 1e-3, 1.0 / 33.0) == 1);
+    /* P = 256: delta = 1/256, ratio 13.1072 -> 53 (52 gives 0.25206) */
+    CHECK(taxis_signal_pde_substeps(0.2, 1e-3, 1.0 / 256.0) == 53);
+    /* exactly on the limit: ratio 0.25 -> 1 */
+    CHECK(taxis_signal_pde_substeps(0.25, 1.0, 1.0) == 1);
+    for (int P = 5; P < 400; P += 17) {
+        double d = 1.0 / P;
+        int k = taxis_signal_pde_substeps(0.2, 1e-3, d);
+        CHECK((1e-3 / k) * 0.2 / (d * d) <= 0.25);
+        CHECK(k == 1 || (1e-3 / (k - 1)) * 0.2 / (d * d) > 0.25);
+    }
+}
+
+static double spread(const struct taxis_sim *sim)
+{
+    double mx = 0, my = 0, s2 = 0;
+    for (size_t i = 0; i < sim->n; i++) { mx += sim->x[i]; my += sim->y[i]; }
+    mx /= sim->n;
+    my /= sim->n;
+    for (size_t i = 0; i < sim->n; i++)
+        s2 += (sim->x[i] - mx) * (sim->x[i] - mx) + (sim->y[i] - my) * (sim->y[i] - my);
+    return s2 / sim->n;
+}
+
+/* MODEL.md section 7: with chi = 0 the spread of a kernel-resolved
+ * Gaussian blob grows by 4 Da t (within 10%) while far from the walls. */
+static void test_spread_law(void)
+{
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = 1500;
+    s.mass = 1.0 / 1500;
+    s.sensitivity = 0.0;
+    s.diffusivity = 1e-2;
+    s.boundary = TAXIS_REFLECT;
+    s.dt = 1e-3;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    CHECK(sim != NULL);
+    if (!sim) return;
+    struct taxis_rng rng;
+    taxis_rng_seed(&rng, 11);
+    for (size_t i = 0; i < sim->n; i++) {
+        double u1 = taxis_rng_uniform(&rng), u2 = taxis_rng_uniform(&rng);
+        double r = 0.08 * sqrt(-2.0 * log(1.0 - u1));
+        sim->x[i] = r * cos(2 * M_PI * u2);
+        sim->y[i] = r * sin(2 * M_PI * u2);
+    }
+    double s0 = spread(sim);
+    int steps = 200;
+    for (int k = 0; k < steps; k++) CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
+    double ratio = (spread(sim) - s0) / (4.0 * s.diffusivity * steps * s.dt);
+    fprintf(stderr, "spread law: growth / (4 Da t) = %.4f\n", ratio);
+    CHECK(ratio > 0.9 && ratio < 1.1);
+    taxis_sim_free(sim);
+}
+
+/* An aggregating run (paper parameters, clamped moves) never leaves an
+ * agent outside the domain, for either boundary, and keeps its mass. */
+static void test_containment(void)
+{
+    for (int b = 0; b <= 1; b++) {
+        struct taxis_scene s;
+        scene_base(&s);
+        s.count = 600;
+        s.mass = 1.0 / 600;
+        s.boundary = b ? TAXIS_REFLECT : TAXIS_PERIODIC;
+        s.sensitivity = 5.0;             /* strong pull: agents race to the walls too */
+        s.patches = 20;
+        s.cfl_action = TAXIS_CFL_CLAMP;
+        s.h_min = 0.03;                  /* keeps the clumps from collapsing to points */
+        s.dt = 1e-2;
+        struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+        CHECK(sim != NULL);
+        if (!sim) return;
+        int outside = 0;
+        for (int k = 0; k < 60; k++) {
+            if (taxis_sim_step(sim, err, sizeof err) != 0) {
+                fprintf(stderr, "containment: %s\n", err);
+                CHECK(0);
+                break;
+            }
+            for (size_t i = 0; i < sim->n; i++) {
+                double a = s.half_width;
+                if (b ? (fabs(sim->x[i]) > a || fabs(sim->y[i]) > a)
+                      : (sim->x[i] < -a || sim->x[i] >= a || sim->y[i] < -a || sim->y[i] >= a))
+                    outside++;
+            }
+            CHECK_REL(sim->stats.mass, 1.0, 1e-12);
+        }
+        CHECK(outside == 0);
+        taxis_sim_free(sim);
+    }
+}
+
+/* The CFL guard stops an unstable run naming the step and the agent. */
+static void test_cfl_stop(void)
+{
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = 400;
+    s.mass = 1.0 / 400;
+    s.sensitivity = 50.0;
+    s.dt = 0.05;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    int rc = 0;
+    for (int k = 0; k < 50 && rc == 0; k++) rc = taxis_sim_step(sim, err, sizeof err);
+    CHECK(rc == -1);
+    CHECK(strstr(err, "Courant number") != NULL);
+    CHECK(strstr(err, "at agent") != NULL);
+    CHECK(strstr(err, "step ") == err);
+    taxis_sim_free(sim);
+}
+
+/* Same scene and seed, 1 and 2 threads: identical bits (detection on). */
+static void test_threads_identical(void)
+{
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = 2000;
+    s.mass = 1.0 / 2000;
+    s.detection = 1;
+    s.learn_after = 5;
+    s.cfl_action = TAXIS_CFL_CLAMP;
+    struct taxis_sim *sims[2];
+    for (int t = 0; t < 2; t++) {
+        omp_set_num_threads(t + 1);
+        sims[t] = taxis_sim_create(&s, err, sizeof err);
+        CHECK(sims[t] != NULL);
+        if (!sims[t]) return;
+        for (int k = 0; k < 30; k++) CHECK(taxis_sim_step(sims[t], err, sizeof err) == 0);
+    }
+    size_t n = sims[0]->n;
+    CHECK(memcmp(sims[0]->x, sims[1]->x, n * sizeof(double)) == 0);
+    CHECK(memcmp(sims[0]->y, sims[1]->y, n * sizeof(double)) == 0);
+    CHECK(memcmp(sims[0]->u, sims[1]->u, n * sizeof(double)) == 0);
+    CHECK(memcmp(sims[0]->signal->s, sims[1]->signal->s, (size_t)s.patches * s.patches * sizeof(double)) == 0);
+    size_t l0 = taxis_detect_link_count(sims[0]->detect), l1 = taxis_detect_link_count(sims[1]->detect);
+    CHECK(l0 == l1);
+    CHECK(memcmp(taxis_detect_states(sims[0]->detect), taxis_detect_states(sims[1]->detect), n * sizeof(int)) == 0);
+    omp_set_num_threads(2);
+    taxis_sim_free(sims[0]);
+    taxis_sim_free(sims[1]);
+}
+
+int main(void)
+{
+    test_kernel_normalisation();
+    test_kernel_gradient();
+    test_lattice();
+    test_hand_case();
+    test_neighbours_brute_force();
+    test_netlogo_conservation();
+    test_pde_substeps();
+    test_spread_law();
+    test_containment();
+    test_cfl_stop();
+    test_threads_identical();
+    if (check_failures) fprintf(stderr, "test_model: %d failures\n", check_failures);
+    return check_failures ? 1 : 0;
+}
