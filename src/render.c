@@ -1,2 +1,839 @@
-/* placeholder: render is being written */
-typedef int taxis_placeholder_render;
+/* render: draws a read-only snapshot with OpenGL 3.3 core shaders, in layer
+ * order heatmap (signal or density), links, particles, overlays (text and
+ * colorbar), into the context's buffer, and hands back RGBA rows top-down.
+ * All GL calls go through the glctx entry-point table. */
+#include "taxis/render.h"
+
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "colormap.h"
+#include "glctx.h"
+#include "text.h"
+
+#ifndef TAXIS_SHADER_DIR
+#define TAXIS_SHADER_DIR "shaders"
+#endif
+
+struct program {
+    GLuint id;
+};
+
+struct point_vertex { float x, y; uint8_t rgba[4]; };
+struct link_instance { float x0, y0, x1, y1, t; };
+struct overlay_vertex { float x, y, u, v; uint8_t rgba[4]; };
+
+struct taxis_renderer {
+    struct taxis_render_options o;
+    char font_path[TAXIS_PATH_MAX];
+    char shader_dir[TAXIS_PATH_MAX];
+    char info[300];
+
+    struct taxis_glctx *ctx;
+    const struct taxis_gl *gl;
+
+    /* layout, frame pixels, y down */
+    int dom_x, dom_y, dom_s;            /* domain square */
+    int has_colorbar;
+    int bar_x, bar_y, bar_w, bar_h;     /* colorbar */
+    int font_px;
+
+    GLuint prog_heat, prog_points, prog_links, prog_overlay;
+    GLint heat_lo, heat_hi, heat_colorbar;
+    GLint pts_inv_a, pts_size, pts_radius;
+    GLint lnk_inv_a, lnk_viewport, lnk_width;
+    GLint ovl_frame;
+
+    GLuint vao_empty, vao_points, vao_links, vao_overlay;
+    GLuint vbo_points, vbo_links, vbo_overlay;
+    GLuint tex_field, tex_cmap, tex_link_cmap, tex_atlas;
+    int field_patches;                  /* size of tex_field, 0 = none yet */
+
+    uint8_t cmap[256 * 4];              /* heatmap (and density-coloured particle) map */
+
+    struct taxis_font *font;
+
+    /* staging arrays, grown only */
+    float *field; size_t field_cap;
+    struct point_vertex *pts; size_t pts_cap;
+    struct link_instance *lnk; size_t lnk_cap;
+    struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
+};
+
+/* ---- options ------------------------------------------------------------ */
+
+void taxis_render_options_defaults(struct taxis_render_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->width = 512;
+    o->height = 512;
+    o->backend = TAXIS_BACKEND_OSMESA;
+    o->layers = TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS;
+    o->colormap = TAXIS_CMAP_VIRIDIS;
+    o->scale = TAXIS_SCALE_LINEAR;
+    o->range_auto = 1;
+    o->particle_radius = 0.004;
+    o->color_by = TAXIS_COLOR_STRUCTURE;
+    o->particle_rgb[0] = o->particle_rgb[1] = o->particle_rgb[2] = 1.0;
+    o->link_colormap = TAXIS_CMAP_GREYS;
+    o->link_width = 1.5;
+    o->font = "";
+    o->shader_dir = "";
+}
+
+void taxis_render_options_from_scene(struct taxis_render_options *o, const struct taxis_scene *s)
+{
+    taxis_render_options_defaults(o);
+    o->width = s->width;
+    o->height = s->height;
+    o->backend = s->backend;
+    o->layers = s->layers;
+    o->colormap = s->colormap;
+    o->scale = s->scale;
+    o->range_auto = s->range_auto;
+    o->range_lo = s->range_lo;
+    o->range_hi = s->range_hi;
+    o->particle_radius = s->particle_radius;
+    o->color_by = s->color_by;
+    memcpy(o->particle_rgb, s->particle_rgb, sizeof o->particle_rgb);
+    o->link_colormap = s->link_colormap;
+    o->link_width = s->link_width;
+    o->font = s->font;
+    o->shader_dir = s->shader_dir;
+}
+
+/* ---- small helpers ------------------------------------------------------ */
+
+static int grow(void **p, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap) return 0;
+    size_t n = *cap ? *cap : 256;
+    while (n < need) n *= 2;
+    void *q = realloc(*p, n * elem);
+    if (!q) return -1;
+    *p = q;
+    *cap = n;
+    return 0;
+}
+
+static uint8_t to_byte(double v)
+{
+    return (uint8_t)lround((v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v) * 255.0);
+}
+
+/* ---- shaders ------------------------------------------------------------ */
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = NULL;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        long n = ftell(f);
+        if (n >= 0 && fseek(f, 0, SEEK_SET) == 0 && (buf = malloc((size_t)n + 1)) != NULL) {
+            if (fread(buf, 1, (size_t)n, f) != (size_t)n) {
+                free(buf);
+                buf = NULL;
+            } else {
+                buf[n] = '\0';
+            }
+        }
+    }
+    fclose(f);
+    return buf;
+}
+
+static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *name,
+                             char *err, size_t errlen)
+{
+    const struct taxis_gl *gl = r->gl;
+    char path[TAXIS_PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/%s", r->shader_dir, name);
+    char *src = read_text(path);
+    if (!src) {
+        snprintf(err, errlen, "shader %s: cannot read %s: %s", name, path, strerror(errno));
+        return 0;
+    }
+    GLuint sh = gl->CreateShader(type);
+    const GLchar *srcs[1] = { src };
+    gl->ShaderSource(sh, 1, srcs, NULL);
+    gl->CompileShader(sh);
+    free(src);
+    GLint ok = 0;
+    gl->GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = "";
+        gl->GetShaderInfoLog(sh, sizeof log, NULL, log);
+        snprintf(err, errlen, "shader %s: compile error: %s", path, log);
+        gl->DeleteShader(sh);
+        return 0;
+    }
+    return sh;
+}
+
+static GLuint load_program(struct taxis_renderer *r, const char *base, char *err, size_t errlen)
+{
+    const struct taxis_gl *gl = r->gl;
+    char vname[64], fname[64];
+    snprintf(vname, sizeof vname, "%s.vert", base);
+    snprintf(fname, sizeof fname, "%s.frag", base);
+    GLuint vs = compile_shader(r, GL_VERTEX_SHADER, vname, err, errlen);
+    if (!vs) return 0;
+    GLuint fs = compile_shader(r, GL_FRAGMENT_SHADER, fname, err, errlen);
+    if (!fs) {
+        gl->DeleteShader(vs);
+        return 0;
+    }
+    GLuint p = gl->CreateProgram();
+    gl->AttachShader(p, vs);
+    gl->AttachShader(p, fs);
+    gl->LinkProgram(p);
+    gl->DeleteShader(vs);
+    gl->DeleteShader(fs);
+    GLint ok = 0;
+    gl->GetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = "";
+        gl->GetProgramInfoLog(p, sizeof log, NULL, log);
+        snprintf(err, errlen, "shader %s/%s + %s: link error: %s", r->shader_dir, vname, fname, log);
+        gl->DeleteProgram(p);
+        return 0;
+    }
+    return p;
+}
+
+/* ---- layout --------------------------------------------------------------- */
+
+static int heat_layer(unsigned layers)
+{
+    return (layers & (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_DENSITY)) != 0;
+}
+
+static void compute_layout(struct taxis_renderer *r)
+{
+    int W = r->o.width, H = r->o.height;
+    if (!(r->o.layers & TAXIS_LAYER_OVERLAYS) || !r->font) {
+        r->dom_s = W < H ? W : H;
+        r->dom_x = (W - r->dom_s) / 2;
+        r->dom_y = (H - r->dom_s) / 2;
+        r->has_colorbar = 0;
+        return;
+    }
+    double fs = r->font_px;
+    int top = (int)lround(2.0 * fs), bottom = (int)lround(0.9 * fs);
+    int left = (int)lround(0.9 * fs), right = (int)lround(0.6 * fs);
+    int cbar = 0;
+    r->has_colorbar = heat_layer(r->o.layers);
+    if (r->has_colorbar) {
+        int gap = (int)lround(1.0 * fs), bar = (int)lround(1.1 * fs);
+        double ticks = 0.35 * fs + 0.3 * fs + taxis_font_text_width(r->font, "-0.000");
+        double label = taxis_font_text_width(r->font, "density u (log)");
+        cbar = gap + (int)ceil(fmax(bar + ticks, label));
+        r->bar_w = bar;
+    }
+    int s = H - top - bottom;
+    if (W - left - right - cbar < s) s = W - left - right - cbar;
+    if (s < 8) s = 8;
+    int group = s + cbar;
+    r->dom_s = s;
+    r->dom_x = (W - group) / 2;
+    if (r->dom_x < left && W - group >= left + right) r->dom_x = left;
+    r->dom_y = top + (H - top - bottom - s) / 2;
+    if (r->has_colorbar) {
+        r->bar_x = r->dom_x + s + (int)lround(1.0 * fs);
+        r->bar_y = r->dom_y + (int)lround(1.5 * fs);
+        r->bar_h = r->dom_y + s - r->bar_y;
+        if (r->bar_h < 4) r->bar_h = 4;
+    }
+}
+
+void taxis_render_domain_to_pixel(const struct taxis_renderer *r, double x, double y,
+                                  double half_width, double *px, double *py)
+{
+    double s = r->dom_s / (2.0 * half_width);
+    *px = r->dom_x + (x + half_width) * s;
+    *py = r->dom_y + (half_width - y) * s;
+}
+
+void taxis_render_domain_rect(const struct taxis_renderer *r, int *left, int *top, int *side)
+{
+    *left = r->dom_x;
+    *top = r->dom_y;
+    *side = r->dom_s;
+}
+
+void taxis_render_colormap_rgb(enum taxis_colormap map, double t, uint8_t rgb[3])
+{
+    uint8_t table[256 * 4];
+    taxis_colormap_table(map, table);
+    int k = (int)lround((t < 0 ? 0 : t > 1 ? 1 : t) * 255.0);
+    memcpy(rgb, table + 4 * k, 3);
+}
+
+void taxis_render_structure_rgb(int id, uint8_t rgb[3])
+{
+    taxis_structure_color(id, rgb);
+}
+
+/* ---- creation ------------------------------------------------------------ */
+
+static GLuint make_cmap_texture(const struct taxis_gl *gl, const uint8_t *table)
+{
+    GLuint t;
+    gl->GenTextures(1, &t);
+    gl->BindTexture(GL_TEXTURE_2D, t);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, table);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return t;
+}
+
+struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *o, char *err, size_t errlen)
+{
+    struct taxis_renderer *r = calloc(1, sizeof *r);
+    if (!r) {
+        snprintf(err, errlen, "renderer: out of memory");
+        return NULL;
+    }
+    r->o = *o;
+    snprintf(r->font_path, sizeof r->font_path, "%s", o->font ? o->font : "");
+    snprintf(r->shader_dir, sizeof r->shader_dir, "%s",
+             o->shader_dir && *o->shader_dir ? o->shader_dir : TAXIS_SHADER_DIR);
+    r->o.font = r->font_path;
+    r->o.shader_dir = r->shader_dir;
+    if (!(r->o.link_width > 0)) r->o.link_width = 1.0;
+
+    if (r->o.layers & TAXIS_LAYER_OVERLAYS) {
+        r->font_px = (int)lround(o->height / 36.0);
+        if (r->font_px < 9) r->font_px = 9;
+        if (r->font_px > 64) r->font_px = 64;
+        r->font = taxis_font_load(r->font_path, r->font_px, err, errlen);
+        if (!r->font) goto fail;
+    }
+    compute_layout(r);
+
+    r->ctx = taxis_glctx_create(o->backend, o->width, o->height, err, errlen);
+    if (!r->ctx) goto fail;
+    r->gl = taxis_glctx_gl(r->ctx);
+    const struct taxis_gl *gl = r->gl;
+    snprintf(r->info, sizeof r->info, "%s", taxis_glctx_info(r->ctx));
+
+    if (!(r->prog_heat = load_program(r, "heatmap", err, errlen))) goto fail;
+    if (!(r->prog_points = load_program(r, "points", err, errlen))) goto fail;
+    if (!(r->prog_links = load_program(r, "links", err, errlen))) goto fail;
+    if (!(r->prog_overlay = load_program(r, "overlay", err, errlen))) goto fail;
+
+    r->heat_lo = gl->GetUniformLocation(r->prog_heat, "u_lo");
+    r->heat_hi = gl->GetUniformLocation(r->prog_heat, "u_hi");
+    r->heat_colorbar = gl->GetUniformLocation(r->prog_heat, "u_colorbar");
+    gl->UseProgram(r->prog_heat);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_heat, "u_field"), 0);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_heat, "u_cmap"), 1);
+    r->pts_inv_a = gl->GetUniformLocation(r->prog_points, "u_inv_a");
+    r->pts_size = gl->GetUniformLocation(r->prog_points, "u_size");
+    r->pts_radius = gl->GetUniformLocation(r->prog_points, "u_radius");
+    r->lnk_inv_a = gl->GetUniformLocation(r->prog_links, "u_inv_a");
+    r->lnk_viewport = gl->GetUniformLocation(r->prog_links, "u_viewport");
+    r->lnk_width = gl->GetUniformLocation(r->prog_links, "u_width");
+    gl->UseProgram(r->prog_links);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_links, "u_cmap"), 2);
+    r->ovl_frame = gl->GetUniformLocation(r->prog_overlay, "u_frame");
+    gl->UseProgram(r->prog_overlay);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_overlay, "u_atlas"), 3);
+
+    /* Vertex layouts are recorded once; per frame only the buffer contents
+     * change (glBufferData orphans the old storage). */
+    gl->GenVertexArrays(1, &r->vao_empty);
+    gl->GenVertexArrays(1, &r->vao_points);
+    gl->GenVertexArrays(1, &r->vao_links);
+    gl->GenVertexArrays(1, &r->vao_overlay);
+    gl->GenBuffers(1, &r->vbo_points);
+    gl->GenBuffers(1, &r->vbo_links);
+    gl->GenBuffers(1, &r->vbo_overlay);
+
+    gl->BindVertexArray(r->vao_points);
+    gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_points);
+    gl->VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(struct point_vertex), (void *)0);
+    gl->VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(struct point_vertex),
+                            (void *)offsetof(struct point_vertex, rgba));
+    gl->EnableVertexAttribArray(0);
+    gl->EnableVertexAttribArray(1);
+
+    gl->BindVertexArray(r->vao_links);
+    gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_links);
+    gl->VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(struct link_instance), (void *)0);
+    gl->VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, sizeof(struct link_instance),
+                            (void *)offsetof(struct link_instance, t));
+    gl->EnableVertexAttribArray(0);
+    gl->EnableVertexAttribArray(1);
+    gl->VertexAttribDivisor(0, 1);
+    gl->VertexAttribDivisor(1, 1);
+
+    gl->BindVertexArray(r->vao_overlay);
+    gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_overlay);
+    gl->VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(struct overlay_vertex), (void *)0);
+    gl->VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(struct overlay_vertex),
+                            (void *)offsetof(struct overlay_vertex, rgba));
+    gl->EnableVertexAttribArray(0);
+    gl->EnableVertexAttribArray(1);
+    gl->BindVertexArray(0);
+
+    gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    taxis_colormap_table(r->o.colormap, r->cmap);
+    uint8_t link_table[256 * 4];
+    taxis_colormap_table(r->o.link_colormap, link_table);
+    gl->ActiveTexture(GL_TEXTURE1);
+    r->tex_cmap = make_cmap_texture(gl, r->cmap);
+    gl->ActiveTexture(GL_TEXTURE2);
+    r->tex_link_cmap = make_cmap_texture(gl, link_table);
+
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->GenTextures(1, &r->tex_field);
+    gl->BindTexture(GL_TEXTURE_2D, r->tex_field);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+
+    if (r->font) {
+        const uint8_t *px;
+        int aw, ah;
+        taxis_font_atlas(r->font, &px, &aw, &ah);
+        gl->ActiveTexture(GL_TEXTURE3);
+        gl->GenTextures(1, &r->tex_atlas);
+        gl->BindTexture(GL_TEXTURE_2D, r->tex_atlas);
+        gl->TexImage2D(GL_TEXTURE_2D, 0, GL_R8, aw, ah, 0, GL_RED, GL_UNSIGNED_BYTE, px);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    gl->ActiveTexture(GL_TEXTURE0);
+
+    GLenum e = gl->GetError();
+    if (e != GL_NO_ERROR) {
+        snprintf(err, errlen, "renderer: GL error 0x%x during setup", e);
+        goto fail;
+    }
+    return r;
+fail:
+    taxis_renderer_free(r);
+    return NULL;
+}
+
+void taxis_renderer_free(struct taxis_renderer *r)
+{
+    if (!r) return;
+    if (r->ctx) {
+        const struct taxis_gl *gl = r->gl;
+        taxis_glctx_bind_target(r->ctx);
+        GLuint progs[4] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay };
+        for (int i = 0; i < 4; i++)
+            if (progs[i]) gl->DeleteProgram(progs[i]);
+        GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
+        gl->DeleteVertexArrays(4, vaos);
+        GLuint vbos[3] = { r->vbo_points, r->vbo_links, r->vbo_overlay };
+        gl->DeleteBuffers(3, vbos);
+        GLuint texs[4] = { r->tex_field, r->tex_cmap, r->tex_link_cmap, r->tex_atlas };
+        gl->DeleteTextures(4, texs);
+        taxis_glctx_free(r->ctx);
+    }
+    taxis_font_free(r->font);
+    free(r->field);
+    free(r->pts);
+    free(r->lnk);
+    free(r->ovl);
+    free(r);
+}
+
+const char *taxis_renderer_gl_info(const struct taxis_renderer *r)
+{
+    return r->info;
+}
+
+/* ---- heatmap ------------------------------------------------------------- */
+
+/* Scale the field into floats (log10 with a floor for the log scale) and
+ * find the colour range. Non-finite values are drawn as the low end. */
+static int prepare_field(struct taxis_renderer *r, const double *v, int P, float *lo, float *hi)
+{
+    size_t n = (size_t)P * (size_t)P;
+    if (grow((void **)&r->field, &r->field_cap, n, sizeof *r->field) != 0) return -1;
+    int logs = r->o.scale == TAXIS_SCALE_LOG;
+    double floor_v = 0.0;
+    if (logs) {
+        double vmax = 0.0, vpos = DBL_MAX;
+        for (size_t k = 0; k < n; k++) {
+            if (!isfinite(v[k])) continue;
+            if (v[k] > vmax) vmax = v[k];
+            if (v[k] > 0.0 && v[k] < vpos) vpos = v[k];
+        }
+        /* At most six decades below the maximum, never zero. */
+        floor_v = vmax > 0.0 ? fmax(vpos, vmax * 1e-6) : 1e-30;
+        if (!r->o.range_auto && r->o.range_lo > 0.0) floor_v = r->o.range_lo;
+    }
+    double mn = DBL_MAX, mx = -DBL_MAX;
+    for (size_t k = 0; k < n; k++) {
+        double x = v[k];
+        if (!isfinite(x)) { r->field[k] = -FLT_MAX; continue; }
+        if (logs) x = log10(x > floor_v ? x : floor_v);
+        r->field[k] = (float)x;
+        if (x < mn) mn = x;
+        if (x > mx) mx = x;
+    }
+    double a, b;
+    if (r->o.range_auto) {
+        a = mn <= mx ? mn : 0.0;
+        b = mn <= mx ? mx : 1.0;
+    } else if (logs) {
+        a = log10(r->o.range_lo > 0.0 ? r->o.range_lo : floor_v);
+        b = log10(r->o.range_hi > 0.0 ? r->o.range_hi : floor_v);
+    } else {
+        a = r->o.range_lo;
+        b = r->o.range_hi;
+    }
+    if (!(b > a)) b = a + (fabs(a) > 0 ? fabs(a) * 1e-6 : 1.0);
+    *lo = (float)a;
+    *hi = (float)b;
+    return 0;
+}
+
+static void set_domain_viewport(struct taxis_renderer *r)
+{
+    const struct taxis_gl *gl = r->gl;
+    int gy = r->o.height - (r->dom_y + r->dom_s);       /* GL counts rows from the bottom */
+    gl->Viewport(r->dom_x, gy, r->dom_s, r->dom_s);
+    gl->Scissor(r->dom_x, gy, r->dom_s, r->dom_s);
+}
+
+/* ---- overlays --------------------------------------------------------------- */
+
+static int ovl_quad(struct taxis_renderer *r, double x0, double y0, double x1, double y1,
+                    double u0, double v0, double u1, double v1, const uint8_t rgba[4])
+{
+    if (grow((void **)&r->ovl, &r->ovl_cap, r->ovl_n + 6, sizeof *r->ovl) != 0) return -1;
+    const double c[6][4] = { { x0, y0, u0, v0 }, { x1, y0, u1, v0 }, { x0, y1, u0, v1 },
+                             { x1, y0, u1, v0 }, { x1, y1, u1, v1 }, { x0, y1, u0, v1 } };
+    for (int i = 0; i < 6; i++) {
+        struct overlay_vertex *q = &r->ovl[r->ovl_n++];
+        q->x = (float)c[i][0]; q->y = (float)c[i][1];
+        q->u = (float)c[i][2]; q->v = (float)c[i][3];
+        memcpy(q->rgba, rgba, 4);
+    }
+    return 0;
+}
+
+static int ovl_rect(struct taxis_renderer *r, double x0, double y0, double x1, double y1,
+                    const uint8_t rgba[4])
+{
+    const uint8_t *px;
+    int aw, ah;
+    taxis_font_atlas(r->font, &px, &aw, &ah);
+    double u = 1.0 / aw, v = 1.0 / ah;          /* centre of the solid 2x2 block */
+    return ovl_quad(r, x0, y0, x1, y1, u, v, u, v, rgba);
+}
+
+/* Outline of a rectangle, lines of width w drawn just outside it. */
+static int ovl_frame(struct taxis_renderer *r, double x, double y, double w, double h, double lw,
+                     const uint8_t rgba[4])
+{
+    int rc = ovl_rect(r, x - lw, y - lw, x + w + lw, y, rgba);
+    rc |= ovl_rect(r, x - lw, y + h, x + w + lw, y + h + lw, rgba);
+    rc |= ovl_rect(r, x - lw, y, x, y + h, rgba);
+    rc |= ovl_rect(r, x + w, y, x + w + lw, y + h, rgba);
+    return rc;
+}
+
+/* align: 0 left, 1 centre, 2 right of x. */
+static int ovl_text(struct taxis_renderer *r, const char *text, double x, double y, int align,
+                    const uint8_t rgba[4])
+{
+    float q[8 * 128];
+    if (align) x -= taxis_font_text_width(r->font, text) * (align == 1 ? 0.5 : 1.0);
+    size_t n = taxis_font_layout(r->font, text, x, y, q, 128);
+    for (size_t i = 0; i < n; i++) {
+        const float *g = q + 8 * i;
+        if (ovl_quad(r, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], rgba) != 0) return -1;
+    }
+    return 0;
+}
+
+/* "Nice" ticks (1, 2, 5 x 10^k) inside [lo, hi]; returns how many. */
+static int nice_ticks(double lo, double hi, double *ticks, int max, double *step_out)
+{
+    double raw = (hi - lo) / 4.0;
+    if (!(raw > 0)) return 0;
+    double mag = pow(10.0, floor(log10(raw)));
+    double f = raw / mag;
+    double step = (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * mag;
+    int n = 0;
+    for (double k = ceil(lo / step - 1e-9); n < max; k += 1.0) {
+        double v = k * step;
+        if (v > hi + step * 1e-9) break;
+        ticks[n++] = fabs(v) < step * 1e-9 ? 0.0 : v;
+    }
+    *step_out = step;
+    return n;
+}
+
+static void format_tick(char *buf, size_t len, double v, double step, int logs)
+{
+    if (logs) {
+        double x = pow(10.0, v);
+        snprintf(buf, len, "%.3g", x);
+        return;
+    }
+    double a = fmax(fabs(v), step);
+    if (a >= 1e5 || a < 1e-3) {
+        snprintf(buf, len, "%.2g", v);
+    } else {
+        int dec = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+        snprintf(buf, len, "%.*f", dec, v);
+    }
+}
+
+static int build_overlays(struct taxis_renderer *r, const struct taxis_snapshot *s,
+                          int heat, double lo, double hi)
+{
+    static const uint8_t ink[4] = { 25, 25, 25, 255 };
+    r->ovl_n = 0;
+    double fs = r->font_px;
+    char buf[128];
+    double base = r->dom_y - 0.65 * fs;
+    snprintf(buf, sizeof buf, "step %ld  t = %.4g", s->step, s->time);
+    int rc = ovl_text(r, buf, r->dom_x, base, 0, ink);
+    snprintf(buf, sizeof buf, "structures: %d", s->structures);
+    rc |= ovl_text(r, buf, r->dom_x + r->dom_s, base, 2, ink);
+    rc |= ovl_frame(r, r->dom_x, r->dom_y, r->dom_s, r->dom_s, 1.0, ink);
+    if (heat && r->has_colorbar) {
+        int logs = r->o.scale == TAXIS_SCALE_LOG;
+        const char *name = heat == 2 ? "density u" : "signal s";
+        snprintf(buf, sizeof buf, "%s%s", name, logs ? " (log)" : "");
+        rc |= ovl_text(r, buf, r->bar_x, r->bar_y - 0.55 * fs, 0, ink);
+        rc |= ovl_frame(r, r->bar_x, r->bar_y, r->bar_w, r->bar_h, 1.0, ink);
+        double ticks[16], step = 1.0;
+        int nt = nice_ticks(lo, hi, ticks, 16, &step);
+        double tl = 0.35 * fs;
+        for (int i = 0; i < nt; i++) {
+            double y = r->bar_y + r->bar_h - (ticks[i] - lo) / (hi - lo) * r->bar_h;
+            double x = r->bar_x + r->bar_w;
+            rc |= ovl_rect(r, x, floor(y) - 0.5, x + tl, floor(y) + 0.5, ink);
+            format_tick(buf, sizeof buf, ticks[i], step, logs);
+            rc |= ovl_text(r, buf, x + tl + 0.3 * fs, y + 0.36 * fs, 0, ink);
+        }
+    }
+    return rc ? -1 : 0;
+}
+
+/* ---- frame --------------------------------------------------------------- */
+
+static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snapshot *s, size_t i,
+                         double ulo, double uhi, uint8_t out[4])
+{
+    out[3] = 255;
+    switch (r->o.color_by) {
+    case TAXIS_COLOR_DENSITY: {
+        double t = (s->u[i] - ulo) / (uhi - ulo);
+        int k = isfinite(t) ? (int)lround((t < 0 ? 0 : t > 1 ? 1 : t) * 255.0) : 0;
+        memcpy(out, r->cmap + 4 * k, 3);
+        return;
+    }
+    case TAXIS_COLOR_STATE:
+        if (s->state && s->state[i]) { out[0] = 230; out[1] = 40; out[2] = 40; }   /* E = 1: red */
+        else { out[0] = 245; out[1] = 245; out[2] = 245; }                          /* E = 0: white */
+        return;
+    case TAXIS_COLOR_STRUCTURE:
+        taxis_structure_color(s->structure ? s->structure[i] : -1, out);
+        return;
+    case TAXIS_COLOR_SINGLE:
+    default:
+        for (int c = 0; c < 3; c++) out[c] = to_byte(r->o.particle_rgb[c]);
+        return;
+    }
+}
+
+static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
+{
+    const struct taxis_gl *gl = r->gl;
+    if (!s->nlinks || !s->link_i || !s->link_j) return 0;
+    if (grow((void **)&r->lnk, &r->lnk_cap, 2 * s->nlinks, sizeof *r->lnk) != 0) return -1;
+    double wmax = 0.0;
+    for (size_t k = 0; k < s->nlinks; k++) {
+        double w = s->link_w ? s->link_w[k] : 1.0;
+        if (isfinite(w) && w > wmax) wmax = w;
+    }
+    double a = s->half_width, L = 2.0 * a;
+    size_t m = 0;
+    for (size_t k = 0; k < s->nlinks; k++) {
+        int i = s->link_i[k], j = s->link_j[k];
+        if (i < 0 || j < 0 || (size_t)i >= s->n || (size_t)j >= s->n) continue;
+        double w = s->link_w ? s->link_w[k] : 1.0;
+        double f = wmax > 0.0 && isfinite(w) && w > 0.0 ? w / wmax : 0.0;
+        /* Weak links light, the heaviest full colour (black for greys, Fig. 5). */
+        float t = (float)(0.2 + 0.8 * f);
+        double xi = s->x[i], yi = s->y[i], xj = s->x[j], yj = s->y[j];
+        double dx = xj - xi, dy = yj - yi;
+        int wrapped = 0;
+        if (s->periodic) {
+            /* Minimum image: a link across an edge becomes two pieces, each
+             * from one end toward the other's image (clipped by the scissor). */
+            double mx = dx - L * round(dx / L), my = dy - L * round(dy / L);
+            wrapped = mx != dx || my != dy;
+            dx = mx;
+            dy = my;
+        }
+        r->lnk[m++] = (struct link_instance){ (float)xi, (float)yi, (float)(xi + dx), (float)(yi + dy), t };
+        if (wrapped)
+            r->lnk[m++] = (struct link_instance){ (float)xj, (float)yj, (float)(xj - dx), (float)(yj - dy), t };
+    }
+    if (!m) return 0;
+    gl->UseProgram(r->prog_links);
+    gl->Uniform1f(r->lnk_inv_a, (float)(1.0 / a));
+    gl->Uniform2f(r->lnk_viewport, (float)r->dom_s, (float)r->dom_s);
+    gl->Uniform1f(r->lnk_width, (float)r->o.link_width);
+    gl->BindVertexArray(r->vao_links);
+    gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_links);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(m * sizeof *r->lnk), r->lnk, GL_STREAM_DRAW);
+    gl->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, (GLsizei)m);
+    return 0;
+}
+
+static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot *s)
+{
+    const struct taxis_gl *gl = r->gl;
+    if (!s->n) return 0;
+    if (grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts) != 0) return -1;
+    double ulo = 0.0, uhi = 1.0;
+    if (r->o.color_by == TAXIS_COLOR_DENSITY && s->u) {
+        ulo = DBL_MAX; uhi = -DBL_MAX;
+        for (size_t i = 0; i < s->n; i++) {
+            if (!isfinite(s->u[i])) continue;
+            if (s->u[i] < ulo) ulo = s->u[i];
+            if (s->u[i] > uhi) uhi = s->u[i];
+        }
+        if (!(uhi > ulo)) { ulo = ulo <= uhi ? ulo : 0.0; uhi = ulo + 1.0; }
+    }
+    int by = r->o.color_by;
+    if (by == TAXIS_COLOR_DENSITY && !s->u) r->o.color_by = TAXIS_COLOR_SINGLE;
+    for (size_t i = 0; i < s->n; i++) {
+        r->pts[i].x = (float)s->x[i];
+        r->pts[i].y = (float)s->y[i];
+        particle_rgb(r, s, i, ulo, uhi, r->pts[i].rgba);
+    }
+    r->o.color_by = by;
+    double rad = r->o.particle_radius * r->dom_s / (2.0 * s->half_width);
+    if (rad < 0.6) rad = 0.6;
+    double size = 2.0 * rad + 2.0;
+    gl->UseProgram(r->prog_points);
+    gl->Uniform1f(r->pts_inv_a, (float)(1.0 / s->half_width));
+    gl->Uniform1f(r->pts_size, (float)size);
+    gl->Uniform1f(r->pts_radius, (float)rad);
+    gl->BindVertexArray(r->vao_points);
+    gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_points);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(s->n * sizeof *r->pts), r->pts, GL_STREAM_DRAW);
+    gl->DrawArrays(GL_POINTS, 0, (GLsizei)s->n);
+    return 0;
+}
+
+int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
+                       const uint8_t **rgba, char *err, size_t errlen)
+{
+    if (!(s->half_width > 0.0)) {
+        snprintf(err, errlen, "render: snapshot half_width must be > 0");
+        return -1;
+    }
+    taxis_glctx_bind_target(r->ctx);
+    const struct taxis_gl *gl = r->gl;
+    unsigned L = r->o.layers;
+
+    gl->Disable(GL_SCISSOR_TEST);
+    gl->Disable(GL_BLEND);
+    gl->Enable(GL_PROGRAM_POINT_SIZE);      /* else gl_PointSize is ignored */
+    gl->Viewport(0, 0, r->o.width, r->o.height);
+    gl->ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+    gl->Clear(GL_COLOR_BUFFER_BIT);
+
+    set_domain_viewport(r);
+    gl->Enable(GL_SCISSOR_TEST);
+
+    /* Heatmap: 2 = density field, 1 = signal, 0 = none. */
+    int heat = 0;
+    const double *field = NULL;
+    if ((L & TAXIS_LAYER_DENSITY) && s->density_field) { heat = 2; field = s->density_field; }
+    else if ((L & TAXIS_LAYER_SIGNAL) && s->signal) { heat = 1; field = s->signal; }
+    float lo = 0.0f, hi = 1.0f;
+    if (heat && s->patches > 0) {
+        int P = s->patches;
+        if (prepare_field(r, field, P, &lo, &hi) != 0) {
+            snprintf(err, errlen, "render: out of memory for a %dx%d field", P, P);
+            return -1;
+        }
+        gl->ActiveTexture(GL_TEXTURE0);
+        gl->BindTexture(GL_TEXTURE_2D, r->tex_field);
+        if (P != r->field_patches) {
+            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_R32F, P, P, 0, GL_RED, GL_FLOAT, r->field);
+            r->field_patches = P;
+        } else {
+            gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, P, P, GL_RED, GL_FLOAT, r->field);
+        }
+        gl->UseProgram(r->prog_heat);
+        gl->Uniform1f(r->heat_lo, lo);
+        gl->Uniform1f(r->heat_hi, hi);
+        gl->Uniform1i(r->heat_colorbar, 0);
+        gl->BindVertexArray(r->vao_empty);
+        gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    } else {
+        heat = 0;
+    }
+
+    gl->Enable(GL_BLEND);
+    /* Keep the destination alpha at 1 so the buffer stays opaque. */
+    gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if ((L & TAXIS_LAYER_LINKS) && draw_links(r, s) != 0) {
+        snprintf(err, errlen, "render: out of memory for %zu links", s->nlinks);
+        return -1;
+    }
+    if ((L & TAXIS_LAYER_PARTICLES) && draw_particles(r, s) != 0) {
+        snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
+        return -1;
+    }
+
+    if ((L & TAXIS_LAYER_OVERLAYS) && r->font) {
+        gl->Disable(GL_SCISSOR_TEST);
+        if (heat && r->has_colorbar) {
+            gl->Disable(GL_BLEND);
+            gl->Viewport(r->bar_x, r->o.height - (r->bar_y + r->bar_h), r->bar_w, r->bar_h);
+            gl->UseProgram(r->prog_heat);
+            gl->Uniform1i(r->heat_colorbar, 1);
+            gl->BindVertexArray(r->vao_empty);
+            gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+            gl->Enable(GL_BLEND);
+        }
+        if (build_overlays(r, s, heat, lo, hi) != 0) {
+            snprintf(err, errlen, "render: out of memory for overlays");
+            return -1;
+        }
+        gl->Viewport(0, 0, r->o.width, r->o.height);
+        gl->UseProgram(r->prog_overlay);
+        gl->Uniform2f(r->ovl_frame, (float)r->o.width, (float)r->o.height);
+        gl->BindVertexArray(r->vao_overlay);
+        gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_overlay);
+        gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->ovl_n * sizeof *r->ovl), r->ovl, GL_STREAM_DRAW);
+        gl->DrawArrays(GL_TRIANGLES, 0, (GLsizei)r->ovl_n);
+    }
+    gl->BindVertexArray(0);
+
+    GLenum e = gl->GetError();
+    if (e != GL_NO_ERROR) {
+        snprintf(err, errlen, "render: GL error 0x%x", e);
+        return -1;
+    }
+    *rgba = taxis_glctx_read(r->ctx);
+    return 0;
+}

@@ -26,7 +26,12 @@ struct taxis_render_options {
     const char *shader_dir;             /* "" or NULL: build-time default */
 };
 
-/* Options from a scene's render.* keys. */
+/* Defaults matching the scene defaults (512x512, signal+links+particles+
+ * overlays, viridis, linear auto range, structure colours). */
+void taxis_render_options_defaults(struct taxis_render_options *o);
+
+/* Options from a scene's render.* keys. The font and shader_dir pointers
+ * refer into the scene, which must outlive taxis_renderer_create. */
 void taxis_render_options_from_scene(struct taxis_render_options *o, const struct taxis_scene *s);
 
 struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *o, char *err, size_t errlen);
@@ -39,5 +44,20 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
 
 /* Name of the GL renderer/version actually obtained (for the README/info). */
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r);
+
+/* Pixel coordinates (x right, y down, pixel (i, j) covers [i, i+1) x
+ * [j, j+1)) of the domain point (x, y) for a domain of the given half width,
+ * in the layout of this renderer (overlays shrink and move the domain). */
+void taxis_render_domain_to_pixel(const struct taxis_renderer *r, double x, double y,
+                                  double half_width, double *px, double *py);
+
+/* The domain square in frame pixels: left, top, side (y down). */
+void taxis_render_domain_rect(const struct taxis_renderer *r, int *left, int *top, int *side);
+
+/* Colour (0..255) the heatmap gives to value t in [0, 1] of colormap map,
+ * and the colour of a structure id (-1: grey) when particles are coloured
+ * by structure. For tests and figure legends. */
+void taxis_render_colormap_rgb(enum taxis_colormap map, double t, uint8_t rgb[3]);
+void taxis_render_structure_rgb(int id, uint8_t rgb[3]);
 
 #endif

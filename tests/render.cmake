@@ -1,0 +1,28 @@
+# Renderer and image tests. `unit`: PNG I/O and comparison (no GL);
+# `render`: GL drawing checked on pixels (OSMesa; EGL skips with 77 when no
+# EGL display is available). render_demo writes the README example frame.
+if(TARGET taxis_image)
+  add_executable(test_image ${CMAKE_CURRENT_LIST_DIR}/test_image.c)
+  target_link_libraries(test_image PRIVATE taxis_image)
+  add_test(NAME image COMMAND test_image)
+  set_tests_properties(image PROPERTIES LABELS unit)
+endif()
+
+if(TARGET taxis_gfx AND TARGET taxis_image)
+  add_executable(test_render ${CMAKE_CURRENT_LIST_DIR}/test_render.c)
+  target_link_libraries(test_render PRIVATE taxis_gfx taxis_image)
+  target_compile_definitions(test_render PRIVATE
+    TAXIS_TEST_SHADER_DIR="${CMAKE_CURRENT_LIST_DIR}/../shaders")
+  add_test(NAME render COMMAND test_render)
+  set_tests_properties(render PROPERTIES LABELS render ENVIRONMENT "TAXIS_GL_BACKEND=")
+
+  add_executable(test_render_egl ${CMAKE_CURRENT_LIST_DIR}/test_render_egl.c)
+  target_link_libraries(test_render_egl PRIVATE taxis_gfx taxis_image)
+  add_test(NAME render_egl COMMAND test_render_egl)
+  set_tests_properties(render_egl PROPERTIES LABELS render SKIP_RETURN_CODE 77
+    ENVIRONMENT "TAXIS_GL_BACKEND=;EGL_PLATFORM=surfaceless")
+
+  # Not a test: regenerates the example frame (render_demo OUT.png [W H]).
+  add_executable(render_demo ${CMAKE_CURRENT_LIST_DIR}/render_demo.c)
+  target_link_libraries(render_demo PRIVATE taxis_gfx taxis_image)
+endif()

@@ -1,0 +1,385 @@
+/* test_render: the renderer checked on pixels of small frames (OSMesa):
+ * heatmap colours, orientation, links (plain and across a periodic edge),
+ * particle colours, overlays, shader errors, determinism. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "taxis/render.h"
+#include "taxis/snapshot.h"
+
+#ifndef TAXIS_TEST_SHADER_DIR
+#define TAXIS_TEST_SHADER_DIR "shaders"
+#endif
+
+static int failures;
+
+#define CHECK(cond, ...)                                                        \
+    do {                                                                        \
+        if (!(cond)) {                                                          \
+            failures++;                                                         \
+            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
+            fprintf(stderr, __VA_ARGS__);                                       \
+            fputc('\n', stderr);                                                \
+        }                                                                       \
+    } while (0)
+
+#define N 128
+
+static const uint8_t *pix(const uint8_t *rgba, int w, double x, double y)
+{
+    return rgba + ((size_t)(int)y * w + (size_t)(int)x) * 4;
+}
+
+static int near_rgb(const uint8_t *p, const uint8_t *q, int tol)
+{
+    return abs(p[0] - q[0]) <= tol && abs(p[1] - q[1]) <= tol && abs(p[2] - q[2]) <= tol;
+}
+
+static int is_white(const uint8_t *p)
+{
+    return p[0] == 255 && p[1] == 255 && p[2] == 255;
+}
+
+static void base_options(struct taxis_render_options *o, unsigned layers)
+{
+    taxis_render_options_defaults(o);
+    o->width = N;
+    o->height = N;
+    o->layers = layers;
+}
+
+static struct taxis_renderer *make(const struct taxis_render_options *o)
+{
+    char err[2048];
+    struct taxis_renderer *r = taxis_renderer_create(o, err, sizeof err);
+    if (!r) {
+        fprintf(stderr, "test_render: renderer: %s\n", err);
+        exit(1);
+    }
+    return r;
+}
+
+static const uint8_t *draw(struct taxis_renderer *r, const struct taxis_snapshot *s)
+{
+    char err[1024];
+    const uint8_t *px = NULL;
+    if (taxis_render_frame(r, s, &px, err, sizeof err) != 0) {
+        fprintf(stderr, "test_render: frame: %s\n", err);
+        exit(1);
+    }
+    return px;
+}
+
+static void test_heatmap(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_SIGNAL);
+    o.range_auto = 0;
+    o.range_lo = 0.0;
+    o.range_hi = 2.0;
+    struct taxis_renderer *r = make(&o);
+    printf("%s\n", taxis_renderer_gl_info(r));
+    CHECK(strstr(taxis_renderer_gl_info(r), "OSMesa") != NULL, "%s", taxis_renderer_gl_info(r));
+    struct taxis_snapshot *s = taxis_snapshot_create(0, 4, 0);
+    s->half_width = 0.5;
+    /* iy = 3 is the top row: the cell (ix 0, iy 3) is the image's top-left. */
+    s->signal[3 * 4 + 0] = 2.0;                   /* t = 1 */
+    s->signal[0 * 4 + 3] = 2.0 * 128.0 / 255.0;   /* t = 128/255, bottom-right */
+    s->signal[0 * 4 + 0] = -5.0;                  /* below range: clamped to t = 0 */
+    const uint8_t *px = draw(r, s);
+    uint8_t c1[3], c0[3], cm[3];
+    taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, c1);
+    taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 0.0, c0);
+    taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 128.0 / 255.0, cm);
+    CHECK(c1[0] == 253 && c1[1] == 231 && c1[2] == 37, "viridis(1) = %d,%d,%d", c1[0], c1[1], c1[2]);
+    CHECK(c0[0] == 68 && c0[1] == 1 && c0[2] == 84, "viridis(0) = %d,%d,%d", c0[0], c0[1], c0[2]);
+    const uint8_t *p = pix(px, N, 16, 16);
+    CHECK(near_rgb(p, c1, 1), "top-left cell %d,%d,%d", p[0], p[1], p[2]);
+    /* Whole cell flat (GL_NEAREST): its corners too. */
+    CHECK(near_rgb(pix(px, N, 1, 1), c1, 1) && near_rgb(pix(px, N, 30, 30), c1, 1), "cell flat");
+    p = pix(px, N, 112, 112);
+    CHECK(near_rgb(p, cm, 2), "bottom-right cell %d,%d,%d vs %d,%d,%d", p[0], p[1], p[2], cm[0], cm[1], cm[2]);
+    p = pix(px, N, 16, 112);
+    CHECK(near_rgb(p, c0, 1), "bottom-left cell (clamped) %d,%d,%d", p[0], p[1], p[2]);
+    p = pix(px, N, 16, 80);
+    CHECK(near_rgb(p, c0, 1), "zero cell %d,%d,%d", p[0], p[1], p[2]);
+    taxis_renderer_free(r);
+
+    /* Density layer uses density_field, magma, auto range. */
+    base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_DENSITY);
+    o.colormap = TAXIS_CMAP_MAGMA;
+    r = make(&o);
+    memset(s->density_field, 0, 16 * sizeof(double));
+    s->density_field[3 * 4 + 3] = 7.0;           /* top-right: the maximum */
+    s->density_field[0] = 3.5;                   /* bottom-left: halfway */
+    px = draw(r, s);
+    taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 1.0, c1);
+    taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 0.0, c0);
+    taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 0.5, cm);
+    CHECK(near_rgb(pix(px, N, 112, 16), c1, 1), "density max top-right");
+    CHECK(near_rgb(pix(px, N, 48, 48), c0, 1), "density min");
+    CHECK(near_rgb(pix(px, N, 16, 112), cm, 3), "density half");
+    taxis_renderer_free(r);
+
+    /* Log scale: 1, 10, 100 auto -> t = 0, 0.5, 1. */
+    base_options(&o, TAXIS_LAYER_SIGNAL);
+    o.scale = TAXIS_SCALE_LOG;
+    r = make(&o);
+    for (int k = 0; k < 16; k++) s->signal[k] = 10.0;
+    s->signal[0] = 1.0;
+    s->signal[15] = 100.0;
+    px = draw(r, s);
+    taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 0.5, cm);
+    taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, c1);
+    CHECK(near_rgb(pix(px, N, 48, 48), cm, 3), "log middle");
+    CHECK(near_rgb(pix(px, N, 112, 16), c1, 1), "log max");
+    taxis_renderer_free(r);
+    taxis_snapshot_free(s);
+}
+
+static void test_particles(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_PARTICLES);
+    o.color_by = TAXIS_COLOR_SINGLE;
+    o.particle_rgb[0] = 1.0; o.particle_rgb[1] = 0.0; o.particle_rgb[2] = 0.0;
+    o.particle_radius = 0.06;                   /* 7.68 px at 128 px for 2a = 1 */
+    struct taxis_renderer *r = make(&o);
+    struct taxis_snapshot *s = taxis_snapshot_create(1, 4, 0);
+    s->half_width = 0.5;
+    s->x[0] = -0.35;
+    s->y[0] = 0.35;                             /* near the top-left */
+    const uint8_t *px = draw(r, s);
+    double x, y;
+    taxis_render_domain_to_pixel(r, s->x[0], s->y[0], s->half_width, &x, &y);
+    CHECK(fabs(x - 19.2) < 0.01 && fabs(y - 19.2) < 0.01, "domain_to_pixel %g %g", x, y);
+    const uint8_t *p = pix(px, N, x, y);
+    CHECK(p[0] > 200 && p[1] < 60 && p[2] < 60, "particle pixel %d,%d,%d", p[0], p[1], p[2]);
+    CHECK(is_white(pix(px, N, x, N - y)), "vertical mirror must stay background");
+    CHECK(is_white(pix(px, N, N - x, y)), "horizontal mirror must stay background");
+    CHECK(is_white(pix(px, N, x + 12, y)), "outside the disc");
+    CHECK(!is_white(pix(px, N, x + 6, y)), "inside the disc edge");
+    taxis_renderer_free(r);
+
+    /* Colour by structure and by state. */
+    base_options(&o, TAXIS_LAYER_PARTICLES);
+    o.particle_radius = 0.05;
+    o.color_by = TAXIS_COLOR_STRUCTURE;
+    r = make(&o);
+    struct taxis_snapshot *t = taxis_snapshot_create(2, 4, 0);
+    t->half_width = 0.5;
+    t->x[0] = -0.25; t->y[0] = 0.0; t->structure[0] = 5; t->state[0] = 1;
+    t->x[1] = 0.25; t->y[1] = 0.0; t->structure[1] = -1; t->state[1] = 0;
+    px = draw(r, t);
+    uint8_t c5[3], cn[3];
+    taxis_render_structure_rgb(5, c5);
+    taxis_render_structure_rgb(-1, cn);
+    CHECK(near_rgb(pix(px, N, 32, 64), c5, 1), "structure 5 colour");
+    CHECK(near_rgb(pix(px, N, 96, 64), cn, 1), "no structure = grey");
+    taxis_renderer_free(r);
+    o.color_by = TAXIS_COLOR_STATE;
+    r = make(&o);
+    px = draw(r, t);
+    const uint8_t *pa = pix(px, N, 32, 64), *pb = pix(px, N, 96, 64);
+    CHECK(abs(pa[0] - pb[0]) + abs(pa[1] - pb[1]) + abs(pa[2] - pb[2]) > 150,
+          "state colours distinct: %d,%d,%d vs %d,%d,%d", pa[0], pa[1], pa[2], pb[0], pb[1], pb[2]);
+    taxis_renderer_free(r);
+    taxis_snapshot_free(t);
+    taxis_snapshot_free(s);
+}
+
+static void test_links(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_LINKS);
+    o.link_width = 2.0;
+    struct taxis_renderer *r = make(&o);
+    struct taxis_snapshot *s = taxis_snapshot_create(2, 4, 1);
+    s->half_width = 0.5;
+    s->x[0] = -0.3; s->y[0] = -0.2;
+    s->x[1] = 0.3; s->y[1] = 0.2;
+    s->nlinks = 1;
+    s->link_i[0] = 0; s->link_j[0] = 1; s->link_w[0] = 0.7;
+    const uint8_t *px = draw(r, s);
+    /* The segment's centre line passes through the corner of pixel (64, 64):
+     * the darkest pixel around it is black (the heaviest link, greys). */
+    int darkest = 255;
+    for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++)
+            if (pix(px, N, 64 + dx, 64 + dy)[0] < darkest) darkest = pix(px, N, 64 + dx, 64 + dy)[0];
+    CHECK(darkest < 20, "heaviest link black at its midpoint: %d", darkest);
+    double x, y;
+    taxis_render_domain_to_pixel(r, 0.15, 0.1, 0.5, &x, &y);
+    CHECK(pix(px, N, x, y)[0] < 60, "link at 3/4: %d", pix(px, N, x, y)[0]);
+    CHECK(is_white(pix(px, N, 64, 30)), "off the link");
+    CHECK(is_white(pix(px, N, 64, 70)), "3 px below the midpoint");
+
+    /* Across the periodic edge: the minimum image goes through x = +-a. */
+    s->x[0] = -0.45; s->y[0] = 0.0;
+    s->x[1] = 0.45; s->y[1] = 0.0;
+    s->periodic = 1;
+    px = draw(r, s);
+    int mid_dark = 0;
+    for (int i = 20; i < 108; i++) mid_dark += !is_white(pix(px, N, i, 64));
+    CHECK(mid_dark == 0, "periodic link must not cross the frame middle (%d dark)", mid_dark);
+    CHECK(pix(px, N, 2, 64)[0] < 60, "left edge piece: %d", pix(px, N, 2, 64)[0]);
+    CHECK(pix(px, N, 125, 64)[0] < 60, "right edge piece: %d", pix(px, N, 125, 64)[0]);
+    s->periodic = 0;
+    px = draw(r, s);
+    CHECK(pix(px, N, 64, 64)[0] < 60, "non-periodic: the same link crosses the middle");
+    taxis_renderer_free(r);
+    taxis_snapshot_free(s);
+}
+
+static void test_overlays(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS);
+    o.width = 320;
+    o.height = 240;
+    struct taxis_renderer *r = make(&o);
+    struct taxis_snapshot *s = taxis_snapshot_create(1, 8, 0);
+    s->half_width = 0.5;
+    s->step = 42;
+    s->structures = 3;
+    for (int k = 0; k < 64; k++) s->signal[k] = k;
+    const uint8_t *px = draw(r, s);
+    int left, top, side;
+    taxis_render_domain_rect(r, &left, &top, &side);
+    CHECK(left >= 0 && top > 0 && side > 100 && left + side < o.width - 40 && top + side <= o.height,
+          "layout %d %d %d", left, top, side);
+    /* Colorbar: right of the domain, within its rows. */
+    int bar = 0;
+    for (int x = left + side + 4; x < o.width; x++)
+        bar += !is_white(pix(px, o.width, x, top + side / 2));
+    CHECK(bar >= 8, "colorbar row: %d non-background pixels", bar);
+    /* Text above the domain (the step line). */
+    int ink = 0;
+    for (int y = 0; y < top - 1; y++)
+        for (int x = left; x < left + side / 2; x++) ink += pix(px, o.width, x, y)[0] < 128;
+    CHECK(ink > 20, "title text pixels: %d", ink);
+    CHECK(is_white(pix(px, o.width, 0, 0)), "background corner");
+    /* The heatmap stays inside its square. */
+    CHECK(!is_white(pix(px, o.width, left + 2, top + 2)), "heatmap inside");
+    taxis_renderer_free(r);
+    taxis_snapshot_free(s);
+}
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static void copy_file(const char *from, const char *to)
+{
+    FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
+    char buf[4096];
+    size_t n;
+    while (a && b && (n = fread(buf, 1, sizeof buf, a)) > 0) fwrite(buf, 1, n, b);
+    if (a) fclose(a);
+    if (b) fclose(b);
+}
+
+static void test_shader_errors(void)
+{
+    char err[4096];
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_PARTICLES);
+    o.shader_dir = "/nonexistent-taxis-shaders";
+    struct taxis_renderer *r = taxis_renderer_create(&o, err, sizeof err);
+    CHECK(r == NULL, "missing shader dir must fail");
+    CHECK(strstr(err, "heatmap.vert") != NULL, "err names the shader: %s", err);
+    taxis_renderer_free(r);
+
+    /* A compile error names the file and carries GL's log. */
+    char dir[256], from[512], to[512];
+    snprintf(dir, sizeof dir, "/tmp/taxis_test_shaders_%ld", (long)getpid());
+    mkdir(dir, 0700);
+    const char *names[] = { "heatmap.vert", "heatmap.frag", "points.vert", "links.vert",
+                            "links.frag", "overlay.vert", "overlay.frag" };
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(from, sizeof from, "%s/%s", TAXIS_TEST_SHADER_DIR, names[i]);
+        snprintf(to, sizeof to, "%s/%s", dir, names[i]);
+        copy_file(from, to);
+    }
+    snprintf(to, sizeof to, "%s/points.frag", dir);
+    write_file(to, "#version 330 core\nout vec4 frag;\nvoid main() { frag = undefined_thing; }\n");
+    o.shader_dir = dir;
+    r = taxis_renderer_create(&o, err, sizeof err);
+    CHECK(r == NULL, "broken shader must fail");
+    CHECK(strstr(err, "points.frag") && strstr(err, "compile") && strstr(err, "undefined_thing"),
+          "err: %s", err);
+    taxis_renderer_free(r);
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(to, sizeof to, "%s/%s", dir, names[i]);
+        remove(to);
+    }
+    snprintf(to, sizeof to, "%s/points.frag", dir);
+    remove(to);
+    rmdir(dir);
+
+    setenv("TAXIS_GL_BACKEND", "vulkan", 1);
+    o.shader_dir = NULL;
+    r = taxis_renderer_create(&o, err, sizeof err);
+    CHECK(r == NULL && strstr(err, "TAXIS_GL_BACKEND"), "bad backend env: %s", err);
+    taxis_renderer_free(r);
+    unsetenv("TAXIS_GL_BACKEND");
+}
+
+static void test_deterministic(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS);
+    o.width = 200;
+    o.height = 150;
+    struct taxis_renderer *r = make(&o);
+    struct taxis_snapshot *s = taxis_snapshot_create(50, 10, 49);
+    s->half_width = 1.0;
+    s->periodic = 1;
+    for (size_t i = 0; i < 50; i++) {
+        s->x[i] = -0.95 + 0.038 * i;
+        s->y[i] = sin(0.3 * i) * 0.9;
+        s->structure[i] = (int)(i / 10);
+        s->u[i] = (double)i;
+        if (i) { s->link_i[i - 1] = (int)i - 1; s->link_j[i - 1] = (int)i; s->link_w[i - 1] = i; }
+    }
+    s->nlinks = 49;
+    for (int k = 0; k < 100; k++) s->signal[k] = (k * 37) % 11;
+    size_t bytes = (size_t)o.width * o.height * 4;
+    uint8_t *first = malloc(bytes);
+    memcpy(first, draw(r, s), bytes);
+    const uint8_t *second = draw(r, s);
+    CHECK(memcmp(first, second, bytes) == 0, "two draws of one snapshot differ");
+    for (size_t k = 0; k < (size_t)o.width * o.height; k++)
+        if (second[4 * k + 3] != 255) {
+            CHECK(0, "alpha not opaque at pixel %zu: %d", k, second[4 * k + 3]);
+            break;
+        }
+    free(first);
+    taxis_renderer_free(r);
+    taxis_snapshot_free(s);
+}
+
+int main(void)
+{
+    test_heatmap();
+    test_particles();
+    test_links();
+    test_overlays();
+    test_shader_errors();
+    test_deterministic();
+    if (failures) {
+        fprintf(stderr, "test_render: %d failure(s)\n", failures);
+        return 1;
+    }
+    printf("test_render: ok\n");
+    return 0;
+}
