@@ -1,1 +1,176 @@
-int main(void) { return 0; }
+/* bench: seconds per step of the simulation core (not a test).
+ *
+ *   taxis_bench                 the whole matrix: N = 1e3..1e6, uniform and
+ *                               aggregated, 1 and 2 threads, detection off/on,
+ *                               plus the paper's 1000-step run
+ *   taxis_bench N STATE T DET [STEPS]   one configuration
+ *
+ * Each configuration runs in its own process, so its peak memory (maxrss)
+ * is its own. Times are medians over the steps after one warm-up step. */
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "taxis/scene.h"
+#include "taxis/sim.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Aggregated state: 80% of the agents in 50 Gaussian clumps at ~50x the mean
+ * density, the rest uniform -- what the paper's runs look like after a few
+ * hundred steps. */
+static void aggregate(struct taxis_sim *sim, unsigned long long seed)
+{
+    struct taxis_rng rng;
+    taxis_rng_seed(&rng, seed);
+    double a = sim->scene.half_width, cx[50], cy[50];
+    for (int k = 0; k < 50; k++) {
+        cx[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
+        cy[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
+    }
+    double sigma = sqrt(0.8 / (50.0 * 50.0 * 2.0 * M_PI)) * 2.0 * a;
+    for (size_t i = 0; i < sim->n; i++) {
+        if (i % 5 == 0) continue;               /* 20% stay uniform */
+        int k = (int)(i % 50);
+        double u1 = taxis_rng_uniform(&rng), u2 = taxis_rng_uniform(&rng);
+        double r = sigma * sqrt(-2.0 * log(1.0 - u1));
+        double x = cx[k] + r * cos(2 * M_PI * u2), y = cy[k] + r * sin(2 * M_PI * u2);
+        if (x < -a) x += 2 * a;
+        if (x >= a) x -= 2 * a;
+        if (y < -a) y += 2 * a;
+        if (y >= a) y -= 2 * a;
+        sim->x[i] = x;
+        sim->y[i] = y;
+    }
+}
+
+static int one(long n, int aggregated, int threads, int detect, int steps)
+{
+    char err[2048];
+    omp_set_num_threads(threads);
+    struct taxis_scene s;
+    taxis_scene_defaults(&s);
+    s.count = n;
+    s.mass = 1.0 / n;
+    s.render = 0;
+    s.video = 0;
+    s.detection = detect;
+    s.learn_after = 0;
+    s.cfl_action = TAXIS_CFL_WARN;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    if (!sim) {
+        fprintf(stderr, "bench: %s\n", err);
+        return 1;
+    }
+    if (aggregated) aggregate(sim, 5);
+    double *t = malloc((size_t)steps * sizeof *t);
+    double phases[TAXIS_PHASE_COUNT] = { 0 };
+    for (int k = -1; k < steps; k++) {
+        if (k == 0) memcpy(phases, sim->phase_seconds, sizeof phases);
+        double t0 = omp_get_wtime();
+        if (taxis_sim_step(sim, err, sizeof err)) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
+        if (k >= 0) t[k] = omp_get_wtime() - t0;
+    }
+    qsort(t, (size_t)steps, sizeof *t, cmp_double);
+    double umax = sim->stats.max_density, umean = 1.0 / (4 * s.half_width * s.half_width);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, aggregated ? "aggregated" : "uniform", threads,
+           detect ? "on" : "off", 1e3 * t[steps / 2]);
+    static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
+    for (int p = 0; p < TAXIS_PHASE_COUNT; p++) {
+        if (p == 1 && !detect) continue;
+        printf("%s %.2f%s", names[p], 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
+               p + 1 < TAXIS_PHASE_COUNT ? " " : "");
+    }
+    printf(")  max u/mean %.0f  peak %.0f B/agent\n", umax / umean, ru.ru_maxrss * 1024.0 / n);
+    fflush(stdout);
+    free(t);
+    taxis_sim_free(sim);
+    return 0;
+}
+
+/* The paper's Fig. 3 run: 2500 agents, 1000 steps, no rendering. */
+static int paper(int threads)
+{
+    char err[2048];
+    omp_set_num_threads(threads);
+    struct taxis_scene s;
+    taxis_scene_defaults(&s);
+    s.render = 0;
+    s.video = 0;
+    s.cfl_action = TAXIS_CFL_WARN;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    double t0 = omp_get_wtime();
+    for (long k = 0; k < s.steps; k++)
+        if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
+    double el = omp_get_wtime() - t0;
+    printf("paper run: 2500 agents, 1000 steps, %d thread(s): %.3f s (%.3f ms/step)\n", threads, el,
+           el / (double)s.steps * 1e3);
+    taxis_sim_free(sim);
+    return 0;
+}
+
+static void run_child(char **argv0, const char *const *args)
+{
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+        char *av[8] = { argv0[0] };
+        int k = 1;
+        for (; args[k - 1]; k++) av[k] = (char *)args[k - 1];
+        av[k] = NULL;
+        execv(argv0[0], av);
+        _exit(127);
+    }
+    int st;
+    waitpid(pid, &st, 0);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 5) {
+        if (!strcmp(argv[1], "paper")) return paper(atoi(argv[2]));
+        int steps = argc > 5 ? atoi(argv[5]) : 10;
+        return one(atol(argv[1]), !strcmp(argv[2], "aggregated"), atoi(argv[3]), atoi(argv[4]), steps);
+    }
+    if (argc == 3 && !strcmp(argv[1], "paper")) return paper(atoi(argv[2]));
+    printf("taxis core benchmark: median wall ms per step (phases: mean ms), %d cores\n",
+           (int)sysconf(_SC_NPROCESSORS_ONLN));
+    const char *sizes[] = { "1000", "10000", "100000", "1000000" };
+    const char *steps[] = { "200", "50", "10", "4" };
+    for (int z = 0; z < 4; z++)
+        for (int agg = 0; agg <= 1; agg++)
+            for (int t = 1; t <= 2; t++) {
+                const char *args[] = { sizes[z], agg ? "aggregated" : "uniform", t == 1 ? "1" : "2",
+                                       "0", steps[z], NULL };
+                run_child(argv, args);
+            }
+    printf("detection (aggregated, 2 threads):\n");
+    for (int z = 1; z < 4; z++)
+        for (int d = 0; d <= 1; d++) {
+            const char *args[] = { sizes[z], "aggregated", "2", d ? "1" : "0", steps[z], NULL };
+            run_child(argv, args);
+        }
+    for (int t = 1; t <= 2; t++) {
+        const char *args[] = { "paper", t == 1 ? "1" : "2", NULL };
+        run_child(argv, args);
+    }
+    return 0;
+}

@@ -2,6 +2,7 @@
 #include "taxis/neighbours.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,21 +23,28 @@ struct taxis_neighbours {
     uint32_t *hist;           /* radix histogram */
 };
 
-/* Interleave (cx, cy) of `bits` bits each: x in the even bits, y in the odd. */
+/* 8-bit value -> its bits spread to the even bits of 16. */
+static uint16_t spread8[256];
+
+static void spread_init(void)
+{
+    for (unsigned v = 0; v < 256; v++) {
+        uint16_t r = 0;
+        for (int b = 0; b < 8; b++) r |= (uint16_t)(((v >> b) & 1u) << (2 * b));
+        spread8[v] = r;
+    }
+}
+
+static uint64_t spread(uint32_t v)
+{
+    return (uint64_t)spread8[v & 0xff] | (uint64_t)spread8[(v >> 8) & 0xff] << 16 |
+           (uint64_t)spread8[(v >> 16) & 0xff] << 32;
+}
+
+/* Interleave (cx, cy), up to 21 bits each: x in the even bits, y in the odd. */
 static uint64_t morton(uint32_t cx, uint32_t cy)
 {
-    uint64_t x = cx, y = cy;
-    x = (x | x << 16) & 0x0000ffff0000ffffULL;
-    x = (x | x << 8) & 0x00ff00ff00ff00ffULL;
-    x = (x | x << 4) & 0x0f0f0f0f0f0f0f0fULL;
-    x = (x | x << 2) & 0x3333333333333333ULL;
-    x = (x | x << 1) & 0x5555555555555555ULL;
-    y = (y | y << 16) & 0x0000ffff0000ffffULL;
-    y = (y | y << 8) & 0x00ff00ff00ff00ffULL;
-    y = (y | y << 4) & 0x0f0f0f0f0f0f0f0fULL;
-    y = (y | y << 2) & 0x3333333333333333ULL;
-    y = (y | y << 1) & 0x5555555555555555ULL;
-    return x | y << 1;
+    return spread(cx) | spread(cy) << 1;
 }
 
 static uint32_t quantise(double v, double a)
@@ -51,6 +59,8 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
 {
     struct taxis_neighbours *nb = calloc(1, sizeof *nb);
     if (!nb) return NULL;
+    static pthread_once_t once = PTHREAD_ONCE_INIT;
+    pthread_once(&once, spread_init);
     nb->n = n;
     nb->a = half_width;
     nb->periodic = periodic;
@@ -239,50 +249,74 @@ static double select_kth(double *v, size_t n, size_t k)
     return v[k];
 }
 
-/* Gather every other agent of the cells around (xi, yi) at level l into res
- * (all of them if `whole`). Fills idx, dx, dy and sel (= squared distance). */
-static int gather(const struct taxis_neighbours *nb, size_t self, int l, int whole,
+/* Gather every other agent within distance R of agent `self` (by rank)
+ * from the cells of level l that meet the square [x-R, x+R]^2, as ranks
+ * (in res->idx) and squared distances (in res->sel). A wrapped cell gets
+ * its periodic image shift once, so the inner loop has no branches but the
+ * distance test. */
+static int gather(const struct taxis_neighbours *nb, size_t self, int l, double R,
                   struct taxis_zone_result *res)
 {
-    double xi = nb->xs[self], yi = nb->ys[self];
-    double L = 2.0 * nb->a;
+    double xi = nb->xs[self], yi = nb->ys[self], a = nb->a;
+    double L = 2.0 * a;
     long g = 1L << l;
-    long cx = (long)quantise(xi, nb->a) >> (LEVELS - l);
-    long cy = (long)quantise(yi, nb->a) >> (LEVELS - l);
-    long x0 = cx - 1, x1 = cx + 1, y0 = cy - 1, y1 = cy + 1;
-    if (whole) { x0 = 0; x1 = g - 1; y0 = 0; y1 = g - 1; }
-    res->count = 0;
+    double c = L / (double)g;
+    long x0 = (long)floor((xi - R + a) / c), x1 = (long)floor((xi + R + a) / c);
+    long y0 = (long)floor((yi - R + a) / c), y1 = (long)floor((yi + R + a) / c);
+    int whole_x = x1 - x0 + 1 >= g, whole_y = y1 - y0 + 1 >= g;
+    if (whole_x) { x0 = 0; x1 = g - 1; }   /* the whole width, each cell once */
+    if (whole_y) { y0 = 0; y1 = g - 1; }
+    double R2 = R * R * (1.0 + 1e-12);
+    const double *xs = nb->xs, *ys = nb->ys;
+    size_t cnt = 0;
     for (long jy = y0; jy <= y1; jy++) {
         long wy = jy;
+        double sy = 0.0;                  /* y of the image nearest the agent */
         if (wy < 0 || wy >= g) {
             if (!nb->periodic) continue;
-            wy = (wy + g) % g;
+            wy = (wy % g + g) % g;
+            sy = jy < 0 ? -L : L;
         }
+        /* a cell farther than R in y cannot hold a candidate */
+        double cy_lo = -a + jy * c, cy_hi = cy_lo + c;
+        double gy = yi < cy_lo ? cy_lo - yi : yi > cy_hi ? yi - cy_hi : 0.0;
+        if (!whole_y && gy > R) continue;
         for (long jx = x0; jx <= x1; jx++) {
             long wx = jx;
+            double sx = 0.0;
             if (wx < 0 || wx >= g) {
                 if (!nb->periodic) continue;
-                wx = (wx + g) % g;
+                wx = (wx % g + g) % g;
+                sx = jx < 0 ? -L : L;
             }
+            double cx_lo = -a + jx * c, cx_hi = cx_lo + c;
+            double gx = xi < cx_lo ? cx_lo - xi : xi > cx_hi ? xi - cx_hi : 0.0;
+            if (!whole_x && !whole_y && gx * gx + gy * gy > R2) continue;
             size_t s, e;
             cell_range(nb, l, (uint32_t)wx, (uint32_t)wy, &s, &e);
             if (e <= s) continue;
-            if (reserve(res, res->count + (e - s)) != 0) return -1;
+            if (reserve(res, cnt + (e - s)) != 0) return -1;
+            int *idx = res->idx;
+            double *sel = res->sel;
+            int wrap_each = nb->periodic && (whole_x || whole_y);
             for (size_t r = s; r < e; r++) {
-                if (r == self) continue;
-                double dx = xi - nb->xs[r], dy = yi - nb->ys[r];
-                if (nb->periodic) {
-                    if (dx > nb->a) dx -= L; else if (dx < -nb->a) dx += L;
-                    if (dy > nb->a) dy -= L; else if (dy < -nb->a) dy += L;
+                /* (x_i - x_j) - shift: the same operations, so the same
+                 * rounding, as the minimum image taken below */
+                double dx = (xi - xs[r]) - sx, dy = (yi - ys[r]) - sy;
+                if (wrap_each) {        /* the whole torus: minimum image per agent */
+                    if (dx > a) dx -= L; else if (dx < -a) dx += L;
+                    if (dy > a) dy -= L; else if (dy < -a) dy += L;
                 }
-                size_t c = res->count++;
-                res->idx[c] = nb->order[r];
-                res->dx[c] = dx;
-                res->dy[c] = dy;
-                res->sel[c] = dx * dx + dy * dy;
+                double d2 = dx * dx + dy * dy;
+                if (d2 <= R2) {
+                    idx[cnt] = (int)r;
+                    sel[cnt] = d2;
+                    cnt++;
+                }
             }
         }
     }
+    res->count = cnt;
     return 0;
 }
 
@@ -292,45 +326,47 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     double L = 2.0 * nb->a;
     size_t others = nb->n - 1;
     size_t need = (size_t)nu < others ? (size_t)nu : others;
-    double target = h_guess > h_min ? h_guess : h_min;
-    /* Deepest level whose cells are at least `target` wide. */
-    int l = 0;
-    if (target > 0.0) {
-        double lv = floor(log2(L / target));
-        l = lv < 0 ? 0 : lv > LEVELS ? LEVELS : (int)lv;
-    } else {
-        l = LEVELS;
-    }
+    /* Search radius: a little above last step's zone, never below h_min;
+     * doubled until it holds nu others (or the whole domain). */
+    double R = 1.1 * h_guess;
+    if (!(R > 0.0)) R = L / 64.0;
+    if (R < h_min) R = h_min * (1.0 + 1e-9);
+    double diag = L * 1.4142135623730951;  /* beyond this every agent is in */
     double h = 0.0;
     for (;;) {
-        /* A 3x3 block of a periodic grid narrower than 3 cells would visit
-         * cells twice: take the whole domain instead. */
-        int whole = (1L << l) < 3;
-        if (gather(nb, rank, l, whole, res) != 0) return -1;
-        double cell = L / (double)(1L << l);
-        if (res->count < need && !whole) { l--; continue; }
-        /* copy squared distances for selection (sel is reordered) */
+        /* cells of size in [R/2, R): 3-5 cells across the search square */
+        double lv = floor(log2(L / (0.5 * R)));
+        int l = lv < 0 ? 0 : lv > LEVELS ? LEVELS : (int)lv;
+        if (gather(nb, rank, l, R, res) != 0) return -1;
+        /* the gathered set includes the agent itself (at distance 0) */
+        if (res->count < need + 1 && R < diag) { R *= 1.5; continue; }
         double dnu2 = 0.0;
         if (need > 0) {
             memcpy(res->r, res->sel, res->count * sizeof *res->r);
-            dnu2 = select_kth(res->r, res->count, need - 1);
+            dnu2 = select_kth(res->r, res->count, need);
         }
         h = sqrt(dnu2);
         if (h < h_min) h = h_min;
-        /* The block covers a disc of radius `cell` around the agent. */
-        if (!whole && h > cell) { l--; continue; }
         break;
     }
     /* The zone is r <= h with r and h both correctly rounded square roots,
-     * so the nu-th neighbour (r = h exactly) is always inside. */
+     * so the nu-th neighbour (r = h exactly) is always inside. Self (rank
+     * `rank`, distance 0) was gathered too and is dropped here. */
     res->h = h;
     size_t k = 0;
+    double xi = nb->xs[rank], yi = nb->ys[rank], a = nb->a;
     for (size_t c = 0; c < res->count; c++) {
         double r = sqrt(res->sel[c]);
-        if (r <= h) {
-            res->idx[k] = res->idx[c];
-            res->dx[k] = res->dx[c];
-            res->dy[k] = res->dy[c];
+        size_t j = (size_t)res->idx[c];
+        if (r <= h && j != rank) {
+            double dx = xi - nb->xs[j], dy = yi - nb->ys[j];
+            if (nb->periodic) {
+                if (dx > a) dx -= L; else if (dx < -a) dx += L;
+                if (dy > a) dy -= L; else if (dy < -a) dy += L;
+            }
+            res->idx[k] = nb->order[j];
+            res->dx[k] = dx;
+            res->dy[k] = dy;
             res->r[k] = r;
             k++;
         }

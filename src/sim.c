@@ -16,6 +16,10 @@
 #include "taxis/neighbours.h"
 #include "taxis/signal.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 /* ---- random numbers: splitmix64 seeding xoshiro256** ------------------- */
 
 static unsigned long long splitmix64(unsigned long long *x)
@@ -309,6 +313,25 @@ static void density_and_gradient_sum(enum taxis_kernel_kind k, double m,
                                      const struct taxis_zone_result *z,
                                      double *u, double *gx, double *gy)
 {
+    if (k == TAXIS_KERNEL_CUBIC) {
+        /* the same sums with sigma and 1/h hoisted out (the hot path) */
+        double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
+        double su = 1.0, sx = 0.0, sy = 0.0, f, df;
+        for (size_t c = 0; c < z->count; c++) {
+            double r = z->r[c];
+            taxis_cubic_shape(r * ih, &f, &df);
+            su += f;
+            if (r > 0.0) {
+                double g = df / r;
+                sx += g * z->dx[c];
+                sy += g * z->dy[c];
+            }
+        }
+        *u = m * sigma * su;
+        *gx = m * sigma * ih * sx;
+        *gy = m * sigma * ih * sy;
+        return;
+    }
     double w, dw;
     taxis_kernel_eval(k, 0.0, z->h, &w, &dw);
     double su = m * w, sx = 0.0, sy = 0.0;
@@ -435,6 +458,8 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         if (iy1 > P - 1) iy1 = P - 1;
     }
     double sx = 0.0, sy = 0.0, w, dw;
+    int cubic = s->kernel == TAXIS_KERNEL_CUBIC;
+    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih;
     for (int iy = iy0; iy <= iy1; iy++) {
         double dy = yi - (-a + (iy + 0.5) * d);
         int wy = periodic ? ((iy % P) + P) % P : iy;
@@ -443,7 +468,13 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
             double r = sqrt(dx * dx + dy * dy);
             if (r > hi || r == 0.0) continue;
             int wx = periodic ? ((ix % P) + P) % P : ix;
-            taxis_kernel_eval(s->kernel, r, hi, &w, &dw);
+            if (cubic) {
+                double f0;
+                taxis_cubic_shape(r * ih, &f0, &dw);
+                dw *= sigma_ih;
+            } else {
+                taxis_kernel_eval(s->kernel, r, hi, &w, &dw);
+            }
             double f = (g->s[(size_t)wy * P + wx] - s_own) * g->vol * dw / r;
             sx += f * dx;
             sy += f * dy;

@@ -221,6 +221,7 @@ static void test_neighbours_brute_force(void)
                 if (within != z.count) bad_set++;
             }
             CHECK(bad_h == 0);
+            if (bad_set) fprintf(stderr, "periodic %d clustered %d: %d bad sets\n", periodic, clustered, bad_set);
             CHECK(bad_set == 0);
             free(d2);
             taxis_zone_result_free(&z);

@@ -14,4 +14,22 @@ double taxis_kernel_dwdr(enum taxis_kernel_kind k, double r, double h);
 void taxis_kernel_eval(enum taxis_kernel_kind k, double r, double h, double *w, double *dwdr);
 const char *taxis_kernel_name(enum taxis_kernel_kind k);
 
+/* The cubic spline's shape in q = r/h without its factor sigma = 40/(7 pi h^2):
+ * W = sigma f(q), dW/dr = sigma f'(q) / h. For the hot loops, which hoist
+ * sigma and 1/h out of the sum over neighbours. */
+static inline void taxis_cubic_shape(double q, double *f, double *df)
+{
+    if (q <= 0.5) {
+        *f = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
+        *df = -12.0 * q + 18.0 * q * q;
+    } else if (q <= 1.0) {
+        double t = 1.0 - q;
+        *f = 2.0 * t * t * t;
+        *df = -6.0 * t * t;
+    } else {
+        *f = 0.0;
+        *df = 0.0;
+    }
+}
+
 #endif
