@@ -36,7 +36,6 @@
     X(void, DeleteBuffers, (GLsizei, const GLuint *)) \
     X(void, VertexAttribPointer, (GLuint, GLint, GLenum, GLboolean, GLsizei, const void *)) \
     X(void, EnableVertexAttribArray, (GLuint)) \
-    X(void, VertexAttribDivisor, (GLuint, GLuint)) \
     X(GLuint, CreateShader, (GLenum)) \
     X(void, ShaderSource, (GLuint, GLsizei, const GLchar *const *, const GLint *)) \
     X(void, CompileShader, (GLuint)) \
@@ -64,7 +63,7 @@
     X(void, TexParameteri, (GLenum, GLenum, GLint)) \
     X(void, DeleteTextures, (GLsizei, const GLuint *)) \
     X(void, DrawArrays, (GLenum, GLint, GLsizei)) \
-    X(void, DrawArraysInstanced, (GLenum, GLint, GLsizei, GLsizei)) \
+    X(void, DrawElements, (GLenum, GLsizei, GLenum, const void *)) \
     X(void, GenFramebuffers, (GLsizei, GLuint *)) \
     X(void, BindFramebuffer, (GLenum, GLuint)) \
     X(void, DeleteFramebuffers, (GLsizei, const GLuint *)) \

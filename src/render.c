@@ -24,7 +24,7 @@ struct program {
 };
 
 struct point_vertex { float x, y; uint8_t rgba[4]; };
-struct link_instance { float x0, y0, x1, y1, t; };
+struct link_vertex { float x, y, across; uint8_t rgba[4]; };
 struct overlay_vertex { float x, y, u, v; uint8_t rgba[4]; };
 
 struct taxis_renderer {
@@ -43,24 +43,27 @@ struct taxis_renderer {
     int font_px;
 
     GLuint prog_heat, prog_points, prog_links, prog_overlay;
-    GLint heat_lo, heat_hi, heat_colorbar;
+    GLint heat_colorbar, heat_grid;
     GLint pts_inv_a, pts_size, pts_radius;
-    GLint lnk_inv_a, lnk_viewport, lnk_width;
+    GLint lnk_viewport, lnk_width;
     GLint ovl_frame;
 
     GLuint vao_empty, vao_points, vao_links, vao_overlay;
-    GLuint vbo_points, vbo_links, vbo_overlay;
-    GLuint tex_field, tex_cmap, tex_link_cmap, tex_atlas;
+    GLuint vbo_points, vbo_links, ibo_links, vbo_overlay;
+    GLuint tex_field, tex_cmap, tex_atlas;
     int field_patches;                  /* size of tex_field, 0 = none yet */
 
     uint8_t cmap[256 * 4];              /* heatmap (and density-coloured particle) map */
+    uint8_t link_cmap[256 * 4];
 
     struct taxis_font *font;
 
     /* staging arrays, grown only */
-    float *field; size_t field_cap;
+    uint8_t *field; size_t field_cap;  /* P*P RGBA8 cells */
+    float *scaled; size_t scaled_cap;  /* P*P field values, log applied */
     struct point_vertex *pts; size_t pts_cap;
-    struct link_instance *lnk; size_t lnk_cap;
+    struct link_vertex *lnk; size_t lnk_cap;
+    GLuint *lnk_idx; size_t lnk_idx_quads;      /* 6 indices a quad, reused across frames */
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
 };
 
@@ -281,14 +284,14 @@ void taxis_render_structure_rgb(int id, uint8_t rgb[3])
 
 /* ---- creation ------------------------------------------------------------ */
 
-static GLuint make_cmap_texture(const struct taxis_gl *gl, const uint8_t *table)
+static GLuint make_cmap_texture(const struct taxis_gl *gl, const uint8_t *table, GLint filter)
 {
     GLuint t;
     gl->GenTextures(1, &t);
     gl->BindTexture(GL_TEXTURE_2D, t);
     gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, table);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     return t;
@@ -329,20 +332,17 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     if (!(r->prog_links = load_program(r, "links", err, errlen))) goto fail;
     if (!(r->prog_overlay = load_program(r, "overlay", err, errlen))) goto fail;
 
-    r->heat_lo = gl->GetUniformLocation(r->prog_heat, "u_lo");
-    r->heat_hi = gl->GetUniformLocation(r->prog_heat, "u_hi");
     r->heat_colorbar = gl->GetUniformLocation(r->prog_heat, "u_colorbar");
+    r->heat_grid = gl->GetUniformLocation(r->prog_heat, "u_grid");
     gl->UseProgram(r->prog_heat);
     gl->Uniform1i(gl->GetUniformLocation(r->prog_heat, "u_field"), 0);
     gl->Uniform1i(gl->GetUniformLocation(r->prog_heat, "u_cmap"), 1);
     r->pts_inv_a = gl->GetUniformLocation(r->prog_points, "u_inv_a");
     r->pts_size = gl->GetUniformLocation(r->prog_points, "u_size");
     r->pts_radius = gl->GetUniformLocation(r->prog_points, "u_radius");
-    r->lnk_inv_a = gl->GetUniformLocation(r->prog_links, "u_inv_a");
     r->lnk_viewport = gl->GetUniformLocation(r->prog_links, "u_viewport");
     r->lnk_width = gl->GetUniformLocation(r->prog_links, "u_width");
     gl->UseProgram(r->prog_links);
-    gl->Uniform1i(gl->GetUniformLocation(r->prog_links, "u_cmap"), 2);
     r->ovl_frame = gl->GetUniformLocation(r->prog_overlay, "u_frame");
     gl->UseProgram(r->prog_overlay);
     gl->Uniform1i(gl->GetUniformLocation(r->prog_overlay, "u_atlas"), 3);
@@ -355,6 +355,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     gl->GenVertexArrays(1, &r->vao_overlay);
     gl->GenBuffers(1, &r->vbo_points);
     gl->GenBuffers(1, &r->vbo_links);
+    gl->GenBuffers(1, &r->ibo_links);
     gl->GenBuffers(1, &r->vbo_overlay);
 
     gl->BindVertexArray(r->vao_points);
@@ -367,13 +368,12 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
 
     gl->BindVertexArray(r->vao_links);
     gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_links);
-    gl->VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(struct link_instance), (void *)0);
-    gl->VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, sizeof(struct link_instance),
-                            (void *)offsetof(struct link_instance, t));
+    gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo_links);     /* recorded in the VAO */
+    gl->VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(struct link_vertex), (void *)0);
+    gl->VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(struct link_vertex),
+                            (void *)offsetof(struct link_vertex, rgba));
     gl->EnableVertexAttribArray(0);
     gl->EnableVertexAttribArray(1);
-    gl->VertexAttribDivisor(0, 1);
-    gl->VertexAttribDivisor(1, 1);
 
     gl->BindVertexArray(r->vao_overlay);
     gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_overlay);
@@ -386,12 +386,9 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
 
     gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     taxis_colormap_table(r->o.colormap, r->cmap);
-    uint8_t link_table[256 * 4];
-    taxis_colormap_table(r->o.link_colormap, link_table);
+    taxis_colormap_table(r->o.link_colormap, r->link_cmap);
     gl->ActiveTexture(GL_TEXTURE1);
-    r->tex_cmap = make_cmap_texture(gl, r->cmap);
-    gl->ActiveTexture(GL_TEXTURE2);
-    r->tex_link_cmap = make_cmap_texture(gl, link_table);
+    r->tex_cmap = make_cmap_texture(gl, r->cmap, GL_NEAREST);
 
     gl->ActiveTexture(GL_TEXTURE0);
     gl->GenTextures(1, &r->tex_field);
@@ -438,16 +435,18 @@ void taxis_renderer_free(struct taxis_renderer *r)
             if (progs[i]) gl->DeleteProgram(progs[i]);
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
         gl->DeleteVertexArrays(4, vaos);
-        GLuint vbos[3] = { r->vbo_points, r->vbo_links, r->vbo_overlay };
-        gl->DeleteBuffers(3, vbos);
-        GLuint texs[4] = { r->tex_field, r->tex_cmap, r->tex_link_cmap, r->tex_atlas };
-        gl->DeleteTextures(4, texs);
+        GLuint vbos[4] = { r->vbo_points, r->vbo_links, r->ibo_links, r->vbo_overlay };
+        gl->DeleteBuffers(4, vbos);
+        GLuint texs[3] = { r->tex_field, r->tex_cmap, r->tex_atlas };
+        gl->DeleteTextures(3, texs);
         taxis_glctx_free(r->ctx);
     }
     taxis_font_free(r->font);
     free(r->field);
+    free(r->scaled);
     free(r->pts);
     free(r->lnk);
+    free(r->lnk_idx);
     free(r->ovl);
     free(r);
 }
@@ -459,12 +458,15 @@ const char *taxis_renderer_gl_info(const struct taxis_renderer *r)
 
 /* ---- heatmap ------------------------------------------------------------- */
 
-/* Scale the field into floats (log10 with a floor for the log scale) and
- * find the colour range. Non-finite values are drawn as the low end. */
-static int prepare_field(struct taxis_renderer *r, const double *v, int P, float *lo, float *hi)
+/* Scale the field (log10 with a floor for the log scale), find the colour
+ * range and colour the cells through the colormap table (t quantised to
+ * 1/255, as a 256-entry lookup texture would). Non-finite values get the
+ * low end. */
+static int prepare_field(struct taxis_renderer *r, const double *v, int P, double *lo, double *hi)
 {
     size_t n = (size_t)P * (size_t)P;
-    if (grow((void **)&r->field, &r->field_cap, n, sizeof *r->field) != 0) return -1;
+    if (grow((void **)&r->field, &r->field_cap, 4 * n, 1) != 0 ||
+        grow((void **)&r->scaled, &r->scaled_cap, n, sizeof *r->scaled) != 0) return -1;
     int logs = r->o.scale == TAXIS_SCALE_LOG;
     double floor_v = 0.0;
     if (logs) {
@@ -481,9 +483,9 @@ static int prepare_field(struct taxis_renderer *r, const double *v, int P, float
     double mn = DBL_MAX, mx = -DBL_MAX;
     for (size_t k = 0; k < n; k++) {
         double x = v[k];
-        if (!isfinite(x)) { r->field[k] = -FLT_MAX; continue; }
+        if (!isfinite(x)) { r->scaled[k] = -FLT_MAX; continue; }
         if (logs) x = log10(x > floor_v ? x : floor_v);
-        r->field[k] = (float)x;
+        r->scaled[k] = (float)x;
         if (x < mn) mn = x;
         if (x > mx) mx = x;
     }
@@ -499,8 +501,14 @@ static int prepare_field(struct taxis_renderer *r, const double *v, int P, float
         b = r->o.range_hi;
     }
     if (!(b > a)) b = a + (fabs(a) > 0 ? fabs(a) * 1e-6 : 1.0);
-    *lo = (float)a;
-    *hi = (float)b;
+    *lo = a;
+    *hi = b;
+    double scale = 255.0 / (b - a);
+    for (size_t k = 0; k < n; k++) {
+        double t = (r->scaled[k] - a) * scale;
+        int i = t <= 0.0 ? 0 : t >= 255.0 ? 255 : (int)(t + 0.5);
+        memcpy(r->field + 4 * k, r->cmap + 4 * i, 4);
+    }
     return 0;
 }
 
@@ -658,17 +666,40 @@ static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snap
     }
 }
 
+/* Append the quad of one segment (domain units) to the link vertices, in
+ * viewport pixels: width w plus half a pixel of edge ramp each side, and
+ * half a pixel beyond each end. */
+static void link_quad(struct link_vertex *v, double x0, double y0, double x1, double y1,
+                      double scale, double a, double w, const uint8_t c[4])
+{
+    double p0x = (x0 + a) * scale, p0y = (y0 + a) * scale;
+    double p1x = (x1 + a) * scale, p1y = (y1 + a) * scale;
+    double dx = p1x - p0x, dy = p1y - p0y, len = sqrt(dx * dx + dy * dy);
+    if (len > 1e-9) { dx /= len; dy /= len; } else { dx = 1.0; dy = 0.0; }
+    double h = 0.5 * w + 0.5, nx = -dy * h, ny = dx * h;
+    double ex = 0.5 * dx, ey = 0.5 * dy;
+    const double px[4] = { p0x - ex - nx, p1x + ex - nx, p0x - ex + nx, p1x + ex + nx };
+    const double py[4] = { p0y - ey - ny, p1y + ey - ny, p0y - ey + ny, p1y + ey + ny };
+    for (int k = 0; k < 4; k++) {
+        v[k].x = (float)px[k];
+        v[k].y = (float)py[k];
+        v[k].across = (float)(k < 2 ? -h : h);
+        memcpy(v[k].rgba, c, 4);
+    }
+}
+
 static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
 {
     const struct taxis_gl *gl = r->gl;
     if (!s->nlinks || !s->link_i || !s->link_j) return 0;
-    if (grow((void **)&r->lnk, &r->lnk_cap, 2 * s->nlinks, sizeof *r->lnk) != 0) return -1;
+    size_t maxq = 2 * s->nlinks;            /* a periodic link may take two pieces */
+    if (grow((void **)&r->lnk, &r->lnk_cap, 4 * maxq, sizeof *r->lnk) != 0) return -1;
     double wmax = 0.0;
     for (size_t k = 0; k < s->nlinks; k++) {
         double w = s->link_w ? s->link_w[k] : 1.0;
         if (isfinite(w) && w > wmax) wmax = w;
     }
-    double a = s->half_width, L = 2.0 * a;
+    double a = s->half_width, L = 2.0 * a, scale = r->dom_s / L, lw = r->o.link_width;
     size_t m = 0;
     for (size_t k = 0; k < s->nlinks; k++) {
         int i = s->link_i[k], j = s->link_j[k];
@@ -676,7 +707,8 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
         double w = s->link_w ? s->link_w[k] : 1.0;
         double f = wmax > 0.0 && isfinite(w) && w > 0.0 ? w / wmax : 0.0;
         /* Weak links light, the heaviest full colour (black for greys, Fig. 5). */
-        float t = (float)(0.2 + 0.8 * f);
+        const uint8_t *cm = r->link_cmap + 4 * (int)lround((0.2 + 0.8 * f) * 255.0);
+        const uint8_t c[4] = { cm[0], cm[1], cm[2], 255 };
         double xi = s->x[i], yi = s->y[i], xj = s->x[j], yj = s->y[j];
         double dx = xj - xi, dy = yj - yi;
         int wrapped = 0;
@@ -688,19 +720,32 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
             dx = mx;
             dy = my;
         }
-        r->lnk[m++] = (struct link_instance){ (float)xi, (float)yi, (float)(xi + dx), (float)(yi + dy), t };
-        if (wrapped)
-            r->lnk[m++] = (struct link_instance){ (float)xj, (float)yj, (float)(xj - dx), (float)(yj - dy), t };
+        link_quad(r->lnk + 4 * m++, xi, yi, xi + dx, yi + dy, scale, a, lw, c);
+        if (wrapped) link_quad(r->lnk + 4 * m++, xj, yj, xj - dx, yj - dy, scale, a, lw, c);
     }
     if (!m) return 0;
     gl->UseProgram(r->prog_links);
-    gl->Uniform1f(r->lnk_inv_a, (float)(1.0 / a));
     gl->Uniform2f(r->lnk_viewport, (float)r->dom_s, (float)r->dom_s);
-    gl->Uniform1f(r->lnk_width, (float)r->o.link_width);
+    gl->Uniform1f(r->lnk_width, (float)lw);
     gl->BindVertexArray(r->vao_links);
+    if (m > r->lnk_idx_quads) {
+        /* The index pattern never changes: grow it only when needed. */
+        size_t q = r->lnk_idx_quads ? r->lnk_idx_quads : 1024;
+        while (q < m) q *= 2;
+        GLuint *idx = realloc(r->lnk_idx, q * 6 * sizeof *idx);
+        if (!idx) return -1;
+        for (size_t k = 0; k < q; k++) {
+            GLuint b = (GLuint)(4 * k);
+            GLuint *t = idx + 6 * k;
+            t[0] = b; t[1] = b + 1; t[2] = b + 2; t[3] = b + 1; t[4] = b + 3; t[5] = b + 2;
+        }
+        r->lnk_idx = idx;
+        r->lnk_idx_quads = q;
+        gl->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(q * 6 * sizeof *idx), idx, GL_STATIC_DRAW);
+    }
     gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_links);
-    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(m * sizeof *r->lnk), r->lnk, GL_STREAM_DRAW);
-    gl->DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, (GLsizei)m);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(4 * m * sizeof *r->lnk), r->lnk, GL_STREAM_DRAW);
+    gl->DrawElements(GL_TRIANGLES, (GLsizei)(6 * m), GL_UNSIGNED_INT, (void *)0);
     return 0;
 }
 
@@ -729,7 +774,7 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     r->o.color_by = by;
     double rad = r->o.particle_radius * r->dom_s / (2.0 * s->half_width);
     if (rad < 0.6) rad = 0.6;
-    double size = 2.0 * rad + 2.0;
+    double size = ceil(2.0 * rad + 1.0);        /* the disc plus its half-pixel ramp */
     gl->UseProgram(r->prog_points);
     gl->Uniform1f(r->pts_inv_a, (float)(1.0 / s->half_width));
     gl->Uniform1f(r->pts_size, (float)size);
@@ -767,7 +812,7 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     const double *field = NULL;
     if ((L & TAXIS_LAYER_DENSITY) && s->density_field) { heat = 2; field = s->density_field; }
     else if ((L & TAXIS_LAYER_SIGNAL) && s->signal) { heat = 1; field = s->signal; }
-    float lo = 0.0f, hi = 1.0f;
+    double lo = 0.0, hi = 1.0;
     if (heat && s->patches > 0) {
         int P = s->patches;
         if (prepare_field(r, field, P, &lo, &hi) != 0) {
@@ -777,15 +822,15 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         gl->ActiveTexture(GL_TEXTURE0);
         gl->BindTexture(GL_TEXTURE_2D, r->tex_field);
         if (P != r->field_patches) {
-            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_R32F, P, P, 0, GL_RED, GL_FLOAT, r->field);
+            gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, P, P, 0, GL_RGBA, GL_UNSIGNED_BYTE, r->field);
             r->field_patches = P;
         } else {
-            gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, P, P, GL_RED, GL_FLOAT, r->field);
+            gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, P, P, GL_RGBA, GL_UNSIGNED_BYTE, r->field);
         }
         gl->UseProgram(r->prog_heat);
-        gl->Uniform1f(r->heat_lo, lo);
-        gl->Uniform1f(r->heat_hi, hi);
         gl->Uniform1i(r->heat_colorbar, 0);
+        gl->Uniform3f(r->heat_grid, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)),
+                      (float)((double)r->dom_s / P));
         gl->BindVertexArray(r->vao_empty);
         gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     } else {

@@ -3,7 +3,7 @@
  * --bench it times the draw instead.
  *
  *   render_demo OUT.png [WIDTH HEIGHT]
- *   render_demo --bench AGENTS LINKS [WIDTH HEIGHT [FRAMES]]
+ *   render_demo --bench AGENTS LINKS [WIDTH HEIGHT [FRAMES [LAYER_BITS]]]
  */
 #include <math.h>
 #include <stdio.h>
@@ -67,11 +67,14 @@ static struct taxis_snapshot *make_scene(size_t n, int nclusters, size_t nlinks_
         s->state[i] = c >= 0;
         s->u[i] = c >= 0 ? 3.0 + uniform01() : 1.0 + uniform01();
     }
-    /* Links: random pairs within a cluster, weight falling with distance. */
+    /* Links: random pairs within a cluster, weight falling with distance.
+     * Members of cluster c are the indices i < clustered with i % nclusters == c. */
     size_t m = 0;
-    for (size_t tries = 0; m < nlinks_max && tries < 20 * nlinks_max; tries++) {
-        size_t i = (size_t)(uniform01() * clustered), j = (size_t)(uniform01() * clustered);
-        if (i == j || s->structure[i] != s->structure[j] || s->structure[i] < 0) continue;
+    size_t per = nclusters > 0 ? clustered / (size_t)nclusters : 0;
+    for (size_t tries = 0; per > 1 && m < nlinks_max && tries < 20 * nlinks_max; tries++) {
+        size_t i = (size_t)(uniform01() * clustered);
+        size_t j = (i % (size_t)nclusters) + (size_t)nclusters * (size_t)(uniform01() * per);
+        if (i == j || j >= clustered) continue;
         double dx = s->x[j] - s->x[i], dy = s->y[j] - s->y[i];
         dx -= 2 * a * round(dx / (2 * a));
         dy -= 2 * a * round(dy / (2 * a));
@@ -115,14 +118,18 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int bench(size_t n, size_t nlinks, int w, int h, int frames)
+static int bench(size_t n, size_t nlinks, int w, int h, int frames, unsigned layers)
 {
     char err[2048];
     struct taxis_render_options o;
     taxis_render_options_defaults(&o);
     o.width = w;
     o.height = h;
-    o.layers |= TAXIS_LAYER_OVERLAYS;
+    if (layers) o.layers = layers;
+    /* Experiments: RENDER_DEMO_SHADERS=dir, RENDER_DEMO_RADIUS=r, RENDER_DEMO_LINK_WIDTH=w. */
+    o.shader_dir = getenv("RENDER_DEMO_SHADERS");
+    if (getenv("RENDER_DEMO_RADIUS")) o.particle_radius = atof(getenv("RENDER_DEMO_RADIUS"));
+    if (getenv("RENDER_DEMO_LINK_WIDTH")) o.link_width = atof(getenv("RENDER_DEMO_LINK_WIDTH"));
     struct taxis_snapshot *s = make_scene(n, 40, nlinks, 100);
     struct taxis_renderer *r = taxis_renderer_create(&o, err, sizeof err);
     if (!s || !r) {
@@ -159,11 +166,12 @@ int main(int argc, char **argv)
     if (argc >= 4 && strcmp(argv[1], "--bench") == 0) {
         int w = argc > 5 ? atoi(argv[4]) : 1920, h = argc > 5 ? atoi(argv[5]) : 1080;
         int frames = argc > 6 ? atoi(argv[6]) : 20;
-        return bench((size_t)atol(argv[2]), (size_t)atol(argv[3]), w, h, frames < 1 ? 1 : frames);
+        unsigned layers = argc > 7 ? (unsigned)strtoul(argv[7], NULL, 0) : 0;
+        return bench((size_t)atol(argv[2]), (size_t)atol(argv[3]), w, h, frames < 1 ? 1 : frames, layers);
     }
     if (argc != 2 && argc != 4) {
         fprintf(stderr, "usage: render_demo OUT.png [WIDTH HEIGHT]\n"
-                        "       render_demo --bench AGENTS LINKS [WIDTH HEIGHT [FRAMES]]\n");
+                        "       render_demo --bench AGENTS LINKS [WIDTH HEIGHT [FRAMES [LAYER_BITS]]]\n");
         return 2;
     }
     char err[2048];

@@ -34,9 +34,19 @@ struct taxis_diff_result {
     int pass;
 };
 
+/* Defaults: min_psnr 40 dB, min_ssim 0.99, pixel_threshold 16, max_fraction
+ * 0.001. They accept antialiasing/rounding noise between GL backends (EGL vs
+ * OSMesa frames differ by at most 2 levels on a few edge pixels: PSNR > 80)
+ * and reject any moved particle, link or heatmap cell. */
 void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
-/* Compare two images of equal size; diff_rgb (may be NULL) receives an
- * amplified difference image. Returns 0, or -1 if sizes differ. */
+/* Compare two images of equal size; a pass needs psnr >= min_psnr, ssim >=
+ * min_ssim and fraction <= max_fraction. SSIM: luminance Y = 0.2126 R +
+ * 0.7152 G + 0.0722 B, 8x8 windows sliding by 4 pixels, uniform weights,
+ * C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2, mean over the windows.
+ * diff_rgb (may be NULL, width*height*3) receives the amplified difference:
+ * a dimmed grey of A, turning red in proportion to 8 x the largest channel
+ * difference of each pixel. t NULL: the defaults. Returns 0, or -1 if sizes
+ * differ. */
 int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b,
                         const struct taxis_diff_tolerance *t, struct taxis_diff_result *r,
                         uint8_t *diff_rgb);
