@@ -135,13 +135,13 @@ static void radix_sort(struct taxis_neighbours *nb)
 void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const double *y)
 {
     size_t n = nb->n;
-    #pragma omp parallel for schedule(static)
+    #pragma omp parallel for schedule(static) if (n >= 2048)
     for (size_t i = 0; i < n; i++) {
         nb->code[i] = morton(quantise(x[i], nb->a), quantise(y[i], nb->a));
         nb->order[i] = (int)i;
     }
     radix_sort(nb);
-    #pragma omp parallel for schedule(static)
+    #pragma omp parallel for schedule(static) if (n >= 2048)
     for (size_t r = 0; r < n; r++) {
         nb->xs[r] = x[nb->order[r]];
         nb->ys[r] = y[nb->order[r]];

@@ -82,7 +82,7 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     const double *s = g->s;
     double *out = g->tmp;
     const double share = Ds / 8.0;
-    #pragma omp parallel for schedule(static)
+    #pragma omp parallel for schedule(static) if (P * P >= 65536)
     for (int iy = 0; iy < P; iy++) {
         for (int ix = 0; ix < P; ix++) {
             double gathered = 0.0;
@@ -124,7 +124,7 @@ void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int 
     for (int sub = 0; sub < k; sub++) {
         const double *s = g->s;
         double *out = g->tmp;
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (P * P >= 65536)
         for (int iy = 0; iy < P; iy++) {
             for (int ix = 0; ix < P; ix++) {
                 double own = s[(size_t)iy * P + ix];

@@ -16,6 +16,10 @@
 #include "taxis/neighbours.h"
 #include "taxis/signal.h"
 
+/* Below this many agents a phase runs on one thread: the fork/join and
+ * barrier costs would exceed the work. */
+#define TAXIS_PAR_MIN 2048
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -307,6 +311,21 @@ static int cmp_int(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* Zone lists are short (about nu): insertion sort, qsort beyond 64. */
+static void sort_ints(int *v, size_t k)
+{
+    if (k > 64) {
+        qsort(v, k, sizeof *v, cmp_int);
+        return;
+    }
+    for (size_t i = 1; i < k; i++) {
+        int t = v[i];
+        size_t j = i;
+        while (j > 0 && v[j - 1] > t) { v[j] = v[j - 1]; j--; }
+        v[j] = t;
+    }
+}
+
 /* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
  * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
 static void density_and_gradient_sum(enum taxis_kernel_kind k, double m,
@@ -367,7 +386,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         if (!bufs || !src_off || !src_thr) failed = 1;
     }
     if (!failed) {
-        #pragma omp parallel num_threads(nthreads)
+        #pragma omp parallel num_threads(nthreads) if (n >= TAXIS_PAR_MIN)
         {
             int t = omp_get_thread_num();
             struct taxis_zone_result *z = &sim->scratch[t];
@@ -405,12 +424,12 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
             else { sim->nbr = v; sim->nbr_cap = total; }
         }
         if (!failed) {
-            #pragma omp parallel for schedule(static)
+            #pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
             for (size_t i = 0; i < n; i++) {
                 size_t k = sim->nbr_start[i + 1] - sim->nbr_start[i];
                 int *dst = sim->nbr + sim->nbr_start[i];
                 memcpy(dst, bufs[src_thr[i]].v + src_off[i], k * sizeof *dst);
-                qsort(dst, k, sizeof *dst, cmp_int);
+                sort_ints(dst, k);
             }
         }
     }
@@ -532,7 +551,7 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
     double dt = s->dt, a = s->half_width;
     int periodic = s->boundary == TAXIS_PERIODIC;
     double cfl = 0.0;
-    #pragma omp parallel for schedule(static) reduction(max:cfl)
+    #pragma omp parallel for schedule(static) reduction(max:cfl) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
         double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
@@ -570,7 +589,7 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
     }
     int clamp = s->cfl_action == TAXIS_CFL_CLAMP;
     long clamped = 0;
-    #pragma omp parallel for schedule(static) reduction(+:clamped)
+    #pragma omp parallel for schedule(static) reduction(+:clamped) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
         if (clamp) {
@@ -642,7 +661,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     LAP(TAXIS_PHASE_DIFFUSE);
 
     /* 6. agents read the gradient */
-    #pragma omp parallel for schedule(dynamic, 512)
+    #pragma omp parallel for schedule(dynamic, 256) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) chemotactic_velocity(sim, i, &sim->vx[i], &sim->vy[i]);
     LAP(TAXIS_PHASE_GRADIENT);
 

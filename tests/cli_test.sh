@@ -1,0 +1,158 @@
+#!/usr/bin/env bash
+# cli_test.sh TAXIS CASE: end-to-end checks of the taxis command (INTERFACE.md):
+# exit statuses, error messages with file:line: key, output files, determinism
+# across thread counts, interruption, numerical-safety stops.
+set -u
+TAXIS=$1
+CASE=$2
+T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-cli.XXXXXX")
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+# A small scene: 300 agents, 20 steps, detection, tiny frames.
+cat > "$T/small.yaml" <<'YAML'
+agents:
+  count: 300
+  mass: 0.0033333333333333335
+  h_min: 0.08
+detection:
+  enabled: true
+  learn_after: 5
+time:
+  steps: 20
+  cfl_action: clamp
+render:
+  width: 96
+  height: 96
+  every: 5
+output:
+  dump_every: 10
+figure:
+  plots: false
+YAML
+
+# expect_error STATUS PATTERN -- ARGS: run taxis, check exit status and stderr
+expect_error() {
+  local want=$1 pat=$2
+  shift 3
+  "$TAXIS" "$@" > "$T/out.txt" 2> "$T/err.txt"
+  local rc=$?
+  if [ "$rc" != "$want" ]; then fail "taxis $* exited $rc, expected $want: $(cat "$T/err.txt")"; return; fi
+  grep -Eq -- "$pat" "$T/err.txt" || fail "taxis $*: stderr does not match '$pat': $(cat "$T/err.txt")"
+}
+
+# bad_scene LINE KEY YAML-TEXT: a scene whose value at LINE is wrong for KEY
+bad_scene() {
+  local line=$1 key=$2 text=$3 f="$T/bad$RANDOM.yaml"
+  printf '%s\n' "$text" > "$f"
+  expect_error 2 "^taxis: $f:$line: $key: " -- run "$f" --out "$T/never"
+  [ -e "$T/never" ] && fail "a bad scene ($key) wrote output"
+}
+
+case "$CASE" in
+errors)
+  bad_scene 2 agents.count $'agents:\n  count: 0'
+  bad_scene 3 agents.mass $'agents:\n  count: 10\n  mass: -1'
+  bad_scene 2 agents.count $'agents:\n  count: many'
+  bad_scene 2 agents.colour $'agents:\n  colour: red'
+  bad_scene 3 signal.diffusivity $'signal:\n  scheme: netlogo\n  diffusivity: 1.5'
+  bad_scene 2 time.dt $'time:\n  dt: 0'
+  bad_scene 3 signal.evaporation $'signal:\n  diffusivity: 0.2\n  evaporation: -0.1'
+  bad_scene 4 agents.disks $'agents:\n  init: disks\n  disks:\n    - [0.45, 0.0, 0.1]'
+  bad_scene 3 agents.init_file $'agents:\n  init: file\n  init_file: /nonexistent/positions.csv'
+  bad_scene 2 domain.boundary $'domain:\n  boundary: sphere'
+  # --set is validated the same way, and names itself as the location
+  expect_error 2 "^taxis: --set: agents.count: " -- run "$T/small.yaml" --set agents.count=-3 --out "$T/never"
+  expect_error 2 "^taxis: --set: .*unknown" -- run "$T/small.yaml" --set agents.nosuch=1 --out "$T/never"
+  expect_error 2 "no scene file" -- run
+  expect_error 2 "unknown command" -- frobnicate
+  expect_error 2 "cannot open" -- info "$T/missing.yaml"
+  # an init file whose values are bad names the file and line
+  printf 'x,y\n0.1,0.2\n0.3,abc\n' > "$T/pos.csv"
+  expect_error 2 "pos.csv:3: y: not a finite number" -- run "$T/small.yaml" --set agents.init=file --set "agents.init_file=$T/pos.csv" --out "$T/never2"
+  ;;
+run)
+  "$TAXIS" run "$T/small.yaml" --out "$T/run" --quiet || fail "small run failed"
+  for f in scene.resolved.yaml series.csv structures.csv events.csv movie.mp4 frames/000000.png \
+           frames/000020.png particles/000010.csv particles/000020.csv links/000020.csv; do
+    [ -s "$T/run/$f" ] || fail "missing or empty: $f"
+  done
+  [ "$(ls "$T/run/frames" | wc -l)" = 5 ] || fail "expected 5 frames, got $(ls "$T/run/frames")"
+  [ "$(wc -l < "$T/run/series.csv")" = 21 ] || fail "series.csv should have a header and 20 rows"
+  head -1 "$T/run/series.csv" | grep -q '^step,time,structures,active,mass,max_density,signal_total' || fail "series header"
+  head -1 "$T/run/particles/000020.csv" | grep -qx 'id,x,y,u,h,vx,vy,ax,ay,state,structure' || fail "particle header"
+  [ -z "$(find "$T/run" -name '*.part' -o -name '*.tmp')" ] || fail "temporary files left behind"
+  # x = x_before + dt (vx + ax): the dump of step 20 against the one of 10 is
+  # not enough, so rerun 11 steps and compare step 10 -> 11 for agent 0
+  "$TAXIS" run "$T/small.yaml" --out "$T/run11" --quiet --set time.steps=11 --set output.dump_every=1 \
+      --set render.enabled=false || fail "11-step run failed"
+  awk -F, 'NR==FNR { if (FNR == 2) { x0 = $2 } next } FNR == 2 { d = x0 + 0.001 * ($6 + $8) - $2; if (d < 0) d = -d; exit (d > 1e-12) }' \
+      "$T/run11/particles/000010.csv" "$T/run11/particles/000011.csv" || fail "x != x_before + dt (vx + ax)"
+  # the resolved scene reproduces the run bit for bit
+  "$TAXIS" run "$T/run/scene.resolved.yaml" --out "$T/rerun" --quiet || fail "rerun of scene.resolved failed"
+  cmp -s "$T/run/particles/000020.csv" "$T/rerun/particles/000020.csv" || fail "rerun differs"
+  cmp -s "$T/run/frames/000020.png" "$T/rerun/frames/000020.png" || fail "rerun frame differs"
+  # info prints derived numbers
+  "$TAXIS" info "$T/small.yaml" > "$T/info.txt" || fail "info failed"
+  grep -q "patch size" "$T/info.txt" && grep -q "threshold theta" "$T/info.txt" || fail "info lacks derived numbers"
+  ;;
+threads)
+  "$TAXIS" run "$T/small.yaml" --out "$T/t1" --threads 1 --quiet --set render.enabled=false || fail "1 thread"
+  "$TAXIS" run "$T/small.yaml" --out "$T/t2" --threads 2 --quiet --set render.enabled=false || fail "2 threads"
+  # a larger case so the threaded paths really run (they switch on at 2048 agents)
+  for t in 1 2; do
+    "$TAXIS" run "$T/small.yaml" --out "$T/big$t" --threads $t --quiet --set render.enabled=false \
+        --set agents.count=5000 --set agents.mass=0.0002 --set agents.h_min=0 --set time.steps=8 \
+        --set output.dump_every=8 || fail "5000 agents, $t threads"
+  done
+  for f in particles/000010.csv particles/000020.csv links/000020.csv series.csv structures.csv; do
+    cmp -s "$T/t1/$f" "$T/t2/$f" || fail "$f differs between 1 and 2 threads"
+  done
+  for f in particles/000008.csv links/000008.csv series.csv; do
+    cmp -s "$T/big1/$f" "$T/big2/$f" || fail "5000 agents: $f differs between 1 and 2 threads"
+  done
+  ;;
+interrupt)
+  # SIGINT mid-run: exit 130, frames so far, data files and a playable movie
+  "$TAXIS" run "$T/small.yaml" --out "$T/int" --quiet --set time.steps=100000 --set render.every=1 &
+  pid=$!
+  sleep 3
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "SIGINT: exit $rc, expected 130"
+  [ -s "$T/int/series.csv" ] || fail "SIGINT: series.csv not finalised"
+  nframes=$(ls "$T/int/frames" | grep -c '\.png$')
+  [ "$nframes" -ge 2 ] || fail "SIGINT: only $nframes frames"
+  if command -v ffprobe > /dev/null; then
+    n=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$T/int/movie.mp4")
+    [ "${n:-0}" -ge 1 ] && [ "$n" -ge $((nframes - 1)) ] || fail "SIGINT: movie decodes $n frames of $nframes"
+  fi
+  [ -z "$(find "$T/int" -name '*.part' -o -name '*.tmp')" ] || fail "SIGINT: temporary files left behind"
+  ;;
+safety)
+  # the CFL guard stops an unstable run naming the step and the agent
+  expect_error 1 "step [0-9]+: Courant number .* at agent [0-9]+ exceeds time.cfl_limit" -- \
+      run "$T/small.yaml" --out "$T/cfl" --set agents.h_min=0 --set agents.sensitivity=50 --set time.dt=0.05 \
+      --set time.cfl_action=stop --set render.enabled=false
+  [ -s "$T/cfl/series.csv" ] || fail "a failed run must still finalise series.csv"
+  # warn goes on and says so once
+  "$TAXIS" run "$T/small.yaml" --out "$T/warn" --set agents.h_min=0 --set agents.sensitivity=50 --set time.dt=0.05 \
+      --set time.cfl_action=warn --set render.enabled=false --set time.steps=3 2> "$T/warn.txt"
+  grep -q "warning: step" "$T/warn.txt" || fail "cfl_action=warn printed no warning"
+  # all agents on one point: the zone radius is 0, the run stops with the step
+  printf 'x,y\n' > "$T/one.csv"
+  for i in $(seq 1 30); do echo "0.1,0.1" >> "$T/one.csv"; done
+  expect_error 1 "step 1: agent [0-9]+: zone radius h = 0" -- \
+      run "$T/small.yaml" --out "$T/one" --set agents.init=file --set "agents.init_file=$T/one.csv" \
+      --set agents.h_min=0 --set render.enabled=false
+  ;;
+*)
+  echo "unknown case $CASE" >&2
+  exit 2
+  ;;
+esac
+
+if [ $fails -eq 0 ]; then rm -rf "$T"; echo "cli $CASE: ok"; exit 0; fi
+echo "cli $CASE: $fails failures (kept $T)" >&2
+exit 1
