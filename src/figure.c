@@ -1,30 +1,821 @@
-/* figure: montage and series plots (being written). */
+/* figure: paper-like outputs drawn on the CPU into RGB images: a montage of
+ * snapshot panels (labels, one colorbar, caption), recomposed from saved
+ * panels across runs, and line plots of series.csv. Text is FreeType
+ * coverage from the glyph atlas of text.h, blended per pixel. */
 #include "figure.h"
 
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
-struct taxis_figure { int unused; };
+#include "taxis/image.h"
+#include "taxis/output.h"
+#include "taxis/render.h"
+#include "taxis/scene.h"
+#include "taxis/snapshot.h"
+#include "text.h"
+
+/* ---- canvas: RGB, row 0 at the top --------------------------------------- */
+
+struct canvas {
+    int w, h;
+    uint8_t *rgb;
+};
+
+static const uint8_t INK[3] = { 25, 25, 25 };
+static const uint8_t GRID[3] = { 225, 225, 225 };
+static const uint8_t LINE[3] = { 31, 119, 180 };
+
+static int canvas_init(struct canvas *c, int w, int h)
+{
+    c->w = w;
+    c->h = h;
+    c->rgb = malloc((size_t)w * (size_t)h * 3);
+    if (!c->rgb) return -1;
+    memset(c->rgb, 255, (size_t)w * (size_t)h * 3);
+    return 0;
+}
+
+/* Blend colour col over pixel (x, y) with opacity a in [0, 1]. */
+static void blend(struct canvas *c, int x, int y, const uint8_t col[3], double a)
+{
+    if (x < 0 || y < 0 || x >= c->w || y >= c->h || a <= 0.0) return;
+    if (a > 1.0) a = 1.0;
+    uint8_t *p = c->rgb + ((size_t)y * c->w + x) * 3;
+    for (int k = 0; k < 3; k++) p[k] = (uint8_t)lround(p[k] + (col[k] - p[k]) * a);
+}
+
+/* Fill the pixels [x0, x1) x [y0, y1). */
+static void fill(struct canvas *c, int x0, int y0, int x1, int y1, const uint8_t col[3])
+{
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) blend(c, x, y, col, 1.0);
+}
+
+/* A one-pixel frame just outside [x, x+w) x [y, y+h). */
+static void frame(struct canvas *c, int x, int y, int w, int h, const uint8_t col[3])
+{
+    fill(c, x - 1, y - 1, x + w + 1, y, col);
+    fill(c, x - 1, y + h, x + w + 1, y + h + 1, col);
+    fill(c, x - 1, y, x, y + h, col);
+    fill(c, x + w, y, x + w + 1, y + h, col);
+}
+
+/* ---- text ------------------------------------------------------------------ */
+
+/* Coverage of a line of text, baseline at the font's ascent: *w x *h bytes. */
+static uint8_t *text_mask(const struct taxis_font *f, const char *s, int *w, int *h)
+{
+    size_t len = strlen(s);
+    *w = (int)ceil(taxis_font_text_width(f, s)) + 4;
+    *h = taxis_font_line_height(f) + 2;
+    uint8_t *m = calloc((size_t)*w * (size_t)*h, 1);
+    float *q = malloc((len + 1) * 8 * sizeof *q);
+    if (!m || !q) { free(m); free(q); return NULL; }
+    size_t n = taxis_font_layout(f, s, 1.0, taxis_font_ascent(f) + 1.0, q, len + 1);
+    const uint8_t *atlas;
+    int aw, ah;
+    taxis_font_atlas(f, &atlas, &aw, &ah);
+    for (size_t g = 0; g < n; g++) {
+        const float *p = q + 8 * g;
+        int x0 = (int)lround(p[0]), y0 = (int)lround(p[1]);
+        int gw = (int)lround(p[2] - p[0]), gh = (int)lround(p[3] - p[1]);
+        int u0 = (int)lround(p[4] * aw), v0 = (int)lround(p[5] * ah);
+        for (int j = 0; j < gh; j++) {
+            int y = y0 + j;
+            if (y < 0 || y >= *h) continue;
+            for (int i = 0; i < gw; i++) {
+                int x = x0 + i;
+                if (x < 0 || x >= *w) continue;
+                uint8_t a = atlas[(size_t)(v0 + j) * aw + u0 + i];
+                uint8_t *d = m + (size_t)y * *w + x;
+                if (a > *d) *d = a;
+            }
+        }
+    }
+    free(q);
+    return m;
+}
+
+/* Draw text with its baseline at y; align 0 left, 1 centre, 2 right of x.
+ * vertical: rotated a quarter turn anticlockwise (reads bottom to top), x is
+ * then the baseline and y the anchor along the text. Returns 0 or -1. */
+static int text(struct canvas *c, const struct taxis_font *f, const char *s, double x, double y,
+                int align, int vertical, const uint8_t col[3])
+{
+    int w, h;
+    uint8_t *m = text_mask(f, s, &w, &h);
+    if (!m) return -1;
+    double tw = taxis_font_text_width(f, s);
+    int asc = taxis_font_ascent(f) + 1;
+    if (!vertical) {
+        int ox = (int)lround(x - tw * align / 2.0) - 1, oy = (int)lround(y) - asc;
+        for (int j = 0; j < h; j++)
+            for (int i = 0; i < w; i++)
+                if (m[(size_t)j * w + i]) blend(c, ox + i, oy + j, col, m[(size_t)j * w + i] / 255.0);
+    } else {
+        /* Mask (i, j) goes to canvas (bx + j, by - i): the text runs upwards. */
+        int bx = (int)lround(x) - asc, by = (int)lround(y + tw * align / 2.0) + 1;
+        for (int j = 0; j < h; j++)
+            for (int i = 0; i < w; i++)
+                if (m[(size_t)j * w + i]) blend(c, bx + j, by - i, col, m[(size_t)j * w + i] / 255.0);
+    }
+    free(m);
+    return 0;
+}
+
+/* Split s into lines of at most max_w pixels at spaces (", " preferred).
+ * Writes up to maxl lines of at most 511 characters; returns the count. */
+static int wrap(const struct taxis_font *f, const char *s, double max_w, char lines[][512], int maxl)
+{
+    int nl = 0;
+    while (*s && nl < maxl) {
+        while (*s == ' ') s++;
+        size_t len = strlen(s), best = 0;
+        char buf[512];
+        for (size_t k = 1; k <= len && k < sizeof buf; k++) {
+            if (k < len && s[k] != ' ') continue;
+            memcpy(buf, s, k);
+            buf[k] = 0;
+            if (taxis_font_text_width(f, buf) > max_w && best) break;
+            best = k;
+        }
+        if (!best) best = len < sizeof buf ? len : sizeof buf - 1;
+        memcpy(lines[nl], s, best);
+        lines[nl][best] = 0;
+        nl++;
+        s += best;
+    }
+    return nl;
+}
+
+/* ---- ticks ----------------------------------------------------------------- */
+
+/* Ticks at multiples of a 1-2-5 step in [lo, hi], about target of them;
+ * min_step > 0 bounds the step from below (integer axes). */
+static int nice_ticks(double lo, double hi, int target, double min_step, double *ticks, int max,
+                      double *step_out)
+{
+    double range = hi - lo;
+    if (!(range > 0.0)) range = fabs(lo) > 0 ? fabs(lo) : 1.0;
+    double raw = range / target, mag = pow(10.0, floor(log10(raw))), fr = raw / mag;
+    double step = (fr < 1.5 ? 1.0 : fr < 3.0 ? 2.0 : fr < 7.0 ? 5.0 : 10.0) * mag;
+    if (step < min_step) step = min_step;
+    int n = 0;
+    for (double t = ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9 && n < max; t += step)
+        ticks[n++] = fabs(t) < step * 1e-9 ? 0.0 : t;
+    *step_out = step;
+    return n;
+}
+
+static void tick_label(char *buf, size_t len, double v, double step)
+{
+    double a = fmax(fabs(v), step);
+    if (a >= 1e6 || a < 1e-3) snprintf(buf, len, "%.2g", v);
+    else snprintf(buf, len, "%.*f", step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9), v);
+}
+
+/* ---- montage -------------------------------------------------------------- */
+
+struct panel {
+    long step;
+    double time;
+    int structures;
+    uint8_t *rgb;               /* side x side */
+};
+
+/* One run's panels and what its colorbar shows. */
+struct block {
+    char dir[1024];
+    int side, n;
+    struct panel p[TAXIS_MAX_MONTAGE];
+    int heat;                   /* 0 none, 1 signal, 2 density */
+    int logscale;
+    int colormap;
+    double lo, hi;              /* colorbar range, display units (log10 with the log scale) */
+    char params[512];           /* key parameters, the automatic caption */
+};
+
+static void block_free(struct block *b)
+{
+    for (int i = 0; i < b->n; i++) free(b->p[i].rgb);
+    b->n = 0;
+}
+
+static const char *heat_name(int heat) { return heat == 2 ? "density u" : "signal s"; }
+
+static int same_colorbar(const struct block *a, const struct block *b)
+{
+    return a->heat == b->heat && a->logscale == b->logscale && a->colormap == b->colormap &&
+           a->lo == b->lo && a->hi == b->hi;
+}
+
+static int auto_columns(int n)
+{
+    if (n <= 4) return n > 0 ? n : 1;
+    int rows = (n + 3) / 4;
+    return (n + rows - 1) / rows;
+}
+
+/* Draw a vertical colorbar at (x, y) of w x h with ticks and a title above. */
+static int draw_colorbar(struct canvas *c, const struct taxis_font *f, const struct block *b,
+                         int x, int y, int w, int h, double fs)
+{
+    for (int j = 0; j < h; j++) {
+        uint8_t rgb[3];
+        taxis_render_colormap_rgb((enum taxis_colormap)b->colormap, 1.0 - (j + 0.5) / h, rgb);
+        fill(c, x, y + j, x + w, y + j + 1, rgb);
+    }
+    frame(c, x, y, w, h, INK);
+    char buf[64];
+    snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
+    int rc = text(c, f, buf, x, y - 0.5 * fs, 0, 0, INK);
+    double ticks[32], step;
+    int nt = nice_ticks(b->lo, b->hi, h > 8 * fs ? 6 : 3, 0.0, ticks, 32, &step);
+    int tl = (int)lround(0.35 * fs);
+    for (int i = 0; i < nt; i++) {
+        int ty = y + h - 1 - (int)lround((ticks[i] - b->lo) / (b->hi - b->lo) * (h - 1));
+        fill(c, x + w, ty, x + w + tl, ty + 1, INK);
+        tick_label(buf, sizeof buf, ticks[i], step);
+        rc |= text(c, f, buf, x + w + tl + 0.3 * fs, ty + 0.36 * fs, 0, 0, INK);
+    }
+    return rc ? -1 : 0;
+}
+
+static double colorbar_width(const struct taxis_font *f, const struct block *b, double fs)
+{
+    char buf[64];
+    double ticks[32], step, tw = 0.0;
+    int nt = nice_ticks(b->lo, b->hi, 6, 0.0, ticks, 32, &step);
+    for (int i = 0; i < nt; i++) {
+        tick_label(buf, sizeof buf, ticks[i], step);
+        tw = fmax(tw, taxis_font_text_width(f, buf));
+    }
+    snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
+    double bar = round(1.1 * fs);
+    return fmax(bar + 0.65 * fs + tw, taxis_font_text_width(f, buf));
+}
+
+/* Lay out blocks (one after the other, each on its own rows) and write the
+ * PNG. The colorbar is shared when every block has the same one, else each
+ * block gets its own at the right of its rows. */
+static int compose(const struct block *b, int nb, int columns, const char *caption,
+                   const char *font_path, const char *path, char *err, size_t errlen)
+{
+    int S = b[0].side, maxn = 0;
+    for (int k = 0; k < nb; k++) {
+        if (b[k].side != S) {
+            snprintf(err, errlen, "panels of %s are %d px, of %s %d px: cannot share a grid",
+                     b[0].dir, S, b[k].dir, b[k].side);
+            return -1;
+        }
+        if (b[k].n > maxn) maxn = b[k].n;
+    }
+    if (maxn == 0) {
+        snprintf(err, errlen, "%s: no panels (figure.steps captured nothing)", path);
+        return -1;
+    }
+    int cols = columns > 0 ? columns : nb == 1 ? auto_columns(b[0].n) : maxn;
+    double fs = fmin(22.0, fmax(12.0, round(S / 18.0)));
+    struct taxis_font *f = taxis_font_load(font_path, (int)fs, err, errlen);
+    if (!f) return -1;
+    int lh = taxis_font_line_height(f);
+    int margin = (int)fs, gap = (int)lround(0.8 * fs), lab = (int)lround(1.5 * lh);
+    int shared = 1, any_heat = 0;
+    double cbw = 0.0;
+    for (int k = 0; k < nb; k++) {
+        if (!same_colorbar(&b[k], &b[0])) shared = 0;
+        if (b[k].heat) {
+            any_heat = 1;
+            cbw = fmax(cbw, colorbar_width(f, &b[k], fs));
+        }
+    }
+    int grid_w = cols * S + (cols - 1) * gap;
+    int cb_x = margin + grid_w + (int)fs;
+    int W = margin + grid_w + (any_heat ? (int)fs + (int)ceil(cbw) : 0) + margin;
+    int top = margin + (any_heat ? lh : 0);
+
+    /* Caption lines: the given text, or the parameters of each run. */
+    char (*lines)[512] = calloc(64, sizeof *lines);
+    if (!lines) { taxis_font_free(f); snprintf(err, errlen, "out of memory"); return -1; }
+    int nl = 0;
+    double cap_w = W - 2.0 * margin;
+    if (caption && caption[0]) {
+        nl = wrap(f, caption, cap_w, lines, 64);
+    } else {
+        char label0 = 'a';
+        for (int k = 0; k < nb && nl < 64; k++) {
+            char buf[700];
+            if (nb == 1) snprintf(buf, sizeof buf, "%s", b[k].params);
+            else snprintf(buf, sizeof buf, "(%c)-(%c): %s", label0, label0 + b[k].n - 1, b[k].params);
+            label0 = (char)(label0 + b[k].n);
+            nl += wrap(f, buf, cap_w, lines + nl, 64 - nl);
+        }
+    }
+    int body = 0;
+    for (int k = 0; k < nb; k++) body += ((b[k].n + cols - 1) / cols) * (S + lab);
+    int H = top + body + (int)lround(0.4 * fs) + nl * lh + margin;
+
+    struct canvas c;
+    if (canvas_init(&c, W, H)) {
+        free(lines);
+        taxis_font_free(f);
+        snprintf(err, errlen, "out of memory for a %dx%d figure", W, H);
+        return -1;
+    }
+    int rc = 0, y = top, label = 0;
+    for (int k = 0; k < nb; k++) {
+        int rows = (b[k].n + cols - 1) / cols, y0 = y;
+        for (int i = 0; i < b[k].n; i++) {
+            const struct panel *p = &b[k].p[i];
+            int px = margin + (i % cols) * (S + gap), py = y0 + (i / cols) * (S + lab);
+            for (int j = 0; j < S; j++)
+                memcpy(c.rgb + ((size_t)(py + j) * W + px) * 3, p->rgb + (size_t)j * S * 3, (size_t)S * 3);
+            frame(&c, px, py, S, S, INK);
+            char buf[128];
+            int ch = label < 26 ? 'a' + label : 'A' + (label - 26) % 26;
+            snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", ch, p->step, p->time);
+            rc |= text(&c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0, INK);
+            label++;
+        }
+        y = y0 + rows * (S + lab);
+        if (b[k].heat && !shared)
+            rc |= draw_colorbar(&c, f, &b[k], cb_x, y0, (int)lround(1.1 * fs), rows * (S + lab) - lab, fs);
+    }
+    if (b[0].heat && shared)
+        rc |= draw_colorbar(&c, f, &b[0], cb_x, top, (int)lround(1.1 * fs), body - lab, fs);
+    int cy = y + (int)lround(0.4 * fs) + taxis_font_ascent(f);
+    for (int i = 0; i < nl; i++) rc |= text(&c, f, lines[i], margin, cy + (double)i * lh, 0, 0, INK);
+    free(lines);
+    taxis_font_free(f);
+    if (rc) {
+        free(c.rgb);
+        snprintf(err, errlen, "out of memory for the figure's text");
+        return -1;
+    }
+    rc = taxis_png_write_rgb(path, c.rgb, W, H, 6, err, errlen);
+    free(c.rgb);
+    return rc;
+}
+
+struct taxis_figure {
+    struct taxis_scene scene;
+    int side;
+    int n;
+    struct taxis_snapshot *snap[TAXIS_MAX_MONTAGE];
+};
 
 struct taxis_figure *taxis_figure_create(const struct taxis_scene *s, int width, int height)
 {
-    (void)s; (void)width; (void)height;
-    return calloc(1, sizeof(struct taxis_figure));
+    struct taxis_figure *f = calloc(1, sizeof *f);
+    if (!f) return NULL;
+    f->scene = *s;
+    f->side = width < height ? width : height;
+    return f;
 }
-void taxis_figure_free(struct taxis_figure *f) { free(f); }
-int taxis_figure_capture(struct taxis_figure *f, long step, const uint8_t *rgba)
+
+void taxis_figure_free(struct taxis_figure *f)
 {
-    (void)f; (void)step; (void)rgba;
+    if (!f) return;
+    for (int i = 0; i < f->n; i++) taxis_snapshot_free(f->snap[i]);
+    free(f);
+}
+
+#define COPY(field, count)                                                        \
+    do {                                                                          \
+        if (!s->field) { free(c->field); c->field = NULL; }                       \
+        else memcpy(c->field, s->field, (count) * sizeof *s->field);              \
+    } while (0)
+
+int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *s)
+{
+    if (f->n >= TAXIS_MAX_MONTAGE) return 0;
+    struct taxis_snapshot *c = taxis_snapshot_create(s->n, s->patches, s->nlinks);
+    if (!c) return -1;
+    size_t np = (size_t)s->patches * (size_t)s->patches;
+    COPY(x, s->n); COPY(y, s->n); COPY(u, s->n); COPY(state, s->n); COPY(structure, s->n);
+    COPY(signal, np); COPY(density_field, np);
+    COPY(link_i, s->nlinks); COPY(link_j, s->nlinks); COPY(link_w, s->nlinks);
+    c->step = s->step;
+    c->time = s->time;
+    c->half_width = s->half_width;
+    c->periodic = s->periodic;
+    c->nlinks = s->nlinks;
+    c->structures = s->structures;
+    c->mean_density = s->mean_density;
+    f->snap[f->n++] = c;
     return 0;
 }
+
+static const double *snap_field(const struct taxis_snapshot *s, int heat)
+{
+    return heat == 2 ? s->density_field : heat == 1 ? s->signal : NULL;
+}
+
+static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
+{
+    snprintf(buf, len, "N = %ld, Da = %g, chi = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
+             "detection %s", s->count, s->diffusivity, s->sensitivity, s->h_min,
+             s->scheme == TAXIS_SCHEME_PDE ? "pde" : "netlogo", s->patches, s->dt,
+             s->detection ? "on" : "off");
+}
+
+static void dir_of(const char *path, char *dir, size_t len)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(dir, len, ".");
+    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
+    if (!dir[0]) snprintf(dir, len, "/");
+}
+
+static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/panels.txt", pdir);
+    struct taxis_file tf;
+    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    fprintf(tf.f, "# taxis montage panels: read by `taxis figure OUT.png RUNDIR...`\n");
+    fprintf(tf.f, "taxis-panels 1\nside %d\nfield %s\nscale %s\ncolormap %d\nrange %.17g %.17g\n",
+            b->side, b->heat == 2 ? "density" : b->heat == 1 ? "signal" : "none",
+            b->logscale ? "log" : "linear", b->colormap, b->lo, b->hi);
+    fprintf(tf.f, "params %s\n", b->params);
+    for (int i = 0; i < b->n; i++)
+        fprintf(tf.f, "panel %ld %.17g %d %06ld.png\n", b->p[i].step, b->p[i].time,
+                b->p[i].structures, b->p[i].step);
+    return taxis_file_commit(&tf, err, errlen);
+}
+
 int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size_t errlen)
 {
-    (void)f;
-    snprintf(err, errlen, "%s: montage not written: figure output is not implemented yet", path);
-    return -1;
+    const struct taxis_scene *s = &f->scene;
+    struct block *b = calloc(1, sizeof *b);
+    if (!b) { snprintf(err, errlen, "out of memory"); return -1; }
+    dir_of(path, b->dir, sizeof b->dir);
+    b->side = f->side;
+    b->heat = (s->layers & TAXIS_LAYER_DENSITY) ? 2 : (s->layers & TAXIS_LAYER_SIGNAL) ? 1 : 0;
+    b->logscale = s->scale == TAXIS_SCALE_LOG;
+    b->colormap = s->colormap;
+    scene_params(s, b->params, sizeof b->params);
+
+    /* One colour range for every panel: render.range, or the union of the
+     * fields' ranges (log: six decades at most below the maximum, as the
+     * renderer's auto range). */
+    double lo = s->range_lo, hi = s->range_hi;
+    if (s->range_auto) {
+        double mn = INFINITY, mx = -INFINITY, vpos = INFINITY;
+        for (int i = 0; i < f->n; i++) {
+            const double *v = snap_field(f->snap[i], b->heat);
+            size_t np = (size_t)f->snap[i]->patches * (size_t)f->snap[i]->patches;
+            for (size_t k = 0; v && k < np; k++) {
+                if (!isfinite(v[k])) continue;
+                if (v[k] < mn) mn = v[k];
+                if (v[k] > mx) mx = v[k];
+                if (v[k] > 0.0 && v[k] < vpos) vpos = v[k];
+            }
+        }
+        if (!(mn <= mx)) { mn = 0.0; mx = 1.0; }
+        if (b->logscale) {
+            lo = mx > 0.0 ? fmax(vpos, mx * 1e-6) : 1e-30;
+            hi = mx > 0.0 ? mx : 1e-30;
+        } else {
+            lo = mn;
+            hi = mx;
+        }
+    }
+    double a = b->logscale ? log10(lo) : lo, z = b->logscale ? log10(hi) : hi;
+    if (!(z > a)) z = a + (fabs(a) > 0 ? fabs(a) * 1e-6 : 1.0);
+    b->lo = a;
+    b->hi = z;
+
+    struct taxis_render_options ro;
+    taxis_render_options_from_scene(&ro, s);
+    ro.width = ro.height = f->side;
+    ro.layers &= ~(unsigned)TAXIS_LAYER_OVERLAYS;
+    ro.range_auto = 0;
+    ro.range_lo = b->logscale ? pow(10.0, a) : a;
+    ro.range_hi = b->logscale ? pow(10.0, z) : z;
+    char pdir[1100];
+    snprintf(pdir, sizeof pdir, "%s/panels", b->dir);
+    int rc = -1;
+    struct taxis_renderer *r = NULL;
+    if (taxis_mkdirs(pdir, err, errlen)) goto end;
+    r = taxis_renderer_create(&ro, err, errlen);
+    if (!r) goto end;
+    size_t np = (size_t)f->side * (size_t)f->side;
+    for (int i = 0; i < f->n; i++) {
+        const uint8_t *rgba;
+        if (taxis_render_frame(r, f->snap[i], &rgba, err, errlen)) goto end;
+        struct panel *p = &b->p[b->n];
+        p->rgb = malloc(np * 3);
+        if (!p->rgb) { snprintf(err, errlen, "out of memory"); goto end; }
+        for (size_t k = 0; k < np; k++) memcpy(p->rgb + 3 * k, rgba + 4 * k, 3);
+        p->step = f->snap[i]->step;
+        p->time = f->snap[i]->time;
+        p->structures = f->snap[i]->structures;
+        b->n++;
+        char ppath[1200];
+        snprintf(ppath, sizeof ppath, "%s/%06ld.png", pdir, p->step);
+        if (taxis_png_write_rgb(ppath, p->rgb, f->side, f->side, 6, err, errlen)) goto end;
+    }
+    if (write_panels_txt(b, pdir, err, errlen)) goto end;
+    rc = compose(b, 1, s->montage_columns, s->caption, s->font, path, err, errlen);
+end:
+    taxis_renderer_free(r);
+    block_free(b);
+    free(b);
+    return rc;
 }
-int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen)
+
+/* Read RUNDIR/panels/panels.txt and its PNGs. */
+static int block_load(struct block *b, const char *run, char *err, size_t errlen)
 {
-    (void)series_csv; (void)dir; (void)font; (void)err; (void)errlen;
+    char path[1200], line[1024];
+    memset(b, 0, sizeof *b);
+    snprintf(b->dir, sizeof b->dir, "%s", run);
+    snprintf(path, sizeof path, "%s/panels/panels.txt", run);
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        snprintf(err, errlen, "%s: %s (was the run made with figure.steps?)", path, strerror(errno));
+        return -1;
+    }
+    int ln = 0, version = 0;
+    while (fgets(line, sizeof line, fp)) {
+        ln++;
+        line[strcspn(line, "\r\n")] = 0;
+        char word[32], name[256];
+        if (!line[0] || line[0] == '#') continue;
+        if (sscanf(line, "%31s", word) != 1) continue;
+        int ok = 1;
+        if (!strcmp(word, "taxis-panels")) ok = sscanf(line, "%*s %d", &version) == 1;
+        else if (!strcmp(word, "side")) ok = sscanf(line, "%*s %d", &b->side) == 1 && b->side > 0;
+        else if (!strcmp(word, "field")) {
+            ok = sscanf(line, "%*s %255s", name) == 1;
+            b->heat = !strcmp(name, "density") ? 2 : !strcmp(name, "signal") ? 1 : 0;
+        } else if (!strcmp(word, "scale")) {
+            ok = sscanf(line, "%*s %255s", name) == 1;
+            b->logscale = !strcmp(name, "log");
+        } else if (!strcmp(word, "colormap")) ok = sscanf(line, "%*s %d", &b->colormap) == 1;
+        else if (!strcmp(word, "range")) ok = sscanf(line, "%*s %lf %lf", &b->lo, &b->hi) == 2 && b->hi > b->lo;
+        else if (!strcmp(word, "params")) snprintf(b->params, sizeof b->params, "%.511s", line + 7);
+        else if (!strcmp(word, "panel") && b->n < TAXIS_MAX_MONTAGE) {
+            struct panel *p = &b->p[b->n];
+            ok = sscanf(line, "%*s %ld %lf %d %255s", &p->step, &p->time, &p->structures, name) == 4;
+            if (ok) {
+                struct taxis_image img = { 0 };
+                char ppath[1600];
+                snprintf(ppath, sizeof ppath, "%s/panels/%s", run, name);
+                if (taxis_png_read(ppath, &img, err, errlen)) { fclose(fp); return -1; }
+                if (img.width != b->side || img.height != b->side) {
+                    snprintf(err, errlen, "%s is %dx%d, panels.txt says side %d", ppath, img.width,
+                             img.height, b->side);
+                    taxis_image_free(&img);
+                    fclose(fp);
+                    return -1;
+                }
+                p->rgb = img.rgb;
+                b->n++;
+            }
+        }
+        if (!ok) {
+            snprintf(err, errlen, "%s:%d: cannot read '%s'", path, ln, line);
+            fclose(fp);
+            return -1;
+        }
+    }
+    fclose(fp);
+    if (version != 1) {
+        snprintf(err, errlen, "%s: not a taxis panels file (no 'taxis-panels 1')", path);
+        return -1;
+    }
     return 0;
+}
+
+int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns,
+                         const char *caption, int columns, const char *font,
+                         char *err, size_t errlen)
+{
+    struct block *b = calloc((size_t)nruns, sizeof *b);
+    if (!b) { snprintf(err, errlen, "out of memory"); return -1; }
+    int rc = 0;
+    for (int k = 0; k < nruns && !rc; k++) rc = block_load(&b[k], run_dirs[k], err, errlen);
+    if (!rc) rc = compose(b, nruns, columns, caption, font, out_png, err, errlen);
+    for (int k = 0; k < nruns; k++) block_free(&b[k]);
+    free(b);
+    return rc;
+}
+
+/* ---- plots ------------------------------------------------------------------ */
+
+/* Stroke a polyline of width lw pixels into cov (w x h, max coverage), so
+ * that joins are not blended twice. */
+static void stroke(float *cov, int w, int h, const double *px, const double *py, size_t n, double lw)
+{
+    double hw = 0.5 * lw;
+    for (size_t k = 0; k + 1 < n || (n == 1 && k == 0); k++) {
+        double x0 = px[k], y0 = py[k], x1 = n > 1 ? px[k + 1] : x0, y1 = n > 1 ? py[k + 1] : y0;
+        double dx = x1 - x0, dy = y1 - y0, l2 = dx * dx + dy * dy;
+        int ix0 = (int)floor(fmin(x0, x1) - hw - 1), ix1 = (int)ceil(fmax(x0, x1) + hw + 1);
+        int iy0 = (int)floor(fmin(y0, y1) - hw - 1), iy1 = (int)ceil(fmax(y0, y1) + hw + 1);
+        for (int y = iy0 < 0 ? 0 : iy0; y <= iy1 && y < h; y++)
+            for (int x = ix0 < 0 ? 0 : ix0; x <= ix1 && x < w; x++) {
+                double cx = x + 0.5 - x0, cy = y + 0.5 - y0;
+                double t = l2 > 0 ? (cx * dx + cy * dy) / l2 : 0.0;
+                t = t < 0 ? 0 : t > 1 ? 1 : t;
+                double ex = cx - t * dx, ey = cy - t * dy;
+                double a = hw + 0.5 - sqrt(ex * ex + ey * ey);
+                if (a > 1.0) a = 1.0;
+                if (a > cov[(size_t)y * w + x]) cov[(size_t)y * w + x] = (float)a;
+            }
+        if (n == 1) break;
+    }
+}
+
+struct plot {
+    const char *title, *xlabel, *ylabel;
+    double ymin, ymax;          /* NAN: from the data (from 0) */
+    double ystep_min;           /* 1 for counts */
+};
+
+static int plot_write(const char *path, const struct plot *pl, const double *xs, const double *ys,
+                      size_t n, const char *font_path, char *err, size_t errlen)
+{
+    const int W = 800, H = 500;
+    struct taxis_font *f = taxis_font_load(font_path, 15, err, errlen);
+    if (!f) return -1;
+    struct taxis_font *ft = taxis_font_load(font_path, 18, err, errlen);
+    if (!ft) { taxis_font_free(f); return -1; }
+    double xlo = 0.0, xhi = 1.0, yhi = 0.0;
+    for (size_t k = 0; k < n; k++) {
+        if (k == 0 || xs[k] > xhi) xhi = xs[k];
+        if (isfinite(ys[k]) && ys[k] > yhi) yhi = ys[k];
+    }
+    if (!(xhi > xlo)) xhi = xlo + 1.0;
+    double ylo = isnan(pl->ymin) ? 0.0 : pl->ymin;
+    yhi = isnan(pl->ymax) ? (yhi > 0 ? yhi * 1.08 : 1.0) : pl->ymax;
+    if (pl->ystep_min >= 1.0 && yhi < ylo + 2.0) yhi = ylo + 2.0;
+
+    double yt[32], xt[32], ystep, xstep;
+    int nyt = nice_ticks(ylo, yhi, 6, pl->ystep_min, yt, 32, &ystep);
+    int nxt = nice_ticks(xlo, xhi, 7, 1.0, xt, 32, &xstep);
+    char buf[64];
+    double ytw = 0.0;
+    for (int i = 0; i < nyt; i++) {
+        tick_label(buf, sizeof buf, yt[i], ystep);
+        ytw = fmax(ytw, taxis_font_text_width(f, buf));
+    }
+    int lh = taxis_font_line_height(f);
+    int L = (int)ceil(18 + lh + 8 + ytw + 8), R = W - 30, T = 50, B = H - (2 * lh + 22);
+    int pw = R - L, ph = B - T;
+
+    struct canvas c;
+    float *cov = calloc((size_t)pw * (size_t)ph, sizeof *cov);
+    double *px = malloc((n ? n : 1) * sizeof *px), *py = malloc((n ? n : 1) * sizeof *py);
+    if (canvas_init(&c, W, H) || !cov || !px || !py) {
+        free(c.rgb); free(cov); free(px); free(py);
+        taxis_font_free(f); taxis_font_free(ft);
+        snprintf(err, errlen, "out of memory for a plot");
+        return -1;
+    }
+    int rc = 0;
+    /* Grid and ticks, then the line, then the axes box on top. */
+    for (int i = 0; i < nyt; i++) {
+        int y = B - 1 - (int)lround((yt[i] - ylo) / (yhi - ylo) * (ph - 1));
+        fill(&c, L, y, R, y + 1, GRID);
+        fill(&c, L - 6, y, L, y + 1, INK);
+        tick_label(buf, sizeof buf, yt[i], ystep);
+        rc |= text(&c, f, buf, L - 10, y + 0.36 * 15, 2, 0, INK);
+    }
+    for (int i = 0; i < nxt; i++) {
+        int x = L + (int)lround((xt[i] - xlo) / (xhi - xlo) * (pw - 1));
+        fill(&c, x, T, x + 1, B, GRID);
+        fill(&c, x, B, x + 1, B + 6, INK);
+        tick_label(buf, sizeof buf, xt[i], xstep);
+        rc |= text(&c, f, buf, x, B + 8 + taxis_font_ascent(f), 1, 0, INK);
+    }
+    size_t m = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (!isfinite(ys[k])) continue;
+        px[m] = (xs[k] - xlo) / (xhi - xlo) * (pw - 1) + 0.5;
+        py[m] = (ph - 1) - (ys[k] - ylo) / (yhi - ylo) * (ph - 1) + 0.5;
+        m++;
+    }
+    stroke(cov, pw, ph, px, py, m, 1.8);
+    for (int y = 0; y < ph; y++)
+        for (int x = 0; x < pw; x++)
+            if (cov[(size_t)y * pw + x] > 0) blend(&c, L + x, T + y, LINE, cov[(size_t)y * pw + x]);
+    frame(&c, L, T, pw, ph, INK);
+    rc |= text(&c, f, pl->xlabel, L + pw / 2.0, H - 12, 1, 0, INK);
+    rc |= text(&c, f, pl->ylabel, 14 + taxis_font_ascent(f), T + ph / 2.0, 1, 1, INK);
+    rc |= text(&c, ft, pl->title, L + pw / 2.0, T - 16, 1, 0, INK);
+    free(cov); free(px); free(py);
+    taxis_font_free(f);
+    taxis_font_free(ft);
+    if (rc) {
+        free(c.rgb);
+        snprintf(err, errlen, "out of memory for a plot's text");
+        return -1;
+    }
+    rc = taxis_png_write_rgb(path, c.rgb, W, H, 6, err, errlen);
+    free(c.rgb);
+    return rc;
+}
+
+/* agents.count and the scene name from a scene.resolved.yaml (the file
+ * taxis_scene_write makes: two-space indented sections). */
+static long resolved_count(const char *dir, char *name, size_t namelen)
+{
+    char path[1200], line[1024];
+    snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
+    FILE *fp = fopen(path, "r");
+    if (!fp) return -1;
+    long n = -1;
+    int in_agents = 0;
+    while (fgets(line, sizeof line, fp)) {
+        if (!strncmp(line, "name:", 5)) {
+            char *q = strchr(line, '"'), *e = q ? strchr(q + 1, '"') : NULL;
+            if (q && e) snprintf(name, namelen, "%.*s", (int)(e - q - 1), q + 1);
+        }
+        if (isalpha((unsigned char)line[0])) in_agents = !strncmp(line, "agents:", 7);
+        else if (in_agents && sscanf(line, " count: %ld", &n) == 1) break;
+    }
+    fclose(fp);
+    return n;
+}
+
+int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
+                      char *err, size_t errlen)
+{
+    FILE *fp = fopen(series_csv, "r");
+    if (!fp) {
+        snprintf(err, errlen, "%s: %s", series_csv, strerror(errno));
+        return -1;
+    }
+    char line[4096];
+    int cstep = -1, cstruct = -1, cactive = -1;
+    if (fgets(line, sizeof line, fp)) {
+        int col = 0;
+        for (char *tok = strtok(line, ",\r\n"); tok; tok = strtok(NULL, ",\r\n"), col++) {
+            if (!strcmp(tok, "step")) cstep = col;
+            else if (!strcmp(tok, "structures")) cstruct = col;
+            else if (!strcmp(tok, "active")) cactive = col;
+        }
+    }
+    if (cstep < 0 || cstruct < 0 || cactive < 0) {
+        fclose(fp);
+        snprintf(err, errlen, "%s: header lacks step, structures or active", series_csv);
+        return -1;
+    }
+    size_t n = 0, cap = 1024;
+    double *xs = malloc(cap * sizeof *xs), *s = malloc(cap * sizeof *s), *a = malloc(cap * sizeof *a);
+    int rc = -1;
+    if (!xs || !s || !a) { snprintf(err, errlen, "out of memory"); goto end; }
+    while (fgets(line, sizeof line, fp)) {
+        if (n == cap) {
+            cap *= 2;
+            double *nx = realloc(xs, cap * sizeof *xs); if (nx) xs = nx;
+            double *ns = realloc(s, cap * sizeof *s); if (ns) s = ns;
+            double *na = realloc(a, cap * sizeof *a); if (na) a = na;
+            if (!nx || !ns || !na) { snprintf(err, errlen, "out of memory"); goto end; }
+        }
+        int col = 0, got = 0;
+        char *p = line;
+        while (p && *p && *p != '\n') {
+            double v = strtod(p, NULL);
+            if (col == cstep) { xs[n] = v; got |= 1; }
+            if (col == cstruct) { s[n] = v; got |= 2; }
+            if (col == cactive) { a[n] = v; got |= 4; }
+            p = strchr(p, ',');
+            if (p) p++;
+            col++;
+        }
+        if (got == 7) n++;
+    }
+    char name[256] = "";
+    long count = resolved_count(dir, name, sizeof name);
+    for (size_t k = 0; k < n; k++) a[k] = count > 0 ? a[k] / (double)count : NAN;
+    char path[1200], title[400];
+    snprintf(path, sizeof path, "%s/structures.png", dir);
+    snprintf(title, sizeof title, "Structures detected%s%s%s", name[0] ? "  (scene " : "", name,
+             name[0] ? ")" : "");
+    struct plot ps = { title, "step", "number of structures", 0.0, NAN, 1.0 };
+    if (plot_write(path, &ps, xs, s, n, font, err, errlen)) goto end;
+    if (count <= 0) {
+        snprintf(err, errlen, "%s/scene.resolved.yaml: no agents.count: active.png not written", dir);
+        goto end;
+    }
+    snprintf(path, sizeof path, "%s/active.png", dir);
+    snprintf(title, sizeof title, "Active agents (E = 1) out of N = %ld%s%s%s", count,
+             name[0] ? "  (scene " : "", name, name[0] ? ")" : "");
+    struct plot pa = { title, "step", "active fraction", 0.0, 1.0, 0.0 };
+    if (plot_write(path, &pa, xs, a, n, font, err, errlen)) goto end;
+    rc = 0;
+end:
+    fclose(fp);
+    free(xs);
+    free(s);
+    free(a);
+    return rc;
 }

@@ -1,4 +1,4 @@
-/* figure: paper-like outputs: a montage of captured frames with panel labels,
+/* figure: paper-like outputs: a montage of snapshots with panel labels,
  * a shared colorbar and a caption, and plots of series.csv. */
 #ifndef TAXIS_FIGURE_H
 #define TAXIS_FIGURE_H
@@ -7,15 +7,37 @@
 #include <stdint.h>
 
 struct taxis_scene;
+struct taxis_snapshot;
 struct taxis_figure;
 
+/* A montage for scene s (figure.steps, figure.columns, figure.caption, the
+ * render.* keys). Panels are square, side min(width, height). NULL: out of
+ * memory. */
 struct taxis_figure *taxis_figure_create(const struct taxis_scene *s, int width, int height);
 void taxis_figure_free(struct taxis_figure *f);
-/* Keep a copy of the frame of `step` (RGBA, row 0 at the top). */
-int taxis_figure_capture(struct taxis_figure *f, long step, const uint8_t *rgba);
-/* Write the montage PNG. Returns 0 or -1 with err. */
+
+/* Keep a deep copy of the snapshot of a montage step. The panels are drawn
+ * in taxis_figure_write, all with one colour range (render.range if fixed,
+ * else the union of the captured fields' ranges) and without overlays, so
+ * that one colorbar is true for every panel. Returns 0 or -1 (memory). */
+int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *snap);
+
+/* Render the panels into <dir of path>/panels/NNNNNN.png with their
+ * description panels/panels.txt (for taxis_figure_compose), then write the
+ * montage PNG to path. Returns 0 or -1 with err. */
 int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size_t errlen);
-/* Plots of a run's series.csv into dir (structures.png, active.png). */
+
+/* `taxis figure`: one montage from the saved panels of several runs, one
+ * block of rows per run (the paper's Fig. 3: one row per Da). caption NULL
+ * or "": one line of key parameters per run; columns 0: automatic (all of a
+ * run's panels in one row). font NULL or "": DejaVu Sans. Returns 0 or -1
+ * with err. */
+int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns,
+                         const char *caption, int columns, const char *font,
+                         char *err, size_t errlen);
+
+/* Plots of a run's series.csv into dir: structures.png (structures vs step)
+ * and active.png (active / N vs step, N from dir/scene.resolved.yaml). */
 int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
                       char *err, size_t errlen);
 

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "figure.h"
 #include "run.h"
 #include "taxis/image.h"
 
@@ -18,6 +19,7 @@ static void usage(FILE *f)
             "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
             "                 [--reference DIR]\n"
             "       taxis info SCENE [--set KEY=VALUE]...\n"
+            "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
             "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
             "                 [--pixel-threshold N] [--max-fraction F]\n"
             "       taxis --help | --version\n"
@@ -93,6 +95,41 @@ static int cmd_diff(int argc, char **argv)
     return rc;
 }
 
+/* taxis figure OUT.png RUNDIR...: one montage from the panels that runs
+ * with figure.steps saved in RUNDIR/panels, one block of rows per run. */
+static int cmd_figure(int argc, char **argv)
+{
+    const char *out = NULL, *caption = NULL, *font = NULL;
+    const char **runs = calloc((size_t)argc, sizeof *runs);
+    int nruns = 0, columns = 0;
+    if (!runs) return 1;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        double v;
+        if (!strcmp(a, "--caption") && i + 1 < argc) caption = argv[++i];
+        else if (!strcmp(a, "--font") && i + 1 < argc) font = argv[++i];
+        else if (!strcmp(a, "--columns") && i + 1 < argc && parse_double(argv[i + 1], &v) &&
+                 v >= 0 && v <= 64 && v == floor(v)) { columns = (int)v; i++; }
+        else if (a[0] != '-' && !out) out = a;
+        else if (a[0] != '-') runs[nruns++] = a;
+        else {
+            fprintf(stderr, "taxis figure: bad argument '%s'\n", a);
+            free(runs);
+            return 2;
+        }
+    }
+    if (!out || nruns == 0) {
+        fprintf(stderr, "taxis figure: needs OUT.png and at least one run directory\n");
+        free(runs);
+        return 2;
+    }
+    char err[2048];
+    int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, err, sizeof err);
+    if (rc) fprintf(stderr, "taxis figure: %s\n", err);
+    free(runs);
+    return rc ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -109,6 +146,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
+    if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
     if (strcmp(cmd, "run") && strcmp(cmd, "info")) {
         fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
         usage(stderr);

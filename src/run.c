@@ -351,7 +351,13 @@ int taxis_run(const struct taxis_run_args *a)
                 break;
             }
             render_seconds += taxis_now() - t0;
-            if (capture) taxis_figure_capture(fig, step, rgba);
+            /* The montage keeps the snapshot and draws its panels at the end
+             * with one colour range and no overlays (figure.h). */
+            if (capture && taxis_figure_capture(fig, snap) != 0) {
+                snprintf(err, sizeof err, "step %ld: out of memory for a montage panel", step);
+                status = "failed";
+                break;
+            }
             if (frame) {
                 if (sink_push(&sink, step, rgba) != 0) {
                     snprintf(err, sizeof err, "%s", sink.err);
