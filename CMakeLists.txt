@@ -14,7 +14,9 @@ endif()
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-set(CMAKE_C_FLAGS_RELEASE "-O2")
+# -O3 vectorises elementwise loops; with -ffp-contract=off and no fast-math
+# no floating-point operation is reordered, so results stay bit-exact.
+set(CMAKE_C_FLAGS_RELEASE "-O3")
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 

@@ -69,6 +69,9 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     s.video = 0;
     s.detection = detect;
     s.learn_after = 0;
+    /* chi = 0 keeps the measured state calm (Courant number << 1) while every
+     * phase still runs at full cost: V is computed, then scaled by chi. */
+    s.sensitivity = 0.0;
     s.cfl_action = TAXIS_CFL_WARN;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     if (!sim) {

@@ -2,6 +2,7 @@
 #include "taxis/neighbours.h"
 
 #include <math.h>
+#include <omp.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -222,6 +223,8 @@ void taxis_zone_result_free(struct taxis_zone_result *res)
 {
     if (!res) return;
     free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel);
+    free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
+    free(res->gfx); free(res->gfy); free(res->gd2);
     memset(res, 0, sizeof *res);
 }
 
@@ -310,6 +313,8 @@ static int gather(const struct taxis_neighbours *nb, size_t self, int l, double 
                 double d2 = dx * dx + dy * dy;
                 if (d2 <= R2) {
                     idx[cnt] = (int)r;
+                    res->dx[cnt] = dx;
+                    res->dy[cnt] = dy;
                     sel[cnt] = d2;
                     cnt++;
                 }
@@ -320,6 +325,39 @@ static int gather(const struct taxis_neighbours *nb, size_t self, int l, double 
     return 0;
 }
 
+/* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
+ * distances in sel, self included): h = max(h_min, nu-th smallest distance to
+ * another agent), then keep the others with r <= h, ids in idx. The zone is
+ * r <= h with r and h both correctly rounded square roots, so the nu-th
+ * neighbour (r = h exactly) is always inside. */
+static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t need,
+                        double h_min, struct taxis_zone_result *res)
+{
+    double dnu2 = 0.0;
+    if (need > 0) {
+        memcpy(res->r, res->sel, res->count * sizeof *res->r);
+        dnu2 = select_kth(res->r, res->count, need);   /* index need: self is at 0 */
+    }
+    double h = sqrt(dnu2);
+    if (h < h_min) h = h_min;
+    res->h = h;
+    double cut2 = h * h * (1.0 + 1e-12);   /* surely outside beyond this: no sqrt */
+    size_t k = 0;
+    for (size_t c = 0; c < res->count; c++) {
+        if (res->sel[c] > cut2) continue;
+        double r = sqrt(res->sel[c]);
+        size_t j = (size_t)res->idx[c];
+        if (r <= h && j != rank) {
+            res->idx[k] = nb->order[j];
+            res->dx[k] = res->dx[c];
+            res->dy[k] = res->dy[c];
+            res->r[k] = r;
+            k++;
+        }
+    }
+    res->count = k;
+}
+
 int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
                           double h_min, double h_guess, struct taxis_zone_result *res)
 {
@@ -327,12 +365,11 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     size_t others = nb->n - 1;
     size_t need = (size_t)nu < others ? (size_t)nu : others;
     /* Search radius: a little above last step's zone, never below h_min;
-     * doubled until it holds nu others (or the whole domain). */
-    double R = 1.1 * h_guess;
+     * grown until it holds nu others (or the whole domain). */
+    double R = h_guess;
     if (!(R > 0.0)) R = L / 64.0;
     if (R < h_min) R = h_min * (1.0 + 1e-9);
     double diag = L * 1.4142135623730951;  /* beyond this every agent is in */
-    double h = 0.0;
     for (;;) {
         /* cells of size in [R/2, R): 3-5 cells across the search square */
         double lv = floor(log2(L / (0.5 * R)));
@@ -340,37 +377,201 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
         if (gather(nb, rank, l, R, res) != 0) return -1;
         /* the gathered set includes the agent itself (at distance 0) */
         if (res->count < need + 1 && R < diag) { R *= 1.5; continue; }
-        double dnu2 = 0.0;
-        if (need > 0) {
-            memcpy(res->r, res->sel, res->count * sizeof *res->r);
-            dnu2 = select_kth(res->r, res->count, need);
-        }
-        h = sqrt(dnu2);
-        if (h < h_min) h = h_min;
         break;
     }
-    /* The zone is r <= h with r and h both correctly rounded square roots,
-     * so the nu-th neighbour (r = h exactly) is always inside. Self (rank
-     * `rank`, distance 0) was gathered too and is dropped here. */
-    res->h = h;
-    size_t k = 0;
-    double xi = nb->xs[rank], yi = nb->ys[rank], a = nb->a;
-    for (size_t c = 0; c < res->count; c++) {
-        double r = sqrt(res->sel[c]);
-        size_t j = (size_t)res->idx[c];
-        if (r <= h && j != rank) {
-            double dx = xi - nb->xs[j], dy = yi - nb->ys[j];
-            if (nb->periodic) {
-                if (dx > a) dx -= L; else if (dx < -a) dx += L;
-                if (dy > a) dy -= L; else if (dy < -a) dy += L;
+    finish_zone(nb, rank, need, h_min, res);
+    return 0;
+}
+
+static int reserve_group(struct taxis_zone_result *res, size_t need)
+{
+    if (need <= res->gcap) return 0;
+    size_t cap = res->gcap ? res->gcap : 256;
+    while (cap < need) cap *= 2;
+    double **arrs[] = { &res->gx, &res->gy, &res->gsx, &res->gsy };
+    for (size_t k = 0; k < 4; k++) {
+        double *p = realloc(*arrs[k], cap * sizeof *p);
+        if (!p) return -1;
+        *arrs[k] = p;
+    }
+    float **farrs[] = { &res->gfx, &res->gfy, &res->gd2 };
+    for (size_t k = 0; k < 3; k++) {
+        float *p = realloc(*farrs[k], cap * sizeof *p);
+        if (!p) return -1;
+        *farrs[k] = p;
+    }
+    int *r = realloc(res->grank, cap * sizeof *r);
+    if (!r) return -1;
+    res->grank = r;
+    res->gcap = cap;
+    return 0;
+}
+
+enum { CHUNK = 512,          /* ranks per work item: fixed, so thread-independent */
+       GROUP_MAX = 64 };     /* agents sharing one gather at most */
+
+/* Squared float distances of the group candidates to (fx, fy). */
+static void prefilter(const float *restrict gfx, const float *restrict gfy, float *restrict d2,
+                      size_t n, float fx, float fy)
+{
+    for (size_t k = 0; k < n; k++) {
+        float dx = fx - gfx[k], dy = fy - gfy[k];
+        d2[k] = dx * dx + dy * dy;
+    }
+}
+
+/* Search radius of agent `id`: the caller's guess, >= h_min. */
+static double search_radius(const double *h_guess, int id, double h_min, double L)
+{
+    double R = h_guess[id];
+    if (!(R > 0.0)) R = L / 64.0;
+    if (R < h_min) R = h_min * (1.0 + 1e-9);
+    return R;
+}
+
+/* Zones of the ranks [r0, r1), group by group. */
+static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r1, int nu,
+                          double h_min, const double *h_guess, struct taxis_zone_result *res,
+                          int thread, taxis_zone_visitor visit, void *ctx)
+{
+    const double a = nb->a, L = 2.0 * a;
+    size_t others = nb->n - 1;
+    size_t need = (size_t)nu < others ? (size_t)nu : others;
+    size_t r = r0;
+    while (r < r1) {
+        /* the group: ranks sharing the cell of size <= R of the first */
+        double R0 = search_radius(h_guess, nb->order[r], h_min, L);
+        double lgv = ceil(log2(0.5 * L / R0));  /* cells of side <= 2R: groups of ~10 agents */
+        int lg = lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
+        int shift = 2 * (LEVELS - lg);
+        uint64_t prefix = nb->code[r] >> shift;
+        size_t end = r + 1;
+        while (end < r1 && end - r < GROUP_MAX && (nb->code[end] >> shift) == prefix) end++;
+        double Rg = 0.0;
+        for (size_t q = r; q < end; q++) {
+            double Rq = search_radius(h_guess, nb->order[q], h_min, L);
+            if (Rq > Rg) Rg = Rq;
+        }
+        /* a hair wider than needed: agents on a cell edge by rounding */
+        Rg *= 1.0 + 1e-9;
+        double cg = L / (double)(1L << lg);
+        long gcx = (long)(quantise(nb->xs[r], a) >> (LEVELS - lg));
+        long gcy = (long)(quantise(nb->ys[r], a) >> (LEVELS - lg));
+        double bx0 = -a + gcx * cg, bx1 = bx0 + cg, by0 = -a + gcy * cg, by1 = by0 + cg;
+        /* gather cells of size in [Rg/2, Rg) meeting the box grown by Rg */
+        double lcv = floor(log2(L / (0.5 * Rg)));
+        int lc = lcv < 0 ? 0 : lcv > LEVELS ? LEVELS : (int)lcv;
+        long g = 1L << lc;
+        double c = L / (double)g;
+        long x0 = (long)floor((bx0 - Rg + a) / c), x1 = (long)floor((bx1 + Rg + a) / c);
+        long y0 = (long)floor((by0 - Rg + a) / c), y1 = (long)floor((by1 + Rg + a) / c);
+        int grouped = x1 - x0 + 1 < g && y1 - y0 + 1 < g;  /* no cell seen twice */
+        size_t gn = 0;
+        if (grouped) {
+            for (long jy = y0; jy <= y1; jy++) {
+                long wy = jy;
+                double sy = 0.0;
+                if (wy < 0 || wy >= g) {
+                    if (!nb->periodic) continue;
+                    wy = (wy % g + g) % g;
+                    sy = jy < 0 ? -L : L;
+                }
+                double cy0 = -a + jy * c, cy1 = cy0 + c;
+                double gapy = cy1 < by0 ? by0 - cy1 : cy0 > by1 ? cy0 - by1 : 0.0;
+                if (gapy > Rg) continue;
+                for (long jx = x0; jx <= x1; jx++) {
+                    long wx = jx;
+                    double sx = 0.0;
+                    if (wx < 0 || wx >= g) {
+                        if (!nb->periodic) continue;
+                        wx = (wx % g + g) % g;
+                        sx = jx < 0 ? -L : L;
+                    }
+                    double cx0 = -a + jx * c, cx1 = cx0 + c;
+                    double gapx = cx1 < bx0 ? bx0 - cx1 : cx0 > bx1 ? cx0 - bx1 : 0.0;
+                    if (gapx * gapx + gapy * gapy > Rg * Rg) continue;
+                    size_t s, e;
+                    cell_range(nb, lc, (uint32_t)wx, (uint32_t)wy, &s, &e);
+                    if (e <= s) continue;
+                    if (reserve_group(res, gn + (e - s)) != 0) return -1;
+                    for (size_t k = s; k < e; k++, gn++) {
+                        res->gx[gn] = nb->xs[k];
+                        res->gy[gn] = nb->ys[k];
+                        res->gsx[gn] = sx;
+                        res->gsy[gn] = sy;
+                        /* image position relative to the group cell, in float:
+                         * small numbers, so float keeps ~1e-7 of the box */
+                        res->gfx[gn] = (float)((nb->xs[k] + sx) - bx0);
+                        res->gfy[gn] = (float)((nb->ys[k] + sy) - by0);
+                        res->grank[gn] = (int)k;
+                    }
+                }
             }
-            res->idx[k] = nb->order[j];
-            res->dx[k] = dx;
-            res->dy[k] = dy;
-            res->r[k] = r;
-            k++;
+        }
+        for (size_t q = r; q < end; q++) {
+            int id = nb->order[q];
+            double Rq = search_radius(h_guess, id, h_min, L);
+            size_t cnt = 0;
+            if (grouped) {
+                if (reserve(res, gn) != 0) return -1;
+                double xq = nb->xs[q], yq = nb->ys[q], R2 = Rq * Rq * (1.0 + 1e-12);
+                const double *gx = res->gx, *gy = res->gy, *gsx = res->gsx, *gsy = res->gsy;
+                /* a float pass over all candidates (vectorised), then the exact
+                 * test on the few within the slightly larger float radius */
+                prefilter(res->gfx, res->gfy, res->gd2, gn, (float)(xq - bx0), (float)(yq - by0));
+                const float *gd2 = res->gd2;
+                float fR2 = (float)(R2 * 1.001);
+                for (size_t k = 0; k < gn; k++) {
+                    if (gd2[k] > fR2) continue;
+                    /* (x_i - x_j) - shift, the rounding of the minimum image */
+                    double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
+                    double d2 = dx * dx + dy * dy;
+                    if (d2 <= R2) {
+                        res->idx[cnt] = res->grank[k];
+                        res->dx[cnt] = dx;
+                        res->dy[cnt] = dy;
+                        res->sel[cnt] = d2;
+                        cnt++;
+                    }
+                }
+                res->count = cnt;
+            }
+            if (grouped && cnt >= need + 1) {
+                finish_zone(nb, q, need, h_min, res);
+            } else if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rq, res) != 0) {
+                return -1;            /* zone larger than guessed: search alone */
+            }
+            int rc = visit(ctx, thread, id, res);
+            if (rc) return rc;
+        }
+        r = end;
+    }
+    return 0;
+}
+
+int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
+                               const double *h_guess, struct taxis_zone_result *scratch,
+                               int nthreads, taxis_zone_visitor visit, void *ctx)
+{
+    size_t n = nb->n;
+    size_t chunks = (n + CHUNK - 1) / CHUNK;
+    int failed = 0;
+    #pragma omp parallel num_threads(nthreads) if (n >= 2048)
+    {
+        int t = omp_get_thread_num();
+        #pragma omp for schedule(dynamic, 1)
+        for (size_t ch = 0; ch < chunks; ch++) {
+            int stop;
+            #pragma omp atomic read
+            stop = failed;
+            if (stop) continue;
+            size_t r0 = ch * CHUNK, r1 = r0 + CHUNK < n ? r0 + CHUNK : n;
+            int rc = zones_of_chunk(nb, r0, r1, nu, h_min, h_guess, &scratch[t], t, visit, ctx);
+            if (rc) {
+                #pragma omp critical(taxis_zone_fail)
+                if (!failed) failed = rc;
+            }
         }
     }
-    res->count = k;
-    return 0;
+    return failed;
 }

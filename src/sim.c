@@ -195,7 +195,7 @@ static int alloc_agents(struct taxis_sim *sim)
 {
     size_t n = sim->n;
     double **arrs[] = { &sim->x, &sim->y, &sim->u, &sim->h, &sim->gx, &sim->gy,
-                        &sim->vx, &sim->vy, &sim->ax, &sim->ay };
+                        &sim->vx, &sim->vy, &sim->ax, &sim->ay, &sim->rguess };
     for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
         *arrs[k] = calloc(n, sizeof(double));
         if (!*arrs[k]) return -1;
@@ -258,7 +258,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     /* Last step's zone radius picks the search level: start from the radius
      * expected at the mean density. */
     double h0 = taxis_scene_expected_zone_radius(&sim->scene);
-    for (size_t i = 0; i < sim->n; i++) sim->h[i] = h0;
+    for (size_t i = 0; i < sim->n; i++) sim->rguess[i] = 1.5 * h0;
     return sim;
 oom:
     snprintf(err, errlen, "out of memory for %zu agents", sim->n);
@@ -273,7 +273,7 @@ void taxis_sim_free(struct taxis_sim *sim)
 {
     if (!sim) return;
     free(sim->x); free(sim->y); free(sim->u); free(sim->h); free(sim->gx); free(sim->gy);
-    free(sim->vx); free(sim->vy); free(sim->ax); free(sim->ay);
+    free(sim->vx); free(sim->vy); free(sim->ax); free(sim->ay); free(sim->rguess);
     taxis_signal_free(sim->signal);
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
@@ -368,6 +368,30 @@ static void density_and_gradient_sum(enum taxis_kernel_kind k, double m,
     *gy = sy;
 }
 
+/* What the zone visitor writes to. */
+struct zone_ctx {
+    struct taxis_sim *sim;
+    struct list_buf *bufs;      /* per thread, detection only */
+    size_t *src_off;
+    int *src_thr;
+};
+
+static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *z)
+{
+    struct zone_ctx *c = vctx;
+    struct taxis_sim *sim = c->sim;
+    sim->h[i] = z->h;
+    density_and_gradient_sum(sim->scene.kernel, sim->scene.mass, z, &sim->u[i], &sim->gx[i],
+                             &sim->gy[i]);
+    if (c->bufs) {
+        c->src_thr[i] = t;
+        c->src_off[i] = c->bufs[t].len;
+        sim->nbr_start[i + 1] = z->count;
+        if (list_push(&c->bufs[t], z->idx, z->count) != 0) return -1;
+    }
+    return 0;
+}
+
 static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
@@ -386,31 +410,9 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         if (!bufs || !src_off || !src_thr) failed = 1;
     }
     if (!failed) {
-        #pragma omp parallel num_threads(nthreads) if (n >= TAXIS_PAR_MIN)
-        {
-            int t = omp_get_thread_num();
-            struct taxis_zone_result *z = &sim->scratch[t];
-            #pragma omp for schedule(dynamic, 512)
-            for (size_t r = 0; r < n; r++) {
-                int i = taxis_neighbours_id(sim->nb, r);
-                if (taxis_neighbours_zone(sim->nb, r, s->neighbours, s->h_min, sim->h[i], z) != 0) {
-                    #pragma omp atomic write
-                    failed = 1;
-                    continue;
-                }
-                sim->h[i] = z->h;
-                density_and_gradient_sum(s->kernel, s->mass, z, &sim->u[i], &sim->gx[i], &sim->gy[i]);
-                if (want_lists) {
-                    src_thr[i] = t;
-                    src_off[i] = bufs[t].len;
-                    sim->nbr_start[i + 1] = z->count;
-                    if (list_push(&bufs[t], z->idx, z->count) != 0) {
-                        #pragma omp atomic write
-                        failed = 1;
-                    }
-                }
-            }
-        }
+        struct zone_ctx ctx = { sim, bufs, src_off, src_thr };
+        failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
+                                            sim->scratch, nthreads, visit_zone, &ctx) != 0;
     }
     if (!failed && want_lists) {
         /* Gather the per-thread lists into one CSR in agent order, each list
@@ -476,17 +478,25 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         if (ix1 > P - 1) ix1 = P - 1;
         if (iy1 > P - 1) iy1 = P - 1;
     }
-    double sx = 0.0, sy = 0.0, w, dw;
     int cubic = s->kernel == TAXIS_KERNEL_CUBIC;
-    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih;
+    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    double sx = 0.0, sy = 0.0, w, dw;
     for (int iy = iy0; iy <= iy1; iy++) {
         double dy = yi - (-a + (iy + 0.5) * d);
-        int wy = periodic ? ((iy % P) + P) % P : iy;
+        if (dy * dy > h2) continue;
+        int wy = iy;
+        if (wy < 0) wy += P; else if (wy >= P) wy -= P;
+        if (wy < 0 || wy >= P) wy = ((iy % P) + P) % P;   /* zones wider than the domain */
+        const double *row = g->s + (size_t)wy * P;
         for (int ix = ix0; ix <= ix1; ix++) {
             double dx = xi - (-a + (ix + 0.5) * d);
-            double r = sqrt(dx * dx + dy * dy);
+            double r2 = dx * dx + dy * dy;
+            if (r2 > h2) continue;
+            double r = sqrt(r2);
             if (r > hi || r == 0.0) continue;
-            int wx = periodic ? ((ix % P) + P) % P : ix;
+            int wx = ix;
+            if (wx < 0) wx += P; else if (wx >= P) wx -= P;
+            if (wx < 0 || wx >= P) wx = ((ix % P) + P) % P;
             if (cubic) {
                 double f0;
                 taxis_cubic_shape(r * ih, &f0, &dw);
@@ -494,7 +504,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
             } else {
                 taxis_kernel_eval(s->kernel, r, hi, &w, &dw);
             }
-            double f = (g->s[(size_t)wy * P + wx] - s_own) * g->vol * dw / r;
+            double f = (row[wx] - s_own) * g->vol * dw / r;
             sx += f * dx;
             sy += f * dy;
         }
@@ -602,6 +612,9 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
         }
         sim->x[i] = apply_boundary(sim->x[i] + dx, a, periodic);
         sim->y[i] = apply_boundary(sim->y[i] + dy, a, periodic);
+        /* next zone search: the zone grows by at most the agent's move plus
+         * its neighbours' (taken alike); a miss only costs a wider search */
+        sim->rguess[i] = 1.1 * sim->h[i];
     }
     sim->stats.clamped = clamped;
     if (check_finite(sim, sim->x, n, "position x", "agent", err, errlen) ||

@@ -25,6 +25,10 @@ struct taxis_zone_result {
     /* private scratch */
     size_t cap;
     double *sel;
+    size_t gcap;                /* candidates of a group of agents */
+    double *gx, *gy, *gsx, *gsy;
+    float *gfx, *gfy, *gd2;
+    int *grank;
 };
 
 struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, int periodic);
@@ -39,12 +43,28 @@ int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank);
 
 /* Zone of the agent at Morton rank `rank`: h = max(h_min, distance to the
  * nu-th nearest other agent) (with fewer than nu others: the farthest one);
- * fills res with every other agent within h. h_guess (e.g. last step's h_i,
- * or 0) only picks the starting level. Returns 0, or -1 out of memory. */
+ * fills res with every other agent within h. h_guess is the first search
+ * radius tried (e.g. a little above last step's h_i; 0: a default); it only
+ * affects the cost, never the result. Returns 0, or -1 out of memory. */
 int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
                           double h_min, double h_guess, struct taxis_zone_result *res);
 
 void taxis_zone_result_free(struct taxis_zone_result *res);
+
+/* Called once per agent by taxis_neighbours_all_zones, from the OpenMP
+ * thread `thread`, with the agent's zone. */
+typedef int (*taxis_zone_visitor)(void *ctx, int thread, int id, const struct taxis_zone_result *z);
+
+/* Every agent's zone, as taxis_neighbours_zone would give it, but computed
+ * group by group: agents that share a small cell (consecutive Morton ranks)
+ * share one gather of the cells around them, and each then scans only that
+ * compact list. h_guess is indexed by agent id. scratch holds one result per
+ * thread. The work is split in fixed chunks of ranks, so the results do not
+ * depend on the number of threads. Returns 0, or the first non-zero value
+ * of the visitor, or -1 out of memory. */
+int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
+                               const double *h_guess, struct taxis_zone_result *scratch,
+                               int nthreads, taxis_zone_visitor visit, void *ctx);
 
 /* Statistics of the last build (for the benchmark). */
 size_t taxis_neighbours_memory(const struct taxis_neighbours *nb);

@@ -45,6 +45,7 @@ struct taxis_sim {
     double *gx, *gy;            /* sum_j m grad_i W(x_i - x_j, h_i) (phase 1) */
     double *vx, *vy;            /* chemotactic velocity V_i (phase 6) */
     double *ax, *ay;            /* diffusion velocity A_i (phase 8) */
+    double *rguess;             /* next step's first search radius: h_i plus the move */
     struct taxis_signal *signal;
     struct taxis_neighbours *nb;
     struct taxis_detect *detect; /* NULL unless detection.enabled */
