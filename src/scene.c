@@ -268,11 +268,13 @@ static int parse_bool(const char *str, int *out)
     static const char *const yes[] = {"true", "yes", "on", "1", NULL};
     static const char *const no[] = {"false", "no", "off", "0", NULL};
     char low[8];
-    size_t n = strlen(str);
-    if (n >= sizeof low)
+    if (strlen(str) >= sizeof low)
         return -1;
-    for (size_t i = 0; i <= n; i++)
+    for (size_t i = 0; i < sizeof low; i++) {
         low[i] = (char)tolower((unsigned char)str[i]);
+        if (!str[i])
+            break;
+    }
     for (int i = 0; yes[i]; i++) {
         if (strcmp(low, yes[i]) == 0) { *out = 1; return 0; }
         if (strcmp(low, no[i]) == 0) { *out = 0; return 0; }
