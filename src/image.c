@@ -167,7 +167,7 @@ void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t)
     t->min_psnr = 40.0;
     t->min_ssim = 0.99;
     t->pixel_threshold = 16;
-    t->max_fraction = 0.001;
+    t->max_fraction = 2e-5;      /* image.h: why so small */
 }
 
 static double luma(const uint8_t *p)

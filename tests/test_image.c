@@ -132,7 +132,7 @@ static void test_compare(void)
     struct taxis_diff_tolerance t;
     struct taxis_diff_result r;
     taxis_diff_tolerance_defaults(&t);
-    CHECK(t.min_psnr == 40.0 && t.min_ssim == 0.99 && t.pixel_threshold == 16 && t.max_fraction == 0.001,
+    CHECK(t.min_psnr == 40.0 && t.min_ssim == 0.99 && t.pixel_threshold == 16 && t.max_fraction == 2e-5,
           "defaults");
     uint8_t *diff = malloc((size_t)w * h * 3);
 
@@ -152,7 +152,11 @@ static void test_compare(void)
     CHECK(r.fraction == 1.0 / (w * h), "fraction %.9g", r.fraction);
     CHECK(fabs(r.psnr - psnr) < 1e-9, "psnr %.12g expected %.12g", r.psnr, psnr);
     CHECK(r.ssim < 1.0 && r.ssim > 0.99, "ssim %g", r.ssim);
-    CHECK(r.pass, "one pixel within default tolerance");
+    CHECK(!r.pass, "one pixel beyond the threshold fails the default fraction (1 of %d > 2e-5)", w * h);
+    t.max_fraction = 1.0 / (w * h);
+    taxis_image_compare(&a, &b, &t, &r, NULL);
+    CHECK(r.pass, "one pixel within max_fraction 1/N");
+    taxis_diff_tolerance_defaults(&t);
     CHECK(diff[3 * k] == 255 && diff[3 * k + 1] < 50, "diff pixel marked (%d,%d,%d)", diff[3 * k],
           diff[3 * k + 1], diff[3 * k + 2]);
     CHECK(diff[0] == diff[1] && diff[1] == diff[2], "unchanged pixels grey in the diff");

@@ -23,7 +23,7 @@ struct taxis_diff_tolerance {
     double min_psnr;            /* dB, default 40 */
     double min_ssim;            /* default 0.99 */
     int pixel_threshold;        /* a pixel "differs" if a channel differs by more, default 16 */
-    double max_fraction;        /* allowed share of differing pixels, default 0.001 */
+    double max_fraction;        /* allowed share of differing pixels, default 2e-5 */
 };
 
 struct taxis_diff_result {
@@ -35,9 +35,15 @@ struct taxis_diff_result {
 };
 
 /* Defaults: min_psnr 40 dB, min_ssim 0.99, pixel_threshold 16, max_fraction
- * 0.001. They accept antialiasing/rounding noise between GL backends (EGL vs
- * OSMesa frames differ by at most 2 levels on a few edge pixels: PSNR > 80)
- * and reject any moved particle, link or heatmap cell. */
+ * 2e-5 (1 pixel of 256x256, 5 of 512x512). They accept antialiasing and
+ * rounding noise between GL backends (EGL vs OSMesa frames differ by at most
+ * 2 levels on a few edge pixels: PSNR > 80) and reject any moved particle,
+ * link or heatmap cell. The pixel threshold absorbs the noise; the fraction
+ * must be that small because PSNR and SSIM barely see a few changed pixels:
+ * in a 256x256 frame a particle moved by 2 px changes 8 pixels (PSNR 54 dB,
+ * SSIM 0.9991, fraction 1.2e-4) and one signal patch raised by a quarter of
+ * the colour range 25 pixels (48 dB, 0.9987, 3.8e-4); the former default
+ * 0.001 let both pass (tests/golden, golden_neg_*). */
 void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
 /* Compare two images of equal size; a pass needs psnr >= min_psnr, ssim >=
  * min_ssim and fraction <= max_fraction. SSIM: luminance Y = 0.2126 R +

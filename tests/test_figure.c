@@ -1,0 +1,130 @@
+/* test_figure: the CPU-drawn figure outputs without GL: series plots from a
+ * hand-written series.csv, and a montage composed from hand-made panels
+ * (layout, panel pixels copied exactly, colorbar colours, errors). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "figure.h"
+#include "taxis/image.h"
+#include "taxis/output.h"
+#include "taxis/render.h"
+
+static int failures;
+
+#define CHECK(cond, ...)                                                        \
+    do {                                                                        \
+        if (!(cond)) {                                                          \
+            failures++;                                                         \
+            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
+            fprintf(stderr, __VA_ARGS__);                                       \
+            fputc('\n', stderr);                                                \
+        }                                                                       \
+    } while (0)
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) { perror(path); exit(1); }
+    fputs(text, f);
+    fclose(f);
+}
+
+static int count_color(const struct taxis_image *im, int r, int g, int b, int tol)
+{
+    int n = 0;
+    for (int k = 0; k < im->width * im->height; k++) {
+        const uint8_t *p = im->rgb + 3 * k;
+        if (abs(p[0] - r) <= tol && abs(p[1] - g) <= tol && abs(p[2] - b) <= tol) n++;
+    }
+    return n;
+}
+
+static void test_plots(const char *dir)
+{
+    char path[1200], err[1024];
+    snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
+    write_file(path, "name: \"t\"\ndomain:\n  half_width: 0.5\nagents:\n  count: 200\n  mass: 1\n");
+    snprintf(path, sizeof path, "%s/series.csv", dir);
+    FILE *f = fopen(path, "w");
+    fprintf(f, "step,time,structures,active,mass,max_density,signal_total\n");
+    for (int s = 1; s <= 100; s++) fprintf(f, "%d,%g,%d,%d,1,1,1\n", s, s * 1e-3, s / 20, 2 * s);
+    fclose(f);
+    CHECK(taxis_plot_series(path, dir, NULL, err, sizeof err) == 0, "plots: %s", err);
+    const char *names[2] = { "structures.png", "active.png" };
+    for (int i = 0; i < 2; i++) {
+        struct taxis_image im = { 0 };
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        CHECK(taxis_png_read(path, &im, err, sizeof err) == 0, "%s", err);
+        if (!im.rgb) continue;
+        CHECK(im.width == 800 && im.height == 500, "%s is %dx%d", names[i], im.width, im.height);
+        CHECK(im.rgb[0] == 255 && im.rgb[1] == 255 && im.rgb[2] == 255, "white background");
+        CHECK(count_color(&im, 31, 119, 180, 2) > 200, "%s: a solid blue line", names[i]);
+        CHECK(count_color(&im, 25, 25, 25, 0) > 1500, "%s: axes and text in ink", names[i]);
+        taxis_image_free(&im);
+    }
+    /* A missing series is an error with the file named. */
+    snprintf(path, sizeof path, "%s/none.csv", dir);
+    CHECK(taxis_plot_series(path, dir, NULL, err, sizeof err) == -1 && strstr(err, "none.csv"),
+          "missing series: %s", err);
+}
+
+static void test_compose(const char *dir)
+{
+    char path[1200], err[1024];
+    const int S = 64;
+    snprintf(path, sizeof path, "%s/run/panels", dir);
+    CHECK(taxis_mkdirs(path, err, sizeof err) == 0, "%s", err);
+    uint8_t *rgb = malloc((size_t)S * S * 3);
+    for (int k = 0; k < S * S; k++) { rgb[3 * k] = 200; rgb[3 * k + 1] = 10; rgb[3 * k + 2] = 30; }
+    for (int i = 0; i < 2; i++) {
+        snprintf(path, sizeof path, "%s/run/panels/%06d.png", dir, 10 * (i + 1));
+        CHECK(taxis_png_write_rgb(path, rgb, S, S, 1, err, sizeof err) == 0, "%s", err);
+    }
+    snprintf(path, sizeof path, "%s/run/panels/panels.txt", dir);
+    write_file(path, "taxis-panels 1\nside 64\nfield signal\nscale linear\ncolormap 0\n"
+                     "range 0 2\nparams N = 10, test\npanel 10 0.01 1 000010.png\n"
+                     "panel 20 0.02 2 000020.png\n");
+    snprintf(path, sizeof path, "%s/run", dir);
+    const char *runs[2] = { path, path };
+    char out[1200];
+    snprintf(out, sizeof out, "%s/fig.png", dir);
+    CHECK(taxis_figure_compose(out, runs, 2, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
+    struct taxis_image im = { 0 };
+    CHECK(taxis_png_read(out, &im, err, sizeof err) == 0, "%s", err);
+    if (im.rgb) {
+        /* Two runs of two panels: a 2x2 grid, four panels of exact pixels. */
+        CHECK(count_color(&im, 200, 10, 30, 0) == 4 * S * S, "4 panels copied exactly (%d px)",
+              count_color(&im, 200, 10, 30, 0));
+        CHECK(im.width > 2 * S && im.height > 2 * S, "size %dx%d", im.width, im.height);
+        uint8_t top[3], bottom[3];
+        taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, top);
+        taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 0.0, bottom);
+        CHECK(count_color(&im, top[0], top[1], top[2], 3) > 10, "colorbar top colour");
+        CHECK(count_color(&im, bottom[0], bottom[1], bottom[2], 3) > 10, "colorbar bottom colour");
+        taxis_image_free(&im);
+    }
+    snprintf(path, sizeof path, "%s/nowhere", dir);
+    const char *bad[1] = { path };
+    CHECK(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&
+          strstr(err, "panels.txt"), "missing panels: %s", err);
+    free(rgb);
+}
+
+int main(void)
+{
+    char dir[] = "/tmp/test_figure.XXXXXX";
+    if (!mkdtemp(dir)) { perror("mkdtemp"); return 1; }
+    test_plots(dir);
+    test_compose(dir);
+    if (failures) {
+        fprintf(stderr, "test_figure: %d failure(s), files kept in %s\n", failures, dir);
+        return 1;
+    }
+    char cmd[200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "test_figure: could not remove %s\n", dir);
+    printf("test_figure: ok\n");
+    return 0;
+}
