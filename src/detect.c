@@ -27,7 +27,7 @@
  *
  * Determinism: every parallel loop runs over agents and writes only that
  * agent's slots; sums run in a fixed order (ascending neighbour index), and
- * the serial passes (transpose, prefix sums, union-find, structure statistics)
+ * the serial passes (row assembly, prefix sums, union-find, structure stats)
  * scan agents in ascending order. Results are bit-identical for any number of
  * threads.
  */
@@ -70,12 +70,11 @@ struct taxis_detect {
     size_t nlinks;                      /* unordered */
 
     /* scratch of the learning rule */
-    size_t *tr_start, *tr_fill;         /* transpose of the zone lists */
-    int *tr;
-    size_t tr_cap;
-    int *partner;                       /* zone partners of i that are active */
-    size_t partner_cap;
-    size_t *partner_count;
+    int *own_j;                         /* links owned by i, at i's zone-list offset */
+    double *own_w;
+    size_t own_cap;
+    size_t *own_count;
+    size_t *fill;                       /* n + 1 */
 
     /* scratch of the structures */
     int *parent;                        /* union-find */
@@ -161,9 +160,8 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->theta_i = xcalloc(n, sizeof *d->theta_i);
     d->link_start = xcalloc(n + 1, sizeof *d->link_start);
     d->next_start = xcalloc(n + 1, sizeof *d->next_start);
-    d->tr_start = xcalloc(n + 1, sizeof *d->tr_start);
-    d->tr_fill = xcalloc(n + 1, sizeof *d->tr_fill);
-    d->partner_count = xcalloc(n, sizeof *d->partner_count);
+    d->own_count = xcalloc(n, sizeof *d->own_count);
+    d->fill = xcalloc(n + 1, sizeof *d->fill);
     d->parent = xcalloc(n, sizeof *d->parent);
     d->comp = xcalloc(n, sizeof *d->comp);
     d->comp_start = xcalloc(half + 1, sizeof *d->comp_start);
@@ -188,8 +186,8 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->prev_sidx = xcalloc(n, sizeof *d->prev_sidx);
     d->rank = xcalloc(half, sizeof *d->rank);
     d->ev = xcalloc(2 * half, sizeof *d->ev);
-    if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->tr_start ||
-        !d->tr_fill || !d->partner_count || !d->parent || !d->comp || !d->comp_start || !d->member ||
+    if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->own_count ||
+        !d->fill || !d->parent || !d->comp || !d->comp_start || !d->member ||
         !d->trig || !d->patch_stamp || !d->wsum || !d->wmax || !d->nlink_comp || !d->st ||
         !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
         !d->tally || !d->touched || !d->claim || !d->pbest_comp || !d->pbest_count || !d->prev ||
@@ -215,8 +213,7 @@ void taxis_detect_free(struct taxis_detect *d)
     free(d->state); free(d->input); free(d->theta_i);
     free(d->link_start); free(d->link_j); free(d->link_w);
     free(d->next_start); free(d->next_j); free(d->next_w);
-    free(d->tr_start); free(d->tr_fill); free(d->tr);
-    free(d->partner); free(d->partner_count);
+    free(d->own_j); free(d->own_w); free(d->own_count); free(d->fill);
     free(d->parent); free(d->comp); free(d->comp_start); free(d->member); free(d->trig);
     free(d->patch_stamp); free(d->wsum); free(d->wmax); free(d->nlink_comp);
     free(d->st); free(d->structure_of); free(d->comp_id); free(d->comp_continued);
@@ -238,8 +235,10 @@ static inline double similarity(double ui, double uj, double umax)
 
 /* Input, MODEL.md 6 (paper eq. 3, Algorithm 1):
  * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
- * with the links left by the previous step. Both lists are ascending, so the
- * linked test is a merge walk. */
+ * with the links left by the previous step. The similarity sum is taken as
+ * (n_i u_i + sum_j u_j) / 2 / max u, one division per agent instead of one
+ * per pair (equal to the sum of S_ij up to rounding). Both lists are
+ * ascending, so the linked test is a merge walk. */
 static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const long n = (long)d->n;
@@ -249,20 +248,21 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const double *lw = d->link_w;
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n; i++) {
-        const double ui = z->u[i];
-        double sum_s = 0, sum_p = 0;
+        const size_t b = z->nbr_start[i], e = z->nbr_start[i + 1];
+        double sum_u = 0, sum_p = 0;
+        for (size_t k = b; k < e; k++)
+            sum_u += z->u[z->nbr[k]];
         size_t l = ls[i];
         const size_t le = ls[i + 1];
-        for (size_t k = z->nbr_start[i]; k < z->nbr_start[i + 1]; k++) {
-            const int j = z->nbr[k];
-            sum_s += similarity(ui, z->u[j], umax);
-            if (mu == 0)
-                continue;
-            while (l < le && lj[l] < j)
-                l++;
-            if (l < le && lj[l] == j)
-                sum_p += lw[l];
-        }
+        if (mu != 0 && l < le)
+            for (size_t k = b; k < e && l < le; k++) {
+                const int j = z->nbr[k];
+                while (l < le && lj[l] < j)
+                    l++;
+                if (l < le && lj[l] == j)
+                    sum_p += lw[l];
+            }
+        const double sum_s = umax > 0 ? (((double)(e - b) * z->u[i] + sum_u) / 2) / umax : 0.0;
         d->input[i] = lambda * sum_s + mu * sum_p;
     }
 }
@@ -303,31 +303,6 @@ static void update_states(struct taxis_detect *d)
     d->active = (size_t)active;
 }
 
-/* Transpose of the zone lists: tr[tr_start[i] ..] = the agents j with i in
- * zone(j), ascending (filled by ascending j). Serial, O(N nu). */
-static int zone_transpose(struct taxis_detect *d, const struct taxis_zone_view *z)
-{
-    const size_t n = d->n, nnz = z->nbr_start[n];
-    int *tr = grow_buffer(d->tr, &d->tr_cap, nnz, sizeof *d->tr);
-    if (!tr)
-        return -1;
-    d->tr = tr;
-    memset(d->tr_fill, 0, (n + 1) * sizeof *d->tr_fill);
-    for (size_t k = 0; k < nnz; k++)
-        d->tr_fill[z->nbr[k]]++;
-    size_t acc = 0;
-    for (size_t i = 0; i < n; i++) {
-        d->tr_start[i] = acc;
-        acc += d->tr_fill[i];
-        d->tr_fill[i] = d->tr_start[i];
-    }
-    d->tr_start[n] = acc;
-    for (size_t j = 0; j < n; j++)
-        for (size_t k = z->nbr_start[j]; k < z->nbr_start[j + 1]; k++)
-            d->tr[d->tr_fill[z->nbr[k]]++] = (int)j;
-    return 0;
-}
-
 static int in_list(const int *a, size_t len, int v)
 {
     size_t lo = 0, hi = len;
@@ -341,37 +316,43 @@ static int in_list(const int *a, size_t len, int v)
     return lo < len && a[lo] == v;
 }
 
-/* The active zone partners of an active agent i ("within each other's zone",
- * zone_rule max: the union of i's list and its transpose; min: the j of i's
- * list that also have i in theirs), ascending, into out. Returns the count. */
-static size_t active_partners(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i, int *out)
+/* Is i in zone(j)? */
+static int in_zone_of(const struct taxis_zone_view *z, int j, int i)
 {
-    const int *a = z->nbr + z->nbr_start[i];
-    const size_t na = z->nbr_start[i + 1] - z->nbr_start[i];
+    return in_list(z->nbr + z->nbr_start[j], z->nbr_start[j + 1] - z->nbr_start[j], i);
+}
+
+/* The links owned by active agent i after learning: every unordered pair
+ * within each other's zone is seen from exactly one end, its owner i, with
+ * j in zone(i) and E_j = 1. zone_rule max (j in zone(i) or i in zone(j)):
+ * i owns it if j > i or i is not in zone(j); zone_rule min (both): i owns it
+ * if j > i and i is in zone(j). Writes j and the new weight, ascending j;
+ * returns the count. */
+static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i,
+                          int *out_j, double *out_w)
+{
+    const int ii = (int)i, max_rule = d->zone_rule != TAXIS_ZONE_MIN, accumulate = d->learning;
+    const double ui = z->u[i], umax = d->umax;
+    size_t l = d->link_start[i];
+    const size_t le = d->link_start[i + 1];
     size_t m = 0;
-    if (d->zone_rule == TAXIS_ZONE_MIN) {
-        for (size_t k = 0; k < na; k++) {
-            const int j = a[k];
-            if (d->state[j] && in_list(z->nbr + z->nbr_start[j], z->nbr_start[j + 1] - z->nbr_start[j], (int)i))
-                out[m++] = j;
+    for (size_t k = z->nbr_start[i]; k < z->nbr_start[i + 1]; k++) {
+        const int j = z->nbr[k];
+        if (!d->state[j])
+            continue;
+        if (max_rule ? j < ii && in_zone_of(z, j, ii) : j < ii || !in_zone_of(z, j, ii))
+            continue;
+        const double r = similarity(ui, z->u[j], umax);    /* R = S_ij */
+        double w = r;
+        if (accumulate) {
+            while (l < le && d->link_j[l] < j)
+                l++;
+            if (l < le && d->link_j[l] == j)
+                w = d->link_w[l] + r;                       /* P_ij += R */
         }
-        return m;
-    }
-    const int *b = d->tr + d->tr_start[i];
-    const size_t nb = d->tr_start[i + 1] - d->tr_start[i];
-    size_t ka = 0, kb = 0;
-    while (ka < na || kb < nb) {
-        int j;
-        if (kb == nb || (ka < na && a[ka] < b[kb]))
-            j = a[ka++];
-        else if (ka == na || b[kb] < a[ka])
-            j = b[kb++];
-        else {
-            j = a[ka++];
-            kb++;
-        }
-        if (d->state[j])
-            out[m++] = j;
+        out_j[m] = j;
+        out_w[m] = w;
+        m++;
     }
     return m;
 }
@@ -381,65 +362,85 @@ static size_t active_partners(const struct taxis_detect *d, const struct taxis_z
  * removed; a remaining link gets P_ij += R; an unlinked pair in zone with
  * E_i = E_j = 1 gets P_ij = R; R = S_ij of this step. So the links after the
  * step are exactly the active pairs in zone. With learning off every link
- * weighs R (see the file comment). Rows are rebuilt, never an N x N matrix. */
+ * weighs R (see the file comment). Rows are rebuilt, never an N x N matrix:
+ * each pair is found once by its owner (in parallel), then written into both
+ * rows (serial, over links only) and each row sorted (in parallel). */
 static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const size_t n = d->n;
     const size_t nnz = z->nbr_start[n];
-    const int max_rule = d->zone_rule != TAXIS_ZONE_MIN;
-    if (max_rule && zone_transpose(d, z))
+    size_t cap_j = d->own_cap, cap_w = d->own_cap;
+    int *oj = grow_buffer(d->own_j, &cap_j, nnz, sizeof *d->own_j);
+    if (oj)
+        d->own_j = oj;
+    double *ow = oj ? grow_buffer(d->own_w, &cap_w, nnz, sizeof *d->own_w) : NULL;
+    if (ow)
+        d->own_w = ow;
+    d->own_cap = cap_j < cap_w ? cap_j : cap_w;
+    if (!oj || !ow)
         return -1;
-    int *partner = grow_buffer(d->partner, &d->partner_cap, max_rule ? 2 * nnz : nnz, sizeof *d->partner);
-    if (!partner)
-        return -1;
-    d->partner = partner;
 
-    /* active partners of each agent, at a fixed offset per agent */
+    /* each pair from its owner, at the owner's offset in the zone lists */
     const long ln = (long)n;
-#pragma omp parallel for schedule(dynamic, 512)
+#pragma omp parallel for schedule(dynamic, 64)
     for (long i = 0; i < ln; i++) {
-        const size_t off = z->nbr_start[i] + (max_rule ? d->tr_start[i] : 0);
-        d->partner_count[i] = d->state[i] ? active_partners(d, z, (size_t)i, d->partner + off) : 0;
+        const size_t off = z->nbr_start[i];
+        d->own_count[i] = d->state[i] ? owned_links(d, z, (size_t)i, d->own_j + off, d->own_w + off) : 0;
     }
-    size_t acc = 0;
+
+    /* row lengths: the owned links plus those owned by the other end */
+    size_t *start = d->next_start;
+    memset(start, 0, (n + 1) * sizeof *start);
     for (size_t i = 0; i < n; i++) {
-        d->next_start[i] = acc;
-        acc += d->partner_count[i];
+        start[i + 1] += d->own_count[i];
+        const int *pj = d->own_j + z->nbr_start[i];
+        for (size_t k = 0; k < d->own_count[i]; k++)
+            start[pj[k] + 1]++;
     }
-    d->next_start[n] = acc;
-    size_t cap_j = d->next_cap, cap_w = d->next_cap;
-    int *nj = grow_buffer(d->next_j, &cap_j, acc, sizeof *d->next_j);
+    for (size_t i = 0; i < n; i++)
+        start[i + 1] += start[i];
+    const size_t total = start[n];
+    cap_j = d->next_cap;
+    cap_w = d->next_cap;
+    int *nj = grow_buffer(d->next_j, &cap_j, total, sizeof *d->next_j);
     if (nj)
         d->next_j = nj;
-    double *nw = nj ? grow_buffer(d->next_w, &cap_w, acc, sizeof *d->next_w) : NULL;
+    double *nw = nj ? grow_buffer(d->next_w, &cap_w, total, sizeof *d->next_w) : NULL;
     if (nw)
         d->next_w = nw;
     d->next_cap = cap_j < cap_w ? cap_j : cap_w;
     if (!nj || !nw)
         return -1;
-
-    const double umax = d->umax;
-    const int accumulate = d->learning;
-#pragma omp parallel for schedule(dynamic, 512)
+    size_t *fill = d->fill;
+    memcpy(fill, start, n * sizeof *fill);
+    for (size_t i = 0; i < n; i++) {
+        const int *pj = d->own_j + z->nbr_start[i];
+        const double *pw = d->own_w + z->nbr_start[i];
+        for (size_t k = 0; k < d->own_count[i]; k++) {
+            const size_t j = (size_t)pj[k];
+            d->next_j[fill[i]] = (int)j;
+            d->next_w[fill[i]++] = pw[k];
+            d->next_j[fill[j]] = (int)i;
+            d->next_w[fill[j]++] = pw[k];
+        }
+    }
+    /* rows ascending: insertion sort, rows are short and nearly sorted */
+#pragma omp parallel for schedule(dynamic, 256)
     for (long i = 0; i < ln; i++) {
-        const size_t off = z->nbr_start[i] + (max_rule ? d->tr_start[i] : 0);
-        const int *p = d->partner + off;
-        const size_t dst = d->next_start[i];
-        size_t l = d->link_start[i];
-        const size_t le = d->link_start[i + 1];
-        const double ui = z->u[i];
-        for (size_t k = 0; k < d->partner_count[i]; k++) {
-            const int j = p[k];
-            const double r = similarity(ui, z->u[j], umax);   /* R = S_ij */
-            double w = r;
-            if (accumulate) {
-                while (l < le && d->link_j[l] < j)
-                    l++;
-                if (l < le && d->link_j[l] == j)
-                    w = d->link_w[l] + r;                   /* P_ij += R */
+        int *rj = d->next_j + start[i];
+        double *rw = d->next_w + start[i];
+        const size_t len = start[i + 1] - start[i];
+        for (size_t a = 1; a < len; a++) {
+            const int vj = rj[a];
+            const double vw = rw[a];
+            size_t b = a;
+            while (b > 0 && rj[b - 1] > vj) {
+                rj[b] = rj[b - 1];
+                rw[b] = rw[b - 1];
+                b--;
             }
-            d->next_j[dst + k] = j;
-            d->next_w[dst + k] = w;
+            rj[b] = vj;
+            rw[b] = vw;
         }
     }
 
@@ -448,7 +449,7 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
     int *tj = d->link_j; d->link_j = d->next_j; d->next_j = tj;
     double *tw = d->link_w; d->link_w = d->next_w; d->next_w = tw;
     size_t tc = d->link_cap; d->link_cap = d->next_cap; d->next_cap = tc;
-    d->nlinks = acc / 2;
+    d->nlinks = total / 2;
     if (d->learning)
         d->learning_steps++;
     return 0;
@@ -502,7 +503,7 @@ static size_t link_components(struct taxis_detect *d)
             d->comp_start[d->comp[i] + 1]++;
     for (size_t c = 0; c < ncomp; c++)
         d->comp_start[c + 1] += d->comp_start[c];
-    size_t *fill = d->tr_fill;          /* free scratch here, n + 1 long */
+    size_t *fill = d->fill;
     memcpy(fill, d->comp_start, (ncomp + 1) * sizeof *fill);
     for (size_t i = 0; i < n; i++)
         if (d->comp[i] >= 0)

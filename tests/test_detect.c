@@ -49,14 +49,6 @@ static double rnd(void)
     return (double)(rng_state >> 11) / 9007199254740992.0;
 }
 
-static double gauss(void)
-{
-    double u1 = rnd(), u2 = rnd();
-    if (u1 < 1e-300)
-        u1 = 1e-300;
-    return sqrt(-2 * log(u1)) * cos(2 * PI * u2);
-}
-
 /* The 2D cubic spline of MODEL.md section 2, support radius h. */
 static double kernel_w(double r, double h)
 {
@@ -184,20 +176,24 @@ static double sim_ij(const struct world *w, size_t i, size_t j, double umax)
 
 /* ---- the configuration ------------------------------------------------ */
 
-/* Two Gaussian blobs of NBLOB agents (sigma 0.02), A centred at (-0.25,
- * -0.2) and B at (0.495, 0.2), so that B straddles the periodic edge x = +-a;
- * then NBG background agents uniform outside discs of radius 0.15 about the
- * blob centres, and NEXTRA more background agents (parked, for tests that
- * move them). Blob A is agents [0, 60), B [60, 120), the background after.
+/* Two blobs of NBLOB agents, each a Gaussian of sigma 0.02 cut at 2 sigma and
+ * laid out deterministically (radii at the distribution's quantiles, angles
+ * on a golden-angle spiral, so the densest point and max u are the same for
+ * any seed): A centred at (-0.25, -0.2) and B at (0.495, 0.2), so that B
+ * straddles the periodic edge x = +-a. Then NBG background agents, uniform
+ * outside discs of radius 0.2 about the blob centres, and NEXTRA more
+ * background agents (parked, for tests that move them). Blob A is agents
+ * [0, 60), B [60, 120), the background after.
  *
- * Why the answer is clear with nu = 20, rho = 0.2, rho' = 0.1, lambda = 1:
- * the similarity sum of every blob agent is >= 0.249 nu = 4.97 (the blob's
- * outermost agents) while no background agent exceeds 0.15 nu = 2.94, and the
- * first threshold is lambda rho nu = 4 (checked by check_margins). Once
- * learning runs, theta = nu (lambda rho + rho') = 6, but a member's input
- * roughly doubles with its links (mu P_ij ~ S_ij for a link as old as the
- * learning), while an unlinked background agent stays below 2.94 < 6. The
- * paper's rho = 0.3 would cut the outermost blob agents (0.249 < 0.3). */
+ * Why the answer is clear with the paper's nu = 20, rho = 0.3, rho' = 0.1,
+ * lambda = 1: the similarity sum of every blob agent is >= 0.37 nu = 7.45
+ * (the blob's outermost ring) while no background agent exceeds 0.15 nu =
+ * 2.94 (8 seeds tried), around the first threshold lambda rho nu = 6
+ * (check_margins checks 7.2 and 4.6). Once learning runs, theta = nu (lambda
+ * rho + rho') = 8, but a member's input about doubles with its links (mu P_ij
+ * ~ S_ij for a link as old as the learning) while an unlinked background
+ * agent stays below 2.94 < 8. Random Gaussian blobs were not clear-cut: their
+ * outliers and their noisy max u move the blob minimum from 0.14 to 0.3 nu. */
 enum { NBLOB = 60, NBG = 200 };
 static const double BLOB_X[2] = {-0.25, 0.495}, BLOB_Y[2] = {-0.2, 0.2};
 static const double SIGMA = 0.02;
@@ -210,14 +206,17 @@ static void place_background(struct world *w, size_t i)
         w->y[i] = rnd() - 0.5;
         d0 = dist_xy(w->x[i] - BLOB_X[0], w->y[i] - BLOB_Y[0], w->a, 1);
         d1 = dist_xy(w->x[i] - BLOB_X[1], w->y[i] - BLOB_Y[1], w->a, 1);
-    } while (d0 < 0.15 || d1 < 0.15);
+    } while (d0 < 0.2 || d1 < 0.2);
 }
 
 static void place_blob(struct world *w, size_t first, size_t count, double cx, double cy)
 {
-    for (size_t k = first; k < first + count; k++) {
-        w->x[k] = wrap(cx + SIGMA * gauss(), w->a);
-        w->y[k] = wrap(cy + SIGMA * gauss(), w->a);
+    const double tail = exp(-2.0), golden = PI * (3 - sqrt(5.0)), turn = 2 * PI * rnd();
+    for (size_t k = 0; k < count; k++) {
+        double q = ((double)k + 0.5) / (double)count;
+        double r = SIGMA * sqrt(-2 * log(1 - q * (1 - tail)));   /* quantile of the cut Gaussian */
+        w->x[first + k] = wrap(cx + r * cos(turn + golden * (double)k), w->a);
+        w->y[first + k] = wrap(cy + r * sin(turn + golden * (double)k), w->a);
     }
 }
 
@@ -242,7 +241,7 @@ static void scene_for(struct taxis_scene *s, int learning, long learn_after)
     s->learning = learning;
     s->learn_after = learn_after;
     s->lambda = 1;
-    s->rho = 0.2;
+    s->rho = 0.3;
     s->rho_prime = 0.1;
     s->threshold_count = TAXIS_THRESHOLD_NU;
     s->zone_rule = TAXIS_ZONE_MAX;
@@ -288,7 +287,7 @@ static void check_margins(void)
         else
             bg_max = s > bg_max ? s : bg_max;
     }
-    CHECK(blob_min > 1.2 * 4 && bg_max < 4 / 1.3, "blob min %g, background max %g around theta 4", blob_min, bg_max);
+    CHECK(blob_min > 1.2 * 6 && bg_max < 6 / 1.3, "blob min %g, background max %g around theta 6", blob_min, bg_max);
     world_free(&w);
 }
 
@@ -367,8 +366,8 @@ static void test_theta(void)
             struct taxis_detect *d = create(&s, w.n);
             for (long step = 0; step < 8; step++) {
                 update(d, &w, step);
-                /* lambda rho nu = 4 lambda; + (1/n) 0.1 20 n = 2 once n > 0 */
-                double want = 4.0 * lam + (learning && step > 3 ? 2.0 : 0.0);
+                /* lambda rho nu = 6 lambda; + (1/n) 0.1 20 n = 2 once n > 0 */
+                double want = 6.0 * lam + (learning && step > 3 ? 2.0 : 0.0);
                 long n_want = learning ? (step >= 3 ? step - 2 : 0) : 0;
                 CHECK(fabs(taxis_detect_theta(d) - want) < 1e-12, "learning %d lambda %d step %ld: theta %g want %g",
                       learning, lam, step, taxis_detect_theta(d), want);
@@ -388,11 +387,11 @@ static void test_theta(void)
         update(d, &w, step);
         for (size_t i = 0; i < w.n; i += 7) {
             double c = (double)(w.start[i + 1] - w.start[i]);
-            double want = step == 0 ? 0.2 * c : 0.2 * c + 0.1 * c;
+            double want = step == 0 ? 0.3 * c : 0.3 * c + 0.1 * c;
             CHECK(fabs(taxis_detect_theta_of(d, i) - want) < 1e-12, "zone count: agent %zu theta %g want %g", i,
                   taxis_detect_theta_of(d, i), want);
         }
-        CHECK(fabs(taxis_detect_theta(d) - (step == 0 ? 4 : 6)) < 1e-12, "nominal theta %g", taxis_detect_theta(d));
+        CHECK(fabs(taxis_detect_theta(d) - (step == 0 ? 6 : 8)) < 1e-12, "nominal theta %g", taxis_detect_theta(d));
     }
     taxis_detect_free(d);
     world_free(&w);
