@@ -20,6 +20,7 @@
     X(void, Disable, (GLenum)) \
     X(void, BlendFunc, (GLenum, GLenum)) \
     X(void, BlendFuncSeparate, (GLenum, GLenum, GLenum, GLenum)) \
+    X(void, LineWidth, (GLfloat)) \
     X(void, Finish, (void)) \
     X(GLenum, GetError, (void)) \
     X(const GLubyte *, GetString, (GLenum)) \

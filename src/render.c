@@ -24,7 +24,7 @@ struct program {
 };
 
 struct point_vertex { float x, y; uint8_t rgba[4]; };
-struct link_vertex { float x, y, across; uint8_t rgba[4]; };
+struct link_vertex { float x, y, ox, oy; uint8_t rgba[4]; };   /* this end, other end */
 struct overlay_vertex { float x, y, u, v; uint8_t rgba[4]; };
 
 struct taxis_renderer {
@@ -45,11 +45,11 @@ struct taxis_renderer {
     GLuint prog_heat, prog_points, prog_links, prog_overlay;
     GLint heat_colorbar, heat_grid;
     GLint pts_inv_a, pts_size, pts_radius;
-    GLint lnk_viewport, lnk_width;
+    GLint lnk_viewport, lnk_width, lnk_origin;
     GLint ovl_frame;
 
     GLuint vao_empty, vao_points, vao_links, vao_overlay;
-    GLuint vbo_points, vbo_links, ibo_links, vbo_overlay;
+    GLuint vbo_points, vbo_links, vbo_overlay;
     GLuint tex_field, tex_cmap, tex_atlas;
     int field_patches;                  /* size of tex_field, 0 = none yet */
 
@@ -63,8 +63,11 @@ struct taxis_renderer {
     float *scaled; size_t scaled_cap;  /* P*P field values, log applied */
     struct point_vertex *pts; size_t pts_cap;
     struct link_vertex *lnk; size_t lnk_cap;
-    GLuint *lnk_idx; size_t lnk_idx_quads;      /* 6 indices a quad, reused across frames */
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
+    uint8_t *opaque; size_t opaque_cap;         /* dom_s^2: 1 = a particle's opaque interior */
+    uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
+    int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
+    double pt_rad, pt_size;                     /* this frame's disc radius, sprite size (px) */
 };
 
 /* ---- options ------------------------------------------------------------ */
@@ -311,6 +314,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->o.font = r->font_path;
     r->o.shader_dir = r->shader_dir;
     if (!(r->o.link_width > 0)) r->o.link_width = 1.0;
+    r->cull = !(getenv("TAXIS_RENDER_NO_CULL") && *getenv("TAXIS_RENDER_NO_CULL"));
 
     if (r->o.layers & TAXIS_LAYER_OVERLAYS) {
         r->font_px = (int)lround(o->height / 36.0);
@@ -342,6 +346,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->pts_radius = gl->GetUniformLocation(r->prog_points, "u_radius");
     r->lnk_viewport = gl->GetUniformLocation(r->prog_links, "u_viewport");
     r->lnk_width = gl->GetUniformLocation(r->prog_links, "u_width");
+    r->lnk_origin = gl->GetUniformLocation(r->prog_links, "u_origin");
     gl->UseProgram(r->prog_links);
     r->ovl_frame = gl->GetUniformLocation(r->prog_overlay, "u_frame");
     gl->UseProgram(r->prog_overlay);
@@ -355,7 +360,6 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     gl->GenVertexArrays(1, &r->vao_overlay);
     gl->GenBuffers(1, &r->vbo_points);
     gl->GenBuffers(1, &r->vbo_links);
-    gl->GenBuffers(1, &r->ibo_links);
     gl->GenBuffers(1, &r->vbo_overlay);
 
     gl->BindVertexArray(r->vao_points);
@@ -368,8 +372,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
 
     gl->BindVertexArray(r->vao_links);
     gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_links);
-    gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo_links);     /* recorded in the VAO */
-    gl->VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(struct link_vertex), (void *)0);
+    gl->VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(struct link_vertex), (void *)0);
     gl->VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(struct link_vertex),
                             (void *)offsetof(struct link_vertex, rgba));
     gl->EnableVertexAttribArray(0);
@@ -435,8 +438,8 @@ void taxis_renderer_free(struct taxis_renderer *r)
             if (progs[i]) gl->DeleteProgram(progs[i]);
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
         gl->DeleteVertexArrays(4, vaos);
-        GLuint vbos[4] = { r->vbo_points, r->vbo_links, r->ibo_links, r->vbo_overlay };
-        gl->DeleteBuffers(4, vbos);
+        GLuint vbos[3] = { r->vbo_points, r->vbo_links, r->vbo_overlay };
+        gl->DeleteBuffers(3, vbos);
         GLuint texs[3] = { r->tex_field, r->tex_cmap, r->tex_atlas };
         gl->DeleteTextures(3, texs);
         taxis_glctx_free(r->ctx);
@@ -446,8 +449,9 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->scaled);
     free(r->pts);
     free(r->lnk);
-    free(r->lnk_idx);
     free(r->ovl);
+    free(r->opaque);
+    free(r->keep);
     free(r);
 }
 
@@ -666,40 +670,197 @@ static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snap
     }
 }
 
-/* Append the quad of one segment (domain units) to the link vertices, in
- * viewport pixels: width w plus half a pixel of edge ramp each side, and
- * half a pixel beyond each end. */
-static void link_quad(struct link_vertex *v, double x0, double y0, double x1, double y1,
-                      double scale, double a, double w, const uint8_t c[4])
+/* Vertices per draw call. llvmpipe's draw module walks every vertex of the
+ * current draw each time its vertex buffer fills, so one huge draw costs
+ * time quadratic in its size; chunks keep that walk short. */
+enum { DRAW_CHUNK = 8192 };
+
+static void draw_chunked(const struct taxis_gl *gl, GLenum mode, size_t count, size_t chunk)
+{
+    for (size_t k = 0; k < count; k += chunk)
+        gl->DrawArrays(mode, (GLint)k, (GLsizei)(count - k < chunk ? count - k : chunk));
+}
+
+/* Non-antialiased wide lines are rasterised with vertical (x-major) or
+ * horizontal ends, so at 45 degrees only 1/sqrt(2) of the width lies across
+ * the line: widen enough for the coverage ramp at any angle. */
+static double line_raster_width(double lw)
+{
+    return (lw + 1.0) * 1.4143 + 0.01;
+}
+
+/* ---- occlusion ------------------------------------------------------------
+ * Particles are opaque (alpha 1) inside radius - 1/2 and drawn in index order
+ * over the links, so in dense aggregates most discs and links are hidden.
+ * Going through the agents backwards, an agent whose whole footprint (every
+ * pixel its sprite can touch) is already under the opaque interiors of
+ * later agents is dropped; then a link whose footprint is under any opaque
+ * interior is dropped. Blending with alpha 1 replaces the destination
+ * exactly, so the image is the same bit for bit (TAXIS_RENDER_NO_CULL=1
+ * turns this off to check). Margins of 1/4 px absorb float rounding. */
+
+/* Domain pixel coordinates (x right, y down from the domain's top-left). */
+static void to_dom_px(const struct taxis_renderer *r, double a, double x, double y,
+                      double *px, double *py)
+{
+    double sc = r->dom_s / (2.0 * a);
+    *px = (x + a) * sc;
+    *py = (a - y) * sc;
+}
+
+/* 1 if every pixel centre within distance `reach` of (cx, cy) is opaque or
+ * outside the domain. */
+static int disc_covered(const uint8_t *op, int S, double cx, double cy, double reach)
+{
+    int y0 = (int)floor(cy - reach), y1 = (int)ceil(cy + reach);
+    if (y0 < 0) y0 = 0;
+    if (y1 > S - 1) y1 = S - 1;
+    double r2 = reach * reach;
+    for (int j = y0; j <= y1; j++) {
+        double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
+        if (h2 <= 0.0) continue;
+        double h = sqrt(h2);
+        int i0 = (int)ceil(cx - h - 0.5), i1 = (int)floor(cx + h - 0.5);
+        if (i0 < 0) i0 = 0;
+        if (i1 > S - 1) i1 = S - 1;
+        const uint8_t *row = op + (size_t)j * S;
+        for (int i = i0; i <= i1; i++) if (!row[i]) return 0;
+    }
+    return 1;
+}
+
+static void disc_mark(uint8_t *op, int S, double cx, double cy, double inner)
+{
+    if (inner <= 0.0) return;
+    int y0 = (int)floor(cy - inner), y1 = (int)ceil(cy + inner);
+    if (y0 < 0) y0 = 0;
+    if (y1 > S - 1) y1 = S - 1;
+    double r2 = inner * inner;
+    for (int j = y0; j <= y1; j++) {
+        double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
+        if (h2 < 0.0) continue;
+        double h = sqrt(h2);
+        int i0 = (int)ceil(cx - h - 0.5), i1 = (int)floor(cx + h - 0.5);
+        if (i0 < 0) i0 = 0;
+        if (i1 > S - 1) i1 = S - 1;
+        if (i1 >= i0) memset(op + (size_t)j * S + i0, 1, (size_t)(i1 - i0 + 1));
+    }
+}
+
+/* Sprite radius and size in pixels for this frame (shared by the occlusion
+ * pass and the draw). */
+static void particle_geometry(struct taxis_renderer *r, const struct taxis_snapshot *s)
+{
+    double rad = r->o.particle_radius * r->dom_s / (2.0 * s->half_width);
+    if (rad < 0.6) rad = 0.6;
+    r->pt_rad = rad;
+    r->pt_size = ceil(2.0 * rad + 1.0);         /* the disc plus its half-pixel ramp */
+}
+
+/* Fills r->keep (1 = draw) and r->opaque. Returns 0, or -1 out of memory;
+ * with culling off or no particle layer, keeps everything. */
+static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *s, int particles)
+{
+    if (grow((void **)&r->keep, &r->keep_cap, s->n ? s->n : 1, 1) != 0) return -1;
+    memset(r->keep, 1, s->n);
+    if (!r->cull || !particles || !s->n) return 0;
+    int S = r->dom_s;
+    size_t np = (size_t)S * (size_t)S;
+    if (grow((void **)&r->opaque, &r->opaque_cap, np, 1) != 0) return -1;
+    memset(r->opaque, 0, np);
+    double a = s->half_width;
+    double reach = r->pt_rad + 0.5 + 0.25, inner = r->pt_rad - 0.5 - 0.25;
+    for (size_t k = s->n; k-- > 0;) {
+        double cx, cy;
+        to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
+        if (!isfinite(cx) || !isfinite(cy)) continue;
+        if (disc_covered(r->opaque, S, cx, cy, reach)) { r->keep[k] = 0; continue; }
+        disc_mark(r->opaque, S, cx, cy, inner);
+    }
+    return 0;
+}
+
+/* 1 if the segment (domain pixels, already lengthened) draws no pixel that
+ * is not opaque: its footprint is the rasterised line's box cut to pixels
+ * within the coverage ramp of the centre line. */
+static int segment_covered(const struct taxis_renderer *r, double x0, double y0, double x1, double y1,
+                           double ramp, double halfw)
+{
+    int S = r->dom_s;
+    int i0 = (int)floor(fmin(x0, x1) - halfw - 1.0), i1 = (int)ceil(fmax(x0, x1) + halfw + 1.0);
+    int j0 = (int)floor(fmin(y0, y1) - halfw - 1.0), j1 = (int)ceil(fmax(y0, y1) + halfw + 1.0);
+    if (i0 < 0) i0 = 0;
+    if (j0 < 0) j0 = 0;
+    if (i1 > S - 1) i1 = S - 1;
+    if (j1 > S - 1) j1 = S - 1;
+    double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
+    if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; }
+    dx /= len;
+    dy /= len;
+    for (int j = j0; j <= j1; j++) {
+        const uint8_t *row = r->opaque + (size_t)j * S;
+        double py = j + 0.5 - y0;
+        for (int i = i0; i <= i1; i++) {
+            double px = i + 0.5 - x0;
+            if (fabs(px * dy - py * dx) >= ramp) continue;
+            if (!row[i]) return 0;
+        }
+    }
+    return 1;
+}
+
+/* Append one segment (domain units) as a GL line in viewport pixels,
+ * lengthened by half a pixel at each end (the ends are not ramped). */
+static void link_line(struct link_vertex *v, double x0, double y0, double x1, double y1,
+                      double scale, double a, const uint8_t c[4])
 {
     double p0x = (x0 + a) * scale, p0y = (y0 + a) * scale;
     double p1x = (x1 + a) * scale, p1y = (y1 + a) * scale;
     double dx = p1x - p0x, dy = p1y - p0y, len = sqrt(dx * dx + dy * dy);
-    if (len > 1e-9) { dx /= len; dy /= len; } else { dx = 1.0; dy = 0.0; }
-    double h = 0.5 * w + 0.5, nx = -dy * h, ny = dx * h;
-    double ex = 0.5 * dx, ey = 0.5 * dy;
-    const double px[4] = { p0x - ex - nx, p1x + ex - nx, p0x - ex + nx, p1x + ex + nx };
-    const double py[4] = { p0y - ey - ny, p1y + ey - ny, p0y - ey + ny, p1y + ey + ny };
-    for (int k = 0; k < 4; k++) {
-        v[k].x = (float)px[k];
-        v[k].y = (float)py[k];
-        v[k].across = (float)(k < 2 ? -h : h);
-        memcpy(v[k].rgba, c, 4);
+    if (len > 1e-9) { dx *= 0.5 / len; dy *= 0.5 / len; } else { dx = 0.5; dy = 0.0; }
+    v[0].x = v[1].ox = (float)(p0x - dx);
+    v[0].y = v[1].oy = (float)(p0y - dy);
+    v[1].x = v[0].ox = (float)(p1x + dx);
+    v[1].y = v[0].oy = (float)(p1y + dy);
+    memcpy(v[0].rgba, c, 4);
+    memcpy(v[1].rgba, c, 4);
+}
+
+/* 1 if both pieces (one unless wrapped) of a link are hidden. Uses the
+ * same lengthened ends as link_line. */
+static int links_hidden(const struct taxis_renderer *r, const struct taxis_snapshot *s,
+                        double xi, double yi, double xj, double yj, double dx, double dy,
+                        int wrapped, double ramp, double halfw)
+{
+    double a = s->half_width;
+    double p[4][2];
+    to_dom_px(r, a, xi, yi, &p[0][0], &p[0][1]);
+    to_dom_px(r, a, xi + dx, yi + dy, &p[1][0], &p[1][1]);
+    to_dom_px(r, a, xj, yj, &p[2][0], &p[2][1]);
+    to_dom_px(r, a, xj - dx, yj - dy, &p[3][0], &p[3][1]);
+    for (int k = 0; k < (wrapped ? 4 : 2); k += 2) {
+        double ex = p[k + 1][0] - p[k][0], ey = p[k + 1][1] - p[k][1], len = sqrt(ex * ex + ey * ey);
+        if (len > 1e-9) { ex *= 0.5 / len; ey *= 0.5 / len; } else { ex = 0.5; ey = 0.0; }
+        if (!segment_covered(r, p[k][0] - ex, p[k][1] - ey, p[k + 1][0] + ex, p[k + 1][1] + ey,
+                             ramp, halfw)) return 0;
     }
+    return 1;
 }
 
 static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
 {
     const struct taxis_gl *gl = r->gl;
     if (!s->nlinks || !s->link_i || !s->link_j) return 0;
-    size_t maxq = 2 * s->nlinks;            /* a periodic link may take two pieces */
-    if (grow((void **)&r->lnk, &r->lnk_cap, 4 * maxq, sizeof *r->lnk) != 0) return -1;
+    size_t maxl = 2 * s->nlinks;            /* a periodic link may take two pieces */
+    if (grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk) != 0) return -1;
     double wmax = 0.0;
     for (size_t k = 0; k < s->nlinks; k++) {
         double w = s->link_w ? s->link_w[k] : 1.0;
         if (isfinite(w) && w > wmax) wmax = w;
     }
     double a = s->half_width, L = 2.0 * a, scale = r->dom_s / L, lw = r->o.link_width;
+    double ramp = 0.5 * lw + 0.5 + 0.25, halfw = 0.5 * line_raster_width(lw);
+    int cull = r->cull && r->opaque && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n;
     size_t m = 0;
     for (size_t k = 0; k < s->nlinks; k++) {
         int i = s->link_i[k], j = s->link_j[k];
@@ -720,32 +881,23 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
             dx = mx;
             dy = my;
         }
-        link_quad(r->lnk + 4 * m++, xi, yi, xi + dx, yi + dy, scale, a, lw, c);
-        if (wrapped) link_quad(r->lnk + 4 * m++, xj, yj, xj - dx, yj - dy, scale, a, lw, c);
+        if (cull && links_hidden(r, s, xi, yi, xj, yj, dx, dy, wrapped, ramp, halfw)) continue;
+        link_line(r->lnk + 2 * m++, xi, yi, xi + dx, yi + dy, scale, a, c);
+        if (wrapped) link_line(r->lnk + 2 * m++, xj, yj, xj - dx, yj - dy, scale, a, c);
     }
     if (!m) return 0;
     gl->UseProgram(r->prog_links);
     gl->Uniform2f(r->lnk_viewport, (float)r->dom_s, (float)r->dom_s);
+    gl->Uniform2f(r->lnk_origin, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)));
     gl->Uniform1f(r->lnk_width, (float)lw);
+    /* Non-antialiased wide lines are rasterised with vertical (x-major) or
+     * horizontal ends, so at 45 degrees only 1/sqrt(2) of the width lies
+     * across the line: widen enough for the coverage ramp at any angle. */
+    gl->LineWidth((float)(line_raster_width(lw)));
     gl->BindVertexArray(r->vao_links);
-    if (m > r->lnk_idx_quads) {
-        /* The index pattern never changes: grow it only when needed. */
-        size_t q = r->lnk_idx_quads ? r->lnk_idx_quads : 1024;
-        while (q < m) q *= 2;
-        GLuint *idx = realloc(r->lnk_idx, q * 6 * sizeof *idx);
-        if (!idx) return -1;
-        for (size_t k = 0; k < q; k++) {
-            GLuint b = (GLuint)(4 * k);
-            GLuint *t = idx + 6 * k;
-            t[0] = b; t[1] = b + 1; t[2] = b + 2; t[3] = b + 1; t[4] = b + 3; t[5] = b + 2;
-        }
-        r->lnk_idx = idx;
-        r->lnk_idx_quads = q;
-        gl->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(q * 6 * sizeof *idx), idx, GL_STATIC_DRAW);
-    }
     gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_links);
-    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(4 * m * sizeof *r->lnk), r->lnk, GL_STREAM_DRAW);
-    gl->DrawElements(GL_TRIANGLES, (GLsizei)(6 * m), GL_UNSIGNED_INT, (void *)0);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(2 * m * sizeof *r->lnk), r->lnk, GL_STREAM_DRAW);
+    draw_chunked(gl, GL_LINES, 2 * m, 2 * DRAW_CHUNK);
     return 0;
 }
 
@@ -766,23 +918,24 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     }
     int by = r->o.color_by;
     if (by == TAXIS_COLOR_DENSITY && !s->u) r->o.color_by = TAXIS_COLOR_SINGLE;
+    size_t m = 0;
     for (size_t i = 0; i < s->n; i++) {
-        r->pts[i].x = (float)s->x[i];
-        r->pts[i].y = (float)s->y[i];
-        particle_rgb(r, s, i, ulo, uhi, r->pts[i].rgba);
+        if (!r->keep[i]) continue;              /* hidden under later discs */
+        r->pts[m].x = (float)s->x[i];
+        r->pts[m].y = (float)s->y[i];
+        particle_rgb(r, s, i, ulo, uhi, r->pts[m].rgba);
+        m++;
     }
     r->o.color_by = by;
-    double rad = r->o.particle_radius * r->dom_s / (2.0 * s->half_width);
-    if (rad < 0.6) rad = 0.6;
-    double size = ceil(2.0 * rad + 1.0);        /* the disc plus its half-pixel ramp */
+    double rad = r->pt_rad, size = r->pt_size;
     gl->UseProgram(r->prog_points);
     gl->Uniform1f(r->pts_inv_a, (float)(1.0 / s->half_width));
     gl->Uniform1f(r->pts_size, (float)size);
     gl->Uniform1f(r->pts_radius, (float)rad);
     gl->BindVertexArray(r->vao_points);
     gl->BindBuffer(GL_ARRAY_BUFFER, r->vbo_points);
-    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(s->n * sizeof *r->pts), r->pts, GL_STREAM_DRAW);
-    gl->DrawArrays(GL_POINTS, 0, (GLsizei)s->n);
+    gl->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(m * sizeof *r->pts), r->pts, GL_STREAM_DRAW);
+    draw_chunked(gl, GL_POINTS, m, DRAW_CHUNK);
     return 0;
 }
 
@@ -837,6 +990,11 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         heat = 0;
     }
 
+    particle_geometry(r, s);
+    if (occlusion_pass(r, s, (L & TAXIS_LAYER_PARTICLES) != 0) != 0) {
+        snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
+        return -1;
+    }
     gl->Enable(GL_BLEND);
     /* Keep the destination alpha at 1 so the buffer stays opaque. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);

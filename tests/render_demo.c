@@ -71,7 +71,10 @@ static struct taxis_snapshot *make_scene(size_t n, int nclusters, size_t nlinks_
      * Members of cluster c are the indices i < clustered with i % nclusters == c. */
     size_t m = 0;
     size_t per = nclusters > 0 ? clustered / (size_t)nclusters : 0;
-    for (size_t tries = 0; per > 1 && m < nlinks_max && tries < 20 * nlinks_max; tries++) {
+    /* RENDER_DEMO_LINK_MAX=d caps link length (domain units; simulated links
+     * join agents within a zone radius, far shorter than 2 cluster sizes). */
+    double link_max = getenv("RENDER_DEMO_LINK_MAX") ? atof(getenv("RENDER_DEMO_LINK_MAX")) : 1e9;
+    for (size_t tries = 0; per > 1 && m < nlinks_max && tries < 200 * nlinks_max; tries++) {
         size_t i = (size_t)(uniform01() * clustered);
         size_t j = (i % (size_t)nclusters) + (size_t)nclusters * (size_t)(uniform01() * per);
         if (i == j || j >= clustered) continue;
@@ -79,7 +82,7 @@ static struct taxis_snapshot *make_scene(size_t n, int nclusters, size_t nlinks_
         dx -= 2 * a * round(dx / (2 * a));
         dy -= 2 * a * round(dy / (2 * a));
         double d = sqrt(dx * dx + dy * dy);
-        if (d > 2.0 * cs[s->structure[i]]) continue;
+        if (d > 2.0 * cs[s->structure[i]] || d > link_max) continue;
         s->link_i[m] = (int)i;
         s->link_j[m] = (int)j;
         s->link_w[m] = exp(-d / cs[s->structure[i]]);
@@ -112,6 +115,13 @@ static double now_ms(void)
     return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
 }
 
+static double cpu_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -136,7 +146,7 @@ static int bench(size_t n, size_t nlinks, int w, int h, int frames, unsigned lay
         fprintf(stderr, "render_demo: %s\n", r ? "out of memory" : err);
         return 1;
     }
-    double *t = calloc((size_t)frames, sizeof *t);
+    double *t = calloc((size_t)frames, sizeof *t), *c = calloc((size_t)frames, sizeof *c);
     const uint8_t *px;
     if (taxis_render_frame(r, s, &px, err, sizeof err) != 0) {      /* shader JIT */
         fprintf(stderr, "render_demo: %s\n", err);
@@ -145,17 +155,27 @@ static int bench(size_t n, size_t nlinks, int w, int h, int frames, unsigned lay
     for (int f = 0; f < frames; f++) {
         for (size_t i = 0; i < n; i++) s->x[i] = wrap(s->x[i] + 1e-4, 0.5);
         s->step++;
-        double t0 = now_ms();
+        double t0 = now_ms(), c0 = cpu_ms();
         if (taxis_render_frame(r, s, &px, err, sizeof err) != 0) {
             fprintf(stderr, "render_demo: %s\n", err);
             return 1;
         }
         t[f] = now_ms() - t0;
+        c[f] = cpu_ms() - c0;
     }
+    /* RENDER_DEMO_SAVE=file.png keeps the last frame (to compare variants). */
+    if (getenv("RENDER_DEMO_SAVE") &&
+        taxis_png_write_rgba(getenv("RENDER_DEMO_SAVE"), px, w, h, 1, err, sizeof err) != 0)
+        fprintf(stderr, "render_demo: %s\n", err);
     qsort(t, (size_t)frames, sizeof *t, cmp_double);
-    printf("%s\n%dx%d agents %zu links %zu: median %.1f ms (min %.1f, max %.1f) over %d frames\n",
-           taxis_renderer_gl_info(r), w, h, n, s->nlinks, t[frames / 2], t[0], t[frames - 1], frames);
+    qsort(c, (size_t)frames, sizeof *c, cmp_double);
+    /* CPU time (all threads) is less sensitive than wall time to other
+     * processes sharing the cores. */
+    printf("%s\n%dx%d agents %zu links %zu: median %.1f ms (min %.1f, max %.1f) over %d frames;"
+           " CPU median %.1f ms\n", taxis_renderer_gl_info(r), w, h, n, s->nlinks, t[frames / 2], t[0],
+           t[frames - 1], frames, c[frames / 2]);
     free(t);
+    free(c);
     taxis_renderer_free(r);
     taxis_snapshot_free(s);
     return 0;
