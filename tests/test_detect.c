@@ -83,12 +83,6 @@ static double distance(const struct world *w, size_t i, size_t j)
     return dist_xy(w->x[i] - w->x[j], w->y[i] - w->y[j], w->a, w->periodic);
 }
 
-static int cmp_double(const void *pa, const void *pb)
-{
-    double a = *(const double *)pa, b = *(const double *)pb;
-    return (a > b) - (a < b);
-}
-
 static void world_init(struct world *w, size_t n, int nu)
 {
     memset(w, 0, sizeof *w);
@@ -117,13 +111,24 @@ static const struct taxis_zone_view *world_zone(struct world *w)
 {
     const size_t n = w->n;
     size_t nnz = 0;
+    const size_t k_nu = (size_t)w->nu < n - 1 ? (size_t)w->nu : n - 1;  /* N < nu+1: the farthest */
     for (size_t i = 0; i < n; i++) {
+        /* the k_nu smallest distances, ascending, in w->dist */
         size_t m = 0;
-        for (size_t j = 0; j < n; j++)
-            if (j != i)
-                w->dist[m++] = distance(w, i, j);
-        qsort(w->dist, m, sizeof *w->dist, cmp_double);
-        double h = m == 0 ? 0 : w->dist[(size_t)w->nu <= m ? (size_t)w->nu - 1 : m - 1];
+        for (size_t j = 0; j < n; j++) {
+            if (j == i)
+                continue;
+            double r = distance(w, i, j);
+            if (m == k_nu && r >= w->dist[m - 1])
+                continue;
+            size_t p = m < k_nu ? m++ : m - 1;
+            while (p > 0 && w->dist[p - 1] > r) {
+                w->dist[p] = w->dist[p - 1];
+                p--;
+            }
+            w->dist[p] = r;
+        }
+        double h = m == 0 ? 0 : w->dist[m - 1];
         w->h[i] = h > w->h_min ? h : w->h_min;
     }
     for (size_t i = 0; i < n; i++) {
