@@ -39,6 +39,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Below this many agents a loop runs on one thread: fork/join would cost
+ * more than the work. Results are the same either way. */
+#define TAXIS_DETECT_PAR_MIN 2048
+
 struct taxis_detect {
     /* parameters, copied from the scene */
     size_t n;
@@ -246,7 +250,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const size_t *ls = d->link_start;
     const int *lj = d->link_j;
     const double *lw = d->link_w;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
         const size_t b = z->nbr_start[i], e = z->nbr_start[i + 1];
         double sum_u = 0, sum_p = 0;
@@ -280,7 +284,7 @@ static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
     d->theta = threshold(d, (double)d->nu);
     const long n = (long)d->n;
     if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
         for (long i = 0; i < n; i++)
             d->theta_i[i] = threshold(d, (double)(z->nbr_start[i + 1] - z->nbr_start[i]));
     } else {
@@ -295,7 +299,7 @@ static void update_states(struct taxis_detect *d)
 {
     const long n = (long)d->n;
     long active = 0;
-#pragma omp parallel for schedule(static) reduction(+:active)
+#pragma omp parallel for schedule(static) reduction(+:active) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
         d->state[i] = d->input[i] > d->theta_i[i];
         active += d->state[i];
@@ -382,7 +386,7 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 
     /* each pair from its owner, at the owner's offset in the zone lists */
     const long ln = (long)n;
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) if (ln >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < ln; i++) {
         const size_t off = z->nbr_start[i];
         d->own_count[i] = d->state[i] ? owned_links(d, z, (size_t)i, d->own_j + off, d->own_w + off) : 0;
@@ -425,7 +429,7 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
         }
     }
     /* rows ascending: insertion sort, rows are short and nearly sorted */
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < ln; i++) {
         int *rj = d->next_j + start[i];
         double *rw = d->next_w + start[i];
@@ -532,7 +536,7 @@ static void structure_stats(struct taxis_detect *d, const struct taxis_zone_view
     const long n = (long)d->n;
     if (z->periodic) {
         const double k = PI / a;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
         for (long i = 0; i < n; i++)
             if (d->comp[i] >= 0) {
                 d->trig[4 * i + 0] = cos((z->x[i] + a) * k);
@@ -711,7 +715,7 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
         return -1;
     const long n = (long)d->n;
     double umax = 0;
-#pragma omp parallel for schedule(static) reduction(max:umax)
+#pragma omp parallel for schedule(static) reduction(max:umax) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++)
         if (z->u[i] > umax)
             umax = z->u[i];
