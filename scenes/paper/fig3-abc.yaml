@@ -24,6 +24,7 @@ time:
   cfl_action: warn
 render:
   every: 10
+  scale: log
   layers: [signal, particles, overlays]
   particle_color: single
 output:

@@ -20,6 +20,7 @@ time:
   steps: 300
 render:
   every: 5
+  scale: log
   layers: [signal, particles, overlays]
   particle_color: single
 output:

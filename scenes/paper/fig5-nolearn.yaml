@@ -24,6 +24,7 @@ time:
   steps: 300
 render:
   every: 5
+  scale: log
   layers: [signal, links, particles, overlays]
   particle_color: structure
 output:
