@@ -1,0 +1,10 @@
+# bench_render [FRAMES [OUTDIR]]: per-frame simulate / draw / PNG / convert /
+# encode at 1920x1080 and `taxis run` end to end (bench/bench_render.c).
+# A benchmark, not a test: not registered with CTest.
+if(TARGET taxis_gfx)
+  add_executable(bench_render ${CMAKE_CURRENT_LIST_DIR}/../bench/bench_render.c)
+  target_link_libraries(bench_render PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  if(TARGET taxis)
+    target_compile_definitions(bench_render PRIVATE TAXIS_BIN="$<TARGET_FILE:taxis>")
+  endif()
+endif()
