@@ -43,6 +43,18 @@ static void wendland(double r, double h, double *w, double *dwdr)
     *dwdr = sigma * (-20.0 * q * t3) / h;
 }
 
+/* Spiky kernel (Desbrun & Cani 1996) in 2D: W = 10/(pi h^2) (1-q)^3, q <= 1.
+ * Its gradient -30/(pi h^3) (1-q)^2 does not vanish at r = 0, so agents
+ * that come close keep repelling instead of pairing up. */
+static void spiky(double r, double h, double *w, double *dwdr)
+{
+    double q = r / h;
+    if (q > 1.0) { *w = 0.0; *dwdr = 0.0; return; }
+    double t = 1.0 - q;
+    *w = 10.0 / (M_PI * h * h) * t * t * t;
+    *dwdr = -30.0 / (M_PI * h * h * h) * t * t;
+}
+
 static void gaussian(double r, double h, double *w, double *dwdr)
 {
     if (r > h) { *w = 0.0; *dwdr = 0.0; return; }
@@ -58,6 +70,7 @@ void taxis_kernel_eval(enum taxis_kernel_kind k, double r, double h, double *w, 
     switch (k) {
     case TAXIS_KERNEL_WENDLAND: wendland(r, h, w, dwdr); break;
     case TAXIS_KERNEL_GAUSSIAN: gaussian(r, h, w, dwdr); break;
+    case TAXIS_KERNEL_SPIKY: spiky(r, h, w, dwdr); break;
     case TAXIS_KERNEL_CUBIC:
     default: cubic(r, h, w, dwdr); break;
     }
@@ -82,6 +95,8 @@ const char *taxis_kernel_name(enum taxis_kernel_kind k)
     switch (k) {
     case TAXIS_KERNEL_WENDLAND: return "wendland";
     case TAXIS_KERNEL_GAUSSIAN: return "gaussian";
+    case TAXIS_KERNEL_SPIKY: return "spiky";
+    case TAXIS_KERNEL_SAME: return "same";
     default: return "cubic";
     }
 }

@@ -36,7 +36,9 @@ struct key {
 };
 
 static const char *const boundary_names[] = {"periodic", "reflect", NULL};
-static const char *const kernel_names[] = {"cubic", "wendland", "gaussian", NULL};
+static const char *const kernel_names[] = {"cubic", "wendland", "gaussian", "spiky", NULL};
+static const char *const diffusion_kernel_names[] = {"cubic", "wendland", "gaussian", "spiky",
+                                                    "same", NULL};
 static const char *const init_names[] = {"uniform", "disks", "file", NULL};
 static const char *const scheme_names[] = {"netlogo", "pde", NULL};
 static const char *const gradient_names[] = {"plain", "difference", NULL};
@@ -74,6 +76,7 @@ static const struct key keys[] = {
     {"agents.neighbours", K_INT, FIELD(neighbours), NULL, GE(1), 0},
     {"agents.h_min", K_DOUBLE, FIELD(h_min), NULL, GE(0), 0},
     {"agents.kernel", K_ENUM, FIELD(kernel), kernel_names, ANY, 0},
+    {"agents.diffusion_kernel", K_ENUM, FIELD(diffusion_kernel), diffusion_kernel_names, ANY, 0},
     {"agents.init", K_ENUM, FIELD(init), init_names, ANY, 0},
     {"agents.init_file", K_PATH, FIELD(init_file), NULL, ANY, 0},
     {"agents.disks", K_DISKS, FIELD(disks), NULL, ANY, 0},
@@ -951,6 +954,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->neighbours = 20;
     s->h_min = 0;
     s->kernel = TAXIS_KERNEL_CUBIC;
+    s->diffusion_kernel = TAXIS_KERNEL_SAME;
     s->init = TAXIS_INIT_UNIFORM;
 
     s->patches = 100;

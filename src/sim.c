@@ -328,10 +328,30 @@ static void sort_ints(int *v, size_t k)
 
 /* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
  * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
-static void density_and_gradient_sum(enum taxis_kernel_kind k, double m,
-                                     const struct taxis_zone_result *z,
+static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel_kind kd,
+                                     double m, const struct taxis_zone_result *z,
                                      double *u, double *gx, double *gy)
 {
+    if (kd != k && kd != TAXIS_KERNEL_SAME) {
+        /* density with W, the diffusion gradient with another kernel */
+        double w, dw, su = 0.0, sx = 0.0, sy = 0.0;
+        taxis_kernel_eval(k, 0.0, z->h, &w, &dw);
+        su = m * w;
+        for (size_t c = 0; c < z->count; c++) {
+            taxis_kernel_eval(k, z->r[c], z->h, &w, &dw);
+            su += m * w;
+            if (z->r[c] > 0.0) {
+                taxis_kernel_eval(kd, z->r[c], z->h, &w, &dw);
+                double f = m * dw / z->r[c];
+                sx += f * z->dx[c];
+                sy += f * z->dy[c];
+            }
+        }
+        *u = su;
+        *gx = sx;
+        *gy = sy;
+        return;
+    }
     if (k == TAXIS_KERNEL_CUBIC) {
         /* the same sums with sigma and 1/h hoisted out (the hot path) */
         double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
@@ -381,8 +401,8 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
     struct zone_ctx *c = vctx;
     struct taxis_sim *sim = c->sim;
     sim->h[i] = z->h;
-    density_and_gradient_sum(sim->scene.kernel, sim->scene.mass, z, &sim->u[i], &sim->gx[i],
-                             &sim->gy[i]);
+    density_and_gradient_sum(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z,
+                             &sim->u[i], &sim->gx[i], &sim->gy[i]);
     if (c->bufs) {
         c->src_thr[i] = t;
         c->src_off[i] = c->bufs[t].len;

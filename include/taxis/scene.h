@@ -17,7 +17,9 @@
 
 enum taxis_boundary { TAXIS_PERIODIC = 0, TAXIS_REFLECT = 1 };
 enum taxis_init { TAXIS_INIT_UNIFORM = 0, TAXIS_INIT_DISKS, TAXIS_INIT_FILE };
-enum taxis_kernel_kind { TAXIS_KERNEL_CUBIC = 0, TAXIS_KERNEL_WENDLAND, TAXIS_KERNEL_GAUSSIAN };
+enum taxis_kernel_kind { TAXIS_KERNEL_CUBIC = 0, TAXIS_KERNEL_WENDLAND, TAXIS_KERNEL_GAUSSIAN,
+                         TAXIS_KERNEL_SPIKY,
+                         TAXIS_KERNEL_SAME /* agents.diffusion_kernel only: = agents.kernel */ };
 enum taxis_scheme { TAXIS_SCHEME_NETLOGO = 0, TAXIS_SCHEME_PDE };
 enum taxis_gradient { TAXIS_GRADIENT_PLAIN = 0, TAXIS_GRADIENT_DIFFERENCE };
 enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
@@ -55,6 +57,8 @@ struct taxis_scene {
     int neighbours;                 /* agents.neighbours nu = 20 */
     double h_min;                   /* agents.h_min = 0 */
     enum taxis_kernel_kind kernel;  /* agents.kernel = cubic */
+    enum taxis_kernel_kind diffusion_kernel; /* agents.diffusion_kernel = same: the kernel whose
+                                       gradient drives A_i (spiky: nonzero at r = 0) */
     enum taxis_init init;           /* agents.init = uniform */
     char init_file[TAXIS_PATH_MAX]; /* agents.init_file = "" (resolved against the scene's dir) */
     int ndisks;                     /* agents.disks: list of [x, y, r] */
