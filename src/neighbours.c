@@ -224,30 +224,39 @@ void taxis_zone_result_free(struct taxis_zone_result *res)
     if (!res) return;
     free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel);
     free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
-    free(res->gfx); free(res->gfy); free(res->gd2);
+    free(res->gfx); free(res->gfy); free(res->gd2); free(res->grank_pass);
     memset(res, 0, sizeof *res);
 }
 
-/* k-th smallest (0-based) of v[0..n) by quickselect; v is reordered. */
+/* k-th smallest (0-based) of v[0..n); v is reordered. Quickselect with
+ * branch-free partitions: the values are random, so data-dependent branches
+ * would mispredict about half the time. Each round splits [lo, hi) into
+ * < p, == p and > p, so it always makes progress. */
 static double select_kth(double *v, size_t n, size_t k)
 {
-    size_t lo = 0, hi = n - 1;
-    while (lo < hi) {
-        double pivot = v[lo + (hi - lo) / 2];
-        size_t i = lo, j = hi;
-        while (i <= j) {
-            while (v[i] < pivot) i++;
-            while (v[j] > pivot) j--;
-            if (i <= j) {
-                double t = v[i]; v[i] = v[j]; v[j] = t;
-                i++;
-                if (j == 0) break;
-                j--;
-            }
+    size_t lo = 0, hi = n;
+    while (hi - lo > 1) {
+        double a = v[lo], b = v[lo + (hi - lo) / 2], c = v[hi - 1];
+        double p = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
+        size_t s = lo;
+        for (size_t i = lo; i < hi; i++) {
+            double x = v[i], y = v[s];
+            int less = x < p;
+            v[i] = less ? y : x;
+            v[s] = less ? x : y;
+            s += (size_t)less;
         }
-        if (k <= j) hi = j;
-        else if (k >= i) lo = i;
-        else return v[k];
+        if (k < s) { hi = s; continue; }
+        size_t e = s;
+        for (size_t i = s; i < hi; i++) {
+            double x = v[i], y = v[e];
+            int eq = x == p;
+            v[i] = eq ? y : x;
+            v[e] = eq ? x : y;
+            e += (size_t)eq;
+        }
+        if (k < e) return p;
+        lo = e;
     }
     return v[k];
 }
@@ -341,21 +350,18 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     double h = sqrt(dnu2);
     if (h < h_min) h = h_min;
     res->h = h;
-    double cut2 = h * h * (1.0 + 1e-12);   /* surely outside beyond this: no sqrt */
     size_t k = 0;
     for (size_t c = 0; c < res->count; c++) {
-        if (res->sel[c] > cut2) continue;
         double r = sqrt(res->sel[c]);
         size_t j = (size_t)res->idx[c];
-        if (r <= h && j != rank) {
-            res->idx[k] = nb->order[j];
-            res->dx[k] = res->dx[c];
-            res->dy[k] = res->dy[c];
-            res->r[k] = r;
-            k++;
-        }
+        res->idx[k] = (int)j;              /* rank for now; ids below */
+        res->dx[k] = res->dx[c];
+        res->dy[k] = res->dy[c];
+        res->r[k] = r;
+        k += (size_t)((r <= h) & (j != rank));
     }
     res->count = k;
+    for (size_t c = 0; c < k; c++) res->idx[c] = nb->order[res->idx[c]];
 }
 
 int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
@@ -403,6 +409,9 @@ static int reserve_group(struct taxis_zone_result *res, size_t need)
     int *r = realloc(res->grank, cap * sizeof *r);
     if (!r) return -1;
     res->grank = r;
+    r = realloc(res->grank_pass, cap * sizeof *r);
+    if (!r) return -1;
+    res->grank_pass = r;
     res->gcap = cap;
     return 0;
 }
@@ -446,7 +455,13 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
         int shift = 2 * (LEVELS - lg);
         uint64_t prefix = nb->code[r] >> shift;
         size_t end = r + 1;
-        while (end < r1 && end - r < GROUP_MAX && (nb->code[end] >> shift) == prefix) end++;
+        /* ... and a similar search radius: a sparse agent beside a clump
+         * would otherwise make every clump member scan its wide box */
+        while (end < r1 && end - r < GROUP_MAX && (nb->code[end] >> shift) == prefix) {
+            double Re = search_radius(h_guess, nb->order[end], h_min, L);
+            if (Re > 1.5 * R0 || Re < R0 / 1.5) break;
+            end++;
+        }
         double Rg = 0.0;
         for (size_t q = r; q < end; q++) {
             double Rq = search_radius(h_guess, nb->order[q], h_min, L);
@@ -521,18 +536,24 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
                 prefilter(res->gfx, res->gfy, res->gd2, gn, (float)(xq - bx0), (float)(yq - by0));
                 const float *gd2 = res->gd2;
                 float fR2 = (float)(R2 * 1.001);
+                /* branch-free compaction: the candidates that pass the float
+                 * test, then the exact test on those */
+                int *pass = res->grank_pass;
+                size_t np = 0;
                 for (size_t k = 0; k < gn; k++) {
-                    if (gd2[k] > fR2) continue;
+                    pass[np] = (int)k;
+                    np += (size_t)(gd2[k] <= fR2);
+                }
+                for (size_t t = 0; t < np; t++) {
+                    size_t k = (size_t)pass[t];
                     /* (x_i - x_j) - shift, the rounding of the minimum image */
                     double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
                     double d2 = dx * dx + dy * dy;
-                    if (d2 <= R2) {
-                        res->idx[cnt] = res->grank[k];
-                        res->dx[cnt] = dx;
-                        res->dy[cnt] = dy;
-                        res->sel[cnt] = d2;
-                        cnt++;
-                    }
+                    res->idx[cnt] = res->grank[k];
+                    res->dx[cnt] = dx;
+                    res->dy[cnt] = dy;
+                    res->sel[cnt] = d2;
+                    cnt += (size_t)(d2 <= R2);
                 }
                 res->count = cnt;
             }

@@ -28,7 +28,7 @@ struct taxis_zone_result {
     size_t gcap;                /* candidates of a group of agents */
     double *gx, *gy, *gsx, *gsy;
     float *gfx, *gfy, *gd2;
-    int *grank;
+    int *grank, *grank_pass;
 };
 
 struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, int periodic);
