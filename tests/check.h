@@ -11,6 +11,11 @@ static int check_failures = 0;
     fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
     check_failures++; } } while (0)
 
+/* CHECK with a printf-style explanation printed on failure. */
+#define CHECKF(cond, ...) do { if (!(cond)) { \
+    fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
+    fprintf(stderr, __VA_ARGS__); fputc('\n', stderr); check_failures++; } } while (0)
+
 #define CHECK_NEAR(a, b, tol) do { double a_ = (a), b_ = (b); \
     if (!(fabs(a_ - b_) <= (tol))) { \
     fprintf(stderr, "%s:%d: CHECK_NEAR failed: %s = %.17g, %s = %.17g, tol %g\n", \

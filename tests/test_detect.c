@@ -10,18 +10,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "check.h"
 
-static int failures;
-
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        if (!(cond)) {                                                       \
-            failures++;                                                      \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                    \
-            fputc('\n', stderr);                                             \
-        }                                                                    \
-    } while (0)
 
 static const double PI = 3.14159265358979323846;
 
@@ -266,7 +256,7 @@ static struct taxis_detect *create(const struct taxis_scene *s, size_t n)
 static void update(struct taxis_detect *d, struct world *w, long step)
 {
     int rc = taxis_detect_update(d, world_zone(w), step);
-    CHECK(rc == 0, "taxis_detect_update at step %ld returned %d", step, rc);
+    CHECKF(rc == 0, "taxis_detect_update at step %ld returned %d", step, rc);
 }
 
 static double sum_similarity(const struct world *w, size_t i, double umax)
@@ -292,7 +282,7 @@ static void check_margins(void)
         else
             bg_max = s > bg_max ? s : bg_max;
     }
-    CHECK(blob_min > 1.2 * 6 && bg_max < 6 / 1.3, "blob min %g, background max %g around theta 6", blob_min, bg_max);
+    CHECKF(blob_min > 1.2 * 6 && bg_max < 6 / 1.3, "blob min %g, background max %g around theta 6", blob_min, bg_max);
     world_free(&w);
 }
 
@@ -310,21 +300,21 @@ static void test_two_blobs(void)
         update(d, &w, step);
         const int *of = taxis_detect_structure_of(d);
         if (step < 5) {
-            CHECK(taxis_detect_link_count(d) == 0 && taxis_detect_structure_count(d) == 0,
+            CHECKF(taxis_detect_link_count(d) == 0 && taxis_detect_structure_count(d) == 0,
                   "step %ld: links before learn_after", step);
             continue;
         }
-        CHECK(taxis_detect_structure_count(d) == 2, "step %ld: %zu structures", step, taxis_detect_structure_count(d));
+        CHECKF(taxis_detect_structure_count(d) == 2, "step %ld: %zu structures", step, taxis_detect_structure_count(d));
         if (step == 5) {
             id[0] = of[0];
             id[1] = of[NBLOB];
-            CHECK(id[0] == 0 && id[1] == 1, "fresh ids %d %d", id[0], id[1]);
-            CHECK(taxis_detect_event_count(d) == 2, "%zu events at the first learning step", taxis_detect_event_count(d));
+            CHECKF(id[0] == 0 && id[1] == 1, "fresh ids %d %d", id[0], id[1]);
+            CHECKF(taxis_detect_event_count(d) == 2, "%zu events at the first learning step", taxis_detect_event_count(d));
             for (size_t e = 0; e < taxis_detect_event_count(d); e++)
-                CHECK(taxis_detect_events(d)[e].kind == TAXIS_EVENT_BIRTH && taxis_detect_events(d)[e].other == -1,
+                CHECKF(taxis_detect_events(d)[e].kind == TAXIS_EVENT_BIRTH && taxis_detect_events(d)[e].other == -1,
                       "event %zu is %s", e, taxis_event_name(taxis_detect_events(d)[e].kind));
         } else {
-            CHECK(taxis_detect_event_count(d) == 0, "step %ld: %zu events while blobs stay", step,
+            CHECKF(taxis_detect_event_count(d) == 0, "step %ld: %zu events while blobs stay", step,
                   taxis_detect_event_count(d));
         }
         int wrong = 0;
@@ -332,13 +322,13 @@ static void test_two_blobs(void)
             int want = i < NBLOB ? id[0] : i < 2 * NBLOB ? id[1] : -1;
             wrong += of[i] != want;
         }
-        CHECK(wrong == 0, "step %ld: %d agents in the wrong structure", step, wrong);
+        CHECKF(wrong == 0, "step %ld: %d agents in the wrong structure", step, wrong);
         const struct taxis_structure *st = taxis_detect_structures(d);
         for (int b = 0; b < 2 && taxis_detect_structure_count(d) == 2; b++) {
-            CHECK(st[b].id == id[b] && st[b].members == NBLOB && st[b].birth_step == 5,
+            CHECKF(st[b].id == id[b] && st[b].members == NBLOB && st[b].birth_step == 5,
                   "structure %d: id %d members %d birth %ld", b, st[b].id, st[b].members, st[b].birth_step);
             double off = dist_xy(st[b].cx - BLOB_X[b], st[b].cy - BLOB_Y[b], 0.5, 1);
-            CHECK(off < 0.01 && st[b].cx >= -0.5 && st[b].cx < 0.5, "centroid %d (%g, %g) is %g off", b, st[b].cx,
+            CHECKF(off < 0.01 && st[b].cx >= -0.5 && st[b].cx < 0.5, "centroid %d (%g, %g) is %g off", b, st[b].cx,
                   st[b].cy, off);
             /* area: distinct occupied patches x Delta^2, Delta = 1/100 */
             char cell[100 * 100] = {0};
@@ -348,8 +338,8 @@ static void test_two_blobs(void)
                 if (!cell[py * 100 + px]++)
                     cells++;
             }
-            CHECK(fabs(st[b].area - cells * 1e-4) < 1e-12, "area %g, want %g", st[b].area, cells * 1e-4);
-            CHECK(st[b].max_weight >= st[b].mean_weight && st[b].mean_weight > 0, "weights %g %g",
+            CHECKF(fabs(st[b].area - cells * 1e-4) < 1e-12, "area %g, want %g", st[b].area, cells * 1e-4);
+            CHECKF(st[b].max_weight >= st[b].mean_weight && st[b].mean_weight > 0, "weights %g %g",
                   st[b].mean_weight, st[b].max_weight);
         }
     }
@@ -374,11 +364,11 @@ static void test_theta(void)
                 /* lambda rho nu = 6 lambda; + (1/n) 0.1 20 n = 2 once n > 0 */
                 double want = 6.0 * lam + (learning && step > 3 ? 2.0 : 0.0);
                 long n_want = learning ? (step >= 3 ? step - 2 : 0) : 0;
-                CHECK(fabs(taxis_detect_theta(d) - want) < 1e-12, "learning %d lambda %d step %ld: theta %g want %g",
+                CHECKF(fabs(taxis_detect_theta(d) - want) < 1e-12, "learning %d lambda %d step %ld: theta %g want %g",
                       learning, lam, step, taxis_detect_theta(d), want);
-                CHECK(taxis_detect_learning_steps(d) == n_want, "step %ld: n = %ld", step, taxis_detect_learning_steps(d));
+                CHECKF(taxis_detect_learning_steps(d) == n_want, "step %ld: n = %ld", step, taxis_detect_learning_steps(d));
                 double mu_want = learning && step > 3 ? 1.0 / (double)(step - 3) : 0.0;
-                CHECK(fabs(taxis_detect_mu(d) - mu_want) < 1e-15, "step %ld: mu %g want %g", step, taxis_detect_mu(d),
+                CHECKF(fabs(taxis_detect_mu(d) - mu_want) < 1e-15, "step %ld: mu %g want %g", step, taxis_detect_mu(d),
                       mu_want);
             }
             taxis_detect_free(d);
@@ -393,10 +383,10 @@ static void test_theta(void)
         for (size_t i = 0; i < w.n; i += 7) {
             double c = (double)(w.start[i + 1] - w.start[i]);
             double want = step == 0 ? 0.3 * c : 0.3 * c + 0.1 * c;
-            CHECK(fabs(taxis_detect_theta_of(d, i) - want) < 1e-12, "zone count: agent %zu theta %g want %g", i,
+            CHECKF(fabs(taxis_detect_theta_of(d, i) - want) < 1e-12, "zone count: agent %zu theta %g want %g", i,
                   taxis_detect_theta_of(d, i), want);
         }
-        CHECK(fabs(taxis_detect_theta(d) - (step == 0 ? 6 : 8)) < 1e-12, "nominal theta %g", taxis_detect_theta(d));
+        CHECKF(fabs(taxis_detect_theta(d) - (step == 0 ? 6 : 8)) < 1e-12, "nominal theta %g", taxis_detect_theta(d));
     }
     taxis_detect_free(d);
     world_free(&w);
@@ -472,7 +462,7 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
         world_zone(&w);
         double umax = umax_of(&w);
         double mu = learning && step > 4 ? 1.0 / (double)(step - 4) : 0.0;
-        CHECK(taxis_detect_update(d, &w.z, step) == 0, "update");
+        CHECKF(taxis_detect_update(d, &w.z, step) == 0, "update");
         linkset_take(&cur, d);
         const int *e = taxis_detect_states(d);
         for (size_t i = 0; i < w.n; i++) {
@@ -506,10 +496,10 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
         prev = cur;
         cur = t;
     }
-    CHECK(bad_input == 0, "learning %d rule %d: %d inputs or states off", learning, rule, bad_input);
-    CHECK(bad_set == 0, "learning %d rule %d: %d pairs linked wrongly", learning, rule, bad_set);
-    CHECK(bad_w == 0, "learning %d rule %d: %d link weights off", learning, rule, bad_w);
-    CHECK(prev.n > 500, "only %zu links", prev.n);
+    CHECKF(bad_input == 0, "learning %d rule %d: %d inputs or states off", learning, rule, bad_input);
+    CHECKF(bad_set == 0, "learning %d rule %d: %d pairs linked wrongly", learning, rule, bad_set);
+    CHECKF(bad_w == 0, "learning %d rule %d: %d link weights off", learning, rule, bad_w);
+    CHECKF(prev.n > 500, "only %zu links", prev.n);
     linkset_free(&prev);
     linkset_free(&cur);
     taxis_detect_free(d);
@@ -534,7 +524,7 @@ static void test_static_weight(void)
         bad += fabs(got - 10 * sim_ij(&w, 0, j, umax)) > 1e-12;
         seen++;
     }
-    CHECK(bad == 0 && seen == 20, "%d of %d links of agent 0 are not 10 S_0j", bad, seen);
+    CHECKF(bad == 0 && seen == 20, "%d of %d links of agent 0 are not 10 S_0j", bad, seen);
     taxis_detect_free(d);
     world_free(&w);
 }
@@ -553,7 +543,7 @@ static void test_move_apart(void)
     int linked = 0;
     for (int j = 1; j < NBLOB; j++)
         linked += taxis_detect_link_weight(d, 0, j) > 0;
-    CHECK(linked >= 20, "agent 0 has %d links in blob A", linked);
+    CHECKF(linked >= 20, "agent 0 has %d links in blob A", linked);
     w.x[0] = BLOB_X[1];
     w.y[0] = BLOB_Y[1];
     update(d, &w, 10);
@@ -561,8 +551,8 @@ static void test_move_apart(void)
     for (int j = 1; j < NBLOB; j++)
         linked += taxis_detect_link_weight(d, 0, j) > 0;
     const int *of = taxis_detect_structure_of(d);
-    CHECK(linked == 0, "agent 0 kept %d links to blob A", linked);
-    CHECK(taxis_detect_states(d)[0] == 1 && of[0] == of[NBLOB] && of[1] != of[0],
+    CHECKF(linked == 0, "agent 0 kept %d links to blob A", linked);
+    CHECKF(taxis_detect_states(d)[0] == 1 && of[0] == of[NBLOB] && of[1] != of[0],
           "agent 0: state %d structure %d (blob B %d)", taxis_detect_states(d)[0], of[0], of[NBLOB]);
     taxis_detect_free(d);
     world_free(&w);
@@ -604,14 +594,14 @@ static void early_late(int learning, double *ratio, double *heaviest)
         if (early || late)
             hi = l.w[k] > hi ? l.w[k] : hi;
     }
-    CHECK(ne > 100 && nl > 20, "learning %d: %d early and %d late links", learning, ne, nl);
+    CHECKF(ne > 100 && nl > 20, "learning %d: %d early and %d late links", learning, ne, nl);
     *ratio = (se / ne) / (sl / (nl ? nl : 1));
     *heaviest = hi;
     const int *of = taxis_detect_structure_of(d);
     int joined = 0;
     for (size_t i = late0; i < w.n; i++)
         joined += of[i] == of[0];
-    CHECK(joined > 5, "learning %d: only %d late agents joined", learning, joined);
+    CHECKF(joined > 5, "learning %d: only %d late agents joined", learning, joined);
     linkset_free(&l);
     taxis_detect_free(d);
     world_free(&w);
@@ -623,10 +613,10 @@ static void test_early_late(void)
     early_late(1, &r_on, &heavy_on);
     early_late(0, &r_off, &heavy_off);
     /* early links lived 25 steps, late ones at most 10 */
-    CHECK(r_on > 2, "learning on: early/late mean weight ratio %g", r_on);
-    CHECK(r_off > 0.7 && r_off < 1.4, "learning off: early/late mean weight ratio %g", r_off);
+    CHECKF(r_on > 2, "learning on: early/late mean weight ratio %g", r_on);
+    CHECKF(r_off > 0.7 && r_off < 1.4, "learning off: early/late mean weight ratio %g", r_off);
     /* learning off a weight is one step's S_ij <= 1; on, up to 25 of them */
-    CHECK(heavy_off <= 1 && heavy_on > 10, "heaviest link %g (off), %g (on)", heavy_off, heavy_on);
+    CHECKF(heavy_off <= 1 && heavy_on > 10, "heaviest link %g (off), %g (on)", heavy_off, heavy_on);
 }
 
 /* Blob B moved onto blob A: one structure, a MERGE with the right ids; then
@@ -643,7 +633,7 @@ static void test_merge_split(void)
         update(d, &w, step);
     const int *of = taxis_detect_structure_of(d);
     int a = of[0], b = of[NBLOB];
-    CHECK(taxis_detect_structure_count(d) == 2 && a == 0 && b == 1, "before merge: %zu structures, ids %d %d",
+    CHECKF(taxis_detect_structure_count(d) == 2 && a == 0 && b == 1, "before merge: %zu structures, ids %d %d",
           taxis_detect_structure_count(d), a, b);
     int prev_of[2 * NBLOB];
     memcpy(prev_of, of, sizeof prev_of);
@@ -652,7 +642,7 @@ static void test_merge_split(void)
         w.y[i] = wrap(w.y[i] - BLOB_Y[1] + BLOB_Y[0], w.a);
     }
     update(d, &w, step++);
-    CHECK(taxis_detect_structure_count(d) == 1, "after merge: %zu structures", taxis_detect_structure_count(d));
+    CHECKF(taxis_detect_structure_count(d) == 1, "after merge: %zu structures", taxis_detect_structure_count(d));
     int from_a = 0, from_b = 0, survivor = taxis_detect_structures(d)[0].id;
     for (size_t i = 0; i < 2 * NBLOB; i++)
         if (of[i] == survivor) {
@@ -660,19 +650,19 @@ static void test_merge_split(void)
             from_b += prev_of[i] == b;
         }
     int want = from_a >= from_b ? a : b, absorbed = want == a ? b : a;
-    CHECK(survivor == want, "survivor %d, want %d (shares %d with %d, %d with %d)", survivor, want, from_a, a, from_b, b);
-    CHECK(taxis_detect_event_count(d) == 1 && taxis_detect_events(d)[0].kind == TAXIS_EVENT_MERGE &&
+    CHECKF(survivor == want, "survivor %d, want %d (shares %d with %d, %d with %d)", survivor, want, from_a, a, from_b, b);
+    CHECKF(taxis_detect_event_count(d) == 1 && taxis_detect_events(d)[0].kind == TAXIS_EVENT_MERGE &&
               taxis_detect_events(d)[0].id == want && taxis_detect_events(d)[0].other == absorbed &&
               taxis_detect_events(d)[0].step == step - 1,
           "merge events: %zu, first %s %d<-%d", taxis_detect_event_count(d),
           taxis_detect_event_count(d) ? taxis_event_name(taxis_detect_events(d)[0].kind) : "-",
           taxis_detect_event_count(d) ? taxis_detect_events(d)[0].id : -1,
           taxis_detect_event_count(d) ? taxis_detect_events(d)[0].other : -1);
-    CHECK(taxis_detect_structures(d)[0].birth_step == 0, "survivor born at %ld",
+    CHECKF(taxis_detect_structures(d)[0].birth_step == 0, "survivor born at %ld",
           taxis_detect_structures(d)[0].birth_step);
     for (; step < 15; step++)
         update(d, &w, step);
-    CHECK(taxis_detect_structure_count(d) == 1 && taxis_detect_structures(d)[0].id == want &&
+    CHECKF(taxis_detect_structure_count(d) == 1 && taxis_detect_structures(d)[0].id == want &&
               taxis_detect_structures(d)[0].members >= 2 * NBLOB - 4,
           "merged: %zu structures", taxis_detect_structure_count(d));
 
@@ -682,10 +672,10 @@ static void test_merge_split(void)
         w.y[i] = wrap(w.y[i] + BLOB_Y[1] - BLOB_Y[0], w.a);
     }
     update(d, &w, step++);
-    CHECK(taxis_detect_structure_count(d) == 2, "after split: %zu structures", taxis_detect_structure_count(d));
+    CHECKF(taxis_detect_structure_count(d) == 2, "after split: %zu structures", taxis_detect_structure_count(d));
     int keep = of[0] == want ? 0 : NBLOB, other = keep ? 0 : NBLOB;
-    CHECK(of[keep] == want && of[other] == 2, "split: %d kept by %d, new id %d", want, keep, of[other]);
-    CHECK(taxis_detect_event_count(d) == 1 && taxis_detect_events(d)[0].kind == TAXIS_EVENT_SPLIT &&
+    CHECKF(of[keep] == want && of[other] == 2, "split: %d kept by %d, new id %d", want, keep, of[other]);
+    CHECKF(taxis_detect_event_count(d) == 1 && taxis_detect_events(d)[0].kind == TAXIS_EVENT_SPLIT &&
               taxis_detect_events(d)[0].id == 2 && taxis_detect_events(d)[0].other == want,
           "split events: %zu", taxis_detect_event_count(d));
     /* blob B's agents scatter into the background: a DEATH */
@@ -693,7 +683,7 @@ static void test_merge_split(void)
     for (size_t i = NBLOB; i < 2 * NBLOB; i++)
         place_background(&w, i);
     update(d, &w, step++);
-    CHECK(taxis_detect_structure_count(d) == 1 && taxis_detect_event_count(d) == 1 &&
+    CHECKF(taxis_detect_structure_count(d) == 1 && taxis_detect_event_count(d) == 1 &&
               taxis_detect_events(d)[0].kind == TAXIS_EVENT_DEATH && taxis_detect_events(d)[0].id == b_id &&
               taxis_detect_structures(d)[0].id == of[0],
           "death: %zu structures, %zu events, first %s %d", taxis_detect_structure_count(d),
@@ -733,11 +723,11 @@ static void test_threads(void)
     struct linkset l1 = {0}, l2 = {0};
     run_threads(1, &l1, s1, o1, i1);
     run_threads(2, &l2, s2, o2, i2);
-    CHECK(l1.n == l2.n && l1.n > 0, "links %zu vs %zu", l1.n, l2.n);
+    CHECKF(l1.n == l2.n && l1.n > 0, "links %zu vs %zu", l1.n, l2.n);
     if (l1.n == l2.n)
-        CHECK(!memcmp(l1.i, l2.i, l1.n * sizeof *l1.i) && !memcmp(l1.j, l2.j, l1.n * sizeof *l1.j) &&
+        CHECKF(!memcmp(l1.i, l2.i, l1.n * sizeof *l1.i) && !memcmp(l1.j, l2.j, l1.n * sizeof *l1.j) &&
                   !memcmp(l1.w, l2.w, l1.n * sizeof *l1.w), "links differ between 1 and 2 threads");
-    CHECK(!memcmp(s1, s2, sizeof s1) && !memcmp(o1, o2, sizeof o1) && !memcmp(i1, i2, sizeof i1),
+    CHECKF(!memcmp(s1, s2, sizeof s1) && !memcmp(o1, o2, sizeof o1) && !memcmp(i1, i2, sizeof i1),
           "states, structures or inputs differ between 1 and 2 threads");
     linkset_free(&l1);
     linkset_free(&l2);
@@ -756,8 +746,8 @@ int main(void)
     test_early_late();
     test_merge_split();
     test_threads();
-    if (failures) {
-        fprintf(stderr, "test_detect: %d checks failed\n", failures);
+    if (check_failures) {
+        fprintf(stderr, "test_detect: %d checks failed\n", check_failures);
         return 1;
     }
     printf("test_detect: all checks passed\n");

@@ -10,18 +10,8 @@
 #include "taxis/image.h"
 #include "taxis/output.h"
 #include "taxis/render.h"
+#include "check.h"
 
-static int failures;
-
-#define CHECK(cond, ...)                                                        \
-    do {                                                                        \
-        if (!(cond)) {                                                          \
-            failures++;                                                         \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                       \
-            fputc('\n', stderr);                                                \
-        }                                                                       \
-    } while (0)
 
 static void write_file(const char *path, const char *text)
 {
@@ -51,22 +41,22 @@ static void test_plots(const char *dir)
     fprintf(f, "step,time,structures,active,mass,max_density,signal_total\n");
     for (int s = 1; s <= 100; s++) fprintf(f, "%d,%g,%d,%d,1,1,1\n", s, s * 1e-3, s / 20, 2 * s);
     fclose(f);
-    CHECK(taxis_plot_series(path, dir, NULL, err, sizeof err) == 0, "plots: %s", err);
+    CHECKF(taxis_plot_series(path, dir, NULL, err, sizeof err) == 0, "plots: %s", err);
     const char *names[2] = { "structures.png", "active.png" };
     for (int i = 0; i < 2; i++) {
         struct taxis_image im = { 0 };
         snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-        CHECK(taxis_png_read(path, &im, err, sizeof err) == 0, "%s", err);
+        CHECKF(taxis_png_read(path, &im, err, sizeof err) == 0, "%s", err);
         if (!im.rgb) continue;
-        CHECK(im.width == 800 && im.height == 500, "%s is %dx%d", names[i], im.width, im.height);
-        CHECK(im.rgb[0] == 255 && im.rgb[1] == 255 && im.rgb[2] == 255, "white background");
-        CHECK(count_color(&im, 31, 119, 180, 2) > 200, "%s: a solid blue line", names[i]);
-        CHECK(count_color(&im, 25, 25, 25, 0) > 1500, "%s: axes and text in ink", names[i]);
+        CHECKF(im.width == 800 && im.height == 500, "%s is %dx%d", names[i], im.width, im.height);
+        CHECKF(im.rgb[0] == 255 && im.rgb[1] == 255 && im.rgb[2] == 255, "white background");
+        CHECKF(count_color(&im, 31, 119, 180, 2) > 200, "%s: a solid blue line", names[i]);
+        CHECKF(count_color(&im, 25, 25, 25, 0) > 1500, "%s: axes and text in ink", names[i]);
         taxis_image_free(&im);
     }
     /* A missing series is an error with the file named. */
     snprintf(path, sizeof path, "%s/none.csv", dir);
-    CHECK(taxis_plot_series(path, dir, NULL, err, sizeof err) == -1 && strstr(err, "none.csv"),
+    CHECKF(taxis_plot_series(path, dir, NULL, err, sizeof err) == -1 && strstr(err, "none.csv"),
           "missing series: %s", err);
 }
 
@@ -75,12 +65,12 @@ static void test_compose(const char *dir)
     char path[1200], err[1024];
     const int S = 64;
     snprintf(path, sizeof path, "%s/run/panels", dir);
-    CHECK(taxis_mkdirs(path, err, sizeof err) == 0, "%s", err);
+    CHECKF(taxis_mkdirs(path, err, sizeof err) == 0, "%s", err);
     uint8_t *rgb = malloc((size_t)S * S * 3);
     for (int k = 0; k < S * S; k++) { rgb[3 * k] = 200; rgb[3 * k + 1] = 10; rgb[3 * k + 2] = 30; }
     for (int i = 0; i < 2; i++) {
         snprintf(path, sizeof path, "%s/run/panels/%06d.png", dir, 10 * (i + 1));
-        CHECK(taxis_png_write_rgb(path, rgb, S, S, 1, err, sizeof err) == 0, "%s", err);
+        CHECKF(taxis_png_write_rgb(path, rgb, S, S, 1, err, sizeof err) == 0, "%s", err);
     }
     snprintf(path, sizeof path, "%s/run/panels/panels.txt", dir);
     write_file(path, "taxis-panels 1\nside 64\nfield signal\nscale linear\ncolormap 0\n"
@@ -90,24 +80,24 @@ static void test_compose(const char *dir)
     const char *runs[2] = { path, path };
     char out[1200];
     snprintf(out, sizeof out, "%s/fig.png", dir);
-    CHECK(taxis_figure_compose(out, runs, 2, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
+    CHECKF(taxis_figure_compose(out, runs, 2, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
     struct taxis_image im = { 0 };
-    CHECK(taxis_png_read(out, &im, err, sizeof err) == 0, "%s", err);
+    CHECKF(taxis_png_read(out, &im, err, sizeof err) == 0, "%s", err);
     if (im.rgb) {
         /* Two runs of two panels: a 2x2 grid, four panels of exact pixels. */
-        CHECK(count_color(&im, 200, 10, 30, 0) == 4 * S * S, "4 panels copied exactly (%d px)",
+        CHECKF(count_color(&im, 200, 10, 30, 0) == 4 * S * S, "4 panels copied exactly (%d px)",
               count_color(&im, 200, 10, 30, 0));
-        CHECK(im.width > 2 * S && im.height > 2 * S, "size %dx%d", im.width, im.height);
+        CHECKF(im.width > 2 * S && im.height > 2 * S, "size %dx%d", im.width, im.height);
         uint8_t top[3], bottom[3];
         taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, top);
         taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 0.0, bottom);
-        CHECK(count_color(&im, top[0], top[1], top[2], 3) > 10, "colorbar top colour");
-        CHECK(count_color(&im, bottom[0], bottom[1], bottom[2], 3) > 10, "colorbar bottom colour");
+        CHECKF(count_color(&im, top[0], top[1], top[2], 3) > 10, "colorbar top colour");
+        CHECKF(count_color(&im, bottom[0], bottom[1], bottom[2], 3) > 10, "colorbar bottom colour");
         taxis_image_free(&im);
     }
     snprintf(path, sizeof path, "%s/nowhere", dir);
     const char *bad[1] = { path };
-    CHECK(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&
+    CHECKF(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&
           strstr(err, "panels.txt"), "missing panels: %s", err);
     free(rgb);
 }
@@ -118,8 +108,8 @@ int main(void)
     if (!mkdtemp(dir)) { perror("mkdtemp"); return 1; }
     test_plots(dir);
     test_compose(dir);
-    if (failures) {
-        fprintf(stderr, "test_figure: %d failure(s), files kept in %s\n", failures, dir);
+    if (check_failures) {
+        fprintf(stderr, "test_figure: %d failure(s), files kept in %s\n", check_failures, dir);
         return 1;
     }
     char cmd[200];

@@ -8,18 +8,8 @@
 #include <unistd.h>
 
 #include "taxis/image.h"
+#include "check.h"
 
-static int failures;
-
-#define CHECK(cond, ...)                                                        \
-    do {                                                                        \
-        if (!(cond)) {                                                          \
-            failures++;                                                         \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                       \
-            fputc('\n', stderr);                                                \
-        }                                                                       \
-    } while (0)
 
 static void tmp_path(char *buf, size_t len, const char *name)
 {
@@ -48,28 +38,28 @@ static void test_round_trip(void)
     struct taxis_image img;
     for (int level = 1; level <= 9; level += 8) {
         tmp_path(path, sizeof path, "rgb.png");
-        CHECK(taxis_png_write_rgb(path, rgb, w, h, level, err, sizeof err) == 0, "%s", err);
+        CHECKF(taxis_png_write_rgb(path, rgb, w, h, level, err, sizeof err) == 0, "%s", err);
         snprintf(tmp, sizeof tmp, "%s.tmp", path);
-        CHECK(access(tmp, F_OK) != 0, "%s left behind", tmp);
-        CHECK(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
-        CHECK(img.width == w && img.height == h, "size %dx%d", img.width, img.height);
-        CHECK(img.rgb && memcmp(img.rgb, rgb, (size_t)w * h * 3) == 0, "RGB level %d not exact", level);
+        CHECKF(access(tmp, F_OK) != 0, "%s left behind", tmp);
+        CHECKF(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
+        CHECKF(img.width == w && img.height == h, "size %dx%d", img.width, img.height);
+        CHECKF(img.rgb && memcmp(img.rgb, rgb, (size_t)w * h * 3) == 0, "RGB level %d not exact", level);
         taxis_image_free(&img);
         remove(path);
 
         tmp_path(path, sizeof path, "rgba.png");
-        CHECK(taxis_png_write_rgba(path, rgba, w, h, level, err, sizeof err) == 0, "%s", err);
-        CHECK(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
+        CHECKF(taxis_png_write_rgba(path, rgba, w, h, level, err, sizeof err) == 0, "%s", err);
+        CHECKF(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
         int same = img.rgb != NULL;
         for (int k = 0; same && k < w * h; k++)
             same = memcmp(img.rgb + 3 * k, rgba + 4 * k, 3) == 0;
-        CHECK(same, "RGBA level %d: RGB part not exact", level);
+        CHECKF(same, "RGBA level %d: RGB part not exact", level);
         taxis_image_free(&img);
         remove(path);
     }
-    CHECK(taxis_png_write_rgb("/nonexistent-dir/x.png", rgb, w, h, 1, err, sizeof err) == -1 &&
+    CHECKF(taxis_png_write_rgb("/nonexistent-dir/x.png", rgb, w, h, 1, err, sizeof err) == -1 &&
               strstr(err, "/nonexistent-dir/x.png"), "write to a missing dir: %s", err);
-    CHECK(taxis_png_read("/nonexistent-dir/x.png", &img, err, sizeof err) == -1, "read missing");
+    CHECKF(taxis_png_read("/nonexistent-dir/x.png", &img, err, sizeof err) == -1, "read missing");
     free(rgb);
     free(rgba);
 }
@@ -104,11 +94,11 @@ static void test_read_formats(void)
     uint8_t g16[2 * 3 * 2] = { 0x80, 0x00, 0xff, 0xff, 0x00, 0x00, 0x10, 0x00, 0x20, 0x00, 0x30, 0x00 };
     tmp_path(path, sizeof path, "gray16.png");
     write_raw(path, 3, 2, PNG_COLOR_TYPE_GRAY, 16, g16, 6);
-    CHECK(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
+    CHECKF(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
     if (img.rgb) {
-        CHECK(img.rgb[0] == 128 && img.rgb[1] == 128 && img.rgb[2] == 128, "gray16 %d", img.rgb[0]);
-        CHECK(img.rgb[3] == 255 && img.rgb[6] == 0, "gray16 values");
-        CHECK(img.rgb[9] == 16 && img.rgb[15] == 48, "gray16 row 1");
+        CHECKF(img.rgb[0] == 128 && img.rgb[1] == 128 && img.rgb[2] == 128, "gray16 %d", img.rgb[0]);
+        CHECKF(img.rgb[3] == 255 && img.rgb[6] == 0, "gray16 values");
+        CHECKF(img.rgb[9] == 16 && img.rgb[15] == 48, "gray16 row 1");
     }
     taxis_image_free(&img);
     remove(path);
@@ -116,10 +106,10 @@ static void test_read_formats(void)
     uint8_t idx[4] = { 0, 1, 2, 1 };
     tmp_path(path, sizeof path, "pal.png");
     write_raw(path, 2, 2, PNG_COLOR_TYPE_PALETTE, 8, idx, 2);
-    CHECK(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
+    CHECKF(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
     if (img.rgb) {
-        CHECK(img.rgb[0] == 255 && img.rgb[1] == 0 && img.rgb[4] == 255, "palette 0/1");
-        CHECK(img.rgb[6] == 10 && img.rgb[7] == 20 && img.rgb[8] == 30, "palette 2");
+        CHECKF(img.rgb[0] == 255 && img.rgb[1] == 0 && img.rgb[4] == 255, "palette 0/1");
+        CHECKF(img.rgb[6] == 10 && img.rgb[7] == 20 && img.rgb[8] == 30, "palette 2");
     }
     taxis_image_free(&img);
     remove(path);
@@ -132,38 +122,38 @@ static void test_compare(void)
     struct taxis_diff_tolerance t;
     struct taxis_diff_result r;
     taxis_diff_tolerance_defaults(&t);
-    CHECK(t.min_psnr == 40.0 && t.min_ssim == 0.99 && t.pixel_threshold == 16 && t.max_fraction == 2e-5,
+    CHECKF(t.min_psnr == 40.0 && t.min_ssim == 0.99 && t.pixel_threshold == 16 && t.max_fraction == 2e-5,
           "defaults");
     uint8_t *diff = malloc((size_t)w * h * 3);
 
-    CHECK(taxis_image_compare(&a, &b, &t, &r, diff) == 0, "compare identical");
-    CHECK(isinf(r.psnr) && r.psnr > 0, "psnr %g", r.psnr);
-    CHECK(r.ssim == 1.0, "ssim %g", r.ssim);
-    CHECK(r.max_diff == 0 && r.fraction == 0.0 && r.pass, "identical: max %d frac %g pass %d",
+    CHECKF(taxis_image_compare(&a, &b, &t, &r, diff) == 0, "compare identical");
+    CHECKF(isinf(r.psnr) && r.psnr > 0, "psnr %g", r.psnr);
+    CHECKF(r.ssim == 1.0, "ssim %g", r.ssim);
+    CHECKF(r.max_diff == 0 && r.fraction == 0.0 && r.pass, "identical: max %d frac %g pass %d",
           r.max_diff, r.fraction, r.pass);
 
     /* One pixel, one channel, +100: max_diff and fraction exact, PSNR from
      * MSE = 100^2 / (3 N). */
     size_t k = (size_t)20 * w + 30;
     b.rgb[3 * k + 1] = (uint8_t)(a.rgb[3 * k + 1] < 128 ? a.rgb[3 * k + 1] + 100 : a.rgb[3 * k + 1] - 100);
-    CHECK(taxis_image_compare(&a, &b, &t, &r, diff) == 0, "compare one pixel");
+    CHECKF(taxis_image_compare(&a, &b, &t, &r, diff) == 0, "compare one pixel");
     double psnr = 10.0 * log10(255.0 * 255.0 * 3.0 * w * h / 1e4);
-    CHECK(r.max_diff == 100, "max_diff %d", r.max_diff);
-    CHECK(r.fraction == 1.0 / (w * h), "fraction %.9g", r.fraction);
-    CHECK(fabs(r.psnr - psnr) < 1e-9, "psnr %.12g expected %.12g", r.psnr, psnr);
-    CHECK(r.ssim < 1.0 && r.ssim > 0.99, "ssim %g", r.ssim);
-    CHECK(!r.pass, "one pixel beyond the threshold fails the default fraction (1 of %d > 2e-5)", w * h);
+    CHECKF(r.max_diff == 100, "max_diff %d", r.max_diff);
+    CHECKF(r.fraction == 1.0 / (w * h), "fraction %.9g", r.fraction);
+    CHECKF(fabs(r.psnr - psnr) < 1e-9, "psnr %.12g expected %.12g", r.psnr, psnr);
+    CHECKF(r.ssim < 1.0 && r.ssim > 0.99, "ssim %g", r.ssim);
+    CHECKF(!r.pass, "one pixel beyond the threshold fails the default fraction (1 of %d > 2e-5)", w * h);
     t.max_fraction = 1.0 / (w * h);
     taxis_image_compare(&a, &b, &t, &r, NULL);
-    CHECK(r.pass, "one pixel within max_fraction 1/N");
+    CHECKF(r.pass, "one pixel within max_fraction 1/N");
     taxis_diff_tolerance_defaults(&t);
-    CHECK(diff[3 * k] == 255 && diff[3 * k + 1] < 50, "diff pixel marked (%d,%d,%d)", diff[3 * k],
+    CHECKF(diff[3 * k] == 255 && diff[3 * k + 1] < 50, "diff pixel marked (%d,%d,%d)", diff[3 * k],
           diff[3 * k + 1], diff[3 * k + 2]);
-    CHECK(diff[0] == diff[1] && diff[1] == diff[2], "unchanged pixels grey in the diff");
+    CHECKF(diff[0] == diff[1] && diff[1] == diff[2], "unchanged pixels grey in the diff");
 
     t.pixel_threshold = 100;
     taxis_image_compare(&a, &b, &t, &r, NULL);
-    CHECK(r.fraction == 0.0, "threshold is 'more than' (got %g)", r.fraction);
+    CHECKF(r.fraction == 0.0, "threshold is 'more than' (got %g)", r.fraction);
 
     /* Noise everywhere: fails the tolerance, SSIM well below 1. */
     taxis_diff_tolerance_defaults(&t);
@@ -173,12 +163,12 @@ static void test_compare(void)
         int v = a.rgb[i] + (int)((s >> 16) % 61) - 30;
         b.rgb[i] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
     }
-    CHECK(taxis_image_compare(&a, &b, &t, &r, NULL) == 0, "compare noisy");
-    CHECK(isfinite(r.psnr) && r.psnr < 30 && r.ssim < 0.95 && !r.pass, "noisy: psnr %g ssim %g pass %d",
+    CHECKF(taxis_image_compare(&a, &b, &t, &r, NULL) == 0, "compare noisy");
+    CHECKF(isfinite(r.psnr) && r.psnr < 30 && r.ssim < 0.95 && !r.pass, "noisy: psnr %g ssim %g pass %d",
           r.psnr, r.ssim, r.pass);
 
     struct taxis_image c = { w, h - 1, a.rgb };
-    CHECK(taxis_image_compare(&a, &c, &t, &r, NULL) == -1, "size mismatch");
+    CHECKF(taxis_image_compare(&a, &c, &t, &r, NULL) == -1, "size mismatch");
     free(diff);
     free(a.rgb);
     free(b.rgb);
@@ -189,8 +179,8 @@ int main(void)
     test_round_trip();
     test_read_formats();
     test_compare();
-    if (failures) {
-        fprintf(stderr, "test_image: %d failure(s)\n", failures);
+    if (check_failures) {
+        fprintf(stderr, "test_image: %d failure(s)\n", check_failures);
         return 1;
     }
     printf("test_image: ok\n");

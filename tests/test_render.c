@@ -10,22 +10,12 @@
 
 #include "taxis/render.h"
 #include "taxis/snapshot.h"
+#include "check.h"
 
 #ifndef TAXIS_TEST_SHADER_DIR
 #define TAXIS_TEST_SHADER_DIR "shaders"
 #endif
 
-static int failures;
-
-#define CHECK(cond, ...)                                                        \
-    do {                                                                        \
-        if (!(cond)) {                                                          \
-            failures++;                                                         \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                       \
-            fputc('\n', stderr);                                                \
-        }                                                                       \
-    } while (0)
 
 #define N 128
 
@@ -83,7 +73,7 @@ static void test_heatmap(void)
     o.range_hi = 2.0;
     struct taxis_renderer *r = make(&o);
     printf("%s\n", taxis_renderer_gl_info(r));
-    CHECK(strstr(taxis_renderer_gl_info(r), "OSMesa") != NULL, "%s", taxis_renderer_gl_info(r));
+    CHECKF(strstr(taxis_renderer_gl_info(r), "OSMesa") != NULL, "%s", taxis_renderer_gl_info(r));
     struct taxis_snapshot *s = taxis_snapshot_create(0, 4, 0);
     s->half_width = 0.5;
     /* iy = 3 is the top row: the cell (ix 0, iy 3) is the image's top-left. */
@@ -95,18 +85,18 @@ static void test_heatmap(void)
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, c1);
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 0.0, c0);
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 128.0 / 255.0, cm);
-    CHECK(c1[0] == 253 && c1[1] == 231 && c1[2] == 37, "viridis(1) = %d,%d,%d", c1[0], c1[1], c1[2]);
-    CHECK(c0[0] == 68 && c0[1] == 1 && c0[2] == 84, "viridis(0) = %d,%d,%d", c0[0], c0[1], c0[2]);
+    CHECKF(c1[0] == 253 && c1[1] == 231 && c1[2] == 37, "viridis(1) = %d,%d,%d", c1[0], c1[1], c1[2]);
+    CHECKF(c0[0] == 68 && c0[1] == 1 && c0[2] == 84, "viridis(0) = %d,%d,%d", c0[0], c0[1], c0[2]);
     const uint8_t *p = pix(px, N, 16, 16);
-    CHECK(near_rgb(p, c1, 1), "top-left cell %d,%d,%d", p[0], p[1], p[2]);
+    CHECKF(near_rgb(p, c1, 1), "top-left cell %d,%d,%d", p[0], p[1], p[2]);
     /* Whole cell flat (GL_NEAREST): its corners too. */
-    CHECK(near_rgb(pix(px, N, 1, 1), c1, 1) && near_rgb(pix(px, N, 30, 30), c1, 1), "cell flat");
+    CHECKF(near_rgb(pix(px, N, 1, 1), c1, 1) && near_rgb(pix(px, N, 30, 30), c1, 1), "cell flat");
     p = pix(px, N, 112, 112);
-    CHECK(near_rgb(p, cm, 2), "bottom-right cell %d,%d,%d vs %d,%d,%d", p[0], p[1], p[2], cm[0], cm[1], cm[2]);
+    CHECKF(near_rgb(p, cm, 2), "bottom-right cell %d,%d,%d vs %d,%d,%d", p[0], p[1], p[2], cm[0], cm[1], cm[2]);
     p = pix(px, N, 16, 112);
-    CHECK(near_rgb(p, c0, 1), "bottom-left cell (clamped) %d,%d,%d", p[0], p[1], p[2]);
+    CHECKF(near_rgb(p, c0, 1), "bottom-left cell (clamped) %d,%d,%d", p[0], p[1], p[2]);
     p = pix(px, N, 16, 80);
-    CHECK(near_rgb(p, c0, 1), "zero cell %d,%d,%d", p[0], p[1], p[2]);
+    CHECKF(near_rgb(p, c0, 1), "zero cell %d,%d,%d", p[0], p[1], p[2]);
     taxis_renderer_free(r);
 
     /* Density layer uses density_field, magma, auto range. */
@@ -120,9 +110,9 @@ static void test_heatmap(void)
     taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 1.0, c1);
     taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 0.0, c0);
     taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 0.5, cm);
-    CHECK(near_rgb(pix(px, N, 112, 16), c1, 1), "density max top-right");
-    CHECK(near_rgb(pix(px, N, 48, 48), c0, 1), "density min");
-    CHECK(near_rgb(pix(px, N, 16, 112), cm, 3), "density half");
+    CHECKF(near_rgb(pix(px, N, 112, 16), c1, 1), "density max top-right");
+    CHECKF(near_rgb(pix(px, N, 48, 48), c0, 1), "density min");
+    CHECKF(near_rgb(pix(px, N, 16, 112), cm, 3), "density half");
     taxis_renderer_free(r);
 
     /* Log scale: 1, 10, 100 auto -> t = 0, 0.5, 1. */
@@ -135,8 +125,8 @@ static void test_heatmap(void)
     px = draw(r, s);
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 0.5, cm);
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, c1);
-    CHECK(near_rgb(pix(px, N, 48, 48), cm, 3), "log middle");
-    CHECK(near_rgb(pix(px, N, 112, 16), c1, 1), "log max");
+    CHECKF(near_rgb(pix(px, N, 48, 48), cm, 3), "log middle");
+    CHECKF(near_rgb(pix(px, N, 112, 16), c1, 1), "log max");
     taxis_renderer_free(r);
     taxis_snapshot_free(s);
 }
@@ -156,13 +146,13 @@ static void test_particles(void)
     const uint8_t *px = draw(r, s);
     double x, y;
     taxis_render_domain_to_pixel(r, s->x[0], s->y[0], s->half_width, &x, &y);
-    CHECK(fabs(x - 19.2) < 0.01 && fabs(y - 19.2) < 0.01, "domain_to_pixel %g %g", x, y);
+    CHECKF(fabs(x - 19.2) < 0.01 && fabs(y - 19.2) < 0.01, "domain_to_pixel %g %g", x, y);
     const uint8_t *p = pix(px, N, x, y);
-    CHECK(p[0] > 200 && p[1] < 60 && p[2] < 60, "particle pixel %d,%d,%d", p[0], p[1], p[2]);
-    CHECK(is_white(pix(px, N, x, N - y)), "vertical mirror must stay background");
-    CHECK(is_white(pix(px, N, N - x, y)), "horizontal mirror must stay background");
-    CHECK(is_white(pix(px, N, x + 12, y)), "outside the disc");
-    CHECK(!is_white(pix(px, N, x + 6, y)), "inside the disc edge");
+    CHECKF(p[0] > 200 && p[1] < 60 && p[2] < 60, "particle pixel %d,%d,%d", p[0], p[1], p[2]);
+    CHECKF(is_white(pix(px, N, x, N - y)), "vertical mirror must stay background");
+    CHECKF(is_white(pix(px, N, N - x, y)), "horizontal mirror must stay background");
+    CHECKF(is_white(pix(px, N, x + 12, y)), "outside the disc");
+    CHECKF(!is_white(pix(px, N, x + 6, y)), "inside the disc edge");
     taxis_renderer_free(r);
 
     /* Colour by structure and by state. */
@@ -178,14 +168,14 @@ static void test_particles(void)
     uint8_t c5[3], cn[3];
     taxis_render_structure_rgb(5, c5);
     taxis_render_structure_rgb(-1, cn);
-    CHECK(near_rgb(pix(px, N, 32, 64), c5, 1), "structure 5 colour");
-    CHECK(near_rgb(pix(px, N, 96, 64), cn, 1), "no structure = grey");
+    CHECKF(near_rgb(pix(px, N, 32, 64), c5, 1), "structure 5 colour");
+    CHECKF(near_rgb(pix(px, N, 96, 64), cn, 1), "no structure = grey");
     taxis_renderer_free(r);
     o.color_by = TAXIS_COLOR_STATE;
     r = make(&o);
     px = draw(r, t);
     const uint8_t *pa = pix(px, N, 32, 64), *pb = pix(px, N, 96, 64);
-    CHECK(abs(pa[0] - pb[0]) + abs(pa[1] - pb[1]) + abs(pa[2] - pb[2]) > 150,
+    CHECKF(abs(pa[0] - pb[0]) + abs(pa[1] - pb[1]) + abs(pa[2] - pb[2]) > 150,
           "state colours distinct: %d,%d,%d vs %d,%d,%d", pa[0], pa[1], pa[2], pb[0], pb[1], pb[2]);
     taxis_renderer_free(r);
     taxis_snapshot_free(t);
@@ -211,12 +201,12 @@ static void test_links(void)
     for (int dy = -1; dy <= 1; dy++)
         for (int dx = -1; dx <= 1; dx++)
             if (pix(px, N, 64 + dx, 64 + dy)[0] < darkest) darkest = pix(px, N, 64 + dx, 64 + dy)[0];
-    CHECK(darkest < 20, "heaviest link black at its midpoint: %d", darkest);
+    CHECKF(darkest < 20, "heaviest link black at its midpoint: %d", darkest);
     double x, y;
     taxis_render_domain_to_pixel(r, 0.15, 0.1, 0.5, &x, &y);
-    CHECK(pix(px, N, x, y)[0] < 60, "link at 3/4: %d", pix(px, N, x, y)[0]);
-    CHECK(is_white(pix(px, N, 64, 30)), "off the link");
-    CHECK(is_white(pix(px, N, 64, 70)), "3 px below the midpoint");
+    CHECKF(pix(px, N, x, y)[0] < 60, "link at 3/4: %d", pix(px, N, x, y)[0]);
+    CHECKF(is_white(pix(px, N, 64, 30)), "off the link");
+    CHECKF(is_white(pix(px, N, 64, 70)), "3 px below the midpoint");
 
     /* Across the periodic edge: the minimum image goes through x = +-a. */
     s->x[0] = -0.45; s->y[0] = 0.0;
@@ -225,12 +215,12 @@ static void test_links(void)
     px = draw(r, s);
     int mid_dark = 0;
     for (int i = 20; i < 108; i++) mid_dark += !is_white(pix(px, N, i, 64));
-    CHECK(mid_dark == 0, "periodic link must not cross the frame middle (%d dark)", mid_dark);
-    CHECK(pix(px, N, 2, 64)[0] < 60, "left edge piece: %d", pix(px, N, 2, 64)[0]);
-    CHECK(pix(px, N, 125, 64)[0] < 60, "right edge piece: %d", pix(px, N, 125, 64)[0]);
+    CHECKF(mid_dark == 0, "periodic link must not cross the frame middle (%d dark)", mid_dark);
+    CHECKF(pix(px, N, 2, 64)[0] < 60, "left edge piece: %d", pix(px, N, 2, 64)[0]);
+    CHECKF(pix(px, N, 125, 64)[0] < 60, "right edge piece: %d", pix(px, N, 125, 64)[0]);
     s->periodic = 0;
     px = draw(r, s);
-    CHECK(pix(px, N, 64, 64)[0] < 60, "non-periodic: the same link crosses the middle");
+    CHECKF(pix(px, N, 64, 64)[0] < 60, "non-periodic: the same link crosses the middle");
     taxis_renderer_free(r);
     taxis_snapshot_free(s);
 }
@@ -250,21 +240,21 @@ static void test_overlays(void)
     const uint8_t *px = draw(r, s);
     int left, top, side;
     taxis_render_domain_rect(r, &left, &top, &side);
-    CHECK(left >= 0 && top > 0 && side > 100 && left + side < o.width - 40 && top + side <= o.height,
+    CHECKF(left >= 0 && top > 0 && side > 100 && left + side < o.width - 40 && top + side <= o.height,
           "layout %d %d %d", left, top, side);
     /* Colorbar: right of the domain, within its rows. */
     int bar = 0;
     for (int x = left + side + 4; x < o.width; x++)
         bar += !is_white(pix(px, o.width, x, top + side / 2));
-    CHECK(bar >= 8, "colorbar row: %d non-background pixels", bar);
+    CHECKF(bar >= 8, "colorbar row: %d non-background pixels", bar);
     /* Text above the domain (the step line). */
     int ink = 0;
     for (int y = 0; y < top - 1; y++)
         for (int x = left; x < left + side / 2; x++) ink += pix(px, o.width, x, y)[0] < 128;
-    CHECK(ink > 20, "title text pixels: %d", ink);
-    CHECK(is_white(pix(px, o.width, 0, 0)), "background corner");
+    CHECKF(ink > 20, "title text pixels: %d", ink);
+    CHECKF(is_white(pix(px, o.width, 0, 0)), "background corner");
     /* The heatmap stays inside its square. */
-    CHECK(!is_white(pix(px, o.width, left + 2, top + 2)), "heatmap inside");
+    CHECKF(!is_white(pix(px, o.width, left + 2, top + 2)), "heatmap inside");
     taxis_renderer_free(r);
     taxis_snapshot_free(s);
 }
@@ -295,8 +285,8 @@ static void test_shader_errors(void)
     base_options(&o, TAXIS_LAYER_PARTICLES);
     o.shader_dir = "/nonexistent-taxis-shaders";
     struct taxis_renderer *r = taxis_renderer_create(&o, err, sizeof err);
-    CHECK(r == NULL, "missing shader dir must fail");
-    CHECK(strstr(err, "heatmap.vert") != NULL, "err names the shader: %s", err);
+    CHECKF(r == NULL, "missing shader dir must fail");
+    CHECKF(strstr(err, "heatmap.vert") != NULL, "err names the shader: %s", err);
     taxis_renderer_free(r);
 
     /* A compile error names the file and carries GL's log. */
@@ -314,8 +304,8 @@ static void test_shader_errors(void)
     write_file(to, "#version 330 core\nout vec4 frag;\nvoid main() { frag = undefined_thing; }\n");
     o.shader_dir = dir;
     r = taxis_renderer_create(&o, err, sizeof err);
-    CHECK(r == NULL, "broken shader must fail");
-    CHECK(strstr(err, "points.frag") && strstr(err, "compile") && strstr(err, "undefined_thing"),
+    CHECKF(r == NULL, "broken shader must fail");
+    CHECKF(strstr(err, "points.frag") && strstr(err, "compile") && strstr(err, "undefined_thing"),
           "err: %s", err);
     taxis_renderer_free(r);
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
@@ -329,7 +319,7 @@ static void test_shader_errors(void)
     setenv("TAXIS_GL_BACKEND", "vulkan", 1);
     o.shader_dir = NULL;
     r = taxis_renderer_create(&o, err, sizeof err);
-    CHECK(r == NULL && strstr(err, "TAXIS_GL_BACKEND"), "bad backend env: %s", err);
+    CHECKF(r == NULL && strstr(err, "TAXIS_GL_BACKEND"), "bad backend env: %s", err);
     taxis_renderer_free(r);
     unsetenv("TAXIS_GL_BACKEND");
 }
@@ -357,10 +347,10 @@ static void test_deterministic(void)
     uint8_t *first = malloc(bytes);
     memcpy(first, draw(r, s), bytes);
     const uint8_t *second = draw(r, s);
-    CHECK(memcmp(first, second, bytes) == 0, "two draws of one snapshot differ");
+    CHECKF(memcmp(first, second, bytes) == 0, "two draws of one snapshot differ");
     for (size_t k = 0; k < (size_t)o.width * o.height; k++)
         if (second[4 * k + 3] != 255) {
-            CHECK(0, "alpha not opaque at pixel %zu: %d", k, second[4 * k + 3]);
+            CHECKF(0, "alpha not opaque at pixel %zu: %d", k, second[4 * k + 3]);
             break;
         }
     free(first);
@@ -376,8 +366,8 @@ int main(void)
     test_overlays();
     test_shader_errors();
     test_deterministic();
-    if (failures) {
-        fprintf(stderr, "test_render: %d failure(s)\n", failures);
+    if (check_failures) {
+        fprintf(stderr, "test_render: %d failure(s)\n", check_failures);
         return 1;
     }
     printf("test_render: ok\n");
