@@ -225,6 +225,10 @@ void taxis_zone_result_free(struct taxis_zone_result *res)
     free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel);
     free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
     free(res->gfx); free(res->gfy); free(res->gd2); free(res->grank_pass);
+    if (res->solo) {
+        taxis_zone_result_free(res->solo);
+        free(res->solo);
+    }
     memset(res, 0, sizeof *res);
 }
 
@@ -261,79 +265,6 @@ static double select_kth(double *v, size_t n, size_t k)
     return v[k];
 }
 
-/* Gather every other agent within distance R of agent `self` (by rank)
- * from the cells of level l that meet the square [x-R, x+R]^2, as ranks
- * (in res->idx) and squared distances (in res->sel). A wrapped cell gets
- * its periodic image shift once, so the inner loop has no branches but the
- * distance test. */
-static int gather(const struct taxis_neighbours *nb, size_t self, int l, double R,
-                  struct taxis_zone_result *res)
-{
-    double xi = nb->xs[self], yi = nb->ys[self], a = nb->a;
-    double L = 2.0 * a;
-    long g = 1L << l;
-    double c = L / (double)g;
-    long x0 = (long)floor((xi - R + a) / c), x1 = (long)floor((xi + R + a) / c);
-    long y0 = (long)floor((yi - R + a) / c), y1 = (long)floor((yi + R + a) / c);
-    int whole_x = x1 - x0 + 1 >= g, whole_y = y1 - y0 + 1 >= g;
-    if (whole_x) { x0 = 0; x1 = g - 1; }   /* the whole width, each cell once */
-    if (whole_y) { y0 = 0; y1 = g - 1; }
-    double R2 = R * R * (1.0 + 1e-12);
-    const double *xs = nb->xs, *ys = nb->ys;
-    size_t cnt = 0;
-    for (long jy = y0; jy <= y1; jy++) {
-        long wy = jy;
-        double sy = 0.0;                  /* y of the image nearest the agent */
-        if (wy < 0 || wy >= g) {
-            if (!nb->periodic) continue;
-            wy = (wy % g + g) % g;
-            sy = jy < 0 ? -L : L;
-        }
-        /* a cell farther than R in y cannot hold a candidate */
-        double cy_lo = -a + jy * c, cy_hi = cy_lo + c;
-        double gy = yi < cy_lo ? cy_lo - yi : yi > cy_hi ? yi - cy_hi : 0.0;
-        if (!whole_y && gy > R) continue;
-        for (long jx = x0; jx <= x1; jx++) {
-            long wx = jx;
-            double sx = 0.0;
-            if (wx < 0 || wx >= g) {
-                if (!nb->periodic) continue;
-                wx = (wx % g + g) % g;
-                sx = jx < 0 ? -L : L;
-            }
-            double cx_lo = -a + jx * c, cx_hi = cx_lo + c;
-            double gx = xi < cx_lo ? cx_lo - xi : xi > cx_hi ? xi - cx_hi : 0.0;
-            if (!whole_x && !whole_y && gx * gx + gy * gy > R2) continue;
-            size_t s, e;
-            cell_range(nb, l, (uint32_t)wx, (uint32_t)wy, &s, &e);
-            if (e <= s) continue;
-            if (reserve(res, cnt + (e - s)) != 0) return -1;
-            int *idx = res->idx;
-            double *sel = res->sel;
-            int wrap_each = nb->periodic && (whole_x || whole_y);
-            for (size_t r = s; r < e; r++) {
-                /* (x_i - x_j) - shift: the same operations, so the same
-                 * rounding, as the minimum image taken below */
-                double dx = (xi - xs[r]) - sx, dy = (yi - ys[r]) - sy;
-                if (wrap_each) {        /* the whole torus: minimum image per agent */
-                    if (dx > a) dx -= L; else if (dx < -a) dx += L;
-                    if (dy > a) dy -= L; else if (dy < -a) dy += L;
-                }
-                double d2 = dx * dx + dy * dy;
-                if (d2 <= R2) {
-                    idx[cnt] = (int)r;
-                    res->dx[cnt] = dx;
-                    res->dy[cnt] = dy;
-                    sel[cnt] = d2;
-                    cnt++;
-                }
-            }
-        }
-    }
-    res->count = cnt;
-    return 0;
-}
-
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
  * distances in sel, self included): h = max(h_min, nu-th smallest distance to
  * another agent), then keep the others with r <= h, ids in idx. The zone is
@@ -362,31 +293,6 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     }
     res->count = k;
     for (size_t c = 0; c < k; c++) res->idx[c] = nb->order[res->idx[c]];
-}
-
-int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
-                          double h_min, double h_guess, struct taxis_zone_result *res)
-{
-    double L = 2.0 * nb->a;
-    size_t others = nb->n - 1;
-    size_t need = (size_t)nu < others ? (size_t)nu : others;
-    /* Search radius: a little above last step's zone, never below h_min;
-     * grown until it holds nu others (or the whole domain). */
-    double R = h_guess;
-    if (!(R > 0.0)) R = L / 64.0;
-    if (R < h_min) R = h_min * (1.0 + 1e-9);
-    double diag = L * 1.4142135623730951;  /* beyond this every agent is in */
-    for (;;) {
-        /* cells of size in [R/2, R): 3-5 cells across the search square */
-        double lv = floor(log2(L / (0.5 * R)));
-        int l = lv < 0 ? 0 : lv > LEVELS ? LEVELS : (int)lv;
-        if (gather(nb, rank, l, R, res) != 0) return -1;
-        /* the gathered set includes the agent itself (at distance 0) */
-        if (res->count < need + 1 && R < diag) { R *= 1.5; continue; }
-        break;
-    }
-    finish_zone(nb, rank, need, h_min, res);
-    return 0;
 }
 
 static int reserve_group(struct taxis_zone_result *res, size_t need)
@@ -427,6 +333,140 @@ static void prefilter(const float *restrict gfx, const float *restrict gfy, floa
         float dx = fx - gfx[k], dy = fy - gfy[k];
         d2[k] = dx * dx + dy * dy;
     }
+}
+
+/* Every agent of the cells (of the level whose cells are [R/2, R) wide) that
+ * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
+ * position, periodic image shift, float image position relative to
+ * (bx0, by0), rank. Where the grown box spans the whole periodic domain,
+ * each cell is taken once and each agent's shift is its minimum image about
+ * the box centre -- exact only for a box that is a point, so *wrapped says
+ * when that happened. *count receives the number gathered. */
+static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1, double by0,
+                      double by1, double R, struct taxis_zone_result *res, size_t *count,
+                      int *wrapped)
+{
+    const double a = nb->a, L = 2.0 * a;
+    double lcv = floor(log2(L / (0.5 * R)));
+    int lc = lcv < 0 ? 0 : lcv > LEVELS ? LEVELS : (int)lcv;
+    long g = 1L << lc;
+    double c = L / (double)g;
+    long x0 = (long)floor((bx0 - R + a) / c), x1 = (long)floor((bx1 + R + a) / c);
+    long y0 = (long)floor((by0 - R + a) / c), y1 = (long)floor((by1 + R + a) / c);
+    int whole_x = x1 - x0 + 1 >= g, whole_y = y1 - y0 + 1 >= g;
+    if (whole_x) { x0 = 0; x1 = g - 1; }
+    if (whole_y) { y0 = 0; y1 = g - 1; }
+    int whole = whole_x || whole_y;
+    *wrapped = whole && nb->periodic;
+    double xm = 0.5 * (bx0 + bx1), ym = 0.5 * (by0 + by1);
+    size_t gn = 0;
+    for (long jy = y0; jy <= y1; jy++) {
+        long wy = jy;
+        double sy = 0.0;                  /* the cell's image is shifted by sy */
+        if (wy < 0 || wy >= g) {
+            if (!nb->periodic) continue;
+            wy = (wy % g + g) % g;
+            sy = jy < 0 ? -L : L;
+        }
+        double cy0 = -a + jy * c, cy1 = cy0 + c;
+        double gapy = cy1 < by0 ? by0 - cy1 : cy0 > by1 ? cy0 - by1 : 0.0;
+        if (!whole && gapy > R) continue;
+        for (long jx = x0; jx <= x1; jx++) {
+            long wx = jx;
+            double sx = 0.0;
+            if (wx < 0 || wx >= g) {
+                if (!nb->periodic) continue;
+                wx = (wx % g + g) % g;
+                sx = jx < 0 ? -L : L;
+            }
+            double cx0 = -a + jx * c, cx1 = cx0 + c;
+            double gapx = cx1 < bx0 ? bx0 - cx1 : cx0 > bx1 ? cx0 - bx1 : 0.0;
+            if (!whole && gapx * gapx + gapy * gapy > R * R) continue;
+            size_t s, e;
+            cell_range(nb, lc, (uint32_t)wx, (uint32_t)wy, &s, &e);
+            if (e <= s) continue;
+            if (reserve_group(res, gn + (e - s)) != 0) return -1;
+            for (size_t k = s; k < e; k++, gn++) {
+                double px = nb->xs[k], py = nb->ys[k], tx = sx, ty = sy;
+                if (whole && nb->periodic) {
+                    double dx = xm - px, dy = ym - py;
+                    tx = dx > a ? L : dx < -a ? -L : 0.0;
+                    ty = dy > a ? L : dy < -a ? -L : 0.0;
+                }
+                res->gx[gn] = px;
+                res->gy[gn] = py;
+                res->gsx[gn] = tx;
+                res->gsy[gn] = ty;
+                /* image position relative to the box corner, in float: small
+                 * numbers, so float keeps ~1e-7 of the box */
+                res->gfx[gn] = (float)((px + tx) - bx0);
+                res->gfy[gn] = (float)((py + ty) - by0);
+                res->grank[gn] = (int)k;
+            }
+        }
+    }
+    *count = gn;
+    return 0;
+}
+
+/* The gathered candidates within R of the agent at rank q, self included,
+ * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
+ * distances): a float pass over all of them (vectorised), then the exact
+ * test on the few within the slightly larger float radius, both compacted
+ * without branches. res must hold gn. Returns the count. */
+static size_t scan_box(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                       double bx0, double by0, struct taxis_zone_result *res)
+{
+    double xq = nb->xs[q], yq = nb->ys[q], R2 = R * R * (1.0 + 1e-12);
+    const double *gx = res->gx, *gy = res->gy, *gsx = res->gsx, *gsy = res->gsy;
+    prefilter(res->gfx, res->gfy, res->gd2, gn, (float)(xq - bx0), (float)(yq - by0));
+    const float *gd2 = res->gd2;
+    float fR2 = (float)(R2 * 1.001);
+    int *pass = res->grank_pass;
+    size_t np = 0, cnt = 0;
+    for (size_t k = 0; k < gn; k++) {
+        pass[np] = (int)k;
+        np += (size_t)(gd2[k] <= fR2);
+    }
+    for (size_t t = 0; t < np; t++) {
+        size_t k = (size_t)pass[t];
+        /* (x_i - x_j) - shift: the rounding of the minimum image */
+        double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
+        double d2 = dx * dx + dy * dy;
+        res->idx[cnt] = res->grank[k];
+        res->dx[cnt] = dx;
+        res->dy[cnt] = dy;
+        res->sel[cnt] = d2;
+        cnt += (size_t)(d2 <= R2);
+    }
+    res->count = cnt;
+    return cnt;
+}
+
+int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
+                          double h_min, double h_guess, struct taxis_zone_result *res)
+{
+    double L = 2.0 * nb->a;
+    size_t others = nb->n - 1;
+    size_t need = (size_t)nu < others ? (size_t)nu : others;
+    /* Search radius: the guess, never below h_min; grown until it holds nu
+     * others (or the whole domain). */
+    double R = h_guess;
+    if (!(R > 0.0)) R = L / 64.0;
+    if (R < h_min) R = h_min * (1.0 + 1e-9);
+    double diag = L * 1.4142135623730951;  /* beyond this every agent is in */
+    double x = nb->xs[rank], y = nb->ys[rank];
+    for (;;) {
+        size_t gn;
+        int wrapped;
+        if (gather_box(nb, x, x, y, y, R, res, &gn, &wrapped) != 0 || reserve(res, gn) != 0)
+            return -1;
+        /* the gathered set includes the agent itself (at distance 0) */
+        if (scan_box(nb, rank, R, gn, x, y, res) < need + 1 && R < diag) { R *= 1.5; continue; }
+        break;
+    }
+    finish_zone(nb, rank, need, h_min, res);
+    return 0;
 }
 
 /* Search radius of agent `id`: the caller's guess, >= h_min. */
@@ -473,94 +513,32 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
         long gcx = (long)(quantise(nb->xs[r], a) >> (LEVELS - lg));
         long gcy = (long)(quantise(nb->ys[r], a) >> (LEVELS - lg));
         double bx0 = -a + gcx * cg, bx1 = bx0 + cg, by0 = -a + gcy * cg, by1 = by0 + cg;
-        /* gather cells of size in [Rg/2, Rg) meeting the box grown by Rg */
-        double lcv = floor(log2(L / (0.5 * Rg)));
-        int lc = lcv < 0 ? 0 : lcv > LEVELS ? LEVELS : (int)lcv;
-        long g = 1L << lc;
-        double c = L / (double)g;
-        long x0 = (long)floor((bx0 - Rg + a) / c), x1 = (long)floor((bx1 + Rg + a) / c);
-        long y0 = (long)floor((by0 - Rg + a) / c), y1 = (long)floor((by1 + Rg + a) / c);
-        int grouped = x1 - x0 + 1 < g && y1 - y0 + 1 < g;  /* no cell seen twice */
-        size_t gn = 0;
-        if (grouped) {
-            for (long jy = y0; jy <= y1; jy++) {
-                long wy = jy;
-                double sy = 0.0;
-                if (wy < 0 || wy >= g) {
-                    if (!nb->periodic) continue;
-                    wy = (wy % g + g) % g;
-                    sy = jy < 0 ? -L : L;
-                }
-                double cy0 = -a + jy * c, cy1 = cy0 + c;
-                double gapy = cy1 < by0 ? by0 - cy1 : cy0 > by1 ? cy0 - by1 : 0.0;
-                if (gapy > Rg) continue;
-                for (long jx = x0; jx <= x1; jx++) {
-                    long wx = jx;
-                    double sx = 0.0;
-                    if (wx < 0 || wx >= g) {
-                        if (!nb->periodic) continue;
-                        wx = (wx % g + g) % g;
-                        sx = jx < 0 ? -L : L;
-                    }
-                    double cx0 = -a + jx * c, cx1 = cx0 + c;
-                    double gapx = cx1 < bx0 ? bx0 - cx1 : cx0 > bx1 ? cx0 - bx1 : 0.0;
-                    if (gapx * gapx + gapy * gapy > Rg * Rg) continue;
-                    size_t s, e;
-                    cell_range(nb, lc, (uint32_t)wx, (uint32_t)wy, &s, &e);
-                    if (e <= s) continue;
-                    if (reserve_group(res, gn + (e - s)) != 0) return -1;
-                    for (size_t k = s; k < e; k++, gn++) {
-                        res->gx[gn] = nb->xs[k];
-                        res->gy[gn] = nb->ys[k];
-                        res->gsx[gn] = sx;
-                        res->gsy[gn] = sy;
-                        /* image position relative to the group cell, in float:
-                         * small numbers, so float keeps ~1e-7 of the box */
-                        res->gfx[gn] = (float)((nb->xs[k] + sx) - bx0);
-                        res->gfy[gn] = (float)((nb->ys[k] + sy) - by0);
-                        res->grank[gn] = (int)k;
-                    }
-                }
-            }
-        }
+        size_t gn;
+        int wrapped;
+        if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 ||
+            reserve(res, gn) != 0)
+            return -1;
         for (size_t q = r; q < end; q++) {
             int id = nb->order[q];
             double Rq = search_radius(h_guess, id, h_min, L);
-            size_t cnt = 0;
-            if (grouped) {
-                if (reserve(res, gn) != 0) return -1;
-                double xq = nb->xs[q], yq = nb->ys[q], R2 = Rq * Rq * (1.0 + 1e-12);
-                const double *gx = res->gx, *gy = res->gy, *gsx = res->gsx, *gsy = res->gsy;
-                /* a float pass over all candidates (vectorised), then the exact
-                 * test on the few within the slightly larger float radius */
-                prefilter(res->gfx, res->gfy, res->gd2, gn, (float)(xq - bx0), (float)(yq - by0));
-                const float *gd2 = res->gd2;
-                float fR2 = (float)(R2 * 1.001);
-                /* branch-free compaction: the candidates that pass the float
-                 * test, then the exact test on those */
-                int *pass = res->grank_pass;
-                size_t np = 0;
-                for (size_t k = 0; k < gn; k++) {
-                    pass[np] = (int)k;
-                    np += (size_t)(gd2[k] <= fR2);
-                }
-                for (size_t t = 0; t < np; t++) {
-                    size_t k = (size_t)pass[t];
-                    /* (x_i - x_j) - shift, the rounding of the minimum image */
-                    double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
-                    double d2 = dx * dx + dy * dy;
-                    res->idx[cnt] = res->grank[k];
-                    res->dx[cnt] = dx;
-                    res->dy[cnt] = dy;
-                    res->sel[cnt] = d2;
-                    cnt += (size_t)(d2 <= R2);
-                }
-                res->count = cnt;
-            }
-            if (grouped && cnt >= need + 1) {
+            /* a zone as wide as the torus: minimum images are per agent */
+            size_t cnt = wrapped ? 0 : scan_box(nb, q, Rq, gn, bx0, by0, res);
+            if (cnt >= need + 1) {
                 finish_zone(nb, q, need, h_min, res);
-            } else if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rq, res) != 0) {
-                return -1;            /* zone larger than guessed: search alone */
+            } else {
+                /* zone larger than guessed: search alone, in scratch of its
+                 * own so the group's gather stays for the others */
+                if (!res->solo && !(res->solo = calloc(1, sizeof *res->solo))) return -1;
+                struct taxis_zone_result *z = res->solo;
+                if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rq, z) != 0 ||
+                    reserve(res, z->count) != 0)
+                    return -1;
+                memcpy(res->idx, z->idx, z->count * sizeof *res->idx);
+                memcpy(res->dx, z->dx, z->count * sizeof *res->dx);
+                memcpy(res->dy, z->dy, z->count * sizeof *res->dy);
+                memcpy(res->r, z->r, z->count * sizeof *res->r);
+                res->count = z->count;
+                res->h = z->h;
             }
             int rc = visit(ctx, thread, id, res);
             if (rc) return rc;

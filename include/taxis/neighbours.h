@@ -29,6 +29,7 @@ struct taxis_zone_result {
     double *gx, *gy, *gsx, *gsy;
     float *gfx, *gfy, *gd2;
     int *grank, *grank_pass;
+    struct taxis_zone_result *solo; /* scratch of a zone searched alone */
 };
 
 struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, int periodic);
