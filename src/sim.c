@@ -604,7 +604,8 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
                      "step %ld: Courant number %.3g at agent %zu exceeds time.cfl_limit = %g "
                      "(|V+A| = %.3g, h = %.3g): the agent would jump past its zone. "
                      "Reduce time.dt, raise agents.h_min, reduce agents.sensitivity, or set "
-                     "time.cfl_action = clamp",
+                     "time.cfl_action = clamp (with signal.gradient = difference: the plain "
+                     "gradient drives clamped agents onto patch centres)",
                      sim->step + 1, wc, worst, s->cfl_limit,
                      hypot(sim->vx[worst] + sim->ax[worst], sim->vy[worst] + sim->ay[worst]),
                      sim->h[worst]);
