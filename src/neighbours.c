@@ -209,7 +209,7 @@ static int reserve(struct taxis_zone_result *res, size_t need)
     int *idx = realloc(res->idx, cap * sizeof *idx);
     if (!idx) return -1;
     res->idx = idx;
-    double **arrs[] = { &res->dx, &res->dy, &res->r, &res->sel };
+    double **arrs[] = { &res->dx, &res->dy, &res->r, &res->sel, &res->selw };
     for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
         double *p = realloc(*arrs[k], cap * sizeof *p);
         if (!p) return -1;
@@ -222,7 +222,7 @@ static int reserve(struct taxis_zone_result *res, size_t need)
 void taxis_zone_result_free(struct taxis_zone_result *res)
 {
     if (!res) return;
-    free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel);
+    free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel); free(res->selw);
     free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
     free(res->gfx); free(res->gfy); free(res->gd2); free(res->grank_pass);
     if (res->solo) {
@@ -232,37 +232,43 @@ void taxis_zone_result_free(struct taxis_zone_result *res)
     memset(res, 0, sizeof *res);
 }
 
-/* k-th smallest (0-based) of v[0..n); v is reordered. Quickselect with
- * branch-free partitions: the values are random, so data-dependent branches
- * would mispredict about half the time. Each round splits [lo, hi) into
- * < p, == p and > p, so it always makes progress. */
-static double select_kth(double *v, size_t n, size_t k)
+/* k-th smallest (0-based) of v[0..n), using w[0..n) as scratch; both are
+ * overwritten. Quickselect whose partitions are branch-free and out of
+ * place (each round reads one buffer and writes the other): the values are
+ * random, so data-dependent branches would mispredict half the time, and an
+ * in-place swap would make every store wait on the last one. */
+static double select_kth(double *v, double *w, size_t n, size_t k)
 {
-    size_t lo = 0, hi = n;
-    while (hi - lo > 1) {
-        double a = v[lo], b = v[lo + (hi - lo) / 2], c = v[hi - 1];
+    while (n > 1) {
+        double a = v[0], b = v[n / 2], c = v[n - 1];
         double p = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
-        size_t s = lo;
-        for (size_t i = lo; i < hi; i++) {
-            double x = v[i], y = v[s];
-            int less = x < p;
-            v[i] = less ? y : x;
-            v[s] = less ? x : y;
-            s += (size_t)less;
+        size_t nl = 0, ng = 0;
+        for (size_t i = 0; i < n; i++) {       /* less than p to the front */
+            double x = v[i];
+            w[nl] = x;
+            nl += (size_t)(x < p);
         }
-        if (k < s) { hi = s; continue; }
-        size_t e = s;
-        for (size_t i = s; i < hi; i++) {
-            double x = v[i], y = v[e];
-            int eq = x == p;
-            v[i] = eq ? y : x;
-            v[e] = eq ? x : y;
-            e += (size_t)eq;
+        for (size_t i = 0; i < n; i++) {       /* greater to the back: p itself is
+                                                * in v, so this never reaches the front */
+            double x = v[i];
+            w[n - 1 - ng] = x;
+            ng += (size_t)(x > p);
         }
-        if (k < e) return p;
-        lo = e;
+        size_t ne = n - nl - ng;
+        double *t = v;
+        if (k < nl) {
+            v = w;
+            n = nl;
+        } else if (k < nl + ne) {
+            return p;
+        } else {
+            v = w + (n - ng);
+            k -= nl + ne;
+            n = ng;
+        }
+        w = t;
     }
-    return v[k];
+    return v[0];
 }
 
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
@@ -276,7 +282,7 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     double dnu2 = 0.0;
     if (need > 0) {
         memcpy(res->r, res->sel, res->count * sizeof *res->r);
-        dnu2 = select_kth(res->r, res->count, need);   /* index need: self is at 0 */
+        dnu2 = select_kth(res->r, res->selw, res->count, need);   /* index need: self is at 0 */
     }
     double h = sqrt(dnu2);
     if (h < h_min) h = h_min;

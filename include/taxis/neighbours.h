@@ -24,7 +24,7 @@ struct taxis_zone_result {
     double h;                   /* the zone radius h_i */
     /* private scratch */
     size_t cap;
-    double *sel;
+    double *sel, *selw;
     size_t gcap;                /* candidates of a group of agents */
     double *gx, *gy, *gsx, *gsy;
     float *gfx, *gfy, *gd2;
