@@ -69,9 +69,12 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     s.video = 0;
     s.detection = detect;
     s.learn_after = 0;
-    /* chi = 0 keeps the measured state calm (Courant number << 1) while every
-     * phase still runs at full cost: V is computed, then scaled by chi. */
+    /* chi = 0 and a tiny Da keep the measured state as built (Courant number
+     * << 1: a synthetic clump at Da = 1e-2 would fly apart at c ~ 10-40)
+     * while every phase still runs at full cost: V and A are computed, then
+     * scaled by chi and Da. */
     s.sensitivity = 0.0;
+    s.diffusivity = 1e-6;
     s.cfl_action = TAXIS_CFL_WARN;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     if (!sim) {

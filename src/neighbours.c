@@ -468,7 +468,14 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
         if (gather_box(nb, x, x, y, y, R, res, &gn, &wrapped) != 0 || reserve(res, gn) != 0)
             return -1;
         /* the gathered set includes the agent itself (at distance 0) */
-        if (scan_box(nb, rank, R, gn, x, y, res) < need + 1 && R < diag) { R *= 1.5; continue; }
+        size_t got = scan_box(nb, rank, R, gn, x, y, res);
+        if (got < need + 1 && R < diag) {
+            /* grow by the area the missing agents need at the density seen
+             * so far (never by less than 1.2 nor more than 2) */
+            double f = got > 1 ? 1.1 * sqrt((double)(need + 1) / (double)got) : 2.0;
+            R *= f < 1.2 ? 1.2 : f > 2.0 ? 2.0 : f;
+            continue;
+        }
         break;
     }
     finish_zone(nb, rank, need, h_min, res);

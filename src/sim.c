@@ -24,6 +24,9 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* Per-thread list storage for the CSR zone lists (detection only). */
+struct taxis_list_buf { int *v; size_t len, cap; };
+
 /* ---- random numbers: splitmix64 seeding xoshiro256** ------------------- */
 
 static unsigned long long splitmix64(unsigned long long *x)
@@ -253,7 +256,10 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
         if (!sim->detect) goto fail;
         sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
-        if (!sim->nbr_start) goto oom;
+        sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
+        sim->list_off = malloc(sim->n * sizeof *sim->list_off);
+        sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
+        if (!sim->nbr_start || !sim->lists || !sim->list_off || !sim->list_thr) goto oom;
     }
     /* Last step's zone radius picks the search level: start from the radius
      * expected at the mean density. */
@@ -279,6 +285,11 @@ void taxis_sim_free(struct taxis_sim *sim)
     taxis_detect_free(sim->detect);
     free(sim->nbr_start);
     free(sim->nbr);
+    if (sim->lists)
+        for (int t = 0; t < sim->nthreads; t++) free(sim->lists[t].v);
+    free(sim->lists);
+    free(sim->list_off);
+    free(sim->list_thr);
     if (sim->scratch)
         for (int t = 0; t < sim->nthreads; t++) taxis_zone_result_free(&sim->scratch[t]);
     free(sim->scratch);
@@ -287,10 +298,8 @@ void taxis_sim_free(struct taxis_sim *sim)
 
 /* ---- phase 1: neighbours, h_i, u_i --------------------------------------- */
 
-/* Per-thread list storage for the CSR zone lists (detection only). */
-struct list_buf { int *v; size_t len, cap; };
 
-static int list_push(struct list_buf *b, const int *src, size_t k)
+static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
 {
     if (b->len + k > b->cap) {
         size_t cap = b->cap ? b->cap : 4096;
@@ -391,7 +400,7 @@ static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel
 /* What the zone visitor writes to. */
 struct zone_ctx {
     struct taxis_sim *sim;
-    struct list_buf *bufs;      /* per thread, detection only */
+    struct taxis_list_buf *bufs; /* per thread, detection only */
     size_t *src_off;
     int *src_thr;
 };
@@ -419,16 +428,11 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     int want_lists = sim->detect != NULL;
     taxis_neighbours_build(sim->nb, sim->x, sim->y);
     int nthreads = sim->nthreads;
-    struct list_buf *bufs = NULL;
-    size_t *src_off = NULL;
-    int *src_thr = NULL;
+    struct taxis_list_buf *bufs = want_lists ? sim->lists : NULL;
+    size_t *src_off = sim->list_off;
+    int *src_thr = sim->list_thr;
     int failed = 0;
-    if (want_lists) {
-        bufs = calloc((size_t)nthreads, sizeof *bufs);
-        src_off = malloc(n * sizeof *src_off);
-        src_thr = malloc(n * sizeof *src_thr);
-        if (!bufs || !src_off || !src_thr) failed = 1;
-    }
+    if (bufs) for (int t = 0; t < nthreads; t++) bufs[t].len = 0;
     if (!failed) {
         struct zone_ctx ctx = { sim, bufs, src_off, src_thr };
         failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
@@ -455,10 +459,6 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
             }
         }
     }
-    if (bufs) for (int t = 0; t < nthreads; t++) free(bufs[t].v);
-    free(bufs);
-    free(src_off);
-    free(src_thr);
     if (failed) {
         snprintf(err, errlen, "step %ld: out of memory in the neighbour search", sim->step + 1);
         return -1;

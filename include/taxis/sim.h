@@ -10,6 +10,7 @@ struct taxis_signal;
 struct taxis_neighbours;
 struct taxis_detect;
 struct taxis_zone_result;
+struct taxis_list_buf;
 
 /* Phases of a step, for timing (MODEL.md section 5). */
 enum taxis_phase {
@@ -52,6 +53,9 @@ struct taxis_sim {
     size_t *nbr_start;          /* CSR zone lists, only built for detection */
     int *nbr;
     size_t nbr_cap;
+    struct taxis_list_buf *lists; /* per-thread zone lists before the CSR, kept across steps */
+    size_t *list_off;           /* agent i's list: lists[list_thr[i]] at list_off[i] */
+    int *list_thr;
     int nthreads;
     struct taxis_zone_result *scratch; /* one per thread */
     struct taxis_step_stats stats; /* of the last step */
