@@ -482,6 +482,26 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     return 0;
 }
 
+/* A first search radius for the agent at `rank` when there is no guess:
+ * from the deepest level whose cell around the agent still holds nu + 1
+ * agents, the radius that holds them at that cell's density. */
+static double estimate_radius(const struct taxis_neighbours *nb, size_t rank, int nu)
+{
+    double L = 2.0 * nb->a;
+    uint32_t qx = quantise(nb->xs[rank], nb->a), qy = quantise(nb->ys[rank], nb->a);
+    int lo = 0, hi = LEVELS;                 /* level lo holds enough (level 0: all) */
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        size_t s, e;
+        cell_range(nb, mid, qx >> (LEVELS - mid), qy >> (LEVELS - mid), &s, &e);
+        if (e - s >= (size_t)nu + 1) lo = mid; else hi = mid - 1;
+    }
+    size_t s, e;
+    cell_range(nb, lo, qx >> (LEVELS - lo), qy >> (LEVELS - lo), &s, &e);
+    double c = L / (double)(1L << lo);
+    return 1.2 * c * sqrt((double)(nu + 1) / (3.14159265358979 * (double)(e - s)));
+}
+
 /* Search radius of agent `id`: the caller's guess, >= h_min. */
 static double search_radius(const double *h_guess, int id, double h_min, double L)
 {
@@ -562,10 +582,17 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
 }
 
 int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
-                               const double *h_guess, struct taxis_zone_result *scratch,
+                               double *h_guess, struct taxis_zone_result *scratch,
                                int nthreads, taxis_zone_visitor visit, void *ctx)
 {
     size_t n = nb->n;
+    /* no guess yet (first step): estimate from the agent's cell occupancy,
+     * so a clustered start does not scan a mean-density radius in a clump */
+    #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
+    for (size_t r = 0; r < n; r++) {
+        int id = nb->order[r];
+        if (!(h_guess[id] > 0.0)) h_guess[id] = estimate_radius(nb, r, nu);
+    }
     size_t chunks = (n + CHUNK - 1) / CHUNK;
     int failed = 0;
     #pragma omp parallel num_threads(nthreads) if (n >= 2048)

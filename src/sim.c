@@ -261,10 +261,8 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
         sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
         if (!sim->nbr_start || !sim->lists || !sim->list_off || !sim->list_thr) goto oom;
     }
-    /* Last step's zone radius picks the search level: start from the radius
-     * expected at the mean density. */
-    double h0 = taxis_scene_expected_zone_radius(&sim->scene);
-    for (size_t i = 0; i < sim->n; i++) sim->rguess[i] = 1.5 * h0;
+    /* rguess = 0: the first search radius is estimated from the local
+     * occupancy of the neighbour grid (calloc left it 0) */
     return sim;
 oom:
     snprintf(err, errlen, "out of memory for %zu agents", sim->n);

@@ -59,12 +59,13 @@ typedef int (*taxis_zone_visitor)(void *ctx, int thread, int id, const struct ta
 /* Every agent's zone, as taxis_neighbours_zone would give it, but computed
  * group by group: agents that share a small cell (consecutive Morton ranks)
  * share one gather of the cells around them, and each then scans only that
- * compact list. h_guess is indexed by agent id. scratch holds one result per
+ * compact list. h_guess is indexed by agent id; entries <= 0 are first
+ * replaced by an estimate from the occupancy of the agent's cell. scratch holds one result per
  * thread. The work is split in fixed chunks of ranks, so the results do not
  * depend on the number of threads. Returns 0, or the first non-zero value
  * of the visitor, or -1 out of memory. */
 int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
-                               const double *h_guess, struct taxis_zone_result *scratch,
+                               double *h_guess, struct taxis_zone_result *scratch,
                                int nthreads, taxis_zone_visitor visit, void *ctx);
 
 /* Statistics of the last build (for the benchmark). */
