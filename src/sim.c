@@ -318,19 +318,23 @@ static int cmp_int(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Zone lists are short (about nu): insertion sort, qsort beyond 64. */
+/* Zone lists are short (about nu) and hold distinct ids in random order:
+ * up to 64 entries each value's rank is counted (a branch-free, vectorised
+ * inner loop -- insertion sort mispredicts on every random comparison);
+ * qsort beyond. */
 static void sort_ints(int *v, size_t k)
 {
     if (k > 64) {
         qsort(v, k, sizeof *v, cmp_int);
         return;
     }
-    for (size_t i = 1; i < k; i++) {
-        int t = v[i];
-        size_t j = i;
-        while (j > 0 && v[j - 1] > t) { v[j] = v[j - 1]; j--; }
-        v[j] = t;
+    int tmp[64];
+    for (size_t i = 0; i < k; i++) {
+        int x = v[i], rank = 0;
+        for (size_t j = 0; j < k; j++) rank += v[j] < x;
+        tmp[rank] = x;
     }
+    memcpy(v, tmp, k * sizeof *v);
 }
 
 /* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
