@@ -74,26 +74,17 @@ struct taxis_renderer {
 
 void taxis_render_options_defaults(struct taxis_render_options *o)
 {
-    memset(o, 0, sizeof *o);
-    o->width = 512;
-    o->height = 512;
-    o->backend = TAXIS_BACKEND_OSMESA;
-    o->layers = TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS;
-    o->colormap = TAXIS_CMAP_VIRIDIS;
-    o->scale = TAXIS_SCALE_LINEAR;
-    o->range_auto = 1;
-    o->particle_radius = 0.004;
-    o->color_by = TAXIS_COLOR_STRUCTURE;
-    o->particle_rgb[0] = o->particle_rgb[1] = o->particle_rgb[2] = 1.0;
-    o->link_colormap = TAXIS_CMAP_GREYS;
-    o->link_width = 1.5;
-    o->font = "";
+    /* the scene's render.* defaults are the one source of these values */
+    struct taxis_scene s;
+    taxis_scene_defaults(&s);
+    taxis_render_options_from_scene(o, &s);
+    o->font = "";                       /* not pointers into the local scene */
     o->shader_dir = "";
 }
 
 void taxis_render_options_from_scene(struct taxis_render_options *o, const struct taxis_scene *s)
 {
-    taxis_render_options_defaults(o);
+    memset(o, 0, sizeof *o);
     o->width = s->width;
     o->height = s->height;
     o->backend = s->backend;
