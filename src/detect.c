@@ -43,6 +43,12 @@
  * more than the work. Results are the same either way. */
 #define TAXIS_DETECT_PAR_MIN 2048
 
+/* End of agent i's zone list in the view's CSR (see taxis_zone_view). */
+static inline size_t zone_end(const struct taxis_zone_view *z, size_t i)
+{
+    return z->nbr_end ? z->nbr_end[i] : z->nbr_start[i + 1];
+}
+
 struct taxis_detect {
     /* parameters, copied from the scene */
     size_t n;
@@ -252,7 +258,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const double *lw = d->link_w;
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
-        const size_t b = z->nbr_start[i], e = z->nbr_start[i + 1];
+        const size_t b = z->nbr_start[i], e = zone_end(z, i);
         double sum_u = 0, sum_p = 0;
         for (size_t k = b; k < e; k++)
             sum_u += z->u[z->nbr[k]];
@@ -286,7 +292,7 @@ static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
     if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
         for (long i = 0; i < n; i++)
-            d->theta_i[i] = threshold(d, (double)(z->nbr_start[i + 1] - z->nbr_start[i]));
+            d->theta_i[i] = threshold(d, (double)(zone_end(z, i) - z->nbr_start[i]));
     } else {
         for (long i = 0; i < n; i++)
             d->theta_i[i] = d->theta;
@@ -323,7 +329,7 @@ static int in_list(const int *a, size_t len, int v)
 /* Is i in zone(j)? */
 static int in_zone_of(const struct taxis_zone_view *z, int j, int i)
 {
-    return in_list(z->nbr + z->nbr_start[j], z->nbr_start[j + 1] - z->nbr_start[j], i);
+    return in_list(z->nbr + z->nbr_start[j], zone_end(z, j) - z->nbr_start[j], i);
 }
 
 /* The links owned by active agent i after learning: every unordered pair
@@ -340,7 +346,7 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
     size_t l = d->link_start[i];
     const size_t le = d->link_start[i + 1];
     size_t m = 0;
-    for (size_t k = z->nbr_start[i]; k < z->nbr_start[i + 1]; k++) {
+    for (size_t k = z->nbr_start[i]; k < zone_end(z, i); k++) {
         const int j = z->nbr[k];
         if (!d->state[j])
             continue;

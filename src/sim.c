@@ -256,10 +256,12 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
         if (!sim->detect) goto fail;
         sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
+        sim->nbr_end = calloc(sim->n, sizeof *sim->nbr_end);
         sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
         sim->list_off = malloc(sim->n * sizeof *sim->list_off);
         sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
-        if (!sim->nbr_start || !sim->lists || !sim->list_off || !sim->list_thr) goto oom;
+        if (!sim->nbr_start || !sim->nbr_end || !sim->lists || !sim->list_off || !sim->list_thr)
+            goto oom;
     }
     /* rguess = 0: the first search radius is estimated from the local
      * occupancy of the neighbour grid (calloc left it 0) */
@@ -282,6 +284,7 @@ void taxis_sim_free(struct taxis_sim *sim)
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
     free(sim->nbr_start);
+    free(sim->nbr_end);
     free(sim->nbr);
     if (sim->lists)
         for (int t = 0; t < sim->nthreads; t++) free(sim->lists[t].v);
@@ -415,11 +418,86 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
     density_and_gradient_sum(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z,
                              &sim->u[i], &sim->gx[i], &sim->gy[i]);
     if (c->bufs) {
-        c->src_thr[i] = t;
-        c->src_off[i] = c->bufs[t].len;
-        sim->nbr_start[i + 1] = z->count;
-        if (list_push(&c->bufs[t], z->idx, z->count) != 0) return -1;
+        /* straight into the agent's slot of the CSR when it fits (sorted
+         * while the list is hot); otherwise aside, placed after the search */
+        size_t b = sim->nbr_start[i], cap = sim->nbr_start[i + 1] - b;
+        sim->nbr_end[i] = b + z->count;
+        if (z->count <= cap) {
+            memcpy(sim->nbr + b, z->idx, z->count * sizeof *sim->nbr);
+            sort_ints(sim->nbr + b, z->count);
+            c->src_thr[i] = -1;
+        } else {
+            c->src_thr[i] = t;
+            c->src_off[i] = c->bufs[t].len;
+            if (list_push(&c->bufs[t], z->idx, z->count) != 0) return -1;
+        }
     }
+    return 0;
+}
+
+/* The CSR of zone lists for detection is laid out before the search with
+ * room for each agent's last count plus a quarter, so that the search writes
+ * every list that fits straight into place. nbr_end[i] holds the end of
+ * agent i's list (its count before the layout). */
+static int csr_layout(struct taxis_sim *sim)
+{
+    size_t n = sim->n;
+    int first = sim->step == 0 && sim->nbr_start[n] == 0;
+    size_t total = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t last = first ? 2 * (size_t)sim->scene.neighbours
+                            : sim->nbr_end[i] - sim->nbr_start[i];
+        sim->nbr_start[i] = total;
+        total += last + last / 4 + 4;
+    }
+    sim->nbr_start[n] = total;
+    if (total > sim->nbr_cap) {
+        int *v = realloc(sim->nbr, total * sizeof *v);
+        if (!v) return -1;
+        sim->nbr = v;
+        sim->nbr_cap = total;
+    }
+    return 0;
+}
+
+/* Lists that did not fit their slot: widen those slots (the others keep
+ * theirs, so every list moves only towards the end: moving from the last
+ * agent back never overwrites one not yet moved), then copy them in. */
+static int csr_place_overflow(struct taxis_sim *sim)
+{
+    size_t n = sim->n;
+    int any = 0;
+    for (size_t i = 0; i < n && !any; i++) any = sim->list_thr[i] >= 0;
+    if (!any) return 0;
+    size_t total = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t cap = sim->nbr_start[i + 1] - sim->nbr_start[i];
+        size_t cnt = sim->nbr_end[i] - sim->nbr_start[i];
+        total += cnt > cap ? cnt : cap;
+    }
+    if (total > sim->nbr_cap) {
+        int *v = realloc(sim->nbr, total * sizeof *v);
+        if (!v) return -1;
+        sim->nbr = v;
+        sim->nbr_cap = total;
+    }
+    size_t end = total;                   /* new start of agent i+1 */
+    for (size_t k = n; k-- > 0;) {
+        size_t b = sim->nbr_start[k], cap = sim->nbr_start[k + 1] - b;
+        size_t cnt = sim->nbr_end[k] - b;
+        size_t nb = end - (cnt > cap ? cnt : cap);
+        if (sim->list_thr[k] < 0) {
+            if (nb != b) memmove(sim->nbr + nb, sim->nbr + b, cnt * sizeof *sim->nbr);
+        } else {
+            memcpy(sim->nbr + nb, sim->lists[sim->list_thr[k]].v + sim->list_off[k],
+                   cnt * sizeof *sim->nbr);
+            sort_ints(sim->nbr + nb, cnt);
+        }
+        sim->nbr_start[k + 1] = end;
+        sim->nbr_end[k] = nb + cnt;
+        end = nb;
+    }
+    sim->nbr_start[0] = 0;
     return 0;
 }
 
@@ -434,33 +512,16 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     size_t *src_off = sim->list_off;
     int *src_thr = sim->list_thr;
     int failed = 0;
-    if (bufs) for (int t = 0; t < nthreads; t++) bufs[t].len = 0;
+    if (bufs) {
+        for (int t = 0; t < nthreads; t++) bufs[t].len = 0;
+        failed = csr_layout(sim) != 0;
+    }
     if (!failed) {
         struct zone_ctx ctx = { sim, bufs, src_off, src_thr };
         failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
                                             sim->scratch, nthreads, visit_zone, &ctx) != 0;
     }
-    if (!failed && want_lists) {
-        /* Gather the per-thread lists into one CSR in agent order, each list
-         * ascending: the same bytes whatever the threads did. */
-        sim->nbr_start[0] = 0;
-        for (size_t i = 0; i < n; i++) sim->nbr_start[i + 1] += sim->nbr_start[i];
-        size_t total = sim->nbr_start[n];
-        if (total > sim->nbr_cap) {
-            int *v = realloc(sim->nbr, total * sizeof *v);
-            if (!v) failed = 1;
-            else { sim->nbr = v; sim->nbr_cap = total; }
-        }
-        if (!failed) {
-            #pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
-            for (size_t i = 0; i < n; i++) {
-                size_t k = sim->nbr_start[i + 1] - sim->nbr_start[i];
-                int *dst = sim->nbr + sim->nbr_start[i];
-                memcpy(dst, bufs[src_thr[i]].v + src_off[i], k * sizeof *dst);
-                sort_ints(dst, k);
-            }
-        }
-    }
+    if (!failed && bufs) failed = csr_place_overflow(sim) != 0;
     if (failed) {
         snprintf(err, errlen, "step %ld: out of memory in the neighbour search", sim->step + 1);
         return -1;
@@ -670,7 +731,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     if (sim->detect) {
         struct taxis_zone_view zv = {
             .n = n, .x = sim->x, .y = sim->y, .u = sim->u, .h = sim->h,
-            .nbr_start = sim->nbr_start, .nbr = sim->nbr,
+            .nbr_start = sim->nbr_start, .nbr = sim->nbr, .nbr_end = sim->nbr_end,
             .half_width = s->half_width, .periodic = s->boundary == TAXIS_PERIODIC,
         };
         if (taxis_detect_update(sim->detect, &zv, sim->step) != 0) {

@@ -463,6 +463,53 @@ static void test_threads_identical(void)
     taxis_sim_free(sims[1]);
 }
 
+/* The zone lists handed to detection (a CSR laid out with room from the
+ * last step, lists that outgrow their slot placed afterwards) hold, for
+ * every agent, exactly the others within h_i, ascending -- checked against
+ * brute force on a run whose zones jump from ~20 to ~60 agents (h_min set
+ * after a few steps, so every slot overflows once). */
+static void test_zone_lists(void)
+{
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = 3000;
+    s.mass = 1.0 / 3000;
+    s.detection = 1;
+    s.learn_after = 1;
+    s.cfl_action = TAXIS_CFL_CLAMP;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    CHECK(sim != NULL);
+    if (!sim) return;
+    for (int k = 0; k < 6; k++) CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
+    /* zones of ~28 (some lists outgrow their slot, some not), then ~60 (all
+     * do): each time rebuild at the current positions and compare */
+    double hmins[2] = { 0.055, 0.08 };
+    for (int c = 0; c < 2; c++) {
+        sim->scene.h_min = hmins[c];
+        CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
+        int bad = 0;
+        double a = s.half_width;
+        for (size_t i = 0; i < sim->n && bad < 5; i++) {
+            size_t b = sim->nbr_start[i], e = sim->nbr_end[i], m = 0;
+            for (size_t k = b + 1; k < e; k++) if (sim->nbr[k - 1] >= sim->nbr[k]) bad++;
+            if (e > sim->nbr_start[i + 1]) bad++;
+            for (size_t j = 0; j < sim->n; j++) {
+                if (j == i) continue;
+                double dx = sim->x[i] - sim->x[j], dy = sim->y[i] - sim->y[j];
+                dx -= 2 * a * round(dx / (2 * a));
+                dy -= 2 * a * round(dy / (2 * a));
+                if (sqrt(dx * dx + dy * dy) <= sim->h[i]) {
+                    if (b + m >= e || sim->nbr[b + m] != (int)j) { bad++; break; }
+                    m++;
+                }
+            }
+            if (b + m != e) bad++;
+        }
+        CHECK(bad == 0);
+    }
+    taxis_sim_free(sim);
+}
+
 int main(void)
 {
     test_kernel_normalisation();
@@ -477,6 +524,7 @@ int main(void)
     test_containment();
     test_cfl_stop();
     test_threads_identical();
+    test_zone_lists();
     if (check_failures) fprintf(stderr, "test_model: %d failures\n", check_failures);
     return check_failures ? 1 : 0;
 }

@@ -50,7 +50,8 @@ struct taxis_sim {
     struct taxis_signal *signal;
     struct taxis_neighbours *nb;
     struct taxis_detect *detect; /* NULL unless detection.enabled */
-    size_t *nbr_start;          /* CSR zone lists, only built for detection */
+    size_t *nbr_start;          /* CSR zone lists, only built for detection: agent i's */
+    size_t *nbr_end;            /* list is nbr[nbr_start[i] .. nbr_end[i]) (slots have room) */
     int *nbr;
     size_t nbr_cap;
     struct taxis_list_buf *lists; /* per-thread zone lists before the CSR, kept across steps */
