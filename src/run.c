@@ -24,6 +24,10 @@
 #include "taxis/sim.h"
 #include "taxis/video.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static volatile sig_atomic_t interrupted = 0;
 
 static void on_signal(int sig)
@@ -455,8 +459,12 @@ int taxis_info(const struct taxis_run_args *a)
     printf("# patch size delta = 2a/P          %.6g\n", delta);
     printf("# patch area                       %.6g\n", delta * delta);
     printf("# mean agent density N m / (2a)^2  %.6g\n", s.count * s.mass / area);
-    printf("# expected zone radius at mean     %.6g (holds nu = %d others; h_min = %g)\n",
-           taxis_scene_expected_zone_radius(&s), s.neighbours, s.h_min);
+    double number_density = s.count / area;
+    double r_nu = sqrt(s.neighbours / (M_PI * number_density));
+    double h_exp = taxis_scene_expected_zone_radius(&s);
+    printf("# zone radius at the mean density  %.6g (the disc holding nu = %d others); "
+           "with h_min = %g: %.6g, about %.0f others in a zone\n",
+           r_nu, s.neighbours, s.h_min, h_exp, M_PI * h_exp * h_exp * number_density);
     if (s.scheme == TAXIS_SCHEME_NETLOGO) {
         printf("# signal scheme netlogo: per step keep 1-Ds = %g, give Ds/8 = %g to each neighbour, "
                "evaporate factor 1-beta = %g (stable for 0 <= Ds, beta <= 1)\n",
