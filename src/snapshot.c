@@ -27,10 +27,9 @@ struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlink
 
 int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks)
 {
-    /* Capacity is kept in a hidden prefix-free way: we simply reallocate to
-     * the requested size when it grows; nlinks itself is set by the caller. */
-    static const size_t min_cap = 16;
-    size_t cap = nlinks < min_cap ? min_cap : nlinks;
+    if (nlinks <= s->link_cap && s->link_i) return 0;
+    size_t cap = s->link_cap ? s->link_cap : 16;
+    while (cap < nlinks) cap *= 2;
     int *li = realloc(s->link_i, cap * sizeof *li);
     if (!li) return -1;
     s->link_i = li;
@@ -40,6 +39,7 @@ int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks)
     double *w = realloc(s->link_w, cap * sizeof *w);
     if (!w) return -1;
     s->link_w = w;
+    s->link_cap = cap;
     return 0;
 }
 

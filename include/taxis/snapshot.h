@@ -24,6 +24,7 @@ struct taxis_snapshot {
     size_t nlinks;             /* detected-structure links */
     int *link_i, *link_j;      /* agent indices, n each */
     double *link_w;            /* weights P_ij */
+    size_t link_cap;           /* room in the link arrays (taxis_snapshot_reserve_links) */
 
     int structures;            /* number of structures at this step */
     double mean_density;       /* N m / (2a)^2, for colour ranges */
