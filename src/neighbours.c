@@ -101,12 +101,6 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
     free(nb);
 }
 
-size_t taxis_neighbours_memory(const struct taxis_neighbours *nb)
-{
-    return nb->n * (2 * sizeof(uint64_t) + 2 * sizeof(int) + 2 * sizeof(double)) +
-           nb->table_off[nb->table_level + 1] * sizeof(uint32_t);
-}
-
 /* Stable LSD radix sort of (code, id), starting from the id order: the
  * result depends only on the positions, never on threads. */
 static void radix_sort(struct taxis_neighbours *nb)

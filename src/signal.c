@@ -47,11 +47,6 @@ size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y)
     return (size_t)coord(g, y) * (size_t)g->P + (size_t)coord(g, x);
 }
 
-double taxis_signal_centre(const struct taxis_signal *g, int i)
-{
-    return -g->a + (i + 0.5) * g->delta;
-}
-
 void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
                                   const double *y, const double *u, double alpha)
 {

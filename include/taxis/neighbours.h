@@ -68,7 +68,4 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
                                double *h_guess, struct taxis_zone_result *scratch,
                                int nthreads, taxis_zone_visitor visit, void *ctx);
 
-/* Statistics of the last build (for the benchmark). */
-size_t taxis_neighbours_memory(const struct taxis_neighbours *nb);
-
 #endif

@@ -20,8 +20,6 @@ void taxis_signal_free(struct taxis_signal *g);
 
 /* Index of the patch holding (x, y). */
 size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y);
-/* Centre of patch (ix, iy). */
-double taxis_signal_centre(const struct taxis_signal *g, int i);
 
 /* netlogo production: each agent adds alpha u_i to its patch. */
 void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
