@@ -335,6 +335,27 @@ static void prefilter(const float *restrict gfx, const float *restrict gfy, floa
     }
 }
 
+/* Cell coordinate j of a grid of g cells along one axis: its cell *w in
+ * the grid and the shift *shift of its periodic image. 0: no such cell
+ * (outside a walled domain). */
+static int wrap_cell(const struct taxis_neighbours *nb, long j, long g, long *w, double *shift)
+{
+    *w = j;
+    *shift = 0.0;
+    if (j >= 0 && j < g) return 1;
+    if (!nb->periodic) return 0;
+    *w = (j % g + g) % g;
+    *shift = j < 0 ? -2.0 * nb->a : 2.0 * nb->a;
+    return 1;
+}
+
+/* Distance between the cell [lo, lo + c] and the interval [b0, b1]. */
+static double gap(double lo, double c, double b0, double b1)
+{
+    double hi = lo + c;
+    return hi < b0 ? b0 - hi : lo > b1 ? lo - b1 : 0.0;
+}
+
 /* Every agent of the cells (of the level whose cells are [R/2, R) wide) that
  * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
  * position, periodic image shift, float image position relative to
@@ -361,26 +382,16 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     double xm = 0.5 * (bx0 + bx1), ym = 0.5 * (by0 + by1);
     size_t gn = 0;
     for (long jy = y0; jy <= y1; jy++) {
-        long wy = jy;
-        double sy = 0.0;                  /* the cell's image is shifted by sy */
-        if (wy < 0 || wy >= g) {
-            if (!nb->periodic) continue;
-            wy = (wy % g + g) % g;
-            sy = jy < 0 ? -L : L;
-        }
-        double cy0 = -a + jy * c, cy1 = cy0 + c;
-        double gapy = cy1 < by0 ? by0 - cy1 : cy0 > by1 ? cy0 - by1 : 0.0;
+        long wy;
+        double sy;                        /* the cell's image is shifted by sy */
+        if (!wrap_cell(nb, jy, g, &wy, &sy)) continue;
+        double gapy = gap(-a + jy * c, c, by0, by1);
         if (!whole && gapy > R) continue;
         for (long jx = x0; jx <= x1; jx++) {
-            long wx = jx;
-            double sx = 0.0;
-            if (wx < 0 || wx >= g) {
-                if (!nb->periodic) continue;
-                wx = (wx % g + g) % g;
-                sx = jx < 0 ? -L : L;
-            }
-            double cx0 = -a + jx * c, cx1 = cx0 + c;
-            double gapx = cx1 < bx0 ? bx0 - cx1 : cx0 > bx1 ? cx0 - bx1 : 0.0;
+            long wx;
+            double sx;
+            if (!wrap_cell(nb, jx, g, &wx, &sx)) continue;
+            double gapx = gap(-a + jx * c, c, bx0, bx1);
             if (!whole && gapx * gapx + gapy * gapy > R * R) continue;
             size_t s, e;
             cell_range(nb, lc, (uint32_t)wx, (uint32_t)wy, &s, &e);
