@@ -15,9 +15,11 @@ set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 # -O3 vectorises elementwise loops; with -ffp-contract=off and no fast-math
-# no floating-point operation is reordered, so results stay bit-exact.
+# no floating-point operation is reordered, so results stay bit-exact
+# (-fno-math-errno and -fno-trapping-math only let branch-free loops with
+# sqrt and division vectorise: the values are the same IEEE results).
 set(CMAKE_C_FLAGS_RELEASE "-O3")
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 if(TAXIS_SANITIZE)

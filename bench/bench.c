@@ -127,8 +127,12 @@ static int paper(int threads)
     for (long k = 0; k < s.steps; k++)
         if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
     double el = omp_get_wtime() - t0;
-    printf("paper run: 2500 agents, 1000 steps, %d thread(s): %.3f s (%.3f ms/step)\n", threads, el,
+    printf("paper run: 2500 agents, 1000 steps, %d thread(s): %.3f s (%.3f ms/step;", threads, el,
            el / (double)s.steps * 1e3);
+    static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
+    for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
+        if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
+    printf(")\n");
     taxis_sim_free(sim);
     return 0;
 }

@@ -541,8 +541,74 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 
 /* ---- phase 6: chemotactic velocity ---------------------------------------- */
 
+/* The cubic-kernel part of V_i over one row of patches: the patches ix0..ix1
+ * (unwrapped indices; the signal of ix is row[ix - shift]) at vertical offset
+ * dy. Each patch's term is computed in an elementwise, branch-free loop that
+ * the compiler vectorises; patches outside the zone (rounding at the row
+ * ends) or at r = 0 give an exact 0. The terms are then summed into four
+ * lanes (lane k takes the k-th term of every block of four), so the order of
+ * every addition is fixed whatever the instruction set. */
+struct grad_row {
+    double xi, dy, dy2, a, d, ih, sigma_ih, h2, hi, s_own, vol;
+};
+
+enum { GRAD_CHUNK = 128 };
+
+__attribute__((always_inline)) static inline void cubic_grad_terms(const struct grad_row *g, const double *sp, int ix0, int n,
+                             double *restrict tx)
+{
+    const double xi = g->xi, a = g->a, d = g->d, dy2 = g->dy2, h2 = g->h2, hi = g->hi;
+    const double ih = g->ih, sih = g->sigma_ih, s_own = g->s_own, vol = g->vol;
+    for (int k = 0; k < n; k++) {
+        double dx = xi - (-a + ((double)(ix0 + k) + 0.5) * d);
+        double r2 = dx * dx + dy2;
+        double r = sqrt(r2);
+        int ok = (r2 <= h2) & (r <= hi) & (r != 0.0);
+        double q = r * ih, t = 1.0 - q;
+        double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * t * t;
+        double df = q <= 0.5 ? inner : outer;
+        double rs = ok ? r : 1.0;
+        double f = (sp[k] - s_own) * vol * (df * sih) / rs;
+        double fx = f * dx;
+        tx[k] = ok ? fx : 0.0;
+        tx[GRAD_CHUNK + k] = ok ? f : 0.0;
+    }
+}
+
+__attribute__((always_inline)) static inline void cubic_grad_row(const struct grad_row *g, const double *row, int shift, int ix0,
+                           int ix1, double lx[4], double ly[4])
+{
+    double t[2 * GRAD_CHUNK];
+    for (int c0 = ix0; c0 <= ix1; c0 += GRAD_CHUNK) {
+        int n = ix1 - c0 + 1 < GRAD_CHUNK ? ix1 - c0 + 1 : GRAD_CHUNK, k = 0;
+        cubic_grad_terms(g, row + (c0 - shift), c0, n, t);
+        const double *ty = t + GRAD_CHUNK;
+        for (; k + 4 <= n; k += 4) {
+            lx[0] += t[k]; lx[1] += t[k + 1]; lx[2] += t[k + 2]; lx[3] += t[k + 3];
+            ly[0] += ty[k] * g->dy; ly[1] += ty[k + 1] * g->dy;
+            ly[2] += ty[k + 2] * g->dy; ly[3] += ty[k + 3] * g->dy;
+        }
+        for (int l = 0; k < n; k++, l++) {
+            lx[l] += t[k];
+            ly[l] += ty[k] * g->dy;
+        }
+    }
+}
+
+/* floor for the patch index of a coordinate (no libm call) */
+static inline int ifloor(double v)
+{
+    int k = (int)v;
+    return k - (v < (double)k);
+}
+
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
- * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}. */
+ * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
+ * Built for AVX2 too where the machine has it (the same IEEE operations in
+ * the same order: the same bits). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
+__attribute__((target_clones("avx2", "default")))
+#endif
 static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *vx, double *vy)
 {
     const struct taxis_scene *s = &sim->scene;
@@ -561,8 +627,39 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         if (ix1 > P - 1) ix1 = P - 1;
         if (iy1 > P - 1) iy1 = P - 1;
     }
-    int cubic = s->kernel == TAXIS_KERNEL_CUBIC;
     double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    if (s->kernel == TAXIS_KERNEL_CUBIC && ix1 - ix0 < P) {
+        /* the hot path: each row's patches within the zone, in at most two
+         * contiguous pieces (one wrapped) */
+        double lx[4] = { 0 }, ly[4] = { 0 }, id = 1.0 / d;
+        struct grad_row gr = { xi, 0, 0, a, d, ih, sigma_ih, h2, hi, s_own, g->vol };
+        for (int iy = iy0; iy <= iy1; iy++) {
+            double dy = yi - (-a + (iy + 0.5) * d);
+            double dy2 = dy * dy;
+            if (dy2 > h2) continue;
+            int wy = iy < 0 ? iy + P : iy >= P ? iy - P : iy;
+            const double *row = g->s + (size_t)wy * P;
+            /* the row's patches within the zone; one missed by rounding
+             * sits at r = h_i, where the cubic's gradient is exactly 0 */
+            double hx = sqrt(h2 - dy2);
+            int lo = ifloor((xi - hx + a) * id - 0.5), hi_ix = ifloor((xi + hx + a) * id - 0.5) + 1;
+            if (lo < ix0) lo = ix0;
+            if (hi_ix > ix1) hi_ix = ix1;
+            gr.dy = dy;
+            gr.dy2 = dy2;
+            if (lo < 0) {
+                cubic_grad_row(&gr, row, -P, lo, hi_ix < -1 ? hi_ix : -1, lx, ly);
+                lo = 0;
+            }
+            if (lo <= hi_ix && lo < P)
+                cubic_grad_row(&gr, row, 0, lo, hi_ix < P - 1 ? hi_ix : P - 1, lx, ly);
+            if (hi_ix >= P) cubic_grad_row(&gr, row, P, lo > P ? lo : P, hi_ix, lx, ly);
+        }
+        *vx = s->sensitivity * ((lx[0] + lx[1]) + (lx[2] + lx[3]));
+        *vy = s->sensitivity * ((ly[0] + ly[1]) + (ly[2] + ly[3]));
+        return;
+    }
+    int cubic = s->kernel == TAXIS_KERNEL_CUBIC;
     double sx = 0.0, sy = 0.0, w, dw;
     for (int iy = iy0; iy <= iy1; iy++) {
         double dy = yi - (-a + (iy + 0.5) * d);
