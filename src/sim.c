@@ -315,23 +315,46 @@ static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
     return 0;
 }
 
-static int cmp_int(const void *a, const void *b)
+/* LSD radix sort of non-negative ints, 8 bits a pass, only the passes the
+ * largest value needs; tmp holds k ints. */
+static void radix_sort_ints(int *v, int *tmp, size_t k)
 {
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
+    unsigned max = 0;
+    for (size_t i = 0; i < k; i++) max |= (unsigned)v[i];
+    int *src = v, *dst = tmp;
+    for (int shift = 0; shift < 32 && (max >> shift); shift += 8) {
+        size_t cnt[257] = { 0 };
+        for (size_t i = 0; i < k; i++) cnt[(((unsigned)src[i] >> shift) & 255u) + 1]++;
+        for (int b = 0; b < 256; b++) cnt[b + 1] += cnt[b];
+        for (size_t i = 0; i < k; i++) dst[cnt[((unsigned)src[i] >> shift) & 255u]++] = src[i];
+        int *t = src; src = dst; dst = t;
+    }
+    if (src != v) memcpy(v, src, k * sizeof *v);
 }
 
-/* Zone lists are short (about nu) and hold distinct ids in random order:
- * up to 64 entries each value's rank is counted (a branch-free, vectorised
- * inner loop -- insertion sort mispredicts on every random comparison);
- * qsort beyond. */
+/* Zone lists hold distinct ids (>= 0) in random order, about nu of them
+ * (more where h_min sets the zone). Up to 256 entries each value's rank is
+ * counted (a branch-free, vectorised inner loop -- a comparison sort
+ * mispredicts on every random comparison); a radix sort beyond. */
 static void sort_ints(int *v, size_t k)
 {
-    if (k > 64) {
-        qsort(v, k, sizeof *v, cmp_int);
+    int tmp[256];
+    if (k > 256) {
+        int *t = malloc(k * sizeof *t);
+        if (t) {
+            radix_sort_ints(v, t, k);
+            free(t);
+            return;
+        }
+        /* out of memory: sort in place (slow, but never wrong) */
+        for (size_t i = 1; i < k; i++) {
+            int x = v[i];
+            size_t j = i;
+            for (; j > 0 && v[j - 1] > x; j--) v[j] = v[j - 1];
+            v[j] = x;
+        }
         return;
     }
-    int tmp[64];
     for (size_t i = 0; i < k; i++) {
         int x = v[i], rank = 0;
         for (size_t j = 0; j < k; j++) rank += v[j] < x;
