@@ -53,7 +53,7 @@ if(NOT TAXIS_CORE_ONLY)
   target_link_libraries(taxis_image PUBLIC PkgConfig::PNG m)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
-  add_library(taxis_gfx STATIC src/glctx.c src/render.c src/text.c src/colormap.c)
+  add_library(taxis_gfx STATIC src/glctx.c src/render.c src/linkraster.c src/text.c src/colormap.c)
   target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
   target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
     TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")

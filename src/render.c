@@ -10,8 +10,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "colormap.h"
+#include "linkraster.h"
 #include "glctx.h"
 #include "text.h"
 
@@ -42,15 +44,16 @@ struct taxis_renderer {
     int bar_x, bar_y, bar_w, bar_h;     /* colorbar */
     int font_px;
 
-    GLuint prog_heat, prog_points, prog_links, prog_overlay;
+    GLuint prog_heat, prog_points, prog_links, prog_overlay, prog_layer;
     GLint heat_colorbar, heat_grid;
     GLint pts_inv_a, pts_size, pts_radius;
     GLint lnk_viewport, lnk_width, lnk_origin;
     GLint ovl_frame;
+    GLint lay_origin;
 
     GLuint vao_empty, vao_points, vao_links, vao_overlay;
     GLuint vbo_points, vbo_links, vbo_overlay;
-    GLuint tex_field, tex_cmap, tex_atlas;
+    GLuint tex_field, tex_cmap, tex_atlas, tex_links;
     int field_patches;                  /* size of tex_field, 0 = none yet */
 
     uint8_t cmap[256 * 4];              /* heatmap (and density-coloured particle) map */
@@ -63,10 +66,14 @@ struct taxis_renderer {
     float *scaled; size_t scaled_cap;  /* P*P field values, log applied */
     struct point_vertex *pts; size_t pts_cap;
     struct link_vertex *lnk; size_t lnk_cap;
+    struct taxis_seg *seg; size_t seg_cap;      /* links for the CPU raster */
+    uint8_t *layer; size_t layer_cap;           /* dom_s^2 premultiplied RGBA8 link layer */
+    struct taxis_link_raster *raster;
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
     uint8_t *opaque; size_t opaque_cap;         /* dom_s^2: 1 = a particle's opaque interior */
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
     int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
+    int timing;                                 /* TAXIS_RENDER_TIMING set */
     double pt_rad, pt_size;                     /* this frame's disc radius, sprite size (px) */
 };
 
@@ -99,6 +106,7 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
     memcpy(o->particle_rgb, s->particle_rgb, sizeof o->particle_rgb);
     o->link_colormap = s->link_colormap;
     o->link_width = s->link_width;
+    o->link_raster = s->link_raster;
     o->font = s->font;
     o->shader_dir = s->shader_dir;
 }
@@ -172,12 +180,14 @@ static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *
     return sh;
 }
 
-static GLuint load_program(struct taxis_renderer *r, const char *base, char *err, size_t errlen)
+/* The program vbase.vert + fbase.frag. */
+static GLuint load_program2(struct taxis_renderer *r, const char *vbase, const char *fbase,
+                            char *err, size_t errlen)
 {
     const struct taxis_gl *gl = r->gl;
     char vname[64], fname[64];
-    snprintf(vname, sizeof vname, "%s.vert", base);
-    snprintf(fname, sizeof fname, "%s.frag", base);
+    snprintf(vname, sizeof vname, "%s.vert", vbase);
+    snprintf(fname, sizeof fname, "%s.frag", fbase);
     GLuint vs = compile_shader(r, GL_VERTEX_SHADER, vname, err, errlen);
     if (!vs) return 0;
     GLuint fs = compile_shader(r, GL_FRAGMENT_SHADER, fname, err, errlen);
@@ -201,6 +211,11 @@ static GLuint load_program(struct taxis_renderer *r, const char *base, char *err
         return 0;
     }
     return p;
+}
+
+static GLuint load_program(struct taxis_renderer *r, const char *base, char *err, size_t errlen)
+{
+    return load_program2(r, base, base, err, errlen);
 }
 
 /* ---- layout --------------------------------------------------------------- */
@@ -306,6 +321,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->o.shader_dir = r->shader_dir;
     if (!(r->o.link_width > 0)) r->o.link_width = 1.0;
     r->cull = !(getenv("TAXIS_RENDER_NO_CULL") && *getenv("TAXIS_RENDER_NO_CULL"));
+    r->timing = getenv("TAXIS_RENDER_TIMING") && *getenv("TAXIS_RENDER_TIMING");
 
     if (r->o.layers & TAXIS_LAYER_OVERLAYS) {
         r->font_px = (int)lround(o->height / 36.0);
@@ -326,6 +342,11 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     if (!(r->prog_points = load_program(r, "points", err, errlen))) goto fail;
     if (!(r->prog_links = load_program(r, "links", err, errlen))) goto fail;
     if (!(r->prog_overlay = load_program(r, "overlay", err, errlen))) goto fail;
+    if (!(r->prog_layer = load_program2(r, "heatmap", "layer", err, errlen))) goto fail;
+    if (r->o.link_raster == TAXIS_LINK_RASTER_CPU && !(r->raster = taxis_link_raster_create())) {
+        snprintf(err, errlen, "renderer: out of memory");
+        goto fail;
+    }
 
     r->heat_colorbar = gl->GetUniformLocation(r->prog_heat, "u_colorbar");
     r->heat_grid = gl->GetUniformLocation(r->prog_heat, "u_grid");
@@ -342,6 +363,9 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->ovl_frame = gl->GetUniformLocation(r->prog_overlay, "u_frame");
     gl->UseProgram(r->prog_overlay);
     gl->Uniform1i(gl->GetUniformLocation(r->prog_overlay, "u_atlas"), 3);
+    r->lay_origin = gl->GetUniformLocation(r->prog_layer, "u_origin");
+    gl->UseProgram(r->prog_layer);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_layer, "u_layer"), 2);
 
     /* Vertex layouts are recorded once; per frame only the buffer contents
      * change (glBufferData orphans the old storage). */
@@ -424,18 +448,21 @@ void taxis_renderer_free(struct taxis_renderer *r)
     if (r->ctx) {
         const struct taxis_gl *gl = r->gl;
         taxis_glctx_bind_target(r->ctx);
-        GLuint progs[4] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay };
-        for (int i = 0; i < 4; i++)
+        GLuint progs[5] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay, r->prog_layer };
+        for (int i = 0; i < 5; i++)
             if (progs[i]) gl->DeleteProgram(progs[i]);
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
         gl->DeleteVertexArrays(4, vaos);
         GLuint vbos[3] = { r->vbo_points, r->vbo_links, r->vbo_overlay };
         gl->DeleteBuffers(3, vbos);
-        GLuint texs[3] = { r->tex_field, r->tex_cmap, r->tex_atlas };
-        gl->DeleteTextures(3, texs);
+        GLuint texs[4] = { r->tex_field, r->tex_cmap, r->tex_atlas, r->tex_links };
+        gl->DeleteTextures(4, texs);
         taxis_glctx_free(r->ctx);
     }
     taxis_font_free(r->font);
+    taxis_link_raster_free(r->raster);
+    free(r->seg);
+    free(r->layer);
     free(r->field);
     free(r->scaled);
     free(r->pts);
@@ -838,12 +865,65 @@ static int links_hidden(const struct taxis_renderer *r, const struct taxis_snaps
     return 1;
 }
 
+/* Append one segment (domain units) for the CPU raster: layer pixels, y
+ * down, lengthened by half a pixel at each end as link_line does. */
+static void link_seg(struct taxis_seg *g, const struct taxis_renderer *r, double a, double x0,
+                     double y0, double x1, double y1, const uint8_t c[4])
+{
+    double p0x, p0y, p1x, p1y;
+    to_dom_px(r, a, x0, y0, &p0x, &p0y);
+    to_dom_px(r, a, x1, y1, &p1x, &p1y);
+    double dx = p1x - p0x, dy = p1y - p0y, len = sqrt(dx * dx + dy * dy);
+    if (len > 1e-9) { dx *= 0.5 / len; dy *= 0.5 / len; } else { dx = 0.5; dy = 0.0; }
+    g->x0 = (float)(p0x - dx);
+    g->y0 = (float)(p0y - dy);
+    g->x1 = (float)(p1x + dx);
+    g->y1 = (float)(p1y + dy);
+    memcpy(g->rgb, c, 3);
+}
+
+/* The CPU-rasterised link layer over the domain: one premultiplied texture,
+ * uploaded for the rows that have links, drawn as one quad. */
+static int composite_link_layer(struct taxis_renderer *r, size_t m)
+{
+    const struct taxis_gl *gl = r->gl;
+    int S = r->dom_s, lo, hi;
+    if (grow((void **)&r->layer, &r->layer_cap, (size_t)S * S * 4, 1) != 0) return -1;
+    if (taxis_link_raster_draw(r->raster, r->layer, S, r->seg, m, r->o.link_width, &lo, &hi) != 0)
+        return -1;
+    if (hi < lo) return 0;
+    gl->ActiveTexture(GL_TEXTURE2);
+    if (!r->tex_links) {
+        gl->GenTextures(1, &r->tex_links);
+        gl->BindTexture(GL_TEXTURE_2D, r->tex_links);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, S, S, 0, GL_RGBA, GL_UNSIGNED_BYTE, NULL);
+    } else {
+        gl->BindTexture(GL_TEXTURE_2D, r->tex_links);
+    }
+    /* texture row t = layer row t (the shader flips): only the rows touched */
+    gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, lo, S, hi - lo + 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                      r->layer + (size_t)lo * S * 4);
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->UseProgram(r->prog_layer);
+    gl->Uniform4f(r->lay_origin, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)),
+                  (float)lo, (float)hi);
+    gl->BlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl->BindVertexArray(r->vao_empty);
+    gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    return 0;
+}
+
 static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
 {
     const struct taxis_gl *gl = r->gl;
     if (!s->nlinks || !s->link_i || !s->link_j) return 0;
     size_t maxl = 2 * s->nlinks;            /* a periodic link may take two pieces */
-    if (grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk) != 0) return -1;
+    int cpu = r->raster != NULL;
+    if (cpu ? grow((void **)&r->seg, &r->seg_cap, maxl, sizeof *r->seg)
+            : grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk)) return -1;
     double wmax = 0.0;
     for (size_t k = 0; k < s->nlinks; k++) {
         double w = s->link_w ? s->link_w[k] : 1.0;
@@ -873,10 +953,16 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
             dy = my;
         }
         if (cull && links_hidden(r, s, xi, yi, xj, yj, dx, dy, wrapped, ramp, halfw)) continue;
+        if (cpu) {
+            link_seg(r->seg + m++, r, a, xi, yi, xi + dx, yi + dy, c);
+            if (wrapped) link_seg(r->seg + m++, r, a, xj, yj, xj - dx, yj - dy, c);
+            continue;
+        }
         link_line(r->lnk + 2 * m++, xi, yi, xi + dx, yi + dy, scale, a, c);
         if (wrapped) link_line(r->lnk + 2 * m++, xj, yj, xj - dx, yj - dy, scale, a, c);
     }
     if (!m) return 0;
+    if (cpu) return composite_link_layer(r, m);
     gl->UseProgram(r->prog_links);
     gl->Uniform2f(r->lnk_viewport, (float)r->dom_s, (float)r->dom_s);
     gl->Uniform2f(r->lnk_origin, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)));
@@ -930,9 +1016,24 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     return 0;
 }
 
+/* TAXIS_RENDER_TIMING=1: finish GL after each layer and print its ms on
+ * stderr (for the benchmark; the finishes serialise CPU and llvmpipe). */
+static double lap_ms(const struct taxis_renderer *r, double *t)
+{
+    if (!r->timing) return 0.0;
+    r->gl->Finish();
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    double now = ts.tv_sec * 1e3 + ts.tv_nsec / 1e6, d = now - *t;
+    *t = now;
+    return d;
+}
+
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
                        const uint8_t **rgba, char *err, size_t errlen)
 {
+    double tl = 0.0, tm[6] = { 0 };
+    lap_ms(r, &tl);
     if (!(s->half_width > 0.0)) {
         snprintf(err, errlen, "render: snapshot half_width must be > 0");
         return -1;
@@ -980,12 +1081,14 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     } else {
         heat = 0;
     }
+    tm[0] = lap_ms(r, &tl);
 
     particle_geometry(r, s);
     if (occlusion_pass(r, s, (L & TAXIS_LAYER_PARTICLES) != 0) != 0) {
         snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
         return -1;
     }
+    tm[1] = lap_ms(r, &tl);
     gl->Enable(GL_BLEND);
     /* Keep the destination alpha at 1 so the buffer stays opaque. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
@@ -993,10 +1096,12 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         snprintf(err, errlen, "render: out of memory for %zu links", s->nlinks);
         return -1;
     }
+    tm[2] = lap_ms(r, &tl);
     if ((L & TAXIS_LAYER_PARTICLES) && draw_particles(r, s) != 0) {
         snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
         return -1;
     }
+    tm[3] = lap_ms(r, &tl);
 
     if ((L & TAXIS_LAYER_OVERLAYS) && r->font) {
         gl->Disable(GL_SCISSOR_TEST);
@@ -1029,5 +1134,9 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         return -1;
     }
     *rgba = taxis_glctx_read(r->ctx);
+    tm[4] = lap_ms(r, &tl);
+    if (r->timing)
+        fprintf(stderr, "render timing: heatmap %.1f occlusion %.1f links %.1f particles %.1f "
+                "overlays+read %.1f ms\n", tm[0], tm[1], tm[2], tm[3], tm[4]);
     return 0;
 }

@@ -46,6 +46,7 @@ static const char *const count_names[] = {"nu", "zone", NULL};
 static const char *const zone_names[] = {"max", "min", NULL};
 static const char *const cfl_names[] = {"stop", "clamp", "warn", NULL};
 static const char *const backend_names[] = {"osmesa", "egl", NULL};
+static const char *const raster_names[] = {"cpu", "gl", NULL};
 static const char *const cmap_names[] = {"viridis", "magma", "inferno", "greys", NULL};
 static const char *const scale_names[] = {"linear", "log", NULL};
 static const char *const color_names[] = {"single", "density", "state", "structure", NULL};
@@ -118,6 +119,7 @@ static const struct key keys[] = {
     {"render.particle_rgb", K_RGB, FIELD(particle_rgb), NULL, IN(0, 1), 0},
     {"render.link_colormap", K_ENUM, FIELD(link_colormap), cmap_names, ANY, 0},
     {"render.link_width", K_DOUBLE, FIELD(link_width), NULL, GT(0), 0},
+    {"render.link_raster", K_ENUM, FIELD(link_raster), raster_names, ANY, 0},
     {"render.font", K_STRING, FIELD(font), NULL, ANY, 0},
     {"render.shader_dir", K_STRING, FIELD(shader_dir), NULL, ANY, 0},
 
@@ -996,6 +998,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->particle_rgb[0] = s->particle_rgb[1] = s->particle_rgb[2] = 1;
     s->link_colormap = TAXIS_CMAP_GREYS;
     s->link_width = 1.5;
+    s->link_raster = TAXIS_LINK_RASTER_CPU;
 
     s->video = 1;
     s->fps = 30;

@@ -182,11 +182,12 @@ static void test_particles(void)
     taxis_snapshot_free(s);
 }
 
-static void test_links(void)
+static void test_links(enum taxis_link_path path)
 {
     struct taxis_render_options o;
     base_options(&o, TAXIS_LAYER_LINKS);
     o.link_width = 2.0;
+    o.link_raster = path;
     struct taxis_renderer *r = make(&o);
     struct taxis_snapshot *s = taxis_snapshot_create(2, 4, 1);
     s->half_width = 0.5;
@@ -324,6 +325,65 @@ static void test_shader_errors(void)
     unsetenv("TAXIS_GL_BACKEND");
 }
 
+/* The CPU link raster and GL lines draw the same picture: 300 links of all
+ * directions and weights (some across the periodic edge) over a heatmap.
+ * They differ only at the link ends (GL's end caps follow its line
+ * rasteriser) and by 8-bit rounding. */
+static void test_link_paths_agree(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS);
+    o.width = 200;
+    o.height = 200;
+    o.link_colormap = TAXIS_CMAP_VIRIDIS;
+    struct taxis_snapshot *s = taxis_snapshot_create(301, 16, 300);
+    s->half_width = 0.5;
+    s->periodic = 1;
+    for (int k = 0; k < 256; k++) s->signal[k] = (k * 13) % 7;
+    for (size_t i = 0; i < 301; i++) {
+        s->x[i] = -0.5 + fmod(0.6180339887 * i, 1.0);
+        s->y[i] = -0.5 + fmod(0.7548776662 * i, 1.0);
+    }
+    for (size_t k = 0; k < 300; k++) {
+        s->link_i[k] = (int)k;
+        s->link_j[k] = (int)((k * 7 + 3) % 301);
+        s->link_w[k] = 1.0 + (double)(k % 10);
+    }
+    s->nlinks = 300;
+    size_t np = (size_t)o.width * o.height, far = 0, differ = 0;
+    uint8_t *cpu = malloc(np * 4);
+    o.link_raster = TAXIS_LINK_RASTER_CPU;
+    struct taxis_renderer *r = make(&o);
+    memcpy(cpu, draw(r, s), np * 4);
+    taxis_renderer_free(r);
+    o.link_raster = TAXIS_LINK_RASTER_GL;
+    r = make(&o);
+    const uint8_t *gl = draw(r, s);
+    for (size_t k = 0; k < np; k++) {
+        int d = 0;
+        for (int c = 0; c < 3; c++) {
+            int e = abs((int)cpu[4 * k + c] - (int)gl[4 * k + c]);
+            if (e > d) d = e;
+        }
+        differ += d > 2;
+        far += d > 48;
+    }
+    printf("link paths: %zu of %zu pixels differ by > 2, %zu by > 48\n", differ, np, far);
+    CHECKF(differ < np / 50, "cpu and gl link layers: %zu of %zu pixels differ by > 2", differ, np);
+    CHECKF(far < np / 200, "cpu and gl link layers: %zu pixels differ by > 48", far);
+    /* and the links are there: the frame is not just the heatmap */
+    o.layers = TAXIS_LAYER_SIGNAL;
+    taxis_renderer_free(r);
+    r = make(&o);
+    const uint8_t *bare = draw(r, s);
+    size_t changed = 0;
+    for (size_t k = 0; k < np; k++) changed += memcmp(bare + 4 * k, cpu + 4 * k, 3) != 0;
+    CHECKF(changed > np / 10, "links changed only %zu pixels", changed);
+    taxis_renderer_free(r);
+    free(cpu);
+    taxis_snapshot_free(s);
+}
+
 static void test_deterministic(void)
 {
     struct taxis_render_options o;
@@ -362,7 +422,9 @@ int main(void)
 {
     test_heatmap();
     test_particles();
-    test_links();
+    test_links(TAXIS_LINK_RASTER_CPU);
+    test_links(TAXIS_LINK_RASTER_GL);
+    test_link_paths_agree();
     test_overlays();
     test_shader_errors();
     test_deterministic();

@@ -22,6 +22,7 @@ struct taxis_render_options {
     double particle_rgb[3];
     enum taxis_colormap link_colormap;
     double link_width;                  /* pixels */
+    enum taxis_link_path link_raster; /* cpu: a raster layer; gl: GL lines */
     const char *font;                   /* "" or NULL: find DejaVu Sans */
     const char *shader_dir;             /* "" or NULL: build-time default */
 };

@@ -26,6 +26,7 @@ enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
 enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
 enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
 enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
+enum taxis_link_path { TAXIS_LINK_RASTER_CPU = 0, TAXIS_LINK_RASTER_GL };
 enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFERNO, TAXIS_CMAP_GREYS };
 enum taxis_scale { TAXIS_SCALE_LINEAR = 0, TAXIS_SCALE_LOG };
 enum taxis_color_by { TAXIS_COLOR_SINGLE = 0, TAXIS_COLOR_DENSITY, TAXIS_COLOR_STATE, TAXIS_COLOR_STRUCTURE };
@@ -105,6 +106,7 @@ struct taxis_scene {
     double particle_rgb[3];         /* render.particle_rgb = [1, 1, 1] */
     enum taxis_colormap link_colormap; /* render.link_colormap = greys */
     double link_width;              /* render.link_width = 1.5 (pixels) */
+    enum taxis_link_path link_raster; /* render.link_raster = cpu (or gl: one GL line a link) */
     char font[TAXIS_PATH_MAX];      /* render.font = "" (DejaVu Sans, found at run time) */
     char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (build-time default) */
 

@@ -1,0 +1,177 @@
+/* linkraster: see linkraster.h. */
+#include "linkraster.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { BAND = 16 };                 /* rows a band: one task of the parallel loop */
+
+struct taxis_link_raster {
+    size_t *start; size_t start_cap;    /* per band: first entry in items */
+    unsigned *items; size_t items_cap;  /* segment indices, band by band, in order */
+    int *span; size_t span_cap;         /* per segment: first and last row */
+};
+
+struct taxis_link_raster *taxis_link_raster_create(void)
+{
+    return calloc(1, sizeof(struct taxis_link_raster));
+}
+
+void taxis_link_raster_free(struct taxis_link_raster *lr)
+{
+    if (!lr) return;
+    free(lr->start);
+    free(lr->items);
+    free(lr->span);
+    free(lr);
+}
+
+static int reserve(void **p, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap) return 0;
+    size_t c = *cap ? *cap : 1024;
+    while (c < need) c *= 2;
+    void *q = realloc(*p, c * elem);
+    if (!q) return -1;
+    *p = q;
+    *cap = c;
+    return 0;
+}
+
+/* x / 255 rounded, for x <= 255 * 255 (exact) */
+static inline uint8_t div255(uint32_t x)
+{
+    x += 128u;
+    return (uint8_t)((x + (x >> 8)) >> 8);
+}
+
+/* 'over' of colour c at coverage cov (> 0 where the pixel is touched) onto
+ * premultiplied pixel q; coverage in 1/255 steps, 8-bit like GL's blend. */
+static inline void blend(uint8_t *q, const uint32_t c[3], float cov)
+{
+    if (cov <= 0.0f) return;
+    uint32_t a = cov >= 1.0f ? 255u : (uint32_t)(cov * 255.0f + 0.5f), k = 255u - a;
+    q[0] = div255(c[0] * a + q[0] * k);
+    q[1] = div255(c[1] * a + q[1] * k);
+    q[2] = div255(c[2] * a + q[2] * k);
+    q[3] = div255(255u * a + q[3] * k);
+}
+
+static inline int ifloor(double v)
+{
+    int k = (int)v;
+    return k - (v < (double)k);
+}
+
+/* Segment s over the layer rows [r0, r1], stepped along its major axis as
+ * GL rasterises a wide line: an x-major segment lights, in each column whose
+ * centre lies between its ends, the pixels whose centres are within `reach`
+ * of the centre line (so its ends are vertical, as GL's are); y-major the
+ * same with rows. Coverage: reach - distance to the centre line. */
+static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double reach, int r0, int r1)
+{
+    double x0 = s->x0, y0 = s->y0, x1 = s->x1, y1 = s->y1;
+    double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
+    const uint32_t c[3] = { s->rgb[0], s->rgb[1], s->rgb[2] };
+    if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; x1 = x0; y1 = y0; }
+    int xmajor = fabs(dx) >= fabs(dy);
+    /* u: major axis, v: minor axis */
+    double u0 = xmajor ? x0 : y0, u1 = xmajor ? x1 : y1, v0 = xmajor ? y0 : x0;
+    double du = xmajor ? dx : dy, dv = xmajor ? dy : dx;
+    if (u1 < u0) { double t = u0; u0 = u1; u1 = t; v0 = xmajor ? y1 : x1; du = -du; dv = -dv; }
+    double m = du != 0.0 ? dv / du : 0.0;       /* minor per major pixel */
+    double w = fabs(du) / len;                   /* across per minor pixel */
+    double hs = reach / w;                       /* minor half extent */
+    int ulo = ifloor(u0 - 0.5) + 1, uhi = ifloor(u1 - 0.5);   /* centres in (u0, u1] */
+    if (u0 - 0.5 == (double)(ulo - 1)) ulo--;    /* a centre exactly at u0 */
+    /* the minor range the band allows */
+    double vmin = 0.0, vmax = S - 1;
+    if (!xmajor) {
+        if (ulo < r0) ulo = r0;
+        if (uhi > r1) uhi = r1;
+    } else {
+        vmin = r0;
+        vmax = r1;
+        if (m != 0.0) {                          /* columns whose span can reach the band */
+            double a = u0 + (vmin + 0.5 - hs - 1.0 - v0) / m, b = u0 + (vmax + 0.5 + hs + 1.0 - v0) / m;
+            if (a > b) { double t = a; a = b; b = t; }
+            if (a - 0.5 > ulo) ulo = ifloor(a - 0.5);
+            if (b - 0.5 < uhi) uhi = ifloor(b - 0.5) + 1;
+        } else if (v0 + hs < vmin - 1.0 || v0 - hs > vmax + 1.0) {
+            return;
+        }
+    }
+    if (ulo < 0) ulo = 0;
+    if (uhi > S - 1) uhi = S - 1;
+    const float fw = (float)w, fr = (float)reach;
+    for (int u = ulo; u <= uhi; u++) {
+        double vl = v0 + (u + 0.5 - u0) * m;     /* the centre line at this column */
+        int va = ifloor(vl - hs - 0.5) + 1, vb = ifloor(vl + hs - 0.5);
+        if (va < vmin) va = (int)vmin;
+        if (vb > vmax) vb = (int)vmax;
+        float off = (float)(va + 0.5 - vl);
+        for (int v = va; v <= vb; v++, off += 1.0f) {
+            uint8_t *q = xmajor ? rgba + ((size_t)v * S + (size_t)u) * 4 : rgba + ((size_t)u * S + (size_t)v) * 4;
+            blend(q, c, fr - fabsf(off) * fw);
+        }
+    }
+}
+
+int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
+                           const struct taxis_seg *seg, size_t n, double width,
+                           int *rows_lo, int *rows_hi)
+{
+    double reach = 0.5 * width + 0.5;
+    size_t nb = ((size_t)S + BAND - 1) / BAND;
+    if (reserve((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
+        reserve((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
+        return -1;
+    memset(lr->start, 0, (nb + 1) * sizeof *lr->start);
+    int lo = S, hi = -1;
+    size_t total = 0;
+    for (size_t k = 0; k < n; k++) {
+        const struct taxis_seg *s = &seg[k];
+        double ymin = fmin(s->y0, s->y1) - reach, ymax = fmax(s->y0, s->y1) + reach;
+        double xmin = fmin(s->x0, s->x1) - reach, xmax = fmax(s->x0, s->x1) + reach;
+        int j0 = 0, j1 = -1;
+        if (isfinite(ymin) && isfinite(ymax) && isfinite(xmin) && isfinite(xmax) &&
+            ymax >= 0.0 && ymin < S && xmax >= 0.0 && xmin < S) {
+            j0 = ymin < 0.0 ? 0 : (int)ymin;
+            j1 = ymax > S - 1 ? S - 1 : (int)ymax;
+        }
+        lr->span[2 * k] = j0;
+        lr->span[2 * k + 1] = j1;
+        if (j1 < j0) continue;
+        if (j0 < lo) lo = j0;
+        if (j1 > hi) hi = j1;
+        for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->start[b + 1]++;
+        total += (size_t)(j1 / BAND - j0 / BAND + 1);
+    }
+    for (size_t b = 0; b < nb; b++) lr->start[b + 1] += lr->start[b];
+    if (reserve((void **)&lr->items, &lr->items_cap, total ? total : 1, sizeof *lr->items) != 0)
+        return -1;
+    {
+        size_t *fill = lr->start;       /* advanced while filling, restored below */
+        for (size_t k = 0; k < n; k++) {
+            int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
+            if (j1 < j0) continue;
+            for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->items[fill[b]++] = (unsigned)k;
+        }
+        for (size_t b = nb; b > 0; b--) fill[b] = fill[b - 1];
+        fill[0] = 0;
+    }
+    memset(rgba, 0, (size_t)S * (size_t)S * 4);
+    #pragma omp parallel for schedule(dynamic, 1) if (total >= 2048)
+    for (size_t b = 0; b < nb; b++) {
+        int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
+        for (size_t e = lr->start[b]; e < lr->start[b + 1]; e++) {
+            unsigned k = lr->items[e];
+            int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
+            draw_segment(rgba, S, &seg[k], reach, j0 > r0 ? j0 : r0, j1 < r1 ? j1 : r1);
+        }
+    }
+    *rows_lo = lo;
+    *rows_hi = hi;
+    return 0;
+}

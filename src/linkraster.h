@@ -1,0 +1,37 @@
+/* linkraster: the link layer rasterised on the CPU into a premultiplied
+ * RGBA8 image, composited over the heatmap by one textured quad.
+ *
+ * llvmpipe sets up every GL line on the calling thread (about 1.5 us a
+ * line at 1080p here), so 1e5 links cost ~150 ms as GL lines; this pass
+ * draws the same lines -- the same coverage formula as shaders/links.frag,
+ * 'over' blending in link order -- on all threads in a few ms. */
+#ifndef TAXIS_LINKRASTER_H
+#define TAXIS_LINKRASTER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* One segment in layer pixels (x right, y down, pixel (i, j) covers
+ * [i, i+1) x [j, j+1)), ends already lengthened as the GL path does. */
+struct taxis_seg {
+    float x0, y0, x1, y1;
+    uint8_t rgb[3];
+};
+
+struct taxis_link_raster;
+
+struct taxis_link_raster *taxis_link_raster_create(void);
+void taxis_link_raster_free(struct taxis_link_raster *lr);
+
+/* Clears the S x S layer `rgba` (row 0 at the top) to transparent and
+ * composites the n segments over it in order. A pixel centre at distance d
+ * from a segment's centre line (and between its ends) gets coverage
+ * clamp(width/2 + 1/2 - d, 0, 1). Bands of rows run on the OpenMP threads;
+ * each pixel is blended by one thread in segment order, so the bytes are the
+ * same for any thread count. *rows_lo, *rows_hi get the rows touched
+ * (lo > hi: none). Returns 0, or -1 out of memory. */
+int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
+                           const struct taxis_seg *seg, size_t n, double width,
+                           int *rows_lo, int *rows_hi);
+
+#endif
