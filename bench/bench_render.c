@@ -1,6 +1,7 @@
 /* bench_render: per-frame cost at 1920x1080 of the `taxis run` stages on the
  * real simulator, for (a) the paper scene (2500 agents, detection with
- * learning, heatmap + links + particles + overlays) and (b) 1e5 agents +
+ * learning, heatmap + links + particles + overlays; h_min = 0.06 as in
+ * MODEL.md, and 0.12 as scenes/paper reads it) and (b) 1e5 agents +
  * heatmap + 1e5 links + particles. Medians over FRAMES frames of: simulate
  * (one step), snapshot, draw (taxis_render_frame, llvmpipe runs at its
  * glFinish), copy to the sink (what run.c's frame hand-off costs; OSMesa
@@ -91,8 +92,8 @@ static int synthetic_links(struct taxis_snapshot *s, size_t n, double cell)
     return 0;
 }
 
-static int run_case(const char *label, long count, int warmup, int frames, int synth_links,
-                    const char *pngdir)
+static int run_case(const char *label, long count, double h_min2500, int warmup, int frames,
+                    int synth_links, const char *pngdir)
 {
     char err[2048], note[256];
     struct taxis_scene sc;
@@ -101,7 +102,7 @@ static int run_case(const char *label, long count, int warmup, int frames, int s
     sc.count = count;
     sc.mass = 1.0 / (double)count;
     sc.diffusivity = 1e-2;
-    sc.h_min = 0.12 * sqrt(2500.0 / (double)count);
+    sc.h_min = h_min2500 * sqrt(2500.0 / (double)count);
     sc.detection = 1;
     sc.learning = 1;
     sc.learn_after = 40;
@@ -110,6 +111,9 @@ static int run_case(const char *label, long count, int warmup, int frames, int s
     sc.every = 1;
     sc.cfl_action = TAXIS_CFL_CLAMP;       /* 1e5 agents at dt = 1e-3 exceed the CFL limit */
     if (synth_links) sc.layers = TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES;
+    /* BENCH_LINK_RASTER=gl: GL lines instead of the CPU link layer */
+    if (getenv("BENCH_LINK_RASTER") && !strcmp(getenv("BENCH_LINK_RASTER"), "gl"))
+        sc.link_raster = TAXIS_LINK_RASTER_GL;
     struct taxis_sim *sim = taxis_sim_create(&sc, err, sizeof err);
     if (!sim || taxis_sim_prepare(sim, err, sizeof err) != 0) {
         fprintf(stderr, "bench_render: %s\n", err);
@@ -226,8 +230,11 @@ int main(int argc, char **argv)
     const char *dir = argc > 2 ? argv[2] : "/tmp/bench_render";
     if (frames < 1) frames = 1;
     mkdir(dir, 0777);
-    if (!getenv("BENCH_RENDER_SKIP_A") && run_case("a", 2500, 60, frames, 0, dir)) return 1;
-    if (!getenv("BENCH_RENDER_SKIP_B") && run_case("b", 100000, 2, frames, 100000, dir)) return 1;
+    /* (a) at MODEL.md's h_min = 6e-2 (about 1e4 links, as the issue has it)
+     * and at the 0.12 reading of scenes/paper (~1.2e5 links) */
+    if (!getenv("BENCH_RENDER_SKIP_A") && run_case("a", 2500, 0.06, 60, frames, 0, dir)) return 1;
+    if (!getenv("BENCH_RENDER_SKIP_A") && run_case("a12", 2500, 0.12, 60, frames, 0, dir)) return 1;
+    if (!getenv("BENCH_RENDER_SKIP_B") && run_case("b", 100000, 0.12, 2, frames, 100000, dir)) return 1;
 #ifdef TAXIS_BIN
     if (!getenv("BENCH_RENDER_SKIP_CLI")) run_cli(TAXIS_BIN, dir, 60);
 #endif
