@@ -105,16 +105,17 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     if (ulo < 0) ulo = 0;
     if (uhi > S - 1) uhi = S - 1;
     const float fw = (float)w, fr = (float)reach;
+    const int ivmin = (int)vmin, ivmax = (int)vmax;
+    /* pixel steps in memory: along the major axis and across it */
+    const size_t su = xmajor ? 4 : (size_t)S * 4, sv = xmajor ? (size_t)S * 4 : 4;
     for (int u = ulo; u <= uhi; u++) {
         double vl = v0 + (u + 0.5 - u0) * m;     /* the centre line at this column */
         int va = ifloor(vl - hs - 0.5) + 1, vb = ifloor(vl + hs - 0.5);
-        if (va < vmin) va = (int)vmin;
-        if (vb > vmax) vb = (int)vmax;
+        if (va < ivmin) va = ivmin;
+        if (vb > ivmax) vb = ivmax;
         float off = (float)(va + 0.5 - vl);
-        for (int v = va; v <= vb; v++, off += 1.0f) {
-            uint8_t *q = xmajor ? rgba + ((size_t)v * S + (size_t)u) * 4 : rgba + ((size_t)u * S + (size_t)v) * 4;
-            blend(q, c, fr - fabsf(off) * fw);
-        }
+        uint8_t *q = rgba + (size_t)u * su + (size_t)va * sv;
+        for (int v = va; v <= vb; v++, off += 1.0f, q += sv) blend(q, c, fr - fabsf(off) * fw);
     }
 }
 
