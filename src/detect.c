@@ -39,6 +39,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util.h"
+
 /* Below this many agents a loop runs on one thread: fork/join would cost
  * more than the work. Results are the same either way. */
 #define TAXIS_DETECT_PAR_MIN 2048
@@ -126,20 +128,16 @@ static void *xcalloc(size_t count, size_t size)
 
 static const double PI = 3.14159265358979323846;
 
-/* Grow buffer p of *cap elements of size sz to hold need (amortised
- * doubling, never shrinks): the buffer, or NULL if out of memory (p is then
- * still valid and *cap unchanged). */
-static void *grow_buffer(void *p, size_t *cap, size_t need, size_t sz)
+/* Grows the parallel arrays *j and *w, which share the capacity *cap, to
+ * hold need entries. Returns 0, or -1 out of memory (*cap then still fits
+ * both). */
+static int grow_pair(int **j, double **w, size_t *cap, size_t need)
 {
-    if (p && need <= *cap)
-        return p;
-    size_t c = *cap > 1024 ? *cap : 1024;
-    while (c < need)
-        c *= 2;
-    void *q = realloc(p, c * sz);
-    if (q)
-        *cap = c;
-    return q;
+    size_t cj = *cap, cw = *cap;
+    int rc = taxis_grow((void **)j, &cj, need, sizeof **j);
+    if (rc == 0) rc = taxis_grow((void **)w, &cw, need, sizeof **w);
+    *cap = cj < cw ? cj : cw;
+    return rc;
 }
 
 struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen)
@@ -379,15 +377,7 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const size_t n = d->n;
     const size_t nnz = z->nbr_start[n];
-    size_t cap_j = d->own_cap, cap_w = d->own_cap;
-    int *oj = grow_buffer(d->own_j, &cap_j, nnz, sizeof *d->own_j);
-    if (oj)
-        d->own_j = oj;
-    double *ow = oj ? grow_buffer(d->own_w, &cap_w, nnz, sizeof *d->own_w) : NULL;
-    if (ow)
-        d->own_w = ow;
-    d->own_cap = cap_j < cap_w ? cap_j : cap_w;
-    if (!oj || !ow)
+    if (grow_pair(&d->own_j, &d->own_w, &d->own_cap, nnz) != 0)
         return -1;
 
     /* each pair from its owner, at the owner's offset in the zone lists */
@@ -410,16 +400,7 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
     for (size_t i = 0; i < n; i++)
         start[i + 1] += start[i];
     const size_t total = start[n];
-    cap_j = d->next_cap;
-    cap_w = d->next_cap;
-    int *nj = grow_buffer(d->next_j, &cap_j, total, sizeof *d->next_j);
-    if (nj)
-        d->next_j = nj;
-    double *nw = nj ? grow_buffer(d->next_w, &cap_w, total, sizeof *d->next_w) : NULL;
-    if (nw)
-        d->next_w = nw;
-    d->next_cap = cap_j < cap_w ? cap_j : cap_w;
-    if (!nj || !nw)
+    if (grow_pair(&d->next_j, &d->next_w, &d->next_cap, total) != 0)
         return -1;
     size_t *fill = d->fill;
     memcpy(fill, start, n * sizeof *fill);

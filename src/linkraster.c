@@ -1,5 +1,6 @@
 /* linkraster: see linkraster.h. */
 #include "linkraster.h"
+#include "util.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -27,18 +28,6 @@ void taxis_link_raster_free(struct taxis_link_raster *lr)
     free(lr);
 }
 
-static int reserve(void **p, size_t *cap, size_t need, size_t elem)
-{
-    if (need <= *cap) return 0;
-    size_t c = *cap ? *cap : 1024;
-    while (c < need) c *= 2;
-    void *q = realloc(*p, c * elem);
-    if (!q) return -1;
-    *p = q;
-    *cap = c;
-    return 0;
-}
-
 /* x / 255 rounded, for x <= 255 * 255 (exact) */
 static inline uint8_t div255(uint32_t x)
 {
@@ -56,12 +45,6 @@ static inline void blend(uint8_t *q, const uint32_t c[3], float cov)
     q[1] = div255(c[1] * a + q[1] * k);
     q[2] = div255(c[2] * a + q[2] * k);
     q[3] = div255(255u * a + q[3] * k);
-}
-
-static inline int ifloor(double v)
-{
-    int k = (int)v;
-    return k - (v < (double)k);
 }
 
 /* Segment s over the layer rows [r0, r1], stepped along its major axis as
@@ -83,10 +66,10 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     double m = du != 0.0 ? dv / du : 0.0;       /* minor per major pixel */
     double w = fabs(du) / len;                   /* across per minor pixel */
     double hs = reach / w;                       /* minor half extent */
-    int ulo = ifloor(u0 - 0.5) + 1, uhi = ifloor(u1 - 0.5);   /* centres in (u0, u1] */
-    if (u0 - 0.5 == (double)(ulo - 1)) ulo--;    /* a centre exactly at u0 */
+    int ulo = taxis_ifloor(u0 - 0.5), uhi = taxis_ifloor(u1 - 0.5);   /* centres in [u0, u1] */
+    ulo += ulo < u0 - 0.5;
     /* the minor range the band allows */
-    double vmin = 0.0, vmax = S - 1;
+    int vmin = 0, vmax = S - 1;
     if (!xmajor) {
         if (ulo < r0) ulo = r0;
         if (uhi > r1) uhi = r1;
@@ -96,8 +79,8 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
         if (m != 0.0) {                          /* columns whose span can reach the band */
             double a = u0 + (vmin + 0.5 - hs - 1.0 - v0) / m, b = u0 + (vmax + 0.5 + hs + 1.0 - v0) / m;
             if (a > b) { double t = a; a = b; b = t; }
-            if (a - 0.5 > ulo) ulo = ifloor(a - 0.5);
-            if (b - 0.5 < uhi) uhi = ifloor(b - 0.5) + 1;
+            if (a - 0.5 > ulo) ulo = taxis_ifloor(a - 0.5);
+            if (b - 0.5 < uhi) uhi = taxis_ifloor(b - 0.5) + 1;
         } else if (v0 + hs < vmin - 1.0 || v0 - hs > vmax + 1.0) {
             return;
         }
@@ -105,14 +88,13 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     if (ulo < 0) ulo = 0;
     if (uhi > S - 1) uhi = S - 1;
     const float fw = (float)w, fr = (float)reach;
-    const int ivmin = (int)vmin, ivmax = (int)vmax;
     /* pixel steps in memory: along the major axis and across it */
     const size_t su = xmajor ? 4 : (size_t)S * 4, sv = xmajor ? (size_t)S * 4 : 4;
     for (int u = ulo; u <= uhi; u++) {
         double vl = v0 + (u + 0.5 - u0) * m;     /* the centre line at this column */
-        int va = ifloor(vl - hs - 0.5) + 1, vb = ifloor(vl + hs - 0.5);
-        if (va < ivmin) va = ivmin;
-        if (vb > ivmax) vb = ivmax;
+        int va = taxis_ifloor(vl - hs - 0.5) + 1, vb = taxis_ifloor(vl + hs - 0.5);
+        if (va < vmin) va = vmin;
+        if (vb > vmax) vb = vmax;
         float off = (float)(va + 0.5 - vl);
         uint8_t *q = rgba + (size_t)u * su + (size_t)va * sv;
         for (int v = va; v <= vb; v++, off += 1.0f, q += sv) blend(q, c, fr - fabsf(off) * fw);
@@ -125,8 +107,8 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
 {
     double reach = 0.5 * width + 0.5;
     size_t nb = ((size_t)S + BAND - 1) / BAND;
-    if (reserve((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
-        reserve((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
+    if (taxis_grow((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
+        taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
         return -1;
     memset(lr->start, 0, (nb + 1) * sizeof *lr->start);
     int lo = S, hi = -1;
@@ -150,7 +132,7 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
         total += (size_t)(j1 / BAND - j0 / BAND + 1);
     }
     for (size_t b = 0; b < nb; b++) lr->start[b + 1] += lr->start[b];
-    if (reserve((void **)&lr->items, &lr->items_cap, total ? total : 1, sizeof *lr->items) != 0)
+    if (taxis_grow((void **)&lr->items, &lr->items_cap, total ? total : 1, sizeof *lr->items) != 0)
         return -1;
     {
         size_t *fill = lr->start;       /* advanced while filling, restored below */

@@ -16,6 +16,7 @@
 #include "linkraster.h"
 #include "glctx.h"
 #include "text.h"
+#include "util.h"
 
 #ifndef TAXIS_SHADER_DIR
 #define TAXIS_SHADER_DIR "shaders"
@@ -112,18 +113,6 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
 }
 
 /* ---- small helpers ------------------------------------------------------ */
-
-static int grow(void **p, size_t *cap, size_t need, size_t elem)
-{
-    if (need <= *cap) return 0;
-    size_t n = *cap ? *cap : 256;
-    while (n < need) n *= 2;
-    void *q = realloc(*p, n * elem);
-    if (!q) return -1;
-    *p = q;
-    *cap = n;
-    return 0;
-}
 
 static uint8_t to_byte(double v)
 {
@@ -293,14 +282,15 @@ void taxis_render_structure_rgb(int id, uint8_t rgb[3])
 
 /* ---- creation ------------------------------------------------------------ */
 
-static GLuint make_cmap_texture(const struct taxis_gl *gl, const uint8_t *table, GLint filter)
+/* A new 2D texture, bound to the active unit: nearest, clamped (every
+ * texture here is read texel for texel). */
+static GLuint nearest_texture(const struct taxis_gl *gl)
 {
     GLuint t;
     gl->GenTextures(1, &t);
     gl->BindTexture(GL_TEXTURE_2D, t);
-    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, table);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     return t;
@@ -406,28 +396,19 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     taxis_colormap_table(r->o.colormap, r->cmap);
     taxis_colormap_table(r->o.link_colormap, r->link_cmap);
     gl->ActiveTexture(GL_TEXTURE1);
-    r->tex_cmap = make_cmap_texture(gl, r->cmap, GL_NEAREST);
+    r->tex_cmap = nearest_texture(gl);
+    gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 256, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, r->cmap);
 
     gl->ActiveTexture(GL_TEXTURE0);
-    gl->GenTextures(1, &r->tex_field);
-    gl->BindTexture(GL_TEXTURE_2D, r->tex_field);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    r->tex_field = nearest_texture(gl);
 
     if (r->font) {
         const uint8_t *px;
         int aw, ah;
         taxis_font_atlas(r->font, &px, &aw, &ah);
         gl->ActiveTexture(GL_TEXTURE3);
-        gl->GenTextures(1, &r->tex_atlas);
-        gl->BindTexture(GL_TEXTURE_2D, r->tex_atlas);
+        r->tex_atlas = nearest_texture(gl);
         gl->TexImage2D(GL_TEXTURE_2D, 0, GL_R8, aw, ah, 0, GL_RED, GL_UNSIGNED_BYTE, px);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     }
     gl->ActiveTexture(GL_TEXTURE0);
 
@@ -487,8 +468,8 @@ const char *taxis_renderer_gl_info(const struct taxis_renderer *r)
 static int prepare_field(struct taxis_renderer *r, const double *v, int P, double *lo, double *hi)
 {
     size_t n = (size_t)P * (size_t)P;
-    if (grow((void **)&r->field, &r->field_cap, 4 * n, 1) != 0 ||
-        grow((void **)&r->scaled, &r->scaled_cap, n, sizeof *r->scaled) != 0) return -1;
+    if (taxis_grow((void **)&r->field, &r->field_cap, 4 * n, 1) != 0 ||
+        taxis_grow((void **)&r->scaled, &r->scaled_cap, n, sizeof *r->scaled) != 0) return -1;
     int logs = r->o.scale == TAXIS_SCALE_LOG;
     double floor_v = 0.0;
     if (logs) {
@@ -547,7 +528,7 @@ static void set_domain_viewport(struct taxis_renderer *r)
 static int ovl_quad(struct taxis_renderer *r, double x0, double y0, double x1, double y1,
                     double u0, double v0, double u1, double v1, const uint8_t rgba[4])
 {
-    if (grow((void **)&r->ovl, &r->ovl_cap, r->ovl_n + 6, sizeof *r->ovl) != 0) return -1;
+    if (taxis_grow((void **)&r->ovl, &r->ovl_cap, r->ovl_n + 6, sizeof *r->ovl) != 0) return -1;
     const double c[6][4] = { { x0, y0, u0, v0 }, { x1, y0, u1, v0 }, { x0, y1, u0, v1 },
                              { x1, y0, u1, v0 }, { x1, y1, u1, v1 }, { x0, y1, u0, v1 } };
     for (int i = 0; i < 6; i++) {
@@ -779,12 +760,12 @@ static void particle_geometry(struct taxis_renderer *r, const struct taxis_snaps
  * with culling off or no particle layer, keeps everything. */
 static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *s, int particles)
 {
-    if (grow((void **)&r->keep, &r->keep_cap, s->n ? s->n : 1, 1) != 0) return -1;
+    if (taxis_grow((void **)&r->keep, &r->keep_cap, s->n ? s->n : 1, 1) != 0) return -1;
     memset(r->keep, 1, s->n);
     if (!r->cull || !particles || !s->n) return 0;
     int S = r->dom_s;
     size_t np = (size_t)S * (size_t)S;
-    if (grow((void **)&r->opaque, &r->opaque_cap, np, 1) != 0) return -1;
+    if (taxis_grow((void **)&r->opaque, &r->opaque_cap, np, 1) != 0) return -1;
     memset(r->opaque, 0, np);
     double a = s->half_width;
     double reach = r->pt_rad + 0.5 + 0.25, inner = r->pt_rad - 0.5 - 0.25;
@@ -827,58 +808,68 @@ static int segment_covered(const struct taxis_renderer *r, double x0, double y0,
     return 1;
 }
 
-/* Append one segment (domain units) as a GL line in viewport pixels,
- * lengthened by half a pixel at each end (the ends are not ramped). */
+/* A segment's ends p = {x0, y0, x1, y1} (pixels) moved half a pixel
+ * outwards along it (a point becomes a 1-pixel horizontal segment): the
+ * coverage ramp only runs across a line, so every link path draws these
+ * lengthened ends. */
+static void lengthen(double p[4])
+{
+    double dx = p[2] - p[0], dy = p[3] - p[1], len = sqrt(dx * dx + dy * dy);
+    if (len > 1e-9) { dx *= 0.5 / len; dy *= 0.5 / len; } else { dx = 0.5; dy = 0.0; }
+    p[0] -= dx;
+    p[1] -= dy;
+    p[2] += dx;
+    p[3] += dy;
+}
+
+/* Append one segment (domain units) as a GL line in viewport pixels, with
+ * lengthened ends. */
 static void link_line(struct link_vertex *v, double x0, double y0, double x1, double y1,
                       double scale, double a, const uint8_t c[4])
 {
-    double p0x = (x0 + a) * scale, p0y = (y0 + a) * scale;
-    double p1x = (x1 + a) * scale, p1y = (y1 + a) * scale;
-    double dx = p1x - p0x, dy = p1y - p0y, len = sqrt(dx * dx + dy * dy);
-    if (len > 1e-9) { dx *= 0.5 / len; dy *= 0.5 / len; } else { dx = 0.5; dy = 0.0; }
-    v[0].x = v[1].ox = (float)(p0x - dx);
-    v[0].y = v[1].oy = (float)(p0y - dy);
-    v[1].x = v[0].ox = (float)(p1x + dx);
-    v[1].y = v[0].oy = (float)(p1y + dy);
+    double p[4] = { (x0 + a) * scale, (y0 + a) * scale, (x1 + a) * scale, (y1 + a) * scale };
+    lengthen(p);
+    v[0].x = v[1].ox = (float)p[0];
+    v[0].y = v[1].oy = (float)p[1];
+    v[1].x = v[0].ox = (float)p[2];
+    v[1].y = v[0].oy = (float)p[3];
     memcpy(v[0].rgba, c, 4);
     memcpy(v[1].rgba, c, 4);
 }
 
-/* 1 if both pieces (one unless wrapped) of a link are hidden. Uses the
- * same lengthened ends as link_line. */
+/* The segment (domain units) in domain pixels (y down), lengthened. */
+static void dom_px_segment(const struct taxis_renderer *r, double a, double x0, double y0,
+                           double x1, double y1, double p[4])
+{
+    to_dom_px(r, a, x0, y0, &p[0], &p[1]);
+    to_dom_px(r, a, x1, y1, &p[2], &p[3]);
+    lengthen(p);
+}
+
+/* 1 if both pieces (one unless wrapped) of a link are hidden. */
 static int links_hidden(const struct taxis_renderer *r, const struct taxis_snapshot *s,
                         double xi, double yi, double xj, double yj, double dx, double dy,
                         int wrapped, double ramp, double halfw)
 {
-    double a = s->half_width;
-    double p[4][2];
-    to_dom_px(r, a, xi, yi, &p[0][0], &p[0][1]);
-    to_dom_px(r, a, xi + dx, yi + dy, &p[1][0], &p[1][1]);
-    to_dom_px(r, a, xj, yj, &p[2][0], &p[2][1]);
-    to_dom_px(r, a, xj - dx, yj - dy, &p[3][0], &p[3][1]);
-    for (int k = 0; k < (wrapped ? 4 : 2); k += 2) {
-        double ex = p[k + 1][0] - p[k][0], ey = p[k + 1][1] - p[k][1], len = sqrt(ex * ex + ey * ey);
-        if (len > 1e-9) { ex *= 0.5 / len; ey *= 0.5 / len; } else { ex = 0.5; ey = 0.0; }
-        if (!segment_covered(r, p[k][0] - ex, p[k][1] - ey, p[k + 1][0] + ex, p[k + 1][1] + ey,
-                             ramp, halfw)) return 0;
-    }
-    return 1;
+    double a = s->half_width, p[4];
+    dom_px_segment(r, a, xi, yi, xi + dx, yi + dy, p);
+    if (!segment_covered(r, p[0], p[1], p[2], p[3], ramp, halfw)) return 0;
+    if (!wrapped) return 1;
+    dom_px_segment(r, a, xj, yj, xj - dx, yj - dy, p);
+    return segment_covered(r, p[0], p[1], p[2], p[3], ramp, halfw);
 }
 
 /* Append one segment (domain units) for the CPU raster: layer pixels, y
- * down, lengthened by half a pixel at each end as link_line does. */
+ * down, lengthened as link_line's. */
 static void link_seg(struct taxis_seg *g, const struct taxis_renderer *r, double a, double x0,
                      double y0, double x1, double y1, const uint8_t c[4])
 {
-    double p0x, p0y, p1x, p1y;
-    to_dom_px(r, a, x0, y0, &p0x, &p0y);
-    to_dom_px(r, a, x1, y1, &p1x, &p1y);
-    double dx = p1x - p0x, dy = p1y - p0y, len = sqrt(dx * dx + dy * dy);
-    if (len > 1e-9) { dx *= 0.5 / len; dy *= 0.5 / len; } else { dx = 0.5; dy = 0.0; }
-    g->x0 = (float)(p0x - dx);
-    g->y0 = (float)(p0y - dy);
-    g->x1 = (float)(p1x + dx);
-    g->y1 = (float)(p1y + dy);
+    double p[4];
+    dom_px_segment(r, a, x0, y0, x1, y1, p);
+    g->x0 = (float)p[0];
+    g->y0 = (float)p[1];
+    g->x1 = (float)p[2];
+    g->y1 = (float)p[3];
     memcpy(g->rgb, c, 3);
 }
 
@@ -888,16 +879,13 @@ static int composite_link_layer(struct taxis_renderer *r, size_t m)
 {
     const struct taxis_gl *gl = r->gl;
     int S = r->dom_s, lo, hi;
-    if (grow((void **)&r->layer, &r->layer_cap, (size_t)S * S * 4, 1) != 0) return -1;
+    if (taxis_grow((void **)&r->layer, &r->layer_cap, (size_t)S * S * 4, 1) != 0) return -1;
     if (taxis_link_raster_draw(r->raster, r->layer, S, r->seg, m, r->o.link_width, &lo, &hi) != 0)
         return -1;
     if (hi < lo) return 0;
     gl->ActiveTexture(GL_TEXTURE2);
     if (!r->tex_links) {
-        gl->GenTextures(1, &r->tex_links);
-        gl->BindTexture(GL_TEXTURE_2D, r->tex_links);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        r->tex_links = nearest_texture(gl);
         gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, S, S, 0, GL_RGBA, GL_UNSIGNED_BYTE, NULL);
     } else {
         gl->BindTexture(GL_TEXTURE_2D, r->tex_links);
@@ -922,8 +910,8 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
     if (!s->nlinks || !s->link_i || !s->link_j) return 0;
     size_t maxl = 2 * s->nlinks;            /* a periodic link may take two pieces */
     int cpu = r->raster != NULL;
-    if (cpu ? grow((void **)&r->seg, &r->seg_cap, maxl, sizeof *r->seg)
-            : grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk)) return -1;
+    if (cpu ? taxis_grow((void **)&r->seg, &r->seg_cap, maxl, sizeof *r->seg)
+            : taxis_grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk)) return -1;
     double wmax = 0.0;
     for (size_t k = 0; k < s->nlinks; k++) {
         double w = s->link_w ? s->link_w[k] : 1.0;
@@ -982,7 +970,7 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
 {
     const struct taxis_gl *gl = r->gl;
     if (!s->n) return 0;
-    if (grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts) != 0) return -1;
+    if (taxis_grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts) != 0) return -1;
     double ulo = 0.0, uhi = 1.0;
     if (r->o.color_by == TAXIS_COLOR_DENSITY && s->u) {
         ulo = DBL_MAX; uhi = -DBL_MAX;
@@ -1032,7 +1020,7 @@ static double lap_ms(const struct taxis_renderer *r, double *t)
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
                        const uint8_t **rgba, char *err, size_t errlen)
 {
-    double tl = 0.0, tm[6] = { 0 };
+    double tl = 0.0, tm[5] = { 0 };
     lap_ms(r, &tl);
     if (!(s->half_width > 0.0)) {
         snprintf(err, errlen, "render: snapshot half_width must be > 0");

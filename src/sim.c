@@ -15,6 +15,7 @@
 #include "taxis/kernel.h"
 #include "taxis/neighbours.h"
 #include "taxis/signal.h"
+#include "util.h"
 
 /* Below this many agents a phase runs on one thread: the fork/join and
  * barrier costs would exceed the work. */
@@ -302,14 +303,7 @@ void taxis_sim_free(struct taxis_sim *sim)
 
 static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
 {
-    if (b->len + k > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap < b->len + k) cap *= 2;
-        int *v = realloc(b->v, cap * sizeof *v);
-        if (!v) return -1;
-        b->v = v;
-        b->cap = cap;
-    }
+    if (taxis_grow((void **)&b->v, &b->cap, b->len + k, sizeof *b->v) != 0) return -1;
     memcpy(b->v + b->len, src, k * sizeof *src);
     b->len += k;
     return 0;
@@ -335,25 +329,17 @@ static void radix_sort_ints(int *v, int *tmp, size_t k)
 /* Zone lists hold distinct ids (>= 0) in random order, about nu of them
  * (more where h_min sets the zone). Up to 256 entries each value's rank is
  * counted (a branch-free, vectorised inner loop -- a comparison sort
- * mispredicts on every random comparison); a radix sort beyond. */
-static void sort_ints(int *v, size_t k)
+ * mispredicts on every random comparison); a radix sort beyond. Returns 0,
+ * or -1 out of memory. */
+static int sort_ints(int *v, size_t k)
 {
     int tmp[256];
     if (k > 256) {
         int *t = malloc(k * sizeof *t);
-        if (t) {
-            radix_sort_ints(v, t, k);
-            free(t);
-            return;
-        }
-        /* out of memory: sort in place (slow, but never wrong) */
-        for (size_t i = 1; i < k; i++) {
-            int x = v[i];
-            size_t j = i;
-            for (; j > 0 && v[j - 1] > x; j--) v[j] = v[j - 1];
-            v[j] = x;
-        }
-        return;
+        if (!t) return -1;
+        radix_sort_ints(v, t, k);
+        free(t);
+        return 0;
     }
     for (size_t i = 0; i < k; i++) {
         int x = v[i], rank = 0;
@@ -361,6 +347,7 @@ static void sort_ints(int *v, size_t k)
         tmp[rank] = x;
     }
     memcpy(v, tmp, k * sizeof *v);
+    return 0;
 }
 
 /* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
@@ -447,7 +434,7 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
         sim->nbr_end[i] = b + z->count;
         if (z->count <= cap) {
             memcpy(sim->nbr + b, z->idx, z->count * sizeof *sim->nbr);
-            sort_ints(sim->nbr + b, z->count);
+            if (sort_ints(sim->nbr + b, z->count) != 0) return -1;
             c->src_thr[i] = -1;
         } else {
             c->src_thr[i] = t;
@@ -514,7 +501,7 @@ static int csr_place_overflow(struct taxis_sim *sim)
         } else {
             memcpy(sim->nbr + nb, sim->lists[sim->list_thr[k]].v + sim->list_off[k],
                    cnt * sizeof *sim->nbr);
-            sort_ints(sim->nbr + nb, cnt);
+            if (sort_ints(sim->nbr + nb, cnt) != 0) return -1;
         }
         sim->nbr_start[k + 1] = end;
         sim->nbr_end[k] = nb + cnt;
@@ -618,13 +605,6 @@ __attribute__((always_inline)) static inline void cubic_grad_row(const struct gr
     }
 }
 
-/* floor for the patch index of a coordinate (no libm call) */
-static inline int ifloor(double v)
-{
-    int k = (int)v;
-    return k - (v < (double)k);
-}
-
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
  * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
  * Built for AVX2 too where the machine has it (the same IEEE operations in
@@ -662,10 +642,10 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
             if (dy2 > h2) continue;
             int wy = iy < 0 ? iy + P : iy >= P ? iy - P : iy;
             const double *row = g->s + (size_t)wy * P;
-            /* the row's patches within the zone; one missed by rounding
-             * sits at r = h_i, where the cubic's gradient is exactly 0 */
+            /* the row's patches within the zone, with a margin of up to
+             * one patch each side for rounding (the terms' mask decides) */
             double hx = sqrt(h2 - dy2);
-            int lo = ifloor((xi - hx + a) * id - 0.5), hi_ix = ifloor((xi + hx + a) * id - 0.5) + 1;
+            int lo = taxis_ifloor((xi - hx + a) * id - 0.5), hi_ix = taxis_ifloor((xi + hx + a) * id - 0.5) + 1;
             if (lo < ix0) lo = ix0;
             if (hi_ix > ix1) hi_ix = ix1;
             gr.dy = dy;

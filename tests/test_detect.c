@@ -225,21 +225,14 @@ static void two_blobs(struct world *w, size_t nextra)
         place_background(w, i);
 }
 
+/* The scene defaults (a = 0.5 periodic, nu = 20, 100 patches, lambda 1,
+ * rho 0.3, rho' 0.1, threshold count nu, zone rule max) with detection on. */
 static void scene_for(struct taxis_scene *s, int learning, long learn_after)
 {
-    memset(s, 0, sizeof *s);
-    s->half_width = 0.5;
-    s->boundary = TAXIS_PERIODIC;
-    s->neighbours = 20;
-    s->patches = 100;
+    taxis_scene_defaults(s);
     s->detection = 1;
     s->learning = learning;
     s->learn_after = learn_after;
-    s->lambda = 1;
-    s->rho = 0.3;
-    s->rho_prime = 0.1;
-    s->threshold_count = TAXIS_THRESHOLD_NU;
-    s->zone_rule = TAXIS_ZONE_MAX;
 }
 
 static struct taxis_detect *create(const struct taxis_scene *s, size_t n)
