@@ -327,8 +327,9 @@ static void test_shader_errors(void)
 
 /* The CPU link raster and GL lines draw the same picture: 300 links of all
  * directions and weights (some across the periodic edge) over a heatmap.
- * They differ only at the link ends (GL's end caps follow its line
- * rasteriser) and by 8-bit rounding. */
+ * Measured: 384 of the 40000 pixels differ by more than 2 levels, 123 by
+ * more than 48, most within 3 px of a link end (GL's end caps follow its
+ * line rasteriser); the bounds below leave twice that room. */
 static void test_link_paths_agree(void)
 {
     struct taxis_render_options o;
