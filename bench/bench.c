@@ -4,6 +4,8 @@
  *                               aggregated, 1 and 2 threads, detection off/on,
  *                               plus the paper's 1000-step run
  *   taxis_bench N STATE T DET [STEPS]   one configuration
+ *   taxis_bench pair N STATE T [STEPS]  detection's cost: the same state
+ *                               without and with it, steps alternated
  *
  * Each configuration runs in its own process, so its peak memory (maxrss)
  * is its own. Times are medians over the steps after one warm-up step. */
@@ -16,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "taxis/detect.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 
@@ -57,10 +60,10 @@ static void aggregate(struct taxis_sim *sim, unsigned long long seed)
     }
 }
 
-static int one(long n, int aggregated, int threads, int detect, int steps)
+/* The benchmark's simulation of n agents, detection on or off. */
+static struct taxis_sim *bench_sim(long n, int aggregated, int detect)
 {
     char err[2048];
-    omp_set_num_threads(threads);
     struct taxis_scene s;
     taxis_scene_defaults(&s);
     s.count = n;
@@ -79,9 +82,19 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     if (!sim) {
         fprintf(stderr, "bench: %s\n", err);
-        return 1;
+        return NULL;
     }
     if (aggregated) aggregate(sim, 5);
+    return sim;
+}
+
+static int one(long n, int aggregated, int threads, int detect, int steps)
+{
+    char err[2048];
+    omp_set_num_threads(threads);
+    struct taxis_sim *sim = bench_sim(n, aggregated, detect);
+    if (!sim) return 1;
+    const struct taxis_scene s = sim->scene;
     double *t = malloc((size_t)steps * sizeof *t);
     double phases[TAXIS_PHASE_COUNT] = { 0 };
     for (int k = -1; k < steps; k++) {
@@ -109,6 +122,48 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     fflush(stdout);
     free(t);
     taxis_sim_free(sim);
+    return 0;
+}
+
+/* Detection's cost, measured so that the machine's drift cancels: two
+ * simulations of the same state, one without detection and one with it,
+ * stepped alternately; the ratio of each pair of steps, and its median. */
+static int pair(long n, int aggregated, int threads, int steps)
+{
+    char err[2048];
+    omp_set_num_threads(threads);
+    struct taxis_sim *off = bench_sim(n, aggregated, 0), *on = bench_sim(n, aggregated, 1);
+    if (!off || !on) return 1;
+    double *t0 = malloc(3 * (size_t)steps * sizeof *t0), *t1 = t0 + steps, *q = t1 + steps;
+    double det = 0.0;
+    for (int k = -1; k < steps; k++) {
+        double d0 = on->phase_seconds[1];
+        double a = omp_get_wtime();
+        int rc = taxis_sim_step(off, err, sizeof err);
+        double b = omp_get_wtime();
+        rc = rc || taxis_sim_step(on, err, sizeof err);
+        double c = omp_get_wtime();
+        if (rc) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
+        if (k < 0) continue;
+        t0[k] = b - a;
+        t1[k] = c - b;
+        q[k] = t1[k] / t0[k];
+        det += on->phase_seconds[1] - d0;
+    }
+    qsort(t0, (size_t)steps, sizeof *t0, cmp_double);
+    qsort(t1, (size_t)steps, sizeof *t1, cmp_double);
+    qsort(q, (size_t)steps, sizeof *q, cmp_double);
+    printf("%8ld %-10s %d  off %8.3f  on %8.3f ms/step  on/off: median %.3f (range %.3f-%.3f)  "
+           "detect phase %.2f ms  links %zu\n", n, aggregated ? "aggregated" : "uniform", threads,
+           1e3 * t0[steps / 2], 1e3 * t1[steps / 2], q[steps / 2], q[0], q[steps - 1],
+           1e3 * det / steps, on->detect ? taxis_detect_link_count(on->detect) : (size_t)0);
+    fflush(stdout);
+    free(t0);
+    taxis_sim_free(off);
+    taxis_sim_free(on);
     return 0;
 }
 
@@ -157,6 +212,9 @@ int main(int argc, char **argv)
 {
     if (argc >= 5) {
         if (!strcmp(argv[1], "paper")) return paper(atoi(argv[2]));
+        if (!strcmp(argv[1], "pair"))
+            return pair(atol(argv[2]), !strcmp(argv[3], "aggregated"), atoi(argv[4]),
+                        argc > 5 ? atoi(argv[5]) : 10);
         int steps = argc > 5 ? atoi(argv[5]) : 10;
         return one(atol(argv[1]), !strcmp(argv[2], "aggregated"), atoi(argv[3]), atoi(argv[4]), steps);
     }
@@ -172,12 +230,18 @@ int main(int argc, char **argv)
                                        "0", steps[z], NULL };
                 run_child(argv, args);
             }
-    printf("detection (aggregated, 2 threads):\n");
+    printf("detection (aggregated, 2 threads): peak memory\n");
     for (int z = 1; z < 4; z++)
         for (int d = 0; d <= 1; d++) {
             const char *args[] = { sizes[z], "aggregated", "2", d ? "1" : "0", steps[z], NULL };
             run_child(argv, args);
         }
+    printf("detection (aggregated, 2 threads): steps without and with it, alternated\n");
+    const char *psteps[] = { "", "100", "20", "6" };
+    for (int z = 1; z < 4; z++) {
+        const char *args[] = { "pair", sizes[z], "aggregated", "2", psteps[z], NULL };
+        run_child(argv, args);
+    }
     for (int t = 1; t <= 2; t++) {
         const char *args[] = { "paper", t == 1 ? "1" : "2", NULL };
         run_child(argv, args);

@@ -35,6 +35,7 @@
 #include "taxis/scene.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -388,33 +389,63 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
         d->own_count[i] = d->state[i] ? owned_links(d, z, (size_t)i, d->own_j + off, d->own_w + off) : 0;
     }
 
-    /* row lengths: the owned links plus those owned by the other end */
-    size_t *start = d->next_start;
-    memset(start, 0, (n + 1) * sizeof *start);
-    for (size_t i = 0; i < n; i++) {
-        start[i + 1] += d->own_count[i];
-        const int *pj = d->own_j + z->nbr_start[i];
-        for (size_t k = 0; k < d->own_count[i]; k++)
-            start[pj[k] + 1]++;
-    }
-    for (size_t i = 0; i < n; i++)
-        start[i + 1] += start[i];
-    const size_t total = start[n];
-    if (grow_pair(&d->next_j, &d->next_w, &d->next_cap, total) != 0)
-        return -1;
-    size_t *fill = d->fill;
-    memcpy(fill, start, n * sizeof *fill);
-    for (size_t i = 0; i < n; i++) {
-        const int *pj = d->own_j + z->nbr_start[i];
-        const double *pw = d->own_w + z->nbr_start[i];
-        for (size_t k = 0; k < d->own_count[i]; k++) {
-            const size_t j = (size_t)pj[k];
-            d->next_j[fill[i]] = (int)j;
-            d->next_w[fill[i]++] = pw[k];
-            d->next_j[fill[j]] = (int)i;
-            d->next_w[fill[j]++] = pw[k];
+    /* row lengths, then the rows: each thread owns a contiguous range of
+     * rows and walks every owner in ascending order, writing only the
+     * entries of its rows, so no two threads write one row and every row
+     * gets its entries in the order of a serial walk (owner i: its own
+     * links in row i, (i, w) in row j) whatever the thread count */
+    size_t *start = d->next_start, *fill = d->fill;
+    int failed = 0;
+#pragma omp parallel if (ln >= TAXIS_DETECT_PAR_MIN)
+    {
+        const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+        const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
+        for (size_t i = lo; i < hi; i++)
+            start[i + 1] = d->own_count[i];
+        if (t == 0)
+            start[0] = 0;
+#pragma omp barrier
+        for (size_t i = 0; i < n; i++) {
+            const int *pj = d->own_j + z->nbr_start[i];
+            for (size_t k = 0; k < d->own_count[i]; k++) {
+                const size_t j = (size_t)pj[k];
+                if (j >= lo && j < hi)      /* never touch another thread's rows */
+                    start[j + 1]++;
+            }
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            for (size_t i = 0; i < n; i++)
+                start[i + 1] += start[i];
+            failed = grow_pair(&d->next_j, &d->next_w, &d->next_cap, start[n]) != 0;
+        }
+        if (!failed) {
+            memcpy(fill + lo, start + lo, (hi - lo) * sizeof *fill);
+            int *nj = d->next_j;
+            double *nw = d->next_w;
+            for (size_t i = 0; i < n; i++) {
+                const int *pj = d->own_j + z->nbr_start[i];
+                const double *pw = d->own_w + z->nbr_start[i];
+                const size_t oc = d->own_count[i];
+                if (i >= lo && i < hi)
+                    for (size_t k = 0; k < oc; k++) {
+                        nj[fill[i]] = pj[k];
+                        nw[fill[i]++] = pw[k];
+                    }
+                for (size_t k = 0; k < oc; k++) {
+                    const size_t j = (size_t)pj[k];
+                    if (j >= lo && j < hi) {
+                        nj[fill[j]] = (int)i;
+                        nw[fill[j]++] = pw[k];
+                    }
+                }
+            }
         }
     }
+    if (failed)
+        return -1;
+    const size_t total = start[n];
     /* rows ascending: insertion sort, rows are short and nearly sorted */
 #pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < ln; i++) {

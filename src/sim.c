@@ -5,6 +5,7 @@
 #include "taxis/sim.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -327,26 +328,46 @@ static void radix_sort_ints(int *v, int *tmp, size_t k)
 }
 
 /* Zone lists hold distinct ids (>= 0) in random order, about nu of them
- * (more where h_min sets the zone). Up to 256 entries each value's rank is
- * counted (a branch-free, vectorised inner loop -- a comparison sort
- * mispredicts on every random comparison); a radix sort beyond. Returns 0,
- * or -1 out of memory. */
-static int sort_ints(int *v, size_t k)
+ * (more where h_min sets the zone). sort_ints writes src[0..k) ascending to
+ * dst (which may be src). Up to 256 entries each value's rank (how many are
+ * smaller) is counted, all ranks at once: one value against the whole vector
+ * of counts per round, so the inner loop is a branch-free vector
+ * compare-and-add with no horizontal sum (a comparison sort mispredicts on
+ * every random comparison); a radix sort beyond. The list is read from
+ * where it is hot and each value stored once into dst: dst is usually cold
+ * (the agent's slot of the CSR), and reading back values just stored there
+ * would wait for those cache misses. Returns 0, or -1 out of memory. */
+__attribute__((target_clones("avx2", "default")))
+static int sort_ints(const int *src, int *dst, size_t k)
 {
-    int tmp[256];
+    int r[256];
     if (k > 256) {
         int *t = malloc(k * sizeof *t);
         if (!t) return -1;
-        radix_sort_ints(v, t, k);
+        if (dst != src) memcpy(dst, src, k * sizeof *dst);
+        radix_sort_ints(dst, t, k);
         free(t);
         return 0;
     }
-    for (size_t i = 0; i < k; i++) {
-        int x = v[i], rank = 0;
-        for (size_t j = 0; j < k; j++) rank += v[j] < x;
-        tmp[rank] = x;
+    int w[256];
+    if (k <= 32) {
+        /* the common case, a fixed width the compiler keeps in registers;
+         * the padding (INT_MAX) is never smaller than a value */
+        for (size_t j = 0; j < 32; j++) w[j] = j < k ? src[j] : INT_MAX;
+        for (size_t j = 0; j < 32; j++) r[j] = 0;
+        for (size_t i = 0; i < k; i++) {
+            const int x = w[i];
+            for (size_t j = 0; j < 32; j++) r[j] += x < w[j];
+        }
+    } else {
+        memcpy(w, src, k * sizeof *w);
+        for (size_t j = 0; j < k; j++) r[j] = 0;
+        for (size_t i = 0; i < k; i++) {
+            const int x = w[i];
+            for (size_t j = 0; j < k; j++) r[j] += x < w[j];
+        }
     }
-    memcpy(v, tmp, k * sizeof *v);
+    for (size_t j = 0; j < k; j++) dst[r[j]] = w[j];
     return 0;
 }
 
@@ -433,8 +454,7 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
         size_t b = sim->nbr_start[i], cap = sim->nbr_start[i + 1] - b;
         sim->nbr_end[i] = b + z->count;
         if (z->count <= cap) {
-            memcpy(sim->nbr + b, z->idx, z->count * sizeof *sim->nbr);
-            if (sort_ints(sim->nbr + b, z->count) != 0) return -1;
+            if (sort_ints(z->idx, sim->nbr + b, z->count) != 0) return -1;
             c->src_thr[i] = -1;
         } else {
             c->src_thr[i] = t;
@@ -499,9 +519,9 @@ static int csr_place_overflow(struct taxis_sim *sim)
         if (sim->list_thr[k] < 0) {
             if (nb != b) memmove(sim->nbr + nb, sim->nbr + b, cnt * sizeof *sim->nbr);
         } else {
-            memcpy(sim->nbr + nb, sim->lists[sim->list_thr[k]].v + sim->list_off[k],
-                   cnt * sizeof *sim->nbr);
-            if (sort_ints(sim->nbr + nb, cnt) != 0) return -1;
+            if (sort_ints(sim->lists[sim->list_thr[k]].v + sim->list_off[k], sim->nbr + nb,
+                          cnt) != 0)
+                return -1;
         }
         sim->nbr_start[k + 1] = end;
         sim->nbr_end[k] = nb + cnt;
