@@ -371,6 +371,48 @@ static int sort_ints(const int *src, int *dst, size_t k)
     return 0;
 }
 
+/* The cubic-kernel sums of density_and_gradient_sum (the hot path), with
+ * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
+ * first, branch-free (both pieces of the kernel, then a select: the
+ * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
+ * distances), with taxis_cubic_shape's exact expressions; they are then
+ * summed one by one in list order, so the sums are the bits of the plain
+ * loop. A neighbour at r = 0 has no gradient term: -0.0, the exact
+ * identity of addition, stands in for it. */
+__attribute__((target_clones("avx2", "default")))
+static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_result *z,
+                                           double *u, double *gx, double *gy)
+{
+    enum { BLOCK = 64 };
+    const double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
+    double su = 1.0, sx = 0.0, sy = 0.0;
+    double tf[BLOCK], tx[BLOCK], ty[BLOCK];
+    for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
+        const size_t nb = z->count - c0 < BLOCK ? z->count - c0 : BLOCK;
+        const double *restrict r = z->r + c0, *restrict dx = z->dx + c0, *restrict dy = z->dy + c0;
+        for (size_t c = 0; c < nb; c++) {
+            const double q = r[c] * ih, t = 1.0 - q;
+            const double f_in = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
+            const double d_in = -12.0 * q + 18.0 * q * q;
+            const double f_out = 2.0 * t * t * t, d_out = -6.0 * t * t;
+            const double f = q <= 0.5 ? f_in : q <= 1.0 ? f_out : 0.0;
+            const double df = q <= 0.5 ? d_in : q <= 1.0 ? d_out : 0.0;
+            const double g = df / r[c];
+            tf[c] = f;
+            tx[c] = r[c] > 0.0 ? g * dx[c] : -0.0;
+            ty[c] = r[c] > 0.0 ? g * dy[c] : -0.0;
+        }
+        for (size_t c = 0; c < nb; c++) {
+            su += tf[c];
+            sx += tx[c];
+            sy += ty[c];
+        }
+    }
+    *u = m * sigma * su;
+    *gx = m * sigma * ih * sx;
+    *gy = m * sigma * ih * sy;
+}
+
 /* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
  * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
 static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel_kind kd,
@@ -398,22 +440,7 @@ static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel
         return;
     }
     if (k == TAXIS_KERNEL_CUBIC) {
-        /* the same sums with sigma and 1/h hoisted out (the hot path) */
-        double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
-        double su = 1.0, sx = 0.0, sy = 0.0, f, df;
-        for (size_t c = 0; c < z->count; c++) {
-            double r = z->r[c];
-            taxis_cubic_shape(r * ih, &f, &df);
-            su += f;
-            if (r > 0.0) {
-                double g = df / r;
-                sx += g * z->dx[c];
-                sy += g * z->dy[c];
-            }
-        }
-        *u = m * sigma * su;
-        *gx = m * sigma * ih * sx;
-        *gy = m * sigma * ih * sy;
+        cubic_density_and_gradient_sum(m, z, u, gx, gy);
         return;
     }
     double w, dw;
