@@ -36,6 +36,14 @@ static void spread_init(void)
     }
 }
 
+static void scan_init(void);
+
+static void init_once(void)
+{
+    spread_init();
+    scan_init();
+}
+
 static uint64_t spread(uint32_t v)
 {
     return (uint64_t)spread8[v & 0xff] | (uint64_t)spread8[(v >> 8) & 0xff] << 16 |
@@ -61,7 +69,7 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
     struct taxis_neighbours *nb = calloc(1, sizeof *nb);
     if (!nb) return NULL;
     static pthread_once_t once = PTHREAD_ONCE_INIT;
-    pthread_once(&once, spread_init);
+    pthread_once(&once, init_once);
     nb->n = n;
     nb->a = half_width;
     nb->periodic = periodic;
@@ -295,8 +303,12 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     for (size_t c = 0; c < k; c++) res->idx[c] = nb->order[res->idx[c]];
 }
 
+enum { GROUP_PAD = 8 };       /* floats of one AVX2 vector */
+
+/* Room for `need` candidates plus GROUP_PAD floats of padding. */
 static int reserve_group(struct taxis_zone_result *res, size_t need)
 {
+    need += GROUP_PAD;
     if (need <= res->gcap) return 0;
     size_t cap = res->gcap ? res->gcap : 256;
     while (cap < need) cap *= 2;
@@ -324,16 +336,6 @@ static int reserve_group(struct taxis_zone_result *res, size_t need)
 
 enum { CHUNK = 512,          /* ranks per work item: fixed, so thread-independent */
        GROUP_MAX = 64 };     /* agents sharing one gather at most */
-
-/* Squared float distances of the group candidates to (fx, fy). */
-static void prefilter(const float *restrict gfx, const float *restrict gfy, float *restrict d2,
-                      size_t n, float fx, float fy)
-{
-    for (size_t k = 0; k < n; k++) {
-        float dx = fx - gfx[k], dy = fy - gfy[k];
-        d2[k] = dx * dx + dy * dy;
-    }
-}
 
 /* Cell coordinate j of a grid of g cells along one axis: its cell *w in
  * the grid and the shift *shift of its periodic image. 0: no such cell
@@ -416,40 +418,136 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
             }
         }
     }
+    /* the padding fails every distance test: vector scans need no tail */
+    if (reserve_group(res, gn) != 0) return -1;
+    for (size_t k = gn; k < gn + GROUP_PAD; k++) res->gfx[k] = res->gfy[k] = 1e30f;
     *count = gn;
     return 0;
 }
 
+/* The group's arrays, held in locals so that the stores of the results
+ * (which could alias the struct) do not make every access reload them. */
+struct group_view {
+    const double *restrict gx, *restrict gy, *restrict gsx, *restrict gsy;
+    const int *restrict grank;
+    int *restrict idx;
+    double *restrict dx, *restrict dy, *restrict sel;
+};
+
+static struct group_view group_view(struct taxis_zone_result *res)
+{
+    struct group_view v = { res->gx, res->gy, res->gsx, res->gsy, res->grank,
+                            res->idx, res->dx, res->dy, res->sel };
+    return v;
+}
+
+/* The exact test of candidate k of the group (it passed the float one) for
+ * the agent at (xq, yq): (x_i - x_j) - shift, the rounding of the minimum
+ * image. Written at cnt, which moves on when d2 <= R2. */
+static inline size_t exact_test(const struct group_view *g, size_t k, double xq, double yq,
+                                double R2, size_t cnt)
+{
+    double dx = (xq - g->gx[k]) - g->gsx[k], dy = (yq - g->gy[k]) - g->gsy[k];
+    double d2 = dx * dx + dy * dy;
+    g->idx[cnt] = g->grank[k];
+    g->dx[cnt] = dx;
+    g->dy[cnt] = dy;
+    g->sel[cnt] = d2;
+    return cnt + (size_t)(d2 <= R2);
+}
+
+/* The candidates that pass the float test (squared float distance to
+ * (fx, fy) <= fR2, a margin wider than the exact radius) get the exact
+ * test; returns the new count. Two versions with the same result: a plain
+ * one (float pass over all, branch-free list of those passing, exact test
+ * on them) and an AVX2 one (eight float lanes a vector, the passing lanes
+ * taken from a bit mask). Only the exact test decides, and both float
+ * tests keep every candidate it keeps, so they agree to the bit. */
+static size_t scan_group_plain(struct taxis_zone_result *res, size_t gn, float fx, float fy,
+                               float fR2, double xq, double yq, double R2)
+{
+    const float *restrict gfx = res->gfx, *restrict gfy = res->gfy;
+    float *restrict d2 = res->gd2;
+    for (size_t k = 0; k < gn; k++) {
+        float dx = fx - gfx[k], dy = fy - gfy[k];
+        d2[k] = dx * dx + dy * dy;
+    }
+    int *restrict pass = res->grank_pass;
+    size_t np = 0, cnt = 0;
+    for (size_t k = 0; k < gn; k++) {
+        pass[np] = (int)k;
+        np += (size_t)(d2[k] <= fR2);
+    }
+    const struct group_view g = group_view(res);
+    for (size_t t = 0; t < np; t++) cnt = exact_test(&g, (size_t)pass[t], xq, yq, R2, cnt);
+    return cnt;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+
+/* Byte b of lpack[m]: the position of the b-th set bit of m. */
+static uint64_t lpack[256];
+
+__attribute__((target("avx2")))
+static size_t scan_group_avx2(struct taxis_zone_result *res, size_t gn, float fx, float fy,
+                              float fR2, double xq, double yq, double R2)
+{
+    const __m256 vfx = _mm256_set1_ps(fx), vfy = _mm256_set1_ps(fy), vr2 = _mm256_set1_ps(fR2);
+    const float *restrict gfx = res->gfx, *restrict gfy = res->gfy;
+    int *restrict pass = res->grank_pass;
+    size_t np = 0;
+    for (size_t k = 0; k < gn; k += 8) {      /* the padding fails the test */
+        __m256 dx = _mm256_sub_ps(vfx, _mm256_loadu_ps(gfx + k));
+        __m256 dy = _mm256_sub_ps(vfy, _mm256_loadu_ps(gfy + k));
+        __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+        unsigned mask = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LE_OQ));
+        /* the passing lanes' indices packed to the front, no branch: most
+         * vectors hold none or one, at random */
+        __m256i lanes = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128((long long)lpack[mask]));
+        _mm256_storeu_si256((__m256i *)(pass + np),
+                            _mm256_add_epi32(lanes, _mm256_set1_epi32((int)k)));
+        np += (size_t)__builtin_popcount(mask);
+    }
+    const struct group_view g = group_view(res);
+    size_t cnt = 0;
+    for (size_t t = 0; t < np; t++) cnt = exact_test(&g, (size_t)pass[t], xq, yq, R2, cnt);
+    return cnt;
+}
+#endif
+
+typedef size_t (*scan_group_fn)(struct taxis_zone_result *, size_t, float, float, float,
+                                double, double, double);
+static scan_group_fn scan_group = scan_group_plain;
+
+static void scan_init(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    for (unsigned m = 0; m < 256; m++) {
+        uint64_t t = 0;
+        for (unsigned b = 0, k = 0; b < 8; b++)
+            if (m >> b & 1u) t |= (uint64_t)b << (8 * k++);
+        lpack[m] = t;
+    }
+    /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
+    const char *plain = getenv("TAXIS_PLAIN_SCAN");
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) scan_group = scan_group_avx2;
+#endif
+}
+
 /* The gathered candidates within R of the agent at rank q, self included,
  * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
- * distances): a float pass over all of them (vectorised), then the exact
- * test on the few within the slightly larger float radius, both compacted
- * without branches. res must hold gn. Returns the count. */
+ * distances), in gather order: a float test of them all (positions relative
+ * to the box corner (bx0, by0), small numbers), then the exact test of the
+ * few within the slightly larger float radius. res must hold gn. Returns
+ * the count. */
 static size_t scan_box(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
                        double bx0, double by0, struct taxis_zone_result *res)
 {
     double xq = nb->xs[q], yq = nb->ys[q], R2 = R * R * (1.0 + 1e-12);
-    const double *gx = res->gx, *gy = res->gy, *gsx = res->gsx, *gsy = res->gsy;
-    prefilter(res->gfx, res->gfy, res->gd2, gn, (float)(xq - bx0), (float)(yq - by0));
-    const float *gd2 = res->gd2;
     float fR2 = (float)(R2 * 1.001);
-    int *pass = res->grank_pass;
-    size_t np = 0, cnt = 0;
-    for (size_t k = 0; k < gn; k++) {
-        pass[np] = (int)k;
-        np += (size_t)(gd2[k] <= fR2);
-    }
-    for (size_t t = 0; t < np; t++) {
-        size_t k = (size_t)pass[t];
-        /* (x_i - x_j) - shift: the rounding of the minimum image */
-        double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
-        double d2 = dx * dx + dy * dy;
-        res->idx[cnt] = res->grank[k];
-        res->dx[cnt] = dx;
-        res->dy[cnt] = dy;
-        res->sel[cnt] = d2;
-        cnt += (size_t)(d2 <= R2);
-    }
+    size_t cnt = scan_group(res, gn, (float)(xq - bx0), (float)(yq - by0), fR2, xq, yq, R2);
     res->count = cnt;
     return cnt;
 }
