@@ -88,6 +88,8 @@ struct taxis_detect {
     size_t own_cap;
     size_t *own_count;
     size_t *fill;                       /* n + 1 */
+    uint32_t *row_cnt;                  /* per thread, n: link entries per row */
+    size_t row_cnt_cap;
 
     /* scratch of the structures */
     int *parent;                        /* union-find */
@@ -95,11 +97,9 @@ struct taxis_detect {
     size_t *comp_start;                 /* members of c: member[comp_start[c] .. [c+1]) */
     int *member;
     double *trig;                       /* cos, sin of x and y, periodic centroid */
-    uint32_t *patch_stamp;
-    uint32_t stamp;
-    double *wsum;                       /* per component: link weight sum and max */
-    double *wmax;
-    size_t *nlink_comp;
+    uint32_t *patch_stamp;              /* P x P per thread */
+    uint32_t *stamp;                    /* per thread */
+    int stamp_threads;
 
     /* structures and tracking */
     struct taxis_structure *st;         /* this update, ordered by id */
@@ -176,10 +176,10 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->comp_start = xcalloc(half + 1, sizeof *d->comp_start);
     d->member = xcalloc(n, sizeof *d->member);
     d->trig = xcalloc(4 * n, sizeof *d->trig);
-    d->patch_stamp = xcalloc((size_t)s->patches * (size_t)s->patches, sizeof *d->patch_stamp);
-    d->wsum = xcalloc(half, sizeof *d->wsum);
-    d->wmax = xcalloc(half, sizeof *d->wmax);
-    d->nlink_comp = xcalloc(half, sizeof *d->nlink_comp);
+    d->stamp_threads = omp_get_max_threads();
+    d->patch_stamp = xcalloc((size_t)d->stamp_threads * (size_t)s->patches * (size_t)s->patches,
+                             sizeof *d->patch_stamp);
+    d->stamp = xcalloc((size_t)d->stamp_threads, sizeof *d->stamp);
     d->st = xcalloc(half, sizeof *d->st);
     d->structure_of = xcalloc(n, sizeof *d->structure_of);
     d->comp_id = xcalloc(half, sizeof *d->comp_id);
@@ -197,7 +197,7 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->ev = xcalloc(2 * half, sizeof *d->ev);
     if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->own_count ||
         !d->fill || !d->parent || !d->comp || !d->comp_start || !d->member ||
-        !d->trig || !d->patch_stamp || !d->wsum || !d->wmax || !d->nlink_comp || !d->st ||
+        !d->trig || !d->patch_stamp || !d->stamp || !d->st ||
         !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
         !d->tally || !d->touched || !d->claim || !d->pbest_comp || !d->pbest_count || !d->prev ||
         !d->prev_sidx || !d->rank || !d->ev)
@@ -222,9 +222,9 @@ void taxis_detect_free(struct taxis_detect *d)
     free(d->state); free(d->input); free(d->theta_i);
     free(d->link_start); free(d->link_j); free(d->link_w);
     free(d->next_start); free(d->next_j); free(d->next_w);
-    free(d->own_j); free(d->own_w); free(d->own_count); free(d->fill);
+    free(d->own_j); free(d->own_w); free(d->own_count); free(d->fill); free(d->row_cnt);
     free(d->parent); free(d->comp); free(d->comp_start); free(d->member); free(d->trig);
-    free(d->patch_stamp); free(d->wsum); free(d->wmax); free(d->nlink_comp);
+    free(d->patch_stamp); free(d->stamp);
     free(d->st); free(d->structure_of); free(d->comp_id); free(d->comp_continued);
     free(d->best_prev); free(d->best_count); free(d->tally); free(d->touched); free(d->claim);
     free(d->pbest_comp); free(d->pbest_count); free(d->prev); free(d->prev_sidx); free(d->rank);
@@ -372,8 +372,8 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
  * E_i = E_j = 1 gets P_ij = R; R = S_ij of this step. So the links after the
  * step are exactly the active pairs in zone. With learning off every link
  * weighs R (see the file comment). Rows are rebuilt, never an N x N matrix:
- * each pair is found once by its owner (in parallel), then written into both
- * rows (serial, over links only) and each row sorted (in parallel). */
+ * each pair is found once by its owner, then written into both rows, and
+ * each row sorted (all in parallel). */
 static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const size_t n = d->n;
@@ -381,64 +381,69 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
     if (grow_pair(&d->own_j, &d->own_w, &d->own_cap, nnz) != 0)
         return -1;
 
-    /* each pair from its owner, at the owner's offset in the zone lists */
+    /* Each thread takes a contiguous range of owners, in thread order. It
+     * finds each owner's pairs (at the owner's offset in the zone lists)
+     * and counts, per row, the entries it will write: the owner's own
+     * links in row i, (i, w) in row j. A row's entries are then laid out
+     * thread after thread, each thread's in ascending owner order -- the
+     * order of one serial walk over the owners, whatever the thread count. */
     const long ln = (long)n;
-#pragma omp parallel for schedule(dynamic, 64) if (ln >= TAXIS_DETECT_PAR_MIN)
-    for (long i = 0; i < ln; i++) {
-        const size_t off = z->nbr_start[i];
-        d->own_count[i] = d->state[i] ? owned_links(d, z, (size_t)i, d->own_j + off, d->own_w + off) : 0;
-    }
-
-    /* row lengths, then the rows: each thread owns a contiguous range of
-     * rows and walks every owner in ascending order, writing only the
-     * entries of its rows, so no two threads write one row and every row
-     * gets its entries in the order of a serial walk (owner i: its own
-     * links in row i, (i, w) in row j) whatever the thread count */
-    size_t *start = d->next_start, *fill = d->fill;
+    const int maxt = omp_get_max_threads();
+    if (taxis_grow((void **)&d->row_cnt, &d->row_cnt_cap, (size_t)maxt * n, sizeof *d->row_cnt) != 0)
+        return -1;
+    size_t *start = d->next_start;
     int failed = 0;
-#pragma omp parallel if (ln >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel num_threads(maxt) if (ln >= TAXIS_DETECT_PAR_MIN)
     {
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
         const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
-        for (size_t i = lo; i < hi; i++)
-            start[i + 1] = d->own_count[i];
-        if (t == 0)
-            start[0] = 0;
+        uint32_t *cnt = d->row_cnt + (size_t)t * n;
+        memset(cnt, 0, n * sizeof *cnt);
+        for (size_t i = lo; i < hi; i++) {
+            const size_t off = z->nbr_start[i];
+            const size_t oc = d->state[i] ? owned_links(d, z, i, d->own_j + off, d->own_w + off) : 0;
+            d->own_count[i] = oc;
+            cnt[i] += (uint32_t)oc;
+            const int *pj = d->own_j + off;
+            for (size_t k = 0; k < oc; k++)
+                cnt[pj[k]]++;
+        }
 #pragma omp barrier
-        for (size_t i = 0; i < n; i++) {
-            const int *pj = d->own_j + z->nbr_start[i];
-            for (size_t k = 0; k < d->own_count[i]; k++) {
-                const size_t j = (size_t)pj[k];
-                if (j >= lo && j < hi)      /* never touch another thread's rows */
-                    start[j + 1]++;
+        /* rows lo..hi: their lengths, and each thread's offset in them */
+        for (size_t r = lo; r < hi; r++) {
+            uint32_t sum = 0;
+            for (int u = 0; u < nt; u++) {
+                uint32_t *c = d->row_cnt + (size_t)u * n + r;
+                const uint32_t v = *c;
+                *c = sum;
+                sum += v;
             }
+            start[r + 1] = sum;
         }
 #pragma omp barrier
 #pragma omp single
         {
+            start[0] = 0;
             for (size_t i = 0; i < n; i++)
                 start[i + 1] += start[i];
             failed = grow_pair(&d->next_j, &d->next_w, &d->next_cap, start[n]) != 0;
         }
         if (!failed) {
-            memcpy(fill + lo, start + lo, (hi - lo) * sizeof *fill);
             int *nj = d->next_j;
             double *nw = d->next_w;
-            for (size_t i = 0; i < n; i++) {
-                const int *pj = d->own_j + z->nbr_start[i];
-                const double *pw = d->own_w + z->nbr_start[i];
-                const size_t oc = d->own_count[i];
-                if (i >= lo && i < hi)
-                    for (size_t k = 0; k < oc; k++) {
-                        nj[fill[i]] = pj[k];
-                        nw[fill[i]++] = pw[k];
-                    }
+            for (size_t i = lo; i < hi; i++) {
+                const size_t off = z->nbr_start[i], oc = d->own_count[i];
+                const int *pj = d->own_j + off;
+                const double *pw = d->own_w + off;
                 for (size_t k = 0; k < oc; k++) {
-                    const size_t j = (size_t)pj[k];
-                    if (j >= lo && j < hi) {
-                        nj[fill[j]] = (int)i;
-                        nw[fill[j]++] = pw[k];
-                    }
+                    const size_t p = start[i] + cnt[i]++;
+                    nj[p] = pj[k];
+                    nw[p] = pw[k];
+                }
+                for (size_t k = 0; k < oc; k++) {
+                    const size_t j = (size_t)pj[k], p = start[j] + cnt[j]++;
+                    nj[p] = (int)i;
+                    nw[p] = pw[k];
                 }
             }
         }
@@ -563,59 +568,67 @@ static void structure_stats(struct taxis_detect *d, const struct taxis_zone_view
                 d->trig[4 * i + 3] = sin((z->y[i] + a) * k);
             }
     }
-    for (size_t c = 0; c < ncomp; c++) {
-        d->wsum[c] = 0;
-        d->wmax[c] = 0;
-        d->nlink_comp[c] = 0;
-    }
-    for (size_t i = 0; i < d->n; i++)
-        for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++)
-            if ((size_t)d->link_j[l] > i) {
-                const int c = d->comp[i];
-                const double w = d->link_w[l];
-                d->wsum[c] += w;
-                if (w > d->wmax[c])
-                    d->wmax[c] = w;
-                d->nlink_comp[c]++;
+    /* each component on its own (in parallel): its link weights summed over
+     * its members in ascending order and their links in ascending order,
+     * the order of one walk over all links; occupied cells stamped in the
+     * thread's own patch array */
+    const size_t PP = (size_t)P * (size_t)P;
+#pragma omp parallel num_threads(d->stamp_threads) if (n >= TAXIS_DETECT_PAR_MIN)
+    {
+        const int t = omp_get_thread_num();
+        uint32_t *stamps = d->patch_stamp + (size_t)t * PP;
+#pragma omp for schedule(dynamic, 4)
+        for (long lc = 0; lc < (long)ncomp; lc++) {
+            const size_t c = (size_t)lc;
+            struct taxis_structure *s = &d->st[c];
+            const size_t b = d->comp_start[c], e = d->comp_start[c + 1];
+            double wsum = 0, wmax = 0;
+            size_t nlinks = 0;
+            double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+            size_t cells = 0;
+            if (++d->stamp[t] == 0) {   /* wrapped: forget every stamp */
+                memset(stamps, 0, PP * sizeof *stamps);
+                d->stamp[t] = 1;
             }
-    for (size_t c = 0; c < ncomp; c++) {
-        struct taxis_structure *s = &d->st[c];
-        const size_t b = d->comp_start[c], e = d->comp_start[c + 1];
-        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-        size_t cells = 0;
-        if (++d->stamp == 0) {          /* wrapped: forget every stamp */
-            memset(d->patch_stamp, 0, (size_t)P * (size_t)P * sizeof *d->patch_stamp);
-            d->stamp = 1;
+            const uint32_t stamp = d->stamp[t];
+            for (size_t k = b; k < e; k++) {
+                const int i = d->member[k];
+                for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++)
+                    if (d->link_j[l] > i) {
+                        const double w = d->link_w[l];
+                        wsum += w;
+                        if (w > wmax)
+                            wmax = w;
+                        nlinks++;
+                    }
+                if (z->periodic) {
+                    s0 += d->trig[4 * (size_t)i + 0];
+                    s1 += d->trig[4 * (size_t)i + 1];
+                    s2 += d->trig[4 * (size_t)i + 2];
+                    s3 += d->trig[4 * (size_t)i + 3];
+                } else {
+                    s0 += z->x[i];
+                    s2 += z->y[i];
+                }
+                long px = (long)floor((z->x[i] + a) / delta), py = (long)floor((z->y[i] + a) / delta);
+                px = px < 0 ? 0 : px >= P ? P - 1 : px;
+                py = py < 0 ? 0 : py >= P ? P - 1 : py;
+                uint32_t *cell = &stamps[(size_t)py * (size_t)P + (size_t)px];
+                if (*cell != stamp) {
+                    *cell = stamp;
+                    cells++;
+                }
+            }
+            const double m = (double)(e - b);
+            s->members = (int)(e - b);
+            s->cx = z->periodic ? circular_mean(s0, s1, a) : s0 / m;
+            s->cy = z->periodic ? circular_mean(s2, s3, a) : s2 / m;
+            s->area = (double)cells * delta * delta;
+            s->mean_weight = nlinks ? wsum / (double)nlinks : 0;
+            s->max_weight = wmax;
+            s->birth_step = step;
+            s->id = -1;
         }
-        for (size_t k = b; k < e; k++) {
-            const int i = d->member[k];
-            if (z->periodic) {
-                s0 += d->trig[4 * (size_t)i + 0];
-                s1 += d->trig[4 * (size_t)i + 1];
-                s2 += d->trig[4 * (size_t)i + 2];
-                s3 += d->trig[4 * (size_t)i + 3];
-            } else {
-                s0 += z->x[i];
-                s2 += z->y[i];
-            }
-            long px = (long)floor((z->x[i] + a) / delta), py = (long)floor((z->y[i] + a) / delta);
-            px = px < 0 ? 0 : px >= P ? P - 1 : px;
-            py = py < 0 ? 0 : py >= P ? P - 1 : py;
-            uint32_t *cell = &d->patch_stamp[(size_t)py * (size_t)P + (size_t)px];
-            if (*cell != d->stamp) {
-                *cell = d->stamp;
-                cells++;
-            }
-        }
-        const double m = (double)(e - b);
-        s->members = (int)(e - b);
-        s->cx = z->periodic ? circular_mean(s0, s1, a) : s0 / m;
-        s->cy = z->periodic ? circular_mean(s2, s3, a) : s2 / m;
-        s->area = (double)cells * delta * delta;
-        s->mean_weight = d->nlink_comp[c] ? d->wsum[c] / (double)d->nlink_comp[c] : 0;
-        s->max_weight = d->wmax[c];
-        s->birth_step = step;
-        s->id = -1;
     }
 }
 
