@@ -325,9 +325,14 @@ static int in_list(const int *a, size_t len, int v)
     return lo < len && a[lo] == v;
 }
 
-/* Is i in zone(j)? */
+/* Is i in zone(j), given that j is in zone(i)? Zones are the discs
+ * r <= h of one distance, the same bits from either end (x_j - x_i is
+ * exactly -(x_i - x_j), and so is its minimum image), so with h_j >= h_i
+ * it is: r_ij <= h_i <= h_j. Otherwise look in j's list. */
 static int in_zone_of(const struct taxis_zone_view *z, int j, int i)
 {
+    if (z->h[j] >= z->h[i])
+        return 1;
     return in_list(z->nbr + z->nbr_start[j], zone_end(z, j) - z->nbr_start[j], i);
 }
 
