@@ -135,9 +135,9 @@ static int pair(long n, int aggregated, int threads, int steps)
     struct taxis_sim *off = bench_sim(n, aggregated, 0), *on = bench_sim(n, aggregated, 1);
     if (!off || !on) return 1;
     double *t0 = malloc(3 * (size_t)steps * sizeof *t0), *t1 = t0 + steps, *q = t1 + steps;
-    double det = 0.0;
+    double det = 0.0, z0 = 0.0, z1 = 0.0;
     for (int k = -1; k < steps; k++) {
-        double d0 = on->phase_seconds[1];
+        double d0 = on->phase_seconds[1], za = off->phase_seconds[0], zb = on->phase_seconds[0];
         double a = omp_get_wtime();
         int rc = taxis_sim_step(off, err, sizeof err);
         double b = omp_get_wtime();
@@ -152,14 +152,17 @@ static int pair(long n, int aggregated, int threads, int steps)
         t1[k] = c - b;
         q[k] = t1[k] / t0[k];
         det += on->phase_seconds[1] - d0;
+        z0 += off->phase_seconds[0] - za;
+        z1 += on->phase_seconds[0] - zb;
     }
     qsort(t0, (size_t)steps, sizeof *t0, cmp_double);
     qsort(t1, (size_t)steps, sizeof *t1, cmp_double);
     qsort(q, (size_t)steps, sizeof *q, cmp_double);
     printf("%8ld %-10s %d  off %8.3f  on %8.3f ms/step  on/off: median %.3f (range %.3f-%.3f)  "
-           "detect phase %.2f ms  links %zu\n", n, aggregated ? "aggregated" : "uniform", threads,
-           1e3 * t0[steps / 2], 1e3 * t1[steps / 2], q[steps / 2], q[0], q[steps - 1],
-           1e3 * det / steps, on->detect ? taxis_detect_link_count(on->detect) : (size_t)0);
+           "zones %.2f / %.2f ms, detect phase %.2f ms  links %zu\n", n,
+           aggregated ? "aggregated" : "uniform", threads, 1e3 * t0[steps / 2], 1e3 * t1[steps / 2],
+           q[steps / 2], q[0], q[steps - 1], 1e3 * z0 / steps, 1e3 * z1 / steps, 1e3 * det / steps,
+           on->detect ? taxis_detect_link_count(on->detect) : (size_t)0);
     fflush(stdout);
     free(t0);
     taxis_sim_free(off);

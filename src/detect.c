@@ -489,13 +489,40 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 
 /* ---------------------------------------------------------------------- */
 
+/* Union-find shared by the threads: parent[i] <= i always (a root is only
+ * ever hung under a smaller one, by compare-and-swap), so a tree's root is
+ * its smallest member and the final forest -- the components -- does not
+ * depend on the order of the unions. Path halving only ever points a
+ * non-root at an ancestor, so racing halvings are harmless. */
 static int uf_find(int *parent, int i)
 {
-    while (parent[i] != i) {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
+    for (;;) {
+        int p = __atomic_load_n(&parent[i], __ATOMIC_RELAXED);
+        if (p == i)
+            return i;
+        int gp = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
+        if (gp != p)
+            __atomic_compare_exchange_n(&parent[i], &p, gp, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+        i = gp;
     }
-    return i;
+}
+
+static void uf_union(int *parent, int a, int b)
+{
+    for (;;) {
+        a = uf_find(parent, a);
+        b = uf_find(parent, b);
+        if (a == b)
+            return;
+        if (a > b) {
+            const int t = a;
+            a = b;
+            b = t;
+        }
+        int root = b;                   /* hang b under a, if b is still a root */
+        if (__atomic_compare_exchange_n(&parent[b], &root, a, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+            return;
+    }
 }
 
 /* Structures, MODEL.md 6: connected components of the link graph (agents
@@ -504,21 +531,25 @@ static int uf_find(int *parent, int i)
 static size_t link_components(struct taxis_detect *d)
 {
     const size_t n = d->n;
-    for (size_t i = 0; i < n; i++)
-        d->parent[i] = (int)i;
-    for (size_t i = 0; i < n; i++)
-        for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++) {
-            const int j = d->link_j[l];
-            if ((size_t)j <= i)
-                continue;
-            int a = uf_find(d->parent, (int)i), b = uf_find(d->parent, j);
-            if (a != b) {               /* smaller index is the root */
-                if (a < b)
-                    d->parent[b] = a;
-                else
-                    d->parent[a] = b;
+    const long ln = (long)n;
+#pragma omp parallel if (ln >= TAXIS_DETECT_PAR_MIN)
+    {
+#pragma omp for schedule(static)
+        for (long i = 0; i < ln; i++)
+            d->parent[i] = (int)i;
+#pragma omp for schedule(dynamic, 1024)
+        for (long i = 0; i < ln; i++)
+            for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++) {
+                const int j = d->link_j[l];
+                if (j > (int)i)
+                    uf_union(d->parent, (int)i, j);
             }
-        }
+        /* every agent straight to its root (the implicit barriers of the
+         * loops order the unions before and the labels after) */
+#pragma omp for schedule(static)
+        for (long i = 0; i < ln; i++)
+            __atomic_store_n(&d->parent[i], uf_find(d->parent, (int)i), __ATOMIC_RELAXED);
+    }
     /* label roots in order of their smallest member; the root is that member */
     size_t ncomp = 0;
     for (size_t i = 0; i < n; i++) {
@@ -526,7 +557,7 @@ static size_t link_components(struct taxis_detect *d)
             d->comp[i] = -1;
             continue;
         }
-        const int r = uf_find(d->parent, (int)i);
+        const int r = d->parent[i];
         d->comp[i] = (size_t)r == i ? (int)ncomp++ : d->comp[r];
     }
     memset(d->comp_start, 0, (ncomp + 1) * sizeof *d->comp_start);
