@@ -21,7 +21,8 @@ struct taxis_neighbours {
     double *xs, *ys;          /* positions by rank */
     uint32_t *tables;         /* start tables of levels 0..table_level, concatenated */
     size_t *table_off;        /* offset of level l's table in `tables` */
-    uint32_t *hist;           /* radix histogram */
+    uint32_t *hist;           /* radix histograms, one per thread */
+    int hist_threads;
 };
 
 /* 8-bit value -> its bits spread to the even bits of 16. */
@@ -92,7 +93,8 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
     nb->order_tmp = malloc(nn * sizeof *nb->order_tmp);
     nb->xs = malloc(nn * sizeof *nb->xs);
     nb->ys = malloc(nn * sizeof *nb->ys);
-    nb->hist = malloc(((size_t)1 << RADIX_BITS) * sizeof *nb->hist);
+    nb->hist_threads = omp_get_max_threads();
+    nb->hist = malloc((size_t)nb->hist_threads * ((size_t)1 << RADIX_BITS) * sizeof *nb->hist);
     if (!nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
         !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist) {
         taxis_neighbours_free(nb);
@@ -110,29 +112,61 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
 }
 
 /* Stable LSD radix sort of (code, id), starting from the id order: the
- * result depends only on the positions, never on threads. */
+ * result depends only on the positions, never on threads. Each pass splits
+ * the array into one contiguous chunk per thread; a bucket's elements are
+ * placed chunk after chunk, each chunk's in its order -- the placement of a
+ * serial pass, so the sort is the same for any thread count. */
 static void radix_sort(struct taxis_neighbours *nb)
 {
-    size_t n = nb->n;
+    const size_t n = nb->n;
     const size_t buckets = (size_t)1 << RADIX_BITS;
-    for (int pass = 0; pass < RADIX_PASSES; pass++) {
-        int shift = pass * RADIX_BITS;
-        memset(nb->hist, 0, buckets * sizeof *nb->hist);
-        for (size_t i = 0; i < n; i++) nb->hist[(nb->code[i] >> shift) & (buckets - 1)]++;
-        uint32_t sum = 0;
-        for (size_t b = 0; b < buckets; b++) {
-            uint32_t c = nb->hist[b];
-            nb->hist[b] = sum;
-            sum += c;
+    int nt = n >= 65536 ? omp_get_max_threads() : 1;
+    if (nt > nb->hist_threads) nt = nb->hist_threads;
+    uint32_t *hist = nb->hist;            /* nt x buckets */
+    #pragma omp parallel num_threads(nt) if (nt > 1)
+    {
+        const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+        const size_t lo = n * (size_t)t / (size_t)tn, hi = n * (size_t)(t + 1) / (size_t)tn;
+        for (int pass = 0; pass < RADIX_PASSES; pass++) {
+            const int shift = pass * RADIX_BITS;
+            const uint64_t *code = nb->code;
+            const int *order = nb->order;
+            uint32_t *h = hist + (size_t)t * buckets;
+            memset(h, 0, buckets * sizeof *h);
+            for (size_t i = lo; i < hi; i++) h[(code[i] >> shift) & (buckets - 1)]++;
+            #pragma omp barrier
+            #pragma omp single
+            {
+                uint32_t sum = 0;     /* bucket-major, thread-minor offsets */
+                for (size_t b = 0; b < buckets; b++)
+                    for (int u = 0; u < tn; u++) {
+                        uint32_t c = hist[(size_t)u * buckets + b];
+                        hist[(size_t)u * buckets + b] = sum;
+                        sum += c;
+                    }
+            }
+            for (size_t i = lo; i < hi; i++) {
+                uint32_t dst = h[(code[i] >> shift) & (buckets - 1)]++;
+                nb->code_tmp[dst] = code[i];
+                nb->order_tmp[dst] = order[i];
+            }
+            #pragma omp barrier
+            #pragma omp single
+            {
+                uint64_t *tc = nb->code; nb->code = nb->code_tmp; nb->code_tmp = tc;
+                int *to = nb->order; nb->order = nb->order_tmp; nb->order_tmp = to;
+            }
         }
-        for (size_t i = 0; i < n; i++) {
-            uint32_t dst = nb->hist[(nb->code[i] >> shift) & (buckets - 1)]++;
-            nb->code_tmp[dst] = nb->code[i];
-            nb->order_tmp[dst] = nb->order[i];
-        }
-        uint64_t *tc = nb->code; nb->code = nb->code_tmp; nb->code_tmp = tc;
-        int *to = nb->order; nb->order = nb->order_tmp; nb->order_tmp = to;
     }
+}
+
+static size_t lower_bound(const uint64_t *code, size_t lo, size_t hi, uint64_t key)
+{
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (code[mid] < key) lo = mid + 1; else hi = mid;
+    }
+    return lo;
 }
 
 void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const double *y)
@@ -154,17 +188,25 @@ void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const 
     uint32_t *t = nb->tables + nb->table_off[tl];
     size_t cells = (size_t)1 << (2 * tl);
     int shift = 2 * (LEVELS - tl);
-    size_t r = 0;
-    for (size_t c = 0; c <= cells; c++) {
-        while (r < n && (nb->code[r] >> shift) < c) r++;
-        t[c] = (uint32_t)r;
+    /* (each thread a range of cells, from the first rank at or past it) */
+    #pragma omp parallel if (n >= 65536)
+    {
+        const int th = omp_get_thread_num(), tn = omp_get_num_threads();
+        const size_t c0 = (cells + 1) * (size_t)th / (size_t)tn;
+        const size_t c1 = (cells + 1) * (size_t)(th + 1) / (size_t)tn;
+        size_t r = lower_bound(nb->code, 0, n, (uint64_t)c0 << shift);
+        for (size_t c = c0; c < c1; c++) {
+            while (r < n && (nb->code[r] >> shift) < c) r++;
+            t[c] = (uint32_t)r;
+        }
     }
     /* Coarser levels: a cell's range starts where its first child's does. */
     for (int l = tl - 1; l >= 0; l--) {
         uint32_t *fine = nb->tables + nb->table_off[l + 1];
         uint32_t *coarse = nb->tables + nb->table_off[l];
-        size_t nc = (size_t)1 << (2 * l);
-        for (size_t c = 0; c < nc; c++) coarse[c] = fine[4 * c];
+        const long nc = 1L << (2 * l);
+        #pragma omp parallel for schedule(static) if (nc >= 65536)
+        for (long c = 0; c < nc; c++) coarse[c] = fine[4 * c];
         coarse[nc] = (uint32_t)n;
     }
 }
@@ -172,15 +214,6 @@ void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const 
 int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank)
 {
     return nb->order[rank];
-}
-
-static size_t lower_bound(const uint64_t *code, size_t lo, size_t hi, uint64_t key)
-{
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (code[mid] < key) lo = mid + 1; else hi = mid;
-    }
-    return lo;
 }
 
 /* Rank range [*s, *e) of cell (cx, cy) of level l. */

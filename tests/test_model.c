@@ -270,6 +270,88 @@ static void test_neighbours_brute_force(void)
     }
 }
 
+/* The Morton sort runs in parallel from 65536 agents: the same order for 1
+ * and 2 threads, agents on one point in ascending id (the sort is stable
+ * from the id order), and a valid permutation. */
+static void test_sort_threads(void)
+{
+    size_t n = 100000;
+    double a = 0.5, *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    struct taxis_rng rng;
+    taxis_rng_seed(&rng, 11);
+    for (size_t i = 0; i < n; i++) {
+        if (i % 4 == 3) {               /* on the point of an earlier agent */
+            size_t j = (size_t)(taxis_rng_uniform(&rng) * (double)i);
+            x[i] = x[j];
+            y[i] = y[j];
+        } else {
+            x[i] = -a + 2 * a * taxis_rng_uniform(&rng);
+            y[i] = -a + 2 * a * taxis_rng_uniform(&rng);
+        }
+    }
+    int *ids[2];
+    double *hs[2];
+    for (int t = 0; t < 2; t++) {
+        omp_set_num_threads(t + 1);
+        struct taxis_neighbours *nb = taxis_neighbours_create(n, a, 1);
+        CHECK(nb != NULL);
+        if (!nb) return;
+        taxis_neighbours_build(nb, x, y);
+        ids[t] = malloc(n * sizeof *ids[t]);
+        hs[t] = malloc(n * sizeof *hs[t]);
+        for (size_t r = 0; r < n; r++) ids[t][r] = taxis_neighbours_id(nb, r);
+        /* every zone, through the level tables (built in parallel with 2
+         * threads), and a sample against brute force: the 20th nearest
+         * distance, minimum image */
+        struct taxis_zone_result z;
+        memset(&z, 0, sizeof z);
+        int bad_h = 0;
+        for (size_t r = 0; r < n; r++) {
+            CHECK(taxis_neighbours_zone(nb, r, 20, 0.0, 0.0, &z) == 0);
+            hs[t][r] = z.h;
+            if (r % 997) continue;
+            int i = ids[t][r];
+            double best[20];
+            for (int k = 0; k < 20; k++) best[k] = INFINITY;
+            for (size_t j = 0; j < n; j++) {
+                if ((int)j == i) continue;
+                double dx = x[i] - x[j], dy = y[i] - y[j];
+                dx -= 2 * a * round(dx / (2 * a));
+                dy -= 2 * a * round(dy / (2 * a));
+                double d = dx * dx + dy * dy;
+                for (int k = 0; k < 20 && d < best[19]; k++)
+                    if (d < best[k]) { double tmp = best[k]; best[k] = d; d = tmp; }
+            }
+            if (fabs(z.h - sqrt(best[19])) > 1e-15) bad_h++;
+        }
+        CHECK(bad_h == 0);
+        taxis_zone_result_free(&z);
+        taxis_neighbours_free(nb);
+    }
+    omp_set_num_threads(2);
+    CHECK(memcmp(ids[0], ids[1], n * sizeof *ids[0]) == 0);
+    CHECK(memcmp(hs[0], hs[1], n * sizeof *hs[0]) == 0);
+    free(hs[0]);
+    free(hs[1]);
+    unsigned char *seen = calloc(n, 1);
+    int bad_perm = 0, bad_ties = 0;
+    for (size_t r = 0; r < n; r++) {
+        int i = ids[1][r];
+        if (i < 0 || (size_t)i >= n || seen[i]++) bad_perm++;
+        if (r > 0) {
+            int p = ids[1][r - 1];
+            if (x[p] == x[i] && y[p] == y[i] && p > i) bad_ties++;
+        }
+    }
+    CHECK(bad_perm == 0);
+    CHECK(bad_ties == 0);
+    free(seen);
+    free(ids[0]);
+    free(ids[1]);
+    free(x);
+    free(y);
+}
+
 /* NetLogo diffusion conserves the total with beta = 0 and no agents, for
  * both boundaries; a spike hands exactly Ds/8 to each neighbour. */
 static void test_netlogo_conservation(void)
@@ -524,6 +606,7 @@ int main(void)
     test_containment();
     test_cfl_stop();
     test_threads_identical();
+    test_sort_threads();
     test_zone_lists();
     if (check_failures) fprintf(stderr, "test_model: %d failures\n", check_failures);
     return check_failures ? 1 : 0;
