@@ -6,6 +6,9 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 enum { LEVELS = 21,           /* bits per axis of the finest grid */
        RADIX_BITS = 11,
@@ -306,18 +309,90 @@ static double select_kth(double *v, double *w, size_t n, size_t k)
     return v[0];
 }
 
+/* How many of v[0..n) (squared distances: >= 0, finite) lie below p, the
+ * largest of those (0 if none) and the smallest of the others (infinity if
+ * none). Plain and AVX2 versions, the same results. */
+static size_t split_plain(const double *v, size_t n, double p, double *lo_max, double *hi_min)
+{
+    size_t nl = 0;
+    double lo = 0.0, hi = INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        const double x = v[i];
+        if (x < p) {
+            nl++;
+            lo = x > lo ? x : lo;
+        } else {
+            hi = x < hi ? x : hi;
+        }
+    }
+    *lo_max = lo;
+    *hi_min = hi;
+    return nl;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2")))
+static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, double *hi_min)
+{
+    const __m256d vp = _mm256_set1_pd(p), inf = _mm256_set1_pd(INFINITY);
+    __m256d lo = _mm256_setzero_pd(), hi = inf;
+    size_t nl = 0;
+    for (size_t i = 0; i < n; i += 4) {
+        const size_t left = n - i;
+        const __m256i lanes = _mm256_cmpgt_epi64(_mm256_set1_epi64x((long long)(left < 4 ? left : 4)),
+                                                 _mm256_setr_epi64x(0, 1, 2, 3));
+        const __m256d x = _mm256_maskload_pd(v + i, lanes);
+        const __m256d in = _mm256_castsi256_pd(lanes);
+        const __m256d below = _mm256_and_pd(_mm256_cmp_pd(x, vp, _CMP_LT_OQ), in);
+        const __m256d above = _mm256_andnot_pd(below, in);
+        lo = _mm256_max_pd(lo, _mm256_and_pd(below, x));
+        hi = _mm256_min_pd(hi, _mm256_blendv_pd(inf, x, above));
+        nl += (size_t)__builtin_popcount((unsigned)_mm256_movemask_pd(below));
+    }
+    double l[4], h[4];
+    _mm256_storeu_pd(l, lo);
+    _mm256_storeu_pd(h, hi);
+    double a = l[0] > l[1] ? l[0] : l[1], b = l[2] > l[3] ? l[2] : l[3];
+    *lo_max = a > b ? a : b;
+    a = h[0] < h[1] ? h[0] : h[1];
+    b = h[2] < h[3] ? h[2] : h[3];
+    *hi_min = a < b ? a : b;
+    return nl;
+}
+#endif
+
+typedef size_t (*split_fn)(const double *, size_t, double, double *, double *);
+static split_fn split = split_plain;
+
+/* k-th smallest (0-based) of v[0..n), k < n, as select_kth (v and w are
+ * overwritten), with a first guess p that need not be one of the values:
+ * one pass counts the values below p and keeps the largest of them and the
+ * smallest of the rest, which are the answer when p falls just above or
+ * just below it -- the common case, p being last step's value; quickselect
+ * otherwise. */
+static double select_near(split_fn split, double *v, double *w, size_t n, size_t k, double p)
+{
+    double lo_max, hi_min;
+    const size_t nl = split(v, n, p, &lo_max, &hi_min);
+    if (k + 1 == nl) return lo_max;
+    if (k == nl) return hi_min;
+    return select_kth(v, w, n, k);
+}
+
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
  * distances in sel, self included): h = max(h_min, nu-th smallest distance to
  * another agent), then keep the others with r <= h, ids in idx. The zone is
  * r <= h with r and h both correctly rounded square roots, so the nu-th
- * neighbour (r = h exactly) is always inside. */
+ * neighbour (r = h exactly) is always inside. pivot2 > 0: a squared distance
+ * near the nu-th (it only speeds the selection up). */
 static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t need,
-                        double h_min, struct taxis_zone_result *res)
+                        double h_min, double pivot2, struct taxis_zone_result *res)
 {
     double dnu2 = 0.0;
-    if (need > 0) {
+    if (need > 0) {                        /* index need: self is at 0 */
         memcpy(res->r, res->sel, res->count * sizeof *res->r);
-        dnu2 = select_kth(res->r, res->selw, res->count, need);   /* index need: self is at 0 */
+        dnu2 = pivot2 > 0.0 ? select_near(split, res->r, res->selw, res->count, need, pivot2)
+                            : select_kth(res->r, res->selw, res->count, need);
     }
     double h = sqrt(dnu2);
     if (h < h_min) h = h_min;
@@ -517,8 +592,6 @@ static size_t scan_group_plain(struct taxis_zone_result *res, size_t gn, float f
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-
 /* Byte b of lpack[m]: the position of the b-th set bit of m. */
 static uint64_t lpack[256];
 
@@ -565,7 +638,10 @@ static void scan_init(void)
     /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
     const char *plain = getenv("TAXIS_PLAIN_SCAN");
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) scan_group = scan_group_avx2;
+    if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) {
+        scan_group = scan_group_avx2;
+        split = split_avx2;
+    }
 #endif
 }
 
@@ -614,7 +690,7 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
         }
         break;
     }
-    finish_zone(nb, rank, need, h_min, res);
+    finish_zone(nb, rank, need, h_min, 0.0, res);
     return 0;
 }
 
@@ -693,7 +769,9 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
             /* a zone as wide as the torus: minimum images are per agent */
             size_t cnt = wrapped ? 0 : scan_box(nb, q, Rq, gn, bx0, by0, res);
             if (cnt >= need + 1) {
-                finish_zone(nb, q, need, h_min, res);
+                /* pivot: last step's h, just above (as the guess was made) */
+                const double p = Rq / TAXIS_ZONE_GUESS_MARGIN * (1.0 + 1e-9);
+                finish_zone(nb, q, need, h_min, p * p, res);
             } else {
                 /* zone larger than guessed: search alone, in scratch of its
                  * own so the group's gather stays for the others */

@@ -845,7 +845,7 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
         sim->y[i] = apply_boundary(sim->y[i] + dy, a, periodic);
         /* next zone search: the zone grows by at most the agent's move plus
          * its neighbours' (taken alike); a miss only costs a wider search */
-        sim->rguess[i] = 1.1 * sim->h[i];
+        sim->rguess[i] = TAXIS_ZONE_GUESS_MARGIN * sim->h[i];
     }
     sim->stats.clamped = clamped;
     if (check_finite(sim, sim->x, n, "position x", "agent", err, errlen) ||

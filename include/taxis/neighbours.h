@@ -56,6 +56,11 @@ void taxis_zone_result_free(struct taxis_zone_result *res);
  * thread `thread`, with the agent's zone. */
 typedef int (*taxis_zone_visitor)(void *ctx, int thread, int id, const struct taxis_zone_result *z);
 
+/* The search radius a caller is expected to guess: this factor times last
+ * step's h_i. The selection of the nu-th distance pivots first at last h_i
+ * taken back from the guess; a guess made otherwise only costs time. */
+#define TAXIS_ZONE_GUESS_MARGIN 1.1
+
 /* Every agent's zone, as taxis_neighbours_zone would give it, but computed
  * group by group: agents that share a small cell (consecutive Morton ranks)
  * share one gather of the cells around them, and each then scans only that
