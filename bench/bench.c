@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "taxis/detect.h"
+#include "taxis/neighbours.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 
@@ -34,20 +35,31 @@ static int cmp_double(const void *a, const void *b)
 
 /* Aggregated state: 80% of the agents in 50 Gaussian clumps at ~50x the mean
  * density, the rest uniform -- what the paper's runs look like after a few
- * hundred steps. */
+ * hundred steps. A run numbers its agents along the Morton curve of their
+ * starting positions (sim.c), and a clump gathers the agents around it, so
+ * here clump k (the clumps themselves taken in Morton order) takes the k-th
+ * fiftieth of the ids: agents from one stretch of the curve, which lies
+ * about where the clump is. */
 static void aggregate(struct taxis_sim *sim, unsigned long long seed)
 {
     struct taxis_rng rng;
     taxis_rng_seed(&rng, seed);
-    double a = sim->scene.half_width, cx[50], cy[50];
+    double a = sim->scene.half_width, px[50], py[50], cx[50], cy[50];
     for (int k = 0; k < 50; k++) {
-        cx[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
-        cy[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
+        px[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
+        py[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
     }
+    struct taxis_neighbours *nb = taxis_neighbours_create(50, a, 1);
+    taxis_neighbours_build(nb, px, py);
+    for (int r = 0; r < 50; r++) {
+        cx[r] = px[taxis_neighbours_id(nb, (size_t)r)];
+        cy[r] = py[taxis_neighbours_id(nb, (size_t)r)];
+    }
+    taxis_neighbours_free(nb);
     double sigma = sqrt(0.8 / (50.0 * 50.0 * 2.0 * M_PI)) * 2.0 * a;
     for (size_t i = 0; i < sim->n; i++) {
         if (i % 5 == 0) continue;               /* 20% stay uniform */
-        int k = (int)(i % 50);
+        int k = (int)(i * 50 / sim->n);
         double u1 = taxis_rng_uniform(&rng), u2 = taxis_rng_uniform(&rng);
         double r = sigma * sqrt(-2.0 * log(1.0 - u1));
         double x = cx[k] + r * cos(2 * M_PI * u2), y = cy[k] + r * sin(2 * M_PI * u2);

@@ -196,6 +196,34 @@ static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
     }
 }
 
+/* Drawn agents (uniform, disks) are numbered along the Morton curve of
+ * their starting positions: their ids carry no meaning of their own, and
+ * agents near in space then sit near in every per-agent array, which the
+ * neighbour lists, the zone sums and detection read agent by agent (a run
+ * keeps that order long, agents moving little a step). A file keeps its
+ * rows' order. */
+static int number_spatially(struct taxis_sim *sim)
+{
+    const size_t n = sim->n;
+    double *tx = malloc((n ? n : 1) * sizeof *tx), *ty = malloc((n ? n : 1) * sizeof *ty);
+    if (!tx || !ty) {
+        free(tx);
+        free(ty);
+        return -1;
+    }
+    taxis_neighbours_build(sim->nb, sim->x, sim->y);
+    for (size_t r = 0; r < n; r++) {
+        const int i = taxis_neighbours_id(sim->nb, r);
+        tx[r] = sim->x[i];
+        ty[r] = sim->y[i];
+    }
+    memcpy(sim->x, tx, n * sizeof *tx);
+    memcpy(sim->y, ty, n * sizeof *ty);
+    free(tx);
+    free(ty);
+    return 0;
+}
+
 static int alloc_agents(struct taxis_sim *sim)
 {
     size_t n = sim->n;
@@ -254,6 +282,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     sim->nthreads = omp_get_max_threads();
     sim->scratch = calloc((size_t)sim->nthreads, sizeof *sim->scratch);
     if (!sim->signal || !sim->nb || !sim->scratch) goto oom;
+    if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
     if (s->detection) {
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
         if (!sim->detect) goto fail;
