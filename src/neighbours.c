@@ -370,7 +370,7 @@ static split_fn split = split_plain;
  * smallest of the rest, which are the answer when p falls just above or
  * just below it -- the common case, p being last step's value; quickselect
  * otherwise. */
-static double select_near(split_fn split, double *v, double *w, size_t n, size_t k, double p)
+static double select_near(double *v, double *w, size_t n, size_t k, double p)
 {
     double lo_max, hi_min;
     const size_t nl = split(v, n, p, &lo_max, &hi_min);
@@ -391,7 +391,7 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     double dnu2 = 0.0;
     if (need > 0) {                        /* index need: self is at 0 */
         memcpy(res->r, res->sel, res->count * sizeof *res->r);
-        dnu2 = pivot2 > 0.0 ? select_near(split, res->r, res->selw, res->count, need, pivot2)
+        dnu2 = pivot2 > 0.0 ? select_near(res->r, res->selw, res->count, need, pivot2)
                             : select_kth(res->r, res->selw, res->count, need);
     }
     double h = sqrt(dnu2);

@@ -707,21 +707,36 @@ static void to_dom_px(const struct taxis_renderer *r, double a, double x, double
     *py = (a - y) * sc;
 }
 
+/* The rows of pixel centres a disc of radius rad around (cx, cy) may
+ * reach, and on one row the columns whose centres lie within the chord
+ * half-width h of cx, both clipped to the S x S mask. */
+static void disc_rows(int S, double cy, double rad, int *y0, int *y1)
+{
+    *y0 = (int)floor(cy - rad);
+    *y1 = (int)ceil(cy + rad);
+    if (*y0 < 0) *y0 = 0;
+    if (*y1 > S - 1) *y1 = S - 1;
+}
+
+static void disc_cols(int S, double cx, double h, int *i0, int *i1)
+{
+    *i0 = (int)ceil(cx - h - 0.5);
+    *i1 = (int)floor(cx + h - 0.5);
+    if (*i0 < 0) *i0 = 0;
+    if (*i1 > S - 1) *i1 = S - 1;
+}
+
 /* 1 if every pixel centre within distance `reach` of (cx, cy) is opaque or
  * outside the domain. */
 static int disc_covered(const uint8_t *op, int S, double cx, double cy, double reach)
 {
-    int y0 = (int)floor(cy - reach), y1 = (int)ceil(cy + reach);
-    if (y0 < 0) y0 = 0;
-    if (y1 > S - 1) y1 = S - 1;
+    int y0, y1, i0, i1;
+    disc_rows(S, cy, reach, &y0, &y1);
     double r2 = reach * reach;
     for (int j = y0; j <= y1; j++) {
         double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
         if (h2 <= 0.0) continue;
-        double h = sqrt(h2);
-        int i0 = (int)ceil(cx - h - 0.5), i1 = (int)floor(cx + h - 0.5);
-        if (i0 < 0) i0 = 0;
-        if (i1 > S - 1) i1 = S - 1;
+        disc_cols(S, cx, sqrt(h2), &i0, &i1);
         const uint8_t *row = op + (size_t)j * S;
         for (int i = i0; i <= i1; i++) if (!row[i]) return 0;
     }
@@ -731,17 +746,13 @@ static int disc_covered(const uint8_t *op, int S, double cx, double cy, double r
 static void disc_mark(uint8_t *op, int S, double cx, double cy, double inner)
 {
     if (inner <= 0.0) return;
-    int y0 = (int)floor(cy - inner), y1 = (int)ceil(cy + inner);
-    if (y0 < 0) y0 = 0;
-    if (y1 > S - 1) y1 = S - 1;
+    int y0, y1, i0, i1;
+    disc_rows(S, cy, inner, &y0, &y1);
     double r2 = inner * inner;
     for (int j = y0; j <= y1; j++) {
         double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
         if (h2 < 0.0) continue;
-        double h = sqrt(h2);
-        int i0 = (int)ceil(cx - h - 0.5), i1 = (int)floor(cx + h - 0.5);
-        if (i0 < 0) i0 = 0;
-        if (i1 > S - 1) i1 = S - 1;
+        disc_cols(S, cx, sqrt(h2), &i0, &i1);
         if (i1 >= i0) memset(op + (size_t)j * S + i0, 1, (size_t)(i1 - i0 + 1));
     }
 }
