@@ -25,8 +25,14 @@
  * - Threshold. theta = lambda rho c + mu rho' c n with c = nu, or with
  *   threshold_count = zone c = n_i, agent i's own count of others in its zone.
  *
+ * Zone lists come in any order (the search's): nothing here depends on it
+ * but the rounding of the similarity sum, taken in list order, which is the
+ * same for any thread count. Whether j is in zone(i) is r_ij <= h_i with
+ * r_ij the search's own distance (pair_distance), so no list is searched.
+ *
  * Determinism: every parallel loop runs over agents and writes only that
- * agent's slots; sums run in a fixed order (ascending neighbour index), and
+ * agent's slots; sums run in a fixed order (list order, or ascending link
+ * index), and
  * the serial passes (row assembly, prefix sums, union-find, structure stats)
  * scan agents in ascending order. Results are bit-identical for any number of
  * threads.
@@ -234,6 +240,47 @@ void taxis_detect_free(struct taxis_detect *d)
 
 /* ---------------------------------------------------------------------- */
 
+/* |x_i - x_j| to the bit as the zone search computes it (neighbours.c:
+ * (x_i - x_j) less the image shift, the minimum image on a torus; the
+ * shift is the one the search picks for every pair within its radius),
+ * and the same from either end, since (x_j - x_i) - (-s) is exactly
+ * -((x_i - x_j) - s). So j is in zone(i) exactly when this is <= h_i. */
+static inline double image_distance(double dx, double dy, double a, int periodic)
+{
+    if (periodic) {
+        const double L = 2.0 * a;
+        dx = dx - (dx > a ? L : dx < -a ? -L : 0.0);
+        dy = dy - (dy > a ? L : dy < -a ? -L : 0.0);
+    }
+    return sqrt(dx * dx + dy * dy);
+}
+
+static inline double pair_distance(const struct taxis_zone_view *z, int i, int j)
+{
+    return image_distance(z->x[i] - z->x[j], z->y[i] - z->y[j], z->half_width, z->periodic);
+}
+
+/* Is i in zone(j), given that j is in zone(i)? With h_j >= h_i it is
+ * (r_ij <= h_i <= h_j); otherwise compare r_ij with h_j. */
+static inline int in_zone_of(const struct taxis_zone_view *z, int j, int i)
+{
+    return z->h[j] >= z->h[i] || pair_distance(z, i, j) <= z->h[j];
+}
+
+/* Position of j in the ascending link row [b, e), or e. */
+static inline size_t find_link(const int *lj, size_t b, size_t e, int j)
+{
+    size_t lo = b, hi = e;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (lj[mid] < j)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < e && lj[lo] == j ? lo : e;
+}
+
 /* Instantaneous similarity, MODEL.md 6 (paper eq. 4):
  * S_ij = ((u_i + u_j) / 2) / max_k u_k. Symmetric bit for bit, since
  * floating-point addition commutes; 0 if no agent has a positive density. */
@@ -246,8 +293,9 @@ static inline double similarity(double ui, double uj, double umax)
  * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
  * with the links left by the previous step. The similarity sum is taken as
  * (n_i u_i + sum_j u_j) / 2 / max u, one division per agent instead of one
- * per pair (equal to the sum of S_ij up to rounding). Both lists are
- * ascending, so the linked test is a merge walk. */
+ * per pair (equal to the sum of S_ij up to rounding). The linked sum walks
+ * i's link row (short, ascending j) and keeps the links whose other end is
+ * in this step's zone(i). */
 static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const long n = (long)d->n;
@@ -261,16 +309,10 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
         double sum_u = 0, sum_p = 0;
         for (size_t k = b; k < e; k++)
             sum_u += z->u[z->nbr[k]];
-        size_t l = ls[i];
-        const size_t le = ls[i + 1];
-        if (mu != 0 && l < le)
-            for (size_t k = b; k < e && l < le; k++) {
-                const int j = z->nbr[k];
-                while (l < le && lj[l] < j)
-                    l++;
-                if (l < le && lj[l] == j)
+        if (mu != 0)
+            for (size_t l = ls[i]; l < ls[i + 1]; l++)
+                if (pair_distance(z, (int)i, lj[l]) <= z->h[i])
                     sum_p += lw[l];
-            }
         const double sum_s = umax > 0 ? (((double)(e - b) * z->u[i] + sum_u) / 2) / umax : 0.0;
         d->input[i] = lambda * sum_s + mu * sum_p;
     }
@@ -312,63 +354,97 @@ static void update_states(struct taxis_detect *d)
     d->active = (size_t)active;
 }
 
-static int in_list(const int *a, size_t len, int v)
-{
-    size_t lo = 0, hi = len;
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (a[mid] < v)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo < len && a[lo] == v;
-}
-
-/* Is i in zone(j), given that j is in zone(i)? Zones are the discs
- * r <= h of one distance, the same bits from either end (x_j - x_i is
- * exactly -(x_i - x_j), and so is its minimum image), so with h_j >= h_i
- * it is: r_ij <= h_i <= h_j. Otherwise look in j's list. */
-static int in_zone_of(const struct taxis_zone_view *z, int j, int i)
-{
-    if (z->h[j] >= z->h[i])
-        return 1;
-    return in_list(z->nbr + z->nbr_start[j], zone_end(z, j) - z->nbr_start[j], i);
-}
-
 /* The links owned by active agent i after learning: every unordered pair
  * within each other's zone is seen from exactly one end, its owner i, with
  * j in zone(i) and E_j = 1. zone_rule max (j in zone(i) or i in zone(j)):
  * i owns it if j > i or i is not in zone(j); zone_rule min (both): i owns it
- * if j > i and i is in zone(j). Writes j and the new weight, ascending j;
- * returns the count. */
+ * if j > i and i is in zone(j). Writes j and the new weight, in zone-list
+ * order; returns the count. */
 static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i,
                           int *out_j, double *out_w)
 {
-    const int ii = (int)i, max_rule = d->zone_rule != TAXIS_ZONE_MIN, accumulate = d->learning;
-    const double ui = z->u[i], umax = d->umax;
-    size_t l = d->link_start[i];
-    const size_t le = d->link_start[i + 1];
+    const int ii = (int)i, max_rule = d->zone_rule != TAXIS_ZONE_MIN;
+    const double hi = z->h[i];
+    /* the owned ends first, without a branch: which pairs i owns is a coin
+     * toss per neighbour (j > i, h_j >= h_i), so every test is computed and
+     * the list compacted by moving its end */
+    const double *restrict x = z->x, *restrict y = z->y, *restrict h = z->h;
+    const int *restrict nbr = z->nbr, *restrict state = d->state;
+    const double xi = x[i], yi = y[i], a = z->half_width;
+    const int periodic = z->periodic;
+    const size_t e = zone_end(z, i);
     size_t m = 0;
-    for (size_t k = z->nbr_start[i]; k < zone_end(z, i); k++) {
-        const int j = z->nbr[k];
-        if (!d->state[j])
-            continue;
-        if (max_rule ? j < ii && in_zone_of(z, j, ii) : j < ii || !in_zone_of(z, j, ii))
-            continue;
-        const double r = similarity(ui, z->u[j], umax);    /* R = S_ij */
-        double w = r;
-        if (accumulate) {
-            while (l < le && d->link_j[l] < j)
-                l++;
-            if (l < le && d->link_j[l] == j)
-                w = d->link_w[l] + r;                       /* P_ij += R */
-        }
+    for (size_t k = z->nbr_start[i]; k < e; k++) {
+        const int j = nbr[k];
+        const double hj = h[j];
+        const double r = image_distance(xi - x[j], yi - y[j], a, periodic);   /* = pair_distance */
+        const int mutual = (hj >= hi) | (r <= hj);                            /* i in zone(j) */
+        const int own = max_rule ? (j > ii) | !mutual : (j > ii) & mutual;
         out_j[m] = j;
-        out_w[m] = w;
-        m++;
+        m += (size_t)(state[j] & own);
+    }
+    /* their weights: R = S_ij, plus the old P_ij if linked (P_ij += R); the
+     * old row is short, so it is scanned whole for the match without a
+     * branch */
+    const double ui = z->u[i], umax = d->umax;
+    const size_t lb = d->link_start[i], le = d->link_start[i + 1];
+    const int *restrict lj = d->link_j;
+    const double *restrict lw = d->link_w;
+    const int learning = d->learning, scan = le - lb <= 64;
+    for (size_t k = 0; k < m; k++) {
+        const int j = out_j[k];
+        size_t at = le;
+        if (learning && scan) {
+            for (size_t l = lb; l < le; l++)
+                at = lj[l] == j ? l : at;
+        } else if (learning) {
+            at = find_link(lj, lb, le, j);
+        }
+        const double r = similarity(ui, z->u[j], umax);
+        out_w[k] = at < le ? lw[at] + r : r;
     }
     return m;
+}
+
+/* A link row (distinct j) in ascending j. Up to 32 entries each one's rank
+ * is counted against all at once, branch-free (the compiler vectorises the
+ * fixed-width compare-and-add), then every entry stored at its rank: rows
+ * arrive in no useful order, and a comparison sort would mispredict. */
+__attribute__((target_clones("avx2", "default")))
+static void sort_row(int *rj, double *rw, size_t len)
+{
+    if (len < 2)
+        return;
+    if (len > 32) {
+        for (size_t a = 1; a < len; a++) {
+            const int vj = rj[a];
+            const double vw = rw[a];
+            size_t b = a;
+            for (; b > 0 && rj[b - 1] > vj; b--) {
+                rj[b] = rj[b - 1];
+                rw[b] = rw[b - 1];
+            }
+            rj[b] = vj;
+            rw[b] = vw;
+        }
+        return;
+    }
+    int key[32], rank[32];
+    double w[32];
+    for (size_t c = 0; c < 32; c++)
+        key[c] = c < len ? rj[c] : INT32_MAX;      /* padding ranks last */
+    memcpy(w, rw, len * sizeof *w);
+    for (size_t c = 0; c < 32; c++)
+        rank[c] = 0;
+    for (size_t a = 0; a < len; a++) {
+        const int v = key[a];
+        for (size_t c = 0; c < 32; c++)
+            rank[c] += v < key[c];
+    }
+    for (size_t c = 0; c < len; c++) {
+        rj[rank[c]] = key[c];
+        rw[rank[c]] = w[c];
+    }
 }
 
 /* Learning, MODEL.md 6 (Hebb's rule, paper Algorithm 3), on unordered pairs:
@@ -456,25 +532,10 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
     if (failed)
         return -1;
     const size_t total = start[n];
-    /* rows ascending: insertion sort, rows are short and nearly sorted */
+    /* rows ascending */
 #pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
-    for (long i = 0; i < ln; i++) {
-        int *rj = d->next_j + start[i];
-        double *rw = d->next_w + start[i];
-        const size_t len = start[i + 1] - start[i];
-        for (size_t a = 1; a < len; a++) {
-            const int vj = rj[a];
-            const double vw = rw[a];
-            size_t b = a;
-            while (b > 0 && rj[b - 1] > vj) {
-                rj[b] = rj[b - 1];
-                rw[b] = rw[b - 1];
-                b--;
-            }
-            rj[b] = vj;
-            rw[b] = vw;
-        }
-    }
+    for (long i = 0; i < ln; i++)
+        sort_row(d->next_j + start[i], d->next_w + start[i], start[i + 1] - start[i]);
 
     /* swap the new rows in */
     size_t *ts = d->link_start; d->link_start = d->next_start; d->next_start = ts;

@@ -339,67 +339,6 @@ static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
     return 0;
 }
 
-/* LSD radix sort of non-negative ints, 8 bits a pass, only the passes the
- * largest value needs; tmp holds k ints. */
-static void radix_sort_ints(int *v, int *tmp, size_t k)
-{
-    unsigned max = 0;
-    for (size_t i = 0; i < k; i++) max |= (unsigned)v[i];
-    int *src = v, *dst = tmp;
-    for (int shift = 0; shift < 32 && (max >> shift); shift += 8) {
-        size_t cnt[257] = { 0 };
-        for (size_t i = 0; i < k; i++) cnt[(((unsigned)src[i] >> shift) & 255u) + 1]++;
-        for (int b = 0; b < 256; b++) cnt[b + 1] += cnt[b];
-        for (size_t i = 0; i < k; i++) dst[cnt[((unsigned)src[i] >> shift) & 255u]++] = src[i];
-        int *t = src; src = dst; dst = t;
-    }
-    if (src != v) memcpy(v, src, k * sizeof *v);
-}
-
-/* Zone lists hold distinct ids (>= 0) in random order, about nu of them
- * (more where h_min sets the zone). sort_ints writes src[0..k) ascending to
- * dst (which may be src). Up to 256 entries each value's rank (how many are
- * smaller) is counted, all ranks at once: one value against the whole vector
- * of counts per round, so the inner loop is a branch-free vector
- * compare-and-add with no horizontal sum (a comparison sort mispredicts on
- * every random comparison); a radix sort beyond. The list is read from
- * where it is hot and each value stored once into dst: dst is usually cold
- * (the agent's slot of the CSR), and reading back values just stored there
- * would wait for those cache misses. Returns 0, or -1 out of memory. */
-__attribute__((target_clones("avx2", "default")))
-static int sort_ints(const int *src, int *dst, size_t k)
-{
-    int r[256];
-    if (k > 256) {
-        int *t = malloc(k * sizeof *t);
-        if (!t) return -1;
-        if (dst != src) memcpy(dst, src, k * sizeof *dst);
-        radix_sort_ints(dst, t, k);
-        free(t);
-        return 0;
-    }
-    int w[256];
-    if (k <= 32) {
-        /* the common case, a fixed width the compiler keeps in registers;
-         * the padding (INT_MAX) is never smaller than a value */
-        for (size_t j = 0; j < 32; j++) w[j] = j < k ? src[j] : INT_MAX;
-        for (size_t j = 0; j < 32; j++) r[j] = 0;
-        for (size_t i = 0; i < k; i++) {
-            const int x = w[i];
-            for (size_t j = 0; j < 32; j++) r[j] += x < w[j];
-        }
-    } else {
-        memcpy(w, src, k * sizeof *w);
-        for (size_t j = 0; j < k; j++) r[j] = 0;
-        for (size_t i = 0; i < k; i++) {
-            const int x = w[i];
-            for (size_t j = 0; j < k; j++) r[j] += x < w[j];
-        }
-    }
-    for (size_t j = 0; j < k; j++) dst[r[j]] = w[j];
-    return 0;
-}
-
 /* The cubic-kernel sums of density_and_gradient_sum (the hot path), with
  * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
  * first, branch-free (both pieces of the kernel, then a select: the
@@ -505,12 +444,13 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
     density_and_gradient_sum(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z,
                              &sim->u[i], &sim->gx[i], &sim->gy[i]);
     if (c->bufs) {
-        /* straight into the agent's slot of the CSR when it fits (sorted
-         * while the list is hot); otherwise aside, placed after the search */
+        /* straight into the agent's slot of the CSR when it fits, in the
+         * search's order (detection needs no order: see detect.c); otherwise
+         * aside, placed after the search */
         size_t b = sim->nbr_start[i], cap = sim->nbr_start[i + 1] - b;
         sim->nbr_end[i] = b + z->count;
         if (z->count <= cap) {
-            if (sort_ints(z->idx, sim->nbr + b, z->count) != 0) return -1;
+            memcpy(sim->nbr + b, z->idx, z->count * sizeof *sim->nbr);
             c->src_thr[i] = -1;
         } else {
             c->src_thr[i] = t;
@@ -575,9 +515,8 @@ static int csr_place_overflow(struct taxis_sim *sim)
         if (sim->list_thr[k] < 0) {
             if (nb != b) memmove(sim->nbr + nb, sim->nbr + b, cnt * sizeof *sim->nbr);
         } else {
-            if (sort_ints(sim->lists[sim->list_thr[k]].v + sim->list_off[k], sim->nbr + nb,
-                          cnt) != 0)
-                return -1;
+            memcpy(sim->nbr + nb, sim->lists[sim->list_thr[k]].v + sim->list_off[k],
+                   cnt * sizeof *sim->nbr);
         }
         sim->nbr_start[k + 1] = end;
         sim->nbr_end[k] = nb + cnt;

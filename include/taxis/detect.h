@@ -15,7 +15,7 @@ struct taxis_zone_view {
     const double *u;            /* density u_i */
     const double *h;            /* zone radius h_i */
     const size_t *nbr_start;    /* CSR: the other agents j != i with |xi-xj| <= h_i */
-    const int *nbr;             /* are nbr[nbr_start[i] .. end_i), ascending j, where */
+    const int *nbr;             /* are nbr[nbr_start[i] .. end_i), in any order, where */
     const size_t *nbr_end;      /* end_i = nbr_end[i], or nbr_start[i+1] if NULL (lists
                                    may then leave gaps; nbr_start[n] bounds them all) */
     double half_width;
