@@ -51,6 +51,8 @@
 /* Below this many agents a loop runs on one thread: fork/join would cost
  * more than the work. Results are the same either way. */
 #define TAXIS_DETECT_PAR_MIN 2048
+/* Threads a detection loop runs on at most (more are not asked for). */
+#define TAXIS_DETECT_MAX_THREADS 256
 
 /* End of agent i's zone list in the view's CSR (see taxis_zone_view). */
 static inline size_t zone_end(const struct taxis_zone_view *z, size_t i)
@@ -78,6 +80,7 @@ struct taxis_detect {
     size_t active;
 
     /* links: symmetric CSR (each link in both rows), rows ascending */
+    size_t part[TAXIS_DETECT_MAX_THREADS];  /* per-thread partial sums */
     size_t *link_start;
     int *link_j;
     double *link_w;
@@ -93,8 +96,9 @@ struct taxis_detect {
     double *own_w;
     size_t own_cap;
     size_t *own_count;
-    size_t *fill;                       /* n + 1 */
     uint32_t *row_cnt;                  /* per thread, n: link entries per row */
+    int *slot;                          /* per thread, n: -1, or a link's offset in a row */
+    size_t slot_cap;
     size_t row_cnt_cap;
 
     /* scratch of the structures */
@@ -176,7 +180,6 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->link_start = xcalloc(n + 1, sizeof *d->link_start);
     d->next_start = xcalloc(n + 1, sizeof *d->next_start);
     d->own_count = xcalloc(n, sizeof *d->own_count);
-    d->fill = xcalloc(n + 1, sizeof *d->fill);
     d->parent = xcalloc(n, sizeof *d->parent);
     d->comp = xcalloc(n, sizeof *d->comp);
     d->comp_start = xcalloc(half + 1, sizeof *d->comp_start);
@@ -202,7 +205,7 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->rank = xcalloc(half, sizeof *d->rank);
     d->ev = xcalloc(2 * half, sizeof *d->ev);
     if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->own_count ||
-        !d->fill || !d->parent || !d->comp || !d->comp_start || !d->member ||
+        !d->parent || !d->comp || !d->comp_start || !d->member ||
         !d->trig || !d->patch_stamp || !d->stamp || !d->st ||
         !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
         !d->tally || !d->touched || !d->claim || !d->pbest_comp || !d->pbest_count || !d->prev ||
@@ -228,7 +231,7 @@ void taxis_detect_free(struct taxis_detect *d)
     free(d->state); free(d->input); free(d->theta_i);
     free(d->link_start); free(d->link_j); free(d->link_w);
     free(d->next_start); free(d->next_j); free(d->next_w);
-    free(d->own_j); free(d->own_w); free(d->own_count); free(d->fill); free(d->row_cnt);
+    free(d->own_j); free(d->own_w); free(d->own_count); free(d->row_cnt); free(d->slot);
     free(d->parent); free(d->comp); free(d->comp_start); free(d->member); free(d->trig);
     free(d->patch_stamp); free(d->stamp);
     free(d->st); free(d->structure_of); free(d->comp_id); free(d->comp_continued);
@@ -354,14 +357,61 @@ static void update_states(struct taxis_detect *d)
     d->active = (size_t)active;
 }
 
+/* Distinct ids v[0..m) in ascending order. Up to 256 each one's rank is
+ * counted against all at once, branch-free (the compiler vectorises the
+ * compare-and-add over a width rounded up to 8, padded with values that
+ * rank last), then each stored at its rank: a comparison sort would
+ * mispredict on ids in no useful order. Longer lists (where h_min puts
+ * hundreds of agents in a zone) take an LSD radix sort through tmp (m
+ * ints), 8 bits a pass, as many passes as the largest id needs. */
+__attribute__((target_clones("avx2", "default")))
+static void sort_ids(int *v, size_t m, int *tmp)
+{
+    enum { RANK_MAX = 256 };
+    if (m < 2)
+        return;
+    if (m > RANK_MAX) {
+        unsigned max = 0;
+        for (size_t c = 0; c < m; c++)
+            max |= (unsigned)v[c];
+        int *src = v, *dst = tmp;
+        for (int shift = 0; shift < 32 && (max >> shift); shift += 8) {
+            size_t cnt[257] = { 0 };
+            for (size_t c = 0; c < m; c++)
+                cnt[(((unsigned)src[c] >> shift) & 255u) + 1]++;
+            for (int b = 0; b < 256; b++)
+                cnt[b + 1] += cnt[b];
+            for (size_t c = 0; c < m; c++)
+                dst[cnt[((unsigned)src[c] >> shift) & 255u]++] = src[c];
+            int *t = src; src = dst; dst = t;
+        }
+        if (src != v)
+            memcpy(v, src, m * sizeof *v);
+        return;
+    }
+    int key[RANK_MAX], rank[RANK_MAX];
+    const size_t width = (m + 7) & ~(size_t)7;
+    for (size_t c = 0; c < width; c++) {
+        key[c] = c < m ? v[c] : INT32_MAX;
+        rank[c] = 0;
+    }
+    for (size_t a = 0; a < m; a++) {
+        const int x = key[a];
+        for (size_t c = 0; c < width; c++)
+            rank[c] += x < key[c];
+    }
+    for (size_t c = 0; c < m; c++)
+        v[rank[c]] = key[c];
+}
+
 /* The links owned by active agent i after learning: every unordered pair
  * within each other's zone is seen from exactly one end, its owner i, with
  * j in zone(i) and E_j = 1. zone_rule max (j in zone(i) or i in zone(j)):
  * i owns it if j > i or i is not in zone(j); zone_rule min (both): i owns it
- * if j > i and i is in zone(j). Writes j and the new weight, in zone-list
- * order; returns the count. */
+ * if j > i and i is in zone(j). Writes j and the new weight, ascending j;
+ * returns the count. */
 static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i,
-                          int *out_j, double *out_w)
+                          int *out_j, double *out_w, int *restrict slot)
 {
     const int ii = (int)i, max_rule = d->zone_rule != TAXIS_ZONE_MIN;
     const double hi = z->h[i];
@@ -383,14 +433,21 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
         out_j[m] = j;
         m += (size_t)(state[j] & own);
     }
-    /* their weights: R = S_ij, plus the old P_ij if linked (P_ij += R); the
-     * old row is short, so it is scanned whole for the match without a
-     * branch */
+    /* ascending j (out_w, not yet written, lends its room as scratch), so
+     * that the rows come out nearly sorted */
+    sort_ids(out_j, m, (int *)(void *)out_w);
+    /* their weights: R = S_ij, plus the old P_ij if linked (P_ij += R). A
+     * short old row is scanned whole for the match, without a branch; a
+     * long one is first spread into slot (the thread's n entries, all -1
+     * between calls: offset in the row by j), then cleared */
     const double ui = z->u[i], umax = d->umax;
     const size_t lb = d->link_start[i], le = d->link_start[i + 1];
     const int *restrict lj = d->link_j;
     const double *restrict lw = d->link_w;
-    const int learning = d->learning, scan = le - lb <= 64;
+    const int learning = d->learning, scan = le - lb <= 16;
+    if (learning && !scan)
+        for (size_t l = lb; l < le; l++)
+            slot[lj[l]] = (int)(l - lb);
     for (size_t k = 0; k < m; k++) {
         const int j = out_j[k];
         size_t at = le;
@@ -398,52 +455,34 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
             for (size_t l = lb; l < le; l++)
                 at = lj[l] == j ? l : at;
         } else if (learning) {
-            at = find_link(lj, lb, le, j);
+            at = slot[j] >= 0 ? lb + (size_t)slot[j] : le;
         }
         const double r = similarity(ui, z->u[j], umax);
         out_w[k] = at < le ? lw[at] + r : r;
     }
+    if (learning && !scan)
+        for (size_t l = lb; l < le; l++)
+            slot[lj[l]] = -1;
     return m;
 }
 
-/* A link row (distinct j) in ascending j. Up to 32 entries each one's rank
- * is counted against all at once, branch-free (the compiler vectorises the
- * fixed-width compare-and-add), then every entry stored at its rank: rows
- * arrive in no useful order, and a comparison sort would mispredict. */
-__attribute__((target_clones("avx2", "default")))
+/* A link row in ascending j, by insertion: rows come out of learn_links
+ * nearly sorted (each owner's links ascending, owners ascending), only the
+ * one-sided pairs out of place. */
 static void sort_row(int *rj, double *rw, size_t len)
 {
-    if (len < 2)
-        return;
-    if (len > 32) {
-        for (size_t a = 1; a < len; a++) {
-            const int vj = rj[a];
-            const double vw = rw[a];
-            size_t b = a;
-            for (; b > 0 && rj[b - 1] > vj; b--) {
-                rj[b] = rj[b - 1];
-                rw[b] = rw[b - 1];
-            }
-            rj[b] = vj;
-            rw[b] = vw;
+    for (size_t a = 1; a < len; a++) {
+        const int vj = rj[a];
+        if (rj[a - 1] < vj)
+            continue;
+        const double vw = rw[a];
+        size_t b = a;
+        for (; b > 0 && rj[b - 1] > vj; b--) {
+            rj[b] = rj[b - 1];
+            rw[b] = rw[b - 1];
         }
-        return;
-    }
-    int key[32], rank[32];
-    double w[32];
-    for (size_t c = 0; c < 32; c++)
-        key[c] = c < len ? rj[c] : INT32_MAX;      /* padding ranks last */
-    memcpy(w, rw, len * sizeof *w);
-    for (size_t c = 0; c < 32; c++)
-        rank[c] = 0;
-    for (size_t a = 0; a < len; a++) {
-        const int v = key[a];
-        for (size_t c = 0; c < 32; c++)
-            rank[c] += v < key[c];
-    }
-    for (size_t c = 0; c < len; c++) {
-        rj[rank[c]] = key[c];
-        rw[rank[c]] = w[c];
+        rj[b] = vj;
+        rw[b] = vw;
     }
 }
 
@@ -469,9 +508,18 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
      * thread after thread, each thread's in ascending owner order -- the
      * order of one serial walk over the owners, whatever the thread count. */
     const long ln = (long)n;
-    const int maxt = omp_get_max_threads();
+    const int maxt = omp_get_max_threads() < TAXIS_DETECT_MAX_THREADS ? omp_get_max_threads()
+                                                                     : TAXIS_DETECT_MAX_THREADS;
     if (taxis_grow((void **)&d->row_cnt, &d->row_cnt_cap, (size_t)maxt * n, sizeof *d->row_cnt) != 0)
         return -1;
+    if (d->slot_cap < (size_t)maxt * n) {
+        size_t cap = d->slot_cap;
+        if (taxis_grow((void **)&d->slot, &cap, (size_t)maxt * n, sizeof *d->slot) != 0)
+            return -1;
+        for (size_t k = 0; k < cap; k++)
+            d->slot[k] = -1;
+        d->slot_cap = cap;
+    }
     size_t *start = d->next_start;
     int failed = 0;
 #pragma omp parallel num_threads(maxt) if (ln >= TAXIS_DETECT_PAR_MIN)
@@ -479,10 +527,11 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
         const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
         uint32_t *cnt = d->row_cnt + (size_t)t * n;
+        int *slot = d->slot + (size_t)t * n;
         memset(cnt, 0, n * sizeof *cnt);
         for (size_t i = lo; i < hi; i++) {
             const size_t off = z->nbr_start[i];
-            const size_t oc = d->state[i] ? owned_links(d, z, i, d->own_j + off, d->own_w + off) : 0;
+            const size_t oc = d->state[i] ? owned_links(d, z, i, d->own_j + off, d->own_w + off, slot) : 0;
             d->own_count[i] = oc;
             cnt[i] += (uint32_t)oc;
             const int *pj = d->own_j + off;
@@ -501,26 +550,43 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
             }
             start[r + 1] = sum;
         }
+        /* row starts: a prefix sum over the thread ranges, then within */
+        size_t part = 0;
+        for (size_t r = lo; r < hi; r++)
+            part += start[r + 1];
+        d->part[t] = part;
 #pragma omp barrier
 #pragma omp single
         {
+            size_t sum = 0;
+            for (int u = 0; u < nt; u++) {
+                const size_t v = d->part[u];
+                d->part[u] = sum;
+                sum += v;
+            }
             start[0] = 0;
-            for (size_t i = 0; i < n; i++)
-                start[i + 1] += start[i];
-            failed = grow_pair(&d->next_j, &d->next_w, &d->next_cap, start[n]) != 0;
+            failed = grow_pair(&d->next_j, &d->next_w, &d->next_cap, sum) != 0;
         }
+        size_t at = d->part[t];
+        for (size_t r = lo; r < hi; r++) {
+            at += start[r + 1];
+            start[r + 1] = at;
+        }
+#pragma omp barrier
         if (!failed) {
-            int *nj = d->next_j;
-            double *nw = d->next_w;
+            int *restrict nj = d->next_j;
+            double *restrict nw = d->next_w;
             for (size_t i = lo; i < hi; i++) {
-                const size_t off = z->nbr_start[i], oc = d->own_count[i];
+                const size_t oc = d->own_count[i];
+                if (oc == 0)
+                    continue;
+                const size_t off = z->nbr_start[i];
                 const int *pj = d->own_j + off;
                 const double *pw = d->own_w + off;
-                for (size_t k = 0; k < oc; k++) {
-                    const size_t p = start[i] + cnt[i]++;
-                    nj[p] = pj[k];
-                    nw[p] = pw[k];
-                }
+                const size_t p0 = start[i] + cnt[i];
+                cnt[i] += (uint32_t)oc;
+                memcpy(nj + p0, pj, oc * sizeof *nj);
+                memcpy(nw + p0, pw, oc * sizeof *nw);
                 for (size_t k = 0; k < oc; k++) {
                     const size_t j = (size_t)pj[k], p = start[j] + cnt[j]++;
                     nj[p] = (int)i;
@@ -588,50 +654,94 @@ static void uf_union(int *parent, int a, int b)
 
 /* Structures, MODEL.md 6: connected components of the link graph (agents
  * with at least one link, so two or more members), numbered by their
- * smallest member; members grouped by component in ascending order. */
+ * smallest member; members grouped by component in ascending order. Returns
+ * the count, or (size_t)-1 out of memory. */
 static size_t link_components(struct taxis_detect *d)
 {
     const size_t n = d->n;
     const long ln = (long)n;
-#pragma omp parallel if (ln >= TAXIS_DETECT_PAR_MIN)
+    const int maxt = omp_get_max_threads() < TAXIS_DETECT_MAX_THREADS ? omp_get_max_threads()
+                                                                     : TAXIS_DETECT_MAX_THREADS;
+    const size_t *ls = d->link_start;
+    size_t ncomp = 0;
+    if (taxis_grow((void **)&d->row_cnt, &d->row_cnt_cap, (size_t)maxt * n, sizeof *d->row_cnt) != 0)
+        return (size_t)-1;
+#pragma omp parallel num_threads(maxt) if (ln >= TAXIS_DETECT_PAR_MIN)
     {
-#pragma omp for schedule(static)
-        for (long i = 0; i < ln; i++)
+        const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+        const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
+        for (size_t i = lo; i < hi; i++)
             d->parent[i] = (int)i;
+#pragma omp barrier
 #pragma omp for schedule(dynamic, 1024)
         for (long i = 0; i < ln; i++)
-            for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++) {
+            for (size_t l = ls[i]; l < ls[i + 1]; l++) {
                 const int j = d->link_j[l];
                 if (j > (int)i)
                     uf_union(d->parent, (int)i, j);
             }
-        /* every agent straight to its root (the implicit barriers of the
-         * loops order the unions before and the labels after) */
-#pragma omp for schedule(static)
-        for (long i = 0; i < ln; i++)
-            __atomic_store_n(&d->parent[i], uf_find(d->parent, (int)i), __ATOMIC_RELAXED);
-    }
-    /* label roots in order of their smallest member; the root is that member */
-    size_t ncomp = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (d->link_start[i] == d->link_start[i + 1]) {
-            d->comp[i] = -1;
-            continue;
+        /* (the loop's barrier orders the unions before the finds) every
+         * linked agent straight to its root, and the roots of this range
+         * counted: components are numbered in order of their root, their
+         * smallest member */
+        size_t roots = 0;
+        for (size_t i = lo; i < hi; i++)
+            if (ls[i] < ls[i + 1]) {
+                const int r = uf_find(d->parent, (int)i);
+                __atomic_store_n(&d->parent[i], r, __ATOMIC_RELAXED);
+                roots += (size_t)r == i;
+            }
+        d->part[t] = roots;
+#pragma omp barrier
+#pragma omp single
+        {
+            size_t sum = 0;
+            for (int u = 0; u < nt; u++) {
+                const size_t v = d->part[u];
+                d->part[u] = sum;
+                sum += v;
+            }
+            ncomp = sum;
         }
-        const int r = d->parent[i];
-        d->comp[i] = (size_t)r == i ? (int)ncomp++ : d->comp[r];
+        size_t c = d->part[t];
+        for (size_t i = lo; i < hi; i++)
+            d->comp[i] = ls[i] == ls[i + 1] ? -1 : (size_t)d->parent[i] == i ? (int)c++ : -2;
+#pragma omp barrier
+        /* members: counted per thread range and component, laid out
+         * component by component, thread ranges in order within one, so
+         * each component's members ascend */
+        uint32_t *cnt = d->row_cnt + (size_t)t * n;
+        memset(cnt, 0, ncomp * sizeof *cnt);
+        for (size_t i = lo; i < hi; i++) {
+            if (d->comp[i] == -2)
+                d->comp[i] = d->comp[d->parent[i]];   /* a root, smaller, labelled */
+            if (d->comp[i] >= 0)
+                cnt[d->comp[i]]++;
+        }
+#pragma omp barrier
+#pragma omp for schedule(static)
+        for (long lc = 0; lc < (long)ncomp; lc++) {
+            size_t sum = 0;
+            for (int u = 0; u < nt; u++) {
+                uint32_t *cu = d->row_cnt + (size_t)u * n + lc;
+                const uint32_t v = *cu;
+                *cu = (uint32_t)sum;
+                sum += v;
+            }
+            d->comp_start[lc + 1] = sum;
+        }
+#pragma omp single
+        {
+            d->comp_start[0] = 0;
+            for (size_t k = 0; k < ncomp; k++)
+                d->comp_start[k + 1] += d->comp_start[k];
+        }
+        for (size_t i = lo; i < hi; i++)
+            if (d->comp[i] >= 0) {
+                const size_t k = (size_t)d->comp[i];
+                d->member[d->comp_start[k] + cnt[k]++] = (int)i;
+            }
     }
-    memset(d->comp_start, 0, (ncomp + 1) * sizeof *d->comp_start);
-    for (size_t i = 0; i < n; i++)
-        if (d->comp[i] >= 0)
-            d->comp_start[d->comp[i] + 1]++;
-    for (size_t c = 0; c < ncomp; c++)
-        d->comp_start[c + 1] += d->comp_start[c];
-    size_t *fill = d->fill;
-    memcpy(fill, d->comp_start, (ncomp + 1) * sizeof *fill);
-    for (size_t i = 0; i < n; i++)
-        if (d->comp[i] >= 0)
-            d->member[fill[d->comp[i]]++] = (int)i;
     return ncomp;
 }
 
@@ -857,6 +967,8 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     if (step >= d->learn_after && learn_links(d, z))
         return -1;
     const size_t ncomp = link_components(d);
+    if (ncomp == (size_t)-1)
+        return -1;
     structure_stats(d, z, ncomp, step);
     track_structures(d, ncomp, step);
     return 0;

@@ -389,12 +389,22 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
                         double h_min, double pivot2, struct taxis_zone_result *res)
 {
     double dnu2 = 0.0;
-    if (need > 0) {                        /* index need: self is at 0 */
+    int at_min = 0;
+    if (need > 0 && h_min > 0.0 && pivot2 > 0.0 && pivot2 <= h_min * h_min * 1.0001) {
+        /* last step's h was h_min: if need + 1 values (self included) lie
+         * below p < h_min^2 (exactly: p is the rounded square shrunk by
+         * more than its rounding), the nu-th distance is below h_min, and
+         * then h = h_min with no selection */
+        double lo_max, hi_min;
+        const double p = h_min * h_min * (1.0 - 0x1p-50);
+        at_min = split(res->sel, res->count, p, &lo_max, &hi_min) >= need + 1;
+    }
+    if (need > 0 && !at_min) {             /* index need: self is at 0 */
         memcpy(res->r, res->sel, res->count * sizeof *res->r);
         dnu2 = pivot2 > 0.0 ? select_near(res->r, res->selw, res->count, need, pivot2)
                             : select_kth(res->r, res->selw, res->count, need);
     }
-    double h = sqrt(dnu2);
+    double h = at_min ? h_min : sqrt(dnu2);
     if (h < h_min) h = h_min;
     res->h = h;
     size_t k = 0;
