@@ -71,7 +71,9 @@ struct taxis_renderer {
     uint8_t *layer; size_t layer_cap;           /* dom_s^2 premultiplied RGBA8 link layer */
     struct taxis_link_raster *raster;
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
-    uint8_t *opaque; size_t opaque_cap;         /* dom_s^2: 1 = a particle's opaque interior */
+    uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words: bit set = a */
+    size_t opaque_w;                            /* particle's opaque interior */
+    size_t culled_particles, culled_links;      /* left out of the last frame */
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
     int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
     int timing;                                 /* TAXIS_RENDER_TIMING set */
@@ -454,6 +456,12 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r);
 }
 
+void taxis_render_culled(const struct taxis_renderer *r, size_t *particles, size_t *links)
+{
+    if (particles) *particles = r->culled_particles;
+    if (links) *links = r->culled_links;
+}
+
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r)
 {
     return r->info;
@@ -726,9 +734,46 @@ static void disc_cols(int S, double cx, double h, int *i0, int *i1)
     if (*i1 > S - 1) *i1 = S - 1;
 }
 
+/* The opaque mask is one bit a pixel, rows of w 64-bit words, so that a
+ * run of pixels on a row is tested or marked a word at a time. */
+static inline uint64_t run_mask(int lo, int hi)   /* bits lo..hi of one word, 0 <= lo <= hi < 64 */
+{
+    return (~0ull >> (63 - hi)) & (~0ull << lo);
+}
+
+/* 1 if the pixels i0..i1 of the row are all opaque (or the run is empty). */
+static int run_opaque(const uint64_t *row, int i0, int i1)
+{
+    if (i1 < i0) return 1;
+    int w0 = i0 >> 6, w1 = i1 >> 6;
+    if (w0 == w1) {
+        uint64_t m = run_mask(i0 & 63, i1 & 63);
+        return (row[w0] & m) == m;
+    }
+    uint64_t m = run_mask(i0 & 63, 63);
+    if ((row[w0] & m) != m) return 0;
+    for (int w = w0 + 1; w < w1; w++)
+        if (row[w] != ~0ull) return 0;
+    m = run_mask(0, i1 & 63);
+    return (row[w1] & m) == m;
+}
+
+static void run_mark(uint64_t *row, int i0, int i1)
+{
+    if (i1 < i0) return;
+    int w0 = i0 >> 6, w1 = i1 >> 6;
+    if (w0 == w1) {
+        row[w0] |= run_mask(i0 & 63, i1 & 63);
+        return;
+    }
+    row[w0] |= run_mask(i0 & 63, 63);
+    for (int w = w0 + 1; w < w1; w++) row[w] = ~0ull;
+    row[w1] |= run_mask(0, i1 & 63);
+}
+
 /* 1 if every pixel centre within distance `reach` of (cx, cy) is opaque or
  * outside the domain. */
-static int disc_covered(const uint8_t *op, int S, double cx, double cy, double reach)
+static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double cy, double reach)
 {
     int y0, y1, i0, i1;
     disc_rows(S, cy, reach, &y0, &y1);
@@ -737,13 +782,12 @@ static int disc_covered(const uint8_t *op, int S, double cx, double cy, double r
         double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
         if (h2 <= 0.0) continue;
         disc_cols(S, cx, sqrt(h2), &i0, &i1);
-        const uint8_t *row = op + (size_t)j * S;
-        for (int i = i0; i <= i1; i++) if (!row[i]) return 0;
+        if (!run_opaque(op + (size_t)j * w, i0, i1)) return 0;
     }
     return 1;
 }
 
-static void disc_mark(uint8_t *op, int S, double cx, double cy, double inner)
+static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, double inner)
 {
     if (inner <= 0.0) return;
     int y0, y1, i0, i1;
@@ -753,7 +797,7 @@ static void disc_mark(uint8_t *op, int S, double cx, double cy, double inner)
         double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
         if (h2 < 0.0) continue;
         disc_cols(S, cx, sqrt(h2), &i0, &i1);
-        if (i1 >= i0) memset(op + (size_t)j * S + i0, 1, (size_t)(i1 - i0 + 1));
+        run_mark(op + (size_t)j * w, i0, i1);
     }
 }
 
@@ -775,24 +819,32 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
     memset(r->keep, 1, s->n);
     if (!r->cull || !particles || !s->n) return 0;
     int S = r->dom_s;
-    size_t np = (size_t)S * (size_t)S;
-    if (taxis_grow((void **)&r->opaque, &r->opaque_cap, np, 1) != 0) return -1;
-    memset(r->opaque, 0, np);
+    size_t w = ((size_t)S + 63) / 64, np = (size_t)S * w;
+    if (taxis_grow((void **)&r->opaque, &r->opaque_cap, np, sizeof *r->opaque) != 0) return -1;
+    memset(r->opaque, 0, np * sizeof *r->opaque);
+    r->opaque_w = w;
     double a = s->half_width;
     double reach = r->pt_rad + 0.5 + 0.25, inner = r->pt_rad - 0.5 - 0.25;
     for (size_t k = s->n; k-- > 0;) {
         double cx, cy;
         to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
         if (!isfinite(cx) || !isfinite(cy)) continue;
-        if (disc_covered(r->opaque, S, cx, cy, reach)) { r->keep[k] = 0; continue; }
-        disc_mark(r->opaque, S, cx, cy, inner);
+        if (disc_covered(r->opaque, w, S, cx, cy, reach)) {
+            r->keep[k] = 0;
+            r->culled_particles++;
+            continue;
+        }
+        disc_mark(r->opaque, w, S, cx, cy, inner);
     }
     return 0;
 }
 
 /* 1 if the segment (domain pixels, already lengthened) draws no pixel that
  * is not opaque: its footprint is the rasterised line's box cut to pixels
- * within the coverage ramp of the centre line. */
+ * within the coverage ramp of the centre line. On each row of the box that
+ * is one run of pixels, |(i + 1/2 - x0) dy - py dx| < ramp solved for i,
+ * widened by a pixel each side against rounding (testing more pixels only
+ * keeps more links). */
 static int segment_covered(const struct taxis_renderer *r, double x0, double y0, double x1, double y1,
                            double ramp, double halfw)
 {
@@ -807,14 +859,21 @@ static int segment_covered(const struct taxis_renderer *r, double x0, double y0,
     if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; }
     dx /= len;
     dy /= len;
+    const size_t w = r->opaque_w;
     for (int j = j0; j <= j1; j++) {
-        const uint8_t *row = r->opaque + (size_t)j * S;
         double py = j + 0.5 - y0;
-        for (int i = i0; i <= i1; i++) {
-            double px = i + 0.5 - x0;
-            if (fabs(px * dy - py * dx) >= ramp) continue;
-            if (!row[i]) return 0;
+        int a = i0, b = i1;
+        if (fabs(dy) > 1e-12) {
+            /* (i + 1/2 - x0) dy in (py dx - ramp, py dx + ramp) */
+            double lo = (py * dx - ramp) / dy, hi = (py * dx + ramp) / dy;
+            if (lo > hi) { double t = lo; lo = hi; hi = t; }
+            double fa = floor(lo + x0 - 0.5) - 1.0, fb = ceil(hi + x0 - 0.5) + 1.0;
+            if (fa > a) a = fa > i1 ? i1 + 1 : (int)fa;
+            if (fb < b) b = fb < i0 ? i0 - 1 : (int)fb;
+        } else if (fabs(py * dx) >= ramp + 1e-6) {
+            continue;                   /* a horizontal line misses this row */
         }
+        if (!run_opaque(r->opaque + (size_t)j * w, a, b)) return 0;
     }
     return 1;
 }
@@ -951,7 +1010,10 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
             dx = mx;
             dy = my;
         }
-        if (cull && links_hidden(r, s, xi, yi, xj, yj, dx, dy, wrapped, ramp, halfw)) continue;
+        if (cull && links_hidden(r, s, xi, yi, xj, yj, dx, dy, wrapped, ramp, halfw)) {
+            r->culled_links += 1 + (size_t)wrapped;
+            continue;
+        }
         if (cpu) {
             link_seg(r->seg + m++, r, a, xi, yi, xi + dx, yi + dy, c);
             if (wrapped) link_seg(r->seg + m++, r, a, xj, yj, xj - dx, yj - dy, c);
@@ -1033,6 +1095,7 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
 {
     double tl = 0.0, tm[5] = { 0 };
     lap_ms(r, &tl);
+    r->culled_particles = r->culled_links = 0;
     if (!(s->half_width > 0.0)) {
         snprintf(err, errlen, "render: snapshot half_width must be > 0");
         return -1;

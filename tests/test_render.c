@@ -2,6 +2,7 @@
  * heatmap colours, orientation, links (plain and across a periodic edge),
  * particle colours, overlays, shader errors, determinism. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -419,6 +420,115 @@ static void test_deterministic(void)
     taxis_snapshot_free(s);
 }
 
+/* Draws s with culling and with TAXIS_RENDER_NO_CULL=1, on both link
+ * paths: the frames must be equal to the byte; returns how many particles
+ * and link pieces the culled frames left out (the smaller of the paths). */
+static void cull_compare(const char *what, const struct taxis_snapshot *s, double radius,
+                         size_t *culled_p, size_t *culled_l)
+{
+    const enum taxis_link_path paths[2] = { TAXIS_LINK_RASTER_CPU, TAXIS_LINK_RASTER_GL };
+    *culled_p = *culled_l = (size_t)-1;
+    for (int p = 0; p < 2; p++) {
+        struct taxis_render_options o;
+        base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES);
+        o.width = 240;
+        o.height = 200;
+        o.particle_radius = radius;
+        o.link_raster = paths[p];
+        size_t bytes = (size_t)o.width * o.height * 4, cp = 0, cl = 0, diff = 0;
+        uint8_t *culled = malloc(bytes);
+        unsetenv("TAXIS_RENDER_NO_CULL");
+        struct taxis_renderer *r = make(&o);
+        memcpy(culled, draw(r, s), bytes);
+        taxis_render_culled(r, &cp, &cl);
+        taxis_renderer_free(r);
+        setenv("TAXIS_RENDER_NO_CULL", "1", 1);
+        r = make(&o);
+        const uint8_t *all = draw(r, s);
+        size_t cp0 = 1, cl0 = 1;
+        taxis_render_culled(r, &cp0, &cl0);
+        unsetenv("TAXIS_RENDER_NO_CULL");
+        for (size_t k = 0; k < bytes; k++) diff += culled[k] != all[k];
+        printf("culling, %s (%s links): %zu particles, %zu link pieces left out; %zu bytes differ\n",
+               what, p ? "gl" : "cpu", cp, cl, diff);
+        CHECKF(cp0 == 0 && cl0 == 0, "TAXIS_RENDER_NO_CULL=1 still culled %zu, %zu", cp0, cl0);
+        CHECKF(diff == 0, "%s: culled frame differs from the full one in %zu bytes", what, diff);
+        if (cp < *culled_p) *culled_p = cp;
+        if (cl < *culled_l) *culled_l = cl;
+        taxis_renderer_free(r);
+        free(culled);
+    }
+}
+
+/* Culling hidden particles and links leaves the frame unchanged to the
+ * byte: (1) a dense clump (most discs and links inside it hidden) with
+ * links leaving it, some across the periodic edge; (2) a lattice of discs
+ * with gaps between their opaque interiors, linked to their neighbours,
+ * so that links run hidden under discs and show in the gaps. */
+static void test_culling_exact(void)
+{
+    const size_t n = 3000, nl = 4000;
+    struct taxis_snapshot *s = taxis_snapshot_create(n, 16, nl);
+    s->half_width = 0.5;
+    s->periodic = 1;
+    for (int k = 0; k < 256; k++) s->signal[k] = (k * 13) % 7;
+    uint64_t q = 12345;
+    for (size_t i = 0; i < n; i++) {
+        q = q * 6364136223846793005ull + 1442695040888963407ull;
+        double u = (double)(q >> 11) / 9007199254740992.0;
+        q = q * 6364136223846793005ull + 1442695040888963407ull;
+        double v = (double)(q >> 11) / 9007199254740992.0;
+        if (i < 2400) {             /* the clump, around a corner of the torus */
+            s->x[i] = fmod(0.43 + 0.12 * u + 0.5, 1.0) - 0.5;
+            s->y[i] = fmod(0.44 + 0.12 * v + 0.5, 1.0) - 0.5;
+        } else {
+            s->x[i] = u - 0.5;
+            s->y[i] = v - 0.5;
+        }
+        s->structure[i] = (int)(i % 7);
+        s->u[i] = (double)(i % 50);
+    }
+    for (size_t k = 0; k < nl; k++) {
+        s->link_i[k] = (int)(k % n);
+        s->link_j[k] = (int)(k < 3500 ? (k * 7 + 1) % 2400 : (k * 11 + 5) % n);
+        s->link_w[k] = 1.0 + (double)(k % 13);
+    }
+    s->nlinks = nl;
+    size_t cp, cl;
+    cull_compare("clump", s, 0.015, &cp, &cl);
+    CHECKF(cp > n / 4 && cl > nl / 4, "clump: culling left out only %zu particles, %zu links", cp, cl);
+    taxis_snapshot_free(s);
+
+    /* lattice: discs of 3 px (opaque inside 2.25 px), rows and columns 1.3
+     * radii apart on the left half (discs overlap: links hidden) and 2.3
+     * radii on the right (gaps: links show between discs), each linked to
+     * its right, upper and diagonal neighbours, slightly jittered so that
+     * lines fall at every phase */
+    const int g = 28;
+    const double sp = 0.0345, rad = 0.015;
+    s = taxis_snapshot_create((size_t)(g * g), 16, (size_t)(3 * g * g));
+    s->half_width = 0.5;
+    s->periodic = 0;
+    for (int k = 0; k < 256; k++) s->signal[k] = (k * 5) % 9;
+    size_t m = 0;
+    for (int iy = 0; iy < g; iy++)
+        for (int ix = 0; ix < g; ix++) {
+            size_t i = (size_t)(iy * g + ix);
+            const double c = ix < g / 2 ? 0.0195 : sp;
+            const double x0 = ix < g / 2 ? 0.0 : 0.0195 * (g / 2) - sp * (g / 2);
+            s->x[i] = -0.48 + x0 + c * ix + 0.002 * sin(1.7 * (double)i);
+            s->y[i] = -0.48 + (ix < g / 2 ? 0.0195 : sp) * iy + 0.002 * cos(2.3 * (double)i);
+            s->structure[i] = (int)(i % 5);
+            if (ix + 1 < g) { s->link_i[m] = (int)i; s->link_j[m] = (int)i + 1; s->link_w[m++] = 1.0 + (double)(i % 4); }
+            if (iy + 1 < g) { s->link_i[m] = (int)i; s->link_j[m] = (int)i + g; s->link_w[m++] = 2.0; }
+            if (ix + 1 < g && iy + 1 < g) { s->link_i[m] = (int)i; s->link_j[m] = (int)i + g + 1; s->link_w[m++] = 3.0; }
+        }
+    s->nlinks = m;
+    cull_compare("lattice", s, rad, &cp, &cl);
+    CHECKF(cl > 0, "lattice: no link left out (the test would not see a wrong footprint)");
+    taxis_snapshot_free(s);
+}
+
 int main(void)
 {
     test_heatmap();
@@ -429,6 +539,7 @@ int main(void)
     test_overlays();
     test_shader_errors();
     test_deterministic();
+    test_culling_exact();
     if (check_failures) {
         fprintf(stderr, "test_render: %d failure(s)\n", check_failures);
         return 1;

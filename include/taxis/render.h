@@ -46,6 +46,11 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
 /* Name of the GL renderer/version actually obtained (for the README/info). */
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r);
 
+/* How many particles and link pieces the last frame left out because
+ * opaque discs drawn after them hide every pixel they would touch (0 with
+ * TAXIS_RENDER_NO_CULL=1). */
+void taxis_render_culled(const struct taxis_renderer *r, size_t *particles, size_t *links);
+
 /* Pixel coordinates (x right, y down, pixel (i, j) covers [i, i+1) x
  * [j, j+1)) of the domain point (x, y) for a domain of the given half width,
  * in the layout of this renderer (overlays shrink and move the domain). */
