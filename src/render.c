@@ -74,6 +74,9 @@ struct taxis_renderer {
     uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words: bit set = a */
     size_t opaque_w;                            /* particle's opaque interior */
     size_t culled_particles, culled_links;      /* left out of the last frame */
+    double *chord_wide, *chord_narrow;          /* occlusion's chord tables */
+    uint8_t *hid; size_t hid_cap;               /* per link: hidden under discs */
+    size_t chord_wide_cap, chord_narrow_cap;
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
     int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
     int timing;                                 /* TAXIS_RENDER_TIMING set */
@@ -452,6 +455,9 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->lnk);
     free(r->ovl);
     free(r->opaque);
+    free(r->chord_wide);
+    free(r->hid);
+    free(r->chord_narrow);
     free(r->keep);
     free(r);
 }
@@ -771,32 +777,59 @@ static void run_mark(uint64_t *row, int i0, int i1)
     row[w1] |= run_mask(0, i1 & 63);
 }
 
+/* Chord half-widths of a disc by the row's distance |dy| from its centre,
+ * in bins of 1/CHORD_BINS pixel, so that no row needs a square root: the
+ * test of a disc's reach takes each bin's nearest |dy| (the widest chord:
+ * it tests at least the true pixels), the mark of its opaque interior the
+ * farthest (the narrowest: it marks at most the true ones). -1: no chord. */
+enum { CHORD_BINS = 64 };
+
+static int chord_table(double **t, size_t *cap, double rad, int widest, size_t *nb)
+{
+    size_t n = (size_t)((rad > 0.0 ? rad : 0.0) * CHORD_BINS) + 2;
+    if (taxis_grow((void **)t, cap, n, sizeof **t) != 0) return -1;
+    for (size_t b = 0; b < n; b++) {
+        double dy = (double)(widest ? b : b + 1) / CHORD_BINS, h2 = rad * rad - dy * dy;
+        (*t)[b] = h2 > 0.0 || (!widest && h2 == 0.0) ? sqrt(h2) : -1.0;
+    }
+    *nb = n;
+    return 0;
+}
+
+static inline double chord(const double *t, size_t nb, double dy)
+{
+    size_t b = (size_t)(fabs(dy) * CHORD_BINS);
+    return b < nb ? t[b] : -1.0;
+}
+
 /* 1 if every pixel centre within distance `reach` of (cx, cy) is opaque or
- * outside the domain. */
-static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double cy, double reach)
+ * outside the domain (wide: reach's widest chords). */
+static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double cy, double reach,
+                        const double *wide, size_t nb)
 {
     int y0, y1, i0, i1;
     disc_rows(S, cy, reach, &y0, &y1);
-    double r2 = reach * reach;
     for (int j = y0; j <= y1; j++) {
-        double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
-        if (h2 <= 0.0) continue;
-        disc_cols(S, cx, sqrt(h2), &i0, &i1);
+        double h = chord(wide, nb, j + 0.5 - cy);
+        if (h < 0.0) continue;
+        disc_cols(S, cx, h, &i0, &i1);
         if (!run_opaque(op + (size_t)j * w, i0, i1)) return 0;
     }
     return 1;
 }
 
-static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, double inner)
+/* Marks the pixel centres within `inner` of (cx, cy) (narrow: inner's
+ * narrowest chords). */
+static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, double inner,
+                      const double *narrow, size_t nb)
 {
     if (inner <= 0.0) return;
     int y0, y1, i0, i1;
     disc_rows(S, cy, inner, &y0, &y1);
-    double r2 = inner * inner;
     for (int j = y0; j <= y1; j++) {
-        double dy = j + 0.5 - cy, h2 = r2 - dy * dy;
-        if (h2 < 0.0) continue;
-        disc_cols(S, cx, sqrt(h2), &i0, &i1);
+        double h = chord(narrow, nb, j + 0.5 - cy);
+        if (h < 0.0) continue;
+        disc_cols(S, cx, h, &i0, &i1);
         run_mark(op + (size_t)j * w, i0, i1);
     }
 }
@@ -825,16 +858,20 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
     r->opaque_w = w;
     double a = s->half_width;
     double reach = r->pt_rad + 0.5 + 0.25, inner = r->pt_rad - 0.5 - 0.25;
+    size_t nw, nn;
+    if (chord_table(&r->chord_wide, &r->chord_wide_cap, reach, 1, &nw) != 0 ||
+        chord_table(&r->chord_narrow, &r->chord_narrow_cap, inner, 0, &nn) != 0)
+        return -1;
     for (size_t k = s->n; k-- > 0;) {
         double cx, cy;
         to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
         if (!isfinite(cx) || !isfinite(cy)) continue;
-        if (disc_covered(r->opaque, w, S, cx, cy, reach)) {
+        if (disc_covered(r->opaque, w, S, cx, cy, reach, r->chord_wide, nw)) {
             r->keep[k] = 0;
             r->culled_particles++;
             continue;
         }
-        disc_mark(r->opaque, w, S, cx, cy, inner);
+        disc_mark(r->opaque, w, S, cx, cy, inner, r->chord_narrow, nn);
     }
     return 0;
 }
@@ -974,6 +1011,27 @@ static int composite_link_layer(struct taxis_renderer *r, size_t m)
     return 0;
 }
 
+/* Link k's ends and its minimum-image offset {xi, yi, xj, yj, dx, dy};
+ * *wrapped: it crosses a periodic edge (drawn as two pieces, each from one
+ * end toward the other's image, clipped by the scissor). 0: not a link
+ * between two of the snapshot's agents. */
+static int link_geometry(const struct taxis_snapshot *s, size_t k, double L, double g[6], int *wrapped)
+{
+    int i = s->link_i[k], j = s->link_j[k];
+    if (i < 0 || j < 0 || (size_t)i >= s->n || (size_t)j >= s->n) return 0;
+    double xi = s->x[i], yi = s->y[i], xj = s->x[j], yj = s->y[j];
+    double dx = xj - xi, dy = yj - yi;
+    *wrapped = 0;
+    if (s->periodic) {
+        double mx = dx - L * round(dx / L), my = dy - L * round(dy / L);
+        *wrapped = mx != dx || my != dy;
+        dx = mx;
+        dy = my;
+    }
+    g[0] = xi; g[1] = yi; g[2] = xj; g[3] = yj; g[4] = dx; g[5] = dy;
+    return 1;
+}
+
 static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
 {
     const struct taxis_gl *gl = r->gl;
@@ -990,27 +1048,30 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
     double a = s->half_width, L = 2.0 * a, scale = r->dom_s / L, lw = r->o.link_width;
     double ramp = 0.5 * lw + 0.5 + 0.25, halfw = 0.5 * line_raster_width(lw);
     int cull = r->cull && r->opaque && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n;
+    /* which links are hidden: read-only tests, in parallel */
+    if (cull && taxis_grow((void **)&r->hid, &r->hid_cap, s->nlinks, 1) != 0) return -1;
+    if (cull) {
+        const long nl = (long)s->nlinks;
+        #pragma omp parallel for schedule(dynamic, 1024) if (nl >= 4096)
+        for (long k = 0; k < nl; k++) {
+            double g[6];
+            int wrapped;
+            r->hid[k] = link_geometry(s, (size_t)k, L, g, &wrapped) &&
+                        links_hidden(r, s, g[0], g[1], g[2], g[3], g[4], g[5], wrapped, ramp, halfw);
+        }
+    }
     size_t m = 0;
     for (size_t k = 0; k < s->nlinks; k++) {
-        int i = s->link_i[k], j = s->link_j[k];
-        if (i < 0 || j < 0 || (size_t)i >= s->n || (size_t)j >= s->n) continue;
+        double g[6];
+        int wrapped;
+        if (!link_geometry(s, k, L, g, &wrapped)) continue;
         double w = s->link_w ? s->link_w[k] : 1.0;
         double f = wmax > 0.0 && isfinite(w) && w > 0.0 ? w / wmax : 0.0;
         /* Weak links light, the heaviest full colour (black for greys, Fig. 5). */
         const uint8_t *cm = r->link_cmap + 4 * (int)lround((0.2 + 0.8 * f) * 255.0);
         const uint8_t c[4] = { cm[0], cm[1], cm[2], 255 };
-        double xi = s->x[i], yi = s->y[i], xj = s->x[j], yj = s->y[j];
-        double dx = xj - xi, dy = yj - yi;
-        int wrapped = 0;
-        if (s->periodic) {
-            /* Minimum image: a link across an edge becomes two pieces, each
-             * from one end toward the other's image (clipped by the scissor). */
-            double mx = dx - L * round(dx / L), my = dy - L * round(dy / L);
-            wrapped = mx != dx || my != dy;
-            dx = mx;
-            dy = my;
-        }
-        if (cull && links_hidden(r, s, xi, yi, xj, yj, dx, dy, wrapped, ramp, halfw)) {
+        double xi = g[0], yi = g[1], xj = g[2], yj = g[3], dx = g[4], dy = g[5];
+        if (cull && r->hid[k]) {
             r->culled_links += 1 + (size_t)wrapped;
             continue;
         }
