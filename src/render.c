@@ -726,16 +726,16 @@ static void to_dom_px(const struct taxis_renderer *r, double a, double x, double
  * half-width h of cx, both clipped to the S x S mask. */
 static void disc_rows(int S, double cy, double rad, int *y0, int *y1)
 {
-    *y0 = (int)floor(cy - rad);
-    *y1 = (int)ceil(cy + rad);
+    *y0 = taxis_ifloor(cy - rad);           /* floor and ceil without libm calls */
+    *y1 = -taxis_ifloor(-(cy + rad));
     if (*y0 < 0) *y0 = 0;
     if (*y1 > S - 1) *y1 = S - 1;
 }
 
 static void disc_cols(int S, double cx, double h, int *i0, int *i1)
 {
-    *i0 = (int)ceil(cx - h - 0.5);
-    *i1 = (int)floor(cx + h - 0.5);
+    *i0 = -taxis_ifloor(-(cx - h - 0.5));
+    *i1 = taxis_ifloor(cx + h - 0.5);
     if (*i0 < 0) *i0 = 0;
     if (*i1 > S - 1) *i1 = S - 1;
 }
@@ -904,9 +904,11 @@ static int segment_covered(const struct taxis_renderer *r, double x0, double y0,
             /* (i + 1/2 - x0) dy in (py dx - ramp, py dx + ramp) */
             double lo = (py * dx - ramp) / dy, hi = (py * dx + ramp) / dy;
             if (lo > hi) { double t = lo; lo = hi; hi = t; }
-            double fa = floor(lo + x0 - 0.5) - 1.0, fb = ceil(hi + x0 - 0.5) + 1.0;
-            if (fa > a) a = fa > i1 ? i1 + 1 : (int)fa;
-            if (fb < b) b = fb < i0 ? i0 - 1 : (int)fb;
+            double fa = lo + x0 - 0.5, fb = hi + x0 - 0.5;   /* floor(fa) - 1, ceil(fb) + 1 */
+            if (fa >= 1e9) a = i1 + 1;
+            else if (fa > -1e9) { int t = taxis_ifloor(fa) - 1; if (t > a) a = t; }
+            if (fb <= -1e9) b = i0 - 1;
+            else if (fb < 1e9) { int t = -taxis_ifloor(-fb) + 1; if (t < b) b = t; }
         } else if (fabs(py * dx) >= ramp + 1e-6) {
             continue;                   /* a horizontal line misses this row */
         }
