@@ -101,6 +101,132 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     }
 }
 
+/* Items spanning rows span[2k] .. span[2k+1] (j1 < j0: none) into the
+ * bands: lr->start (nb + 1) and lr->items, in item order within a band.
+ * Returns 0, or -1 out of memory. */
+static int bin_rows(struct taxis_link_raster *lr, size_t n, size_t nb)
+{
+    memset(lr->start, 0, (nb + 1) * sizeof *lr->start);
+    size_t total = 0;
+    for (size_t k = 0; k < n; k++) {
+        int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
+        if (j1 < j0) continue;
+        for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->start[b + 1]++;
+        total += (size_t)(j1 / BAND - j0 / BAND + 1);
+    }
+    for (size_t b = 0; b < nb; b++) lr->start[b + 1] += lr->start[b];
+    if (taxis_grow((void **)&lr->items, &lr->items_cap, total ? total : 1, sizeof *lr->items) != 0)
+        return -1;
+    size_t *fill = lr->start;           /* advanced while filling, restored below */
+    for (size_t k = 0; k < n; k++) {
+        int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
+        if (j1 < j0) continue;
+        for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->items[fill[b]++] = (unsigned)k;
+    }
+    for (size_t b = nb; b > 0; b--) fill[b] = fill[b - 1];
+    fill[0] = 0;
+    return 0;
+}
+
+/* Pixels i0..i1 of one row of disc d (points.frag's coverage and rim):
+ * the coverage and colour factor of up to 64 pixels at a time in a
+ * branch-free loop (the compiler vectorises it: square roots included,
+ * the same IEEE operations as pixel by pixel), then each pixel stored
+ * (alpha 1 replaces it, as blend would) or blended. */
+enum { DISC_RUN = 64 };
+
+__attribute__((target_clones("avx2", "default")))
+static void disc_run(uint8_t *row, const float base[3], float rad, int rim, float cx, float dy,
+                     int i0, int i1)
+{
+    float cov[DISC_RUN], fk[DISC_RUN];
+    const float dy2 = dy * dy, outer = rad + 0.5f, inner = rad - 1.6f, rimf = rim ? 1.0f : 0.0f;
+    for (int s0 = i0; s0 <= i1; s0 += DISC_RUN) {
+        const int m = i1 - s0 + 1 < DISC_RUN ? i1 - s0 + 1 : DISC_RUN;
+        for (int c = 0; c < m; c++) {
+            const float dx = (float)(s0 + c) + 0.5f - cx, dist = sqrtf(dx * dx + dy2);
+            float v = outer - dist, t = dist - inner;
+            v = v > 1.0f ? 1.0f : v;
+            t = t < 0.0f ? 0.0f : t > 1.0f ? 1.0f : t;
+            cov[c] = v;
+            fk[c] = 1.0f - 0.65f * (t * rimf);          /* mix(c, 0.35 c, t) */
+        }
+        for (int c = 0; c < m; c++) {
+            if (cov[c] <= 0.0f) continue;
+            uint8_t *q = row + (size_t)(s0 + c) * 4;
+            const uint32_t col[3] = { (uint32_t)(base[0] * fk[c] + 0.5f), (uint32_t)(base[1] * fk[c] + 0.5f),
+                                      (uint32_t)(base[2] * fk[c] + 0.5f) };
+            if (cov[c] >= 1.0f) {
+                q[0] = (uint8_t)col[0];
+                q[1] = (uint8_t)col[1];
+                q[2] = (uint8_t)col[2];
+                q[3] = 255;
+            } else {
+                blend(q, col, cov[c]);
+            }
+        }
+    }
+}
+
+/* Disc d over the layer rows [r0, r1]: on each row the columns of its
+ * chord (a pixel spare each side) as one run. */
+static void draw_disc(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int r0, int r1)
+{
+    const double cx = d->x, cy = d->y, reach = (double)rad + 0.5;
+    const int rim = rad >= 3.0f;
+    const float base[3] = { d->rgb[0], d->rgb[1], d->rgb[2] };
+    for (int j = r0; j <= r1; j++) {
+        const double dy = j + 0.5 - cy, h2 = reach * reach - dy * dy;
+        if (h2 <= 0.0) continue;
+        const double h = sqrt(h2);
+        int i0 = taxis_ifloor(cx - h - 0.5), i1 = taxis_ifloor(cx + h - 0.5) + 1;
+        if (i0 < 0) i0 = 0;
+        if (i1 > S - 1) i1 = S - 1;
+        if (i1 >= i0)
+            disc_run(rgba + (size_t)j * S * 4, base, rad, rim, d->x, (float)j + 0.5f - d->y, i0, i1);
+    }
+}
+
+int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
+                            const struct taxis_disc *d, size_t n, double radius,
+                            int *rows_lo, int *rows_hi)
+{
+    double reach = radius + 0.5;
+    size_t nb = ((size_t)S + BAND - 1) / BAND;
+    if (taxis_grow((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
+        taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
+        return -1;
+    int lo = *rows_lo, hi = *rows_hi;
+    for (size_t k = 0; k < n; k++) {
+        double y0 = d[k].y - reach, y1 = d[k].y + reach, x0 = d[k].x - reach, x1 = d[k].x + reach;
+        int j0 = 0, j1 = -1;
+        if (isfinite(y0) && isfinite(y1) && isfinite(x0) && isfinite(x1) && y1 >= 0.0 && y0 < S &&
+            x1 >= 0.0 && x0 < S) {
+            j0 = y0 < 0.0 ? 0 : (int)y0;
+            j1 = y1 > S - 1 ? S - 1 : (int)y1;
+        }
+        lr->span[2 * k] = j0;
+        lr->span[2 * k + 1] = j1;
+        if (j1 < j0) continue;
+        if (j0 < lo) lo = j0;
+        if (j1 > hi) hi = j1;
+    }
+    if (bin_rows(lr, n, nb) != 0) return -1;
+    const float rad = (float)radius;
+    #pragma omp parallel for schedule(dynamic, 1) if (n >= 2048)
+    for (size_t b = 0; b < nb; b++) {
+        int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
+        for (size_t e = lr->start[b]; e < lr->start[b + 1]; e++) {
+            unsigned k = lr->items[e];
+            int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
+            draw_disc(rgba, S, &d[k], rad, j0 > r0 ? j0 : r0, j1 < r1 ? j1 : r1);
+        }
+    }
+    *rows_lo = lo;
+    *rows_hi = hi;
+    return 0;
+}
+
 int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                            const struct taxis_seg *seg, size_t n, double width,
                            int *rows_lo, int *rows_hi)
@@ -110,7 +236,6 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
     if (taxis_grow((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
         taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
         return -1;
-    memset(lr->start, 0, (nb + 1) * sizeof *lr->start);
     int lo = S, hi = -1;
     size_t total = 0;
     for (size_t k = 0; k < n; k++) {
@@ -128,22 +253,9 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
         if (j1 < j0) continue;
         if (j0 < lo) lo = j0;
         if (j1 > hi) hi = j1;
-        for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->start[b + 1]++;
-        total += (size_t)(j1 / BAND - j0 / BAND + 1);
+        total++;
     }
-    for (size_t b = 0; b < nb; b++) lr->start[b + 1] += lr->start[b];
-    if (taxis_grow((void **)&lr->items, &lr->items_cap, total ? total : 1, sizeof *lr->items) != 0)
-        return -1;
-    {
-        size_t *fill = lr->start;       /* advanced while filling, restored below */
-        for (size_t k = 0; k < n; k++) {
-            int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
-            if (j1 < j0) continue;
-            for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->items[fill[b]++] = (unsigned)k;
-        }
-        for (size_t b = nb; b > 0; b--) fill[b] = fill[b - 1];
-        fill[0] = 0;
-    }
+    if (bin_rows(lr, n, nb) != 0) return -1;
     memset(rgba, 0, (size_t)S * (size_t)S * 4);
     #pragma omp parallel for schedule(dynamic, 1) if (total >= 2048)
     for (size_t b = 0; b < nb; b++) {

@@ -35,4 +35,23 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                            const struct taxis_seg *seg, size_t n, double width,
                            int *rows_lo, int *rows_hi);
 
+/* One particle disc: centre in layer pixels, colour (straight, not
+ * premultiplied). */
+struct taxis_disc {
+    float x, y;
+    uint8_t rgb[3];
+};
+
+/* Composites the n discs over the S x S layer in order (the layer is not
+ * cleared: links drawn first stay under them). A pixel centre at distance
+ * d from a disc's centre gets coverage clamp(radius + 1/2 - d, 0, 1), and
+ * with radius >= 3 the colour darkens towards 0.35 of itself over the
+ * outer 1.6 px (a rim) -- the formulas of shaders/points.frag. Banded over
+ * the OpenMP threads like the links, so the bytes are the same for any
+ * thread count. *rows_lo, *rows_hi widen to the rows touched. Returns 0,
+ * or -1 out of memory. */
+int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
+                            const struct taxis_disc *d, size_t n, double radius,
+                            int *rows_lo, int *rows_hi);
+
 #endif

@@ -68,7 +68,9 @@ struct taxis_renderer {
     struct point_vertex *pts; size_t pts_cap;
     struct link_vertex *lnk; size_t lnk_cap;
     struct taxis_seg *seg; size_t seg_cap;      /* links for the CPU raster */
-    uint8_t *layer; size_t layer_cap;           /* dom_s^2 premultiplied RGBA8 link layer */
+    uint8_t *layer; size_t layer_cap;           /* dom_s^2 premultiplied RGBA8 CPU layer */
+    int layer_lo, layer_hi, layer_on;           /* its rows drawn; 1: not composited yet */
+    struct taxis_disc *disc; size_t disc_cap;   /* particles for the CPU raster */
     struct taxis_link_raster *raster;
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
     uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words: bit set = a */
@@ -113,6 +115,7 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
     o->link_colormap = s->link_colormap;
     o->link_width = s->link_width;
     o->link_raster = s->link_raster;
+    o->particle_raster = s->particle_raster;
     o->font = s->font;
     o->shader_dir = s->shader_dir;
 }
@@ -338,7 +341,8 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     if (!(r->prog_links = load_program(r, "links", err, errlen))) goto fail;
     if (!(r->prog_overlay = load_program(r, "overlay", err, errlen))) goto fail;
     if (!(r->prog_layer = load_program2(r, "heatmap", "layer", err, errlen))) goto fail;
-    if (r->o.link_raster == TAXIS_LINK_RASTER_CPU && !(r->raster = taxis_link_raster_create())) {
+    if ((r->o.link_raster == TAXIS_LINK_RASTER_CPU || r->o.particle_raster == TAXIS_LINK_RASTER_CPU) &&
+        !(r->raster = taxis_link_raster_create())) {
         snprintf(err, errlen, "renderer: out of memory");
         goto fail;
     }
@@ -457,6 +461,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->opaque);
     free(r->chord_wide);
     free(r->hid);
+    free(r->disc);
     free(r->chord_narrow);
     free(r->keep);
     free(r);
@@ -982,16 +987,25 @@ static void link_seg(struct taxis_seg *g, const struct taxis_renderer *r, double
     memcpy(g->rgb, c, 3);
 }
 
-/* The CPU-rasterised link layer over the domain: one premultiplied texture,
- * uploaded for the rows that have links, drawn as one quad. */
-static int composite_link_layer(struct taxis_renderer *r, size_t m)
+/* The CPU layer over the domain (links and/or particles rasterised on the
+ * CPU): one premultiplied texture, uploaded for the rows that were drawn,
+ * composited as one quad. layer_lo > layer_hi: nothing drawn. */
+static int layer_begin(struct taxis_renderer *r)
+{
+    int S = r->dom_s;
+    if (taxis_grow((void **)&r->layer, &r->layer_cap, (size_t)S * S * 4, 1) != 0) return -1;
+    r->layer_lo = S;
+    r->layer_hi = -1;
+    r->layer_on = 1;
+    return 0;
+}
+
+static void layer_composite(struct taxis_renderer *r)
 {
     const struct taxis_gl *gl = r->gl;
-    int S = r->dom_s, lo, hi;
-    if (taxis_grow((void **)&r->layer, &r->layer_cap, (size_t)S * S * 4, 1) != 0) return -1;
-    if (taxis_link_raster_draw(r->raster, r->layer, S, r->seg, m, r->o.link_width, &lo, &hi) != 0)
-        return -1;
-    if (hi < lo) return 0;
+    int S = r->dom_s, lo = r->layer_lo, hi = r->layer_hi;
+    r->layer_on = 0;
+    if (hi < lo) return;
     gl->ActiveTexture(GL_TEXTURE2);
     if (!r->tex_links) {
         r->tex_links = nearest_texture(gl);
@@ -1010,7 +1024,14 @@ static int composite_link_layer(struct taxis_renderer *r, size_t m)
     gl->BindVertexArray(r->vao_empty);
     gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    return 0;
+}
+
+/* The m link segments into a fresh layer (cleared). */
+static int raster_links(struct taxis_renderer *r, size_t m)
+{
+    if (layer_begin(r) != 0) return -1;
+    return taxis_link_raster_draw(r->raster, r->layer, r->dom_s, r->seg, m, r->o.link_width,
+                                  &r->layer_lo, &r->layer_hi);
 }
 
 /* Link k's ends and its minimum-image offset {xi, yi, xj, yj, dx, dy};
@@ -1086,7 +1107,7 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
         if (wrapped) link_line(r->lnk + 2 * m++, xj, yj, xj - dx, yj - dy, scale, a, c);
     }
     if (!m) return 0;
-    if (cpu) return composite_link_layer(r, m);
+    if (cpu) return raster_links(r, m);
     gl->UseProgram(r->prog_links);
     gl->Uniform2f(r->lnk_viewport, (float)r->dom_s, (float)r->dom_s);
     gl->Uniform2f(r->lnk_origin, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)));
@@ -1129,6 +1150,25 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     }
     r->o.color_by = by;
     double rad = r->pt_rad, size = r->pt_size;
+    if (r->o.particle_raster == TAXIS_LINK_RASTER_CPU) {
+        /* into the CPU layer, over the links already there */
+        if (taxis_grow((void **)&r->disc, &r->disc_cap, m ? m : 1, sizeof *r->disc) != 0) return -1;
+        double a = s->half_width;
+        for (size_t k = 0; k < m; k++) {
+            double cx, cy;
+            to_dom_px(r, a, r->pts[k].x, r->pts[k].y, &cx, &cy);
+            r->disc[k].x = (float)cx;
+            r->disc[k].y = (float)cy;
+            memcpy(r->disc[k].rgb, r->pts[k].rgba, 3);
+        }
+        if (!r->layer_on) {
+            if (layer_begin(r) != 0) return -1;
+            memset(r->layer, 0, (size_t)r->dom_s * (size_t)r->dom_s * 4);
+        }
+        return taxis_link_raster_discs(r->raster, r->layer, r->dom_s, r->disc, m, rad,
+                                       &r->layer_lo, &r->layer_hi);
+    }
+    if (r->layer_on) layer_composite(r);        /* the links under the points */
     gl->UseProgram(r->prog_points);
     gl->Uniform1f(r->pts_inv_a, (float)(1.0 / s->half_width));
     gl->Uniform1f(r->pts_size, (float)size);
@@ -1159,6 +1199,7 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     double tl = 0.0, tm[5] = { 0 };
     lap_ms(r, &tl);
     r->culled_particles = r->culled_links = 0;
+    r->layer_on = 0;
     if (!(s->half_width > 0.0)) {
         snprintf(err, errlen, "render: snapshot half_width must be > 0");
         return -1;
@@ -1226,6 +1267,7 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
         return -1;
     }
+    if (r->layer_on) layer_composite(r);
     tm[3] = lap_ms(r, &tl);
 
     if ((L & TAXIS_LAYER_OVERLAYS) && r->font) {

@@ -120,6 +120,7 @@ static const struct key keys[] = {
     {"render.link_colormap", K_ENUM, FIELD(link_colormap), cmap_names, ANY, 0},
     {"render.link_width", K_DOUBLE, FIELD(link_width), NULL, GT(0), 0},
     {"render.link_raster", K_ENUM, FIELD(link_raster), raster_names, ANY, 0},
+    {"render.particle_raster", K_ENUM, FIELD(particle_raster), raster_names, ANY, 0},
     {"render.font", K_STRING, FIELD(font), NULL, ANY, 0},
     {"render.shader_dir", K_STRING, FIELD(shader_dir), NULL, ANY, 0},
 
@@ -999,6 +1000,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->link_colormap = TAXIS_CMAP_GREYS;
     s->link_width = 1.5;
     s->link_raster = TAXIS_LINK_RASTER_CPU;
+    s->particle_raster = TAXIS_LINK_RASTER_CPU;
 
     s->video = 1;
     s->fps = 30;

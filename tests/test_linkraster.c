@@ -1,6 +1,7 @@
 /* The CPU link raster (src/linkraster.c) without GL: exact coverage of axis
  * lines worked out by hand, premultiplied 'over' in segment order, clipping,
- * and the same bytes for 1 and 2 threads. */
+ * and the same bytes for 1 and 2 threads; then the particle discs drawn
+ * over that layer, checked the same way. */
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -22,6 +23,32 @@ static void draw(struct taxis_link_raster *lr, uint8_t *img, const struct taxis_
         fprintf(stderr, "test_linkraster: out of memory\n");
         exit(1);
     }
+}
+
+/* The disc formulas written out plainly, pixel by pixel over the whole
+ * layer (points.frag: coverage clamp(r + 1/2 - d, 0, 1), the rim mix for
+ * r >= 3; 8-bit premultiplied 'over' with x / 255 rounded), to hold the
+ * raster's row-chord and core-fill shortcuts to. */
+static uint8_t ref_div255(uint32_t x) { return (uint8_t)((x + 127) / 255); }
+
+static void ref_discs(uint8_t *img, const struct taxis_disc *d, size_t n, float rad)
+{
+    for (size_t k = 0; k < n; k++)
+        for (int j = 0; j < S; j++)
+            for (int i = 0; i < S; i++) {
+                float dx = (float)i + 0.5f - d[k].x, dy = (float)j + 0.5f - d[k].y;
+                float dist = sqrtf(dx * dx + dy * dy), cov = rad + 0.5f - dist;
+                if (cov <= 0.0f) continue;
+                if (cov > 1.0f) cov = 1.0f;
+                float t = rad >= 3.0f ? dist - (rad - 1.6f) : 0.0f;
+                t = t < 0.0f ? 0.0f : t > 1.0f ? 1.0f : t;
+                float f = 1.0f - 0.65f * t;
+                uint32_t a = cov >= 1.0f ? 255u : (uint32_t)(cov * 255.0f + 0.5f), na = 255u - a;
+                uint8_t *q = img + ((size_t)j * S + (size_t)i) * 4;
+                for (int c = 0; c < 3; c++)
+                    q[c] = ref_div255((uint32_t)(d[k].rgb[c] * f + 0.5f) * a + q[c] * na);
+                q[3] = ref_div255(255u * a + q[3] * na);
+            }
 }
 
 int main(void)
@@ -101,6 +128,64 @@ int main(void)
     omp_set_num_threads(2);
     draw(lr, two, g, n, 1.5);
     CHECKF(memcmp(img, two, (size_t)S * S * 4) == 0, "1 and 2 threads differ");
+
+    /* Discs, over what the layer holds. Radius 2 at the centre of pixel
+     * (20, 20), colour (200, 100, 0): coverage clamp(2.5 - d, 0, 1).
+     * (20, 20): d = 0, full. (22, 20): d = 2, 0.5 -> alpha 128, colour
+     * 200 * 128 / 255 = 100.4 -> 100. (21, 22): d = sqrt 5 = 2.236, 0.264
+     * -> alpha 67. (23, 20): d = 3 and (22, 22): d = 2.83, none. */
+    struct taxis_disc dk = { 20.5f, 20.5f, { 200, 100, 0 } };
+    int lo = S, hi = -1;
+    memset(img, 0, (size_t)S * S * 4);
+    CHECK(taxis_link_raster_discs(lr, img, S, &dk, 1, 2.0, &lo, &hi) == 0);
+    CHECKF(px(img, 20, 20)[0] == 200 && px(img, 20, 20)[1] == 100 && px(img, 20, 20)[3] == 255,
+           "disc centre: %d %d %d", px(img, 20, 20)[0], px(img, 20, 20)[1], px(img, 20, 20)[3]);
+    CHECKF(px(img, 22, 20)[3] == 128 && px(img, 22, 20)[0] == 100, "disc edge: alpha %d colour %d",
+           px(img, 22, 20)[3], px(img, 22, 20)[0]);
+    CHECKF(px(img, 21, 22)[3] == 67, "disc edge, off axis: alpha %d", px(img, 21, 22)[3]);
+    CHECKF(px(img, 23, 20)[3] == 0 && px(img, 22, 22)[3] == 0, "outside the disc: untouched");
+    CHECKF(lo == 18 && hi == 23, "disc rows %d..%d, expected its reach 20.5 -/+ 2.5: 18..23", lo, hi);
+    /* Radius 4 gets the rim: colour c (1 - 0.65 t), t = clamp(d - 2.4, 0,
+     * 1). (30, 30): d = 0, 200. (33, 30): d = 3, t = 0.6, 200 * 0.61 = 122,
+     * full coverage. (34, 30): d = 4, t = 1: 70, coverage 0.5 -> alpha 128,
+     * 70 * 128 / 255 = 35.1 -> 35. */
+    struct taxis_disc rim = { 30.5f, 30.5f, { 200, 200, 200 } };
+    memset(img, 0, (size_t)S * S * 4);
+    CHECK(taxis_link_raster_discs(lr, img, S, &rim, 1, 4.0, &lo, &hi) == 0);
+    CHECKF(px(img, 30, 30)[0] == 200 && px(img, 33, 30)[0] == 122 && px(img, 33, 30)[3] == 255,
+           "rim: %d %d", px(img, 30, 30)[0], px(img, 33, 30)[0]);
+    CHECKF(px(img, 34, 30)[0] == 35 && px(img, 34, 30)[3] == 128, "rim edge: %d alpha %d",
+           px(img, 34, 30)[0], px(img, 34, 30)[3]);
+    /* over the links already in the layer, and in order */
+    draw(lr, img, pair, 1, 1.5);                       /* black line on row 40 */
+    struct taxis_disc two_discs[2] = { { 15.5f, 40.5f, { 10, 10, 10 } }, { 15.5f, 40.5f, { 250, 0, 0 } } };
+    CHECK(taxis_link_raster_discs(lr, img, S, two_discs, 2, 2.0, &lo, &hi) == 0);
+    CHECKF(px(img, 15, 40)[0] == 250 && px(img, 25, 40)[0] == 0 && px(img, 25, 40)[3] == 255,
+           "later disc on top, line beside: %d, %d", px(img, 15, 40)[0], px(img, 25, 40)[0]);
+    /* 1 and 2 threads: 3000 random discs over the random segments */
+    struct taxis_disc *dd = malloc(n * sizeof *dd);
+    for (size_t k = 0; k < n; k++)
+        dd[k] = (struct taxis_disc){ g[k].x0, g[k].y1, { (uint8_t)(k * 3), (uint8_t)k, 7 } };
+    omp_set_num_threads(1);
+    draw(lr, img, g, n, 1.5);
+    CHECK(taxis_link_raster_discs(lr, img, S, dd, n, 3.5, &lo, &hi) == 0);
+    omp_set_num_threads(2);
+    draw(lr, two, g, n, 1.5);
+    CHECK(taxis_link_raster_discs(lr, two, S, dd, n, 3.5, &lo, &hi) == 0);
+    CHECKF(memcmp(img, two, (size_t)S * S * 4) == 0, "discs: 1 and 2 threads differ");
+    /* and the same bytes as the plain formulas, at radii with and without
+     * the rim, over what the layer holds */
+    const float radii[3] = { 1.3f, 3.0f, 5.7f };
+    for (int q = 0; q < 3; q++) {
+        draw(lr, img, g, n, 1.5);
+        memcpy(two, img, (size_t)S * S * 4);
+        CHECK(taxis_link_raster_discs(lr, img, S, dd, 400, radii[q], &lo, &hi) == 0);
+        ref_discs(two, dd, 400, radii[q]);
+        size_t bad = 0;
+        for (size_t k = 0; k < (size_t)S * S * 4; k++) bad += img[k] != two[k];
+        CHECKF(bad == 0, "discs of radius %.1f: %zu bytes differ from the plain formulas", radii[q], bad);
+    }
+    free(dd);
 
     free(g);
     free(img);

@@ -420,21 +420,22 @@ static void test_deterministic(void)
     taxis_snapshot_free(s);
 }
 
-/* Draws s with culling and with TAXIS_RENDER_NO_CULL=1, on both link
- * paths: the frames must be equal to the byte; returns how many particles
+/* Draws s with culling and with TAXIS_RENDER_NO_CULL=1, on both link and
+ * both particle paths: the frames must be equal to the byte; returns how many particles
  * and link pieces the culled frames left out (the smaller of the paths). */
 static void cull_compare(const char *what, const struct taxis_snapshot *s, double radius,
                          size_t *culled_p, size_t *culled_l)
 {
     const enum taxis_link_path paths[2] = { TAXIS_LINK_RASTER_CPU, TAXIS_LINK_RASTER_GL };
     *culled_p = *culled_l = (size_t)-1;
-    for (int p = 0; p < 2; p++) {
+    for (int p = 0; p < 4; p++) {
         struct taxis_render_options o;
         base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES);
         o.width = 240;
         o.height = 200;
         o.particle_radius = radius;
-        o.link_raster = paths[p];
+        o.link_raster = paths[p & 1];
+        o.particle_raster = paths[p >> 1];
         size_t bytes = (size_t)o.width * o.height * 4, cp = 0, cl = 0, diff = 0;
         uint8_t *culled = malloc(bytes);
         unsetenv("TAXIS_RENDER_NO_CULL");
@@ -449,8 +450,8 @@ static void cull_compare(const char *what, const struct taxis_snapshot *s, doubl
         taxis_render_culled(r, &cp0, &cl0);
         unsetenv("TAXIS_RENDER_NO_CULL");
         for (size_t k = 0; k < bytes; k++) diff += culled[k] != all[k];
-        printf("culling, %s (%s links): %zu particles, %zu link pieces left out; %zu bytes differ\n",
-               what, p ? "gl" : "cpu", cp, cl, diff);
+        printf("culling, %s (%s links, %s particles): %zu particles, %zu link pieces left out; "
+               "%zu bytes differ\n", what, p & 1 ? "gl" : "cpu", p >> 1 ? "gl" : "cpu", cp, cl, diff);
         CHECKF(cp0 == 0 && cl0 == 0, "TAXIS_RENDER_NO_CULL=1 still culled %zu, %zu", cp0, cl0);
         CHECKF(diff == 0, "%s: culled frame differs from the full one in %zu bytes", what, diff);
         if (cp < *culled_p) *culled_p = cp;

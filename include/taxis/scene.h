@@ -107,6 +107,7 @@ struct taxis_scene {
     enum taxis_colormap link_colormap; /* render.link_colormap = greys */
     double link_width;              /* render.link_width = 1.5 (pixels) */
     enum taxis_link_path link_raster; /* render.link_raster = cpu (or gl: one GL line a link) */
+    enum taxis_link_path particle_raster; /* render.particle_raster = cpu (or gl: one GL point an agent) */
     char font[TAXIS_PATH_MAX];      /* render.font = "" (DejaVu Sans, found at run time) */
     char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (build-time default) */
 
