@@ -45,12 +45,12 @@ struct taxis_renderer {
     int bar_x, bar_y, bar_w, bar_h;     /* colorbar */
     int font_px;
 
-    GLuint prog_heat, prog_points, prog_links, prog_overlay, prog_layer;
+    GLuint prog_heat, prog_points, prog_links, prog_overlay, prog_layer, prog_heatlayer;
     GLint heat_colorbar, heat_grid;
     GLint pts_inv_a, pts_size, pts_radius;
     GLint lnk_viewport, lnk_width, lnk_origin;
     GLint ovl_frame;
-    GLint lay_origin;
+    GLint lay_origin, hl_grid, hl_origin;
 
     GLuint vao_empty, vao_points, vao_links, vao_overlay;
     GLuint vbo_points, vbo_links, vbo_overlay;
@@ -341,6 +341,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     if (!(r->prog_links = load_program(r, "links", err, errlen))) goto fail;
     if (!(r->prog_overlay = load_program(r, "overlay", err, errlen))) goto fail;
     if (!(r->prog_layer = load_program2(r, "heatmap", "layer", err, errlen))) goto fail;
+    if (!(r->prog_heatlayer = load_program2(r, "heatmap", "heatlayer", err, errlen))) goto fail;
     if ((r->o.link_raster == TAXIS_LINK_RASTER_CPU || r->o.particle_raster == TAXIS_LINK_RASTER_CPU) &&
         !(r->raster = taxis_link_raster_create())) {
         snprintf(err, errlen, "renderer: out of memory");
@@ -365,6 +366,11 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->lay_origin = gl->GetUniformLocation(r->prog_layer, "u_origin");
     gl->UseProgram(r->prog_layer);
     gl->Uniform1i(gl->GetUniformLocation(r->prog_layer, "u_layer"), 2);
+    r->hl_grid = gl->GetUniformLocation(r->prog_heatlayer, "u_grid");
+    r->hl_origin = gl->GetUniformLocation(r->prog_heatlayer, "u_origin");
+    gl->UseProgram(r->prog_heatlayer);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_heatlayer, "u_field"), 0);
+    gl->Uniform1i(gl->GetUniformLocation(r->prog_heatlayer, "u_layer"), 2);
 
     /* Vertex layouts are recorded once; per frame only the buffer contents
      * change (glBufferData orphans the old storage). */
@@ -438,7 +444,8 @@ void taxis_renderer_free(struct taxis_renderer *r)
     if (r->ctx) {
         const struct taxis_gl *gl = r->gl;
         taxis_glctx_bind_target(r->ctx);
-        GLuint progs[5] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay, r->prog_layer };
+        GLuint progs[6] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay, r->prog_layer,
+                            r->prog_heatlayer };
         for (int i = 0; i < 5; i++)
             if (progs[i]) gl->DeleteProgram(progs[i]);
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
@@ -1000,12 +1007,13 @@ static int layer_begin(struct taxis_renderer *r)
     return 0;
 }
 
-static void layer_composite(struct taxis_renderer *r)
+/* Uploads the layer's drawn rows to its texture (unit 2); 0 if none. */
+static int layer_upload(struct taxis_renderer *r)
 {
     const struct taxis_gl *gl = r->gl;
     int S = r->dom_s, lo = r->layer_lo, hi = r->layer_hi;
     r->layer_on = 0;
-    if (hi < lo) return;
+    if (hi < lo) return 0;
     gl->ActiveTexture(GL_TEXTURE2);
     if (!r->tex_links) {
         r->tex_links = nearest_texture(gl);
@@ -1017,9 +1025,16 @@ static void layer_composite(struct taxis_renderer *r)
     gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, lo, S, hi - lo + 1, GL_RGBA, GL_UNSIGNED_BYTE,
                       r->layer + (size_t)lo * S * 4);
     gl->ActiveTexture(GL_TEXTURE0);
+    return 1;
+}
+
+static void layer_composite(struct taxis_renderer *r)
+{
+    const struct taxis_gl *gl = r->gl;
+    if (!layer_upload(r)) return;
     gl->UseProgram(r->prog_layer);
     gl->Uniform4f(r->lay_origin, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)),
-                  (float)lo, (float)hi);
+                  (float)r->layer_lo, (float)r->layer_hi);
     gl->BlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     gl->BindVertexArray(r->vao_empty);
     gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
@@ -1238,14 +1253,22 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         } else {
             gl->TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, P, P, GL_RGBA, GL_UNSIGNED_BYTE, r->field);
         }
-        gl->UseProgram(r->prog_heat);
-        gl->Uniform1i(r->heat_colorbar, 0);
-        gl->Uniform3f(r->heat_grid, (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)),
-                      (float)((double)r->dom_s / P));
-        gl->BindVertexArray(r->vao_empty);
-        gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     } else {
         heat = 0;
+    }
+    /* Every layer over the heatmap drawn on the CPU: the heatmap waits for
+     * them and takes them in the same pass (shaders/heatlayer.frag) */
+    const int merge = heat && (L & (TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES)) &&
+                      (!(L & TAXIS_LAYER_LINKS) || r->o.link_raster == TAXIS_LINK_RASTER_CPU) &&
+                      (!(L & TAXIS_LAYER_PARTICLES) || r->o.particle_raster == TAXIS_LINK_RASTER_CPU);
+    const float heat_grid[3] = { (float)r->dom_x, (float)(r->o.height - (r->dom_y + r->dom_s)),
+                                 heat ? (float)((double)r->dom_s / s->patches) : 1.0f };
+    if (heat && !merge) {
+        gl->UseProgram(r->prog_heat);
+        gl->Uniform1i(r->heat_colorbar, 0);
+        gl->Uniform3f(r->heat_grid, heat_grid[0], heat_grid[1], heat_grid[2]);
+        gl->BindVertexArray(r->vao_empty);
+        gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     }
     tm[0] = lap_ms(r, &tl);
 
@@ -1267,7 +1290,23 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
         return -1;
     }
-    if (r->layer_on) layer_composite(r);
+    if (merge) {
+        const int layered = r->layer_on && layer_upload(r);
+        gl->Disable(GL_BLEND);
+        gl->UseProgram(layered ? r->prog_heatlayer : r->prog_heat);
+        if (layered) {
+            gl->Uniform3f(r->hl_grid, heat_grid[0], heat_grid[1], heat_grid[2]);
+            gl->Uniform4f(r->hl_origin, heat_grid[0], heat_grid[1], (float)r->layer_lo, (float)r->layer_hi);
+        } else {
+            gl->Uniform1i(r->heat_colorbar, 0);
+            gl->Uniform3f(r->heat_grid, heat_grid[0], heat_grid[1], heat_grid[2]);
+        }
+        gl->BindVertexArray(r->vao_empty);
+        gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        gl->Enable(GL_BLEND);
+    } else if (r->layer_on) {
+        layer_composite(r);
+    }
     tm[3] = lap_ms(r, &tl);
 
     if ((L & TAXIS_LAYER_OVERLAYS) && r->font) {
