@@ -407,14 +407,19 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     double h = at_min ? h_min : sqrt(dnu2);
     if (h < h_min) h = h_min;
     res->h = h;
+    /* the distances first, in a loop the compiler vectorises (the same
+     * correctly rounded square roots), then the compaction */
+    double *restrict rr = res->r;
+    const double *restrict sel = res->sel;
+    for (size_t c = 0; c < res->count; c++) rr[c] = sqrt(sel[c]);
     size_t k = 0;
     for (size_t c = 0; c < res->count; c++) {
-        double r = sqrt(res->sel[c]);
+        double r = rr[c];
         size_t j = (size_t)res->idx[c];
         res->idx[k] = (int)j;              /* rank for now; ids below */
         res->dx[k] = res->dx[c];
         res->dy[k] = res->dy[c];
-        res->r[k] = r;
+        rr[k] = r;
         k += (size_t)((r <= h) & (j != rank));
     }
     res->count = k;
