@@ -78,6 +78,10 @@ struct taxis_renderer {
     size_t culled_particles, culled_links;      /* left out of the last frame */
     double *chord_wide, *chord_narrow;          /* occlusion's chord tables */
     uint8_t *hid; size_t hid_cap;               /* per link: hidden under discs */
+    double *occ_pos; size_t occ_pos_cap;        /* occlusion: disc centres (pixels), */
+    int *occ_span; size_t occ_span_cap;         /* their rows, */
+    size_t *occ_start; size_t occ_start_cap;    /* and the discs of each band */
+    unsigned *occ_items; size_t occ_items_cap;
     size_t chord_wide_cap, chord_narrow_cap;
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
     int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
@@ -468,6 +472,10 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->opaque);
     free(r->chord_wide);
     free(r->hid);
+    free(r->occ_pos);
+    free(r->occ_span);
+    free(r->occ_start);
+    free(r->occ_items);
     free(r->disc);
     free(r->chord_narrow);
     free(r->keep);
@@ -817,10 +825,12 @@ static inline double chord(const double *t, size_t nb, double dy)
 /* 1 if every pixel centre within distance `reach` of (cx, cy) is opaque or
  * outside the domain (wide: reach's widest chords). */
 static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double cy, double reach,
-                        const double *wide, size_t nb)
+                        const double *wide, size_t nb, int r0, int r1)
 {
     int y0, y1, i0, i1;
     disc_rows(S, cy, reach, &y0, &y1);
+    if (y0 < r0) y0 = r0;                   /* the band's rows only */
+    if (y1 > r1) y1 = r1;
     for (int j = y0; j <= y1; j++) {
         double h = chord(wide, nb, j + 0.5 - cy);
         if (h < 0.0) continue;
@@ -833,11 +843,13 @@ static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double c
 /* Marks the pixel centres within `inner` of (cx, cy) (narrow: inner's
  * narrowest chords). */
 static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, double inner,
-                      const double *narrow, size_t nb)
+                      const double *narrow, size_t nb, int r0, int r1)
 {
     if (inner <= 0.0) return;
     int y0, y1, i0, i1;
     disc_rows(S, cy, inner, &y0, &y1);
+    if (y0 < r0) y0 = r0;
+    if (y1 > r1) y1 = r1;
     for (int j = y0; j <= y1; j++) {
         double h = chord(narrow, nb, j + 0.5 - cy);
         if (h < 0.0) continue;
@@ -855,6 +867,8 @@ static void particle_geometry(struct taxis_renderer *r, const struct taxis_snaps
     r->pt_rad = rad;
     r->pt_size = ceil(2.0 * rad + 1.0);         /* the disc plus its half-pixel ramp */
 }
+
+enum { OCC_BAND = 32 };                 /* rows a band of the occlusion pass */
 
 /* Fills r->keep (1 = draw) and r->opaque. Returns 0, or -1 out of memory;
  * with culling off or no particle layer, keeps everything. */
@@ -874,17 +888,59 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
     if (chord_table(&r->chord_wide, &r->chord_wide_cap, reach, 1, &nw) != 0 ||
         chord_table(&r->chord_narrow, &r->chord_narrow_cap, inner, 0, &nn) != 0)
         return -1;
-    for (size_t k = s->n; k-- > 0;) {
+    /* Bands of rows, in parallel. A disc found covered would mark only
+     * pixels already opaque (its interior lies inside its reach), so the
+     * mask grows the same whether or not it is kept: each band can run the
+     * backward walk over the discs crossing it on its own rows, and a disc
+     * is hidden when every band it crosses finds it covered. */
+    const size_t n = s->n, nb = ((size_t)S + OCC_BAND - 1) / OCC_BAND;
+    if (taxis_grow((void **)&r->occ_pos, &r->occ_pos_cap, 2 * n, sizeof *r->occ_pos) != 0 ||
+        taxis_grow((void **)&r->occ_span, &r->occ_span_cap, 2 * n, sizeof *r->occ_span) != 0 ||
+        taxis_grow((void **)&r->occ_start, &r->occ_start_cap, nb + 1, sizeof *r->occ_start) != 0)
+        return -1;
+    memset(r->occ_start, 0, (nb + 1) * sizeof *r->occ_start);
+    size_t total = 0;
+    for (size_t k = 0; k < n; k++) {
         double cx, cy;
         to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
-        if (!isfinite(cx) || !isfinite(cy)) continue;
-        if (disc_covered(r->opaque, w, S, cx, cy, reach, r->chord_wide, nw)) {
-            r->keep[k] = 0;
-            r->culled_particles++;
-            continue;
+        int y0 = 0, y1 = -1;
+        if (isfinite(cx) && isfinite(cy) && fabs(cx) < 1e8 && fabs(cy) < 1e8) {
+            r->keep[k] = 0;                    /* until a band sees some of it */
+            disc_rows(S, cy, reach, &y0, &y1);
         }
-        disc_mark(r->opaque, w, S, cx, cy, inner, r->chord_narrow, nn);
+        r->occ_pos[2 * k] = cx;
+        r->occ_pos[2 * k + 1] = cy;
+        r->occ_span[2 * k] = y0;
+        r->occ_span[2 * k + 1] = y1;
+        if (y1 < y0) continue;
+        for (int b = y0 / OCC_BAND; b <= y1 / OCC_BAND; b++) r->occ_start[b + 1]++;
+        total += (size_t)(y1 / OCC_BAND - y0 / OCC_BAND + 1);
     }
+    for (size_t b = 0; b < nb; b++) r->occ_start[b + 1] += r->occ_start[b];
+    if (taxis_grow((void **)&r->occ_items, &r->occ_items_cap, total ? total : 1, sizeof *r->occ_items) != 0)
+        return -1;
+    size_t *fill = r->occ_start;            /* advanced while filling, restored below */
+    for (size_t k = 0; k < n; k++) {
+        int y0 = r->occ_span[2 * k], y1 = r->occ_span[2 * k + 1];
+        if (y1 < y0) continue;
+        for (int b = y0 / OCC_BAND; b <= y1 / OCC_BAND; b++) r->occ_items[fill[b]++] = (unsigned)k;
+    }
+    for (size_t b = nb; b > 0; b--) fill[b] = fill[b - 1];
+    fill[0] = 0;
+    uint8_t *keep = r->keep;
+    #pragma omp parallel for schedule(dynamic, 1) if (total >= 2048)
+    for (size_t b = 0; b < nb; b++) {
+        const int r0 = (int)b * OCC_BAND, r1 = r0 + OCC_BAND - 1 < S - 1 ? r0 + OCC_BAND - 1 : S - 1;
+        for (size_t e = r->occ_start[b + 1]; e-- > r->occ_start[b];) {
+            const unsigned k = r->occ_items[e];
+            const double cx = r->occ_pos[2 * k], cy = r->occ_pos[2 * k + 1];
+            if (!disc_covered(r->opaque, w, S, cx, cy, reach, r->chord_wide, nw, r0, r1)) {
+                __atomic_store_n(&keep[k], 1, __ATOMIC_RELAXED);
+                disc_mark(r->opaque, w, S, cx, cy, inner, r->chord_narrow, nn, r0, r1);
+            }
+        }
+    }
+    for (size_t k = 0; k < n; k++) r->culled_particles += !keep[k];
     return 0;
 }
 
