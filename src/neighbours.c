@@ -257,6 +257,14 @@ static int reserve(struct taxis_zone_result *res, size_t need)
     return 0;
 }
 
+struct taxis_zone_result *taxis_zone_results_alloc(size_t n)
+{
+    const size_t bytes = (n ? n : 1) * sizeof(struct taxis_zone_result);
+    struct taxis_zone_result *r = aligned_alloc(_Alignof(struct taxis_zone_result), bytes);
+    if (r) memset(r, 0, bytes);
+    return r;
+}
+
 void taxis_zone_result_free(struct taxis_zone_result *res)
 {
     if (!res) return;
@@ -790,7 +798,7 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
             } else {
                 /* zone larger than guessed: search alone, in scratch of its
                  * own so the group's gather stays for the others */
-                if (!res->solo && !(res->solo = calloc(1, sizeof *res->solo))) return -1;
+                if (!res->solo && !(res->solo = taxis_zone_results_alloc(1))) return -1;
                 struct taxis_zone_result *z = res->solo;
                 if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rq, z) != 0 ||
                     reserve(res, z->count) != 0)

@@ -280,7 +280,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->nthreads = omp_get_max_threads();
-    sim->scratch = calloc((size_t)sim->nthreads, sizeof *sim->scratch);
+    sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
     if (!sim->signal || !sim->nb || !sim->scratch) goto oom;
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
     if (s->detection) {

@@ -19,8 +19,12 @@
 struct taxis_neighbours;
 
 /* Per-thread scratch and the result of one query. */
+/* Aligned to (and so sized in) whole pairs of cache lines: each thread has
+ * one, written for every agent it searches, and two threads' results must
+ * not share a line (that cost 2-thread runs up to 20%, depending on where
+ * the heap put the array). Allocate them with taxis_zone_results_alloc. */
 struct taxis_zone_result {
-    size_t count;               /* other agents within h (self excluded) */
+    _Alignas(128) size_t count; /* other agents within h (self excluded) */
     int *idx;                   /* their ids */
     double *dx, *dy;            /* x_i - x_j (minimum image when periodic) */
     double *r;                  /* |x_i - x_j| */
@@ -34,6 +38,10 @@ struct taxis_zone_result {
     int *grank, *grank_pass;
     struct taxis_zone_result *solo; /* scratch of a zone searched alone */
 };
+
+/* n zeroed results, suitably aligned (free() them after
+ * taxis_zone_result_free of each); NULL out of memory. */
+struct taxis_zone_result *taxis_zone_results_alloc(size_t n);
 
 struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, int periodic);
 void taxis_neighbours_free(struct taxis_neighbours *nb);
