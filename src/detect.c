@@ -70,6 +70,7 @@ struct taxis_detect {
     enum taxis_threshold_count threshold_count;
     enum taxis_zone_rule zone_rule;
     int patches;                        /* P, for the occupied-cell area */
+    double h_low;                       /* the smallest h_i of this update */
 
     /* network state */
     long learning_steps;                /* n: steps on which Hebbian learning ran */
@@ -424,14 +425,25 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
     const int periodic = z->periodic;
     const size_t e = zone_end(z, i);
     size_t m = 0;
-    for (size_t k = z->nbr_start[i]; k < e; k++) {
-        const int j = nbr[k];
-        const double hj = h[j];
-        const double r = image_distance(xi - x[j], yi - y[j], a, periodic);   /* = pair_distance */
-        const int mutual = (hj >= hi) | (r <= hj);                            /* i in zone(j) */
-        const int own = max_rule ? (j > ii) | !mutual : (j > ii) & mutual;
-        out_j[m] = j;
-        m += (size_t)(state[j] & own);
+    if (hi <= d->h_low) {
+        /* h_i is the smallest zone radius, <= h_j: every pair is mutual, i
+         * owns those with j > i (under either rule) -- the common case
+         * where h_min sets the zones */
+        for (size_t k = z->nbr_start[i]; k < e; k++) {
+            const int j = nbr[k];
+            out_j[m] = j;
+            m += (size_t)(state[j] & (j > ii));
+        }
+    } else {
+        for (size_t k = z->nbr_start[i]; k < e; k++) {
+            const int j = nbr[k];
+            const double hj = h[j];
+            const double r = image_distance(xi - x[j], yi - y[j], a, periodic);   /* = pair_distance */
+            const int mutual = (hj >= hi) | (r <= hj);                            /* i in zone(j) */
+            const int own = max_rule ? (j > ii) | !mutual : (j > ii) & mutual;
+            out_j[m] = j;
+            m += (size_t)(state[j] & own);
+        }
     }
     /* ascending j (out_w, not yet written, lends its room as scratch), so
      * that the rows come out nearly sorted */
@@ -953,11 +965,16 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
         return -1;
     const long n = (long)d->n;
     double umax = 0;
-#pragma omp parallel for schedule(static) reduction(max:umax) if (n >= TAXIS_DETECT_PAR_MIN)
-    for (long i = 0; i < n; i++)
+    double hlow = INFINITY;
+#pragma omp parallel for schedule(static) reduction(max:umax) reduction(min:hlow) if (n >= TAXIS_DETECT_PAR_MIN)
+    for (long i = 0; i < n; i++) {
         if (z->u[i] > umax)
             umax = z->u[i];
+        if (z->h[i] < hlow)
+            hlow = z->h[i];
+    }
     d->umax = umax;
+    d->h_low = hlow;
     /* mu = 1/n after n learning steps, 0 before learning or with it off */
     d->mu = d->learning && d->learning_steps > 0 ? 1.0 / (double)d->learning_steps : 0.0;
 
