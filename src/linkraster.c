@@ -5,6 +5,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 enum { BAND = 16 };                 /* rows a band: one task of the parallel loop */
 
@@ -41,10 +44,27 @@ static inline void blend(uint8_t *q, const uint32_t c[3], float cov)
 {
     if (cov <= 0.0f) return;
     uint32_t a = cov >= 1.0f ? 255u : (uint32_t)(cov * 255.0f + 0.5f), k = 255u - a;
+#if defined(__SSE2__)
+    /* the four channels at once, in 16-bit lanes: c a + q k <= 255 * 255,
+     * so the sums and div255's steps all fit, and every lane computes
+     * exactly the scalar formula below */
+    uint32_t word;
+    memcpy(&word, q, 4);
+    const __m128i z = _mm_setzero_si128();
+    const __m128i qv = _mm_unpacklo_epi8(_mm_cvtsi32_si128((int)word), z);
+    const __m128i cv = _mm_setr_epi16((short)c[0], (short)c[1], (short)c[2], 255, 0, 0, 0, 0);
+    __m128i x = _mm_add_epi16(_mm_mullo_epi16(cv, _mm_set1_epi16((short)a)),
+                              _mm_mullo_epi16(qv, _mm_set1_epi16((short)k)));
+    x = _mm_add_epi16(x, _mm_set1_epi16(128));
+    x = _mm_srli_epi16(_mm_add_epi16(x, _mm_srli_epi16(x, 8)), 8);
+    word = (uint32_t)_mm_cvtsi128_si32(_mm_packus_epi16(x, z));
+    memcpy(q, &word, 4);
+#else
     q[0] = div255(c[0] * a + q[0] * k);
     q[1] = div255(c[1] * a + q[1] * k);
     q[2] = div255(c[2] * a + q[2] * k);
     q[3] = div255(255u * a + q[3] * k);
+#endif
 }
 
 /* Segment s over the layer rows [r0, r1], stepped along its major axis as
