@@ -744,7 +744,7 @@ static void to_dom_px(const struct taxis_renderer *r, double a, double x, double
 /* The rows of pixel centres a disc of radius rad around (cx, cy) may
  * reach, and on one row the columns whose centres lie within the chord
  * half-width h of cx, both clipped to the S x S mask. */
-static void disc_rows(int S, double cy, double rad, int *y0, int *y1)
+static inline void disc_rows(int S, double cy, double rad, int *y0, int *y1)
 {
     *y0 = taxis_ifloor(cy - rad);           /* floor and ceil without libm calls */
     *y1 = -taxis_ifloor(-(cy + rad));
@@ -752,7 +752,7 @@ static void disc_rows(int S, double cy, double rad, int *y0, int *y1)
     if (*y1 > S - 1) *y1 = S - 1;
 }
 
-static void disc_cols(int S, double cx, double h, int *i0, int *i1)
+static inline void disc_cols(int S, double cx, double h, int *i0, int *i1)
 {
     *i0 = -taxis_ifloor(-(cx - h - 0.5));
     *i1 = taxis_ifloor(cx + h - 0.5);
@@ -768,7 +768,7 @@ static inline uint64_t run_mask(int lo, int hi)   /* bits lo..hi of one word, 0 
 }
 
 /* 1 if the pixels i0..i1 of the row are all opaque (or the run is empty). */
-static int run_opaque(const uint64_t *row, int i0, int i1)
+__attribute__((always_inline)) static inline int run_opaque(const uint64_t *row, int i0, int i1)
 {
     if (i1 < i0) return 1;
     int w0 = i0 >> 6, w1 = i1 >> 6;
@@ -784,7 +784,7 @@ static int run_opaque(const uint64_t *row, int i0, int i1)
     return (row[w1] & m) == m;
 }
 
-static void run_mark(uint64_t *row, int i0, int i1)
+__attribute__((always_inline)) static inline void run_mark(uint64_t *row, int i0, int i1)
 {
     if (i1 < i0) return;
     int w0 = i0 >> 6, w1 = i1 >> 6;
