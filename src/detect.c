@@ -30,12 +30,12 @@
  * same for any thread count. Whether j is in zone(i) is r_ij <= h_i with
  * r_ij the search's own distance (pair_distance), so no list is searched.
  *
- * Determinism: every parallel loop runs over agents and writes only that
- * agent's slots; sums run in a fixed order (list order, or ascending link
- * index), and
- * the serial passes (row assembly, prefix sums, union-find, structure stats)
- * scan agents in ascending order. Results are bit-identical for any number of
- * threads.
+ * Determinism: every parallel loop writes only its own agents' (or rows',
+ * or components') slots, or lays shared output out by per-thread counts in
+ * thread-range order; sums run in a fixed order (list order, or ascending
+ * link index); link rows are sorted; components come from a union-find
+ * whose roots are always the smallest member. Results are bit-identical
+ * for any number of threads.
  */
 #include "taxis/detect.h"
 #include "taxis/scene.h"
@@ -262,13 +262,6 @@ static inline double image_distance(double dx, double dy, double a, int periodic
 static inline double pair_distance(const struct taxis_zone_view *z, int i, int j)
 {
     return image_distance(z->x[i] - z->x[j], z->y[i] - z->y[j], z->half_width, z->periodic);
-}
-
-/* Is i in zone(j), given that j is in zone(i)? With h_j >= h_i it is
- * (r_ij <= h_i <= h_j); otherwise compare r_ij with h_j. */
-static inline int in_zone_of(const struct taxis_zone_view *z, int j, int i)
-{
-    return z->h[j] >= z->h[i] || pair_distance(z, i, j) <= z->h[j];
 }
 
 /* Position of j in the ascending link row [b, e), or e. */
@@ -1022,16 +1015,8 @@ double taxis_detect_link_weight(const struct taxis_detect *d, int i, int j)
 {
     if (i < 0 || j < 0 || (size_t)i >= d->n || (size_t)j >= d->n)
         return 0;
-    const size_t b = d->link_start[i], e = d->link_start[i + 1];
-    size_t lo = b, hi = e;
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (d->link_j[mid] < j)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo < e && d->link_j[lo] == j ? d->link_w[lo] : 0;
+    const size_t e = d->link_start[i + 1], l = find_link(d->link_j, d->link_start[i], e, j);
+    return l < e ? d->link_w[l] : 0;
 }
 
 size_t taxis_detect_structure_count(const struct taxis_detect *d) { return d->nst; }
