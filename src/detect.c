@@ -491,6 +491,18 @@ static void sort_row(int *rj, double *rw, size_t len)
     }
 }
 
+/* v[0..n) replaced by its exclusive prefix sums; returns the total. */
+static size_t exclusive_prefix(size_t *v, int n)
+{
+    size_t sum = 0;
+    for (int u = 0; u < n; u++) {
+        const size_t x = v[u];
+        v[u] = sum;
+        sum += x;
+    }
+    return sum;
+}
+
 /* Learning, MODEL.md 6 (Hebb's rule, paper Algorithm 3), on unordered pairs:
  * a link whose ends are not both active or not within each other's zone is
  * removed; a remaining link gets P_ij += R; an unlinked pair in zone with
@@ -563,12 +575,7 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 #pragma omp barrier
 #pragma omp single
         {
-            size_t sum = 0;
-            for (int u = 0; u < nt; u++) {
-                const size_t v = d->part[u];
-                d->part[u] = sum;
-                sum += v;
-            }
+            const size_t sum = exclusive_prefix(d->part, nt);
             start[0] = 0;
             failed = grow_pair(&d->next_j, &d->next_w, &d->next_cap, sum) != 0;
         }
@@ -699,15 +706,7 @@ static size_t link_components(struct taxis_detect *d)
         d->part[t] = roots;
 #pragma omp barrier
 #pragma omp single
-        {
-            size_t sum = 0;
-            for (int u = 0; u < nt; u++) {
-                const size_t v = d->part[u];
-                d->part[u] = sum;
-                sum += v;
-            }
-            ncomp = sum;
-        }
+        ncomp = exclusive_prefix(d->part, nt);
         size_t c = d->part[t];
         for (size_t i = lo; i < hi; i++)
             d->comp[i] = ls[i] == ls[i + 1] ? -1 : (size_t)d->parent[i] == i ? (int)c++ : -2;
