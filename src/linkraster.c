@@ -12,9 +12,8 @@
 enum { BAND = 16 };                 /* rows a band: one task of the parallel loop */
 
 struct taxis_link_raster {
-    size_t *start; size_t start_cap;    /* per band: first entry in items */
-    unsigned *items; size_t items_cap;  /* segment indices, band by band, in order */
-    int *span; size_t span_cap;         /* per segment: first and last row */
+    struct taxis_row_bands bands;       /* the items of each band */
+    int *span; size_t span_cap;         /* per item: first and last row */
 };
 
 struct taxis_link_raster *taxis_link_raster_create(void)
@@ -25,8 +24,7 @@ struct taxis_link_raster *taxis_link_raster_create(void)
 void taxis_link_raster_free(struct taxis_link_raster *lr)
 {
     if (!lr) return;
-    free(lr->start);
-    free(lr->items);
+    taxis_row_bands_free(&lr->bands);
     free(lr->span);
     free(lr);
 }
@@ -121,31 +119,55 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     }
 }
 
-/* Items spanning rows span[2k] .. span[2k+1] (j1 < j0: none) into the
- * bands: lr->start (nb + 1) and lr->items, in item order within a band.
- * Returns 0, or -1 out of memory. */
-static int bin_rows(struct taxis_link_raster *lr, size_t n, size_t nb)
+int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, int band, int rows)
 {
-    memset(lr->start, 0, (nb + 1) * sizeof *lr->start);
-    size_t total = 0;
-    for (size_t k = 0; k < n; k++) {
-        int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
-        if (j1 < j0) continue;
-        for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->start[b + 1]++;
-        total += (size_t)(j1 / BAND - j0 / BAND + 1);
-    }
-    for (size_t b = 0; b < nb; b++) lr->start[b + 1] += lr->start[b];
-    if (taxis_grow((void **)&lr->items, &lr->items_cap, total ? total : 1, sizeof *lr->items) != 0)
+    const size_t nb = ((size_t)(rows > 0 ? rows : 0) + (size_t)band - 1) / (size_t)band;
+    if (taxis_grow((void **)&b->start, &b->start_cap, nb + 1, sizeof *b->start) != 0)
         return -1;
-    size_t *fill = lr->start;           /* advanced while filling, restored below */
+    b->nb = nb;
+    memset(b->start, 0, (nb + 1) * sizeof *b->start);
     for (size_t k = 0; k < n; k++) {
-        int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
-        if (j1 < j0) continue;
-        for (int b = j0 / BAND; b <= j1 / BAND; b++) lr->items[fill[b]++] = (unsigned)k;
+        const int j0 = span[2 * k], j1 = span[2 * k + 1];
+        for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) b->start[c + 1]++;
     }
-    for (size_t b = nb; b > 0; b--) fill[b] = fill[b - 1];
+    for (size_t c = 0; c < nb; c++) b->start[c + 1] += b->start[c];
+    if (taxis_grow((void **)&b->items, &b->items_cap, b->start[nb] ? b->start[nb] : 1, sizeof *b->items) != 0)
+        return -1;
+    size_t *fill = b->start;            /* advanced while filling, restored below */
+    for (size_t k = 0; k < n; k++) {
+        const int j0 = span[2 * k], j1 = span[2 * k + 1];
+        for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) b->items[fill[c]++] = (unsigned)k;
+    }
+    for (size_t c = nb; c > 0; c--) fill[c] = fill[c - 1];
     fill[0] = 0;
     return 0;
+}
+
+void taxis_row_bands_free(struct taxis_row_bands *b)
+{
+    free(b->start);
+    free(b->items);
+    b->start = NULL;
+    b->items = NULL;
+    b->start_cap = b->items_cap = 0;
+}
+
+/* Item k's rows: those of the box [xmin, xmax] x [ymin, ymax] (layer
+ * pixels) on the S x S layer, none when the box misses it or is not
+ * finite; *lo, *hi widen to them. */
+static void box_rows(int *span, size_t k, double xmin, double xmax, double ymin, double ymax, int S,
+                     int *lo, int *hi)
+{
+    int j0 = 0, j1 = -1;
+    if (isfinite(ymin) && isfinite(ymax) && isfinite(xmin) && isfinite(xmax) && ymax >= 0.0 &&
+        ymin < S && xmax >= 0.0 && xmin < S) {
+        j0 = ymin < 0.0 ? 0 : (int)ymin;
+        j1 = ymax > S - 1 ? S - 1 : (int)ymax;
+        if (j0 < *lo) *lo = j0;
+        if (j1 > *hi) *hi = j1;
+    }
+    span[2 * k] = j0;
+    span[2 * k + 1] = j1;
 }
 
 /* Pixels i0..i1 of one row of disc d (points.frag's coverage and rim):
@@ -212,32 +234,19 @@ int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                             int *rows_lo, int *rows_hi)
 {
     double reach = radius + 0.5;
-    size_t nb = ((size_t)S + BAND - 1) / BAND;
-    if (taxis_grow((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
-        taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
+    if (taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
         return -1;
     int lo = *rows_lo, hi = *rows_hi;
-    for (size_t k = 0; k < n; k++) {
-        double y0 = d[k].y - reach, y1 = d[k].y + reach, x0 = d[k].x - reach, x1 = d[k].x + reach;
-        int j0 = 0, j1 = -1;
-        if (isfinite(y0) && isfinite(y1) && isfinite(x0) && isfinite(x1) && y1 >= 0.0 && y0 < S &&
-            x1 >= 0.0 && x0 < S) {
-            j0 = y0 < 0.0 ? 0 : (int)y0;
-            j1 = y1 > S - 1 ? S - 1 : (int)y1;
-        }
-        lr->span[2 * k] = j0;
-        lr->span[2 * k + 1] = j1;
-        if (j1 < j0) continue;
-        if (j0 < lo) lo = j0;
-        if (j1 > hi) hi = j1;
-    }
-    if (bin_rows(lr, n, nb) != 0) return -1;
+    for (size_t k = 0; k < n; k++)
+        box_rows(lr->span, k, d[k].x - reach, d[k].x + reach, d[k].y - reach, d[k].y + reach, S, &lo, &hi);
+    if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
+    const struct taxis_row_bands *bd = &lr->bands;
     const float rad = (float)radius;
-    #pragma omp parallel for schedule(dynamic, 1) if (n >= 2048)
-    for (size_t b = 0; b < nb; b++) {
+    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
+    for (size_t b = 0; b < bd->nb; b++) {
         int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
-        for (size_t e = lr->start[b]; e < lr->start[b + 1]; e++) {
-            unsigned k = lr->items[e];
+        for (size_t e = bd->start[b]; e < bd->start[b + 1]; e++) {
+            unsigned k = bd->items[e];
             int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
             draw_disc(rgba, S, &d[k], rad, j0 > r0 ? j0 : r0, j1 < r1 ? j1 : r1);
         }
@@ -252,36 +261,22 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                            int *rows_lo, int *rows_hi)
 {
     double reach = 0.5 * width + 0.5;
-    size_t nb = ((size_t)S + BAND - 1) / BAND;
-    if (taxis_grow((void **)&lr->start, &lr->start_cap, nb + 1, sizeof *lr->start) != 0 ||
-        taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
+    if (taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
         return -1;
     int lo = S, hi = -1;
-    size_t total = 0;
     for (size_t k = 0; k < n; k++) {
         const struct taxis_seg *s = &seg[k];
-        double ymin = fmin(s->y0, s->y1) - reach, ymax = fmax(s->y0, s->y1) + reach;
-        double xmin = fmin(s->x0, s->x1) - reach, xmax = fmax(s->x0, s->x1) + reach;
-        int j0 = 0, j1 = -1;
-        if (isfinite(ymin) && isfinite(ymax) && isfinite(xmin) && isfinite(xmax) &&
-            ymax >= 0.0 && ymin < S && xmax >= 0.0 && xmin < S) {
-            j0 = ymin < 0.0 ? 0 : (int)ymin;
-            j1 = ymax > S - 1 ? S - 1 : (int)ymax;
-        }
-        lr->span[2 * k] = j0;
-        lr->span[2 * k + 1] = j1;
-        if (j1 < j0) continue;
-        if (j0 < lo) lo = j0;
-        if (j1 > hi) hi = j1;
-        total++;
+        box_rows(lr->span, k, fmin(s->x0, s->x1) - reach, fmax(s->x0, s->x1) + reach,
+                 fmin(s->y0, s->y1) - reach, fmax(s->y0, s->y1) + reach, S, &lo, &hi);
     }
-    if (bin_rows(lr, n, nb) != 0) return -1;
+    if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
+    const struct taxis_row_bands *bd = &lr->bands;
     memset(rgba, 0, (size_t)S * (size_t)S * 4);
-    #pragma omp parallel for schedule(dynamic, 1) if (total >= 2048)
-    for (size_t b = 0; b < nb; b++) {
+    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
+    for (size_t b = 0; b < bd->nb; b++) {
         int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
-        for (size_t e = lr->start[b]; e < lr->start[b + 1]; e++) {
-            unsigned k = lr->items[e];
+        for (size_t e = bd->start[b]; e < bd->start[b + 1]; e++) {
+            unsigned k = bd->items[e];
             int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
             draw_segment(rgba, S, &seg[k], reach, j0 > r0 ? j0 : r0, j1 < r1 ? j1 : r1);
         }

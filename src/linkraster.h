@@ -19,6 +19,21 @@ struct taxis_seg {
     uint8_t rgb[3];
 };
 
+/* Items (segments, discs, ...) binned into bands of rows by their row
+ * spans: band b holds items[start[b] .. start[b + 1]), in item order, so a
+ * band's pixels are drawn (or tested) by one thread in item order. */
+struct taxis_row_bands {
+    size_t nb;                          /* bands */
+    size_t *start; size_t start_cap;    /* nb + 1; start[nb]: entries */
+    unsigned *items; size_t items_cap;
+};
+
+/* Bins the n items whose rows are span[2k] .. span[2k + 1] (span[2k + 1] <
+ * span[2k]: none) into bands of `band` rows over `rows` rows. Returns 0,
+ * or -1 out of memory. */
+int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, int band, int rows);
+void taxis_row_bands_free(struct taxis_row_bands *b);
+
 struct taxis_link_raster;
 
 struct taxis_link_raster *taxis_link_raster_create(void);

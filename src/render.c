@@ -80,8 +80,7 @@ struct taxis_renderer {
     uint8_t *hid; size_t hid_cap;               /* per link: hidden under discs */
     double *occ_pos; size_t occ_pos_cap;        /* occlusion: disc centres (pixels), */
     int *occ_span; size_t occ_span_cap;         /* their rows, */
-    size_t *occ_start; size_t occ_start_cap;    /* and the discs of each band */
-    unsigned *occ_items; size_t occ_items_cap;
+    struct taxis_row_bands occ_bands;           /* and the discs of each band */
     size_t chord_wide_cap, chord_narrow_cap;
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
     int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
@@ -474,8 +473,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->hid);
     free(r->occ_pos);
     free(r->occ_span);
-    free(r->occ_start);
-    free(r->occ_items);
+    taxis_row_bands_free(&r->occ_bands);
     free(r->disc);
     free(r->chord_narrow);
     free(r->keep);
@@ -893,13 +891,10 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
      * mask grows the same whether or not it is kept: each band can run the
      * backward walk over the discs crossing it on its own rows, and a disc
      * is hidden when every band it crosses finds it covered. */
-    const size_t n = s->n, nb = ((size_t)S + OCC_BAND - 1) / OCC_BAND;
+    const size_t n = s->n;
     if (taxis_grow((void **)&r->occ_pos, &r->occ_pos_cap, 2 * n, sizeof *r->occ_pos) != 0 ||
-        taxis_grow((void **)&r->occ_span, &r->occ_span_cap, 2 * n, sizeof *r->occ_span) != 0 ||
-        taxis_grow((void **)&r->occ_start, &r->occ_start_cap, nb + 1, sizeof *r->occ_start) != 0)
+        taxis_grow((void **)&r->occ_span, &r->occ_span_cap, 2 * n, sizeof *r->occ_span) != 0)
         return -1;
-    memset(r->occ_start, 0, (nb + 1) * sizeof *r->occ_start);
-    size_t total = 0;
     for (size_t k = 0; k < n; k++) {
         double cx, cy;
         to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
@@ -912,27 +907,15 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
         r->occ_pos[2 * k + 1] = cy;
         r->occ_span[2 * k] = y0;
         r->occ_span[2 * k + 1] = y1;
-        if (y1 < y0) continue;
-        for (int b = y0 / OCC_BAND; b <= y1 / OCC_BAND; b++) r->occ_start[b + 1]++;
-        total += (size_t)(y1 / OCC_BAND - y0 / OCC_BAND + 1);
     }
-    for (size_t b = 0; b < nb; b++) r->occ_start[b + 1] += r->occ_start[b];
-    if (taxis_grow((void **)&r->occ_items, &r->occ_items_cap, total ? total : 1, sizeof *r->occ_items) != 0)
-        return -1;
-    size_t *fill = r->occ_start;            /* advanced while filling, restored below */
-    for (size_t k = 0; k < n; k++) {
-        int y0 = r->occ_span[2 * k], y1 = r->occ_span[2 * k + 1];
-        if (y1 < y0) continue;
-        for (int b = y0 / OCC_BAND; b <= y1 / OCC_BAND; b++) r->occ_items[fill[b]++] = (unsigned)k;
-    }
-    for (size_t b = nb; b > 0; b--) fill[b] = fill[b - 1];
-    fill[0] = 0;
+    const struct taxis_row_bands *bd = &r->occ_bands;
+    if (taxis_row_bands_fill(&r->occ_bands, r->occ_span, n, OCC_BAND, S) != 0) return -1;
     uint8_t *keep = r->keep;
-    #pragma omp parallel for schedule(dynamic, 1) if (total >= 2048)
-    for (size_t b = 0; b < nb; b++) {
+    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
+    for (size_t b = 0; b < bd->nb; b++) {
         const int r0 = (int)b * OCC_BAND, r1 = r0 + OCC_BAND - 1 < S - 1 ? r0 + OCC_BAND - 1 : S - 1;
-        for (size_t e = r->occ_start[b + 1]; e-- > r->occ_start[b];) {
-            const unsigned k = r->occ_items[e];
+        for (size_t e = bd->start[b + 1]; e-- > bd->start[b];) {
+            const unsigned k = bd->items[e];
             const double cx = r->occ_pos[2 * k], cy = r->occ_pos[2 * k + 1];
             if (!disc_covered(r->opaque, w, S, cx, cy, reach, r->chord_wide, nw, r0, r1)) {
                 __atomic_store_n(&keep[k], 1, __ATOMIC_RELAXED);
@@ -1198,7 +1181,9 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
 {
     const struct taxis_gl *gl = r->gl;
     if (!s->n) return 0;
-    if (taxis_grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts) != 0) return -1;
+    if (r->o.particle_raster != TAXIS_LINK_RASTER_CPU &&
+        taxis_grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts) != 0)
+        return -1;
     double ulo = 0.0, uhi = 1.0;
     if (r->o.color_by == TAXIS_COLOR_DENSITY && s->u) {
         ulo = DBL_MAX; uhi = -DBL_MAX;
@@ -1211,27 +1196,29 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     }
     int by = r->o.color_by;
     if (by == TAXIS_COLOR_DENSITY && !s->u) r->o.color_by = TAXIS_COLOR_SINGLE;
+    /* CPU discs in layer pixels, or GL points in domain units */
+    const int cpu = r->o.particle_raster == TAXIS_LINK_RASTER_CPU;
+    if (cpu && taxis_grow((void **)&r->disc, &r->disc_cap, s->n, sizeof *r->disc) != 0) return -1;
     size_t m = 0;
     for (size_t i = 0; i < s->n; i++) {
         if (!r->keep[i]) continue;              /* hidden under later discs */
-        r->pts[m].x = (float)s->x[i];
-        r->pts[m].y = (float)s->y[i];
-        particle_rgb(r, s, i, ulo, uhi, r->pts[m].rgba);
+        if (cpu) {
+            uint8_t rgba[4];
+            double cx, cy;
+            particle_rgb(r, s, i, ulo, uhi, rgba);
+            to_dom_px(r, s->half_width, s->x[i], s->y[i], &cx, &cy);
+            r->disc[m] = (struct taxis_disc){ (float)cx, (float)cy, { rgba[0], rgba[1], rgba[2] } };
+        } else {
+            r->pts[m].x = (float)s->x[i];
+            r->pts[m].y = (float)s->y[i];
+            particle_rgb(r, s, i, ulo, uhi, r->pts[m].rgba);
+        }
         m++;
     }
     r->o.color_by = by;
     double rad = r->pt_rad, size = r->pt_size;
-    if (r->o.particle_raster == TAXIS_LINK_RASTER_CPU) {
+    if (cpu) {
         /* into the CPU layer, over the links already there */
-        if (taxis_grow((void **)&r->disc, &r->disc_cap, m ? m : 1, sizeof *r->disc) != 0) return -1;
-        double a = s->half_width;
-        for (size_t k = 0; k < m; k++) {
-            double cx, cy;
-            to_dom_px(r, a, r->pts[k].x, r->pts[k].y, &cx, &cy);
-            r->disc[k].x = (float)cx;
-            r->disc[k].y = (float)cy;
-            memcpy(r->disc[k].rgb, r->pts[k].rgba, 3);
-        }
         if (!r->layer_on) {
             if (layer_begin(r) != 0) return -1;
             memset(r->layer, 0, (size_t)r->dom_s * (size_t)r->dom_s * 4);
