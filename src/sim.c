@@ -566,58 +566,57 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 
 /* ---- phase 6: chemotactic velocity ---------------------------------------- */
 
-/* The cubic-kernel part of V_i over one row of patches: the patches ix0..ix1
- * (unwrapped indices; the signal of ix is row[ix - shift]) at vertical offset
- * dy. Each patch's term is computed in an elementwise, branch-free loop that
- * the compiler vectorises; patches outside the zone (rounding at the row
- * ends) or at r = 0 give an exact 0. The terms are then summed into four
- * lanes (lane k takes the k-th term of every block of four), so the order of
- * every addition is fixed whatever the instruction set. */
-struct grad_row {
-    double xi, dy, dy2, a, d, ih, sigma_ih, h2, hi, s_own, vol;
+/* The cubic-kernel part of V_i is evaluated over a flat list of the zone's
+ * patches: the rows of the patch box that meet the zone, each trimmed to the
+ * patches within it (with a margin of up to one patch each side for
+ * rounding), are laid end to end as (dx, dy, s) triples, and each block of
+ * GRAD_BLOCK terms is computed in one elementwise, branch-free loop that the
+ * compiler vectorises. A zone of a few patch widths (the usual case) thus
+ * costs one short loop instead of one per row. Patches outside the zone and
+ * r = 0 give an exact 0, as do the padding terms that round a block up to a
+ * multiple of four. The terms are summed into four lanes (lane k takes the
+ * terms whose place in the list is k modulo 4), so the order of every
+ * addition is fixed whatever the instruction set or the thread count. */
+enum { GRAD_BLOCK = 256, GRAD_TRIM = 12 };
+
+struct grad_terms {
+    double dx[GRAD_BLOCK], dy[GRAD_BLOCK], s[GRAD_BLOCK];
+    int n;
 };
 
-enum { GRAD_CHUNK = 128 };
+struct grad_zone {
+    double ih, sigma_ih, h2, hi, s_own, vol, pad;
+};
 
-__attribute__((always_inline)) static inline void cubic_grad_terms(const struct grad_row *g, const double *sp, int ix0, int n,
-                             double *restrict tx)
+__attribute__((always_inline)) static inline void grad_flush(const struct grad_zone *z, struct grad_terms *t,
+                                                             double lx[4], double ly[4])
 {
-    const double xi = g->xi, a = g->a, d = g->d, dy2 = g->dy2, h2 = g->h2, hi = g->hi;
-    const double ih = g->ih, sih = g->sigma_ih, s_own = g->s_own, vol = g->vol;
+    int n = t->n;
+    for (; n & 3; n++) {          /* padding: outside the zone, an exact 0 */
+        t->dx[n] = z->pad;
+        t->dy[n] = 0.0;
+        t->s[n] = 0.0;
+    }
+    const double ih = z->ih, sih = z->sigma_ih, h2 = z->h2, hi = z->hi, s_own = z->s_own, vol = z->vol;
+    double tx[GRAD_BLOCK], ty[GRAD_BLOCK];
     for (int k = 0; k < n; k++) {
-        double dx = xi - (-a + ((double)(ix0 + k) + 0.5) * d);
-        double r2 = dx * dx + dy2;
+        double dx = t->dx[k], dy = t->dy[k];
+        double r2 = dx * dx + dy * dy;
         double r = sqrt(r2);
         int ok = (r2 <= h2) & (r <= hi) & (r != 0.0);
-        double q = r * ih, t = 1.0 - q;
-        double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * t * t;
+        double q = r * ih, u = 1.0 - q;
+        double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * u * u;
         double df = q <= 0.5 ? inner : outer;
         double rs = ok ? r : 1.0;
-        double f = (sp[k] - s_own) * vol * (df * sih) / rs;
-        double fx = f * dx;
-        tx[k] = ok ? fx : 0.0;
-        tx[GRAD_CHUNK + k] = ok ? f : 0.0;
+        double f = (t->s[k] - s_own) * vol * (df * sih) / rs;
+        tx[k] = ok ? f * dx : 0.0;
+        ty[k] = ok ? f * dy : 0.0;
     }
-}
-
-__attribute__((always_inline)) static inline void cubic_grad_row(const struct grad_row *g, const double *row, int shift, int ix0,
-                           int ix1, double lx[4], double ly[4])
-{
-    double t[2 * GRAD_CHUNK];
-    for (int c0 = ix0; c0 <= ix1; c0 += GRAD_CHUNK) {
-        int n = ix1 - c0 + 1 < GRAD_CHUNK ? ix1 - c0 + 1 : GRAD_CHUNK, k = 0;
-        cubic_grad_terms(g, row + (c0 - shift), c0, n, t);
-        const double *ty = t + GRAD_CHUNK;
-        for (; k + 4 <= n; k += 4) {
-            lx[0] += t[k]; lx[1] += t[k + 1]; lx[2] += t[k + 2]; lx[3] += t[k + 3];
-            ly[0] += ty[k] * g->dy; ly[1] += ty[k + 1] * g->dy;
-            ly[2] += ty[k + 2] * g->dy; ly[3] += ty[k + 3] * g->dy;
-        }
-        for (int l = 0; k < n; k++, l++) {
-            lx[l] += t[k];
-            ly[l] += ty[k] * g->dy;
-        }
+    for (int k = 0; k < n; k += 4) {
+        lx[0] += tx[k]; lx[1] += tx[k + 1]; lx[2] += tx[k + 2]; lx[3] += tx[k + 3];
+        ly[0] += ty[k]; ly[1] += ty[k + 1]; ly[2] += ty[k + 2]; ly[3] += ty[k + 3];
     }
+    t->n = 0;
 }
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
@@ -646,33 +645,51 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         if (iy1 > P - 1) iy1 = P - 1;
     }
     double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
-    if (s->kernel == TAXIS_KERNEL_CUBIC && ix1 - ix0 < P) {
-        /* the hot path: each row's patches within the zone, in at most two
-         * contiguous pieces (one wrapped) */
+    if (s->kernel == TAXIS_KERNEL_CUBIC && ix1 - ix0 < P && ix1 - ix0 < GRAD_BLOCK) {
+        /* the hot path: the zone's patches as one flat list of terms; the
+         * box's columns (their offsets and wrapped indices) are worked out
+         * once */
+        struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol, 4.0 * hi };
+        struct grad_terms t;
+        t.n = 0;
+        double cdx[GRAD_BLOCK];
+        int cw[GRAD_BLOCK];
+        for (int ix = ix0; ix <= ix1; ix++) {
+            cdx[ix - ix0] = xi - (-a + ((double)ix + 0.5) * d);
+            cw[ix - ix0] = ix < 0 ? ix + P : ix >= P ? ix - P : ix;
+        }
         double lx[4] = { 0 }, ly[4] = { 0 }, id = 1.0 / d;
-        struct grad_row gr = { xi, 0, 0, a, d, ih, sigma_ih, h2, hi, s_own, g->vol };
+        int trim = ix1 - ix0 >= GRAD_TRIM;
         for (int iy = iy0; iy <= iy1; iy++) {
             double dy = yi - (-a + (iy + 0.5) * d);
             double dy2 = dy * dy;
             if (dy2 > h2) continue;
             int wy = iy < 0 ? iy + P : iy >= P ? iy - P : iy;
             const double *row = g->s + (size_t)wy * P;
-            /* the row's patches within the zone, with a margin of up to
-             * one patch each side for rounding (the terms' mask decides) */
-            double hx = sqrt(h2 - dy2);
-            int lo = taxis_ifloor((xi - hx + a) * id - 0.5), hi_ix = taxis_ifloor((xi + hx + a) * id - 0.5) + 1;
-            if (lo < ix0) lo = ix0;
-            if (hi_ix > ix1) hi_ix = ix1;
-            gr.dy = dy;
-            gr.dy2 = dy2;
-            if (lo < 0) {
-                cubic_grad_row(&gr, row, -P, lo, hi_ix < -1 ? hi_ix : -1, lx, ly);
-                lo = 0;
+            int lo = ix0, m = ix1 - ix0 + 1;
+            if (trim) {
+                /* a wide zone: only the row's patches within it, with a
+                 * margin of up to one patch each side for rounding */
+                double hx = sqrt(h2 - dy2);
+                int hi_ix = taxis_ifloor((xi + hx + a) * id - 0.5) + 1;
+                lo = taxis_ifloor((xi - hx + a) * id - 0.5);
+                if (lo < ix0) lo = ix0;
+                if (hi_ix > ix1) hi_ix = ix1;
+                m = hi_ix - lo + 1;
+                if (m <= 0) continue;
             }
-            if (lo <= hi_ix && lo < P)
-                cubic_grad_row(&gr, row, 0, lo, hi_ix < P - 1 ? hi_ix : P - 1, lx, ly);
-            if (hi_ix >= P) cubic_grad_row(&gr, row, P, lo > P ? lo : P, hi_ix, lx, ly);
+            if (t.n + m > GRAD_BLOCK) grad_flush(&z, &t, lx, ly);
+            const double *rdx = cdx + (lo - ix0);
+            const int *rw = cw + (lo - ix0);
+            double *tdx = t.dx + t.n, *tdy = t.dy + t.n, *ts = t.s + t.n;
+            for (int k = 0; k < m; k++) {
+                tdx[k] = rdx[k];
+                tdy[k] = dy;
+                ts[k] = row[rw[k]];
+            }
+            t.n += m;
         }
+        if (t.n) grad_flush(&z, &t, lx, ly);
         *vx = s->sensitivity * ((lx[0] + lx[1]) + (lx[2] + lx[3]));
         *vy = s->sensitivity * ((ly[0] + ly[1]) + (ly[2] + ly[3]));
         return;
