@@ -791,6 +791,14 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
             double Rq = search_radius(h_guess, id, h_min, L);
             /* a zone as wide as the torus: minimum images are per agent */
             size_t cnt = wrapped ? 0 : scan_box(nb, q, Rq, gn, bx0, by0, res);
+            /* too few within its own radius: the gather holds every agent
+             * within Rg of the group's cell, so a wider scan of it is still
+             * exact (groups mix radii within a factor of 1.5) */
+            double Rs = Rq;
+            if (cnt < need + 1 && !wrapped && Rq < Rg) {
+                cnt = scan_box(nb, q, Rg, gn, bx0, by0, res);
+                Rs = Rg;
+            }
             if (cnt >= need + 1) {
                 /* pivot: last step's h, just above (as the guess was made) */
                 const double p = Rq / TAXIS_ZONE_GUESS_MARGIN * (1.0 + 1e-9);
@@ -800,7 +808,7 @@ static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r
                  * own so the group's gather stays for the others */
                 if (!res->solo && !(res->solo = taxis_zone_results_alloc(1))) return -1;
                 struct taxis_zone_result *z = res->solo;
-                if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rq, z) != 0 ||
+                if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rs, z) != 0 ||
                     reserve(res, z->count) != 0)
                     return -1;
                 memcpy(res->idx, z->idx, z->count * sizeof *res->idx);
