@@ -344,16 +344,17 @@ static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
  * first, branch-free (both pieces of the kernel, then a select: the
  * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
  * distances), with taxis_cubic_shape's exact expressions; they are then
- * summed one by one in list order, so the sums are the bits of the plain
- * loop. A neighbour at r = 0 has no gradient term: -0.0, the exact
- * identity of addition, stands in for it. */
+ * summed into four lanes in a fixed order (so the last bits differ from
+ * the plain loop's one-by-one sum, but not between runs or thread counts).
+ * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
+ * addition, stands in for it. */
 __attribute__((target_clones("avx2", "default")))
 static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_result *z,
                                            double *u, double *gx, double *gy)
 {
     enum { BLOCK = 64 };
     const double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
-    double su = 1.0, sx = 0.0, sy = 0.0;
+    double lu[4] = { 0 }, lx[4] = { 0 }, ly[4] = { 0 };
     double tf[BLOCK], tx[BLOCK], ty[BLOCK];
     for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
         const size_t nb = z->count - c0 < BLOCK ? z->count - c0 : BLOCK;
@@ -370,12 +371,23 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
             tx[c] = r[c] > 0.0 ? g * dx[c] : -0.0;
             ty[c] = r[c] > 0.0 ? g * dy[c] : -0.0;
         }
-        for (size_t c = 0; c < nb; c++) {
-            su += tf[c];
-            sx += tx[c];
-            sy += ty[c];
+        /* four lanes (lane k: the terms at k modulo 4), so that the
+         * additions do not wait on each other; the order stays fixed */
+        size_t c = 0;
+        for (; c + 4 <= nb; c += 4)
+            for (int l = 0; l < 4; l++) {
+                lu[l] += tf[c + l];
+                lx[l] += tx[c + l];
+                ly[l] += ty[c + l];
+            }
+        for (int l = 0; c < nb; c++, l++) {
+            lu[l] += tf[c];
+            lx[l] += tx[c];
+            ly[l] += ty[c];
         }
     }
+    double su = 1.0 + ((lu[0] + lu[1]) + (lu[2] + lu[3]));
+    double sx = (lx[0] + lx[1]) + (lx[2] + lx[3]), sy = (ly[0] + ly[1]) + (ly[2] + ly[3]);
     *u = m * sigma * su;
     *gx = m * sigma * ih * sx;
     *gy = m * sigma * ih * sy;
@@ -635,8 +647,11 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
     int P = g->P;
     double s_own = 0.0;
     if (s->gradient == TAXIS_GRADIENT_DIFFERENCE) s_own = g->s[taxis_signal_patch_of(g, xi, yi)];
-    int ix0 = (int)floor((xi - hi + a) / d - 0.5), ix1 = (int)floor((xi + hi + a) / d - 0.5) + 1;
-    int iy0 = (int)floor((yi - hi + a) / d - 0.5), iy1 = (int)floor((yi + hi + a) / d - 0.5) + 1;
+    /* the box of patches whose centres may lie within h_i, with a margin
+     * of one patch each side, so rounding here never drops one */
+    const double id = 1.0 / d;
+    int ix0 = taxis_ifloor((xi - hi + a) * id - 0.5), ix1 = taxis_ifloor((xi + hi + a) * id - 0.5) + 1;
+    int iy0 = taxis_ifloor((yi - hi + a) * id - 0.5), iy1 = taxis_ifloor((yi + hi + a) * id - 0.5) + 1;
     int periodic = g->periodic;
     if (!periodic) {
         if (ix0 < 0) ix0 = 0;
@@ -658,7 +673,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
             cdx[ix - ix0] = xi - (-a + ((double)ix + 0.5) * d);
             cw[ix - ix0] = ix < 0 ? ix + P : ix >= P ? ix - P : ix;
         }
-        double lx[4] = { 0 }, ly[4] = { 0 }, id = 1.0 / d;
+        double lx[4] = { 0 }, ly[4] = { 0 };
         int trim = ix1 - ix0 >= GRAD_TRIM;
         for (int iy = iy0; iy <= iy1; iy++) {
             double dy = yi - (-a + (iy + 0.5) * d);
