@@ -8,6 +8,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 enum { BAND = 16 };                 /* rows a band: one task of the parallel loop */
 
@@ -210,6 +213,90 @@ static void disc_run(uint8_t *row, const float base[3], float rad, int rim, floa
     }
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+/* A small disc (reach + 1 pixel within win / 2 of its centre; win 8 or 16)
+ * over the layer rows [r0, r1], AVX2: each row is one window of win pixels
+ * from column i0, whose coverage and rim factor (disc_run's expressions, eight
+ * float lanes) and 'over' (blend's formula, four pixels in sixteen 16-bit
+ * lanes) are computed with no branch. A pixel of the window outside the
+ * disc gets alpha 0, which leaves it as it is to the bit, and coverage >= 1
+ * alpha 255, which gives the colour itself as the plain store does; so
+ * the bytes are disc_run's. */
+enum { DISC_WIN = 16 };
+
+__attribute__((target("avx2")))
+static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0,
+                          int win, int r0, int r1)
+{
+    const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
+    const __m256 vout = _mm256_set1_ps(outer), vin = _mm256_set1_ps(inner), one = _mm256_set1_ps(1.0f);
+    const __m256 zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f), vcx = _mm256_set1_ps(d->x);
+    const __m256 k255 = _mm256_set1_ps(255.0f), krim = _mm256_set1_ps(0.65f), vrim = _mm256_set1_ps(rimf);
+    const __m256 b0 = _mm256_set1_ps((float)d->rgb[0]), b1 = _mm256_set1_ps((float)d->rgb[1]);
+    const __m256 b2 = _mm256_set1_ps((float)d->rgb[2]);
+    /* pixel p's alpha to its four 16-bit channel lanes */
+    const __m128i spread = _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    const __m256i c128 = _mm256_set1_epi16(128), c255 = _mm256_set1_epi16(255);
+    for (int j = r0; j <= r1; j++) {
+        const float dy = (float)j + 0.5f - d->y, dy2 = dy * dy;
+        uint8_t *q = rgba + ((size_t)j * S + (size_t)i0) * 4;
+        for (int h = 0; h < win; h += 8) {
+            const __m256 col = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(i0 + h),
+                                                   _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+            const __m256 dx = _mm256_sub_ps(_mm256_add_ps(col, half), vcx);
+            const __m256 dist = _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_set1_ps(dy2)));
+            __m256 v = _mm256_min_ps(_mm256_sub_ps(vout, dist), one);
+            __m256 t = _mm256_sub_ps(dist, vin);
+            t = _mm256_min_ps(_mm256_max_ps(t, zero), one);
+            const __m256 fk = _mm256_sub_ps(one, _mm256_mul_ps(krim, _mm256_mul_ps(t, vrim)));
+            /* alpha: 0 outside, 255 at full coverage, else cov 255 + 1/2 truncated */
+            __m256i a = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(v, k255), half));
+            a = _mm256_blendv_epi8(a, _mm256_set1_epi32(255), _mm256_castps_si256(_mm256_cmp_ps(v, one, _CMP_GE_OQ)));
+            a = _mm256_andnot_si256(_mm256_castps_si256(_mm256_cmp_ps(v, zero, _CMP_LE_OQ)), a);
+            const __m256i r = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(b0, fk), half));
+            const __m256i g = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(b1, fk), half));
+            const __m256i b = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(b2, fk), half));
+            /* eight pixels' RGBA colour bytes and alphas */
+            const __m256i rgba8 = _mm256_or_si256(
+                _mm256_or_si256(r, _mm256_slli_epi32(g, 8)),
+                _mm256_or_si256(_mm256_slli_epi32(b, 16), _mm256_set1_epi32((int)0xff000000u)));
+            uint32_t cw[8], aw[8];
+            _mm256_storeu_si256((__m256i *)cw, rgba8);
+            _mm256_storeu_si256((__m256i *)aw, a);
+            for (int p = 0; p < 8; p += 4) {
+                const __m128i a4 = _mm_packus_epi16(_mm_packus_epi32(_mm_loadu_si128((const __m128i *)(aw + p)),
+                                                                     _mm_setzero_si128()), _mm_setzero_si128());
+                const __m256i av = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(a4, spread));
+                const __m256i cv = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)(cw + p)));
+                uint8_t *qp = q + (size_t)(h + p) * 4;
+                const __m256i qv = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)qp));
+                __m256i x = _mm256_add_epi16(_mm256_mullo_epi16(cv, av),
+                                             _mm256_mullo_epi16(qv, _mm256_sub_epi16(c255, av)));
+                x = _mm256_add_epi16(x, c128);
+                x = _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
+                const __m128i out = _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+                _mm_storeu_si128((__m128i *)qp, out);
+            }
+        }
+    }
+}
+#endif
+
+static int have_avx2(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    static int v = -1;
+    if (v < 0) {
+        __builtin_cpu_init();
+        const char *e = getenv("TAXIS_PLAIN_DISCS");
+        v = __builtin_cpu_supports("avx2") && !(e && *e == '1');
+    }
+    return v;
+#else
+    return 0;
+#endif
+}
+
 /* Disc d over the layer rows [r0, r1]: on each row the columns of its
  * chord (a pixel spare each side) as one run. */
 static void draw_disc(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int r0, int r1)
@@ -217,6 +304,18 @@ static void draw_disc(uint8_t *rgba, int S, const struct taxis_disc *d, float ra
     const double cx = d->x, cy = d->y, reach = (double)rad + 0.5;
     const int rim = rad >= 3.0f;
     const float base[3] = { d->rgb[0], d->rgb[1], d->rgb[2] };
+#if defined(__x86_64__) && defined(__GNUC__)
+    const int win = reach + 1.0 < 4.0 ? 8 : DISC_WIN;
+    if (reach + 1.0 < 0.5 * win && have_avx2()) {
+        /* the window [i0, i0 + win) holds every pixel centre within reach
+         * of cx, a pixel spare each side */
+        const int i0 = taxis_ifloor(cx - 0.5 * win + 0.5);
+        if (i0 >= 0 && i0 + win <= S) {
+            draw_disc_win(rgba, S, d, rad, i0, win, r0, r1);
+            return;
+        }
+    }
+#endif
     for (int j = r0; j <= r1; j++) {
         const double dy = j + 0.5 - cy, h2 = reach * reach - dy * dy;
         if (h2 <= 0.0) continue;
