@@ -68,57 +68,273 @@ static inline void blend(uint8_t *q, const uint32_t c[3], float cov)
 #endif
 }
 
-/* Segment s over the layer rows [r0, r1], stepped along its major axis as
- * GL rasterises a wide line: an x-major segment lights, in each column whose
- * centre lies between its ends, the pixels whose centres are within `reach`
- * of the centre line (so its ends are vertical, as GL's are); y-major the
- * same with rows. Coverage: reach - distance to the centre line. */
+#if defined(__x86_64__) && defined(__GNUC__)
+/* 'over' of eight pixels at q (RGBA8, premultiplied): pixel k gets colour
+ * word col[k] (straight RGB, alpha byte 255) at 8-bit alpha a[k], blend()'s
+ * formula in sixteen 16-bit lanes, four pixels a half. Alpha 0 leaves a
+ * pixel's bits as they are, alpha 255 gives the colour itself. */
+__attribute__((target("avx2")))
+static inline void blend4_avx2(uint8_t *q, __m128i a4, __m128i col4)
+{
+    const __m128i spread = _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    const __m256i av = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(a4, spread));
+    const __m256i cv = _mm256_cvtepu8_epi16(col4);
+    const __m256i qv = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)q));
+    __m256i x = _mm256_add_epi16(_mm256_mullo_epi16(cv, av),
+                                 _mm256_mullo_epi16(qv, _mm256_sub_epi16(_mm256_set1_epi16(255), av)));
+    x = _mm256_add_epi16(x, _mm256_set1_epi16(128));
+    x = _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
+    _mm_storeu_si128((__m128i *)q, _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1)));
+}
+
+__attribute__((target("avx2")))
+static inline void blend8_avx2(uint8_t *q, __m256i a, __m256i col)
+{
+    /* the eight alphas as bytes: 32 -> 16 -> 8 bits (values <= 255) */
+    const __m128i a16 = _mm_packus_epi32(_mm256_castsi256_si128(a), _mm256_extracti128_si256(a, 1));
+    const __m128i a8 = _mm_packus_epi16(a16, _mm_setzero_si128());
+    blend4_avx2(q, a8, _mm256_castsi256_si128(col));
+    blend4_avx2(q + 16, _mm_srli_si128(a8, 4), _mm256_extracti128_si256(col, 1));
+}
+
+/* blend()'s 8-bit alpha of coverage cov, eight lanes: 0 for cov <= 0, 255
+ * for cov >= 1, else cov 255 + 1/2 truncated. */
+__attribute__((target("avx2")))
+static inline __m256i alpha8_avx2(__m256 cov)
+{
+    const __m256 one = _mm256_set1_ps(1.0f);
+    __m256i a = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(cov, _mm256_set1_ps(255.0f)),
+                                                  _mm256_set1_ps(0.5f)));
+    a = _mm256_blendv_epi8(a, _mm256_set1_epi32(255), _mm256_castps_si256(_mm256_cmp_ps(cov, one, _CMP_GE_OQ)));
+    return _mm256_andnot_si256(_mm256_castps_si256(_mm256_cmp_ps(cov, _mm256_setzero_ps(), _CMP_LE_OQ)), a);
+}
+#endif
+
+static int have_avx2(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    static int v = -1;
+    if (v < 0) {
+        __builtin_cpu_init();
+        const char *e = getenv("TAXIS_PLAIN_RASTER");
+        v = __builtin_cpu_supports("avx2") && !(e && *e == '1');
+    }
+    return v;
+#else
+    return 0;
+#endif
+}
+
+/* A segment in the frame of its major axis u (x for an x-major segment,
+ * y otherwise) and minor axis v. */
+struct seg_frame {
+    int xmajor, ulo, uhi;            /* the major pixels whose centres lie between the ends */
+    double u0, v0, m, hs;            /* first end, minor per major pixel, minor half extent */
+    float fr, fw;                    /* reach, across per minor pixel */
+    uint32_t c[3], word;             /* colour; as an RGBA word, alpha 255 */
+};
+
+/* Pixel (u, v)'s coverage: reach - |offset across the centre line| w. */
+static inline float seg_cov(const struct seg_frame *f, int u, int v)
+{
+    const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
+    return f->fr - fabsf((float)((v + 0.5) - vl)) * f->fw;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+/* y-major row u: the eight pixels from column va, AVX2 */
+__attribute__((target("avx2")))
+static void seg_row_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
+{
+    const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
+    const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0), k1 = _mm256_setr_pd(4.0, 5.0, 6.0, 7.0);
+    const __m256d base = _mm256_set1_pd(va + 0.5), vvl = _mm256_set1_pd(vl);
+    const __m128 o0 = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_add_pd(base, k0), vvl));
+    const __m128 o1 = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_add_pd(base, k1), vvl));
+    const __m256 off = _mm256_set_m128(o1, o0);
+    const __m256 absoff = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), off);
+    const __m256 cov = _mm256_sub_ps(_mm256_set1_ps(f->fr), _mm256_mul_ps(absoff, _mm256_set1_ps(f->fw)));
+    blend8_avx2(q, alpha8_avx2(cov), _mm256_set1_epi32((int)f->word));
+}
+
+/* y-major row u: the four pixels from column va */
+__attribute__((target("avx2")))
+static void seg_row4_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
+{
+    const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
+    const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+    const __m128 off = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(va + 0.5), k0), _mm256_set1_pd(vl)));
+    const __m128 absoff = _mm_andnot_ps(_mm_set1_ps(-0.0f), off);
+    const __m128 cov = _mm_sub_ps(_mm_set1_ps(f->fr), _mm_mul_ps(absoff, _mm_set1_ps(f->fw)));
+    const __m256i a = alpha8_avx2(_mm256_castps128_ps256(cov));
+    const __m128i a16 = _mm_packus_epi32(_mm256_castsi256_si128(a), _mm_setzero_si128());
+    blend4_avx2(q, _mm_packus_epi16(a16, _mm_setzero_si128()), _mm_set1_epi32((int)f->word));
+}
+
+/* x-major tile: columns ut .. ut + 7 (those past uhi masked) on row v, AVX2 */
+__attribute__((target("avx2")))
+static void seg_tile_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, int v)
+{
+    const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0), k1 = _mm256_setr_pd(4.0, 5.0, 6.0, 7.0);
+    const __m256d ub = _mm256_set1_pd(ut + 0.5), vu0 = _mm256_set1_pd(f->u0);
+    const __m256d vv0 = _mm256_set1_pd(f->v0), vm = _mm256_set1_pd(f->m), vc = _mm256_set1_pd(v + 0.5);
+    /* vl = v0 + ((u + 0.5) - u0) m, then (v + 0.5) - vl, as seg_cov */
+    const __m256d l0 = _mm256_add_pd(vv0, _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(ub, k0), vu0), vm));
+    const __m256d l1 = _mm256_add_pd(vv0, _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(ub, k1), vu0), vm));
+    const __m256 off = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_sub_pd(vc, l1)), _mm256_cvtpd_ps(_mm256_sub_pd(vc, l0)));
+    const __m256 absoff = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), off);
+    const __m256 cov = _mm256_sub_ps(_mm256_set1_ps(f->fr), _mm256_mul_ps(absoff, _mm256_set1_ps(f->fw)));
+    const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(f->uhi - ut + 1), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    blend8_avx2(q, _mm256_and_si256(alpha8_avx2(cov), lanes), _mm256_set1_epi32((int)f->word));
+}
+/* x-major tile of four columns ut .. ut + 3 on row v */
+__attribute__((target("avx2")))
+static void seg_tile4_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, int v)
+{
+    const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
+    const __m256d l0 = _mm256_add_pd(_mm256_set1_pd(f->v0),
+                                     _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(ut + 0.5), k0),
+                                                                 _mm256_set1_pd(f->u0)),
+                                                   _mm256_set1_pd(f->m)));
+    const __m128 off = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_set1_pd(v + 0.5), l0));
+    const __m128 absoff = _mm_andnot_ps(_mm_set1_ps(-0.0f), off);
+    const __m128 cov = _mm_sub_ps(_mm_set1_ps(f->fr), _mm_mul_ps(absoff, _mm_set1_ps(f->fw)));
+    __m256i a = alpha8_avx2(_mm256_castps128_ps256(cov));
+    a = _mm256_and_si256(a, _mm256_cmpgt_epi32(_mm256_set1_epi32(f->uhi - ut + 1), _mm256_setr_epi32(0, 1, 2, 3, 8, 8, 8, 8)));
+    const __m128i a16 = _mm_packus_epi32(_mm256_castsi256_si128(a), _mm_setzero_si128());
+    blend4_avx2(q, _mm_packus_epi16(a16, _mm_setzero_si128()), _mm_set1_epi32((int)f->word));
+}
+
+/* The AVX2 loops of draw_segment (so that the windows inline into them):
+ * y-major rows ulo..uhi, x-major tiles of tw columns over rows r0..r1. */
+__attribute__((target("avx2")))
+static void seg_ymajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f)
+{
+    for (int u = f->ulo; u <= f->uhi; u++) {
+        const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
+        int va = taxis_ifloor(vl - f->hs - 0.5) + 1, vb = taxis_ifloor(vl + f->hs - 0.5);
+        uint8_t *row = rgba + (size_t)u * S * 4;
+        if (va >= 0 && va + 4 <= S && vb - va < 4) {
+            seg_row4_avx2(row + (size_t)va * 4, f, u, va);
+        } else if (va >= 0 && va + 8 <= S && vb - va < 8) {
+            seg_row_avx2(row + (size_t)va * 4, f, u, va);
+        } else {
+            if (va < 0) va = 0;
+            if (vb > S - 1) vb = S - 1;
+            for (int v = va; v <= vb; v++) blend(row + (size_t)v * 4, f->c, seg_cov(f, u, v));
+        }
+    }
+}
+
+__attribute__((target("avx2")))
+static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
+{
+    for (int ut = f->ulo; ut <= f->uhi; ut += tw) {
+        const int ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
+        const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (ue + 0.5 - f->u0) * f->m;
+        int va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
+        int vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
+        if (va < r0) va = r0;
+        if (vb > r1) vb = r1;
+        if (ut + tw <= S) {
+            uint8_t *q = rgba + ((size_t)va * S + (size_t)ut) * 4;
+            if (tw == 4)
+                for (int v = va; v <= vb; v++, q += (size_t)S * 4) seg_tile4_row_avx2(q, f, ut, v);
+            else
+                for (int v = va; v <= vb; v++, q += (size_t)S * 4) seg_tile_row_avx2(q, f, ut, v);
+            continue;
+        }
+        for (int v = va; v <= vb; v++) {
+            uint8_t *row = rgba + (size_t)v * S * 4;
+            for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
+        }
+    }
+}
+#endif
+
+/* Segment s over the layer rows [r0, r1], as GL rasterises a wide line: an
+ * x-major segment lights, in each column whose centre lies between its
+ * ends, the pixels of positive coverage (so its ends are vertical, as GL's
+ * are); y-major the same with rows. Coverage (seg_cov): reach - distance to
+ * the centre line measured across it. With AVX2 a y-major segment's row is
+ * one window of eight pixels, and an x-major segment is drawn in tiles of
+ * eight columns, each row of a tile one window; pixels of a window off the
+ * segment get alpha 0, which leaves them as they are. The plain path
+ * visits the same pixels one by one: the bytes are the same. */
 static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double reach, int r0, int r1)
 {
     double x0 = s->x0, y0 = s->y0, x1 = s->x1, y1 = s->y1;
     double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
-    const uint32_t c[3] = { s->rgb[0], s->rgb[1], s->rgb[2] };
     if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; x1 = x0; y1 = y0; }
-    int xmajor = fabs(dx) >= fabs(dy);
-    /* u: major axis, v: minor axis */
+    struct seg_frame f;
+    f.xmajor = fabs(dx) >= fabs(dy);
+    const int xmajor = f.xmajor;
     double u0 = xmajor ? x0 : y0, u1 = xmajor ? x1 : y1, v0 = xmajor ? y0 : x0;
     double du = xmajor ? dx : dy, dv = xmajor ? dy : dx;
     if (u1 < u0) { double t = u0; u0 = u1; u1 = t; v0 = xmajor ? y1 : x1; du = -du; dv = -dv; }
-    double m = du != 0.0 ? dv / du : 0.0;       /* minor per major pixel */
-    double w = fabs(du) / len;                   /* across per minor pixel */
-    double hs = reach / w;                       /* minor half extent */
+    const double m = du != 0.0 ? dv / du : 0.0;   /* minor per major pixel */
+    const double w = fabs(du) / len;              /* across per minor pixel */
+    const double hs = reach / w;                  /* minor half extent */
     int ulo = taxis_ifloor(u0 - 0.5), uhi = taxis_ifloor(u1 - 0.5);   /* centres in [u0, u1] */
     ulo += ulo < u0 - 0.5;
-    /* the minor range the band allows */
-    int vmin = 0, vmax = S - 1;
-    if (!xmajor) {
-        if (ulo < r0) ulo = r0;
-        if (uhi > r1) uhi = r1;
-    } else {
-        vmin = r0;
-        vmax = r1;
-        if (m != 0.0) {                          /* columns whose span can reach the band */
-            double a = u0 + (vmin + 0.5 - hs - 1.0 - v0) / m, b = u0 + (vmax + 0.5 + hs + 1.0 - v0) / m;
-            if (a > b) { double t = a; a = b; b = t; }
-            if (a - 0.5 > ulo) ulo = taxis_ifloor(a - 0.5);
-            if (b - 0.5 < uhi) uhi = taxis_ifloor(b - 0.5) + 1;
-        } else if (v0 + hs < vmin - 1.0 || v0 - hs > vmax + 1.0) {
-            return;
-        }
-    }
     if (ulo < 0) ulo = 0;
     if (uhi > S - 1) uhi = S - 1;
-    const float fw = (float)w, fr = (float)reach;
-    /* pixel steps in memory: along the major axis and across it */
-    const size_t su = xmajor ? 4 : (size_t)S * 4, sv = xmajor ? (size_t)S * 4 : 4;
-    for (int u = ulo; u <= uhi; u++) {
-        double vl = v0 + (u + 0.5 - u0) * m;     /* the centre line at this column */
-        int va = taxis_ifloor(vl - hs - 0.5) + 1, vb = taxis_ifloor(vl + hs - 0.5);
-        if (va < vmin) va = vmin;
-        if (vb > vmax) vb = vmax;
-        float off = (float)(va + 0.5 - vl);
-        uint8_t *q = rgba + (size_t)u * su + (size_t)va * sv;
-        for (int v = va; v <= vb; v++, off += 1.0f, q += sv) blend(q, c, fr - fabsf(off) * fw);
+    f.u0 = u0; f.v0 = v0; f.m = m; f.hs = hs;
+    f.fr = (float)reach; f.fw = (float)w;
+    for (int k = 0; k < 3; k++) f.c[k] = s->rgb[k];
+    f.word = f.c[0] | f.c[1] << 8 | f.c[2] << 16 | 0xff000000u;
+    const int simd = have_avx2();
+    if (!xmajor) {
+        /* rows u, the pixels across them contiguous */
+        if (ulo < r0) ulo = r0;
+        if (uhi > r1) uhi = r1;
+        f.ulo = ulo; f.uhi = uhi;
+#if defined(__x86_64__) && defined(__GNUC__)
+        if (simd) {
+            seg_ymajor_avx2(rgba, S, &f);
+            return;
+        }
+#endif
+        for (int u = ulo; u <= uhi; u++) {
+            const double vl = v0 + (u + 0.5 - u0) * m;
+            int va = taxis_ifloor(vl - hs - 0.5) + 1, vb = taxis_ifloor(vl + hs - 0.5);
+            uint8_t *row = rgba + (size_t)u * S * 4;
+            if (va < 0) va = 0;
+            if (vb > S - 1) vb = S - 1;
+            for (int v = va; v <= vb; v++) blend(row + (size_t)v * 4, f.c, seg_cov(&f, u, v));
+        }
+        return;
+    }
+    /* x-major: the columns whose span can reach the band */
+    if (m != 0.0) {
+        double a = u0 + (r0 + 0.5 - hs - 1.0 - v0) / m, b = u0 + (r1 + 0.5 + hs + 1.0 - v0) / m;
+        if (a > b) { double t = a; a = b; b = t; }
+        if (a - 0.5 > ulo) ulo = taxis_ifloor(a - 0.5);
+        if (b - 0.5 < uhi) uhi = taxis_ifloor(b - 0.5) + 1;
+        if (ulo < 0) ulo = 0;
+        if (uhi > S - 1) uhi = S - 1;
+    } else if (v0 + hs < r0 - 1.0 || v0 - hs > r1 + 1.0) {
+        return;
+    }
+    f.ulo = ulo; f.uhi = uhi;
+    /* steep segments in tiles of four columns (fewer rows a tile) */
+    const int tw = fabs(m) > 0.3 ? 4 : 8;
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (simd) {
+        seg_xmajor_avx2(rgba, S, &f, tw, r0, r1);
+        return;
+    }
+#endif
+    for (int ut = ulo; ut <= uhi; ut += tw) {
+        const int ue = ut + tw - 1 < uhi ? ut + tw - 1 : uhi;
+        const double la = v0 + (ut + 0.5 - u0) * m, lb = v0 + (ue + 0.5 - u0) * m;
+        int va = taxis_ifloor((la < lb ? la : lb) - hs - 0.5) + 1, vb = taxis_ifloor((la < lb ? lb : la) + hs - 0.5);
+        if (va < r0) va = r0;
+        if (vb > r1) vb = r1;
+        for (int v = va; v <= vb; v++) {
+            uint8_t *row = rgba + (size_t)v * S * 4;
+            for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f.c, seg_cov(&f, u, v));
+        }
     }
 }
 
@@ -231,12 +447,9 @@ static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, floa
     const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
     const __m256 vout = _mm256_set1_ps(outer), vin = _mm256_set1_ps(inner), one = _mm256_set1_ps(1.0f);
     const __m256 zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f), vcx = _mm256_set1_ps(d->x);
-    const __m256 k255 = _mm256_set1_ps(255.0f), krim = _mm256_set1_ps(0.65f), vrim = _mm256_set1_ps(rimf);
+    const __m256 krim = _mm256_set1_ps(0.65f), vrim = _mm256_set1_ps(rimf);
     const __m256 b0 = _mm256_set1_ps((float)d->rgb[0]), b1 = _mm256_set1_ps((float)d->rgb[1]);
     const __m256 b2 = _mm256_set1_ps((float)d->rgb[2]);
-    /* pixel p's alpha to its four 16-bit channel lanes */
-    const __m128i spread = _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
-    const __m256i c128 = _mm256_set1_epi16(128), c255 = _mm256_set1_epi16(255);
     for (int j = r0; j <= r1; j++) {
         const float dy = (float)j + 0.5f - d->y, dy2 = dy * dy;
         uint8_t *q = rgba + ((size_t)j * S + (size_t)i0) * 4;
@@ -249,53 +462,18 @@ static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, floa
             __m256 t = _mm256_sub_ps(dist, vin);
             t = _mm256_min_ps(_mm256_max_ps(t, zero), one);
             const __m256 fk = _mm256_sub_ps(one, _mm256_mul_ps(krim, _mm256_mul_ps(t, vrim)));
-            /* alpha: 0 outside, 255 at full coverage, else cov 255 + 1/2 truncated */
-            __m256i a = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(v, k255), half));
-            a = _mm256_blendv_epi8(a, _mm256_set1_epi32(255), _mm256_castps_si256(_mm256_cmp_ps(v, one, _CMP_GE_OQ)));
-            a = _mm256_andnot_si256(_mm256_castps_si256(_mm256_cmp_ps(v, zero, _CMP_LE_OQ)), a);
             const __m256i r = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(b0, fk), half));
             const __m256i g = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(b1, fk), half));
             const __m256i b = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(b2, fk), half));
-            /* eight pixels' RGBA colour bytes and alphas */
+            /* eight pixels' colour words (alpha byte 255) */
             const __m256i rgba8 = _mm256_or_si256(
                 _mm256_or_si256(r, _mm256_slli_epi32(g, 8)),
                 _mm256_or_si256(_mm256_slli_epi32(b, 16), _mm256_set1_epi32((int)0xff000000u)));
-            uint32_t cw[8], aw[8];
-            _mm256_storeu_si256((__m256i *)cw, rgba8);
-            _mm256_storeu_si256((__m256i *)aw, a);
-            for (int p = 0; p < 8; p += 4) {
-                const __m128i a4 = _mm_packus_epi16(_mm_packus_epi32(_mm_loadu_si128((const __m128i *)(aw + p)),
-                                                                     _mm_setzero_si128()), _mm_setzero_si128());
-                const __m256i av = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(a4, spread));
-                const __m256i cv = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)(cw + p)));
-                uint8_t *qp = q + (size_t)(h + p) * 4;
-                const __m256i qv = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)qp));
-                __m256i x = _mm256_add_epi16(_mm256_mullo_epi16(cv, av),
-                                             _mm256_mullo_epi16(qv, _mm256_sub_epi16(c255, av)));
-                x = _mm256_add_epi16(x, c128);
-                x = _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
-                const __m128i out = _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
-                _mm_storeu_si128((__m128i *)qp, out);
-            }
+            blend8_avx2(q + (size_t)h * 4, alpha8_avx2(v), rgba8);
         }
     }
 }
 #endif
-
-static int have_avx2(void)
-{
-#if defined(__x86_64__) && defined(__GNUC__)
-    static int v = -1;
-    if (v < 0) {
-        __builtin_cpu_init();
-        const char *e = getenv("TAXIS_PLAIN_DISCS");
-        v = __builtin_cpu_supports("avx2") && !(e && *e == '1');
-    }
-    return v;
-#else
-    return 0;
-#endif
-}
 
 /* Disc d over the layer rows [r0, r1]: on each row the columns of its
  * chord (a pixel spare each side) as one run. */
@@ -363,10 +541,13 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
     if (taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0)
         return -1;
     int lo = S, hi = -1;
+    /* a line reaches up to reach / w <= reach sqrt 2 across its major axis
+     * (w = 1/sqrt 2 at 45 degrees) */
+    const double ext = reach * 1.4142135623730951;
     for (size_t k = 0; k < n; k++) {
         const struct taxis_seg *s = &seg[k];
-        box_rows(lr->span, k, fmin(s->x0, s->x1) - reach, fmax(s->x0, s->x1) + reach,
-                 fmin(s->y0, s->y1) - reach, fmax(s->y0, s->y1) + reach, S, &lo, &hi);
+        box_rows(lr->span, k, fmin(s->x0, s->x1) - ext, fmax(s->x0, s->x1) + ext,
+                 fmin(s->y0, s->y1) - ext, fmax(s->y0, s->y1) + ext, S, &lo, &hi);
     }
     if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
     const struct taxis_row_bands *bd = &lr->bands;

@@ -18,7 +18,7 @@ if(TARGET taxis_gfx)
   # the same checks on the discs' plain path (the AVX2 window path is the
   # default where the CPU has AVX2)
   add_test(NAME linkraster_plain COMMAND test_linkraster)
-  set_tests_properties(linkraster_plain PROPERTIES LABELS unit ENVIRONMENT "TAXIS_PLAIN_DISCS=1")
+  set_tests_properties(linkraster_plain PROPERTIES LABELS unit ENVIRONMENT "TAXIS_PLAIN_RASTER=1")
 endif()
 
 if(TARGET taxis_gfx AND TARGET taxis_image)

@@ -51,6 +51,40 @@ static void ref_discs(uint8_t *img, const struct taxis_disc *d, size_t n, float 
             }
 }
 
+/* The segment rule written out plainly, pixel by pixel over the whole
+ * layer: in the frame of the major axis u (x when |dx| >= |dy|), the
+ * pixels whose major centre lies between the ends get coverage
+ * reach - |(v + 1/2) - vl(u)| w, vl(u) = v0 + (u + 1/2 - u0) m the centre
+ * line, w = |du| / length, in float from the double offset; 8-bit 'over'.
+ * To hold the raster's bands, row windows and column tiles to. */
+static void ref_segments(uint8_t *img, const struct taxis_seg *g, size_t n, double width)
+{
+    const double reach = 0.5 * width + 0.5;
+    for (size_t k = 0; k < n; k++) {
+        double x0 = g[k].x0, y0 = g[k].y0, x1 = g[k].x1, y1 = g[k].y1;
+        double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
+        if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; x1 = x0; y1 = y0; }
+        const int xmajor = fabs(dx) >= fabs(dy);
+        double u0 = xmajor ? x0 : y0, u1 = xmajor ? x1 : y1, v0 = xmajor ? y0 : x0;
+        double du = xmajor ? dx : dy, dv = xmajor ? dy : dx;
+        if (u1 < u0) { double t = u0; u0 = u1; u1 = t; v0 = xmajor ? y1 : x1; du = -du; dv = -dv; }
+        const double m = du != 0.0 ? dv / du : 0.0, w = fabs(du) / len;
+        const float fr = (float)reach, fw = (float)w;
+        for (int j = 0; j < S; j++)
+            for (int i = 0; i < S; i++) {
+                const int u = xmajor ? i : j, v = xmajor ? j : i;
+                if (u + 0.5 < u0 || u + 0.5 > u1) continue;
+                const double vl = v0 + (u + 0.5 - u0) * m;
+                const float cov = fr - fabsf((float)((v + 0.5) - vl)) * fw;
+                if (cov <= 0.0f) continue;
+                const uint32_t a = cov >= 1.0f ? 255u : (uint32_t)(cov * 255.0f + 0.5f), na = 255u - a;
+                uint8_t *q = img + ((size_t)j * S + (size_t)i) * 4;
+                for (int c = 0; c < 3; c++) q[c] = ref_div255(g[k].rgb[c] * a + q[c] * na);
+                q[3] = ref_div255(255u * a + q[3] * na);
+            }
+    }
+}
+
 int main(void)
 {
     struct taxis_link_raster *lr = taxis_link_raster_create();
@@ -128,6 +162,18 @@ int main(void)
     omp_set_num_threads(2);
     draw(lr, two, g, n, 1.5);
     CHECKF(memcmp(img, two, (size_t)S * S * 4) == 0, "1 and 2 threads differ");
+    /* and the same bytes as the plain rule, at several widths (narrow
+     * windows, wide ones, and the per-pixel path of lines too wide for
+     * them), many segments crossing the layer's edges */
+    const double widths[4] = { 1.0, 1.5, 3.0, 6.0 };
+    for (int q = 0; q < 4; q++) {
+        draw(lr, img, g, 600, widths[q]);
+        memset(two, 0, (size_t)S * S * 4);
+        ref_segments(two, g, 600, widths[q]);
+        size_t bad = 0;
+        for (size_t k = 0; k < (size_t)S * S * 4; k++) bad += img[k] != two[k];
+        CHECKF(bad == 0, "segments of width %.1f: %zu bytes differ from the plain rule", widths[q], bad);
+    }
 
     /* Discs, over what the layer holds. Radius 2 at the centre of pixel
      * (20, 20), colour (200, 100, 0): coverage clamp(2.5 - d, 0, 1).
