@@ -180,6 +180,15 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     double t0 = now_ms();
     if (taxis_video_close(v, err, sizeof err) != 0) fprintf(stderr, "bench_render: %s\n", err);
     double flush = now_ms() - t0;
+    /* the last snapshot drawn again and again with nothing else running
+     * (no step, no encoder thread): the renderer alone */
+    const int reps = getenv("BENCH_RENDER_ALONE") ? atoi(getenv("BENCH_RENDER_ALONE")) : frames;
+    double *alone = reps > 0 ? calloc((size_t)reps, sizeof(double)) : NULL;
+    for (int f = 0; alone && f < reps; f++) {
+        double a = now_ms();
+        if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
+        alone[f] = now_ms() - a;
+    }
     printf("(%s) %ld agents, %zu links drawn (%zu detected%s), %dx%d, %d frames, %s, x264 %s\n", label,
            count, snap->nlinks, detected, synth_links ? ", replaced by synthetic short links" : "",
            W, H, frames, taxis_renderer_gl_info(r), sc.preset);
@@ -191,6 +200,10 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     }
     printf("  encoder flush at close %.1f ms; serial sum without PNG %.1f ms a frame "
            "(%.1f frames/s on one core)\n", flush, sum, 1e3 / sum);
+    if (alone)
+        printf("  draw alone (the last snapshot again, nothing else running) median %.1f ms  mean %.1f ms\n",
+               median(alone, reps), mean(alone, reps));
+    free(alone);
     for (int k = 0; k < T_N; k++) free(t[k]);
     free(copy);
     taxis_snapshot_free(snap);

@@ -948,12 +948,23 @@ static int segment_covered(const struct taxis_renderer *r, double x0, double y0,
     dx /= len;
     dy /= len;
     const size_t w = r->opaque_w;
+    /* the pixel under the midpoint first (its centre is within 0.71 of the
+     * line, so the test below would visit it): most links that show are
+     * found here */
+    const double mx = 0.5 * (x0 + x1), my = 0.5 * (y0 + y1);
+    if (mx >= 0.0 && my >= 0.0 && mx < S && my < S) {
+        const int im = (int)mx, jm = (int)my;
+        if (!(r->opaque[(size_t)jm * w + (size_t)(im >> 6)] >> (im & 63) & 1u)) return 0;
+    }
+    const double idy = fabs(dy) > 1e-12 ? 1.0 / dy : 0.0;
     for (int j = j0; j <= j1; j++) {
         double py = j + 0.5 - y0;
         int a = i0, b = i1;
         if (fabs(dy) > 1e-12) {
-            /* (i + 1/2 - x0) dy in (py dx - ramp, py dx + ramp) */
-            double lo = (py * dx - ramp) / dy, hi = (py * dx + ramp) / dy;
+            /* (i + 1/2 - x0) dy in (py dx - ramp, py dx + ramp), the run
+             * widened by a pixel each side below (so the rounding of the
+             * product by 1/dy cannot narrow it) */
+            double lo = (py * dx - ramp) * idy, hi = (py * dx + ramp) * idy;
             if (lo > hi) { double t = lo; lo = hi; hi = t; }
             double fa = lo + x0 - 0.5, fb = hi + x0 - 0.5;   /* floor(fa) - 1, ceil(fb) + 1 */
             if (fa >= 1e9) a = i1 + 1;
@@ -1114,7 +1125,9 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
     const struct taxis_gl *gl = r->gl;
     if (!s->nlinks || !s->link_i || !s->link_j) return 0;
     size_t maxl = 2 * s->nlinks;            /* a periodic link may take two pieces */
-    int cpu = r->raster != NULL;
+    /* the CPU raster exists when either layer uses it: links take it only
+     * with render.link_raster: cpu */
+    int cpu = r->raster != NULL && r->o.link_raster == TAXIS_LINK_RASTER_CPU;
     if (cpu ? taxis_grow((void **)&r->seg, &r->seg_cap, maxl, sizeof *r->seg)
             : taxis_grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk)) return -1;
     double wmax = 0.0;
@@ -1124,7 +1137,11 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
     }
     double a = s->half_width, L = 2.0 * a, scale = r->dom_s / L, lw = r->o.link_width;
     double ramp = 0.5 * lw + 0.5 + 0.25, halfw = 0.5 * line_raster_width(lw);
-    int cull = r->cull && r->opaque && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n;
+    /* Links under opaque discs are left out only for GL lines (~1.5 us of
+     * set-up each on llvmpipe): the CPU raster draws a short link in about
+     * the time its visibility test takes, and the bytes are the same
+     * either way */
+    int cull = r->cull && r->opaque && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n && !cpu;
     /* which links are hidden: read-only tests, in parallel */
     if (cull && taxis_grow((void **)&r->hid, &r->hid_cap, s->nlinks, 1) != 0) return -1;
     if (cull) {

@@ -454,8 +454,11 @@ static void cull_compare(const char *what, const struct taxis_snapshot *s, doubl
                "%zu bytes differ\n", what, p & 1 ? "gl" : "cpu", p >> 1 ? "gl" : "cpu", cp, cl, diff);
         CHECKF(cp0 == 0 && cl0 == 0, "TAXIS_RENDER_NO_CULL=1 still culled %zu, %zu", cp0, cl0);
         CHECKF(diff == 0, "%s: culled frame differs from the full one in %zu bytes", what, diff);
+        /* links are culled on the GL line path only (the CPU raster draws
+         * a short link in about the time the test takes) */
+        if (!(p & 1)) CHECKF(cl == 0, "%s: CPU links culled (%zu)", what, cl);
         if (cp < *culled_p) *culled_p = cp;
-        if (cl < *culled_l) *culled_l = cl;
+        if ((p & 1) && cl < *culled_l) *culled_l = cl;
         taxis_renderer_free(r);
         free(culled);
     }
