@@ -203,6 +203,35 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     if (alone)
         printf("  draw alone (the last snapshot again, nothing else running) median %.1f ms  mean %.1f ms\n",
                median(alone, reps), mean(alone, reps));
+    /* BENCH_RENDER_AB=NAME=VALUE: the same, alternating with a renderer
+     * made with that environment variable set (TAXIS_RENDER_NO_CULL=1,
+     * TAXIS_RENDER_COMPOSE=gl, ...), so that both see the same machine */
+    const char *ab = getenv("BENCH_RENDER_AB");
+    if (alone && ab && strchr(ab, '=')) {
+        char name[64];
+        const char *eq = strchr(ab, '=');
+        snprintf(name, sizeof name, "%.*s", (int)(eq - ab), ab);
+        const char *old = getenv(name);
+        char *keep = old ? strdup(old) : NULL;
+        setenv(name, eq + 1, 1);
+        struct taxis_renderer *r2 = taxis_renderer_create(&ro, err, sizeof err);
+        if (keep) setenv(name, keep, 1); else unsetenv(name);
+        free(keep);
+        double *other = calloc((size_t)reps, sizeof(double));
+        if (!r2 || !other || taxis_render_frame(r2, snap, &px, err, sizeof err) != 0) return 1;
+        for (int f = 0; f < reps; f++) {
+            double a = now_ms();
+            if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) return 1;
+            double b = now_ms();
+            if (taxis_render_frame(r2, snap, &px, err, sizeof err) != 0) return 1;
+            alone[f] = b - a;
+            other[f] = now_ms() - b;
+        }
+        printf("  draw alone, alternated: as built %.1f ms, with %s %.1f ms (medians of %d)\n",
+               median(alone, reps), ab, median(other, reps), reps);
+        free(other);
+        taxis_renderer_free(r2);
+    }
     free(alone);
     for (int k = 0; k < T_N; k++) free(t[k]);
     free(copy);

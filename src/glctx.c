@@ -303,7 +303,7 @@ void taxis_glctx_bind_target(struct taxis_glctx *c)
 #endif
 }
 
-const uint8_t *taxis_glctx_read(struct taxis_glctx *c)
+uint8_t *taxis_glctx_read(struct taxis_glctx *c)
 {
     c->gl.Finish();
 #ifdef TAXIS_HAVE_EGL

@@ -98,7 +98,7 @@ void taxis_glctx_bind_target(struct taxis_glctx *c);
 
 /* Finish drawing and return the frame as RGBA, row 0 at the top, valid
  * until the next call or free. */
-const uint8_t *taxis_glctx_read(struct taxis_glctx *c);
+uint8_t *taxis_glctx_read(struct taxis_glctx *c);
 
 /* "OSMesa: 4.5 (Core Profile) Mesa 22.3.6, llvmpipe (LLVM ...)" */
 const char *taxis_glctx_info(const struct taxis_glctx *c);

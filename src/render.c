@@ -85,6 +85,8 @@ struct taxis_renderer {
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
     int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
     int timing;                                 /* TAXIS_RENDER_TIMING set */
+    int compose_cpu;                            /* heatmap + CPU layer composited on the CPU */
+    int *col_cell; size_t col_cell_cap;         /* per domain column: its heatmap cell */
     double pt_rad, pt_size;                     /* this frame's disc radius, sprite size (px) */
 };
 
@@ -323,6 +325,15 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     if (!(r->o.link_width > 0)) r->o.link_width = 1.0;
     r->cull = !(getenv("TAXIS_RENDER_NO_CULL") && *getenv("TAXIS_RENDER_NO_CULL"));
     r->timing = getenv("TAXIS_RENDER_TIMING") && *getenv("TAXIS_RENDER_TIMING");
+    /* The domain, when both layers over the heatmap are drawn on the CPU:
+     * composited on the CPU into the finished frame with OSMesa (a
+     * full-domain pass costs llvmpipe 10-25 ms at 1080p), by the
+     * heatlayer pass with EGL (a GPU does it for nothing);
+     * TAXIS_RENDER_COMPOSE=gl or cpu chooses. */
+    {
+        const char *c = getenv("TAXIS_RENDER_COMPOSE");
+        r->compose_cpu = c && !strcmp(c, "cpu") ? 1 : c && !strcmp(c, "gl") ? 0 : -1;
+    }
 
     if (r->o.layers & TAXIS_LAYER_OVERLAYS) {
         r->font_px = (int)lround(o->height / 36.0);
@@ -338,6 +349,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->gl = taxis_glctx_gl(r->ctx);
     const struct taxis_gl *gl = r->gl;
     snprintf(r->info, sizeof r->info, "%s", taxis_glctx_info(r->ctx));
+    if (r->compose_cpu < 0) r->compose_cpu = taxis_glctx_backend(r->ctx) == TAXIS_BACKEND_OSMESA;
 
     if (!(r->prog_heat = load_program(r, "heatmap", err, errlen))) goto fail;
     if (!(r->prog_points = load_program(r, "points", err, errlen))) goto fail;
@@ -464,6 +476,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->seg);
     free(r->layer);
     free(r->field);
+    free(r->col_cell);
     free(r->scaled);
     free(r->pts);
     free(r->lnk);
@@ -1255,6 +1268,68 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     return 0;
 }
 
+/* 1 if an overlay quad reaches into the domain (then the domain must be
+ * drawn before the overlays, in GL). */
+static int overlays_meet_domain(const struct taxis_renderer *r)
+{
+    const float x0 = (float)r->dom_x, y0 = (float)r->dom_y, x1 = x0 + (float)r->dom_s, y1 = y0 + (float)r->dom_s;
+    for (size_t q = 0; q + 6 <= r->ovl_n; q += 6) {
+        float qx0 = r->ovl[q].x, qx1 = qx0, qy0 = r->ovl[q].y, qy1 = qy0;
+        for (int k = 1; k < 6; k++) {
+            const struct overlay_vertex *v = &r->ovl[q + (size_t)k];
+            qx0 = v->x < qx0 ? v->x : qx0; qx1 = v->x > qx1 ? v->x : qx1;
+            qy0 = v->y < qy0 ? v->y : qy0; qy1 = v->y > qy1 ? v->y : qy1;
+        }
+        if (qx1 > x0 && qx0 < x1 && qy1 > y0 && qy0 < y1) return 1;
+    }
+    return 0;
+}
+
+/* heatlayer.frag on the CPU, into the finished frame (row 0 at the top):
+ * each domain pixel is its heatmap cell's colour h under the layer's
+ * premultiplied pixel o (transparent outside the rows drawn this frame),
+ * o + (1 - alpha) h with 8-bit rounding. The cell of a pixel is found as
+ * the shader finds it, floor((pixel centre - domain corner) / cell size)
+ * in float, clamped. */
+static int compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float cell, int layered)
+{
+    const int S = r->dom_s, W = r->o.width, lo = r->layer_lo, hi = r->layer_hi;
+    if (taxis_grow((void **)&r->col_cell, &r->col_cell_cap, (size_t)S, sizeof *r->col_cell) != 0) return -1;
+    int *cc = r->col_cell;
+    for (int i = 0; i < S; i++) {
+        int c = (int)floorf(((float)i + 0.5f) / cell);
+        cc[i] = c < 0 ? 0 : c > P - 1 ? P - 1 : c;
+    }
+    const uint8_t *field = r->field, *layer = r->layer;
+    #pragma omp parallel for schedule(static) if ((size_t)S * (size_t)S >= 65536)
+    for (int j = 0; j < S; j++) {
+        /* window rows count from the bottom: the domain's row j is its
+         * (S - 1 - j)-th from the bottom */
+        int cy = (int)floorf(((float)(S - 1 - j) + 0.5f) / cell);
+        cy = cy < 0 ? 0 : cy > P - 1 ? P - 1 : cy;
+        const uint8_t *hrow = field + (size_t)cy * (size_t)P * 4;
+        uint8_t *out = frame + ((size_t)(r->dom_y + j) * (size_t)W + (size_t)r->dom_x) * 4;
+        if (!layered || j < lo || j > hi) {
+            for (int i = 0; i < S; i++) {
+                const uint8_t *h = hrow + (size_t)cc[i] * 4;
+                out[4 * i] = h[0]; out[4 * i + 1] = h[1]; out[4 * i + 2] = h[2]; out[4 * i + 3] = 255;
+            }
+            continue;
+        }
+        const uint8_t *lrow = layer + (size_t)j * (size_t)S * 4;
+        for (int i = 0; i < S; i++) {
+            const uint8_t *h = hrow + (size_t)cc[i] * 4, *o = lrow + (size_t)i * 4;
+            const uint32_t k = 255u - o[3];
+            for (int c = 0; c < 3; c++) {
+                uint32_t x = k * h[c] + 128u;
+                out[4 * i + c] = (uint8_t)(o[c] + ((x + (x >> 8)) >> 8));
+            }
+            out[4 * i + 3] = 255;
+        }
+    }
+    return 0;
+}
+
 /* TAXIS_RENDER_TIMING=1: finish GL after each layer and print its ms on
  * stderr (for the benchmark; the finishes serialise CPU and llvmpipe). */
 static double lap_ms(const struct taxis_renderer *r, double *t)
@@ -1350,7 +1425,19 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
         return -1;
     }
-    if (merge) {
+    /* the overlays laid out now: the CPU composite needs to know that none
+     * reaches into the domain */
+    const int overlays = (L & TAXIS_LAYER_OVERLAYS) && r->font;
+    if (overlays && build_overlays(r, s, heat, lo, hi) != 0) {
+        snprintf(err, errlen, "render: out of memory for overlays");
+        return -1;
+    }
+    const int cpu_compose = merge && r->compose_cpu && !(overlays && overlays_meet_domain(r));
+    int cpu_layered = 0;
+    if (cpu_compose) {
+        cpu_layered = r->layer_on && r->layer_hi >= r->layer_lo;
+        r->layer_on = 0;                        /* composited after the read */
+    } else if (merge) {
         const int layered = r->layer_on && layer_upload(r);
         gl->Disable(GL_BLEND);
         gl->UseProgram(layered ? r->prog_heatlayer : r->prog_heat);
@@ -1369,7 +1456,7 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     }
     tm[3] = lap_ms(r, &tl);
 
-    if ((L & TAXIS_LAYER_OVERLAYS) && r->font) {
+    if (overlays) {
         gl->Disable(GL_SCISSOR_TEST);
         if (heat && r->has_colorbar) {
             gl->Disable(GL_BLEND);
@@ -1379,10 +1466,6 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
             gl->BindVertexArray(r->vao_empty);
             gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
             gl->Enable(GL_BLEND);
-        }
-        if (build_overlays(r, s, heat, lo, hi) != 0) {
-            snprintf(err, errlen, "render: out of memory for overlays");
-            return -1;
         }
         gl->Viewport(0, 0, r->o.width, r->o.height);
         gl->UseProgram(r->prog_overlay);
@@ -1399,7 +1482,12 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
         snprintf(err, errlen, "render: GL error 0x%x", e);
         return -1;
     }
-    *rgba = taxis_glctx_read(r->ctx);
+    uint8_t *frame = taxis_glctx_read(r->ctx);
+    if (cpu_compose && compose_domain(r, frame, s->patches, heat_grid[2], cpu_layered) != 0) {
+        snprintf(err, errlen, "render: out of memory for the composite");
+        return -1;
+    }
+    *rgba = frame;
     tm[4] = lap_ms(r, &tl);
     if (r->timing)
         fprintf(stderr, "render timing: heatmap %.1f occlusion %.1f links %.1f particles %.1f "

@@ -533,6 +533,73 @@ static void test_culling_exact(void)
     taxis_snapshot_free(s);
 }
 
+/* The domain composited on the CPU (the OSMesa default) against the
+ * heatlayer pass in GL (TAXIS_RENDER_COMPOSE=gl): heatmap cells of many
+ * colours under links and discs that cover only some of the rows, with
+ * and without overlays, log and linear scales, an odd frame size and cells
+ * that do not divide the domain evenly. */
+static void test_compose_paths(void)
+{
+    const size_t n = 400, nl = 600;
+    struct taxis_snapshot *s = taxis_snapshot_create(n, 23, nl);
+    s->half_width = 0.5;
+    s->periodic = 1;
+    for (int k = 0; k < 23 * 23; k++) s->signal[k] = 0.01 + (double)((k * 37) % 101);
+    uint64_t q = 99;
+    for (size_t i = 0; i < n; i++) {
+        q = q * 6364136223846793005ull + 1442695040888963407ull;
+        double u = (double)(q >> 11) / 9007199254740992.0;
+        q = q * 6364136223846793005ull + 1442695040888963407ull;
+        double v = (double)(q >> 11) / 9007199254740992.0;
+        s->x[i] = u - 0.5;
+        s->y[i] = 0.1 + 0.35 * v;            /* the upper part only: the layer's rows stop */
+        s->structure[i] = (int)(i % 5);
+        s->u[i] = (double)(i % 30);
+    }
+    for (size_t k = 0; k < nl; k++) {
+        s->link_i[k] = (int)(k % n);
+        s->link_j[k] = (int)((k * 7 + 3) % n);
+        s->link_w[k] = 1.0 + (double)(k % 9);
+    }
+    s->nlinks = nl;
+    const int sizes[3][2] = { { 200, 200 }, { 321, 241 }, { 160, 120 } };
+    for (int c = 0; c < 3; c++) {
+        struct taxis_render_options o;
+        base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES |
+                             (c != 2 ? TAXIS_LAYER_OVERLAYS : 0));
+        o.width = sizes[c][0];
+        o.height = sizes[c][1];
+        o.scale = c == 1 ? TAXIS_SCALE_LINEAR : TAXIS_SCALE_LOG;
+        o.particle_radius = 0.008;
+        size_t bytes = (size_t)o.width * o.height * 4, diff = 0, big = 0;
+        setenv("TAXIS_RENDER_COMPOSE", "gl", 1);
+        struct taxis_renderer *r = make(&o);
+        uint8_t *ref = malloc(bytes);
+        memcpy(ref, draw(r, s), bytes);
+        taxis_renderer_free(r);
+        setenv("TAXIS_RENDER_COMPOSE", "cpu", 1);
+        r = make(&o);
+        const uint8_t *px = draw(r, s);
+        unsetenv("TAXIS_RENDER_COMPOSE");
+        for (size_t k = 0; k < bytes; k++) {
+            int d = abs((int)px[k] - (int)ref[k]);
+            diff += d != 0;
+            big += d > 1;
+        }
+        printf("compose %dx%d: %zu bytes differ from the GL pass, %zu by more than 1\n", o.width,
+               o.height, diff, big);
+        CHECKF(big == 0, "CPU composite %dx%d: %zu bytes differ from GL's by more than 1", o.width,
+               o.height, big);
+        /* and it did draw the domain: a pixel of the heatmap is not white */
+        int left, top, side;
+        taxis_render_domain_rect(r, &left, &top, &side);
+        CHECKF(!is_white(pix(px, o.width, left + side / 2, top + side - 2)), "CPU composite: domain drawn");
+        taxis_renderer_free(r);
+        free(ref);
+    }
+    taxis_snapshot_free(s);
+}
+
 int main(void)
 {
     test_heatmap();
@@ -544,6 +611,7 @@ int main(void)
     test_shader_errors();
     test_deterministic();
     test_culling_exact();
+    test_compose_paths();
     if (check_failures) {
         fprintf(stderr, "test_render: %d failure(s)\n", check_failures);
         return 1;
