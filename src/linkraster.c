@@ -3,6 +3,7 @@
 #include "util.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 #if defined(__SSE2__)
@@ -344,21 +345,46 @@ int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, i
     if (taxis_grow((void **)&b->start, &b->start_cap, nb + 1, sizeof *b->start) != 0)
         return -1;
     b->nb = nb;
-    memset(b->start, 0, (nb + 1) * sizeof *b->start);
-    for (size_t k = 0; k < n; k++) {
-        const int j0 = span[2 * k], j1 = span[2 * k + 1];
-        for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) b->start[c + 1]++;
+    /* Each thread counts, then places, the items of its own stretch of
+     * item numbers; band c's entries go thread by thread, so they stay in
+     * item order whatever the thread count. */
+    const int T = n >= 16384 ? omp_get_max_threads() : 1;
+    if (taxis_grow((void **)&b->part, &b->part_cap, (size_t)T * (nb + 1), sizeof *b->part) != 0) return -1;
+    size_t *part = b->part;
+    memset(part, 0, (size_t)T * (nb + 1) * sizeof *part);
+    /* stretch t: items [n t / T, n (t + 1) / T), whatever threads run */
+    #pragma omp parallel num_threads(T) if (T > 1)
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+        const size_t k0 = n * (size_t)t / (size_t)T, k1 = n * (size_t)(t + 1) / (size_t)T;
+        size_t *cnt = part + (size_t)t * (nb + 1);
+        for (size_t k = k0; k < k1; k++) {
+            const int j0 = span[2 * k], j1 = span[2 * k + 1];
+            for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) cnt[c]++;
+        }
     }
-    for (size_t c = 0; c < nb; c++) b->start[c + 1] += b->start[c];
-    if (taxis_grow((void **)&b->items, &b->items_cap, b->start[nb] ? b->start[nb] : 1, sizeof *b->items) != 0)
+    /* band starts, and each stretch's first place in every band */
+    size_t total = 0;
+    for (size_t c = 0; c < nb; c++) {
+        b->start[c] = total;
+        for (int t = 0; t < T; t++) {
+            const size_t k = part[(size_t)t * (nb + 1) + c];
+            part[(size_t)t * (nb + 1) + c] = total;
+            total += k;
+        }
+    }
+    b->start[nb] = total;
+    if (taxis_grow((void **)&b->items, &b->items_cap, total ? total : 1, sizeof *b->items) != 0)
         return -1;
-    size_t *fill = b->start;            /* advanced while filling, restored below */
-    for (size_t k = 0; k < n; k++) {
-        const int j0 = span[2 * k], j1 = span[2 * k + 1];
-        for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) b->items[fill[c]++] = (unsigned)k;
+    unsigned *items = b->items;
+    #pragma omp parallel num_threads(T) if (T > 1)
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
+        const size_t k0 = n * (size_t)t / (size_t)T, k1 = n * (size_t)(t + 1) / (size_t)T;
+        size_t *fill = part + (size_t)t * (nb + 1);
+        for (size_t k = k0; k < k1; k++) {
+            const int j0 = span[2 * k], j1 = span[2 * k + 1];
+            for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) items[fill[c]++] = (unsigned)k;
+        }
     }
-    for (size_t c = nb; c > 0; c--) fill[c] = fill[c - 1];
-    fill[0] = 0;
     return 0;
 }
 
@@ -366,9 +392,11 @@ void taxis_row_bands_free(struct taxis_row_bands *b)
 {
     free(b->start);
     free(b->items);
+    free(b->part);
     b->start = NULL;
     b->items = NULL;
-    b->start_cap = b->items_cap = 0;
+    b->part = NULL;
+    b->start_cap = b->items_cap = b->part_cap = 0;
 }
 
 /* Item k's rows: those of the box [xmin, xmax] x [ymin, ymax] (layer

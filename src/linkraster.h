@@ -26,6 +26,7 @@ struct taxis_row_bands {
     size_t nb;                          /* bands */
     size_t *start; size_t start_cap;    /* nb + 1; start[nb]: entries */
     unsigned *items; size_t items_cap;
+    size_t *part; size_t part_cap;      /* per thread and band: counts, then places */
 };
 
 /* Bins the n items whose rows are span[2k] .. span[2k + 1] (span[2k + 1] <

@@ -87,6 +87,7 @@ struct taxis_renderer {
     int timing;                                 /* TAXIS_RENDER_TIMING set */
     int compose_cpu;                            /* heatmap + CPU layer composited on the CPU */
     int *col_cell; size_t col_cell_cap;         /* per domain column: its heatmap cell */
+    size_t *chunk_off; size_t chunk_off_cap;    /* particles kept before each chunk */
     double pt_rad, pt_size;                     /* this frame's disc radius, sprite size (px) */
 };
 
@@ -477,6 +478,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->layer);
     free(r->field);
     free(r->col_cell);
+    free(r->chunk_off);
     free(r->scaled);
     free(r->pts);
     free(r->lnk);
@@ -908,6 +910,7 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
     if (taxis_grow((void **)&r->occ_pos, &r->occ_pos_cap, 2 * n, sizeof *r->occ_pos) != 0 ||
         taxis_grow((void **)&r->occ_span, &r->occ_span_cap, 2 * n, sizeof *r->occ_span) != 0)
         return -1;
+    #pragma omp parallel for schedule(static) if (n >= 16384)
     for (size_t k = 0; k < n; k++) {
         double cx, cy;
         to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
@@ -936,7 +939,10 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
             }
         }
     }
-    for (size_t k = 0; k < n; k++) r->culled_particles += !keep[k];
+    size_t culled = 0;
+    #pragma omp parallel for schedule(static) reduction(+:culled) if (n >= 16384)
+    for (size_t k = 0; k < n; k++) culled += !keep[k];
+    r->culled_particles += culled;
     return 0;
 }
 
@@ -1229,22 +1235,42 @@ static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot 
     /* CPU discs in layer pixels, or GL points in domain units */
     const int cpu = r->o.particle_raster == TAXIS_LINK_RASTER_CPU;
     if (cpu && taxis_grow((void **)&r->disc, &r->disc_cap, s->n, sizeof *r->disc) != 0) return -1;
-    size_t m = 0;
-    for (size_t i = 0; i < s->n; i++) {
-        if (!r->keep[i]) continue;              /* hidden under later discs */
-        if (cpu) {
-            uint8_t rgba[4];
-            double cx, cy;
-            particle_rgb(r, s, i, ulo, uhi, rgba);
-            to_dom_px(r, s->half_width, s->x[i], s->y[i], &cx, &cy);
-            r->disc[m] = (struct taxis_disc){ (float)cx, (float)cy, { rgba[0], rgba[1], rgba[2] } };
-        } else {
-            r->pts[m].x = (float)s->x[i];
-            r->pts[m].y = (float)s->y[i];
-            particle_rgb(r, s, i, ulo, uhi, r->pts[m].rgba);
-        }
-        m++;
+    /* the kept agents in agent order (those hidden under later discs left
+     * out): chunks of agents counted, then filled from their offsets, in
+     * parallel */
+    enum { PCHUNK = 4096 };
+    const size_t nch = (s->n + PCHUNK - 1) / PCHUNK;
+    if (taxis_grow((void **)&r->chunk_off, &r->chunk_off_cap, nch + 1, sizeof *r->chunk_off) != 0) return -1;
+    size_t *off = r->chunk_off;
+    const long lnch = (long)nch;
+    #pragma omp parallel for schedule(static) if (s->n >= 16384)
+    for (long c = 0; c < lnch; c++) {
+        size_t k = 0, e = ((size_t)c + 1) * PCHUNK < s->n ? ((size_t)c + 1) * PCHUNK : s->n;
+        for (size_t i = (size_t)c * PCHUNK; i < e; i++) k += r->keep[i] != 0;
+        off[c + 1] = k;
     }
+    off[0] = 0;
+    for (size_t c = 0; c < nch; c++) off[c + 1] += off[c];
+    #pragma omp parallel for schedule(static) if (s->n >= 16384)
+    for (long c = 0; c < lnch; c++) {
+        size_t m = off[c], e = ((size_t)c + 1) * PCHUNK < s->n ? ((size_t)c + 1) * PCHUNK : s->n;
+        for (size_t i = (size_t)c * PCHUNK; i < e; i++) {
+            if (!r->keep[i]) continue;
+            if (cpu) {
+                uint8_t rgba[4];
+                double cx, cy;
+                particle_rgb(r, s, i, ulo, uhi, rgba);
+                to_dom_px(r, s->half_width, s->x[i], s->y[i], &cx, &cy);
+                r->disc[m] = (struct taxis_disc){ (float)cx, (float)cy, { rgba[0], rgba[1], rgba[2] } };
+            } else {
+                r->pts[m].x = (float)s->x[i];
+                r->pts[m].y = (float)s->y[i];
+                particle_rgb(r, s, i, ulo, uhi, r->pts[m].rgba);
+            }
+            m++;
+        }
+    }
+    const size_t m = off[nch];
     r->o.color_by = by;
     double rad = r->pt_rad, size = r->pt_size;
     if (cpu) {

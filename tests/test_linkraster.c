@@ -175,6 +175,29 @@ int main(void)
         CHECKF(bad == 0, "segments of width %.1f: %zu bytes differ from the plain rule", widths[q], bad);
     }
 
+    /* Enough segments (20000) for the band binning to run on the threads:
+     * the same bytes on 1 and 2 threads, and as the plain rule */
+    {
+        const size_t nbig = 20000;
+        struct taxis_seg *gb = malloc(nbig * sizeof *gb);
+        for (size_t k = 0; k < nbig; k++) {
+            gb[k] = g[k % n];
+            gb[k].x0 += (float)(k / n);          /* shifted copies, so that the order matters */
+            gb[k].rgb[0] = (uint8_t)(k * 5);
+        }
+        omp_set_num_threads(1);
+        draw(lr, img, gb, nbig, 1.5);
+        omp_set_num_threads(2);
+        draw(lr, two, gb, nbig, 1.5);
+        CHECKF(memcmp(img, two, (size_t)S * S * 4) == 0, "20000 segments: 1 and 2 threads differ");
+        memset(two, 0, (size_t)S * S * 4);
+        ref_segments(two, gb, nbig, 1.5);
+        size_t bad = 0;
+        for (size_t k = 0; k < (size_t)S * S * 4; k++) bad += img[k] != two[k];
+        CHECKF(bad == 0, "20000 segments: %zu bytes differ from the plain rule", bad);
+        free(gb);
+    }
+
     /* Discs, over what the layer holds. Radius 2 at the centre of pixel
      * (20, 20), colour (200, 100, 0): coverage clamp(2.5 - d, 0, 1).
      * (20, 20): d = 0, full. (22, 20): d = 2, 0.5 -> alpha 128, colour

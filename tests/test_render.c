@@ -2,6 +2,7 @@
  * heatmap colours, orientation, links (plain and across a periodic edge),
  * particle colours, overlays, shader errors, determinism. */
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -600,6 +601,56 @@ static void test_compose_paths(void)
     taxis_snapshot_free(s);
 }
 
+/* A frame big enough for the renderer's parallel passes (band binning,
+ * the occlusion pass's set-up, the particle list, the composite: 30000
+ * agents and links) gives the same bytes on 1 and 2 threads, culling on
+ * and off alike. */
+static void test_threads_big(void)
+{
+    const size_t n = 30000;
+    struct taxis_snapshot *s = taxis_snapshot_create(n, 40, n);
+    s->half_width = 0.5;
+    s->periodic = 1;
+    for (int k = 0; k < 1600; k++) s->signal[k] = 0.1 + (k * 13) % 17;
+    uint64_t q = 7;
+    for (size_t i = 0; i < n; i++) {
+        q = q * 6364136223846793005ull + 1442695040888963407ull;
+        double u = (double)(q >> 11) / 9007199254740992.0;
+        q = q * 6364136223846793005ull + 1442695040888963407ull;
+        double v = (double)(q >> 11) / 9007199254740992.0;
+        s->x[i] = i % 3 ? u - 0.5 : 0.2 * u;          /* a third in a denser patch */
+        s->y[i] = i % 3 ? v - 0.5 : 0.2 * v - 0.3;
+        s->structure[i] = (int)(i % 11);
+        s->u[i] = (double)(i % 40);
+        s->link_i[i] = (int)i;
+        s->link_j[i] = (int)((i * 7 + 1) % n);
+        s->link_w[i] = 1.0 + (double)(i % 5);
+    }
+    s->nlinks = n;
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS);
+    o.width = 400;
+    o.height = 360;
+    o.particle_radius = 0.004;
+    const size_t bytes = (size_t)o.width * o.height * 4;
+    uint8_t *one = malloc(bytes);
+    for (int cull = 0; cull < 2; cull++) {
+        if (cull) unsetenv("TAXIS_RENDER_NO_CULL"); else setenv("TAXIS_RENDER_NO_CULL", "1", 1);
+        struct taxis_renderer *r = make(&o);
+        omp_set_num_threads(1);
+        memcpy(one, draw(r, s), bytes);
+        omp_set_num_threads(2);
+        const uint8_t *two = draw(r, s);
+        size_t diff = 0;
+        for (size_t k = 0; k < bytes; k++) diff += one[k] != two[k];
+        CHECKF(diff == 0, "30000 agents (culling %s): 1 and 2 threads differ in %zu bytes", cull ? "on" : "off", diff);
+        taxis_renderer_free(r);
+    }
+    unsetenv("TAXIS_RENDER_NO_CULL");
+    free(one);
+    taxis_snapshot_free(s);
+}
+
 int main(void)
 {
     test_heatmap();
@@ -612,6 +663,7 @@ int main(void)
     test_deterministic();
     test_culling_exact();
     test_compose_paths();
+    test_threads_big();
     if (check_failures) {
         fprintf(stderr, "test_render: %d failure(s)\n", check_failures);
         return 1;
