@@ -75,6 +75,7 @@ struct taxis_renderer {
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
     uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words: bit set = a */
     size_t opaque_w;                            /* particle's opaque interior */
+    int opaque_on;                              /* the mask was built this frame */
     size_t culled_particles, culled_links;      /* left out of the last frame */
     double *chord_wide, *chord_narrow;          /* occlusion's chord tables */
     uint8_t *hid; size_t hid_cap;               /* per link: hidden under discs */
@@ -889,7 +890,16 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
 {
     if (taxis_grow((void **)&r->keep, &r->keep_cap, s->n ? s->n : 1, 1) != 0) return -1;
     memset(r->keep, 1, s->n);
-    if (!r->cull || !particles || !s->n) return 0;
+    r->opaque_on = 0;
+    /* Only where GL draws: llvmpipe sets up each GL point and line on one
+     * thread, so leaving hidden ones out pays; the CPU rasters draw a disc
+     * or a short link in about the time its test takes (at 1080p the pass
+     * cost more than it saved there: 10^5 agents 48 against 43 ms a
+     * frame). */
+    const int gl_points = r->o.particle_raster != TAXIS_LINK_RASTER_CPU;
+    const int gl_lines = (r->o.layers & TAXIS_LAYER_LINKS) && r->o.link_raster != TAXIS_LINK_RASTER_CPU;
+    if (!r->cull || !particles || !s->n || !(gl_points || gl_lines)) return 0;
+    r->opaque_on = 1;
     int S = r->dom_s;
     size_t w = ((size_t)S + 63) / 64, np = (size_t)S * w;
     if (taxis_grow((void **)&r->opaque, &r->opaque_cap, np, sizeof *r->opaque) != 0) return -1;
@@ -1160,7 +1170,7 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
      * set-up each on llvmpipe): the CPU raster draws a short link in about
      * the time its visibility test takes, and the bytes are the same
      * either way */
-    int cull = r->cull && r->opaque && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n && !cpu;
+    int cull = r->cull && r->opaque_on && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n && !cpu;
     /* which links are hidden: read-only tests, in parallel */
     if (cull && taxis_grow((void **)&r->hid, &r->hid_cap, s->nlinks, 1) != 0) return -1;
     if (cull) {

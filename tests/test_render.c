@@ -423,7 +423,8 @@ static void test_deterministic(void)
 
 /* Draws s with culling and with TAXIS_RENDER_NO_CULL=1, on both link and
  * both particle paths: the frames must be equal to the byte; returns how many particles
- * and link pieces the culled frames left out (the smaller of the paths). */
+ * and link pieces the culled frames left out (the smaller of the paths that
+ * cull them). */
 static void cull_compare(const char *what, const struct taxis_snapshot *s, double radius,
                          size_t *culled_p, size_t *culled_l)
 {
@@ -455,10 +456,12 @@ static void cull_compare(const char *what, const struct taxis_snapshot *s, doubl
                "%zu bytes differ\n", what, p & 1 ? "gl" : "cpu", p >> 1 ? "gl" : "cpu", cp, cl, diff);
         CHECKF(cp0 == 0 && cl0 == 0, "TAXIS_RENDER_NO_CULL=1 still culled %zu, %zu", cp0, cl0);
         CHECKF(diff == 0, "%s: culled frame differs from the full one in %zu bytes", what, diff);
-        /* links are culled on the GL line path only (the CPU raster draws
-         * a short link in about the time the test takes) */
+        /* culling runs only where GL draws: links on the GL line path,
+         * particles wherever GL draws points or lines (the CPU rasters
+         * draw a disc or a short link in about the time the test takes) */
         if (!(p & 1)) CHECKF(cl == 0, "%s: CPU links culled (%zu)", what, cl);
-        if (cp < *culled_p) *culled_p = cp;
+        if (p == 0) CHECKF(cp == 0, "%s: all on the CPU, yet %zu particles culled", what, cp);
+        if (p != 0 && cp < *culled_p) *culled_p = cp;
         if ((p & 1) && cl < *culled_l) *culled_l = cl;
         taxis_renderer_free(r);
         free(culled);
