@@ -6,7 +6,7 @@
  * (one step), snapshot, draw (taxis_render_frame, llvmpipe runs at its
  * glFinish), copy to the sink (what run.c's frame hand-off costs; OSMesa
  * needs no read-back), PNG (level 1), colour conversion and encode (x264,
- * the default preset veryfast). With TAXIS_BIN it also times `taxis run` end
+ * the default preset ultrafast). With TAXIS_BIN it also times `taxis run` end
  * to end on a 1080p paper scene written to /tmp, PNG off and on.
  *
  *   bench_render [FRAMES [OUTDIR]]     OUTDIR keeps (b)'s PNG frames (for

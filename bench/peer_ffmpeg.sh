@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # peer_ffmpeg.sh DIR: the peer route on frames bench_render left in DIR
 # (000001.png ...): encode them with the ffmpeg CLI (libx264, the same
-# preset veryfast as taxis, yuv420p) and print seconds and frames/s. The PNG
+# preset ultrafast as taxis by default, yuv420p) and print seconds and frames/s. The PNG
 # writing itself is timed by bench_render ("png"); add both for the route.
 set -euo pipefail
 dir=${1:-/tmp/bench_render}
-preset=${2:-veryfast}
+preset=${2:-ultrafast}
 n=$(ls "$dir" | grep -cE '^[0-9]{6}\.png$')
 [ "$n" -gt 0 ] || { echo "peer_ffmpeg.sh: no NNNNNN.png in $dir" >&2; exit 1; }
 start=$(date +%s.%N)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # peer_matplotlib.sh SCENE [TAXIS]: `taxis run` writing the movie against
 # matplotlib drawing the same frames from the run's dumps and the ffmpeg CLI
-# encoding them (libx264, preset veryfast, yuv420p, as the movie).
+# encoding them (libx264, the scene's preset, yuv420p, as the movie).
 #   A: `taxis run SCENE` with PNG off: simulation, drawing and encoding.
 #   B: bench/peer_matplotlib.py on the particle and link dumps of a run of
 #      the same scene (dumped every frame; that run is not timed), then
@@ -19,6 +19,8 @@ trap 'rm -rf "$work"' EXIT
 now() { date +%s.%N; }
 every=$("$taxis" info "$scene" | awk '$1 == "every:" { print $2; exit }')
 every=${every:-1}
+preset=$("$taxis" info "$scene" | awk '$1 == "preset:" { gsub(/"/, "", $2); print $2; exit }')
+preset=${preset:-ultrafast}
 t0=$(now)
 "$taxis" run "$scene" --out "$work/a" --set render.png=false --quiet
 t1=$(now)
@@ -29,7 +31,7 @@ t1=$(now)
     "$(awk '$1 == "height:" { print $2; exit }' "$work/a/scene.resolved.yaml")" | tee "$work/mpl.txt"
 t2=$(now)
 ffmpeg -loglevel error -y -framerate 30 -i "$work/mpl/%06d.png" \
-    -c:v libx264 -preset veryfast -pix_fmt yuv420p "$work/peer.mp4"
+    -c:v libx264 -preset "$preset" -pix_fmt yuv420p "$work/peer.mp4"
 t3=$(now)
 frames=$(ls "$work/mpl" | wc -l)
 mpl=$(awk '{ print $9 }' "$work/mpl.txt")

@@ -2,7 +2,7 @@
 # peer_route.sh SCENE [TAXIS]: the in-process movie against the peer route on
 # one scene. A: `taxis run` writing the movie only (PNG off). B: `taxis run`
 # writing PNGs only (video off), then the ffmpeg CLI on those PNGs (libx264,
-# the same preset veryfast, yuv420p). Prints both times and B / A. Needs
+# the scene's x264 preset, yuv420p). Prints both times and B / A. Needs
 # ffmpeg (Debian package ffmpeg) for B; work files go to a temporary folder.
 set -euo pipefail
 scene=${1:?usage: peer_route.sh SCENE [TAXIS]}
@@ -10,13 +10,15 @@ taxis=${2:-build/taxis}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 now() { date +%s.%N; }
+preset=$("$taxis" info "$scene" | awk '$1 == "preset:" { gsub(/"/, "", $2); print $2; exit }')
+preset=${preset:-ultrafast}
 t0=$(now)
 "$taxis" run "$scene" --out "$work/a" --set render.png=false --quiet
 t1=$(now)
 "$taxis" run "$scene" --out "$work/b" --set video.enabled=false --quiet
 t2=$(now)
 ffmpeg -loglevel error -y -framerate 30 -i "$work/b/frames/%06d.png" \
-    -c:v libx264 -preset veryfast -pix_fmt yuv420p "$work/b/peer.mp4"
+    -c:v libx264 -preset "$preset" -pix_fmt yuv420p "$work/b/peer.mp4"
 t3=$(now)
 frames=$(ls "$work/b/frames" | wc -l)
 awk -v t0="$t0" -v t1="$t1" -v t2="$t2" -v t3="$t3" -v n="$frames" 'BEGIN {

@@ -1005,7 +1005,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->video = 1;
     s->fps = 30;
     s->crf = 23;
-    copy_str(s->preset, sizeof s->preset, "veryfast");
+    copy_str(s->preset, sizeof s->preset, "ultrafast");
     copy_str(s->codec, sizeof s->codec, "libx264");
 
     s->dump_every = 0;

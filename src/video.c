@@ -17,7 +17,7 @@
 #include <time.h>
 
 #define DEFAULT_CODEC "libx264"
-#define DEFAULT_PRESET "veryfast"
+#define DEFAULT_PRESET "ultrafast"
 #define DEFAULT_CRF 20
 /* mpeg4 fallback: fixed quantiser (2 best .. 31 worst). */
 #define MPEG4_QSCALE 4

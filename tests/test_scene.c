@@ -111,7 +111,7 @@ static void test_defaults(void)
               && sa.link_colormap == TAXIS_CMAP_GREYS && sa.link_width == 1.5 && !sa.font[0]
               && !sa.shader_dir[0],
           "render 2");
-    CHECK(sa.video && sa.fps == 30 && sa.crf == 23 && !strcmp(sa.preset, "veryfast")
+    CHECK(sa.video && sa.fps == 30 && sa.crf == 23 && !strcmp(sa.preset, "ultrafast")
               && !strcmp(sa.codec, "libx264"),
           "video");
     CHECK(sa.dump_every == 0 && sa.nmontage == 0 && sa.montage_columns == 0 && !sa.caption[0]

@@ -115,7 +115,7 @@ struct taxis_scene {
     int video;                      /* video.enabled = true */
     int fps;                        /* video.fps = 30 */
     int crf;                        /* video.crf = 23 */
-    char preset[32];                /* video.preset = veryfast */
+    char preset[32];                /* video.preset = ultrafast */
     char codec[32];                 /* video.codec = libx264 */
 
     /* output */

@@ -42,7 +42,7 @@ struct taxis_video_params {
     int fps;                    /* frames per second (> 0); also the GOP length (1 s) */
     int crf;                    /* quality, x264 CRF (1-51, else an error); 0 = default 20 (lossless
                                    would need High 4:4:4, which players refuse) */
-    const char *preset;         /* x264 preset, e.g. "veryfast"; NULL = "veryfast"; an
+    const char *preset;         /* x264 preset, e.g. "veryfast"; NULL = "ultrafast"; an
                                    unknown name is an error (no fallback) */
     const char *codec;          /* encoder name, e.g. "libx264"; NULL = "libx264"; fallback if absent */
     int threads;                /* encoder threads; 0 = libavcodec's automatic choice */
