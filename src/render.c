@@ -7,6 +7,10 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
+#include <omp.h>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -89,6 +93,7 @@ struct taxis_renderer {
     int compose_cpu;                            /* heatmap + CPU layer composited on the CPU */
     int *col_cell; size_t col_cell_cap;         /* per domain column: its heatmap cell */
     size_t *chunk_off; size_t chunk_off_cap;    /* particles kept before each chunk */
+    uint8_t *heat_row; size_t heat_row_cap;     /* per thread: a row of heatmap pixels */
     double pt_rad, pt_size;                     /* this frame's disc radius, sprite size (px) */
 };
 
@@ -480,6 +485,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->field);
     free(r->col_cell);
     free(r->chunk_off);
+    free(r->heat_row);
     free(r->scaled);
     free(r->pts);
     free(r->lnk);
@@ -1327,40 +1333,105 @@ static int overlays_meet_domain(const struct taxis_renderer *r)
  * o + (1 - alpha) h with 8-bit rounding. The cell of a pixel is found as
  * the shader finds it, floor((pixel centre - domain corner) / cell size)
  * in float, clamped. */
+/* One domain row: out = o + (1 - alpha_o) h, pixel by pixel (layer o
+ * premultiplied, heat h opaque), alpha 255, with x / 255 rounded as
+ * (x + 128 + ((x + 128) >> 8)) >> 8. o + (255 - a) h / 255 <= 255 since
+ * o <= a: no lane overflows. */
+static void compose_row_plain(uint8_t *restrict out, const uint8_t *restrict o,
+                              const uint8_t *restrict h, int S)
+{
+    for (int i = 0; i < S; i++) {
+        const uint32_t k = 255u - o[4 * i + 3];
+        for (int c = 0; c < 3; c++) {
+            const uint32_t x = k * h[4 * i + c] + 128u;
+            out[4 * i + c] = (uint8_t)(o[4 * i + c] + ((x + (x >> 8)) >> 8));
+        }
+        out[4 * i + 3] = 255;
+    }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+/* the same, four pixels in sixteen 16-bit lanes (the same integer steps) */
+__attribute__((target("avx2")))
+static void compose_row_avx2(uint8_t *restrict out, const uint8_t *restrict o,
+                             const uint8_t *restrict h, int S)
+{
+    const __m128i spread = _mm_setr_epi8(3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15);
+    const __m128i opaque = _mm_set1_epi32((int)0xff000000u);
+    const __m256i c255 = _mm256_set1_epi16(255), c128 = _mm256_set1_epi16(128);
+    int i = 0;
+    for (; i + 4 <= S; i += 4) {
+        const __m128i o8 = _mm_loadu_si128((const __m128i *)(o + 4 * i));
+        const __m256i ov = _mm256_cvtepu8_epi16(o8);
+        const __m256i hv = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)(h + 4 * i)));
+        const __m256i kv = _mm256_sub_epi16(c255, _mm256_cvtepu8_epi16(_mm_shuffle_epi8(o8, spread)));
+        __m256i x = _mm256_add_epi16(_mm256_mullo_epi16(kv, hv), c128);
+        x = _mm256_add_epi16(ov, _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8));
+        const __m128i px = _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
+        _mm_storeu_si128((__m128i *)(out + 4 * i), _mm_or_si128(px, opaque));
+    }
+    if (i < S) compose_row_plain(out + 4 * i, o + 4 * i, h + 4 * i, S - i);
+}
+#endif
+
+/* heatlayer.frag on the CPU, into the finished frame (row 0 at the top):
+ * each domain pixel is its heatmap cell's colour h under the layer's
+ * premultiplied pixel o (transparent outside the rows drawn this frame),
+ * o + (1 - alpha) h with 8-bit rounding. The cell of a pixel is found as
+ * the shader finds it, floor((pixel centre - domain corner) / cell size)
+ * in float, clamped. Each thread expands a row of cells to a row of
+ * pixels when its rows reach a new row of cells. */
 static int compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float cell, int layered)
 {
     const int S = r->dom_s, W = r->o.width, lo = r->layer_lo, hi = r->layer_hi;
-    if (taxis_grow((void **)&r->col_cell, &r->col_cell_cap, (size_t)S, sizeof *r->col_cell) != 0) return -1;
+    const int T = omp_get_max_threads();
+    if (taxis_grow((void **)&r->col_cell, &r->col_cell_cap, (size_t)S, sizeof *r->col_cell) != 0 ||
+        taxis_grow((void **)&r->heat_row, &r->heat_row_cap, (size_t)S * 4 * (size_t)T, 1) != 0)
+        return -1;
     int *cc = r->col_cell;
     for (int i = 0; i < S; i++) {
         int c = (int)floorf(((float)i + 0.5f) / cell);
         cc[i] = c < 0 ? 0 : c > P - 1 ? P - 1 : c;
     }
     const uint8_t *field = r->field, *layer = r->layer;
-    #pragma omp parallel for schedule(static) if ((size_t)S * (size_t)S >= 65536)
-    for (int j = 0; j < S; j++) {
-        /* window rows count from the bottom: the domain's row j is its
-         * (S - 1 - j)-th from the bottom */
-        int cy = (int)floorf(((float)(S - 1 - j) + 0.5f) / cell);
-        cy = cy < 0 ? 0 : cy > P - 1 ? P - 1 : cy;
-        const uint8_t *hrow = field + (size_t)cy * (size_t)P * 4;
-        uint8_t *out = frame + ((size_t)(r->dom_y + j) * (size_t)W + (size_t)r->dom_x) * 4;
-        if (!layered || j < lo || j > hi) {
-            for (int i = 0; i < S; i++) {
-                const uint8_t *h = hrow + (size_t)cc[i] * 4;
-                out[4 * i] = h[0]; out[4 * i + 1] = h[1]; out[4 * i + 2] = h[2]; out[4 * i + 3] = 255;
+#if defined(__x86_64__) && defined(__GNUC__)
+    __builtin_cpu_init();
+    const char *plain = getenv("TAXIS_PLAIN_RASTER");
+    const int simd = __builtin_cpu_supports("avx2") && !(plain && *plain == '1');
+#else
+    const int simd = 0;
+#endif
+    #pragma omp parallel num_threads(T) if ((size_t)S * (size_t)S >= 65536)
+    {
+        uint8_t *hx = r->heat_row + (size_t)S * 4 * (size_t)omp_get_thread_num();
+        int have = -1;                          /* the row of cells in hx */
+        #pragma omp for schedule(static)
+        for (int j = 0; j < S; j++) {
+            /* window rows count from the bottom: the domain's row j is its
+             * (S - 1 - j)-th from the bottom */
+            int cy = (int)floorf(((float)(S - 1 - j) + 0.5f) / cell);
+            cy = cy < 0 ? 0 : cy > P - 1 ? P - 1 : cy;
+            if (cy != have) {
+                const uint8_t *hrow = field + (size_t)cy * (size_t)P * 4;
+                for (int i = 0; i < S; i++) {
+                    const uint8_t *q = hrow + (size_t)cc[i] * 4;
+                    hx[4 * i] = q[0]; hx[4 * i + 1] = q[1]; hx[4 * i + 2] = q[2]; hx[4 * i + 3] = 255;
+                }
+                have = cy;
             }
-            continue;
-        }
-        const uint8_t *lrow = layer + (size_t)j * (size_t)S * 4;
-        for (int i = 0; i < S; i++) {
-            const uint8_t *h = hrow + (size_t)cc[i] * 4, *o = lrow + (size_t)i * 4;
-            const uint32_t k = 255u - o[3];
-            for (int c = 0; c < 3; c++) {
-                uint32_t x = k * h[c] + 128u;
-                out[4 * i + c] = (uint8_t)(o[c] + ((x + (x >> 8)) >> 8));
+            uint8_t *out = frame + ((size_t)(r->dom_y + j) * (size_t)W + (size_t)r->dom_x) * 4;
+            if (!layered || j < lo || j > hi) {
+                memcpy(out, hx, (size_t)S * 4);
+                continue;
             }
-            out[4 * i + 3] = 255;
+            const uint8_t *lrow = layer + (size_t)j * (size_t)S * 4;
+#if defined(__x86_64__) && defined(__GNUC__)
+            if (simd) {
+                compose_row_avx2(out, lrow, hx, S);
+                continue;
+            }
+#endif
+            compose_row_plain(out, lrow, hx, S);
         }
     }
     return 0;

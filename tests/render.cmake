@@ -28,6 +28,10 @@ if(TARGET taxis_gfx AND TARGET taxis_image)
     TAXIS_TEST_SHADER_DIR="${CMAKE_CURRENT_LIST_DIR}/../shaders")
   add_test(NAME render COMMAND test_render)
   set_tests_properties(render PROPERTIES LABELS render ENVIRONMENT "TAXIS_GL_BACKEND=")
+  # the same on the plain (non-AVX2) raster and composite paths
+  add_test(NAME render_plain COMMAND test_render)
+  set_tests_properties(render_plain PROPERTIES LABELS render
+    ENVIRONMENT "TAXIS_GL_BACKEND=;TAXIS_PLAIN_RASTER=1")
 
   add_executable(test_render_egl ${CMAKE_CURRENT_LIST_DIR}/test_render_egl.c)
   target_link_libraries(test_render_egl PRIVATE taxis_gfx taxis_image)
