@@ -660,6 +660,30 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         if (iy1 > P - 1) iy1 = P - 1;
     }
     double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    if (s->kernel == TAXIS_KERNEL_CUBIC && hi < 0.5 * d * (1.0 - 1e-6)) {
+        /* A zone narrower than half a patch holds at most one patch centre
+         * (two are a patch apart), and only that of the agent's own patch
+         * can be nearer than half a patch: one term, the expressions of
+         * grad_flush, and the sum of the lanes it would sit among (adding
+         * +0.0 turns a -0.0 term into +0.0 there too). The same bits as
+         * the list. */
+        const size_t p = taxis_signal_patch_of(g, xi, yi);
+        const int px = (int)(p % (size_t)P), py = (int)(p / (size_t)P);
+        const double dx = xi - (-a + ((double)px + 0.5) * d), dy = yi - (-a + (py + 0.5) * d);
+        const double r2 = dx * dx + dy * dy, r = sqrt(r2);
+        const int ok = (r2 <= h2) & (r <= hi) & (r != 0.0);
+        double tx = 0.0, ty = 0.0;
+        if (ok) {
+            const double q = r * ih, u = 1.0 - q;
+            const double df = q <= 0.5 ? -12.0 * q + 18.0 * q * q : -6.0 * u * u;
+            const double f = (g->s[p] - s_own) * g->vol * (df * sigma_ih) / r;
+            tx = f * dx;
+            ty = f * dy;
+        }
+        *vx = s->sensitivity * ((tx + 0.0) + 0.0);
+        *vy = s->sensitivity * ((ty + 0.0) + 0.0);
+        return;
+    }
     if (s->kernel == TAXIS_KERNEL_CUBIC && ix1 - ix0 < P && ix1 - ix0 < GRAD_BLOCK) {
         /* the hot path: the zone's patches as one flat list of terms; the
          * box's columns (their offsets and wrapped indices) are worked out
