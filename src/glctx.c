@@ -19,7 +19,8 @@ struct taxis_glctx {
     enum taxis_backend backend;
     int width, height;
     struct taxis_gl gl;
-    uint8_t *pixels;            /* OSMesa: the colour buffer; EGL: flipped copy */
+    uint8_t *pixels;            /* the frame: OSMesa's colour buffer; EGL: a flipped copy */
+    uint8_t *own;               /* the context's own frame buffer (pixels unless lent one) */
     char info[256];
 
     OSMesaContext osmesa;
@@ -78,7 +79,7 @@ static int create_osmesa(struct taxis_glctx *c, char *err, size_t errlen)
         snprintf(err, errlen, "OSMesa: cannot create an OpenGL 3.3 core context");
         return -1;
     }
-    c->pixels = malloc((size_t)c->width * (size_t)c->height * 4);
+    c->pixels = c->own = malloc((size_t)c->width * (size_t)c->height * 4);
     if (!c->pixels) {
         snprintf(err, errlen, "OSMesa: out of memory for a %dx%d buffer", c->width, c->height);
         return -1;
@@ -198,7 +199,7 @@ static int create_egl(struct taxis_glctx *c, char *err, size_t errlen)
         return -1;
     }
     size_t bytes = (size_t)c->width * (size_t)c->height * 4;
-    c->pixels = malloc(bytes);
+    c->pixels = c->own = malloc(bytes);
     c->readback = malloc(bytes);
     if (!c->pixels || !c->readback) {
         snprintf(err, errlen, "EGL: out of memory for a %dx%d buffer", c->width, c->height);
@@ -277,13 +278,27 @@ void taxis_glctx_free(struct taxis_glctx *c)
     }
     free(c->readback);
 #endif
-    free(c->pixels);
+    free(c->own);
     free(c);
 }
 
 const struct taxis_gl *taxis_glctx_gl(const struct taxis_glctx *c)
 {
     return &c->gl;
+}
+
+int taxis_glctx_set_frame(struct taxis_glctx *c, uint8_t *frame)
+{
+    uint8_t *to = frame ? frame : c->own;
+    if (to == c->pixels) return 0;
+    if (c->backend == TAXIS_BACKEND_OSMESA) {
+        /* the same size and format: OSMesa keeps its buffer and only
+         * writes its frames to the new memory */
+        if (!OSMesaMakeCurrent(c->osmesa, to, GL_UNSIGNED_BYTE, c->width, c->height)) return -1;
+        OSMesaPixelStore(OSMESA_Y_UP, 0);
+    }
+    c->pixels = to;
+    return 0;
 }
 
 void taxis_glctx_bind_target(struct taxis_glctx *c)

@@ -96,6 +96,10 @@ const struct taxis_gl *taxis_glctx_gl(const struct taxis_glctx *c);
 /* Bind the context's target framebuffer (0 for OSMesa, the FBO for EGL). */
 void taxis_glctx_bind_target(struct taxis_glctx *c);
 
+/* Frames land in `frame` (width x height RGBA, the caller's) from now on;
+ * NULL: in the context's own buffer again. Returns 0, -1 on failure. */
+int taxis_glctx_set_frame(struct taxis_glctx *c, uint8_t *frame);
+
 /* Finish drawing and return the frame as RGBA, row 0 at the top, valid
  * until the next call or free. */
 uint8_t *taxis_glctx_read(struct taxis_glctx *c);

@@ -508,6 +508,11 @@ void taxis_render_culled(const struct taxis_renderer *r, size_t *particles, size
     if (links) *links = r->culled_links;
 }
 
+int taxis_render_set_frame(struct taxis_renderer *r, uint8_t *frame)
+{
+    return taxis_glctx_set_frame(r->ctx, frame);
+}
+
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r)
 {
     return r->info;

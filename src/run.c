@@ -175,14 +175,23 @@ static int sink_start(struct frame_sink *k)
     return pthread_create(&k->thread, NULL, sink_main, k) ? -1 : 0;
 }
 
-/* Hand a frame to the sink, waiting for a free slot. */
-static int sink_push(struct frame_sink *k, long step, const uint8_t *rgba)
+/* The next free slot's frame buffer, waiting for one: the renderer draws
+ * straight into it (no copy), and sink_commit hands it over. */
+static uint8_t *sink_acquire(struct frame_sink *k)
 {
     pthread_mutex_lock(&k->mu);
     while (k->slot[k->head].full) pthread_cond_wait(&k->cv, &k->mu);
-    struct frame_slot *s = &k->slot[k->head];
+    uint8_t *buf = k->slot[k->head].rgba;
     pthread_mutex_unlock(&k->mu);
-    memcpy(s->rgba, rgba, (size_t)k->width * k->height * 4);
+    return buf;
+}
+
+/* Hand the acquired slot (its frame drawn) to the sink thread. rgba: the
+ * frame, copied in unless it is the slot's own buffer. */
+static int sink_commit(struct frame_sink *k, long step, const uint8_t *rgba)
+{
+    struct frame_slot *s = &k->slot[k->head];
+    if (rgba != s->rgba) memcpy(s->rgba, rgba, (size_t)k->width * k->height * 4);
     s->step = step;
     pthread_mutex_lock(&k->mu);
     s->full = 1;
@@ -348,6 +357,12 @@ int taxis_run(const struct taxis_run_args *a)
         if (frame || capture) {
             const uint8_t *rgba;
             double t0 = taxis_now();
+            /* a frame for the sink is drawn straight into its next slot
+             * (waiting for the sink if it is behind); if the context
+             * refuses the buffer, into the renderer's own and copied */
+            if (frame && taxis_render_set_frame(ren, sink_acquire(&sink)) != 0)
+                taxis_render_set_frame(ren, NULL);
+            if (!frame) taxis_render_set_frame(ren, NULL);
             if (taxis_sim_snapshot(sim, snap) != 0 ||
                 taxis_render_frame(ren, snap, &rgba, err, sizeof err) != 0) {
                 if (!err[0]) snprintf(err, sizeof err, "out of memory for the snapshot");
@@ -363,7 +378,7 @@ int taxis_run(const struct taxis_run_args *a)
                 break;
             }
             if (frame) {
-                if (sink_push(&sink, step, rgba) != 0) {
+                if (sink_commit(&sink, step, rgba) != 0) {
                     snprintf(err, sizeof err, "%s", sink.err);
                     status = "failed";
                     break;
@@ -436,6 +451,7 @@ fail:
     if (sink.video) taxis_video_close(sink.video, err, sizeof err);
     if (out_open) taxis_output_close(&out, err, sizeof err);
 cleanup:
+    if (ren) taxis_render_set_frame(ren, NULL);   /* off the slots before they go */
     sink_free(&sink);
     taxis_figure_free(fig);
     taxis_snapshot_free(snap);

@@ -44,6 +44,13 @@ void taxis_renderer_free(struct taxis_renderer *r);
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
                        const uint8_t **rgba, char *err, size_t errlen);
 
+/* The following frames are drawn into `frame` (width*height*4 bytes, the
+ * caller's, which must stay valid until the next call or free): *rgba of
+ * taxis_render_frame then points to it, and no copy is needed to keep a
+ * frame while the next is drawn. NULL: the renderer's own buffer again.
+ * Returns 0, -1 if the GL context refuses the buffer. */
+int taxis_render_set_frame(struct taxis_renderer *r, uint8_t *frame);
+
 /* Name of the GL renderer/version actually obtained (for the README/info). */
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r);
 
