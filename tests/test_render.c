@@ -36,6 +36,13 @@ static int is_white(const uint8_t *p)
     return p[0] == 255 && p[1] == 255 && p[2] == 255;
 }
 
+/* A uniform number in [0, 1) from a 64-bit LCG (the tests' fixed inputs). */
+static double lcg_uniform(uint64_t *q)
+{
+    *q = *q * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*q >> 11) / 9007199254740992.0;
+}
+
 static void base_options(struct taxis_render_options *o, unsigned layers)
 {
     taxis_render_options_defaults(o);
@@ -482,10 +489,7 @@ static void test_culling_exact(void)
     for (int k = 0; k < 256; k++) s->signal[k] = (k * 13) % 7;
     uint64_t q = 12345;
     for (size_t i = 0; i < n; i++) {
-        q = q * 6364136223846793005ull + 1442695040888963407ull;
-        double u = (double)(q >> 11) / 9007199254740992.0;
-        q = q * 6364136223846793005ull + 1442695040888963407ull;
-        double v = (double)(q >> 11) / 9007199254740992.0;
+        double u = lcg_uniform(&q), v = lcg_uniform(&q);
         if (i < 2400) {             /* the clump, around a corner of the torus */
             s->x[i] = fmod(0.43 + 0.12 * u + 0.5, 1.0) - 0.5;
             s->y[i] = fmod(0.44 + 0.12 * v + 0.5, 1.0) - 0.5;
@@ -551,10 +555,7 @@ static void test_compose_paths(void)
     for (int k = 0; k < 23 * 23; k++) s->signal[k] = 0.01 + (double)((k * 37) % 101);
     uint64_t q = 99;
     for (size_t i = 0; i < n; i++) {
-        q = q * 6364136223846793005ull + 1442695040888963407ull;
-        double u = (double)(q >> 11) / 9007199254740992.0;
-        q = q * 6364136223846793005ull + 1442695040888963407ull;
-        double v = (double)(q >> 11) / 9007199254740992.0;
+        double u = lcg_uniform(&q), v = lcg_uniform(&q);
         s->x[i] = u - 0.5;
         s->y[i] = 0.1 + 0.35 * v;            /* the upper part only: the layer's rows stop */
         s->structure[i] = (int)(i % 5);
@@ -617,10 +618,7 @@ static void test_threads_big(void)
     for (int k = 0; k < 1600; k++) s->signal[k] = 0.1 + (k * 13) % 17;
     uint64_t q = 7;
     for (size_t i = 0; i < n; i++) {
-        q = q * 6364136223846793005ull + 1442695040888963407ull;
-        double u = (double)(q >> 11) / 9007199254740992.0;
-        q = q * 6364136223846793005ull + 1442695040888963407ull;
-        double v = (double)(q >> 11) / 9007199254740992.0;
+        double u = lcg_uniform(&q), v = lcg_uniform(&q);
         s->x[i] = i % 3 ? u - 0.5 : 0.2 * u;          /* a third in a denser patch */
         s->y[i] = i % 3 ? v - 0.5 : 0.2 * v - 0.3;
         s->structure[i] = (int)(i % 11);
