@@ -70,9 +70,9 @@ static inline void blend(uint8_t *q, const uint32_t c[3], float cov)
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-/* 'over' of eight pixels at q (RGBA8, premultiplied): pixel k gets colour
- * word col[k] (straight RGB, alpha byte 255) at 8-bit alpha a[k], blend()'s
- * formula in sixteen 16-bit lanes, four pixels a half. Alpha 0 leaves a
+/* 'over' of four pixels at q (RGBA8, premultiplied): pixel k gets colour
+ * word k of col4 (straight RGB, alpha byte 255) at the 8-bit alpha in byte
+ * k of a4, blend()'s formula in sixteen 16-bit lanes. Alpha 0 leaves a
  * pixel's bits as they are, alpha 255 gives the colour itself. */
 __attribute__((target("avx2")))
 static inline void blend4_avx2(uint8_t *q, __m128i a4, __m128i col4)
@@ -88,6 +88,7 @@ static inline void blend4_avx2(uint8_t *q, __m128i a4, __m128i col4)
     _mm_storeu_si128((__m128i *)q, _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1)));
 }
 
+/* the same for eight pixels: alphas and colour words in 32-bit lanes */
 __attribute__((target("avx2")))
 static inline void blend8_avx2(uint8_t *q, __m256i a, __m256i col)
 {
@@ -111,7 +112,7 @@ static inline __m256i alpha8_avx2(__m256 cov)
 }
 #endif
 
-static int have_avx2(void)
+int taxis_raster_avx2(void)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
     static int v = -1;
@@ -129,7 +130,7 @@ static int have_avx2(void)
 /* A segment in the frame of its major axis u (x for an x-major segment,
  * y otherwise) and minor axis v. */
 struct seg_frame {
-    int xmajor, ulo, uhi;            /* the major pixels whose centres lie between the ends */
+    int ulo, uhi;                    /* the major pixels whose centres lie between the ends */
     double u0, v0, m, hs;            /* first end, minor per major pixel, minor half extent */
     float fr, fw;                    /* reach, across per minor pixel */
     uint32_t c[3], word;             /* colour; as an RGBA word, alpha 255 */
@@ -258,8 +259,8 @@ static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int
  * ends, the pixels of positive coverage (so its ends are vertical, as GL's
  * are); y-major the same with rows. Coverage (seg_cov): reach - distance to
  * the centre line measured across it. With AVX2 a y-major segment's row is
- * one window of eight pixels, and an x-major segment is drawn in tiles of
- * eight columns, each row of a tile one window; pixels of a window off the
+ * one window of 4 or 8 pixels, and an x-major segment is drawn in tiles of
+ * 4 or 8 columns, each row of a tile one window; pixels of a window off the
  * segment get alpha 0, which leaves them as they are. The plain path
  * visits the same pixels one by one: the bytes are the same. */
 static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double reach, int r0, int r1)
@@ -268,8 +269,7 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
     if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; x1 = x0; y1 = y0; }
     struct seg_frame f;
-    f.xmajor = fabs(dx) >= fabs(dy);
-    const int xmajor = f.xmajor;
+    const int xmajor = fabs(dx) >= fabs(dy);
     double u0 = xmajor ? x0 : y0, u1 = xmajor ? x1 : y1, v0 = xmajor ? y0 : x0;
     double du = xmajor ? dx : dy, dv = xmajor ? dy : dx;
     if (u1 < u0) { double t = u0; u0 = u1; u1 = t; v0 = xmajor ? y1 : x1; du = -du; dv = -dv; }
@@ -284,7 +284,7 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     f.fr = (float)reach; f.fw = (float)w;
     for (int k = 0; k < 3; k++) f.c[k] = s->rgb[k];
     f.word = f.c[0] | f.c[1] << 8 | f.c[2] << 16 | 0xff000000u;
-    const int simd = have_avx2();
+    const int simd = taxis_raster_avx2();
     if (!xmajor) {
         /* rows u, the pixels across them contiguous */
         if (ulo < r0) ulo = r0;
@@ -339,6 +339,19 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     }
 }
 
+/* Items k0..k1 into their bands: items NULL, counts each band's entries in
+ * at[band]; else writes them at items[at[band]++]. */
+static void bin_stretch(const int *span, size_t k0, size_t k1, int band, size_t *at, unsigned *items)
+{
+    for (size_t k = k0; k < k1; k++) {
+        const int j0 = span[2 * k], j1 = span[2 * k + 1];
+        for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) {
+            if (items) items[at[c]] = (unsigned)k;
+            at[c]++;
+        }
+    }
+}
+
 int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, int band, int rows)
 {
     const size_t nb = ((size_t)(rows > 0 ? rows : 0) + (size_t)band - 1) / (size_t)band;
@@ -354,14 +367,9 @@ int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, i
     memset(part, 0, (size_t)T * (nb + 1) * sizeof *part);
     /* stretch t: items [n t / T, n (t + 1) / T), whatever threads run */
     #pragma omp parallel num_threads(T) if (T > 1)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
-        const size_t k0 = n * (size_t)t / (size_t)T, k1 = n * (size_t)(t + 1) / (size_t)T;
-        size_t *cnt = part + (size_t)t * (nb + 1);
-        for (size_t k = k0; k < k1; k++) {
-            const int j0 = span[2 * k], j1 = span[2 * k + 1];
-            for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) cnt[c]++;
-        }
-    }
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads())
+        bin_stretch(span, n * (size_t)t / (size_t)T, n * (size_t)(t + 1) / (size_t)T, band,
+                    part + (size_t)t * (nb + 1), NULL);
     /* band starts, and each stretch's first place in every band */
     size_t total = 0;
     for (size_t c = 0; c < nb; c++) {
@@ -375,16 +383,10 @@ int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, i
     b->start[nb] = total;
     if (taxis_grow((void **)&b->items, &b->items_cap, total ? total : 1, sizeof *b->items) != 0)
         return -1;
-    unsigned *items = b->items;
     #pragma omp parallel num_threads(T) if (T > 1)
-    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads()) {
-        const size_t k0 = n * (size_t)t / (size_t)T, k1 = n * (size_t)(t + 1) / (size_t)T;
-        size_t *fill = part + (size_t)t * (nb + 1);
-        for (size_t k = k0; k < k1; k++) {
-            const int j0 = span[2 * k], j1 = span[2 * k + 1];
-            for (int c = j0 / band; j1 >= j0 && c <= j1 / band; c++) items[fill[c]++] = (unsigned)k;
-        }
-    }
+    for (int t = omp_get_thread_num(); t < T; t += omp_get_num_threads())
+        bin_stretch(span, n * (size_t)t / (size_t)T, n * (size_t)(t + 1) / (size_t)T, band,
+                    part + (size_t)t * (nb + 1), b->items);
     return 0;
 }
 
@@ -512,7 +514,7 @@ static void draw_disc(uint8_t *rgba, int S, const struct taxis_disc *d, float ra
     const float base[3] = { d->rgb[0], d->rgb[1], d->rgb[2] };
 #if defined(__x86_64__) && defined(__GNUC__)
     const int win = reach + 1.0 < 4.0 ? 8 : DISC_WIN;
-    if (reach + 1.0 < 0.5 * win && have_avx2()) {
+    if (reach + 1.0 < 0.5 * win && taxis_raster_avx2()) {
         /* the window [i0, i0 + win) holds every pixel centre within reach
          * of cx, a pixel spare each side */
         const int i0 = taxis_ifloor(cx - 0.5 * win + 0.5);
@@ -534,6 +536,27 @@ static void draw_disc(uint8_t *rgba, int S, const struct taxis_disc *d, float ra
     }
 }
 
+/* The binned items (segments seg with reach, or discs d with radius:
+ * one of seg, d is NULL) drawn band by band on the threads, each band's
+ * items in item order on the band's rows. */
+static void draw_bands(const struct taxis_link_raster *lr, uint8_t *rgba, int S,
+                       const struct taxis_seg *seg, const struct taxis_disc *d, double size)
+{
+    const struct taxis_row_bands *bd = &lr->bands;
+    const float rad = (float)size;
+    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
+    for (size_t b = 0; b < bd->nb; b++) {
+        int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
+        for (size_t e = bd->start[b]; e < bd->start[b + 1]; e++) {
+            unsigned k = bd->items[e];
+            int j0 = lr->span[2 * k] > r0 ? lr->span[2 * k] : r0;
+            int j1 = lr->span[2 * k + 1] < r1 ? lr->span[2 * k + 1] : r1;
+            if (seg) draw_segment(rgba, S, &seg[k], size, j0, j1);
+            else draw_disc(rgba, S, &d[k], rad, j0, j1);
+        }
+    }
+}
+
 int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                             const struct taxis_disc *d, size_t n, double radius,
                             int *rows_lo, int *rows_hi)
@@ -545,17 +568,7 @@ int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
     for (size_t k = 0; k < n; k++)
         box_rows(lr->span, k, d[k].x - reach, d[k].x + reach, d[k].y - reach, d[k].y + reach, S, &lo, &hi);
     if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
-    const struct taxis_row_bands *bd = &lr->bands;
-    const float rad = (float)radius;
-    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
-    for (size_t b = 0; b < bd->nb; b++) {
-        int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
-        for (size_t e = bd->start[b]; e < bd->start[b + 1]; e++) {
-            unsigned k = bd->items[e];
-            int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
-            draw_disc(rgba, S, &d[k], rad, j0 > r0 ? j0 : r0, j1 < r1 ? j1 : r1);
-        }
-    }
+    draw_bands(lr, rgba, S, NULL, d, radius);
     *rows_lo = lo;
     *rows_hi = hi;
     return 0;
@@ -578,17 +591,8 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                  fmin(s->y0, s->y1) - ext, fmax(s->y0, s->y1) + ext, S, &lo, &hi);
     }
     if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
-    const struct taxis_row_bands *bd = &lr->bands;
     memset(rgba, 0, (size_t)S * (size_t)S * 4);
-    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
-    for (size_t b = 0; b < bd->nb; b++) {
-        int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
-        for (size_t e = bd->start[b]; e < bd->start[b + 1]; e++) {
-            unsigned k = bd->items[e];
-            int j0 = lr->span[2 * k], j1 = lr->span[2 * k + 1];
-            draw_segment(rgba, S, &seg[k], reach, j0 > r0 ? j0 : r0, j1 < r1 ? j1 : r1);
-        }
-    }
+    draw_bands(lr, rgba, S, seg, NULL, reach);
     *rows_lo = lo;
     *rows_hi = hi;
     return 0;

@@ -77,8 +77,8 @@ struct taxis_renderer {
     struct taxis_disc *disc; size_t disc_cap;   /* particles for the CPU raster */
     struct taxis_link_raster *raster;
     struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
-    uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words: bit set = a */
-    size_t opaque_w;                            /* particle's opaque interior */
+    uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words, a bit a pixel: */
+    size_t opaque_w;                            /* set = inside a particle's opaque interior */
     int opaque_on;                              /* the mask was built this frame */
     size_t culled_particles, culled_links;      /* left out of the last frame */
     double *chord_wide, *chord_narrow;          /* occlusion's chord tables */
@@ -468,7 +468,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
         taxis_glctx_bind_target(r->ctx);
         GLuint progs[6] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay, r->prog_layer,
                             r->prog_heatlayer };
-        for (int i = 0; i < 5; i++)
+        for (size_t i = 0; i < sizeof progs / sizeof progs[0]; i++)
             if (progs[i]) gl->DeleteProgram(progs[i]);
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
         gl->DeleteVertexArrays(4, vaos);
@@ -1332,12 +1332,6 @@ static int overlays_meet_domain(const struct taxis_renderer *r)
     return 0;
 }
 
-/* heatlayer.frag on the CPU, into the finished frame (row 0 at the top):
- * each domain pixel is its heatmap cell's colour h under the layer's
- * premultiplied pixel o (transparent outside the rows drawn this frame),
- * o + (1 - alpha) h with 8-bit rounding. The cell of a pixel is found as
- * the shader finds it, floor((pixel centre - domain corner) / cell size)
- * in float, clamped. */
 /* One domain row: out = o + (1 - alpha_o) h, pixel by pixel (layer o
  * premultiplied, heat h opaque), alpha 255, with x / 255 rounded as
  * (x + 128 + ((x + 128) >> 8)) >> 8. o + (255 - a) h / 255 <= 255 since
@@ -1399,12 +1393,10 @@ static int compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float
         cc[i] = c < 0 ? 0 : c > P - 1 ? P - 1 : c;
     }
     const uint8_t *field = r->field, *layer = r->layer;
+    void (*row_fn)(uint8_t *restrict, const uint8_t *restrict, const uint8_t *restrict, int) =
+        compose_row_plain;
 #if defined(__x86_64__) && defined(__GNUC__)
-    __builtin_cpu_init();
-    const char *plain = getenv("TAXIS_PLAIN_RASTER");
-    const int simd = __builtin_cpu_supports("avx2") && !(plain && *plain == '1');
-#else
-    const int simd = 0;
+    if (taxis_raster_avx2()) row_fn = compose_row_avx2;
 #endif
     #pragma omp parallel num_threads(T) if ((size_t)S * (size_t)S >= 65536)
     {
@@ -1429,14 +1421,7 @@ static int compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float
                 memcpy(out, hx, (size_t)S * 4);
                 continue;
             }
-            const uint8_t *lrow = layer + (size_t)j * (size_t)S * 4;
-#if defined(__x86_64__) && defined(__GNUC__)
-            if (simd) {
-                compose_row_avx2(out, lrow, hx, S);
-                continue;
-            }
-#endif
-            compose_row_plain(out, lrow, hx, S);
+            row_fn(out, layer + (size_t)j * (size_t)S * 4, hx, S);
         }
     }
     return 0;

@@ -600,6 +600,24 @@ struct grad_zone {
     double ih, sigma_ih, h2, hi, s_own, vol, pad;
 };
 
+/* One patch's term of V_i: (s_p - s_own) vol grad_i W times (dx, dy),
+ * branch-free (the compiler vectorises loops of it), an exact 0 outside
+ * the zone or at r = 0. Every path computes its terms here. */
+__attribute__((always_inline)) static inline void grad_term(const struct grad_zone *z, double dx, double dy,
+                                                            double sp, double *tx, double *ty)
+{
+    double r2 = dx * dx + dy * dy;
+    double r = sqrt(r2);
+    int ok = (r2 <= z->h2) & (r <= z->hi) & (r != 0.0);
+    double q = r * z->ih, u = 1.0 - q;
+    double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * u * u;
+    double df = q <= 0.5 ? inner : outer;
+    double rs = ok ? r : 1.0;
+    double f = (sp - z->s_own) * z->vol * (df * z->sigma_ih) / rs;
+    *tx = ok ? f * dx : 0.0;
+    *ty = ok ? f * dy : 0.0;
+}
+
 __attribute__((always_inline)) static inline void grad_flush(const struct grad_zone *z, struct grad_terms *t,
                                                              double lx[4], double ly[4])
 {
@@ -609,21 +627,8 @@ __attribute__((always_inline)) static inline void grad_flush(const struct grad_z
         t->dy[n] = 0.0;
         t->s[n] = 0.0;
     }
-    const double ih = z->ih, sih = z->sigma_ih, h2 = z->h2, hi = z->hi, s_own = z->s_own, vol = z->vol;
     double tx[GRAD_BLOCK], ty[GRAD_BLOCK];
-    for (int k = 0; k < n; k++) {
-        double dx = t->dx[k], dy = t->dy[k];
-        double r2 = dx * dx + dy * dy;
-        double r = sqrt(r2);
-        int ok = (r2 <= h2) & (r <= hi) & (r != 0.0);
-        double q = r * ih, u = 1.0 - q;
-        double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * u * u;
-        double df = q <= 0.5 ? inner : outer;
-        double rs = ok ? r : 1.0;
-        double f = (t->s[k] - s_own) * vol * (df * sih) / rs;
-        tx[k] = ok ? f * dx : 0.0;
-        ty[k] = ok ? f * dy : 0.0;
-    }
+    for (int k = 0; k < n; k++) grad_term(z, t->dx[k], t->dy[k], t->s[k], &tx[k], &ty[k]);
     for (int k = 0; k < n; k += 4) {
         lx[0] += tx[k]; lx[1] += tx[k + 1]; lx[2] += tx[k + 2]; lx[3] += tx[k + 3];
         ly[0] += ty[k]; ly[1] += ty[k + 1]; ly[2] += ty[k + 2]; ly[3] += ty[k + 3];
@@ -645,8 +650,25 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
     double xi = sim->x[i], yi = sim->y[i], hi = sim->h[i];
     double a = g->a, d = g->delta;
     int P = g->P;
-    double s_own = 0.0;
-    if (s->gradient == TAXIS_GRADIENT_DIFFERENCE) s_own = g->s[taxis_signal_patch_of(g, xi, yi)];
+    const int one_patch = s->kernel == TAXIS_KERNEL_CUBIC && hi < 0.5 * d * (1.0 - 1e-6);
+    const int difference = s->gradient == TAXIS_GRADIENT_DIFFERENCE;
+    const size_t own = one_patch || difference ? taxis_signal_patch_of(g, xi, yi) : 0;
+    const double s_own = difference ? g->s[own] : 0.0;
+    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol, 4.0 * hi };
+    if (one_patch) {
+        /* A zone narrower than half a patch holds at most one patch centre
+         * (two are a patch apart), and only that of the agent's own patch
+         * can be nearer than half a patch: one term, and the sum of the
+         * lanes it would sit among (adding +0.0 turns a -0.0 term into
+         * +0.0 there too). The same bits as the list. */
+        const int px = (int)(own % (size_t)P), py = (int)(own / (size_t)P);
+        double tx, ty;
+        grad_term(&z, xi - (-a + ((double)px + 0.5) * d), yi - (-a + (py + 0.5) * d), g->s[own], &tx, &ty);
+        *vx = s->sensitivity * ((tx + 0.0) + 0.0);
+        *vy = s->sensitivity * ((ty + 0.0) + 0.0);
+        return;
+    }
     /* the box of patches whose centres may lie within h_i, with a margin
      * of one patch each side, so rounding here never drops one */
     const double id = 1.0 / d;
@@ -659,36 +681,10 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         if (ix1 > P - 1) ix1 = P - 1;
         if (iy1 > P - 1) iy1 = P - 1;
     }
-    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
-    if (s->kernel == TAXIS_KERNEL_CUBIC && hi < 0.5 * d * (1.0 - 1e-6)) {
-        /* A zone narrower than half a patch holds at most one patch centre
-         * (two are a patch apart), and only that of the agent's own patch
-         * can be nearer than half a patch: one term, the expressions of
-         * grad_flush, and the sum of the lanes it would sit among (adding
-         * +0.0 turns a -0.0 term into +0.0 there too). The same bits as
-         * the list. */
-        const size_t p = taxis_signal_patch_of(g, xi, yi);
-        const int px = (int)(p % (size_t)P), py = (int)(p / (size_t)P);
-        const double dx = xi - (-a + ((double)px + 0.5) * d), dy = yi - (-a + (py + 0.5) * d);
-        const double r2 = dx * dx + dy * dy, r = sqrt(r2);
-        const int ok = (r2 <= h2) & (r <= hi) & (r != 0.0);
-        double tx = 0.0, ty = 0.0;
-        if (ok) {
-            const double q = r * ih, u = 1.0 - q;
-            const double df = q <= 0.5 ? -12.0 * q + 18.0 * q * q : -6.0 * u * u;
-            const double f = (g->s[p] - s_own) * g->vol * (df * sigma_ih) / r;
-            tx = f * dx;
-            ty = f * dy;
-        }
-        *vx = s->sensitivity * ((tx + 0.0) + 0.0);
-        *vy = s->sensitivity * ((ty + 0.0) + 0.0);
-        return;
-    }
     if (s->kernel == TAXIS_KERNEL_CUBIC && ix1 - ix0 < P && ix1 - ix0 < GRAD_BLOCK) {
         /* the hot path: the zone's patches as one flat list of terms; the
          * box's columns (their offsets and wrapped indices) are worked out
          * once */
-        struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol, 4.0 * hi };
         struct grad_terms t;
         t.n = 0;
         double cdx[GRAD_BLOCK];
