@@ -293,9 +293,15 @@ struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_
             goto end;
         }
     }
-    /* Same size in and out: swscale only converts (and subsamples chroma). */
+    /* Same size in and out: swscale only converts and subsamples chroma.
+     * SWS_FULL_CHR_H_INP computes chroma at every pixel (in swscale's SIMD
+     * input code) and SWS_AREA then averages each 2x2 block. The default
+     * instead takes chroma from pixel pairs in scalar C and filters them
+     * bilinearly: on 1080p frames 11-12 ms against 6-7, and off the exact
+     * 2x2 mean by 0.47 rms (max 18) against 0.20 (max 0.6) on a Fig. 5
+     * frame. */
     v->sws = sws_getContext(v->w, v->h, AV_PIX_FMT_RGBA, v->w, v->h, AV_PIX_FMT_YUV420P,
-                            SWS_BILINEAR, NULL, NULL, NULL);
+                            SWS_AREA | SWS_FULL_CHR_H_INP, NULL, NULL, NULL);
     if (!v->sws) {
         seterr(err, errlen, "video: cannot create the RGBA -> yuv420p converter");
         goto end;
