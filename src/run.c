@@ -1,6 +1,7 @@
 /* run: `taxis run` and `taxis info`. The pipeline reads top to bottom in
- * taxis_run: scene -> simulation -> step -> snapshot -> render -> PNG and
- * video (on a worker thread, overlapping the next steps) -> data files. */
+ * taxis_run: scene -> simulation -> step -> snapshot, then on a thread of
+ * its own render, then on a third PNG and video, each stage overlapping the
+ * next steps -> data files. */
 #include "run.h"
 
 #include <errno.h>
@@ -220,6 +221,168 @@ static void sink_free(struct frame_sink *k)
     free(k->diff);
 }
 
+/* ---- the render stage: snapshots drawn on a thread of its own ----------- */
+
+/* The simulation hands each frame's snapshot over and goes on with the next
+ * steps while the frame is drawn, so stepping, drawing and encoding overlap
+ * (Fig. 5 at 1080p: drawing and stepping took 20 and 12 ms a frame one after
+ * the other on the main thread, while the encoder waited). The renderer and
+ * its GL context live and die in this thread. Frames are drawn in order from
+ * snapshots alone, so they are the same bytes as when drawn in line. */
+enum { SNAPS = 2 };
+
+struct render_stage {
+    const struct taxis_render_options *ro;
+    int threads;                /* --threads, for this thread's OpenMP teams */
+    struct frame_sink *sink;
+    struct taxis_snapshot *snap[SNAPS];
+    int to_sink[SNAPS];         /* 0: drawn only (a montage step without a frame) */
+    int full[SNAPS];
+    int head, tail;             /* next snapshot to fill / to draw */
+    int ready;                  /* 1 renderer made, -1 failed, 0 not yet */
+    int done, failed;
+    char err[2048];
+    double seconds;             /* drawing, for TAXIS_TIMING */
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    pthread_t thread;
+};
+
+static void stage_fail(struct render_stage *st, const char *msg)
+{
+    pthread_mutex_lock(&st->mu);
+    if (!st->failed) snprintf(st->err, sizeof st->err, "%s", msg);
+    st->failed = 1;
+    pthread_mutex_unlock(&st->mu);
+}
+
+static void *stage_main(void *arg)
+{
+    struct render_stage *st = arg;
+    char err[2048];
+    if (st->threads > 0) omp_set_num_threads(st->threads);
+    struct taxis_renderer *ren = taxis_renderer_create(st->ro, err, sizeof err);
+    pthread_mutex_lock(&st->mu);
+    st->ready = ren ? 1 : -1;
+    if (!ren) snprintf(st->err, sizeof st->err, "%s", err);
+    pthread_cond_broadcast(&st->cv);
+    pthread_mutex_unlock(&st->mu);
+    if (!ren) return NULL;
+    for (;;) {
+        pthread_mutex_lock(&st->mu);
+        while (!st->full[st->tail] && !st->done) pthread_cond_wait(&st->cv, &st->mu);
+        if (!st->full[st->tail]) {
+            pthread_mutex_unlock(&st->mu);
+            break;
+        }
+        int k = st->tail, failed = st->failed;
+        pthread_mutex_unlock(&st->mu);
+        if (!failed) {
+            const struct taxis_snapshot *s = st->snap[k];
+            const uint8_t *rgba;
+            double t0 = taxis_now();
+            /* a frame for the sink is drawn straight into its next slot
+             * (waiting for the sink if it is behind); if the context
+             * refuses the buffer, into the renderer's own and copied */
+            if (!st->to_sink[k] || taxis_render_set_frame(ren, sink_acquire(st->sink)) != 0)
+                taxis_render_set_frame(ren, NULL);
+            if (taxis_render_frame(ren, s, &rgba, err, sizeof err) != 0) {
+                stage_fail(st, err);
+            } else {
+                st->seconds += taxis_now() - t0;
+                if (st->to_sink[k] && sink_commit(st->sink, s->step, rgba) != 0)
+                    stage_fail(st, st->sink->err);
+            }
+        }
+        pthread_mutex_lock(&st->mu);
+        st->full[k] = 0;
+        st->tail = (k + 1) % SNAPS;
+        pthread_cond_broadcast(&st->cv);
+        pthread_mutex_unlock(&st->mu);
+    }
+    taxis_render_set_frame(ren, NULL);   /* off the sink's slots before they go */
+    taxis_renderer_free(ren);
+    return NULL;
+}
+
+/* Start the thread and wait for its renderer. -1: err says why. */
+static int stage_start(struct render_stage *st, const struct taxis_sim *sim, char *err, size_t errlen)
+{
+    for (int k = 0; k < SNAPS; k++) {
+        st->snap[k] = taxis_sim_snapshot_create(sim);
+        if (!st->snap[k]) {
+            snprintf(err, errlen, "out of memory for the snapshots");
+            return -1;
+        }
+    }
+    pthread_mutex_init(&st->mu, NULL);
+    pthread_cond_init(&st->cv, NULL);
+    if (pthread_create(&st->thread, NULL, stage_main, st)) {
+        pthread_mutex_destroy(&st->mu);
+        pthread_cond_destroy(&st->cv);
+        snprintf(err, errlen, "cannot start the render thread");
+        return -1;
+    }
+    pthread_mutex_lock(&st->mu);
+    while (!st->ready) pthread_cond_wait(&st->cv, &st->mu);
+    pthread_mutex_unlock(&st->mu);
+    if (st->ready < 0) {
+        pthread_join(st->thread, NULL);
+        pthread_mutex_destroy(&st->mu);
+        pthread_cond_destroy(&st->cv);
+        snprintf(err, errlen, "%s", st->err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The next free snapshot, waiting for the renderer to finish with one. */
+static struct taxis_snapshot *stage_acquire(struct render_stage *st)
+{
+    pthread_mutex_lock(&st->mu);
+    while (st->full[st->head]) pthread_cond_wait(&st->cv, &st->mu);
+    struct taxis_snapshot *s = st->snap[st->head];
+    pthread_mutex_unlock(&st->mu);
+    return s;
+}
+
+/* Hand the acquired snapshot (filled) over. -1: the stage has failed (err). */
+static int stage_commit(struct render_stage *st, int to_sink, char *err, size_t errlen)
+{
+    pthread_mutex_lock(&st->mu);
+    int failed = st->failed;
+    if (!failed) {
+        st->to_sink[st->head] = to_sink;
+        st->full[st->head] = 1;
+        st->head = (st->head + 1) % SNAPS;
+        pthread_cond_broadcast(&st->cv);
+    } else {
+        snprintf(err, errlen, "%s", st->err);
+    }
+    pthread_mutex_unlock(&st->mu);
+    return failed ? -1 : 0;
+}
+
+/* Draw every snapshot handed over and stop the thread. -1: something failed
+ * (err says what). */
+static int stage_finish(struct render_stage *st, char *err, size_t errlen)
+{
+    pthread_mutex_lock(&st->mu);
+    st->done = 1;
+    pthread_cond_broadcast(&st->cv);
+    pthread_mutex_unlock(&st->mu);
+    pthread_join(st->thread, NULL);
+    pthread_mutex_destroy(&st->mu);
+    pthread_cond_destroy(&st->cv);
+    if (st->failed) snprintf(err, errlen, "%s", st->err);
+    return st->failed ? -1 : 0;
+}
+
+static void stage_free(struct render_stage *st)
+{
+    for (int k = 0; k < SNAPS; k++) taxis_snapshot_free(st->snap[k]);
+}
+
 /* ---- scene loading shared by run and info -------------------------------- */
 
 static int load_scene(const struct taxis_run_args *a, struct taxis_scene *s)
@@ -252,15 +415,16 @@ int taxis_run(const struct taxis_run_args *a)
     else snprintf(dir, sizeof dir, "out/%s", scene.name);
 
     struct taxis_sim *sim = NULL;
-    struct taxis_renderer *ren = NULL;
-    struct taxis_snapshot *snap = NULL;
     struct taxis_figure *fig = NULL;
     struct taxis_output out;
     struct frame_sink sink;
-    int out_open = 0, sink_running = 0;
+    struct render_stage stage;
+    struct taxis_render_options ro;
+    int out_open = 0, sink_running = 0, stage_running = 0;
     const char *status = "done";
     char frames_dir[1100];
     memset(&sink, 0, sizeof sink);
+    memset(&stage, 0, sizeof stage);
     memset(&out, 0, sizeof out);
 
     /* The simulation first: a bad init file is a scene error (exit 2),
@@ -285,12 +449,14 @@ int taxis_run(const struct taxis_run_args *a)
 
     int drawing = scene.render && (scene.png || scene.video || a->reference || scene.nmontage);
     if (drawing) {
-        struct taxis_render_options ro;
+        /* the renderer first (in its thread): a shader or context error
+         * stops the run before the movie is opened */
         taxis_render_options_from_scene(&ro, &scene);
-        ren = taxis_renderer_create(&ro, err, sizeof err);
-        if (!ren) goto fail;
-        snap = taxis_sim_snapshot_create(sim);
-        if (!snap) { snprintf(err, sizeof err, "out of memory for the snapshot"); goto fail; }
+        stage.ro = &ro;
+        stage.threads = a->threads;
+        stage.sink = &sink;
+        if (stage_start(&stage, sim, err, sizeof err)) goto fail;
+        stage_running = 1;
         sink.width = scene.width;
         sink.height = scene.height;
         if (scene.png || a->reference) {
@@ -330,7 +496,6 @@ int taxis_run(const struct taxis_run_args *a)
     struct taxis_progress prog;
     taxis_progress_begin(&prog, scene.steps, a->quiet);
     long frames = 0;
-    double render_seconds = 0.0;
     for (long step = 0; step <= scene.steps; step++) {
         if (interrupted) { status = "interrupted"; break; }
         if (step > 0) {
@@ -355,42 +520,40 @@ int taxis_run(const struct taxis_run_args *a)
         if (step > 0 && (dump || (scene.dump_every == 0 && step % scene.every == 0)))
             taxis_output_structures(&out, sim);
         if (frame || capture) {
-            const uint8_t *rgba;
-            double t0 = taxis_now();
-            /* a frame for the sink is drawn straight into its next slot
-             * (waiting for the sink if it is behind); if the context
-             * refuses the buffer, into the renderer's own and copied */
-            if (frame && taxis_render_set_frame(ren, sink_acquire(&sink)) != 0)
-                taxis_render_set_frame(ren, NULL);
-            if (!frame) taxis_render_set_frame(ren, NULL);
-            if (taxis_sim_snapshot(sim, snap) != 0 ||
-                taxis_render_frame(ren, snap, &rgba, err, sizeof err) != 0) {
-                if (!err[0]) snprintf(err, sizeof err, "out of memory for the snapshot");
+            struct taxis_snapshot *snap = stage_acquire(&stage);
+            if (taxis_sim_snapshot(sim, snap) != 0) {
+                snprintf(err, sizeof err, "step %ld: out of memory for the snapshot", step);
                 status = "failed";
                 break;
             }
-            render_seconds += taxis_now() - t0;
-            /* The montage keeps the snapshot and draws its panels at the end
-             * with one colour range and no overlays (figure.h). */
+            /* The montage keeps a copy of the snapshot and draws its panels
+             * at the end with one colour range and no overlays (figure.h). */
             if (capture && taxis_figure_capture(fig, snap) != 0) {
                 snprintf(err, sizeof err, "step %ld: out of memory for a montage panel", step);
                 status = "failed";
                 break;
             }
-            if (frame) {
-                if (sink_commit(&sink, step, rgba) != 0) {
-                    snprintf(err, sizeof err, "%s", sink.err);
-                    status = "failed";
-                    break;
-                }
-                frames++;
+            /* a montage step without a frame is drawn all the same, so that
+             * the renderer sees every snapshot it saw before */
+            if (stage_commit(&stage, frame, err, sizeof err) != 0) {
+                status = "failed";
+                break;
             }
+            if (frame) frames++;
         }
         taxis_progress_update(&prog, step, frames);
     }
 
     /* Finalise whatever happened: every finished frame, a playable movie
      * and the data files stay. */
+    if (stage_running) {
+        stage_running = 0;
+        char err3[2048];
+        if (stage_finish(&stage, err3, sizeof err3) && strcmp(status, "failed")) {
+            snprintf(err, sizeof err, "%s", err3);
+            status = "failed";
+        }
+    }
     if (sink_running) {
         sink_finish(&sink);
         if (sink.failed && strcmp(status, "failed")) {
@@ -423,7 +586,7 @@ int taxis_run(const struct taxis_run_args *a)
     taxis_progress_end(&prog, sim->step, frames, status);
     if (!a->quiet && frames && getenv("TAXIS_TIMING"))
         fprintf(stderr, "taxis: per frame: render %.2f ms, png %.2f ms, encode %.2f ms\n",
-                1e3 * render_seconds / frames, 1e3 * sink.png_seconds / frames,
+                1e3 * stage.seconds / frames, 1e3 * sink.png_seconds / frames,
                 1e3 * sink.video_seconds / frames);
     if (a->reference) {
         fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing",
@@ -447,15 +610,17 @@ int taxis_run(const struct taxis_run_args *a)
 fail:
     fprintf(stderr, "taxis: %s\n", err);
     rc = 1;
+    if (stage_running) {
+        char err3[2048];
+        stage_finish(&stage, err3, sizeof err3);
+    }
     if (sink_running) sink_finish(&sink);
     if (sink.video) taxis_video_close(sink.video, err, sizeof err);
     if (out_open) taxis_output_close(&out, err, sizeof err);
 cleanup:
-    if (ren) taxis_render_set_frame(ren, NULL);   /* off the slots before they go */
     sink_free(&sink);
+    stage_free(&stage);
     taxis_figure_free(fig);
-    taxis_snapshot_free(snap);
-    taxis_renderer_free(ren);
     taxis_sim_free(sim);
     return rc;
 }
