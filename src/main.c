@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "figure.h"
 #include "run.h"
@@ -145,17 +144,6 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "--version")) {
         printf("taxis %s\n", TAXIS_VERSION);
         return 0;
-    }
-    if (!strcmp(cmd, "run") && !getenv("OMP_WAIT_POLICY")) {
-        /* OpenMP workers spin for a while after every parallel region by
-         * default, taking the cores from the encoder's and the PNG
-         * writer's threads and from llvmpipe's: `taxis run` at 1080p made
-         * its movie 16-35% faster with passive workers (five alternated
-         * pairs), and simulation alone did not measurably change. libgomp
-         * reads the policy only as it loads, so taxis sets it and starts
-         * itself again, once (the same pid); OMP_WAIT_POLICY set by the
-         * user is kept, and if the exec fails the run goes on as it is. */
-        if (setenv("OMP_WAIT_POLICY", "passive", 1) == 0) execv("/proc/self/exe", argv);
     }
     if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
     if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
