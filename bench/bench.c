@@ -4,6 +4,7 @@
  *                               aggregated, 1 and 2 threads, detection off/on,
  *                               plus the paper's 1000-step run
  *   taxis_bench N STATE T DET [STEPS]   one configuration
+ *   taxis_bench paper T [STEPS]  the paper's run alone (its first STEPS steps)
  *   taxis_bench pair N STATE T [STEPS]  detection's cost: the same state
  *                               without and with it, steps alternated
  *
@@ -182,8 +183,9 @@ static int pair(long n, int aggregated, int threads, int steps)
     return 0;
 }
 
-/* The paper's Fig. 3 run: 2500 agents, 1000 steps, no rendering. */
-static int paper(int threads)
+/* The paper's Fig. 3 run: 2500 agents, 1000 steps (or `steps` > 0), no
+ * rendering. */
+static int paper(int threads, long steps)
 {
     char err[2048];
     omp_set_num_threads(threads);
@@ -192,13 +194,14 @@ static int paper(int threads)
     s.render = 0;
     s.video = 0;
     s.cfl_action = TAXIS_CFL_WARN;
+    if (steps > 0) s.steps = steps;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     double t0 = omp_get_wtime();
     for (long k = 0; k < s.steps; k++)
         if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
     double el = omp_get_wtime() - t0;
-    printf("paper run: 2500 agents, 1000 steps, %d thread(s): %.3f s (%.3f ms/step;", threads, el,
-           el / (double)s.steps * 1e3);
+    printf("paper run: 2500 agents, %ld steps, %d thread(s): %.3f s (%.3f ms/step;", s.steps, threads,
+           el, el / (double)s.steps * 1e3);
     static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
         if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
@@ -226,14 +229,14 @@ static void run_child(char **argv0, const char *const *args)
 int main(int argc, char **argv)
 {
     if (argc >= 5) {
-        if (!strcmp(argv[1], "paper")) return paper(atoi(argv[2]));
         if (!strcmp(argv[1], "pair"))
             return pair(atol(argv[2]), !strcmp(argv[3], "aggregated"), atoi(argv[4]),
                         argc > 5 ? atoi(argv[5]) : 10);
         int steps = argc > 5 ? atoi(argv[5]) : 10;
         return one(atol(argv[1]), !strcmp(argv[2], "aggregated"), atoi(argv[3]), atoi(argv[4]), steps);
     }
-    if (argc == 3 && !strcmp(argv[1], "paper")) return paper(atoi(argv[2]));
+    if ((argc == 3 || argc == 4) && !strcmp(argv[1], "paper"))
+        return paper(atoi(argv[2]), argc == 4 ? atol(argv[3]) : 0);
     printf("taxis core benchmark: median wall ms per step (phases: mean ms), %d cores\n",
            (int)sysconf(_SC_NPROCESSORS_ONLN));
     const char *sizes[] = { "1000", "10000", "100000", "1000000" };

@@ -695,6 +695,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         }
         double lx[4] = { 0 }, ly[4] = { 0 };
         int trim = ix1 - ix0 >= GRAD_TRIM;
+        const int inside_x = ix0 >= 0 && ix1 < P;
         for (int iy = iy0; iy <= iy1; iy++) {
             double dy = yi - (-a + (iy + 0.5) * d);
             double dy2 = dy * dy;
@@ -715,12 +716,23 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
             }
             if (t.n + m > GRAD_BLOCK) grad_flush(&z, &t, lx, ly);
             const double *rdx = cdx + (lo - ix0);
-            const int *rw = cw + (lo - ix0);
             double *tdx = t.dx + t.n, *tdy = t.dy + t.n, *ts = t.s + t.n;
-            for (int k = 0; k < m; k++) {
-                tdx[k] = rdx[k];
-                tdy[k] = dy;
-                ts[k] = row[rw[k]];
+            if (inside_x) {
+                /* the box's columns are not wrapped: the row's signal is
+                 * one contiguous run */
+                const double *rs = row + lo;
+                for (int k = 0; k < m; k++) {
+                    tdx[k] = rdx[k];
+                    tdy[k] = dy;
+                    ts[k] = rs[k];
+                }
+            } else {
+                const int *rw = cw + (lo - ix0);
+                for (int k = 0; k < m; k++) {
+                    tdx[k] = rdx[k];
+                    tdy[k] = dy;
+                    ts[k] = row[rw[k]];
+                }
             }
             t.n += m;
         }
