@@ -128,29 +128,33 @@ static void *sink_main(void *arg)
         struct frame_slot *s = &k->slot[k->tail];
         pthread_mutex_unlock(&k->mu);
 
-        if (!k->failed) {
+        /* failed is written by this thread only, under the lock (the
+         * render thread reads it in sink_commit); err before it */
+        int failed = k->failed;
+        if (!failed) {
             double t0 = taxis_now();
             if (k->frames_dir) {
                 char path[1200];
                 snprintf(path, sizeof path, "%s/%06ld.png", k->frames_dir, s->step);
                 if (taxis_png_write_rgba(path, s->rgba, k->width, k->height, 1, err, sizeof err)) {
-                    k->failed = 1;
+                    failed = 1;
                     snprintf(k->err, sizeof k->err, "frame of step %ld: %s", s->step, err);
                 }
             }
             double t1 = taxis_now();
-            if (!k->failed && k->video && taxis_video_write(k->video, s->rgba, err, sizeof err)) {
-                k->failed = 1;
+            if (!failed && k->video && taxis_video_write(k->video, s->rgba, err, sizeof err)) {
+                failed = 1;
                 snprintf(k->err, sizeof k->err, "movie, frame of step %ld: %s", s->step, err);
             }
             double t2 = taxis_now();
             k->png_seconds += t1 - t0;
             k->video_seconds += t2 - t1;
-            if (!k->failed && k->reference) compare_reference(k, s);
-            if (!k->failed) k->written++;
+            if (!failed && k->reference) compare_reference(k, s);
+            if (!failed) k->written++;
         }
 
         pthread_mutex_lock(&k->mu);
+        k->failed = failed;
         s->full = 0;
         k->tail = (k->tail + 1) % SLOTS;
         pthread_cond_broadcast(&k->cv);
@@ -197,9 +201,10 @@ static int sink_commit(struct frame_sink *k, long step, const uint8_t *rgba)
     pthread_mutex_lock(&k->mu);
     s->full = 1;
     k->head = (k->head + 1) % SLOTS;
+    const int failed = k->failed;
     pthread_cond_broadcast(&k->cv);
     pthread_mutex_unlock(&k->mu);
-    return k->failed ? -1 : 0;
+    return failed ? -1 : 0;
 }
 
 /* Drain every queued frame and stop the thread. */
