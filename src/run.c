@@ -37,20 +37,34 @@ static void on_signal(int sig)
     interrupted = 1;
 }
 
-/* ---- the frame sink: PNG, movie and reference comparison on a thread ---- */
+/* ---- the frame sink: PNG and reference comparison on one thread, the movie
+ * on another ---------------------------------------------------------------- */
 
-enum { SLOTS = 3 };
+/* Each frame slot is handed to one or two writers: the PNG writer (PNG and
+ * the reference comparison) and the movie writer, each taking the slots in
+ * order on its own thread; a slot is free again once both are done with
+ * it. At 1080p a frame's PNG takes ~40 ms and its encoding ~17: one thread
+ * doing both was the slowest stage of a default run. */
+enum { SLOTS = 4, WRITERS = 2 };
+enum { W_PNG = 0, W_VIDEO = 1 };
 
 struct frame_slot {
     uint8_t *rgba;
     long step;
-    int full;
+    unsigned pending;           /* bit w: writer w has yet to take it */
 };
 
 struct reference_summary {
     long compared, failed, missing;
     long worst_step;
     struct taxis_diff_result worst;
+};
+
+struct frame_sink;
+
+struct sink_writer {
+    struct frame_sink *k;
+    int w;                      /* W_PNG or W_VIDEO */
 };
 
 struct frame_sink {
@@ -61,15 +75,16 @@ struct frame_sink {
     struct taxis_diff_tolerance tol;
     struct reference_summary ref;
     struct frame_slot slot[SLOTS];
-    int head, tail;             /* next slot to fill / to drain */
+    int head;                   /* next slot to fill */
+    unsigned writers;           /* bits of the writers running */
     int done;                   /* producer finished */
-    int failed;
+    int failed;                 /* under mu, with err */
     char err[2048];
-    long written;
     double png_seconds, video_seconds;
     pthread_mutex_t mu;
     pthread_cond_t cv;
-    pthread_t thread;
+    pthread_t thread[WRITERS];
+    struct sink_writer wr[WRITERS];
     uint8_t *rgb;               /* scratch for the reference comparison */
     uint8_t *diff;
 };
@@ -114,53 +129,74 @@ static void compare_reference(struct frame_sink *k, const struct frame_slot *s)
     }
 }
 
+/* The first failure's message, kept; later writes are skipped. */
+static void sink_fail(struct frame_sink *k, const char *fmt, long step, const char *why)
+{
+    pthread_mutex_lock(&k->mu);
+    if (!k->failed) {
+        snprintf(k->err, sizeof k->err, fmt, step, why);
+        k->failed = 1;
+    }
+    pthread_mutex_unlock(&k->mu);
+}
+
 static void *sink_main(void *arg)
 {
-    struct frame_sink *k = arg;
+    struct sink_writer *sw = arg;
+    struct frame_sink *k = sw->k;
+    const unsigned bit = 1u << sw->w;
     char err[1024];
-    for (;;) {
+    for (int tail = 0;; tail = (tail + 1) % SLOTS) {
         pthread_mutex_lock(&k->mu);
-        while (!k->slot[k->tail].full && !k->done) pthread_cond_wait(&k->cv, &k->mu);
-        if (!k->slot[k->tail].full && k->done) {
+        while (!(k->slot[tail].pending & bit) && !k->done) pthread_cond_wait(&k->cv, &k->mu);
+        if (!(k->slot[tail].pending & bit)) {
             pthread_mutex_unlock(&k->mu);
             break;
         }
-        struct frame_slot *s = &k->slot[k->tail];
+        const int failed = k->failed;
         pthread_mutex_unlock(&k->mu);
+        struct frame_slot *s = &k->slot[tail];
 
-        /* failed is written by this thread only, under the lock (the
-         * render thread reads it in sink_commit); err before it */
-        int failed = k->failed;
         if (!failed) {
             double t0 = taxis_now();
-            if (k->frames_dir) {
-                char path[1200];
-                snprintf(path, sizeof path, "%s/%06ld.png", k->frames_dir, s->step);
-                if (taxis_png_write_rgba(path, s->rgba, k->width, k->height, 1, err, sizeof err)) {
-                    failed = 1;
-                    snprintf(k->err, sizeof k->err, "frame of step %ld: %s", s->step, err);
+            if (sw->w == W_PNG) {
+                int ok = 1;
+                if (k->frames_dir) {
+                    char path[1200];
+                    snprintf(path, sizeof path, "%s/%06ld.png", k->frames_dir, s->step);
+                    if (taxis_png_write_rgba(path, s->rgba, k->width, k->height, 1, err, sizeof err)) {
+                        sink_fail(k, "frame of step %ld: %s", s->step, err);
+                        ok = 0;
+                    }
                 }
+                if (ok && k->reference) compare_reference(k, s);
+                k->png_seconds += taxis_now() - t0;
+            } else {
+                if (taxis_video_write(k->video, s->rgba, err, sizeof err))
+                    sink_fail(k, "movie, frame of step %ld: %s", s->step, err);
+                k->video_seconds += taxis_now() - t0;
             }
-            double t1 = taxis_now();
-            if (!failed && k->video && taxis_video_write(k->video, s->rgba, err, sizeof err)) {
-                failed = 1;
-                snprintf(k->err, sizeof k->err, "movie, frame of step %ld: %s", s->step, err);
-            }
-            double t2 = taxis_now();
-            k->png_seconds += t1 - t0;
-            k->video_seconds += t2 - t1;
-            if (!failed && k->reference) compare_reference(k, s);
-            if (!failed) k->written++;
         }
 
         pthread_mutex_lock(&k->mu);
-        k->failed = failed;
-        s->full = 0;
-        k->tail = (k->tail + 1) % SLOTS;
+        s->pending &= ~bit;
         pthread_cond_broadcast(&k->cv);
         pthread_mutex_unlock(&k->mu);
     }
     return NULL;
+}
+
+/* Drain every queued frame and stop the writers. */
+static void sink_finish(struct frame_sink *k)
+{
+    pthread_mutex_lock(&k->mu);
+    k->done = 1;
+    pthread_cond_broadcast(&k->cv);
+    pthread_mutex_unlock(&k->mu);
+    for (int w = 0; w < WRITERS; w++)
+        if (k->writers & (1u << w)) pthread_join(k->thread[w], NULL);
+    pthread_mutex_destroy(&k->mu);
+    pthread_cond_destroy(&k->cv);
 }
 
 static int sink_start(struct frame_sink *k)
@@ -177,7 +213,17 @@ static int sink_start(struct frame_sink *k)
     }
     pthread_mutex_init(&k->mu, NULL);
     pthread_cond_init(&k->cv, NULL);
-    return pthread_create(&k->thread, NULL, sink_main, k) ? -1 : 0;
+    const int want[WRITERS] = { k->frames_dir || k->reference, k->video != NULL };
+    for (int w = 0; w < WRITERS; w++) {
+        if (!want[w]) continue;
+        k->wr[w] = (struct sink_writer){ k, w };
+        if (pthread_create(&k->thread[w], NULL, sink_main, &k->wr[w])) {
+            sink_finish(k);             /* the writer already started */
+            return -1;
+        }
+        k->writers |= 1u << w;
+    }
+    return 0;
 }
 
 /* The next free slot's frame buffer, waiting for one: the renderer draws
@@ -185,7 +231,7 @@ static int sink_start(struct frame_sink *k)
 static uint8_t *sink_acquire(struct frame_sink *k)
 {
     pthread_mutex_lock(&k->mu);
-    while (k->slot[k->head].full) pthread_cond_wait(&k->cv, &k->mu);
+    while (k->slot[k->head].pending) pthread_cond_wait(&k->cv, &k->mu);
     uint8_t *buf = k->slot[k->head].rgba;
     pthread_mutex_unlock(&k->mu);
     return buf;
@@ -199,24 +245,12 @@ static int sink_commit(struct frame_sink *k, long step, const uint8_t *rgba)
     if (rgba != s->rgba) memcpy(s->rgba, rgba, (size_t)k->width * k->height * 4);
     s->step = step;
     pthread_mutex_lock(&k->mu);
-    s->full = 1;
+    s->pending = k->writers;
     k->head = (k->head + 1) % SLOTS;
     const int failed = k->failed;
     pthread_cond_broadcast(&k->cv);
     pthread_mutex_unlock(&k->mu);
     return failed ? -1 : 0;
-}
-
-/* Drain every queued frame and stop the thread. */
-static void sink_finish(struct frame_sink *k)
-{
-    pthread_mutex_lock(&k->mu);
-    k->done = 1;
-    pthread_cond_broadcast(&k->cv);
-    pthread_mutex_unlock(&k->mu);
-    pthread_join(k->thread, NULL);
-    pthread_mutex_destroy(&k->mu);
-    pthread_cond_destroy(&k->cv);
 }
 
 static void sink_free(struct frame_sink *k)
