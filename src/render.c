@@ -1194,29 +1194,58 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
                         links_hidden(r, s, g[0], g[1], g[2], g[3], g[4], g[5], wrapped, ramp, halfw);
         }
     }
-    size_t m = 0;
-    for (size_t k = 0; k < s->nlinks; k++) {
-        double g[6];
-        int wrapped;
-        if (!link_geometry(s, k, L, g, &wrapped)) continue;
-        double w = s->link_w ? s->link_w[k] : 1.0;
-        double f = wmax > 0.0 && isfinite(w) && w > 0.0 ? w / wmax : 0.0;
-        /* Weak links light, the heaviest full colour (black for greys, Fig. 5). */
-        const uint8_t *cm = r->link_cmap + 4 * (int)lround((0.2 + 0.8 * f) * 255.0);
-        const uint8_t c[4] = { cm[0], cm[1], cm[2], 255 };
-        double xi = g[0], yi = g[1], xj = g[2], yj = g[3], dx = g[4], dy = g[5];
-        if (cull && r->hid[k]) {
-            r->culled_links += 1 + (size_t)wrapped;
-            continue;
+    /* the pieces in link order: chunks of links counted, then filled from
+     * their offsets, in parallel (1e5 links took ~5-10 ms on one thread) */
+    enum { LCHUNK = 4096 };
+    const size_t nch = (s->nlinks + LCHUNK - 1) / LCHUNK;
+    if (taxis_grow((void **)&r->chunk_off, &r->chunk_off_cap, nch + 1, sizeof *r->chunk_off) != 0)
+        return -1;
+    size_t *off = r->chunk_off;
+    const long lnch = (long)nch;
+    #pragma omp parallel for schedule(static) if (s->nlinks >= 16384)
+    for (long c = 0; c < lnch; c++) {
+        const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
+        size_t pieces = 0;
+        for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
+            double g[6];
+            int wrapped;
+            if (!link_geometry(s, k, L, g, &wrapped) || (cull && r->hid[k])) continue;
+            pieces += 1 + (size_t)wrapped;
         }
-        if (cpu) {
-            link_seg(r->seg + m++, r, a, xi, yi, xi + dx, yi + dy, c);
-            if (wrapped) link_seg(r->seg + m++, r, a, xj, yj, xj - dx, yj - dy, c);
-            continue;
-        }
-        link_line(r->lnk + 2 * m++, xi, yi, xi + dx, yi + dy, scale, a, c);
-        if (wrapped) link_line(r->lnk + 2 * m++, xj, yj, xj - dx, yj - dy, scale, a, c);
+        off[c + 1] = pieces;
     }
+    off[0] = 0;
+    for (size_t c = 0; c < nch; c++) off[c + 1] += off[c];
+    size_t culled = 0;
+    #pragma omp parallel for schedule(static) reduction(+:culled) if (s->nlinks >= 16384)
+    for (long c = 0; c < lnch; c++) {
+        const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
+        size_t m = off[c];
+        for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
+            double g[6];
+            int wrapped;
+            if (!link_geometry(s, k, L, g, &wrapped)) continue;
+            if (cull && r->hid[k]) {
+                culled += 1 + (size_t)wrapped;
+                continue;
+            }
+            double w = s->link_w ? s->link_w[k] : 1.0;
+            double f = wmax > 0.0 && isfinite(w) && w > 0.0 ? w / wmax : 0.0;
+            /* Weak links light, the heaviest full colour (black for greys, Fig. 5). */
+            const uint8_t *cm = r->link_cmap + 4 * (int)lround((0.2 + 0.8 * f) * 255.0);
+            const uint8_t col[4] = { cm[0], cm[1], cm[2], 255 };
+            double xi = g[0], yi = g[1], xj = g[2], yj = g[3], dx = g[4], dy = g[5];
+            if (cpu) {
+                link_seg(r->seg + m++, r, a, xi, yi, xi + dx, yi + dy, col);
+                if (wrapped) link_seg(r->seg + m++, r, a, xj, yj, xj - dx, yj - dy, col);
+                continue;
+            }
+            link_line(r->lnk + 2 * m++, xi, yi, xi + dx, yi + dy, scale, a, col);
+            if (wrapped) link_line(r->lnk + 2 * m++, xj, yj, xj - dx, yj - dy, scale, a, col);
+        }
+    }
+    r->culled_links += culled;
+    const size_t m = off[nch];
     if (!m) return 0;
     if (cpu) return raster_links(r, m);
     gl->UseProgram(r->prog_links);
