@@ -243,9 +243,10 @@ int main(void)
     CHECK(taxis_link_raster_discs(lr, two, S, dd, n, 3.5, &lo, &hi) == 0);
     CHECKF(memcmp(img, two, (size_t)S * S * 4) == 0, "discs: 1 and 2 threads differ");
     /* and the same bytes as the plain formulas, at radii with and without
-     * the rim, over what the layer holds */
-    const float radii[3] = { 1.3f, 3.0f, 5.7f };
-    for (int q = 0; q < 3; q++) {
+     * the rim (4.32 px: the default radius at 1080p), over what the layer
+     * holds */
+    const float radii[5] = { 1.3f, 3.0f, 4.32f, 5.2f, 5.7f };
+    for (int q = 0; q < 5; q++) {
         draw(lr, img, g, n, 1.5);
         memcpy(two, img, (size_t)S * S * 4);
         CHECK(taxis_link_raster_discs(lr, img, S, dd, 400, radii[q], &lo, &hi) == 0);
