@@ -746,85 +746,99 @@ static double search_radius(const double *h_guess, int id, double h_min, double 
     return R;
 }
 
-/* Zones of the ranks [r0, r1), group by group. */
-static int zones_of_chunk(const struct taxis_neighbours *nb, size_t r0, size_t r1, int nu,
+/* The end of the group that starts at rank r within the chunk ending at r1:
+ * the ranks sharing the cell of size <= 2R of the first, with a similar
+ * search radius. */
+static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1,
+                        const double *h_guess, double h_min)
+{
+    const double L = 2.0 * nb->a;
+    double R0 = search_radius(h_guess, nb->order[r], h_min, L);
+    double lgv = ceil(log2(0.5 * L / R0));  /* cells of side <= 2R: groups of ~10 agents */
+    int lg = lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
+    int shift = 2 * (LEVELS - lg);
+    uint64_t prefix = nb->code[r] >> shift;
+    size_t end = r + 1;
+    /* ... and a similar search radius: a sparse agent beside a clump
+     * would otherwise make every clump member scan its wide box */
+    while (end < r1 && end - r < GROUP_MAX && (nb->code[end] >> shift) == prefix) {
+        double Re = search_radius(h_guess, nb->order[end], h_min, L);
+        if (Re > 1.5 * R0 || Re < R0 / 1.5) break;
+        end++;
+    }
+    return end;
+}
+
+/* Zones of the group of ranks [r, end) (group_end's), from one gather. */
+static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t end, int nu,
                           double h_min, const double *h_guess, struct taxis_zone_result *res,
                           int thread, taxis_zone_visitor visit, void *ctx)
 {
     const double a = nb->a, L = 2.0 * a;
     size_t others = nb->n - 1;
     size_t need = (size_t)nu < others ? (size_t)nu : others;
-    size_t r = r0;
-    while (r < r1) {
-        /* the group: ranks sharing the cell of size <= R of the first */
-        double R0 = search_radius(h_guess, nb->order[r], h_min, L);
-        double lgv = ceil(log2(0.5 * L / R0));  /* cells of side <= 2R: groups of ~10 agents */
-        int lg = lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
-        int shift = 2 * (LEVELS - lg);
-        uint64_t prefix = nb->code[r] >> shift;
-        size_t end = r + 1;
-        /* ... and a similar search radius: a sparse agent beside a clump
-         * would otherwise make every clump member scan its wide box */
-        while (end < r1 && end - r < GROUP_MAX && (nb->code[end] >> shift) == prefix) {
-            double Re = search_radius(h_guess, nb->order[end], h_min, L);
-            if (Re > 1.5 * R0 || Re < R0 / 1.5) break;
-            end++;
+    double R0 = search_radius(h_guess, nb->order[r], h_min, L);
+    double lgv = ceil(log2(0.5 * L / R0));
+    int lg = lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
+    double Rg = 0.0;
+    for (size_t q = r; q < end; q++) {
+        double Rq = search_radius(h_guess, nb->order[q], h_min, L);
+        if (Rq > Rg) Rg = Rq;
+    }
+    /* a hair wider than needed: agents on a cell edge by rounding */
+    Rg *= 1.0 + 1e-9;
+    double cg = L / (double)(1L << lg);
+    long gcx = (long)(quantise(nb->xs[r], a) >> (LEVELS - lg));
+    long gcy = (long)(quantise(nb->ys[r], a) >> (LEVELS - lg));
+    double bx0 = -a + gcx * cg, bx1 = bx0 + cg, by0 = -a + gcy * cg, by1 = by0 + cg;
+    size_t gn;
+    int wrapped;
+    if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 || reserve(res, gn) != 0)
+        return -1;
+    for (size_t q = r; q < end; q++) {
+        int id = nb->order[q];
+        double Rq = search_radius(h_guess, id, h_min, L);
+        /* a zone as wide as the torus: minimum images are per agent */
+        size_t cnt = wrapped ? 0 : scan_box(nb, q, Rq, gn, bx0, by0, res);
+        /* too few within its own radius: the gather holds every agent
+         * within Rg of the group's cell, so a wider scan of it is still
+         * exact (groups mix radii within a factor of 1.5) */
+        double Rs = Rq;
+        if (cnt < need + 1 && !wrapped && Rq < Rg) {
+            cnt = scan_box(nb, q, Rg, gn, bx0, by0, res);
+            Rs = Rg;
         }
-        double Rg = 0.0;
-        for (size_t q = r; q < end; q++) {
-            double Rq = search_radius(h_guess, nb->order[q], h_min, L);
-            if (Rq > Rg) Rg = Rq;
+        if (cnt >= need + 1) {
+            /* pivot: last step's h, just above (as the guess was made) */
+            const double p = Rq / TAXIS_ZONE_GUESS_MARGIN * (1.0 + 1e-9);
+            finish_zone(nb, q, need, h_min, p * p, res);
+        } else {
+            /* zone larger than guessed: search alone, in scratch of its
+             * own so the group's gather stays for the others */
+            if (!res->solo && !(res->solo = taxis_zone_results_alloc(1))) return -1;
+            struct taxis_zone_result *z = res->solo;
+            if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rs, z) != 0 ||
+                reserve(res, z->count) != 0)
+                return -1;
+            memcpy(res->idx, z->idx, z->count * sizeof *res->idx);
+            memcpy(res->dx, z->dx, z->count * sizeof *res->dx);
+            memcpy(res->dy, z->dy, z->count * sizeof *res->dy);
+            memcpy(res->r, z->r, z->count * sizeof *res->r);
+            res->count = z->count;
+            res->h = z->h;
         }
-        /* a hair wider than needed: agents on a cell edge by rounding */
-        Rg *= 1.0 + 1e-9;
-        double cg = L / (double)(1L << lg);
-        long gcx = (long)(quantise(nb->xs[r], a) >> (LEVELS - lg));
-        long gcy = (long)(quantise(nb->ys[r], a) >> (LEVELS - lg));
-        double bx0 = -a + gcx * cg, bx1 = bx0 + cg, by0 = -a + gcy * cg, by1 = by0 + cg;
-        size_t gn;
-        int wrapped;
-        if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 ||
-            reserve(res, gn) != 0)
-            return -1;
-        for (size_t q = r; q < end; q++) {
-            int id = nb->order[q];
-            double Rq = search_radius(h_guess, id, h_min, L);
-            /* a zone as wide as the torus: minimum images are per agent */
-            size_t cnt = wrapped ? 0 : scan_box(nb, q, Rq, gn, bx0, by0, res);
-            /* too few within its own radius: the gather holds every agent
-             * within Rg of the group's cell, so a wider scan of it is still
-             * exact (groups mix radii within a factor of 1.5) */
-            double Rs = Rq;
-            if (cnt < need + 1 && !wrapped && Rq < Rg) {
-                cnt = scan_box(nb, q, Rg, gn, bx0, by0, res);
-                Rs = Rg;
-            }
-            if (cnt >= need + 1) {
-                /* pivot: last step's h, just above (as the guess was made) */
-                const double p = Rq / TAXIS_ZONE_GUESS_MARGIN * (1.0 + 1e-9);
-                finish_zone(nb, q, need, h_min, p * p, res);
-            } else {
-                /* zone larger than guessed: search alone, in scratch of its
-                 * own so the group's gather stays for the others */
-                if (!res->solo && !(res->solo = taxis_zone_results_alloc(1))) return -1;
-                struct taxis_zone_result *z = res->solo;
-                if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rs, z) != 0 ||
-                    reserve(res, z->count) != 0)
-                    return -1;
-                memcpy(res->idx, z->idx, z->count * sizeof *res->idx);
-                memcpy(res->dx, z->dx, z->count * sizeof *res->dx);
-                memcpy(res->dy, z->dy, z->count * sizeof *res->dy);
-                memcpy(res->r, z->r, z->count * sizeof *res->r);
-                res->count = z->count;
-                res->h = z->h;
-            }
-            int rc = visit(ctx, thread, id, res);
-            if (rc) return rc;
-        }
-        r = end;
+        int rc = visit(ctx, thread, id, res);
+        if (rc) return rc;
     }
     return 0;
 }
+
+/* The groups are formed chunk by chunk (CHUNK ranks: so a group never
+ * spans two chunks, whatever the thread count), then handed out in batches
+ * of about BATCH ranks: the groups, and so every gather and result, are
+ * those of the chunks, while the threads share the work in finer pieces
+ * (2500 agents are 5 chunks: a thread could get 3 of them, or the clump). */
+enum { BATCH = 64 };
 
 int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
                                double *h_guess, struct taxis_zone_result *scratch,
@@ -839,23 +853,73 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
         if (!(h_guess[id] > 0.0)) h_guess[id] = estimate_radius(nb, r, nu);
     }
     size_t chunks = (n + CHUNK - 1) / CHUNK;
+    /* group g ends at rank gend[g]; a chunk's groups are listed from its
+     * first rank's place, ngrp[ch] of them */
+    uint32_t *gend = malloc((n ? n : 1) * sizeof *gend);
+    size_t *ngrp = malloc((chunks + 1) * sizeof *ngrp);
+    if (!gend || !ngrp) {
+        free(gend);
+        free(ngrp);
+        return -1;
+    }
+    #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
+    for (size_t ch = 0; ch < chunks; ch++) {
+        size_t r0 = ch * CHUNK, r1 = r0 + CHUNK < n ? r0 + CHUNK : n, m = 0;
+        for (size_t r = r0; r < r1; r = gend[r0 + m - 1]) gend[r0 + m++] = (uint32_t)group_end(nb, r, r1, h_guess, h_min);
+        ngrp[ch] = m;
+    }
+    /* batches: runs of whole groups of at least BATCH ranks (or a chunk's
+     * rest), found in order; batch b starts at rank bstart[b], with the
+     * group listed at gend[bgrp[b]] */
+    size_t nb_max = n / BATCH + chunks + 1, nbatch = 0;
+    uint32_t *bstart = malloc((nb_max + 1) * sizeof *bstart);
+    uint32_t *bgrp = malloc((nb_max + 1) * sizeof *bgrp);
+    if (!bstart || !bgrp) {
+        free(bstart);
+        free(bgrp);
+        free(gend);
+        free(ngrp);
+        return -1;
+    }
+    for (size_t ch = 0; ch < chunks; ch++) {
+        size_t r0 = ch * CHUNK, from = r0, first = r0;
+        for (size_t g = 0; g < ngrp[ch]; g++) {
+            size_t e = gend[r0 + g];
+            if (e - from >= BATCH || g + 1 == ngrp[ch]) {
+                bstart[nbatch] = (uint32_t)from;
+                bgrp[nbatch++] = (uint32_t)first;
+                from = e;
+                first = r0 + g + 1;
+            }
+        }
+    }
+    bstart[nbatch] = (uint32_t)n;
     int failed = 0;
     #pragma omp parallel num_threads(nthreads) if (n >= 2048)
     {
         int t = omp_get_thread_num();
         #pragma omp for schedule(dynamic, 1)
-        for (size_t ch = 0; ch < chunks; ch++) {
+        for (size_t b = 0; b < nbatch; b++) {
             int stop;
             #pragma omp atomic read
             stop = failed;
             if (stop) continue;
-            size_t r0 = ch * CHUNK, r1 = r0 + CHUNK < n ? r0 + CHUNK : n;
-            int rc = zones_of_chunk(nb, r0, r1, nu, h_min, h_guess, &scratch[t], t, visit, ctx);
+            size_t r = bstart[b], r1 = bstart[b + 1], g = bgrp[b];
+            int rc = 0;
+            while (r < r1 && !rc) {
+                size_t e = gend[g++];
+                rc = zones_of_group(nb, r, e, nu, h_min, h_guess, &scratch[t], t, visit, ctx);
+                r = e;
+            }
             if (rc) {
                 #pragma omp critical(taxis_zone_fail)
                 if (!failed) failed = rc;
             }
         }
     }
+    free(bstart);
+    free(bgrp);
+    free(gend);
+    free(ngrp);
     return failed;
 }
