@@ -127,6 +127,24 @@ int taxis_raster_avx2(void)
 #endif
 }
 
+/* 1 where the AVX-512 disc window runs: AVX-512 F and BW, and the AVX2
+ * paths on (TAXIS_PLAIN_RASTER=1 turns both off; TAXIS_NO_AVX512=1 this
+ * one). */
+static int raster_avx512(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    static int v = -1;
+    if (v < 0) {
+        const char *e = getenv("TAXIS_NO_AVX512");
+        v = taxis_raster_avx2() && __builtin_cpu_supports("avx512f") &&
+            __builtin_cpu_supports("avx512bw") && !(e && *e == '1');
+    }
+    return v;
+#else
+    return 0;
+#endif
+}
+
 /* A segment in the frame of its major axis u (x for an x-major segment,
  * y otherwise) and minor axis v. */
 struct seg_frame {
@@ -503,6 +521,69 @@ static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, floa
         }
     }
 }
+
+/* draw_disc_win with win 16 in AVX-512 (F and BW): a row's sixteen pixels
+ * are one vector of float lanes (the same IEEE operations, so the same
+ * values) and two of 16-bit lanes for 'over' (blend4's integer steps), and
+ * 32 registers hold every constant: the AVX2 version spills, and its disc
+ * raster was bound by the arithmetic. The same bytes. */
+__attribute__((target("avx512f,avx512bw")))
+static void draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc *d, float rad,
+                                   int i0, int r0, int r1)
+{
+    const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
+    const __m512 vout = _mm512_set1_ps(outer), vin = _mm512_set1_ps(inner), one = _mm512_set1_ps(1.0f);
+    const __m512 zero = _mm512_setzero_ps(), half = _mm512_set1_ps(0.5f);
+    const __m512 krim = _mm512_set1_ps(0.65f), vrim = _mm512_set1_ps(rimf);
+    const __m512 b0 = _mm512_set1_ps((float)d->rgb[0]), b1 = _mm512_set1_ps((float)d->rgb[1]);
+    const __m512 b2 = _mm512_set1_ps((float)d->rgb[2]), v255 = _mm512_set1_ps(255.0f);
+    const __m512i opaque = _mm512_set1_epi32((int)0xff000000u), i255 = _mm512_set1_epi32(255);
+    const __m512i c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
+    /* alpha byte of pixel p (byte 4p of a 32-bit lane's low byte) to all
+     * four bytes of that pixel: within each 128-bit lane */
+    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    const __m512 col = _mm512_cvtepi32_ps(_mm512_add_epi32(
+        _mm512_set1_epi32(i0), _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)));
+    const __m512 dx = _mm512_sub_ps(_mm512_add_ps(col, half), _mm512_set1_ps(d->x));
+    const __m512 dx2 = _mm512_mul_ps(dx, dx);
+    for (int j = r0; j <= r1; j++) {
+        const float dy = (float)j + 0.5f - d->y, dy2 = dy * dy;
+        uint8_t *q = rgba + ((size_t)j * S + (size_t)i0) * 4;
+        const __m512 dist = _mm512_sqrt_ps(_mm512_add_ps(dx2, _mm512_set1_ps(dy2)));
+        const __m512 v = _mm512_min_ps(_mm512_sub_ps(vout, dist), one);
+        __m512 t = _mm512_sub_ps(dist, vin);
+        t = _mm512_min_ps(_mm512_max_ps(t, zero), one);
+        const __m512 fk = _mm512_sub_ps(one, _mm512_mul_ps(krim, _mm512_mul_ps(t, vrim)));
+        const __m512i r = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(b0, fk), half));
+        const __m512i g = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(b1, fk), half));
+        const __m512i b = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(b2, fk), half));
+        const __m512i word = _mm512_or_si512(_mm512_or_si512(r, _mm512_slli_epi32(g, 8)),
+                                             _mm512_or_si512(_mm512_slli_epi32(b, 16), opaque));
+        /* alpha8_avx2's steps: 0 for v <= 0, 255 for v >= 1 */
+        __m512i a = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(v, v255), half));
+        a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(v, one, _CMP_GE_OQ), i255);
+        a = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(v, zero, _CMP_GT_OQ), a);
+        /* the sixteen alphas to each of their pixel's four bytes */
+        const __m512i a4 = _mm512_shuffle_epi8(a, spread);
+        /* 'over' in 16-bit lanes, pixels 0-7 then 8-15 */
+        const __m512i qv = _mm512_loadu_si512((const void *)q);
+        __m256i out[2];
+        for (int h = 0; h < 2; h++) {
+            const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
+            const __m512i cv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(word, 1) : _mm512_castsi512_si256(word));
+            const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(qv, 1) : _mm512_castsi512_si256(qv));
+            __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av),
+                                         _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
+            x = _mm512_add_epi16(x, c128);
+            x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+            out[h] = _mm512_cvtepi16_epi8(x);
+        }
+        _mm512_storeu_si512((void *)q, _mm512_inserti64x4(_mm512_castsi256_si512(out[0]), out[1], 1));
+    }
+}
 #endif
 
 /* Disc d over the layer rows [r0, r1]: on each row the columns of its
@@ -519,7 +600,10 @@ static void draw_disc(uint8_t *rgba, int S, const struct taxis_disc *d, float ra
          * of cx, a pixel spare each side */
         const int i0 = taxis_ifloor(cx - 0.5 * win + 0.5);
         if (i0 >= 0 && i0 + win <= S) {
-            draw_disc_win(rgba, S, d, rad, i0, win, r0, r1);
+            if (win == 16 && raster_avx512())
+                draw_disc_win16_avx512(rgba, S, d, rad, i0, r0, r1);
+            else
+                draw_disc_win(rgba, S, d, rad, i0, win, r0, r1);
             return;
         }
     }

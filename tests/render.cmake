@@ -16,9 +16,12 @@ if(TARGET taxis_gfx)
   add_test(NAME linkraster COMMAND test_linkraster)
   set_tests_properties(linkraster PROPERTIES LABELS unit)
   # the same checks on the discs' plain path (the AVX2 window path is the
-  # default where the CPU has AVX2)
+  # default where the CPU has AVX2), and on the AVX2 path where AVX-512
+  # would take the 16-pixel windows
   add_test(NAME linkraster_plain COMMAND test_linkraster)
   set_tests_properties(linkraster_plain PROPERTIES LABELS unit ENVIRONMENT "TAXIS_PLAIN_RASTER=1")
+  add_test(NAME linkraster_avx2 COMMAND test_linkraster)
+  set_tests_properties(linkraster_avx2 PROPERTIES LABELS unit ENVIRONMENT "TAXIS_NO_AVX512=1")
 endif()
 
 if(TARGET taxis_gfx AND TARGET taxis_image)
