@@ -372,19 +372,21 @@ static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, do
 typedef size_t (*split_fn)(const double *, size_t, double, double *, double *);
 static split_fn split = split_plain;
 
-/* k-th smallest (0-based) of v[0..n), k < n, as select_kth (v and w are
- * overwritten), with a first guess p that need not be one of the values:
+/* k-th smallest (0-based) of v[0..n), k < n, as select_kth, with a first
+ * guess p that need not be one of the values (v is left as it is; t and w
+ * are scratch of n):
  * one pass counts the values below p and keeps the largest of them and the
  * smallest of the rest, which are the answer when p falls just above or
  * just below it -- the common case, p being last step's value; quickselect
  * otherwise. */
-static double select_near(double *v, double *w, size_t n, size_t k, double p)
+static double select_near(const double *v, double *t, double *w, size_t n, size_t k, double p)
 {
     double lo_max, hi_min;
     const size_t nl = split(v, n, p, &lo_max, &hi_min);
     if (k + 1 == nl) return lo_max;
     if (k == nl) return hi_min;
-    return select_kth(v, w, n, k);
+    memcpy(t, v, n * sizeof *t);
+    return select_kth(t, w, n, k);
 }
 
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
@@ -408,9 +410,12 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
         at_min = split(res->sel, res->count, p, &lo_max, &hi_min) >= need + 1;
     }
     if (need > 0 && !at_min) {             /* index need: self is at 0 */
-        memcpy(res->r, res->sel, res->count * sizeof *res->r);
-        dnu2 = pivot2 > 0.0 ? select_near(res->r, res->selw, res->count, need, pivot2)
-                            : select_kth(res->r, res->selw, res->count, need);
+        if (pivot2 > 0.0) {
+            dnu2 = select_near(res->sel, res->r, res->selw, res->count, need, pivot2);
+        } else {
+            memcpy(res->r, res->sel, res->count * sizeof *res->r);
+            dnu2 = select_kth(res->r, res->selw, res->count, need);
+        }
     }
     double h = at_min ? h_min : sqrt(dnu2);
     if (h < h_min) h = h_min;
@@ -421,17 +426,17 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     const double *restrict sel = res->sel;
     for (size_t c = 0; c < res->count; c++) rr[c] = sqrt(sel[c]);
     size_t k = 0;
+    const int *restrict order = nb->order;
     for (size_t c = 0; c < res->count; c++) {
         double r = rr[c];
         size_t j = (size_t)res->idx[c];
-        res->idx[k] = (int)j;              /* rank for now; ids below */
+        res->idx[k] = order[j];            /* the id of rank j */
         res->dx[k] = res->dx[c];
         res->dy[k] = res->dy[c];
         rr[k] = r;
         k += (size_t)((r <= h) & (j != rank));
     }
     res->count = k;
-    for (size_t c = 0; c < k; c++) res->idx[c] = nb->order[res->idx[c]];
 }
 
 enum { GROUP_PAD = 8 };       /* floats of one AVX2 vector */
