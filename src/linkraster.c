@@ -246,6 +246,93 @@ static void seg_ymajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f)
     }
 }
 
+/* seg_ymajor_avx2's rows four at a time, AVX-512 (F, BW): where the four
+ * rows' runs each fit in four pixels inside the layer, their sixteen
+ * pixels are one vector (offsets in double as seg_row4_avx2 computes them,
+ * coverage in float, 'over' in 16-bit lanes: the same operations, so the
+ * same bytes); other rows go the AVX2 way. */
+__attribute__((target("avx512f,avx512bw")))
+static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
+{
+    const __m256d half = _mm256_set1_pd(0.5), vu0 = _mm256_set1_pd(f->u0);
+    const __m256d vv0 = _mm256_set1_pd(f->v0), vm = _mm256_set1_pd(f->m), vhs = _mm256_set1_pd(f->hs);
+    const __m512d p4 = _mm512_setr_pd(0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0);
+    const __m512i lo_rows = _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1);
+    const __m512i hi_rows = _mm512_setr_epi64(2, 2, 2, 2, 3, 3, 3, 3);
+    const __m512 fr = _mm512_set1_ps(f->fr), fw = _mm512_set1_ps(f->fw), one = _mm512_set1_ps(1.0f);
+    const __m512 zero = _mm512_setzero_ps(), v255 = _mm512_set1_ps(255.0f), fhalf = _mm512_set1_ps(0.5f);
+    const __m512i i255 = _mm512_set1_epi32(255), c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
+    const __m512i word = _mm512_set1_epi32((int)f->word);
+    const __m512i cv_lo = _mm512_cvtepu8_epi16(_mm512_castsi512_si256(word));
+    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    int u = f->ulo;
+    for (; u + 3 <= f->uhi; u += 4) {
+        /* vl = v0 + ((u + 0.5) - u0) m and the runs [va, vb], four rows */
+        const __m256d uc = _mm256_add_pd(_mm256_cvtepi32_pd(_mm_add_epi32(_mm_set1_epi32(u),
+                                                                         _mm_setr_epi32(0, 1, 2, 3))), half);
+        const __m256d vl = _mm256_add_pd(vv0, _mm256_mul_pd(_mm256_sub_pd(uc, vu0), vm));
+        const __m128i va = _mm_add_epi32(_mm256_cvttpd_epi32(_mm256_floor_pd(_mm256_sub_pd(_mm256_sub_pd(vl, vhs), half))),
+                                         _mm_set1_epi32(1));
+        const __m128i vb = _mm256_cvttpd_epi32(_mm256_floor_pd(_mm256_sub_pd(_mm256_add_pd(vl, vhs), half)));
+        int a[4], b[4];
+        _mm_storeu_si128((__m128i *)a, va);
+        _mm_storeu_si128((__m128i *)b, vb);
+        int ok = 1;
+        for (int k = 0; k < 4; k++) ok &= (a[k] >= 0) & (a[k] + 4 <= S) & (b[k] - a[k] < 4);
+        if (!ok) {
+            /* these four rows the AVX2 way */
+            const struct seg_frame g = { u, u + 3, f->u0, f->v0, f->m, f->hs, f->fr, f->fw,
+                                         { f->c[0], f->c[1], f->c[2] }, f->word };
+            seg_ymajor_avx2(rgba, S, &g);
+            continue;
+        }
+        /* offsets (va + 0.5) + p - vl in double, rows 0-1 then 2-3 */
+        const __m512d base = _mm512_castpd256_pd512(_mm256_add_pd(_mm256_cvtepi32_pd(va), half));
+        const __m512d vl8 = _mm512_castpd256_pd512(vl);
+        const __m512d o0 = _mm512_sub_pd(_mm512_add_pd(_mm512_permutexvar_pd(lo_rows, base), p4),
+                                         _mm512_permutexvar_pd(lo_rows, vl8));
+        const __m512d o1 = _mm512_sub_pd(_mm512_add_pd(_mm512_permutexvar_pd(hi_rows, base), p4),
+                                         _mm512_permutexvar_pd(hi_rows, vl8));
+        const __m512 off = _mm512_castpd_ps(_mm512_insertf64x4(
+            _mm512_castpd256_pd512(_mm256_castps_pd(_mm512_cvtpd_ps(o0))), _mm256_castps_pd(_mm512_cvtpd_ps(o1)), 1));
+        const __m512 absoff = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(off),
+                                                                   _mm512_set1_epi32(0x7fffffff)));
+        const __m512 cov = _mm512_sub_ps(fr, _mm512_mul_ps(absoff, fw));
+        __m512i al = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(cov, v255), fhalf));
+        al = _mm512_mask_mov_epi32(al, _mm512_cmp_ps_mask(cov, one, _CMP_GE_OQ), i255);
+        al = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(cov, zero, _CMP_GT_OQ), al);
+        const __m512i a4 = _mm512_shuffle_epi8(al, spread);
+        uint8_t *q[4];
+        for (int k = 0; k < 4; k++) q[k] = rgba + ((size_t)(u + k) * S + (size_t)a[k]) * 4;
+        __m512i dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q[0]));
+        dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[1]), 1);
+        dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[2]), 2);
+        dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[3]), 3);
+        __m256i out[2];
+        for (int h = 0; h < 2; h++) {
+            const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
+            const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1) : _mm512_castsi512_si256(dst));
+            __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv_lo, av),
+                                         _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
+            x = _mm512_add_epi16(x, c128);
+            x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+            out[h] = _mm512_cvtepi16_epi8(x);
+        }
+        _mm_storeu_si128((__m128i *)q[0], _mm256_castsi256_si128(out[0]));
+        _mm_storeu_si128((__m128i *)q[1], _mm256_extracti128_si256(out[0], 1));
+        _mm_storeu_si128((__m128i *)q[2], _mm256_castsi256_si128(out[1]));
+        _mm_storeu_si128((__m128i *)q[3], _mm256_extracti128_si256(out[1], 1));
+    }
+    if (u <= f->uhi) {
+        const struct seg_frame g = { u, f->uhi, f->u0, f->v0, f->m, f->hs, f->fr, f->fw,
+                                     { f->c[0], f->c[1], f->c[2] }, f->word };
+        seg_ymajor_avx2(rgba, S, &g);
+    }
+}
+
 __attribute__((target("avx2")))
 static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
 {
@@ -310,7 +397,8 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
         f.ulo = ulo; f.uhi = uhi;
 #if defined(__x86_64__) && defined(__GNUC__)
         if (simd) {
-            seg_ymajor_avx2(rgba, S, &f);
+            if (raster_avx512()) seg_ymajor_avx512(rgba, S, &f);
+            else seg_ymajor_avx2(rgba, S, &f);
             return;
         }
 #endif
