@@ -357,6 +357,122 @@ static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int
         }
     }
 }
+
+/* 'over' of sixteen pixels q (64 bytes, any rows) with alphas al (32-bit
+ * lanes) and colour word `word` (the same for all), blend4's integer steps
+ * in 16-bit lanes; returns the sixteen pixels. */
+__attribute__((target("avx512f,avx512bw")))
+static inline __m512i over16_avx512(__m512i dst, __m512i al, __m512i cv)
+{
+    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    const __m512i c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
+    const __m512i a4 = _mm512_shuffle_epi8(al, spread);
+    __m256i out[2];
+    for (int h = 0; h < 2; h++) {
+        const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
+        const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1) : _mm512_castsi512_si256(dst));
+        __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av), _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
+        x = _mm512_add_epi16(x, c128);
+        x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+        out[h] = _mm512_cvtepi16_epi8(x);
+    }
+    return _mm512_inserti64x4(_mm512_castsi256_si512(out[0]), out[1], 1);
+}
+
+/* alpha8_avx2's steps on sixteen lanes of coverage */
+__attribute__((target("avx512f,avx512bw")))
+static inline __m512i alpha16_avx512(__m512 cov)
+{
+    __m512i a = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(cov, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f)));
+    a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(cov, _mm512_set1_ps(1.0f), _CMP_GE_OQ), _mm512_set1_epi32(255));
+    return _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(cov, _mm512_setzero_ps(), _CMP_GT_OQ), a);
+}
+
+/* seg_xmajor_avx2 with AVX-512 (F, BW): a tile's rows two at a time (tiles
+ * of eight columns) or four (tiles of four) as one vector of sixteen
+ * pixels, with seg_tile_row_avx2's expressions (the centre line's height
+ * at each column once a tile); a last odd row goes the AVX2 way. */
+__attribute__((target("avx512f,avx512bw")))
+static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
+{
+    const __m512 fr = _mm512_set1_ps(f->fr), fw = _mm512_set1_ps(f->fw);
+    const __m512i absmask = _mm512_set1_epi32(0x7fffffff);
+    const __m512i cv = _mm512_cvtepu8_epi16(_mm256_set1_epi32((int)f->word));
+    const size_t stride = (size_t)S * 4;
+    for (int ut = f->ulo; ut <= f->uhi; ut += tw) {
+        const int ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
+        const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (ue + 0.5 - f->u0) * f->m;
+        int va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
+        int vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
+        if (va < r0) va = r0;
+        if (vb > r1) vb = r1;
+        if (ut + tw > S) {
+            for (int v = va; v <= vb; v++) {
+                uint8_t *row = rgba + (size_t)v * stride;
+                for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
+            }
+            continue;
+        }
+        /* the centre line's height l at the tile's columns, each column
+         * twice over (eight lanes: columns 0-7, or 0-3 twice) */
+        const __m512d k = tw == 8 ? _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7) : _mm512_setr_pd(0, 1, 2, 3, 0, 1, 2, 3);
+        const __m512d l = _mm512_add_pd(_mm512_set1_pd(f->v0),
+                                        _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_set1_pd(ut + 0.5), k),
+                                                                    _mm512_set1_pd(f->u0)),
+                                                      _mm512_set1_pd(f->m)));
+        const int live = f->uhi - ut + 1;   /* columns ut .. uhi are the segment's */
+        const __m512i col = tw == 8 ? _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7)
+                                    : _mm512_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
+        const __mmask16 cols = _mm512_cmpgt_epi32_mask(_mm512_set1_epi32(live), col);
+        const int step = tw == 8 ? 2 : 4;
+        uint8_t *q = rgba + ((size_t)va * S + (size_t)ut) * 4;
+        int v = va;
+        for (; v + step - 1 <= vb; v += step, q += (size_t)step * stride) {
+            /* (v + 0.5) - l per row, in double, then float */
+            __m512d c0, c1;
+            if (tw == 8) {
+                c0 = _mm512_set1_pd(v + 0.5);
+                c1 = _mm512_set1_pd((v + 1) + 0.5);
+            } else {
+                c0 = _mm512_setr_pd(v + 0.5, v + 0.5, v + 0.5, v + 0.5, (v + 1) + 0.5, (v + 1) + 0.5,
+                                    (v + 1) + 0.5, (v + 1) + 0.5);
+                c1 = _mm512_setr_pd((v + 2) + 0.5, (v + 2) + 0.5, (v + 2) + 0.5, (v + 2) + 0.5,
+                                    (v + 3) + 0.5, (v + 3) + 0.5, (v + 3) + 0.5, (v + 3) + 0.5);
+            }
+            const __m512 off = _mm512_castpd_ps(_mm512_insertf64x4(
+                _mm512_castpd256_pd512(_mm256_castps_pd(_mm512_cvtpd_ps(_mm512_sub_pd(c0, l)))),
+                _mm256_castps_pd(_mm512_cvtpd_ps(_mm512_sub_pd(c1, l))), 1));
+            const __m512 absoff = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(off), absmask));
+            const __m512 cov = _mm512_sub_ps(fr, _mm512_mul_ps(absoff, fw));
+            const __m512i al = _mm512_maskz_mov_epi32(cols, alpha16_avx512(cov));
+            __m512i dst;
+            if (tw == 8) {
+                dst = _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_loadu_si256((const __m256i *)q)),
+                                         _mm256_loadu_si256((const __m256i *)(q + stride)), 1);
+                const __m512i o = over16_avx512(dst, al, cv);
+                _mm256_storeu_si256((__m256i *)q, _mm512_castsi512_si256(o));
+                _mm256_storeu_si256((__m256i *)(q + stride), _mm512_extracti64x4_epi64(o, 1));
+            } else {
+                dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q));
+                dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + stride)), 1);
+                dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + 2 * stride)), 2);
+                dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + 3 * stride)), 3);
+                const __m512i o = over16_avx512(dst, al, cv);
+                _mm_storeu_si128((__m128i *)q, _mm512_castsi512_si128(o));
+                _mm_storeu_si128((__m128i *)(q + stride), _mm512_extracti32x4_epi32(o, 1));
+                _mm_storeu_si128((__m128i *)(q + 2 * stride), _mm512_extracti32x4_epi32(o, 2));
+                _mm_storeu_si128((__m128i *)(q + 3 * stride), _mm512_extracti32x4_epi32(o, 3));
+            }
+        }
+        for (; v <= vb; v++, q += stride) {
+            if (tw == 4) seg_tile4_row_avx2(q, f, ut, v);
+            else seg_tile_row_avx2(q, f, ut, v);
+        }
+    }
+}
 #endif
 
 /* Segment s over the layer rows [r0, r1], as GL rasterises a wide line: an
@@ -428,7 +544,8 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     const int tw = fabs(m) > 0.3 ? 4 : 8;
 #if defined(__x86_64__) && defined(__GNUC__)
     if (simd) {
-        seg_xmajor_avx2(rgba, S, &f, tw, r0, r1);
+        if (raster_avx512()) seg_xmajor_avx512(rgba, S, &f, tw, r0, r1);
+        else seg_xmajor_avx2(rgba, S, &f, tw, r0, r1);
         return;
     }
 #endif
