@@ -110,6 +110,41 @@ static inline __m256i alpha8_avx2(__m256 cov)
     a = _mm256_blendv_epi8(a, _mm256_set1_epi32(255), _mm256_castps_si256(_mm256_cmp_ps(cov, one, _CMP_GE_OQ)));
     return _mm256_andnot_si256(_mm256_castps_si256(_mm256_cmp_ps(cov, _mm256_setzero_ps(), _CMP_LE_OQ)), a);
 }
+
+/* 'over' of sixteen pixels dst (64 bytes, from any rows) with alphas al
+ * and colour words `words` (32-bit lanes), blend4's integer steps in
+ * 16-bit lanes; returns the sixteen pixels. */
+__attribute__((target("avx512f,avx512bw")))
+static inline __m512i over16_avx512(__m512i dst, __m512i al, __m512i words)
+{
+    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
+                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    const __m512i c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
+    const __m512i a4 = _mm512_shuffle_epi8(al, spread);
+    __m256i out[2];
+    for (int h = 0; h < 2; h++) {
+        const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
+        const __m512i cv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(words, 1) : _mm512_castsi512_si256(words));
+        const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1) : _mm512_castsi512_si256(dst));
+        __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av), _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
+        x = _mm512_add_epi16(x, c128);
+        x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
+        out[h] = _mm512_cvtepi16_epi8(x);
+    }
+    return _mm512_inserti64x4(_mm512_castsi256_si512(out[0]), out[1], 1);
+}
+
+/* alpha8_avx2's steps on sixteen lanes of coverage */
+__attribute__((target("avx512f,avx512bw")))
+static inline __m512i alpha16_avx512(__m512 cov)
+{
+    __m512i a = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(cov, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f)));
+    a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(cov, _mm512_set1_ps(1.0f), _CMP_GE_OQ), _mm512_set1_epi32(255));
+    return _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(cov, _mm512_setzero_ps(), _CMP_GT_OQ), a);
+}
+
 #endif
 
 int taxis_raster_avx2(void)
@@ -259,15 +294,8 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
     const __m512d p4 = _mm512_setr_pd(0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0);
     const __m512i lo_rows = _mm512_setr_epi64(0, 0, 0, 0, 1, 1, 1, 1);
     const __m512i hi_rows = _mm512_setr_epi64(2, 2, 2, 2, 3, 3, 3, 3);
-    const __m512 fr = _mm512_set1_ps(f->fr), fw = _mm512_set1_ps(f->fw), one = _mm512_set1_ps(1.0f);
-    const __m512 zero = _mm512_setzero_ps(), v255 = _mm512_set1_ps(255.0f), fhalf = _mm512_set1_ps(0.5f);
-    const __m512i i255 = _mm512_set1_epi32(255), c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
-    const __m512i word = _mm512_set1_epi32((int)f->word);
-    const __m512i cv_lo = _mm512_cvtepu8_epi16(_mm512_castsi512_si256(word));
-    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    const __m512 fr = _mm512_set1_ps(f->fr), fw = _mm512_set1_ps(f->fw);
+    const __m512i words = _mm512_set1_epi32((int)f->word);
     int u = f->ulo;
     for (; u + 3 <= f->uhi; u += 4) {
         /* vl = v0 + ((u + 0.5) - u0) m and the runs [va, vb], four rows */
@@ -301,30 +329,18 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
         const __m512 absoff = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(off),
                                                                    _mm512_set1_epi32(0x7fffffff)));
         const __m512 cov = _mm512_sub_ps(fr, _mm512_mul_ps(absoff, fw));
-        __m512i al = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(cov, v255), fhalf));
-        al = _mm512_mask_mov_epi32(al, _mm512_cmp_ps_mask(cov, one, _CMP_GE_OQ), i255);
-        al = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(cov, zero, _CMP_GT_OQ), al);
-        const __m512i a4 = _mm512_shuffle_epi8(al, spread);
+        const __m512i al = alpha16_avx512(cov);
         uint8_t *q[4];
         for (int k = 0; k < 4; k++) q[k] = rgba + ((size_t)(u + k) * S + (size_t)a[k]) * 4;
         __m512i dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q[0]));
         dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[1]), 1);
         dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[2]), 2);
         dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[3]), 3);
-        __m256i out[2];
-        for (int h = 0; h < 2; h++) {
-            const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
-            const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1) : _mm512_castsi512_si256(dst));
-            __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv_lo, av),
-                                         _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
-            x = _mm512_add_epi16(x, c128);
-            x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
-            out[h] = _mm512_cvtepi16_epi8(x);
-        }
-        _mm_storeu_si128((__m128i *)q[0], _mm256_castsi256_si128(out[0]));
-        _mm_storeu_si128((__m128i *)q[1], _mm256_extracti128_si256(out[0], 1));
-        _mm_storeu_si128((__m128i *)q[2], _mm256_castsi256_si128(out[1]));
-        _mm_storeu_si128((__m128i *)q[3], _mm256_extracti128_si256(out[1], 1));
+        const __m512i o = over16_avx512(dst, al, words);
+        _mm_storeu_si128((__m128i *)q[0], _mm512_castsi512_si128(o));
+        _mm_storeu_si128((__m128i *)q[1], _mm512_extracti32x4_epi32(o, 1));
+        _mm_storeu_si128((__m128i *)q[2], _mm512_extracti32x4_epi32(o, 2));
+        _mm_storeu_si128((__m128i *)q[3], _mm512_extracti32x4_epi32(o, 3));
     }
     if (u <= f->uhi) {
         const struct seg_frame g = { u, f->uhi, f->u0, f->v0, f->m, f->hs, f->fr, f->fw,
@@ -358,39 +374,6 @@ static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int
     }
 }
 
-/* 'over' of sixteen pixels q (64 bytes, any rows) with alphas al (32-bit
- * lanes) and colour word `word` (the same for all), blend4's integer steps
- * in 16-bit lanes; returns the sixteen pixels. */
-__attribute__((target("avx512f,avx512bw")))
-static inline __m512i over16_avx512(__m512i dst, __m512i al, __m512i cv)
-{
-    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
-    const __m512i c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
-    const __m512i a4 = _mm512_shuffle_epi8(al, spread);
-    __m256i out[2];
-    for (int h = 0; h < 2; h++) {
-        const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
-        const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1) : _mm512_castsi512_si256(dst));
-        __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av), _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
-        x = _mm512_add_epi16(x, c128);
-        x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
-        out[h] = _mm512_cvtepi16_epi8(x);
-    }
-    return _mm512_inserti64x4(_mm512_castsi256_si512(out[0]), out[1], 1);
-}
-
-/* alpha8_avx2's steps on sixteen lanes of coverage */
-__attribute__((target("avx512f,avx512bw")))
-static inline __m512i alpha16_avx512(__m512 cov)
-{
-    __m512i a = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(cov, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f)));
-    a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(cov, _mm512_set1_ps(1.0f), _CMP_GE_OQ), _mm512_set1_epi32(255));
-    return _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(cov, _mm512_setzero_ps(), _CMP_GT_OQ), a);
-}
-
 /* seg_xmajor_avx2 with AVX-512 (F, BW): a tile's rows two at a time (tiles
  * of eight columns) or four (tiles of four) as one vector of sixteen
  * pixels, with seg_tile_row_avx2's expressions (the centre line's height
@@ -400,7 +383,7 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
 {
     const __m512 fr = _mm512_set1_ps(f->fr), fw = _mm512_set1_ps(f->fw);
     const __m512i absmask = _mm512_set1_epi32(0x7fffffff);
-    const __m512i cv = _mm512_cvtepu8_epi16(_mm256_set1_epi32((int)f->word));
+    const __m512i words = _mm512_set1_epi32((int)f->word);
     const size_t stride = (size_t)S * 4;
     for (int ut = f->ulo; ut <= f->uhi; ut += tw) {
         const int ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
@@ -452,7 +435,7 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
             if (tw == 8) {
                 dst = _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_loadu_si256((const __m256i *)q)),
                                          _mm256_loadu_si256((const __m256i *)(q + stride)), 1);
-                const __m512i o = over16_avx512(dst, al, cv);
+                const __m512i o = over16_avx512(dst, al, words);
                 _mm256_storeu_si256((__m256i *)q, _mm512_castsi512_si256(o));
                 _mm256_storeu_si256((__m256i *)(q + stride), _mm512_extracti64x4_epi64(o, 1));
             } else {
@@ -460,7 +443,7 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
                 dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + stride)), 1);
                 dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + 2 * stride)), 2);
                 dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + 3 * stride)), 3);
-                const __m512i o = over16_avx512(dst, al, cv);
+                const __m512i o = over16_avx512(dst, al, words);
                 _mm_storeu_si128((__m128i *)q, _mm512_castsi512_si128(o));
                 _mm_storeu_si128((__m128i *)(q + stride), _mm512_extracti32x4_epi32(o, 1));
                 _mm_storeu_si128((__m128i *)(q + 2 * stride), _mm512_extracti32x4_epi32(o, 2));
@@ -741,15 +724,8 @@ static void draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc
     const __m512 zero = _mm512_setzero_ps(), half = _mm512_set1_ps(0.5f);
     const __m512 krim = _mm512_set1_ps(0.65f), vrim = _mm512_set1_ps(rimf);
     const __m512 b0 = _mm512_set1_ps((float)d->rgb[0]), b1 = _mm512_set1_ps((float)d->rgb[1]);
-    const __m512 b2 = _mm512_set1_ps((float)d->rgb[2]), v255 = _mm512_set1_ps(255.0f);
-    const __m512i opaque = _mm512_set1_epi32((int)0xff000000u), i255 = _mm512_set1_epi32(255);
-    const __m512i c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
-    /* alpha byte of pixel p (byte 4p of a 32-bit lane's low byte) to all
-     * four bytes of that pixel: within each 128-bit lane */
-    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    const __m512 b2 = _mm512_set1_ps((float)d->rgb[2]);
+    const __m512i opaque = _mm512_set1_epi32((int)0xff000000u);
     const __m512 col = _mm512_cvtepi32_ps(_mm512_add_epi32(
         _mm512_set1_epi32(i0), _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)));
     const __m512 dx = _mm512_sub_ps(_mm512_add_ps(col, half), _mm512_set1_ps(d->x));
@@ -767,26 +743,8 @@ static void draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc
         const __m512i b = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(b2, fk), half));
         const __m512i word = _mm512_or_si512(_mm512_or_si512(r, _mm512_slli_epi32(g, 8)),
                                              _mm512_or_si512(_mm512_slli_epi32(b, 16), opaque));
-        /* alpha8_avx2's steps: 0 for v <= 0, 255 for v >= 1 */
-        __m512i a = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(v, v255), half));
-        a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(v, one, _CMP_GE_OQ), i255);
-        a = _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(v, zero, _CMP_GT_OQ), a);
-        /* the sixteen alphas to each of their pixel's four bytes */
-        const __m512i a4 = _mm512_shuffle_epi8(a, spread);
-        /* 'over' in 16-bit lanes, pixels 0-7 then 8-15 */
         const __m512i qv = _mm512_loadu_si512((const void *)q);
-        __m256i out[2];
-        for (int h = 0; h < 2; h++) {
-            const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
-            const __m512i cv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(word, 1) : _mm512_castsi512_si256(word));
-            const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(qv, 1) : _mm512_castsi512_si256(qv));
-            __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av),
-                                         _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
-            x = _mm512_add_epi16(x, c128);
-            x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
-            out[h] = _mm512_cvtepi16_epi8(x);
-        }
-        _mm512_storeu_si512((void *)q, _mm512_inserti64x4(_mm512_castsi256_si512(out[0]), out[1], 1));
+        _mm512_storeu_si512((void *)q, over16_avx512(qv, alpha16_avx512(v), word));
     }
 }
 #endif
