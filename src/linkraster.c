@@ -260,6 +260,28 @@ static void seg_tile4_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, in
     blend4_avx2(q, _mm_packus_epi16(a16, _mm_setzero_si128()), _mm_set1_epi32((int)f->word));
 }
 
+/* An x-major tile of tw columns from ut: its last column *ue and the rows
+ * [*va, *vb] (within [r0, r1]) its pixels of positive coverage can lie on. */
+static inline void tile_span(const struct seg_frame *f, int ut, int tw, int r0, int r1, int *ue,
+                             int *va, int *vb)
+{
+    *ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
+    const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (*ue + 0.5 - f->u0) * f->m;
+    *va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
+    *vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
+    if (*va < r0) *va = r0;
+    if (*vb > r1) *vb = r1;
+}
+
+/* The tile's pixels one by one (a tile at the layer's right edge). */
+static void tile_plain(uint8_t *rgba, int S, const struct seg_frame *f, int ut, int ue, int va, int vb)
+{
+    for (int v = va; v <= vb; v++) {
+        uint8_t *row = rgba + (size_t)v * S * 4;
+        for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
+    }
+}
+
 /* The AVX2 loops of draw_segment (so that the windows inline into them):
  * y-major rows ulo..uhi, x-major tiles of tw columns over rows r0..r1. */
 __attribute__((target("avx2")))
@@ -353,12 +375,8 @@ __attribute__((target("avx2")))
 static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
 {
     for (int ut = f->ulo; ut <= f->uhi; ut += tw) {
-        const int ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
-        const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (ue + 0.5 - f->u0) * f->m;
-        int va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
-        int vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
-        if (va < r0) va = r0;
-        if (vb > r1) vb = r1;
+        int ue, va, vb;
+        tile_span(f, ut, tw, r0, r1, &ue, &va, &vb);
         if (ut + tw <= S) {
             uint8_t *q = rgba + ((size_t)va * S + (size_t)ut) * 4;
             if (tw == 4)
@@ -367,10 +385,7 @@ static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int
                 for (int v = va; v <= vb; v++, q += (size_t)S * 4) seg_tile_row_avx2(q, f, ut, v);
             continue;
         }
-        for (int v = va; v <= vb; v++) {
-            uint8_t *row = rgba + (size_t)v * S * 4;
-            for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
-        }
+        tile_plain(rgba, S, f, ut, ue, va, vb);
     }
 }
 
@@ -386,17 +401,10 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
     const __m512i words = _mm512_set1_epi32((int)f->word);
     const size_t stride = (size_t)S * 4;
     for (int ut = f->ulo; ut <= f->uhi; ut += tw) {
-        const int ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
-        const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (ue + 0.5 - f->u0) * f->m;
-        int va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
-        int vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
-        if (va < r0) va = r0;
-        if (vb > r1) vb = r1;
+        int ue, va, vb;
+        tile_span(f, ut, tw, r0, r1, &ue, &va, &vb);
         if (ut + tw > S) {
-            for (int v = va; v <= vb; v++) {
-                uint8_t *row = rgba + (size_t)v * stride;
-                for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
-            }
+            tile_plain(rgba, S, f, ut, ue, va, vb);
             continue;
         }
         /* the centre line's height l at the tile's columns, each column
