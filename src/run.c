@@ -37,16 +37,17 @@ static void on_signal(int sig)
     interrupted = 1;
 }
 
-/* ---- the frame sink: PNG and reference comparison on one thread, the movie
- * on another ---------------------------------------------------------------- */
+/* ---- the frame sink: PNGs on two threads, the movie on a third ----------- */
 
-/* Each frame slot is handed to one or two writers: the PNG writer (PNG and
- * the reference comparison) and the movie writer, each taking the slots in
- * order on its own thread; a slot is free again once both are done with
- * it. At 1080p a frame's PNG takes ~40 ms and its encoding ~17: one thread
- * doing both was the slowest stage of a default run. */
-enum { SLOTS = 4, WRITERS = 2 };
-enum { W_PNG = 0, W_VIDEO = 1 };
+/* Each frame slot is handed to its writers: a PNG writer (frames taken in
+ * turn by two of them, PNG writer 0 the even frames and 1 the odd ones; one
+ * alone, taking every frame, when frames are compared with --reference,
+ * whose tallies it keeps) and the movie writer, each taking its slots in
+ * order on its own thread; a slot is free again once all of its writers
+ * are done with it. At 1080p a frame's PNG takes ~40 ms and its encoding
+ * ~17: one thread doing both was the slowest stage of a default run. */
+enum { SLOTS = 4, WRITERS = 3 };            /* SLOTS even: PNG writer w takes slots w, w + 2 */
+enum { W_PNG = 0, W_PNG2 = 1, W_VIDEO = 2 };
 
 struct frame_slot {
     uint8_t *rgba;
@@ -64,7 +65,8 @@ struct frame_sink;
 
 struct sink_writer {
     struct frame_sink *k;
-    int w;                      /* W_PNG or W_VIDEO */
+    int w;                      /* W_PNG, W_PNG2 or W_VIDEO */
+    double seconds;             /* spent writing */
 };
 
 struct frame_sink {
@@ -76,11 +78,11 @@ struct frame_sink {
     struct reference_summary ref;
     struct frame_slot slot[SLOTS];
     int head;                   /* next slot to fill */
-    unsigned writers;           /* bits of the writers running */
+    unsigned writers;           /* bits of the writers wanted */
+    unsigned started;           /* bits of the writers whose threads run */
     int done;                   /* producer finished */
     int failed;                 /* under mu, with err */
     char err[2048];
-    double png_seconds, video_seconds;
     pthread_mutex_t mu;
     pthread_cond_t cv;
     pthread_t thread[WRITERS];
@@ -145,8 +147,11 @@ static void *sink_main(void *arg)
     struct sink_writer *sw = arg;
     struct frame_sink *k = sw->k;
     const unsigned bit = 1u << sw->w;
+    /* with two PNG writers each takes every other slot */
+    const int two = (k->writers >> W_PNG2) & 1u, png = sw->w != W_VIDEO;
+    const int first = png && two ? sw->w : 0, step = png && two ? 2 : 1;
     char err[1024];
-    for (int tail = 0;; tail = (tail + 1) % SLOTS) {
+    for (int tail = first;; tail = (tail + step) % SLOTS) {
         pthread_mutex_lock(&k->mu);
         while (!(k->slot[tail].pending & bit) && !k->done) pthread_cond_wait(&k->cv, &k->mu);
         if (!(k->slot[tail].pending & bit)) {
@@ -159,7 +164,7 @@ static void *sink_main(void *arg)
 
         if (!failed) {
             double t0 = taxis_now();
-            if (sw->w == W_PNG) {
+            if (png) {
                 int ok = 1;
                 if (k->frames_dir) {
                     char path[1200];
@@ -170,12 +175,10 @@ static void *sink_main(void *arg)
                     }
                 }
                 if (ok && k->reference) compare_reference(k, s);
-                k->png_seconds += taxis_now() - t0;
-            } else {
-                if (taxis_video_write(k->video, s->rgba, err, sizeof err))
-                    sink_fail(k, "movie, frame of step %ld: %s", s->step, err);
-                k->video_seconds += taxis_now() - t0;
+            } else if (taxis_video_write(k->video, s->rgba, err, sizeof err)) {
+                sink_fail(k, "movie, frame of step %ld: %s", s->step, err);
             }
+            sw->seconds += taxis_now() - t0;
         }
 
         pthread_mutex_lock(&k->mu);
@@ -194,7 +197,7 @@ static void sink_finish(struct frame_sink *k)
     pthread_cond_broadcast(&k->cv);
     pthread_mutex_unlock(&k->mu);
     for (int w = 0; w < WRITERS; w++)
-        if (k->writers & (1u << w)) pthread_join(k->thread[w], NULL);
+        if (k->started & (1u << w)) pthread_join(k->thread[w], NULL);
     pthread_mutex_destroy(&k->mu);
     pthread_cond_destroy(&k->cv);
 }
@@ -213,15 +216,17 @@ static int sink_start(struct frame_sink *k)
     }
     pthread_mutex_init(&k->mu, NULL);
     pthread_cond_init(&k->cv, NULL);
-    const int want[WRITERS] = { k->frames_dir || k->reference, k->video != NULL };
+    const int want[WRITERS] = { k->frames_dir || k->reference, k->frames_dir && !k->reference,
+                                k->video != NULL };
+    for (int w = 0; w < WRITERS; w++) if (want[w]) k->writers |= 1u << w;
     for (int w = 0; w < WRITERS; w++) {
         if (!want[w]) continue;
-        k->wr[w] = (struct sink_writer){ k, w };
+        k->wr[w] = (struct sink_writer){ k, w, 0.0 };
         if (pthread_create(&k->thread[w], NULL, sink_main, &k->wr[w])) {
-            sink_finish(k);             /* the writer already started */
+            sink_finish(k);             /* the writers already started */
             return -1;
         }
-        k->writers |= 1u << w;
+        k->started |= 1u << w;
     }
     return 0;
 }
@@ -245,7 +250,11 @@ static int sink_commit(struct frame_sink *k, long step, const uint8_t *rgba)
     if (rgba != s->rgba) memcpy(s->rgba, rgba, (size_t)k->width * k->height * 4);
     s->step = step;
     pthread_mutex_lock(&k->mu);
-    s->pending = k->writers;
+    /* the movie writer, and the PNG writer of the slot's parity */
+    unsigned to = k->writers & (1u << W_VIDEO);
+    if (k->writers & (1u << W_PNG))
+        to |= (k->writers & (1u << W_PNG2)) && (k->head & 1) ? 1u << W_PNG2 : 1u << W_PNG;
+    s->pending = to;
     k->head = (k->head + 1) % SLOTS;
     const int failed = k->failed;
     pthread_cond_broadcast(&k->cv);
@@ -625,8 +634,9 @@ int taxis_run(const struct taxis_run_args *a)
     taxis_progress_end(&prog, sim->step, frames, status);
     if (!a->quiet && frames && getenv("TAXIS_TIMING"))
         fprintf(stderr, "taxis: per frame: render %.2f ms, png %.2f ms, encode %.2f ms\n",
-                1e3 * stage.seconds / frames, 1e3 * sink.png_seconds / frames,
-                1e3 * sink.video_seconds / frames);
+                1e3 * stage.seconds / frames,
+                1e3 * (sink.wr[W_PNG].seconds + sink.wr[W_PNG2].seconds) / frames,
+                1e3 * sink.wr[W_VIDEO].seconds / frames);
     if (a->reference) {
         fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing",
                 a->reference, sink.ref.compared, sink.ref.failed, sink.ref.missing);
