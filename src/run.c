@@ -1,7 +1,7 @@
 /* run: `taxis run` and `taxis info`. The pipeline reads top to bottom in
  * taxis_run: scene -> simulation -> step -> snapshot, then on a thread of
- * its own render, then on a third PNG and video, each stage overlapping the
- * next steps -> data files. */
+ * its own render, then on writer threads PNG and video, each stage
+ * overlapping the next steps -> data files. */
 #include "run.h"
 
 #include <errno.h>
