@@ -196,6 +196,41 @@ static inline float seg_cov(const struct seg_frame *f, int u, int v)
     return f->fr - fabsf((float)((v + 0.5) - vl)) * f->fw;
 }
 
+/* y-major row u's pixels one by one: those of positive coverage, clipped
+ * to the layer. */
+static void row_plain(uint8_t *rgba, int S, const struct seg_frame *f, int u)
+{
+    const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
+    int va = taxis_ifloor(vl - f->hs - 0.5) + 1, vb = taxis_ifloor(vl + f->hs - 0.5);
+    uint8_t *row = rgba + (size_t)u * S * 4;
+    if (va < 0) va = 0;
+    if (vb > S - 1) vb = S - 1;
+    for (int v = va; v <= vb; v++) blend(row + (size_t)v * 4, f->c, seg_cov(f, u, v));
+}
+
+/* An x-major tile of tw columns from ut: its last column *ue and the rows
+ * [*va, *vb] (within [r0, r1]) its pixels of positive coverage can lie on. */
+static inline void tile_span(const struct seg_frame *f, int ut, int tw, int r0, int r1, int *ue,
+                             int *va, int *vb)
+{
+    *ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
+    const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (*ue + 0.5 - f->u0) * f->m;
+    *va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
+    *vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
+    if (*va < r0) *va = r0;
+    if (*vb > r1) *vb = r1;
+}
+
+/* The tile's pixels one by one (the plain path, and a SIMD tile at the
+ * layer's right edge). */
+static void tile_plain(uint8_t *rgba, int S, const struct seg_frame *f, int ut, int ue, int va, int vb)
+{
+    for (int v = va; v <= vb; v++) {
+        uint8_t *row = rgba + (size_t)v * S * 4;
+        for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
+    }
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 /* y-major row u: the eight pixels from column va, AVX2 */
 __attribute__((target("avx2")))
@@ -260,47 +295,38 @@ static void seg_tile4_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, in
     blend4_avx2(q, _mm_packus_epi16(a16, _mm_setzero_si128()), _mm_set1_epi32((int)f->word));
 }
 
-/* An x-major tile of tw columns from ut: its last column *ue and the rows
- * [*va, *vb] (within [r0, r1]) its pixels of positive coverage can lie on. */
-static inline void tile_span(const struct seg_frame *f, int ut, int tw, int r0, int r1, int *ue,
-                             int *va, int *vb)
-{
-    *ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
-    const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (*ue + 0.5 - f->u0) * f->m;
-    *va = taxis_ifloor((la < lb ? la : lb) - f->hs - 0.5) + 1;
-    *vb = taxis_ifloor((la < lb ? lb : la) + f->hs - 0.5);
-    if (*va < r0) *va = r0;
-    if (*vb > r1) *vb = r1;
-}
-
-/* The tile's pixels one by one (a tile at the layer's right edge). */
-static void tile_plain(uint8_t *rgba, int S, const struct seg_frame *f, int ut, int ue, int va, int vb)
-{
-    for (int v = va; v <= vb; v++) {
-        uint8_t *row = rgba + (size_t)v * S * 4;
-        for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f->c, seg_cov(f, u, v));
-    }
-}
-
 /* The AVX2 loops of draw_segment (so that the windows inline into them):
- * y-major rows ulo..uhi, x-major tiles of tw columns over rows r0..r1. */
+ * y-major rows u0..u1, x-major tiles of tw columns over rows r0..r1. */
 __attribute__((target("avx2")))
-static void seg_ymajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f)
+static void seg_ymajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int u0, int u1)
 {
-    for (int u = f->ulo; u <= f->uhi; u++) {
+    for (int u = u0; u <= u1; u++) {
         const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
         int va = taxis_ifloor(vl - f->hs - 0.5) + 1, vb = taxis_ifloor(vl + f->hs - 0.5);
         uint8_t *row = rgba + (size_t)u * S * 4;
-        if (va >= 0 && va + 4 <= S && vb - va < 4) {
+        if (va >= 0 && va + 4 <= S && vb - va < 4)
             seg_row4_avx2(row + (size_t)va * 4, f, u, va);
-        } else if (va >= 0 && va + 8 <= S && vb - va < 8) {
+        else if (va >= 0 && va + 8 <= S && vb - va < 8)
             seg_row_avx2(row + (size_t)va * 4, f, u, va);
-        } else {
-            if (va < 0) va = 0;
-            if (vb > S - 1) vb = S - 1;
-            for (int v = va; v <= vb; v++) blend(row + (size_t)v * 4, f->c, seg_cov(f, u, v));
-        }
+        else
+            row_plain(rgba, S, f, u);
     }
+}
+
+/* 'over' of four runs of four pixels (16 bytes at each of q[0..3], any
+ * rows) with the sixteen alphas al and colour words `words`, AVX-512. */
+__attribute__((target("avx512f,avx512bw")))
+static inline void over16_runs4_avx512(uint8_t *const q[4], __m512i al, __m512i words)
+{
+    __m512i dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q[0]));
+    dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[1]), 1);
+    dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[2]), 2);
+    dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[3]), 3);
+    const __m512i o = over16_avx512(dst, al, words);
+    _mm_storeu_si128((__m128i *)q[0], _mm512_castsi512_si128(o));
+    _mm_storeu_si128((__m128i *)q[1], _mm512_extracti32x4_epi32(o, 1));
+    _mm_storeu_si128((__m128i *)q[2], _mm512_extracti32x4_epi32(o, 2));
+    _mm_storeu_si128((__m128i *)q[3], _mm512_extracti32x4_epi32(o, 3));
 }
 
 /* seg_ymajor_avx2's rows four at a time, AVX-512 (F, BW): where the four
@@ -333,10 +359,7 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
         int ok = 1;
         for (int k = 0; k < 4; k++) ok &= (a[k] >= 0) & (a[k] + 4 <= S) & (b[k] - a[k] < 4);
         if (!ok) {
-            /* these four rows the AVX2 way */
-            const struct seg_frame g = { u, u + 3, f->u0, f->v0, f->m, f->hs, f->fr, f->fw,
-                                         { f->c[0], f->c[1], f->c[2] }, f->word };
-            seg_ymajor_avx2(rgba, S, &g);
+            seg_ymajor_avx2(rgba, S, f, u, u + 3);   /* these four rows the AVX2 way */
             continue;
         }
         /* offsets (va + 0.5) + p - vl in double, rows 0-1 then 2-3 */
@@ -354,21 +377,9 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
         const __m512i al = alpha16_avx512(cov);
         uint8_t *q[4];
         for (int k = 0; k < 4; k++) q[k] = rgba + ((size_t)(u + k) * S + (size_t)a[k]) * 4;
-        __m512i dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q[0]));
-        dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[1]), 1);
-        dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[2]), 2);
-        dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[3]), 3);
-        const __m512i o = over16_avx512(dst, al, words);
-        _mm_storeu_si128((__m128i *)q[0], _mm512_castsi512_si128(o));
-        _mm_storeu_si128((__m128i *)q[1], _mm512_extracti32x4_epi32(o, 1));
-        _mm_storeu_si128((__m128i *)q[2], _mm512_extracti32x4_epi32(o, 2));
-        _mm_storeu_si128((__m128i *)q[3], _mm512_extracti32x4_epi32(o, 3));
+        over16_runs4_avx512(q, al, words);
     }
-    if (u <= f->uhi) {
-        const struct seg_frame g = { u, f->uhi, f->u0, f->v0, f->m, f->hs, f->fr, f->fw,
-                                     { f->c[0], f->c[1], f->c[2] }, f->word };
-        seg_ymajor_avx2(rgba, S, &g);
-    }
+    seg_ymajor_avx2(rgba, S, f, u, f->uhi);
 }
 
 __attribute__((target("avx2")))
@@ -447,15 +458,8 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
                 _mm256_storeu_si256((__m256i *)q, _mm512_castsi512_si256(o));
                 _mm256_storeu_si256((__m256i *)(q + stride), _mm512_extracti64x4_epi64(o, 1));
             } else {
-                dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q));
-                dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + stride)), 1);
-                dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + 2 * stride)), 2);
-                dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)(q + 3 * stride)), 3);
-                const __m512i o = over16_avx512(dst, al, words);
-                _mm_storeu_si128((__m128i *)q, _mm512_castsi512_si128(o));
-                _mm_storeu_si128((__m128i *)(q + stride), _mm512_extracti32x4_epi32(o, 1));
-                _mm_storeu_si128((__m128i *)(q + 2 * stride), _mm512_extracti32x4_epi32(o, 2));
-                _mm_storeu_si128((__m128i *)(q + 3 * stride), _mm512_extracti32x4_epi32(o, 3));
+                uint8_t *const rows[4] = { q, q + stride, q + 2 * stride, q + 3 * stride };
+                over16_runs4_avx512(rows, al, words);
             }
         }
         for (; v <= vb; v++, q += stride) {
@@ -505,18 +509,11 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
 #if defined(__x86_64__) && defined(__GNUC__)
         if (simd) {
             if (raster_avx512()) seg_ymajor_avx512(rgba, S, &f);
-            else seg_ymajor_avx2(rgba, S, &f);
+            else seg_ymajor_avx2(rgba, S, &f, ulo, uhi);
             return;
         }
 #endif
-        for (int u = ulo; u <= uhi; u++) {
-            const double vl = v0 + (u + 0.5 - u0) * m;
-            int va = taxis_ifloor(vl - hs - 0.5) + 1, vb = taxis_ifloor(vl + hs - 0.5);
-            uint8_t *row = rgba + (size_t)u * S * 4;
-            if (va < 0) va = 0;
-            if (vb > S - 1) vb = S - 1;
-            for (int v = va; v <= vb; v++) blend(row + (size_t)v * 4, f.c, seg_cov(&f, u, v));
-        }
+        for (int u = ulo; u <= uhi; u++) row_plain(rgba, S, &f, u);
         return;
     }
     /* x-major: the columns whose span can reach the band */
@@ -541,15 +538,9 @@ static void draw_segment(uint8_t *rgba, int S, const struct taxis_seg *s, double
     }
 #endif
     for (int ut = ulo; ut <= uhi; ut += tw) {
-        const int ue = ut + tw - 1 < uhi ? ut + tw - 1 : uhi;
-        const double la = v0 + (ut + 0.5 - u0) * m, lb = v0 + (ue + 0.5 - u0) * m;
-        int va = taxis_ifloor((la < lb ? la : lb) - hs - 0.5) + 1, vb = taxis_ifloor((la < lb ? lb : la) + hs - 0.5);
-        if (va < r0) va = r0;
-        if (vb > r1) vb = r1;
-        for (int v = va; v <= vb; v++) {
-            uint8_t *row = rgba + (size_t)v * S * 4;
-            for (int u = ut; u <= ue; u++) blend(row + (size_t)u * 4, f.c, seg_cov(&f, u, v));
-        }
+        int ue, va, vb;
+        tile_span(&f, ut, tw, r0, r1, &ue, &va, &vb);
+        tile_plain(rgba, S, &f, ut, ue, va, vb);
     }
 }
 

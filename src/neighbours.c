@@ -14,6 +14,10 @@ enum { LEVELS = 21,           /* bits per axis of the finest grid */
        RADIX_BITS = 11,
        RADIX_PASSES = 4 };    /* 4 x 11 >= 2 x 21 bits */
 
+enum { CHUNK = 512,          /* ranks forming their groups together: fixed, so thread-independent */
+       GROUP_MAX = 64,       /* agents sharing one gather at most */
+       BATCH = 64 };         /* ranks of whole groups a work item (at least, but for a chunk's rest) */
+
 struct taxis_neighbours {
     size_t n;
     double a;                 /* half width */
@@ -26,6 +30,11 @@ struct taxis_neighbours {
     size_t *table_off;        /* offset of level l's table in `tables` */
     uint32_t *hist;           /* radix histograms, one per thread */
     int hist_threads;
+    /* the zone search's work items (taxis_neighbours_all_zones), sized once:
+     * group g ends at rank gend[g], chunk ch's ngrp[ch] groups listed from
+     * gend[ch CHUNK]; batch b starts at rank bstart[b] with group gend[bgrp[b]] */
+    uint32_t *gend, *bstart, *bgrp;
+    size_t *ngrp;
 };
 
 /* 8-bit value -> its bits spread to the even bits of 16. */
@@ -98,8 +107,14 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
     nb->ys = malloc(nn * sizeof *nb->ys);
     nb->hist_threads = omp_get_max_threads();
     nb->hist = malloc((size_t)nb->hist_threads * ((size_t)1 << RADIX_BITS) * sizeof *nb->hist);
+    const size_t chunks = (n + CHUNK - 1) / CHUNK, batches = n / BATCH + chunks + 1;
+    nb->gend = malloc(nn * sizeof *nb->gend);
+    nb->ngrp = malloc((chunks + 1) * sizeof *nb->ngrp);
+    nb->bstart = malloc((batches + 1) * sizeof *nb->bstart);
+    nb->bgrp = malloc((batches + 1) * sizeof *nb->bgrp);
     if (!nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
-        !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist) {
+        !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist || !nb->gend || !nb->ngrp ||
+        !nb->bstart || !nb->bgrp) {
         taxis_neighbours_free(nb);
         return NULL;
     }
@@ -111,6 +126,7 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
     if (!nb) return;
     free(nb->code); free(nb->code_tmp); free(nb->order); free(nb->order_tmp);
     free(nb->xs); free(nb->ys); free(nb->tables); free(nb->table_off); free(nb->hist);
+    free(nb->gend); free(nb->ngrp); free(nb->bstart); free(nb->bgrp);
     free(nb);
 }
 
@@ -470,9 +486,6 @@ static int reserve_group(struct taxis_zone_result *res, size_t need)
     return 0;
 }
 
-enum { CHUNK = 512,          /* ranks per work item: fixed, so thread-independent */
-       GROUP_MAX = 64 };     /* agents sharing one gather at most */
-
 /* Cell coordinate j of a grid of g cells along one axis: its cell *w in
  * the grid and the shift *shift of its periodic image. 0: no such cell
  * (outside a walled domain). */
@@ -751,6 +764,14 @@ static double search_radius(const double *h_guess, int id, double h_min, double 
     return R;
 }
 
+/* The level of the cells of side <= 2 R0 a group shares (groups of ~10
+ * agents at the mean density). */
+static int group_level(double R0, double L)
+{
+    double lgv = ceil(log2(0.5 * L / R0));
+    return lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
+}
+
 /* The end of the group that starts at rank r within the chunk ending at r1:
  * the ranks sharing the cell of size <= 2R of the first, with a similar
  * search radius. */
@@ -758,10 +779,8 @@ static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1,
                         const double *h_guess, double h_min)
 {
     const double L = 2.0 * nb->a;
-    double R0 = search_radius(h_guess, nb->order[r], h_min, L);
-    double lgv = ceil(log2(0.5 * L / R0));  /* cells of side <= 2R: groups of ~10 agents */
-    int lg = lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
-    int shift = 2 * (LEVELS - lg);
+    const double R0 = search_radius(h_guess, nb->order[r], h_min, L);
+    const int shift = 2 * (LEVELS - group_level(R0, L));
     uint64_t prefix = nb->code[r] >> shift;
     size_t end = r + 1;
     /* ... and a similar search radius: a sparse agent beside a clump
@@ -782,9 +801,7 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
     const double a = nb->a, L = 2.0 * a;
     size_t others = nb->n - 1;
     size_t need = (size_t)nu < others ? (size_t)nu : others;
-    double R0 = search_radius(h_guess, nb->order[r], h_min, L);
-    double lgv = ceil(log2(0.5 * L / R0));
-    int lg = lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
+    const int lg = group_level(search_radius(h_guess, nb->order[r], h_min, L), L);
     double Rg = 0.0;
     for (size_t q = r; q < end; q++) {
         double Rq = search_radius(h_guess, nb->order[q], h_min, L);
@@ -843,8 +860,6 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
  * of about BATCH ranks: the groups, and so every gather and result, are
  * those of the chunks, while the threads share the work in finer pieces
  * (2500 agents are 5 chunks: a thread could get 3 of them, or the clump). */
-enum { BATCH = 64 };
-
 int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
                                double *h_guess, struct taxis_zone_result *scratch,
                                int nthreads, taxis_zone_visitor visit, void *ctx)
@@ -857,16 +872,9 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
         int id = nb->order[r];
         if (!(h_guess[id] > 0.0)) h_guess[id] = estimate_radius(nb, r, nu);
     }
-    size_t chunks = (n + CHUNK - 1) / CHUNK;
-    /* group g ends at rank gend[g]; a chunk's groups are listed from its
-     * first rank's place, ngrp[ch] of them */
-    uint32_t *gend = malloc((n ? n : 1) * sizeof *gend);
-    size_t *ngrp = malloc((chunks + 1) * sizeof *ngrp);
-    if (!gend || !ngrp) {
-        free(gend);
-        free(ngrp);
-        return -1;
-    }
+    const size_t chunks = (n + CHUNK - 1) / CHUNK;
+    uint32_t *gend = nb->gend, *bstart = nb->bstart, *bgrp = nb->bgrp;
+    size_t *ngrp = nb->ngrp;
     #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
     for (size_t ch = 0; ch < chunks; ch++) {
         size_t r0 = ch * CHUNK, r1 = r0 + CHUNK < n ? r0 + CHUNK : n, m = 0;
@@ -874,18 +882,8 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
         ngrp[ch] = m;
     }
     /* batches: runs of whole groups of at least BATCH ranks (or a chunk's
-     * rest), found in order; batch b starts at rank bstart[b], with the
-     * group listed at gend[bgrp[b]] */
-    size_t nb_max = n / BATCH + chunks + 1, nbatch = 0;
-    uint32_t *bstart = malloc((nb_max + 1) * sizeof *bstart);
-    uint32_t *bgrp = malloc((nb_max + 1) * sizeof *bgrp);
-    if (!bstart || !bgrp) {
-        free(bstart);
-        free(bgrp);
-        free(gend);
-        free(ngrp);
-        return -1;
-    }
+     * rest), found in order */
+    size_t nbatch = 0;
     for (size_t ch = 0; ch < chunks; ch++) {
         size_t r0 = ch * CHUNK, from = r0, first = r0;
         for (size_t g = 0; g < ngrp[ch]; g++) {
@@ -922,9 +920,5 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
             }
         }
     }
-    free(bstart);
-    free(bgrp);
-    free(gend);
-    free(ngrp);
     return failed;
 }
