@@ -17,8 +17,9 @@ struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic)
     g->vol = g->delta * g->delta;
     g->periodic = periodic;
     size_t np = (size_t)P * (size_t)P;
-    g->s = calloc(np, sizeof *g->s);
-    g->tmp = calloc(np, sizeof *g->tmp);
+    /* (padded: the chemotactic velocity reads rows in whole vectors) */
+    g->s = calloc(np + TAXIS_SIGNAL_PAD, sizeof *g->s);
+    g->tmp = calloc(np + TAXIS_SIGNAL_PAD, sizeof *g->tmp);
     if (!g->s || !g->tmp) {
         taxis_signal_free(g);
         return NULL;

@@ -591,13 +591,14 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
  * addition is fixed whatever the instruction set or the thread count. */
 enum { GRAD_BLOCK = 256, GRAD_TRIM = 12 };
 
+/* The terms of a block, in list order (x and y parts), and their count. */
 struct grad_terms {
-    double dx[GRAD_BLOCK], dy[GRAD_BLOCK], s[GRAD_BLOCK];
+    double tx[GRAD_BLOCK + 4], ty[GRAD_BLOCK + 4];     /* + a vector's overrun */
     int n;
 };
 
 struct grad_zone {
-    double ih, sigma_ih, h2, hi, s_own, vol, pad;
+    double ih, sigma_ih, h2, hi, s_own, vol;
 };
 
 /* One patch's term of V_i: (s_p - s_own) vol grad_i W times (dx, dy),
@@ -618,22 +619,49 @@ __attribute__((always_inline)) static inline void grad_term(const struct grad_zo
     *ty = ok ? f * dy : 0.0;
 }
 
-__attribute__((always_inline)) static inline void grad_flush(const struct grad_zone *z, struct grad_terms *t,
-                                                             double lx[4], double ly[4])
+#if defined(__GNUC__)
+typedef double grad_lanes __attribute__((vector_size(4 * sizeof(double))));
+#else
+typedef struct { double v[4]; } grad_lanes;
+#endif
+
+/* The block's terms into the four lanes (lane l: the terms at l modulo 4,
+ * in order), padded with exact zeros to a multiple of four -- a lane is
+ * never -0.0 (it starts at +0.0), so adding +0.0 leaves it as it is; the
+ * next block starts again at lane 0. */
+__attribute__((always_inline)) static inline void grad_flush(struct grad_terms *t, grad_lanes *lx,
+                                                             grad_lanes *ly)
 {
     int n = t->n;
-    for (; n & 3; n++) {          /* padding: outside the zone, an exact 0 */
-        t->dx[n] = z->pad;
-        t->dy[n] = 0.0;
-        t->s[n] = 0.0;
-    }
-    double tx[GRAD_BLOCK], ty[GRAD_BLOCK];
-    for (int k = 0; k < n; k++) grad_term(z, t->dx[k], t->dy[k], t->s[k], &tx[k], &ty[k]);
+    for (; n & 3; n++) t->tx[n] = t->ty[n] = 0.0;
+#if defined(__GNUC__)
+    grad_lanes ax = *lx, ay = *ly;
     for (int k = 0; k < n; k += 4) {
-        lx[0] += tx[k]; lx[1] += tx[k + 1]; lx[2] += tx[k + 2]; lx[3] += tx[k + 3];
-        ly[0] += ty[k]; ly[1] += ty[k + 1]; ly[2] += ty[k + 2]; ly[3] += ty[k + 3];
+        grad_lanes vx, vy;
+        memcpy(&vx, t->tx + k, sizeof vx);
+        memcpy(&vy, t->ty + k, sizeof vy);
+        ax += vx;
+        ay += vy;
     }
+    *lx = ax;
+    *ly = ay;
+#else
+    for (int k = 0; k < n; k += 4)
+        for (int l = 0; l < 4; l++) {
+            lx->v[l] += t->tx[k + l];
+            ly->v[l] += t->ty[k + l];
+        }
+#endif
     t->n = 0;
+}
+
+static double lanes_sum(grad_lanes v)
+{
+#if defined(__GNUC__)
+    return (v[0] + v[1]) + (v[2] + v[3]);
+#else
+    return (v.v[0] + v.v[1]) + (v.v[2] + v.v[3]);
+#endif
 }
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
@@ -655,7 +683,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
     const size_t own = one_patch || difference ? taxis_signal_patch_of(g, xi, yi) : 0;
     const double s_own = difference ? g->s[own] : 0.0;
     double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
-    const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol, 4.0 * hi };
+    const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol };
     if (one_patch) {
         /* A zone narrower than half a patch holds at most one patch centre
          * (two are a patch apart), and only that of the agent's own patch
@@ -687,13 +715,17 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
          * once */
         struct grad_terms t;
         t.n = 0;
-        double cdx[GRAD_BLOCK];
-        int cw[GRAD_BLOCK];
+        double cdx[GRAD_BLOCK + 4];
+        int cw[GRAD_BLOCK + 4];
         for (int ix = ix0; ix <= ix1; ix++) {
             cdx[ix - ix0] = xi - (-a + ((double)ix + 0.5) * d);
             cw[ix - ix0] = ix < 0 ? ix + P : ix >= P ? ix - P : ix;
         }
-        double lx[4] = { 0 }, ly[4] = { 0 };
+        for (int k = ix1 - ix0 + 1; k < ix1 - ix0 + 5; k++) {
+            cdx[k] = 0.0;       /* read by a row's last vector, never summed */
+            cw[k] = 0;
+        }
+        grad_lanes lx = { 0 }, ly = { 0 };
         int trim = ix1 - ix0 >= GRAD_TRIM;
         const int inside_x = ix0 >= 0 && ix1 < P;
         for (int iy = iy0; iy <= iy1; iy++) {
@@ -714,31 +746,31 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
                 m = hi_ix - lo + 1;
                 if (m <= 0) continue;
             }
-            if (t.n + m > GRAD_BLOCK) grad_flush(&z, &t, lx, ly);
+            if (t.n + m > GRAD_BLOCK) grad_flush(&t, &lx, &ly);
+            /* the row's terms, straight to their places in the list, in
+             * whole vectors of four: the up to three past the row are
+             * written where the next row's or the padding will be, and the
+             * inputs they read exist (cdx, cw and the signal are padded) */
             const double *rdx = cdx + (lo - ix0);
-            double *tdx = t.dx + t.n, *tdy = t.dy + t.n, *ts = t.s + t.n;
+            double *restrict tx = t.tx + t.n, *restrict ty = t.ty + t.n;
             if (inside_x) {
                 /* the box's columns are not wrapped: the row's signal is
                  * one contiguous run */
                 const double *rs = row + lo;
-                for (int k = 0; k < m; k++) {
-                    tdx[k] = rdx[k];
-                    tdy[k] = dy;
-                    ts[k] = rs[k];
-                }
+                for (int k = 0; k < m; k += 4)
+                    for (int l = 0; l < 4; l++)
+                        grad_term(&z, rdx[k + l], dy, rs[k + l], &tx[k + l], &ty[k + l]);
             } else {
                 const int *rw = cw + (lo - ix0);
-                for (int k = 0; k < m; k++) {
-                    tdx[k] = rdx[k];
-                    tdy[k] = dy;
-                    ts[k] = row[rw[k]];
-                }
+                for (int k = 0; k < m; k += 4)
+                    for (int l = 0; l < 4; l++)
+                        grad_term(&z, rdx[k + l], dy, row[rw[k + l]], &tx[k + l], &ty[k + l]);
             }
             t.n += m;
         }
-        if (t.n) grad_flush(&z, &t, lx, ly);
-        *vx = s->sensitivity * ((lx[0] + lx[1]) + (lx[2] + lx[3]));
-        *vy = s->sensitivity * ((ly[0] + ly[1]) + (ly[2] + ly[3]));
+        if (t.n) grad_flush(&t, &lx, &ly);
+        *vx = s->sensitivity * lanes_sum(lx);
+        *vy = s->sensitivity * lanes_sum(ly);
         return;
     }
     int cubic = s->kernel == TAXIS_KERNEL_CUBIC;

@@ -5,13 +5,17 @@
 
 #include <stddef.h>
 
+/* Doubles past the P*P patches that may be read (and are ignored). */
+#define TAXIS_SIGNAL_PAD 4
+
 struct taxis_signal {
     int P;                      /* patches per side */
     double a;                   /* domain half width */
     double delta;               /* patch size 2a/P */
     double vol;                 /* patch area delta^2 */
     int periodic;               /* 1: the grid wraps; 0: zero-flux walls */
-    double *s;                  /* P*P, index iy*P + ix, iy = 0 at y = -a */
+    double *s;                  /* P*P, index iy*P + ix, iy = 0 at y = -a,
+                                 * then TAXIS_SIGNAL_PAD readable doubles */
     double *tmp;                /* scratch of the same size */
 };
 
