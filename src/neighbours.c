@@ -286,7 +286,7 @@ void taxis_zone_result_free(struct taxis_zone_result *res)
     if (!res) return;
     free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel); free(res->selw);
     free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
-    free(res->gfx); free(res->gfy); free(res->gd2); free(res->grank_pass);
+    free(res->gcell);
     if (res->solo) {
         taxis_zone_result_free(res->solo);
         free(res->solo);
@@ -455,12 +455,9 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     res->count = k;
 }
 
-enum { GROUP_PAD = 8 };       /* floats of one AVX2 vector */
-
-/* Room for `need` candidates plus GROUP_PAD floats of padding. */
+/* Room for `need` candidates in the group arrays. */
 static int reserve_group(struct taxis_zone_result *res, size_t need)
 {
-    need += GROUP_PAD;
     if (need <= res->gcap) return 0;
     size_t cap = res->gcap ? res->gcap : 256;
     while (cap < need) cap *= 2;
@@ -470,19 +467,23 @@ static int reserve_group(struct taxis_zone_result *res, size_t need)
         if (!p) return -1;
         *arrs[k] = p;
     }
-    float **farrs[] = { &res->gfx, &res->gfy, &res->gd2 };
-    for (size_t k = 0; k < 3; k++) {
-        float *p = realloc(*farrs[k], cap * sizeof *p);
-        if (!p) return -1;
-        *farrs[k] = p;
-    }
     int *r = realloc(res->grank, cap * sizeof *r);
     if (!r) return -1;
     res->grank = r;
-    r = realloc(res->grank_pass, cap * sizeof *r);
-    if (!r) return -1;
-    res->grank_pass = r;
     res->gcap = cap;
+    return 0;
+}
+
+/* Room for the cell table of a box of nx x ny cells. */
+static int reserve_cells(struct taxis_zone_result *res, size_t cells)
+{
+    if (cells <= res->gcellcap) return 0;
+    size_t cap = res->gcellcap ? res->gcellcap : 64;
+    while (cap < cells) cap *= 2;
+    uint32_t *c = realloc(res->gcell, cap * sizeof *c);
+    if (!c) return -1;
+    res->gcell = c;
+    res->gcellcap = cap;
     return 0;
 }
 
@@ -509,11 +510,13 @@ static double gap(double lo, double c, double b0, double b1)
 
 /* Every agent of the cells (of the level whose cells are [R/2, R) wide) that
  * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
- * position, periodic image shift, float image position relative to
- * (bx0, by0), rank. Where the grown box spans the whole periodic domain,
- * each cell is taken once and each agent's shift is its minimum image about
- * the box centre -- exact only for a box that is a point, so *wrapped says
- * when that happened. *count receives the number gathered. */
+ * position, periodic image shift, rank; cell row by cell row, each row's
+ * cells from left to right. The box's cells and where each starts in the
+ * arrays are kept (res->gcell), so that a query scans only the cells near
+ * it (scan_runs). Where the grown box spans the whole periodic domain,
+ * each cell is taken once and each agent's shift is its minimum image
+ * about the box centre -- exact only for a box that is a point, so
+ * *wrapped says when that happened. *count receives the number gathered. */
 static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1, double by0,
                       double by1, double R, struct taxis_zone_result *res, size_t *count,
                       int *wrapped)
@@ -530,15 +533,30 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     if (whole_y) { y0 = 0; y1 = g - 1; }
     int whole = whole_x || whole_y;
     *wrapped = whole && nb->periodic;
+    const long nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+    res->box_whole = whole;
+    res->box_c = c;
+    res->box_x0 = x0;
+    res->box_y0 = y0;
+    res->box_nx = nx;
+    res->box_ny = ny;
+    /* cell (jx, jy) starts at gcell[(jy - y0) (nx + 1) + jx - x0]; a row's
+     * last entry is where it ends (a cell not taken has no agents) */
+    if (!whole && reserve_cells(res, (size_t)((nx + 1) * ny)) != 0) return -1;
     double xm = 0.5 * (bx0 + bx1), ym = 0.5 * (by0 + by1);
     size_t gn = 0;
     for (long jy = y0; jy <= y1; jy++) {
+        uint32_t *cs = whole ? NULL : res->gcell + (size_t)((jy - y0) * (nx + 1));
         long wy;
         double sy;                        /* the cell's image is shifted by sy */
-        if (!wrap_cell(nb, jy, g, &wy, &sy)) continue;
         double gapy = gap(-a + jy * c, c, by0, by1);
-        if (!whole && gapy > R) continue;
+        if (!wrap_cell(nb, jy, g, &wy, &sy) || (!whole && gapy > R)) {
+            if (cs)
+                for (long k = 0; k <= nx; k++) cs[k] = (uint32_t)gn;
+            continue;
+        }
         for (long jx = x0; jx <= x1; jx++) {
+            if (cs) cs[jx - x0] = (uint32_t)gn;
             long wx;
             double sx;
             if (!wrap_cell(nb, jx, g, &wx, &sx)) continue;
@@ -559,23 +577,18 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
                 res->gy[gn] = py;
                 res->gsx[gn] = tx;
                 res->gsy[gn] = ty;
-                /* image position relative to the box corner, in float: small
-                 * numbers, so float keeps ~1e-7 of the box */
-                res->gfx[gn] = (float)((px + tx) - bx0);
-                res->gfy[gn] = (float)((py + ty) - by0);
                 res->grank[gn] = (int)k;
             }
         }
+        if (cs) cs[nx] = (uint32_t)gn;
     }
-    /* the padding fails every distance test: vector scans need no tail */
-    if (reserve_group(res, gn) != 0) return -1;
-    for (size_t k = gn; k < gn + GROUP_PAD; k++) res->gfx[k] = res->gfy[k] = 1e30f;
     *count = gn;
     return 0;
 }
 
 /* The group's arrays, held in locals so that the stores of the results
- * (which could alias the struct) do not make every access reload them. */
+ * (which could alias them as far as the compiler knows) do not force
+ * reloads of the pointers. */
 struct group_view {
     const double *restrict gx, *restrict gy, *restrict gsx, *restrict gsy;
     const int *restrict grank;
@@ -590,114 +603,156 @@ static struct group_view group_view(struct taxis_zone_result *res)
     return v;
 }
 
-/* The exact test of candidate k of the group (it passed the float one) for
- * the agent at (xq, yq): (x_i - x_j) - shift, the rounding of the minimum
- * image. Written at cnt, which moves on when d2 <= R2. */
-static inline size_t exact_test(const struct group_view *g, size_t k, double xq, double yq,
-                                double R2, size_t cnt)
-{
-    double dx = (xq - g->gx[k]) - g->gsx[k], dy = (yq - g->gy[k]) - g->gsy[k];
-    double d2 = dx * dx + dy * dy;
-    g->idx[cnt] = g->grank[k];
-    g->dx[cnt] = dx;
-    g->dy[cnt] = dy;
-    g->sel[cnt] = d2;
-    return cnt + (size_t)(d2 <= R2);
-}
+enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count */
 
-/* The candidates that pass the float test (squared float distance to
- * (fx, fy) <= fR2, a margin wider than the exact radius) get the exact
- * test; returns the new count. Two versions with the same result: a plain
- * one (float pass over all, branch-free list of those passing, exact test
- * on them) and an AVX2 one (eight float lanes a vector, the passing lanes
- * taken from a bit mask). Only the exact test decides, and both float
- * tests keep every candidate it keeps, so they agree to the bit. */
-static size_t scan_group_plain(struct taxis_zone_result *res, size_t gn, float fx, float fy,
-                               float fR2, double xq, double yq, double R2)
+/* The exact test of the group's candidates [s, e) for the agent at (xq,
+ * yq): (x_i - x_j) - shift, the rounding of the minimum image, and those
+ * with d2 <= R2 appended at cnt, in order; returns the new count. Plain
+ * and AVX2 versions, the same expression on the same values: the same
+ * results. The AVX2 one tests four a vector and packs the kept lanes to
+ * the front (four stores at the count: RUN_OVERRUN more must fit). */
+static size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, double xq,
+                              double yq, double R2, size_t cnt)
 {
-    const float *restrict gfx = res->gfx, *restrict gfy = res->gfy;
-    float *restrict d2 = res->gd2;
-    for (size_t k = 0; k < gn; k++) {
-        float dx = fx - gfx[k], dy = fy - gfy[k];
-        d2[k] = dx * dx + dy * dy;
+    for (size_t k = s; k < e; k++) {
+        double dx = (xq - g->gx[k]) - g->gsx[k], dy = (yq - g->gy[k]) - g->gsy[k];
+        double d2 = dx * dx + dy * dy;
+        g->idx[cnt] = g->grank[k];
+        g->dx[cnt] = dx;
+        g->dy[cnt] = dy;
+        g->sel[cnt] = d2;
+        cnt += (size_t)(d2 <= R2);
     }
-    int *restrict pass = res->grank_pass;
-    size_t np = 0, cnt = 0;
-    for (size_t k = 0; k < gn; k++) {
-        pass[np] = (int)k;
-        np += (size_t)(d2[k] <= fR2);
-    }
-    const struct group_view g = group_view(res);
-    for (size_t t = 0; t < np; t++) cnt = exact_test(&g, (size_t)pass[t], xq, yq, R2, cnt);
     return cnt;
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-/* Byte b of lpack[m]: the position of the b-th set bit of m. */
-static uint64_t lpack[256];
+/* Lane permutations packing the set lanes of a 4-bit mask to the front:
+ * as 32-bit halves of doubles (8 indices) and as 32-bit ints (4). */
+static int32_t pack_pd[16][8], pack_epi32[16][4];
 
 __attribute__((target("avx2")))
-static size_t scan_group_avx2(struct taxis_zone_result *res, size_t gn, float fx, float fy,
-                              float fR2, double xq, double yq, double R2)
+static size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq,
+                             double yq, double R2, size_t cnt)
 {
-    const __m256 vfx = _mm256_set1_ps(fx), vfy = _mm256_set1_ps(fy), vr2 = _mm256_set1_ps(fR2);
-    const float *restrict gfx = res->gfx, *restrict gfy = res->gfy;
-    int *restrict pass = res->grank_pass;
-    size_t np = 0;
-    for (size_t k = 0; k < gn; k += 8) {      /* the padding fails the test */
-        __m256 dx = _mm256_sub_ps(vfx, _mm256_loadu_ps(gfx + k));
-        __m256 dy = _mm256_sub_ps(vfy, _mm256_loadu_ps(gfy + k));
-        __m256 d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
-        unsigned mask = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(d2, vr2, _CMP_LE_OQ));
-        /* the passing lanes' indices packed to the front, no branch: most
-         * vectors hold none or one, at random */
-        __m256i lanes = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128((long long)lpack[mask]));
-        _mm256_storeu_si256((__m256i *)(pass + np),
-                            _mm256_add_epi32(lanes, _mm256_set1_epi32((int)k)));
-        np += (size_t)__builtin_popcount(mask);
+    const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
+    const __m256i iota = _mm256_setr_epi64x(0, 1, 2, 3);
+    for (size_t k = s; k < e; k += 4) {
+        const size_t left = e - k;
+        const __m256i lanes = _mm256_cmpgt_epi64(_mm256_set1_epi64x((long long)(left < 4 ? left : 4)), iota);
+        const __m256d dx = _mm256_sub_pd(_mm256_sub_pd(vxq, _mm256_maskload_pd(g->gx + k, lanes)),
+                                         _mm256_maskload_pd(g->gsx + k, lanes));
+        const __m256d dy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_maskload_pd(g->gy + k, lanes)),
+                                         _mm256_maskload_pd(g->gsy + k, lanes));
+        const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ), _mm256_castsi256_pd(lanes));
+        const int m = _mm256_movemask_pd(keep);
+        const __m256i p = _mm256_loadu_si256((const __m256i *)pack_pd[m]);
+        _mm256_storeu_pd(g->dx + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dx), p)));
+        _mm256_storeu_pd(g->dy + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dy), p)));
+        _mm256_storeu_pd(g->sel + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d2), p)));
+        const __m128i l32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
+        const __m128 rk = _mm_castsi128_ps(_mm_maskload_epi32(g->grank + k, l32));
+        const __m128 packed = _mm_permutevar_ps(rk, _mm_loadu_si128((const __m128i *)pack_epi32[m]));
+        _mm_storeu_si128((__m128i *)(g->idx + cnt), _mm_castps_si128(packed));
+        cnt += (size_t)__builtin_popcount((unsigned)m);
     }
-    const struct group_view g = group_view(res);
-    size_t cnt = 0;
-    for (size_t t = 0; t < np; t++) cnt = exact_test(&g, (size_t)pass[t], xq, yq, R2, cnt);
+    return cnt;
+}
+
+/* AVX-512: eight a vector, the kept lanes compressed (eight stores at the
+ * count: RUN_OVERRUN is 8). */
+__attribute__((target("avx512f,avx512vl")))
+static size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq,
+                               double yq, double R2, size_t cnt)
+{
+    const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
+    for (size_t k = s; k < e; k += 8) {
+        const size_t left = e - k;
+        const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
+        const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxq, _mm512_maskz_loadu_pd(in, g->gx + k)),
+                                         _mm512_maskz_loadu_pd(in, g->gsx + k));
+        const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyq, _mm512_maskz_loadu_pd(in, g->gy + k)),
+                                         _mm512_maskz_loadu_pd(in, g->gsy + k));
+        const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+        const __mmask8 m = _mm512_mask_cmp_pd_mask(in, d2, vr2, _CMP_LE_OQ);
+        _mm512_storeu_pd(g->dx + cnt, _mm512_maskz_compress_pd(m, dx));
+        _mm512_storeu_pd(g->dy + cnt, _mm512_maskz_compress_pd(m, dy));
+        _mm512_storeu_pd(g->sel + cnt, _mm512_maskz_compress_pd(m, d2));
+        const __m256i rk = _mm256_maskz_loadu_epi32(in, g->grank + k);
+        _mm256_storeu_si256((__m256i *)(g->idx + cnt), _mm256_maskz_compress_epi32(m, rk));
+        cnt += (size_t)__builtin_popcount((unsigned)m);
+    }
     return cnt;
 }
 #endif
 
-typedef size_t (*scan_group_fn)(struct taxis_zone_result *, size_t, float, float, float,
-                                double, double, double);
-static scan_group_fn scan_group = scan_group_plain;
+typedef size_t (*exact_run_fn)(const struct group_view *, size_t, size_t, double, double, double,
+                               size_t);
+static exact_run_fn exact_run = exact_run_plain;
 
 static void scan_init(void)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
-    for (unsigned m = 0; m < 256; m++) {
-        uint64_t t = 0;
-        for (unsigned b = 0, k = 0; b < 8; b++)
-            if (m >> b & 1u) t |= (uint64_t)b << (8 * k++);
-        lpack[m] = t;
+    for (int m = 0; m < 16; m++) {
+        int k = 0;
+        for (int b = 0; b < 4; b++)
+            if (m >> b & 1) {
+                pack_pd[m][2 * k] = 2 * b;
+                pack_pd[m][2 * k + 1] = 2 * b + 1;
+                pack_epi32[m][k] = b;
+                k++;
+            }
+        for (; k < 4; k++) {
+            pack_pd[m][2 * k] = pack_pd[m][2 * k + 1] = 0;
+            pack_epi32[m][k] = 0;
+        }
     }
     /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
     const char *plain = getenv("TAXIS_PLAIN_SCAN");
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) {
-        scan_group = scan_group_avx2;
+        exact_run = exact_run_avx2;
         split = split_avx2;
+        const char *no512 = getenv("TAXIS_NO_AVX512");
+        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+            !(no512 && *no512 == '1'))
+            exact_run = exact_run_avx512;
     }
 #endif
 }
 
 /* The gathered candidates within R of the agent at rank q, self included,
  * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
- * distances), in gather order: a float test of them all (positions relative
- * to the box corner (bx0, by0), small numbers), then the exact test of the
- * few within the slightly larger float radius. res must hold gn. Returns
- * the count. */
-static size_t scan_box(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                       double bx0, double by0, struct taxis_zone_result *res)
+ * distances), in gather order. Only the cells of the box within R of the
+ * agent (with a margin of 1e-6 cell for rounding) are tested: in each cell
+ * row those are one run of the arrays, and a candidate farther than R in
+ * x or y fails the exact test anyway, so the result is that of testing
+ * them all. res must hold gn + RUN_OVERRUN. Returns the count. */
+static size_t scan_runs(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                        struct taxis_zone_result *res)
 {
-    double xq = nb->xs[q], yq = nb->ys[q], R2 = R * R * (1.0 + 1e-12);
-    float fR2 = (float)(R2 * 1.001);
-    size_t cnt = scan_group(res, gn, (float)(xq - bx0), (float)(yq - by0), fR2, xq, yq, R2);
+    const double xq = nb->xs[q], yq = nb->ys[q], R2 = R * R * (1.0 + 1e-12);
+    const struct group_view g = group_view(res);
+    size_t cnt = 0;
+    if (res->box_whole) {
+        cnt = exact_run(&g, 0, gn, xq, yq, R2, 0);
+    } else {
+        const double a = nb->a, c = res->box_c;
+        const long nx = res->box_nx, ny = res->box_ny;
+        long r0 = (long)floor((yq - R + a) / c - 1e-6) - res->box_y0;
+        long r1 = (long)floor((yq + R + a) / c + 1e-6) - res->box_y0;
+        long c0 = (long)floor((xq - R + a) / c - 1e-6) - res->box_x0;
+        long c1 = (long)floor((xq + R + a) / c + 1e-6) - res->box_x0;
+        if (r0 < 0) r0 = 0;
+        if (r1 > ny - 1) r1 = ny - 1;
+        if (c0 < 0) c0 = 0;
+        if (c1 > nx - 1) c1 = nx - 1;
+        for (long r = r0; r <= r1 && c0 <= c1; r++) {
+            const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
+            cnt = exact_run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt);
+        }
+    }
     res->count = cnt;
     return cnt;
 }
@@ -718,10 +773,10 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     for (;;) {
         size_t gn;
         int wrapped;
-        if (gather_box(nb, x, x, y, y, R, res, &gn, &wrapped) != 0 || reserve(res, gn) != 0)
+        if (gather_box(nb, x, x, y, y, R, res, &gn, &wrapped) != 0 || reserve(res, gn + RUN_OVERRUN) != 0)
             return -1;
         /* the gathered set includes the agent itself (at distance 0) */
-        size_t got = scan_box(nb, rank, R, gn, x, y, res);
+        size_t got = scan_runs(nb, rank, R, gn, res);
         if (got < need + 1 && R < diag) {
             /* grow by the area the missing agents need at the density seen
              * so far (never by less than 1.2 nor more than 2) */
@@ -815,19 +870,19 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
     double bx0 = -a + gcx * cg, bx1 = bx0 + cg, by0 = -a + gcy * cg, by1 = by0 + cg;
     size_t gn;
     int wrapped;
-    if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 || reserve(res, gn) != 0)
+    if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 || reserve(res, gn + RUN_OVERRUN) != 0)
         return -1;
     for (size_t q = r; q < end; q++) {
         int id = nb->order[q];
         double Rq = search_radius(h_guess, id, h_min, L);
         /* a zone as wide as the torus: minimum images are per agent */
-        size_t cnt = wrapped ? 0 : scan_box(nb, q, Rq, gn, bx0, by0, res);
+        size_t cnt = wrapped ? 0 : scan_runs(nb, q, Rq, gn, res);
         /* too few within its own radius: the gather holds every agent
          * within Rg of the group's cell, so a wider scan of it is still
          * exact (groups mix radii within a factor of 1.5) */
         double Rs = Rq;
         if (cnt < need + 1 && !wrapped && Rq < Rg) {
-            cnt = scan_box(nb, q, Rg, gn, bx0, by0, res);
+            cnt = scan_runs(nb, q, Rg, gn, res);
             Rs = Rg;
         }
         if (cnt >= need + 1) {

@@ -5,8 +5,10 @@
  * that every cell of every coarser level is a contiguous range of the sorted
  * array: an implicit quadtree. Agents that share a cell of about their
  * search radius share one gather of the cells of the level whose size is
- * just under that radius, within the radius of it; each tests those
- * candidates. Their number scales with nu, not with the local density
+ * just under that radius, within the radius of it, copied cell row by cell
+ * row; each tests, exactly, the candidates of the gathered cells within its
+ * own radius (one run of the copy a cell row). The gather's size scales with
+ * nu, not with the local density
  * (measured at 10^5 agents, nu = 20: about 195 a group of 20 agents when
  * uniform, 360 a group of 12 when aggregated at 200x the mean density), so
  * the search does not degrade when agents aggregate. */
@@ -34,8 +36,12 @@ struct taxis_zone_result {
     double *sel, *selw;
     size_t gcap;                /* candidates of a group of agents */
     double *gx, *gy, *gsx, *gsy;
-    float *gfx, *gfy, *gd2;
-    int *grank, *grank_pass;
+    int *grank;
+    size_t gcellcap;            /* the gathered box's cells: */
+    uint32_t *gcell;            /* where each starts in the group arrays */
+    long box_x0, box_y0, box_nx, box_ny;
+    double box_c;
+    int box_whole;
     struct taxis_zone_result *solo; /* scratch of a zone searched alone */
 };
 
