@@ -339,6 +339,35 @@ static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
     return 0;
 }
 
+#if defined(__GNUC__)
+typedef double grad_lanes __attribute__((vector_size(4 * sizeof(double))));
+#else
+typedef struct { double v[4]; } grad_lanes;
+#endif
+
+/* Four summation lanes (by pointer: a 32-byte vector is not passed in
+ * registers without AVX): add four consecutive terms lane by lane, and the
+ * lanes' fixed-order sum. */
+__attribute__((always_inline)) static inline void lanes_add(grad_lanes *acc, const double *t)
+{
+#if defined(__GNUC__)
+    grad_lanes v;
+    memcpy(&v, t, sizeof v);
+    *acc += v;
+#else
+    for (int l = 0; l < 4; l++) acc->v[l] += t[l];
+#endif
+}
+
+__attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *v)
+{
+#if defined(__GNUC__)
+    return ((*v)[0] + (*v)[1]) + ((*v)[2] + (*v)[3]);
+#else
+    return (v->v[0] + v->v[1]) + (v->v[2] + v->v[3]);
+#endif
+}
+
 /* The cubic-kernel sums of density_and_gradient_sum (the hot path), with
  * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
  * first, branch-free (both pieces of the kernel, then a select: the
@@ -354,7 +383,7 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
 {
     enum { BLOCK = 64 };
     const double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
-    double lu[4] = { 0 }, lx[4] = { 0 }, ly[4] = { 0 };
+    grad_lanes lu = { 0 }, lx = { 0 }, ly = { 0 };
     double tf[BLOCK], tx[BLOCK], ty[BLOCK];
     for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
         const size_t nb = z->count - c0 < BLOCK ? z->count - c0 : BLOCK;
@@ -372,22 +401,19 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
             ty[c] = r[c] > 0.0 ? g * dy[c] : -0.0;
         }
         /* four lanes (lane k: the terms at k modulo 4), so that the
-         * additions do not wait on each other; the order stays fixed */
-        size_t c = 0;
-        for (; c + 4 <= nb; c += 4)
-            for (int l = 0; l < 4; l++) {
-                lu[l] += tf[c + l];
-                lx[l] += tx[c + l];
-                ly[l] += ty[c + l];
-            }
-        for (int l = 0; c < nb; c++, l++) {
-            lu[l] += tf[c];
-            lx[l] += tx[c];
-            ly[l] += ty[c];
+         * additions do not wait on each other; the order stays fixed. The
+         * block is padded to whole vectors with +0.0, which leaves a lane
+         * as it is (a lane starts at +0.0, so it is never -0.0) */
+        size_t n4 = (nb + 3) & ~(size_t)3;
+        for (size_t c = nb; c < n4; c++) tf[c] = tx[c] = ty[c] = 0.0;
+        for (size_t c = 0; c < n4; c += 4) {
+            lanes_add(&lu, tf + c);
+            lanes_add(&lx, tx + c);
+            lanes_add(&ly, ty + c);
         }
     }
-    double su = 1.0 + ((lu[0] + lu[1]) + (lu[2] + lu[3]));
-    double sx = (lx[0] + lx[1]) + (lx[2] + lx[3]), sy = (ly[0] + ly[1]) + (ly[2] + ly[3]);
+    double su = 1.0 + lanes_sum(&lu);
+    double sx = lanes_sum(&lx), sy = lanes_sum(&ly);
     *u = m * sigma * su;
     *gx = m * sigma * ih * sx;
     *gy = m * sigma * ih * sy;
@@ -619,11 +645,6 @@ __attribute__((always_inline)) static inline void grad_term(const struct grad_zo
     *ty = ok ? f * dy : 0.0;
 }
 
-#if defined(__GNUC__)
-typedef double grad_lanes __attribute__((vector_size(4 * sizeof(double))));
-#else
-typedef struct { double v[4]; } grad_lanes;
-#endif
 
 /* The block's terms into the four lanes (lane l: the terms at l modulo 4,
  * in order), padded with exact zeros to a multiple of four -- a lane is
@@ -634,35 +655,13 @@ __attribute__((always_inline)) static inline void grad_flush(struct grad_terms *
 {
     int n = t->n;
     for (; n & 3; n++) t->tx[n] = t->ty[n] = 0.0;
-#if defined(__GNUC__)
-    grad_lanes ax = *lx, ay = *ly;
     for (int k = 0; k < n; k += 4) {
-        grad_lanes vx, vy;
-        memcpy(&vx, t->tx + k, sizeof vx);
-        memcpy(&vy, t->ty + k, sizeof vy);
-        ax += vx;
-        ay += vy;
+        lanes_add(lx, t->tx + k);
+        lanes_add(ly, t->ty + k);
     }
-    *lx = ax;
-    *ly = ay;
-#else
-    for (int k = 0; k < n; k += 4)
-        for (int l = 0; l < 4; l++) {
-            lx->v[l] += t->tx[k + l];
-            ly->v[l] += t->ty[k + l];
-        }
-#endif
     t->n = 0;
 }
 
-static double lanes_sum(grad_lanes v)
-{
-#if defined(__GNUC__)
-    return (v[0] + v[1]) + (v[2] + v[3]);
-#else
-    return (v.v[0] + v.v[1]) + (v.v[2] + v.v[3]);
-#endif
-}
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
  * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
@@ -769,8 +768,8 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
             t.n += m;
         }
         if (t.n) grad_flush(&t, &lx, &ly);
-        *vx = s->sensitivity * lanes_sum(lx);
-        *vy = s->sensitivity * lanes_sum(ly);
+        *vx = s->sensitivity * lanes_sum(&lx);
+        *vy = s->sensitivity * lanes_sum(&ly);
         return;
     }
     int cubic = s->kernel == TAXIS_KERNEL_CUBIC;
