@@ -388,21 +388,60 @@ static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, do
 typedef size_t (*split_fn)(const double *, size_t, double, double *, double *);
 static split_fn split = split_plain;
 
-/* k-th smallest (0-based) of v[0..n), k < n, as select_kth, with a first
- * guess p that need not be one of the values (v is left as it is; t and w
- * are scratch of n):
- * one pass counts the values below p and keeps the largest of them and the
- * smallest of the rest, which are the answer when p falls just above or
- * just below it -- the common case, p being last step's value; quickselect
- * otherwise. */
+/* k-th smallest (0-based) of v[0..n) (squared distances: >= 0, finite),
+ * k < n, as select_kth, with a first guess p that need not be one of the
+ * values (v is left as it is; t and w are scratch of n). One pass counts
+ * the values below p and keeps the largest of them and the smallest of the
+ * rest, which are the answer when p falls just above or just below it --
+ * the common case, p being last step's value. Otherwise the answer lies in
+ * a bracket [blo, bhi] (clo values below blo) that each further pass
+ * narrows, at a guess from the area law (the count within a radius grows
+ * as its square); after three, quickselect runs on the values left in the
+ * bracket. The k-th smallest is one value, whatever the route to it. */
 static double select_near(const double *v, double *t, double *w, size_t n, size_t k, double p)
 {
     double lo_max, hi_min;
-    const size_t nl = split(v, n, p, &lo_max, &hi_min);
+    size_t nl = split(v, n, p, &lo_max, &hi_min);
     if (k + 1 == nl) return lo_max;
     if (k == nl) return hi_min;
-    memcpy(t, v, n * sizeof *t);
-    return select_kth(t, w, n, k);
+    double blo = 0.0, bhi = INFINITY;
+    size_t clo = 0, chi = n;          /* clo values below blo, chi up to bhi */
+    if (k < nl) {
+        bhi = lo_max;                 /* k + 1 values lie below p */
+        chi = nl;
+    } else {
+        blo = hi_min;                 /* at most k do: none in [p, hi_min) */
+        clo = nl;
+    }
+    for (int it = 0; it < 6; it++) {
+        /* the count grows about linearly in the squared distance: the
+         * secant through the bracket, or the area law from p */
+        double q = bhi < INFINITY
+                       ? blo + ((double)(k - clo) + 0.5) * (bhi - blo) / (double)(chi - clo)
+                       : nl ? p * (double)(k + 1) / (double)nl : 4.0 * p;
+        if (!(q > blo && q < bhi)) {
+            if (bhi == INFINITY) break;
+            q = 0.5 * (blo + bhi);
+            if (!(q > blo && q < bhi)) break;
+        }
+        p = q;
+        nl = split(v, n, p, &lo_max, &hi_min);
+        if (k + 1 == nl) return lo_max;
+        if (k == nl) return hi_min;
+        if (k < nl) {
+            bhi = lo_max;
+            chi = nl;
+        } else {
+            blo = hi_min;
+            clo = nl;
+        }
+    }
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        t[m] = v[i];
+        m += (size_t)((v[i] >= blo) & (v[i] <= bhi));
+    }
+    return select_kth(t, w, m, k - clo);
 }
 
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared

@@ -270,6 +270,103 @@ static void test_neighbours_brute_force(void)
     }
 }
 
+/* taxis_neighbours_all_zones with guesses that miss (the selection's
+ * pivot then falls far from the nu-th distance, on either side, or into a
+ * run of equal distances): every h and zone count equals brute force's, on
+ * random agents, clumps and a lattice (whose distances come in ties of 4
+ * and 8). */
+struct zone_check {
+    double *h;
+    size_t *count;
+};
+
+static int record_zone(void *ctx, int thread, int id, const struct taxis_zone_result *z)
+{
+    (void)thread;
+    struct zone_check *c = ctx;
+    c->h[id] = z->h;
+    c->count[id] = z->count;
+    return 0;
+}
+
+static void test_zone_guesses(void)
+{
+    const size_t n = 2500;
+    const double a = 0.5;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y), *d2 = malloc(n * sizeof *d2);
+    double *guess = malloc(n * sizeof *guess), *h = malloc(n * sizeof *h);
+    size_t *count = malloc(n * sizeof *count);
+    struct taxis_zone_result *scratch = taxis_zone_results_alloc(2);
+    for (int kind = 0; kind < 3; kind++) {
+        struct taxis_rng rng;
+        taxis_rng_seed(&rng, 21 + (unsigned)kind);
+        for (size_t i = 0; i < n; i++) {
+            if (kind == 2) {                /* 50 x 50 lattice */
+                x[i] = -a + (double)(i % 50 + 0.5) * 0.02;
+                y[i] = -a + (double)(i / 50 + 0.5) * 0.02;
+            } else if (kind == 1 && i % 2) { /* clumps of about 100 */
+                double cx = -0.4 + 0.2 * (double)(i % 5), cy = -0.3 + 0.1 * (double)(i % 7);
+                x[i] = cx + 0.01 * (taxis_rng_uniform(&rng) - 0.5);
+                y[i] = cy + 0.01 * (taxis_rng_uniform(&rng) - 0.5);
+            } else {
+                x[i] = -a + 2 * a * taxis_rng_uniform(&rng);
+                y[i] = -a + 2 * a * taxis_rng_uniform(&rng);
+            }
+        }
+        struct taxis_neighbours *nb = taxis_neighbours_create(n, a, 1);
+        taxis_neighbours_build(nb, x, y);
+        /* the true h by brute force */
+        double *truth = malloc(n * sizeof *truth);
+        for (size_t i = 0; i < n; i++) {
+            size_t m = 0;
+            for (size_t j = 0; j < n; j++) {
+                if (j == i) continue;
+                double dx = x[i] - x[j], dy = y[i] - y[j];
+                dx -= 2 * a * round(dx / (2 * a));
+                dy -= 2 * a * round(dy / (2 * a));
+                d2[m++] = dx * dx + dy * dy;
+            }
+            for (size_t k = 0; k < 20; k++)
+                for (size_t j = k + 1; j < m; j++)
+                    if (d2[j] < d2[k]) { double t = d2[k]; d2[k] = d2[j]; d2[j] = t; }
+            truth[i] = sqrt(d2[19]);
+        }
+        /* guesses from half to twice the truth (times the margin), and the
+         * lattice's exact h (the pivot then sits in a tie) */
+        for (int round_ = 0; round_ < 4; round_++) {
+            for (size_t i = 0; i < n; i++) {
+                double f = round_ == 3 ? 1.0 : 0.5 + 1.5 * taxis_rng_uniform(&rng);
+                guess[i] = TAXIS_ZONE_GUESS_MARGIN * truth[i] * f;
+            }
+            struct zone_check c = { h, count };
+            CHECK(taxis_neighbours_all_zones(nb, 20, 0.0, guess, scratch, 2, record_zone, &c) == 0);
+            int bad_h = 0, bad_n = 0;
+            for (size_t i = 0; i < n; i++) {
+                if (h[i] != truth[i]) bad_h++;
+                size_t within = 0;
+                for (size_t j = 0; j < n; j++) {
+                    if (j == i) continue;
+                    double dx = x[i] - x[j], dy = y[i] - y[j];
+                    dx -= 2 * a * round(dx / (2 * a));
+                    dy -= 2 * a * round(dy / (2 * a));
+                    within += sqrt(dx * dx + dy * dy) <= h[i];
+                }
+                if (within != count[i]) bad_n++;
+            }
+            if (bad_h || bad_n)
+                fprintf(stderr, "zone guesses: kind %d round %d: %d bad h, %d bad counts\n", kind, round_,
+                        bad_h, bad_n);
+            CHECK(bad_h == 0);
+            CHECK(bad_n == 0);
+        }
+        free(truth);
+        taxis_neighbours_free(nb);
+    }
+    for (int t = 0; t < 2; t++) taxis_zone_result_free(&scratch[t]);
+    free(scratch);
+    free(x); free(y); free(d2); free(guess); free(h); free(count);
+}
+
 /* The Morton sort runs in parallel from 65536 agents: the same order for 1
  * and 2 threads, agents on one point in ascending id (the sort is stable
  * from the id order), and a valid permutation. */
@@ -610,6 +707,7 @@ int main(void)
     test_lattice();
     test_hand_case();
     test_neighbours_brute_force();
+    test_zone_guesses();
     test_netlogo_conservation();
     test_pde_substeps();
     test_spread_law();
