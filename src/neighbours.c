@@ -385,6 +385,28 @@ static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, do
 }
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx512f")))
+static size_t split_avx512(const double *v, size_t n, double p, double *lo_max, double *hi_min)
+{
+    const __m512d vp = _mm512_set1_pd(p);
+    __m512d lo = _mm512_setzero_pd(), hi = _mm512_set1_pd(INFINITY);
+    size_t nl = 0;
+    for (size_t i = 0; i < n; i += 8) {
+        const size_t left = n - i;
+        const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
+        const __m512d x = _mm512_maskz_loadu_pd(in, v + i);
+        const __mmask8 below = _mm512_mask_cmp_pd_mask(in, x, vp, _CMP_LT_OQ);
+        lo = _mm512_mask_max_pd(lo, below, lo, x);
+        hi = _mm512_mask_min_pd(hi, (__mmask8)(in & ~below), hi, x);
+        nl += (size_t)__builtin_popcount((unsigned)below);
+    }
+    *lo_max = _mm512_reduce_max_pd(lo);
+    *hi_min = _mm512_reduce_min_pd(hi);
+    return nl;
+}
+#endif
+
 typedef size_t (*split_fn)(const double *, size_t, double, double *, double *);
 static split_fn split = split_plain;
 
@@ -755,8 +777,10 @@ static void scan_init(void)
         split = split_avx2;
         const char *no512 = getenv("TAXIS_NO_AVX512");
         if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-            !(no512 && *no512 == '1'))
+            !(no512 && *no512 == '1')) {
             exact_run = exact_run_avx512;
+            split = split_avx512;
+        }
     }
 #endif
 }
