@@ -235,11 +235,10 @@ int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank)
     return nb->order[rank];
 }
 
-/* Rank range [*s, *e) of cell (cx, cy) of level l. */
-static void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, uint32_t cy,
-                       size_t *s, size_t *e)
+/* Rank range [*s, *e) of the cell of level l whose Morton code is prefix. */
+static inline void prefix_range(const struct taxis_neighbours *nb, int l, uint64_t prefix,
+                                size_t *s, size_t *e)
 {
-    uint64_t prefix = morton(cx, cy);
     int tl = nb->table_level;
     if (l <= tl) {
         const uint32_t *t = nb->tables + nb->table_off[l];
@@ -253,6 +252,13 @@ static void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, ui
     int shift = 2 * (LEVELS - l);
     *s = lower_bound(nb->code, lo, hi, prefix << shift);
     *e = lower_bound(nb->code, *s, hi, (prefix + 1) << shift);
+}
+
+/* Rank range [*s, *e) of cell (cx, cy) of level l. */
+static void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, uint32_t cy,
+                       size_t *s, size_t *e)
+{
+    prefix_range(nb, l, morton(cx, cy), s, e);
 }
 
 static int reserve(struct taxis_zone_result *res, size_t need)
@@ -605,6 +611,19 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
      * last entry is where it ends (a cell not taken has no agents) */
     if (!whole && reserve_cells(res, (size_t)((nx + 1) * ny)) != 0) return -1;
     double xm = 0.5 * (bx0 + bx1), ym = 0.5 * (by0 + by1);
+    /* the columns' wrapped cells, shifts, gaps and x halves of the Morton
+     * code, the same for every row */
+    enum { COLS = 64 };
+    long wxs[COLS];
+    double sxs[COLS], gapxs[COLS];
+    uint64_t mxs[COLS];
+    const int cols = nx <= COLS;
+    for (long jx = x0; cols && jx <= x1; jx++) {
+        const long k = jx - x0;
+        if (!wrap_cell(nb, jx, g, &wxs[k], &sxs[k])) wxs[k] = -1;
+        else mxs[k] = spread((uint32_t)wxs[k]);
+        gapxs[k] = gap(-a + jx * c, c, bx0, bx1);
+    }
     size_t gn = 0;
     for (long jy = y0; jy <= y1; jy++) {
         uint32_t *cs = whole ? NULL : res->gcell + (size_t)((jy - y0) * (nx + 1));
@@ -616,17 +635,25 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
                 for (long k = 0; k <= nx; k++) cs[k] = (uint32_t)gn;
             continue;
         }
+        const uint64_t my = spread((uint32_t)wy) << 1;
         for (long jx = x0; jx <= x1; jx++) {
             if (cs) cs[jx - x0] = (uint32_t)gn;
             long wx;
-            double sx;
-            if (!wrap_cell(nb, jx, g, &wx, &sx)) continue;
-            double gapx = gap(-a + jx * c, c, bx0, bx1);
+            double sx, gapx;
+            if (cols) {
+                wx = wxs[jx - x0];
+                if (wx < 0) continue;
+                sx = sxs[jx - x0];
+                gapx = gapxs[jx - x0];
+            } else {
+                if (!wrap_cell(nb, jx, g, &wx, &sx)) continue;
+                gapx = gap(-a + jx * c, c, bx0, bx1);
+            }
             if (!whole && gapx * gapx + gapy * gapy > R * R) continue;
             size_t s, e;
-            cell_range(nb, lc, (uint32_t)wx, (uint32_t)wy, &s, &e);
+            prefix_range(nb, lc, (cols ? mxs[jx - x0] : spread((uint32_t)wx)) | my, &s, &e);
             if (e <= s) continue;
-            if (reserve_group(res, gn + (e - s)) != 0) return -1;
+            if (gn + (e - s) > res->gcap && reserve_group(res, gn + (e - s)) != 0) return -1;
             for (size_t k = s; k < e; k++, gn++) {
                 double px = nb->xs[k], py = nb->ys[k], tx = sx, ty = sy;
                 if (whole && nb->periodic) {
