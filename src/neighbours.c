@@ -860,13 +860,14 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     if (R < h_min) R = h_min * (1.0 + 1e-9);
     double diag = L * 1.4142135623730951;  /* beyond this every agent is in */
     double x = nb->xs[rank], y = nb->ys[rank];
+    size_t got;
     for (;;) {
         size_t gn;
         int wrapped;
         if (gather_box(nb, x, x, y, y, R, res, &gn, &wrapped) != 0 || reserve(res, gn + RUN_OVERRUN) != 0)
             return -1;
         /* the gathered set includes the agent itself (at distance 0) */
-        size_t got = scan_runs(nb, rank, R, gn, res);
+        got = scan_runs(nb, rank, R, gn, res);
         if (got < need + 1 && R < diag) {
             /* grow by the area the missing agents need at the density seen
              * so far (never by less than 1.2 nor more than 2) */
@@ -876,7 +877,9 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
         }
         break;
     }
-    finish_zone(nb, rank, need, h_min, 0.0, res);
+    /* the selection's first pivot: where the area law puts the nu-th of
+     * the got within R (it only speeds the selection up) */
+    finish_zone(nb, rank, need, h_min, got ? R * R * (double)(need + 1) / (double)got : 0.0, res);
     return 0;
 }
 
