@@ -702,13 +702,17 @@ enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count 
 static size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, double xq,
                               double yq, double R2, size_t cnt)
 {
+    const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
+    const int *restrict grank = g->grank;
+    double *restrict odx = g->dx, *restrict ody = g->dy, *restrict osel = g->sel;
+    int *restrict idx = g->idx;
     for (size_t k = s; k < e; k++) {
-        double dx = (xq - g->gx[k]) - g->gsx[k], dy = (yq - g->gy[k]) - g->gsy[k];
+        double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
         double d2 = dx * dx + dy * dy;
-        g->idx[cnt] = g->grank[k];
-        g->dx[cnt] = dx;
-        g->dy[cnt] = dy;
-        g->sel[cnt] = d2;
+        idx[cnt] = grank[k];
+        odx[cnt] = dx;
+        ody[cnt] = dy;
+        osel[cnt] = d2;
         cnt += (size_t)(d2 <= R2);
     }
     return cnt;
@@ -725,24 +729,29 @@ static size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, dou
 {
     const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
     const __m256i iota = _mm256_setr_epi64x(0, 1, 2, 3);
+    /* the arrays in locals: the stores could alias *g */
+    const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
+    const int *restrict grank = g->grank;
+    double *restrict odx = g->dx, *restrict ody = g->dy, *restrict osel = g->sel;
+    int *restrict idx = g->idx;
     for (size_t k = s; k < e; k += 4) {
         const size_t left = e - k;
         const __m256i lanes = _mm256_cmpgt_epi64(_mm256_set1_epi64x((long long)(left < 4 ? left : 4)), iota);
-        const __m256d dx = _mm256_sub_pd(_mm256_sub_pd(vxq, _mm256_maskload_pd(g->gx + k, lanes)),
-                                         _mm256_maskload_pd(g->gsx + k, lanes));
-        const __m256d dy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_maskload_pd(g->gy + k, lanes)),
-                                         _mm256_maskload_pd(g->gsy + k, lanes));
+        const __m256d dx = _mm256_sub_pd(_mm256_sub_pd(vxq, _mm256_maskload_pd(gx + k, lanes)),
+                                         _mm256_maskload_pd(gsx + k, lanes));
+        const __m256d dy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_maskload_pd(gy + k, lanes)),
+                                         _mm256_maskload_pd(gsy + k, lanes));
         const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
         const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ), _mm256_castsi256_pd(lanes));
         const int m = _mm256_movemask_pd(keep);
         const __m256i p = _mm256_loadu_si256((const __m256i *)pack_pd[m]);
-        _mm256_storeu_pd(g->dx + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dx), p)));
-        _mm256_storeu_pd(g->dy + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dy), p)));
-        _mm256_storeu_pd(g->sel + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d2), p)));
+        _mm256_storeu_pd(odx + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dx), p)));
+        _mm256_storeu_pd(ody + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dy), p)));
+        _mm256_storeu_pd(osel + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d2), p)));
         const __m128i l32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
-        const __m128 rk = _mm_castsi128_ps(_mm_maskload_epi32(g->grank + k, l32));
+        const __m128 rk = _mm_castsi128_ps(_mm_maskload_epi32(grank + k, l32));
         const __m128 packed = _mm_permutevar_ps(rk, _mm_loadu_si128((const __m128i *)pack_epi32[m]));
-        _mm_storeu_si128((__m128i *)(g->idx + cnt), _mm_castps_si128(packed));
+        _mm_storeu_si128((__m128i *)(idx + cnt), _mm_castps_si128(packed));
         cnt += (size_t)__builtin_popcount((unsigned)m);
     }
     return cnt;
@@ -755,20 +764,25 @@ static size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, d
                                double yq, double R2, size_t cnt)
 {
     const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
+    /* the arrays in locals: the stores could alias *g */
+    const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
+    const int *restrict grank = g->grank;
+    double *restrict odx = g->dx, *restrict ody = g->dy, *restrict osel = g->sel;
+    int *restrict idx = g->idx;
     for (size_t k = s; k < e; k += 8) {
         const size_t left = e - k;
         const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
-        const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxq, _mm512_maskz_loadu_pd(in, g->gx + k)),
-                                         _mm512_maskz_loadu_pd(in, g->gsx + k));
-        const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyq, _mm512_maskz_loadu_pd(in, g->gy + k)),
-                                         _mm512_maskz_loadu_pd(in, g->gsy + k));
+        const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxq, _mm512_maskz_loadu_pd(in, gx + k)),
+                                         _mm512_maskz_loadu_pd(in, gsx + k));
+        const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyq, _mm512_maskz_loadu_pd(in, gy + k)),
+                                         _mm512_maskz_loadu_pd(in, gsy + k));
         const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
         const __mmask8 m = _mm512_mask_cmp_pd_mask(in, d2, vr2, _CMP_LE_OQ);
-        _mm512_storeu_pd(g->dx + cnt, _mm512_maskz_compress_pd(m, dx));
-        _mm512_storeu_pd(g->dy + cnt, _mm512_maskz_compress_pd(m, dy));
-        _mm512_storeu_pd(g->sel + cnt, _mm512_maskz_compress_pd(m, d2));
-        const __m256i rk = _mm256_maskz_loadu_epi32(in, g->grank + k);
-        _mm256_storeu_si256((__m256i *)(g->idx + cnt), _mm256_maskz_compress_epi32(m, rk));
+        _mm512_storeu_pd(odx + cnt, _mm512_maskz_compress_pd(m, dx));
+        _mm512_storeu_pd(ody + cnt, _mm512_maskz_compress_pd(m, dy));
+        _mm512_storeu_pd(osel + cnt, _mm512_maskz_compress_pd(m, d2));
+        const __m256i rk = _mm256_maskz_loadu_epi32(in, grank + k);
+        _mm256_storeu_si256((__m256i *)(idx + cnt), _mm256_maskz_compress_epi32(m, rk));
         cnt += (size_t)__builtin_popcount((unsigned)m);
     }
     return cnt;
