@@ -72,6 +72,31 @@ static void swap(struct taxis_signal *g)
     g->tmp = t;
 }
 
+/* Patch (ix, iy) of the netlogo scheme: its eight neighbours' shares
+ * gathered in a fixed order, and the shares that would leave a walled
+ * domain kept. */
+static double netlogo_patch(const struct taxis_signal *g, const double *s, int ix, int iy, double Ds,
+                            double share)
+{
+    const int P = g->P;
+    double gathered = 0.0;
+    int kept_shares = 0;                  /* shares that would leave the domain */
+    for (int dy = -1; dy <= 1; dy++) {
+        for (int dx = -1; dx <= 1; dx++) {
+            if (!dx && !dy) continue;
+            int jx = ix + dx, jy = iy + dy;
+            if (jx < 0 || jx >= P || jy < 0 || jy >= P) {
+                if (!g->periodic) { kept_shares++; continue; }
+                jx = (jx + P) % P;
+                jy = (jy + P) % P;
+            }
+            gathered += s[(size_t)jy * P + jx];
+        }
+    }
+    double own = s[(size_t)iy * P + ix];
+    return own * (1.0 - Ds) + own * share * kept_shares + share * gathered;
+}
+
 void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
 {
     const int P = g->P;
@@ -80,25 +105,34 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     const double share = Ds / 8.0;
     #pragma omp parallel for schedule(static) if (P * P >= 65536)
     for (int iy = 0; iy < P; iy++) {
-        for (int ix = 0; ix < P; ix++) {
-            double gathered = 0.0;
-            int kept_shares = 0;          /* shares that would leave the domain */
-            for (int dy = -1; dy <= 1; dy++) {
-                for (int dx = -1; dx <= 1; dx++) {
-                    if (!dx && !dy) continue;
-                    int jx = ix + dx, jy = iy + dy;
-                    if (jx < 0 || jx >= P || jy < 0 || jy >= P) {
-                        if (!g->periodic) { kept_shares++; continue; }
-                        jx = (jx + P) % P;
-                        jy = (jy + P) % P;
-                    }
-                    gathered += s[(size_t)jy * P + jx];
-                }
-            }
-            double own = s[(size_t)iy * P + ix];
-            out[(size_t)iy * P + ix] = own * (1.0 - Ds) + own * share * kept_shares +
-                                       share * gathered;
+        const int rows = g->periodic || (iy > 0 && iy < P - 1);
+        if (!rows || P < 3) {
+            for (int ix = 0; ix < P; ix++) out[(size_t)iy * P + ix] = netlogo_patch(g, s, ix, iy, Ds, share);
+            continue;
         }
+        /* a row with both neighbour rows (wrapped when periodic): its inner
+         * patches in one loop the compiler vectorises -- netlogo_patch's
+         * additions in its order, no share kept (kept_shares = 0) */
+        const double *dn = s + (size_t)(iy > 0 ? iy - 1 : P - 1) * P;
+        const double *md = s + (size_t)iy * P;
+        const double *up = s + (size_t)(iy < P - 1 ? iy + 1 : 0) * P;
+        double *o = out + (size_t)iy * P;
+        const int kept = 0;
+        o[0] = netlogo_patch(g, s, 0, iy, Ds, share);
+        for (int ix = 1; ix < P - 1; ix++) {
+            double gathered = 0.0;
+            gathered += dn[ix - 1];
+            gathered += dn[ix];
+            gathered += dn[ix + 1];
+            gathered += md[ix - 1];
+            gathered += md[ix + 1];
+            gathered += up[ix - 1];
+            gathered += up[ix];
+            gathered += up[ix + 1];
+            const double own = md[ix];
+            o[ix] = own * (1.0 - Ds) + own * share * kept + share * gathered;
+        }
+        o[P - 1] = netlogo_patch(g, s, P - 1, iy, Ds, share);
     }
     swap(g);
 }
