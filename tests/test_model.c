@@ -289,6 +289,16 @@ static int record_zone(void *ctx, int thread, int id, const struct taxis_zone_re
     return 0;
 }
 
+/* Squared minimum-image distance between agents i and j on the torus of
+ * half width a. */
+static double torus_d2(const double *x, const double *y, size_t i, size_t j, double a)
+{
+    double dx = x[i] - x[j], dy = y[i] - y[j];
+    dx -= 2 * a * round(dx / (2 * a));
+    dy -= 2 * a * round(dy / (2 * a));
+    return dx * dx + dy * dy;
+}
+
 static void test_zone_guesses(void)
 {
     const size_t n = 2500;
@@ -319,13 +329,8 @@ static void test_zone_guesses(void)
         double *truth = malloc(n * sizeof *truth);
         for (size_t i = 0; i < n; i++) {
             size_t m = 0;
-            for (size_t j = 0; j < n; j++) {
-                if (j == i) continue;
-                double dx = x[i] - x[j], dy = y[i] - y[j];
-                dx -= 2 * a * round(dx / (2 * a));
-                dy -= 2 * a * round(dy / (2 * a));
-                d2[m++] = dx * dx + dy * dy;
-            }
+            for (size_t j = 0; j < n; j++)
+                if (j != i) d2[m++] = torus_d2(x, y, i, j, a);
             for (size_t k = 0; k < 20; k++)
                 for (size_t j = k + 1; j < m; j++)
                     if (d2[j] < d2[k]) { double t = d2[k]; d2[k] = d2[j]; d2[j] = t; }
@@ -344,13 +349,8 @@ static void test_zone_guesses(void)
             for (size_t i = 0; i < n; i++) {
                 if (h[i] != truth[i]) bad_h++;
                 size_t within = 0;
-                for (size_t j = 0; j < n; j++) {
-                    if (j == i) continue;
-                    double dx = x[i] - x[j], dy = y[i] - y[j];
-                    dx -= 2 * a * round(dx / (2 * a));
-                    dy -= 2 * a * round(dy / (2 * a));
-                    within += sqrt(dx * dx + dy * dy) <= h[i];
-                }
+                for (size_t j = 0; j < n; j++)
+                    if (j != i) within += sqrt(torus_d2(x, y, i, j, a)) <= h[i];
                 if (within != count[i]) bad_n++;
             }
             if (bad_h || bad_n)
