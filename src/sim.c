@@ -376,8 +376,11 @@ __attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *
  * summed into four lanes in a fixed order (so the last bits differ from
  * the plain loop's one-by-one sum, but not between runs or thread counts).
  * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
- * addition, stands in for it. */
-__attribute__((target_clones("avx2", "default")))
+ * addition, stands in for it. Built for AVX2 and AVX-512 too where the
+ * machine has them (the same IEEE operations in the same order). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#endif
 static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_result *z,
                                            double *u, double *gx, double *gy)
 {
