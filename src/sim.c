@@ -668,10 +668,10 @@ __attribute__((always_inline)) static inline void grad_flush(struct grad_terms *
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
  * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
- * Built for AVX2 too where the machine has it (the same IEEE operations in
- * the same order: the same bits). */
+ * Built for AVX2 and AVX-512 too where the machine has them (the same IEEE
+ * operations in the same order: the same bits). */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *vx, double *vy)
 {
