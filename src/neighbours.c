@@ -721,7 +721,7 @@ static size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, do
 #if defined(__x86_64__) && defined(__GNUC__)
 /* Lane permutations packing the set lanes of a 4-bit mask to the front:
  * as 32-bit halves of doubles (8 indices) and as 32-bit ints (4). */
-static int32_t pack_pd[16][8], pack_epi32[16][4];
+static struct { int32_t pd[8], epi32[4], pad[4]; } pack[16];
 
 __attribute__((target("avx2")))
 static size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq,
@@ -744,13 +744,13 @@ static size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, dou
         const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
         const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ), _mm256_castsi256_pd(lanes));
         const int m = _mm256_movemask_pd(keep);
-        const __m256i p = _mm256_loadu_si256((const __m256i *)pack_pd[m]);
+        const __m256i p = _mm256_loadu_si256((const __m256i *)pack[m].pd);
         _mm256_storeu_pd(odx + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dx), p)));
         _mm256_storeu_pd(ody + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dy), p)));
         _mm256_storeu_pd(osel + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d2), p)));
         const __m128i l32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
         const __m128 rk = _mm_castsi128_ps(_mm_maskload_epi32(grank + k, l32));
-        const __m128 packed = _mm_permutevar_ps(rk, _mm_loadu_si128((const __m128i *)pack_epi32[m]));
+        const __m128 packed = _mm_permutevar_ps(rk, _mm_loadu_si128((const __m128i *)pack[m].epi32));
         _mm_storeu_si128((__m128i *)(idx + cnt), _mm_castps_si128(packed));
         cnt += (size_t)__builtin_popcount((unsigned)m);
     }
@@ -800,14 +800,14 @@ static void scan_init(void)
         int k = 0;
         for (int b = 0; b < 4; b++)
             if (m >> b & 1) {
-                pack_pd[m][2 * k] = 2 * b;
-                pack_pd[m][2 * k + 1] = 2 * b + 1;
-                pack_epi32[m][k] = b;
+                pack[m].pd[2 * k] = 2 * b;
+                pack[m].pd[2 * k + 1] = 2 * b + 1;
+                pack[m].epi32[k] = b;
                 k++;
             }
         for (; k < 4; k++) {
-            pack_pd[m][2 * k] = pack_pd[m][2 * k + 1] = 0;
-            pack_epi32[m][k] = 0;
+            pack[m].pd[2 * k] = pack[m].pd[2 * k + 1] = 0;
+            pack[m].epi32[k] = 0;
         }
     }
     /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
