@@ -261,11 +261,18 @@ static void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, ui
     prefix_range(nb, l, morton(cx, cy), s, e);
 }
 
+/* A capacity of at least need: cap (first if 0) doubled as often as it takes. */
+static size_t grown(size_t cap, size_t need, size_t first)
+{
+    if (!cap) cap = first;
+    while (cap < need) cap *= 2;
+    return cap;
+}
+
 static int reserve(struct taxis_zone_result *res, size_t need)
 {
     if (need <= res->cap) return 0;
-    size_t cap = res->cap ? res->cap : 64;
-    while (cap < need) cap *= 2;
+    size_t cap = grown(res->cap, need, 64);
     int *idx = realloc(res->idx, cap * sizeof *idx);
     if (!idx) return -1;
     res->idx = idx;
@@ -292,7 +299,7 @@ void taxis_zone_result_free(struct taxis_zone_result *res)
     if (!res) return;
     free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel); free(res->selw);
     free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
-    free(res->gcell);
+    free(res->gcell); free(res->gcols);
     if (res->solo) {
         taxis_zone_result_free(res->solo);
         free(res->solo);
@@ -526,8 +533,7 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
 static int reserve_group(struct taxis_zone_result *res, size_t need)
 {
     if (need <= res->gcap) return 0;
-    size_t cap = res->gcap ? res->gcap : 256;
-    while (cap < need) cap *= 2;
+    size_t cap = grown(res->gcap, need, 256);
     double **arrs[] = { &res->gx, &res->gy, &res->gsx, &res->gsy };
     for (size_t k = 0; k < 4; k++) {
         double *p = realloc(*arrs[k], cap * sizeof *p);
@@ -541,16 +547,33 @@ static int reserve_group(struct taxis_zone_result *res, size_t need)
     return 0;
 }
 
-/* Room for the cell table of a box of nx x ny cells. */
-static int reserve_cells(struct taxis_zone_result *res, size_t cells)
+/* A column of a gathered box: its wrapped cell (-1: none, a wall), the
+ * shift of its periodic image, its gap to the box and the x half of its
+ * Morton code -- the same for every row. */
+struct taxis_box_col {
+    long w;
+    double sx, gap;
+    uint64_t mx;
+};
+
+/* Room for the cell table of a box of nx x ny cells and its nx columns. */
+static int reserve_box(struct taxis_zone_result *res, size_t nx, size_t ny)
 {
-    if (cells <= res->gcellcap) return 0;
-    size_t cap = res->gcellcap ? res->gcellcap : 64;
-    while (cap < cells) cap *= 2;
-    uint32_t *c = realloc(res->gcell, cap * sizeof *c);
-    if (!c) return -1;
-    res->gcell = c;
-    res->gcellcap = cap;
+    const size_t cells = (nx + 1) * ny;
+    if (cells > res->gcellcap) {
+        size_t cap = grown(res->gcellcap, cells, 64);
+        uint32_t *c = realloc(res->gcell, cap * sizeof *c);
+        if (!c) return -1;
+        res->gcell = c;
+        res->gcellcap = cap;
+    }
+    if (nx > res->gcolcap) {
+        size_t cap = grown(res->gcolcap, nx, 16);
+        struct taxis_box_col *c = realloc(res->gcols, cap * sizeof *c);
+        if (!c) return -1;
+        res->gcols = c;
+        res->gcolcap = cap;
+    }
     return 0;
 }
 
@@ -609,20 +632,15 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     res->box_ny = ny;
     /* cell (jx, jy) starts at gcell[(jy - y0) (nx + 1) + jx - x0]; a row's
      * last entry is where it ends (a cell not taken has no agents) */
-    if (!whole && reserve_cells(res, (size_t)((nx + 1) * ny)) != 0) return -1;
+    /* (no cell table when whole: the scan then takes every candidate) */
+    if (reserve_box(res, (size_t)nx, whole ? 0 : (size_t)ny) != 0) return -1;
     double xm = 0.5 * (bx0 + bx1), ym = 0.5 * (by0 + by1);
-    /* the columns' wrapped cells, shifts, gaps and x halves of the Morton
-     * code, the same for every row */
-    enum { COLS = 64 };
-    long wxs[COLS];
-    double sxs[COLS], gapxs[COLS];
-    uint64_t mxs[COLS];
-    const int cols = nx <= COLS;
-    for (long jx = x0; cols && jx <= x1; jx++) {
-        const long k = jx - x0;
-        if (!wrap_cell(nb, jx, g, &wxs[k], &sxs[k])) wxs[k] = -1;
-        else mxs[k] = spread((uint32_t)wxs[k]);
-        gapxs[k] = gap(-a + jx * c, c, bx0, bx1);
+    struct taxis_box_col *cols = res->gcols;
+    for (long jx = x0; jx <= x1; jx++) {
+        struct taxis_box_col *col = &cols[jx - x0];
+        if (!wrap_cell(nb, jx, g, &col->w, &col->sx)) col->w = -1;
+        else col->mx = spread((uint32_t)col->w);
+        col->gap = gap(-a + jx * c, c, bx0, bx1);
     }
     size_t gn = 0;
     for (long jy = y0; jy <= y1; jy++) {
@@ -638,20 +656,12 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
         const uint64_t my = spread((uint32_t)wy) << 1;
         for (long jx = x0; jx <= x1; jx++) {
             if (cs) cs[jx - x0] = (uint32_t)gn;
-            long wx;
-            double sx, gapx;
-            if (cols) {
-                wx = wxs[jx - x0];
-                if (wx < 0) continue;
-                sx = sxs[jx - x0];
-                gapx = gapxs[jx - x0];
-            } else {
-                if (!wrap_cell(nb, jx, g, &wx, &sx)) continue;
-                gapx = gap(-a + jx * c, c, bx0, bx1);
-            }
+            const struct taxis_box_col *col = &cols[jx - x0];
+            if (col->w < 0) continue;
+            const double sx = col->sx, gapx = col->gap;
             if (!whole && gapx * gapx + gapy * gapy > R * R) continue;
             size_t s, e;
-            prefix_range(nb, lc, (cols ? mxs[jx - x0] : spread((uint32_t)wx)) | my, &s, &e);
+            prefix_range(nb, lc, col->mx | my, &s, &e);
             if (e <= s) continue;
             if (gn + (e - s) > res->gcap && reserve_group(res, gn + (e - s)) != 0) return -1;
             for (size_t k = s; k < e; k++, gn++) {

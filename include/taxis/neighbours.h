@@ -19,6 +19,7 @@
 #include <stdint.h>
 
 struct taxis_neighbours;
+struct taxis_box_col;
 
 /* Per-thread scratch and the result of one query. */
 /* Aligned to (and so sized in) whole pairs of cache lines: each thread has
@@ -39,6 +40,8 @@ struct taxis_zone_result {
     int *grank;
     size_t gcellcap;            /* the gathered box's cells: */
     uint32_t *gcell;            /* where each starts in the group arrays */
+    size_t gcolcap;
+    struct taxis_box_col *gcols;      /* the box's columns (neighbours.c) */
     long box_x0, box_y0, box_nx, box_ny;
     double box_c;
     int box_whole;
