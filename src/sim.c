@@ -719,6 +719,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
         t.n = 0;
         double cdx[GRAD_BLOCK + 4];
         int cw[GRAD_BLOCK + 4];
+        double wrapped[GRAD_BLOCK + 4];
         for (int ix = ix0; ix <= ix1; ix++) {
             cdx[ix - ix0] = xi - (-a + ((double)ix + 0.5) * d);
             cw[ix - ix0] = ix < 0 ? ix + P : ix >= P ? ix - P : ix;
@@ -755,19 +756,17 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
              * inputs they read exist (cdx, cw and the signal are padded) */
             const double *rdx = cdx + (lo - ix0);
             double *restrict tx = t.tx + t.n, *restrict ty = t.ty + t.n;
-            if (inside_x) {
-                /* the box's columns are not wrapped: the row's signal is
-                 * one contiguous run */
-                const double *rs = row + lo;
-                for (int k = 0; k < m; k += 4)
-                    for (int l = 0; l < 4; l++)
-                        grad_term(&z, rdx[k + l], dy, rs[k + l], &tx[k + l], &ty[k + l]);
-            } else {
+            /* the row's signal as one contiguous run: the row's own where
+             * the box's columns are not wrapped, else gathered */
+            const double *rs = row + lo;
+            if (!inside_x) {
                 const int *rw = cw + (lo - ix0);
-                for (int k = 0; k < m; k += 4)
-                    for (int l = 0; l < 4; l++)
-                        grad_term(&z, rdx[k + l], dy, row[rw[k + l]], &tx[k + l], &ty[k + l]);
+                for (int k = 0; k < m + 3; k++) wrapped[k] = row[rw[k]];
+                rs = wrapped;
             }
+            for (int k = 0; k < m; k += 4)
+                for (int l = 0; l < 4; l++)
+                    grad_term(&z, rdx[k + l], dy, rs[k + l], &tx[k + l], &ty[k + l]);
             t.n += m;
         }
         if (t.n) grad_flush(&t, &lx, &ly);
