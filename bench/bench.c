@@ -9,7 +9,11 @@
  *                               without and with it, steps alternated
  *
  * Each configuration runs in its own process, so its peak memory (maxrss)
- * is its own. Times are medians over the steps after one warm-up step. */
+ * is its own. Times are medians over the steps after one warm-up step.
+ * Each line ends with the hypervisor's steal over the measured steps (from
+ * /proc/stat, where there is one): the share of the time the CPUs wanted
+ * to run that another guest got. On a shared VM that is what makes a
+ * timing noisy -- compare timings only at a similar, low steal. */
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -32,6 +36,33 @@ static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+/* Ticks of all CPUs (/proc/stat): *busy running this or anything else,
+ * *steal wanting to run while the hypervisor ran another guest. -1 where
+ * there is no /proc/stat. */
+static int cpu_ticks(unsigned long long *busy, unsigned long long *steal)
+{
+    FILE *f = fopen("/proc/stat", "r");
+    if (!f) return -1;
+    unsigned long long v[8] = { 0 };
+    int k = fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
+                   &v[5], &v[6], &v[7]);
+    fclose(f);
+    if (k != 8) return -1;
+    *busy = v[0] + v[1] + v[2] + v[5] + v[6];   /* user nice system irq softirq */
+    *steal = v[7];
+    return 0;
+}
+
+/* "  steal N%": the share of the CPUs' wanted time the hypervisor took
+ * since (busy0, steal0) -- on a shared VM, what makes a timing noisy. */
+static void print_steal(int ok0, unsigned long long busy0, unsigned long long steal0)
+{
+    unsigned long long busy, steal;
+    if (ok0 != 0 || cpu_ticks(&busy, &steal) != 0) return;
+    unsigned long long db = busy - busy0, ds = steal - steal0;
+    if (db + ds > 0) printf("  steal %.0f%%", 100.0 * (double)ds / (double)(db + ds));
 }
 
 /* Aggregated state: 80% of the agents in 50 Gaussian clumps at ~50x the mean
@@ -110,8 +141,13 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     const struct taxis_scene s = sim->scene;
     double *t = malloc((size_t)steps * sizeof *t);
     double phases[TAXIS_PHASE_COUNT] = { 0 };
+    unsigned long long busy0 = 0, steal0 = 0;
+    int ticks = -1;
     for (int k = -1; k < steps; k++) {
-        if (k == 0) memcpy(phases, sim->phase_seconds, sizeof phases);
+        if (k == 0) {
+            memcpy(phases, sim->phase_seconds, sizeof phases);
+            ticks = cpu_ticks(&busy0, &steal0);
+        }
         double t0 = omp_get_wtime();
         if (taxis_sim_step(sim, err, sizeof err)) {
             fprintf(stderr, "bench: %s\n", err);
@@ -131,7 +167,9 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
         printf("%s %.2f%s", names[p], 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
                p + 1 < TAXIS_PHASE_COUNT ? " " : "");
     }
-    printf(")  max u/mean %.0f  peak %.0f B/agent\n", umax / umean, ru.ru_maxrss * 1024.0 / n);
+    printf(")  max u/mean %.0f  peak %.0f B/agent", umax / umean, ru.ru_maxrss * 1024.0 / n);
+    print_steal(ticks, busy0, steal0);
+    printf("\n");
     fflush(stdout);
     free(t);
     taxis_sim_free(sim);
@@ -149,7 +187,10 @@ static int pair(long n, int aggregated, int threads, int steps)
     if (!off || !on) return 1;
     double *t0 = malloc(3 * (size_t)steps * sizeof *t0), *t1 = t0 + steps, *q = t1 + steps;
     double det = 0.0, z0 = 0.0, z1 = 0.0;
+    unsigned long long busy0 = 0, steal0 = 0;
+    int ticks = -1;
     for (int k = -1; k < steps; k++) {
+        if (k == 0) ticks = cpu_ticks(&busy0, &steal0);
         double d0 = on->phase_seconds[1], za = off->phase_seconds[0], zb = on->phase_seconds[0];
         double a = omp_get_wtime();
         int rc = taxis_sim_step(off, err, sizeof err);
@@ -172,10 +213,12 @@ static int pair(long n, int aggregated, int threads, int steps)
     qsort(t1, (size_t)steps, sizeof *t1, cmp_double);
     qsort(q, (size_t)steps, sizeof *q, cmp_double);
     printf("%8ld %-10s %d  off %8.3f  on %8.3f ms/step  on/off: median %.3f (range %.3f-%.3f)  "
-           "zones %.2f / %.2f ms, detect phase %.2f ms  links %zu\n", n,
+           "zones %.2f / %.2f ms, detect phase %.2f ms  links %zu", n,
            aggregated ? "aggregated" : "uniform", threads, 1e3 * t0[steps / 2], 1e3 * t1[steps / 2],
            q[steps / 2], q[0], q[steps - 1], 1e3 * z0 / steps, 1e3 * z1 / steps, 1e3 * det / steps,
            on->detect ? taxis_detect_link_count(on->detect) : (size_t)0);
+    print_steal(ticks, busy0, steal0);
+    printf("\n");
     fflush(stdout);
     free(t0);
     taxis_sim_free(off);
@@ -196,6 +239,8 @@ static int paper(int threads, long steps)
     s.cfl_action = TAXIS_CFL_WARN;
     if (steps > 0) s.steps = steps;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    unsigned long long busy0 = 0, steal0 = 0;
+    int ticks = cpu_ticks(&busy0, &steal0);
     double t0 = omp_get_wtime();
     for (long k = 0; k < s.steps; k++)
         if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
@@ -205,7 +250,9 @@ static int paper(int threads, long steps)
     static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
         if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
-    printf(")\n");
+    printf(")");
+    print_steal(ticks, busy0, steal0);
+    printf("\n");
     taxis_sim_free(sim);
     return 0;
 }
