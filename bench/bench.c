@@ -10,10 +10,12 @@
  *
  * Each configuration runs in its own process, so its peak memory (maxrss)
  * is its own. Times are medians over the steps after one warm-up step.
- * Each line ends with the hypervisor's steal over the measured steps (from
- * /proc/stat, where there is one): the share of the time the CPUs wanted
- * to run that another guest got. On a shared VM that is what makes a
- * timing noisy -- compare timings only at a similar, low steal. */
+ * Each line ends with the process's CPU time (user + system, all threads)
+ * and the hypervisor's steal over the measured steps (from /proc/stat,
+ * where there is one): the share of the time the CPUs wanted to run that
+ * another guest got. On a shared VM steal is what makes a wall time noisy:
+ * compare wall times only at a similar, low steal; a 1-thread run's CPU
+ * time leaves the steal out. */
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -53,6 +55,16 @@ static int cpu_ticks(unsigned long long *busy, unsigned long long *steal)
     *busy = v[0] + v[1] + v[2] + v[5] + v[6];   /* user nice system irq softirq */
     *steal = v[7];
     return 0;
+}
+
+/* This process's CPU time so far (user + system, all threads), s: unlike
+ * the wall time, it leaves out what the hypervisor stole. */
+static double cpu_seconds(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 /* "  steal N%": the share of the CPUs' wanted time the hypervisor took
@@ -143,10 +155,12 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     double phases[TAXIS_PHASE_COUNT] = { 0 };
     unsigned long long busy0 = 0, steal0 = 0;
     int ticks = -1;
+    double cpu0 = 0.0;
     for (int k = -1; k < steps; k++) {
         if (k == 0) {
             memcpy(phases, sim->phase_seconds, sizeof phases);
             ticks = cpu_ticks(&busy0, &steal0);
+            cpu0 = cpu_seconds();
         }
         double t0 = omp_get_wtime();
         if (taxis_sim_step(sim, err, sizeof err)) {
@@ -155,6 +169,7 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
         }
         if (k >= 0) t[k] = omp_get_wtime() - t0;
     }
+    const double cpu = (cpu_seconds() - cpu0) / steps;
     qsort(t, (size_t)steps, sizeof *t, cmp_double);
     double umax = sim->stats.max_density, umean = 1.0 / (4 * s.half_width * s.half_width);
     struct rusage ru;
@@ -167,7 +182,8 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
         printf("%s %.2f%s", names[p], 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
                p + 1 < TAXIS_PHASE_COUNT ? " " : "");
     }
-    printf(")  max u/mean %.0f  peak %.0f B/agent", umax / umean, ru.ru_maxrss * 1024.0 / n);
+    printf(")  cpu %.3f ms/step  max u/mean %.0f  peak %.0f B/agent", 1e3 * cpu, umax / umean,
+           ru.ru_maxrss * 1024.0 / n);
     print_steal(ticks, busy0, steal0);
     printf("\n");
     fflush(stdout);
@@ -241,7 +257,7 @@ static int paper(int threads, long steps)
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     unsigned long long busy0 = 0, steal0 = 0;
     int ticks = cpu_ticks(&busy0, &steal0);
-    double t0 = omp_get_wtime();
+    double cpu0 = cpu_seconds(), t0 = omp_get_wtime();
     for (long k = 0; k < s.steps; k++)
         if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
     double el = omp_get_wtime() - t0;
@@ -250,7 +266,7 @@ static int paper(int threads, long steps)
     static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
         if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
-    printf(")");
+    printf(")  cpu %.3f s", cpu_seconds() - cpu0);
     print_steal(ticks, busy0, steal0);
     printf("\n");
     taxis_sim_free(sim);
