@@ -1038,11 +1038,17 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
 {
     size_t n = nb->n;
     /* no guess yet (first step): estimate from the agent's cell occupancy,
-     * so a clustered start does not scan a mean-density radius in a clump */
-    #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
-    for (size_t r = 0; r < n; r++) {
-        int id = nb->order[r];
-        if (!(h_guess[id] > 0.0)) h_guess[id] = estimate_radius(nb, r, nu);
+     * so a clustered start does not scan a mean-density radius in a clump
+     * (a plain pass over the guesses first: after the first step there is
+     * nearly always none to make) */
+    int missing = 0;
+    for (size_t i = 0; i < n; i++) missing |= !(h_guess[i] > 0.0);
+    if (missing) {
+        #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
+        for (size_t r = 0; r < n; r++) {
+            int id = nb->order[r];
+            if (!(h_guess[id] > 0.0)) h_guess[id] = estimate_radius(nb, r, nu);
+        }
     }
     const size_t chunks = (n + CHUNK - 1) / CHUNK;
     uint32_t *gend = nb->gend, *bstart = nb->bstart, *bgrp = nb->bgrp;
