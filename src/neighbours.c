@@ -479,6 +479,68 @@ static double select_near(const double *v, double *t, double *w, size_t n, size_
     return select_kth(t, w, m, k - clo);
 }
 
+/* The zone's members among the candidates in res (ranks in idx, x_i - x_j
+ * in dx/dy, squared distances in sel): r = sqrt(sel) (correctly rounded)
+ * <= h and not the agent itself (rank), compacted in order, ids in idx and
+ * r in r; returns their count. Plain and AVX-512 versions: the same roots,
+ * the same tests, the same order. */
+static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, double h, size_t rank,
+                              const int *order)
+{
+    /* the distances first, in a loop the compiler vectorises, then the
+     * compaction */
+    double *restrict rr = res->r;
+    const double *restrict sel = res->sel;
+    for (size_t c = 0; c < count; c++) rr[c] = sqrt(sel[c]);
+    size_t k = 0;
+    for (size_t c = 0; c < count; c++) {
+        double r = rr[c];
+        size_t j = (size_t)res->idx[c];
+        res->idx[k] = order[j];            /* the id of rank j */
+        res->dx[k] = res->dx[c];
+        res->dy[k] = res->dy[c];
+        rr[k] = r;
+        k += (size_t)((r <= h) & (j != rank));
+    }
+    return k;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+/* Eight a vector, the kept lanes compressed and stored whole at the count
+ * (in place: the count never passes the block being read, and RUN_OVERRUN
+ * more fit), then the ranks of the kept turned into ids. */
+__attribute__((target("avx512f,avx512vl")))
+static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, double h, size_t rank,
+                               const int *order)
+{
+    int *restrict idx = res->idx;
+    double *restrict dx = res->dx, *restrict dy = res->dy, *restrict rr = res->r;
+    const double *restrict sel = res->sel;
+    const __m512d vh = _mm512_set1_pd(h);
+    const __m256i vrank = _mm256_set1_epi32((int)rank);
+    size_t k = 0;
+    for (size_t c = 0; c < count; c += 8) {
+        const size_t left = count - c;
+        const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
+        const __m512d r = _mm512_sqrt_pd(_mm512_maskz_loadu_pd(in, sel + c));
+        const __m256i j = _mm256_maskz_loadu_epi32(in, idx + c);
+        const __mmask8 m = _mm512_mask_cmp_pd_mask(in, r, vh, _CMP_LE_OQ) &
+                           _mm256_mask_cmpneq_epi32_mask(in, j, vrank);
+        const __m512d vdx = _mm512_maskz_loadu_pd(in, dx + c), vdy = _mm512_maskz_loadu_pd(in, dy + c);
+        _mm512_storeu_pd(rr + k, _mm512_maskz_compress_pd(m, r));
+        _mm512_storeu_pd(dx + k, _mm512_maskz_compress_pd(m, vdx));
+        _mm512_storeu_pd(dy + k, _mm512_maskz_compress_pd(m, vdy));
+        _mm256_storeu_si256((__m256i *)(idx + k), _mm256_maskz_compress_epi32(m, j));
+        k += (size_t)__builtin_popcount((unsigned)m);
+    }
+    for (size_t c = 0; c < k; c++) idx[c] = order[idx[c]];   /* the id of rank j */
+    return k;
+}
+#endif
+
+typedef size_t (*keep_zone_fn)(struct taxis_zone_result *, size_t, double, size_t, const int *);
+static keep_zone_fn keep_zone = keep_zone_plain;
+
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
  * distances in sel, self included): h = max(h_min, nu-th smallest distance to
  * another agent), then keep the others with r <= h, ids in idx. The zone is
@@ -510,23 +572,7 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     double h = at_min ? h_min : sqrt(dnu2);
     if (h < h_min) h = h_min;
     res->h = h;
-    /* the distances first, in a loop the compiler vectorises (the same
-     * correctly rounded square roots), then the compaction */
-    double *restrict rr = res->r;
-    const double *restrict sel = res->sel;
-    for (size_t c = 0; c < res->count; c++) rr[c] = sqrt(sel[c]);
-    size_t k = 0;
-    const int *restrict order = nb->order;
-    for (size_t c = 0; c < res->count; c++) {
-        double r = rr[c];
-        size_t j = (size_t)res->idx[c];
-        res->idx[k] = order[j];            /* the id of rank j */
-        res->dx[k] = res->dx[c];
-        res->dy[k] = res->dy[c];
-        rr[k] = r;
-        k += (size_t)((r <= h) & (j != rank));
-    }
-    res->count = k;
+    res->count = keep_zone(res, res->count, h, rank, nb->order);
 }
 
 /* Room for `need` candidates in the group arrays. */
@@ -831,6 +877,7 @@ static void scan_init(void)
             !(no512 && *no512 == '1')) {
             exact_run = exact_run_avx512;
             split = split_avx512;
+            keep_zone = keep_zone_avx512;
         }
     }
 #endif
