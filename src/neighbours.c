@@ -11,8 +11,8 @@
 #endif
 
 enum { LEVELS = 21,           /* bits per axis of the finest grid */
-       RADIX_BITS = 11,
-       RADIX_PASSES = 4 };    /* 4 x 11 >= 2 x 21 bits */
+       RADIX_BITS = 11,       /* the sort's first pass: the codes' top bits */
+       MSD_SHIFT = 2 * LEVELS - RADIX_BITS };   /* the 31 below: 4 x 8 >= 31 */
 
 enum { CHUNK = 512,          /* ranks forming their groups together: fixed, so thread-independent */
        GROUP_MAX = 64,       /* agents sharing one gather at most */
@@ -29,6 +29,7 @@ struct taxis_neighbours {
     uint32_t *tables;         /* start tables of levels 0..table_level, concatenated */
     size_t *table_off;        /* offset of level l's table in `tables` */
     uint32_t *hist;           /* radix histograms, one per thread */
+    uint32_t *bucket_start;   /* where each bucket of the sort's first pass starts */
     int hist_threads;
     /* the zone search's work items (taxis_neighbours_all_zones), sized once:
      * group g ends at rank gend[g], chunk ch's ngrp[ch] groups listed from
@@ -107,13 +108,14 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
     nb->ys = malloc(nn * sizeof *nb->ys);
     nb->hist_threads = omp_get_max_threads();
     nb->hist = malloc((size_t)nb->hist_threads * ((size_t)1 << RADIX_BITS) * sizeof *nb->hist);
+    nb->bucket_start = malloc((((size_t)1 << RADIX_BITS) + 1) * sizeof *nb->bucket_start);
     const size_t chunks = (n + CHUNK - 1) / CHUNK, batches = n / BATCH + chunks + 1;
     nb->gend = malloc(nn * sizeof *nb->gend);
     nb->ngrp = malloc((chunks + 1) * sizeof *nb->ngrp);
     nb->bstart = malloc((batches + 1) * sizeof *nb->bstart);
     nb->bgrp = malloc((batches + 1) * sizeof *nb->bgrp);
     if (!nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
-        !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist || !nb->gend || !nb->ngrp ||
+        !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist || !nb->bucket_start || !nb->gend || !nb->ngrp ||
         !nb->bstart || !nb->bgrp) {
         taxis_neighbours_free(nb);
         return NULL;
@@ -126,15 +128,70 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
     if (!nb) return;
     free(nb->code); free(nb->code_tmp); free(nb->order); free(nb->order_tmp);
     free(nb->xs); free(nb->ys); free(nb->tables); free(nb->table_off); free(nb->hist);
+    free(nb->bucket_start);
     free(nb->gend); free(nb->ngrp); free(nb->bstart); free(nb->bgrp);
     free(nb);
 }
 
-/* Stable LSD radix sort of (code, id), starting from the id order: the
- * result depends only on the positions, never on threads. Each pass splits
- * the array into one contiguous chunk per thread; a bucket's elements are
- * placed chunk after chunk, each chunk's in its order -- the placement of a
- * serial pass, so the sort is the same for any thread count. */
+/* One bucket's (code, id) pairs sorted, stably, by the code bits below
+ * MSD_SHIFT (all its codes share those above): insertion for a few, else
+ * four LSD passes of 8 bits through the scratch (a pass whose digit all of
+ * them share is skipped), ending in place. */
+static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, size_t m)
+{
+    if (m <= 32) {
+        for (size_t i = 1; i < m; i++) {
+            const uint64_t c = code[i];
+            const int o = order[i];
+            size_t j = i;
+            for (; j > 0 && code[j - 1] > c; j--) {
+                code[j] = code[j - 1];
+                order[j] = order[j - 1];
+            }
+            code[j] = c;
+            order[j] = o;
+        }
+        return;
+    }
+    uint64_t *src = code, *dst = ctmp;
+    int *osrc = order, *odst = otmp;
+    for (int pass = 0; pass < 4; pass++) {
+        const int shift = 8 * pass;
+        uint32_t h[256];
+        memset(h, 0, sizeof h);
+        for (size_t i = 0; i < m; i++) h[(src[i] >> shift) & 255]++;
+        uint32_t sum = 0;
+        int shared = 0;
+        for (int d = 0; d < 256; d++) {
+            const uint32_t c = h[d];
+            shared |= c == m;
+            h[d] = sum;
+            sum += c;
+        }
+        if (shared) continue;              /* every code has this digit */
+        for (size_t i = 0; i < m; i++) {
+            const uint32_t k = h[(src[i] >> shift) & 255]++;
+            dst[k] = src[i];
+            odst[k] = osrc[i];
+        }
+        uint64_t *t = src; src = dst; dst = t;
+        int *ot = osrc; osrc = odst; odst = ot;
+    }
+    if (src != code) {
+        memcpy(code, src, m * sizeof *code);
+        memcpy(order, osrc, m * sizeof *order);
+    }
+}
+
+/* Stable radix sort of (code, id), starting from the id order: the result
+ * depends only on the positions, never on threads. First one pass on the
+ * codes' top RADIX_BITS bits (their cell of about a 45th of the domain):
+ * the array is split into one contiguous chunk per thread, and a bucket's
+ * elements are placed chunk after chunk, each chunk's in its order -- the
+ * placement of a serial pass, so the same for any thread count. Then each
+ * bucket is sorted on its own (sort_bucket), the buckets shared out among
+ * the threads: a bucket's few hundred pairs sort within the cache, where
+ * passes over the whole array scatter to 2048 places at once. */
 static void radix_sort(struct taxis_neighbours *nb)
 {
     const size_t n = nb->n;
@@ -142,39 +199,45 @@ static void radix_sort(struct taxis_neighbours *nb)
     int nt = n >= 65536 ? omp_get_max_threads() : 1;
     if (nt > nb->hist_threads) nt = nb->hist_threads;
     uint32_t *hist = nb->hist;            /* nt x buckets */
+    uint32_t *bstart = nb->bucket_start;  /* buckets + 1 */
     #pragma omp parallel num_threads(nt) if (nt > 1)
     {
         const int t = omp_get_thread_num(), tn = omp_get_num_threads();
         const size_t lo = n * (size_t)t / (size_t)tn, hi = n * (size_t)(t + 1) / (size_t)tn;
-        for (int pass = 0; pass < RADIX_PASSES; pass++) {
-            const int shift = pass * RADIX_BITS;
-            const uint64_t *code = nb->code;
-            const int *order = nb->order;
-            uint32_t *h = hist + (size_t)t * buckets;
-            memset(h, 0, buckets * sizeof *h);
-            for (size_t i = lo; i < hi; i++) h[(code[i] >> shift) & (buckets - 1)]++;
-            #pragma omp barrier
-            #pragma omp single
-            {
-                uint32_t sum = 0;     /* bucket-major, thread-minor offsets */
-                for (size_t b = 0; b < buckets; b++)
-                    for (int u = 0; u < tn; u++) {
-                        uint32_t c = hist[(size_t)u * buckets + b];
-                        hist[(size_t)u * buckets + b] = sum;
-                        sum += c;
-                    }
+        const uint64_t *code = nb->code;
+        const int *order = nb->order;
+        uint32_t *h = hist + (size_t)t * buckets;
+        memset(h, 0, buckets * sizeof *h);
+        for (size_t i = lo; i < hi; i++) h[code[i] >> MSD_SHIFT]++;
+        #pragma omp barrier
+        #pragma omp single
+        {
+            uint32_t sum = 0;     /* bucket-major, thread-minor offsets */
+            for (size_t b = 0; b < buckets; b++) {
+                bstart[b] = sum;
+                for (int u = 0; u < tn; u++) {
+                    uint32_t c = hist[(size_t)u * buckets + b];
+                    hist[(size_t)u * buckets + b] = sum;
+                    sum += c;
+                }
             }
-            for (size_t i = lo; i < hi; i++) {
-                uint32_t dst = h[(code[i] >> shift) & (buckets - 1)]++;
-                nb->code_tmp[dst] = code[i];
-                nb->order_tmp[dst] = order[i];
-            }
-            #pragma omp barrier
-            #pragma omp single
-            {
-                uint64_t *tc = nb->code; nb->code = nb->code_tmp; nb->code_tmp = tc;
-                int *to = nb->order; nb->order = nb->order_tmp; nb->order_tmp = to;
-            }
+            bstart[buckets] = sum;
+        }
+        for (size_t i = lo; i < hi; i++) {
+            uint32_t dst = h[code[i] >> MSD_SHIFT]++;
+            nb->code_tmp[dst] = code[i];
+            nb->order_tmp[dst] = order[i];
+        }
+        #pragma omp barrier
+        #pragma omp single
+        {
+            uint64_t *tc = nb->code; nb->code = nb->code_tmp; nb->code_tmp = tc;
+            int *to = nb->order; nb->order = nb->order_tmp; nb->order_tmp = to;
+        }
+        #pragma omp for schedule(dynamic, 16)
+        for (size_t b = 0; b < buckets; b++) {
+            const size_t s = bstart[b], m = bstart[b + 1] - s;
+            if (m > 1) sort_bucket(nb->code + s, nb->order + s, nb->code_tmp + s, nb->order_tmp + s, m);
         }
     }
 }

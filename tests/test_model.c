@@ -370,6 +370,21 @@ static void test_zone_guesses(void)
 /* The Morton sort runs in parallel from 65536 agents: the same order for 1
  * and 2 threads, agents on one point in ascending id (the sort is stable
  * from the id order), and a valid permutation. */
+/* The Morton code of (x, y) on the 2^21 x 2^21 grid of [-a, a)^2, x in the
+ * even bits (as neighbours.c quantises: its cell, the last one for the
+ * upper edge). */
+static unsigned long long morton21(double x, double y, double a)
+{
+    unsigned long long code = 0;
+    double v[2] = { x, y };
+    for (int c = 0; c < 2; c++) {
+        double t = (v[c] + a) / (2.0 * a) * (double)(1u << 21);
+        unsigned q = t <= 0.0 ? 0u : t >= (double)((1u << 21) - 1) ? (1u << 21) - 1 : (unsigned)t;
+        for (int b = 0; b < 21; b++) code |= (unsigned long long)(q >> b & 1u) << (2 * b + c);
+    }
+    return code;
+}
+
 static void test_sort_threads(void)
 {
     size_t n = 100000;
@@ -431,17 +446,20 @@ static void test_sort_threads(void)
     free(hs[0]);
     free(hs[1]);
     unsigned char *seen = calloc(n, 1);
-    int bad_perm = 0, bad_ties = 0;
+    int bad_perm = 0, bad_ties = 0, bad_order = 0;
     for (size_t r = 0; r < n; r++) {
         int i = ids[1][r];
         if (i < 0 || (size_t)i >= n || seen[i]++) bad_perm++;
         if (r > 0) {
             int p = ids[1][r - 1];
             if (x[p] == x[i] && y[p] == y[i] && p > i) bad_ties++;
+            /* ranks follow the Morton curve of the 2^21 grid */
+            if (morton21(x[p], y[p], a) > morton21(x[i], y[i], a)) bad_order++;
         }
     }
     CHECK(bad_perm == 0);
     CHECK(bad_ties == 0);
+    CHECKF(bad_order == 0, "%d ranks out of Morton order", bad_order);
     free(seen);
     free(ids[0]);
     free(ids[1]);
