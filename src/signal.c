@@ -1,6 +1,7 @@
 /* signal: the patch grid and its schemes (MODEL.md section 3). Row iy = 0 is
- * the bottom of the domain (y = -a); deposits are serial so the result is
- * bit-identical for any thread count, stencils are parallel over rows. */
+ * the bottom of the domain (y = -a); deposits are made in the agents' order
+ * (their patches found on the threads) so the result is bit-identical for
+ * any thread count, stencils are parallel over rows. */
 #include "taxis/signal.h"
 
 #include <math.h>
@@ -32,6 +33,7 @@ void taxis_signal_free(struct taxis_signal *g)
     if (!g) return;
     free(g->s);
     free(g->tmp);
+    free(g->own);
     free(g);
 }
 
@@ -48,11 +50,31 @@ size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y)
     return (size_t)coord(g, y) * (size_t)g->P + (size_t)coord(g, x);
 }
 
+/* Each agent's patch into g->own, on the threads (n >= 2048: below that a
+ * fork costs more than it saves). NULL, out of memory: the caller finds
+ * them one by one. */
+static const size_t *agents_patches(struct taxis_signal *g, size_t n, const double *x, const double *y)
+{
+    if (n > g->own_cap) {
+        size_t *o = realloc(g->own, n * sizeof *o);
+        if (!o) return NULL;
+        g->own = o;
+        g->own_cap = n;
+    }
+    size_t *own = g->own;
+    #pragma omp parallel for schedule(static) if (n >= 2048)
+    for (size_t i = 0; i < n; i++) own[i] = taxis_signal_patch_of(g, x[i], y[i]);
+    return own;
+}
+
 void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
                                   const double *y, const double *u, double alpha)
 {
-    for (size_t i = 0; i < n; i++)
-        g->s[taxis_signal_patch_of(g, x[i], y[i])] += alpha * u[i];
+    const size_t *own = agents_patches(g, n, x, y);
+    if (own)
+        for (size_t i = 0; i < n; i++) g->s[own[i]] += alpha * u[i];
+    else
+        for (size_t i = 0; i < n; i++) g->s[taxis_signal_patch_of(g, x[i], y[i])] += alpha * u[i];
 }
 
 void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
@@ -60,7 +82,11 @@ void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
 {
     size_t np = (size_t)g->P * (size_t)g->P;
     memset(g->tmp, 0, np * sizeof *g->tmp);
-    for (size_t i = 0; i < n; i++) g->tmp[taxis_signal_patch_of(g, x[i], y[i])] += mass;
+    const size_t *own = agents_patches(g, n, x, y);
+    if (own)
+        for (size_t i = 0; i < n; i++) g->tmp[own[i]] += mass;
+    else
+        for (size_t i = 0; i < n; i++) g->tmp[taxis_signal_patch_of(g, x[i], y[i])] += mass;
     double f = dt * alpha / g->vol;
     for (size_t p = 0; p < np; p++) g->s[p] += f * g->tmp[p];
 }

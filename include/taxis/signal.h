@@ -17,6 +17,8 @@ struct taxis_signal {
     double *s;                  /* P*P, index iy*P + ix, iy = 0 at y = -a,
                                  * then TAXIS_SIGNAL_PAD readable doubles */
     double *tmp;                /* scratch of the same size */
+    size_t *own;                /* scratch of the deposits: each agent's patch */
+    size_t own_cap;
 };
 
 struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic);
@@ -25,7 +27,9 @@ void taxis_signal_free(struct taxis_signal *g);
 /* Index of the patch holding (x, y). */
 size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y);
 
-/* netlogo production: each agent adds alpha u_i to its patch. */
+/* netlogo production: each agent adds alpha u_i to its patch. The agents'
+ * patches are found on the OpenMP threads, the deposits then made in the
+ * agents' order (the same bits for any thread count). */
 void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
                                   const double *y, const double *u, double alpha);
 /* pde production: s_p += dt alpha ubar_p, ubar_p = (mass on p) / vol_p. */
