@@ -11,8 +11,7 @@
 #endif
 
 enum { LEVELS = 21,           /* bits per axis of the finest grid */
-       RADIX_BITS = 11,       /* the sort's first pass: the codes' top bits */
-       MSD_SHIFT = 2 * LEVELS - RADIX_BITS };   /* the 31 below: 4 x 8 >= 31 */
+       RADIX_BITS = 13 };     /* the sort's first pass: at most the codes' top 13 bits */
 
 enum { CHUNK = 512,          /* ranks forming their groups together: fixed, so thread-independent */
        GROUP_MAX = 64,       /* agents sharing one gather at most */
@@ -133,13 +132,13 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
     free(nb);
 }
 
-/* One bucket's (code, id) pairs sorted, stably, by the code bits below
- * MSD_SHIFT (all its codes share those above): insertion for a few, else
- * four LSD passes of 8 bits through the scratch (a pass whose digit all of
- * them share is skipped), ending in place. */
-static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, size_t m)
+/* One bucket's (code, id) pairs sorted, stably, by the code's low `bits`
+ * (all its codes share those above): insertion for a few, else LSD passes
+ * of 8 bits through the scratch (a pass whose digit all of them share is
+ * skipped), ending in place. */
+static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, size_t m, int bits)
 {
-    if (m <= 32) {
+    if (m <= 48) {
         for (size_t i = 1; i < m; i++) {
             const uint64_t c = code[i];
             const int o = order[i];
@@ -155,7 +154,7 @@ static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, s
     }
     uint64_t *src = code, *dst = ctmp;
     int *osrc = order, *odst = otmp;
-    for (int pass = 0; pass < 4; pass++) {
+    for (int pass = 0; 8 * pass < bits; pass++) {
         const int shift = 8 * pass;
         uint32_t h[256];
         memset(h, 0, sizeof h);
@@ -185,17 +184,24 @@ static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, s
 
 /* Stable radix sort of (code, id), starting from the id order: the result
  * depends only on the positions, never on threads. First one pass on the
- * codes' top RADIX_BITS bits (their cell of about a 45th of the domain):
+ * codes' top bits (6 to RADIX_BITS of them: the cell of a coarse level):
  * the array is split into one contiguous chunk per thread, and a bucket's
  * elements are placed chunk after chunk, each chunk's in its order -- the
  * placement of a serial pass, so the same for any thread count. Then each
  * bucket is sorted on its own (sort_bucket), the buckets shared out among
- * the threads: a bucket's few hundred pairs sort within the cache, where
- * passes over the whole array scatter to 2048 places at once. */
+ * the threads: a bucket's few (or, from 2^19 agents, few hundred) pairs
+ * sort within the cache, where passes over the whole array scatter to
+ * thousands of places at once. */
 static void radix_sort(struct taxis_neighbours *nb)
 {
     const size_t n = nb->n;
-    const size_t buckets = (size_t)1 << RADIX_BITS;
+    /* buckets of about 4 (insertion sorts them fast), but no more than
+     * 2048 from 2^19 agents on (the first pass's scatter then leaves the
+     * cache), and at most 2^RADIX_BITS */
+    int top = 6;
+    while (top < RADIX_BITS && ((size_t)4 << (top + 1)) <= n && (top < 11 || n < ((size_t)1 << 19))) top++;
+    const int low = 2 * LEVELS - top;
+    const size_t buckets = (size_t)1 << top;
     int nt = n >= 65536 ? omp_get_max_threads() : 1;
     if (nt > nb->hist_threads) nt = nb->hist_threads;
     uint32_t *hist = nb->hist;            /* nt x buckets */
@@ -208,7 +214,7 @@ static void radix_sort(struct taxis_neighbours *nb)
         const int *order = nb->order;
         uint32_t *h = hist + (size_t)t * buckets;
         memset(h, 0, buckets * sizeof *h);
-        for (size_t i = lo; i < hi; i++) h[code[i] >> MSD_SHIFT]++;
+        for (size_t i = lo; i < hi; i++) h[code[i] >> low]++;
         #pragma omp barrier
         #pragma omp single
         {
@@ -224,7 +230,7 @@ static void radix_sort(struct taxis_neighbours *nb)
             bstart[buckets] = sum;
         }
         for (size_t i = lo; i < hi; i++) {
-            uint32_t dst = h[code[i] >> MSD_SHIFT]++;
+            uint32_t dst = h[code[i] >> low]++;
             nb->code_tmp[dst] = code[i];
             nb->order_tmp[dst] = order[i];
         }
@@ -237,7 +243,7 @@ static void radix_sort(struct taxis_neighbours *nb)
         #pragma omp for schedule(dynamic, 16)
         for (size_t b = 0; b < buckets; b++) {
             const size_t s = bstart[b], m = bstart[b + 1] - s;
-            if (m > 1) sort_bucket(nb->code + s, nb->order + s, nb->code_tmp + s, nb->order_tmp + s, m);
+            if (m > 1) sort_bucket(nb->code + s, nb->order + s, nb->code_tmp + s, nb->order_tmp + s, m, low);
         }
     }
 }
