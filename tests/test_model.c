@@ -396,6 +396,9 @@ static void test_sort_threads(void)
             size_t j = (size_t)(taxis_rng_uniform(&rng) * (double)i);
             x[i] = x[j];
             y[i] = y[j];
+        } else if (i % 8 == 1) {        /* a clump: one bucket of the sort's first pass holds it */
+            x[i] = 0.1 + 0.004 * taxis_rng_uniform(&rng);
+            y[i] = 0.1 + 0.004 * taxis_rng_uniform(&rng);
         } else {
             x[i] = -a + 2 * a * taxis_rng_uniform(&rng);
             y[i] = -a + 2 * a * taxis_rng_uniform(&rng);
