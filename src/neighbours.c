@@ -299,6 +299,11 @@ void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const 
     }
 }
 
+const int *taxis_neighbours_order(const struct taxis_neighbours *nb)
+{
+    return nb->order;
+}
+
 int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank)
 {
     return nb->order[rank];
@@ -550,11 +555,10 @@ static double select_near(const double *v, double *t, double *w, size_t n, size_
 
 /* The zone's members among the candidates in res (ranks in idx, x_i - x_j
  * in dx/dy, squared distances in sel): r = sqrt(sel) (correctly rounded)
- * <= h and not the agent itself (rank), compacted in order, ids in idx and
- * r in r; returns their count. Plain and AVX-512 versions: the same roots,
+ * <= h and not the agent itself (rank), compacted in order, ranks in idx
+ * and r in r; returns their count. Plain and AVX-512 versions: the same roots,
  * the same tests, the same order. */
-static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, double h, size_t rank,
-                              const int *order)
+static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, double h, size_t rank)
 {
     /* the distances first, in a loop the compiler vectorises, then the
      * compaction */
@@ -565,7 +569,7 @@ static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, doubl
     for (size_t c = 0; c < count; c++) {
         double r = rr[c];
         size_t j = (size_t)res->idx[c];
-        res->idx[k] = order[j];            /* the id of rank j */
+        res->idx[k] = (int)j;
         res->dx[k] = res->dx[c];
         res->dy[k] = res->dy[c];
         rr[k] = r;
@@ -577,10 +581,9 @@ static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, doubl
 #if defined(__x86_64__) && defined(__GNUC__)
 /* Eight a vector, the kept lanes compressed and stored whole at the count
  * (in place: the count never passes the block being read, and RUN_OVERRUN
- * more fit), then the ranks of the kept turned into ids. */
+ * more fit). */
 __attribute__((target("avx512f,avx512vl")))
-static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, double h, size_t rank,
-                               const int *order)
+static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, double h, size_t rank)
 {
     int *restrict idx = res->idx;
     double *restrict dx = res->dx, *restrict dy = res->dy, *restrict rr = res->r;
@@ -602,22 +605,21 @@ static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, doub
         _mm256_storeu_si256((__m256i *)(idx + k), _mm256_maskz_compress_epi32(m, j));
         k += (size_t)__builtin_popcount((unsigned)m);
     }
-    for (size_t c = 0; c < k; c++) idx[c] = order[idx[c]];   /* the id of rank j */
     return k;
 }
 #endif
 
-typedef size_t (*keep_zone_fn)(struct taxis_zone_result *, size_t, double, size_t, const int *);
+typedef size_t (*keep_zone_fn)(struct taxis_zone_result *, size_t, double, size_t);
 static keep_zone_fn keep_zone = keep_zone_plain;
 
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
  * distances in sel, self included): h = max(h_min, nu-th smallest distance to
- * another agent), then keep the others with r <= h, ids in idx. The zone is
+ * another agent), then keep the others with r <= h, ranks in idx. The zone is
  * r <= h with r and h both correctly rounded square roots, so the nu-th
  * neighbour (r = h exactly) is always inside. pivot2 > 0: a squared distance
  * near the nu-th (it only speeds the selection up). */
-static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t need,
-                        double h_min, double pivot2, struct taxis_zone_result *res)
+static void finish_zone(size_t rank, size_t need, double h_min, double pivot2,
+                        struct taxis_zone_result *res)
 {
     double dnu2 = 0.0;
     int at_min = 0;
@@ -641,7 +643,7 @@ static void finish_zone(const struct taxis_neighbours *nb, size_t rank, size_t n
     double h = at_min ? h_min : sqrt(dnu2);
     if (h < h_min) h = h_min;
     res->h = h;
-    res->count = keep_zone(res, res->count, h, rank, nb->order);
+    res->count = keep_zone(res, res->count, h, rank);
 }
 
 /* Room for `need` candidates in the group arrays. */
@@ -1019,7 +1021,7 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     }
     /* the selection's first pivot: where the area law puts the nu-th of
      * the got within R (it only speeds the selection up) */
-    finish_zone(nb, rank, need, h_min, got ? R * R * (double)(need + 1) / (double)got : 0.0, res);
+    finish_zone(rank, need, h_min, got ? R * R * (double)(need + 1) / (double)got : 0.0, res);
     return 0;
 }
 
@@ -1121,7 +1123,7 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
         if (cnt >= need + 1) {
             /* pivot: last step's h, just above (as the guess was made) */
             const double p = Rq / TAXIS_ZONE_GUESS_MARGIN * (1.0 + 1e-9);
-            finish_zone(nb, q, need, h_min, p * p, res);
+            finish_zone(q, need, h_min, p * p, res);
         } else {
             /* zone larger than guessed: search alone, in scratch of its
              * own so the group's gather stays for the others */

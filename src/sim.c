@@ -331,10 +331,12 @@ void taxis_sim_free(struct taxis_sim *sim)
 /* ---- phase 1: neighbours, h_i, u_i --------------------------------------- */
 
 
-static int list_push(struct taxis_list_buf *b, const int *src, size_t k)
+/* The ids of the k agents at ranks rank[0..k) (order: the ids by rank),
+ * appended to b. */
+static int list_push(struct taxis_list_buf *b, const int *order, const int *rank, size_t k)
 {
     if (taxis_grow((void **)&b->v, &b->cap, b->len + k, sizeof *b->v) != 0) return -1;
-    memcpy(b->v + b->len, src, k * sizeof *src);
+    for (size_t c = 0; c < k; c++) b->v[b->len + c] = order[rank[c]];
     b->len += k;
     return 0;
 }
@@ -489,14 +491,16 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
          * search's order (detection needs no order: see detect.c); otherwise
          * aside, placed after the search */
         size_t b = sim->nbr_start[i], cap = sim->nbr_start[i + 1] - b;
+        const int *order = taxis_neighbours_order(sim->nb);   /* the zone lists ranks */
         sim->nbr_end[i] = b + z->count;
         if (z->count <= cap) {
-            memcpy(sim->nbr + b, z->idx, z->count * sizeof *sim->nbr);
+            int *restrict out = sim->nbr + b;
+            for (size_t k = 0; k < z->count; k++) out[k] = order[z->idx[k]];
             c->src_thr[i] = -1;
         } else {
             c->src_thr[i] = t;
             c->src_off[i] = c->bufs[t].len;
-            if (list_push(&c->bufs[t], z->idx, z->count) != 0) return -1;
+            if (list_push(&c->bufs[t], order, z->idx, z->count) != 0) return -1;
         }
     }
     return 0;

@@ -28,7 +28,7 @@ struct taxis_box_col;
  * the heap put the array). Allocate them with taxis_zone_results_alloc. */
 struct taxis_zone_result {
     _Alignas(128) size_t count; /* other agents within h (self excluded) */
-    int *idx;                   /* their ids */
+    int *idx;                   /* their ranks (taxis_neighbours_order gives the ids) */
     double *dx, *dy;            /* x_i - x_j (minimum image when periodic) */
     double *r;                  /* |x_i - x_j| */
     double h;                   /* the zone radius h_i */
@@ -61,6 +61,8 @@ void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const 
 
 /* Agent id at Morton rank r (iterate ranks for memory locality). */
 int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank);
+/* The ids by rank (n of them), until the next build. */
+const int *taxis_neighbours_order(const struct taxis_neighbours *nb);
 
 /* Zone of the agent at Morton rank `rank`: h = max(h_min, distance to the
  * nu-th nearest other agent) (with fewer than nu others: the farthest one);
