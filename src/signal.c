@@ -129,7 +129,9 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     const double *s = g->s;
     double *out = g->tmp;
     const double share = Ds / 8.0;
-    #pragma omp parallel for schedule(static) if (P * P >= 65536)
+    /* (on the threads from 8192 patches: 100 x 100 takes ~30 us a step,
+     * a fork ~3) */
+    #pragma omp parallel for schedule(static) if (P * P >= 8192)
     for (int iy = 0; iy < P; iy++) {
         const int rows = g->periodic || (iy > 0 && iy < P - 1);
         if (!rows || P < 3) {
