@@ -15,7 +15,8 @@
  * where there is one): the share of the time the CPUs wanted to run that
  * another guest got. On a shared VM steal is what makes a wall time noisy:
  * compare wall times only at a similar, low steal; a 1-thread run's CPU
- * time leaves the steal out. */
+ * time leaves the steal out. Then the core's clock just after (the host
+ * moves it by up to a third). */
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -57,6 +58,25 @@ static int cpu_ticks(unsigned long long *busy, unsigned long long *steal)
     return 0;
 }
 
+/* The core's clock now, GHz, from a chain of dependent 64-bit multiplies
+ * (3 cycles each on the x86 cores of this decade), ~10 ms; 0 elsewhere.
+ * The host moves it by a third between windows: with the steal, it says
+ * why the same run takes 1.3 s in one window and 2 s in another. */
+static double clock_ghz(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    unsigned long long v = 3;
+    const long iters = 2000000;
+    double t0 = omp_get_wtime();
+    for (long k = 0; k < iters; k++)
+        __asm__ volatile("imul %0, %0\n\timul %0, %0\n\timul %0, %0\n\timul %0, %0" : "+r"(v));
+    double t = omp_get_wtime() - t0;
+    return t > 0.0 ? 12.0 * (double)iters / t * 1e-9 : 0.0;
+#else
+    return 0.0;
+#endif
+}
+
 /* This process's CPU time so far (user + system, all threads), s: unlike
  * the wall time, it leaves out what the hypervisor stole. */
 static double cpu_seconds(void)
@@ -72,9 +92,12 @@ static double cpu_seconds(void)
 static void print_steal(int ok0, unsigned long long busy0, unsigned long long steal0)
 {
     unsigned long long busy, steal;
-    if (ok0 != 0 || cpu_ticks(&busy, &steal) != 0) return;
-    unsigned long long db = busy - busy0, ds = steal - steal0;
-    if (db + ds > 0) printf("  steal %.0f%%", 100.0 * (double)ds / (double)(db + ds));
+    if (ok0 == 0 && cpu_ticks(&busy, &steal) == 0) {
+        unsigned long long db = busy - busy0, ds = steal - steal0;
+        if (db + ds > 0) printf("  steal %.0f%%", 100.0 * (double)ds / (double)(db + ds));
+    }
+    const double ghz = clock_ghz();
+    if (ghz > 0.0) printf("  clock %.2f GHz", ghz);
 }
 
 /* Aggregated state: 80% of the agents in 50 Gaussian clumps at ~50x the mean
