@@ -248,13 +248,21 @@ static void radix_sort(struct taxis_neighbours *nb)
     }
 }
 
+/* The first rank in [lo, hi) whose code is >= key (hi if none). Without a
+ * branch on the comparisons (a conditional move): below the dense tables
+ * each gathered cell costs two of these, and their halvings would
+ * mispredict about every other time. */
 static size_t lower_bound(const uint64_t *code, size_t lo, size_t hi, uint64_t key)
 {
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (code[mid] < key) lo = mid + 1; else hi = mid;
+    size_t n = hi - lo;
+    if (n == 0) return lo;
+    const uint64_t *base = code + lo;
+    while (n > 1) {
+        const size_t half = n / 2;
+        base = base[half] < key ? base + half : base;
+        n -= half;
     }
-    return lo;
+    return (size_t)(base - code) + (size_t)(base[0] < key);
 }
 
 void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const double *y)
