@@ -751,6 +751,7 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     const long nx = x1 - x0 + 1, ny = y1 - y0 + 1;
     res->box_whole = whole;
     res->box_c = c;
+    res->box_ic = 1.0 / c;
     res->box_x0 = x0;
     res->box_y0 = y0;
     res->box_nx = nx;
@@ -834,7 +835,7 @@ enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count 
  * and AVX2 versions, the same expression on the same values: the same
  * results. The AVX2 one tests four a vector and packs the kept lanes to
  * the front (four stores at the count: RUN_OVERRUN more must fit). */
-static size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, double xq,
+__attribute__((always_inline)) static inline size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, double xq,
                               double yq, double R2, size_t cnt)
 {
     const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
@@ -859,7 +860,7 @@ static size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, do
 static struct { int32_t pd[8], epi32[4], pad[4]; } pack[16];
 
 __attribute__((target("avx2")))
-static size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq,
+__attribute__((always_inline)) static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq,
                              double yq, double R2, size_t cnt)
 {
     const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
@@ -895,7 +896,7 @@ static size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, dou
 /* AVX-512: eight a vector, the kept lanes compressed (eight stores at the
  * count: RUN_OVERRUN is 8). */
 __attribute__((target("avx512f,avx512vl")))
-static size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq,
+__attribute__((always_inline)) static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq,
                                double yq, double R2, size_t cnt)
 {
     const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
@@ -926,7 +927,17 @@ static size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, d
 
 typedef size_t (*exact_run_fn)(const struct group_view *, size_t, size_t, double, double, double,
                                size_t);
-static exact_run_fn exact_run = exact_run_plain;
+typedef size_t (*scan_runs_fn)(const struct taxis_neighbours *, size_t, double, size_t,
+                               struct taxis_zone_result *);
+static size_t scan_runs_plain(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                              struct taxis_zone_result *res);
+#if defined(__x86_64__) && defined(__GNUC__)
+static size_t scan_runs_avx2(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                             struct taxis_zone_result *res);
+static size_t scan_runs_avx512(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                               struct taxis_zone_result *res);
+#endif
+static scan_runs_fn scan_runs = scan_runs_plain;
 
 static void scan_init(void)
 {
@@ -949,12 +960,12 @@ static void scan_init(void)
     const char *plain = getenv("TAXIS_PLAIN_SCAN");
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) {
-        exact_run = exact_run_avx2;
+        scan_runs = scan_runs_avx2;
         split = split_avx2;
         const char *no512 = getenv("TAXIS_NO_AVX512");
         if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
             !(no512 && *no512 == '1')) {
-            exact_run = exact_run_avx512;
+            scan_runs = scan_runs_avx512;
             split = split_avx512;
             keep_zone = keep_zone_avx512;
         }
@@ -969,33 +980,60 @@ static void scan_init(void)
  * row those are one run of the arrays, and a candidate farther than R in
  * x or y fails the exact test anyway, so the result is that of testing
  * them all. res must hold gn + RUN_OVERRUN. Returns the count. */
-static size_t scan_runs(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                        struct taxis_zone_result *res)
+__attribute__((always_inline)) static inline size_t scan_runs_with(const struct taxis_neighbours *nb, size_t q,
+                                                                   double R, size_t gn,
+                                                                   struct taxis_zone_result *res,
+                                                                   exact_run_fn run)
 {
     const double xq = nb->xs[q], yq = nb->ys[q], R2 = R * R * (1.0 + 1e-12);
     const struct group_view g = group_view(res);
     size_t cnt = 0;
     if (res->box_whole) {
-        cnt = exact_run(&g, 0, gn, xq, yq, R2, 0);
+        cnt = run(&g, 0, gn, xq, yq, R2, 0);
     } else {
-        const double a = nb->a, c = res->box_c;
+        /* (1/c: the margin of 1e-6 cell covers its rounding too) */
+        const double a = nb->a, ic = res->box_ic;
         const long nx = res->box_nx, ny = res->box_ny;
-        long r0 = (long)floor((yq - R + a) / c - 1e-6) - res->box_y0;
-        long r1 = (long)floor((yq + R + a) / c + 1e-6) - res->box_y0;
-        long c0 = (long)floor((xq - R + a) / c - 1e-6) - res->box_x0;
-        long c1 = (long)floor((xq + R + a) / c + 1e-6) - res->box_x0;
+        long r0 = (long)floor((yq - R + a) * ic - 1e-6) - res->box_y0;
+        long r1 = (long)floor((yq + R + a) * ic + 1e-6) - res->box_y0;
+        long c0 = (long)floor((xq - R + a) * ic - 1e-6) - res->box_x0;
+        long c1 = (long)floor((xq + R + a) * ic + 1e-6) - res->box_x0;
         if (r0 < 0) r0 = 0;
         if (r1 > ny - 1) r1 = ny - 1;
         if (c0 < 0) c0 = 0;
         if (c1 > nx - 1) c1 = nx - 1;
         for (long r = r0; r <= r1 && c0 <= c1; r++) {
             const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
-            cnt = exact_run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt);
+            cnt = run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt);
         }
     }
     res->count = cnt;
     return cnt;
 }
+
+/* scan_runs with each instruction set's exact test inlined (its vector
+ * constants set up once a scan, not once a run). */
+static size_t scan_runs_plain(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                              struct taxis_zone_result *res)
+{
+    return scan_runs_with(nb, q, R, gn, res, exact_run_plain);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2")))
+static size_t scan_runs_avx2(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                             struct taxis_zone_result *res)
+{
+    return scan_runs_with(nb, q, R, gn, res, exact_run_avx2);
+}
+
+__attribute__((target("avx512f,avx512vl")))
+static size_t scan_runs_avx512(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
+                               struct taxis_zone_result *res)
+{
+    return scan_runs_with(nb, q, R, gn, res, exact_run_avx512);
+}
+#endif
 
 int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
                           double h_min, double h_guess, struct taxis_zone_result *res)
