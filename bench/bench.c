@@ -60,8 +60,8 @@ static int cpu_ticks(unsigned long long *busy, unsigned long long *steal)
 
 /* The core's clock now, GHz, from a chain of dependent 64-bit multiplies
  * (3 cycles each on the x86 cores of this decade), ~10 ms; 0 elsewhere.
- * The host moves it by a third between windows: with the steal, it says
- * why the same run takes 1.3 s in one window and 2 s in another. */
+ * The host moved it between about 2.1 and 3.0 GHz between windows: with
+ * the steal, it is part of why a timing swings. */
 static double clock_ghz(void)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -87,13 +87,30 @@ static double cpu_seconds(void)
            1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
-/* "  steal N%": the share of the CPUs' wanted time the hypervisor took
- * since (busy0, steal0) -- on a shared VM, what makes a timing noisy. */
-static void print_steal(int ok0, unsigned long long busy0, unsigned long long steal0)
+/* The machine at the start of a measurement: the process's CPU time and,
+ * where /proc/stat is there (ticks == 0), the CPUs' ticks. */
+struct machine_mark {
+    int ticks;
+    unsigned long long busy, steal;
+    double cpu;
+};
+
+static struct machine_mark machine_mark(void)
+{
+    struct machine_mark m;
+    m.ticks = cpu_ticks(&m.busy, &m.steal);
+    m.cpu = cpu_seconds();
+    return m;
+}
+
+/* "  steal N%  clock G GHz": the share of the CPUs' wanted time the
+ * hypervisor took since the mark (on a shared VM, what makes a timing
+ * noisy), and the core's clock now. */
+static void print_machine(const struct machine_mark *m)
 {
     unsigned long long busy, steal;
-    if (ok0 == 0 && cpu_ticks(&busy, &steal) == 0) {
-        unsigned long long db = busy - busy0, ds = steal - steal0;
+    if (m->ticks == 0 && cpu_ticks(&busy, &steal) == 0) {
+        unsigned long long db = busy - m->busy, ds = steal - m->steal;
         if (db + ds > 0) printf("  steal %.0f%%", 100.0 * (double)ds / (double)(db + ds));
     }
     const double ghz = clock_ghz();
@@ -176,14 +193,11 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     const struct taxis_scene s = sim->scene;
     double *t = malloc((size_t)steps * sizeof *t);
     double phases[TAXIS_PHASE_COUNT] = { 0 };
-    unsigned long long busy0 = 0, steal0 = 0;
-    int ticks = -1;
-    double cpu0 = 0.0;
+    struct machine_mark mark = { -1, 0, 0, 0.0 };
     for (int k = -1; k < steps; k++) {
         if (k == 0) {
             memcpy(phases, sim->phase_seconds, sizeof phases);
-            ticks = cpu_ticks(&busy0, &steal0);
-            cpu0 = cpu_seconds();
+            mark = machine_mark();
         }
         double t0 = omp_get_wtime();
         if (taxis_sim_step(sim, err, sizeof err)) {
@@ -192,7 +206,7 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
         }
         if (k >= 0) t[k] = omp_get_wtime() - t0;
     }
-    const double cpu = (cpu_seconds() - cpu0) / steps;
+    const double cpu = (cpu_seconds() - mark.cpu) / steps;
     qsort(t, (size_t)steps, sizeof *t, cmp_double);
     double umax = sim->stats.max_density, umean = 1.0 / (4 * s.half_width * s.half_width);
     struct rusage ru;
@@ -207,7 +221,7 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     }
     printf(")  cpu %.3f ms/step  max u/mean %.0f  peak %.0f B/agent", 1e3 * cpu, umax / umean,
            ru.ru_maxrss * 1024.0 / n);
-    print_steal(ticks, busy0, steal0);
+    print_machine(&mark);
     printf("\n");
     fflush(stdout);
     free(t);
@@ -226,10 +240,9 @@ static int pair(long n, int aggregated, int threads, int steps)
     if (!off || !on) return 1;
     double *t0 = malloc(3 * (size_t)steps * sizeof *t0), *t1 = t0 + steps, *q = t1 + steps;
     double det = 0.0, z0 = 0.0, z1 = 0.0;
-    unsigned long long busy0 = 0, steal0 = 0;
-    int ticks = -1;
+    struct machine_mark mark = { -1, 0, 0, 0.0 };
     for (int k = -1; k < steps; k++) {
-        if (k == 0) ticks = cpu_ticks(&busy0, &steal0);
+        if (k == 0) mark = machine_mark();
         double d0 = on->phase_seconds[1], za = off->phase_seconds[0], zb = on->phase_seconds[0];
         double a = omp_get_wtime();
         int rc = taxis_sim_step(off, err, sizeof err);
@@ -256,7 +269,7 @@ static int pair(long n, int aggregated, int threads, int steps)
            aggregated ? "aggregated" : "uniform", threads, 1e3 * t0[steps / 2], 1e3 * t1[steps / 2],
            q[steps / 2], q[0], q[steps - 1], 1e3 * z0 / steps, 1e3 * z1 / steps, 1e3 * det / steps,
            on->detect ? taxis_detect_link_count(on->detect) : (size_t)0);
-    print_steal(ticks, busy0, steal0);
+    print_machine(&mark);
     printf("\n");
     fflush(stdout);
     free(t0);
@@ -278,9 +291,8 @@ static int paper(int threads, long steps)
     s.cfl_action = TAXIS_CFL_WARN;
     if (steps > 0) s.steps = steps;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
-    unsigned long long busy0 = 0, steal0 = 0;
-    int ticks = cpu_ticks(&busy0, &steal0);
-    double cpu0 = cpu_seconds(), t0 = omp_get_wtime();
+    const struct machine_mark mark = machine_mark();
+    const double t0 = omp_get_wtime();
     for (long k = 0; k < s.steps; k++)
         if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
     double el = omp_get_wtime() - t0;
@@ -289,8 +301,8 @@ static int paper(int threads, long steps)
     static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
         if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
-    printf(")  cpu %.3f s", cpu_seconds() - cpu0);
-    print_steal(ticks, busy0, steal0);
+    printf(")  cpu %.3f s", cpu_seconds() - mark.cpu);
+    print_machine(&mark);
     printf("\n");
     taxis_sim_free(sim);
     return 0;

@@ -575,13 +575,13 @@ static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, doubl
     for (size_t c = 0; c < count; c++) rr[c] = sqrt(sel[c]);
     size_t k = 0;
     for (size_t c = 0; c < count; c++) {
-        double r = rr[c];
-        size_t j = (size_t)res->idx[c];
-        res->idx[k] = (int)j;
+        const double r = rr[c];
+        const int j = res->idx[c];
+        res->idx[k] = j;
         res->dx[k] = res->dx[c];
         res->dy[k] = res->dy[c];
         rr[k] = r;
-        k += (size_t)((r <= h) & (j != rank));
+        k += (size_t)((r <= h) & ((size_t)j != rank));
     }
     return k;
 }
@@ -750,7 +750,6 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     *wrapped = whole && nb->periodic;
     const long nx = x1 - x0 + 1, ny = y1 - y0 + 1;
     res->box_whole = whole;
-    res->box_c = c;
     res->box_ic = 1.0 / c;
     res->box_x0 = x0;
     res->box_y0 = y0;
@@ -835,8 +834,9 @@ enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count 
  * and AVX2 versions, the same expression on the same values: the same
  * results. The AVX2 one tests four a vector and packs the kept lanes to
  * the front (four stores at the count: RUN_OVERRUN more must fit). */
-__attribute__((always_inline)) static inline size_t exact_run_plain(const struct group_view *g, size_t s, size_t e, double xq,
-                              double yq, double R2, size_t cnt)
+__attribute__((always_inline)) static inline size_t exact_run_plain(const struct group_view *g, size_t s,
+                                                                    size_t e, double xq, double yq,
+                                                                    double R2, size_t cnt)
 {
     const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
     const int *restrict grank = g->grank;
@@ -859,9 +859,9 @@ __attribute__((always_inline)) static inline size_t exact_run_plain(const struct
  * as 32-bit halves of doubles (8 indices) and as 32-bit ints (4). */
 static struct { int32_t pd[8], epi32[4], pad[4]; } pack[16];
 
-__attribute__((target("avx2")))
-__attribute__((always_inline)) static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq,
-                             double yq, double R2, size_t cnt)
+__attribute__((target("avx2"), always_inline))
+static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq, double yq,
+                                    double R2, size_t cnt)
 {
     const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
     const __m256i iota = _mm256_setr_epi64x(0, 1, 2, 3);
@@ -895,9 +895,9 @@ __attribute__((always_inline)) static inline size_t exact_run_avx2(const struct 
 
 /* AVX-512: eight a vector, the kept lanes compressed (eight stores at the
  * count: RUN_OVERRUN is 8). */
-__attribute__((target("avx512f,avx512vl")))
-__attribute__((always_inline)) static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq,
-                               double yq, double R2, size_t cnt)
+__attribute__((target("avx512f,avx512vl"), always_inline))
+static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq, double yq,
+                                      double R2, size_t cnt)
 {
     const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
     /* the arrays in locals: the stores could alias *g */
@@ -927,52 +927,6 @@ __attribute__((always_inline)) static inline size_t exact_run_avx512(const struc
 
 typedef size_t (*exact_run_fn)(const struct group_view *, size_t, size_t, double, double, double,
                                size_t);
-typedef size_t (*scan_runs_fn)(const struct taxis_neighbours *, size_t, double, size_t,
-                               struct taxis_zone_result *);
-static size_t scan_runs_plain(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                              struct taxis_zone_result *res);
-#if defined(__x86_64__) && defined(__GNUC__)
-static size_t scan_runs_avx2(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                             struct taxis_zone_result *res);
-static size_t scan_runs_avx512(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                               struct taxis_zone_result *res);
-#endif
-static scan_runs_fn scan_runs = scan_runs_plain;
-
-static void scan_init(void)
-{
-#if defined(__x86_64__) && defined(__GNUC__)
-    for (int m = 0; m < 16; m++) {
-        int k = 0;
-        for (int b = 0; b < 4; b++)
-            if (m >> b & 1) {
-                pack[m].pd[2 * k] = 2 * b;
-                pack[m].pd[2 * k + 1] = 2 * b + 1;
-                pack[m].epi32[k] = b;
-                k++;
-            }
-        for (; k < 4; k++) {
-            pack[m].pd[2 * k] = pack[m].pd[2 * k + 1] = 0;
-            pack[m].epi32[k] = 0;
-        }
-    }
-    /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
-    const char *plain = getenv("TAXIS_PLAIN_SCAN");
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) {
-        scan_runs = scan_runs_avx2;
-        split = split_avx2;
-        const char *no512 = getenv("TAXIS_NO_AVX512");
-        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-            !(no512 && *no512 == '1')) {
-            scan_runs = scan_runs_avx512;
-            split = split_avx512;
-            keep_zone = keep_zone_avx512;
-        }
-    }
-#endif
-}
-
 /* The gathered candidates within R of the agent at rank q, self included,
  * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
  * distances), in gather order. Only the cells of the box within R of the
@@ -1034,6 +988,44 @@ static size_t scan_runs_avx512(const struct taxis_neighbours *nb, size_t q, doub
     return scan_runs_with(nb, q, R, gn, res, exact_run_avx512);
 }
 #endif
+
+typedef size_t (*scan_runs_fn)(const struct taxis_neighbours *, size_t, double, size_t,
+                               struct taxis_zone_result *);
+static scan_runs_fn scan_runs = scan_runs_plain;
+
+static void scan_init(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    for (int m = 0; m < 16; m++) {
+        int k = 0;
+        for (int b = 0; b < 4; b++)
+            if (m >> b & 1) {
+                pack[m].pd[2 * k] = 2 * b;
+                pack[m].pd[2 * k + 1] = 2 * b + 1;
+                pack[m].epi32[k] = b;
+                k++;
+            }
+        for (; k < 4; k++) {
+            pack[m].pd[2 * k] = pack[m].pd[2 * k + 1] = 0;
+            pack[m].epi32[k] = 0;
+        }
+    }
+    /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
+    const char *plain = getenv("TAXIS_PLAIN_SCAN");
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) {
+        scan_runs = scan_runs_avx2;
+        split = split_avx2;
+        const char *no512 = getenv("TAXIS_NO_AVX512");
+        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+            !(no512 && *no512 == '1')) {
+            scan_runs = scan_runs_avx512;
+            split = split_avx512;
+            keep_zone = keep_zone_avx512;
+        }
+    }
+#endif
+}
 
 int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
                           double h_min, double h_guess, struct taxis_zone_result *res)

@@ -51,7 +51,7 @@ size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y)
 }
 
 /* Each agent's patch into g->own, on the threads (n >= 2048: below that a
- * fork costs more than it saves). NULL, out of memory: the caller finds
+ * fork costs more than it saves). NULL, out of memory: patch() then finds
  * them one by one. */
 static const size_t *agents_patches(struct taxis_signal *g, size_t n, const double *x, const double *y)
 {
@@ -67,14 +67,18 @@ static const size_t *agents_patches(struct taxis_signal *g, size_t n, const doub
     return own;
 }
 
+/* Agent i's patch: from agents_patches' list, or found now without one. */
+static inline size_t patch(const struct taxis_signal *g, const size_t *own, size_t i, const double *x,
+                           const double *y)
+{
+    return own ? own[i] : taxis_signal_patch_of(g, x[i], y[i]);
+}
+
 void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
                                   const double *y, const double *u, double alpha)
 {
     const size_t *own = agents_patches(g, n, x, y);
-    if (own)
-        for (size_t i = 0; i < n; i++) g->s[own[i]] += alpha * u[i];
-    else
-        for (size_t i = 0; i < n; i++) g->s[taxis_signal_patch_of(g, x[i], y[i])] += alpha * u[i];
+    for (size_t i = 0; i < n; i++) g->s[patch(g, own, i, x, y)] += alpha * u[i];
 }
 
 void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
@@ -83,10 +87,7 @@ void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
     size_t np = (size_t)g->P * (size_t)g->P;
     memset(g->tmp, 0, np * sizeof *g->tmp);
     const size_t *own = agents_patches(g, n, x, y);
-    if (own)
-        for (size_t i = 0; i < n; i++) g->tmp[own[i]] += mass;
-    else
-        for (size_t i = 0; i < n; i++) g->tmp[taxis_signal_patch_of(g, x[i], y[i])] += mass;
+    for (size_t i = 0; i < n; i++) g->tmp[patch(g, own, i, x, y)] += mass;
     double f = dt * alpha / g->vol;
     for (size_t p = 0; p < np; p++) g->s[p] += f * g->tmp[p];
 }

@@ -330,7 +330,6 @@ void taxis_sim_free(struct taxis_sim *sim)
 
 /* ---- phase 1: neighbours, h_i, u_i --------------------------------------- */
 
-
 /* The ids of the k agents at ranks rank[0..k) (order: the ids by rank),
  * appended to b. */
 static int list_push(struct taxis_list_buf *b, const int *order, const int *rank, size_t k)
@@ -652,7 +651,6 @@ __attribute__((always_inline)) static inline void grad_term(const struct grad_zo
     *ty = ok ? f * dy : 0.0;
 }
 
-
 /* The block's terms into the four lanes (lane l: the terms at l modulo 4,
  * in order), padded with exact zeros to a multiple of four -- a lane is
  * never -0.0 (it starts at +0.0), so adding +0.0 leaves it as it is; the
@@ -668,7 +666,6 @@ __attribute__((always_inline)) static inline void grad_flush(struct grad_terms *
     }
     t->n = 0;
 }
-
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
  * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.

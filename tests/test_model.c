@@ -367,9 +367,6 @@ static void test_zone_guesses(void)
     free(x); free(y); free(d2); free(guess); free(h); free(count);
 }
 
-/* The Morton sort runs in parallel from 65536 agents: the same order for 1
- * and 2 threads, agents on one point in ascending id (the sort is stable
- * from the id order), and a valid permutation. */
 /* The Morton code of (x, y) on the 2^21 x 2^21 grid of [-a, a)^2, x in the
  * even bits (as neighbours.c quantises: its cell, the last one for the
  * upper edge). */
@@ -385,6 +382,11 @@ static unsigned long long morton21(double x, double y, double a)
     return code;
 }
 
+/* The Morton sort runs in parallel from 65536 agents: the same order for 1
+ * and 2 threads, ranks in Morton order, agents on one point in ascending id
+ * (the sort is stable from the id order), and a valid permutation; an
+ * eighth of the agents in one small clump, so that one bucket of the sort's
+ * first pass is sorted by LSD passes, the others by insertion. */
 static void test_sort_threads(void)
 {
     size_t n = 100000;

@@ -43,7 +43,7 @@ struct taxis_zone_result {
     size_t gcolcap;
     struct taxis_box_col *gcols;      /* the box's columns (neighbours.c) */
     long box_x0, box_y0, box_nx, box_ny;
-    double box_c, box_ic;       /* the box's cell size and its inverse */
+    double box_ic;              /* 1 / the box's cell size */
     int box_whole;
     struct taxis_zone_result *solo; /* scratch of a zone searched alone */
 };
