@@ -34,7 +34,7 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 # --- core: model, neighbours, signal, detection, scene, CSV output ---------
 add_library(taxis_core STATIC
   src/scene.c src/kernel.c src/neighbours.c src/signal.c src/sim.c
-  src/detect.c src/output.c src/snapshot.c)
+  src/detect.c src/output.c src/snapshot.c src/share.c)
 target_include_directories(taxis_core PUBLIC include)
 target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
 

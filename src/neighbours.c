@@ -1,6 +1,8 @@
 /* neighbours: implicit quadtree over Morton-sorted agents (see the header). */
 #include "taxis/neighbours.h"
 
+#include "share.h"
+
 #include <math.h>
 #include <omp.h>
 #include <pthread.h>
@@ -35,6 +37,7 @@ struct taxis_neighbours {
      * gend[ch CHUNK]; batch b starts at rank bstart[b] with group gend[bgrp[b]] */
     uint32_t *gend, *bstart, *bgrp;
     size_t *ngrp;
+    struct taxis_share *share;  /* the batches' stretches, one a thread */
 };
 
 /* 8-bit value -> its bits spread to the even bits of 16. */
@@ -113,7 +116,12 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
     nb->ngrp = malloc((chunks + 1) * sizeof *nb->ngrp);
     nb->bstart = malloc((batches + 1) * sizeof *nb->bstart);
     nb->bgrp = malloc((batches + 1) * sizeof *nb->bgrp);
-    if (!nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
+    nb->share = malloc(sizeof *nb->share);
+    if (nb->share && taxis_share_init(nb->share, nb->hist_threads) != 0) {
+        free(nb->share);
+        nb->share = NULL;
+    }
+    if (!nb->share || !nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
         !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist || !nb->bucket_start || !nb->gend || !nb->ngrp ||
         !nb->bstart || !nb->bgrp) {
         taxis_neighbours_free(nb);
@@ -129,6 +137,8 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
     free(nb->xs); free(nb->ys); free(nb->tables); free(nb->table_off); free(nb->hist);
     free(nb->bucket_start);
     free(nb->gend); free(nb->ngrp); free(nb->bstart); free(nb->bgrp);
+    if (nb->share) taxis_share_free(nb->share);
+    free(nb->share);
     free(nb);
 }
 
@@ -180,6 +190,18 @@ static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, s
         memcpy(code, src, m * sizeof *code);
         memcpy(order, osrc, m * sizeof *order);
     }
+}
+
+/* The first of the buckets [0, buckets) whose start (bstart, nondecreasing,
+ * buckets + 1 entries) is >= rank; buckets if none. */
+static size_t first_bucket(const uint32_t *bstart, size_t buckets, size_t rank)
+{
+    size_t lo = 0, hi = buckets;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (bstart[mid] < rank) lo = mid + 1; else hi = mid;
+    }
+    return lo;
 }
 
 /* Stable radix sort of (code, id), starting from the id order: the result
@@ -240,8 +262,10 @@ static void radix_sort(struct taxis_neighbours *nb)
             uint64_t *tc = nb->code; nb->code = nb->code_tmp; nb->code_tmp = tc;
             int *to = nb->order; nb->order = nb->order_tmp; nb->order_tmp = to;
         }
-        #pragma omp for schedule(dynamic, 16)
-        for (size_t b = 0; b < buckets; b++) {
+        /* each thread the buckets that start in its share of the ranks:
+         * mostly those its own scatter has just written */
+        const size_t b0 = first_bucket(bstart, buckets, lo), b1 = first_bucket(bstart, buckets, hi);
+        for (size_t b = b0; b < b1; b++) {
             const size_t s = bstart[b], m = bstart[b + 1] - s;
             if (m > 1) sort_bucket(nb->code + s, nb->order + s, nb->code_tmp + s, nb->order_tmp + s, m, low);
         }
@@ -1232,11 +1256,15 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
     }
     bstart[nbatch] = (uint32_t)n;
     int failed = 0;
+    /* each thread the batches of its stretch of the ranks first (share.h) */
+    struct taxis_share *share = nb->share;
     #pragma omp parallel num_threads(nthreads) if (n >= 2048)
     {
         int t = omp_get_thread_num();
-        #pragma omp for schedule(dynamic, 1)
-        for (size_t b = 0; b < nbatch; b++) {
+        #pragma omp single
+        taxis_share_reset(share, nbatch, omp_get_num_threads());
+        for (long bi; (bi = taxis_share_next(share, t)) >= 0;) {
+            const size_t b = (size_t)bi;
             int stop;
             #pragma omp atomic read
             stop = failed;

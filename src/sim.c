@@ -16,11 +16,13 @@
 #include "taxis/kernel.h"
 #include "taxis/neighbours.h"
 #include "taxis/signal.h"
+#include "share.h"
 #include "util.h"
 
 /* Below this many agents a phase runs on one thread: the fork/join and
  * barrier costs would exceed the work. */
 #define TAXIS_PAR_MIN 2048
+#define GRAD_AGENTS 256   /* agents a work item of the chemotactic phase */
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -281,7 +283,12 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->nthreads = omp_get_max_threads();
     sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
-    if (!sim->signal || !sim->nb || !sim->scratch) goto oom;
+    sim->share = malloc(sizeof *sim->share);
+    if (sim->share && taxis_share_init(sim->share, sim->nthreads) != 0) {
+        free(sim->share);
+        sim->share = NULL;
+    }
+    if (!sim->signal || !sim->nb || !sim->scratch || !sim->share) goto oom;
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
     if (s->detection) {
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
@@ -325,6 +332,8 @@ void taxis_sim_free(struct taxis_sim *sim)
     if (sim->scratch)
         for (int t = 0; t < sim->nthreads; t++) taxis_zone_result_free(&sim->scratch[t]);
     free(sim->scratch);
+    if (sim->share) taxis_share_free(sim->share);
+    free(sim->share);
     free(sim);
 }
 
@@ -971,8 +980,19 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     LAP(TAXIS_PHASE_DIFFUSE);
 
     /* 6. agents read the gradient */
-    #pragma omp parallel for schedule(dynamic, 256) if (n >= TAXIS_PAR_MIN)
-    for (size_t i = 0; i < n; i++) chemotactic_velocity(sim, i, &sim->vx[i], &sim->vy[i]);
+    /* (blocks of GRAD_AGENTS, each thread those of its stretch first: the
+     * agents whose zones it has just found, share.h) */
+    #pragma omp parallel if (n >= TAXIS_PAR_MIN)
+    {
+        const int t = omp_get_thread_num();
+        #pragma omp single
+        taxis_share_reset(sim->share, (n + GRAD_AGENTS - 1) / GRAD_AGENTS, omp_get_num_threads());
+        for (long b; (b = taxis_share_next(sim->share, t)) >= 0;) {
+            const size_t i1 = (size_t)(b + 1) * GRAD_AGENTS;
+            for (size_t i = (size_t)b * GRAD_AGENTS; i < i1 && i < n; i++)
+                chemotactic_velocity(sim, i, &sim->vx[i], &sim->vy[i]);
+        }
+    }
     LAP(TAXIS_PHASE_GRADIENT);
 
     /* 7. patches evaporate */
