@@ -1,14 +1,16 @@
 /* test_model: the SPH model against exact results: kernel normalisation and
  * gradients, lattice densities and zone radii, a hand-computed three-agent
  * case, the neighbour search against brute force, signal conservation, the
- * pde sub-step rule, the 4 Da t spreading law, domain containment, and
- * bit-identical results across thread counts. */
+ * pde sub-step rule, the 4 Da t spreading law, domain containment,
+ * bit-identical results across thread counts, and the sharing of a loop's
+ * items among threads by stretches. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "share.h"
 #include "taxis/detect.h"
 #include "taxis/kernel.h"
 #include "taxis/neighbours.h"
@@ -722,6 +724,107 @@ static void test_zone_lists(void)
     taxis_sim_free(sim);
 }
 
+/* share.h: every item of [0, m) taken exactly once, whatever the team (also
+ * larger than the stretches allocated, and m < threads); the order of the
+ * takes, played by one thread: each thread its own stretch from the front,
+ * then the back of the stretch with the most left; and in a real team, a
+ * thread done early takes items off the back of a slow thread's stretch. */
+static void test_share(void)
+{
+    const size_t ms[] = { 0, 1, 3, 1000, 100003 };
+    const int teams[] = { 1, 2, 3, 4 }, caps[] = { 2, 4 };
+    for (size_t ci = 0; ci < 2; ci++) {
+        struct taxis_share sh;
+        CHECK(taxis_share_init(&sh, caps[ci]) == 0);
+        for (size_t mi = 0; mi < sizeof ms / sizeof *ms; mi++) {
+            const size_t m = ms[mi];
+            int *seen = calloc(m + 1, sizeof *seen);
+            for (size_t ti = 0; ti < sizeof teams / sizeof *teams; ti++) {
+                memset(seen, 0, (m + 1) * sizeof *seen);
+                int tn = 0;
+                #pragma omp parallel num_threads(teams[ti])
+                {
+                    const int t = omp_get_thread_num();
+                    #pragma omp single
+                    {
+                        tn = omp_get_num_threads();
+                        taxis_share_reset(&sh, m, tn);
+                    }
+                    long k;
+                    while ((k = taxis_share_next(&sh, t)) >= 0) {
+                        if (k < (long)m) {
+                            #pragma omp atomic
+                            seen[k]++;
+                        } else {
+                            #pragma omp atomic
+                            seen[m]++;       /* out of range */
+                        }
+                    }
+                }
+                size_t bad = 0;
+                for (size_t k = 0; k < m; k++) bad += seen[k] != 1;
+                CHECKF(bad == 0 && seen[m] == 0, "m %zu, team %d, cap %d: %zu items not taken once, %d out of range",
+                       m, tn, caps[ci], bad, seen[m]);
+            }
+            free(seen);
+        }
+        taxis_share_free(&sh);
+    }
+    /* the policy, thread by thread: 10 items in 3 stretches [0,3) [3,6) [6,10) */
+    {
+        struct taxis_share sh;
+        CHECK(taxis_share_init(&sh, 3) == 0);
+        taxis_share_reset(&sh, 10, 3);
+        const int who[] = { 0, 1, 2, 2, 2, 2, 2, 1, 1, 1, 0 };
+        /* thread 2 done: [1,3) and [4,6) have most (a tie: the first), and
+         * once thread 1 has done its own, [1,2) is left */
+        const long want[] = { 0, 3, 6, 7, 8, 9, 2, 4, 5, 1, -1 };
+        for (size_t k = 0; k < sizeof who / sizeof *who; k++) {
+            long got = taxis_share_next(&sh, who[k]);
+            CHECKF(got == want[k], "take %zu by thread %d: %ld, want %ld", k, who[k], got, want[k]);
+        }
+        taxis_share_free(&sh);
+    }
+    /* stealing: thread 0 is slow (once it has its first item, it waits for
+     * thread 1 to finish its own stretch), so thread 1 must take items from
+     * the back of stretch 0 */
+    struct taxis_share sh;
+    CHECK(taxis_share_init(&sh, 2) == 0);
+    const size_t m = 64;
+    int owner[64];
+    int started0 = 0, done1 = 0;
+    #pragma omp parallel num_threads(2)
+    {
+        const int t = omp_get_thread_num(), two = omp_get_num_threads() == 2;
+        #pragma omp single
+        taxis_share_reset(&sh, m, omp_get_num_threads());
+        for (int d = !two || t == 0; !d;) {    /* thread 1: after thread 0's first take */
+            #pragma omp atomic read
+            d = started0;
+        }
+        long k, got = 0;
+        while ((k = taxis_share_next(&sh, t)) >= 0) {
+            owner[k] = t;
+            if (t == 0 && got++ == 0 && two) {
+                #pragma omp atomic write
+                started0 = 1;
+                for (int d = 0; !d;) {
+                    #pragma omp atomic read
+                    d = done1;
+                }
+            }
+            if (t == 1 && k == 32 + 31) {  /* its own stretch's last */
+                #pragma omp atomic write
+                done1 = 1;
+            }
+        }
+    }
+    int stolen = 0;
+    for (size_t k = 1; k < 32; k++) stolen += owner[k] == 1;
+    CHECKF(stolen > 0 && owner[0] == 0, "thread 1 took %d of stretch 0's items", stolen);
+    taxis_share_free(&sh);
+}
+
 int main(void)
 {
     test_kernel_normalisation();
@@ -739,6 +842,7 @@ int main(void)
     test_threads_identical();
     test_sort_threads();
     test_zone_lists();
+    test_share();
     if (check_failures) fprintf(stderr, "test_model: %d failures\n", check_failures);
     return check_failures ? 1 : 0;
 }
