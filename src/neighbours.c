@@ -747,6 +747,20 @@ static double gap(double lo, double c, double b0, double b1)
     return hi < b0 ? b0 - hi : lo > b1 ? lo - b1 : 0.0;
 }
 
+/* The sorted agents [s, e) into the group arrays at gn: positions and ranks
+ * (no shifts). */
+static inline void copy_run(struct taxis_zone_result *res, size_t gn, const double *restrict xs,
+                            const double *restrict ys, size_t s, size_t e)
+{
+    double *restrict gx = res->gx + gn, *restrict gy = res->gy + gn;
+    int *restrict grank = res->grank + gn;
+    for (size_t k = 0; k < e - s; k++) {
+        gx[k] = xs[s + k];
+        gy[k] = ys[s + k];
+        grank[k] = (int)(s + k);
+    }
+}
+
 /* Every agent of the cells (of the level whose cells are [R/2, R) wide) that
  * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
  * position, periodic image shift, rank; cell row by cell row, each row's
@@ -772,6 +786,11 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     if (whole_y) { y0 = 0; y1 = g - 1; }
     int whole = whole_x || whole_y;
     *wrapped = whole && nb->periodic;
+    /* no cell of the box wraps round the periodic domain: every shift is
+     * 0, so none is stored and the scan subtracts none (x - 0 is x: the
+     * same bits) */
+    const int shifted = nb->periodic && (whole || x0 < 0 || x1 >= g || y0 < 0 || y1 >= g);
+    res->box_shifted = shifted;
     const long nx = x1 - x0 + 1, ny = y1 - y0 + 1;
     res->box_whole = whole;
     res->box_ic = 1.0 / c;
@@ -813,6 +832,11 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
             prefix_range(nb, lc, col->mx | my, &s, &e);
             if (e <= s) continue;
             if (gn + (e - s) > res->gcap && reserve_group(res, gn + (e - s)) != 0) return -1;
+            if (!shifted) {
+                copy_run(res, gn, nb->xs, nb->ys, s, e);
+                gn += e - s;
+                continue;
+            }
             for (size_t k = s; k < e; k++, gn++) {
                 double px = nb->xs[k], py = nb->ys[k], tx = sx, ty = sy;
                 if (whole && nb->periodic) {
@@ -860,14 +884,18 @@ enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count 
  * the front (four stores at the count: RUN_OVERRUN more must fit). */
 __attribute__((always_inline)) static inline size_t exact_run_plain(const struct group_view *g, size_t s,
                                                                     size_t e, double xq, double yq,
-                                                                    double R2, size_t cnt)
+                                                                    double R2, size_t cnt, const int shifted)
 {
     const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
     const int *restrict grank = g->grank;
     double *restrict odx = g->dx, *restrict ody = g->dy, *restrict osel = g->sel;
     int *restrict idx = g->idx;
     for (size_t k = s; k < e; k++) {
-        double dx = (xq - gx[k]) - gsx[k], dy = (yq - gy[k]) - gsy[k];
+        double dx = xq - gx[k], dy = yq - gy[k];
+        if (shifted) {
+            dx -= gsx[k];
+            dy -= gsy[k];
+        }
         double d2 = dx * dx + dy * dy;
         idx[cnt] = grank[k];
         odx[cnt] = dx;
@@ -885,7 +913,7 @@ static struct { int32_t pd[8], epi32[4], pad[4]; } pack[16];
 
 __attribute__((target("avx2"), always_inline))
 static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq, double yq,
-                                    double R2, size_t cnt)
+                                    double R2, size_t cnt, const int shifted)
 {
     const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
     const __m256i iota = _mm256_setr_epi64x(0, 1, 2, 3);
@@ -897,10 +925,12 @@ static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t
     for (size_t k = s; k < e; k += 4) {
         const size_t left = e - k;
         const __m256i lanes = _mm256_cmpgt_epi64(_mm256_set1_epi64x((long long)(left < 4 ? left : 4)), iota);
-        const __m256d dx = _mm256_sub_pd(_mm256_sub_pd(vxq, _mm256_maskload_pd(gx + k, lanes)),
-                                         _mm256_maskload_pd(gsx + k, lanes));
-        const __m256d dy = _mm256_sub_pd(_mm256_sub_pd(vyq, _mm256_maskload_pd(gy + k, lanes)),
-                                         _mm256_maskload_pd(gsy + k, lanes));
+        __m256d dx = _mm256_sub_pd(vxq, _mm256_maskload_pd(gx + k, lanes));
+        __m256d dy = _mm256_sub_pd(vyq, _mm256_maskload_pd(gy + k, lanes));
+        if (shifted) {
+            dx = _mm256_sub_pd(dx, _mm256_maskload_pd(gsx + k, lanes));
+            dy = _mm256_sub_pd(dy, _mm256_maskload_pd(gsy + k, lanes));
+        }
         const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
         const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ), _mm256_castsi256_pd(lanes));
         const int m = _mm256_movemask_pd(keep);
@@ -921,7 +951,7 @@ static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t
  * count: RUN_OVERRUN is 8). */
 __attribute__((target("avx512f,avx512vl"), always_inline))
 static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq, double yq,
-                                      double R2, size_t cnt)
+                                      double R2, size_t cnt, const int shifted)
 {
     const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
     /* the arrays in locals: the stores could alias *g */
@@ -932,10 +962,12 @@ static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size
     for (size_t k = s; k < e; k += 8) {
         const size_t left = e - k;
         const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
-        const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxq, _mm512_maskz_loadu_pd(in, gx + k)),
-                                         _mm512_maskz_loadu_pd(in, gsx + k));
-        const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyq, _mm512_maskz_loadu_pd(in, gy + k)),
-                                         _mm512_maskz_loadu_pd(in, gsy + k));
+        __m512d dx = _mm512_sub_pd(vxq, _mm512_maskz_loadu_pd(in, gx + k));
+        __m512d dy = _mm512_sub_pd(vyq, _mm512_maskz_loadu_pd(in, gy + k));
+        if (shifted) {
+            dx = _mm512_sub_pd(dx, _mm512_maskz_loadu_pd(in, gsx + k));
+            dy = _mm512_sub_pd(dy, _mm512_maskz_loadu_pd(in, gsy + k));
+        }
         const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
         const __mmask8 m = _mm512_mask_cmp_pd_mask(in, d2, vr2, _CMP_LE_OQ);
         _mm512_storeu_pd(odx + cnt, _mm512_maskz_compress_pd(m, dx));
@@ -950,7 +982,7 @@ static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size
 #endif
 
 typedef size_t (*exact_run_fn)(const struct group_view *, size_t, size_t, double, double, double,
-                               size_t);
+                               size_t, int);
 /* The gathered candidates within R of the agent at rank q, self included,
  * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
  * distances), in gather order. Only the cells of the box within R of the
@@ -967,7 +999,7 @@ __attribute__((always_inline)) static inline size_t scan_runs_with(const struct 
     const struct group_view g = group_view(res);
     size_t cnt = 0;
     if (res->box_whole) {
-        cnt = run(&g, 0, gn, xq, yq, R2, 0);
+        cnt = run(&g, 0, gn, xq, yq, R2, 0, res->box_shifted);
     } else {
         /* (1/c: the margin of 1e-6 cell covers its rounding too) */
         const double a = nb->a, ic = res->box_ic;
@@ -980,10 +1012,17 @@ __attribute__((always_inline)) static inline size_t scan_runs_with(const struct 
         if (r1 > ny - 1) r1 = ny - 1;
         if (c0 < 0) c0 = 0;
         if (c1 > nx - 1) c1 = nx - 1;
-        for (long r = r0; r <= r1 && c0 <= c1; r++) {
-            const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
-            cnt = run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt);
-        }
+        /* (each loop with its own copy of the test) */
+        if (res->box_shifted)
+            for (long r = r0; r <= r1 && c0 <= c1; r++) {
+                const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
+                cnt = run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt, 1);
+            }
+        else
+            for (long r = r0; r <= r1 && c0 <= c1; r++) {
+                const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
+                cnt = run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt, 0);
+            }
     }
     res->count = cnt;
     return cnt;

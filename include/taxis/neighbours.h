@@ -45,6 +45,7 @@ struct taxis_zone_result {
     long box_x0, box_y0, box_nx, box_ny;
     double box_ic;              /* 1 / the box's cell size */
     int box_whole;
+    int box_shifted;            /* some cell wraps: the shifts gsx, gsy are stored */
     struct taxis_zone_result *solo; /* scratch of a zone searched alone */
 };
 
