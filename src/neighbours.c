@@ -17,6 +17,7 @@ enum { LEVELS = 21,           /* bits per axis of the finest grid */
 
 enum { CHUNK = 512,          /* ranks forming their groups together: fixed, so thread-independent */
        GROUP_MAX = 64,       /* agents sharing one gather at most */
+       GROUP_SPREAD = 3,     /* the largest ratio of two search radii in a group */
        BATCH = 64 };         /* ranks of whole groups a work item (at least, but for a chunk's rest) */
 
 struct taxis_neighbours {
@@ -1155,17 +1156,20 @@ static double search_radius(const double *h_guess, int id, double h_min, double 
     return R;
 }
 
-/* The level of the cells of side <= 2 R0 a group shares (groups of ~10
- * agents at the mean density). */
+/* The level of the cells of side <= 4 R0 a group shares. In the
+ * benchmark's states of 10^5 agents a group then has 42 agents (uniform) or
+ * 34 (aggregated), and the gathers copy 8.3 or 21 agents a member; with
+ * cells of <= 2 R0 it was 20 or 11 agents a group and 9.5 or 31 copies,
+ * and the gather a quarter of the aggregated step. */
 static int group_level(double R0, double L)
 {
-    double lgv = ceil(log2(0.5 * L / R0));
+    double lgv = ceil(log2(0.5 * L / R0)) - 1;
     return lgv < 0 ? 0 : lgv > LEVELS ? LEVELS : (int)lgv;
 }
 
 /* The end of the group that starts at rank r within the chunk ending at r1:
- * the ranks sharing the cell of size <= 2R of the first, with a similar
- * search radius. */
+ * the ranks sharing the cell of size <= 4R of the first, with search radii
+ * within a factor GROUP_SPREAD of the first's. */
 static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1,
                         const double *h_guess, double h_min)
 {
@@ -1178,7 +1182,7 @@ static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1,
      * would otherwise make every clump member scan its wide box */
     while (end < r1 && end - r < GROUP_MAX && (nb->code[end] >> shift) == prefix) {
         double Re = search_radius(h_guess, nb->order[end], h_min, L);
-        if (Re > 1.5 * R0 || Re < R0 / 1.5) break;
+        if (Re > GROUP_SPREAD * R0 || Re < R0 / GROUP_SPREAD) break;
         end++;
     }
     return end;
@@ -1215,7 +1219,7 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
         size_t cnt = wrapped ? 0 : scan_runs(nb, q, Rq, gn, res);
         /* too few within its own radius: the gather holds every agent
          * within Rg of the group's cell, so a wider scan of it is still
-         * exact (groups mix radii within a factor of 1.5) */
+         * exact (groups mix radii within a factor of GROUP_SPREAD) */
         double Rs = Rq;
         if (cnt < need + 1 && !wrapped && Rq < Rg) {
             cnt = scan_runs(nb, q, Rg, gn, res);
