@@ -337,6 +337,21 @@ void taxis_sim_free(struct taxis_sim *sim)
     free(sim);
 }
 
+/* The first i < n with v[i] not finite (positive: also not > 0), or n. On
+ * the threads, each reading the part of the array it wrote itself (the
+ * same static halves as the loops that write them, share.h): a pass of
+ * one thread would read the other half from the other core's cache. */
+static size_t first_bad(const double *v, size_t n, int positive)
+{
+    size_t first = n;
+    #pragma omp parallel for schedule(static) reduction(min:first) if (n >= TAXIS_PAR_MIN)
+    for (size_t i = 0; i < n; i++) {
+        const int bad = positive ? !(v[i] > 0.0) : !isfinite(v[i]);
+        if (bad && i < first) first = i;
+    }
+    return first;
+}
+
 /* ---- phase 1: neighbours, h_i, u_i --------------------------------------- */
 
 /* The ids of the k agents at ranks rank[0..k) (order: the ids by rank),
@@ -606,13 +621,12 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     }
     /* nu + 1 agents on one point: the zone has no size and the density is
      * infinite (the collapse of MODEL.md 5b) -- stop rather than divide by 0. */
-    for (size_t i = 0; i < n; i++) {
-        if (!(sim->h[i] > 0.0)) {
-            snprintf(err, errlen, "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
-                     "one point), the density is infinite; set agents.h_min > 0 or reduce time.dt",
-                     sim->step + 1, i, sim->h[i], s->neighbours);
-            return -1;
-        }
+    const size_t i = first_bad(sim->h, n, 1);
+    if (i < n) {
+        snprintf(err, errlen, "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
+                 "one point), the density is infinite; set agents.h_min > 0 or reduce time.dt",
+                 sim->step + 1, i, sim->h[i], s->neighbours);
+        return -1;
     }
     return 0;
 }
@@ -848,13 +862,12 @@ static double apply_boundary(double v, double a, int periodic)
 static int check_finite(const struct taxis_sim *sim, const double *v, size_t n,
                         const char *what, const char *unit, char *err, size_t errlen)
 {
-    for (size_t i = 0; i < n; i++) {
-        if (!isfinite(v[i])) {
-            snprintf(err, errlen, "step %ld: non-finite %s at %s %zu (value %g); "
-                     "the run is stopped (try a smaller time.dt or a larger agents.h_min)",
-                     sim->step + 1, what, unit, i, v[i]);
-            return -1;
-        }
+    const size_t i = first_bad(v, n, 0);
+    if (i < n) {
+        snprintf(err, errlen, "step %ld: non-finite %s at %s %zu (value %g); "
+                 "the run is stopped (try a smaller time.dt or a larger agents.h_min)",
+                 sim->step + 1, what, unit, i, v[i]);
+        return -1;
     }
     return 0;
 }
@@ -1014,7 +1027,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->time = sim->step * s->dt;
     st->mass = (double)n * s->mass;
     double umax = 0.0;
-    for (size_t i = 0; i < n; i++) if (sim->u[i] > umax) umax = sim->u[i];
+    #pragma omp parallel for schedule(static) reduction(max:umax) if (n >= TAXIS_PAR_MIN)
+    for (size_t i = 0; i < n; i++) umax = sim->u[i] > umax ? sim->u[i] : umax;
     st->max_density = umax;
     st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
