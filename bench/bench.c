@@ -16,9 +16,11 @@
  * another guest got. On a shared VM steal is what makes a wall time noisy:
  * compare wall times only at a similar, low steal; a 1-thread run's CPU
  * time leaves the steal out. Then the core's clock just after (the host
- * moves it by up to a third). */
+ * moves it by up to a third), and the time a cache line takes from one
+ * core to the other (on a VM it changes as the host moves the vCPUs). */
 #include <math.h>
 #include <omp.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +79,36 @@ static double clock_ghz(void)
 #endif
 }
 
+/* The time of one hand-off of a cache line between two cores, ns: two
+ * threads pass a counter back and forth (each waits for the other's
+ * increment, so the line crosses for every hand-off), 0 with fewer than
+ * two CPUs. On the 2-vCPU AMD VM of 2026-12-18: 210-240 ns (a pointer
+ * chase there took 80-120 ns a line written by the other core, 5-11 ns a
+ * line of its own L2), and a 2-thread step's speed depends on how rarely
+ * its threads read what the other wrote (src/share.h). */
+static double xcore_ns(void)
+{
+    if (sysconf(_SC_NPROCESSORS_ONLN) < 2) return 0.0;
+    static _Alignas(64) _Atomic long turn;
+    const long rounds = 20000;
+    atomic_store(&turn, 0);
+    double t = 0.0;
+    #pragma omp parallel num_threads(2)
+    {
+        const long me = omp_get_thread_num();
+        if (omp_get_num_threads() == 2) {
+            #pragma omp barrier
+            double t0 = omp_get_wtime();
+            for (long k = me; k < 2 * rounds; k += 2) {
+                while (atomic_load_explicit(&turn, memory_order_acquire) != k) {}
+                atomic_store_explicit(&turn, k + 1, memory_order_release);
+            }
+            if (me == 0) t = omp_get_wtime() - t0;
+        }
+    }
+    return t * 1e9 / (2.0 * (double)rounds);
+}
+
 /* This process's CPU time so far (user + system, all threads), s: unlike
  * the wall time, it leaves out what the hypervisor stole. */
 static double cpu_seconds(void)
@@ -103,9 +135,10 @@ static struct machine_mark machine_mark(void)
     return m;
 }
 
-/* "  steal N%  clock G GHz": the share of the CPUs' wanted time the
- * hypervisor took since the mark (on a shared VM, what makes a timing
- * noisy), and the core's clock now. */
+/* "  steal N%  clock G GHz  xcore T ns": the share of the CPUs' wanted
+ * time the hypervisor took since the mark (on a shared VM, what makes a
+ * timing noisy), the core's clock now, and a cache line's hand-off time
+ * between two cores now. */
 static void print_machine(const struct machine_mark *m)
 {
     unsigned long long busy, steal;
@@ -115,6 +148,8 @@ static void print_machine(const struct machine_mark *m)
     }
     const double ghz = clock_ghz();
     if (ghz > 0.0) printf("  clock %.2f GHz", ghz);
+    const double xc = xcore_ns();
+    if (xc > 0.0) printf("  xcore %.0f ns", xc);
 }
 
 /* Aggregated state: 80% of the agents in 50 Gaussian clumps at ~50x the mean
