@@ -1265,8 +1265,9 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
      * (a plain pass over the guesses first: after the first step there is
      * nearly always none to make) */
     int missing = 0;
-    /* (on the threads: each reads the guesses it wrote, sim.c's move) */
-    #pragma omp parallel for schedule(static) reduction(|:missing) num_threads(nthreads) if (n >= 2048)
+    /* (on the threads from 32768 agents, like sim.c's checks: each reads
+     * the guesses it wrote in the move) */
+    #pragma omp parallel for schedule(static) reduction(|:missing) num_threads(nthreads) if (n >= 32768)
     for (size_t i = 0; i < n; i++) missing |= !(h_guess[i] > 0.0);
     if (missing) {
         #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)

@@ -22,6 +22,10 @@
 /* Below this many agents a phase runs on one thread: the fork/join and
  * barrier costs would exceed the work. */
 #define TAXIS_PAR_MIN 2048
+/* a check pass (a read and a compare an element) pays its fork and join
+ * only from here: the paper's 2500 agents ran 4% slower with them on the
+ * threads, 10^5 agents 2.5% faster (2 threads, alternated) */
+#define TAXIS_CHECK_PAR_MIN 32768
 #define GRAD_AGENTS 256   /* agents a work item of the chemotactic phase */
 
 #ifndef M_PI
@@ -343,8 +347,13 @@ void taxis_sim_free(struct taxis_sim *sim)
  * one thread would read the other half from the other core's cache. */
 static size_t first_bad(const double *v, size_t n, int positive)
 {
+    if (n < TAXIS_CHECK_PAR_MIN) {
+        for (size_t i = 0; i < n; i++)
+            if (positive ? !(v[i] > 0.0) : !isfinite(v[i])) return i;
+        return n;
+    }
     size_t first = n;
-    #pragma omp parallel for schedule(static) reduction(min:first) if (n >= TAXIS_PAR_MIN)
+    #pragma omp parallel for schedule(static) reduction(min:first)
     for (size_t i = 0; i < n; i++) {
         const int bad = positive ? !(v[i] > 0.0) : !isfinite(v[i]);
         if (bad && i < first) first = i;
@@ -1027,7 +1036,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->time = sim->step * s->dt;
     st->mass = (double)n * s->mass;
     double umax = 0.0;
-    #pragma omp parallel for schedule(static) reduction(max:umax) if (n >= TAXIS_PAR_MIN)
+    #pragma omp parallel for schedule(static) reduction(max:umax) if (n >= TAXIS_CHECK_PAR_MIN)
     for (size_t i = 0; i < n; i++) umax = sim->u[i] > umax ? sim->u[i] : umax;
     st->max_density = umax;
     st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;

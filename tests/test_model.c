@@ -826,27 +826,27 @@ static void test_share(void)
 }
 
 /* A non-finite value stops the step with a message naming the smallest
- * patch that has one, whatever the thread count (the checks run on the
- * threads, a reduction to the smallest index: here the two bad stretches
- * of patches lie in different threads' halves). */
+ * patch that has one, whatever the thread count: 200 x 200 patches, so the
+ * check runs on the threads (a reduction to the smallest index), with the
+ * two bad patches in different threads' halves. */
 static void test_nonfinite_stop(void)
 {
     struct taxis_scene s;
     scene_base(&s);
     s.count = 5000;
     s.mass = 1.0 / 5000;
+    s.patches = 200;
     for (int t = 1; t <= 2; t++) {
         omp_set_num_threads(t);
-        /* two poisoned patches: the netlogo diffusion spreads each to its
-         * eight neighbours, the first of which is one row and one column
-         * before it, so the first non-finite patch is 3050 - P - 1 (patch 3050
-         * is column 50 of row 30) */
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
         CHECK(sim != NULL);
         if (!sim) return;
+        /* the netlogo diffusion spreads each to its eight neighbours, the
+         * first of which is one row and one column before it: patch 3050
+         * (column 50 of row 15) makes 3050 - P - 1 the first bad one */
         const int P = s.patches;
+        sim->signal->s[30050] = INFINITY;
         sim->signal->s[3050] = NAN;
-        sim->signal->s[8050] = INFINITY;
         CHECK(taxis_sim_step(sim, err, sizeof err) == -1);
         char want[64];
         snprintf(want, sizeof want, "step 1: non-finite signal at patch %d ", 3050 - P - 1);
