@@ -1254,7 +1254,10 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
  * spans two chunks, whatever the thread count), then handed out in batches
  * of about BATCH ranks: the groups, and so every gather and result, are
  * those of the chunks, while the threads share the work in finer pieces
- * (2500 agents are 5 chunks: a thread could get 3 of them, or the clump). */
+ * (2500 agents are 5 chunks: a thread could get 3 of them, or the clump).
+ * Each thread takes the batches of its own stretch of the ranks first
+ * (share.h), so it mostly searches the agents whose positions, guesses and
+ * results its core already holds. */
 int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
                                double *h_guess, struct taxis_zone_result *scratch,
                                int nthreads, taxis_zone_visitor visit, void *ctx)
