@@ -762,7 +762,9 @@ static inline void copy_run(struct taxis_zone_result *res, size_t gn, const doub
     }
 }
 
-/* Every agent of the cells (of the level whose cells are [R/2, R) wide) that
+/* Every agent of the cells (of the level whose cells are [R, 2R) wide: at
+ * [R/2, R) the fewer candidates a query tests did not pay for the more
+ * cells a gather looks up, 4-11% slower) that
  * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
  * position, periodic image shift, rank; cell row by cell row, each row's
  * cells from left to right. The box's cells and where each starts in the
@@ -776,7 +778,7 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
                       int *wrapped)
 {
     const double a = nb->a, L = 2.0 * a;
-    double lcv = floor(log2(L / (0.5 * R)));
+    double lcv = floor(log2(L / R));
     int lc = lcv < 0 ? 0 : lcv > LEVELS ? LEVELS : (int)lcv;
     long g = 1L << lc;
     double c = L / (double)g;
