@@ -763,8 +763,8 @@ static inline void copy_run(struct taxis_zone_result *res, size_t gn, const doub
 }
 
 /* Every agent of the cells (of the level whose cells are [R, 2R) wide: at
- * [R/2, R) the fewer candidates a query tests did not pay for the more
- * cells a gather looks up, 4-11% slower) that
+ * [R/2, R) the fewer candidates a query tests did not pay for the four
+ * times as many cells a gather looks up, 5-12% slower) that
  * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
  * position, periodic image shift, rank; cell row by cell row, each row's
  * cells from left to right. The box's cells and where each starts in the
@@ -1160,9 +1160,10 @@ static double search_radius(const double *h_guess, int id, double h_min, double 
 
 /* The level of the cells of side <= 4 R0 a group shares. In the
  * benchmark's states of 10^5 agents a group then has 42 agents (uniform) or
- * 34 (aggregated), and the gathers copy 8.3 or 21 agents a member; with
- * cells of <= 2 R0 it was 20 or 11 agents a group and 9.5 or 31 copies,
- * and the gather a quarter of the aggregated step. */
+ * 34 (aggregated), and its gather copies 8.8 or 22 agents a member from 15
+ * or 14 cells; with cells of <= 2 R0 (and a gather's cells half as wide)
+ * it was 20 or 11 agents a group and 9.5 or 31 copies from 35 cells, and
+ * the gather a quarter of the aggregated step. */
 static int group_level(double R0, double L)
 {
     double lgv = ceil(log2(0.5 * L / R0)) - 1;
