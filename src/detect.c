@@ -28,7 +28,7 @@
  * Zone lists come in any order (the search's): nothing here depends on it
  * but the rounding of the similarity sum, taken in list order, which is the
  * same for any thread count. Whether j is in zone(i) is r_ij <= h_i with
- * r_ij the search's own distance (pair_distance), so no list is searched.
+ * r_ij the search's own distance (in_zone), so no list is searched.
  *
  * Determinism: every parallel loop writes only its own agents' (or rows',
  * or components') slots, or lays shared output out by per-thread counts in
@@ -244,24 +244,35 @@ void taxis_detect_free(struct taxis_detect *d)
 
 /* ---------------------------------------------------------------------- */
 
-/* |x_i - x_j| to the bit as the zone search computes it (neighbours.c:
- * (x_i - x_j) less the image shift, the minimum image on a torus; the
- * shift is the one the search picks for every pair within its radius),
- * and the same from either end, since (x_j - x_i) - (-s) is exactly
- * -((x_i - x_j) - s). So j is in zone(i) exactly when this is <= h_i. */
-static inline double image_distance(double dx, double dy, double a, int periodic)
+/* Whether |x_i - x_j| <= h, with |x_i - x_j| to the bit as the zone search
+ * computes it (neighbours.c: (x_i - x_j) less the image shift, the minimum
+ * image on a torus; the shift is the one the search picks for every pair
+ * within its radius; the same from either end, since (x_j - x_i) - (-s) is
+ * exactly -((x_i - x_j) - s)), and so j is in zone(i) exactly when this
+ * holds with h = h_i. Mostly without the root: where the squared distance
+ * is below h^2 (1 - 1e-12) the root is below h, above h^2 (1 + 1e-12) it is
+ * above, whatever their roundings (a few 1e-16); the root is taken only
+ * between, or where h^2 is far from 1 (its rounding, subnormal or
+ * infinite, would not be a few 1e-16 then). */
+static inline int image_within(double dx, double dy, double a, int periodic, double h)
 {
     if (periodic) {
         const double L = 2.0 * a;
         dx = dx - (dx > a ? L : dx < -a ? -L : 0.0);
         dy = dy - (dy > a ? L : dy < -a ? -L : 0.0);
     }
-    return sqrt(dx * dx + dy * dy);
+    const double d2 = dx * dx + dy * dy, h2 = h * h;
+    if (h2 >= 0x1p-900 && h2 <= 0x1p900) {
+        if (d2 <= h2 * (1.0 - 1e-12)) return 1;
+        if (d2 >= h2 * (1.0 + 1e-12)) return 0;
+    }
+    return sqrt(d2) <= h;
 }
 
-static inline double pair_distance(const struct taxis_zone_view *z, int i, int j)
+/* j in zone(i), as the search found it (see image_within) */
+static inline int in_zone(const struct taxis_zone_view *z, int i, int j)
 {
-    return image_distance(z->x[i] - z->x[j], z->y[i] - z->y[j], z->half_width, z->periodic);
+    return image_within(z->x[i] - z->x[j], z->y[i] - z->y[j], z->half_width, z->periodic, z->h[i]);
 }
 
 /* Position of j in the ascending link row [b, e), or e. */
@@ -308,7 +319,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
             sum_u += z->u[z->nbr[k]];
         if (mu != 0)
             for (size_t l = ls[i]; l < ls[i + 1]; l++)
-                if (pair_distance(z, (int)i, lj[l]) <= z->h[i])
+                if (in_zone(z, (int)i, lj[l]))
                     sum_p += lw[l];
         const double sum_s = umax > 0 ? (((double)(e - b) * z->u[i] + sum_u) / 2) / umax : 0.0;
         d->input[i] = lambda * sum_s + mu * sum_p;
@@ -431,8 +442,8 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
         for (size_t k = z->nbr_start[i]; k < e; k++) {
             const int j = nbr[k];
             const double hj = h[j];
-            const double r = image_distance(xi - x[j], yi - y[j], a, periodic);   /* = pair_distance */
-            const int mutual = (hj >= hi) | (r <= hj);                            /* i in zone(j) */
+            /* i in zone(j) (in_zone(z, j, i)) */
+            const int mutual = (hj >= hi) || image_within(xi - x[j], yi - y[j], a, periodic, hj);
             const int own = max_rule ? (j > ii) | !mutual : (j > ii) & mutual;
             out_j[m] = j;
             m += (size_t)(state[j] & own);
@@ -442,7 +453,8 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
      * that the rows come out nearly sorted */
     sort_ids(out_j, m, (int *)(void *)out_w);
     /* their weights: R = S_ij, plus the old P_ij if linked (P_ij += R). A
-     * short old row is scanned whole for the match, without a branch; a
+     * short old row is merged with the ascending j (each scanned whole for
+     * the match, without a branch, took 13% of the detection phase); a
      * long one is first spread into slot (the thread's n entries, all -1
      * between calls: offset in the row by j), then cleared */
     const double ui = z->u[i], umax = d->umax;
@@ -453,12 +465,14 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
     if (learning && !scan)
         for (size_t l = lb; l < le; l++)
             slot[lj[l]] = (int)(l - lb);
+    size_t walk = lb;                     /* the merge's place in a short row */
     for (size_t k = 0; k < m; k++) {
         const int j = out_j[k];
         size_t at = le;
         if (learning && scan) {
-            for (size_t l = lb; l < le; l++)
-                at = lj[l] == j ? l : at;
+            /* both ascending: a merge */
+            while (walk < le && lj[walk] < j) walk++;
+            at = walk < le && lj[walk] == j ? walk : le;
         } else if (learning) {
             at = slot[j] >= 0 ? lb + (size_t)slot[j] : le;
         }
