@@ -408,17 +408,23 @@ static void test_sort_threads(void)
             y[i] = -a + 2 * a * taxis_rng_uniform(&rng);
         }
     }
-    int *ids[2];
+    /* the sort with 1, 2 and 3 threads (3: the buckets split in thirds of
+     * the ranks); the zones with 1 and 2 */
+    int *ids[3];
     double *hs[2];
-    for (int t = 0; t < 2; t++) {
+    for (int t = 0; t < 3; t++) {
         omp_set_num_threads(t + 1);
         struct taxis_neighbours *nb = taxis_neighbours_create(n, a, 1);
         CHECK(nb != NULL);
         if (!nb) return;
         taxis_neighbours_build(nb, x, y);
         ids[t] = malloc(n * sizeof *ids[t]);
-        hs[t] = malloc(n * sizeof *hs[t]);
         for (size_t r = 0; r < n; r++) ids[t][r] = taxis_neighbours_id(nb, r);
+        if (t == 2) {
+            taxis_neighbours_free(nb);
+            continue;
+        }
+        hs[t] = malloc(n * sizeof *hs[t]);
         /* every zone, through the level tables (built in parallel with 2
          * threads), and a sample against brute force: the 20th nearest
          * distance, minimum image */
@@ -449,6 +455,7 @@ static void test_sort_threads(void)
     }
     omp_set_num_threads(2);
     CHECK(memcmp(ids[0], ids[1], n * sizeof *ids[0]) == 0);
+    CHECK(memcmp(ids[0], ids[2], n * sizeof *ids[0]) == 0);
     CHECK(memcmp(hs[0], hs[1], n * sizeof *hs[0]) == 0);
     free(hs[0]);
     free(hs[1]);
@@ -469,6 +476,7 @@ static void test_sort_threads(void)
     CHECKF(bad_order == 0, "%d ranks out of Morton order", bad_order);
     free(seen);
     free(ids[0]);
+    free(ids[2]);
     free(ids[1]);
     free(x);
     free(y);
@@ -636,7 +644,7 @@ static void test_cfl_stop(void)
     taxis_sim_free(sim);
 }
 
-/* Same scene and seed, 1 and 2 threads: identical bits (detection on). */
+/* Same scene and seed, 1, 2 and 3 threads: identical bits (detection on). */
 static void test_threads_identical(void)
 {
     struct taxis_scene s;
@@ -646,8 +654,11 @@ static void test_threads_identical(void)
     s.detection = 1;
     s.learn_after = 5;
     s.cfl_action = TAXIS_CFL_CLAMP;
-    struct taxis_sim *sims[2];
-    for (int t = 0; t < 2; t++) {
+    /* 1, 2 and 3 threads (3: stretches of the shared loops, share.h, that
+     * do not split the work in halves; on 2 cores, oversubscribed) */
+    enum { RUNS = 3 };
+    struct taxis_sim *sims[RUNS];
+    for (int t = 0; t < RUNS; t++) {
         omp_set_num_threads(t + 1);
         sims[t] = taxis_sim_create(&s, err, sizeof err);
         CHECK(sims[t] != NULL);
@@ -655,16 +666,17 @@ static void test_threads_identical(void)
         for (int k = 0; k < 30; k++) CHECK(taxis_sim_step(sims[t], err, sizeof err) == 0);
     }
     size_t n = sims[0]->n;
-    CHECK(memcmp(sims[0]->x, sims[1]->x, n * sizeof(double)) == 0);
-    CHECK(memcmp(sims[0]->y, sims[1]->y, n * sizeof(double)) == 0);
-    CHECK(memcmp(sims[0]->u, sims[1]->u, n * sizeof(double)) == 0);
-    CHECK(memcmp(sims[0]->signal->s, sims[1]->signal->s, (size_t)s.patches * s.patches * sizeof(double)) == 0);
-    size_t l0 = taxis_detect_link_count(sims[0]->detect), l1 = taxis_detect_link_count(sims[1]->detect);
-    CHECK(l0 == l1);
-    CHECK(memcmp(taxis_detect_states(sims[0]->detect), taxis_detect_states(sims[1]->detect), n * sizeof(int)) == 0);
+    for (int t = 1; t < RUNS; t++) {
+        CHECKF(memcmp(sims[0]->x, sims[t]->x, n * sizeof(double)) == 0, "%d threads", t + 1);
+        CHECKF(memcmp(sims[0]->y, sims[t]->y, n * sizeof(double)) == 0, "%d threads", t + 1);
+        CHECKF(memcmp(sims[0]->u, sims[t]->u, n * sizeof(double)) == 0, "%d threads", t + 1);
+        CHECKF(memcmp(sims[0]->signal->s, sims[t]->signal->s, (size_t)s.patches * s.patches * sizeof(double)) == 0,
+               "%d threads", t + 1);
+        CHECK(taxis_detect_link_count(sims[0]->detect) == taxis_detect_link_count(sims[t]->detect));
+        CHECK(memcmp(taxis_detect_states(sims[0]->detect), taxis_detect_states(sims[t]->detect), n * sizeof(int)) == 0);
+    }
     omp_set_num_threads(2);
-    taxis_sim_free(sims[0]);
-    taxis_sim_free(sims[1]);
+    for (int t = 0; t < RUNS; t++) taxis_sim_free(sims[t]);
 }
 
 /* The zone lists handed to detection (a CSR laid out with room from the
