@@ -82,10 +82,12 @@ static double clock_ghz(void)
 /* The time of one hand-off of a cache line between two cores, ns: two
  * threads pass a counter back and forth (each waits for the other's
  * increment, so the line crosses for every hand-off), 0 with fewer than
- * two CPUs. On the 2-vCPU AMD VM of 2026-12-18: 210-240 ns (a pointer
- * chase there took 80-120 ns a line written by the other core, 5-11 ns a
- * line of its own L2), and a 2-thread step's speed depends on how rarely
- * its threads read what the other wrote (src/share.h). */
+ * two CPUs. On the 2-vCPU AMD VM of 2026-12-18: 210-310 ns in most
+ * windows, 59-104 ns in one (a pointer chase took 80-120 ns a line
+ * written by the other core, 5-11 ns a line of its own L2), and a 2-thread
+ * step's speed depends on how rarely its threads read what the other
+ * wrote (src/share.h): the paper's run scaled 1.38x to 2 threads in the
+ * first, 1.68x in the second. */
 static double xcore_ns(void)
 {
     if (sysconf(_SC_NPROCESSORS_ONLN) < 2) return 0.0;
