@@ -20,13 +20,17 @@
 #include "util.h"
 
 /* Below this many agents a phase runs on one thread: the fork/join and
- * barrier costs would exceed the work. */
+ * barrier costs would exceed the work. (Not the chemotactic phase, whose
+ * agents cost 0.1-0.5 us each when zones span several patches: it shares
+ * out its work from two blocks of GRAD_AGENTS on. 1000 agents, 2 threads:
+ * 0.63 -> 0.45 ms a step, with the zone search's batches from 512 agents
+ * 0.41.) */
 #define TAXIS_PAR_MIN 2048
 /* a check pass (a read and a compare an element) pays its fork and join
  * only from here: the paper's 2500 agents ran 4% slower with them on the
  * threads, 10^5 agents 2.5% faster (2 threads, alternated) */
 #define TAXIS_CHECK_PAR_MIN 32768
-#define GRAD_AGENTS 256   /* agents a work item of the chemotactic phase */
+#define GRAD_AGENTS 64    /* agents a work item of the chemotactic phase */
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -1004,7 +1008,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     /* 6. agents read the gradient */
     /* (blocks of GRAD_AGENTS, each thread those of its stretch first: the
      * agents whose zones it has just found, share.h) */
-    #pragma omp parallel if (n >= TAXIS_PAR_MIN)
+    #pragma omp parallel if (n >= 2 * GRAD_AGENTS)
     {
         const int t = omp_get_thread_num();
         #pragma omp single
