@@ -117,11 +117,7 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
     nb->ngrp = malloc((chunks + 1) * sizeof *nb->ngrp);
     nb->bstart = malloc((batches + 1) * sizeof *nb->bstart);
     nb->bgrp = malloc((batches + 1) * sizeof *nb->bgrp);
-    nb->share = malloc(sizeof *nb->share);
-    if (nb->share && taxis_share_init(nb->share, nb->hist_threads) != 0) {
-        free(nb->share);
-        nb->share = NULL;
-    }
+    nb->share = taxis_share_create(nb->hist_threads);
     if (!nb->share || !nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
         !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist || !nb->bucket_start || !nb->gend || !nb->ngrp ||
         !nb->bstart || !nb->bgrp) {
@@ -138,8 +134,7 @@ void taxis_neighbours_free(struct taxis_neighbours *nb)
     free(nb->xs); free(nb->ys); free(nb->tables); free(nb->table_off); free(nb->hist);
     free(nb->bucket_start);
     free(nb->gend); free(nb->ngrp); free(nb->bstart); free(nb->bgrp);
-    if (nb->share) taxis_share_free(nb->share);
-    free(nb->share);
+    taxis_share_free(nb->share);
     free(nb);
 }
 

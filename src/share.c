@@ -3,20 +3,26 @@
 
 #include <stdlib.h>
 
-int taxis_share_init(struct taxis_share *sh, int threads)
+struct taxis_share *taxis_share_create(int threads)
 {
     if (threads < 1) threads = 1;
+    struct taxis_share *sh = malloc(sizeof *sh);
+    if (!sh) return NULL;
     sh->s = aligned_alloc(64, (size_t)threads * sizeof *sh->s);
-    sh->cap = sh->s ? threads : 0;
+    if (!sh->s) {
+        free(sh);
+        return NULL;
+    }
+    sh->cap = threads;
     sh->tn = 0;
-    return sh->s ? 0 : -1;
+    return sh;
 }
 
 void taxis_share_free(struct taxis_share *sh)
 {
+    if (!sh) return;
     free(sh->s);
-    sh->s = NULL;
-    sh->cap = sh->tn = 0;
+    free(sh);
 }
 
 void taxis_share_reset(struct taxis_share *sh, size_t m, int tn)

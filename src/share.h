@@ -5,7 +5,7 @@
  * along the Morton curve, and the neighbour search goes in Morton order), so
  * the same stretch of items is the same agents and the same cache lines in
  * every phase. A line last written by the other core costs about ten times a
- * line of one's own cache (measured on the 2-core VMs this project runs on:
+ * line of one's own cache (measured on the 2-vCPU AMD VM of 2026-12-18:
  * 82-108 ns against 5-11 ns for a pointer chase in 0.25-1 MB), which a
  * dynamic schedule, dealing out neighbouring items to alternate threads,
  * pays again in every phase. Thread t takes the items of stretch t (the t-th
@@ -32,9 +32,9 @@ struct taxis_share {
     int tn;           /* stretches in use: the team's size */
 };
 
-/* Room for teams of up to `threads`. 0, or -1 out of memory. */
-int taxis_share_init(struct taxis_share *sh, int threads);
-void taxis_share_free(struct taxis_share *sh);
+/* Room for teams of up to `threads`; NULL out of memory. */
+struct taxis_share *taxis_share_create(int threads);
+void taxis_share_free(struct taxis_share *sh);   /* NULL: nothing */
 
 /* Split [0, m) (m < 2^32) into tn stretches: by one thread, before any
  * taxis_share_next (in an omp single, whose barrier then orders them). */

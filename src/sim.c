@@ -291,11 +291,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->nthreads = omp_get_max_threads();
     sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
-    sim->share = malloc(sizeof *sim->share);
-    if (sim->share && taxis_share_init(sim->share, sim->nthreads) != 0) {
-        free(sim->share);
-        sim->share = NULL;
-    }
+    sim->share = taxis_share_create(sim->nthreads);
     if (!sim->signal || !sim->nb || !sim->scratch || !sim->share) goto oom;
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
     if (s->detection) {
@@ -340,28 +336,31 @@ void taxis_sim_free(struct taxis_sim *sim)
     if (sim->scratch)
         for (int t = 0; t < sim->nthreads; t++) taxis_zone_result_free(&sim->scratch[t]);
     free(sim->scratch);
-    if (sim->share) taxis_share_free(sim->share);
-    free(sim->share);
+    taxis_share_free(sim->share);
     free(sim);
 }
 
-/* The first i < n with v[i] not finite (positive: also not > 0), or n. On
- * the threads, each reading the part of the array it wrote itself (the
- * same static halves as the loops that write them, share.h): a pass of
- * one thread would read the other half from the other core's cache. */
+/* v not finite (positive: also not > 0) */
+static inline int is_bad(double v, int positive)
+{
+    return positive ? !(v > 0.0) : !isfinite(v);
+}
+
+/* The first i < n with v[i] bad, or n. On the threads from
+ * TAXIS_CHECK_PAR_MIN, in static halves, each thread then reading mostly
+ * the agents its own phases wrote (share.h): a pass of one thread would
+ * read the other half from the other core's cache. */
 static size_t first_bad(const double *v, size_t n, int positive)
 {
     if (n < TAXIS_CHECK_PAR_MIN) {
         for (size_t i = 0; i < n; i++)
-            if (positive ? !(v[i] > 0.0) : !isfinite(v[i])) return i;
+            if (is_bad(v[i], positive)) return i;
         return n;
     }
     size_t first = n;
     #pragma omp parallel for schedule(static) reduction(min:first)
-    for (size_t i = 0; i < n; i++) {
-        const int bad = positive ? !(v[i] > 0.0) : !isfinite(v[i]);
-        if (bad && i < first) first = i;
-    }
+    for (size_t i = 0; i < n; i++)
+        if (is_bad(v[i], positive) && i < first) first = i;
     return first;
 }
 

@@ -746,8 +746,9 @@ static void test_share(void)
     const size_t ms[] = { 0, 1, 3, 1000, 100003 };
     const int teams[] = { 1, 2, 3, 4 }, caps[] = { 2, 4 };
     for (size_t ci = 0; ci < 2; ci++) {
-        struct taxis_share sh;
-        CHECK(taxis_share_init(&sh, caps[ci]) == 0);
+        struct taxis_share *sh = taxis_share_create(caps[ci]);
+        CHECK(sh != NULL);
+        if (!sh) return;
         for (size_t mi = 0; mi < sizeof ms / sizeof *ms; mi++) {
             const size_t m = ms[mi];
             int *seen = calloc(m + 1, sizeof *seen);
@@ -760,10 +761,10 @@ static void test_share(void)
                     #pragma omp single
                     {
                         tn = omp_get_num_threads();
-                        taxis_share_reset(&sh, m, tn);
+                        taxis_share_reset(sh, m, tn);
                     }
                     long k;
-                    while ((k = taxis_share_next(&sh, t)) >= 0) {
+                    while ((k = taxis_share_next(sh, t)) >= 0) {
                         if (k < (long)m) {
                             #pragma omp atomic
                             seen[k]++;
@@ -780,28 +781,30 @@ static void test_share(void)
             }
             free(seen);
         }
-        taxis_share_free(&sh);
+        taxis_share_free(sh);
     }
     /* the policy, thread by thread: 10 items in 3 stretches [0,3) [3,6) [6,10) */
     {
-        struct taxis_share sh;
-        CHECK(taxis_share_init(&sh, 3) == 0);
-        taxis_share_reset(&sh, 10, 3);
+        struct taxis_share *sh = taxis_share_create(3);
+        CHECK(sh != NULL);
+        if (!sh) return;
+        taxis_share_reset(sh, 10, 3);
         const int who[] = { 0, 1, 2, 2, 2, 2, 2, 1, 1, 1, 0 };
         /* thread 2 done: [1,3) and [4,6) have most (a tie: the first), and
          * once thread 1 has done its own, [1,2) is left */
         const long want[] = { 0, 3, 6, 7, 8, 9, 2, 4, 5, 1, -1 };
         for (size_t k = 0; k < sizeof who / sizeof *who; k++) {
-            long got = taxis_share_next(&sh, who[k]);
+            long got = taxis_share_next(sh, who[k]);
             CHECKF(got == want[k], "take %zu by thread %d: %ld, want %ld", k, who[k], got, want[k]);
         }
-        taxis_share_free(&sh);
+        taxis_share_free(sh);
     }
     /* stealing: thread 0 is slow (once it has its first item, it waits for
      * thread 1 to finish its own stretch), so thread 1 must take items from
      * the back of stretch 0 */
-    struct taxis_share sh;
-    CHECK(taxis_share_init(&sh, 2) == 0);
+    struct taxis_share *sh = taxis_share_create(2);
+    CHECK(sh != NULL);
+    if (!sh) return;
     const size_t m = 64;
     int owner[64];
     int started0 = 0, done1 = 0;
@@ -809,13 +812,13 @@ static void test_share(void)
     {
         const int t = omp_get_thread_num(), two = omp_get_num_threads() == 2;
         #pragma omp single
-        taxis_share_reset(&sh, m, omp_get_num_threads());
+        taxis_share_reset(sh, m, omp_get_num_threads());
         for (int d = !two || t == 0; !d;) {    /* thread 1: after thread 0's first take */
             #pragma omp atomic read
             d = started0;
         }
         long k, got = 0;
-        while ((k = taxis_share_next(&sh, t)) >= 0) {
+        while ((k = taxis_share_next(sh, t)) >= 0) {
             owner[k] = t;
             if (t == 0 && got++ == 0 && two) {
                 #pragma omp atomic write
@@ -834,7 +837,7 @@ static void test_share(void)
     int stolen = 0;
     for (size_t k = 1; k < 32; k++) stolen += owner[k] == 1;
     CHECKF(stolen > 0 && owner[0] == 0, "thread 1 took %d of stretch 0's items", stolen);
-    taxis_share_free(&sh);
+    taxis_share_free(sh);
 }
 
 /* A non-finite value stops the step with a message naming the smallest
