@@ -33,9 +33,10 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 # --- core: model, neighbours, signal, detection, scene, CSV output ---------
 add_library(taxis_core STATIC
-  src/scene.c src/kernel.c src/neighbours.c src/signal.c src/sim.c
-  src/detect.c src/output.c src/snapshot.c src/share.c)
-target_include_directories(taxis_core PUBLIC include)
+  src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
+  src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
+  src/core/share.c)
+target_include_directories(taxis_core PUBLIC include PRIVATE src)
 target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
 
 enable_testing()
@@ -48,12 +49,13 @@ if(NOT TAXIS_CORE_ONLY)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 
   # --- image: PNG I/O and comparison (libpng only) -----------------------
-  add_library(taxis_image STATIC src/image.c)
-  target_include_directories(taxis_image PUBLIC include)
+  add_library(taxis_image STATIC src/media/image.c)
+  target_include_directories(taxis_image PUBLIC include PRIVATE src)
   target_link_libraries(taxis_image PUBLIC PkgConfig::PNG m)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
-  add_library(taxis_gfx STATIC src/glctx.c src/render.c src/linkraster.c src/text.c src/colormap.c)
+  add_library(taxis_gfx STATIC src/render/glctx.c src/render/render.c
+    src/render/linkraster.c src/render/text.c src/render/colormap.c)
   target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
   target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
     TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
@@ -65,12 +67,13 @@ if(NOT TAXIS_CORE_ONLY)
   endif()
 
   # --- video: in-process H.264 ------------------------------------------
-  add_library(taxis_video STATIC src/video.c)
-  target_include_directories(taxis_video PUBLIC include)
+  add_library(taxis_video STATIC src/media/video.c)
+  target_include_directories(taxis_video PUBLIC include PRIVATE src)
   target_link_libraries(taxis_video PUBLIC PkgConfig::AV)
 
   # --- the taxis command -------------------------------------------------
-  add_executable(taxis src/main.c src/run.c src/figure.c src/progress.c)
+  add_executable(taxis src/cli/main.c src/cli/run.c src/media/figure.c src/cli/progress.c)
+  target_include_directories(taxis PRIVATE src)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
   target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
 

@@ -86,7 +86,7 @@ static double clock_ghz(void)
  * windows, 59-104 ns in one (a pointer chase took 80-120 ns a line
  * written by the other core, 5-11 ns a line of its own L2), and a 2-thread
  * step's speed depends on how rarely its threads read what the other
- * wrote (src/share.h): the paper's run scaled 1.38x to 2 threads in the
+ * wrote (src/core/share.h): the paper's run scaled 1.38x to 2 threads in the
  * first, 1.68x in the second. */
 static double xcore_ns(void)
 {

@@ -6,7 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "figure.h"
+#include "media/figure.h"
 #include "taxis/image.h"
 #include "taxis/output.h"
 #include "taxis/render.h"

@@ -1,4 +1,4 @@
-/* The CPU link raster (src/linkraster.c) without GL: exact coverage of axis
+/* The CPU link raster (src/render/linkraster.c) without GL: exact coverage of axis
  * lines worked out by hand, premultiplied 'over' in segment order, clipping,
  * and the same bytes for 1 and 2 threads; then the particle discs drawn
  * over that layer, checked the same way. */
@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "linkraster.h"
+#include "render/linkraster.h"
 #include "check.h"
 
 enum { S = 64 };

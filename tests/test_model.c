@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "share.h"
+#include "core/share.h"
 #include "taxis/detect.h"
 #include "taxis/kernel.h"
 #include "taxis/neighbours.h"

@@ -59,7 +59,7 @@ struct taxis_sim {
     int *list_thr;
     int nthreads;
     struct taxis_zone_result *scratch; /* one per thread */
-    struct taxis_share *share;  /* the per-agent loops' stretches (src/share.h) */
+    struct taxis_share *share;  /* the per-agent loops' stretches (src/core/share.h) */
     struct taxis_step_stats stats; /* of the last step */
     double phase_seconds[TAXIS_PHASE_COUNT]; /* accumulated wall time */
     int cfl_warned;

@@ -16,7 +16,7 @@
 #include "taxis/render.h"
 #include "taxis/scene.h"
 #include "taxis/snapshot.h"
-#include "text.h"
+#include "render/text.h"
 
 /* ---- canvas: RGB, row 0 at the top --------------------------------------- */
 

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "figure.h"
+#include "media/figure.h"
 #include "run.h"
 #include "taxis/image.h"
 

@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "figure.h"
+#include "media/figure.h"
 #include "progress.h"
 #include "taxis/detect.h"
 #include "taxis/image.h"

@@ -20,7 +20,7 @@
 #include "linkraster.h"
 #include "glctx.h"
 #include "text.h"
-#include "util.h"
+#include "core/util.h"
 
 #ifndef TAXIS_SHADER_DIR
 #define TAXIS_SHADER_DIR "shaders"

@@ -1,6 +1,6 @@
 /* linkraster: see linkraster.h. */
 #include "linkraster.h"
-#include "util.h"
+#include "core/util.h"
 
 #include <math.h>
 #include <omp.h>
