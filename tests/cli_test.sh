@@ -157,6 +157,57 @@ safety)
       run "$T/small.yaml" --out "$T/one" --set agents.init=file --set "agents.init_file=$T/one.csv" \
       --set agents.h_min=0 --set render.enabled=false
   ;;
+bounds)
+  # Every numeric key at its lower and at its upper bound (read from the
+  # message that refuses 1e300): the run ends by itself with 0, 1 or 2, or
+  # is stopped by SIGTERM after 5 s and exits 130 within 3 s more; never a
+  # crash, a hang, or temporary files left. Memory is capped (not under
+  # ASan, whose shadow needs the address space) so a bound that asks for
+  # too much must fail with an out-of-memory error, not take the machine.
+  keys=$("$TAXIS" info "$T/small.yaml" | awk '/^[a-z]+:$/ { sub(":", "", $1); sec = $1 }
+        /^  [a-z_]+: -?[0-9][0-9.]*(e[-+]?[0-9]+)?$/ { k = $1; sub(":", "", k); print sec "." k }' | grep -v '^time.seed$')
+  [ "$(echo "$keys" | wc -w)" -ge 25 ] || fail "found only $(echo "$keys" | wc -w) numeric keys"
+  for key in $keys; do
+    "$TAXIS" info "$T/small.yaml" --set "$key=9e18" > /dev/null 2> "$T/b.txt"
+    msg=$(cat "$T/b.txt")
+    range=$(sed -n 's/.*must be in \([^ ]*\( [^ ]*\)\{0,1\}\), got.*/\1/p' "$T/b.txt" | tr -d '[]()' | sed 's/\.\./, /')
+    lo=${range%%, *}
+    hi=${range##*, }
+    if [ -z "$hi" ]; then fail "$key=9e18: no upper bound in '$msg'"; continue; fi
+    for v in "$lo" "$hi"; do
+      case "$msg" in *"in ("*) [ "$v" = "$lo" ] && continue ;; esac   # an open lower bound
+      d="$T/b_${key}_$v"
+      t0=$(date +%s%N)
+      draw=false   # frames only where the key can change them (the run is 3x faster without)
+      case $key in domain.*|render.*|video.*|figure.*|agents.h_min|signal.patches) draw=true ;; esac
+      ( [ -n "${TAXIS_SANITIZED:-}" ] || ulimit -v 6000000
+        exec timeout --preserve-status -k 3 5 "$TAXIS" run "$T/small.yaml" --out "$d" --quiet \
+          --set time.steps=3 --set render.every=1 --set agents.count=60 --set agents.mass=0.0166 \
+          --set output.dump_every=1 --set render.enabled=$draw --set "$key=$v" ) > "$T/b.out" 2> "$T/b.err"
+      rc=$?
+      [ -n "${TAXIS_TEST_VERBOSE:-}" ] && echo "$key=$v: exit $rc, $((($(date +%s%N) - t0) / 1000000)) ms: $(tail -1 "$T/b.err")"
+      case $rc in
+        0|1|2|130) ;;
+        *) fail "$key=$v: exit $rc: $(tail -3 "$T/b.err")" ;;
+      esac
+      [ $rc = 1 ] && ! grep -q "taxis: " "$T/b.err" && fail "$key=$v: exit 1 without a message"
+      left=$(find "$d" -name '*.part' -o -name '*.tmp' 2>/dev/null)
+      [ -z "$left" ] || fail "$key=$v: left $left"
+      rm -rf "$d"
+    done
+  done
+  # tiny and thin frames with every layer and the overlays
+  for wh in 1x1 3x3 64x8 8x64 1x64 64x1 2x300; do
+    "$TAXIS" run "$T/small.yaml" --out "$T/f$wh" --quiet --set time.steps=2 --set render.every=1 \
+        --set render.width=${wh%x*} --set render.height=${wh#*x} \
+        --set render.layers=signal,density,links,particles,overlays > /dev/null 2> "$T/f.err"
+    rc=$?
+    [ $rc = 0 ] || [ $rc = 1 ] || fail "frame $wh: exit $rc: $(tail -3 "$T/f.err")"
+  done
+  # the name is one directory entry: never the working or a parent directory
+  expect_error 2 "name: must be a plain file name" -- run "$T/small.yaml" --set name=..
+  expect_error 2 "name: must be a plain file name" -- run "$T/small.yaml" --set name=.
+  ;;
 *)
   echo "unknown case $CASE" >&2
   exit 2

@@ -260,37 +260,37 @@ static void test_errors(void)
     BAD("agents:\n  mass: [1, 2]\n", 2, "agents.mass", "expected a number, got a list");
     BAD("agents: 5\n", 1, "agents", "expected a mapping");
     BAD("render:\n  enabled: maybe\n", 2, "render.enabled", "expected true or false, got 'maybe'");
-    BAD("agents:\n  count: 0\n", 2, "agents.count", "must be >= 1, got 0");
-    BAD("agents:\n  neighbours: 0\n", 2, "agents.neighbours", "must be >= 1, got 0");
-    BAD("agents:\n  mass: 0\n", 2, "agents.mass", "must be > 0, got 0");
-    BAD("agents:\n  mass: -1\n", 2, "agents.mass", "must be > 0, got -1");
-    BAD("\n\nagents:\n  diffusivity: -0.1\n", 4, "agents.diffusivity", "must be >= 0, got -0.1");
-    BAD("agents:\n  sensitivity: -1\n", 2, "agents.sensitivity", "must be >= 0");
-    BAD("agents:\n  h_min: -1\n", 2, "agents.h_min", "must be >= 0");
-    BAD("signal:\n  production: -1\n", 2, "signal.production", "must be >= 0");
-    BAD("signal:\n  scheme: pde\n  diffusivity: -1\n", 3, "signal.diffusivity", "must be >= 0");
-    BAD("signal:\n  scheme: pde\n  evaporation: -1\n", 3, "signal.evaporation", "must be >= 0");
+    BAD("agents:\n  count: 0\n", 2, "agents.count", "must be in 1..1000000000, got 0");
+    BAD("agents:\n  neighbours: 0\n", 2, "agents.neighbours", "must be in 1..100000, got 0");
+    BAD("agents:\n  mass: 0\n", 2, "agents.mass", "must be in (0, 1e+06], got 0");
+    BAD("agents:\n  mass: -1\n", 2, "agents.mass", "must be in (0, 1e+06], got -1");
+    BAD("\n\nagents:\n  diffusivity: -0.1\n", 4, "agents.diffusivity", "must be in [0, 1e+06], got -0.1");
+    BAD("agents:\n  sensitivity: -1\n", 2, "agents.sensitivity", "must be in [0, 1e+06], got -1");
+    BAD("agents:\n  h_min: -1\n", 2, "agents.h_min", "must be in [0, 1e+06], got -1");
+    BAD("signal:\n  production: -1\n", 2, "signal.production", "must be in [0, 1e+06], got -1");
+    BAD("signal:\n  scheme: pde\n  diffusivity: -1\n", 3, "signal.diffusivity", "must be in [0, 1e+06], got -1");
+    BAD("signal:\n  scheme: pde\n  evaporation: -1\n", 3, "signal.evaporation", "must be in [0, 1e+06], got -1");
     BAD("signal:\n  diffusivity: 1.5\n", 2, "signal.diffusivity", "must be in [0, 1] with signal.scheme = netlogo");
     BAD("signal:\n  scheme: netlogo\n  evaporation: 2\n", 3, "signal.evaporation", "must be in [0, 1]");
-    BAD("signal:\n  patches: 0\n", 2, "signal.patches", "must be >= 1, got 0");
+    BAD("signal:\n  patches: 0\n", 2, "signal.patches", "must be in 1..100000, got 0");
     BAD("signal:\n  scheme: upwind\n", 2, "signal.scheme", "expected one of netlogo, pde, got 'upwind'");
     BAD("domain:\n  boundary: torus\n", 2, "domain.boundary", "expected one of periodic, reflect");
-    BAD("domain:\n  half_width: 0\n", 2, "domain.half_width", "must be > 0, got 0");
-    BAD("time:\n  dt: 0\n", 2, "time.dt", "must be > 0, got 0");
-    BAD("time:\n  dt: -1e-3\n", 2, "time.dt", "must be > 0");
-    BAD("time:\n  steps: -1\n", 2, "time.steps", "must be >= 0, got -1");
+    BAD("domain:\n  half_width: 0\n", 2, "domain.half_width", "must be in [1e-06, 1e+06], got 0");
+    BAD("time:\n  dt: 0\n", 2, "time.dt", "must be in (0, 1e+06], got 0");
+    BAD("time:\n  dt: -1e-3\n", 2, "time.dt", "must be in (0, 1e+06], got -0.001");
+    BAD("time:\n  steps: -1\n", 2, "time.steps", "must be in 0..1000000000000000, got -1");
     BAD("time:\n  seed: -1\n", 2, "time.seed", "must be >= 0");
-    BAD("time:\n  cfl_limit: 0\n", 2, "time.cfl_limit", "must be > 0");
+    BAD("time:\n  cfl_limit: 0\n", 2, "time.cfl_limit", "must be in (0, 1e+06], got 0");
     BAD("time:\n  cfl_action: ignore\n", 2, "time.cfl_action", "stop, clamp, warn");
-    BAD("detection:\n  rho: -0.3\n", 2, "detection.rho", "must be >= 0");
-    BAD("detection:\n  rho_prime: -0.1\n", 2, "detection.rho_prime", "must be >= 0");
-    BAD("detection:\n  lambda: -1\n", 2, "detection.lambda", "must be >= 0");
-    BAD("detection:\n  learn_after: -1\n", 2, "detection.learn_after", "must be >= 0");
+    BAD("detection:\n  rho: -0.3\n", 2, "detection.rho", "must be in [0, 1e+06], got -0.3");
+    BAD("detection:\n  rho_prime: -0.1\n", 2, "detection.rho_prime", "must be in [0, 1e+06], got -0.1");
+    BAD("detection:\n  lambda: -1\n", 2, "detection.lambda", "must be in [0, 1e+06], got -1");
+    BAD("detection:\n  learn_after: -1\n", 2, "detection.learn_after", "must be in 0..1000000000000000, got -1");
     BAD("detection:\n  threshold_count: all\n", 2, "detection.threshold_count", "nu, zone");
     BAD("render:\n  width: 0\n", 2, "render.width", "must be in 1..8192, got 0");
     BAD("render:\n  width: 512\n  height: 8193\n", 3, "render.height", "must be in 1..8192, got 8193");
-    BAD("render:\n  every: 0\n", 2, "render.every", "must be >= 1, got 0");
-    BAD("render:\n  particle_radius: 0\n", 2, "render.particle_radius", "must be > 0");
+    BAD("render:\n  every: 0\n", 2, "render.every", "must be in 1..1000000000000000, got 0");
+    BAD("render:\n  particle_radius: 0\n", 2, "render.particle_radius", "must be in (0, 1e+06], got 0");
     BAD("render:\n  range: [5, 1]\n", 2, "render.range", "lo must be < hi");
     BAD("render:\n  range: [1, 1]\n", 2, "render.range", "lo must be < hi");
     BAD("render:\n  range: automatic\n", 2, "render.range", "expected auto or [lo, hi]");
@@ -303,17 +303,17 @@ static void test_errors(void)
         "expected one of signal, density, links, particles, overlays, got 'glow'");
     BAD("render:\n  particle_rgb: [1, 1.5, 0]\n", 2, "render.particle_rgb", "must be in [0, 1]");
     BAD("render:\n  particle_rgb: [1, 1]\n", 2, "render.particle_rgb", "expected [r, g, b]");
-    BAD("video:\n  fps: 0\n", 2, "video.fps", "must be >= 1, got 0");
+    BAD("video:\n  fps: 0\n", 2, "video.fps", "must be in 1..1000, got 0");
     BAD("video:\n  crf: 52\n", 2, "video.crf", "must be in 0..51, got 52");
     BAD("video:\n  crf: -1\n", 2, "video.crf", "must be in 0..51, got -1");
     BAD("video:\n  codec: ''\n", 2, "video.codec", "must not be empty");
-    BAD("output:\n  dump_every: -1\n", 2, "output.dump_every", "must be >= 0, got -1");
+    BAD("output:\n  dump_every: -1\n", 2, "output.dump_every", "must be in 0..1000000000000000, got -1");
     BAD("figure:\n  steps: [0, -5]\n", 2, "figure.steps", "must be >= 0, got -5");
     BAD("time:\n  steps: 100\nfigure:\n  steps:\n    - 50\n    - 200\n", 6, "figure.steps",
         "200 is past time.steps = 100");
     BAD("figure:\n  steps: [1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17]\n", 2, "figure.steps",
         "at most 16 entries, got 17");
-    BAD("figure:\n  columns: -1\n", 2, "figure.columns", "must be >= 0");
+    BAD("figure:\n  columns: -1\n", 2, "figure.columns", "must be in 0..64, got -1");
     BAD("agents:\n  init: disks\n", 2, "agents.disks", "needs at least one disk");
     BAD("agents:\n  init: disks\n  disks: []\n", 3, "agents.disks", "needs at least one disk");
     BAD("agents:\n  init: disks\n  disks:\n    - [0, 0, 0.1]\n    - [0.45, 0, 0.1]\n", 5,
@@ -330,7 +330,7 @@ static void test_errors(void)
     write_file("noheader.csv", "a,b\n0.1,0.2\n");
     BAD("agents:\n  init_file: noheader.csv\n  init: file\n", 2, "agents.init_file",
         "has no x,y header columns");
-    BAD("name: a/b\n", 1, "name", "must not contain '/'");
+    BAD("name: a/b\n", 1, "name", "must be a plain file name");
     BAD("agents:\n  count: [1\n", 3, "yaml", "");
 
     /* More than TAXIS_MAX_DISKS disks. */
@@ -366,7 +366,7 @@ static void test_set(void)
     CHECK(taxis_scene_set(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
     CHECK(taxis_scene_set(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
           "count=0 accepted");
-    CHECK(!strcmp(err, "--set: agents.count: must be >= 1, got 0"), "message '%s'", err);
+    CHECK(!strcmp(err, "--set: agents.count: must be in 1..1000000000, got 0"), "message '%s'", err);
     CHECK(taxis_scene_set(&sa, "agents.count", err, sizeof err) == -1, "no '='");
     CHECK(strstr(err, "expected KEY=VALUE"), "%s", err);
 
@@ -378,7 +378,7 @@ static void test_set(void)
     }
 
     const char *s1[] = {"agents.count=0"};
-    expect_error(__LINE__, "", s1, 1, TAXIS_LINE_SET, "agents.count", "must be >= 1, got 0");
+    expect_error(__LINE__, "", s1, 1, TAXIS_LINE_SET, "agents.count", "must be in 1..1000000000, got 0");
     const char *s2[] = {"agents.cnt=5"};
     expect_error(__LINE__, "", s2, 1, TAXIS_LINE_SET, "agents.cnt", "unknown key");
     const char *s3[] = {"agents.count=abc"};

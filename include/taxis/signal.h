@@ -42,6 +42,9 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds);
 void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int k);
 /* Smallest k >= 1 with (dt/k) Ds / delta^2 <= 1/4. */
 int taxis_signal_pde_substeps(double Ds, double dt, double delta);
+/* The most sub-steps a step may take (a scene that needs more is refused:
+ * signal.diffusivity): past it the run would crawl, not diffuse better. */
+#define TAXIS_PDE_MAX_SUBSTEPS 10000
 /* s <- factor s (evaporation: 1 - beta, or 1 - beta dt). */
 void taxis_signal_evaporate(struct taxis_signal *g, double factor);
 /* Sum of s_p (netlogo quantity) in a fixed order. */

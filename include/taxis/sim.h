@@ -66,7 +66,8 @@ struct taxis_sim {
     char warning[512];          /* set when a step emits a warning (cfl warn); caller clears */
 };
 
-/* Create the state: agents placed by agents.init. NULL with err filled. */
+/* Create the state: agents placed by agents.init. NULL with err filled and
+ * errno ENOMEM when memory ran out (else EINVAL: the scene cannot run). */
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
 void taxis_sim_free(struct taxis_sim *sim);
 

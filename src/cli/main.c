@@ -8,6 +8,7 @@
 #include "media/figure.h"
 #include "run.h"
 #include "taxis/image.h"
+#include "core/util.h"
 
 #ifndef TAXIS_VERSION
 #define TAXIS_VERSION "0"
@@ -76,7 +77,7 @@ static int cmd_diff(int argc, char **argv)
         taxis_image_free(&b);
         return 1;
     }
-    unsigned char *diff = out ? malloc((size_t)a.width * a.height * 3) : NULL;
+    unsigned char *diff = out ? taxis_malloc2((size_t)a.width * a.height, 3) : NULL;
     struct taxis_diff_result r;
     taxis_image_compare(&a, &b, &tol, &r, diff);
     printf("psnr_db %.4f\nssim %.6f\nmax_channel_diff %d\ndiffering_fraction %.6f "

@@ -10,6 +10,7 @@
 #include <string.h>
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
+#include "util.h"
 #endif
 
 enum { LEVELS = 21,           /* bits per axis of the finest grid */
@@ -101,22 +102,22 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
         total += ((size_t)1 << (2 * l)) + 1;
     }
     nb->table_off[tl + 1] = total;
-    nb->tables = malloc(total * sizeof *nb->tables);
+    nb->tables = taxis_malloc2(total, sizeof *nb->tables);
     size_t nn = n ? n : 1;
-    nb->code = malloc(nn * sizeof *nb->code);
-    nb->code_tmp = malloc(nn * sizeof *nb->code_tmp);
-    nb->order = malloc(nn * sizeof *nb->order);
-    nb->order_tmp = malloc(nn * sizeof *nb->order_tmp);
-    nb->xs = malloc(nn * sizeof *nb->xs);
-    nb->ys = malloc(nn * sizeof *nb->ys);
+    nb->code = taxis_malloc2(nn, sizeof *nb->code);
+    nb->code_tmp = taxis_malloc2(nn, sizeof *nb->code_tmp);
+    nb->order = taxis_malloc2(nn, sizeof *nb->order);
+    nb->order_tmp = taxis_malloc2(nn, sizeof *nb->order_tmp);
+    nb->xs = taxis_malloc2(nn, sizeof *nb->xs);
+    nb->ys = taxis_malloc2(nn, sizeof *nb->ys);
     nb->hist_threads = omp_get_max_threads();
-    nb->hist = malloc((size_t)nb->hist_threads * ((size_t)1 << RADIX_BITS) * sizeof *nb->hist);
-    nb->bucket_start = malloc((((size_t)1 << RADIX_BITS) + 1) * sizeof *nb->bucket_start);
+    nb->hist = taxis_malloc2((size_t)nb->hist_threads * ((size_t)1 << RADIX_BITS), sizeof *nb->hist);
+    nb->bucket_start = taxis_malloc2((((size_t)1 << RADIX_BITS) + 1), sizeof *nb->bucket_start);
     const size_t chunks = (n + CHUNK - 1) / CHUNK, batches = n / BATCH + chunks + 1;
-    nb->gend = malloc(nn * sizeof *nb->gend);
-    nb->ngrp = malloc((chunks + 1) * sizeof *nb->ngrp);
-    nb->bstart = malloc((batches + 1) * sizeof *nb->bstart);
-    nb->bgrp = malloc((batches + 1) * sizeof *nb->bgrp);
+    nb->gend = taxis_malloc2(nn, sizeof *nb->gend);
+    nb->ngrp = taxis_malloc2((chunks + 1), sizeof *nb->ngrp);
+    nb->bstart = taxis_malloc2((batches + 1), sizeof *nb->bstart);
+    nb->bgrp = taxis_malloc2((batches + 1), sizeof *nb->bgrp);
     nb->share = taxis_share_create(nb->hist_threads);
     if (!nb->share || !nb->table_off || !nb->tables || !nb->code || !nb->code_tmp || !nb->order ||
         !nb->order_tmp || !nb->xs || !nb->ys || !nb->hist || !nb->bucket_start || !nb->gend || !nb->ngrp ||
@@ -367,7 +368,10 @@ static void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, ui
 static size_t grown(size_t cap, size_t need, size_t first)
 {
     if (!cap) cap = first;
-    while (cap < need) cap *= 2;
+    while (cap < need) {
+        if (cap > SIZE_MAX / 2) return SIZE_MAX;   /* the allocation then fails */
+        cap *= 2;
+    }
     return cap;
 }
 
@@ -375,12 +379,12 @@ static int reserve(struct taxis_zone_result *res, size_t need)
 {
     if (need <= res->cap) return 0;
     size_t cap = grown(res->cap, need, 64);
-    int *idx = realloc(res->idx, cap * sizeof *idx);
+    int *idx = taxis_realloc2(res->idx, cap, sizeof *idx);
     if (!idx) return -1;
     res->idx = idx;
     double **arrs[] = { &res->dx, &res->dy, &res->r, &res->sel, &res->selw };
     for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
-        double *p = realloc(*arrs[k], cap * sizeof *p);
+        double *p = taxis_realloc2(*arrs[k], cap, sizeof *p);
         if (!p) return -1;
         *arrs[k] = p;
     }
@@ -681,11 +685,11 @@ static int reserve_group(struct taxis_zone_result *res, size_t need)
     size_t cap = grown(res->gcap, need, 256);
     double **arrs[] = { &res->gx, &res->gy, &res->gsx, &res->gsy };
     for (size_t k = 0; k < 4; k++) {
-        double *p = realloc(*arrs[k], cap * sizeof *p);
+        double *p = taxis_realloc2(*arrs[k], cap, sizeof *p);
         if (!p) return -1;
         *arrs[k] = p;
     }
-    int *r = realloc(res->grank, cap * sizeof *r);
+    int *r = taxis_realloc2(res->grank, cap, sizeof *r);
     if (!r) return -1;
     res->grank = r;
     res->gcap = cap;
@@ -707,14 +711,14 @@ static int reserve_box(struct taxis_zone_result *res, size_t nx, size_t ny)
     const size_t cells = (nx + 1) * ny;
     if (cells > res->gcellcap) {
         size_t cap = grown(res->gcellcap, cells, 64);
-        uint32_t *c = realloc(res->gcell, cap * sizeof *c);
+        uint32_t *c = taxis_realloc2(res->gcell, cap, sizeof *c);
         if (!c) return -1;
         res->gcell = c;
         res->gcellcap = cap;
     }
     if (nx > res->gcolcap) {
         size_t cap = grown(res->gcolcap, nx, 16);
-        struct taxis_box_col *c = realloc(res->gcols, cap * sizeof *c);
+        struct taxis_box_col *c = taxis_realloc2(res->gcols, cap, sizeof *c);
         if (!c) return -1;
         res->gcols = c;
         res->gcolcap = cap;

@@ -8,6 +8,7 @@
 
 #include "taxis/detect.h"
 #include "taxis/sim.h"
+#include "util.h"
 
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
 {
@@ -130,8 +131,8 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     fprintf(tf.f, "i,j,weight\n");
     if (sim->detect) {
         size_t nl = taxis_detect_link_count(sim->detect);
-        int *li = malloc((nl ? nl : 1) * sizeof *li), *lj = malloc((nl ? nl : 1) * sizeof *lj);
-        double *w = malloc((nl ? nl : 1) * sizeof *w);
+        int *li = taxis_malloc2((nl ? nl : 1), sizeof *li), *lj = taxis_malloc2((nl ? nl : 1), sizeof *lj);
+        double *w = taxis_malloc2((nl ? nl : 1), sizeof *w);
         if (!li || !lj || !w) {
             free(li); free(lj); free(w);
             fclose(tf.f);

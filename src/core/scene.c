@@ -2,6 +2,9 @@
  * and from --set KEY=VALUE with validation ("file:line: key: what is
  * wrong"), cross-key checks, writing it back resolved, derived numbers. */
 #include "taxis/scene.h"
+#include "taxis/signal.h"
+
+#include "util.h"
 
 #include <yaml.h>
 
@@ -21,7 +24,7 @@ enum ktype {
     K_LAYERS, K_DISKS, K_RANGE, K_RGB, K_STEPS
 };
 
-enum { F_NONEMPTY = 1, F_NOSLASH = 2 };
+enum { F_NONEMPTY = 1, F_FILENAME = 2 };
 
 struct key {
     const char *name;           /* dotted path */
@@ -62,78 +65,84 @@ static const char *const sections[] = {
 #define GE(v) '[', (v), 0, 0
 #define GT(v) '(', (v), 0, 0
 #define IN(a, b) '[', (a), ']', (b)
+#define GT_LE(a, b) '(', (a), ']', (b)
+/* Upper bounds: every number has one, so that no product, square or
+ * conversion to an integer downstream can overflow. BIG for physical
+ * quantities (any real scene is many orders below), MANY for step counts. */
+#define BIG 1e6
+#define MANY 1e15
 
 /* Grouped by section, in the order taxis_scene_write prints them. */
 static const struct key keys[] = {
-    {"name", K_STRING, FIELD(name), NULL, ANY, F_NONEMPTY | F_NOSLASH},
+    {"name", K_STRING, FIELD(name), NULL, ANY, F_NONEMPTY | F_FILENAME},
 
-    {"domain.half_width", K_DOUBLE, FIELD(half_width), NULL, GT(0), 0},
+    {"domain.half_width", K_DOUBLE, FIELD(half_width), NULL, IN(1e-6, BIG), 0},
     {"domain.boundary", K_ENUM, FIELD(boundary), boundary_names, ANY, 0},
 
-    {"agents.count", K_LONG, FIELD(count), NULL, GE(1), 0},
-    {"agents.mass", K_DOUBLE, FIELD(mass), NULL, GT(0), 0},
-    {"agents.diffusivity", K_DOUBLE, FIELD(diffusivity), NULL, GE(0), 0},
-    {"agents.sensitivity", K_DOUBLE, FIELD(sensitivity), NULL, GE(0), 0},
-    {"agents.neighbours", K_INT, FIELD(neighbours), NULL, GE(1), 0},
-    {"agents.h_min", K_DOUBLE, FIELD(h_min), NULL, GE(0), 0},
+    {"agents.count", K_LONG, FIELD(count), NULL, IN(1, 1e9), 0},
+    {"agents.mass", K_DOUBLE, FIELD(mass), NULL, GT_LE(0, BIG), 0},
+    {"agents.diffusivity", K_DOUBLE, FIELD(diffusivity), NULL, IN(0, BIG), 0},
+    {"agents.sensitivity", K_DOUBLE, FIELD(sensitivity), NULL, IN(0, BIG), 0},
+    {"agents.neighbours", K_INT, FIELD(neighbours), NULL, IN(1, 1e5), 0},
+    {"agents.h_min", K_DOUBLE, FIELD(h_min), NULL, IN(0, BIG), 0},
     {"agents.kernel", K_ENUM, FIELD(kernel), kernel_names, ANY, 0},
     {"agents.diffusion_kernel", K_ENUM, FIELD(diffusion_kernel), diffusion_kernel_names, ANY, 0},
     {"agents.init", K_ENUM, FIELD(init), init_names, ANY, 0},
     {"agents.init_file", K_PATH, FIELD(init_file), NULL, ANY, 0},
     {"agents.disks", K_DISKS, FIELD(disks), NULL, ANY, 0},
 
-    {"signal.patches", K_INT, FIELD(patches), NULL, GE(1), 0},
+    {"signal.patches", K_INT, FIELD(patches), NULL, IN(1, 1e5), 0},
     {"signal.scheme", K_ENUM, FIELD(scheme), scheme_names, ANY, 0},
-    {"signal.diffusivity", K_DOUBLE, FIELD(signal_diffusivity), NULL, GE(0), 0},
-    {"signal.production", K_DOUBLE, FIELD(production), NULL, GE(0), 0},
-    {"signal.evaporation", K_DOUBLE, FIELD(evaporation), NULL, GE(0), 0},
+    {"signal.diffusivity", K_DOUBLE, FIELD(signal_diffusivity), NULL, IN(0, BIG), 0},
+    {"signal.production", K_DOUBLE, FIELD(production), NULL, IN(0, BIG), 0},
+    {"signal.evaporation", K_DOUBLE, FIELD(evaporation), NULL, IN(0, BIG), 0},
     {"signal.gradient", K_ENUM, FIELD(gradient), gradient_names, ANY, 0},
 
     {"detection.enabled", K_BOOL, FIELD(detection), NULL, ANY, 0},
     {"detection.learning", K_BOOL, FIELD(learning), NULL, ANY, 0},
-    {"detection.learn_after", K_LONG, FIELD(learn_after), NULL, GE(0), 0},
-    {"detection.lambda", K_DOUBLE, FIELD(lambda), NULL, GE(0), 0},
-    {"detection.rho", K_DOUBLE, FIELD(rho), NULL, GE(0), 0},
-    {"detection.rho_prime", K_DOUBLE, FIELD(rho_prime), NULL, GE(0), 0},
+    {"detection.learn_after", K_LONG, FIELD(learn_after), NULL, IN(0, MANY), 0},
+    {"detection.lambda", K_DOUBLE, FIELD(lambda), NULL, IN(0, BIG), 0},
+    {"detection.rho", K_DOUBLE, FIELD(rho), NULL, IN(0, BIG), 0},
+    {"detection.rho_prime", K_DOUBLE, FIELD(rho_prime), NULL, IN(0, BIG), 0},
     {"detection.threshold_count", K_ENUM, FIELD(threshold_count), count_names, ANY, 0},
     {"detection.zone_rule", K_ENUM, FIELD(zone_rule), zone_names, ANY, 0},
 
-    {"time.dt", K_DOUBLE, FIELD(dt), NULL, GT(0), 0},
-    {"time.steps", K_LONG, FIELD(steps), NULL, GE(0), 0},
+    {"time.dt", K_DOUBLE, FIELD(dt), NULL, GT_LE(0, BIG), 0},
+    {"time.steps", K_LONG, FIELD(steps), NULL, IN(0, MANY), 0},
     {"time.seed", K_ULONG, FIELD(seed), NULL, ANY, 0},
-    {"time.cfl_limit", K_DOUBLE, FIELD(cfl_limit), NULL, GT(0), 0},
+    {"time.cfl_limit", K_DOUBLE, FIELD(cfl_limit), NULL, GT_LE(0, BIG), 0},
     {"time.cfl_action", K_ENUM, FIELD(cfl_action), cfl_names, ANY, 0},
 
     {"render.enabled", K_BOOL, FIELD(render), NULL, ANY, 0},
     {"render.width", K_INT, FIELD(width), NULL, IN(1, 8192), 0},
     {"render.height", K_INT, FIELD(height), NULL, IN(1, 8192), 0},
-    {"render.every", K_LONG, FIELD(every), NULL, GE(1), 0},
+    {"render.every", K_LONG, FIELD(every), NULL, IN(1, MANY), 0},
     {"render.layers", K_LAYERS, FIELD(layers), NULL, ANY, 0},
     {"render.backend", K_ENUM, FIELD(backend), backend_names, ANY, 0},
     {"render.png", K_BOOL, FIELD(png), NULL, ANY, 0},
     {"render.colormap", K_ENUM, FIELD(colormap), cmap_names, ANY, 0},
     {"render.scale", K_ENUM, FIELD(scale), scale_names, ANY, 0},
     {"render.range", K_RANGE, FIELD(range_auto), NULL, ANY, 0},
-    {"render.particle_radius", K_DOUBLE, FIELD(particle_radius), NULL, GT(0), 0},
+    {"render.particle_radius", K_DOUBLE, FIELD(particle_radius), NULL, GT_LE(0, BIG), 0},
     {"render.particle_color", K_ENUM, FIELD(color_by), color_names, ANY, 0},
     {"render.particle_rgb", K_RGB, FIELD(particle_rgb), NULL, IN(0, 1), 0},
     {"render.link_colormap", K_ENUM, FIELD(link_colormap), cmap_names, ANY, 0},
-    {"render.link_width", K_DOUBLE, FIELD(link_width), NULL, GT(0), 0},
+    {"render.link_width", K_DOUBLE, FIELD(link_width), NULL, GT_LE(0, 64), 0},
     {"render.link_raster", K_ENUM, FIELD(link_raster), raster_names, ANY, 0},
     {"render.particle_raster", K_ENUM, FIELD(particle_raster), raster_names, ANY, 0},
     {"render.font", K_STRING, FIELD(font), NULL, ANY, 0},
     {"render.shader_dir", K_STRING, FIELD(shader_dir), NULL, ANY, 0},
 
     {"video.enabled", K_BOOL, FIELD(video), NULL, ANY, 0},
-    {"video.fps", K_INT, FIELD(fps), NULL, GE(1), 0},
+    {"video.fps", K_INT, FIELD(fps), NULL, IN(1, 1000), 0},
     {"video.crf", K_INT, FIELD(crf), NULL, IN(0, 51), 0},
     {"video.preset", K_STRING, FIELD(preset), NULL, ANY, F_NONEMPTY},
     {"video.codec", K_STRING, FIELD(codec), NULL, ANY, F_NONEMPTY},
 
-    {"output.dump_every", K_LONG, FIELD(dump_every), NULL, GE(0), 0},
+    {"output.dump_every", K_LONG, FIELD(dump_every), NULL, IN(0, MANY), 0},
 
-    {"figure.steps", K_STEPS, FIELD(montage_steps), NULL, GE(0), 0},
-    {"figure.columns", K_INT, FIELD(montage_columns), NULL, GE(0), 0},
+    {"figure.steps", K_STEPS, FIELD(montage_steps), NULL, IN(0, MANY), 0},
+    {"figure.columns", K_INT, FIELD(montage_columns), NULL, IN(0, 64), 0},
     {"figure.caption", K_STRING, FIELD(caption), NULL, ANY, 0},
     {"figure.plots", K_BOOL, FIELD(plots), NULL, ANY, 0},
 };
@@ -310,13 +319,29 @@ static const char *bound_text(const struct key *k, int integer, char *buf, size_
     char lo[32], hi[32];
     fmt_num(lo, sizeof lo, k->lo);
     fmt_num(hi, sizeof hi, k->hi);
+    if (integer) {
+        snprintf(lo, sizeof lo, "%.0f", k->lo);
+        snprintf(hi, sizeof hi, "%.0f", k->hi);
+    }
     if (k->hi_kind && integer)
         snprintf(buf, n, "in %s..%s", lo, hi);
     else if (k->hi_kind)
-        snprintf(buf, n, "in [%s, %s]", lo, hi);
+        snprintf(buf, n, "in %c%s, %s]", k->lo_kind, lo, hi);
     else
         snprintf(buf, n, "%s %s", k->lo_kind == '(' ? ">" : ">=", lo);
     return buf;
+}
+
+/* A name that is one directory entry of its own under the output folder:
+ * not ".", "..", hidden or an option, no separator, no control byte. */
+static int is_safe_name(const char *str)
+{
+    if (str[0] == '.' || str[0] == '-')
+        return 0;
+    for (const unsigned char *p = (const unsigned char *)str; *p; p++)
+        if (*p == '/' || *p < 0x20 || *p == 0x7f)
+            return 0;
+    return 1;
 }
 
 static int out_of_bounds(const struct key *k, double v)
@@ -373,8 +398,12 @@ static int check_key(const struct taxis_scene *s, int i, const struct ctx *c)
             return fail(c, line, k->name, "is not terminated");
         if ((k->flags & F_NONEMPTY) && !*str)
             return fail(c, line, k->name, "must not be empty");
-        if ((k->flags & F_NOSLASH) && strchr(str, '/'))
-            return fail(c, line, k->name, "must not contain '/', got '%s'", str);
+        if (!taxis_utf8_valid(str, strlen(str)))
+            return fail(c, line, k->name, "is not valid UTF-8");
+        if ((k->flags & F_FILENAME) && !is_safe_name(str))
+            return fail(c, line, k->name,
+                        "must be a plain file name (not starting with '.' or '-', without '/' or "
+                        "control characters)");
         return 0;
     }
     case K_LAYERS:
@@ -402,8 +431,8 @@ static int check_key(const struct taxis_scene *s, int i, const struct ctx *c)
             fmt_num(h, sizeof h, s->range_hi);
             return fail(c, line, k->name, "lo must be < hi, got [%s, %s]", g, h);
         }
-        if (!s->range_auto && (!isfinite(s->range_lo) || !isfinite(s->range_hi)))
-            return fail(c, line, k->name, "must be finite numbers");
+        if (!s->range_auto && !(fabs(s->range_lo) <= 1e300 && fabs(s->range_hi) <= 1e300))
+            return fail(c, line, k->name, "must be finite numbers in [-1e300, 1e300]");
         return 0;
     case K_RGB:
         for (int j = 0; j < 3; j++)
@@ -500,8 +529,11 @@ static int apply_scalar(struct taxis_scene *s, int i, const char *str, int plain
         if (parse_long(str, &v) < 0)
             return fail(c, line, k->name, "expected an integer, got '%s'", str);
         if (k->type == K_INT) {
-            if (v < INT_MIN || v > INT_MAX)
+            if (v < INT_MIN || v > INT_MAX) {
+                if (k->hi_kind)
+                    return fail(c, line, k->name, "must be %s, got %ld", bound_text(k, 1, b, sizeof b), v);
                 return fail(c, line, k->name, "%ld is out of range", v);
+            }
             put_int(s, k, (int)v);
         } else {
             memcpy(fld(s, k), &v, sizeof v);
@@ -851,6 +883,7 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
 {
     char names[160];
     int seen[TAXIS_SCENE_NKEYS] = {0};
+    int seen_section[sizeof sections / sizeof sections[0]] = {0};
     yaml_node_t *root = yaml_document_get_root_node(doc);
 
     list_names(names, sizeof names, sections);
@@ -880,6 +913,11 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
         }
         if (!is_section(sec))
             return fail(c, line, sec, "unknown key (expected name or a section: %s)", names);
+        int si = parse_enum(sec, sections);
+        if (seen_section[si])
+            return fail(c, line, sec, "duplicate section (first at line %d): one block a section",
+                        seen_section[si]);
+        seen_section[si] = line;
         if (sv->type == YAML_SCALAR_NODE && node_plain(sv) && is_null(node_str(sv)))
             continue; /* "render:" with nothing under it */
         if (sv->type != YAML_MAPPING_NODE)
@@ -907,36 +945,142 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
     return 0;
 }
 
-static int load_file(struct taxis_scene *s, const char *path, const struct ctx *c)
+/* A scene is a small text file: larger is a mistake, not a scene. */
+#define SCENE_MAX_BYTES (1 << 20)
+/* The deepest a scene nests is 4 (the root, a section, agents.disks, a
+ * disk); past this the input is not a scene. Checked while parsing, since
+ * libyaml's loader is quadratic in the nesting depth. */
+#define SCENE_MAX_DEPTH 16
+
+static int yaml_fail(const struct ctx *c, const yaml_parser_t *p)
+{
+    return fail(c, (int)p->problem_mark.line + 1, "yaml", "%s%s%s%s",
+                p->problem ? p->problem : "syntax error", p->context ? " (" : "",
+                p->context ? p->context : "", p->context ? ")" : "");
+}
+
+static int line_at(const char *buf, size_t off)
+{
+    int line = 1;
+    for (size_t i = 0; i < off; i++)
+        line += buf[i] == '\n';
+    return line;
+}
+
+/* Read the whole file into *buf (NUL-terminated), refusing what cannot be
+ * a scene: too large, a NUL byte, bytes that are not UTF-8. */
+static int read_scene_text(const char *path, char **buf, size_t *len, const struct ctx *c)
 {
     FILE *f = fopen(path, "rb");
-    yaml_parser_t parser;
-    yaml_document_t doc;
-    int rc;
-
     if (!f) {
         if (c->err && c->errlen)
             snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    if (!yaml_parser_initialize(&parser)) {
-        fclose(f);
-        if (c->err && c->errlen)
-            snprintf(c->err, c->errlen, "%s: cannot start the YAML parser", path);
+    char *b = malloc(SCENE_MAX_BYTES + 1);
+    size_t n = b ? fread(b, 1, SCENE_MAX_BYTES + 1, f) : 0;
+    int bad_read = b && ferror(f);
+    fclose(f);
+    if (!b)
+        return fail(c, 0, "scene", "out of memory");
+    if (bad_read) {
+        free(b);
+        return fail(c, 0, "scene", "cannot read: %s", strerror(errno));
+    }
+    if (n > SCENE_MAX_BYTES) {
+        free(b);
+        return fail(c, 0, "scene", "larger than %d bytes: not a scene file", SCENE_MAX_BYTES);
+    }
+    b[n] = '\0';
+    const char *nul = memchr(b, '\0', n);
+    size_t bad;
+    if (nul) {
+        size_t off = (size_t)(nul - b);
+        int line = line_at(b, off);
+        free(b);
+        return fail(c, line, "yaml", "a NUL byte at offset %zu: a scene is text", off);
+    }
+    if (!taxis_utf8_check(b, n, &bad)) {
+        int line = line_at(b, bad);
+        unsigned byte = (unsigned char)b[bad];
+        free(b);
+        return fail(c, line, "yaml", "not valid UTF-8 (byte 0x%02x at offset %zu)", byte, bad);
+    }
+    *buf = b;
+    *len = n;
+    return 0;
+}
+
+/* Parse the events alone: one document at most, nested at most
+ * SCENE_MAX_DEPTH deep. Stops at the first excess, so a hostile nesting
+ * costs no more than a legal one. */
+static int check_structure(const char *buf, size_t n, const struct ctx *c)
+{
+    yaml_parser_t parser;
+    yaml_event_t ev;
+    int depth = 0, docs = 0, rc = 0;
+
+    if (!yaml_parser_initialize(&parser))
+        return fail(c, 0, "yaml", "cannot start the YAML parser");
+    yaml_parser_set_input_string(&parser, (const unsigned char *)buf, n);
+    for (int done = 0; !done && rc == 0;) {
+        if (!yaml_parser_parse(&parser, &ev)) {
+            rc = yaml_fail(c, &parser);
+            break;
+        }
+        int line = (int)ev.start_mark.line + 1;
+        switch (ev.type) {
+        case YAML_DOCUMENT_START_EVENT:
+            if (++docs > 1)
+                rc = fail(c, line, "yaml", "more than one YAML document: a scene is one");
+            break;
+        case YAML_SEQUENCE_START_EVENT: case YAML_MAPPING_START_EVENT:
+            if (++depth > SCENE_MAX_DEPTH)
+                rc = fail(c, line, "yaml", "nested deeper than %d levels: not a scene",
+                          SCENE_MAX_DEPTH);
+            break;
+        case YAML_SEQUENCE_END_EVENT: case YAML_MAPPING_END_EVENT:
+            depth--;
+            break;
+        case YAML_STREAM_END_EVENT:
+            done = 1;
+            break;
+        default:
+            break;
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&parser);
+    return rc;
+}
+
+static int load_file(struct taxis_scene *s, const char *path, const struct ctx *c)
+{
+    yaml_parser_t parser;
+    yaml_document_t doc;
+    char *buf = NULL;
+    size_t n = 0;
+    int rc;
+
+    if (read_scene_text(path, &buf, &n, c) < 0)
+        return -1;
+    if (check_structure(buf, n, c) < 0) {
+        free(buf);
         return -1;
     }
-    yaml_parser_set_input_file(&parser, f);
+    if (!yaml_parser_initialize(&parser)) {
+        free(buf);
+        return fail(c, 0, "yaml", "cannot start the YAML parser");
+    }
+    yaml_parser_set_input_string(&parser, (const unsigned char *)buf, n);
     if (!yaml_parser_load(&parser, &doc)) {
-        rc = fail(c, (int)parser.problem_mark.line + 1, "yaml", "%s%s%s%s",
-                  parser.problem ? parser.problem : "syntax error",
-                  parser.context ? " (" : "", parser.context ? parser.context : "",
-                  parser.context ? ")" : "");
+        rc = yaml_fail(c, &parser);
     } else {
         rc = load_document(s, &doc, c);
         yaml_document_delete(&doc);
     }
     yaml_parser_delete(&parser);
-    fclose(f);
+    free(buf);
     return rc;
 }
 
@@ -1015,6 +1159,22 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->plots = 1;
 }
 
+/* The default name comes from the file's base name: made safe (see
+ * is_safe_name) by replacing what would not be, rather than refused. */
+static void safe_default_name(char *name)
+{
+    size_t n = strlen(name);
+    for (size_t i = 0; i < n; i++) {
+        unsigned char ch = (unsigned char)name[i];
+        if (ch == '/' || ch < 0x20 || ch == 0x7f || (i == 0 && (ch == '.' || ch == '-')))
+            name[i] = '_';
+    }
+    if (!taxis_utf8_valid(name, n))
+        for (size_t i = 0; i < n; i++)
+            if ((unsigned char)name[i] >= 0x80)
+                name[i] = '_';
+}
+
 int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, size_t errlen)
 {
     struct ctx c = {s->path, err, errlen};
@@ -1078,6 +1238,7 @@ int taxis_scene_load(struct taxis_scene *s, const char *path, const char *const 
         if (n > 0) {
             memset(s->name, 0, sizeof s->name);
             memcpy(s->name, base, n);
+            safe_default_name(s->name);
         }
         if (copy_str(s->path, sizeof s->path, path) < 0)
             return fail(&c, 0, "path", "longer than %d characters", TAXIS_PATH_MAX - 1);
@@ -1158,6 +1319,31 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
             }
     }
 
+    if (s->scheme == TAXIS_SCHEME_PDE) {
+        int k = taxis_scene_pde_substeps(s);
+        if (k > TAXIS_PDE_MAX_SUBSTEPS)
+            return fail(&c, line_of(s, "signal.diffusivity", "signal.scheme"), "signal.diffusivity",
+                        "with signal.scheme = pde a step would need %d%s sub-steps (at most %d): "
+                        "lower signal.diffusivity or time.dt, or use fewer signal.patches",
+                        k, k == INT_MAX ? " or more" : "", TAXIS_PDE_MAX_SUBSTEPS);
+    }
+
+    /* A zone wider than the domain holds every agent: no such scene. */
+    if (s->h_min > 2 * sqrt(2) * s->half_width) {
+        fmt_num(g, sizeof g, s->h_min);
+        fmt_num(h, sizeof h, 2 * sqrt(2) * s->half_width);
+        return fail(&c, line_of(s, "agents.h_min", "domain.half_width"), "agents.h_min",
+                    "must be at most the domain's diagonal 2 sqrt(2) a = %s, got %s", h, g);
+    }
+    /* A particle disc wider than half the domain draws nothing readable
+     * and costs a frame's area per agent. */
+    if (s->particle_radius > s->half_width / 2) {
+        fmt_num(g, sizeof g, s->particle_radius);
+        fmt_num(h, sizeof h, s->half_width / 2);
+        return fail(&c, line_of(s, "render.particle_radius", "domain.half_width"),
+                    "render.particle_radius", "must be at most domain.half_width / 2 = %s, got %s", h, g);
+    }
+
     if (s->init == TAXIS_INIT_DISKS && s->ndisks == 0)
         return fail(&c, line_of(s, "agents.disks", "agents.init"), "agents.disks",
                     "agents.init = disks needs at least one disk");
@@ -1209,104 +1395,141 @@ static void fmt_yaml_double(char *buf, size_t n, double v)
         snprintf(buf, n, "%s.0", t);
 }
 
-static void write_quoted(FILE *f, const char *str)
+/* The writer goes through libyaml's emitter, so that every string comes
+ * back as it was: it quotes and escapes what YAML would otherwise read
+ * differently (controls, U+0085, U+2028, a BOM, "null", "yes", ...). */
+struct emit {
+    yaml_emitter_t em;
+    int ok;
+};
+
+static void emit_event(struct emit *e, yaml_event_t *ev, int made)
 {
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)str; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(f, "\\%c", *p);
-        else if (*p < 0x20 || *p == 0x7f)
-            fprintf(f, "\\x%02x", *p);
-        else
-            fputc(*p, f);
-    }
-    fputc('"', f);
+    if (!made || !yaml_emitter_emit(&e->em, ev))
+        e->ok = 0;
 }
 
-static void write_value(const struct taxis_scene *s, const struct key *k, FILE *f)
+static void emit_scalar(struct emit *e, const char *v, int quoted)
+{
+    yaml_event_t ev;
+    if (!e->ok)
+        return;
+    int made = yaml_scalar_event_initialize(&ev, NULL, NULL, (yaml_char_t *)v, (int)strlen(v),
+                                            !quoted, quoted,
+                                            quoted ? YAML_DOUBLE_QUOTED_SCALAR_STYLE
+                                                   : YAML_PLAIN_SCALAR_STYLE);
+    emit_event(e, &ev, made);
+}
+
+static void emit_double(struct emit *e, double v)
+{
+    char b[48];
+    fmt_yaml_double(b, sizeof b, v);
+    emit_scalar(e, b, 0);
+}
+
+static void emit_seq(struct emit *e, int start)
+{
+    yaml_event_t ev;
+    if (!e->ok)
+        return;
+    int made = start ? yaml_sequence_start_event_initialize(&ev, NULL, NULL, 1, YAML_FLOW_SEQUENCE_STYLE)
+                     : yaml_sequence_end_event_initialize(&ev);
+    emit_event(e, &ev, made);
+}
+
+static void emit_map(struct emit *e, int start)
+{
+    yaml_event_t ev;
+    if (!e->ok)
+        return;
+    int made = start ? yaml_mapping_start_event_initialize(&ev, NULL, NULL, 1, YAML_BLOCK_MAPPING_STYLE)
+                     : yaml_mapping_end_event_initialize(&ev);
+    emit_event(e, &ev, made);
+}
+
+static void write_value(const struct taxis_scene *s, const struct key *k, struct emit *e)
 {
     char b[48];
     switch (k->type) {
     case K_DOUBLE: {
         double v;
         memcpy(&v, cfld(s, k), sizeof v);
-        fmt_yaml_double(b, sizeof b, v);
-        fputs(b, f);
+        emit_double(e, v);
         break;
     }
     case K_LONG: {
         long v;
         memcpy(&v, cfld(s, k), sizeof v);
-        fprintf(f, "%ld", v);
+        snprintf(b, sizeof b, "%ld", v);
+        emit_scalar(e, b, 0);
         break;
     }
     case K_INT:
-        fprintf(f, "%d", get_int(s, k));
+        snprintf(b, sizeof b, "%d", get_int(s, k));
+        emit_scalar(e, b, 0);
         break;
     case K_ULONG: {
         unsigned long v;
         memcpy(&v, cfld(s, k), sizeof v);
-        fprintf(f, "%lu", v);
+        snprintf(b, sizeof b, "%lu", v);
+        emit_scalar(e, b, 0);
         break;
     }
     case K_BOOL:
-        fputs(get_int(s, k) ? "true" : "false", f);
+        emit_scalar(e, get_int(s, k) ? "true" : "false", 0);
         break;
     case K_ENUM: {
         int v = get_int(s, k), n = 0;
         while (k->names[n])
             n++;
-        fputs(v >= 0 && v < n ? k->names[v] : "?", f);
+        emit_scalar(e, v >= 0 && v < n ? k->names[v] : "?", 0);
         break;
     }
     case K_STRING: case K_PATH:
-        write_quoted(f, cfld(s, k));
+        emit_scalar(e, cfld(s, k), 1);
         break;
-    case K_LAYERS: {
-        int first = 1;
-        fputc('[', f);
+    case K_LAYERS:
+        emit_seq(e, 1);
         for (int j = 0; layer_names[j]; j++)
-            if (s->layers & (1u << j)) {
-                fprintf(f, "%s%s", first ? "" : ", ", layer_names[j]);
-                first = 0;
-            }
-        fputc(']', f);
+            if (s->layers & (1u << j))
+                emit_scalar(e, layer_names[j], 0);
+        emit_seq(e, 0);
         break;
-    }
     case K_DISKS:
-        fputc('[', f);
+        emit_seq(e, 1);
         for (int j = 0; j < s->ndisks; j++) {
-            char x[48], y[48], r[48];
-            fmt_yaml_double(x, sizeof x, s->disks[j].x);
-            fmt_yaml_double(y, sizeof y, s->disks[j].y);
-            fmt_yaml_double(r, sizeof r, s->disks[j].r);
-            fprintf(f, "%s[%s, %s, %s]", j ? ", " : "", x, y, r);
+            emit_seq(e, 1);
+            emit_double(e, s->disks[j].x);
+            emit_double(e, s->disks[j].y);
+            emit_double(e, s->disks[j].r);
+            emit_seq(e, 0);
         }
-        fputc(']', f);
+        emit_seq(e, 0);
         break;
     case K_RANGE:
         if (s->range_auto) {
-            fputs("auto", f);
+            emit_scalar(e, "auto", 0);
         } else {
-            char h[48];
-            fmt_yaml_double(b, sizeof b, s->range_lo);
-            fmt_yaml_double(h, sizeof h, s->range_hi);
-            fprintf(f, "[%s, %s]", b, h);
+            emit_seq(e, 1);
+            emit_double(e, s->range_lo);
+            emit_double(e, s->range_hi);
+            emit_seq(e, 0);
         }
         break;
     case K_RGB:
-        fputc('[', f);
-        for (int j = 0; j < 3; j++) {
-            fmt_yaml_double(b, sizeof b, s->particle_rgb[j]);
-            fprintf(f, "%s%s", j ? ", " : "", b);
-        }
-        fputc(']', f);
+        emit_seq(e, 1);
+        for (int j = 0; j < 3; j++)
+            emit_double(e, s->particle_rgb[j]);
+        emit_seq(e, 0);
         break;
     case K_STEPS:
-        fputc('[', f);
-        for (int j = 0; j < s->nmontage; j++)
-            fprintf(f, "%s%ld", j ? ", " : "", s->montage_steps[j]);
-        fputc(']', f);
+        emit_seq(e, 1);
+        for (int j = 0; j < s->nmontage; j++) {
+            snprintf(b, sizeof b, "%ld", s->montage_steps[j]);
+            emit_scalar(e, b, 0);
+        }
+        emit_seq(e, 0);
         break;
     }
 }
@@ -1314,24 +1537,49 @@ static void write_value(const struct taxis_scene *s, const struct key *k, FILE *
 int taxis_scene_write(const struct taxis_scene *s, FILE *f)
 {
     char section[32] = "";
+    struct emit e = {.ok = 1};
+    yaml_event_t ev;
+
     fputs("# taxis scene, every key resolved (docs/SCENE.md)\n", f);
+    if (!yaml_emitter_initialize(&e.em))
+        return -1;
+    yaml_emitter_set_output_file(&e.em, f);
+    yaml_emitter_set_unicode(&e.em, 1);
+    yaml_emitter_set_width(&e.em, -1);
+    yaml_emitter_set_indent(&e.em, 2);
+    emit_event(&e, &ev, yaml_stream_start_event_initialize(&ev, YAML_UTF8_ENCODING));
+    emit_event(&e, &ev, yaml_document_start_event_initialize(&ev, NULL, NULL, NULL, 1));
+    emit_map(&e, 1);
     for (int i = 0; i < NKEYS; i++) {
         const struct key *k = &keys[i];
         const char *dot = strchr(k->name, '.');
         if (!dot) {
-            fprintf(f, "%s: ", k->name);
+            if (section[0])
+                emit_map(&e, 0);
+            section[0] = '\0';
+            emit_scalar(&e, k->name, 0);
         } else {
             size_t n = (size_t)(dot - k->name);
             if (strlen(section) != n || strncmp(section, k->name, n) != 0) {
+                if (section[0])
+                    emit_map(&e, 0);
                 snprintf(section, sizeof section, "%.*s", (int)n, k->name);
-                fprintf(f, "%s:\n", section);
+                emit_scalar(&e, section, 0);
+                emit_map(&e, 1);
             }
-            fprintf(f, "  %s: ", dot + 1);
+            emit_scalar(&e, dot + 1, 0);
         }
-        write_value(s, k, f);
-        fputc('\n', f);
+        write_value(s, k, &e);
     }
-    return ferror(f) ? -1 : 0;
+    if (section[0])
+        emit_map(&e, 0);
+    emit_map(&e, 0);
+    emit_event(&e, &ev, yaml_document_end_event_initialize(&ev, 1));
+    emit_event(&e, &ev, yaml_stream_end_event_initialize(&ev));
+    if (e.ok && !yaml_emitter_flush(&e.em))
+        e.ok = 0;
+    yaml_emitter_delete(&e.em);
+    return e.ok && !ferror(f) ? 0 : -1;
 }
 
 /* ---- derived numbers (MODEL.md) ---------------------------------------- */
@@ -1352,8 +1600,8 @@ int taxis_scene_pde_substeps(const struct taxis_scene *s)
     if (!(r > 0) || !isfinite(r))
         return 1;
     double k0 = ceil(4 * r);
-    if (k0 > INT_MAX / 2)
-        return INT_MAX / 2;
+    if (!(k0 <= TAXIS_PDE_MAX_SUBSTEPS))
+        return k0 > INT_MAX ? INT_MAX : (int)k0; /* only reported: validate refuses it */
     int k = k0 < 1 ? 1 : (int)k0;
     while (k > 1 && r / (k - 1) <= lim)
         k--;

@@ -4,9 +4,11 @@
  * any thread count, stencils are parallel over rows. */
 #include "taxis/signal.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "util.h"
 
 struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic)
 {
@@ -56,7 +58,7 @@ size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y)
 static const size_t *agents_patches(struct taxis_signal *g, size_t n, const double *x, const double *y)
 {
     if (n > g->own_cap) {
-        size_t *o = realloc(g->own, n * sizeof *o);
+        size_t *o = taxis_realloc2(g->own, n, sizeof *o);
         if (!o) return NULL;
         g->own = o;
         g->own_cap = n;
@@ -168,8 +170,11 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
 
 int taxis_signal_pde_substeps(double Ds, double dt, double delta)
 {
-    if (Ds <= 0.0) return 1;
+    if (!(Ds > 0.0)) return 1;
     double k = ceil(dt * Ds / (delta * delta) / 0.25);
+    /* past the cap the count is only reported (the scene refuses it):
+     * saturated, and no stepping by one through a huge double */
+    if (!(k <= TAXIS_PDE_MAX_SUBSTEPS)) return k > INT_MAX ? INT_MAX : (int)k;
     /* guard against rounding that would leave the ratio just above 1/4 */
     while (k > 1 && (dt / (k - 1)) * Ds / (delta * delta) <= 0.25) k--;
     while ((dt / k) * Ds / (delta * delta) > 0.25) k++;

@@ -5,6 +5,7 @@
 #include "taxis/sim.h"
 
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <omp.h>
@@ -79,6 +80,22 @@ static char *trim(char *s)
     return s;
 }
 
+/* The next field of a CSV row at *p: cut at the next comma (an empty field
+ * stays a field: "1,,2" is three), *p moved past it, NULL past the last. */
+static char *next_field(char **p)
+{
+    char *f = *p;
+    if (!f) return NULL;
+    char *comma = strchr(f, ',');
+    if (comma) {
+        *comma = 0;
+        *p = comma + 1;
+    } else {
+        *p = NULL;
+    }
+    return f;
+}
+
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "r");
@@ -86,44 +103,50 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    char line[4096];
+    char *line = NULL;          /* rows of any length (getline) */
+    size_t linecap = 0;
     int cx = -1, cy = -1;
-    long count = 0, cap = 1024, lineno = 0;
-    double *x = malloc(cap * sizeof *x), *y = malloc(cap * sizeof *y);
-    if (!x || !y) goto oom;
-    if (!fgets(line, sizeof line, f)) {
+    size_t count = 0, cap = 0;
+    long lineno = 0;
+    double *x = NULL, *y = NULL;
+    if (getline(&line, &linecap, f) < 0) {
         snprintf(err, errlen, "%s:1: empty file, expected a header with x,y columns", path);
         goto fail;
     }
     lineno = 1;
     {
         int col = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
+        char *rest = line;
+        for (char *tok; (tok = next_field(&rest)); col++) {
             char *t = trim(tok);
-            if (!strcmp(t, "x")) cx = col;
-            if (!strcmp(t, "y")) cy = col;
+            if (!strcmp(t, "x") && cx < 0) cx = col;
+            if (!strcmp(t, "y") && cy < 0) cy = col;
         }
     }
     if (cx < 0 || cy < 0) {
         snprintf(err, errlen, "%s:1: header has no x and y columns", path);
         goto fail;
     }
-    while (fgets(line, sizeof line, f)) {
+    while (getline(&line, &linecap, f) >= 0) {
         lineno++;
         char *t = trim(line);
         if (!*t) continue;
         double vx = NAN, vy = NAN;
         int col = 0, seen = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(t, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
+        char *rest = t;
+        for (char *tok; (tok = next_field(&rest)); col++) {
             if (col != cx && col != cy) continue;
             char *end;
             char *v = trim(tok);
+            const char *what = col == cx ? "x" : "y";
+            if (!*v) {
+                snprintf(err, errlen, "%s:%ld: %s: empty field", path, lineno, what);
+                goto fail;
+            }
             double d = strtod(v, &end);
             if (end == v || *end || !isfinite(d)) {
-                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%s'", path, lineno,
-                         col == cx ? "x" : "y", v);
+                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%.64s'", path, lineno,
+                         what, v);
                 goto fail;
             }
             if (col == cx) vx = d; else vy = d;
@@ -133,12 +156,10 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
             snprintf(err, errlen, "%s:%ld: missing x or y value", path, lineno);
             goto fail;
         }
-        if (count == cap) {
-            cap *= 2;
-            double *nx = realloc(x, cap * sizeof *x);
-            if (!nx) goto oom;
-            x = nx;
-            double *ny = realloc(y, cap * sizeof *y);
+        size_t had = cap;
+        if (taxis_grow((void **)&x, &cap, count + 1, sizeof *x)) goto oom;
+        if (cap != had) {
+            double *ny = taxis_realloc2(y, cap, sizeof *y);  /* fits: taxis_grow checked cap * 8 */
             if (!ny) goto oom;
             y = ny;
         }
@@ -146,14 +167,31 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         y[count] = vy;
         count++;
     }
+    if (ferror(f)) {
+        snprintf(err, errlen, "%s: read error: %s", path, strerror(errno));
+        goto fail;
+    }
+    if (count > LONG_MAX) goto oom;
     fclose(f);
+    free(line);
+    if (!x) {   /* a header and no rows */
+        x = malloc(sizeof *x);
+        y = malloc(sizeof *y);
+        if (!x || !y) {
+            free(x);
+            free(y);
+            snprintf(err, errlen, "%s: out of memory", path);
+            return -1;
+        }
+    }
     *px = x;
     *py = y;
-    return count;
+    return (long)count;
 oom:
     snprintf(err, errlen, "%s: out of memory", path);
 fail:
     fclose(f);
+    free(line);
     free(x);
     free(y);
     return -1;
@@ -173,13 +211,23 @@ static void init_uniform(struct taxis_sim *sim, struct taxis_rng *rng)
 static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
 {
     const struct taxis_scene *s = &sim->scene;
-    double total = 0.0;
+    double total = 0.0, rmax = 0.0, w[TAXIS_MAX_DISKS];
     for (int k = 0; k < s->ndisks; k++) total += s->disks[k].r * s->disks[k].r;
+    for (int k = 0; k < s->ndisks; k++) rmax = fmax(rmax, s->disks[k].r);
+    /* Radii so small that their squares underflow are weighed relative to
+     * the largest (whose weight is then 1): total is never 0 or subnormal. */
+    const int scaled = !(total >= DBL_MIN);
+    if (scaled) total = 0.0;
+    for (int k = 0; k < s->ndisks && scaled; k++) {
+        w[k] = (s->disks[k].r / rmax) * (s->disks[k].r / rmax);
+        total += w[k];
+    }
     size_t share[TAXIS_MAX_DISKS];
     double frac[TAXIS_MAX_DISKS];
     size_t given = 0;
     for (int k = 0; k < s->ndisks; k++) {
-        double exact = (double)sim->n * s->disks[k].r * s->disks[k].r / total;
+        const double r = s->disks[k].r;
+        double exact = scaled ? (double)sim->n * w[k] / total : (double)sim->n * r * r / total;
         share[k] = (size_t)floor(exact);
         frac[k] = exact - floor(exact);
         given += share[k];
@@ -215,7 +263,7 @@ static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
 static int number_spatially(struct taxis_sim *sim)
 {
     const size_t n = sim->n;
-    double *tx = malloc((n ? n : 1) * sizeof *tx), *ty = malloc((n ? n : 1) * sizeof *ty);
+    double *tx = taxis_malloc2((n ? n : 1), sizeof *tx), *ty = taxis_malloc2((n ? n : 1), sizeof *ty);
     if (!tx || !ty) {
         free(tx);
         free(ty);
@@ -255,6 +303,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     }
     sim->scene = *s;
     double *fx = NULL, *fy = NULL;
+    int oom = 0;
     if (s->init == TAXIS_INIT_FILE) {
         long cnt = taxis_read_positions(s->init_file, &fx, &fy, err, errlen);
         if (cnt < 0) goto fail;
@@ -288,6 +337,10 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
 
     int periodic = s->boundary == TAXIS_PERIODIC;
     sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
+    if (!sim->signal) {
+        snprintf(err, errlen, "out of memory for the signal's %d x %d patches", s->patches, s->patches);
+        goto fail_oom;
+    }
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->nthreads = omp_get_max_threads();
     sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
@@ -296,12 +349,12 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
     if (s->detection) {
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
-        if (!sim->detect) goto fail;
+        if (!sim->detect) goto fail_oom;    /* a valid scene: only memory can fail it */
         sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
         sim->nbr_end = calloc(sim->n, sizeof *sim->nbr_end);
         sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
-        sim->list_off = malloc(sim->n * sizeof *sim->list_off);
-        sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
+        sim->list_off = taxis_malloc2(sim->n, sizeof *sim->list_off);
+        sim->list_thr = taxis_malloc2(sim->n, sizeof *sim->list_thr);
         if (!sim->nbr_start || !sim->nbr_end || !sim->lists || !sim->list_off || !sim->list_thr)
             goto oom;
     }
@@ -310,10 +363,14 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     return sim;
 oom:
     snprintf(err, errlen, "out of memory for %zu agents", sim->n);
+fail_oom:
+    oom = 1;
 fail:
     free(fx);
     free(fy);
     taxis_sim_free(sim);
+    /* the caller tells a scene it cannot run (exit 1) from a bad one */
+    errno = oom ? ENOMEM : EINVAL;
     return NULL;
 }
 
@@ -558,7 +615,7 @@ static int csr_layout(struct taxis_sim *sim)
     }
     sim->nbr_start[n] = total;
     if (total > sim->nbr_cap) {
-        int *v = realloc(sim->nbr, total * sizeof *v);
+        int *v = taxis_realloc2(sim->nbr, total, sizeof *v);
         if (!v) return -1;
         sim->nbr = v;
         sim->nbr_cap = total;
@@ -582,7 +639,7 @@ static int csr_place_overflow(struct taxis_sim *sim)
         total += cnt > cap ? cnt : cap;
     }
     if (total > sim->nbr_cap) {
-        int *v = realloc(sim->nbr, total * sizeof *v);
+        int *v = taxis_realloc2(sim->nbr, total, sizeof *v);
         if (!v) return -1;
         sim->nbr = v;
         sim->nbr_cap = total;

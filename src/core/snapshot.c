@@ -2,6 +2,7 @@
 #include "taxis/snapshot.h"
 
 #include <stdlib.h>
+#include "util.h"
 
 struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks)
 {
@@ -29,14 +30,17 @@ int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks)
 {
     if (nlinks <= s->link_cap && s->link_i) return 0;
     size_t cap = s->link_cap ? s->link_cap : 16;
-    while (cap < nlinks) cap *= 2;
-    int *li = realloc(s->link_i, cap * sizeof *li);
+    while (cap < nlinks) {
+        if (cap > SIZE_MAX / 2) return -1;
+        cap *= 2;
+    }
+    int *li = taxis_realloc2(s->link_i, cap, sizeof *li);
     if (!li) return -1;
     s->link_i = li;
-    int *lj = realloc(s->link_j, cap * sizeof *lj);
+    int *lj = taxis_realloc2(s->link_j, cap, sizeof *lj);
     if (!lj) return -1;
     s->link_j = lj;
-    double *w = realloc(s->link_w, cap * sizeof *w);
+    double *w = taxis_realloc2(s->link_w, cap, sizeof *w);
     if (!w) return -1;
     s->link_w = w;
     s->link_cap = cap;

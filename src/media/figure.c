@@ -17,6 +17,7 @@
 #include "taxis/scene.h"
 #include "taxis/snapshot.h"
 #include "render/text.h"
+#include "core/util.h"
 
 /* ---- canvas: RGB, row 0 at the top --------------------------------------- */
 
@@ -33,7 +34,7 @@ static int canvas_init(struct canvas *c, int w, int h)
 {
     c->w = w;
     c->h = h;
-    c->rgb = malloc((size_t)w * (size_t)h * 3);
+    c->rgb = taxis_malloc2((size_t)w * (size_t)h, 3);
     if (!c->rgb) return -1;
     memset(c->rgb, 255, (size_t)w * (size_t)h * 3);
     return 0;
@@ -73,7 +74,7 @@ static uint8_t *text_mask(const struct taxis_font *f, const char *s, int *w, int
     *w = (int)ceil(taxis_font_text_width(f, s)) + 4;
     *h = taxis_font_line_height(f) + 2;
     uint8_t *m = calloc((size_t)*w * (size_t)*h, 1);
-    float *q = malloc((len + 1) * 8 * sizeof *q);
+    float *q = taxis_malloc2((len + 1) * 8, sizeof *q);
     if (!m || !q) { free(m); free(q); return NULL; }
     size_t n = taxis_font_layout(f, s, 1.0, taxis_font_ascent(f) + 1.0, q, len + 1);
     const uint8_t *atlas;
@@ -509,7 +510,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         const uint8_t *rgba;
         if (taxis_render_frame(r, f->snap[i], &rgba, err, errlen)) goto end;
         struct panel *p = &b->p[b->n];
-        p->rgb = malloc(np * 3);
+        p->rgb = taxis_malloc2(np, 3);
         if (!p->rgb) { snprintf(err, errlen, "out of memory"); goto end; }
         for (size_t k = 0; k < np; k++) memcpy(p->rgb + 3 * k, rgba + 4 * k, 3);
         p->step = f->snap[i]->step;
@@ -672,7 +673,7 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
 
     struct canvas c;
     float *cov = calloc((size_t)pw * (size_t)ph, sizeof *cov);
-    double *px = malloc((n ? n : 1) * sizeof *px), *py = malloc((n ? n : 1) * sizeof *py);
+    double *px = taxis_malloc2((n ? n : 1), sizeof *px), *py = taxis_malloc2((n ? n : 1), sizeof *py);
     if (canvas_init(&c, W, H) || !cov || !px || !py) {
         free(c.rgb); free(cov); free(px); free(py);
         taxis_font_free(f); taxis_font_free(ft);
@@ -769,15 +770,15 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
         return -1;
     }
     size_t n = 0, cap = 1024;
-    double *xs = malloc(cap * sizeof *xs), *s = malloc(cap * sizeof *s), *a = malloc(cap * sizeof *a);
+    double *xs = taxis_malloc2(cap, sizeof *xs), *s = taxis_malloc2(cap, sizeof *s), *a = taxis_malloc2(cap, sizeof *a);
     int rc = -1;
     if (!xs || !s || !a) { snprintf(err, errlen, "out of memory"); goto end; }
     while (fgets(line, sizeof line, fp)) {
         if (n == cap) {
             cap *= 2;
-            double *nx = realloc(xs, cap * sizeof *xs); if (nx) xs = nx;
-            double *ns = realloc(s, cap * sizeof *s); if (ns) s = ns;
-            double *na = realloc(a, cap * sizeof *a); if (na) a = na;
+            double *nx = taxis_realloc2(xs, cap, sizeof *xs); if (nx) xs = nx;
+            double *ns = taxis_realloc2(s, cap, sizeof *s); if (ns) s = ns;
+            double *na = taxis_realloc2(a, cap, sizeof *a); if (na) a = na;
             if (!nx || !ns || !na) { snprintf(err, errlen, "out of memory"); goto end; }
         }
         int col = 0, got = 0;

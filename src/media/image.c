@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/util.h"
 
 /* ---- writing -------------------------------------------------------------- */
 
@@ -21,7 +22,7 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
     }
     size_t plen = strlen(path);
     char *tmp = malloc(plen + 5);
-    png_bytep *rows = malloc((size_t)height * sizeof *rows);
+    png_bytep *rows = taxis_malloc2((size_t)height, sizeof *rows);
     if (!tmp || !rows) {
         free(tmp);
         free(rows);
@@ -128,8 +129,8 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
         png_set_interlace_handling(png);
         png_read_update_info(png, info);
         if (w > 0 && h > 0 && w < 65536 && h < 65536 && png_get_rowbytes(png, info) == (size_t)w * 3) {
-            rgb = malloc((size_t)w * h * 3);
-            rows = malloc(h * sizeof *rows);
+            rgb = taxis_malloc2((size_t)w * h, 3);
+            rows = taxis_malloc2(h, sizeof *rows);
             if (rgb && rows) {
                 for (png_uint_32 y = 0; y < h; y++) rows[y] = rgb + (size_t)y * w * 3;
                 png_read_image(png, rows);
@@ -184,7 +185,7 @@ static double ssim_luma(const struct taxis_image *a, const struct taxis_image *b
     int win = 8, stride = 4;
     int wx = W < win ? W : win, wy = H < win ? H : win;
     const double C1 = (0.01 * 255) * (0.01 * 255), C2 = (0.03 * 255) * (0.03 * 255);
-    double *la = malloc((size_t)W * H * sizeof *la), *lb = malloc((size_t)W * H * sizeof *lb);
+    double *la = taxis_malloc2((size_t)W * H, sizeof *la), *lb = taxis_malloc2((size_t)W * H, sizeof *lb);
     if (!la || !lb) {
         free(la);
         free(lb);

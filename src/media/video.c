@@ -1,6 +1,7 @@
 /* video: RGBA frames -> BT.709 yuv420p -> H.264 (libx264, with fallbacks) ->
  * fragmented MP4, following FFmpeg's doc/examples/mux.c and encode_video.c. */
 #include "taxis/video.h"
+#include "core/util.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -287,7 +288,7 @@ struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_
     }
 
     if (v->w != v->in_w || v->h != v->in_h) {
-        v->pad = malloc((size_t)v->w * v->h * 4);
+        v->pad = taxis_malloc2((size_t)v->w * v->h, 4);
         if (!v->pad) {
             seterr(err, errlen, "video: out of memory");
             goto end;

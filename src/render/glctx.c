@@ -13,6 +13,7 @@
 #ifdef TAXIS_HAVE_EGL
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+#include "core/util.h"
 #endif
 
 struct taxis_glctx {
@@ -79,7 +80,7 @@ static int create_osmesa(struct taxis_glctx *c, char *err, size_t errlen)
         snprintf(err, errlen, "OSMesa: cannot create an OpenGL 3.3 core context");
         return -1;
     }
-    c->pixels = c->own = malloc((size_t)c->width * (size_t)c->height * 4);
+    c->pixels = c->own = taxis_malloc2((size_t)c->width * (size_t)c->height, 4);
     if (!c->pixels) {
         snprintf(err, errlen, "OSMesa: out of memory for a %dx%d buffer", c->width, c->height);
         return -1;

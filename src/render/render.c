@@ -258,7 +258,13 @@ static void compute_layout(struct taxis_renderer *r)
     }
     int s = H - top - bottom;
     if (W - left - right - cbar < s) s = W - left - right - cbar;
-    if (s < 8) s = 8;
+    if (s < 8) {
+        /* The frame is too small for the margins, the text and the colour
+         * bar: no overlays rather than a domain that outgrows the frame. */
+        r->o.layers &= ~(unsigned)TAXIS_LAYER_OVERLAYS;
+        compute_layout(r);
+        return;
+    }
     int group = s + cbar;
     r->dom_s = s;
     r->dom_x = (W - group) / 2;
@@ -268,7 +274,16 @@ static void compute_layout(struct taxis_renderer *r)
         r->bar_x = r->dom_x + s + (int)lround(1.0 * fs);
         r->bar_y = r->dom_y + (int)lround(1.5 * fs);
         r->bar_h = r->dom_y + s - r->bar_y;
-        if (r->bar_h < 4) r->bar_h = 4;
+    }
+    /* Every box inside the frame, or no overlays (the composite and the
+     * CPU rasters write these boxes' pixels unclipped). */
+    int fits = r->dom_x >= 0 && r->dom_y >= 0 && r->dom_x + s <= W && r->dom_y + s <= H;
+    if (r->has_colorbar)
+        fits = fits && r->bar_h >= 4 && r->bar_y >= 0 && r->bar_x + r->bar_w <= W
+               && r->bar_y + r->bar_h <= H;
+    if (!fits) {
+        r->o.layers &= ~(unsigned)TAXIS_LAYER_OVERLAYS;
+        compute_layout(r);
     }
 }
 
