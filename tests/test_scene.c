@@ -91,7 +91,8 @@ static void test_defaults(void)
               && sa.init == TAXIS_INIT_UNIFORM && sa.init_file[0] == '\0' && sa.ndisks == 0,
           "agents 2");
     CHECK(sa.patches == 100 && sa.scheme == TAXIS_SCHEME_NETLOGO && sa.signal_diffusivity == 0.2
-              && sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN,
+              && sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN
+              && sa.deposit == TAXIS_DEPOSIT_AGENT,
           "signal");
     CHECK(!sa.detection && sa.learning && sa.learn_after == 40 && sa.lambda == 1 && sa.rho == 0.3
               && sa.rho_prime == 0.1 && sa.threshold_count == TAXIS_THRESHOLD_NU
@@ -272,6 +273,8 @@ static void test_errors(void)
     BAD("signal:\n  scheme: pde\n  evaporation: -1\n", 3, "signal.evaporation", "must be >= 0");
     BAD("signal:\n  diffusivity: 1.5\n", 2, "signal.diffusivity", "must be in [0, 1] with signal.scheme = netlogo");
     BAD("signal:\n  scheme: netlogo\n  evaporation: 2\n", 3, "signal.evaporation", "must be in [0, 1]");
+    BAD("signal:\n  deposit: patches\n", 2, "signal.deposit", "expected one of agent, patch, got 'patches'");
+    BAD("signal:\n  deposit: patch\n  scheme: pde\n", 2, "signal.deposit", "patch needs signal.scheme = netlogo");
     BAD("signal:\n  patches: 0\n", 2, "signal.patches", "must be >= 1, got 0");
     BAD("signal:\n  scheme: upwind\n", 2, "signal.scheme", "expected one of netlogo, pde, got 'upwind'");
     BAD("domain:\n  boundary: torus\n", 2, "domain.boundary", "expected one of periodic, reflect");
@@ -392,6 +395,10 @@ static void test_set(void)
     const char *s6[] = {"signal.scheme=netlogo"};
     expect_error(__LINE__, "signal:\n  scheme: pde\n  diffusivity: 3\n", s6, 1, 3,
                  "signal.diffusivity", "must be in [0, 1]");
+    /* the per-patch deposit is netlogo's: pde chosen by --set names the deposit's line */
+    const char *s11[] = {"signal.scheme=pde"};
+    expect_error(__LINE__, "signal:\n  deposit: patch\n", s11, 1, 2, "signal.deposit",
+                 "patch needs signal.scheme = netlogo");
     const char *s7[] = {"time.steps=100"};
     expect_error(__LINE__, "figure:\n  steps: [10, 200]\n", s7, 1, 2, "figure.steps",
                  "200 is past time.steps = 100");

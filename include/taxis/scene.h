@@ -22,6 +22,9 @@ enum taxis_kernel_kind { TAXIS_KERNEL_CUBIC = 0, TAXIS_KERNEL_WENDLAND, TAXIS_KE
                          TAXIS_KERNEL_SAME /* agents.diffusion_kernel only: = agents.kernel */ };
 enum taxis_scheme { TAXIS_SCHEME_NETLOGO = 0, TAXIS_SCHEME_PDE };
 enum taxis_gradient { TAXIS_GRADIENT_PLAIN = 0, TAXIS_GRADIENT_DIFFERENCE };
+/* netlogo production: every agent adds alpha u_i (agent), or each occupied
+ * patch adds alpha max u_i of its agents once (patch); MODEL.md section 3. */
+enum taxis_deposit { TAXIS_DEPOSIT_AGENT = 0, TAXIS_DEPOSIT_PATCH };
 enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
 enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
 enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
@@ -72,6 +75,7 @@ struct taxis_scene {
     double production;              /* signal.production alpha = 0.3 */
     double evaporation;             /* signal.evaporation beta = 0.1 */
     enum taxis_gradient gradient;   /* signal.gradient = plain */
+    enum taxis_deposit deposit;     /* signal.deposit = agent (patch: netlogo only) */
 
     /* detection */
     int detection;                  /* detection.enabled = false */

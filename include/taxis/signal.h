@@ -27,11 +27,17 @@ void taxis_signal_free(struct taxis_signal *g);
 /* Index of the patch holding (x, y). */
 size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y);
 
-/* netlogo production: each agent adds alpha u_i to its patch. The agents'
- * patches are found on the OpenMP threads, the deposits then made in the
- * agents' order (the same bits for any thread count). */
+/* netlogo production, agent reading (signal.deposit = agent): each agent
+ * adds alpha u_i to its patch. The agents' patches are found on the OpenMP
+ * threads, the deposits then made in the agents' order (the same bits for
+ * any thread count). */
 void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
                                   const double *y, const double *u, double alpha);
+/* netlogo production, per-patch reading (signal.deposit = patch): each
+ * patch holding agents adds alpha max{u_i : i on p} once, however many
+ * agents it holds. Bit-identical for any thread count. */
+void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x,
+                                        const double *y, const double *u, double alpha);
 /* pde production: s_p += dt alpha ubar_p, ubar_p = (mass on p) / vol_p. */
 void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
                               const double *y, double mass, double alpha, double dt);

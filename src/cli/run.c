@@ -699,12 +699,19 @@ int taxis_info(const struct taxis_run_args *a)
         printf("# signal scheme netlogo: per step keep 1-Ds = %g, give Ds/8 = %g to each neighbour, "
                "evaporate factor 1-beta = %g (stable for 0 <= Ds, beta <= 1)\n",
                1.0 - s.signal_diffusivity, s.signal_diffusivity / 8.0, 1.0 - s.evaporation);
+        if (s.deposit == TAXIS_DEPOSIT_PATCH)
+            printf("# signal deposit patch: each patch holding agents gains alpha max u_i = %g max u_i "
+                   "once a step, however many agents it holds\n", s.production);
+        else
+            printf("# signal deposit agent: each agent adds alpha u_i = %g u_i to its patch "
+                   "(a patch of k agents gains about k alpha u)\n", s.production);
     } else {
         int k = taxis_scene_pde_substeps(&s);
         printf("# signal scheme pde: dt Ds / delta^2 = %.6g; sub-steps k = %d, "
                "(dt/k) Ds / delta^2 = %.6g <= 1/4; evaporate factor 1 - beta dt = %g\n",
                s.dt * s.signal_diffusivity / (delta * delta), k,
                s.dt / k * s.signal_diffusivity / (delta * delta), 1.0 - s.evaporation * s.dt);
+        printf("# signal deposit pde: s_p += dt alpha (mass on p) / vol_p (a patch density)\n");
     }
     if (s.detection) {
         printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));

@@ -42,6 +42,7 @@ static const char *const diffusion_kernel_names[] = {"cubic", "wendland", "gauss
 static const char *const init_names[] = {"uniform", "disks", "file", NULL};
 static const char *const scheme_names[] = {"netlogo", "pde", NULL};
 static const char *const gradient_names[] = {"plain", "difference", NULL};
+static const char *const deposit_names[] = {"agent", "patch", NULL};
 static const char *const count_names[] = {"nu", "zone", NULL};
 static const char *const zone_names[] = {"max", "min", NULL};
 static const char *const cfl_names[] = {"stop", "clamp", "warn", NULL};
@@ -88,6 +89,7 @@ static const struct key keys[] = {
     {"signal.production", K_DOUBLE, FIELD(production), NULL, GE(0), 0},
     {"signal.evaporation", K_DOUBLE, FIELD(evaporation), NULL, GE(0), 0},
     {"signal.gradient", K_ENUM, FIELD(gradient), gradient_names, ANY, 0},
+    {"signal.deposit", K_ENUM, FIELD(deposit), deposit_names, ANY, 0},
 
     {"detection.enabled", K_BOOL, FIELD(detection), NULL, ANY, 0},
     {"detection.learning", K_BOOL, FIELD(learning), NULL, ANY, 0},
@@ -966,6 +968,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->production = 0.3;
     s->evaporation = 0.1;
     s->gradient = TAXIS_GRADIENT_PLAIN;
+    s->deposit = TAXIS_DEPOSIT_AGENT;
 
     s->detection = 0;
     s->learning = 1;
@@ -1157,6 +1160,12 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
                             g);
             }
     }
+
+    /* pde's production, dt alpha (mass on p) / vol_p, is already a patch
+     * density: the per-patch reading is netlogo's alone. */
+    if (s->scheme == TAXIS_SCHEME_PDE && s->deposit == TAXIS_DEPOSIT_PATCH)
+        return fail(&c, line_of(s, "signal.deposit", "signal.scheme"), "signal.deposit",
+                    "patch needs signal.scheme = netlogo (pde's deposit is already a patch density)");
 
     if (s->init == TAXIS_INIT_DISKS && s->ndisks == 0)
         return fail(&c, line_of(s, "agents.disks", "agents.init"), "agents.disks",

@@ -1,7 +1,8 @@
 /* signal: the patch grid and its schemes (MODEL.md section 3). Row iy = 0 is
- * the bottom of the domain (y = -a); deposits are made in the agents' order
- * (their patches found on the threads) so the result is bit-identical for
- * any thread count, stencils are parallel over rows. */
+ * the bottom of the domain (y = -a); deposits are made in the agents' order,
+ * or as a per-patch maximum (their patches found on the threads), so the
+ * result is bit-identical for any thread count; stencils are parallel over
+ * rows. */
 #include "taxis/signal.h"
 
 #include <math.h>
@@ -79,6 +80,27 @@ void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double
 {
     const size_t *own = agents_patches(g, n, x, y);
     for (size_t i = 0; i < n; i++) g->s[patch(g, own, i, x, y)] += alpha * u[i];
+}
+
+/* Per-patch reading (signal.deposit = patch): t_p = max u_i over the agents
+ * on p, then s_p += alpha t_p. Every u_i > 0 (an agent's own W(0, h_i)
+ * counts), so t_p = 0 marks an empty patch, which gains exactly 0. The max
+ * does not depend on the agents' order, the patch loop is one write a
+ * patch: the same bits for any thread count. */
+void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x,
+                                        const double *y, const double *u, double alpha)
+{
+    const size_t np = (size_t)g->P * (size_t)g->P;
+    double *top = g->tmp;               /* t_p; tmp is free between the phases */
+    memset(top, 0, np * sizeof *top);
+    const size_t *own = agents_patches(g, n, x, y);
+    for (size_t i = 0; i < n; i++) {
+        size_t p = patch(g, own, i, x, y);
+        if (u[i] > top[p]) top[p] = u[i];
+    }
+    double *s = g->s;
+    #pragma omp parallel for schedule(static) if (np >= 8192)
+    for (size_t p = 0; p < np; p++) s[p] += alpha * top[p];
 }
 
 void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,

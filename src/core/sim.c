@@ -989,7 +989,9 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     LAP(TAXIS_PHASE_DETECT);
 
     /* 4. agents produce signal on their patch */
-    if (s->scheme == TAXIS_SCHEME_NETLOGO)
+    if (s->scheme == TAXIS_SCHEME_NETLOGO && s->deposit == TAXIS_DEPOSIT_PATCH)
+        taxis_signal_produce_netlogo_patch(sim->signal, n, sim->x, sim->y, sim->u, s->production);
+    else if (s->scheme == TAXIS_SCHEME_NETLOGO)
         taxis_signal_produce_netlogo(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else
         taxis_signal_produce_pde(sim->signal, n, sim->x, sim->y, s->mass, s->production, s->dt);
