@@ -59,7 +59,7 @@ if(NOT TAXIS_CORE_ONLY)
   target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
   target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
     TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
-  # Link only OSMesa for GL: it exports the gl* entry points (RENDERING-NOTES).
+  # Link only OSMesa for GL: it exports the gl* entry points (Debian 12: libOSMesa carries the GL dispatch itself).
   target_link_libraries(taxis_gfx PUBLIC taxis_core PkgConfig::OSMESA PkgConfig::FREETYPE m)
   if(EGL_FOUND)
     target_compile_definitions(taxis_gfx PRIVATE TAXIS_HAVE_EGL=1)

@@ -1,7 +1,7 @@
 /* bench_render: per-frame cost at 1920x1080 of the `taxis run` stages on the
  * real simulator, for (a) the paper scene (2500 agents, detection with
  * learning, heatmap + links + particles + overlays; h_min = 0.06 as in
- * MODEL.md, and 0.12 as scenes/paper reads it) and (b) 1e5 agents +
+ * docs/MODEL.md, and 0.12 as scenes/paper reads it) and (b) 1e5 agents +
  * heatmap + 1e5 links + particles. Medians over FRAMES frames of: simulate
  * (one step), snapshot, draw (taxis_render_frame, llvmpipe runs at its
  * glFinish), copy to the sink (what run.c's frame hand-off costs; OSMesa
@@ -272,7 +272,7 @@ int main(int argc, char **argv)
     const char *dir = argc > 2 ? argv[2] : "/tmp/bench_render";
     if (frames < 1) frames = 1;
     mkdir(dir, 0777);
-    /* (a) at MODEL.md's h_min = 6e-2 (about 1e4 links, as the issue has it)
+    /* (a) at docs/MODEL.md's h_min = 6e-2 (about 1e4 links, as the issue has it)
      * and at the 0.12 reading of scenes/paper (~1.2e5 links) */
     if (!getenv("BENCH_RENDER_SKIP_A") && run_case("a", 2500, 0.06, 60, frames, 0, dir)) return 1;
     if (!getenv("BENCH_RENDER_SKIP_A") && run_case("a12", 2500, 0.12, 60, frames, 0, dir)) return 1;

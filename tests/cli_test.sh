@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# cli_test.sh TAXIS CASE: end-to-end checks of the taxis command (INTERFACE.md):
+# cli_test.sh TAXIS CASE: end-to-end checks of the taxis command (README):
 # exit statuses, error messages with file:line: key, output files, determinism
 # across thread counts, interruption, numerical-safety stops.
 set -u

@@ -1,4 +1,4 @@
-/* test_detect: known answers for the detection module (MODEL.md section 6)
+/* test_detect: known answers for the detection module (docs/MODEL.md section 6)
  * on configurations whose zone views (h_i, u_i, zone lists) are built here by
  * brute force; agents move only where a test moves them. */
 #include "taxis/detect.h"
@@ -39,7 +39,7 @@ static double rnd(void)
     return (double)(rng_state >> 11) / 9007199254740992.0;
 }
 
-/* The 2D cubic spline of MODEL.md section 2, support radius h. */
+/* The 2D cubic spline of docs/MODEL.md section 2, support radius h. */
 static double kernel_w(double r, double h)
 {
     double q = r / h, c = 40.0 / (7.0 * PI * h * h);
@@ -94,7 +94,7 @@ static void world_free(struct world *w)
     free(w->x); free(w->y); free(w->u); free(w->h); free(w->dist); free(w->start); free(w->nbr);
 }
 
-/* Phase 1 (MODEL.md 2): h_i = max(h_min, distance to the nu-th nearest
+/* Phase 1 (docs/MODEL.md 2): h_i = max(h_min, distance to the nu-th nearest
  * other), u_i = sum_j m W(r_ij, h_i) with i itself, zone(i) = the others
  * within h_i, ascending; minimum image when periodic. */
 static const struct taxis_zone_view *world_zone(struct world *w)

@@ -555,7 +555,7 @@ static double spread(const struct taxis_sim *sim)
     return s2 / sim->n;
 }
 
-/* MODEL.md section 7: with chi = 0 the spread of a kernel-resolved
+/* docs/MODEL.md section 7: with chi = 0 the spread of a kernel-resolved
  * Gaussian blob grows by 4 Da t (within 10%) while far from the walls. */
 static void test_spread_law(void)
 {

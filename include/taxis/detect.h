@@ -1,4 +1,4 @@
-/* detect: the Hopfield network of agents (MODEL.md section 6): states,
+/* detect: the Hopfield network of agents (docs/MODEL.md section 6): states,
  * Hebbian links, structures as connected components, and their tracking. */
 #ifndef TAXIS_DETECT_H
 #define TAXIS_DETECT_H

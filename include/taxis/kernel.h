@@ -1,5 +1,5 @@
 /* kernel: SPH smoothing kernels W(r, h) with compact support radius h
- * (MODEL.md section 2), each normalised so that the integral over the plane is 1. */
+ * (docs/MODEL.md section 2), each normalised so that the integral over the plane is 1. */
 #ifndef TAXIS_KERNEL_H
 #define TAXIS_KERNEL_H
 

@@ -1,4 +1,4 @@
-/* neighbours: O(N) search for each agent's zone of influence (MODEL.md
+/* neighbours: O(N) search for each agent's zone of influence (docs/MODEL.md
  * section 2: h_i = max(h_min, distance to the nu-th nearest other agent)).
  *
  * Agents are sorted along a Morton (Z-order) curve of a 2^21 x 2^21 grid, so

@@ -1,4 +1,4 @@
-/* output: the data files of a run (INTERFACE.md): series.csv, particle and
+/* output: the data files of a run (docs/SCENE.md, README): series.csv, particle and
  * link dumps, structures.csv, events.csv. Every file is written under a
  * temporary name and renamed only once complete. */
 #ifndef TAXIS_OUTPUT_H

@@ -136,7 +136,7 @@ struct taxis_scene {
     int montage_line[TAXIS_MAX_MONTAGE];
 };
 
-/* Fill every field with MODEL.md / INTERFACE.md defaults. */
+/* Fill every field with its default (docs/SCENE.md, docs/MODEL.md). */
 void taxis_scene_defaults(struct taxis_scene *s);
 
 /* Load a YAML scene file, then apply "key=value" overrides in order.
@@ -153,7 +153,7 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 /* Write the scene, every key, as YAML that taxis_scene_load reads back. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
 
-/* Derived numbers (MODEL.md): patch size, pde sub-steps, theta, zone radius. */
+/* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
 double taxis_scene_patch_size(const struct taxis_scene *s);
 int taxis_scene_pde_substeps(const struct taxis_scene *s);
 double taxis_scene_theta(const struct taxis_scene *s, long learning_steps);

@@ -1,5 +1,5 @@
 /* signal: the P x P grid of patches holding the gathering signal s_p and
- * its two discretisations, netlogo and pde (MODEL.md section 3). */
+ * its two discretisations, netlogo and pde (docs/MODEL.md section 3). */
 #ifndef TAXIS_SIGNAL_H
 #define TAXIS_SIGNAL_H
 

@@ -1,4 +1,4 @@
-/* sim: the state of a run and its time step (MODEL.md sections 2, 4, 5, 5b). */
+/* sim: the state of a run and its time step (docs/MODEL.md sections 2, 4, 5, 5b). */
 #ifndef TAXIS_SIM_H
 #define TAXIS_SIM_H
 
@@ -12,7 +12,7 @@ struct taxis_detect;
 struct taxis_zone_result;
 struct taxis_list_buf;
 
-/* Phases of a step, for timing (MODEL.md section 5). */
+/* Phases of a step, for timing (docs/MODEL.md section 5). */
 enum taxis_phase {
     TAXIS_PHASE_NEIGHBOURS = 0,   /* 1: sort, zones, h_i, u_i */
     TAXIS_PHASE_DETECT,           /* 2-3: states, links, structures */
@@ -74,7 +74,7 @@ void taxis_sim_free(struct taxis_sim *sim);
  * initial state can be drawn and dumped; moves nothing. */
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
 
-/* One step: the eight phases of MODEL.md section 5. Returns 0; -1 with err
+/* One step: the eight phases of docs/MODEL.md section 5. Returns 0; -1 with err
  * filled (naming the step) on a CFL stop, a non-finite value or no memory. */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
 

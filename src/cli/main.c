@@ -1,4 +1,4 @@
-/* main: the taxis command line (INTERFACE.md). Only this file decides the
+/* main: the taxis command line (README, docs/). Only this file decides the
  * exit status. */
 #include <math.h>
 #include <stdio.h>

@@ -1,8 +1,8 @@
-/* detect: the Hopfield network of agents of MODEL.md section 6 -- inputs,
+/* detect: the Hopfield network of agents of docs/MODEL.md section 6 -- inputs,
  * states, Hebbian links, structures as connected components, and their
  * tracking from step to step.
  *
- * Readings of MODEL.md section 6 taken here (the paper is ambiguous on them):
+ * Readings of docs/MODEL.md section 6 taken here (the paper is ambiguous on them):
  *
  * - Zone of a pair. The input I_i sums over i's own zone (the CSR list of i).
  *   Learning works on unordered pairs "within each other's zone": with
@@ -289,7 +289,7 @@ static inline size_t find_link(const int *lj, size_t b, size_t e, int j)
     return lo < e && lj[lo] == j ? lo : e;
 }
 
-/* Instantaneous similarity, MODEL.md 6 (paper eq. 4):
+/* Instantaneous similarity, docs/MODEL.md 6 (paper eq. 4):
  * S_ij = ((u_i + u_j) / 2) / max_k u_k. Symmetric bit for bit, since
  * floating-point addition commutes; 0 if no agent has a positive density. */
 static inline double similarity(double ui, double uj, double umax)
@@ -297,7 +297,7 @@ static inline double similarity(double ui, double uj, double umax)
     return umax > 0 ? ((ui + uj) / 2) / umax : 0.0;
 }
 
-/* Input, MODEL.md 6 (paper eq. 3, Algorithm 1):
+/* Input, docs/MODEL.md 6 (paper eq. 3, Algorithm 1):
  * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
  * with the links left by the previous step. The similarity sum is taken as
  * (n_i u_i + sum_j u_j) / 2 / max u, one division per agent instead of one
@@ -326,7 +326,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     }
 }
 
-/* Threshold, MODEL.md 6 (paper eq. 6): theta = lambda rho c + mu rho' c n,
+/* Threshold, docs/MODEL.md 6 (paper eq. 6): theta = lambda rho c + mu rho' c n,
  * c = nu, or c = n_i (others in i's zone) with threshold_count = zone.
  * For mu = 1/n this is c (lambda rho + rho'); for mu = 0, lambda rho c. */
 static double threshold(const struct taxis_detect *d, double count)
@@ -348,7 +348,7 @@ static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
     }
 }
 
-/* State update, MODEL.md 6 (paper Algorithm 2), synchronous: all inputs are
+/* State update, docs/MODEL.md 6 (paper Algorithm 2), synchronous: all inputs are
  * computed before any state changes, E_i = [I_i > theta]. */
 static void update_states(struct taxis_detect *d)
 {
@@ -517,7 +517,7 @@ static size_t exclusive_prefix(size_t *v, int n)
     return sum;
 }
 
-/* Learning, MODEL.md 6 (Hebb's rule, paper Algorithm 3), on unordered pairs:
+/* Learning, docs/MODEL.md 6 (Hebb's rule, paper Algorithm 3), on unordered pairs:
  * a link whose ends are not both active or not within each other's zone is
  * removed; a remaining link gets P_ij += R; an unlinked pair in zone with
  * E_i = E_j = 1 gets P_ij = R; R = S_ij of this step. So the links after the
@@ -678,7 +678,7 @@ static void uf_union(int *parent, int a, int b)
     }
 }
 
-/* Structures, MODEL.md 6: connected components of the link graph (agents
+/* Structures, docs/MODEL.md 6: connected components of the link graph (agents
  * with at least one link, so two or more members), numbered by their
  * smallest member; members grouped by component in ascending order. Returns
  * the count, or (size_t)-1 out of memory. */
@@ -872,7 +872,7 @@ static int by_id(const void *pa, const void *pb)
     return (a->id > b->id) - (a->id < b->id);
 }
 
-/* Tracking, MODEL.md 6: a structure keeps the id of the previous structure
+/* Tracking, docs/MODEL.md 6: a structure keeps the id of the previous structure
  * with which it shares most members (ties: smaller id). When several claim
  * the same id, the one sharing more members keeps it (ties: smaller smallest
  * member), the others get fresh ids and a SPLIT. A previous structure not

@@ -1,4 +1,4 @@
-/* kernel: the SPH kernels of MODEL.md section 2. h is the support radius
+/* kernel: the SPH kernels of docs/MODEL.md section 2. h is the support radius
  * (not half of it), q = r / h. */
 #include "taxis/kernel.h"
 
@@ -12,7 +12,7 @@
  * of radius h so that it still integrates to exactly 1. */
 static const double gauss_q = 3.0;
 
-/* Cubic spline, MODEL.md section 2:
+/* Cubic spline, docs/MODEL.md section 2:
  * W = 40/(7 pi h^2) {1 - 6q^2 + 6q^3 (q <= 1/2); 2(1-q)^3 (q <= 1); 0}. */
 static void cubic(double r, double h, double *w, double *dwdr)
 {

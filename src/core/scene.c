@@ -1145,7 +1145,7 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
         if (check_key(s, i, &c) < 0)
             return -1;
 
-    /* netlogo reads Ds and beta as per-tick fractions (MODEL.md section 3). */
+    /* netlogo reads Ds and beta as per-tick fractions (docs/MODEL.md section 3). */
     if (s->scheme == TAXIS_SCHEME_NETLOGO) {
         static const char *const frac[] = {"signal.diffusivity", "signal.evaporation"};
         double v[2] = {s->signal_diffusivity, s->evaporation};
@@ -1334,7 +1334,7 @@ int taxis_scene_write(const struct taxis_scene *s, FILE *f)
     return ferror(f) ? -1 : 0;
 }
 
-/* ---- derived numbers (MODEL.md) ---------------------------------------- */
+/* ---- derived numbers (docs/MODEL.md) ---------------------------------------- */
 
 double taxis_scene_patch_size(const struct taxis_scene *s)
 {

@@ -1,4 +1,4 @@
-/* signal: the patch grid and its schemes (MODEL.md section 3). Row iy = 0 is
+/* signal: the patch grid and its schemes (docs/MODEL.md section 3). Row iy = 0 is
  * the bottom of the domain (y = -a); deposits are made in the agents' order
  * (their patches found on the threads) so the result is bit-identical for
  * any thread count, stencils are parallel over rows. */

@@ -1,5 +1,5 @@
 /* sim: the state struct, initial conditions and the eight phases of a time
- * step (MODEL.md sections 2-5b). Every per-agent loop writes only its own
+ * step (docs/MODEL.md sections 2-5b). Every per-agent loop writes only its own
  * slots and every scatter is serial, so results are bit-identical for any
  * number of threads. */
 #include "taxis/sim.h"
@@ -459,7 +459,7 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
     *gy = m * sigma * ih * sy;
 }
 
-/* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
+/* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (docs/MODEL.md 2), and
  * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
 static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel_kind kd,
                                      double m, const struct taxis_zone_result *z,
@@ -632,7 +632,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         return -1;
     }
     /* nu + 1 agents on one point: the zone has no size and the density is
-     * infinite (the collapse of MODEL.md 5b) -- stop rather than divide by 0. */
+     * infinite (the collapse of docs/MODEL.md 5b) -- stop rather than divide by 0. */
     const size_t i = first_bad(sim->h, n, 1);
     if (i < n) {
         snprintf(err, errlen, "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
@@ -703,7 +703,7 @@ __attribute__((always_inline)) static inline void grad_flush(struct grad_terms *
 }
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
- * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
+ * within h_i (docs/MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
  * Built for AVX2 and AVX-512 too where the machine has them (the same IEEE
  * operations in the same order: the same bits). */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
@@ -846,7 +846,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
 
 /* ---- phase 8: diffusion velocity, motion, boundaries ---------------------- */
 
-/* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (MODEL.md 2). */
+/* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (docs/MODEL.md 2). */
 static void diffusion_velocity(const struct taxis_sim *sim, size_t i, double *ax, double *ay)
 {
     double f = -sim->scene.diffusivity / sim->u[i];

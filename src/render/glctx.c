@@ -227,7 +227,7 @@ struct taxis_glctx *taxis_glctx_create(enum taxis_backend backend, int width, in
         return NULL;
     }
     /* llvmpipe allocates and frees large blocks every frame; without these
-     * glibc trims and regrows the heap each time (RENDERING-NOTES: 2-3.5x). */
+     * glibc trims and regrows the heap each time, which slows a frame down severalfold. */
     mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
     mallopt(M_TOP_PAD, 64 * 1024 * 1024);
 
