@@ -1,5 +1,5 @@
 /* test_deposit: the two readings of the netlogo signal deposit
- * (signal.deposit, MODEL.md section 3). agent: every agent adds alpha u_i,
+ * (signal.deposit, docs/MODEL.md section 3). agent: every agent adds alpha u_i,
  * so a patch of k agents gains k alpha u; patch: an occupied patch gains
  * alpha max u_i once. Checked on the grid alone, on a frozen disc of agents
  * through the whole step, and for the same bits on 1 and 2 threads. */
