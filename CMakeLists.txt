@@ -55,7 +55,7 @@ if(NOT TAXIS_CORE_ONLY)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
   add_library(taxis_gfx STATIC src/render/glctx.c src/render/render.c
-    src/render/linkraster.c src/render/text.c src/render/colormap.c)
+    src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c)
   target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
   target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
     TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")

@@ -544,6 +544,29 @@ static void test_pde_substeps(void)
     }
 }
 
+/* taxis info and the run count the same sub-steps: one rule, no tolerance of
+ * its own in either. Near the limit, dt Ds / delta^2 = 2.0000000001 needs 9
+ * (8 give a ratio just above 1/4). */
+static void test_pde_substeps_info_equals_run(void)
+{
+    struct taxis_scene s;
+    taxis_scene_defaults(&s);
+    s.scheme = TAXIS_SCHEME_PDE;
+    s.half_width = 0.5;
+    s.patches = 100;
+    s.dt = 1e-3;
+    const double ratios[] = { 2.0000000001, 2.0, 0.5, 0.25, 0.2500000001, 13.1072, 1e-3 };
+    for (size_t i = 0; i < sizeof ratios / sizeof *ratios; i++) {
+        const double delta = taxis_scene_patch_size(&s);
+        s.signal_diffusivity = ratios[i] * delta * delta / s.dt;
+        const int run = taxis_signal_pde_substeps(s.signal_diffusivity, s.dt, delta);
+        CHECK(taxis_scene_pde_substeps(&s) == run);
+    }
+    s.signal_diffusivity = 2.0000000001 * 1e-4 / 1e-3;
+    CHECK(taxis_signal_pde_substeps(s.signal_diffusivity, s.dt, 0.01) == 9);
+    CHECK(taxis_scene_pde_substeps(&s) == 9);
+}
+
 static double spread(const struct taxis_sim *sim)
 {
     double mx = 0, my = 0, s2 = 0;
@@ -882,6 +905,7 @@ int main(void)
     test_zone_guesses();
     test_netlogo_conservation();
     test_pde_substeps();
+    test_pde_substeps_info_equals_run();
     test_spread_law();
     test_containment();
     test_cfl_stop();

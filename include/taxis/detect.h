@@ -42,6 +42,14 @@ struct taxis_event {
 
 struct taxis_detect;
 
+/* The threshold of docs/MODEL.md 6 (paper eq. 6): theta = lambda rho c +
+ * mu rho' c n, for c others in a zone (nu, or the agent's own count) after
+ * n learning steps; and the learning rate mu = 1/n while learning (0 before
+ * it starts, or with learning off). The run and `taxis info` both use these. */
+double taxis_detect_threshold(double lambda, double rho, double rho_prime, double mu, double count,
+                              long n);
+double taxis_detect_learning_rate(int learning, long n);
+
 struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
 void taxis_detect_free(struct taxis_detect *d);
 

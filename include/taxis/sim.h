@@ -89,5 +89,8 @@ double taxis_rng_uniform(struct taxis_rng *r);  /* [0, 1) */
 
 /* Read x,y columns of a CSV file. *x, *y malloc'ed. Returns count or -1. */
 long taxis_read_positions(const char *path, double **x, double **y, char *err, size_t errlen);
+/* The columns of x and y in a CSV header line (names may be quoted; the
+ * line is cut up in place). Returns 0, or -1 when either is missing. */
+int taxis_positions_header(char *line, int *cx, int *cy);
 
 #endif

@@ -216,7 +216,7 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
         d->structure_of[i] = -1;
         d->prev_sidx[i] = -1;
     }
-    d->theta = d->lambda * d->rho * d->nu;
+    d->theta = taxis_detect_threshold(d->lambda, d->rho, d->rho_prime, 0.0, d->nu, 0);
     return d;
 oom:
     taxis_detect_free(d);
@@ -329,9 +329,20 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
 /* Threshold, docs/MODEL.md 6 (paper eq. 6): theta = lambda rho c + mu rho' c n,
  * c = nu, or c = n_i (others in i's zone) with threshold_count = zone.
  * For mu = 1/n this is c (lambda rho + rho'); for mu = 0, lambda rho c. */
+double taxis_detect_threshold(double lambda, double rho, double rho_prime, double mu, double count,
+                              long n)
+{
+    return lambda * rho * count + mu * rho_prime * count * (double)n;
+}
+
+double taxis_detect_learning_rate(int learning, long n)
+{
+    return learning && n > 0 ? 1.0 / (double)n : 0.0;
+}
+
 static double threshold(const struct taxis_detect *d, double count)
 {
-    return d->lambda * d->rho * count + d->mu * d->rho_prime * count * (double)d->learning_steps;
+    return taxis_detect_threshold(d->lambda, d->rho, d->rho_prime, d->mu, count, d->learning_steps);
 }
 
 static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
@@ -982,7 +993,7 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     d->umax = umax;
     d->h_low = hlow;
     /* mu = 1/n after n learning steps, 0 before learning or with it off */
-    d->mu = d->learning && d->learning_steps > 0 ? 1.0 / (double)d->learning_steps : 0.0;
+    d->mu = taxis_detect_learning_rate(d->learning, d->learning_steps);
 
     zone_input(d, z);
     thresholds(d, z);

@@ -12,19 +12,19 @@
  * of radius h so that it still integrates to exactly 1. */
 static const double gauss_q = 3.0;
 
-/* Cubic spline, docs/MODEL.md section 2:
+/* Cubic spline, docs/MODEL.md section 2 (its pieces in kernel.h):
  * W = 40/(7 pi h^2) {1 - 6q^2 + 6q^3 (q <= 1/2); 2(1-q)^3 (q <= 1); 0}. */
 static void cubic(double r, double h, double *w, double *dwdr)
 {
     double q = r / h;
-    double sigma = 40.0 / (7.0 * M_PI * h * h);
+    double sigma = taxis_cubic_sigma(h);
     if (q <= 0.5) {
-        *w = sigma * (1.0 - 6.0 * q * q + 6.0 * q * q * q);
-        *dwdr = sigma * (-12.0 * q + 18.0 * q * q) / h;
+        *w = sigma * taxis_cubic_inner(q);
+        *dwdr = sigma * taxis_cubic_inner_slope(q) / h;
     } else if (q <= 1.0) {
         double t = 1.0 - q;
-        *w = sigma * 2.0 * t * t * t;
-        *dwdr = -sigma * 6.0 * t * t / h;
+        *w = taxis_cubic_outer(sigma * 2.0, t);
+        *dwdr = taxis_cubic_outer_slope(-sigma * 6.0, t) / h;
     } else {
         *w = 0.0;
         *dwdr = 0.0;

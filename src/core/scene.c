@@ -2,6 +2,10 @@
  * and from --set KEY=VALUE with validation ("file:line: key: what is
  * wrong"), cross-key checks, writing it back resolved, derived numbers. */
 #include "taxis/scene.h"
+#include "taxis/detect.h"
+#include "taxis/output.h"
+#include "taxis/signal.h"
+#include "taxis/sim.h"
 
 #include <yaml.h>
 
@@ -13,6 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "util.h"
 
 /* ---- the key table -------------------------------------------------- */
 
@@ -468,18 +474,6 @@ static int resolve_path(char *dst, size_t size, const char *path, const char *di
     return copy_str(dst, size, buf);
 }
 
-static void dir_of(char *dst, size_t n, const char *path)
-{
-    const char *slash = path ? strrchr(path, '/') : NULL;
-    if (!slash) {
-        dst[0] = '\0';
-    } else if (slash == path) {
-        snprintf(dst, n, "/");
-    } else {
-        snprintf(dst, n, "%.*s", (int)(slash - path), path);
-    }
-}
-
 /* Set a scalar-typed key (or render.range = auto) from its text. plain:
  * the text was a plain YAML scalar (null applies); from_file: path keys
  * resolve against the scene's directory rather than the cwd. */
@@ -541,7 +535,7 @@ static int apply_scalar(struct taxis_scene *s, int i, const char *str, int plain
         int r;
         if (k->type == K_PATH) {
             char dir[TAXIS_PATH_MAX];
-            dir_of(dir, sizeof dir, from_file ? c->file : NULL);
+            taxis_path_dir(from_file ? c->file : "", dir, sizeof dir);
             r = resolve_path(fld(s, k), k->size, v, from_file ? dir : NULL);
         } else {
             r = copy_str(fld(s, k), k->size, v);
@@ -657,21 +651,11 @@ static int is_list_key(const struct key *k)
         || k->type == K_STEPS;
 }
 
-static char *trim(char *p)
-{
-    while (isspace((unsigned char)*p))
-        p++;
-    char *e = p + strlen(p);
-    while (e > p && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return p;
-}
-
 /* Split text at sep into trimmed items; "" gives none. */
 static int split(char *text, char sep, struct item *it, int max, int line)
 {
     int n = 0;
-    if (!*trim(text))
+    if (!*taxis_trim(text))
         return 0;
     for (char *p = text;;) {
         char *q = strchr(p, sep);
@@ -679,7 +663,7 @@ static int split(char *text, char sep, struct item *it, int max, int line)
             *q = '\0';
         if (n == max)
             return max + 1;
-        it[n].str = trim(p);
+        it[n].str = taxis_trim(p);
         it[n].line = line;
         n++;
         if (!q)
@@ -700,7 +684,7 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
     if (strlen(value) >= sizeof buf)
         return fail(c, line, k->name, "value is too long");
     snprintf(buf, sizeof buf, "%s", value);
-    t = trim(buf);
+    t = taxis_trim(buf);
     if (plain && is_null(t))
         t[0] = '\0';
     if (k->type == K_RANGE && strcmp(t, "auto") == 0)
@@ -728,7 +712,7 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
         size_t pl = strlen(p);
         if (pl >= 2 && p[0] == '[' && p[pl - 1] == ']') {
             p[pl - 1] = '\0';
-            p = trim(p + 1);
+            p = taxis_trim(p + 1);
         }
         if (split(p, ',', xyz, 3, line) != 3)
             return fail(c, line, k->name, "disk %d: expected x,y,r, got '%s'", j + 1, p);
@@ -1032,7 +1016,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         return fail(&c, TAXIS_LINE_SET, "key", "is too long");
     memcpy(key, assignment, (size_t)(eq - assignment));
     key[eq - assignment] = '\0';
-    char *kt = trim(key);
+    char *kt = taxis_trim(key);
     i = key_index(kt);
     if (i < 0)
         return fail(&c, TAXIS_LINE_SET, kt, "unknown key");
@@ -1048,7 +1032,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         if (strlen(value) >= sizeof buf)
             return fail(&c, TAXIS_LINE_SET, kt, "value is too long");
         snprintf(buf, sizeof buf, "%s", value);
-        char *v = keys[i].type == K_STRING || keys[i].type == K_PATH ? buf : trim(buf);
+        char *v = keys[i].type == K_STRING || keys[i].type == K_PATH ? buf : taxis_trim(buf);
         size_t n = strlen(v);
         /* A quoted value is taken literally, as YAML would. */
         int quoted = n >= 2 && (v[0] == '"' || v[0] == '\'') && v[n - 1] == v[0];
@@ -1118,23 +1102,8 @@ static int check_init_file(const struct taxis_scene *s, const struct ctx *c)
         head[0] = '\0';
     fclose(f);
 
-    int hx = 0, hy = 0;
-    char *save = head;
-    for (char *tok = head; tok; tok = save) {
-        char *comma = strchr(tok, ',');
-        save = comma ? comma + 1 : NULL;
-        if (comma)
-            *comma = '\0';
-        char *t = trim(tok);
-        size_t n = strlen(t);
-        if (n >= 2 && t[0] == '"' && t[n - 1] == '"') {
-            t[n - 1] = '\0';
-            t++;
-        }
-        hx |= strcmp(t, "x") == 0;
-        hy |= strcmp(t, "y") == 0;
-    }
-    if (!hx || !hy)
+    int cx, cy;
+    if (taxis_positions_header(head, &cx, &cy) != 0)
         return fail(c, line, k, "'%s' has no x,y header columns", s->init_file);
     return 0;
 }
@@ -1350,33 +1319,18 @@ double taxis_scene_patch_size(const struct taxis_scene *s)
     return 2 * s->half_width / s->patches;   /* Δ = 2a/P */
 }
 
-/* Smallest k >= 1 with (dt/k) Ds / Δ² <= 1/4 (section 3, pde). The test
- * allows a relative 1e-9 so that an exact 1/4 in decimals (dt = 1e-3,
- * Ds = 0.2, Δ = 0.01, k = 8) is not pushed to k + 1 by rounding. */
+/* Smallest k >= 1 with (dt/k) Ds / Δ² <= 1/4 (section 3, pde): the run's
+ * rule, taxis_signal_pde_substeps. */
 int taxis_scene_pde_substeps(const struct taxis_scene *s)
 {
-    double d = taxis_scene_patch_size(s);
-    double r = s->dt * s->signal_diffusivity / (d * d);
-    const double lim = 0.25 * (1 + 1e-9);
-    if (!(r > 0) || !isfinite(r))
-        return 1;
-    double k0 = ceil(4 * r);
-    if (k0 > INT_MAX / 2)
-        return INT_MAX / 2;
-    int k = k0 < 1 ? 1 : (int)k0;
-    while (k > 1 && r / (k - 1) <= lim)
-        k--;
-    while (r / k > lim)
-        k++;
-    return k;
+    return taxis_signal_pde_substeps(s->signal_diffusivity, s->dt, taxis_scene_patch_size(s));
 }
 
 /* θ = λρν + μρ′νn with μ = 1/n when learning and n > 0, else 0 (section 6). */
 double taxis_scene_theta(const struct taxis_scene *s, long learning_steps)
 {
-    double nu = s->neighbours;
-    double mu = s->learning && learning_steps > 0 ? 1.0 / (double)learning_steps : 0.0;
-    return s->lambda * s->rho * nu + mu * s->rho_prime * nu * (double)learning_steps;
+    double mu = taxis_detect_learning_rate(s->learning, learning_steps);
+    return taxis_detect_threshold(s->lambda, s->rho, s->rho_prime, mu, s->neighbours, learning_steps);
 }
 
 /* Radius of a disc holding ν other agents at the mean density N/(2a)². */

@@ -5,6 +5,7 @@
  * are parallel over rows. */
 #include "taxis/signal.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -188,11 +189,18 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     swap(g);
 }
 
+/* The one rule for the run and for `taxis info`. The ceiling of 4 dt Ds / Δ²
+ * is the answer in exact arithmetic; the two loops then test the ratio as
+ * the sub-step computes it, (dt/k) Ds / Δ², so that its rounding decides
+ * (dt = 1e-3, Ds = 0.2, Δ = 0.01 gives exactly 1/4 at k = 8). A ratio too
+ * large to count (or not a number) takes INT_MAX / 2 or 1: the scene's
+ * bounds keep real runs far from both. */
 int taxis_signal_pde_substeps(double Ds, double dt, double delta)
 {
-    if (Ds <= 0.0) return 1;
-    double k = ceil(dt * Ds / (delta * delta) / 0.25);
-    /* guard against rounding that would leave the ratio just above 1/4 */
+    const double r = dt * Ds / (delta * delta);
+    if (!(r > 0.0) || !isfinite(r)) return 1;
+    double k = ceil(r / 0.25);
+    if (k > INT_MAX / 2) return INT_MAX / 2;
     while (k > 1 && (dt / (k - 1)) * Ds / (delta * delta) <= 0.25) k--;
     while ((dt / k) * Ds / (delta * delta) > 0.25) k++;
     return k < 1 ? 1 : (int)k;

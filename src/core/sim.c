@@ -32,9 +32,6 @@
 #define TAXIS_CHECK_PAR_MIN 32768
 #define GRAD_AGENTS 64    /* agents a work item of the chemotactic phase */
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 /* Per-thread list storage for the CSR zone lists (detection only). */
 struct taxis_list_buf { int *v; size_t len, cap; };
@@ -69,14 +66,29 @@ double taxis_rng_uniform(struct taxis_rng *r)
 
 /* ---- initial conditions -------------------------------------------------- */
 
-static char *trim(char *s)
+/* A CSV cell: white space and one pair of double quotes around it off. */
+static char *csv_cell(char *s)
 {
-    while (*s == ' ' || *s == '\t' || *s == '"') s++;
+    s = taxis_trim(s);
     size_t l = strlen(s);
-    while (l && (s[l - 1] == ' ' || s[l - 1] == '\t' || s[l - 1] == '"' ||
-                 s[l - 1] == '\r' || s[l - 1] == '\n'))
-        s[--l] = 0;
+    if (l >= 2 && s[0] == '"' && s[l - 1] == '"') {
+        s[l - 1] = 0;
+        s = taxis_trim(s + 1);
+    }
     return s;
+}
+
+int taxis_positions_header(char *line, int *cx, int *cy)
+{
+    int col = 0;
+    char *save = NULL;
+    *cx = *cy = -1;
+    for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
+        char *t = csv_cell(tok);
+        if (!strcmp(t, "x")) *cx = col;
+        if (!strcmp(t, "y")) *cy = col;
+    }
+    return *cx < 0 || *cy < 0 ? -1 : 0;
 }
 
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
@@ -96,22 +108,13 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         goto fail;
     }
     lineno = 1;
-    {
-        int col = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
-            char *t = trim(tok);
-            if (!strcmp(t, "x")) cx = col;
-            if (!strcmp(t, "y")) cy = col;
-        }
-    }
-    if (cx < 0 || cy < 0) {
+    if (taxis_positions_header(line, &cx, &cy) != 0) {
         snprintf(err, errlen, "%s:1: header has no x and y columns", path);
         goto fail;
     }
     while (fgets(line, sizeof line, f)) {
         lineno++;
-        char *t = trim(line);
+        char *t = taxis_trim(line);
         if (!*t) continue;
         double vx = NAN, vy = NAN;
         int col = 0, seen = 0;
@@ -119,7 +122,7 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         for (char *tok = strtok_r(t, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
             if (col != cx && col != cy) continue;
             char *end;
-            char *v = trim(tok);
+            char *v = csv_cell(tok);
             double d = strtod(v, &end);
             if (end == v || *end || !isfinite(d)) {
                 snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%s'", path, lineno,
@@ -409,7 +412,7 @@ __attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *
  * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
  * first, branch-free (both pieces of the kernel, then a select: the
  * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
- * distances), with taxis_cubic_shape's exact expressions; they are then
+ * distances), with the pieces of taxis_cubic_shape (kernel.h); they are then
  * summed into four lanes in a fixed order (so the last bits differ from
  * the plain loop's one-by-one sum, but not between runs or thread counts).
  * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
@@ -422,7 +425,7 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
                                            double *u, double *gx, double *gy)
 {
     enum { BLOCK = 64 };
-    const double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
+    const double ih = 1.0 / z->h, sigma = taxis_cubic_sigma(z->h);
     grad_lanes lu = { 0 }, lx = { 0 }, ly = { 0 };
     double tf[BLOCK], tx[BLOCK], ty[BLOCK];
     for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
@@ -430,9 +433,8 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
         const double *restrict r = z->r + c0, *restrict dx = z->dx + c0, *restrict dy = z->dy + c0;
         for (size_t c = 0; c < nb; c++) {
             const double q = r[c] * ih, t = 1.0 - q;
-            const double f_in = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
-            const double d_in = -12.0 * q + 18.0 * q * q;
-            const double f_out = 2.0 * t * t * t, d_out = -6.0 * t * t;
+            const double f_in = taxis_cubic_inner(q), d_in = taxis_cubic_inner_slope(q);
+            const double f_out = taxis_cubic_outer(2.0, t), d_out = taxis_cubic_outer_slope(-6.0, t);
             const double f = q <= 0.5 ? f_in : q <= 1.0 ? f_out : 0.0;
             const double df = q <= 0.5 ? d_in : q <= 1.0 ? d_out : 0.0;
             const double g = df / r[c];
@@ -678,7 +680,7 @@ __attribute__((always_inline)) static inline void grad_term(const struct grad_zo
     double r = sqrt(r2);
     int ok = (r2 <= z->h2) & (r <= z->hi) & (r != 0.0);
     double q = r * z->ih, u = 1.0 - q;
-    double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * u * u;
+    double inner = taxis_cubic_inner_slope(q), outer = taxis_cubic_outer_slope(-6.0, u);
     double df = q <= 0.5 ? inner : outer;
     double rs = ok ? r : 1.0;
     double f = (sp - z->s_own) * z->vol * (df * z->sigma_ih) / rs;
@@ -720,7 +722,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
     const int difference = s->gradient == TAXIS_GRADIENT_DIFFERENCE;
     const size_t own = one_patch || difference ? taxis_signal_patch_of(g, xi, yi) : 0;
     const double s_own = difference ? g->s[own] : 0.0;
-    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    double ih = 1.0 / hi, sigma_ih = taxis_cubic_sigma(hi) * ih, h2 = hi * hi;
     const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol };
     if (one_patch) {
         /* A zone narrower than half a patch holds at most one patch centre

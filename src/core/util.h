@@ -2,8 +2,10 @@
 #ifndef TAXIS_UTIL_H
 #define TAXIS_UTIL_H
 
+#include <ctype.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* Grows *p (room for *cap elements of elem bytes) to hold need: doubling,
  * never shrinking; allocates on the first call even for need 0. Returns 0,
@@ -25,6 +27,15 @@ static inline int taxis_ifloor(double v)
 {
     int k = (int)v;
     return k - (v < (double)k);
+}
+
+/* s without its leading and trailing white space (cut in place). */
+static inline char *taxis_trim(char *s)
+{
+    while (isspace((unsigned char)*s)) s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
+    return s;
 }
 
 #endif

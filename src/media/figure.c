@@ -4,7 +4,6 @@
  * coverage from the glyph atlas of text.h, blended per pixel. */
 #include "figure.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -17,6 +16,7 @@
 #include "taxis/scene.h"
 #include "taxis/snapshot.h"
 #include "render/text.h"
+#include "render/ticks.h"
 
 /* ---- canvas: RGB, row 0 at the top --------------------------------------- */
 
@@ -154,23 +154,6 @@ static int wrap(const struct taxis_font *f, const char *s, double max_w, char li
 
 /* ---- ticks ----------------------------------------------------------------- */
 
-/* Ticks at multiples of a 1-2-5 step in [lo, hi], about target of them;
- * min_step > 0 bounds the step from below (integer axes). */
-static int nice_ticks(double lo, double hi, int target, double min_step, double *ticks, int max,
-                      double *step_out)
-{
-    double range = hi - lo;
-    if (!(range > 0.0)) range = fabs(lo) > 0 ? fabs(lo) : 1.0;
-    double raw = range / target, mag = pow(10.0, floor(log10(raw))), fr = raw / mag;
-    double step = (fr < 1.5 ? 1.0 : fr < 3.0 ? 2.0 : fr < 7.0 ? 5.0 : 10.0) * mag;
-    if (step < min_step) step = min_step;
-    int n = 0;
-    for (double t = ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9 && n < max; t += step)
-        ticks[n++] = fabs(t) < step * 1e-9 ? 0.0 : t;
-    *step_out = step;
-    return n;
-}
-
 static void tick_label(char *buf, size_t len, double v, double step)
 {
     double a = fmax(fabs(v), step);
@@ -234,7 +217,7 @@ static int draw_colorbar(struct canvas *c, const struct taxis_font *f, const str
     snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
     int rc = text(c, f, buf, x, y - 0.5 * fs, 0, 0, INK);
     double ticks[32], step;
-    int nt = nice_ticks(b->lo, b->hi, h > 8 * fs ? 6 : 3, 0.0, ticks, 32, &step);
+    int nt = taxis_ticks_nice(b->lo, b->hi, h > 8 * fs ? 6 : 3, 0.0, ticks, 32, &step);
     int tl = (int)lround(0.35 * fs);
     for (int i = 0; i < nt; i++) {
         int ty = y + h - 1 - (int)lround((ticks[i] - b->lo) / (b->hi - b->lo) * (h - 1));
@@ -249,7 +232,7 @@ static double colorbar_width(const struct taxis_font *f, const struct block *b, 
 {
     char buf[64];
     double ticks[32], step, tw = 0.0;
-    int nt = nice_ticks(b->lo, b->hi, 6, 0.0, ticks, 32, &step);
+    int nt = taxis_ticks_nice(b->lo, b->hi, 6, 0.0, ticks, 32, &step);
     for (int i = 0; i < nt; i++) {
         tick_label(buf, sizeof buf, ticks[i], step);
         tw = fmax(tw, taxis_font_text_width(f, buf));
@@ -423,14 +406,6 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
              s->detection ? "on" : "off");
 }
 
-static void dir_of(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(dir, len, ".");
-    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
-    if (!dir[0]) snprintf(dir, len, "/");
-}
-
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
 {
     char path[1200];
@@ -453,7 +428,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
     const struct taxis_scene *s = &f->scene;
     struct block *b = calloc(1, sizeof *b);
     if (!b) { snprintf(err, errlen, "out of memory"); return -1; }
-    dir_of(path, b->dir, sizeof b->dir);
+    taxis_path_dir(path, b->dir, sizeof b->dir);
     b->side = f->side;
     b->heat = (s->layers & TAXIS_LAYER_DENSITY) ? 2 : (s->layers & TAXIS_LAYER_SIGNAL) ? 1 : 0;
     b->logscale = s->scale == TAXIS_SCALE_LOG;
@@ -658,8 +633,8 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     if (pl->ystep_min >= 1.0 && yhi < ylo + 2.0) yhi = ylo + 2.0;
 
     double yt[32], xt[32], ystep, xstep;
-    int nyt = nice_ticks(ylo, yhi, 6, pl->ystep_min, yt, 32, &ystep);
-    int nxt = nice_ticks(xlo, xhi, 7, 1.0, xt, 32, &xstep);
+    int nyt = taxis_ticks_nice(ylo, yhi, 6, pl->ystep_min, yt, 32, &ystep);
+    int nxt = taxis_ticks_nice(xlo, xhi, 7, 1.0, xt, 32, &xstep);
     char buf[64];
     double ytw = 0.0;
     for (int i = 0; i < nyt; i++) {
@@ -723,28 +698,22 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     return rc;
 }
 
-/* agents.count and the scene name from a scene.resolved.yaml (the file
- * taxis_scene_write makes: two-space indented sections). */
+/* agents.count and the scene name of a run, from its scene.resolved.yaml
+ * read by the scene parser. -1: no such file, or not a scene. */
 static long resolved_count(const char *dir, char *name, size_t namelen)
 {
-    char path[1200], line[1024];
+    char path[1200], err[2048];
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
-    FILE *fp = fopen(path, "r");
-    if (!fp) return -1;
+    struct taxis_scene *s = malloc(sizeof *s);
+    if (!s) return -1;
     long n = -1;
-    int in_agents = 0;
-    while (fgets(line, sizeof line, fp)) {
-        if (!strncmp(line, "name:", 5)) {
-            char *q = strchr(line, '"'), *e = q ? strchr(q + 1, '"') : NULL;
-            if (q && e) snprintf(name, namelen, "%.*s", (int)(e - q - 1), q + 1);
-        }
-        if (isalpha((unsigned char)line[0])) in_agents = !strncmp(line, "agents:", 7);
-        else if (in_agents && sscanf(line, " count: %ld", &n) == 1) break;
+    if (taxis_scene_load(s, path, NULL, 0, err, sizeof err) == 0) {
+        snprintf(name, namelen, "%s", s->name);
+        n = s->count;
     }
-    fclose(fp);
+    free(s);
     return n;
 }
-
 int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
                       char *err, size_t errlen)
 {

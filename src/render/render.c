@@ -20,6 +20,7 @@
 #include "linkraster.h"
 #include "glctx.h"
 #include "text.h"
+#include "ticks.h"
 #include "core/util.h"
 
 #ifndef TAXIS_SHADER_DIR
@@ -634,24 +635,6 @@ static int ovl_text(struct taxis_renderer *r, const char *text, double x, double
     return 0;
 }
 
-/* "Nice" ticks (1, 2, 5 x 10^k) inside [lo, hi]; returns how many. */
-static int nice_ticks(double lo, double hi, double *ticks, int max, double *step_out)
-{
-    double raw = (hi - lo) / 4.0;
-    if (!(raw > 0)) return 0;
-    double mag = pow(10.0, floor(log10(raw)));
-    double f = raw / mag;
-    double step = (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * mag;
-    int n = 0;
-    for (double k = ceil(lo / step - 1e-9); n < max; k += 1.0) {
-        double v = k * step;
-        if (v > hi + step * 1e-9) break;
-        ticks[n++] = fabs(v) < step * 1e-9 ? 0.0 : v;
-    }
-    *step_out = step;
-    return n;
-}
-
 static void format_tick(char *buf, size_t len, double v, double step, int logs)
 {
     if (logs) {
@@ -688,7 +671,7 @@ static int build_overlays(struct taxis_renderer *r, const struct taxis_snapshot 
         rc |= ovl_text(r, buf, r->bar_x, r->bar_y - 0.55 * fs, 0, ink);
         rc |= ovl_frame(r, r->bar_x, r->bar_y, r->bar_w, r->bar_h, 1.0, ink);
         double ticks[16], step = 1.0;
-        int nt = nice_ticks(lo, hi, ticks, 16, &step);
+        int nt = hi > lo ? taxis_ticks_nice(lo, hi, 4, 0.0, ticks, 16, &step) : 0;
         double tl = 0.35 * fs;
         for (int i = 0; i < nt; i++) {
             double y = r->bar_y + r->bar_h - (ticks[i] - lo) / (hi - lo) * r->bar_h;
