@@ -4,7 +4,8 @@
 #     repository that a clone does not have);
 #  2. every `path:function` that docs/MODEL.md names exists: the file, and a
 #     definition of the function in it (so a renamed function fails here
-#     until MODEL.md says where the equation went).
+#     until MODEL.md says where the equation went);
+#  3. the relative links of the README and docs/*.md lead to files.
 set -u
 src=${1:?usage: docs_check.sh SRC_DIR}
 cd "$src" || exit 2
@@ -30,5 +31,13 @@ for r in $refs; do
     echo "FAIL: docs/MODEL.md names $r: $fn not found in $f"; fail=1
   fi
 done
+# 3. every relative link of the README and docs/*.md leads to a file
+for md in README.md docs/*.md scenes/paper/README.md; do
+  dir=$(dirname "$md")
+  for l in $(grep -o '\](\([^)#]*\)' "$md" | sed 's/^](//' | grep -v '^[a-z]*:' || true); do
+    [ -e "$dir/$l" ] || { echo "FAIL: $md links to $l, which does not exist"; fail=1; }
+  done
+done
+
 [ $fail -eq 0 ] && echo "docs: no ../shared; $n file:function references of docs/MODEL.md found"
 exit $fail
