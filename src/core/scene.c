@@ -2,7 +2,10 @@
  * and from --set KEY=VALUE with validation ("file:line: key: what is
  * wrong"), cross-key checks, writing it back resolved, derived numbers. */
 #include "taxis/scene.h"
+#include "taxis/detect.h"
+#include "taxis/output.h"
 #include "taxis/signal.h"
+#include "taxis/sim.h"
 
 #include "util.h"
 
@@ -16,6 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "util.h"
 
 /* ---- the key table -------------------------------------------------- */
 
@@ -45,6 +50,7 @@ static const char *const diffusion_kernel_names[] = {"cubic", "wendland", "gauss
 static const char *const init_names[] = {"uniform", "disks", "file", NULL};
 static const char *const scheme_names[] = {"netlogo", "pde", NULL};
 static const char *const gradient_names[] = {"plain", "difference", NULL};
+static const char *const deposit_names[] = {"agent", "patch", NULL};
 static const char *const count_names[] = {"nu", "zone", NULL};
 static const char *const zone_names[] = {"max", "min", NULL};
 static const char *const cfl_names[] = {"stop", "clamp", "warn", NULL};
@@ -97,6 +103,7 @@ static const struct key keys[] = {
     {"signal.production", K_DOUBLE, FIELD(production), NULL, IN(0, BIG), 0},
     {"signal.evaporation", K_DOUBLE, FIELD(evaporation), NULL, IN(0, BIG), 0},
     {"signal.gradient", K_ENUM, FIELD(gradient), gradient_names, ANY, 0},
+    {"signal.deposit", K_ENUM, FIELD(deposit), deposit_names, ANY, 0},
 
     {"detection.enabled", K_BOOL, FIELD(detection), NULL, ANY, 0},
     {"detection.learning", K_BOOL, FIELD(learning), NULL, ANY, 0},
@@ -495,18 +502,6 @@ static int resolve_path(char *dst, size_t size, const char *path, const char *di
     return copy_str(dst, size, buf);
 }
 
-static void dir_of(char *dst, size_t n, const char *path)
-{
-    const char *slash = path ? strrchr(path, '/') : NULL;
-    if (!slash) {
-        dst[0] = '\0';
-    } else if (slash == path) {
-        snprintf(dst, n, "/");
-    } else {
-        snprintf(dst, n, "%.*s", (int)(slash - path), path);
-    }
-}
-
 /* Set a scalar-typed key (or render.range = auto) from its text. plain:
  * the text was a plain YAML scalar (null applies); from_file: path keys
  * resolve against the scene's directory rather than the cwd. */
@@ -571,7 +566,7 @@ static int apply_scalar(struct taxis_scene *s, int i, const char *str, int plain
         int r;
         if (k->type == K_PATH) {
             char dir[TAXIS_PATH_MAX];
-            dir_of(dir, sizeof dir, from_file ? c->file : NULL);
+            taxis_path_dir(from_file ? c->file : "", dir, sizeof dir);
             r = resolve_path(fld(s, k), k->size, v, from_file ? dir : NULL);
         } else {
             r = copy_str(fld(s, k), k->size, v);
@@ -687,21 +682,11 @@ static int is_list_key(const struct key *k)
         || k->type == K_STEPS;
 }
 
-static char *trim(char *p)
-{
-    while (isspace((unsigned char)*p))
-        p++;
-    char *e = p + strlen(p);
-    while (e > p && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return p;
-}
-
 /* Split text at sep into trimmed items; "" gives none. */
 static int split(char *text, char sep, struct item *it, int max, int line)
 {
     int n = 0;
-    if (!*trim(text))
+    if (!*taxis_trim(text))
         return 0;
     for (char *p = text;;) {
         char *q = strchr(p, sep);
@@ -709,7 +694,7 @@ static int split(char *text, char sep, struct item *it, int max, int line)
             *q = '\0';
         if (n == max)
             return max + 1;
-        it[n].str = trim(p);
+        it[n].str = taxis_trim(p);
         it[n].line = line;
         n++;
         if (!q)
@@ -730,7 +715,7 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
     if (strlen(value) >= sizeof buf)
         return fail(c, line, k->name, "value is too long");
     snprintf(buf, sizeof buf, "%s", value);
-    t = trim(buf);
+    t = taxis_trim(buf);
     if (plain && is_null(t))
         t[0] = '\0';
     if (k->type == K_RANGE && strcmp(t, "auto") == 0)
@@ -758,7 +743,7 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
         size_t pl = strlen(p);
         if (pl >= 2 && p[0] == '[' && p[pl - 1] == ']') {
             p[pl - 1] = '\0';
-            p = trim(p + 1);
+            p = taxis_trim(p + 1);
         }
         if (split(p, ',', xyz, 3, line) != 3)
             return fail(c, line, k->name, "disk %d: expected x,y,r, got '%s'", j + 1, p);
@@ -1110,6 +1095,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->production = 0.3;
     s->evaporation = 0.1;
     s->gradient = TAXIS_GRADIENT_PLAIN;
+    s->deposit = TAXIS_DEPOSIT_AGENT;
 
     s->detection = 0;
     s->learning = 1;
@@ -1189,7 +1175,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         return fail(&c, TAXIS_LINE_SET, "key", "is too long");
     memcpy(key, assignment, (size_t)(eq - assignment));
     key[eq - assignment] = '\0';
-    char *kt = trim(key);
+    char *kt = taxis_trim(key);
     i = key_index(kt);
     if (i < 0)
         return fail(&c, TAXIS_LINE_SET, kt, "unknown key");
@@ -1205,7 +1191,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         if (strlen(value) >= sizeof buf)
             return fail(&c, TAXIS_LINE_SET, kt, "value is too long");
         snprintf(buf, sizeof buf, "%s", value);
-        char *v = keys[i].type == K_STRING || keys[i].type == K_PATH ? buf : trim(buf);
+        char *v = keys[i].type == K_STRING || keys[i].type == K_PATH ? buf : taxis_trim(buf);
         size_t n = strlen(v);
         /* A quoted value is taken literally, as YAML would. */
         int quoted = n >= 2 && (v[0] == '"' || v[0] == '\'') && v[n - 1] == v[0];
@@ -1276,23 +1262,8 @@ static int check_init_file(const struct taxis_scene *s, const struct ctx *c)
         head[0] = '\0';
     fclose(f);
 
-    int hx = 0, hy = 0;
-    char *save = head;
-    for (char *tok = head; tok; tok = save) {
-        char *comma = strchr(tok, ',');
-        save = comma ? comma + 1 : NULL;
-        if (comma)
-            *comma = '\0';
-        char *t = trim(tok);
-        size_t n = strlen(t);
-        if (n >= 2 && t[0] == '"' && t[n - 1] == '"') {
-            t[n - 1] = '\0';
-            t++;
-        }
-        hx |= strcmp(t, "x") == 0;
-        hy |= strcmp(t, "y") == 0;
-    }
-    if (!hx || !hy)
+    int cx, cy;
+    if (taxis_positions_header(head, &cx, &cy) != 0)
         return fail(c, line, k, "'%s' has no x,y header columns", s->init_file);
     return 0;
 }
@@ -1306,7 +1277,7 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
         if (check_key(s, i, &c) < 0)
             return -1;
 
-    /* netlogo reads Ds and beta as per-tick fractions (MODEL.md section 3). */
+    /* netlogo reads Ds and beta as per-tick fractions (docs/MODEL.md section 3). */
     if (s->scheme == TAXIS_SCHEME_NETLOGO) {
         static const char *const frac[] = {"signal.diffusivity", "signal.evaporation"};
         double v[2] = {s->signal_diffusivity, s->evaporation};
@@ -1318,6 +1289,12 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
                             g);
             }
     }
+
+    /* pde's production, dt alpha (mass on p) / vol_p, is already a patch
+     * density: the per-patch reading is netlogo's alone. */
+    if (s->scheme == TAXIS_SCHEME_PDE && s->deposit == TAXIS_DEPOSIT_PATCH)
+        return fail(&c, line_of(s, "signal.deposit", "signal.scheme"), "signal.deposit",
+                    "patch needs signal.scheme = netlogo (pde's deposit is already a patch density)");
 
     if (s->scheme == TAXIS_SCHEME_PDE) {
         int k = taxis_scene_pde_substeps(s);
@@ -1582,40 +1559,25 @@ int taxis_scene_write(const struct taxis_scene *s, FILE *f)
     return e.ok && !ferror(f) ? 0 : -1;
 }
 
-/* ---- derived numbers (MODEL.md) ---------------------------------------- */
+/* ---- derived numbers (docs/MODEL.md) ---------------------------------------- */
 
 double taxis_scene_patch_size(const struct taxis_scene *s)
 {
     return 2 * s->half_width / s->patches;   /* Δ = 2a/P */
 }
 
-/* Smallest k >= 1 with (dt/k) Ds / Δ² <= 1/4 (section 3, pde). The test
- * allows a relative 1e-9 so that an exact 1/4 in decimals (dt = 1e-3,
- * Ds = 0.2, Δ = 0.01, k = 8) is not pushed to k + 1 by rounding. */
+/* Smallest k >= 1 with (dt/k) Ds / Δ² <= 1/4 (section 3, pde): the run's
+ * rule, taxis_signal_pde_substeps. */
 int taxis_scene_pde_substeps(const struct taxis_scene *s)
 {
-    double d = taxis_scene_patch_size(s);
-    double r = s->dt * s->signal_diffusivity / (d * d);
-    const double lim = 0.25 * (1 + 1e-9);
-    if (!(r > 0) || !isfinite(r))
-        return 1;
-    double k0 = ceil(4 * r);
-    if (!(k0 <= TAXIS_PDE_MAX_SUBSTEPS))
-        return k0 > INT_MAX ? INT_MAX : (int)k0; /* only reported: validate refuses it */
-    int k = k0 < 1 ? 1 : (int)k0;
-    while (k > 1 && r / (k - 1) <= lim)
-        k--;
-    while (r / k > lim)
-        k++;
-    return k;
+    return taxis_signal_pde_substeps(s->signal_diffusivity, s->dt, taxis_scene_patch_size(s));
 }
 
 /* θ = λρν + μρ′νn with μ = 1/n when learning and n > 0, else 0 (section 6). */
 double taxis_scene_theta(const struct taxis_scene *s, long learning_steps)
 {
-    double nu = s->neighbours;
-    double mu = s->learning && learning_steps > 0 ? 1.0 / (double)learning_steps : 0.0;
-    return s->lambda * s->rho * nu + mu * s->rho_prime * nu * (double)learning_steps;
+    double mu = taxis_detect_learning_rate(s->learning, learning_steps);
+    return taxis_detect_threshold(s->lambda, s->rho, s->rho_prime, mu, s->neighbours, learning_steps);
 }
 
 /* Radius of a disc holding ν other agents at the mean density N/(2a)². */

@@ -1,7 +1,8 @@
-/* signal: the patch grid and its schemes (MODEL.md section 3). Row iy = 0 is
- * the bottom of the domain (y = -a); deposits are made in the agents' order
- * (their patches found on the threads) so the result is bit-identical for
- * any thread count, stencils are parallel over rows. */
+/* signal: the patch grid and its schemes (docs/MODEL.md section 3). Row
+ * iy = 0 is the bottom of the domain (y = -a); deposits are made in the
+ * agents' order, or as a per-patch maximum (their patches found on the
+ * threads), so the result is bit-identical for any thread count; stencils
+ * are parallel over rows. */
 #include "taxis/signal.h"
 
 #include <limits.h>
@@ -81,6 +82,27 @@ void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double
 {
     const size_t *own = agents_patches(g, n, x, y);
     for (size_t i = 0; i < n; i++) g->s[patch(g, own, i, x, y)] += alpha * u[i];
+}
+
+/* Per-patch reading (signal.deposit = patch): t_p = max u_i over the agents
+ * on p, then s_p += alpha t_p. Every u_i > 0 (an agent's own W(0, h_i)
+ * counts), so t_p = 0 marks an empty patch, which gains exactly 0. The max
+ * does not depend on the agents' order, the patch loop is one write a
+ * patch: the same bits for any thread count. */
+void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x,
+                                        const double *y, const double *u, double alpha)
+{
+    const size_t np = (size_t)g->P * (size_t)g->P;
+    double *top = g->tmp;               /* t_p; tmp is free between the phases */
+    memset(top, 0, np * sizeof *top);
+    const size_t *own = agents_patches(g, n, x, y);
+    for (size_t i = 0; i < n; i++) {
+        size_t p = patch(g, own, i, x, y);
+        if (u[i] > top[p]) top[p] = u[i];
+    }
+    double *s = g->s;
+    #pragma omp parallel for schedule(static) if (np >= 8192)
+    for (size_t p = 0; p < np; p++) s[p] += alpha * top[p];
 }
 
 void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
@@ -168,14 +190,20 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     swap(g);
 }
 
+/* The one rule for the run and for `taxis info`. The ceiling of 4 dt Ds / Δ²
+ * is the answer in exact arithmetic; the two loops then test the ratio as
+ * the sub-step computes it, (dt/k) Ds / Δ², so that its rounding decides
+ * (dt = 1e-3, Ds = 0.2, Δ = 0.01 gives exactly 1/4 at k = 8). A ratio not
+ * positive or not a number takes 1; a count past TAXIS_PDE_MAX_SUBSTEPS is
+ * returned as it is (saturated at INT_MAX) for the scene's check to name. */
 int taxis_signal_pde_substeps(double Ds, double dt, double delta)
 {
-    if (!(Ds > 0.0)) return 1;
-    double k = ceil(dt * Ds / (delta * delta) / 0.25);
+    const double r = dt * Ds / (delta * delta);
+    if (!(r > 0.0) || !isfinite(r)) return 1;
+    double k = ceil(r / 0.25);
     /* past the cap the count is only reported (the scene refuses it):
      * saturated, and no stepping by one through a huge double */
     if (!(k <= TAXIS_PDE_MAX_SUBSTEPS)) return k > INT_MAX ? INT_MAX : (int)k;
-    /* guard against rounding that would leave the ratio just above 1/4 */
     while (k > 1 && (dt / (k - 1)) * Ds / (delta * delta) <= 0.25) k--;
     while ((dt / k) * Ds / (delta * delta) > 0.25) k++;
     return k < 1 ? 1 : (int)k;

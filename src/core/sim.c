@@ -1,5 +1,5 @@
 /* sim: the state struct, initial conditions and the eight phases of a time
- * step (MODEL.md sections 2-5b). Every per-agent loop writes only its own
+ * step (docs/MODEL.md sections 2-5b). Every per-agent loop writes only its own
  * slots and every scatter is serial, so results are bit-identical for any
  * number of threads. */
 #include "taxis/sim.h"
@@ -33,9 +33,6 @@
 #define TAXIS_CHECK_PAR_MIN 32768
 #define GRAD_AGENTS 64    /* agents a work item of the chemotactic phase */
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 /* Per-thread list storage for the CSR zone lists (detection only). */
 struct taxis_list_buf { int *v; size_t len, cap; };
@@ -70,13 +67,15 @@ double taxis_rng_uniform(struct taxis_rng *r)
 
 /* ---- initial conditions -------------------------------------------------- */
 
-static char *trim(char *s)
+/* A CSV cell: white space and one pair of double quotes around it off. */
+static char *csv_cell(char *s)
 {
-    while (*s == ' ' || *s == '\t' || *s == '"') s++;
+    s = taxis_trim(s);
     size_t l = strlen(s);
-    while (l && (s[l - 1] == ' ' || s[l - 1] == '\t' || s[l - 1] == '"' ||
-                 s[l - 1] == '\r' || s[l - 1] == '\n'))
-        s[--l] = 0;
+    if (l >= 2 && s[0] == '"' && s[l - 1] == '"') {
+        s[l - 1] = 0;
+        s = taxis_trim(s + 1);
+    }
     return s;
 }
 
@@ -94,6 +93,19 @@ static char *next_field(char **p)
         *p = NULL;
     }
     return f;
+}
+
+int taxis_positions_header(char *line, int *cx, int *cy)
+{
+    int col = 0;
+    char *rest = line;
+    *cx = *cy = -1;
+    for (char *tok; (tok = next_field(&rest)); col++) {
+        char *t = csv_cell(tok);
+        if (!strcmp(t, "x")) *cx = col;
+        if (!strcmp(t, "y")) *cy = col;
+    }
+    return *cx < 0 || *cy < 0 ? -1 : 0;
 }
 
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
@@ -114,22 +126,13 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         goto fail;
     }
     lineno = 1;
-    {
-        int col = 0;
-        char *rest = line;
-        for (char *tok; (tok = next_field(&rest)); col++) {
-            char *t = trim(tok);
-            if (!strcmp(t, "x") && cx < 0) cx = col;
-            if (!strcmp(t, "y") && cy < 0) cy = col;
-        }
-    }
-    if (cx < 0 || cy < 0) {
+    if (taxis_positions_header(line, &cx, &cy) != 0) {
         snprintf(err, errlen, "%s:1: header has no x and y columns", path);
         goto fail;
     }
     while (getline(&line, &linecap, f) >= 0) {
         lineno++;
-        char *t = trim(line);
+        char *t = taxis_trim(line);
         if (!*t) continue;
         double vx = NAN, vy = NAN;
         int col = 0, seen = 0;
@@ -137,7 +140,7 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         for (char *tok; (tok = next_field(&rest)); col++) {
             if (col != cx && col != cy) continue;
             char *end;
-            char *v = trim(tok);
+            char *v = csv_cell(tok);
             const char *what = col == cx ? "x" : "y";
             if (!*v) {
                 snprintf(err, errlen, "%s:%ld: %s: empty field", path, lineno, what);
@@ -466,7 +469,7 @@ __attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *
  * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
  * first, branch-free (both pieces of the kernel, then a select: the
  * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
- * distances), with taxis_cubic_shape's exact expressions; they are then
+ * distances), with the pieces of taxis_cubic_shape (kernel.h); they are then
  * summed into four lanes in a fixed order (so the last bits differ from
  * the plain loop's one-by-one sum, but not between runs or thread counts).
  * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
@@ -479,7 +482,7 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
                                            double *u, double *gx, double *gy)
 {
     enum { BLOCK = 64 };
-    const double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
+    const double ih = 1.0 / z->h, sigma = taxis_cubic_sigma(z->h);
     grad_lanes lu = { 0 }, lx = { 0 }, ly = { 0 };
     double tf[BLOCK], tx[BLOCK], ty[BLOCK];
     for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
@@ -487,9 +490,8 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
         const double *restrict r = z->r + c0, *restrict dx = z->dx + c0, *restrict dy = z->dy + c0;
         for (size_t c = 0; c < nb; c++) {
             const double q = r[c] * ih, t = 1.0 - q;
-            const double f_in = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
-            const double d_in = -12.0 * q + 18.0 * q * q;
-            const double f_out = 2.0 * t * t * t, d_out = -6.0 * t * t;
+            const double f_in = taxis_cubic_inner(q), d_in = taxis_cubic_inner_slope(q);
+            const double f_out = taxis_cubic_outer(2.0, t), d_out = taxis_cubic_outer_slope(-6.0, t);
             const double f = q <= 0.5 ? f_in : q <= 1.0 ? f_out : 0.0;
             const double df = q <= 0.5 ? d_in : q <= 1.0 ? d_out : 0.0;
             const double g = df / r[c];
@@ -516,7 +518,7 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
     *gy = m * sigma * ih * sy;
 }
 
-/* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (MODEL.md 2), and
+/* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (docs/MODEL.md 2), and
  * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
 static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel_kind kd,
                                      double m, const struct taxis_zone_result *z,
@@ -689,7 +691,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         return -1;
     }
     /* nu + 1 agents on one point: the zone has no size and the density is
-     * infinite (the collapse of MODEL.md 5b) -- stop rather than divide by 0. */
+     * infinite (the collapse of docs/MODEL.md 5b) -- stop rather than divide by 0. */
     const size_t i = first_bad(sim->h, n, 1);
     if (i < n) {
         snprintf(err, errlen, "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
@@ -735,7 +737,7 @@ __attribute__((always_inline)) static inline void grad_term(const struct grad_zo
     double r = sqrt(r2);
     int ok = (r2 <= z->h2) & (r <= z->hi) & (r != 0.0);
     double q = r * z->ih, u = 1.0 - q;
-    double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * u * u;
+    double inner = taxis_cubic_inner_slope(q), outer = taxis_cubic_outer_slope(-6.0, u);
     double df = q <= 0.5 ? inner : outer;
     double rs = ok ? r : 1.0;
     double f = (sp - z->s_own) * z->vol * (df * z->sigma_ih) / rs;
@@ -760,7 +762,7 @@ __attribute__((always_inline)) static inline void grad_flush(struct grad_terms *
 }
 
 /* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
- * within h_i (MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
+ * within h_i (docs/MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
  * Built for AVX2 and AVX-512 too where the machine has them (the same IEEE
  * operations in the same order: the same bits). */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
@@ -777,7 +779,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
     const int difference = s->gradient == TAXIS_GRADIENT_DIFFERENCE;
     const size_t own = one_patch || difference ? taxis_signal_patch_of(g, xi, yi) : 0;
     const double s_own = difference ? g->s[own] : 0.0;
-    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    double ih = 1.0 / hi, sigma_ih = taxis_cubic_sigma(hi) * ih, h2 = hi * hi;
     const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol };
     if (one_patch) {
         /* A zone narrower than half a patch holds at most one patch centre
@@ -903,7 +905,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
 
 /* ---- phase 8: diffusion velocity, motion, boundaries ---------------------- */
 
-/* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (MODEL.md 2). */
+/* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (docs/MODEL.md 2). */
 static void diffusion_velocity(const struct taxis_sim *sim, size_t i, double *ax, double *ay)
 {
     double f = -sim->scene.diffusivity / sim->u[i];
@@ -1046,7 +1048,9 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     LAP(TAXIS_PHASE_DETECT);
 
     /* 4. agents produce signal on their patch */
-    if (s->scheme == TAXIS_SCHEME_NETLOGO)
+    if (s->scheme == TAXIS_SCHEME_NETLOGO && s->deposit == TAXIS_DEPOSIT_PATCH)
+        taxis_signal_produce_netlogo_patch(sim->signal, n, sim->x, sim->y, sim->u, s->production);
+    else if (s->scheme == TAXIS_SCHEME_NETLOGO)
         taxis_signal_produce_netlogo(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else
         taxis_signal_produce_pde(sim->signal, n, sim->x, sim->y, s->mass, s->production, s->dt);

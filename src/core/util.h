@@ -2,9 +2,11 @@
 #ifndef TAXIS_UTIL_H
 #define TAXIS_UTIL_H
 
+#include <ctype.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* *out = a * b; returns -1 (and *out = SIZE_MAX) when the product does not
  * fit a size_t. Every byte count made of a product goes through here or
@@ -103,6 +105,15 @@ static inline int taxis_utf8_check(const char *s, size_t n, size_t *bad)
 static inline int taxis_utf8_valid(const char *s, size_t n)
 {
     return taxis_utf8_check(s, n, NULL);
+}
+
+/* s without its leading and trailing white space (cut in place). */
+static inline char *taxis_trim(char *s)
+{
+    while (isspace((unsigned char)*s)) s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
+    return s;
 }
 
 #endif
