@@ -6,6 +6,7 @@ project(taxis VERSION 0.1.0 LANGUAGES C)
 
 option(TAXIS_CORE_ONLY "Build only the simulation core and its unit tests (no GL, no libav)" OFF)
 option(TAXIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TAXIS_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; ASan+UBSan on everything)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -24,6 +25,16 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 
 if(TAXIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(TAXIS_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TAXIS_FUZZ needs clang (libFuzzer): CC=clang cmake -DTAXIS_FUZZ=ON ...")
+  endif()
+  # every object gets the fuzzer's coverage hooks; only the harnesses link its main
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

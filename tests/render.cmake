@@ -4,6 +4,7 @@
 if(TARGET taxis_image)
   add_executable(test_image ${CMAKE_CURRENT_LIST_DIR}/test_image.c)
   target_link_libraries(test_image PRIVATE taxis_image)
+  target_compile_definitions(test_image PRIVATE TAXIS_TEST_FUZZ_DIR="${CMAKE_CURRENT_LIST_DIR}/fuzz")
   add_test(NAME image COMMAND test_image)
   set_tests_properties(image PROPERTIES LABELS unit)
 endif()

@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "taxis/image.h"
@@ -174,8 +176,85 @@ static void test_compare(void)
     free(b.rgb);
 }
 
+static uint32_t crc32_of(const uint8_t *p, size_t n)
+{
+    uint32_t c = 0xffffffffu;
+    for (size_t i = 0; i < n; i++) {
+        c ^= p[i];
+        for (int k = 0; k < 8; k++) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xffffffffu;
+}
+
+static void put32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v >> 24); p[1] = (uint8_t)(v >> 16); p[2] = (uint8_t)(v >> 8); p[3] = (uint8_t)v;
+}
+
+/* A 68-byte file whose header claims w x h RGB pixels (no pixel data). */
+static void write_claim(const char *path, uint32_t w, uint32_t h)
+{
+    uint8_t b[8 + 25 + 23 + 12];
+    memcpy(b, "\x89PNG\r\n\x1a\n", 8);
+    put32(b + 8, 13);
+    memcpy(b + 12, "IHDR", 4);
+    put32(b + 16, w);
+    put32(b + 20, h);
+    b[24] = 8; b[25] = 2; b[26] = 0; b[27] = 0; b[28] = 0;   /* 8-bit RGB */
+    put32(b + 29, crc32_of(b + 12, 17));
+    /* IDAT: an empty zlib stream (a stored final block, Adler-32 of nothing) */
+    static const uint8_t z[11] = {0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0x00, 0x00, 0x00, 0x01};
+    put32(b + 33, 11);
+    memcpy(b + 37, "IDAT", 4);
+    memcpy(b + 41, z, 11);
+    put32(b + 52, crc32_of(b + 37, 15));
+    put32(b + 56, 0);
+    memcpy(b + 60, "IEND", 4);
+    put32(b + 64, crc32_of(b + 60, 4));
+    FILE *f = fopen(path, "wb");
+    fwrite(b, 1, sizeof b, f);
+    fclose(f);
+}
+
+/* A PNG whose header claims 30000 x 30000 pixels (2.7 GB of RGB) is
+ * refused from the header, before any allocation or decoding, naming
+ * the size; one just under the cap gets past the size check (and then
+ * fails for its missing data, not for its size). */
+static void test_png_caps(void)
+{
+    char path[256], err[512];
+    struct taxis_image img;
+    tmp_path(path, sizeof path, "claim.png");
+    write_claim(path, 30000, 30000);
+    int rc = taxis_png_read(path, &img, err, sizeof err);
+    CHECKF(rc == -1 && strstr(err, "30000x30000") && strstr(err, "larger than"),
+           "30000^2 claim: rc %d '%s'", rc, err);
+    write_claim(path, 70000, 1);
+    rc = taxis_png_read(path, &img, err, sizeof err);
+    CHECKF(rc == -1, "70000 x 1 accepted");
+    /* found by fuzz_png: an sPLT chunk claiming 1 GB made libpng clear
+     * that much (8 s, 1 GB resident) before failing */
+#ifdef TAXIS_TEST_FUZZ_DIR
+    struct rusage ru0, ru1;
+    getrusage(RUSAGE_SELF, &ru0);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    rc = taxis_png_read(TAXIS_TEST_FUZZ_DIR "/corpus/png/regress-splt-1gb.png", &img, err, sizeof err);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    getrusage(RUSAGE_SELF, &ru1);
+    double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    CHECKF(rc == -1 && secs < 1.0 && ru1.ru_maxrss - ru0.ru_maxrss < 100000,
+           "sPLT of 1 GB: rc %d, %.2f s, %ld KB more resident", rc, secs, ru1.ru_maxrss - ru0.ru_maxrss);
+#endif
+    write_claim(path, 64, 64);
+    rc = taxis_png_read(path, &img, err, sizeof err);
+    CHECKF(rc == -1 && !strstr(err, "larger than"), "64^2 claim without data: '%s'", err);
+    unlink(path);
+}
+
 int main(void)
 {
+    test_png_caps();
     test_round_trip();
     test_read_formats();
     test_compare();

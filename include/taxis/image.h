@@ -16,6 +16,11 @@ int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int h
                          int level, char *err, size_t errlen);
 int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height,
                         int level, char *err, size_t errlen);
+/* The largest image taxis_png_read decodes, checked from the header before
+ * any pixel is: 2^27 pixels (384 MiB of RGB, two 8192 x 8192 frames), and
+ * 65535 a side. */
+#define TAXIS_PNG_MAX_PIXELS (1u << 27)
+#define TAXIS_PNG_MAX_SIDE 65535u
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen);
 void taxis_image_free(struct taxis_image *img);
 

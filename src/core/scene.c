@@ -962,9 +962,33 @@ static int read_scene_text(const char *path, char **buf, size_t *len, const stru
             snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    char *b = malloc(SCENE_MAX_BYTES + 1);
-    size_t n = b ? fread(b, 1, SCENE_MAX_BYTES + 1, f) : 0;
-    int bad_read = b && ferror(f);
+    /* room for the file as it is now (a file that grows meanwhile is
+     * read up to the cap, in steps) */
+    size_t cap = 4096, n = 0;
+    char *b = NULL;
+    int bad_read = 0;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        long end = ftell(f);
+        cap = end > 0 && end <= SCENE_MAX_BYTES ? (size_t)end + 1 : end > 0 ? SCENE_MAX_BYTES + 1 : 4096;
+        rewind(f);
+    }
+    for (;;) {
+        char *nb = realloc(b, cap + 1);
+        if (!nb) {
+            free(b);
+            b = NULL;
+            break;
+        }
+        b = nb;
+        n += fread(b + n, 1, cap - n, f);
+        if (ferror(f)) {
+            bad_read = 1;
+            break;
+        }
+        if (n < cap || cap > SCENE_MAX_BYTES)
+            break;
+        cap = cap * 2 > SCENE_MAX_BYTES + 1 ? SCENE_MAX_BYTES + 1 : cap * 2;
+    }
     fclose(f);
     if (!b)
         return fail(c, 0, "scene", "out of memory");

@@ -99,9 +99,27 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    unsigned char sig[8];
+    unsigned char sig[8], ihdr[16];
     if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
         snprintf(err, errlen, "%s: not a PNG file", path);
+        fclose(f);
+        return -1;
+    }
+    /* The size, from the IHDR chunk that must come first, checked against
+     * the cap before libpng reads on (a small file can claim a huge image). */
+    if (fread(ihdr, 1, 16, f) == 16 && !memcmp(ihdr + 4, "IHDR", 4)) {
+        uint64_t cw = (uint64_t)ihdr[8] << 24 | (uint64_t)ihdr[9] << 16 | (uint64_t)ihdr[10] << 8 | ihdr[11];
+        uint64_t ch = (uint64_t)ihdr[12] << 24 | (uint64_t)ihdr[13] << 16 | (uint64_t)ihdr[14] << 8 | ihdr[15];
+        if (cw > TAXIS_PNG_MAX_SIDE || ch > TAXIS_PNG_MAX_SIDE || cw * ch > TAXIS_PNG_MAX_PIXELS) {
+            snprintf(err, errlen, "%s: a %llux%llu PNG is larger than taxis reads (%u pixels, %u a side)",
+                     path, (unsigned long long)cw, (unsigned long long)ch,
+                     (unsigned)TAXIS_PNG_MAX_PIXELS, (unsigned)TAXIS_PNG_MAX_SIDE);
+            fclose(f);
+            return -1;
+        }
+    }
+    if (fseek(f, 8, SEEK_SET) != 0) {
+        snprintf(err, errlen, "%s: cannot seek: %s", path, strerror(errno));
         fclose(f);
         return -1;
     }
@@ -111,12 +129,28 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
     png_bytep *volatile rows = NULL;
     volatile int ok = 0;
     png_uint_32 w = 0, h = 0;
+    volatile int too_large = 0;
     if (png && info && !setjmp(png_jmpbuf(png))) {
         png_init_io(png, f);
         png_set_sig_bytes(png, 8);
+        /* libpng's own caps on the sides and on one chunk's memory */
+        png_set_user_limits(png, TAXIS_PNG_MAX_SIDE, TAXIS_PNG_MAX_SIDE);
+        png_set_chunk_malloc_max(png, 8u << 20);
+        /* Only the pixels are read: every ancillary chunk is skipped unread
+         * (libpng would otherwise buffer a claimed 1 GB sPLT, say; tRNS
+         * would only add the alpha that is stripped). */
+        static const png_byte ancillary[] = "bKGD\0cHRM\0eXIf\0gAMA\0hIST\0iCCP\0iTXt\0oFFs\0"
+                                            "pCAL\0pHYs\0sBIT\0sCAL\0sPLT\0sRGB\0tEXt\0tIME\0"
+                                            "tRNS\0zTXt";
+        png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, NULL, 0);
+        png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, ancillary, (int)(sizeof ancillary / 5));
         png_read_info(png, info);
         w = png_get_image_width(png, info);
         h = png_get_image_height(png, info);
+        if ((uint64_t)w * h > TAXIS_PNG_MAX_PIXELS) {   /* checked above; kept as a guard */
+            too_large = 1;
+            png_error(png, "too large");
+        }
         int ct = png_get_color_type(png, info);
         int depth = png_get_bit_depth(png, info);
         /* Normalise everything to 8-bit RGB. */
@@ -128,7 +162,7 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
         png_set_strip_alpha(png);
         png_set_interlace_handling(png);
         png_read_update_info(png, info);
-        if (w > 0 && h > 0 && w < 65536 && h < 65536 && png_get_rowbytes(png, info) == (size_t)w * 3) {
+        if (w > 0 && h > 0 && png_get_rowbytes(png, info) == (size_t)w * 3) {
             rgb = taxis_malloc2((size_t)w * h, 3);
             rows = taxis_malloc2(h, sizeof *rows);
             if (rgb && rows) {
@@ -144,7 +178,13 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
     free(rows);
     if (!ok) {
         free(rgb);
-        snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported)", path);
+        if (too_large)
+            snprintf(err, errlen, "%s: a %ux%u PNG is larger than the %u pixels taxis reads", path,
+                     (unsigned)w, (unsigned)h, (unsigned)TAXIS_PNG_MAX_PIXELS);
+        else if (w > 0 && h > 0 && (!rgb || !rows))
+            snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)w, (unsigned)h);
+        else
+            snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported)", path);
         return -1;
     }
     img->width = (int)w;

@@ -1,0 +1,2 @@
+agents:
+  count: 10

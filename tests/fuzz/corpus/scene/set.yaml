@@ -1,0 +1,3 @@
+--set agents.count=20
+agents:
+  mass: 0.01
