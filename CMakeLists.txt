@@ -5,6 +5,7 @@ project(taxis VERSION 0.1.0 LANGUAGES C)
 # and rendered headless. The core builds without GL or libav.
 
 option(TAXIS_CORE_ONLY "Build only the simulation core and its unit tests (no GL, no libav)" OFF)
+set(TAXIS_MPI AUTO CACHE STRING "taxis sweep over MPI ranks: AUTO (when OpenMPI is found), ON or OFF")
 option(TAXIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -72,9 +73,24 @@ if(NOT TAXIS_CORE_ONLY)
   target_link_libraries(taxis_video PUBLIC PkgConfig::AV)
 
   # --- the taxis command -------------------------------------------------
-  add_executable(taxis src/cli/main.c src/cli/run.c src/media/figure.c src/cli/progress.c)
+  add_executable(taxis src/cli/main.c src/cli/run.c src/media/figure.c src/media/canvas.c
+    src/cli/progress.c src/cli/sweep.c src/cli/sweepfile.c src/cli/sweeptable.c
+    src/cli/sweepplot.c src/cli/sweep_mpi.c src/media/sweepfig.c)
   target_include_directories(taxis PRIVATE src)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
+  # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
+  if(NOT TAXIS_MPI STREQUAL "OFF")
+    if(TAXIS_MPI STREQUAL "ON")
+      find_package(MPI REQUIRED COMPONENTS C)
+    else()
+      find_package(MPI QUIET COMPONENTS C)
+    endif()
+    if(MPI_C_FOUND)
+      target_link_libraries(taxis PRIVATE MPI::MPI_C)
+      set_source_files_properties(src/cli/sweep_mpi.c PROPERTIES COMPILE_DEFINITIONS TAXIS_HAVE_MPI=1)
+    endif()
+  endif()
   target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
 
   add_executable(taxis_bench bench/bench.c)

@@ -7,6 +7,7 @@
 
 #include "media/figure.h"
 #include "run.h"
+#include "sweep.h"
 #include "taxis/image.h"
 
 #ifndef TAXIS_VERSION
@@ -19,6 +20,8 @@ static void usage(FILE *f)
             "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
             "                 [--reference DIR]\n"
             "       taxis info SCENE [--set KEY=VALUE]...\n"
+            "       taxis sweep SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet]\n"
+            "                   [--task I | --collect | --slurm]   (taxis sweep --help)\n"
             "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
             "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
             "                 [--pixel-threshold N] [--max-fraction F]\n"
@@ -147,6 +150,7 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
     if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
+    if (!strcmp(cmd, "sweep")) return taxis_sweep_command(argc, argv);
     if (strcmp(cmd, "run") && strcmp(cmd, "info")) {
         fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
         usage(stderr);

@@ -17,115 +17,8 @@
 #include "taxis/scene.h"
 #include "taxis/snapshot.h"
 #include "render/text.h"
+#include "canvas.h"
 
-/* ---- canvas: RGB, row 0 at the top --------------------------------------- */
-
-struct canvas {
-    int w, h;
-    uint8_t *rgb;
-};
-
-static const uint8_t INK[3] = { 25, 25, 25 };
-static const uint8_t GRID[3] = { 225, 225, 225 };
-static const uint8_t LINE[3] = { 31, 119, 180 };
-
-static int canvas_init(struct canvas *c, int w, int h)
-{
-    c->w = w;
-    c->h = h;
-    c->rgb = malloc((size_t)w * (size_t)h * 3);
-    if (!c->rgb) return -1;
-    memset(c->rgb, 255, (size_t)w * (size_t)h * 3);
-    return 0;
-}
-
-/* Blend colour col over pixel (x, y) with opacity a in [0, 1]. */
-static void blend(struct canvas *c, int x, int y, const uint8_t col[3], double a)
-{
-    if (x < 0 || y < 0 || x >= c->w || y >= c->h || a <= 0.0) return;
-    if (a > 1.0) a = 1.0;
-    uint8_t *p = c->rgb + ((size_t)y * c->w + x) * 3;
-    for (int k = 0; k < 3; k++) p[k] = (uint8_t)lround(p[k] + (col[k] - p[k]) * a);
-}
-
-/* Fill the pixels [x0, x1) x [y0, y1). */
-static void fill(struct canvas *c, int x0, int y0, int x1, int y1, const uint8_t col[3])
-{
-    for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++) blend(c, x, y, col, 1.0);
-}
-
-/* A one-pixel frame just outside [x, x+w) x [y, y+h). */
-static void frame(struct canvas *c, int x, int y, int w, int h, const uint8_t col[3])
-{
-    fill(c, x - 1, y - 1, x + w + 1, y, col);
-    fill(c, x - 1, y + h, x + w + 1, y + h + 1, col);
-    fill(c, x - 1, y, x, y + h, col);
-    fill(c, x + w, y, x + w + 1, y + h, col);
-}
-
-/* ---- text ------------------------------------------------------------------ */
-
-/* Coverage of a line of text, baseline at the font's ascent: *w x *h bytes. */
-static uint8_t *text_mask(const struct taxis_font *f, const char *s, int *w, int *h)
-{
-    size_t len = strlen(s);
-    *w = (int)ceil(taxis_font_text_width(f, s)) + 4;
-    *h = taxis_font_line_height(f) + 2;
-    uint8_t *m = calloc((size_t)*w * (size_t)*h, 1);
-    float *q = malloc((len + 1) * 8 * sizeof *q);
-    if (!m || !q) { free(m); free(q); return NULL; }
-    size_t n = taxis_font_layout(f, s, 1.0, taxis_font_ascent(f) + 1.0, q, len + 1);
-    const uint8_t *atlas;
-    int aw, ah;
-    taxis_font_atlas(f, &atlas, &aw, &ah);
-    for (size_t g = 0; g < n; g++) {
-        const float *p = q + 8 * g;
-        int x0 = (int)lround(p[0]), y0 = (int)lround(p[1]);
-        int gw = (int)lround(p[2] - p[0]), gh = (int)lround(p[3] - p[1]);
-        int u0 = (int)lround(p[4] * aw), v0 = (int)lround(p[5] * ah);
-        for (int j = 0; j < gh; j++) {
-            int y = y0 + j;
-            if (y < 0 || y >= *h) continue;
-            for (int i = 0; i < gw; i++) {
-                int x = x0 + i;
-                if (x < 0 || x >= *w) continue;
-                uint8_t a = atlas[(size_t)(v0 + j) * aw + u0 + i];
-                uint8_t *d = m + (size_t)y * *w + x;
-                if (a > *d) *d = a;
-            }
-        }
-    }
-    free(q);
-    return m;
-}
-
-/* Draw text with its baseline at y; align 0 left, 1 centre, 2 right of x.
- * vertical: rotated a quarter turn anticlockwise (reads bottom to top), x is
- * then the baseline and y the anchor along the text. Returns 0 or -1. */
-static int text(struct canvas *c, const struct taxis_font *f, const char *s, double x, double y,
-                int align, int vertical, const uint8_t col[3])
-{
-    int w, h;
-    uint8_t *m = text_mask(f, s, &w, &h);
-    if (!m) return -1;
-    double tw = taxis_font_text_width(f, s);
-    int asc = taxis_font_ascent(f) + 1;
-    if (!vertical) {
-        int ox = (int)lround(x - tw * align / 2.0) - 1, oy = (int)lround(y) - asc;
-        for (int j = 0; j < h; j++)
-            for (int i = 0; i < w; i++)
-                if (m[(size_t)j * w + i]) blend(c, ox + i, oy + j, col, m[(size_t)j * w + i] / 255.0);
-    } else {
-        /* Mask (i, j) goes to canvas (bx + j, by - i): the text runs upwards. */
-        int bx = (int)lround(x) - asc, by = (int)lround(y + tw * align / 2.0) + 1;
-        for (int j = 0; j < h; j++)
-            for (int i = 0; i < w; i++)
-                if (m[(size_t)j * w + i]) blend(c, bx + j, by - i, col, m[(size_t)j * w + i] / 255.0);
-    }
-    free(m);
-    return 0;
-}
 
 /* Split s into lines of at most max_w pixels at spaces (", " preferred).
  * Writes up to maxl lines of at most 511 characters; returns the count. */
@@ -150,32 +43,6 @@ static int wrap(const struct taxis_font *f, const char *s, double max_w, char li
         s += best;
     }
     return nl;
-}
-
-/* ---- ticks ----------------------------------------------------------------- */
-
-/* Ticks at multiples of a 1-2-5 step in [lo, hi], about target of them;
- * min_step > 0 bounds the step from below (integer axes). */
-static int nice_ticks(double lo, double hi, int target, double min_step, double *ticks, int max,
-                      double *step_out)
-{
-    double range = hi - lo;
-    if (!(range > 0.0)) range = fabs(lo) > 0 ? fabs(lo) : 1.0;
-    double raw = range / target, mag = pow(10.0, floor(log10(raw))), fr = raw / mag;
-    double step = (fr < 1.5 ? 1.0 : fr < 3.0 ? 2.0 : fr < 7.0 ? 5.0 : 10.0) * mag;
-    if (step < min_step) step = min_step;
-    int n = 0;
-    for (double t = ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9 && n < max; t += step)
-        ticks[n++] = fabs(t) < step * 1e-9 ? 0.0 : t;
-    *step_out = step;
-    return n;
-}
-
-static void tick_label(char *buf, size_t len, double v, double step)
-{
-    double a = fmax(fabs(v), step);
-    if (a >= 1e6 || a < 1e-3) snprintf(buf, len, "%.2g", v);
-    else snprintf(buf, len, "%.*f", step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9), v);
 }
 
 /* ---- montage -------------------------------------------------------------- */
@@ -221,26 +88,26 @@ static int auto_columns(int n)
 }
 
 /* Draw a vertical colorbar at (x, y) of w x h with ticks and a title above. */
-static int draw_colorbar(struct canvas *c, const struct taxis_font *f, const struct block *b,
+static int draw_colorbar(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b,
                          int x, int y, int w, int h, double fs)
 {
     for (int j = 0; j < h; j++) {
         uint8_t rgb[3];
         taxis_render_colormap_rgb((enum taxis_colormap)b->colormap, 1.0 - (j + 0.5) / h, rgb);
-        fill(c, x, y + j, x + w, y + j + 1, rgb);
+        taxis_canvas_fill(c, x, y + j, x + w, y + j + 1, rgb);
     }
-    frame(c, x, y, w, h, INK);
+    taxis_canvas_frame(c, x, y, w, h, TAXIS_INK);
     char buf[64];
     snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
-    int rc = text(c, f, buf, x, y - 0.5 * fs, 0, 0, INK);
+    int rc = taxis_canvas_text(c, f, buf, x, y - 0.5 * fs, 0, 0, TAXIS_INK);
     double ticks[32], step;
-    int nt = nice_ticks(b->lo, b->hi, h > 8 * fs ? 6 : 3, 0.0, ticks, 32, &step);
+    int nt = taxis_ticks_nice(b->lo, b->hi, h > 8 * fs ? 6 : 3, 0.0, ticks, 32, &step);
     int tl = (int)lround(0.35 * fs);
     for (int i = 0; i < nt; i++) {
         int ty = y + h - 1 - (int)lround((ticks[i] - b->lo) / (b->hi - b->lo) * (h - 1));
-        fill(c, x + w, ty, x + w + tl, ty + 1, INK);
-        tick_label(buf, sizeof buf, ticks[i], step);
-        rc |= text(c, f, buf, x + w + tl + 0.3 * fs, ty + 0.36 * fs, 0, 0, INK);
+        taxis_canvas_fill(c, x + w, ty, x + w + tl, ty + 1, TAXIS_INK);
+        taxis_tick_label(buf, sizeof buf, ticks[i], step);
+        rc |= taxis_canvas_text(c, f, buf, x + w + tl + 0.3 * fs, ty + 0.36 * fs, 0, 0, TAXIS_INK);
     }
     return rc ? -1 : 0;
 }
@@ -249,9 +116,9 @@ static double colorbar_width(const struct taxis_font *f, const struct block *b, 
 {
     char buf[64];
     double ticks[32], step, tw = 0.0;
-    int nt = nice_ticks(b->lo, b->hi, 6, 0.0, ticks, 32, &step);
+    int nt = taxis_ticks_nice(b->lo, b->hi, 6, 0.0, ticks, 32, &step);
     for (int i = 0; i < nt; i++) {
-        tick_label(buf, sizeof buf, ticks[i], step);
+        taxis_tick_label(buf, sizeof buf, ticks[i], step);
         tw = fmax(tw, taxis_font_text_width(f, buf));
     }
     snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
@@ -319,8 +186,8 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
     for (int k = 0; k < nb; k++) body += ((b[k].n + cols - 1) / cols) * (S + lab);
     int H = top + body + (int)lround(0.4 * fs) + nl * lh + margin;
 
-    struct canvas c;
-    if (canvas_init(&c, W, H)) {
+    struct taxis_canvas c;
+    if (taxis_canvas_init(&c, W, H)) {
         free(lines);
         taxis_font_free(f);
         snprintf(err, errlen, "out of memory for a %dx%d figure", W, H);
@@ -334,11 +201,11 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
             int px = margin + (i % cols) * (S + gap), py = y0 + (i / cols) * (S + lab);
             for (int j = 0; j < S; j++)
                 memcpy(c.rgb + ((size_t)(py + j) * W + px) * 3, p->rgb + (size_t)j * S * 3, (size_t)S * 3);
-            frame(&c, px, py, S, S, INK);
+            taxis_canvas_frame(&c, px, py, S, S, TAXIS_INK);
             char buf[128];
             int ch = label < 26 ? 'a' + label : 'A' + (label - 26) % 26;
             snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", ch, p->step, p->time);
-            rc |= text(&c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0, INK);
+            rc |= taxis_canvas_text(&c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0, TAXIS_INK);
             label++;
         }
         y = y0 + rows * (S + lab);
@@ -348,7 +215,7 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
     if (b[0].heat && shared)
         rc |= draw_colorbar(&c, f, &b[0], cb_x, top, (int)lround(1.1 * fs), body - lab, fs);
     int cy = y + (int)lround(0.4 * fs) + taxis_font_ascent(f);
-    for (int i = 0; i < nl; i++) rc |= text(&c, f, lines[i], margin, cy + (double)i * lh, 0, 0, INK);
+    for (int i = 0; i < nl; i++) rc |= taxis_canvas_text(&c, f, lines[i], margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
     free(lines);
     taxis_font_free(f);
     if (rc) {
@@ -609,29 +476,6 @@ int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int n
 
 /* ---- plots ------------------------------------------------------------------ */
 
-/* Stroke a polyline of width lw pixels into cov (w x h, max coverage), so
- * that joins are not blended twice. */
-static void stroke(float *cov, int w, int h, const double *px, const double *py, size_t n, double lw)
-{
-    double hw = 0.5 * lw;
-    for (size_t k = 0; k + 1 < n || (n == 1 && k == 0); k++) {
-        double x0 = px[k], y0 = py[k], x1 = n > 1 ? px[k + 1] : x0, y1 = n > 1 ? py[k + 1] : y0;
-        double dx = x1 - x0, dy = y1 - y0, l2 = dx * dx + dy * dy;
-        int ix0 = (int)floor(fmin(x0, x1) - hw - 1), ix1 = (int)ceil(fmax(x0, x1) + hw + 1);
-        int iy0 = (int)floor(fmin(y0, y1) - hw - 1), iy1 = (int)ceil(fmax(y0, y1) + hw + 1);
-        for (int y = iy0 < 0 ? 0 : iy0; y <= iy1 && y < h; y++)
-            for (int x = ix0 < 0 ? 0 : ix0; x <= ix1 && x < w; x++) {
-                double cx = x + 0.5 - x0, cy = y + 0.5 - y0;
-                double t = l2 > 0 ? (cx * dx + cy * dy) / l2 : 0.0;
-                t = t < 0 ? 0 : t > 1 ? 1 : t;
-                double ex = cx - t * dx, ey = cy - t * dy;
-                double a = hw + 0.5 - sqrt(ex * ex + ey * ey);
-                if (a > 1.0) a = 1.0;
-                if (a > cov[(size_t)y * w + x]) cov[(size_t)y * w + x] = (float)a;
-            }
-        if (n == 1) break;
-    }
-}
 
 struct plot {
     const char *title, *xlabel, *ylabel;
@@ -658,22 +502,22 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     if (pl->ystep_min >= 1.0 && yhi < ylo + 2.0) yhi = ylo + 2.0;
 
     double yt[32], xt[32], ystep, xstep;
-    int nyt = nice_ticks(ylo, yhi, 6, pl->ystep_min, yt, 32, &ystep);
-    int nxt = nice_ticks(xlo, xhi, 7, 1.0, xt, 32, &xstep);
+    int nyt = taxis_ticks_nice(ylo, yhi, 6, pl->ystep_min, yt, 32, &ystep);
+    int nxt = taxis_ticks_nice(xlo, xhi, 7, 1.0, xt, 32, &xstep);
     char buf[64];
     double ytw = 0.0;
     for (int i = 0; i < nyt; i++) {
-        tick_label(buf, sizeof buf, yt[i], ystep);
+        taxis_tick_label(buf, sizeof buf, yt[i], ystep);
         ytw = fmax(ytw, taxis_font_text_width(f, buf));
     }
     int lh = taxis_font_line_height(f);
     int L = (int)ceil(18 + lh + 8 + ytw + 8), R = W - 30, T = 50, B = H - (2 * lh + 22);
     int pw = R - L, ph = B - T;
 
-    struct canvas c;
+    struct taxis_canvas c;
     float *cov = calloc((size_t)pw * (size_t)ph, sizeof *cov);
     double *px = malloc((n ? n : 1) * sizeof *px), *py = malloc((n ? n : 1) * sizeof *py);
-    if (canvas_init(&c, W, H) || !cov || !px || !py) {
+    if (taxis_canvas_init(&c, W, H) || !cov || !px || !py) {
         free(c.rgb); free(cov); free(px); free(py);
         taxis_font_free(f); taxis_font_free(ft);
         snprintf(err, errlen, "out of memory for a plot");
@@ -683,17 +527,17 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     /* Grid and ticks, then the line, then the axes box on top. */
     for (int i = 0; i < nyt; i++) {
         int y = B - 1 - (int)lround((yt[i] - ylo) / (yhi - ylo) * (ph - 1));
-        fill(&c, L, y, R, y + 1, GRID);
-        fill(&c, L - 6, y, L, y + 1, INK);
-        tick_label(buf, sizeof buf, yt[i], ystep);
-        rc |= text(&c, f, buf, L - 10, y + 0.36 * 15, 2, 0, INK);
+        taxis_canvas_fill(&c, L, y, R, y + 1, TAXIS_GRID);
+        taxis_canvas_fill(&c, L - 6, y, L, y + 1, TAXIS_INK);
+        taxis_tick_label(buf, sizeof buf, yt[i], ystep);
+        rc |= taxis_canvas_text(&c, f, buf, L - 10, y + 0.36 * 15, 2, 0, TAXIS_INK);
     }
     for (int i = 0; i < nxt; i++) {
         int x = L + (int)lround((xt[i] - xlo) / (xhi - xlo) * (pw - 1));
-        fill(&c, x, T, x + 1, B, GRID);
-        fill(&c, x, B, x + 1, B + 6, INK);
-        tick_label(buf, sizeof buf, xt[i], xstep);
-        rc |= text(&c, f, buf, x, B + 8 + taxis_font_ascent(f), 1, 0, INK);
+        taxis_canvas_fill(&c, x, T, x + 1, B, TAXIS_GRID);
+        taxis_canvas_fill(&c, x, B, x + 1, B + 6, TAXIS_INK);
+        taxis_tick_label(buf, sizeof buf, xt[i], xstep);
+        rc |= taxis_canvas_text(&c, f, buf, x, B + 8 + taxis_font_ascent(f), 1, 0, TAXIS_INK);
     }
     size_t m = 0;
     for (size_t k = 0; k < n; k++) {
@@ -702,14 +546,14 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
         py[m] = (ph - 1) - (ys[k] - ylo) / (yhi - ylo) * (ph - 1) + 0.5;
         m++;
     }
-    stroke(cov, pw, ph, px, py, m, 1.8);
+    taxis_stroke(cov, pw, ph, px, py, m, 1.8);
     for (int y = 0; y < ph; y++)
         for (int x = 0; x < pw; x++)
-            if (cov[(size_t)y * pw + x] > 0) blend(&c, L + x, T + y, LINE, cov[(size_t)y * pw + x]);
-    frame(&c, L, T, pw, ph, INK);
-    rc |= text(&c, f, pl->xlabel, L + pw / 2.0, H - 12, 1, 0, INK);
-    rc |= text(&c, f, pl->ylabel, 14 + taxis_font_ascent(f), T + ph / 2.0, 1, 1, INK);
-    rc |= text(&c, ft, pl->title, L + pw / 2.0, T - 16, 1, 0, INK);
+            if (cov[(size_t)y * pw + x] > 0) taxis_canvas_blend(&c, L + x, T + y, TAXIS_LINE, cov[(size_t)y * pw + x]);
+    taxis_canvas_frame(&c, L, T, pw, ph, TAXIS_INK);
+    rc |= taxis_canvas_text(&c, f, pl->xlabel, L + pw / 2.0, H - 12, 1, 0, TAXIS_INK);
+    rc |= taxis_canvas_text(&c, f, pl->ylabel, 14 + taxis_font_ascent(f), T + ph / 2.0, 1, 1, TAXIS_INK);
+    rc |= taxis_canvas_text(&c, ft, pl->title, L + pw / 2.0, T - 16, 1, 0, TAXIS_INK);
     free(cov); free(px); free(py);
     taxis_font_free(f);
     taxis_font_free(ft);
