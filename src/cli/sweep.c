@@ -31,6 +31,7 @@
 #include "taxis/output.h"
 
 static volatile sig_atomic_t interrupted = 0;
+static int this_rank = 0;       /* recorded in each run's status */
 
 static void on_signal(int sig) { interrupted = sig; }
 
@@ -245,6 +246,7 @@ static void run_end(const struct taxis_sweep *sw, const char *dir, long r, int w
     taxis_sweep_row_clear(row);
     row->hash = taxis_sweep_run_hash(sw, r);
     row->wall_seconds = wall;
+    row->rank = this_rank;
     int code = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1, sig = WIFSIGNALED(ws) ? WTERMSIG(ws) : 0;
     if (code == 0) row->status = TAXIS_RUN_OK;
     else if (code == 130 || sig == SIGINT || sig == SIGTERM) row->status = TAXIS_RUN_INTERRUPTED;
@@ -595,6 +597,7 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
             return 1;
         }
         mpi = 1;
+        this_rank = rank;
     }
     struct taxis_sweep sw;
     char err[4096], dir[TAXIS_PATH_MAX];

@@ -294,6 +294,24 @@ static int line_for_key(const struct taxis_sweep *sw, long point, const char *ms
     return 0;
 }
 
+/* The line of the value that makes point p invalid: the first varied key
+ * whose value, added to the base, fails the cross-key checks; else the
+ * override the message names. */
+static int culprit(const struct taxis_sweep *sw, const struct taxis_scene *base, long p, const char *msg)
+{
+    struct taxis_scene s = *base;
+    char e[2048];
+    if (taxis_scene_validate(&s, e, sizeof e)) return line_for_key(sw, p, msg);
+    for (int k = 0; k < sw->nkeys; k++) {
+        char a[TAXIS_SWEEP_VALUE_MAX + 80];
+        int i = taxis_sweep_value_index(sw, p, k);
+        snprintf(a, sizeof a, "%s=%s", sw->key[k].name, sw->key[k].values[i]);
+        taxis_scene_set(&s, a, e, sizeof e);
+        if (taxis_scene_validate(&s, e, sizeof e)) return sw->key[k].value_line[i];
+    }
+    return line_for_key(sw, p, msg);
+}
+
 /* The base (scene and sets), each value and seed alone, then every point. */
 static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t errlen)
 {
@@ -346,10 +364,7 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
             taxis_scene_set(&s, a, e, sizeof e);    /* each was checked alone above */
         }
         if (taxis_scene_validate(&s, e, sizeof e)) {
-            if (!strncmp(e, "--set: ", 7)) {
-                int line = line_for_key(sw, p, e + 7);
-                if (line > 0) locate(sw, line, e, sizeof e);
-            }
+            if (!strncmp(e, "--set: ", 7)) locate(sw, culprit(sw, &base, p, e + 7), e, sizeof e);
             snprintf(err, errlen, "%s", e);
             return -1;
         }

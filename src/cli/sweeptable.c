@@ -103,9 +103,9 @@ int taxis_sweep_row_format(const struct taxis_sweep_row *row, const char *name, 
     int w = snprintf(buf, len,
                      "run: \"%s\"\nstatus: %s\nmessage: \"%s\"\nsteps: %ld\nwall_seconds: %s\n"
                      "structures: %s\nactive: %s\nmax_density: %s\nsignal_total: %s\ncfl: %s\n"
-                     "structures_mean: %s\nscene_hash: \"%016llx\"\n",
+                     "structures_mean: %s\nscene_hash: \"%016llx\"\nrank: %d\n",
                      name, status_names[row->status], msg, row->steps, t[0], t[1], t[2], t[3], t[4],
-                     t[5], t[6], row->hash);
+                     t[5], t[6], row->hash, row->rank);
     return w < 0 || (size_t)w >= len ? -1 : w;
 }
 
@@ -129,6 +129,8 @@ static void row_field(struct taxis_sweep_row *row, const char *k, const char *v,
         for (int s = 0; s < 4; s++) if (!strcmp(v, status_names[s])) { row->status = s; *have |= 1; }
     } else if (!strcmp(k, "message")) {
         snprintf(row->message, sizeof row->message, "%s", v);
+    } else if (!strcmp(k, "rank")) {
+        row->rank = atoi(v);
     } else if (!strcmp(k, "steps")) {
         row->steps = strtol(v, NULL, 10);
     } else if (!strcmp(k, "scene_hash")) {

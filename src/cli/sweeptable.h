@@ -20,6 +20,7 @@ struct taxis_sweep_row {
     double structures, active, max_density, signal_total, cfl; /* the last step's */
     double structures_mean;     /* over the last tenth of the steps */
     unsigned long long hash;    /* taxis_sweep_run_hash of the keys it ran with */
+    int rank;                   /* the MPI rank that ran it (0 without MPI) */
     char message[512];
 };
 

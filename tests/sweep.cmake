@@ -1,0 +1,20 @@
+# End-to-end tests of `taxis sweep` (label sweep; mpi and slurm for the
+# engines). The mpi and slurm cases are registered only where their tools
+# are installed (tools/deps.sh installs them, so CI runs them).
+if(TARGET taxis)
+  foreach(c table equal resume interrupt fail errors)
+    add_test(NAME sweep_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:taxis> ${c})
+    set_tests_properties(sweep_${c} PROPERTIES LABELS sweep TIMEOUT 180)
+  endforeach()
+  find_program(TAXIS_MPIRUN mpirun)
+  if(MPI_C_FOUND AND TAXIS_MPIRUN)
+    add_test(NAME sweep_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:taxis> mpi)
+    set_tests_properties(sweep_mpi PROPERTIES LABELS "sweep;mpi" TIMEOUT 180)
+  endif()
+  find_program(TAXIS_SLURMD slurmd PATHS /usr/sbin)
+  find_program(TAXIS_SBATCH sbatch)
+  if(TAXIS_SLURMD AND TAXIS_SBATCH)
+    add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:taxis> slurm)
+    set_tests_properties(sweep_slurm PROPERTIES LABELS "sweep;slurm" TIMEOUT 300)
+  endif()
+endif()

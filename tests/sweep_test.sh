@@ -1,0 +1,230 @@
+#!/usr/bin/env bash
+# sweep_test.sh TAXIS CASE: end-to-end checks of `taxis sweep` (INTERFACE.md,
+# "Sweeps"): the table against each run's series.csv, runs equal to `taxis
+# run`, resume after a kill, interruption, failing points, bad sweep files,
+# the figure, MPI ranks against --jobs 1, a real Slurm job array.
+set -u
+TAXIS=$1
+CASE=$2
+T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-sweep.XXXXXX")
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+HERE=$(cd "$(dirname "$0")" && pwd)
+
+# A tiny scene: 300 agents, 20 steps, detection, no frames.
+cat > "$T/small.yaml" <<'YAML'
+agents:
+  count: 300
+  mass: 0.0033333333333333335
+  h_min: 0.08
+detection:
+  enabled: true
+  learn_after: 5
+time:
+  steps: 20
+  cfl_action: clamp
+render:
+  enabled: false
+video:
+  enabled: false
+output:
+  dump_every: 10
+figure:
+  plots: false
+YAML
+
+# 2 values x 2 values x 2 seeds = 8 runs
+cat > "$T/grid.yaml" <<'YAML'
+scene: small.yaml
+set:
+  time.steps: 30
+vary:
+  agents.diffusivity: [1e-3, 1e-2]
+  agents.sensitivity: [0.05, 0.2]
+seeds: [1, 2]
+YAML
+
+# col FILE NAME: the column number of NAME in FILE's header
+col() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
+
+# check_table DIR: every row of DIR/results.csv against its run's series.csv
+check_table() {
+  local d=$1 tab=$1/results.csv
+  head -1 "$tab" | grep -qx 'run,agents.diffusivity,agents.sensitivity,seed,status,message,steps,wall_seconds,structures,active,max_density,signal_total,cfl,structures_mean' \
+    || fail "results.csv header: $(head -1 "$tab")"
+  [ "$(tail -n +2 "$tab" | wc -l)" = 8 ] || fail "results.csv should have 8 rows"
+  local run D S seed st msg steps wall str act maxd sig cfl smean
+  while IFS=, read -r run D S seed st msg steps wall str act maxd sig cfl smean; do
+    local s=$d/runs/$run/series.csv
+    [ "$st" = ok ] || { fail "run $run: status $st"; continue; }
+    [ -s "$s" ] || { fail "run $run: no series.csv"; continue; }
+    # the last row's figures, as series.csv writes them
+    local want
+    want=$(tail -1 "$s" | awk -F, -v a="$(col "$s" step)" -v b="$(col "$s" structures)" -v c="$(col "$s" active)" \
+           -v e="$(col "$s" max_density)" -v f="$(col "$s" signal_total)" -v g="$(col "$s" cfl)" \
+           '{ print $a "," $b "," $c "," $e "," $f "," $g }')
+    [ "$steps,$str,$act,$maxd,$sig,$cfl" = "$want" ] || fail "run $run: table $steps,$str,$act,$maxd,$sig,$cfl, series.csv $want"
+    # structures_mean: over the last tenth of the rows
+    local mean
+    mean=$(awk -F, -v c="$(col "$s" structures)" 'NR > 1 { v[NR] = $c; n = NR } END { k = int((n - 1) / 10); if (k < 1) k = 1; for (i = n - k + 1; i <= n; i++) s += v[i]; printf "%.6f", s / k }' "$s")
+    awk -v a="$smean" -v b="$mean" 'BEGIN { exit !((a - b) ^ 2 < 1e-12) }' || fail "run $run: structures_mean $smean, from series.csv $mean"
+    # the run was made with its row's keys
+    grep -q "diffusivity: $(awk -v v="$D" 'BEGIN { printf "%g", v }')\$" "$d/runs/$run/scene.resolved.yaml" || fail "run $run: not Da = $D"
+    grep -q "seed: $seed\$" "$d/runs/$run/scene.resolved.yaml" || fail "run $run: not seed $seed"
+  done < <(tail -n +2 "$tab")
+}
+
+case "$CASE" in
+table)
+  (cd "$T" && "$TAXIS" sweep grid.yaml --jobs 2 --quiet) || fail "sweep exited $?"
+  [ -s "$T/out/grid/sweep.resolved.yaml" ] || fail "default DIR out/grid lacks sweep.resolved.yaml"
+  check_table "$T/out/grid"
+  [ -z "$(find "$T/out/grid" -name '*.part' -o -name '*.tmp*')" ] || fail "temporary files left behind"
+  # the seeds differ, the values differ: the runs are not copies
+  cmp -s "$T/out/grid/runs/0000/series.csv" "$T/out/grid/runs/0001/series.csv" && fail "seeds 1 and 2 gave the same run"
+  cmp -s "$T/out/grid/runs/0000/series.csv" "$T/out/grid/runs/0004/series.csv" && fail "Da 1e-3 and 1e-2 gave the same run"
+  # the figure: a heatmap for two keys, a line for one
+  head -c 8 "$T/out/grid/sweep.png" | od -An -c | grep -q 'P   N   G' || fail "sweep.png is not a PNG"
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/one" --set agents.sensitivity=0.1 --quiet 2> "$T/err.txt" \
+    && fail "--set of a varied key accepted"
+  printf 'scene: small.yaml\nvary:\n  agents.diffusivity: [1e-3, 1e-2, 1e-1]\nseeds: 2\nset:\n  render.enabled: true\n  render.width: 64\n  render.height: 64\n  render.every: 10\n' > "$T/line.yaml"
+  "$TAXIS" sweep "$T/line.yaml" --out "$T/line" --quiet || fail "line sweep"
+  [ -s "$T/line/sweep.png" ] || fail "no sweep.png for one key"
+  [ -s "$T/line/montage.png" ] || fail "rendered runs but no montage.png"
+  [ -e "$T/out/grid/montage.png" ] && fail "montage.png without frames"
+  ;;
+equal)
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/sw" --jobs 2 --quiet || fail "sweep exited $?"
+  # run 0005 is Da = 1e-2, chi = 0.05, seed 2; taxis run with the same keys
+  "$TAXIS" run "$T/small.yaml" --out "$T/by-hand" --quiet --threads 1 --set time.steps=30 \
+    --set agents.diffusivity=1e-2 --set agents.sensitivity=0.05 --set time.seed=2 || fail "taxis run"
+  for f in series.csv structures.csv events.csv particles/000010.csv particles/000030.csv links/000030.csv scene.resolved.yaml; do
+    cmp -s "$T/sw/runs/0005/$f" "$T/by-hand/$f" || fail "runs/0005/$f differs from taxis run's"
+  done
+  [ "$(cd "$T/sw/runs/0005" && find . -type f | sort)" = "$(cd "$T/by-hand" && find . -type f | sort)" ] \
+    || fail "the run folder does not hold the files of taxis run"
+  ;;
+resume)
+  printf 'scene: small.yaml\nset:\n  time.steps: 80\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3, 1e-2]\nseeds: 1\n' > "$T/r.yaml"
+  "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 --quiet &
+  pid=$!
+  for i in $(seq 1 300); do [ -e "$T/r/status/0001.yaml" ] && break; sleep 0.1; done
+  kill -KILL $pid
+  wait $pid 2> /dev/null
+  sleep 0.5
+  done_before=$(ls "$T/r/status" | grep -c '\.yaml$')
+  [ "$done_before" -ge 2 ] && [ "$done_before" -lt 4 ] || fail "expected 2 or 3 runs done before the kill, got $done_before"
+  stat -c '%i %Y' "$T"/r/status/*.yaml > "$T/before.txt"
+  "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 2> "$T/err.txt" || fail "resumed sweep exited $?: $(cat "$T/err.txt")"
+  # the finished runs were not run again: their status files are untouched
+  while read -r ino mt; do grep -q "^$ino " <(stat -c '%i %Y' "$T"/r/status/*.yaml) || fail "a finished run was run again"; done < "$T/before.txt"
+  grep -q "($done_before of them done before)" "$T/err.txt" || fail "summary does not count $done_before done before: $(cat "$T/err.txt")"
+  [ "$(grep -c ',ok,' "$T/r/results.csv")" = 4 ] || fail "after resume not every run is ok: $(cat "$T/r/results.csv")"
+  # a changed sweep that would reuse the folders for other keys is refused
+  sed 's/time.steps: 80/time.steps: 81/' "$T/r.yaml" > "$T/r2.yaml"
+  "$TAXIS" sweep "$T/r2.yaml" --out "$T/r" --quiet 2> "$T/err.txt"
+  [ $? = 2 ] || fail "a changed sweep into the same DIR: not exit 2"
+  grep -q "other keys" "$T/err.txt" || fail "changed sweep: $(cat "$T/err.txt")"
+  ;;
+interrupt)
+  printf 'scene: small.yaml\nset:\n  time.steps: 100000\nvary:\n  agents.diffusivity: [1e-3, 1e-2, 1e-1]\n' > "$T/i.yaml"
+  printf 'scene: small.yaml\nset:\n  time.steps: 20\n' > "$T/quick.yaml"
+  "$TAXIS" sweep "$T/i.yaml" --out "$T/i" --jobs 2 --quiet &
+  pid=$!
+  for i in $(seq 1 100); do [ -e "$T/i/runs/0001/scene.resolved.yaml" ] && break; sleep 0.1; done
+  sleep 1
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "SIGINT: exit $rc, expected 130"
+  grep -q '^0000,1e-3,1,interrupted,' "$T/i/results.csv" || fail "run 0000 not interrupted: $(cat "$T/i/results.csv")"
+  grep -q '^0002,1e-1,1,pending,' "$T/i/results.csv" || fail "run 0002 not pending"
+  # the interrupted runs finalised their files (taxis run's SIGINT path)
+  [ "$(wc -l < "$T/i/runs/0000/series.csv")" -gt 2 ] || fail "interrupted run left no series"
+  ;;
+fail)
+  printf 'scene: small.yaml\nset:\n  time.cfl_action: stop\nvary:\n  time.cfl_limit: [1, 1e-6]\nseeds: 2\n' > "$T/f.yaml"
+  "$TAXIS" sweep "$T/f.yaml" --out "$T/f" --jobs 2 2> "$T/err.txt"
+  rc=$?
+  [ "$rc" = 1 ] || fail "a failing point: exit $rc, expected 1"
+  [ "$(grep -c ',ok,' "$T/f/results.csv")" = 2 ] || fail "the good point's runs should be ok: $(cat "$T/f/results.csv")"
+  [ "$(grep -c ',failed,"step 1: Courant number' "$T/f/results.csv")" = 2 ] || fail "the bad point's runs should fail at step 1: $(cat "$T/f/results.csv")"
+  grep -q 'run 0002 failed: step 1' "$T/err.txt" || fail "the failure is not reported: $(cat "$T/err.txt")"
+  # a failed run is an outcome: running the sweep again does not repeat it
+  "$TAXIS" sweep "$T/f.yaml" --out "$T/f" --quiet
+  [ $? = 1 ] || fail "resumed failing sweep should still exit 1"
+  ;;
+errors)
+  # bad_sweep LINE KEY TEXT: a sweep file wrong at LINE for KEY, exit 2, nothing written
+  bad_sweep() {
+    local line=$1 key=$2 f="$T/bad$RANDOM.yaml"
+    printf '%s\n' "$3" > "$f"
+    "$TAXIS" sweep "$f" --out "$T/never" > /dev/null 2> "$T/err.txt"
+    local rc=$?
+    [ "$rc" = 2 ] || fail "sweep ($key) exited $rc, expected 2"
+    grep -q -- "^taxis sweep: $f:$line: $key: " "$T/err.txt" || fail "sweep ($key): $(cat "$T/err.txt")"
+    [ -e "$T/never" ] && fail "a bad sweep ($key) wrote output"
+  }
+  bad_sweep 3 agents.diffusivity $'scene: small.yaml\nvary:\n  agents.diffusivity: [1e-3, -1]'
+  bad_sweep 6 agents.count $'scene: small.yaml\nvary:\n  agents.diffusivity: [1e-3]\n  agents.count:\n    - 10\n    - many'
+  bad_sweep 3 agents.colour $'scene: small.yaml\nset:\n  agents.colour: red'
+  bad_sweep 3 agents.nosuch $'scene: small.yaml\nvary:\n  agents.nosuch: [1, 2]'
+  bad_sweep 3 time.cfl_action $'scene: small.yaml\nset:\n  time.cfl_action: sometimes'
+  bad_sweep 1 scene $'scene: missing.yaml'
+  bad_sweep 2 seeds $'scene: small.yaml\nseeds: [1, two]'
+  bad_sweep 2 seeds $'scene: small.yaml\nseeds: 0'
+  bad_sweep 2 oops $'scene: small.yaml\noops: 3'
+  bad_sweep 3 agents.diffusivity $'scene: small.yaml\nvary:\n  agents.diffusivity: 1e-3'
+  bad_sweep 3 time.seed $'scene: small.yaml\nvary:\n  time.seed: [1, 2]\nseeds: 2'
+  bad_sweep 4 yaml $'scene: small.yaml\nvary: [1,\n'
+  # a cross-key error of one point names the line of the value that causes it
+  bad_sweep 6 agents.init_file $'scene: small.yaml\nvary:\n  agents.diffusivity: [1e-3]\n  agents.init:\n    - uniform\n    - file'
+  "$TAXIS" sweep "$T/nofile.yaml" > /dev/null 2> "$T/err.txt"; [ $? = 2 ] || fail "a missing sweep file: not exit 2"
+  "$TAXIS" sweep > /dev/null 2>&1; [ $? = 2 ] || fail "no sweep file: not exit 2"
+  "$TAXIS" sweep "$T/grid.yaml" --jobs 0 > /dev/null 2>&1; [ $? = 2 ] || fail "--jobs 0: not exit 2"
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/x" --task 8 > /dev/null 2>&1; [ $? = 2 ] || fail "--task past the runs: not exit 2"
+  ;;
+mpi)
+  command -v mpirun > /dev/null || { fail "mpirun not found"; exit 1; }
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/j1" --jobs 1 --quiet || fail "--jobs 1 exited $?"
+  mpirun --allow-run-as-root --oversubscribe -np 2 "$TAXIS" sweep "$T/grid.yaml" --out "$T/mpi" --quiet \
+    > "$T/mpi.txt" 2>&1 || fail "mpirun -np 2 exited $?: $(cat "$T/mpi.txt")"
+  check_table "$T/mpi"
+  # the same table, but for the wall times
+  diff <(cut -d, -f1-7,9- "$T/j1/results.csv") <(cut -d, -f1-7,9- "$T/mpi/results.csv") > "$T/diff.txt" \
+    || fail "mpirun -np 2 and --jobs 1 give different tables: $(cat "$T/diff.txt")"
+  for r in 0 1; do
+    grep -lq "^rank: $r\$" "$T"/mpi/status/*.yaml || fail "rank $r ran no run"
+  done
+  for f in series.csv particles/000030.csv; do
+    cmp -s "$T/j1/runs/0003/$f" "$T/mpi/runs/0003/$f" || fail "run 0003 $f differs under MPI"
+  done
+  ;;
+slurm)
+  bash "$HERE/slurm_local.sh" start "$T/slurm" > "$T/slurm.txt" 2>&1 || { cat "$T/slurm.txt" >&2; fail "single-node Slurm did not start"; bash "$HERE/slurm_local.sh" stop "$T/slurm"; exit 1; }
+  export SLURM_CONF="$T/slurm/slurm.conf"
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/sl" --slurm > "$T/job.sh" || fail "--slurm exited $?"
+  grep -q '^#SBATCH --array=0-7$' "$T/job.sh" || fail "the script's array is not 0-7: $(cat "$T/job.sh")"
+  sbatch --parsable "$T/job.sh" > "$T/jobid.txt" 2> "$T/sbatch.txt" || fail "sbatch: $(cat "$T/sbatch.txt")"
+  # the collect job writes results.csv once every task has ended
+  for i in $(seq 1 900); do
+    [ -s "$T/sl/results.csv" ] && [ -z "$(squeue -h 2> /dev/null)" ] && break
+    sleep 0.2
+  done
+  ls "$T/sl/slurm" | grep -q '^collect-' || fail "no collect job ran: $(ls "$T/sl/slurm")"
+  [ -s "$T/sl/results.csv" ] || { fail "no results.csv from the collect job"; cat "$T"/sl/slurm/* >&2; }
+  check_table "$T/sl"
+  [ "$(ls "$T/sl/slurm" | grep -c "^$(cat "$T/jobid.txt")_[0-7].out\$")" = 8 ] || fail "not 8 array tasks: $(ls "$T/sl/slurm")"
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/j1" --jobs 1 --quiet || fail "--jobs 1 exited $?"
+  diff <(cut -d, -f1-7,9- "$T/j1/results.csv") <(cut -d, -f1-7,9- "$T/sl/results.csv") > "$T/diff.txt" \
+    || fail "the Slurm array and --jobs 1 give different tables: $(cat "$T/diff.txt")"
+  bash "$HERE/slurm_local.sh" stop "$T/slurm"
+  ;;
+*)
+  fail "unknown case $CASE"
+  ;;
+esac
+
+if [ "$fails" = 0 ]; then rm -rf "$T"; echo "ok: sweep $CASE"; exit 0; fi
+echo "kept $T" >&2
+exit 1
