@@ -60,7 +60,7 @@ if(NOT TAXIS_CORE_ONLY)
   target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
   target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
     TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
-  # Link only OSMesa for GL: it exports the gl* entry points (RENDERING-NOTES).
+  # Link only OSMesa for GL: it exports the gl* entry points (Debian 12: libOSMesa carries the GL dispatch itself).
   target_link_libraries(taxis_gfx PUBLIC taxis_core PkgConfig::OSMESA PkgConfig::FREETYPE m)
   if(EGL_FOUND)
     target_compile_definitions(taxis_gfx PRIVATE TAXIS_HAVE_EGL=1)
@@ -73,9 +73,10 @@ if(NOT TAXIS_CORE_ONLY)
   target_link_libraries(taxis_video PUBLIC PkgConfig::AV)
 
   # --- the taxis command -------------------------------------------------
-  add_executable(taxis src/cli/main.c src/cli/run.c src/media/figure.c src/media/canvas.c
-    src/cli/progress.c src/cli/sweep.c src/cli/sweepfile.c src/cli/sweeptable.c
-    src/cli/sweepplot.c src/cli/sweep_mpi.c src/media/sweepfig.c)
+  add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
+    src/media/figure.c src/media/canvas.c src/cli/progress.c
+    src/cli/sweep.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
+    src/cli/sweep_mpi.c src/media/sweepfig.c)
   target_include_directories(taxis PRIVATE src)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
   # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
