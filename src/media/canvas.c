@@ -1,6 +1,6 @@
 /* canvas: an RGB image drawn on the CPU for figures: filled rectangles,
  * frames, FreeType text (upright or rotated), anti-aliased polylines and
- * axis ticks at 1-2-5 steps. */
+ * tick labels. */
 #include "canvas.h"
 
 #include <math.h>
@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/util.h"
 #include "render/text.h"
 
 /* ---- canvas: RGB, row 0 at the top --------------------------------------- */
@@ -20,7 +21,7 @@ int taxis_canvas_init(struct taxis_canvas *c, int w, int h)
 {
     c->w = w;
     c->h = h;
-    c->rgb = malloc((size_t)w * (size_t)h * 3);
+    c->rgb = taxis_malloc2((size_t)w * (size_t)h, 3);
     if (!c->rgb) return -1;
     memset(c->rgb, 255, (size_t)w * (size_t)h * 3);
     return 0;
@@ -60,7 +61,7 @@ static uint8_t *text_mask(const struct taxis_font *f, const char *s, int *w, int
     *w = (int)ceil(taxis_font_text_width(f, s)) + 4;
     *h = taxis_font_line_height(f) + 2;
     uint8_t *m = calloc((size_t)*w * (size_t)*h, 1);
-    float *q = malloc((len + 1) * 8 * sizeof *q);
+    float *q = taxis_malloc2((len + 1) * 8, sizeof *q);
     if (!m || !q) { free(m); free(q); return NULL; }
     size_t n = taxis_font_layout(f, s, 1.0, taxis_font_ascent(f) + 1.0, q, len + 1);
     const uint8_t *atlas;
@@ -114,23 +115,6 @@ int taxis_canvas_text(struct taxis_canvas *c, const struct taxis_font *f, const 
     return 0;
 }
 /* ---- ticks ----------------------------------------------------------------- */
-
-/* Ticks at multiples of a 1-2-5 step in [lo, hi], about target of them;
- * min_step > 0 bounds the step from below (integer axes). */
-int taxis_ticks_nice(double lo, double hi, int target, double min_step, double *ticks, int max,
-                      double *step_out)
-{
-    double range = hi - lo;
-    if (!(range > 0.0)) range = fabs(lo) > 0 ? fabs(lo) : 1.0;
-    double raw = range / target, mag = pow(10.0, floor(log10(raw))), fr = raw / mag;
-    double step = (fr < 1.5 ? 1.0 : fr < 3.0 ? 2.0 : fr < 7.0 ? 5.0 : 10.0) * mag;
-    if (step < min_step) step = min_step;
-    int n = 0;
-    for (double t = ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9 && n < max; t += step)
-        ticks[n++] = fabs(t) < step * 1e-9 ? 0.0 : t;
-    *step_out = step;
-    return n;
-}
 
 void taxis_tick_label(char *buf, size_t len, double v, double step)
 {

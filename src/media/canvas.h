@@ -1,5 +1,6 @@
 /* canvas: RGB images drawn on the CPU for the figures (figure.c,
- * sweepfig.c): rectangles, frames, FreeType text, polylines, axis ticks. */
+ * sweepfig.c): rectangles, frames, FreeType text, polylines, tick labels
+ * (where the ticks go: render/ticks.h). */
 #ifndef TAXIS_CANVAS_H
 #define TAXIS_CANVAS_H
 
@@ -31,10 +32,6 @@ void taxis_canvas_frame(struct taxis_canvas *c, int x, int y, int w, int h, cons
 int taxis_canvas_text(struct taxis_canvas *c, const struct taxis_font *f, const char *s, double x,
                       double y, int align, int vertical, const uint8_t col[3]);
 
-/* About target ticks at multiples of a 1-2-5 step in [lo, hi] (step >=
- * min_step); returns the count, the step in *step_out. */
-int taxis_ticks_nice(double lo, double hi, int target, double min_step, double *ticks, int max,
-                     double *step_out);
 /* A tick's label with the digits its step needs. */
 void taxis_tick_label(char *buf, size_t len, double v, double step);
 

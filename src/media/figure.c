@@ -4,7 +4,6 @@
  * coverage from the glyph atlas of text.h, blended per pixel. */
 #include "figure.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,7 +17,8 @@
 #include "taxis/snapshot.h"
 #include "render/text.h"
 #include "canvas.h"
-
+#include "render/ticks.h"
+#include "core/util.h"
 
 /* Split s into lines of at most max_w pixels at spaces (", " preferred).
  * Writes up to maxl lines of at most 511 characters; returns the count. */
@@ -290,14 +290,6 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
              s->detection ? "on" : "off");
 }
 
-static void dir_of(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(dir, len, ".");
-    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
-    if (!dir[0]) snprintf(dir, len, "/");
-}
-
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
 {
     char path[1200];
@@ -320,7 +312,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
     const struct taxis_scene *s = &f->scene;
     struct block *b = calloc(1, sizeof *b);
     if (!b) { snprintf(err, errlen, "out of memory"); return -1; }
-    dir_of(path, b->dir, sizeof b->dir);
+    taxis_path_dir(path, b->dir, sizeof b->dir);
     b->side = f->side;
     b->heat = (s->layers & TAXIS_LAYER_DENSITY) ? 2 : (s->layers & TAXIS_LAYER_SIGNAL) ? 1 : 0;
     b->logscale = s->scale == TAXIS_SCALE_LOG;
@@ -376,7 +368,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         const uint8_t *rgba;
         if (taxis_render_frame(r, f->snap[i], &rgba, err, errlen)) goto end;
         struct panel *p = &b->p[b->n];
-        p->rgb = malloc(np * 3);
+        p->rgb = taxis_malloc2(np, 3);
         if (!p->rgb) { snprintf(err, errlen, "out of memory"); goto end; }
         for (size_t k = 0; k < np; k++) memcpy(p->rgb + 3 * k, rgba + 4 * k, 3);
         p->step = f->snap[i]->step;
@@ -516,7 +508,7 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
 
     struct taxis_canvas c;
     float *cov = calloc((size_t)pw * (size_t)ph, sizeof *cov);
-    double *px = malloc((n ? n : 1) * sizeof *px), *py = malloc((n ? n : 1) * sizeof *py);
+    double *px = taxis_malloc2((n ? n : 1), sizeof *px), *py = taxis_malloc2((n ? n : 1), sizeof *py);
     if (taxis_canvas_init(&c, W, H) || !cov || !px || !py) {
         free(c.rgb); free(cov); free(px); free(py);
         taxis_font_free(f); taxis_font_free(ft);
@@ -567,28 +559,22 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     return rc;
 }
 
-/* agents.count and the scene name from a scene.resolved.yaml (the file
- * taxis_scene_write makes: two-space indented sections). */
+/* agents.count and the scene name of a run, from its scene.resolved.yaml
+ * read by the scene parser. -1: no such file, or not a scene. */
 static long resolved_count(const char *dir, char *name, size_t namelen)
 {
-    char path[1200], line[1024];
+    char path[1200], err[2048];
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
-    FILE *fp = fopen(path, "r");
-    if (!fp) return -1;
+    struct taxis_scene *s = malloc(sizeof *s);
+    if (!s) return -1;
     long n = -1;
-    int in_agents = 0;
-    while (fgets(line, sizeof line, fp)) {
-        if (!strncmp(line, "name:", 5)) {
-            char *q = strchr(line, '"'), *e = q ? strchr(q + 1, '"') : NULL;
-            if (q && e) snprintf(name, namelen, "%.*s", (int)(e - q - 1), q + 1);
-        }
-        if (isalpha((unsigned char)line[0])) in_agents = !strncmp(line, "agents:", 7);
-        else if (in_agents && sscanf(line, " count: %ld", &n) == 1) break;
+    if (taxis_scene_load(s, path, NULL, 0, err, sizeof err) == 0) {
+        snprintf(name, namelen, "%s", s->name);
+        n = s->count;
     }
-    fclose(fp);
+    free(s);
     return n;
 }
-
 int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
                       char *err, size_t errlen)
 {
@@ -613,15 +599,15 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
         return -1;
     }
     size_t n = 0, cap = 1024;
-    double *xs = malloc(cap * sizeof *xs), *s = malloc(cap * sizeof *s), *a = malloc(cap * sizeof *a);
+    double *xs = taxis_malloc2(cap, sizeof *xs), *s = taxis_malloc2(cap, sizeof *s), *a = taxis_malloc2(cap, sizeof *a);
     int rc = -1;
     if (!xs || !s || !a) { snprintf(err, errlen, "out of memory"); goto end; }
     while (fgets(line, sizeof line, fp)) {
         if (n == cap) {
             cap *= 2;
-            double *nx = realloc(xs, cap * sizeof *xs); if (nx) xs = nx;
-            double *ns = realloc(s, cap * sizeof *s); if (ns) s = ns;
-            double *na = realloc(a, cap * sizeof *a); if (na) a = na;
+            double *nx = taxis_realloc2(xs, cap, sizeof *xs); if (nx) xs = nx;
+            double *ns = taxis_realloc2(s, cap, sizeof *s); if (ns) s = ns;
+            double *na = taxis_realloc2(a, cap, sizeof *a); if (na) a = na;
             if (!nx || !ns || !na) { snprintf(err, errlen, "out of memory"); goto end; }
         }
         int col = 0, got = 0;

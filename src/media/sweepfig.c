@@ -9,6 +9,7 @@
 
 #include "canvas.h"
 #include "render/text.h"
+#include "render/ticks.h"
 #include "taxis/image.h"
 #include "taxis/render.h"
 #include "taxis/scene.h"
