@@ -208,6 +208,56 @@ bounds)
   expect_error 2 "name: must be a plain file name" -- run "$T/small.yaml" --set name=..
   expect_error 2 "name: must be a plain file name" -- run "$T/small.yaml" --set name=.
   ;;
+faults)
+  # A full disk (a file size limit: EFBIG, SIGXFSZ ignored) mid-run: exit 1
+  # naming the step and the cause; the logs keep their whole rows, nothing
+  # is left as .part or .tmp.
+  for lim in 60 400; do
+    d="$T/full$lim"
+    ( trap '' XFSZ; ulimit -f $lim
+      exec "$TAXIS" run "$T/small.yaml" --out "$d" --quiet --set time.steps=300 --set render.every=20 \
+          --set output.dump_every=100 --set agents.count=2000 --set agents.mass=0.0005 ) 2> "$T/full.err"
+    rc=$?
+    [ $rc = 1 ] || fail "file size limit ${lim}k: exit $rc, expected 1"
+    grep -Eq "step [0-9]+: .*(File too large|No space left on device)" "$T/full.err" \
+        || fail "file size limit ${lim}k: message lacks the step or the cause: $(cat "$T/full.err")"
+    left=$(find "$d" -name '*.part' -o -name '*.tmp')
+    [ -z "$left" ] || fail "file size limit ${lim}k: left $left"
+    [ -s "$d/series.csv" ] || fail "file size limit ${lim}k: no series.csv"
+    awk -F, '{ if (NF != 9) exit 1 }' "$d/series.csv" || fail "file size limit ${lim}k: a partial row in series.csv"
+  done
+  # SIGTERM at any moment of start-up: exit 130 with nothing half-written,
+  # or (a signal before main, while the loader maps the GL and codec
+  # libraries) killed with nothing written at all
+  for t in 0.02 0.05 0.1 0.15 0.2 0.3 0.5 0.8 1.2 2; do
+    d="$T/early$t"
+    "$TAXIS" run "$T/small.yaml" --out "$d" --quiet --set time.steps=100000 > /dev/null 2>&1 &
+    pid=$!
+    sleep $t
+    kill -TERM $pid
+    wait $pid
+    rc=$?
+    case $rc in
+      130) ;;
+      143) [ -e "$d" ] && fail "SIGTERM after $t s: killed (143) after writing $(ls "$d")" ;;
+      *) fail "SIGTERM after $t s: exit $rc, expected 130" ;;
+    esac
+    left=$(find "$d" -name '*.part' -o -name '*.tmp' 2>/dev/null)
+    [ -z "$left" ] || fail "SIGTERM after $t s: left $left"
+  done
+  # an --out too long for the paths under it is refused, not cut short
+  long=$T$(for i in $(seq 1 21); do printf '/%s' "$(printf 'd%.0s' $(seq 1 50))"; done)
+  expect_error 2 "--out: longer than" -- run "$T/small.yaml" --out "$long" --quiet
+  [ -e "$T/dddddddddddddddddddddddddddddddddddddddddddddddddd" ] && fail "a cut --out was created"
+  # out of memory is exit 1 naming memory (not the exit 2 of a bad scene);
+  # the address space is capped so the allocation fails (not under ASan)
+  if [ -z "${TAXIS_SANITIZED:-}" ]; then
+    ( ulimit -v 2000000; exec "$TAXIS" run "$T/small.yaml" --out "$T/oom" --quiet \
+        --set agents.count=500000000 --set render.enabled=false ) 2> "$T/oom.err"
+    rc=$?
+    [ $rc = 1 ] && grep -q "out of memory" "$T/oom.err" || fail "out of memory: exit $rc: $(cat "$T/oom.err")"
+  fi
+  ;;
 *)
   echo "unknown case $CASE" >&2
   exit 2

@@ -15,10 +15,19 @@ struct taxis_file {
     FILE *f;
     char path[1200];
     char part[1210];
+    int keep_rows;              /* a log (series, structures, events): kept on failure */
+    int err_no;                 /* errno of the first failed write, 0 none */
 };
 
+/* Open path.part. -1 with err: it cannot be created, or path is longer
+ * than the buffer (never cut short). */
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen);
-/* Flush, close and rename to the final name. Returns 0 or -1. */
+/* After writes: 0, or -1 once any write has failed (its errno kept). */
+int taxis_file_check(struct taxis_file *tf);
+/* Flush, close and rename to the final name. Returns 0, or -1 with err
+ * naming the cause (strerror). On a failed write a log keeps its whole
+ * rows under the final name (as an interrupted run's would); any other
+ * file is removed. Nothing stays under the .part name. */
 int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen);
 
 /* mkdir -p. Returns 0 or -1 with err. */

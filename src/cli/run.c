@@ -146,11 +146,15 @@ static int open_drawing(struct run *r)
     return 0;
 }
 
+/* Installed before anything is read or written, so that SIGINT or SIGTERM
+ * at any moment leaves finished files (exit 130), never .part ones. With
+ * SA_RESTART a signal does not fail a write in flight on another thread. */
 static void catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
@@ -167,7 +171,9 @@ static int advance(struct run *r, long step)
         r->sim->warning[0] = 0;
     }
     if (taxis_output_series(&r->out, &r->sim->stats) || taxis_output_events(&r->out, r->sim)) {
-        snprintf(r->err, sizeof r->err, "step %ld: writing series.csv/events.csv failed", step);
+        const struct taxis_file *f = r->out.series.err_no ? &r->out.series : &r->out.events;
+        snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step, f->path,
+                 strerror(f->err_no ? f->err_no : EIO));
         return -1;
     }
     return 0;
@@ -178,9 +184,18 @@ static int write_dumps(struct run *r, long step)
 {
     const struct taxis_scene *s = &r->scene;
     const int dump = s->dump_every > 0 && step % s->dump_every == 0;
-    if (dump && taxis_output_dump(&r->out, r->sim, r->err, sizeof r->err)) return -1;
-    if (step > 0 && (dump || (s->dump_every == 0 && step % s->every == 0)))
-        taxis_output_structures(&r->out, r->sim);
+    if (dump && taxis_output_dump(&r->out, r->sim, r->err, sizeof r->err)) {
+        char e[sizeof r->err - 32];
+        snprintf(e, sizeof e, "%.2000s", r->err);
+        snprintf(r->err, sizeof r->err, "step %ld: %s", step, e);
+        return -1;
+    }
+    if (step > 0 && (dump || (s->dump_every == 0 && step % s->every == 0))
+        && taxis_output_structures(&r->out, r->sim)) {
+        snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step,
+                 r->out.structures.path, strerror(r->out.structures.err_no));
+        return -1;
+    }
     return 0;
 }
 
@@ -285,16 +300,29 @@ static void run_free(struct run *r)
 int taxis_run(const struct taxis_run_args *a)
 {
     struct run r = { .a = a, .status = RUN_DONE };
+    catch_signals();
+    /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
+     * bytes more: a directory too long for that is refused, never cut. */
+    const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
+    if (a->out && strlen(a->out) > most) {
+        fprintf(stderr, "taxis: --out: longer than %zu bytes\n", most);
+        return 2;
+    }
     int rc = load_scene(a, &r.scene);
     if (rc) return rc;
     if (a->threads > 0) omp_set_num_threads(a->threads);
 
     /* The simulation first: a bad init file is a scene error (exit 2),
-     * reported before anything is written. */
+     * reported before anything is written; no memory for it is exit 1. */
     r.sim = taxis_sim_create(&r.scene, r.err, sizeof r.err);
     if (!r.sim) {
+        const int oom = errno == ENOMEM;
         fprintf(stderr, "taxis: %s\n", r.err);
-        return 2;
+        return oom ? 1 : 2;
+    }
+    if (interrupted) {
+        taxis_sim_free(r.sim);
+        return 130;
     }
     r.scene.count = r.sim->scene.count;  /* an init file fixes the count */
 
@@ -304,7 +332,6 @@ int taxis_run(const struct taxis_run_args *a)
         r.status = RUN_FAILED;
         goto end;
     }
-    catch_signals();
     taxis_progress_begin(&prog, r.scene.steps, a->quiet);
     for (long step = 0; step <= r.scene.steps; step++) {
         if (interrupted) {

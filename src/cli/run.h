@@ -13,6 +13,10 @@ struct taxis_run_args {
     const char *reference;      /* directory of reference frames, or NULL */
 };
 
+/* The longest a run's file path is past its directory
+ * ("/particles/1000000000000000.csv.part", "/frames/... .diff.png.tmp"). */
+#define TAXIS_RUN_SUFFIX_MAX 64
+
 /* Each returns the process exit status (0, 1, 2 or 130). */
 int taxis_run(const struct taxis_run_args *a);
 int taxis_info(const struct taxis_run_args *a);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "taxis/detect.h"
 #include "taxis/sim.h"
@@ -12,7 +13,11 @@
 
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
 {
-    snprintf(tf->path, sizeof tf->path, "%s", path);
+    memset(tf, 0, sizeof *tf);
+    if ((size_t)snprintf(tf->path, sizeof tf->path, "%s", path) >= sizeof tf->path) {
+        snprintf(err, errlen, "%.200s...: path longer than %zu bytes", path, sizeof tf->path - 1);
+        return -1;
+    }
     snprintf(tf->part, sizeof tf->part, "%s.part", path);
     tf->f = fopen(tf->part, "w");
     if (!tf->f) {
@@ -22,18 +27,54 @@ int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t e
     return 0;
 }
 
+int taxis_file_check(struct taxis_file *tf)
+{
+    if (!tf->f || !ferror(tf->f)) return 0;
+    if (!tf->err_no) tf->err_no = errno ? errno : EIO;
+    return -1;
+}
+
+/* Cut a log back to its last complete row (a full disk can stop a write
+ * in the middle of one). */
+static void keep_whole_rows(const char *path)
+{
+    FILE *f = fopen(path, "r+");
+    if (!f) return;
+    char buf[4096];
+    long end = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1, keep = 0;
+    for (long at = end; at > 0 && !keep;) {
+        long from = at > (long)sizeof buf ? at - (long)sizeof buf : 0;
+        size_t n = (size_t)(at - from);
+        if (fseek(f, from, SEEK_SET) != 0 || fread(buf, 1, n, f) != n) break;
+        for (size_t i = n; i > 0 && !keep; i--)
+            if (buf[i - 1] == '\n') keep = from + (long)i;
+        at = from;
+    }
+    if (end >= 0 && keep < end && ftruncate(fileno(f), keep) != 0) keep = -1;
+    fclose(f);
+}
+
 int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen)
 {
     if (!tf->f) return 0;
-    int bad = ferror(tf->f);
-    if (fclose(tf->f) != 0) bad = 1;
+    errno = 0;
+    if (fflush(tf->f) != 0 && !tf->err_no) tf->err_no = errno ? errno : EIO;
+    if (ferror(tf->f) && !tf->err_no) tf->err_no = EIO;
+    if (fclose(tf->f) != 0 && !tf->err_no) tf->err_no = errno ? errno : EIO;
     tf->f = NULL;
-    if (bad) {
-        snprintf(err, errlen, "%s: write failed", tf->part);
+    if (tf->err_no) {
+        snprintf(err, errlen, "%s: write failed: %s", tf->keep_rows ? tf->path : tf->part,
+                 strerror(tf->err_no));
+        if (tf->keep_rows) {
+            keep_whole_rows(tf->part);
+            rename(tf->part, tf->path);
+        }
+        remove(tf->part);
         return -1;
     }
     if (rename(tf->part, tf->path) != 0) {
         snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->part, tf->path, strerror(errno));
+        remove(tf->part);
         return -1;
     }
     return 0;
@@ -50,7 +91,10 @@ void taxis_path_dir(const char *path, char *dir, size_t len)
 int taxis_mkdirs(const char *dir, char *err, size_t errlen)
 {
     char buf[1024];
-    snprintf(buf, sizeof buf, "%s", dir);
+    if ((size_t)snprintf(buf, sizeof buf, "%s", dir) >= sizeof buf) {
+        snprintf(err, errlen, "%.200s...: directory path longer than %zu bytes", dir, sizeof buf - 1);
+        return -1;
+    }
     for (char *p = buf + 1; ; p++) {
         char c = *p;
         if (c == '/' || c == 0) {
@@ -74,12 +118,15 @@ int taxis_output_open(struct taxis_output *o, const char *dir, int detection, ch
     o->detection = detection;
     snprintf(path, sizeof path, "%s/series.csv", dir);
     if (taxis_file_open(&o->series, path, err, errlen)) return -1;
+    o->series.keep_rows = 1;
     fprintf(o->series.f, "step,time,structures,active,mass,max_density,signal_total,cfl,clamped\n");
     snprintf(path, sizeof path, "%s/structures.csv", dir);
     if (taxis_file_open(&o->structures, path, err, errlen)) return -1;
+    o->structures.keep_rows = 1;
     fprintf(o->structures.f, "step,id,members,cx,cy,area,mean_weight,max_weight,birth_step\n");
     snprintf(path, sizeof path, "%s/events.csv", dir);
     if (taxis_file_open(&o->events, path, err, errlen)) return -1;
+    o->events.keep_rows = 1;
     fprintf(o->events.f, "step,event,id,other\n");
     return 0;
 }
@@ -89,7 +136,7 @@ int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *s
     fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld\n", st->step, st->time,
             st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl,
             st->clamped);
-    return ferror(o->series.f) ? -1 : 0;
+    return taxis_file_check(&o->series);
 }
 
 int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim)
@@ -101,7 +148,7 @@ int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim)
         fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", sim->step,
                 st[k].id, st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight,
                 st[k].max_weight, st[k].birth_step);
-    return ferror(o->structures.f) ? -1 : 0;
+    return taxis_file_check(&o->structures);
 }
 
 int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
@@ -112,7 +159,7 @@ int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
     for (size_t k = 0; k < ne; k++)
         fprintf(o->events.f, "%ld,%s,%d,%d\n", ev[k].step, taxis_event_name(ev[k].kind), ev[k].id,
                 ev[k].other);
-    return ferror(o->events.f) ? -1 : 0;
+    return taxis_file_check(&o->events);
 }
 
 int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char *err, size_t errlen)
@@ -144,6 +191,7 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
         if (!li || !lj || !w) {
             free(li); free(lj); free(w);
             fclose(tf.f);
+            remove(tf.part);
             snprintf(err, errlen, "out of memory writing %s", path);
             return -1;
         }
