@@ -245,6 +245,19 @@ faults)
     left=$(find "$d" -name '*.part' -o -name '*.tmp' 2>/dev/null)
     [ -z "$left" ] || fail "SIGTERM after $t s: left $left"
   done
+  # a montage that cannot be written fails the run (was exit 0)
+  mkdir -p "$T/fig/figure.png"
+  expect_error 1 "taxis: figure: " -- run "$T/small.yaml" --out "$T/fig" --quiet --set "figure.steps=[0, 10]"
+  # taxis diff: tolerances out of range or NaN are refused (3e9 wrapped to a
+  # negative threshold), a comparison is a verdict or an error
+  "$TAXIS" run "$T/small.yaml" --out "$T/d1" --quiet --set time.steps=5 --set video.enabled=false || fail "run for diff"
+  a="$T/d1/frames/000000.png"; b="$T/d1/frames/000005.png"
+  for bad in "--pixel-threshold 3e9" "--pixel-threshold -1" "--pixel-threshold 2.5" "--min-psnr nan" \
+             "--min-psnr -5" "--min-ssim 2" "--min-ssim nan" "--max-fraction 1.5" "--max-fraction nan"; do
+    expect_error 2 "taxis diff: ${bad%% *}: expected" -- diff "$a" "$b" $bad
+  done
+  "$TAXIS" diff "$a" "$a" --min-psnr inf --out "$T/same.png" > /dev/null || fail "diff of a frame with itself"
+  [ -s "$T/same.png" ] || fail "diff --out wrote nothing"
   # an --out too long for the paths under it is refused, not cut short
   long=$T$(for i in $(seq 1 21); do printf '/%s' "$(printf 'd%.0s' $(seq 1 50))"; done)
   expect_error 2 "--out: longer than" -- run "$T/small.yaml" --out "$long" --quiet

@@ -56,8 +56,8 @@ void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
  * C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2, mean over the windows.
  * diff_rgb (may be NULL, width*height*3) receives the amplified difference:
  * a dimmed grey of A, turning red in proportion to 8 x the largest channel
- * difference of each pixel. t NULL: the defaults. Returns 0, or -1 if sizes
- * differ. */
+ * difference of each pixel. t NULL: the defaults. Returns 0, -1 if sizes
+ * differ, -2 out of memory (r is then no verdict). */
 int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b,
                         const struct taxis_diff_tolerance *t, struct taxis_diff_result *r,
                         uint8_t *diff_rgb);

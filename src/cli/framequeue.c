@@ -79,9 +79,13 @@ static void compare_reference(struct taxis_framequeue *q, const struct frame_slo
     for (size_t p = 0; p < np; p++) memcpy(q->rgb + 3 * p, s->rgba + 4 * p, 3);
     struct taxis_image act = { width, height, q->rgb };
     struct taxis_diff_result r;
-    if (taxis_image_compare(&act, &ref, &q->tol, &r, q->diff) != 0) {
-        fprintf(stderr, "taxis: reference: %s is %dx%d, frames are %dx%d\n", path, ref.width,
-                ref.height, width, height);
+    int cmp = taxis_image_compare(&act, &ref, &q->tol, &r, q->diff);
+    if (cmp != 0) {
+        if (cmp == -2)
+            fprintf(stderr, "taxis: reference: out of memory comparing %s\n", path);
+        else
+            fprintf(stderr, "taxis: reference: %s is %dx%d, frames are %dx%d\n", path, ref.width,
+                    ref.height, width, height);
         q->ref.failed++;
         taxis_image_free(&ref);
         return;

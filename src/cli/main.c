@@ -40,6 +40,16 @@ static int parse_double(const char *s, double *v)
     return end != s && !*end;
 }
 
+/* A tolerance value: a number in [lo, hi] (NaN never is); integer: whole. */
+static int parse_tolerance(const char *opt, const char *s, double lo, double hi, int integer,
+                           double *v)
+{
+    if (parse_double(s, v) && *v >= lo && *v <= hi && (!integer || *v == floor(*v))) return 1;
+    fprintf(stderr, "taxis diff: %s: expected %s in [%g, %g], got '%s'\n", opt,
+            integer ? "an integer" : "a number", lo, hi, s);
+    return 0;
+}
+
 static int cmd_diff(int argc, char **argv)
 {
     const char *files[2] = { NULL, NULL };
@@ -50,11 +60,22 @@ static int cmd_diff(int argc, char **argv)
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         double v;
-        if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(a, "--min-psnr") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.min_psnr = v; i++; }
-        else if (!strcmp(a, "--min-ssim") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.min_ssim = v; i++; }
-        else if (!strcmp(a, "--pixel-threshold") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.pixel_threshold = (int)v; i++; }
-        else if (!strcmp(a, "--max-fraction") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.max_fraction = v; i++; }
+        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--out") && next) out = argv[++i];
+        /* a PSNR of identical images is infinite: inf is a valid bound */
+        else if (!strcmp(a, "--min-psnr") && next) {
+            if (!parse_tolerance(a, next, 0, INFINITY, 0, &v)) return 2;
+            tol.min_psnr = v; i++;
+        } else if (!strcmp(a, "--min-ssim") && next) {
+            if (!parse_tolerance(a, next, -1, 1, 0, &v)) return 2;
+            tol.min_ssim = v; i++;
+        } else if (!strcmp(a, "--pixel-threshold") && next) {
+            if (!parse_tolerance(a, next, 0, 255, 1, &v)) return 2;
+            tol.pixel_threshold = (int)v; i++;
+        } else if (!strcmp(a, "--max-fraction") && next) {
+            if (!parse_tolerance(a, next, 0, 1, 0, &v)) return 2;
+            tol.max_fraction = v; i++;
+        }
         else if (a[0] != '-' && nfiles < 2) files[nfiles++] = a;
         else {
             fprintf(stderr, "taxis diff: bad argument '%s'\n", a);
@@ -82,7 +103,14 @@ static int cmd_diff(int argc, char **argv)
     }
     unsigned char *diff = out ? taxis_malloc2((size_t)a.width * a.height, 3) : NULL;
     struct taxis_diff_result r;
-    taxis_image_compare(&a, &b, &tol, &r, diff);
+    if ((out && !diff) || taxis_image_compare(&a, &b, &tol, &r, diff) != 0) {
+        /* no verdict: an error, not a FAIL */
+        fprintf(stderr, "taxis diff: out of memory comparing two %dx%d images\n", a.width, a.height);
+        free(diff);
+        taxis_image_free(&a);
+        taxis_image_free(&b);
+        return 1;
+    }
     printf("psnr_db %.4f\nssim %.6f\nmax_channel_diff %d\ndiffering_fraction %.6f "
            "(pixels with a channel differing by more than %d)\nresult %s "
            "(tolerance: psnr >= %g dB, ssim >= %g, differing fraction <= %g)\n",

@@ -251,12 +251,20 @@ static void run_report(struct run *r, struct taxis_progress *prog)
     char path[1200], e[1024];
     if (r->fig && r->status == RUN_DONE) {
         snprintf(path, sizeof path, "%s/figure.png", r->dir);
-        if (taxis_figure_write(r->fig, path, e, sizeof e)) fprintf(stderr, "taxis: figure: %s\n", e);
+        /* a figure asked for and not made fails the run (exit 1) */
+        if (taxis_figure_write(r->fig, path, e, sizeof e)) {
+            char why[1100];
+            snprintf(why, sizeof why, "figure: %s", e);
+            run_fail(r, why);
+        }
     }
     if (s->plots && s->render) {
         snprintf(path, sizeof path, "%s/series.csv", r->dir);
-        if (taxis_plot_series(path, r->dir, s->font, e, sizeof e))
-            fprintf(stderr, "taxis: plots: %s\n", e);
+        if (taxis_plot_series(path, r->dir, s->font, e, sizeof e)) {
+            char why[1100];
+            snprintf(why, sizeof why, "plots: %s", e);
+            run_fail(r, why);
+        }
     }
     taxis_progress_end(prog, r->sim->step, r->nframes, status_name[r->status]);
     if (!a->quiet && r->nframes && getenv("TAXIS_TIMING")) {

@@ -305,6 +305,7 @@ int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b
     double mse = sq / (3.0 * npx);
     r->psnr = mse == 0.0 ? INFINITY : 10.0 * log10(255.0 * 255.0 / mse);
     r->ssim = mse == 0.0 ? 1.0 : ssim_luma(a, b);
+    if (isnan(r->ssim)) return -2;     /* out of memory for the luma planes */
     r->max_diff = maxd;
     r->fraction = (double)differ / npx;
     r->pass = r->psnr >= t->min_psnr && r->ssim >= t->min_ssim && r->fraction <= t->max_fraction;
