@@ -18,7 +18,9 @@ if(TARGET taxis AND TARGET taxis_gfx AND TARGET taxis_image)
     "density_t1 density 1 1 1"
     "density_t2 density 2 2 1"
     "threads_t1 threads 1 1 0"
-    "threads_t2 threads 2 1 0")
+    "threads_t2 threads 2 1 0"
+    "disc_t1 disc 1 1 1"
+    "disc_t2 disc 2 1 1")
   foreach(spec ${GOLDEN_RUNS})
     separate_arguments(spec)
     list(GET spec 0 name)
@@ -40,6 +42,15 @@ if(TARGET taxis AND TARGET taxis_gfx AND TARGET taxis_image)
     -DOUT=${GOLDEN_OUT}/neg_run_radius -DSET=render.particle_radius=0.005 -DEXPECT=fail
     -P ${GOLDEN_SRC}/run_golden.cmake)
   set_tests_properties(golden_neg_run_radius PROPERTIES LABELS golden TIMEOUT 120
+    ENVIRONMENT "TAXIS_GL_BACKEND=")
+
+  # The Fig. 3-f disc with the agent deposit in place of the patch one
+  # collapses: it must fail against the disc's references.
+  add_test(NAME golden_neg_disc_agent COMMAND ${GOLDEN_RUN}
+    -DSCENE=${GOLDEN_SRC}/disc.yaml -DREF=${GOLDEN_SRC}/ref/disc
+    -DOUT=${GOLDEN_OUT}/neg_disc_agent -DSET=signal.deposit=agent -DEXPECT=fail
+    -P ${GOLDEN_SRC}/run_golden.cmake)
+  set_tests_properties(golden_neg_disc_agent PROPERTIES LABELS golden TIMEOUT 120
     ENVIRONMENT "TAXIS_GL_BACKEND=")
 
   # Hand-built snapshot pairs, then taxis diff: same must pass, the rest fail.

@@ -171,7 +171,7 @@ static void test_roundtrip(void)
              "  cfl_action: clamp\n"
              "render:\n  enabled: false\n  width: 320\n  height: 200\n  every: 5\n"
              "  layers: [density, particles]\n  backend: egl\n  png: 0\n  colormap: magma\n"
-             "  scale: log\n  range: [0.001, 7.5]\n  particle_radius: 0.01\n"
+             "  scale: log\n  range: [0.001, 7.5]\n  view: [0.1, -0.2, 0.05]\n  particle_radius: 0.01\n"
              "  particle_color: single\n  particle_rgb: [1, 0.5, 0.1]\n  link_colormap: inferno\n"
              "  link_width: 2\n  font: /usr/share/fonts/x.ttf\n  shader_dir: 'shaders dir'\n"
              "video:\n  enabled: no\n  fps: 24\n  crf: 0\n  preset: slow\n  codec: libx265\n"
@@ -192,7 +192,8 @@ static void test_roundtrip(void)
           "disks");
     CHECK(sa.detection == 1 && sa.learning == 0 && sa.seed == 18446744073709551UL, "values 2");
     CHECK(sa.layers == (TAXIS_LAYER_DENSITY | TAXIS_LAYER_PARTICLES) && !sa.range_auto
-              && sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5,
+              && sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5
+              && !sa.view_all && sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
           "render values");
     CHECK(sa.nmontage == 3 && sa.montage_steps[2] == 300 && !strcmp(sa.caption, "a: b, c")
               && !strcmp(sa.shader_dir, "shaders dir"),
@@ -273,6 +274,11 @@ static void test_errors(void)
     BAD("signal:\n  scheme: pde\n  evaporation: -1\n", 3, "signal.evaporation", "must be >= 0");
     BAD("signal:\n  diffusivity: 1.5\n", 2, "signal.diffusivity", "must be in [0, 1] with signal.scheme = netlogo");
     BAD("signal:\n  scheme: netlogo\n  evaporation: 2\n", 3, "signal.evaporation", "must be in [0, 1]");
+    BAD("render:\n  view: [0, 0]\n", 2, "render.view", "expected all or [x, y, half], got 2 numbers");
+    BAD("render:\n  view: whole\n", 2, "render.view", "expected all or [x, y, half], got 'whole'");
+    BAD("render:\n  view: [0, 0, 0]\n", 2, "render.view", "half width must be > 0, got 0");
+    BAD("render:\n  view: [0.6, 0, 0.1]\n", 2, "render.view", "the centre must lie in the domain");
+    BAD("render:\n  view: [0, 0, 0.7]\n", 2, "render.view", "half width be <= a = 0.5");
     BAD("signal:\n  deposit: patches\n", 2, "signal.deposit", "expected one of agent, patch, got 'patches'");
     BAD("signal:\n  deposit: patch\n  scheme: pde\n", 2, "signal.deposit", "patch needs signal.scheme = netlogo");
     BAD("signal:\n  patches: 0\n", 2, "signal.patches", "must be >= 1, got 0");
@@ -412,6 +418,31 @@ static void test_set(void)
 
 static void test_derived(void)
 {
+    /* render.view widened to whole patches (P = 100, delta = 0.01): a
+     * half width of 0.013 takes ceil(2.6) = 3 patches, centred on the patch
+     * of (0.254, 0.22); all: the domain, zoom 1; walls move a window inside */
+    {
+        struct taxis_scene v;
+        struct taxis_view w;
+        taxis_scene_defaults(&v);
+        CHECK(taxis_scene_view(&v, &w) == 0 && w.zoom == 1.0 && w.nv == 100, "view all");
+        v.view_all = 0;
+        v.view_x = 0.254;
+        v.view_y = 0.22;
+        v.view_half = 0.013;
+        CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 3 && w.ix0 == 74 && w.iy0 == 71
+                  && fabs(w.cx - 0.255) < 1e-12 && fabs(w.cy - 0.225) < 1e-12
+                  && fabs(w.half - 0.015) < 1e-12 && fabs(w.zoom - 0.5 / 0.015) < 1e-9,
+              "view: nv %d from (%d, %d), centre (%g, %g), half %g", w.nv, w.ix0, w.iy0, w.cx, w.cy,
+              w.half);
+        v.view_half = 0.02;                /* an exact 4 patches */
+        CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 4 && w.ix0 == 73 && w.iy0 == 70, "view 4: %d", w.nv);
+        v.view_x = -0.499;                 /* torus: the window passes the edge */
+        CHECK(taxis_scene_view(&v, &w) == 1 && w.ix0 == -2, "view at the edge: ix0 %d", w.ix0);
+        v.boundary = TAXIS_REFLECT;
+        CHECK(taxis_scene_view(&v, &w) == 1 && w.ix0 == 0 && fabs(w.cx + 0.48) < 1e-12,
+              "view at a wall: ix0 %d, cx %g", w.ix0, w.cx);
+    }
     taxis_scene_defaults(&sa);
     sa.patches = 100;
     sa.half_width = 0.5;

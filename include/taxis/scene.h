@@ -9,7 +9,7 @@
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
 #define TAXIS_PATH_MAX 1024
-#define TAXIS_SCENE_NKEYS 64        /* room for every dotted key (scene.c checks) */
+#define TAXIS_SCENE_NKEYS 80        /* room for every dotted key (scene.c checks) */
 
 /* Where a key was last set, in taxis_scene.key_line[]: 0 = default,
  * > 0 = that 1-based line of taxis_scene.path, TAXIS_LINE_SET = by --set. */
@@ -105,6 +105,8 @@ struct taxis_scene {
     enum taxis_scale scale;         /* render.scale = linear */
     int range_auto;                 /* render.range = auto, or [lo, hi] */
     double range_lo, range_hi;
+    int view_all;                   /* render.view = all, or [x, y, half]: the window */
+    double view_x, view_y, view_half; /* a frame shows, widened to whole patches */
     double particle_radius;         /* render.particle_radius = 0.004 (domain units) */
     enum taxis_color_by color_by;   /* render.particle_color = structure */
     double particle_rgb[3];         /* render.particle_rgb = [1, 1, 1] */
@@ -156,6 +158,21 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 
 /* Write the scene, every key, as YAML that taxis_scene_load reads back. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
+
+/* The window a frame shows (render.view): nv x nv patches from patch
+ * (ix0, iy0) (either may pass an edge of a periodic grid: wrap them),
+ * centred at (cx, cy), half width half = nv delta / 2, drawn zoom = a / half
+ * times larger than the whole domain. */
+struct taxis_view {
+    int ix0, iy0, nv;
+    double cx, cy, half, zoom;
+};
+
+/* render.view widened to whole patches: the centre's patch-rounded
+ * position, nv = ceil(2 half / delta) (at most P); with walls the window is
+ * moved inside the domain. Returns 0 for render.view = all (v is then the
+ * whole domain, zoom 1), 1 for a window. */
+int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v);
 
 /* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
 double taxis_scene_patch_size(const struct taxis_scene *s);

@@ -12,6 +12,20 @@
         the adjusted Rand index between the two partitions (agents outside
         any group / structure count as singletons).
 
+    analyze.py discs RUN_DIR [--link B] [--min M] [--steps ...]
+        The groups' shape and springs per dump, medians over the groups
+        (ranges in brackets): R95, the radius about the centroid holding 95%
+        of the members; flat, the interior flatness: the members' surface
+        density in the annulus 0.4-0.6 R95 over that in the central disc
+        r < 0.3 R95 (1 = flat, > 1 a hole or ring, < 1 a peak; groups with
+        R95 < 1e-5, points, are counted apart); the stacked profile of all
+        groups at r/R95 in tenths (surface density over its mean inside R95);
+        and the springs about the centroid: kV = -sum(V.d)/sum(d.d) and
+        kA = sum(A.d)/sum(d.d) (d the offset from the centroid at the
+        positions before the dump's move, x - dt (V + A)), dt kV, and the
+        balance |sum (V + A).d| / sum |V.d|. --list adds one line a group:
+        members, centroid, R95, flatness, dt kV (to choose a render.view).
+
     analyze.py spread RUN_DIR
         Fig. 2 check: spread about the centroid, mean |x - xbar|^2, at every
         dump against the free-space heat-equation law
@@ -154,6 +168,43 @@ def ari(a, b):
     return (index - expected) / (maxi - expected)
 
 
+# A group whose R95 is below this (a thousandth of a patch of the paper's
+# 100 x 100 grid) is a point: no shape, no springs.
+POINT = 1e-5
+
+
+def percentile(v, q):
+    v = sorted(v)
+    if not v:
+        return float("nan")
+    k = min(len(v) - 1, max(0, int(math.ceil(q * len(v))) - 1))
+    return v[k]
+
+
+def disc_shape(px, py, vx, vy, ax, ay):
+    """Shape and springs of one group from offsets (px, py) about its
+    centroid and its velocities: R95, flatness, radii / R95, kV, kA, balance."""
+    r = [math.hypot(a, b) for a, b in zip(px, py)]
+    r95 = percentile(r, 0.95)
+    res = {"r95": r95, "flat": float("nan"), "rho": [], "kv": float("nan"),
+           "ka": float("nan"), "balance": float("nan")}
+    if r95 < POINT:
+        return res
+    if r95 > 0:
+        centre = sum(1 for x in r if x < 0.3 * r95) / (0.09 * math.pi)
+        ring = sum(1 for x in r if 0.4 * r95 <= x < 0.6 * r95) / (0.2 * math.pi)
+        res["flat"] = ring / centre if centre > 0 else float("inf")
+        res["rho"] = [x / r95 for x in r]
+    dd = sum(a * a + b * b for a, b in zip(px, py))
+    vd = sum(a * c + b * d for a, b, c, d in zip(px, py, vx, vy))
+    ad = sum(a * c + b * d for a, b, c, d in zip(px, py, ax, ay))
+    vabs = sum(abs(a * c + b * d) for a, b, c, d in zip(px, py, vx, vy))
+    res["kv"] = -vd / dd if dd > 0 else float("nan")
+    res["ka"] = ad / dd if dd > 0 else float("nan")
+    res["balance"] = abs(vd + ad) / vabs if vabs > 0 else float("nan")
+    return res
+
+
 def group_stats(run, step, b, m, scene):
     half = float(scene.get("domain.half_width", "0.5"))
     periodic = scene.get("domain.boundary", "periodic") == "periodic"
@@ -174,8 +225,9 @@ def group_stats(run, step, b, m, scene):
     for i in range(len(rows)):
         if lab[i] in gset:
             members.setdefault(lab[i], []).append(i)
-    peak, rad = [], []
+    peak, rad, shapes = [], [], []
     L = 2.0 * half
+    dt = float(scene.get("time.dt", "1e-3"))
     for g, idx in members.items():
         us = sorted(float(rows[i]["u"]) for i in idx)
         peak.append(us[-1] / us[len(us) // 2])
@@ -190,9 +242,24 @@ def group_stats(run, step, b, m, scene):
             dys.append(dy)
         mx, my = sum(dxs) / len(idx), sum(dys) / len(idx)
         rad.append(math.sqrt(sum((a - mx) ** 2 + (b - my) ** 2 for a, b in zip(dxs, dys)) / len(idx)))
+        # the springs act at the positions before the move: x - dt (V + A)
+        vel = [[float(rows[i][k]) for i in idx] for k in ("vx", "vy", "ax", "ay")]
+        bx = [d - dt * (v + a) for d, v, a in zip(dxs, vel[0], vel[2])]
+        by = [d - dt * (v + a) for d, v, a in zip(dys, vel[1], vel[3])]
+        cx, cy = sum(bx) / len(idx), sum(by) / len(idx)
+        sh = disc_shape([a - cx for a in bx], [b - cy for b in by], *vel)
+        # R95 and flatness at the dumped positions
+        sh.update({k: v for k, v in disc_shape([a - mx for a in dxs], [b - my for b in dys],
+                                                *vel).items() if k in ("r95", "flat", "rho")})
+        gx, gy = x0 + mx, y0 + my
+        if periodic:
+            gx -= L * round(gx / L)
+            gy -= L * round(gy / L)
+        sh.update({"n": len(idx), "cx": gx, "cy": gy})
+        shapes.append(sh)
     res = {"step": step, "groups": len(groups), "in_groups": in_groups,
            "largest": largest, "peak": median(peak), "radius": median(rad),
-           "umax": max(float(r["u"]) for r in rows)}
+           "umax": max(float(r["u"]) for r in rows), "shapes": shapes}
     if scene.get("detection.enabled") == "true":
         st = [int(r["structure"]) for r in rows]
         ssz = sizes([s for s in st if s >= 0])
@@ -206,7 +273,7 @@ def group_stats(run, step, b, m, scene):
 
 
 def parse_opts(argv):
-    opts = {"link": 0.01, "min": 10, "steps": None}
+    opts = {"link": 0.01, "min": 10, "steps": None, "list": False}
     runs = []
     i = 0
     while i < len(argv):
@@ -215,6 +282,8 @@ def parse_opts(argv):
             opts["link"] = float(argv[i + 1]); i += 2
         elif a == "--min":
             opts["min"] = int(argv[i + 1]); i += 2
+        elif a == "--list":
+            opts["list"] = True; i += 1
         elif a == "--steps":
             opts["steps"] = [int(s) for s in argv[i + 1].split(",") if s]; i += 2
         else:
@@ -264,6 +333,54 @@ def cmd_groups(argv):
             print(line)
 
 
+def med_range(v, fmt):
+    v = [x for x in v if x == x]
+    if not v:
+        return "-"
+    return (fmt + " [" + fmt + ", " + fmt + "]") % (median(v), min(v), max(v))
+
+
+def stacked_profile(shapes):
+    """Surface density of all members at r/R95 in tenths, over the mean
+    surface density inside R95 (a flat disc: 1 in every bin to 0.9)."""
+    rho = [x for sh in shapes for x in sh["rho"]]
+    if not rho:
+        return []
+    inside = sum(1 for x in rho if x <= 1.0) / math.pi
+    out = []
+    for k in range(10):
+        lo, hi = 0.1 * k, 0.1 * (k + 1)
+        c = sum(1 for x in rho if lo <= x < hi)
+        out.append(c / (math.pi * (hi * hi - lo * lo)) / inside)
+    return out
+
+
+def cmd_discs(argv):
+    opts, runs = parse_opts(argv)
+    for run in runs:
+        scene = read_scene(run)
+        dt = float(scene.get("time.dt", "1e-3"))
+        print("# %s  (link %g, groups of >= %d agents; medians [min, max] over the groups)"
+              % (run, opts["link"], opts["min"]))
+        print("step groups points R95 flat kV kA dt*kV balance | stacked profile at r/R95 = 0.05 .. 0.95")
+        for s in chosen_steps(run, opts):
+            r = group_stats(run, s, opts["link"], opts["min"], scene)
+            sh = r["shapes"]
+            pts = sum(1 for x in sh if not x["r95"] >= POINT)
+            prof = stacked_profile(sh)
+            print("%d %d %d %s %s %s %s %s %s | %s" % (
+                s, r["groups"], pts, med_range([x["r95"] for x in sh], "%.2g"),
+                med_range([x["flat"] for x in sh], "%.2f"),
+                med_range([x["kv"] for x in sh], "%.3g"), med_range([x["ka"] for x in sh], "%.3g"),
+                med_range([dt * x["kv"] for x in sh], "%.2g"),
+                med_range([x["balance"] for x in sh], "%.2g"),
+                " ".join("%.2f" % p for p in prof)))
+            if opts["list"]:
+                for x in sorted(sh, key=lambda x: -x["n"]):
+                    print("  group n %d centre %.4f %.4f R95 %.3g flat %.2f dt*kV %.2g"
+                          % (x["n"], x["cx"], x["cy"], x["r95"], x["flat"], dt * x["kv"]))
+
+
 def cmd_summary(argv):
     opts, runs = parse_opts(argv)
     for run in runs:
@@ -302,10 +419,11 @@ def cmd_spread(argv):
 
 
 def main():
-    if len(sys.argv) < 3 or sys.argv[1] not in ("groups", "spread", "summary"):
+    cmds = {"groups": cmd_groups, "discs": cmd_discs, "spread": cmd_spread, "summary": cmd_summary}
+    if len(sys.argv) < 3 or sys.argv[1] not in cmds:
         print(__doc__)
         return 2
-    {"groups": cmd_groups, "spread": cmd_spread, "summary": cmd_summary}[sys.argv[1]](sys.argv[2:])
+    cmds[sys.argv[1]](sys.argv[2:])
     return 0
 
 

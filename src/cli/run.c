@@ -724,5 +724,9 @@ int taxis_info(const struct taxis_run_args *a)
     long frames = s.render ? s.steps / s.every + 1 : 0;
     printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width,
            s.height, s.every);
+    struct taxis_view v;
+    if (taxis_scene_view(&s, &v))
+        printf("# view                             %d x %d patches from (%d, %d): centre (%g, %g), "
+               "half width %g, zoom %g\n", v.nv, v.nv, v.ix0, v.iy0, v.cx, v.cy, v.half, v.zoom);
     return 0;
 }

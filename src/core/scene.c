@@ -18,7 +18,7 @@
 
 enum ktype {
     K_DOUBLE, K_LONG, K_INT, K_ULONG, K_BOOL, K_ENUM, K_STRING, K_PATH,
-    K_LAYERS, K_DISKS, K_RANGE, K_RGB, K_STEPS
+    K_LAYERS, K_DISKS, K_RANGE, K_RGB, K_STEPS, K_VIEW
 };
 
 enum { F_NONEMPTY = 1, F_NOSLASH = 2 };
@@ -116,6 +116,7 @@ static const struct key keys[] = {
     {"render.colormap", K_ENUM, FIELD(colormap), cmap_names, ANY, 0},
     {"render.scale", K_ENUM, FIELD(scale), scale_names, ANY, 0},
     {"render.range", K_RANGE, FIELD(range_auto), NULL, ANY, 0},
+    {"render.view", K_VIEW, FIELD(view_all), NULL, ANY, 0},
     {"render.particle_radius", K_DOUBLE, FIELD(particle_radius), NULL, GT(0), 0},
     {"render.particle_color", K_ENUM, FIELD(color_by), color_names, ANY, 0},
     {"render.particle_rgb", K_RGB, FIELD(particle_rgb), NULL, IN(0, 1), 0},
@@ -407,6 +408,15 @@ static int check_key(const struct taxis_scene *s, int i, const struct ctx *c)
         if (!s->range_auto && (!isfinite(s->range_lo) || !isfinite(s->range_hi)))
             return fail(c, line, k->name, "must be finite numbers");
         return 0;
+    case K_VIEW:
+        if (s->view_all) return 0;
+        if (!isfinite(s->view_x) || !isfinite(s->view_y) || !isfinite(s->view_half))
+            return fail(c, line, k->name, "must be finite numbers");
+        if (!(s->view_half > 0)) {
+            fmt_num(g, sizeof g, s->view_half);
+            return fail(c, line, k->name, "half width must be > 0, got %s", g);
+        }
+        return 0;
     case K_RGB:
         for (int j = 0; j < 3; j++)
             if (out_of_bounds(k, s->particle_rgb[j])) {
@@ -440,7 +450,7 @@ struct item {
 static const char *type_word(enum ktype t)
 {
     switch (t) {
-    case K_DOUBLE: case K_RGB: case K_RANGE: return "a number";
+    case K_DOUBLE: case K_RGB: case K_RANGE: case K_VIEW: return "a number";
     case K_LONG: case K_INT: case K_ULONG: case K_STEPS: return "an integer";
     case K_BOOL: return "a boolean (true/false)";
     default: return "a string";
@@ -557,6 +567,12 @@ static int apply_scalar(struct taxis_scene *s, int i, const char *str, int plain
         s->range_lo = 0;
         s->range_hi = 1;
         break;
+    case K_VIEW:
+        if (strcmp(str, "all") != 0)
+            return fail(c, line, k->name, "expected all or [x, y, half], got '%s'", str);
+        s->view_all = 1;
+        s->view_x = s->view_y = s->view_half = 0;
+        break;
     default:
         return fail(c, line, k->name, "expected a list, got '%s'", str);
     }
@@ -601,6 +617,19 @@ static int apply_list(struct taxis_scene *s, int i, const struct item *it, int n
         } else {
             memcpy(s->particle_rgb, v, sizeof s->particle_rgb);
         }
+        break;
+    }
+    case K_VIEW: {
+        double v[3];
+        if (n != 3)
+            return fail(c, line, k->name, "expected all or [x, y, half], got %d numbers", n);
+        for (int j = 0; j < n; j++)
+            if (parse_double(it[j].str, &v[j]) < 0)
+                return fail(c, it[j].line, k->name, "expected a number, got '%s'", it[j].str);
+        s->view_all = 0;
+        s->view_x = v[0];
+        s->view_y = v[1];
+        s->view_half = v[2];
         break;
     }
     case K_STEPS:
@@ -654,7 +683,7 @@ static int apply_disks(struct taxis_scene *s, int i, struct item (*d)[3], const 
 static int is_list_key(const struct key *k)
 {
     return k->type == K_LAYERS || k->type == K_DISKS || k->type == K_RANGE || k->type == K_RGB
-        || k->type == K_STEPS;
+        || k->type == K_STEPS || k->type == K_VIEW;
 }
 
 static char *trim(char *p)
@@ -704,6 +733,8 @@ static int apply_list_text(struct taxis_scene *s, int i, const char *value, int 
     if (plain && is_null(t))
         t[0] = '\0';
     if (k->type == K_RANGE && strcmp(t, "auto") == 0)
+        return apply_scalar(s, i, t, 1, line, 0, c);
+    if (k->type == K_VIEW && !strchr(t, ','))          /* all, or a word that is not */
         return apply_scalar(s, i, t, 1, line, 0, c);
     size_t len = strlen(t);
     if (len >= 2 && t[0] == '[' && t[len - 1] == ']') {
@@ -997,6 +1028,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     s->range_auto = 1;
     s->range_lo = 0;
     s->range_hi = 1;
+    s->view_all = 1;
     s->particle_radius = 0.004;
     s->color_by = TAXIS_COLOR_STRUCTURE;
     s->particle_rgb[0] = s->particle_rgb[1] = s->particle_rgb[2] = 1;
@@ -1192,6 +1224,17 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
             return fail(&c, s->montage_line[j] ? s->montage_line[j] : line_of(s, "figure.steps", NULL),
                         "figure.steps", "%ld is past time.steps = %ld", s->montage_steps[j], s->steps);
 
+    if (!s->view_all && (s->view_half > s->half_width || fabs(s->view_x) > s->half_width
+                         || fabs(s->view_y) > s->half_width)) {
+        char x[40], y[40];
+        fmt_num(x, sizeof x, s->view_x);
+        fmt_num(y, sizeof y, s->view_y);
+        fmt_num(g, sizeof g, s->view_half);
+        fmt_num(h, sizeof h, s->half_width);
+        return fail(&c, line_of(s, "render.view", NULL), "render.view",
+                    "[%s, %s, %s]: the centre must lie in the domain and the half width be <= a = %s",
+                    x, y, g, h);
+    }
     if (s->scale == TAXIS_SCALE_LOG && !s->range_auto && !(s->range_lo > 0)) {
         fmt_num(g, sizeof g, s->range_lo);
         fmt_num(h, sizeof h, s->range_hi);
@@ -1303,6 +1346,17 @@ static void write_value(const struct taxis_scene *s, const struct key *k, FILE *
             fprintf(f, "[%s, %s]", b, h);
         }
         break;
+    case K_VIEW:
+        if (s->view_all) {
+            fputs("all", f);
+        } else {
+            char y[48], h[48];
+            fmt_yaml_double(b, sizeof b, s->view_x);
+            fmt_yaml_double(y, sizeof y, s->view_y);
+            fmt_yaml_double(h, sizeof h, s->view_half);
+            fprintf(f, "[%s, %s, %s]", b, y, h);
+        }
+        break;
     case K_RGB:
         fputc('[', f);
         for (int j = 0; j < 3; j++) {
@@ -1348,6 +1402,27 @@ int taxis_scene_write(const struct taxis_scene *s, FILE *f)
 double taxis_scene_patch_size(const struct taxis_scene *s)
 {
     return 2 * s->half_width / s->patches;   /* Δ = 2a/P */
+}
+
+int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v)
+{
+    const int P = s->patches;
+    const double a = s->half_width, delta = taxis_scene_patch_size(s);
+    *v = (struct taxis_view){ 0, 0, P, 0.0, 0.0, a, 1.0 };
+    if (s->view_all) return 0;
+    double nv = ceil(2.0 * s->view_half / delta - 1e-9);   /* 1e-9: an exact multiple stays */
+    v->nv = nv < 1 ? 1 : nv > P ? P : (int)nv;
+    v->ix0 = (int)floor((s->view_x + a) / delta - 0.5 * v->nv + 0.5);
+    v->iy0 = (int)floor((s->view_y + a) / delta - 0.5 * v->nv + 0.5);
+    if (s->boundary != TAXIS_PERIODIC) {               /* walls: keep the window inside */
+        v->ix0 = v->ix0 < 0 ? 0 : v->ix0 > P - v->nv ? P - v->nv : v->ix0;
+        v->iy0 = v->iy0 < 0 ? 0 : v->iy0 > P - v->nv ? P - v->nv : v->iy0;
+    }
+    v->half = 0.5 * v->nv * delta;
+    v->cx = -a + v->ix0 * delta + v->half;
+    v->cy = -a + v->iy0 * delta + v->half;
+    v->zoom = a / v->half;
+    return 1;
 }
 
 /* Smallest k >= 1 with (dt/k) Ds / Δ² <= 1/4 (section 3, pde). The test

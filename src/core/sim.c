@@ -1115,5 +1115,8 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
         memset(snap->state, 0, n * sizeof *snap->state);
         for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
     }
+    struct taxis_view v;
+    snap->patches = sim->scene.patches;
+    if (taxis_scene_view(&sim->scene, &v)) return taxis_snapshot_view(snap, &v);
     return 0;
 }

@@ -419,7 +419,8 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
 {
     snprintf(buf, len, "N = %ld, Da = %g, chi = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
              "detection %s", s->count, s->diffusivity, s->sensitivity, s->h_min,
-             s->scheme == TAXIS_SCHEME_PDE ? "pde" : "netlogo", s->patches, s->dt,
+             s->scheme == TAXIS_SCHEME_PDE ? "pde"
+             : s->deposit == TAXIS_DEPOSIT_PATCH ? "netlogo (patch deposit)" : "netlogo", s->patches, s->dt,
              s->detection ? "on" : "off");
 }
 

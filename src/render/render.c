@@ -121,7 +121,9 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
     o->range_auto = s->range_auto;
     o->range_lo = s->range_lo;
     o->range_hi = s->range_hi;
-    o->particle_radius = s->particle_radius;
+    struct taxis_view v;
+    taxis_scene_view(s, &v);
+    o->particle_radius = s->particle_radius * v.zoom;  /* a window is drawn zoom times larger */
     o->color_by = s->color_by;
     memcpy(o->particle_rgb, s->particle_rgb, sizeof o->particle_rgb);
     o->link_colormap = s->link_colormap;
