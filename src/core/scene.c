@@ -1539,13 +1539,13 @@ static void write_value(const struct taxis_scene *s, const struct key *k, struct
         break;
     case K_VIEW:
         if (s->view_all) {
-            fputs("all", f);
+            emit_scalar(e, "all", 0);
         } else {
-            char y[48], h[48];
-            fmt_yaml_double(b, sizeof b, s->view_x);
-            fmt_yaml_double(y, sizeof y, s->view_y);
-            fmt_yaml_double(h, sizeof h, s->view_half);
-            fprintf(f, "[%s, %s, %s]", b, y, h);
+            emit_seq(e, 1);
+            emit_double(e, s->view_x);
+            emit_double(e, s->view_y);
+            emit_double(e, s->view_half);
+            emit_seq(e, 0);
         }
         break;
     case K_RGB:
