@@ -28,6 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../src/core/waitpolicy.h"
 #include "taxis/detect.h"
 #include "taxis/neighbours.h"
 #include "taxis/scene.h"

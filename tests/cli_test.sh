@@ -176,6 +176,8 @@ bounds)
     if [ -z "$hi" ]; then fail "$key=9e18: no upper bound in '$msg'"; continue; fi
     for v in "$lo" "$hi"; do
       case "$msg" in *"in ("*) [ "$v" = "$lo" ] && continue ;; esac   # an open lower bound
+      # lower bounds of 0 and 1 are ordinary values: only the others are run
+      case "$v" in 0|1) [ "$v" = "$lo" ] && continue ;; esac
       d="$T/b_${key}_$v"
       t0=$(date +%s%N)
       draw=false   # frames only where the key can change them (the run is 3x faster without)

@@ -1,4 +1,4 @@
-# libFuzzer harnesses (tests/fuzz/, label fuzz), built with -DTAXIS_FUZZ=ON
+# libFuzzer harnesses (tests/fuzz/, label fuzz: scene, csv, png, sweep), built with -DTAXIS_FUZZ=ON
 # and clang. Each test is a short smoke run from the checked-in seeds and
 # dictionary; a long campaign is the same binary with more time:
 #   BUILD/fuzz_scene -dict=tests/fuzz/scene.dict CORPUS tests/fuzz/corpus/scene
@@ -12,10 +12,18 @@ if(TAXIS_FUZZ)
     list(APPEND _fuzz_targets png)
     set(fuzz_png_libs taxis_image)
   endif()
+  if(EXISTS ${CMAKE_CURRENT_LIST_DIR}/../src/cli/sweepfile.c AND TARGET taxis)
+    list(APPEND _fuzz_targets sweep)
+    set(fuzz_sweep_libs taxis_core)
+    set(fuzz_sweep_src ${CMAKE_CURRENT_LIST_DIR}/../src/cli/sweepfile.c)
+  endif()
+  add_custom_target(fuzz_targets)
   foreach(t ${_fuzz_targets})
-    add_executable(fuzz_${t} ${_fz}/fuzz_${t}.c)
+    add_executable(fuzz_${t} ${_fz}/fuzz_${t}.c ${fuzz_${t}_src})
+    target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
     target_link_libraries(fuzz_${t} PRIVATE ${fuzz_${t}_libs})
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_targets fuzz_${t})
     set(_corpus ${CMAKE_BINARY_DIR}/fuzz-corpus/${t})
     add_test(NAME fuzz_${t} COMMAND sh -c
       "mkdir -p '${_corpus}' && exec '$<TARGET_FILE:fuzz_${t}>' -max_total_time=${TAXIS_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 -dict='${_fz}/${t}.dict' '${_corpus}' '${_fz}/corpus/${t}'")

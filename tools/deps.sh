@@ -8,7 +8,8 @@ pkgs=(build-essential cmake pkg-config
       libpng-dev libfreetype-dev fonts-dejavu-core
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
       libopenmpi-dev openmpi-bin
-      slurmctld slurmd slurm-client munge)
+      slurmctld slurmd slurm-client munge
+      clang libclang-rt-14-dev libomp-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/waitpolicy.h"
 #include "media/figure.h"
 #include "run.h"
 #include "sweep.h"
