@@ -139,6 +139,21 @@ interrupt)
     [ "${n:-0}" -ge 1 ] && [ "$n" -ge $((nframes - 1)) ] || fail "SIGINT: movie decodes $n frames of $nframes"
   fi
   [ -z "$(find "$T/int" -name '*.part' -o -name '*.tmp')" ] || fail "SIGINT: temporary files left behind"
+  # a step that takes seconds (every agent in every zone): SIGTERM is
+  # honoured within a second all the same, with the data files closed
+  "$TAXIS" run "$T/small.yaml" --out "$T/long" --quiet --set agents.count=2500 --set agents.mass=0.0004 \
+      --set agents.h_min=1.41 --set time.steps=50 --set render.enabled=false &
+  pid=$!
+  sleep 3
+  kill -TERM $pid
+  t0=$(date +%s%N)
+  wait $pid
+  rc=$?
+  ms=$((($(date +%s%N) - t0) / 1000000))
+  [ "$rc" = 130 ] || fail "SIGTERM in a long step: exit $rc, expected 130"
+  [ $ms -le 1500 ] || fail "SIGTERM in a long step: exited after $ms ms"
+  [ -s "$T/long/series.csv" ] || fail "SIGTERM in a long step: series.csv not finalised"
+  [ -z "$(find "$T/long" -name '*.part' -o -name '*.tmp')" ] || fail "SIGTERM in a long step: temporary files left"
   ;;
 safety)
   # the CFL guard stops an unstable run naming the step and the agent

@@ -8,10 +8,13 @@
 #include <errno.h>
 #include <math.h>
 #include <omp.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "framequeue.h"
 #include "media/figure.h"
@@ -72,6 +75,14 @@ struct run {
     long nframes;
     enum run_status status;
     char err[2048];                     /* why it failed: the first failure */
+    /* The watchdog (below): mu is held by the main thread whenever it
+     * touches the files, so the watchdog can close them only while the
+     * main thread is inside a step; closing: the main thread has begun
+     * to close them itself. */
+    pthread_mutex_t mu;
+    pthread_t watchdog;
+    int watching, closing, stepped;
+    struct taxis_progress prog;
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -161,11 +172,17 @@ static void catch_signals(void)
 }
 
 /* Step 0 prepares the state (zones, densities, velocities); every later
- * step advances it by dt and appends a row to the series. */
+ * step advances it by dt. Called without r->mu: only the state changes. */
 static int advance(struct run *r, long step)
 {
     if (step == 0) return taxis_sim_prepare(r->sim, r->err, sizeof r->err);
-    if (taxis_sim_step(r->sim, r->err, sizeof r->err) != 0) return -1;
+    return taxis_sim_step(r->sim, r->err, sizeof r->err);
+}
+
+/* The step's row of the series (and its events, its warning). */
+static int record(struct run *r, long step)
+{
+    if (step == 0) return 0;
     if (r->sim->warning[0]) {
         if (!r->a->quiet) fprintf(stderr, "\ntaxis: %s\n", r->sim->warning);
         r->sim->warning[0] = 0;
@@ -305,19 +322,76 @@ static void run_free(struct run *r)
     taxis_sim_free(r->sim);
 }
 
+/* ---- the watchdog --------------------------------------------------------- */
+
+/* A step can take long (a zone holding every agent: seconds to minutes at
+ * thousands of agents), and the main thread reads the signal flag only
+ * between steps. So a thread of its own watches the flag: if the main
+ * thread has not stopped within WATCHDOG_GRACE of a signal, the watchdog
+ * takes the files (r->mu: the main thread is inside a step, not touching
+ * them), closes what is open as an interrupted run does (frames drawn so
+ * far, a playable movie, the data files with their whole rows) and exits
+ * 130. The simulation's state is left as it is, mid-step: nothing reads it. */
+#define WATCHDOG_GRACE 0.5
+
+static void *watchdog_main(void *arg)
+{
+    struct run *r = arg;
+    double since = 0;
+    for (;;) {
+        struct timespec tick = { 0, 50 * 1000 * 1000 };
+        nanosleep(&tick, NULL);
+        if (!interrupted) continue;
+        double t = taxis_now();
+        if (since == 0) since = t;
+        if (t - since < WATCHDOG_GRACE || pthread_mutex_trylock(&r->mu) != 0) continue;
+        if (r->closing) {            /* the main thread is closing: it will exit */
+            pthread_mutex_unlock(&r->mu);
+            return NULL;
+        }
+        r->status = RUN_INTERRUPTED;
+        run_close(r);
+        if (r->stepped) run_report(r, &r->prog);
+        fflush(NULL);
+        _exit(130);
+    }
+}
+
+static void watchdog_start(struct run *r)
+{
+    pthread_mutex_init(&r->mu, NULL);
+    pthread_mutex_lock(&r->mu);
+    r->watching = pthread_create(&r->watchdog, NULL, watchdog_main, r) == 0;
+}
+
+/* Close the files: the watchdog no longer may. */
+static void watchdog_stop(struct run *r)
+{
+    r->closing = 1;
+    if (r->watching) pthread_detach(r->watchdog);
+}
+
 int taxis_run(const struct taxis_run_args *a)
 {
-    struct run r = { .a = a, .status = RUN_DONE };
+    static struct run r;        /* the watchdog thread may outlive this frame's return path */
+    memset(&r, 0, sizeof r);
+    r.a = a;
+    r.status = RUN_DONE;
     catch_signals();
+    watchdog_start(&r);         /* from here on, r.mu is the main thread's but inside steps */
     /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
      * bytes more: a directory too long for that is refused, never cut. */
     const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
     if (a->out && strlen(a->out) > most) {
         fprintf(stderr, "taxis: --out: longer than %zu bytes\n", most);
+        watchdog_stop(&r);
         return 2;
     }
     int rc = load_scene(a, &r.scene);
-    if (rc) return rc;
+    if (rc) {
+        watchdog_stop(&r);
+        return rc;
+    }
     if (a->threads > 0) omp_set_num_threads(a->threads);
 
     /* The simulation first: a bad init file is a scene error (exit 2),
@@ -326,37 +400,41 @@ int taxis_run(const struct taxis_run_args *a)
     if (!r.sim) {
         const int oom = errno == ENOMEM;
         fprintf(stderr, "taxis: %s\n", r.err);
+        watchdog_stop(&r);
         return oom ? 1 : 2;
     }
     if (interrupted) {
+        watchdog_stop(&r);
         taxis_sim_free(r.sim);
         return 130;
     }
     r.scene.count = r.sim->scene.count;  /* an init file fixes the count */
 
-    struct taxis_progress prog;
-    int stepped = 0;
     if (open_data(&r) || open_drawing(&r)) {
         r.status = RUN_FAILED;
         goto end;
     }
-    taxis_progress_begin(&prog, r.scene.steps, a->quiet);
+    taxis_progress_begin(&r.prog, r.scene.steps, a->quiet);
+    r.stepped = 1;
     for (long step = 0; step <= r.scene.steps; step++) {
         if (interrupted) {
             r.status = RUN_INTERRUPTED;
             break;
         }
-        if (advance(&r, step) || write_dumps(&r, step) || hand_over(&r, step)) {
+        pthread_mutex_unlock(&r.mu);        /* inside the step, the watchdog may close the files */
+        int bad = advance(&r, step);
+        pthread_mutex_lock(&r.mu);
+        if (bad || record(&r, step) || write_dumps(&r, step) || hand_over(&r, step)) {
             r.status = RUN_FAILED;
             break;
         }
-        taxis_progress_update(&prog, step, r.nframes);
+        taxis_progress_update(&r.prog, step, r.nframes);
     }
-    stepped = 1;
 
 end:
+    watchdog_stop(&r);
     run_close(&r);
-    if (stepped) run_report(&r, &prog);
+    if (r.stepped) run_report(&r, &r.prog);
     if (r.status == RUN_FAILED) fprintf(stderr, "taxis: %s\n", r.err);
     rc = run_exit_status(&r);
     run_free(&r);
