@@ -31,13 +31,35 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
-# --- core: model, neighbours, signal, detection, scene, CSV output ---------
-add_library(taxis_core STATIC
+find_package(ZLIB REQUIRED)
+
+# --- core: model, neighbours, signal, detection, scene, output ------------
+set(TAXIS_CORE_SOURCES
   src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
   src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
-  src/core/share.c)
-target_include_directories(taxis_core PUBLIC include PRIVATE src)
-target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
+  src/core/share.c src/core/checkpoint.c src/core/vtk.c)
+# The build id a checkpoint records: the model's sources and headers, the
+# compiler and its flags (tools/build_id.cmake).
+file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.h)
+set(TAXIS_ID_FILES ${TAXIS_CORE_SOURCES} ${TAXIS_CORE_HEADERS})
+list(TRANSFORM TAXIS_ID_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ REGEX "^src/")
+string(REPLACE ";" "|" TAXIS_ID_FILE_LIST "${TAXIS_ID_FILES}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" TAXIS_BT)
+get_directory_property(TAXIS_OPTS COMPILE_OPTIONS)
+string(REPLACE ";" " " TAXIS_OPTS "${TAXIS_OPTS}")
+set(TAXIS_ID_SALT "${TAXIS_OPTS} ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${TAXIS_BT}} sanitize=${TAXIS_SANITIZE} ${CMAKE_SYSTEM_PROCESSOR}")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h
+  COMMAND ${CMAKE_COMMAND} "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h"
+          "-DFILES=${TAXIS_ID_FILE_LIST}" "-DSALT=${TAXIS_ID_SALT}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/build_id.cmake
+  VERBATIM
+  DEPENDS ${TAXIS_ID_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/tools/build_id.cmake
+  COMMENT "build id of the model")
+add_library(taxis_core STATIC ${TAXIS_CORE_SOURCES}
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
+target_include_directories(taxis_core PUBLIC include PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
 
 enable_testing()
 

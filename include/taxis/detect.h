@@ -79,4 +79,37 @@ double taxis_detect_theta_of(const struct taxis_detect *d, size_t i);
 long taxis_detect_learning_steps(const struct taxis_detect *d);
 double taxis_detect_mu(const struct taxis_detect *d);
 
+/* What a later update reads of this one (a checkpoint saves and restores
+ * it; checkpoint.h): the learning count and the next id, the states, the
+ * links (symmetric CSR: each link in both rows, rows ascending, so
+ * link_start[n] = 2 nlinks), the structures and each agent's place among
+ * them, and the figures of the last update its accessors report. The
+ * rest of struct taxis_detect is rebuilt by every update (among it the
+ * last update's inputs, per-agent thresholds and events, which a restored
+ * state does not have: the next update makes them). */
+struct taxis_detect_state {
+    size_t n;
+    long learning_steps;
+    int next_id;
+    double mu, theta, umax, h_low;
+    size_t active;
+    const int *state;                   /* n */
+    const int *structure_of;            /* n */
+    const int *prev_sidx;               /* n: index in structures, or -1 */
+    const size_t *link_start;           /* n + 1 */
+    const int *link_j;                  /* link_start[n] */
+    const double *link_w;
+    size_t nlinks;
+    size_t nst;
+    const struct taxis_structure *st;   /* nst, ordered by id */
+};
+
+/* The state, pointing into d (valid until the next update). */
+void taxis_detect_state_view(const struct taxis_detect *d, struct taxis_detect_state *v);
+/* Replace d's state by a copy of v. Returns 0, or -1 with err filled if v
+ * does not fit d (agent count, an index out of range, rows not ascending)
+ * or memory runs out; d is then unchanged or (out of memory) without links. */
+int taxis_detect_state_restore(struct taxis_detect *d, const struct taxis_detect_state *v,
+                               char *err, size_t errlen);
+
 #endif

@@ -40,6 +40,9 @@ enum taxis_layer {
     TAXIS_LAYER_OVERLAYS = 1 << 4
 };
 
+/* Bits of output.format. */
+enum taxis_format { TAXIS_FORMAT_CSV = 1 << 0, TAXIS_FORMAT_VTK = 1 << 1 };
+
 struct taxis_disk { double x, y, r; };
 
 struct taxis_scene {
@@ -120,6 +123,8 @@ struct taxis_scene {
 
     /* output */
     long dump_every;                /* output.dump_every = 0 */
+    long checkpoint_every;          /* output.checkpoint_every = 0 (only at the end and on a signal) */
+    unsigned formats;               /* output.format = [csv] (bits of enum taxis_format) */
 
     /* figure (montage) */
     int nmontage;                   /* figure.steps = [] */

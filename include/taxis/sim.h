@@ -69,6 +69,10 @@ struct taxis_sim {
 /* Create the state: agents placed by agents.init. NULL with err filled. */
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
 void taxis_sim_free(struct taxis_sim *sim);
+/* A state of n agents at the origin, agents.init not applied, for a
+ * checkpoint to fill (checkpoint.h). NULL with err filled. */
+struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err,
+                                         size_t errlen);
 
 /* Phase 1 only (zones, h_i, u_i) at the current positions, so that the
  * initial state can be drawn and dumped; moves nothing. */

@@ -1047,3 +1047,91 @@ const char *taxis_event_name(enum taxis_event_kind k)
     }
     return "unknown";
 }
+
+/* ---- checkpoint state -------------------------------------------------- */
+
+void taxis_detect_state_view(const struct taxis_detect *d, struct taxis_detect_state *v)
+{
+    v->n = d->n;
+    v->learning_steps = d->learning_steps;
+    v->next_id = d->next_id;
+    v->mu = d->mu;
+    v->theta = d->theta;
+    v->umax = d->umax;
+    v->h_low = d->h_low;
+    v->active = d->active;
+    v->state = d->state;
+    v->structure_of = d->structure_of;
+    v->prev_sidx = d->prev_sidx;
+    v->link_start = d->link_start;
+    v->link_j = d->link_j;
+    v->link_w = d->link_w;
+    v->nlinks = d->nlinks;
+    v->nst = d->nst;
+    v->st = d->st;
+}
+
+/* The checks that keep a restored state from indexing out of its arrays. */
+static const char *state_misfit(const struct taxis_detect *d, const struct taxis_detect_state *v)
+{
+    const size_t n = d->n;
+    if (v->n != n)
+        return "agent count differs";
+    if (v->nst > n / 2 + 1)
+        return "more structures than agents allow";
+    if (v->link_start[0] != 0 || v->link_start[n] != 2 * v->nlinks)
+        return "link rows do not hold 2 entries a link";
+    for (size_t i = 0; i < n; i++) {
+        if (v->link_start[i + 1] < v->link_start[i])
+            return "link rows out of order";
+        if (v->prev_sidx[i] < -1 || v->prev_sidx[i] >= (long)v->nst)
+            return "an agent's structure index is out of range";
+        if (v->state[i] != 0 && v->state[i] != 1)
+            return "a state is neither 0 nor 1";
+        for (size_t l = v->link_start[i]; l < v->link_start[i + 1]; l++)
+            if (v->link_j[l] < 0 || (size_t)v->link_j[l] >= n ||
+                (l > v->link_start[i] && v->link_j[l] <= v->link_j[l - 1]))
+                return "a link row is not ascending agent indices";
+    }
+    for (size_t k = 1; k < v->nst; k++)
+        if (v->st[k].id <= v->st[k - 1].id)
+            return "structures are not ordered by id";
+    return NULL;
+}
+
+int taxis_detect_state_restore(struct taxis_detect *d, const struct taxis_detect_state *v,
+                               char *err, size_t errlen)
+{
+    const char *why = state_misfit(d, v);
+    if (why) {
+        snprintf(err, errlen, "detection state: %s", why);
+        return -1;
+    }
+    const size_t n = d->n, entries = v->link_start[n];
+    if (grow_pair(&d->link_j, &d->link_w, &d->link_cap, entries) != 0) {
+        d->nlinks = 0;
+        memset(d->link_start, 0, (n + 1) * sizeof *d->link_start);
+        snprintf(err, errlen, "detection state: out of memory for %zu links", v->nlinks);
+        return -1;
+    }
+    d->learning_steps = v->learning_steps;
+    d->next_id = v->next_id;
+    d->mu = v->mu;
+    d->theta = v->theta;
+    d->umax = v->umax;
+    d->h_low = v->h_low;
+    d->active = v->active;
+    memcpy(d->state, v->state, n * sizeof *d->state);
+    memcpy(d->structure_of, v->structure_of, n * sizeof *d->structure_of);
+    memcpy(d->prev_sidx, v->prev_sidx, n * sizeof *d->prev_sidx);
+    memcpy(d->link_start, v->link_start, (n + 1) * sizeof *d->link_start);
+    memcpy(d->link_j, v->link_j, entries * sizeof *d->link_j);
+    memcpy(d->link_w, v->link_w, entries * sizeof *d->link_w);
+    d->nlinks = v->nlinks;
+    /* the structures of the update saved are the previous ones of the next */
+    memcpy(d->st, v->st, v->nst * sizeof *d->st);
+    memcpy(d->prev, v->st, v->nst * sizeof *d->prev);
+    d->nst = d->nprev = v->nst;
+    d->nev = 0;
+    return 0;
+}

@@ -52,6 +52,8 @@ static const char *const scale_names[] = {"linear", "log", NULL};
 static const char *const color_names[] = {"single", "density", "state", "structure", NULL};
 /* In the order of the TAXIS_LAYER_* bits. */
 static const char *const layer_names[] = {"signal", "density", "links", "particles", "overlays", NULL};
+/* In the order of the TAXIS_FORMAT_* bits. */
+static const char *const format_names[] = {"csv", "vtk", NULL};
 
 static const char *const sections[] = {
     "domain", "agents", "signal", "detection", "time", "render", "video", "output", "figure", NULL
@@ -108,7 +110,7 @@ static const struct key keys[] = {
     {"render.width", K_INT, FIELD(width), NULL, IN(1, 8192), 0},
     {"render.height", K_INT, FIELD(height), NULL, IN(1, 8192), 0},
     {"render.every", K_LONG, FIELD(every), NULL, GE(1), 0},
-    {"render.layers", K_LAYERS, FIELD(layers), NULL, ANY, 0},
+    {"render.layers", K_LAYERS, FIELD(layers), layer_names, ANY, 0},
     {"render.backend", K_ENUM, FIELD(backend), backend_names, ANY, 0},
     {"render.png", K_BOOL, FIELD(png), NULL, ANY, 0},
     {"render.colormap", K_ENUM, FIELD(colormap), cmap_names, ANY, 0},
@@ -131,6 +133,8 @@ static const struct key keys[] = {
     {"video.codec", K_STRING, FIELD(codec), NULL, ANY, F_NONEMPTY},
 
     {"output.dump_every", K_LONG, FIELD(dump_every), NULL, GE(0), 0},
+    {"output.checkpoint_every", K_LONG, FIELD(checkpoint_every), NULL, GE(0), 0},
+    {"output.format", K_LAYERS, FIELD(formats), format_names, ANY, 0},
 
     {"figure.steps", K_STEPS, FIELD(montage_steps), NULL, GE(0), 0},
     {"figure.columns", K_INT, FIELD(montage_columns), NULL, GE(0), 0},
@@ -377,10 +381,18 @@ static int check_key(const struct taxis_scene *s, int i, const struct ctx *c)
             return fail(c, line, k->name, "must not contain '/', got '%s'", str);
         return 0;
     }
-    case K_LAYERS:
-        if (s->layers & ~(unsigned)((1 << 5) - 1))
-            return fail(c, line, k->name, "unknown layer bits 0x%x", s->layers);
+    case K_LAYERS: {
+        int n = 0;
+        unsigned bits;
+        memcpy(&bits, cfld(s, k), sizeof bits);
+        while (k->names[n])
+            n++;
+        if (bits & ~((1u << n) - 1u))
+            return fail(c, line, k->name, "unknown bits 0x%x", bits);
+        if (k->names == format_names && !bits)
+            return fail(c, line, k->name, "must name at least one of csv, vtk");
         return 0;
+    }
     case K_DISKS:
         if (s->ndisks < 0 || s->ndisks > TAXIS_MAX_DISKS)
             return fail(c, line, k->name, "at most %d disks, got %d", TAXIS_MAX_DISKS, s->ndisks);
@@ -573,14 +585,14 @@ static int apply_list(struct taxis_scene *s, int i, const struct item *it, int n
     case K_LAYERS: {
         unsigned bits = 0;
         for (int j = 0; j < n; j++) {
-            int v = parse_enum(it[j].str, layer_names);
+            int v = parse_enum(it[j].str, k->names);
             if (v < 0) {
-                list_names(b, sizeof b, layer_names);
+                list_names(b, sizeof b, k->names);
                 return fail(c, it[j].line, k->name, "expected one of %s, got '%s'", b, it[j].str);
             }
             bits |= 1u << v;
         }
-        s->layers = bits;
+        memcpy(fld(s, k), &bits, sizeof bits);
         break;
     }
     case K_RANGE: case K_RGB: {
@@ -1009,6 +1021,8 @@ void taxis_scene_defaults(struct taxis_scene *s)
     copy_str(s->codec, sizeof s->codec, "libx264");
 
     s->dump_every = 0;
+    s->checkpoint_every = 0;
+    s->formats = TAXIS_FORMAT_CSV;
 
     s->nmontage = 0;
     s->montage_columns = 0;
@@ -1265,9 +1279,11 @@ static void write_value(const struct taxis_scene *s, const struct key *k, FILE *
     case K_LAYERS: {
         int first = 1;
         fputc('[', f);
-        for (int j = 0; layer_names[j]; j++)
-            if (s->layers & (1u << j)) {
-                fprintf(f, "%s%s", first ? "" : ", ", layer_names[j]);
+        unsigned bits;
+        memcpy(&bits, cfld(s, k), sizeof bits);
+        for (int j = 0; k->names[j]; j++)
+            if (bits & (1u << j)) {
+                fprintf(f, "%s%s", first ? "" : ", ", k->names[j]);
                 first = 0;
             }
         fputc(']', f);

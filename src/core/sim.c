@@ -246,6 +246,38 @@ static int alloc_agents(struct taxis_sim *sim)
     return 0;
 }
 
+/* Everything but the agents' places: the signal grid, the neighbour
+ * search, the threads' scratch and detection. Returns 0, or -1 with err. */
+static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
+    int periodic = s->boundary == TAXIS_PERIODIC;
+    if (alloc_agents(sim) != 0) goto oom;
+    sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
+    sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
+    sim->nthreads = omp_get_max_threads();
+    sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
+    sim->share = taxis_share_create(sim->nthreads);
+    if (!sim->signal || !sim->nb || !sim->scratch || !sim->share) goto oom;
+    if (s->detection) {
+        sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
+        if (!sim->detect) return -1;
+        sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
+        sim->nbr_end = calloc(sim->n, sizeof *sim->nbr_end);
+        sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
+        sim->list_off = malloc(sim->n * sizeof *sim->list_off);
+        sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
+        if (!sim->nbr_start || !sim->nbr_end || !sim->lists || !sim->list_off || !sim->list_thr)
+            goto oom;
+    }
+    /* rguess = 0: the first search radius is estimated from the local
+     * occupancy of the neighbour grid (calloc left it 0) */
+    return 0;
+oom:
+    snprintf(err, errlen, "out of memory for %zu agents", sim->n);
+    return -1;
+}
+
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen)
 {
     struct taxis_sim *sim = calloc(1, sizeof *sim);
@@ -272,7 +304,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
         sim->scene.count = cnt;
     }
     sim->n = (size_t)sim->scene.count;
-    if (alloc_agents(sim) != 0) goto oom;
+    if (sim_build(sim, err, errlen) != 0) goto fail;
     struct taxis_rng rng;
     taxis_rng_seed(&rng, s->seed);
     switch (s->init) {
@@ -285,36 +317,34 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     }
     free(fx); fx = NULL;
     free(fy); fy = NULL;
-
-    int periodic = s->boundary == TAXIS_PERIODIC;
-    sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
-    sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
-    sim->nthreads = omp_get_max_threads();
-    sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
-    sim->share = taxis_share_create(sim->nthreads);
-    if (!sim->signal || !sim->nb || !sim->scratch || !sim->share) goto oom;
-    if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
-    if (s->detection) {
-        sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
-        if (!sim->detect) goto fail;
-        sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
-        sim->nbr_end = calloc(sim->n, sizeof *sim->nbr_end);
-        sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
-        sim->list_off = malloc(sim->n * sizeof *sim->list_off);
-        sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
-        if (!sim->nbr_start || !sim->nbr_end || !sim->lists || !sim->list_off || !sim->list_thr)
-            goto oom;
+    if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) {
+        snprintf(err, errlen, "out of memory for %zu agents", sim->n);
+        goto fail;
     }
-    /* rguess = 0: the first search radius is estimated from the local
-     * occupancy of the neighbour grid (calloc left it 0) */
     return sim;
-oom:
-    snprintf(err, errlen, "out of memory for %zu agents", sim->n);
 fail:
     free(fx);
     free(fy);
     taxis_sim_free(sim);
     return NULL;
+}
+
+struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err,
+                                         size_t errlen)
+{
+    struct taxis_sim *sim = calloc(1, sizeof *sim);
+    if (!sim) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    sim->scene = *s;
+    sim->scene.count = (long)n;
+    sim->n = n;
+    if (sim_build(sim, err, errlen) != 0) {
+        taxis_sim_free(sim);
+        return NULL;
+    }
+    return sim;
 }
 
 void taxis_sim_free(struct taxis_sim *sim)

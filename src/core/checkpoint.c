@@ -1,0 +1,560 @@
+/* checkpoint: the run's state in one file, and back (checkpoint.h). */
+#include "taxis/checkpoint.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include "taxis/detect.h"
+#include "taxis/scene.h"
+#include "taxis/signal.h"
+#include "taxis/sim.h"
+#include "taxis_build_id.h"
+#include "util.h"
+
+static const char MAGIC[8] = { 'T', 'A', 'X', 'I', 'S', 'C', 'K', 'P' };
+enum { HEADER_BYTES = 256, BUILD_ID_BYTES = 80 };
+#define BYTE_ORDER_MARK 0x01020304u
+
+/* The fixed header, in this order at these offsets. */
+struct header {
+    uint32_t version, order, header_bytes, payload_crc;
+    uint64_t payload_bytes, scene_hash;
+    int64_t step, agents;
+    int32_t patches, detection;
+    char build_id[BUILD_ID_BYTES];
+};
+enum { H_CRC = HEADER_BYTES - 4 };   /* CRC-32 of bytes [0, H_CRC) */
+
+/* Section tags of the payload. */
+#define TAG(a, b, c, d) ((uint32_t)(a) | (uint32_t)(b) << 8 | (uint32_t)(c) << 16 | (uint32_t)(d) << 24)
+#define TAG_SIM TAG('S', 'I', 'M', ' ')
+#define TAG_SIGNAL TAG('S', 'I', 'G', 'N')
+#define TAG_DETECT TAG('D', 'E', 'T', 'E')
+#define TAG_MARKS TAG('M', 'A', 'R', 'K')
+
+/* ---- hashing ----------------------------------------------------------- */
+
+uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
+{
+    /* the scene as resolved, less what a resume may change (time.steps) or
+     * does not read (the init file: the agents come from the checkpoint,
+     * and its path is resolved against the folder it is read from) */
+    struct taxis_scene s = *scene;
+    s.steps = 0;
+    s.init_file[0] = 0;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f) return 0;
+    taxis_scene_write(&s, f);
+    fclose(f);
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < len; i++) h = (h ^ (unsigned char)text[i]) * 0x100000001b3ULL;
+    free(text);
+    return h;
+}
+
+const char *taxis_checkpoint_build_id(void)
+{
+    return TAXIS_BUILD_ID;
+}
+
+/* zlib's crc32 takes lengths as uInt: feed it in pieces. */
+static uint32_t crc_of(const unsigned char *p, size_t n)
+{
+    uLong c = crc32(0L, Z_NULL, 0);
+    while (n) {
+        uInt k = n > (1u << 30) ? 1u << 30 : (uInt)n;
+        c = crc32(c, p, k);
+        p += k;
+        n -= k;
+    }
+    return (uint32_t)c;
+}
+
+/* ---- writing into memory ------------------------------------------------ */
+
+struct out {
+    struct taxis_checkpoint *c;
+    int failed;
+};
+
+static void put(struct out *o, const void *p, size_t n)
+{
+    struct taxis_checkpoint *c = o->c;
+    if (o->failed) return;
+    if (c->len + n > c->cap) {
+        size_t cap = c->cap, need = c->len + n;
+        void *b = c->buf;
+        if (taxis_grow(&b, &cap, need, 1) != 0) {
+            o->failed = 1;
+            return;
+        }
+        c->buf = b;
+        c->cap = cap;
+    }
+    if (n) memcpy(c->buf + c->len, p, n);
+    c->len += n;
+}
+
+static void put_i64(struct out *o, int64_t v) { put(o, &v, sizeof v); }
+static void put_f64(struct out *o, double v) { put(o, &v, sizeof v); }
+
+/* A section: its tag, then its length, patched in by section_end. */
+static size_t section_begin(struct out *o, uint32_t tag)
+{
+    put(o, &tag, sizeof tag);
+    uint64_t len = 0;
+    put(o, &len, sizeof len);
+    return o->c->len;
+}
+
+static void section_end(struct out *o, size_t start)
+{
+    if (o->failed) return;
+    uint64_t len = o->c->len - start;
+    memcpy(o->c->buf + start - sizeof len, &len, sizeof len);
+}
+
+static void put_sim(struct out *o, const struct taxis_sim *sim)
+{
+    const size_t n = sim->n;
+    size_t s = section_begin(o, TAG_SIM);
+    put_i64(o, sim->step);
+    put_i64(o, sim->cfl_warned);
+    const struct taxis_step_stats *st = &sim->stats;
+    put_i64(o, st->step);
+    put_f64(o, st->time);
+    put_i64(o, st->structures);
+    put_i64(o, st->active);
+    put_f64(o, st->mass);
+    put_f64(o, st->max_density);
+    put_f64(o, st->signal_total);
+    put_f64(o, st->cfl);
+    put_i64(o, st->clamped);
+    const double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
+                               sim->ax, sim->ay, sim->rguess };
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) put(o, arrays[k], n * sizeof(double));
+    section_end(o, s);
+
+    s = section_begin(o, TAG_SIGNAL);
+    const size_t np = (size_t)sim->signal->P * (size_t)sim->signal->P;
+    put(o, sim->signal->s, np * sizeof(double));
+    section_end(o, s);
+}
+
+static void put_detect(struct out *o, const struct taxis_detect *d)
+{
+    struct taxis_detect_state v;
+    taxis_detect_state_view(d, &v);
+    size_t s = section_begin(o, TAG_DETECT);
+    put_i64(o, v.learning_steps);
+    put_i64(o, v.next_id);
+    put_f64(o, v.mu);
+    put_f64(o, v.theta);
+    put_f64(o, v.umax);
+    put_f64(o, v.h_low);
+    put_i64(o, (int64_t)v.active);
+    put_i64(o, (int64_t)v.nlinks);
+    put_i64(o, (int64_t)v.nst);
+    put(o, v.state, v.n * sizeof *v.state);
+    put(o, v.structure_of, v.n * sizeof *v.structure_of);
+    put(o, v.prev_sidx, v.n * sizeof *v.prev_sidx);
+    for (size_t i = 0; i <= v.n; i++) put_i64(o, (int64_t)v.link_start[i]);
+    put(o, v.link_j, v.link_start[v.n] * sizeof *v.link_j);
+    put(o, v.link_w, v.link_start[v.n] * sizeof *v.link_w);
+    for (size_t k = 0; k < v.nst; k++) {
+        const struct taxis_structure *t = &v.st[k];
+        put_i64(o, t->id);
+        put_i64(o, t->members);
+        put_f64(o, t->cx);
+        put_f64(o, t->cy);
+        put_f64(o, t->area);
+        put_f64(o, t->mean_weight);
+        put_f64(o, t->max_weight);
+        put_i64(o, t->birth_step);
+    }
+    section_end(o, s);
+}
+
+int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim *sim,
+                             const struct taxis_run_marks *marks, char *err, size_t errlen)
+{
+    struct out o = { c, 0 };
+    c->len = 0;
+    c->step = sim->step;
+    unsigned char zero[HEADER_BYTES] = { 0 };
+    put(&o, zero, sizeof zero);                 /* the header, filled last */
+    put_sim(&o, sim);
+    if (sim->detect) put_detect(&o, sim->detect);
+    size_t s = section_begin(&o, TAG_MARKS);
+    put_i64(&o, marks->frames);
+    put_i64(&o, marks->series_bytes);
+    put_i64(&o, marks->structures_bytes);
+    put_i64(&o, marks->events_bytes);
+    section_end(&o, s);
+    if (o.failed) {
+        snprintf(err, errlen, "checkpoint of step %ld: out of memory", sim->step);
+        return -1;
+    }
+    struct header h;
+    memset(&h, 0, sizeof h);
+    h.version = TAXIS_CHECKPOINT_VERSION;
+    h.order = BYTE_ORDER_MARK;
+    h.header_bytes = HEADER_BYTES;
+    h.payload_bytes = c->len - HEADER_BYTES;
+    h.payload_crc = crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES);
+    h.scene_hash = taxis_checkpoint_scene_hash(&sim->scene);
+    h.step = sim->step;
+    h.agents = (int64_t)sim->n;
+    h.patches = sim->scene.patches;
+    h.detection = sim->detect != NULL;
+    snprintf(h.build_id, sizeof h.build_id, "%s", TAXIS_BUILD_ID);
+    _Static_assert(sizeof MAGIC + sizeof h <= H_CRC, "header too large");
+    memcpy(c->buf, MAGIC, sizeof MAGIC);
+    memcpy(c->buf + sizeof MAGIC, &h, sizeof h);
+    uint32_t hc = crc_of(c->buf, H_CRC);
+    memcpy(c->buf + H_CRC, &hc, sizeof hc);
+    return 0;
+}
+
+void taxis_checkpoint_release(struct taxis_checkpoint *c)
+{
+    free(c->buf);
+    memset(c, 0, sizeof *c);
+}
+
+/* ---- the file ------------------------------------------------------------ */
+
+static int write_all(int fd, const unsigned char *p, size_t n)
+{
+    while (n) {
+        ssize_t w = write(fd, p, n > (1u << 30) ? 1u << 30 : n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return -1;
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+/* fsync the folder holding path, so that the rename itself is durable. */
+static void sync_folder(const char *path)
+{
+    char dir[TAXIS_PATH_MAX + 16];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash) *slash = 0; else snprintf(dir, sizeof dir, ".");
+    int fd = open(dir[0] ? dir : "/", O_RDONLY);
+    if (fd >= 0) {
+        fsync(fd);
+        close(fd);
+    }
+}
+
+int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err,
+                           size_t errlen)
+{
+    char part[TAXIS_PATH_MAX + 16];
+    snprintf(part, sizeof part, "%s.part", path);
+    int fd = open(part, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0) {
+        snprintf(err, errlen, "%s: cannot write: %s", part, strerror(errno));
+        return -1;
+    }
+    if (write_all(fd, c->buf, c->len) != 0 || fsync(fd) != 0) {
+        snprintf(err, errlen, "%s: write failed: %s", part, strerror(errno));
+        close(fd);
+        unlink(part);
+        return -1;
+    }
+    if (close(fd) != 0 || rename(part, path) != 0) {
+        snprintf(err, errlen, "%s: cannot rename to %s: %s", part, path, strerror(errno));
+        unlink(part);
+        return -1;
+    }
+    sync_folder(path);
+    return 0;
+}
+
+/* ---- reading ------------------------------------------------------------- */
+
+struct in {
+    const unsigned char *p, *end;
+    int short_read;
+};
+
+static void get(struct in *r, void *dst, size_t n)
+{
+    if (r->short_read || (size_t)(r->end - r->p) < n) {
+        r->short_read = 1;
+        if (n) memset(dst, 0, n);
+        return;
+    }
+    if (n) memcpy(dst, r->p, n);
+    r->p += n;
+}
+
+static int64_t get_i64(struct in *r) { int64_t v; get(r, &v, sizeof v); return v; }
+static double get_f64(struct in *r) { double v; get(r, &v, sizeof v); return v; }
+
+/* Open section `tag` at r, as the next one: r then spans its bytes. */
+static int section(struct in *all, uint32_t tag, struct in *r)
+{
+    uint32_t t;
+    uint64_t len;
+    get(all, &t, sizeof t);
+    get(all, &len, sizeof len);
+    if (all->short_read || t != tag || len > (uint64_t)(all->end - all->p)) return -1;
+    r->p = all->p;
+    r->end = all->p + len;
+    r->short_read = 0;
+    all->p += len;
+    return 0;
+}
+
+/* The whole file in memory. NULL with err. */
+static unsigned char *slurp(const char *path, size_t *len, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    unsigned char *buf = NULL;
+    size_t cap = 0, n = 0;
+    for (;;) {
+        if (taxis_grow((void **)&buf, &cap, n + (1u << 20), 1) != 0) {
+            snprintf(err, errlen, "%s: out of memory reading it", path);
+            free(buf);
+            fclose(f);
+            return NULL;
+        }
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0) break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        snprintf(err, errlen, "%s: read failed", path);
+        free(buf);
+        return NULL;
+    }
+    *len = n;
+    return buf;
+}
+
+/* The header of buf, checked for format, build and integrity. -1 with err. */
+static int check_header(const unsigned char *buf, size_t len, const char *path, struct header *h,
+                        char *err, size_t errlen)
+{
+    if (len < HEADER_BYTES || memcmp(buf, MAGIC, sizeof MAGIC) != 0) {
+        snprintf(err, errlen, "%s: not a taxis checkpoint%s", path,
+                 len < HEADER_BYTES && len >= sizeof MAGIC && !memcmp(buf, MAGIC, sizeof MAGIC)
+                     ? " (truncated header)" : "");
+        return -1;
+    }
+    memcpy(h, buf + sizeof MAGIC, sizeof *h);
+    uint32_t hc;
+    memcpy(&hc, buf + H_CRC, sizeof hc);
+    if (crc_of(buf, H_CRC) != hc) {
+        snprintf(err, errlen, "%s: corrupt checkpoint (the header's checksum does not match)", path);
+        return -1;
+    }
+    if (h->order != BYTE_ORDER_MARK || h->version != TAXIS_CHECKPOINT_VERSION ||
+        h->header_bytes != HEADER_BYTES) {
+        snprintf(err, errlen, "%s: checkpoint format version %u, this taxis reads version %d "
+                 "(native byte order)", path, h->order == BYTE_ORDER_MARK ? h->version : 0,
+                 TAXIS_CHECKPOINT_VERSION);
+        return -1;
+    }
+    h->build_id[BUILD_ID_BYTES - 1] = 0;
+    if (strcmp(h->build_id, TAXIS_BUILD_ID) != 0) {
+        snprintf(err, errlen, "%s: written by another build of taxis (build %.12s, this is %.12s): "
+                 "its steps would not continue the same bits; resume it with the build that "
+                 "wrote it", path, h->build_id, TAXIS_BUILD_ID);
+        return -1;
+    }
+    if (len - HEADER_BYTES != h->payload_bytes) {
+        snprintf(err, errlen, "%s: truncated checkpoint (%zu bytes of %llu)", path, len,
+                 (unsigned long long)(h->payload_bytes + HEADER_BYTES));
+        return -1;
+    }
+    if (crc_of(buf + HEADER_BYTES, len - HEADER_BYTES) != h->payload_crc) {
+        snprintf(err, errlen, "%s: corrupt checkpoint (the payload's CRC-32 does not match)", path);
+        return -1;
+    }
+    return 0;
+}
+
+long taxis_checkpoint_step(const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    unsigned char buf[HEADER_BYTES];
+    size_t got = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    struct header h;
+    uint32_t hc = 0;
+    if (got == HEADER_BYTES) memcpy(&hc, buf + H_CRC, sizeof hc);
+    if (got < HEADER_BYTES || memcmp(buf, MAGIC, sizeof MAGIC) != 0 || crc_of(buf, H_CRC) != hc) {
+        snprintf(err, errlen, "%s: not a readable taxis checkpoint", path);
+        return -1;
+    }
+    memcpy(&h, buf + sizeof MAGIC, sizeof h);
+    return (long)h.step;
+}
+
+static int read_sim(struct in *all, struct taxis_sim *sim)
+{
+    struct in r;
+    if (section(all, TAG_SIM, &r) != 0) return -1;
+    sim->step = (long)get_i64(&r);
+    sim->cfl_warned = (int)get_i64(&r);
+    struct taxis_step_stats *st = &sim->stats;
+    st->step = (long)get_i64(&r);
+    st->time = get_f64(&r);
+    st->structures = (long)get_i64(&r);
+    st->active = (long)get_i64(&r);
+    st->mass = get_f64(&r);
+    st->max_density = get_f64(&r);
+    st->signal_total = get_f64(&r);
+    st->cfl = get_f64(&r);
+    st->clamped = (long)get_i64(&r);
+    double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
+                         sim->ax, sim->ay, sim->rguess };
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) get(&r, arrays[k], sim->n * sizeof(double));
+    if (r.short_read || r.p != r.end) return -1;
+    if (section(all, TAG_SIGNAL, &r) != 0) return -1;
+    const size_t np = (size_t)sim->signal->P * (size_t)sim->signal->P;
+    get(&r, sim->signal->s, np * sizeof(double));
+    return r.short_read || r.p != r.end ? -1 : 0;
+}
+
+/* Detection's section into d. -1: malformed (why set) or out of memory. */
+static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *why, size_t whylen)
+{
+    struct in r;
+    if (section(all, TAG_DETECT, &r) != 0) return -1;
+    struct taxis_detect_state v;
+    memset(&v, 0, sizeof v);
+    v.n = n;
+    v.learning_steps = (long)get_i64(&r);
+    v.next_id = (int)get_i64(&r);
+    v.mu = get_f64(&r);
+    v.theta = get_f64(&r);
+    v.umax = get_f64(&r);
+    v.h_low = get_f64(&r);
+    v.active = (size_t)get_i64(&r);
+    v.nlinks = (size_t)get_i64(&r);
+    v.nst = (size_t)get_i64(&r);
+    /* bound the counts by what the section holds before allocating */
+    size_t left = (size_t)(r.end - r.p);
+    if (r.short_read || v.nlinks > left / 24 || v.nst > left / 64) return -1;
+    int *state = malloc((n ? n : 1) * 3 * sizeof *state);
+    size_t *ls = malloc((n + 1) * sizeof *ls);
+    int *lj = malloc((2 * v.nlinks + 1) * sizeof *lj);
+    double *lw = malloc((2 * v.nlinks + 1) * sizeof *lw);
+    struct taxis_structure *st = malloc((v.nst + 1) * sizeof *st);
+    int rc = -1;
+    if (!state || !ls || !lj || !lw || !st) {
+        snprintf(why, whylen, "out of memory");
+        goto end;
+    }
+    get(&r, state, 3 * n * sizeof *state);
+    for (size_t i = 0; i <= n; i++) {
+        int64_t e = get_i64(&r);
+        ls[i] = e < 0 || (uint64_t)e > 2 * v.nlinks ? 2 * v.nlinks + 1 : (size_t)e;
+    }
+    get(&r, lj, 2 * v.nlinks * sizeof *lj);
+    get(&r, lw, 2 * v.nlinks * sizeof *lw);
+    for (size_t k = 0; k < v.nst; k++) {
+        st[k].id = (int)get_i64(&r);
+        st[k].members = (int)get_i64(&r);
+        st[k].cx = get_f64(&r);
+        st[k].cy = get_f64(&r);
+        st[k].area = get_f64(&r);
+        st[k].mean_weight = get_f64(&r);
+        st[k].max_weight = get_f64(&r);
+        st[k].birth_step = (long)get_i64(&r);
+    }
+    if (r.short_read || r.p != r.end) goto end;
+    v.state = state;
+    v.structure_of = state + n;
+    v.prev_sidx = state + 2 * n;
+    v.link_start = ls;
+    v.link_j = lj;
+    v.link_w = lw;
+    v.st = st;
+    rc = taxis_detect_state_restore(d, &v, why, whylen);
+end:
+    free(state);
+    free(ls);
+    free(lj);
+    free(lw);
+    free(st);
+    return rc;
+}
+
+struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_scene *scene,
+                                        struct taxis_run_marks *marks, char *err, size_t errlen)
+{
+    size_t len = 0;
+    unsigned char *buf = slurp(path, &len, err, errlen);
+    if (!buf) return NULL;
+    struct taxis_sim *sim = NULL;
+    struct header h;
+    if (check_header(buf, len, path, &h, err, errlen) != 0) goto fail;
+    if (h.scene_hash != taxis_checkpoint_scene_hash(scene)) {
+        snprintf(err, errlen, "%s: written for another scene than %s (a key other than "
+                 "time.steps differs)", path, scene->path[0] ? scene->path : "this one");
+        goto fail;
+    }
+    if (h.agents < 1 || h.patches != scene->patches || h.detection != (scene->detection != 0) ||
+        (scene->init != TAXIS_INIT_FILE && h.agents != scene->count) || h.step < 0) {
+        snprintf(err, errlen, "%s: its agents, patches or detection do not match the scene", path);
+        goto fail;
+    }
+    if (h.step > scene->steps) {
+        snprintf(err, errlen, "%s: at step %lld, past time.steps = %ld", path, (long long)h.step,
+                 scene->steps);
+        goto fail;
+    }
+    sim = taxis_sim_create_blank(scene, (size_t)h.agents, err, errlen);
+    if (!sim) goto fail;
+    struct in all = { buf + HEADER_BYTES, buf + len, 0 };
+    char why[256] = "malformed section";
+    if (read_sim(&all, sim) != 0 ||
+        (sim->detect && read_detect(&all, sim->detect, sim->n, why, sizeof why) != 0)) {
+        snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
+        goto fail;
+    }
+    struct in r;
+    if (section(&all, TAG_MARKS, &r) != 0) {
+        snprintf(err, errlen, "%s: bad checkpoint: no pipeline marks", path);
+        goto fail;
+    }
+    marks->frames = (long)get_i64(&r);
+    marks->series_bytes = (long)get_i64(&r);
+    marks->structures_bytes = (long)get_i64(&r);
+    marks->events_bytes = (long)get_i64(&r);
+    if (r.short_read || sim->step != h.step) {
+        snprintf(err, errlen, "%s: bad checkpoint: malformed pipeline marks", path);
+        goto fail;
+    }
+    free(buf);
+    return sim;
+fail:
+    taxis_sim_free(sim);
+    free(buf);
+    return NULL;
+}
