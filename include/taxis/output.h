@@ -36,7 +36,9 @@ int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *s
 /* Structures and events of the sim's last step. */
 int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim);
 int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim);
-/* particles/NNNNNN.csv and links/NNNNNN.csv of the sim's last step. */
+/* The dump of the sim's last step in the scene's output.format:
+ * particles/NNNNNN.csv and links/NNNNNN.csv (csv), the VTK files (vtk.h),
+ * and always particles/NNNNNN.json, the dump's step, time and mass. */
 int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char *err, size_t errlen);
 /* Commit every streaming file. Returns 0 or -1. */
 int taxis_output_close(struct taxis_output *o, char *err, size_t errlen);

@@ -7,7 +7,10 @@
 #include <sys/stat.h>
 
 #include "taxis/detect.h"
+#include "taxis/scene.h"
+#include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "taxis/vtk.h"
 
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
 {
@@ -106,11 +109,35 @@ int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
     return ferror(o->events.f) ? -1 : 0;
 }
 
+/* particles/NNNNNN.json: what a dump's rows do not say (docs/OUTPUT.md). */
+static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err, size_t errlen)
+{
+    char path[1200];
+    struct taxis_file tf;
+    snprintf(path, sizeof path, "%s/%06ld.json", dir, sim->step);
+    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    const struct taxis_scene *s = &sim->scene;
+    fprintf(tf.f, "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
+            "\"mass\": %.17g, \"links\": %zu, \"structures\": %zu, \"signal_total\": %.17g, "
+            "\"half_width\": %.17g, \"boundary\": \"%s\"}\n",
+            sim->step, sim->step * s->dt, sim->n, s->mass, (double)sim->n * s->mass,
+            sim->detect ? taxis_detect_link_count(sim->detect) : (size_t)0,
+            sim->detect ? taxis_detect_structure_count(sim->detect) : (size_t)0,
+            taxis_signal_total(sim->signal) * sim->signal->vol, s->half_width,
+            s->boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
+    return taxis_file_commit(&tf, err, errlen);
+}
+
 int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char *err, size_t errlen)
 {
     char dir[1100], path[1200];
     struct taxis_file tf;
     snprintf(dir, sizeof dir, "%s/particles", o->dir);
+    if (taxis_mkdirs(dir, err, errlen) || write_sidecar(dir, sim, err, errlen)) return -1;
+    if ((sim->scene.formats & TAXIS_FORMAT_VTK) &&
+        taxis_vtk_dump(o->dir, sim, sim->scene.dump_every, err, errlen) != 0)
+        return -1;
+    if (!(sim->scene.formats & TAXIS_FORMAT_CSV)) return 0;
     if (taxis_mkdirs(dir, err, errlen)) return -1;
     snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
