@@ -22,6 +22,9 @@ enum taxis_kernel_kind { TAXIS_KERNEL_CUBIC = 0, TAXIS_KERNEL_WENDLAND, TAXIS_KE
                          TAXIS_KERNEL_SAME /* agents.diffusion_kernel only: = agents.kernel */ };
 enum taxis_scheme { TAXIS_SCHEME_NETLOGO = 0, TAXIS_SCHEME_PDE };
 enum taxis_gradient { TAXIS_GRADIENT_PLAIN = 0, TAXIS_GRADIENT_DIFFERENCE };
+/* netlogo production: every agent adds alpha u_i (agent), or each occupied
+ * patch adds alpha max u_i of its agents once (patch); docs/MODEL.md section 3. */
+enum taxis_deposit { TAXIS_DEPOSIT_AGENT = 0, TAXIS_DEPOSIT_PATCH };
 enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
 enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
 enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
@@ -75,6 +78,7 @@ struct taxis_scene {
     double production;              /* signal.production alpha = 0.3 */
     double evaporation;             /* signal.evaporation beta = 0.1 */
     enum taxis_gradient gradient;   /* signal.gradient = plain */
+    enum taxis_deposit deposit;     /* signal.deposit = agent (patch: netlogo only) */
 
     /* detection */
     int detection;                  /* detection.enabled = false */
@@ -141,7 +145,7 @@ struct taxis_scene {
     int montage_line[TAXIS_MAX_MONTAGE];
 };
 
-/* Fill every field with MODEL.md / INTERFACE.md defaults. */
+/* Fill every field with its default (docs/SCENE.md, docs/MODEL.md). */
 void taxis_scene_defaults(struct taxis_scene *s);
 
 /* Load a YAML scene file, then apply "key=value" overrides in order.
@@ -158,7 +162,7 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 /* Write the scene, every key, as YAML that taxis_scene_load reads back. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
 
-/* Derived numbers (MODEL.md): patch size, pde sub-steps, theta, zone radius. */
+/* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
 double taxis_scene_patch_size(const struct taxis_scene *s);
 int taxis_scene_pde_substeps(const struct taxis_scene *s);
 double taxis_scene_theta(const struct taxis_scene *s, long learning_steps);
