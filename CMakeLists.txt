@@ -94,7 +94,7 @@ if(NOT TAXIS_CORE_ONLY)
   target_link_libraries(taxis_video PUBLIC PkgConfig::AV)
 
   # --- the taxis command -------------------------------------------------
-  add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
+  add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c src/cli/rundir.c
   src/media/figure.c src/cli/progress.c)
   target_include_directories(taxis PRIVATE src)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)

@@ -32,6 +32,18 @@ struct taxis_output {
 };
 
 int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen);
+/* Resuming a run in dir: whether series.csv, structures.csv and events.csv
+ * (or their .part) hold at least bytes[0..2] (0 or -1 with err; nothing
+ * changes), and then going on with them cut to those lengths (under
+ * NAME.part until taxis_output_close, as when first written). */
+int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, size_t errlen);
+int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, const long bytes[3],
+                        char *err, size_t errlen);
+/* The streaming files' lengths so far, rows still buffered included. */
+void taxis_output_lengths(const struct taxis_output *o, long bytes[3]);
+/* Hand the rows buffered to the files. 0 or -1. */
+int taxis_output_flush(struct taxis_output *o);
+
 int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st);
 /* Structures and events of the sim's last step. */
 int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim);

@@ -9,7 +9,7 @@
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
 #define TAXIS_PATH_MAX 1024
-#define TAXIS_SCENE_NKEYS 64        /* room for every dotted key (scene.c checks) */
+#define TAXIS_SCENE_NKEYS 80        /* room for every dotted key (scene.c checks) */
 
 /* Where a key was last set, in taxis_scene.key_line[]: 0 = default,
  * > 0 = that 1-based line of taxis_scene.path, TAXIS_LINE_SET = by --set. */

@@ -13,6 +13,14 @@
  * run goes on, and a run killed outright (SIGKILL, power loss) still leaves
  * every closed fragment decodable; only the last, open second is lost.
  *
+ * Each GOP is encoded by an encoder of its own, opened at its first frame
+ * and drained and closed at its last: a GOP's bytes depend on its frames
+ * and the parameters only, which is what lets a resumed run
+ * (taxis_video_resume) write the same file as one that never stopped.
+ * (With threads = 0 the encoder picks its thread count from the machine's
+ * cores, and x264's output depends on it: resume on the same machine, or
+ * set threads.)
+ *
  * Colour: input is sRGB RGBA; it is converted with BT.709 coefficients to
  * limited-range ("tv") yuv420p and the stream is tagged BT.709 accordingly.
  *
@@ -53,6 +61,15 @@ struct taxis_video_params {
  * with err filled. */
 struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p,
                                      char *note, size_t notelen, char *err, size_t errlen);
+/* Go on with the movie at path, written by taxis_video_open with the same
+ * params: its first `frames` frames (a whole number of GOPs) are copied,
+ * not re-encoded, into path.resume, which then replaces path and takes the
+ * next frames. As every GOP has an encoder of its own, the file ends as
+ * the one written without a stop, byte for byte. NULL with err if the
+ * movie holds fewer frames or is not this run's (path is left as it was). */
+struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p,
+                                       long frames, char *note, size_t notelen, char *err,
+                                       size_t errlen);
 /* Encode one frame: RGBA, stride width*4, row 0 at the top. Returns 0 or -1. */
 int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, size_t errlen);
 /* Flush and write the trailer. Returns 0 or -1. Frees v in any case; NULL is

@@ -238,6 +238,14 @@ int taxis_framequeue_commit(struct taxis_framequeue *q, long step, const uint8_t
     return failed ? -1 : 0;
 }
 
+void taxis_framequeue_drain(struct taxis_framequeue *q)
+{
+    pthread_mutex_lock(&q->mu);
+    for (int k = 0; k < SLOTS; k++)
+        while (q->slot[k].pending) pthread_cond_wait(&q->cv, &q->mu);
+    pthread_mutex_unlock(&q->mu);
+}
+
 int taxis_framequeue_finish(struct taxis_framequeue *q, char *err, size_t errlen)
 {
     if (!q->finished) join_writers(q);

@@ -41,6 +41,10 @@ uint8_t *taxis_framequeue_acquire(struct taxis_framequeue *q);
 int taxis_framequeue_commit(struct taxis_framequeue *q, long step, const uint8_t *rgba,
                             char *err, size_t errlen);
 
+/* Wait until every committed frame is written (the writers go on): a
+ * checkpoint then knows the files hold them. */
+void taxis_framequeue_drain(struct taxis_framequeue *q);
+
 /* Write every committed frame and stop the writers. -1: a writer failed
  * (err: the first failure). Calling it again does nothing and returns the
  * same. */

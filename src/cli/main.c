@@ -16,8 +16,9 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
-            "                 [--reference DIR]\n"
+            "usage: taxis run SCENE [--out DIR] [--force] [--set KEY=VALUE]... [--threads N]\n"
+            "                 [--quiet] [--reference DIR]\n"
+            "       taxis run --resume DIR [--set time.steps=N] [--threads N] [--quiet]\n"
             "       taxis info SCENE [--set KEY=VALUE]...\n"
             "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
             "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
@@ -162,6 +163,8 @@ int main(int argc, char **argv)
         else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
         else if (!strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
         else if (!strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
+        else if (!strcmp(s, "--resume") && i + 1 < argc && !strcmp(cmd, "run")) a.resume = argv[++i];
+        else if (!strcmp(s, "--force") && !strcmp(cmd, "run")) a.force = 1;
         else if (!strcmp(s, "--threads") && i + 1 < argc) {
             char *end;
             long t = strtol(argv[++i], &end, 10);
@@ -180,7 +183,13 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if (!a.scene) {
+    if (a.resume && (a.scene || a.out || a.force || a.reference)) {
+        fprintf(stderr, "taxis run: --resume DIR takes no scene, --out, --force or --reference "
+                "(the scene is DIR/scene.resolved.yaml)\n");
+        free(sets);
+        return 2;
+    }
+    if (!a.scene && !a.resume) {
         fprintf(stderr, "taxis %s: no scene file given\n", cmd);
         free(sets);
         return 2;

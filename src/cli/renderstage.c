@@ -159,6 +159,14 @@ int taxis_renderstage_commit(struct taxis_renderstage *st, struct taxis_frameque
     return failed ? -1 : 0;
 }
 
+void taxis_renderstage_drain(struct taxis_renderstage *st)
+{
+    pthread_mutex_lock(&st->mu);
+    for (int k = 0; k < SNAPS; k++)
+        while (st->full[k]) pthread_cond_wait(&st->cv, &st->mu);
+    pthread_mutex_unlock(&st->mu);
+}
+
 int taxis_renderstage_finish(struct taxis_renderstage *st, char *err, size_t errlen)
 {
     if (st->running) {

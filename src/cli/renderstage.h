@@ -32,6 +32,10 @@ struct taxis_snapshot *taxis_renderstage_acquire(struct taxis_renderstage *st);
 int taxis_renderstage_commit(struct taxis_renderstage *st, struct taxis_framequeue *frames,
                              char *err, size_t errlen);
 
+/* Wait until every snapshot committed has been drawn and handed to its
+ * frame queue (the thread goes on). */
+void taxis_renderstage_drain(struct taxis_renderstage *st);
+
 /* Draw every snapshot committed and stop the thread. -1: something failed
  * (err: the first failure). Calling it again does nothing and returns the
  * same. */

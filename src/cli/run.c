@@ -17,6 +17,8 @@
 #include "media/figure.h"
 #include "progress.h"
 #include "renderstage.h"
+#include "rundir.h"
+#include "taxis/checkpoint.h"
 #include "taxis/detect.h"
 #include "taxis/image.h"
 #include "taxis/output.h"
@@ -70,6 +72,11 @@ struct run {
     struct taxis_video *video;          /* NULL: no movie */
     struct taxis_figure *fig;           /* NULL: no montage */
     long nframes;
+    long first_step;                    /* 0, or the step after the one resumed from */
+    struct taxis_run_marks resume_marks; /* what the checkpoint resumed from recorded */
+    struct taxis_checkpoint held;       /* the last state the movie can go on from */
+    int checkpoints;                    /* written */
+    int movie_refused;                  /* a resume found the movie short or not this run's */
     enum run_status status;
     char err[2048];                     /* why it failed: the first failure */
 };
@@ -87,19 +94,23 @@ static int is_montage_step(const struct taxis_scene *s, long step)
     return 0;
 }
 
-/* The output directory, the resolved scene and the CSV files. */
+/* The output directory, the resolved scene and the CSV files (on a
+ * resume: the CSV files cut to the checkpoint's lengths). */
 static int open_data(struct run *r)
 {
     char path[1200];
-    if (r->a->out) snprintf(r->dir, sizeof r->dir, "%s", r->a->out);
-    else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
     if (taxis_mkdirs(r->dir, r->err, sizeof r->err)) return -1;
     struct taxis_file tf;
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
     if (taxis_file_open(&tf, path, r->err, sizeof r->err)) return -1;
     taxis_scene_write(&r->sim->scene, tf.f);
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
-    if (taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err)) return -1;
+    const struct taxis_run_marks *m = &r->resume_marks;
+    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
+    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err,
+                                           sizeof r->err)
+                     : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
+        return -1;
     r->out_open = 1;
     return 0;
 }
@@ -111,8 +122,13 @@ static int open_video(struct run *r)
                                      .crf = s->crf, .preset = s->preset, .codec = s->codec };
     char path[1200], note[512] = "";
     snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
-    r->video = taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
-    if (!r->video) return -1;
+    r->video = r->a->resume ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err,
+                                                 sizeof r->err)
+                            : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
+    if (!r->video) {
+        r->movie_refused = r->a->resume != NULL;
+        return -1;
+    }
     if (note[0] && !r->a->quiet) fprintf(stderr, "taxis: %s\n", note);
     return 0;
 }
@@ -209,6 +225,56 @@ static int hand_over(struct run *r, long step)
     return 0;
 }
 
+/* ---- checkpoints ---------------------------------------------------------- */
+
+/* Whether a run could go on from now: always without a movie; with one,
+ * where it holds whole GOPs (taxis_video_resume). */
+static int resumable(const struct run *r)
+{
+    return !r->video || r->nframes % r->scene.fps == 0;
+}
+
+/* The state now and the pipeline's marks, into c. */
+static int capture(struct run *r, struct taxis_checkpoint *c)
+{
+    long bytes[3];
+    taxis_output_lengths(&r->out, bytes);
+    const struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2] };
+    return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
+}
+
+/* DIR/checkpoint: the latest state the run can go on from -- now, or with
+ * a movie the end of its last whole GOP, kept since (re-run on resume) --
+ * once every frame and row it counts is in its file. */
+static int write_checkpoint(struct run *r)
+{
+    if (resumable(r) && capture(r, &r->held) != 0) return -1;
+    if (!r->held.buf) return 0;        /* the movie's first GOP is not whole yet */
+    if (r->stage) taxis_renderstage_drain(r->stage);
+    if (r->frames) taxis_framequeue_drain(r->frames);
+    if (taxis_output_flush(&r->out) != 0) {
+        snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed", r->sim->step);
+        return -1;
+    }
+    char path[1200];
+    snprintf(path, sizeof path, "%s/checkpoint", r->dir);
+    if (taxis_checkpoint_write(&r->held, path, r->err, sizeof r->err) != 0) return -1;
+    r->checkpoints++;
+    return 0;
+}
+
+/* After a step's files and frame: keep the state where the movie closed a
+ * GOP, and write a checkpoint every output.checkpoint_every steps. */
+static int after_step(struct run *r, long step, long frames_before)
+{
+    if (r->video && r->nframes > frames_before && resumable(r) && capture(r, &r->held) != 0)
+        return -1;
+    const long every = r->scene.checkpoint_every;
+    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.steps)
+        return write_checkpoint(r);
+    return 0;
+}
+
 /* Drain and close whatever was opened: every finished frame, a playable
  * movie and the data files stay. */
 static void run_close(struct run *r)
@@ -276,48 +342,146 @@ static int run_exit_status(const struct run *r)
 
 static void run_free(struct run *r)
 {
+    taxis_checkpoint_release(&r->held);
     taxis_renderstage_free(r->stage);   /* before the queue whose slots it draws into */
     taxis_framequeue_free(r->frames);
     taxis_figure_free(r->fig);
     taxis_sim_free(r->sim);
 }
 
+/* A new run: the scene and its state at step 0; the folder refused (2)
+ * if it holds an earlier run's files, unless --force clears them. */
+static int begin_new(struct run *r)
+{
+    const struct taxis_run_args *a = r->a;
+    int rc = load_scene(a, &r->scene);
+    if (rc) return rc;
+    /* The simulation first: a bad init file is a scene error (exit 2),
+     * reported before anything is written. */
+    r->sim = taxis_sim_create(&r->scene, r->err, sizeof r->err);
+    if (!r->sim) {
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 2;
+    }
+    r->scene.count = r->sim->scene.count;  /* an init file fixes the count */
+    if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
+    else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
+    char what[64];
+    if (taxis_rundir_holds_run(r->dir, what, sizeof what)) {
+        if (!a->force) {
+            fprintf(stderr, "taxis: %s already holds a run's files (%s): add --force to replace "
+                    "them, or continue that run with --resume %s\n", r->dir, what, r->dir);
+            return 2;
+        }
+        if (taxis_rundir_clear(r->dir, r->err, sizeof r->err) != 0) {
+            fprintf(stderr, "taxis: --force: %s\n", r->err);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* A resumed run: DIR's scene (only time.steps may be set, and only
+ * larger) and its checkpoint; refused (2) with nothing changed if they do
+ * not fit this build, or the files they count on are short. */
+static int begin_resume(struct run *r)
+{
+    const struct taxis_run_args *a = r->a;
+    char path[1200];
+    snprintf(r->dir, sizeof r->dir, "%s", a->resume);
+    snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
+    for (int k = 0; k < a->nsets; k++)
+        if (strncmp(a->sets[k], "time.steps=", 11) != 0) {
+            fprintf(stderr, "taxis: --resume: --set %s: only time.steps may be set when resuming "
+                    "(any other key would make it another run)\n", a->sets[k]);
+            return 2;
+        }
+    struct taxis_scene before;
+    if (taxis_scene_load(&before, path, NULL, 0, r->err, sizeof r->err) != 0 ||
+        taxis_scene_load(&r->scene, path, a->sets, a->nsets, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
+    if (r->scene.steps < before.steps) {
+        fprintf(stderr, "taxis: --resume: time.steps = %ld is less than the run's %ld (it can "
+                "only be extended)\n", r->scene.steps, before.steps);
+        return 2;
+    }
+    snprintf(path, sizeof path, "%s/checkpoint", r->dir);
+    r->sim = taxis_checkpoint_load(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
+    if (!r->sim) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
+    r->scene.count = r->sim->scene.count;
+    const struct taxis_run_marks *m = &r->resume_marks;
+    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
+    if (taxis_output_resume_check(r->dir, bytes, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
+    r->nframes = m->frames;
+    r->first_step = r->sim->step + 1;
+    taxis_rundir_clear_parts(r->dir);
+    /* the montage's panels before the checkpoint were not kept */
+    for (int k = 0; k < r->scene.nmontage; k++)
+        if (r->scene.montage_steps[k] < r->first_step) {
+            if (!a->quiet)
+                fprintf(stderr, "taxis: --resume: figure.png is not made again (its panel of step "
+                        "%ld came before the checkpoint's step %ld)\n", r->scene.montage_steps[k],
+                        r->sim->step);
+            r->scene.nmontage = 0;
+            break;
+        }
+    return 0;
+}
+
 int taxis_run(const struct taxis_run_args *a)
 {
     struct run r = { .a = a, .status = RUN_DONE };
-    int rc = load_scene(a, &r.scene);
-    if (rc) return rc;
     if (a->threads > 0) omp_set_num_threads(a->threads);
-
-    /* The simulation first: a bad init file is a scene error (exit 2),
-     * reported before anything is written. */
-    r.sim = taxis_sim_create(&r.scene, r.err, sizeof r.err);
-    if (!r.sim) {
-        fprintf(stderr, "taxis: %s\n", r.err);
-        return 2;
+    int rc = a->resume ? begin_resume(&r) : begin_new(&r);
+    if (rc) {
+        run_free(&r);
+        return rc;
     }
-    r.scene.count = r.sim->scene.count;  /* an init file fixes the count */
 
     struct taxis_progress prog;
     int stepped = 0;
-    if (open_data(&r) || open_drawing(&r)) {
+    /* the movie before the data files: on a resume it is the one check
+     * left that reads a file (the movie's first frames), and it changes
+     * nothing if it fails */
+    if (open_drawing(&r)) {
+        if (r.movie_refused) {
+            fprintf(stderr, "taxis: --resume: %s\n", r.err);
+            run_close(&r);
+            run_free(&r);
+            return 2;
+        }
+        r.status = RUN_FAILED;
+        goto end;
+    }
+    if (open_data(&r)) {
         r.status = RUN_FAILED;
         goto end;
     }
     catch_signals();
     taxis_progress_begin(&prog, r.scene.steps, a->quiet);
-    for (long step = 0; step <= r.scene.steps; step++) {
+    for (long step = r.first_step; step <= r.scene.steps; step++) {
         if (interrupted) {
             r.status = RUN_INTERRUPTED;
             break;
         }
-        if (advance(&r, step) || write_dumps(&r, step) || hand_over(&r, step)) {
+        const long frames_before = r.nframes;
+        if (advance(&r, step) || write_dumps(&r, step) || hand_over(&r, step) ||
+            after_step(&r, step, frames_before)) {
             r.status = RUN_FAILED;
             break;
         }
         taxis_progress_update(&prog, step, r.nframes);
     }
     stepped = 1;
+    if (r.status != RUN_FAILED && write_checkpoint(&r) != 0) r.status = RUN_FAILED;
 
 end:
     run_close(&r);

@@ -11,6 +11,8 @@ struct taxis_run_args {
     int threads;                /* 0 = OpenMP default */
     int quiet;
     const char *reference;      /* directory of reference frames, or NULL */
+    int force;                  /* --force: clear an earlier run's files from the folder */
+    const char *resume;         /* --resume DIR: go on from DIR/checkpoint, or NULL */
 };
 
 /* Each returns the process exit status (0, 1, 2 or 130). */

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "taxis/detect.h"
 #include "taxis/scene.h"
@@ -76,6 +77,84 @@ int taxis_output_open(struct taxis_output *o, const char *dir, int detection, ch
     if (taxis_file_open(&o->events, path, err, errlen)) return -1;
     fprintf(o->events.f, "step,event,id,other\n");
     return 0;
+}
+
+static const char *const stream_names[3] = { "series.csv", "structures.csv", "events.csv" };
+
+/* The file a resume goes on with: NAME.part if a run was writing it, else
+ * NAME if one finished it; its size in *size. 1 = NAME.part, 0 = NAME,
+ * -1 neither. */
+static int stream_file(const char *dir, const char *name, char *path, size_t len, long *size)
+{
+    struct stat st;
+    snprintf(path, len, "%s/%s.part", dir, name);
+    if (stat(path, &st) == 0) { *size = (long)st.st_size; return 1; }
+    snprintf(path, len, "%s/%s", dir, name);
+    if (stat(path, &st) == 0) { *size = (long)st.st_size; return 0; }
+    return -1;
+}
+
+int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, size_t errlen)
+{
+    char path[1200];
+    for (int k = 0; k < 3; k++) {
+        long size = 0;
+        if (stream_file(dir, stream_names[k], path, sizeof path, &size) < 0) {
+            snprintf(err, errlen, "%s/%s: missing (the checkpoint needs its first %ld bytes)", dir,
+                     stream_names[k], bytes[k]);
+            return -1;
+        }
+        if (size < bytes[k]) {
+            snprintf(err, errlen, "%s: %ld bytes, shorter than the %ld the checkpoint recorded",
+                     path, size, bytes[k]);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, const long bytes[3],
+                        char *err, size_t errlen)
+{
+    if (taxis_output_resume_check(dir, bytes, err, errlen) != 0) return -1;
+    memset(o, 0, sizeof *o);
+    snprintf(o->dir, sizeof o->dir, "%s", dir);
+    o->detection = detection;
+    struct taxis_file *files[3] = { &o->series, &o->structures, &o->events };
+    for (int k = 0; k < 3; k++) {
+        struct taxis_file *tf = files[k];
+        char path[1200];
+        long size;
+        int part = stream_file(dir, stream_names[k], path, sizeof path, &size);
+        snprintf(tf->path, sizeof tf->path, "%s/%s", dir, stream_names[k]);
+        snprintf(tf->part, sizeof tf->part, "%s.part", tf->path);
+        /* back under the temporary name while rows are added */
+        if (!part && rename(tf->path, tf->part) != 0) {
+            snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->path, tf->part, strerror(errno));
+            return -1;
+        }
+        if (truncate(tf->part, bytes[k]) != 0 || !(tf->f = fopen(tf->part, "a"))) {
+            snprintf(err, errlen, "%s: cannot go on writing it: %s", tf->part, strerror(errno));
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void taxis_output_lengths(const struct taxis_output *o, long bytes[3])
+{
+    bytes[0] = o->series.f ? ftell(o->series.f) : 0;
+    bytes[1] = o->structures.f ? ftell(o->structures.f) : 0;
+    bytes[2] = o->events.f ? ftell(o->events.f) : 0;
+}
+
+int taxis_output_flush(struct taxis_output *o)
+{
+    int rc = 0;
+    if (o->series.f && fflush(o->series.f)) rc = -1;
+    if (o->structures.f && fflush(o->structures.f)) rc = -1;
+    if (o->events.f && fflush(o->events.f)) rc = -1;
+    return rc;
 }
 
 int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st)

@@ -34,7 +34,11 @@ struct taxis_video {
     uint8_t *pad;               /* even-sized RGBA copy, only for odd input sizes */
     int in_w, in_h;             /* caller's size */
     int w, h;                   /* encoded (even) size */
-    int64_t next_pts;           /* in enc->time_base, one tick a frame */
+    int64_t next_pts;           /* in tb, one tick a frame */
+    AVRational tb;              /* 1/fps, the encoders' time base */
+    int gop;                    /* frames a GOP (fps) */
+    struct taxis_video_params params; /* to open each GOP's encoder */
+    char preset[32], codec[32];
     long packets;
     int header_written;
     int flushed;                /* NULL frame sent */
@@ -221,8 +225,12 @@ static void video_free(struct taxis_video *v)
     free(v);
 }
 
-struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p,
-                                     char *note, size_t notelen, char *err, size_t errlen)
+static int mux_packet(struct taxis_video *v, AVPacket *pkt, char *err, size_t errlen);
+
+/* Open a movie written to path, in the container that `name` implies. */
+static struct taxis_video *video_open_at(const char *path, const char *name,
+                                         const struct taxis_video_params *p, char *note,
+                                         size_t notelen, char *err, size_t errlen)
 {
     char eb[AV_ERROR_MAX_STRING_SIZE];
     AVDictionary *opts = NULL;
@@ -246,8 +254,15 @@ struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_
     v->in_h = p->height;
     v->w = (p->width + 1) & ~1;
     v->h = (p->height + 1) & ~1;
+    v->tb = (AVRational){1, p->fps};
+    v->gop = p->fps;
+    v->params = *p;
+    snprintf(v->preset, sizeof v->preset, "%s", p->preset ? p->preset : DEFAULT_PRESET);
+    snprintf(v->codec, sizeof v->codec, "%s", p->codec && *p->codec ? p->codec : DEFAULT_CODEC);
+    v->params.preset = v->preset;
+    v->params.codec = v->codec;
 
-    ret = avformat_alloc_output_context2(&v->fmt, NULL, NULL, path);
+    ret = avformat_alloc_output_context2(&v->fmt, av_guess_format(NULL, name, NULL), NULL, path);
     if (ret < 0 || !v->fmt) {
         seterr(err, errlen, "%s: cannot deduce a container from the name: %s", path,
                averr(ret < 0 ? ret : AVERROR_MUXER_NOT_FOUND, eb));
@@ -344,6 +359,142 @@ end:
     return NULL;
 }
 
+struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p,
+                                     char *note, size_t notelen, char *err, size_t errlen)
+{
+    return video_open_at(path, path, p, note, notelen, err, errlen);
+}
+
+/* An H.264 sample as the demuxer gives it (NAL units behind big-endian
+ * lengths of `size` bytes, avcC) back into the Annex B start codes the
+ * encoder gave the muxer, which turns them into lengths again: the muxer
+ * then writes the very bytes it wrote the first time. 0, or -1 malformed. */
+static int avcc_to_annexb(AVPacket *pkt, int size)
+{
+    AVPacket *out = av_packet_alloc();
+    if (!out || av_new_packet(out, pkt->size + 4 * (pkt->size / (size + 1) + 1)) < 0) {
+        av_packet_free(&out);
+        return -1;
+    }
+    const uint8_t *p = pkt->data, *end = pkt->data + pkt->size;
+    uint8_t *q = out->data;
+    while (p < end) {
+        if (end - p < size) goto bad;
+        uint32_t len = 0;
+        for (int k = 0; k < size; k++) len = len << 8 | *p++;
+        if (len > (uint32_t)(end - p)) goto bad;
+        static const uint8_t code[4] = {0, 0, 0, 1};
+        memcpy(q, code, 4);
+        memcpy(q + 4, p, len);
+        q += 4 + len;
+        p += len;
+    }
+    out->size = (int)(q - out->data);
+    if (av_packet_copy_props(out, pkt) < 0) goto bad;
+    av_packet_unref(pkt);
+    av_packet_move_ref(pkt, out);
+    av_packet_free(&out);
+    return 0;
+bad:
+    av_packet_free(&out);
+    return -1;
+}
+
+/* Copy the first `frames` packets of the movie `from` into v, each GOP's
+ * fragment closed as the encoding closed it. 0, or -1 with err. */
+static int remux(struct taxis_video *v, const char *from, long frames, char *err, size_t errlen)
+{
+    AVFormatContext *in = NULL;
+    int ret = avformat_open_input(&in, from, NULL, NULL);
+    if (ret < 0) {
+        seterr_av(err, errlen, ret, from);
+        return -1;
+    }
+    int rc = -1, length_size = 0;
+    const AVStream *ist = in->nb_streams == 1 ? in->streams[0] : NULL;
+    const AVCodecParameters *op = v->st->codecpar;
+    if (!ist || ist->codecpar->codec_id != op->codec_id || ist->codecpar->width != op->width ||
+        ist->codecpar->height != op->height) {
+        seterr(err, errlen, "%s: not the movie of this run (another codec, size or stream count)", from);
+        goto end;
+    }
+    /* the muxer converts the encoder's start codes only where the
+     * encoder's extradata is in Annex B form */
+    if (op->codec_id == AV_CODEC_ID_H264 && op->extradata_size > 0 && op->extradata[0] != 1) {
+        if (ist->codecpar->extradata_size < 5 || ist->codecpar->extradata[0] != 1) {
+            seterr(err, errlen, "%s: no avcC record in the movie", from);
+            goto end;
+        }
+        length_size = (ist->codecpar->extradata[4] & 3) + 1;
+    }
+    AVPacket *pkt = v->pkt;
+    for (long k = 0; k < frames; k++) {
+        if ((ret = av_read_frame(in, pkt)) < 0) {
+            seterr(err, errlen, "%s: holds %ld frames, the checkpoint needs %ld", from, k, frames);
+            goto end;
+        }
+        av_packet_rescale_ts(pkt, ist->time_base, v->tb);
+        if (length_size && avcc_to_annexb(pkt, length_size) != 0) {
+            av_packet_unref(pkt);
+            seterr(err, errlen, "%s: frame %ld is not a well-formed H.264 sample", from, k);
+            goto end;
+        }
+        if (mux_packet(v, pkt, err, errlen) != 0) goto end;
+        if ((k + 1) % v->gop == 0) {
+            if ((ret = av_write_frame(v->fmt, NULL)) < 0) {
+                seterr_av(err, errlen, ret, "video: closing a fragment");
+                goto end;
+            }
+            avio_flush(v->fmt->pb);
+        }
+    }
+    v->next_pts = frames;
+    rc = 0;
+end:
+    avformat_close_input(&in);
+    return rc;
+}
+
+struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p,
+                                       long frames, char *note, size_t notelen, char *err,
+                                       size_t errlen)
+{
+    char tmp[1200];
+    snprintf(tmp, sizeof tmp, "%s.resume", path);
+    if (p->fps <= 0 || frames < 0 || frames % p->fps != 0) {
+        seterr(err, errlen, "video: resume at frame %ld, not at the end of a GOP of %d", frames,
+               p->fps);
+        return NULL;
+    }
+    struct taxis_video *v = video_open_at(tmp, path, p, note, notelen, err, errlen);
+    if (!v)
+        return NULL;
+    if (remux(v, path, frames, err, errlen) != 0 || rename(tmp, path) != 0) {
+        if (!err[0])
+            seterr(err, errlen, "%s: cannot rename to %s", tmp, path);
+        v->flushed = 1;          /* no trailer for a file that goes */
+        video_free(v);
+        remove(tmp);
+        return NULL;
+    }
+    return v;
+}
+
+/* One packet (pts, dts in v->tb) to the muxer, as the frame's duration. */
+static int mux_packet(struct taxis_video *v, AVPacket *pkt, char *err, size_t errlen)
+{
+    pkt->duration = 1; /* one tick of 1/fps, rescaled below */
+    av_packet_rescale_ts(pkt, v->tb, v->st->time_base);
+    pkt->stream_index = v->st->index;
+    int ret = av_interleaved_write_frame(v->fmt, pkt); /* takes the packet's reference */
+    if (ret < 0) {
+        seterr_av(err, errlen, ret, "video: writing a packet");
+        return -1;
+    }
+    v->packets++;
+    return 0;
+}
+
 /* Send frame (NULL = flush) and mux every packet the encoder has ready. */
 static int encode(struct taxis_video *v, AVFrame *frame, char *err, size_t errlen)
 {
@@ -361,16 +512,27 @@ static int encode(struct taxis_video *v, AVFrame *frame, char *err, size_t errle
             seterr_av(err, errlen, ret, "video: encoding");
             return -1;
         }
-        v->pkt->duration = 1; /* one tick of 1/fps, rescaled below */
-        av_packet_rescale_ts(v->pkt, v->enc->time_base, v->st->time_base);
-        v->pkt->stream_index = v->st->index;
-        ret = av_interleaved_write_frame(v->fmt, v->pkt); /* takes the packet's reference */
-        if (ret < 0) {
-            seterr_av(err, errlen, ret, "video: writing a packet");
+        if (mux_packet(v, v->pkt, err, errlen) != 0)
             return -1;
-        }
-        v->packets++;
     }
+}
+
+/* The end of a GOP: the encoder drained and closed, the fragment written
+ * and flushed to the file. The next frame opens a fresh encoder, so that
+ * a GOP's bytes depend on its frames alone (the rate control carries
+ * nothing over): a run resumed at a GOP boundary (taxis_video_resume)
+ * encodes the next ones exactly as the run that never stopped. */
+static int end_gop(struct taxis_video *v, char *err, size_t errlen)
+{
+    int rc = encode(v, NULL, err, errlen);
+    avcodec_free_context(&v->enc);
+    int ret = av_write_frame(v->fmt, NULL);
+    if (ret < 0 && rc == 0) {
+        seterr_av(err, errlen, ret, "video: closing a fragment");
+        rc = -1;
+    }
+    avio_flush(v->fmt->pb);
+    return rc;
 }
 
 /* RGBA into the padded buffer, replicating the last column and row. */
@@ -412,7 +574,14 @@ int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, siz
     }
     v->frame->pts = v->next_pts++;
     double t1 = now_ms();
+    char why[256];
+    if (!v->enc && open_encoder(v, v->codec_name, &v->params, why, sizeof why) < 0) {
+        seterr(err, errlen, "video: %s", why);
+        return -1;
+    }
     ret = encode(v, v->frame, err, errlen);
+    if (ret == 0 && v->next_pts % v->gop == 0)
+        ret = end_gop(v, err, errlen);
     double t2 = now_ms();
     v->convert_ms = t1 - t0;
     v->encode_ms = t2 - t1;
@@ -429,7 +598,7 @@ int taxis_video_close(struct taxis_video *v, char *err, size_t errlen)
     if (v->header_written) {
         if (!v->flushed) {
             v->flushed = 1;
-            if (encode(v, NULL, err, errlen) < 0)
+            if (v->enc && encode(v, NULL, err, errlen) < 0)
                 status = -1;
         }
         /* The trailer is written even after an encode error: it closes the

@@ -1,0 +1,155 @@
+#!/usr/bin/env bash
+# resume_test.sh TAXIS CASE: checkpoints and --resume, --force (INTERFACE.md).
+#   resume   a run stopped by SIGINT or SIGKILL after a checkpoint and
+#            resumed ends with every file equal, byte for byte (cmp), to the
+#            run that never stopped: dumps, links, series, structures,
+#            events, frames, movie.mp4, checkpoint; with 1 and 2 threads,
+#            detection on, periodic/netlogo and reflect/pde; a finished run
+#            extended with --set time.steps equals the longer run
+#   refuse   a truncated or corrupt checkpoint, another key with --set, a
+#            shorter time.steps: exit 2 and the folder unchanged
+#   force    a folder holding a run is refused (exit 2, naming --force and
+#            --resume, unchanged); --force removes the run's files and only
+#            those
+set -u
+TAXIS=$1
+CASE=$2
+T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-resume.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+cat > "$T/s.yaml" <<'YAML'
+agents:
+  count: 300
+  mass: 0.0033333333333333335
+  h_min: 0.08
+detection:
+  enabled: true
+  learn_after: 5
+time:
+  steps: 600
+  cfl_action: clamp
+render:
+  width: 64
+  height: 64
+  every: 2
+video:
+  fps: 5
+output:
+  dump_every: 50
+  checkpoint_every: 25
+figure:
+  plots: false
+YAML
+
+# same_tree A B: every file of A is in B with the same bytes, and B has no other
+same_tree() {
+  local a=$1 b=$2 f
+  for f in $(cd "$a" && find . -type f | sort); do
+    cmp -s "$a/$f" "$b/$f" || fail "$b: $f differs from the run that never stopped"
+  done
+  for f in $(cd "$b" && find . -type f | sort); do
+    [ -e "$a/$f" ] || fail "$b: $f is extra"
+  done
+}
+
+# stopped SIGNAL DIR ARGS...: start a run, send SIGNAL once it has written a
+# checkpoint and a little more, and wait for it
+stopped() {
+  local sig=$1 dir=$2
+  shift 2
+  "$TAXIS" run "$T/s.yaml" --out "$dir" --quiet "$@" &
+  local pid=$! i
+  for i in $(seq 1 400); do [ -e "$dir/checkpoint" ] && break; sleep 0.01; done
+  sleep 0.3
+  kill -"$sig" $pid
+  wait $pid
+  echo $?
+}
+
+fingerprint() { (cd "$1" && find . -type f -exec md5sum {} + | sort); }
+
+case "$CASE" in
+resume)
+  for variant in "periodic netlogo" "reflect pde"; do
+    set -- $variant
+    keys=(--set domain.boundary=$1 --set signal.scheme=$2)
+    "$TAXIS" run "$T/s.yaml" --out "$T/ref-$1" --quiet --threads 1 "${keys[@]}" || fail "$1: reference run"
+    rc=$(stopped INT "$T/int-$1" --threads 1 "${keys[@]}")
+    [ "$rc" = 130 ] || fail "$1: SIGINT: exit $rc, expected 130 (the run may have ended first)"
+    "$TAXIS" run --resume "$T/int-$1" --threads 2 --quiet || fail "$1: resume after SIGINT"
+    same_tree "$T/ref-$1" "$T/int-$1"
+    rc=$(stopped KILL "$T/kill-$1" --threads 2 "${keys[@]}")
+    [ "$rc" = 137 ] || fail "$1: SIGKILL: exit $rc, expected 137"
+    "$TAXIS" run --resume "$T/kill-$1" --threads 1 --quiet || fail "$1: resume after SIGKILL"
+    same_tree "$T/ref-$1" "$T/kill-$1"
+  done
+  # a finished run extended equals the longer run
+  "$TAXIS" run "$T/s.yaml" --out "$T/short" --quiet --set time.steps=333 || fail "short run"
+  "$TAXIS" run --resume "$T/short" --set time.steps=600 --quiet || fail "extension"
+  same_tree "$T/ref-periodic" "$T/short"
+  ;;
+refuse)
+  "$TAXIS" run "$T/s.yaml" --out "$T/r" --quiet --set time.steps=60 || fail "run"
+  before=$(fingerprint "$T/r")
+  expect2() {
+    local pat=$1
+    shift
+    "$TAXIS" run "$@" > /dev/null 2> "$T/err.txt"
+    local rc=$?
+    [ "$rc" = 2 ] || fail "taxis run $*: exit $rc, expected 2"
+    grep -Eq -- "$pat" "$T/err.txt" || fail "taxis run $*: '$(cat "$T/err.txt")' does not say '$pat'"
+    [ "$(fingerprint "$T/r")" = "$before" ] || fail "taxis run $*: the folder changed"
+  }
+  expect2 "only time.steps may be set" --resume "$T/r" --set agents.sensitivity=0.2
+  expect2 "can only be extended" --resume "$T/r" --set time.steps=30
+  cp "$T/r/checkpoint" "$T/good"
+  head -c 1000 "$T/good" > "$T/r/checkpoint"
+  before=$(fingerprint "$T/r")
+  expect2 "truncated" --resume "$T/r"
+  cp "$T/good" "$T/r/checkpoint"
+  printf 'X' | dd of="$T/r/checkpoint" bs=1 seek=5000 conv=notrunc 2> /dev/null
+  before=$(fingerprint "$T/r")
+  expect2 "corrupt" --resume "$T/r"
+  cp "$T/good" "$T/r/checkpoint"
+  # the movie cut short: the checkpoint's frames are not all there
+  cp "$T/r/movie.mp4" "$T/movie.mp4"
+  head -c 3000 "$T/movie.mp4" > "$T/r/movie.mp4"
+  before=$(fingerprint "$T/r")
+  expect2 "movie.mp4" --resume "$T/r"
+  cp "$T/movie.mp4" "$T/r/movie.mp4"
+  rm "$T/r/checkpoint"
+  before=$(fingerprint "$T/r")
+  expect2 "checkpoint: cannot open" --resume "$T/r"
+  ;;
+force)
+  "$TAXIS" run "$T/s.yaml" --out "$T/f" --quiet --set time.steps=20 --set output.dump_every=10 \
+      --set output.format=csv,vtk || fail "run"
+  echo "mine" > "$T/f/notes.txt"
+  echo "mine" > "$T/f/frames/my-frame.png"
+  before=$(fingerprint "$T/f")
+  "$TAXIS" run "$T/s.yaml" --out "$T/f" --quiet --set time.steps=20 2> "$T/err.txt"
+  rc=$?
+  [ "$rc" = 2 ] || fail "a folder holding a run: exit $rc, expected 2"
+  grep -q -- "--force" "$T/err.txt" && grep -q -- "--resume" "$T/err.txt" ||
+      fail "the refusal names neither --force nor --resume: $(cat "$T/err.txt")"
+  [ "$(fingerprint "$T/f")" = "$before" ] || fail "the refused run changed the folder"
+  # --force: a run without dumps or movie leaves none of the old ones
+  "$TAXIS" run "$T/s.yaml" --out "$T/f" --quiet --force --set time.steps=10 \
+      --set output.dump_every=0 --set video.enabled=false || fail "--force run"
+  for gone in particles links signal structures particles.pvd signal.pvd movie.mp4 frames/000020.png; do
+    [ -e "$T/f/$gone" ] && fail "--force left the earlier run's $gone"
+  done
+  [ "$(cat "$T/f/notes.txt")" = mine ] || fail "--force removed the user's notes.txt"
+  [ "$(cat "$T/f/frames/my-frame.png")" = mine ] || fail "--force removed the user's frames/my-frame.png"
+  [ -e "$T/f/frames/000010.png" ] && [ ! -e "$T/f/frames/000012.png" ] || fail "--force run's frames"
+  [ "$(wc -l < "$T/f/series.csv")" = 11 ] || fail "--force: series.csv is not the new run's"
+  ;;
+*)
+  echo "unknown case $CASE" >&2
+  exit 2
+  ;;
+esac
+[ $fails = 0 ] && echo "resume_test $CASE: ok"
+exit $((fails > 0))
