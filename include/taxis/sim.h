@@ -66,7 +66,8 @@ struct taxis_sim {
     char warning[512];          /* set when a step emits a warning (cfl warn); caller clears */
 };
 
-/* Create the state: agents placed by agents.init. NULL with err filled. */
+/* Create the state: agents placed by agents.init. NULL with err filled and
+ * errno ENOMEM when memory ran out (else EINVAL: the scene cannot run). */
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
 void taxis_sim_free(struct taxis_sim *sim);
 /* A state of n agents at the origin, agents.init not applied, for a
@@ -93,5 +94,8 @@ double taxis_rng_uniform(struct taxis_rng *r);  /* [0, 1) */
 
 /* Read x,y columns of a CSV file. *x, *y malloc'ed. Returns count or -1. */
 long taxis_read_positions(const char *path, double **x, double **y, char *err, size_t errlen);
+/* The columns of x and y in a CSV header line (names may be quoted; the
+ * line is cut up in place). Returns 0, or -1 when either is missing. */
+int taxis_positions_header(char *line, int *cx, int *cy);
 
 #endif

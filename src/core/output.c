@@ -12,6 +12,7 @@
 #include "taxis/signal.h"
 #include "taxis/sim.h"
 #include "taxis/vtk.h"
+#include "util.h"
 
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
 {
@@ -40,6 +41,14 @@ int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen)
         return -1;
     }
     return 0;
+}
+
+void taxis_path_dir(const char *path, char *dir, size_t len)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(dir, len, ".");
+    else if (slash == path) snprintf(dir, len, "/");
+    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
 }
 
 int taxis_mkdirs(const char *dir, char *err, size_t errlen)
@@ -236,8 +245,8 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     fprintf(tf.f, "i,j,weight\n");
     if (sim->detect) {
         size_t nl = taxis_detect_link_count(sim->detect);
-        int *li = malloc((nl ? nl : 1) * sizeof *li), *lj = malloc((nl ? nl : 1) * sizeof *lj);
-        double *w = malloc((nl ? nl : 1) * sizeof *w);
+        int *li = taxis_malloc2((nl ? nl : 1), sizeof *li), *lj = taxis_malloc2((nl ? nl : 1), sizeof *lj);
+        double *w = taxis_malloc2((nl ? nl : 1), sizeof *w);
         if (!li || !lj || !w) {
             free(li); free(lj); free(w);
             fclose(tf.f);

@@ -5,9 +5,11 @@
  * are parallel over rows. */
 #include "taxis/signal.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "util.h"
 
 struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic)
 {
@@ -57,7 +59,7 @@ size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y)
 static const size_t *agents_patches(struct taxis_signal *g, size_t n, const double *x, const double *y)
 {
     if (n > g->own_cap) {
-        size_t *o = realloc(g->own, n * sizeof *o);
+        size_t *o = taxis_realloc2(g->own, n, sizeof *o);
         if (!o) return NULL;
         g->own = o;
         g->own_cap = n;
@@ -188,11 +190,20 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     swap(g);
 }
 
+/* The one rule for the run and for `taxis info`. The ceiling of 4 dt Ds / Δ²
+ * is the answer in exact arithmetic; the two loops then test the ratio as
+ * the sub-step computes it, (dt/k) Ds / Δ², so that its rounding decides
+ * (dt = 1e-3, Ds = 0.2, Δ = 0.01 gives exactly 1/4 at k = 8). A ratio not
+ * positive or not a number takes 1; a count past TAXIS_PDE_MAX_SUBSTEPS is
+ * returned as it is (saturated at INT_MAX) for the scene's check to name. */
 int taxis_signal_pde_substeps(double Ds, double dt, double delta)
 {
-    if (Ds <= 0.0) return 1;
-    double k = ceil(dt * Ds / (delta * delta) / 0.25);
-    /* guard against rounding that would leave the ratio just above 1/4 */
+    const double r = dt * Ds / (delta * delta);
+    if (!(r > 0.0) || !isfinite(r)) return 1;
+    double k = ceil(r / 0.25);
+    /* past the cap the count is only reported (the scene refuses it):
+     * saturated, and no stepping by one through a huge double */
+    if (!(k <= TAXIS_PDE_MAX_SUBSTEPS)) return k > INT_MAX ? INT_MAX : (int)k;
     while (k > 1 && (dt / (k - 1)) * Ds / (delta * delta) <= 0.25) k--;
     while ((dt / k) * Ds / (delta * delta) > 0.25) k++;
     return k < 1 ? 1 : (int)k;
