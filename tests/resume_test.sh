@@ -28,7 +28,7 @@ detection:
   enabled: true
   learn_after: 5
 time:
-  steps: 600
+  steps: 360
   cfl_action: clamp
 render:
   width: 64
@@ -54,15 +54,15 @@ same_tree() {
   done
 }
 
-# stopped SIGNAL DIR ARGS...: start a run, send SIGNAL once it has written a
-# checkpoint and a little more, and wait for it
+# stopped SIGNAL DIR ARGS...: start a run, send SIGNAL once it has dumped
+# step 150 (after checkpoints at 25, 50, ..., 150; 210 steps before its
+# end), and wait for it
 stopped() {
   local sig=$1 dir=$2
   shift 2
   "$TAXIS" run "$T/s.yaml" --out "$dir" --quiet "$@" &
   local pid=$! i
-  for i in $(seq 1 400); do [ -e "$dir/checkpoint" ] && break; sleep 0.01; done
-  sleep 0.3
+  for i in $(seq 1 3000); do [ -e "$dir/particles/000150.csv" ] && break; sleep 0.01; done
   kill -"$sig" $pid
   wait $pid
   echo $?
@@ -86,8 +86,8 @@ resume)
     same_tree "$T/ref-$1" "$T/kill-$1"
   done
   # a finished run extended equals the longer run
-  "$TAXIS" run "$T/s.yaml" --out "$T/short" --quiet --set time.steps=333 || fail "short run"
-  "$TAXIS" run --resume "$T/short" --set time.steps=600 --quiet || fail "extension"
+  "$TAXIS" run "$T/s.yaml" --out "$T/short" --quiet --set time.steps=233 || fail "short run"
+  "$TAXIS" run --resume "$T/short" --set time.steps=360 --quiet || fail "extension"
   same_tree "$T/ref-periodic" "$T/short"
   ;;
 refuse)
