@@ -7,6 +7,8 @@ pkgs=(build-essential cmake pkg-config
       libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
       libpng-dev libfreetype-dev fonts-dejavu-core
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
+      libopenmpi-dev openmpi-bin
+      slurmctld slurmd slurm-client munge
       zlib1g-dev python3-vtk9)
 missing=()
 for p in "${pkgs[@]}"; do
