@@ -108,6 +108,8 @@ struct taxis_scene {
     enum taxis_scale scale;         /* render.scale = linear */
     int range_auto;                 /* render.range = auto, or [lo, hi] */
     double range_lo, range_hi;
+    int view_all;                   /* render.view = all, or [x, y, half]: the window */
+    double view_x, view_y, view_half; /* a frame shows, widened to whole patches */
     double particle_radius;         /* render.particle_radius = 0.004 (domain units) */
     enum taxis_color_by color_by;   /* render.particle_color = structure */
     double particle_rgb[3];         /* render.particle_rgb = [1, 1, 1] */
@@ -161,6 +163,21 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 
 /* Write the scene, every key, as YAML that taxis_scene_load reads back. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
+
+/* The window a frame shows (render.view): nv x nv patches from patch
+ * (ix0, iy0) (either may pass an edge of a periodic grid: wrap them),
+ * centred at (cx, cy), half width half = nv delta / 2, drawn zoom = a / half
+ * times larger than the whole domain. */
+struct taxis_view {
+    int ix0, iy0, nv;
+    double cx, cy, half, zoom;
+};
+
+/* render.view widened to whole patches: the centre's patch-rounded
+ * position, nv = ceil(2 half / delta) (at most P); with walls the window is
+ * moved inside the domain. Returns 0 for render.view = all (v is then the
+ * whole domain, zoom 1), 1 for a window. */
+int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v);
 
 /* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
 double taxis_scene_patch_size(const struct taxis_scene *s);
