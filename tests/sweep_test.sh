@@ -40,7 +40,7 @@ set:
   time.steps: 30
 vary:
   agents.diffusivity: [1e-3, 1e-2]
-  agents.sensitivity: [0.05, 0.2]
+  agents.sensitivity: [0.05, 0.5]
 seeds: [1, 2]
 YAML
 
