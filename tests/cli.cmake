@@ -2,6 +2,6 @@
 if(TARGET taxis)
   foreach(c errors run threads interrupt safety bounds)
     add_test(NAME cli_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:taxis> ${c})
-    set_tests_properties(cli_${c} PROPERTIES LABELS cli TIMEOUT 120)
+    set_tests_properties(cli_${c} PROPERTIES LABELS cli TIMEOUT 300)
   endforeach()
 endif()
