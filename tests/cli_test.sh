@@ -263,7 +263,7 @@ faults)
     [ -z "$left" ] || fail "SIGTERM after $t s: left $left"
   done
   # a montage that cannot be written fails the run (was exit 0)
-  mkdir -p "$T/fig/figure.png"
+  mkdir -p "$T/fig/figure.png.tmp"
   expect_error 1 "taxis: figure: " -- run "$T/small.yaml" --out "$T/fig" --quiet --set "figure.steps=[0, 10]"
   # taxis diff: tolerances out of range or NaN are refused (3e9 wrapped to a
   # negative threshold), a comparison is a verdict or an error
