@@ -40,8 +40,15 @@ if(TARGET taxis_gfx AND TARGET taxis_image)
   add_executable(test_render_egl ${CMAKE_CURRENT_LIST_DIR}/test_render_egl.c)
   target_link_libraries(test_render_egl PRIVATE taxis_gfx taxis_image)
   add_test(NAME render_egl COMMAND test_render_egl)
+  set(_egl_env "TAXIS_GL_BACKEND=;EGL_PLATFORM=surfaceless")
+  if(TAXIS_SANITIZE)
+    # Mesa's EGL driver is dlclose'd before exit: LeakSanitizer then reports
+    # its process-lifetime allocations from an "<unknown module>" that no
+    # suppression (tools/lsan.supp) can name. ASan's other checks stay on.
+    set(_egl_env "${_egl_env};ASAN_OPTIONS=detect_leaks=0")
+  endif()
   set_tests_properties(render_egl PROPERTIES LABELS render SKIP_RETURN_CODE 77
-    ENVIRONMENT "TAXIS_GL_BACKEND=;EGL_PLATFORM=surfaceless")
+    ENVIRONMENT "${_egl_env}")
 
   # Not a test: regenerates the example frame (render_demo OUT.png [W H]).
   add_executable(render_demo ${CMAKE_CURRENT_LIST_DIR}/render_demo.c)

@@ -226,8 +226,14 @@ static void test_tiny_disc(void)
     struct taxis_sim *sim = taxis_sim_create(&sa, err, sizeof err);
     CHECK(sim != NULL, "sim: %s", err);
     if (!sim) return;
-    struct taxis_snapshot *snap = taxis_sim_snapshot_create(sim);
-    (void)snap;
+    int placed = 1;
+    for (size_t i = 0; i < sim->n; i++) {
+        double x = sim->x[i], y = sim->y[i];
+        int in0 = x * x + y * y <= 0.2 * 0.2 * (1 + 1e-12);
+        int in1 = (x - 0.3) * (x - 0.3) + (y - 0.3) * (y - 0.3) <= 1e-300;
+        placed &= isfinite(x) && isfinite(y) && (in0 || in1);
+    }
+    CHECK(sim->n == 200 && placed, "tiny disc: %zu agents, every one inside a disc: %d", sim->n, placed);
     taxis_sim_free(sim);
 }
 
