@@ -7,6 +7,12 @@ TAXIS=$1
 CASE=$2
 T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-cli.XXXXXX")
 fails=0
+# Under ASan the address space cannot be capped (its shadow needs it): one
+# allocation over 2 GB fails instead (NULL, taxis's out-of-memory path), so
+# a bound that asks for too much cannot take the machine's memory.
+if [ -n "${TAXIS_SANITIZED:-}" ]; then
+  export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=2048:allocator_may_return_null=1"
+fi
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
 # A small scene: 300 agents, 20 steps, detection, tiny frames.
