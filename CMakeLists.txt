@@ -35,7 +35,8 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 add_library(taxis_core STATIC
   src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
   src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
-  src/core/share.c)
+  src/core/share.c src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c
+  src/core/density.c src/core/chemotaxis.c)
 target_include_directories(taxis_core PUBLIC include PRIVATE src)
 target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
 
@@ -55,7 +56,8 @@ if(NOT TAXIS_CORE_ONLY)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
   add_library(taxis_gfx STATIC src/render/glctx.c src/render/render.c
-    src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c)
+    src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
+    src/render/linkraster_x86.c)
   target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
   target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
     TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")

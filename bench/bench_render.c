@@ -204,8 +204,10 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
         printf("  draw alone (the last snapshot again, nothing else running) median %.1f ms  mean %.1f ms\n",
                median(alone, reps), mean(alone, reps));
     /* BENCH_RENDER_AB=NAME=VALUE: the same, alternating with a renderer
-     * made with that environment variable set (TAXIS_RENDER_NO_CULL=1,
-     * TAXIS_RENDER_COMPOSE=gl, ...), so that both see the same machine */
+     * made with that environment variable set, so that both see the same
+     * machine (a variable read when a renderer is made, such as
+     * TAXIS_GL_BACKEND; TAXIS_ISA is read once a process: time it in two
+     * runs) */
     const char *ab = getenv("BENCH_RENDER_AB");
     if (alone && ab && strchr(ab, '=')) {
         char name[64];
@@ -256,7 +258,7 @@ static void run_cli(const char *bin, const char *dir, long steps)
                "  particle_color: structure\nfigure:\n  plots: false\n", steps);
     fclose(f);
     for (int png = 0; png <= 1; png++) {
-        snprintf(cmd, sizeof cmd, "TAXIS_TIMING=1 '%s' run '%s' --out '%s/run%d' --set render.png=%s 2>&1 | "
+        snprintf(cmd, sizeof cmd, "'%s' run '%s' --timing --out '%s/run%d' --set render.png=%s 2>&1 | "
                  "grep -E 'per frame|taxis:' | tail -2", bin, path, dir, png, png ? "true" : "false");
         double a = now_ms();
         int rc = system(cmd);

@@ -111,14 +111,14 @@ threads)
   for f in particles/000008.csv links/000008.csv series.csv; do
     cmp -s "$T/big1/$f" "$T/big2/$f" || fail "5000 agents: $f differs between 1 and 2 threads"
   done
-  # the zone search's plain candidate scan gives the bits of its AVX2 and
-  # AVX-512 ones (those the CPU has: big2 ran the fastest)
-  for v in PLAIN_SCAN NO_AVX512; do
-    env "TAXIS_$v=1" "$TAXIS" run "$T/small.yaml" --out "$T/$v" --threads 2 --quiet \
+  # the plain loops give the bits of the AVX2 and AVX-512 ones (those the
+  # CPU has: big2 ran the fastest); tests/isa_check.sh compares frames too
+  for v in plain avx2; do
+    env "TAXIS_ISA=$v" "$TAXIS" run "$T/small.yaml" --out "$T/$v" --threads 2 --quiet \
         --set render.enabled=false --set agents.count=5000 --set agents.mass=0.0002 \
-        --set agents.h_min=0 --set time.steps=8 --set output.dump_every=8 || fail "TAXIS_$v=1"
+        --set agents.h_min=0 --set time.steps=8 --set output.dump_every=8 || fail "TAXIS_ISA=$v"
     for f in particles/000008.csv links/000008.csv series.csv; do
-      cmp -s "$T/big2/$f" "$T/$v/$f" || fail "5000 agents: $f differs with TAXIS_$v=1"
+      cmp -s "$T/big2/$f" "$T/$v/$f" || fail "5000 agents: $f differs with TAXIS_ISA=$v"
     done
   done
   ;;

@@ -19,9 +19,9 @@ if(TARGET taxis_gfx)
   # default where the CPU has AVX2), and on the AVX2 path where AVX-512
   # would take the 16-pixel windows
   add_test(NAME linkraster_plain COMMAND test_linkraster)
-  set_tests_properties(linkraster_plain PROPERTIES LABELS unit ENVIRONMENT "TAXIS_PLAIN_RASTER=1")
+  set_tests_properties(linkraster_plain PROPERTIES LABELS unit ENVIRONMENT "TAXIS_ISA=plain")
   add_test(NAME linkraster_avx2 COMMAND test_linkraster)
-  set_tests_properties(linkraster_avx2 PROPERTIES LABELS unit ENVIRONMENT "TAXIS_NO_AVX512=1")
+  set_tests_properties(linkraster_avx2 PROPERTIES LABELS unit ENVIRONMENT "TAXIS_ISA=avx2")
 endif()
 
 if(TARGET taxis_gfx AND TARGET taxis_image)
@@ -34,7 +34,7 @@ if(TARGET taxis_gfx AND TARGET taxis_image)
   # the same on the plain (non-AVX2) raster and composite paths
   add_test(NAME render_plain COMMAND test_render)
   set_tests_properties(render_plain PROPERTIES LABELS render
-    ENVIRONMENT "TAXIS_GL_BACKEND=;TAXIS_PLAIN_RASTER=1")
+    ENVIRONMENT "TAXIS_GL_BACKEND=;TAXIS_ISA=plain")
 
   add_executable(test_render_egl ${CMAKE_CURRENT_LIST_DIR}/test_render_egl.c)
   target_link_libraries(test_render_egl PRIVATE taxis_gfx taxis_image)

@@ -428,7 +428,7 @@ static void test_deterministic(void)
     taxis_snapshot_free(s);
 }
 
-/* Draws s with culling and with TAXIS_RENDER_NO_CULL=1, on both link and
+/* Draws s with culling and with the option no_cull, on both link and
  * both particle paths: the frames must be equal to the byte; returns how many particles
  * and link pieces the culled frames left out (the smaller of the paths that
  * cull them). */
@@ -447,21 +447,21 @@ static void cull_compare(const char *what, const struct taxis_snapshot *s, doubl
         o.particle_raster = paths[p >> 1];
         size_t bytes = (size_t)o.width * o.height * 4, cp = 0, cl = 0, diff = 0;
         uint8_t *culled = malloc(bytes);
-        unsetenv("TAXIS_RENDER_NO_CULL");
+        o.no_cull = 0;
         struct taxis_renderer *r = make(&o);
         memcpy(culled, draw(r, s), bytes);
         taxis_render_culled(r, &cp, &cl);
         taxis_renderer_free(r);
-        setenv("TAXIS_RENDER_NO_CULL", "1", 1);
+        o.no_cull = 1;
         r = make(&o);
         const uint8_t *all = draw(r, s);
         size_t cp0 = 1, cl0 = 1;
         taxis_render_culled(r, &cp0, &cl0);
-        unsetenv("TAXIS_RENDER_NO_CULL");
+        o.no_cull = 0;
         for (size_t k = 0; k < bytes; k++) diff += culled[k] != all[k];
         printf("culling, %s (%s links, %s particles): %zu particles, %zu link pieces left out; "
                "%zu bytes differ\n", what, p & 1 ? "gl" : "cpu", p >> 1 ? "gl" : "cpu", cp, cl, diff);
-        CHECKF(cp0 == 0 && cl0 == 0, "TAXIS_RENDER_NO_CULL=1 still culled %zu, %zu", cp0, cl0);
+        CHECKF(cp0 == 0 && cl0 == 0, "no_cull still culled %zu, %zu", cp0, cl0);
         CHECKF(diff == 0, "%s: culled frame differs from the full one in %zu bytes", what, diff);
         /* culling runs only where GL draws: links on the GL line path,
          * particles wherever GL draws points or lines (the CPU rasters
@@ -542,7 +542,7 @@ static void test_culling_exact(void)
 }
 
 /* The domain composited on the CPU (the OSMesa default) against the
- * heatlayer pass in GL (TAXIS_RENDER_COMPOSE=gl): heatmap cells of many
+ * heatlayer pass in GL (compose = gl): heatmap cells of many
  * colours under links and discs that cover only some of the rows, with
  * and without overlays, log and linear scales, an odd frame size and cells
  * that do not divide the domain evenly. */
@@ -577,15 +577,15 @@ static void test_compose_paths(void)
         o.scale = c == 1 ? TAXIS_SCALE_LINEAR : TAXIS_SCALE_LOG;
         o.particle_radius = 0.008;
         size_t bytes = (size_t)o.width * o.height * 4, diff = 0, big = 0;
-        setenv("TAXIS_RENDER_COMPOSE", "gl", 1);
+        o.compose = TAXIS_COMPOSE_GL;
         struct taxis_renderer *r = make(&o);
         uint8_t *ref = malloc(bytes);
         memcpy(ref, draw(r, s), bytes);
         taxis_renderer_free(r);
-        setenv("TAXIS_RENDER_COMPOSE", "cpu", 1);
+        o.compose = TAXIS_COMPOSE_CPU;
         r = make(&o);
         const uint8_t *px = draw(r, s);
-        unsetenv("TAXIS_RENDER_COMPOSE");
+        o.compose = TAXIS_COMPOSE_AUTO;
         for (size_t k = 0; k < bytes; k++) {
             int d = abs((int)px[k] - (int)ref[k]);
             diff += d != 0;
@@ -636,7 +636,7 @@ static void test_threads_big(void)
     const size_t bytes = (size_t)o.width * o.height * 4;
     uint8_t *one = malloc(bytes);
     for (int cull = 0; cull < 2; cull++) {
-        if (cull) unsetenv("TAXIS_RENDER_NO_CULL"); else setenv("TAXIS_RENDER_NO_CULL", "1", 1);
+        o.no_cull = !cull;
         struct taxis_renderer *r = make(&o);
         omp_set_num_threads(1);
         memcpy(one, draw(r, s), bytes);
@@ -647,7 +647,6 @@ static void test_threads_big(void)
         CHECKF(diff == 0, "30000 agents (culling %s): 1 and 2 threads differ in %zu bytes", cull ? "on" : "off", diff);
         taxis_renderer_free(r);
     }
-    unsetenv("TAXIS_RENDER_NO_CULL");
     free(one);
     taxis_snapshot_free(s);
 }

@@ -10,6 +10,8 @@
 
 struct taxis_renderer;
 
+enum taxis_compose { TAXIS_COMPOSE_AUTO = 0, TAXIS_COMPOSE_GL, TAXIS_COMPOSE_CPU };
+
 struct taxis_render_options {
     int width, height;
     enum taxis_backend backend;
@@ -26,6 +28,13 @@ struct taxis_render_options {
     enum taxis_link_path particle_raster; /* cpu: discs into that layer; gl: GL points */
     const char *font;                   /* "" or NULL: find DejaVu Sans */
     const char *shader_dir;             /* "" or NULL: build-time default */
+    /* Ways to draw the same frame, for tests and measurements (none is a
+     * scene key): */
+    int no_cull;                        /* 1: nothing hidden is left out (default 0) */
+    enum taxis_compose compose;         /* heatmap and CPU layer joined: auto (default; OSMesa
+                                         * on the CPU, EGL in GL), gl or cpu */
+    int timing;                         /* 1: each layer's ms on stderr, GL finished after each
+                                         * (default 0) */
 };
 
 /* Defaults matching the scene defaults (512x512, signal+links+particles+

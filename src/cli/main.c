@@ -17,7 +17,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
-            "                 [--reference DIR]\n"
+            "                 [--reference DIR] [--timing]\n"
             "       taxis info SCENE [--set KEY=VALUE]...\n"
             "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
             "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
@@ -172,6 +172,7 @@ int main(int argc, char **argv)
             }
             a.threads = (int)t;
         } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;
+        else if (!strcmp(s, "--timing")) a.timing = 1;
         else if (s[0] != '-' && !a.scene) a.scene = s;
         else {
             fprintf(stderr, "taxis %s: bad argument '%s'\n", cmd, s);

@@ -244,7 +244,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
             fprintf(stderr, "taxis: plots: %s\n", e);
     }
     taxis_progress_end(prog, r->sim->step, r->nframes, status_name[r->status]);
-    if (!a->quiet && r->nframes && getenv("TAXIS_TIMING")) {
+    if (a->timing && r->nframes) {
         double png, video;
         taxis_framequeue_seconds(r->frames, &png, &video);
         fprintf(stderr, "taxis: per frame: render %.2f ms, png %.2f ms, encode %.2f ms\n",

@@ -11,6 +11,7 @@ struct taxis_run_args {
     int threads;                /* 0 = OpenMP default */
     int quiet;
     const char *reference;      /* directory of reference frames, or NULL */
+    int timing;                 /* --timing: each stage's ms a frame at the end */
 };
 
 /* Each returns the process exit status (0, 1, 2 or 130). */

@@ -46,6 +46,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "isa.h"
 #include "util.h"
 
 /* Below this many agents a loop runs on one thread: fork/join would cost
@@ -70,6 +71,7 @@ struct taxis_detect {
     enum taxis_threshold_count threshold_count;
     enum taxis_zone_rule zone_rule;
     int patches;                        /* P, for the occupied-cell area */
+    void (*sort_ids)(int *v, size_t m, int *tmp);   /* built for the instruction set (isa.h) */
     double h_low;                       /* the smallest h_i of this update */
 
     /* network state */
@@ -131,6 +133,8 @@ struct taxis_detect {
     int next_id;
 };
 
+static void (*const sort_ids_by_isa[TAXIS_ISA_COUNT])(int *, size_t, int *);  /* below */
+
 /* ---------------------------------------------------------------------- */
 
 static void *xcalloc(size_t count, size_t size)
@@ -173,6 +177,7 @@ struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, 
     d->threshold_count = s->threshold_count;
     d->zone_rule = s->zone_rule;
     d->patches = s->patches;
+    d->sort_ids = sort_ids_by_isa[taxis_isa()];
 
     size_t half = n / 2 + 1;            /* a structure has >= 2 members */
     d->state = xcalloc(n, sizeof *d->state);
@@ -380,8 +385,7 @@ static void update_states(struct taxis_detect *d)
  * mispredict on ids in no useful order. Longer lists (where h_min puts
  * hundreds of agents in a zone) take an LSD radix sort through tmp (m
  * ints), 8 bits a pass, as many passes as the largest id needs. */
-__attribute__((target_clones("avx2", "default")))
-static void sort_ids(int *v, size_t m, int *tmp)
+__attribute__((always_inline)) static inline void sort_ids(int *v, size_t m, int *tmp)
 {
     enum { RANK_MAX = 256 };
     if (m < 2)
@@ -419,6 +423,31 @@ static void sort_ids(int *v, size_t m, int *tmp)
     for (size_t c = 0; c < m; c++)
         v[rank[c]] = key[c];
 }
+
+static void sort_ids_plain(int *v, size_t m, int *tmp)
+{
+    sort_ids(v, m, tmp);
+}
+
+#if TAXIS_X86
+__attribute__((target("avx2")))
+static void sort_ids_avx2(int *v, size_t m, int *tmp)
+{
+    sort_ids(v, m, tmp);
+}
+#endif
+
+/* sort_ids for each instruction set (the same order for each, isa.h). */
+static void (*const sort_ids_by_isa[TAXIS_ISA_COUNT])(int *, size_t, int *) = {
+    [TAXIS_ISA_PLAIN] = sort_ids_plain,
+#if TAXIS_X86
+    [TAXIS_ISA_AVX2] = sort_ids_avx2,
+    [TAXIS_ISA_AVX512] = sort_ids_avx2,
+#else
+    [TAXIS_ISA_AVX2] = sort_ids_plain,
+    [TAXIS_ISA_AVX512] = sort_ids_plain,
+#endif
+};
 
 /* The links owned by active agent i after learning: every unordered pair
  * within each other's zone is seen from exactly one end, its owner i, with
@@ -462,7 +491,7 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
     }
     /* ascending j (out_w, not yet written, lends its room as scratch), so
      * that the rows come out nearly sorted */
-    sort_ids(out_j, m, (int *)(void *)out_w);
+    d->sort_ids(out_j, m, (int *)(void *)out_w);
     /* their weights: R = S_ij, plus the old P_ij if linked (P_ij += R). A
      * short old row is merged with the ascending j (scanning it whole for
      * each, without a branch, took 13% of learn_links' samples); a

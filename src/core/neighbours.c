@@ -1,6 +1,7 @@
 /* neighbours: implicit quadtree over Morton-sorted agents (see the header). */
 #include "taxis/neighbours.h"
 
+#include "neighbours_loops.h"
 #include "share.h"
 
 #include <math.h>
@@ -8,9 +9,6 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
 
 enum { LEVELS = 21,           /* bits per axis of the finest grid */
        RADIX_BITS = 13 };     /* the sort's first pass: at most the codes' top 13 bits */
@@ -20,26 +18,6 @@ enum { CHUNK = 512,          /* ranks forming their groups together: fixed, so t
        GROUP_SPREAD = 3,     /* the largest ratio of two search radii in a group */
        BATCH = 64 };         /* ranks of whole groups a work item (at least, but for a chunk's rest) */
 
-struct taxis_neighbours {
-    size_t n;
-    double a;                 /* half width */
-    int periodic;
-    int table_level;          /* deepest level with a dense start table */
-    uint64_t *code, *code_tmp;
-    int *order, *order_tmp;   /* rank -> id */
-    double *xs, *ys;          /* positions by rank */
-    uint32_t *tables;         /* start tables of levels 0..table_level, concatenated */
-    size_t *table_off;        /* offset of level l's table in `tables` */
-    uint32_t *hist;           /* radix histograms, one per thread */
-    uint32_t *bucket_start;   /* where each bucket of the sort's first pass starts */
-    int hist_threads;
-    /* the zone search's work items (taxis_neighbours_all_zones), sized once:
-     * group g ends at rank gend[g], chunk ch's ngrp[ch] groups listed from
-     * gend[ch CHUNK]; batch b starts at rank bstart[b] with group gend[bgrp[b]] */
-    uint32_t *gend, *bstart, *bgrp;
-    size_t *ngrp;
-    struct taxis_share *share;  /* the batches' stretches, one a thread */
-};
 
 /* 8-bit value -> its bits spread to the even bits of 16. */
 static uint16_t spread8[256];
@@ -54,6 +32,7 @@ static void spread_init(void)
 }
 
 static void scan_init(void);
+static struct taxis_zone_loops zl;     /* the inner loops, chosen by scan_init */
 
 static void init_once(void)
 {
@@ -450,7 +429,7 @@ static double select_kth(double *v, double *w, size_t n, size_t k)
 
 /* How many of v[0..n) (squared distances: >= 0, finite) lie below p, the
  * largest of those (0 if none) and the smallest of the others (infinity if
- * none). Plain and AVX2 versions, the same results. */
+ * none). (neighbours_avx2.c and neighbours_avx512.c: the same results.) */
 static size_t split_plain(const double *v, size_t n, double p, double *lo_max, double *hi_min)
 {
     size_t nl = 0;
@@ -469,61 +448,8 @@ static size_t split_plain(const double *v, size_t n, double p, double *lo_max, d
     return nl;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target("avx2")))
-static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, double *hi_min)
-{
-    const __m256d vp = _mm256_set1_pd(p), inf = _mm256_set1_pd(INFINITY);
-    __m256d lo = _mm256_setzero_pd(), hi = inf;
-    size_t nl = 0;
-    for (size_t i = 0; i < n; i += 4) {
-        const size_t left = n - i;
-        const __m256i lanes = _mm256_cmpgt_epi64(_mm256_set1_epi64x((long long)(left < 4 ? left : 4)),
-                                                 _mm256_setr_epi64x(0, 1, 2, 3));
-        const __m256d x = _mm256_maskload_pd(v + i, lanes);
-        const __m256d in = _mm256_castsi256_pd(lanes);
-        const __m256d below = _mm256_and_pd(_mm256_cmp_pd(x, vp, _CMP_LT_OQ), in);
-        const __m256d above = _mm256_andnot_pd(below, in);
-        lo = _mm256_max_pd(lo, _mm256_and_pd(below, x));
-        hi = _mm256_min_pd(hi, _mm256_blendv_pd(inf, x, above));
-        nl += (size_t)__builtin_popcount((unsigned)_mm256_movemask_pd(below));
-    }
-    double l[4], h[4];
-    _mm256_storeu_pd(l, lo);
-    _mm256_storeu_pd(h, hi);
-    double a = l[0] > l[1] ? l[0] : l[1], b = l[2] > l[3] ? l[2] : l[3];
-    *lo_max = a > b ? a : b;
-    a = h[0] < h[1] ? h[0] : h[1];
-    b = h[2] < h[3] ? h[2] : h[3];
-    *hi_min = a < b ? a : b;
-    return nl;
-}
-#endif
 
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target("avx512f")))
-static size_t split_avx512(const double *v, size_t n, double p, double *lo_max, double *hi_min)
-{
-    const __m512d vp = _mm512_set1_pd(p);
-    __m512d lo = _mm512_setzero_pd(), hi = _mm512_set1_pd(INFINITY);
-    size_t nl = 0;
-    for (size_t i = 0; i < n; i += 8) {
-        const size_t left = n - i;
-        const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
-        const __m512d x = _mm512_maskz_loadu_pd(in, v + i);
-        const __mmask8 below = _mm512_mask_cmp_pd_mask(in, x, vp, _CMP_LT_OQ);
-        lo = _mm512_mask_max_pd(lo, below, lo, x);
-        hi = _mm512_mask_min_pd(hi, (__mmask8)(in & ~below), hi, x);
-        nl += (size_t)__builtin_popcount((unsigned)below);
-    }
-    *lo_max = _mm512_reduce_max_pd(lo);
-    *hi_min = _mm512_reduce_min_pd(hi);
-    return nl;
-}
-#endif
 
-typedef size_t (*split_fn)(const double *, size_t, double, double *, double *);
-static split_fn split = split_plain;
 
 /* k-th smallest (0-based) of v[0..n) (squared distances: >= 0, finite),
  * k < n, as select_kth, with a first guess p that need not be one of the
@@ -538,7 +464,7 @@ static split_fn split = split_plain;
 static double select_near(const double *v, double *t, double *w, size_t n, size_t k, double p)
 {
     double lo_max, hi_min;
-    size_t nl = split(v, n, p, &lo_max, &hi_min);
+    size_t nl = zl.split(v, n, p, &lo_max, &hi_min);
     if (k + 1 == nl) return lo_max;
     if (k == nl) return hi_min;
     double blo = 0.0, bhi = INFINITY;
@@ -562,7 +488,7 @@ static double select_near(const double *v, double *t, double *w, size_t n, size_
             if (!(q > blo && q < bhi)) break;
         }
         p = q;
-        nl = split(v, n, p, &lo_max, &hi_min);
+        nl = zl.split(v, n, p, &lo_max, &hi_min);
         if (k + 1 == nl) return lo_max;
         if (k == nl) return hi_min;
         if (k < nl) {
@@ -584,9 +510,9 @@ static double select_near(const double *v, double *t, double *w, size_t n, size_
 /* The zone's members among the candidates in res (ranks in idx, x_i - x_j
  * in dx/dy, squared distances in sel): r = sqrt(sel) (correctly rounded)
  * <= h and not the agent itself (rank), compacted in order, ranks in idx
- * and r in r; returns their count. Plain and AVX-512 versions: the same roots,
- * the same tests, the same order. */
-static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, double h, size_t rank)
+ * and r in r; returns their count. (neighbours_avx512.c: the same roots,
+ * the same tests, the same order.) */
+size_t taxis_keep_zone_plain(struct taxis_zone_result *res, size_t count, double h, size_t rank)
 {
     /* the distances first, in a loop the compiler vectorises, then the
      * compaction */
@@ -606,39 +532,7 @@ static size_t keep_zone_plain(struct taxis_zone_result *res, size_t count, doubl
     return k;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-/* Eight a vector, the kept lanes compressed and stored whole at the count
- * (in place: the count never passes the block being read, and RUN_OVERRUN
- * more fit). */
-__attribute__((target("avx512f,avx512vl")))
-static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, double h, size_t rank)
-{
-    int *restrict idx = res->idx;
-    double *restrict dx = res->dx, *restrict dy = res->dy, *restrict rr = res->r;
-    const double *restrict sel = res->sel;
-    const __m512d vh = _mm512_set1_pd(h);
-    const __m256i vrank = _mm256_set1_epi32((int)rank);
-    size_t k = 0;
-    for (size_t c = 0; c < count; c += 8) {
-        const size_t left = count - c;
-        const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
-        const __m512d r = _mm512_sqrt_pd(_mm512_maskz_loadu_pd(in, sel + c));
-        const __m256i j = _mm256_maskz_loadu_epi32(in, idx + c);
-        const __mmask8 m = _mm512_mask_cmp_pd_mask(in, r, vh, _CMP_LE_OQ) &
-                           _mm256_mask_cmpneq_epi32_mask(in, j, vrank);
-        const __m512d vdx = _mm512_maskz_loadu_pd(in, dx + c), vdy = _mm512_maskz_loadu_pd(in, dy + c);
-        _mm512_storeu_pd(rr + k, _mm512_maskz_compress_pd(m, r));
-        _mm512_storeu_pd(dx + k, _mm512_maskz_compress_pd(m, vdx));
-        _mm512_storeu_pd(dy + k, _mm512_maskz_compress_pd(m, vdy));
-        _mm256_storeu_si256((__m256i *)(idx + k), _mm256_maskz_compress_epi32(m, j));
-        k += (size_t)__builtin_popcount((unsigned)m);
-    }
-    return k;
-}
-#endif
 
-typedef size_t (*keep_zone_fn)(struct taxis_zone_result *, size_t, double, size_t);
-static keep_zone_fn keep_zone = keep_zone_plain;
 
 /* From the candidates in res (ranks in idx, x_i - x_j in dx/dy, squared
  * distances in sel, self included): h = max(h_min, nu-th smallest distance to
@@ -658,7 +552,7 @@ static void finish_zone(size_t rank, size_t need, double h_min, double pivot2,
          * then h = h_min with no selection */
         double lo_max, hi_min;
         const double p = h_min * h_min * (1.0 - 0x1p-50);
-        at_min = split(res->sel, res->count, p, &lo_max, &hi_min) >= need + 1;
+        at_min = zl.split(res->sel, res->count, p, &lo_max, &hi_min) >= need + 1;
     }
     if (need > 0 && !at_min) {             /* index need: self is at 0 */
         if (pivot2 > 0.0) {
@@ -671,7 +565,7 @@ static void finish_zone(size_t rank, size_t need, double h_min, double pivot2,
     double h = at_min ? h_min : sqrt(dnu2);
     if (h < h_min) h = h_min;
     res->h = h;
-    res->count = keep_zone(res, res->count, h, rank);
+    res->count = zl.keep_zone(res, res->count, h, rank);
 }
 
 /* Room for `need` candidates in the group arrays. */
@@ -855,24 +749,6 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     return 0;
 }
 
-/* The group's arrays, held in locals so that the stores of the results
- * (which could alias them as far as the compiler knows) do not force
- * reloads of the pointers. */
-struct group_view {
-    const double *restrict gx, *restrict gy, *restrict gsx, *restrict gsy;
-    const int *restrict grank;
-    int *restrict idx;
-    double *restrict dx, *restrict dy, *restrict sel;
-};
-
-static struct group_view group_view(struct taxis_zone_result *res)
-{
-    struct group_view v = { res->gx, res->gy, res->gsx, res->gsy, res->grank,
-                            res->idx, res->dx, res->dy, res->sel };
-    return v;
-}
-
-enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count */
 
 /* The exact test of the group's candidates [s, e) for the agent at (xq,
  * yq): (x_i - x_j) - shift, the rounding of the minimum image, and those
@@ -904,189 +780,40 @@ __attribute__((always_inline)) static inline size_t exact_run_plain(const struct
     return cnt;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-/* Lane permutations packing the set lanes of a 4-bit mask to the front:
- * as 32-bit halves of doubles (8 indices) and as 32-bit ints (4). */
-static struct { int32_t pd[8], epi32[4], pad[4]; } pack[16];
 
-__attribute__((target("avx2"), always_inline))
-static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq, double yq,
-                                    double R2, size_t cnt, const int shifted)
-{
-    const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
-    const __m256i iota = _mm256_setr_epi64x(0, 1, 2, 3);
-    /* the arrays in locals: the stores could alias *g */
-    const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
-    const int *restrict grank = g->grank;
-    double *restrict odx = g->dx, *restrict ody = g->dy, *restrict osel = g->sel;
-    int *restrict idx = g->idx;
-    for (size_t k = s; k < e; k += 4) {
-        const size_t left = e - k;
-        const __m256i lanes = _mm256_cmpgt_epi64(_mm256_set1_epi64x((long long)(left < 4 ? left : 4)), iota);
-        __m256d dx = _mm256_sub_pd(vxq, _mm256_maskload_pd(gx + k, lanes));
-        __m256d dy = _mm256_sub_pd(vyq, _mm256_maskload_pd(gy + k, lanes));
-        if (shifted) {
-            dx = _mm256_sub_pd(dx, _mm256_maskload_pd(gsx + k, lanes));
-            dy = _mm256_sub_pd(dy, _mm256_maskload_pd(gsy + k, lanes));
-        }
-        const __m256d d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
-        const __m256d keep = _mm256_and_pd(_mm256_cmp_pd(d2, vr2, _CMP_LE_OQ), _mm256_castsi256_pd(lanes));
-        const int m = _mm256_movemask_pd(keep);
-        const __m256i p = _mm256_loadu_si256((const __m256i *)pack[m].pd);
-        _mm256_storeu_pd(odx + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dx), p)));
-        _mm256_storeu_pd(ody + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dy), p)));
-        _mm256_storeu_pd(osel + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d2), p)));
-        const __m128i l32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
-        const __m128 rk = _mm_castsi128_ps(_mm_maskload_epi32(grank + k, l32));
-        const __m128 packed = _mm_permutevar_ps(rk, _mm_loadu_si128((const __m128i *)pack[m].epi32));
-        _mm_storeu_si128((__m128i *)(idx + cnt), _mm_castps_si128(packed));
-        cnt += (size_t)__builtin_popcount((unsigned)m);
-    }
-    return cnt;
-}
 
-/* AVX-512: eight a vector, the kept lanes compressed (eight stores at the
- * count: RUN_OVERRUN is 8). */
-__attribute__((target("avx512f,avx512vl"), always_inline))
-static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq, double yq,
-                                      double R2, size_t cnt, const int shifted)
-{
-    const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
-    /* the arrays in locals: the stores could alias *g */
-    const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
-    const int *restrict grank = g->grank;
-    double *restrict odx = g->dx, *restrict ody = g->dy, *restrict osel = g->sel;
-    int *restrict idx = g->idx;
-    for (size_t k = s; k < e; k += 8) {
-        const size_t left = e - k;
-        const __mmask8 in = left >= 8 ? (__mmask8)0xff : (__mmask8)((1u << left) - 1u);
-        __m512d dx = _mm512_sub_pd(vxq, _mm512_maskz_loadu_pd(in, gx + k));
-        __m512d dy = _mm512_sub_pd(vyq, _mm512_maskz_loadu_pd(in, gy + k));
-        if (shifted) {
-            dx = _mm512_sub_pd(dx, _mm512_maskz_loadu_pd(in, gsx + k));
-            dy = _mm512_sub_pd(dy, _mm512_maskz_loadu_pd(in, gsy + k));
-        }
-        const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-        const __mmask8 m = _mm512_mask_cmp_pd_mask(in, d2, vr2, _CMP_LE_OQ);
-        _mm512_storeu_pd(odx + cnt, _mm512_maskz_compress_pd(m, dx));
-        _mm512_storeu_pd(ody + cnt, _mm512_maskz_compress_pd(m, dy));
-        _mm512_storeu_pd(osel + cnt, _mm512_maskz_compress_pd(m, d2));
-        const __m256i rk = _mm256_maskz_loadu_epi32(in, grank + k);
-        _mm256_storeu_si256((__m256i *)(idx + cnt), _mm256_maskz_compress_epi32(m, rk));
-        cnt += (size_t)__builtin_popcount((unsigned)m);
-    }
-    return cnt;
-}
-#endif
-
-typedef size_t (*exact_run_fn)(const struct group_view *, size_t, size_t, double, double, double,
-                               size_t, int);
-/* The gathered candidates within R of the agent at rank q, self included,
- * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
- * distances), in gather order. Only the cells of the box within R of the
- * agent (with a margin of 1e-6 cell for rounding) are tested: in each cell
- * row those are one run of the arrays, and a candidate farther than R in
- * x or y fails the exact test anyway, so the result is that of testing
- * them all. res must hold gn + RUN_OVERRUN. Returns the count. */
-__attribute__((always_inline)) static inline size_t scan_runs_with(const struct taxis_neighbours *nb, size_t q,
-                                                                   double R, size_t gn,
-                                                                   struct taxis_zone_result *res,
-                                                                   exact_run_fn run)
-{
-    const double xq = nb->xs[q], yq = nb->ys[q], R2 = R * R * (1.0 + 1e-12);
-    const struct group_view g = group_view(res);
-    size_t cnt = 0;
-    if (res->box_whole) {
-        cnt = run(&g, 0, gn, xq, yq, R2, 0, res->box_shifted);
-    } else {
-        /* (1/c: the margin of 1e-6 cell covers its rounding too) */
-        const double a = nb->a, ic = res->box_ic;
-        const long nx = res->box_nx, ny = res->box_ny;
-        long r0 = (long)floor((yq - R + a) * ic - 1e-6) - res->box_y0;
-        long r1 = (long)floor((yq + R + a) * ic + 1e-6) - res->box_y0;
-        long c0 = (long)floor((xq - R + a) * ic - 1e-6) - res->box_x0;
-        long c1 = (long)floor((xq + R + a) * ic + 1e-6) - res->box_x0;
-        if (r0 < 0) r0 = 0;
-        if (r1 > ny - 1) r1 = ny - 1;
-        if (c0 < 0) c0 = 0;
-        if (c1 > nx - 1) c1 = nx - 1;
-        /* (each loop with its own copy of the test) */
-        if (res->box_shifted)
-            for (long r = r0; r <= r1 && c0 <= c1; r++) {
-                const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
-                cnt = run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt, 1);
-            }
-        else
-            for (long r = r0; r <= r1 && c0 <= c1; r++) {
-                const uint32_t *cs = res->gcell + (size_t)(r * (nx + 1));
-                cnt = run(&g, cs[c0], cs[c1 + 1], xq, yq, R2, cnt, 0);
-            }
-    }
-    res->count = cnt;
-    return cnt;
-}
-
-/* scan_runs with each instruction set's exact test inlined (its vector
- * constants set up once a scan, not once a run). */
+/* scan_runs (neighbours_loops.h) with the plain exact test inlined; the
+ * AVX2 and AVX-512 files inline theirs, their vector constants set up once
+ * a scan, not once a run. */
 static size_t scan_runs_plain(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
                               struct taxis_zone_result *res)
 {
     return scan_runs_with(nb, q, R, gn, res, exact_run_plain);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target("avx2")))
-static size_t scan_runs_avx2(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                             struct taxis_zone_result *res)
-{
-    return scan_runs_with(nb, q, R, gn, res, exact_run_avx2);
-}
-
-__attribute__((target("avx512f,avx512vl")))
-static size_t scan_runs_avx512(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                               struct taxis_zone_result *res)
-{
-    return scan_runs_with(nb, q, R, gn, res, exact_run_avx512);
-}
+/* The zone search's loops for each instruction set, chosen once (isa.h). */
+static const struct taxis_zone_loops zone_loops_plain = { split_plain, taxis_keep_zone_plain,
+                                                          scan_runs_plain };
+static const struct taxis_zone_loops *const zone_loops_by_isa[TAXIS_ISA_COUNT] = {
+    [TAXIS_ISA_PLAIN] = &zone_loops_plain,
+#if TAXIS_X86
+    [TAXIS_ISA_AVX2] = &taxis_zone_loops_avx2,
+    [TAXIS_ISA_AVX512] = &taxis_zone_loops_avx512,
+#else
+    [TAXIS_ISA_AVX2] = &zone_loops_plain,
+    [TAXIS_ISA_AVX512] = &zone_loops_plain,
 #endif
-
-typedef size_t (*scan_runs_fn)(const struct taxis_neighbours *, size_t, double, size_t,
-                               struct taxis_zone_result *);
-static scan_runs_fn scan_runs = scan_runs_plain;
-
+};
 static void scan_init(void)
 {
-#if defined(__x86_64__) && defined(__GNUC__)
-    for (int m = 0; m < 16; m++) {
-        int k = 0;
-        for (int b = 0; b < 4; b++)
-            if (m >> b & 1) {
-                pack[m].pd[2 * k] = 2 * b;
-                pack[m].pd[2 * k + 1] = 2 * b + 1;
-                pack[m].epi32[k] = b;
-                k++;
-            }
-        for (; k < 4; k++) {
-            pack[m].pd[2 * k] = pack[m].pd[2 * k + 1] = 0;
-            pack[m].epi32[k] = 0;
-        }
-    }
-    /* TAXIS_PLAIN_SCAN=1 keeps the plain scan (the tests compare the two) */
-    const char *plain = getenv("TAXIS_PLAIN_SCAN");
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && !(plain && *plain == '1')) {
-        scan_runs = scan_runs_avx2;
-        split = split_avx2;
-        const char *no512 = getenv("TAXIS_NO_AVX512");
-        if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-            !(no512 && *no512 == '1')) {
-            scan_runs = scan_runs_avx512;
-            split = split_avx512;
-            keep_zone = keep_zone_avx512;
-        }
-    }
+#if TAXIS_X86
+    taxis_zone_loops_avx2_init();
 #endif
+    zl = *zone_loops_by_isa[taxis_isa()];
 }
+
+
+
 
 int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
                           double h_min, double h_guess, struct taxis_zone_result *res)
@@ -1108,7 +835,7 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
         if (gather_box(nb, x, x, y, y, R, res, &gn, &wrapped) != 0 || reserve(res, gn + RUN_OVERRUN) != 0)
             return -1;
         /* the gathered set includes the agent itself (at distance 0) */
-        got = scan_runs(nb, rank, R, gn, res);
+        got = zl.scan_runs(nb, rank, R, gn, res);
         if (got < need + 1 && R < diag) {
             /* grow by the area the missing agents need at the density seen
              * so far (never by less than 1.2 nor more than 2) */
@@ -1214,13 +941,13 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
         int id = nb->order[q];
         double Rq = search_radius(h_guess, id, h_min, L);
         /* a zone as wide as the torus: minimum images are per agent */
-        size_t cnt = wrapped ? 0 : scan_runs(nb, q, Rq, gn, res);
+        size_t cnt = wrapped ? 0 : zl.scan_runs(nb, q, Rq, gn, res);
         /* too few within its own radius: the gather holds every agent
          * within Rg of the group's cell, so a wider scan of it is still
          * exact (groups mix radii within a factor of GROUP_SPREAD) */
         double Rs = Rq;
         if (cnt < need + 1 && !wrapped && Rq < Rg) {
-            cnt = scan_runs(nb, q, Rg, gn, res);
+            cnt = zl.scan_runs(nb, q, Rg, gn, res);
             Rs = Rg;
         }
         if (cnt >= need + 1) {

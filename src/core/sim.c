@@ -16,6 +16,8 @@
 #include "taxis/kernel.h"
 #include "taxis/neighbours.h"
 #include "taxis/signal.h"
+#include "chemotaxis.h"
+#include "density.h"
 #include "share.h"
 #include "util.h"
 
@@ -379,138 +381,10 @@ static int list_push(struct taxis_list_buf *b, const int *order, const int *rank
     return 0;
 }
 
-#if defined(__GNUC__)
-typedef double grad_lanes __attribute__((vector_size(4 * sizeof(double))));
-#else
-typedef struct { double v[4]; } grad_lanes;
-#endif
-
-/* Four summation lanes (by pointer: a 32-byte vector is not passed in
- * registers without AVX): add four consecutive terms lane by lane, and the
- * lanes' fixed-order sum. */
-__attribute__((always_inline)) static inline void lanes_add(grad_lanes *acc, const double *t)
-{
-#if defined(__GNUC__)
-    grad_lanes v;
-    memcpy(&v, t, sizeof v);
-    *acc += v;
-#else
-    for (int l = 0; l < 4; l++) acc->v[l] += t[l];
-#endif
-}
-
-__attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *v)
-{
-#if defined(__GNUC__)
-    return ((*v)[0] + (*v)[1]) + ((*v)[2] + (*v)[3]);
-#else
-    return (v->v[0] + v->v[1]) + (v->v[2] + v->v[3]);
-#endif
-}
-
-/* The cubic-kernel sums of density_and_gradient_sum (the hot path), with
- * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
- * first, branch-free (both pieces of the kernel, then a select: the
- * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
- * distances), with the pieces of taxis_cubic_shape (kernel.h); they are then
- * summed into four lanes in a fixed order (so the last bits differ from
- * the plain loop's one-by-one sum, but not between runs or thread counts).
- * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
- * addition, stands in for it. Built for AVX2 and AVX-512 too where the
- * machine has them (the same IEEE operations in the same order). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#endif
-static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_result *z,
-                                           double *u, double *gx, double *gy)
-{
-    enum { BLOCK = 64 };
-    const double ih = 1.0 / z->h, sigma = taxis_cubic_sigma(z->h);
-    grad_lanes lu = { 0 }, lx = { 0 }, ly = { 0 };
-    double tf[BLOCK], tx[BLOCK], ty[BLOCK];
-    for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
-        const size_t nb = z->count - c0 < BLOCK ? z->count - c0 : BLOCK;
-        const double *restrict r = z->r + c0, *restrict dx = z->dx + c0, *restrict dy = z->dy + c0;
-        for (size_t c = 0; c < nb; c++) {
-            const double q = r[c] * ih, t = 1.0 - q;
-            const double f_in = taxis_cubic_inner(q), d_in = taxis_cubic_inner_slope(q);
-            const double f_out = taxis_cubic_outer(2.0, t), d_out = taxis_cubic_outer_slope(-6.0, t);
-            const double f = q <= 0.5 ? f_in : q <= 1.0 ? f_out : 0.0;
-            const double df = q <= 0.5 ? d_in : q <= 1.0 ? d_out : 0.0;
-            const double g = df / r[c];
-            tf[c] = f;
-            tx[c] = r[c] > 0.0 ? g * dx[c] : -0.0;
-            ty[c] = r[c] > 0.0 ? g * dy[c] : -0.0;
-        }
-        /* four lanes (lane k: the terms at k modulo 4), so that the
-         * additions do not wait on each other; the order stays fixed. The
-         * block is padded to whole vectors with +0.0, which leaves a lane
-         * as it is (a lane starts at +0.0, so it is never -0.0) */
-        size_t n4 = (nb + 3) & ~(size_t)3;
-        for (size_t c = nb; c < n4; c++) tf[c] = tx[c] = ty[c] = 0.0;
-        for (size_t c = 0; c < n4; c += 4) {
-            lanes_add(&lu, tf + c);
-            lanes_add(&lx, tx + c);
-            lanes_add(&ly, ty + c);
-        }
-    }
-    double su = 1.0 + lanes_sum(&lu);
-    double sx = lanes_sum(&lx), sy = lanes_sum(&ly);
-    *u = m * sigma * su;
-    *gx = m * sigma * ih * sx;
-    *gy = m * sigma * ih * sy;
-}
-
-/* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (docs/MODEL.md 2), and
- * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
-static void density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel_kind kd,
-                                     double m, const struct taxis_zone_result *z,
-                                     double *u, double *gx, double *gy)
-{
-    if (kd != k && kd != TAXIS_KERNEL_SAME) {
-        /* density with W, the diffusion gradient with another kernel */
-        double w, dw, su = 0.0, sx = 0.0, sy = 0.0;
-        taxis_kernel_eval(k, 0.0, z->h, &w, &dw);
-        su = m * w;
-        for (size_t c = 0; c < z->count; c++) {
-            taxis_kernel_eval(k, z->r[c], z->h, &w, &dw);
-            su += m * w;
-            if (z->r[c] > 0.0) {
-                taxis_kernel_eval(kd, z->r[c], z->h, &w, &dw);
-                double f = m * dw / z->r[c];
-                sx += f * z->dx[c];
-                sy += f * z->dy[c];
-            }
-        }
-        *u = su;
-        *gx = sx;
-        *gy = sy;
-        return;
-    }
-    if (k == TAXIS_KERNEL_CUBIC) {
-        cubic_density_and_gradient_sum(m, z, u, gx, gy);
-        return;
-    }
-    double w, dw;
-    taxis_kernel_eval(k, 0.0, z->h, &w, &dw);
-    double su = m * w, sx = 0.0, sy = 0.0;
-    for (size_t c = 0; c < z->count; c++) {
-        taxis_kernel_eval(k, z->r[c], z->h, &w, &dw);
-        su += m * w;
-        if (z->r[c] > 0.0) {
-            double f = m * dw / z->r[c];
-            sx += f * z->dx[c];
-            sy += f * z->dy[c];
-        }
-    }
-    *u = su;
-    *gx = sx;
-    *gy = sy;
-}
-
 /* What the zone visitor writes to. */
 struct zone_ctx {
     struct taxis_sim *sim;
+    taxis_density_fn density;    /* u_i and the diffusion sum (density.h) */
     struct taxis_list_buf *bufs; /* per thread, detection only */
     size_t *src_off;
     int *src_thr;
@@ -521,8 +395,8 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
     struct zone_ctx *c = vctx;
     struct taxis_sim *sim = c->sim;
     sim->h[i] = z->h;
-    density_and_gradient_sum(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z,
-                             &sim->u[i], &sim->gx[i], &sim->gy[i]);
+    c->density(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z, &sim->u[i],
+               &sim->gx[i], &sim->gy[i]);
     if (c->bufs) {
         /* straight into the agent's slot of the CSR when it fits, in the
          * search's order (detection needs no order: see detect.c); otherwise
@@ -624,7 +498,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         failed = csr_layout(sim) != 0;
     }
     if (!failed) {
-        struct zone_ctx ctx = { sim, bufs, src_off, src_thr };
+        struct zone_ctx ctx = { sim, taxis_density_for(taxis_isa()), bufs, src_off, src_thr };
         failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
                                             sim->scratch, nthreads, visit_zone, &ctx) != 0;
     }
@@ -646,205 +520,6 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 }
 
 /* ---- phase 6: chemotactic velocity ---------------------------------------- */
-
-/* The cubic-kernel part of V_i is evaluated over a flat list of the zone's
- * patches: the rows of the patch box that meet the zone, each trimmed to the
- * patches within it (with a margin of up to one patch each side for
- * rounding), are laid end to end as (dx, dy, s) triples, and each block of
- * GRAD_BLOCK terms is computed in one elementwise, branch-free loop that the
- * compiler vectorises. A zone of a few patch widths (the usual case) thus
- * costs one short loop instead of one per row. Patches outside the zone and
- * r = 0 give an exact 0, as do the padding terms that round a block up to a
- * multiple of four. The terms are summed into four lanes (lane k takes the
- * terms whose place in the list is k modulo 4), so the order of every
- * addition is fixed whatever the instruction set or the thread count. */
-enum { GRAD_BLOCK = 256, GRAD_TRIM = 12 };
-
-/* The terms of a block, in list order (x and y parts), and their count. */
-struct grad_terms {
-    double tx[GRAD_BLOCK + 4], ty[GRAD_BLOCK + 4];     /* + a vector's overrun */
-    int n;
-};
-
-struct grad_zone {
-    double ih, sigma_ih, h2, hi, s_own, vol;
-};
-
-/* One patch's term of V_i: (s_p - s_own) vol grad_i W times (dx, dy),
- * branch-free (the compiler vectorises loops of it), an exact 0 outside
- * the zone or at r = 0. Every path computes its terms here. */
-__attribute__((always_inline)) static inline void grad_term(const struct grad_zone *z, double dx, double dy,
-                                                            double sp, double *tx, double *ty)
-{
-    double r2 = dx * dx + dy * dy;
-    double r = sqrt(r2);
-    int ok = (r2 <= z->h2) & (r <= z->hi) & (r != 0.0);
-    double q = r * z->ih, u = 1.0 - q;
-    double inner = taxis_cubic_inner_slope(q), outer = taxis_cubic_outer_slope(-6.0, u);
-    double df = q <= 0.5 ? inner : outer;
-    double rs = ok ? r : 1.0;
-    double f = (sp - z->s_own) * z->vol * (df * z->sigma_ih) / rs;
-    *tx = ok ? f * dx : 0.0;
-    *ty = ok ? f * dy : 0.0;
-}
-
-/* The block's terms into the four lanes (lane l: the terms at l modulo 4,
- * in order), padded with exact zeros to a multiple of four -- a lane is
- * never -0.0 (it starts at +0.0), so adding +0.0 leaves it as it is; the
- * next block starts again at lane 0. */
-__attribute__((always_inline)) static inline void grad_flush(struct grad_terms *t, grad_lanes *lx,
-                                                             grad_lanes *ly)
-{
-    int n = t->n;
-    for (; n & 3; n++) t->tx[n] = t->ty[n] = 0.0;
-    for (int k = 0; k < n; k += 4) {
-        lanes_add(lx, t->tx + k);
-        lanes_add(ly, t->ty + k);
-    }
-    t->n = 0;
-}
-
-/* V_i = chi sum_p s_p vol_p grad_i W(x_i - x_p, h_i) over the patch centres
- * within h_i (docs/MODEL.md 2, plain); the difference form subtracts s_{p(i)}.
- * Built for AVX2 and AVX-512 too where the machine has them (the same IEEE
- * operations in the same order: the same bits). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TAXIS_NO_CLONES)
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#endif
-static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *vx, double *vy)
-{
-    const struct taxis_scene *s = &sim->scene;
-    const struct taxis_signal *g = sim->signal;
-    double xi = sim->x[i], yi = sim->y[i], hi = sim->h[i];
-    double a = g->a, d = g->delta;
-    int P = g->P;
-    const int one_patch = s->kernel == TAXIS_KERNEL_CUBIC && hi < 0.5 * d * (1.0 - 1e-6);
-    const int difference = s->gradient == TAXIS_GRADIENT_DIFFERENCE;
-    const size_t own = one_patch || difference ? taxis_signal_patch_of(g, xi, yi) : 0;
-    const double s_own = difference ? g->s[own] : 0.0;
-    double ih = 1.0 / hi, sigma_ih = taxis_cubic_sigma(hi) * ih, h2 = hi * hi;
-    const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol };
-    if (one_patch) {
-        /* A zone narrower than half a patch holds at most one patch centre
-         * (two are a patch apart), and only that of the agent's own patch
-         * can be nearer than half a patch: one term, and the sum of the
-         * lanes it would sit among (adding +0.0 turns a -0.0 term into
-         * +0.0 there too). The same bits as the list. */
-        const int px = (int)(own % (size_t)P), py = (int)(own / (size_t)P);
-        double tx, ty;
-        grad_term(&z, xi - (-a + ((double)px + 0.5) * d), yi - (-a + (py + 0.5) * d), g->s[own], &tx, &ty);
-        *vx = s->sensitivity * ((tx + 0.0) + 0.0);
-        *vy = s->sensitivity * ((ty + 0.0) + 0.0);
-        return;
-    }
-    /* the box of patches whose centres may lie within h_i, with a margin
-     * of one patch each side, so rounding here never drops one */
-    const double id = 1.0 / d;
-    int ix0 = taxis_ifloor((xi - hi + a) * id - 0.5), ix1 = taxis_ifloor((xi + hi + a) * id - 0.5) + 1;
-    int iy0 = taxis_ifloor((yi - hi + a) * id - 0.5), iy1 = taxis_ifloor((yi + hi + a) * id - 0.5) + 1;
-    int periodic = g->periodic;
-    if (!periodic) {
-        if (ix0 < 0) ix0 = 0;
-        if (iy0 < 0) iy0 = 0;
-        if (ix1 > P - 1) ix1 = P - 1;
-        if (iy1 > P - 1) iy1 = P - 1;
-    }
-    if (s->kernel == TAXIS_KERNEL_CUBIC && ix1 - ix0 < P && ix1 - ix0 < GRAD_BLOCK) {
-        /* the hot path: the zone's patches as one flat list of terms; the
-         * box's columns (their offsets and wrapped indices) are worked out
-         * once */
-        struct grad_terms t;
-        t.n = 0;
-        double cdx[GRAD_BLOCK + 4];
-        int cw[GRAD_BLOCK + 4];
-        double wrapped[GRAD_BLOCK + 4];
-        for (int ix = ix0; ix <= ix1; ix++) {
-            cdx[ix - ix0] = xi - (-a + ((double)ix + 0.5) * d);
-            cw[ix - ix0] = ix < 0 ? ix + P : ix >= P ? ix - P : ix;
-        }
-        for (int k = ix1 - ix0 + 1; k < ix1 - ix0 + 5; k++) {
-            cdx[k] = 0.0;       /* read by a row's last vector, never summed */
-            cw[k] = 0;
-        }
-        grad_lanes lx = { 0 }, ly = { 0 };
-        int trim = ix1 - ix0 >= GRAD_TRIM;
-        const int inside_x = ix0 >= 0 && ix1 < P;
-        for (int iy = iy0; iy <= iy1; iy++) {
-            double dy = yi - (-a + (iy + 0.5) * d);
-            double dy2 = dy * dy;
-            if (dy2 > h2) continue;
-            int wy = iy < 0 ? iy + P : iy >= P ? iy - P : iy;
-            const double *row = g->s + (size_t)wy * P;
-            int lo = ix0, m = ix1 - ix0 + 1;
-            if (trim) {
-                /* a wide zone: only the row's patches within it, with a
-                 * margin of up to one patch each side for rounding */
-                double hx = sqrt(h2 - dy2);
-                int hi_ix = taxis_ifloor((xi + hx + a) * id - 0.5) + 1;
-                lo = taxis_ifloor((xi - hx + a) * id - 0.5);
-                if (lo < ix0) lo = ix0;
-                if (hi_ix > ix1) hi_ix = ix1;
-                m = hi_ix - lo + 1;
-                if (m <= 0) continue;
-            }
-            if (t.n + m > GRAD_BLOCK) grad_flush(&t, &lx, &ly);
-            /* the row's terms, straight to their places in the list, in
-             * whole vectors of four: the up to three past the row are
-             * written where the next row's or the padding will be, and the
-             * inputs they read exist (cdx, cw and the signal are padded) */
-            const double *rdx = cdx + (lo - ix0);
-            double *restrict tx = t.tx + t.n, *restrict ty = t.ty + t.n;
-            /* the row's signal as one contiguous run: the row's own where
-             * the box's columns are not wrapped, else gathered */
-            const double *rs = row + lo;
-            if (!inside_x) {
-                const int *rw = cw + (lo - ix0);
-                for (int k = 0; k < m + 3; k++) wrapped[k] = row[rw[k]];
-                rs = wrapped;
-            }
-            for (int k = 0; k < m; k += 4)
-                for (int l = 0; l < 4; l++)
-                    grad_term(&z, rdx[k + l], dy, rs[k + l], &tx[k + l], &ty[k + l]);
-            t.n += m;
-        }
-        if (t.n) grad_flush(&t, &lx, &ly);
-        *vx = s->sensitivity * lanes_sum(&lx);
-        *vy = s->sensitivity * lanes_sum(&ly);
-        return;
-    }
-    int cubic = s->kernel == TAXIS_KERNEL_CUBIC;
-    double sx = 0.0, sy = 0.0, w, dw;
-    for (int iy = iy0; iy <= iy1; iy++) {
-        double dy = yi - (-a + (iy + 0.5) * d);
-        if (dy * dy > h2) continue;
-        int wy = iy;
-        if (wy < 0) wy += P; else if (wy >= P) wy -= P;
-        if (wy < 0 || wy >= P) wy = ((iy % P) + P) % P;   /* zones wider than the domain */
-        const double *row = g->s + (size_t)wy * P;
-        for (int ix = ix0; ix <= ix1; ix++) {
-            double dx = xi - (-a + (ix + 0.5) * d);
-            double r2 = dx * dx + dy * dy;
-            if (r2 > h2) continue;
-            double r = sqrt(r2);
-            if (r > hi || r == 0.0) continue;
-            int wx = ix;
-            if (wx < 0) wx += P; else if (wx >= P) wx -= P;
-            if (wx < 0 || wx >= P) wx = ((ix % P) + P) % P;
-            if (cubic) {
-                double f0;
-                taxis_cubic_shape(r * ih, &f0, &dw);
-                dw *= sigma_ih;
-            } else {
-                taxis_kernel_eval(s->kernel, r, hi, &w, &dw);
-            }
-            double f = (row[wx] - s_own) * g->vol * dw / r;
-            sx += f * dx;
-            sy += f * dy;
-        }
-    }
-    *vx = s->sensitivity * sx;
-    *vy = s->sensitivity * sy;
-}
 
 /* ---- phase 8: diffusion velocity, motion, boundaries ---------------------- */
 
@@ -1008,7 +683,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
                                                            sim->signal->delta));
     LAP(TAXIS_PHASE_DIFFUSE);
 
-    /* 6. agents read the gradient */
+    /* 6. agents read the gradient (chemotaxis.c) */
+    const taxis_chemotaxis_fn chemotaxis = taxis_chemotaxis_for(taxis_isa());
     /* (blocks of GRAD_AGENTS, each thread those of its stretch first: the
      * agents whose zones it has just found, share.h) */
     #pragma omp parallel if (n >= 2 * GRAD_AGENTS)
@@ -1017,9 +693,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
         #pragma omp single
         taxis_share_reset(sim->share, (n + GRAD_AGENTS - 1) / GRAD_AGENTS, omp_get_num_threads());
         for (long b; (b = taxis_share_next(sim->share, t)) >= 0;) {
-            const size_t i1 = (size_t)(b + 1) * GRAD_AGENTS;
-            for (size_t i = (size_t)b * GRAD_AGENTS; i < i1 && i < n; i++)
-                chemotactic_velocity(sim, i, &sim->vx[i], &sim->vy[i]);
+            const size_t i0 = (size_t)b * GRAD_AGENTS, i1 = i0 + GRAD_AGENTS;
+            chemotaxis(s, sim->signal, i0, i1 < n ? i1 : n, sim->x, sim->y, sim->h, sim->vx, sim->vy);
         }
     }
     LAP(TAXIS_PHASE_GRADIENT);

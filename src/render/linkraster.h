@@ -35,10 +35,6 @@ struct taxis_row_bands {
 int taxis_row_bands_fill(struct taxis_row_bands *b, const int *span, size_t n, int band, int rows);
 void taxis_row_bands_free(struct taxis_row_bands *b);
 
-/* 1 where the AVX2 raster paths run: the CPU has AVX2 and
- * TAXIS_PLAIN_RASTER=1 is not set (the plain paths give the same bytes). */
-int taxis_raster_avx2(void);
-
 struct taxis_link_raster;
 
 struct taxis_link_raster *taxis_link_raster_create(void);

@@ -21,6 +21,7 @@
 #include "glctx.h"
 #include "text.h"
 #include "ticks.h"
+#include "core/isa.h"
 #include "core/util.h"
 
 #ifndef TAXIS_SHADER_DIR
@@ -89,8 +90,8 @@ struct taxis_renderer {
     struct taxis_row_bands occ_bands;           /* and the discs of each band */
     size_t chord_wide_cap, chord_narrow_cap;
     uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
-    int cull;                                   /* 0 with TAXIS_RENDER_NO_CULL set */
-    int timing;                                 /* TAXIS_RENDER_TIMING set */
+    int cull;                                   /* 0 with the option no_cull */
+    int timing;                                 /* the option timing */
     int compose_cpu;                            /* heatmap + CPU layer composited on the CPU */
     int *col_cell; size_t col_cell_cap;         /* per domain column: its heatmap cell */
     size_t *chunk_off; size_t chunk_off_cap;    /* particles kept before each chunk */
@@ -331,17 +332,14 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->o.font = r->font_path;
     r->o.shader_dir = r->shader_dir;
     if (!(r->o.link_width > 0)) r->o.link_width = 1.0;
-    r->cull = !(getenv("TAXIS_RENDER_NO_CULL") && *getenv("TAXIS_RENDER_NO_CULL"));
-    r->timing = getenv("TAXIS_RENDER_TIMING") && *getenv("TAXIS_RENDER_TIMING");
+    r->cull = !o->no_cull;
+    r->timing = o->timing;
     /* The domain, when both layers over the heatmap are drawn on the CPU:
      * composited on the CPU into the finished frame with OSMesa (a
      * full-domain pass costs llvmpipe 10-25 ms at 1080p), by the
      * heatlayer pass with EGL (a GPU does it for nothing);
-     * TAXIS_RENDER_COMPOSE=gl or cpu chooses. */
-    {
-        const char *c = getenv("TAXIS_RENDER_COMPOSE");
-        r->compose_cpu = c && !strcmp(c, "cpu") ? 1 : c && !strcmp(c, "gl") ? 0 : -1;
-    }
+     * the option compose chooses otherwise. */
+    r->compose_cpu = o->compose == TAXIS_COMPOSE_CPU ? 1 : o->compose == TAXIS_COMPOSE_GL ? 0 : -1;
 
     if (r->o.layers & TAXIS_LAYER_OVERLAYS) {
         r->font_px = (int)lround(o->height / 36.0);
@@ -737,7 +735,7 @@ static double line_raster_width(double lw)
  * pixel its sprite can touch) is already under the opaque interiors of
  * later agents is dropped; then a link whose footprint is under any opaque
  * interior is dropped. Blending with alpha 1 replaces the destination
- * exactly, so the image is the same bit for bit (TAXIS_RENDER_NO_CULL=1
+ * exactly, so the image is the same bit for bit (the option no_cull
  * turns this off to check). Margins of 1/4 px absorb float rounding. */
 
 /* Domain pixel coordinates (x right, y down from the domain's top-left). */
@@ -1408,7 +1406,7 @@ static int compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float
     void (*row_fn)(uint8_t *restrict, const uint8_t *restrict, const uint8_t *restrict, int) =
         compose_row_plain;
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (taxis_raster_avx2()) row_fn = compose_row_avx2;
+    if (taxis_isa() >= TAXIS_ISA_AVX2) row_fn = compose_row_avx2;
 #endif
     #pragma omp parallel num_threads(T) if ((size_t)S * (size_t)S >= 65536)
     {
@@ -1439,7 +1437,7 @@ static int compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float
     return 0;
 }
 
-/* TAXIS_RENDER_TIMING=1: finish GL after each layer and print its ms on
+/* The option timing: finish GL after each layer and print its ms on
  * stderr (for the benchmark; the finishes serialise CPU and llvmpipe). */
 static double lap_ms(const struct taxis_renderer *r, double *t)
 {
