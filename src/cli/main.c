@@ -7,7 +7,9 @@
 
 #include "media/figure.h"
 #include "run.h"
+#include "sweep.h"
 #include "taxis/image.h"
+#include "core/util.h"
 
 #ifndef TAXIS_VERSION
 #define TAXIS_VERSION "0"
@@ -19,6 +21,8 @@ static void usage(FILE *f)
             "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
             "                 [--reference DIR] [--timing]\n"
             "       taxis info SCENE [--set KEY=VALUE]...\n"
+            "       taxis sweep SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet]\n"
+            "                   [--task I | --collect | --slurm]   (taxis sweep --help)\n"
             "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
             "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
             "                 [--pixel-threshold N] [--max-fraction F]\n"
@@ -76,7 +80,7 @@ static int cmd_diff(int argc, char **argv)
         taxis_image_free(&b);
         return 1;
     }
-    unsigned char *diff = out ? malloc((size_t)a.width * a.height * 3) : NULL;
+    unsigned char *diff = out ? taxis_malloc2((size_t)a.width * a.height, 3) : NULL;
     struct taxis_diff_result r;
     taxis_image_compare(&a, &b, &tol, &r, diff);
     printf("psnr_db %.4f\nssim %.6f\nmax_channel_diff %d\ndiffering_fraction %.6f "
@@ -147,6 +151,7 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
     if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
+    if (!strcmp(cmd, "sweep")) return taxis_sweep_command(argc, argv);
     if (strcmp(cmd, "run") && strcmp(cmd, "info")) {
         fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
         usage(stderr);
