@@ -12,6 +12,8 @@ struct taxis_run_args {
     int quiet;
     const char *reference;      /* directory of reference frames, or NULL */
     int timing;                 /* --timing: each stage's ms a frame at the end */
+    int force;                  /* --force: clear an earlier run's files from the folder */
+    const char *resume;         /* --resume DIR: go on from DIR/checkpoint, or NULL */
 };
 
 /* Each returns the process exit status (0, 1, 2 or 130). */
