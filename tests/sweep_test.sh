@@ -105,21 +105,24 @@ equal)
     || fail "the run folder does not hold the files of taxis run"
   ;;
 resume)
-  printf 'scene: small.yaml\nset:\n  time.steps: 80\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3, 1e-2]\nseeds: 1\n' > "$T/r.yaml"
+  printf 'scene: small.yaml\nset:\n  time.steps: 80\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2]\nseeds: 1\n' > "$T/r.yaml"
   "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 --quiet &
   pid=$!
   for i in $(seq 1 300); do [ -e "$T/r/status/0001.yaml" ] && break; sleep 0.1; done
+  # the table follows the runs as they finish (rewritten at most once a second)
+  for i in $(seq 1 30); do [ "$(grep -c ',ok,' "$T/r/results.csv" 2> /dev/null)" -ge 2 ] && break; sleep 0.1; done
+  [ "$(grep -c ',ok,' "$T/r/results.csv" 2> /dev/null)" -ge 2 ] || fail "results.csv does not show the finished runs while the sweep runs"
   kill -KILL $pid
   wait $pid 2> /dev/null
   sleep 0.5
   done_before=$(ls "$T/r/status" | grep -c '\.yaml$')
-  [ "$done_before" -ge 2 ] && [ "$done_before" -lt 4 ] || fail "expected 2 or 3 runs done before the kill, got $done_before"
+  [ "$done_before" -ge 2 ] && [ "$done_before" -lt 6 ] || fail "expected 2 to 5 runs done before the kill, got $done_before"
   stat -c '%i %Y' "$T"/r/status/*.yaml > "$T/before.txt"
   "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 2> "$T/err.txt" || fail "resumed sweep exited $?: $(cat "$T/err.txt")"
   # the finished runs were not run again: their status files are untouched
   while read -r ino mt; do grep -q "^$ino " <(stat -c '%i %Y' "$T"/r/status/*.yaml) || fail "a finished run was run again"; done < "$T/before.txt"
   grep -q "($done_before of them done before)" "$T/err.txt" || fail "summary does not count $done_before done before: $(cat "$T/err.txt")"
-  [ "$(grep -c ',ok,' "$T/r/results.csv")" = 4 ] || fail "after resume not every run is ok: $(cat "$T/r/results.csv")"
+  [ "$(grep -c ',ok,' "$T/r/results.csv")" = 6 ] || fail "after resume not every run is ok: $(cat "$T/r/results.csv")"
   # a changed sweep that would reuse the folders for other keys is refused
   sed 's/time.steps: 80/time.steps: 81/' "$T/r.yaml" > "$T/r2.yaml"
   "$TAXIS" sweep "$T/r2.yaml" --out "$T/r" --quiet 2> "$T/err.txt"

@@ -66,6 +66,7 @@ struct sweep {
     long todo, started, finished;   /* of this invocation */
     long ok, failed, stopped, resumed;
     double t0, table_due, table_cost;
+    int dirty;                      /* rows changed since the table was written */
     int tty;
     char progress[160];
 };
@@ -98,6 +99,7 @@ static void write_table(struct sweep *S)
      * writing it stays a few percent of the time (a long table) */
     S->table_cost = taxis_now() - t;
     S->table_due = taxis_now() + fmax(1.0, 30.0 * S->table_cost);
+    S->dirty = 0;
 }
 
 static void show_progress(struct sweep *S, int final)
@@ -138,7 +140,13 @@ static void take_row(struct sweep *S, long r, const struct taxis_sweep_row *row)
         taxis_sweep_run_name(S->sw, r, name, sizeof name);
         fprintf(stderr, "%staxis sweep: run %s failed: %s\n", S->tty ? "\r" : "", name, row->message);
     }
-    if (taxis_now() >= S->table_due) write_table(S);
+    S->dirty = 1;
+}
+
+/* The table, once it is due and something changed. */
+static void update_table(struct sweep *S)
+{
+    if (S->dirty && taxis_now() >= S->table_due) write_table(S);
 }
 
 static void take_text(void *ctx, long r, const char *text)
@@ -317,7 +325,10 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
             kids[i--] = kids[--nkids];
         }
         if (mpi) taxis_mpi_serve(next_run, take_text, S);
-        if (S) show_progress(S, 0);
+        if (S) {
+            update_table(S);
+            show_progress(S, 0);
+        }
         if (nkids == 0 && (exhausted || interrupted)) break;
         sleep_a_little();
     }
@@ -507,6 +518,7 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
         rc = run_loop(&S, sw, dir, a, jobs, threads, nranks > 1);
         /* the workers' last runs */
         while (nranks > 1 && taxis_mpi_serve(next_run, take_text, &S) < nranks - 1) {
+            update_table(&S);
             show_progress(&S, 0);
             sleep_a_little();
         }
