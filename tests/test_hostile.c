@@ -227,7 +227,8 @@ static void test_tiny_disc(void)
     CHECK(sim != NULL, "sim: %s", err);
     if (!sim) return;
     struct taxis_snapshot *snap = taxis_sim_snapshot_create(sim);
-    (void)snap;
+    CHECK(snap != NULL, "tiny disc snapshot");
+    taxis_snapshot_free(snap);
     taxis_sim_free(sim);
 }
 
