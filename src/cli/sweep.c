@@ -584,10 +584,13 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
             sw->nruns - 1);
     fprintf(f, "#SBATCH --output=%s/%%A_%%a.out\n", sdir);
     fprintf(f, "set -eu\n");
-    fprintf(f, "if [ \"$SLURM_ARRAY_TASK_ID\" = 0 ] && mkdir %s/collect-\"$SLURM_ARRAY_JOB_ID\" 2>/dev/null; then\n",
-            sdir);
+    fprintf(f, "if [ \"$SLURM_ARRAY_TASK_ID\" = 0 ] && mkdir ");
+    put_shell(f, sdir);
+    fprintf(f, "/collect-\"$SLURM_ARRAY_JOB_ID\" 2>/dev/null; then\n");
     fprintf(f, "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$SLURM_ARRAY_JOB_ID\" \\\n"
-               "    --output=%s/collect-%%j.out --wrap=\"$(cat <<'COLLECT'\n", base, sdir);
+               "    --output=", base);
+    put_shell(f, sdir);
+    fprintf(f, "/collect-%%j.out --wrap=\"$(cat <<'COLLECT'\n");
     put_command(f, a->exe, file, adir, a);
     fprintf(f, " --collect\nCOLLECT\n)\"\nfi\nexec ");
     put_command(f, a->exe, file, adir, a);
