@@ -3,6 +3,10 @@
 # Fig. 3 d-f emergence (Da = 1e-2, h_min = 0.12 as support radius), where the
 # groups are well separated. The paper does not give the snapshot steps;
 # four panels at 50, 100, 200, 300 steps.
+# Signal: each patch holding agents gains alpha max u_i once a step
+# (signal.deposit: patch), and the spiky kernel drives the diffusion: the
+# groups are flat discs with a sharp edge, as in the paper; the literal
+# reading is fig5-nolearn-agent.yaml (README.md, section 6).
 name: fig5-nolearn
 agents:
   count: 2500
@@ -10,9 +14,11 @@ agents:
   diffusivity: 1e-2
   sensitivity: 0.1
   h_min: 0.12
+  diffusion_kernel: spiky
 signal:
   patches: 100
   scheme: netlogo
+  deposit: patch
 detection:
   enabled: true
   learning: false

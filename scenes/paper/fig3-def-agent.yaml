@@ -1,0 +1,33 @@
+# The literal reading of fig3-def.yaml: every agent adds alpha u_i to its patch
+# (signal.deposit: agent) and the cubic kernel drives the diffusion: the
+# groups collapse to points or time-step rings (README.md, section 6).
+# Paper Fig. 3 d, e, f: emergence with a minimum zone radius, Da = 1e-2,
+# snapshots at 50, 100, 300 steps. The paper's h_min = 6e-2 is read as an SPH
+# smoothing length (support 2h), i.e. a support radius of 0.12 here; the
+# literal reading (support 0.06) changes little. Evidence in README.md.
+name: fig3-def-agent
+agents:
+  count: 2500
+  mass: 4e-4
+  diffusivity: 1e-2
+  sensitivity: 0.1
+  h_min: 0.12
+signal:
+  patches: 100
+  scheme: netlogo
+  deposit: agent
+  diffusivity: 0.2
+  production: 0.3
+  evaporation: 0.1
+time:
+  dt: 1e-3
+  steps: 300
+render:
+  every: 5
+  scale: log
+  layers: [signal, particles, overlays]
+  particle_color: single
+output:
+  dump_every: 50
+figure:
+  steps: [50, 100, 300]

@@ -1,0 +1,37 @@
+# The literal reading of fig5-nolearn.yaml: every agent adds alpha u_i to its patch
+# (signal.deposit: agent) and the cubic kernel drives the diffusion: the
+# groups collapse to points or time-step rings (README.md, section 6).
+# Paper Fig. 5 a-d: detection without learning (mu = 0), only the
+# instantaneous similarity; rho = 0.3, rho' = 0.1, lambda = 1. Run on the
+# Fig. 3 d-f emergence (Da = 1e-2, h_min = 0.12 as support radius), where the
+# groups are well separated. The paper does not give the snapshot steps;
+# four panels at 50, 100, 200, 300 steps.
+name: fig5-nolearn-agent
+agents:
+  count: 2500
+  mass: 4e-4
+  diffusivity: 1e-2
+  sensitivity: 0.1
+  h_min: 0.12
+signal:
+  patches: 100
+  scheme: netlogo
+  deposit: agent
+detection:
+  enabled: true
+  learning: false
+  lambda: 1
+  rho: 0.3
+  rho_prime: 0.1
+time:
+  dt: 1e-3
+  steps: 300
+render:
+  every: 5
+  scale: log
+  layers: [signal, links, particles, overlays]
+  particle_color: structure
+output:
+  dump_every: 50
+figure:
+  steps: [50, 100, 200, 300]
