@@ -139,6 +139,21 @@ interrupt)
     [ "${n:-0}" -ge 1 ] && [ "$n" -ge $((nframes - 1)) ] || fail "SIGINT: movie decodes $n frames of $nframes"
   fi
   [ -z "$(find "$T/int" -name '*.part' -o -name '*.tmp')" ] || fail "SIGINT: temporary files left behind"
+  # a step that takes seconds (every agent in every zone): SIGTERM is
+  # honoured within a second all the same, with the data files closed
+  "$TAXIS" run "$T/small.yaml" --out "$T/long" --quiet --set agents.count=2500 --set agents.mass=0.0004 \
+      --set agents.h_min=1.41 --set time.steps=50 --set render.enabled=false &
+  pid=$!
+  sleep 3
+  kill -TERM $pid
+  t0=$(date +%s%N)
+  wait $pid
+  rc=$?
+  ms=$((($(date +%s%N) - t0) / 1000000))
+  [ "$rc" = 130 ] || fail "SIGTERM in a long step: exit $rc, expected 130"
+  [ $ms -le 1500 ] || fail "SIGTERM in a long step: exited after $ms ms"
+  [ -s "$T/long/series.csv" ] || fail "SIGTERM in a long step: series.csv not finalised"
+  [ -z "$(find "$T/long" -name '*.part' -o -name '*.tmp')" ] || fail "SIGTERM in a long step: temporary files left"
   ;;
 safety)
   # the CFL guard stops an unstable run naming the step and the agent
@@ -176,6 +191,8 @@ bounds)
     if [ -z "$hi" ]; then fail "$key=9e18: no upper bound in '$msg'"; continue; fi
     for v in "$lo" "$hi"; do
       case "$msg" in *"in ("*) [ "$v" = "$lo" ] && continue ;; esac   # an open lower bound
+      # lower bounds of 0 and 1 are ordinary values: only the others are run
+      case "$v" in 0|1) [ "$v" = "$lo" ] && continue ;; esac
       d="$T/b_${key}_$v"
       t0=$(date +%s%N)
       draw=false   # frames only where the key can change them (the run is 3x faster without)
@@ -207,6 +224,69 @@ bounds)
   # the name is one directory entry: never the working or a parent directory
   expect_error 2 "name: must be a plain file name" -- run "$T/small.yaml" --set name=..
   expect_error 2 "name: must be a plain file name" -- run "$T/small.yaml" --set name=.
+  ;;
+faults)
+  # A full disk (a file size limit: EFBIG, SIGXFSZ ignored) mid-run: exit 1
+  # naming the step and the cause; the logs keep their whole rows, nothing
+  # is left as .part or .tmp.
+  for lim in 60 400; do
+    d="$T/full$lim"
+    ( trap '' XFSZ; ulimit -f $lim
+      exec "$TAXIS" run "$T/small.yaml" --out "$d" --quiet --set time.steps=300 --set render.every=20 \
+          --set output.dump_every=100 --set agents.count=2000 --set agents.mass=0.0005 ) 2> "$T/full.err"
+    rc=$?
+    [ $rc = 1 ] || fail "file size limit ${lim}k: exit $rc, expected 1"
+    grep -Eq "step [0-9]+: .*(File too large|No space left on device)" "$T/full.err" \
+        || fail "file size limit ${lim}k: message lacks the step or the cause: $(cat "$T/full.err")"
+    left=$(find "$d" -name '*.part' -o -name '*.tmp')
+    [ -z "$left" ] || fail "file size limit ${lim}k: left $left"
+    [ -s "$d/series.csv" ] || fail "file size limit ${lim}k: no series.csv"
+    awk -F, '{ if (NF != 9) exit 1 }' "$d/series.csv" || fail "file size limit ${lim}k: a partial row in series.csv"
+  done
+  # SIGTERM at any moment of start-up: exit 130 with nothing half-written,
+  # or (a signal before main, while the loader maps the GL and codec
+  # libraries) killed with nothing written at all
+  for t in 0.02 0.05 0.1 0.15 0.2 0.3 0.5 0.8 1.2 2; do
+    d="$T/early$t"
+    "$TAXIS" run "$T/small.yaml" --out "$d" --quiet --set time.steps=100000 > /dev/null 2>&1 &
+    pid=$!
+    sleep $t
+    kill -TERM $pid
+    wait $pid
+    rc=$?
+    case $rc in
+      130) ;;
+      143) [ -e "$d" ] && fail "SIGTERM after $t s: killed (143) after writing $(ls "$d")" ;;
+      *) fail "SIGTERM after $t s: exit $rc, expected 130" ;;
+    esac
+    left=$(find "$d" -name '*.part' -o -name '*.tmp' 2>/dev/null)
+    [ -z "$left" ] || fail "SIGTERM after $t s: left $left"
+  done
+  # a montage that cannot be written fails the run (was exit 0)
+  mkdir -p "$T/fig/figure.png.tmp"
+  expect_error 1 "taxis: figure: " -- run "$T/small.yaml" --out "$T/fig" --quiet --set "figure.steps=[0, 10]"
+  # taxis diff: tolerances out of range or NaN are refused (3e9 wrapped to a
+  # negative threshold), a comparison is a verdict or an error
+  "$TAXIS" run "$T/small.yaml" --out "$T/d1" --quiet --set time.steps=5 --set video.enabled=false || fail "run for diff"
+  a="$T/d1/frames/000000.png"; b="$T/d1/frames/000005.png"
+  for bad in "--pixel-threshold 3e9" "--pixel-threshold -1" "--pixel-threshold 2.5" "--min-psnr nan" \
+             "--min-psnr -5" "--min-ssim 2" "--min-ssim nan" "--max-fraction 1.5" "--max-fraction nan"; do
+    expect_error 2 "taxis diff: ${bad%% *}: expected" -- diff "$a" "$b" $bad
+  done
+  "$TAXIS" diff "$a" "$a" --min-psnr inf --out "$T/same.png" > /dev/null || fail "diff of a frame with itself"
+  [ -s "$T/same.png" ] || fail "diff --out wrote nothing"
+  # an --out too long for the paths under it is refused, not cut short
+  long=$T$(for i in $(seq 1 21); do printf '/%s' "$(printf 'd%.0s' $(seq 1 50))"; done)
+  expect_error 2 "--out: longer than" -- run "$T/small.yaml" --out "$long" --quiet
+  [ -e "$T/dddddddddddddddddddddddddddddddddddddddddddddddddd" ] && fail "a cut --out was created"
+  # out of memory is exit 1 naming memory (not the exit 2 of a bad scene);
+  # the address space is capped so the allocation fails (not under ASan)
+  if [ -z "${TAXIS_SANITIZED:-}" ]; then
+    ( ulimit -v 2000000; exec "$TAXIS" run "$T/small.yaml" --out "$T/oom" --quiet \
+        --set agents.count=500000000 --set render.enabled=false ) 2> "$T/oom.err"
+    rc=$?
+    [ $rc = 1 ] && grep -q "out of memory" "$T/oom.err" || fail "out of memory: exit $rc: $(cat "$T/oom.err")"
+  fi
   ;;
 *)
   echo "unknown case $CASE" >&2

@@ -16,6 +16,11 @@ int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int h
                          int level, char *err, size_t errlen);
 int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height,
                         int level, char *err, size_t errlen);
+/* The largest image taxis_png_read decodes, checked from the header before
+ * any pixel is: 2^27 pixels (384 MiB of RGB, two 8192 x 8192 frames), and
+ * 65535 a side. */
+#define TAXIS_PNG_MAX_PIXELS (1u << 27)
+#define TAXIS_PNG_MAX_SIDE 65535u
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen);
 void taxis_image_free(struct taxis_image *img);
 
@@ -51,8 +56,8 @@ void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
  * C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2, mean over the windows.
  * diff_rgb (may be NULL, width*height*3) receives the amplified difference:
  * a dimmed grey of A, turning red in proportion to 8 x the largest channel
- * difference of each pixel. t NULL: the defaults. Returns 0, or -1 if sizes
- * differ. */
+ * difference of each pixel. t NULL: the defaults. Returns 0, -1 if sizes
+ * differ, -2 out of memory (r is then no verdict). */
 int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b,
                         const struct taxis_diff_tolerance *t, struct taxis_diff_result *r,
                         uint8_t *diff_rgb);
