@@ -376,7 +376,7 @@ static int scan_runs(const struct taxis_sweep *sw, const char *dir, struct taxis
         if (got == 0) continue;
         if (rows[r].hash != taxis_sweep_run_hash(sw, r)) {
             snprintf(err, errlen, "%s/runs/%s was run with other keys than this sweep gives it "
-                     "(the sweep file, its scene or --set changed): give another --out, or remove %s",
+                     "(the sweep file, its scene, --set or the taxis version changed): give another --out, or remove %s",
                      dir, name, dir);
             return 2;
         }

@@ -75,6 +75,53 @@ static int axis_positions(const struct taxis_sweep_axis *a, double *x)
     return logx;
 }
 
+/* Pixels of a value on the line plot's axes. */
+struct axes {
+    int L, B, pw, ph;
+    double xlo, xhi, ymax;
+};
+
+static double xpix(const struct axes *a, double v) { return a->L + (v - a->xlo) / (a->xhi - a->xlo) * (a->pw - 1); }
+static double ypix(const struct axes *a, double v) { return a->B - 1 - v / a->ymax * (a->ph - 1); }
+
+/* The band between the seeds' smallest and largest value. */
+static void draw_band(struct taxis_canvas *c, const struct axes *ax, const double *x, const double *lo,
+                      const double *hi, int n)
+{
+    const uint8_t band[3] = { 31, 119, 180 };
+    for (int i = 0; i + 1 < n || (n == 1 && i == 0); i++) {
+        int j = n == 1 ? 0 : i + 1;
+        if (!isfinite(lo[i]) || !isfinite(lo[j])) continue;
+        double x0 = xpix(ax, x[i]), x1 = xpix(ax, x[j]);
+        if (n == 1) { x0 -= 8; x1 += 8; }
+        for (int xp = (int)ceil(x0); xp <= (int)floor(x1); xp++) {
+            double t = x1 > x0 ? (xp - x0) / (x1 - x0) : 0.0;
+            double ya = ypix(ax, lo[i] + t * (lo[j] - lo[i])), yb = ypix(ax, hi[i] + t * (hi[j] - hi[i]));
+            for (int yp = (int)floor(yb); yp <= (int)ceil(ya); yp++)
+                taxis_canvas_blend(c, xp, yp, band, 0.18);
+        }
+        if (n == 1) break;
+    }
+}
+
+/* Each run's value as a dot. */
+static void draw_dots(struct taxis_canvas *c, const struct axes *ax, const struct taxis_sweep_plot *p,
+                      const double *x, int n)
+{
+    for (int i = 0; i < n; i++)
+        for (int s = 0; s < p->nseeds; s++) {
+            double v = p->y[(long)i * p->nseeds + s];
+            if (!isfinite(v)) continue;
+            double cx = xpix(ax, x[i]), cy = ypix(ax, v);
+            for (int dy = -4; dy <= 4; dy++)
+                for (int dx = -4; dx <= 4; dx++) {
+                    double d = sqrt(dx * dx + dy * dy);
+                    if (d < 3.5) taxis_canvas_blend(c, (int)lround(cx) + dx, (int)lround(cy) + dy, TAXIS_INK,
+                                                    0.55 * fmin(1.0, 3.5 - d));
+                }
+        }
+}
+
 static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, struct taxis_canvas *c)
 {
     static const char *const none[] = { "all runs" };
@@ -109,11 +156,10 @@ static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, s
     int lh = taxis_font_line_height(fo->f);
     int L = (int)ceil(18 + lh + 8 + ytw + 8), R = W - 30, T = 56, B = H - (2 * lh + 22);
     int pw = R - L, ph = B - T;
-#define XPIX(v) (L + ((v) - xlo) / (xhi - xlo) * (pw - 1))
-#define YPIX(v) (B - 1 - (v) / ymax * (ph - 1))
+    const struct axes ax = { L, B, pw, ph, xlo, xhi, ymax };
     int bad = 0;
     for (int i = 0; i < nyt; i++) {
-        int y = (int)lround(YPIX(yt[i]));
+        int y = (int)lround(ypix(&ax, yt[i]));
         taxis_canvas_fill(c, L, y, R, y + 1, TAXIS_GRID);
         taxis_canvas_fill(c, L - 6, y, L, y + 1, TAXIS_INK);
         taxis_tick_label(buf, sizeof buf, yt[i], ystep);
@@ -122,40 +168,26 @@ static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, s
     /* a tick at each value, labelled as the sweep file writes it (every
      * other one when they would overlap) */
     double every = 1.0, minw = 1e9;
-    for (int i = 0; i + 1 < n; i++) minw = fmin(minw, fabs(XPIX(x[i + 1]) - XPIX(x[i])));
+    for (int i = 0; i + 1 < n; i++) minw = fmin(minw, fabs(xpix(&ax, x[i + 1]) - xpix(&ax, x[i])));
     double lw = 0.0;
     for (int i = 0; i < n; i++) lw = fmax(lw, taxis_font_text_width(fo->f, a->labels[i]));
     if (n > 1 && minw < lw + 8) every = ceil((lw + 8) / fmax(minw, 1.0));
     for (int i = 0; i < n; i++) {
-        int xp = (int)lround(XPIX(x[i]));
+        int xp = (int)lround(xpix(&ax, x[i]));
         taxis_canvas_fill(c, xp, T, xp + 1, B, TAXIS_GRID);
         taxis_canvas_fill(c, xp, B, xp + 1, B + 6, TAXIS_INK);
         if (i % (int)every == 0)
             bad |= taxis_canvas_text(c, fo->f, a->labels[i], xp, B + 8 + taxis_font_ascent(fo->f), 1, 0, TAXIS_INK);
     }
-    /* the band between the seeds' smallest and largest value */
-    const uint8_t band[3] = { 31, 119, 180 };
-    for (int i = 0; i + 1 < n || (n == 1 && i == 0); i++) {
-        int j = n == 1 ? 0 : i + 1;
-        if (!isfinite(lo[i]) || !isfinite(lo[j])) continue;
-        double x0 = XPIX(x[i]), x1 = XPIX(x[j]);
-        if (n == 1) { x0 -= 8; x1 += 8; }
-        for (int xp = (int)ceil(x0); xp <= (int)floor(x1); xp++) {
-            double t = x1 > x0 ? (xp - x0) / (x1 - x0) : 0.0;
-            double ya = YPIX(lo[i] + t * (lo[j] - lo[i])), yb = YPIX(hi[i] + t * (hi[j] - hi[i]));
-            for (int yp = (int)floor(yb); yp <= (int)ceil(ya); yp++)
-                taxis_canvas_blend(c, xp, yp, band, 0.18);
-        }
-        if (n == 1) break;
-    }
-    /* the mean, then each seed's value as a dot */
+    draw_band(c, &ax, x, lo, hi, n);
+    /* the mean over the band, the runs over it */
     float *cov = calloc((size_t)pw * (size_t)ph, sizeof *cov);
     if (!cov) goto end;
     size_t k = 0;
     for (int i = 0; i < n; i++) {
         if (!isfinite(m[i])) continue;
-        px[k] = XPIX(x[i]) - L + 0.5;
-        py[k] = YPIX(m[i]) - T + 0.5;
+        px[k] = xpix(&ax, x[i]) - L + 0.5;
+        py[k] = ypix(&ax, m[i]) - T + 0.5;
         k++;
     }
     taxis_stroke(cov, pw, ph, px, py, k, 2.0);
@@ -163,18 +195,7 @@ static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, s
         for (int xq = 0; xq < pw; xq++)
             if (cov[(size_t)y * pw + xq] > 0) taxis_canvas_blend(c, L + xq, T + y, TAXIS_LINE, cov[(size_t)y * pw + xq]);
     free(cov);
-    for (int i = 0; i < n; i++)
-        for (int s = 0; s < p->nseeds; s++) {
-            double v = p->y[(long)i * p->nseeds + s];
-            if (!isfinite(v)) continue;
-            double cx = XPIX(x[i]), cy = YPIX(v);
-            for (int dy = -4; dy <= 4; dy++)
-                for (int dx = -4; dx <= 4; dx++) {
-                    double d = sqrt(dx * dx + dy * dy);
-                    if (d < 3.5) taxis_canvas_blend(c, (int)lround(cx) + dx, (int)lround(cy) + dy, TAXIS_INK,
-                                                    0.55 * fmin(1.0, 3.5 - d));
-                }
-        }
+    draw_dots(c, &ax, p, x, n);
     taxis_canvas_frame(c, L, T, pw, ph, TAXIS_INK);
     snprintf(buf, sizeof buf, "%s%s", p->naxes ? a->name : "", logx ? " (log scale)" : "");
     bad |= taxis_canvas_text(c, fo->f, buf, L + pw / 2.0, H - 12, 1, 0, TAXIS_INK);
@@ -183,8 +204,6 @@ static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, s
     snprintf(buf, sizeof buf, "line: mean of %d seed%s; band: their range; dots: each run", p->nseeds,
              p->nseeds == 1 ? "" : "s");
     bad |= taxis_canvas_text(c, fo->small, buf, L + pw / 2.0, T - 10, 1, 0, TAXIS_INK);
-#undef XPIX
-#undef YPIX
     rc = bad ? -1 : 0;
 end:
     free(x); free(m); free(lo); free(hi); free(px); free(py);
