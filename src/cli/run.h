@@ -11,6 +11,7 @@ struct taxis_run_args {
     int threads;                /* 0 = OpenMP default */
     int quiet;
     const char *reference;      /* directory of reference frames, or NULL */
+    int timing;                 /* --timing: each stage's ms a frame at the end */
     int force;                  /* --force: clear an earlier run's files from the folder */
     const char *resume;         /* --resume DIR: go on from DIR/checkpoint, or NULL */
 };
