@@ -124,9 +124,12 @@ threads)
   ;;
 interrupt)
   # SIGINT mid-run: exit 130, frames so far, data files and a playable movie
+  # (a background job of this script starts with SIGINT ignored until taxis
+  # installs its handler, so the signal is sent once the run has drawn frames,
+  # not after a guessed delay that a loaded machine can outlast)
   "$TAXIS" run "$T/small.yaml" --out "$T/int" --quiet --set time.steps=100000 --set render.every=1 &
   pid=$!
-  sleep 3
+  for i in $(seq 1 600); do [ -e "$T/int/frames/000002.png" ] && break; sleep 0.1; done
   kill -INT $pid
   wait $pid
   rc=$?
@@ -144,7 +147,8 @@ interrupt)
   "$TAXIS" run "$T/small.yaml" --out "$T/long" --quiet --set agents.count=2500 --set agents.mass=0.0004 \
       --set agents.h_min=1.41 --set time.steps=50 --set render.enabled=false &
   pid=$!
-  sleep 3
+  for i in $(seq 1 600); do [ -e "$T/long/series.csv.part" ] && break; sleep 0.1; done
+  sleep 1
   kill -TERM $pid
   t0=$(date +%s%N)
   wait $pid
