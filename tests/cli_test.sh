@@ -161,7 +161,8 @@ interrupt)
   rc=$?
   ms=$((($(date +%s%N) - t0) / 1000000))
   [ "$rc" = 130 ] || fail "SIGTERM in a long step: exit $rc, expected 130"
-  [ $ms -le 1500 ] || fail "SIGTERM in a long step: exited after $ms ms"
+  limit=1500; [ -n "${TAXIS_SANITIZED:-}" ] && limit=4000   # ASan's exit is slower
+  [ $ms -le $limit ] || fail "SIGTERM in a long step: exited after $ms ms"
   [ -s "$T/long/series.csv" ] || fail "SIGTERM in a long step: series.csv not finalised"
   [ -z "$(find "$T/long" -name '*.part' -o -name '*.tmp')" ] || fail "SIGTERM in a long step: temporary files left"
   ;;
