@@ -155,4 +155,11 @@ if(TAXIS_SANITIZE)
       set_tests_properties(${t} PROPERTIES TIMEOUT ${_to})
     endif()
   endforeach()
+  # OpenMPI dlclose's its components before exit: LeakSanitizer reports their
+  # allocations from unnamed modules no suppression can match.
+  foreach(t sweep_mpi sweep_slurm)
+    if(TEST ${t})
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+  endforeach()
 endif()
