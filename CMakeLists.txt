@@ -6,6 +6,11 @@ project(taxis VERSION 0.1.0 LANGUAGES C)
 
 option(TAXIS_CORE_ONLY "Build only the simulation core and its unit tests (no GL, no libav)" OFF)
 option(TAXIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BUILD_TESTING "Build the tests and benchmarks" ON)
+
+include(GNUInstallDirs)
+# libtaxis.so.0: the ABI number, raised when a public function changes
+set(TAXIS_SOVERSION 0)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -21,6 +26,11 @@ set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_C_FLAGS_RELEASE "-O3")
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
+# Every object goes into libtaxis.so as well as into the command: position
+# independent, and calls inside the library bound directly (no interposition
+# of its own functions), so the library's code is the command's code.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 
 if(TAXIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -32,12 +42,24 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 # --- core: model, neighbours, signal, detection, scene, CSV output ---------
-add_library(taxis_core STATIC
+# Each part is compiled once, as an object library (NAME_obj); the static
+# library NAME holds its objects for the command and the tests, and
+# libtaxis (below) is made of the same objects.
+function(taxis_part name)
+  add_library(${name}_obj OBJECT ${ARGN})
+  target_include_directories(${name}_obj PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  add_library(${name} STATIC)
+  target_link_libraries(${name} PUBLIC ${name}_obj)
+  set_property(GLOBAL APPEND PROPERTY TAXIS_PARTS ${name}_obj)
+endfunction()
+
+taxis_part(taxis_core
   src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
   src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
   src/core/share.c)
-target_include_directories(taxis_core PUBLIC include PRIVATE src)
-target_link_libraries(taxis_core PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
+target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
+set(TAXIS_PC_REQUIRES "yaml-0.1")
 
 enable_testing()
 
@@ -49,47 +71,82 @@ if(NOT TAXIS_CORE_ONLY)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 
   # --- image: PNG I/O and comparison (libpng only) -----------------------
-  add_library(taxis_image STATIC src/media/image.c)
-  target_include_directories(taxis_image PUBLIC include PRIVATE src)
-  target_link_libraries(taxis_image PUBLIC PkgConfig::PNG m)
+  taxis_part(taxis_image src/media/image.c)
+  target_link_libraries(taxis_image_obj PUBLIC PkgConfig::PNG m)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
-  add_library(taxis_gfx STATIC src/render/glctx.c src/render/render.c
-    src/render/linkraster.c src/render/text.c src/render/colormap.c)
-  target_include_directories(taxis_gfx PUBLIC include PRIVATE src)
-  target_compile_definitions(taxis_gfx PRIVATE GL_GLEXT_PROTOTYPES
-    TAXIS_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+  # The shaders are compiled into the library (cmake/embed_shaders.cmake):
+  # a moved or installed taxis draws without this folder.
+  file(GLOB TAXIS_SHADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.vert
+    ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.frag)
+  list(SORT TAXIS_SHADERS)
+  set(TAXIS_SHADERS_C ${CMAKE_CURRENT_BINARY_DIR}/generated/shaders.c)
+  add_custom_command(OUTPUT ${TAXIS_SHADERS_C}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND ${CMAKE_COMMAND} "-DOUT=${TAXIS_SHADERS_C}" "-DSHADERS=${TAXIS_SHADERS}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    DEPENDS ${TAXIS_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    COMMENT "Embedding the shaders" VERBATIM)
+
+  taxis_part(taxis_gfx src/render/glctx.c src/render/render.c
+    src/render/linkraster.c src/render/text.c src/render/colormap.c ${TAXIS_SHADERS_C})
+  target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)
   # Link only OSMesa for GL: it exports the gl* entry points (Debian 12: libOSMesa carries the GL dispatch itself).
-  target_link_libraries(taxis_gfx PUBLIC taxis_core PkgConfig::OSMESA PkgConfig::FREETYPE m)
+  target_link_libraries(taxis_gfx_obj PUBLIC taxis_core_obj PkgConfig::OSMESA PkgConfig::FREETYPE m)
+  target_link_libraries(taxis_gfx PUBLIC taxis_core)
+  string(APPEND TAXIS_PC_REQUIRES " osmesa freetype2 libpng libavcodec libavformat libswscale libavutil")
   if(EGL_FOUND)
-    target_compile_definitions(taxis_gfx PRIVATE TAXIS_HAVE_EGL=1)
-    target_link_libraries(taxis_gfx PUBLIC PkgConfig::EGL)
+    target_compile_definitions(taxis_gfx_obj PRIVATE TAXIS_HAVE_EGL=1)
+    target_link_libraries(taxis_gfx_obj PUBLIC PkgConfig::EGL)
+    string(APPEND TAXIS_PC_REQUIRES " egl")
   endif()
 
   # --- video: in-process H.264 ------------------------------------------
-  add_library(taxis_video STATIC src/media/video.c)
-  target_include_directories(taxis_video PUBLIC include PRIVATE src)
-  target_link_libraries(taxis_video PUBLIC PkgConfig::AV)
+  taxis_part(taxis_video src/media/video.c)
+  target_link_libraries(taxis_video_obj PUBLIC PkgConfig::AV)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-  src/media/figure.c src/cli/progress.c)
-  target_include_directories(taxis PRIVATE src)
+  src/media/figure.c src/cli/progress.c src/cli/help.c src/cli/version.c src/cli/reference.c)
+  target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
   target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
 
-  add_executable(taxis_bench bench/bench.c)
-  target_link_libraries(taxis_bench PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
-else()
+  # The git commit for --version, looked up at every build.
+  add_custom_target(taxis_git
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_git.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gitversion.cmake
+    BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_git.h VERBATIM)
+  add_dependencies(taxis taxis_git)
+
+  # The man page, from the same help table as `taxis COMMAND --help`.
+  add_executable(taxis_manpage src/cli/manpage.c src/cli/help.c)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/taxis.1
+    COMMAND taxis_manpage ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/taxis.1
+    DEPENDS taxis_manpage COMMENT "Writing the man page taxis.1" VERBATIM)
+  add_custom_target(taxis_man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/taxis.1)
+
+  if(BUILD_TESTING)
+    add_executable(taxis_bench bench/bench.c)
+    target_link_libraries(taxis_bench PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  endif()
+elseif(BUILD_TESTING)
   add_executable(taxis_bench bench/bench.c)
   target_link_libraries(taxis_bench PRIVATE taxis_core)
   target_compile_definitions(taxis_bench PRIVATE TAXIS_CORE_ONLY=1)
 endif()
 
+# libtaxis (shared and static), headers, pkg-config and CMake package, man
+# page, completion, the .deb (cmake/install.cmake).
+include(cmake/install.cmake)
+
 # Tests: one .cmake file per area, each registering small C programs with
-# CTest and a label (unit, render, video, golden, cli).
-file(GLOB TAXIS_TEST_CMAKE ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cmake)
-list(SORT TAXIS_TEST_CMAKE)
-foreach(f ${TAXIS_TEST_CMAKE})
-  include(${f})
-endforeach()
+# CTest and a label (unit, render, video, golden, cli, docs, install).
+if(BUILD_TESTING)
+  file(GLOB TAXIS_TEST_CMAKE ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cmake)
+  list(SORT TAXIS_TEST_CMAKE)
+  foreach(f ${TAXIS_TEST_CMAKE})
+    include(${f})
+  endforeach()
+endif()

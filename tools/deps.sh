@@ -6,7 +6,8 @@ pkgs=(build-essential cmake pkg-config
       libyaml-dev
       libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
       libpng-dev libfreetype-dev fonts-dejavu-core
-      libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg)
+      libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
+      man-db dpkg-dev git)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

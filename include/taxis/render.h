@@ -25,7 +25,7 @@ struct taxis_render_options {
     enum taxis_link_path link_raster; /* cpu: a raster layer; gl: GL lines */
     enum taxis_link_path particle_raster; /* cpu: discs into that layer; gl: GL points */
     const char *font;                   /* "" or NULL: find DejaVu Sans */
-    const char *shader_dir;             /* "" or NULL: build-time default */
+    const char *shader_dir;             /* "" or NULL: the shaders built into the library */
 };
 
 /* Defaults matching the scene defaults (512x512, signal+links+particles+

@@ -113,7 +113,7 @@ struct taxis_scene {
     enum taxis_link_path link_raster; /* render.link_raster = cpu (or gl: one GL line a link) */
     enum taxis_link_path particle_raster; /* render.particle_raster = cpu (or gl: one GL point an agent) */
     char font[TAXIS_PATH_MAX];      /* render.font = "" (DejaVu Sans, found at run time) */
-    char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (build-time default) */
+    char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (the built-in shaders) */
 
     /* video */
     int video;                      /* video.enabled = true */
@@ -156,6 +156,12 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 
 /* Write the scene, every key, as YAML that taxis_scene_load reads back. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
+
+/* The scene's keys: their number, and the dotted name of key i (0 <= i <
+ * count; NULL outside), in the order taxis_scene_write prints them. The
+ * names are static strings, not to be freed. */
+int taxis_scene_key_count(void);
+const char *taxis_scene_key_name(int i);
 
 /* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
 double taxis_scene_patch_size(const struct taxis_scene *s);

@@ -78,6 +78,11 @@ int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
  * filled (naming the step) on a CFL stop, a non-finite value or no memory. */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
 
+/* The figures of the last step done (a row of series.csv): step, time,
+ * structures, active agents, mass, max density, signal mass, Courant
+ * number, clamped moves. Owned by sim, valid until its next step. */
+const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim);
+
 /* Copy what a frame needs into snap (allocated for this sim). */
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
 struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);

@@ -182,6 +182,7 @@ struct taxis_framequeue *taxis_framequeue_start(const struct taxis_framequeue_pa
     if (!q) goto nomem;
     q->p = *p;
     taxis_diff_tolerance_defaults(&q->tol);
+    if (p->tol) q->tol = *p->tol;
     size_t bytes = (size_t)p->width * p->height * 4;
     for (int i = 0; i < SLOTS; i++)
         if (!(q->slot[i].rgba = malloc(bytes))) goto nomem;

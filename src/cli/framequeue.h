@@ -19,9 +19,11 @@ struct taxis_framequeue_params {
     const char *frames_dir;     /* write <frames_dir>/NNNNNN.png; NULL: no PNG */
     struct taxis_video *video;  /* encode each frame (not owned); NULL: no movie */
     const char *reference;      /* compare with <reference>/NNNNNN.png; NULL: none */
+    const struct taxis_diff_tolerance *tol; /* of the comparison; NULL: the defaults */
 };
 
-/* The comparison with --reference, over the frames committed. */
+/* The comparison with --reference, over the frames committed: missing
+ * counts the frames that have no reference (each also a failure). */
 struct taxis_reference_summary {
     long compared, failed, missing;
     long worst_step;

@@ -1,39 +1,55 @@
-/* main: the taxis command line (README, docs/). Only this file decides the
- * exit status. */
+/* main: the taxis command line (README, `taxis COMMAND --help`). Parses the
+ * arguments of each command; only this file decides the exit status. The
+ * help texts are the table of help.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+#include "help.h"
 #include "media/figure.h"
+#include "reference.h"
 #include "run.h"
 #include "taxis/image.h"
+#include "taxis/scene.h"
+#include "version.h"
 
-#ifndef TAXIS_VERSION
-#define TAXIS_VERSION "0"
-#endif
-
-static void usage(FILE *f)
+/* a bad argument: the message, the pointer to the help, status 2 */
+static int bad(const char *cmd, const char *what, const char *arg)
 {
-    fprintf(f,
-            "usage: taxis run SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]\n"
-            "                 [--reference DIR]\n"
-            "       taxis info SCENE [--set KEY=VALUE]...\n"
-            "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
-            "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
-            "                 [--pixel-threshold N] [--max-fraction F]\n"
-            "       taxis --help | --version\n"
-            "\n"
-            "Simulates the agent-particle taxis aggregation model of Dembele & Cambier (2012)\n"
-            "and renders it headless into PNG frames and an H.264 movie.\n"
-            "Exit status: 0 success, 1 run failure, 2 bad command line or scene, 130 interrupted.\n");
+    fprintf(stderr, "taxis %s: %s '%s' (taxis %s --help lists the options)\n", cmd, what, arg, cmd);
+    return 2;
 }
 
 static int parse_double(const char *s, double *v)
 {
     char *end;
     *v = strtod(s, &end);
-    return end != s && !*end;
+    return end != s && !*end && isfinite(*v);
+}
+
+/* One of diff's tolerance flags at argv[*i] (with its value): 1 taken,
+ * 0 not one of them, -1 taken but its value is bad. */
+static int tolerance_flag(int argc, char **argv, int *i, struct taxis_diff_tolerance *t)
+{
+    const char *a = argv[*i];
+    const int is = !strcmp(a, "--min-psnr") || !strcmp(a, "--min-ssim") ||
+                   !strcmp(a, "--pixel-threshold") || !strcmp(a, "--max-fraction");
+    if (!is) return 0;
+    double v;
+    if (*i + 1 >= argc || !parse_double(argv[*i + 1], &v)) return -1;
+    (*i)++;
+    if (!strcmp(a, "--min-psnr")) t->min_psnr = v;
+    else if (!strcmp(a, "--min-ssim")) t->min_ssim = v;
+    else if (!strcmp(a, "--pixel-threshold")) {
+        if (v < 0 || v > 255 || v != floor(v)) return -1;
+        t->pixel_threshold = (int)v;
+    } else {
+        if (v < 0 || v > 1) return -1;
+        t->max_fraction = v;
+    }
+    return 1;
 }
 
 static int cmd_diff(int argc, char **argv)
@@ -45,22 +61,20 @@ static int cmd_diff(int argc, char **argv)
     taxis_diff_tolerance_defaults(&tol);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
-        double v;
+        int t = tolerance_flag(argc, argv, &i, &tol);
+        if (t < 0) return bad("diff", "bad or missing value of", a);
+        if (t > 0) continue;
         if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
-        else if (!strcmp(a, "--min-psnr") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.min_psnr = v; i++; }
-        else if (!strcmp(a, "--min-ssim") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.min_ssim = v; i++; }
-        else if (!strcmp(a, "--pixel-threshold") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.pixel_threshold = (int)v; i++; }
-        else if (!strcmp(a, "--max-fraction") && i + 1 < argc && parse_double(argv[i + 1], &v)) { tol.max_fraction = v; i++; }
         else if (a[0] != '-' && nfiles < 2) files[nfiles++] = a;
-        else {
-            fprintf(stderr, "taxis diff: bad argument '%s'\n", a);
-            return 2;
-        }
+        else return bad("diff", "bad argument", a);
     }
     if (nfiles != 2) {
-        fprintf(stderr, "taxis diff: needs two PNG files\n");
+        fprintf(stderr, "taxis diff: needs two PNG files or two folders (taxis diff --help)\n");
         return 2;
     }
+    struct stat st;
+    if (stat(files[0], &st) == 0 && S_ISDIR(st.st_mode))
+        return taxis_frames_diff(files[0], files[1], &tol, out, stdout);
     char err[1024];
     struct taxis_image a = { 0 }, b = { 0 };
     if (taxis_png_read(files[0], &a, err, sizeof err) || taxis_png_read(files[1], &b, err, sizeof err)) {
@@ -113,9 +127,8 @@ static int cmd_figure(int argc, char **argv)
         else if (a[0] != '-' && !out) out = a;
         else if (a[0] != '-') runs[nruns++] = a;
         else {
-            fprintf(stderr, "taxis figure: bad argument '%s'\n", a);
             free(runs);
-            return 2;
+            return bad("figure", "bad argument", a);
         }
     }
     if (!out || nruns == 0) {
@@ -130,62 +143,101 @@ static int cmd_figure(int argc, char **argv)
     return rc ? 1 : 0;
 }
 
+/* taxis run and taxis info: SCENE and the options of help.c's tables. */
+static int cmd_run(const char *cmd, int argc, char **argv)
+{
+    struct taxis_run_args a = { 0 };
+    struct taxis_diff_tolerance tol;
+    taxis_diff_tolerance_defaults(&tol);
+    const int run = !strcmp(cmd, "run");
+    const char **sets = calloc((size_t)argc, sizeof *sets);
+    if (!sets) return 1;
+    a.sets = sets;
+    int tol_given = 0, rc = 2;
+    for (int i = 2; i < argc; i++) {
+        const char *s = argv[i];
+        int t = run ? tolerance_flag(argc, argv, &i, &tol) : 0;
+        if (t < 0) {
+            rc = bad(cmd, "bad or missing value of", s);
+            goto done;
+        }
+        if (t > 0) {
+            tol_given = 1;
+            continue;
+        }
+        if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
+        else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
+        else if (run && !strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
+        else if (run && !strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
+        else if (run && !strcmp(s, "--update-reference")) a.update_reference = 1;
+        else if (run && !strcmp(s, "--threads") && i + 1 < argc) {
+            char *end;
+            long n = strtol(argv[++i], &end, 10);
+            if (*end || n < 1 || n > 1024) {
+                fprintf(stderr, "taxis: --threads: expected a positive integer, got '%s'\n", argv[i]);
+                goto done;
+            }
+            a.threads = (int)n;
+        } else if (run && (!strcmp(s, "--quiet") || !strcmp(s, "-q"))) a.quiet = 1;
+        else if (s[0] != '-' && !a.scene) a.scene = s;
+        else {
+            rc = bad(cmd, "bad argument", s);
+            goto done;
+        }
+    }
+    if (!a.scene) {
+        fprintf(stderr, "taxis %s: no scene file given (taxis %s --help)\n", cmd, cmd);
+        goto done;
+    }
+    if ((a.update_reference || tol_given) && !a.reference) {
+        fprintf(stderr, "taxis run: %s needs --reference DIR\n",
+                a.update_reference ? "--update-reference" : "a tolerance flag");
+        goto done;
+    }
+    a.tol = &tol;
+    rc = run ? taxis_run(&a) : taxis_info(&a);
+done:
+    free(sets);
+    return rc;
+}
+
+/* COMMAND --help (or -h) anywhere among the arguments */
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 2; i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        usage(stderr);
+        taxis_help_print_usage(stderr);
         return 2;
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
-        usage(stdout);
+        const struct taxis_help_command *c = argc > 2 ? taxis_help_find(argv[2]) : NULL;
+        if (c) taxis_help_print_command(stdout, c);
+        else taxis_help_print_usage(stdout);
         return 0;
     }
-    if (!strcmp(cmd, "--version")) {
-        printf("taxis %s\n", TAXIS_VERSION);
+    if (!strcmp(cmd, "--version")) return taxis_version_print(stdout);
+    if (!strcmp(cmd, "--list-keys")) {   /* for the shell completion */
+        for (int i = 0; i < taxis_scene_key_count(); i++) puts(taxis_scene_key_name(i));
+        return 0;
+    }
+    const struct taxis_help_command *c = taxis_help_find(cmd);
+    if (!c) {
+        fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
+        taxis_help_print_usage(stderr);
+        return 2;
+    }
+    if (wants_help(argc, argv)) {
+        taxis_help_print_command(stdout, c);
         return 0;
     }
     if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
     if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "info")) {
-        fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
-        usage(stderr);
-        return 2;
-    }
-    struct taxis_run_args a = { 0 };
-    const char **sets = calloc((size_t)argc, sizeof *sets);
-    if (!sets) return 1;
-    a.sets = sets;
-    for (int i = 2; i < argc; i++) {
-        const char *s = argv[i];
-        if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
-        else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
-        else if (!strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
-        else if (!strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
-        else if (!strcmp(s, "--threads") && i + 1 < argc) {
-            char *end;
-            long t = strtol(argv[++i], &end, 10);
-            if (*end || t < 1 || t > 1024) {
-                fprintf(stderr, "taxis: --threads: expected a positive integer, got '%s'\n", argv[i]);
-                free(sets);
-                return 2;
-            }
-            a.threads = (int)t;
-        } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;
-        else if (s[0] != '-' && !a.scene) a.scene = s;
-        else {
-            fprintf(stderr, "taxis %s: bad argument '%s'\n", cmd, s);
-            usage(stderr);
-            free(sets);
-            return 2;
-        }
-    }
-    if (!a.scene) {
-        fprintf(stderr, "taxis %s: no scene file given\n", cmd);
-        free(sets);
-        return 2;
-    }
-    int rc = !strcmp(cmd, "run") ? taxis_run(&a) : taxis_info(&a);
-    free(sets);
-    return rc;
+    return cmd_run(cmd, argc, argv);
 }

@@ -16,6 +16,7 @@
 #include "framequeue.h"
 #include "media/figure.h"
 #include "progress.h"
+#include "reference.h"
 #include "renderstage.h"
 #include "taxis/detect.h"
 #include "taxis/image.h"
@@ -70,6 +71,8 @@ struct run {
     struct taxis_video *video;          /* NULL: no movie */
     struct taxis_figure *fig;           /* NULL: no montage */
     long nframes;
+    char refdir[1024];                  /* --reference's folder of frames */
+    long ref_unmade;                    /* reference frames the run did not make */
     enum run_status status;
     char err[2048];                     /* why it failed: the first failure */
 };
@@ -130,7 +133,8 @@ static int open_drawing(struct run *r)
     r->stage = taxis_renderstage_start(&r->ro, a->threads, r->sim, r->err, sizeof r->err);
     if (!r->stage) return -1;
     struct taxis_framequeue_params fp = { .width = s->width, .height = s->height,
-                                          .reference = a->reference };
+                                          .reference = a->reference ? r->refdir : NULL,
+                                          .tol = a->tol };
     if (s->png || a->reference) {
         snprintf(r->frames_dir, sizeof r->frames_dir, "%s/frames", r->dir);
         if (taxis_mkdirs(r->frames_dir, r->err, sizeof r->err)) return -1;
@@ -143,6 +147,27 @@ static int open_drawing(struct run *r)
         return -1;
     }
     if (framing && !(r->frames = taxis_framequeue_start(&fp, r->err, sizeof r->err))) return -1;
+    return 0;
+}
+
+/* --reference DIR: a folder of frames, or a run folder (its frames/),
+ * holding frames -- or, to be updated, not there yet -- and frames to
+ * compare it with. 0, or -1 with the message printed. */
+static int check_reference(struct run *r)
+{
+    const struct taxis_run_args *a = r->a;
+    char e[1800];
+    if (taxis_frames_resolve(a->reference, r->refdir, sizeof r->refdir, a->update_reference, e,
+                             sizeof e)) {
+        fprintf(stderr, "taxis: --reference: %s\n", e);
+        return -1;
+    }
+    if (!r->scene.render || (a->update_reference && !r->scene.png)) {
+        fprintf(stderr, "taxis: --reference%s: the scene draws no frame%s (render.enabled%s)\n",
+                a->update_reference ? " with --update-reference" : "",
+                a->update_reference ? " file" : "", a->update_reference ? ", render.png" : "");
+        return -1;
+    }
     return 0;
 }
 
@@ -228,6 +253,8 @@ static void run_close(struct run *r)
     r->out_open = 0;
 }
 
+static void report_reference(struct run *r);
+
 /* After the steps: the montage, the plots and the summary lines. */
 static void run_report(struct run *r, struct taxis_progress *prog)
 {
@@ -251,16 +278,47 @@ static void run_report(struct run *r, struct taxis_progress *prog)
                 1e3 * taxis_renderstage_seconds(r->stage) / r->nframes, 1e3 * png / r->nframes,
                 1e3 * video / r->nframes);
     }
-    if (a->reference) {
-        const struct taxis_reference_summary none = { 0 }, *ref =
-            r->frames ? taxis_framequeue_reference(r->frames) : &none;
-        fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing",
-                a->reference, ref->compared, ref->failed, ref->missing);
-        if (ref->compared)
-            fprintf(stderr, "; worst frame %06ld: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ",
-                    ref->worst_step, ref->worst.psnr, ref->worst.ssim, ref->worst.max_diff,
-                    100.0 * ref->worst.fraction);
-        fprintf(stderr, "\n");
+    if (a->reference) report_reference(r);
+}
+
+/* --reference: the reference frames that the run did not make (a frame is
+ * made every render.every steps up to the last step done), then the
+ * summary; with --update-reference the run's frames replace the
+ * reference's. */
+static void report_reference(struct run *r)
+{
+    const struct taxis_run_args *a = r->a;
+    const struct taxis_reference_summary none = { 0 }, *ref =
+        r->frames ? taxis_framequeue_reference(r->frames) : &none;
+    long *steps = NULL, n;
+    char e[1800];
+    n = taxis_frames_list(r->refdir, &steps, e, sizeof e);
+    for (long k = 0; k < n; k++) {
+        const long st = steps[k];
+        if (st % r->scene.every || st > r->sim->step || !r->frames) {
+            if (!a->update_reference)
+                fprintf(stderr, "taxis: reference %s/%06ld.png: missing: the run made no frame of "
+                        "step %ld\n", r->refdir, st, st);
+            r->ref_unmade++;
+        }
+    }
+    free(steps);
+    fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing",
+            r->refdir, ref->compared, ref->failed, ref->missing + r->ref_unmade);
+    if (ref->compared)
+        fprintf(stderr, "; worst frame %06ld: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ",
+                ref->worst_step, ref->worst.psnr, ref->worst.ssim, ref->worst.max_diff,
+                100.0 * ref->worst.fraction);
+    fprintf(stderr, "\n");
+    if (a->update_reference && r->status == RUN_DONE) {
+        long copied, removed;
+        if (taxis_frames_update(r->frames_dir, r->refdir, &copied, &removed, e, sizeof e)) {
+            fprintf(stderr, "taxis: --update-reference: %s\n", e);
+            run_fail(r, e);
+        } else {
+            fprintf(stderr, "taxis: reference %s updated: %ld frames written, %ld removed\n",
+                    r->refdir, copied, removed);
+        }
     }
 }
 
@@ -269,9 +327,9 @@ static int run_exit_status(const struct run *r)
 {
     if (r->status == RUN_FAILED) return 1;
     if (r->status == RUN_INTERRUPTED) return 130;
-    if (!r->a->reference) return 0;
+    if (!r->a->reference || r->a->update_reference) return 0;
     const struct taxis_reference_summary *ref = r->frames ? taxis_framequeue_reference(r->frames) : NULL;
-    return !ref || ref->failed || ref->compared == 0;
+    return !ref || ref->failed || ref->compared == 0 || r->ref_unmade;
 }
 
 static void run_free(struct run *r)
@@ -287,6 +345,8 @@ int taxis_run(const struct taxis_run_args *a)
     struct run r = { .a = a, .status = RUN_DONE };
     int rc = load_scene(a, &r.scene);
     if (rc) return rc;
+    /* the reference is checked before anything is run or written */
+    if (a->reference && check_reference(&r)) return 2;
     if (a->threads > 0) omp_set_num_threads(a->threads);
 
     /* The simulation first: a bad init file is a scene error (exit 2),

@@ -3,6 +3,8 @@
 #ifndef TAXIS_RUN_H
 #define TAXIS_RUN_H
 
+#include "taxis/image.h"
+
 struct taxis_run_args {
     const char *scene;          /* scene file */
     const char *out;            /* output directory, NULL = out/<scene name> */
@@ -10,7 +12,9 @@ struct taxis_run_args {
     int nsets;
     int threads;                /* 0 = OpenMP default */
     int quiet;
-    const char *reference;      /* directory of reference frames, or NULL */
+    const char *reference;      /* reference frames (a folder, or a run folder), or NULL */
+    int update_reference;       /* copy the frames into the reference instead of failing */
+    const struct taxis_diff_tolerance *tol; /* of the comparison; NULL: the defaults */
 };
 
 /* Each returns the process exit status (0, 1, 2 or 130). */

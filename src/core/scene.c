@@ -154,6 +154,75 @@ static int key_index(const char *name)
     return -1;
 }
 
+int taxis_scene_key_count(void) { return NKEYS; }
+
+const char *taxis_scene_key_name(int i) { return i >= 0 && i < NKEYS ? keys[i].name : NULL; }
+
+/* Edit distance (Levenshtein, an adjacent swap counting one) of a and b,
+ * or a large number past 63 characters. */
+static int edit_distance(const char *a, const char *b)
+{
+    enum { M = 64 };
+    size_t la = strlen(a), lb = strlen(b);
+    if (la >= M || lb >= M) return 1000;
+    int d[M][M];
+    for (size_t i = 0; i <= la; i++) d[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++) d[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1 < best) best = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < best) best = d[i][j - 1] + 1;
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < best)
+                best = d[i - 2][j - 2] + 1;
+            d[i][j] = best;
+        }
+    return d[la][lb];
+}
+
+/* The word of words[] (NULL-ended) nearest to w, if near enough to be a
+ * slip (at most 2 edits, and fewer than half of w's letters); else NULL. */
+static const char *nearest_word(const char *w, const char *const *words)
+{
+    const char *best = NULL;
+    int bd = 3;
+    int limit = (int)(strlen(w) + 1) / 2;
+    for (int k = 0; words[k]; k++) {
+        int d = edit_distance(w, words[k]);
+        if (d < bd && d <= limit) {
+            bd = d;
+            best = words[k];
+        }
+    }
+    return best;
+}
+
+/* "unknown key" for `dotted` with a suggestion and the section's keys:
+ * "unknown key; did you mean `count`? agents keys: count, mass, ..." */
+static void unknown_key_text(const char *dotted, char *buf, size_t n)
+{
+    const char *dot = strchr(dotted, '.');
+    char sec[64];
+    size_t sl = dot ? (size_t)(dot - dotted) : 0;
+    if (!dot || sl >= sizeof sec) {
+        snprintf(buf, n, "unknown key");
+        return;
+    }
+    memcpy(sec, dotted, sl);
+    sec[sl] = '\0';
+    const char *names[TAXIS_SCENE_NKEYS + 1];
+    int m = 0;
+    for (int i = 0; i < NKEYS; i++)
+        if (!strncmp(keys[i].name, dotted, sl + 1)) names[m++] = keys[i].name + sl + 1;
+    names[m] = NULL;
+    const char *near = nearest_word(dot + 1, names);
+    size_t len = (size_t)snprintf(buf, n, "unknown key");
+    if (near && len < n) len += (size_t)snprintf(buf + len, n - len, "; did you mean `%s`?", near);
+    if (len < n) len += (size_t)snprintf(buf + len, n - len, " %s keys:", sec);
+    for (int k = 0; k < m && len < n; k++)
+        len += (size_t)snprintf(buf + len, n - len, "%s %s", k ? "," : "", names[k]);
+}
+
 /* ---- field access ---------------------------------------------------- */
 
 static void *fld(struct taxis_scene *s, const struct key *k) { return (char *)s + k->off; }
@@ -881,7 +950,11 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
             continue;
         }
         if (!is_section(sec))
-            return fail(c, line, sec, "unknown key (expected name or a section: %s)", names);
+        {
+            const char *near = nearest_word(sec, sections);
+            return fail(c, line, sec, "unknown key (%s%s%sexpected name or a section: %s)",
+                        near ? "did you mean `" : "", near ? near : "", near ? "`? " : "", names);
+        }
         if (sv->type == YAML_SCALAR_NODE && node_plain(sv) && is_null(node_str(sv)))
             continue; /* "render:" with nothing under it */
         if (sv->type != YAML_MAPPING_NODE)
@@ -897,8 +970,11 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
                 return fail(c, kl, sec, "expected a key name, got %s", kind_word(kn));
             snprintf(dotted, sizeof dotted, "%s.%s", sec, node_str(kn));
             int i = key_index(dotted);
-            if (i < 0)
-                return fail(c, kl, dotted, "unknown key");
+            if (i < 0) {
+                char msg[1024];
+                unknown_key_text(dotted, msg, sizeof msg);
+                return fail(c, kl, dotted, "%s", msg);
+            }
             if (seen[i])
                 return fail(c, kl, dotted, "duplicate key (first set at line %d)", seen[i]);
             seen[i] = kl;
@@ -1034,8 +1110,11 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
     key[eq - assignment] = '\0';
     char *kt = trim(key);
     i = key_index(kt);
-    if (i < 0)
-        return fail(&c, TAXIS_LINE_SET, kt, "unknown key");
+    if (i < 0) {
+        char msg[1024];
+        unknown_key_text(kt, msg, sizeof msg);
+        return fail(&c, TAXIS_LINE_SET, kt, "%s", msg);
+    }
 
     /* Work on a copy so that a rejected value leaves the scene as it was. */
     tmp = *s;
@@ -1188,9 +1267,22 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
         return -1;
 
     for (int j = 0; j < s->nmontage; j++)
-        if (s->montage_steps[j] > s->steps)
+        if (s->montage_steps[j] > s->steps) {
+            /* the fix: the steps that are within the run, or more steps */
+            char kept[256] = "";
+            size_t len = 0;
+            long last = 0;
+            for (int k = 0; k < s->nmontage; k++)
+                if (s->montage_steps[k] > last) last = s->montage_steps[k];
+            for (int k = 0; k < s->nmontage && len < sizeof kept; k++)
+                if (s->montage_steps[k] <= s->steps)
+                    len += (size_t)snprintf(kept + len, sizeof kept - len, "%s%ld", len ? "," : "",
+                                            s->montage_steps[k]);
             return fail(&c, s->montage_line[j] ? s->montage_line[j] : line_of(s, "figure.steps", NULL),
-                        "figure.steps", "%ld is past time.steps = %ld", s->montage_steps[j], s->steps);
+                        "figure.steps", "%ld is past time.steps = %ld: set time.steps to %ld or more, "
+                        "or keep figure.steps within the run (--set figure.steps=%s)",
+                        s->montage_steps[j], s->steps, last, len ? kept : "");
+        }
 
     if (s->scale == TAXIS_SCALE_LOG && !s->range_auto && !(s->range_lo > 0)) {
         fmt_num(g, sizeof g, s->range_lo);

@@ -1050,6 +1050,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     return 0;
 }
 
+const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim) { return &sim->stats; }
+
 /* ---- snapshots ------------------------------------------------------------ */
 
 struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim)

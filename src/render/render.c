@@ -20,11 +20,9 @@
 #include "linkraster.h"
 #include "glctx.h"
 #include "text.h"
+#include "shaders.h"
 #include "core/util.h"
 
-#ifndef TAXIS_SHADER_DIR
-#define TAXIS_SHADER_DIR "shaders"
-#endif
 
 struct program {
     GLuint id;
@@ -161,22 +159,40 @@ static char *read_text(const char *path)
     return buf;
 }
 
+/* The source of shader `name`: from r->shader_dir when one is set (a copy
+ * to free), else the one embedded at build time (not to free). NULL with
+ * err filled when there is none. */
+static const char *shader_text(const struct taxis_renderer *r, const char *name, char **owned,
+                               char *err, size_t errlen)
+{
+    *owned = NULL;
+    if (!r->shader_dir[0]) {
+        for (const struct taxis_shader_source *e = taxis_embedded_shaders; e->name; e++)
+            if (!strcmp(e->name, name)) return e->text;
+        snprintf(err, errlen, "shader %s: not among the shaders built in", name);
+        return NULL;
+    }
+    char path[TAXIS_PATH_MAX + 64];
+    snprintf(path, sizeof path, "%s/%s", r->shader_dir, name);
+    *owned = read_text(path);
+    if (!*owned) snprintf(err, errlen, "shader %s: cannot read %s: %s", name, path, strerror(errno));
+    return *owned;
+}
+
 static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *name,
                              char *err, size_t errlen)
 {
     const struct taxis_gl *gl = r->gl;
+    char *owned;
+    const char *src = shader_text(r, name, &owned, err, errlen);
+    if (!src) return 0;
     char path[TAXIS_PATH_MAX + 64];
-    snprintf(path, sizeof path, "%s/%s", r->shader_dir, name);
-    char *src = read_text(path);
-    if (!src) {
-        snprintf(err, errlen, "shader %s: cannot read %s: %s", name, path, strerror(errno));
-        return 0;
-    }
+    snprintf(path, sizeof path, "%s%s%s", r->shader_dir, r->shader_dir[0] ? "/" : "", name);
     GLuint sh = gl->CreateShader(type);
     const GLchar *srcs[1] = { src };
     gl->ShaderSource(sh, 1, srcs, NULL);
     gl->CompileShader(sh);
-    free(src);
+    free(owned);
     GLint ok = 0;
     gl->GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
     if (!ok) {
@@ -215,7 +231,8 @@ static GLuint load_program2(struct taxis_renderer *r, const char *vbase, const c
     if (!ok) {
         char log[2048] = "";
         gl->GetProgramInfoLog(p, sizeof log, NULL, log);
-        snprintf(err, errlen, "shader %s/%s + %s: link error: %s", r->shader_dir, vname, fname, log);
+        snprintf(err, errlen, "shader %s%s%s + %s: link error: %s", r->shader_dir,
+                 r->shader_dir[0] ? "/" : "", vname, fname, log);
         gl->DeleteProgram(p);
         return 0;
     }
@@ -325,8 +342,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     }
     r->o = *o;
     snprintf(r->font_path, sizeof r->font_path, "%s", o->font ? o->font : "");
-    snprintf(r->shader_dir, sizeof r->shader_dir, "%s",
-             o->shader_dir && *o->shader_dir ? o->shader_dir : TAXIS_SHADER_DIR);
+    snprintf(r->shader_dir, sizeof r->shader_dir, "%s", o->shader_dir ? o->shader_dir : "");
     r->o.font = r->font_path;
     r->o.shader_dir = r->shader_dir;
     if (!(r->o.link_width > 0)) r->o.link_width = 1.0;

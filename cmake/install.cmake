@@ -1,0 +1,94 @@
+# install.cmake: libtaxis as a library others link, and what
+# `cmake --install` puts under the prefix (GNUInstallDirs):
+#   bin/taxis                            the command
+#   lib/libtaxis.so.0.1.0, .so.0, .so    the library (SONAME libtaxis.so.0)
+#   lib/libtaxis.a                       the same objects, static
+#   include/taxis/*.h                    the public headers
+#   lib/pkgconfig/taxis.pc               pkg-config --cflags --libs taxis
+#   lib/cmake/taxis/                     find_package(taxis): taxis::taxis
+#   share/man/man1/taxis.1               the manual (from the --help texts)
+#   share/bash-completion/completions/taxis
+#   share/doc/taxis/                     README, LICENSE, docs/*.md
+# and the .deb: cpack -G DEB in the build folder (or the `package` target).
+#
+# libtaxis is the core (model, scene, CSV output) and, unless
+# TAXIS_CORE_ONLY, the renderer, PNG I/O and the video writer: the objects
+# of every taxis_part() of CMakeLists.txt.
+
+get_property(TAXIS_PART_OBJS GLOBAL PROPERTY TAXIS_PARTS)
+
+add_library(taxis_shared SHARED)
+add_library(taxis_static STATIC)
+foreach(lib taxis_shared taxis_static)
+  # (the objects of directly linked object libraries go into the library;
+  # for the static one the dependencies stay private: pkg-config --static
+  # and the CMake package name them)
+  target_link_libraries(${lib} PRIVATE ${TAXIS_PART_OBJS})
+  target_include_directories(${lib} INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  set_target_properties(${lib} PROPERTIES OUTPUT_NAME taxis)
+endforeach()
+set_target_properties(taxis_shared PROPERTIES EXPORT_NAME taxis
+  VERSION ${PROJECT_VERSION} SOVERSION ${TAXIS_SOVERSION})
+# the build tree's alias, spelt as an installed package's
+add_library(taxis::taxis ALIAS taxis_shared)
+
+set(TAXIS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/taxis)
+set(TAXIS_LIB_TARGETS taxis_shared)
+install(TARGETS taxis_shared EXPORT taxisTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS taxis_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(TARGET taxis)
+  install(TARGETS taxis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+
+# CMake package: taxisTargets.cmake (taxis::taxis), taxisConfig.cmake,
+# taxisConfigVersion.cmake. Relocatable: the paths are relative to the
+# package's own folder.
+install(EXPORT taxisTargets NAMESPACE taxis:: DESTINATION ${TAXIS_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/taxisConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/taxisConfig.cmake INSTALL_DESTINATION ${TAXIS_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/taxisConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/taxisConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/taxisConfigVersion.cmake DESTINATION ${TAXIS_CMAKE_DIR})
+
+# pkg-config: prefix relative to the .pc file, so a moved prefix still works
+file(RELATIVE_PATH TAXIS_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" TAXIS_PC_TO_PREFIX "${TAXIS_PC_TO_PREFIX}")
+configure_file(${CMAKE_CURRENT_LIST_DIR}/taxis.pc.in ${CMAKE_CURRENT_BINARY_DIR}/taxis.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/taxis.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+install(FILES tools/taxis.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME taxis)
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+
+# The man page, when the command is built: generated from the same help
+# texts as `taxis COMMAND --help` (src/cli/help.c) by taxis_manpage.
+if(TARGET taxis_manpage)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/taxis.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
+# --- the .deb ---------------------------------------------------------------
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME taxis)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "taxis developers <taxis@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "agent-particle taxis aggregation (Dembele & Cambier 2012), simulated and rendered headless")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_LICENSE GPL-3+)
+# the run-time libraries, found by dpkg-shlibdeps from what the binaries link
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# fonts-dejavu-core: the overlays' default font, found at run time
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
+include(CPack)

@@ -1,0 +1,210 @@
+/* help: the help texts of the command line (see help.h). */
+#include "help.h"
+
+#include <string.h>
+
+#define TOLERANCE_OPTIONS                                                                        \
+    { "--min-psnr", "DB", "A frame passes with a PSNR of at least DB decibels over all channels " \
+                          "(default 40)." },                                                     \
+    { "--min-ssim", "S", "... and an SSIM of at least S, the mean over 8x8 windows of the BT.709 " \
+                         "luminance (default 0.99)." },                                          \
+    { "--pixel-threshold", "N", "A pixel differs when one of its channels differs by more than N " \
+                                "levels (default 16)." },                                        \
+    { "--max-fraction", "F", "... and a frame passes with at most this share F of differing pixels " \
+                             "(default 2e-5: one pixel of a 256x256 frame)." }
+
+static const struct taxis_help_option run_options[] = {
+    { "SCENE", NULL, "The scene: a YAML file of sections (domain, agents, signal, detection, time, "
+                     "render, video, output, figure); every key is optional (docs/SCENE.md)." },
+    { "--out", "DIR", "Write the run into DIR (default out/NAME, NAME the scene's name)." },
+    { "--set", "KEY=VALUE", "Override one scene key after the file is read, validated like the "
+                            "file; repeatable, later ones win. Lists are comma-separated: "
+                            "--set render.layers=particles,links." },
+    { "--threads", "N", "Threads for the simulation and the renderer (default: OpenMP's). The "
+                        "results are the same bits for any N." },
+    { "--quiet", NULL, "Print nothing but errors (also -q). Otherwise a progress bar on a "
+                       "terminal, one summary line when not." },
+    { "--reference", "DIR", "Compare every frame with the PNG of the same name in DIR (a folder "
+                            "of frames, or a run folder: its frames/). DIR is checked before the "
+                            "run: missing or without frames, exit 2 and nothing is run. A "
+                            "reference frame that the run does not produce is a failure "
+                            "(missing). Each failing frame gets frames/NNNNNN.diff.png; a summary "
+                            "names the worst frame; exit 1 on any failure." },
+    TOLERANCE_OPTIONS,
+    { "--update-reference", NULL, "With --reference: after the run, copy its frames into DIR "
+                                  "(a run folder's frames/) instead of failing on a difference, "
+                                  "and remove DIR's frames the run no longer produces. For "
+                                  "updating a project's own references on purpose: look at the "
+                                  "frames first." },
+    { "--help", NULL, "Print this help and exit." },
+    { NULL, NULL, NULL }
+};
+
+static const struct taxis_help_option info_options[] = {
+    { "SCENE", NULL, "The scene file." },
+    { "--set", "KEY=VALUE", "Override one scene key, as for run; repeatable." },
+    { "--help", NULL, "Print this help and exit." },
+    { NULL, NULL, NULL }
+};
+
+static const struct taxis_help_option diff_options[] = {
+    { "A B", NULL, "Two PNG files, or two folders: every NNNNNN.png of A is compared with the "
+                   "one of the same name in B (a run folder stands for its frames/); a frame "
+                   "present on one side only is a failure (missing)." },
+    { "--out", "PATH", "Two files: write a diff image to PATH (A in grey, the differences in red, "
+                       "amplified). Two folders: write NNNNNN.diff.png of each failing frame into "
+                       "the folder PATH." },
+    TOLERANCE_OPTIONS,
+    { "--help", NULL, "Print this help and exit." },
+    { NULL, NULL, NULL }
+};
+
+static const struct taxis_help_option figure_options[] = {
+    { "OUT.png", NULL, "The figure to write." },
+    { "RUNDIR", NULL, "Run folders whose scenes had figure.steps: their panels/ are composed, "
+                      "one block of rows per run." },
+    { "--caption", "TEXT", "The caption (default: the first run's key parameters)." },
+    { "--columns", "N", "Panels a row (default: automatic)." },
+    { "--font", "TTF", "Font file for the labels (default: DejaVu Sans)." },
+    { "--help", NULL, "Print this help and exit." },
+    { NULL, NULL, NULL }
+};
+
+const struct taxis_help_command taxis_help_commands[] = {
+    { "run", "SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet] [--reference DIR "
+             "[--update-reference] [tolerance]]",
+      "simulate a scene, render its frames and movie, write its data files",
+      "Simulates the scene step by step, renders a frame every render.every steps (and step 0), "
+      "encodes them into movie.mp4 and writes the data files into DIR: scene.resolved.yaml (the "
+      "scene as run, every key: running it again repeats the run bit for bit), frames/NNNNNN.png, "
+      "series.csv (a row a step), structures.csv, events.csv, particles/ and links/ dumps every "
+      "output.dump_every steps, and with figure.steps the montage figure.png and its panels/.\n\n"
+      "Every file is written under a temporary name and renamed when complete; the movie is "
+      "written as fragments, playable even if the run is killed.",
+      run_options },
+    { "info", "SCENE [--set KEY=VALUE]...",
+      "validate a scene and print it resolved, with the derived numbers",
+      "Validates the scene and prints every key as resolved (defaults filled, overrides applied), "
+      "then the derived numbers: the patch size, the signal scheme's stability numbers and "
+      "sub-steps, the detection threshold theta and the zone radius expected at the mean density.",
+      info_options },
+    { "diff", "A B [--out PATH] [tolerance]",
+      "compare two frames, or two folders of frames",
+      "Prints the PSNR, the SSIM, the largest channel difference and the share of differing "
+      "pixels of two PNG files and says whether they are within the tolerance. For two folders, "
+      "one line a frame that fails or is missing and one summary: frames compared, failed, "
+      "missing, the worst frame. Exit 0 within the tolerance, 1 not, 2 on unreadable input.",
+      diff_options },
+    { "figure", "OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]",
+      "compose the montage panels of several runs into one figure",
+      "Composes the panels that runs with figure.steps saved in RUNDIR/panels into one figure, "
+      "one block of rows per run, with one shared colorbar when the runs share a colour range "
+      "(e.g. the paper's Fig. 3 rows at two diffusivities).",
+      figure_options },
+    { NULL, NULL, NULL, NULL, NULL }
+};
+
+const char taxis_help_about[] =
+    "taxis simulates the agent-particle model of taxis-based aggregation of Dembele & Cambier "
+    "(ICCS 2012) -- agents that diffuse by an SPH density gradient, deposit a diffusing, "
+    "evaporating signal and climb its gradient, and a Hopfield network of agents that detects "
+    "the structures they form -- and renders it headless into PNG frames and an H.264 movie.";
+
+const char taxis_help_exit_status[] =
+    "0 success; 1 a failure while running (the message names the step), or frames unlike the "
+    "reference; 2 a bad command line or scene (file:line: key: what is wrong), before anything "
+    "is written; 130 interrupted by SIGINT or SIGTERM, after the frames so far, the data files "
+    "and a playable movie have been finalised.";
+
+const char taxis_help_environment[] =
+    "TAXIS_GL_BACKEND (osmesa or egl) overrides render.backend. OMP_NUM_THREADS sets the "
+    "default thread count. LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
+
+const char taxis_help_files[] =
+    "The scene keys, their types, defaults and ranges are in docs/SCENE.md; the model, every "
+    "equation and default, in docs/MODEL.md (installed under share/doc/taxis/).";
+
+const struct taxis_help_command *taxis_help_find(const char *name)
+{
+    for (const struct taxis_help_command *c = taxis_help_commands; c->name; c++)
+        if (!strcmp(c->name, name)) return c;
+    return NULL;
+}
+
+/* text wrapped to `width` columns, each line starting at column `indent`;
+ * the caller has printed the first line up to column `first` */
+static void wrap(FILE *f, const char *text, int first, int indent, int width)
+{
+    int col = first, fresh = 1;     /* fresh: no word yet on this line */
+    const char *p = text;
+    while (*p) {
+        if (*p == '\n') {           /* a paragraph break: "\n\n" */
+            while (*p == '\n') p++;
+            fprintf(f, "\n\n%*s", indent, "");
+            col = indent;
+            fresh = 1;
+            continue;
+        }
+        if (*p == ' ') {
+            p++;
+            continue;
+        }
+        const char *e = p;
+        while (*e && *e != ' ' && *e != '\n') e++;
+        int len = (int)(e - p);
+        if (!fresh && col + 1 + len > width) {
+            fprintf(f, "\n%*s", indent, "");
+            col = indent;
+            fresh = 1;
+        }
+        if (!fresh) {
+            fputc(' ', f);
+            col++;
+        }
+        fwrite(p, 1, (size_t)len, f);
+        col += len;
+        fresh = 0;
+        p = e;
+    }
+    fputc('\n', f);
+}
+
+void taxis_help_print_usage(FILE *f)
+{
+    const char *lead = "usage: ";
+    for (const struct taxis_help_command *c = taxis_help_commands; c->name; c++) {
+        int n = fprintf(f, "%staxis %s ", lead, c->name);
+        wrap(f, c->synopsis, n, 17, 79);
+        lead = "       ";
+    }
+    fprintf(f, "       taxis COMMAND --help | taxis --help | taxis --version\n\n");
+    for (const struct taxis_help_command *c = taxis_help_commands; c->name; c++)
+        fprintf(f, "  %-8s %s\n", c->name, c->summary);
+    fputc('\n', f);
+    wrap(f, taxis_help_about, 0, 0, 79);
+    fputs("\nExit status: ", f);
+    wrap(f, taxis_help_exit_status, 13, 0, 79);
+    fputs("\n'taxis COMMAND --help' gives the options of a command; man taxis the manual.\n", f);
+}
+
+void taxis_help_print_command(FILE *f, const struct taxis_help_command *c)
+{
+    int n = fprintf(f, "usage: taxis %s ", c->name);
+    wrap(f, c->synopsis, n, 17, 79);
+    fprintf(f, "\nTo %s.\n\n", c->summary);
+    wrap(f, c->description, 0, 0, 79);
+    fputs("\nOptions:\n", f);
+    for (const struct taxis_help_option *o = c->options; o->flag; o++) {
+        n = fprintf(f, "  %s%s%s", o->flag, o->arg ? " " : "", o->arg ? o->arg : "");
+        if (n > 24) {
+            fprintf(f, "\n%*s", 26, "");
+            n = 26;
+        } else {
+            fprintf(f, "%*s", 26 - n, "");
+            n = 26;
+        }
+        wrap(f, o->text, n, 26, 79);
+    }
+    fputs("\nExit status: ", f);
+    wrap(f, taxis_help_exit_status, 13, 0, 79);
+}

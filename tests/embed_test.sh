@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# embed_test.sh CASE SRC BUILD [EMBED]: examples/embed.c built three ways
+# and run on a small scene (tests/golden/links.yaml): it must exit 0 and report structures (> 0
+# after 60 steps with detection).
+#   tree       EMBED, built in the build tree against taxis::taxis
+#   pkgconfig  cc embed.c $(pkg-config --cflags --libs taxis) against the
+#              prefix that install_layout installed
+#   cmake      examples/CMakeLists.txt: find_package(taxis), taxis::taxis
+set -u
+case_=${1:?case}; src=$(cd "${2:?src}" && pwd); build=$(cd "${3:?build}" && pwd); exe=${4:-}
+p=$build/install-test/prefix
+work=$build/embed-test/$case_
+rm -rf "$work"; mkdir -p "$work"
+fail=0
+check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; fail=1; fi; }
+run_embed() { # EXE: runs it, checks its line
+  "$1" "$src/tests/golden/links.yaml" > "$work/out.txt" 2> "$work/err.txt"; local rc=$?
+  cat "$work/out.txt" "$work/err.txt"
+  check "[ $rc -eq 0 ]" "$case_: embed exits 0"
+  check "grep -Eq '^60 steps, [1-9][0-9]* structures' '$work/out.txt'" "$case_: it reports structures after 60 steps"
+}
+case $case_ in
+tree)
+  run_embed "$exe"
+  check "readelf -d '$exe' | grep -q 'NEEDED.*libtaxis.so.0'" "tree: embed links libtaxis.so.0"
+  ;;
+pkgconfig)
+  export PKG_CONFIG_PATH=$p/lib/pkgconfig
+  flags="$(pkg-config --cflags taxis) $(pkg-config --libs taxis)"
+  line="cc $src/examples/embed.c $flags -Wl,-rpath,$p/lib -o $work/embed"
+  echo "link line: $line"
+  $line || { echo "FAIL: pkgconfig: the example does not build"; exit 1; }
+  check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.0'" "pkgconfig: embed links the installed libtaxis.so.0"
+  check "ldd '$work/embed' | grep -q '$p/lib/libtaxis.so.0'" "pkgconfig: it loads the installed library"
+  run_embed "$work/embed"
+  # the static archive, with the libraries it needs (Requires.private and
+  # Libs.private of taxis.pc) linked as shared ones
+  deps=$(pkg-config --print-requires-private taxis | tr '\n' ' ')
+  sline="cc $src/examples/embed.c $(pkg-config --cflags taxis) $p/lib/libtaxis.a $(pkg-config --libs $deps) -fopenmp -lm -o $work/embed-static"
+  echo "static link line: $sline"
+  $sline || { echo "FAIL: pkgconfig: the example does not link statically"; exit 1; }
+  check "! readelf -d '$work/embed-static' | grep -q libtaxis" "pkgconfig: the static build needs no libtaxis.so"
+  run_embed "$work/embed-static"
+  ;;
+cmake)
+  cmake -S "$src/examples" -B "$work/build" -DCMAKE_PREFIX_PATH="$p" -DCMAKE_BUILD_TYPE=Release \
+    > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; echo "FAIL: cmake: find_package(taxis)"; exit 1; }
+  cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; echo "FAIL: cmake: build"; exit 1; }
+  check "ldd '$work/build/embed' | grep -q '$p/lib/libtaxis.so.0'" "cmake: embed loads the installed library"
+  run_embed "$work/build/embed"
+  ;;
+*) echo "unknown case"; exit 2 ;;
+esac
+exit $fail
