@@ -5,6 +5,7 @@ project(taxis VERSION 0.1.0 LANGUAGES C)
 # and rendered headless. The core builds without GL or libav.
 
 option(TAXIS_CORE_ONLY "Build only the simulation core and its unit tests (no GL, no libav)" OFF)
+set(TAXIS_MPI AUTO CACHE STRING "taxis sweep over MPI ranks: AUTO (when OpenMPI is found), ON or OFF")
 option(TAXIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_TESTING "Build the tests and benchmarks" ON)
 
@@ -89,7 +90,8 @@ if(NOT TAXIS_CORE_ONLY)
     COMMENT "Embedding the shaders" VERBATIM)
 
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c
-    src/render/linkraster.c src/render/text.c src/render/colormap.c ${TAXIS_SHADERS_C})
+    src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
+    ${TAXIS_SHADERS_C})
   target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)
   # Link only OSMesa for GL: it exports the gl* entry points (Debian 12: libOSMesa carries the GL dispatch itself).
   target_link_libraries(taxis_gfx_obj PUBLIC taxis_core_obj PkgConfig::OSMESA PkgConfig::FREETYPE m)
@@ -107,9 +109,26 @@ if(NOT TAXIS_CORE_ONLY)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-  src/media/figure.c src/cli/progress.c src/cli/help.c src/cli/version.c src/cli/reference.c)
+    src/media/figure.c src/media/canvas.c src/cli/progress.c
+    src/cli/sweep.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
+    src/cli/sweep_mpi.c src/media/sweepfig.c
+    src/cli/help.c src/cli/version.c src/cli/reference.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
+  # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
+  if(NOT TAXIS_MPI STREQUAL "OFF")
+    if(TAXIS_MPI STREQUAL "ON")
+      find_package(MPI REQUIRED COMPONENTS C)
+    else()
+      find_package(MPI QUIET COMPONENTS C)
+    endif()
+    if(MPI_C_FOUND)
+      target_link_libraries(taxis PRIVATE MPI::MPI_C)
+      set_source_files_properties(src/cli/sweep_mpi.c src/cli/version.c PROPERTIES
+        COMPILE_DEFINITIONS TAXIS_HAVE_MPI=1)
+    endif()
+  endif()
   target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
 
   # The git commit for --version, looked up at every build.

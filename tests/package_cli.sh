@@ -16,7 +16,7 @@ work=$build/package-cli/$case_
 rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 2
 fail=0
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; fail=1; fi; }
-commands="run info diff figure"
+commands="run info diff figure sweep"
 
 case $case_ in
 help)

@@ -70,6 +70,23 @@ static const struct taxis_help_option figure_options[] = {
     { NULL, NULL, NULL }
 };
 
+static const struct taxis_help_option sweep_options[] = {
+    { "SWEEP.yaml", NULL, "The sweep file: the scene (a path relative to the file), the keys set "
+                          "for every run, the keys varied (every combination is a point) and the "
+                          "seeds (docs/SWEEPS.md)." },
+    { "--out", "DIR", "Write the sweep into DIR: runs/RUN/ (one taxis run folder a run), "
+                      "results.csv, sweep.png. Running it again into DIR resumes it." },
+    { "--jobs", "N", "Runs at a time on this machine." },
+    { "--set", "KEY=VALUE", "Override one scene key in every run; repeatable." },
+    { "--task", "I", "Run only run I (0-based): one task of a Slurm job array." },
+    { "--collect", NULL, "Gather the runs already done into results.csv and sweep.png." },
+    { "--slurm", NULL, "Print a Slurm batch script: a job array of --task runs and a --collect "
+                       "job that depends on it." },
+    { "--quiet", NULL, "Print nothing but errors (also -q)." },
+    { "--help", NULL, "Print this help and exit." },
+    { NULL, NULL, NULL }
+};
+
 const struct taxis_help_command taxis_help_commands[] = {
     { "run", "SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet] [--reference DIR "
              "[--update-reference] [tolerance]]",
@@ -101,6 +118,15 @@ const struct taxis_help_command taxis_help_commands[] = {
       "one block of rows per run, with one shared colorbar when the runs share a colour range "
       "(e.g. the paper's Fig. 3 rows at two diffusivities).",
       figure_options },
+    { "sweep", "SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet] "
+               "[--task I | --collect | --slurm]",
+      "run one scene over a grid of parameter values and seeds",
+      "Runs the sweep file's scene over every combination of its varied values and seeds, each "
+      "run a taxis run folder in DIR/runs, the table of results in DIR/results.csv and the "
+      "figure in DIR/sweep.png. Under mpirun (a build with MPI) the runs are shared among the "
+      "ranks; --slurm prints a job-array script. However it is run, the same sweep gives the "
+      "same runs, bit for bit. Exit 0 every run ok, 1 some run failed, 2 a bad sweep file.",
+      sweep_options },
     { NULL, NULL, NULL, NULL, NULL }
 };
 

@@ -11,6 +11,7 @@
 #include "media/figure.h"
 #include "reference.h"
 #include "run.h"
+#include "sweep.h"
 #include "taxis/image.h"
 #include "taxis/scene.h"
 #include "version.h"
@@ -239,5 +240,6 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
     if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
+    if (!strcmp(cmd, "sweep")) return taxis_sweep_command(argc, argv);
     return cmd_run(cmd, argc, argv);
 }

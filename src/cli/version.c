@@ -10,6 +10,10 @@
 #include <png.h>
 #include <yaml.h>
 
+#ifdef TAXIS_HAVE_MPI
+#include <mpi.h>
+#endif
+
 #include "render/glctx.h"
 #include "taxis_git.h"
 
@@ -47,7 +51,8 @@ int taxis_version_print(FILE *f)
     {
         char v[MPI_MAX_LIBRARY_VERSION_STRING];
         int len = 0;
-        MPI_Get_library_version(v, &len);
+        MPI_Get_library_version(v, &len);   /* allowed before MPI_Init */
+        while (len > 0 && (v[len - 1] == '\n' || v[len - 1] == '\0')) len--;
         fprintf(f, "  %-11s %.*s\n", "MPI", len, v);
     }
 #else

@@ -5,6 +5,7 @@
 #include "taxis/sim.h"
 
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <omp.h>
@@ -32,9 +33,6 @@
 #define TAXIS_CHECK_PAR_MIN 32768
 #define GRAD_AGENTS 64    /* agents a work item of the chemotactic phase */
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 /* Per-thread list storage for the CSR zone lists (detection only). */
 struct taxis_list_buf { int *v; size_t len, cap; };
@@ -69,14 +67,45 @@ double taxis_rng_uniform(struct taxis_rng *r)
 
 /* ---- initial conditions -------------------------------------------------- */
 
-static char *trim(char *s)
+/* A CSV cell: white space and one pair of double quotes around it off. */
+static char *csv_cell(char *s)
 {
-    while (*s == ' ' || *s == '\t' || *s == '"') s++;
+    s = taxis_trim(s);
     size_t l = strlen(s);
-    while (l && (s[l - 1] == ' ' || s[l - 1] == '\t' || s[l - 1] == '"' ||
-                 s[l - 1] == '\r' || s[l - 1] == '\n'))
-        s[--l] = 0;
+    if (l >= 2 && s[0] == '"' && s[l - 1] == '"') {
+        s[l - 1] = 0;
+        s = taxis_trim(s + 1);
+    }
     return s;
+}
+
+/* The next field of a CSV row at *p: cut at the next comma (an empty field
+ * stays a field: "1,,2" is three), *p moved past it, NULL past the last. */
+static char *next_field(char **p)
+{
+    char *f = *p;
+    if (!f) return NULL;
+    char *comma = strchr(f, ',');
+    if (comma) {
+        *comma = 0;
+        *p = comma + 1;
+    } else {
+        *p = NULL;
+    }
+    return f;
+}
+
+int taxis_positions_header(char *line, int *cx, int *cy)
+{
+    int col = 0;
+    char *rest = line;
+    *cx = *cy = -1;
+    for (char *tok; (tok = next_field(&rest)); col++) {
+        char *t = csv_cell(tok);
+        if (!strcmp(t, "x")) *cx = col;
+        if (!strcmp(t, "y")) *cy = col;
+    }
+    return *cx < 0 || *cy < 0 ? -1 : 0;
 }
 
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
@@ -86,44 +115,41 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    char line[4096];
+    char *line = NULL;          /* rows of any length (getline) */
+    size_t linecap = 0;
     int cx = -1, cy = -1;
-    long count = 0, cap = 1024, lineno = 0;
-    double *x = malloc(cap * sizeof *x), *y = malloc(cap * sizeof *y);
-    if (!x || !y) goto oom;
-    if (!fgets(line, sizeof line, f)) {
+    size_t count = 0, cap = 0;
+    long lineno = 0;
+    double *x = NULL, *y = NULL;
+    if (getline(&line, &linecap, f) < 0) {
         snprintf(err, errlen, "%s:1: empty file, expected a header with x,y columns", path);
         goto fail;
     }
     lineno = 1;
-    {
-        int col = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
-            char *t = trim(tok);
-            if (!strcmp(t, "x")) cx = col;
-            if (!strcmp(t, "y")) cy = col;
-        }
-    }
-    if (cx < 0 || cy < 0) {
+    if (taxis_positions_header(line, &cx, &cy) != 0) {
         snprintf(err, errlen, "%s:1: header has no x and y columns", path);
         goto fail;
     }
-    while (fgets(line, sizeof line, f)) {
+    while (getline(&line, &linecap, f) >= 0) {
         lineno++;
-        char *t = trim(line);
+        char *t = taxis_trim(line);
         if (!*t) continue;
         double vx = NAN, vy = NAN;
         int col = 0, seen = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(t, ",", &save); tok; tok = strtok_r(NULL, ",", &save), col++) {
+        char *rest = t;
+        for (char *tok; (tok = next_field(&rest)); col++) {
             if (col != cx && col != cy) continue;
             char *end;
-            char *v = trim(tok);
+            char *v = csv_cell(tok);
+            const char *what = col == cx ? "x" : "y";
+            if (!*v) {
+                snprintf(err, errlen, "%s:%ld: %s: empty field", path, lineno, what);
+                goto fail;
+            }
             double d = strtod(v, &end);
             if (end == v || *end || !isfinite(d)) {
-                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%s'", path, lineno,
-                         col == cx ? "x" : "y", v);
+                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%.64s'", path, lineno,
+                         what, v);
                 goto fail;
             }
             if (col == cx) vx = d; else vy = d;
@@ -133,12 +159,10 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
             snprintf(err, errlen, "%s:%ld: missing x or y value", path, lineno);
             goto fail;
         }
-        if (count == cap) {
-            cap *= 2;
-            double *nx = realloc(x, cap * sizeof *x);
-            if (!nx) goto oom;
-            x = nx;
-            double *ny = realloc(y, cap * sizeof *y);
+        size_t had = cap;
+        if (taxis_grow((void **)&x, &cap, count + 1, sizeof *x)) goto oom;
+        if (cap != had) {
+            double *ny = taxis_realloc2(y, cap, sizeof *y);  /* fits: taxis_grow checked cap * 8 */
             if (!ny) goto oom;
             y = ny;
         }
@@ -146,14 +170,31 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         y[count] = vy;
         count++;
     }
+    if (ferror(f)) {
+        snprintf(err, errlen, "%s: read error: %s", path, strerror(errno));
+        goto fail;
+    }
+    if (count > LONG_MAX) goto oom;
     fclose(f);
+    free(line);
+    if (!x) {   /* a header and no rows */
+        x = malloc(sizeof *x);
+        y = malloc(sizeof *y);
+        if (!x || !y) {
+            free(x);
+            free(y);
+            snprintf(err, errlen, "%s: out of memory", path);
+            return -1;
+        }
+    }
     *px = x;
     *py = y;
-    return count;
+    return (long)count;
 oom:
     snprintf(err, errlen, "%s: out of memory", path);
 fail:
     fclose(f);
+    free(line);
     free(x);
     free(y);
     return -1;
@@ -173,13 +214,23 @@ static void init_uniform(struct taxis_sim *sim, struct taxis_rng *rng)
 static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
 {
     const struct taxis_scene *s = &sim->scene;
-    double total = 0.0;
+    double total = 0.0, rmax = 0.0, w[TAXIS_MAX_DISKS];
     for (int k = 0; k < s->ndisks; k++) total += s->disks[k].r * s->disks[k].r;
+    for (int k = 0; k < s->ndisks; k++) rmax = fmax(rmax, s->disks[k].r);
+    /* Radii so small that their squares underflow are weighed relative to
+     * the largest (whose weight is then 1): total is never 0 or subnormal. */
+    const int scaled = !(total >= DBL_MIN);
+    if (scaled) total = 0.0;
+    for (int k = 0; k < s->ndisks && scaled; k++) {
+        w[k] = (s->disks[k].r / rmax) * (s->disks[k].r / rmax);
+        total += w[k];
+    }
     size_t share[TAXIS_MAX_DISKS];
     double frac[TAXIS_MAX_DISKS];
     size_t given = 0;
     for (int k = 0; k < s->ndisks; k++) {
-        double exact = (double)sim->n * s->disks[k].r * s->disks[k].r / total;
+        const double r = s->disks[k].r;
+        double exact = scaled ? (double)sim->n * w[k] / total : (double)sim->n * r * r / total;
         share[k] = (size_t)floor(exact);
         frac[k] = exact - floor(exact);
         given += share[k];
@@ -215,7 +266,7 @@ static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
 static int number_spatially(struct taxis_sim *sim)
 {
     const size_t n = sim->n;
-    double *tx = malloc((n ? n : 1) * sizeof *tx), *ty = malloc((n ? n : 1) * sizeof *ty);
+    double *tx = taxis_malloc2((n ? n : 1), sizeof *tx), *ty = taxis_malloc2((n ? n : 1), sizeof *ty);
     if (!tx || !ty) {
         free(tx);
         free(ty);
@@ -255,6 +306,7 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     }
     sim->scene = *s;
     double *fx = NULL, *fy = NULL;
+    int oom = 0;
     if (s->init == TAXIS_INIT_FILE) {
         long cnt = taxis_read_positions(s->init_file, &fx, &fy, err, errlen);
         if (cnt < 0) goto fail;
@@ -288,6 +340,10 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
 
     int periodic = s->boundary == TAXIS_PERIODIC;
     sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
+    if (!sim->signal) {
+        snprintf(err, errlen, "out of memory for the signal's %d x %d patches", s->patches, s->patches);
+        goto fail_oom;
+    }
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->nthreads = omp_get_max_threads();
     sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
@@ -296,12 +352,12 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) goto oom;
     if (s->detection) {
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
-        if (!sim->detect) goto fail;
+        if (!sim->detect) goto fail_oom;    /* a valid scene: only memory can fail it */
         sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
         sim->nbr_end = calloc(sim->n, sizeof *sim->nbr_end);
         sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
-        sim->list_off = malloc(sim->n * sizeof *sim->list_off);
-        sim->list_thr = malloc(sim->n * sizeof *sim->list_thr);
+        sim->list_off = taxis_malloc2(sim->n, sizeof *sim->list_off);
+        sim->list_thr = taxis_malloc2(sim->n, sizeof *sim->list_thr);
         if (!sim->nbr_start || !sim->nbr_end || !sim->lists || !sim->list_off || !sim->list_thr)
             goto oom;
     }
@@ -310,10 +366,14 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     return sim;
 oom:
     snprintf(err, errlen, "out of memory for %zu agents", sim->n);
+fail_oom:
+    oom = 1;
 fail:
     free(fx);
     free(fy);
     taxis_sim_free(sim);
+    /* the caller tells a scene it cannot run (exit 1) from a bad one */
+    errno = oom ? ENOMEM : EINVAL;
     return NULL;
 }
 
@@ -409,7 +469,7 @@ __attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *
  * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
  * first, branch-free (both pieces of the kernel, then a select: the
  * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
- * distances), with taxis_cubic_shape's exact expressions; they are then
+ * distances), with the pieces of taxis_cubic_shape (kernel.h); they are then
  * summed into four lanes in a fixed order (so the last bits differ from
  * the plain loop's one-by-one sum, but not between runs or thread counts).
  * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
@@ -422,7 +482,7 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
                                            double *u, double *gx, double *gy)
 {
     enum { BLOCK = 64 };
-    const double ih = 1.0 / z->h, sigma = 40.0 / (7.0 * M_PI * z->h * z->h);
+    const double ih = 1.0 / z->h, sigma = taxis_cubic_sigma(z->h);
     grad_lanes lu = { 0 }, lx = { 0 }, ly = { 0 };
     double tf[BLOCK], tx[BLOCK], ty[BLOCK];
     for (size_t c0 = 0; c0 < z->count; c0 += BLOCK) {
@@ -430,9 +490,8 @@ static void cubic_density_and_gradient_sum(double m, const struct taxis_zone_res
         const double *restrict r = z->r + c0, *restrict dx = z->dx + c0, *restrict dy = z->dy + c0;
         for (size_t c = 0; c < nb; c++) {
             const double q = r[c] * ih, t = 1.0 - q;
-            const double f_in = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
-            const double d_in = -12.0 * q + 18.0 * q * q;
-            const double f_out = 2.0 * t * t * t, d_out = -6.0 * t * t;
+            const double f_in = taxis_cubic_inner(q), d_in = taxis_cubic_inner_slope(q);
+            const double f_out = taxis_cubic_outer(2.0, t), d_out = taxis_cubic_outer_slope(-6.0, t);
             const double f = q <= 0.5 ? f_in : q <= 1.0 ? f_out : 0.0;
             const double df = q <= 0.5 ? d_in : q <= 1.0 ? d_out : 0.0;
             const double g = df / r[c];
@@ -558,7 +617,7 @@ static int csr_layout(struct taxis_sim *sim)
     }
     sim->nbr_start[n] = total;
     if (total > sim->nbr_cap) {
-        int *v = realloc(sim->nbr, total * sizeof *v);
+        int *v = taxis_realloc2(sim->nbr, total, sizeof *v);
         if (!v) return -1;
         sim->nbr = v;
         sim->nbr_cap = total;
@@ -582,7 +641,7 @@ static int csr_place_overflow(struct taxis_sim *sim)
         total += cnt > cap ? cnt : cap;
     }
     if (total > sim->nbr_cap) {
-        int *v = realloc(sim->nbr, total * sizeof *v);
+        int *v = taxis_realloc2(sim->nbr, total, sizeof *v);
         if (!v) return -1;
         sim->nbr = v;
         sim->nbr_cap = total;
@@ -678,7 +737,7 @@ __attribute__((always_inline)) static inline void grad_term(const struct grad_zo
     double r = sqrt(r2);
     int ok = (r2 <= z->h2) & (r <= z->hi) & (r != 0.0);
     double q = r * z->ih, u = 1.0 - q;
-    double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * u * u;
+    double inner = taxis_cubic_inner_slope(q), outer = taxis_cubic_outer_slope(-6.0, u);
     double df = q <= 0.5 ? inner : outer;
     double rs = ok ? r : 1.0;
     double f = (sp - z->s_own) * z->vol * (df * z->sigma_ih) / rs;
@@ -720,7 +779,7 @@ static void chemotactic_velocity(const struct taxis_sim *sim, size_t i, double *
     const int difference = s->gradient == TAXIS_GRADIENT_DIFFERENCE;
     const size_t own = one_patch || difference ? taxis_signal_patch_of(g, xi, yi) : 0;
     const double s_own = difference ? g->s[own] : 0.0;
-    double ih = 1.0 / hi, sigma_ih = 40.0 / (7.0 * M_PI * hi * hi) * ih, h2 = hi * hi;
+    double ih = 1.0 / hi, sigma_ih = taxis_cubic_sigma(hi) * ih, h2 = hi * hi;
     const struct grad_zone z = { ih, sigma_ih, h2, hi, s_own, g->vol };
     if (one_patch) {
         /* A zone narrower than half a patch holds at most one patch centre
@@ -1117,5 +1176,8 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
         memset(snap->state, 0, n * sizeof *snap->state);
         for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
     }
+    struct taxis_view v;
+    snap->patches = sim->scene.patches;
+    if (taxis_scene_view(&sim->scene, &v)) return taxis_snapshot_view(snap, &v);
     return 0;
 }
