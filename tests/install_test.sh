@@ -45,6 +45,11 @@ layout)
   check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --modversion taxis | grep -qx 0.1.0" "pkg-config --modversion taxis"
   check "grep -q 'taxis::taxis' '$p/lib/cmake/taxis/taxisTargets.cmake'" "CMake package defines taxis::taxis"
   check "! grep -rq '$src' '$p/lib/pkgconfig' '$p/lib/cmake'" "no source path in the package files"
+  # every installed header compiles on its own, C11, warnings as errors
+  for h in "$p"/include/taxis/*.h; do
+    check "echo '#include <taxis/$(basename "$h")>' | cc -std=c11 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -I'$p/include' -x c -" \
+      "include/taxis/$(basename "$h") stands alone"
+  done
   ;;
 standalone)
   t=$work/standalone

@@ -6,13 +6,16 @@
 if(TARGET taxis)
   set(_inst ${CMAKE_CURRENT_LIST_DIR}/install_test.sh)
   add_test(NAME install_layout COMMAND bash ${_inst} layout ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(install_layout PROPERTIES LABELS install FIXTURES_SETUP taxis_installed)
+  # (install_layout and install_deb both install from this build tree: one at a time)
+  set_tests_properties(install_layout PROPERTIES LABELS install FIXTURES_SETUP taxis_installed
+    RESOURCE_LOCK taxis_build_install)
   add_test(NAME install_standalone COMMAND bash ${_inst} standalone ${CMAKE_SOURCE_DIR}
     ${CMAKE_BINARY_DIR} $<TARGET_FILE:taxis>)
   set_tests_properties(install_standalone PROPERTIES LABELS install TIMEOUT 900
     ENVIRONMENT "TAXIS_GL_BACKEND=")
   add_test(NAME install_deb COMMAND bash ${_inst} deb ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(install_deb PROPERTIES LABELS install TIMEOUT 300)
+  set_tests_properties(install_deb PROPERTIES LABELS install TIMEOUT 600
+    RESOURCE_LOCK taxis_build_install)
 
   foreach(c help version keys reference)
     add_test(NAME cli_package_${c} COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/package_cli.sh

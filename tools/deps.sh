@@ -9,6 +9,7 @@ pkgs=(build-essential cmake pkg-config
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
       libopenmpi-dev openmpi-bin
       slurmctld slurmd slurm-client munge
+      zlib1g-dev python3-vtk9
       man-db dpkg-dev git)
 missing=()
 for p in "${pkgs[@]}"; do

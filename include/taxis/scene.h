@@ -43,6 +43,9 @@ enum taxis_layer {
     TAXIS_LAYER_OVERLAYS = 1 << 4
 };
 
+/* Bits of output.format. */
+enum taxis_format { TAXIS_FORMAT_CSV = 1 << 0, TAXIS_FORMAT_VTK = 1 << 1 };
+
 struct taxis_disk { double x, y, r; };
 
 struct taxis_scene {
@@ -126,6 +129,8 @@ struct taxis_scene {
 
     /* output */
     long dump_every;                /* output.dump_every = 0 */
+    long checkpoint_every;          /* output.checkpoint_every = 0 (only at the end and on a signal) */
+    unsigned formats;               /* output.format = [csv] (bits of enum taxis_format) */
 
     /* figure (montage) */
     int nmontage;                   /* figure.steps = [] */
@@ -142,21 +147,34 @@ struct taxis_scene {
     int montage_line[TAXIS_MAX_MONTAGE];
 };
 
-/* Fill every field with its default (docs/SCENE.md, docs/MODEL.md). */
+/* Fill every field of *s (the caller's storage) with its default: the
+ * paper's Fig. 3 parameters (docs/SCENE.md, docs/MODEL.md). Cannot fail. */
 void taxis_scene_defaults(struct taxis_scene *s);
 
-/* Load a YAML scene file, then apply "key=value" overrides in order.
- * Returns 0, or -1 with err filled as "file:line: key: what is wrong". */
+/* Fill *s with the defaults, then the keys of the YAML file `path` (NULL
+ * or "": none), then the nsets overrides sets[] ("key=value", as --set),
+ * in order, then check the keys against each other (taxis_scene_validate).
+ * The scene is plain data: nothing is allocated, nothing to free; sets
+ * and path are not kept. Returns 0, or -1 with err (errlen bytes, the
+ * caller's) filled as "file:line: key: what is wrong" -- an unknown key
+ * names the nearest valid one and the section's keys. */
 int taxis_scene_load(struct taxis_scene *s, const char *path,
                      const char *const *sets, int nsets, char *err, size_t errlen);
 
-/* Apply one "key=value" override (same validation as the file). */
+/* Apply one "key=value" override to *s, validated as in a file. A rejected
+ * value leaves *s as it was. Returns 0, or -1 with err filled
+ * ("--set: key: what is wrong"). Cross-key checks are not run: call
+ * taxis_scene_validate after the last override. */
 int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, size_t errlen);
 
-/* Cross-key validation (discs inside the domain, init file readable, ...). */
+/* The checks that involve several keys (discs inside the domain, the init
+ * file readable, figure.steps within time.steps, ...). Returns 0, or -1
+ * with err filled, naming the key at fault and the fix. */
 int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 
-/* Write the scene, every key, as YAML that taxis_scene_load reads back. */
+/* Write the scene to f, every key, as YAML that taxis_scene_load reads
+ * back to the same scene (so a run can be repeated bit for bit). Returns
+ * 0, or -1 when f reports a write error. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
 
 /* The scene's keys: their number, and the dotted name of key i (0 <= i <

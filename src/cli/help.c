@@ -16,7 +16,14 @@
 static const struct taxis_help_option run_options[] = {
     { "SCENE", NULL, "The scene: a YAML file of sections (domain, agents, signal, detection, time, "
                      "render, video, output, figure); every key is optional (docs/SCENE.md)." },
-    { "--out", "DIR", "Write the run into DIR (default out/NAME, NAME the scene's name)." },
+    { "--out", "DIR", "Write the run into DIR (default out/NAME, NAME the scene's name). A DIR "
+                      "that already holds a run's files is refused (exit 2) unless --force." },
+    { "--force", NULL, "First remove every file an earlier run wrote into DIR, so that no file of "
+                       "it is left mixed with the new ones." },
+    { "--resume", "DIR", "Go on with the run in DIR from its checkpoint (the scene is "
+                         "DIR/scene.resolved.yaml; no SCENE, --out, --force or --reference): "
+                         "frames, dumps, series and movie end as if the run had never stopped. "
+                         "With --set time.steps=N (larger) a finished run is extended." },
     { "--set", "KEY=VALUE", "Override one scene key after the file is read, validated like the "
                             "file; repeatable, later ones win. Lists are comma-separated: "
                             "--set render.layers=particles,links." },
@@ -88,8 +95,9 @@ static const struct taxis_help_option sweep_options[] = {
 };
 
 const struct taxis_help_command taxis_help_commands[] = {
-    { "run", "SCENE [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet] [--reference DIR "
-             "[--update-reference] [tolerance]]",
+    { "run", "SCENE [--out DIR] [--force] [--set KEY=VALUE]... [--threads N] [--quiet] "
+             "[--reference DIR [--update-reference] [tolerance]] | --resume DIR [--set "
+             "time.steps=N] [--threads N] [--quiet]",
       "simulate a scene, render its frames and movie, write its data files",
       "Simulates the scene step by step, renders a frame every render.every steps (and step 0), "
       "encodes them into movie.mp4 and writes the data files into DIR: scene.resolved.yaml (the "

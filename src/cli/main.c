@@ -171,6 +171,8 @@ static int cmd_run(const char *cmd, int argc, char **argv)
         else if (run && !strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
         else if (run && !strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
         else if (run && !strcmp(s, "--update-reference")) a.update_reference = 1;
+        else if (run && !strcmp(s, "--resume") && i + 1 < argc) a.resume = argv[++i];
+        else if (run && !strcmp(s, "--force")) a.force = 1;
         else if (run && !strcmp(s, "--threads") && i + 1 < argc) {
             char *end;
             long n = strtol(argv[++i], &end, 10);
@@ -186,7 +188,12 @@ static int cmd_run(const char *cmd, int argc, char **argv)
             goto done;
         }
     }
-    if (!a.scene) {
+    if (a.resume && (a.scene || a.out || a.force || a.reference)) {
+        fprintf(stderr, "taxis run: --resume DIR takes no scene, --out, --force or --reference "
+                "(the scene is DIR/scene.resolved.yaml)\n");
+        goto done;
+    }
+    if (!a.scene && !a.resume) {
         fprintf(stderr, "taxis %s: no scene file given (taxis %s --help)\n", cmd, cmd);
         goto done;
     }

@@ -15,6 +15,8 @@ struct taxis_run_args {
     const char *reference;      /* reference frames (a folder, or a run folder), or NULL */
     int update_reference;       /* copy the frames into the reference instead of failing */
     const struct taxis_diff_tolerance *tol; /* of the comparison; NULL: the defaults */
+    int force;                  /* --force: clear an earlier run's files from the folder */
+    const char *resume;         /* --resume DIR: go on from DIR/checkpoint, or NULL */
 };
 
 /* Each returns the process exit status (0, 1, 2 or 130). */
