@@ -10,7 +10,7 @@ pkgs=(build-essential cmake pkg-config
       libopenmpi-dev openmpi-bin
       slurmctld slurmd slurm-client munge
       zlib1g-dev python3-vtk9
-      man-db dpkg-dev git)
+      man-db dpkg-dev file git)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
