@@ -37,8 +37,8 @@ help)
   check "[ $rc -eq 2 ] && grep -q 'taxis run --help' bad.txt" "a bad option exits 2 and points at --help"
   man=$build/taxis.1
   check "[ -s '$man' ]" "the build wrote the man page"
-  MANWIDTH=100 man -l "$man" > man.txt 2> man.err; rc=$?
-  check "[ $rc -eq 0 ] && [ ! -s man.err ]" "man -l renders it without warnings"
+  MANWIDTH=100 man --warnings -l "$man" > man.txt 2> man.err; rc=$?
+  check "[ $rc -eq 0 ] && ! grep -qi 'warning' man.err" "man -l renders it without warnings"
   for c in $commands; do
     check "grep -q 'taxis $c' man.txt" "the man page has taxis $c"
     # every option of taxis COMMAND --help is in the man page
