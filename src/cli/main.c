@@ -7,6 +7,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/util.h"
+#include "core/waitpolicy.h"
 #include "help.h"
 #include "media/figure.h"
 #include "reference.h"
@@ -27,29 +29,36 @@ static int parse_double(const char *s, double *v)
 {
     char *end;
     *v = strtod(s, &end);
-    return end != s && !*end && isfinite(*v);
+    return end != s && !*end && *v == *v;   /* (not NaN) */
 }
 
 /* One of diff's tolerance flags at argv[*i] (with its value): 1 taken,
- * 0 not one of them, -1 taken but its value is bad. */
+ * 0 not one of them, -1 taken but its value is missing or out of range. */
 static int tolerance_flag(int argc, char **argv, int *i, struct taxis_diff_tolerance *t)
 {
+    static const struct { const char *flag; double lo, hi; int integer; } flags[] = {
+        { "--min-psnr", 0, INFINITY, 0 },   /* identical images: an infinite PSNR */
+        { "--min-ssim", -1, 1, 0 },
+        { "--pixel-threshold", 0, 255, 1 },
+        { "--max-fraction", 0, 1, 0 },
+    };
     const char *a = argv[*i];
-    const int is = !strcmp(a, "--min-psnr") || !strcmp(a, "--min-ssim") ||
-                   !strcmp(a, "--pixel-threshold") || !strcmp(a, "--max-fraction");
-    if (!is) return 0;
+    int k = 0;
+    while (k < 4 && strcmp(a, flags[k].flag)) k++;
+    if (k == 4) return 0;
     double v;
-    if (*i + 1 >= argc || !parse_double(argv[*i + 1], &v)) return -1;
-    (*i)++;
-    if (!strcmp(a, "--min-psnr")) t->min_psnr = v;
-    else if (!strcmp(a, "--min-ssim")) t->min_ssim = v;
-    else if (!strcmp(a, "--pixel-threshold")) {
-        if (v < 0 || v > 255 || v != floor(v)) return -1;
-        t->pixel_threshold = (int)v;
-    } else {
-        if (v < 0 || v > 1) return -1;
-        t->max_fraction = v;
+    if (*i + 1 >= argc || !parse_double(argv[*i + 1], &v) || v < flags[k].lo || v > flags[k].hi ||
+        (flags[k].integer && v != floor(v))) {
+        fprintf(stderr, "taxis: %s: expected %s in [%g, %g], got '%s'\n", a,
+                flags[k].integer ? "an integer" : "a number", flags[k].lo, flags[k].hi,
+                *i + 1 < argc ? argv[*i + 1] : "");
+        return -1;
     }
+    (*i)++;
+    if (k == 0) t->min_psnr = v;
+    else if (k == 1) t->min_ssim = v;
+    else if (k == 2) t->pixel_threshold = (int)v;
+    else t->max_fraction = v;
     return 1;
 }
 
@@ -91,9 +100,16 @@ static int cmd_diff(int argc, char **argv)
         taxis_image_free(&b);
         return 1;
     }
-    unsigned char *diff = out ? malloc((size_t)a.width * a.height * 3) : NULL;
+    unsigned char *diff = out ? taxis_malloc2((size_t)a.width * a.height, 3) : NULL;
     struct taxis_diff_result r;
-    taxis_image_compare(&a, &b, &tol, &r, diff);
+    if ((out && !diff) || taxis_image_compare(&a, &b, &tol, &r, diff) != 0) {
+        /* no verdict: an error, not a FAIL */
+        fprintf(stderr, "taxis diff: out of memory comparing two %dx%d images\n", a.width, a.height);
+        free(diff);
+        taxis_image_free(&a);
+        taxis_image_free(&b);
+        return 1;
+    }
     printf("psnr_db %.4f\nssim %.6f\nmax_channel_diff %d\ndiffering_fraction %.6f "
            "(pixels with a channel differing by more than %d)\nresult %s "
            "(tolerance: psnr >= %g dB, ssim >= %g, differing fraction <= %g)\n",

@@ -8,10 +8,13 @@
 #include <errno.h>
 #include <math.h>
 #include <omp.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "framequeue.h"
 #include "media/figure.h"
@@ -82,6 +85,14 @@ struct run {
     int movie_refused;                  /* a resume found the movie short or not this run's */
     enum run_status status;
     char err[2048];                     /* why it failed: the first failure */
+    /* The watchdog (below): mu is held by the main thread whenever it
+     * touches the files, so the watchdog can close them only while the
+     * main thread is inside a step; closing: the main thread has begun
+     * to close them itself. */
+    pthread_mutex_t mu;
+    pthread_t watchdog;
+    int watching, closing, stepped;
+    struct taxis_progress prog;
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -187,28 +198,40 @@ static int check_reference(struct run *r)
     return 0;
 }
 
+/* Installed before anything is read or written, so that SIGINT or SIGTERM
+ * at any moment leaves finished files (exit 130), never .part ones. With
+ * SA_RESTART a signal does not fail a write in flight on another thread. */
 static void catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 }
 
 /* Step 0 prepares the state (zones, densities, velocities); every later
- * step advances it by dt and appends a row to the series. */
+ * step advances it by dt. Called without r->mu: only the state changes. */
 static int advance(struct run *r, long step)
 {
     if (step == 0) return taxis_sim_prepare(r->sim, r->err, sizeof r->err);
-    if (taxis_sim_step(r->sim, r->err, sizeof r->err) != 0) return -1;
+    return taxis_sim_step(r->sim, r->err, sizeof r->err);
+}
+
+/* The step's row of the series (and its events, its warning). */
+static int record(struct run *r, long step)
+{
+    if (step == 0) return 0;
     if (r->sim->warning[0]) {
         if (!r->a->quiet) fprintf(stderr, "\ntaxis: %s\n", r->sim->warning);
         r->sim->warning[0] = 0;
     }
     if (taxis_output_series(&r->out, &r->sim->stats) || taxis_output_events(&r->out, r->sim)) {
-        snprintf(r->err, sizeof r->err, "step %ld: writing series.csv/events.csv failed", step);
+        const struct taxis_file *f = r->out.series.err_no ? &r->out.series : &r->out.events;
+        snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step, f->path,
+                 strerror(f->err_no ? f->err_no : EIO));
         return -1;
     }
     return 0;
@@ -219,9 +242,18 @@ static int write_dumps(struct run *r, long step)
 {
     const struct taxis_scene *s = &r->scene;
     const int dump = s->dump_every > 0 && step % s->dump_every == 0;
-    if (dump && taxis_output_dump(&r->out, r->sim, r->err, sizeof r->err)) return -1;
-    if (step > 0 && (dump || (s->dump_every == 0 && step % s->every == 0)))
-        taxis_output_structures(&r->out, r->sim);
+    if (dump && taxis_output_dump(&r->out, r->sim, r->err, sizeof r->err)) {
+        char e[sizeof r->err - 32];
+        snprintf(e, sizeof e, "%.2000s", r->err);
+        snprintf(r->err, sizeof r->err, "step %ld: %s", step, e);
+        return -1;
+    }
+    if (step > 0 && (dump || (s->dump_every == 0 && step % s->every == 0))
+        && taxis_output_structures(&r->out, r->sim)) {
+        snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step,
+                 r->out.structures.path, strerror(r->out.structures.err_no));
+        return -1;
+    }
     return 0;
 }
 
@@ -329,12 +361,20 @@ static void run_report(struct run *r, struct taxis_progress *prog)
     char path[1200], e[1024];
     if (r->fig && r->status == RUN_DONE) {
         snprintf(path, sizeof path, "%s/figure.png", r->dir);
-        if (taxis_figure_write(r->fig, path, e, sizeof e)) fprintf(stderr, "taxis: figure: %s\n", e);
+        /* a figure asked for and not made fails the run (exit 1) */
+        if (taxis_figure_write(r->fig, path, e, sizeof e)) {
+            char why[1100];
+            snprintf(why, sizeof why, "figure: %s", e);
+            run_fail(r, why);
+        }
     }
     if (s->plots && s->render) {
         snprintf(path, sizeof path, "%s/series.csv", r->dir);
-        if (taxis_plot_series(path, r->dir, s->font, e, sizeof e))
-            fprintf(stderr, "taxis: plots: %s\n", e);
+        if (taxis_plot_series(path, r->dir, s->font, e, sizeof e)) {
+            char why[1100];
+            snprintf(why, sizeof why, "plots: %s", e);
+            run_fail(r, why);
+        }
     }
     taxis_progress_end(prog, r->sim->step, r->nframes, status_name[r->status]);
     if (!a->quiet && r->nframes && getenv("TAXIS_TIMING")) {
@@ -417,11 +457,12 @@ static int begin_new(struct run *r)
     /* the reference is checked before anything is run or written */
     if (a->reference && check_reference(r)) return 2;
     /* The simulation first: a bad init file is a scene error (exit 2),
-     * reported before anything is written. */
+     * reported before anything is written; no memory for it is exit 1. */
     r->sim = taxis_sim_create(&r->scene, r->err, sizeof r->err);
     if (!r->sim) {
+        const int oom = errno == ENOMEM;
         fprintf(stderr, "taxis: %s\n", r->err);
-        return 2;
+        return oom ? 1 : 2;
     }
     r->scene.count = r->sim->scene.count;  /* an init file fixes the count */
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
@@ -496,24 +537,89 @@ static int begin_resume(struct run *r)
     return 0;
 }
 
+/* ---- the watchdog --------------------------------------------------------- */
+
+/* A step can take long (a zone holding every agent: seconds to minutes at
+ * thousands of agents), and the main thread reads the signal flag only
+ * between steps. So a thread of its own watches the flag: if the main
+ * thread has not stopped within WATCHDOG_GRACE of a signal, the watchdog
+ * takes the files (r->mu: the main thread is inside a step, not touching
+ * them), closes what is open as an interrupted run does (frames drawn so
+ * far, a playable movie, the data files with their whole rows) and exits
+ * 130. The simulation's state is left as it is, mid-step: nothing reads it. */
+#define WATCHDOG_GRACE 0.5
+
+static void *watchdog_main(void *arg)
+{
+    struct run *r = arg;
+    double since = 0;
+    for (;;) {
+        struct timespec tick = { 0, 50 * 1000 * 1000 };
+        nanosleep(&tick, NULL);
+        if (!interrupted) continue;
+        double t = taxis_now();
+        if (since == 0) since = t;
+        if (t - since < WATCHDOG_GRACE || pthread_mutex_trylock(&r->mu) != 0) continue;
+        if (r->closing) {            /* the main thread is closing: it will exit */
+            pthread_mutex_unlock(&r->mu);
+            return NULL;
+        }
+        r->status = RUN_INTERRUPTED;
+        run_close(r);
+        if (r->stepped) run_report(r, &r->prog);
+        fflush(NULL);
+        _exit(130);
+    }
+}
+
+static void watchdog_start(struct run *r)
+{
+    pthread_mutex_init(&r->mu, NULL);
+    pthread_mutex_lock(&r->mu);
+    r->watching = pthread_create(&r->watchdog, NULL, watchdog_main, r) == 0;
+}
+
+/* The main thread closes the files from here on: the watchdog no longer may. */
+static void watchdog_stop(struct run *r)
+{
+    r->closing = 1;
+    if (r->watching) pthread_detach(r->watchdog);
+    r->watching = 0;
+}
+
 int taxis_run(const struct taxis_run_args *a)
 {
-    struct run r = { .a = a, .status = RUN_DONE };
+    static struct run r;        /* the watchdog thread may outlive this frame's return path */
+    memset(&r, 0, sizeof r);
+    r.a = a;
+    r.status = RUN_DONE;
+    catch_signals();
+    watchdog_start(&r);         /* from here on r.mu is the main thread's, but inside steps */
+    /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
+     * bytes more: a directory too long for that is refused, never cut. */
+    const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
+    const char *dir_arg = a->resume ? a->resume : a->out;
+    if (dir_arg && strlen(dir_arg) > most) {
+        fprintf(stderr, "taxis: %s: longer than %zu bytes\n", a->resume ? "--resume" : "--out", most);
+        watchdog_stop(&r);
+        return 2;
+    }
     if (a->threads > 0) omp_set_num_threads(a->threads);
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
+    if (!rc && interrupted) rc = 130;    /* before anything was written */
     if (rc) {
+        watchdog_stop(&r);
         run_free(&r);
         return rc;
     }
 
-    struct taxis_progress prog;
-    int stepped = 0;
     /* the movie before the data files: on a resume it is the one check
      * left that reads a file (the movie's first frames), and it changes
      * nothing if it fails */
     if (open_drawing(&r)) {
         if (r.movie_refused) {
             fprintf(stderr, "taxis: --resume: %s\n", r.err);
+            watchdog_stop(&r);
             run_close(&r);
             run_free(&r);
             return 2;
@@ -525,27 +631,30 @@ int taxis_run(const struct taxis_run_args *a)
         r.status = RUN_FAILED;
         goto end;
     }
-    catch_signals();
-    taxis_progress_begin(&prog, r.scene.steps, a->quiet);
+    taxis_progress_begin(&r.prog, r.scene.steps, a->quiet);
+    r.stepped = 1;
     for (long step = r.first_step; step <= r.scene.steps; step++) {
         if (interrupted) {
             r.status = RUN_INTERRUPTED;
             break;
         }
         const long frames_before = r.nframes;
-        if (advance(&r, step) || write_dumps(&r, step) || hand_over(&r, step) ||
+        pthread_mutex_unlock(&r.mu);        /* inside the step the watchdog may close the files */
+        int bad = advance(&r, step);
+        pthread_mutex_lock(&r.mu);
+        if (bad || record(&r, step) || write_dumps(&r, step) || hand_over(&r, step) ||
             after_step(&r, step, frames_before)) {
             r.status = RUN_FAILED;
             break;
         }
-        taxis_progress_update(&prog, step, r.nframes);
+        taxis_progress_update(&r.prog, step, r.nframes);
     }
-    stepped = 1;
     if (r.status != RUN_FAILED && write_checkpoint(&r) != 0) r.status = RUN_FAILED;
 
 end:
+    watchdog_stop(&r);
     run_close(&r);
-    if (stepped) run_report(&r, &prog);
+    if (r.stepped) run_report(&r, &r.prog);
     if (r.status == RUN_FAILED) fprintf(stderr, "taxis: %s\n", r.err);
     rc = run_exit_status(&r);
     run_free(&r);
