@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# embed_test.sh CASE SRC BUILD [EMBED]: examples/embed.c built three ways
+# embed_test.sh CASE SRC BUILD [EMBED] [CFLAGS]: examples/embed.c built three ways
 # and run on a small scene (tests/golden/links.yaml): it must exit 0 and report structures (> 0
 # after 60 steps with detection).
 #   tree       EMBED, built in the build tree against taxis::taxis
 #   pkgconfig  cc embed.c $(pkg-config --cflags --libs taxis) against the
 #              prefix that install_layout installed
 #   cmake      examples/CMakeLists.txt: find_package(taxis), taxis::taxis
+# CFLAGS: what a program linking this build's library needs besides
+# (-fsanitize=... when taxis is built with TAXIS_SANITIZE).
 set -u
 case_=${1:?case}; src=$(cd "${2:?src}" && pwd); build=$(cd "${3:?build}" && pwd); exe=${4:-}
+xflags=${5:-}
 p=$build/install-test/prefix
 work=$build/embed-test/$case_
 rm -rf "$work"; mkdir -p "$work"
@@ -27,7 +30,7 @@ tree)
 pkgconfig)
   export PKG_CONFIG_PATH=$p/lib/pkgconfig
   flags="$(pkg-config --cflags taxis) $(pkg-config --libs taxis)"
-  line="cc $src/examples/embed.c $flags -Wl,-rpath,$p/lib -o $work/embed"
+  line="cc $xflags $src/examples/embed.c $flags -Wl,-rpath,$p/lib -o $work/embed"
   echo "link line: $line"
   $line || { echo "FAIL: pkgconfig: the example does not build"; exit 1; }
   check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.0'" "pkgconfig: embed links the installed libtaxis.so.0"
@@ -36,7 +39,7 @@ pkgconfig)
   # the static archive, with the libraries it needs (Requires.private and
   # Libs.private of taxis.pc) linked as shared ones
   deps=$(pkg-config --print-requires-private taxis | tr '\n' ' ')
-  sline="cc $src/examples/embed.c $(pkg-config --cflags taxis) $p/lib/libtaxis.a $(pkg-config --libs $deps) -fopenmp -lm -o $work/embed-static"
+  sline="cc $xflags $src/examples/embed.c $(pkg-config --cflags taxis) $p/lib/libtaxis.a $(pkg-config --libs $deps) -fopenmp -lm -o $work/embed-static"
   echo "static link line: $sline"
   $sline || { echo "FAIL: pkgconfig: the example does not link statically"; exit 1; }
   check "! readelf -d '$work/embed-static' | grep -q libtaxis" "pkgconfig: the static build needs no libtaxis.so"
@@ -44,6 +47,7 @@ pkgconfig)
   ;;
 cmake)
   cmake -S "$src/examples" -B "$work/build" -DCMAKE_PREFIX_PATH="$p" -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_C_FLAGS="$xflags" -DCMAKE_EXE_LINKER_FLAGS="$xflags" \
     > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; echo "FAIL: cmake: find_package(taxis)"; exit 1; }
   cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; echo "FAIL: cmake: build"; exit 1; }
   check "ldd '$work/build/embed' | grep -q '$p/lib/libtaxis.so.0'" "cmake: embed loads the installed library"

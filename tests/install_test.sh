@@ -70,8 +70,10 @@ standalone)
   check "[ -s '$t/run/frames/000006.png' ] && [ -s '$t/run/figure.png' ]" "it draws frames and the figure"
   if [ -n "$taxis" ]; then
     "$taxis" run "$t/scene.yaml" --out "$t/ref" --quiet $set3 >/dev/null 2>&1
-    check "'$taxis' diff '$t/run/frames/000006.png' '$t/ref/frames/000006.png' --max-fraction 0 >/dev/null" \
-      "its frame 6 equals the build tree's"
+    # (within diff's default tolerance: the build tree's taxis may be a
+    # sanitizer build at another optimisation level)
+    check "'$taxis' diff '$t/run/frames/000006.png' '$t/ref/frames/000006.png' >/dev/null" \
+      "its frame 6 matches the build tree's"
   fi
   check "! grep -q '$t/src' '$t/moved/bin/taxis'" "no path of the deleted source in bin/taxis"
   ;;
