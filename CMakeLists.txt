@@ -59,7 +59,8 @@ find_package(ZLIB REQUIRED)
 set(TAXIS_CORE_SOURCES
   src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
   src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
-  src/core/share.c src/core/checkpoint.c src/core/vtk.c)
+  src/core/share.c src/core/checkpoint.c src/core/vtk.c src/core/isa.c
+  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (tools/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -124,7 +125,7 @@ if(NOT TAXIS_CORE_ONLY)
 
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
-    ${TAXIS_SHADERS_C})
+    src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
   target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)
   # Link only OSMesa for GL: it exports the gl* entry points (Debian 12: libOSMesa carries the GL dispatch itself).
   target_link_libraries(taxis_gfx_obj PUBLIC taxis_core_obj PkgConfig::OSMESA PkgConfig::FREETYPE m)

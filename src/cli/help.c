@@ -37,6 +37,8 @@ static const struct taxis_help_option run_options[] = {
                             "reference frame that the run does not produce is a failure "
                             "(missing). Each failing frame gets frames/NNNNNN.diff.png; a summary "
                             "names the worst frame; exit 1 on any failure." },
+    { "--timing", NULL, "At the end, print each stage's milliseconds a frame (simulate, draw, "
+                        "PNG, encode) on stderr." },
     TOLERANCE_OPTIONS,
     { "--update-reference", NULL, "With --reference: after the run, copy its frames into DIR "
                                   "(a run folder's frames/) instead of failing on a difference, "

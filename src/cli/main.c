@@ -198,6 +198,7 @@ static int cmd_run(const char *cmd, int argc, char **argv)
             }
             a.threads = (int)n;
         } else if (run && (!strcmp(s, "--quiet") || !strcmp(s, "-q"))) a.quiet = 1;
+        else if (run && !strcmp(s, "--timing")) a.timing = 1;
         else if (s[0] != '-' && !a.scene) a.scene = s;
         else {
             rc = bad(cmd, "bad argument", s);
