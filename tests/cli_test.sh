@@ -282,7 +282,7 @@ faults)
   a="$T/d1/frames/000000.png"; b="$T/d1/frames/000005.png"
   for bad in "--pixel-threshold 3e9" "--pixel-threshold -1" "--pixel-threshold 2.5" "--min-psnr nan" \
              "--min-psnr -5" "--min-ssim 2" "--min-ssim nan" "--max-fraction 1.5" "--max-fraction nan"; do
-    expect_error 2 "taxis diff: ${bad%% *}: expected" -- diff "$a" "$b" $bad
+    expect_error 2 "taxis: ${bad%% *}: expected" -- diff "$a" "$b" $bad
   done
   "$TAXIS" diff "$a" "$a" --min-psnr inf --out "$T/same.png" > /dev/null || fail "diff of a frame with itself"
   [ -s "$T/same.png" ] || fail "diff --out wrote nothing"
