@@ -27,7 +27,7 @@ struct taxis_render_options {
     enum taxis_link_path link_raster; /* cpu: a raster layer; gl: GL lines */
     enum taxis_link_path particle_raster; /* cpu: discs into that layer; gl: GL points */
     const char *font;                   /* "" or NULL: find DejaVu Sans */
-    const char *shader_dir;             /* "" or NULL: build-time default */
+    const char *shader_dir;             /* "" or NULL: the shaders built into the library */
     /* Ways to draw the same frame, for tests and measurements (none is a
      * scene key): */
     int no_cull;                        /* 1: nothing hidden is left out (default 0) */

@@ -118,7 +118,7 @@ struct taxis_scene {
     enum taxis_link_path link_raster; /* render.link_raster = cpu (or gl: one GL line a link) */
     enum taxis_link_path particle_raster; /* render.particle_raster = cpu (or gl: one GL point an agent) */
     char font[TAXIS_PATH_MAX];      /* render.font = "" (DejaVu Sans, found at run time) */
-    char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (build-time default) */
+    char shader_dir[TAXIS_PATH_MAX];/* render.shader_dir = "" (the built-in shaders) */
 
     /* video */
     int video;                      /* video.enabled = true */
@@ -147,22 +147,41 @@ struct taxis_scene {
     int montage_line[TAXIS_MAX_MONTAGE];
 };
 
-/* Fill every field with its default (docs/SCENE.md, docs/MODEL.md). */
+/* Fill every field of *s (the caller's storage) with its default: the
+ * paper's Fig. 3 parameters (docs/SCENE.md, docs/MODEL.md). Cannot fail. */
 void taxis_scene_defaults(struct taxis_scene *s);
 
-/* Load a YAML scene file, then apply "key=value" overrides in order.
- * Returns 0, or -1 with err filled as "file:line: key: what is wrong". */
+/* Fill *s with the defaults, then the keys of the YAML file `path` (NULL
+ * or "": none), then the nsets overrides sets[] ("key=value", as --set),
+ * in order, then check the keys against each other (taxis_scene_validate).
+ * The scene is plain data: nothing is allocated, nothing to free; sets
+ * and path are not kept. Returns 0, or -1 with err (errlen bytes, the
+ * caller's) filled as "file:line: key: what is wrong" -- an unknown key
+ * names the nearest valid one and the section's keys. */
 int taxis_scene_load(struct taxis_scene *s, const char *path,
                      const char *const *sets, int nsets, char *err, size_t errlen);
 
-/* Apply one "key=value" override (same validation as the file). */
+/* Apply one "key=value" override to *s, validated as in a file. A rejected
+ * value leaves *s as it was. Returns 0, or -1 with err filled
+ * ("--set: key: what is wrong"). Cross-key checks are not run: call
+ * taxis_scene_validate after the last override. */
 int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, size_t errlen);
 
-/* Cross-key validation (discs inside the domain, init file readable, ...). */
+/* The checks that involve several keys (discs inside the domain, the init
+ * file readable, figure.steps within time.steps, ...). Returns 0, or -1
+ * with err filled, naming the key at fault and the fix. */
 int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen);
 
-/* Write the scene, every key, as YAML that taxis_scene_load reads back. */
+/* Write the scene to f, every key, as YAML that taxis_scene_load reads
+ * back to the same scene (so a run can be repeated bit for bit). Returns
+ * 0, or -1 when f reports a write error. */
 int taxis_scene_write(const struct taxis_scene *s, FILE *f);
+
+/* The scene's keys: their number, and the dotted name of key i (0 <= i <
+ * count; NULL outside), in the order taxis_scene_write prints them. The
+ * names are static strings, not to be freed. */
+int taxis_scene_key_count(void);
+const char *taxis_scene_key_name(int i);
 
 /* The window a frame shows (render.view): nv x nv patches from patch
  * (ix0, iy0) (either may pass an edge of a periodic grid: wrap them),

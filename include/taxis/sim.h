@@ -1,4 +1,22 @@
-/* sim: the state of a run and its time step (docs/MODEL.md sections 2, 4, 5, 5b). */
+/* sim: the state of a run and its time step (docs/MODEL.md sections 2, 4, 5, 5b).
+ *
+ * The life of a simulation (examples/embed.c):
+ *
+ *     struct taxis_scene scene;                       taxis/scene.h
+ *     taxis_scene_load(&scene, "scene.yaml", NULL, 0, err, sizeof err);
+ *     struct taxis_sim *sim = taxis_sim_create(&scene, err, sizeof err);
+ *     taxis_sim_prepare(sim, err, sizeof err);        zones and densities of step 0
+ *     for (long k = 0; k < scene.steps; k++)
+ *         if (taxis_sim_step(sim, err, sizeof err)) break;
+ *     printf("%ld structures\n", taxis_sim_stats(sim)->structures);
+ *     taxis_sim_free(sim);
+ *
+ * Every function that can fail returns 0 or -1 (a pointer or NULL) and
+ * fills the caller's err buffer with a message that names the step, the
+ * agent or the key; none exits. Results are the same bits for any number
+ * of OpenMP threads. The fields of struct taxis_sim may be read between
+ * steps (positions x, y; u, h, velocities); only the functions below
+ * change them. */
 #ifndef TAXIS_SIM_H
 #define TAXIS_SIM_H
 
@@ -66,9 +84,13 @@ struct taxis_sim {
     char warning[512];          /* set when a step emits a warning (cfl warn); caller clears */
 };
 
-/* Create the state: agents placed by agents.init. NULL with err filled and
- * errno ENOMEM when memory ran out (else EINVAL: the scene cannot run). */
+/* A new simulation of scene *s (copied: the caller's scene may change or go
+ * afterwards), its agents placed by agents.init from time.seed, step 0,
+ * nothing computed yet. The caller owns the result and frees it with
+ * taxis_sim_free. NULL with err filled and errno ENOMEM when memory ran out
+ * (else EINVAL: the scene cannot run, e.g. an unreadable init file). */
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
+/* Free everything sim owns, and sim. NULL: nothing. */
 void taxis_sim_free(struct taxis_sim *sim);
 /* A state of n agents at the origin, agents.init not applied, for a
  * checkpoint to fill (checkpoint.h). NULL with err filled. */
@@ -76,16 +98,32 @@ struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, 
                                          size_t errlen);
 
 /* Phase 1 only (zones, h_i, u_i) at the current positions, so that the
- * initial state can be drawn and dumped; moves nothing. */
+ * initial state can be drawn and dumped; moves nothing. Call it once after
+ * taxis_sim_create. Returns 0, or -1 with err filled (a zone of radius 0,
+ * a non-finite density, no memory). */
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
 
-/* One step: the eight phases of docs/MODEL.md section 5. Returns 0; -1 with err
- * filled (naming the step) on a CFL stop, a non-finite value or no memory. */
+/* One step: the eight phases of docs/MODEL.md section 5, sim->step + 1.
+ * Returns 0; -1 with err filled (naming the step and the agent or patch)
+ * on a CFL stop (time.cfl_action = stop), a non-finite value or no
+ * memory -- the state is then not to be stepped again. With
+ * cfl_action = warn the warning is left in sim->warning (cleared by the
+ * caller). */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
 
-/* Copy what a frame needs into snap (allocated for this sim). */
-int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
+/* The figures of the last step done (a row of series.csv): step, time,
+ * structures, active agents, mass, max density, signal mass, Courant
+ * number, clamped moves. Owned by sim, valid until its next step. */
+const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim);
+
+/* A snapshot sized for sim (taxis/snapshot.h), owned by the caller
+ * (taxis_snapshot_free). NULL out of memory. */
 struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);
+/* Copy what a frame needs (positions, densities, signal, states, links)
+ * into snap, made by taxis_sim_snapshot_create for this sim: the renderer
+ * draws from it while the simulation steps on. Returns 0, or -1 out of
+ * memory for the links. */
+int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
 
 /* Deterministic random numbers (splitmix64 seeding xoshiro256**). */
 struct taxis_rng { unsigned long long s[4]; };

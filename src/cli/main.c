@@ -1,55 +1,65 @@
-/* main: the taxis command line (README, docs/). Only this file decides the
- * exit status. */
+/* main: the taxis command line (README, `taxis COMMAND --help`). Parses the
+ * arguments of each command; only this file decides the exit status. The
+ * help texts are the table of help.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+#include "core/util.h"
 #include "core/waitpolicy.h"
+#include "help.h"
 #include "media/figure.h"
+#include "reference.h"
 #include "run.h"
 #include "sweep.h"
 #include "taxis/image.h"
-#include "core/util.h"
+#include "taxis/scene.h"
+#include "version.h"
 
-#ifndef TAXIS_VERSION
-#define TAXIS_VERSION "0"
-#endif
-
-static void usage(FILE *f)
+/* a bad argument: the message, the pointer to the help, status 2 */
+static int bad(const char *cmd, const char *what, const char *arg)
 {
-    fprintf(f,
-            "usage: taxis run SCENE [--out DIR] [--force] [--set KEY=VALUE]... [--threads N]\n"
-            "                 [--quiet] [--reference DIR] [--timing]\n"
-            "       taxis run --resume DIR [--set time.steps=N] [--threads N] [--quiet]\n"
-            "       taxis info SCENE [--set KEY=VALUE]...\n"
-            "       taxis sweep SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet]\n"
-            "                   [--task I | --collect | --slurm]   (taxis sweep --help)\n"
-            "       taxis figure OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]\n"
-            "       taxis diff A.png B.png [--out DIFF.png] [--min-psnr DB] [--min-ssim S]\n"
-            "                 [--pixel-threshold N] [--max-fraction F]\n"
-            "       taxis --help | --version\n"
-            "\n"
-            "Simulates the agent-particle taxis aggregation model of Dembele & Cambier (2012)\n"
-            "and renders it headless into PNG frames and an H.264 movie.\n"
-            "Exit status: 0 success, 1 run failure, 2 bad command line or scene, 130 interrupted.\n");
+    fprintf(stderr, "taxis %s: %s '%s' (taxis %s --help lists the options)\n", cmd, what, arg, cmd);
+    return 2;
 }
 
 static int parse_double(const char *s, double *v)
 {
     char *end;
     *v = strtod(s, &end);
-    return end != s && !*end;
+    return end != s && !*end && *v == *v;   /* (not NaN) */
 }
 
-/* A tolerance value: a number in [lo, hi] (NaN never is); integer: whole. */
-static int parse_tolerance(const char *opt, const char *s, double lo, double hi, int integer,
-                           double *v)
+/* One of diff's tolerance flags at argv[*i] (with its value): 1 taken,
+ * 0 not one of them, -1 taken but its value is missing or out of range. */
+static int tolerance_flag(int argc, char **argv, int *i, struct taxis_diff_tolerance *t)
 {
-    if (parse_double(s, v) && *v >= lo && *v <= hi && (!integer || *v == floor(*v))) return 1;
-    fprintf(stderr, "taxis diff: %s: expected %s in [%g, %g], got '%s'\n", opt,
-            integer ? "an integer" : "a number", lo, hi, s);
-    return 0;
+    static const struct { const char *flag; double lo, hi; int integer; } flags[] = {
+        { "--min-psnr", 0, INFINITY, 0 },   /* identical images: an infinite PSNR */
+        { "--min-ssim", -1, 1, 0 },
+        { "--pixel-threshold", 0, 255, 1 },
+        { "--max-fraction", 0, 1, 0 },
+    };
+    const char *a = argv[*i];
+    int k = 0;
+    while (k < 4 && strcmp(a, flags[k].flag)) k++;
+    if (k == 4) return 0;
+    double v;
+    if (*i + 1 >= argc || !parse_double(argv[*i + 1], &v) || v < flags[k].lo || v > flags[k].hi ||
+        (flags[k].integer && v != floor(v))) {
+        fprintf(stderr, "taxis: %s: expected %s in [%g, %g], got '%s'\n", a,
+                flags[k].integer ? "an integer" : "a number", flags[k].lo, flags[k].hi,
+                *i + 1 < argc ? argv[*i + 1] : "");
+        return -1;
+    }
+    (*i)++;
+    if (k == 0) t->min_psnr = v;
+    else if (k == 1) t->min_ssim = v;
+    else if (k == 2) t->pixel_threshold = (int)v;
+    else t->max_fraction = v;
+    return 1;
 }
 
 static int cmd_diff(int argc, char **argv)
@@ -61,33 +71,20 @@ static int cmd_diff(int argc, char **argv)
     taxis_diff_tolerance_defaults(&tol);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
-        double v;
-        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--out") && next) out = argv[++i];
-        /* a PSNR of identical images is infinite: inf is a valid bound */
-        else if (!strcmp(a, "--min-psnr") && next) {
-            if (!parse_tolerance(a, next, 0, INFINITY, 0, &v)) return 2;
-            tol.min_psnr = v; i++;
-        } else if (!strcmp(a, "--min-ssim") && next) {
-            if (!parse_tolerance(a, next, -1, 1, 0, &v)) return 2;
-            tol.min_ssim = v; i++;
-        } else if (!strcmp(a, "--pixel-threshold") && next) {
-            if (!parse_tolerance(a, next, 0, 255, 1, &v)) return 2;
-            tol.pixel_threshold = (int)v; i++;
-        } else if (!strcmp(a, "--max-fraction") && next) {
-            if (!parse_tolerance(a, next, 0, 1, 0, &v)) return 2;
-            tol.max_fraction = v; i++;
-        }
+        int t = tolerance_flag(argc, argv, &i, &tol);
+        if (t < 0) return bad("diff", "bad or missing value of", a);
+        if (t > 0) continue;
+        if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
         else if (a[0] != '-' && nfiles < 2) files[nfiles++] = a;
-        else {
-            fprintf(stderr, "taxis diff: bad argument '%s'\n", a);
-            return 2;
-        }
+        else return bad("diff", "bad argument", a);
     }
     if (nfiles != 2) {
-        fprintf(stderr, "taxis diff: needs two PNG files\n");
+        fprintf(stderr, "taxis diff: needs two PNG files or two folders (taxis diff --help)\n");
         return 2;
     }
+    struct stat st;
+    if (stat(files[0], &st) == 0 && S_ISDIR(st.st_mode))
+        return taxis_frames_diff(files[0], files[1], &tol, out, stdout);
     char err[1024];
     struct taxis_image a = { 0 }, b = { 0 };
     if (taxis_png_read(files[0], &a, err, sizeof err) || taxis_png_read(files[1], &b, err, sizeof err)) {
@@ -147,9 +144,8 @@ static int cmd_figure(int argc, char **argv)
         else if (a[0] != '-' && !out) out = a;
         else if (a[0] != '-') runs[nruns++] = a;
         else {
-            fprintf(stderr, "taxis figure: bad argument '%s'\n", a);
             free(runs);
-            return 2;
+            return bad("figure", "bad argument", a);
         }
     }
     if (!out || nruns == 0) {
@@ -164,72 +160,110 @@ static int cmd_figure(int argc, char **argv)
     return rc ? 1 : 0;
 }
 
-int main(int argc, char **argv)
+/* taxis run and taxis info: SCENE and the options of help.c's tables. */
+static int cmd_run(const char *cmd, int argc, char **argv)
 {
-    if (argc < 2) {
-        usage(stderr);
-        return 2;
-    }
-    const char *cmd = argv[1];
-    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
-        usage(stdout);
-        return 0;
-    }
-    if (!strcmp(cmd, "--version")) {
-        printf("taxis %s\n", TAXIS_VERSION);
-        return 0;
-    }
-    if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
-    if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
-    if (!strcmp(cmd, "sweep")) return taxis_sweep_command(argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "info")) {
-        fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
-        usage(stderr);
-        return 2;
-    }
     struct taxis_run_args a = { 0 };
+    struct taxis_diff_tolerance tol;
+    taxis_diff_tolerance_defaults(&tol);
+    const int run = !strcmp(cmd, "run");
     const char **sets = calloc((size_t)argc, sizeof *sets);
     if (!sets) return 1;
     a.sets = sets;
+    int tol_given = 0, rc = 2;
     for (int i = 2; i < argc; i++) {
         const char *s = argv[i];
+        int t = run ? tolerance_flag(argc, argv, &i, &tol) : 0;
+        if (t < 0) {
+            rc = bad(cmd, "bad or missing value of", s);
+            goto done;
+        }
+        if (t > 0) {
+            tol_given = 1;
+            continue;
+        }
         if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
         else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
-        else if (!strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
-        else if (!strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
-        else if (!strcmp(s, "--resume") && i + 1 < argc && !strcmp(cmd, "run")) a.resume = argv[++i];
-        else if (!strcmp(s, "--force") && !strcmp(cmd, "run")) a.force = 1;
-        else if (!strcmp(s, "--threads") && i + 1 < argc) {
+        else if (run && !strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
+        else if (run && !strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
+        else if (run && !strcmp(s, "--update-reference")) a.update_reference = 1;
+        else if (run && !strcmp(s, "--resume") && i + 1 < argc) a.resume = argv[++i];
+        else if (run && !strcmp(s, "--force")) a.force = 1;
+        else if (run && !strcmp(s, "--threads") && i + 1 < argc) {
             char *end;
-            long t = strtol(argv[++i], &end, 10);
-            if (*end || t < 1 || t > 1024) {
+            long n = strtol(argv[++i], &end, 10);
+            if (*end || n < 1 || n > 1024) {
                 fprintf(stderr, "taxis: --threads: expected a positive integer, got '%s'\n", argv[i]);
-                free(sets);
-                return 2;
+                goto done;
             }
-            a.threads = (int)t;
-        } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;
-        else if (!strcmp(s, "--timing")) a.timing = 1;
+            a.threads = (int)n;
+        } else if (run && (!strcmp(s, "--quiet") || !strcmp(s, "-q"))) a.quiet = 1;
+        else if (run && !strcmp(s, "--timing")) a.timing = 1;
         else if (s[0] != '-' && !a.scene) a.scene = s;
         else {
-            fprintf(stderr, "taxis %s: bad argument '%s'\n", cmd, s);
-            usage(stderr);
-            free(sets);
-            return 2;
+            rc = bad(cmd, "bad argument", s);
+            goto done;
         }
     }
     if (a.resume && (a.scene || a.out || a.force || a.reference)) {
         fprintf(stderr, "taxis run: --resume DIR takes no scene, --out, --force or --reference "
                 "(the scene is DIR/scene.resolved.yaml)\n");
-        free(sets);
-        return 2;
+        goto done;
     }
     if (!a.scene && !a.resume) {
-        fprintf(stderr, "taxis %s: no scene file given\n", cmd);
-        free(sets);
-        return 2;
+        fprintf(stderr, "taxis %s: no scene file given (taxis %s --help)\n", cmd, cmd);
+        goto done;
     }
-    int rc = !strcmp(cmd, "run") ? taxis_run(&a) : taxis_info(&a);
+    if ((a.update_reference || tol_given) && !a.reference) {
+        fprintf(stderr, "taxis run: %s needs --reference DIR\n",
+                a.update_reference ? "--update-reference" : "a tolerance flag");
+        goto done;
+    }
+    a.tol = &tol;
+    rc = run ? taxis_run(&a) : taxis_info(&a);
+done:
     free(sets);
     return rc;
+}
+
+/* COMMAND --help (or -h) anywhere among the arguments */
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 2; i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        taxis_help_print_usage(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        const struct taxis_help_command *c = argc > 2 ? taxis_help_find(argv[2]) : NULL;
+        if (c) taxis_help_print_command(stdout, c);
+        else taxis_help_print_usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version")) return taxis_version_print(stdout);
+    if (!strcmp(cmd, "--list-keys")) {   /* for the shell completion */
+        for (int i = 0; i < taxis_scene_key_count(); i++) puts(taxis_scene_key_name(i));
+        return 0;
+    }
+    const struct taxis_help_command *c = taxis_help_find(cmd);
+    if (!c) {
+        fprintf(stderr, "taxis: unknown command '%s'\n", cmd);
+        taxis_help_print_usage(stderr);
+        return 2;
+    }
+    if (wants_help(argc, argv)) {
+        taxis_help_print_command(stdout, c);
+        return 0;
+    }
+    if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
+    if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
+    if (!strcmp(cmd, "sweep")) return taxis_sweep_command(argc, argv);
+    return cmd_run(cmd, argc, argv);
 }
