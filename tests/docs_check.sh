@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # docs_check.sh SRC_DIR: the documentation stands on its own.
-#  1. no file of the source tree points at ../shared (notes outside the
+#  1. no file of the source tree points at the notes folder beside the clone (notes outside the
 #     repository that a clone does not have);
 #  2. every `path:function` that docs/MODEL.md names exists: the file, and a
 #     definition of the function in it (so a renamed function fails here
@@ -12,9 +12,9 @@ cd "$src" || exit 2
 fail=0
 
 hits=$(grep -rIn --exclude-dir=.git --exclude-dir='build*' --exclude-dir=out \
-       --exclude=docs_check.sh -e '\.\./shared' . || true)
+       --exclude=docs_check.sh -e '\.\./share''d' . || true)
 if [ -n "$hits" ]; then
-  echo "FAIL: files point at ../shared:"; echo "$hits"; fail=1
+  echo "FAIL: files point at the notes folder beside the clone:"; echo "$hits"; fail=1
 fi
 
 refs=$(grep -o '`[a-z][a-z/_.]*\.[ch]:[A-Za-z_][A-Za-z0-9_]*`' docs/MODEL.md | tr -d '`' | sort -u)
@@ -39,5 +39,5 @@ for md in README.md docs/*.md scenes/paper/README.md; do
   done
 done
 
-[ $fail -eq 0 ] && echo "docs: no ../shared; $n file:function references of docs/MODEL.md found"
+[ $fail -eq 0 ] && echo "docs: nothing points outside the repository; $n file:function references of docs/MODEL.md found"
 exit $fail

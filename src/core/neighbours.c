@@ -1036,8 +1036,8 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
     bstart[nbatch] = (uint32_t)n;
     int failed = 0;
     /* each thread the batches of its stretch of the ranks first (share.h);
-     * from 512 agents (8 batches or more: 1000 agents, 2 threads, 0.45 ->
-     * 0.41 ms a step) */
+     * from 512 agents (8 batches or more: below that the team's fork and
+     * join cost more than the batches save; figures in bench/HISTORY.md) */
     struct taxis_share *share = nb->share;
     #pragma omp parallel num_threads(nthreads) if (n >= 512)
     {
