@@ -1,9 +1,11 @@
-# Unit tests of the simulation core (no GL, no libav).
-add_executable(test_model tests/test_model.c)
-target_include_directories(test_model PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
-target_link_libraries(test_model PRIVATE taxis_core)
-add_test(NAME model COMMAND test_model)
-set_tests_properties(model PROPERTIES LABELS unit)
+# Unit tests of the simulation core (no GL, no libav), one program a module.
+foreach(m kernel neighbours signal sim)
+  add_executable(test_${m} tests/test_${m}.c)
+  target_include_directories(test_${m} PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
+  target_link_libraries(test_${m} PRIVATE taxis_core)
+  add_test(NAME ${m} COMMAND test_${m})
+  set_tests_properties(${m} PROPERTIES LABELS unit)
+endforeach()
 
 # The two readings of the netlogo deposit (signal.deposit).
 add_executable(test_deposit tests/test_deposit.c)

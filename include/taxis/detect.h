@@ -79,7 +79,7 @@ const struct taxis_event *taxis_detect_events(const struct taxis_detect *d);
 
 const char *taxis_event_name(enum taxis_event_kind k);
 
-/* Additions. theta of agent i in the last update (differs from
+/* theta of agent i in the last update (differs from
  * taxis_detect_theta only with detection.threshold_count = zone, where the
  * agent's own zone count replaces nu); n, the learning steps done so far
  * (stays 0 with learning off); mu used in the last update (1/n or 0). */

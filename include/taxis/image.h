@@ -47,8 +47,8 @@ struct taxis_diff_result {
  * must be that small because PSNR and SSIM barely see a few changed pixels:
  * in a 256x256 frame a particle moved by 2 px changes 8 pixels (PSNR 54 dB,
  * SSIM 0.9991, fraction 1.2e-4) and one signal patch raised by a quarter of
- * the colour range 25 pixels (48 dB, 0.9987, 3.8e-4); the former default
- * 0.001 let both pass (tests/golden, golden_neg_*). */
+ * the colour range 25 pixels (48 dB, 0.9987, 3.8e-4); a fraction of 0.001
+ * would let both pass (tests/golden, golden_neg_*). */
 void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
 /* Compare two images of equal size; a pass needs psnr >= min_psnr, ssim >=
  * min_ssim and fraction <= max_fraction. SSIM: luminance Y = 0.2126 R +

@@ -8,10 +8,8 @@
  * just under that radius, within the radius of it, copied cell row by cell
  * row; each tests, exactly, the candidates of the gathered cells within its
  * own radius (one run of the copy a cell row). The gather's size scales with
- * nu, not with the local density (measured at 10^5 agents, nu = 20: about
- * 182 candidates a group of 21 agents, each testing 66, when uniform; 296 a
- * group of 12, each testing 77, when aggregated at 164x the mean density),
- * so the search does not degrade when agents aggregate. */
+ * nu, not with the local density, so the search does not degrade when
+ * agents aggregate. */
 #ifndef TAXIS_NEIGHBOURS_H
 #define TAXIS_NEIGHBOURS_H
 

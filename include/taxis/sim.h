@@ -10,7 +10,7 @@ struct taxis_signal;
 struct taxis_neighbours;
 struct taxis_detect;
 struct taxis_zone_result;
-struct taxis_list_buf;
+struct taxis_sim_work;
 
 /* Phases of a step, for timing (docs/MODEL.md section 5). */
 enum taxis_phase {
@@ -50,16 +50,7 @@ struct taxis_sim {
     struct taxis_signal *signal;
     struct taxis_neighbours *nb;
     struct taxis_detect *detect; /* NULL unless detection.enabled */
-    size_t *nbr_start;          /* CSR zone lists, only built for detection: agent i's */
-    size_t *nbr_end;            /* list is nbr[nbr_start[i] .. nbr_end[i]) (slots have room) */
-    int *nbr;
-    size_t nbr_cap;
-    struct taxis_list_buf *lists; /* per-thread zone lists before the CSR, kept across steps */
-    size_t *list_off;           /* agent i's list: lists[list_thr[i]] at list_off[i] */
-    int *list_thr;
-    int nthreads;
-    struct taxis_zone_result *scratch; /* one per thread */
-    struct taxis_share *share;  /* the per-agent loops' stretches (src/core/share.h) */
+    struct taxis_sim_work *work; /* the step's own: zone lists, thread buffers (internal) */
     struct taxis_step_stats stats; /* of the last step */
     double phase_seconds[TAXIS_PHASE_COUNT]; /* accumulated wall time */
     int cfl_warned;

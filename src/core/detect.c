@@ -493,8 +493,8 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
      * that the rows come out nearly sorted */
     d->sort_ids(out_j, m, (int *)(void *)out_w);
     /* their weights: R = S_ij, plus the old P_ij if linked (P_ij += R). A
-     * short old row is merged with the ascending j (scanning it whole for
-     * each, without a branch, took 13% of learn_links' samples); a
+     * short old row is merged with the ascending j (cheaper than scanning
+     * it whole for each); a
      * long one is first spread into slot (the thread's n entries, all -1
      * between calls: offset in the row by j), then cleared */
     const double ui = z->u[i], umax = d->umax;

@@ -657,8 +657,8 @@ static inline void copy_run(struct taxis_zone_result *res, size_t gn, const doub
 }
 
 /* Every agent of the cells (of the level whose cells are [R, 2R) wide: at
- * [R/2, R) the fewer candidates a query tests did not pay for the four
- * times as many cells a gather looks up, 5-12% slower) that
+ * [R/2, R) the fewer candidates a query tests do not pay for the four
+ * times as many cells a gather looks up) that
  * meet the box [bx0, bx1] x [by0, by1] grown by R, into the group arrays:
  * position, periodic image shift, rank; cell row by cell row, each row's
  * cells from left to right. The box's cells and where each starts in the
@@ -885,12 +885,9 @@ static double search_radius(const double *h_guess, int id, double h_min, double 
     return R;
 }
 
-/* The level of the cells of side <= 4 R0 a group shares. In the
- * benchmark's states of 10^5 agents a group then has 42 agents (uniform) or
- * 34 (aggregated), and its gather copies 8.8 or 22 agents a member from 15
- * or 14 cells; with cells of <= 2 R0 (and a gather's cells half as wide)
- * it was 20 or 11 agents a group and 9.5 or 31 copies from 35 cells, and
- * the gather a quarter of the aggregated step. */
+/* The level of the cells of side <= 4 R0 a group shares: wide enough that
+ * a group holds tens of agents and its gather copies a few cells' worth a
+ * member, uniform or aggregated (bench/HISTORY.md has the counts). */
 static int group_level(double R0, double L)
 {
     double lgv = ceil(log2(0.5 * L / R0)) - 1;
@@ -1036,8 +1033,7 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
     bstart[nbatch] = (uint32_t)n;
     int failed = 0;
     /* each thread the batches of its stretch of the ranks first (share.h);
-     * from 512 agents (8 batches or more: 1000 agents, 2 threads, 0.45 ->
-     * 0.41 ms a step) */
+     * from 512 agents (8 batches or more) */
     struct taxis_share *share = nb->share;
     #pragma omp parallel num_threads(nthreads) if (n >= 512)
     {

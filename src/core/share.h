@@ -4,9 +4,8 @@
  * The per-agent arrays are laid out along space (sim.c numbers the agents
  * along the Morton curve, and the neighbour search goes in Morton order), so
  * the same stretch of items is the same agents and the same cache lines in
- * every phase. A line last written by the other core costs about ten times a
- * line of one's own cache (measured on the 2-vCPU AMD VM of 2026-12-18:
- * 82-108 ns against 5-11 ns for a pointer chase in 0.25-1 MB), which a
+ * every phase. A line last written by the other core costs many times a
+ * line of one's own cache (bench.c's xcore column measures it), which a
  * dynamic schedule, dealing out neighbouring items to alternate threads,
  * pays again in every phase. Thread t takes the items of stretch t (the t-th
  * of tn equal parts) from the front; once they are done it takes items from

@@ -154,8 +154,7 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     const double *s = g->s;
     double *out = g->tmp;
     const double share = Ds / 8.0;
-    /* (on the threads from 8192 patches: 100 x 100 takes ~30 us a step,
-     * a fork ~3) */
+    /* (on the threads from 8192 patches, where the work outweighs a fork) */
     #pragma omp parallel for schedule(static) if (P * P >= 8192)
     for (int iy = 0; iy < P; iy++) {
         const int rows = g->periodic || (iy > 0 && iy < P - 1);

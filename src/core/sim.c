@@ -20,18 +20,16 @@
 #include "chemotaxis.h"
 #include "density.h"
 #include "share.h"
+#include "sim_work.h"
 #include "util.h"
 
 /* Below this many agents a phase runs on one thread: the fork/join and
  * barrier costs would exceed the work. (Not the chemotactic phase, whose
- * agents cost 0.1-0.5 us each when zones span several patches: it shares
- * out its work from two blocks of GRAD_AGENTS on. 1000 agents, 2 threads:
- * 0.63 -> 0.45 ms a step, with the zone search's batches from 512 agents
- * 0.41.) */
+ * agents are dear when zones span several patches: it shares out its work
+ * from two blocks of GRAD_AGENTS on; bench/HISTORY.md.) */
 #define TAXIS_PAR_MIN 2048
 /* a check pass (a read and a compare an element) pays its fork and join
- * only from here: the paper's 2500 agents ran 4% slower with them on the
- * threads, 10^5 agents 2.5% faster (2 threads, alternated) */
+ * only from here (bench/HISTORY.md) */
 #define TAXIS_CHECK_PAR_MIN 32768
 #define GRAD_AGENTS 64    /* agents a work item of the chemotactic phase */
 
@@ -302,6 +300,19 @@ static int alloc_agents(struct taxis_sim *sim)
 /* Everything but the agents' places: the signal grid, the neighbour
  * search, the threads' scratch and detection. Returns 0, or -1 with err
  * (every failure here is out of memory: the scene was valid). */
+/* The public state and the step's own in one block, zeroed; freed as one
+ * by taxis_sim_free. */
+static struct taxis_sim *sim_alloc(void)
+{
+    struct sim_block {
+        struct taxis_sim sim;
+        struct taxis_sim_work work;
+    } *block = calloc(1, sizeof *block);
+    if (!block) return NULL;
+    block->sim.work = &block->work;
+    return &block->sim;
+}
+
 static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
@@ -313,19 +324,19 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
         return -1;
     }
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
-    sim->nthreads = omp_get_max_threads();
-    sim->scratch = taxis_zone_results_alloc((size_t)sim->nthreads);
-    sim->share = taxis_share_create(sim->nthreads);
-    if (!sim->nb || !sim->scratch || !sim->share) goto oom;
+    sim->work->nthreads = omp_get_max_threads();
+    sim->work->scratch = taxis_zone_results_alloc((size_t)sim->work->nthreads);
+    sim->work->share = taxis_share_create(sim->work->nthreads);
+    if (!sim->nb || !sim->work->scratch || !sim->work->share) goto oom;
     if (s->detection) {
         sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
         if (!sim->detect) return -1;    /* a valid scene: only memory can fail it */
-        sim->nbr_start = calloc(sim->n + 1, sizeof *sim->nbr_start);
-        sim->nbr_end = calloc(sim->n, sizeof *sim->nbr_end);
-        sim->lists = calloc((size_t)sim->nthreads, sizeof *sim->lists);
-        sim->list_off = taxis_malloc2(sim->n, sizeof *sim->list_off);
-        sim->list_thr = taxis_malloc2(sim->n, sizeof *sim->list_thr);
-        if (!sim->nbr_start || !sim->nbr_end || !sim->lists || !sim->list_off || !sim->list_thr)
+        sim->work->nbr_start = calloc(sim->n + 1, sizeof *sim->work->nbr_start);
+        sim->work->nbr_end = calloc(sim->n, sizeof *sim->work->nbr_end);
+        sim->work->lists = calloc((size_t)sim->work->nthreads, sizeof *sim->work->lists);
+        sim->work->list_off = taxis_malloc2(sim->n, sizeof *sim->work->list_off);
+        sim->work->list_thr = taxis_malloc2(sim->n, sizeof *sim->work->list_thr);
+        if (!sim->work->nbr_start || !sim->work->nbr_end || !sim->work->lists || !sim->work->list_off || !sim->work->list_thr)
             goto oom;
     }
     /* rguess = 0: the first search radius is estimated from the local
@@ -338,7 +349,7 @@ oom:
 
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen)
 {
-    struct taxis_sim *sim = calloc(1, sizeof *sim);
+    struct taxis_sim *sim = sim_alloc();
     if (!sim) {
         snprintf(err, errlen, "out of memory");
         return NULL;
@@ -395,7 +406,7 @@ fail:
 struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err,
                                          size_t errlen)
 {
-    struct taxis_sim *sim = calloc(1, sizeof *sim);
+    struct taxis_sim *sim = sim_alloc();
     if (!sim) {
         snprintf(err, errlen, "out of memory");
         return NULL;
@@ -419,18 +430,18 @@ void taxis_sim_free(struct taxis_sim *sim)
     taxis_signal_free(sim->signal);
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
-    free(sim->nbr_start);
-    free(sim->nbr_end);
-    free(sim->nbr);
-    if (sim->lists)
-        for (int t = 0; t < sim->nthreads; t++) free(sim->lists[t].v);
-    free(sim->lists);
-    free(sim->list_off);
-    free(sim->list_thr);
-    if (sim->scratch)
-        for (int t = 0; t < sim->nthreads; t++) taxis_zone_result_free(&sim->scratch[t]);
-    free(sim->scratch);
-    taxis_share_free(sim->share);
+    free(sim->work->nbr_start);
+    free(sim->work->nbr_end);
+    free(sim->work->nbr);
+    if (sim->work->lists)
+        for (int t = 0; t < sim->work->nthreads; t++) free(sim->work->lists[t].v);
+    free(sim->work->lists);
+    free(sim->work->list_off);
+    free(sim->work->list_thr);
+    if (sim->work->scratch)
+        for (int t = 0; t < sim->work->nthreads; t++) taxis_zone_result_free(&sim->work->scratch[t]);
+    free(sim->work->scratch);
+    taxis_share_free(sim->work->share);
     free(sim);
 }
 
@@ -490,11 +501,11 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
         /* straight into the agent's slot of the CSR when it fits, in the
          * search's order (detection needs no order: see detect.c); otherwise
          * aside, placed after the search */
-        size_t b = sim->nbr_start[i], cap = sim->nbr_start[i + 1] - b;
+        size_t b = sim->work->nbr_start[i], cap = sim->work->nbr_start[i + 1] - b;
         const int *order = taxis_neighbours_order(sim->nb);   /* the zone lists ranks */
-        sim->nbr_end[i] = b + z->count;
+        sim->work->nbr_end[i] = b + z->count;
         if (z->count <= cap) {
-            int *restrict out = sim->nbr + b;
+            int *restrict out = sim->work->nbr + b;
             for (size_t k = 0; k < z->count; k++) out[k] = order[z->idx[k]];
             c->src_thr[i] = -1;
         } else {
@@ -513,20 +524,20 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
 static int csr_layout(struct taxis_sim *sim)
 {
     size_t n = sim->n;
-    int first = sim->step == 0 && sim->nbr_start[n] == 0;
+    int first = sim->step == 0 && sim->work->nbr_start[n] == 0;
     size_t total = 0;
     for (size_t i = 0; i < n; i++) {
         size_t last = first ? 2 * (size_t)sim->scene.neighbours
-                            : sim->nbr_end[i] - sim->nbr_start[i];
-        sim->nbr_start[i] = total;
+                            : sim->work->nbr_end[i] - sim->work->nbr_start[i];
+        sim->work->nbr_start[i] = total;
         total += last + last / 4 + 4;
     }
-    sim->nbr_start[n] = total;
-    if (total > sim->nbr_cap) {
-        int *v = taxis_realloc2(sim->nbr, total, sizeof *v);
+    sim->work->nbr_start[n] = total;
+    if (total > sim->work->nbr_cap) {
+        int *v = taxis_realloc2(sim->work->nbr, total, sizeof *v);
         if (!v) return -1;
-        sim->nbr = v;
-        sim->nbr_cap = total;
+        sim->work->nbr = v;
+        sim->work->nbr_cap = total;
     }
     return 0;
 }
@@ -538,36 +549,36 @@ static int csr_place_overflow(struct taxis_sim *sim)
 {
     size_t n = sim->n;
     int any = 0;
-    for (size_t i = 0; i < n && !any; i++) any = sim->list_thr[i] >= 0;
+    for (size_t i = 0; i < n && !any; i++) any = sim->work->list_thr[i] >= 0;
     if (!any) return 0;
     size_t total = 0;
     for (size_t i = 0; i < n; i++) {
-        size_t cap = sim->nbr_start[i + 1] - sim->nbr_start[i];
-        size_t cnt = sim->nbr_end[i] - sim->nbr_start[i];
+        size_t cap = sim->work->nbr_start[i + 1] - sim->work->nbr_start[i];
+        size_t cnt = sim->work->nbr_end[i] - sim->work->nbr_start[i];
         total += cnt > cap ? cnt : cap;
     }
-    if (total > sim->nbr_cap) {
-        int *v = taxis_realloc2(sim->nbr, total, sizeof *v);
+    if (total > sim->work->nbr_cap) {
+        int *v = taxis_realloc2(sim->work->nbr, total, sizeof *v);
         if (!v) return -1;
-        sim->nbr = v;
-        sim->nbr_cap = total;
+        sim->work->nbr = v;
+        sim->work->nbr_cap = total;
     }
     size_t end = total;                   /* new start of agent i+1 */
     for (size_t k = n; k-- > 0;) {
-        size_t b = sim->nbr_start[k], cap = sim->nbr_start[k + 1] - b;
-        size_t cnt = sim->nbr_end[k] - b;
+        size_t b = sim->work->nbr_start[k], cap = sim->work->nbr_start[k + 1] - b;
+        size_t cnt = sim->work->nbr_end[k] - b;
         size_t nb = end - (cnt > cap ? cnt : cap);
-        if (sim->list_thr[k] < 0) {
-            if (nb != b) memmove(sim->nbr + nb, sim->nbr + b, cnt * sizeof *sim->nbr);
+        if (sim->work->list_thr[k] < 0) {
+            if (nb != b) memmove(sim->work->nbr + nb, sim->work->nbr + b, cnt * sizeof *sim->work->nbr);
         } else {
-            memcpy(sim->nbr + nb, sim->lists[sim->list_thr[k]].v + sim->list_off[k],
-                   cnt * sizeof *sim->nbr);
+            memcpy(sim->work->nbr + nb, sim->work->lists[sim->work->list_thr[k]].v + sim->work->list_off[k],
+                   cnt * sizeof *sim->work->nbr);
         }
-        sim->nbr_start[k + 1] = end;
-        sim->nbr_end[k] = nb + cnt;
+        sim->work->nbr_start[k + 1] = end;
+        sim->work->nbr_end[k] = nb + cnt;
         end = nb;
     }
-    sim->nbr_start[0] = 0;
+    sim->work->nbr_start[0] = 0;
     return 0;
 }
 
@@ -577,10 +588,10 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     size_t n = sim->n;
     int want_lists = sim->detect != NULL;
     taxis_neighbours_build(sim->nb, sim->x, sim->y);
-    int nthreads = sim->nthreads;
-    struct taxis_list_buf *bufs = want_lists ? sim->lists : NULL;
-    size_t *src_off = sim->list_off;
-    int *src_thr = sim->list_thr;
+    int nthreads = sim->work->nthreads;
+    struct taxis_list_buf *bufs = want_lists ? sim->work->lists : NULL;
+    size_t *src_off = sim->work->list_off;
+    int *src_thr = sim->work->list_thr;
     int failed = 0;
     if (bufs) {
         for (int t = 0; t < nthreads; t++) bufs[t].len = 0;
@@ -589,7 +600,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     if (!failed) {
         struct zone_ctx ctx = { sim, taxis_density_for(taxis_isa()), bufs, src_off, src_thr };
         failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
-                                            sim->scratch, nthreads, visit_zone, &ctx) != 0;
+                                            sim->work->scratch, nthreads, visit_zone, &ctx) != 0;
     }
     if (!failed && bufs) failed = csr_place_overflow(sim) != 0;
     if (failed) {
@@ -744,7 +755,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     if (sim->detect) {
         struct taxis_zone_view zv = {
             .n = n, .x = sim->x, .y = sim->y, .u = sim->u, .h = sim->h,
-            .nbr_start = sim->nbr_start, .nbr = sim->nbr, .nbr_end = sim->nbr_end,
+            .nbr_start = sim->work->nbr_start, .nbr = sim->work->nbr, .nbr_end = sim->work->nbr_end,
             .half_width = s->half_width, .periodic = s->boundary == TAXIS_PERIODIC,
         };
         if (taxis_detect_update(sim->detect, &zv, sim->step) != 0) {
@@ -780,8 +791,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     {
         const int t = omp_get_thread_num();
         #pragma omp single
-        taxis_share_reset(sim->share, (n + GRAD_AGENTS - 1) / GRAD_AGENTS, omp_get_num_threads());
-        for (long b; (b = taxis_share_next(sim->share, t)) >= 0;) {
+        taxis_share_reset(sim->work->share, (n + GRAD_AGENTS - 1) / GRAD_AGENTS, omp_get_num_threads());
+        for (long b; (b = taxis_share_next(sim->work->share, t)) >= 0;) {
             const size_t i0 = (size_t)b * GRAD_AGENTS, i1 = i0 + GRAD_AGENTS;
             chemotaxis(s, sim->signal, i0, i1 < n ? i1 : n, sim->x, sim->y, sim->h, sim->vx, sim->vy);
         }

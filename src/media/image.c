@@ -45,7 +45,8 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
     if (png && info && !setjmp(png_jmpbuf(png))) {
         png_init_io(png, f);
         png_set_compression_level(png, level < 0 ? 6 : level > 9 ? 9 : level);
-        /* Fast settings (level <= 1) skip filtering: 3-5x faster at 1080p. */
+        /* Fast settings (level <= 1) skip filtering, which costs most of
+         * the time of a large frame. */
         png_set_filter(png, PNG_FILTER_TYPE_BASE, level <= 1 ? PNG_FILTER_NONE : PNG_ALL_FILTERS);
         png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB,
                      PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

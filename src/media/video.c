@@ -313,9 +313,8 @@ static struct taxis_video *video_open_at(const char *path, const char *name,
      * SWS_FULL_CHR_H_INP computes chroma at every pixel (in swscale's SIMD
      * input code) and SWS_AREA then averages each 2x2 block. The default
      * instead takes chroma from pixel pairs in scalar C and filters them
-     * bilinearly: on 1080p frames 11-12 ms against 6-7, and off the exact
-     * 2x2 mean by 0.47 rms (max 18) against 0.20 (max 0.6) on a Fig. 5
-     * frame. */
+     * bilinearly: slower, and farther from the exact 2x2 mean
+     * (bench/HISTORY.md has the figures). */
     v->sws = sws_getContext(v->w, v->h, AV_PIX_FMT_RGBA, v->w, v->h, AV_PIX_FMT_YUV420P,
                             SWS_AREA | SWS_FULL_CHR_H_INP, NULL, NULL, NULL);
     if (!v->sws) {

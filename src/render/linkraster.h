@@ -1,11 +1,10 @@
 /* linkraster: the link layer rasterised on the CPU into a premultiplied
  * RGBA8 image, composited over the heatmap by one textured quad.
  *
- * llvmpipe sets up every GL line on the calling thread (about 1.5 us a
- * line at 1080p here: 1e5 short links ~150 ms as GL lines); this pass draws
- * the same lines -- the coverage formula of shaders/links.frag, 'over' in
- * link order -- on all threads, 1.3-1.9x faster as measured by
- * bench_render (it costs ~20 ns a blended pixel on one thread). */
+ * llvmpipe sets up every GL line on the calling thread, which makes many
+ * short links slow as GL lines; this pass draws the same lines -- the
+ * coverage formula of shaders/links.frag, 'over' in link order -- on all
+ * threads (bench_render measures both; bench/HISTORY.md has the figures). */
 #ifndef TAXIS_LINKRASTER_H
 #define TAXIS_LINKRASTER_H
 

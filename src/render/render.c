@@ -353,7 +353,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     r->timing = o->timing;
     /* The domain, when both layers over the heatmap are drawn on the CPU:
      * composited on the CPU into the finished frame with OSMesa (a
-     * full-domain pass costs llvmpipe 10-25 ms at 1080p), by the
+     * full-domain pass is dear on llvmpipe), by the
      * heatlayer pass with EGL (a GPU does it for nothing);
      * the option compose chooses otherwise. */
     r->compose_cpu = o->compose == TAXIS_COMPOSE_CPU ? 1 : o->compose == TAXIS_COMPOSE_GL ? 0 : -1;
@@ -902,9 +902,8 @@ static int occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot 
     r->opaque_on = 0;
     /* Only where GL draws: llvmpipe sets up each GL point and line on one
      * thread, so leaving hidden ones out pays; the CPU rasters draw a disc
-     * or a short link in about the time its test takes (at 1080p the pass
-     * cost more than it saved there: 10^5 agents 48 against 43 ms a
-     * frame). */
+     * or a short link in about the time its test takes, so there the pass
+     * would cost more than it saves (bench/HISTORY.md). */
     const int gl_points = r->o.particle_raster != TAXIS_LINK_RASTER_CPU;
     const int gl_lines = (r->o.layers & TAXIS_LAYER_LINKS) && r->o.link_raster != TAXIS_LINK_RASTER_CPU;
     if (!r->cull || !particles || !s->n || !(gl_points || gl_lines)) return 0;
@@ -1175,8 +1174,8 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
     }
     double a = s->half_width, L = 2.0 * a, scale = r->dom_s / L, lw = r->o.link_width;
     double ramp = 0.5 * lw + 0.5 + 0.25, halfw = 0.5 * line_raster_width(lw);
-    /* Links under opaque discs are left out only for GL lines (~1.5 us of
-     * set-up each on llvmpipe): the CPU raster draws a short link in about
+    /* Links under opaque discs are left out only for GL lines (llvmpipe
+     * sets each up on one thread): the CPU raster draws a short link in about
      * the time its visibility test takes, and the bytes are the same
      * either way */
     int cull = r->cull && r->opaque_on && (r->o.layers & TAXIS_LAYER_PARTICLES) && s->n && !cpu;
@@ -1193,7 +1192,7 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
         }
     }
     /* the pieces in link order: chunks of links counted, then filled from
-     * their offsets, in parallel (1e5 links took ~5-10 ms on one thread) */
+     * their offsets, in parallel */
     enum { LCHUNK = 4096 };
     const size_t nch = (s->nlinks + LCHUNK - 1) / LCHUNK;
     if (taxis_grow((void **)&r->chunk_off, &r->chunk_off_cap, nch + 1, sizeof *r->chunk_off) != 0)

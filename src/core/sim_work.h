@@ -1,0 +1,26 @@
+/* sim_work: the parts of a run's state that only the step uses (sim.c):
+ * the zone lists it builds for detection and the threads' buffers.
+ * Internal to the core (and its tests). */
+#ifndef TAXIS_SIM_WORK_H
+#define TAXIS_SIM_WORK_H
+
+#include <stddef.h>
+
+struct taxis_list_buf;
+struct taxis_zone_result;
+struct taxis_share;
+
+struct taxis_sim_work {
+    size_t *nbr_start;          /* CSR zone lists, only built for detection: agent i's */
+    size_t *nbr_end;            /* list is nbr[nbr_start[i] .. nbr_end[i]) (slots have room) */
+    int *nbr;
+    size_t nbr_cap;
+    struct taxis_list_buf *lists; /* per-thread zone lists before the CSR, kept across steps */
+    size_t *list_off;           /* agent i's list: lists[list_thr[i]] at list_off[i] */
+    int *list_thr;
+    int nthreads;
+    struct taxis_zone_result *scratch; /* one per thread */
+    struct taxis_share *share;  /* the per-agent loops' stretches (share.h) */
+};
+
+#endif
