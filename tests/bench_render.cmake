@@ -8,3 +8,9 @@ if(TARGET taxis_gfx)
     target_compile_definitions(bench_render PRIVATE TAXIS_BIN="$<TARGET_FILE:taxis>")
   endif()
 endif()
+
+# bench_checkpoint big [N] | paper [REPS]: checkpoints and VTK dumps at 10^6
+# agents, and checkpoints' cost in the paper's run (bench/bench_checkpoint.c).
+# A benchmark, not a test: not registered with CTest.
+add_executable(bench_checkpoint ${CMAKE_CURRENT_LIST_DIR}/../bench/bench_checkpoint.c)
+target_link_libraries(bench_checkpoint PRIVATE taxis_core)
