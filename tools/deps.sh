@@ -9,7 +9,8 @@ pkgs=(build-essential cmake pkg-config
       libavcodec-dev libavformat-dev libswscale-dev libavutil-dev ffmpeg
       libopenmpi-dev openmpi-bin
       slurmctld slurmd slurm-client munge
-      zlib1g-dev python3-vtk9)
+      zlib1g-dev python3-vtk9
+      clang libclang-rt-14-dev libomp-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
