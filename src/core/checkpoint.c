@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -318,7 +319,7 @@ static int section(struct in *all, uint32_t tag, struct in *r)
     return 0;
 }
 
-/* The whole file in memory. NULL with err. */
+/* The whole file in memory, in one allocation of its size. NULL with err. */
 static unsigned char *slurp(const char *path, size_t *len, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
@@ -326,19 +327,20 @@ static unsigned char *slurp(const char *path, size_t *len, char *err, size_t err
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return NULL;
     }
-    unsigned char *buf = NULL;
-    size_t cap = 0, n = 0;
-    for (;;) {
-        if (taxis_grow((void **)&buf, &cap, n + (1u << 20), 1) != 0) {
-            snprintf(err, errlen, "%s: out of memory reading it", path);
-            free(buf);
-            fclose(f);
-            return NULL;
-        }
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (got == 0) break;
+    struct stat st;
+    if (fstat(fileno(f), &st) != 0 || st.st_size < 0) {
+        snprintf(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+        fclose(f);
+        return NULL;
     }
+    size_t n = (size_t)st.st_size;
+    unsigned char *buf = malloc(n ? n : 1);
+    if (!buf) {
+        snprintf(err, errlen, "%s: out of memory reading its %zu bytes", path, n);
+        fclose(f);
+        return NULL;
+    }
+    size_t got = fread(buf, 1, n, f);
     int bad = ferror(f);
     fclose(f);
     if (bad) {
@@ -346,7 +348,7 @@ static unsigned char *slurp(const char *path, size_t *len, char *err, size_t err
         free(buf);
         return NULL;
     }
-    *len = n;
+    *len = got;                 /* a shorter read is a truncated file, found by the header */
     return buf;
 }
 
