@@ -78,6 +78,10 @@ struct run {
     long first_step;                    /* 0, or the step after the one resumed from */
     struct taxis_run_marks resume_marks; /* what the checkpoint resumed from recorded */
     struct taxis_checkpoint held;       /* the last state the movie can go on from */
+    struct taxis_checkpoint writing;    /* a copy of it, being written on its own thread */
+    pthread_t ck_thread;
+    int ck_busy, ck_rc;                 /* the thread runs; what it returned */
+    char ck_path[1200], ck_err[1024];
     int checkpoints;                    /* written */
     int movie_refused;                  /* a resume found the movie short or not this run's */
     enum run_status status;
@@ -275,10 +279,30 @@ static int capture(struct run *r, struct taxis_checkpoint *c)
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
 
+static void *checkpoint_main(void *arg)
+{
+    struct run *r = arg;
+    r->ck_rc = taxis_checkpoint_write(&r->writing, r->ck_path, r->ck_err, sizeof r->ck_err);
+    return NULL;
+}
+
+/* Wait for the checkpoint being written. -1: it failed (r->err says why). */
+static int checkpoint_join(struct run *r)
+{
+    if (!r->ck_busy) return 0;
+    pthread_join(r->ck_thread, NULL);
+    r->ck_busy = 0;
+    if (r->ck_rc == 0) return 0;
+    snprintf(r->err, sizeof r->err, "%s", r->ck_err);
+    return -1;
+}
+
 /* DIR/checkpoint: the latest state the run can go on from -- now, or with
  * a movie the end of its last whole GOP, kept since (re-run on resume) --
- * once every frame and row it counts is in its file. */
-static int write_checkpoint(struct run *r)
+ * once every frame and row it counts is in its file. The file is written
+ * (and fsync'ed, which waits for the disk) on a thread of its own while
+ * the steps go on, from a copy; `wait`: here, at the end. */
+static int write_checkpoint(struct run *r, int wait)
 {
     if (resumable(r) && capture(r, &r->held) != 0) return -1;
     if (!r->held.buf) return 0;        /* the movie's first GOP is not whole yet */
@@ -288,11 +312,30 @@ static int write_checkpoint(struct run *r)
         snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed", r->sim->step);
         return -1;
     }
-    char path[1200];
-    snprintf(path, sizeof path, "%s/checkpoint", r->dir);
-    if (taxis_checkpoint_write(&r->held, path, r->err, sizeof r->err) != 0) return -1;
+    if (checkpoint_join(r) != 0) return -1;
+    struct taxis_checkpoint *w = &r->writing;
+    if (w->cap < r->held.len) {
+        unsigned char *b = realloc(w->buf, r->held.len);
+        if (!b) {
+            snprintf(r->err, sizeof r->err, "out of memory for a copy of the checkpoint");
+            return -1;
+        }
+        w->buf = b;
+        w->cap = r->held.len;
+    }
+    memcpy(w->buf, r->held.buf, r->held.len);
+    w->len = r->held.len;
+    w->step = r->held.step;
+    snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
     r->checkpoints++;
-    return 0;
+    if (!wait && pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
+        r->ck_busy = 1;
+        return 0;
+    }
+    r->ck_rc = taxis_checkpoint_write(w, r->ck_path, r->ck_err, sizeof r->ck_err);
+    if (r->ck_rc == 0) return 0;
+    snprintf(r->err, sizeof r->err, "%s", r->ck_err);
+    return -1;
 }
 
 /* After a step's files and frame: keep the state where the movie closed a
@@ -303,7 +346,7 @@ static int after_step(struct run *r, long step, long frames_before)
         return -1;
     const long every = r->scene.checkpoint_every;
     if (every > 0 && step > 0 && step % every == 0 && step < r->scene.steps)
-        return write_checkpoint(r);
+        return write_checkpoint(r, 0);
     return 0;
 }
 
@@ -382,7 +425,9 @@ static int run_exit_status(const struct run *r)
 
 static void run_free(struct run *r)
 {
+    checkpoint_join(r);
     taxis_checkpoint_release(&r->held);
+    taxis_checkpoint_release(&r->writing);
     taxis_renderstage_free(r->stage);   /* before the queue whose slots it draws into */
     taxis_framequeue_free(r->frames);
     taxis_figure_free(r->fig);
@@ -589,7 +634,8 @@ int taxis_run(const struct taxis_run_args *a)
         }
         taxis_progress_update(&r.prog, step, r.nframes);
     }
-    if (r.status != RUN_FAILED && write_checkpoint(&r) != 0) r.status = RUN_FAILED;
+    if (r.status != RUN_FAILED && write_checkpoint(&r, 1) != 0) r.status = RUN_FAILED;
+    if (checkpoint_join(&r) != 0) r.status = RUN_FAILED;
 
 end:
     watchdog_stop(&r);
