@@ -111,22 +111,25 @@ threads)
   for f in particles/000008.csv links/000008.csv series.csv; do
     cmp -s "$T/big1/$f" "$T/big2/$f" || fail "5000 agents: $f differs between 1 and 2 threads"
   done
-  # the zone search's plain candidate scan gives the bits of its AVX2 and
-  # AVX-512 ones (those the CPU has: big2 ran the fastest)
-  for v in PLAIN_SCAN NO_AVX512; do
-    env "TAXIS_$v=1" "$TAXIS" run "$T/small.yaml" --out "$T/$v" --threads 2 --quiet \
+  # the plain loops give the bits of the AVX2 and AVX-512 ones (those the
+  # CPU has: big2 ran the fastest); tests/isa_check.sh compares frames too
+  for v in plain avx2; do
+    env "TAXIS_ISA=$v" "$TAXIS" run "$T/small.yaml" --out "$T/$v" --threads 2 --quiet \
         --set render.enabled=false --set agents.count=5000 --set agents.mass=0.0002 \
-        --set agents.h_min=0 --set time.steps=8 --set output.dump_every=8 || fail "TAXIS_$v=1"
+        --set agents.h_min=0 --set time.steps=8 --set output.dump_every=8 || fail "TAXIS_ISA=$v"
     for f in particles/000008.csv links/000008.csv series.csv; do
-      cmp -s "$T/big2/$f" "$T/$v/$f" || fail "5000 agents: $f differs with TAXIS_$v=1"
+      cmp -s "$T/big2/$f" "$T/$v/$f" || fail "5000 agents: $f differs with TAXIS_ISA=$v"
     done
   done
   ;;
 interrupt)
   # SIGINT mid-run: exit 130, frames so far, data files and a playable movie
+  # (a background job of this script starts with SIGINT ignored until taxis
+  # installs its handler, so the signal is sent once the run has drawn frames,
+  # not after a guessed delay that a loaded machine can outlast)
   "$TAXIS" run "$T/small.yaml" --out "$T/int" --quiet --set time.steps=100000 --set render.every=1 &
   pid=$!
-  sleep 3
+  for i in $(seq 1 600); do [ -e "$T/int/frames/000002.png" ] && break; sleep 0.1; done
   kill -INT $pid
   wait $pid
   rc=$?
@@ -144,7 +147,8 @@ interrupt)
   "$TAXIS" run "$T/small.yaml" --out "$T/long" --quiet --set agents.count=2500 --set agents.mass=0.0004 \
       --set agents.h_min=1.41 --set time.steps=50 --set render.enabled=false &
   pid=$!
-  sleep 3
+  for i in $(seq 1 600); do [ -e "$T/long/series.csv.part" ] && break; sleep 0.1; done
+  sleep 1
   kill -TERM $pid
   t0=$(date +%s%N)
   wait $pid

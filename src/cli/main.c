@@ -20,7 +20,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: taxis run SCENE [--out DIR] [--force] [--set KEY=VALUE]... [--threads N]\n"
-            "                 [--quiet] [--reference DIR]\n"
+            "                 [--quiet] [--reference DIR] [--timing]\n"
             "       taxis run --resume DIR [--set time.steps=N] [--threads N] [--quiet]\n"
             "       taxis info SCENE [--set KEY=VALUE]...\n"
             "       taxis sweep SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet]\n"
@@ -209,6 +209,7 @@ int main(int argc, char **argv)
             }
             a.threads = (int)t;
         } else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;
+        else if (!strcmp(s, "--timing")) a.timing = 1;
         else if (s[0] != '-' && !a.scene) a.scene = s;
         else {
             fprintf(stderr, "taxis %s: bad argument '%s'\n", cmd, s);
