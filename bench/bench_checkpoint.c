@@ -27,6 +27,7 @@
 #include "taxis/scene.h"
 #include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "../src/core/sim_work.h"
 #include "taxis/vtk.h"
 
 #ifndef M_PI
@@ -101,7 +102,7 @@ static double sim_bytes(const struct taxis_sim *sim)
     if (sim->detect) {
         struct taxis_detect_state v;
         taxis_detect_state_view(sim->detect, &v);
-        b += 4.0 * (double)sim->nbr_cap + 8 * 2 * (n + 1) + 12 * n; /* zone CSR */
+        b += 4.0 * (double)sim->work->nbr_cap + 8 * 2 * (n + 1) + 12 * n; /* zone CSR */
         b += 2 * (4 + 8) * (double)v.link_start[v.n] + 2 * 8 * (n + 1) + 20 * 4 * n;
     }
     return b;
