@@ -65,7 +65,7 @@ const char *taxis_renderer_gl_info(const struct taxis_renderer *r);
 
 /* How many particles and link pieces the last frame left out because
  * opaque discs drawn after them hide every pixel they would touch (0 with
- * TAXIS_RENDER_NO_CULL=1). */
+ * the option no_cull). */
 void taxis_render_culled(const struct taxis_renderer *r, size_t *particles, size_t *links);
 
 /* Pixel coordinates (x right, y down, pixel (i, j) covers [i, i+1) x

@@ -91,23 +91,17 @@ int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int hei
 
 /* ---- reading -------------------------------------------------------------- */
 
-int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen)
+/* The 8-byte signature, then the size from the IHDR chunk that must come
+ * first, checked against the cap before libpng reads on (a small file can
+ * claim a huge image); f left just after the signature. 0, or -1 with err
+ * filled. */
+static int check_header(FILE *f, const char *path, char *err, size_t errlen)
 {
-    img->width = img->height = 0;
-    img->rgb = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
     unsigned char sig[8], ihdr[16];
     if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
         snprintf(err, errlen, "%s: not a PNG file", path);
-        fclose(f);
         return -1;
     }
-    /* The size, from the IHDR chunk that must come first, checked against
-     * the cap before libpng reads on (a small file can claim a huge image). */
     if (fread(ihdr, 1, 16, f) == 16 && !memcmp(ihdr + 4, "IHDR", 4)) {
         uint64_t cw = (uint64_t)ihdr[8] << 24 | (uint64_t)ihdr[9] << 16 | (uint64_t)ihdr[10] << 8 | ihdr[11];
         uint64_t ch = (uint64_t)ihdr[12] << 24 | (uint64_t)ihdr[13] << 16 | (uint64_t)ihdr[14] << 8 | ihdr[15];
@@ -115,82 +109,126 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
             snprintf(err, errlen, "%s: a %llux%llu PNG is larger than taxis reads (%u pixels, %u a side)",
                      path, (unsigned long long)cw, (unsigned long long)ch,
                      (unsigned)TAXIS_PNG_MAX_PIXELS, (unsigned)TAXIS_PNG_MAX_SIDE);
-            fclose(f);
             return -1;
         }
     }
     if (fseek(f, 8, SEEK_SET) != 0) {
         snprintf(err, errlen, "%s: cannot seek: %s", path, strerror(errno));
-        fclose(f);
         return -1;
     }
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
-    png_infop info = png ? png_create_info_struct(png) : NULL;
-    uint8_t *volatile rgb = NULL;
-    png_bytep *volatile rows = NULL;
-    volatile int ok = 0;
-    png_uint_32 w = 0, h = 0;
-    volatile int too_large = 0;
-    if (png && info && !setjmp(png_jmpbuf(png))) {
-        png_init_io(png, f);
-        png_set_sig_bytes(png, 8);
-        /* libpng's own caps on the sides and on one chunk's memory */
-        png_set_user_limits(png, TAXIS_PNG_MAX_SIDE, TAXIS_PNG_MAX_SIDE);
-        png_set_chunk_malloc_max(png, 8u << 20);
-        /* Only the pixels are read: every ancillary chunk is skipped unread
-         * (libpng would otherwise buffer a claimed 1 GB sPLT, say; tRNS
-         * would only add the alpha that is stripped). */
-        static const png_byte ancillary[] = "bKGD\0cHRM\0eXIf\0gAMA\0hIST\0iCCP\0iTXt\0oFFs\0"
-                                            "pCAL\0pHYs\0sBIT\0sCAL\0sPLT\0sRGB\0tEXt\0tIME\0"
-                                            "tRNS\0zTXt";
-        png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, NULL, 0);
-        png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, ancillary, (int)(sizeof ancillary / 5));
-        png_read_info(png, info);
-        w = png_get_image_width(png, info);
-        h = png_get_image_height(png, info);
-        if ((uint64_t)w * h > TAXIS_PNG_MAX_PIXELS) {   /* checked above; kept as a guard */
-            too_large = 1;
-            png_error(png, "too large");
-        }
-        int ct = png_get_color_type(png, info);
-        int depth = png_get_bit_depth(png, info);
-        /* Normalise everything to 8-bit RGB. */
-        if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-        if (ct == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
-        if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
-        if (depth == 16) png_set_strip_16(png);
-        if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
-        png_set_strip_alpha(png);
-        png_set_interlace_handling(png);
-        png_read_update_info(png, info);
-        if (w > 0 && h > 0 && png_get_rowbytes(png, info) == (size_t)w * 3) {
-            rgb = taxis_malloc2((size_t)w * h, 3);
-            rows = taxis_malloc2(h, sizeof *rows);
-            if (rgb && rows) {
-                for (png_uint_32 y = 0; y < h; y++) rows[y] = rgb + (size_t)y * w * 3;
-                png_read_image(png, rows);
-                png_read_end(png, NULL);
-                ok = 1;
-            }
-        }
+    return 0;
+}
+
+/* libpng's caps on the sides and on one chunk's memory. Only the pixels
+ * are read: every ancillary chunk is skipped unread (libpng would
+ * otherwise buffer a claimed 1 GB sPLT, say; tRNS would only add the
+ * alpha that is stripped). */
+static void set_limits(png_structp png)
+{
+    png_set_user_limits(png, TAXIS_PNG_MAX_SIDE, TAXIS_PNG_MAX_SIDE);
+    png_set_chunk_malloc_max(png, 8u << 20);
+    static const png_byte ancillary[] = "bKGD\0cHRM\0eXIf\0gAMA\0hIST\0iCCP\0iTXt\0oFFs\0"
+                                        "pCAL\0pHYs\0sBIT\0sCAL\0sPLT\0sRGB\0tEXt\0tIME\0"
+                                        "tRNS\0zTXt";
+    png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, NULL, 0);
+    png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, ancillary, (int)(sizeof ancillary / 5));
+}
+
+/* Every colour type and depth normalised to 8-bit RGB. */
+static void set_rgb8(png_structp png, png_infop info)
+{
+    int ct = png_get_color_type(png, info);
+    int depth = png_get_bit_depth(png, info);
+    if (ct == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+    if (ct == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    if (depth == 16) png_set_strip_16(png);
+    if (ct == PNG_COLOR_TYPE_GRAY || ct == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
+    png_set_strip_alpha(png);
+    png_set_interlace_handling(png);
+}
+
+/* What decode() got, for the caller to keep or free and to name the error. */
+struct decoded {
+    png_uint_32 w, h;
+    uint8_t *rgb;
+    png_bytep *rows;
+    int too_large;
+};
+
+/* libpng's read of f (after the signature) into d->rgb; 1 when every
+ * pixel was read. A libpng error jumps back to the setjmp here (0): d is
+ * the caller's, so what was set before the jump stays valid, and
+ * noinline keeps that setjmp out of the caller's frame. */
+__attribute__((noinline)) static int decode(png_structp png, png_infop info, FILE *f,
+                                            struct decoded *d)
+{
+    if (setjmp(png_jmpbuf(png))) return 0;
+    png_init_io(png, f);
+    png_set_sig_bytes(png, 8);
+    set_limits(png);
+    png_read_info(png, info);
+    d->w = png_get_image_width(png, info);
+    d->h = png_get_image_height(png, info);
+    if ((uint64_t)d->w * d->h > TAXIS_PNG_MAX_PIXELS) {   /* checked above; kept as a guard */
+        d->too_large = 1;
+        png_error(png, "too large");
     }
+    set_rgb8(png, info);
+    png_read_update_info(png, info);
+    if (!(d->w > 0 && d->h > 0 && png_get_rowbytes(png, info) == (size_t)d->w * 3)) return 0;
+    d->rgb = taxis_malloc2((size_t)d->w * d->h, 3);
+    d->rows = taxis_malloc2(d->h, sizeof *d->rows);
+    if (!d->rgb || !d->rows) return 0;
+    for (png_uint_32 y = 0; y < d->h; y++) d->rows[y] = d->rgb + (size_t)y * d->w * 3;
+    png_read_image(png, d->rows);
+    png_read_end(png, NULL);
+    return 1;
+}
+
+static void decode_error(const char *path, const struct decoded *d, char *err, size_t errlen)
+{
+    if (d->too_large)
+        snprintf(err, errlen, "%s: a %ux%u PNG is larger than the %u pixels taxis reads", path,
+                 (unsigned)d->w, (unsigned)d->h, (unsigned)TAXIS_PNG_MAX_PIXELS);
+    else if (d->w > 0 && d->h > 0 && (!d->rgb || !d->rows))
+        snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)d->w,
+                 (unsigned)d->h);
+    else
+        snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported)", path);
+}
+
+int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen)
+{
+    struct decoded d = { 0 };
+    png_structp png = NULL;
+    png_infop info = NULL;
+    int ok = 0;
+
+    img->width = img->height = 0;
+    img->rgb = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    if (check_header(f, path, err, errlen) != 0) goto end;
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    info = png ? png_create_info_struct(png) : NULL;
+    ok = png && info && decode(png, info, f, &d);
+    if (!ok) decode_error(path, &d, err, errlen);
+
+end:
     png_destroy_read_struct(&png, &info, NULL);
     fclose(f);
-    free(rows);
+    free(d.rows);
     if (!ok) {
-        free(rgb);
-        if (too_large)
-            snprintf(err, errlen, "%s: a %ux%u PNG is larger than the %u pixels taxis reads", path,
-                     (unsigned)w, (unsigned)h, (unsigned)TAXIS_PNG_MAX_PIXELS);
-        else if (w > 0 && h > 0 && (!rgb || !rows))
-            snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)w, (unsigned)h);
-        else
-            snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported)", path);
+        free(d.rgb);
         return -1;
     }
-    img->width = (int)w;
-    img->height = (int)h;
-    img->rgb = rgb;
+    img->width = (int)d.w;
+    img->height = (int)d.h;
+    img->rgb = d.rgb;
     return 0;
 }
 

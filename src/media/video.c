@@ -228,29 +228,14 @@ static void video_free(struct taxis_video *v)
 
 static int mux_packet(struct taxis_video *v, AVPacket *pkt, char *err, size_t errlen);
 
-/* Open a movie written to path, in the container that `name` implies. */
-static struct taxis_video *video_open_at(const char *path, const char *name,
-                                         const struct taxis_video_params *p, char *note,
-                                         size_t notelen, char *err, size_t errlen)
+/* A movie's state before anything is opened: the sizes (even, for
+ * yuv420p), the time base 1/fps, a GOP a second, the caller's parameters
+ * with the preset and codec copied in. */
+static struct taxis_video *video_new(const struct taxis_video_params *p)
 {
-    char eb[AV_ERROR_MAX_STRING_SIZE];
-    AVDictionary *opts = NULL;
-    struct taxis_video *v = NULL;
-    int ret;
-
-    if (note && notelen)
-        note[0] = '\0';
-    quiet_libav();
-    if (!path || !p || p->width <= 0 || p->height <= 0 || p->fps <= 0) {
-        seterr(err, errlen, "video: invalid parameters (size %dx%d, fps %d)", p ? p->width : 0,
-               p ? p->height : 0, p ? p->fps : 0);
+    struct taxis_video *v = calloc(1, sizeof *v);
+    if (!v)
         return NULL;
-    }
-    v = calloc(1, sizeof *v);
-    if (!v) {
-        seterr(err, errlen, "video: out of memory");
-        return NULL;
-    }
     v->in_w = p->width;
     v->in_h = p->height;
     v->w = (p->width + 1) & ~1;
@@ -262,33 +247,37 @@ static struct taxis_video *video_open_at(const char *path, const char *name,
     snprintf(v->codec, sizeof v->codec, "%s", p->codec && *p->codec ? p->codec : DEFAULT_CODEC);
     v->params.preset = v->preset;
     v->params.codec = v->codec;
+    return v;
+}
 
-    ret = avformat_alloc_output_context2(&v->fmt, av_guess_format(NULL, name, NULL), NULL, path);
-    if (ret < 0 || !v->fmt) {
-        seterr(err, errlen, "%s: cannot deduce a container from the name: %s", path,
-               averr(ret < 0 ? ret : AVERROR_MUXER_NOT_FOUND, eb));
-        goto end;
-    }
-    if (open_some_encoder(v, p, note, notelen, err, errlen) < 0)
-        goto end;
-
+/* The stream, with the encoder's time base, rate and parameters. */
+static int add_stream(struct taxis_video *v, const char *path, char *err, size_t errlen)
+{
+    int ret;
     v->st = avformat_new_stream(v->fmt, NULL);
     if (!v->st) {
         seterr(err, errlen, "%s: cannot add a stream", path);
-        goto end;
+        return -1;
     }
     v->st->time_base = v->enc->time_base;
     v->st->avg_frame_rate = v->enc->framerate;
     if ((ret = avcodec_parameters_from_context(v->st->codecpar, v->enc)) < 0) {
         seterr_av(err, errlen, ret, "video: stream parameters");
-        goto end;
+        return -1;
     }
+    return 0;
+}
 
+/* The one reusable frame, tagged as the encoder is, the packet, and the
+ * even-sized copy odd input sizes need. */
+static int alloc_frame(struct taxis_video *v, char *err, size_t errlen)
+{
+    int ret;
     v->frame = av_frame_alloc();
     v->pkt = av_packet_alloc();
     if (!v->frame || !v->pkt) {
         seterr(err, errlen, "video: out of memory");
-        goto end;
+        return -1;
     }
     v->frame->format = v->enc->pix_fmt;
     v->frame->width = v->w;
@@ -299,16 +288,21 @@ static struct taxis_video *video_open_at(const char *path, const char *name,
     v->frame->colorspace = v->enc->colorspace;
     if ((ret = av_frame_get_buffer(v->frame, 0)) < 0) {
         seterr_av(err, errlen, ret, "video: frame buffer");
-        goto end;
+        return -1;
     }
-
     if (v->w != v->in_w || v->h != v->in_h) {
         v->pad = taxis_malloc2((size_t)v->w * v->h, 4);
         if (!v->pad) {
             seterr(err, errlen, "video: out of memory");
-            goto end;
+            return -1;
         }
     }
+    return 0;
+}
+
+/* The RGBA -> yuv420p converter. */
+static int open_converter(struct taxis_video *v, char *err, size_t errlen)
+{
     /* Same size in and out: swscale only converts and subsamples chroma.
      * SWS_FULL_CHR_H_INP computes chroma at every pixel (in swscale's SIMD
      * input code) and SWS_AREA then averages each 2x2 block. The default
@@ -319,21 +313,28 @@ static struct taxis_video *video_open_at(const char *path, const char *name,
                             SWS_AREA | SWS_FULL_CHR_H_INP, NULL, NULL, NULL);
     if (!v->sws) {
         seterr(err, errlen, "video: cannot create the RGBA -> yuv420p converter");
-        goto end;
+        return -1;
     }
     /* swscale defaults to BT.601: convert with BT.709, full-range RGB in,
      * limited-range YUV out, matching the stream's tags. */
-    ret = sws_setColorspaceDetails(v->sws, sws_getCoefficients(SWS_CS_ITU709), 1,
-                                   sws_getCoefficients(SWS_CS_ITU709), 0, 0, 1 << 16, 1 << 16);
+    int ret = sws_setColorspaceDetails(v->sws, sws_getCoefficients(SWS_CS_ITU709), 1,
+                                       sws_getCoefficients(SWS_CS_ITU709), 0, 0, 1 << 16, 1 << 16);
     if (ret < 0) {
         seterr(err, errlen, "video: swscale refused BT.709 colour details");
-        goto end;
+        return -1;
     }
+    return 0;
+}
 
+/* The file opened and the header written. */
+static int write_header(struct taxis_video *v, const char *path, char *err, size_t errlen)
+{
+    AVDictionary *opts = NULL;
+    int ret;
     if (!(v->fmt->oformat->flags & AVFMT_NOFILE)) {
         if ((ret = avio_open(&v->fmt->pb, path, AVIO_FLAG_WRITE)) < 0) {
             seterr_av(err, errlen, ret, path);
-            goto end;
+            return -1;
         }
     }
     /* Fragmented MP4, one fragment per keyframe (1 s GOP), each flushed as
@@ -342,19 +343,61 @@ static struct taxis_video *video_open_at(const char *path, const char *name,
     av_dict_set(&opts, "flush_packets", "1", 0);
     if ((ret = avformat_write_header(v->fmt, &opts)) < 0) {
         seterr_av(err, errlen, ret, "video: writing the header");
-        goto end;
+        av_dict_free(&opts);
+        return -1;
     }
     v->header_written = 1;
     if (av_dict_count(opts) > 0) {
         const AVDictionaryEntry *e = av_dict_get(opts, "", NULL, AV_DICT_IGNORE_SUFFIX);
         seterr(err, errlen, "video: muxer ignored option '%s'", e ? e->key : "?");
-        goto end;
+        av_dict_free(&opts);
+        return -1;
     }
     av_dict_free(&opts);
+    return 0;
+}
+
+/* Open a movie written to path, in the container that `name` implies. */
+static struct taxis_video *video_open_at(const char *path, const char *name,
+                                         const struct taxis_video_params *p, char *note,
+                                         size_t notelen, char *err, size_t errlen)
+{
+    char eb[AV_ERROR_MAX_STRING_SIZE];
+    struct taxis_video *v = NULL;
+    int ret;
+
+    if (note && notelen)
+        note[0] = '\0';
+    quiet_libav();
+    if (!path || !p || p->width <= 0 || p->height <= 0 || p->fps <= 0) {
+        seterr(err, errlen, "video: invalid parameters (size %dx%d, fps %d)", p ? p->width : 0,
+               p ? p->height : 0, p ? p->fps : 0);
+        return NULL;
+    }
+    v = video_new(p);
+    if (!v) {
+        seterr(err, errlen, "video: out of memory");
+        return NULL;
+    }
+    ret = avformat_alloc_output_context2(&v->fmt, av_guess_format(NULL, name, NULL), NULL, path);
+    if (ret < 0 || !v->fmt) {
+        seterr(err, errlen, "%s: cannot deduce a container from the name: %s", path,
+               averr(ret < 0 ? ret : AVERROR_MUXER_NOT_FOUND, eb));
+        goto end;
+    }
+    if (open_some_encoder(v, p, note, notelen, err, errlen) < 0)
+        goto end;
+    if (add_stream(v, path, err, errlen) < 0)
+        goto end;
+    if (alloc_frame(v, err, errlen) < 0)
+        goto end;
+    if (open_converter(v, err, errlen) < 0)
+        goto end;
+    if (write_header(v, path, err, errlen) < 0)
+        goto end;
     return v;
 
 end:
-    av_dict_free(&opts);
     video_free(v);
     return NULL;
 }
