@@ -60,7 +60,8 @@ set(TAXIS_CORE_SOURCES
   src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
   src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
   src/core/share.c src/core/checkpoint.c src/core/vtk.c src/core/isa.c
-  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c)
+  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c
+  src/core/sim_access.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (tools/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -183,10 +184,12 @@ if(NOT TAXIS_CORE_ONLY)
   if(BUILD_TESTING)
     add_executable(taxis_bench bench/bench.c)
     target_link_libraries(taxis_bench PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+    target_include_directories(taxis_bench PRIVATE src)
   endif()
 elseif(BUILD_TESTING)
   add_executable(taxis_bench bench/bench.c)
   target_link_libraries(taxis_bench PRIVATE taxis_core)
+  target_include_directories(taxis_bench PRIVATE src)
   target_compile_definitions(taxis_bench PRIVATE TAXIS_CORE_ONLY=1)
 endif()
 

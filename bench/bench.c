@@ -28,11 +28,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "../src/core/waitpolicy.h"
 #include "taxis/detect.h"
-#include "taxis/neighbours.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
+#include "core/neighbours.h"
+#include "core/sim_internal.h"
+#include "core/waitpolicy.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -25,10 +25,11 @@
 #include "taxis/checkpoint.h"
 #include "taxis/detect.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
-#include "../src/core/sim_work.h"
 #include "taxis/vtk.h"
+#include "core/signal.h"
+#include "core/sim_internal.h"
+#include "core/sim_work.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -149,7 +149,7 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
         double b = now_ms();
         if (taxis_sim_snapshot(sim, snap) != 0) { fprintf(stderr, "bench_render: snapshot\n"); return 1; }
         detected = snap->nlinks;
-        if (synth_links && synthetic_links(snap, (size_t)synth_links, 2.0 * sim->h[0] + 1e-3) != 0) return 1;
+        if (synth_links && synthetic_links(snap, (size_t)synth_links, 2.0 * taxis_sim_zone_radius(sim)[0] + 1e-3) != 0) return 1;
         double c = now_ms();
         if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
         double d = now_ms();

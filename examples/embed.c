@@ -1,6 +1,7 @@
 /* embed: the smallest useful program against libtaxis. It loads a scene,
  * turns detection on, runs up to 60 steps and prints how many structures
- * the Hopfield network of agents found. No GL, no video: the model alone.
+ * the Hopfield network of agents found, and where the densest agent is.
+ * No GL, no video: the model alone.
  *
  *   cc embed.c $(pkg-config --cflags --libs taxis) -o embed
  *   ./embed scenes/default.yaml
@@ -39,6 +40,14 @@ int main(int argc, char **argv)
         const struct taxis_step_stats *st = taxis_sim_stats(sim);
         printf("%ld steps, %ld structures, %ld active agents, max density %.4g\n", st->step,
                st->structures, st->active, st->max_density);
+        /* the state itself, read-only, one value an agent */
+        const double *x, *y, *u = taxis_sim_density(sim);
+        taxis_sim_positions(sim, &x, &y);
+        size_t densest = 0;
+        for (size_t i = 1; i < taxis_sim_agent_count(sim); i++)
+            if (u[i] > u[densest]) densest = i;
+        printf("densest agent %zu, u = %.4g, now at (%.4f, %.4f)\n", densest, u[densest], x[densest],
+               y[densest]);
     } else {
         fprintf(stderr, "embed: %s\n", err);
     }

@@ -14,3 +14,4 @@ endif()
 # A benchmark, not a test: not registered with CTest.
 add_executable(bench_checkpoint ${CMAKE_CURRENT_LIST_DIR}/../bench/bench_checkpoint.c)
 target_link_libraries(bench_checkpoint PRIVATE taxis_core)
+target_include_directories(bench_checkpoint PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)

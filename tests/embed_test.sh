@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # embed_test.sh CASE SRC BUILD [EMBED] [CFLAGS]: examples/embed.c built three ways
-# and run on a small scene (tests/golden/links.yaml): it must exit 0 and report structures (> 0
-# after 60 steps with detection).
+# and run on a small scene (tests/golden/links.yaml): it must exit 0, report structures (> 0
+# after 60 steps with detection) and the densest agent, read through taxis/sim.h's accessors.
 #   tree       EMBED, built in the build tree against taxis::taxis
 #   pkgconfig  cc embed.c $(pkg-config --cflags --libs taxis) against the
 #              prefix that install_layout installed
@@ -21,6 +21,8 @@ run_embed() { # EXE: runs it, checks its line
   cat "$work/out.txt" "$work/err.txt"
   check "[ $rc -eq 0 ]" "$case_: embed exits 0"
   check "grep -Eq '^60 steps, [1-9][0-9]* structures' '$work/out.txt'" "$case_: it reports structures after 60 steps"
+  check "grep -Eq '^densest agent [0-9]+, u = [0-9.e+-]+, now at [(]-?0[.][0-9]{4}, -?0[.][0-9]{4}[)]$' '$work/out.txt'" \
+    "$case_: it reads the densest agent through the accessors"
 }
 case $case_ in
 tree)

@@ -9,6 +9,7 @@ endforeach()
 
 # The two readings of the netlogo deposit (signal.deposit).
 add_executable(test_deposit tests/test_deposit.c)
+target_include_directories(test_deposit PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
 target_link_libraries(test_deposit PRIVATE taxis_core)
 add_test(NAME deposit COMMAND test_deposit)
 set_tests_properties(deposit PROPERTIES LABELS unit)

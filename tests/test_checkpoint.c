@@ -16,8 +16,9 @@
 #include "taxis/checkpoint.h"
 #include "taxis/detect.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "core/signal.h"
+#include "core/sim_internal.h"
 
 static char dir[256];
 

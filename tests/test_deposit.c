@@ -10,8 +10,9 @@
 
 #include "check.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "core/signal.h"
+#include "core/sim_internal.h"
 
 static char err[2048];
 

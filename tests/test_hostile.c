@@ -5,6 +5,7 @@
  * whose squared radius underflows, CSV rows with empty fields or too long. */
 #include "taxis/scene.h"
 #include "taxis/sim.h"
+#include "core/sim_internal.h"
 
 #include <math.h>
 #include <stdio.h>

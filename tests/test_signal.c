@@ -10,10 +10,11 @@
 #include "core/sim_work.h"
 #include "taxis/detect.h"
 #include "taxis/kernel.h"
-#include "taxis/neighbours.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "core/neighbours.h"
+#include "core/signal.h"
+#include "core/sim_internal.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -41,7 +41,9 @@ struct taxis_run_marks {
     long events_bytes;
 };
 
-/* A checkpoint in memory, captured at one step and written later. */
+/* A checkpoint in memory, captured at one step and written later; the
+ * caller's storage, zeroed before the first capture, its buffer owned by
+ * it until taxis_checkpoint_release. */
 struct taxis_checkpoint {
     unsigned char *buf;
     size_t len, cap;
@@ -56,12 +58,14 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
  * folder). Returns 0, or -1 with err. */
 int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err,
                            size_t errlen);
+/* Free c's buffer and zero c (it may be captured into again). */
 void taxis_checkpoint_release(struct taxis_checkpoint *c);
 
 /* Read path and check it against scene (the scene as resumed: its hash,
  * time.steps aside, must be the one recorded) and this build. Returns the
- * state at the recorded step with marks filled, or NULL with err saying
- * what is wrong (another build or scene, truncated, corrupt, not a
+ * state at the recorded step with marks filled, a new simulation the
+ * caller owns (taxis_sim_free) and steps on as any other, or NULL with err
+ * saying what is wrong (another build or scene, truncated, corrupt, not a
  * checkpoint); nothing else is touched. */
 struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_scene *scene,
                                         struct taxis_run_marks *marks, char *err, size_t errlen);

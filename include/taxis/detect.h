@@ -1,5 +1,11 @@
 /* detect: the Hopfield network of agents (docs/MODEL.md section 6): states,
- * Hebbian links, structures as connected components, and their tracking. */
+ * Hebbian links, structures as connected components, and their tracking.
+ *
+ * A simulation with detection.enabled runs one (taxis_sim_detect gives it,
+ * read-only); a program may also run one on zones of its own: create it
+ * for n agents, feed taxis_detect_update each step's zones, read the
+ * results through the accessors. Everything an accessor returns is owned
+ * by the detector and valid until its next update or free. */
 #ifndef TAXIS_DETECT_H
 #define TAXIS_DETECT_H
 
@@ -50,33 +56,52 @@ double taxis_detect_threshold(double lambda, double rho, double rho_prime, doubl
                               long n);
 double taxis_detect_learning_rate(int learning, long n);
 
+/* A detector for n agents with the detection.* parameters of scene *s
+ * (read now, not kept): no links, no structures, learning not started.
+ * The caller owns it (taxis_detect_free). NULL with err filled (err may
+ * be NULL) when the parameters cannot hold (signal.patches < 1, a
+ * domain.half_width not > 0, more than 2^31 - 1 agents) or memory ran out. */
 struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
+/* Free d and all it owns. NULL: nothing. */
 void taxis_detect_free(struct taxis_detect *d);
 
 /* Phases 2 and 3 of step `step` (0-based): inputs, synchronous state update
  * using the previous step's links and states, then learning and structures.
- * Returns 0, or -1 (out of memory). */
+ * z (the caller's, read during the call only) holds the n agents of
+ * taxis_detect_create. Returns 0, or -1 out of memory (d is then not to be
+ * updated again). */
 int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z, long step);
 
-const int *taxis_detect_states(const struct taxis_detect *d);      /* E_i, n */
-const int *taxis_detect_structure_of(const struct taxis_detect *d);/* id or -1, n */
-size_t taxis_detect_active(const struct taxis_detect *d);          /* sum E_i */
-double taxis_detect_theta(const struct taxis_detect *d);           /* theta used in the last update */
-double taxis_detect_input(const struct taxis_detect *d, size_t i);  /* I_i of the last update */
+/* Each agent's state E_i (0 or 1) and the id of its structure (-1: none),
+ * n values each; the number of active agents (sum of E_i); the threshold
+ * theta of the last update (with threshold_count = nu: every agent's); an
+ * agent's input I_i in the last update (0 <= i < n). */
+const int *taxis_detect_states(const struct taxis_detect *d);
+const int *taxis_detect_structure_of(const struct taxis_detect *d);
+size_t taxis_detect_active(const struct taxis_detect *d);
+double taxis_detect_theta(const struct taxis_detect *d);
+double taxis_detect_input(const struct taxis_detect *d, size_t i);
 
-/* Links, i < j, ordered by (i, j). */
+/* The links with their weights P_ij (each pair once, i < j, ordered by
+ * (i, j)): their number, and a copy of them into the caller's arrays li,
+ * lj, w of taxis_detect_link_count entries each; the weight of one pair,
+ * in either order (0 when unlinked or an index is out of range). */
 size_t taxis_detect_link_count(const struct taxis_detect *d);
 void taxis_detect_links(const struct taxis_detect *d, int *li, int *lj, double *w);
-double taxis_detect_link_weight(const struct taxis_detect *d, int i, int j); /* 0 if unlinked */
+double taxis_detect_link_weight(const struct taxis_detect *d, int i, int j);
 
-/* Structures of the last update, ordered by id. */
+/* The structures of the last update (connected groups of at least two
+ * linked agents), ordered by id: their number and the array. */
 size_t taxis_detect_structure_count(const struct taxis_detect *d);
 const struct taxis_structure *taxis_detect_structures(const struct taxis_detect *d);
 
-/* Events of the last update. */
+/* The births, deaths, merges and splits of structures in the last update:
+ * their number and the array. */
 size_t taxis_detect_event_count(const struct taxis_detect *d);
 const struct taxis_event *taxis_detect_events(const struct taxis_detect *d);
 
+/* "birth", "death", "merge" or "split" (a static string; "unknown" for
+ * any other value). */
 const char *taxis_event_name(enum taxis_event_kind k);
 
 /* theta of agent i in the last update (differs from

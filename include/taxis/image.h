@@ -10,8 +10,11 @@ struct taxis_image {
     uint8_t *rgb;               /* width*height*3, row 0 at the top */
 };
 
-/* Write rows of RGBA (stride width*4, row 0 at the top) as 8-bit RGB PNG,
- * to path.tmp then renamed. level: zlib level (1 fast). Returns 0 or -1. */
+/* Write rows of RGBA (stride width*4, row 0 at the top; alpha dropped),
+ * or of RGB (stride width*3), as an 8-bit RGB PNG: to path.tmp, then
+ * renamed to path. level: zlib level (1 fast, 9 small). Returns 0, or -1
+ * with err filled (the file cannot be written; nothing is left under
+ * either name). */
 int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height,
                          int level, char *err, size_t errlen);
 int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height,
@@ -21,7 +24,13 @@ int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int hei
  * 65535 a side. */
 #define TAXIS_PNG_MAX_PIXELS (1u << 27)
 #define TAXIS_PNG_MAX_SIDE 65535u
+/* Read the PNG at path (any bit depth and colour type, converted to 8-bit
+ * RGB) into *img: img->rgb is allocated, the caller's to release with
+ * taxis_image_free. Returns 0, or -1 with err filled (no such file, not a
+ * PNG, corrupt, larger than the bounds above); img->rgb is then NULL. */
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen);
+/* Free img->rgb and set it to NULL (img itself is the caller's). NULL:
+ * nothing. */
 void taxis_image_free(struct taxis_image *img);
 
 struct taxis_diff_tolerance {

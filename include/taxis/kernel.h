@@ -5,46 +5,16 @@
 
 #include "taxis/scene.h"
 
-/* W(r, h) for the chosen kernel; 0 for r > h. */
+/* W(r, h) of kernel k (cubic, wendland, gaussian, spiky; any other value,
+ * TAXIS_KERNEL_SAME among them, is the cubic) for a distance r >= 0 and a
+ * support radius h > 0; 0 for r > h. Pure functions: no state, no errors. */
 double taxis_kernel_w(enum taxis_kernel_kind k, double r, double h);
 /* dW/dr (r, h); the gradient with respect to x_i of W(|x_i - x_j|, h) is
  * dW/dr * (x_i - x_j) / r, and 0 at r = 0. */
 double taxis_kernel_dwdr(enum taxis_kernel_kind k, double r, double h);
-/* Both at once (the hot loops need both). */
+/* Both at once, into *w and *dwdr. */
 void taxis_kernel_eval(enum taxis_kernel_kind k, double r, double h, double *w, double *dwdr);
+/* The kernel's name as a scene spells it (agents.kernel): a static string. */
 const char *taxis_kernel_name(enum taxis_kernel_kind k);
-
-/* The cubic spline of docs/MODEL.md 2, written once for every loop that
- * evaluates it: W = sigma f(q) and dW/dr = sigma f'(q) / h, q = r / h,
- * sigma = 40 / (7 pi h^2), and
- *   f = 1 - 6 q^2 + 6 q^3,   f' = -12 q + 18 q^2   (q <= 1/2),
- *   f = 2 t^3,               f' = -6 t^2           (1/2 < q <= 1, t = 1 - q).
- * The outer pieces are c t^3 and c t^2 with the factor c (2 and -6, or
- * sigma times them) taken first: the order in which every caller
- * multiplies, so that each gets its own bits. */
-static inline double taxis_cubic_sigma(double h)
-{
-    return 40.0 / (7.0 * 3.14159265358979323846 * h * h);
-}
-static inline double taxis_cubic_inner(double q) { return 1.0 - 6.0 * q * q + 6.0 * q * q * q; }
-static inline double taxis_cubic_inner_slope(double q) { return -12.0 * q + 18.0 * q * q; }
-static inline double taxis_cubic_outer(double c, double t) { return c * t * t * t; }
-static inline double taxis_cubic_outer_slope(double c, double t) { return c * t * t; }
-
-/* f(q) and f'(q), for the loops that hoist sigma and 1/h out of the sum
- * over neighbours. */
-static inline void taxis_cubic_shape(double q, double *f, double *df)
-{
-    if (q <= 0.5) {
-        *f = taxis_cubic_inner(q);
-        *df = taxis_cubic_inner_slope(q);
-    } else if (q <= 1.0) {
-        *f = taxis_cubic_outer(2.0, 1.0 - q);
-        *df = taxis_cubic_outer_slope(-6.0, 1.0 - q);
-    } else {
-        *f = 0.0;
-        *df = 0.0;
-    }
-}
 
 #endif

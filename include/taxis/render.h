@@ -45,7 +45,14 @@ void taxis_render_options_defaults(struct taxis_render_options *o);
  * refer into the scene, which must outlive taxis_renderer_create. */
 void taxis_render_options_from_scene(struct taxis_render_options *o, const struct taxis_scene *s);
 
+/* A renderer drawing width x height frames with the options *o (copied;
+ * the font and shader_dir strings are read now): its own GL context
+ * (o->backend), shaders, font and buffers. The caller owns it
+ * (taxis_renderer_free). NULL with err filled when no GL context of that
+ * backend can be made, a shader does not compile or link (the GL log
+ * quoted), the font cannot be loaded, or memory ran out. */
 struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *o, char *err, size_t errlen);
+/* Free r, its GL context and all it owns. NULL: nothing. */
 void taxis_renderer_free(struct taxis_renderer *r);
 
 /* Draw one frame. On return *rgba points to width*height*4 bytes, row 0 at
@@ -60,12 +67,13 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
  * Returns 0, -1 if the GL context refuses the buffer. */
 int taxis_render_set_frame(struct taxis_renderer *r, uint8_t *frame);
 
-/* Name of the GL renderer/version actually obtained (for the README/info). */
+/* The GL renderer and version the context got (e.g. for --version): a
+ * string owned by r. */
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r);
 
 /* How many particles and link pieces the last frame left out because
  * opaque discs drawn after them hide every pixel they would touch (0 with
- * TAXIS_RENDER_NO_CULL=1). */
+ * the option no_cull). Into *particles and *links. */
 void taxis_render_culled(const struct taxis_renderer *r, size_t *particles, size_t *links);
 
 /* Pixel coordinates (x right, y down, pixel (i, j) covers [i, i+1) x

@@ -198,7 +198,13 @@ struct taxis_view {
  * whole domain, zoom 1), 1 for a window. */
 int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v);
 
-/* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
+/* Numbers derived from the keys (docs/MODEL.md), as the run uses them:
+ * the patch size Delta = 2a/P; the sub-steps a pde diffusion step takes
+ * (the smallest k with (dt/k) Ds / Delta^2 <= 1/4); the detection
+ * threshold theta after learning_steps learning steps with nu others in a
+ * zone (taxis_detect_threshold); the radius of a disc that holds nu other
+ * agents at the mean density N / (2a)^2, at least agents.h_min (what h_i
+ * is near where the agents are spread evenly). Pure functions of *s. */
 double taxis_scene_patch_size(const struct taxis_scene *s);
 int taxis_scene_pde_substeps(const struct taxis_scene *s);
 double taxis_scene_theta(const struct taxis_scene *s, long learning_steps);

@@ -11,12 +11,18 @@
  *     printf("%ld structures\n", taxis_sim_stats(sim)->structures);
  *     taxis_sim_free(sim);
  *
+ * struct taxis_sim is opaque: only the functions below create, change and
+ * free it, and a program reads a run through them, between steps. Every
+ * array they return is owned by the simulation and read-only; it holds one
+ * value an agent, indexed by the agent's id (0 .. taxis_sim_agent_count - 1,
+ * the same agents for the whole run), stays at the same address for the
+ * simulation's life, and its values change with each taxis_sim_prepare or
+ * taxis_sim_step. None of them may be read while a step runs.
+ *
  * Every function that can fail returns 0 or -1 (a pointer or NULL) and
- * fills the caller's err buffer with a message that names the step, the
- * agent or the key; none exits. Results are the same bits for any number
- * of OpenMP threads. The fields of struct taxis_sim may be read between
- * steps (positions x, y; u, h, velocities); only the functions below
- * change them. */
+ * fills the caller's err buffer (errlen bytes) with a message that names
+ * the step, the agent or the key; none exits. Results are the same bits
+ * for any number of OpenMP threads. */
 #ifndef TAXIS_SIM_H
 #define TAXIS_SIM_H
 
@@ -24,11 +30,8 @@
 #include "taxis/scene.h"
 #include "taxis/snapshot.h"
 
-struct taxis_signal;
-struct taxis_neighbours;
+struct taxis_sim;
 struct taxis_detect;
-struct taxis_zone_result;
-struct taxis_sim_work;
 
 /* Phases of a step, for timing (docs/MODEL.md section 5). */
 enum taxis_phase {
@@ -55,25 +58,7 @@ struct taxis_step_stats {
     long clamped;               /* agents whose move was clamped (cfl_action clamp) */
 };
 
-struct taxis_sim {
-    struct taxis_scene scene;   /* the scene as run */
-    size_t n;                   /* agents */
-    long step;                  /* steps done */
-    double *x, *y;              /* positions */
-    double *u, *h;              /* density u_i and zone radius h_i (phase 1) */
-    double *gx, *gy;            /* sum_j m grad_i W(x_i - x_j, h_i) (phase 1) */
-    double *vx, *vy;            /* chemotactic velocity V_i (phase 6) */
-    double *ax, *ay;            /* diffusion velocity A_i (phase 8) */
-    double *rguess;             /* next step's first search radius: h_i plus the move */
-    struct taxis_signal *signal;
-    struct taxis_neighbours *nb;
-    struct taxis_detect *detect; /* NULL unless detection.enabled */
-    struct taxis_sim_work *work; /* the step's own: zone lists, thread buffers (internal) */
-    struct taxis_step_stats stats; /* of the last step */
-    double phase_seconds[TAXIS_PHASE_COUNT]; /* accumulated wall time */
-    int cfl_warned;
-    char warning[512];          /* set when a step emits a warning (cfl warn); caller clears */
-};
+/* ---- life ----------------------------------------------------------------- */
 
 /* A new simulation of scene *s (copied: the caller's scene may change or go
  * afterwards), its agents placed by agents.init from time.seed, step 0,
@@ -81,12 +66,9 @@ struct taxis_sim {
  * taxis_sim_free. NULL with err filled and errno ENOMEM when memory ran out
  * (else EINVAL: the scene cannot run, e.g. an unreadable init file). */
 struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
-/* Free everything sim owns, and sim. NULL: nothing. */
+/* Free everything sim owns, and sim: every pointer its accessors returned
+ * is then dangling. NULL: nothing. */
 void taxis_sim_free(struct taxis_sim *sim);
-/* A state of n agents at the origin, agents.init not applied, for a
- * checkpoint to fill (checkpoint.h). NULL with err filled. */
-struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err,
-                                         size_t errlen);
 
 /* Phase 1 only (zones, h_i, u_i) at the current positions, so that the
  * initial state can be drawn and dumped; moves nothing. Call it once after
@@ -94,18 +76,79 @@ struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, 
  * a non-finite density, no memory). */
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
 
-/* One step: the eight phases of docs/MODEL.md section 5, sim->step + 1.
- * Returns 0; -1 with err filled (naming the step and the agent or patch)
- * on a CFL stop (time.cfl_action = stop), a non-finite value or no
- * memory -- the state is then not to be stepped again. With
- * cfl_action = warn the warning is left in sim->warning (cleared by the
- * caller). */
+/* One step: the eight phases of docs/MODEL.md section 5; the steps done
+ * grow by one. Returns 0; -1 with err filled (naming the step and the
+ * agent or patch) on a CFL stop (time.cfl_action = stop), a non-finite
+ * value or no memory -- the state is then not to be stepped again. With
+ * cfl_action = warn the warning is kept for taxis_sim_warning. */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
+
+/* ---- reading a run (between steps) --------------------------------------- */
+
+/* The scene as run: the caller's, copied by taxis_sim_create, with
+ * agents.count set to the agents an init file held. Owned by sim. */
+const struct taxis_scene *taxis_sim_scene(const struct taxis_sim *sim);
+
+/* The number of agents N (fixed for the run). */
+size_t taxis_sim_agent_count(const struct taxis_sim *sim);
+
+/* Steps done: 0 after taxis_sim_create and taxis_sim_prepare, k after k
+ * successful calls of taxis_sim_step (or the step a checkpoint recorded). */
+long taxis_sim_steps_done(const struct taxis_sim *sim);
+/* The simulated time: taxis_sim_steps_done(sim) * time.dt. */
+double taxis_sim_time(const struct taxis_sim *sim);
+
+/* The agents' positions x_i, y_i, in [-a, a] (a = domain.half_width):
+ * after the last step's move. *x and *y are set (either may be NULL). */
+void taxis_sim_positions(const struct taxis_sim *sim, const double **x, const double **y);
+
+/* The SPH density u_i (paper eq. 1) and the zone radius h_i (the distance
+ * to the nu-th nearest other agent, at least agents.h_min) of phase 1 of
+ * the last step, at the positions before its move (after taxis_sim_prepare:
+ * at the current positions). */
+const double *taxis_sim_density(const struct taxis_sim *sim);
+const double *taxis_sim_zone_radius(const struct taxis_sim *sim);
+
+/* The chemotactic velocity V_i (phase 6) and the diffusion velocity A_i
+ * (phase 8) of the last step: its move was dt (V_i + A_i), before the
+ * boundary and any clamp. Zero before the first step. *vx, *vy are set
+ * (either may be NULL). */
+void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx,
+                                    const double **vy);
+void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax,
+                                  const double **ay);
+
+/* The signal s_p of the P x P patches (signal.patches) after the last
+ * step's evaporation: P*P values, index iy*P + ix, patch (0, 0) at the
+ * corner (-a, -a), patch size 2a/P (taxis_scene_patch_size). netlogo:
+ * a quantity per patch; pde: a concentration (the mass is s_p times the
+ * patch area). *patches receives P when not NULL. */
+const double *taxis_sim_signal(const struct taxis_sim *sim, int *patches);
+
+/* The Hopfield network of agents (taxis/detect.h: states, links,
+ * structures and their events) as the last step left it, owned by sim;
+ * NULL unless detection.enabled. Read it only through detect.h's
+ * accessors (const: never update it). */
+const struct taxis_detect *taxis_sim_detect(const struct taxis_sim *sim);
 
 /* The figures of the last step done (a row of series.csv): step, time,
  * structures, active agents, mass, max density, signal mass, Courant
- * number, clamped moves. Owned by sim, valid until its next step. */
+ * number, clamped moves; all 0 before a new simulation's first step. Owned by sim,
+ * updated by each step. */
 const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim);
+
+/* The warning a step left (time.cfl_action = warn: the first step whose
+ * Courant number passed time.cfl_limit, reported once a run), or "" when
+ * there is none. Owned by sim; it stays until taxis_sim_warning_clear. */
+const char *taxis_sim_warning(const struct taxis_sim *sim);
+void taxis_sim_warning_clear(struct taxis_sim *sim);
+
+/* Wall-clock seconds spent in each phase of every step so far
+ * (TAXIS_PHASE_COUNT values, indexed by enum taxis_phase), for timing:
+ * the only figures of a run that differ from one run to the next. */
+const double *taxis_sim_phase_seconds(const struct taxis_sim *sim);
+
+/* ---- snapshots for drawing -------------------------------------------------- */
 
 /* A snapshot sized for sim (taxis/snapshot.h), owned by the caller
  * (taxis_snapshot_free). NULL out of memory. */
@@ -115,16 +158,5 @@ struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);
  * draws from it while the simulation steps on. Returns 0, or -1 out of
  * memory for the links. */
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
-
-/* Deterministic random numbers (splitmix64 seeding xoshiro256**). */
-struct taxis_rng { unsigned long long s[4]; };
-void taxis_rng_seed(struct taxis_rng *r, unsigned long long seed);
-double taxis_rng_uniform(struct taxis_rng *r);  /* [0, 1) */
-
-/* Read x,y columns of a CSV file. *x, *y malloc'ed. Returns count or -1. */
-long taxis_read_positions(const char *path, double **x, double **y, char *err, size_t errlen);
-/* The columns of x and y in a CSV header line (names may be quoted; the
- * line is cut up in place). Returns 0, or -1 when either is missing. */
-int taxis_positions_header(char *line, int *cx, int *cy);
 
 #endif

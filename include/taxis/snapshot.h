@@ -30,10 +30,16 @@ struct taxis_snapshot {
     double mean_density;       /* N m / (2a)^2, for colour ranges */
 };
 
-/* Allocate arrays for n agents, P patches and nlinks links (fields set to 0). */
+/* A snapshot with room for n agents, patches x patches patches and nlinks
+ * links, every value 0 (taxis_sim_snapshot_create sizes one for a
+ * simulation). The caller owns it and its arrays (taxis_snapshot_free).
+ * NULL out of memory. */
 struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks);
-/* Grow the link arrays to hold at least nlinks links. Returns 0 or -1. */
+/* Grow the link arrays to hold at least nlinks links, keeping the links
+ * already there. Returns 0, or -1 out of memory (s is then unchanged but
+ * for the arrays already grown). */
 int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks);
+/* Free s and its arrays. NULL: nothing. */
 void taxis_snapshot_free(struct taxis_snapshot *s);
 
 /* Turn a snapshot of the whole domain (P x P patches) into one of the window

@@ -28,7 +28,6 @@
 #include "taxis/output.h"
 #include "taxis/render.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
 #include "taxis/video.h"
 
@@ -121,7 +120,7 @@ static int open_data(struct run *r)
     struct taxis_file tf;
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
     if (taxis_file_open(&tf, path, r->err, sizeof r->err)) return -1;
-    taxis_scene_write(&r->sim->scene, tf.f);
+    taxis_scene_write(taxis_sim_scene(r->sim), tf.f);
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
@@ -228,11 +227,11 @@ static int advance(struct run *r, long step)
 static int record(struct run *r, long step)
 {
     if (step == 0) return 0;
-    if (r->sim->warning[0]) {
-        if (!r->a->quiet) fprintf(stderr, "\ntaxis: %s\n", r->sim->warning);
-        r->sim->warning[0] = 0;
+    if (taxis_sim_warning(r->sim)[0]) {
+        if (!r->a->quiet) fprintf(stderr, "\ntaxis: %s\n", taxis_sim_warning(r->sim));
+        taxis_sim_warning_clear(r->sim);
     }
-    if (taxis_output_series(&r->out, &r->sim->stats) || taxis_output_events(&r->out, r->sim)) {
+    if (taxis_output_series(&r->out, taxis_sim_stats(r->sim)) || taxis_output_events(&r->out, r->sim)) {
         const struct taxis_file *f = r->out.series.err_no ? &r->out.series : &r->out.events;
         snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step, f->path,
                  strerror(f->err_no ? f->err_no : EIO));
@@ -334,7 +333,8 @@ static int write_checkpoint(struct run *r, int wait)
     if (r->stage) taxis_renderstage_drain(r->stage);
     if (r->frames) taxis_framequeue_drain(r->frames);
     if (taxis_output_flush(&r->out) != 0) {
-        snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed", r->sim->step);
+        snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed",
+                 taxis_sim_steps_done(r->sim));
         return -1;
     }
     if (checkpoint_join(r) != 0) return -1;
@@ -419,7 +419,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
             run_fail(r, why);
         }
     }
-    taxis_progress_end(prog, r->sim->step, r->nframes, status_name[r->status]);
+    taxis_progress_end(prog, taxis_sim_steps_done(r->sim), r->nframes, status_name[r->status]);
     if (a->timing && r->nframes) {
         double png, video;
         taxis_framequeue_seconds(r->frames, &png, &video);
@@ -444,7 +444,7 @@ static void report_reference(struct run *r)
     n = taxis_frames_list(r->refdir, &steps, e, sizeof e);
     for (long k = 0; k < n; k++) {
         const long st = steps[k];
-        if (st % r->scene.every || st > r->sim->step || !r->frames) {
+        if (st % r->scene.every || st > taxis_sim_steps_done(r->sim) || !r->frames) {
             if (!a->update_reference)
                 fprintf(stderr, "taxis: reference %s/%06ld.png: missing: the run made no frame of "
                         "step %ld\n", r->refdir, st, st);
@@ -509,7 +509,7 @@ static int begin_new(struct run *r)
         fprintf(stderr, "taxis: %s\n", r->err);
         return oom ? 1 : 2;
     }
-    r->scene.count = r->sim->scene.count;  /* an init file fixes the count */
+    r->scene.count = taxis_sim_scene(r->sim)->count;  /* an init file fixes the count */
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
     char what[64];
@@ -559,7 +559,7 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    r->scene.count = r->sim->scene.count;
+    r->scene.count = taxis_sim_scene(r->sim)->count;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
     if (taxis_output_resume_check(r->dir, bytes, r->err, sizeof r->err) != 0) {
@@ -567,7 +567,7 @@ static int begin_resume(struct run *r)
         return 2;
     }
     r->nframes = m->frames;
-    r->first_step = r->sim->step + 1;
+    r->first_step = taxis_sim_steps_done(r->sim) + 1;
     taxis_rundir_clear_parts(r->dir);
     /* the montage's panels before the checkpoint were not kept */
     for (int k = 0; k < r->scene.nmontage; k++)
@@ -575,7 +575,7 @@ static int begin_resume(struct run *r)
             if (!a->quiet)
                 fprintf(stderr, "taxis: --resume: figure.png is not made again (its panel of step "
                         "%ld came before the checkpoint's step %ld)\n", r->scene.montage_steps[k],
-                        r->sim->step);
+                        taxis_sim_steps_done(r->sim));
             r->scene.nmontage = 0;
             break;
         }

@@ -12,8 +12,9 @@
 
 #include "taxis/detect.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "signal.h"
+#include "sim_internal.h"
 #include "taxis_build_id.h"
 #include "util.h"
 

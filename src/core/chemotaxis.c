@@ -13,8 +13,9 @@
 
 #include "lanes.h"
 #include "taxis/kernel.h"
+#include "cubic.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
+#include "signal.h"
 #include "util.h"
 
 /* The cubic-kernel part of V_i is evaluated over a flat list of the zone's

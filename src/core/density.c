@@ -10,13 +10,14 @@
 
 #include "lanes.h"
 #include "taxis/kernel.h"
-#include "taxis/neighbours.h"
+#include "cubic.h"
+#include "neighbours.h"
 
 /* The cubic-kernel sums of density_and_gradient_sum (the hot path), with
  * sigma and 1/h hoisted out. The terms of a block of neighbours are computed
  * first, branch-free (both pieces of the kernel, then a select: the
  * compiler vectorises, and a branch on q <= 1/2 would mispredict on random
- * distances), with the pieces of taxis_cubic_shape (kernel.h); they are then
+ * distances), with the pieces of taxis_cubic_shape (cubic.h); they are then
  * summed into four lanes in a fixed order (so the last bits differ from
  * the plain loop's one-by-one sum, but not between runs or thread counts).
  * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of

@@ -4,6 +4,8 @@
 
 #include <math.h>
 
+#include "cubic.h"
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif

@@ -1,5 +1,5 @@
 /* neighbours: implicit quadtree over Morton-sorted agents (see the header). */
-#include "taxis/neighbours.h"
+#include "neighbours.h"
 
 #include "neighbours_loops.h"
 #include "share.h"

@@ -13,7 +13,7 @@
 #include <stdint.h>
 
 #include "isa.h"
-#include "taxis/neighbours.h"
+#include "neighbours.h"
 
 struct taxis_neighbours {
     size_t n;

@@ -9,9 +9,10 @@
 
 #include "taxis/detect.h"
 #include "taxis/scene.h"
-#include "taxis/signal.h"
 #include "taxis/sim.h"
 #include "taxis/vtk.h"
+#include "signal.h"
+#include "sim_internal.h"
 #include "util.h"
 
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)

@@ -4,8 +4,8 @@
 #include "taxis/scene.h"
 #include "taxis/detect.h"
 #include "taxis/output.h"
-#include "taxis/signal.h"
-#include "taxis/sim.h"
+#include "signal.h"
+#include "sim_internal.h"
 
 #include "util.h"
 

@@ -3,7 +3,7 @@
  * agents' order, or as a per-patch maximum (their patches found on the
  * threads), so the result is bit-identical for any thread count; stencils
  * are parallel over rows. */
-#include "taxis/signal.h"
+#include "signal.h"
 
 #include <limits.h>
 #include <math.h>

@@ -15,11 +15,12 @@
 
 #include "taxis/detect.h"
 #include "taxis/kernel.h"
-#include "taxis/neighbours.h"
-#include "taxis/signal.h"
 #include "chemotaxis.h"
 #include "density.h"
+#include "neighbours.h"
 #include "share.h"
+#include "signal.h"
+#include "sim_internal.h"
 #include "sim_work.h"
 #include "util.h"
 
@@ -826,8 +827,6 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
     return 0;
 }
-
-const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim) { return &sim->stats; }
 
 /* ---- snapshots ------------------------------------------------------------ */
 

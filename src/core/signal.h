@@ -1,5 +1,7 @@
 /* signal: the P x P grid of patches holding the gathering signal s_p and
- * its two discretisations, netlogo and pde (docs/MODEL.md section 3). */
+ * its two discretisations, netlogo and pde (docs/MODEL.md section 3).
+ * The core's own (not installed): a program reads the grid through
+ * taxis_sim_signal (taxis/sim.h). */
 #ifndef TAXIS_SIGNAL_H
 #define TAXIS_SIGNAL_H
 

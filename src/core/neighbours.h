@@ -9,7 +9,8 @@
  * row; each tests, exactly, the candidates of the gathered cells within its
  * own radius (one run of the copy a cell row). The gather's size scales with
  * nu, not with the local density, so the search does not degrade when
- * agents aggregate. */
+ * agents aggregate. The core's own (not installed): a program reads h_i
+ * through taxis_sim_zone_radius (taxis/sim.h). */
 #ifndef TAXIS_NEIGHBOURS_H
 #define TAXIS_NEIGHBOURS_H
 
