@@ -1,7 +1,8 @@
 # install.cmake: libtaxis as a library others link, and what
 # `cmake --install` puts under the prefix (GNUInstallDirs):
 #   bin/taxis                            the command
-#   lib/libtaxis.so.0.1.0, .so.0, .so    the library (SONAME libtaxis.so.0)
+#   lib/libtaxis.so.0.1.0, .so.0, .so    the library (SONAME libtaxis.so.0;
+#                                        lib/x86_64-linux-gnu for the prefix /usr)
 #   lib/libtaxis.a                       the same objects, static
 #   include/taxis/*.h                    the public headers
 #   lib/pkgconfig/taxis.pc               pkg-config --cflags --libs taxis
@@ -9,7 +10,8 @@
 #   share/man/man1/taxis.1               the manual (from the --help texts)
 #   share/bash-completion/completions/taxis
 #   share/doc/taxis/                     README, LICENSE, docs/*.md
-# and the .deb: cpack -G DEB in the build folder (or the `package` target).
+# and the .deb: cpack -G DEB in a build folder configured with
+# -DCMAKE_INSTALL_PREFIX=/usr (or its `package` target).
 #
 # libtaxis is the core (model, scene, CSV output) and, unless
 # TAXIS_CORE_ONLY, the renderer, PNG I/O and the video writer: the objects
@@ -77,6 +79,15 @@ if(TARGET taxis_manpage)
 endif()
 
 # --- the .deb ---------------------------------------------------------------
+# A Debian package installs under /usr, its libraries into the multiarch
+# folder (lib/x86_64-linux-gnu), which is what GNUInstallDirs chooses for
+# the prefix /usr: the build that is packaged is configured with
+# -DCMAKE_INSTALL_PREFIX=/usr, as a distribution builds it. cpack refuses
+# any other build (cmake/cpack_check.cmake): its library folder was chosen
+# for another prefix.
+set(CPACK_TAXIS_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
+set(CPACK_TAXIS_LIBDIR ${CMAKE_INSTALL_LIBDIR})
+set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_CURRENT_LIST_DIR}/cpack_check.cmake)
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME taxis)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})

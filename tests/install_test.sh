@@ -4,18 +4,28 @@
 #               file of the layout is there, libtaxis.so has its SONAME and
 #               version links, the archive holds the objects, the .pc and
 #               the CMake package name the library
-#   standalone  a copy of SRC configured, built and installed into a temp
-#               prefix; the source copy and its build deleted and the prefix
-#               moved; the installed taxis runs the default scene and draws
-#               the same frame as the build tree's TAXIS
-#   deb         cpack -G DEB in BUILD; dpkg-deb -c lists the layout under
-#               /usr, and Depends names the libraries taxis links
+#   standalone  a copy of SRC configured as a distribution builds it (prefix
+#               /usr), built, packaged (cpack -G DEB, the .deb kept for the
+#               deb case) and installed into a temp prefix; the source copy
+#               and its build deleted and the prefix moved; the installed
+#               taxis runs the default scene and draws the same frame as the
+#               build tree's TAXIS
+#   deb         that .deb: dpkg-deb -c lists the layout under /usr with the
+#               libraries, taxis.pc and the CMake package in the multiarch
+#               folder /usr/lib/<multiarch>, the public headers only; Depends
+#               names the libraries taxis links; unpacked, its taxis.pc
+#               builds examples/embed.c against its library, which runs; and
+#               cpack refuses BUILD when it was configured for another prefix
 set -u
 case_=${1:?case}; src=$(cd "${2:?src}" && pwd); build=$(cd "${3:?build}" && pwd); taxis=${4:-}
 fail=0
 check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; fail=1; fi; }
 work=$build/install-test
 mkdir -p "$work"
+# The public API, exactly: every other header is the library's own (src/).
+public_headers="checkpoint.h detect.h image.h kernel.h output.h render.h scene.h sim.h snapshot.h
+  taxis.h video.h vtk.h"
+public_headers=$(echo $public_headers)
 
 expect_layout() { # PREFIX LIBDIR: the installed files
   local p=$1 l=$2
@@ -45,6 +55,9 @@ layout)
   check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --modversion taxis | grep -qx 0.1.0" "pkg-config --modversion taxis"
   check "grep -q 'taxis::taxis' '$p/lib/cmake/taxis/taxisTargets.cmake'" "CMake package defines taxis::taxis"
   check "! grep -rq '$src' '$p/lib/pkgconfig' '$p/lib/cmake'" "no source path in the package files"
+  got=$(cd "$p/include/taxis" && echo $(LC_ALL=C ls))
+  check "[ '$got' = '$public_headers' ]" "include/taxis holds the public headers only ($got)"
+  check "! grep -Eq 'struct taxis_sim[[:space:]]*[{]' '$p/include/taxis/sim.h'" "struct taxis_sim is opaque in the installed sim.h"
   # every installed header compiles on its own, C11, warnings as errors
   for h in "$p"/include/taxis/*.h; do
     check "echo '#include <taxis/$(basename "$h")>' | cc -std=c11 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -I'$p/include' -x c -" \
@@ -56,9 +69,15 @@ standalone)
   rm -rf "$t"; mkdir -p "$t/src"
   # the source without any build or run folder
   (cd "$src" && tar --exclude='./build*' --exclude=./out --exclude=./.git -cf - .) | (cd "$t/src" && tar -xf -)
-  cmake -S "$t/src" -B "$t/build" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF > "$t/configure.log" 2>&1 \
+  cmake -S "$t/src" -B "$t/build" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+    -DCMAKE_INSTALL_PREFIX=/usr > "$t/configure.log" 2>&1 \
     || { echo "FAIL: configure (see $t/configure.log)"; exit 1; }
   cmake --build "$t/build" -j2 > "$t/build.log" 2>&1 || { echo "FAIL: build (see $t/build.log)"; exit 1; }
+  # the .deb of this build, which the deb case checks
+  rm -rf "$work/deb"; mkdir -p "$work/deb"
+  (cd "$t/build" && cpack -G DEB > "$work/deb/cpack.log" 2>&1) \
+    || { echo "FAIL: cpack (see $work/deb/cpack.log)"; cat "$work/deb/cpack.log"; exit 1; }
+  cp "$t/build"/taxis_*.deb "$work/deb/"
   cmake --install "$t/build" --prefix "$t/prefix" > "$t/install.log" 2>&1 || { echo "FAIL: install"; exit 1; }
   cp "$src/scenes/default.yaml" "$t/scene.yaml"
   rm -rf "$t/src" "$t/build"
@@ -78,20 +97,56 @@ standalone)
   check "! grep -q '$t/src' '$t/moved/bin/taxis'" "no path of the deleted source in bin/taxis"
   ;;
 deb)
-  (cd "$build" && cpack -G DEB > "$work/cpack.log" 2>&1) || { echo "FAIL: cpack (see $work/cpack.log)"; cat "$work/cpack.log"; exit 1; }
-  deb=$(ls -t "$build"/taxis_*.deb 2>/dev/null | head -1)
-  check "[ -n '$deb' ]" "cpack made a .deb ($deb)"
+  deb=$(ls "$work"/deb/taxis_*.deb 2>/dev/null | head -1)
+  check "[ -n '$deb' ]" "the distribution build of install_standalone made a .deb ($deb)"
+  [ -n "$deb" ] || exit 1
+  ma=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
+  L=./usr/lib/$ma
   dpkg-deb -c "$deb" > "$work/deb-contents.txt"
-  for f in ./usr/bin/taxis ./usr/lib/libtaxis.so.0.1.0 ./usr/lib/libtaxis.so.0 ./usr/lib/libtaxis.a \
-           ./usr/include/taxis/sim.h ./usr/lib/pkgconfig/taxis.pc ./usr/lib/cmake/taxis/taxisConfig.cmake \
-           ./usr/share/man/man1/taxis.1 ./usr/share/bash-completion/completions/taxis; do
+  for f in ./usr/bin/taxis $L/libtaxis.so.0.1.0 $L/libtaxis.so.0 $L/libtaxis.so $L/libtaxis.a \
+           $L/pkgconfig/taxis.pc $L/cmake/taxis/taxisConfig.cmake $L/cmake/taxis/taxisTargets.cmake \
+           ./usr/include/taxis/sim.h ./usr/share/man/man1/taxis.1 \
+           ./usr/share/bash-completion/completions/taxis ./usr/share/doc/taxis/LICENSE; do
     check "grep -q ' $f\( \|\$\)' '$work/deb-contents.txt'" "the .deb holds $f"
   done
+  check "! grep -Eq ' [.]/usr/lib/(libtaxis|pkgconfig|cmake)' '$work/deb-contents.txt'" \
+    "nothing of taxis directly in /usr/lib (the multiarch folder is $L)"
+  got=$(sed -n 's|.* \./usr/include/taxis/\([^ ]*\.h\)$|\1|p' "$work/deb-contents.txt" | LC_ALL=C sort)
+  check "[ '$(echo $got)' = '$public_headers' ]" "the .deb's headers are the public ones ($(echo $got))"
   dep=$(dpkg-deb -f "$deb" Depends)
   echo "Depends: $dep"
   for d in libavcodec libyaml libosmesa libpng libgomp fonts-dejavu-core; do
     check "echo '$dep' | grep -q $d" "Depends names $d"
   done
+  # the package's files fit together: unpacked, its taxis.pc points at its
+  # multiarch folder and builds the example against its library
+  root=$work/deb/root
+  rm -rf "$root"; dpkg-deb -x "$deb" "$root"
+  export PKG_CONFIG_PATH=$root/usr/lib/$ma/pkgconfig
+  libdir=$(pkg-config --variable=libdir taxis)
+  check "[ \"\$(cd '$libdir' 2>/dev/null && pwd -P)\" = \"\$(cd '$root/usr/lib/$ma' && pwd -P)\" ]" \
+    "the packaged taxis.pc's libdir is /usr/lib/$ma ($libdir)"
+  line="cc $src/examples/embed.c $(pkg-config --cflags --libs taxis) -o $work/deb/embed"
+  echo "link line: $line"
+  if $line; then
+    LD_LIBRARY_PATH=$root/usr/lib/$ma "$work/deb/embed" "$src/tests/golden/links.yaml" > "$work/deb/embed.txt"
+    check "[ $? -eq 0 ] && grep -Eq '^60 steps, [1-9][0-9]* structures' '$work/deb/embed.txt'" \
+      "the example built with the packaged taxis.pc runs on the packaged library"
+    check "LD_LIBRARY_PATH='$root/usr/lib/$ma' ldd '$work/deb/embed' | grep -q '$root/usr/lib/$ma/libtaxis.so.0'" \
+      "it loads libtaxis.so.0 from the package's /usr/lib/$ma"
+  else
+    check false "the example builds with the packaged taxis.pc"
+  fi
+  # a build configured for another prefix is not packaged
+  bprefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
+  if [ "$bprefix" != /usr ]; then
+    rm -f "$build"/taxis_*.deb
+    (cd "$build" && cpack -G DEB > "$work/cpack-refused.log" 2>&1); rc=$?
+    # (cmake wraps the message: its lines joined)
+    check "[ $rc -ne 0 ] && tr -s ' \\n' ' ' < '$work/cpack-refused.log' | grep -q 'configure a build with -DCMAKE_INSTALL_PREFIX=/usr'" \
+      "cpack refuses the build tree configured for $bprefix"
+    check "! ls '$build'/taxis_*.deb > /dev/null 2>&1" "and makes no .deb there"
+  fi
   ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

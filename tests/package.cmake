@@ -2,7 +2,7 @@
 # expects (label cli). install_test.sh: the installed layout, a standalone
 # install that runs and draws with its source and build deleted, the .deb;
 # package_cli.sh: every --help and the man page, --version, the misspelt-key
-# suggestion, the --reference cases.
+# suggestion, the --reference cases, the bash completion.
 if(TARGET taxis)
   set(_inst ${CMAKE_CURRENT_LIST_DIR}/install_test.sh)
   add_test(NAME install_layout COMMAND bash ${_inst} layout ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
@@ -11,13 +11,15 @@ if(TARGET taxis)
     RESOURCE_LOCK taxis_build_install)
   add_test(NAME install_standalone COMMAND bash ${_inst} standalone ${CMAKE_SOURCE_DIR}
     ${CMAKE_BINARY_DIR} $<TARGET_FILE:taxis>)
+  # (install_standalone's build is configured for /usr, as a distribution
+  # builds: its .deb is the one install_deb checks)
   set_tests_properties(install_standalone PROPERTIES LABELS install TIMEOUT 900
-    ENVIRONMENT "TAXIS_GL_BACKEND=")
+    ENVIRONMENT "TAXIS_GL_BACKEND=" FIXTURES_SETUP taxis_deb)
   add_test(NAME install_deb COMMAND bash ${_inst} deb ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(install_deb PROPERTIES LABELS install TIMEOUT 600
-    RESOURCE_LOCK taxis_build_install)
+    FIXTURES_REQUIRED taxis_deb RESOURCE_LOCK taxis_build_install)
 
-  foreach(c help version keys reference)
+  foreach(c help version keys reference completion)
     add_test(NAME cli_package_${c} COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/package_cli.sh
       $<TARGET_FILE:taxis> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${c})
     set_tests_properties(cli_package_${c} PROPERTIES LABELS cli TIMEOUT 300

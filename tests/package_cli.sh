@@ -10,6 +10,9 @@
 #              folder is taken for its frames/; a reference frame the run
 #              does not make fails as missing; the tolerance flags reach the
 #              comparison; taxis diff DIR DIR; --update-reference
+#   completion the bash completion: sourced in bash, it registers itself for
+#              taxis, and completes commands, each command's options (from
+#              its --help), scene keys after --set and scene files
 set -u
 taxis=${1:?taxis}; src=${2:?src}; build=${3:?build}; case_=${4:?case}
 work=$build/package-cli/$case_
@@ -122,6 +125,39 @@ reference)
   check "[ $rc -eq 0 ]" "the updated reference passes"
   "$taxis" run "$scene" $q --out r10 --reference fresh --update-reference > /dev/null 2>&1; rc=$?
   check "[ $rc -eq 0 ] && [ -s fresh/000000.png ]" "--update-reference creates a new reference folder"
+  ;;
+completion)
+  # The bash completion as installed (tools/taxis.bash-completion), sourced
+  # in a bash of its own, the build's taxis first on PATH as `taxis`; each
+  # completion calls the function `complete -p taxis` names with the words
+  # typed so far, as bash does on TAB (the cursor at the end of the line).
+  mkdir -p bin && ln -sf "$taxis" bin/taxis && touch scene.yaml notes.txt
+  complete_() { # WORDS...: the completions of the last word, one a line
+    PATH="$work/bin:$PATH" bash --norc --noprofile -c '
+      source "$0" || exit 3
+      spec=$(complete -p taxis) || exit 4
+      fn=$(echo "$spec" | sed -n "s/.*-F \([^ ]*\) .*/\1/p")
+      COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); COMP_LINE="$*"; COMP_POINT=${#COMP_LINE}
+      COMPREPLY=()
+      "$fn" taxis "${COMP_WORDS[COMP_CWORD]}" "${COMP_WORDS[COMP_CWORD-1]}"
+      [ ${#COMPREPLY[@]} -eq 0 ] || printf "%s\n" "${COMPREPLY[@]}"' "$src/tools/taxis.bash-completion" "$@"
+  }
+  spec=$(bash --norc --noprofile -c 'source "$0" && complete -p taxis' "$src/tools/taxis.bash-completion")
+  check "[ \"$spec\" = 'complete -F _taxis taxis' ]" "sourcing the completion registers it for taxis ($spec)"
+  complete_ taxis ru > c1.txt
+  check "[ \"\$(cat c1.txt)\" = run ]" "taxis ru<TAB> gives run ($(echo $(cat c1.txt)))"
+  complete_ taxis "" > c2.txt
+  check "[ \"\$(echo \$(LC_ALL=C sort c2.txt))\" = '--help --version diff figure info run sweep' ]" "taxis <TAB> gives the commands and --help, --version ($(echo $(cat c2.txt)))"
+  complete_ taxis run --th > c3.txt
+  check "[ \"\$(cat c3.txt)\" = --threads ]" "taxis run --th<TAB> gives --threads ($(echo $(cat c3.txt)))"
+  complete_ taxis diff --max-f > c4.txt
+  check "[ \"\$(cat c4.txt)\" = --max-fraction ]" "taxis diff --max-f<TAB> gives --max-fraction (diff's own options)"
+  complete_ taxis run --set time.st > c5.txt
+  check "[ \"\$(cat c5.txt)\" = time.steps= ]" "taxis run --set time.st<TAB> gives time.steps= (the scene's keys)"
+  complete_ taxis run sc > c6.txt
+  check "[ \"\$(cat c6.txt)\" = scene.yaml ]" "taxis run sc<TAB> gives the scene file"
+  complete_ taxis run no > c7.txt
+  check "[ ! -s c7.txt ]" "taxis run no<TAB> offers no file that is not a scene"
   ;;
 *) echo "unknown case"; exit 2 ;;
 esac
