@@ -144,7 +144,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
     src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
-    src/cli/sweep.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
+    src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)

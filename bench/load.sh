@@ -8,8 +8,8 @@
 #            (speed kept: solo / beside, >= 0.45 is graceful)
 # Each configuration in ENVS (default: as built, then OMP_WAIT_POLICY=ACTIVE
 # to see what spinning costs) is measured in turn, alternated over REPS.
-# The run: the default scene (2500 agents, 1000 steps, 512x512 frames and
-# the movie) unless SCENE is given; extra `taxis run` arguments in ARGS.
+# The run: scenes/default.yaml (2500 agents with detection, 300 steps,
+# 512x512 frames and the movie) unless SCENE is given; extra `taxis run` arguments in ARGS.
 set -u
 TAXIS=${1:-build/taxis}
 SCENE=${2:-}
@@ -17,7 +17,7 @@ REPS=${REPS:-3}
 ARGS=${ARGS:-}
 T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-load.XXXXXX")
 trap 'rm -rf "$T"' EXIT
-[ -n "$SCENE" ] || { SCENE=$T/default.yaml; : > "$SCENE"; }
+[ -n "$SCENE" ] || SCENE=$(cd "$(dirname "$0")/.." && pwd)/scenes/default.yaml
 IFS=';' read -r -a ENVS <<< "${ENVS:-as built;OMP_WAIT_POLICY=ACTIVE}"
 
 now() { date +%s.%N; }
@@ -25,7 +25,7 @@ one() {  # one run in env $1, output dir $2
   if [ "$1" = "as built" ]; then "$TAXIS" run "$SCENE" --out "$2" --quiet $ARGS > /dev/null 2>&1
   else env $1 "$TAXIS" run "$SCENE" --out "$2" --quiet $ARGS > /dev/null 2>&1; fi
   local rc=$?
-  [ $rc = 0 ] || echo "load.sh: run failed ($rc)" >&2
+  [ $rc = 0 ] || { echo "load.sh: run failed ($rc)" >&2; : > "$T/failed"; }
   rm -rf "$2"
 }
 median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
@@ -52,3 +52,4 @@ for e in "${ENVS[@]}"; do
          "$(awk "BEGIN { print $s / $b }")"
 done
 echo "($(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg), $REPS repetitions, medians)"
+if [ -e "$T/failed" ]; then echo "load.sh: a run failed: these figures are not valid" >&2; exit 1; fi

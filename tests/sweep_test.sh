@@ -7,6 +7,9 @@ set -u
 TAXIS=$1
 CASE=$2
 T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-sweep.XXXXXX")
+# the sweeps' core slots (docs/SWEEPS.md) in the test's own folder, so that
+# tests running side by side do not wait for each other's cores
+export TMPDIR=$T
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -144,6 +147,38 @@ interrupt)
   grep -q '^0002,1e-1,1,pending,' "$T/i/results.csv" || fail "run 0002 not pending"
   # the interrupted runs finalised their files (taxis run's SIGINT path)
   [ "$(wc -l < "$T/i/runs/0000/series.csv")" -gt 2 ] || fail "interrupted run left no series"
+  ;;
+share)
+  # Two sweeps side by side on one core: with the core slots their runs
+  # take turns, so no run of one overlaps a run of the other. A run's span:
+  # from its log's creation (nothing is logged with --quiet) to the last
+  # file it wrote.
+  printf 'scene: small.yaml\nset:\n  time.steps: 150\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3]\n' > "$T/s.yaml"
+  taskset -c 0 "$TAXIS" sweep "$T/s.yaml" --out "$T/sa" --quiet &
+  a=$!
+  taskset -c 0 "$TAXIS" sweep "$T/s.yaml" --out "$T/sb" --quiet &
+  b=$!
+  wait $a || fail "first sweep exited $?"
+  wait $b || fail "second sweep exited $?"
+  span() {  # span DIR RUN: start end, in seconds
+    local st en
+    st=$(stat -c %.9Y "$1/status/$2.log")
+    en=$(find "$1/runs/$2" -type f -printf '%T@\n' | sort -g | tail -1)
+    echo "$st $en"
+  }
+  for ra in 0000 0001 0002; do
+    for rb in 0000 0001 0002; do
+      read -r s1 e1 <<< "$(span "$T/sa" $ra)"
+      read -r s2 e2 <<< "$(span "$T/sb" $rb)"
+      awk -v s1="$s1" -v e1="$e1" -v s2="$s2" -v e2="$e2" 'BEGIN { exit !(e1 <= s2 || e2 <= s1) }' \
+        || fail "run $ra of one sweep [$s1, $e1] overlaps run $rb of the other [$s2, $e2] on one core"
+    done
+  done
+  check_ok() { [ "$(grep -c ',ok,' "$1/results.csv")" = 3 ] || fail "$1: not 3 runs ok: $(cat "$1/results.csv")"; }
+  check_ok "$T/sa"
+  check_ok "$T/sb"
+  # the runs are the same whichever sweep ran them
+  cmp -s "$T/sa/runs/0001/series.csv" "$T/sb/runs/0001/series.csv" || fail "the two sweeps' run 0001 differ"
   ;;
 fail)
   printf 'scene: small.yaml\nset:\n  time.cfl_action: stop\nvary:\n  time.cfl_limit: [1, 1e-6]\nseeds: 2\n' > "$T/f.yaml"

@@ -25,6 +25,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "coreslots.h"
 #include "progress.h"
 #include "sweep_mpi.h"
 #include "sweeptable.h"
@@ -176,6 +177,7 @@ struct child {
     pid_t pid;
     long run;
     double start;
+    int *slots;                 /* its threads' core slots (coreslots.h) */
 };
 
 /* Start `taxis run` for run r with threads threads; its output goes to
@@ -283,10 +285,12 @@ static void sleep_a_little(void)
 
 /* Run the sweep's runs, jobs at a time, until none is left (or a signal).
  * S is the table's keeper (NULL on an MPI worker, whose runs come from
- * and go to rank 0). mpi: rank 0 of several. Returns 0, or 1 when a run
- * could not even be started. */
+ * and go to rank 0). mpi: rank 0 of several. A run starts only once its
+ * threads' core slots are free (cores; NULL: no slots). Returns 0, or 1
+ * when a run could not even be started. */
 static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *dir,
-                    const struct taxis_sweep_args *a, int jobs, int threads, int mpi)
+                    const struct taxis_sweep_args *a, int jobs, int threads, int mpi,
+                    const struct taxis_coreslots *cores)
 {
     struct child *kids = calloc((size_t)jobs, sizeof *kids);
     if (!kids) return 1;
@@ -298,21 +302,32 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
             forwarded = 1;
         }
         while (!interrupted && !exhausted && nkids < jobs) {
+            int *slots = malloc((size_t)threads * sizeof *slots);
+            if (!slots) { rc = 1; exhausted = 1; break; }
+            if (cores && !taxis_coreslots_take(cores, threads, slots)) {
+                free(slots);    /* another sweep has the cores: try again shortly */
+                break;
+            }
             long r = S ? next_run(S) : taxis_mpi_request();
-            if (r < 0) { exhausted = 1; break; }
-            pid_t pid = run_start(sw, dir, a->exe, r, threads, err, sizeof err);
+            pid_t pid = r < 0 ? -1 : run_start(sw, dir, a->exe, r, threads, err, sizeof err);
             if (pid < 0) {
-                fprintf(stderr, "taxis sweep: %s\n", err);
-                rc = 1;
+                taxis_coreslots_give(threads, slots);
+                free(slots);
+                if (r >= 0) {
+                    fprintf(stderr, "taxis sweep: %s\n", err);
+                    rc = 1;
+                }
                 exhausted = 1;
                 break;
             }
-            kids[nkids++] = (struct child){ pid, r, taxis_now() };
+            kids[nkids++] = (struct child){ pid, r, taxis_now(), slots };
         }
         for (int i = 0; i < nkids; i++) {
             int ws;
             if (waitpid(kids[i].pid, &ws, WNOHANG) != kids[i].pid) continue;
             struct taxis_sweep_row row;
+            taxis_coreslots_give(threads, kids[i].slots);
+            free(kids[i].slots);
             run_end(sw, dir, kids[i].run, ws, taxis_now() - kids[i].start, &row);
             if (S) {
                 take_row(S, kids[i].run, &row);
@@ -514,8 +529,14 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
         if (nranks == 1 && S.todo < jobs) jobs = S.todo > 0 ? (int)S.todo : 1;
     }
     int threads = cores / jobs > 0 ? cores / jobs : 1;
+    /* The slots are the cores of the affinity mask, which ranks on one host
+     * may share; a sweep asked for more runs at once than its cores
+     * (--jobs above them) gets what it asked, without slots. */
+    struct taxis_coreslots slots;
+    taxis_coreslots_open(&slots, cores_here());
+    const struct taxis_coreslots *use = jobs * threads <= cores ? &slots : NULL;
     if (rank == 0) {
-        rc = run_loop(&S, sw, dir, a, jobs, threads, nranks > 1);
+        rc = run_loop(&S, sw, dir, a, jobs, threads, nranks > 1, use);
         /* the workers' last runs */
         while (nranks > 1 && taxis_mpi_serve(next_run, take_text, &S) < nranks - 1) {
             update_table(&S);
@@ -528,7 +549,7 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
         rc = rc ? rc : st;
         free(S.rows);
     } else {
-        rc = run_loop(NULL, sw, dir, a, jobs, threads, 0);
+        rc = run_loop(NULL, sw, dir, a, jobs, threads, 0, use);
         taxis_mpi_finished();
     }
     return nranks > 1 ? taxis_mpi_share(rc) : rc;
