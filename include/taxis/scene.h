@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 #include <stdio.h>
+#include "taxis/render_options.h"
 
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
@@ -28,20 +29,6 @@ enum taxis_deposit { TAXIS_DEPOSIT_AGENT = 0, TAXIS_DEPOSIT_PATCH };
 enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
 enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
 enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
-enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
-enum taxis_link_path { TAXIS_LINK_RASTER_CPU = 0, TAXIS_LINK_RASTER_GL };
-enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFERNO, TAXIS_CMAP_GREYS };
-enum taxis_scale { TAXIS_SCALE_LINEAR = 0, TAXIS_SCALE_LOG };
-enum taxis_color_by { TAXIS_COLOR_SINGLE = 0, TAXIS_COLOR_DENSITY, TAXIS_COLOR_STATE, TAXIS_COLOR_STRUCTURE };
-
-/* Bits of render.layers, in drawing order. */
-enum taxis_layer {
-    TAXIS_LAYER_SIGNAL = 1 << 0,
-    TAXIS_LAYER_DENSITY = 1 << 1,
-    TAXIS_LAYER_LINKS = 1 << 2,
-    TAXIS_LAYER_PARTICLES = 1 << 3,
-    TAXIS_LAYER_OVERLAYS = 1 << 4
-};
 
 /* Bits of output.format. */
 enum taxis_format { TAXIS_FORMAT_CSV = 1 << 0, TAXIS_FORMAT_VTK = 1 << 1 };

@@ -20,6 +20,7 @@
 #include <stdint.h>
 
 #include "taxis/render.h"
+#include "taxis/scene.h"
 #include "glctx.h"
 #include "linkraster.h"
 #include "text.h"

@@ -1,0 +1,51 @@
+/* render_options: the renderer's own parameters -- the values of the
+ * render.* keys (layers, colormaps, scale, particle colouring, the path
+ * that draws links and particles, the GL backend) and the options struct
+ * taxis_renderer_create takes. The scene holds these values (scene.h
+ * includes this header); the renderer sees only its options (render.h). */
+#ifndef TAXIS_RENDER_OPTIONS_H
+#define TAXIS_RENDER_OPTIONS_H
+
+enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
+enum taxis_link_path { TAXIS_LINK_RASTER_CPU = 0, TAXIS_LINK_RASTER_GL };
+enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFERNO, TAXIS_CMAP_GREYS };
+enum taxis_scale { TAXIS_SCALE_LINEAR = 0, TAXIS_SCALE_LOG };
+enum taxis_color_by { TAXIS_COLOR_SINGLE = 0, TAXIS_COLOR_DENSITY, TAXIS_COLOR_STATE, TAXIS_COLOR_STRUCTURE };
+
+/* Bits of render.layers, in drawing order. */
+enum taxis_layer {
+    TAXIS_LAYER_SIGNAL = 1 << 0,
+    TAXIS_LAYER_DENSITY = 1 << 1,
+    TAXIS_LAYER_LINKS = 1 << 2,
+    TAXIS_LAYER_PARTICLES = 1 << 3,
+    TAXIS_LAYER_OVERLAYS = 1 << 4
+};
+
+enum taxis_compose { TAXIS_COMPOSE_AUTO = 0, TAXIS_COMPOSE_GL, TAXIS_COMPOSE_CPU };
+
+struct taxis_render_options {
+    int width, height;
+    enum taxis_backend backend;
+    unsigned layers;                    /* TAXIS_LAYER_* bits */
+    enum taxis_colormap colormap;
+    enum taxis_scale scale;
+    int range_auto; double range_lo, range_hi;
+    double particle_radius;             /* domain units */
+    enum taxis_color_by color_by;
+    double particle_rgb[3];
+    enum taxis_colormap link_colormap;
+    double link_width;                  /* pixels */
+    enum taxis_link_path link_raster; /* cpu: a raster layer; gl: GL lines */
+    enum taxis_link_path particle_raster; /* cpu: discs into that layer; gl: GL points */
+    const char *font;                   /* "" or NULL: find DejaVu Sans */
+    const char *shader_dir;             /* "" or NULL: the shaders built into the library */
+    /* Ways to draw the same frame, for tests and measurements (none is a
+     * scene key): */
+    int no_cull;                        /* 1: nothing hidden is left out (default 0) */
+    enum taxis_compose compose;         /* heatmap and CPU layer joined: auto (default; OSMesa
+                                         * on the CPU, EGL in GL), gl or cpu */
+    int timing;                         /* 1: each layer's ms on stderr, GL finished after each
+                                         * (default 0) */
+};
+
+#endif
