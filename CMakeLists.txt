@@ -57,10 +57,13 @@ find_package(ZLIB REQUIRED)
 
 # --- core: model, neighbours, signal, detection, scene, output ------------
 set(TAXIS_CORE_SOURCES
-  src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
-  src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
-  src/core/share.c src/core/checkpoint.c src/core/vtk.c src/core/isa.c
-  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c)
+  src/core/scene.c src/core/scene_keys.c src/core/scene_apply.c src/core/scene_check.c
+  src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c
+  src/core/kernel.c src/core/neighbours.c src/core/neighbours_zone.c src/core/signal.c src/core/sim.c
+  src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
+  src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
+  src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
+  src/core/chemotaxis.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (tools/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h

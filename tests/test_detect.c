@@ -238,7 +238,9 @@ static void scene_for(struct taxis_scene *s, int learning, long learn_after)
 static struct taxis_detect *create(const struct taxis_scene *s, size_t n)
 {
     char err[256] = "";
-    struct taxis_detect *d = taxis_detect_create(s, n, err, sizeof err);
+    struct taxis_detect_params p;
+    taxis_scene_detect_params(s, &p);
+    struct taxis_detect *d = taxis_detect_create(&p, n, err, sizeof err);
     if (!d) {
         fprintf(stderr, "taxis_detect_create: %s\n", err);
         exit(1);

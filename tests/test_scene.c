@@ -2,6 +2,8 @@
  * value (file:line: key: message), --set overrides, derived numbers. */
 #include "taxis/scene.h"
 
+#include "core/scene_keys.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -124,6 +126,26 @@ static void test_defaults(void)
     taxis_scene_defaults(&sb);
     CHECK(rc == 0 && memcmp(&sa, &sb, sizeof sa) == 0, "load(NULL) differs from defaults: %s", err);
     CHECK(taxis_scene_validate(&sb, err, sizeof err) == 0, "defaults invalid: %s", err);
+    CHECK(sb.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0
+              && sb.formats == TAXIS_FORMAT_CSV && sb.view_all && sb.range_auto
+              && sb.link_raster == TAXIS_LINK_RASTER_CPU && sb.particle_raster == TAXIS_LINK_RASTER_CPU,
+          "defaults 2");
+
+    /* Each key's default in the table is a value the key accepts, and the
+     * one the defaults hold: applied as --set, it leaves them as they were
+     * (but for the line it was set at). */
+    for (int i = 0; i < taxis_scene_nkeys; i++) {
+        const struct taxis_key *k = &taxis_scene_keys[i];
+        char set[512];
+        snprintf(set, sizeof set, "%s=%s", k->name, k->def);
+        sa = sb;
+        rc = taxis_scene_set(&sa, set, err, sizeof err);
+        CHECK(rc == 0, "default of %s: %s", k->name, err);
+        CHECK(sa.key_line[i] == TAXIS_LINE_SET, "%s: line %d", k->name, sa.key_line[i]);
+        sa.key_line[i] = 0;
+        CHECK(memcmp(&sa, &sb, sizeof sa) == 0, "default of %s ('%s') is not what the defaults hold",
+              k->name, k->def);
+    }
 
     /* An empty section and an explicit name. */
     path = write_file("other.scene.yaml", "name: my-run\nrender:\nvideo: {}\n");

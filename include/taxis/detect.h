@@ -6,7 +6,25 @@
 #include <stddef.h>
 #include <stdio.h>
 
-struct taxis_scene;
+/* detection.threshold_count: c in theta is nu (nu), or agent i's own count
+ * of others in its zone (zone). */
+enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
+/* detection.zone_rule: a pair is within each other's zone when |xi - xj| <=
+ * max(hi, hj) (max) or min(hi, hj) (min). */
+enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
+
+/* What detection is told (docs/MODEL.md section 6): a scene's detection
+ * keys and the two others it reads; taxis_scene_detect_params fills it
+ * from a scene. */
+struct taxis_detect_params {
+    int learning;                       /* detection.learning: mu = 1/n, or 0 */
+    long learn_after;                   /* detection.learn_after: the first learning step */
+    double lambda, rho, rho_prime;      /* detection.lambda, rho, rho_prime */
+    int nu;                             /* agents.neighbours: c in theta (>= 0) */
+    enum taxis_threshold_count threshold_count; /* detection.threshold_count */
+    enum taxis_zone_rule zone_rule;     /* detection.zone_rule */
+    int patches;                        /* signal.patches P (>= 1): a structure's area in cells */
+};
 
 /* What detection reads from phase 1 of a step. Read-only. */
 struct taxis_zone_view {
@@ -50,7 +68,11 @@ double taxis_detect_threshold(double lambda, double rho, double rho_prime, doubl
                               long n);
 double taxis_detect_learning_rate(int learning, long n);
 
-struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
+/* A network of n agents with parameters *p (copied), no links, no
+ * structures. The caller frees it with taxis_detect_free. NULL with err
+ * filled when p is out of range or memory ran out. */
+struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, size_t n, char *err,
+                                         size_t errlen);
 void taxis_detect_free(struct taxis_detect *d);
 
 /* Phases 2 and 3 of step `step` (0-based): inputs, synchronous state update

@@ -6,6 +6,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "taxis/detect.h"
+
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
 #define TAXIS_PATH_MAX 1024
@@ -25,8 +27,6 @@ enum taxis_gradient { TAXIS_GRADIENT_PLAIN = 0, TAXIS_GRADIENT_DIFFERENCE };
 /* netlogo production: every agent adds alpha u_i (agent), or each occupied
  * patch adds alpha max u_i of its agents once (patch); docs/MODEL.md section 3. */
 enum taxis_deposit { TAXIS_DEPOSIT_AGENT = 0, TAXIS_DEPOSIT_PATCH };
-enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
-enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
 enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
 enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
 enum taxis_link_path { TAXIS_LINK_RASTER_CPU = 0, TAXIS_LINK_RASTER_GL };
@@ -197,6 +197,10 @@ struct taxis_view {
  * moved inside the domain. Returns 0 for render.view = all (v is then the
  * whole domain, zoom 1), 1 for a window. */
 int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v);
+
+/* The parameters detection takes from the scene (taxis/detect.h): the one
+ * place they are read from its keys. */
+void taxis_scene_detect_params(const struct taxis_scene *s, struct taxis_detect_params *p);
 
 /* Derived numbers (docs/MODEL.md): patch size, pde sub-steps, theta, zone radius. */
 double taxis_scene_patch_size(const struct taxis_scene *s);

@@ -38,6 +38,62 @@ enum { H_CRC = HEADER_BYTES - 4 };   /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_DETECT TAG('D', 'E', 'T', 'E')
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
 
+/* ---- records ----------------------------------------------------------- */
+
+/* A record of the payload: fields of a struct, in file order, each stored
+ * as 8 bytes (an int64 or a double). One table a record, read by the
+ * writer and the reader alike, so the two cannot disagree on the layout. */
+enum field_type { F_LONG, F_INT, F_SIZE, F_DOUBLE };
+struct field {
+    size_t off;
+    enum field_type type;
+};
+#define FIELD(T, f, type) { offsetof(T, f), type }
+#define COUNT(t) (sizeof t / sizeof t[0])
+
+static const struct field sim_fields[] = {
+    FIELD(struct taxis_sim, step, F_LONG), FIELD(struct taxis_sim, cfl_warned, F_INT),
+};
+static const struct field stats_fields[] = {
+    FIELD(struct taxis_step_stats, step, F_LONG),
+    FIELD(struct taxis_step_stats, time, F_DOUBLE),
+    FIELD(struct taxis_step_stats, structures, F_LONG),
+    FIELD(struct taxis_step_stats, active, F_LONG),
+    FIELD(struct taxis_step_stats, mass, F_DOUBLE),
+    FIELD(struct taxis_step_stats, max_density, F_DOUBLE),
+    FIELD(struct taxis_step_stats, signal_total, F_DOUBLE),
+    FIELD(struct taxis_step_stats, cfl, F_DOUBLE),
+    FIELD(struct taxis_step_stats, clamped, F_LONG),
+};
+/* the counts of the detection section, before its arrays */
+static const struct field detect_fields[] = {
+    FIELD(struct taxis_detect_state, learning_steps, F_LONG),
+    FIELD(struct taxis_detect_state, next_id, F_INT),
+    FIELD(struct taxis_detect_state, mu, F_DOUBLE),
+    FIELD(struct taxis_detect_state, theta, F_DOUBLE),
+    FIELD(struct taxis_detect_state, umax, F_DOUBLE),
+    FIELD(struct taxis_detect_state, h_low, F_DOUBLE),
+    FIELD(struct taxis_detect_state, active, F_SIZE),
+    FIELD(struct taxis_detect_state, nlinks, F_SIZE),
+    FIELD(struct taxis_detect_state, nst, F_SIZE),
+};
+static const struct field structure_fields[] = {
+    FIELD(struct taxis_structure, id, F_INT),
+    FIELD(struct taxis_structure, members, F_INT),
+    FIELD(struct taxis_structure, cx, F_DOUBLE),
+    FIELD(struct taxis_structure, cy, F_DOUBLE),
+    FIELD(struct taxis_structure, area, F_DOUBLE),
+    FIELD(struct taxis_structure, mean_weight, F_DOUBLE),
+    FIELD(struct taxis_structure, max_weight, F_DOUBLE),
+    FIELD(struct taxis_structure, birth_step, F_LONG),
+};
+static const struct field marks_fields[] = {
+    FIELD(struct taxis_run_marks, frames, F_LONG),
+    FIELD(struct taxis_run_marks, series_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, structures_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, events_bytes, F_LONG),
+};
+
 /* ---- hashing ----------------------------------------------------------- */
 
 uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
@@ -106,6 +162,21 @@ static void put(struct out *o, const void *p, size_t n)
 static void put_i64(struct out *o, int64_t v) { put(o, &v, sizeof v); }
 static void put_f64(struct out *o, double v) { put(o, &v, sizeof v); }
 
+/* The fields of record rec, as the table says. */
+static void put_record(struct out *o, const void *rec, const struct field *f, size_t nf)
+{
+    const char *p = rec;
+    for (size_t k = 0; k < nf; k++) {
+        const char *at = p + f[k].off;
+        switch (f[k].type) {
+        case F_LONG: { long v; memcpy(&v, at, sizeof v); put_i64(o, v); break; }
+        case F_INT: { int v; memcpy(&v, at, sizeof v); put_i64(o, v); break; }
+        case F_SIZE: { size_t v; memcpy(&v, at, sizeof v); put_i64(o, (int64_t)v); break; }
+        case F_DOUBLE: { double v; memcpy(&v, at, sizeof v); put_f64(o, v); break; }
+        }
+    }
+}
+
 /* A section: its tag, then its length, patched in by section_end. */
 static size_t section_begin(struct out *o, uint32_t tag)
 {
@@ -126,18 +197,8 @@ static void put_sim(struct out *o, const struct taxis_sim *sim)
 {
     const size_t n = sim->n;
     size_t s = section_begin(o, TAG_SIM);
-    put_i64(o, sim->step);
-    put_i64(o, sim->cfl_warned);
-    const struct taxis_step_stats *st = &sim->stats;
-    put_i64(o, st->step);
-    put_f64(o, st->time);
-    put_i64(o, st->structures);
-    put_i64(o, st->active);
-    put_f64(o, st->mass);
-    put_f64(o, st->max_density);
-    put_f64(o, st->signal_total);
-    put_f64(o, st->cfl);
-    put_i64(o, st->clamped);
+    put_record(o, sim, sim_fields, COUNT(sim_fields));
+    put_record(o, &sim->stats, stats_fields, COUNT(stats_fields));
     const double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
                                sim->ax, sim->ay, sim->rguess };
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) put(o, arrays[k], n * sizeof(double));
@@ -154,32 +215,14 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     struct taxis_detect_state v;
     taxis_detect_state_view(d, &v);
     size_t s = section_begin(o, TAG_DETECT);
-    put_i64(o, v.learning_steps);
-    put_i64(o, v.next_id);
-    put_f64(o, v.mu);
-    put_f64(o, v.theta);
-    put_f64(o, v.umax);
-    put_f64(o, v.h_low);
-    put_i64(o, (int64_t)v.active);
-    put_i64(o, (int64_t)v.nlinks);
-    put_i64(o, (int64_t)v.nst);
+    put_record(o, &v, detect_fields, COUNT(detect_fields));
     put(o, v.state, v.n * sizeof *v.state);
     put(o, v.structure_of, v.n * sizeof *v.structure_of);
     put(o, v.prev_sidx, v.n * sizeof *v.prev_sidx);
     for (size_t i = 0; i <= v.n; i++) put_i64(o, (int64_t)v.link_start[i]);
     put(o, v.link_j, v.link_start[v.n] * sizeof *v.link_j);
     put(o, v.link_w, v.link_start[v.n] * sizeof *v.link_w);
-    for (size_t k = 0; k < v.nst; k++) {
-        const struct taxis_structure *t = &v.st[k];
-        put_i64(o, t->id);
-        put_i64(o, t->members);
-        put_f64(o, t->cx);
-        put_f64(o, t->cy);
-        put_f64(o, t->area);
-        put_f64(o, t->mean_weight);
-        put_f64(o, t->max_weight);
-        put_i64(o, t->birth_step);
-    }
+    for (size_t k = 0; k < v.nst; k++) put_record(o, &v.st[k], structure_fields, COUNT(structure_fields));
     section_end(o, s);
 }
 
@@ -194,10 +237,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     put_sim(&o, sim);
     if (sim->detect) put_detect(&o, sim->detect);
     size_t s = section_begin(&o, TAG_MARKS);
-    put_i64(&o, marks->frames);
-    put_i64(&o, marks->series_bytes);
-    put_i64(&o, marks->structures_bytes);
-    put_i64(&o, marks->events_bytes);
+    put_record(&o, marks, marks_fields, COUNT(marks_fields));
     section_end(&o, s);
     if (o.failed) {
         snprintf(err, errlen, "checkpoint of step %ld: out of memory", sim->step);
@@ -303,6 +343,21 @@ static void get(struct in *r, void *dst, size_t n)
 
 static int64_t get_i64(struct in *r) { int64_t v; get(r, &v, sizeof v); return v; }
 static double get_f64(struct in *r) { double v; get(r, &v, sizeof v); return v; }
+
+/* The fields of record rec, as the table says (put_record's inverse). */
+static void get_record(struct in *r, void *rec, const struct field *f, size_t nf)
+{
+    char *p = rec;
+    for (size_t k = 0; k < nf; k++) {
+        char *at = p + f[k].off;
+        switch (f[k].type) {
+        case F_LONG: { long v = (long)get_i64(r); memcpy(at, &v, sizeof v); break; }
+        case F_INT: { int v = (int)get_i64(r); memcpy(at, &v, sizeof v); break; }
+        case F_SIZE: { size_t v = (size_t)get_i64(r); memcpy(at, &v, sizeof v); break; }
+        case F_DOUBLE: { double v = get_f64(r); memcpy(at, &v, sizeof v); break; }
+        }
+    }
+}
 
 /* Open section `tag` at r, as the next one: r then spans its bytes. */
 static int section(struct in *all, uint32_t tag, struct in *r)
@@ -420,18 +475,8 @@ static int read_sim(struct in *all, struct taxis_sim *sim)
 {
     struct in r;
     if (section(all, TAG_SIM, &r) != 0) return -1;
-    sim->step = (long)get_i64(&r);
-    sim->cfl_warned = (int)get_i64(&r);
-    struct taxis_step_stats *st = &sim->stats;
-    st->step = (long)get_i64(&r);
-    st->time = get_f64(&r);
-    st->structures = (long)get_i64(&r);
-    st->active = (long)get_i64(&r);
-    st->mass = get_f64(&r);
-    st->max_density = get_f64(&r);
-    st->signal_total = get_f64(&r);
-    st->cfl = get_f64(&r);
-    st->clamped = (long)get_i64(&r);
+    get_record(&r, sim, sim_fields, COUNT(sim_fields));
+    get_record(&r, &sim->stats, stats_fields, COUNT(stats_fields));
     double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
                          sim->ax, sim->ay, sim->rguess };
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) get(&r, arrays[k], sim->n * sizeof(double));
@@ -449,16 +494,8 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *w
     if (section(all, TAG_DETECT, &r) != 0) return -1;
     struct taxis_detect_state v;
     memset(&v, 0, sizeof v);
+    get_record(&r, &v, detect_fields, COUNT(detect_fields));
     v.n = n;
-    v.learning_steps = (long)get_i64(&r);
-    v.next_id = (int)get_i64(&r);
-    v.mu = get_f64(&r);
-    v.theta = get_f64(&r);
-    v.umax = get_f64(&r);
-    v.h_low = get_f64(&r);
-    v.active = (size_t)get_i64(&r);
-    v.nlinks = (size_t)get_i64(&r);
-    v.nst = (size_t)get_i64(&r);
     /* bound the counts by what the section holds before allocating */
     size_t left = (size_t)(r.end - r.p);
     if (r.short_read || v.nlinks > left / 24 || v.nst > left / 64) return -1;
@@ -479,16 +516,7 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *w
     }
     get(&r, lj, 2 * v.nlinks * sizeof *lj);
     get(&r, lw, 2 * v.nlinks * sizeof *lw);
-    for (size_t k = 0; k < v.nst; k++) {
-        st[k].id = (int)get_i64(&r);
-        st[k].members = (int)get_i64(&r);
-        st[k].cx = get_f64(&r);
-        st[k].cy = get_f64(&r);
-        st[k].area = get_f64(&r);
-        st[k].mean_weight = get_f64(&r);
-        st[k].max_weight = get_f64(&r);
-        st[k].birth_step = (long)get_i64(&r);
-    }
+    for (size_t k = 0; k < v.nst; k++) get_record(&r, &st[k], structure_fields, COUNT(structure_fields));
     if (r.short_read || r.p != r.end) goto end;
     v.state = state;
     v.structure_of = state + n;
@@ -545,10 +573,7 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
         snprintf(err, errlen, "%s: bad checkpoint: no pipeline marks", path);
         goto fail;
     }
-    marks->frames = (long)get_i64(&r);
-    marks->series_bytes = (long)get_i64(&r);
-    marks->structures_bytes = (long)get_i64(&r);
-    marks->events_bytes = (long)get_i64(&r);
+    get_record(&r, marks, marks_fields, COUNT(marks_fields));
     if (r.short_read || sim->step != h.step) {
         snprintf(err, errlen, "%s: bad checkpoint: malformed pipeline marks", path);
         goto fail;

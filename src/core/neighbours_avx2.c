@@ -1,5 +1,5 @@
 /* neighbours_avx2: the zone search's loops for AVX2 (neighbours_loops.h),
- * the same results as the plain ones in neighbours.c: the same expressions
+ * the same results as the plain ones in neighbours_zone.c: the same expressions
  * on the same values, four lanes at a time. */
 #include "neighbours_loops.h"
 

@@ -1,5 +1,5 @@
 /* neighbours_avx512: the zone search's loops for AVX-512 (neighbours_loops.h),
- * the same results as the plain ones in neighbours.c: the same expressions
+ * the same results as the plain ones in neighbours_zone.c: the same expressions
  * on the same values, eight lanes at a time, the kept ones compressed. */
 #include "neighbours_loops.h"
 

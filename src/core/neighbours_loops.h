@@ -2,7 +2,7 @@
  * squared distances lie below a pivot), keep_zone (the zone's members among
  * the candidates) and scan_runs (the candidates within R of an agent) --
  * as one table per instruction set (isa.h). The plain loops, the
- * reference, are in neighbours.c; the AVX2 and AVX-512 ones in
+ * reference, are in neighbours_zone.c; the AVX2 and AVX-512 ones in
  * neighbours_avx2.c and neighbours_avx512.c give the same results. Internal
  * to the core. */
 #ifndef TAXIS_NEIGHBOURS_LOOPS_H

@@ -329,7 +329,9 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
     sim->work->share = taxis_share_create(sim->work->nthreads);
     if (!sim->nb || !sim->work->scratch || !sim->work->share) goto oom;
     if (s->detection) {
-        sim->detect = taxis_detect_create(&sim->scene, sim->n, err, errlen);
+        struct taxis_detect_params dp;
+        taxis_scene_detect_params(&sim->scene, &dp);
+        sim->detect = taxis_detect_create(&dp, sim->n, err, errlen);
         if (!sim->detect) return -1;    /* a valid scene: only memory can fail it */
         sim->work->nbr_start = calloc(sim->n + 1, sizeof *sim->work->nbr_start);
         sim->work->nbr_end = calloc(sim->n, sizeof *sim->work->nbr_end);
