@@ -2,7 +2,7 @@
  * tables of the levels -- the implicit quadtree of neighbours_grid.h,
  * rebuilt each step (see the header). The zone search over it is in
  * neighbours_zone.c. */
-#include "taxis/neighbours.h"
+#include "neighbours.h"
 
 #include "neighbours_grid.h"
 #include "share.h"

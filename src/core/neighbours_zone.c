@@ -5,7 +5,7 @@
  * fixed chunks of ranks (so the zones do not depend on the thread count).
  * The plain inner loops here are the reference of the tuned ones
  * (neighbours_loops.h). */
-#include "taxis/neighbours.h"
+#include "neighbours.h"
 
 #include "neighbours_grid.h"
 #include "share.h"

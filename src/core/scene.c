@@ -5,7 +5,7 @@
  * in the scene_*.c files (scene_keys.h lists them). */
 #include "taxis/scene.h"
 #include "taxis/detect.h"
-#include "taxis/signal.h"
+#include "signal.h"
 
 #include <math.h>
 

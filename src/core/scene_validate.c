@@ -10,8 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "taxis/signal.h"
-#include "taxis/sim.h"
+#include "signal.h"
+#include "sim_internal.h"
 
 /* Line of key a, or of key b when a was never set (a cross-key error
  * caused by b). */

@@ -9,7 +9,8 @@
  * row; each tests, exactly, the candidates of the gathered cells within its
  * own radius (one run of the copy a cell row). The gather's size scales with
  * nu, not with the local density, so the search does not degrade when
- * agents aggregate. */
+ * agents aggregate. The core's own (not installed): a program reads h_i
+ * through taxis_sim_zone_radius (taxis/sim.h). */
 #ifndef TAXIS_NEIGHBOURS_H
 #define TAXIS_NEIGHBOURS_H
 
@@ -39,7 +40,7 @@ struct taxis_zone_result {
     size_t gcellcap;            /* the gathered box's cells: */
     uint32_t *gcell;            /* where each starts in the group arrays */
     size_t gcolcap;
-    struct taxis_box_col *gcols;      /* the box's columns (neighbours.c) */
+    struct taxis_box_col *gcols;      /* the box's columns (neighbours_zone.c) */
     long box_x0, box_y0, box_nx, box_ny;
     double box_ic;              /* 1 / the box's cell size */
     int box_whole;
