@@ -3,7 +3,9 @@
 #   layout      cmake --install BUILD into BUILD/install-test/prefix; every
 #               file of the layout is there, libtaxis.so has its SONAME and
 #               version links, the archive holds the objects, the .pc and
-#               the CMake package name the library
+#               the CMake package name the library; include/taxis holds the
+#               public headers only, each compiling alone, and libtaxis.so
+#               exports exactly the functions they declare
 #   standalone  a copy of SRC configured as a distribution builds it (prefix
 #               /usr), built, packaged (cpack -G DEB, the .deb kept for the
 #               deb case) and installed into a temp prefix; the source copy
@@ -51,6 +53,16 @@ layout)
     check "nm -D --defined-only '$p/lib/libtaxis.so.0.1.0' | grep -qw $sym" "libtaxis.so exports $sym"
     check "nm --defined-only '$p/lib/libtaxis.a' 2>/dev/null | grep -qw $sym" "libtaxis.a defines $sym"
   done
+  # the library exports the functions the installed headers declare, and
+  # nothing else (the library's own functions stay local to it)
+  nm -D --defined-only "$p/lib/libtaxis.so.0.1.0" | awk '$2 ~ /^[TtDdBbRrWVi]$/ {print $3}' \
+    | sed 's/@.*//' | LC_ALL=C sort -u > "$work/exported.txt"
+  cat "$p"/include/taxis/*.h | grep -oE '\btaxis_[a-z0-9_]+ *[(]' | tr -d ' (' | LC_ALL=C sort -u \
+    > "$work/declared.txt"
+  extra=$(LC_ALL=C comm -23 "$work/exported.txt" "$work/declared.txt" | tr '\n' ' ')
+  lack=$(LC_ALL=C comm -13 "$work/exported.txt" "$work/declared.txt" | tr '\n' ' ')
+  check "[ -s '$work/declared.txt' ] && [ -z '$extra' ]" "libtaxis.so exports nothing the headers do not declare ($extra)"
+  check "[ -z '$lack' ]" "libtaxis.so exports every function the headers declare ($lack)"
   check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --libs taxis | grep -q -- '-L$p/lib/pkgconfig/../../lib -ltaxis'" "pkg-config --libs taxis"
   check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --modversion taxis | grep -qx 0.1.0" "pkg-config --modversion taxis"
   check "grep -q 'taxis::taxis' '$p/lib/cmake/taxis/taxisTargets.cmake'" "CMake package defines taxis::taxis"
