@@ -4,7 +4,8 @@
 #   lib/libtaxis.so.0.1.0, .so.0, .so    the library (SONAME libtaxis.so.0;
 #                                        lib/x86_64-linux-gnu for the prefix /usr)
 #   lib/libtaxis.a                       the same objects, static
-#   include/taxis/*.h                    the public headers
+#   include/taxis/*.h                    the public headers (libtaxis.so
+#                                        exports what they declare, only)
 #   lib/pkgconfig/taxis.pc               pkg-config --cflags --libs taxis
 #   lib/cmake/taxis/                     find_package(taxis): taxis::taxis
 #   share/man/man1/taxis.1               the manual (from the --help texts)
