@@ -12,7 +12,25 @@
 #include <stddef.h>
 #include <stdio.h>
 
-struct taxis_scene;
+/* detection.threshold_count: c in theta is nu (nu), or agent i's own count
+ * of others in its zone (zone). */
+enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
+/* detection.zone_rule: a pair is within each other's zone when |xi - xj| <=
+ * max(hi, hj) (max) or min(hi, hj) (min). */
+enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
+
+/* What detection is told (docs/MODEL.md section 6): a scene's detection
+ * keys and the two others it reads; taxis_scene_detect_params fills it
+ * from a scene. */
+struct taxis_detect_params {
+    int learning;                       /* detection.learning: mu = 1/n, or 0 */
+    long learn_after;                   /* detection.learn_after: the first learning step */
+    double lambda, rho, rho_prime;      /* detection.lambda, rho, rho_prime */
+    int nu;                             /* agents.neighbours: c in theta (>= 0) */
+    enum taxis_threshold_count threshold_count; /* detection.threshold_count */
+    enum taxis_zone_rule zone_rule;     /* detection.zone_rule */
+    int patches;                        /* signal.patches P (>= 1): a structure's area in cells */
+};
 
 /* What detection reads from phase 1 of a step. Read-only. */
 struct taxis_zone_view {
@@ -56,12 +74,13 @@ double taxis_detect_threshold(double lambda, double rho, double rho_prime, doubl
                               long n);
 double taxis_detect_learning_rate(int learning, long n);
 
-/* A detector for n agents with the detection.* parameters of scene *s
- * (read now, not kept): no links, no structures, learning not started.
- * The caller owns it (taxis_detect_free). NULL with err filled (err may
- * be NULL) when the parameters cannot hold (signal.patches < 1, a
- * domain.half_width not > 0, more than 2^31 - 1 agents) or memory ran out. */
-struct taxis_detect *taxis_detect_create(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
+/* A detector for n agents with the parameters *p (read now, not kept):
+ * no links, no structures, learning not started. The caller owns it
+ * (taxis_detect_free). NULL with err filled (err may be NULL) when the
+ * parameters cannot hold (p->patches < 1, p->nu < 0, more than 2^31 - 1
+ * agents) or memory ran out. */
+struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, size_t n, char *err,
+                                         size_t errlen);
 /* Free d and all it owns. NULL: nothing. */
 void taxis_detect_free(struct taxis_detect *d);
 

@@ -40,7 +40,7 @@ struct taxis_zone_result {
     size_t gcellcap;            /* the gathered box's cells: */
     uint32_t *gcell;            /* where each starts in the group arrays */
     size_t gcolcap;
-    struct taxis_box_col *gcols;      /* the box's columns (neighbours.c) */
+    struct taxis_box_col *gcols;      /* the box's columns (neighbours_zone.c) */
     long box_x0, box_y0, box_nx, box_ny;
     double box_ic;              /* 1 / the box's cell size */
     int box_whole;
