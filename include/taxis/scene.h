@@ -5,9 +5,8 @@
 
 #include <stddef.h>
 #include <stdio.h>
-#include "taxis/render_options.h"
-
 #include "taxis/detect.h"
+#include "taxis/render_options.h"
 
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
