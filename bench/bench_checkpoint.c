@@ -130,7 +130,7 @@ static int big(long n, const char *dir)
         if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
     const size_t links = taxis_detect_link_count(sim->detect);
     struct taxis_checkpoint c = { 0 };
-    struct taxis_run_marks m = { 0, 0, 0, 0 };
+    struct taxis_run_marks m = { 0 };
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     double cap[5], wr[5], ld[5], vt[5], cpu_ck[5], cpu_ld[5], cpu_vt[5];
     for (int r = 0; r < 5; r++) {
@@ -191,7 +191,7 @@ static double paper_once(long every, const char *path)
     s.cfl_action = TAXIS_CFL_WARN;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     struct taxis_checkpoint c = { 0 };
-    struct taxis_run_marks m = { 0, 0, 0, 0 };
+    struct taxis_run_marks m = { 0 };
     double t0 = omp_get_wtime();
     if (!sim || taxis_sim_prepare(sim, err, sizeof err)) return -1;
     for (long k = 1; k <= s.steps; k++) {

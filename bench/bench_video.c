@@ -1,9 +1,10 @@
-/* bench_video [FRAMES] [OUTDIR]: encodes synthetic 1920x1080 frames with
- * x264 ultrafast, veryfast and medium (threads auto, plus ultrafast on one
- * thread) and prints the median ms a frame of the colour conversion and of
+/* bench_video [FRAMES] [OUTDIR] [PRESET]: encodes synthetic 1920x1080 frames with
+ * x264 ultrafast on libavcodec's automatic thread count (from the cores)
+ * and on 1 to 4 threads, then veryfast and medium on taxis's fixed count
+ * (TAXIS_VIDEO_THREADS), and prints the median ms a frame of the colour conversion and of
  * the encode (send + receive + mux), the mean encode ms (x264 returns at once
  * for most frames and blocks for some, so the median alone misleads), and the
- * overall rate including the final flush. */
+ * overall rate including the final flush. PRESET: only that preset's rows. */
 #include "taxis/video.h"
 
 #include <stdio.h>
@@ -64,7 +65,8 @@ int main(int argc, char **argv)
     int n = argc > 1 ? atoi(argv[1]) : 60;
     const char *dir = argc > 2 ? argv[2] : "/tmp";
     const struct { const char *preset; int threads; } runs[] = {
-        {"ultrafast", 0}, {"veryfast", 0}, {"medium", 0}, {"ultrafast", 1}};
+        {"ultrafast", -1}, {"ultrafast", 1}, {"ultrafast", 2}, {"ultrafast", 3},
+        {"ultrafast", 4},  {"veryfast", 0},  {"medium", 0}};
     uint8_t **frames = malloc(sizeof *frames * (size_t)n);
     double *conv = malloc(sizeof *conv * (size_t)n), *enc = malloc(sizeof *enc * (size_t)n);
     char err[512], note[256], path[1024];
@@ -77,10 +79,13 @@ int main(int argc, char **argv)
             return 2;
         make_frame(frames[i], i);
     }
-    printf("%dx%d, %d frames, crf 20 (ms a frame; wall includes the flush)\n", W, H, n);
+    printf("%dx%d, %d frames, crf 20 (ms a frame; wall includes the flush; * taxis's default)\n", W,
+           H, n);
     printf("%-10s %7s %11s %11s %11s %9s %6s %7s\n", "preset", "threads", "convert med", "encode med",
            "encode mean", "wall", "fps", "MB");
     for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+        if (argc > 3 && strcmp(argv[3], runs[k].preset) != 0)
+            continue;
         snprintf(path, sizeof path, "%s/bench_video_%s.mp4", dir, runs[k].preset);
         struct taxis_video_params p = {.width = W, .height = H, .fps = 30, .crf = 20,
                                        .preset = runs[k].preset, .codec = "libx264",
@@ -112,8 +117,11 @@ int main(int argc, char **argv)
             size = ftell(f);
         if (f)
             fclose(f);
+        char th[16];
+        snprintf(th, sizeof th, "%d%s", runs[k].threads > 0 ? runs[k].threads : TAXIS_VIDEO_THREADS,
+                 runs[k].threads == 0 ? "*" : "");
         printf("%-10s %7s %11.2f %11.2f %11.2f %9.2f %6.1f %7.2f\n", runs[k].preset,
-               runs[k].threads ? "1" : "auto", median(conv, n), median(enc, n), enc_mean, total / n,
+               runs[k].threads < 0 ? "auto" : th, median(conv, n), median(enc, n), enc_mean, total / n,
                n * 1e3 / total, size / 1e6);
         remove(path);
     }

@@ -3,11 +3,14 @@
 #   resume   a run stopped by SIGINT or SIGKILL after a checkpoint and
 #            resumed ends with every file equal, byte for byte (cmp), to the
 #            run that never stopped: dumps, links, series, structures,
-#            events, frames, movie.mp4, checkpoint; with 1 and 2 threads,
-#            detection on, periodic/netlogo and reflect/pde; a finished run
+#            events, frames, movie.mp4, checkpoint, the montage and its
+#            panels; with 1 and 2 threads, detection on, periodic/netlogo
+#            and reflect/pde; a finished run
 #            extended with --set time.steps equals the longer run
 #   refuse   a truncated or corrupt checkpoint, another key with --set, a
 #            shorter time.steps: exit 2 and the folder unchanged
+#   threads  movie.mp4 is the same bytes with --threads 1 and 2 and under
+#            taskset -c 0 (one core visible)
 #   force    a folder holding a run is refused (exit 2, naming --force and
 #            --resume, unchanged); --force removes the run's files and only
 #            those
@@ -72,9 +75,12 @@ fingerprint() { (cd "$1" && find . -type f -exec md5sum {} + | sort); }
 
 case "$CASE" in
 resume)
-  for variant in "periodic netlogo" "reflect pde"; do
+  # the second variant draws a montage with a panel before the checkpoint
+  # (step 50) and one after (step 200): the resumed run makes the same one
+  for variant in "periodic netlogo" "reflect pde 50,200"; do
     set -- $variant
     keys=(--set domain.boundary=$1 --set signal.scheme=$2)
+    [ $# -gt 2 ] && keys+=(--set figure.steps=$3)
     "$TAXIS" run "$T/s.yaml" --out "$T/ref-$1" --quiet --threads 1 "${keys[@]}" || fail "$1: reference run"
     rc=$(stopped INT "$T/int-$1" --threads 1 "${keys[@]}")
     [ "$rc" = 130 ] || fail "$1: SIGINT: exit $rc, expected 130 (the run may have ended first)"
@@ -85,6 +91,7 @@ resume)
     "$TAXIS" run --resume "$T/kill-$1" --threads 1 --quiet || fail "$1: resume after SIGKILL"
     same_tree "$T/ref-$1" "$T/kill-$1"
   done
+  [ -s "$T/ref-reflect/figure.png" ] && [ -s "$T/ref-reflect/panels/000050.png" ] || fail "the montage variant made no montage"
   # a finished run extended equals the longer run
   "$TAXIS" run "$T/s.yaml" --out "$T/short" --quiet --set time.steps=233 || fail "short run"
   "$TAXIS" run --resume "$T/short" --set time.steps=360 --quiet || fail "extension"
@@ -145,6 +152,22 @@ force)
   [ "$(cat "$T/f/frames/my-frame.png")" = mine ] || fail "--force removed the user's frames/my-frame.png"
   [ -e "$T/f/frames/000010.png" ] && [ ! -e "$T/f/frames/000012.png" ] || fail "--force run's frames"
   [ "$(wc -l < "$T/f/series.csv")" = 11 ] || fail "--force: series.csv is not the new run's"
+  ;;
+threads)
+  # The movie is the same bytes whatever the machine: the encoder's thread
+  # count is fixed (TAXIS_VIDEO_THREADS), not taken from the cores, which
+  # x264's output would follow. 256 x 256 frames, so that x264 has rows
+  # enough for every thread.
+  keys=(--set time.steps=120 --set render.width=256 --set render.height=256 --set output.dump_every=0
+        --set output.checkpoint_every=0)
+  "$TAXIS" run "$T/s.yaml" --out "$T/t1" --quiet --threads 1 "${keys[@]}" || fail "--threads 1"
+  "$TAXIS" run "$T/s.yaml" --out "$T/t2" --quiet --threads 2 "${keys[@]}" || fail "--threads 2"
+  taskset -c 0 "$TAXIS" run "$T/s.yaml" --out "$T/c0" --quiet --threads 2 "${keys[@]}" || fail "taskset -c 0"
+  [ "$(taskset -c 0 nproc)" = 1 ] || fail "taskset -c 0 leaves $(taskset -c 0 nproc) cores visible"
+  [ -s "$T/t1/movie.mp4" ] || fail "no movie"
+  cmp "$T/t1/movie.mp4" "$T/t2/movie.mp4" || fail "movie.mp4 differs between --threads 1 and 2"
+  cmp "$T/t1/movie.mp4" "$T/c0/movie.mp4" || fail "movie.mp4 differs under taskset -c 0 (one core)"
+  cmp -s "$T/t1/frames/000120.png" "$T/c0/frames/000120.png" || fail "the frames themselves differ"
   ;;
 *)
   echo "unknown case $CASE" >&2

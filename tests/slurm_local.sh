@@ -4,6 +4,8 @@
 # munge key and socket, its own ports, state and logs, so it neither needs
 # nor touches a system Slurm and several can run side by side. No cgroups:
 # proctrack/linuxproc and task/none. The daemons run as the calling user.
+# SLURM_LOCAL_MAX_ARRAY sets MaxArraySize (Slurm's default 1001), so that a
+# small sweep can be split into several job arrays as a large one is.
 set -u
 what=$1
 D=$2
@@ -66,6 +68,7 @@ SchedulerType=sched/backfill
 MpiDefault=none
 ReturnToService=2
 SchedulerParameters=defer_batch=0
+MaxArraySize=${SLURM_LOCAL_MAX_ARRAY:-1001}
 NodeName=localhost CPUs=$(nproc) RealMemory=1000 State=UNKNOWN
 PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 CONF

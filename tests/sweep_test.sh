@@ -204,10 +204,13 @@ mpi)
   done
   ;;
 slurm)
-  bash "$HERE/slurm_local.sh" start "$T/slurm" > "$T/slurm.txt" 2>&1 || { cat "$T/slurm.txt" >&2; fail "single-node Slurm did not start"; bash "$HERE/slurm_local.sh" stop "$T/slurm"; exit 1; }
+  # MaxArraySize 5: the 8 runs go in two job arrays (runs 0-4, then 5-7),
+  # as a sweep past Slurm's default 1001 would
+  SLURM_LOCAL_MAX_ARRAY=5 bash "$HERE/slurm_local.sh" start "$T/slurm" > "$T/slurm.txt" 2>&1 || { cat "$T/slurm.txt" >&2; fail "single-node Slurm did not start"; bash "$HERE/slurm_local.sh" stop "$T/slurm"; exit 1; }
   export SLURM_CONF="$T/slurm/slurm.conf"
   "$TAXIS" sweep "$T/grid.yaml" --out "$T/sl" --slurm > "$T/job.sh" || fail "--slurm exited $?"
-  grep -q '^#SBATCH --array=0-7$' "$T/job.sh" || fail "the script's array is not 0-7: $(cat "$T/job.sh")"
+  grep -q '^#SBATCH --array=0-4$' "$T/job.sh" || fail "the script's first array is not 0-4 (MaxArraySize 5): $(cat "$T/job.sh")"
+  grep -q '^  for from in 5; do$' "$T/job.sh" || fail "the script does not submit runs 5-7 as a second array: $(cat "$T/job.sh")"
   sbatch --parsable "$T/job.sh" > "$T/jobid.txt" 2> "$T/sbatch.txt" || fail "sbatch: $(cat "$T/sbatch.txt")"
   # the collect job writes results.csv once every task has ended
   for i in $(seq 1 900); do
@@ -217,11 +220,100 @@ slurm)
   ls "$T/sl/slurm" | grep -q '^collect-' || fail "no collect job ran: $(ls "$T/sl/slurm")"
   [ -s "$T/sl/results.csv" ] || { fail "no results.csv from the collect job"; cat "$T"/sl/slurm/* >&2; }
   check_table "$T/sl"
-  [ "$(ls "$T/sl/slurm" | grep -c "^$(cat "$T/jobid.txt")_[0-7].out\$")" = 8 ] || fail "not 8 array tasks: $(ls "$T/sl/slurm")"
+  first=$(cat "$T/jobid.txt")
+  [ "$(ls "$T/sl/slurm" | grep -c "^${first}_[0-4].out\$")" = 5 ] || fail "not 5 tasks in the first array: $(ls "$T/sl/slurm")"
+  [ "$(ls "$T/sl/slurm" | grep -v "^${first}_" | grep -c '^[0-9]*_[0-2].out$')" = 3 ] || fail "not 3 tasks in the second array: $(ls "$T/sl/slurm")"
+  [ "$(ls "$T"/sl/status/*.yaml | wc -l)" = 8 ] || fail "not every run has a status: $(ls "$T/sl/status")"
   "$TAXIS" sweep "$T/grid.yaml" --out "$T/j1" --jobs 1 --quiet || fail "--jobs 1 exited $?"
   diff <(cut -d, -f1-7,9- "$T/j1/results.csv") <(cut -d, -f1-7,9- "$T/sl/results.csv") > "$T/diff.txt" \
-    || fail "the Slurm array and --jobs 1 give different tables: $(cat "$T/diff.txt")"
+    || fail "the Slurm arrays and --jobs 1 give different tables: $(cat "$T/diff.txt")"
   bash "$HERE/slurm_local.sh" stop "$T/slurm"
+  ;;
+continue)
+  # A run interrupted mid-way goes on from its checkpoint when the sweep is
+  # run again, and ends as the run of a sweep that never stopped: stopped
+  # by SIGINT (the runs checkpoint as they exit), by SIGKILL of the sweep
+  # (its runs get SIGTERM and checkpoint), and with the checkpoint then
+  # corrupted (refused by taxis run --resume: the run starts afresh).
+  printf 'scene: small.yaml\nset:\n  time.steps: 400\n  output.checkpoint_every: 20\n  output.dump_every: 100\nvary:\n  agents.diffusivity: [1e-3, 1e-2, 3e-2]\n' > "$T/c.yaml"
+  # on one core (taskset: the sweep gives each run the cores it may use),
+  # so that the runs go one after the other, each on one thread
+  one=(taskset -c 0 "$TAXIS" sweep "$T/c.yaml" --jobs 1)
+  "${one[@]}" --out "$T/clean" --quiet || fail "the uninterrupted sweep exited $?"
+  # same_runs DIR: every run folder and the table as the uninterrupted sweep's
+  same_runs() {
+    local d=$1 f
+    for f in $(cd "$T/clean/runs" && find . -type f | sort); do
+      cmp -s "$T/clean/runs/$f" "$d/runs/$f" || fail "$d: runs/$f differs from the uninterrupted sweep's"
+    done
+    [ "$(cd "$T/clean/runs" && find . -type f | sort)" = "$(cd "$d/runs" && find . -type f | sort)" ] \
+      || fail "$d: the run folders do not hold the uninterrupted sweep's files"
+    diff <(cut -d, -f1-6,8- "$T/clean/results.csv") <(cut -d, -f1-6,8- "$d/results.csv") > "$T/diff.txt" \
+      || fail "$d: the table differs from the uninterrupted sweep's: $(cat "$T/diff.txt")"
+  }
+  # running TEXT: some process's command line holds TEXT (the runs the
+  # killed sweep's death stopped may still be writing their checkpoint)
+  running() {
+    local f a
+    for f in /proc/[0-9]*/cmdline; do
+      { mapfile -d '' -t a < "$f"; } 2> /dev/null || continue
+      [[ "${a[*]}" == *"$1"* ]] && return 0
+    done
+    return 1
+  }
+  # stop SIGNAL DIR: a sweep stopped while run 0001 is past step 100
+  stop() {
+    "${one[@]}" --out "$2" --quiet &
+    local pid=$! i
+    for i in $(seq 1 600); do [ -e "$2/runs/0001/particles/000100.csv" ] && break; sleep 0.05; done
+    [ -e "$2/runs/0001/particles/000100.csv" ] || fail "$1: run 0001 never reached step 100"
+    kill -"$1" $pid
+    wait $pid 2> /dev/null
+    for i in $(seq 1 100); do running "$2/runs/" || break; sleep 0.05; done
+    [ -e "$2/status/0000.yaml" ] && [ ! -e "$2/status/0002.yaml" ] || fail "$1: not stopped in run 0001"
+    [ -e "$2/runs/0001/checkpoint" ] || fail "$1: run 0001 left no checkpoint"
+    [ "$(tail -1 "$2/runs/0001/series.csv" | cut -d, -f1)" -lt 400 ] || fail "$1: run 0001 ran to its end before the stop"
+  }
+  # resumed DIR: the sweep run again resumes run 0001 from a step past 0
+  resumed() {
+    "${one[@]}" --out "$1" 2> "$T/err.txt" || fail "$1: the sweep run again exited $?: $(cat "$T/err.txt")"
+    grep -q "1 resumed from a checkpoint" "$T/err.txt" || fail "$1: the summary does not count a resumed run: $(cat "$T/err.txt")"
+    local k
+    k=$(sed -n 's/^taxis sweep: run 0001 resumed from its checkpoint at step \([0-9]*\)$/\1/p' "$1/status/0001.log")
+    [ -n "$k" ] && [ "$k" -gt 0 ] || fail "$1: run 0001 did not resume from a step past 0: $(cat "$1/status/0001.log")"
+    grep -q "resumed from its checkpoint" "$1/status/0002.log" && fail "$1: run 0002, never started, resumed"
+  }
+  stop INT "$T/int"
+  grep -q '^0001,[^,]*,[^,]*,interrupted,' "$T/int/results.csv" || fail "SIGINT: run 0001 not interrupted in the table: $(cat "$T/int/results.csv")"
+  resumed "$T/int"
+  same_runs "$T/int"
+  stop KILL "$T/kill"
+  resumed "$T/kill"
+  same_runs "$T/kill"
+  stop INT "$T/bad"
+  printf 'XXXX' | dd of="$T/bad/runs/0001/checkpoint" bs=1 seek=400 conv=notrunc 2> /dev/null
+  "${one[@]}" --out "$T/bad" --quiet 2> "$T/err.txt" || fail "corrupt checkpoint: the sweep exited $?: $(cat "$T/err.txt")"
+  grep -q "started afresh" "$T/bad/status/0001.log" || fail "corrupt checkpoint: run 0001 did not start afresh: $(cat "$T/bad/status/0001.log")"
+  grep -q "corrupt checkpoint" "$T/bad/status/0001.log" || fail "corrupt checkpoint: the log does not say why: $(cat "$T/bad/status/0001.log")"
+  same_runs "$T/bad"
+  ;;
+slurmscript)
+  # 2500 runs with Slurm's default MaxArraySize (what --slurm assumes
+  # where Slurm's scontrol is not installed: PATH holds no program here):
+  # arrays of runs 0-1000, 1001-2001, 2002-2499, the collect job after all
+  printf 'scene: small.yaml\nseeds: 2500\n' > "$T/big.yaml"
+  mkdir "$T/nothing"
+  PATH="$T/nothing" "$TAXIS" sweep "$T/big.yaml" --out "$T/big" --slurm > "$T/job.sh" || fail "--slurm exited $?"
+  bash -n "$T/job.sh" || fail "the script is not valid bash"
+  grep -q '^#SBATCH --array=0-1000$' "$T/job.sh" || fail "the first array is not 0-1000: $(grep array "$T/job.sh")"
+  grep -q '^  for from in 1001 2002; do$' "$T/job.sh" || fail "the other arrays do not start at runs 1001 and 2002: $(cat "$T/job.sh")"
+  grep -q '^    last=$((from + 1000))$' "$T/job.sh" && grep -q '^    \[ "$last" -lt 2500 \] || last=2499$' "$T/job.sh" \
+    || fail "the arrays' last runs are not bounded by 1000 more and by run 2499: $(cat "$T/job.sh")"
+  grep -q 'sbatch --parsable --array=0-$((last - from)) "$0" "$from"' "$T/job.sh" || fail "a further array is not this script from its first run"
+  grep -q 'deps=$deps:${job%%;\*}' "$T/job.sh" && grep -q -- '--dependency=afterany:"$deps"' "$T/job.sh" \
+    || fail "the collect job does not wait for every array: $(cat "$T/job.sh")"
+  grep -q -- "--task \"\$((first + SLURM_ARRAY_TASK_ID))\"\$" "$T/job.sh" || fail "a task does not run its array's first run plus its index"
+  [ "$(grep -c -- '--collect$' "$T/job.sh")" = 1 ] || fail "not one collect command"
   ;;
 *)
   fail "unknown case $CASE"

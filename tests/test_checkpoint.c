@@ -106,7 +106,7 @@ static void resume_case(int reflect, int pde, int threads, long k)
     CHECK(run_to(ref, s.steps) == 0);
     CHECK(run_to(part, k) == 0);
     struct taxis_checkpoint c = { 0 };
-    struct taxis_run_marks marks = { 7, 100, 200, 300 }, back;
+    struct taxis_run_marks marks = { .frames = 7, .series_bytes = 100, .structures_bytes = 200, .events_bytes = 300 }, back;
     CHECK(taxis_checkpoint_capture(&c, part, &marks, err, sizeof err) == 0);
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     CHECKF(taxis_checkpoint_write(&c, path, err, sizeof err) == 0, "%s", err);
@@ -172,7 +172,7 @@ static void refusals(void)
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECK(run_to(sim, 12) == 0);
     struct taxis_checkpoint c = { 0 };
-    struct taxis_run_marks m = { 0, 0, 0, 0 };
+    struct taxis_run_marks m = { 0 };
     CHECK(taxis_checkpoint_capture(&c, sim, &m, err, sizeof err) == 0);
     snprintf(good, sizeof good, "%s/good", dir);
     CHECK(taxis_checkpoint_write(&c, good, err, sizeof err) == 0);

@@ -19,7 +19,8 @@
  * Layout (native byte order, which the header records): a 256-byte header
  * (magic, version, byte-order mark, payload length, CRC-32 of the payload,
  * scene hash, step, agents, patches, build id, CRC-32 of the header), then
- * the payload: tagged sections (a 4-byte tag, an 8-byte length, the bytes).
+ * the payload: tagged sections (a 4-byte tag, an 8-byte length, the bytes):
+ * the model's state, the pipeline's marks and the montage's snapshots.
  * It is written under NAME.part, fsync'ed, renamed, and its folder
  * fsync'ed: a crash leaves the previous checkpoint or the new one, whole. */
 #ifndef TAXIS_CHECKPOINT_H
@@ -31,7 +32,9 @@
 struct taxis_sim;
 struct taxis_scene;
 
-#define TAXIS_CHECKPOINT_VERSION 1
+struct taxis_snapshot;
+
+#define TAXIS_CHECKPOINT_VERSION 2
 
 /* What the run pipeline records with the model's state to go on from it. */
 struct taxis_run_marks {
@@ -39,7 +42,17 @@ struct taxis_run_marks {
     long series_bytes;          /* lengths of series.csv, structures.csv and */
     long structures_bytes;      /* events.csv once the step's rows were written */
     long events_bytes;
+    /* The montage's snapshots taken by then (figure.steps, at most
+     * TAXIS_MAX_MONTAGE): its panels are drawn at the end from all of them
+     * with one colour range, so a run resumed after one of them needs it.
+     * Read from the caller's on capture; allocated by taxis_checkpoint_load
+     * (taxis_run_marks_free frees them). */
+    int npanels;
+    struct taxis_snapshot *const *panels;
 };
+
+/* Free the snapshots taxis_checkpoint_load gave marks. */
+void taxis_run_marks_free(struct taxis_run_marks *m);
 
 /* A checkpoint in memory, captured at one step and written later. */
 struct taxis_checkpoint {

@@ -17,9 +17,14 @@
  * and drained and closed at its last: a GOP's bytes depend on its frames
  * and the parameters only, which is what lets a resumed run
  * (taxis_video_resume) write the same file as one that never stopped.
- * (With threads = 0 the encoder picks its thread count from the machine's
- * cores, and x264's output depends on it: resume on the same machine, or
- * set threads.)
+ *
+ * Threads: x264's output depends on its thread count (each frame thread
+ * sees less of the frames before it, in motion search and rate control),
+ * and libavcodec's automatic count follows the cores the process may use.
+ * So the encoder runs TAXIS_VIDEO_THREADS threads unless told otherwise:
+ * the movie is then the same bytes on any machine, under any CPU affinity
+ * and for any simulation thread count, as the copied GOPs of a resumed
+ * run need. (docs/OUTPUT.md has the encode speeds that chose it.)
  *
  * Colour: input is sRGB RGBA; it is converted with BT.709 coefficients to
  * limited-range ("tv") yuv420p and the stream is tagged BT.709 accordingly.
@@ -53,8 +58,11 @@ struct taxis_video_params {
     const char *preset;         /* x264 preset, e.g. "veryfast"; NULL = "ultrafast"; an
                                    unknown name is an error (no fallback) */
     const char *codec;          /* encoder name, e.g. "libx264"; NULL = "libx264"; fallback if absent */
-    int threads;                /* encoder threads; 0 = libavcodec's automatic choice */
+    int threads;                /* encoder threads; 0 = TAXIS_VIDEO_THREADS; -1 = libavcodec's
+                                   choice from the cores (the bytes then depend on the machine) */
 };
+
+#define TAXIS_VIDEO_THREADS 2
 
 /* Open path for writing. On fallback to another encoder, *note (may be NULL)
  * receives a message to show the user (empty string otherwise). Returns NULL

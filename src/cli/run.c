@@ -177,6 +177,13 @@ static int open_drawing(struct run *r)
         snprintf(r->err, sizeof r->err, "out of memory for the figure");
         return -1;
     }
+    /* a resumed run's montage: the snapshots taken before its checkpoint */
+    for (int k = 0; r->fig && k < r->resume_marks.npanels; k++)
+        if (taxis_figure_capture(r->fig, r->resume_marks.panels[k]) != 0) {
+            snprintf(r->err, sizeof r->err, "out of memory for a montage panel");
+            return -1;
+        }
+    taxis_run_marks_free(&r->resume_marks);
     if (framing && !(r->frames = taxis_framequeue_start(&fp, r->err, sizeof r->err))) return -1;
     return 0;
 }
@@ -300,7 +307,8 @@ static int capture(struct run *r, struct taxis_checkpoint *c)
 {
     long bytes[3];
     taxis_output_lengths(&r->out, bytes);
-    const struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2] };
+    struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2], 0, NULL };
+    m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
 
@@ -489,6 +497,7 @@ static void run_free(struct run *r)
     taxis_renderstage_free(r->stage);   /* before the queue whose slots it draws into */
     taxis_framequeue_free(r->frames);
     taxis_figure_free(r->fig);
+    taxis_run_marks_free(&r->resume_marks);
     taxis_sim_free(r->sim);
 }
 
@@ -525,6 +534,29 @@ static int begin_new(struct run *r)
         }
     }
     return 0;
+}
+
+/* Whether the checkpoint holds the montage's snapshots of the steps
+ * before it, one a figure.steps step, in the order the run that never
+ * stopped took them (only a run that draws takes them). */
+static int resume_montage(const struct run *r)
+{
+    const struct taxis_scene *s = &r->scene;
+    const struct taxis_run_marks *m = &r->resume_marks;
+    int want = 0;
+    for (int k = 0; s->render && k < s->nmontage; k++) {
+        int again = 0;              /* a step listed twice is taken once */
+        for (int j = 0; j < k; j++) again |= s->montage_steps[j] == s->montage_steps[k];
+        want += !again && s->montage_steps[k] < r->first_step;
+    }
+    if (want != m->npanels) return 0;
+    for (int k = 0; k < m->npanels; k++) {
+        const long step = m->panels[k]->step;
+        if (!is_montage_step(s, step) || step >= r->first_step ||
+            (k > 0 && step <= m->panels[k - 1]->step))
+            return 0;
+    }
+    return 1;
 }
 
 /* A resumed run: DIR's scene (only time.steps may be set, and only
@@ -569,16 +601,13 @@ static int begin_resume(struct run *r)
     r->nframes = m->frames;
     r->first_step = r->sim->step + 1;
     taxis_rundir_clear_parts(r->dir);
-    /* the montage's panels before the checkpoint were not kept */
-    for (int k = 0; k < r->scene.nmontage; k++)
-        if (r->scene.montage_steps[k] < r->first_step) {
-            if (!a->quiet)
-                fprintf(stderr, "taxis: --resume: figure.png is not made again (its panel of step "
-                        "%ld came before the checkpoint's step %ld)\n", r->scene.montage_steps[k],
-                        r->sim->step);
-            r->scene.nmontage = 0;
-            break;
-        }
+    if (!resume_montage(r)) {
+        if (!a->quiet)
+            fprintf(stderr, "taxis: --resume: figure.png is not made again (the checkpoint does not "
+                    "hold its panels before step %ld)\n", r->sim->step);
+        r->scene.nmontage = 0;
+        taxis_run_marks_free(&r->resume_marks);
+    }
     return 0;
 }
 

@@ -28,6 +28,7 @@
 #include "progress.h"
 #include "sweep_mpi.h"
 #include "sweeptable.h"
+#include "taxis/checkpoint.h"
 #include "taxis/output.h"
 
 static volatile sig_atomic_t interrupted = 0;
@@ -65,6 +66,7 @@ struct sweep {
     long cursor;                    /* the next run index to hand out */
     long todo, started, finished;   /* of this invocation */
     long ok, failed, stopped, resumed;
+    long continued;                 /* runs gone on from a checkpoint */
     double t0, table_due, table_cost;
     int dirty;                      /* rows changed since the table was written */
     int tty;
@@ -117,8 +119,14 @@ static void show_progress(struct sweep *S, int final)
              S->ok + S->failed, S->sw->nruns, S->ok, S->failed, stopped, running, eta);
     if (final) {
         if (S->tty) fprintf(stderr, "\r%-*s\r", (int)strlen(S->progress), "");
-        if (S->resumed) fprintf(stderr, "taxis %s in %.1f s (%ld of them done before)\n", line, el, S->resumed);
-        else fprintf(stderr, "taxis %s in %.1f s\n", line, el);
+        char before[96] = "";
+        if (S->resumed && S->continued)
+            snprintf(before, sizeof before, " (%ld of them done before, %ld resumed from a checkpoint)",
+                     S->resumed, S->continued);
+        else if (S->resumed) snprintf(before, sizeof before, " (%ld of them done before)", S->resumed);
+        else if (S->continued)
+            snprintf(before, sizeof before, " (%ld resumed from a checkpoint)", S->continued);
+        fprintf(stderr, "taxis %s in %.1f s%s\n", line, el, before);
     } else if (S->tty && strcmp(line, S->progress)) {
         fprintf(stderr, "\r%s   ", line);
         fflush(stderr);
@@ -176,12 +184,34 @@ struct child {
     pid_t pid;
     long run;
     double start;
+    int resuming;               /* `taxis run --resume`: its exit 2 is a refused checkpoint */
 };
 
+/* The step of the checkpoint that run r's folder holds, if the run can go
+ * on from it (`taxis run --resume`): the checkpoint's header reads and the
+ * folder's resolved scene is the one this sweep gives run r. The resumed
+ * run checks the rest (the build, the whole file, the data files and the
+ * movie it counts on) and refuses with exit 2, changing nothing, where
+ * they do not fit: the run then starts afresh. -1: start afresh. */
+static long resume_step(const struct taxis_sweep *sw, const char *rundir, long r)
+{
+    char path[TAXIS_PATH_MAX + 96], err[2048];
+    snprintf(path, sizeof path, "%s/checkpoint", rundir);
+    if (access(path, R_OK) != 0) return -1;
+    long step = taxis_checkpoint_step(path, err, sizeof err);
+    if (step < 0) return -1;
+    snprintf(path, sizeof path, "%s/scene.resolved.yaml", rundir);
+    struct taxis_scene s;
+    if (taxis_scene_load(&s, path, NULL, 0, err, sizeof err) != 0) return -1;
+    return taxis_sweep_scene_hash(&s) == taxis_sweep_run_hash(sw, r) ? step : -1;
+}
+
 /* Start `taxis run` for run r with threads threads; its output goes to
- * DIR/status/RUN.log. */
+ * DIR/status/RUN.log. An unfinished run goes on from its checkpoint
+ * (resume_step; *resuming set) unless `fresh`: then, and when it has
+ * none, it starts afresh in an emptied folder. */
 static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char *exe, long r,
-                       int threads, char *err, size_t errlen)
+                       int threads, int fresh, int *resuming, char *err, size_t errlen)
 {
     char name[32], rundir[TAXIS_PATH_MAX + 64], log[TAXIS_PATH_MAX + 64], th[16];
     char buf[(TAXIS_SWEEP_MAX_KEYS + 1) * (TAXIS_SWEEP_VALUE_MAX + 80)];
@@ -190,6 +220,7 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
     snprintf(rundir, sizeof rundir, "%s/runs/%s", dir, name);
     snprintf(log, sizeof log, "%s/status/%s.log", dir, name);
     snprintf(th, sizeof th, "%d", threads);
+    const long from = fresh ? -1 : resume_step(sw, rundir, r);
     int n = taxis_sweep_run_sets(sw, r, sets, (int)(sizeof sets / sizeof *sets), buf, sizeof buf);
     const char **argv = n < 0 ? NULL : malloc((size_t)(2 * n + 10) * sizeof *argv);
     if (!argv) {
@@ -199,15 +230,21 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
     int k = 0;
     argv[k++] = exe;
     argv[k++] = "run";
-    argv[k++] = sw->scene;
-    argv[k++] = "--out";
-    argv[k++] = rundir;
-    for (int j = 0; j < n; j++) { argv[k++] = "--set"; argv[k++] = sets[j]; }
+    if (from >= 0) {
+        argv[k++] = "--resume";
+        argv[k++] = rundir;
+    } else {
+        argv[k++] = sw->scene;
+        argv[k++] = "--out";
+        argv[k++] = rundir;
+        for (int j = 0; j < n; j++) { argv[k++] = "--set"; argv[k++] = sets[j]; }
+    }
     argv[k++] = "--threads";
     argv[k++] = th;
     argv[k++] = "--quiet";
     argv[k] = NULL;
-    remove_tree(rundir);
+    if (from < 0) remove_tree(rundir);
+    *resuming = from >= 0;
     char sdir[TAXIS_PATH_MAX + 16];
     snprintf(sdir, sizeof sdir, "%s/status/%s.yaml", dir, name);
     unlink(sdir);               /* no status: the run is not over */
@@ -216,9 +253,13 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
         /* the run ends with this process, even if it is killed outright */
         prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (getppid() != parent) _exit(130);
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644), nul = open("/dev/null", O_RDONLY);
+        /* after a refused resume the log goes on: it holds the refusal */
+        int fd = open(log, O_WRONLY | O_CREAT | (fresh ? O_APPEND : O_TRUNC), 0644);
+        int nul = open("/dev/null", O_RDONLY);
         if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); close(fd); }
         if (nul >= 0) { dup2(nul, 0); close(nul); }
+        if (from >= 0) dprintf(2, "taxis sweep: run %s resumed from its checkpoint at step %ld\n", name, from);
+        else if (fresh) dprintf(2, "taxis sweep: run %s started afresh (its checkpoint was refused)\n", name);
         execv(exe, (char *const *)argv);
         fprintf(stderr, "taxis: cannot start %s: %s\n", exe, strerror(errno));
         _exit(1);
@@ -226,6 +267,13 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
     free(argv);
     if (pid < 0) snprintf(err, errlen, "run %s: cannot start a process: %s", name, strerror(errno));
     return pid;
+}
+
+/* A resumed run that exited 2 had its checkpoint refused (another build,
+ * a file short of what it counts): it is started again, afresh. */
+static int resume_refused(const struct child *c, int ws)
+{
+    return c->resuming && WIFEXITED(ws) && WEXITSTATUS(ws) == 2;
 }
 
 /* The last "taxis: ..." line of the run's log: what went wrong. */
@@ -300,18 +348,32 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
         while (!interrupted && !exhausted && nkids < jobs) {
             long r = S ? next_run(S) : taxis_mpi_request();
             if (r < 0) { exhausted = 1; break; }
-            pid_t pid = run_start(sw, dir, a->exe, r, threads, err, sizeof err);
+            int resuming = 0;
+            pid_t pid = run_start(sw, dir, a->exe, r, threads, 0, &resuming, err, sizeof err);
             if (pid < 0) {
                 fprintf(stderr, "taxis sweep: %s\n", err);
                 rc = 1;
                 exhausted = 1;
                 break;
             }
-            kids[nkids++] = (struct child){ pid, r, taxis_now() };
+            kids[nkids++] = (struct child){ pid, r, taxis_now(), resuming };
+            if (S) S->continued += resuming;
         }
         for (int i = 0; i < nkids; i++) {
             int ws;
             if (waitpid(kids[i].pid, &ws, WNOHANG) != kids[i].pid) continue;
+            if (resume_refused(&kids[i], ws)) {
+                if (S) S->continued--;
+                int resuming;
+                pid_t pid = interrupted ? -1 : run_start(sw, dir, a->exe, kids[i].run, threads, 1,
+                                                         &resuming, err, sizeof err);
+                if (pid > 0) {
+                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), 0 };
+                    continue;
+                }
+                if (!interrupted) { fprintf(stderr, "taxis sweep: %s\n", err); rc = 1; }
+                ws = W_EXITCODE(interrupted ? 130 : 1, 0);
+            }
             struct taxis_sweep_row row;
             run_end(sw, dir, kids[i].run, ws, taxis_now() - kids[i].start, &row);
             if (S) {
@@ -469,12 +531,19 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
     int threads = cpt && atoi(cpt) > 0 ? atoi(cpt) : cores_here();
     if (a->jobs > 0) threads = a->jobs;         /* --jobs N with --task: N threads */
     double t0 = taxis_now();
-    pid_t pid = run_start(sw, dir, a->exe, r, threads, err, sizeof err);
-    if (pid < 0) { fprintf(stderr, "taxis sweep: %s\n", err); return 1; }
-    int ws = 0, forwarded = 0;
-    while (waitpid(pid, &ws, 0) < 0) {
-        if (errno != EINTR) break;
-        if (interrupted && !forwarded) { kill(pid, SIGINT); forwarded = 1; }
+    int ws = 0;
+    for (int fresh = 0; fresh < 2; fresh++) {
+        struct child c = { 0 };
+        c.pid = run_start(sw, dir, a->exe, r, threads, fresh, &c.resuming, err, sizeof err);
+        if (c.pid < 0) { fprintf(stderr, "taxis sweep: %s\n", err); return 1; }
+        if (c.resuming && !a->quiet) fprintf(stderr, "taxis sweep: run %s resumes from its checkpoint\n", name);
+        int forwarded = 0;
+        while (waitpid(c.pid, &ws, 0) < 0) {
+            if (errno != EINTR) break;
+            if (interrupted && !forwarded) { kill(c.pid, SIGINT); forwarded = 1; }
+        }
+        if (!resume_refused(&c, ws)) break;
+        if (interrupted) { ws = W_EXITCODE(130, 0); break; }
     }
     run_end(sw, dir, r, ws, taxis_now() - t0, &row);
     if (!a->quiet)
@@ -561,15 +630,45 @@ static void put_command(FILE *f, const char *exe, const char *file, const char *
     }
 }
 
-/* --slurm: an sbatch script. The array's tasks each run one run; task 0
- * also submits the --collect job, to start once every task has ended
- * (afterany: failed runs are in the table too). */
+/* Slurm's bound on a job array's size (its indices are 0 to MaxArraySize
+ * - 1): what `scontrol show config` says where Slurm's tools are here,
+ * else Slurm's default. 0: job arrays are disabled. */
+#define SLURM_DEFAULT_MAX_ARRAY 1001
+#define SLURM_MAX_ARRAY_BOUND 4000001L
+
+static long slurm_max_array(void)
+{
+    /* scontrol retries for a minute when SLURM_CONF names no file */
+    const char *conf = getenv("SLURM_CONF");
+    if (conf && *conf && access(conf, R_OK) != 0) return SLURM_DEFAULT_MAX_ARRAY;
+    FILE *p = popen("scontrol show config 2>/dev/null", "r");
+    long m = -1;
+    char line[512];
+    while (p && fgets(line, sizeof line, p))
+        if (sscanf(line, " MaxArraySize = %ld", &m) == 1) break;
+    if (p) pclose(p);
+    return m >= 0 && m <= SLURM_MAX_ARRAY_BOUND ? m : SLURM_DEFAULT_MAX_ARRAY;
+}
+
+/* --slurm: an sbatch script. Its job array runs the first MaxArraySize
+ * runs, one a task. Task 0 submits the same script again for each further
+ * chunk of at most MaxArraySize runs (its first run as the script's
+ * argument: an array's indices cannot pass MaxArraySize - 1), then the
+ * --collect job, to start once every task of every chunk has ended
+ * (afterany: failed runs are in the table too). The chunks are the very
+ * script, so that an edit of its #SBATCH lines holds for every task. */
 static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args *a, const char *dir)
 {
     char file[PATH_MAX], adir[PATH_MAX], base[256];
     if (!realpath(a->file, file) || !realpath(dir, adir)) {
         fprintf(stderr, "taxis sweep: %s: %s\n", a->file, strerror(errno));
         return 2;
+    }
+    const long chunk = slurm_max_array(), n = sw->nruns;
+    if (chunk < 1) {
+        fprintf(stderr, "taxis sweep: --slurm: this cluster's MaxArraySize is 0: job arrays are "
+                        "disabled (scontrol show config)\n");
+        return 1;
     }
     const char *b = strrchr(file, '/');
     snprintf(base, sizeof base, "%.200s", b ? b + 1 : file);
@@ -578,23 +677,35 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
     snprintf(sdir, sizeof sdir, "%s/slurm", adir);
     if (taxis_mkdirs(sdir, err, sizeof err)) { fprintf(stderr, "taxis sweep: %s\n", err); return 1; }
     FILE *f = stdout;
-    fprintf(f, "#!/bin/bash\n# taxis sweep %s: %ld runs as a Slurm job array (give this script to sbatch as "
-               "it is).\n", file, sw->nruns);
+    const long chunks = (n + chunk - 1) / chunk;
+    fprintf(f, "#!/bin/bash\n# taxis sweep %s: %ld runs as Slurm job arrays (give this script to sbatch "
+               "as it is).\n", file, n);
+    fprintf(f, "# MaxArraySize %ld: %ld array%s of at most %ld tasks; this script runs the first, and "
+               "its task 0\n# submits it again for the others (its argument: the array's first run) "
+               "and the collect job.\n", chunk, chunks, chunks > 1 ? "s" : "", chunk);
     fprintf(f, "#SBATCH --job-name=taxis-%s\n#SBATCH --array=0-%ld\n#SBATCH --cpus-per-task=1\n", base,
-            sw->nruns - 1);
+            (n < chunk ? n : chunk) - 1);
     fprintf(f, "#SBATCH --output=%s/%%A_%%a.out\n", sdir);
-    fprintf(f, "set -eu\n");
-    fprintf(f, "if [ \"$SLURM_ARRAY_TASK_ID\" = 0 ] && mkdir ");
+    fprintf(f, "set -eu\nfirst=${1:-0}\n");
+    fprintf(f, "if [ \"$first\" = 0 ] && [ \"$SLURM_ARRAY_TASK_ID\" = 0 ] && mkdir ");
     put_shell(f, sdir);
-    fprintf(f, "/collect-\"$SLURM_ARRAY_JOB_ID\" 2>/dev/null; then\n");
-    fprintf(f, "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$SLURM_ARRAY_JOB_ID\" \\\n"
+    fprintf(f, "/collect-\"$SLURM_ARRAY_JOB_ID\" 2>/dev/null; then\n  deps=$SLURM_ARRAY_JOB_ID\n");
+    if (chunks > 1) {
+        fprintf(f, "  for from in");
+        for (long c = 1; c < chunks; c++) fprintf(f, " %ld", c * chunk);
+        fprintf(f, "; do\n    last=$((from + %ld))\n    [ \"$last\" -lt %ld ] || last=%ld\n", chunk - 1,
+                n, n - 1);
+        fprintf(f, "    job=$(sbatch --parsable --array=0-$((last - from)) \"$0\" \"$from\")\n"
+                   "    deps=$deps:${job%%%%;*}\n  done\n");
+    }
+    fprintf(f, "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$deps\" \\\n"
                "    --output=", base);
     put_shell(f, sdir);
     fprintf(f, "/collect-%%j.out --wrap=\"$(cat <<'COLLECT'\n");
     put_command(f, a->exe, file, adir, a);
     fprintf(f, " --collect\nCOLLECT\n)\"\nfi\nexec ");
     put_command(f, a->exe, file, adir, a);
-    fprintf(f, " --task \"$SLURM_ARRAY_TASK_ID\"\n");
+    fprintf(f, " --task \"$((first + SLURM_ARRAY_TASK_ID))\"\n");
     return ferror(f) ? 1 : 0;
 }
 

@@ -70,6 +70,9 @@ int taxis_sweep_run_sets(const struct taxis_sweep *sw, long r, const char **sets
 int taxis_sweep_run_scene(const struct taxis_sweep *sw, long r, struct taxis_scene *s,
                           char *err, size_t errlen);
 unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r);
+/* The same hash of any resolved scene (a run folder's scene.resolved.yaml,
+ * read back, hashes as the run's scene). */
+unsigned long long taxis_sweep_scene_hash(const struct taxis_scene *s);
 
 /* The sweep as run: scene, sets, values and seeds, one run a line. */
 int taxis_sweep_write(const struct taxis_sweep *sw, FILE *f);

@@ -488,16 +488,14 @@ int taxis_sweep_run_scene(const struct taxis_sweep *sw, long r, struct taxis_sce
     return taxis_scene_load(s, sw->scene, sets, n, err, errlen);
 }
 
-/* FNV-1a, 64 bits, of the run's resolved scene text. */
-unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r)
+/* FNV-1a, 64 bits, of a resolved scene's text. */
+unsigned long long taxis_sweep_scene_hash(const struct taxis_scene *s)
 {
-    struct taxis_scene s;
-    char err[2048], *text = NULL;
+    char *text = NULL;
     size_t len = 0;
-    if (taxis_sweep_run_scene(sw, r, &s, err, sizeof err)) return 0;
     FILE *f = open_memstream(&text, &len);
     if (!f) return 0;
-    taxis_scene_write(&s, f);
+    taxis_scene_write(s, f);
     fclose(f);
     unsigned long long h = 1469598103934665603ULL;
     for (size_t i = 0; i < len; i++) {
@@ -506,6 +504,14 @@ unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r)
     }
     free(text);
     return h;
+}
+
+unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r)
+{
+    struct taxis_scene s;
+    char err[2048];
+    if (taxis_sweep_run_scene(sw, r, &s, err, sizeof err)) return 0;
+    return taxis_sweep_scene_hash(&s);
 }
 
 /* A YAML double-quoted scalar. */

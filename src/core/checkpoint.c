@@ -14,6 +14,7 @@
 #include "taxis/scene.h"
 #include "taxis/signal.h"
 #include "taxis/sim.h"
+#include "taxis/snapshot.h"
 #include "taxis_build_id.h"
 #include "util.h"
 
@@ -37,6 +38,7 @@ enum { H_CRC = HEADER_BYTES - 4 };   /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_SIGNAL TAG('S', 'I', 'G', 'N')
 #define TAG_DETECT TAG('D', 'E', 'T', 'E')
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
+#define TAG_PANELS TAG('P', 'A', 'N', 'L')
 
 /* ---- hashing ----------------------------------------------------------- */
 
@@ -183,6 +185,37 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     section_end(o, s);
 }
 
+/* Which of a snapshot's optional arrays it holds. */
+enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8 };
+
+/* One of the montage's snapshots (figure.steps), as its panel is drawn
+ * from it. */
+static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
+{
+    const size_t n = s->n, np = (size_t)s->patches * (size_t)s->patches, nl = s->nlinks;
+    put_i64(o, s->step);
+    put_f64(o, s->time);
+    put_f64(o, s->half_width);
+    put_i64(o, s->periodic);
+    put_i64(o, (int64_t)n);
+    put_i64(o, s->patches);
+    put_i64(o, (int64_t)nl);
+    put_i64(o, s->structures);
+    put_f64(o, s->mean_density);
+    put_i64(o, (s->u ? SNAP_U : 0) | (s->state ? SNAP_STATE : 0) |
+               (s->structure ? SNAP_STRUCTURE : 0) | (s->density_field ? SNAP_DENSITY : 0));
+    put(o, s->x, n * sizeof *s->x);
+    put(o, s->y, n * sizeof *s->y);
+    if (s->u) put(o, s->u, n * sizeof *s->u);
+    if (s->state) put(o, s->state, n * sizeof *s->state);
+    if (s->structure) put(o, s->structure, n * sizeof *s->structure);
+    put(o, s->signal, np * sizeof *s->signal);
+    if (s->density_field) put(o, s->density_field, np * sizeof *s->density_field);
+    put(o, s->link_i, nl * sizeof *s->link_i);
+    put(o, s->link_j, nl * sizeof *s->link_j);
+    put(o, s->link_w, nl * sizeof *s->link_w);
+}
+
 int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim *sim,
                              const struct taxis_run_marks *marks, char *err, size_t errlen)
 {
@@ -198,6 +231,10 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     put_i64(&o, marks->series_bytes);
     put_i64(&o, marks->structures_bytes);
     put_i64(&o, marks->events_bytes);
+    section_end(&o, s);
+    s = section_begin(&o, TAG_PANELS);
+    put_i64(&o, marks->npanels);
+    for (int k = 0; k < marks->npanels; k++) put_snapshot(&o, marks->panels[k]);
     section_end(&o, s);
     if (o.failed) {
         snprintf(err, errlen, "checkpoint of step %ld: out of memory", sim->step);
@@ -507,6 +544,82 @@ end:
     return rc;
 }
 
+/* A snapshot of the montage's, its counts bounded by what the section
+ * holds before anything is allocated. NULL: malformed or out of memory. */
+static struct taxis_snapshot *get_snapshot(struct in *r)
+{
+    const long step = (long)get_i64(r);
+    const double time = get_f64(r), half_width = get_f64(r);
+    const int64_t periodic = get_i64(r), n = get_i64(r), patches = get_i64(r), nl = get_i64(r);
+    const int64_t structures = get_i64(r);
+    const double mean_density = get_f64(r);
+    const int64_t has = get_i64(r);
+    const uint64_t left = (uint64_t)(r->end - r->p);
+    if (r->short_read || n < 1 || (uint64_t)n > left / 16 || patches < 1 || patches > (1 << 16) ||
+        (uint64_t)patches * (uint64_t)patches > left / 8 || nl < 0 || (uint64_t)nl > left / 16 ||
+        has < 0 || has > 15 || structures < 0 || structures > n)
+        return NULL;
+    struct taxis_snapshot *s = taxis_snapshot_create((size_t)n, (int)patches, (size_t)nl);
+    if (!s) return NULL;
+    const size_t np = (size_t)patches * (size_t)patches;
+    s->step = step;
+    s->time = time;
+    s->half_width = half_width;
+    s->periodic = periodic != 0;
+    s->nlinks = (size_t)nl;
+    s->structures = (int)structures;
+    s->mean_density = mean_density;
+    get(r, s->x, s->n * sizeof *s->x);
+    get(r, s->y, s->n * sizeof *s->y);
+    /* an array the snapshot did not hold is absent again */
+    if (has & SNAP_U) get(r, s->u, s->n * sizeof *s->u); else { free(s->u); s->u = NULL; }
+    if (has & SNAP_STATE) get(r, s->state, s->n * sizeof *s->state);
+    else { free(s->state); s->state = NULL; }
+    if (has & SNAP_STRUCTURE) get(r, s->structure, s->n * sizeof *s->structure);
+    else { free(s->structure); s->structure = NULL; }
+    get(r, s->signal, np * sizeof *s->signal);
+    if (has & SNAP_DENSITY) get(r, s->density_field, np * sizeof *s->density_field);
+    else { free(s->density_field); s->density_field = NULL; }
+    get(r, s->link_i, s->nlinks * sizeof *s->link_i);
+    get(r, s->link_j, s->nlinks * sizeof *s->link_j);
+    get(r, s->link_w, s->nlinks * sizeof *s->link_w);
+    for (size_t k = 0; k < s->nlinks && !r->short_read; k++)
+        if (s->link_i[k] < 0 || (int64_t)s->link_i[k] >= n || s->link_j[k] < 0 ||
+            (int64_t)s->link_j[k] >= n)
+            r->short_read = 1;      /* a link to no agent: malformed */
+    if (r->short_read) {
+        taxis_snapshot_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+/* The montage's snapshots into marks. -1: malformed, or out of memory. */
+static int read_panels(struct in *all, struct taxis_run_marks *marks)
+{
+    struct in r;
+    if (section(all, TAG_PANELS, &r) != 0) return -1;
+    const int64_t count = get_i64(&r);
+    if (r.short_read || count < 0 || count > TAXIS_MAX_MONTAGE) return -1;
+    if (count == 0) return r.p == r.end ? 0 : -1;
+    struct taxis_snapshot **p = calloc((size_t)count, sizeof *p);
+    if (!p) return -1;
+    marks->panels = p;
+    for (int64_t k = 0; k < count; k++) {
+        if (!(p[k] = get_snapshot(&r))) return -1;
+        marks->npanels++;
+    }
+    return r.p == r.end ? 0 : -1;
+}
+
+void taxis_run_marks_free(struct taxis_run_marks *m)
+{
+    for (int k = 0; k < m->npanels; k++) taxis_snapshot_free(m->panels[k]);
+    free((void *)m->panels);
+    m->panels = NULL;
+    m->npanels = 0;
+}
+
 struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_scene *scene,
                                         struct taxis_run_marks *marks, char *err, size_t errlen)
 {
@@ -549,8 +662,15 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
     marks->series_bytes = (long)get_i64(&r);
     marks->structures_bytes = (long)get_i64(&r);
     marks->events_bytes = (long)get_i64(&r);
+    marks->npanels = 0;
+    marks->panels = NULL;
     if (r.short_read || sim->step != h.step) {
         snprintf(err, errlen, "%s: bad checkpoint: malformed pipeline marks", path);
+        goto fail;
+    }
+    if (read_panels(&all, marks) != 0) {
+        taxis_run_marks_free(marks);
+        snprintf(err, errlen, "%s: bad checkpoint: malformed montage snapshots (or out of memory)", path);
         goto fail;
     }
     free(buf);

@@ -277,6 +277,12 @@ int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *s)
     return 0;
 }
 
+struct taxis_snapshot *const *taxis_figure_snapshots(const struct taxis_figure *f, int *n)
+{
+    *n = f ? f->n : 0;
+    return f ? f->snap : NULL;
+}
+
 static const double *snap_field(const struct taxis_snapshot *s, int heat)
 {
     return heat == 2 ? s->density_field : heat == 1 ? s->signal : NULL;

@@ -21,6 +21,9 @@ void taxis_figure_free(struct taxis_figure *f);
  * else the union of the captured fields' ranges) and without overlays, so
  * that one colorbar is true for every panel. Returns 0 or -1 (memory). */
 int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *snap);
+/* The snapshots kept so far, in the order captured (*n of them; f owns
+ * them): what a checkpoint keeps, for a resumed run to capture again. */
+struct taxis_snapshot *const *taxis_figure_snapshots(const struct taxis_figure *f, int *n);
 
 /* Render the panels into <dir of path>/panels/NNNNNN.png with their
  * description panels/panels.txt (for taxis_figure_compose), then write the

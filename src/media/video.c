@@ -124,7 +124,9 @@ static int open_encoder(struct taxis_video *v, const char *name, const struct ta
     c->color_primaries = AVCOL_PRI_BT709;
     c->color_trc = AVCOL_TRC_BT709;
     c->colorspace = AVCOL_SPC_BT709;
-    c->thread_count = p->threads > 0 ? p->threads : 0;
+    /* a fixed count unless the caller asks for libavcodec's own choice
+     * (video.h: the output depends on it) */
+    c->thread_count = p->threads > 0 ? p->threads : p->threads < 0 ? 0 : TAXIS_VIDEO_THREADS;
     if (v->fmt->oformat->flags & AVFMT_GLOBALHEADER)
         c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
 
