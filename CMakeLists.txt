@@ -60,7 +60,8 @@ set(TAXIS_CORE_SOURCES
   src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
   src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
   src/core/share.c src/core/checkpoint.c src/core/vtk.c src/core/isa.c
-  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c)
+  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c
+  src/core/sim_access.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (tools/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -144,7 +145,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
     src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
-    src/cli/sweep.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
+    src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -183,10 +184,12 @@ if(NOT TAXIS_CORE_ONLY)
   if(BUILD_TESTING)
     add_executable(taxis_bench bench/bench.c)
     target_link_libraries(taxis_bench PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+    target_include_directories(taxis_bench PRIVATE src)
   endif()
 elseif(BUILD_TESTING)
   add_executable(taxis_bench bench/bench.c)
   target_link_libraries(taxis_bench PRIVATE taxis_core)
+  target_include_directories(taxis_bench PRIVATE src)
   target_compile_definitions(taxis_bench PRIVATE TAXIS_CORE_ONLY=1)
 endif()
 

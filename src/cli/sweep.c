@@ -25,6 +25,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "coreslots.h"
 #include "progress.h"
 #include "sweep_mpi.h"
 #include "sweeptable.h"
@@ -184,6 +185,7 @@ struct child {
     pid_t pid;
     long run;
     double start;
+    int *slots;                 /* its threads' core slots (coreslots.h) */
     int resuming;               /* `taxis run --resume`: its exit 2 is a refused checkpoint */
 };
 
@@ -331,10 +333,12 @@ static void sleep_a_little(void)
 
 /* Run the sweep's runs, jobs at a time, until none is left (or a signal).
  * S is the table's keeper (NULL on an MPI worker, whose runs come from
- * and go to rank 0). mpi: rank 0 of several. Returns 0, or 1 when a run
- * could not even be started. */
+ * and go to rank 0). mpi: rank 0 of several. A run starts only once its
+ * threads' core slots are free (cores; NULL: no slots). Returns 0, or 1
+ * when a run could not even be started. */
 static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *dir,
-                    const struct taxis_sweep_args *a, int jobs, int threads, int mpi)
+                    const struct taxis_sweep_args *a, int jobs, int threads, int mpi,
+                    const struct taxis_coreslots *cores)
 {
     struct child *kids = calloc((size_t)jobs, sizeof *kids);
     if (!kids) return 1;
@@ -346,17 +350,27 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
             forwarded = 1;
         }
         while (!interrupted && !exhausted && nkids < jobs) {
+            int *slots = malloc((size_t)threads * sizeof *slots);
+            if (!slots) { rc = 1; exhausted = 1; break; }
+            if (cores && !taxis_coreslots_take(cores, threads, slots)) {
+                free(slots);    /* another sweep has the cores: try again shortly */
+                break;
+            }
             long r = S ? next_run(S) : taxis_mpi_request();
-            if (r < 0) { exhausted = 1; break; }
             int resuming = 0;
-            pid_t pid = run_start(sw, dir, a->exe, r, threads, 0, &resuming, err, sizeof err);
+            pid_t pid = r < 0 ? -1 : run_start(sw, dir, a->exe, r, threads, 0, &resuming, err,
+                                               sizeof err);
             if (pid < 0) {
-                fprintf(stderr, "taxis sweep: %s\n", err);
-                rc = 1;
+                taxis_coreslots_give(threads, slots);
+                free(slots);
+                if (r >= 0) {
+                    fprintf(stderr, "taxis sweep: %s\n", err);
+                    rc = 1;
+                }
                 exhausted = 1;
                 break;
             }
-            kids[nkids++] = (struct child){ pid, r, taxis_now(), resuming };
+            kids[nkids++] = (struct child){ pid, r, taxis_now(), slots, resuming };
             if (S) S->continued += resuming;
         }
         for (int i = 0; i < nkids; i++) {
@@ -367,14 +381,16 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 int resuming;
                 pid_t pid = interrupted ? -1 : run_start(sw, dir, a->exe, kids[i].run, threads, 1,
                                                          &resuming, err, sizeof err);
-                if (pid > 0) {
-                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), 0 };
+                if (pid > 0) {      /* on the same core slots */
+                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), kids[i].slots, 0 };
                     continue;
                 }
                 if (!interrupted) { fprintf(stderr, "taxis sweep: %s\n", err); rc = 1; }
                 ws = W_EXITCODE(interrupted ? 130 : 1, 0);
             }
             struct taxis_sweep_row row;
+            taxis_coreslots_give(threads, kids[i].slots);
+            free(kids[i].slots);
             run_end(sw, dir, kids[i].run, ws, taxis_now() - kids[i].start, &row);
             if (S) {
                 take_row(S, kids[i].run, &row);
@@ -583,8 +599,14 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
         if (nranks == 1 && S.todo < jobs) jobs = S.todo > 0 ? (int)S.todo : 1;
     }
     int threads = cores / jobs > 0 ? cores / jobs : 1;
+    /* The slots are the cores of the affinity mask, which ranks on one host
+     * may share; a sweep asked for more runs at once than its cores
+     * (--jobs above them) gets what it asked, without slots. */
+    struct taxis_coreslots slots;
+    taxis_coreslots_open(&slots, cores_here());
+    const struct taxis_coreslots *use = jobs * threads <= cores ? &slots : NULL;
     if (rank == 0) {
-        rc = run_loop(&S, sw, dir, a, jobs, threads, nranks > 1);
+        rc = run_loop(&S, sw, dir, a, jobs, threads, nranks > 1, use);
         /* the workers' last runs */
         while (nranks > 1 && taxis_mpi_serve(next_run, take_text, &S) < nranks - 1) {
             update_table(&S);
@@ -597,7 +619,7 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
         rc = rc ? rc : st;
         free(S.rows);
     } else {
-        rc = run_loop(NULL, sw, dir, a, jobs, threads, 0);
+        rc = run_loop(NULL, sw, dir, a, jobs, threads, 0, use);
         taxis_mpi_finished();
     }
     return nranks > 1 ? taxis_mpi_share(rc) : rc;
