@@ -62,7 +62,7 @@ struct taxis_video_params {
                                    choice from the cores (the bytes then depend on the machine) */
 };
 
-#define TAXIS_VIDEO_THREADS 2
+#define TAXIS_VIDEO_THREADS 4
 
 /* Open path for writing. On fallback to another encoder, *note (may be NULL)
  * receives a message to show the user (empty string otherwise). Returns NULL
