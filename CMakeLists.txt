@@ -57,11 +57,13 @@ find_package(ZLIB REQUIRED)
 
 # --- core: model, neighbours, signal, detection, scene, output ------------
 set(TAXIS_CORE_SOURCES
-  src/core/scene.c src/core/kernel.c src/core/neighbours.c src/core/signal.c
-  src/core/sim.c src/core/detect.c src/core/output.c src/core/snapshot.c
-  src/core/share.c src/core/checkpoint.c src/core/vtk.c src/core/isa.c
-  src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c src/core/chemotaxis.c
-  src/core/sim_access.c)
+  src/core/scene.c src/core/scene_keys.c src/core/scene_apply.c src/core/scene_check.c
+  src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c
+  src/core/kernel.c src/core/neighbours.c src/core/neighbours_zone.c src/core/signal.c src/core/sim.c
+  src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
+  src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
+  src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
+  src/core/chemotaxis.c src/core/sim_access.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (tools/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -124,7 +126,10 @@ if(NOT TAXIS_CORE_ONLY)
     DEPENDS ${TAXIS_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
     COMMENT "Embedding the shaders" VERBATIM)
 
-  taxis_part(taxis_gfx src/render/glctx.c src/render/render.c
+  taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
+    src/render/render_frame.c src/render/render_overlay.c src/render/render_heatmap.c
+    src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c
+    src/render/render_compose.c src/render/compose_x86.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
   target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)

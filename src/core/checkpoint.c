@@ -41,6 +41,74 @@ enum { H_CRC = HEADER_BYTES - 4 };   /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
 #define TAG_PANELS TAG('P', 'A', 'N', 'L')
 
+/* ---- records ----------------------------------------------------------- */
+
+/* A record of the payload: fields of a struct, in file order, each stored
+ * as 8 bytes (an int64 or a double). One table a record, read by the
+ * writer and the reader alike, so the two cannot disagree on the layout. */
+enum field_type { F_LONG, F_INT, F_SIZE, F_DOUBLE };
+struct field {
+    size_t off;
+    enum field_type type;
+};
+#define FIELD(T, f, type) { offsetof(T, f), type }
+#define COUNT(t) (sizeof t / sizeof t[0])
+
+static const struct field sim_fields[] = {
+    FIELD(struct taxis_sim, step, F_LONG), FIELD(struct taxis_sim, cfl_warned, F_INT),
+};
+static const struct field stats_fields[] = {
+    FIELD(struct taxis_step_stats, step, F_LONG),
+    FIELD(struct taxis_step_stats, time, F_DOUBLE),
+    FIELD(struct taxis_step_stats, structures, F_LONG),
+    FIELD(struct taxis_step_stats, active, F_LONG),
+    FIELD(struct taxis_step_stats, mass, F_DOUBLE),
+    FIELD(struct taxis_step_stats, max_density, F_DOUBLE),
+    FIELD(struct taxis_step_stats, signal_total, F_DOUBLE),
+    FIELD(struct taxis_step_stats, cfl, F_DOUBLE),
+    FIELD(struct taxis_step_stats, clamped, F_LONG),
+};
+/* the counts of the detection section, before its arrays */
+static const struct field detect_fields[] = {
+    FIELD(struct taxis_detect_state, learning_steps, F_LONG),
+    FIELD(struct taxis_detect_state, next_id, F_INT),
+    FIELD(struct taxis_detect_state, mu, F_DOUBLE),
+    FIELD(struct taxis_detect_state, theta, F_DOUBLE),
+    FIELD(struct taxis_detect_state, umax, F_DOUBLE),
+    FIELD(struct taxis_detect_state, h_low, F_DOUBLE),
+    FIELD(struct taxis_detect_state, active, F_SIZE),
+    FIELD(struct taxis_detect_state, nlinks, F_SIZE),
+    FIELD(struct taxis_detect_state, nst, F_SIZE),
+};
+static const struct field structure_fields[] = {
+    FIELD(struct taxis_structure, id, F_INT),
+    FIELD(struct taxis_structure, members, F_INT),
+    FIELD(struct taxis_structure, cx, F_DOUBLE),
+    FIELD(struct taxis_structure, cy, F_DOUBLE),
+    FIELD(struct taxis_structure, area, F_DOUBLE),
+    FIELD(struct taxis_structure, mean_weight, F_DOUBLE),
+    FIELD(struct taxis_structure, max_weight, F_DOUBLE),
+    FIELD(struct taxis_structure, birth_step, F_LONG),
+};
+/* the scalars of a montage's snapshot, before its arrays */
+static const struct field snapshot_fields[] = {
+    FIELD(struct taxis_snapshot, step, F_LONG),
+    FIELD(struct taxis_snapshot, time, F_DOUBLE),
+    FIELD(struct taxis_snapshot, half_width, F_DOUBLE),
+    FIELD(struct taxis_snapshot, periodic, F_INT),
+    FIELD(struct taxis_snapshot, n, F_SIZE),
+    FIELD(struct taxis_snapshot, patches, F_INT),
+    FIELD(struct taxis_snapshot, nlinks, F_SIZE),
+    FIELD(struct taxis_snapshot, structures, F_INT),
+    FIELD(struct taxis_snapshot, mean_density, F_DOUBLE),
+};
+static const struct field marks_fields[] = {
+    FIELD(struct taxis_run_marks, frames, F_LONG),
+    FIELD(struct taxis_run_marks, series_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, structures_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, events_bytes, F_LONG),
+};
+
 /* ---- hashing ----------------------------------------------------------- */
 
 uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
@@ -109,6 +177,21 @@ static void put(struct out *o, const void *p, size_t n)
 static void put_i64(struct out *o, int64_t v) { put(o, &v, sizeof v); }
 static void put_f64(struct out *o, double v) { put(o, &v, sizeof v); }
 
+/* The fields of record rec, as the table says. */
+static void put_record(struct out *o, const void *rec, const struct field *f, size_t nf)
+{
+    const char *p = rec;
+    for (size_t k = 0; k < nf; k++) {
+        const char *at = p + f[k].off;
+        switch (f[k].type) {
+        case F_LONG: { long v; memcpy(&v, at, sizeof v); put_i64(o, v); break; }
+        case F_INT: { int v; memcpy(&v, at, sizeof v); put_i64(o, v); break; }
+        case F_SIZE: { size_t v; memcpy(&v, at, sizeof v); put_i64(o, (int64_t)v); break; }
+        case F_DOUBLE: { double v; memcpy(&v, at, sizeof v); put_f64(o, v); break; }
+        }
+    }
+}
+
 /* A section: its tag, then its length, patched in by section_end. */
 static size_t section_begin(struct out *o, uint32_t tag)
 {
@@ -129,18 +212,8 @@ static void put_sim(struct out *o, const struct taxis_sim *sim)
 {
     const size_t n = sim->n;
     size_t s = section_begin(o, TAG_SIM);
-    put_i64(o, sim->step);
-    put_i64(o, sim->cfl_warned);
-    const struct taxis_step_stats *st = &sim->stats;
-    put_i64(o, st->step);
-    put_f64(o, st->time);
-    put_i64(o, st->structures);
-    put_i64(o, st->active);
-    put_f64(o, st->mass);
-    put_f64(o, st->max_density);
-    put_f64(o, st->signal_total);
-    put_f64(o, st->cfl);
-    put_i64(o, st->clamped);
+    put_record(o, sim, sim_fields, COUNT(sim_fields));
+    put_record(o, &sim->stats, stats_fields, COUNT(stats_fields));
     const double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
                                sim->ax, sim->ay, sim->rguess };
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) put(o, arrays[k], n * sizeof(double));
@@ -157,32 +230,14 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     struct taxis_detect_state v;
     taxis_detect_state_view(d, &v);
     size_t s = section_begin(o, TAG_DETECT);
-    put_i64(o, v.learning_steps);
-    put_i64(o, v.next_id);
-    put_f64(o, v.mu);
-    put_f64(o, v.theta);
-    put_f64(o, v.umax);
-    put_f64(o, v.h_low);
-    put_i64(o, (int64_t)v.active);
-    put_i64(o, (int64_t)v.nlinks);
-    put_i64(o, (int64_t)v.nst);
+    put_record(o, &v, detect_fields, COUNT(detect_fields));
     put(o, v.state, v.n * sizeof *v.state);
     put(o, v.structure_of, v.n * sizeof *v.structure_of);
     put(o, v.prev_sidx, v.n * sizeof *v.prev_sidx);
     for (size_t i = 0; i <= v.n; i++) put_i64(o, (int64_t)v.link_start[i]);
     put(o, v.link_j, v.link_start[v.n] * sizeof *v.link_j);
     put(o, v.link_w, v.link_start[v.n] * sizeof *v.link_w);
-    for (size_t k = 0; k < v.nst; k++) {
-        const struct taxis_structure *t = &v.st[k];
-        put_i64(o, t->id);
-        put_i64(o, t->members);
-        put_f64(o, t->cx);
-        put_f64(o, t->cy);
-        put_f64(o, t->area);
-        put_f64(o, t->mean_weight);
-        put_f64(o, t->max_weight);
-        put_i64(o, t->birth_step);
-    }
+    for (size_t k = 0; k < v.nst; k++) put_record(o, &v.st[k], structure_fields, COUNT(structure_fields));
     section_end(o, s);
 }
 
@@ -194,15 +249,7 @@ enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8 };
 static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
 {
     const size_t n = s->n, np = (size_t)s->patches * (size_t)s->patches, nl = s->nlinks;
-    put_i64(o, s->step);
-    put_f64(o, s->time);
-    put_f64(o, s->half_width);
-    put_i64(o, s->periodic);
-    put_i64(o, (int64_t)n);
-    put_i64(o, s->patches);
-    put_i64(o, (int64_t)nl);
-    put_i64(o, s->structures);
-    put_f64(o, s->mean_density);
+    put_record(o, s, snapshot_fields, COUNT(snapshot_fields));
     put_i64(o, (s->u ? SNAP_U : 0) | (s->state ? SNAP_STATE : 0) |
                (s->structure ? SNAP_STRUCTURE : 0) | (s->density_field ? SNAP_DENSITY : 0));
     put(o, s->x, n * sizeof *s->x);
@@ -228,10 +275,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     put_sim(&o, sim);
     if (sim->detect) put_detect(&o, sim->detect);
     size_t s = section_begin(&o, TAG_MARKS);
-    put_i64(&o, marks->frames);
-    put_i64(&o, marks->series_bytes);
-    put_i64(&o, marks->structures_bytes);
-    put_i64(&o, marks->events_bytes);
+    put_record(&o, marks, marks_fields, COUNT(marks_fields));
     section_end(&o, s);
     s = section_begin(&o, TAG_PANELS);
     put_i64(&o, marks->npanels);
@@ -341,6 +385,21 @@ static void get(struct in *r, void *dst, size_t n)
 
 static int64_t get_i64(struct in *r) { int64_t v; get(r, &v, sizeof v); return v; }
 static double get_f64(struct in *r) { double v; get(r, &v, sizeof v); return v; }
+
+/* The fields of record rec, as the table says (put_record's inverse). */
+static void get_record(struct in *r, void *rec, const struct field *f, size_t nf)
+{
+    char *p = rec;
+    for (size_t k = 0; k < nf; k++) {
+        char *at = p + f[k].off;
+        switch (f[k].type) {
+        case F_LONG: { long v = (long)get_i64(r); memcpy(at, &v, sizeof v); break; }
+        case F_INT: { int v = (int)get_i64(r); memcpy(at, &v, sizeof v); break; }
+        case F_SIZE: { size_t v = (size_t)get_i64(r); memcpy(at, &v, sizeof v); break; }
+        case F_DOUBLE: { double v = get_f64(r); memcpy(at, &v, sizeof v); break; }
+        }
+    }
+}
 
 /* Open section `tag` at r, as the next one: r then spans its bytes. */
 static int section(struct in *all, uint32_t tag, struct in *r)
@@ -458,18 +517,8 @@ static int read_sim(struct in *all, struct taxis_sim *sim)
 {
     struct in r;
     if (section(all, TAG_SIM, &r) != 0) return -1;
-    sim->step = (long)get_i64(&r);
-    sim->cfl_warned = (int)get_i64(&r);
-    struct taxis_step_stats *st = &sim->stats;
-    st->step = (long)get_i64(&r);
-    st->time = get_f64(&r);
-    st->structures = (long)get_i64(&r);
-    st->active = (long)get_i64(&r);
-    st->mass = get_f64(&r);
-    st->max_density = get_f64(&r);
-    st->signal_total = get_f64(&r);
-    st->cfl = get_f64(&r);
-    st->clamped = (long)get_i64(&r);
+    get_record(&r, sim, sim_fields, COUNT(sim_fields));
+    get_record(&r, &sim->stats, stats_fields, COUNT(stats_fields));
     double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
                          sim->ax, sim->ay, sim->rguess };
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) get(&r, arrays[k], sim->n * sizeof(double));
@@ -487,16 +536,8 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *w
     if (section(all, TAG_DETECT, &r) != 0) return -1;
     struct taxis_detect_state v;
     memset(&v, 0, sizeof v);
+    get_record(&r, &v, detect_fields, COUNT(detect_fields));
     v.n = n;
-    v.learning_steps = (long)get_i64(&r);
-    v.next_id = (int)get_i64(&r);
-    v.mu = get_f64(&r);
-    v.theta = get_f64(&r);
-    v.umax = get_f64(&r);
-    v.h_low = get_f64(&r);
-    v.active = (size_t)get_i64(&r);
-    v.nlinks = (size_t)get_i64(&r);
-    v.nst = (size_t)get_i64(&r);
     /* bound the counts by what the section holds before allocating */
     size_t left = (size_t)(r.end - r.p);
     if (r.short_read || v.nlinks > left / 24 || v.nst > left / 64) return -1;
@@ -517,16 +558,7 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *w
     }
     get(&r, lj, 2 * v.nlinks * sizeof *lj);
     get(&r, lw, 2 * v.nlinks * sizeof *lw);
-    for (size_t k = 0; k < v.nst; k++) {
-        st[k].id = (int)get_i64(&r);
-        st[k].members = (int)get_i64(&r);
-        st[k].cx = get_f64(&r);
-        st[k].cy = get_f64(&r);
-        st[k].area = get_f64(&r);
-        st[k].mean_weight = get_f64(&r);
-        st[k].max_weight = get_f64(&r);
-        st[k].birth_step = (long)get_i64(&r);
-    }
+    for (size_t k = 0; k < v.nst; k++) get_record(&r, &st[k], structure_fields, COUNT(structure_fields));
     if (r.short_read || r.p != r.end) goto end;
     v.state = state;
     v.structure_of = state + n;
@@ -549,27 +581,25 @@ end:
  * holds before anything is allocated. NULL: malformed or out of memory. */
 static struct taxis_snapshot *get_snapshot(struct in *r)
 {
-    const long step = (long)get_i64(r);
-    const double time = get_f64(r), half_width = get_f64(r);
-    const int64_t periodic = get_i64(r), n = get_i64(r), patches = get_i64(r), nl = get_i64(r);
-    const int64_t structures = get_i64(r);
-    const double mean_density = get_f64(r);
+    struct taxis_snapshot h;
+    memset(&h, 0, sizeof h);
+    get_record(r, &h, snapshot_fields, COUNT(snapshot_fields));
     const int64_t has = get_i64(r);
-    const uint64_t left = (uint64_t)(r->end - r->p);
-    if (r->short_read || n < 1 || (uint64_t)n > left / 16 || patches < 1 || patches > (1 << 16) ||
-        (uint64_t)patches * (uint64_t)patches > left / 8 || nl < 0 || (uint64_t)nl > left / 16 ||
-        has < 0 || has > 15 || structures < 0 || structures > n)
+    const size_t n = h.n, nl = h.nlinks, left = (size_t)(r->end - r->p);
+    if (r->short_read || n < 1 || n > left / 16 || h.patches < 1 || h.patches > (1 << 16) ||
+        (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 ||
+        has > 15 || h.structures < 0 || (size_t)h.structures > n)
         return NULL;
-    struct taxis_snapshot *s = taxis_snapshot_create((size_t)n, (int)patches, (size_t)nl);
+    struct taxis_snapshot *s = taxis_snapshot_create(n, h.patches, nl);
     if (!s) return NULL;
-    const size_t np = (size_t)patches * (size_t)patches;
-    s->step = step;
-    s->time = time;
-    s->half_width = half_width;
-    s->periodic = periodic != 0;
-    s->nlinks = (size_t)nl;
-    s->structures = (int)structures;
-    s->mean_density = mean_density;
+    const size_t np = (size_t)h.patches * (size_t)h.patches;
+    s->step = h.step;
+    s->time = h.time;
+    s->half_width = h.half_width;
+    s->periodic = h.periodic != 0;
+    s->nlinks = nl;
+    s->structures = h.structures;
+    s->mean_density = h.mean_density;
     get(r, s->x, s->n * sizeof *s->x);
     get(r, s->y, s->n * sizeof *s->y);
     /* an array the snapshot did not hold is absent again */
@@ -585,8 +615,8 @@ static struct taxis_snapshot *get_snapshot(struct in *r)
     get(r, s->link_j, s->nlinks * sizeof *s->link_j);
     get(r, s->link_w, s->nlinks * sizeof *s->link_w);
     for (size_t k = 0; k < s->nlinks && !r->short_read; k++)
-        if (s->link_i[k] < 0 || (int64_t)s->link_i[k] >= n || s->link_j[k] < 0 ||
-            (int64_t)s->link_j[k] >= n)
+        if (s->link_i[k] < 0 || (size_t)s->link_i[k] >= n || s->link_j[k] < 0 ||
+            (size_t)s->link_j[k] >= n)
             r->short_read = 1;      /* a link to no agent: malformed */
     if (r->short_read) {
         taxis_snapshot_free(s);
@@ -659,10 +689,7 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
         snprintf(err, errlen, "%s: bad checkpoint: no pipeline marks", path);
         goto fail;
     }
-    marks->frames = (long)get_i64(&r);
-    marks->series_bytes = (long)get_i64(&r);
-    marks->structures_bytes = (long)get_i64(&r);
-    marks->events_bytes = (long)get_i64(&r);
+    get_record(&r, marks, marks_fields, COUNT(marks_fields));
     marks->npanels = 0;
     marks->panels = NULL;
     if (r.short_read || sim->step != h.step) {
