@@ -13,6 +13,7 @@
 #include "taxis/detect.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
+#include "taxis/snapshot.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "taxis_build_id.h"
@@ -38,6 +39,7 @@ enum { H_CRC = HEADER_BYTES - 4 };   /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_SIGNAL TAG('S', 'I', 'G', 'N')
 #define TAG_DETECT TAG('D', 'E', 'T', 'E')
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
+#define TAG_PANELS TAG('P', 'A', 'N', 'L')
 
 /* ---- records ----------------------------------------------------------- */
 
@@ -87,6 +89,18 @@ static const struct field structure_fields[] = {
     FIELD(struct taxis_structure, mean_weight, F_DOUBLE),
     FIELD(struct taxis_structure, max_weight, F_DOUBLE),
     FIELD(struct taxis_structure, birth_step, F_LONG),
+};
+/* the scalars of a montage's snapshot, before its arrays */
+static const struct field snapshot_fields[] = {
+    FIELD(struct taxis_snapshot, step, F_LONG),
+    FIELD(struct taxis_snapshot, time, F_DOUBLE),
+    FIELD(struct taxis_snapshot, half_width, F_DOUBLE),
+    FIELD(struct taxis_snapshot, periodic, F_INT),
+    FIELD(struct taxis_snapshot, n, F_SIZE),
+    FIELD(struct taxis_snapshot, patches, F_INT),
+    FIELD(struct taxis_snapshot, nlinks, F_SIZE),
+    FIELD(struct taxis_snapshot, structures, F_INT),
+    FIELD(struct taxis_snapshot, mean_density, F_DOUBLE),
 };
 static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, frames, F_LONG),
@@ -227,6 +241,29 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     section_end(o, s);
 }
 
+/* Which of a snapshot's optional arrays it holds. */
+enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8 };
+
+/* One of the montage's snapshots (figure.steps), as its panel is drawn
+ * from it. */
+static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
+{
+    const size_t n = s->n, np = (size_t)s->patches * (size_t)s->patches, nl = s->nlinks;
+    put_record(o, s, snapshot_fields, COUNT(snapshot_fields));
+    put_i64(o, (s->u ? SNAP_U : 0) | (s->state ? SNAP_STATE : 0) |
+               (s->structure ? SNAP_STRUCTURE : 0) | (s->density_field ? SNAP_DENSITY : 0));
+    put(o, s->x, n * sizeof *s->x);
+    put(o, s->y, n * sizeof *s->y);
+    if (s->u) put(o, s->u, n * sizeof *s->u);
+    if (s->state) put(o, s->state, n * sizeof *s->state);
+    if (s->structure) put(o, s->structure, n * sizeof *s->structure);
+    put(o, s->signal, np * sizeof *s->signal);
+    if (s->density_field) put(o, s->density_field, np * sizeof *s->density_field);
+    put(o, s->link_i, nl * sizeof *s->link_i);
+    put(o, s->link_j, nl * sizeof *s->link_j);
+    put(o, s->link_w, nl * sizeof *s->link_w);
+}
+
 int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim *sim,
                              const struct taxis_run_marks *marks, char *err, size_t errlen)
 {
@@ -239,6 +276,10 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     if (sim->detect) put_detect(&o, sim->detect);
     size_t s = section_begin(&o, TAG_MARKS);
     put_record(&o, marks, marks_fields, COUNT(marks_fields));
+    section_end(&o, s);
+    s = section_begin(&o, TAG_PANELS);
+    put_i64(&o, marks->npanels);
+    for (int k = 0; k < marks->npanels; k++) put_snapshot(&o, marks->panels[k]);
     section_end(&o, s);
     if (o.failed) {
         snprintf(err, errlen, "checkpoint of step %ld: out of memory", sim->step);
@@ -536,6 +577,80 @@ end:
     return rc;
 }
 
+/* A snapshot of the montage's, its counts bounded by what the section
+ * holds before anything is allocated. NULL: malformed or out of memory. */
+static struct taxis_snapshot *get_snapshot(struct in *r)
+{
+    struct taxis_snapshot h;
+    memset(&h, 0, sizeof h);
+    get_record(r, &h, snapshot_fields, COUNT(snapshot_fields));
+    const int64_t has = get_i64(r);
+    const size_t n = h.n, nl = h.nlinks, left = (size_t)(r->end - r->p);
+    if (r->short_read || n < 1 || n > left / 16 || h.patches < 1 || h.patches > (1 << 16) ||
+        (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 ||
+        has > 15 || h.structures < 0 || (size_t)h.structures > n)
+        return NULL;
+    struct taxis_snapshot *s = taxis_snapshot_create(n, h.patches, nl);
+    if (!s) return NULL;
+    const size_t np = (size_t)h.patches * (size_t)h.patches;
+    s->step = h.step;
+    s->time = h.time;
+    s->half_width = h.half_width;
+    s->periodic = h.periodic != 0;
+    s->nlinks = nl;
+    s->structures = h.structures;
+    s->mean_density = h.mean_density;
+    get(r, s->x, s->n * sizeof *s->x);
+    get(r, s->y, s->n * sizeof *s->y);
+    /* an array the snapshot did not hold is absent again */
+    if (has & SNAP_U) get(r, s->u, s->n * sizeof *s->u); else { free(s->u); s->u = NULL; }
+    if (has & SNAP_STATE) get(r, s->state, s->n * sizeof *s->state);
+    else { free(s->state); s->state = NULL; }
+    if (has & SNAP_STRUCTURE) get(r, s->structure, s->n * sizeof *s->structure);
+    else { free(s->structure); s->structure = NULL; }
+    get(r, s->signal, np * sizeof *s->signal);
+    if (has & SNAP_DENSITY) get(r, s->density_field, np * sizeof *s->density_field);
+    else { free(s->density_field); s->density_field = NULL; }
+    get(r, s->link_i, s->nlinks * sizeof *s->link_i);
+    get(r, s->link_j, s->nlinks * sizeof *s->link_j);
+    get(r, s->link_w, s->nlinks * sizeof *s->link_w);
+    for (size_t k = 0; k < s->nlinks && !r->short_read; k++)
+        if (s->link_i[k] < 0 || (size_t)s->link_i[k] >= n || s->link_j[k] < 0 ||
+            (size_t)s->link_j[k] >= n)
+            r->short_read = 1;      /* a link to no agent: malformed */
+    if (r->short_read) {
+        taxis_snapshot_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+/* The montage's snapshots into marks. -1: malformed, or out of memory. */
+static int read_panels(struct in *all, struct taxis_run_marks *marks)
+{
+    struct in r;
+    if (section(all, TAG_PANELS, &r) != 0) return -1;
+    const int64_t count = get_i64(&r);
+    if (r.short_read || count < 0 || count > TAXIS_MAX_MONTAGE) return -1;
+    if (count == 0) return r.p == r.end ? 0 : -1;
+    struct taxis_snapshot **p = calloc((size_t)count, sizeof *p);
+    if (!p) return -1;
+    marks->panels = p;
+    for (int64_t k = 0; k < count; k++) {
+        if (!(p[k] = get_snapshot(&r))) return -1;
+        marks->npanels++;
+    }
+    return r.p == r.end ? 0 : -1;
+}
+
+void taxis_run_marks_free(struct taxis_run_marks *m)
+{
+    for (int k = 0; k < m->npanels; k++) taxis_snapshot_free(m->panels[k]);
+    free((void *)m->panels);
+    m->panels = NULL;
+    m->npanels = 0;
+}
+
 struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_scene *scene,
                                         struct taxis_run_marks *marks, char *err, size_t errlen)
 {
@@ -575,8 +690,15 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
         goto fail;
     }
     get_record(&r, marks, marks_fields, COUNT(marks_fields));
+    marks->npanels = 0;
+    marks->panels = NULL;
     if (r.short_read || sim->step != h.step) {
         snprintf(err, errlen, "%s: bad checkpoint: malformed pipeline marks", path);
+        goto fail;
+    }
+    if (read_panels(&all, marks) != 0) {
+        taxis_run_marks_free(marks);
+        snprintf(err, errlen, "%s: bad checkpoint: malformed montage snapshots (or out of memory)", path);
         goto fail;
     }
     free(buf);
