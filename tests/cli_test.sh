@@ -166,6 +166,92 @@ interrupt)
   [ -s "$T/long/series.csv" ] || fail "SIGTERM in a long step: series.csv not finalised"
   [ -z "$(find "$T/long" -name '*.part' -o -name '*.tmp')" ] || fail "SIGTERM in a long step: temporary files left"
   ;;
+interrupt_big)
+  # A big scene whose every step takes seconds (2e5 agents, detection with
+  # learning, 40 neighbours, frames of millions of links): SIGINT in the
+  # middle of a step is honoured within a second -- the step's loops poll
+  # the flag -- with exit 130, the frames so far, a movie that plays and no
+  # temporary file. (Under ASan a smaller scene: its steps are as long.)
+  command -v ffprobe > /dev/null || { fail "ffprobe not found (tools/deps.sh installs ffmpeg)"; exit 1; }
+  n=200000; limit=1000
+  [ -n "${TAXIS_SANITIZED:-}" ] && n=40000 && limit=2000
+  "$TAXIS" run "$T/small.yaml" --out "$T/big" --quiet --set agents.count=$n \
+      --set "agents.mass=$(awk -v n=$n 'BEGIN { print 1 / n }')" --set agents.neighbours=40 \
+      --set agents.h_min=0 --set detection.learn_after=0 --set time.steps=1000 \
+      --set render.width=128 --set render.height=128 --set render.every=1 --set output.dump_every=0 &
+  pid=$!
+  # progress visible: step 0's frame is written, step 1 under way
+  for i in $(seq 1 1200); do [ -e "$T/big/frames/000000.png" ] && break; sleep 0.1; done
+  [ -e "$T/big/frames/000000.png" ] || fail "no frame of step 0 after two minutes"
+  sleep 1
+  kill -INT $pid
+  t0=$(date +%s%N)
+  wait $pid
+  rc=$?
+  ms=$((($(date +%s%N) - t0) / 1000000))
+  [ -n "${TAXIS_TEST_VERBOSE:-}" ] && echo "SIGINT mid-step: exit $rc after $ms ms, $(($(wc -l < "$T/big/series.csv") - 1)) steps done"
+  [ "$rc" = 130 ] || fail "SIGINT in a long step: exit $rc, expected 130"
+  [ $ms -le $limit ] || fail "SIGINT in a long step: exited after $ms ms (limit $limit)"
+  head -1 "$T/big/series.csv" | grep -q '^step,' || fail "SIGINT in a long step: series.csv not finalised"
+  nframes=$(ls "$T/big/frames" | grep -c '\.png$')
+  got=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$T/big/movie.mp4")
+  [ "${got:-0}" -ge 1 ] && [ "$got" = "$nframes" ] || fail "SIGINT in a long step: the movie decodes ${got:-no} frames of $nframes"
+  left=$(find "$T/big" -name '*.part' -o -name '*.tmp')
+  [ -z "$left" ] || fail "SIGINT in a long step: left $left"
+  ;;
+memory)
+  # taxis diff with too little memory for two large (but valid, under the
+  # cap) PNGs: exit 1 and a message naming memory, no verdict; never exit
+  # 2 (the files are fine), a crash, or a FAIL. Once with room for neither
+  # image, once with room for both but not for the comparison's planes,
+  # each for two files and for two folders. The address space is capped
+  # (ulimit -v) a little above what taxis needs to start; under ASan,
+  # which needs the address space for its shadow, one allocation is
+  # capped instead.
+  command -v python3 > /dev/null || { fail "python3 not found"; exit 1; }
+  cat > "$T/png.py" <<'PY'
+import struct, sys, zlib
+def png(path, w, h, shade):
+    def chunk(t, d):
+        return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+    z = zlib.compressobj(1)
+    row = b'\0' + bytes([shade]) * (3 * w)
+    data = b''.join(z.compress(row) for _ in range(h)) + z.flush()
+    with open(path, 'wb') as f:
+        f.write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, 8, 2, 0, 0, 0))
+                + chunk(b'IDAT', data) + chunk(b'IEND', b''))
+w, h = int(sys.argv[1]), int(sys.argv[2])
+for k, path in enumerate(sys.argv[3:]):
+    png(path, w, h, 40 + k)   # one level apart: a pass, once compared
+PY
+  mkdir -p "$T/fa" "$T/fb"
+  # 8192 x 8192: 192 MiB of RGB each, 512 MiB for each luma plane
+  python3 "$T/png.py" 8192 8192 "$T/fa/000000.png" "$T/fb/000000.png" || fail "png.py failed"
+  python3 "$T/png.py" 16 16 "$T/s.png" "$T/t.png"
+  if [ -z "${TAXIS_SANITIZED:-}" ]; then
+    base=0
+    for mb in $(seq 150 50 2000); do
+      ( ulimit -v $((mb * 1024)); exec "$TAXIS" diff "$T/s.png" "$T/t.png" ) > /dev/null 2>&1 && { base=$mb; break; }
+    done
+    [ $base -gt 0 ] || fail "taxis diff of two 16x16 PNGs did not pass under 2 GB of address space"
+  fi
+  for room in neither both; do
+    for what in files folders; do
+      if [ $what = files ]; then args=("$T/fa/000000.png" "$T/fb/000000.png"); else args=("$T/fa" "$T/fb"); fi
+      if [ -n "${TAXIS_SANITIZED:-}" ]; then
+        cap=100; [ $room = both ] && cap=300
+        ASAN_OPTIONS="$ASAN_OPTIONS:max_allocation_size_mb=$cap" "$TAXIS" diff "${args[@]}" > "$T/m.out" 2> "$T/m.err"
+      else
+        add=100; [ $room = both ] && add=600
+        ( ulimit -v $(((base + add) * 1024)); exec "$TAXIS" diff "${args[@]}" ) > "$T/m.out" 2> "$T/m.err"
+      fi
+      rc=$?
+      [ $rc = 1 ] || fail "diff of $what, memory for $room: exit $rc, expected 1: $(cat "$T/m.err")"
+      grep -q "out of memory" "$T/m.err" || fail "diff of $what, memory for $room: the message names no memory: $(cat "$T/m.err")"
+      grep -q "^result" "$T/m.out" && fail "diff of $what, memory for $room: a verdict without the comparison: $(cat "$T/m.out")"
+    done
+  done
+  ;;
 safety)
   # the CFL guard stops an unstable run naming the step and the agent
   expect_error 1 "step [0-9]+: Courant number .* at agent [0-9]+ exceeds time.cfl_limit" -- \

@@ -1,12 +1,15 @@
 /* test_sim: the step (docs/MODEL.md 2, 5, 7): lattice densities and zone radii, a
  * hand-computed three-agent case, the 4 Da t spreading law, domain
  * containment, the CFL and non-finite stops, bit-identical results across
- * thread counts, the zone lists handed to detection, and the sharing of a
- * loop's items among threads by stretches. */
+ * thread counts, the zone lists handed to detection, the sharing of a
+ * loop's items among threads by stretches, and the interrupt flag. */
 #include <math.h>
 #include <omp.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "check.h"
 #include "core/share.h"
@@ -463,6 +466,86 @@ static void test_nonfinite_stop(void)
     omp_set_num_threads(2);
 }
 
+/* The interrupt flag (taxis_sim_set_interrupt). Clear, it changes no bit:
+ * a run polling it against one without, detection and the pde scheme's
+ * sub-steps on. Set from another thread 50 ms into a step that takes far
+ * longer (zones of thousands of agents, wide in patches), the step
+ * returns TAXIS_SIM_INTERRUPTED within a fraction of an uninterrupted
+ * step, its count unchanged; set before, taxis_sim_prepare returns it. */
+static atomic_int stop_flag;
+
+static void *raise_later(void *arg)
+{
+    (void)arg;
+    const struct timespec t = { 0, 50 * 1000 * 1000 };
+    nanosleep(&t, NULL);
+    atomic_store(&stop_flag, 1);
+    return NULL;
+}
+
+static void test_interrupt(void)
+{
+    struct taxis_scene s;
+    scene_base(&s);
+    s.count = 2000;
+    s.mass = 1.0 / 2000;
+    s.detection = 1;
+    s.learn_after = 2;
+    s.scheme = TAXIS_SCHEME_PDE;
+    s.signal_diffusivity = 0.5;     /* several sub-steps a step */
+    s.cfl_action = TAXIS_CFL_CLAMP;
+    struct taxis_sim *a = taxis_sim_create(&s, err, sizeof err), *b = taxis_sim_create(&s, err, sizeof err);
+    CHECK(a && b);
+    if (!a || !b) return;
+    atomic_store(&stop_flag, 0);
+    taxis_sim_set_interrupt(b, &stop_flag);
+    CHECK(taxis_sim_prepare(a, err, sizeof err) == 0 && taxis_sim_prepare(b, err, sizeof err) == 0);
+    for (int k = 0; k < 12; k++) {
+        CHECK(taxis_sim_step(a, err, sizeof err) == 0);
+        CHECK(taxis_sim_step(b, err, sizeof err) == 0);
+    }
+    const size_t n = a->n;
+    CHECK(memcmp(a->x, b->x, n * sizeof(double)) == 0 && memcmp(a->y, b->y, n * sizeof(double)) == 0);
+    CHECK(memcmp(a->signal->s, b->signal->s, (size_t)s.patches * s.patches * sizeof(double)) == 0);
+    CHECK(taxis_detect_link_count(a->detect) == taxis_detect_link_count(b->detect));
+    CHECK(memcmp(taxis_detect_states(a->detect), taxis_detect_states(b->detect), n * sizeof(int)) == 0);
+    taxis_sim_free(a);
+    taxis_sim_free(b);
+
+    /* long steps: every zone holds about a fifth of the agents */
+    s.count = 6000;
+    s.mass = 1.0 / 6000;
+    s.detection = 0;
+    s.scheme = TAXIS_SCHEME_NETLOGO;
+    s.signal_diffusivity = 0.5;
+    s.h_min = 0.5;
+    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
+    CHECK(sim != NULL);
+    if (!sim) return;
+    taxis_sim_set_interrupt(sim, &stop_flag);
+    double t0 = omp_get_wtime();
+    CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
+    CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
+    const double whole = omp_get_wtime() - t0;   /* a prepare and a step */
+    pthread_t th;
+    CHECK(pthread_create(&th, NULL, raise_later, NULL) == 0);
+    t0 = omp_get_wtime();
+    const int rc = taxis_sim_step(sim, err, sizeof err);
+    const double part = omp_get_wtime() - t0;
+    pthread_join(th, NULL);
+    fprintf(stderr, "interrupt: a prepare and a step %.3f s, the interrupted step %.3f s\n", whole, part);
+    CHECKF(rc == TAXIS_SIM_INTERRUPTED, "an interrupted step returned %d", rc);
+    CHECKF(strstr(err, "step 2: interrupted") != NULL, "message '%s'", err);
+    CHECK(sim->step == 1);
+    /* 50 ms to the flag, a little more to the next poll; the uninterrupted
+     * pair took several times that (a margin for a loaded machine) */
+    CHECKF(part < 0.05 + 0.25 * whole, "interrupted after %.3f s; a prepare and a step took %.3f s", part,
+           whole);
+    CHECKF(whole > 0.3, "the steps are too short (%.3f s) to show an interrupt", whole);
+    CHECK(taxis_sim_prepare(sim, err, sizeof err) == TAXIS_SIM_INTERRUPTED);
+    taxis_sim_free(sim);
+}
+
 int main(void)
 {
     test_lattice();
@@ -474,6 +557,7 @@ int main(void)
     test_threads_identical();
     test_zone_lists();
     test_share();
+    test_interrupt();
     if (check_failures) fprintf(stderr, "test_sim: %d failures\n", check_failures);
     return check_failures ? 1 : 0;
 }

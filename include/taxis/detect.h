@@ -3,6 +3,7 @@
 #ifndef TAXIS_DETECT_H
 #define TAXIS_DETECT_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -55,8 +56,11 @@ void taxis_detect_free(struct taxis_detect *d);
 
 /* Phases 2 and 3 of step `step` (0-based): inputs, synchronous state update
  * using the previous step's links and states, then learning and structures.
- * Returns 0, or -1 (out of memory). */
+ * Returns 0, or -1 (out of memory), or 1: the interrupt flag was seen set
+ * and the update left part-way (the detection is then only to be freed). */
 int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z, long step);
+/* The flag taxis_detect_update polls (taxis_sim_set_interrupt); NULL: none. */
+void taxis_detect_set_interrupt(struct taxis_detect *d, const atomic_int *flag);
 
 const int *taxis_detect_states(const struct taxis_detect *d);      /* E_i, n */
 const int *taxis_detect_structure_of(const struct taxis_detect *d);/* id or -1, n */

@@ -3,6 +3,7 @@
 #ifndef TAXIS_RENDER_H
 #define TAXIS_RENDER_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "taxis/scene.h"
@@ -35,6 +36,11 @@ struct taxis_render_options {
                                          * on the CPU, EGL in GL), gl or cpu */
     int timing;                         /* 1: each layer's ms on stderr, GL finished after each
                                          * (default 0) */
+    const atomic_int *interrupt;        /* polled while a frame is drawn: once non-zero the
+                                         * frame is given up (TAXIS_RENDER_INTERRUPTED), so
+                                         * that a run can stop within a second even when a
+                                         * frame of millions of links takes seconds; NULL
+                                         * (default): never */
 };
 
 /* Defaults matching the scene defaults (512x512, signal+links+particles+
@@ -48,8 +54,12 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
 struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *o, char *err, size_t errlen);
 void taxis_renderer_free(struct taxis_renderer *r);
 
+/* What taxis_render_frame returns when it saw the interrupt flag set. */
+#define TAXIS_RENDER_INTERRUPTED 1
+
 /* Draw one frame. On return *rgba points to width*height*4 bytes, row 0 at
- * the top, valid until the next call. Returns 0 or -1 with err filled. */
+ * the top, valid until the next call. Returns 0, or -1 with err filled, or
+ * TAXIS_RENDER_INTERRUPTED (no frame: *rgba is not set). */
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
                        const uint8_t **rgba, char *err, size_t errlen);
 

@@ -20,6 +20,7 @@
 #ifndef TAXIS_SIM_H
 #define TAXIS_SIM_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include "taxis/scene.h"
 #include "taxis/snapshot.h"
@@ -88,18 +89,31 @@ void taxis_sim_free(struct taxis_sim *sim);
 struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err,
                                          size_t errlen);
 
+/* What taxis_sim_prepare, taxis_sim_step and taxis_sim_snapshot return
+ * when they saw the interrupt flag set (taxis_sim_set_interrupt). */
+#define TAXIS_SIM_INTERRUPTED 1
+
+/* A flag for the simulation to poll: once *flag is non-zero, the step (or
+ * snapshot) in progress stops part-way -- within a few milliseconds even
+ * when a step takes minutes -- and returns TAXIS_SIM_INTERRUPTED. The
+ * state is then half a step: not to be stepped, drawn or saved, only
+ * freed. The caller sets the flag (from a signal handler, say: a lock-free
+ * atomic may be stored there); the simulation only reads it. NULL (the
+ * default): never interrupted. Polling never changes a result. */
+void taxis_sim_set_interrupt(struct taxis_sim *sim, const atomic_int *flag);
+
 /* Phase 1 only (zones, h_i, u_i) at the current positions, so that the
  * initial state can be drawn and dumped; moves nothing. Call it once after
  * taxis_sim_create. Returns 0, or -1 with err filled (a zone of radius 0,
- * a non-finite density, no memory). */
+ * a non-finite density, no memory), or TAXIS_SIM_INTERRUPTED. */
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
 
 /* One step: the eight phases of docs/MODEL.md section 5, sim->step + 1.
  * Returns 0; -1 with err filled (naming the step and the agent or patch)
  * on a CFL stop (time.cfl_action = stop), a non-finite value or no
- * memory -- the state is then not to be stepped again. With
- * cfl_action = warn the warning is left in sim->warning (cleared by the
- * caller). */
+ * memory -- the state is then not to be stepped again; or
+ * TAXIS_SIM_INTERRUPTED (err names the step). With cfl_action = warn the
+ * warning is left in sim->warning (cleared by the caller). */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
 
 /* The figures of the last step done (a row of series.csv): step, time,
@@ -113,7 +127,7 @@ struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);
 /* Copy what a frame needs (positions, densities, signal, states, links)
  * into snap, made by taxis_sim_snapshot_create for this sim: the renderer
  * draws from it while the simulation steps on. Returns 0, or -1 out of
- * memory for the links. */
+ * memory for the links, or TAXIS_SIM_INTERRUPTED (snap then half made). */
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
 
 /* Deterministic random numbers (splitmix64 seeding xoshiro256**). */

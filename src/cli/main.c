@@ -1,6 +1,7 @@
 /* main: the taxis command line (README, `taxis COMMAND --help`). Parses the
  * arguments of each command; only this file decides the exit status. The
  * help texts are the table of help.c. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -88,10 +89,12 @@ static int cmd_diff(int argc, char **argv)
     char err[1024];
     struct taxis_image a = { 0 }, b = { 0 };
     if (taxis_png_read(files[0], &a, err, sizeof err) || taxis_png_read(files[1], &b, err, sizeof err)) {
+        /* no memory to read them is no verdict and no fault of the files */
+        const int rc = errno == ENOMEM ? 1 : 2;
         fprintf(stderr, "taxis diff: %s\n", err);
         taxis_image_free(&a);
         taxis_image_free(&b);
-        return 2;
+        return rc;
     }
     if (a.width != b.width || a.height != b.height) {
         fprintf(stderr, "taxis diff: sizes differ: %s is %dx%d, %s is %dx%d\n", files[0], a.width,

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/util.h"
 #include "taxis/output.h"
 
 static int is_dir(const char *p)
@@ -87,7 +88,10 @@ int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_e
     return 0;
 }
 
-/* One frame of each side compared: 0 pass, 1 fail, 2 unreadable. */
+enum { DIFF_PASS, DIFF_FAIL, DIFF_UNREADABLE, DIFF_NO_MEMORY };
+
+/* One frame of each side compared: a DIFF_ value; DIFF_NO_MEMORY with the
+ * message on stderr (no verdict). */
 static int diff_one(const char *a, const char *b, const char *outdir, long step,
                     const struct taxis_diff_tolerance *tol, struct taxis_diff_result *r, FILE *f)
 {
@@ -96,21 +100,30 @@ static int diff_one(const char *a, const char *b, const char *outdir, long step,
     snprintf(pb, sizeof pb, "%s/%06ld.png", b, step);
     struct taxis_image ia = { 0 }, ib = { 0 };
     if (taxis_png_read(pa, &ia, err, sizeof err) || taxis_png_read(pb, &ib, err, sizeof err)) {
-        fprintf(f, "%06ld unreadable: %s\n", step, err);
+        const int oom = errno == ENOMEM;
+        if (oom) fprintf(stderr, "taxis diff: %s\n", err);
+        else fprintf(f, "%06ld unreadable: %s\n", step, err);
         taxis_image_free(&ia);
         taxis_image_free(&ib);
-        return 2;
+        return oom ? DIFF_NO_MEMORY : DIFF_UNREADABLE;
     }
-    int rc = 0;
-    uint8_t *diff = outdir ? malloc((size_t)ia.width * ia.height * 3) : NULL;
-    if (taxis_image_compare(&ia, &ib, tol, r, diff) != 0) {
+    int rc = DIFF_PASS, cmp = -1;
+    const int same_size = ia.width == ib.width && ia.height == ib.height;
+    uint8_t *diff = outdir && same_size ? taxis_malloc2((size_t)ia.width * ia.height, 3) : NULL;
+    if (same_size && (!outdir || diff)) cmp = taxis_image_compare(&ia, &ib, tol, r, diff);
+    if (same_size && cmp != 0) {    /* no room for the difference image, or for the comparison */
+        fprintf(stderr, "taxis diff: out of memory comparing two %dx%d images (frame %06ld)\n",
+                ia.width, ia.height, step);
+        rc = DIFF_NO_MEMORY;
+    } else if (!same_size) {
         fprintf(f, "%06ld FAIL: sizes differ (%dx%d, %dx%d)\n", step, ia.width, ia.height, ib.width,
                 ib.height);
-        rc = 1;
+        *r = (struct taxis_diff_result){ .psnr = 0, .ssim = 0, .max_diff = 255, .fraction = 1 };
+        rc = DIFF_FAIL;
     } else if (!r->pass) {
         fprintf(f, "%06ld FAIL: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ\n", step,
                 r->psnr, r->ssim, r->max_diff, 100.0 * r->fraction);
-        rc = 1;
+        rc = DIFF_FAIL;
         if (diff) {
             snprintf(pa, sizeof pa, "%s/%06ld.diff.png", outdir, step);
             if (taxis_png_write_rgb(pa, diff, ia.width, ia.height, 6, err, sizeof err))
@@ -163,7 +176,12 @@ int taxis_frames_diff(const char *a, const char *b, const struct taxis_diff_tole
         }
         struct taxis_diff_result r;
         int rc = diff_one(da, db, outdir, sa[i], tol, &r, f);
-        if (rc == 2) unreadable = 1;
+        if (rc == DIFF_NO_MEMORY) {    /* no verdict: an error (exit 1), not a FAIL */
+            free(sa);
+            free(sb);
+            return 1;
+        }
+        if (rc == DIFF_UNREADABLE) unreadable = 1;
         else {
             compared++;
             if (rc) failed++;

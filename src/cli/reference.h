@@ -24,7 +24,8 @@ int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_e
 /* taxis diff A B of two folders: every frame of either side, compared by
  * name; a frame on one side only is missing. One line a frame that fails
  * or is missing, then a summary, on f. outdir (NULL: none) receives
- * NNNNNN.diff.png of each failing frame. Returns 0 all pass, 1 not, 2 a
+ * NNNNNN.diff.png of each failing frame. Returns 0 all pass, 1 not (or no
+ * memory to compare a frame: no verdict, the message on stderr), 2 a
  * folder or a frame cannot be read. */
 int taxis_frames_diff(const char *a, const char *b, const struct taxis_diff_tolerance *tol,
                       const char *outdir, FILE *f);

@@ -5,10 +5,13 @@
 
 #include <omp.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
+#include "core/interrupt.h"
 #include "framequeue.h"
 #include "progress.h"
 #include "taxis/render.h"
@@ -17,7 +20,9 @@
 enum { SNAPS = 2 };
 
 struct taxis_renderstage {
-    const struct taxis_render_options *ro;
+    struct taxis_render_options ro;     /* the caller's, but for interrupt: &give_up */
+    atomic_int give_up;         /* set by taxis_renderstage_drain_within: stop drawing */
+    const atomic_int *interrupt; /* the caller's (its options'): acquire waits no more */
     int threads;                /* --threads, for this thread's OpenMP teams */
     struct taxis_snapshot *snap[SNAPS];
     struct taxis_framequeue *to[SNAPS];  /* where each frame goes; NULL: drawn only */
@@ -26,6 +31,7 @@ struct taxis_renderstage {
     int ready;                  /* 1 renderer made, -1 failed, 0 not yet */
     int running;                /* the thread is to be joined */
     int done, failed;
+    long dropped;               /* snapshots not drawn: the run was interrupted */
     char err[2048];
     double seconds;             /* drawing */
     pthread_mutex_t mu;
@@ -54,7 +60,12 @@ static void draw(struct taxis_renderstage *st, struct taxis_renderer *ren, int k
     struct taxis_framequeue *to = st->to[k];
     if (!to || taxis_render_set_frame(ren, taxis_framequeue_acquire(to)) != 0)
         taxis_render_set_frame(ren, NULL);
-    if (taxis_render_frame(ren, s, &rgba, err, sizeof err) != 0) {
+    const int rc = taxis_render_frame(ren, s, &rgba, err, sizeof err);
+    if (rc == TAXIS_RENDER_INTERRUPTED) {     /* given up part-way: no frame */
+        st->dropped++;
+        return;
+    }
+    if (rc != 0) {
         stage_fail(st, err);
         return;
     }
@@ -68,7 +79,7 @@ static void *stage_main(void *arg)
     struct taxis_renderstage *st = arg;
     char err[2048];
     if (st->threads > 0) omp_set_num_threads(st->threads);
-    struct taxis_renderer *ren = taxis_renderer_create(st->ro, err, sizeof err);
+    struct taxis_renderer *ren = taxis_renderer_create(&st->ro, err, sizeof err);
     pthread_mutex_lock(&st->mu);
     st->ready = ren ? 1 : -1;
     if (!ren) snprintf(st->err, sizeof st->err, "%s", err);
@@ -84,7 +95,10 @@ static void *stage_main(void *arg)
         }
         int k = st->tail, failed = st->failed;
         pthread_mutex_unlock(&st->mu);
-        if (!failed) draw(st, ren, k);
+        /* once the run is interrupted, what is left is not drawn: a frame
+         * can take seconds, the run is to stop within one */
+        if (!failed && taxis_interrupted(&st->give_up)) st->dropped++;
+        else if (!failed) draw(st, ren, k);
         pthread_mutex_lock(&st->mu);
         st->full[k] = 0;
         st->tail = (k + 1) % SNAPS;
@@ -105,7 +119,9 @@ struct taxis_renderstage *taxis_renderstage_start(const struct taxis_render_opti
         snprintf(err, errlen, "out of memory for the snapshots");
         return NULL;
     }
-    st->ro = ro;
+    st->ro = *ro;
+    st->interrupt = ro->interrupt;
+    st->ro.interrupt = &st->give_up;
     st->threads = threads;
     pthread_mutex_init(&st->mu, NULL);
     pthread_cond_init(&st->cv, NULL);
@@ -133,11 +149,27 @@ struct taxis_renderstage *taxis_renderstage_start(const struct taxis_render_opti
     return st;
 }
 
+/* now + ms, on the condition variable's clock */
+static struct timespec after_ms(long ms)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_REALTIME, &t);
+    t.tv_nsec += ms * 1000000L;
+    t.tv_sec += t.tv_nsec / 1000000000L;
+    t.tv_nsec %= 1000000000L;
+    return t;
+}
+
 struct taxis_snapshot *taxis_renderstage_acquire(struct taxis_renderstage *st)
 {
     pthread_mutex_lock(&st->mu);
-    while (st->full[st->head]) pthread_cond_wait(&st->cv, &st->mu);
-    struct taxis_snapshot *s = st->snap[st->head];
+    /* (a frame can take seconds: the interrupt is looked at every 20 ms) */
+    int stop = 0;
+    while (st->full[st->head] && !(stop = taxis_interrupted(st->interrupt))) {
+        const struct timespec t = after_ms(20);
+        pthread_cond_timedwait(&st->cv, &st->mu, &t);
+    }
+    struct taxis_snapshot *s = stop ? NULL : st->snap[st->head];
     pthread_mutex_unlock(&st->mu);
     return s;
 }
@@ -167,6 +199,18 @@ void taxis_renderstage_drain(struct taxis_renderstage *st)
     pthread_mutex_unlock(&st->mu);
 }
 
+void taxis_renderstage_drain_within(struct taxis_renderstage *st, double seconds)
+{
+    const struct timespec until = after_ms((long)(seconds * 1e3));
+    int late = 0;
+    pthread_mutex_lock(&st->mu);
+    for (int k = 0; k < SNAPS && !late; k++)
+        while (st->full[k] && !late) late = pthread_cond_timedwait(&st->cv, &st->mu, &until) != 0;
+    pthread_mutex_unlock(&st->mu);
+    if (late) atomic_store(&st->give_up, 1);
+    taxis_renderstage_drain(st);
+}
+
 int taxis_renderstage_finish(struct taxis_renderstage *st, char *err, size_t errlen)
 {
     if (st->running) {
@@ -184,6 +228,11 @@ int taxis_renderstage_finish(struct taxis_renderstage *st, char *err, size_t err
 double taxis_renderstage_seconds(const struct taxis_renderstage *st)
 {
     return st->seconds;
+}
+
+long taxis_renderstage_dropped(const struct taxis_renderstage *st)
+{
+    return st->dropped;
 }
 
 void taxis_renderstage_free(struct taxis_renderstage *st)

@@ -10,6 +10,7 @@
 #include <omp.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,12 +37,15 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static volatile sig_atomic_t interrupted = 0;
+/* Set by SIGINT or SIGTERM (a lock-free atomic may be stored from a signal
+ * handler) and polled by the simulation inside its steps (sim.h), as well
+ * as read here between them. */
+static atomic_int interrupted = 0;
 
 static void on_signal(int sig)
 {
     (void)sig;
-    interrupted = 1;
+    atomic_store_explicit(&interrupted, 1, memory_order_relaxed);
 }
 
 /* ---- scene loading shared by run and info -------------------------------- */
@@ -87,6 +91,8 @@ struct run {
     char ck_path[1200], ck_err[1024];
     int checkpoints;                    /* written */
     int movie_refused;                  /* a resume found the movie short or not this run's */
+    int part_way;                       /* interrupted inside a step or a snapshot: the state
+                                           is half a step, never captured */
     enum run_status status;
     char err[2048];                     /* why it failed: the first failure */
     /* The watchdog (below): mu is held by the main thread whenever it
@@ -161,6 +167,7 @@ static int open_drawing(struct run *r)
     const int framing = s->png || s->video || a->reference;
     if (!s->render || !(framing || s->nmontage)) return 0;
     taxis_render_options_from_scene(&r->ro, s);
+    r->ro.interrupt = &interrupted;     /* frames can take seconds: no waiting for one then */
     r->stage = taxis_renderstage_start(&r->ro, a->threads, r->sim, r->err, sizeof r->err);
     if (!r->stage) return -1;
     struct taxis_framequeue_params fp = { .width = s->width, .height = s->height,
@@ -217,7 +224,8 @@ static void catch_signals(void)
 }
 
 /* Step 0 prepares the state (zones, densities, velocities); every later
- * step advances it by dt. Called without r->mu: only the state changes. */
+ * step advances it by dt. Called without r->mu: only the state changes.
+ * 0, -1 failed, TAXIS_SIM_INTERRUPTED (the signal came inside the step). */
 static int advance(struct run *r, long step)
 {
     if (step == 0) return taxis_sim_prepare(r->sim, r->err, sizeof r->err);
@@ -261,14 +269,18 @@ static int write_dumps(struct run *r, long step)
     return 0;
 }
 
-/* A snapshot for the renderer, on frame and montage steps. */
+/* A snapshot for the renderer, on frame and montage steps. -1 failed,
+ * TAXIS_SIM_INTERRUPTED. */
 static int hand_over(struct run *r, long step)
 {
     const int frame = r->frames && step % r->scene.every == 0;
     const int capture = r->fig && is_montage_step(&r->scene, step);
     if (!frame && !capture) return 0;
     struct taxis_snapshot *snap = taxis_renderstage_acquire(r->stage);
-    if (taxis_sim_snapshot(r->sim, snap) != 0) {
+    if (!snap) return TAXIS_SIM_INTERRUPTED;
+    const int rc = taxis_sim_snapshot(r->sim, snap);
+    if (rc == TAXIS_SIM_INTERRUPTED) return rc;   /* the snapshot is not drawn */
+    if (rc != 0) {
         snprintf(r->err, sizeof r->err, "step %ld: out of memory for the snapshot", step);
         return -1;
     }
@@ -329,9 +341,12 @@ static int checkpoint_join(struct run *r)
  * the steps go on, from a copy; `wait`: here, at the end. */
 static int write_checkpoint(struct run *r, int wait)
 {
-    if (resumable(r) && capture(r, &r->held) != 0) return -1;
+    if (!r->part_way && resumable(r) && capture(r, &r->held) != 0) return -1;
     if (!r->held.buf) return 0;        /* the movie's first GOP is not whole yet */
     if (r->stage) taxis_renderstage_drain(r->stage);
+    /* interrupted with frames not drawn: a checkpoint now would count them
+     * (the one written last stays) */
+    if (r->stage && taxis_renderstage_dropped(r->stage)) return 0;
     if (r->frames) taxis_framequeue_drain(r->frames);
     if (taxis_output_flush(&r->out) != 0) {
         snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed", r->sim->step);
@@ -585,14 +600,19 @@ static int begin_resume(struct run *r)
 /* ---- the watchdog --------------------------------------------------------- */
 
 /* A step can take long (a zone holding every agent: seconds to minutes at
- * thousands of agents), and the main thread reads the signal flag only
- * between steps. So a thread of its own watches the flag: if the main
- * thread has not stopped within WATCHDOG_GRACE of a signal, the watchdog
- * takes the files (r->mu: the main thread is inside a step, not touching
- * them), closes what is open as an interrupted run does (frames drawn so
- * far, a playable movie, the data files with their whole rows) and exits
- * 130. The simulation's state is left as it is, mid-step: nothing reads it. */
-#define WATCHDOG_GRACE 0.5
+ * thousands of agents). Its long loops poll the signal flag (sim.h), so
+ * the main thread leaves the step within milliseconds of a signal and
+ * closes the files itself. The watchdog is the net under that: should a
+ * loop that does not poll hold the main thread inside a step for
+ * WATCHDOG_GRACE after a signal, it takes the files (r->mu: the main
+ * thread is inside a step, not touching them), closes what is open as an
+ * interrupted run does (frames drawn so far, a playable movie, the data
+ * files with their whole rows) and exits 130, leaving the simulation's
+ * state as it is: nothing reads it. The grace is long enough that a
+ * polling step never meets it. */
+#define WATCHDOG_GRACE 2.0
+/* Seconds an interrupted run waits for the frames being drawn. */
+#define DRAW_GRACE 0.25
 
 static void *watchdog_main(void *arg)
 {
@@ -651,6 +671,7 @@ int taxis_run(const struct taxis_run_args *a)
     }
     if (a->threads > 0) omp_set_num_threads(a->threads);
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
+    if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
     if (!rc && interrupted) rc = 130;    /* before anything was written */
     if (rc) {
         watchdog_stop(&r);
@@ -685,15 +706,28 @@ int taxis_run(const struct taxis_run_args *a)
         }
         const long frames_before = r.nframes;
         pthread_mutex_unlock(&r.mu);        /* inside the step the watchdog may close the files */
-        int bad = advance(&r, step);
+        int rc_step = advance(&r, step);
         pthread_mutex_lock(&r.mu);
-        if (bad || record(&r, step) || write_dumps(&r, step) || hand_over(&r, step) ||
-            after_step(&r, step, frames_before)) {
+        if (rc_step == 0 && (record(&r, step) || write_dumps(&r, step))) rc_step = -1;
+        if (rc_step == 0) rc_step = hand_over(&r, step);
+        if (rc_step == 0 && after_step(&r, step, frames_before)) rc_step = -1;
+        if (rc_step == TAXIS_SIM_INTERRUPTED) {
+            /* the step's rows are not written (or, from inside its
+             * snapshot, its frame); the files are closed below as at a
+             * step's end, and a checkpoint is only the one held */
+            r.status = RUN_INTERRUPTED;
+            r.part_way = 1;
+            break;
+        }
+        if (rc_step != 0) {
             r.status = RUN_FAILED;
             break;
         }
         taxis_progress_update(&r.prog, step, r.nframes);
     }
+    /* interrupted: the frames in flight get a moment to be drawn, not the
+     * seconds one of millions of links takes */
+    if (r.status == RUN_INTERRUPTED && r.stage) taxis_renderstage_drain_within(r.stage, DRAW_GRACE);
     if (r.status != RUN_FAILED && write_checkpoint(&r, 1) != 0) r.status = RUN_FAILED;
     if (checkpoint_join(&r) != 0) r.status = RUN_FAILED;
 

@@ -46,6 +46,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "interrupt.h"
 #include "isa.h"
 #include "util.h"
 
@@ -73,6 +74,7 @@ struct taxis_detect {
     int patches;                        /* P, for the occupied-cell area */
     void (*sort_ids)(int *v, size_t m, int *tmp);   /* built for the instruction set (isa.h) */
     double h_low;                       /* the smallest h_i of this update */
+    const atomic_int *interrupt;        /* polled by the update (sim.h); NULL: none */
 
     /* network state */
     long learning_steps;                /* n: steps on which Hebbian learning ran */
@@ -230,6 +232,11 @@ oom:
     return NULL;
 }
 
+void taxis_detect_set_interrupt(struct taxis_detect *d, const atomic_int *flag)
+{
+    d->interrupt = flag;
+}
+
 void taxis_detect_free(struct taxis_detect *d)
 {
     if (!d)
@@ -318,6 +325,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const double *lw = d->link_w;
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
+        if (taxis_interrupted(d->interrupt)) continue;   /* a zone may hold every agent */
         const size_t b = z->nbr_start[i], e = zone_end(z, i);
         double sum_u = 0, sum_p = 0;
         for (size_t k = b; k < e; k++)
@@ -564,7 +572,7 @@ static size_t exclusive_prefix(size_t *v, int n)
  * step are exactly the active pairs in zone. With learning off every link
  * weighs R (see the file comment). Rows are rebuilt, never an N x N matrix:
  * each pair is found once by its owner, then written into both rows, and
- * each row sorted (all in parallel). */
+ * each row sorted (all in parallel). 0, -1 out of memory, 1 interrupted. */
 static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const size_t n = d->n;
@@ -601,6 +609,12 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
         int *slot = d->slot + (size_t)t * n;
         memset(cnt, 0, n * sizeof *cnt);
         for (size_t i = lo; i < hi; i++) {
+            /* a poll an owner (a zone may hold every agent); the owners
+             * left own nothing, so what follows stays in bounds */
+            if (taxis_interrupted(d->interrupt)) {
+                for (; i < hi; i++) d->own_count[i] = 0;
+                break;
+            }
             const size_t off = z->nbr_start[i];
             const size_t oc = d->state[i] ? owned_links(d, z, i, d->own_j + off, d->own_w + off, slot) : 0;
             d->own_count[i] = oc;
@@ -646,6 +660,8 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
                 const size_t oc = d->own_count[i];
                 if (oc == 0)
                     continue;
+                if (taxis_interrupted(d->interrupt))   /* the rows are not used then */
+                    break;
                 const size_t off = z->nbr_start[i];
                 const int *pj = d->own_j + off;
                 const double *pw = d->own_w + off;
@@ -663,6 +679,8 @@ static int learn_links(struct taxis_detect *d, const struct taxis_zone_view *z)
     }
     if (failed)
         return -1;
+    if (taxis_interrupted(d->interrupt))
+        return 1;
     const size_t total = start[n];
     /* rows ascending */
 #pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
@@ -1025,13 +1043,18 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     d->mu = taxis_detect_learning_rate(d->learning, d->learning_steps);
 
     zone_input(d, z);
+    if (taxis_interrupted(d->interrupt))
+        return 1;
     thresholds(d, z);
     update_states(d);
-    if (step >= d->learn_after && learn_links(d, z))
-        return -1;
+    const int rc = step >= d->learn_after ? learn_links(d, z) : 0;
+    if (rc != 0)
+        return rc;
     const size_t ncomp = link_components(d);
     if (ncomp == (size_t)-1)
         return -1;
+    if (taxis_interrupted(d->interrupt))
+        return 1;
     structure_stats(d, z, ncomp, step);
     track_structures(d, ncomp, step);
     return 0;

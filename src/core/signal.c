@@ -155,7 +155,7 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     double *out = g->tmp;
     const double share = Ds / 8.0;
     /* (on the threads from 8192 patches, where the work outweighs a fork) */
-    #pragma omp parallel for schedule(static) if (P * P >= 8192)
+    #pragma omp parallel for schedule(static) if ((size_t)P * P >= 8192)
     for (int iy = 0; iy < P; iy++) {
         const int rows = g->periodic || (iy > 0 && iy < P - 1);
         if (!rows || P < 3) {
@@ -215,7 +215,7 @@ void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int 
     for (int sub = 0; sub < k; sub++) {
         const double *s = g->s;
         double *out = g->tmp;
-        #pragma omp parallel for schedule(static) if (P * P >= 65536)
+        #pragma omp parallel for schedule(static) if ((size_t)P * P >= 65536)
         for (int iy = 0; iy < P; iy++) {
             for (int ix = 0; ix < P; ix++) {
                 double own = s[(size_t)iy * P + ix];

@@ -19,6 +19,7 @@
 #include "taxis/signal.h"
 #include "chemotaxis.h"
 #include "density.h"
+#include "interrupt.h"
 #include "share.h"
 #include "sim_work.h"
 #include "util.h"
@@ -422,6 +423,26 @@ struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, 
     return sim;
 }
 
+void taxis_sim_set_interrupt(struct taxis_sim *sim, const atomic_int *flag)
+{
+    sim->work->interrupt = flag;
+    if (sim->detect) taxis_detect_set_interrupt(sim->detect, flag);
+}
+
+/* The caller's interrupt flag is set (polled between phases and inside the
+ * long loops: a poll is one load). */
+static int interrupted(const struct taxis_sim *sim)
+{
+    return taxis_interrupted(sim->work->interrupt);
+}
+
+/* The step left part-way for the caller's interrupt. */
+static int left_off(const struct taxis_sim *sim, char *err, size_t errlen)
+{
+    snprintf(err, errlen, "step %ld: interrupted", sim->step + 1);
+    return TAXIS_SIM_INTERRUPTED;
+}
+
 void taxis_sim_free(struct taxis_sim *sim)
 {
     if (!sim) return;
@@ -494,6 +515,9 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
 {
     struct zone_ctx *c = vctx;
     struct taxis_sim *sim = c->sim;
+    /* a poll an agent: a zone can hold every agent, and then one agent's
+     * search is the work of a whole ordinary step */
+    if (interrupted(sim)) return TAXIS_SIM_INTERRUPTED;
     sim->h[i] = z->h;
     c->density(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z, &sim->u[i],
                &sim->gx[i], &sim->gy[i]);
@@ -602,6 +626,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
         failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
                                             sim->work->scratch, nthreads, visit_zone, &ctx) != 0;
     }
+    if (interrupted(sim)) return left_off(sim, err, errlen);
     if (!failed && bufs) failed = csr_place_overflow(sim) != 0;
     if (failed) {
         snprintf(err, errlen, "step %ld: out of memory in the neighbour search", sim->step + 1);
@@ -733,7 +758,8 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
 
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen)
 {
-    if (phase_zones(sim, err, errlen) != 0) return -1;
+    const int rc = phase_zones(sim, err, errlen);
+    if (rc != 0) return rc;
     return check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
 }
 
@@ -747,7 +773,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
 #define LAP(phase) (t1 = omp_get_wtime(), sim->phase_seconds[phase] += t1 - t0, t0 = t1)
 
     /* 1. neighbours, h_i, u_i */
-    if (phase_zones(sim, err, errlen) != 0) return -1;
+    int rc = phase_zones(sim, err, errlen);
+    if (rc != 0) return rc;
     if (check_finite(sim, sim->u, n, "density u", "agent", err, errlen)) return -1;
     LAP(TAXIS_PHASE_NEIGHBOURS);
 
@@ -758,7 +785,9 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
             .nbr_start = sim->work->nbr_start, .nbr = sim->work->nbr, .nbr_end = sim->work->nbr_end,
             .half_width = s->half_width, .periodic = s->boundary == TAXIS_PERIODIC,
         };
-        if (taxis_detect_update(sim->detect, &zv, sim->step) != 0) {
+        rc = taxis_detect_update(sim->detect, &zv, sim->step);
+        if (rc > 0 || interrupted(sim)) return left_off(sim, err, errlen);
+        if (rc != 0) {
             snprintf(err, errlen, "step %ld: out of memory in detection", sim->step + 1);
             return -1;
         }
@@ -775,12 +804,20 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     LAP(TAXIS_PHASE_PRODUCE);
 
     /* 5. patches diffuse */
-    if (s->scheme == TAXIS_SCHEME_NETLOGO)
+    if (s->scheme == TAXIS_SCHEME_NETLOGO) {
         taxis_signal_diffuse_netlogo(sim->signal, s->signal_diffusivity);
-    else
-        taxis_signal_diffuse_pde(sim->signal, s->signal_diffusivity, s->dt,
-                                 taxis_signal_pde_substeps(s->signal_diffusivity, s->dt,
-                                                           sim->signal->delta));
+    } else {
+        /* k sub-steps of dt/k, one call each so that the interrupt is
+         * polled between them (up to TAXIS_PDE_MAX_SUBSTEPS of them over
+         * the whole grid): the same bits as one call of k, whose every
+         * sub-step uses (dt/k) too */
+        const int k = taxis_signal_pde_substeps(s->signal_diffusivity, s->dt, sim->signal->delta);
+        const double dt_sub = s->dt / k;
+        for (int sub = 0; sub < k; sub++) {
+            if (interrupted(sim)) return left_off(sim, err, errlen);
+            taxis_signal_diffuse_pde(sim->signal, s->signal_diffusivity, dt_sub, 1);
+        }
+    }
     LAP(TAXIS_PHASE_DIFFUSE);
 
     /* 6. agents read the gradient (chemotaxis.c) */
@@ -792,11 +829,13 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
         const int t = omp_get_thread_num();
         #pragma omp single
         taxis_share_reset(sim->work->share, (n + GRAD_AGENTS - 1) / GRAD_AGENTS, omp_get_num_threads());
-        for (long b; (b = taxis_share_next(sim->work->share, t)) >= 0;) {
+        /* (a poll a block: a zone wide in patches makes each agent dear) */
+        for (long b; !interrupted(sim) && (b = taxis_share_next(sim->work->share, t)) >= 0;) {
             const size_t i0 = (size_t)b * GRAD_AGENTS, i1 = i0 + GRAD_AGENTS;
             chemotaxis(s, sim->signal, i0, i1 < n ? i1 : n, sim->x, sim->y, sim->h, sim->vx, sim->vy);
         }
     }
+    if (interrupted(sim)) return left_off(sim, err, errlen);
     LAP(TAXIS_PHASE_GRADIENT);
 
     /* 7. patches evaporate */
@@ -837,14 +876,17 @@ struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim)
 }
 
 /* SPH density sampled at the patch centres, scatter form with each agent's
- * own h_j (serial: deterministic). */
-static void density_field(const struct taxis_sim *sim, double *out)
+ * own h_j (serial: deterministic). Returns TAXIS_SIM_INTERRUPTED if the
+ * interrupt was seen (polled every 256 agents: a zone can cover the whole
+ * grid), else 0. */
+static int density_field(const struct taxis_sim *sim, double *out)
 {
     const struct taxis_signal *g = sim->signal;
     int P = g->P, periodic = g->periodic;
     double a = g->a, d = g->delta;
     memset(out, 0, (size_t)P * P * sizeof *out);
     for (size_t j = 0; j < sim->n; j++) {
+        if (j % 256 == 0 && interrupted(sim)) return TAXIS_SIM_INTERRUPTED;
         double xj = sim->x[j], yj = sim->y[j], hj = sim->h[j];
         int ix0 = (int)floor((xj - hj + a) / d - 0.5), ix1 = (int)floor((xj + hj + a) / d - 0.5) + 1;
         int iy0 = (int)floor((yj - hj + a) / d - 0.5), iy1 = (int)floor((yj + hj + a) / d - 0.5) + 1;
@@ -862,6 +904,7 @@ static void density_field(const struct taxis_sim *sim, double *out)
             }
         }
     }
+    return 0;
 }
 
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
@@ -877,7 +920,8 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
     memcpy(snap->u, sim->u, n * sizeof *snap->u);
     size_t np = (size_t)sim->scene.patches * sim->scene.patches;
     memcpy(snap->signal, sim->signal->s, np * sizeof *snap->signal);
-    if (sim->scene.layers & TAXIS_LAYER_DENSITY) density_field(sim, snap->density_field);
+    if ((sim->scene.layers & TAXIS_LAYER_DENSITY) && density_field(sim, snap->density_field))
+        return TAXIS_SIM_INTERRUPTED;
     snap->mean_density = (double)n * sim->scene.mass /
                          (4.0 * sim->scene.half_width * sim->scene.half_width);
     snap->nlinks = 0;

@@ -4,6 +4,7 @@
 #ifndef TAXIS_SIM_WORK_H
 #define TAXIS_SIM_WORK_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 
 struct taxis_list_buf;
@@ -21,6 +22,7 @@ struct taxis_sim_work {
     int nthreads;
     struct taxis_zone_result *scratch; /* one per thread */
     struct taxis_share *share;  /* the per-agent loops' stretches (share.h) */
+    const atomic_int *interrupt; /* the caller's flag (taxis_sim_set_interrupt); NULL: none */
 };
 
 #endif

@@ -91,6 +91,23 @@ int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int hei
 
 /* ---- reading -------------------------------------------------------------- */
 
+/* libpng's error, kept (to tell its "Out of memory" from a corrupt file and
+ * to name the fault), then back to the reader's setjmp. */
+enum { PNG_MSG = 160 };
+static void png_read_error(png_structp png, png_const_charp msg)
+{
+    snprintf(png_get_error_ptr(png), PNG_MSG, "%s", msg);
+    png_longjmp(png, 1);
+}
+
+/* A read refused: err filled, errno EINVAL (a bad file, not no memory). */
+static int png_refused(FILE *f)
+{
+    if (f) fclose(f);
+    errno = EINVAL;
+    return -1;
+}
+
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen)
 {
     img->width = img->height = 0;
@@ -103,8 +120,7 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
     unsigned char sig[8], ihdr[16];
     if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
         snprintf(err, errlen, "%s: not a PNG file", path);
-        fclose(f);
-        return -1;
+        return png_refused(f);
     }
     /* The size, from the IHDR chunk that must come first, checked against
      * the cap before libpng reads on (a small file can claim a huge image). */
@@ -115,21 +131,20 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
             snprintf(err, errlen, "%s: a %llux%llu PNG is larger than taxis reads (%u pixels, %u a side)",
                      path, (unsigned long long)cw, (unsigned long long)ch,
                      (unsigned)TAXIS_PNG_MAX_PIXELS, (unsigned)TAXIS_PNG_MAX_SIDE);
-            fclose(f);
-            return -1;
+            return png_refused(f);
         }
     }
     if (fseek(f, 8, SEEK_SET) != 0) {
         snprintf(err, errlen, "%s: cannot seek: %s", path, strerror(errno));
-        fclose(f);
-        return -1;
+        return png_refused(f);
     }
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    char why[PNG_MSG] = "";
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, why, png_read_error, NULL);
     png_infop info = png ? png_create_info_struct(png) : NULL;
     uint8_t *volatile rgb = NULL;
     png_bytep *volatile rows = NULL;
     volatile int ok = 0;
-    png_uint_32 w = 0, h = 0;
+    volatile png_uint_32 w = 0, h = 0;    /* read after a longjmp */
     volatile int too_large = 0;
     if (png && info && !setjmp(png_jmpbuf(png))) {
         png_init_io(png, f);
@@ -179,13 +194,18 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
     free(rows);
     if (!ok) {
         free(rgb);
+        /* the caller tells no memory (exit 1) from a bad file (exit 2) */
+        const int oom = !png || !info || strstr(why, "emory") ||
+                        (!why[0] && w > 0 && h > 0 && (!rgb || !rows));
         if (too_large)
             snprintf(err, errlen, "%s: a %ux%u PNG is larger than the %u pixels taxis reads", path,
                      (unsigned)w, (unsigned)h, (unsigned)TAXIS_PNG_MAX_PIXELS);
-        else if (w > 0 && h > 0 && (!rgb || !rows))
+        else if (oom)
             snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)w, (unsigned)h);
         else
-            snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported)", path);
+            snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported%s%s)", path,
+                     why[0] ? ": " : "", why);
+        errno = oom ? ENOMEM : EINVAL;
         return -1;
     }
     img->width = (int)w;

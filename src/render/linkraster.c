@@ -7,16 +7,24 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/interrupt.h"
+
 enum { BAND = 16 };                 /* rows a band: one task of the parallel loop */
 
 struct taxis_link_raster {
     struct taxis_row_bands bands;       /* the items of each band */
     int *span; size_t span_cap;         /* per item: first and last row */
+    const atomic_int *interrupt;        /* polled by draw_bands; NULL: none */
 };
 
 struct taxis_link_raster *taxis_link_raster_create(void)
 {
     return calloc(1, sizeof(struct taxis_link_raster));
+}
+
+void taxis_link_raster_set_interrupt(struct taxis_link_raster *lr, const atomic_int *flag)
+{
+    lr->interrupt = flag;
 }
 
 void taxis_link_raster_free(struct taxis_link_raster *lr)
@@ -316,8 +324,10 @@ static void draw_disc(const struct taxis_raster_loops *lp, uint8_t *rgba, int S,
 /* The binned items (segments seg with reach, or discs d with radius:
  * one of seg, d is NULL) drawn band by band on the threads, each band's
  * items in item order on the band's rows. */
-static void draw_bands(const struct taxis_link_raster *lr, uint8_t *rgba, int S,
-                       const struct taxis_seg *seg, const struct taxis_disc *d, double size)
+/* 0, or 1: the interrupt was seen (a poll every 1024 items: a band of a
+ * frame of millions of links takes seconds) and the layer left unfinished. */
+static int draw_bands(const struct taxis_link_raster *lr, uint8_t *rgba, int S,
+                      const struct taxis_seg *seg, const struct taxis_disc *d, double size)
 {
     const struct taxis_row_bands *bd = &lr->bands;
     const float rad = (float)size;
@@ -326,6 +336,7 @@ static void draw_bands(const struct taxis_link_raster *lr, uint8_t *rgba, int S,
     for (size_t b = 0; b < bd->nb; b++) {
         int r0 = (int)b * BAND, r1 = r0 + BAND - 1 < S - 1 ? r0 + BAND - 1 : S - 1;
         for (size_t e = bd->start[b]; e < bd->start[b + 1]; e++) {
+            if (e % 1024 == 0 && taxis_interrupted(lr->interrupt)) break;
             unsigned k = bd->items[e];
             int j0 = lr->span[2 * k] > r0 ? lr->span[2 * k] : r0;
             int j1 = lr->span[2 * k + 1] < r1 ? lr->span[2 * k + 1] : r1;
@@ -333,6 +344,7 @@ static void draw_bands(const struct taxis_link_raster *lr, uint8_t *rgba, int S,
             else draw_disc(lp, rgba, S, &d[k], rad, j0, j1);
         }
     }
+    return taxis_interrupted(lr->interrupt);
 }
 
 int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
@@ -346,10 +358,10 @@ int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
     for (size_t k = 0; k < n; k++)
         box_rows(lr->span, k, d[k].x - reach, d[k].x + reach, d[k].y - reach, d[k].y + reach, S, &lo, &hi);
     if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
-    draw_bands(lr, rgba, S, NULL, d, radius);
+    const int stopped = draw_bands(lr, rgba, S, NULL, d, radius);
     *rows_lo = lo;
     *rows_hi = hi;
-    return 0;
+    return stopped;
 }
 
 int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
@@ -364,14 +376,16 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
      * (w = 1/sqrt 2 at 45 degrees) */
     const double ext = reach * 1.4142135623730951;
     for (size_t k = 0; k < n; k++) {
+        if (k % 4096 == 0 && taxis_interrupted(lr->interrupt)) return 1;
         const struct taxis_seg *s = &seg[k];
         box_rows(lr->span, k, fmin(s->x0, s->x1) - ext, fmax(s->x0, s->x1) + ext,
                  fmin(s->y0, s->y1) - ext, fmax(s->y0, s->y1) + ext, S, &lo, &hi);
     }
     if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
+    if (taxis_interrupted(lr->interrupt)) return 1;
     memset(rgba, 0, (size_t)S * (size_t)S * 4);
-    draw_bands(lr, rgba, S, seg, NULL, reach);
+    const int stopped = draw_bands(lr, rgba, S, seg, NULL, reach);
     *rows_lo = lo;
     *rows_hi = hi;
-    return 0;
+    return stopped;
 }

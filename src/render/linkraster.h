@@ -8,6 +8,7 @@
 #ifndef TAXIS_LINKRASTER_H
 #define TAXIS_LINKRASTER_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -38,6 +39,9 @@ struct taxis_link_raster;
 
 struct taxis_link_raster *taxis_link_raster_create(void);
 void taxis_link_raster_free(struct taxis_link_raster *lr);
+/* A flag polled while drawing (taxis_render_options.interrupt): once it is
+ * non-zero, the draws below stop part-way and return 1. NULL: never. */
+void taxis_link_raster_set_interrupt(struct taxis_link_raster *lr, const atomic_int *flag);
 
 /* Clears the S x S layer `rgba` (row 0 at the top) to transparent and
  * composites the n segments over it in order. A pixel centre at distance d
@@ -45,7 +49,7 @@ void taxis_link_raster_free(struct taxis_link_raster *lr);
  * clamp(width/2 + 1/2 - d, 0, 1). Bands of rows run on the OpenMP threads;
  * each pixel is blended by one thread in segment order, so the bytes are the
  * same for any thread count. *rows_lo, *rows_hi get the rows touched
- * (lo > hi: none). Returns 0, or -1 out of memory. */
+ * (lo > hi: none). Returns 0, or -1 out of memory, or 1 interrupted. */
 int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                            const struct taxis_seg *seg, size_t n, double width,
                            int *rows_lo, int *rows_hi);
@@ -64,7 +68,7 @@ struct taxis_disc {
  * outer 1.6 px (a rim) -- the formulas of shaders/points.frag. Banded over
  * the OpenMP threads like the links, so the bytes are the same for any
  * thread count. *rows_lo, *rows_hi widen to the rows touched. Returns 0,
- * or -1 out of memory. */
+ * or -1 out of memory, or 1 interrupted. */
 int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
                             const struct taxis_disc *d, size_t n, double radius,
                             int *rows_lo, int *rows_hi);

@@ -22,6 +22,7 @@
 #include "text.h"
 #include "shaders.h"
 #include "ticks.h"
+#include "core/interrupt.h"
 #include "core/isa.h"
 #include "core/util.h"
 
@@ -401,6 +402,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
         snprintf(err, errlen, "renderer: out of memory");
         goto fail;
     }
+    if (r->raster) taxis_link_raster_set_interrupt(r->raster, o->interrupt);
 
     r->heat_colorbar = gl->GetUniformLocation(r->prog_heat, "u_colorbar");
     r->heat_grid = gl->GetUniformLocation(r->prog_heat, "u_grid");
@@ -1215,8 +1217,11 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
         return -1;
     size_t *off = r->chunk_off;
     const long lnch = (long)nch;
+    /* (both passes poll the interrupt a chunk, and are given up whole once
+     * it is seen: a chunk left out leaves its offsets unset) */
     #pragma omp parallel for schedule(static) if (s->nlinks >= 16384)
     for (long c = 0; c < lnch; c++) {
+        if (taxis_interrupted(r->o.interrupt)) continue;
         const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
         size_t pieces = 0;
         for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
@@ -1227,11 +1232,13 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
         }
         off[c + 1] = pieces;
     }
+    if (taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
     off[0] = 0;
     for (size_t c = 0; c < nch; c++) off[c + 1] += off[c];
     size_t culled = 0;
     #pragma omp parallel for schedule(static) reduction(+:culled) if (s->nlinks >= 16384)
     for (long c = 0; c < lnch; c++) {
+        if (taxis_interrupted(r->o.interrupt)) continue;
         const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
         size_t m = off[c];
         for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
@@ -1257,6 +1264,7 @@ static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s)
             if (wrapped) link_line(r->lnk + 2 * m++, xj, yj, xj - dx, yj - dy, scale, a, col);
         }
     }
+    if (taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
     r->culled_links += culled;
     const size_t m = off[nch];
     if (!m) return 0;
@@ -1555,12 +1563,17 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     gl->Enable(GL_BLEND);
     /* Keep the destination alpha at 1 so the buffer stays opaque. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    if ((L & TAXIS_LAYER_LINKS) && draw_links(r, s) != 0) {
+    /* (the long layers: polled inside, and after each) */
+    int rc = (L & TAXIS_LAYER_LINKS) ? draw_links(r, s) : 0;
+    if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
+    if (rc != 0) {
         snprintf(err, errlen, "render: out of memory for %zu links", s->nlinks);
         return -1;
     }
     tm[2] = lap_ms(r, &tl);
-    if ((L & TAXIS_LAYER_PARTICLES) && draw_particles(r, s) != 0) {
+    rc = (L & TAXIS_LAYER_PARTICLES) ? draw_particles(r, s) : 0;
+    if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
+    if (rc != 0) {
         snprintf(err, errlen, "render: out of memory for %zu particles", s->n);
         return -1;
     }
