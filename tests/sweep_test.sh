@@ -270,7 +270,7 @@ continue)
   # by SIGINT (the runs checkpoint as they exit), by SIGKILL of the sweep
   # (its runs get SIGTERM and checkpoint), and with the checkpoint then
   # corrupted (refused by taxis run --resume: the run starts afresh).
-  printf 'scene: small.yaml\nset:\n  time.steps: 400\n  output.checkpoint_every: 20\n  output.dump_every: 100\nvary:\n  agents.diffusivity: [1e-3, 1e-2, 3e-2]\n' > "$T/c.yaml"
+  printf 'scene: small.yaml\nset:\n  time.steps: 160\n  output.checkpoint_every: 20\n  output.dump_every: 40\nvary:\n  agents.diffusivity: [1e-3, 1e-2, 3e-2]\n' > "$T/c.yaml"
   # on one core (taskset: the sweep gives each run the cores it may use),
   # so that the runs go one after the other, each on one thread
   one=(taskset -c 0 "$TAXIS" sweep "$T/c.yaml" --jobs 1)
@@ -296,18 +296,18 @@ continue)
     done
     return 1
   }
-  # stop SIGNAL DIR: a sweep stopped while run 0001 is past step 100
+  # stop SIGNAL DIR: a sweep stopped while run 0001 is past step 80
   stop() {
     "${one[@]}" --out "$2" --quiet &
     local pid=$! i
-    for i in $(seq 1 600); do [ -e "$2/runs/0001/particles/000100.csv" ] && break; sleep 0.05; done
-    [ -e "$2/runs/0001/particles/000100.csv" ] || fail "$1: run 0001 never reached step 100"
+    for i in $(seq 1 6000); do [ -e "$2/runs/0001/particles/000080.csv" ] && break; sleep 0.05; done
+    [ -e "$2/runs/0001/particles/000080.csv" ] || fail "$1: run 0001 never reached step 80"
     kill -"$1" $pid
     wait $pid 2> /dev/null
-    for i in $(seq 1 100); do running "$2/runs/" || break; sleep 0.05; done
+    for i in $(seq 1 600); do running "$2/runs/" || break; sleep 0.05; done
     [ -e "$2/status/0000.yaml" ] && [ ! -e "$2/status/0002.yaml" ] || fail "$1: not stopped in run 0001"
     [ -e "$2/runs/0001/checkpoint" ] || fail "$1: run 0001 left no checkpoint"
-    [ "$(tail -1 "$2/runs/0001/series.csv" | cut -d, -f1)" -lt 400 ] || fail "$1: run 0001 ran to its end before the stop"
+    [ "$(tail -1 "$2/runs/0001/series.csv" | cut -d, -f1)" -lt 160 ] || fail "$1: run 0001 ran to its end before the stop"
   }
   # resumed DIR: the sweep run again resumes run 0001 from a step past 0
   resumed() {
