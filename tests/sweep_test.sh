@@ -124,7 +124,10 @@ resume)
   "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 2> "$T/err.txt" || fail "resumed sweep exited $?: $(cat "$T/err.txt")"
   # the finished runs were not run again: their status files are untouched
   while read -r ino mt; do grep -q "^$ino " <(stat -c '%i %Y' "$T"/r/status/*.yaml) || fail "a finished run was run again"; done < "$T/before.txt"
-  grep -q "($done_before of them done before)" "$T/err.txt" || fail "summary does not count $done_before done before: $(cat "$T/err.txt")"
+  # (the run that was going when the kill came may have left a checkpoint:
+  # the summary then adds ", 1 resumed from a checkpoint")
+  grep -Eq "\($done_before of them done before(, 1 resumed from a checkpoint)?\)" "$T/err.txt" \
+    || fail "summary does not count $done_before done before: $(cat "$T/err.txt")"
   [ "$(grep -c ',ok,' "$T/r/results.csv")" = 6 ] || fail "after resume not every run is ok: $(cat "$T/r/results.csv")"
   # a changed sweep that would reuse the folders for other keys is refused
   sed 's/time.steps: 80/time.steps: 81/' "$T/r.yaml" > "$T/r2.yaml"
