@@ -9,6 +9,7 @@
 #ifndef TAXIS_DETECT_H
 #define TAXIS_DETECT_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -88,8 +89,11 @@ void taxis_detect_free(struct taxis_detect *d);
  * using the previous step's links and states, then learning and structures.
  * z (the caller's, read during the call only) holds the n agents of
  * taxis_detect_create. Returns 0, or -1 out of memory (d is then not to be
- * updated again). */
+ * updated again), or 1: the interrupt flag was seen set and the update
+ * left part-way (d is then only to be freed). */
 int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z, long step);
+/* The flag taxis_detect_update polls (taxis_sim_set_interrupt); NULL: none. */
+void taxis_detect_set_interrupt(struct taxis_detect *d, const atomic_int *flag);
 
 /* Each agent's state E_i (0 or 1) and the id of its structure (-1: none),
  * n values each; the number of active agents (sum of E_i); the threshold

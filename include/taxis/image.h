@@ -27,7 +27,8 @@ int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int hei
 /* Read the PNG at path (any bit depth and colour type, converted to 8-bit
  * RGB) into *img: img->rgb is allocated, the caller's to release with
  * taxis_image_free. Returns 0, or -1 with err filled (no such file, not a
- * PNG, corrupt, larger than the bounds above); img->rgb is then NULL. */
+ * PNG, corrupt, larger than the bounds above, or no memory: errno is then
+ * ENOMEM, else another value); img->rgb is then NULL. */
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen);
 /* Free img->rgb and set it to NULL (img itself is the caller's). NULL:
  * nothing. */

@@ -3,6 +3,7 @@
 #ifndef TAXIS_RENDER_H
 #define TAXIS_RENDER_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "taxis/render_options.h"
@@ -29,8 +30,12 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
 /* Free r, its GL context and all it owns. NULL: nothing. */
 void taxis_renderer_free(struct taxis_renderer *r);
 
+/* What taxis_render_frame returns when it saw the interrupt flag set. */
+#define TAXIS_RENDER_INTERRUPTED 1
+
 /* Draw one frame. On return *rgba points to width*height*4 bytes, row 0 at
- * the top, valid until the next call. Returns 0 or -1 with err filled. */
+ * the top, valid until the next call. Returns 0, or -1 with err filled, or
+ * TAXIS_RENDER_INTERRUPTED (no frame: *rgba is not set). */
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
                        const uint8_t **rgba, char *err, size_t errlen);
 

@@ -6,6 +6,8 @@
 #ifndef TAXIS_RENDER_OPTIONS_H
 #define TAXIS_RENDER_OPTIONS_H
 
+#include <stdatomic.h>
+
 enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
 enum taxis_link_path { TAXIS_LINK_RASTER_CPU = 0, TAXIS_LINK_RASTER_GL };
 enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFERNO, TAXIS_CMAP_GREYS };
@@ -46,6 +48,11 @@ struct taxis_render_options {
                                          * on the CPU, EGL in GL), gl or cpu */
     int timing;                         /* 1: each layer's ms on stderr, GL finished after each
                                          * (default 0) */
+    const atomic_int *interrupt;        /* polled while a frame is drawn: once non-zero the
+                                         * frame is given up (TAXIS_RENDER_INTERRUPTED), so
+                                         * that a run can stop within a second even when a
+                                         * frame of millions of links takes seconds; NULL
+                                         * (default): never */
 };
 
 #endif

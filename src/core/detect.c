@@ -123,6 +123,11 @@ oom:
     return NULL;
 }
 
+void taxis_detect_set_interrupt(struct taxis_detect *d, const atomic_int *flag)
+{
+    d->interrupt = flag;
+}
+
 void taxis_detect_free(struct taxis_detect *d)
 {
     if (!d)
@@ -170,6 +175,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const double *lw = d->link_w;
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
+        if (taxis_interrupted(d->interrupt)) continue;   /* a zone may hold every agent */
         const size_t b = z->nbr_start[i], e = zone_end(z, i);
         double sum_u = 0, sum_p = 0;
         for (size_t k = b; k < e; k++)
@@ -252,13 +258,18 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     d->mu = taxis_detect_learning_rate(d->learning, d->learning_steps);
 
     zone_input(d, z);
+    if (taxis_interrupted(d->interrupt))
+        return 1;
     thresholds(d, z);
     update_states(d);
-    if (step >= d->learn_after && taxis_detect_learn_links(d, z))
-        return -1;
+    const int rc = step >= d->learn_after ? taxis_detect_learn_links(d, z) : 0;
+    if (rc != 0)
+        return rc;
     const size_t ncomp = taxis_detect_link_components(d);
     if (ncomp == (size_t)-1)
         return -1;
+    if (taxis_interrupted(d->interrupt))
+        return 1;
     taxis_detect_structure_stats(d, z, ncomp, step);
     taxis_detect_track_structures(d, ncomp, step);
     return 0;

@@ -18,6 +18,7 @@
 #include <omp.h>
 #include <stdint.h>
 
+#include "interrupt.h"
 #include "isa.h"
 #include "util.h"
 
@@ -45,6 +46,7 @@ struct taxis_detect {
     int patches;                        /* P, for the occupied-cell area */
     void (*sort_ids)(int *v, size_t m, int *tmp);   /* built for the instruction set (isa.h) */
     double h_low;                       /* the smallest h_i of this update */
+    const atomic_int *interrupt;        /* polled by the update (sim.h); NULL: none */
 
     /* network state */
     long learning_steps;                /* n: steps on which Hebbian learning ran */
@@ -176,7 +178,8 @@ static inline size_t exclusive_prefix(size_t *v, int n)
 }
 
 /* detect_learn.c: sort_ids built for each instruction set (the same order
- * for each, isa.h); learning (docs/MODEL.md 6), -1 out of memory. */
+ * for each, isa.h); learning (docs/MODEL.md 6), -1 out of memory, 1
+ * interrupted. */
 extern void (*const taxis_detect_sort_ids_by_isa[TAXIS_ISA_COUNT])(int *, size_t, int *);
 int taxis_detect_learn_links(struct taxis_detect *d, const struct taxis_zone_view *z);
 /* detect_structures.c: the components of the link graph, their count or

@@ -205,6 +205,12 @@ static void count_owned(struct taxis_detect *d, const struct taxis_zone_view *z,
 {
     memset(cnt, 0, d->n * sizeof *cnt);
     for (size_t i = lo; i < hi; i++) {
+        /* a poll an owner (a zone may hold every agent); the owners left
+         * own nothing, so what follows stays in bounds */
+        if (taxis_interrupted(d->interrupt)) {
+            for (; i < hi; i++) d->own_count[i] = 0;
+            break;
+        }
         const size_t off = z->nbr_start[i];
         const size_t oc = d->state[i] ? owned_links(d, z, i, d->own_j + off, d->own_w + off, slot) : 0;
         d->own_count[i] = oc;
@@ -247,6 +253,8 @@ static void write_rows(struct taxis_detect *d, const struct taxis_zone_view *z, 
         const size_t oc = d->own_count[i];
         if (oc == 0)
             continue;
+        if (taxis_interrupted(d->interrupt))   /* the rows are not used then */
+            break;
         const size_t off = z->nbr_start[i];
         const int *pj = d->own_j + off;
         const double *pw = d->own_w + off;
@@ -321,6 +329,8 @@ int taxis_detect_learn_links(struct taxis_detect *d, const struct taxis_zone_vie
     }
     if (failed)
         return -1;
+    if (taxis_interrupted(d->interrupt))
+        return 1;
     /* rows ascending */
 #pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < ln; i++)

@@ -154,7 +154,25 @@ struct decoded {
     uint8_t *rgb;
     png_bytep *rows;
     int too_large;
+    char why[160];              /* libpng's error message, if it raised one */
 };
+
+/* libpng's error, kept in the struct decoded (to tell its "Out of memory"
+ * from a corrupt file, and to name the fault), then back to decode's
+ * setjmp. */
+static void png_read_error(png_structp png, png_const_charp msg)
+{
+    struct decoded *d = png_get_error_ptr(png);
+    snprintf(d->why, sizeof d->why, "%s", msg);
+    png_longjmp(png, 1);
+}
+
+/* No memory (rather than a bad file): no room for the pixels, or libpng
+ * found none for its own. */
+static int decode_oom(const struct decoded *d)
+{
+    return strstr(d->why, "emory") || (!d->why[0] && d->w > 0 && d->h > 0 && (!d->rgb || !d->rows));
+}
 
 /* libpng's read of f (after the signature) into d->rgb; 1 when every
  * pixel was read. A libpng error jumps back to the setjmp here (0): d is
@@ -191,11 +209,12 @@ static void decode_error(const char *path, const struct decoded *d, char *err, s
     if (d->too_large)
         snprintf(err, errlen, "%s: a %ux%u PNG is larger than the %u pixels taxis reads", path,
                  (unsigned)d->w, (unsigned)d->h, (unsigned)TAXIS_PNG_MAX_PIXELS);
-    else if (d->w > 0 && d->h > 0 && (!d->rgb || !d->rows))
+    else if (decode_oom(d))
         snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)d->w,
                  (unsigned)d->h);
     else
-        snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported)", path);
+        snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported%s%s)", path,
+                 d->why[0] ? ": " : "", d->why);
 }
 
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen)
@@ -212,11 +231,14 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
+    int oom = 0;
     if (check_header(f, path, err, errlen) != 0) goto end;
-    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d, png_read_error, NULL);
     info = png ? png_create_info_struct(png) : NULL;
     ok = png && info && decode(png, info, f, &d);
-    if (!ok) decode_error(path, &d, err, errlen);
+    oom = !png || !info || (!ok && decode_oom(&d));
+    if (!png || !info) snprintf(err, errlen, "%s: out of memory for libpng", path);
+    else if (!ok) decode_error(path, &d, err, errlen);
 
 end:
     png_destroy_read_struct(&png, &info, NULL);
@@ -224,6 +246,8 @@ end:
     free(d.rows);
     if (!ok) {
         free(d.rgb);
+        /* the caller tells no memory (exit 1) from a bad file (exit 2) */
+        errno = oom ? ENOMEM : EINVAL;
         return -1;
     }
     img->width = (int)d.w;

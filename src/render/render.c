@@ -237,6 +237,7 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
         snprintf(err, errlen, "renderer: out of memory");
         goto fail;
     }
+    if (r->raster) taxis_link_raster_set_interrupt(r->raster, o->interrupt);
     bind_uniforms(r);
     vertex_arrays(r);
     textures(r);

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "render_internal.h"
+#include "core/interrupt.h"
 
 /* What one frame draws and how the domain joins the frame. */
 struct frame_plan {
@@ -122,11 +123,14 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     gl->Enable(GL_BLEND);
     /* Keep the destination alpha at 1 so the buffer stays opaque. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    if ((L & TAXIS_LAYER_LINKS) && taxis_links_draw(r, s) != 0)
-        return fail(err, errlen, "render: out of memory for %zu links", s->nlinks);
+    /* the long layers poll the interrupt inside (and are looked at after) */
+    int rc = (L & TAXIS_LAYER_LINKS) ? taxis_links_draw(r, s) : 0;
+    if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
+    if (rc != 0) return fail(err, errlen, "render: out of memory for %zu links", s->nlinks);
     f.ms[2] = lap_ms(r, &f.t);
-    if ((L & TAXIS_LAYER_PARTICLES) && taxis_particles_draw(r, s) != 0)
-        return fail(err, errlen, "render: out of memory for %zu particles", s->n);
+    rc = (L & TAXIS_LAYER_PARTICLES) ? taxis_particles_draw(r, s) : 0;
+    if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
+    if (rc != 0) return fail(err, errlen, "render: out of memory for %zu particles", s->n);
 
     /* the overlays laid out now: the CPU composite needs to know that none
      * reaches into the domain */

@@ -176,7 +176,8 @@ int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, d
 
 /* ---- render_links.c ---- */
 
-/* The links of s, as GL lines or into the CPU layer. 0, or -1 out of memory. */
+/* The links of s, as GL lines or into the CPU layer. 0, or -1 out of
+ * memory, or TAXIS_RENDER_INTERRUPTED (the options' interrupt flag). */
 int taxis_links_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
 
 /* ---- render_particles.c ---- */
@@ -186,7 +187,7 @@ int taxis_links_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
 void taxis_particles_geometry(struct taxis_renderer *r, const struct taxis_snapshot *s);
 
 /* The kept particles of s, as GL points or into the CPU layer. 0, or -1
- * out of memory. */
+ * out of memory, or TAXIS_RENDER_INTERRUPTED. */
 int taxis_particles_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
 
 /* ---- render_compose.c ---- */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "render_internal.h"
+#include "core/interrupt.h"
 #include "core/util.h"
 
 /* Non-antialiased wide lines are rasterised with vertical (x-major) or
@@ -182,6 +183,7 @@ static void links_count(struct taxis_renderer *r, const struct taxis_snapshot *s
     const long lnch = (long)nch;
     #pragma omp parallel for schedule(static) if (s->nlinks >= 16384)
     for (long c = 0; c < lnch; c++) {
+        if (taxis_interrupted(r->o.interrupt)) continue;    /* the pass is then given up */
         const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
         size_t pieces = 0;
         for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
@@ -221,6 +223,7 @@ static size_t links_fill(struct taxis_renderer *r, const struct taxis_snapshot *
     size_t culled = 0;
     #pragma omp parallel for schedule(static) reduction(+:culled) if (s->nlinks >= 16384)
     for (long c = 0; c < lnch; c++) {
+        if (taxis_interrupted(r->o.interrupt)) continue;    /* the pass is then given up */
         const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
         size_t m = off[c];
         for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
@@ -269,8 +272,13 @@ int taxis_links_draw(struct taxis_renderer *r, const struct taxis_snapshot *s)
     const size_t nch = (s->nlinks + LCHUNK - 1) / LCHUNK;
     if (links_reserve(r, s, &lp, nch) != 0) return -1;
     if (lp.cull) links_mark_hidden(r, s, &lp);
+    /* Both passes poll the interrupt a chunk (a frame of millions of links
+     * takes seconds); a chunk left out leaves its offsets or pieces unset,
+     * so the layer is given up whole after either. */
     links_count(r, s, &lp, nch);
+    if (taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
     r->culled_links += links_fill(r, s, &lp, nch);
+    if (taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
     const size_t m = r->chunk_off[nch];
     if (!m) return 0;
     if (lp.cpu) return raster_links(r, m);
