@@ -53,11 +53,11 @@ static int cpu_ticks(unsigned long long *busy, unsigned long long *steal)
     FILE *f = fopen("/proc/stat", "r");
     if (!f) return -1;
     unsigned long long v[8] = { 0 };
-    int k = fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
-                   &v[5], &v[6], &v[7]);
+    int k = fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
+                   &v[6], &v[7]);
     fclose(f);
     if (k != 8) return -1;
-    *busy = v[0] + v[1] + v[2] + v[5] + v[6];   /* user nice system irq softirq */
+    *busy = v[0] + v[1] + v[2] + v[5] + v[6]; /* user nice system irq softirq */
     *steal = v[7];
     return 0;
 }
@@ -97,11 +97,11 @@ static double xcore_ns(void)
     const long rounds = 20000;
     atomic_store(&turn, 0);
     double t = 0.0;
-    #pragma omp parallel num_threads(2)
+#pragma omp parallel num_threads(2)
     {
         const long me = omp_get_thread_num();
         if (omp_get_num_threads() == 2) {
-            #pragma omp barrier
+#pragma omp barrier
             double t0 = omp_get_wtime();
             for (long k = me; k < 2 * rounds; k += 2) {
                 while (atomic_load_explicit(&turn, memory_order_acquire) != k) {}
@@ -181,7 +181,7 @@ static void aggregate(struct taxis_sim *sim, unsigned long long seed)
     taxis_neighbours_free(nb);
     double sigma = sqrt(0.8 / (50.0 * 50.0 * 2.0 * M_PI)) * 2.0 * a;
     for (size_t i = 0; i < sim->n; i++) {
-        if (i % 5 == 0) continue;               /* 20% stay uniform */
+        if (i % 5 == 0) continue; /* 20% stay uniform */
         int k = (int)(i * 50 / sim->n);
         double u1 = taxis_rng_uniform(&rng), u2 = taxis_rng_uniform(&rng);
         double r = sigma * sqrt(-2.0 * log(1.0 - u1));
@@ -304,8 +304,8 @@ static int pair(long n, int aggregated, int threads, int steps)
     qsort(t1, (size_t)steps, sizeof *t1, cmp_double);
     qsort(q, (size_t)steps, sizeof *q, cmp_double);
     printf("%8ld %-10s %d  off %8.3f  on %8.3f ms/step  on/off: median %.3f (range %.3f-%.3f)  "
-           "zones %.2f / %.2f ms, detect phase %.2f ms  links %zu", n,
-           aggregated ? "aggregated" : "uniform", threads, 1e3 * t0[steps / 2], 1e3 * t1[steps / 2],
+           "zones %.2f / %.2f ms, detect phase %.2f ms  links %zu",
+           n, aggregated ? "aggregated" : "uniform", threads, 1e3 * t0[steps / 2], 1e3 * t1[steps / 2],
            q[steps / 2], q[0], q[steps - 1], 1e3 * z0 / steps, 1e3 * z1 / steps, 1e3 * det / steps,
            on->detect ? taxis_detect_link_count(on->detect) : (size_t)0);
     print_machine(&mark);
@@ -333,10 +333,13 @@ static int paper(int threads, long steps)
     const struct machine_mark mark = machine_mark();
     const double t0 = omp_get_wtime();
     for (long k = 0; k < s.steps; k++)
-        if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
+        if (taxis_sim_step(sim, err, sizeof err)) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
     double el = omp_get_wtime() - t0;
-    printf("paper run: 2500 agents, %ld steps, %d thread(s): %.3f s (%.3f ms/step;", s.steps, threads,
-           el, el / (double)s.steps * 1e3);
+    printf("paper run: 2500 agents, %ld steps, %d thread(s): %.3f s (%.3f ms/step;", s.steps, threads, el,
+           el / (double)s.steps * 1e3);
     static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
         if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
@@ -381,8 +384,9 @@ int main(int argc, char **argv)
     for (int z = 0; z < 4; z++)
         for (int agg = 0; agg <= 1; agg++)
             for (int t = 1; t <= 2; t++) {
-                const char *args[] = { sizes[z], agg ? "aggregated" : "uniform", t == 1 ? "1" : "2",
-                                       "0", steps[z], NULL };
+                const char *args[] = { sizes[z],           agg ? "aggregated" : "uniform",
+                                       t == 1 ? "1" : "2", "0",
+                                       steps[z],           NULL };
                 run_child(argv, args);
             }
     printf("detection (aggregated, 2 threads): peak memory\n");

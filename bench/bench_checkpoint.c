@@ -122,13 +122,22 @@ static int big(long n, const char *dir)
     s.render = 0;
     s.video = 0;
     s.cfl_action = TAXIS_CFL_CLAMP;
-    s.rho = 0.05;                       /* a low threshold: many agents active, many links */
+    s.rho = 0.05; /* a low threshold: many agents active, many links */
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
-    if (!sim) { fprintf(stderr, "bench: %s\n", err); return 1; }
+    if (!sim) {
+        fprintf(stderr, "bench: %s\n", err);
+        return 1;
+    }
     clump(sim);
-    if (taxis_sim_prepare(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
+    if (taxis_sim_prepare(sim, err, sizeof err)) {
+        fprintf(stderr, "bench: %s\n", err);
+        return 1;
+    }
     for (int k = 0; k < 3; k++)
-        if (taxis_sim_step(sim, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
+        if (taxis_sim_step(sim, err, sizeof err)) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
     const size_t links = taxis_detect_link_count(sim->detect);
     struct taxis_checkpoint c = { 0 };
     struct taxis_run_marks m = { 0 };
@@ -137,20 +146,37 @@ static int big(long n, const char *dir)
     for (int r = 0; r < 5; r++) {
         double c0 = cpu_now();
         double t0 = omp_get_wtime();
-        if (taxis_checkpoint_capture(&c, sim, &m, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+        if (taxis_checkpoint_capture(&c, sim, &m, err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
         double t1 = omp_get_wtime();
-        if (taxis_checkpoint_write(&c, path, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+        if (taxis_checkpoint_write(&c, path, err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
         double t2 = omp_get_wtime(), c2 = cpu_now();
         struct taxis_run_marks back;
         struct taxis_sim *again = taxis_checkpoint_load(path, &sim->scene, &back, err, sizeof err);
         double t3 = omp_get_wtime(), c3 = cpu_now();
-        if (!again) { fprintf(stderr, "bench: %s\n", err); return 1; }
+        if (!again) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
         taxis_sim_free(again);
         double t4 = omp_get_wtime(), c4 = cpu_now();
-        if (taxis_vtk_dump(dir, sim, 1, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+        if (taxis_vtk_dump(dir, sim, 1, err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+        }
         double t5 = omp_get_wtime();
-        cap[r] = t1 - t0; wr[r] = t2 - t1; ld[r] = t3 - t2; vt[r] = t5 - t4;
-        cpu_ck[r] = c2 - c0; cpu_ld[r] = c3 - c2; cpu_vt[r] = cpu_now() - c4;
+        cap[r] = t1 - t0;
+        wr[r] = t2 - t1;
+        ld[r] = t3 - t2;
+        vt[r] = t5 - t4;
+        cpu_ck[r] = c2 - c0;
+        cpu_ld[r] = c3 - c2;
+        cpu_vt[r] = cpu_now() - c4;
     }
     double tot[5];
     for (int r = 0; r < 5; r++) tot[r] = cap[r] + wr[r];
@@ -164,18 +190,18 @@ static int big(long n, const char *dir)
     qsort(cpu_vt, 5, sizeof *cpu_vt, cmp_double);
     snprintf(path, sizeof path, "%s/particles/%06ld.vtu", dir, sim->step);
     const long vtu = file_size(path);
-    printf("%ld agents, detection, %zu links, %zu structures, %d thread(s), medians of 5:\n", n,
-           links, taxis_detect_structure_count(sim->detect), omp_get_max_threads());
+    printf("%ld agents, detection, %zu links, %zu structures, %d thread(s), medians of 5:\n", n, links,
+           taxis_detect_structure_count(sim->detect), omp_get_max_threads());
     printf("  checkpoint: capture %.3f s + write and fsync %.3f s = %.3f s (range %.3f-%.3f); "
            "%.1f MB, %.3fx the state it saves in memory, %.3fx the sim's allocation\n",
            cap[2], wr[2], tot[2], tot[0], tot[4], c.len / 1e6, c.len / saved_state_bytes(sim),
            c.len / sim_bytes(sim));
-    printf("  load (what --resume adds before its first step): %.3f s (range %.3f-%.3f)\n", ld[2],
-           ld[0], ld[4]);
-    printf("  VTK dump (.vtu %.1f MB, .vti, .vtp, .pvd): %.3f s (range %.3f-%.3f)\n", vtu / 1e6,
-           vt[2], vt[0], vt[4]);
-    printf("  CPU seconds (medians): checkpoint %.3f, load %.3f, VTK dump %.3f\n", cpu_ck[2],
-           cpu_ld[2], cpu_vt[2]);
+    printf("  load (what --resume adds before its first step): %.3f s (range %.3f-%.3f)\n", ld[2], ld[0],
+           ld[4]);
+    printf("  VTK dump (.vtu %.1f MB, .vti, .vtp, .pvd): %.3f s (range %.3f-%.3f)\n", vtu / 1e6, vt[2], vt[0],
+           vt[4]);
+    printf("  CPU seconds (medians): checkpoint %.3f, load %.3f, VTK dump %.3f\n", cpu_ck[2], cpu_ld[2],
+           cpu_vt[2]);
     taxis_checkpoint_release(&c);
     taxis_sim_free(sim);
     return 0;
@@ -218,16 +244,22 @@ static int paper(int reps, const char *dir)
         off[r] = paper_once(0, path);
         on[r] = paper_once(100, path);
         q[r] = on[r] / off[r];
-        if (off[r] < 0 || on[r] < 0) { fprintf(stderr, "bench: the run failed\n"); return 1; }
+        if (off[r] < 0 || on[r] < 0) {
+            fprintf(stderr, "bench: the run failed\n");
+            return 1;
+        }
     }
     qsort(off, reps, sizeof *off, cmp_double);
     qsort(on, reps, sizeof *on, cmp_double);
     qsort(q, reps, sizeof *q, cmp_double);
     printf("paper run (2500 agents, 1000 steps, %d thread(s)), %d alternated pairs: without %.3f s, "
            "checkpoint every 100 steps %.3f s (medians); on/off median %.4f (range %.4f-%.4f); "
-           "checkpoint %.2f MB\n", omp_get_max_threads(), reps, off[reps / 2], on[reps / 2],
-           q[reps / 2], q[0], q[reps - 1], file_size(path) / 1e6);
-    free(off); free(on); free(q);
+           "checkpoint %.2f MB\n",
+           omp_get_max_threads(), reps, off[reps / 2], on[reps / 2], q[reps / 2], q[0], q[reps - 1],
+           file_size(path) / 1e6);
+    free(off);
+    free(on);
+    free(q);
     return 0;
 }
 

@@ -92,8 +92,8 @@ static int synthetic_links(struct taxis_snapshot *s, size_t n, double cell)
     return 0;
 }
 
-static int run_case(const char *label, long count, double h_min2500, int warmup, int frames,
-                    int synth_links, const char *pngdir)
+static int run_case(const char *label, long count, double h_min2500, int warmup, int frames, int synth_links,
+                    const char *pngdir)
 {
     char err[2048], note[256];
     struct taxis_scene sc;
@@ -109,7 +109,7 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     sc.width = W;
     sc.height = H;
     sc.every = 1;
-    sc.cfl_action = TAXIS_CFL_CLAMP;       /* 1e5 agents at dt = 1e-3 exceed the CFL limit */
+    sc.cfl_action = TAXIS_CFL_CLAMP; /* 1e5 agents at dt = 1e-3 exceed the CFL limit */
     if (synth_links) sc.layers = TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES;
     /* BENCH_LINK_RASTER=gl: GL lines instead of the CPU link layer */
     if (getenv("BENCH_LINK_RASTER") && !strcmp(getenv("BENCH_LINK_RASTER"), "gl"))
@@ -129,8 +129,9 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     struct taxis_snapshot *snap = taxis_sim_snapshot_create(sim);
     char path[1200];
     snprintf(path, sizeof path, "%s/bench_%s.mp4", pngdir, label);
-    struct taxis_video_params vp = { .width = W, .height = H, .fps = sc.fps, .crf = sc.crf,
-                                     .preset = sc.preset, .codec = sc.codec };
+    struct taxis_video_params vp = {
+        .width = W, .height = H, .fps = sc.fps, .crf = sc.crf, .preset = sc.preset, .codec = sc.codec
+    };
     struct taxis_video *v = taxis_video_open(path, &vp, note, sizeof note, err, sizeof err);
     uint8_t *copy = malloc((size_t)W * H * 4);
     double *t[T_N];
@@ -140,18 +141,32 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
         return 1;
     }
     for (int k = 0; k < warmup; k++)
-        if (taxis_sim_step(sim, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
+        if (taxis_sim_step(sim, err, sizeof err) != 0) {
+            fprintf(stderr, "bench_render: %s\n", err);
+            return 1;
+        }
     size_t detected = 0;
     const uint8_t *px = NULL;
-    for (int f = -1; f < frames; f++) {            /* frame -1: shader JIT, not counted */
+    for (int f = -1; f < frames; f++) { /* frame -1: shader JIT, not counted */
         double a = now_ms();
-        if (taxis_sim_step(sim, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
+        if (taxis_sim_step(sim, err, sizeof err) != 0) {
+            fprintf(stderr, "bench_render: %s\n", err);
+            return 1;
+        }
         double b = now_ms();
-        if (taxis_sim_snapshot(sim, snap) != 0) { fprintf(stderr, "bench_render: snapshot\n"); return 1; }
+        if (taxis_sim_snapshot(sim, snap) != 0) {
+            fprintf(stderr, "bench_render: snapshot\n");
+            return 1;
+        }
         detected = snap->nlinks;
-        if (synth_links && synthetic_links(snap, (size_t)synth_links, 2.0 * taxis_sim_zone_radius(sim)[0] + 1e-3) != 0) return 1;
+        if (synth_links &&
+            synthetic_links(snap, (size_t)synth_links, 2.0 * taxis_sim_zone_radius(sim)[0] + 1e-3) != 0)
+            return 1;
         double c = now_ms();
-        if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
+        if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) {
+            fprintf(stderr, "bench_render: %s\n", err);
+            return 1;
+        }
         double d = now_ms();
         memcpy(copy, px, (size_t)W * H * 4);
         double e = now_ms();
@@ -160,12 +175,15 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
             fprintf(stderr, "bench_render: %s\n", err);
             return 1;
         }
-        if (f >= 0 && !synth_links) {                /* time PNG on (a) too, into one file */
+        if (f >= 0 && !synth_links) { /* time PNG on (a) too, into one file */
             snprintf(path, sizeof path, "%s/a.png", pngdir);
             if (taxis_png_write_rgba(path, copy, W, H, 1, err, sizeof err) != 0) return 1;
         }
         double g = now_ms();
-        if (taxis_video_write(v, copy, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
+        if (taxis_video_write(v, copy, err, sizeof err) != 0) {
+            fprintf(stderr, "bench_render: %s\n", err);
+            return 1;
+        }
         double conv, enc;
         taxis_video_last_timing(v, &conv, &enc);
         if (f < 0) continue;
@@ -186,12 +204,15 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     double *alone = reps > 0 ? calloc((size_t)reps, sizeof(double)) : NULL;
     for (int f = 0; alone && f < reps; f++) {
         double a = now_ms();
-        if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) { fprintf(stderr, "bench_render: %s\n", err); return 1; }
+        if (taxis_render_frame(r, snap, &px, err, sizeof err) != 0) {
+            fprintf(stderr, "bench_render: %s\n", err);
+            return 1;
+        }
         alone[f] = now_ms() - a;
     }
-    printf("(%s) %ld agents, %zu links drawn (%zu detected%s), %dx%d, %d frames, %s, x264 %s\n", label,
-           count, snap->nlinks, detected, synth_links ? ", replaced by synthetic short links" : "",
-           W, H, frames, taxis_renderer_gl_info(r), sc.preset);
+    printf("(%s) %ld agents, %zu links drawn (%zu detected%s), %dx%d, %d frames, %s, x264 %s\n", label, count,
+           snap->nlinks, detected, synth_links ? ", replaced by synthetic short links" : "", W, H, frames,
+           taxis_renderer_gl_info(r), sc.preset);
     double sum = 0.0;
     for (int k = 0; k < T_N; k++) {
         double mn = mean(t[k], frames), md = median(t[k], frames);
@@ -199,7 +220,8 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
         printf("  %-9s median %7.1f ms  mean %7.1f ms\n", names[k], md, mn);
     }
     printf("  encoder flush at close %.1f ms; serial sum without PNG %.1f ms a frame "
-           "(%.1f frames/s on one core)\n", flush, sum, 1e3 / sum);
+           "(%.1f frames/s on one core)\n",
+           flush, sum, 1e3 / sum);
     if (alone)
         printf("  draw alone (the last snapshot again, nothing else running) median %.1f ms  mean %.1f ms\n",
                median(alone, reps), mean(alone, reps));
@@ -217,7 +239,8 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
         char *keep = old ? strdup(old) : NULL;
         setenv(name, eq + 1, 1);
         struct taxis_renderer *r2 = taxis_renderer_create(&ro, err, sizeof err);
-        if (keep) setenv(name, keep, 1); else unsetenv(name);
+        if (keep) setenv(name, keep, 1);
+        else unsetenv(name);
         free(keep);
         double *other = calloc((size_t)reps, sizeof(double));
         if (!r2 || !other || taxis_render_frame(r2, snap, &px, err, sizeof err) != 0) return 1;
@@ -250,16 +273,20 @@ static void run_cli(const char *bin, const char *dir, long steps)
     snprintf(path, sizeof path, "%s/paper1080.yaml", dir);
     FILE *f = fopen(path, "w");
     if (!f) return;
-    fprintf(f, "name: paper1080\nagents:\n  count: 2500\n  mass: 4e-4\n  diffusivity: 1e-2\n"
-               "  sensitivity: 0.1\n  h_min: 0.12\nsignal:\n  patches: 100\n  scheme: netlogo\n"
-               "detection:\n  enabled: true\n  learning: true\n  learn_after: 40\n"
-               "time:\n  dt: 1e-3\n  steps: %ld\nrender:\n  width: 1920\n  height: 1080\n"
-               "  every: 1\n  layers: [signal, links, particles, overlays]\n"
-               "  particle_color: structure\nfigure:\n  plots: false\n", steps);
+    fprintf(f,
+            "name: paper1080\nagents:\n  count: 2500\n  mass: 4e-4\n  diffusivity: 1e-2\n"
+            "  sensitivity: 0.1\n  h_min: 0.12\nsignal:\n  patches: 100\n  scheme: netlogo\n"
+            "detection:\n  enabled: true\n  learning: true\n  learn_after: 40\n"
+            "time:\n  dt: 1e-3\n  steps: %ld\nrender:\n  width: 1920\n  height: 1080\n"
+            "  every: 1\n  layers: [signal, links, particles, overlays]\n"
+            "  particle_color: structure\nfigure:\n  plots: false\n",
+            steps);
     fclose(f);
     for (int png = 0; png <= 1; png++) {
-        snprintf(cmd, sizeof cmd, "'%s' run '%s' --timing --out '%s/run%d' --set render.png=%s 2>&1 | "
-                 "grep -E 'per frame|taxis:' | tail -2", bin, path, dir, png, png ? "true" : "false");
+        snprintf(cmd, sizeof cmd,
+                 "'%s' run '%s' --timing --out '%s/run%d' --set render.png=%s 2>&1 | "
+                 "grep -E 'per frame|taxis:' | tail -2",
+                 bin, path, dir, png, png ? "true" : "false");
         double a = now_ms();
         int rc = system(cmd);
         double s = (now_ms() - a) / 1e3;

@@ -64,32 +64,34 @@ int main(int argc, char **argv)
 {
     int n = argc > 1 ? atoi(argv[1]) : 60;
     const char *dir = argc > 2 ? argv[2] : "/tmp";
-    const struct { const char *preset; int threads; } runs[] = {
-        {"ultrafast", -1}, {"ultrafast", 1}, {"ultrafast", 2}, {"ultrafast", 3},
-        {"ultrafast", 4},  {"veryfast", 0},  {"medium", 0}};
+    const struct {
+        const char *preset;
+        int threads;
+    } runs[] = { { "ultrafast", -1 }, { "ultrafast", 1 }, { "ultrafast", 2 }, { "ultrafast", 3 },
+                 { "ultrafast", 4 },  { "veryfast", 0 },  { "medium", 0 } };
     uint8_t **frames = malloc(sizeof *frames * (size_t)n);
     double *conv = malloc(sizeof *conv * (size_t)n), *enc = malloc(sizeof *enc * (size_t)n);
     char err[512], note[256], path[1024];
 
-    if (n < 1 || !frames || !conv || !enc)
-        return 2;
+    if (n < 1 || !frames || !conv || !enc) return 2;
     /* Frames prepared in RAM first so that only the encoder is timed. */
     for (int i = 0; i < n; i++) {
-        if (!(frames[i] = malloc((size_t)W * H * 4)))
-            return 2;
+        if (!(frames[i] = malloc((size_t)W * H * 4))) return 2;
         make_frame(frames[i], i);
     }
-    printf("%dx%d, %d frames, crf 20 (ms a frame; wall includes the flush; * taxis's default)\n", W,
-           H, n);
+    printf("%dx%d, %d frames, crf 20 (ms a frame; wall includes the flush; * taxis's default)\n", W, H, n);
     printf("%-10s %7s %11s %11s %11s %9s %6s %7s\n", "preset", "threads", "convert med", "encode med",
            "encode mean", "wall", "fps", "MB");
     for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
-        if (argc > 3 && strcmp(argv[3], runs[k].preset) != 0)
-            continue;
+        if (argc > 3 && strcmp(argv[3], runs[k].preset) != 0) continue;
         snprintf(path, sizeof path, "%s/bench_video_%s.mp4", dir, runs[k].preset);
-        struct taxis_video_params p = {.width = W, .height = H, .fps = 30, .crf = 20,
-                                       .preset = runs[k].preset, .codec = "libx264",
-                                       .threads = runs[k].threads};
+        struct taxis_video_params p = { .width = W,
+                                        .height = H,
+                                        .fps = 30,
+                                        .crf = 20,
+                                        .preset = runs[k].preset,
+                                        .codec = "libx264",
+                                        .threads = runs[k].threads };
         struct taxis_video *v = taxis_video_open(path, &p, note, sizeof note, err, sizeof err);
         if (!v) {
             fprintf(stderr, "bench_video: %s\n", err);
@@ -109,14 +111,11 @@ int main(int argc, char **argv)
             return 1;
         }
         double total = now_ms() - t0, enc_mean = 0;
-        for (int i = 0; i < n; i++)
-            enc_mean += enc[i] / n;
+        for (int i = 0; i < n; i++) enc_mean += enc[i] / n;
         FILE *f = fopen(path, "rb");
         long size = 0;
-        if (f && fseek(f, 0, SEEK_END) == 0)
-            size = ftell(f);
-        if (f)
-            fclose(f);
+        if (f && fseek(f, 0, SEEK_END) == 0) size = ftell(f);
+        if (f) fclose(f);
         char th[16];
         snprintf(th, sizeof th, "%d%s", runs[k].threads > 0 ? runs[k].threads : TAXIS_VIDEO_THREADS,
                  runs[k].threads == 0 ? "*" : "");
@@ -125,8 +124,7 @@ int main(int argc, char **argv)
                n * 1e3 / total, size / 1e6);
         remove(path);
     }
-    for (int i = 0; i < n; i++)
-        free(frames[i]);
+    for (int i = 0; i < n; i++) free(frames[i]);
     free(frames);
     free(conv);
     free(enc);

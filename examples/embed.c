@@ -34,12 +34,11 @@ int main(int argc, char **argv)
     }
     const long steps = scene.steps < 60 ? scene.steps : 60;
     int rc = taxis_sim_prepare(sim, err, sizeof err);
-    for (long k = 0; k < steps && rc == 0; k++)
-        rc = taxis_sim_step(sim, err, sizeof err);
+    for (long k = 0; k < steps && rc == 0; k++) rc = taxis_sim_step(sim, err, sizeof err);
     if (rc == 0) {
         const struct taxis_step_stats *st = taxis_sim_stats(sim);
-        printf("%ld steps, %ld structures, %ld active agents, max density %.4g\n", st->step,
-               st->structures, st->active, st->max_density);
+        printf("%ld steps, %ld structures, %ld active agents, max density %.4g\n", st->step, st->structures,
+               st->active, st->max_density);
         /* the state itself, read-only, one value an agent */
         const double *x, *y, *u = taxis_sim_density(sim);
         taxis_sim_positions(sim, &x, &y);

@@ -2,3 +2,12 @@
 # outside it) and docs/MODEL.md's file:function references exist.
 add_test(NAME docs_check COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/docs_check.sh ${CMAKE_CURRENT_LIST_DIR}/..)
 set_tests_properties(docs_check PROPERTIES LABELS docs)
+
+# format: the C sources laid out as .clang-format says (clang-format 14,
+# which tools/deps.sh installs; its layout differs between versions, so no
+# other version stands in for it).
+find_program(TAXIS_CLANG_FORMAT clang-format-14)
+if(TAXIS_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/format_check.sh ${TAXIS_CLANG_FORMAT} ${CMAKE_CURRENT_LIST_DIR}/..)
+  set_tests_properties(format_check PROPERTIES LABELS docs)
+endif()

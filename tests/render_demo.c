@@ -19,7 +19,9 @@ static unsigned long long rng = 88172645463325252ULL;
 
 static double uniform01(void)
 {
-    rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
     return (double)(rng >> 11) / 9007199254740992.0;
 }
 
@@ -29,10 +31,7 @@ static double gauss(void)
     return sqrt(-2.0 * log(u)) * cos(6.283185307179586 * v);
 }
 
-static double wrap(double x, double a)
-{
-    return x - 2.0 * a * floor((x + a) / (2.0 * a));
-}
+static double wrap(double x, double a) { return x - 2.0 * a * floor((x + a) / (2.0 * a)); }
 
 /* n agents, a fraction of them in nclusters Gaussian clusters (one of them
  * straddling the periodic edge), the rest uniform; links between members of
@@ -52,7 +51,10 @@ static struct taxis_snapshot *make_scene(size_t n, int nclusters, size_t nlinks_
         cy[c] = -0.4 + 0.8 * uniform01();
         cs[c] = 0.02 + 0.03 * uniform01();
     }
-    if (nclusters > 0) { cx[0] = 0.49; cy[0] = 0.1; }     /* across the right/left edge */
+    if (nclusters > 0) {
+        cx[0] = 0.49;
+        cy[0] = 0.1;
+    } /* across the right/left edge */
     size_t clustered = n * 7 / 10;
     for (size_t i = 0; i < n; i++) {
         int c = nclusters > 0 && i < clustered ? (int)(i % (size_t)nclusters) : -1;
@@ -148,7 +150,7 @@ static int bench(size_t n, size_t nlinks, int w, int h, int frames, unsigned lay
     }
     double *t = calloc((size_t)frames, sizeof *t), *c = calloc((size_t)frames, sizeof *c);
     const uint8_t *px;
-    if (taxis_render_frame(r, s, &px, err, sizeof err) != 0) {      /* shader JIT */
+    if (taxis_render_frame(r, s, &px, err, sizeof err) != 0) { /* shader JIT */
         fprintf(stderr, "render_demo: %s\n", err);
         return 1;
     }
@@ -172,8 +174,9 @@ static int bench(size_t n, size_t nlinks, int w, int h, int frames, unsigned lay
     /* CPU time (all threads) is less sensitive than wall time to other
      * processes sharing the cores. */
     printf("%s\n%dx%d agents %zu links %zu: median %.1f ms (min %.1f, max %.1f) over %d frames;"
-           " CPU median %.1f ms\n", taxis_renderer_gl_info(r), w, h, n, s->nlinks, t[frames / 2], t[0],
-           t[frames - 1], frames, c[frames / 2]);
+           " CPU median %.1f ms\n",
+           taxis_renderer_gl_info(r), w, h, n, s->nlinks, t[frames / 2], t[0], t[frames - 1], frames,
+           c[frames / 2]);
     free(t);
     free(c);
     taxis_renderer_free(r);

@@ -59,10 +59,14 @@ static void compare(const struct taxis_sim *a, const struct taxis_sim *b, const 
     CHECKF(a->step == b->step && a->n == b->n, "%s: step %ld/%ld", label, a->step, b->step);
     if (a->n != b->n) return;
     size_t n = a->n, np = (size_t)a->signal->P * a->signal->P;
-    SAME(a->x, b->x, n, "x"); SAME(a->y, b->y, n, "y");
-    SAME(a->u, b->u, n, "u"); SAME(a->h, b->h, n, "h");
-    SAME(a->vx, b->vx, n, "vx"); SAME(a->vy, b->vy, n, "vy");
-    SAME(a->ax, b->ax, n, "ax"); SAME(a->ay, b->ay, n, "ay");
+    SAME(a->x, b->x, n, "x");
+    SAME(a->y, b->y, n, "y");
+    SAME(a->u, b->u, n, "u");
+    SAME(a->h, b->h, n, "h");
+    SAME(a->vx, b->vx, n, "vx");
+    SAME(a->vy, b->vy, n, "vy");
+    SAME(a->ax, b->ax, n, "ax");
+    SAME(a->ay, b->ay, n, "ay");
     SAME(a->signal->s, b->signal->s, np, "signal");
     CHECKF(memcmp(&a->stats, &b->stats, sizeof a->stats) == 0, "%s: series row differs", label);
     if (!a->detect || !b->detect) return;
@@ -76,19 +80,28 @@ static void compare(const struct taxis_sim *a, const struct taxis_sim *b, const 
         double *aw = malloc(la * sizeof *aw), *bw = malloc(la * sizeof *bw);
         taxis_detect_links(a->detect, ai, aj, aw);
         taxis_detect_links(b->detect, bi, bj, bw);
-        SAME(ai, bi, la, "link i"); SAME(aj, bj, la, "link j"); SAME(aw, bw, la, "link weights");
-        free(ai); free(aj); free(bi); free(bj); free(aw); free(bw);
+        SAME(ai, bi, la, "link i");
+        SAME(aj, bj, la, "link j");
+        SAME(aw, bw, la, "link weights");
+        free(ai);
+        free(aj);
+        free(bi);
+        free(bj);
+        free(aw);
+        free(bw);
     }
     size_t sa = taxis_detect_structure_count(a->detect), sb = taxis_detect_structure_count(b->detect);
     CHECKF(sa == sb && sa > 0, "%s: structures %zu/%zu", label, sa, sb);
     if (sa == sb)
         CHECKF(memcmp(taxis_detect_structures(a->detect), taxis_detect_structures(b->detect),
-                      sa * sizeof(struct taxis_structure)) == 0, "%s: structures differ", label);
+                      sa * sizeof(struct taxis_structure)) == 0,
+               "%s: structures differ", label);
     size_t ea = taxis_detect_event_count(a->detect), eb = taxis_detect_event_count(b->detect);
     CHECKF(ea == eb, "%s: events %zu/%zu", label, ea, eb);
     if (ea == eb && ea)
         CHECKF(memcmp(taxis_detect_events(a->detect), taxis_detect_events(b->detect),
-                      ea * sizeof(struct taxis_event)) == 0, "%s: events differ", label);
+                      ea * sizeof(struct taxis_event)) == 0,
+               "%s: events differ", label);
 }
 
 /* Run to 40 steps straight; and to K, save, load (on `threads` threads),
@@ -107,7 +120,11 @@ static void resume_case(int reflect, int pde, int threads, long k)
     CHECK(run_to(ref, s.steps) == 0);
     CHECK(run_to(part, k) == 0);
     struct taxis_checkpoint c = { 0 };
-    struct taxis_run_marks marks = { .frames = 7, .series_bytes = 100, .structures_bytes = 200, .events_bytes = 300 }, back;
+    struct taxis_run_marks marks = { .frames = 7,
+                                     .series_bytes = 100,
+                                     .structures_bytes = 200,
+                                     .events_bytes = 300 },
+                           back;
     CHECK(taxis_checkpoint_capture(&c, part, &marks, err, sizeof err) == 0);
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     CHECKF(taxis_checkpoint_write(&c, path, err, sizeof err) == 0, "%s", err);
@@ -194,10 +211,10 @@ static void refusals(void)
     copy_file(good, bad, 100);
     expect_refused(bad, &s, "not a taxis checkpoint");
     copy_file(good, bad, -1);
-    poke(bad, size / 2, 0x10);                  /* a bit of the payload */
+    poke(bad, size / 2, 0x10); /* a bit of the payload */
     expect_refused(bad, &s, "corrupt");
     copy_file(good, bad, -1);
-    poke(bad, 40, 0x01);                        /* a bit of the header */
+    poke(bad, 40, 0x01); /* a bit of the header */
     expect_refused(bad, &s, "corrupt");
     /* another build: its id differs, the header's checksum right for it */
     copy_file(good, bad, -1);
@@ -241,7 +258,7 @@ int main(void)
     resume_case(0, 0, 1, 15);
     resume_case(0, 0, 2, 15);
     resume_case(1, 1, 1, 9);
-    resume_case(1, 1, 2, 3);     /* before learning starts */
+    resume_case(1, 1, 2, 3); /* before learning starts */
     refusals();
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -16,8 +16,8 @@
 
 static char err[2048];
 
-typedef void (*producer)(struct taxis_signal *g, size_t n, const double *x, const double *y,
-                         const double *u, double alpha);
+typedef void (*producer)(struct taxis_signal *g, size_t n, const double *x, const double *y, const double *u,
+                         double alpha);
 
 /* Does k agents of equal u on one patch add alpha u to it once (and nothing
  * elsewhere), for k = 1..12? Exact: alpha u is one rounding, the same for
@@ -29,7 +29,7 @@ static int adds_once(producer produce)
     for (size_t k = 1; k <= 12; k++) {
         struct taxis_signal *g = taxis_signal_create(10, 0.5, 1);
         double x[12], y[12], u[12];
-        for (size_t i = 0; i < k; i++) {        /* spread inside patch (3, 6) */
+        for (size_t i = 0; i < k; i++) { /* spread inside patch (3, 6) */
             x[i] = -0.5 + 0.31 + 0.005 * (double)i / 12.0;
             y[i] = -0.5 + 0.62 + 0.007 * (double)i / 12.0;
             u[i] = u0;
@@ -77,7 +77,7 @@ static double disc_deposit(int per, enum taxis_deposit reading)
     s.render = s.video = s.detection = 0;
     s.patches = 100;
     const double delta = 2.0 * s.half_width / s.patches, R = 0.05;
-    int disc[400], nd = 0;                 /* the disc's patches, iy * P + ix */
+    int disc[400], nd = 0; /* the disc's patches, iy * P + ix */
     for (int iy = 0; iy < s.patches; iy++)
         for (int ix = 0; ix < s.patches; ix++) {
             double cx = -s.half_width + (ix + 0.5) * delta, cy = -s.half_width + (iy + 0.5) * delta;
@@ -89,7 +89,7 @@ static double disc_deposit(int per, enum taxis_deposit reading)
     s.sensitivity = 0.0;
     s.signal_diffusivity = 0.0;
     s.evaporation = 0.0;
-    s.h_min = 0.12;                        /* u smooth over the disc */
+    s.h_min = 0.12; /* u smooth over the disc */
     s.deposit = reading;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECKF(sim != NULL, "%s", err);
@@ -103,7 +103,7 @@ static double disc_deposit(int per, enum taxis_deposit reading)
     }
     double x0 = sim->x[7];
     CHECKF(taxis_sim_step(sim, err, sizeof err) == 0, "%s", err);
-    CHECK(sim->x[7] == x0);                /* frozen */
+    CHECK(sim->x[7] == x0); /* frozen */
     double total = taxis_signal_total(sim->signal);
     taxis_sim_free(sim);
     return total;

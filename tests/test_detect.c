@@ -12,7 +12,6 @@
 #include <string.h>
 #include "check.h"
 
-
 static const double PI = 3.14159265358979323846;
 
 /* ---- a brute-force phase 1 ------------------------------------------- */
@@ -43,19 +42,15 @@ static double rnd(void)
 static double kernel_w(double r, double h)
 {
     double q = r / h, c = 40.0 / (7.0 * PI * h * h);
-    if (q <= 0.5)
-        return c * (1 - 6 * q * q + 6 * q * q * q);
-    if (q <= 1)
-        return c * 2 * (1 - q) * (1 - q) * (1 - q);
+    if (q <= 0.5) return c * (1 - 6 * q * q + 6 * q * q * q);
+    if (q <= 1) return c * 2 * (1 - q) * (1 - q) * (1 - q);
     return 0;
 }
 
 static double wrap(double x, double a)
 {
-    while (x >= a)
-        x -= 2 * a;
-    while (x < -a)
-        x += 2 * a;
+    while (x >= a) x -= 2 * a;
+    while (x < -a) x += 2 * a;
     return x;
 }
 
@@ -91,7 +86,13 @@ static void world_init(struct world *w, size_t n, int nu)
 
 static void world_free(struct world *w)
 {
-    free(w->x); free(w->y); free(w->u); free(w->h); free(w->dist); free(w->start); free(w->nbr);
+    free(w->x);
+    free(w->y);
+    free(w->u);
+    free(w->h);
+    free(w->dist);
+    free(w->start);
+    free(w->nbr);
 }
 
 /* Phase 1 (docs/MODEL.md 2): h_i = max(h_min, distance to the nu-th nearest
@@ -101,16 +102,14 @@ static const struct taxis_zone_view *world_zone(struct world *w)
 {
     const size_t n = w->n;
     size_t nnz = 0;
-    const size_t k_nu = (size_t)w->nu < n - 1 ? (size_t)w->nu : n - 1;  /* N < nu+1: the farthest */
+    const size_t k_nu = (size_t)w->nu < n - 1 ? (size_t)w->nu : n - 1; /* N < nu+1: the farthest */
     for (size_t i = 0; i < n; i++) {
         /* the k_nu smallest distances, ascending, in w->dist */
         size_t m = 0;
         for (size_t j = 0; j < n; j++) {
-            if (j == i)
-                continue;
+            if (j == i) continue;
             double r = distance(w, i, j);
-            if (m == k_nu && r >= w->dist[m - 1])
-                continue;
+            if (m == k_nu && r >= w->dist[m - 1]) continue;
             size_t p = m < k_nu ? m++ : m - 1;
             while (p > 0 && w->dist[p - 1] > r) {
                 w->dist[p] = w->dist[p - 1];
@@ -125,11 +124,9 @@ static const struct taxis_zone_view *world_zone(struct world *w)
         w->start[i] = nnz;
         double u = w->m * kernel_w(0, w->h[i]);
         for (size_t j = 0; j < n; j++) {
-            if (j == i)
-                continue;
+            if (j == i) continue;
             double r = distance(w, i, j);
-            if (r > w->h[i])
-                continue;
+            if (r > w->h[i]) continue;
             u += w->m * kernel_w(r, w->h[i]);
             if (nnz == w->cap) {
                 w->cap = w->cap ? 2 * w->cap : 4096;
@@ -141,17 +138,22 @@ static const struct taxis_zone_view *world_zone(struct world *w)
     }
     w->start[n] = nnz;
     struct taxis_zone_view *z = &w->z;
-    z->n = n; z->x = w->x; z->y = w->y; z->u = w->u; z->h = w->h;
-    z->nbr_start = w->start; z->nbr = w->nbr;
-    z->half_width = w->a; z->periodic = w->periodic;
+    z->n = n;
+    z->x = w->x;
+    z->y = w->y;
+    z->u = w->u;
+    z->h = w->h;
+    z->nbr_start = w->start;
+    z->nbr = w->nbr;
+    z->half_width = w->a;
+    z->periodic = w->periodic;
     return z;
 }
 
-static int in_zone(const struct world *w, size_t i, size_t j)   /* j in zone(i) */
+static int in_zone(const struct world *w, size_t i, size_t j) /* j in zone(i) */
 {
     for (size_t k = w->start[i]; k < w->start[i + 1]; k++)
-        if ((size_t)w->nbr[k] == j)
-            return 1;
+        if ((size_t)w->nbr[k] == j) return 1;
     return 0;
 }
 
@@ -159,8 +161,7 @@ static double umax_of(const struct world *w)
 {
     double m = 0;
     for (size_t i = 0; i < w->n; i++)
-        if (w->u[i] > m)
-            m = w->u[i];
+        if (w->u[i] > m) m = w->u[i];
     return m;
 }
 
@@ -190,7 +191,7 @@ static double sim_ij(const struct world *w, size_t i, size_t j, double umax)
  * agent stays below 2.94 < 8. Random Gaussian blobs were not clear-cut: their
  * outliers and their noisy max u move the blob minimum from 0.14 to 0.3 nu. */
 enum { NBLOB = 60, NBG = 200 };
-static const double BLOB_X[2] = {-0.25, 0.495}, BLOB_Y[2] = {-0.2, 0.2};
+static const double BLOB_X[2] = { -0.25, 0.495 }, BLOB_Y[2] = { -0.2, 0.2 };
 static const double SIGMA = 0.02;
 
 static void place_background(struct world *w, size_t i)
@@ -209,7 +210,7 @@ static void place_blob(struct world *w, size_t first, size_t count, double cx, d
     const double tail = exp(-2.0), golden = PI * (3 - sqrt(5.0)), turn = 2 * PI * rnd();
     for (size_t k = 0; k < count; k++) {
         double q = ((double)k + 0.5) / (double)count;
-        double r = SIGMA * sqrt(-2 * log(1 - q * (1 - tail)));   /* quantile of the cut Gaussian */
+        double r = SIGMA * sqrt(-2 * log(1 - q * (1 - tail))); /* quantile of the cut Gaussian */
         w->x[first + k] = wrap(cx + r * cos(turn + golden * (double)k), w->a);
         w->y[first + k] = wrap(cy + r * sin(turn + golden * (double)k), w->a);
     }
@@ -221,8 +222,7 @@ static void two_blobs(struct world *w, size_t nextra)
     world_init(w, 2 * NBLOB + NBG + nextra, 20);
     place_blob(w, 0, NBLOB, BLOB_X[0], BLOB_Y[0]);
     place_blob(w, NBLOB, NBLOB, BLOB_X[1], BLOB_Y[1]);
-    for (size_t i = 2 * NBLOB; i < w->n; i++)
-        place_background(w, i);
+    for (size_t i = 2 * NBLOB; i < w->n; i++) place_background(w, i);
 }
 
 /* The scene defaults (a = 0.5 periodic, nu = 20, 100 patches, lambda 1,
@@ -257,8 +257,7 @@ static void update(struct taxis_detect *d, struct world *w, long step)
 static double sum_similarity(const struct world *w, size_t i, double umax)
 {
     double s = 0;
-    for (size_t k = w->start[i]; k < w->start[i + 1]; k++)
-        s += sim_ij(w, i, (size_t)w->nbr[k], umax);
+    for (size_t k = w->start[i]; k < w->start[i + 1]; k++) s += sim_ij(w, i, (size_t)w->nbr[k], umax);
     return s;
 }
 
@@ -272,12 +271,11 @@ static void check_margins(void)
     double umax = umax_of(&w), blob_min = 1e300, bg_max = 0;
     for (size_t i = 0; i < w.n; i++) {
         double s = sum_similarity(&w, i, umax);
-        if (i < 2 * NBLOB)
-            blob_min = s < blob_min ? s : blob_min;
-        else
-            bg_max = s > bg_max ? s : bg_max;
+        if (i < 2 * NBLOB) blob_min = s < blob_min ? s : blob_min;
+        else bg_max = s > bg_max ? s : bg_max;
     }
-    CHECKF(blob_min > 1.2 * 6 && bg_max < 6 / 1.3, "blob min %g, background max %g around theta 6", blob_min, bg_max);
+    CHECKF(blob_min > 1.2 * 6 && bg_max < 6 / 1.3, "blob min %g, background max %g around theta 6", blob_min,
+           bg_max);
     world_free(&w);
 }
 
@@ -290,27 +288,30 @@ static void test_two_blobs(void)
     two_blobs(&w, 0);
     scene_for(&s, 1, 5);
     struct taxis_detect *d = create(&s, w.n);
-    int id[2] = {-1, -1};
+    int id[2] = { -1, -1 };
     for (long step = 0; step < 20; step++) {
         update(d, &w, step);
         const int *of = taxis_detect_structure_of(d);
         if (step < 5) {
             CHECKF(taxis_detect_link_count(d) == 0 && taxis_detect_structure_count(d) == 0,
-                  "step %ld: links before learn_after", step);
+                   "step %ld: links before learn_after", step);
             continue;
         }
-        CHECKF(taxis_detect_structure_count(d) == 2, "step %ld: %zu structures", step, taxis_detect_structure_count(d));
+        CHECKF(taxis_detect_structure_count(d) == 2, "step %ld: %zu structures", step,
+               taxis_detect_structure_count(d));
         if (step == 5) {
             id[0] = of[0];
             id[1] = of[NBLOB];
             CHECKF(id[0] == 0 && id[1] == 1, "fresh ids %d %d", id[0], id[1]);
-            CHECKF(taxis_detect_event_count(d) == 2, "%zu events at the first learning step", taxis_detect_event_count(d));
+            CHECKF(taxis_detect_event_count(d) == 2, "%zu events at the first learning step",
+                   taxis_detect_event_count(d));
             for (size_t e = 0; e < taxis_detect_event_count(d); e++)
-                CHECKF(taxis_detect_events(d)[e].kind == TAXIS_EVENT_BIRTH && taxis_detect_events(d)[e].other == -1,
-                      "event %zu is %s", e, taxis_event_name(taxis_detect_events(d)[e].kind));
+                CHECKF(taxis_detect_events(d)[e].kind == TAXIS_EVENT_BIRTH &&
+                           taxis_detect_events(d)[e].other == -1,
+                       "event %zu is %s", e, taxis_event_name(taxis_detect_events(d)[e].kind));
         } else {
             CHECKF(taxis_detect_event_count(d) == 0, "step %ld: %zu events while blobs stay", step,
-                  taxis_detect_event_count(d));
+                   taxis_detect_event_count(d));
         }
         int wrong = 0;
         for (size_t i = 0; i < w.n; i++) {
@@ -321,21 +322,20 @@ static void test_two_blobs(void)
         const struct taxis_structure *st = taxis_detect_structures(d);
         for (int b = 0; b < 2 && taxis_detect_structure_count(d) == 2; b++) {
             CHECKF(st[b].id == id[b] && st[b].members == NBLOB && st[b].birth_step == 5,
-                  "structure %d: id %d members %d birth %ld", b, st[b].id, st[b].members, st[b].birth_step);
+                   "structure %d: id %d members %d birth %ld", b, st[b].id, st[b].members, st[b].birth_step);
             double off = dist_xy(st[b].cx - BLOB_X[b], st[b].cy - BLOB_Y[b], 0.5, 1);
-            CHECKF(off < 0.01 && st[b].cx >= -0.5 && st[b].cx < 0.5, "centroid %d (%g, %g) is %g off", b, st[b].cx,
-                  st[b].cy, off);
+            CHECKF(off < 0.01 && st[b].cx >= -0.5 && st[b].cx < 0.5, "centroid %d (%g, %g) is %g off", b,
+                   st[b].cx, st[b].cy, off);
             /* area: distinct occupied patches x Delta^2, Delta = 1/100 */
-            char cell[100 * 100] = {0};
+            char cell[100 * 100] = { 0 };
             int cells = 0;
             for (size_t i = (size_t)b * NBLOB; i < (size_t)(b + 1) * NBLOB; i++) {
                 int px = (int)floor((w.x[i] + 0.5) * 100), py = (int)floor((w.y[i] + 0.5) * 100);
-                if (!cell[py * 100 + px]++)
-                    cells++;
+                if (!cell[py * 100 + px]++) cells++;
             }
             CHECKF(fabs(st[b].area - cells * 1e-4) < 1e-12, "area %g, want %g", st[b].area, cells * 1e-4);
             CHECKF(st[b].max_weight >= st[b].mean_weight && st[b].mean_weight > 0, "weights %g %g",
-                  st[b].mean_weight, st[b].max_weight);
+                   st[b].mean_weight, st[b].max_weight);
         }
     }
     taxis_detect_free(d);
@@ -359,12 +359,14 @@ static void test_theta(void)
                 /* lambda rho nu = 6 lambda; + (1/n) 0.1 20 n = 2 once n > 0 */
                 double want = 6.0 * lam + (learning && step > 3 ? 2.0 : 0.0);
                 long n_want = learning ? (step >= 3 ? step - 2 : 0) : 0;
-                CHECKF(fabs(taxis_detect_theta(d) - want) < 1e-12, "learning %d lambda %d step %ld: theta %g want %g",
-                      learning, lam, step, taxis_detect_theta(d), want);
-                CHECKF(taxis_detect_learning_steps(d) == n_want, "step %ld: n = %ld", step, taxis_detect_learning_steps(d));
+                CHECKF(fabs(taxis_detect_theta(d) - want) < 1e-12,
+                       "learning %d lambda %d step %ld: theta %g want %g", learning, lam, step,
+                       taxis_detect_theta(d), want);
+                CHECKF(taxis_detect_learning_steps(d) == n_want, "step %ld: n = %ld", step,
+                       taxis_detect_learning_steps(d));
                 double mu_want = learning && step > 3 ? 1.0 / (double)(step - 3) : 0.0;
-                CHECKF(fabs(taxis_detect_mu(d) - mu_want) < 1e-15, "step %ld: mu %g want %g", step, taxis_detect_mu(d),
-                      mu_want);
+                CHECKF(fabs(taxis_detect_mu(d) - mu_want) < 1e-15, "step %ld: mu %g want %g", step,
+                       taxis_detect_mu(d), mu_want);
             }
             taxis_detect_free(d);
         }
@@ -378,10 +380,11 @@ static void test_theta(void)
         for (size_t i = 0; i < w.n; i += 7) {
             double c = (double)(w.start[i + 1] - w.start[i]);
             double want = step == 0 ? 0.3 * c : 0.3 * c + 0.1 * c;
-            CHECKF(fabs(taxis_detect_theta_of(d, i) - want) < 1e-12, "zone count: agent %zu theta %g want %g", i,
-                  taxis_detect_theta_of(d, i), want);
+            CHECKF(fabs(taxis_detect_theta_of(d, i) - want) < 1e-12, "zone count: agent %zu theta %g want %g",
+                   i, taxis_detect_theta_of(d, i), want);
         }
-        CHECKF(fabs(taxis_detect_theta(d) - (step == 0 ? 6 : 8)) < 1e-12, "nominal theta %g", taxis_detect_theta(d));
+        CHECKF(fabs(taxis_detect_theta(d) - (step == 0 ? 6 : 8)) < 1e-12, "nominal theta %g",
+               taxis_detect_theta(d));
     }
     taxis_detect_free(d);
     world_free(&w);
@@ -408,17 +411,17 @@ static double linkset_weight(const struct linkset *l, int i, int j)
     size_t lo = 0, hi = l->n;
     while (lo < hi) {
         size_t mid = (lo + hi) / 2;
-        if (l->i[mid] < i || (l->i[mid] == i && l->j[mid] < j))
-            lo = mid + 1;
-        else
-            hi = mid;
+        if (l->i[mid] < i || (l->i[mid] == i && l->j[mid] < j)) lo = mid + 1;
+        else hi = mid;
     }
     return lo < l->n && l->i[lo] == i && l->j[lo] == j ? l->w[lo] : 0;
 }
 
 static void linkset_free(struct linkset *l)
 {
-    free(l->i); free(l->j); free(l->w);
+    free(l->i);
+    free(l->j);
+    free(l->w);
 }
 
 /* Blob A breathes (scaled about its centre each step) so that u and S_ij
@@ -450,7 +453,7 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
     scene_for(&s, learning, 4);
     s.zone_rule = rule;
     struct taxis_detect *d = create(&s, w.n);
-    struct linkset prev = {0}, cur = {0};
+    struct linkset prev = { 0 }, cur = { 0 };
     int bad_input = 0, bad_set = 0, bad_w = 0;
     for (long step = 0; step < 25; step++) {
         breathe(&w, step);
@@ -479,8 +482,7 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
                 int want = step >= 4 && pair && e[i] && e[j];
                 double got = linkset_weight(&cur, (int)i, (int)j);
                 bad_set += want != (got > 0);
-                if (!want)
-                    continue;
+                if (!want) continue;
                 expect_links++;
                 double ww = sim_ij(&w, i, j, umax) + (learning ? linkset_weight(&prev, (int)i, (int)j) : 0);
                 bad_w += fabs(got - ww) > 1e-12 * ww;
@@ -509,8 +511,7 @@ static void test_static_weight(void)
     two_blobs(&w, 0);
     scene_for(&s, 1, 2);
     struct taxis_detect *d = create(&s, w.n);
-    for (long step = 0; step < 12; step++)
-        update(d, &w, step);
+    for (long step = 0; step < 12; step++) update(d, &w, step);
     double umax = umax_of(&w);
     int bad = 0, seen = 0;
     for (size_t k = w.start[0]; k < w.start[1]; k++) {
@@ -533,22 +534,19 @@ static void test_move_apart(void)
     two_blobs(&w, 0);
     scene_for(&s, 1, 0);
     struct taxis_detect *d = create(&s, w.n);
-    for (long step = 0; step < 10; step++)
-        update(d, &w, step);
+    for (long step = 0; step < 10; step++) update(d, &w, step);
     int linked = 0;
-    for (int j = 1; j < NBLOB; j++)
-        linked += taxis_detect_link_weight(d, 0, j) > 0;
+    for (int j = 1; j < NBLOB; j++) linked += taxis_detect_link_weight(d, 0, j) > 0;
     CHECKF(linked >= 20, "agent 0 has %d links in blob A", linked);
     w.x[0] = BLOB_X[1];
     w.y[0] = BLOB_Y[1];
     update(d, &w, 10);
     linked = 0;
-    for (int j = 1; j < NBLOB; j++)
-        linked += taxis_detect_link_weight(d, 0, j) > 0;
+    for (int j = 1; j < NBLOB; j++) linked += taxis_detect_link_weight(d, 0, j) > 0;
     const int *of = taxis_detect_structure_of(d);
     CHECKF(linked == 0, "agent 0 kept %d links to blob A", linked);
     CHECKF(taxis_detect_states(d)[0] == 1 && of[0] == of[NBLOB] && of[1] != of[0],
-          "agent 0: state %d structure %d (blob B %d)", taxis_detect_states(d)[0], of[0], of[NBLOB]);
+           "agent 0: state %d structure %d (blob B %d)", taxis_detect_states(d)[0], of[0], of[NBLOB]);
     taxis_detect_free(d);
     world_free(&w);
 }
@@ -567,17 +565,16 @@ static void early_late(int learning, double *ratio, double *heaviest)
     struct taxis_detect *d = create(&s, w.n);
     const size_t late0 = w.n - LATE;
     for (long step = 0; step < 30; step++) {
-        if (step == 20)
-            place_blob(&w, late0, LATE, BLOB_X[0], BLOB_Y[0]);
+        if (step == 20) place_blob(&w, late0, LATE, BLOB_X[0], BLOB_Y[0]);
         update(d, &w, step);
     }
-    struct linkset l = {0};
+    struct linkset l = { 0 };
     linkset_take(&l, d);
     double se = 0, sl = 0, hi = 0;
     int ne = 0, nl = 0;
     for (size_t k = 0; k < l.n; k++) {
         int early = l.i[k] < NBLOB && l.j[k] < NBLOB;
-        int late = (size_t)l.j[k] >= late0 && l.i[k] < NBLOB;   /* early-late or late-late */
+        int late = (size_t)l.j[k] >= late0 && l.i[k] < NBLOB; /* early-late or late-late */
         late |= (size_t)l.i[k] >= late0;
         if (early) {
             se += l.w[k];
@@ -586,16 +583,14 @@ static void early_late(int learning, double *ratio, double *heaviest)
             sl += l.w[k];
             nl++;
         }
-        if (early || late)
-            hi = l.w[k] > hi ? l.w[k] : hi;
+        if (early || late) hi = l.w[k] > hi ? l.w[k] : hi;
     }
     CHECKF(ne > 100 && nl > 20, "learning %d: %d early and %d late links", learning, ne, nl);
     *ratio = (se / ne) / (sl / (nl ? nl : 1));
     *heaviest = hi;
     const int *of = taxis_detect_structure_of(d);
     int joined = 0;
-    for (size_t i = late0; i < w.n; i++)
-        joined += of[i] == of[0];
+    for (size_t i = late0; i < w.n; i++) joined += of[i] == of[0];
     CHECKF(joined > 5, "learning %d: only %d late agents joined", learning, joined);
     linkset_free(&l);
     taxis_detect_free(d);
@@ -624,12 +619,11 @@ static void test_merge_split(void)
     scene_for(&s, 1, 0);
     struct taxis_detect *d = create(&s, w.n);
     long step = 0;
-    for (; step < 10; step++)
-        update(d, &w, step);
+    for (; step < 10; step++) update(d, &w, step);
     const int *of = taxis_detect_structure_of(d);
     int a = of[0], b = of[NBLOB];
-    CHECKF(taxis_detect_structure_count(d) == 2 && a == 0 && b == 1, "before merge: %zu structures, ids %d %d",
-          taxis_detect_structure_count(d), a, b);
+    CHECKF(taxis_detect_structure_count(d) == 2 && a == 0 && b == 1,
+           "before merge: %zu structures, ids %d %d", taxis_detect_structure_count(d), a, b);
     int prev_of[2 * NBLOB];
     memcpy(prev_of, of, sizeof prev_of);
     for (size_t i = NBLOB; i < 2 * NBLOB; i++) {
@@ -637,7 +631,8 @@ static void test_merge_split(void)
         w.y[i] = wrap(w.y[i] - BLOB_Y[1] + BLOB_Y[0], w.a);
     }
     update(d, &w, step++);
-    CHECKF(taxis_detect_structure_count(d) == 1, "after merge: %zu structures", taxis_detect_structure_count(d));
+    CHECKF(taxis_detect_structure_count(d) == 1, "after merge: %zu structures",
+           taxis_detect_structure_count(d));
     int from_a = 0, from_b = 0, survivor = taxis_detect_structures(d)[0].id;
     for (size_t i = 0; i < 2 * NBLOB; i++)
         if (of[i] == survivor) {
@@ -645,21 +640,21 @@ static void test_merge_split(void)
             from_b += prev_of[i] == b;
         }
     int want = from_a >= from_b ? a : b, absorbed = want == a ? b : a;
-    CHECKF(survivor == want, "survivor %d, want %d (shares %d with %d, %d with %d)", survivor, want, from_a, a, from_b, b);
+    CHECKF(survivor == want, "survivor %d, want %d (shares %d with %d, %d with %d)", survivor, want, from_a,
+           a, from_b, b);
     CHECKF(taxis_detect_event_count(d) == 1 && taxis_detect_events(d)[0].kind == TAXIS_EVENT_MERGE &&
-              taxis_detect_events(d)[0].id == want && taxis_detect_events(d)[0].other == absorbed &&
-              taxis_detect_events(d)[0].step == step - 1,
-          "merge events: %zu, first %s %d<-%d", taxis_detect_event_count(d),
-          taxis_detect_event_count(d) ? taxis_event_name(taxis_detect_events(d)[0].kind) : "-",
-          taxis_detect_event_count(d) ? taxis_detect_events(d)[0].id : -1,
-          taxis_detect_event_count(d) ? taxis_detect_events(d)[0].other : -1);
+               taxis_detect_events(d)[0].id == want && taxis_detect_events(d)[0].other == absorbed &&
+               taxis_detect_events(d)[0].step == step - 1,
+           "merge events: %zu, first %s %d<-%d", taxis_detect_event_count(d),
+           taxis_detect_event_count(d) ? taxis_event_name(taxis_detect_events(d)[0].kind) : "-",
+           taxis_detect_event_count(d) ? taxis_detect_events(d)[0].id : -1,
+           taxis_detect_event_count(d) ? taxis_detect_events(d)[0].other : -1);
     CHECKF(taxis_detect_structures(d)[0].birth_step == 0, "survivor born at %ld",
-          taxis_detect_structures(d)[0].birth_step);
-    for (; step < 15; step++)
-        update(d, &w, step);
+           taxis_detect_structures(d)[0].birth_step);
+    for (; step < 15; step++) update(d, &w, step);
     CHECKF(taxis_detect_structure_count(d) == 1 && taxis_detect_structures(d)[0].id == want &&
-              taxis_detect_structures(d)[0].members >= 2 * NBLOB - 4,
-          "merged: %zu structures", taxis_detect_structure_count(d));
+               taxis_detect_structures(d)[0].members >= 2 * NBLOB - 4,
+           "merged: %zu structures", taxis_detect_structure_count(d));
 
     /* split: the old blob B goes back where it was; blob A is agents 0..59 */
     for (size_t i = NBLOB; i < 2 * NBLOB; i++) {
@@ -667,23 +662,24 @@ static void test_merge_split(void)
         w.y[i] = wrap(w.y[i] + BLOB_Y[1] - BLOB_Y[0], w.a);
     }
     update(d, &w, step++);
-    CHECKF(taxis_detect_structure_count(d) == 2, "after split: %zu structures", taxis_detect_structure_count(d));
+    CHECKF(taxis_detect_structure_count(d) == 2, "after split: %zu structures",
+           taxis_detect_structure_count(d));
     int keep = of[0] == want ? 0 : NBLOB, other = keep ? 0 : NBLOB;
     CHECKF(of[keep] == want && of[other] == 2, "split: %d kept by %d, new id %d", want, keep, of[other]);
     CHECKF(taxis_detect_event_count(d) == 1 && taxis_detect_events(d)[0].kind == TAXIS_EVENT_SPLIT &&
-              taxis_detect_events(d)[0].id == 2 && taxis_detect_events(d)[0].other == want,
-          "split events: %zu", taxis_detect_event_count(d));
+               taxis_detect_events(d)[0].id == 2 && taxis_detect_events(d)[0].other == want,
+           "split events: %zu", taxis_detect_event_count(d));
     /* blob B's agents scatter into the background: a DEATH */
     const int b_id = of[NBLOB];
-    for (size_t i = NBLOB; i < 2 * NBLOB; i++)
-        place_background(&w, i);
+    for (size_t i = NBLOB; i < 2 * NBLOB; i++) place_background(&w, i);
     update(d, &w, step++);
     CHECKF(taxis_detect_structure_count(d) == 1 && taxis_detect_event_count(d) == 1 &&
-              taxis_detect_events(d)[0].kind == TAXIS_EVENT_DEATH && taxis_detect_events(d)[0].id == b_id &&
-              taxis_detect_structures(d)[0].id == of[0],
-          "death: %zu structures, %zu events, first %s %d", taxis_detect_structure_count(d),
-          taxis_detect_event_count(d), taxis_detect_event_count(d) ? taxis_event_name(taxis_detect_events(d)[0].kind) : "-",
-          taxis_detect_event_count(d) ? taxis_detect_events(d)[0].id : -1);
+               taxis_detect_events(d)[0].kind == TAXIS_EVENT_DEATH && taxis_detect_events(d)[0].id == b_id &&
+               taxis_detect_structures(d)[0].id == of[0],
+           "death: %zu structures, %zu events, first %s %d", taxis_detect_structure_count(d),
+           taxis_detect_event_count(d),
+           taxis_detect_event_count(d) ? taxis_event_name(taxis_detect_events(d)[0].kind) : "-",
+           taxis_detect_event_count(d) ? taxis_detect_events(d)[0].id : -1);
     taxis_detect_free(d);
     world_free(&w);
 }
@@ -704,8 +700,7 @@ static void run_threads(int threads, struct linkset *l, int *state, int *of, dou
     linkset_take(l, d);
     memcpy(state, taxis_detect_states(d), w.n * sizeof *state);
     memcpy(of, taxis_detect_structure_of(d), w.n * sizeof *of);
-    for (size_t i = 0; i < w.n; i++)
-        input[i] = taxis_detect_input(d, i);
+    for (size_t i = 0; i < w.n; i++) input[i] = taxis_detect_input(d, i);
     taxis_detect_free(d);
     world_free(&w);
 }
@@ -715,15 +710,16 @@ static void test_threads(void)
     enum { N = 2 * NBLOB + NBG };
     static int s1[N], s2[N], o1[N], o2[N];
     static double i1[N], i2[N];
-    struct linkset l1 = {0}, l2 = {0};
+    struct linkset l1 = { 0 }, l2 = { 0 };
     run_threads(1, &l1, s1, o1, i1);
     run_threads(2, &l2, s2, o2, i2);
     CHECKF(l1.n == l2.n && l1.n > 0, "links %zu vs %zu", l1.n, l2.n);
     if (l1.n == l2.n)
         CHECKF(!memcmp(l1.i, l2.i, l1.n * sizeof *l1.i) && !memcmp(l1.j, l2.j, l1.n * sizeof *l1.j) &&
-                  !memcmp(l1.w, l2.w, l1.n * sizeof *l1.w), "links differ between 1 and 2 threads");
+                   !memcmp(l1.w, l2.w, l1.n * sizeof *l1.w),
+               "links differ between 1 and 2 threads");
     CHECKF(!memcmp(s1, s2, sizeof s1) && !memcmp(o1, o2, sizeof o1) && !memcmp(i1, i2, sizeof i1),
-          "states, structures or inputs differ between 1 and 2 threads");
+           "states, structures or inputs differ between 1 and 2 threads");
     linkset_free(&l1);
     linkset_free(&l2);
 }

@@ -12,11 +12,13 @@
 #include "taxis/render.h"
 #include "check.h"
 
-
 static void write_file(const char *path, const char *text)
 {
     FILE *f = fopen(path, "w");
-    if (!f) { perror(path); exit(1); }
+    if (!f) {
+        perror(path);
+        exit(1);
+    }
     fputs(text, f);
     fclose(f);
 }
@@ -57,7 +59,7 @@ static void test_plots(const char *dir)
     /* A missing series is an error with the file named. */
     snprintf(path, sizeof path, "%s/none.csv", dir);
     CHECKF(taxis_plot_series(path, dir, NULL, err, sizeof err) == -1 && strstr(err, "none.csv"),
-          "missing series: %s", err);
+           "missing series: %s", err);
 }
 
 static void test_compose(const char *dir)
@@ -67,7 +69,11 @@ static void test_compose(const char *dir)
     snprintf(path, sizeof path, "%s/run/panels", dir);
     CHECKF(taxis_mkdirs(path, err, sizeof err) == 0, "%s", err);
     uint8_t *rgb = malloc((size_t)S * S * 3);
-    for (int k = 0; k < S * S; k++) { rgb[3 * k] = 200; rgb[3 * k + 1] = 10; rgb[3 * k + 2] = 30; }
+    for (int k = 0; k < S * S; k++) {
+        rgb[3 * k] = 200;
+        rgb[3 * k + 1] = 10;
+        rgb[3 * k + 2] = 30;
+    }
     for (int i = 0; i < 2; i++) {
         snprintf(path, sizeof path, "%s/run/panels/%06d.png", dir, 10 * (i + 1));
         CHECKF(taxis_png_write_rgb(path, rgb, S, S, 1, err, sizeof err) == 0, "%s", err);
@@ -86,7 +92,7 @@ static void test_compose(const char *dir)
     if (im.rgb) {
         /* Two runs of two panels: a 2x2 grid, four panels of exact pixels. */
         CHECKF(count_color(&im, 200, 10, 30, 0) == 4 * S * S, "4 panels copied exactly (%d px)",
-              count_color(&im, 200, 10, 30, 0));
+               count_color(&im, 200, 10, 30, 0));
         CHECKF(im.width > 2 * S && im.height > 2 * S, "size %dx%d", im.width, im.height);
         uint8_t top[3], bottom[3];
         taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, top);
@@ -98,14 +104,18 @@ static void test_compose(const char *dir)
     snprintf(path, sizeof path, "%s/nowhere", dir);
     const char *bad[1] = { path };
     CHECKF(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&
-          strstr(err, "panels.txt"), "missing panels: %s", err);
+               strstr(err, "panels.txt"),
+           "missing panels: %s", err);
     free(rgb);
 }
 
 int main(void)
 {
     char dir[] = "/tmp/test_figure.XXXXXX";
-    if (!mkdtemp(dir)) { perror("mkdtemp"); return 1; }
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        return 1;
+    }
     test_plots(dir);
     test_compose(dir);
     if (check_failures) {

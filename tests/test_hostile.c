@@ -17,14 +17,14 @@
 static int failures;
 static char dir[256];
 
-#define CHECK(cond, ...)                                                    \
-    do {                                                                    \
-        if (!(cond)) {                                                      \
-            failures++;                                                     \
+#define CHECK(cond, ...)                                                             \
+    do {                                                                             \
+        if (!(cond)) {                                                               \
+            failures++;                                                              \
             fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                   \
-            fputc('\n', stderr);                                            \
-        }                                                                   \
+            fprintf(stderr, __VA_ARGS__);                                            \
+            fputc('\n', stderr);                                                     \
+        }                                                                            \
     } while (0)
 
 static struct taxis_scene sa, sb;
@@ -59,7 +59,7 @@ static double now(void)
 static void expect_fail(int at, const char *path, const char *set, const char *want)
 {
     char err[2048] = "";
-    const char *sets[1] = {set};
+    const char *sets[1] = { set };
     int rc = taxis_scene_load(&sa, path, sets, set ? 1 : 0, err, sizeof err);
     CHECK(rc == -1, "(line %d) accepted", at);
     CHECK(rc != -1 || strstr(err, want), "(line %d) got '%s', want '%s' in it", at, err, want);
@@ -80,16 +80,14 @@ static void test_every_number_bounded(void)
     int tried = 0;
     while (fgets(line, sizeof line, f)) {
         char key[64], val[256], full[160], set[256], err[1024];
-        if (line[0] != ' ' && sscanf(line, "%63[^:]:", section) == 1)
-            continue;
-        if (sscanf(line, " %63[^:]: %255s", key, val) != 2)
-            continue;
+        if (line[0] != ' ' && sscanf(line, "%63[^:]:", section) == 1) continue;
+        if (sscanf(line, " %63[^:]: %255s", key, val) != 2) continue;
         char *end;
         strtod(val, &end);
-        if (*end || !strcmp(key, "seed"))  /* not a number, or the seed: any integer is a seed */
+        if (*end || !strcmp(key, "seed")) /* not a number, or the seed: any integer is a seed */
             continue;
         snprintf(full, sizeof full, "%s.%s", section, key);
-        const char *huge[] = {"9e18", "-9e18", "1e300", "-1e300"};
+        const char *huge[] = { "9e18", "-9e18", "1e300", "-1e300" };
         for (int h = 0; h < 4; h++) {
             snprintf(set, sizeof set, "%s=%s", full, huge[h]);
             taxis_scene_defaults(&sb);
@@ -124,16 +122,16 @@ static void test_deep_yaml(void)
     /* block nesting too */
     char blk[64 * 80 + 64] = "";
     size_t m = 0;
-    for (int i = 0; i < 70; i++)
-        m += (size_t)snprintf(blk + m, sizeof blk - m, "%*sk%d:\n", i, "", i);
+    for (int i = 0; i < 70; i++) m += (size_t)snprintf(blk + m, sizeof blk - m, "%*sk%d:\n", i, "", i);
     expect_fail(__LINE__, write_text("deepblock.yaml", blk), NULL, "nested deeper than");
 }
 
 static void test_yaml_structure(void)
 {
-    expect_fail(__LINE__, write_text("twosec.yaml",
-                "render:\n  width: 64\nagents:\n  count: 10\nrender:\n  height: 64\n"),
-                NULL, "duplicate section");
+    expect_fail(
+        __LINE__,
+        write_text("twosec.yaml", "render:\n  width: 64\nagents:\n  count: 10\nrender:\n  height: 64\n"),
+        NULL, "duplicate section");
     expect_fail(__LINE__, write_text("twodoc.yaml", "agents:\n  count: 10\n---\nagents:\n  count: 20\n"),
                 NULL, "more than one YAML document");
     const char nul[] = "agents:\n  count: 10\n\0agents:\n  count: 20\n";
@@ -142,7 +140,7 @@ static void test_yaml_structure(void)
     expect_fail(__LINE__, write_bytes("bad8.yaml", bad8, sizeof bad8 - 1), NULL, "UTF-8");
     expect_fail(__LINE__, NULL, "figure.caption=caf\xe9", "UTF-8");
     expect_fail(__LINE__, NULL, "figure.caption=\xed\xa0\x80", "UTF-8"); /* a surrogate */
-    expect_fail(__LINE__, NULL, "figure.caption=\xc0\xaf", "UTF-8");      /* overlong '/' */
+    expect_fail(__LINE__, NULL, "figure.caption=\xc0\xaf", "UTF-8");     /* overlong '/' */
 }
 
 /* Strings that are valid UTF-8 but that YAML must escape (C0 and C1
@@ -150,9 +148,27 @@ static void test_yaml_structure(void)
  * to the same scene, and a second write is the same bytes. */
 static void test_strings_reload(void)
 {
-    const char *vals[] = {"\xc2\x80", "a\xc2\x85" "b", "\xef\xbb\xbf" "bom", "tab\there", "q\"uo\\te",
-                          "caf\xc3\xa9 \xe2\x80\xa8 \xf0\x9f\x90\x9c", "\x01\x7f", " lead", "trail ",
-                          "#hash", "- dash", "null", "~", "yes", "1.5", "[a, b]", "{x: 1}", "'", "&a *a"};
+    const char *vals[] = { "\xc2\x80",
+                           "a\xc2\x85"
+                           "b",
+                           "\xef\xbb\xbf"
+                           "bom",
+                           "tab\there",
+                           "q\"uo\\te",
+                           "caf\xc3\xa9 \xe2\x80\xa8 \xf0\x9f\x90\x9c",
+                           "\x01\x7f",
+                           " lead",
+                           "trail ",
+                           "#hash",
+                           "- dash",
+                           "null",
+                           "~",
+                           "yes",
+                           "1.5",
+                           "[a, b]",
+                           "{x: 1}",
+                           "'",
+                           "&a *a" };
     for (size_t v = 0; v < sizeof vals / sizeof vals[0]; v++) {
         char set[256], err[1024], p1[600], p2[600];
         taxis_scene_defaults(&sa);
@@ -173,15 +189,19 @@ static void test_strings_reload(void)
         taxis_scene_write(&sb, f);
         fclose(f);
         char a[65536], b[65536];
-        f = fopen(p1, "r"); size_t na = fread(a, 1, sizeof a, f); fclose(f);
-        f = fopen(p2, "r"); size_t nb = fread(b, 1, sizeof b, f); fclose(f);
+        f = fopen(p1, "r");
+        size_t na = fread(a, 1, sizeof a, f);
+        fclose(f);
+        f = fopen(p2, "r");
+        size_t nb = fread(b, 1, sizeof b, f);
+        fclose(f);
         CHECK(na == nb && !memcmp(a, b, na), "caption %zu: the second write differs", v);
     }
 }
 
 static void test_names(void)
 {
-    const char *bad[] = {"..", ".", ".hidden", "a/b", "-rf", "tab\tname", "nl\nname", ""};
+    const char *bad[] = { "..", ".", ".hidden", "a/b", "-rf", "tab\tname", "nl\nname", "" };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char set[64], err[1024];
         snprintf(set, sizeof set, "name=%s", bad[i]);
@@ -219,8 +239,8 @@ static void test_pde_cap(void)
 static void test_tiny_disc(void)
 {
     char err[1024];
-    const char *sets[] = {"agents.init=disks", "agents.disks=0,0,0.2;0.3,0.3,1e-200",
-                          "agents.count=200", "render.enabled=false"};
+    const char *sets[] = { "agents.init=disks", "agents.disks=0,0,0.2;0.3,0.3,1e-200", "agents.count=200",
+                           "render.enabled=false" };
     int rc = taxis_scene_load(&sa, NULL, sets, 4, err, sizeof err);
     CHECK(rc == 0, "tiny disc scene: %s", err);
     if (rc) return;
@@ -247,12 +267,18 @@ static void test_csv(void)
     const char *p = write_text("empty.csv", "id,x,y\n1,0.1,0.2\n,0.3,0.4\n3,,0.5\n");
     long n = taxis_read_positions(p, &x, &y, err, sizeof err);
     CHECK(n == -1 && strstr(err, ":4:"), "empty x field: n %ld '%s'", n, err);
-    if (n >= 0) { free(x); free(y); }
+    if (n >= 0) {
+        free(x);
+        free(y);
+    }
 
     p = write_text("shift.csv", "x,y,z\n0.1,,0.7\n");
     n = taxis_read_positions(p, &x, &y, err, sizeof err);
     CHECK(n == -1 && strstr(err, ":2:"), "empty y field: n %ld '%s'", n, err);
-    if (n >= 0) { free(x); free(y); }
+    if (n >= 0) {
+        free(x);
+        free(y);
+    }
 
     /* a 10^4-byte row: a long comment column then x, y */
     size_t L = 10000;
@@ -266,7 +292,10 @@ static void test_csv(void)
     n = taxis_read_positions(p, &x, &y, err, sizeof err);
     CHECK(n == 1, "a long row read as %ld agents (%s)", n, n < 0 ? err : "");
     if (n == 1) CHECK(x[0] == 0.25 && y[0] == -0.125, "long row: %g %g", x[0], y[0]);
-    if (n >= 0) { free(x); free(y); }
+    if (n >= 0) {
+        free(x);
+        free(y);
+    }
 }
 
 int main(void)

@@ -12,7 +12,6 @@
 #include "taxis/image.h"
 #include "check.h"
 
-
 static void tmp_path(char *buf, size_t len, const char *name)
 {
     snprintf(buf, len, "/tmp/taxis_test_image_%ld_%s", (long)getpid(), name);
@@ -27,7 +26,7 @@ static uint8_t *pattern(int w, int h, int channels)
             q[0] = (uint8_t)(x * 7 + y);
             q[1] = (uint8_t)(y * 11);
             q[2] = (uint8_t)((x ^ y) * 5);
-            if (channels == 4) q[3] = (uint8_t)(x + y);     /* must be dropped */
+            if (channels == 4) q[3] = (uint8_t)(x + y); /* must be dropped */
         }
     return p;
 }
@@ -53,22 +52,22 @@ static void test_round_trip(void)
         CHECKF(taxis_png_write_rgba(path, rgba, w, h, level, err, sizeof err) == 0, "%s", err);
         CHECKF(taxis_png_read(path, &img, err, sizeof err) == 0, "%s", err);
         int same = img.rgb != NULL;
-        for (int k = 0; same && k < w * h; k++)
-            same = memcmp(img.rgb + 3 * k, rgba + 4 * k, 3) == 0;
+        for (int k = 0; same && k < w * h; k++) same = memcmp(img.rgb + 3 * k, rgba + 4 * k, 3) == 0;
         CHECKF(same, "RGBA level %d: RGB part not exact", level);
         taxis_image_free(&img);
         remove(path);
     }
     CHECKF(taxis_png_write_rgb("/nonexistent-dir/x.png", rgb, w, h, 1, err, sizeof err) == -1 &&
-              strstr(err, "/nonexistent-dir/x.png"), "write to a missing dir: %s", err);
+               strstr(err, "/nonexistent-dir/x.png"),
+           "write to a missing dir: %s", err);
     CHECKF(taxis_png_read("/nonexistent-dir/x.png", &img, err, sizeof err) == -1, "read missing");
     free(rgb);
     free(rgba);
 }
 
 /* Write a PNG of another colour type with libpng directly. */
-static void write_raw(const char *path, int w, int h, int color_type, int depth,
-                      const uint8_t *rows_data, size_t stride)
+static void write_raw(const char *path, int w, int h, int color_type, int depth, const uint8_t *rows_data,
+                      size_t stride)
 {
     FILE *f = fopen(path, "wb");
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
@@ -125,14 +124,14 @@ static void test_compare(void)
     struct taxis_diff_result r;
     taxis_diff_tolerance_defaults(&t);
     CHECKF(t.min_psnr == 40.0 && t.min_ssim == 0.99 && t.pixel_threshold == 16 && t.max_fraction == 2e-5,
-          "defaults");
+           "defaults");
     uint8_t *diff = malloc((size_t)w * h * 3);
 
     CHECKF(taxis_image_compare(&a, &b, &t, &r, diff) == 0, "compare identical");
     CHECKF(isinf(r.psnr) && r.psnr > 0, "psnr %g", r.psnr);
     CHECKF(r.ssim == 1.0, "ssim %g", r.ssim);
-    CHECKF(r.max_diff == 0 && r.fraction == 0.0 && r.pass, "identical: max %d frac %g pass %d",
-          r.max_diff, r.fraction, r.pass);
+    CHECKF(r.max_diff == 0 && r.fraction == 0.0 && r.pass, "identical: max %d frac %g pass %d", r.max_diff,
+           r.fraction, r.pass);
 
     /* One pixel, one channel, +100: max_diff and fraction exact, PSNR from
      * MSE = 100^2 / (3 N). */
@@ -150,7 +149,7 @@ static void test_compare(void)
     CHECKF(r.pass, "one pixel within max_fraction 1/N");
     taxis_diff_tolerance_defaults(&t);
     CHECKF(diff[3 * k] == 255 && diff[3 * k + 1] < 50, "diff pixel marked (%d,%d,%d)", diff[3 * k],
-          diff[3 * k + 1], diff[3 * k + 2]);
+           diff[3 * k + 1], diff[3 * k + 2]);
     CHECKF(diff[0] == diff[1] && diff[1] == diff[2], "unchanged pixels grey in the diff");
 
     t.pixel_threshold = 100;
@@ -167,7 +166,7 @@ static void test_compare(void)
     }
     CHECKF(taxis_image_compare(&a, &b, &t, &r, NULL) == 0, "compare noisy");
     CHECKF(isfinite(r.psnr) && r.psnr < 30 && r.ssim < 0.95 && !r.pass, "noisy: psnr %g ssim %g pass %d",
-          r.psnr, r.ssim, r.pass);
+           r.psnr, r.ssim, r.pass);
 
     struct taxis_image c = { w, h - 1, a.rgb };
     CHECKF(taxis_image_compare(&a, &c, &t, &r, NULL) == -1, "size mismatch");
@@ -188,7 +187,10 @@ static uint32_t crc32_of(const uint8_t *p, size_t n)
 
 static void put32(uint8_t *p, uint32_t v)
 {
-    p[0] = (uint8_t)(v >> 24); p[1] = (uint8_t)(v >> 16); p[2] = (uint8_t)(v >> 8); p[3] = (uint8_t)v;
+    p[0] = (uint8_t)(v >> 24);
+    p[1] = (uint8_t)(v >> 16);
+    p[2] = (uint8_t)(v >> 8);
+    p[3] = (uint8_t)v;
 }
 
 /* A 68-byte file whose header claims w x h RGB pixels (no pixel data). */
@@ -200,10 +202,14 @@ static void write_claim(const char *path, uint32_t w, uint32_t h)
     memcpy(b + 12, "IHDR", 4);
     put32(b + 16, w);
     put32(b + 20, h);
-    b[24] = 8; b[25] = 2; b[26] = 0; b[27] = 0; b[28] = 0;   /* 8-bit RGB */
+    b[24] = 8;
+    b[25] = 2;
+    b[26] = 0;
+    b[27] = 0;
+    b[28] = 0; /* 8-bit RGB */
     put32(b + 29, crc32_of(b + 12, 17));
     /* IDAT: an empty zlib stream (a stored final block, Adler-32 of nothing) */
-    static const uint8_t z[11] = {0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0x00, 0x00, 0x00, 0x01};
+    static const uint8_t z[11] = { 0x78, 0x01, 0x01, 0x00, 0x00, 0xff, 0xff, 0x00, 0x00, 0x00, 0x01 };
     put32(b + 33, 11);
     memcpy(b + 37, "IDAT", 4);
     memcpy(b + 41, z, 11);
@@ -227,8 +233,8 @@ static void test_png_caps(void)
     tmp_path(path, sizeof path, "claim.png");
     write_claim(path, 30000, 30000);
     int rc = taxis_png_read(path, &img, err, sizeof err);
-    CHECKF(rc == -1 && strstr(err, "30000x30000") && strstr(err, "larger than"),
-           "30000^2 claim: rc %d '%s'", rc, err);
+    CHECKF(rc == -1 && strstr(err, "30000x30000") && strstr(err, "larger than"), "30000^2 claim: rc %d '%s'",
+           rc, err);
     write_claim(path, 70000, 1);
     rc = taxis_png_read(path, &img, err, sizeof err);
     CHECKF(rc == -1, "70000 x 1 accepted");

@@ -93,11 +93,11 @@ static void test_spiky_repulsion(void)
             sim->x[k] = -0.45 + 0.1 * (k % L);
             sim->y[k] = -0.45 + 0.1 * (k / L);
         }
-        sim->x[L * L] = sim->x[0] + 1e-4;       /* a close pair */
+        sim->x[L * L] = sim->x[0] + 1e-4; /* a close pair */
         sim->y[L * L] = sim->y[0];
         CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
         speed[spiky] = fabs(sim->ax[L * L]);
-        CHECK(sim->ax[L * L] > 0.0);          /* pushed away from its partner, +x */
+        CHECK(sim->ax[L * L] > 0.0); /* pushed away from its partner, +x */
         taxis_sim_free(sim);
     }
     fprintf(stderr, "close pair |A|: cubic %.3g, spiky %.3g\n", speed[0], speed[1]);

@@ -63,11 +63,24 @@ static void ref_segments(uint8_t *img, const struct taxis_seg *g, size_t n, doub
     for (size_t k = 0; k < n; k++) {
         double x0 = g[k].x0, y0 = g[k].y0, x1 = g[k].x1, y1 = g[k].y1;
         double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
-        if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; x1 = x0; y1 = y0; }
+        if (!(len > 1e-9)) {
+            dx = 1.0;
+            dy = 0.0;
+            len = 1.0;
+            x1 = x0;
+            y1 = y0;
+        }
         const int xmajor = fabs(dx) >= fabs(dy);
         double u0 = xmajor ? x0 : y0, u1 = xmajor ? x1 : y1, v0 = xmajor ? y0 : x0;
         double du = xmajor ? dx : dy, dv = xmajor ? dy : dx;
-        if (u1 < u0) { double t = u0; u0 = u1; u1 = t; v0 = xmajor ? y1 : x1; du = -du; dv = -dv; }
+        if (u1 < u0) {
+            double t = u0;
+            u0 = u1;
+            u1 = t;
+            v0 = xmajor ? y1 : x1;
+            du = -du;
+            dv = -dv;
+        }
         const double m = du != 0.0 ? dv / du : 0.0, w = fabs(du) / len;
         const float fr = (float)reach, fw = (float)w;
         for (int j = 0; j < S; j++)
@@ -98,8 +111,9 @@ int main(void)
     struct taxis_seg h = { 10.0f, 20.5f, 50.0f, 20.5f, { 200, 100, 0 } };
     draw(lr, img, &h, 1, 1.5);
     CHECKF(px(img, 30, 20)[0] == 200 && px(img, 30, 20)[1] == 100 && px(img, 30, 20)[2] == 0 &&
-           px(img, 30, 20)[3] == 255, "centre row: %d %d %d %d", px(img, 30, 20)[0],
-           px(img, 30, 20)[1], px(img, 30, 20)[2], px(img, 30, 20)[3]);
+               px(img, 30, 20)[3] == 255,
+           "centre row: %d %d %d %d", px(img, 30, 20)[0], px(img, 30, 20)[1], px(img, 30, 20)[2],
+           px(img, 30, 20)[3]);
     CHECKF(px(img, 30, 19)[3] == 64 && px(img, 30, 21)[3] == 64, "rows beside: alpha %d %d",
            px(img, 30, 19)[3], px(img, 30, 21)[3]);
     CHECKF(px(img, 30, 19)[0] == 50 && px(img, 30, 19)[1] == 25, "premultiplied colour %d %d",
@@ -115,10 +129,11 @@ int main(void)
     struct taxis_seg v = { 33.5f, 50.0f, 33.5f, 10.0f, { 200, 100, 0 } };
     draw(lr, img, &v, 1, 1.5);
     CHECKF(px(img, 33, 30)[3] == 255 && px(img, 32, 30)[3] == 64 && px(img, 34, 30)[3] == 64 &&
-           px(img, 31, 30)[3] == 0, "vertical: %d %d %d", px(img, 33, 30)[3], px(img, 32, 30)[3],
-           px(img, 31, 30)[3]);
+               px(img, 31, 30)[3] == 0,
+           "vertical: %d %d %d", px(img, 33, 30)[3], px(img, 32, 30)[3], px(img, 31, 30)[3]);
     CHECKF(px(img, 33, 10)[3] == 255 && px(img, 33, 49)[3] == 255 && px(img, 33, 9)[3] == 0 &&
-           px(img, 33, 50)[3] == 0, "vertical ends");
+               px(img, 33, 50)[3] == 0,
+           "vertical ends");
 
     /* 'over' in order: a full-coverage white line over a full black one
      * leaves white, the other order black. In the rows beside (alpha 64
@@ -132,8 +147,7 @@ int main(void)
            "quarter white over quarter black: %d alpha %d", px(img, 15, 41)[0], px(img, 15, 41)[3]);
     struct taxis_seg rev[2] = { pair[1], pair[0] };
     draw(lr, img, rev, 2, 1.5);
-    CHECKF(px(img, 15, 40)[0] == 0 && px(img, 15, 40)[3] == 255, "black over white: %d",
-           px(img, 15, 40)[0]);
+    CHECKF(px(img, 15, 40)[0] == 0 && px(img, 15, 40)[3] == 255, "black over white: %d", px(img, 15, 40)[0]);
 
     /* Clipped at the layer edges, nothing outside written (no crash under
      * the sanitizers), non-finite ends ignored. */
@@ -154,7 +168,10 @@ int main(void)
             x = x * 6364136223846793005ULL + 1442695040888963407ULL;
             f[c] = (float)((x >> 11) * (1.0 / 9007199254740992.0) * 80.0 - 8.0);
         }
-        g[k] = (struct taxis_seg){ f[0], f[1], f[0] + (f[2] - 36.0f) / 4, f[1] + (f[3] - 36.0f) / 4,
+        g[k] = (struct taxis_seg){ f[0],
+                                   f[1],
+                                   f[0] + (f[2] - 36.0f) / 4,
+                                   f[1] + (f[3] - 36.0f) / 4,
                                    { (uint8_t)k, (uint8_t)(k * 7), (uint8_t)(k * 13) } };
     }
     omp_set_num_threads(1);
@@ -182,7 +199,7 @@ int main(void)
         struct taxis_seg *gb = malloc(nbig * sizeof *gb);
         for (size_t k = 0; k < nbig; k++) {
             gb[k] = g[k % n];
-            gb[k].x0 += (float)(k / n);          /* shifted copies, so that the order matters */
+            gb[k].x0 += (float)(k / n); /* shifted copies, so that the order matters */
             gb[k].rgb[0] = (uint8_t)(k * 5);
         }
         omp_set_num_threads(1);
@@ -221,12 +238,12 @@ int main(void)
     struct taxis_disc rim = { 30.5f, 30.5f, { 200, 200, 200 } };
     memset(img, 0, (size_t)S * S * 4);
     CHECK(taxis_link_raster_discs(lr, img, S, &rim, 1, 4.0, &lo, &hi) == 0);
-    CHECKF(px(img, 30, 30)[0] == 200 && px(img, 33, 30)[0] == 122 && px(img, 33, 30)[3] == 255,
-           "rim: %d %d", px(img, 30, 30)[0], px(img, 33, 30)[0]);
-    CHECKF(px(img, 34, 30)[0] == 35 && px(img, 34, 30)[3] == 128, "rim edge: %d alpha %d",
-           px(img, 34, 30)[0], px(img, 34, 30)[3]);
+    CHECKF(px(img, 30, 30)[0] == 200 && px(img, 33, 30)[0] == 122 && px(img, 33, 30)[3] == 255, "rim: %d %d",
+           px(img, 30, 30)[0], px(img, 33, 30)[0]);
+    CHECKF(px(img, 34, 30)[0] == 35 && px(img, 34, 30)[3] == 128, "rim edge: %d alpha %d", px(img, 34, 30)[0],
+           px(img, 34, 30)[3]);
     /* over the links already in the layer, and in order */
-    draw(lr, img, pair, 1, 1.5);                       /* black line on row 40 */
+    draw(lr, img, pair, 1, 1.5); /* black line on row 40 */
     struct taxis_disc two_discs[2] = { { 15.5f, 40.5f, { 10, 10, 10 } }, { 15.5f, 40.5f, { 250, 0, 0 } } };
     CHECK(taxis_link_raster_discs(lr, img, S, two_discs, 2, 2.0, &lo, &hi) == 0);
     CHECKF(px(img, 15, 40)[0] == 250 && px(img, 25, 40)[0] == 0 && px(img, 25, 40)[3] == 255,

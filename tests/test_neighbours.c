@@ -56,21 +56,30 @@ static void test_neighbours_brute_force(void)
                 for (size_t j = 0; j < n; j++) {
                     if ((int)j == i) continue;
                     double dx = x[i] - x[j], dy = y[i] - y[j];
-                    if (periodic) { dx -= 2 * a * round(dx / (2 * a)); dy -= 2 * a * round(dy / (2 * a)); }
+                    if (periodic) {
+                        dx -= 2 * a * round(dx / (2 * a));
+                        dy -= 2 * a * round(dy / (2 * a));
+                    }
                     d2[m++] = dx * dx + dy * dy;
                 }
                 /* 20th smallest by partial selection sort */
                 for (size_t k = 0; k < 20; k++)
                     for (size_t j = k + 1; j < m; j++)
-                        if (d2[j] < d2[k]) { double t = d2[k]; d2[k] = d2[j]; d2[j] = t; }
+                        if (d2[j] < d2[k]) {
+                            double t = d2[k];
+                            d2[k] = d2[j];
+                            d2[j] = t;
+                        }
                 double h = sqrt(d2[19]);
                 if (fabs(z.h - h) > 1e-15) bad_h++;
                 size_t within = 0;
-                for (size_t j = 0; j < m; j++) if (sqrt(d2[j]) <= z.h) within++;
+                for (size_t j = 0; j < m; j++)
+                    if (sqrt(d2[j]) <= z.h) within++;
                 if (within != z.count) bad_set++;
             }
             CHECK(bad_h == 0);
-            if (bad_set) fprintf(stderr, "periodic %d clustered %d: %d bad sets\n", periodic, clustered, bad_set);
+            if (bad_set)
+                fprintf(stderr, "periodic %d clustered %d: %d bad sets\n", periodic, clustered, bad_set);
             CHECK(bad_set == 0);
             free(d2);
             taxis_zone_result_free(&z);
@@ -122,7 +131,7 @@ static void test_zone_guesses(void)
         struct taxis_rng rng;
         taxis_rng_seed(&rng, 21 + (unsigned)kind);
         for (size_t i = 0; i < n; i++) {
-            if (kind == 2) {                /* 50 x 50 lattice */
+            if (kind == 2) { /* 50 x 50 lattice */
                 x[i] = -a + (double)(i % 50 + 0.5) * 0.02;
                 y[i] = -a + (double)(i / 50 + 0.5) * 0.02;
             } else if (kind == 1 && i % 2) { /* clumps of about 100 */
@@ -144,7 +153,11 @@ static void test_zone_guesses(void)
                 if (j != i) d2[m++] = torus_d2(x, y, i, j, a);
             for (size_t k = 0; k < 20; k++)
                 for (size_t j = k + 1; j < m; j++)
-                    if (d2[j] < d2[k]) { double t = d2[k]; d2[k] = d2[j]; d2[j] = t; }
+                    if (d2[j] < d2[k]) {
+                        double t = d2[k];
+                        d2[k] = d2[j];
+                        d2[j] = t;
+                    }
             truth[i] = sqrt(d2[19]);
         }
         /* guesses from half to twice the truth (times the margin), and the
@@ -175,7 +188,12 @@ static void test_zone_guesses(void)
     }
     for (int t = 0; t < 2; t++) taxis_zone_result_free(&scratch[t]);
     free(scratch);
-    free(x); free(y); free(d2); free(guess); free(h); free(count);
+    free(x);
+    free(y);
+    free(d2);
+    free(guess);
+    free(h);
+    free(count);
 }
 
 /* The Morton code of (x, y) on the 2^21 x 2^21 grid of [-a, a)^2, x in the
@@ -205,11 +223,11 @@ static void test_sort_threads(void)
     struct taxis_rng rng;
     taxis_rng_seed(&rng, 11);
     for (size_t i = 0; i < n; i++) {
-        if (i % 4 == 3) {               /* on the point of an earlier agent */
+        if (i % 4 == 3) { /* on the point of an earlier agent */
             size_t j = (size_t)(taxis_rng_uniform(&rng) * (double)i);
             x[i] = x[j];
             y[i] = y[j];
-        } else if (i % 8 == 1) {        /* a clump: one bucket of the sort's first pass holds it */
+        } else if (i % 8 == 1) { /* a clump: one bucket of the sort's first pass holds it */
             x[i] = 0.1 + 0.004 * taxis_rng_uniform(&rng);
             y[i] = 0.1 + 0.004 * taxis_rng_uniform(&rng);
         } else {
@@ -254,7 +272,11 @@ static void test_sort_threads(void)
                 dy -= 2 * a * round(dy / (2 * a));
                 double d = dx * dx + dy * dy;
                 for (int k = 0; k < 20 && d < best[19]; k++)
-                    if (d < best[k]) { double tmp = best[k]; best[k] = d; d = tmp; }
+                    if (d < best[k]) {
+                        double tmp = best[k];
+                        best[k] = d;
+                        d = tmp;
+                    }
             }
             if (fabs(z.h - sqrt(best[19])) > 1e-15) bad_h++;
         }

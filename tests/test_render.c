@@ -18,7 +18,6 @@
 #define TAXIS_TEST_SHADER_DIR "shaders"
 #endif
 
-
 #define N 128
 
 static const uint8_t *pix(const uint8_t *rgba, int w, double x, double y)
@@ -31,10 +30,7 @@ static int near_rgb(const uint8_t *p, const uint8_t *q, int tol)
     return abs(p[0] - q[0]) <= tol && abs(p[1] - q[1]) <= tol && abs(p[2] - q[2]) <= tol;
 }
 
-static int is_white(const uint8_t *p)
-{
-    return p[0] == 255 && p[1] == 255 && p[2] == 255;
-}
+static int is_white(const uint8_t *p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; }
 
 /* A uniform number in [0, 1) from a 64-bit LCG (the tests' fixed inputs). */
 static double lcg_uniform(uint64_t *q)
@@ -86,9 +82,9 @@ static void test_heatmap(void)
     struct taxis_snapshot *s = taxis_snapshot_create(0, 4, 0);
     s->half_width = 0.5;
     /* iy = 3 is the top row: the cell (ix 0, iy 3) is the image's top-left. */
-    s->signal[3 * 4 + 0] = 2.0;                   /* t = 1 */
-    s->signal[0 * 4 + 3] = 2.0 * 128.0 / 255.0;   /* t = 128/255, bottom-right */
-    s->signal[0 * 4 + 0] = -5.0;                  /* below range: clamped to t = 0 */
+    s->signal[3 * 4 + 0] = 2.0;                 /* t = 1 */
+    s->signal[0 * 4 + 3] = 2.0 * 128.0 / 255.0; /* t = 128/255, bottom-right */
+    s->signal[0 * 4 + 0] = -5.0;                /* below range: clamped to t = 0 */
     const uint8_t *px = draw(r, s);
     uint8_t c1[3], c0[3], cm[3];
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, 1.0, c1);
@@ -101,7 +97,8 @@ static void test_heatmap(void)
     /* Whole cell flat (GL_NEAREST): its corners too. */
     CHECKF(near_rgb(pix(px, N, 1, 1), c1, 1) && near_rgb(pix(px, N, 30, 30), c1, 1), "cell flat");
     p = pix(px, N, 112, 112);
-    CHECKF(near_rgb(p, cm, 2), "bottom-right cell %d,%d,%d vs %d,%d,%d", p[0], p[1], p[2], cm[0], cm[1], cm[2]);
+    CHECKF(near_rgb(p, cm, 2), "bottom-right cell %d,%d,%d vs %d,%d,%d", p[0], p[1], p[2], cm[0], cm[1],
+           cm[2]);
     p = pix(px, N, 16, 112);
     CHECKF(near_rgb(p, c0, 1), "bottom-left cell (clamped) %d,%d,%d", p[0], p[1], p[2]);
     p = pix(px, N, 16, 80);
@@ -113,8 +110,8 @@ static void test_heatmap(void)
     o.colormap = TAXIS_CMAP_MAGMA;
     r = make(&o);
     memset(s->density_field, 0, 16 * sizeof(double));
-    s->density_field[3 * 4 + 3] = 7.0;           /* top-right: the maximum */
-    s->density_field[0] = 3.5;                   /* bottom-left: halfway */
+    s->density_field[3 * 4 + 3] = 7.0; /* top-right: the maximum */
+    s->density_field[0] = 3.5;         /* bottom-left: halfway */
     px = draw(r, s);
     taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 1.0, c1);
     taxis_render_colormap_rgb(TAXIS_CMAP_MAGMA, 0.0, c0);
@@ -145,13 +142,15 @@ static void test_particles(void)
     struct taxis_render_options o;
     base_options(&o, TAXIS_LAYER_PARTICLES);
     o.color_by = TAXIS_COLOR_SINGLE;
-    o.particle_rgb[0] = 1.0; o.particle_rgb[1] = 0.0; o.particle_rgb[2] = 0.0;
-    o.particle_radius = 0.06;                   /* 7.68 px at 128 px for 2a = 1 */
+    o.particle_rgb[0] = 1.0;
+    o.particle_rgb[1] = 0.0;
+    o.particle_rgb[2] = 0.0;
+    o.particle_radius = 0.06; /* 7.68 px at 128 px for 2a = 1 */
     struct taxis_renderer *r = make(&o);
     struct taxis_snapshot *s = taxis_snapshot_create(1, 4, 0);
     s->half_width = 0.5;
     s->x[0] = -0.35;
-    s->y[0] = 0.35;                             /* near the top-left */
+    s->y[0] = 0.35; /* near the top-left */
     const uint8_t *px = draw(r, s);
     double x, y;
     taxis_render_domain_to_pixel(r, s->x[0], s->y[0], s->half_width, &x, &y);
@@ -171,8 +170,14 @@ static void test_particles(void)
     r = make(&o);
     struct taxis_snapshot *t = taxis_snapshot_create(2, 4, 0);
     t->half_width = 0.5;
-    t->x[0] = -0.25; t->y[0] = 0.0; t->structure[0] = 5; t->state[0] = 1;
-    t->x[1] = 0.25; t->y[1] = 0.0; t->structure[1] = -1; t->state[1] = 0;
+    t->x[0] = -0.25;
+    t->y[0] = 0.0;
+    t->structure[0] = 5;
+    t->state[0] = 1;
+    t->x[1] = 0.25;
+    t->y[1] = 0.0;
+    t->structure[1] = -1;
+    t->state[1] = 0;
     px = draw(r, t);
     uint8_t c5[3], cn[3];
     taxis_render_structure_rgb(5, c5);
@@ -185,7 +190,7 @@ static void test_particles(void)
     px = draw(r, t);
     const uint8_t *pa = pix(px, N, 32, 64), *pb = pix(px, N, 96, 64);
     CHECKF(abs(pa[0] - pb[0]) + abs(pa[1] - pb[1]) + abs(pa[2] - pb[2]) > 150,
-          "state colours distinct: %d,%d,%d vs %d,%d,%d", pa[0], pa[1], pa[2], pb[0], pb[1], pb[2]);
+           "state colours distinct: %d,%d,%d vs %d,%d,%d", pa[0], pa[1], pa[2], pb[0], pb[1], pb[2]);
     taxis_renderer_free(r);
     taxis_snapshot_free(t);
     taxis_snapshot_free(s);
@@ -200,10 +205,14 @@ static void test_links(enum taxis_link_path path)
     struct taxis_renderer *r = make(&o);
     struct taxis_snapshot *s = taxis_snapshot_create(2, 4, 1);
     s->half_width = 0.5;
-    s->x[0] = -0.3; s->y[0] = -0.2;
-    s->x[1] = 0.3; s->y[1] = 0.2;
+    s->x[0] = -0.3;
+    s->y[0] = -0.2;
+    s->x[1] = 0.3;
+    s->y[1] = 0.2;
     s->nlinks = 1;
-    s->link_i[0] = 0; s->link_j[0] = 1; s->link_w[0] = 0.7;
+    s->link_i[0] = 0;
+    s->link_j[0] = 1;
+    s->link_w[0] = 0.7;
     const uint8_t *px = draw(r, s);
     /* The segment's centre line passes through the corner of pixel (64, 64):
      * the darkest pixel around it is black (the heaviest link, greys). */
@@ -219,8 +228,10 @@ static void test_links(enum taxis_link_path path)
     CHECKF(is_white(pix(px, N, 64, 70)), "3 px below the midpoint");
 
     /* Across the periodic edge: the minimum image goes through x = +-a. */
-    s->x[0] = -0.45; s->y[0] = 0.0;
-    s->x[1] = 0.45; s->y[1] = 0.0;
+    s->x[0] = -0.45;
+    s->y[0] = 0.0;
+    s->x[1] = 0.45;
+    s->y[1] = 0.0;
     s->periodic = 1;
     px = draw(r, s);
     int mid_dark = 0;
@@ -251,11 +262,10 @@ static void test_overlays(void)
     int left, top, side;
     taxis_render_domain_rect(r, &left, &top, &side);
     CHECKF(left >= 0 && top > 0 && side > 100 && left + side < o.width - 40 && top + side <= o.height,
-          "layout %d %d %d", left, top, side);
+           "layout %d %d %d", left, top, side);
     /* Colorbar: right of the domain, within its rows. */
     int bar = 0;
-    for (int x = left + side + 4; x < o.width; x++)
-        bar += !is_white(pix(px, o.width, x, top + side / 2));
+    for (int x = left + side + 4; x < o.width; x++) bar += !is_white(pix(px, o.width, x, top + side / 2));
     CHECKF(bar >= 8, "colorbar row: %d non-background pixels", bar);
     /* Text above the domain (the step line). */
     int ink = 0;
@@ -304,7 +314,7 @@ static void test_shader_errors(void)
     snprintf(dir, sizeof dir, "/tmp/taxis_test_shaders_%ld", (long)getpid());
     mkdir(dir, 0700);
     const char *names[] = { "heatmap.vert", "heatmap.frag", "points.vert", "links.vert",
-                            "links.frag", "overlay.vert", "overlay.frag" };
+                            "links.frag",   "overlay.vert", "overlay.frag" };
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         snprintf(from, sizeof from, "%s/%s", TAXIS_TEST_SHADER_DIR, names[i]);
         snprintf(to, sizeof to, "%s/%s", dir, names[i]);
@@ -315,8 +325,8 @@ static void test_shader_errors(void)
     o.shader_dir = dir;
     r = taxis_renderer_create(&o, err, sizeof err);
     CHECKF(r == NULL, "broken shader must fail");
-    CHECKF(strstr(err, "points.frag") && strstr(err, "compile") && strstr(err, "undefined_thing"),
-          "err: %s", err);
+    CHECKF(strstr(err, "points.frag") && strstr(err, "compile") && strstr(err, "undefined_thing"), "err: %s",
+           err);
     taxis_renderer_free(r);
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         snprintf(to, sizeof to, "%s/%s", dir, names[i]);
@@ -409,7 +419,11 @@ static void test_deterministic(void)
         s->y[i] = sin(0.3 * i) * 0.9;
         s->structure[i] = (int)(i / 10);
         s->u[i] = (double)i;
-        if (i) { s->link_i[i - 1] = (int)i - 1; s->link_j[i - 1] = (int)i; s->link_w[i - 1] = i; }
+        if (i) {
+            s->link_i[i - 1] = (int)i - 1;
+            s->link_j[i - 1] = (int)i;
+            s->link_w[i - 1] = i;
+        }
     }
     s->nlinks = 49;
     for (int k = 0; k < 100; k++) s->signal[k] = (k * 37) % 11;
@@ -432,8 +446,8 @@ static void test_deterministic(void)
  * both particle paths: the frames must be equal to the byte; returns how many particles
  * and link pieces the culled frames left out (the smaller of the paths that
  * cull them). */
-static void cull_compare(const char *what, const struct taxis_snapshot *s, double radius,
-                         size_t *culled_p, size_t *culled_l)
+static void cull_compare(const char *what, const struct taxis_snapshot *s, double radius, size_t *culled_p,
+                         size_t *culled_l)
 {
     const enum taxis_link_path paths[2] = { TAXIS_LINK_RASTER_CPU, TAXIS_LINK_RASTER_GL };
     *culled_p = *culled_l = (size_t)-1;
@@ -460,7 +474,8 @@ static void cull_compare(const char *what, const struct taxis_snapshot *s, doubl
         o.no_cull = 0;
         for (size_t k = 0; k < bytes; k++) diff += culled[k] != all[k];
         printf("culling, %s (%s links, %s particles): %zu particles, %zu link pieces left out; "
-               "%zu bytes differ\n", what, p & 1 ? "gl" : "cpu", p >> 1 ? "gl" : "cpu", cp, cl, diff);
+               "%zu bytes differ\n",
+               what, p & 1 ? "gl" : "cpu", p >> 1 ? "gl" : "cpu", cp, cl, diff);
         CHECKF(cp0 == 0 && cl0 == 0, "no_cull still culled %zu, %zu", cp0, cl0);
         CHECKF(diff == 0, "%s: culled frame differs from the full one in %zu bytes", what, diff);
         /* culling runs only where GL draws: links on the GL line path,
@@ -490,7 +505,7 @@ static void test_culling_exact(void)
     uint64_t q = 12345;
     for (size_t i = 0; i < n; i++) {
         double u = lcg_uniform(&q), v = lcg_uniform(&q);
-        if (i < 2400) {             /* the clump, around a corner of the torus */
+        if (i < 2400) { /* the clump, around a corner of the torus */
             s->x[i] = fmod(0.43 + 0.12 * u + 0.5, 1.0) - 0.5;
             s->y[i] = fmod(0.44 + 0.12 * v + 0.5, 1.0) - 0.5;
         } else {
@@ -531,9 +546,21 @@ static void test_culling_exact(void)
             s->x[i] = -0.48 + x0 + c * ix + 0.002 * sin(1.7 * (double)i);
             s->y[i] = -0.48 + (ix < g / 2 ? 0.0195 : sp) * iy + 0.002 * cos(2.3 * (double)i);
             s->structure[i] = (int)(i % 5);
-            if (ix + 1 < g) { s->link_i[m] = (int)i; s->link_j[m] = (int)i + 1; s->link_w[m++] = 1.0 + (double)(i % 4); }
-            if (iy + 1 < g) { s->link_i[m] = (int)i; s->link_j[m] = (int)i + g; s->link_w[m++] = 2.0; }
-            if (ix + 1 < g && iy + 1 < g) { s->link_i[m] = (int)i; s->link_j[m] = (int)i + g + 1; s->link_w[m++] = 3.0; }
+            if (ix + 1 < g) {
+                s->link_i[m] = (int)i;
+                s->link_j[m] = (int)i + 1;
+                s->link_w[m++] = 1.0 + (double)(i % 4);
+            }
+            if (iy + 1 < g) {
+                s->link_i[m] = (int)i;
+                s->link_j[m] = (int)i + g;
+                s->link_w[m++] = 2.0;
+            }
+            if (ix + 1 < g && iy + 1 < g) {
+                s->link_i[m] = (int)i;
+                s->link_j[m] = (int)i + g + 1;
+                s->link_w[m++] = 3.0;
+            }
         }
     s->nlinks = m;
     cull_compare("lattice", s, rad, &cp, &cl);
@@ -557,7 +584,7 @@ static void test_compose_paths(void)
     for (size_t i = 0; i < n; i++) {
         double u = lcg_uniform(&q), v = lcg_uniform(&q);
         s->x[i] = u - 0.5;
-        s->y[i] = 0.1 + 0.35 * v;            /* the upper part only: the layer's rows stop */
+        s->y[i] = 0.1 + 0.35 * v; /* the upper part only: the layer's rows stop */
         s->structure[i] = (int)(i % 5);
         s->u[i] = (double)(i % 30);
     }
@@ -591,10 +618,10 @@ static void test_compose_paths(void)
             diff += d != 0;
             big += d > 1;
         }
-        printf("compose %dx%d: %zu bytes differ from the GL pass, %zu by more than 1\n", o.width,
-               o.height, diff, big);
-        CHECKF(big == 0, "CPU composite %dx%d: %zu bytes differ from GL's by more than 1", o.width,
-               o.height, big);
+        printf("compose %dx%d: %zu bytes differ from the GL pass, %zu by more than 1\n", o.width, o.height,
+               diff, big);
+        CHECKF(big == 0, "CPU composite %dx%d: %zu bytes differ from GL's by more than 1", o.width, o.height,
+               big);
         /* and it did draw the domain: a pixel of the heatmap is not white */
         int left, top, side;
         taxis_render_domain_rect(r, &left, &top, &side);
@@ -619,7 +646,7 @@ static void test_threads_big(void)
     uint64_t q = 7;
     for (size_t i = 0; i < n; i++) {
         double u = lcg_uniform(&q), v = lcg_uniform(&q);
-        s->x[i] = i % 3 ? u - 0.5 : 0.2 * u;          /* a third in a denser patch */
+        s->x[i] = i % 3 ? u - 0.5 : 0.2 * u; /* a third in a denser patch */
         s->y[i] = i % 3 ? v - 0.5 : 0.2 * v - 0.3;
         s->structure[i] = (int)(i % 11);
         s->u[i] = (double)(i % 40);
@@ -644,7 +671,8 @@ static void test_threads_big(void)
         const uint8_t *two = draw(r, s);
         size_t diff = 0;
         for (size_t k = 0; k < bytes; k++) diff += one[k] != two[k];
-        CHECKF(diff == 0, "30000 agents (culling %s): 1 and 2 threads differ in %zu bytes", cull ? "on" : "off", diff);
+        CHECKF(diff == 0, "30000 agents (culling %s): 1 and 2 threads differ in %zu bytes",
+               cull ? "on" : "off", diff);
         taxis_renderer_free(r);
     }
     free(one);

@@ -25,16 +25,20 @@ static struct taxis_snapshot *scene(void)
         s->x[i] = -0.48 + 0.016 * i;
         s->y[i] = 0.4 * sin(0.2 * i) + 0.05;
         s->structure[i] = i < 30 ? 1 : 2;
-        if (i) { s->link_i[i - 1] = (int)i - 1; s->link_j[i - 1] = (int)i; s->link_w[i - 1] = (double)(i % 7); }
+        if (i) {
+            s->link_i[i - 1] = (int)i - 1;
+            s->link_j[i - 1] = (int)i;
+            s->link_w[i - 1] = (double)(i % 7);
+        }
     }
-    s->link_j[58] = 0;                              /* one link across the periodic edge */
+    s->link_j[58] = 0; /* one link across the periodic edge */
     s->nlinks = 59;
     for (int k = 0; k < 144; k++) s->signal[k] = (k % 12) * (k / 12);
     return s;
 }
 
-static int render(enum taxis_backend b, const struct taxis_snapshot *s, struct taxis_image *img,
-                  char *info, size_t infolen, char *err, size_t errlen)
+static int render(enum taxis_backend b, const struct taxis_snapshot *s, struct taxis_image *img, char *info,
+                  size_t infolen, char *err, size_t errlen)
 {
     struct taxis_render_options o;
     taxis_render_options_defaults(&o);
@@ -82,8 +86,8 @@ int main(void)
     taxis_diff_tolerance_defaults(&t);
     uint8_t *diff = malloc((size_t)W * H * 3);
     taxis_image_compare(&a, &b, &t, &r, diff);
-    printf("EGL vs OSMesa: psnr %g dB, ssim %.6f, max diff %d, fraction %g, %s\n", r.psnr, r.ssim,
-           r.max_diff, r.fraction, memcmp(a.rgb, b.rgb, (size_t)W * H * 3) == 0 ? "byte-equal" : "not byte-equal");
+    printf("EGL vs OSMesa: psnr %g dB, ssim %.6f, max diff %d, fraction %g, %s\n", r.psnr, r.ssim, r.max_diff,
+           r.fraction, memcmp(a.rgb, b.rgb, (size_t)W * H * 3) == 0 ? "byte-equal" : "not byte-equal");
     if (!r.pass) {
         taxis_png_write_rgb("render_egl_osmesa.png", a.rgb, W, H, 1, err, sizeof err);
         taxis_png_write_rgb("render_egl_actual.png", b.rgb, W, H, 1, err, sizeof err);

@@ -13,17 +13,17 @@
 static int failures;
 static char dir[256];
 
-#define CHECK(cond, ...)                                                    \
-    do {                                                                    \
-        if (!(cond)) {                                                      \
-            failures++;                                                     \
+#define CHECK(cond, ...)                                                             \
+    do {                                                                             \
+        if (!(cond)) {                                                               \
+            failures++;                                                              \
             fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                   \
-            fputc('\n', stderr);                                            \
-        }                                                                   \
+            fprintf(stderr, __VA_ARGS__);                                            \
+            fputc('\n', stderr);                                                     \
+        }                                                                            \
     } while (0)
 
-static struct taxis_scene sa, sb;   /* large: static */
+static struct taxis_scene sa, sb; /* large: static */
 
 static char written[32][64];
 static int nwritten;
@@ -31,10 +31,8 @@ static int nwritten;
 static void remember(const char *name)
 {
     for (int i = 0; i < nwritten; i++)
-        if (!strcmp(written[i], name))
-            return;
-    if (nwritten < 32)
-        snprintf(written[nwritten++], sizeof written[0], "%s", name);
+        if (!strcmp(written[i], name)) return;
+    if (nwritten < 32) snprintf(written[nwritten++], sizeof written[0], "%s", name);
 }
 
 static const char *write_file(const char *name, const char *text)
@@ -63,16 +61,12 @@ static void expect_error(int at, const char *text, const char *const *sets, int 
     const char *path = write_file("bad.yaml", text);
     int rc = taxis_scene_load(&sa, path, sets, nsets, err, sizeof err);
     CHECK(rc == -1, "(test at line %d) load accepted:\n%s", at, text);
-    if (rc != -1)
-        return;
-    if (line == TAXIS_LINE_SET)
-        snprintf(want, sizeof want, "--set: %s: ", key);
-    else if (line > 0)
-        snprintf(want, sizeof want, "%s:%d: %s: ", path, line, key);
-    else
-        snprintf(want, sizeof want, "%s: %s: ", path, key);
-    CHECK(strncmp(err, want, strlen(want)) == 0, "(test at line %d) got '%s', want prefix '%s'", at,
-          err, want);
+    if (rc != -1) return;
+    if (line == TAXIS_LINE_SET) snprintf(want, sizeof want, "--set: %s: ", key);
+    else if (line > 0) snprintf(want, sizeof want, "%s:%d: %s: ", path, line, key);
+    else snprintf(want, sizeof want, "%s: %s: ", path, key);
+    CHECK(strncmp(err, want, strlen(want)) == 0, "(test at line %d) got '%s', want prefix '%s'", at, err,
+          want);
     CHECK(strstr(err, msg) != NULL, "(test at line %d) got '%s', want '%s' in it", at, err, msg);
 }
 
@@ -87,38 +81,35 @@ static void test_defaults(void)
     CHECK(strcmp(sa.name, "fig3") == 0, "name %s", sa.name);
     CHECK(strcmp(sa.path, path) == 0, "path %s", sa.path);
     CHECK(sa.half_width == 0.5 && sa.boundary == TAXIS_PERIODIC, "domain");
-    CHECK(sa.count == 2500 && sa.mass == 4e-4 && sa.diffusivity == 1e-2 && sa.sensitivity == 0.1,
-          "agents");
-    CHECK(sa.neighbours == 20 && sa.h_min == 0 && sa.kernel == TAXIS_KERNEL_CUBIC
-              && sa.init == TAXIS_INIT_UNIFORM && sa.init_file[0] == '\0' && sa.ndisks == 0,
+    CHECK(sa.count == 2500 && sa.mass == 4e-4 && sa.diffusivity == 1e-2 && sa.sensitivity == 0.1, "agents");
+    CHECK(sa.neighbours == 20 && sa.h_min == 0 && sa.kernel == TAXIS_KERNEL_CUBIC &&
+              sa.init == TAXIS_INIT_UNIFORM && sa.init_file[0] == '\0' && sa.ndisks == 0,
           "agents 2");
-    CHECK(sa.patches == 100 && sa.scheme == TAXIS_SCHEME_NETLOGO && sa.signal_diffusivity == 0.2
-              && sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN
-              && sa.deposit == TAXIS_DEPOSIT_AGENT,
+    CHECK(sa.patches == 100 && sa.scheme == TAXIS_SCHEME_NETLOGO && sa.signal_diffusivity == 0.2 &&
+              sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN &&
+              sa.deposit == TAXIS_DEPOSIT_AGENT,
           "signal");
-    CHECK(!sa.detection && sa.learning && sa.learn_after == 40 && sa.lambda == 1 && sa.rho == 0.3
-              && sa.rho_prime == 0.1 && sa.threshold_count == TAXIS_THRESHOLD_NU
-              && sa.zone_rule == TAXIS_ZONE_MAX,
+    CHECK(!sa.detection && sa.learning && sa.learn_after == 40 && sa.lambda == 1 && sa.rho == 0.3 &&
+              sa.rho_prime == 0.1 && sa.threshold_count == TAXIS_THRESHOLD_NU &&
+              sa.zone_rule == TAXIS_ZONE_MAX,
           "detection");
-    CHECK(sa.dt == 1e-3 && sa.steps == 1000 && sa.seed == 1 && sa.cfl_limit == 1
-              && sa.cfl_action == TAXIS_CFL_STOP,
+    CHECK(sa.dt == 1e-3 && sa.steps == 1000 && sa.seed == 1 && sa.cfl_limit == 1 &&
+              sa.cfl_action == TAXIS_CFL_STOP,
           "time");
     CHECK(sa.render && sa.width == 512 && sa.height == 512 && sa.every == 10, "render");
-    CHECK(sa.layers == (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES
-                        | TAXIS_LAYER_OVERLAYS),
+    CHECK(sa.layers ==
+              (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS),
           "layers %u", sa.layers);
-    CHECK(sa.backend == TAXIS_BACKEND_OSMESA && sa.png && sa.colormap == TAXIS_CMAP_VIRIDIS
-              && sa.scale == TAXIS_SCALE_LINEAR && sa.range_auto && sa.particle_radius == 0.004
-              && sa.color_by == TAXIS_COLOR_STRUCTURE && sa.particle_rgb[0] == 1
-              && sa.particle_rgb[1] == 1 && sa.particle_rgb[2] == 1
-              && sa.link_colormap == TAXIS_CMAP_GREYS && sa.link_width == 1.5 && !sa.font[0]
-              && !sa.shader_dir[0],
+    CHECK(sa.backend == TAXIS_BACKEND_OSMESA && sa.png && sa.colormap == TAXIS_CMAP_VIRIDIS &&
+              sa.scale == TAXIS_SCALE_LINEAR && sa.range_auto && sa.particle_radius == 0.004 &&
+              sa.color_by == TAXIS_COLOR_STRUCTURE && sa.particle_rgb[0] == 1 && sa.particle_rgb[1] == 1 &&
+              sa.particle_rgb[2] == 1 && sa.link_colormap == TAXIS_CMAP_GREYS && sa.link_width == 1.5 &&
+              !sa.font[0] && !sa.shader_dir[0],
           "render 2");
-    CHECK(sa.video && sa.fps == 30 && sa.crf == 23 && !strcmp(sa.preset, "ultrafast")
-              && !strcmp(sa.codec, "libx264"),
+    CHECK(sa.video && sa.fps == 30 && sa.crf == 23 && !strcmp(sa.preset, "ultrafast") &&
+              !strcmp(sa.codec, "libx264"),
           "video");
-    CHECK(sa.dump_every == 0 && sa.nmontage == 0 && sa.montage_columns == 0 && !sa.caption[0]
-              && sa.plots,
+    CHECK(sa.dump_every == 0 && sa.nmontage == 0 && sa.montage_columns == 0 && !sa.caption[0] && sa.plots,
           "output/figure");
 
     /* No file at all: defaults, and the same struct as taxis_scene_defaults. */
@@ -126,9 +117,9 @@ static void test_defaults(void)
     taxis_scene_defaults(&sb);
     CHECK(rc == 0 && memcmp(&sa, &sb, sizeof sa) == 0, "load(NULL) differs from defaults: %s", err);
     CHECK(taxis_scene_validate(&sb, err, sizeof err) == 0, "defaults invalid: %s", err);
-    CHECK(sb.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0
-              && sb.formats == TAXIS_FORMAT_CSV && sb.view_all && sb.range_auto
-              && sb.link_raster == TAXIS_LINK_RASTER_CPU && sb.particle_raster == TAXIS_LINK_RASTER_CPU,
+    CHECK(sb.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0 &&
+              sb.formats == TAXIS_FORMAT_CSV && sb.view_all && sb.range_auto &&
+              sb.link_raster == TAXIS_LINK_RASTER_CPU && sb.particle_raster == TAXIS_LINK_RASTER_CPU,
           "defaults 2");
 
     /* Each key's default in the table is a value the key accepts, and the
@@ -143,8 +134,8 @@ static void test_defaults(void)
         CHECK(rc == 0, "default of %s: %s", k->name, err);
         CHECK(sa.key_line[i] == TAXIS_LINE_SET, "%s: line %d", k->name, sa.key_line[i]);
         sa.key_line[i] = 0;
-        CHECK(memcmp(&sa, &sb, sizeof sa) == 0, "default of %s ('%s') is not what the defaults hold",
-              k->name, k->def);
+        CHECK(memcmp(&sa, &sb, sizeof sa) == 0, "default of %s ('%s') is not what the defaults hold", k->name,
+              k->def);
     }
 
     /* An empty section and an explicit name. */
@@ -202,23 +193,21 @@ static void test_roundtrip(void)
     const char *path = write_file("full.yaml", text);
     int rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
     CHECK(rc == 0, "full scene: %s", err);
-    if (rc != 0)
-        return;
+    if (rc != 0) return;
     snprintf(initpath, sizeof initpath, "%s/init.csv", dir);
     CHECK(!strcmp(sa.init_file, initpath), "init_file %s, want %s", sa.init_file, initpath);
     CHECK(!strcmp(sa.name, "full \"quoted\" \\ name"), "name %s", sa.name);
-    CHECK(sa.half_width == 0.75 && sa.boundary == TAXIS_REFLECT && sa.count == 1403
-              && sa.mass == 2e-4 && sa.kernel == TAXIS_KERNEL_WENDLAND && sa.init == TAXIS_INIT_FILE,
+    CHECK(sa.half_width == 0.75 && sa.boundary == TAXIS_REFLECT && sa.count == 1403 && sa.mass == 2e-4 &&
+              sa.kernel == TAXIS_KERNEL_WENDLAND && sa.init == TAXIS_INIT_FILE,
           "values 1");
-    CHECK(sa.ndisks == 2 && sa.disks[1].x == 0.3 && sa.disks[1].y == -0.3 && sa.disks[1].r == 0.1,
-          "disks");
+    CHECK(sa.ndisks == 2 && sa.disks[1].x == 0.3 && sa.disks[1].y == -0.3 && sa.disks[1].r == 0.1, "disks");
     CHECK(sa.detection == 1 && sa.learning == 0 && sa.seed == 18446744073709551UL, "values 2");
-    CHECK(sa.layers == (TAXIS_LAYER_DENSITY | TAXIS_LAYER_PARTICLES) && !sa.range_auto
-              && sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5
-              && !sa.view_all && sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
+    CHECK(sa.layers == (TAXIS_LAYER_DENSITY | TAXIS_LAYER_PARTICLES) && !sa.range_auto &&
+              sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5 && !sa.view_all &&
+              sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
           "render values");
-    CHECK(sa.nmontage == 3 && sa.montage_steps[2] == 300 && !strcmp(sa.caption, "a: b, c")
-              && !strcmp(sa.shader_dir, "shaders dir"),
+    CHECK(sa.nmontage == 3 && sa.montage_steps[2] == 300 && !strcmp(sa.caption, "a: b, c") &&
+              !strcmp(sa.shader_dir, "shaders dir"),
           "figure values");
     CHECK(sa.key_line[0] == 1, "line of name %d", sa.key_line[0]);
 
@@ -249,8 +238,8 @@ static void test_roundtrip(void)
     CHECK(rc == 0 && sa.layers == 0, "layers [] -> %u: %s", sa.layers, err);
 
     /* Booleans in every spelling. */
-    static const char *const t[] = {"true", "yes", "on", "1", "True", "YES"};
-    static const char *const fl[] = {"false", "no", "off", "0", "False", "OFF"};
+    static const char *const t[] = { "true", "yes", "on", "1", "True", "YES" };
+    static const char *const fl[] = { "false", "no", "off", "0", "False", "OFF" };
     for (int i = 0; i < 6; i++) {
         snprintf(text, sizeof text, "render:\n  enabled: %s\nvideo:\n  enabled: %s\n", fl[i], t[i]);
         path = write_file("bool.yaml", text);
@@ -261,13 +250,12 @@ static void test_roundtrip(void)
     path = write_file("misc.yaml", "time: {steps: 1e3}\nrender:\n  layers: particles, links\n"
                                    "figure: {steps: '10, 20'}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && sa.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS)
-              && sa.nmontage == 2 && sa.montage_steps[1] == 20,
+    CHECK(rc == 0 && sa.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS) &&
+              sa.nmontage == 2 && sa.montage_steps[1] == 20,
           "misc: %s", err);
     path = write_file("misc.yaml", "agents:\n  disks:\n    - 0.1, 0.1, 0.05\n    - {r: 0.1, x: 0, y: 0}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && sa.ndisks == 2 && sa.disks[0].r == 0.05 && sa.disks[1].r == 0.1
-              && sa.disk_line[1] == 4,
+    CHECK(rc == 0 && sa.ndisks == 2 && sa.disks[0].r == 0.05 && sa.disks[1].r == 0.1 && sa.disk_line[1] == 4,
           "disks as text: %s", err);
 }
 
@@ -292,9 +280,12 @@ static void test_errors(void)
     BAD("agents:\n  sensitivity: -1\n", 2, "agents.sensitivity", "must be in [0, 1e+06], got -1");
     BAD("agents:\n  h_min: -1\n", 2, "agents.h_min", "must be in [0, 1e+06], got -1");
     BAD("signal:\n  production: -1\n", 2, "signal.production", "must be in [0, 1e+06], got -1");
-    BAD("signal:\n  scheme: pde\n  diffusivity: -1\n", 3, "signal.diffusivity", "must be in [0, 1e+06], got -1");
-    BAD("signal:\n  scheme: pde\n  evaporation: -1\n", 3, "signal.evaporation", "must be in [0, 1e+06], got -1");
-    BAD("signal:\n  diffusivity: 1.5\n", 2, "signal.diffusivity", "must be in [0, 1] with signal.scheme = netlogo");
+    BAD("signal:\n  scheme: pde\n  diffusivity: -1\n", 3, "signal.diffusivity",
+        "must be in [0, 1e+06], got -1");
+    BAD("signal:\n  scheme: pde\n  evaporation: -1\n", 3, "signal.evaporation",
+        "must be in [0, 1e+06], got -1");
+    BAD("signal:\n  diffusivity: 1.5\n", 2, "signal.diffusivity",
+        "must be in [0, 1] with signal.scheme = netlogo");
     BAD("signal:\n  scheme: netlogo\n  evaporation: 2\n", 3, "signal.evaporation", "must be in [0, 1]");
     BAD("render:\n  view: [0, 0]\n", 2, "render.view", "expected all or [x, y, half], got 2 numbers");
     BAD("render:\n  view: whole\n", 2, "render.view", "expected all or [x, y, half], got 'whole'");
@@ -302,7 +293,8 @@ static void test_errors(void)
     BAD("render:\n  view: [0.6, 0, 0.1]\n", 2, "render.view", "the centre must lie in the domain");
     BAD("render:\n  view: [0, 0, 0.7]\n", 2, "render.view", "half width be <= a = 0.5");
     BAD("signal:\n  deposit: patches\n", 2, "signal.deposit", "expected one of agent, patch, got 'patches'");
-    BAD("signal:\n  deposit: patch\n  scheme: pde\n", 2, "signal.deposit", "patch needs signal.scheme = netlogo");
+    BAD("signal:\n  deposit: patch\n  scheme: pde\n", 2, "signal.deposit",
+        "patch needs signal.scheme = netlogo");
     BAD("signal:\n  patches: 0\n", 2, "signal.patches", "must be in 1..100000, got 0");
     BAD("signal:\n  scheme: upwind\n", 2, "signal.scheme", "expected one of netlogo, pde, got 'upwind'");
     BAD("domain:\n  boundary: torus\n", 2, "domain.boundary", "expected one of periodic, reflect");
@@ -316,7 +308,8 @@ static void test_errors(void)
     BAD("detection:\n  rho: -0.3\n", 2, "detection.rho", "must be in [0, 1e+06], got -0.3");
     BAD("detection:\n  rho_prime: -0.1\n", 2, "detection.rho_prime", "must be in [0, 1e+06], got -0.1");
     BAD("detection:\n  lambda: -1\n", 2, "detection.lambda", "must be in [0, 1e+06], got -1");
-    BAD("detection:\n  learn_after: -1\n", 2, "detection.learn_after", "must be in 0..1000000000000000, got -1");
+    BAD("detection:\n  learn_after: -1\n", 2, "detection.learn_after",
+        "must be in 0..1000000000000000, got -1");
     BAD("detection:\n  threshold_count: all\n", 2, "detection.threshold_count", "nu, zone");
     BAD("render:\n  width: 0\n", 2, "render.width", "must be in 1..8192, got 0");
     BAD("render:\n  width: 512\n  height: 8193\n", 3, "render.height", "must be in 1..8192, got 8193");
@@ -347,8 +340,8 @@ static void test_errors(void)
     BAD("figure:\n  columns: -1\n", 2, "figure.columns", "must be in 0..64, got -1");
     BAD("agents:\n  init: disks\n", 2, "agents.disks", "needs at least one disk");
     BAD("agents:\n  init: disks\n  disks: []\n", 3, "agents.disks", "needs at least one disk");
-    BAD("agents:\n  init: disks\n  disks:\n    - [0, 0, 0.1]\n    - [0.45, 0, 0.1]\n", 5,
-        "agents.disks", "disk 2 [0.45, 0, 0.1] is not inside the domain");
+    BAD("agents:\n  init: disks\n  disks:\n    - [0, 0, 0.1]\n    - [0.45, 0, 0.1]\n", 5, "agents.disks",
+        "disk 2 [0.45, 0, 0.1] is not inside the domain");
     BAD("domain: {half_width: 0.2}\nagents:\n  disks: [[0, 0, 0.3]]\n", 3, "agents.disks",
         "not inside the domain");
     BAD("agents:\n  disks:\n    - [0, 0, -0.1]\n", 3, "agents.disks", "radius must be > 0");
@@ -376,9 +369,14 @@ static void test_set(void)
     char err[1024], cwd[512], want[700];
     const char *path = write_file("base.yaml", "agents:\n  count: 100\nsignal:\n  scheme: pde\n"
                                                "  diffusivity: 3\n");
-    const char *sets[] = {"agents.count=200", "render.layers=particles,links", "render.range=0,5",
-                          "figure.steps=100,500", "agents.disks=0,0,0.1; 0.2,0.2,0.1",
-                          "detection.enabled=on", "figure.caption=x", "video.preset=\"medium\""};
+    const char *sets[] = { "agents.count=200",
+                           "render.layers=particles,links",
+                           "render.range=0,5",
+                           "figure.steps=100,500",
+                           "agents.disks=0,0,0.1; 0.2,0.2,0.1",
+                           "detection.enabled=on",
+                           "figure.caption=x",
+                           "video.preset=\"medium\"" };
     int rc = taxis_scene_load(&sa, path, sets, 8, err, sizeof err);
     CHECK(rc == 0, "%s", err);
     CHECK(sa.count == 200, "count %ld", sa.count);
@@ -391,8 +389,9 @@ static void test_set(void)
     CHECK(sa.key_line[1] == 0, "untouched key has line %d", sa.key_line[1]);
 
     /* taxis_scene_set on its own; a rejected value leaves the scene alone. */
-    CHECK(taxis_scene_set(&sa, "video.preset=\"medium\"", err, sizeof err) == 0
-              && !strcmp(sa.preset, "medium"), "%s", err);
+    CHECK(taxis_scene_set(&sa, "video.preset=\"medium\"", err, sizeof err) == 0 &&
+              !strcmp(sa.preset, "medium"),
+          "%s", err);
     CHECK(taxis_scene_set(&sa, "render.range=auto", err, sizeof err) == 0 && sa.range_auto, "%s", err);
     CHECK(taxis_scene_set(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
     CHECK(taxis_scene_set(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
@@ -408,33 +407,33 @@ static void test_set(void)
         CHECK(!strcmp(sa.init_file, want), "init_file %s, want %s", sa.init_file, want);
     }
 
-    const char *s1[] = {"agents.count=0"};
+    const char *s1[] = { "agents.count=0" };
     expect_error(__LINE__, "", s1, 1, TAXIS_LINE_SET, "agents.count", "must be in 1..1000000000, got 0");
-    const char *s2[] = {"agents.cnt=5"};
+    const char *s2[] = { "agents.cnt=5" };
     expect_error(__LINE__, "", s2, 1, TAXIS_LINE_SET, "agents.cnt", "unknown key");
-    const char *s3[] = {"agents.count=abc"};
+    const char *s3[] = { "agents.count=abc" };
     expect_error(__LINE__, "", s3, 1, TAXIS_LINE_SET, "agents.count", "expected an integer, got 'abc'");
-    const char *s4[] = {"render.layers=particles,sparkles"};
+    const char *s4[] = { "render.layers=particles,sparkles" };
     expect_error(__LINE__, "", s4, 1, TAXIS_LINE_SET, "render.layers", "got 'sparkles'");
-    const char *s5[] = {"signal.diffusivity=2"};
+    const char *s5[] = { "signal.diffusivity=2" };
     expect_error(__LINE__, "", s5, 1, TAXIS_LINE_SET, "signal.diffusivity", "must be in [0, 1]");
     /* Cross-key: the file's Ds = 3 is fine for pde, not once --set picks netlogo:
      * the offending key keeps its file line. */
-    const char *s6[] = {"signal.scheme=netlogo"};
-    expect_error(__LINE__, "signal:\n  scheme: pde\n  diffusivity: 3\n", s6, 1, 3,
-                 "signal.diffusivity", "must be in [0, 1]");
+    const char *s6[] = { "signal.scheme=netlogo" };
+    expect_error(__LINE__, "signal:\n  scheme: pde\n  diffusivity: 3\n", s6, 1, 3, "signal.diffusivity",
+                 "must be in [0, 1]");
     /* the per-patch deposit is netlogo's: pde chosen by --set names the deposit's line */
-    const char *s11[] = {"signal.scheme=pde"};
+    const char *s11[] = { "signal.scheme=pde" };
     expect_error(__LINE__, "signal:\n  deposit: patch\n", s11, 1, 2, "signal.deposit",
                  "patch needs signal.scheme = netlogo");
-    const char *s7[] = {"time.steps=100"};
+    const char *s7[] = { "time.steps=100" };
     expect_error(__LINE__, "figure:\n  steps: [10, 200]\n", s7, 1, 2, "figure.steps",
                  "200 is past time.steps = 100");
-    const char *s8[] = {"agents.disks=0,0"};
+    const char *s8[] = { "agents.disks=0,0" };
     expect_error(__LINE__, "", s8, 1, TAXIS_LINE_SET, "agents.disks", "expected x,y,r");
-    const char *s9[] = {"render.range=3,1"};
+    const char *s9[] = { "render.range=3,1" };
     expect_error(__LINE__, "", s9, 1, TAXIS_LINE_SET, "render.range", "lo must be < hi");
-    const char *s10[] = {"render.width=big"};
+    const char *s10[] = { "render.width=big" };
     expect_error(__LINE__, "", s10, 1, TAXIS_LINE_SET, "render.width", "expected an integer, got 'big'");
 }
 
@@ -452,14 +451,13 @@ static void test_derived(void)
         v.view_x = 0.254;
         v.view_y = 0.22;
         v.view_half = 0.013;
-        CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 3 && w.ix0 == 74 && w.iy0 == 71
-                  && fabs(w.cx - 0.255) < 1e-12 && fabs(w.cy - 0.225) < 1e-12
-                  && fabs(w.half - 0.015) < 1e-12 && fabs(w.zoom - 0.5 / 0.015) < 1e-9,
-              "view: nv %d from (%d, %d), centre (%g, %g), half %g", w.nv, w.ix0, w.iy0, w.cx, w.cy,
-              w.half);
-        v.view_half = 0.02;                /* an exact 4 patches */
+        CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 3 && w.ix0 == 74 && w.iy0 == 71 &&
+                  fabs(w.cx - 0.255) < 1e-12 && fabs(w.cy - 0.225) < 1e-12 && fabs(w.half - 0.015) < 1e-12 &&
+                  fabs(w.zoom - 0.5 / 0.015) < 1e-9,
+              "view: nv %d from (%d, %d), centre (%g, %g), half %g", w.nv, w.ix0, w.iy0, w.cx, w.cy, w.half);
+        v.view_half = 0.02; /* an exact 4 patches */
         CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 4 && w.ix0 == 73 && w.iy0 == 70, "view 4: %d", w.nv);
-        v.view_x = -0.499;                 /* torus: the window passes the edge */
+        v.view_x = -0.499; /* torus: the window passes the edge */
         CHECK(taxis_scene_view(&v, &w) == 1 && w.ix0 == -2, "view at the edge: ix0 %d", w.ix0);
         v.boundary = TAXIS_REFLECT;
         CHECK(taxis_scene_view(&v, &w) == 1 && w.ix0 == 0 && fabs(w.cx + 0.48) < 1e-12,
@@ -489,8 +487,7 @@ static void test_derived(void)
     CHECK(fabs(taxis_scene_theta(&sa, 0) - 6.0) < 1e-12, "theta(0) %g", taxis_scene_theta(&sa, 0));
     CHECK(fabs(taxis_scene_theta(&sa, 10) - 8.0) < 1e-12, "theta(10) %g", taxis_scene_theta(&sa, 10));
     sa.learning = 0;
-    CHECK(fabs(taxis_scene_theta(&sa, 10) - 6.0) < 1e-12, "theta no learning %g",
-          taxis_scene_theta(&sa, 10));
+    CHECK(fabs(taxis_scene_theta(&sa, 10) - 6.0) < 1e-12, "theta no learning %g", taxis_scene_theta(&sa, 10));
 
     /* Zone radius: N = 2500 in the unit square, ν = 20: sqrt(20/(π 2500)). */
     double r = sqrt(20.0 / (3.14159265358979323846 * 2500.0));

@@ -29,7 +29,7 @@ static void test_netlogo_conservation(void)
         struct taxis_rng rng;
         taxis_rng_seed(&rng, 3);
         for (int p = 0; p < 37 * 37; p++) g->s[p] = taxis_rng_uniform(&rng);
-        g->s[0] = 50.0;              /* a corner spike exercises the walls */
+        g->s[0] = 50.0; /* a corner spike exercises the walls */
         double before = taxis_signal_total(g);
         for (int k = 0; k < 200; k++) taxis_signal_diffuse_netlogo(g, 0.2);
         CHECK_REL(taxis_signal_total(g), before, 1e-12);

@@ -48,7 +48,10 @@ static void test_lattice(void)
     s.count = L * L;
     s.mass = 1.0 / (L * L);
     s.boundary = TAXIS_PERIODIC;
-    struct { int nu; double shell; } cases[] = { { 4, 1.0 }, { 8, sqrt(2.0) }, { 12, 2.0 }, { 20, sqrt(5.0) } };
+    struct {
+        int nu;
+        double shell;
+    } cases[] = { { 4, 1.0 }, { 8, sqrt(2.0) }, { 12, 2.0 }, { 20, sqrt(5.0) } };
     for (size_t c = 0; c < 4; c++) {
         s.neighbours = cases[c].nu;
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
@@ -63,8 +66,10 @@ static void test_lattice(void)
         CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
         double hmax = 0, hmin = 1e9, umax = 0, umin = 1e9;
         for (size_t i = 0; i < sim->n; i++) {
-            hmax = fmax(hmax, sim->h[i]); hmin = fmin(hmin, sim->h[i]);
-            umax = fmax(umax, sim->u[i]); umin = fmin(umin, sim->u[i]);
+            hmax = fmax(hmax, sim->h[i]);
+            hmin = fmin(hmin, sim->h[i]);
+            umax = fmax(umax, sim->u[i]);
+            umin = fmin(umin, sim->u[i]);
         }
         CHECK_REL(hmin, cases[c].shell * d, 1e-9);
         CHECK_REL(hmax, cases[c].shell * d, 1e-9);
@@ -143,7 +148,10 @@ static void test_hand_case(void)
 static double spread(const struct taxis_sim *sim)
 {
     double mx = 0, my = 0, s2 = 0;
-    for (size_t i = 0; i < sim->n; i++) { mx += sim->x[i]; my += sim->y[i]; }
+    for (size_t i = 0; i < sim->n; i++) {
+        mx += sim->x[i];
+        my += sim->y[i];
+    }
     mx /= sim->n;
     my /= sim->n;
     for (size_t i = 0; i < sim->n; i++)
@@ -193,10 +201,10 @@ static void test_containment(void)
         s.count = 600;
         s.mass = 1.0 / 600;
         s.boundary = b ? TAXIS_REFLECT : TAXIS_PERIODIC;
-        s.sensitivity = 5.0;             /* strong pull: agents race to the walls too */
+        s.sensitivity = 5.0; /* strong pull: agents race to the walls too */
         s.patches = 20;
         s.cfl_action = TAXIS_CFL_CLAMP;
-        s.h_min = 0.03;                  /* keeps the clumps from collapsing to points */
+        s.h_min = 0.03; /* keeps the clumps from collapsing to points */
         s.dt = 1e-2;
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
         CHECK(sim != NULL);
@@ -266,10 +274,12 @@ static void test_threads_identical(void)
         CHECKF(memcmp(sims[0]->x, sims[t]->x, n * sizeof(double)) == 0, "%d threads", t + 1);
         CHECKF(memcmp(sims[0]->y, sims[t]->y, n * sizeof(double)) == 0, "%d threads", t + 1);
         CHECKF(memcmp(sims[0]->u, sims[t]->u, n * sizeof(double)) == 0, "%d threads", t + 1);
-        CHECKF(memcmp(sims[0]->signal->s, sims[t]->signal->s, (size_t)s.patches * s.patches * sizeof(double)) == 0,
+        CHECKF(memcmp(sims[0]->signal->s, sims[t]->signal->s,
+                      (size_t)s.patches * s.patches * sizeof(double)) == 0,
                "%d threads", t + 1);
         CHECK(taxis_detect_link_count(sims[0]->detect) == taxis_detect_link_count(sims[t]->detect));
-        CHECK(memcmp(taxis_detect_states(sims[0]->detect), taxis_detect_states(sims[t]->detect), n * sizeof(int)) == 0);
+        CHECK(memcmp(taxis_detect_states(sims[0]->detect), taxis_detect_states(sims[t]->detect),
+                     n * sizeof(int)) == 0);
     }
     omp_set_num_threads(2);
     for (int t = 0; t < RUNS; t++) taxis_sim_free(sims[t]);
@@ -312,16 +322,23 @@ static void test_zone_lists(void)
              * hold exactly the agents with r <= h_i (r the minimum image
              * distance as detection computes it), each once */
             size_t b = sim->work->nbr_start[i], e = sim->work->nbr_end[i], m = 0;
-            if (e > sim->work->nbr_start[i + 1]) { bad++; continue; }
+            if (e > sim->work->nbr_start[i + 1]) {
+                bad++;
+                continue;
+            }
             qsort(sim->work->nbr + b, e - b, sizeof *sim->work->nbr, cmp_int);
-            for (size_t k = b + 1; k < e; k++) if (sim->work->nbr[k - 1] >= sim->work->nbr[k]) bad++;
+            for (size_t k = b + 1; k < e; k++)
+                if (sim->work->nbr[k - 1] >= sim->work->nbr[k]) bad++;
             for (size_t j = 0; j < sim->n; j++) {
                 if (j == i) continue;
                 double dx = sim->x[i] - sim->x[j], dy = sim->y[i] - sim->y[j];
                 dx -= 2 * a * round(dx / (2 * a));
                 dy -= 2 * a * round(dy / (2 * a));
                 if (sqrt(dx * dx + dy * dy) <= sim->h[i]) {
-                    if (b + m >= e || sim->work->nbr[b + m] != (int)j) { bad++; break; }
+                    if (b + m >= e || sim->work->nbr[b + m] != (int)j) {
+                        bad++;
+                        break;
+                    }
                     m++;
                 }
             }
@@ -351,10 +368,10 @@ static void test_share(void)
             for (size_t ti = 0; ti < sizeof teams / sizeof *teams; ti++) {
                 memset(seen, 0, (m + 1) * sizeof *seen);
                 int tn = 0;
-                #pragma omp parallel num_threads(teams[ti])
+#pragma omp parallel num_threads(teams[ti])
                 {
                     const int t = omp_get_thread_num();
-                    #pragma omp single
+#pragma omp single
                     {
                         tn = omp_get_num_threads();
                         taxis_share_reset(sh, m, tn);
@@ -362,18 +379,19 @@ static void test_share(void)
                     long k;
                     while ((k = taxis_share_next(sh, t)) >= 0) {
                         if (k < (long)m) {
-                            #pragma omp atomic
+#pragma omp atomic
                             seen[k]++;
                         } else {
-                            #pragma omp atomic
-                            seen[m]++;       /* out of range */
+#pragma omp atomic
+                            seen[m]++; /* out of range */
                         }
                     }
                 }
                 size_t bad = 0;
                 for (size_t k = 0; k < m; k++) bad += seen[k] != 1;
-                CHECKF(bad == 0 && seen[m] == 0, "m %zu, team %d, cap %d: %zu items not taken once, %d out of range",
-                       m, tn, caps[ci], bad, seen[m]);
+                CHECKF(bad == 0 && seen[m] == 0,
+                       "m %zu, team %d, cap %d: %zu items not taken once, %d out of range", m, tn, caps[ci],
+                       bad, seen[m]);
             }
             free(seen);
         }
@@ -404,28 +422,28 @@ static void test_share(void)
     const size_t m = 64;
     int owner[64];
     int started0 = 0, done1 = 0;
-    #pragma omp parallel num_threads(2)
+#pragma omp parallel num_threads(2)
     {
         const int t = omp_get_thread_num(), two = omp_get_num_threads() == 2;
-        #pragma omp single
+#pragma omp single
         taxis_share_reset(sh, m, omp_get_num_threads());
-        for (int d = !two || t == 0; !d;) {    /* thread 1: after thread 0's first take */
-            #pragma omp atomic read
+        for (int d = !two || t == 0; !d;) { /* thread 1: after thread 0's first take */
+#pragma omp atomic read
             d = started0;
         }
         long k, got = 0;
         while ((k = taxis_share_next(sh, t)) >= 0) {
             owner[k] = t;
             if (t == 0 && got++ == 0 && two) {
-                #pragma omp atomic write
+#pragma omp atomic write
                 started0 = 1;
                 for (int d = 0; !d;) {
-                    #pragma omp atomic read
+#pragma omp atomic read
                     d = done1;
                 }
             }
-            if (t == 1 && k == 32 + 31) {  /* its own stretch's last */
-                #pragma omp atomic write
+            if (t == 1 && k == 32 + 31) { /* its own stretch's last */
+#pragma omp atomic write
                 done1 = 1;
             }
         }
@@ -493,7 +511,7 @@ static void test_interrupt(void)
     s.detection = 1;
     s.learn_after = 2;
     s.scheme = TAXIS_SCHEME_PDE;
-    s.signal_diffusivity = 0.5;     /* several sub-steps a step */
+    s.signal_diffusivity = 0.5; /* several sub-steps a step */
     s.cfl_action = TAXIS_CFL_CLAMP;
     struct taxis_sim *a = taxis_sim_create(&s, err, sizeof err), *b = taxis_sim_create(&s, err, sizeof err);
     CHECK(a && b);
@@ -527,7 +545,7 @@ static void test_interrupt(void)
     double t0 = omp_get_wtime();
     CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
     CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
-    const double whole = omp_get_wtime() - t0;   /* a prepare and a step */
+    const double whole = omp_get_wtime() - t0; /* a prepare and a step */
     pthread_t th;
     CHECK(pthread_create(&th, NULL, raise_later, NULL) == 0);
     t0 = omp_get_wtime();

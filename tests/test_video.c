@@ -24,14 +24,14 @@
 
 static int failures;
 
-#define CHECK(cond, ...)                                                                       \
-    do {                                                                                       \
-        if (!(cond)) {                                                                         \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);           \
-            fprintf(stderr, __VA_ARGS__);                                                      \
-            fputc('\n', stderr);                                                               \
-            failures++;                                                                        \
-        }                                                                                      \
+#define CHECK(cond, ...)                                                             \
+    do {                                                                             \
+        if (!(cond)) {                                                               \
+            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
+            fprintf(stderr, __VA_ARGS__);                                            \
+            fputc('\n', stderr);                                                     \
+            failures++;                                                              \
+        }                                                                            \
     } while (0)
 
 /* ---- synthetic frames: pure red background, white square moving diagonally */
@@ -65,8 +65,8 @@ struct decoded {
     int pix_fmt;
     int colorspace, color_range, color_primaries;
     int decode_errors;
-    int read_error;             /* last av_read_frame error other than EOF, 0 if none */
-    double duration_s;          /* sum of packet durations */
+    int read_error;    /* last av_read_frame error other than EOF, 0 if none */
+    double duration_s; /* sum of packet durations */
 };
 
 typedef void (*frame_fn)(const AVFrame *f, int index, void *ctx);
@@ -84,8 +84,7 @@ static void drain(AVCodecContext *dec, AVFrame *f, struct decoded *d, frame_fn f
             d->color_range = f->color_range;
             d->color_primaries = f->color_primaries;
         }
-        if (fn)
-            fn(f, d->frames, ctx);
+        if (fn) fn(f, d->frames, ctx);
         d->frames++;
         av_frame_unref(f);
     }
@@ -101,8 +100,7 @@ static int decode_file(const char *path, struct decoded *d, frame_fn fn, void *c
     int ret, status = -1, si;
 
     memset(d, 0, sizeof *d);
-    if (!pkt || !f)
-        goto end;
+    if (!pkt || !f) goto end;
     if ((ret = avformat_open_input(&in, path, NULL, NULL)) < 0) {
         fprintf(stderr, "%s: open: %s\n", path, averr(ret, eb));
         goto end;
@@ -121,16 +119,15 @@ static int decode_file(const char *path, struct decoded *d, frame_fn fn, void *c
     d->width = st->codecpar->width;
     d->height = st->codecpar->height;
     d->pix_fmt = st->codecpar->format;
-    if (!(dec = avcodec_alloc_context3(codec)) ||
-        avcodec_parameters_to_context(dec, st->codecpar) < 0 || avcodec_open2(dec, codec, NULL) < 0) {
+    if (!(dec = avcodec_alloc_context3(codec)) || avcodec_parameters_to_context(dec, st->codecpar) < 0 ||
+        avcodec_open2(dec, codec, NULL) < 0) {
         fprintf(stderr, "%s: cannot open the decoder\n", path);
         goto end;
     }
     for (;;) {
         ret = av_read_frame(in, pkt);
         if (ret < 0) {
-            if (ret != AVERROR_EOF)
-                d->read_error = ret;
+            if (ret != AVERROR_EOF) d->read_error = ret;
             break;
         }
         if (pkt->stream_index == si) {
@@ -143,8 +140,7 @@ static int decode_file(const char *path, struct decoded *d, frame_fn fn, void *c
         }
         av_packet_unref(pkt);
     }
-    if (avcodec_send_packet(dec, NULL) >= 0)
-        drain(dec, f, d, fn, ctx);
+    if (avcodec_send_packet(dec, NULL) >= 0) drain(dec, f, d, fn, ctx);
     status = 0;
 end:
     avcodec_free_context(&dec);
@@ -157,7 +153,7 @@ end:
 /* ---- case: encode / decode ---------------------------------------------- */
 
 struct luma_check {
-    int w, h;                   /* caller's (unpadded) size */
+    int w, h; /* caller's (unpadded) size */
     int bad_square, bad_bg, bad_pad;
     double sq_min, bg_min, bg_max;
 };
@@ -166,8 +162,7 @@ static double mean_luma(const AVFrame *f, int x0, int y0, int x1, int y1)
 {
     double s = 0;
     for (int y = y0; y < y1; y++)
-        for (int x = x0; x < x1; x++)
-            s += f->data[0][(size_t)y * f->linesize[0] + x];
+        for (int x = x0; x < x1; x++) s += f->data[0][(size_t)y * f->linesize[0] + x];
     return s / ((double)(x1 - x0) * (y1 - y0));
 }
 
@@ -182,12 +177,9 @@ static void check_luma(const AVFrame *f, int i, void *ctx)
      * 16 + 219 * 0.2126 = 62.6 (BT.601 would give 81.5). */
     int bx = sx > c->w / 2 ? 2 : c->w - 12, by = sy > c->h / 2 ? 2 : c->h - 12;
     double bg = mean_luma(f, bx, by, bx + 10, by + 10);
-    if (i == 0 || sq < c->sq_min)
-        c->sq_min = sq;
-    if (i == 0 || bg < c->bg_min)
-        c->bg_min = bg;
-    if (i == 0 || bg > c->bg_max)
-        c->bg_max = bg;
+    if (i == 0 || sq < c->sq_min) c->sq_min = sq;
+    if (i == 0 || bg < c->bg_min) c->bg_min = bg;
+    if (i == 0 || bg > c->bg_max) c->bg_max = bg;
     c->bad_square += sq < 200;
     c->bad_bg += fabs(bg - 62.6) > 8;
     /* Padding replicates the last column/row: the padded column (or row)
@@ -239,8 +231,9 @@ static void encode_one(const char *dir, int w, int h)
 {
     char path[1024], note[256], codec[64];
     snprintf(path, sizeof path, "%s/encode_%dx%d.mp4", dir, w, h);
-    struct taxis_video_params p = {.width = w, .height = h, .fps = FPS, .crf = 20,
-                                   .preset = "veryfast", .codec = "libx264"};
+    struct taxis_video_params p = {
+        .width = w, .height = h, .fps = FPS, .crf = 20, .preset = "veryfast", .codec = "libx264"
+    };
     if (write_movie(path, &p, N_FRAMES, note, sizeof note, codec, sizeof codec) < 0) {
         failures++;
         return;
@@ -248,17 +241,17 @@ static void encode_one(const char *dir, int w, int h)
     CHECK(strcmp(codec, "libx264") == 0, "codec %s", codec);
     CHECK(note[0] == '\0', "unexpected note: %s", note);
 
-    struct luma_check lc = {.w = w, .h = h};
+    struct luma_check lc = { .w = w, .h = h };
     struct decoded d;
     if (decode_file(path, &d, check_luma, &lc) < 0) {
         failures++;
         return;
     }
     int ew = (w + 1) & ~1, eh = (h + 1) & ~1;
-    printf("%dx%d: %d frames, %dx%d, %s, %s, %.3f s; square Y min %.1f, background Y %.1f..%.1f\n", w,
-           h, d.frames, d.width, d.height, avcodec_get_name(d.codec),
-           av_get_pix_fmt_name(d.pix_fmt) ? av_get_pix_fmt_name(d.pix_fmt) : "?", d.duration_s,
-           lc.sq_min, lc.bg_min, lc.bg_max);
+    printf("%dx%d: %d frames, %dx%d, %s, %s, %.3f s; square Y min %.1f, background Y %.1f..%.1f\n", w, h,
+           d.frames, d.width, d.height, avcodec_get_name(d.codec),
+           av_get_pix_fmt_name(d.pix_fmt) ? av_get_pix_fmt_name(d.pix_fmt) : "?", d.duration_s, lc.sq_min,
+           lc.bg_min, lc.bg_max);
     CHECK(d.frames == N_FRAMES, "decoded %d frames", d.frames);
     CHECK(d.width == ew && d.height == eh, "size %dx%d, want %dx%d", d.width, d.height, ew, eh);
     CHECK(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
@@ -270,8 +263,8 @@ static void encode_one(const char *dir, int w, int h)
           d.read_error);
     CHECK(fabs(d.duration_s - (double)N_FRAMES / FPS) < 1e-6, "duration %.6f s", d.duration_s);
     CHECK(lc.bad_square == 0, "%d frames with a dark square (min Y %.1f)", lc.bad_square, lc.sq_min);
-    CHECK(lc.bad_bg == 0, "%d frames with background Y off BT.709 red (%.1f..%.1f)", lc.bad_bg,
-          lc.bg_min, lc.bg_max);
+    CHECK(lc.bad_bg == 0, "%d frames with background Y off BT.709 red (%.1f..%.1f)", lc.bad_bg, lc.bg_min,
+          lc.bg_max);
     CHECK(lc.bad_pad == 0, "%d padded edges differ from their neighbour", lc.bad_pad);
 }
 
@@ -354,7 +347,7 @@ static void case_fallback(const char *dir)
 {
     char path[1024], note[256] = "x", codec[64];
     snprintf(path, sizeof path, "%s/fallback.mp4", dir);
-    struct taxis_video_params p = {.width = 64, .height = 48, .fps = FPS, .codec = "nosuchcodec"};
+    struct taxis_video_params p = { .width = 64, .height = 48, .fps = FPS, .codec = "nosuchcodec" };
     if (write_movie(path, &p, N_FRAMES, note, sizeof note, codec, sizeof codec) < 0) {
         failures++;
         return;
@@ -378,7 +371,7 @@ static void case_fallback(const char *dir)
 static void case_errors(const char *dir)
 {
     char err[512] = "", path[1024];
-    struct taxis_video_params p = {.width = 64, .height = 48, .fps = 0};
+    struct taxis_video_params p = { .width = 64, .height = 48, .fps = 0 };
     snprintf(path, sizeof path, "%s/errors.mp4", dir);
     CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "fps 0 accepted");
     printf("fps 0: %s\n", err);
@@ -424,21 +417,15 @@ int main(int argc, char **argv)
         return 2;
     }
     const char *c = argv[1], *dir = argv[2];
-    if (strcmp(c, "encode") == 0)
-        case_encode(dir);
-    else if (strcmp(c, "kill") == 0 && argc >= 4)
-        case_kill(dir, argv[3]);
-    else if (strcmp(c, "fallback") == 0)
-        case_fallback(dir);
-    else if (strcmp(c, "errors") == 0)
-        case_errors(dir);
+    if (strcmp(c, "encode") == 0) case_encode(dir);
+    else if (strcmp(c, "kill") == 0 && argc >= 4) case_kill(dir, argv[3]);
+    else if (strcmp(c, "fallback") == 0) case_fallback(dir);
+    else if (strcmp(c, "errors") == 0) case_errors(dir);
     else {
         fprintf(stderr, "test_video: unknown case '%s'\n", c);
         return 2;
     }
-    if (failures)
-        fprintf(stderr, "test_video %s: %d failure(s)\n", c, failures);
-    else
-        printf("test_video %s: ok\n", c);
+    if (failures) fprintf(stderr, "test_video %s: %d failure(s)\n", c, failures);
+    else printf("test_video %s: ok\n", c);
     return failures ? 1 : 0;
 }

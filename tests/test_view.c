@@ -14,9 +14,9 @@ int main(void)
 {
     struct taxis_scene sc;
     taxis_scene_defaults(&sc);
-    sc.patches = 10;                       /* delta = 0.1 */
+    sc.patches = 10; /* delta = 0.1 */
     sc.view_all = 0;
-    sc.view_x = -0.5;                      /* on the left edge: patches 9 and 0 */
+    sc.view_x = -0.5; /* on the left edge: patches 9 and 0 */
     sc.view_y = 0.0;
     sc.view_half = 0.1;
     struct taxis_view v;
@@ -37,22 +37,28 @@ int main(void)
     memcpy(s->x, x, sizeof x);
     memcpy(s->y, y, sizeof y);
     s->nlinks = 3;
-    s->link_i[0] = 0; s->link_j[0] = 1; s->link_w[0] = 1.0;   /* across the near seam */
-    s->link_i[1] = 3; s->link_j[1] = 4; s->link_w[1] = 2.0;   /* parted by the far one */
-    s->link_i[2] = 1; s->link_j[2] = 2; s->link_w[2] = 3.0;
+    s->link_i[0] = 0;
+    s->link_j[0] = 1;
+    s->link_w[0] = 1.0; /* across the near seam */
+    s->link_i[1] = 3;
+    s->link_j[1] = 4;
+    s->link_w[1] = 2.0; /* parted by the far one */
+    s->link_i[2] = 1;
+    s->link_j[2] = 2;
+    s->link_w[2] = 3.0;
     CHECK(taxis_snapshot_view(s, &v) == 0);
 
     CHECK(s->patches == 2 && s->periodic == 0);
     /* rows 4, 5; columns 9, 0 */
     CHECK(s->signal[0] == 49 && s->signal[1] == 40 && s->signal[2] == 59 && s->signal[3] == 50);
     CHECK(s->density_field[0] == 1049 && s->density_field[3] == 1050);
-    CHECK_NEAR(s->x[0], (0.49 - 1.0 + 0.5) * 5.0, 1e-12);   /* minimum image about cx = -0.5 */
+    CHECK_NEAR(s->x[0], (0.49 - 1.0 + 0.5) * 5.0, 1e-12); /* minimum image about cx = -0.5 */
     CHECK_NEAR(s->x[1], (-0.48 + 0.5) * 5.0, 1e-12);
     CHECK_NEAR(s->y[1], -0.03 * 5.0, 1e-12);
-    CHECK_NEAR(s->x[3], (0.01 - 1.0 + 0.5) * 5.0, 1e-12);   /* outside: kept, drawn clipped */
+    CHECK_NEAR(s->x[3], (0.01 - 1.0 + 0.5) * 5.0, 1e-12); /* outside: kept, drawn clipped */
     CHECK_NEAR(s->x[4], (-0.02 + 0.5) * 5.0, 1e-12);
-    CHECK(s->nlinks == 2 && s->link_w[0] == 1.0 && s->link_w[1] == 3.0 && s->link_i[1] == 1
-          && s->link_j[1] == 2);
+    CHECK(s->nlinks == 2 && s->link_w[0] == 1.0 && s->link_w[1] == 3.0 && s->link_i[1] == 1 &&
+          s->link_j[1] == 2);
     taxis_snapshot_free(s);
 
     if (check_failures) fprintf(stderr, "test_view: %d failures\n", check_failures);

@@ -19,17 +19,17 @@ int main(int argc, char **argv)
         return 2;
     }
     int fps = argc > 2 ? atoi(argv[2]) : 30;
-    struct taxis_video_params p = {.width = W, .height = H, .fps = fps, .crf = 20,
-                                   .preset = "veryfast", .codec = "libx264"};
+    struct taxis_video_params p = {
+        .width = W, .height = H, .fps = fps, .crf = 20, .preset = "veryfast", .codec = "libx264"
+    };
     struct taxis_video *v = taxis_video_open(argv[1], &p, NULL, 0, err, sizeof err);
     if (!v) {
         fprintf(stderr, "video_kill_writer: %s\n", err);
         return 1;
     }
     uint8_t *rgba = malloc((size_t)W * H * 4);
-    if (!rgba)
-        return 1;
-    struct timespec tick = {0, 1000000000L / fps};
+    if (!rgba) return 1;
+    struct timespec tick = { 0, 1000000000L / fps };
     for (long i = 0;; i++) {
         /* A gradient with a bar sweeping across once a second. */
         for (int y = 0; y < H; y++)

@@ -10,7 +10,7 @@ pkgs=(build-essential cmake pkg-config
       libopenmpi-dev openmpi-bin
       slurmctld slurmd slurm-client munge
       zlib1g-dev python3-vtk9
-      clang libclang-rt-14-dev libomp-dev
+      clang libclang-rt-14-dev libomp-dev clang-format-14
       man-db dpkg-dev file git)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -38,9 +38,9 @@ struct taxis_snapshot;
 
 /* What the run pipeline records with the model's state to go on from it. */
 struct taxis_run_marks {
-    long frames;                /* frames handed to PNG and movie by then */
-    long series_bytes;          /* lengths of series.csv, structures.csv and */
-    long structures_bytes;      /* events.csv once the step's rows were written */
+    long frames;           /* frames handed to PNG and movie by then */
+    long series_bytes;     /* lengths of series.csv, structures.csv and */
+    long structures_bytes; /* events.csv once the step's rows were written */
     long events_bytes;
     /* The montage's snapshots taken by then (figure.steps, at most
      * TAXIS_MAX_MONTAGE): its panels are drawn at the end from all of them
@@ -69,8 +69,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
                              const struct taxis_run_marks *marks, char *err, size_t errlen);
 /* Write c to path atomically (path.part, fsync, rename, fsync of the
  * folder). Returns 0, or -1 with err. */
-int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err,
-                           size_t errlen);
+int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err, size_t errlen);
 /* Free c's buffer and zero c (it may be captured into again). */
 void taxis_checkpoint_release(struct taxis_checkpoint *c);
 

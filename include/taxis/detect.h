@@ -24,34 +24,34 @@ enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
  * keys and the two others it reads; taxis_scene_detect_params fills it
  * from a scene. */
 struct taxis_detect_params {
-    int learning;                       /* detection.learning: mu = 1/n, or 0 */
-    long learn_after;                   /* detection.learn_after: the first learning step */
-    double lambda, rho, rho_prime;      /* detection.lambda, rho, rho_prime */
-    int nu;                             /* agents.neighbours: c in theta (>= 0) */
+    int learning;                               /* detection.learning: mu = 1/n, or 0 */
+    long learn_after;                           /* detection.learn_after: the first learning step */
+    double lambda, rho, rho_prime;              /* detection.lambda, rho, rho_prime */
+    int nu;                                     /* agents.neighbours: c in theta (>= 0) */
     enum taxis_threshold_count threshold_count; /* detection.threshold_count */
-    enum taxis_zone_rule zone_rule;     /* detection.zone_rule */
-    int patches;                        /* signal.patches P (>= 1): a structure's area in cells */
+    enum taxis_zone_rule zone_rule;             /* detection.zone_rule */
+    int patches;                                /* signal.patches P (>= 1): a structure's area in cells */
 };
 
 /* What detection reads from phase 1 of a step. Read-only. */
 struct taxis_zone_view {
     size_t n;
-    const double *x, *y;        /* positions before the move */
-    const double *u;            /* density u_i */
-    const double *h;            /* zone radius h_i */
-    const size_t *nbr_start;    /* CSR: the other agents j != i with |xi-xj| <= h_i */
-    const int *nbr;             /* are nbr[nbr_start[i] .. end_i), in any order, where */
-    const size_t *nbr_end;      /* end_i = nbr_end[i], or nbr_start[i+1] if NULL (lists
+    const double *x, *y;     /* positions before the move */
+    const double *u;         /* density u_i */
+    const double *h;         /* zone radius h_i */
+    const size_t *nbr_start; /* CSR: the other agents j != i with |xi-xj| <= h_i */
+    const int *nbr;          /* are nbr[nbr_start[i] .. end_i), in any order, where */
+    const size_t *nbr_end;   /* end_i = nbr_end[i], or nbr_start[i+1] if NULL (lists
                                    may then leave gaps; nbr_start[n] bounds them all) */
     double half_width;
     int periodic;
 };
 
 struct taxis_structure {
-    int id;                     /* persistent id */
-    int members;                /* number of agents */
-    double cx, cy;              /* centroid (periodic-aware, inside the domain) */
-    double area;                /* occupied-cell area */
+    int id;        /* persistent id */
+    int members;   /* number of agents */
+    double cx, cy; /* centroid (periodic-aware, inside the domain) */
+    double area;   /* occupied-cell area */
     double mean_weight, max_weight;
     long birth_step;
 };
@@ -61,8 +61,8 @@ enum taxis_event_kind { TAXIS_EVENT_BIRTH = 0, TAXIS_EVENT_DEATH, TAXIS_EVENT_ME
 struct taxis_event {
     long step;
     enum taxis_event_kind kind;
-    int id;                     /* structure concerned (after the event) */
-    int other;                  /* merge: the id absorbed; split: the id split from; else -1 */
+    int id;    /* structure concerned (after the event) */
+    int other; /* merge: the id absorbed; split: the id split from; else -1 */
 };
 
 struct taxis_detect;
@@ -71,8 +71,7 @@ struct taxis_detect;
  * mu rho' c n, for c others in a zone (nu, or the agent's own count) after
  * n learning steps; and the learning rate mu = 1/n while learning (0 before
  * it starts, or with learning off). The run and `taxis info` both use these. */
-double taxis_detect_threshold(double lambda, double rho, double rho_prime, double mu, double count,
-                              long n);
+double taxis_detect_threshold(double lambda, double rho, double rho_prime, double mu, double count, long n);
 double taxis_detect_learning_rate(int learning, long n);
 
 /* A detector for n agents with the parameters *p (read now, not kept):
@@ -149,15 +148,15 @@ struct taxis_detect_state {
     int next_id;
     double mu, theta, umax, h_low;
     size_t active;
-    const int *state;                   /* n */
-    const int *structure_of;            /* n */
-    const int *prev_sidx;               /* n: index in structures, or -1 */
-    const size_t *link_start;           /* n + 1 */
-    const int *link_j;                  /* link_start[n] */
+    const int *state;         /* n */
+    const int *structure_of;  /* n */
+    const int *prev_sidx;     /* n: index in structures, or -1 */
+    const size_t *link_start; /* n + 1 */
+    const int *link_j;        /* link_start[n] */
     const double *link_w;
     size_t nlinks;
     size_t nst;
-    const struct taxis_structure *st;   /* nst, ordered by id */
+    const struct taxis_structure *st; /* nst, ordered by id */
 };
 
 /* The state, pointing into d (valid until the next update). */
@@ -165,7 +164,7 @@ void taxis_detect_state_view(const struct taxis_detect *d, struct taxis_detect_s
 /* Replace d's state by a copy of v. Returns 0, or -1 with err filled if v
  * does not fit d (agent count, an index out of range, rows not ascending)
  * or memory runs out; d is then unchanged or (out of memory) without links. */
-int taxis_detect_state_restore(struct taxis_detect *d, const struct taxis_detect_state *v,
-                               char *err, size_t errlen);
+int taxis_detect_state_restore(struct taxis_detect *d, const struct taxis_detect_state *v, char *err,
+                               size_t errlen);
 
 #endif

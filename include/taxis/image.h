@@ -7,7 +7,7 @@
 
 struct taxis_image {
     int width, height;
-    uint8_t *rgb;               /* width*height*3, row 0 at the top */
+    uint8_t *rgb; /* width*height*3, row 0 at the top */
 };
 
 /* Write rows of RGBA (stride width*4, row 0 at the top; alpha dropped),
@@ -15,10 +15,10 @@ struct taxis_image {
  * renamed to path. level: zlib level (1 fast, 9 small). Returns 0, or -1
  * with err filled (the file cannot be written; nothing is left under
  * either name). */
-int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height,
-                         int level, char *err, size_t errlen);
-int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height,
-                        int level, char *err, size_t errlen);
+int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height, int level, char *err,
+                         size_t errlen);
+int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height, int level, char *err,
+                        size_t errlen);
 /* The largest image taxis_png_read decodes, checked from the header before
  * any pixel is: 2^27 pixels (384 MiB of RGB, two 8192 x 8192 frames), and
  * 65535 a side. */
@@ -35,17 +35,17 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
 void taxis_image_free(struct taxis_image *img);
 
 struct taxis_diff_tolerance {
-    double min_psnr;            /* dB, default 40 */
-    double min_ssim;            /* default 0.99 */
-    int pixel_threshold;        /* a pixel "differs" if a channel differs by more, default 16 */
-    double max_fraction;        /* allowed share of differing pixels, default 2e-5 */
+    double min_psnr;     /* dB, default 40 */
+    double min_ssim;     /* default 0.99 */
+    int pixel_threshold; /* a pixel "differs" if a channel differs by more, default 16 */
+    double max_fraction; /* allowed share of differing pixels, default 2e-5 */
 };
 
 struct taxis_diff_result {
-    double psnr;                /* dB over all channels, INFINITY if identical */
-    double ssim;                /* mean SSIM on luminance (BT.709), 8x8 windows */
-    int max_diff;               /* largest channel difference */
-    double fraction;            /* share of pixels beyond pixel_threshold */
+    double psnr;     /* dB over all channels, INFINITY if identical */
+    double ssim;     /* mean SSIM on luminance (BT.709), 8x8 windows */
+    int max_diff;    /* largest channel difference */
+    double fraction; /* share of pixels beyond pixel_threshold */
     int pass;
 };
 
@@ -69,7 +69,6 @@ void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
  * difference of each pixel. t NULL: the defaults. Returns 0, -1 if sizes
  * differ, -2 out of memory (r is then no verdict). */
 int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b,
-                        const struct taxis_diff_tolerance *t, struct taxis_diff_result *r,
-                        uint8_t *diff_rgb);
+                        const struct taxis_diff_tolerance *t, struct taxis_diff_result *r, uint8_t *diff_rgb);
 
 #endif

@@ -15,8 +15,8 @@ struct taxis_file {
     FILE *f;
     char path[1200];
     char part[1210];
-    int keep_rows;              /* a log (series, structures, events): kept on failure */
-    int err_no;                 /* errno of the first failed write, 0 none */
+    int keep_rows; /* a log (series, structures, events): kept on failure */
+    int err_no;    /* errno of the first failed write, 0 none */
 };
 
 /* Open path.part. -1 with err: it cannot be created, or path is longer

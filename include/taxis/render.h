@@ -36,8 +36,8 @@ void taxis_renderer_free(struct taxis_renderer *r);
 /* Draw one frame. On return *rgba points to width*height*4 bytes, row 0 at
  * the top, valid until the next call. Returns 0, or -1 with err filled, or
  * TAXIS_RENDER_INTERRUPTED (no frame: *rgba is not set). */
-int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
-                       const uint8_t **rgba, char *err, size_t errlen);
+int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s, const uint8_t **rgba,
+                       char *err, size_t errlen);
 
 /* The following frames are drawn into `frame` (width*height*4 bytes, the
  * caller's, which must stay valid until the next call or free): *rgba of
@@ -58,8 +58,8 @@ void taxis_render_culled(const struct taxis_renderer *r, size_t *particles, size
 /* Pixel coordinates (x right, y down, pixel (i, j) covers [i, i+1) x
  * [j, j+1)) of the domain point (x, y) for a domain of the given half width,
  * in the layout of this renderer (overlays shrink and move the domain). */
-void taxis_render_domain_to_pixel(const struct taxis_renderer *r, double x, double y,
-                                  double half_width, double *px, double *py);
+void taxis_render_domain_to_pixel(const struct taxis_renderer *r, double x, double y, double half_width,
+                                  double *px, double *py);
 
 /* The domain square in frame pixels: left, top, side (y down). */
 void taxis_render_domain_rect(const struct taxis_renderer *r, int *left, int *top, int *side);

@@ -28,27 +28,28 @@ enum taxis_compose { TAXIS_COMPOSE_AUTO = 0, TAXIS_COMPOSE_GL, TAXIS_COMPOSE_CPU
 struct taxis_render_options {
     int width, height;
     enum taxis_backend backend;
-    unsigned layers;                    /* TAXIS_LAYER_* bits */
+    unsigned layers; /* TAXIS_LAYER_* bits */
     enum taxis_colormap colormap;
     enum taxis_scale scale;
-    int range_auto; double range_lo, range_hi;
-    double particle_radius;             /* domain units */
+    int range_auto;
+    double range_lo, range_hi;
+    double particle_radius; /* domain units */
     enum taxis_color_by color_by;
     double particle_rgb[3];
     enum taxis_colormap link_colormap;
-    double link_width;                  /* pixels */
-    enum taxis_link_path link_raster; /* cpu: a raster layer; gl: GL lines */
+    double link_width;                    /* pixels */
+    enum taxis_link_path link_raster;     /* cpu: a raster layer; gl: GL lines */
     enum taxis_link_path particle_raster; /* cpu: discs into that layer; gl: GL points */
-    const char *font;                   /* "" or NULL: find DejaVu Sans */
-    const char *shader_dir;             /* "" or NULL: the shaders built into the library */
+    const char *font;                     /* "" or NULL: find DejaVu Sans */
+    const char *shader_dir;               /* "" or NULL: the shaders built into the library */
     /* Ways to draw the same frame, for tests and measurements (none is a
      * scene key): */
-    int no_cull;                        /* 1: nothing hidden is left out (default 0) */
-    enum taxis_compose compose;         /* heatmap and CPU layer joined: auto (default; OSMesa
+    int no_cull;                 /* 1: nothing hidden is left out (default 0) */
+    enum taxis_compose compose;  /* heatmap and CPU layer joined: auto (default; OSMesa
                                          * on the CPU, EGL in GL), gl or cpu */
-    int timing;                         /* 1: each layer's ms on stderr, GL finished after each
+    int timing;                  /* 1: each layer's ms on stderr, GL finished after each
                                          * (default 0) */
-    const atomic_int *interrupt;        /* polled while a frame is drawn: once non-zero the
+    const atomic_int *interrupt; /* polled while a frame is drawn: once non-zero the
                                          * frame is given up (TAXIS_RENDER_INTERRUPTED), so
                                          * that a run can stop within a second even when a
                                          * frame of millions of links takes seconds; NULL

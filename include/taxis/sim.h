@@ -36,27 +36,27 @@ struct taxis_detect;
 
 /* Phases of a step, for timing (docs/MODEL.md section 5). */
 enum taxis_phase {
-    TAXIS_PHASE_NEIGHBOURS = 0,   /* 1: sort, zones, h_i, u_i */
-    TAXIS_PHASE_DETECT,           /* 2-3: states, links, structures */
-    TAXIS_PHASE_PRODUCE,          /* 4 */
-    TAXIS_PHASE_DIFFUSE,          /* 5 */
-    TAXIS_PHASE_GRADIENT,         /* 6: V_i */
-    TAXIS_PHASE_EVAPORATE,        /* 7 */
-    TAXIS_PHASE_MOVE,             /* 8: A_i, motion, boundaries */
+    TAXIS_PHASE_NEIGHBOURS = 0, /* 1: sort, zones, h_i, u_i */
+    TAXIS_PHASE_DETECT,         /* 2-3: states, links, structures */
+    TAXIS_PHASE_PRODUCE,        /* 4 */
+    TAXIS_PHASE_DIFFUSE,        /* 5 */
+    TAXIS_PHASE_GRADIENT,       /* 6: V_i */
+    TAXIS_PHASE_EVAPORATE,      /* 7 */
+    TAXIS_PHASE_MOVE,           /* 8: A_i, motion, boundaries */
     TAXIS_PHASE_COUNT
 };
 
 /* One row of series.csv. */
 struct taxis_step_stats {
-    long step;                  /* 1-based number of the step just done */
-    double time;                /* step * dt */
+    long step;   /* 1-based number of the step just done */
+    double time; /* step * dt */
     long structures;
     long active;
-    double mass;                /* total agent mass in the domain */
-    double max_density;         /* max u_i */
-    double signal_total;        /* sum of s_p vol_p (the signal's mass) */
-    double cfl;                 /* max dt |V+A| / h_i */
-    long clamped;               /* agents whose move was clamped (cfl_action clamp) */
+    double mass;         /* total agent mass in the domain */
+    double max_density;  /* max u_i */
+    double signal_total; /* sum of s_p vol_p (the signal's mass) */
+    double cfl;          /* max dt |V+A| / h_i */
+    long clamped;        /* agents whose move was clamped (cfl_action clamp) */
 };
 
 /* ---- life ----------------------------------------------------------------- */
@@ -128,10 +128,8 @@ const double *taxis_sim_zone_radius(const struct taxis_sim *sim);
  * (phase 8) of the last step: its move was dt (V_i + A_i), before the
  * boundary and any clamp. Zero before the first step. *vx, *vy are set
  * (either may be NULL). */
-void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx,
-                                    const double **vy);
-void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax,
-                                  const double **ay);
+void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx, const double **vy);
+void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax, const double **ay);
 
 /* The signal s_p of the P x P patches (signal.patches) after the last
  * step's evaporation: P*P values, index iy*P + ix, patch (0, 0) at the

@@ -6,28 +6,28 @@
 #include <stddef.h>
 
 struct taxis_snapshot {
-    long step;                 /* step number after which this was taken */
-    double time;               /* step * dt */
-    double half_width;         /* domain is [-a, a]^2 */
-    int periodic;              /* 1: torus (links crossing an edge are split) */
+    long step;         /* step number after which this was taken */
+    double time;       /* step * dt */
+    double half_width; /* domain is [-a, a]^2 */
+    int periodic;      /* 1: torus (links crossing an edge are split) */
 
-    size_t n;                  /* agents */
-    double *x, *y;             /* positions, n each */
-    double *u;                 /* SPH density u_i */
-    int *state;                /* detection state E_i (0/1), may be NULL */
-    int *structure;            /* structure id or -1, may be NULL */
+    size_t n;       /* agents */
+    double *x, *y;  /* positions, n each */
+    double *u;      /* SPH density u_i */
+    int *state;     /* detection state E_i (0/1), may be NULL */
+    int *structure; /* structure id or -1, may be NULL */
 
-    int patches;               /* P: the grid is P x P */
-    double *signal;            /* P*P, index iy*P + ix, iy = 0 at y = -a (bottom) */
-    double *density_field;     /* P*P SPH density sampled at patch centres, may be NULL */
+    int patches;           /* P: the grid is P x P */
+    double *signal;        /* P*P, index iy*P + ix, iy = 0 at y = -a (bottom) */
+    double *density_field; /* P*P SPH density sampled at patch centres, may be NULL */
 
-    size_t nlinks;             /* detected-structure links */
-    int *link_i, *link_j;      /* agent indices, n each */
-    double *link_w;            /* weights P_ij */
-    size_t link_cap;           /* room in the link arrays (taxis_snapshot_reserve_links) */
+    size_t nlinks;        /* detected-structure links */
+    int *link_i, *link_j; /* agent indices, n each */
+    double *link_w;       /* weights P_ij */
+    size_t link_cap;      /* room in the link arrays (taxis_snapshot_reserve_links) */
 
-    int structures;            /* number of structures at this step */
-    double mean_density;       /* N m / (2a)^2, for colour ranges */
+    int structures;      /* number of structures at this step */
+    double mean_density; /* N m / (2a)^2, for colour ranges */
 };
 
 /* A snapshot with room for n agents, patches x patches patches and nlinks

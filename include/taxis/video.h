@@ -51,14 +51,14 @@
 struct taxis_video;
 
 struct taxis_video_params {
-    int width, height;          /* frame size (odd sizes are padded to even) */
-    int fps;                    /* frames per second (> 0); also the GOP length (1 s) */
-    int crf;                    /* quality, x264 CRF (1-51, else an error); 0 = default 20 (lossless
+    int width, height;  /* frame size (odd sizes are padded to even) */
+    int fps;            /* frames per second (> 0); also the GOP length (1 s) */
+    int crf;            /* quality, x264 CRF (1-51, else an error); 0 = default 20 (lossless
                                    would need High 4:4:4, which players refuse) */
-    const char *preset;         /* x264 preset, e.g. "veryfast"; NULL = "ultrafast"; an
+    const char *preset; /* x264 preset, e.g. "veryfast"; NULL = "ultrafast"; an
                                    unknown name is an error (no fallback) */
-    const char *codec;          /* encoder name, e.g. "libx264"; NULL = "libx264"; fallback if absent */
-    int threads;                /* encoder threads; 0 = TAXIS_VIDEO_THREADS; -1 = libavcodec's
+    const char *codec;  /* encoder name, e.g. "libx264"; NULL = "libx264"; fallback if absent */
+    int threads;        /* encoder threads; 0 = TAXIS_VIDEO_THREADS; -1 = libavcodec's
                                    choice from the cores (the bytes then depend on the machine) */
 };
 
@@ -67,17 +67,16 @@ struct taxis_video_params {
 /* Open path for writing. On fallback to another encoder, *note (may be NULL)
  * receives a message to show the user (empty string otherwise). Returns NULL
  * with err filled. */
-struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p,
-                                     char *note, size_t notelen, char *err, size_t errlen);
+struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p, char *note,
+                                     size_t notelen, char *err, size_t errlen);
 /* Go on with the movie at path, written by taxis_video_open with the same
  * params: its first `frames` frames (a whole number of GOPs) are copied,
  * not re-encoded, into path.resume, which then replaces path and takes the
  * next frames. As every GOP has an encoder of its own, the file ends as
  * the one written without a stop, byte for byte. NULL with err if the
  * movie holds fewer frames or is not this run's (path is left as it was). */
-struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p,
-                                       long frames, char *note, size_t notelen, char *err,
-                                       size_t errlen);
+struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p, long frames,
+                                       char *note, size_t notelen, char *err, size_t errlen);
 /* Encode one frame: RGBA, stride width*4, row 0 at the top. Returns 0 or -1. */
 int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, size_t errlen);
 /* Flush and write the trailer. Returns 0 or -1. Frees v in any case; NULL is

@@ -30,7 +30,6 @@ struct taxis_sim;
 /* The VTK files of the sim's last step into dir, and the collections
  * listing every dump up to it (one every dump_every steps from 0).
  * Returns 0, or -1 with err. */
-int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every, char *err,
-                   size_t errlen);
+int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every, char *err, size_t errlen);
 
 #endif

@@ -1,6 +1,6 @@
 /* coreslots: flock(2) slots for the cores a user's sweeps share
  * (coreslots.h says why). */
-#define _GNU_SOURCE             /* sched_getaffinity */
+#define _GNU_SOURCE /* sched_getaffinity */
 #include "coreslots.h"
 
 #include <errno.h>
@@ -72,14 +72,14 @@ int taxis_coreslots_take(const struct taxis_coreslots *s, int n, int *fds)
         if (fd >= 0) fds[got++] = fd;
     }
     if (got == n) return 1;
-    taxis_coreslots_give(got, fds);   /* all or none: a run needs them all */
+    taxis_coreslots_give(got, fds); /* all or none: a run needs them all */
     return 0;
 }
 
 void taxis_coreslots_give(int n, int *fds)
 {
     for (int i = 0; i < n; i++) {
-        if (fds[i] >= 0) close(fds[i]);   /* closing the description drops the lock */
+        if (fds[i] >= 0) close(fds[i]); /* closing the description drops the lock */
         fds[i] = -1;
     }
 }

@@ -18,8 +18,8 @@
 #define TAXIS_CORESLOTS_H
 
 struct taxis_coreslots {
-    char dir[512];      /* "" when slots are not in use */
-    int cores;          /* slot files 0 .. cores-1 */
+    char dir[512]; /* "" when slots are not in use */
+    int cores;     /* slot files 0 .. cores-1 */
 };
 
 /* Find or make the slot folder for the CORES cores of this process.

@@ -14,19 +14,19 @@
 #include "progress.h"
 #include "taxis/video.h"
 
-enum { SLOTS = 4, WRITERS = 3 };            /* SLOTS even: PNG writer w takes slots w, w + 2 */
+enum { SLOTS = 4, WRITERS = 3 }; /* SLOTS even: PNG writer w takes slots w, w + 2 */
 enum { W_PNG = 0, W_PNG2 = 1, W_VIDEO = 2 };
 
 struct frame_slot {
     uint8_t *rgba;
     long step;
-    unsigned pending;           /* bit w: writer w has yet to take it */
+    unsigned pending; /* bit w: writer w has yet to take it */
 };
 
 struct writer {
     struct taxis_framequeue *q;
-    int w;                      /* W_PNG, W_PNG2 or W_VIDEO */
-    double seconds;             /* spent writing */
+    int w;          /* W_PNG, W_PNG2 or W_VIDEO */
+    double seconds; /* spent writing */
 };
 
 struct taxis_framequeue {
@@ -34,24 +34,23 @@ struct taxis_framequeue {
     struct taxis_diff_tolerance tol;
     struct taxis_reference_summary ref;
     struct frame_slot slot[SLOTS];
-    int head;                   /* next slot to fill */
-    unsigned writers;           /* bits of the writers wanted */
-    unsigned started;           /* bits of the writers whose threads run */
-    int done;                   /* no more frames */
-    int finished;               /* the writers joined */
-    int failed;                 /* under mu, with err */
+    int head;         /* next slot to fill */
+    unsigned writers; /* bits of the writers wanted */
+    unsigned started; /* bits of the writers whose threads run */
+    int done;         /* no more frames */
+    int finished;     /* the writers joined */
+    int failed;       /* under mu, with err */
     char err[2048];
     pthread_mutex_t mu;
     pthread_cond_t cv;
     pthread_t thread[WRITERS];
     struct writer wr[WRITERS];
-    uint8_t *rgb;               /* scratch for the reference comparison */
+    uint8_t *rgb; /* scratch for the reference comparison */
     uint8_t *diff;
 };
 
 /* Keep the worst frame: the first failure, else the lowest PSNR. */
-static void reference_tally(struct taxis_reference_summary *ref, const struct taxis_diff_result *r,
-                            long step)
+static void reference_tally(struct taxis_reference_summary *ref, const struct taxis_diff_result *r, long step)
 {
     ref->compared++;
     if (ref->compared == 1 || r->psnr < ref->worst.psnr || (!r->pass && ref->worst.pass)) {
@@ -81,11 +80,10 @@ static void compare_reference(struct taxis_framequeue *q, const struct frame_slo
     struct taxis_diff_result r;
     int cmp = taxis_image_compare(&act, &ref, &q->tol, &r, q->diff);
     if (cmp != 0) {
-        if (cmp == -2)
-            fprintf(stderr, "taxis: reference: out of memory comparing %s\n", path);
+        if (cmp == -2) fprintf(stderr, "taxis: reference: out of memory comparing %s\n", path);
         else
-            fprintf(stderr, "taxis: reference: %s is %dx%d, frames are %dx%d\n", path, ref.width,
-                    ref.height, width, height);
+            fprintf(stderr, "taxis: reference: %s is %dx%d, frames are %dx%d\n", path, ref.width, ref.height,
+                    width, height);
         q->ref.failed++;
         taxis_image_free(&ref);
         return;
@@ -179,8 +177,8 @@ static void release(struct taxis_framequeue *q)
     free(q);
 }
 
-struct taxis_framequeue *taxis_framequeue_start(const struct taxis_framequeue_params *p,
-                                                char *err, size_t errlen)
+struct taxis_framequeue *taxis_framequeue_start(const struct taxis_framequeue_params *p, char *err,
+                                                size_t errlen)
 {
     struct taxis_framequeue *q = calloc(1, sizeof *q);
     if (!q) goto nomem;
@@ -196,12 +194,13 @@ struct taxis_framequeue *taxis_framequeue_start(const struct taxis_framequeue_pa
     pthread_cond_init(&q->cv, NULL);
     const int want[WRITERS] = { p->frames_dir || p->reference, p->frames_dir && !p->reference,
                                 p->video != NULL };
-    for (int w = 0; w < WRITERS; w++) if (want[w]) q->writers |= 1u << w;
+    for (int w = 0; w < WRITERS; w++)
+        if (want[w]) q->writers |= 1u << w;
     for (int w = 0; w < WRITERS; w++) {
         if (!want[w]) continue;
         q->wr[w] = (struct writer){ q, w, 0.0 };
         if (pthread_create(&q->thread[w], NULL, writer_main, &q->wr[w])) {
-            taxis_framequeue_free(q);       /* joins the writers already started */
+            taxis_framequeue_free(q); /* joins the writers already started */
             snprintf(err, errlen, "cannot start the frame writer");
             return NULL;
         }
@@ -223,8 +222,8 @@ uint8_t *taxis_framequeue_acquire(struct taxis_framequeue *q)
     return buf;
 }
 
-int taxis_framequeue_commit(struct taxis_framequeue *q, long step, const uint8_t *rgba,
-                            char *err, size_t errlen)
+int taxis_framequeue_commit(struct taxis_framequeue *q, long step, const uint8_t *rgba, char *err,
+                            size_t errlen)
 {
     struct frame_slot *s = &q->slot[q->head];
     if (rgba != s->rgba) memcpy(s->rgba, rgba, (size_t)q->p.width * q->p.height * 4);

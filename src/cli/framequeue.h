@@ -15,10 +15,10 @@ struct taxis_video;
 struct taxis_framequeue;
 
 struct taxis_framequeue_params {
-    int width, height;          /* of every frame */
-    const char *frames_dir;     /* write <frames_dir>/NNNNNN.png; NULL: no PNG */
-    struct taxis_video *video;  /* encode each frame (not owned); NULL: no movie */
-    const char *reference;      /* compare with <reference>/NNNNNN.png; NULL: none */
+    int width, height;                      /* of every frame */
+    const char *frames_dir;                 /* write <frames_dir>/NNNNNN.png; NULL: no PNG */
+    struct taxis_video *video;              /* encode each frame (not owned); NULL: no movie */
+    const char *reference;                  /* compare with <reference>/NNNNNN.png; NULL: none */
     const struct taxis_diff_tolerance *tol; /* of the comparison; NULL: the defaults */
 };
 
@@ -31,8 +31,8 @@ struct taxis_reference_summary {
 };
 
 /* Start the writer threads. NULL: err says why. */
-struct taxis_framequeue *taxis_framequeue_start(const struct taxis_framequeue_params *p,
-                                                char *err, size_t errlen);
+struct taxis_framequeue *taxis_framequeue_start(const struct taxis_framequeue_params *p, char *err,
+                                                size_t errlen);
 
 /* The next free slot's buffer (width * height * 4 bytes), waiting for one. */
 uint8_t *taxis_framequeue_acquire(struct taxis_framequeue *q);
@@ -40,8 +40,8 @@ uint8_t *taxis_framequeue_acquire(struct taxis_framequeue *q);
 /* Hand the acquired slot over as the frame of step. rgba: the frame, copied
  * into the slot unless it is the slot's own buffer. -1: a writer has failed
  * (err says how); the frame is still queued. */
-int taxis_framequeue_commit(struct taxis_framequeue *q, long step, const uint8_t *rgba,
-                            char *err, size_t errlen);
+int taxis_framequeue_commit(struct taxis_framequeue *q, long step, const uint8_t *rgba, char *err,
+                            size_t errlen);
 
 /* Wait until every committed frame is written (the writers go on): a
  * checkpoint then knows the files hold them. */

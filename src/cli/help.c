@@ -3,48 +3,64 @@
 
 #include <string.h>
 
-#define TOLERANCE_OPTIONS                                                                        \
-    { "--min-psnr", "DB", "A frame passes with a PSNR of at least DB decibels over all channels " \
-                          "(default 40)." },                                                     \
-    { "--min-ssim", "S", "... and an SSIM of at least S, the mean over 8x8 windows of the BT.709 " \
-                         "luminance (default 0.99)." },                                          \
-    { "--pixel-threshold", "N", "A pixel differs when one of its channels differs by more than N " \
-                                "levels (default 16)." },                                        \
-    { "--max-fraction", "F", "... and a frame passes with at most this share F of differing pixels " \
-                             "(default 2e-5: one pixel of a 256x256 frame)." }
+#define TOLERANCE_OPTIONS                                                           \
+    { "--min-psnr", "DB",                                                           \
+      "A frame passes with a PSNR of at least DB decibels over all channels "       \
+      "(default 40)." },                                                            \
+        { "--min-ssim", "S",                                                        \
+          "... and an SSIM of at least S, the mean over 8x8 windows of the BT.709 " \
+          "luminance (default 0.99)." },                                            \
+        { "--pixel-threshold", "N",                                                 \
+          "A pixel differs when one of its channels differs by more than N "        \
+          "levels (default 16)." },                                                 \
+    {                                                                               \
+        "--max-fraction", "F",                                                      \
+            "... and a frame passes with at most this share F of differing pixels " \
+            "(default 2e-5: one pixel of a 256x256 frame)."                         \
+    }
 
 static const struct taxis_help_option run_options[] = {
-    { "SCENE", NULL, "The scene: a YAML file of sections (domain, agents, signal, detection, time, "
-                     "render, video, output, figure); every key is optional (docs/SCENE.md)." },
-    { "--out", "DIR", "Write the run into DIR (default out/NAME, NAME the scene's name). A DIR "
-                      "that already holds a run's files is refused (exit 2) unless --force." },
-    { "--force", NULL, "First remove every file an earlier run wrote into DIR, so that no file of "
-                       "it is left mixed with the new ones." },
-    { "--resume", "DIR", "Go on with the run in DIR from its checkpoint (the scene is "
-                         "DIR/scene.resolved.yaml; no SCENE, --out, --force or --reference): "
-                         "frames, dumps, series and movie end as if the run had never stopped. "
-                         "With --set time.steps=N (larger) a finished run is extended." },
-    { "--set", "KEY=VALUE", "Override one scene key after the file is read, validated like the "
-                            "file; repeatable, later ones win. Lists are comma-separated: "
-                            "--set render.layers=particles,links." },
-    { "--threads", "N", "Threads for the simulation and the renderer (default: OpenMP's). The "
-                        "results are the same bits for any N." },
-    { "--quiet", NULL, "Print nothing but errors (also -q). Otherwise a progress bar on a "
-                       "terminal, one summary line when not." },
-    { "--reference", "DIR", "Compare every frame with the PNG of the same name in DIR (a folder "
-                            "of frames, or a run folder: its frames/). DIR is checked before the "
-                            "run: missing or without frames, exit 2 and nothing is run. A "
-                            "reference frame that the run does not produce is a failure "
-                            "(missing). Each failing frame gets frames/NNNNNN.diff.png; a summary "
-                            "names the worst frame; exit 1 on any failure." },
-    { "--timing", NULL, "At the end, print each stage's milliseconds a frame (simulate, draw, "
-                        "PNG, encode) on stderr." },
+    { "SCENE", NULL,
+      "The scene: a YAML file of sections (domain, agents, signal, detection, time, "
+      "render, video, output, figure); every key is optional (docs/SCENE.md)." },
+    { "--out", "DIR",
+      "Write the run into DIR (default out/NAME, NAME the scene's name). A DIR "
+      "that already holds a run's files is refused (exit 2) unless --force." },
+    { "--force", NULL,
+      "First remove every file an earlier run wrote into DIR, so that no file of "
+      "it is left mixed with the new ones." },
+    { "--resume", "DIR",
+      "Go on with the run in DIR from its checkpoint (the scene is "
+      "DIR/scene.resolved.yaml; no SCENE, --out, --force or --reference): "
+      "frames, dumps, series and movie end as if the run had never stopped. "
+      "With --set time.steps=N (larger) a finished run is extended." },
+    { "--set", "KEY=VALUE",
+      "Override one scene key after the file is read, validated like the "
+      "file; repeatable, later ones win. Lists are comma-separated: "
+      "--set render.layers=particles,links." },
+    { "--threads", "N",
+      "Threads for the simulation and the renderer (default: OpenMP's). The "
+      "results are the same bits for any N." },
+    { "--quiet", NULL,
+      "Print nothing but errors (also -q). Otherwise a progress bar on a "
+      "terminal, one summary line when not." },
+    { "--reference", "DIR",
+      "Compare every frame with the PNG of the same name in DIR (a folder "
+      "of frames, or a run folder: its frames/). DIR is checked before the "
+      "run: missing or without frames, exit 2 and nothing is run. A "
+      "reference frame that the run does not produce is a failure "
+      "(missing). Each failing frame gets frames/NNNNNN.diff.png; a summary "
+      "names the worst frame; exit 1 on any failure." },
+    { "--timing", NULL,
+      "At the end, print each stage's milliseconds a frame (simulate, draw, "
+      "PNG, encode) on stderr." },
     TOLERANCE_OPTIONS,
-    { "--update-reference", NULL, "With --reference: after the run, copy its frames into DIR "
-                                  "(a run folder's frames/) instead of failing on a difference, "
-                                  "and remove DIR's frames the run no longer produces. For "
-                                  "updating a project's own references on purpose: look at the "
-                                  "frames first." },
+    { "--update-reference", NULL,
+      "With --reference: after the run, copy its frames into DIR "
+      "(a run folder's frames/) instead of failing on a difference, "
+      "and remove DIR's frames the run no longer produces. For "
+      "updating a project's own references on purpose: look at the "
+      "frames first." },
     { "--help", NULL, "Print this help and exit." },
     { NULL, NULL, NULL }
 };
@@ -57,12 +73,14 @@ static const struct taxis_help_option info_options[] = {
 };
 
 static const struct taxis_help_option diff_options[] = {
-    { "A B", NULL, "Two PNG files, or two folders: every NNNNNN.png of A is compared with the "
-                   "one of the same name in B (a run folder stands for its frames/); a frame "
-                   "present on one side only is a failure (missing)." },
-    { "--out", "PATH", "Two files: write a diff image to PATH (A in grey, the differences in red, "
-                       "amplified). Two folders: write NNNNNN.diff.png of each failing frame into "
-                       "the folder PATH." },
+    { "A B", NULL,
+      "Two PNG files, or two folders: every NNNNNN.png of A is compared with the "
+      "one of the same name in B (a run folder stands for its frames/); a frame "
+      "present on one side only is a failure (missing)." },
+    { "--out", "PATH",
+      "Two files: write a diff image to PATH (A in grey, the differences in red, "
+      "amplified). Two folders: write NNNNNN.diff.png of each failing frame into "
+      "the folder PATH." },
     TOLERANCE_OPTIONS,
     { "--help", NULL, "Print this help and exit." },
     { NULL, NULL, NULL }
@@ -70,8 +88,9 @@ static const struct taxis_help_option diff_options[] = {
 
 static const struct taxis_help_option figure_options[] = {
     { "OUT.png", NULL, "The figure to write." },
-    { "RUNDIR", NULL, "Run folders whose scenes had figure.steps: their panels/ are composed, "
-                      "one block of rows per run." },
+    { "RUNDIR", NULL,
+      "Run folders whose scenes had figure.steps: their panels/ are composed, "
+      "one block of rows per run." },
     { "--caption", "TEXT", "The caption (default: the first run's key parameters)." },
     { "--columns", "N", "Panels a row (default: automatic)." },
     { "--font", "TTF", "Font file for the labels (default: DejaVu Sans)." },
@@ -80,26 +99,30 @@ static const struct taxis_help_option figure_options[] = {
 };
 
 static const struct taxis_help_option sweep_options[] = {
-    { "SWEEP.yaml", NULL, "The sweep file: the scene (a path relative to the file), the keys set "
-                          "for every run, the keys varied (every combination is a point) and the "
-                          "seeds (docs/SWEEPS.md)." },
-    { "--out", "DIR", "Write the sweep into DIR: runs/RUN/ (one taxis run folder a run), "
-                      "results.csv, sweep.png. Running it again into DIR resumes it." },
+    { "SWEEP.yaml", NULL,
+      "The sweep file: the scene (a path relative to the file), the keys set "
+      "for every run, the keys varied (every combination is a point) and the "
+      "seeds (docs/SWEEPS.md)." },
+    { "--out", "DIR",
+      "Write the sweep into DIR: runs/RUN/ (one taxis run folder a run), "
+      "results.csv, sweep.png. Running it again into DIR resumes it." },
     { "--jobs", "N", "Runs at a time on this machine." },
     { "--set", "KEY=VALUE", "Override one scene key in every run; repeatable." },
     { "--task", "I", "Run only run I (0-based): one task of a Slurm job array." },
     { "--collect", NULL, "Gather the runs already done into results.csv and sweep.png." },
-    { "--slurm", NULL, "Print a Slurm batch script: a job array of --task runs and a --collect "
-                       "job that depends on it." },
+    { "--slurm", NULL,
+      "Print a Slurm batch script: a job array of --task runs and a --collect "
+      "job that depends on it." },
     { "--quiet", NULL, "Print nothing but errors (also -q)." },
     { "--help", NULL, "Print this help and exit." },
     { NULL, NULL, NULL }
 };
 
 const struct taxis_help_command taxis_help_commands[] = {
-    { "run", "SCENE [--out DIR] [--force] [--set KEY=VALUE]... [--threads N] [--quiet] "
-             "[--reference DIR [--update-reference] [tolerance]] | --resume DIR [--set "
-             "time.steps=N] [--threads N] [--quiet]",
+    { "run",
+      "SCENE [--out DIR] [--force] [--set KEY=VALUE]... [--threads N] [--quiet] "
+      "[--reference DIR [--update-reference] [tolerance]] | --resume DIR [--set "
+      "time.steps=N] [--threads N] [--quiet]",
       "simulate a scene, render its frames and movie, write its data files",
       "Simulates the scene step by step, renders a frame every render.every steps (and step 0), "
       "encodes them into movie.mp4 and writes the data files into DIR: scene.resolved.yaml (the "
@@ -115,8 +138,7 @@ const struct taxis_help_command taxis_help_commands[] = {
       "then the derived numbers: the patch size, the signal scheme's stability numbers and "
       "sub-steps, the detection threshold theta and the zone radius expected at the mean density.",
       info_options },
-    { "diff", "A B [--out PATH] [tolerance]",
-      "compare two frames, or two folders of frames",
+    { "diff", "A B [--out PATH] [tolerance]", "compare two frames, or two folders of frames",
       "Prints the PSNR, the SSIM, the largest channel difference and the share of differing "
       "pixels of two PNG files and says whether they are within the tolerance. For two folders, "
       "one line a frame that fails or is missing and one summary: frames compared, failed, "
@@ -128,8 +150,9 @@ const struct taxis_help_command taxis_help_commands[] = {
       "one block of rows per run, with one shared colorbar when the runs share a colour range "
       "(e.g. the paper's Fig. 3 rows at two diffusivities).",
       figure_options },
-    { "sweep", "SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet] "
-               "[--task I | --collect | --slurm]",
+    { "sweep",
+      "SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet] "
+      "[--task I | --collect | --slurm]",
       "run one scene over a grid of parameter values and seeds",
       "Runs the sweep file's scene over every combination of its varied values and seeds, each "
       "run a taxis run folder in DIR/runs, the table of results in DIR/results.csv and the "
@@ -171,10 +194,10 @@ const struct taxis_help_command *taxis_help_find(const char *name)
  * the caller has printed the first line up to column `first` */
 static void wrap(FILE *f, const char *text, int first, int indent, int width)
 {
-    int col = first, fresh = 1;     /* fresh: no word yet on this line */
+    int col = first, fresh = 1; /* fresh: no word yet on this line */
     const char *p = text;
     while (*p) {
-        if (*p == '\n') {           /* a paragraph break: "\n\n" */
+        if (*p == '\n') { /* a paragraph break: "\n\n" */
             while (*p == '\n') p++;
             fprintf(f, "\n\n%*s", indent, "");
             col = indent;

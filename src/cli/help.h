@@ -8,16 +8,16 @@
 #include <stdio.h>
 
 struct taxis_help_option {
-    const char *flag;           /* "--out", or "SCENE" for an operand */
-    const char *arg;            /* its argument ("DIR"), or NULL */
-    const char *text;           /* what it does: one paragraph, no line breaks */
+    const char *flag; /* "--out", or "SCENE" for an operand */
+    const char *arg;  /* its argument ("DIR"), or NULL */
+    const char *text; /* what it does: one paragraph, no line breaks */
 };
 
 struct taxis_help_command {
-    const char *name;           /* "run" */
-    const char *synopsis;       /* what follows the name on the usage line */
-    const char *summary;        /* one line */
-    const char *description;    /* paragraphs separated by "\n\n", lines unbroken */
+    const char *name;                        /* "run" */
+    const char *synopsis;                    /* what follows the name on the usage line */
+    const char *summary;                     /* one line */
+    const char *description;                 /* paragraphs separated by "\n\n", lines unbroken */
     const struct taxis_help_option *options; /* ended by an entry whose flag is NULL */
 };
 

@@ -30,15 +30,19 @@ static int parse_double(const char *s, double *v)
 {
     char *end;
     *v = strtod(s, &end);
-    return end != s && !*end && *v == *v;   /* (not NaN) */
+    return end != s && !*end && *v == *v; /* (not NaN) */
 }
 
 /* One of diff's tolerance flags at argv[*i] (with its value): 1 taken,
  * 0 not one of them, -1 taken but its value is missing or out of range. */
 static int tolerance_flag(int argc, char **argv, int *i, struct taxis_diff_tolerance *t)
 {
-    static const struct { const char *flag; double lo, hi; int integer; } flags[] = {
-        { "--min-psnr", 0, INFINITY, 0 },   /* identical images: an infinite PSNR */
+    static const struct {
+        const char *flag;
+        double lo, hi;
+        int integer;
+    } flags[] = {
+        { "--min-psnr", 0, INFINITY, 0 }, /* identical images: an infinite PSNR */
         { "--min-ssim", -1, 1, 0 },
         { "--pixel-threshold", 0, 255, 1 },
         { "--max-fraction", 0, 1, 0 },
@@ -97,8 +101,8 @@ static int cmd_diff(int argc, char **argv)
         return rc;
     }
     if (a.width != b.width || a.height != b.height) {
-        fprintf(stderr, "taxis diff: sizes differ: %s is %dx%d, %s is %dx%d\n", files[0], a.width,
-                a.height, files[1], b.width, b.height);
+        fprintf(stderr, "taxis diff: sizes differ: %s is %dx%d, %s is %dx%d\n", files[0], a.width, a.height,
+                files[1], b.width, b.height);
         taxis_image_free(&a);
         taxis_image_free(&b);
         return 1;
@@ -142,9 +146,11 @@ static int cmd_figure(int argc, char **argv)
         double v;
         if (!strcmp(a, "--caption") && i + 1 < argc) caption = argv[++i];
         else if (!strcmp(a, "--font") && i + 1 < argc) font = argv[++i];
-        else if (!strcmp(a, "--columns") && i + 1 < argc && parse_double(argv[i + 1], &v) &&
-                 v >= 0 && v <= 64 && v == floor(v)) { columns = (int)v; i++; }
-        else if (a[0] != '-' && !out) out = a;
+        else if (!strcmp(a, "--columns") && i + 1 < argc && parse_double(argv[i + 1], &v) && v >= 0 &&
+                 v <= 64 && v == floor(v)) {
+            columns = (int)v;
+            i++;
+        } else if (a[0] != '-' && !out) out = a;
         else if (a[0] != '-') runs[nruns++] = a;
         else {
             free(runs);
@@ -210,7 +216,7 @@ static int cmd_run(const char *cmd, int argc, char **argv)
     }
     if (a.resume && (a.scene || a.out || a.force || a.reference)) {
         fprintf(stderr, "taxis run: --resume DIR takes no scene, --out, --force or --reference "
-                "(the scene is DIR/scene.resolved.yaml)\n");
+                        "(the scene is DIR/scene.resolved.yaml)\n");
         goto done;
     }
     if (!a.scene && !a.resume) {
@@ -251,7 +257,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(cmd, "--version")) return taxis_version_print(stdout);
-    if (!strcmp(cmd, "--list-keys")) {   /* for the shell completion */
+    if (!strcmp(cmd, "--list-keys")) { /* for the shell completion */
         for (int i = 0; i < taxis_scene_key_count(); i++) puts(taxis_scene_key_name(i));
         return 0;
     }

@@ -33,8 +33,8 @@ void taxis_progress_update(struct taxis_progress *p, long done, long frames)
     char bar[64];
     for (int i = 0; i < width; i++) bar[i] = i < fill ? '#' : '.';
     bar[width] = 0;
-    fprintf(stderr, "\r[%s] %ld/%ld steps  %.1f steps/s  %ld frames  ETA %.0fs   ", bar, done,
-            p->total, rate, frames, eta);
+    fprintf(stderr, "\r[%s] %ld/%ld steps  %.1f steps/s  %ld frames  ETA %.0fs   ", bar, done, p->total, rate,
+            frames, eta);
     fflush(stderr);
 }
 
@@ -43,6 +43,6 @@ void taxis_progress_end(struct taxis_progress *p, long done, long frames, const 
     if (p->quiet) return;
     double el = taxis_now() - p->start;
     if (p->tty) fprintf(stderr, "\r%80s\r", "");
-    fprintf(stderr, "taxis: %s: %ld/%ld steps, %ld frames in %.2f s (%.1f steps/s)\n", status, done,
-            p->total, frames, el, el > 0 ? done / el : 0.0);
+    fprintf(stderr, "taxis: %s: %ld/%ld steps, %ld frames in %.2f s (%.1f steps/s)\n", status, done, p->total,
+            frames, el, el > 0 ? done / el : 0.0);
 }

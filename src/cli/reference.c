@@ -63,8 +63,8 @@ long taxis_frames_list(const char *dir, long **steps, char *err, size_t errlen)
     return n;
 }
 
-int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_empty,
-                         char *err, size_t errlen)
+int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_empty, char *err,
+                         size_t errlen)
 {
     char sub[4096];
     snprintf(sub, sizeof sub, "%s/frames", path);
@@ -111,9 +111,9 @@ static int diff_one(const char *a, const char *b, const char *outdir, long step,
     const int same_size = ia.width == ib.width && ia.height == ib.height;
     uint8_t *diff = outdir && same_size ? taxis_malloc2((size_t)ia.width * ia.height, 3) : NULL;
     if (same_size && (!outdir || diff)) cmp = taxis_image_compare(&ia, &ib, tol, r, diff);
-    if (same_size && cmp != 0) {    /* no room for the difference image, or for the comparison */
-        fprintf(stderr, "taxis diff: out of memory comparing two %dx%d images (frame %06ld)\n",
-                ia.width, ia.height, step);
+    if (same_size && cmp != 0) { /* no room for the difference image, or for the comparison */
+        fprintf(stderr, "taxis diff: out of memory comparing two %dx%d images (frame %06ld)\n", ia.width,
+                ia.height, step);
         rc = DIFF_NO_MEMORY;
     } else if (!same_size) {
         fprintf(f, "%06ld FAIL: sizes differ (%dx%d, %dx%d)\n", step, ia.width, ia.height, ib.width,
@@ -121,8 +121,8 @@ static int diff_one(const char *a, const char *b, const char *outdir, long step,
         *r = (struct taxis_diff_result){ .psnr = 0, .ssim = 0, .max_diff = 255, .fraction = 1 };
         rc = DIFF_FAIL;
     } else if (!r->pass) {
-        fprintf(f, "%06ld FAIL: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ\n", step,
-                r->psnr, r->ssim, r->max_diff, 100.0 * r->fraction);
+        fprintf(f, "%06ld FAIL: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ\n", step, r->psnr,
+                r->ssim, r->max_diff, 100.0 * r->fraction);
         rc = DIFF_FAIL;
         if (diff) {
             snprintf(pa, sizeof pa, "%s/%06ld.diff.png", outdir, step);
@@ -176,7 +176,7 @@ int taxis_frames_diff(const char *a, const char *b, const struct taxis_diff_tole
         }
         struct taxis_diff_result r;
         int rc = diff_one(da, db, outdir, sa[i], tol, &r, f);
-        if (rc == DIFF_NO_MEMORY) {    /* no verdict: an error (exit 1), not a FAIL */
+        if (rc == DIFF_NO_MEMORY) { /* no verdict: an error (exit 1), not a FAIL */
             free(sa);
             free(sb);
             return 1;
@@ -212,8 +212,7 @@ static int copy_file(const char *src, const char *dst, char *err, size_t errlen)
     FILE *in = fopen(src, "rb"), *out = in ? fopen(tmp, "wb") : NULL;
     int ok = in && out;
     char buf[1 << 16];
-    for (size_t k; ok && (k = fread(buf, 1, sizeof buf, in)) > 0;)
-        ok = fwrite(buf, 1, k, out) == k;
+    for (size_t k; ok && (k = fread(buf, 1, sizeof buf, in)) > 0;) ok = fwrite(buf, 1, k, out) == k;
     ok = ok && !ferror(in);
     if (in) fclose(in);
     if (out && fclose(out) != 0) ok = 0;
@@ -226,8 +225,8 @@ static int copy_file(const char *src, const char *dst, char *err, size_t errlen)
     return 0;
 }
 
-int taxis_frames_update(const char *frames, const char *refdir, long *copied, long *removed,
-                        char *err, size_t errlen)
+int taxis_frames_update(const char *frames, const char *refdir, long *copied, long *removed, char *err,
+                        size_t errlen)
 {
     *copied = *removed = 0;
     long *sf = NULL, *sr = NULL;

@@ -18,8 +18,8 @@ long taxis_frames_list(const char *dir, long **steps, char *err, size_t errlen);
  * folder (it has frames/), else path. 0, or -1 (err: path is no folder, or
  * holds no frame; with allow_empty a folder without frames, or a path not
  * there yet, is accepted). */
-int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_empty,
-                         char *err, size_t errlen);
+int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_empty, char *err,
+                         size_t errlen);
 
 /* taxis diff A B of two folders: every frame of either side, compared by
  * name; a frame on one side only is missing. One line a frame that fails
@@ -34,7 +34,7 @@ int taxis_frames_diff(const char *a, const char *b, const struct taxis_diff_tole
  * refdir (created if need be; each copy written whole, then renamed), and
  * remove refdir's frames that `frames` does not have. *copied, *removed:
  * the counts. 0, or -1 with err. */
-int taxis_frames_update(const char *frames, const char *refdir, long *copied, long *removed,
-                        char *err, size_t errlen);
+int taxis_frames_update(const char *frames, const char *refdir, long *copied, long *removed, char *err,
+                        size_t errlen);
 
 #endif

@@ -20,20 +20,20 @@
 enum { SNAPS = 2 };
 
 struct taxis_renderstage {
-    struct taxis_render_options ro;     /* the caller's, but for interrupt: &give_up */
-    atomic_int give_up;         /* set by taxis_renderstage_drain_within: stop drawing */
-    const atomic_int *interrupt; /* the caller's (its options'): acquire waits no more */
-    int threads;                /* --threads, for this thread's OpenMP teams */
+    struct taxis_render_options ro; /* the caller's, but for interrupt: &give_up */
+    atomic_int give_up;             /* set by taxis_renderstage_drain_within: stop drawing */
+    const atomic_int *interrupt;    /* the caller's (its options'): acquire waits no more */
+    int threads;                    /* --threads, for this thread's OpenMP teams */
     struct taxis_snapshot *snap[SNAPS];
-    struct taxis_framequeue *to[SNAPS];  /* where each frame goes; NULL: drawn only */
+    struct taxis_framequeue *to[SNAPS]; /* where each frame goes; NULL: drawn only */
     int full[SNAPS];
-    int head, tail;             /* next snapshot to fill / to draw */
-    int ready;                  /* 1 renderer made, -1 failed, 0 not yet */
-    int running;                /* the thread is to be joined */
+    int head, tail; /* next snapshot to fill / to draw */
+    int ready;      /* 1 renderer made, -1 failed, 0 not yet */
+    int running;    /* the thread is to be joined */
     int done, failed;
-    long dropped;               /* snapshots not drawn: the run was interrupted */
+    long dropped; /* snapshots not drawn: the run was interrupted */
     char err[2048];
-    double seconds;             /* drawing */
+    double seconds; /* drawing */
     pthread_mutex_t mu;
     pthread_cond_t cv;
     pthread_t thread;
@@ -61,7 +61,7 @@ static void draw(struct taxis_renderstage *st, struct taxis_renderer *ren, int k
     if (!to || taxis_render_set_frame(ren, taxis_framequeue_acquire(to)) != 0)
         taxis_render_set_frame(ren, NULL);
     const int rc = taxis_render_frame(ren, s, &rgba, err, sizeof err);
-    if (rc == TAXIS_RENDER_INTERRUPTED) {     /* given up part-way: no frame */
+    if (rc == TAXIS_RENDER_INTERRUPTED) { /* given up part-way: no frame */
         st->dropped++;
         return;
     }
@@ -70,8 +70,7 @@ static void draw(struct taxis_renderstage *st, struct taxis_renderer *ren, int k
         return;
     }
     st->seconds += taxis_now() - t0;
-    if (to && taxis_framequeue_commit(to, s->step, rgba, err, sizeof err))
-        stage_fail(st, err);
+    if (to && taxis_framequeue_commit(to, s->step, rgba, err, sizeof err)) stage_fail(st, err);
 }
 
 static void *stage_main(void *arg)
@@ -105,14 +104,13 @@ static void *stage_main(void *arg)
         pthread_cond_broadcast(&st->cv);
         pthread_mutex_unlock(&st->mu);
     }
-    taxis_render_set_frame(ren, NULL);   /* off the queue's slots before they go */
+    taxis_render_set_frame(ren, NULL); /* off the queue's slots before they go */
     taxis_renderer_free(ren);
     return NULL;
 }
 
-struct taxis_renderstage *taxis_renderstage_start(const struct taxis_render_options *ro,
-                                                  int threads, const struct taxis_sim *sim,
-                                                  char *err, size_t errlen)
+struct taxis_renderstage *taxis_renderstage_start(const struct taxis_render_options *ro, int threads,
+                                                  const struct taxis_sim *sim, char *err, size_t errlen)
 {
     struct taxis_renderstage *st = calloc(1, sizeof *st);
     if (!st) {
@@ -174,8 +172,8 @@ struct taxis_snapshot *taxis_renderstage_acquire(struct taxis_renderstage *st)
     return s;
 }
 
-int taxis_renderstage_commit(struct taxis_renderstage *st, struct taxis_framequeue *frames,
-                             char *err, size_t errlen)
+int taxis_renderstage_commit(struct taxis_renderstage *st, struct taxis_framequeue *frames, char *err,
+                             size_t errlen)
 {
     pthread_mutex_lock(&st->mu);
     int failed = st->failed;
@@ -225,15 +223,9 @@ int taxis_renderstage_finish(struct taxis_renderstage *st, char *err, size_t err
     return st->failed ? -1 : 0;
 }
 
-double taxis_renderstage_seconds(const struct taxis_renderstage *st)
-{
-    return st->seconds;
-}
+double taxis_renderstage_seconds(const struct taxis_renderstage *st) { return st->seconds; }
 
-long taxis_renderstage_dropped(const struct taxis_renderstage *st)
-{
-    return st->dropped;
-}
+long taxis_renderstage_dropped(const struct taxis_renderstage *st) { return st->dropped; }
 
 void taxis_renderstage_free(struct taxis_renderstage *st)
 {

@@ -20,9 +20,8 @@ struct taxis_renderstage;
  * thread's OpenMP team; ro->interrupt (NULL: none) is the run's interrupt
  * flag, which stops taxis_renderstage_acquire waiting. NULL: err says
  * why. */
-struct taxis_renderstage *taxis_renderstage_start(const struct taxis_render_options *ro,
-                                                  int threads, const struct taxis_sim *sim,
-                                                  char *err, size_t errlen);
+struct taxis_renderstage *taxis_renderstage_start(const struct taxis_render_options *ro, int threads,
+                                                  const struct taxis_sim *sim, char *err, size_t errlen);
 
 /* The next free snapshot, waiting for the renderer to finish with one;
  * NULL once the interrupt flag is set (the frame is then not made). */
@@ -32,8 +31,8 @@ struct taxis_snapshot *taxis_renderstage_acquire(struct taxis_renderstage *st);
  * straight into a slot of frames and committed there. frames NULL: drawn
  * only (a montage step without a frame, so that the renderer sees every
  * snapshot). -1: the stage has failed (err). */
-int taxis_renderstage_commit(struct taxis_renderstage *st, struct taxis_framequeue *frames,
-                             char *err, size_t errlen);
+int taxis_renderstage_commit(struct taxis_renderstage *st, struct taxis_framequeue *frames, char *err,
+                             size_t errlen);
 
 /* Wait until every snapshot committed has been drawn and handed to its
  * frame queue (the thread goes on). */

@@ -74,26 +74,26 @@ struct run {
     struct taxis_output out;
     int out_open;
     struct taxis_render_options ro;
-    struct taxis_renderstage *stage;    /* NULL: nothing drawn */
-    struct taxis_framequeue *frames;    /* NULL: no frame written or compared */
-    struct taxis_video *video;          /* NULL: no movie */
-    struct taxis_figure *fig;           /* NULL: no montage */
+    struct taxis_renderstage *stage; /* NULL: nothing drawn */
+    struct taxis_framequeue *frames; /* NULL: no frame written or compared */
+    struct taxis_video *video;       /* NULL: no movie */
+    struct taxis_figure *fig;        /* NULL: no montage */
     long nframes;
-    char refdir[1024];                  /* --reference's folder of frames */
-    long ref_unmade;                    /* reference frames the run did not make */
-    long first_step;                    /* 0, or the step after the one resumed from */
+    char refdir[1024];                   /* --reference's folder of frames */
+    long ref_unmade;                     /* reference frames the run did not make */
+    long first_step;                     /* 0, or the step after the one resumed from */
     struct taxis_run_marks resume_marks; /* what the checkpoint resumed from recorded */
-    struct taxis_checkpoint held;       /* the last state the movie can go on from */
-    struct taxis_checkpoint writing;    /* a copy of it, being written on its own thread */
+    struct taxis_checkpoint held;        /* the last state the movie can go on from */
+    struct taxis_checkpoint writing;     /* a copy of it, being written on its own thread */
     pthread_t ck_thread;
-    int ck_busy, ck_rc;                 /* the thread runs; what it returned */
+    int ck_busy, ck_rc; /* the thread runs; what it returned */
     char ck_path[1200], ck_err[1024];
-    int checkpoints;                    /* written */
-    int movie_refused;                  /* a resume found the movie short or not this run's */
-    int part_way;                       /* interrupted inside a step or a snapshot: the state
+    int checkpoints;   /* written */
+    int movie_refused; /* a resume found the movie short or not this run's */
+    int part_way;      /* interrupted inside a step or a snapshot: the state
                                            is half a step, never captured */
     enum run_status status;
-    char err[2048];                     /* why it failed: the first failure */
+    char err[2048]; /* why it failed: the first failure */
     /* The watchdog (below): mu is held by the main thread whenever it
      * touches the files, so the watchdog can close them only while the
      * main thread is inside a step; closing: the main thread has begun
@@ -113,7 +113,8 @@ static void run_fail(struct run *r, const char *why)
 
 static int is_montage_step(const struct taxis_scene *s, long step)
 {
-    for (int k = 0; k < s->nmontage; k++) if (s->montage_steps[k] == step) return 1;
+    for (int k = 0; k < s->nmontage; k++)
+        if (s->montage_steps[k] == step) return 1;
     return 0;
 }
 
@@ -130,8 +131,7 @@ static int open_data(struct run *r)
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
-    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err,
-                                           sizeof r->err)
+    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
                      : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
         return -1;
     r->out_open = 1;
@@ -141,13 +141,17 @@ static int open_data(struct run *r)
 static int open_video(struct run *r)
 {
     const struct taxis_scene *s = &r->scene;
-    struct taxis_video_params vp = { .width = s->width, .height = s->height, .fps = s->fps,
-                                     .crf = s->crf, .preset = s->preset, .codec = s->codec };
+    struct taxis_video_params vp = { .width = s->width,
+                                     .height = s->height,
+                                     .fps = s->fps,
+                                     .crf = s->crf,
+                                     .preset = s->preset,
+                                     .codec = s->codec };
     char path[1200], note[512] = "";
     snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
-    r->video = r->a->resume ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err,
-                                                 sizeof r->err)
-                            : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
+    r->video = r->a->resume
+                   ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
+                   : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
     if (!r->video) {
         r->movie_refused = r->a->resume != NULL;
         return -1;
@@ -166,12 +170,12 @@ static int open_drawing(struct run *r)
     const int framing = s->png || s->video || a->reference;
     if (!s->render || !(framing || s->nmontage)) return 0;
     taxis_render_options_from_scene(&r->ro, s);
-    r->ro.interrupt = &interrupted;     /* frames can take seconds: no waiting for one then */
+    r->ro.interrupt = &interrupted; /* frames can take seconds: no waiting for one then */
     r->stage = taxis_renderstage_start(&r->ro, a->threads, r->sim, r->err, sizeof r->err);
     if (!r->stage) return -1;
-    struct taxis_framequeue_params fp = { .width = s->width, .height = s->height,
-                                          .reference = a->reference ? r->refdir : NULL,
-                                          .tol = a->tol };
+    struct taxis_framequeue_params fp = {
+        .width = s->width, .height = s->height, .reference = a->reference ? r->refdir : NULL, .tol = a->tol
+    };
     if (s->png || a->reference) {
         snprintf(r->frames_dir, sizeof r->frames_dir, "%s/frames", r->dir);
         if (taxis_mkdirs(r->frames_dir, r->err, sizeof r->err)) return -1;
@@ -201,15 +205,14 @@ static int check_reference(struct run *r)
 {
     const struct taxis_run_args *a = r->a;
     char e[1800];
-    if (taxis_frames_resolve(a->reference, r->refdir, sizeof r->refdir, a->update_reference, e,
-                             sizeof e)) {
+    if (taxis_frames_resolve(a->reference, r->refdir, sizeof r->refdir, a->update_reference, e, sizeof e)) {
         fprintf(stderr, "taxis: --reference: %s\n", e);
         return -1;
     }
     if (!r->scene.render || (a->update_reference && !r->scene.png)) {
         fprintf(stderr, "taxis: --reference%s: the scene draws no frame%s (render.enabled%s)\n",
-                a->update_reference ? " with --update-reference" : "",
-                a->update_reference ? " file" : "", a->update_reference ? ", render.png" : "");
+                a->update_reference ? " with --update-reference" : "", a->update_reference ? " file" : "",
+                a->update_reference ? ", render.png" : "");
         return -1;
     }
     return 0;
@@ -266,10 +269,10 @@ static int write_dumps(struct run *r, long step)
         snprintf(r->err, sizeof r->err, "step %ld: %s", step, e);
         return -1;
     }
-    if (step > 0 && (dump || (s->dump_every == 0 && step % s->every == 0))
-        && taxis_output_structures(&r->out, r->sim)) {
-        snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step,
-                 r->out.structures.path, strerror(r->out.structures.err_no));
+    if (step > 0 && (dump || (s->dump_every == 0 && step % s->every == 0)) &&
+        taxis_output_structures(&r->out, r->sim)) {
+        snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step, r->out.structures.path,
+                 strerror(r->out.structures.err_no));
         return -1;
     }
     return 0;
@@ -285,7 +288,7 @@ static int hand_over(struct run *r, long step)
     struct taxis_snapshot *snap = taxis_renderstage_acquire(r->stage);
     if (!snap) return TAXIS_SIM_INTERRUPTED;
     const int rc = taxis_sim_snapshot(r->sim, snap);
-    if (rc == TAXIS_SIM_INTERRUPTED) return rc;   /* the snapshot is not drawn */
+    if (rc == TAXIS_SIM_INTERRUPTED) return rc; /* the snapshot is not drawn */
     if (rc != 0) {
         snprintf(r->err, sizeof r->err, "step %ld: out of memory for the snapshot", step);
         return -1;
@@ -298,8 +301,7 @@ static int hand_over(struct run *r, long step)
     }
     /* a montage step without a frame is drawn all the same, so that the
      * renderer sees every snapshot it saw before */
-    if (taxis_renderstage_commit(r->stage, frame ? r->frames : NULL, r->err, sizeof r->err))
-        return -1;
+    if (taxis_renderstage_commit(r->stage, frame ? r->frames : NULL, r->err, sizeof r->err)) return -1;
     if (frame) r->nframes++;
     return 0;
 }
@@ -308,10 +310,7 @@ static int hand_over(struct run *r, long step)
 
 /* Whether a run could go on from now: always without a movie; with one,
  * where it holds whole GOPs (taxis_video_resume). */
-static int resumable(const struct run *r)
-{
-    return !r->video || r->nframes % r->scene.fps == 0;
-}
+static int resumable(const struct run *r) { return !r->video || r->nframes % r->scene.fps == 0; }
 
 /* The state now and the pipeline's marks, into c. */
 static int capture(struct run *r, struct taxis_checkpoint *c)
@@ -349,7 +348,7 @@ static int checkpoint_join(struct run *r)
 static int write_checkpoint(struct run *r, int wait)
 {
     if (!r->part_way && resumable(r) && capture(r, &r->held) != 0) return -1;
-    if (!r->held.buf) return 0;        /* the movie's first GOP is not whole yet */
+    if (!r->held.buf) return 0; /* the movie's first GOP is not whole yet */
     if (r->stage) taxis_renderstage_drain(r->stage);
     /* interrupted with frames not drawn: a checkpoint now would count them
      * (the one written last stays) */
@@ -390,11 +389,9 @@ static int write_checkpoint(struct run *r, int wait)
  * GOP, and write a checkpoint every output.checkpoint_every steps. */
 static int after_step(struct run *r, long step, long frames_before)
 {
-    if (r->video && r->nframes > frames_before && resumable(r) && capture(r, &r->held) != 0)
-        return -1;
+    if (r->video && r->nframes > frames_before && resumable(r) && capture(r, &r->held) != 0) return -1;
     const long every = r->scene.checkpoint_every;
-    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.steps)
-        return write_checkpoint(r, 0);
+    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.steps) return write_checkpoint(r, 0);
     return 0;
 }
 
@@ -460,8 +457,8 @@ static void run_report(struct run *r, struct taxis_progress *prog)
 static void report_reference(struct run *r)
 {
     const struct taxis_run_args *a = r->a;
-    const struct taxis_reference_summary none = { 0 }, *ref =
-        r->frames ? taxis_framequeue_reference(r->frames) : &none;
+    const struct taxis_reference_summary none = { 0 },
+                                         *ref = r->frames ? taxis_framequeue_reference(r->frames) : &none;
     long *steps = NULL, n;
     char e[1800];
     n = taxis_frames_list(r->refdir, &steps, e, sizeof e);
@@ -469,14 +466,16 @@ static void report_reference(struct run *r)
         const long st = steps[k];
         if (st % r->scene.every || st > taxis_sim_steps_done(r->sim) || !r->frames) {
             if (!a->update_reference)
-                fprintf(stderr, "taxis: reference %s/%06ld.png: missing: the run made no frame of "
-                        "step %ld\n", r->refdir, st, st);
+                fprintf(stderr,
+                        "taxis: reference %s/%06ld.png: missing: the run made no frame of "
+                        "step %ld\n",
+                        r->refdir, st, st);
             r->ref_unmade++;
         }
     }
     free(steps);
-    fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing",
-            r->refdir, ref->compared, ref->failed, ref->missing + r->ref_unmade);
+    fprintf(stderr, "taxis: reference %s: %ld frames compared, %ld failed, %ld missing", r->refdir,
+            ref->compared, ref->failed, ref->missing + r->ref_unmade);
     if (ref->compared)
         fprintf(stderr, "; worst frame %06ld: psnr %.2f dB, ssim %.5f, max diff %d, %.4f%% pixels differ",
                 ref->worst_step, ref->worst.psnr, ref->worst.ssim, ref->worst.max_diff,
@@ -488,8 +487,8 @@ static void report_reference(struct run *r)
             fprintf(stderr, "taxis: --update-reference: %s\n", e);
             run_fail(r, e);
         } else {
-            fprintf(stderr, "taxis: reference %s updated: %ld frames written, %ld removed\n",
-                    r->refdir, copied, removed);
+            fprintf(stderr, "taxis: reference %s updated: %ld frames written, %ld removed\n", r->refdir,
+                    copied, removed);
         }
     }
 }
@@ -509,7 +508,7 @@ static void run_free(struct run *r)
     checkpoint_join(r);
     taxis_checkpoint_release(&r->held);
     taxis_checkpoint_release(&r->writing);
-    taxis_renderstage_free(r->stage);   /* before the queue whose slots it draws into */
+    taxis_renderstage_free(r->stage); /* before the queue whose slots it draws into */
     taxis_framequeue_free(r->frames);
     taxis_figure_free(r->fig);
     taxis_run_marks_free(&r->resume_marks);
@@ -533,14 +532,16 @@ static int begin_new(struct run *r)
         fprintf(stderr, "taxis: %s\n", r->err);
         return oom ? 1 : 2;
     }
-    r->scene.count = taxis_sim_scene(r->sim)->count;  /* an init file fixes the count */
+    r->scene.count = taxis_sim_scene(r->sim)->count; /* an init file fixes the count */
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
     char what[64];
     if (taxis_rundir_holds_run(r->dir, what, sizeof what)) {
         if (!a->force) {
-            fprintf(stderr, "taxis: %s already holds a run's files (%s): add --force to replace "
-                    "them, or continue that run with --resume %s\n", r->dir, what, r->dir);
+            fprintf(stderr,
+                    "taxis: %s already holds a run's files (%s): add --force to replace "
+                    "them, or continue that run with --resume %s\n",
+                    r->dir, what, r->dir);
             return 2;
         }
         if (taxis_rundir_clear(r->dir, r->err, sizeof r->err) != 0) {
@@ -560,15 +561,14 @@ static int resume_montage(const struct run *r)
     const struct taxis_run_marks *m = &r->resume_marks;
     int want = 0;
     for (int k = 0; s->render && k < s->nmontage; k++) {
-        int again = 0;              /* a step listed twice is taken once */
+        int again = 0; /* a step listed twice is taken once */
         for (int j = 0; j < k; j++) again |= s->montage_steps[j] == s->montage_steps[k];
         want += !again && s->montage_steps[k] < r->first_step;
     }
     if (want != m->npanels) return 0;
     for (int k = 0; k < m->npanels; k++) {
         const long step = m->panels[k]->step;
-        if (!is_montage_step(s, step) || step >= r->first_step ||
-            (k > 0 && step <= m->panels[k - 1]->step))
+        if (!is_montage_step(s, step) || step >= r->first_step || (k > 0 && step <= m->panels[k - 1]->step))
             return 0;
     }
     return 1;
@@ -585,8 +585,10 @@ static int begin_resume(struct run *r)
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
     for (int k = 0; k < a->nsets; k++)
         if (strncmp(a->sets[k], "time.steps=", 11) != 0) {
-            fprintf(stderr, "taxis: --resume: --set %s: only time.steps may be set when resuming "
-                    "(any other key would make it another run)\n", a->sets[k]);
+            fprintf(stderr,
+                    "taxis: --resume: --set %s: only time.steps may be set when resuming "
+                    "(any other key would make it another run)\n",
+                    a->sets[k]);
             return 2;
         }
     struct taxis_scene before;
@@ -596,8 +598,10 @@ static int begin_resume(struct run *r)
         return 2;
     }
     if (r->scene.steps < before.steps) {
-        fprintf(stderr, "taxis: --resume: time.steps = %ld is less than the run's %ld (it can "
-                "only be extended)\n", r->scene.steps, before.steps);
+        fprintf(stderr,
+                "taxis: --resume: time.steps = %ld is less than the run's %ld (it can "
+                "only be extended)\n",
+                r->scene.steps, before.steps);
         return 2;
     }
     snprintf(path, sizeof path, "%s/checkpoint", r->dir);
@@ -618,8 +622,10 @@ static int begin_resume(struct run *r)
     taxis_rundir_clear_parts(r->dir);
     if (!resume_montage(r)) {
         if (!a->quiet)
-            fprintf(stderr, "taxis: --resume: figure.png is not made again (the checkpoint does not "
-                    "hold its panels before step %ld)\n", taxis_sim_steps_done(r->sim));
+            fprintf(stderr,
+                    "taxis: --resume: figure.png is not made again (the checkpoint does not "
+                    "hold its panels before step %ld)\n",
+                    taxis_sim_steps_done(r->sim));
         r->scene.nmontage = 0;
         taxis_run_marks_free(&r->resume_marks);
     }
@@ -654,7 +660,7 @@ static void *watchdog_main(void *arg)
         double t = taxis_now();
         if (since == 0) since = t;
         if (t - since < WATCHDOG_GRACE || pthread_mutex_trylock(&r->mu) != 0) continue;
-        if (r->closing) {            /* the main thread is closing: it will exit */
+        if (r->closing) { /* the main thread is closing: it will exit */
             pthread_mutex_unlock(&r->mu);
             return NULL;
         }
@@ -683,12 +689,12 @@ static void watchdog_stop(struct run *r)
 
 int taxis_run(const struct taxis_run_args *a)
 {
-    static struct run r;        /* the watchdog thread may outlive this frame's return path */
+    static struct run r; /* the watchdog thread may outlive this frame's return path */
     memset(&r, 0, sizeof r);
     r.a = a;
     r.status = RUN_DONE;
     catch_signals();
-    watchdog_start(&r);         /* from here on r.mu is the main thread's, but inside steps */
+    watchdog_start(&r); /* from here on r.mu is the main thread's, but inside steps */
     /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
      * bytes more: a directory too long for that is refused, never cut. */
     const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
@@ -701,7 +707,7 @@ int taxis_run(const struct taxis_run_args *a)
     if (a->threads > 0) omp_set_num_threads(a->threads);
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
-    if (!rc && interrupted) rc = 130;    /* before anything was written */
+    if (!rc && interrupted) rc = 130; /* before anything was written */
     if (rc) {
         watchdog_stop(&r);
         run_free(&r);
@@ -734,7 +740,7 @@ int taxis_run(const struct taxis_run_args *a)
             break;
         }
         const long frames_before = r.nframes;
-        pthread_mutex_unlock(&r.mu);        /* inside the step the watchdog may close the files */
+        pthread_mutex_unlock(&r.mu); /* inside the step the watchdog may close the files */
         int rc_step = advance(&r, step);
         pthread_mutex_lock(&r.mu);
         if (rc_step == 0 && (record(&r, step) || write_dumps(&r, step))) rc_step = -1;
@@ -797,10 +803,12 @@ int taxis_info(const struct taxis_run_args *a)
                1.0 - s.signal_diffusivity, s.signal_diffusivity / 8.0, 1.0 - s.evaporation);
         if (s.deposit == TAXIS_DEPOSIT_PATCH)
             printf("# signal deposit patch: each patch holding agents gains alpha max u_i = %g max u_i "
-                   "once a step, however many agents it holds\n", s.production);
+                   "once a step, however many agents it holds\n",
+                   s.production);
         else
             printf("# signal deposit agent: each agent adds alpha u_i = %g u_i to its patch "
-                   "(a patch of k agents gains about k alpha u)\n", s.production);
+                   "(a patch of k agents gains about k alpha u)\n",
+                   s.production);
     } else {
         int k = taxis_scene_pde_substeps(&s);
         printf("# signal scheme pde: dt Ds / delta^2 = %.6g; sub-steps k = %d, "
@@ -818,11 +826,12 @@ int taxis_info(const struct taxis_run_args *a)
         printf("# detection off (theta would be %.6g)\n", taxis_scene_theta(&s, 0));
     }
     long frames = s.render ? s.steps / s.every + 1 : 0;
-    printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width,
-           s.height, s.every);
+    printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width, s.height,
+           s.every);
     struct taxis_view v;
     if (taxis_scene_view(&s, &v))
         printf("# view                             %d x %d patches from (%d, %d): centre (%g, %g), "
-               "half width %g, zoom %g\n", v.nv, v.nv, v.ix0, v.iy0, v.cx, v.cy, v.half, v.zoom);
+               "half width %g, zoom %g\n",
+               v.nv, v.nv, v.ix0, v.iy0, v.cx, v.cy, v.half, v.zoom);
     return 0;
 }

@@ -6,18 +6,18 @@
 #include "taxis/image.h"
 
 struct taxis_run_args {
-    const char *scene;          /* scene file */
-    const char *out;            /* output directory, NULL = out/<scene name> */
-    const char *const *sets;    /* KEY=VALUE overrides */
+    const char *scene;       /* scene file */
+    const char *out;         /* output directory, NULL = out/<scene name> */
+    const char *const *sets; /* KEY=VALUE overrides */
     int nsets;
-    int threads;                /* 0 = OpenMP default */
+    int threads; /* 0 = OpenMP default */
     int quiet;
-    const char *reference;      /* reference frames (a folder, or a run folder), or NULL */
-    int update_reference;       /* copy the frames into the reference instead of failing */
+    const char *reference;                  /* reference frames (a folder, or a run folder), or NULL */
+    int update_reference;                   /* copy the frames into the reference instead of failing */
     const struct taxis_diff_tolerance *tol; /* of the comparison; NULL: the defaults */
-    int timing;                 /* --timing: each stage's ms a frame at the end */
-    int force;                  /* --force: clear an earlier run's files from the folder */
-    const char *resume;         /* --resume DIR: go on from DIR/checkpoint, or NULL */
+    int timing;                             /* --timing: each stage's ms a frame at the end */
+    int force;                              /* --force: clear an earlier run's files from the folder */
+    const char *resume;                     /* --resume DIR: go on from DIR/checkpoint, or NULL */
 };
 
 /* The longest a run's file path is past its directory

@@ -10,9 +10,9 @@
 
 /* Files at the top of the folder, each also under NAME.part while written. */
 static const char *const top_files[] = {
-    "scene.resolved.yaml", "series.csv", "structures.csv", "events.csv", "movie.mp4",
-    "movie.mp4.resume", "checkpoint", "figure.png", "structures.png", "active.png",
-    "particles.pvd", "signal.pvd", "structures.pvd", NULL
+    "scene.resolved.yaml", "series.csv", "structures.csv", "events.csv", "movie.mp4",     "movie.mp4.resume",
+    "checkpoint",          "figure.png", "structures.png", "active.png", "particles.pvd", "signal.pvd",
+    "structures.pvd",      NULL
 };
 
 /* Folders, and the extensions of the NNNNNN.EXT files a run writes in each. */
@@ -140,7 +140,7 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen)
         }
         closedir(d);
         if (rc) return -1;
-        rmdir(sub);               /* only if the user left nothing in it */
+        rmdir(sub); /* only if the user left nothing in it */
     }
     return 0;
 }

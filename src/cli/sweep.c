@@ -6,7 +6,7 @@
  * this machine the runs go --jobs at a time; under mpirun every rank runs
  * its share (sweep_mpi.c); with --task one run (a Slurm array task), with
  * --collect none. */
-#define _GNU_SOURCE             /* sched_getaffinity, nftw, prctl */
+#define _GNU_SOURCE /* sched_getaffinity, nftw, prctl */
 #include "sweep.h"
 
 #include <errno.h>
@@ -33,7 +33,7 @@
 #include "taxis/output.h"
 
 static volatile sig_atomic_t interrupted = 0;
-static int this_rank = 0;       /* recorded in each run's status */
+static int this_rank = 0; /* recorded in each run's status */
 
 static void on_signal(int sig) { interrupted = sig; }
 
@@ -41,7 +41,7 @@ static void catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;  /* no SA_RESTART: a signal ends the sleep at once */
+    sa.sa_handler = on_signal; /* no SA_RESTART: a signal ends the sleep at once */
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
@@ -63,13 +63,13 @@ struct sweep {
     const struct taxis_sweep *sw;
     const struct taxis_sweep_args *a;
     char dir[TAXIS_PATH_MAX];
-    struct taxis_sweep_row *rows;   /* the table: one row a run (rank 0 only) */
-    long cursor;                    /* the next run index to hand out */
-    long todo, started, finished;   /* of this invocation */
+    struct taxis_sweep_row *rows; /* the table: one row a run (rank 0 only) */
+    long cursor;                  /* the next run index to hand out */
+    long todo, started, finished; /* of this invocation */
     long ok, failed, stopped, resumed;
-    long continued;                 /* runs gone on from a checkpoint */
+    long continued; /* runs gone on from a checkpoint */
     double t0, table_due, table_cost;
-    int dirty;                      /* rows changed since the table was written */
+    int dirty; /* rows changed since the table was written */
     int tty;
     char progress[160];
 };
@@ -162,15 +162,16 @@ static void take_text(void *ctx, long r, const char *text)
 {
     struct taxis_sweep_row row;
     char err[512];
-    if (taxis_sweep_row_parse(&row, text, strlen(text), err, sizeof err) == 0)
-        take_row(ctx, r, &row);
+    if (taxis_sweep_row_parse(&row, text, strlen(text), err, sizeof err) == 0) take_row(ctx, r, &row);
 }
 
 /* ---- one run: a child process ------------------------------------------- */
 
 static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
 {
-    (void)st; (void)flag; (void)ftw;
+    (void)st;
+    (void)flag;
+    (void)ftw;
     return remove(path);
 }
 
@@ -185,8 +186,8 @@ struct child {
     pid_t pid;
     long run;
     double start;
-    int *slots;                 /* its threads' core slots (coreslots.h) */
-    int resuming;               /* `taxis run --resume`: its exit 2 is a refused checkpoint */
+    int *slots;   /* its threads' core slots (coreslots.h) */
+    int resuming; /* `taxis run --resume`: its exit 2 is a refused checkpoint */
 };
 
 /* The step of the checkpoint that run r's folder holds, if the run can go
@@ -212,8 +213,8 @@ static long resume_step(const struct taxis_sweep *sw, const char *rundir, long r
  * DIR/status/RUN.log. An unfinished run goes on from its checkpoint
  * (resume_step; *resuming set) unless `fresh`: then, and when it has
  * none, it starts afresh in an emptied folder. */
-static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char *exe, long r,
-                       int threads, int fresh, int *resuming, char *err, size_t errlen)
+static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char *exe, long r, int threads,
+                       int fresh, int *resuming, char *err, size_t errlen)
 {
     char name[32], rundir[TAXIS_PATH_MAX + 64], log[TAXIS_PATH_MAX + 64], th[16];
     char buf[(TAXIS_SWEEP_MAX_KEYS + 1) * (TAXIS_SWEEP_VALUE_MAX + 80)];
@@ -239,7 +240,10 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
         argv[k++] = sw->scene;
         argv[k++] = "--out";
         argv[k++] = rundir;
-        for (int j = 0; j < n; j++) { argv[k++] = "--set"; argv[k++] = sets[j]; }
+        for (int j = 0; j < n; j++) {
+            argv[k++] = "--set";
+            argv[k++] = sets[j];
+        }
     }
     argv[k++] = "--threads";
     argv[k++] = th;
@@ -249,7 +253,7 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
     *resuming = from >= 0;
     char sdir[TAXIS_PATH_MAX + 16];
     snprintf(sdir, sizeof sdir, "%s/status/%s.yaml", dir, name);
-    unlink(sdir);               /* no status: the run is not over */
+    unlink(sdir); /* no status: the run is not over */
     pid_t parent = getpid(), pid = fork();
     if (pid == 0) {
         /* the run ends with this process, even if it is killed outright */
@@ -258,9 +262,17 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
         /* after a refused resume the log goes on: it holds the refusal */
         int fd = open(log, O_WRONLY | O_CREAT | (fresh ? O_APPEND : O_TRUNC), 0644);
         int nul = open("/dev/null", O_RDONLY);
-        if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); close(fd); }
-        if (nul >= 0) { dup2(nul, 0); close(nul); }
-        if (from >= 0) dprintf(2, "taxis sweep: run %s resumed from its checkpoint at step %ld\n", name, from);
+        if (fd >= 0) {
+            dup2(fd, 1);
+            dup2(fd, 2);
+            close(fd);
+        }
+        if (nul >= 0) {
+            dup2(nul, 0);
+            close(nul);
+        }
+        if (from >= 0)
+            dprintf(2, "taxis sweep: run %s resumed from its checkpoint at step %ld\n", name, from);
         else if (fresh) dprintf(2, "taxis sweep: run %s started afresh (its checkpoint was refused)\n", name);
         execv(exe, (char *const *)argv);
         fprintf(stderr, "taxis: cannot start %s: %s\n", exe, strerror(errno));
@@ -287,7 +299,7 @@ static void log_message(const char *path, char *msg, size_t len)
         line[strcspn(line, "\r\n")] = 0;
         if (!strncmp(line, "taxis: ", 7)) {
             size_t n = strlen(line + 7);
-            if (n >= len) n = len - 1;      /* the message is cut to the table's width */
+            if (n >= len) n = len - 1; /* the message is cut to the table's width */
             memcpy(msg, line + 7, n);
             msg[n] = 0;
         }
@@ -310,7 +322,8 @@ static void run_end(const struct taxis_sweep *sw, const char *dir, long r, int w
     else if (code == 130 || sig == SIGINT || sig == SIGTERM) row->status = TAXIS_RUN_INTERRUPTED;
     else row->status = TAXIS_RUN_FAILED;
     if (row->status == TAXIS_RUN_INTERRUPTED) {
-        snprintf(row->message, sizeof row->message, "interrupted by %s", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+        snprintf(row->message, sizeof row->message, "interrupted by %s",
+                 sig == SIGTERM ? "SIGTERM" : "SIGINT");
     } else if (row->status != TAXIS_RUN_OK) {
         snprintf(path, sizeof path, "%s/status/%s.log", dir, name);
         if (sig) snprintf(row->message, sizeof row->message, "killed by signal %d", sig);
@@ -319,8 +332,7 @@ static void run_end(const struct taxis_sweep *sw, const char *dir, long r, int w
     }
     snprintf(path, sizeof path, "%s/runs/%s", dir, name);
     taxis_sweep_row_summarize(row, path);
-    if (taxis_sweep_status_write(dir, name, row, err, sizeof err))
-        fprintf(stderr, "taxis sweep: %s\n", err);
+    if (taxis_sweep_status_write(dir, name, row, err, sizeof err)) fprintf(stderr, "taxis sweep: %s\n", err);
 }
 
 /* ---- the loop: children, messages, progress ---------------------------------- */
@@ -351,15 +363,18 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
         }
         while (!interrupted && !exhausted && nkids < jobs) {
             int *slots = malloc((size_t)threads * sizeof *slots);
-            if (!slots) { rc = 1; exhausted = 1; break; }
+            if (!slots) {
+                rc = 1;
+                exhausted = 1;
+                break;
+            }
             if (cores && !taxis_coreslots_take(cores, threads, slots)) {
-                free(slots);    /* another sweep has the cores: try again shortly */
+                free(slots); /* another sweep has the cores: try again shortly */
                 break;
             }
             long r = S ? next_run(S) : taxis_mpi_request();
             int resuming = 0;
-            pid_t pid = r < 0 ? -1 : run_start(sw, dir, a->exe, r, threads, 0, &resuming, err,
-                                               sizeof err);
+            pid_t pid = r < 0 ? -1 : run_start(sw, dir, a->exe, r, threads, 0, &resuming, err, sizeof err);
             if (pid < 0) {
                 taxis_coreslots_give(threads, slots);
                 free(slots);
@@ -379,13 +394,17 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
             if (resume_refused(&kids[i], ws)) {
                 if (S) S->continued--;
                 int resuming;
-                pid_t pid = interrupted ? -1 : run_start(sw, dir, a->exe, kids[i].run, threads, 1,
-                                                         &resuming, err, sizeof err);
-                if (pid > 0) {      /* on the same core slots */
+                pid_t pid = interrupted ? -1
+                                        : run_start(sw, dir, a->exe, kids[i].run, threads, 1, &resuming, err,
+                                                    sizeof err);
+                if (pid > 0) { /* on the same core slots */
                     kids[i] = (struct child){ pid, kids[i].run, taxis_now(), kids[i].slots, 0 };
                     continue;
                 }
-                if (!interrupted) { fprintf(stderr, "taxis sweep: %s\n", err); rc = 1; }
+                if (!interrupted) {
+                    fprintf(stderr, "taxis sweep: %s\n", err);
+                    rc = 1;
+                }
                 ws = W_EXITCODE(interrupted ? 130 : 1, 0);
             }
             struct taxis_sweep_row row;
@@ -426,7 +445,10 @@ static int prepare_dir(const struct taxis_sweep *sw, const char *dir, char *err,
     char *text = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&text, &len);
-    if (!f) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (!f) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     taxis_sweep_write(sw, f);
     fclose(f);
     snprintf(path, sizeof path, "%s/sweep.resolved.yaml", dir);
@@ -453,13 +475,15 @@ static int scan_runs(const struct taxis_sweep *sw, const char *dir, struct taxis
         }
         if (got == 0) continue;
         if (rows[r].hash != taxis_sweep_run_hash(sw, r)) {
-            snprintf(err, errlen, "%s/runs/%s was run with other keys than this sweep gives it "
-                     "(the sweep file, its scene, --set or the taxis version changed): give another --out, or remove %s",
+            snprintf(err, errlen,
+                     "%s/runs/%s was run with other keys than this sweep gives it "
+                     "(the sweep file, its scene, --set or the taxis version changed): give another --out, "
+                     "or remove %s",
                      dir, name, dir);
             return 2;
         }
         if (is_complete(&rows[r])) (*complete)++;
-        else if (!keep_interrupted) rows[r].status = TAXIS_RUN_PENDING;   /* to run again */
+        else if (!keep_interrupted) rows[r].status = TAXIS_RUN_PENDING; /* to run again */
     }
     return 0;
 }
@@ -516,7 +540,8 @@ static int do_collect(const struct taxis_sweep *sw, const struct taxis_sweep_arg
     write_outputs(&S);
     if (!a->quiet)
         fprintf(stderr, "taxis sweep: collected %ld runs: %ld ok, %ld failed, %ld interrupted, %ld pending\n",
-                sw->nruns, n[TAXIS_RUN_OK], n[TAXIS_RUN_FAILED], n[TAXIS_RUN_INTERRUPTED], n[TAXIS_RUN_PENDING]);
+                sw->nruns, n[TAXIS_RUN_OK], n[TAXIS_RUN_FAILED], n[TAXIS_RUN_INTERRUPTED],
+                n[TAXIS_RUN_PENDING]);
     rc = exit_status(sw, S.rows);
     free(S.rows);
     return rc;
@@ -534,32 +559,47 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
     taxis_sweep_run_name(sw, r, name, sizeof name);
     struct taxis_sweep_row row;
     int got = taxis_sweep_status_read(dir, name, &row, err, sizeof err);
-    if (got < 0) { fprintf(stderr, "taxis sweep: %s\n", err); return 2; }
+    if (got < 0) {
+        fprintf(stderr, "taxis sweep: %s\n", err);
+        return 2;
+    }
     if (got == 1 && row.hash != taxis_sweep_run_hash(sw, r)) {
-        fprintf(stderr, "taxis sweep: %s/runs/%s was run with other keys than this sweep gives it\n", dir, name);
+        fprintf(stderr, "taxis sweep: %s/runs/%s was run with other keys than this sweep gives it\n", dir,
+                name);
         return 2;
     }
     if (got == 1 && is_complete(&row)) {
-        if (!a->quiet) fprintf(stderr, "taxis sweep: run %s already %s\n", name, taxis_run_status_name(row.status));
+        if (!a->quiet)
+            fprintf(stderr, "taxis sweep: run %s already %s\n", name, taxis_run_status_name(row.status));
         return row.status == TAXIS_RUN_OK ? 0 : 1;
     }
     const char *cpt = getenv("SLURM_CPUS_PER_TASK");
     int threads = cpt && atoi(cpt) > 0 ? atoi(cpt) : cores_here();
-    if (a->jobs > 0) threads = a->jobs;         /* --jobs N with --task: N threads */
+    if (a->jobs > 0) threads = a->jobs; /* --jobs N with --task: N threads */
     double t0 = taxis_now();
     int ws = 0;
     for (int fresh = 0; fresh < 2; fresh++) {
         struct child c = { 0 };
         c.pid = run_start(sw, dir, a->exe, r, threads, fresh, &c.resuming, err, sizeof err);
-        if (c.pid < 0) { fprintf(stderr, "taxis sweep: %s\n", err); return 1; }
-        if (c.resuming && !a->quiet) fprintf(stderr, "taxis sweep: run %s resumes from its checkpoint\n", name);
+        if (c.pid < 0) {
+            fprintf(stderr, "taxis sweep: %s\n", err);
+            return 1;
+        }
+        if (c.resuming && !a->quiet)
+            fprintf(stderr, "taxis sweep: run %s resumes from its checkpoint\n", name);
         int forwarded = 0;
         while (waitpid(c.pid, &ws, 0) < 0) {
             if (errno != EINTR) break;
-            if (interrupted && !forwarded) { kill(c.pid, SIGINT); forwarded = 1; }
+            if (interrupted && !forwarded) {
+                kill(c.pid, SIGINT);
+                forwarded = 1;
+            }
         }
         if (!resume_refused(&c, ws)) break;
-        if (interrupted) { ws = W_EXITCODE(130, 0); break; }
+        if (interrupted) {
+            ws = W_EXITCODE(130, 0);
+            break;
+        }
     }
     run_end(sw, dir, r, ws, taxis_now() - t0, &row);
     if (!a->quiet)
@@ -569,8 +609,8 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
 }
 
 /* The sweep on this machine, or on every rank under mpirun. */
-static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args *a, const char *dir,
-                    int rank, int nranks, int local_ranks)
+static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args *a, const char *dir, int rank,
+                    int nranks, int local_ranks)
 {
     struct sweep S;
     char err[2048];
@@ -588,7 +628,8 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
     /* The cores of this rank: its binding, or its share of the host's. */
     int cores = cores_here();
     long online = sysconf(_SC_NPROCESSORS_ONLN);
-    if (nranks > 1 && cores >= online && local_ranks > 1) cores = cores / local_ranks > 0 ? cores / local_ranks : 1;
+    if (nranks > 1 && cores >= online && local_ranks > 1)
+        cores = cores / local_ranks > 0 ? cores / local_ranks : 1;
     int jobs = a->jobs > 0 ? a->jobs : cores;
     if (rank == 0) {
         S.todo = sw->nruns - S.resumed;
@@ -697,14 +738,21 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
     base[strcspn(base, ".")] = 0;
     char sdir[PATH_MAX + 16], err[1024];
     snprintf(sdir, sizeof sdir, "%s/slurm", adir);
-    if (taxis_mkdirs(sdir, err, sizeof err)) { fprintf(stderr, "taxis sweep: %s\n", err); return 1; }
+    if (taxis_mkdirs(sdir, err, sizeof err)) {
+        fprintf(stderr, "taxis sweep: %s\n", err);
+        return 1;
+    }
     FILE *f = stdout;
     const long chunks = (n + chunk - 1) / chunk;
-    fprintf(f, "#!/bin/bash\n# taxis sweep %s: %ld runs as Slurm job arrays (give this script to sbatch "
-               "as it is).\n", file, n);
-    fprintf(f, "# MaxArraySize %ld: %ld array%s of at most %ld tasks; this script runs the first, and "
-               "its task 0\n# submits it again for the others (its argument: the array's first run) "
-               "and the collect job.\n", chunk, chunks, chunks > 1 ? "s" : "", chunk);
+    fprintf(f,
+            "#!/bin/bash\n# taxis sweep %s: %ld runs as Slurm job arrays (give this script to sbatch "
+            "as it is).\n",
+            file, n);
+    fprintf(f,
+            "# MaxArraySize %ld: %ld array%s of at most %ld tasks; this script runs the first, and "
+            "its task 0\n# submits it again for the others (its argument: the array's first run) "
+            "and the collect job.\n",
+            chunk, chunks, chunks > 1 ? "s" : "", chunk);
     fprintf(f, "#SBATCH --job-name=taxis-%s\n#SBATCH --array=0-%ld\n#SBATCH --cpus-per-task=1\n", base,
             (n < chunk ? n : chunk) - 1);
     fprintf(f, "#SBATCH --output=%s/%%A_%%a.out\n", sdir);
@@ -715,13 +763,15 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
     if (chunks > 1) {
         fprintf(f, "  for from in");
         for (long c = 1; c < chunks; c++) fprintf(f, " %ld", c * chunk);
-        fprintf(f, "; do\n    last=$((from + %ld))\n    [ \"$last\" -lt %ld ] || last=%ld\n", chunk - 1,
-                n, n - 1);
+        fprintf(f, "; do\n    last=$((from + %ld))\n    [ \"$last\" -lt %ld ] || last=%ld\n", chunk - 1, n,
+                n - 1);
         fprintf(f, "    job=$(sbatch --parsable --array=0-$((last - from)) \"$0\" \"$from\")\n"
                    "    deps=$deps:${job%%%%;*}\n  done\n");
     }
-    fprintf(f, "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$deps\" \\\n"
-               "    --output=", base);
+    fprintf(f,
+            "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$deps\" \\\n"
+            "    --output=",
+            base);
     put_shell(f, sdir);
     fprintf(f, "/collect-%%j.out --wrap=\"$(cat <<'COLLECT'\n");
     put_command(f, a->exe, file, adir, a);
@@ -805,7 +855,11 @@ int taxis_sweep_command(int argc, char **argv)
     const char **sets = calloc((size_t)argc, sizeof *sets);
     char exe[PATH_MAX];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (!sets || n <= 0) { free(sets); fprintf(stderr, "taxis sweep: cannot find the taxis binary\n"); return 1; }
+    if (!sets || n <= 0) {
+        free(sets);
+        fprintf(stderr, "taxis sweep: cannot find the taxis binary\n");
+        return 1;
+    }
     exe[n] = 0;
     a.exe = exe;
     a.sets = sets;
@@ -813,8 +867,11 @@ int taxis_sweep_command(int argc, char **argv)
     for (int i = 2; i < argc && !rc; i++) {
         const char *s = argv[i];
         long v = 0;
-        if (!strcmp(s, "--help") || !strcmp(s, "-h")) { sweep_usage(stdout); free(sets); return 0; }
-        else if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
+        if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
+            sweep_usage(stdout);
+            free(sets);
+            return 0;
+        } else if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
         else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
         else if (!strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
         else if (!strcmp(s, "--jobs") && i + 1 < argc) {
@@ -832,7 +889,10 @@ int taxis_sweep_command(int argc, char **argv)
             rc = 2;
         }
     }
-    if (!rc && !a.file) { fprintf(stderr, "taxis sweep: no sweep file given\n"); rc = 2; }
+    if (!rc && !a.file) {
+        fprintf(stderr, "taxis sweep: no sweep file given\n");
+        rc = 2;
+    }
     if (!rc && (a.collect + a.slurm + (a.task >= 0)) > 1) {
         fprintf(stderr, "taxis sweep: --task, --collect and --slurm exclude each other\n");
         rc = 2;

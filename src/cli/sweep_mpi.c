@@ -71,13 +71,9 @@ void taxis_mpi_report(long run, const char *text)
     MPI_Send(buf, n + 1, MPI_CHAR, 0, TAG_RESULT, MPI_COMM_WORLD);
 }
 
-void taxis_mpi_finished(void)
-{
-    MPI_Send(NULL, 0, MPI_BYTE, 0, TAG_FINISHED, MPI_COMM_WORLD);
-}
+void taxis_mpi_finished(void) { MPI_Send(NULL, 0, MPI_BYTE, 0, TAG_FINISHED, MPI_COMM_WORLD); }
 
-int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text),
-                    void *ctx)
+int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text), void *ctx)
 {
     static int finished = 0;
     for (;;) {
@@ -116,12 +112,17 @@ void taxis_mpi_stop(void) {}
 int taxis_mpi_agree(int rc) { return rc; }
 int taxis_mpi_share(int rc) { return rc; }
 long taxis_mpi_request(void) { return -1; }
-void taxis_mpi_report(long run, const char *text) { (void)run; (void)text; }
-void taxis_mpi_finished(void) {}
-int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text),
-                    void *ctx)
+void taxis_mpi_report(long run, const char *text)
 {
-    (void)next; (void)done; (void)ctx;
+    (void)run;
+    (void)text;
+}
+void taxis_mpi_finished(void) {}
+int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text), void *ctx)
+{
+    (void)next;
+    (void)done;
+    (void)ctx;
     return 0;
 }
 

@@ -28,7 +28,6 @@ void taxis_mpi_finished(void);
 /* Rank 0: answer every message waiting. next gives a run index for a
  * request (-1: none left), done takes a worker's finished run. Returns the
  * number of workers that have stopped so far. */
-int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text),
-                    void *ctx);
+int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text), void *ctx);
 
 #endif

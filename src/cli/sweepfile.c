@@ -17,8 +17,8 @@
 
 /* ---- messages ------------------------------------------------------------ */
 
-static int fail(const struct taxis_sweep *sw, int line, const char *key, char *err,
-                size_t errlen, const char *fmt, ...)
+static int fail(const struct taxis_sweep *sw, int line, const char *key, char *err, size_t errlen,
+                const char *fmt, ...)
 {
     char msg[1024];
     va_list ap;
@@ -64,8 +64,8 @@ static char *dup_str(const char *s)
 
 /* A value as --set takes it: a scalar as it is, a sequence of scalars
  * comma-separated (render.layers: [signal, particles]). */
-static int value_text(const struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *n,
-                      const char *key, char *buf, size_t len, char *err, size_t errlen)
+static int value_text(const struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *n, const char *key,
+                      char *buf, size_t len, char *err, size_t errlen)
 {
     const char *s = scalar(n);
     if (s) {
@@ -101,8 +101,7 @@ static int add_set(struct taxis_sweep *sw, const char *key, const char *value, i
 
 /* ---- the sections --------------------------------------------------------- */
 
-static int read_set(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *map, char *err,
-                    size_t errlen)
+static int read_set(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *map, char *err, size_t errlen)
 {
     if (map->type != YAML_MAPPING_NODE)
         return fail(sw, line_of(map), "set", err, errlen, "expected a mapping of scene keys to values");
@@ -119,11 +118,11 @@ static int read_set(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *m
     return 0;
 }
 
-static int read_vary(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *map, char *err,
-                     size_t errlen)
+static int read_vary(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *map, char *err, size_t errlen)
 {
     if (map->type != YAML_MAPPING_NODE)
-        return fail(sw, line_of(map), "vary", err, errlen, "expected a mapping of scene keys to lists of values");
+        return fail(sw, line_of(map), "vary", err, errlen,
+                    "expected a mapping of scene keys to lists of values");
     char buf[TAXIS_SWEEP_VALUE_MAX];
     for (yaml_node_pair_t *p = map->data.mapping.pairs.start; p < map->data.mapping.pairs.top; p++) {
         yaml_node_t *k = yaml_document_get_node(doc, p->key), *v = yaml_document_get_node(doc, p->value);
@@ -134,7 +133,8 @@ static int read_vary(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *
             return fail(sw, line_of(k), name, err, errlen, "more than %d varied keys", TAXIS_SWEEP_MAX_KEYS);
         for (int j = 0; j < sw->nkeys; j++)
             if (!strcmp(sw->key[j].name, name))
-                return fail(sw, line_of(k), name, err, errlen, "varied twice (first at line %d)", sw->key[j].line);
+                return fail(sw, line_of(k), name, err, errlen, "varied twice (first at line %d)",
+                            sw->key[j].line);
         if (v->type != YAML_SEQUENCE_NODE)
             return fail(sw, line_of(v), name, err, errlen, "expected a list of values ([a, b, c])");
         long n = v->data.sequence.items.top - v->data.sequence.items.start;
@@ -171,15 +171,14 @@ static int parse_seed(const char *s, unsigned long *v)
 }
 
 /* seeds: [1, 2, 3], or a count N for the seeds 1..N. */
-static int read_seeds(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *n, char *err,
-                      size_t errlen)
+static int read_seeds(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *n, char *err, size_t errlen)
 {
     unsigned long v;
     if (scalar(n)) {
         if (parse_seed(scalar(n), &v) || v < 1 || v > TAXIS_SWEEP_MAX_VALUES)
             return fail(sw, line_of(n), "seeds", err, errlen,
-                        "expected a list of seeds or a count from 1 to %d, got '%s'",
-                        TAXIS_SWEEP_MAX_VALUES, scalar(n));
+                        "expected a list of seeds or a count from 1 to %d, got '%s'", TAXIS_SWEEP_MAX_VALUES,
+                        scalar(n));
         sw->seeds = calloc(v, sizeof *sw->seeds);
         if (!sw->seeds) return fail(sw, 0, "seeds", err, errlen, "out of memory");
         for (unsigned long i = 0; i < v; i++) sw->seeds[i] = i + 1;
@@ -197,8 +196,8 @@ static int read_seeds(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t 
     for (long i = 0; i < m; i++) {
         yaml_node_t *e = yaml_document_get_node(doc, n->data.sequence.items.start[i]);
         if (parse_seed(scalar(e), &sw->seeds[i]))
-            return fail(sw, line_of(e), "seeds", err, errlen, "expected a non-negative integer seed, got '%s'",
-                        scalar(e) ? scalar(e) : "a list");
+            return fail(sw, line_of(e), "seeds", err, errlen,
+                        "expected a non-negative integer seed, got '%s'", scalar(e) ? scalar(e) : "a list");
         for (long j = 0; j < i; j++)
             if (sw->seeds[j] == sw->seeds[i])
                 return fail(sw, line_of(e), "seeds", err, errlen, "seed %lu given twice", sw->seeds[i]);
@@ -233,17 +232,18 @@ static int read_document(struct taxis_sweep *sw, yaml_document_t *doc, int *scen
         yaml_node_t *k = yaml_document_get_node(doc, p->key), *v = yaml_document_get_node(doc, p->value);
         const char *key = scalar(k);
         int which = -1;
-        for (int i = 0; key && i < 4; i++) if (!strcmp(key, names[i])) which = i;
+        for (int i = 0; key && i < 4; i++)
+            if (!strcmp(key, names[i])) which = i;
         if (which < 0)
             return fail(sw, line_of(k), key ? key : "sweep", err, errlen,
                         "unknown key (a sweep file has scene, set, vary and seeds)");
         if (seen[which])
             return fail(sw, line_of(k), key, err, errlen, "duplicate key (first at line %d)", seen[which]);
         seen[which] = line_of(k);
-        int rc = which == 0 ? read_scene(sw, v, err, errlen)
-               : which == 1 ? read_set(sw, doc, v, err, errlen)
-               : which == 2 ? read_vary(sw, doc, v, err, errlen)
-               : read_seeds(sw, doc, v, err, errlen);
+        int rc = which == 0   ? read_scene(sw, v, err, errlen)
+                 : which == 1 ? read_set(sw, doc, v, err, errlen)
+                 : which == 2 ? read_vary(sw, doc, v, err, errlen)
+                              : read_seeds(sw, doc, v, err, errlen);
         if (rc) return -1;
     }
     if (!seen[0]) return fail(sw, 0, "scene", err, errlen, "missing: the scene file to run");
@@ -337,8 +337,10 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
             return fail(sw, key->line, key->name, err, errlen, "is given by seeds; vary one or the other");
         for (int j = 0; j < sw->nsets; j++) {
             size_t n = strlen(key->name);
-            if (!strncmp(sw->sets[j], key->name, n) && sw->sets[j][n] == '=' && sw->set_line[j] == TAXIS_LINE_SET)
-                return fail(sw, 0, key->name, err, errlen, "--set of a key the sweep varies (line %d)", key->line);
+            if (!strncmp(sw->sets[j], key->name, n) && sw->sets[j][n] == '=' &&
+                sw->set_line[j] == TAXIS_LINE_SET)
+                return fail(sw, 0, key->name, err, errlen, "--set of a key the sweep varies (line %d)",
+                            key->line);
         }
         for (int i = 0; i < key->nvalues; i++) {
             char a[TAXIS_SWEEP_VALUE_MAX + 80];
@@ -353,7 +355,8 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
     }
     for (int j = 0; sw->nseeds && j < sw->nsets; j++)
         if (!strncmp(sw->sets[j], "time.seed=", 10))
-            return fail(sw, sw->set_line[j], "time.seed", err, errlen, "is given by seeds; set one or the other");
+            return fail(sw, sw->set_line[j], "time.seed", err, errlen,
+                        "is given by seeds; set one or the other");
     /* Each point: the base with its values, checked across keys. */
     for (long p = 0; p < sw->npoints; p++) {
         s = base;
@@ -361,7 +364,7 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
             char a[TAXIS_SWEEP_VALUE_MAX + 80];
             snprintf(a, sizeof a, "%s=%s", sw->key[k].name,
                      sw->key[k].values[taxis_sweep_value_index(sw, p, k)]);
-            taxis_scene_set(&s, a, e, sizeof e);    /* each was checked alone above */
+            taxis_scene_set(&s, a, e, sizeof e); /* each was checked alone above */
         }
         if (taxis_scene_validate(&s, e, sizeof e)) {
             if (!strncmp(e, "--set: ", 7)) locate(sw, culprit(sw, &base, p, e + 7), e, sizeof e);
@@ -372,8 +375,8 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
     return 0;
 }
 
-int taxis_sweep_load(struct taxis_sweep *sw, const char *path, const char *const *cli_sets,
-                     int ncli, char *err, size_t errlen)
+int taxis_sweep_load(struct taxis_sweep *sw, const char *path, const char *const *cli_sets, int ncli,
+                     char *err, size_t errlen)
 {
     memset(sw, 0, sizeof *sw);
     if (strlen(path) >= sizeof sw->path) {
@@ -401,8 +404,8 @@ int taxis_sweep_load(struct taxis_sweep *sw, const char *path, const char *const
     for (int k = 0; k < sw->nkeys; k++) {
         n *= sw->key[k].nvalues;
         if (n > TAXIS_SWEEP_MAX_RUNS)
-            return fail(sw, sw->key[k].line, sw->key[k].name, err, errlen,
-                        "more than %ld points in all", TAXIS_SWEEP_MAX_RUNS);
+            return fail(sw, sw->key[k].line, sw->key[k].name, err, errlen, "more than %ld points in all",
+                        TAXIS_SWEEP_MAX_RUNS);
     }
     sw->npoints = n;
     sw->nruns = n * (sw->nseeds ? sw->nseeds : 1);
@@ -431,10 +434,7 @@ void taxis_sweep_free(struct taxis_sweep *sw)
 
 /* Runs are numbered point by point, the seeds innermost; points in the
  * order of nested loops over the keys, the last key fastest. */
-long taxis_sweep_point(const struct taxis_sweep *sw, long r)
-{
-    return sw->nseeds ? r / sw->nseeds : r;
-}
+long taxis_sweep_point(const struct taxis_sweep *sw, long r) { return sw->nseeds ? r / sw->nseeds : r; }
 
 int taxis_sweep_value_index(const struct taxis_sweep *sw, long point, int k)
 {
@@ -452,8 +452,8 @@ void taxis_sweep_run_name(const struct taxis_sweep *sw, long r, char *buf, size_
     snprintf(buf, len, "%0*ld", sw->name_width, r);
 }
 
-int taxis_sweep_run_sets(const struct taxis_sweep *sw, long r, const char **sets, int max,
-                         char *buf, size_t buflen)
+int taxis_sweep_run_sets(const struct taxis_sweep *sw, long r, const char **sets, int max, char *buf,
+                         size_t buflen)
 {
     int n = 0;
     size_t used = 0;
@@ -466,8 +466,7 @@ int taxis_sweep_run_sets(const struct taxis_sweep *sw, long r, const char **sets
                          sw->key[k].values[taxis_sweep_value_index(sw, p, k)]);
         else if (sw->nseeds)
             w = snprintf(buf + used, buflen - used, "time.seed=%lu", taxis_sweep_seed(sw, r));
-        else
-            break;
+        else break;
         if (w < 0 || (size_t)w >= buflen - used) return -1;
         sets[n++] = buf + used;
         used += (size_t)w + 1;
@@ -475,8 +474,8 @@ int taxis_sweep_run_sets(const struct taxis_sweep *sw, long r, const char **sets
     return n < max ? n : -1;
 }
 
-int taxis_sweep_run_scene(const struct taxis_sweep *sw, long r, struct taxis_scene *s,
-                          char *err, size_t errlen)
+int taxis_sweep_run_scene(const struct taxis_sweep *sw, long r, struct taxis_scene *s, char *err,
+                          size_t errlen)
 {
     const char *sets[2 * TAXIS_SWEEP_MAX_SETS + TAXIS_SWEEP_MAX_KEYS + 2];
     char buf[(TAXIS_SWEEP_MAX_KEYS + 1) * (TAXIS_SWEEP_VALUE_MAX + 80)];

@@ -20,15 +20,18 @@ static const char *base_name(const char *path, char *buf, size_t len)
     return buf;
 }
 
-static int plot(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,
-                char *err, size_t errlen)
+static int plot(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir, char *err,
+                size_t errlen)
 {
     struct taxis_sweep_axis axis[TAXIS_SWEEP_MAX_KEYS];
     for (int k = 0; k < sw->nkeys; k++)
         axis[k] = (struct taxis_sweep_axis){ sw->key[k].name, sw->key[k].nvalues,
                                              (const char *const *)sw->key[k].values };
     double *y = malloc((size_t)sw->nruns * sizeof *y);
-    if (!y) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (!y) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     long steps = -1;
     for (long r = 0; r < sw->nruns; r++) {
         y[r] = rows[r].status == TAXIS_RUN_OK ? rows[r].structures : NAN;
@@ -96,18 +99,18 @@ static int montage(const struct taxis_sweep *sw, const struct taxis_sweep_row *r
             break;
         }
     }
-    if (n == 0) return 0;       /* no run rendered frames */
+    if (n == 0) return 0; /* no run rendered frames */
     char name[256], title[512], path[TAXIS_PATH_MAX + 32];
-    snprintf(title, sizeof title, "Last frame of each point, sweep %s%s", base_name(sw->path, name, sizeof name),
-             sw->npoints > MAX ? " (the first points only)" : "");
+    snprintf(title, sizeof title, "Last frame of each point, sweep %s%s",
+             base_name(sw->path, name, sizeof name), sw->npoints > MAX ? " (the first points only)" : "");
     int last = sw->nkeys ? sw->key[sw->nkeys - 1].nvalues : 0;
     snprintf(path, sizeof path, "%s/montage.png", dir);
-    return taxis_montage_write(tile, n, last > 1 && last <= 8 && n > last ? last : 0, title, path, NULL,
-                               err, errlen);
+    return taxis_montage_write(tile, n, last > 1 && last <= 8 && n > last ? last : 0, title, path, NULL, err,
+                               errlen);
 }
 
-int taxis_sweep_figures(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows,
-                        const char *dir, char *err, size_t errlen)
+int taxis_sweep_figures(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,
+                        char *err, size_t errlen)
 {
     if (plot(sw, rows, dir, err, errlen)) return -1;
     return montage(sw, rows, dir, err, errlen);

@@ -24,8 +24,8 @@ void taxis_sweep_row_clear(struct taxis_sweep_row *row)
 /* ---- series.csv ------------------------------------------------------------ */
 
 enum { C_STEP, C_STRUCT, C_ACTIVE, C_MAXD, C_SIGNAL, C_CFL, NCOL };
-static const char *const series_cols[NCOL] = { "step", "structures", "active", "max_density",
-                                                "signal_total", "cfl" };
+static const char *const series_cols[NCOL] = { "step",        "structures",   "active",
+                                               "max_density", "signal_total", "cfl" };
 
 void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
 {
@@ -38,7 +38,8 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
     if (fgets(line, sizeof line, f)) {
         int i = 0;
         for (char *tok = strtok(line, ",\r\n"); tok; tok = strtok(NULL, ",\r\n"), i++)
-            for (int c = 0; c < NCOL; c++) if (!strcmp(tok, series_cols[c])) col[c] = i;
+            for (int c = 0; c < NCOL; c++)
+                if (!strcmp(tok, series_cols[c])) col[c] = i;
     }
     /* every row's structure count (for the mean over the last tenth), the
      * last row's figures */
@@ -49,7 +50,8 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
         for (int c = 0; c < NCOL; c++) v[c] = NAN;
         int i = 0;
         for (char *p = line; p && *p && *p != '\n'; i++) {
-            for (int c = 0; c < NCOL; c++) if (col[c] == i) v[c] = strtod(p, NULL);
+            for (int c = 0; c < NCOL; c++)
+                if (col[c] == i) v[c] = strtod(p, NULL);
             p = strchr(p, ',');
             if (p) p++;
         }
@@ -92,20 +94,22 @@ int taxis_sweep_row_format(const struct taxis_sweep_row *row, const char *name, 
     char msg[2 * sizeof row->message + 8], *q = msg;
     for (const char *s = row->message; *s && q < msg + sizeof msg - 3; s++) {
         unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') { *q++ = '\\'; *q++ = (char)c; }
-        else if (c >= 0x20) *q++ = (char)c;
+        if (c == '"' || c == '\\') {
+            *q++ = '\\';
+            *q++ = (char)c;
+        } else if (c >= 0x20) *q++ = (char)c;
     }
     *q = 0;
-    const double v[] = { row->wall_seconds, row->structures, row->active, row->max_density,
-                         row->signal_total, row->cfl, row->structures_mean };
+    const double v[] = { row->wall_seconds, row->structures, row->active,         row->max_density,
+                         row->signal_total, row->cfl,        row->structures_mean };
     char t[7][40];
     for (int i = 0; i < 7; i++) num(t[i], sizeof t[i], v[i]);
     int w = snprintf(buf, len,
                      "run: \"%s\"\nstatus: %s\nmessage: \"%s\"\nsteps: %ld\nwall_seconds: %s\n"
                      "structures: %s\nactive: %s\nmax_density: %s\nsignal_total: %s\ncfl: %s\n"
                      "structures_mean: %s\nscene_hash: \"%016llx\"\nrank: %d\n",
-                     name, status_names[row->status], msg, row->steps, t[0], t[1], t[2], t[3], t[4],
-                     t[5], t[6], row->hash, row->rank);
+                     name, status_names[row->status], msg, row->steps, t[0], t[1], t[2], t[3], t[4], t[5],
+                     t[6], row->hash, row->rank);
     return w < 0 || (size_t)w >= len ? -1 : w;
 }
 
@@ -120,13 +124,18 @@ static double parse_num(const char *s)
 /* One "key: value" of a status mapping into the row. */
 static void row_field(struct taxis_sweep_row *row, const char *k, const char *v, int *have)
 {
-    double *nums[] = { &row->wall_seconds, &row->structures, &row->active, &row->max_density,
-                       &row->signal_total, &row->cfl, &row->structures_mean };
-    static const char *const names[] = { "wall_seconds", "structures", "active", "max_density",
-                                         "signal_total", "cfl", "structures_mean" };
-    for (int i = 0; i < 7; i++) if (!strcmp(k, names[i])) *nums[i] = parse_num(v);
+    double *nums[] = { &row->wall_seconds, &row->structures, &row->active,         &row->max_density,
+                       &row->signal_total, &row->cfl,        &row->structures_mean };
+    static const char *const names[] = { "wall_seconds", "structures", "active",         "max_density",
+                                         "signal_total", "cfl",        "structures_mean" };
+    for (int i = 0; i < 7; i++)
+        if (!strcmp(k, names[i])) *nums[i] = parse_num(v);
     if (!strcmp(k, "status")) {
-        for (int s = 0; s < 4; s++) if (!strcmp(v, status_names[s])) { row->status = s; *have |= 1; }
+        for (int s = 0; s < 4; s++)
+            if (!strcmp(v, status_names[s])) {
+                row->status = s;
+                *have |= 1;
+            }
     } else if (!strcmp(k, "message")) {
         snprintf(row->message, sizeof row->message, "%s", v);
     } else if (!strcmp(k, "rank")) {
@@ -139,8 +148,7 @@ static void row_field(struct taxis_sweep_row *row, const char *k, const char *v,
     }
 }
 
-int taxis_sweep_row_parse(struct taxis_sweep_row *row, const char *text, size_t len, char *err,
-                          size_t errlen)
+int taxis_sweep_row_parse(struct taxis_sweep_row *row, const char *text, size_t len, char *err, size_t errlen)
 {
     taxis_sweep_row_clear(row);
     yaml_parser_t p;
@@ -149,14 +157,16 @@ int taxis_sweep_row_parse(struct taxis_sweep_row *row, const char *text, size_t 
     yaml_parser_set_input_string(&p, (const unsigned char *)text, len);
     int rc = -1, have = 0;
     if (!yaml_parser_load(&p, &doc)) {
-        snprintf(err, errlen, "line %d: %s", (int)p.problem_mark.line + 1, p.problem ? p.problem : "not YAML");
+        snprintf(err, errlen, "line %d: %s", (int)p.problem_mark.line + 1,
+                 p.problem ? p.problem : "not YAML");
         yaml_parser_delete(&p);
         return -1;
     }
     yaml_node_t *root = yaml_document_get_root_node(&doc);
     if (root && root->type == YAML_MAPPING_NODE) {
         for (yaml_node_pair_t *q = root->data.mapping.pairs.start; q < root->data.mapping.pairs.top; q++) {
-            yaml_node_t *k = yaml_document_get_node(&doc, q->key), *v = yaml_document_get_node(&doc, q->value);
+            yaml_node_t *k = yaml_document_get_node(&doc, q->key),
+                        *v = yaml_document_get_node(&doc, q->value);
             if (k->type == YAML_SCALAR_NODE && v->type == YAML_SCALAR_NODE)
                 row_field(row, (const char *)k->data.scalar.value, (const char *)v->data.scalar.value, &have);
         }
@@ -170,8 +180,8 @@ int taxis_sweep_row_parse(struct taxis_sweep_row *row, const char *text, size_t 
 
 /* ---- status files ------------------------------------------------------------- */
 
-int taxis_sweep_status_write(const char *dir, const char *name, const struct taxis_sweep_row *row,
-                             char *err, size_t errlen)
+int taxis_sweep_status_write(const char *dir, const char *name, const struct taxis_sweep_row *row, char *err,
+                             size_t errlen)
 {
     char path[TAXIS_PATH_MAX + 64], text[4096];
     snprintf(path, sizeof path, "%s/status/%s.yaml", dir, name);
@@ -183,8 +193,8 @@ int taxis_sweep_status_write(const char *dir, const char *name, const struct tax
     return taxis_write_atomic(path, text, (size_t)n, err, errlen);
 }
 
-int taxis_sweep_status_read(const char *dir, const char *name, struct taxis_sweep_row *row,
-                            char *err, size_t errlen)
+int taxis_sweep_status_read(const char *dir, const char *name, struct taxis_sweep_row *row, char *err,
+                            size_t errlen)
 {
     char path[TAXIS_PATH_MAX + 64], text[4096], e[512];
     snprintf(path, sizeof path, "%s/status/%s.yaml", dir, name);

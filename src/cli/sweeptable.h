@@ -15,12 +15,12 @@ enum taxis_run_status { TAXIS_RUN_PENDING = 0, TAXIS_RUN_OK, TAXIS_RUN_FAILED, T
  * run's index). Numbers unknown are NaN. */
 struct taxis_sweep_row {
     enum taxis_run_status status;
-    long steps;                 /* the last step of series.csv */
+    long steps; /* the last step of series.csv */
     double wall_seconds;
     double structures, active, max_density, signal_total, cfl; /* the last step's */
-    double structures_mean;     /* over the last tenth of the steps */
-    unsigned long long hash;    /* taxis_sweep_run_hash of the keys it ran with */
-    int rank;                   /* the MPI rank that ran it (0 without MPI) */
+    double structures_mean;                                    /* over the last tenth of the steps */
+    unsigned long long hash; /* taxis_sweep_run_hash of the keys it ran with */
+    int rank;                /* the MPI rank that ran it (0 without MPI) */
     char message[512];
 };
 
@@ -38,10 +38,10 @@ int taxis_sweep_row_parse(struct taxis_sweep_row *row, const char *text, size_t 
                           size_t errlen);
 
 /* DIR/status/NAME.yaml. read: 1 read, 0 none there, -1 unreadable (err). */
-int taxis_sweep_status_write(const char *dir, const char *name, const struct taxis_sweep_row *row,
-                             char *err, size_t errlen);
-int taxis_sweep_status_read(const char *dir, const char *name, struct taxis_sweep_row *row,
-                            char *err, size_t errlen);
+int taxis_sweep_status_write(const char *dir, const char *name, const struct taxis_sweep_row *row, char *err,
+                             size_t errlen);
+int taxis_sweep_status_read(const char *dir, const char *name, struct taxis_sweep_row *row, char *err,
+                            size_t errlen);
 
 /* results.csv of every run, atomically. Returns 0 or -1 with err. */
 int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows,
@@ -49,7 +49,7 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
 
 /* DIR/sweep.png (structures against the varied keys) and, where the runs
  * rendered frames, DIR/montage.png (each point's last frame). sweepplot.c. */
-int taxis_sweep_figures(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows,
-                        const char *dir, char *err, size_t errlen);
+int taxis_sweep_figures(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,
+                        char *err, size_t errlen);
 
 #endif

@@ -51,7 +51,7 @@ int taxis_version_print(FILE *f)
     {
         char v[MPI_MAX_LIBRARY_VERSION_STRING];
         int len = 0;
-        MPI_Get_library_version(v, &len);   /* allowed before MPI_Init */
+        MPI_Get_library_version(v, &len); /* allowed before MPI_Init */
         while (len > 0 && (v[len - 1] == '\n' || v[len - 1] == '\0')) len--;
         fprintf(f, "  %-11s %.*s\n", "MPI", len, v);
     }

@@ -31,7 +31,7 @@ struct header {
     int32_t patches, detection;
     char build_id[BUILD_ID_BYTES];
 };
-enum { H_CRC = HEADER_BYTES - 4 };   /* CRC-32 of bytes [0, H_CRC) */
+enum { H_CRC = HEADER_BYTES - 4 }; /* CRC-32 of bytes [0, H_CRC) */
 
 /* Section tags of the payload. */
 #define TAG(a, b, c, d) ((uint32_t)(a) | (uint32_t)(b) << 8 | (uint32_t)(c) << 16 | (uint32_t)(d) << 24)
@@ -51,11 +51,15 @@ struct field {
     size_t off;
     enum field_type type;
 };
-#define FIELD(T, f, type) { offsetof(T, f), type }
+#define FIELD(T, f, type)    \
+    {                        \
+        offsetof(T, f), type \
+    }
 #define COUNT(t) (sizeof t / sizeof t[0])
 
 static const struct field sim_fields[] = {
-    FIELD(struct taxis_sim, step, F_LONG), FIELD(struct taxis_sim, cfl_warned, F_INT),
+    FIELD(struct taxis_sim, step, F_LONG),
+    FIELD(struct taxis_sim, cfl_warned, F_INT),
 };
 static const struct field stats_fields[] = {
     FIELD(struct taxis_step_stats, step, F_LONG),
@@ -131,10 +135,7 @@ uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
     return h;
 }
 
-const char *taxis_checkpoint_build_id(void)
-{
-    return TAXIS_BUILD_ID;
-}
+const char *taxis_checkpoint_build_id(void) { return TAXIS_BUILD_ID; }
 
 /* zlib's crc32 takes lengths as uInt: feed it in pieces. */
 static uint32_t crc_of(const unsigned char *p, size_t n)
@@ -184,10 +185,30 @@ static void put_record(struct out *o, const void *rec, const struct field *f, si
     for (size_t k = 0; k < nf; k++) {
         const char *at = p + f[k].off;
         switch (f[k].type) {
-        case F_LONG: { long v; memcpy(&v, at, sizeof v); put_i64(o, v); break; }
-        case F_INT: { int v; memcpy(&v, at, sizeof v); put_i64(o, v); break; }
-        case F_SIZE: { size_t v; memcpy(&v, at, sizeof v); put_i64(o, (int64_t)v); break; }
-        case F_DOUBLE: { double v; memcpy(&v, at, sizeof v); put_f64(o, v); break; }
+        case F_LONG: {
+            long v;
+            memcpy(&v, at, sizeof v);
+            put_i64(o, v);
+            break;
+        }
+        case F_INT: {
+            int v;
+            memcpy(&v, at, sizeof v);
+            put_i64(o, v);
+            break;
+        }
+        case F_SIZE: {
+            size_t v;
+            memcpy(&v, at, sizeof v);
+            put_i64(o, (int64_t)v);
+            break;
+        }
+        case F_DOUBLE: {
+            double v;
+            memcpy(&v, at, sizeof v);
+            put_f64(o, v);
+            break;
+        }
         }
     }
 }
@@ -214,8 +235,9 @@ static void put_sim(struct out *o, const struct taxis_sim *sim)
     size_t s = section_begin(o, TAG_SIM);
     put_record(o, sim, sim_fields, COUNT(sim_fields));
     put_record(o, &sim->stats, stats_fields, COUNT(stats_fields));
-    const double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
-                               sim->ax, sim->ay, sim->rguess };
+    const double *arrays[] = {
+        sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy, sim->ax, sim->ay, sim->rguess
+    };
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) put(o, arrays[k], n * sizeof(double));
     section_end(o, s);
 
@@ -250,8 +272,8 @@ static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
 {
     const size_t n = s->n, np = (size_t)s->patches * (size_t)s->patches, nl = s->nlinks;
     put_record(o, s, snapshot_fields, COUNT(snapshot_fields));
-    put_i64(o, (s->u ? SNAP_U : 0) | (s->state ? SNAP_STATE : 0) |
-               (s->structure ? SNAP_STRUCTURE : 0) | (s->density_field ? SNAP_DENSITY : 0));
+    put_i64(o, (s->u ? SNAP_U : 0) | (s->state ? SNAP_STATE : 0) | (s->structure ? SNAP_STRUCTURE : 0) |
+                   (s->density_field ? SNAP_DENSITY : 0));
     put(o, s->x, n * sizeof *s->x);
     put(o, s->y, n * sizeof *s->y);
     if (s->u) put(o, s->u, n * sizeof *s->u);
@@ -271,7 +293,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     c->len = 0;
     c->step = sim->step;
     unsigned char zero[HEADER_BYTES] = { 0 };
-    put(&o, zero, sizeof zero);                 /* the header, filled last */
+    put(&o, zero, sizeof zero); /* the header, filled last */
     put_sim(&o, sim);
     if (sim->detect) put_detect(&o, sim->detect);
     size_t s = section_begin(&o, TAG_MARKS);
@@ -332,7 +354,8 @@ static void sync_folder(const char *path)
     char dir[TAXIS_PATH_MAX + 16];
     snprintf(dir, sizeof dir, "%s", path);
     char *slash = strrchr(dir, '/');
-    if (slash) *slash = 0; else snprintf(dir, sizeof dir, ".");
+    if (slash) *slash = 0;
+    else snprintf(dir, sizeof dir, ".");
     int fd = open(dir[0] ? dir : "/", O_RDONLY);
     if (fd >= 0) {
         fsync(fd);
@@ -340,8 +363,7 @@ static void sync_folder(const char *path)
     }
 }
 
-int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err,
-                           size_t errlen)
+int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err, size_t errlen)
 {
     char part[TAXIS_PATH_MAX + 16];
     snprintf(part, sizeof part, "%s.part", path);
@@ -383,8 +405,18 @@ static void get(struct in *r, void *dst, size_t n)
     r->p += n;
 }
 
-static int64_t get_i64(struct in *r) { int64_t v; get(r, &v, sizeof v); return v; }
-static double get_f64(struct in *r) { double v; get(r, &v, sizeof v); return v; }
+static int64_t get_i64(struct in *r)
+{
+    int64_t v;
+    get(r, &v, sizeof v);
+    return v;
+}
+static double get_f64(struct in *r)
+{
+    double v;
+    get(r, &v, sizeof v);
+    return v;
+}
 
 /* The fields of record rec, as the table says (put_record's inverse). */
 static void get_record(struct in *r, void *rec, const struct field *f, size_t nf)
@@ -393,10 +425,26 @@ static void get_record(struct in *r, void *rec, const struct field *f, size_t nf
     for (size_t k = 0; k < nf; k++) {
         char *at = p + f[k].off;
         switch (f[k].type) {
-        case F_LONG: { long v = (long)get_i64(r); memcpy(at, &v, sizeof v); break; }
-        case F_INT: { int v = (int)get_i64(r); memcpy(at, &v, sizeof v); break; }
-        case F_SIZE: { size_t v = (size_t)get_i64(r); memcpy(at, &v, sizeof v); break; }
-        case F_DOUBLE: { double v = get_f64(r); memcpy(at, &v, sizeof v); break; }
+        case F_LONG: {
+            long v = (long)get_i64(r);
+            memcpy(at, &v, sizeof v);
+            break;
+        }
+        case F_INT: {
+            int v = (int)get_i64(r);
+            memcpy(at, &v, sizeof v);
+            break;
+        }
+        case F_SIZE: {
+            size_t v = (size_t)get_i64(r);
+            memcpy(at, &v, sizeof v);
+            break;
+        }
+        case F_DOUBLE: {
+            double v = get_f64(r);
+            memcpy(at, &v, sizeof v);
+            break;
+        }
         }
     }
 }
@@ -445,18 +493,19 @@ static unsigned char *slurp(const char *path, size_t *len, char *err, size_t err
         free(buf);
         return NULL;
     }
-    *len = got;                 /* a shorter read is a truncated file, found by the header */
+    *len = got; /* a shorter read is a truncated file, found by the header */
     return buf;
 }
 
 /* The header of buf, checked for format, build and integrity. -1 with err. */
-static int check_header(const unsigned char *buf, size_t len, const char *path, struct header *h,
-                        char *err, size_t errlen)
+static int check_header(const unsigned char *buf, size_t len, const char *path, struct header *h, char *err,
+                        size_t errlen)
 {
     if (len < HEADER_BYTES || memcmp(buf, MAGIC, sizeof MAGIC) != 0) {
         snprintf(err, errlen, "%s: not a taxis checkpoint%s", path,
                  len < HEADER_BYTES && len >= sizeof MAGIC && !memcmp(buf, MAGIC, sizeof MAGIC)
-                     ? " (truncated header)" : "");
+                     ? " (truncated header)"
+                     : "");
         return -1;
     }
     memcpy(h, buf + sizeof MAGIC, sizeof *h);
@@ -468,16 +517,19 @@ static int check_header(const unsigned char *buf, size_t len, const char *path, 
     }
     if (h->order != BYTE_ORDER_MARK || h->version != TAXIS_CHECKPOINT_VERSION ||
         h->header_bytes != HEADER_BYTES) {
-        snprintf(err, errlen, "%s: checkpoint format version %u, this taxis reads version %d "
-                 "(native byte order)", path, h->order == BYTE_ORDER_MARK ? h->version : 0,
-                 TAXIS_CHECKPOINT_VERSION);
+        snprintf(err, errlen,
+                 "%s: checkpoint format version %u, this taxis reads version %d "
+                 "(native byte order)",
+                 path, h->order == BYTE_ORDER_MARK ? h->version : 0, TAXIS_CHECKPOINT_VERSION);
         return -1;
     }
     h->build_id[BUILD_ID_BYTES - 1] = 0;
     if (strcmp(h->build_id, TAXIS_BUILD_ID) != 0) {
-        snprintf(err, errlen, "%s: written by another build of taxis (build %.12s, this is %.12s): "
+        snprintf(err, errlen,
+                 "%s: written by another build of taxis (build %.12s, this is %.12s): "
                  "its steps would not continue the same bits; resume it with the build that "
-                 "wrote it", path, h->build_id, TAXIS_BUILD_ID);
+                 "wrote it",
+                 path, h->build_id, TAXIS_BUILD_ID);
         return -1;
     }
     if (len - HEADER_BYTES != h->payload_bytes) {
@@ -519,8 +571,7 @@ static int read_sim(struct in *all, struct taxis_sim *sim)
     if (section(all, TAG_SIM, &r) != 0) return -1;
     get_record(&r, sim, sim_fields, COUNT(sim_fields));
     get_record(&r, &sim->stats, stats_fields, COUNT(stats_fields));
-    double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy,
-                         sim->ax, sim->ay, sim->rguess };
+    double *arrays[] = { sim->x, sim->y, sim->u, sim->h, sim->vx, sim->vy, sim->ax, sim->ay, sim->rguess };
     for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) get(&r, arrays[k], sim->n * sizeof(double));
     if (r.short_read || r.p != r.end) return -1;
     if (section(all, TAG_SIGNAL, &r) != 0) return -1;
@@ -587,8 +638,8 @@ static struct taxis_snapshot *get_snapshot(struct in *r)
     const int64_t has = get_i64(r);
     const size_t n = h.n, nl = h.nlinks, left = (size_t)(r->end - r->p);
     if (r->short_read || n < 1 || n > left / 16 || h.patches < 1 || h.patches > (1 << 16) ||
-        (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 ||
-        has > 15 || h.structures < 0 || (size_t)h.structures > n)
+        (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 || has > 15 ||
+        h.structures < 0 || (size_t)h.structures > n)
         return NULL;
     struct taxis_snapshot *s = taxis_snapshot_create(n, h.patches, nl);
     if (!s) return NULL;
@@ -603,21 +654,33 @@ static struct taxis_snapshot *get_snapshot(struct in *r)
     get(r, s->x, s->n * sizeof *s->x);
     get(r, s->y, s->n * sizeof *s->y);
     /* an array the snapshot did not hold is absent again */
-    if (has & SNAP_U) get(r, s->u, s->n * sizeof *s->u); else { free(s->u); s->u = NULL; }
+    if (has & SNAP_U) get(r, s->u, s->n * sizeof *s->u);
+    else {
+        free(s->u);
+        s->u = NULL;
+    }
     if (has & SNAP_STATE) get(r, s->state, s->n * sizeof *s->state);
-    else { free(s->state); s->state = NULL; }
+    else {
+        free(s->state);
+        s->state = NULL;
+    }
     if (has & SNAP_STRUCTURE) get(r, s->structure, s->n * sizeof *s->structure);
-    else { free(s->structure); s->structure = NULL; }
+    else {
+        free(s->structure);
+        s->structure = NULL;
+    }
     get(r, s->signal, np * sizeof *s->signal);
     if (has & SNAP_DENSITY) get(r, s->density_field, np * sizeof *s->density_field);
-    else { free(s->density_field); s->density_field = NULL; }
+    else {
+        free(s->density_field);
+        s->density_field = NULL;
+    }
     get(r, s->link_i, s->nlinks * sizeof *s->link_i);
     get(r, s->link_j, s->nlinks * sizeof *s->link_j);
     get(r, s->link_w, s->nlinks * sizeof *s->link_w);
     for (size_t k = 0; k < s->nlinks && !r->short_read; k++)
-        if (s->link_i[k] < 0 || (size_t)s->link_i[k] >= n || s->link_j[k] < 0 ||
-            (size_t)s->link_j[k] >= n)
-            r->short_read = 1;      /* a link to no agent: malformed */
+        if (s->link_i[k] < 0 || (size_t)s->link_i[k] >= n || s->link_j[k] < 0 || (size_t)s->link_j[k] >= n)
+            r->short_read = 1; /* a link to no agent: malformed */
     if (r->short_read) {
         taxis_snapshot_free(s);
         return NULL;
@@ -661,8 +724,10 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
     struct header h;
     if (check_header(buf, len, path, &h, err, errlen) != 0) goto fail;
     if (h.scene_hash != taxis_checkpoint_scene_hash(scene)) {
-        snprintf(err, errlen, "%s: written for another scene than %s (a key other than "
-                 "time.steps differs)", path, scene->path[0] ? scene->path : "this one");
+        snprintf(err, errlen,
+                 "%s: written for another scene than %s (a key other than "
+                 "time.steps differs)",
+                 path, scene->path[0] ? scene->path : "this one");
         goto fail;
     }
     if (h.agents < 1 || h.patches != scene->patches || h.detection != (scene->detection != 0) ||

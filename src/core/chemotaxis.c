@@ -33,7 +33,7 @@ enum { GRAD_BLOCK = 256, GRAD_TRIM = 12 };
 
 /* The terms of a block, in list order (x and y parts), and their count. */
 struct grad_terms {
-    double tx[GRAD_BLOCK + 4], ty[GRAD_BLOCK + 4];     /* + a vector's overrun */
+    double tx[GRAD_BLOCK + 4], ty[GRAD_BLOCK + 4]; /* + a vector's overrun */
     int n;
 };
 
@@ -99,21 +99,22 @@ __attribute__((always_inline)) static inline struct patch_box zone_box(const str
 }
 
 /* V_i / chi for any kernel, one patch at a time: the reference. */
-__attribute__((always_inline)) static inline void chemotactic_velocity_any(
-    const struct taxis_scene *s, const struct taxis_signal *g, double xi, double yi,
-    const struct grad_zone *z, struct patch_box b, double *vx, double *vy)
+__attribute__((always_inline)) static inline void
+chemotactic_velocity_any(const struct taxis_scene *s, const struct taxis_signal *g, double xi, double yi,
+                         const struct grad_zone *z, struct patch_box b, double *vx, double *vy)
 {
     const double a = g->a, d = g->delta, hi = z->hi, h2 = z->h2, ih = z->ih, sigma_ih = z->sigma_ih;
     const double s_own = z->s_own;
     const int P = g->P, cubic = s->kernel == TAXIS_KERNEL_CUBIC;
     const int ix0 = b.ix0, ix1 = b.ix1, iy0 = b.iy0, iy1 = b.iy1;
-        double sx = 0.0, sy = 0.0, w, dw;
+    double sx = 0.0, sy = 0.0, w, dw;
     for (int iy = iy0; iy <= iy1; iy++) {
         double dy = yi - (-a + (iy + 0.5) * d);
         if (dy * dy > h2) continue;
         int wy = iy;
-        if (wy < 0) wy += P; else if (wy >= P) wy -= P;
-        if (wy < 0 || wy >= P) wy = ((iy % P) + P) % P;   /* zones wider than the domain */
+        if (wy < 0) wy += P;
+        else if (wy >= P) wy -= P;
+        if (wy < 0 || wy >= P) wy = ((iy % P) + P) % P; /* zones wider than the domain */
         const double *row = g->s + (size_t)wy * P;
         for (int ix = ix0; ix <= ix1; ix++) {
             double dx = xi - (-a + (ix + 0.5) * d);
@@ -122,7 +123,8 @@ __attribute__((always_inline)) static inline void chemotactic_velocity_any(
             double r = sqrt(r2);
             if (r > hi || r == 0.0) continue;
             int wx = ix;
-            if (wx < 0) wx += P; else if (wx >= P) wx -= P;
+            if (wx < 0) wx += P;
+            else if (wx >= P) wx -= P;
             if (wx < 0 || wx >= P) wx = ((ix % P) + P) % P;
             if (cubic) {
                 double f0;
@@ -142,9 +144,9 @@ __attribute__((always_inline)) static inline void chemotactic_velocity_any(
 
 /* V_i / chi for the cubic kernel over the flat list of the zone's patches
  * (the box no wider than the grid or a block). */
-__attribute__((always_inline)) static inline void chemotactic_velocity_cubic(
-    const struct taxis_signal *g, double xi, double yi, const struct grad_zone *z,
-    struct patch_box b, double *vx, double *vy)
+__attribute__((always_inline)) static inline void
+chemotactic_velocity_cubic(const struct taxis_signal *g, double xi, double yi, const struct grad_zone *z,
+                           struct patch_box b, double *vx, double *vy)
 {
     const double a = g->a, d = g->delta, id = 1.0 / d;
     const int P = g->P;
@@ -159,7 +161,7 @@ __attribute__((always_inline)) static inline void chemotactic_velocity_cubic(
         cw[ix - ix0] = ix < 0 ? ix + P : ix >= P ? ix - P : ix;
     }
     for (int k = ix1 - ix0 + 1; k < ix1 - ix0 + 5; k++) {
-        cdx[k] = 0.0;       /* read by a row's last vector, never summed */
+        cdx[k] = 0.0; /* read by a row's last vector, never summed */
         cw[k] = 0;
     }
     grad_lanes lx = { 0 }, ly = { 0 };
@@ -199,8 +201,7 @@ __attribute__((always_inline)) static inline void chemotactic_velocity_cubic(
             rs = wrapped;
         }
         for (int k = 0; k < m; k += 4)
-            for (int l = 0; l < 4; l++)
-                grad_term(z, rdx[k + l], dy, rs[k + l], &tx[k + l], &ty[k + l]);
+            for (int l = 0; l < 4; l++) grad_term(z, rdx[k + l], dy, rs[k + l], &tx[k + l], &ty[k + l]);
         t.n += m;
     }
     if (t.n) grad_flush(&t, &lx, &ly);
@@ -209,9 +210,10 @@ __attribute__((always_inline)) static inline void chemotactic_velocity_cubic(
 }
 
 /* V_i for the agent at (xi, yi) with zone radius hi. */
-__attribute__((always_inline)) static inline void chemotactic_velocity(
-    const struct taxis_scene *s, const struct taxis_signal *g, double xi, double yi, double hi,
-    double *vx, double *vy)
+__attribute__((always_inline)) static inline void chemotactic_velocity(const struct taxis_scene *s,
+                                                                       const struct taxis_signal *g,
+                                                                       double xi, double yi, double hi,
+                                                                       double *vx, double *vy)
 {
     const double a = g->a, d = g->delta;
     const int P = g->P;
@@ -238,40 +240,37 @@ __attribute__((always_inline)) static inline void chemotactic_velocity(
     double sx, sy;
     if (s->kernel == TAXIS_KERNEL_CUBIC && b.ix1 - b.ix0 < P && b.ix1 - b.ix0 < GRAD_BLOCK)
         chemotactic_velocity_cubic(g, xi, yi, &z, b, &sx, &sy);
-    else
-        chemotactic_velocity_any(s, g, xi, yi, &z, b, &sx, &sy);
+    else chemotactic_velocity_any(s, g, xi, yi, &z, b, &sx, &sy);
     *vx = s->sensitivity * sx;
     *vy = s->sensitivity * sy;
 }
 
 /* The agents [i0, i1), built once per instruction set below. */
-__attribute__((always_inline)) static inline void chemotaxis_range(
-    const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1, const double *x,
-    const double *y, const double *h, double *vx, double *vy)
+__attribute__((always_inline)) static inline void
+chemotaxis_range(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1,
+                 const double *x, const double *y, const double *h, double *vx, double *vy)
 {
     for (size_t i = i0; i < i1; i++) chemotactic_velocity(s, g, x[i], y[i], h[i], &vx[i], &vy[i]);
 }
 
-static void chemotaxis_plain(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0,
-                             size_t i1, const double *x, const double *y, const double *h,
-                             double *vx, double *vy)
+static void chemotaxis_plain(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1,
+                             const double *x, const double *y, const double *h, double *vx, double *vy)
 {
     chemotaxis_range(s, g, i0, i1, x, y, h, vx, vy);
 }
 
 #if TAXIS_X86
-__attribute__((target("avx2")))
-static void chemotaxis_avx2(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0,
-                            size_t i1, const double *x, const double *y, const double *h,
-                            double *vx, double *vy)
+__attribute__((target("avx2"))) static void chemotaxis_avx2(const struct taxis_scene *s,
+                                                            const struct taxis_signal *g, size_t i0,
+                                                            size_t i1, const double *x, const double *y,
+                                                            const double *h, double *vx, double *vy)
 {
     chemotaxis_range(s, g, i0, i1, x, y, h, vx, vy);
 }
 
-__attribute__((target("arch=x86-64-v4")))
-static void chemotaxis_avx512(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0,
-                              size_t i1, const double *x, const double *y, const double *h,
-                              double *vx, double *vy)
+__attribute__((target("arch=x86-64-v4"))) static void
+chemotaxis_avx512(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1,
+                  const double *x, const double *y, const double *h, double *vx, double *vy)
 {
     chemotaxis_range(s, g, i0, i1, x, y, h, vx, vy);
 }

@@ -11,9 +11,9 @@ struct taxis_scene;
 struct taxis_signal;
 
 /* V_i for the agents [i0, i1): positions x, y, zone radii h; into vx, vy. */
-typedef void (*taxis_chemotaxis_fn)(const struct taxis_scene *s, const struct taxis_signal *g,
-                                    size_t i0, size_t i1, const double *x, const double *y,
-                                    const double *h, double *vx, double *vy);
+typedef void (*taxis_chemotaxis_fn)(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0,
+                                    size_t i1, const double *x, const double *y, const double *h, double *vx,
+                                    double *vy);
 
 /* The loop built for the instruction set isa (the same bits for each). */
 taxis_chemotaxis_fn taxis_chemotaxis_for(enum taxis_isa isa);

@@ -12,10 +12,7 @@
  * The outer pieces are c t^3 and c t^2 with the factor c (2 and -6, or
  * sigma times them) taken first: the order in which every caller
  * multiplies, so that each gets its own bits. */
-static inline double taxis_cubic_sigma(double h)
-{
-    return 40.0 / (7.0 * 3.14159265358979323846 * h * h);
-}
+static inline double taxis_cubic_sigma(double h) { return 40.0 / (7.0 * 3.14159265358979323846 * h * h); }
 static inline double taxis_cubic_inner(double q) { return 1.0 - 6.0 * q * q + 6.0 * q * q * q; }
 static inline double taxis_cubic_inner_slope(double q) { return -12.0 * q + 18.0 * q * q; }
 static inline double taxis_cubic_outer(double c, double t) { return c * t * t * t; }

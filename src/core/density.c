@@ -22,8 +22,8 @@
  * the plain loop's one-by-one sum, but not between runs or thread counts).
  * A neighbour at r = 0 has no gradient term: -0.0, the exact identity of
  * addition, stands in for it. */
-__attribute__((always_inline)) static inline void cubic_density_and_gradient_sum(double m, const struct taxis_zone_result *z,
-                                           double *u, double *gx, double *gy)
+__attribute__((always_inline)) static inline void
+cubic_density_and_gradient_sum(double m, const struct taxis_zone_result *z, double *u, double *gx, double *gy)
 {
     enum { BLOCK = 64 };
     const double ih = 1.0 / z->h, sigma = taxis_cubic_sigma(z->h);
@@ -64,9 +64,9 @@ __attribute__((always_inline)) static inline void cubic_density_and_gradient_sum
 
 /* Density u_i = sum_j m W(|x_i - x_j|, h_i), self included (docs/MODEL.md 2), and
  * the diffusion sum sum_j m grad_i W(x_i - x_j, h_i) used by A_i. */
-__attribute__((always_inline)) static inline void density_and_gradient_sum(
-    enum taxis_kernel_kind k, enum taxis_kernel_kind kd, double m, const struct taxis_zone_result *z,
-    double *u, double *gx, double *gy)
+__attribute__((always_inline)) static inline void
+density_and_gradient_sum(enum taxis_kernel_kind k, enum taxis_kernel_kind kd, double m,
+                         const struct taxis_zone_result *z, double *u, double *gx, double *gy)
 {
     if (kd != k && kd != TAXIS_KERNEL_SAME) {
         /* density with W, the diffusion gradient with another kernel */
@@ -116,16 +116,17 @@ static void density_plain(enum taxis_kernel_kind k, enum taxis_kernel_kind kd, d
 }
 
 #if TAXIS_X86
-__attribute__((target("avx2")))
-static void density_avx2(enum taxis_kernel_kind k, enum taxis_kernel_kind kd, double m,
-                         const struct taxis_zone_result *z, double *u, double *gx, double *gy)
+__attribute__((target("avx2"))) static void density_avx2(enum taxis_kernel_kind k, enum taxis_kernel_kind kd,
+                                                         double m, const struct taxis_zone_result *z,
+                                                         double *u, double *gx, double *gy)
 {
     density_and_gradient_sum(k, kd, m, z, u, gx, gy);
 }
 
-__attribute__((target("arch=x86-64-v4")))
-static void density_avx512(enum taxis_kernel_kind k, enum taxis_kernel_kind kd, double m,
-                           const struct taxis_zone_result *z, double *u, double *gx, double *gy)
+__attribute__((target("arch=x86-64-v4"))) static void density_avx512(enum taxis_kernel_kind k,
+                                                                     enum taxis_kernel_kind kd, double m,
+                                                                     const struct taxis_zone_result *z,
+                                                                     double *u, double *gx, double *gy)
 {
     density_and_gradient_sum(k, kd, m, z, u, gx, gy);
 }

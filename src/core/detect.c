@@ -44,23 +44,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void *xcalloc(size_t count, size_t size)
-{
-    return calloc(count ? count : 1, size);
-}
+static void *xcalloc(size_t count, size_t size) { return calloc(count ? count : 1, size); }
 
 struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, size_t n, char *err,
                                          size_t errlen)
 {
     if (p->patches < 1 || p->nu < 0 || n > (size_t)INT32_MAX) {
         if (err && errlen)
-            snprintf(err, errlen, "detect: invalid parameters (signal.patches = %d, agents.neighbours = %d, "
-                     "%zu agents)", p->patches, p->nu, n);
+            snprintf(err, errlen,
+                     "detect: invalid parameters (signal.patches = %d, agents.neighbours = %d, "
+                     "%zu agents)",
+                     p->patches, p->nu, n);
         return NULL;
     }
     struct taxis_detect *d = calloc(1, sizeof *d);
-    if (!d)
-        goto oom;
+    if (!d) goto oom;
     d->n = n;
     d->learning = p->learning;
     d->learn_after = p->learn_after;
@@ -72,7 +70,7 @@ struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, si
     d->zone_rule = p->zone_rule;
     d->patches = p->patches;
     d->sort_ids = taxis_detect_sort_ids_by_isa[taxis_isa()];
-    size_t half = n / 2 + 1;            /* a structure has >= 2 members */
+    size_t half = n / 2 + 1; /* a structure has >= 2 members */
     d->state = xcalloc(n, sizeof *d->state);
     d->input = xcalloc(n, sizeof *d->input);
     d->theta_i = xcalloc(n, sizeof *d->theta_i);
@@ -104,9 +102,8 @@ struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, si
     d->rank = xcalloc(half, sizeof *d->rank);
     d->ev = xcalloc(2 * half, sizeof *d->ev);
     if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->own_count ||
-        !d->parent || !d->comp || !d->comp_start || !d->member ||
-        !d->trig || !d->patch_stamp || !d->stamp || !d->st ||
-        !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
+        !d->parent || !d->comp || !d->comp_start || !d->member || !d->trig || !d->patch_stamp || !d->stamp ||
+        !d->st || !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
         !d->tally || !d->touched || !d->claim || !d->pbest_comp || !d->pbest_count || !d->prev ||
         !d->prev_sidx || !d->rank || !d->ev)
         goto oom;
@@ -118,29 +115,50 @@ struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, si
     return d;
 oom:
     taxis_detect_free(d);
-    if (err && errlen)
-        snprintf(err, errlen, "detect: out of memory for %zu agents", n);
+    if (err && errlen) snprintf(err, errlen, "detect: out of memory for %zu agents", n);
     return NULL;
 }
 
-void taxis_detect_set_interrupt(struct taxis_detect *d, const atomic_int *flag)
-{
-    d->interrupt = flag;
-}
+void taxis_detect_set_interrupt(struct taxis_detect *d, const atomic_int *flag) { d->interrupt = flag; }
 
 void taxis_detect_free(struct taxis_detect *d)
 {
-    if (!d)
-        return;
-    free(d->state); free(d->input); free(d->theta_i);
-    free(d->link_start); free(d->link_j); free(d->link_w);
-    free(d->next_start); free(d->next_j); free(d->next_w);
-    free(d->own_j); free(d->own_w); free(d->own_count); free(d->row_cnt); free(d->slot);
-    free(d->parent); free(d->comp); free(d->comp_start); free(d->member); free(d->trig);
-    free(d->patch_stamp); free(d->stamp);
-    free(d->st); free(d->structure_of); free(d->comp_id); free(d->comp_continued);
-    free(d->best_prev); free(d->best_count); free(d->tally); free(d->touched); free(d->claim);
-    free(d->pbest_comp); free(d->pbest_count); free(d->prev); free(d->prev_sidx); free(d->rank);
+    if (!d) return;
+    free(d->state);
+    free(d->input);
+    free(d->theta_i);
+    free(d->link_start);
+    free(d->link_j);
+    free(d->link_w);
+    free(d->next_start);
+    free(d->next_j);
+    free(d->next_w);
+    free(d->own_j);
+    free(d->own_w);
+    free(d->own_count);
+    free(d->row_cnt);
+    free(d->slot);
+    free(d->parent);
+    free(d->comp);
+    free(d->comp_start);
+    free(d->member);
+    free(d->trig);
+    free(d->patch_stamp);
+    free(d->stamp);
+    free(d->st);
+    free(d->structure_of);
+    free(d->comp_id);
+    free(d->comp_continued);
+    free(d->best_prev);
+    free(d->best_count);
+    free(d->tally);
+    free(d->touched);
+    free(d->claim);
+    free(d->pbest_comp);
+    free(d->pbest_count);
+    free(d->prev);
+    free(d->prev_sidx);
+    free(d->rank);
     free(d->ev);
     free(d);
 }
@@ -151,10 +169,8 @@ static inline size_t find_link(const int *lj, size_t b, size_t e, int j)
     size_t lo = b, hi = e;
     while (lo < hi) {
         const size_t mid = lo + (hi - lo) / 2;
-        if (lj[mid] < j)
-            lo = mid + 1;
-        else
-            hi = mid;
+        if (lj[mid] < j) lo = mid + 1;
+        else hi = mid;
     }
     return lo < e && lj[lo] == j ? lo : e;
 }
@@ -175,15 +191,13 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const double *lw = d->link_w;
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
-        if (taxis_interrupted(d->interrupt)) continue;   /* a zone may hold every agent */
+        if (taxis_interrupted(d->interrupt)) continue; /* a zone may hold every agent */
         const size_t b = z->nbr_start[i], e = zone_end(z, i);
         double sum_u = 0, sum_p = 0;
-        for (size_t k = b; k < e; k++)
-            sum_u += z->u[z->nbr[k]];
+        for (size_t k = b; k < e; k++) sum_u += z->u[z->nbr[k]];
         if (mu != 0)
             for (size_t l = ls[i]; l < ls[i + 1]; l++)
-                if (in_zone(z, (int)i, lj[l]))
-                    sum_p += lw[l];
+                if (in_zone(z, (int)i, lj[l])) sum_p += lw[l];
         const double sum_s = umax > 0 ? (((double)(e - b) * z->u[i] + sum_u) / 2) / umax : 0.0;
         d->input[i] = lambda * sum_s + mu * sum_p;
     }
@@ -192,16 +206,12 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
 /* Threshold, docs/MODEL.md 6 (paper eq. 6): theta = lambda rho c + mu rho' c n,
  * c = nu, or c = n_i (others in i's zone) with threshold_count = zone.
  * For mu = 1/n this is c (lambda rho + rho'); for mu = 0, lambda rho c. */
-double taxis_detect_threshold(double lambda, double rho, double rho_prime, double mu, double count,
-                              long n)
+double taxis_detect_threshold(double lambda, double rho, double rho_prime, double mu, double count, long n)
 {
     return lambda * rho * count + mu * rho_prime * count * (double)n;
 }
 
-double taxis_detect_learning_rate(int learning, long n)
-{
-    return learning && n > 0 ? 1.0 / (double)n : 0.0;
-}
+double taxis_detect_learning_rate(int learning, long n) { return learning && n > 0 ? 1.0 / (double)n : 0.0; }
 
 static double threshold(const struct taxis_detect *d, double count)
 {
@@ -214,11 +224,9 @@ static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
     const long n = (long)d->n;
     if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
-        for (long i = 0; i < n; i++)
-            d->theta_i[i] = threshold(d, (double)(zone_end(z, i) - z->nbr_start[i]));
+        for (long i = 0; i < n; i++) d->theta_i[i] = threshold(d, (double)(zone_end(z, i) - z->nbr_start[i]));
     } else {
-        for (long i = 0; i < n; i++)
-            d->theta_i[i] = d->theta;
+        for (long i = 0; i < n; i++) d->theta_i[i] = d->theta;
     }
 }
 
@@ -228,7 +236,7 @@ static void update_states(struct taxis_detect *d)
 {
     const long n = (long)d->n;
     long active = 0;
-#pragma omp parallel for schedule(static) reduction(+:active) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(+ : active) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
         d->state[i] = d->input[i] > d->theta_i[i];
         active += d->state[i];
@@ -240,17 +248,16 @@ static void update_states(struct taxis_detect *d)
 
 int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z, long step)
 {
-    if (z->n != d->n)
-        return -1;
+    if (z->n != d->n) return -1;
     const long n = (long)d->n;
     double umax = 0;
     double hlow = INFINITY;
-#pragma omp parallel for schedule(static) reduction(max:umax) reduction(min:hlow) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(max                   \
+                                                    : umax) reduction(min \
+                                                                      : hlow) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
-        if (z->u[i] > umax)
-            umax = z->u[i];
-        if (z->h[i] < hlow)
-            hlow = z->h[i];
+        if (z->u[i] > umax) umax = z->u[i];
+        if (z->h[i] < hlow) hlow = z->h[i];
     }
     d->umax = umax;
     d->h_low = hlow;
@@ -258,18 +265,14 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     d->mu = taxis_detect_learning_rate(d->learning, d->learning_steps);
 
     zone_input(d, z);
-    if (taxis_interrupted(d->interrupt))
-        return 1;
+    if (taxis_interrupted(d->interrupt)) return 1;
     thresholds(d, z);
     update_states(d);
     const int rc = step >= d->learn_after ? taxis_detect_learn_links(d, z) : 0;
-    if (rc != 0)
-        return rc;
+    if (rc != 0) return rc;
     const size_t ncomp = taxis_detect_link_components(d);
-    if (ncomp == (size_t)-1)
-        return -1;
-    if (taxis_interrupted(d->interrupt))
-        return 1;
+    if (ncomp == (size_t)-1) return -1;
+    if (taxis_interrupted(d->interrupt)) return 1;
     taxis_detect_structure_stats(d, z, ncomp, step);
     taxis_detect_track_structures(d, ncomp, step);
     return 0;
@@ -292,20 +295,16 @@ void taxis_detect_links(const struct taxis_detect *d, int *li, int *lj, double *
     for (size_t i = 0; i < d->n; i++)
         for (size_t l = d->link_start[i]; l < d->link_start[i + 1]; l++)
             if ((size_t)d->link_j[l] > i) {
-                if (li)
-                    li[m] = (int)i;
-                if (lj)
-                    lj[m] = d->link_j[l];
-                if (w)
-                    w[m] = d->link_w[l];
+                if (li) li[m] = (int)i;
+                if (lj) lj[m] = d->link_j[l];
+                if (w) w[m] = d->link_w[l];
                 m++;
             }
 }
 
 double taxis_detect_link_weight(const struct taxis_detect *d, int i, int j)
 {
-    if (i < 0 || j < 0 || (size_t)i >= d->n || (size_t)j >= d->n)
-        return 0;
+    if (i < 0 || j < 0 || (size_t)i >= d->n || (size_t)j >= d->n) return 0;
     const size_t e = d->link_start[i + 1], l = find_link(d->link_j, d->link_start[i], e, j);
     return l < e ? d->link_w[l] : 0;
 }
@@ -353,32 +352,27 @@ void taxis_detect_state_view(const struct taxis_detect *d, struct taxis_detect_s
 static const char *state_misfit(const struct taxis_detect *d, const struct taxis_detect_state *v)
 {
     const size_t n = d->n;
-    if (v->n != n)
-        return "agent count differs";
-    if (v->nst > n / 2 + 1)
-        return "more structures than agents allow";
+    if (v->n != n) return "agent count differs";
+    if (v->nst > n / 2 + 1) return "more structures than agents allow";
     if (v->link_start[0] != 0 || v->link_start[n] != 2 * v->nlinks)
         return "link rows do not hold 2 entries a link";
     for (size_t i = 0; i < n; i++) {
-        if (v->link_start[i + 1] < v->link_start[i])
-            return "link rows out of order";
+        if (v->link_start[i + 1] < v->link_start[i]) return "link rows out of order";
         if (v->prev_sidx[i] < -1 || v->prev_sidx[i] >= (long)v->nst)
             return "an agent's structure index is out of range";
-        if (v->state[i] != 0 && v->state[i] != 1)
-            return "a state is neither 0 nor 1";
+        if (v->state[i] != 0 && v->state[i] != 1) return "a state is neither 0 nor 1";
         for (size_t l = v->link_start[i]; l < v->link_start[i + 1]; l++)
             if (v->link_j[l] < 0 || (size_t)v->link_j[l] >= n ||
                 (l > v->link_start[i] && v->link_j[l] <= v->link_j[l - 1]))
                 return "a link row is not ascending agent indices";
     }
     for (size_t k = 1; k < v->nst; k++)
-        if (v->st[k].id <= v->st[k - 1].id)
-            return "structures are not ordered by id";
+        if (v->st[k].id <= v->st[k - 1].id) return "structures are not ordered by id";
     return NULL;
 }
 
-int taxis_detect_state_restore(struct taxis_detect *d, const struct taxis_detect_state *v,
-                               char *err, size_t errlen)
+int taxis_detect_state_restore(struct taxis_detect *d, const struct taxis_detect_state *v, char *err,
+                               size_t errlen)
 {
     const char *why = state_misfit(d, v);
     if (why) {

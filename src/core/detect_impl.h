@@ -37,71 +37,71 @@ static inline size_t zone_end(const struct taxis_zone_view *z, size_t i)
 struct taxis_detect {
     /* parameters, copied from struct taxis_detect_params */
     size_t n;
-    int learning;                       /* detection.learning */
-    long learn_after;                   /* detection.learn_after */
-    double lambda, rho, rho_prime;      /* lambda, rho, rho' */
-    int nu;                             /* agents.neighbours */
+    int learning;                  /* detection.learning */
+    long learn_after;              /* detection.learn_after */
+    double lambda, rho, rho_prime; /* lambda, rho, rho' */
+    int nu;                        /* agents.neighbours */
     enum taxis_threshold_count threshold_count;
     enum taxis_zone_rule zone_rule;
-    int patches;                        /* P, for the occupied-cell area */
-    void (*sort_ids)(int *v, size_t m, int *tmp);   /* built for the instruction set (isa.h) */
-    double h_low;                       /* the smallest h_i of this update */
-    const atomic_int *interrupt;        /* polled by the update (sim.h); NULL: none */
+    int patches;                                  /* P, for the occupied-cell area */
+    void (*sort_ids)(int *v, size_t m, int *tmp); /* built for the instruction set (isa.h) */
+    double h_low;                                 /* the smallest h_i of this update */
+    const atomic_int *interrupt;                  /* polled by the update (sim.h); NULL: none */
 
     /* network state */
-    long learning_steps;                /* n: steps on which Hebbian learning ran */
-    double mu, theta, umax;             /* of the last update */
-    int *state;                         /* E_i */
-    double *input;                      /* I_i */
-    double *theta_i;                    /* theta of agent i (threshold_count = zone) */
+    long learning_steps;    /* n: steps on which Hebbian learning ran */
+    double mu, theta, umax; /* of the last update */
+    int *state;             /* E_i */
+    double *input;          /* I_i */
+    double *theta_i;        /* theta of agent i (threshold_count = zone) */
     size_t active;
 
     /* links: symmetric CSR (each link in both rows), rows ascending */
-    size_t part[TAXIS_DETECT_MAX_THREADS];  /* per-thread partial sums */
+    size_t part[TAXIS_DETECT_MAX_THREADS]; /* per-thread partial sums */
     size_t *link_start;
     int *link_j;
     double *link_w;
     size_t link_cap;
-    size_t *next_start;                 /* the links being built, swapped in */
+    size_t *next_start; /* the links being built, swapped in */
     int *next_j;
     double *next_w;
     size_t next_cap;
-    size_t nlinks;                      /* unordered */
+    size_t nlinks; /* unordered */
 
     /* scratch of the learning rule */
-    int *own_j;                         /* links owned by i, at i's zone-list offset */
+    int *own_j; /* links owned by i, at i's zone-list offset */
     double *own_w;
     size_t own_cap;
     size_t *own_count;
-    uint32_t *row_cnt;                  /* per thread, n: link entries per row */
-    int *slot;                          /* per thread, n: -1, or a link's offset in a row */
+    uint32_t *row_cnt; /* per thread, n: link entries per row */
+    int *slot;         /* per thread, n: -1, or a link's offset in a row */
     size_t slot_cap;
     size_t row_cnt_cap;
 
     /* scratch of the structures */
-    int *parent;                        /* union-find */
-    int *comp;                          /* component of agent i, -1 if unlinked */
-    size_t *comp_start;                 /* members of c: member[comp_start[c] .. [c+1]) */
+    int *parent;        /* union-find */
+    int *comp;          /* component of agent i, -1 if unlinked */
+    size_t *comp_start; /* members of c: member[comp_start[c] .. [c+1]) */
     int *member;
-    double *trig;                       /* cos, sin of x and y, periodic centroid */
-    uint32_t *patch_stamp;              /* P x P per thread */
-    uint32_t *stamp;                    /* per thread */
+    double *trig;          /* cos, sin of x and y, periodic centroid */
+    uint32_t *patch_stamp; /* P x P per thread */
+    uint32_t *stamp;       /* per thread */
     int stamp_threads;
 
     /* structures and tracking */
-    struct taxis_structure *st;         /* this update, ordered by id */
+    struct taxis_structure *st; /* this update, ordered by id */
     size_t nst;
     int *structure_of;
-    int *comp_id;                       /* id given to component c */
-    int *comp_continued;                /* c kept a previous id */
-    int *best_prev, *best_count;        /* per component: prev index sharing most */
-    int *tally, *touched;               /* per previous structure */
-    int *claim;                         /* component that keeps prev p's id */
-    int *pbest_comp, *pbest_count;      /* per prev: component holding most of it */
-    struct taxis_structure *prev;       /* previous update, ordered by id */
+    int *comp_id;                  /* id given to component c */
+    int *comp_continued;           /* c kept a previous id */
+    int *best_prev, *best_count;   /* per component: prev index sharing most */
+    int *tally, *touched;          /* per previous structure */
+    int *claim;                    /* component that keeps prev p's id */
+    int *pbest_comp, *pbest_count; /* per prev: component holding most of it */
+    struct taxis_structure *prev;  /* previous update, ordered by id */
     size_t nprev;
-    int *prev_sidx;                     /* index into prev of agent i, or -1 */
-    int *rank;                          /* sorted position of component c */
+    int *prev_sidx; /* index into prev of agent i, or -1 */
+    int *rank;      /* sorted position of component c */
     struct taxis_event *ev;
     size_t nev;
     int next_id;

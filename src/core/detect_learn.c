@@ -18,25 +18,21 @@
 __attribute__((always_inline)) static inline void sort_ids(int *v, size_t m, int *tmp)
 {
     enum { RANK_MAX = 256 };
-    if (m < 2)
-        return;
+    if (m < 2) return;
     if (m > RANK_MAX) {
         unsigned max = 0;
-        for (size_t c = 0; c < m; c++)
-            max |= (unsigned)v[c];
+        for (size_t c = 0; c < m; c++) max |= (unsigned)v[c];
         int *src = v, *dst = tmp;
         for (int shift = 0; shift < 32 && (max >> shift); shift += 8) {
             size_t cnt[257] = { 0 };
-            for (size_t c = 0; c < m; c++)
-                cnt[(((unsigned)src[c] >> shift) & 255u) + 1]++;
-            for (int b = 0; b < 256; b++)
-                cnt[b + 1] += cnt[b];
-            for (size_t c = 0; c < m; c++)
-                dst[cnt[((unsigned)src[c] >> shift) & 255u]++] = src[c];
-            int *t = src; src = dst; dst = t;
+            for (size_t c = 0; c < m; c++) cnt[(((unsigned)src[c] >> shift) & 255u) + 1]++;
+            for (int b = 0; b < 256; b++) cnt[b + 1] += cnt[b];
+            for (size_t c = 0; c < m; c++) dst[cnt[((unsigned)src[c] >> shift) & 255u]++] = src[c];
+            int *t = src;
+            src = dst;
+            dst = t;
         }
-        if (src != v)
-            memcpy(v, src, m * sizeof *v);
+        if (src != v) memcpy(v, src, m * sizeof *v);
         return;
     }
     int key[RANK_MAX], rank[RANK_MAX];
@@ -47,24 +43,15 @@ __attribute__((always_inline)) static inline void sort_ids(int *v, size_t m, int
     }
     for (size_t a = 0; a < m; a++) {
         const int x = key[a];
-        for (size_t c = 0; c < width; c++)
-            rank[c] += x < key[c];
+        for (size_t c = 0; c < width; c++) rank[c] += x < key[c];
     }
-    for (size_t c = 0; c < m; c++)
-        v[rank[c]] = key[c];
+    for (size_t c = 0; c < m; c++) v[rank[c]] = key[c];
 }
 
-static void sort_ids_plain(int *v, size_t m, int *tmp)
-{
-    sort_ids(v, m, tmp);
-}
+static void sort_ids_plain(int *v, size_t m, int *tmp) { sort_ids(v, m, tmp); }
 
 #if TAXIS_X86
-__attribute__((target("avx2")))
-static void sort_ids_avx2(int *v, size_t m, int *tmp)
-{
-    sort_ids(v, m, tmp);
-}
+__attribute__((target("avx2"))) static void sort_ids_avx2(int *v, size_t m, int *tmp) { sort_ids(v, m, tmp); }
 #endif
 
 /* sort_ids for each instruction set (the same order for each, isa.h). */
@@ -85,8 +72,8 @@ void (*const taxis_detect_sort_ids_by_isa[TAXIS_ISA_COUNT])(int *, size_t, int *
  * i owns it if j > i or i is not in zone(j); zone_rule min (both): i owns it
  * if j > i and i is in zone(j). Writes j and the new weight, ascending j;
  * returns the count. */
-static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i,
-                          int *out_j, double *out_w, int *restrict slot)
+static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i, int *out_j,
+                          double *out_w, int *restrict slot)
 {
     const int ii = (int)i, max_rule = d->zone_rule != TAXIS_ZONE_MIN;
     const double hi = z->h[i];
@@ -133,9 +120,8 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
     const double *restrict lw = d->link_w;
     const int learning = d->learning, scan = le - lb <= 16;
     if (learning && !scan)
-        for (size_t l = lb; l < le; l++)
-            slot[lj[l]] = (int)(l - lb);
-    size_t walk = lb;                     /* the merge's place in a short row */
+        for (size_t l = lb; l < le; l++) slot[lj[l]] = (int)(l - lb);
+    size_t walk = lb; /* the merge's place in a short row */
     for (size_t k = 0; k < m; k++) {
         const int j = out_j[k];
         size_t at = le;
@@ -150,8 +136,7 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
         out_w[k] = at < le ? lw[at] + r : r;
     }
     if (learning && !scan)
-        for (size_t l = lb; l < le; l++)
-            slot[lj[l]] = -1;
+        for (size_t l = lb; l < le; l++) slot[lj[l]] = -1;
     return m;
 }
 
@@ -162,8 +147,7 @@ static void sort_row(int *rj, double *rw, size_t len)
 {
     for (size_t a = 1; a < len; a++) {
         const int vj = rj[a];
-        if (rj[a - 1] < vj)
-            continue;
+        if (rj[a - 1] < vj) continue;
         const double vw = rw[a];
         size_t b = a;
         for (; b > 0 && rj[b - 1] > vj; b--) {
@@ -181,16 +165,13 @@ static void sort_row(int *rj, double *rw, size_t len)
 static int learn_scratch(struct taxis_detect *d, size_t nnz, int maxt)
 {
     const size_t n = d->n;
-    if (grow_pair(&d->own_j, &d->own_w, &d->own_cap, nnz) != 0)
-        return -1;
+    if (grow_pair(&d->own_j, &d->own_w, &d->own_cap, nnz) != 0) return -1;
     if (taxis_grow((void **)&d->row_cnt, &d->row_cnt_cap, (size_t)maxt * n, sizeof *d->row_cnt) != 0)
         return -1;
     if (d->slot_cap < (size_t)maxt * n) {
         size_t cap = d->slot_cap;
-        if (taxis_grow((void **)&d->slot, &cap, (size_t)maxt * n, sizeof *d->slot) != 0)
-            return -1;
-        for (size_t k = 0; k < cap; k++)
-            d->slot[k] = -1;
+        if (taxis_grow((void **)&d->slot, &cap, (size_t)maxt * n, sizeof *d->slot) != 0) return -1;
+        for (size_t k = 0; k < cap; k++) d->slot[k] = -1;
         d->slot_cap = cap;
     }
     return 0;
@@ -216,8 +197,7 @@ static void count_owned(struct taxis_detect *d, const struct taxis_zone_view *z,
         d->own_count[i] = oc;
         cnt[i] += (uint32_t)oc;
         const int *pj = d->own_j + off;
-        for (size_t k = 0; k < oc; k++)
-            cnt[pj[k]]++;
+        for (size_t k = 0; k < oc; k++) cnt[pj[k]]++;
     }
 }
 
@@ -251,9 +231,8 @@ static void write_rows(struct taxis_detect *d, const struct taxis_zone_view *z, 
     double *restrict nw = d->next_w;
     for (size_t i = lo; i < hi; i++) {
         const size_t oc = d->own_count[i];
-        if (oc == 0)
-            continue;
-        if (taxis_interrupted(d->interrupt))   /* the rows are not used then */
+        if (oc == 0) continue;
+        if (taxis_interrupted(d->interrupt)) /* the rows are not used then */
             break;
         const size_t off = z->nbr_start[i];
         const int *pj = d->own_j + off;
@@ -273,10 +252,18 @@ static void write_rows(struct taxis_detect *d, const struct taxis_zone_view *z, 
 /* The rows just built become the links (the old ones the next build's room). */
 static void swap_in_rows(struct taxis_detect *d)
 {
-    size_t *ts = d->link_start; d->link_start = d->next_start; d->next_start = ts;
-    int *tj = d->link_j; d->link_j = d->next_j; d->next_j = tj;
-    double *tw = d->link_w; d->link_w = d->next_w; d->next_w = tw;
-    size_t tc = d->link_cap; d->link_cap = d->next_cap; d->next_cap = tc;
+    size_t *ts = d->link_start;
+    d->link_start = d->next_start;
+    d->next_start = ts;
+    int *tj = d->link_j;
+    d->link_j = d->next_j;
+    d->next_j = tj;
+    double *tw = d->link_w;
+    d->link_w = d->next_w;
+    d->next_w = tw;
+    size_t tc = d->link_cap;
+    d->link_cap = d->next_cap;
+    d->next_cap = tc;
     d->nlinks = d->link_start[d->n] / 2;
 }
 
@@ -298,8 +285,7 @@ int taxis_detect_learn_links(struct taxis_detect *d, const struct taxis_zone_vie
     const size_t n = d->n;
     const long ln = (long)n;
     const int maxt = detect_threads();
-    if (learn_scratch(d, z->nbr_start[n], maxt) != 0)
-        return -1;
+    if (learn_scratch(d, z->nbr_start[n], maxt) != 0) return -1;
     size_t *start = d->next_start;
     int failed = 0;
 #pragma omp parallel num_threads(maxt) if (ln >= TAXIS_DETECT_PAR_MIN)
@@ -324,19 +310,15 @@ int taxis_detect_learn_links(struct taxis_detect *d, const struct taxis_zone_vie
             start[r + 1] = at;
         }
 #pragma omp barrier
-        if (!failed)
-            write_rows(d, z, start, lo, hi, cnt);
+        if (!failed) write_rows(d, z, start, lo, hi, cnt);
     }
-    if (failed)
-        return -1;
-    if (taxis_interrupted(d->interrupt))
-        return 1;
-    /* rows ascending */
+    if (failed) return -1;
+    if (taxis_interrupted(d->interrupt)) return 1;
+        /* rows ascending */
 #pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < ln; i++)
         sort_row(d->next_j + start[i], d->next_w + start[i], start[i + 1] - start[i]);
     swap_in_rows(d);
-    if (d->learning)
-        d->learning_steps++;
+    if (d->learning) d->learning_steps++;
     return 0;
 }

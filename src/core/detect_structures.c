@@ -17,11 +17,9 @@ static int uf_find(int *parent, int i)
 {
     for (;;) {
         int p = __atomic_load_n(&parent[i], __ATOMIC_RELAXED);
-        if (p == i)
-            return i;
+        if (p == i) return i;
         int gp = __atomic_load_n(&parent[p], __ATOMIC_RELAXED);
-        if (gp != p)
-            __atomic_compare_exchange_n(&parent[i], &p, gp, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
+        if (gp != p) __atomic_compare_exchange_n(&parent[i], &p, gp, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
         i = gp;
     }
 }
@@ -31,16 +29,14 @@ static void uf_union(int *parent, int a, int b)
     for (;;) {
         a = uf_find(parent, a);
         b = uf_find(parent, b);
-        if (a == b)
-            return;
+        if (a == b) return;
         if (a > b) {
             const int t = a;
             a = b;
             b = t;
         }
-        int root = b;                   /* hang b under a, if b is still a root */
-        if (__atomic_compare_exchange_n(&parent[b], &root, a, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
-            return;
+        int root = b; /* hang b under a, if b is still a root */
+        if (__atomic_compare_exchange_n(&parent[b], &root, a, 0, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return;
     }
 }
 
@@ -61,15 +57,13 @@ size_t taxis_detect_link_components(struct taxis_detect *d)
     {
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
         const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
-        for (size_t i = lo; i < hi; i++)
-            d->parent[i] = (int)i;
+        for (size_t i = lo; i < hi; i++) d->parent[i] = (int)i;
 #pragma omp barrier
 #pragma omp for schedule(dynamic, 1024)
         for (long i = 0; i < ln; i++)
             for (size_t l = ls[i]; l < ls[i + 1]; l++) {
                 const int j = d->link_j[l];
-                if (j > (int)i)
-                    uf_union(d->parent, (int)i, j);
+                if (j > (int)i) uf_union(d->parent, (int)i, j);
             }
         /* (the loop's barrier orders the unions before the finds) every
          * linked agent straight to its root, and the roots of this range
@@ -96,10 +90,8 @@ size_t taxis_detect_link_components(struct taxis_detect *d)
         uint32_t *cnt = d->row_cnt + (size_t)t * n;
         memset(cnt, 0, ncomp * sizeof *cnt);
         for (size_t i = lo; i < hi; i++) {
-            if (d->comp[i] == -2)
-                d->comp[i] = d->comp[d->parent[i]];   /* a root, smaller, labelled */
-            if (d->comp[i] >= 0)
-                cnt[d->comp[i]]++;
+            if (d->comp[i] == -2) d->comp[i] = d->comp[d->parent[i]]; /* a root, smaller, labelled */
+            if (d->comp[i] >= 0) cnt[d->comp[i]]++;
         }
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -116,8 +108,7 @@ size_t taxis_detect_link_components(struct taxis_detect *d)
 #pragma omp single
         {
             d->comp_start[0] = 0;
-            for (size_t k = 0; k < ncomp; k++)
-                d->comp_start[k + 1] += d->comp_start[k];
+            for (size_t k = 0; k < ncomp; k++) d->comp_start[k + 1] += d->comp_start[k];
         }
         for (size_t i = lo; i < hi; i++)
             if (d->comp[i] >= 0) {
@@ -133,8 +124,7 @@ size_t taxis_detect_link_components(struct taxis_detect *d)
 static double circular_mean(double sc, double ss, double a)
 {
     double phi = atan2(ss, sc);
-    if (phi < 0)
-        phi += 2 * PI;
+    if (phi < 0) phi += 2 * PI;
     double x = -a + a * phi / PI;
     return x >= a ? x - 2 * a : x;
 }
@@ -177,7 +167,7 @@ void taxis_detect_structure_stats(struct taxis_detect *d, const struct taxis_zon
             size_t nlinks = 0;
             double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
             size_t cells = 0;
-            if (++d->stamp[t] == 0) {   /* wrapped: forget every stamp */
+            if (++d->stamp[t] == 0) { /* wrapped: forget every stamp */
                 memset(stamps, 0, PP * sizeof *stamps);
                 d->stamp[t] = 1;
             }
@@ -188,8 +178,7 @@ void taxis_detect_structure_stats(struct taxis_detect *d, const struct taxis_zon
                     if (d->link_j[l] > i) {
                         const double w = d->link_w[l];
                         wsum += w;
-                        if (w > wmax)
-                            wmax = w;
+                        if (w > wmax) wmax = w;
                         nlinks++;
                     }
                 if (z->periodic) {

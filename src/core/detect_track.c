@@ -40,10 +40,8 @@ static void tally_previous(struct taxis_detect *d, size_t ncomp)
         size_t ntouched = 0;
         for (size_t k = d->comp_start[c]; k < d->comp_start[c + 1]; k++) {
             const int p = d->prev_sidx[d->member[k]];
-            if (p < 0)
-                continue;
-            if (d->tally[p]++ == 0)
-                d->touched[ntouched++] = p;
+            if (p < 0) continue;
+            if (d->tally[p]++ == 0) d->touched[ntouched++] = p;
         }
         int best = -1, best_count = 0;
         for (size_t t = 0; t < ntouched; t++) {
@@ -52,7 +50,7 @@ static void tally_previous(struct taxis_detect *d, size_t ncomp)
                 best = p;
                 best_count = d->tally[p];
             }
-            if (d->tally[p] > d->pbest_count[p]) {   /* c ascending: ties keep the first */
+            if (d->tally[p] > d->pbest_count[p]) { /* c ascending: ties keep the first */
                 d->pbest_count[p] = d->tally[p];
                 d->pbest_comp[p] = (int)c;
             }
@@ -85,13 +83,11 @@ static void assign_ids(struct taxis_detect *d, size_t ncomp, long step)
         d->st[c].id = d->comp_id[c];
     }
     for (size_t p = 0; p < d->nprev; p++) {
-        if (d->claim[p] >= 0)
-            continue;
+        if (d->claim[p] >= 0) continue;
         const int q = d->pbest_comp[p];
         if (q >= 0 && d->comp_continued[q] && 2 * d->pbest_count[p] > d->prev[p].members)
             add_event(d, step, TAXIS_EVENT_MERGE, d->comp_id[q], d->prev[p].id);
-        else
-            add_event(d, step, TAXIS_EVENT_DEATH, d->prev[p].id, -1);
+        else add_event(d, step, TAXIS_EVENT_DEATH, d->prev[p].id, -1);
     }
 }
 
@@ -105,10 +101,8 @@ static void remember_structures(struct taxis_detect *d, size_t ncomp)
         size_t lo = 0, hi = ncomp;
         while (lo < hi) {
             size_t mid = lo + (hi - lo) / 2;
-            if (d->st[mid].id < d->comp_id[c])
-                lo = mid + 1;
-            else
-                hi = mid;
+            if (d->st[mid].id < d->comp_id[c]) lo = mid + 1;
+            else hi = mid;
         }
         d->rank[c] = (int)lo;
     }

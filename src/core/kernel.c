@@ -37,7 +37,11 @@ static void cubic(double r, double h, double *w, double *dwdr)
 static void wendland(double r, double h, double *w, double *dwdr)
 {
     double q = r / h;
-    if (q > 1.0) { *w = 0.0; *dwdr = 0.0; return; }
+    if (q > 1.0) {
+        *w = 0.0;
+        *dwdr = 0.0;
+        return;
+    }
     double sigma = 7.0 / (M_PI * h * h);
     double t = 1.0 - q;
     double t3 = t * t * t;
@@ -51,7 +55,11 @@ static void wendland(double r, double h, double *w, double *dwdr)
 static void spiky(double r, double h, double *w, double *dwdr)
 {
     double q = r / h;
-    if (q > 1.0) { *w = 0.0; *dwdr = 0.0; return; }
+    if (q > 1.0) {
+        *w = 0.0;
+        *dwdr = 0.0;
+        return;
+    }
     double t = 1.0 - q;
     *w = 10.0 / (M_PI * h * h) * t * t * t;
     *dwdr = -30.0 / (M_PI * h * h * h) * t * t;
@@ -59,7 +67,11 @@ static void spiky(double r, double h, double *w, double *dwdr)
 
 static void gaussian(double r, double h, double *w, double *dwdr)
 {
-    if (r > h) { *w = 0.0; *dwdr = 0.0; return; }
+    if (r > h) {
+        *w = 0.0;
+        *dwdr = 0.0;
+        return;
+    }
     double s = h / gauss_q;
     double norm = 1.0 / (M_PI * s * s * (1.0 - exp(-gauss_q * gauss_q)));
     double e = norm * exp(-(r * r) / (s * s));

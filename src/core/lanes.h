@@ -11,7 +11,9 @@
 #if defined(__GNUC__)
 typedef double grad_lanes __attribute__((vector_size(4 * sizeof(double))));
 #else
-typedef struct { double v[4]; } grad_lanes;
+typedef struct {
+    double v[4];
+} grad_lanes;
 __attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *v)
 {
 #if defined(__GNUC__)
@@ -34,14 +36,14 @@ __attribute__((always_inline)) static inline void lanes_add(grad_lanes *acc, con
     *acc += v;
 #else
     for (int l = 0; l < 4; l++) acc->v[l] += t[l];
-__attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *v)
-{
+    __attribute__((always_inline)) static inline double lanes_sum(const grad_lanes *v)
+    {
 #if defined(__GNUC__)
-    return ((*v)[0] + (*v)[1]) + ((*v)[2] + (*v)[3]);
+        return ((*v)[0] + (*v)[1]) + ((*v)[2] + (*v)[3]);
 #else
-    return (v->v[0] + v->v[1]) + (v->v[2] + v->v[3]);
+        return (v->v[0] + v->v[1]) + (v->v[2] + v->v[3]);
 #endif
-}
+    }
 
 #endif
 }

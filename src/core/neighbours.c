@@ -14,7 +14,7 @@
 
 #include "util.h"
 
-enum { RADIX_BITS = 13 };     /* the sort's first pass: at most the codes' top 13 bits */
+enum { RADIX_BITS = 13 }; /* the sort's first pass: at most the codes' top 13 bits */
 
 uint16_t taxis_neighbours_spread8[256];
 
@@ -82,10 +82,20 @@ struct taxis_neighbours *taxis_neighbours_create(size_t n, double half_width, in
 void taxis_neighbours_free(struct taxis_neighbours *nb)
 {
     if (!nb) return;
-    free(nb->code); free(nb->code_tmp); free(nb->order); free(nb->order_tmp);
-    free(nb->xs); free(nb->ys); free(nb->tables); free(nb->table_off); free(nb->hist);
+    free(nb->code);
+    free(nb->code_tmp);
+    free(nb->order);
+    free(nb->order_tmp);
+    free(nb->xs);
+    free(nb->ys);
+    free(nb->tables);
+    free(nb->table_off);
+    free(nb->hist);
     free(nb->bucket_start);
-    free(nb->gend); free(nb->ngrp); free(nb->bstart); free(nb->bgrp);
+    free(nb->gend);
+    free(nb->ngrp);
+    free(nb->bstart);
+    free(nb->bgrp);
     taxis_share_free(nb->share);
     free(nb);
 }
@@ -125,14 +135,18 @@ static void sort_bucket(uint64_t *code, int *order, uint64_t *ctmp, int *otmp, s
             h[d] = sum;
             sum += c;
         }
-        if (shared) continue;              /* every code has this digit */
+        if (shared) continue; /* every code has this digit */
         for (size_t i = 0; i < m; i++) {
             const uint32_t k = h[(src[i] >> shift) & 255]++;
             dst[k] = src[i];
             odst[k] = osrc[i];
         }
-        uint64_t *t = src; src = dst; dst = t;
-        int *ot = osrc; osrc = odst; odst = ot;
+        uint64_t *t = src;
+        src = dst;
+        dst = t;
+        int *ot = osrc;
+        osrc = odst;
+        odst = ot;
     }
     if (src != code) {
         memcpy(code, src, m * sizeof *code);
@@ -147,7 +161,8 @@ static size_t first_bucket(const uint32_t *bstart, size_t buckets, size_t rank)
     size_t lo = 0, hi = buckets;
     while (lo < hi) {
         const size_t mid = lo + (hi - lo) / 2;
-        if (bstart[mid] < rank) lo = mid + 1; else hi = mid;
+        if (bstart[mid] < rank) lo = mid + 1;
+        else hi = mid;
     }
     return lo;
 }
@@ -174,9 +189,9 @@ static void radix_sort(struct taxis_neighbours *nb)
     const size_t buckets = (size_t)1 << top;
     int nt = n >= 65536 ? omp_get_max_threads() : 1;
     if (nt > nb->hist_threads) nt = nb->hist_threads;
-    uint32_t *hist = nb->hist;            /* nt x buckets */
-    uint32_t *bstart = nb->bucket_start;  /* buckets + 1 */
-    #pragma omp parallel num_threads(nt) if (nt > 1)
+    uint32_t *hist = nb->hist;           /* nt x buckets */
+    uint32_t *bstart = nb->bucket_start; /* buckets + 1 */
+#pragma omp parallel num_threads(nt) if (nt > 1)
     {
         const int t = omp_get_thread_num(), tn = omp_get_num_threads();
         const size_t lo = n * (size_t)t / (size_t)tn, hi = n * (size_t)(t + 1) / (size_t)tn;
@@ -185,10 +200,10 @@ static void radix_sort(struct taxis_neighbours *nb)
         uint32_t *h = hist + (size_t)t * buckets;
         memset(h, 0, buckets * sizeof *h);
         for (size_t i = lo; i < hi; i++) h[code[i] >> low]++;
-        #pragma omp barrier
-        #pragma omp single
+#pragma omp barrier
+#pragma omp single
         {
-            uint32_t sum = 0;     /* bucket-major, thread-minor offsets */
+            uint32_t sum = 0; /* bucket-major, thread-minor offsets */
             for (size_t b = 0; b < buckets; b++) {
                 bstart[b] = sum;
                 for (int u = 0; u < tn; u++) {
@@ -204,11 +219,15 @@ static void radix_sort(struct taxis_neighbours *nb)
             nb->code_tmp[dst] = code[i];
             nb->order_tmp[dst] = order[i];
         }
-        #pragma omp barrier
-        #pragma omp single
+#pragma omp barrier
+#pragma omp single
         {
-            uint64_t *tc = nb->code; nb->code = nb->code_tmp; nb->code_tmp = tc;
-            int *to = nb->order; nb->order = nb->order_tmp; nb->order_tmp = to;
+            uint64_t *tc = nb->code;
+            nb->code = nb->code_tmp;
+            nb->code_tmp = tc;
+            int *to = nb->order;
+            nb->order = nb->order_tmp;
+            nb->order_tmp = to;
         }
         /* each thread the buckets that start in its share of the ranks:
          * mostly those its own scatter has just written */
@@ -223,13 +242,13 @@ static void radix_sort(struct taxis_neighbours *nb)
 void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const double *y)
 {
     size_t n = nb->n;
-    #pragma omp parallel for schedule(static) if (n >= 2048)
+#pragma omp parallel for schedule(static) if (n >= 2048)
     for (size_t i = 0; i < n; i++) {
         nb->code[i] = morton(quantise(x[i], nb->a), quantise(y[i], nb->a));
         nb->order[i] = (int)i;
     }
     radix_sort(nb);
-    #pragma omp parallel for schedule(static) if (n >= 2048)
+#pragma omp parallel for schedule(static) if (n >= 2048)
     for (size_t r = 0; r < n; r++) {
         nb->xs[r] = x[nb->order[r]];
         nb->ys[r] = y[nb->order[r]];
@@ -239,8 +258,8 @@ void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const 
     uint32_t *t = nb->tables + nb->table_off[tl];
     size_t cells = (size_t)1 << (2 * tl);
     int shift = 2 * (LEVELS - tl);
-    /* (each thread a range of cells, from the first rank at or past it) */
-    #pragma omp parallel if (n >= 65536)
+/* (each thread a range of cells, from the first rank at or past it) */
+#pragma omp parallel if (n >= 65536)
     {
         const int th = omp_get_thread_num(), tn = omp_get_num_threads();
         const size_t c0 = (cells + 1) * (size_t)th / (size_t)tn;
@@ -256,18 +275,12 @@ void taxis_neighbours_build(struct taxis_neighbours *nb, const double *x, const 
         uint32_t *fine = nb->tables + nb->table_off[l + 1];
         uint32_t *coarse = nb->tables + nb->table_off[l];
         const long nc = 1L << (2 * l);
-        #pragma omp parallel for schedule(static) if (nc >= 65536)
+#pragma omp parallel for schedule(static) if (nc >= 65536)
         for (long c = 0; c < nc; c++) coarse[c] = fine[4 * c];
         coarse[nc] = (uint32_t)n;
     }
 }
 
-const int *taxis_neighbours_order(const struct taxis_neighbours *nb)
-{
-    return nb->order;
-}
+const int *taxis_neighbours_order(const struct taxis_neighbours *nb) { return nb->order; }
 
-int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank)
-{
-    return nb->order[rank];
-}
+int taxis_neighbours_id(const struct taxis_neighbours *nb, size_t rank) { return nb->order[rank]; }

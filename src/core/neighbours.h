@@ -34,17 +34,17 @@ struct taxis_zone_result {
     /* private scratch */
     size_t cap;
     double *sel, *selw;
-    size_t gcap;                /* candidates of a group of agents */
+    size_t gcap; /* candidates of a group of agents */
     double *gx, *gy, *gsx, *gsy;
     int *grank;
-    size_t gcellcap;            /* the gathered box's cells: */
-    uint32_t *gcell;            /* where each starts in the group arrays */
+    size_t gcellcap; /* the gathered box's cells: */
+    uint32_t *gcell; /* where each starts in the group arrays */
     size_t gcolcap;
-    struct taxis_box_col *gcols;      /* the box's columns (neighbours_zone.c) */
+    struct taxis_box_col *gcols; /* the box's columns (neighbours_zone.c) */
     long box_x0, box_y0, box_nx, box_ny;
-    double box_ic;              /* 1 / the box's cell size */
+    double box_ic; /* 1 / the box's cell size */
     int box_whole;
-    int box_shifted;            /* some cell wraps: the shifts gsx, gsy are stored */
+    int box_shifted;                /* some cell wraps: the shifts gsx, gsy are stored */
     struct taxis_zone_result *solo; /* scratch of a zone searched alone */
 };
 
@@ -69,8 +69,8 @@ const int *taxis_neighbours_order(const struct taxis_neighbours *nb);
  * fills res with every other agent within h. h_guess is the first search
  * radius tried (e.g. a little above last step's h_i; 0: a default); it only
  * affects the cost, never the result. Returns 0, or -1 out of memory. */
-int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
-                          double h_min, double h_guess, struct taxis_zone_result *res);
+int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu, double h_min,
+                          double h_guess, struct taxis_zone_result *res);
 
 void taxis_zone_result_free(struct taxis_zone_result *res);
 
@@ -91,8 +91,8 @@ typedef int (*taxis_zone_visitor)(void *ctx, int thread, int id, const struct ta
  * thread. The work is split in fixed chunks of ranks, so the results do not
  * depend on the number of threads. Returns 0, or the first non-zero value
  * of the visitor, or -1 out of memory. */
-int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
-                               double *h_guess, struct taxis_zone_result *scratch,
-                               int nthreads, taxis_zone_visitor visit, void *ctx);
+int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min, double *h_guess,
+                               struct taxis_zone_result *scratch, int nthreads, taxis_zone_visitor visit,
+                               void *ctx);
 
 #endif

@@ -6,8 +6,8 @@
 #if TAXIS_X86
 #include <immintrin.h>
 
-__attribute__((target("avx2")))
-static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, double *hi_min)
+__attribute__((target("avx2"))) static size_t split_avx2(const double *v, size_t n, double p, double *lo_max,
+                                                         double *hi_min)
 {
     const __m256d vp = _mm256_set1_pd(p), inf = _mm256_set1_pd(INFINITY);
     __m256d lo = _mm256_setzero_pd(), hi = inf;
@@ -37,11 +37,13 @@ static size_t split_avx2(const double *v, size_t n, double p, double *lo_max, do
 
 /* Lane permutations packing the set lanes of a 4-bit mask to the front:
  * as 32-bit halves of doubles (8 indices) and as 32-bit ints (4). */
-static struct { int32_t pd[8], epi32[4], pad[4]; } pack[16];
+static struct {
+    int32_t pd[8], epi32[4], pad[4];
+} pack[16];
 
-__attribute__((target("avx2"), always_inline))
-static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq, double yq,
-                                    double R2, size_t cnt, const int shifted)
+__attribute__((target("avx2"), always_inline)) static inline size_t
+exact_run_avx2(const struct group_view *g, size_t s, size_t e, double xq, double yq, double R2, size_t cnt,
+               const int shifted)
 {
     const __m256d vxq = _mm256_set1_pd(xq), vyq = _mm256_set1_pd(yq), vr2 = _mm256_set1_pd(R2);
     const __m256i iota = _mm256_setr_epi64x(0, 1, 2, 3);
@@ -66,7 +68,8 @@ static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t
         _mm256_storeu_pd(odx + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dx), p)));
         _mm256_storeu_pd(ody + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(dy), p)));
         _mm256_storeu_pd(osel + cnt, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(d2), p)));
-        const __m128i l32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
+        const __m128i l32 = _mm256_castsi256_si128(
+            _mm256_permutevar8x32_epi32(lanes, _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
         const __m128 rk = _mm_castsi128_ps(_mm_maskload_epi32(grank + k, l32));
         const __m128 packed = _mm_permutevar_ps(rk, _mm_loadu_si128((const __m128i *)pack[m].epi32));
         _mm_storeu_si128((__m128i *)(idx + cnt), _mm_castps_si128(packed));
@@ -75,9 +78,9 @@ static inline size_t exact_run_avx2(const struct group_view *g, size_t s, size_t
     return cnt;
 }
 
-__attribute__((target("avx2")))
-static size_t scan_runs_avx2(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                             struct taxis_zone_result *res)
+__attribute__((target("avx2"))) static size_t scan_runs_avx2(const struct taxis_neighbours *nb, size_t q,
+                                                             double R, size_t gn,
+                                                             struct taxis_zone_result *res)
 {
     return scan_runs_with(nb, q, R, gn, res, exact_run_avx2);
 }

@@ -6,8 +6,8 @@
 #if TAXIS_X86
 #include <immintrin.h>
 
-__attribute__((target("avx512f")))
-static size_t split_avx512(const double *v, size_t n, double p, double *lo_max, double *hi_min)
+__attribute__((target("avx512f"))) static size_t split_avx512(const double *v, size_t n, double p,
+                                                              double *lo_max, double *hi_min)
 {
     const __m512d vp = _mm512_set1_pd(p);
     __m512d lo = _mm512_setzero_pd(), hi = _mm512_set1_pd(INFINITY);
@@ -29,8 +29,8 @@ static size_t split_avx512(const double *v, size_t n, double p, double *lo_max, 
 /* Eight a vector, the kept lanes compressed and stored whole at the count
  * (in place: the count never passes the block being read, and RUN_OVERRUN
  * more fit). */
-__attribute__((target("avx512f,avx512vl")))
-static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, double h, size_t rank)
+__attribute__((target("avx512f,avx512vl"))) static size_t
+keep_zone_avx512(struct taxis_zone_result *res, size_t count, double h, size_t rank)
 {
     int *restrict idx = res->idx;
     double *restrict dx = res->dx, *restrict dy = res->dy, *restrict rr = res->r;
@@ -57,9 +57,9 @@ static size_t keep_zone_avx512(struct taxis_zone_result *res, size_t count, doub
 
 /* AVX-512: eight a vector, the kept lanes compressed (eight stores at the
  * count: RUN_OVERRUN is 8). */
-__attribute__((target("avx512f,avx512vl"), always_inline))
-static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq, double yq,
-                                      double R2, size_t cnt, const int shifted)
+__attribute__((target("avx512f,avx512vl"), always_inline)) static inline size_t
+exact_run_avx512(const struct group_view *g, size_t s, size_t e, double xq, double yq, double R2, size_t cnt,
+                 const int shifted)
 {
     const __m512d vxq = _mm512_set1_pd(xq), vyq = _mm512_set1_pd(yq), vr2 = _mm512_set1_pd(R2);
     /* the arrays in locals: the stores could alias *g */
@@ -88,9 +88,9 @@ static inline size_t exact_run_avx512(const struct group_view *g, size_t s, size
     return cnt;
 }
 
-__attribute__((target("avx512f,avx512vl")))
-static size_t scan_runs_avx512(const struct taxis_neighbours *nb, size_t q, double R, size_t gn,
-                               struct taxis_zone_result *res)
+__attribute__((target("avx512f,avx512vl"))) static size_t scan_runs_avx512(const struct taxis_neighbours *nb,
+                                                                           size_t q, double R, size_t gn,
+                                                                           struct taxis_zone_result *res)
 {
     return scan_runs_with(nb, q, R, gn, res, exact_run_avx512);
 }

@@ -11,12 +11,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
-enum { LEVELS = 21 };         /* bits per axis of the finest grid */
+enum { LEVELS = 21 }; /* bits per axis of the finest grid */
 
-enum { CHUNK = 512,          /* ranks forming their groups together: fixed, so thread-independent */
-       GROUP_MAX = 64,       /* agents sharing one gather at most */
-       GROUP_SPREAD = 3,     /* the largest ratio of two search radii in a group */
-       BATCH = 64 };         /* ranks of whole groups a work item (at least, but for a chunk's rest) */
+enum {
+    CHUNK = 512,      /* ranks forming their groups together: fixed, so thread-independent */
+    GROUP_MAX = 64,   /* agents sharing one gather at most */
+    GROUP_SPREAD = 3, /* the largest ratio of two search radii in a group */
+    BATCH = 64
+}; /* ranks of whole groups a work item (at least, but for a chunk's rest) */
 
 /* 8-bit value -> its bits spread to the even bits of 16 (neighbours.c
  * fills it once, before the first search). */
@@ -25,20 +27,18 @@ extern uint16_t taxis_neighbours_spread8[256];
 static inline uint64_t spread(uint32_t v)
 {
     const uint16_t *s8 = taxis_neighbours_spread8;
-    return (uint64_t)s8[v & 0xff] | (uint64_t)s8[(v >> 8) & 0xff] << 16 | (uint64_t)s8[(v >> 16) & 0xff] << 32;
+    return (uint64_t)s8[v & 0xff] | (uint64_t)s8[(v >> 8) & 0xff] << 16 |
+           (uint64_t)s8[(v >> 16) & 0xff] << 32;
 }
 
 /* Interleave (cx, cy), up to 21 bits each: x in the even bits, y in the odd. */
-static inline uint64_t morton(uint32_t cx, uint32_t cy)
-{
-    return spread(cx) | spread(cy) << 1;
-}
+static inline uint64_t morton(uint32_t cx, uint32_t cy) { return spread(cx) | spread(cy) << 1; }
 
 /* Grid coordinate of v in [-a, a): 0 .. 2^LEVELS - 1, clamped. */
 static inline uint32_t quantise(double v, double a)
 {
     double t = (v + a) / (2.0 * a) * (double)(1u << LEVELS);
-    if (!(t >= 0.0)) return 0;                 /* also catches NaN */
+    if (!(t >= 0.0)) return 0; /* also catches NaN */
     if (t >= (double)((1u << LEVELS) - 1)) return (1u << LEVELS) - 1;
     return (uint32_t)t;
 }
@@ -61,8 +61,8 @@ static inline size_t lower_bound(const uint64_t *code, size_t lo, size_t hi, uin
 }
 
 /* Rank range [*s, *e) of the cell of level l whose Morton code is prefix. */
-static inline void prefix_range(const struct taxis_neighbours *nb, int l, uint64_t prefix,
-                                size_t *s, size_t *e)
+static inline void prefix_range(const struct taxis_neighbours *nb, int l, uint64_t prefix, size_t *s,
+                                size_t *e)
 {
     int tl = nb->table_level;
     if (l <= tl) {
@@ -80,8 +80,8 @@ static inline void prefix_range(const struct taxis_neighbours *nb, int l, uint64
 }
 
 /* Rank range [*s, *e) of cell (cx, cy) of level l. */
-static inline void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, uint32_t cy,
-                       size_t *s, size_t *e)
+static inline void cell_range(const struct taxis_neighbours *nb, int l, uint32_t cx, uint32_t cy, size_t *s,
+                              size_t *e)
 {
     prefix_range(nb, l, morton(cx, cy), s, e);
 }

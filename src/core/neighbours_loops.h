@@ -17,23 +17,23 @@
 
 struct taxis_neighbours {
     size_t n;
-    double a;                 /* half width */
+    double a; /* half width */
     int periodic;
-    int table_level;          /* deepest level with a dense start table */
+    int table_level; /* deepest level with a dense start table */
     uint64_t *code, *code_tmp;
-    int *order, *order_tmp;   /* rank -> id */
-    double *xs, *ys;          /* positions by rank */
-    uint32_t *tables;         /* start tables of levels 0..table_level, concatenated */
-    size_t *table_off;        /* offset of level l's table in `tables` */
-    uint32_t *hist;           /* radix histograms, one per thread */
-    uint32_t *bucket_start;   /* where each bucket of the sort's first pass starts */
+    int *order, *order_tmp; /* rank -> id */
+    double *xs, *ys;        /* positions by rank */
+    uint32_t *tables;       /* start tables of levels 0..table_level, concatenated */
+    size_t *table_off;      /* offset of level l's table in `tables` */
+    uint32_t *hist;         /* radix histograms, one per thread */
+    uint32_t *bucket_start; /* where each bucket of the sort's first pass starts */
     int hist_threads;
     /* the zone search's work items (taxis_neighbours_all_zones), sized once:
      * group g ends at rank gend[g], chunk ch's ngrp[ch] groups listed from
      * gend[ch CHUNK]; batch b starts at rank bstart[b] with group gend[bgrp[b]] */
     uint32_t *gend, *bstart, *bgrp;
     size_t *ngrp;
-    struct taxis_share *share;  /* the batches' stretches, one a thread */
+    struct taxis_share *share; /* the batches' stretches, one a thread */
 };
 
 /* The group's arrays, held in locals so that the stores of the results
@@ -48,12 +48,12 @@ struct group_view {
 
 static inline struct group_view group_view(struct taxis_zone_result *res)
 {
-    struct group_view v = { res->gx, res->gy, res->gsx, res->gsy, res->grank,
-                            res->idx, res->dx, res->dy, res->sel };
+    struct group_view v = { res->gx,  res->gy, res->gsx, res->gsy, res->grank,
+                            res->idx, res->dx, res->dy,  res->sel };
     return v;
 }
 
-enum { RUN_OVERRUN = 8 };     /* results a vector scan may write past its count */
+enum { RUN_OVERRUN = 8 }; /* results a vector scan may write past its count */
 
 typedef size_t (*taxis_split_fn)(const double *v, size_t n, double p, double *lo_max, double *hi_min);
 typedef size_t (*taxis_keep_zone_fn)(struct taxis_zone_result *res, size_t count, double h, size_t rank);
@@ -68,7 +68,7 @@ struct taxis_zone_loops {
 
 #if TAXIS_X86
 extern const struct taxis_zone_loops taxis_zone_loops_avx2, taxis_zone_loops_avx512;
-void taxis_zone_loops_avx2_init(void);   /* once, before the AVX2 scan runs */
+void taxis_zone_loops_avx2_init(void); /* once, before the AVX2 scan runs */
 #endif
 
 /* The plain loops, which the AVX2 table shares where it has no loop of its
@@ -76,7 +76,7 @@ void taxis_zone_loops_avx2_init(void);   /* once, before the AVX2 scan runs */
 size_t taxis_keep_zone_plain(struct taxis_zone_result *res, size_t count, double h, size_t rank);
 
 typedef size_t (*taxis_exact_run_fn)(const struct group_view *, size_t, size_t, double, double, double,
-                               size_t, int);
+                                     size_t, int);
 /* The gathered candidates within R of the agent at rank q, self included,
  * into idx (ranks), dx, dy (x_q - x_j, minimum image) and sel (squared
  * distances), in gather order. Only the cells of the box within R of the
@@ -84,8 +84,8 @@ typedef size_t (*taxis_exact_run_fn)(const struct group_view *, size_t, size_t, 
  * row those are one run of the arrays, and a candidate farther than R in
  * x or y fails the exact test anyway, so the result is that of testing
  * them all. res must hold gn + RUN_OVERRUN. Returns the count. */
-__attribute__((always_inline)) static inline size_t scan_runs_with(const struct taxis_neighbours *nb, size_t q,
-                                                                   double R, size_t gn,
+__attribute__((always_inline)) static inline size_t scan_runs_with(const struct taxis_neighbours *nb,
+                                                                   size_t q, double R, size_t gn,
                                                                    struct taxis_zone_result *res,
                                                                    taxis_exact_run_fn run)
 {

@@ -17,14 +17,14 @@
 
 #include "util.h"
 
-static struct taxis_zone_loops zl;     /* the inner loops, chosen by taxis_zone_loops_init */
+static struct taxis_zone_loops zl; /* the inner loops, chosen by taxis_zone_loops_init */
 
 /* A capacity of at least need: cap (first if 0) doubled as often as it takes. */
 static size_t grown(size_t cap, size_t need, size_t first)
 {
     if (!cap) cap = first;
     while (cap < need) {
-        if (cap > SIZE_MAX / 2) return SIZE_MAX;   /* the allocation then fails */
+        if (cap > SIZE_MAX / 2) return SIZE_MAX; /* the allocation then fails */
         cap *= 2;
     }
     return cap;
@@ -58,9 +58,19 @@ struct taxis_zone_result *taxis_zone_results_alloc(size_t n)
 void taxis_zone_result_free(struct taxis_zone_result *res)
 {
     if (!res) return;
-    free(res->idx); free(res->dx); free(res->dy); free(res->r); free(res->sel); free(res->selw);
-    free(res->gx); free(res->gy); free(res->gsx); free(res->gsy); free(res->grank);
-    free(res->gcell); free(res->gcols);
+    free(res->idx);
+    free(res->dx);
+    free(res->dy);
+    free(res->r);
+    free(res->sel);
+    free(res->selw);
+    free(res->gx);
+    free(res->gy);
+    free(res->gsx);
+    free(res->gsy);
+    free(res->grank);
+    free(res->gcell);
+    free(res->gcols);
     if (res->solo) {
         taxis_zone_result_free(res->solo);
         free(res->solo);
@@ -79,12 +89,12 @@ static double select_kth(double *v, double *w, size_t n, size_t k)
         double a = v[0], b = v[n / 2], c = v[n - 1];
         double p = a < b ? (b < c ? b : (a < c ? c : a)) : (a < c ? a : (b < c ? c : b));
         size_t nl = 0, ng = 0;
-        for (size_t i = 0; i < n; i++) {       /* less than p to the front */
+        for (size_t i = 0; i < n; i++) { /* less than p to the front */
             double x = v[i];
             w[nl] = x;
             nl += (size_t)(x < p);
         }
-        for (size_t i = 0; i < n; i++) {       /* greater to the back: p itself is
+        for (size_t i = 0; i < n; i++) { /* greater to the back: p itself is
                                                 * in v, so this never reaches the front */
             double x = v[i];
             w[n - 1 - ng] = x;
@@ -145,20 +155,20 @@ static double select_near(const double *v, double *t, double *w, size_t n, size_
     if (k + 1 == nl) return lo_max;
     if (k == nl) return hi_min;
     double blo = 0.0, bhi = INFINITY;
-    size_t clo = 0, chi = n;          /* clo values below blo, chi up to bhi */
+    size_t clo = 0, chi = n; /* clo values below blo, chi up to bhi */
     if (k < nl) {
-        bhi = lo_max;                 /* k + 1 values lie below p */
+        bhi = lo_max; /* k + 1 values lie below p */
         chi = nl;
     } else {
-        blo = hi_min;                 /* at most k do: none in [p, hi_min) */
+        blo = hi_min; /* at most k do: none in [p, hi_min) */
         clo = nl;
     }
     for (int it = 0; it < 6; it++) {
         /* the count grows about linearly in the squared distance: the
          * secant through the bracket, or the area law from p */
-        double q = bhi < INFINITY
-                       ? blo + ((double)(k - clo) + 0.5) * (bhi - blo) / (double)(chi - clo)
-                       : nl ? p * (double)(k + 1) / (double)nl : 4.0 * p;
+        double q = bhi < INFINITY ? blo + ((double)(k - clo) + 0.5) * (bhi - blo) / (double)(chi - clo)
+                   : nl           ? p * (double)(k + 1) / (double)nl
+                                  : 4.0 * p;
         if (!(q > blo && q < bhi)) {
             if (bhi == INFINITY) break;
             q = 0.5 * (blo + bhi);
@@ -215,8 +225,7 @@ size_t taxis_keep_zone_plain(struct taxis_zone_result *res, size_t count, double
  * r <= h with r and h both correctly rounded square roots, so the nu-th
  * neighbour (r = h exactly) is always inside. pivot2 > 0: a squared distance
  * near the nu-th (it only speeds the selection up). */
-static void finish_zone(size_t rank, size_t need, double h_min, double pivot2,
-                        struct taxis_zone_result *res)
+static void finish_zone(size_t rank, size_t need, double h_min, double pivot2, struct taxis_zone_result *res)
 {
     double dnu2 = 0.0;
     int at_min = 0;
@@ -229,7 +238,7 @@ static void finish_zone(size_t rank, size_t need, double h_min, double pivot2,
         const double p = h_min * h_min * (1.0 - 0x1p-50);
         at_min = zl.split(res->sel, res->count, p, &lo_max, &hi_min) >= need + 1;
     }
-    if (need > 0 && !at_min) {             /* index need: self is at 0 */
+    if (need > 0 && !at_min) { /* index need: self is at 0 */
         if (pivot2 > 0.0) {
             dnu2 = select_near(res->sel, res->r, res->selw, res->count, need, pivot2);
         } else {
@@ -337,9 +346,8 @@ static inline void copy_run(struct taxis_zone_result *res, size_t gn, const doub
  * each cell is taken once and each agent's shift is its minimum image
  * about the box centre -- exact only for a box that is a point, so
  * *wrapped says when that happened. *count receives the number gathered. */
-static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1, double by0,
-                      double by1, double R, struct taxis_zone_result *res, size_t *count,
-                      int *wrapped)
+static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1, double by0, double by1,
+                      double R, struct taxis_zone_result *res, size_t *count, int *wrapped)
 {
     const double a = nb->a, L = 2.0 * a;
     double lcv = floor(log2(L / R));
@@ -349,8 +357,14 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     long x0 = (long)floor((bx0 - R + a) / c), x1 = (long)floor((bx1 + R + a) / c);
     long y0 = (long)floor((by0 - R + a) / c), y1 = (long)floor((by1 + R + a) / c);
     int whole_x = x1 - x0 + 1 >= g, whole_y = y1 - y0 + 1 >= g;
-    if (whole_x) { x0 = 0; x1 = g - 1; }
-    if (whole_y) { y0 = 0; y1 = g - 1; }
+    if (whole_x) {
+        x0 = 0;
+        x1 = g - 1;
+    }
+    if (whole_y) {
+        y0 = 0;
+        y1 = g - 1;
+    }
     int whole = whole_x || whole_y;
     *wrapped = whole && nb->periodic;
     /* no cell of the box wraps round the periodic domain: every shift is
@@ -381,7 +395,7 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
     for (long jy = y0; jy <= y1; jy++) {
         uint32_t *cs = whole ? NULL : res->gcell + (size_t)((jy - y0) * (nx + 1));
         long wy;
-        double sy;                        /* the cell's image is shifted by sy */
+        double sy; /* the cell's image is shifted by sy */
         double gapy = gap(-a + jy * c, c, by0, by1);
         if (!wrap_cell(nb, jy, g, &wy, &sy) || (!whole && gapy > R)) {
             if (cs)
@@ -431,8 +445,8 @@ static int gather_box(const struct taxis_neighbours *nb, double bx0, double bx1,
  * results. The AVX2 one tests four a vector and packs the kept lanes to
  * the front (four stores at the count: RUN_OVERRUN more must fit). */
 __attribute__((always_inline)) static inline size_t exact_run_plain(const struct group_view *g, size_t s,
-                                                                    size_t e, double xq, double yq,
-                                                                    double R2, size_t cnt, const int shifted)
+                                                                    size_t e, double xq, double yq, double R2,
+                                                                    size_t cnt, const int shifted)
 {
     const double *restrict gx = g->gx, *restrict gy = g->gy, *restrict gsx = g->gsx, *restrict gsy = g->gsy;
     const int *restrict grank = g->grank;
@@ -485,8 +499,8 @@ void taxis_zone_loops_init(void)
     zl = *zone_loops_by_isa[taxis_isa()];
 }
 
-int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu,
-                          double h_min, double h_guess, struct taxis_zone_result *res)
+int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu, double h_min,
+                          double h_guess, struct taxis_zone_result *res)
 {
     double L = 2.0 * nb->a;
     size_t others = nb->n - 1;
@@ -496,7 +510,7 @@ int taxis_neighbours_zone(const struct taxis_neighbours *nb, size_t rank, int nu
     double R = h_guess;
     if (!(R > 0.0)) R = L / 64.0;
     if (R < h_min) R = h_min * (1.0 + 1e-9);
-    double diag = L * 1.4142135623730951;  /* beyond this every agent is in */
+    double diag = L * 1.4142135623730951; /* beyond this every agent is in */
     double x = nb->xs[rank], y = nb->ys[rank];
     size_t got;
     for (;;) {
@@ -528,12 +542,13 @@ static double estimate_radius(const struct taxis_neighbours *nb, size_t rank, in
 {
     double L = 2.0 * nb->a;
     uint32_t qx = quantise(nb->xs[rank], nb->a), qy = quantise(nb->ys[rank], nb->a);
-    int lo = 0, hi = LEVELS;                 /* level lo holds enough (level 0: all) */
+    int lo = 0, hi = LEVELS; /* level lo holds enough (level 0: all) */
     while (lo < hi) {
         int mid = (lo + hi + 1) / 2;
         size_t s, e;
         cell_range(nb, mid, qx >> (LEVELS - mid), qy >> (LEVELS - mid), &s, &e);
-        if (e - s >= (size_t)nu + 1) lo = mid; else hi = mid - 1;
+        if (e - s >= (size_t)nu + 1) lo = mid;
+        else hi = mid - 1;
     }
     size_t s, e;
     cell_range(nb, lo, qx >> (LEVELS - lo), qy >> (LEVELS - lo), &s, &e);
@@ -562,8 +577,8 @@ static int group_level(double R0, double L)
 /* The end of the group that starts at rank r within the chunk ending at r1:
  * the ranks sharing the cell of size <= 4R of the first, with search radii
  * within a factor GROUP_SPREAD of the first's. */
-static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1,
-                        const double *h_guess, double h_min)
+static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1, const double *h_guess,
+                        double h_min)
 {
     const double L = 2.0 * nb->a;
     const double R0 = search_radius(h_guess, nb->order[r], h_min, L);
@@ -581,9 +596,9 @@ static size_t group_end(const struct taxis_neighbours *nb, size_t r, size_t r1,
 }
 
 /* Zones of the group of ranks [r, end) (group_end's), from one gather. */
-static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t end, int nu,
-                          double h_min, const double *h_guess, struct taxis_zone_result *res,
-                          int thread, taxis_zone_visitor visit, void *ctx)
+static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t end, int nu, double h_min,
+                          const double *h_guess, struct taxis_zone_result *res, int thread,
+                          taxis_zone_visitor visit, void *ctx)
 {
     const double a = nb->a, L = 2.0 * a;
     size_t others = nb->n - 1;
@@ -602,7 +617,8 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
     double bx0 = -a + gcx * cg, bx1 = bx0 + cg, by0 = -a + gcy * cg, by1 = by0 + cg;
     size_t gn;
     int wrapped;
-    if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 || reserve(res, gn + RUN_OVERRUN) != 0)
+    if (gather_box(nb, bx0, bx1, by0, by1, Rg, res, &gn, &wrapped) != 0 ||
+        reserve(res, gn + RUN_OVERRUN) != 0)
         return -1;
     for (size_t q = r; q < end; q++) {
         int id = nb->order[q];
@@ -626,8 +642,7 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
              * own so the group's gather stays for the others */
             if (!res->solo && !(res->solo = taxis_zone_results_alloc(1))) return -1;
             struct taxis_zone_result *z = res->solo;
-            if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rs, z) != 0 ||
-                reserve(res, z->count) != 0)
+            if (taxis_neighbours_zone(nb, q, nu, h_min, 1.5 * Rs, z) != 0 || reserve(res, z->count) != 0)
                 return -1;
             memcpy(res->idx, z->idx, z->count * sizeof *res->idx);
             memcpy(res->dx, z->dx, z->count * sizeof *res->dx);
@@ -650,9 +665,9 @@ static int zones_of_group(const struct taxis_neighbours *nb, size_t r, size_t en
  * Each thread takes the batches of its own stretch of the ranks first
  * (share.h), so it mostly searches the agents whose positions, guesses and
  * results its core already holds. */
-int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min,
-                               double *h_guess, struct taxis_zone_result *scratch,
-                               int nthreads, taxis_zone_visitor visit, void *ctx)
+int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double h_min, double *h_guess,
+                               struct taxis_zone_result *scratch, int nthreads, taxis_zone_visitor visit,
+                               void *ctx)
 {
     size_t n = nb->n;
     /* no guess yet (first step): estimate from the agent's cell occupancy,
@@ -660,12 +675,12 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
      * (a plain pass over the guesses first: after the first step there is
      * nearly always none to make) */
     int missing = 0;
-    /* (on the threads from 32768 agents, like sim.c's checks: each reads
+/* (on the threads from 32768 agents, like sim.c's checks: each reads
      * the guesses it wrote in the move) */
-    #pragma omp parallel for schedule(static) reduction(|:missing) num_threads(nthreads) if (n >= 32768)
+#pragma omp parallel for schedule(static) reduction(| : missing) num_threads(nthreads) if (n >= 32768)
     for (size_t i = 0; i < n; i++) missing |= !(h_guess[i] > 0.0);
     if (missing) {
-        #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
         for (size_t r = 0; r < n; r++) {
             int id = nb->order[r];
             if (!(h_guess[id] > 0.0)) h_guess[id] = estimate_radius(nb, r, nu);
@@ -674,10 +689,11 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
     const size_t chunks = (n + CHUNK - 1) / CHUNK;
     uint32_t *gend = nb->gend, *bstart = nb->bstart, *bgrp = nb->bgrp;
     size_t *ngrp = nb->ngrp;
-    #pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
+#pragma omp parallel for schedule(static) num_threads(nthreads) if (n >= 2048)
     for (size_t ch = 0; ch < chunks; ch++) {
         size_t r0 = ch * CHUNK, r1 = r0 + CHUNK < n ? r0 + CHUNK : n, m = 0;
-        for (size_t r = r0; r < r1; r = gend[r0 + m - 1]) gend[r0 + m++] = (uint32_t)group_end(nb, r, r1, h_guess, h_min);
+        for (size_t r = r0; r < r1; r = gend[r0 + m - 1])
+            gend[r0 + m++] = (uint32_t)group_end(nb, r, r1, h_guess, h_min);
         ngrp[ch] = m;
     }
     /* batches: runs of whole groups of at least BATCH ranks (or a chunk's
@@ -701,15 +717,15 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
      * from 512 agents (8 batches or more: below that the team's fork and
      * join cost more than the batches save; figures in bench/HISTORY.md) */
     struct taxis_share *share = nb->share;
-    #pragma omp parallel num_threads(nthreads) if (n >= 512)
+#pragma omp parallel num_threads(nthreads) if (n >= 512)
     {
         int t = omp_get_thread_num();
-        #pragma omp single
+#pragma omp single
         taxis_share_reset(share, nbatch, omp_get_num_threads());
         for (long bi; (bi = taxis_share_next(share, t)) >= 0;) {
             const size_t b = (size_t)bi;
             int stop;
-            #pragma omp atomic read
+#pragma omp atomic read
             stop = failed;
             if (stop) continue;
             size_t r = bstart[b], r1 = bstart[b + 1], g = bgrp[b];
@@ -720,7 +736,7 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
                 r = e;
             }
             if (rc) {
-                #pragma omp critical(taxis_zone_fail)
+#pragma omp critical(taxis_zone_fail)
                 if (!failed) failed = rc;
             }
         }

@@ -99,7 +99,7 @@ int taxis_mkdirs(const char *dir, char *err, size_t errlen)
         snprintf(err, errlen, "%.200s...: directory path longer than %zu bytes", dir, sizeof buf - 1);
         return -1;
     }
-    for (char *p = buf + 1; ; p++) {
+    for (char *p = buf + 1;; p++) {
         char c = *p;
         if (c == '/' || c == 0) {
             *p = 0;
@@ -144,9 +144,15 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
 {
     struct stat st;
     snprintf(path, len, "%s/%s.part", dir, name);
-    if (stat(path, &st) == 0) { *size = (long)st.st_size; return 1; }
+    if (stat(path, &st) == 0) {
+        *size = (long)st.st_size;
+        return 1;
+    }
     snprintf(path, len, "%s/%s", dir, name);
-    if (stat(path, &st) == 0) { *size = (long)st.st_size; return 0; }
+    if (stat(path, &st) == 0) {
+        *size = (long)st.st_size;
+        return 0;
+    }
     return -1;
 }
 
@@ -161,8 +167,8 @@ int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, s
             return -1;
         }
         if (size < bytes[k]) {
-            snprintf(err, errlen, "%s: %ld bytes, shorter than the %ld the checkpoint recorded",
-                     path, size, bytes[k]);
+            snprintf(err, errlen, "%s: %ld bytes, shorter than the %ld the checkpoint recorded", path, size,
+                     bytes[k]);
             return -1;
         }
     }
@@ -216,8 +222,7 @@ int taxis_output_flush(struct taxis_output *o)
 int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st)
 {
     fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld\n", st->step, st->time,
-            st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl,
-            st->clamped);
+            st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
     return taxis_file_check(&o->series);
 }
 
@@ -227,9 +232,9 @@ int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim)
     size_t ns = taxis_detect_structure_count(sim->detect);
     const struct taxis_structure *st = taxis_detect_structures(sim->detect);
     for (size_t k = 0; k < ns; k++)
-        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", sim->step,
-                st[k].id, st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight,
-                st[k].max_weight, st[k].birth_step);
+        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", sim->step, st[k].id,
+                st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight, st[k].max_weight,
+                st[k].birth_step);
     return taxis_file_check(&o->structures);
 }
 
@@ -252,7 +257,8 @@ static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err
     snprintf(path, sizeof path, "%s/%06ld.json", dir, sim->step);
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     const struct taxis_scene *s = &sim->scene;
-    fprintf(tf.f, "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
+    fprintf(tf.f,
+            "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
             "\"mass\": %.17g, \"links\": %zu, \"structures\": %zu, \"signal_total\": %.17g, "
             "\"half_width\": %.17g, \"boundary\": \"%s\"}\n",
             sim->step, sim->step * s->dt, sim->n, s->mass, (double)sim->n * s->mass,
@@ -280,9 +286,9 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
     fprintf(tf.f, "id,x,y,u,h,vx,vy,ax,ay,state,structure\n");
     for (size_t i = 0; i < sim->n; i++)
-        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", i, sim->x[i],
-                sim->y[i], sim->u[i], sim->h[i], sim->vx[i], sim->vy[i], sim->ax[i], sim->ay[i],
-                state ? state[i] : 0, sid ? sid[i] : -1);
+        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", i, sim->x[i], sim->y[i],
+                sim->u[i], sim->h[i], sim->vx[i], sim->vy[i], sim->ax[i], sim->ay[i], state ? state[i] : 0,
+                sid ? sid[i] : -1);
     if (taxis_file_commit(&tf, err, errlen)) return -1;
 
     snprintf(dir, sizeof dir, "%s/links", o->dir);
@@ -295,7 +301,9 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
         int *li = taxis_malloc2((nl ? nl : 1), sizeof *li), *lj = taxis_malloc2((nl ? nl : 1), sizeof *lj);
         double *w = taxis_malloc2((nl ? nl : 1), sizeof *w);
         if (!li || !lj || !w) {
-            free(li); free(lj); free(w);
+            free(li);
+            free(lj);
+            free(w);
             fclose(tf.f);
             remove(tf.part);
             snprintf(err, errlen, "out of memory writing %s", path);
@@ -303,7 +311,9 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
         }
         taxis_detect_links(sim->detect, li, lj, w);
         for (size_t k = 0; k < nl; k++) fprintf(tf.f, "%d,%d,%.17g\n", li[k], lj[k], w[k]);
-        free(li); free(lj); free(w);
+        free(li);
+        free(lj);
+        free(w);
     }
     return taxis_file_commit(&tf, err, errlen);
 }

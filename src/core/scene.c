@@ -13,7 +13,7 @@ static const double PI = 3.14159265358979323846;
 
 double taxis_scene_patch_size(const struct taxis_scene *s)
 {
-    return 2 * s->half_width / s->patches;   /* Δ = 2a/P */
+    return 2 * s->half_width / s->patches; /* Δ = 2a/P */
 }
 
 int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v)
@@ -22,11 +22,11 @@ int taxis_scene_view(const struct taxis_scene *s, struct taxis_view *v)
     const double a = s->half_width, delta = taxis_scene_patch_size(s);
     *v = (struct taxis_view){ 0, 0, P, 0.0, 0.0, a, 1.0 };
     if (s->view_all) return 0;
-    double nv = ceil(2.0 * s->view_half / delta - 1e-9);   /* 1e-9: an exact multiple stays */
+    double nv = ceil(2.0 * s->view_half / delta - 1e-9); /* 1e-9: an exact multiple stays */
     v->nv = nv < 1 ? 1 : nv > P ? P : (int)nv;
     v->ix0 = (int)floor((s->view_x + a) / delta - 0.5 * v->nv + 0.5);
     v->iy0 = (int)floor((s->view_y + a) / delta - 0.5 * v->nv + 0.5);
-    if (s->boundary != TAXIS_PERIODIC) {               /* walls: keep the window inside */
+    if (s->boundary != TAXIS_PERIODIC) { /* walls: keep the window inside */
         v->ix0 = v->ix0 < 0 ? 0 : v->ix0 > P - v->nv ? P - v->nv : v->ix0;
         v->iy0 = v->iy0 < 0 ? 0 : v->iy0 > P - v->nv ? P - v->nv : v->iy0;
     }

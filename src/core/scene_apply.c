@@ -21,12 +21,10 @@
 static int parse_double(const char *str, double *out)
 {
     char *end;
-    if (!*str || isspace((unsigned char)*str))
-        return -1;
+    if (!*str || isspace((unsigned char)*str)) return -1;
     errno = 0;
     double v = strtod(str, &end);
-    if (*end || errno == ERANGE || !isfinite(v))
-        return -1;
+    if (*end || errno == ERANGE || !isfinite(v)) return -1;
     *out = v;
     return 0;
 }
@@ -35,8 +33,7 @@ static int parse_double(const char *str, double *out)
 static int parse_long(const char *str, long *out)
 {
     char *end;
-    if (!*str || isspace((unsigned char)*str))
-        return -1;
+    if (!*str || isspace((unsigned char)*str)) return -1;
     errno = 0;
     long v = strtol(str, &end, 10);
     if (!*end && errno != ERANGE) {
@@ -44,27 +41,30 @@ static int parse_long(const char *str, long *out)
         return 0;
     }
     double d;
-    if (parse_double(str, &d) < 0 || d != floor(d) || fabs(d) >= 9.2e18)
-        return -1;
+    if (parse_double(str, &d) < 0 || d != floor(d) || fabs(d) >= 9.2e18) return -1;
     *out = (long)d;
     return 0;
 }
 
 static int parse_bool(const char *str, int *out)
 {
-    static const char *const yes[] = {"true", "yes", "on", "1", NULL};
-    static const char *const no[] = {"false", "no", "off", "0", NULL};
+    static const char *const yes[] = { "true", "yes", "on", "1", NULL };
+    static const char *const no[] = { "false", "no", "off", "0", NULL };
     char low[8];
-    if (strlen(str) >= sizeof low)
-        return -1;
+    if (strlen(str) >= sizeof low) return -1;
     for (size_t i = 0; i < sizeof low; i++) {
         low[i] = (char)tolower((unsigned char)str[i]);
-        if (!str[i])
-            break;
+        if (!str[i]) break;
     }
     for (int i = 0; yes[i]; i++) {
-        if (strcmp(low, yes[i]) == 0) { *out = 1; return 0; }
-        if (strcmp(low, no[i]) == 0) { *out = 0; return 0; }
+        if (strcmp(low, yes[i]) == 0) {
+            *out = 1;
+            return 0;
+        }
+        if (strcmp(low, no[i]) == 0) {
+            *out = 0;
+            return 0;
+        }
     }
     return -1;
 }
@@ -72,16 +72,14 @@ static int parse_bool(const char *str, int *out)
 int taxis_scene_parse_enum(const char *str, const char *const *names)
 {
     for (int i = 0; names[i]; i++)
-        if (strcmp(str, names[i]) == 0)
-            return i;
+        if (strcmp(str, names[i]) == 0) return i;
     return -1;
 }
 
 /* YAML null as a plain scalar. */
 int taxis_scene_is_null(const char *str)
 {
-    return !*str || !strcmp(str, "~") || !strcmp(str, "null") || !strcmp(str, "Null")
-        || !strcmp(str, "NULL");
+    return !*str || !strcmp(str, "~") || !strcmp(str, "null") || !strcmp(str, "Null") || !strcmp(str, "NULL");
 }
 
 /* Copy a string into a fixed buffer, zero-filling the rest so that two
@@ -89,8 +87,7 @@ int taxis_scene_is_null(const char *str)
 int taxis_scene_copy_str(char *dst, size_t size, const char *src)
 {
     size_t n = strlen(src);
-    if (n >= size)
-        return -1;
+    if (n >= size) return -1;
     memset(dst, 0, size);
     memcpy(dst, src, n);
     return 0;
@@ -101,8 +98,14 @@ int taxis_scene_copy_str(char *dst, size_t size, const char *src)
 const char *taxis_scene_type_word(enum taxis_key_type t)
 {
     switch (t) {
-    case K_DOUBLE: case K_RGB: case K_RANGE: case K_VIEW: return "a number";
-    case K_LONG: case K_INT: case K_ULONG: case K_STEPS: return "an integer";
+    case K_DOUBLE:
+    case K_RGB:
+    case K_RANGE:
+    case K_VIEW: return "a number";
+    case K_LONG:
+    case K_INT:
+    case K_ULONG:
+    case K_STEPS: return "an integer";
     case K_BOOL: return "a boolean (true/false)";
     default: return "a string";
     }
@@ -112,17 +115,13 @@ const char *taxis_scene_type_word(enum taxis_key_type t)
 static int resolve_path(char *dst, size_t size, const char *path, const char *dir)
 {
     char buf[2 * TAXIS_PATH_MAX + 2], cwd[TAXIS_PATH_MAX];
-    if (!*path || path[0] == '/')
-        return taxis_scene_copy_str(dst, size, path);
-    if (dir && *dir)
-        snprintf(buf, sizeof buf, "%s/%s", dir, path);
-    else
-        snprintf(buf, sizeof buf, "%s", path);
+    if (!*path || path[0] == '/') return taxis_scene_copy_str(dst, size, path);
+    if (dir && *dir) snprintf(buf, sizeof buf, "%s/%s", dir, path);
+    else snprintf(buf, sizeof buf, "%s", path);
     if (buf[0] != '/' && getcwd(cwd, sizeof cwd)) {
         char tmp[sizeof buf + sizeof cwd];
         const char *rel = buf;
-        while (rel[0] == '.' && rel[1] == '/')
-            rel += 2;
+        while (rel[0] == '.' && rel[1] == '/') rel += 2;
         snprintf(tmp, sizeof tmp, "%s/%s", cwd, rel);
         return taxis_scene_copy_str(dst, size, tmp);
     }
@@ -146,7 +145,8 @@ int taxis_scene_apply_scalar(struct taxis_scene *s, int i, const char *str, int 
         memcpy(key_field(s, k), &v, sizeof v);
         break;
     }
-    case K_LONG: case K_INT: {
+    case K_LONG:
+    case K_INT: {
         long v;
         if (parse_long(str, &v) < 0)
             return taxis_scene_fail(c, line, k->name, "expected an integer, got '%s'", str);
@@ -167,8 +167,7 @@ int taxis_scene_apply_scalar(struct taxis_scene *s, int i, const char *str, int 
         long v;
         if (parse_long(str, &v) < 0)
             return taxis_scene_fail(c, line, k->name, "expected an integer, got '%s'", str);
-        if (v < 0)
-            return taxis_scene_fail(c, line, k->name, "must be >= 0, got %ld", v);
+        if (v < 0) return taxis_scene_fail(c, line, k->name, "must be >= 0, got %ld", v);
         unsigned long u = (unsigned long)v;
         memcpy(key_field(s, k), &u, sizeof u);
         break;
@@ -189,7 +188,8 @@ int taxis_scene_apply_scalar(struct taxis_scene *s, int i, const char *str, int 
         key_set_int(s, k, v);
         break;
     }
-    case K_STRING: case K_PATH: {
+    case K_STRING:
+    case K_PATH: {
         const char *v = plain && taxis_scene_is_null(str) ? "" : str;
         int r;
         if (k->type == K_PATH) {
@@ -199,8 +199,7 @@ int taxis_scene_apply_scalar(struct taxis_scene *s, int i, const char *str, int 
         } else {
             r = taxis_scene_copy_str(key_field(s, k), k->size, v);
         }
-        if (r < 0)
-            return taxis_scene_fail(c, line, k->name, "longer than %zu characters", k->size - 1);
+        if (r < 0) return taxis_scene_fail(c, line, k->name, "longer than %zu characters", k->size - 1);
         break;
     }
     case K_RANGE:
@@ -216,8 +215,7 @@ int taxis_scene_apply_scalar(struct taxis_scene *s, int i, const char *str, int 
         s->view_all = 1;
         s->view_x = s->view_y = s->view_half = 0;
         break;
-    default:
-        return taxis_scene_fail(c, line, k->name, "expected a list, got '%s'", str);
+    default: return taxis_scene_fail(c, line, k->name, "expected a list, got '%s'", str);
     }
     s->key_line[i] = line;
     return taxis_scene_check_key(s, i, c);
@@ -244,7 +242,8 @@ int taxis_scene_apply_list(struct taxis_scene *s, int i, const struct taxis_scen
         memcpy(key_field(s, k), &bits, sizeof bits);
         break;
     }
-    case K_RANGE: case K_RGB: {
+    case K_RANGE:
+    case K_RGB: {
         int want = k->type == K_RANGE ? 2 : 3;
         double v[3];
         if (n != want)
@@ -327,27 +326,23 @@ int taxis_scene_apply_disks(struct taxis_scene *s, int i, struct taxis_scene_ite
 
 int taxis_scene_is_list_key(const struct taxis_key *k)
 {
-    return k->type == K_LAYERS || k->type == K_DISKS || k->type == K_RANGE || k->type == K_RGB
-        || k->type == K_STEPS || k->type == K_VIEW;
+    return k->type == K_LAYERS || k->type == K_DISKS || k->type == K_RANGE || k->type == K_RGB ||
+           k->type == K_STEPS || k->type == K_VIEW;
 }
 
 /* Split text at sep into trimmed items; "" gives none. */
 int taxis_scene_split(char *text, char sep, struct taxis_scene_item *it, int max, int line)
 {
     int n = 0;
-    if (!*taxis_trim(text))
-        return 0;
+    if (!*taxis_trim(text)) return 0;
     for (char *p = text;;) {
         char *q = strchr(p, sep);
-        if (q)
-            *q = '\0';
-        if (n == max)
-            return max + 1;
+        if (q) *q = '\0';
+        if (n == max) return max + 1;
         it[n].str = taxis_trim(p);
         it[n].line = line;
         n++;
-        if (!q)
-            return n;
+        if (!q) return n;
         p = q + 1;
     }
 }
@@ -361,15 +356,12 @@ int taxis_scene_apply_text(struct taxis_scene *s, int i, const char *value, int 
     struct taxis_scene_item it[TAXIS_SCENE_MAX_ITEMS + 1];
     char *t;
 
-    if (strlen(value) >= sizeof buf)
-        return taxis_scene_fail(c, line, k->name, "value is too long");
+    if (strlen(value) >= sizeof buf) return taxis_scene_fail(c, line, k->name, "value is too long");
     snprintf(buf, sizeof buf, "%s", value);
     t = taxis_trim(buf);
-    if (plain && taxis_scene_is_null(t))
-        t[0] = '\0';
-    if (k->type == K_RANGE && strcmp(t, "auto") == 0)
-        return taxis_scene_apply_scalar(s, i, t, 1, line, 0, c);
-    if (k->type == K_VIEW && !strchr(t, ','))          /* all, or a word that is not */
+    if (plain && taxis_scene_is_null(t)) t[0] = '\0';
+    if (k->type == K_RANGE && strcmp(t, "auto") == 0) return taxis_scene_apply_scalar(s, i, t, 1, line, 0, c);
+    if (k->type == K_VIEW && !strchr(t, ',')) /* all, or a word that is not */
         return taxis_scene_apply_scalar(s, i, t, 1, line, 0, c);
     size_t len = strlen(t);
     if (len >= 2 && t[0] == '[' && t[len - 1] == ']') {
@@ -378,8 +370,7 @@ int taxis_scene_apply_text(struct taxis_scene *s, int i, const char *value, int 
     }
     if (k->type != K_DISKS) {
         int n = taxis_scene_split(t, ',', it, TAXIS_SCENE_MAX_ITEMS, line);
-        if (n > TAXIS_SCENE_MAX_ITEMS)
-            return taxis_scene_fail(c, line, k->name, "too many entries");
+        if (n > TAXIS_SCENE_MAX_ITEMS) return taxis_scene_fail(c, line, k->name, "too many entries");
         return taxis_scene_apply_list(s, i, it, n, line, c);
     }
     struct taxis_scene_item d[TAXIS_MAX_DISKS + 1][3];
@@ -406,7 +397,7 @@ int taxis_scene_apply_text(struct taxis_scene *s, int i, const char *value, int 
 
 int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, size_t errlen)
 {
-    struct taxis_scene_ctx c = {s->path, err, errlen};
+    struct taxis_scene_ctx c = { s->path, err, errlen };
     char key[256];
     const char *eq = strchr(assignment, '=');
     struct taxis_scene tmp;
@@ -434,8 +425,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         rc = taxis_scene_apply_text(&tmp, i, value, 0, TAXIS_LINE_SET, &c);
     } else {
         char buf[4096];
-        if (strlen(value) >= sizeof buf)
-            return taxis_scene_fail(&c, TAXIS_LINE_SET, kt, "value is too long");
+        if (strlen(value) >= sizeof buf) return taxis_scene_fail(&c, TAXIS_LINE_SET, kt, "value is too long");
         snprintf(buf, sizeof buf, "%s", value);
         const enum taxis_key_type t = taxis_scene_keys[i].type;
         char *v = t == K_STRING || t == K_PATH ? buf : taxis_trim(buf);
@@ -448,7 +438,6 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         }
         rc = taxis_scene_apply_scalar(&tmp, i, v, 0, TAXIS_LINE_SET, 0, &c);
     }
-    if (rc == 0)
-        *s = tmp;
+    if (rc == 0) *s = tmp;
     return rc;
 }

@@ -18,20 +18,16 @@ void taxis_scene_fmt_num(char *buf, size_t n, double v)
 {
     for (int p = 1; p <= 17; p++) {
         snprintf(buf, n, "%.*g", p, v);
-        if (strtod(buf, NULL) == v)
-            return;
+        if (strtod(buf, NULL) == v) return;
     }
 }
 
 static void fmt_loc(char *buf, size_t n, const char *file, int line)
 {
     const char *f = file && *file ? file : "scene";
-    if (line == TAXIS_LINE_SET)
-        snprintf(buf, n, "--set");
-    else if (line > 0)
-        snprintf(buf, n, "%s:%d", f, line);
-    else
-        snprintf(buf, n, "%s", f);
+    if (line == TAXIS_LINE_SET) snprintf(buf, n, "--set");
+    else if (line > 0) snprintf(buf, n, "%s:%d", f, line);
+    else snprintf(buf, n, "%s", f);
 }
 
 int taxis_scene_fail(const struct taxis_scene_ctx *c, int line, const char *key, const char *fmt, ...)
@@ -42,8 +38,7 @@ int taxis_scene_fail(const struct taxis_scene_ctx *c, int line, const char *key,
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     fmt_loc(loc, sizeof loc, c->file, line);
-    if (c->err && c->errlen)
-        snprintf(c->err, c->errlen, "%s: %s: %s", loc, key, msg);
+    if (c->err && c->errlen) snprintf(c->err, c->errlen, "%s: %s: %s", loc, key, msg);
     return -1;
 }
 
@@ -67,12 +62,9 @@ const char *taxis_scene_bound_text(const struct taxis_key *k, int integer, char 
         snprintf(lo, sizeof lo, "%.0f", k->lo);
         snprintf(hi, sizeof hi, "%.0f", k->hi);
     }
-    if (k->hi_kind && integer)
-        snprintf(buf, n, "in %s..%s", lo, hi);
-    else if (k->hi_kind)
-        snprintf(buf, n, "in %c%s, %s]", k->lo_kind, lo, hi);
-    else
-        snprintf(buf, n, "%s %s", k->lo_kind == '(' ? ">" : ">=", lo);
+    if (k->hi_kind && integer) snprintf(buf, n, "in %s..%s", lo, hi);
+    else if (k->hi_kind) snprintf(buf, n, "in %c%s, %s]", k->lo_kind, lo, hi);
+    else snprintf(buf, n, "%s %s", k->lo_kind == '(' ? ">" : ">=", lo);
     return buf;
 }
 
@@ -88,11 +80,9 @@ static int out_of_bounds(const struct taxis_key *k, double v)
  * not ".", "..", hidden or an option, no separator, no control byte. */
 static int is_safe_name(const char *str)
 {
-    if (str[0] == '.' || str[0] == '-')
-        return 0;
+    if (str[0] == '.' || str[0] == '-') return 0;
     for (const unsigned char *p = (const unsigned char *)str; *p; p++)
-        if (*p == '/' || *p < 0x20 || *p == 0x7f)
-            return 0;
+        if (*p == '/' || *p < 0x20 || *p == 0x7f) return 0;
     return 1;
 }
 
@@ -111,8 +101,7 @@ static int check_double(const struct check *x)
     char b[80], g[40];
     double v;
     memcpy(&v, key_cfield(x->s, x->k), sizeof v);
-    if (!isfinite(v))
-        return taxis_scene_fail(x->c, x->line, x->k->name, "must be a finite number");
+    if (!isfinite(v)) return taxis_scene_fail(x->c, x->line, x->k->name, "must be a finite number");
     if (out_of_bounds(x->k, v)) {
         taxis_scene_fmt_num(g, sizeof g, v);
         return taxis_scene_fail(x->c, x->line, x->k->name, "must be %s, got %s",
@@ -125,10 +114,8 @@ static int check_integer(const struct check *x)
 {
     char b[80];
     long v;
-    if (x->k->type == K_INT)
-        v = key_int(x->s, x->k);
-    else
-        memcpy(&v, key_cfield(x->s, x->k), sizeof v);
+    if (x->k->type == K_INT) v = key_int(x->s, x->k);
+    else memcpy(&v, key_cfield(x->s, x->k), sizeof v);
     if (out_of_bounds(x->k, (double)v))
         return taxis_scene_fail(x->c, x->line, x->k->name, "must be %s, got %ld",
                                 taxis_scene_bound_text(x->k, 1, b, sizeof b), v);
@@ -150,8 +137,7 @@ static int check_string(const struct check *x)
 {
     const struct taxis_key *k = x->k;
     const char *str = key_cfield(x->s, k);
-    if (!memchr(str, '\0', k->size))
-        return taxis_scene_fail(x->c, x->line, k->name, "is not terminated");
+    if (!memchr(str, '\0', k->size)) return taxis_scene_fail(x->c, x->line, k->name, "is not terminated");
     if ((k->flags & F_NONEMPTY) && !*str)
         return taxis_scene_fail(x->c, x->line, k->name, "must not be empty");
     if (!taxis_utf8_valid(str, strlen(str)))
@@ -256,10 +242,13 @@ int taxis_scene_check_key(const struct taxis_scene *s, int i, const struct taxis
     const struct check x = { s, &taxis_scene_keys[i], s->key_line[i], c };
     switch (x.k->type) {
     case K_DOUBLE: return check_double(&x);
-    case K_LONG: case K_INT: return check_integer(&x);
-    case K_ULONG: case K_BOOL: return 0;
+    case K_LONG:
+    case K_INT: return check_integer(&x);
+    case K_ULONG:
+    case K_BOOL: return 0;
     case K_ENUM: return check_enum(&x);
-    case K_STRING: case K_PATH: return check_string(&x);
+    case K_STRING:
+    case K_PATH: return check_string(&x);
     case K_LAYERS: return check_bits(&x);
     case K_DISKS: return check_disks(&x);
     case K_RANGE: return check_range(&x);

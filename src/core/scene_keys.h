@@ -20,8 +20,20 @@
 #include <string.h>
 
 enum taxis_key_type {
-    K_DOUBLE, K_LONG, K_INT, K_ULONG, K_BOOL, K_ENUM, K_STRING, K_PATH,
-    K_LAYERS, K_DISKS, K_RANGE, K_RGB, K_STEPS, K_VIEW
+    K_DOUBLE,
+    K_LONG,
+    K_INT,
+    K_ULONG,
+    K_BOOL,
+    K_ENUM,
+    K_STRING,
+    K_PATH,
+    K_LAYERS,
+    K_DISKS,
+    K_RANGE,
+    K_RGB,
+    K_STEPS,
+    K_VIEW
 };
 
 /* F_NONEMPTY: a string or a set of bits must not be empty; F_FILENAME: a
@@ -29,14 +41,14 @@ enum taxis_key_type {
 enum { F_NONEMPTY = 1, F_FILENAME = 2 };
 
 struct taxis_key {
-    const char *name;           /* dotted path */
+    const char *name; /* dotted path */
     enum taxis_key_type type;
-    const char *def;            /* the default, as a scene file would write it */
-    size_t off, size;           /* field in struct taxis_scene */
-    const char *const *names;   /* K_ENUM, K_LAYERS: allowed strings, by value or bit */
-    char lo_kind;               /* '[' value >= lo, '(' value > lo, 0 none */
+    const char *def;          /* the default, as a scene file would write it */
+    size_t off, size;         /* field in struct taxis_scene */
+    const char *const *names; /* K_ENUM, K_LAYERS: allowed strings, by value or bit */
+    char lo_kind;             /* '[' value >= lo, '(' value > lo, 0 none */
     double lo;
-    char hi_kind;               /* ']' value <= hi, 0 none */
+    char hi_kind; /* ']' value <= hi, 0 none */
     double hi;
     int flags;
 };
@@ -57,10 +69,7 @@ void taxis_scene_unknown_key(const char *dotted, char *buf, size_t n);
 
 /* ---- field access ---------------------------------------------------- */
 
-static inline void *key_field(struct taxis_scene *s, const struct taxis_key *k)
-{
-    return (char *)s + k->off;
-}
+static inline void *key_field(struct taxis_scene *s, const struct taxis_key *k) { return (char *)s + k->off; }
 
 static inline const void *key_cfield(const struct taxis_scene *s, const struct taxis_key *k)
 {
@@ -83,8 +92,7 @@ static inline void key_set_int(struct taxis_scene *s, const struct taxis_key *k,
 static inline int names_count(const char *const *names)
 {
     int n = 0;
-    while (names[n])
-        n++;
+    while (names[n]) n++;
     return n;
 }
 
@@ -148,10 +156,10 @@ int taxis_scene_split(char *text, char sep, struct taxis_scene_item *it, int max
  * disks "x,y,r;x,y,r"). Each returns 0, or -1 with the message. */
 int taxis_scene_apply_scalar(struct taxis_scene *s, int i, const char *str, int plain, int line,
                              int from_file, const struct taxis_scene_ctx *c);
-int taxis_scene_apply_list(struct taxis_scene *s, int i, const struct taxis_scene_item *it, int n,
-                           int line, const struct taxis_scene_ctx *c);
-int taxis_scene_apply_disks(struct taxis_scene *s, int i, struct taxis_scene_item (*d)[3],
-                            const int *dline, int n, int line, const struct taxis_scene_ctx *c);
+int taxis_scene_apply_list(struct taxis_scene *s, int i, const struct taxis_scene_item *it, int n, int line,
+                           const struct taxis_scene_ctx *c);
+int taxis_scene_apply_disks(struct taxis_scene *s, int i, struct taxis_scene_item (*d)[3], const int *dline,
+                            int n, int line, const struct taxis_scene_ctx *c);
 int taxis_scene_apply_text(struct taxis_scene *s, int i, const char *value, int plain, int line,
                            const struct taxis_scene_ctx *c);
 

@@ -27,14 +27,14 @@ static int check_netlogo_fractions(const struct taxis_scene *s, const struct tax
     static const char *const frac[] = { "signal.diffusivity", "signal.evaporation" };
     const double v[2] = { s->signal_diffusivity, s->evaporation };
     char g[40];
-    if (s->scheme != TAXIS_SCHEME_NETLOGO)
-        return 0;
+    if (s->scheme != TAXIS_SCHEME_NETLOGO) return 0;
     for (int j = 0; j < 2; j++)
         if (v[j] < 0 || v[j] > 1) {
             taxis_scene_fmt_num(g, sizeof g, v[j]);
             return taxis_scene_fail(c, line_of(s, frac[j], "signal.scheme"), frac[j],
                                     "must be in [0, 1] with signal.scheme = netlogo (a fraction per step), "
-                                    "got %s", g);
+                                    "got %s",
+                                    g);
         }
     return 0;
 }
@@ -44,8 +44,7 @@ static int check_netlogo_fractions(const struct taxis_scene *s, const struct tax
  * diffusion needs sub-steps, at most TAXIS_PDE_MAX_SUBSTEPS of them. */
 static int check_pde(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
-    if (s->scheme != TAXIS_SCHEME_PDE)
-        return 0;
+    if (s->scheme != TAXIS_SCHEME_PDE) return 0;
     if (s->deposit == TAXIS_DEPOSIT_PATCH)
         return taxis_scene_fail(c, line_of(s, "signal.deposit", "signal.scheme"), "signal.deposit",
                                 "patch needs signal.scheme = netlogo (pde's deposit is already a patch "
@@ -96,10 +95,9 @@ static int check_disks_inside(const struct taxis_scene *s, const struct taxis_sc
             taxis_scene_fmt_num(y, sizeof y, dk->y);
             taxis_scene_fmt_num(r, sizeof r, dk->r);
             taxis_scene_fmt_num(g, sizeof g, a);
-            return taxis_scene_fail(c, s->disk_line[d] ? s->disk_line[d] : line_of(s, "agents.disks", NULL),
-                                    "agents.disks",
-                                    "disk %d [%s, %s, %s] is not inside the domain [-%s, %s]^2", d + 1, x,
-                                    y, r, g, g);
+            return taxis_scene_fail(
+                c, s->disk_line[d] ? s->disk_line[d] : line_of(s, "agents.disks", NULL), "agents.disks",
+                "disk %d [%s, %s, %s] is not inside the domain [-%s, %s]^2", d + 1, x, y, r, g, g);
         }
     }
     return 0;
@@ -113,15 +111,12 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
     char head[4096];
     FILE *f;
 
-    if (s->init != TAXIS_INIT_FILE)
-        return 0;
+    if (s->init != TAXIS_INIT_FILE) return 0;
     if (!s->init_file[0])
         return taxis_scene_fail(c, line, k, "agents.init = file needs an init_file (CSV with x,y columns)");
     f = fopen(s->init_file, "r");
-    if (!f)
-        return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, strerror(errno));
-    if (!fgets(head, sizeof head, f))
-        head[0] = '\0';
+    if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, strerror(errno));
+    if (!fgets(head, sizeof head, f)) head[0] = '\0';
     fclose(f);
 
     int cx, cy;
@@ -135,8 +130,7 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
 static int check_figure_steps(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     for (int j = 0; j < s->nmontage; j++) {
-        if (s->montage_steps[j] <= s->steps)
-            continue;
+        if (s->montage_steps[j] <= s->steps) continue;
         char kept[256] = "";
         size_t len = 0;
         long last = 0;
@@ -160,8 +154,8 @@ static int check_figure_steps(const struct taxis_scene *s, const struct taxis_sc
 static int check_view_and_range(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     char g[40], h[40];
-    if (!s->view_all && (s->view_half > s->half_width || fabs(s->view_x) > s->half_width
-                         || fabs(s->view_y) > s->half_width)) {
+    if (!s->view_all && (s->view_half > s->half_width || fabs(s->view_x) > s->half_width ||
+                         fabs(s->view_y) > s->half_width)) {
         char x[40], y[40];
         taxis_scene_fmt_num(x, sizeof x, s->view_x);
         taxis_scene_fmt_num(y, sizeof y, s->view_y);
@@ -169,7 +163,8 @@ static int check_view_and_range(const struct taxis_scene *s, const struct taxis_
         taxis_scene_fmt_num(h, sizeof h, s->half_width);
         return taxis_scene_fail(c, line_of(s, "render.view", NULL), "render.view",
                                 "[%s, %s, %s]: the centre must lie in the domain and the half width be "
-                                "<= a = %s", x, y, g, h);
+                                "<= a = %s",
+                                x, y, g, h);
     }
     if (s->scale == TAXIS_SCALE_LOG && !s->range_auto && !(s->range_lo > 0)) {
         taxis_scene_fmt_num(g, sizeof g, s->range_lo);
@@ -184,11 +179,10 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
 {
     const struct taxis_scene_ctx c = { s->path, err, errlen };
     for (int i = 0; i < taxis_scene_nkeys; i++)
-        if (taxis_scene_check_key(s, i, &c) < 0)
-            return -1;
-    if (check_netlogo_fractions(s, &c) < 0 || check_pde(s, &c) < 0 || check_sizes(s, &c) < 0
-        || check_disks_inside(s, &c) < 0 || check_init_file(s, &c) < 0 || check_figure_steps(s, &c) < 0
-        || check_view_and_range(s, &c) < 0)
+        if (taxis_scene_check_key(s, i, &c) < 0) return -1;
+    if (check_netlogo_fractions(s, &c) < 0 || check_pde(s, &c) < 0 || check_sizes(s, &c) < 0 ||
+        check_disks_inside(s, &c) < 0 || check_init_file(s, &c) < 0 || check_figure_steps(s, &c) < 0 ||
+        check_view_and_range(s, &c) < 0)
         return -1;
     return 0;
 }

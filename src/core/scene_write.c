@@ -15,12 +15,9 @@ static void fmt_yaml_double(char *buf, size_t n, double v)
     char t[32];
     taxis_scene_fmt_num(t, sizeof t, v);
     char *e = strchr(t, 'e');
-    if (strchr(t, '.'))
-        snprintf(buf, n, "%s", t);
-    else if (e)
-        snprintf(buf, n, "%.*s.0%s", (int)(e - t), t, e);
-    else
-        snprintf(buf, n, "%s.0", t);
+    if (strchr(t, '.')) snprintf(buf, n, "%s", t);
+    else if (e) snprintf(buf, n, "%.*s.0%s", (int)(e - t), t, e);
+    else snprintf(buf, n, "%s.0", t);
 }
 
 /* The writer goes through libyaml's emitter, so that every string comes
@@ -33,19 +30,16 @@ struct emit {
 
 static void emit_event(struct emit *e, yaml_event_t *ev, int made)
 {
-    if (!made || !yaml_emitter_emit(&e->em, ev))
-        e->ok = 0;
+    if (!made || !yaml_emitter_emit(&e->em, ev)) e->ok = 0;
 }
 
 static void emit_scalar(struct emit *e, const char *v, int quoted)
 {
     yaml_event_t ev;
-    if (!e->ok)
-        return;
-    int made = yaml_scalar_event_initialize(&ev, NULL, NULL, (yaml_char_t *)v, (int)strlen(v),
-                                            !quoted, quoted,
-                                            quoted ? YAML_DOUBLE_QUOTED_SCALAR_STYLE
-                                                   : YAML_PLAIN_SCALAR_STYLE);
+    if (!e->ok) return;
+    int made = yaml_scalar_event_initialize(
+        &ev, NULL, NULL, (yaml_char_t *)v, (int)strlen(v), !quoted, quoted,
+        quoted ? YAML_DOUBLE_QUOTED_SCALAR_STYLE : YAML_PLAIN_SCALAR_STYLE);
     emit_event(e, &ev, made);
 }
 
@@ -59,8 +53,7 @@ static void emit_double(struct emit *e, double v)
 static void emit_seq(struct emit *e, int start)
 {
     yaml_event_t ev;
-    if (!e->ok)
-        return;
+    if (!e->ok) return;
     int made = start ? yaml_sequence_start_event_initialize(&ev, NULL, NULL, 1, YAML_FLOW_SEQUENCE_STYLE)
                      : yaml_sequence_end_event_initialize(&ev);
     emit_event(e, &ev, made);
@@ -69,8 +62,7 @@ static void emit_seq(struct emit *e, int start)
 static void emit_map(struct emit *e, int start)
 {
     yaml_event_t ev;
-    if (!e->ok)
-        return;
+    if (!e->ok) return;
     int made = start ? yaml_mapping_start_event_initialize(&ev, NULL, NULL, 1, YAML_BLOCK_MAPPING_STYLE)
                      : yaml_mapping_end_event_initialize(&ev);
     emit_event(e, &ev, made);
@@ -105,17 +97,13 @@ static void write_scalar(const struct taxis_scene *s, const struct taxis_key *k,
         emit_scalar(e, b, 0);
         break;
     }
-    case K_BOOL:
-        emit_scalar(e, key_int(s, k) ? "true" : "false", 0);
-        break;
+    case K_BOOL: emit_scalar(e, key_int(s, k) ? "true" : "false", 0); break;
     case K_ENUM: {
         int v = key_int(s, k);
         emit_scalar(e, v >= 0 && v < names_count(k->names) ? k->names[v] : "?", 0);
         break;
     }
-    default: /* K_STRING, K_PATH */
-        emit_scalar(e, key_cfield(s, k), 1);
-        break;
+    default: /* K_STRING, K_PATH */ emit_scalar(e, key_cfield(s, k), 1); break;
     }
 }
 
@@ -123,8 +111,7 @@ static void write_scalar(const struct taxis_scene *s, const struct taxis_key *k,
 static void write_numbers(struct emit *e, const double *v, int n)
 {
     emit_seq(e, 1);
-    for (int j = 0; j < n; j++)
-        emit_double(e, v[j]);
+    for (int j = 0; j < n; j++) emit_double(e, v[j]);
     emit_seq(e, 0);
 }
 
@@ -138,8 +125,7 @@ static void write_list(const struct taxis_scene *s, const struct taxis_key *k, s
         memcpy(&bits, key_cfield(s, k), sizeof bits);
         emit_seq(e, 1);
         for (int j = 0; k->names[j]; j++)
-            if (bits & (1u << j))
-                emit_scalar(e, k->names[j], 0);
+            if (bits & (1u << j)) emit_scalar(e, k->names[j], 0);
         emit_seq(e, 0);
         break;
     }
@@ -150,20 +136,14 @@ static void write_list(const struct taxis_scene *s, const struct taxis_key *k, s
         emit_seq(e, 0);
         break;
     case K_RANGE:
-        if (s->range_auto)
-            emit_scalar(e, "auto", 0);
-        else
-            write_numbers(e, (const double[2]){ s->range_lo, s->range_hi }, 2);
+        if (s->range_auto) emit_scalar(e, "auto", 0);
+        else write_numbers(e, (const double[2]){ s->range_lo, s->range_hi }, 2);
         break;
     case K_VIEW:
-        if (s->view_all)
-            emit_scalar(e, "all", 0);
-        else
-            write_numbers(e, (const double[3]){ s->view_x, s->view_y, s->view_half }, 3);
+        if (s->view_all) emit_scalar(e, "all", 0);
+        else write_numbers(e, (const double[3]){ s->view_x, s->view_y, s->view_half }, 3);
         break;
-    case K_RGB:
-        write_numbers(e, s->particle_rgb, 3);
-        break;
+    case K_RGB: write_numbers(e, s->particle_rgb, 3); break;
     default: /* K_STEPS */
         emit_seq(e, 1);
         for (int j = 0; j < s->nmontage; j++) {
@@ -178,12 +158,11 @@ static void write_list(const struct taxis_scene *s, const struct taxis_key *k, s
 int taxis_scene_write(const struct taxis_scene *s, FILE *f)
 {
     char section[32] = "";
-    struct emit e = {.ok = 1};
+    struct emit e = { .ok = 1 };
     yaml_event_t ev;
 
     fputs("# taxis scene, every key resolved (docs/SCENE.md)\n", f);
-    if (!yaml_emitter_initialize(&e.em))
-        return -1;
+    if (!yaml_emitter_initialize(&e.em)) return -1;
     yaml_emitter_set_output_file(&e.em, f);
     yaml_emitter_set_unicode(&e.em, 1);
     yaml_emitter_set_width(&e.em, -1);
@@ -195,33 +174,27 @@ int taxis_scene_write(const struct taxis_scene *s, FILE *f)
         const struct taxis_key *k = &taxis_scene_keys[i];
         const char *dot = strchr(k->name, '.');
         if (!dot) {
-            if (section[0])
-                emit_map(&e, 0);
+            if (section[0]) emit_map(&e, 0);
             section[0] = '\0';
             emit_scalar(&e, k->name, 0);
         } else {
             size_t n = (size_t)(dot - k->name);
             if (strlen(section) != n || strncmp(section, k->name, n) != 0) {
-                if (section[0])
-                    emit_map(&e, 0);
+                if (section[0]) emit_map(&e, 0);
                 snprintf(section, sizeof section, "%.*s", (int)n, k->name);
                 emit_scalar(&e, section, 0);
                 emit_map(&e, 1);
             }
             emit_scalar(&e, dot + 1, 0);
         }
-        if (taxis_scene_is_list_key(k))
-            write_list(s, k, &e);
-        else
-            write_scalar(s, k, &e);
+        if (taxis_scene_is_list_key(k)) write_list(s, k, &e);
+        else write_scalar(s, k, &e);
     }
-    if (section[0])
-        emit_map(&e, 0);
+    if (section[0]) emit_map(&e, 0);
     emit_map(&e, 0);
     emit_event(&e, &ev, yaml_document_end_event_initialize(&ev, 1));
     emit_event(&e, &ev, yaml_stream_end_event_initialize(&ev));
-    if (e.ok && !yaml_emitter_flush(&e.em))
-        e.ok = 0;
+    if (e.ok && !yaml_emitter_flush(&e.em)) e.ok = 0;
     yaml_emitter_delete(&e.em);
     return e.ok && !ferror(f) ? 0 : -1;
 }

@@ -20,8 +20,7 @@ static int node_plain(const yaml_node_t *n) { return n->data.scalar.style == YAM
 
 static const char *kind_word(const yaml_node_t *n)
 {
-    return n->type == YAML_SEQUENCE_NODE ? "a list" : n->type == YAML_MAPPING_NODE ? "a mapping"
-                                                                                  : "nothing";
+    return n->type == YAML_SEQUENCE_NODE ? "a list" : n->type == YAML_MAPPING_NODE ? "a mapping" : "nothing";
 }
 
 /* One disk node: [x, y, r], {x:, y:, r:} or "x, y, r". */
@@ -44,8 +43,8 @@ static int disk_from_node(yaml_document_t *doc, yaml_node_t *n, struct taxis_sce
         return 0;
     }
     if (n->type == YAML_MAPPING_NODE) {
-        static const char *const xyz[] = {"x", "y", "r", NULL};
-        int have[3] = {0, 0, 0};
+        static const char *const xyz[] = { "x", "y", "r", NULL };
+        int have[3] = { 0, 0, 0 };
         for (yaml_node_pair_t *p = n->data.mapping.pairs.start; p < n->data.mapping.pairs.top; p++) {
             yaml_node_t *kn = yaml_document_get_node(doc, p->key);
             yaml_node_t *vn = yaml_document_get_node(doc, p->value);
@@ -109,8 +108,7 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
     }
 
     struct taxis_scene_item it[TAXIS_SCENE_MAX_ITEMS];
-    if (n > TAXIS_SCENE_MAX_ITEMS)
-        return taxis_scene_fail(c, line, k->name, "too many entries");
+    if (n > TAXIS_SCENE_MAX_ITEMS) return taxis_scene_fail(c, line, k->name, "too many entries");
     for (int j = 0; j < n; j++) {
         yaml_node_t *e = yaml_document_get_node(doc, v->data.sequence.items.start[j]);
         if (e->type != YAML_SCALAR_NODE)
@@ -124,8 +122,8 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
 
 /* Key i set from node v at line, once: a second setting in the file is
  * refused (seen[i]: the line it was first set at). */
-static int apply_once(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_node_t *v, int line,
-                      int *seen, const struct taxis_scene_ctx *c)
+static int apply_once(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_node_t *v, int line, int *seen,
+                      const struct taxis_scene_ctx *c)
 {
     if (seen[i])
         return taxis_scene_fail(c, line, taxis_scene_keys[i].name, "duplicate key (first set at line %d)",
@@ -158,8 +156,7 @@ static int load_section(struct taxis_scene *s, yaml_document_t *doc, const char 
             taxis_scene_unknown_key(dotted, msg, sizeof msg);
             return taxis_scene_fail(c, kl, dotted, "%s", msg);
         }
-        if (apply_once(s, i, doc, vn, kl, seen, c) < 0)
-            return -1;
+        if (apply_once(s, i, doc, vn, kl, seen, c) < 0) return -1;
     }
     return 0;
 }
@@ -168,15 +165,13 @@ static int load_section(struct taxis_scene *s, yaml_document_t *doc, const char 
 static int load_document(struct taxis_scene *s, yaml_document_t *doc, const struct taxis_scene_ctx *c)
 {
     char names[160];
-    int seen[TAXIS_SCENE_NKEYS] = {0};
-    int seen_section[TAXIS_SCENE_NSECTIONS] = {0};
+    int seen[TAXIS_SCENE_NKEYS] = { 0 };
+    int seen_section[TAXIS_SCENE_NSECTIONS] = { 0 };
     yaml_node_t *root = yaml_document_get_root_node(doc);
 
     taxis_scene_list_names(names, sizeof names, taxis_scene_sections);
-    if (!root)
-        return 0; /* an empty file: every default */
-    if (root->type == YAML_SCALAR_NODE && node_plain(root) && taxis_scene_is_null(node_str(root)))
-        return 0;
+    if (!root) return 0; /* an empty file: every default */
+    if (root->type == YAML_SCALAR_NODE && node_plain(root) && taxis_scene_is_null(node_str(root))) return 0;
     if (root->type != YAML_MAPPING_NODE)
         return taxis_scene_fail(c, node_line(root), "scene", "expected a mapping of sections (%s)", names);
 
@@ -190,8 +185,7 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
         int line = node_line(sk);
 
         if (strcmp(sec, "name") == 0) {
-            if (apply_once(s, taxis_scene_key_index("name"), doc, sv, line, seen, c) < 0)
-                return -1;
+            if (apply_once(s, taxis_scene_key_index("name"), doc, sv, line, seen, c) < 0) return -1;
             continue;
         }
         int si = taxis_scene_parse_enum(sec, taxis_scene_sections);
@@ -204,8 +198,7 @@ static int load_document(struct taxis_scene *s, yaml_document_t *doc, const stru
             return taxis_scene_fail(c, line, sec, "duplicate section (first at line %d): one block a section",
                                     seen_section[si]);
         seen_section[si] = line;
-        if (load_section(s, doc, sec, sv, line, seen, c) < 0)
-            return -1;
+        if (load_section(s, doc, sec, sv, line, seen, c) < 0) return -1;
     }
     return 0;
 }
@@ -227,8 +220,7 @@ static int yaml_fail(const struct taxis_scene_ctx *c, const yaml_parser_t *p)
 static int line_at(const char *buf, size_t off)
 {
     int line = 1;
-    for (size_t i = 0; i < off; i++)
-        line += buf[i] == '\n';
+    for (size_t i = 0; i < off; i++) line += buf[i] == '\n';
     return line;
 }
 
@@ -238,8 +230,7 @@ static int read_scene_text(const char *path, char **buf, size_t *len, const stru
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
-        if (c->err && c->errlen)
-            snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
+        if (c->err && c->errlen) snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
     /* room for the file as it is now (a file that grows meanwhile is
@@ -265,13 +256,11 @@ static int read_scene_text(const char *path, char **buf, size_t *len, const stru
             bad_read = 1;
             break;
         }
-        if (n < cap || cap > SCENE_MAX_BYTES)
-            break;
+        if (n < cap || cap > SCENE_MAX_BYTES) break;
         cap = cap * 2 > SCENE_MAX_BYTES + 1 ? SCENE_MAX_BYTES + 1 : cap * 2;
     }
     fclose(f);
-    if (!b)
-        return taxis_scene_fail(c, 0, "scene", "out of memory");
+    if (!b) return taxis_scene_fail(c, 0, "scene", "out of memory");
     if (bad_read) {
         free(b);
         return taxis_scene_fail(c, 0, "scene", "cannot read: %s", strerror(errno));
@@ -323,19 +312,16 @@ static int check_structure(const char *buf, size_t n, const struct taxis_scene_c
             if (++docs > 1)
                 rc = taxis_scene_fail(c, line, "yaml", "more than one YAML document: a scene is one");
             break;
-        case YAML_SEQUENCE_START_EVENT: case YAML_MAPPING_START_EVENT:
+        case YAML_SEQUENCE_START_EVENT:
+        case YAML_MAPPING_START_EVENT:
             if (++depth > SCENE_MAX_DEPTH)
                 rc = taxis_scene_fail(c, line, "yaml", "nested deeper than %d levels: not a scene",
                                       SCENE_MAX_DEPTH);
             break;
-        case YAML_SEQUENCE_END_EVENT: case YAML_MAPPING_END_EVENT:
-            depth--;
-            break;
-        case YAML_STREAM_END_EVENT:
-            done = 1;
-            break;
-        default:
-            break;
+        case YAML_SEQUENCE_END_EVENT:
+        case YAML_MAPPING_END_EVENT: depth--; break;
+        case YAML_STREAM_END_EVENT: done = 1; break;
+        default: break;
         }
         yaml_event_delete(&ev);
     }
@@ -351,8 +337,7 @@ static int load_file(struct taxis_scene *s, const char *path, const struct taxis
     size_t n = 0;
     int rc;
 
-    if (read_scene_text(path, &buf, &n, c) < 0)
-        return -1;
+    if (read_scene_text(path, &buf, &n, c) < 0) return -1;
     if (check_structure(buf, n, c) < 0) {
         free(buf);
         return -1;
@@ -380,30 +365,26 @@ static void safe_default_name(char *name)
     size_t n = strlen(name);
     for (size_t i = 0; i < n; i++) {
         unsigned char ch = (unsigned char)name[i];
-        if (ch == '/' || ch < 0x20 || ch == 0x7f || (i == 0 && (ch == '.' || ch == '-')))
-            name[i] = '_';
+        if (ch == '/' || ch < 0x20 || ch == 0x7f || (i == 0 && (ch == '.' || ch == '-'))) name[i] = '_';
     }
     if (!taxis_utf8_valid(name, n))
         for (size_t i = 0; i < n; i++)
-            if ((unsigned char)name[i] >= 0x80)
-                name[i] = '_';
+            if ((unsigned char)name[i] >= 0x80) name[i] = '_';
 }
 
-int taxis_scene_load(struct taxis_scene *s, const char *path, const char *const *sets, int nsets,
-                     char *err, size_t errlen)
+int taxis_scene_load(struct taxis_scene *s, const char *path, const char *const *sets, int nsets, char *err,
+                     size_t errlen)
 {
-    struct taxis_scene_ctx c = {path, err, errlen};
+    struct taxis_scene_ctx c = { path, err, errlen };
 
-    if (err && errlen)
-        err[0] = '\0';
+    if (err && errlen) err[0] = '\0';
     taxis_scene_defaults(s);
     if (path && *path) {
         const char *base = strrchr(path, '/');
         base = base ? base + 1 : path;
         const char *dot = strrchr(base, '.');
         size_t n = dot && dot != base ? (size_t)(dot - base) : strlen(base);
-        if (n >= sizeof s->name)
-            n = sizeof s->name - 1;
+        if (n >= sizeof s->name) n = sizeof s->name - 1;
         if (n > 0) {
             memset(s->name, 0, sizeof s->name);
             memcpy(s->name, base, n);
@@ -412,11 +393,9 @@ int taxis_scene_load(struct taxis_scene *s, const char *path, const char *const 
         if (taxis_scene_copy_str(s->path, sizeof s->path, path) < 0)
             return taxis_scene_fail(&c, 0, "path", "longer than %d characters", TAXIS_PATH_MAX - 1);
         c.file = s->path;
-        if (load_file(s, path, &c) < 0)
-            return -1;
+        if (load_file(s, path, &c) < 0) return -1;
     }
     for (int j = 0; j < nsets; j++)
-        if (taxis_scene_set(s, sets[j], err, errlen) < 0)
-            return -1;
+        if (taxis_scene_set(s, sets[j], err, errlen) < 0) return -1;
     return taxis_scene_validate(s, err, errlen);
 }

@@ -27,7 +27,7 @@ void taxis_share_free(struct taxis_share *sh)
 
 void taxis_share_reset(struct taxis_share *sh, size_t m, int tn)
 {
-    if (tn > sh->cap) tn = sh->cap;   /* (a larger team: the extra threads only steal) */
+    if (tn > sh->cap) tn = sh->cap; /* (a larger team: the extra threads only steal) */
     sh->tn = tn;
     for (int t = 0; t < tn; t++) {
         uint64_t f = m * (size_t)t / (size_t)tn, b = m * (size_t)(t + 1) / (size_t)tn;

@@ -27,13 +27,13 @@ struct taxis_share_stretch {
 
 struct taxis_share {
     struct taxis_share_stretch *s;
-    int cap;          /* stretches allocated */
-    int tn;           /* stretches in use: the team's size */
+    int cap; /* stretches allocated */
+    int tn;  /* stretches in use: the team's size */
 };
 
 /* Room for teams of up to `threads`; NULL out of memory. */
 struct taxis_share *taxis_share_create(int threads);
-void taxis_share_free(struct taxis_share *sh);   /* NULL: nothing */
+void taxis_share_free(struct taxis_share *sh); /* NULL: nothing */
 
 /* Split [0, m) (m < 2^32) into tn stretches: by one thread, before any
  * taxis_share_next (in an omp single, whose barrier then orders them). */

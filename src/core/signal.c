@@ -65,7 +65,7 @@ static const size_t *agents_patches(struct taxis_signal *g, size_t n, const doub
         g->own_cap = n;
     }
     size_t *own = g->own;
-    #pragma omp parallel for schedule(static) if (n >= 2048)
+#pragma omp parallel for schedule(static) if (n >= 2048)
     for (size_t i = 0; i < n; i++) own[i] = taxis_signal_patch_of(g, x[i], y[i]);
     return own;
 }
@@ -77,8 +77,8 @@ static inline size_t patch(const struct taxis_signal *g, const size_t *own, size
     return own ? own[i] : taxis_signal_patch_of(g, x[i], y[i]);
 }
 
-void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
-                                  const double *y, const double *u, double alpha)
+void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x, const double *y,
+                                  const double *u, double alpha)
 {
     const size_t *own = agents_patches(g, n, x, y);
     for (size_t i = 0; i < n; i++) g->s[patch(g, own, i, x, y)] += alpha * u[i];
@@ -89,11 +89,11 @@ void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double
  * counts), so t_p = 0 marks an empty patch, which gains exactly 0. The max
  * does not depend on the agents' order, the patch loop is one write a
  * patch: the same bits for any thread count. */
-void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x,
-                                        const double *y, const double *u, double alpha)
+void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x, const double *y,
+                                        const double *u, double alpha)
 {
     const size_t np = (size_t)g->P * (size_t)g->P;
-    double *top = g->tmp;               /* t_p; tmp is free between the phases */
+    double *top = g->tmp; /* t_p; tmp is free between the phases */
     memset(top, 0, np * sizeof *top);
     const size_t *own = agents_patches(g, n, x, y);
     for (size_t i = 0; i < n; i++) {
@@ -101,12 +101,12 @@ void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const 
         if (u[i] > top[p]) top[p] = u[i];
     }
     double *s = g->s;
-    #pragma omp parallel for schedule(static) if (np >= 8192)
+#pragma omp parallel for schedule(static) if (np >= 8192)
     for (size_t p = 0; p < np; p++) s[p] += alpha * top[p];
 }
 
-void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
-                              const double *y, double mass, double alpha, double dt)
+void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x, const double *y, double mass,
+                              double alpha, double dt)
 {
     size_t np = (size_t)g->P * (size_t)g->P;
     memset(g->tmp, 0, np * sizeof *g->tmp);
@@ -131,13 +131,16 @@ static double netlogo_patch(const struct taxis_signal *g, const double *s, int i
 {
     const int P = g->P;
     double gathered = 0.0;
-    int kept_shares = 0;                  /* shares that would leave the domain */
+    int kept_shares = 0; /* shares that would leave the domain */
     for (int dy = -1; dy <= 1; dy++) {
         for (int dx = -1; dx <= 1; dx++) {
             if (!dx && !dy) continue;
             int jx = ix + dx, jy = iy + dy;
             if (jx < 0 || jx >= P || jy < 0 || jy >= P) {
-                if (!g->periodic) { kept_shares++; continue; }
+                if (!g->periodic) {
+                    kept_shares++;
+                    continue;
+                }
                 jx = (jx + P) % P;
                 jy = (jy + P) % P;
             }
@@ -154,8 +157,8 @@ void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds)
     const double *s = g->s;
     double *out = g->tmp;
     const double share = Ds / 8.0;
-    /* (on the threads from 8192 patches, where the work outweighs a fork) */
-    #pragma omp parallel for schedule(static) if ((size_t)P * P >= 8192)
+/* (on the threads from 8192 patches, where the work outweighs a fork) */
+#pragma omp parallel for schedule(static) if ((size_t)P * P >= 8192)
     for (int iy = 0; iy < P; iy++) {
         const int rows = g->periodic || (iy > 0 && iy < P - 1);
         if (!rows || P < 3) {
@@ -215,7 +218,7 @@ void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int 
     for (int sub = 0; sub < k; sub++) {
         const double *s = g->s;
         double *out = g->tmp;
-        #pragma omp parallel for schedule(static) if ((size_t)P * P >= 65536)
+#pragma omp parallel for schedule(static) if ((size_t)P * P >= 65536)
         for (int iy = 0; iy < P; iy++) {
             for (int ix = 0; ix < P; ix++) {
                 double own = s[(size_t)iy * P + ix];
@@ -225,14 +228,16 @@ void taxis_signal_diffuse_pde(struct taxis_signal *g, double Ds, double dt, int 
                 for (int t = 0; t < 2; t++) {
                     int jx = xs[t];
                     if (jx < 0 || jx >= P) {
-                        if (g->periodic) jx = (jx + P) % P; else jx = ix;
+                        if (g->periodic) jx = (jx + P) % P;
+                        else jx = ix;
                     }
                     sum += s[(size_t)iy * P + jx];
                 }
                 for (int t = 0; t < 2; t++) {
                     int jy = ys[t];
                     if (jy < 0 || jy >= P) {
-                        if (g->periodic) jy = (jy + P) % P; else jy = iy;
+                        if (g->periodic) jy = (jy + P) % P;
+                        else jy = iy;
                     }
                     sum += s[(size_t)jy * P + ix];
                 }

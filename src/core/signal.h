@@ -11,15 +11,15 @@
 #define TAXIS_SIGNAL_PAD 4
 
 struct taxis_signal {
-    int P;                      /* patches per side */
-    double a;                   /* domain half width */
-    double delta;               /* patch size 2a/P */
-    double vol;                 /* patch area delta^2 */
-    int periodic;               /* 1: the grid wraps; 0: zero-flux walls */
-    double *s;                  /* P*P, index iy*P + ix, iy = 0 at y = -a,
+    int P;        /* patches per side */
+    double a;     /* domain half width */
+    double delta; /* patch size 2a/P */
+    double vol;   /* patch area delta^2 */
+    int periodic; /* 1: the grid wraps; 0: zero-flux walls */
+    double *s;    /* P*P, index iy*P + ix, iy = 0 at y = -a,
                                  * then TAXIS_SIGNAL_PAD readable doubles */
-    double *tmp;                /* scratch of the same size */
-    size_t *own;                /* scratch of the deposits: each agent's patch */
+    double *tmp;  /* scratch of the same size */
+    size_t *own;  /* scratch of the deposits: each agent's patch */
     size_t own_cap;
 };
 
@@ -33,16 +33,16 @@ size_t taxis_signal_patch_of(const struct taxis_signal *g, double x, double y);
  * adds alpha u_i to its patch. The agents' patches are found on the OpenMP
  * threads, the deposits then made in the agents' order (the same bits for
  * any thread count). */
-void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x,
-                                  const double *y, const double *u, double alpha);
+void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double *x, const double *y,
+                                  const double *u, double alpha);
 /* netlogo production, per-patch reading (signal.deposit = patch): each
  * patch holding agents adds alpha max{u_i : i on p} once, however many
  * agents it holds. Bit-identical for any thread count. */
-void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x,
-                                        const double *y, const double *u, double alpha);
+void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const double *x, const double *y,
+                                        const double *u, double alpha);
 /* pde production: s_p += dt alpha ubar_p, ubar_p = (mass on p) / vol_p. */
-void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
-                              const double *y, double mass, double alpha, double dt);
+void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x, const double *y, double mass,
+                              double alpha, double dt);
 /* NetLogo's `diffuse s Ds`: keep (1 - Ds), give Ds/8 to each of the 8
  * neighbours; at a wall the share that would leave stays. */
 void taxis_signal_diffuse_netlogo(struct taxis_signal *g, double Ds);

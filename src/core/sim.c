@@ -33,11 +33,13 @@
 /* a check pass (a read and a compare an element) pays its fork and join
  * only from here (bench/HISTORY.md) */
 #define TAXIS_CHECK_PAR_MIN 32768
-#define GRAD_AGENTS 64    /* agents a work item of the chemotactic phase */
-
+#define GRAD_AGENTS 64 /* agents a work item of the chemotactic phase */
 
 /* Per-thread list storage for the CSR zone lists (detection only). */
-struct taxis_list_buf { int *v; size_t len, cap; };
+struct taxis_list_buf {
+    int *v;
+    size_t len, cap;
+};
 
 /* ---- random numbers: splitmix64 seeding xoshiro256** ------------------- */
 
@@ -61,7 +63,10 @@ double taxis_rng_uniform(struct taxis_rng *r)
     unsigned long long *s = r->s;
     unsigned long long result = rotl(s[1] * 5, 7) * 9;
     unsigned long long t = s[1] << 17;
-    s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3];
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
     s[2] ^= t;
     s[3] = rotl(s[3], 45);
     return (double)(result >> 11) * 0x1.0p-53;
@@ -117,7 +122,7 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    char *line = NULL;          /* rows of any length (getline) */
+    char *line = NULL; /* rows of any length (getline) */
     size_t linecap = 0;
     int cx = -1, cy = -1;
     size_t count = 0, cap = 0;
@@ -150,11 +155,11 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
             }
             double d = strtod(v, &end);
             if (end == v || *end || !isfinite(d)) {
-                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%.64s'", path, lineno,
-                         what, v);
+                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%.64s'", path, lineno, what, v);
                 goto fail;
             }
-            if (col == cx) vx = d; else vy = d;
+            if (col == cx) vx = d;
+            else vy = d;
             seen++;
         }
         if (seen < 2) {
@@ -164,7 +169,7 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
         size_t had = cap;
         if (taxis_grow((void **)&x, &cap, count + 1, sizeof *x)) goto oom;
         if (cap != had) {
-            double *ny = taxis_realloc2(y, cap, sizeof *y);  /* fits: taxis_grow checked cap * 8 */
+            double *ny = taxis_realloc2(y, cap, sizeof *y); /* fits: taxis_grow checked cap * 8 */
             if (!ny) goto oom;
             y = ny;
         }
@@ -179,7 +184,7 @@ long taxis_read_positions(const char *path, double **px, double **py, char *err,
     if (count > LONG_MAX) goto oom;
     fclose(f);
     free(line);
-    if (!x) {   /* a header and no rows */
+    if (!x) { /* a header and no rows */
         x = malloc(sizeof *x);
         y = malloc(sizeof *y);
         if (!x || !y) {
@@ -239,7 +244,8 @@ static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
     }
     while (given < sim->n) {
         int best = 0;
-        for (int k = 1; k < s->ndisks; k++) if (frac[k] > frac[best]) best = k;
+        for (int k = 1; k < s->ndisks; k++)
+            if (frac[k] > frac[best]) best = k;
         share[best]++;
         frac[best] = -1.0;
         given++;
@@ -290,7 +296,7 @@ static int number_spatially(struct taxis_sim *sim)
 static int alloc_agents(struct taxis_sim *sim)
 {
     size_t n = sim->n;
-    double **arrs[] = { &sim->x, &sim->y, &sim->u, &sim->h, &sim->gx, &sim->gy,
+    double **arrs[] = { &sim->x,  &sim->y,  &sim->u,  &sim->h,  &sim->gx,    &sim->gy,
                         &sim->vx, &sim->vy, &sim->ax, &sim->ay, &sim->rguess };
     for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
         *arrs[k] = calloc(n, sizeof(double));
@@ -334,13 +340,14 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
         struct taxis_detect_params dp;
         taxis_scene_detect_params(&sim->scene, &dp);
         sim->detect = taxis_detect_create(&dp, sim->n, err, errlen);
-        if (!sim->detect) return -1;    /* a valid scene: only memory can fail it */
+        if (!sim->detect) return -1; /* a valid scene: only memory can fail it */
         sim->work->nbr_start = calloc(sim->n + 1, sizeof *sim->work->nbr_start);
         sim->work->nbr_end = calloc(sim->n, sizeof *sim->work->nbr_end);
         sim->work->lists = calloc((size_t)sim->work->nthreads, sizeof *sim->work->lists);
         sim->work->list_off = taxis_malloc2(sim->n, sizeof *sim->work->list_off);
         sim->work->list_thr = taxis_malloc2(sim->n, sizeof *sim->work->list_thr);
-        if (!sim->work->nbr_start || !sim->work->nbr_end || !sim->work->lists || !sim->work->list_off || !sim->work->list_thr)
+        if (!sim->work->nbr_start || !sim->work->nbr_end || !sim->work->lists || !sim->work->list_off ||
+            !sim->work->list_thr)
             goto oom;
     }
     /* rguess = 0: the first search radius is estimated from the local
@@ -389,8 +396,10 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     case TAXIS_INIT_DISKS: init_disks(sim, &rng); break;
     default: init_uniform(sim, &rng); break;
     }
-    free(fx); fx = NULL;
-    free(fy); fy = NULL;
+    free(fx);
+    fx = NULL;
+    free(fy);
+    fy = NULL;
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) {
         snprintf(err, errlen, "out of memory for %zu agents", sim->n);
         goto fail_oom;
@@ -407,8 +416,7 @@ fail:
     return NULL;
 }
 
-struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err,
-                                         size_t errlen)
+struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err, size_t errlen)
 {
     struct taxis_sim *sim = sim_alloc();
     if (!sim) {
@@ -434,10 +442,7 @@ void taxis_sim_set_interrupt(struct taxis_sim *sim, const atomic_int *flag)
 
 /* The caller's interrupt flag is set (polled between phases and inside the
  * long loops: a poll is one load). */
-static int interrupted(const struct taxis_sim *sim)
-{
-    return taxis_interrupted(sim->work->interrupt);
-}
+static int interrupted(const struct taxis_sim *sim) { return taxis_interrupted(sim->work->interrupt); }
 
 /* The step left part-way for the caller's interrupt. */
 static int left_off(const struct taxis_sim *sim, char *err, size_t errlen)
@@ -449,8 +454,17 @@ static int left_off(const struct taxis_sim *sim, char *err, size_t errlen)
 void taxis_sim_free(struct taxis_sim *sim)
 {
     if (!sim) return;
-    free(sim->x); free(sim->y); free(sim->u); free(sim->h); free(sim->gx); free(sim->gy);
-    free(sim->vx); free(sim->vy); free(sim->ax); free(sim->ay); free(sim->rguess);
+    free(sim->x);
+    free(sim->y);
+    free(sim->u);
+    free(sim->h);
+    free(sim->gx);
+    free(sim->gy);
+    free(sim->vx);
+    free(sim->vy);
+    free(sim->ax);
+    free(sim->ay);
+    free(sim->rguess);
     taxis_signal_free(sim->signal);
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
@@ -470,10 +484,7 @@ void taxis_sim_free(struct taxis_sim *sim)
 }
 
 /* v not finite (positive: also not > 0) */
-static inline int is_bad(double v, int positive)
-{
-    return positive ? !(v > 0.0) : !isfinite(v);
-}
+static inline int is_bad(double v, int positive) { return positive ? !(v > 0.0) : !isfinite(v); }
 
 /* The first i < n with v[i] bad, or n. On the threads from
  * TAXIS_CHECK_PAR_MIN, in static halves, each thread then reading mostly
@@ -487,7 +498,7 @@ static size_t first_bad(const double *v, size_t n, int positive)
         return n;
     }
     size_t first = n;
-    #pragma omp parallel for schedule(static) reduction(min:first)
+#pragma omp parallel for schedule(static) reduction(min : first)
     for (size_t i = 0; i < n; i++)
         if (is_bad(v[i], positive) && i < first) first = i;
     return first;
@@ -522,14 +533,14 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
      * search is the work of a whole ordinary step */
     if (interrupted(sim)) return TAXIS_SIM_INTERRUPTED;
     sim->h[i] = z->h;
-    c->density(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z, &sim->u[i],
-               &sim->gx[i], &sim->gy[i]);
+    c->density(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z, &sim->u[i], &sim->gx[i],
+               &sim->gy[i]);
     if (c->bufs) {
         /* straight into the agent's slot of the CSR when it fits, in the
          * search's order (detection needs no order: see detect.c); otherwise
          * aside, placed after the search */
         size_t b = sim->work->nbr_start[i], cap = sim->work->nbr_start[i + 1] - b;
-        const int *order = taxis_neighbours_order(sim->nb);   /* the zone lists ranks */
+        const int *order = taxis_neighbours_order(sim->nb); /* the zone lists ranks */
         sim->work->nbr_end[i] = b + z->count;
         if (z->count <= cap) {
             int *restrict out = sim->work->nbr + b;
@@ -590,7 +601,7 @@ static int csr_place_overflow(struct taxis_sim *sim)
         sim->work->nbr = v;
         sim->work->nbr_cap = total;
     }
-    size_t end = total;                   /* new start of agent i+1 */
+    size_t end = total; /* new start of agent i+1 */
     for (size_t k = n; k-- > 0;) {
         size_t b = sim->work->nbr_start[k], cap = sim->work->nbr_start[k + 1] - b;
         size_t cnt = sim->work->nbr_end[k] - b;
@@ -626,8 +637,8 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     }
     if (!failed) {
         struct zone_ctx ctx = { sim, taxis_density_for(taxis_isa()), bufs, src_off, src_thr };
-        failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess,
-                                            sim->work->scratch, nthreads, visit_zone, &ctx) != 0;
+        failed = taxis_neighbours_all_zones(sim->nb, s->neighbours, s->h_min, sim->rguess, sim->work->scratch,
+                                            nthreads, visit_zone, &ctx) != 0;
     }
     if (interrupted(sim)) return left_off(sim, err, errlen);
     if (!failed && bufs) failed = csr_place_overflow(sim) != 0;
@@ -639,7 +650,8 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
      * infinite (the collapse of docs/MODEL.md 5b) -- stop rather than divide by 0. */
     const size_t i = first_bad(sim->h, n, 1);
     if (i < n) {
-        snprintf(err, errlen, "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
+        snprintf(err, errlen,
+                 "step %ld: agent %zu: zone radius h = %g (%d or more agents on "
                  "one point), the density is infinite; set agents.h_min > 0 or reduce time.dt",
                  sim->step + 1, i, sim->h[i], s->neighbours);
         return -1;
@@ -676,12 +688,13 @@ static double apply_boundary(double v, double a, int periodic)
     return -a + t;
 }
 
-static int check_finite(const struct taxis_sim *sim, const double *v, size_t n,
-                        const char *what, const char *unit, char *err, size_t errlen)
+static int check_finite(const struct taxis_sim *sim, const double *v, size_t n, const char *what,
+                        const char *unit, char *err, size_t errlen)
 {
     const size_t i = first_bad(v, n, 0);
     if (i < n) {
-        snprintf(err, errlen, "step %ld: non-finite %s at %s %zu (value %g); "
+        snprintf(err, errlen,
+                 "step %ld: non-finite %s at %s %zu (value %g); "
                  "the run is stopped (try a smaller time.dt or a larger agents.h_min)",
                  sim->step + 1, what, unit, i, v[i]);
         return -1;
@@ -696,7 +709,7 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
     double dt = s->dt, a = s->half_width;
     int periodic = s->boundary == TAXIS_PERIODIC;
     double cfl = 0.0;
-    #pragma omp parallel for schedule(static) reduction(max:cfl) if (n >= TAXIS_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(max : cfl) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
         double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
@@ -712,7 +725,11 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
         for (size_t i = 0; i < n; i++) {
             double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
             double c = sqrt(dx * dx + dy * dy) / sim->h[i];
-            if (c > wc || c != c) { wc = c; worst = i; if (c != c) break; }
+            if (c > wc || c != c) {
+                wc = c;
+                worst = i;
+                if (c != c) break;
+            }
         }
         if (s->cfl_action == TAXIS_CFL_STOP) {
             snprintf(err, errlen,
@@ -722,20 +739,20 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
                      "time.cfl_action = clamp (with signal.gradient = difference: the plain "
                      "gradient drives clamped agents onto patch centres)",
                      sim->step + 1, wc, worst, s->cfl_limit,
-                     hypot(sim->vx[worst] + sim->ax[worst], sim->vy[worst] + sim->ay[worst]),
-                     sim->h[worst]);
+                     hypot(sim->vx[worst] + sim->ax[worst], sim->vy[worst] + sim->ay[worst]), sim->h[worst]);
             return -1;
         }
         if (s->cfl_action == TAXIS_CFL_WARN && !sim->cfl_warned) {
             snprintf(sim->warning, sizeof sim->warning,
                      "warning: step %ld: Courant number %.3g at agent %zu exceeds time.cfl_limit = %g "
-                     "(reported once)", sim->step + 1, wc, worst, s->cfl_limit);
+                     "(reported once)",
+                     sim->step + 1, wc, worst, s->cfl_limit);
             sim->cfl_warned = 1;
         }
     }
     int clamp = s->cfl_action == TAXIS_CFL_CLAMP;
     long clamped = 0;
-    #pragma omp parallel for schedule(static) reduction(+:clamped) if (n >= TAXIS_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(+ : clamped) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
         double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
         if (clamp) {
@@ -784,9 +801,16 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     /* 2-3. detection input and state, then learning */
     if (sim->detect) {
         struct taxis_zone_view zv = {
-            .n = n, .x = sim->x, .y = sim->y, .u = sim->u, .h = sim->h,
-            .nbr_start = sim->work->nbr_start, .nbr = sim->work->nbr, .nbr_end = sim->work->nbr_end,
-            .half_width = s->half_width, .periodic = s->boundary == TAXIS_PERIODIC,
+            .n = n,
+            .x = sim->x,
+            .y = sim->y,
+            .u = sim->u,
+            .h = sim->h,
+            .nbr_start = sim->work->nbr_start,
+            .nbr = sim->work->nbr,
+            .nbr_end = sim->work->nbr_end,
+            .half_width = s->half_width,
+            .periodic = s->boundary == TAXIS_PERIODIC,
         };
         rc = taxis_detect_update(sim->detect, &zv, sim->step);
         if (rc > 0 || interrupted(sim)) return left_off(sim, err, errlen);
@@ -802,8 +826,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
         taxis_signal_produce_netlogo_patch(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else if (s->scheme == TAXIS_SCHEME_NETLOGO)
         taxis_signal_produce_netlogo(sim->signal, n, sim->x, sim->y, sim->u, s->production);
-    else
-        taxis_signal_produce_pde(sim->signal, n, sim->x, sim->y, s->mass, s->production, s->dt);
+    else taxis_signal_produce_pde(sim->signal, n, sim->x, sim->y, s->mass, s->production, s->dt);
     LAP(TAXIS_PHASE_PRODUCE);
 
     /* 5. patches diffuse */
@@ -825,12 +848,12 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
 
     /* 6. agents read the gradient (chemotaxis.c) */
     const taxis_chemotaxis_fn chemotaxis = taxis_chemotaxis_for(taxis_isa());
-    /* (blocks of GRAD_AGENTS, each thread those of its stretch first: the
+/* (blocks of GRAD_AGENTS, each thread those of its stretch first: the
      * agents whose zones it has just found, share.h) */
-    #pragma omp parallel if (n >= 2 * GRAD_AGENTS)
+#pragma omp parallel if (n >= 2 * GRAD_AGENTS)
     {
         const int t = omp_get_thread_num();
-        #pragma omp single
+#pragma omp single
         taxis_share_reset(sim->work->share, (n + GRAD_AGENTS - 1) / GRAD_AGENTS, omp_get_num_threads());
         /* (a poll a block: a zone wide in patches makes each agent dear) */
         for (long b; !interrupted(sim) && (b = taxis_share_next(sim->work->share, t)) >= 0;) {
@@ -842,9 +865,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     LAP(TAXIS_PHASE_GRADIENT);
 
     /* 7. patches evaporate */
-    taxis_signal_evaporate(sim->signal, s->scheme == TAXIS_SCHEME_NETLOGO
-                                            ? 1.0 - s->evaporation
-                                            : 1.0 - s->evaporation * s->dt);
+    taxis_signal_evaporate(sim->signal, s->scheme == TAXIS_SCHEME_NETLOGO ? 1.0 - s->evaporation
+                                                                          : 1.0 - s->evaporation * s->dt);
     size_t np = (size_t)s->patches * (size_t)s->patches;
     if (check_finite(sim, sim->signal->s, np, "signal", "patch", err, errlen)) return -1;
     LAP(TAXIS_PHASE_EVAPORATE);
@@ -860,7 +882,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->time = sim->step * s->dt;
     st->mass = (double)n * s->mass;
     double umax = 0.0;
-    #pragma omp parallel for schedule(static) reduction(max:umax) if (n >= TAXIS_CHECK_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(max : umax) if (n >= TAXIS_CHECK_PAR_MIN)
     for (size_t i = 0; i < n; i++) umax = sim->u[i] > umax ? sim->u[i] : umax;
     st->max_density = umax;
     st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;
@@ -923,8 +945,7 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
     memcpy(snap->signal, sim->signal->s, np * sizeof *snap->signal);
     if ((sim->scene.layers & TAXIS_LAYER_DENSITY) && density_field(sim, snap->density_field))
         return TAXIS_SIM_INTERRUPTED;
-    snap->mean_density = (double)n * sim->scene.mass /
-                         (4.0 * sim->scene.half_width * sim->scene.half_width);
+    snap->mean_density = (double)n * sim->scene.mass / (4.0 * sim->scene.half_width * sim->scene.half_width);
     snap->nlinks = 0;
     snap->structures = 0;
     if (sim->detect) {

@@ -24,15 +24,13 @@ const double *taxis_sim_density(const struct taxis_sim *sim) { return sim->u; }
 
 const double *taxis_sim_zone_radius(const struct taxis_sim *sim) { return sim->h; }
 
-void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx,
-                                    const double **vy)
+void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx, const double **vy)
 {
     if (vx) *vx = sim->vx;
     if (vy) *vy = sim->vy;
 }
 
-void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax,
-                                  const double **ay)
+void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax, const double **ay)
 {
     if (ax) *ax = sim->ax;
     if (ay) *ay = sim->ay;

@@ -12,17 +12,17 @@ struct taxis_zone_result;
 struct taxis_share;
 
 struct taxis_sim_work {
-    size_t *nbr_start;          /* CSR zone lists, only built for detection: agent i's */
-    size_t *nbr_end;            /* list is nbr[nbr_start[i] .. nbr_end[i]) (slots have room) */
+    size_t *nbr_start; /* CSR zone lists, only built for detection: agent i's */
+    size_t *nbr_end;   /* list is nbr[nbr_start[i] .. nbr_end[i]) (slots have room) */
     int *nbr;
     size_t nbr_cap;
     struct taxis_list_buf *lists; /* per-thread zone lists before the CSR, kept across steps */
-    size_t *list_off;           /* agent i's list: lists[list_thr[i]] at list_off[i] */
+    size_t *list_off;             /* agent i's list: lists[list_thr[i]] at list_off[i] */
     int *list_thr;
     int nthreads;
     struct taxis_zone_result *scratch; /* one per thread */
-    struct taxis_share *share;  /* the per-agent loops' stretches (share.h) */
-    const atomic_int *interrupt; /* the caller's flag (taxis_sim_set_interrupt); NULL: none */
+    struct taxis_share *share;         /* the per-agent loops' stretches (share.h) */
+    const atomic_int *interrupt;       /* the caller's flag (taxis_sim_set_interrupt); NULL: none */
 };
 
 #endif

@@ -23,8 +23,8 @@ struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlink
     s->structure = calloc(n ? n : 1, sizeof *s->structure);
     s->signal = calloc(np ? np : 1, sizeof *s->signal);
     s->density_field = calloc(np ? np : 1, sizeof *s->density_field);
-    if (!s->x || !s->y || !s->u || !s->state || !s->structure || !s->signal ||
-        !s->density_field || taxis_snapshot_reserve_links(s, nlinks) != 0) {
+    if (!s->x || !s->y || !s->u || !s->state || !s->structure || !s->signal || !s->density_field ||
+        taxis_snapshot_reserve_links(s, nlinks) != 0) {
         taxis_snapshot_free(s);
         return NULL;
     }
@@ -55,9 +55,16 @@ int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks)
 void taxis_snapshot_free(struct taxis_snapshot *s)
 {
     if (!s) return;
-    free(s->x); free(s->y); free(s->u); free(s->state); free(s->structure);
-    free(s->signal); free(s->density_field);
-    free(s->link_i); free(s->link_j); free(s->link_w);
+    free(s->x);
+    free(s->y);
+    free(s->u);
+    free(s->state);
+    free(s->structure);
+    free(s->signal);
+    free(s->density_field);
+    free(s->link_i);
+    free(s->link_j);
+    free(s->link_w);
     free(s);
 }
 

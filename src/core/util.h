@@ -81,8 +81,11 @@ static inline int taxis_utf8_check(const char *s, size_t n, size_t *bad)
     const unsigned char *u = (const unsigned char *)s;
     for (size_t i = 0; i < n;) {
         unsigned c = u[i];
-        size_t len = c < 0x80 ? 1 : (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3
-                   : (c & 0xf8) == 0xf0 ? 4 : 0;
+        size_t len = c < 0x80             ? 1
+                     : (c & 0xe0) == 0xc0 ? 2
+                     : (c & 0xf0) == 0xe0 ? 3
+                     : (c & 0xf8) == 0xf0 ? 4
+                                          : 0;
         unsigned long cp = len == 2 ? c & 0x1f : len == 3 ? c & 0x0f : c & 0x07;
         int ok = len > 0 && i + len <= n;
         for (size_t k = 1; ok && k < len; k++) {
@@ -90,7 +93,7 @@ static inline int taxis_utf8_check(const char *s, size_t n, size_t *bad)
             cp = (cp << 6) | (u[i + k] & 0x3f);
         }
         if (ok && len > 1) {
-            static const unsigned long min[5] = {0, 0, 0x80, 0x800, 0x10000};
+            static const unsigned long min[5] = { 0, 0, 0x80, 0x800, 0x10000 };
             ok = cp >= min[len] && cp <= 0x10ffff && !(cp >= 0xd800 && cp <= 0xdfff);
         }
         if (!ok) {
@@ -102,10 +105,7 @@ static inline int taxis_utf8_check(const char *s, size_t n, size_t *bad)
     return 1;
 }
 
-static inline int taxis_utf8_valid(const char *s, size_t n)
-{
-    return taxis_utf8_check(s, n, NULL);
-}
+static inline int taxis_utf8_valid(const char *s, size_t n) { return taxis_utf8_check(s, n, NULL); }
 
 /* s without its leading and trailing white space (cut in place). */
 static inline char *taxis_trim(char *s)

@@ -18,8 +18,8 @@
 
 /* One DataArray: its values, appended raw. */
 struct array {
-    const char *name;           /* NULL: no Name attribute (Points, cell arrays) */
-    const char *type;           /* Float64, Int64, Int32, UInt8 */
+    const char *name; /* NULL: no Name attribute (Points, cell arrays) */
+    const char *type; /* Float64, Int64, Int32, UInt8 */
     int components;
     const void *data;
     size_t bytes;
@@ -35,8 +35,10 @@ static const char *byte_order(void)
 
 static void file_header(FILE *f, const char *type)
 {
-    fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"%s\" version=\"1.0\" byte_order=\"%s\" "
-            "header_type=\"UInt64\">\n", type, byte_order());
+    fprintf(f,
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"%s\" version=\"1.0\" byte_order=\"%s\" "
+            "header_type=\"UInt64\">\n",
+            type, byte_order());
 }
 
 /* The DataArray tags of a[0..n), their offsets counted from *offset on. */
@@ -74,8 +76,17 @@ struct particle_arrays {
 
 static void particle_arrays_free(struct particle_arrays *p)
 {
-    free(p->points); free(p->weight); free(p->ids); free(p->conn); free(p->offsets);
-    free(p->state); free(p->structure); free(p->types); free(p->is_link); free(p->li); free(p->lj);
+    free(p->points);
+    free(p->weight);
+    free(p->ids);
+    free(p->conn);
+    free(p->offsets);
+    free(p->state);
+    free(p->structure);
+    free(p->types);
+    free(p->is_link);
+    free(p->li);
+    free(p->lj);
 }
 
 /* Fill the cells: n vertices, then the nl links. -1 out of memory. */
@@ -89,12 +100,11 @@ static int particle_cells(struct particle_arrays *p, const struct taxis_sim *sim
     p->weight = malloc((nc + 1) * sizeof *p->weight);
     p->li = malloc((nl + 1) * sizeof *p->li);
     p->lj = malloc((nl + 1) * sizeof *p->lj);
-    if (!p->conn || !p->offsets || !p->types || !p->is_link || !p->weight || !p->li || !p->lj)
-        return -1;
+    if (!p->conn || !p->offsets || !p->types || !p->is_link || !p->weight || !p->li || !p->lj) return -1;
     for (size_t i = 0; i < n; i++) {
         p->conn[i] = (int64_t)i;
         p->offsets[i] = (int64_t)i + 1;
-        p->types[i] = 1;                        /* VTK_VERTEX */
+        p->types[i] = 1; /* VTK_VERTEX */
         p->is_link[i] = 0;
         p->weight[i] = 0.0;
     }
@@ -103,7 +113,7 @@ static int particle_cells(struct particle_arrays *p, const struct taxis_sim *sim
         p->conn[n + 2 * k] = p->li[k];
         p->conn[n + 2 * k + 1] = p->lj[k];
         p->offsets[n + k] = (int64_t)(n + 2 * k + 2);
-        p->types[n + k] = 3;                    /* VTK_LINE */
+        p->types[n + k] = 3; /* VTK_LINE */
         p->is_link[n + k] = 1;
     }
     return 0;
@@ -138,10 +148,14 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
     const size_t d = n * sizeof(double);
     const struct array a[] = {
         { "id", "Int64", 1, p.ids, n * sizeof *p.ids },
-        { "x", "Float64", 1, sim->x, d }, { "y", "Float64", 1, sim->y, d },
-        { "u", "Float64", 1, sim->u, d }, { "h", "Float64", 1, sim->h, d },
-        { "vx", "Float64", 1, sim->vx, d }, { "vy", "Float64", 1, sim->vy, d },
-        { "ax", "Float64", 1, sim->ax, d }, { "ay", "Float64", 1, sim->ay, d },
+        { "x", "Float64", 1, sim->x, d },
+        { "y", "Float64", 1, sim->y, d },
+        { "u", "Float64", 1, sim->u, d },
+        { "h", "Float64", 1, sim->h, d },
+        { "vx", "Float64", 1, sim->vx, d },
+        { "vy", "Float64", 1, sim->vy, d },
+        { "ax", "Float64", 1, sim->ax, d },
+        { "ay", "Float64", 1, sim->ay, d },
         { "state", "Int32", 1, p.state, n * sizeof *p.state },
         { "structure", "Int32", 1, p.structure, n * sizeof *p.structure },
         { "weight", "Float64", 1, p.weight, nc * sizeof *p.weight },
@@ -187,7 +201,8 @@ static int write_signal(const char *path, const struct taxis_sim *sim, char *err
     file_header(f, "ImageData");
     /* extents count points: P x P cells need 0..P; the patch index
      * iy * P + ix is VTK's cell order (x fastest) */
-    fprintf(f, "  <ImageData WholeExtent=\"0 %d 0 %d 0 0\" Origin=\"%.17g %.17g 0\" "
+    fprintf(f,
+            "  <ImageData WholeExtent=\"0 %d 0 %d 0 0\" Origin=\"%.17g %.17g 0\" "
             "Spacing=\"%.17g %.17g 1\">\n    <Piece Extent=\"0 %d 0 %d 0 0\">\n",
             g->P, g->P, -g->a, -g->a, g->delta, g->delta, g->P, g->P);
     fputs("    <CellData Scalars=\"signal\">\n", f);
@@ -226,19 +241,25 @@ static int write_structures(const char *path, const struct taxis_sim *sim, char 
     }
     const size_t d = ns * sizeof(double), l = ns * sizeof(int64_t);
     const struct array a[] = {
-        { "id", "Int64", 1, id, l }, { "members", "Int64", 1, members, l },
-        { "area", "Float64", 1, area, d }, { "mean_weight", "Float64", 1, mean, d },
-        { "max_weight", "Float64", 1, max, d }, { "birth_step", "Int64", 1, birth, l },
+        { "id", "Int64", 1, id, l },
+        { "members", "Int64", 1, members, l },
+        { "area", "Float64", 1, area, d },
+        { "mean_weight", "Float64", 1, mean, d },
+        { "max_weight", "Float64", 1, max, d },
+        { "birth_step", "Int64", 1, birth, l },
         { NULL, "Float64", 3, pts, 3 * d },
-        { "connectivity", "Int64", 1, conn, l }, { "offsets", "Int64", 1, offs, l },
+        { "connectivity", "Int64", 1, conn, l },
+        { "offsets", "Int64", 1, offs, l },
     };
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) goto end;
     FILE *f = tf.f;
     uint64_t off = 0;
     file_header(f, "PolyData");
-    fprintf(f, "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" "
-            "NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", ns, ns);
+    fprintf(f,
+            "  <PolyData>\n    <Piece NumberOfPoints=\"%zu\" NumberOfVerts=\"%zu\" "
+            "NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+            ns, ns);
     fputs("    <PointData Scalars=\"members\">\n", f);
     array_tags(f, a, 6, &off);
     fputs("    </PointData>\n    <Points>\n", f);
@@ -249,21 +270,27 @@ static int write_structures(const char *path, const struct taxis_sim *sim, char 
     appended(f, a, 9);
     rc = taxis_file_commit(&tf, err, errlen);
 end:
-    free(pts); free(area); free(mean); free(max); free(id); free(members); free(birth);
-    free(conn); free(offs);
+    free(pts);
+    free(area);
+    free(mean);
+    free(max);
+    free(id);
+    free(members);
+    free(birth);
+    free(conn);
+    free(offs);
     return rc;
 }
 
 /* DIR/NAME.pvd: every dump from step 0 to this one. */
-static int write_collection(const char *dir, const char *name, const char *ext,
-                            const struct taxis_sim *sim, long every, char *err, size_t errlen)
+static int write_collection(const char *dir, const char *name, const char *ext, const struct taxis_sim *sim,
+                            long every, char *err, size_t errlen)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/%s.pvd", dir, name);
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
-    fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n",
-          tf.f);
+    fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n", tf.f);
     for (long s = 0; s <= sim->step; s += every)
         fprintf(tf.f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s/%06ld.%s\"/>\n",
                 s * sim->scene.dt, name, s, ext);
@@ -271,8 +298,7 @@ static int write_collection(const char *dir, const char *name, const char *ext,
     return taxis_file_commit(&tf, err, errlen);
 }
 
-int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every, char *err,
-                   size_t errlen)
+int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every, char *err, size_t errlen)
 {
     static const char *const names[] = { "particles", "signal", "structures" };
     static const char *const exts[] = { "vtu", "vti", "vtp" };
@@ -282,11 +308,10 @@ int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every
         snprintf(sub, sizeof sub, "%s/%s", dir, names[k]);
         if (taxis_mkdirs(sub, err, errlen)) return -1;
         snprintf(path, sizeof path, "%s/%06ld.%s", sub, sim->step, exts[k]);
-        int rc = k == 0 ? write_particles(path, sim, err, errlen)
-               : k == 1 ? write_signal(path, sim, err, errlen)
-                        : write_structures(path, sim, err, errlen);
-        if (rc != 0 || write_collection(dir, names[k], exts[k], sim, dump_every, err, errlen) != 0)
-            return -1;
+        int rc = k == 0   ? write_particles(path, sim, err, errlen)
+                 : k == 1 ? write_signal(path, sim, err, errlen)
+                          : write_structures(path, sim, err, errlen);
+        if (rc != 0 || write_collection(dir, names[k], exts[k], sim, dump_every, err, errlen) != 0) return -1;
     }
     return 0;
 }

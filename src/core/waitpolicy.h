@@ -18,11 +18,11 @@ static void taxis_wait_policy_preinit(int argc, char **argv, char **envp)
     (void)argc;
     (void)argv;
     (void)envp;
-    if (!getenv("OMP_WAIT_POLICY") && !getenv("GOMP_SPINCOUNT"))
-        setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+    if (!getenv("OMP_WAIT_POLICY") && !getenv("GOMP_SPINCOUNT")) setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
 }
 
-__attribute__((section(".preinit_array"), used))
-static void (*const taxis_wait_policy_hook)(int, char **, char **) = taxis_wait_policy_preinit;
+__attribute__((section(".preinit_array"),
+               used)) static void (*const taxis_wait_policy_hook)(int, char **,
+                                                                  char **) = taxis_wait_policy_preinit;
 
 #endif

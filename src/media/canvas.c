@@ -62,7 +62,11 @@ static uint8_t *text_mask(const struct taxis_font *f, const char *s, int *w, int
     *h = taxis_font_line_height(f) + 2;
     uint8_t *m = calloc((size_t)*w * (size_t)*h, 1);
     float *q = taxis_malloc2((len + 1) * 8, sizeof *q);
-    if (!m || !q) { free(m); free(q); return NULL; }
+    if (!m || !q) {
+        free(m);
+        free(q);
+        return NULL;
+    }
     size_t n = taxis_font_layout(f, s, 1.0, taxis_font_ascent(f) + 1.0, q, len + 1);
     const uint8_t *atlas;
     int aw, ah;
@@ -92,7 +96,7 @@ static uint8_t *text_mask(const struct taxis_font *f, const char *s, int *w, int
  * vertical: rotated a quarter turn anticlockwise (reads bottom to top), x is
  * then the baseline and y the anchor along the text. Returns 0 or -1. */
 int taxis_canvas_text(struct taxis_canvas *c, const struct taxis_font *f, const char *s, double x, double y,
-                int align, int vertical, const uint8_t col[3])
+                      int align, int vertical, const uint8_t col[3])
 {
     int w, h;
     uint8_t *m = text_mask(f, s, &w, &h);
@@ -103,13 +107,15 @@ int taxis_canvas_text(struct taxis_canvas *c, const struct taxis_font *f, const 
         int ox = (int)lround(x - tw * align / 2.0) - 1, oy = (int)lround(y) - asc;
         for (int j = 0; j < h; j++)
             for (int i = 0; i < w; i++)
-                if (m[(size_t)j * w + i]) taxis_canvas_blend(c, ox + i, oy + j, col, m[(size_t)j * w + i] / 255.0);
+                if (m[(size_t)j * w + i])
+                    taxis_canvas_blend(c, ox + i, oy + j, col, m[(size_t)j * w + i] / 255.0);
     } else {
         /* Mask (i, j) goes to canvas (bx + j, by - i): the text runs upwards. */
         int bx = (int)lround(x) - asc, by = (int)lround(y + tw * align / 2.0) + 1;
         for (int j = 0; j < h; j++)
             for (int i = 0; i < w; i++)
-                if (m[(size_t)j * w + i]) taxis_canvas_blend(c, bx + j, by - i, col, m[(size_t)j * w + i] / 255.0);
+                if (m[(size_t)j * w + i])
+                    taxis_canvas_blend(c, bx + j, by - i, col, m[(size_t)j * w + i] / 255.0);
     }
     free(m);
     return 0;

@@ -15,9 +15,9 @@ struct taxis_canvas {
     uint8_t *rgb;
 };
 
-extern const uint8_t TAXIS_INK[3];   /* text and axes */
-extern const uint8_t TAXIS_GRID[3];  /* grid lines */
-extern const uint8_t TAXIS_LINE[3];  /* a plot's line */
+extern const uint8_t TAXIS_INK[3];  /* text and axes */
+extern const uint8_t TAXIS_GRID[3]; /* grid lines */
+extern const uint8_t TAXIS_LINE[3]; /* a plot's line */
 
 /* w x h, white. Returns 0 or -1 (memory). */
 int taxis_canvas_init(struct taxis_canvas *c, int w, int h);
@@ -29,8 +29,8 @@ void taxis_canvas_fill(struct taxis_canvas *c, int x0, int y0, int x1, int y1, c
 void taxis_canvas_frame(struct taxis_canvas *c, int x, int y, int w, int h, const uint8_t col[3]);
 /* Text with its baseline at y; align 0 left, 1 centre, 2 right of x;
  * vertical: read bottom to top (x the baseline). Returns 0 or -1. */
-int taxis_canvas_text(struct taxis_canvas *c, const struct taxis_font *f, const char *s, double x,
-                      double y, int align, int vertical, const uint8_t col[3]);
+int taxis_canvas_text(struct taxis_canvas *c, const struct taxis_font *f, const char *s, double x, double y,
+                      int align, int vertical, const uint8_t col[3]);
 
 /* A tick's label with the digits its step needs. */
 void taxis_tick_label(char *buf, size_t len, double v, double step);

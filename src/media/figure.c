@@ -51,7 +51,7 @@ struct panel {
     long step;
     double time;
     int structures;
-    uint8_t *rgb;               /* side x side */
+    uint8_t *rgb; /* side x side */
 };
 
 /* One run's panels and what its colorbar shows. */
@@ -59,11 +59,11 @@ struct block {
     char dir[1024];
     int side, n;
     struct panel p[TAXIS_MAX_MONTAGE];
-    int heat;                   /* 0 none, 1 signal, 2 density */
+    int heat; /* 0 none, 1 signal, 2 density */
     int logscale;
     int colormap;
-    double lo, hi;              /* colorbar range, display units (log10 with the log scale) */
-    char params[512];           /* key parameters, the automatic caption */
+    double lo, hi;    /* colorbar range, display units (log10 with the log scale) */
+    char params[512]; /* key parameters, the automatic caption */
 };
 
 static void block_free(struct block *b)
@@ -76,8 +76,8 @@ static const char *heat_name(int heat) { return heat == 2 ? "density u" : "signa
 
 static int same_colorbar(const struct block *a, const struct block *b)
 {
-    return a->heat == b->heat && a->logscale == b->logscale && a->colormap == b->colormap &&
-           a->lo == b->lo && a->hi == b->hi;
+    return a->heat == b->heat && a->logscale == b->logscale && a->colormap == b->colormap && a->lo == b->lo &&
+           a->hi == b->hi;
 }
 
 static int auto_columns(int n)
@@ -88,8 +88,8 @@ static int auto_columns(int n)
 }
 
 /* Draw a vertical colorbar at (x, y) of w x h with ticks and a title above. */
-static int draw_colorbar(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b,
-                         int x, int y, int w, int h, double fs)
+static int draw_colorbar(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b, int x,
+                         int y, int w, int h, double fs)
 {
     for (int j = 0; j < h; j++) {
         uint8_t rgb[3];
@@ -129,14 +129,14 @@ static double colorbar_width(const struct taxis_font *f, const struct block *b, 
 /* Lay out blocks (one after the other, each on its own rows) and write the
  * PNG. The colorbar is shared when every block has the same one, else each
  * block gets its own at the right of its rows. */
-static int compose(const struct block *b, int nb, int columns, const char *caption,
-                   const char *font_path, const char *path, char *err, size_t errlen)
+static int compose(const struct block *b, int nb, int columns, const char *caption, const char *font_path,
+                   const char *path, char *err, size_t errlen)
 {
     int S = b[0].side, maxn = 0;
     for (int k = 0; k < nb; k++) {
         if (b[k].side != S) {
-            snprintf(err, errlen, "panels of %s are %d px, of %s %d px: cannot share a grid",
-                     b[0].dir, S, b[k].dir, b[k].side);
+            snprintf(err, errlen, "panels of %s are %d px, of %s %d px: cannot share a grid", b[0].dir, S,
+                     b[k].dir, b[k].side);
             return -1;
         }
         if (b[k].n > maxn) maxn = b[k].n;
@@ -166,8 +166,12 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
     int top = margin + (any_heat ? lh : 0);
 
     /* Caption lines: the given text, or the parameters of each run. */
-    char (*lines)[512] = calloc(64, sizeof *lines);
-    if (!lines) { taxis_font_free(f); snprintf(err, errlen, "out of memory"); return -1; }
+    char(*lines)[512] = calloc(64, sizeof *lines);
+    if (!lines) {
+        taxis_font_free(f);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     int nl = 0;
     double cap_w = W - 2.0 * margin;
     if (caption && caption[0]) {
@@ -205,7 +209,8 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
             char buf[128];
             int ch = label < 26 ? 'a' + label : 'A' + (label - 26) % 26;
             snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", ch, p->step, p->time);
-            rc |= taxis_canvas_text(&c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0, TAXIS_INK);
+            rc |= taxis_canvas_text(&c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0,
+                                    TAXIS_INK);
             label++;
         }
         y = y0 + rows * (S + lab);
@@ -215,7 +220,8 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
     if (b[0].heat && shared)
         rc |= draw_colorbar(&c, f, &b[0], cb_x, top, (int)lround(1.1 * fs), body - lab, fs);
     int cy = y + (int)lround(0.4 * fs) + taxis_font_ascent(f);
-    for (int i = 0; i < nl; i++) rc |= taxis_canvas_text(&c, f, lines[i], margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
+    for (int i = 0; i < nl; i++)
+        rc |= taxis_canvas_text(&c, f, lines[i], margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
     free(lines);
     taxis_font_free(f);
     if (rc) {
@@ -251,10 +257,12 @@ void taxis_figure_free(struct taxis_figure *f)
     free(f);
 }
 
-#define COPY(field, count)                                                        \
-    do {                                                                          \
-        if (!s->field) { free(c->field); c->field = NULL; }                       \
-        else memcpy(c->field, s->field, (count) * sizeof *s->field);              \
+#define COPY(field, count)                                             \
+    do {                                                               \
+        if (!s->field) {                                               \
+            free(c->field);                                            \
+            c->field = NULL;                                           \
+        } else memcpy(c->field, s->field, (count) * sizeof *s->field); \
     } while (0)
 
 int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *s)
@@ -263,9 +271,16 @@ int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *s)
     struct taxis_snapshot *c = taxis_snapshot_create(s->n, s->patches, s->nlinks);
     if (!c) return -1;
     size_t np = (size_t)s->patches * (size_t)s->patches;
-    COPY(x, s->n); COPY(y, s->n); COPY(u, s->n); COPY(state, s->n); COPY(structure, s->n);
-    COPY(signal, np); COPY(density_field, np);
-    COPY(link_i, s->nlinks); COPY(link_j, s->nlinks); COPY(link_w, s->nlinks);
+    COPY(x, s->n);
+    COPY(y, s->n);
+    COPY(u, s->n);
+    COPY(state, s->n);
+    COPY(structure, s->n);
+    COPY(signal, np);
+    COPY(density_field, np);
+    COPY(link_i, s->nlinks);
+    COPY(link_j, s->nlinks);
+    COPY(link_w, s->nlinks);
     c->step = s->step;
     c->time = s->time;
     c->half_width = s->half_width;
@@ -290,11 +305,14 @@ static const double *snap_field(const struct taxis_snapshot *s, int heat)
 
 static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
 {
-    snprintf(buf, len, "N = %ld, Da = %g, chi = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
-             "detection %s", s->count, s->diffusivity, s->sensitivity, s->h_min,
-             s->scheme == TAXIS_SCHEME_PDE ? "pde"
-             : s->deposit == TAXIS_DEPOSIT_PATCH ? "netlogo (patch deposit)" : "netlogo", s->patches, s->dt,
-             s->detection ? "on" : "off");
+    snprintf(buf, len,
+             "N = %ld, Da = %g, chi = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
+             "detection %s",
+             s->count, s->diffusivity, s->sensitivity, s->h_min,
+             s->scheme == TAXIS_SCHEME_PDE       ? "pde"
+             : s->deposit == TAXIS_DEPOSIT_PATCH ? "netlogo (patch deposit)"
+                                                 : "netlogo",
+             s->patches, s->dt, s->detection ? "on" : "off");
 }
 
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
@@ -304,13 +322,15 @@ static int write_panels_txt(const struct block *b, const char *pdir, char *err, 
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     fprintf(tf.f, "# taxis montage panels: read by `taxis figure OUT.png RUNDIR...`\n");
-    fprintf(tf.f, "taxis-panels 1\nside %d\nfield %s\nscale %s\ncolormap %d\nrange %.17g %.17g\n",
-            b->side, b->heat == 2 ? "density" : b->heat == 1 ? "signal" : "none",
+    fprintf(tf.f, "taxis-panels 1\nside %d\nfield %s\nscale %s\ncolormap %d\nrange %.17g %.17g\n", b->side,
+            b->heat == 2   ? "density"
+            : b->heat == 1 ? "signal"
+                           : "none",
             b->logscale ? "log" : "linear", b->colormap, b->lo, b->hi);
     fprintf(tf.f, "params %s\n", b->params);
     for (int i = 0; i < b->n; i++)
-        fprintf(tf.f, "panel %ld %.17g %d %06ld.png\n", b->p[i].step, b->p[i].time,
-                b->p[i].structures, b->p[i].step);
+        fprintf(tf.f, "panel %ld %.17g %d %06ld.png\n", b->p[i].step, b->p[i].time, b->p[i].structures,
+                b->p[i].step);
     return taxis_file_commit(&tf, err, errlen);
 }
 
@@ -318,7 +338,10 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
 {
     const struct taxis_scene *s = &f->scene;
     struct block *b = calloc(1, sizeof *b);
-    if (!b) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (!b) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     taxis_path_dir(path, b->dir, sizeof b->dir);
     b->side = f->side;
     b->heat = (s->layers & TAXIS_LAYER_DENSITY) ? 2 : (s->layers & TAXIS_LAYER_SIGNAL) ? 1 : 0;
@@ -342,7 +365,10 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
                 if (v[k] > 0.0 && v[k] < vpos) vpos = v[k];
             }
         }
-        if (!(mn <= mx)) { mn = 0.0; mx = 1.0; }
+        if (!(mn <= mx)) {
+            mn = 0.0;
+            mx = 1.0;
+        }
         if (b->logscale) {
             lo = mx > 0.0 ? fmax(vpos, mx * 1e-6) : 1e-30;
             hi = mx > 0.0 ? mx : 1e-30;
@@ -376,7 +402,10 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         if (taxis_render_frame(r, f->snap[i], &rgba, err, errlen)) goto end;
         struct panel *p = &b->p[b->n];
         p->rgb = taxis_malloc2(np, 3);
-        if (!p->rgb) { snprintf(err, errlen, "out of memory"); goto end; }
+        if (!p->rgb) {
+            snprintf(err, errlen, "out of memory");
+            goto end;
+        }
         for (size_t k = 0; k < np; k++) memcpy(p->rgb + 3 * k, rgba + 4 * k, 3);
         p->step = f->snap[i]->step;
         p->time = f->snap[i]->time;
@@ -424,7 +453,8 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
             ok = sscanf(line, "%*s %255s", name) == 1;
             b->logscale = !strcmp(name, "log");
         } else if (!strcmp(word, "colormap")) ok = sscanf(line, "%*s %d", &b->colormap) == 1;
-        else if (!strcmp(word, "range")) ok = sscanf(line, "%*s %lf %lf", &b->lo, &b->hi) == 2 && b->hi > b->lo;
+        else if (!strcmp(word, "range"))
+            ok = sscanf(line, "%*s %lf %lf", &b->lo, &b->hi) == 2 && b->hi > b->lo;
         else if (!strcmp(word, "params")) snprintf(b->params, sizeof b->params, "%.511s", line + 7);
         else if (!strcmp(word, "panel") && b->n < TAXIS_MAX_MONTAGE) {
             struct panel *p = &b->p[b->n];
@@ -433,7 +463,10 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
                 struct taxis_image img = { 0 };
                 char ppath[1600];
                 snprintf(ppath, sizeof ppath, "%s/panels/%s", run, name);
-                if (taxis_png_read(ppath, &img, err, errlen)) { fclose(fp); return -1; }
+                if (taxis_png_read(ppath, &img, err, errlen)) {
+                    fclose(fp);
+                    return -1;
+                }
                 if (img.width != b->side || img.height != b->side) {
                     snprintf(err, errlen, "%s is %dx%d, panels.txt says side %d", ppath, img.width,
                              img.height, b->side);
@@ -459,12 +492,14 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
     return 0;
 }
 
-int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns,
-                         const char *caption, int columns, const char *font,
-                         char *err, size_t errlen)
+int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns, const char *caption,
+                         int columns, const char *font, char *err, size_t errlen)
 {
     struct block *b = calloc((size_t)nruns, sizeof *b);
-    if (!b) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (!b) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     int rc = 0;
     for (int k = 0; k < nruns && !rc; k++) rc = block_load(&b[k], run_dirs[k], err, errlen);
     if (!rc) rc = compose(b, nruns, columns, caption, font, out_png, err, errlen);
@@ -475,21 +510,23 @@ int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int n
 
 /* ---- plots ------------------------------------------------------------------ */
 
-
 struct plot {
     const char *title, *xlabel, *ylabel;
-    double ymin, ymax;          /* NAN: from the data (from 0) */
-    double ystep_min;           /* 1 for counts */
+    double ymin, ymax; /* NAN: from the data (from 0) */
+    double ystep_min;  /* 1 for counts */
 };
 
-static int plot_write(const char *path, const struct plot *pl, const double *xs, const double *ys,
-                      size_t n, const char *font_path, char *err, size_t errlen)
+static int plot_write(const char *path, const struct plot *pl, const double *xs, const double *ys, size_t n,
+                      const char *font_path, char *err, size_t errlen)
 {
     const int W = 800, H = 500;
     struct taxis_font *f = taxis_font_load(font_path, 15, err, errlen);
     if (!f) return -1;
     struct taxis_font *ft = taxis_font_load(font_path, 18, err, errlen);
-    if (!ft) { taxis_font_free(f); return -1; }
+    if (!ft) {
+        taxis_font_free(f);
+        return -1;
+    }
     double xlo = 0.0, xhi = 1.0, yhi = 0.0;
     for (size_t k = 0; k < n; k++) {
         if (k == 0 || xs[k] > xhi) xhi = xs[k];
@@ -517,8 +554,12 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     float *cov = calloc((size_t)pw * (size_t)ph, sizeof *cov);
     double *px = taxis_malloc2((n ? n : 1), sizeof *px), *py = taxis_malloc2((n ? n : 1), sizeof *py);
     if (taxis_canvas_init(&c, W, H) || !cov || !px || !py) {
-        free(c.rgb); free(cov); free(px); free(py);
-        taxis_font_free(f); taxis_font_free(ft);
+        free(c.rgb);
+        free(cov);
+        free(px);
+        free(py);
+        taxis_font_free(f);
+        taxis_font_free(ft);
         snprintf(err, errlen, "out of memory for a plot");
         return -1;
     }
@@ -548,12 +589,15 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     taxis_stroke(cov, pw, ph, px, py, m, 1.8);
     for (int y = 0; y < ph; y++)
         for (int x = 0; x < pw; x++)
-            if (cov[(size_t)y * pw + x] > 0) taxis_canvas_blend(&c, L + x, T + y, TAXIS_LINE, cov[(size_t)y * pw + x]);
+            if (cov[(size_t)y * pw + x] > 0)
+                taxis_canvas_blend(&c, L + x, T + y, TAXIS_LINE, cov[(size_t)y * pw + x]);
     taxis_canvas_frame(&c, L, T, pw, ph, TAXIS_INK);
     rc |= taxis_canvas_text(&c, f, pl->xlabel, L + pw / 2.0, H - 12, 1, 0, TAXIS_INK);
     rc |= taxis_canvas_text(&c, f, pl->ylabel, 14 + taxis_font_ascent(f), T + ph / 2.0, 1, 1, TAXIS_INK);
     rc |= taxis_canvas_text(&c, ft, pl->title, L + pw / 2.0, T - 16, 1, 0, TAXIS_INK);
-    free(cov); free(px); free(py);
+    free(cov);
+    free(px);
+    free(py);
     taxis_font_free(f);
     taxis_font_free(ft);
     if (rc) {
@@ -582,8 +626,7 @@ static long resolved_count(const char *dir, char *name, size_t namelen)
     free(s);
     return n;
 }
-int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
-                      char *err, size_t errlen)
+int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen)
 {
     FILE *fp = fopen(series_csv, "r");
     if (!fp) {
@@ -606,24 +649,43 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
         return -1;
     }
     size_t n = 0, cap = 1024;
-    double *xs = taxis_malloc2(cap, sizeof *xs), *s = taxis_malloc2(cap, sizeof *s), *a = taxis_malloc2(cap, sizeof *a);
+    double *xs = taxis_malloc2(cap, sizeof *xs), *s = taxis_malloc2(cap, sizeof *s),
+           *a = taxis_malloc2(cap, sizeof *a);
     int rc = -1;
-    if (!xs || !s || !a) { snprintf(err, errlen, "out of memory"); goto end; }
+    if (!xs || !s || !a) {
+        snprintf(err, errlen, "out of memory");
+        goto end;
+    }
     while (fgets(line, sizeof line, fp)) {
         if (n == cap) {
             cap *= 2;
-            double *nx = taxis_realloc2(xs, cap, sizeof *xs); if (nx) xs = nx;
-            double *ns = taxis_realloc2(s, cap, sizeof *s); if (ns) s = ns;
-            double *na = taxis_realloc2(a, cap, sizeof *a); if (na) a = na;
-            if (!nx || !ns || !na) { snprintf(err, errlen, "out of memory"); goto end; }
+            double *nx = taxis_realloc2(xs, cap, sizeof *xs);
+            if (nx) xs = nx;
+            double *ns = taxis_realloc2(s, cap, sizeof *s);
+            if (ns) s = ns;
+            double *na = taxis_realloc2(a, cap, sizeof *a);
+            if (na) a = na;
+            if (!nx || !ns || !na) {
+                snprintf(err, errlen, "out of memory");
+                goto end;
+            }
         }
         int col = 0, got = 0;
         char *p = line;
         while (p && *p && *p != '\n') {
             double v = strtod(p, NULL);
-            if (col == cstep) { xs[n] = v; got |= 1; }
-            if (col == cstruct) { s[n] = v; got |= 2; }
-            if (col == cactive) { a[n] = v; got |= 4; }
+            if (col == cstep) {
+                xs[n] = v;
+                got |= 1;
+            }
+            if (col == cstruct) {
+                s[n] = v;
+                got |= 2;
+            }
+            if (col == cactive) {
+                a[n] = v;
+                got |= 4;
+            }
             p = strchr(p, ',');
             if (p) p++;
             col++;

@@ -35,13 +35,11 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
  * or "": one line of key parameters per run; columns 0: automatic (all of a
  * run's panels in one row). font NULL or "": DejaVu Sans. Returns 0 or -1
  * with err. */
-int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns,
-                         const char *caption, int columns, const char *font,
-                         char *err, size_t errlen);
+int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns, const char *caption,
+                         int columns, const char *font, char *err, size_t errlen);
 
 /* Plots of a run's series.csv into dir: structures.png (structures vs step)
  * and active.png (active / N vs step, N from dir/scene.resolved.yaml). */
-int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
-                      char *err, size_t errlen);
+int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen);
 
 #endif

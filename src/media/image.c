@@ -13,8 +13,8 @@
 /* ---- writing -------------------------------------------------------------- */
 
 /* Shared writer: channels 3 (RGB) or 4 (RGBA, alpha dropped by libpng). */
-static int png_write(const char *path, const uint8_t *px, int channels, int width, int height,
-                     int level, char *err, size_t errlen)
+static int png_write(const char *path, const uint8_t *px, int channels, int width, int height, int level,
+                     char *err, size_t errlen)
 {
     if (width < 1 || height < 1 || !px) {
         snprintf(err, errlen, "%s: invalid image %dx%d", path, width, height);
@@ -51,7 +51,7 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
         png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB,
                      PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
         png_write_info(png, info);
-        if (channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER);   /* strips the 4th byte */
+        if (channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER); /* strips the 4th byte */
         for (int y = 0; y < height; y++)
             rows[y] = (png_bytep)(px + (size_t)y * (size_t)width * (size_t)channels);
         png_write_image(png, rows);
@@ -77,14 +77,14 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
     return 0;
 }
 
-int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height,
-                         int level, char *err, size_t errlen)
+int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height, int level, char *err,
+                         size_t errlen)
 {
     return png_write(path, rgba, 4, width, height, level, err, errlen);
 }
 
-int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height,
-                        int level, char *err, size_t errlen)
+int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height, int level, char *err,
+                        size_t errlen)
 {
     return png_write(path, rgb, 3, width, height, level, err, errlen);
 }
@@ -104,11 +104,12 @@ static int check_header(FILE *f, const char *path, char *err, size_t errlen)
     }
     if (fread(ihdr, 1, 16, f) == 16 && !memcmp(ihdr + 4, "IHDR", 4)) {
         uint64_t cw = (uint64_t)ihdr[8] << 24 | (uint64_t)ihdr[9] << 16 | (uint64_t)ihdr[10] << 8 | ihdr[11];
-        uint64_t ch = (uint64_t)ihdr[12] << 24 | (uint64_t)ihdr[13] << 16 | (uint64_t)ihdr[14] << 8 | ihdr[15];
+        uint64_t ch = (uint64_t)ihdr[12] << 24 | (uint64_t)ihdr[13] << 16 | (uint64_t)ihdr[14] << 8 |
+                      ihdr[15];
         if (cw > TAXIS_PNG_MAX_SIDE || ch > TAXIS_PNG_MAX_SIDE || cw * ch > TAXIS_PNG_MAX_PIXELS) {
             snprintf(err, errlen, "%s: a %llux%llu PNG is larger than taxis reads (%u pixels, %u a side)",
-                     path, (unsigned long long)cw, (unsigned long long)ch,
-                     (unsigned)TAXIS_PNG_MAX_PIXELS, (unsigned)TAXIS_PNG_MAX_SIDE);
+                     path, (unsigned long long)cw, (unsigned long long)ch, (unsigned)TAXIS_PNG_MAX_PIXELS,
+                     (unsigned)TAXIS_PNG_MAX_SIDE);
             return -1;
         }
     }
@@ -154,7 +155,7 @@ struct decoded {
     uint8_t *rgb;
     png_bytep *rows;
     int too_large;
-    char why[160];              /* libpng's error message, if it raised one */
+    char why[160]; /* libpng's error message, if it raised one */
 };
 
 /* libpng's error, kept in the struct decoded (to tell its "Out of memory"
@@ -178,8 +179,7 @@ static int decode_oom(const struct decoded *d)
  * pixel was read. A libpng error jumps back to the setjmp here (0): d is
  * the caller's, so what was set before the jump stays valid, and
  * noinline keeps that setjmp out of the caller's frame. */
-__attribute__((noinline)) static int decode(png_structp png, png_infop info, FILE *f,
-                                            struct decoded *d)
+__attribute__((noinline)) static int decode(png_structp png, png_infop info, FILE *f, struct decoded *d)
 {
     if (setjmp(png_jmpbuf(png))) return 0;
     png_init_io(png, f);
@@ -188,7 +188,7 @@ __attribute__((noinline)) static int decode(png_structp png, png_infop info, FIL
     png_read_info(png, info);
     d->w = png_get_image_width(png, info);
     d->h = png_get_image_height(png, info);
-    if ((uint64_t)d->w * d->h > TAXIS_PNG_MAX_PIXELS) {   /* checked above; kept as a guard */
+    if ((uint64_t)d->w * d->h > TAXIS_PNG_MAX_PIXELS) { /* checked above; kept as a guard */
         d->too_large = 1;
         png_error(png, "too large");
     }
@@ -210,11 +210,10 @@ static void decode_error(const char *path, const struct decoded *d, char *err, s
         snprintf(err, errlen, "%s: a %ux%u PNG is larger than the %u pixels taxis reads", path,
                  (unsigned)d->w, (unsigned)d->h, (unsigned)TAXIS_PNG_MAX_PIXELS);
     else if (decode_oom(d))
-        snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)d->w,
-                 (unsigned)d->h);
+        snprintf(err, errlen, "%s: out of memory for a %ux%u image", path, (unsigned)d->w, (unsigned)d->h);
     else
-        snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported%s%s)", path,
-                 d->why[0] ? ": " : "", d->why);
+        snprintf(err, errlen, "%s: PNG read failed (corrupt or unsupported%s%s)", path, d->why[0] ? ": " : "",
+                 d->why);
 }
 
 int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t errlen)
@@ -271,13 +270,10 @@ void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t)
     t->min_psnr = 40.0;
     t->min_ssim = 0.99;
     t->pixel_threshold = 16;
-    t->max_fraction = 2e-5;      /* image.h: why so small */
+    t->max_fraction = 2e-5; /* image.h: why so small */
 }
 
-static double luma(const uint8_t *p)
-{
-    return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];       /* BT.709 */
-}
+static double luma(const uint8_t *p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; /* BT.709 */ }
 
 /* Mean SSIM of the luminance over 8x8 windows sliding by 4 pixels (whole
  * image when smaller than 8), constants of Wang et al. 2004 (K1 0.01,
@@ -301,20 +297,26 @@ static double ssim_luma(const struct taxis_image *a, const struct taxis_image *b
     double sum = 0.0;
     long count = 0;
     for (int y0 = 0;; y0 += stride) {
-        if (y0 + wy > H) y0 = H - wy;           /* last window flush with the edge */
+        if (y0 + wy > H) y0 = H - wy; /* last window flush with the edge */
         for (int x0 = 0;; x0 += stride) {
             if (x0 + wx > W) x0 = W - wx;
             double ma = 0, mb = 0, vaa = 0, vbb = 0, vab = 0;
             for (int y = y0; y < y0 + wy; y++)
                 for (int x = x0; x < x0 + wx; x++) {
                     double p = la[(size_t)y * W + x], q = lb[(size_t)y * W + x];
-                    ma += p; mb += q; vaa += p * p; vbb += q * q; vab += p * q;
+                    ma += p;
+                    mb += q;
+                    vaa += p * p;
+                    vbb += q * q;
+                    vab += p * q;
                 }
             double n = (double)wx * wy;
-            ma /= n; mb /= n;
-            vaa = vaa / n - ma * ma; vbb = vbb / n - mb * mb; vab = vab / n - ma * mb;
-            sum += ((2 * ma * mb + C1) * (2 * vab + C2)) /
-                   ((ma * ma + mb * mb + C1) * (vaa + vbb + C2));
+            ma /= n;
+            mb /= n;
+            vaa = vaa / n - ma * ma;
+            vbb = vbb / n - mb * mb;
+            vab = vab / n - ma * mb;
+            sum += ((2 * ma * mb + C1) * (2 * vab + C2)) / ((ma * ma + mb * mb + C1) * (vaa + vbb + C2));
             count++;
             if (x0 + wx >= W) break;
         }
@@ -326,8 +328,7 @@ static double ssim_luma(const struct taxis_image *a, const struct taxis_image *b
 }
 
 int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b,
-                        const struct taxis_diff_tolerance *t, struct taxis_diff_result *r,
-                        uint8_t *diff_rgb)
+                        const struct taxis_diff_tolerance *t, struct taxis_diff_result *r, uint8_t *diff_rgb)
 {
     struct taxis_diff_tolerance def;
     if (!t) {
@@ -335,8 +336,7 @@ int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b
         t = &def;
     }
     memset(r, 0, sizeof *r);
-    if (a->width != b->width || a->height != b->height || a->width < 1 || a->height < 1)
-        return -1;
+    if (a->width != b->width || a->height != b->height || a->width < 1 || a->height < 1) return -1;
     size_t npx = (size_t)a->width * a->height;
     double sq = 0.0;
     size_t differ = 0;
@@ -368,7 +368,7 @@ int taxis_image_compare(const struct taxis_image *a, const struct taxis_image *b
     double mse = sq / (3.0 * npx);
     r->psnr = mse == 0.0 ? INFINITY : 10.0 * log10(255.0 * 255.0 / mse);
     r->ssim = mse == 0.0 ? 1.0 : ssim_luma(a, b);
-    if (isnan(r->ssim)) return -2;     /* out of memory for the luma planes */
+    if (isnan(r->ssim)) return -2; /* out of memory for the luma planes */
     r->max_diff = maxd;
     r->fraction = (double)differ / npx;
     r->pass = r->psnr >= t->min_psnr && r->ssim >= t->min_ssim && r->fraction <= t->max_fraction;

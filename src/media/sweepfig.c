@@ -33,7 +33,10 @@ static int fonts_load(struct fonts *fo, const char *font, char *err, size_t errl
     fo->f = taxis_font_load(font, 15, err, errlen);
     fo->title = fo->f ? taxis_font_load(font, 18, err, errlen) : NULL;
     fo->small = fo->title ? taxis_font_load(font, 12, err, errlen) : NULL;
-    if (!fo->small) { fonts_free(fo); return -1; }
+    if (!fo->small) {
+        fonts_free(fo);
+        return -1;
+    }
     return 0;
 }
 
@@ -81,7 +84,10 @@ struct axes {
     double xlo, xhi, ymax;
 };
 
-static double xpix(const struct axes *a, double v) { return a->L + (v - a->xlo) / (a->xhi - a->xlo) * (a->pw - 1); }
+static double xpix(const struct axes *a, double v)
+{
+    return a->L + (v - a->xlo) / (a->xhi - a->xlo) * (a->pw - 1);
+}
 static double ypix(const struct axes *a, double v) { return a->B - 1 - v / a->ymax * (a->ph - 1); }
 
 /* The band between the seeds' smallest and largest value. */
@@ -93,7 +99,10 @@ static void draw_band(struct taxis_canvas *c, const struct axes *ax, const doubl
         int j = n == 1 ? 0 : i + 1;
         if (!isfinite(lo[i]) || !isfinite(lo[j])) continue;
         double x0 = xpix(ax, x[i]), x1 = xpix(ax, x[j]);
-        if (n == 1) { x0 -= 8; x1 += 8; }
+        if (n == 1) {
+            x0 -= 8;
+            x1 += 8;
+        }
         for (int xp = (int)ceil(x0); xp <= (int)floor(x1); xp++) {
             double t = x1 > x0 ? (xp - x0) / (x1 - x0) : 0.0;
             double ya = ypix(ax, lo[i] + t * (lo[j] - lo[i])), yb = ypix(ax, hi[i] + t * (hi[j] - hi[i]));
@@ -116,8 +125,9 @@ static void draw_dots(struct taxis_canvas *c, const struct axes *ax, const struc
             for (int dy = -4; dy <= 4; dy++)
                 for (int dx = -4; dx <= 4; dx++) {
                     double d = sqrt(dx * dx + dy * dy);
-                    if (d < 3.5) taxis_canvas_blend(c, (int)lround(cx) + dx, (int)lround(cy) + dy, TAXIS_INK,
-                                                    0.55 * fmin(1.0, 3.5 - d));
+                    if (d < 3.5)
+                        taxis_canvas_blend(c, (int)lround(cx) + dx, (int)lround(cy) + dy, TAXIS_INK,
+                                           0.55 * fmin(1.0, 3.5 - d));
                 }
         }
 }
@@ -177,7 +187,8 @@ static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, s
         taxis_canvas_fill(c, xp, T, xp + 1, B, TAXIS_GRID);
         taxis_canvas_fill(c, xp, B, xp + 1, B + 6, TAXIS_INK);
         if (i % (int)every == 0)
-            bad |= taxis_canvas_text(c, fo->f, a->labels[i], xp, B + 8 + taxis_font_ascent(fo->f), 1, 0, TAXIS_INK);
+            bad |= taxis_canvas_text(c, fo->f, a->labels[i], xp, B + 8 + taxis_font_ascent(fo->f), 1, 0,
+                                     TAXIS_INK);
     }
     draw_band(c, &ax, x, lo, hi, n);
     /* the mean over the band, the runs over it */
@@ -193,34 +204,44 @@ static int plot_line(const struct taxis_sweep_plot *p, const struct fonts *fo, s
     taxis_stroke(cov, pw, ph, px, py, k, 2.0);
     for (int y = 0; y < ph; y++)
         for (int xq = 0; xq < pw; xq++)
-            if (cov[(size_t)y * pw + xq] > 0) taxis_canvas_blend(c, L + xq, T + y, TAXIS_LINE, cov[(size_t)y * pw + xq]);
+            if (cov[(size_t)y * pw + xq] > 0)
+                taxis_canvas_blend(c, L + xq, T + y, TAXIS_LINE, cov[(size_t)y * pw + xq]);
     free(cov);
     draw_dots(c, &ax, p, x, n);
     taxis_canvas_frame(c, L, T, pw, ph, TAXIS_INK);
     snprintf(buf, sizeof buf, "%s%s", p->naxes ? a->name : "", logx ? " (log scale)" : "");
     bad |= taxis_canvas_text(c, fo->f, buf, L + pw / 2.0, H - 12, 1, 0, TAXIS_INK);
-    bad |= taxis_canvas_text(c, fo->f, p->ylabel, 14 + taxis_font_ascent(fo->f), T + ph / 2.0, 1, 1, TAXIS_INK);
+    bad |= taxis_canvas_text(c, fo->f, p->ylabel, 14 + taxis_font_ascent(fo->f), T + ph / 2.0, 1, 1,
+                             TAXIS_INK);
     bad |= taxis_canvas_text(c, fo->title, p->title, L + pw / 2.0, 24, 1, 0, TAXIS_INK);
     snprintf(buf, sizeof buf, "line: mean of %d seed%s; band: their range; dots: each run", p->nseeds,
              p->nseeds == 1 ? "" : "s");
     bad |= taxis_canvas_text(c, fo->small, buf, L + pw / 2.0, T - 10, 1, 0, TAXIS_INK);
     rc = bad ? -1 : 0;
 end:
-    free(x); free(m); free(lo); free(hi); free(px); free(py);
+    free(x);
+    free(m);
+    free(lo);
+    free(hi);
+    free(px);
+    free(py);
     return rc;
 }
 
 /* ---- two keys and more: heatmaps ------------------------------------------------ */
 
 struct heat_layout {
-    int n0, n1, cs;             /* rows (axis 0), columns (axis 1), cell side */
-    int left, pw, ph, bw, bh;   /* label column, cells, one panel's box */
+    int n0, n1, cs;           /* rows (axis 0), columns (axis 1), cell side */
+    int left, pw, ph, bw, bh; /* label column, cells, one panel's box */
     int gap, titled;
 };
 
 static void cell_colour(double v, double vmax, uint8_t rgb[3])
 {
-    if (!isfinite(v)) { rgb[0] = rgb[1] = rgb[2] = 200; return; }
+    if (!isfinite(v)) {
+        rgb[0] = rgb[1] = rgb[2] = 200;
+        return;
+    }
     taxis_render_colormap_rgb(TAXIS_CMAP_VIRIDIS, v / vmax, rgb);
 }
 
@@ -257,8 +278,8 @@ static int heat_panel(struct taxis_canvas *c, const struct fonts *fo, const stru
         }
     taxis_canvas_frame(c, cx, y, hl->pw, hl->ph, TAXIS_INK);
     for (int i0 = 0; i0 < hl->n0; i0++)
-        bad |= taxis_canvas_text(c, fo->f, a0->labels[i0], cx - 6,
-                                 y + (hl->n0 - 1 - i0 + 0.5) * hl->cs + 5, 2, 0, TAXIS_INK);
+        bad |= taxis_canvas_text(c, fo->f, a0->labels[i0], cx - 6, y + (hl->n0 - 1 - i0 + 0.5) * hl->cs + 5,
+                                 2, 0, TAXIS_INK);
     double lw = 0.0;
     for (int i1 = 0; i1 < hl->n1; i1++) lw = fmax(lw, taxis_font_text_width(fo->f, a1->labels[i1]));
     int every = lw + 6 > hl->cs ? (int)ceil((lw + 6) / hl->cs) : 1;
@@ -328,7 +349,8 @@ static int plot_heat(const struct taxis_sweep_plot *p, const struct fonts *fo, s
                           Y0 + (q / pc) * (hl.bh + hl.gap), buf);
     }
     /* the colour bar */
-    int bx = X0 + gridw + 30, bh = gridh - lh - 10 < 120 ? 120 : gridh - lh - 10, by = Y0 + (hl.titled ? lh + 4 : 0);
+    int bx = X0 + gridw + 30, bh = gridh - lh - 10 < 120 ? 120 : gridh - lh - 10,
+        by = Y0 + (hl.titled ? lh + 4 : 0);
     if (by + bh > H - 10) bh = H - 10 - by;
     for (int j = 0; j < bh; j++) {
         uint8_t rgb[3];
@@ -345,8 +367,8 @@ static int plot_heat(const struct taxis_sweep_plot *p, const struct fonts *fo, s
         bad |= taxis_canvas_text(c, fo->small, buf, bx + cbw + 8, ty + 4, 0, 0, TAXIS_INK);
     }
     bad |= taxis_canvas_text(c, fo->title, p->title, W / 2.0, 26, 1, 0, TAXIS_INK);
-    snprintf(buf, sizeof buf, "cells: %s, mean of %d seed%s%s", p->ylabel, p->nseeds, p->nseeds == 1 ? "" : "s",
-             nrest > npanels ? " (the first panels only)" : "");
+    snprintf(buf, sizeof buf, "cells: %s, mean of %d seed%s%s", p->ylabel, p->nseeds,
+             p->nseeds == 1 ? "" : "s", nrest > npanels ? " (the first panels only)" : "");
     bad |= taxis_canvas_text(c, fo->small, buf, W / 2.0, 46, 1, 0, TAXIS_INK);
     bad |= taxis_canvas_text(c, fo->f, p->axis[1].name, X0 + gridw / 2.0, H - 10, 1, 0, TAXIS_INK);
     bad |= taxis_canvas_text(c, fo->f, p->axis[0].name, 14 + taxis_font_ascent(fo->f), Y0 + gridh / 2.0, 1, 1,
@@ -354,8 +376,8 @@ static int plot_heat(const struct taxis_sweep_plot *p, const struct fonts *fo, s
     return bad ? -1 : 0;
 }
 
-int taxis_sweep_plot_write(const struct taxis_sweep_plot *p, const char *path, const char *font,
-                           char *err, size_t errlen)
+int taxis_sweep_plot_write(const struct taxis_sweep_plot *p, const char *path, const char *font, char *err,
+                           size_t errlen)
 {
     struct fonts fo;
     if (fonts_load(&fo, font, err, errlen)) return -1;
@@ -396,10 +418,14 @@ int taxis_montage_write(const struct taxis_montage_tile *t, int n, int columns, 
                         const char *path, const char *font, char *err, size_t errlen)
 {
     if (n > MAX_TILES) n = MAX_TILES;
-    if (n <= 0) { snprintf(err, errlen, "no frames"); return -1; }
+    if (n <= 0) {
+        snprintf(err, errlen, "no frames");
+        return -1;
+    }
     struct fonts fo;
     if (fonts_load(&fo, font, err, errlen)) return -1;
-    int cols = columns > 0 && columns <= n ? columns : (int)ceil(sqrt((double)n)), rows = (n + cols - 1) / cols;
+    int cols = columns > 0 && columns <= n ? columns : (int)ceil(sqrt((double)n)),
+        rows = (n + cols - 1) / cols;
     int side = cols > 6 ? 140 : 200, gap = 12, lh = taxis_font_line_height(fo.small);
     int W = 20 + cols * side + (cols - 1) * gap + 20, H = 50 + rows * (side + lh + 10 + gap) + 10;
     struct taxis_canvas c = { 0, 0, NULL };

@@ -23,13 +23,13 @@ struct taxis_sweep_plot {
     const struct taxis_sweep_axis *axis;
     int nseeds;
     const double *y;
-    const char *title;          /* above the plot */
-    const char *ylabel;         /* the value's name */
+    const char *title;  /* above the plot */
+    const char *ylabel; /* the value's name */
 };
 
 /* Write the plot as a PNG. font NULL: DejaVu Sans. Returns 0 or -1 with err. */
-int taxis_sweep_plot_write(const struct taxis_sweep_plot *p, const char *path, const char *font,
-                           char *err, size_t errlen);
+int taxis_sweep_plot_write(const struct taxis_sweep_plot *p, const char *path, const char *font, char *err,
+                           size_t errlen);
 
 /* One tile of the montage: a frame's PNG and a label under it. */
 struct taxis_montage_tile {

@@ -29,20 +29,20 @@ struct taxis_video {
     AVFormatContext *fmt;
     AVCodecContext *enc;
     AVStream *st;
-    AVFrame *frame;             /* the one reusable yuv420p frame */
+    AVFrame *frame; /* the one reusable yuv420p frame */
     AVPacket *pkt;
     struct SwsContext *sws;
-    uint8_t *pad;               /* even-sized RGBA copy, only for odd input sizes */
-    int in_w, in_h;             /* caller's size */
-    int w, h;                   /* encoded (even) size */
-    int64_t next_pts;           /* in tb, one tick a frame */
-    AVRational tb;              /* 1/fps, the encoders' time base */
-    int gop;                    /* frames a GOP (fps) */
+    uint8_t *pad;                     /* even-sized RGBA copy, only for odd input sizes */
+    int in_w, in_h;                   /* caller's size */
+    int w, h;                         /* encoded (even) size */
+    int64_t next_pts;                 /* in tb, one tick a frame */
+    AVRational tb;                    /* 1/fps, the encoders' time base */
+    int gop;                          /* frames a GOP (fps) */
     struct taxis_video_params params; /* to open each GOP's encoder */
     char preset[32], codec[32];
     long packets;
     int header_written;
-    int flushed;                /* NULL frame sent */
+    int flushed; /* NULL frame sent */
     double convert_ms, encode_ms;
     char codec_name[64];
 };
@@ -57,8 +57,7 @@ static const char *averr(int code, char buf[AV_ERROR_MAX_STRING_SIZE])
 static void seterr(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;
-    if (!err || errlen == 0)
-        return;
+    if (!err || errlen == 0) return;
     va_start(ap, fmt);
     vsnprintf(err, errlen, fmt, ap);
     va_end(ap);
@@ -87,8 +86,7 @@ static void quiet_libav(void)
     }
     char *end;
     long n = strtol(lv, &end, 10);
-    if (end != lv && *end == '\0')
-        av_log_set_level((int)n);
+    if (end != lv && *end == '\0') av_log_set_level((int)n);
 }
 
 /* Configure and open one encoder into v->enc. Returns 0, or an AVERROR with
@@ -115,11 +113,11 @@ static int open_encoder(struct taxis_video *v, const char *name, const struct ta
     }
     c->width = v->w;
     c->height = v->h;
-    c->time_base = (AVRational){1, p->fps};
-    c->framerate = (AVRational){p->fps, 1};
-    c->sample_aspect_ratio = (AVRational){1, 1};
+    c->time_base = (AVRational){ 1, p->fps };
+    c->framerate = (AVRational){ p->fps, 1 };
+    c->sample_aspect_ratio = (AVRational){ 1, 1 };
     c->pix_fmt = AV_PIX_FMT_YUV420P;
-    c->gop_size = p->fps;       /* 1 s GOP = 1 s fragments (x264 defaults to 250) */
+    c->gop_size = p->fps; /* 1 s GOP = 1 s fragments (x264 defaults to 250) */
     c->color_range = AVCOL_RANGE_MPEG;
     c->color_primaries = AVCOL_PRI_BT709;
     c->color_trc = AVCOL_TRC_BT709;
@@ -127,8 +125,7 @@ static int open_encoder(struct taxis_video *v, const char *name, const struct ta
     /* a fixed count unless the caller asks for libavcodec's own choice
      * (video.h: the output depends on it) */
     c->thread_count = p->threads > 0 ? p->threads : p->threads < 0 ? 0 : TAXIS_VIDEO_THREADS;
-    if (v->fmt->oformat->flags & AVFMT_GLOBALHEADER)
-        c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    if (v->fmt->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
 
     ret = 0;
     if (strcmp(name, "libx264") == 0) {
@@ -163,20 +160,19 @@ static int open_encoder(struct taxis_video *v, const char *name, const struct ta
  * is the caller's error, not a reason to fall back to another encoder. */
 static int x264_preset_known(const char *preset)
 {
-    static const char *const names[] = {"ultrafast", "superfast", "veryfast", "faster", "fast",
-                                        "medium",    "slow",      "slower",   "veryslow", "placebo"};
+    static const char *const names[] = { "ultrafast", "superfast", "veryfast", "faster",   "fast",
+                                         "medium",    "slow",      "slower",   "veryslow", "placebo" };
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-        if (strcmp(preset, names[i]) == 0)
-            return 1;
+        if (strcmp(preset, names[i]) == 0) return 1;
     return 0;
 }
 
 /* Try the requested encoder, then libx264, libopenh264, mpeg4. */
-static int open_some_encoder(struct taxis_video *v, const struct taxis_video_params *p,
-                             char *note, size_t notelen, char *err, size_t errlen)
+static int open_some_encoder(struct taxis_video *v, const struct taxis_video_params *p, char *note,
+                             size_t notelen, char *err, size_t errlen)
 {
     const char *wanted = p->codec && *p->codec ? p->codec : DEFAULT_CODEC;
-    const char *order[] = {wanted, "libx264", "libopenh264", "mpeg4"};
+    const char *order[] = { wanted, "libx264", "libopenh264", "mpeg4" };
     char first_why[256] = "", why[256], all[1024] = "";
 
     if (p->crf < 0 || p->crf > 51) {
@@ -193,10 +189,8 @@ static int open_some_encoder(struct taxis_video *v, const struct taxis_video_par
 
     for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
         int dup = 0;
-        for (size_t j = 0; j < i; j++)
-            dup |= strcmp(order[i], order[j]) == 0;
-        if (dup)
-            continue;
+        for (size_t j = 0; j < i; j++) dup |= strcmp(order[i], order[j]) == 0;
+        if (dup) continue;
         why[0] = '\0';
         if (open_encoder(v, order[i], p, why, sizeof why) == 0) {
             if (i > 0 && note && notelen)
@@ -204,8 +198,7 @@ static int open_some_encoder(struct taxis_video *v, const struct taxis_video_par
                          strcmp(v->codec_name, "mpeg4") == 0 ? " (MPEG-4 Part 2, not H.264)" : "");
             return 0;
         }
-        if (i == 0)
-            snprintf(first_why, sizeof first_why, "%s", why);
+        if (i == 0) snprintf(first_why, sizeof first_why, "%s", why);
         size_t n = strlen(all);
         snprintf(all + n, sizeof all - n, "%s%s", n ? "; " : "", why);
     }
@@ -215,10 +208,8 @@ static int open_some_encoder(struct taxis_video *v, const struct taxis_video_par
 
 static void video_free(struct taxis_video *v)
 {
-    if (!v)
-        return;
-    if (v->fmt && !(v->fmt->oformat->flags & AVFMT_NOFILE))
-        avio_closep(&v->fmt->pb);
+    if (!v) return;
+    if (v->fmt && !(v->fmt->oformat->flags & AVFMT_NOFILE)) avio_closep(&v->fmt->pb);
     avformat_free_context(v->fmt);
     avcodec_free_context(&v->enc);
     av_frame_free(&v->frame);
@@ -236,13 +227,12 @@ static int mux_packet(struct taxis_video *v, AVPacket *pkt, char *err, size_t er
 static struct taxis_video *video_new(const struct taxis_video_params *p)
 {
     struct taxis_video *v = calloc(1, sizeof *v);
-    if (!v)
-        return NULL;
+    if (!v) return NULL;
     v->in_w = p->width;
     v->in_h = p->height;
     v->w = (p->width + 1) & ~1;
     v->h = (p->height + 1) & ~1;
-    v->tb = (AVRational){1, p->fps};
+    v->tb = (AVRational){ 1, p->fps };
     v->gop = p->fps;
     v->params = *p;
     snprintf(v->preset, sizeof v->preset, "%s", p->preset ? p->preset : DEFAULT_PRESET);
@@ -361,15 +351,14 @@ static int write_header(struct taxis_video *v, const char *path, char *err, size
 
 /* Open a movie written to path, in the container that `name` implies. */
 static struct taxis_video *video_open_at(const char *path, const char *name,
-                                         const struct taxis_video_params *p, char *note,
-                                         size_t notelen, char *err, size_t errlen)
+                                         const struct taxis_video_params *p, char *note, size_t notelen,
+                                         char *err, size_t errlen)
 {
     char eb[AV_ERROR_MAX_STRING_SIZE];
     struct taxis_video *v = NULL;
     int ret;
 
-    if (note && notelen)
-        note[0] = '\0';
+    if (note && notelen) note[0] = '\0';
     quiet_libav();
     if (!path || !p || p->width <= 0 || p->height <= 0 || p->fps <= 0) {
         seterr(err, errlen, "video: invalid parameters (size %dx%d, fps %d)", p ? p->width : 0,
@@ -387,16 +376,11 @@ static struct taxis_video *video_open_at(const char *path, const char *name,
                averr(ret < 0 ? ret : AVERROR_MUXER_NOT_FOUND, eb));
         goto end;
     }
-    if (open_some_encoder(v, p, note, notelen, err, errlen) < 0)
-        goto end;
-    if (add_stream(v, path, err, errlen) < 0)
-        goto end;
-    if (alloc_frame(v, err, errlen) < 0)
-        goto end;
-    if (open_converter(v, err, errlen) < 0)
-        goto end;
-    if (write_header(v, path, err, errlen) < 0)
-        goto end;
+    if (open_some_encoder(v, p, note, notelen, err, errlen) < 0) goto end;
+    if (add_stream(v, path, err, errlen) < 0) goto end;
+    if (alloc_frame(v, err, errlen) < 0) goto end;
+    if (open_converter(v, err, errlen) < 0) goto end;
+    if (write_header(v, path, err, errlen) < 0) goto end;
     return v;
 
 end:
@@ -404,8 +388,8 @@ end:
     return NULL;
 }
 
-struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p,
-                                     char *note, size_t notelen, char *err, size_t errlen)
+struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_params *p, char *note,
+                                     size_t notelen, char *err, size_t errlen)
 {
     return video_open_at(path, path, p, note, notelen, err, errlen);
 }
@@ -428,7 +412,7 @@ static int avcc_to_annexb(AVPacket *pkt, int size)
         uint32_t len = 0;
         for (int k = 0; k < size; k++) len = len << 8 | *p++;
         if (len > (uint32_t)(end - p)) goto bad;
-        static const uint8_t code[4] = {0, 0, 0, 1};
+        static const uint8_t code[4] = { 0, 0, 0, 1 };
         memcpy(q, code, 4);
         memcpy(q + 4, p, len);
         q += 4 + len;
@@ -500,24 +484,20 @@ end:
     return rc;
 }
 
-struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p,
-                                       long frames, char *note, size_t notelen, char *err,
-                                       size_t errlen)
+struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p, long frames,
+                                       char *note, size_t notelen, char *err, size_t errlen)
 {
     char tmp[1200];
     snprintf(tmp, sizeof tmp, "%s.resume", path);
     if (p->fps <= 0 || frames < 0 || frames % p->fps != 0) {
-        seterr(err, errlen, "video: resume at frame %ld, not at the end of a GOP of %d", frames,
-               p->fps);
+        seterr(err, errlen, "video: resume at frame %ld, not at the end of a GOP of %d", frames, p->fps);
         return NULL;
     }
     struct taxis_video *v = video_open_at(tmp, path, p, note, notelen, err, errlen);
-    if (!v)
-        return NULL;
+    if (!v) return NULL;
     if (remux(v, path, frames, err, errlen) != 0 || rename(tmp, path) != 0) {
-        if (!err[0])
-            seterr(err, errlen, "%s: cannot rename to %s", tmp, path);
-        v->flushed = 1;          /* no trailer for a file that goes */
+        if (!err[0]) seterr(err, errlen, "%s: cannot rename to %s", tmp, path);
+        v->flushed = 1; /* no trailer for a file that goes */
         video_free(v);
         remove(tmp);
         return NULL;
@@ -545,20 +525,18 @@ static int encode(struct taxis_video *v, AVFrame *frame, char *err, size_t errle
 {
     int ret = avcodec_send_frame(v->enc, frame);
     if (ret < 0) {
-        seterr_av(err, errlen, ret, frame ? "video: sending a frame to the encoder"
-                                          : "video: flushing the encoder");
+        seterr_av(err, errlen, ret,
+                  frame ? "video: sending a frame to the encoder" : "video: flushing the encoder");
         return -1;
     }
     for (;;) {
         ret = avcodec_receive_packet(v->enc, v->pkt);
-        if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF)
-            return 0;
+        if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return 0;
         if (ret < 0) {
             seterr_av(err, errlen, ret, "video: encoding");
             return -1;
         }
-        if (mux_packet(v, v->pkt, err, errlen) != 0)
-            return -1;
+        if (mux_packet(v, v->pkt, err, errlen) != 0) return -1;
     }
 }
 
@@ -588,8 +566,7 @@ static const uint8_t *pad_rgba(struct taxis_video *v, const uint8_t *rgba)
         int sy = y < v->in_h ? y : v->in_h - 1;
         uint8_t *row = v->pad + y * stride;
         memcpy(row, rgba + sy * in_stride, in_stride);
-        if (v->w > v->in_w)
-            memcpy(row + in_stride, row + in_stride - 4, 4);
+        if (v->w > v->in_w) memcpy(row + in_stride, row + in_stride - 4, 4);
     }
     return v->pad;
 }
@@ -610,8 +587,8 @@ int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, siz
         return -1;
     }
     const uint8_t *src = v->pad ? pad_rgba(v, rgba) : rgba;
-    const uint8_t *const planes[1] = {src};
-    const int strides[1] = {v->w * 4};
+    const uint8_t *const planes[1] = { src };
+    const int strides[1] = { v->w * 4 };
     ret = sws_scale(v->sws, planes, strides, 0, v->h, v->frame->data, v->frame->linesize);
     if (ret != v->h) {
         seterr(err, errlen, "video: colour conversion returned %d rows of %d", ret, v->h);
@@ -625,8 +602,7 @@ int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, siz
         return -1;
     }
     ret = encode(v, v->frame, err, errlen);
-    if (ret == 0 && v->next_pts % v->gop == 0)
-        ret = end_gop(v, err, errlen);
+    if (ret == 0 && v->next_pts % v->gop == 0) ret = end_gop(v, err, errlen);
     double t2 = now_ms();
     v->convert_ms = t1 - t0;
     v->encode_ms = t2 - t1;
@@ -638,19 +614,16 @@ int taxis_video_close(struct taxis_video *v, char *err, size_t errlen)
     char eb[AV_ERROR_MAX_STRING_SIZE];
     int status = 0, ret;
 
-    if (!v)
-        return 0;
+    if (!v) return 0;
     if (v->header_written) {
         if (!v->flushed) {
             v->flushed = 1;
-            if (v->enc && encode(v, NULL, err, errlen) < 0)
-                status = -1;
+            if (v->enc && encode(v, NULL, err, errlen) < 0) status = -1;
         }
         /* The trailer is written even after an encode error: it closes the
          * last fragment and what was muxed before stays playable. */
         if ((ret = av_write_trailer(v->fmt)) < 0) {
-            if (status == 0)
-                seterr(err, errlen, "video: writing the trailer: %s", averr(ret, eb));
+            if (status == 0) seterr(err, errlen, "video: writing the trailer: %s", averr(ret, eb));
             status = -1;
         }
     }
@@ -664,33 +637,20 @@ int taxis_video_close(struct taxis_video *v, char *err, size_t errlen)
     return status;
 }
 
-const char *taxis_video_codec_name(const struct taxis_video *v)
-{
-    return v ? v->codec_name : "";
-}
+const char *taxis_video_codec_name(const struct taxis_video *v) { return v ? v->codec_name : ""; }
 
-long taxis_video_frames(const struct taxis_video *v)
-{
-    return v ? (long)v->next_pts : 0;
-}
+long taxis_video_frames(const struct taxis_video *v) { return v ? (long)v->next_pts : 0; }
 
-long taxis_video_packets(const struct taxis_video *v)
-{
-    return v ? v->packets : 0;
-}
+long taxis_video_packets(const struct taxis_video *v) { return v ? v->packets : 0; }
 
 void taxis_video_size(const struct taxis_video *v, int *width, int *height)
 {
-    if (width)
-        *width = v ? v->w : 0;
-    if (height)
-        *height = v ? v->h : 0;
+    if (width) *width = v ? v->w : 0;
+    if (height) *height = v ? v->h : 0;
 }
 
 void taxis_video_last_timing(const struct taxis_video *v, double *convert_ms, double *encode_ms)
 {
-    if (convert_ms)
-        *convert_ms = v ? v->convert_ms : 0;
-    if (encode_ms)
-        *encode_ms = v ? v->encode_ms : 0;
+    if (convert_ms) *convert_ms = v ? v->convert_ms : 0;
+    if (encode_ms) *encode_ms = v ? v->encode_ms : 0;
 }

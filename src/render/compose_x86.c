@@ -6,9 +6,8 @@
 #if TAXIS_X86
 #include <immintrin.h>
 
-__attribute__((target("avx2")))
-void taxis_compose_row_avx2(uint8_t *restrict out, const uint8_t *restrict o,
-                            const uint8_t *restrict h, int S)
+__attribute__((target("avx2"))) void taxis_compose_row_avx2(uint8_t *restrict out, const uint8_t *restrict o,
+                                                            const uint8_t *restrict h, int S)
 {
     const __m128i spread = _mm_setr_epi8(3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15);
     const __m128i opaque = _mm_set1_epi32((int)0xff000000u);

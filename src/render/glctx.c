@@ -20,8 +20,8 @@ struct taxis_glctx {
     enum taxis_backend backend;
     int width, height;
     struct taxis_gl gl;
-    uint8_t *pixels;            /* the frame: OSMesa's colour buffer; EGL: a flipped copy */
-    uint8_t *own;               /* the context's own frame buffer (pixels unless lent one) */
+    uint8_t *pixels; /* the frame: OSMesa's colour buffer; EGL: a flipped copy */
+    uint8_t *own;    /* the context's own frame buffer (pixels unless lent one) */
     char info[256];
 
     OSMesaContext osmesa;
@@ -29,7 +29,7 @@ struct taxis_glctx {
 #ifdef TAXIS_HAVE_EGL
     EGLDisplay dpy;
     EGLContext ctx;
-    uint8_t *readback;          /* EGL: bottom-up rows from glReadPixels */
+    uint8_t *readback; /* EGL: bottom-up rows from glReadPixels */
     GLuint fbo, rbo;
 #endif
 };
@@ -39,42 +39,47 @@ typedef void (*proc_fn)(void);
 static int load_table(struct taxis_gl *gl, proc_fn (*lookup)(const char *), char *err, size_t errlen)
 {
     /* Each entry is looked up by name; a missing one is reported by name. */
-#define TAXIS_GL_LOAD(ret, name, args)                                                 \
-    {                                                                                  \
-        proc_fn p = lookup("gl" #name);                                                \
-        if (!p) {                                                                      \
-            snprintf(err, errlen, "GL entry point gl%s not found", #name);             \
-            return -1;                                                                 \
-        }                                                                              \
-        memcpy(&gl->name, &p, sizeof p);                                               \
+#define TAXIS_GL_LOAD(ret, name, args)                                     \
+    {                                                                      \
+        proc_fn p = lookup("gl" #name);                                    \
+        if (!p) {                                                          \
+            snprintf(err, errlen, "GL entry point gl%s not found", #name); \
+            return -1;                                                     \
+        }                                                                  \
+        memcpy(&gl->name, &p, sizeof p);                                   \
     }
     TAXIS_GL_FUNCS(TAXIS_GL_LOAD)
 #undef TAXIS_GL_LOAD
     return 0;
 }
 
-static proc_fn osmesa_lookup(const char *name)
-{
-    return (proc_fn)OSMesaGetProcAddress(name);
-}
+static proc_fn osmesa_lookup(const char *name) { return (proc_fn)OSMesaGetProcAddress(name); }
 
 static void set_info(struct taxis_glctx *c, const char *prefix)
 {
     const GLubyte *ver = c->gl.GetString(GL_VERSION);
     const GLubyte *ren = c->gl.GetString(GL_RENDERER);
-    snprintf(c->info, sizeof c->info, "%s: %s, %s", prefix,
-             ver ? (const char *)ver : "?", ren ? (const char *)ren : "?");
+    snprintf(c->info, sizeof c->info, "%s: %s, %s", prefix, ver ? (const char *)ver : "?",
+             ren ? (const char *)ren : "?");
 }
 
 static int create_osmesa(struct taxis_glctx *c, char *err, size_t errlen)
 {
-    static const int attribs[] = {
-        OSMESA_FORMAT, OSMESA_RGBA,
-        OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
-        OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-        OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3,
-        0
-    };
+    static const int attribs[] = { OSMESA_FORMAT,
+                                   OSMESA_RGBA,
+                                   OSMESA_DEPTH_BITS,
+                                   0,
+                                   OSMESA_STENCIL_BITS,
+                                   0,
+                                   OSMESA_ACCUM_BITS,
+                                   0,
+                                   OSMESA_PROFILE,
+                                   OSMESA_CORE_PROFILE,
+                                   OSMESA_CONTEXT_MAJOR_VERSION,
+                                   3,
+                                   OSMESA_CONTEXT_MINOR_VERSION,
+                                   3,
+                                   0 };
     c->osmesa = OSMesaCreateContextAttribs(attribs, NULL);
     if (!c->osmesa) {
         snprintf(err, errlen, "OSMesa: cannot create an OpenGL 3.3 core context");
@@ -97,12 +102,9 @@ static int create_osmesa(struct taxis_glctx *c, char *err, size_t errlen)
 }
 
 #ifdef TAXIS_HAVE_EGL
-static int egl_display_refs;    /* displays are shared per process: terminate on last free */
+static int egl_display_refs; /* displays are shared per process: terminate on last free */
 
-static proc_fn egl_lookup(const char *name)
-{
-    return (proc_fn)eglGetProcAddress(name);
-}
+static proc_fn egl_lookup(const char *name) { return (proc_fn)eglGetProcAddress(name); }
 
 static int has_ext(const char *list, const char *ext)
 {
@@ -115,8 +117,8 @@ static int has_ext(const char *list, const char *ext)
 static EGLDisplay egl_open_display(char *why, size_t whylen)
 {
     const char *cext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    PFNEGLGETPLATFORMDISPLAYEXTPROC get_display =
-        (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");
+    PFNEGLGETPLATFORMDISPLAYEXTPROC get_display = (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress(
+        "eglGetPlatformDisplayEXT");
     if (!cext || !get_display) {
         snprintf(why, whylen, "no EGL client extensions / eglGetPlatformDisplayEXT");
         return EGL_NO_DISPLAY;
@@ -127,8 +129,8 @@ static EGLDisplay egl_open_display(char *why, size_t whylen)
         if (dpy != EGL_NO_DISPLAY && eglInitialize(dpy, NULL, NULL)) return dpy;
     }
     if (has_ext(cext, "EGL_EXT_platform_device")) {
-        PFNEGLQUERYDEVICESEXTPROC query_devices =
-            (PFNEGLQUERYDEVICESEXTPROC)eglGetProcAddress("eglQueryDevicesEXT");
+        PFNEGLQUERYDEVICESEXTPROC query_devices = (PFNEGLQUERYDEVICESEXTPROC)eglGetProcAddress(
+            "eglQueryDevicesEXT");
         EGLDeviceEXT devs[8];
         EGLint ndev = 0;
         if (query_devices && query_devices(8, devs, &ndev)) {
@@ -138,8 +140,10 @@ static EGLDisplay egl_open_display(char *why, size_t whylen)
             }
         }
     }
-    snprintf(why, whylen, "no surfaceless or device EGL display could be initialised "
-             "(client extensions: %s)", cext);
+    snprintf(why, whylen,
+             "no surfaceless or device EGL display could be initialised "
+             "(client extensions: %s)",
+             cext);
     return EGL_NO_DISPLAY;
 }
 
@@ -163,19 +167,21 @@ static int create_egl(struct taxis_glctx *c, char *err, size_t errlen)
     }
     EGLConfig config = (EGLConfig)0;
     if (!has_ext(dext, "EGL_KHR_no_config_context")) {
-        static const EGLint cattr[] = { EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                        EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE };
+        static const EGLint cattr[] = { EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE,
+                                        EGL_PBUFFER_BIT, EGL_NONE };
         EGLint n = 0;
         if (!eglChooseConfig(c->dpy, cattr, &config, 1, &n) || n < 1) {
             snprintf(err, errlen, "EGL: no config with desktop OpenGL");
             return -1;
         }
     }
-    static const EGLint ctxattr[] = {
-        EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-        EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-        EGL_NONE
-    };
+    static const EGLint ctxattr[] = { EGL_CONTEXT_MAJOR_VERSION,
+                                      3,
+                                      EGL_CONTEXT_MINOR_VERSION,
+                                      3,
+                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                      EGL_NONE };
     c->ctx = eglCreateContext(c->dpy, config, EGL_NO_CONTEXT, ctxattr);
     if (c->ctx == EGL_NO_CONTEXT) {
         snprintf(err, errlen, "EGL: cannot create an OpenGL 3.3 core context (0x%x)", eglGetError());
@@ -211,8 +217,8 @@ static int create_egl(struct taxis_glctx *c, char *err, size_t errlen)
 }
 #endif
 
-struct taxis_glctx *taxis_glctx_create(enum taxis_backend backend, int width, int height,
-                                       char *err, size_t errlen)
+struct taxis_glctx *taxis_glctx_create(enum taxis_backend backend, int width, int height, char *err,
+                                       size_t errlen)
 {
     const char *env = getenv("TAXIS_GL_BACKEND");
     if (env && *env) {
@@ -283,10 +289,7 @@ void taxis_glctx_free(struct taxis_glctx *c)
     free(c);
 }
 
-const struct taxis_gl *taxis_glctx_gl(const struct taxis_glctx *c)
-{
-    return &c->gl;
-}
+const struct taxis_gl *taxis_glctx_gl(const struct taxis_glctx *c) { return &c->gl; }
 
 int taxis_glctx_set_frame(struct taxis_glctx *c, uint8_t *frame)
 {
@@ -313,8 +316,7 @@ void taxis_glctx_bind_target(struct taxis_glctx *c)
         return;
     }
 #ifdef TAXIS_HAVE_EGL
-    if (eglGetCurrentContext() != c->ctx)
-        eglMakeCurrent(c->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, c->ctx);
+    if (eglGetCurrentContext() != c->ctx) eglMakeCurrent(c->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, c->ctx);
     c->gl.BindFramebuffer(GL_FRAMEBUFFER, c->fbo);
 #endif
 }
@@ -329,19 +331,13 @@ uint8_t *taxis_glctx_read(struct taxis_glctx *c)
         c->gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
         c->gl.ReadPixels(0, 0, c->width, c->height, GL_RGBA, GL_UNSIGNED_BYTE, c->readback);
         for (int y = 0; y < c->height; y++)
-            memcpy(c->pixels + (size_t)y * stride,
-                   c->readback + (size_t)(c->height - 1 - y) * stride, stride);
+            memcpy(c->pixels + (size_t)y * stride, c->readback + (size_t)(c->height - 1 - y) * stride,
+                   stride);
     }
 #endif
     return c->pixels;
 }
 
-const char *taxis_glctx_info(const struct taxis_glctx *c)
-{
-    return c->info;
-}
+const char *taxis_glctx_info(const struct taxis_glctx *c) { return c->info; }
 
-enum taxis_backend taxis_glctx_backend(const struct taxis_glctx *c)
-{
-    return c->backend;
-}
+enum taxis_backend taxis_glctx_backend(const struct taxis_glctx *c) { return c->backend; }

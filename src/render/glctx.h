@@ -11,71 +11,71 @@
 #include "taxis/render_options.h"
 
 /* X(return type, name without the gl prefix, parameter list) */
-#define TAXIS_GL_FUNCS(X) \
-    X(void, Viewport, (GLint, GLint, GLsizei, GLsizei)) \
-    X(void, Scissor, (GLint, GLint, GLsizei, GLsizei)) \
-    X(void, ClearColor, (GLfloat, GLfloat, GLfloat, GLfloat)) \
-    X(void, Clear, (GLbitfield)) \
-    X(void, Enable, (GLenum)) \
-    X(void, Disable, (GLenum)) \
-    X(void, BlendFunc, (GLenum, GLenum)) \
-    X(void, BlendFuncSeparate, (GLenum, GLenum, GLenum, GLenum)) \
-    X(void, LineWidth, (GLfloat)) \
-    X(void, Finish, (void)) \
-    X(GLenum, GetError, (void)) \
-    X(const GLubyte *, GetString, (GLenum)) \
-    X(void, GetIntegerv, (GLenum, GLint *)) \
-    X(void, PixelStorei, (GLenum, GLint)) \
-    X(void, ReadPixels, (GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void *)) \
-    X(void, GenVertexArrays, (GLsizei, GLuint *)) \
-    X(void, BindVertexArray, (GLuint)) \
-    X(void, DeleteVertexArrays, (GLsizei, const GLuint *)) \
-    X(void, GenBuffers, (GLsizei, GLuint *)) \
-    X(void, BindBuffer, (GLenum, GLuint)) \
-    X(void, BufferData, (GLenum, GLsizeiptr, const void *, GLenum)) \
-    X(void, BufferSubData, (GLenum, GLintptr, GLsizeiptr, const void *)) \
-    X(void, DeleteBuffers, (GLsizei, const GLuint *)) \
-    X(void, VertexAttribPointer, (GLuint, GLint, GLenum, GLboolean, GLsizei, const void *)) \
-    X(void, EnableVertexAttribArray, (GLuint)) \
-    X(GLuint, CreateShader, (GLenum)) \
-    X(void, ShaderSource, (GLuint, GLsizei, const GLchar *const *, const GLint *)) \
-    X(void, CompileShader, (GLuint)) \
-    X(void, GetShaderiv, (GLuint, GLenum, GLint *)) \
-    X(void, GetShaderInfoLog, (GLuint, GLsizei, GLsizei *, GLchar *)) \
-    X(void, DeleteShader, (GLuint)) \
-    X(GLuint, CreateProgram, (void)) \
-    X(void, AttachShader, (GLuint, GLuint)) \
-    X(void, LinkProgram, (GLuint)) \
-    X(void, GetProgramiv, (GLuint, GLenum, GLint *)) \
-    X(void, GetProgramInfoLog, (GLuint, GLsizei, GLsizei *, GLchar *)) \
-    X(void, DeleteProgram, (GLuint)) \
-    X(void, UseProgram, (GLuint)) \
-    X(GLint, GetUniformLocation, (GLuint, const GLchar *)) \
-    X(void, Uniform1i, (GLint, GLint)) \
-    X(void, Uniform1f, (GLint, GLfloat)) \
-    X(void, Uniform2f, (GLint, GLfloat, GLfloat)) \
-    X(void, Uniform3f, (GLint, GLfloat, GLfloat, GLfloat)) \
-    X(void, Uniform4f, (GLint, GLfloat, GLfloat, GLfloat, GLfloat)) \
-    X(void, GenTextures, (GLsizei, GLuint *)) \
-    X(void, BindTexture, (GLenum, GLuint)) \
-    X(void, ActiveTexture, (GLenum)) \
-    X(void, TexImage2D, (GLenum, GLint, GLint, GLsizei, GLsizei, GLint, GLenum, GLenum, const void *)) \
+#define TAXIS_GL_FUNCS(X)                                                                                 \
+    X(void, Viewport, (GLint, GLint, GLsizei, GLsizei))                                                   \
+    X(void, Scissor, (GLint, GLint, GLsizei, GLsizei))                                                    \
+    X(void, ClearColor, (GLfloat, GLfloat, GLfloat, GLfloat))                                             \
+    X(void, Clear, (GLbitfield))                                                                          \
+    X(void, Enable, (GLenum))                                                                             \
+    X(void, Disable, (GLenum))                                                                            \
+    X(void, BlendFunc, (GLenum, GLenum))                                                                  \
+    X(void, BlendFuncSeparate, (GLenum, GLenum, GLenum, GLenum))                                          \
+    X(void, LineWidth, (GLfloat))                                                                         \
+    X(void, Finish, (void))                                                                               \
+    X(GLenum, GetError, (void))                                                                           \
+    X(const GLubyte *, GetString, (GLenum))                                                               \
+    X(void, GetIntegerv, (GLenum, GLint *))                                                               \
+    X(void, PixelStorei, (GLenum, GLint))                                                                 \
+    X(void, ReadPixels, (GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void *))                         \
+    X(void, GenVertexArrays, (GLsizei, GLuint *))                                                         \
+    X(void, BindVertexArray, (GLuint))                                                                    \
+    X(void, DeleteVertexArrays, (GLsizei, const GLuint *))                                                \
+    X(void, GenBuffers, (GLsizei, GLuint *))                                                              \
+    X(void, BindBuffer, (GLenum, GLuint))                                                                 \
+    X(void, BufferData, (GLenum, GLsizeiptr, const void *, GLenum))                                       \
+    X(void, BufferSubData, (GLenum, GLintptr, GLsizeiptr, const void *))                                  \
+    X(void, DeleteBuffers, (GLsizei, const GLuint *))                                                     \
+    X(void, VertexAttribPointer, (GLuint, GLint, GLenum, GLboolean, GLsizei, const void *))               \
+    X(void, EnableVertexAttribArray, (GLuint))                                                            \
+    X(GLuint, CreateShader, (GLenum))                                                                     \
+    X(void, ShaderSource, (GLuint, GLsizei, const GLchar *const *, const GLint *))                        \
+    X(void, CompileShader, (GLuint))                                                                      \
+    X(void, GetShaderiv, (GLuint, GLenum, GLint *))                                                       \
+    X(void, GetShaderInfoLog, (GLuint, GLsizei, GLsizei *, GLchar *))                                     \
+    X(void, DeleteShader, (GLuint))                                                                       \
+    X(GLuint, CreateProgram, (void))                                                                      \
+    X(void, AttachShader, (GLuint, GLuint))                                                               \
+    X(void, LinkProgram, (GLuint))                                                                        \
+    X(void, GetProgramiv, (GLuint, GLenum, GLint *))                                                      \
+    X(void, GetProgramInfoLog, (GLuint, GLsizei, GLsizei *, GLchar *))                                    \
+    X(void, DeleteProgram, (GLuint))                                                                      \
+    X(void, UseProgram, (GLuint))                                                                         \
+    X(GLint, GetUniformLocation, (GLuint, const GLchar *))                                                \
+    X(void, Uniform1i, (GLint, GLint))                                                                    \
+    X(void, Uniform1f, (GLint, GLfloat))                                                                  \
+    X(void, Uniform2f, (GLint, GLfloat, GLfloat))                                                         \
+    X(void, Uniform3f, (GLint, GLfloat, GLfloat, GLfloat))                                                \
+    X(void, Uniform4f, (GLint, GLfloat, GLfloat, GLfloat, GLfloat))                                       \
+    X(void, GenTextures, (GLsizei, GLuint *))                                                             \
+    X(void, BindTexture, (GLenum, GLuint))                                                                \
+    X(void, ActiveTexture, (GLenum))                                                                      \
+    X(void, TexImage2D, (GLenum, GLint, GLint, GLsizei, GLsizei, GLint, GLenum, GLenum, const void *))    \
     X(void, TexSubImage2D, (GLenum, GLint, GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, const void *)) \
-    X(void, TexParameteri, (GLenum, GLenum, GLint)) \
-    X(void, DeleteTextures, (GLsizei, const GLuint *)) \
-    X(void, DrawArrays, (GLenum, GLint, GLsizei)) \
-    X(void, DrawElements, (GLenum, GLsizei, GLenum, const void *)) \
-    X(void, GenFramebuffers, (GLsizei, GLuint *)) \
-    X(void, BindFramebuffer, (GLenum, GLuint)) \
-    X(void, DeleteFramebuffers, (GLsizei, const GLuint *)) \
-    X(GLenum, CheckFramebufferStatus, (GLenum)) \
-    X(void, GenRenderbuffers, (GLsizei, GLuint *)) \
-    X(void, BindRenderbuffer, (GLenum, GLuint)) \
-    X(void, RenderbufferStorage, (GLenum, GLenum, GLsizei, GLsizei)) \
-    X(void, FramebufferRenderbuffer, (GLenum, GLenum, GLenum, GLuint)) \
+    X(void, TexParameteri, (GLenum, GLenum, GLint))                                                       \
+    X(void, DeleteTextures, (GLsizei, const GLuint *))                                                    \
+    X(void, DrawArrays, (GLenum, GLint, GLsizei))                                                         \
+    X(void, DrawElements, (GLenum, GLsizei, GLenum, const void *))                                        \
+    X(void, GenFramebuffers, (GLsizei, GLuint *))                                                         \
+    X(void, BindFramebuffer, (GLenum, GLuint))                                                            \
+    X(void, DeleteFramebuffers, (GLsizei, const GLuint *))                                                \
+    X(GLenum, CheckFramebufferStatus, (GLenum))                                                           \
+    X(void, GenRenderbuffers, (GLsizei, GLuint *))                                                        \
+    X(void, BindRenderbuffer, (GLenum, GLuint))                                                           \
+    X(void, RenderbufferStorage, (GLenum, GLenum, GLsizei, GLsizei))                                      \
+    X(void, FramebufferRenderbuffer, (GLenum, GLenum, GLenum, GLuint))                                    \
     X(void, DeleteRenderbuffers, (GLsizei, const GLuint *))
 
-#define TAXIS_GL_MEMBER(ret, name, args) ret (APIENTRY *name) args;
+#define TAXIS_GL_MEMBER(ret, name, args) ret(APIENTRY *name) args;
 struct taxis_gl {
     TAXIS_GL_FUNCS(TAXIS_GL_MEMBER)
 };
@@ -86,8 +86,8 @@ struct taxis_glctx;
 /* Create a width x height context with the given backend; the environment
  * variable TAXIS_GL_BACKEND=osmesa|egl overrides it. The context is current
  * on return, with its target framebuffer bound. Returns NULL, err filled. */
-struct taxis_glctx *taxis_glctx_create(enum taxis_backend backend, int width, int height,
-                                       char *err, size_t errlen);
+struct taxis_glctx *taxis_glctx_create(enum taxis_backend backend, int width, int height, char *err,
+                                       size_t errlen);
 void taxis_glctx_free(struct taxis_glctx *c);
 
 /* Entry points loaded for this context. */

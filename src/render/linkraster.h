@@ -23,10 +23,13 @@ struct taxis_seg {
  * spans: band b holds items[start[b] .. start[b + 1]), in item order, so a
  * band's pixels are drawn (or tested) by one thread in item order. */
 struct taxis_row_bands {
-    size_t nb;                          /* bands */
-    size_t *start; size_t start_cap;    /* nb + 1; start[nb]: entries */
-    unsigned *items; size_t items_cap;
-    size_t *part; size_t part_cap;      /* per thread and band: counts, then places */
+    size_t nb; /* bands */
+    size_t *start;
+    size_t start_cap; /* nb + 1; start[nb]: entries */
+    unsigned *items;
+    size_t items_cap;
+    size_t *part;
+    size_t part_cap; /* per thread and band: counts, then places */
 };
 
 /* Bins the n items whose rows are span[2k] .. span[2k + 1] (span[2k + 1] <
@@ -50,9 +53,8 @@ void taxis_link_raster_set_interrupt(struct taxis_link_raster *lr, const atomic_
  * each pixel is blended by one thread in segment order, so the bytes are the
  * same for any thread count. *rows_lo, *rows_hi get the rows touched
  * (lo > hi: none). Returns 0, or -1 out of memory, or 1 interrupted. */
-int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S,
-                           const struct taxis_seg *seg, size_t n, double width,
-                           int *rows_lo, int *rows_hi);
+int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
+                           size_t n, double width, int *rows_lo, int *rows_hi);
 
 /* One particle disc: centre in layer pixels, colour (straight, not
  * premultiplied). */
@@ -69,8 +71,7 @@ struct taxis_disc {
  * the OpenMP threads like the links, so the bytes are the same for any
  * thread count. *rows_lo, *rows_hi widen to the rows touched. Returns 0,
  * or -1 out of memory, or 1 interrupted. */
-int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S,
-                            const struct taxis_disc *d, size_t n, double radius,
-                            int *rows_lo, int *rows_hi);
+int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_disc *d,
+                            size_t n, double radius, int *rows_lo, int *rows_hi);
 
 #endif

@@ -56,10 +56,10 @@ static inline void blend(uint8_t *q, const uint32_t c[3], float cov)
 /* A segment in the frame of its major axis u (x for an x-major segment,
  * y otherwise) and minor axis v. */
 struct seg_frame {
-    int ulo, uhi;                    /* the major pixels whose centres lie between the ends */
-    double u0, v0, m, hs;            /* first end, minor per major pixel, minor half extent */
-    float fr, fw;                    /* reach, across per minor pixel */
-    uint32_t c[3], word;             /* colour; as an RGBA word, alpha 255 */
+    int ulo, uhi;         /* the major pixels whose centres lie between the ends */
+    double u0, v0, m, hs; /* first end, minor per major pixel, minor half extent */
+    float fr, fw;         /* reach, across per minor pixel */
+    uint32_t c[3], word;  /* colour; as an RGBA word, alpha 255 */
 };
 
 /* Pixel (u, v)'s coverage: reach - |offset across the centre line| w. */
@@ -71,8 +71,8 @@ static inline float seg_cov(const struct seg_frame *f, int u, int v)
 
 /* An x-major tile of tw columns from ut: its last column *ue and the rows
  * [*va, *vb] (within [r0, r1]) its pixels of positive coverage can lie on. */
-static inline void tile_span(const struct seg_frame *f, int ut, int tw, int r0, int r1, int *ue,
-                             int *va, int *vb)
+static inline void tile_span(const struct seg_frame *f, int ut, int tw, int r0, int r1, int *ue, int *va,
+                             int *vb)
 {
     *ue = ut + tw - 1 < f->uhi ? ut + tw - 1 : f->uhi;
     const double la = f->v0 + (ut + 0.5 - f->u0) * f->m, lb = f->v0 + (*ue + 0.5 - f->u0) * f->m;
@@ -93,14 +93,14 @@ struct taxis_raster_loops {
     void (*seg_xmajor)(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1);
     /* a small disc as one window of win pixels a row from column i0 (NULL:
      * row by row with disc_run) */
-    void (*disc_window)(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0, int win,
-                        int r0, int r1);
+    void (*disc_window)(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0, int win, int r0,
+                        int r1);
     /* pixels i0..i1 of one row of a disc */
     void (*disc_run)(uint8_t *row, const float base[3], float rad, int rim, float cx, float dy, int i0,
                      int i1);
 };
 
-enum { DISC_WIN = 16 };     /* the widest disc window */
+enum { DISC_WIN = 16 }; /* the widest disc window */
 
 #if TAXIS_X86
 extern const struct taxis_raster_loops taxis_raster_loops_avx2, taxis_raster_loops_avx512;

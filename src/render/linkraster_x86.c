@@ -11,8 +11,7 @@
  * word k of col4 (straight RGB, alpha byte 255) at the 8-bit alpha in byte
  * k of a4, blend()'s formula in sixteen 16-bit lanes. Alpha 0 leaves a
  * pixel's bits as they are, alpha 255 gives the colour itself. */
-__attribute__((target("avx2")))
-static inline void blend4_avx2(uint8_t *q, __m128i a4, __m128i col4)
+__attribute__((target("avx2"))) static inline void blend4_avx2(uint8_t *q, __m128i a4, __m128i col4)
 {
     const __m128i spread = _mm_setr_epi8(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
     const __m256i av = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(a4, spread));
@@ -22,12 +21,12 @@ static inline void blend4_avx2(uint8_t *q, __m128i a4, __m128i col4)
                                  _mm256_mullo_epi16(qv, _mm256_sub_epi16(_mm256_set1_epi16(255), av)));
     x = _mm256_add_epi16(x, _mm256_set1_epi16(128));
     x = _mm256_srli_epi16(_mm256_add_epi16(x, _mm256_srli_epi16(x, 8)), 8);
-    _mm_storeu_si128((__m128i *)q, _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1)));
+    _mm_storeu_si128((__m128i *)q,
+                     _mm_packus_epi16(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1)));
 }
 
 /* the same for eight pixels: alphas and colour words in 32-bit lanes */
-__attribute__((target("avx2")))
-static inline void blend8_avx2(uint8_t *q, __m256i a, __m256i col)
+__attribute__((target("avx2"))) static inline void blend8_avx2(uint8_t *q, __m256i a, __m256i col)
 {
     /* the eight alphas as bytes: 32 -> 16 -> 8 bits (values <= 255) */
     const __m128i a16 = _mm_packus_epi32(_mm256_castsi256_si128(a), _mm256_extracti128_si256(a, 1));
@@ -38,34 +37,38 @@ static inline void blend8_avx2(uint8_t *q, __m256i a, __m256i col)
 
 /* blend()'s 8-bit alpha of coverage cov, eight lanes: 0 for cov <= 0, 255
  * for cov >= 1, else cov 255 + 1/2 truncated. */
-__attribute__((target("avx2")))
-static inline __m256i alpha8_avx2(__m256 cov)
+__attribute__((target("avx2"))) static inline __m256i alpha8_avx2(__m256 cov)
 {
     const __m256 one = _mm256_set1_ps(1.0f);
-    __m256i a = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(cov, _mm256_set1_ps(255.0f)),
-                                                  _mm256_set1_ps(0.5f)));
-    a = _mm256_blendv_epi8(a, _mm256_set1_epi32(255), _mm256_castps_si256(_mm256_cmp_ps(cov, one, _CMP_GE_OQ)));
+    __m256i a = _mm256_cvttps_epi32(
+        _mm256_add_ps(_mm256_mul_ps(cov, _mm256_set1_ps(255.0f)), _mm256_set1_ps(0.5f)));
+    a = _mm256_blendv_epi8(a, _mm256_set1_epi32(255),
+                           _mm256_castps_si256(_mm256_cmp_ps(cov, one, _CMP_GE_OQ)));
     return _mm256_andnot_si256(_mm256_castps_si256(_mm256_cmp_ps(cov, _mm256_setzero_ps(), _CMP_LE_OQ)), a);
 }
 
 /* 'over' of sixteen pixels dst (64 bytes, from any rows) with alphas al
  * and colour words `words` (32-bit lanes), blend4's integer steps in
  * 16-bit lanes; returns the sixteen pixels. */
-__attribute__((target("avx512f,avx512bw")))
-static inline __m512i over16_avx512(__m512i dst, __m512i al, __m512i words)
+__attribute__((target("avx512f,avx512bw"))) static inline __m512i over16_avx512(__m512i dst, __m512i al,
+                                                                                __m512i words)
 {
-    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0,
-                                           12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0);
+    const __m512i spread = _mm512_set_epi8(12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0, 12, 12, 12, 12,
+                                           8, 8, 8, 8, 4, 4, 4, 4, 0, 0, 0, 0, 12, 12, 12, 12, 8, 8, 8, 8, 4,
+                                           4, 4, 4, 0, 0, 0, 0, 12, 12, 12, 12, 8, 8, 8, 8, 4, 4, 4, 4, 0, 0,
+                                           0, 0);
     const __m512i c255 = _mm512_set1_epi16(255), c128 = _mm512_set1_epi16(128);
     const __m512i a4 = _mm512_shuffle_epi8(al, spread);
     __m256i out[2];
     for (int h = 0; h < 2; h++) {
-        const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1) : _mm512_castsi512_si256(a4));
-        const __m512i cv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(words, 1) : _mm512_castsi512_si256(words));
-        const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1) : _mm512_castsi512_si256(dst));
-        __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av), _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
+        const __m512i av = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(a4, 1)
+                                                  : _mm512_castsi512_si256(a4));
+        const __m512i cv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(words, 1)
+                                                  : _mm512_castsi512_si256(words));
+        const __m512i dv = _mm512_cvtepu8_epi16(h ? _mm512_extracti64x4_epi64(dst, 1)
+                                                  : _mm512_castsi512_si256(dst));
+        __m512i x = _mm512_add_epi16(_mm512_mullo_epi16(cv, av),
+                                     _mm512_mullo_epi16(dv, _mm512_sub_epi16(c255, av)));
         x = _mm512_add_epi16(x, c128);
         x = _mm512_srli_epi16(_mm512_add_epi16(x, _mm512_srli_epi16(x, 8)), 8);
         out[h] = _mm512_cvtepi16_epi8(x);
@@ -74,17 +77,17 @@ static inline __m512i over16_avx512(__m512i dst, __m512i al, __m512i words)
 }
 
 /* alpha8_avx2's steps on sixteen lanes of coverage */
-__attribute__((target("avx512f,avx512bw")))
-static inline __m512i alpha16_avx512(__m512 cov)
+__attribute__((target("avx512f,avx512bw"))) static inline __m512i alpha16_avx512(__m512 cov)
 {
-    __m512i a = _mm512_cvttps_epi32(_mm512_add_ps(_mm512_mul_ps(cov, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f)));
-    a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(cov, _mm512_set1_ps(1.0f), _CMP_GE_OQ), _mm512_set1_epi32(255));
+    __m512i a = _mm512_cvttps_epi32(
+        _mm512_add_ps(_mm512_mul_ps(cov, _mm512_set1_ps(255.0f)), _mm512_set1_ps(0.5f)));
+    a = _mm512_mask_mov_epi32(a, _mm512_cmp_ps_mask(cov, _mm512_set1_ps(1.0f), _CMP_GE_OQ),
+                              _mm512_set1_epi32(255));
     return _mm512_maskz_mov_epi32(_mm512_cmp_ps_mask(cov, _mm512_setzero_ps(), _CMP_GT_OQ), a);
 }
 
 /* y-major row u: the eight pixels from column va, AVX2 */
-__attribute__((target("avx2")))
-static void seg_row_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
+__attribute__((target("avx2"))) static void seg_row_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
 {
     const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
     const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0), k1 = _mm256_setr_pd(4.0, 5.0, 6.0, 7.0);
@@ -98,12 +101,13 @@ static void seg_row_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
 }
 
 /* y-major row u: the four pixels from column va */
-__attribute__((target("avx2")))
-static void seg_row4_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
+__attribute__((target("avx2"))) static void seg_row4_avx2(uint8_t *q, const struct seg_frame *f, int u,
+                                                          int va)
 {
     const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
     const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
-    const __m128 off = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(va + 0.5), k0), _mm256_set1_pd(vl)));
+    const __m128 off = _mm256_cvtpd_ps(
+        _mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(va + 0.5), k0), _mm256_set1_pd(vl)));
     const __m128 absoff = _mm_andnot_ps(_mm_set1_ps(-0.0f), off);
     const __m128 cov = _mm_sub_ps(_mm_set1_ps(f->fr), _mm_mul_ps(absoff, _mm_set1_ps(f->fw)));
     const __m256i a = alpha8_avx2(_mm256_castps128_ps256(cov));
@@ -112,8 +116,8 @@ static void seg_row4_avx2(uint8_t *q, const struct seg_frame *f, int u, int va)
 }
 
 /* x-major tile: columns ut .. ut + 7 (those past uhi masked) on row v, AVX2 */
-__attribute__((target("avx2")))
-static void seg_tile_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, int v)
+__attribute__((target("avx2"))) static void seg_tile_row_avx2(uint8_t *q, const struct seg_frame *f, int ut,
+                                                              int v)
 {
     const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0), k1 = _mm256_setr_pd(4.0, 5.0, 6.0, 7.0);
     const __m256d ub = _mm256_set1_pd(ut + 0.5), vu0 = _mm256_set1_pd(f->u0);
@@ -121,52 +125,52 @@ static void seg_tile_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, int
     /* vl = v0 + ((u + 0.5) - u0) m, then (v + 0.5) - vl, as seg_cov */
     const __m256d l0 = _mm256_add_pd(vv0, _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(ub, k0), vu0), vm));
     const __m256d l1 = _mm256_add_pd(vv0, _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(ub, k1), vu0), vm));
-    const __m256 off = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_sub_pd(vc, l1)), _mm256_cvtpd_ps(_mm256_sub_pd(vc, l0)));
+    const __m256 off = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_sub_pd(vc, l1)),
+                                       _mm256_cvtpd_ps(_mm256_sub_pd(vc, l0)));
     const __m256 absoff = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), off);
     const __m256 cov = _mm256_sub_ps(_mm256_set1_ps(f->fr), _mm256_mul_ps(absoff, _mm256_set1_ps(f->fw)));
-    const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(f->uhi - ut + 1), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    const __m256i lanes = _mm256_cmpgt_epi32(_mm256_set1_epi32(f->uhi - ut + 1),
+                                             _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
     blend8_avx2(q, _mm256_and_si256(alpha8_avx2(cov), lanes), _mm256_set1_epi32((int)f->word));
 }
 /* x-major tile of four columns ut .. ut + 3 on row v */
-__attribute__((target("avx2")))
-static void seg_tile4_row_avx2(uint8_t *q, const struct seg_frame *f, int ut, int v)
+__attribute__((target("avx2"))) static void seg_tile4_row_avx2(uint8_t *q, const struct seg_frame *f, int ut,
+                                                               int v)
 {
     const __m256d k0 = _mm256_setr_pd(0.0, 1.0, 2.0, 3.0);
-    const __m256d l0 = _mm256_add_pd(_mm256_set1_pd(f->v0),
-                                     _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(ut + 0.5), k0),
-                                                                 _mm256_set1_pd(f->u0)),
-                                                   _mm256_set1_pd(f->m)));
+    const __m256d l0 = _mm256_add_pd(
+        _mm256_set1_pd(f->v0),
+        _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(_mm256_set1_pd(ut + 0.5), k0), _mm256_set1_pd(f->u0)),
+                      _mm256_set1_pd(f->m)));
     const __m128 off = _mm256_cvtpd_ps(_mm256_sub_pd(_mm256_set1_pd(v + 0.5), l0));
     const __m128 absoff = _mm_andnot_ps(_mm_set1_ps(-0.0f), off);
     const __m128 cov = _mm_sub_ps(_mm_set1_ps(f->fr), _mm_mul_ps(absoff, _mm_set1_ps(f->fw)));
     __m256i a = alpha8_avx2(_mm256_castps128_ps256(cov));
-    a = _mm256_and_si256(a, _mm256_cmpgt_epi32(_mm256_set1_epi32(f->uhi - ut + 1), _mm256_setr_epi32(0, 1, 2, 3, 8, 8, 8, 8)));
+    a = _mm256_and_si256(
+        a, _mm256_cmpgt_epi32(_mm256_set1_epi32(f->uhi - ut + 1), _mm256_setr_epi32(0, 1, 2, 3, 8, 8, 8, 8)));
     const __m128i a16 = _mm_packus_epi32(_mm256_castsi256_si128(a), _mm_setzero_si128());
     blend4_avx2(q, _mm_packus_epi16(a16, _mm_setzero_si128()), _mm_set1_epi32((int)f->word));
 }
 
 /* The AVX2 loops of draw_segment (so that the windows inline into them):
  * y-major rows u0..u1, x-major tiles of tw columns over rows r0..r1. */
-__attribute__((target("avx2")))
-static void seg_ymajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int u0, int u1)
+__attribute__((target("avx2"))) static void seg_ymajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f,
+                                                            int u0, int u1)
 {
     for (int u = u0; u <= u1; u++) {
         const double vl = f->v0 + (u + 0.5 - f->u0) * f->m;
         int va = taxis_ifloor(vl - f->hs - 0.5) + 1, vb = taxis_ifloor(vl + f->hs - 0.5);
         uint8_t *row = rgba + (size_t)u * S * 4;
-        if (va >= 0 && va + 4 <= S && vb - va < 4)
-            seg_row4_avx2(row + (size_t)va * 4, f, u, va);
-        else if (va >= 0 && va + 8 <= S && vb - va < 8)
-            seg_row_avx2(row + (size_t)va * 4, f, u, va);
-        else
-            taxis_seg_row_plain(rgba, S, f, u);
+        if (va >= 0 && va + 4 <= S && vb - va < 4) seg_row4_avx2(row + (size_t)va * 4, f, u, va);
+        else if (va >= 0 && va + 8 <= S && vb - va < 8) seg_row_avx2(row + (size_t)va * 4, f, u, va);
+        else taxis_seg_row_plain(rgba, S, f, u);
     }
 }
 
 /* 'over' of four runs of four pixels (16 bytes at each of q[0..3], any
  * rows) with the sixteen alphas al and colour words `words`, AVX-512. */
-__attribute__((target("avx512f,avx512bw")))
-static inline void over16_runs4_avx512(uint8_t *const q[4], __m512i al, __m512i words)
+__attribute__((target("avx512f,avx512bw"))) static inline void over16_runs4_avx512(uint8_t *const q[4],
+                                                                                   __m512i al, __m512i words)
 {
     __m512i dst = _mm512_castsi128_si512(_mm_loadu_si128((const __m128i *)q[0]));
     dst = _mm512_inserti32x4(dst, _mm_loadu_si128((const __m128i *)q[1]), 1);
@@ -184,8 +188,8 @@ static inline void over16_runs4_avx512(uint8_t *const q[4], __m512i al, __m512i 
  * pixels are one vector (offsets in double as seg_row4_avx2 computes them,
  * coverage in float, 'over' in 16-bit lanes: the same operations, so the
  * same bytes); other rows go the AVX2 way. */
-__attribute__((target("avx512f,avx512bw")))
-static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
+__attribute__((target("avx512f,avx512bw"))) static void seg_ymajor_avx512(uint8_t *rgba, int S,
+                                                                          const struct seg_frame *f)
 {
     const __m256d half = _mm256_set1_pd(0.5), vu0 = _mm256_set1_pd(f->u0);
     const __m256d vv0 = _mm256_set1_pd(f->v0), vm = _mm256_set1_pd(f->m), vhs = _mm256_set1_pd(f->hs);
@@ -197,11 +201,12 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
     int u = f->ulo;
     for (; u + 3 <= f->uhi; u += 4) {
         /* vl = v0 + ((u + 0.5) - u0) m and the runs [va, vb], four rows */
-        const __m256d uc = _mm256_add_pd(_mm256_cvtepi32_pd(_mm_add_epi32(_mm_set1_epi32(u),
-                                                                         _mm_setr_epi32(0, 1, 2, 3))), half);
+        const __m256d uc = _mm256_add_pd(
+            _mm256_cvtepi32_pd(_mm_add_epi32(_mm_set1_epi32(u), _mm_setr_epi32(0, 1, 2, 3))), half);
         const __m256d vl = _mm256_add_pd(vv0, _mm256_mul_pd(_mm256_sub_pd(uc, vu0), vm));
-        const __m128i va = _mm_add_epi32(_mm256_cvttpd_epi32(_mm256_floor_pd(_mm256_sub_pd(_mm256_sub_pd(vl, vhs), half))),
-                                         _mm_set1_epi32(1));
+        const __m128i va = _mm_add_epi32(
+            _mm256_cvttpd_epi32(_mm256_floor_pd(_mm256_sub_pd(_mm256_sub_pd(vl, vhs), half))),
+            _mm_set1_epi32(1));
         const __m128i vb = _mm256_cvttpd_epi32(_mm256_floor_pd(_mm256_sub_pd(_mm256_add_pd(vl, vhs), half)));
         int a[4], b[4];
         _mm_storeu_si128((__m128i *)a, va);
@@ -209,7 +214,7 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
         int ok = 1;
         for (int k = 0; k < 4; k++) ok &= (a[k] >= 0) & (a[k] + 4 <= S) & (b[k] - a[k] < 4);
         if (!ok) {
-            seg_ymajor_avx2(rgba, S, f, u, u + 3);   /* these four rows the AVX2 way */
+            seg_ymajor_avx2(rgba, S, f, u, u + 3); /* these four rows the AVX2 way */
             continue;
         }
         /* offsets (va + 0.5) + p - vl in double, rows 0-1 then 2-3 */
@@ -219,10 +224,11 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
                                          _mm512_permutexvar_pd(lo_rows, vl8));
         const __m512d o1 = _mm512_sub_pd(_mm512_add_pd(_mm512_permutexvar_pd(hi_rows, base), p4),
                                          _mm512_permutexvar_pd(hi_rows, vl8));
-        const __m512 off = _mm512_castpd_ps(_mm512_insertf64x4(
-            _mm512_castpd256_pd512(_mm256_castps_pd(_mm512_cvtpd_ps(o0))), _mm256_castps_pd(_mm512_cvtpd_ps(o1)), 1));
-        const __m512 absoff = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(off),
-                                                                   _mm512_set1_epi32(0x7fffffff)));
+        const __m512 off = _mm512_castpd_ps(
+            _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(_mm512_cvtpd_ps(o0))),
+                               _mm256_castps_pd(_mm512_cvtpd_ps(o1)), 1));
+        const __m512 absoff = _mm512_castsi512_ps(
+            _mm512_and_si512(_mm512_castps_si512(off), _mm512_set1_epi32(0x7fffffff)));
         const __m512 cov = _mm512_sub_ps(fr, _mm512_mul_ps(absoff, fw));
         const __m512i al = alpha16_avx512(cov);
         uint8_t *q[4];
@@ -232,8 +238,8 @@ static void seg_ymajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f)
     seg_ymajor_avx2(rgba, S, f, u, f->uhi);
 }
 
-__attribute__((target("avx2")))
-static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
+__attribute__((target("avx2"))) static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f,
+                                                            int tw, int r0, int r1)
 {
     for (int ut = f->ulo; ut <= f->uhi; ut += tw) {
         int ue, va, vb;
@@ -254,8 +260,8 @@ static void seg_xmajor_avx2(uint8_t *rgba, int S, const struct seg_frame *f, int
  * of eight columns) or four (tiles of four) as one vector of sixteen
  * pixels, with seg_tile_row_avx2's expressions (the centre line's height
  * at each column once a tile); a last odd row goes the AVX2 way. */
-__attribute__((target("avx512f,avx512bw")))
-static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
+__attribute__((target("avx512f,avx512bw"))) static void
+seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r0, int r1)
 {
     const __m512 fr = _mm512_set1_ps(f->fr), fw = _mm512_set1_ps(f->fw);
     const __m512i absmask = _mm512_set1_epi32(0x7fffffff);
@@ -270,12 +276,13 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
         }
         /* the centre line's height l at the tile's columns, each column
          * twice over (eight lanes: columns 0-7, or 0-3 twice) */
-        const __m512d k = tw == 8 ? _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7) : _mm512_setr_pd(0, 1, 2, 3, 0, 1, 2, 3);
-        const __m512d l = _mm512_add_pd(_mm512_set1_pd(f->v0),
-                                        _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_set1_pd(ut + 0.5), k),
-                                                                    _mm512_set1_pd(f->u0)),
-                                                      _mm512_set1_pd(f->m)));
-        const int live = f->uhi - ut + 1;   /* columns ut .. uhi are the segment's */
+        const __m512d k = tw == 8 ? _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7)
+                                  : _mm512_setr_pd(0, 1, 2, 3, 0, 1, 2, 3);
+        const __m512d l = _mm512_add_pd(
+            _mm512_set1_pd(f->v0),
+            _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(_mm512_set1_pd(ut + 0.5), k), _mm512_set1_pd(f->u0)),
+                          _mm512_set1_pd(f->m)));
+        const int live = f->uhi - ut + 1; /* columns ut .. uhi are the segment's */
         const __m512i col = tw == 8 ? _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7)
                                     : _mm512_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
         const __mmask16 cols = _mm512_cmpgt_epi32_mask(_mm512_set1_epi32(live), col);
@@ -291,8 +298,8 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
             } else {
                 c0 = _mm512_setr_pd(v + 0.5, v + 0.5, v + 0.5, v + 0.5, (v + 1) + 0.5, (v + 1) + 0.5,
                                     (v + 1) + 0.5, (v + 1) + 0.5);
-                c1 = _mm512_setr_pd((v + 2) + 0.5, (v + 2) + 0.5, (v + 2) + 0.5, (v + 2) + 0.5,
-                                    (v + 3) + 0.5, (v + 3) + 0.5, (v + 3) + 0.5, (v + 3) + 0.5);
+                c1 = _mm512_setr_pd((v + 2) + 0.5, (v + 2) + 0.5, (v + 2) + 0.5, (v + 2) + 0.5, (v + 3) + 0.5,
+                                    (v + 3) + 0.5, (v + 3) + 0.5, (v + 3) + 0.5);
             }
             const __m512 off = _mm512_castpd_ps(_mm512_insertf64x4(
                 _mm512_castpd256_pd512(_mm256_castps_pd(_mm512_cvtpd_ps(_mm512_sub_pd(c0, l)))),
@@ -328,9 +335,8 @@ static void seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, i
  * alpha 255, which gives the colour itself as the plain store does; so
  * the bytes are disc_run's. */
 
-__attribute__((target("avx2")))
-static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0,
-                          int win, int r0, int r1)
+__attribute__((target("avx2"))) static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d,
+                                                          float rad, int i0, int win, int r0, int r1)
 {
     const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
     const __m256 vout = _mm256_set1_ps(outer), vin = _mm256_set1_ps(inner), one = _mm256_set1_ps(1.0f);
@@ -342,8 +348,8 @@ static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, floa
         const float dy = (float)j + 0.5f - d->y, dy2 = dy * dy;
         uint8_t *q = rgba + ((size_t)j * S + (size_t)i0) * 4;
         for (int h = 0; h < win; h += 8) {
-            const __m256 col = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(i0 + h),
-                                                   _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+            const __m256 col = _mm256_cvtepi32_ps(
+                _mm256_add_epi32(_mm256_set1_epi32(i0 + h), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
             const __m256 dx = _mm256_sub_ps(_mm256_add_ps(col, half), vcx);
             const __m256 dist = _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_set1_ps(dy2)));
             __m256 v = _mm256_min_ps(_mm256_sub_ps(vout, dist), one);
@@ -367,9 +373,8 @@ static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d, floa
  * values) and two of 16-bit lanes for 'over' (blend4's integer steps), and
  * 32 registers hold every constant: the AVX2 version spills, and its disc
  * raster was bound by the arithmetic. The same bytes. */
-__attribute__((target("avx512f,avx512bw")))
-static void draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc *d, float rad,
-                                   int i0, int r0, int r1)
+__attribute__((target("avx512f,avx512bw"))) static void
+draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0, int r0, int r1)
 {
     const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
     const __m512 vout = _mm512_set1_ps(outer), vin = _mm512_set1_ps(inner), one = _mm512_set1_ps(1.0f);
@@ -402,28 +407,27 @@ static void draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc
 
 /* The table entries: the y-major rows from the frame's range; the disc
  * windows of 16 in AVX-512 where that table is chosen. */
-__attribute__((target("avx2")))
-static void seg_ymajor_rows_avx2(uint8_t *rgba, int S, const struct seg_frame *f)
+__attribute__((target("avx2"))) static void seg_ymajor_rows_avx2(uint8_t *rgba, int S,
+                                                                 const struct seg_frame *f)
 {
     seg_ymajor_avx2(rgba, S, f, f->ulo, f->uhi);
 }
 
-__attribute__((target("avx512f,avx512bw")))
-static void disc_window_avx512(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0,
-                               int win, int r0, int r1)
+__attribute__((target("avx512f,avx512bw"))) static void disc_window_avx512(uint8_t *rgba, int S,
+                                                                           const struct taxis_disc *d,
+                                                                           float rad, int i0, int win, int r0,
+                                                                           int r1)
 {
     if (win == 16) draw_disc_win16_avx512(rgba, S, d, rad, i0, r0, r1);
     else draw_disc_win(rgba, S, d, rad, i0, win, r0, r1);
 }
 
 /* disc_run (linkraster.c) built for AVX2 */
-void taxis_disc_run_avx2(uint8_t *row, const float base[3], float rad, int rim, float cx, float dy,
-                         int i0, int i1);
+void taxis_disc_run_avx2(uint8_t *row, const float base[3], float rad, int rim, float cx, float dy, int i0,
+                         int i1);
 
-const struct taxis_raster_loops taxis_raster_loops_avx2 = {
-    seg_ymajor_rows_avx2, seg_xmajor_avx2, draw_disc_win, taxis_disc_run_avx2
-};
-const struct taxis_raster_loops taxis_raster_loops_avx512 = {
-    seg_ymajor_avx512, seg_xmajor_avx512, disc_window_avx512, taxis_disc_run_avx2
-};
+const struct taxis_raster_loops taxis_raster_loops_avx2 = { seg_ymajor_rows_avx2, seg_xmajor_avx2,
+                                                            draw_disc_win, taxis_disc_run_avx2 };
+const struct taxis_raster_loops taxis_raster_loops_avx512 = { seg_ymajor_avx512, seg_xmajor_avx512,
+                                                              disc_window_avx512, taxis_disc_run_avx2 };
 #endif

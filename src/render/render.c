@@ -19,7 +19,7 @@ void taxis_render_options_defaults(struct taxis_render_options *o)
     struct taxis_scene s;
     taxis_scene_defaults(&s);
     taxis_render_options_from_scene(o, &s);
-    o->font = "";                       /* not pointers into the local scene */
+    o->font = ""; /* not pointers into the local scene */
     o->shader_dir = "";
 }
 
@@ -37,7 +37,7 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
     o->range_hi = s->range_hi;
     struct taxis_view v;
     taxis_scene_view(s, &v);
-    o->particle_radius = s->particle_radius * v.zoom;  /* a window is drawn zoom times larger */
+    o->particle_radius = s->particle_radius * v.zoom; /* a window is drawn zoom times larger */
     o->color_by = s->color_by;
     memcpy(o->particle_rgb, s->particle_rgb, sizeof o->particle_rgb);
     o->link_colormap = s->link_colormap;
@@ -56,10 +56,7 @@ void taxis_render_colormap_rgb(enum taxis_colormap map, double t, uint8_t rgb[3]
     memcpy(rgb, table + 4 * k, 3);
 }
 
-void taxis_render_structure_rgb(int id, uint8_t rgb[3])
-{
-    taxis_structure_color(id, rgb);
-}
+void taxis_render_structure_rgb(int id, uint8_t rgb[3]) { taxis_structure_color(id, rgb); }
 
 /* ---- creation ------------------------------------------------------------ */
 
@@ -258,8 +255,8 @@ void taxis_renderer_free(struct taxis_renderer *r)
     if (r->ctx) {
         const struct taxis_gl *gl = r->gl;
         taxis_glctx_bind_target(r->ctx);
-        GLuint progs[6] = { r->prog_heat, r->prog_points, r->prog_links, r->prog_overlay, r->prog_layer,
-                            r->prog_heatlayer };
+        GLuint progs[6] = { r->prog_heat,    r->prog_points, r->prog_links,
+                            r->prog_overlay, r->prog_layer,  r->prog_heatlayer };
         for (size_t i = 0; i < sizeof progs / sizeof progs[0]; i++)
             if (progs[i]) gl->DeleteProgram(progs[i]);
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
@@ -305,7 +302,4 @@ int taxis_render_set_frame(struct taxis_renderer *r, uint8_t *frame)
     return taxis_glctx_set_frame(r->ctx, frame);
 }
 
-const char *taxis_renderer_gl_info(const struct taxis_renderer *r)
-{
-    return r->info;
-}
+const char *taxis_renderer_gl_info(const struct taxis_renderer *r) { return r->info; }

@@ -11,7 +11,6 @@
 #include "render_internal.h"
 #include "core/util.h"
 
-
 /* The CPU layer over the domain (links and/or particles rasterised on the
  * CPU): one premultiplied texture, uploaded for the rows that were drawn,
  * composited as one quad. layer_lo > layer_hi: nothing drawn. */
@@ -62,8 +61,8 @@ void taxis_layer_composite(struct taxis_renderer *r)
  * premultiplied, heat h opaque), alpha 255, with x / 255 rounded as
  * (x + 128 + ((x + 128) >> 8)) >> 8. o + (255 - a) h / 255 <= 255 since
  * o <= a: no lane overflows. */
-void taxis_compose_row_plain(uint8_t *restrict out, const uint8_t *restrict o,
-                             const uint8_t *restrict h, int S)
+void taxis_compose_row_plain(uint8_t *restrict out, const uint8_t *restrict o, const uint8_t *restrict h,
+                             int S)
 {
     for (int i = 0; i < S; i++) {
         const uint32_t k = 255u - o[4 * i + 3];
@@ -98,8 +97,7 @@ static taxis_compose_row_fn *compose_row(void)
  * the shader finds it, floor((pixel centre - domain corner) / cell size)
  * in float, clamped. Each thread expands a row of cells to a row of
  * pixels when its rows reach a new row of cells. */
-int taxis_layer_compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float cell,
-                               int layered)
+int taxis_layer_compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float cell, int layered)
 {
     const int S = r->dom_s, W = r->o.width, lo = r->layer_lo, hi = r->layer_hi;
     const int T = omp_get_max_threads();
@@ -113,11 +111,11 @@ int taxis_layer_compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, 
     }
     const uint8_t *field = r->field, *layer = r->layer;
     taxis_compose_row_fn *const row_fn = compose_row();
-    #pragma omp parallel num_threads(T) if ((size_t)S * (size_t)S >= 65536)
+#pragma omp parallel num_threads(T) if ((size_t)S * (size_t)S >= 65536)
     {
         uint8_t *hx = r->heat_row + (size_t)S * 4 * (size_t)omp_get_thread_num();
-        int have = -1;                          /* the row of cells in hx */
-        #pragma omp for schedule(static)
+        int have = -1; /* the row of cells in hx */
+#pragma omp for schedule(static)
         for (int j = 0; j < S; j++) {
             /* window rows count from the bottom: the domain's row j is its
              * (S - 1 - j)-th from the bottom */
@@ -127,7 +125,10 @@ int taxis_layer_compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, 
                 const uint8_t *hrow = field + (size_t)cy * (size_t)P * 4;
                 for (int i = 0; i < S; i++) {
                     const uint8_t *q = hrow + (size_t)cc[i] * 4;
-                    hx[4 * i] = q[0]; hx[4 * i + 1] = q[1]; hx[4 * i + 2] = q[2]; hx[4 * i + 3] = 255;
+                    hx[4 * i] = q[0];
+                    hx[4 * i + 1] = q[1];
+                    hx[4 * i + 2] = q[2];
+                    hx[4 * i + 3] = 255;
                 }
                 have = cy;
             }

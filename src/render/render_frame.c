@@ -12,18 +12,17 @@
 
 /* What one frame draws and how the domain joins the frame. */
 struct frame_plan {
-    int heat;                   /* heatmap: 2 density field, 1 signal, 0 none */
-    double lo, hi;              /* its colour range */
-    float grid[3];              /* its cells: origin (GL pixels), size (pixels) */
-    int merge;                  /* 1: every layer over it on the CPU, joined in one pass */
-    int overlays;               /* 1: text and colour bar drawn */
-    int cpu_compose;            /* 1: the join done on the CPU after the read */
-    int cpu_layered;            /* ... with rows of the CPU layer in it */
-    double t, ms[5];            /* the option timing: the clock, each layer's ms */
+    int heat;        /* heatmap: 2 density field, 1 signal, 0 none */
+    double lo, hi;   /* its colour range */
+    float grid[3];   /* its cells: origin (GL pixels), size (pixels) */
+    int merge;       /* 1: every layer over it on the CPU, joined in one pass */
+    int overlays;    /* 1: text and colour bar drawn */
+    int cpu_compose; /* 1: the join done on the CPU after the read */
+    int cpu_layered; /* ... with rows of the CPU layer in it */
+    double t, ms[5]; /* the option timing: the clock, each layer's ms */
 };
 
-__attribute__((format(printf, 3, 4)))
-static int fail(char *err, size_t errlen, const char *fmt, ...)
+__attribute__((format(printf, 3, 4))) static int fail(char *err, size_t errlen, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -48,7 +47,7 @@ static double lap_ms(const struct taxis_renderer *r, double *t)
 static void set_domain_viewport(struct taxis_renderer *r)
 {
     const struct taxis_gl *gl = r->gl;
-    int gy = r->o.height - (r->dom_y + r->dom_s);       /* GL counts rows from the bottom */
+    int gy = r->o.height - (r->dom_y + r->dom_s); /* GL counts rows from the bottom */
     gl->Viewport(r->dom_x, gy, r->dom_s, r->dom_s);
     gl->Scissor(r->dom_x, gy, r->dom_s, r->dom_s);
 }
@@ -60,7 +59,7 @@ static void frame_begin(struct taxis_renderer *r)
     taxis_glctx_bind_target(r->ctx);
     gl->Disable(GL_SCISSOR_TEST);
     gl->Disable(GL_BLEND);
-    gl->Enable(GL_PROGRAM_POINT_SIZE);      /* else gl_PointSize is ignored */
+    gl->Enable(GL_PROGRAM_POINT_SIZE); /* else gl_PointSize is ignored */
     gl->Viewport(0, 0, r->o.width, r->o.height);
     gl->ClearColor(1.0f, 1.0f, 1.0f, 1.0f);
     gl->Clear(GL_COLOR_BUFFER_BIT);
@@ -70,8 +69,7 @@ static void frame_begin(struct taxis_renderer *r)
 
 /* Every layer over the heatmap drawn on the CPU: the heatmap waits for
  * them and takes them in the same pass (shaders/heatlayer.frag). */
-static void plan_heatmap(const struct taxis_renderer *r, const struct taxis_snapshot *s,
-                         struct frame_plan *f)
+static void plan_heatmap(const struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
 {
     const unsigned L = r->o.layers;
     f->merge = f->heat && (L & (TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES)) &&
@@ -90,7 +88,7 @@ static void join_domain(struct taxis_renderer *r, struct frame_plan *f)
     f->cpu_compose = f->merge && r->compose_cpu && !(f->overlays && taxis_overlays_meet_domain(r));
     if (f->cpu_compose) {
         f->cpu_layered = r->layer_on && r->layer_hi >= r->layer_lo;
-        r->layer_on = 0;                        /* composited after the read */
+        r->layer_on = 0; /* composited after the read */
     } else if (f->merge) {
         taxis_heatmap_draw_merged(r, f->grid);
     } else if (r->layer_on) {
@@ -98,8 +96,8 @@ static void join_domain(struct taxis_renderer *r, struct frame_plan *f)
     }
 }
 
-int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
-                       const uint8_t **rgba, char *err, size_t errlen)
+int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s, const uint8_t **rgba,
+                       char *err, size_t errlen)
 {
     struct frame_plan f = { 0 };
     lap_ms(r, &f.t);
@@ -150,7 +148,9 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     *rgba = frame;
     f.ms[4] = lap_ms(r, &f.t);
     if (r->timing)
-        fprintf(stderr, "render timing: heatmap %.1f occlusion %.1f links %.1f particles %.1f "
-                "overlays+read %.1f ms\n", f.ms[0], f.ms[1], f.ms[2], f.ms[3], f.ms[4]);
+        fprintf(stderr,
+                "render timing: heatmap %.1f occlusion %.1f links %.1f particles %.1f "
+                "overlays+read %.1f ms\n",
+                f.ms[0], f.ms[1], f.ms[2], f.ms[3], f.ms[4]);
     return 0;
 }

@@ -18,7 +18,8 @@ static int prepare_field(struct taxis_renderer *r, const double *v, int P, doubl
 {
     size_t n = (size_t)P * (size_t)P;
     if (taxis_grow((void **)&r->field, &r->field_cap, 4 * n, 1) != 0 ||
-        taxis_grow((void **)&r->scaled, &r->scaled_cap, n, sizeof *r->scaled) != 0) return -1;
+        taxis_grow((void **)&r->scaled, &r->scaled_cap, n, sizeof *r->scaled) != 0)
+        return -1;
     int logs = r->o.scale == TAXIS_SCALE_LOG;
     double floor_v = 0.0;
     if (logs) {
@@ -35,7 +36,10 @@ static int prepare_field(struct taxis_renderer *r, const double *v, int P, doubl
     double mn = DBL_MAX, mx = -DBL_MAX;
     for (size_t k = 0; k < n; k++) {
         double x = v[k];
-        if (!isfinite(x)) { r->scaled[k] = -FLT_MAX; continue; }
+        if (!isfinite(x)) {
+            r->scaled[k] = -FLT_MAX;
+            continue;
+        }
         if (logs) x = log10(x > floor_v ? x : floor_v);
         r->scaled[k] = (float)x;
         if (x < mn) mn = x;
@@ -64,16 +68,21 @@ static int prepare_field(struct taxis_renderer *r, const double *v, int P, doubl
     return 0;
 }
 
-int taxis_heatmap_upload(struct taxis_renderer *r, const struct taxis_snapshot *s, int *heat,
-                         double *lo, double *hi)
+int taxis_heatmap_upload(struct taxis_renderer *r, const struct taxis_snapshot *s, int *heat, double *lo,
+                         double *hi)
 {
     const unsigned L = r->o.layers;
     const double *field = NULL;
     *heat = 0;
     *lo = 0.0;
     *hi = 1.0;
-    if ((L & TAXIS_LAYER_DENSITY) && s->density_field) { *heat = 2; field = s->density_field; }
-    else if ((L & TAXIS_LAYER_SIGNAL) && s->signal) { *heat = 1; field = s->signal; }
+    if ((L & TAXIS_LAYER_DENSITY) && s->density_field) {
+        *heat = 2;
+        field = s->density_field;
+    } else if ((L & TAXIS_LAYER_SIGNAL) && s->signal) {
+        *heat = 1;
+        field = s->signal;
+    }
     if (!*heat || s->patches <= 0) {
         *heat = 0;
         return 0;

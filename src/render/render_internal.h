@@ -26,9 +26,18 @@
 #include "text.h"
 #include "core/isa.h"
 
-struct point_vertex { float x, y; uint8_t rgba[4]; };
-struct link_vertex { float x, y, ox, oy; uint8_t rgba[4]; };   /* this end, other end */
-struct overlay_vertex { float x, y, u, v; uint8_t rgba[4]; };
+struct point_vertex {
+    float x, y;
+    uint8_t rgba[4];
+};
+struct link_vertex {
+    float x, y, ox, oy;
+    uint8_t rgba[4];
+}; /* this end, other end */
+struct overlay_vertex {
+    float x, y, u, v;
+    uint8_t rgba[4];
+};
 
 struct taxis_renderer {
     struct taxis_render_options o;
@@ -40,9 +49,9 @@ struct taxis_renderer {
     const struct taxis_gl *gl;
 
     /* layout, frame pixels, y down */
-    int dom_x, dom_y, dom_s;            /* domain square */
+    int dom_x, dom_y, dom_s; /* domain square */
     int has_colorbar;
-    int bar_x, bar_y, bar_w, bar_h;     /* colorbar */
+    int bar_x, bar_y, bar_w, bar_h; /* colorbar */
     int font_px;
 
     GLuint prog_heat, prog_points, prog_links, prog_overlay, prog_layer, prog_heatlayer;
@@ -55,48 +64,64 @@ struct taxis_renderer {
     GLuint vao_empty, vao_points, vao_links, vao_overlay;
     GLuint vbo_points, vbo_links, vbo_overlay;
     GLuint tex_field, tex_cmap, tex_atlas, tex_links;
-    int field_patches;                  /* size of tex_field, 0 = none yet */
+    int field_patches; /* size of tex_field, 0 = none yet */
 
-    uint8_t cmap[256 * 4];              /* heatmap (and density-coloured particle) map */
+    uint8_t cmap[256 * 4]; /* heatmap (and density-coloured particle) map */
     uint8_t link_cmap[256 * 4];
 
     struct taxis_font *font;
 
     /* staging arrays, grown only */
-    uint8_t *field; size_t field_cap;  /* P*P RGBA8 cells */
-    float *scaled; size_t scaled_cap;  /* P*P field values, log applied */
-    struct point_vertex *pts; size_t pts_cap;
-    struct link_vertex *lnk; size_t lnk_cap;
-    struct taxis_seg *seg; size_t seg_cap;      /* links for the CPU raster */
-    uint8_t *layer; size_t layer_cap;           /* dom_s^2 premultiplied RGBA8 CPU layer */
-    int layer_lo, layer_hi, layer_on;           /* its rows drawn; 1: not composited yet */
-    struct taxis_disc *disc; size_t disc_cap;   /* particles for the CPU raster */
+    uint8_t *field;
+    size_t field_cap; /* P*P RGBA8 cells */
+    float *scaled;
+    size_t scaled_cap; /* P*P field values, log applied */
+    struct point_vertex *pts;
+    size_t pts_cap;
+    struct link_vertex *lnk;
+    size_t lnk_cap;
+    struct taxis_seg *seg;
+    size_t seg_cap; /* links for the CPU raster */
+    uint8_t *layer;
+    size_t layer_cap;                 /* dom_s^2 premultiplied RGBA8 CPU layer */
+    int layer_lo, layer_hi, layer_on; /* its rows drawn; 1: not composited yet */
+    struct taxis_disc *disc;
+    size_t disc_cap; /* particles for the CPU raster */
     struct taxis_link_raster *raster;
-    struct overlay_vertex *ovl; size_t ovl_cap, ovl_n;
-    uint64_t *opaque; size_t opaque_cap;        /* dom_s rows of opaque_w words, a bit a pixel: */
-    size_t opaque_w;                            /* set = inside a particle's opaque interior */
-    int opaque_on;                              /* the mask was built this frame */
-    size_t culled_particles, culled_links;      /* left out of the last frame */
-    double *chord_wide, *chord_narrow;          /* occlusion's chord tables */
-    uint8_t *hid; size_t hid_cap;               /* per link: hidden under discs */
-    double *occ_pos; size_t occ_pos_cap;        /* occlusion: disc centres (pixels), */
-    int *occ_span; size_t occ_span_cap;         /* their rows, */
-    struct taxis_row_bands occ_bands;           /* and the discs of each band */
+    struct overlay_vertex *ovl;
+    size_t ovl_cap, ovl_n;
+    uint64_t *opaque;
+    size_t opaque_cap;                     /* dom_s rows of opaque_w words, a bit a pixel: */
+    size_t opaque_w;                       /* set = inside a particle's opaque interior */
+    int opaque_on;                         /* the mask was built this frame */
+    size_t culled_particles, culled_links; /* left out of the last frame */
+    double *chord_wide, *chord_narrow;     /* occlusion's chord tables */
+    uint8_t *hid;
+    size_t hid_cap; /* per link: hidden under discs */
+    double *occ_pos;
+    size_t occ_pos_cap; /* occlusion: disc centres (pixels), */
+    int *occ_span;
+    size_t occ_span_cap;              /* their rows, */
+    struct taxis_row_bands occ_bands; /* and the discs of each band */
     size_t chord_wide_cap, chord_narrow_cap;
-    uint8_t *keep; size_t keep_cap;             /* per agent: 1 = some pixel shows it */
-    int cull;                                   /* 0 with the option no_cull */
-    int timing;                                 /* the option timing */
-    int compose_cpu;                            /* heatmap + CPU layer composited on the CPU */
-    int *col_cell; size_t col_cell_cap;         /* per domain column: its heatmap cell */
-    size_t *chunk_off; size_t chunk_off_cap;    /* particles kept before each chunk */
-    uint8_t *heat_row; size_t heat_row_cap;     /* per thread: a row of heatmap pixels */
-    double pt_rad, pt_size;                     /* this frame's disc radius, sprite size (px) */
+    uint8_t *keep;
+    size_t keep_cap; /* per agent: 1 = some pixel shows it */
+    int cull;        /* 0 with the option no_cull */
+    int timing;      /* the option timing */
+    int compose_cpu; /* heatmap + CPU layer composited on the CPU */
+    int *col_cell;
+    size_t col_cell_cap; /* per domain column: its heatmap cell */
+    size_t *chunk_off;
+    size_t chunk_off_cap; /* particles kept before each chunk */
+    uint8_t *heat_row;
+    size_t heat_row_cap;    /* per thread: a row of heatmap pixels */
+    double pt_rad, pt_size; /* this frame's disc radius, sprite size (px) */
 };
 
 /* Domain pixel coordinates (x right, y down from the domain's top-left) of
  * the point (x, y) of a domain of half width a. */
-static inline void to_dom_px(const struct taxis_renderer *r, double a, double x, double y,
-                             double *px, double *py)
+static inline void to_dom_px(const struct taxis_renderer *r, double a, double x, double y, double *px,
+                             double *py)
 {
     double sc = r->dom_s / (2.0 * a);
     *px = (x + a) * sc;
@@ -124,8 +149,8 @@ GLuint taxis_render_texture(const struct taxis_gl *gl);
 
 /* The program vbase.vert + fbase.frag; 0 with err filled (the file and the
  * GL info log) when a shader is missing or does not compile or link. */
-GLuint taxis_render_program(struct taxis_renderer *r, const char *vbase, const char *fbase,
-                            char *err, size_t errlen);
+GLuint taxis_render_program(struct taxis_renderer *r, const char *vbase, const char *fbase, char *err,
+                            size_t errlen);
 
 /* ---- render_overlay.c ---- */
 
@@ -136,8 +161,8 @@ void taxis_render_layout(struct taxis_renderer *r);
 /* The overlay quads (text, frames, ticks) for snapshot s; heat: the
  * heatmap drawn (2 density, 1 signal, 0 none) over [lo, hi]. 0, or -1 out
  * of memory. */
-int taxis_overlays_build(struct taxis_renderer *r, const struct taxis_snapshot *s, int heat,
-                         double lo, double hi);
+int taxis_overlays_build(struct taxis_renderer *r, const struct taxis_snapshot *s, int heat, double lo,
+                         double hi);
 
 /* 1 if an overlay quad reaches into the domain. */
 int taxis_overlays_meet_domain(const struct taxis_renderer *r);
@@ -151,8 +176,8 @@ void taxis_overlays_draw(struct taxis_renderer *r, int heat);
  * snapshot has it, else the signal) into the field texture: *heat 2, 1, or
  * 0 when there is none to draw, *lo and *hi its colour range. 0, or -1 out
  * of memory. */
-int taxis_heatmap_upload(struct taxis_renderer *r, const struct taxis_snapshot *s, int *heat,
-                         double *lo, double *hi);
+int taxis_heatmap_upload(struct taxis_renderer *r, const struct taxis_snapshot *s, int *heat, double *lo,
+                         double *hi);
 
 /* The heatmap over the domain viewport; grid: its cells' origin (GL
  * pixels) and size. */
@@ -171,8 +196,8 @@ int taxis_occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *
 /* 1 if the segment (domain pixels, already lengthened) draws no pixel that
  * is not under the opaque mask; ramp: the coverage ramp's half width,
  * halfw: half the rasterised line's width. */
-int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, double y0,
-                                    double x1, double y1, double ramp, double halfw);
+int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, double y0, double x1,
+                                    double y1, double ramp, double halfw);
 
 /* ---- render_links.c ---- */
 
@@ -204,18 +229,17 @@ void taxis_layer_composite(struct taxis_renderer *r);
 /* heatlayer.frag on the CPU into the finished frame (row 0 at the top):
  * the P x P heatmap cells of `cell` pixels under the layer (layered: 1 if
  * it holds rows). 0, or -1 out of memory. */
-int taxis_layer_compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float cell,
-                               int layered);
+int taxis_layer_compose_domain(struct taxis_renderer *r, uint8_t *frame, int P, float cell, int layered);
 
 /* One row of that composite, out = o + (1 - alpha_o) h; the plain loop is
  * in render_compose.c, the AVX2 one (the same bytes) in compose_x86.c. */
-typedef void taxis_compose_row_fn(uint8_t *restrict out, const uint8_t *restrict o,
-                                  const uint8_t *restrict h, int S);
-void taxis_compose_row_plain(uint8_t *restrict out, const uint8_t *restrict o,
-                             const uint8_t *restrict h, int S);
+typedef void taxis_compose_row_fn(uint8_t *restrict out, const uint8_t *restrict o, const uint8_t *restrict h,
+                                  int S);
+void taxis_compose_row_plain(uint8_t *restrict out, const uint8_t *restrict o, const uint8_t *restrict h,
+                             int S);
 #if TAXIS_X86
-void taxis_compose_row_avx2(uint8_t *restrict out, const uint8_t *restrict o,
-                            const uint8_t *restrict h, int S);
+void taxis_compose_row_avx2(uint8_t *restrict out, const uint8_t *restrict o, const uint8_t *restrict h,
+                            int S);
 #endif
 
 #endif

@@ -13,10 +13,7 @@
 /* Non-antialiased wide lines are rasterised with vertical (x-major) or
  * horizontal ends, so at 45 degrees only 1/sqrt(2) of the width lies across
  * the line: widen enough for the coverage ramp at any angle. */
-static double line_raster_width(double lw)
-{
-    return (lw + 1.0) * 1.4143 + 0.01;
-}
+static double line_raster_width(double lw) { return (lw + 1.0) * 1.4143 + 0.01; }
 
 /* A segment's ends p = {x0, y0, x1, y1} (pixels) moved half a pixel
  * outwards along it (a point becomes a 1-pixel horizontal segment): the
@@ -25,7 +22,13 @@ static double line_raster_width(double lw)
 static void lengthen(double p[4])
 {
     double dx = p[2] - p[0], dy = p[3] - p[1], len = sqrt(dx * dx + dy * dy);
-    if (len > 1e-9) { dx *= 0.5 / len; dy *= 0.5 / len; } else { dx = 0.5; dy = 0.0; }
+    if (len > 1e-9) {
+        dx *= 0.5 / len;
+        dy *= 0.5 / len;
+    } else {
+        dx = 0.5;
+        dy = 0.0;
+    }
     p[0] -= dx;
     p[1] -= dy;
     p[2] += dx;
@@ -34,8 +37,8 @@ static void lengthen(double p[4])
 
 /* Append one segment (domain units) as a GL line in viewport pixels, with
  * lengthened ends. */
-static void link_line(struct link_vertex *v, double x0, double y0, double x1, double y1,
-                      double scale, double a, const uint8_t c[4])
+static void link_line(struct link_vertex *v, double x0, double y0, double x1, double y1, double scale,
+                      double a, const uint8_t c[4])
 {
     double p[4] = { (x0 + a) * scale, (y0 + a) * scale, (x1 + a) * scale, (y1 + a) * scale };
     lengthen(p);
@@ -48,8 +51,8 @@ static void link_line(struct link_vertex *v, double x0, double y0, double x1, do
 }
 
 /* The segment (domain units) in domain pixels (y down), lengthened. */
-static void dom_px_segment(const struct taxis_renderer *r, double a, double x0, double y0,
-                           double x1, double y1, double p[4])
+static void dom_px_segment(const struct taxis_renderer *r, double a, double x0, double y0, double x1,
+                           double y1, double p[4])
 {
     to_dom_px(r, a, x0, y0, &p[0], &p[1]);
     to_dom_px(r, a, x1, y1, &p[2], &p[3]);
@@ -57,9 +60,8 @@ static void dom_px_segment(const struct taxis_renderer *r, double a, double x0, 
 }
 
 /* 1 if both pieces (one unless wrapped) of a link are hidden. */
-static int links_hidden(const struct taxis_renderer *r, const struct taxis_snapshot *s,
-                        double xi, double yi, double xj, double yj, double dx, double dy,
-                        int wrapped, double ramp, double halfw)
+static int links_hidden(const struct taxis_renderer *r, const struct taxis_snapshot *s, double xi, double yi,
+                        double xj, double yj, double dx, double dy, int wrapped, double ramp, double halfw)
 {
     double a = s->half_width, p[4];
     dom_px_segment(r, a, xi, yi, xi + dx, yi + dy, p);
@@ -71,8 +73,8 @@ static int links_hidden(const struct taxis_renderer *r, const struct taxis_snaps
 
 /* Append one segment (domain units) for the CPU raster: layer pixels, y
  * down, lengthened as link_line's. */
-static void link_seg(struct taxis_seg *g, const struct taxis_renderer *r, double a, double x0,
-                     double y0, double x1, double y1, const uint8_t c[4])
+static void link_seg(struct taxis_seg *g, const struct taxis_renderer *r, double a, double x0, double y0,
+                     double x1, double y1, const uint8_t c[4])
 {
     double p[4];
     dom_px_segment(r, a, x0, y0, x1, y1, p);
@@ -87,8 +89,8 @@ static void link_seg(struct taxis_seg *g, const struct taxis_renderer *r, double
 static int raster_links(struct taxis_renderer *r, size_t m)
 {
     if (taxis_layer_begin(r) != 0) return -1;
-    return taxis_link_raster_draw(r->raster, r->layer, r->dom_s, r->seg, m, r->o.link_width,
-                                  &r->layer_lo, &r->layer_hi);
+    return taxis_link_raster_draw(r->raster, r->layer, r->dom_s, r->seg, m, r->o.link_width, &r->layer_lo,
+                                  &r->layer_hi);
 }
 
 /* Link k's ends and its minimum-image offset {xi, yi, xj, yj, dx, dy};
@@ -108,17 +110,22 @@ static int link_geometry(const struct taxis_snapshot *s, size_t k, double L, dou
         dx = mx;
         dy = my;
     }
-    g[0] = xi; g[1] = yi; g[2] = xj; g[3] = yj; g[4] = dx; g[5] = dy;
+    g[0] = xi;
+    g[1] = yi;
+    g[2] = xj;
+    g[3] = yj;
+    g[4] = dx;
+    g[5] = dy;
     return 1;
 }
 
 /* What every link of one frame shares. */
 struct link_pass {
-    double a, L, scale;         /* half width, side, domain pixels a unit */
-    double lw, ramp, halfw;     /* line width, coverage ramp, half the rasterised width */
-    double wmax;                /* the largest finite weight */
-    int cpu;                    /* 1: segments for the CPU raster, 0: GL lines */
-    int cull;                   /* 1: links under opaque discs left out */
+    double a, L, scale;     /* half width, side, domain pixels a unit */
+    double lw, ramp, halfw; /* line width, coverage ramp, half the rasterised width */
+    double wmax;            /* the largest finite weight */
+    int cpu;                /* 1: segments for the CPU raster, 0: GL lines */
+    int cull;               /* 1: links under opaque discs left out */
 };
 
 static void link_pass_init(const struct taxis_renderer *r, const struct taxis_snapshot *s,
@@ -147,12 +154,13 @@ static void link_pass_init(const struct taxis_renderer *r, const struct taxis_sn
 
 /* Room for every piece (a periodic link may take two), the hidden flags
  * and the chunks' offsets. 0, or -1 out of memory. */
-static int links_reserve(struct taxis_renderer *r, const struct taxis_snapshot *s,
-                         const struct link_pass *lp, size_t nch)
+static int links_reserve(struct taxis_renderer *r, const struct taxis_snapshot *s, const struct link_pass *lp,
+                         size_t nch)
 {
     const size_t maxl = 2 * s->nlinks;
     if (lp->cpu ? taxis_grow((void **)&r->seg, &r->seg_cap, maxl, sizeof *r->seg)
-                : taxis_grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk)) return -1;
+                : taxis_grow((void **)&r->lnk, &r->lnk_cap, 2 * maxl, sizeof *r->lnk))
+        return -1;
     if (lp->cull && taxis_grow((void **)&r->hid, &r->hid_cap, s->nlinks, 1) != 0) return -1;
     return taxis_grow((void **)&r->chunk_off, &r->chunk_off_cap, nch + 1, sizeof *r->chunk_off);
 }
@@ -162,7 +170,7 @@ static void links_mark_hidden(struct taxis_renderer *r, const struct taxis_snaps
                               const struct link_pass *lp)
 {
     const long nl = (long)s->nlinks;
-    #pragma omp parallel for schedule(dynamic, 1024) if (nl >= 4096)
+#pragma omp parallel for schedule(dynamic, 1024) if (nl >= 4096)
     for (long k = 0; k < nl; k++) {
         double g[6];
         int wrapped;
@@ -176,14 +184,14 @@ static void links_mark_hidden(struct taxis_renderer *r, const struct taxis_snaps
 enum { LCHUNK = 4096 };
 
 /* r->chunk_off[c]: the pieces drawn before chunk c (of nch); [nch]: all. */
-static void links_count(struct taxis_renderer *r, const struct taxis_snapshot *s,
-                        const struct link_pass *lp, size_t nch)
+static void links_count(struct taxis_renderer *r, const struct taxis_snapshot *s, const struct link_pass *lp,
+                        size_t nch)
 {
     size_t *off = r->chunk_off;
     const long lnch = (long)nch;
-    #pragma omp parallel for schedule(static) if (s->nlinks >= 16384)
+#pragma omp parallel for schedule(static) if (s->nlinks >= 16384)
     for (long c = 0; c < lnch; c++) {
-        if (taxis_interrupted(r->o.interrupt)) continue;    /* the pass is then given up */
+        if (taxis_interrupted(r->o.interrupt)) continue; /* the pass is then given up */
         const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
         size_t pieces = 0;
         for (size_t k = (size_t)c * LCHUNK; k < e; k++) {
@@ -214,16 +222,16 @@ static void link_colour(const struct taxis_renderer *r, const struct taxis_snaps
 
 /* Writes the pieces of the links not hidden from the chunks' offsets;
  * returns how many pieces were left out. */
-static size_t links_fill(struct taxis_renderer *r, const struct taxis_snapshot *s,
-                         const struct link_pass *lp, size_t nch)
+static size_t links_fill(struct taxis_renderer *r, const struct taxis_snapshot *s, const struct link_pass *lp,
+                         size_t nch)
 {
     const size_t *off = r->chunk_off;
     const long lnch = (long)nch;
     const double a = lp->a;
     size_t culled = 0;
-    #pragma omp parallel for schedule(static) reduction(+:culled) if (s->nlinks >= 16384)
+#pragma omp parallel for schedule(static) reduction(+ : culled) if (s->nlinks >= 16384)
     for (long c = 0; c < lnch; c++) {
-        if (taxis_interrupted(r->o.interrupt)) continue;    /* the pass is then given up */
+        if (taxis_interrupted(r->o.interrupt)) continue; /* the pass is then given up */
         const size_t e = ((size_t)c + 1) * LCHUNK < s->nlinks ? ((size_t)c + 1) * LCHUNK : s->nlinks;
         size_t m = off[c];
         for (size_t k = (size_t)c * LCHUNK; k < e; k++) {

@@ -18,7 +18,7 @@
  * half-width h of cx, both clipped to the S x S mask. */
 static inline void disc_rows(int S, double cy, double rad, int *y0, int *y1)
 {
-    *y0 = taxis_ifloor(cy - rad);           /* floor and ceil without libm calls */
+    *y0 = taxis_ifloor(cy - rad); /* floor and ceil without libm calls */
     *y1 = -taxis_ifloor(-(cy + rad));
     if (*y0 < 0) *y0 = 0;
     if (*y1 > S - 1) *y1 = S - 1;
@@ -34,7 +34,7 @@ static inline void disc_cols(int S, double cx, double h, int *i0, int *i1)
 
 /* The opaque mask is one bit a pixel, rows of w 64-bit words, so that a
  * run of pixels on a row is tested or marked a word at a time. */
-static inline uint64_t run_mask(int lo, int hi)   /* bits lo..hi of one word, 0 <= lo <= hi < 64 */
+static inline uint64_t run_mask(int lo, int hi) /* bits lo..hi of one word, 0 <= lo <= hi < 64 */
 {
     return (~0ull >> (63 - hi)) & (~0ull << lo);
 }
@@ -101,7 +101,7 @@ static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double c
 {
     int y0, y1, i0, i1;
     disc_rows(S, cy, reach, &y0, &y1);
-    if (y0 < r0) y0 = r0;                   /* the band's rows only */
+    if (y0 < r0) y0 = r0; /* the band's rows only */
     if (y1 > r1) y1 = r1;
     for (int j = y0; j <= y1; j++) {
         double h = chord(wide, nb, j + 0.5 - cy);
@@ -114,8 +114,8 @@ static int disc_covered(const uint64_t *op, size_t w, int S, double cx, double c
 
 /* Marks the pixel centres within `inner` of (cx, cy) (narrow: inner's
  * narrowest chords). */
-static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, double inner,
-                      const double *narrow, size_t nb, int r0, int r1)
+static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, double inner, const double *narrow,
+                      size_t nb, int r0, int r1)
 {
     if (inner <= 0.0) return;
     int y0, y1, i0, i1;
@@ -130,7 +130,7 @@ static void disc_mark(uint64_t *op, size_t w, int S, double cx, double cy, doubl
     }
 }
 
-enum { OCC_BAND = 32 };                 /* rows a band of the occlusion pass */
+enum { OCC_BAND = 32 }; /* rows a band of the occlusion pass */
 
 int taxis_occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *s, int particles)
 {
@@ -165,13 +165,13 @@ int taxis_occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *
     if (taxis_grow((void **)&r->occ_pos, &r->occ_pos_cap, 2 * n, sizeof *r->occ_pos) != 0 ||
         taxis_grow((void **)&r->occ_span, &r->occ_span_cap, 2 * n, sizeof *r->occ_span) != 0)
         return -1;
-    #pragma omp parallel for schedule(static) if (n >= 16384)
+#pragma omp parallel for schedule(static) if (n >= 16384)
     for (size_t k = 0; k < n; k++) {
         double cx, cy;
         to_dom_px(r, a, s->x[k], s->y[k], &cx, &cy);
         int y0 = 0, y1 = -1;
         if (isfinite(cx) && isfinite(cy) && fabs(cx) < 1e8 && fabs(cy) < 1e8) {
-            r->keep[k] = 0;                    /* until a band sees some of it */
+            r->keep[k] = 0; /* until a band sees some of it */
             disc_rows(S, cy, reach, &y0, &y1);
         }
         r->occ_pos[2 * k] = cx;
@@ -182,7 +182,7 @@ int taxis_occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *
     const struct taxis_row_bands *bd = &r->occ_bands;
     if (taxis_row_bands_fill(&r->occ_bands, r->occ_span, n, OCC_BAND, S) != 0) return -1;
     uint8_t *keep = r->keep;
-    #pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
+#pragma omp parallel for schedule(dynamic, 1) if (bd->start[bd->nb] >= 2048)
     for (size_t b = 0; b < bd->nb; b++) {
         const int r0 = (int)b * OCC_BAND, r1 = r0 + OCC_BAND - 1 < S - 1 ? r0 + OCC_BAND - 1 : S - 1;
         for (size_t e = bd->start[b + 1]; e-- > bd->start[b];) {
@@ -195,7 +195,7 @@ int taxis_occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *
         }
     }
     size_t culled = 0;
-    #pragma omp parallel for schedule(static) reduction(+:culled) if (n >= 16384)
+#pragma omp parallel for schedule(static) reduction(+ : culled) if (n >= 16384)
     for (size_t k = 0; k < n; k++) culled += !keep[k];
     r->culled_particles += culled;
     return 0;
@@ -206,8 +206,8 @@ int taxis_occlusion_pass(struct taxis_renderer *r, const struct taxis_snapshot *
  * pixels, |(i + 1/2 - x0) dy - py dx| < ramp solved for i, widened by a
  * pixel each side against rounding (testing more pixels only keeps more
  * links). */
-int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, double y0,
-                                    double x1, double y1, double ramp, double halfw)
+int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, double y0, double x1,
+                                    double y1, double ramp, double halfw)
 {
     int S = r->dom_s;
     int i0 = (int)floor(fmin(x0, x1) - halfw - 1.0), i1 = (int)ceil(fmax(x0, x1) + halfw + 1.0);
@@ -217,7 +217,11 @@ int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, d
     if (i1 > S - 1) i1 = S - 1;
     if (j1 > S - 1) j1 = S - 1;
     double dx = x1 - x0, dy = y1 - y0, len = sqrt(dx * dx + dy * dy);
-    if (!(len > 1e-9)) { dx = 1.0; dy = 0.0; len = 1.0; }
+    if (!(len > 1e-9)) {
+        dx = 1.0;
+        dy = 0.0;
+        len = 1.0;
+    }
     dx /= len;
     dy /= len;
     const size_t w = r->opaque_w;
@@ -238,14 +242,24 @@ int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, d
              * widened by a pixel each side below (so the rounding of the
              * product by 1/dy cannot narrow it) */
             double lo = (py * dx - ramp) * idy, hi = (py * dx + ramp) * idy;
-            if (lo > hi) { double t = lo; lo = hi; hi = t; }
-            double fa = lo + x0 - 0.5, fb = hi + x0 - 0.5;   /* floor(fa) - 1, ceil(fb) + 1 */
+            if (lo > hi) {
+                double t = lo;
+                lo = hi;
+                hi = t;
+            }
+            double fa = lo + x0 - 0.5, fb = hi + x0 - 0.5; /* floor(fa) - 1, ceil(fb) + 1 */
             if (fa >= 1e9) a = i1 + 1;
-            else if (fa > -1e9) { int t = taxis_ifloor(fa) - 1; if (t > a) a = t; }
+            else if (fa > -1e9) {
+                int t = taxis_ifloor(fa) - 1;
+                if (t > a) a = t;
+            }
             if (fb <= -1e9) b = i0 - 1;
-            else if (fb < 1e9) { int t = -taxis_ifloor(-fb) + 1; if (t < b) b = t; }
+            else if (fb < 1e9) {
+                int t = -taxis_ifloor(-fb) + 1;
+                if (t < b) b = t;
+            }
         } else if (fabs(py * dx) >= ramp + 1e-6) {
-            continue;                   /* a horizontal line misses this row */
+            continue; /* a horizontal line misses this row */
         }
         if (!run_opaque(r->opaque + (size_t)j * w, a, b)) return 0;
     }

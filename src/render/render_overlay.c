@@ -12,10 +12,7 @@
 
 /* ---- layout --------------------------------------------------------------- */
 
-static int heat_layer(unsigned layers)
-{
-    return (layers & (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_DENSITY)) != 0;
-}
+static int heat_layer(unsigned layers) { return (layers & (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_DENSITY)) != 0; }
 
 void taxis_render_layout(struct taxis_renderer *r)
 {
@@ -62,16 +59,15 @@ void taxis_render_layout(struct taxis_renderer *r)
      * CPU rasters write these boxes' pixels unclipped). */
     int fits = r->dom_x >= 0 && r->dom_y >= 0 && r->dom_x + s <= W && r->dom_y + s <= H;
     if (r->has_colorbar)
-        fits = fits && r->bar_h >= 4 && r->bar_y >= 0 && r->bar_x + r->bar_w <= W
-               && r->bar_y + r->bar_h <= H;
+        fits = fits && r->bar_h >= 4 && r->bar_y >= 0 && r->bar_x + r->bar_w <= W && r->bar_y + r->bar_h <= H;
     if (!fits) {
         r->o.layers &= ~(unsigned)TAXIS_LAYER_OVERLAYS;
         taxis_render_layout(r);
     }
 }
 
-void taxis_render_domain_to_pixel(const struct taxis_renderer *r, double x, double y,
-                                  double half_width, double *px, double *py)
+void taxis_render_domain_to_pixel(const struct taxis_renderer *r, double x, double y, double half_width,
+                                  double *px, double *py)
 {
     double s = r->dom_s / (2.0 * half_width);
     *px = r->dom_x + (x + half_width) * s;
@@ -87,16 +83,18 @@ void taxis_render_domain_rect(const struct taxis_renderer *r, int *left, int *to
 
 /* ---- overlays --------------------------------------------------------------- */
 
-static int ovl_quad(struct taxis_renderer *r, double x0, double y0, double x1, double y1,
-                    double u0, double v0, double u1, double v1, const uint8_t rgba[4])
+static int ovl_quad(struct taxis_renderer *r, double x0, double y0, double x1, double y1, double u0,
+                    double v0, double u1, double v1, const uint8_t rgba[4])
 {
     if (taxis_grow((void **)&r->ovl, &r->ovl_cap, r->ovl_n + 6, sizeof *r->ovl) != 0) return -1;
     const double c[6][4] = { { x0, y0, u0, v0 }, { x1, y0, u1, v0 }, { x0, y1, u0, v1 },
                              { x1, y0, u1, v0 }, { x1, y1, u1, v1 }, { x0, y1, u0, v1 } };
     for (int i = 0; i < 6; i++) {
         struct overlay_vertex *q = &r->ovl[r->ovl_n++];
-        q->x = (float)c[i][0]; q->y = (float)c[i][1];
-        q->u = (float)c[i][2]; q->v = (float)c[i][3];
+        q->x = (float)c[i][0];
+        q->y = (float)c[i][1];
+        q->u = (float)c[i][2];
+        q->v = (float)c[i][3];
         memcpy(q->rgba, rgba, 4);
     }
     return 0;
@@ -108,7 +106,7 @@ static int ovl_rect(struct taxis_renderer *r, double x0, double y0, double x1, d
     const uint8_t *px;
     int aw, ah;
     taxis_font_atlas(r->font, &px, &aw, &ah);
-    double u = 1.0 / aw, v = 1.0 / ah;          /* centre of the solid 2x2 block */
+    double u = 1.0 / aw, v = 1.0 / ah; /* centre of the solid 2x2 block */
     return ovl_quad(r, x0, y0, x1, y1, u, v, u, v, rgba);
 }
 
@@ -153,8 +151,8 @@ static void format_tick(char *buf, size_t len, double v, double step, int logs)
     }
 }
 
-int taxis_overlays_build(struct taxis_renderer *r, const struct taxis_snapshot *s, int heat,
-                         double lo, double hi)
+int taxis_overlays_build(struct taxis_renderer *r, const struct taxis_snapshot *s, int heat, double lo,
+                         double hi)
 {
     static const uint8_t ink[4] = { 25, 25, 25, 255 };
     r->ovl_n = 0;
@@ -190,13 +188,16 @@ int taxis_overlays_build(struct taxis_renderer *r, const struct taxis_snapshot *
  * drawn before the overlays, in GL). */
 int taxis_overlays_meet_domain(const struct taxis_renderer *r)
 {
-    const float x0 = (float)r->dom_x, y0 = (float)r->dom_y, x1 = x0 + (float)r->dom_s, y1 = y0 + (float)r->dom_s;
+    const float x0 = (float)r->dom_x, y0 = (float)r->dom_y, x1 = x0 + (float)r->dom_s,
+                y1 = y0 + (float)r->dom_s;
     for (size_t q = 0; q + 6 <= r->ovl_n; q += 6) {
         float qx0 = r->ovl[q].x, qx1 = qx0, qy0 = r->ovl[q].y, qy1 = qy0;
         for (int k = 1; k < 6; k++) {
             const struct overlay_vertex *v = &r->ovl[q + (size_t)k];
-            qx0 = v->x < qx0 ? v->x : qx0; qx1 = v->x > qx1 ? v->x : qx1;
-            qy0 = v->y < qy0 ? v->y : qy0; qy1 = v->y > qy1 ? v->y : qy1;
+            qx0 = v->x < qx0 ? v->x : qx0;
+            qx1 = v->x > qx1 ? v->x : qx1;
+            qy0 = v->y < qy0 ? v->y : qy0;
+            qy1 = v->y > qy1 ? v->y : qy1;
         }
         if (qx1 > x0 && qx0 < x1 && qy1 > y0 && qy0 < y1) return 1;
     }

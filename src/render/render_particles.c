@@ -11,13 +11,10 @@
 #include "colormap.h"
 #include "core/util.h"
 
-static uint8_t to_byte(double v)
-{
-    return (uint8_t)lround((v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v) * 255.0);
-}
+static uint8_t to_byte(double v) { return (uint8_t)lround((v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v) * 255.0); }
 
-static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snapshot *s, size_t i,
-                         double ulo, double uhi, uint8_t out[4])
+static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snapshot *s, size_t i, double ulo,
+                         double uhi, uint8_t out[4])
 {
     out[3] = 255;
     switch (r->o.color_by) {
@@ -28,12 +25,18 @@ static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snap
         return;
     }
     case TAXIS_COLOR_STATE:
-        if (s->state && s->state[i]) { out[0] = 230; out[1] = 40; out[2] = 40; }   /* E = 1: red */
-        else { out[0] = 245; out[1] = 245; out[2] = 245; }                          /* E = 0: white */
+        if (s->state && s->state[i]) {
+            out[0] = 230;
+            out[1] = 40;
+            out[2] = 40;
+        } /* E = 1: red */
+        else {
+            out[0] = 245;
+            out[1] = 245;
+            out[2] = 245;
+        } /* E = 0: white */
         return;
-    case TAXIS_COLOR_STRUCTURE:
-        taxis_structure_color(s->structure ? s->structure[i] : -1, out);
-        return;
+    case TAXIS_COLOR_STRUCTURE: taxis_structure_color(s->structure ? s->structure[i] : -1, out); return;
     case TAXIS_COLOR_SINGLE:
     default:
         for (int c = 0; c < 3; c++) out[c] = to_byte(r->o.particle_rgb[c]);
@@ -41,19 +44,18 @@ static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snap
     }
 }
 
-
 void taxis_particles_geometry(struct taxis_renderer *r, const struct taxis_snapshot *s)
 {
     double rad = r->o.particle_radius * r->dom_s / (2.0 * s->half_width);
     if (rad < 0.6) rad = 0.6;
     r->pt_rad = rad;
-    r->pt_size = ceil(2.0 * rad + 1.0);         /* the disc plus its half-pixel ramp */
+    r->pt_size = ceil(2.0 * rad + 1.0); /* the disc plus its half-pixel ramp */
 }
 
 /* The density range the colours span: the finite u_i's, widened to 1 when
  * they are all equal ([0, 1] when not coloured by density). */
-static void density_range(const struct taxis_renderer *r, const struct taxis_snapshot *s,
-                          double *ulo, double *uhi)
+static void density_range(const struct taxis_renderer *r, const struct taxis_snapshot *s, double *ulo,
+                          double *uhi)
 {
     *ulo = 0.0;
     *uhi = 1.0;
@@ -64,7 +66,10 @@ static void density_range(const struct taxis_renderer *r, const struct taxis_sna
         if (s->u[i] < lo) lo = s->u[i];
         if (s->u[i] > hi) hi = s->u[i];
     }
-    if (!(hi > lo)) { lo = lo <= hi ? lo : 0.0; hi = lo + 1.0; }
+    if (!(hi > lo)) {
+        lo = lo <= hi ? lo : 0.0;
+        hi = lo + 1.0;
+    }
     *ulo = lo;
     *uhi = hi;
 }
@@ -79,7 +84,7 @@ static void particles_count(struct taxis_renderer *r, const struct taxis_snapsho
 {
     size_t *off = r->chunk_off;
     const long lnch = (long)nch;
-    #pragma omp parallel for schedule(static) if (s->n >= 16384)
+#pragma omp parallel for schedule(static) if (s->n >= 16384)
     for (long c = 0; c < lnch; c++) {
         size_t k = 0, e = ((size_t)c + 1) * PCHUNK < s->n ? ((size_t)c + 1) * PCHUNK : s->n;
         for (size_t i = (size_t)c * PCHUNK; i < e; i++) k += r->keep[i] != 0;
@@ -91,12 +96,12 @@ static void particles_count(struct taxis_renderer *r, const struct taxis_snapsho
 
 /* The kept agents as CPU discs in layer pixels (cpu) or GL points in
  * domain units, from the chunks' offsets. */
-static void particles_fill(struct taxis_renderer *r, const struct taxis_snapshot *s, size_t nch,
-                           int cpu, double ulo, double uhi)
+static void particles_fill(struct taxis_renderer *r, const struct taxis_snapshot *s, size_t nch, int cpu,
+                           double ulo, double uhi)
 {
     const size_t *off = r->chunk_off;
     const long lnch = (long)nch;
-    #pragma omp parallel for schedule(static) if (s->n >= 16384)
+#pragma omp parallel for schedule(static) if (s->n >= 16384)
     for (long c = 0; c < lnch; c++) {
         size_t m = off[c], e = ((size_t)c + 1) * PCHUNK < s->n ? ((size_t)c + 1) * PCHUNK : s->n;
         for (size_t i = (size_t)c * PCHUNK; i < e; i++) {
@@ -124,8 +129,8 @@ static int particles_raster(struct taxis_renderer *r, size_t m)
         if (taxis_layer_begin(r) != 0) return -1;
         memset(r->layer, 0, (size_t)r->dom_s * (size_t)r->dom_s * 4);
     }
-    return taxis_link_raster_discs(r->raster, r->layer, r->dom_s, r->disc, m, r->pt_rad,
-                                   &r->layer_lo, &r->layer_hi);
+    return taxis_link_raster_discs(r->raster, r->layer, r->dom_s, r->disc, m, r->pt_rad, &r->layer_lo,
+                                   &r->layer_hi);
 }
 
 /* The m points as GL point sprites, over the links (a CPU layer of links
@@ -150,9 +155,9 @@ int taxis_particles_draw(struct taxis_renderer *r, const struct taxis_snapshot *
     const int cpu = r->o.particle_raster == TAXIS_LINK_RASTER_CPU;
     const size_t nch = (s->n + PCHUNK - 1) / PCHUNK;
     if (cpu ? taxis_grow((void **)&r->disc, &r->disc_cap, s->n, sizeof *r->disc)
-            : taxis_grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts)) return -1;
-    if (taxis_grow((void **)&r->chunk_off, &r->chunk_off_cap, nch + 1, sizeof *r->chunk_off) != 0)
+            : taxis_grow((void **)&r->pts, &r->pts_cap, s->n, sizeof *r->pts))
         return -1;
+    if (taxis_grow((void **)&r->chunk_off, &r->chunk_off_cap, nch + 1, sizeof *r->chunk_off) != 0) return -1;
     double ulo, uhi;
     density_range(r, s, &ulo, &uhi);
     /* without densities in the snapshot, coloured as one colour this frame */

@@ -32,8 +32,8 @@ static char *read_text(const char *path)
 /* The source of shader `name`: from r->shader_dir when one is set (a copy
  * to free), else the one embedded at build time (not to free). NULL with
  * err filled when there is none. */
-static const char *shader_text(const struct taxis_renderer *r, const char *name, char **owned,
-                               char *err, size_t errlen)
+static const char *shader_text(const struct taxis_renderer *r, const char *name, char **owned, char *err,
+                               size_t errlen)
 {
     *owned = NULL;
     if (!r->shader_dir[0]) {
@@ -49,8 +49,8 @@ static const char *shader_text(const struct taxis_renderer *r, const char *name,
     return *owned;
 }
 
-static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *name,
-                             char *err, size_t errlen)
+static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *name, char *err,
+                             size_t errlen)
 {
     const struct taxis_gl *gl = r->gl;
     char *owned;
@@ -75,8 +75,8 @@ static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *
     return sh;
 }
 
-GLuint taxis_render_program(struct taxis_renderer *r, const char *vbase, const char *fbase,
-                            char *err, size_t errlen)
+GLuint taxis_render_program(struct taxis_renderer *r, const char *vbase, const char *fbase, char *err,
+                            size_t errlen)
 {
     const struct taxis_gl *gl = r->gl;
     char vname[64], fname[64];

@@ -6,8 +6,8 @@
 #define TAXIS_RENDER_SHADERS_H
 
 struct taxis_shader_source {
-    const char *name;   /* file name in shaders/, e.g. "points.frag" */
-    const char *text;   /* its source, NUL-terminated */
+    const char *name; /* file name in shaders/, e.g. "points.frag" */
+    const char *text; /* its source, NUL-terminated */
 };
 
 /* Every shader, ended by an entry whose name is NULL. */

@@ -18,10 +18,10 @@
 #define ATLAS_W 512
 
 struct glyph {
-    int w, h;           /* bitmap size */
-    int left, top;      /* bearing: bitmap origin relative to the pen on the baseline */
-    double advance;     /* pixels */
-    int ax, ay;         /* position in the atlas */
+    int w, h;       /* bitmap size */
+    int left, top;  /* bearing: bitmap origin relative to the pen on the baseline */
+    double advance; /* pixels */
+    int ax, ay;     /* position in the atlas */
 };
 
 struct taxis_font {
@@ -66,7 +66,8 @@ struct taxis_font *taxis_font_load(const char *path, int pixel_size, char *err, 
         if (stat(default_font, &st) == 0) path = default_font;
         else if (find_file("/usr/share/fonts", "DejaVuSans.ttf", found, sizeof found, 0)) path = found;
         else {
-            snprintf(err, errlen, "font: DejaVuSans.ttf not found under /usr/share/fonts "
+            snprintf(err, errlen,
+                     "font: DejaVuSans.ttf not found under /usr/share/fonts "
                      "(install fonts-dejavu-core or set render.font)");
             return NULL;
         }
@@ -97,18 +98,27 @@ struct taxis_font *taxis_font_load(const char *path, int pixel_size, char *err, 
      * bitmaps. A 2x2 solid block at (0,0) serves rectangles. */
     int x = 4, y = 0, shelf = 4;
     for (int pass = 0; pass < 2; pass++) {
-        x = 4; y = 0; shelf = 4;
+        x = 4;
+        y = 0;
+        shelf = 4;
         for (int c = FIRST_CHAR; c <= LAST_CHAR; c++) {
             struct glyph *g = &f->g[c - FIRST_CHAR];
             if (FT_Load_Char(face, (FT_ULong)c, FT_LOAD_RENDER)) continue;
             FT_GlyphSlot s = face->glyph;
             int w = (int)s->bitmap.width, h = (int)s->bitmap.rows;
-            if (x + w + 1 > ATLAS_W) { x = 0; y += shelf + 1; shelf = 0; }
+            if (x + w + 1 > ATLAS_W) {
+                x = 0;
+                y += shelf + 1;
+                shelf = 0;
+            }
             if (pass == 0) {
-                g->w = w; g->h = h;
-                g->left = s->bitmap_left; g->top = s->bitmap_top;
+                g->w = w;
+                g->h = h;
+                g->left = s->bitmap_left;
+                g->top = s->bitmap_top;
                 g->advance = s->advance.x / 64.0;
-                g->ax = x; g->ay = y;
+                g->ax = x;
+                g->ay = y;
             } else {
                 for (int r = 0; r < h; r++)
                     memcpy(f->atlas + (size_t)(g->ay + r) * ATLAS_W + g->ax,
@@ -160,8 +170,8 @@ double taxis_font_text_width(const struct taxis_font *f, const char *text)
     return w;
 }
 
-size_t taxis_font_layout(const struct taxis_font *f, const char *text, double x, double y,
-                         float *quads, size_t max_quads)
+size_t taxis_font_layout(const struct taxis_font *f, const char *text, double x, double y, float *quads,
+                         size_t max_quads)
 {
     size_t n = 0;
     /* Pen positions snap to whole pixels so glyph texels map 1:1. */
@@ -173,10 +183,14 @@ size_t taxis_font_layout(const struct taxis_font *f, const char *text, double x,
         if (g->w > 0 && g->h > 0) {
             float *q = quads + 8 * n++;
             double x0 = floor(x + 0.5) + g->left, y0 = y - g->top;
-            q[0] = (float)x0; q[1] = (float)y0;
-            q[2] = (float)(x0 + g->w); q[3] = (float)(y0 + g->h);
-            q[4] = (float)g->ax / f->aw; q[5] = (float)g->ay / f->ah;
-            q[6] = (float)(g->ax + g->w) / f->aw; q[7] = (float)(g->ay + g->h) / f->ah;
+            q[0] = (float)x0;
+            q[1] = (float)y0;
+            q[2] = (float)(x0 + g->w);
+            q[3] = (float)(y0 + g->h);
+            q[4] = (float)g->ax / f->aw;
+            q[5] = (float)g->ay / f->ah;
+            q[6] = (float)(g->ax + g->w) / f->aw;
+            q[7] = (float)(g->ay + g->h) / f->ah;
         }
         x += g->advance;
     }

@@ -27,7 +27,7 @@ double taxis_font_text_width(const struct taxis_font *f, const char *text);
  * glyph writes one quad of 8 floats: x0, y0, x1, y1 (pixels), then u0, v0,
  * u1, v1 (atlas coordinates in [0, 1]). Returns the number of quads written
  * (at most max_quads). */
-size_t taxis_font_layout(const struct taxis_font *f, const char *text, double x, double y,
-                         float *quads, size_t max_quads);
+size_t taxis_font_layout(const struct taxis_font *f, const char *text, double x, double y, float *quads,
+                         size_t max_quads);
 
 #endif

@@ -22,7 +22,7 @@ static char *written(const struct taxis_scene *s, size_t *n)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char err[2048], set[512];
-    const char *sets[1] = {set};
+    const char *sets[1] = { set };
     int nsets = 0;
     if (size > 6 && !memcmp(data, "--set ", 6)) {
         const uint8_t *nl = memchr(data, '\n', size);
@@ -35,7 +35,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     const char *path = fuzz_file("scene.yaml", data, size);
     if (taxis_scene_load(&a, path, sets, nsets, err, sizeof err) != 0) {
-        if (!err[0]) abort();   /* a refusal always says why */
+        if (!err[0]) abort(); /* a refusal always says why */
         return 0;
     }
     size_t n1, n2;

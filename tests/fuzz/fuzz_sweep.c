@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const char *path = fuzz_file("sweep.yaml", data, size);
     if (taxis_sweep_load(&sw, path, NULL, 0, err, sizeof err) != 0) {
         if (!err[0]) abort();
-        taxis_sweep_free(&sw);   /* what a load leaves, freed as sweep.c does */
+        taxis_sweep_free(&sw); /* what a load leaves, freed as sweep.c does */
         return 0;
     }
     if (sw.nruns < 1 || sw.nruns > TAXIS_SWEEP_MAX_RUNS) abort();

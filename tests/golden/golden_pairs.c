@@ -57,7 +57,7 @@ static struct taxis_snapshot *build(void)
     size_t k = 0;
     for (size_t i = 3; i < 120 && k < NLINKS; i++) {
         s->link_i[k] = (int)i;
-        s->link_j[k] = (int)(i - 3);            /* same cluster: i = j (mod 3) */
+        s->link_j[k] = (int)(i - 3); /* same cluster: i = j (mod 3) */
         s->link_w[k] = 0.3 + 0.7 * urand();
         k++;
     }
@@ -72,8 +72,8 @@ static struct taxis_snapshot *build(void)
     return s;
 }
 
-static int render_png(const struct taxis_render_options *o, const struct taxis_snapshot *s,
-                      const char *dir, const char *name)
+static int render_png(const struct taxis_render_options *o, const struct taxis_snapshot *s, const char *dir,
+                      const char *name)
 {
     char err[2048], path[1200];
     struct taxis_renderer *r = taxis_renderer_create(o, err, sizeof err);
@@ -102,7 +102,7 @@ int main(int argc, char **argv)
     taxis_render_options_defaults(&o);
     o.width = o.height = size;
     o.shader_dir = TAXIS_TEST_SHADER_DIR;
-    o.range_auto = 0;                   /* fixed range: the patch change moves no tick */
+    o.range_auto = 0; /* fixed range: the patch change moves no tick */
     o.range_lo = 0.0;
     o.range_hi = 3.2;
     struct taxis_snapshot *s = build();
@@ -121,7 +121,10 @@ int main(int argc, char **argv)
         char err[2048];
         struct taxis_renderer *r = taxis_renderer_create(&o, err, sizeof err);
         int left, top, side;
-        if (!r) { fprintf(stderr, "golden_pairs: %s\n", err); return 1; }
+        if (!r) {
+            fprintf(stderr, "golden_pairs: %s\n", err);
+            return 1;
+        }
         taxis_render_domain_rect(r, &left, &top, &side);
         taxis_renderer_free(r);
         size_t i = 200;
