@@ -161,7 +161,8 @@ static struct timespec after_ms(long ms)
 struct taxis_snapshot *taxis_renderstage_acquire(struct taxis_renderstage *st)
 {
     pthread_mutex_lock(&st->mu);
-    /* (a frame can take seconds: the interrupt is looked at every 20 ms) */
+    /* A frame of many links is slow to draw, so the wait wakes at short
+     * intervals to look at the interrupt: a stop is not held up by it. */
     int stop = 0;
     while (st->full[st->head] && !(stop = taxis_interrupted(st->interrupt))) {
         const struct timespec t = after_ms(20);
