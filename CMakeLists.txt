@@ -8,6 +8,7 @@ option(TAXIS_CORE_ONLY "Build only the simulation core and its unit tests (no GL
 set(TAXIS_MPI AUTO CACHE STRING "taxis sweep over MPI ranks: AUTO (when OpenMPI is found), ON or OFF")
 option(TAXIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TAXIS_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; ASan+UBSan on everything)" OFF)
+option(TAXIS_FUZZ_COVERAGE "With TAXIS_FUZZ: clang's source coverage too, for tools/fuzz.sh coverage" OFF)
 option(BUILD_TESTING "Build the tests and benchmarks" ON)
 
 include(GNUInstallDirs)
@@ -47,6 +48,12 @@ if(TAXIS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  if(TAXIS_FUZZ_COVERAGE)
+    # which lines a corpus reaches (tools/fuzz.sh coverage); the sanitizers
+    # stay, so the code measured is the code fuzzed
+    add_compile_options(-fprofile-instr-generate -fcoverage-mapping)
+    add_link_options(-fprofile-instr-generate)
+  endif()
 endif()
 
 find_package(OpenMP REQUIRED)
@@ -58,7 +65,7 @@ find_package(ZLIB REQUIRED)
 # --- core: model, neighbours, signal, detection, scene, output ------------
 set(TAXIS_CORE_SOURCES
   src/core/scene.c src/core/scene_keys.c src/core/scene_apply.c src/core/scene_check.c
-  src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c
+  src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c src/core/yaml_util.c
   src/core/kernel.c src/core/neighbours.c src/core/neighbours_zone.c src/core/signal.c src/core/sim.c
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c

@@ -218,6 +218,19 @@ errors)
   bad_sweep 3 agents.diffusivity $'scene: small.yaml\nvary:\n  agents.diffusivity: 1e-3'
   bad_sweep 3 time.seed $'scene: small.yaml\nvary:\n  time.seed: [1, 2]\nseeds: 2'
   bad_sweep 4 yaml $'scene: small.yaml\nvary: [1,\n'
+  # the text checks a scene passes: one document, UTF-8, no NUL, a bounded depth
+  bad_sweep 2 yaml $'scene: small.yaml\n---\nscene: other.yaml'
+  bad_sweep 1 yaml $'scene: small\xff.yaml'
+  printf 'scene: small.yaml\nset:\n  time.steps\0: 3\n' > "$T/nul.yaml"
+  "$TAXIS" sweep "$T/nul.yaml" --out "$T/never" > /dev/null 2> "$T/err.txt"
+  grep -q ":3: yaml: a NUL byte" "$T/err.txt" || fail "a NUL byte: $(cat "$T/err.txt")"
+  # a hostile nesting is refused as fast as a legal file is read (libyaml's
+  # loader alone took minutes on this one)
+  { printf 'scene: small.yaml\nvary:\n  a: '; head -c 300000 /dev/zero | tr '\0' '['; } > "$T/deep.yaml"
+  timeout 20 "$TAXIS" sweep "$T/deep.yaml" --out "$T/never" > /dev/null 2> "$T/err.txt"
+  rc=$?
+  [ $rc = 2 ] && grep -q ":3: yaml: nested deeper than" "$T/err.txt" \
+    || fail "a 300000-deep nesting: exit $rc: $(head -c 300 "$T/err.txt")"
   # a cross-key error of one point names the line of the value that causes it
   bad_sweep 6 agents.init_file $'scene: small.yaml\nvary:\n  agents.diffusivity: [1e-3]\n  agents.init:\n    - uniform\n    - file'
   "$TAXIS" sweep "$T/nofile.yaml" > /dev/null 2> "$T/err.txt"; [ $? = 2 ] || fail "a missing sweep file: not exit 2"

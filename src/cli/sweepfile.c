@@ -12,8 +12,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
+
+#include "core/yaml_util.h"
 
 /* ---- messages ------------------------------------------------------------ */
 
@@ -251,19 +252,26 @@ static int read_document(struct taxis_sweep *sw, yaml_document_t *doc, int *scen
     return 0;
 }
 
+/* The deepest a sweep file nests is 4 (the root, vary, a key's values, a
+ * list value); past this the input is not a sweep file. */
+#define SWEEP_MAX_DEPTH 16
+
 static int parse_file(struct taxis_sweep *sw, int *scene_line, char *err, size_t errlen)
 {
-    FILE *f = fopen(sw->path, "rb");
-    if (!f) return fail(sw, 0, "sweep", err, errlen, "cannot open: %s", strerror(errno));
-    struct stat st;
-    if (fstat(fileno(f), &st) == 0 && st.st_size > TAXIS_SWEEP_MAX_BYTES) {
-        fclose(f);
-        return fail(sw, 0, "sweep", err, errlen, "larger than %ld bytes", TAXIS_SWEEP_MAX_BYTES);
+    struct taxis_yaml_problem pb;
+    char *text = NULL;
+    size_t len = 0;
+    if (taxis_yaml_read_text(sw->path, TAXIS_SWEEP_MAX_BYTES, "sweep file", "sweep", &text, &len, &pb) ||
+        taxis_yaml_check_structure(text, len, SWEEP_MAX_DEPTH, "sweep file", &pb)) {
+        free(text);
+        if (pb.key) return fail(sw, pb.line, pb.key, err, errlen, "%s", pb.msg);
+        snprintf(err, errlen, "%s: %s", sw->path, pb.msg);
+        return -1;
     }
     yaml_parser_t parser;
     yaml_document_t doc;
     yaml_parser_initialize(&parser);
-    yaml_parser_set_input_file(&parser, f);
+    yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
     int rc;
     if (!yaml_parser_load(&parser, &doc)) {
         rc = fail(sw, (int)parser.problem_mark.line + 1, "yaml", err, errlen, "%s",
@@ -273,7 +281,7 @@ static int parse_file(struct taxis_sweep *sw, int *scene_line, char *err, size_t
         yaml_document_delete(&doc);
     }
     yaml_parser_delete(&parser);
-    fclose(f);
+    free(text);
     return rc;
 }
 

@@ -1,5 +1,6 @@
 /* scene_yaml: reading a scene file with libyaml -- the text checked
- * first (size, NUL bytes, UTF-8, one document, nesting depth), then each
+ * first (yaml_util.c: size, NUL bytes, UTF-8, one document, nesting
+ * depth), then each
  * section's keys applied through the key table (scene_apply.c) -- and
  * taxis_scene_load, which puts defaults, the file and the --set overrides
  * together. */
@@ -13,6 +14,7 @@
 #include <string.h>
 
 #include "util.h"
+#include "yaml_util.h"
 
 static int node_line(const yaml_node_t *n) { return (int)n->start_mark.line + 1; }
 static const char *node_str(const yaml_node_t *n) { return (const char *)n->data.scalar.value; }
@@ -217,116 +219,12 @@ static int yaml_fail(const struct taxis_scene_ctx *c, const yaml_parser_t *p)
                             p->context ? p->context : "", p->context ? ")" : "");
 }
 
-static int line_at(const char *buf, size_t off)
+/* A problem of the text checks (yaml_util.c), as a scene error. */
+static int text_fail(const struct taxis_scene_ctx *c, const char *path, const struct taxis_yaml_problem *pb)
 {
-    int line = 1;
-    for (size_t i = 0; i < off; i++) line += buf[i] == '\n';
-    return line;
-}
-
-/* Read the whole file into *buf (NUL-terminated), refusing what cannot be
- * a scene: too large, a NUL byte, bytes that are not UTF-8. */
-static int read_scene_text(const char *path, char **buf, size_t *len, const struct taxis_scene_ctx *c)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        if (c->err && c->errlen) snprintf(c->err, c->errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    /* room for the file as it is now (a file that grows meanwhile is
-     * read up to the cap, in steps) */
-    size_t cap = 4096, n = 0;
-    char *b = NULL;
-    int bad_read = 0;
-    if (fseek(f, 0, SEEK_END) == 0) {
-        long end = ftell(f);
-        cap = end > 0 && end <= SCENE_MAX_BYTES ? (size_t)end + 1 : end > 0 ? SCENE_MAX_BYTES + 1 : 4096;
-        rewind(f);
-    }
-    for (;;) {
-        char *nb = realloc(b, cap + 1);
-        if (!nb) {
-            free(b);
-            b = NULL;
-            break;
-        }
-        b = nb;
-        n += fread(b + n, 1, cap - n, f);
-        if (ferror(f)) {
-            bad_read = 1;
-            break;
-        }
-        if (n < cap || cap > SCENE_MAX_BYTES) break;
-        cap = cap * 2 > SCENE_MAX_BYTES + 1 ? SCENE_MAX_BYTES + 1 : cap * 2;
-    }
-    fclose(f);
-    if (!b) return taxis_scene_fail(c, 0, "scene", "out of memory");
-    if (bad_read) {
-        free(b);
-        return taxis_scene_fail(c, 0, "scene", "cannot read: %s", strerror(errno));
-    }
-    if (n > SCENE_MAX_BYTES) {
-        free(b);
-        return taxis_scene_fail(c, 0, "scene", "larger than %d bytes: not a scene file", SCENE_MAX_BYTES);
-    }
-    b[n] = '\0';
-    const char *nul = memchr(b, '\0', n);
-    size_t bad;
-    if (nul) {
-        size_t off = (size_t)(nul - b);
-        int line = line_at(b, off);
-        free(b);
-        return taxis_scene_fail(c, line, "yaml", "a NUL byte at offset %zu: a scene is text", off);
-    }
-    if (!taxis_utf8_check(b, n, &bad)) {
-        int line = line_at(b, bad);
-        unsigned byte = (unsigned char)b[bad];
-        free(b);
-        return taxis_scene_fail(c, line, "yaml", "not valid UTF-8 (byte 0x%02x at offset %zu)", byte, bad);
-    }
-    *buf = b;
-    *len = n;
-    return 0;
-}
-
-/* Parse the events alone: one document at most, nested at most
- * SCENE_MAX_DEPTH deep. Stops at the first excess, so a hostile nesting
- * costs no more than a legal one. */
-static int check_structure(const char *buf, size_t n, const struct taxis_scene_ctx *c)
-{
-    yaml_parser_t parser;
-    yaml_event_t ev;
-    int depth = 0, docs = 0, rc = 0;
-
-    if (!yaml_parser_initialize(&parser))
-        return taxis_scene_fail(c, 0, "yaml", "cannot start the YAML parser");
-    yaml_parser_set_input_string(&parser, (const unsigned char *)buf, n);
-    for (int done = 0; !done && rc == 0;) {
-        if (!yaml_parser_parse(&parser, &ev)) {
-            rc = yaml_fail(c, &parser);
-            break;
-        }
-        int line = (int)ev.start_mark.line + 1;
-        switch (ev.type) {
-        case YAML_DOCUMENT_START_EVENT:
-            if (++docs > 1)
-                rc = taxis_scene_fail(c, line, "yaml", "more than one YAML document: a scene is one");
-            break;
-        case YAML_SEQUENCE_START_EVENT:
-        case YAML_MAPPING_START_EVENT:
-            if (++depth > SCENE_MAX_DEPTH)
-                rc = taxis_scene_fail(c, line, "yaml", "nested deeper than %d levels: not a scene",
-                                      SCENE_MAX_DEPTH);
-            break;
-        case YAML_SEQUENCE_END_EVENT:
-        case YAML_MAPPING_END_EVENT: depth--; break;
-        case YAML_STREAM_END_EVENT: done = 1; break;
-        default: break;
-        }
-        yaml_event_delete(&ev);
-    }
-    yaml_parser_delete(&parser);
-    return rc;
+    if (pb->key) return taxis_scene_fail(c, pb->line, pb->key, "%s", pb->msg);
+    if (c->err && c->errlen) snprintf(c->err, c->errlen, "%s: %s", path, pb->msg);
+    return -1;
 }
 
 static int load_file(struct taxis_scene *s, const char *path, const struct taxis_scene_ctx *c)
@@ -337,10 +235,12 @@ static int load_file(struct taxis_scene *s, const char *path, const struct taxis
     size_t n = 0;
     int rc;
 
-    if (read_scene_text(path, &buf, &n, c) < 0) return -1;
-    if (check_structure(buf, n, c) < 0) {
+    struct taxis_yaml_problem pb;
+    if (taxis_yaml_read_text(path, SCENE_MAX_BYTES, "scene", "scene", &buf, &n, &pb) < 0)
+        return text_fail(c, path, &pb);
+    if (taxis_yaml_check_structure(buf, n, SCENE_MAX_DEPTH, "scene", &pb) < 0) {
         free(buf);
-        return -1;
+        return text_fail(c, path, &pb);
     }
     if (!yaml_parser_initialize(&parser)) {
         free(buf);
