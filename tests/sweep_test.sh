@@ -107,6 +107,36 @@ equal)
   [ "$(cd "$T/sw/runs/0005" && find . -type f | sort)" = "$(cd "$T/by-hand" && find . -type f | sort)" ] \
     || fail "the run folder does not hold the files of taxis run"
   ;;
+resolved)
+  # DIR/sweep.resolved.yaml is a sweep file: run from another folder into a
+  # new DIR it gives the same runs and writes itself back byte for byte;
+  # into its own DIR it finds every run done
+  "$TAXIS" sweep "$T/grid.yaml" --out "$T/a" --quiet --set render.enabled=false --set time.steps=25 \
+    || fail "sweep exited $?"
+  r=$T/a/sweep.resolved.yaml
+  grep -q '^  time.steps: "25"$' "$r" || fail "the --set time.steps=25 is not the one in force: $(cat "$r")"
+  [ "$(grep -c 'time.steps' "$r")" = 1 ] || fail "time.steps written twice: $(cat "$r")"
+  grep -q "^scene: \"$(cd "$T" && pwd -P)/small.yaml\"$" "$r" || fail "the scene is not by its absolute path: $(cat "$r")"
+  mkdir -p "$T/elsewhere"
+  (cd "$T/elsewhere" && "$TAXIS" sweep "$r" --out "$T/b" --quiet) || fail "sweep of sweep.resolved.yaml exited $?"
+  cmp -s "$r" "$T/b/sweep.resolved.yaml" || fail "the resolved sweep does not write itself back: $(diff "$r" "$T/b/sweep.resolved.yaml")"
+  diff <(cut -d, -f1-7,9- "$T/a/results.csv") <(cut -d, -f1-7,9- "$T/b/results.csv") > "$T/diff.txt" \
+    || fail "the resolved sweep gives another table: $(cat "$T/diff.txt")"
+  cmp -s "$T/a/runs/0005/series.csv" "$T/b/runs/0005/series.csv" || fail "run 0005 differs"
+  "$TAXIS" sweep "$r" --out "$T/a" 2> "$T/again.txt" || fail "the resolved sweep into its own DIR exited $?"
+  grep -q "(8 of them done before)" "$T/again.txt" || fail "runs were run again: $(cat "$T/again.txt")"
+  # its counts are checked: an edit that changes the runs is refused
+  sed 's/^runs: 8$/runs: 9/' "$r" > "$T/edited.yaml"
+  "$TAXIS" sweep "$T/edited.yaml" --out "$T/never" > /dev/null 2> "$T/err.txt"
+  [ $? = 2 ] && grep -q "edited.yaml:[0-9]*: runs: 9, but vary and seeds make 8" "$T/err.txt" \
+    || fail "an edited run count: $(cat "$T/err.txt")"
+  # a key set twice is an error, not the last one silently
+  printf 'scene: small.yaml\nset:\n  time.steps: 3\n  time.steps: 4\n' > "$T/twice.yaml"
+  "$TAXIS" sweep "$T/twice.yaml" --out "$T/never" > /dev/null 2> "$T/err.txt"
+  [ $? = 2 ] && grep -q "twice.yaml:4: time.steps: set twice (first at line 3)" "$T/err.txt" \
+    || fail "a key set twice: $(cat "$T/err.txt")"
+  [ -e "$T/never" ] && fail "a refused sweep wrote output"
+  ;;
 resume)
   printf 'scene: small.yaml\nset:\n  time.steps: 80\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2]\nseeds: 1\n' > "$T/r.yaml"
   "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 --quiet &

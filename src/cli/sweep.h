@@ -30,18 +30,20 @@ struct taxis_sweep_key {
 };
 
 struct taxis_sweep {
-    char path[TAXIS_PATH_MAX];  /* the sweep file */
-    char scene[TAXIS_PATH_MAX]; /* the scene, resolved against the sweep file's folder */
-    int nsets;                  /* `set` of the file, then --set of the command line */
-    char **sets;                /* "key=value" */
-    int *set_line;              /* line in the sweep file, TAXIS_LINE_SET for --set */
+    char path[TAXIS_PATH_MAX];   /* the sweep file */
+    char origin[TAXIS_PATH_MAX]; /* the file it was resolved from: path, or a resolved file's `sweep` */
+    char scene[TAXIS_PATH_MAX];  /* the scene, resolved against the sweep file's folder */
+    int nsets;                   /* `set` of the file, then --set of the command line */
+    char **sets;                 /* "key=value" */
+    int *set_line;               /* line in the sweep file, TAXIS_LINE_SET for --set */
     int nkeys;
     struct taxis_sweep_key key[TAXIS_SWEEP_MAX_KEYS];
     int nseeds; /* 0: no `seeds`, one run a point with the scene's seed */
     unsigned long *seeds;
-    unsigned long scene_seed; /* time.seed of the scene and sets, when nseeds == 0 */
-    long npoints, nruns;      /* nruns = npoints * max(nseeds, 1) */
-    int name_width;           /* digits of a run's folder name */
+    unsigned long scene_seed;    /* time.seed of the scene and sets, when nseeds == 0 */
+    long npoints, nruns;         /* nruns = npoints * max(nseeds, 1) */
+    long file_points, file_runs; /* a resolved file's `points` and `runs` (0: none) */
+    int name_width;              /* digits of a run's folder name */
 };
 
 /* Read and validate sweep file path; cli_sets are the command line's --set.
@@ -74,7 +76,9 @@ unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r);
  * read back, hashes as the run's scene). */
 unsigned long long taxis_sweep_scene_hash(const struct taxis_scene *s);
 
-/* The sweep as run: scene, sets, values and seeds, one run a line. */
+/* The sweep as run: the file it came from, the scene's absolute path, the
+ * sets in force, the values, the seeds and the counts -- a sweep file that
+ * taxis_sweep_load reads back to the same runs (and writes back the same). */
 int taxis_sweep_write(const struct taxis_sweep *sw, FILE *f);
 
 /* Write text to path atomically (a temporary name unique to this process,

@@ -1,6 +1,7 @@
 /* sweepfile: the sweep file (INTERFACE.md, "Sweeps") read with libyaml,
  * every run's scene validated before anything runs, and the runs named,
  * enumerated and hashed. Errors read "file:line: key: what is wrong". */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "sweep.h"
 
 #include <yaml.h>
@@ -113,6 +114,11 @@ static int read_set(struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *m
         if (!key) return fail(sw, line_of(k), "set", err, errlen, "expected a dotted scene key");
         if (sw->nsets >= TAXIS_SWEEP_MAX_SETS)
             return fail(sw, line_of(k), key, err, errlen, "more than %d set entries", TAXIS_SWEEP_MAX_SETS);
+        size_t kn = strlen(key);
+        for (int j = 0; j < sw->nsets; j++)
+            if (!strncmp(sw->sets[j], key, kn) && sw->sets[j][kn] == '=')
+                return fail(sw, line_of(k), key, err, errlen, "set twice (first at line %d)",
+                            sw->set_line[j]);
         if (value_text(sw, doc, v, key, buf, sizeof buf, err, errlen)) return -1;
         if (add_set(sw, key, buf, line_of(k))) return fail(sw, 0, "set", err, errlen, "out of memory");
     }
@@ -220,35 +226,63 @@ static int read_scene(struct taxis_sweep *sw, yaml_node_t *n, char *err, size_t 
     return 0;
 }
 
-static int read_document(struct taxis_sweep *sw, yaml_document_t *doc, int *scene_line, char *err,
+/* A resolved sweep's `sweep`: the file it was resolved from. */
+static int read_origin(struct taxis_sweep *sw, yaml_node_t *n, char *err, size_t errlen)
+{
+    const char *s = scalar(n);
+    if (!s || !*s)
+        return fail(sw, line_of(n), "sweep", err, errlen, "expected the original sweep file's path");
+    if (strlen(s) >= sizeof sw->origin) return fail(sw, line_of(n), "sweep", err, errlen, "path is too long");
+    snprintf(sw->origin, sizeof sw->origin, "%s", s);
+    return 0;
+}
+
+/* A resolved sweep's `points` or `runs`: a count, checked against the
+ * sweep's own once vary and seeds are read. */
+static int read_count(struct taxis_sweep *sw, yaml_node_t *n, const char *key, long *out, char *err,
+                      size_t errlen)
+{
+    unsigned long v;
+    if (parse_seed(scalar(n), &v) || v < 1 || v > (unsigned long)TAXIS_SWEEP_MAX_RUNS)
+        return fail(sw, line_of(n), key, err, errlen, "expected a count from 1 to %ld", TAXIS_SWEEP_MAX_RUNS);
+    *out = (long)v;
+    return 0;
+}
+
+/* The keys of a sweep file, then those a resolved one adds (taxis_sweep_write). */
+enum { K_SCENE, K_SET, K_VARY, K_SEEDS, K_SWEEP, K_POINTS, K_RUNS, K_NKEYS };
+
+static int read_document(struct taxis_sweep *sw, yaml_document_t *doc, int seen[K_NKEYS], char *err,
                          size_t errlen)
 {
     yaml_node_t *root = yaml_document_get_root_node(doc);
     if (!root || root->type != YAML_MAPPING_NODE)
         return fail(sw, root ? line_of(root) : 0, "sweep", err, errlen,
                     "expected a mapping with scene, set, vary and seeds");
-    static const char *const names[] = { "scene", "set", "vary", "seeds" };
-    int seen[4] = { 0 };
+    static const char *const names[K_NKEYS] = { "scene", "set", "vary", "seeds", "sweep", "points", "runs" };
     for (yaml_node_pair_t *p = root->data.mapping.pairs.start; p < root->data.mapping.pairs.top; p++) {
         yaml_node_t *k = yaml_document_get_node(doc, p->key), *v = yaml_document_get_node(doc, p->value);
         const char *key = scalar(k);
         int which = -1;
-        for (int i = 0; key && i < 4; i++)
+        for (int i = 0; key && i < K_NKEYS; i++)
             if (!strcmp(key, names[i])) which = i;
         if (which < 0)
             return fail(sw, line_of(k), key ? key : "sweep", err, errlen,
-                        "unknown key (a sweep file has scene, set, vary and seeds)");
+                        "unknown key (a sweep file has scene, set, vary and seeds; "
+                        "a resolved one also sweep, points and runs)");
         if (seen[which])
             return fail(sw, line_of(k), key, err, errlen, "duplicate key (first at line %d)", seen[which]);
         seen[which] = line_of(k);
-        int rc = which == 0   ? read_scene(sw, v, err, errlen)
-                 : which == 1 ? read_set(sw, doc, v, err, errlen)
-                 : which == 2 ? read_vary(sw, doc, v, err, errlen)
-                              : read_seeds(sw, doc, v, err, errlen);
+        int rc = which == K_SCENE    ? read_scene(sw, v, err, errlen)
+                 : which == K_SET    ? read_set(sw, doc, v, err, errlen)
+                 : which == K_VARY   ? read_vary(sw, doc, v, err, errlen)
+                 : which == K_SEEDS  ? read_seeds(sw, doc, v, err, errlen)
+                 : which == K_SWEEP  ? read_origin(sw, v, err, errlen)
+                 : which == K_POINTS ? read_count(sw, v, key, &sw->file_points, err, errlen)
+                                     : read_count(sw, v, key, &sw->file_runs, err, errlen);
         if (rc) return -1;
     }
-    if (!seen[0]) return fail(sw, 0, "scene", err, errlen, "missing: the scene file to run");
-    *scene_line = seen[0];
+    if (!seen[K_SCENE]) return fail(sw, 0, "scene", err, errlen, "missing: the scene file to run");
     return 0;
 }
 
@@ -256,7 +290,7 @@ static int read_document(struct taxis_sweep *sw, yaml_document_t *doc, int *scen
  * list value); past this the input is not a sweep file. */
 #define SWEEP_MAX_DEPTH 16
 
-static int parse_file(struct taxis_sweep *sw, int *scene_line, char *err, size_t errlen)
+static int parse_file(struct taxis_sweep *sw, int seen[K_NKEYS], char *err, size_t errlen)
 {
     struct taxis_yaml_problem pb;
     char *text = NULL;
@@ -277,7 +311,7 @@ static int parse_file(struct taxis_sweep *sw, int *scene_line, char *err, size_t
         rc = fail(sw, (int)parser.problem_mark.line + 1, "yaml", err, errlen, "%s",
                   parser.problem ? parser.problem : "syntax error");
     } else {
-        rc = read_document(sw, &doc, scene_line, err, errlen);
+        rc = read_document(sw, &doc, seen, err, errlen);
         yaml_document_delete(&doc);
     }
     yaml_parser_delete(&parser);
@@ -396,8 +430,9 @@ int taxis_sweep_load(struct taxis_sweep *sw, const char *path, const char *const
     sw->sets = calloc(2 * TAXIS_SWEEP_MAX_SETS, sizeof *sw->sets);
     sw->set_line = calloc(2 * TAXIS_SWEEP_MAX_SETS, sizeof *sw->set_line);
     if (!sw->sets || !sw->set_line) return fail(sw, 0, "sweep", err, errlen, "out of memory");
-    int scene_line = 0;
-    if (parse_file(sw, &scene_line, err, errlen)) return -1;
+    int seen[K_NKEYS] = { 0 };
+    if (parse_file(sw, seen, err, errlen)) return -1;
+    if (!sw->origin[0]) snprintf(sw->origin, sizeof sw->origin, "%s", path);
     for (int j = 0; j < ncli; j++) {
         const char *eq = strchr(cli_sets[j], '=');
         if (!eq || eq == cli_sets[j]) {
@@ -419,9 +454,16 @@ int taxis_sweep_load(struct taxis_sweep *sw, const char *path, const char *const
     sw->nruns = n * (sw->nseeds ? sw->nseeds : 1);
     if (sw->nruns > TAXIS_SWEEP_MAX_RUNS)
         return fail(sw, 0, "seeds", err, errlen, "more than %ld runs in all", TAXIS_SWEEP_MAX_RUNS);
+    /* a resolved sweep says what it makes: an edit that changes it is a mistake */
+    if (seen[K_POINTS] && sw->file_points != sw->npoints)
+        return fail(sw, seen[K_POINTS], "points", err, errlen, "%ld, but vary makes %ld", sw->file_points,
+                    sw->npoints);
+    if (seen[K_RUNS] && sw->file_runs != sw->nruns)
+        return fail(sw, seen[K_RUNS], "runs", err, errlen, "%ld, but vary and seeds make %ld", sw->file_runs,
+                    sw->nruns);
     sw->name_width = 4;
     for (long m = 10000; m < sw->nruns; m *= 10) sw->name_width++;
-    return validate(sw, scene_line, err, errlen);
+    return validate(sw, seen[K_SCENE], err, errlen);
 }
 
 void taxis_sweep_free(struct taxis_sweep *sw)
@@ -522,44 +564,65 @@ unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r)
 }
 
 /* A YAML double-quoted scalar. */
-static void put_quoted(FILE *f, const char *s)
+/* Is set j overridden by a later set of the same key (a --set of a key
+ * the file sets)? Only the last one is in force, and only it is written. */
+static int overridden(const struct taxis_sweep *sw, int j)
 {
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20) fprintf(f, "\\x%02x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
+    size_t n = strcspn(sw->sets[j], "=");
+    for (int i = j + 1; i < sw->nsets; i++)
+        if (!strncmp(sw->sets[i], sw->sets[j], n + 1)) return 1;
+    return 0;
 }
 
 int taxis_sweep_write(const struct taxis_sweep *sw, FILE *f)
 {
-    fprintf(f, "# taxis sweep, as run (docs/SWEEPS.md)\nsweep: ");
-    put_quoted(f, sw->path);
-    fprintf(f, "\nscene: ");
-    put_quoted(f, sw->scene);
-    fprintf(f, "\nset:\n");
+    struct taxis_yaml_emit e;
+    char buf[TAXIS_SWEEP_VALUE_MAX + 64], scene[PATH_MAX];
+    /* the scene by its absolute path, so the file runs from any folder */
+    const char *sc = realpath(sw->scene, scene) ? scene : sw->scene;
+    fputs("# taxis sweep, as run (docs/SWEEPS.md); `taxis sweep` runs this file again\n", f);
+    taxis_yaml_begin(&e, f);
+    taxis_yaml_map(&e, 1);
+    taxis_yaml_scalar(&e, "sweep", 0);
+    taxis_yaml_scalar(&e, sw->origin, 1);
+    taxis_yaml_scalar(&e, "scene", 0);
+    taxis_yaml_scalar(&e, sc, 1);
+    taxis_yaml_scalar(&e, "set", 0);
+    taxis_yaml_map(&e, 1);
     for (int j = 0; j < sw->nsets; j++) {
+        if (overridden(sw, j)) continue;
         size_t n = strcspn(sw->sets[j], "=");
-        fprintf(f, "  %.*s: ", (int)n, sw->sets[j]);
-        put_quoted(f, sw->sets[j] + n + 1);
-        fprintf(f, "%s\n", sw->set_line[j] == TAXIS_LINE_SET ? "   # --set" : "");
+        snprintf(buf, sizeof buf, "%.*s", (int)n, sw->sets[j]);
+        taxis_yaml_scalar(&e, buf, 0);
+        taxis_yaml_scalar(&e, sw->sets[j] + n + 1, 1);
     }
-    fprintf(f, "vary:\n");
+    taxis_yaml_map(&e, 0);
+    taxis_yaml_scalar(&e, "vary", 0);
+    taxis_yaml_map(&e, 1);
     for (int k = 0; k < sw->nkeys; k++) {
-        fprintf(f, "  %s: [", sw->key[k].name);
-        for (int i = 0; i < sw->key[k].nvalues; i++) {
-            if (i) fprintf(f, ", ");
-            put_quoted(f, sw->key[k].values[i]);
-        }
-        fprintf(f, "]\n");
+        taxis_yaml_scalar(&e, sw->key[k].name, 0);
+        taxis_yaml_seq(&e, 1);
+        for (int i = 0; i < sw->key[k].nvalues; i++) taxis_yaml_scalar(&e, sw->key[k].values[i], 1);
+        taxis_yaml_seq(&e, 0);
     }
-    fprintf(f, "seeds: [");
-    for (int i = 0; i < sw->nseeds; i++) fprintf(f, "%s%lu", i ? ", " : "", sw->seeds[i]);
-    fprintf(f, "]\npoints: %ld\nruns: %ld\n", sw->npoints, sw->nruns);
-    return ferror(f) ? -1 : 0;
+    taxis_yaml_map(&e, 0);
+    if (sw->nseeds) { /* none: each point once, with the scene's own time.seed */
+        taxis_yaml_scalar(&e, "seeds", 0);
+        taxis_yaml_seq(&e, 1);
+        for (int i = 0; i < sw->nseeds; i++) {
+            snprintf(buf, sizeof buf, "%lu", sw->seeds[i]);
+            taxis_yaml_scalar(&e, buf, 0);
+        }
+        taxis_yaml_seq(&e, 0);
+    }
+    taxis_yaml_scalar(&e, "points", 0);
+    snprintf(buf, sizeof buf, "%ld", sw->npoints);
+    taxis_yaml_scalar(&e, buf, 0);
+    taxis_yaml_scalar(&e, "runs", 0);
+    snprintf(buf, sizeof buf, "%ld", sw->nruns);
+    taxis_yaml_scalar(&e, buf, 0);
+    taxis_yaml_map(&e, 0);
+    return taxis_yaml_end(&e, f);
 }
 
 int taxis_write_atomic(const char *path, const char *text, size_t len, char *err, size_t errlen)
