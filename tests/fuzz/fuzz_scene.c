@@ -23,16 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     char err[2048], set[512];
     const char *sets[1] = { set };
-    int nsets = 0;
-    if (size > 6 && !memcmp(data, "--set ", 6)) {
-        const uint8_t *nl = memchr(data, '\n', size);
-        size_t n = (size_t)((nl ? nl : data + size) - data) - 6;
-        if (n < sizeof set) {
-            memcpy(set, data + 6, n);
-            set[n] = '\0';
-            if (!memchr(set, '\0', n)) nsets = 1;
-        }
-    }
+    int nsets = fuzz_first_set(data, size, set, sizeof set);
     const char *path = fuzz_file("scene.yaml", data, size);
     if (taxis_scene_load(&a, path, sets, nsets, err, sizeof err) != 0) {
         if (!err[0]) abort(); /* a refusal always says why */

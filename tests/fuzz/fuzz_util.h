@@ -46,4 +46,17 @@ static const char *fuzz_file(const char *name, const uint8_t *data, size_t size)
     return p;
 }
 
+/* An input's first line, when it starts with "--set ", as a command-line
+ * override KEY=VALUE in set (len bytes): returns 1, else 0. */
+static int fuzz_first_set(const uint8_t *data, size_t size, char *set, size_t len)
+{
+    if (size <= 6 || memcmp(data, "--set ", 6) != 0) return 0;
+    const uint8_t *nl = memchr(data, '\n', size);
+    size_t n = (size_t)((nl ? nl : data + size) - data) - 6;
+    if (n >= len) return 0;
+    memcpy(set, data + 6, n);
+    set[n] = '\0';
+    return memchr(set, '\0', n) == NULL;
+}
+
 #endif
