@@ -277,8 +277,11 @@ mpi)
   # the same table, but for the wall times
   diff <(cut -d, -f1-7,9- "$T/j1/results.csv") <(cut -d, -f1-7,9- "$T/mpi/results.csv") > "$T/diff.txt" \
     || fail "mpirun -np 2 and --jobs 1 give different tables: $(cat "$T/diff.txt")"
+  # rank 0 hands out the runs as they are asked for: a rank that starts very
+  # late (a loaded machine) may find none left, so say how they went
   for r in 0 1; do
-    grep -lq "^rank: $r\$" "$T"/mpi/status/*.yaml || fail "rank $r ran no run"
+    grep -lq "^rank: $r\$" "$T"/mpi/status/*.yaml \
+      || fail "rank $r ran no run (runs by rank: $(grep -h '^rank:' "$T"/mpi/status/*.yaml | sort | uniq -c | tr -s ' \n' ' '))"
   done
   for f in series.csv particles/000030.csv; do
     cmp -s "$T/j1/runs/0003/$f" "$T/mpi/runs/0003/$f" || fail "run 0003 $f differs under MPI"
