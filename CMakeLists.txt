@@ -72,7 +72,7 @@ set(TAXIS_CORE_SOURCES
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
   src/core/chemotaxis.c src/core/sim_access.c)
 # The build id a checkpoint records: the model's sources and headers, the
-# compiler and its flags (tools/build_id.cmake).
+# compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
   ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.h)
 set(TAXIS_ID_FILES ${TAXIS_CORE_SOURCES} ${TAXIS_CORE_HEADERS})
@@ -85,9 +85,10 @@ set(TAXIS_ID_SALT "${TAXIS_OPTS} ${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSI
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h
   COMMAND ${CMAKE_COMMAND} "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h"
           "-DFILES=${TAXIS_ID_FILE_LIST}" "-DSALT=${TAXIS_ID_SALT}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/build_id.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_id.cmake
   VERBATIM
-  DEPENDS ${TAXIS_ID_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/tools/build_id.cmake
+  DEPENDS ${TAXIS_ID_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_id.cmake
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/write_if_changed.cmake
   COMMENT "build id of the model")
 # Each part is compiled once, as an object library (NAME_obj); the static
 # library NAME holds its objects for the command and the tests, and
@@ -131,6 +132,7 @@ if(NOT TAXIS_CORE_ONLY)
     COMMAND ${CMAKE_COMMAND} "-DOUT=${TAXIS_SHADERS_C}" "-DSHADERS=${TAXIS_SHADERS}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
     DEPENDS ${TAXIS_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+            ${CMAKE_CURRENT_SOURCE_DIR}/cmake/write_if_changed.cmake
     COMMENT "Embedding the shaders" VERBATIM)
 
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
