@@ -5,28 +5,19 @@
 set -u
 TAXIS=$1
 CASE=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-cli.XXXXXX")
-fails=0
+HERE=$(cd "$(dirname "$0")" && pwd)
+. "$HERE/lib.sh"
+test_begin cli
 # Under ASan the address space cannot be capped (its shadow needs it): one
 # allocation over 2 GB fails instead (NULL, taxis's out-of-memory path), so
 # a bound that asks for too much cannot take the machine's memory.
 if [ -n "${TAXIS_SANITIZED:-}" ]; then
   export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=2048:allocator_may_return_null=1"
 fi
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
 
 # A small scene: 300 agents, 20 steps, detection, tiny frames.
-cat > "$T/small.yaml" <<'YAML'
-agents:
-  count: 300
-  mass: 0.0033333333333333335
-  h_min: 0.08
-detection:
-  enabled: true
-  learn_after: 5
-time:
-  steps: 20
-  cfl_action: clamp
+small_scene "$T/small.yaml" 20
+cat >> "$T/small.yaml" <<'YAML'
 render:
   width: 96
   height: 96
@@ -391,6 +382,4 @@ faults)
   ;;
 esac
 
-if [ $fails -eq 0 ]; then rm -rf "$T"; echo "cli $CASE: ok"; exit 0; fi
-echo "cli $CASE: $fails failures (kept $T)" >&2
-exit 1
+test_end "cli $CASE"

@@ -17,22 +17,11 @@
 set -u
 TAXIS=$1
 CASE=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-resume.XXXXXX")
-trap 'rm -rf "$T"' EXIT
-fails=0
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+. "$(cd "$(dirname "$0")" && pwd)/lib.sh"
+test_begin resume
 
-cat > "$T/s.yaml" <<'YAML'
-agents:
-  count: 300
-  mass: 0.0033333333333333335
-  h_min: 0.08
-detection:
-  enabled: true
-  learn_after: 5
-time:
-  steps: 360
-  cfl_action: clamp
+small_scene "$T/s.yaml" 360
+cat >> "$T/s.yaml" <<'YAML'
 render:
   width: 64
   height: 64
@@ -174,5 +163,4 @@ threads)
   exit 2
   ;;
 esac
-[ $fails = 0 ] && echo "resume_test $CASE: ok"
-exit $((fails > 0))
+test_end "resume_test $CASE"

@@ -6,26 +6,16 @@
 set -u
 TAXIS=$1
 CASE=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-sweep.XXXXXX")
+HERE=$(cd "$(dirname "$0")" && pwd)
+. "$HERE/lib.sh"
+test_begin sweep
 # the sweeps' core slots (docs/SWEEPS.md) in the test's own folder, so that
 # tests running side by side do not wait for each other's cores
 export TMPDIR=$T
-fails=0
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-HERE=$(cd "$(dirname "$0")" && pwd)
 
 # A tiny scene: 300 agents, 20 steps, detection, no frames.
-cat > "$T/small.yaml" <<'YAML'
-agents:
-  count: 300
-  mass: 0.0033333333333333335
-  h_min: 0.08
-detection:
-  enabled: true
-  learn_after: 5
-time:
-  steps: 20
-  cfl_action: clamp
+small_scene "$T/small.yaml" 20
+cat >> "$T/small.yaml" <<'YAML'
 render:
   enabled: false
 video:
@@ -404,6 +394,4 @@ slurmscript)
   ;;
 esac
 
-if [ "$fails" = 0 ]; then rm -rf "$T"; echo "ok: sweep $CASE"; exit 0; fi
-echo "kept $T" >&2
-exit 1
+test_end "sweep $CASE"
