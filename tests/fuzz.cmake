@@ -29,4 +29,16 @@ if(TAXIS_FUZZ)
       "mkdir -p '${_corpus}' && exec '$<TARGET_FILE:fuzz_${t}>' -max_total_time=${TAXIS_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 -dict='${_fz}/${t}.dict' '${_corpus}' '${_fz}/corpus/${t}'")
     set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 300)
   endforeach()
+  # tools/fuzz.sh itself: a short campaign into this build, then the source
+  # coverage of its corpus (a build of its own, under the test's folder)
+  if(TARGET fuzz_sweep)
+    set(_tool ${CMAKE_BINARY_DIR}/fuzz-tool)
+    add_test(NAME fuzz_tool COMMAND sh -c
+      "rm -rf '${_tool}' '${CMAKE_BINARY_DIR}/campaign/sweep' && mkdir -p '${_tool}' && cd '${_tool}' && \
+       '${CMAKE_CURRENT_LIST_DIR}/../tools/fuzz.sh' campaign sweep 3000 '${CMAKE_BINARY_DIR}' > campaign.txt && \
+       cat campaign.txt && grep -Eq '^fuzz_sweep: 3000 executions in [0-9]+ s, 0 findings, edges [0-9]+ -> [0-9]+, corpus [0-9]+ files' campaign.txt && \
+       '${CMAKE_CURRENT_LIST_DIR}/../tools/fuzz.sh' coverage sweep '${CMAKE_BINARY_DIR}/campaign/sweep/corpus' > coverage.txt && \
+       cat coverage.txt && grep -Eq 'sweepfile[.]c +[0-9]+ +[0-9]+ +([5-9][0-9]|100)[.][0-9]+%' coverage.txt")
+    set_tests_properties(fuzz_tool PROPERTIES LABELS fuzz TIMEOUT 600)
+  endif()
 endif()

@@ -48,7 +48,7 @@ static const char *fuzz_file(const char *name, const uint8_t *data, size_t size)
 
 /* An input's first line, when it starts with "--set ", as a command-line
  * override KEY=VALUE in set (len bytes): returns 1, else 0. */
-static int fuzz_first_set(const uint8_t *data, size_t size, char *set, size_t len)
+static inline int fuzz_first_set(const uint8_t *data, size_t size, char *set, size_t len)
 {
     if (size <= 6 || memcmp(data, "--set ", 6) != 0) return 0;
     const uint8_t *nl = memchr(data, '\n', size);
