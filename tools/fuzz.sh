@@ -30,10 +30,10 @@ case $TARGET in scene | csv | png | sweep) ;; *) echo "fuzz.sh: unknown target $
 # the reader each harness drives: the files coverage reports
 sources() {
   case $1 in
-    scene) ls "$ROOT"/src/core/scene*.c ;;
+    scene) ls "$ROOT"/src/core/scene*.c "$ROOT"/src/core/yaml_util.c ;;
     csv) echo "$ROOT/src/core/sim.c" ;; # taxis_read_positions and its field splitters
     png) echo "$ROOT/src/media/image.c" ;;
-    sweep) echo "$ROOT/src/cli/sweepfile.c" ;;
+    sweep) echo "$ROOT/src/cli/sweepfile.c $ROOT/src/core/yaml_util.c" ;;
   esac
 }
 
@@ -90,9 +90,16 @@ case $MODE in
     llvm-profdata merge -sparse "$P"/*.profraw -o "$P/merged.profdata"
     # shellcheck disable=SC2046
     llvm-cov report "$B/fuzz_$TARGET" -instr-profile="$P/merged.profdata" $(sources "$TARGET")
-    if [ "$TARGET" = csv ]; then
+    # where the reader is only part of its file: its functions alone
+    case $TARGET in
+      csv) fns='read_positions|positions_header|csv_cell|next_field' ;;
+      png) fns='png_read|check_header|decode|set_limits|set_rgb8' ;;
+      *) fns= ;;
+    esac
+    if [ -n "$fns" ]; then
+      # shellcheck disable=SC2046
       llvm-cov report -show-functions "$B/fuzz_$TARGET" -instr-profile="$P/merged.profdata" \
-        "$ROOT/src/core/sim.c" | grep -E '^Name|read_positions|positions_header|csv_cell|next_field'
+        $(sources "$TARGET") | grep -E "^Name|$fns"
     fi
     ;;
   *) usage ;;
