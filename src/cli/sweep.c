@@ -449,8 +449,12 @@ static int prepare_dir(const struct taxis_sweep *sw, const char *dir, char *err,
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    taxis_sweep_write(sw, f);
-    fclose(f);
+    int bad = taxis_sweep_write(sw, f);
+    if (fclose(f) != 0 || bad || !text) {
+        free(text);
+        snprintf(err, errlen, "%s/sweep.resolved.yaml: out of memory", dir);
+        return -1;
+    }
     snprintf(path, sizeof path, "%s/sweep.resolved.yaml", dir);
     int rc = taxis_write_atomic(path, text, len, err, errlen);
     free(text);
