@@ -283,15 +283,19 @@ static void run_cli(const char *bin, const char *dir, long steps)
             steps);
     fclose(f);
     for (int png = 0; png <= 1; png++) {
+        /* --force: the bench's own folder, from the last time; the exit
+         * status is taxis's own (a failed run timed as a fast one would
+         * be a false figure) */
         snprintf(cmd, sizeof cmd,
-                 "'%s' run '%s' --timing --out '%s/run%d' --set render.png=%s 2>&1 | "
-                 "grep -E 'per frame|taxis:' | tail -2",
-                 bin, path, dir, png, png ? "true" : "false");
+                 "'%s' run '%s' --timing --force --out '%s/run%d' --set render.png=%s > '%s/run%d.log' 2>&1",
+                 bin, path, dir, png, png ? "true" : "false", dir, png);
         double a = now_ms();
         int rc = system(cmd);
         double s = (now_ms() - a) / 1e3;
+        snprintf(cmd, sizeof cmd, "grep -E 'per frame|taxis:' '%s/run%d.log' | tail -2", dir, png);
+        if (system(cmd) < 0) perror("grep");
         printf("taxis run 1080p Fig. 5, %ld frames, PNG %s: %.2f s, %.1f frames/s%s\n", steps + 1,
-               png ? "on " : "off", s, (steps + 1) / s, rc ? " (FAILED)" : "");
+               png ? "on " : "off", s, (steps + 1) / s, rc ? " (FAILED: see the log above)" : "");
     }
 }
 

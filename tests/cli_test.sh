@@ -89,6 +89,10 @@ run)
   "$TAXIS" run "$T/run/scene.resolved.yaml" --out "$T/rerun" --quiet || fail "rerun of scene.resolved failed"
   cmp -s "$T/run/particles/000020.csv" "$T/rerun/particles/000020.csv" || fail "rerun differs"
   cmp -s "$T/run/frames/000020.png" "$T/rerun/frames/000020.png" || fail "rerun frame differs"
+  # a movie without frames: the movie is the run's first file, in a folder not yet made
+  "$TAXIS" run "$T/small.yaml" --out "$T/new/nopng" --quiet --set render.png=false || fail "render.png=false run failed"
+  [ -e "$T/new/nopng/frames" ] && fail "render.png=false wrote frames"
+  cmp -s "$T/run/movie.mp4" "$T/new/nopng/movie.mp4" || fail "the movie without frames differs from the one with them"
   # info prints derived numbers
   "$TAXIS" info "$T/small.yaml" > "$T/info.txt" || fail "info failed"
   grep -q "patch size" "$T/info.txt" && grep -q "threshold theta" "$T/info.txt" || fail "info lacks derived numbers"

@@ -181,7 +181,8 @@ static int open_drawing(struct run *r)
         if (taxis_mkdirs(r->frames_dir, r->err, sizeof r->err)) return -1;
         fp.frames_dir = s->png ? r->frames_dir : NULL;
     }
-    if (s->video && open_video(r)) return -1;
+    /* the movie may be the first file of the run (render.png: false) */
+    if (s->video && (taxis_mkdirs(r->dir, r->err, sizeof r->err) || open_video(r))) return -1;
     fp.video = r->video;
     if (s->nmontage && !(r->fig = taxis_figure_create(s, s->width, s->height))) {
         snprintf(r->err, sizeof r->err, "out of memory for the figure");
