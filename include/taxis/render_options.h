@@ -44,16 +44,19 @@ struct taxis_render_options {
     const char *shader_dir;               /* "" or NULL: the shaders built into the library */
     /* Ways to draw the same frame, for tests and measurements (none is a
      * scene key): */
-    int no_cull;                 /* 1: nothing hidden is left out (default 0) */
-    enum taxis_compose compose;  /* heatmap and CPU layer joined: auto (default; OSMesa
-                                         * on the CPU, EGL in GL), gl or cpu */
-    int timing;                  /* 1: each layer's ms on stderr, GL finished after each
-                                         * (default 0) */
-    const atomic_int *interrupt; /* polled while a frame is drawn: once non-zero the
-                                         * frame is given up (TAXIS_RENDER_INTERRUPTED), so
-                                         * that a run can stop within a second even when a
-                                         * frame of millions of links takes seconds; NULL
-                                         * (default): never */
+    /* 1: nothing hidden is left out (default 0) */
+    int no_cull;
+    /* how the heatmap and the CPU layer are joined: auto (default; with
+     * OSMesa on the CPU, with EGL in GL), gl or cpu */
+    enum taxis_compose compose;
+    /* 1: each layer's milliseconds on stderr, GL finished after each
+     * (default 0; `taxis run --timing`) */
+    int timing;
+    /* Polled while a frame is drawn: once non-zero the frame is given up
+     * (TAXIS_RENDER_INTERRUPTED), so that a run can stop within a second
+     * even when a frame of millions of links takes seconds. NULL (the
+     * default): never. */
+    const atomic_int *interrupt;
 };
 
 #endif

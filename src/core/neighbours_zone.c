@@ -94,8 +94,8 @@ static double select_kth(double *v, double *w, size_t n, size_t k)
             w[nl] = x;
             nl += (size_t)(x < p);
         }
-        for (size_t i = 0; i < n; i++) { /* greater to the back: p itself is
-                                                * in v, so this never reaches the front */
+        /* greater to the back: p itself is in v, so this never reaches the front */
+        for (size_t i = 0; i < n; i++) {
             double x = v[i];
             w[n - 1 - ng] = x;
             ng += (size_t)(x > p);

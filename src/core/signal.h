@@ -16,10 +16,10 @@ struct taxis_signal {
     double delta; /* patch size 2a/P */
     double vol;   /* patch area delta^2 */
     int periodic; /* 1: the grid wraps; 0: zero-flux walls */
-    double *s;    /* P*P, index iy*P + ix, iy = 0 at y = -a,
-                                 * then TAXIS_SIGNAL_PAD readable doubles */
-    double *tmp;  /* scratch of the same size */
-    size_t *own;  /* scratch of the deposits: each agent's patch */
+    /* P*P, index iy*P + ix, iy = 0 at y = -a, then TAXIS_SIGNAL_PAD readable doubles */
+    double *s;
+    double *tmp; /* scratch of the same size */
+    size_t *own; /* scratch of the deposits: each agent's patch */
     size_t own_cap;
 };
 
