@@ -126,102 +126,137 @@ static double colorbar_width(const struct taxis_font *f, const struct block *b, 
     return fmax(bar + 0.65 * fs + tw, taxis_font_text_width(f, buf));
 }
 
+/* Panel i's letter: a..z, then A..Z (and round again), in the panels'
+ * labels and in the automatic caption alike. */
+static char panel_letter(int i) { return (char)(i < 26 ? 'a' + i : 'A' + (i - 26) % 26); }
+
+/* The blocks can share one grid: the same panel side, some panel at all. */
+static int check_blocks(const struct block *b, int nb, const char *path, int *maxn, char *err, size_t errlen)
+{
+    *maxn = 0;
+    for (int k = 0; k < nb; k++) {
+        if (b[k].side != b[0].side) {
+            snprintf(err, errlen, "panels of %s are %d px, of %s %d px: cannot share a grid", b[0].dir,
+                     b[0].side, b[k].dir, b[k].side);
+            return -1;
+        }
+        if (b[k].n > *maxn) *maxn = b[k].n;
+    }
+    if (*maxn == 0) {
+        snprintf(err, errlen, "%s: no panels (figure.steps captured nothing)", path);
+        return -1;
+    }
+    return 0;
+}
+
+/* The caption's lines, wrapped to width: the given text, or each block's
+ * parameters after the letters of its panels. Returns the count. */
+static int caption_lines(const struct taxis_font *f, const struct block *b, int nb, const char *caption,
+                         double width, char (*lines)[512], int max)
+{
+    if (caption && caption[0]) return wrap(f, caption, width, lines, max);
+    int nl = 0, first = 0;
+    for (int k = 0; k < nb && nl < max; k++) {
+        char buf[700];
+        if (nb == 1) snprintf(buf, sizeof buf, "%s", b[k].params);
+        else
+            snprintf(buf, sizeof buf, "(%c)-(%c): %s", panel_letter(first), panel_letter(first + b[k].n - 1),
+                     b[k].params);
+        first += b[k].n;
+        nl += wrap(f, buf, width, lines + nl, max - nl);
+    }
+    return nl;
+}
+
+/* Where a figure's parts go, in pixels. */
+struct layout {
+    int S, cols, margin, gap, lab; /* panel side, columns, margin, gap between panels, label row */
+    int W, H, top, body, cb_x;     /* canvas, first row, the rows' height, the colorbar's x */
+    int shared;                    /* one colorbar for every block */
+    double fs;                     /* font size */
+};
+
+/* Each block's panels on its own rows, labelled, with its colorbar unless
+ * it is shared; returns the y below the last row (or -1 in *rc on a text
+ * that could not be drawn). */
+static int draw_blocks(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b, int nb,
+                       const struct layout *L, int *rc)
+{
+    const int S = L->S, lh = taxis_font_line_height(f);
+    int y = L->top, label = 0;
+    for (int k = 0; k < nb; k++) {
+        int rows = (b[k].n + L->cols - 1) / L->cols, y0 = y;
+        for (int i = 0; i < b[k].n; i++) {
+            const struct panel *p = &b[k].p[i];
+            int px = L->margin + (i % L->cols) * (S + L->gap), py = y0 + (i / L->cols) * (S + L->lab);
+            for (int j = 0; j < S; j++)
+                memcpy(c->rgb + ((size_t)(py + j) * L->W + px) * 3, p->rgb + (size_t)j * S * 3,
+                       (size_t)S * 3);
+            taxis_canvas_frame(c, px, py, S, S, TAXIS_INK);
+            char buf[128];
+            snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", panel_letter(label++), p->step, p->time);
+            *rc |= taxis_canvas_text(c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0,
+                                     TAXIS_INK);
+        }
+        y = y0 + rows * (S + L->lab);
+        if (b[k].heat && !L->shared)
+            *rc |= draw_colorbar(c, f, &b[k], L->cb_x, y0, (int)lround(1.1 * L->fs),
+                                 rows * (S + L->lab) - L->lab, L->fs);
+    }
+    if (b[0].heat && L->shared)
+        *rc |= draw_colorbar(c, f, &b[0], L->cb_x, L->top, (int)lround(1.1 * L->fs), L->body - L->lab, L->fs);
+    return y;
+}
+
 /* Lay out blocks (one after the other, each on its own rows) and write the
  * PNG. The colorbar is shared when every block has the same one, else each
  * block gets its own at the right of its rows. */
 static int compose(const struct block *b, int nb, int columns, const char *caption, const char *font_path,
                    const char *path, char *err, size_t errlen)
 {
-    int S = b[0].side, maxn = 0;
-    for (int k = 0; k < nb; k++) {
-        if (b[k].side != S) {
-            snprintf(err, errlen, "panels of %s are %d px, of %s %d px: cannot share a grid", b[0].dir, S,
-                     b[k].dir, b[k].side);
-            return -1;
-        }
-        if (b[k].n > maxn) maxn = b[k].n;
-    }
-    if (maxn == 0) {
-        snprintf(err, errlen, "%s: no panels (figure.steps captured nothing)", path);
-        return -1;
-    }
-    int cols = columns > 0 ? columns : nb == 1 ? auto_columns(b[0].n) : maxn;
-    double fs = fmin(22.0, fmax(12.0, round(S / 18.0)));
-    struct taxis_font *f = taxis_font_load(font_path, (int)fs, err, errlen);
+    struct layout L = { .S = b[0].side };
+    int maxn;
+    if (check_blocks(b, nb, path, &maxn, err, errlen)) return -1;
+    L.cols = columns > 0 ? columns : nb == 1 ? auto_columns(b[0].n) : maxn;
+    L.fs = fmin(22.0, fmax(12.0, round(L.S / 18.0)));
+    struct taxis_font *f = taxis_font_load(font_path, (int)L.fs, err, errlen);
     if (!f) return -1;
     int lh = taxis_font_line_height(f);
-    int margin = (int)fs, gap = (int)lround(0.8 * fs), lab = (int)lround(1.5 * lh);
-    int shared = 1, any_heat = 0;
+    L.margin = (int)L.fs, L.gap = (int)lround(0.8 * L.fs), L.lab = (int)lround(1.5 * lh);
+    L.shared = 1;
+    int any_heat = 0;
     double cbw = 0.0;
     for (int k = 0; k < nb; k++) {
-        if (!same_colorbar(&b[k], &b[0])) shared = 0;
+        if (!same_colorbar(&b[k], &b[0])) L.shared = 0;
         if (b[k].heat) {
             any_heat = 1;
-            cbw = fmax(cbw, colorbar_width(f, &b[k], fs));
+            cbw = fmax(cbw, colorbar_width(f, &b[k], L.fs));
         }
     }
-    int grid_w = cols * S + (cols - 1) * gap;
-    int cb_x = margin + grid_w + (int)fs;
-    int W = margin + grid_w + (any_heat ? (int)fs + (int)ceil(cbw) : 0) + margin;
-    int top = margin + (any_heat ? lh : 0);
-
-    /* Caption lines: the given text, or the parameters of each run. */
+    int grid_w = L.cols * L.S + (L.cols - 1) * L.gap;
+    L.cb_x = L.margin + grid_w + (int)L.fs;
+    L.W = L.margin + grid_w + (any_heat ? (int)L.fs + (int)ceil(cbw) : 0) + L.margin;
+    L.top = L.margin + (any_heat ? lh : 0);
     char(*lines)[512] = calloc(64, sizeof *lines);
     if (!lines) {
         taxis_font_free(f);
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    int nl = 0;
-    double cap_w = W - 2.0 * margin;
-    if (caption && caption[0]) {
-        nl = wrap(f, caption, cap_w, lines, 64);
-    } else {
-        char label0 = 'a';
-        for (int k = 0; k < nb && nl < 64; k++) {
-            char buf[700];
-            if (nb == 1) snprintf(buf, sizeof buf, "%s", b[k].params);
-            else snprintf(buf, sizeof buf, "(%c)-(%c): %s", label0, label0 + b[k].n - 1, b[k].params);
-            label0 = (char)(label0 + b[k].n);
-            nl += wrap(f, buf, cap_w, lines + nl, 64 - nl);
-        }
-    }
-    int body = 0;
-    for (int k = 0; k < nb; k++) body += ((b[k].n + cols - 1) / cols) * (S + lab);
-    int H = top + body + (int)lround(0.4 * fs) + nl * lh + margin;
-
+    int nl = caption_lines(f, b, nb, caption, L.W - 2.0 * L.margin, lines, 64);
+    for (int k = 0; k < nb; k++) L.body += ((b[k].n + L.cols - 1) / L.cols) * (L.S + L.lab);
+    L.H = L.top + L.body + (int)lround(0.4 * L.fs) + nl * lh + L.margin;
     struct taxis_canvas c;
-    if (taxis_canvas_init(&c, W, H)) {
+    if (taxis_canvas_init(&c, L.W, L.H)) {
         free(lines);
         taxis_font_free(f);
-        snprintf(err, errlen, "out of memory for a %dx%d figure", W, H);
+        snprintf(err, errlen, "out of memory for a %dx%d figure", L.W, L.H);
         return -1;
     }
-    int rc = 0, y = top, label = 0;
-    for (int k = 0; k < nb; k++) {
-        int rows = (b[k].n + cols - 1) / cols, y0 = y;
-        for (int i = 0; i < b[k].n; i++) {
-            const struct panel *p = &b[k].p[i];
-            int px = margin + (i % cols) * (S + gap), py = y0 + (i / cols) * (S + lab);
-            for (int j = 0; j < S; j++)
-                memcpy(c.rgb + ((size_t)(py + j) * W + px) * 3, p->rgb + (size_t)j * S * 3, (size_t)S * 3);
-            taxis_canvas_frame(&c, px, py, S, S, TAXIS_INK);
-            char buf[128];
-            int ch = label < 26 ? 'a' + label : 'A' + (label - 26) % 26;
-            snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", ch, p->step, p->time);
-            rc |= taxis_canvas_text(&c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0,
-                                    TAXIS_INK);
-            label++;
-        }
-        y = y0 + rows * (S + lab);
-        if (b[k].heat && !shared)
-            rc |= draw_colorbar(&c, f, &b[k], cb_x, y0, (int)lround(1.1 * fs), rows * (S + lab) - lab, fs);
-    }
-    if (b[0].heat && shared)
-        rc |= draw_colorbar(&c, f, &b[0], cb_x, top, (int)lround(1.1 * fs), body - lab, fs);
-    int cy = y + (int)lround(0.4 * fs) + taxis_font_ascent(f);
+    int rc = 0, y = draw_blocks(&c, f, b, nb, &L, &rc);
+    int cy = y + (int)lround(0.4 * L.fs) + taxis_font_ascent(f);
     for (int i = 0; i < nl; i++)
-        rc |= taxis_canvas_text(&c, f, lines[i], margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
+        rc |= taxis_canvas_text(&c, f, lines[i], L.margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
     free(lines);
     taxis_font_free(f);
     if (rc) {
@@ -229,7 +264,7 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
         snprintf(err, errlen, "out of memory for the figure's text");
         return -1;
     }
-    rc = taxis_png_write_rgb(path, c.rgb, W, H, 6, err, errlen);
+    rc = taxis_png_write_rgb(path, c.rgb, L.W, L.H, 6, err, errlen);
     free(c.rgb);
     return rc;
 }
