@@ -101,6 +101,33 @@ static void test_compose(const char *dir)
         CHECKF(count_color(&im, bottom[0], bottom[1], bottom[2], 3) > 10, "colorbar bottom colour");
         taxis_image_free(&im);
     }
+    /* Past 26 panels the letters go on A, B, ...: the automatic caption
+     * (one line a run, "(x)-(y): its parameters") draws exactly what the
+     * same lines given as the caption, with its own line breaks, draw. */
+    const char *many[14];
+    char caption[1024] = "";
+    for (int k = 0; k < 14; k++) {
+        many[k] = path;
+        char line[64];
+        int a = 2 * k, b = a + 1;
+        snprintf(line, sizeof line, "%s(%c)-(%c): N = 10, test", k ? "\n" : "",
+                 a < 26 ? 'a' + a : 'A' + a - 26, b < 26 ? 'a' + b : 'A' + b - 26);
+        strcat(caption, line);
+    }
+    char out2[1200];
+    snprintf(out2, sizeof out2, "%s/fig2.png", dir);
+    CHECKF(taxis_figure_compose(out, many, 14, NULL, 0, NULL, err, sizeof err) == 0, "compose 28: %s", err);
+    CHECKF(taxis_figure_compose(out2, many, 14, caption, 0, NULL, err, sizeof err) == 0, "compose 28: %s",
+           err);
+    struct taxis_image auto_cap = { 0 }, given = { 0 };
+    CHECKF(taxis_png_read(out, &auto_cap, err, sizeof err) == 0 &&
+               taxis_png_read(out2, &given, err, sizeof err) == 0,
+           "%s", err);
+    CHECKF(auto_cap.rgb && given.rgb && auto_cap.width == given.width && auto_cap.height == given.height &&
+               !memcmp(auto_cap.rgb, given.rgb, (size_t)given.width * (size_t)given.height * 3),
+           "the automatic caption of 28 panels differs from its lines given as the caption");
+    taxis_image_free(&auto_cap);
+    taxis_image_free(&given);
     snprintf(path, sizeof path, "%s/nowhere", dir);
     const char *bad[1] = { path };
     CHECKF(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&

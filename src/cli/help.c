@@ -91,7 +91,7 @@ static const struct taxis_help_option figure_options[] = {
     { "RUNDIR", NULL,
       "Run folders whose scenes had figure.steps: their panels/ are composed, "
       "one block of rows per run." },
-    { "--caption", "TEXT", "The caption (default: the first run's key parameters)." },
+    { "--caption", "TEXT", "The caption, broken at each newline (default: each run's key parameters)." },
     { "--columns", "N", "Panels a row (default: automatic)." },
     { "--font", "TTF", "Font file for the labels (default: DejaVu Sans)." },
     { "--help", NULL, "Print this help and exit." },

@@ -20,14 +20,15 @@
 #include "render/ticks.h"
 #include "core/util.h"
 
-/* Split s into lines of at most max_w pixels at spaces (", " preferred).
- * Writes up to maxl lines of at most 511 characters; returns the count. */
+/* Split s into lines of at most max_w pixels at spaces (", " preferred),
+ * and at every newline (a caption may set its own breaks). Writes up to
+ * maxl lines of at most 511 characters; returns the count. */
 static int wrap(const struct taxis_font *f, const char *s, double max_w, char lines[][512], int maxl)
 {
     int nl = 0;
     while (*s && nl < maxl) {
         while (*s == ' ') s++;
-        size_t len = strlen(s), best = 0;
+        size_t len = strcspn(s, "\n"), best = 0;
         char buf[512];
         for (size_t k = 1; k <= len && k < sizeof buf; k++) {
             if (k < len && s[k] != ' ') continue;
@@ -41,6 +42,7 @@ static int wrap(const struct taxis_font *f, const char *s, double max_w, char li
         lines[nl][best] = 0;
         nl++;
         s += best;
+        if (*s == '\n') s++; /* the break itself; "a\n\nb" keeps its empty line */
     }
     return nl;
 }
