@@ -5,7 +5,8 @@
 #   tools/fuzz.sh campaign TARGET RUNS [BUILD]
 #       RUNS executions of TARGET from the checked-in seeds and dictionary,
 #       into BUILD/campaign/TARGET/ (BUILD: build-fuzz, configured with
-#       CC=clang -DTAXIS_FUZZ=ON and built first if it is not). Prints one
+#       CC=clang -DTAXIS_FUZZ=ON and built first if it is not; a campaign
+#       already there goes on from its corpus: remove it to start afresh). Prints one
 #       line: executions, seconds, findings, edges at the start and at the
 #       end, corpus size. Exit 1 on any finding (crash, leak, timeout, OOM).
 #
@@ -19,7 +20,7 @@
 set -eu
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 usage() {
-  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 [ $# -ge 2 ] || usage
