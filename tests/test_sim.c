@@ -531,21 +531,29 @@ static void test_interrupt(void)
     taxis_sim_free(a);
     taxis_sim_free(b);
 
-    /* long steps: every zone holds about a fifth of the agents */
-    s.count = 6000;
-    s.mass = 1.0 / 6000;
+    /* long steps: every zone holds about a fifth of the agents, and there
+     * are agents enough (doubled until it is so on this machine) that a
+     * prepare and a step take a good part of a second */
     s.detection = 0;
     s.scheme = TAXIS_SCHEME_NETLOGO;
     s.signal_diffusivity = 0.5;
     s.h_min = 0.5;
-    struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
-    CHECK(sim != NULL);
-    if (!sim) return;
-    taxis_sim_set_interrupt(sim, &stop_flag);
-    double t0 = omp_get_wtime();
-    CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
-    CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
-    const double whole = omp_get_wtime() - t0; /* a prepare and a step */
+    struct taxis_sim *sim = NULL;
+    double whole = 0.0, t0; /* a prepare and a step */
+    for (long count = 6000; count <= 96000; count *= 2) {
+        s.count = count;
+        s.mass = 1.0 / (double)count;
+        sim = taxis_sim_create(&s, err, sizeof err);
+        CHECK(sim != NULL);
+        if (!sim) return;
+        taxis_sim_set_interrupt(sim, &stop_flag);
+        t0 = omp_get_wtime();
+        CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
+        CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
+        whole = omp_get_wtime() - t0;
+        if (whole > 0.4 || count == 96000) break;
+        taxis_sim_free(sim);
+    }
     pthread_t th;
     CHECK(pthread_create(&th, NULL, raise_later, NULL) == 0);
     t0 = omp_get_wtime();
