@@ -563,7 +563,6 @@ unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r)
     return taxis_sweep_scene_hash(&s);
 }
 
-/* A YAML double-quoted scalar. */
 /* Is set j overridden by a later set of the same key (a --set of a key
  * the file sets)? Only the last one is in force, and only it is written. */
 static int overridden(const struct taxis_sweep *sw, int j)

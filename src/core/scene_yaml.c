@@ -1,9 +1,8 @@
 /* scene_yaml: reading a scene file with libyaml -- the text checked
  * first (yaml_util.c: size, NUL bytes, UTF-8, one document, nesting
- * depth), then each
- * section's keys applied through the key table (scene_apply.c) -- and
- * taxis_scene_load, which puts defaults, the file and the --set overrides
- * together. */
+ * depth), then each section's keys applied through the key table
+ * (scene_apply.c) -- and taxis_scene_load, which puts defaults, the file
+ * and the --set overrides together. */
 #include "scene_keys.h"
 
 #include <yaml.h>
