@@ -1,7 +1,7 @@
 # libFuzzer harnesses (tests/fuzz/, label fuzz: scene, csv, png, sweep), built with -DTAXIS_FUZZ=ON
 # and clang. Each test is a short smoke run from the checked-in seeds and
 # dictionary; a long campaign is the same binary with more time:
-#   BUILD/fuzz_scene -dict=tests/fuzz/scene.dict CORPUS tests/fuzz/corpus/scene
+#   BUILD/fuzz_scene -artifact_prefix=BUILD/ -dict=tests/fuzz/scene.dict CORPUS tests/fuzz/corpus/scene
 if(TAXIS_FUZZ)
   set(TAXIS_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz smoke test runs")
   set(_fz ${CMAKE_CURRENT_LIST_DIR}/fuzz)
@@ -26,7 +26,7 @@ if(TAXIS_FUZZ)
     add_dependencies(fuzz_targets fuzz_${t})
     set(_corpus ${CMAKE_BINARY_DIR}/fuzz-corpus/${t})
     add_test(NAME fuzz_${t} COMMAND sh -c
-      "mkdir -p '${_corpus}' && exec '$<TARGET_FILE:fuzz_${t}>' -max_total_time=${TAXIS_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 -dict='${_fz}/${t}.dict' '${_corpus}' '${_fz}/corpus/${t}'")
+      "mkdir -p '${_corpus}' && exec '$<TARGET_FILE:fuzz_${t}>' -artifact_prefix='${CMAKE_CURRENT_BINARY_DIR}/fuzz-artifacts-' -max_total_time=${TAXIS_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 -dict='${_fz}/${t}.dict' '${_corpus}' '${_fz}/corpus/${t}'")
     set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 300)
   endforeach()
   # tools/fuzz.sh itself: a short campaign into this build, then the source
