@@ -167,7 +167,7 @@ interrupt_big)
   # middle of a step is honoured within a second -- the step's loops poll
   # the flag -- with exit 130, the frames so far, a movie that plays and no
   # temporary file. (Under ASan a smaller scene: its steps are as long.)
-  command -v ffprobe > /dev/null || { fail "ffprobe not found (tools/deps.sh installs ffmpeg)"; exit 1; }
+  command -v ffprobe > /dev/null || { fail "ffprobe not found (tools/deps.sh --test installs ffmpeg)"; exit 1; }
   n=200000; limit=1000
   [ -n "${TAXIS_SANITIZED:-}" ] && n=40000 && limit=2000
   "$TAXIS" run "$T/small.yaml" --out "$T/big" --quiet --set agents.count=$n \

@@ -4,7 +4,7 @@ add_test(NAME docs_check COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/docs_check.sh ${
 set_tests_properties(docs_check PROPERTIES LABELS docs)
 
 # format: the C sources laid out as .clang-format says (clang-format 14,
-# which tools/deps.sh installs; its layout differs between versions, so no
+# which tools/deps.sh --test installs; its layout differs between versions, so no
 # other version stands in for it).
 find_program(TAXIS_CLANG_FORMAT clang-format-14)
 if(TAXIS_CLANG_FORMAT)

@@ -18,7 +18,7 @@ stop() {
 if [ "$what" = stop ]; then stop; exit 0; fi
 
 for b in munged slurmctld slurmd; do
-  [ -x "/usr/sbin/$b" ] || { echo "slurm_local: /usr/sbin/$b missing (tools/deps.sh installs it)"; exit 1; }
+  [ -x "/usr/sbin/$b" ] || { echo "slurm_local: /usr/sbin/$b missing (tools/deps.sh --test installs it)"; exit 1; }
 done
 mkdir -p "$D/munge" "$D/state" "$D/spool"
 chmod 700 "$D/munge"

@@ -1,6 +1,6 @@
 # End-to-end tests of `taxis sweep` (label sweep; mpi and slurm for the
 # engines). The mpi and slurm cases are registered only where their tools
-# are installed (tools/deps.sh installs them, so CI runs them).
+# are installed (tools/deps.sh --test installs them, so CI runs them).
 if(TARGET taxis)
   foreach(c table equal resolved resume interrupt continue share fail errors slurmscript)
     add_test(NAME sweep_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:taxis> ${c})

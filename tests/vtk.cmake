@@ -1,5 +1,5 @@
 # VTK output read back with VTK's own Python readers (python3-vtk9, which
-# tools/deps.sh installs; Debian's python, where the package puts it).
+# tools/deps.sh --test installs; Debian's python, where the package puts it).
 if(TARGET taxis)
   find_program(TAXIS_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
   add_test(NAME vtk_readback COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/vtk_test.sh
