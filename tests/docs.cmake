@@ -11,3 +11,11 @@ if(TAXIS_CLANG_FORMAT)
   add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/format_check.sh ${TAXIS_CLANG_FORMAT} ${CMAKE_CURRENT_LIST_DIR}/..)
   set_tests_properties(format_check PROPERTIES LABELS docs)
 endif()
+
+# readme: every ./build/taxis command of the README's code blocks runs as
+# written in a scratch copy; a line showing an error exits as it says.
+if(TARGET taxis)
+  add_test(NAME readme_commands COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/readme_test.sh
+           ${CMAKE_CURRENT_LIST_DIR}/.. ${CMAKE_BINARY_DIR})
+  set_tests_properties(readme_commands PROPERTIES LABELS "docs;cli" TIMEOUT 900)
+endif()
