@@ -115,6 +115,8 @@ if(NOT TAXIS_CORE_ONLY)
   pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
   pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+  # cairo draws the command's figures as PDF and SVG (src/media/figdraw.c).
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf cairo-png)
 
   # --- image: PNG I/O and comparison (libpng only) -----------------------
   taxis_part(taxis_image src/media/image.c)
@@ -158,12 +160,12 @@ if(NOT TAXIS_CORE_ONLY)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-    src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
+    src/cli/rundir.c src/media/figure.c src/media/figdraw.c src/media/canvas.c src/cli/progress.c
     src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video PkgConfig::CAIRO)
   # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
   # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
   if(NOT TAXIS_MPI STREQUAL "OFF")

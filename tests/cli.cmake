@@ -11,3 +11,12 @@ if(TARGET taxis)
   add_test(NAME isa_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/isa_check.sh $<TARGET_FILE:taxis>)
   set_tests_properties(isa_check PROPERTIES LABELS cli TIMEOUT 300)
 endif()
+
+# taxis figure as PNG (with --dpi: pHYs), PDF and SVG (text as text).
+if(TARGET taxis)
+  find_program(TAXIS_PDFTOTEXT pdftotext)
+  if(TAXIS_PDFTOTEXT)
+    add_test(NAME figure_formats COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/figure_formats_test.sh $<TARGET_FILE:taxis>)
+    set_tests_properties(figure_formats PROPERTIES LABELS cli TIMEOUT 300)
+  endif()
+endif()

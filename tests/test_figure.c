@@ -86,7 +86,7 @@ static void test_compose(const char *dir)
     const char *runs[2] = { path, path };
     char out[1200];
     snprintf(out, sizeof out, "%s/fig.png", dir);
-    CHECKF(taxis_figure_compose(out, runs, 2, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
+    CHECKF(taxis_figure_compose(out, runs, 2, NULL, 0, NULL, 0, err, sizeof err) == 0, "compose: %s", err);
     struct taxis_image im = { 0 };
     CHECKF(taxis_png_read(out, &im, err, sizeof err) == 0, "%s", err);
     if (im.rgb) {
@@ -116,8 +116,9 @@ static void test_compose(const char *dir)
     }
     char out2[1200];
     snprintf(out2, sizeof out2, "%s/fig2.png", dir);
-    CHECKF(taxis_figure_compose(out, many, 14, NULL, 0, NULL, err, sizeof err) == 0, "compose 28: %s", err);
-    CHECKF(taxis_figure_compose(out2, many, 14, caption, 0, NULL, err, sizeof err) == 0, "compose 28: %s",
+    CHECKF(taxis_figure_compose(out, many, 14, NULL, 0, NULL, 0, err, sizeof err) == 0, "compose 28: %s",
+           err);
+    CHECKF(taxis_figure_compose(out2, many, 14, caption, 0, NULL, 0, err, sizeof err) == 0, "compose 28: %s",
            err);
     struct taxis_image auto_cap = { 0 }, given = { 0 };
     CHECKF(taxis_png_read(out, &auto_cap, err, sizeof err) == 0 &&
@@ -130,7 +131,7 @@ static void test_compose(const char *dir)
     taxis_image_free(&given);
     snprintf(path, sizeof path, "%s/nowhere", dir);
     const char *bad[1] = { path };
-    CHECKF(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&
+    CHECKF(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, 0, err, sizeof err) == -1 &&
                strstr(err, "panels.txt"),
            "missing panels: %s", err);
     free(rgb);

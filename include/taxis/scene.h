@@ -130,6 +130,7 @@ struct taxis_scene {
     int montage_columns; /* figure.columns = 0 (auto) */
     char caption[512];   /* figure.caption = "" (auto from key parameters) */
     int plots;           /* figure.plots = true: series plots as PNG */
+    double figure_dpi;   /* figure.dpi = 0 (none): the montage's dots per inch, its fonts in points */
 
     /* Bookkeeping for error messages, not scene keys (not written, not
      * compared): where each key, disk and figure step was last set (see

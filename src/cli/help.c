@@ -87,13 +87,18 @@ static const struct taxis_help_option diff_options[] = {
 };
 
 static const struct taxis_help_option figure_options[] = {
-    { "OUT.png", NULL, "The figure to write." },
+    { "OUT", NULL,
+      "The figure to write, by its extension: OUT.png (pixels), OUT.pdf or OUT.svg (the panels "
+      "as images at their resolution; labels, caption, colorbar and ticks as text and lines)." },
     { "RUNDIR", NULL,
       "Run folders whose scenes had figure.steps: their panels/ are composed, "
       "one block of rows per run." },
     { "--caption", "TEXT", "The caption, broken at each newline (default: each run's key parameters)." },
     { "--columns", "N", "Panels a row (default: automatic)." },
     { "--font", "TTF", "Font file for the labels (default: DejaVu Sans)." },
+    { "--dpi", "N",
+      "Dots per inch: written into a PNG (pHYs), the page size of a PDF or SVG, and the text set "
+      "in 9-point type at it (default: none; a PDF or SVG page at 150 dpi)." },
     { "--help", NULL, "Print this help and exit." },
     { NULL, NULL, NULL }
 };
@@ -131,25 +136,29 @@ const struct taxis_help_command taxis_help_commands[] = {
       "output.dump_every steps, and with figure.steps the montage figure.png and its panels/.\n\n"
       "Every file is written under a temporary name and renamed when complete; the movie is "
       "written as fragments, playable even if the run is killed.",
-      run_options },
+      run_options, NULL },
     { "info", "SCENE [--set KEY=VALUE]...",
       "validate a scene and print it resolved, with the derived numbers",
       "Validates the scene and prints every key as resolved (defaults filled, overrides applied), "
       "then the derived numbers: the patch size, the signal scheme's stability numbers and "
       "sub-steps, the detection threshold theta and the zone radius expected at the mean density.",
-      info_options },
+      info_options,
+      "0 the scene is valid; 2 it is not (file:line: key: what is wrong), or a bad command line." },
     { "diff", "A B [--out PATH] [tolerance]", "compare two frames, or two folders of frames",
       "Prints the PSNR, the SSIM, the largest channel difference and the share of differing "
       "pixels of two PNG files and says whether they are within the tolerance. For two folders, "
       "one line a frame that fails or is missing and one summary: frames compared, failed, "
-      "missing, the worst frame. Exit 0 within the tolerance, 1 not, 2 on unreadable input.",
-      diff_options },
-    { "figure", "OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]",
+      "missing, the worst frame.",
+      diff_options, "0 within the tolerance; 1 not; 2 unreadable input or a bad command line." },
+    { "figure", "OUT.png|OUT.pdf|OUT.svg RUNDIR... [--caption TEXT] [--columns N] [--font TTF] [--dpi N]",
       "compose the montage panels of several runs into one figure",
       "Composes the panels that runs with figure.steps saved in RUNDIR/panels into one figure, "
       "one block of rows per run, with one shared colorbar when the runs share a colour range "
       "(e.g. the paper's Fig. 3 rows at two diffusivities).",
-      figure_options },
+      figure_options,
+      "0 the figure is written; 1 it could not be (a run without panels, an unreadable panel, a "
+      "full disk: the message says which), nothing left under OUT; 2 a bad command line, before "
+      "anything is read." },
     { "sweep",
       "SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet] "
       "[--task I | --collect | --slurm]",
@@ -158,9 +167,12 @@ const struct taxis_help_command taxis_help_commands[] = {
       "run a taxis run folder in DIR/runs, the table of results in DIR/results.csv and the "
       "figure in DIR/sweep.png. Under mpirun (a build with MPI) the runs are shared among the "
       "ranks; --slurm prints a job-array script. However it is run, the same sweep gives the "
-      "same runs, bit for bit. Exit 0 every run ok, 1 some run failed, 2 a bad sweep file.",
-      sweep_options },
-    { NULL, NULL, NULL, NULL, NULL }
+      "same runs, bit for bit.",
+      sweep_options,
+      "0 every run ok; 1 some run failed (results.csv's status column says which) or the sweep "
+      "could not go on; 2 a bad command line or sweep file, before any run starts; 130 "
+      "interrupted by SIGINT or SIGTERM (running it again resumes it)." },
+    { NULL, NULL, NULL, NULL, NULL, NULL }
 };
 
 const char taxis_help_about[] =
@@ -265,5 +277,5 @@ void taxis_help_print_command(FILE *f, const struct taxis_help_command *c)
         wrap(f, o->text, n, 26, 79);
     }
     fputs("\nExit status: ", f);
-    wrap(f, taxis_help_exit_status, 13, 0, 79);
+    wrap(f, c->exit_status ? c->exit_status : taxis_help_exit_status, 13, 0, 79);
 }

@@ -19,6 +19,7 @@ struct taxis_help_command {
     const char *summary;                     /* one line */
     const char *description;                 /* paragraphs separated by "\n\n", lines unbroken */
     const struct taxis_help_option *options; /* ended by an entry whose flag is NULL */
+    const char *exit_status;                 /* its own exit statuses; NULL: taxis_help_exit_status */
 };
 
 /* Every command, in the order of the usage text, ended by a NULL name. */

@@ -12,6 +12,7 @@
 #include "core/waitpolicy.h"
 #include "help.h"
 #include "media/figure.h"
+#include "media/figdraw.h"
 #include "reference.h"
 #include "run.h"
 #include "sweep.h"
@@ -133,13 +134,15 @@ static int cmd_diff(int argc, char **argv)
     return rc;
 }
 
-/* taxis figure OUT.png RUNDIR...: one montage from the panels that runs
- * with figure.steps saved in RUNDIR/panels, one block of rows per run. */
+/* taxis figure OUT.png|.pdf|.svg RUNDIR...: one montage from the panels
+ * that runs with figure.steps saved in RUNDIR/panels, one block of rows per
+ * run. */
 static int cmd_figure(int argc, char **argv)
 {
     const char *out = NULL, *caption = NULL, *font = NULL;
     const char **runs = calloc((size_t)argc, sizeof *runs);
     int nruns = 0, columns = 0;
+    double dpi = 0.0;
     if (!runs) return 1;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -150,6 +153,10 @@ static int cmd_figure(int argc, char **argv)
                  v <= 64 && v == floor(v)) {
             columns = (int)v;
             i++;
+        } else if (!strcmp(a, "--dpi") && i + 1 < argc && parse_double(argv[i + 1], &v) && v >= 1 &&
+                   v <= 4800) {
+            dpi = v;
+            i++;
         } else if (a[0] != '-' && !out) out = a;
         else if (a[0] != '-') runs[nruns++] = a;
         else {
@@ -158,12 +165,17 @@ static int cmd_figure(int argc, char **argv)
         }
     }
     if (!out || nruns == 0) {
-        fprintf(stderr, "taxis figure: needs OUT.png and at least one run directory\n");
+        fprintf(stderr, "taxis figure: needs OUT.png (or .pdf, .svg) and at least one run directory\n");
+        free(runs);
+        return 2;
+    }
+    if (taxis_figfmt_of(out) < 0) {
+        fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
         free(runs);
         return 2;
     }
     char err[2048];
-    int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, err, sizeof err);
+    int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, dpi, err, sizeof err);
     if (rc) fprintf(stderr, "taxis figure: %s\n", err);
     free(runs);
     return rc ? 1 : 0;

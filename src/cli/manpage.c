@@ -85,6 +85,10 @@ int main(int argc, char **argv)
         printf(".SS taxis %s\n", c->name);
         roff(c->description);
         options(c);
+        if (c->exit_status) {
+            fputs(".PP\nExit status: ", stdout);
+            roff(c->exit_status);
+        }
     }
     fputs(".SH EXIT STATUS\n", stdout);
     roff(taxis_help_exit_status);

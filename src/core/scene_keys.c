@@ -119,6 +119,7 @@ const struct taxis_key taxis_scene_keys[] = {
     { "figure.columns", K_INT, "0", FIELD(montage_columns), NULL, IN(0, 64), 0 },
     { "figure.caption", K_STRING, "", FIELD(caption), NULL, ANY, 0 },
     { "figure.plots", K_BOOL, "true", FIELD(plots), NULL, ANY, 0 },
+    { "figure.dpi", K_DOUBLE, "0", FIELD(figure_dpi), NULL, IN(0, 4800), 0 },
 };
 
 #define NKEYS ((int)(sizeof taxis_scene_keys / sizeof taxis_scene_keys[0]))

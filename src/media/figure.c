@@ -1,7 +1,8 @@
-/* figure: paper-like outputs drawn on the CPU into RGB images: a montage of
- * snapshot panels (labels, one colorbar, caption), recomposed from saved
- * panels across runs, and line plots of series.csv. Text is FreeType
- * coverage from the glyph atlas of text.h, blended per pixel. */
+/* figure: paper-like outputs: a montage of snapshot panels (labels, one
+ * colorbar, caption), recomposed from saved panels across runs, as PNG on
+ * the CPU or as PDF and SVG through cairo (figdraw.h), and line plots of
+ * series.csv drawn on the CPU. PNG text is FreeType coverage from the glyph
+ * atlas of text.h, blended per pixel. */
 #include "figure.h"
 
 #include <errno.h>
@@ -17,13 +18,14 @@
 #include "taxis/snapshot.h"
 #include "render/text.h"
 #include "canvas.h"
+#include "figdraw.h"
 #include "render/ticks.h"
 #include "core/util.h"
 
 /* Split s into lines of at most max_w pixels at spaces (", " preferred),
  * and at every newline (a caption may set its own breaks). Writes up to
  * maxl lines of at most 511 characters; returns the count. */
-static int wrap(const struct taxis_font *f, const char *s, double max_w, char lines[][512], int maxl)
+static int wrap(const struct figdraw *f, const char *s, double max_w, char lines[][512], int maxl)
 {
     int nl = 0;
     while (*s && nl < maxl) {
@@ -34,7 +36,7 @@ static int wrap(const struct taxis_font *f, const char *s, double max_w, char li
             if (k < len && s[k] != ' ') continue;
             memcpy(buf, s, k);
             buf[k] = 0;
-            if (taxis_font_text_width(f, buf) > max_w && best) break;
+            if (figdraw_text_width(f, buf) > max_w && best) break;
             best = k;
         }
         if (!best) best = len < sizeof buf ? len : sizeof buf - 1;
@@ -89,43 +91,47 @@ static int auto_columns(int n)
     return (n + rows - 1) / rows;
 }
 
-/* Draw a vertical colorbar at (x, y) of w x h with ticks and a title above. */
-static int draw_colorbar(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b, int x,
-                         int y, int w, int h, double fs)
+/* Draw a vertical colorbar at (x, y) of w x h with ticks and a title above;
+ * the bar itself is an image (one colour a pixel row). */
+static int draw_colorbar(struct figdraw *c, const struct block *b, int x, int y, int w, int h, double fs)
 {
+    uint8_t *bar = malloc((size_t)w * (size_t)h * 3);
+    if (!bar) return -1;
     for (int j = 0; j < h; j++) {
         uint8_t rgb[3];
         taxis_render_colormap_rgb((enum taxis_colormap)b->colormap, 1.0 - (j + 0.5) / h, rgb);
-        taxis_canvas_fill(c, x, y + j, x + w, y + j + 1, rgb);
+        for (int i = 0; i < w; i++) memcpy(bar + ((size_t)j * w + i) * 3, rgb, 3);
     }
-    taxis_canvas_frame(c, x, y, w, h, TAXIS_INK);
+    int rc = figdraw_image(c, bar, w, h, x, y);
+    free(bar);
+    figdraw_frame(c, x, y, w, h, TAXIS_INK);
     char buf[64];
     snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
-    int rc = taxis_canvas_text(c, f, buf, x, y - 0.5 * fs, 0, 0, TAXIS_INK);
+    rc |= figdraw_text(c, buf, x, y - 0.5 * fs, 0, TAXIS_INK);
     double ticks[32], step;
     int nt = taxis_ticks_nice(b->lo, b->hi, h > 8 * fs ? 6 : 3, 0.0, ticks, 32, &step);
     int tl = (int)lround(0.35 * fs);
     for (int i = 0; i < nt; i++) {
         int ty = y + h - 1 - (int)lround((ticks[i] - b->lo) / (b->hi - b->lo) * (h - 1));
-        taxis_canvas_fill(c, x + w, ty, x + w + tl, ty + 1, TAXIS_INK);
+        figdraw_fill(c, x + w, ty, x + w + tl, ty + 1, TAXIS_INK);
         taxis_tick_label(buf, sizeof buf, ticks[i], step);
-        rc |= taxis_canvas_text(c, f, buf, x + w + tl + 0.3 * fs, ty + 0.36 * fs, 0, 0, TAXIS_INK);
+        rc |= figdraw_text(c, buf, x + w + tl + 0.3 * fs, ty + 0.36 * fs, 0, TAXIS_INK);
     }
     return rc ? -1 : 0;
 }
 
-static double colorbar_width(const struct taxis_font *f, const struct block *b, double fs)
+static double colorbar_width(const struct figdraw *f, const struct block *b, double fs)
 {
     char buf[64];
     double ticks[32], step, tw = 0.0;
     int nt = taxis_ticks_nice(b->lo, b->hi, 6, 0.0, ticks, 32, &step);
     for (int i = 0; i < nt; i++) {
         taxis_tick_label(buf, sizeof buf, ticks[i], step);
-        tw = fmax(tw, taxis_font_text_width(f, buf));
+        tw = fmax(tw, figdraw_text_width(f, buf));
     }
     snprintf(buf, sizeof buf, "%s%s", heat_name(b->heat), b->logscale ? " (log10)" : "");
     double bar = round(1.1 * fs);
-    return fmax(bar + 0.65 * fs + tw, taxis_font_text_width(f, buf));
+    return fmax(bar + 0.65 * fs + tw, figdraw_text_width(f, buf));
 }
 
 /* Panel i's letter: a..z, then A..Z (and round again), in the panels'
@@ -153,7 +159,7 @@ static int check_blocks(const struct block *b, int nb, const char *path, int *ma
 
 /* The caption's lines, wrapped to width: the given text, or each block's
  * parameters after the letters of its panels. Returns the count. */
-static int caption_lines(const struct taxis_font *f, const struct block *b, int nb, const char *caption,
+static int caption_lines(const struct figdraw *f, const struct block *b, int nb, const char *caption,
                          double width, char (*lines)[512], int max)
 {
     if (caption && caption[0]) return wrap(f, caption, width, lines, max);
@@ -181,49 +187,58 @@ struct layout {
 /* Each block's panels on its own rows, labelled, with its colorbar unless
  * it is shared; returns the y below the last row (or -1 in *rc on a text
  * that could not be drawn). */
-static int draw_blocks(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b, int nb,
-                       const struct layout *L, int *rc)
+static int draw_blocks(struct figdraw *c, const struct block *b, int nb, const struct layout *L, int *rc)
 {
-    const int S = L->S, lh = taxis_font_line_height(f);
+    const int S = L->S, lh = figdraw_line_height(c);
     int y = L->top, label = 0;
     for (int k = 0; k < nb; k++) {
         int rows = (b[k].n + L->cols - 1) / L->cols, y0 = y;
         for (int i = 0; i < b[k].n; i++) {
             const struct panel *p = &b[k].p[i];
             int px = L->margin + (i % L->cols) * (S + L->gap), py = y0 + (i / L->cols) * (S + L->lab);
-            for (int j = 0; j < S; j++)
-                memcpy(c->rgb + ((size_t)(py + j) * L->W + px) * 3, p->rgb + (size_t)j * S * 3,
-                       (size_t)S * 3);
-            taxis_canvas_frame(c, px, py, S, S, TAXIS_INK);
+            *rc |= figdraw_image(c, p->rgb, S, S, px, py);
+            figdraw_frame(c, px, py, S, S, TAXIS_INK);
             char buf[128];
             snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", panel_letter(label++), p->step, p->time);
-            *rc |= taxis_canvas_text(c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0,
-                                     TAXIS_INK);
+            *rc |= figdraw_text(c, buf, px + S / 2.0, py + S + 0.3 * lh + figdraw_ascent(c), 1, TAXIS_INK);
         }
         y = y0 + rows * (S + L->lab);
         if (b[k].heat && !L->shared)
-            *rc |= draw_colorbar(c, f, &b[k], L->cb_x, y0, (int)lround(1.1 * L->fs),
+            *rc |= draw_colorbar(c, &b[k], L->cb_x, y0, (int)lround(1.1 * L->fs),
                                  rows * (S + L->lab) - L->lab, L->fs);
     }
     if (b[0].heat && L->shared)
-        *rc |= draw_colorbar(c, f, &b[0], L->cb_x, L->top, (int)lround(1.1 * L->fs), L->body - L->lab, L->fs);
+        *rc |= draw_colorbar(c, &b[0], L->cb_x, L->top, (int)lround(1.1 * L->fs), L->body - L->lab, L->fs);
     return y;
 }
 
+/* The font size in pixels: with a dpi, TAXIS_FIG_FONT_PT points at that
+ * dpi; without, a share of the panel side (12 to 22 pixels). */
+static double font_pixels(int side, double dpi)
+{
+    if (dpi > 0) return fmax(6.0, round(TAXIS_FIG_FONT_PT * dpi / 72.0));
+    return fmin(22.0, fmax(12.0, round(side / 18.0)));
+}
+
 /* Lay out blocks (one after the other, each on its own rows) and write the
- * PNG. The colorbar is shared when every block has the same one, else each
- * block gets its own at the right of its rows. */
+ * figure in the format of path's extension. The colorbar is shared when
+ * every block has the same one, else each block gets its own at the right
+ * of its rows. */
 static int compose(const struct block *b, int nb, int columns, const char *caption, const char *font_path,
-                   const char *path, char *err, size_t errlen)
+                   double dpi, const char *path, char *err, size_t errlen)
 {
     struct layout L = { .S = b[0].side };
-    int maxn;
+    int maxn, fmt = taxis_figfmt_of(path);
+    if (fmt < 0) {
+        snprintf(err, errlen, "%s: the figure's name must end in .png, .pdf or .svg", path);
+        return -1;
+    }
     if (check_blocks(b, nb, path, &maxn, err, errlen)) return -1;
     L.cols = columns > 0 ? columns : nb == 1 ? auto_columns(b[0].n) : maxn;
-    L.fs = fmin(22.0, fmax(12.0, round(L.S / 18.0)));
-    struct taxis_font *f = taxis_font_load(font_path, (int)L.fs, err, errlen);
+    L.fs = font_pixels(L.S, dpi);
+    struct figdraw *f = figdraw_open(fmt, font_path, L.fs, dpi, err, errlen);
     if (!f) return -1;
-    int lh = taxis_font_line_height(f);
+    int lh = figdraw_line_height(f);
     L.margin = (int)L.fs, L.gap = (int)lround(0.8 * L.fs), L.lab = (int)lround(1.5 * lh);
     L.shared = 1;
     int any_heat = 0;
@@ -241,33 +256,29 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
     L.top = L.margin + (any_heat ? lh : 0);
     char(*lines)[512] = calloc(64, sizeof *lines);
     if (!lines) {
-        taxis_font_free(f);
+        figdraw_free(f);
         snprintf(err, errlen, "out of memory");
         return -1;
     }
     int nl = caption_lines(f, b, nb, caption, L.W - 2.0 * L.margin, lines, 64);
     for (int k = 0; k < nb; k++) L.body += ((b[k].n + L.cols - 1) / L.cols) * (L.S + L.lab);
     L.H = L.top + L.body + (int)lround(0.4 * L.fs) + nl * lh + L.margin;
-    struct taxis_canvas c;
-    if (taxis_canvas_init(&c, L.W, L.H)) {
+    if (figdraw_begin(f, path, L.W, L.H, err, errlen)) {
         free(lines);
-        taxis_font_free(f);
-        snprintf(err, errlen, "out of memory for a %dx%d figure", L.W, L.H);
+        figdraw_free(f);
         return -1;
     }
-    int rc = 0, y = draw_blocks(&c, f, b, nb, &L, &rc);
-    int cy = y + (int)lround(0.4 * L.fs) + taxis_font_ascent(f);
-    for (int i = 0; i < nl; i++)
-        rc |= taxis_canvas_text(&c, f, lines[i], L.margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
+    int rc = 0, y = draw_blocks(f, b, nb, &L, &rc);
+    int cy = y + (int)lround(0.4 * L.fs) + figdraw_ascent(f);
+    for (int i = 0; i < nl; i++) rc |= figdraw_text(f, lines[i], L.margin, cy + (double)i * lh, 0, TAXIS_INK);
     free(lines);
-    taxis_font_free(f);
     if (rc) {
-        free(c.rgb);
+        figdraw_free(f);
         snprintf(err, errlen, "out of memory for the figure's text");
         return -1;
     }
-    rc = taxis_png_write_rgb(path, c.rgb, L.W, L.H, 6, err, errlen);
-    free(c.rgb);
+    rc = figdraw_finish(f, err, errlen);
+    figdraw_free(f);
     return rc;
 }
 
@@ -343,7 +354,7 @@ static const double *snap_field(const struct taxis_snapshot *s, int heat)
 static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
 {
     snprintf(buf, len,
-             "N = %ld, Da = %g, chi = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
+             "N = %ld, Da = %g, χ = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
              "detection %s",
              s->count, s->diffusivity, s->sensitivity, s->h_min,
              s->scheme == TAXIS_SCHEME_PDE       ? "pde"
@@ -453,7 +464,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         if (taxis_png_write_rgb(ppath, p->rgb, f->side, f->side, 6, err, errlen)) goto end;
     }
     if (write_panels_txt(b, pdir, err, errlen)) goto end;
-    rc = compose(b, 1, s->montage_columns, s->caption, s->font, path, err, errlen);
+    rc = compose(b, 1, s->montage_columns, s->caption, s->font, s->figure_dpi, path, err, errlen);
 end:
     taxis_renderer_free(r);
     block_free(b);
@@ -529,8 +540,8 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
     return 0;
 }
 
-int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns, const char *caption,
-                         int columns, const char *font, char *err, size_t errlen)
+int taxis_figure_compose(const char *out, const char *const *run_dirs, int nruns, const char *caption,
+                         int columns, const char *font, double dpi, char *err, size_t errlen)
 {
     struct block *b = calloc((size_t)nruns, sizeof *b);
     if (!b) {
@@ -539,7 +550,7 @@ int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int n
     }
     int rc = 0;
     for (int k = 0; k < nruns && !rc; k++) rc = block_load(&b[k], run_dirs[k], err, errlen);
-    if (!rc) rc = compose(b, nruns, columns, caption, font, out_png, err, errlen);
+    if (!rc) rc = compose(b, nruns, columns, caption, font, dpi, out, err, errlen);
     for (int k = 0; k < nruns; k++) block_free(&b[k]);
     free(b);
     return rc;

@@ -31,12 +31,15 @@ struct taxis_snapshot *const *taxis_figure_snapshots(const struct taxis_figure *
 int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size_t errlen);
 
 /* `taxis figure`: one montage from the saved panels of several runs, one
- * block of rows per run (the paper's Fig. 3: one row per Da). caption NULL
- * or "": one line of key parameters per run; columns 0: automatic (all of a
- * run's panels in one row). font NULL or "": DejaVu Sans. Returns 0 or -1
- * with err. */
-int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns, const char *caption,
-                         int columns, const char *font, char *err, size_t errlen);
+ * block of rows per run (the paper's Fig. 3: one row per Da), as PNG, PDF
+ * or SVG by out's extension. caption NULL or "": one line of key
+ * parameters per run; columns 0: automatic (all of a run's panels in one
+ * row). font NULL or "": DejaVu Sans. dpi > 0: written into a PNG (pHYs),
+ * the page size of a PDF or SVG, and the fonts sized in points at it; 0:
+ * none (fonts from the panel side, vector pages at TAXIS_FIG_VECTOR_DPI).
+ * Returns 0 or -1 with err. */
+int taxis_figure_compose(const char *out, const char *const *run_dirs, int nruns, const char *caption,
+                         int columns, const char *font, double dpi, char *err, size_t errlen);
 
 /* Plots of a run's series.csv into dir: structures.png (structures vs step)
  * and active.png (active / N vs step, N from dir/scene.resolved.yaml). */

@@ -9,12 +9,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include "core/util.h"
+#include "media/png_dpi.h"
 
 /* ---- writing -------------------------------------------------------------- */
 
-/* Shared writer: channels 3 (RGB) or 4 (RGBA, alpha dropped by libpng). */
+/* Shared writer: channels 3 (RGB) or 4 (RGBA, alpha dropped by libpng);
+ * dpi > 0: a pHYs chunk. */
 static int png_write(const char *path, const uint8_t *px, int channels, int width, int height, int level,
-                     char *err, size_t errlen)
+                     double dpi, char *err, size_t errlen)
 {
     if (width < 1 || height < 1 || !px) {
         snprintf(err, errlen, "%s: invalid image %dx%d", path, width, height);
@@ -50,6 +52,10 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
         png_set_filter(png, PNG_FILTER_TYPE_BASE, level <= 1 ? PNG_FILTER_NONE : PNG_ALL_FILTERS);
         png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB,
                      PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+        if (dpi > 0) {
+            png_uint_32 ppm = (png_uint_32)lround(dpi / 0.0254);
+            png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
+        }
         png_write_info(png, info);
         if (channels == 4) png_set_filler(png, 0, PNG_FILLER_AFTER); /* strips the 4th byte */
         for (int y = 0; y < height; y++)
@@ -80,13 +86,19 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
 int taxis_png_write_rgba(const char *path, const uint8_t *rgba, int width, int height, int level, char *err,
                          size_t errlen)
 {
-    return png_write(path, rgba, 4, width, height, level, err, errlen);
+    return png_write(path, rgba, 4, width, height, level, 0.0, err, errlen);
 }
 
 int taxis_png_write_rgb(const char *path, const uint8_t *rgb, int width, int height, int level, char *err,
                         size_t errlen)
 {
-    return png_write(path, rgb, 3, width, height, level, err, errlen);
+    return png_write(path, rgb, 3, width, height, level, 0.0, err, errlen);
+}
+
+int taxis_png_write_rgb_dpi(const char *path, const uint8_t *rgb, int width, int height, int level,
+                            double dpi, char *err, size_t errlen)
+{
+    return png_write(path, rgb, 3, width, height, level, dpi, err, errlen);
 }
 
 /* ---- reading -------------------------------------------------------------- */
