@@ -10,7 +10,16 @@
 #   lib/cmake/taxis/                     find_package(taxis): taxis::taxis
 #   share/man/man1/taxis.1               the manual (from the --help texts)
 #   share/bash-completion/completions/taxis
-#   share/doc/taxis/                     README, LICENSE, docs/*.md
+#   share/doc/taxis/                     README, LICENSE, docs/*.md,
+#                                        bench/HISTORY.md, and links to the
+#                                        scenes and examples below, so that
+#                                        the docs' relative links resolve
+#   share/taxis/scenes/, examples/       the scenes (default.yaml, the
+#                                        paper's) and the example programs
+# An installed taxis finds its libraries by RPATH $ORIGIN/../lib, and
+# taxis.pc's Libs carry -Wl,-rpath to its libdir, so neither the command
+# nor a program built with pkg-config needs LD_LIBRARY_PATH in any prefix
+# (except /usr, where the loader looks anyway).
 # and the .deb: cpack -G DEB in a build folder configured with
 # -DCMAKE_INSTALL_PREFIX=/usr (or its `package` target).
 #
@@ -72,6 +81,19 @@ install(TARGETS taxis_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET taxis)
   install(TARGETS taxis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+# RPATH of the installed programs: their own prefix's library folder,
+# wherever the prefix is moved (a system prefix needs none).
+if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  file(RELATIVE_PATH _taxis_bin_to_lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+  foreach(t taxis taxis_shared)
+    if(TARGET ${t})
+      set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN/${_taxis_bin_to_lib}")
+    endif()
+  endforeach()
+  set(TAXIS_PC_RPATH " -Wl,-rpath,\${libdir}")
+else()
+  set(TAXIS_PC_RPATH "")
+endif()
 install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
 
@@ -97,6 +119,20 @@ install(FILES tools/taxis.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/b
   RENAME taxis)
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES bench/HISTORY.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/bench)
+# The scenes to start from and the examples to build, and the doc folder's
+# links to them (README.md links scenes/paper/README.md, examples/embed.c).
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/taxis/scenes)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/taxis/examples)
+file(RELATIVE_PATH _taxis_doc_to_data "/${CMAKE_INSTALL_DOCDIR}" "/${CMAKE_INSTALL_DATADIR}/taxis")
+foreach(d scenes examples)
+  install(CODE "file(CREATE_LINK \"${_taxis_doc_to_data}/${d}\"
+    \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/${d}\" SYMBOLIC)")
+endforeach()
+# (and back: scenes/paper/README.md links ../../docs/MODEL.md)
+file(RELATIVE_PATH _taxis_data_to_doc "/${CMAKE_INSTALL_DATADIR}/taxis" "/${CMAKE_INSTALL_DOCDIR}/docs")
+install(CODE "file(CREATE_LINK \"${_taxis_data_to_doc}\"
+  \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/taxis/docs\" SYMBOLIC)")
 
 # The man page, when the command is built: generated from the same help
 # texts as `taxis COMMAND --help` (src/cli/help.c) by taxis_manpage.

@@ -32,11 +32,13 @@ tree)
 pkgconfig)
   export PKG_CONFIG_PATH=$p/lib/pkgconfig
   flags="$(pkg-config --cflags taxis) $(pkg-config --libs taxis)"
-  line="cc $xflags $src/examples/embed.c $flags -Wl,-rpath,$p/lib -o $work/embed"
+  # (no -Wl,-rpath of its own: taxis.pc's Libs carry it)
+  line="cc $xflags $src/examples/embed.c $flags -o $work/embed"
   echo "link line: $line"
   $line || { echo "FAIL: pkgconfig: the example does not build"; exit 1; }
   check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.0'" "pkgconfig: embed links the installed libtaxis.so.0"
-  check "ldd '$work/embed' | grep -q '$p/lib/libtaxis.so.0'" "pkgconfig: it loads the installed library"
+  check "[ \"\$(realpath \"\$(ldd '$work/embed' | awk '/libtaxis.so.0 =>/ {print \$3}')\")\" = \"\$(realpath '$p/lib/libtaxis.so.0')\" ]" \
+    "pkgconfig: it loads the installed library, found by the RUNPATH taxis.pc gave it"
   run_embed "$work/embed"
   # the static archive, with the libraries it needs (Requires.private and
   # Libs.private of taxis.pc) linked as shared ones

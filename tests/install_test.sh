@@ -18,6 +18,12 @@
 #               names the libraries taxis links; unpacked, its taxis.pc
 #               builds examples/embed.c against its library, which runs; and
 #               cpack refuses BUILD when it was configured for another prefix
+#   prefix      cmake --install BUILD into a prefix whose path has a space:
+#               it ships share/taxis/scenes/default.yaml and the examples;
+#               the installed docs' relative links all resolve; the
+#               installed taxis runs the installed default scene, and
+#               examples/embed.c built with the installed taxis.pc runs,
+#               both without LD_LIBRARY_PATH (RPATH)
 set -u
 case_=${1:?case}; src=$(cd "${2:?src}" && pwd); build=$(cd "${3:?build}" && pwd); taxis=${4:-}
 fail=0
@@ -63,7 +69,7 @@ layout)
   lack=$(LC_ALL=C comm -13 "$work/exported.txt" "$work/declared.txt" | tr '\n' ' ')
   check "[ -s '$work/declared.txt' ] && [ -z '$extra' ]" "libtaxis.so exports nothing the headers do not declare ($extra)"
   check "[ -z '$lack' ]" "libtaxis.so exports every function the headers declare ($lack)"
-  check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --libs taxis | grep -q -- '-L$p/lib/pkgconfig/../../lib -ltaxis'" "pkg-config --libs taxis"
+  check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --libs taxis | grep -q -- '-L$p/lib/pkgconfig/../../lib -Wl,-rpath,$p/lib/pkgconfig/../../lib -ltaxis'" "pkg-config --libs taxis"
   check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --modversion taxis | grep -qx 0.1.0" "pkg-config --modversion taxis"
   check "grep -q 'taxis::taxis' '$p/lib/cmake/taxis/taxisTargets.cmake'" "CMake package defines taxis::taxis"
   check "! grep -rq '$src' '$p/lib/pkgconfig' '$p/lib/cmake'" "no source path in the package files"
@@ -159,6 +165,36 @@ deb)
       "cpack refuses the build tree configured for $bprefix"
     check "! ls '$build'/taxis_*.deb > /dev/null 2>&1" "and makes no .deb there"
   fi
+  ;;
+prefix)
+  p="$work/a prefix/with space"
+  rm -rf "$work/a prefix"
+  cmake --install "$build" --prefix "$p" > "$work/install-prefix.log" || { echo "FAIL: cmake --install"; exit 1; }
+  for f in share/taxis/scenes/default.yaml share/taxis/scenes/paper/fig3-def.yaml \
+           share/taxis/examples/embed.c share/taxis/examples/CMakeLists.txt; do
+    check "[ -f \"\$p/$f\" ]" "installed $f"
+  done
+  d="$p/share/doc/taxis"
+  n=0
+  for md in "$d"/README.md "$d"/docs/*.md "$d"/scenes/paper/README.md "$d"/bench/HISTORY.md; do
+    check "[ -f \"$md\" ]" "installed doc ${md#$d/}"
+    for l in $(grep -o '\](\([^)#]*\)' "$md" | sed 's/^](//' | grep -v '^[a-z]*:' || true); do
+      n=$((n + 1))
+      [ -e "$(dirname "$md")/$l" ] || { echo "FAIL: installed ${md#$d/} links to $l, which is not installed"; fail=1; }
+    done
+  done
+  check "[ $n -gt 20 ]" "the installed docs' $n relative links checked"
+  (cd "$work" && rm -rf prun && env -u LD_LIBRARY_PATH "$p/bin/taxis" run "$p/share/taxis/scenes/default.yaml" \
+     --set time.steps=6 --set figure.steps=0,6 --set video.enabled=false --out prun --quiet)
+  check "[ \$? -eq 0 ] && [ -s '$work/prun/figure.png' ]" "the installed taxis runs the installed default scene without LD_LIBRARY_PATH"
+  rm -f "$work/embed-prefix"
+  # (eval: pkg-config escapes the space of the prefix with a backslash)
+  eval cc -std=c11 '"$p/share/taxis/examples/embed.c"' \
+    "$(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs taxis)" -o '"$work/embed-prefix"'
+  check "[ -x '$work/embed-prefix' ]" "examples/embed.c builds with the installed taxis.pc"
+  check "readelf -d '$work/embed-prefix' | grep -qF 'with space/lib'" "the program's RUNPATH names the prefix's lib"
+  out=$(env -u LD_LIBRARY_PATH "$work/embed-prefix" "$p/share/taxis/scenes/default.yaml" 2>&1)
+  check "[ \$? -eq 0 ] && echo \"\$out\" | grep -q structures" "the program runs without LD_LIBRARY_PATH ($out)"
   ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

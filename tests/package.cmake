@@ -15,6 +15,9 @@ if(TARGET taxis)
   # builds: its .deb is the one install_deb checks)
   set_tests_properties(install_standalone PROPERTIES LABELS install TIMEOUT 900
     ENVIRONMENT "TAXIS_GL_BACKEND=" FIXTURES_SETUP taxis_deb)
+  add_test(NAME install_prefix COMMAND bash ${_inst} prefix ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(install_prefix PROPERTIES LABELS install TIMEOUT 600
+    RESOURCE_LOCK taxis_build_install)
   add_test(NAME install_deb COMMAND bash ${_inst} deb ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(install_deb PROPERTIES LABELS install TIMEOUT 600
     FIXTURES_REQUIRED taxis_deb RESOURCE_LOCK taxis_build_install)
