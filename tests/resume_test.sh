@@ -11,6 +11,9 @@
 #            shorter time.steps: exit 2 and the folder unchanged
 #   threads  movie.mp4 is the same bytes with --threads 1 and 2 and under
 #            taskset -c 0 (one core visible)
+#   message  a resume says "resuming DIR from step N of M" and which steps
+#            done before it stopped it runs again (from the movie's last
+#            whole second); --quiet says nothing
 #   force    a folder holding a run is refused (exit 2, naming --force and
 #            --resume, unchanged); --force removes the run's files and only
 #            those
@@ -85,6 +88,29 @@ resume)
   "$TAXIS" run "$T/s.yaml" --out "$T/short" --quiet --set time.steps=233 || fail "short run"
   "$TAXIS" run --resume "$T/short" --set time.steps=360 --quiet || fail "extension"
   same_tree "$T/ref-periodic" "$T/short"
+  ;;
+message)
+  # a finished run of 233 steps: its checkpoint is at step 228, the end of
+  # the movie's last whole second (5 frames of 2 steps), so extending it
+  # runs 229-233 again
+  "$TAXIS" run "$T/s.yaml" --out "$T/m" --quiet --set time.steps=233 || fail "short run"
+  "$TAXIS" run --resume "$T/m" --set time.steps=240 > /dev/null 2> "$T/err.txt" || fail "extension"
+  grep -qxF "taxis: resuming $T/m from step 228 of 240; steps 229-233 (5) are run again, from the movie's last whole second" \
+    "$T/err.txt" || fail "the extension says: $(cat "$T/err.txt")"
+  # stopped by SIGKILL: from a whole second, rerunning up to the last row
+  rc=$(stopped KILL "$T/k")
+  [ "$rc" = 137 ] || fail "SIGKILL: exit $rc, expected 137"
+  last=$(tail -n 1 "$T/k/series.csv.part" | cut -d, -f1)
+  "$TAXIS" run --resume "$T/k" > /dev/null 2> "$T/err.txt" || fail "resume after SIGKILL"
+  line=$(grep 'resuming' "$T/err.txt")
+  [[ $line =~ ^taxis:\ resuming\ $T/k\ from\ step\ ([0-9]+)\ of\ 360\;\ steps\ ([0-9]+)-([0-9]+)\ \(([0-9]+)\) ]] ||
+    fail "after SIGKILL it says: $line"
+  n=${BASH_REMATCH[1]-0}
+  # a whole second: the frames of steps 0, 2, ..., n are a multiple of 5
+  [ $(((n / 2 + 1) % 5)) = 0 ] && [ "${BASH_REMATCH[2]-}" = $((n + 1)) ] && [ "${BASH_REMATCH[3]-}" = "$last" ] &&
+    [ "${BASH_REMATCH[4]-}" = $((last - n)) ] || fail "after SIGKILL at step $last: $line"
+  "$TAXIS" run --resume "$T/m" --set time.steps=250 --quiet 2> "$T/err.txt" || fail "quiet extension"
+  [ ! -s "$T/err.txt" ] || fail "--quiet printed: $(cat "$T/err.txt")"
   ;;
 refuse)
   "$TAXIS" run "$T/s.yaml" --out "$T/r" --quiet --set time.steps=60 || fail "run"

@@ -575,6 +575,41 @@ static int resume_montage(const struct run *r)
     return 1;
 }
 
+/* The last step that DIR/series.csv (or the .part a stopped run left) has
+ * a whole row of (-1: none): how far the run went past its checkpoint. */
+static long series_last_step(const char *dir)
+{
+    char path[1200], line[512];
+    snprintf(path, sizeof path, "%s/series.csv.part", dir); /* a run stopped while writing it */
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(path, sizeof path, "%s/series.csv", dir);
+        f = fopen(path, "r");
+    }
+    if (!f) return -1;
+    long last = -1;
+    while (fgets(line, sizeof line, f)) {
+        char *end;
+        long v = strtol(line, &end, 10);
+        if (end != line && *end == ',' && strchr(end, '\n')) last = v;
+    }
+    fclose(f);
+    return last;
+}
+
+/* "resuming DIR from step N of M", and the steps done after the checkpoint
+ * that are run again (a checkpoint with a movie is kept at the movie's last
+ * whole second, where it can go on from). */
+static void say_resuming(const struct run *r, long last)
+{
+    long from = taxis_sim_steps_done(r->sim);
+    fprintf(stderr, "taxis: resuming %s from step %ld of %ld", r->dir, from, r->scene.steps);
+    if (last > from)
+        fprintf(stderr, "; steps %ld-%ld (%ld) are run again, from %s", from + 1, last, last - from,
+                r->scene.video ? "the movie's last whole second" : "the last checkpoint");
+    fputc('\n', stderr);
+}
+
 /* A resumed run: DIR's scene (only time.steps may be set, and only
  * larger) and its checkpoint; refused (2) with nothing changed if they do
  * not fit this build, or the files they count on are short. */
@@ -620,6 +655,7 @@ static int begin_resume(struct run *r)
     }
     r->nframes = m->frames;
     r->first_step = taxis_sim_steps_done(r->sim) + 1;
+    if (!a->quiet) say_resuming(r, series_last_step(r->dir));
     taxis_rundir_clear_parts(r->dir);
     if (!resume_montage(r)) {
         if (!a->quiet)
