@@ -2,7 +2,7 @@
 # engines). The mpi and slurm cases are registered only where their tools
 # are installed (tools/deps.sh --test installs them, so CI runs them).
 if(TARGET taxis)
-  foreach(c table equal resolved resume interrupt continue share fail errors slurmscript)
+  foreach(c table equal resolved resume interrupt continue share fail errors slurmscript metric)
     add_test(NAME sweep_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:taxis> ${c})
     set_tests_properties(sweep_${c} PROPERTIES LABELS sweep TIMEOUT 180)
   endforeach()

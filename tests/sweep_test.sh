@@ -86,6 +86,22 @@ table)
   [ -s "$T/line/montage.png" ] || fail "rendered runs but no montage.png"
   [ -e "$T/out/grid/montage.png" ] && fail "montage.png without frames"
   ;;
+metric)
+  # sweep.png plots the column --metric names: structures by default (the
+  # same bytes as --metric structures), another column another picture; an
+  # unknown one exits 2 with the figure untouched
+  printf 'scene: small.yaml\nvary:\n  agents.diffusivity: [1e-3, 1e-2, 1e-1]\nseeds: 2\n' > "$T/line.yaml"
+  "$TAXIS" sweep "$T/line.yaml" --out "$T/m" --quiet || fail "line sweep"
+  cp "$T/m/sweep.png" "$T/default.png"
+  "$TAXIS" sweep "$T/line.yaml" --out "$T/m" --collect --metric structures --quiet || fail "--metric structures"
+  cmp -s "$T/m/sweep.png" "$T/default.png" || fail "--metric structures differs from the default plot"
+  "$TAXIS" sweep "$T/line.yaml" --out "$T/m" --collect --metric max_density --quiet || fail "--metric max_density"
+  cmp -s "$T/m/sweep.png" "$T/default.png" && fail "--metric max_density plots the same as structures"
+  cp "$T/m/sweep.png" "$T/maxd.png"
+  "$TAXIS" sweep "$T/line.yaml" --out "$T/m" --collect --metric nonesuch 2> "$T/err.txt"
+  [ $? = 2 ] && grep -q 'nonesuch: not a column' "$T/err.txt" || fail "--metric nonesuch: $(cat "$T/err.txt")"
+  cmp -s "$T/m/sweep.png" "$T/maxd.png" || fail "a refused --metric changed sweep.png"
+  ;;
 equal)
   "$TAXIS" sweep "$T/grid.yaml" --out "$T/sw" --jobs 2 --quiet || fail "sweep exited $?"
   # run 0005 is Da = 1e-2, chi = 0.05, seed 2; taxis run with the same keys

@@ -115,6 +115,9 @@ static const struct taxis_help_option sweep_options[] = {
     { "--set", "KEY=VALUE", "Override one scene key in every run; repeatable." },
     { "--task", "I", "Run only run I (0-based): one task of a Slurm job array." },
     { "--collect", NULL, "Gather the runs already done into results.csv and sweep.png." },
+    { "--metric", "COLUMN",
+      "The column of results.csv that sweep.png plots: structures (the default), structures_mean, "
+      "active, max_density, signal_total, cfl or wall_seconds." },
     { "--slurm", NULL,
       "Print a Slurm batch script: a job array of --task runs and a --collect "
       "job that depends on it." },
@@ -160,7 +163,7 @@ const struct taxis_help_command taxis_help_commands[] = {
       "full disk: the message says which), nothing left under OUT; 2 a bad command line, before "
       "anything is read." },
     { "sweep",
-      "SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet] "
+      "SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--metric COLUMN] [--quiet] "
       "[--task I | --collect | --slurm]",
       "run one scene over a grid of parameter values and seeds",
       "Runs the sweep file's scene over every combination of its varied values and seeds, each "

@@ -508,7 +508,7 @@ static void write_outputs(struct sweep *S)
 {
     write_table(S);
     char err[2048];
-    if (taxis_sweep_figures(S->sw, S->rows, S->dir, err, sizeof err))
+    if (taxis_sweep_figures(S->sw, S->rows, S->dir, S->a->metric, err, sizeof err))
         fprintf(stderr, "taxis sweep: figure: %s\n", err);
 }
 
@@ -884,6 +884,13 @@ int taxis_sweep_command(int argc, char **argv)
         } else if (!strcmp(s, "--task") && i + 1 < argc) {
             if (parse_count("--task", argv[++i], 0, TAXIS_SWEEP_MAX_RUNS - 1, &v)) rc = 2;
             a.task = v;
+        } else if (!strcmp(s, "--metric") && i + 1 < argc) {
+            a.metric = argv[++i];
+            if (!taxis_sweep_metric_known(a.metric)) {
+                fprintf(stderr, "taxis sweep: --metric %s: not a column sweep.png can plot (%s)\n", a.metric,
+                        taxis_sweep_metric_names());
+                rc = 2;
+            }
         } else if (!strcmp(s, "--collect")) a.collect = 1;
         else if (!strcmp(s, "--slurm")) a.slurm = 1;
         else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;

@@ -95,10 +95,11 @@ struct taxis_sweep_args {
     int nsets;
     int jobs; /* 0: the cores (of this rank) */
     int quiet;
-    long task;       /* >= 0: run only this run (--task I) */
-    int collect;     /* --collect: table and figures from what is there */
-    int slurm;       /* --slurm: print an sbatch script */
-    const char *exe; /* the taxis binary the runs are started with */
+    long task;          /* >= 0: run only this run (--task I) */
+    int collect;        /* --collect: table and figures from what is there */
+    int slurm;          /* --slurm: print an sbatch script */
+    const char *exe;    /* the taxis binary the runs are started with */
+    const char *metric; /* --metric: the results.csv column sweep.png plots (NULL: structures) */
 };
 
 /* Returns the process exit status: 0 every run ok, 1 some run failed, 2 a

@@ -1,11 +1,13 @@
-/* sweepplot: the sweep's figures from its table: sweep.png (the last
- * step's structure count of each ok run against the varied keys) and
+/* sweepplot: the sweep's figures from its table: sweep.png (a column of
+ * results.csv -- the last step's structure count unless --metric names
+ * another -- of each ok run against the varied keys) and
  * montage.png (each point's last frame, from its first run that rendered
  * one). media/sweepfig.c draws them. */
 #include "sweeptable.h"
 
 #include <dirent.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,9 +22,47 @@ static const char *base_name(const char *path, char *buf, size_t len)
     return buf;
 }
 
-static int plot(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir, char *err,
-                size_t errlen)
+/* The columns of results.csv that sweep.png can plot: the last step's
+ * numbers of series.csv, and the structure count's mean over the last
+ * tenth of the steps (a detector's flicker at one step is not a collapse). */
+static const struct metric {
+    const char *name, *label;
+    size_t offset;
+} metrics[] = {
+    { "structures", "structures", offsetof(struct taxis_sweep_row, structures) },
+    { "structures_mean", "mean structures over the last tenth",
+      offsetof(struct taxis_sweep_row, structures_mean) },
+    { "active", "active agents", offsetof(struct taxis_sweep_row, active) },
+    { "max_density", "largest density", offsetof(struct taxis_sweep_row, max_density) },
+    { "signal_total", "signal total", offsetof(struct taxis_sweep_row, signal_total) },
+    { "cfl", "Courant number", offsetof(struct taxis_sweep_row, cfl) },
+    { "wall_seconds", "wall seconds", offsetof(struct taxis_sweep_row, wall_seconds) },
+};
+#define NMETRICS (sizeof metrics / sizeof metrics[0])
+
+static const struct metric *find_metric(const char *name)
 {
+    for (size_t i = 0; i < NMETRICS; i++)
+        if (!strcmp(metrics[i].name, name ? name : "structures")) return &metrics[i];
+    return NULL;
+}
+
+int taxis_sweep_metric_known(const char *name) { return find_metric(name) != NULL; }
+
+const char *taxis_sweep_metric_names(void)
+{
+    return "structures, structures_mean, active, max_density, signal_total, cfl, wall_seconds";
+}
+
+static int plot(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,
+                const char *metric, char *err, size_t errlen)
+{
+    const struct metric *m = find_metric(metric);
+    if (!m) {
+        snprintf(err, errlen, "--metric %s: not a column sweep.png can plot (%s)", metric,
+                 taxis_sweep_metric_names());
+        return -1;
+    }
     struct taxis_sweep_axis axis[TAXIS_SWEEP_MAX_KEYS];
     for (int k = 0; k < sw->nkeys; k++)
         axis[k] = (struct taxis_sweep_axis){ sw->key[k].name, sw->key[k].nvalues,
@@ -34,14 +74,22 @@ static int plot(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows
     }
     long steps = -1;
     for (long r = 0; r < sw->nruns; r++) {
-        y[r] = rows[r].status == TAXIS_RUN_OK ? rows[r].structures : NAN;
+        y[r] = rows[r].status == TAXIS_RUN_OK
+                   ? *(const double *)(const void *)((const char *)&rows[r] + m->offset)
+                   : NAN;
         if (rows[r].status == TAXIS_RUN_OK) steps = steps < 0 || steps == rows[r].steps ? rows[r].steps : -2;
     }
     char name[256], title[512], path[TAXIS_PATH_MAX + 32];
-    snprintf(title, sizeof title, "Structures detected, sweep %s", base_name(sw->path, name, sizeof name));
-    char ylabel[64];
-    if (steps >= 0) snprintf(ylabel, sizeof ylabel, "structures at step %ld", steps);
-    else snprintf(ylabel, sizeof ylabel, "structures at the last step");
+    if (m == &metrics[0])
+        snprintf(title, sizeof title, "Structures detected, sweep %s",
+                 base_name(sw->path, name, sizeof name));
+    else snprintf(title, sizeof title, "%s, sweep %s", m->name, base_name(sw->path, name, sizeof name));
+    char ylabel[96];
+    if (m->offset == offsetof(struct taxis_sweep_row, structures_mean) ||
+        m->offset == offsetof(struct taxis_sweep_row, wall_seconds))
+        snprintf(ylabel, sizeof ylabel, "%s", m->label);
+    else if (steps >= 0) snprintf(ylabel, sizeof ylabel, "%s at step %ld", m->label, steps);
+    else snprintf(ylabel, sizeof ylabel, "%s at the last step", m->label);
     struct taxis_sweep_plot p = { sw->nkeys, axis, sw->nseeds ? sw->nseeds : 1, y, title, ylabel };
     snprintf(path, sizeof path, "%s/sweep.png", dir);
     int rc = taxis_sweep_plot_write(&p, path, NULL, err, errlen);
@@ -110,8 +158,8 @@ static int montage(const struct taxis_sweep *sw, const struct taxis_sweep_row *r
 }
 
 int taxis_sweep_figures(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,
-                        char *err, size_t errlen)
+                        const char *metric, char *err, size_t errlen)
 {
-    if (plot(sw, rows, dir, err, errlen)) return -1;
+    if (plot(sw, rows, dir, metric, err, errlen)) return -1;
     return montage(sw, rows, dir, err, errlen);
 }

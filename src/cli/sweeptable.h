@@ -47,9 +47,13 @@ int taxis_sweep_status_read(const char *dir, const char *name, struct taxis_swee
 int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows,
                             const char *path, char *err, size_t errlen);
 
-/* DIR/sweep.png (structures against the varied keys) and, where the runs
- * rendered frames, DIR/montage.png (each point's last frame). sweepplot.c. */
+/* DIR/sweep.png (the column metric of results.csv, NULL: structures,
+ * against the varied keys) and, where the runs rendered frames,
+ * DIR/montage.png (each point's last frame). sweepplot.c. */
 int taxis_sweep_figures(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,
-                        char *err, size_t errlen);
+                        const char *metric, char *err, size_t errlen);
+/* Whether sweep.png can plot the column name; the names, comma-separated. */
+int taxis_sweep_metric_known(const char *name);
+const char *taxis_sweep_metric_names(void);
 
 #endif
