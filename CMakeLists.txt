@@ -12,8 +12,11 @@ option(TAXIS_FUZZ_COVERAGE "With TAXIS_FUZZ: clang's source coverage too, for to
 option(BUILD_TESTING "Build the tests and benchmarks" ON)
 
 include(GNUInstallDirs)
-# libtaxis.so.0: the ABI number, raised when a public function changes
-set(TAXIS_SOVERSION 0)
+# libtaxis.so.1: the ABI number, raised when a public function changes
+# (1: the scene opaque, set and read by key); the library's file is
+# libtaxis.so.ABI.REVISION.FIX
+set(TAXIS_SOVERSION 1)
+set(TAXIS_LIB_VERSION 1.0.0)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -70,7 +73,7 @@ set(TAXIS_CORE_SOURCES
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c)
+  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -99,6 +102,9 @@ function(taxis_part name)
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   add_library(${name} STATIC)
   target_link_libraries(${name} PUBLIC ${name}_obj)
+  # the static parts are the library's insides: who links them (the
+  # command, the tests, the benches) reads its private headers too
+  target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   set_property(GLOBAL APPEND PROPERTY TAXIS_PARTS ${name}_obj)
 endfunction()
 

@@ -29,7 +29,7 @@
 #include <unistd.h>
 
 #include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/neighbours.h"
 #include "core/sim_internal.h"

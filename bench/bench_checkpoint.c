@@ -24,7 +24,7 @@
 
 #include "taxis/checkpoint.h"
 #include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "taxis/vtk.h"
 #include "core/signal.h"

@@ -25,7 +25,7 @@
 
 #include "taxis/image.h"
 #include "taxis/render.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "taxis/snapshot.h"
 #include "taxis/video.h"

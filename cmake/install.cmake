@@ -1,7 +1,7 @@
 # install.cmake: libtaxis as a library others link, and what
 # `cmake --install` puts under the prefix (GNUInstallDirs):
 #   bin/taxis                            the command
-#   lib/libtaxis.so.0.1.0, .so.0, .so    the library (SONAME libtaxis.so.0;
+#   lib/libtaxis.so.1.0.0, .so.1, .so    the library (SONAME libtaxis.so.1;
 #                                        lib/x86_64-linux-gnu for the prefix /usr)
 #   lib/libtaxis.a                       the same objects, static
 #   include/taxis/*.h                    the public headers (libtaxis.so
@@ -33,7 +33,7 @@ foreach(lib taxis_shared taxis_static)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME taxis)
 endforeach()
 set_target_properties(taxis_shared PROPERTIES EXPORT_NAME taxis
-  VERSION ${PROJECT_VERSION} SOVERSION ${TAXIS_SOVERSION})
+  VERSION ${TAXIS_LIB_VERSION} SOVERSION ${TAXIS_SOVERSION})
 # libtaxis.so exports the public API only: the functions the installed
 # headers declare, listed at configure time in a linker version script;
 # the library's own functions (neighbour search, patch grid, tuned loops,

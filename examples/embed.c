@@ -9,6 +9,7 @@
  * or with CMake: find_package(taxis) and target_link_libraries(... taxis::taxis)
  * (examples/CMakeLists.txt). */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include <taxis/scene.h>
 #include <taxis/sim.h>
@@ -20,19 +21,25 @@ int main(int argc, char **argv)
         return 2;
     }
     char err[2048];
-    struct taxis_scene scene;
-    /* --set-like overrides, applied after the file and validated alike */
-    const char *const sets[] = { "detection.enabled=true" };
-    if (taxis_scene_load(&scene, argv[1], sets, 1, err, sizeof err) != 0) {
+    /* the defaults, then the file; then a setting as --set gives it */
+    struct taxis_scene *scene = taxis_scene_create(argv[1], err, sizeof err);
+    if (!scene || taxis_scene_set(scene, "detection.enabled", "true", err, sizeof err) != TAXIS_OK ||
+        taxis_scene_validate(scene, err, sizeof err) != TAXIS_OK) {
         fprintf(stderr, "embed: %s\n", err);
+        taxis_scene_free(scene);
         return 2;
     }
-    struct taxis_sim *sim = taxis_sim_create(&scene, err, sizeof err);
+    /* every key reads back as text, e.g. the run's length */
+    char text[32];
+    taxis_scene_get(scene, "time.steps", text, sizeof text);
+    const long scene_steps = strtol(text, NULL, 10);
+    struct taxis_sim *sim = taxis_sim_create(scene, err, sizeof err);
+    taxis_scene_free(scene); /* the simulation keeps its own copy */
     if (!sim) {
         fprintf(stderr, "embed: %s\n", err);
         return 2;
     }
-    const long steps = scene.steps < 60 ? scene.steps : 60;
+    const long steps = scene_steps < 60 ? scene_steps : 60;
     int rc = taxis_sim_prepare(sim, err, sizeof err);
     for (long k = 0; k < steps && rc == 0; k++) rc = taxis_sim_step(sim, err, sizeof err);
     if (rc == 0) {

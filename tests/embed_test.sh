@@ -27,7 +27,7 @@ run_embed() { # EXE: runs it, checks its line
 case $case_ in
 tree)
   run_embed "$exe"
-  check "readelf -d '$exe' | grep -q 'NEEDED.*libtaxis.so.0'" "tree: embed links libtaxis.so.0"
+  check "readelf -d '$exe' | grep -q 'NEEDED.*libtaxis.so.1'" "tree: embed links libtaxis.so.1"
   ;;
 pkgconfig)
   export PKG_CONFIG_PATH=$p/lib/pkgconfig
@@ -35,8 +35,8 @@ pkgconfig)
   line="cc $xflags $src/examples/embed.c $flags -Wl,-rpath,$p/lib -o $work/embed"
   echo "link line: $line"
   $line || { echo "FAIL: pkgconfig: the example does not build"; exit 1; }
-  check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.0'" "pkgconfig: embed links the installed libtaxis.so.0"
-  check "ldd '$work/embed' | grep -q '$p/lib/libtaxis.so.0'" "pkgconfig: it loads the installed library"
+  check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.1'" "pkgconfig: embed links the installed libtaxis.so.1"
+  check "ldd '$work/embed' | grep -q '$p/lib/libtaxis.so.1'" "pkgconfig: it loads the installed library"
   run_embed "$work/embed"
   # the static archive, with the libraries it needs (Requires.private and
   # Libs.private of taxis.pc) linked as shared ones
@@ -52,7 +52,7 @@ cmake)
     -DCMAKE_C_FLAGS="$xflags" -DCMAKE_EXE_LINKER_FLAGS="$xflags" \
     > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; echo "FAIL: cmake: find_package(taxis)"; exit 1; }
   cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; echo "FAIL: cmake: build"; exit 1; }
-  check "ldd '$work/build/embed' | grep -q '$p/lib/libtaxis.so.0'" "cmake: embed loads the installed library"
+  check "ldd '$work/build/embed' | grep -q '$p/lib/libtaxis.so.1'" "cmake: embed loads the installed library"
   run_embed "$work/build/embed"
   ;;
 *) echo "unknown case"; exit 2 ;;

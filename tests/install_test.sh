@@ -26,20 +26,20 @@ work=$build/install-test
 mkdir -p "$work"
 # The public API, exactly: every other header is the library's own (src/).
 public_headers="checkpoint.h detect.h image.h kernel.h output.h render.h render_options.h scene.h sim.h snapshot.h
-  taxis.h video.h vtk.h"
+  status.h taxis.h video.h vtk.h"
 public_headers=$(echo $public_headers)
 
 expect_layout() { # PREFIX LIBDIR: the installed files
   local p=$1 l=$2
-  for f in bin/taxis "$l"/libtaxis.so.0.1.0 "$l"/libtaxis.a "$l"/pkgconfig/taxis.pc \
+  for f in bin/taxis "$l"/libtaxis.so.1.0.0 "$l"/libtaxis.a "$l"/pkgconfig/taxis.pc \
            "$l"/cmake/taxis/taxisConfig.cmake "$l"/cmake/taxis/taxisConfigVersion.cmake \
            "$l"/cmake/taxis/taxisTargets.cmake include/taxis/sim.h include/taxis/scene.h \
            include/taxis/detect.h share/man/man1/taxis.1 share/bash-completion/completions/taxis \
            share/doc/taxis/LICENSE share/doc/taxis/docs/MODEL.md; do
     check "[ -f '$p/$f' ]" "installed $f"
   done
-  check "[ \"\$(readlink '$p/$l/libtaxis.so')\" = libtaxis.so.0 ]" "libtaxis.so -> libtaxis.so.0"
-  check "[ \"\$(readlink '$p/$l/libtaxis.so.0')\" = libtaxis.so.0.1.0 ]" "libtaxis.so.0 -> libtaxis.so.0.1.0"
+  check "[ \"\$(readlink '$p/$l/libtaxis.so')\" = libtaxis.so.1 ]" "libtaxis.so -> libtaxis.so.1"
+  check "[ \"\$(readlink '$p/$l/libtaxis.so.1')\" = libtaxis.so.1.0.0 ]" "libtaxis.so.1 -> libtaxis.so.1.0.0"
 }
 
 case $case_ in
@@ -48,14 +48,14 @@ layout)
   rm -rf "$p"
   cmake --install "$build" --prefix "$p" > "$work/install.log" || { echo "FAIL: cmake --install"; exit 1; }
   expect_layout "$p" lib
-  check "readelf -d '$p/lib/libtaxis.so.0.1.0' | grep -q 'SONAME.*\[libtaxis.so.0\]'" "SONAME libtaxis.so.0"
-  for sym in taxis_sim_create taxis_sim_step taxis_scene_load taxis_detect_structure_count; do
-    check "nm -D --defined-only '$p/lib/libtaxis.so.0.1.0' | grep -qw $sym" "libtaxis.so exports $sym"
+  check "readelf -d '$p/lib/libtaxis.so.1.0.0' | grep -q 'SONAME.*\[libtaxis.so.1\]'" "SONAME libtaxis.so.1"
+  for sym in taxis_sim_create taxis_sim_step taxis_scene_create taxis_scene_set taxis_detect_structure_count; do
+    check "nm -D --defined-only '$p/lib/libtaxis.so.1.0.0' | grep -qw $sym" "libtaxis.so exports $sym"
     check "nm --defined-only '$p/lib/libtaxis.a' 2>/dev/null | grep -qw $sym" "libtaxis.a defines $sym"
   done
   # the library exports the functions the installed headers declare, and
   # nothing else (the library's own functions stay local to it)
-  nm -D --defined-only "$p/lib/libtaxis.so.0.1.0" | awk '$2 ~ /^[TtDdBbRrWVi]$/ {print $3}' \
+  nm -D --defined-only "$p/lib/libtaxis.so.1.0.0" | awk '$2 ~ /^[TtDdBbRrWVi]$/ {print $3}' \
     | sed 's/@.*//' | LC_ALL=C sort -u > "$work/exported.txt"
   cat "$p"/include/taxis/*.h | grep -oE '\btaxis_[a-z0-9_]+ *[(]' | tr -d ' (' | LC_ALL=C sort -u \
     > "$work/declared.txt"
@@ -115,7 +115,7 @@ deb)
   ma=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
   L=./usr/lib/$ma
   dpkg-deb -c "$deb" > "$work/deb-contents.txt"
-  for f in ./usr/bin/taxis $L/libtaxis.so.0.1.0 $L/libtaxis.so.0 $L/libtaxis.so $L/libtaxis.a \
+  for f in ./usr/bin/taxis $L/libtaxis.so.1.0.0 $L/libtaxis.so.1 $L/libtaxis.so $L/libtaxis.a \
            $L/pkgconfig/taxis.pc $L/cmake/taxis/taxisConfig.cmake $L/cmake/taxis/taxisTargets.cmake \
            ./usr/include/taxis/sim.h ./usr/share/man/man1/taxis.1 \
            ./usr/share/bash-completion/completions/taxis ./usr/share/doc/taxis/LICENSE; do
@@ -144,8 +144,8 @@ deb)
     LD_LIBRARY_PATH=$root/usr/lib/$ma "$work/deb/embed" "$src/tests/golden/links.yaml" > "$work/deb/embed.txt"
     check "[ $? -eq 0 ] && grep -Eq '^60 steps, [1-9][0-9]* structures' '$work/deb/embed.txt'" \
       "the example built with the packaged taxis.pc runs on the packaged library"
-    check "LD_LIBRARY_PATH='$root/usr/lib/$ma' ldd '$work/deb/embed' | grep -q '$root/usr/lib/$ma/libtaxis.so.0'" \
-      "it loads libtaxis.so.0 from the package's /usr/lib/$ma"
+    check "LD_LIBRARY_PATH='$root/usr/lib/$ma' ldd '$work/deb/embed' | grep -q '$root/usr/lib/$ma/libtaxis.so.1'" \
+      "it loads libtaxis.so.1 from the package's /usr/lib/$ma"
   else
     check false "the example builds with the packaged taxis.pc"
   fi

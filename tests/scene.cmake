@@ -4,3 +4,14 @@ target_link_libraries(test_scene PRIVATE taxis_core)
 target_include_directories(test_scene PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
 add_test(NAME scene COMMAND test_scene)
 set_tests_properties(scene PROPERTIES LABELS unit)
+
+# The scene through its public header only, against libtaxis.so: set/get
+# by key, the --set messages, get = the resolved YAML, on the shipped scenes.
+add_executable(test_scene_api tests/test_scene_api.c)
+target_link_libraries(test_scene_api PRIVATE taxis::taxis PkgConfig::YAML)
+target_include_directories(test_scene_api PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+file(GLOB_RECURSE TAXIS_SHIPPED_SCENES ${CMAKE_CURRENT_LIST_DIR}/../scenes/*.yaml)
+list(FILTER TAXIS_SHIPPED_SCENES EXCLUDE REGEX "/sweep-[^/]*$") # sweep files, not scenes
+list(SORT TAXIS_SHIPPED_SCENES)
+add_test(NAME scene_api COMMAND test_scene_api ${TAXIS_SHIPPED_SCENES})
+set_tests_properties(scene_api PROPERTIES LABELS unit)

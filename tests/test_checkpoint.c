@@ -15,7 +15,7 @@
 #include "check.h"
 #include "taxis/checkpoint.h"
 #include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/signal.h"
 #include "core/sim_internal.h"

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/signal.h"
 #include "core/sim_internal.h"

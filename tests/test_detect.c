@@ -2,7 +2,7 @@
  * on configurations whose zone views (h_i, u_i, zone lists) are built here by
  * brute force; agents move only where a test moves them. */
 #include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 
 #include <math.h>
 #include <omp.h>

@@ -3,7 +3,7 @@
  * deep, repeated, doubled or cut by a NUL rejected (and quickly), strings
  * that reload, unsafe names refused, the pde sub-step count capped, discs
  * whose squared radius underflows, CSV rows with empty fields or too long. */
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/sim_internal.h"
 
@@ -91,7 +91,7 @@ static void test_every_number_bounded(void)
         for (int h = 0; h < 4; h++) {
             snprintf(set, sizeof set, "%s=%s", full, huge[h]);
             taxis_scene_defaults(&sb);
-            int rc = taxis_scene_set(&sb, set, err, sizeof err);
+            int rc = taxis_scene_assign(&sb, set, err, sizeof err);
             CHECK(rc == -1, "--set %s accepted: the key has no bound", set);
             CHECK(rc == 0 || strstr(err, full), "--set %s: message '%s' lacks the key", set, err);
         }
@@ -173,7 +173,7 @@ static void test_strings_reload(void)
         char set[256], err[1024], p1[600], p2[600];
         taxis_scene_defaults(&sa);
         snprintf(set, sizeof set, "figure.caption=%s", vals[v]);
-        int rc = taxis_scene_set(&sa, set, err, sizeof err);
+        int rc = taxis_scene_assign(&sa, set, err, sizeof err);
         CHECK(rc == 0, "caption '%s' refused: %s", vals[v], err);
         if (rc) continue;
         snprintf(p1, sizeof p1, "%s/rt1.yaml", dir);
@@ -206,7 +206,7 @@ static void test_names(void)
         char set[64], err[1024];
         snprintf(set, sizeof set, "name=%s", bad[i]);
         taxis_scene_defaults(&sa);
-        CHECK(taxis_scene_set(&sa, set, err, sizeof err) == -1, "name '%s' accepted", bad[i]);
+        CHECK(taxis_scene_assign(&sa, set, err, sizeof err) == -1, "name '%s' accepted", bad[i]);
     }
     char text[64];
     snprintf(text, sizeof text, "name: \"..\"\n");
@@ -226,10 +226,10 @@ static void test_pde_cap(void)
     expect_fail(__LINE__, NULL, "signal.diffusivity=1e12", "");
     char err[1024];
     taxis_scene_defaults(&sa);
-    taxis_scene_set(&sa, "signal.scheme=pde", err, sizeof err);
-    int rc = taxis_scene_set(&sa, "signal.diffusivity=1e5", err, sizeof err);
+    taxis_scene_assign(&sa, "signal.scheme=pde", err, sizeof err);
+    int rc = taxis_scene_assign(&sa, "signal.diffusivity=1e5", err, sizeof err);
     if (rc == 0) rc = taxis_scene_validate(&sa, err, sizeof err);
-    CHECK(rc == -1 && strstr(err, "signal.diffusivity") && strstr(err, "sub-steps"),
+    CHECK(rc != 0 && strstr(err, "signal.diffusivity") && strstr(err, "sub-steps"),
           "pde with Ds = 1e5: rc %d '%s'", rc, err);
     CHECK(taxis_scene_pde_substeps(&sa) >= 1, "sub-steps %d", taxis_scene_pde_substeps(&sa));
 }

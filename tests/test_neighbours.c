@@ -10,7 +10,7 @@
 #include "core/sim_work.h"
 #include "taxis/detect.h"
 #include "taxis/kernel.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/neighbours.h"
 #include "core/signal.h"

@@ -1,6 +1,6 @@
 /* test_scene: defaults, round trip through write/load, every kind of bad
  * value (file:line: key: message), --set overrides, derived numbers. */
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 
 #include "core/scene_keys.h"
 
@@ -130,7 +130,7 @@ static void test_defaults(void)
         char set[512];
         snprintf(set, sizeof set, "%s=%s", k->name, k->def);
         sa = sb;
-        rc = taxis_scene_set(&sa, set, err, sizeof err);
+        rc = taxis_scene_assign(&sa, set, err, sizeof err);
         CHECK(rc == 0, "default of %s: %s", k->name, err);
         CHECK(sa.key_line[i] == TAXIS_LINE_SET, "%s: line %d", k->name, sa.key_line[i]);
         sa.key_line[i] = 0;
@@ -389,20 +389,20 @@ static void test_set(void)
     CHECK(sa.key_line[1] == 0, "untouched key has line %d", sa.key_line[1]);
 
     /* taxis_scene_set on its own; a rejected value leaves the scene alone. */
-    CHECK(taxis_scene_set(&sa, "video.preset=\"medium\"", err, sizeof err) == 0 &&
+    CHECK(taxis_scene_assign(&sa, "video.preset=\"medium\"", err, sizeof err) == 0 &&
               !strcmp(sa.preset, "medium"),
           "%s", err);
-    CHECK(taxis_scene_set(&sa, "render.range=auto", err, sizeof err) == 0 && sa.range_auto, "%s", err);
-    CHECK(taxis_scene_set(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
-    CHECK(taxis_scene_set(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
+    CHECK(taxis_scene_assign(&sa, "render.range=auto", err, sizeof err) == 0 && sa.range_auto, "%s", err);
+    CHECK(taxis_scene_assign(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
+    CHECK(taxis_scene_assign(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
           "count=0 accepted");
     CHECK(!strcmp(err, "--set: agents.count: must be in 1..1000000000, got 0"), "message '%s'", err);
-    CHECK(taxis_scene_set(&sa, "agents.count", err, sizeof err) == -1, "no '='");
+    CHECK(taxis_scene_assign(&sa, "agents.count", err, sizeof err) == -1, "no '='");
     CHECK(strstr(err, "expected KEY=VALUE"), "%s", err);
 
     /* init_file from --set is relative to the cwd. */
     if (getcwd(cwd, sizeof cwd)) {
-        CHECK(taxis_scene_set(&sa, "agents.init_file=data/x.csv", err, sizeof err) == 0, "%s", err);
+        CHECK(taxis_scene_assign(&sa, "agents.init_file=data/x.csv", err, sizeof err) == 0, "%s", err);
         snprintf(want, sizeof want, "%s/data/x.csv", cwd);
         CHECK(!strcmp(sa.init_file, want), "init_file %s, want %s", sa.init_file, want);
     }
@@ -435,6 +435,71 @@ static void test_set(void)
     expect_error(__LINE__, "", s9, 1, TAXIS_LINE_SET, "render.range", "lo must be < hi");
     const char *s10[] = { "render.width=big" };
     expect_error(__LINE__, "", s10, 1, TAXIS_LINE_SET, "render.width", "expected an integer, got 'big'");
+}
+
+/* A value of key k other than its default, within its bounds. */
+static void other_value(const struct taxis_key *k, char *buf, size_t n)
+{
+    double lo = k->lo_kind ? k->lo : 0, hi = k->hi_kind ? k->hi : lo + 10;
+    switch (k->type) {
+    case K_DOUBLE: snprintf(buf, n, "%.17g", lo + (hi - lo) / 3); break;
+    case K_LONG:
+    case K_INT: snprintf(buf, n, "%ld", (long)(lo + 1 + (hi > lo + 2))); break;
+    case K_ULONG: snprintf(buf, n, "123456789012"); break;
+    case K_BOOL: snprintf(buf, n, "%s", !strcmp(k->def, "true") ? "false" : "true"); break;
+    case K_ENUM: {
+        int last = names_count(k->names) - 1;
+        snprintf(buf, n, "%s", k->names[strcmp(k->names[last], k->def) ? last : 0]);
+        break;
+    }
+    case K_LAYERS: snprintf(buf, n, "%s", k->names[names_count(k->names) - 1]); break;
+    case K_DISKS: snprintf(buf, n, "0.1,-0.2,0.05;0,0,0.30000000000000004"); break;
+    case K_RANGE: snprintf(buf, n, "0.25,1e-300"); break;
+    case K_VIEW: snprintf(buf, n, "0.1,-0.1,0.2"); break;
+    case K_RGB: snprintf(buf, n, "0.1,0.5,1"); break;
+    case K_STEPS: snprintf(buf, n, "0,10,20"); break;
+    default: snprintf(buf, n, "x y"); break;
+    }
+}
+
+/* Every key of the table set to a value other than its default, read back
+ * with taxis_scene_get, and set again from that text: the same field bytes
+ * both times, and not the default's. */
+static void test_get_set_every_key(void)
+{
+    static struct taxis_scene a, b, d;
+    char err[1024], v[1024], g[1024], g2[1024];
+    CHECK(taxis_scene_load(&d, NULL, NULL, 0, err, sizeof err) == 0, "%s", err);
+    for (int i = 0; i < taxis_scene_nkeys; i++) {
+        const struct taxis_key *k = &taxis_scene_keys[i];
+        a = d;
+        b = d;
+        other_value(k, v, sizeof v);
+        if (k->type == K_RANGE) snprintf(v, sizeof v, "0.25,2");
+        int rc = taxis_scene_set(&a, k->name, v, err, sizeof err);
+        CHECK(rc == TAXIS_OK, "%s = '%s': %s", k->name, v, err);
+        CHECK(taxis_scene_get(&a, k->name, g, sizeof g) == TAXIS_OK, "get %s", k->name);
+        CHECK(taxis_scene_set(&b, k->name, g, err, sizeof err) == TAXIS_OK, "%s = '%s': %s", k->name, g, err);
+        CHECK(taxis_scene_get(&b, k->name, g2, sizeof g2) == TAXIS_OK && !strcmp(g, g2), "%s: '%s' then '%s'",
+              k->name, g, g2);
+        CHECK(!memcmp(key_cfield(&a, k), key_cfield(&b, k), k->size), "%s: '%s' does not set back '%s'",
+              k->name, g, v);
+        CHECK(memcmp(key_cfield(&a, k), key_cfield(&d, k), k->size) || k->type == K_DISKS ||
+                  k->type == K_STEPS,
+              "%s: '%s' is the default", k->name, v);
+    }
+    /* the list keys keep their count beside the values */
+    a = d;
+    CHECK(taxis_scene_set(&a, "agents.disks", "0.1,-0.2,0.05;0,0,0.25", err, sizeof err) == TAXIS_OK &&
+              a.ndisks == 2 && a.disks[1].r == 0.25,
+          "disks: %s", err);
+    CHECK(taxis_scene_get(&a, "agents.disks", g, sizeof g) == TAXIS_OK &&
+              !strcmp(g, "0.1,-0.2,0.05;0.0,0.0,0.25"),
+          "disks '%s'", g);
+    CHECK(taxis_scene_set(&a, "figure.steps", "0,10,20", err, sizeof err) == TAXIS_OK && a.nmontage == 3,
+          "steps");
+    CHECK(taxis_scene_get(&a, "figure.steps", g, sizeof g) == TAXIS_OK && !strcmp(g, "0,10,20"), "steps '%s'",
+          g);
 }
 
 static void test_derived(void)
@@ -509,6 +574,7 @@ int main(void)
     test_roundtrip();
     test_errors();
     test_set();
+    test_get_set_every_key();
     test_derived();
     if (failures) {
         fprintf(stderr, "test_scene: %d failed (files kept in %s)\n", failures, dir);

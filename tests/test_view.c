@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/snapshot.h"
 
 int main(void)

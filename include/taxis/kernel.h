@@ -3,7 +3,14 @@
 #ifndef TAXIS_KERNEL_H
 #define TAXIS_KERNEL_H
 
-#include "taxis/scene.h"
+/* The kernels, by agents.kernel's names. */
+enum taxis_kernel_kind {
+    TAXIS_KERNEL_CUBIC = 0,
+    TAXIS_KERNEL_WENDLAND,
+    TAXIS_KERNEL_GAUSSIAN,
+    TAXIS_KERNEL_SPIKY,
+    TAXIS_KERNEL_SAME /* agents.diffusion_kernel only: = agents.kernel */
+};
 
 /* W(r, h) of kernel k (cubic, wendland, gaussian, spiky; any other value,
  * TAXIS_KERNEL_SAME among them, is the cubic) for a distance r >= 0 and a

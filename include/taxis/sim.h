@@ -2,11 +2,11 @@
  *
  * The life of a simulation (examples/embed.c):
  *
- *     struct taxis_scene scene;                       taxis/scene.h
- *     taxis_scene_load(&scene, "scene.yaml", NULL, 0, err, sizeof err);
- *     struct taxis_sim *sim = taxis_sim_create(&scene, err, sizeof err);
+ *     struct taxis_scene *scene = taxis_scene_create("scene.yaml", err, sizeof err);
+ *     struct taxis_sim *sim = taxis_sim_create(scene, err, sizeof err);
+ *     taxis_scene_free(scene);                        the simulation has its copy
  *     taxis_sim_prepare(sim, err, sizeof err);        zones and densities of step 0
- *     for (long k = 0; k < scene.steps; k++)
+ *     for (long k = 0; k < 1000; k++)
  *         if (taxis_sim_step(sim, err, sizeof err)) break;
  *     printf("%ld structures\n", taxis_sim_stats(sim)->structures);
  *     taxis_sim_free(sim);

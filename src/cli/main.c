@@ -16,7 +16,7 @@
 #include "run.h"
 #include "sweep.h"
 #include "taxis/image.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "version.h"
 
 /* a bad argument: the message, the pointer to the help, status 2 */

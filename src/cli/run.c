@@ -28,7 +28,7 @@
 #include "taxis/image.h"
 #include "taxis/output.h"
 #include "taxis/render.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "taxis/video.h"
 

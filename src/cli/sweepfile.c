@@ -348,7 +348,7 @@ static int culprit(const struct taxis_sweep *sw, const struct taxis_scene *base,
         char a[TAXIS_SWEEP_VALUE_MAX + 80];
         int i = taxis_sweep_value_index(sw, p, k);
         snprintf(a, sizeof a, "%s=%s", sw->key[k].name, sw->key[k].values[i]);
-        taxis_scene_set(&s, a, e, sizeof e);
+        taxis_scene_assign(&s, a, e, sizeof e);
         if (taxis_scene_validate(&s, e, sizeof e)) return sw->key[k].value_line[i];
     }
     return line_for_key(sw, p, msg);
@@ -366,7 +366,7 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
         return -1;
     }
     for (int j = 0; j < sw->nsets; j++) {
-        if (taxis_scene_set(&base, sw->sets[j], e, sizeof e)) {
+        if (taxis_scene_assign(&base, sw->sets[j], e, sizeof e)) {
             locate(sw, sw->set_line[j], e, sizeof e);
             snprintf(err, errlen, "%s", e);
             return -1;
@@ -388,7 +388,7 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
             char a[TAXIS_SWEEP_VALUE_MAX + 80];
             snprintf(a, sizeof a, "%s=%s", key->name, key->values[i]);
             s = base;
-            if (taxis_scene_set(&s, a, e, sizeof e)) {
+            if (taxis_scene_assign(&s, a, e, sizeof e)) {
                 locate(sw, key->value_line[i], e, sizeof e);
                 snprintf(err, errlen, "%s", e);
                 return -1;
@@ -406,7 +406,7 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
             char a[TAXIS_SWEEP_VALUE_MAX + 80];
             snprintf(a, sizeof a, "%s=%s", sw->key[k].name,
                      sw->key[k].values[taxis_sweep_value_index(sw, p, k)]);
-            taxis_scene_set(&s, a, e, sizeof e); /* each was checked alone above */
+            taxis_scene_assign(&s, a, e, sizeof e); /* each was checked alone above */
         }
         if (taxis_scene_validate(&s, e, sizeof e)) {
             if (!strncmp(e, "--set: ", 7)) locate(sw, culprit(sw, &base, p, e + 7), e, sizeof e);

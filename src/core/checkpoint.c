@@ -11,7 +11,7 @@
 #include <zlib.h>
 
 #include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "taxis/sim.h"
 #include "taxis/snapshot.h"
 #include "signal.h"

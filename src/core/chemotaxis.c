@@ -14,7 +14,7 @@
 #include "lanes.h"
 #include "taxis/kernel.h"
 #include "cubic.h"
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "signal.h"
 #include "util.h"
 

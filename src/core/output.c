@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "taxis/sim.h"
 #include "taxis/vtk.h"
 #include "signal.h"

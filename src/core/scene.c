@@ -3,7 +3,7 @@
  * window a frame shows, pde sub-steps, theta, the expected zone radius.
  * The keys themselves, their defaults, reading, checking and writing are
  * in the scene_*.c files (scene_keys.h lists them). */
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "taxis/detect.h"
 #include "signal.h"
 

@@ -395,13 +395,70 @@ int taxis_scene_apply_text(struct taxis_scene *s, int i, const char *value, int 
     return taxis_scene_apply_disks(s, i, d, dline, nd, line, c);
 }
 
-int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, size_t errlen)
+/* Key i (already looked up) of s set to value as --set gives it: list keys
+ * from their text, scalars trimmed (strings kept as given), a quoted value
+ * taken literally as YAML would. On a copy, so that a rejected value
+ * leaves the scene as it was. */
+static int set_value(struct taxis_scene *s, int i, const char *value, struct taxis_scene_ctx *c)
+{
+    const struct taxis_key *k = &taxis_scene_keys[i];
+    struct taxis_scene tmp = *s;
+    int rc;
+
+    c->file = tmp.path;
+    if (taxis_scene_is_list_key(k)) {
+        rc = taxis_scene_apply_text(&tmp, i, value, 0, TAXIS_LINE_SET, c);
+    } else {
+        char buf[4096];
+        if (strlen(value) >= sizeof buf)
+            return taxis_scene_fail(c, TAXIS_LINE_SET, k->name, "value is too long");
+        snprintf(buf, sizeof buf, "%s", value);
+        char *v = k->type == K_STRING || k->type == K_PATH ? buf : taxis_trim(buf);
+        size_t n = strlen(v);
+        int quoted = n >= 2 && (v[0] == '"' || v[0] == '\'') && v[n - 1] == v[0];
+        if (quoted) {
+            v[n - 1] = '\0';
+            v++;
+        }
+        rc = taxis_scene_apply_scalar(&tmp, i, v, 0, TAXIS_LINE_SET, 0, c);
+    }
+    if (rc == 0) *s = tmp;
+    return rc;
+}
+
+/* Key i of the dotted name key (trimmed), or -1 with "unknown key; did you
+ * mean ...". */
+static int find_key(const char *key, const struct taxis_scene_ctx *c)
+{
+    int i = taxis_scene_key_index(key);
+    if (i < 0) {
+        char msg[1024];
+        taxis_scene_unknown_key(key, msg, sizeof msg);
+        taxis_scene_fail(c, TAXIS_LINE_SET, key, "%s", msg);
+    }
+    return i;
+}
+
+int taxis_scene_set(struct taxis_scene *s, const char *key, const char *value, char *err, size_t errlen)
+{
+    struct taxis_scene_ctx c = { s->path, err, errlen };
+    char kt[256];
+
+    if (!key || !value)
+        return taxis_scene_fail(&c, TAXIS_LINE_SET, "key", "no key or no value"), TAXIS_E_VALUE;
+    if (strlen(key) >= sizeof kt)
+        return taxis_scene_fail(&c, TAXIS_LINE_SET, "key", "is too long"), TAXIS_E_KEY;
+    snprintf(kt, sizeof kt, "%s", key);
+    int i = find_key(taxis_trim(kt), &c);
+    if (i < 0) return TAXIS_E_KEY;
+    return set_value(s, i, value, &c) == 0 ? TAXIS_OK : TAXIS_E_VALUE;
+}
+
+int taxis_scene_assign(struct taxis_scene *s, const char *assignment, char *err, size_t errlen)
 {
     struct taxis_scene_ctx c = { s->path, err, errlen };
     char key[256];
     const char *eq = strchr(assignment, '=');
-    struct taxis_scene tmp;
-    int i, rc;
 
     if (!eq || eq == assignment)
         return taxis_scene_fail(&c, TAXIS_LINE_SET, assignment, "expected KEY=VALUE");
@@ -409,35 +466,7 @@ int taxis_scene_set(struct taxis_scene *s, const char *assignment, char *err, si
         return taxis_scene_fail(&c, TAXIS_LINE_SET, "key", "is too long");
     memcpy(key, assignment, (size_t)(eq - assignment));
     key[eq - assignment] = '\0';
-    char *kt = taxis_trim(key);
-    i = taxis_scene_key_index(kt);
-    if (i < 0) {
-        char msg[1024];
-        taxis_scene_unknown_key(kt, msg, sizeof msg);
-        return taxis_scene_fail(&c, TAXIS_LINE_SET, kt, "%s", msg);
-    }
-
-    /* Work on a copy so that a rejected value leaves the scene as it was. */
-    tmp = *s;
-    c.file = tmp.path;
-    const char *value = eq + 1;
-    if (taxis_scene_is_list_key(&taxis_scene_keys[i])) {
-        rc = taxis_scene_apply_text(&tmp, i, value, 0, TAXIS_LINE_SET, &c);
-    } else {
-        char buf[4096];
-        if (strlen(value) >= sizeof buf) return taxis_scene_fail(&c, TAXIS_LINE_SET, kt, "value is too long");
-        snprintf(buf, sizeof buf, "%s", value);
-        const enum taxis_key_type t = taxis_scene_keys[i].type;
-        char *v = t == K_STRING || t == K_PATH ? buf : taxis_trim(buf);
-        size_t n = strlen(v);
-        /* A quoted value is taken literally, as YAML would. */
-        int quoted = n >= 2 && (v[0] == '"' || v[0] == '\'') && v[n - 1] == v[0];
-        if (quoted) {
-            v[n - 1] = '\0';
-            v++;
-        }
-        rc = taxis_scene_apply_scalar(&tmp, i, v, 0, TAXIS_LINE_SET, 0, &c);
-    }
-    if (rc == 0) *s = tmp;
-    return rc;
+    int i = find_key(taxis_trim(key), &c);
+    if (i < 0) return -1;
+    return set_value(s, i, eq + 1, &c);
 }

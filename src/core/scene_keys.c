@@ -4,6 +4,7 @@
  * and the suggestion for a misspelt one. */
 #include "scene_keys.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -137,6 +138,52 @@ int taxis_scene_key_index(const char *name)
 int taxis_scene_key_count(void) { return NKEYS; }
 
 const char *taxis_scene_key_name(int i) { return i >= 0 && i < NKEYS ? taxis_scene_keys[i].name : NULL; }
+
+/* The words of taxis_scene_key_type, by enum taxis_key_type. */
+static const char *const type_words[] = {
+    [K_DOUBLE] = "real", [K_LONG] = "int",    [K_INT] = "int",     [K_ULONG] = "int",   [K_BOOL] = "bool",
+    [K_ENUM] = "choice", [K_STRING] = "text", [K_PATH] = "text",   [K_LAYERS] = "list", [K_DISKS] = "disks",
+    [K_RANGE] = "reals", [K_RGB] = "reals",   [K_STEPS] = "steps", [K_VIEW] = "reals",
+};
+
+const char *taxis_scene_key_type(int i)
+{
+    return i >= 0 && i < NKEYS ? type_words[taxis_scene_keys[i].type] : NULL;
+}
+
+/* One line a key: its default and what it accepts (the bounds as a
+ * message says them, the names of a choice or a list), made once. */
+static char key_docs[NKEYS][512];
+static pthread_once_t key_docs_once = PTHREAD_ONCE_INIT;
+
+static void make_doc(const struct taxis_key *k, char *buf, size_t n)
+{
+    char what[400] = "";
+    int integer = k->type == K_LONG || k->type == K_INT || k->type == K_ULONG || k->type == K_STEPS;
+    if (k->names) {
+        char names[360];
+        taxis_scene_list_names(names, sizeof names, k->names);
+        snprintf(what, sizeof what, "; %s %s", k->type == K_ENUM ? "one of" : "any of", names);
+    } else if (k->lo_kind) {
+        char b[96];
+        snprintf(what, sizeof what, "; %s", taxis_scene_bound_text(k, integer, b, sizeof b));
+    }
+    if (k->type == K_RANGE) snprintf(what, sizeof what, "; auto or lo,hi");
+    if (k->type == K_VIEW) snprintf(what, sizeof what, "; all or x,y,half");
+    snprintf(buf, n, "%s: default %s%s", k->name, *k->def ? k->def : "empty", what);
+}
+
+static void make_docs(void)
+{
+    for (int i = 0; i < NKEYS; i++) make_doc(&taxis_scene_keys[i], key_docs[i], sizeof key_docs[i]);
+}
+
+const char *taxis_scene_key_doc(int i)
+{
+    if (i < 0 || i >= NKEYS) return NULL;
+    pthread_once(&key_docs_once, make_docs);
+    return key_docs[i];
+}
 
 /* Every key at its default: the table's text applied as --set would apply
  * it (test_scene checks that each one is a valid value). */

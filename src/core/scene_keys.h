@@ -14,7 +14,7 @@
 #ifndef TAXIS_SCENE_KEYS_H
 #define TAXIS_SCENE_KEYS_H
 
-#include "taxis/scene.h"
+#include "scene_internal.h"
 
 #include <stddef.h>
 #include <string.h>

@@ -179,10 +179,10 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
 {
     const struct taxis_scene_ctx c = { s->path, err, errlen };
     for (int i = 0; i < taxis_scene_nkeys; i++)
-        if (taxis_scene_check_key(s, i, &c) < 0) return -1;
+        if (taxis_scene_check_key(s, i, &c) < 0) return TAXIS_E_VALUE;
     if (check_netlogo_fractions(s, &c) < 0 || check_pde(s, &c) < 0 || check_sizes(s, &c) < 0 ||
         check_disks_inside(s, &c) < 0 || check_init_file(s, &c) < 0 || check_figure_steps(s, &c) < 0 ||
         check_view_and_range(s, &c) < 0)
-        return -1;
-    return 0;
+        return TAXIS_E_VALUE;
+    return TAXIS_OK;
 }

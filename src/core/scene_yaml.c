@@ -295,6 +295,6 @@ int taxis_scene_load(struct taxis_scene *s, const char *path, const char *const 
         if (load_file(s, path, &c) < 0) return -1;
     }
     for (int j = 0; j < nsets; j++)
-        if (taxis_scene_set(s, sets[j], err, errlen) < 0) return -1;
-    return taxis_scene_validate(s, err, errlen);
+        if (taxis_scene_assign(s, sets[j], err, errlen) < 0) return -1;
+    return taxis_scene_validate(s, err, errlen) == TAXIS_OK ? 0 : -1;
 }

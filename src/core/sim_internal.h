@@ -7,7 +7,7 @@
 
 #include <stddef.h>
 
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "taxis/sim.h"
 
 struct taxis_signal;

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "util.h"
 
 struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks)

@@ -11,7 +11,7 @@
 
 #include "taxis/detect.h"
 #include "taxis/output.h"
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "taxis/sim.h"
 #include "signal.h"
 #include "sim_internal.h"

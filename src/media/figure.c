@@ -13,7 +13,7 @@
 #include "taxis/image.h"
 #include "taxis/output.h"
 #include "taxis/render.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "taxis/snapshot.h"
 #include "render/text.h"
 #include "canvas.h"

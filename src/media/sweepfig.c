@@ -12,7 +12,7 @@
 #include "render/ticks.h"
 #include "taxis/image.h"
 #include "taxis/render.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 
 enum { MAX_PANELS = 24, MAX_TILES = 64 };
 

@@ -20,7 +20,7 @@
 #include <stdint.h>
 
 #include "taxis/render.h"
-#include "taxis/scene.h"
+#include "core/scene_internal.h"
 #include "glctx.h"
 #include "linkraster.h"
 #include "text.h"
