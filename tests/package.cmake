@@ -49,3 +49,10 @@ if(TARGET taxis)
   set_tests_properties(embed_pkgconfig embed_cmake PROPERTIES LABELS install TIMEOUT 300
     FIXTURES_REQUIRED taxis_installed)
 endif()
+
+# examples/behaviour.c: a rule of one's own through taxis_sim_add_velocity.
+add_executable(behaviour examples/behaviour.c)
+target_link_libraries(behaviour PRIVATE taxis::taxis m)
+add_test(NAME behaviour_example COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/behaviour_example_test.sh
+  ${CMAKE_SOURCE_DIR} $<TARGET_FILE:behaviour>)
+set_tests_properties(behaviour_example PROPERTIES LABELS install TIMEOUT 300)

@@ -93,10 +93,40 @@ int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
 /* One step: the eight phases of docs/MODEL.md section 5; the steps done
  * grow by one. Returns 0; -1 with err filled (naming the step and the
  * agent or patch) on a CFL stop (time.cfl_action = stop), a non-finite
- * value or no memory -- the state is then not to be stepped again; or
+ * value or no memory -- the state is then not to be stepped again; -6
+ * (TAXIS_E_HOOK) when a velocity hook failed (the step is done without the
+ * hooks' velocities; see taxis_sim_add_velocity); or
  * TAXIS_SIM_INTERRUPTED (err names the step). With cfl_action = warn the
  * warning is kept for taxis_sim_warning. */
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
+
+/* ---- a behaviour of your own: velocity hooks -------------------------------- */
+
+/* A velocity hook (in the spirit of REBOUND's additional_forces): called
+ * once a step, after V and A of that step and before the move, from the
+ * calling thread (outside any parallel region); positions are those before
+ * the move, densities, zones, V, A and structures this step's (read them
+ * through the accessors below: taxis_sim_positions, taxis_sim_density,
+ * taxis_sim_zone_radius, taxis_sim_chemotactic_velocity,
+ * taxis_sim_diffusion_velocity, taxis_sim_detect). bx, by: N per-agent
+ * velocities, zeroed before the first hook, to ADD to; the move is
+ * dt (V + A + b), then the boundary, and the Courant number and
+ * time.cfl_action see the whole of it. Hooks run in the order they were
+ * added, each seeing what those before it added. Return 0; non-zero fails
+ * the step. A hook may use OpenMP inside; what it adds must not depend on
+ * the thread count for a run to keep the same bits for any. */
+typedef int (*taxis_velocity_fn)(const struct taxis_sim *sim, double *bx, double *by, void *data);
+
+/* Add a hook fn (data is handed to it each call; the caller keeps it alive
+ * for the simulation's life) after those already added. Returns 0, -3
+ * (TAXIS_E_VALUE) when fn is NULL, or -4 (TAXIS_E_NOMEM). With no hook
+ * added a run is every bit as without this function. When a hook returns
+ * non-zero, taxis_sim_step completes that step without any added velocity
+ * (no hook's b: the state is a whole step, as a run without hooks would
+ * have moved), fills err ("step N: a velocity hook failed") and returns -6
+ * (TAXIS_E_HOOK); the simulation may be stepped again. A checkpoint holds
+ * no hook: a resumed run adds its hooks again. */
+int taxis_sim_add_velocity(struct taxis_sim *sim, taxis_velocity_fn fn, void *data);
 
 /* ---- reading a run (between steps) --------------------------------------- */
 
@@ -125,9 +155,10 @@ const double *taxis_sim_density(const struct taxis_sim *sim);
 const double *taxis_sim_zone_radius(const struct taxis_sim *sim);
 
 /* The chemotactic velocity V_i (phase 6) and the diffusion velocity A_i
- * (phase 8) of the last step: its move was dt (V_i + A_i), before the
- * boundary and any clamp. Zero before the first step. *vx, *vy are set
- * (either may be NULL). */
+ * (phase 8) of the last step: its move was dt (V_i + A_i + b_i), before
+ * the boundary and any clamp, b_i the velocity hooks added (zero without
+ * hooks). Zero before the first step. *vx, *vy are set (either may be
+ * NULL). */
 void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx, const double **vy);
 void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax, const double **ay);
 

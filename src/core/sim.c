@@ -34,6 +34,11 @@
  * only from here (bench/HISTORY.md) */
 #define TAXIS_CHECK_PAR_MIN 32768
 #define GRAD_AGENTS 64 /* agents a work item of the chemotactic phase */
+/* TAXIS_E_VALUE, TAXIS_E_NOMEM and TAXIS_E_HOOK of the status codes
+ * (taxis_sim_add_velocity, a failed hook) */
+#define STATUS_E_VALUE (-3)
+#define STATUS_E_NOMEM (-4)
+#define STATUS_E_HOOK (-6)
 
 /* Per-thread list storage for the CSR zone lists (detection only). */
 struct taxis_list_buf {
@@ -465,6 +470,9 @@ void taxis_sim_free(struct taxis_sim *sim)
     free(sim->ax);
     free(sim->ay);
     free(sim->rguess);
+    free(sim->hooks);
+    free(sim->bx);
+    free(sim->by);
     taxis_signal_free(sim->signal);
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
@@ -702,17 +710,74 @@ static int check_finite(const struct taxis_sim *sim, const double *v, size_t n, 
     return 0;
 }
 
-static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
+int taxis_sim_add_velocity(struct taxis_sim *sim, taxis_velocity_fn fn, void *data)
+{
+    if (!fn) return STATUS_E_VALUE;
+    if (!sim->bx) {
+        sim->bx = calloc(sim->n ? sim->n : 1, sizeof *sim->bx);
+        sim->by = calloc(sim->n ? sim->n : 1, sizeof *sim->by);
+        if (!sim->bx || !sim->by) {
+            free(sim->bx);
+            free(sim->by);
+            sim->bx = sim->by = NULL;
+            return STATUS_E_NOMEM;
+        }
+    }
+    struct taxis_velocity_hook *h = realloc(sim->hooks, (size_t)(sim->nhooks + 1) * sizeof *h);
+    if (!h) return STATUS_E_NOMEM;
+    h[sim->nhooks++] = (struct taxis_velocity_hook){ fn, data };
+    sim->hooks = h;
+    return 0;
+}
+
+/* b_i: the hooks' velocities, each adding to what those before it left,
+ * from zero. Returns 0, or -1 when a hook failed: b is then zero again,
+ * so that the step moves by V + A alone and stays whole. */
+static int added_velocity(struct taxis_sim *sim)
+{
+    const size_t n = sim->n;
+    memset(sim->bx, 0, n * sizeof *sim->bx);
+    memset(sim->by, 0, n * sizeof *sim->by);
+    for (int k = 0; k < sim->nhooks; k++) {
+        if (sim->hooks[k].fn(sim, sim->bx, sim->by, sim->hooks[k].data) != 0) {
+            memset(sim->bx, 0, n * sizeof *sim->bx);
+            memset(sim->by, 0, n * sizeof *sim->by);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The move of agent i, dt (V_i + A_i + b_i) (b_i only with a hook: without,
+ * the sum of two, as it always was). */
+static inline void agent_move(const struct taxis_sim *sim, size_t i, double dt, double *dx, double *dy)
+{
+    if (sim->bx) {
+        *dx = dt * (sim->vx[i] + sim->ax[i] + sim->bx[i]);
+        *dy = dt * (sim->vy[i] + sim->ay[i] + sim->by[i]);
+    } else {
+        *dx = dt * (sim->vx[i] + sim->ax[i]);
+        *dy = dt * (sim->vy[i] + sim->ay[i]);
+    }
+}
+
+/* Phase 8. *hook_failed is set when a velocity hook failed (the step then
+ * moves without any added velocity). */
+static int phase_move(struct taxis_sim *sim, int *hook_failed, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
     size_t n = sim->n;
     double dt = s->dt, a = s->half_width;
     int periodic = s->boundary == TAXIS_PERIODIC;
     double cfl = 0.0;
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
+    for (size_t i = 0; i < n; i++) diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
+    /* the hooks, from this thread, with V and A of this step at hand */
+    *hook_failed = sim->nhooks > 0 && added_velocity(sim) != 0;
 #pragma omp parallel for schedule(static) reduction(max : cfl) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
-        diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
-        double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
+        double dx, dy;
+        agent_move(sim, i, dt, &dx, &dy);
         double c = sqrt(dx * dx + dy * dy) / sim->h[i];
         if (c > cfl || c != c) cfl = c != c ? INFINITY : c;
     }
@@ -723,7 +788,8 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
         size_t worst = 0;
         double wc = -1.0;
         for (size_t i = 0; i < n; i++) {
-            double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
+            double dx, dy;
+            agent_move(sim, i, dt, &dx, &dy);
             double c = sqrt(dx * dx + dy * dy) / sim->h[i];
             if (c > wc || c != c) {
                 wc = c;
@@ -734,12 +800,14 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
         if (s->cfl_action == TAXIS_CFL_STOP) {
             snprintf(err, errlen,
                      "step %ld: Courant number %.3g at agent %zu exceeds time.cfl_limit = %g "
-                     "(|V+A| = %.3g, h = %.3g): the agent would jump past its zone. "
+                     "(|V+A%s| = %.3g, h = %.3g): the agent would jump past its zone. "
                      "Reduce time.dt, raise agents.h_min, reduce agents.sensitivity, or set "
                      "time.cfl_action = clamp (with signal.gradient = difference: the plain "
                      "gradient drives clamped agents onto patch centres)",
-                     sim->step + 1, wc, worst, s->cfl_limit,
-                     hypot(sim->vx[worst] + sim->ax[worst], sim->vy[worst] + sim->ay[worst]), sim->h[worst]);
+                     sim->step + 1, wc, worst, s->cfl_limit, sim->bx ? "+b" : "",
+                     hypot(sim->vx[worst] + sim->ax[worst] + (sim->bx ? sim->bx[worst] : 0.0),
+                           sim->vy[worst] + sim->ay[worst] + (sim->by ? sim->by[worst] : 0.0)),
+                     sim->h[worst]);
             return -1;
         }
         if (s->cfl_action == TAXIS_CFL_WARN && !sim->cfl_warned) {
@@ -754,7 +822,8 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
     long clamped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : clamped) if (n >= TAXIS_PAR_MIN)
     for (size_t i = 0; i < n; i++) {
-        double dx = dt * (sim->vx[i] + sim->ax[i]), dy = dt * (sim->vy[i] + sim->ay[i]);
+        double dx, dy;
+        agent_move(sim, i, dt, &dx, &dy);
         if (clamp) {
             double len = sqrt(dx * dx + dy * dy), lim = s->cfl_limit * sim->h[i];
             if (len > lim) {
@@ -871,8 +940,9 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     if (check_finite(sim, sim->signal->s, np, "signal", "patch", err, errlen)) return -1;
     LAP(TAXIS_PHASE_EVAPORATE);
 
-    /* 8. agents compute A_i and move */
-    if (phase_move(sim, err, errlen) != 0) return -1;
+    /* 8. agents compute A_i, the hooks add b_i, agents move */
+    int hook_failed = 0;
+    if (phase_move(sim, &hook_failed, err, errlen) != 0) return -1;
     LAP(TAXIS_PHASE_MOVE);
 #undef LAP
 
@@ -888,6 +958,10 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
+    if (hook_failed) {
+        snprintf(err, errlen, "step %ld: a velocity hook failed", sim->step);
+        return STATUS_E_HOOK;
+    }
     return 0;
 }
 

@@ -15,6 +15,12 @@ struct taxis_neighbours;
 struct taxis_detect;
 struct taxis_sim_work;
 
+/* A velocity hook added by taxis_sim_add_velocity. */
+struct taxis_velocity_hook {
+    taxis_velocity_fn fn;
+    void *data;
+};
+
 struct taxis_sim {
     struct taxis_scene scene; /* the scene as run */
     size_t n;                 /* agents */
@@ -27,9 +33,12 @@ struct taxis_sim {
     double *rguess;           /* next step's first search radius: h_i plus the move */
     struct taxis_signal *signal;
     struct taxis_neighbours *nb;
-    struct taxis_detect *detect;             /* NULL unless detection.enabled */
-    struct taxis_sim_work *work;             /* the step's own: zone lists, thread buffers (sim_work.h) */
-    struct taxis_step_stats stats;           /* of the last step */
+    struct taxis_detect *detect;       /* NULL unless detection.enabled */
+    struct taxis_sim_work *work;       /* the step's own: zone lists, thread buffers (sim_work.h) */
+    struct taxis_velocity_hook *hooks; /* in the order added; NULL: none */
+    int nhooks;
+    double *bx, *by;               /* the hooks' added velocity b_i of the last step (NULL: no hook) */
+    struct taxis_step_stats stats; /* of the last step */
     double phase_seconds[TAXIS_PHASE_COUNT]; /* accumulated wall time */
     int cfl_warned;
     char warning[512]; /* set when a step emits a warning (cfl warn); caller clears */
