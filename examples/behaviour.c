@@ -59,22 +59,28 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: behaviour SCENE.yaml [STRENGTH]\n");
         return 2;
     }
-    char err[2048];
-    struct taxis_scene scene;
-    const char *const sets[] = { "detection.enabled=true" }; /* the rule reads structures */
-    if (taxis_scene_load(&scene, argv[1], sets, 1, err, sizeof err) != 0) {
+    char err[2048], text[64];
+    /* the rule reads structures: detection on, as --set would turn it on */
+    struct taxis_scene *scene = taxis_scene_create(argv[1], err, sizeof err);
+    if (!scene || taxis_scene_set(scene, "detection.enabled", "true", err, sizeof err) != TAXIS_OK ||
+        taxis_scene_validate(scene, err, sizeof err) != TAXIS_OK) {
         fprintf(stderr, "behaviour: %s\n", err);
+        taxis_scene_free(scene);
         return 2;
     }
-    struct rule rule = { argc == 3 ? atof(argv[2]) : 0.5, scene.half_width,
-                         scene.boundary == TAXIS_PERIODIC };
-    struct taxis_sim *sim = taxis_sim_create(&scene, err, sizeof err);
+    struct rule rule = { argc == 3 ? atof(argv[2]) : 0.5, 0.5, 1 }; /* keys read back as text: */
+    rule.half_width = strtod((taxis_scene_get(scene, "domain.half_width", text, sizeof text), text), NULL);
+    rule.periodic = (taxis_scene_get(scene, "domain.boundary", text, sizeof text), text[0] == 'p');
+    const long steps = strtol((taxis_scene_get(scene, "time.steps", text, sizeof text), text), NULL, 10);
+    struct taxis_sim *sim = taxis_sim_create(scene, err, sizeof err);
+    taxis_scene_free(scene); /* the simulation keeps its own copy */
     if (!sim || taxis_sim_add_velocity(sim, flee_oldest, &rule) != 0) {
         fprintf(stderr, "behaviour: %s\n", sim ? "out of memory" : err);
+        taxis_sim_free(sim);
         return 1;
     }
     int rc = taxis_sim_prepare(sim, err, sizeof err);
-    for (long k = 0; k < scene.steps && rc == 0; k++) rc = taxis_sim_step(sim, err, sizeof err);
+    for (long k = 0; k < steps && rc == 0; k++) rc = taxis_sim_step(sim, err, sizeof err);
     const struct taxis_detect *d = taxis_sim_detect(sim);
     const struct taxis_structure *o = rc == 0 ? oldest(d) : NULL;
     if (o) {
