@@ -27,7 +27,7 @@ run_embed() { # EXE: runs it, checks its line
 case $case_ in
 tree)
   run_embed "$exe"
-  check "readelf -d '$exe' | grep -q 'NEEDED.*libtaxis.so.0'" "tree: embed links libtaxis.so.0"
+  check "readelf -d '$exe' | grep -q 'NEEDED.*libtaxis.so.1'" "tree: embed links libtaxis.so.1"
   ;;
 pkgconfig)
   export PKG_CONFIG_PATH=$p/lib/pkgconfig
@@ -36,8 +36,8 @@ pkgconfig)
   line="cc $xflags $src/examples/embed.c $flags -o $work/embed"
   echo "link line: $line"
   $line || { echo "FAIL: pkgconfig: the example does not build"; exit 1; }
-  check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.0'" "pkgconfig: embed links the installed libtaxis.so.0"
-  check "[ \"\$(realpath \"\$(ldd '$work/embed' | awk '/libtaxis.so.0 =>/ {print \$3}')\")\" = \"\$(realpath '$p/lib/libtaxis.so.0')\" ]" \
+  check "readelf -d '$work/embed' | grep -q 'NEEDED.*libtaxis.so.1'" "pkgconfig: embed links the installed libtaxis.so.1"
+  check "[ \"\$(realpath \"\$(ldd '$work/embed' | awk '/libtaxis.so.1 =>/ {print \$3}')\")\" = \"\$(realpath '$p/lib/libtaxis.so.1')\" ]" \
     "pkgconfig: it loads the installed library, found by the RUNPATH taxis.pc gave it"
   run_embed "$work/embed"
   # the static archive, with the libraries it needs (Requires.private and
@@ -54,7 +54,7 @@ cmake)
     -DCMAKE_C_FLAGS="$xflags" -DCMAKE_EXE_LINKER_FLAGS="$xflags" \
     > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; echo "FAIL: cmake: find_package(taxis)"; exit 1; }
   cmake --build "$work/build" > "$work/build.log" 2>&1 || { cat "$work/build.log"; echo "FAIL: cmake: build"; exit 1; }
-  check "ldd '$work/build/embed' | grep -q '$p/lib/libtaxis.so.0'" "cmake: embed loads the installed library"
+  check "ldd '$work/build/embed' | grep -q '$p/lib/libtaxis.so.1'" "cmake: embed loads the installed library"
   run_embed "$work/build/embed"
   ;;
 *) echo "unknown case"; exit 2 ;;
