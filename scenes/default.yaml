@@ -33,7 +33,7 @@ time:
   seed: 1
 render:
   width: 512
-  height: 512
+  height: 430
   every: 3
   layers: [signal, links, particles, overlays]
   colormap: magma
