@@ -37,6 +37,9 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 # of its own functions), so the library's code is the command's code.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-fno-semantic-interposition)
+# Only the functions marked TAXIS_API (include/taxis/status.h) are seen
+# outside libtaxis.so; every other symbol of its objects stays inside.
+set(CMAKE_C_VISIBILITY_PRESET hidden)
 
 if(TAXIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

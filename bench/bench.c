@@ -28,7 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 #include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/neighbours.h"

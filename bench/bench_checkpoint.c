@@ -22,11 +22,11 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "taxis/checkpoint.h"
-#include "taxis/detect.h"
+#include "core/checkpoint_internal.h"
+#include "core/detect_internal.h"
 #include "core/scene_internal.h"
 #include "taxis/sim.h"
-#include "taxis/vtk.h"
+#include "core/vtk.h"
 #include "core/signal.h"
 #include "core/sim_internal.h"
 #include "core/sim_work.h"
@@ -157,7 +157,7 @@ static int big(long n, const char *dir)
         }
         double t2 = omp_get_wtime(), c2 = cpu_now();
         struct taxis_run_marks back;
-        struct taxis_sim *again = taxis_checkpoint_load(path, &sim->scene, &back, err, sizeof err);
+        struct taxis_sim *again = taxis_checkpoint_resume(path, &sim->scene, &back, err, sizeof err);
         double t3 = omp_get_wtime(), c3 = cpu_now();
         if (!again) {
             fprintf(stderr, "bench: %s\n", err);

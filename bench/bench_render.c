@@ -23,12 +23,12 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "taxis/image.h"
-#include "taxis/render.h"
+#include "media/image.h"
+#include "render/renderer.h"
 #include "core/scene_internal.h"
 #include "taxis/sim.h"
-#include "taxis/snapshot.h"
-#include "taxis/video.h"
+#include "core/snapshot.h"
+#include "media/video.h"
 
 #define W 1920
 #define H 1080

@@ -5,7 +5,7 @@
  * the encode (send + receive + mux), the mean encode ms (x264 returns at once
  * for most frames and blocks for some, so the median alone misleads), and the
  * overall rate including the final flush. PRESET: only that preset's rows. */
-#include "taxis/video.h"
+#include "media/video.h"
 
 #include <stdio.h>
 #include <stdlib.h>

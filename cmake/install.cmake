@@ -34,31 +34,10 @@ foreach(lib taxis_shared taxis_static)
 endforeach()
 set_target_properties(taxis_shared PROPERTIES EXPORT_NAME taxis
   VERSION ${TAXIS_LIB_VERSION} SOVERSION ${TAXIS_SOVERSION})
-# libtaxis.so exports the public API only: the functions the installed
-# headers declare, listed at configure time in a linker version script;
-# the library's own functions (neighbour search, patch grid, tuned loops,
-# GL context) stay local to it. (The command and the tests link the static
-# parts, which keep every symbol.)
-file(GLOB _taxis_public_headers ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h)
-set(_taxis_api "")
-foreach(h ${_taxis_public_headers})
-  file(READ ${h} _text)
-  string(REGEX MATCHALL "taxis_[a-z0-9_]+[ \t]*[(]" _calls "${_text}")
-  foreach(c ${_calls})
-    string(REGEX REPLACE "[ \t]*[(]$" "" c "${c}")
-    list(APPEND _taxis_api ${c})
-  endforeach()
-endforeach()
-list(REMOVE_DUPLICATES _taxis_api)
-list(SORT _taxis_api)
-list(JOIN _taxis_api ";\n    " _taxis_api)
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/libtaxis.map
-  CONTENT "/* the public API of libtaxis.so (cmake/install.cmake) */\n{\n  global:\n    ${_taxis_api};\n  local: *;\n};\n")
-target_link_options(taxis_shared PRIVATE
-  "LINKER:--version-script=${CMAKE_CURRENT_BINARY_DIR}/generated/libtaxis.map")
-set_property(TARGET taxis_shared APPEND PROPERTY LINK_DEPENDS
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/libtaxis.map)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_taxis_public_headers})
+# libtaxis.so exports the public API only: the functions marked TAXIS_API
+# in include/taxis/ (the objects are compiled with hidden visibility,
+# CMakeLists.txt); the library's own functions stay local to it. (The
+# command and the tests link the static parts, which keep every symbol.)
 # the build tree's alias, spelt as an installed package's
 add_library(taxis::taxis ALIAS taxis_shared)
 
@@ -72,8 +51,14 @@ install(TARGETS taxis_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET taxis)
   install(TARGETS taxis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
-install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  FILES_MATCHING PATTERN "*.h")
+if(TAXIS_CORE_ONLY)
+  # no renderer in the library: no header that declares it
+  install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h" PATTERN "render.h" EXCLUDE)
+else()
+  install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h")
+endif()
 
 # CMake package: taxisTargets.cmake (taxis::taxis), taxisConfig.cmake,
 # taxisConfigVersion.cmake. Relocatable: the paths are relative to the

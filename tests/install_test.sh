@@ -25,8 +25,7 @@ check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; fail=1; fi; }
 work=$build/install-test
 mkdir -p "$work"
 # The public API, exactly: every other header is the library's own (src/).
-public_headers="checkpoint.h detect.h image.h kernel.h output.h render.h render_options.h scene.h sim.h snapshot.h
-  status.h taxis.h video.h vtk.h"
+public_headers="checkpoint.h detect.h render.h scene.h sim.h status.h taxis.h"
 public_headers=$(echo $public_headers)
 
 expect_layout() { # PREFIX LIBDIR: the installed files

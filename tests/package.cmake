@@ -49,3 +49,9 @@ if(TARGET taxis)
   set_tests_properties(embed_pkgconfig embed_cmake PROPERTIES LABELS install TIMEOUT 300
     FIXTURES_REQUIRED taxis_installed)
 endif()
+
+# libtaxis.so exports its public API only (label install): at most 70
+# symbols, all taxis_, exactly the TAXIS_API functions of include/taxis/.
+add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exports_check.sh $<TARGET_FILE:taxis_shared>
+  ${CMAKE_SOURCE_DIR})
+set_tests_properties(exports PROPERTIES LABELS install)

@@ -11,9 +11,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "taxis/image.h"
-#include "taxis/render.h"
-#include "taxis/snapshot.h"
+#include "media/image.h"
+#include "render/renderer.h"
+#include "core/snapshot.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 

@@ -13,8 +13,8 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "taxis/checkpoint.h"
-#include "taxis/detect.h"
+#include "core/checkpoint_internal.h"
+#include "core/detect_internal.h"
 #include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/signal.h"
@@ -131,7 +131,7 @@ static void resume_case(int reflect, int pde, int threads, long k)
     CHECK(taxis_checkpoint_step(path, err, sizeof err) == k);
     taxis_sim_free(part);
     omp_set_num_threads(threads);
-    struct taxis_sim *resumed = taxis_checkpoint_load(path, &s, &back, err, sizeof err);
+    struct taxis_sim *resumed = taxis_checkpoint_resume(path, &s, &back, err, sizeof err);
     CHECKF(resumed != NULL, "%s: %s", label, err);
     if (resumed) {
         CHECK(resumed->step == k);
@@ -175,7 +175,7 @@ static void expect_refused(const char *path, const struct taxis_scene *s, const 
     char err[1024] = "";
     struct taxis_run_marks m;
     long before = file_size(path);
-    struct taxis_sim *sim = taxis_checkpoint_load(path, s, &m, err, sizeof err);
+    struct taxis_sim *sim = taxis_checkpoint_resume(path, s, &m, err, sizeof err);
     CHECKF(sim == NULL, "%s: loaded, expected a refusal naming '%s'", path, word);
     CHECKF(strstr(err, word) != NULL, "%s: message '%s' does not say '%s'", path, err, word);
     CHECK(file_size(path) == before);
@@ -202,7 +202,7 @@ static void refusals(void)
     struct taxis_scene longer = s;
     longer.steps = 500;
     struct taxis_run_marks back;
-    struct taxis_sim *ok = taxis_checkpoint_load(good, &longer, &back, err, sizeof err);
+    struct taxis_sim *ok = taxis_checkpoint_resume(good, &longer, &back, err, sizeof err);
     CHECKF(ok != NULL, "%s", err);
     taxis_sim_free(ok);
 

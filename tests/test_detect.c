@@ -1,7 +1,7 @@
 /* test_detect: known answers for the detection module (docs/MODEL.md section 6)
  * on configurations whose zone views (h_i, u_i, zone lists) are built here by
  * brute force; agents move only where a test moves them. */
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 #include "core/scene_internal.h"
 
 #include <math.h>

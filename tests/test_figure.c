@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include "media/figure.h"
-#include "taxis/image.h"
-#include "taxis/output.h"
-#include "taxis/render.h"
+#include "media/image.h"
+#include "core/output.h"
+#include "render/renderer.h"
 #include "check.h"
 
 static void write_file(const char *path, const char *text)

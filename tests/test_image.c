@@ -9,7 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "taxis/image.h"
+#include "media/image.h"
 #include "check.h"
 
 static void tmp_path(char *buf, size_t len, const char *name)

@@ -10,8 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "taxis/render.h"
-#include "taxis/snapshot.h"
+#include "render/renderer.h"
+#include "core/snapshot.h"
 #include "check.h"
 
 #ifndef TAXIS_TEST_SHADER_DIR

@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/image.h"
-#include "taxis/render.h"
-#include "taxis/snapshot.h"
+#include "media/image.h"
+#include "render/renderer.h"
+#include "core/snapshot.h"
 
 #define W 160
 #define H 120

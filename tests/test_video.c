@@ -1,6 +1,6 @@
 /* test_video: encodes synthetic frames with taxis_video and reads them back
  * with libavformat/libavcodec. One case per run: test_video CASE OUTDIR [...]. */
-#include "taxis/video.h"
+#include "media/video.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>

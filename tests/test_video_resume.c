@@ -9,7 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "taxis/video.h"
+#include "media/video.h"
 
 static int failures = 0;
 #define CHECK(c)                                                                  \

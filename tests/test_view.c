@@ -8,7 +8,7 @@
 
 #include "check.h"
 #include "core/scene_internal.h"
-#include "taxis/snapshot.h"
+#include "core/snapshot.h"
 
 int main(void)
 {

@@ -1,7 +1,7 @@
 /* video_kill_writer PATH [FPS]: writes a movie forever, in real time, with
  * the default settings, printing "frames_sent packets_muxed" after each
  * frame, until killed. The video_kill test SIGKILLs it and reads PATH back. */
-#include "taxis/video.h"
+#include "media/video.h"
 
 #include <stdio.h>
 #include <stdlib.h>

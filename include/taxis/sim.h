@@ -29,7 +29,7 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include "taxis/scene.h"
-#include "taxis/snapshot.h"
+#include "taxis/status.h"
 
 struct taxis_sim;
 struct taxis_detect;
@@ -66,14 +66,14 @@ struct taxis_step_stats {
  * nothing computed yet. The caller owns the result and frees it with
  * taxis_sim_free. NULL with err filled and errno ENOMEM when memory ran out
  * (else EINVAL: the scene cannot run, e.g. an unreadable init file). */
-struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
+TAXIS_API struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen);
 /* Free everything sim owns, and sim: every pointer its accessors returned
  * is then dangling. NULL: nothing. */
-void taxis_sim_free(struct taxis_sim *sim);
+TAXIS_API void taxis_sim_free(struct taxis_sim *sim);
 
 /* What taxis_sim_prepare, taxis_sim_step and taxis_sim_snapshot return
  * when they saw the interrupt flag set (taxis_sim_set_interrupt). */
-#define TAXIS_SIM_INTERRUPTED 1
+#define TAXIS_SIM_INTERRUPTED TAXIS_INTERRUPTED
 
 /* A flag for the simulation to poll: once *flag is non-zero, the step (or
  * snapshot) in progress stops part-way -- within a few milliseconds even
@@ -82,13 +82,13 @@ void taxis_sim_free(struct taxis_sim *sim);
  * freed. The caller sets the flag (from a signal handler, say: a lock-free
  * atomic may be stored there); the simulation only reads it. NULL (the
  * default): never interrupted. Polling never changes a result. */
-void taxis_sim_set_interrupt(struct taxis_sim *sim, const atomic_int *flag);
+TAXIS_API void taxis_sim_set_interrupt(struct taxis_sim *sim, const atomic_int *flag);
 
 /* Phase 1 only (zones, h_i, u_i) at the current positions, so that the
  * initial state can be drawn and dumped; moves nothing. Call it once after
  * taxis_sim_create. Returns 0, or -1 with err filled (a zone of radius 0,
  * a non-finite density, no memory), or TAXIS_SIM_INTERRUPTED. */
-int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
+TAXIS_API int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
 
 /* One step: the eight phases of docs/MODEL.md section 5; the steps done
  * grow by one. Returns 0; -1 with err filled (naming the step and the
@@ -96,80 +96,71 @@ int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen);
  * value or no memory -- the state is then not to be stepped again; or
  * TAXIS_SIM_INTERRUPTED (err names the step). With cfl_action = warn the
  * warning is kept for taxis_sim_warning. */
-int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
+TAXIS_API int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen);
 
 /* ---- reading a run (between steps) --------------------------------------- */
 
 /* The scene as run: the caller's, copied by taxis_sim_create, with
  * agents.count set to the agents an init file held. Owned by sim. */
-const struct taxis_scene *taxis_sim_scene(const struct taxis_sim *sim);
+TAXIS_API const struct taxis_scene *taxis_sim_scene(const struct taxis_sim *sim);
 
 /* The number of agents N (fixed for the run). */
-size_t taxis_sim_agent_count(const struct taxis_sim *sim);
+TAXIS_API size_t taxis_sim_agent_count(const struct taxis_sim *sim);
 
 /* Steps done: 0 after taxis_sim_create and taxis_sim_prepare, k after k
  * successful calls of taxis_sim_step (or the step a checkpoint recorded). */
-long taxis_sim_steps_done(const struct taxis_sim *sim);
+TAXIS_API long taxis_sim_steps_done(const struct taxis_sim *sim);
 /* The simulated time: taxis_sim_steps_done(sim) * time.dt. */
-double taxis_sim_time(const struct taxis_sim *sim);
+TAXIS_API double taxis_sim_time(const struct taxis_sim *sim);
 
 /* The agents' positions x_i, y_i, in [-a, a] (a = domain.half_width):
  * after the last step's move. *x and *y are set (either may be NULL). */
-void taxis_sim_positions(const struct taxis_sim *sim, const double **x, const double **y);
+TAXIS_API void taxis_sim_positions(const struct taxis_sim *sim, const double **x, const double **y);
 
 /* The SPH density u_i (paper eq. 1) and the zone radius h_i (the distance
  * to the nu-th nearest other agent, at least agents.h_min) of phase 1 of
  * the last step, at the positions before its move (after taxis_sim_prepare:
  * at the current positions). */
-const double *taxis_sim_density(const struct taxis_sim *sim);
-const double *taxis_sim_zone_radius(const struct taxis_sim *sim);
+TAXIS_API const double *taxis_sim_density(const struct taxis_sim *sim);
+TAXIS_API const double *taxis_sim_zone_radius(const struct taxis_sim *sim);
 
 /* The chemotactic velocity V_i (phase 6) and the diffusion velocity A_i
  * (phase 8) of the last step: its move was dt (V_i + A_i), before the
  * boundary and any clamp. Zero before the first step. *vx, *vy are set
  * (either may be NULL). */
-void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx, const double **vy);
-void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax, const double **ay);
+TAXIS_API void taxis_sim_chemotactic_velocity(const struct taxis_sim *sim, const double **vx,
+                                              const double **vy);
+TAXIS_API void taxis_sim_diffusion_velocity(const struct taxis_sim *sim, const double **ax,
+                                            const double **ay);
 
 /* The signal s_p of the P x P patches (signal.patches) after the last
  * step's evaporation: P*P values, index iy*P + ix, patch (0, 0) at the
  * corner (-a, -a), patch size 2a/P (taxis_scene_patch_size). netlogo:
  * a quantity per patch; pde: a concentration (the mass is s_p times the
  * patch area). *patches receives P when not NULL. */
-const double *taxis_sim_signal(const struct taxis_sim *sim, int *patches);
+TAXIS_API const double *taxis_sim_signal(const struct taxis_sim *sim, int *patches);
 
 /* The Hopfield network of agents (taxis/detect.h: states, links,
  * structures and their events) as the last step left it, owned by sim;
  * NULL unless detection.enabled. Read it only through detect.h's
  * accessors (const: never update it). */
-const struct taxis_detect *taxis_sim_detect(const struct taxis_sim *sim);
+TAXIS_API const struct taxis_detect *taxis_sim_detect(const struct taxis_sim *sim);
 
 /* The figures of the last step done (a row of series.csv): step, time,
  * structures, active agents, mass, max density, signal mass, Courant
  * number, clamped moves; all 0 before a new simulation's first step. Owned by sim,
  * updated by each step. */
-const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim);
+TAXIS_API const struct taxis_step_stats *taxis_sim_stats(const struct taxis_sim *sim);
 
 /* The warning a step left (time.cfl_action = warn: the first step whose
  * Courant number passed time.cfl_limit, reported once a run), or "" when
  * there is none. Owned by sim; it stays until taxis_sim_warning_clear. */
-const char *taxis_sim_warning(const struct taxis_sim *sim);
-void taxis_sim_warning_clear(struct taxis_sim *sim);
+TAXIS_API const char *taxis_sim_warning(const struct taxis_sim *sim);
+TAXIS_API void taxis_sim_warning_clear(struct taxis_sim *sim);
 
 /* Wall-clock seconds spent in each phase of every step so far
  * (TAXIS_PHASE_COUNT values, indexed by enum taxis_phase), for timing:
  * the only figures of a run that differ from one run to the next. */
-const double *taxis_sim_phase_seconds(const struct taxis_sim *sim);
-
-/* ---- snapshots for drawing -------------------------------------------------- */
-
-/* A snapshot sized for sim (taxis/snapshot.h), owned by the caller
- * (taxis_snapshot_free). NULL out of memory. */
-struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);
-/* Copy what a frame needs (positions, densities, signal, states, links)
- * into snap, made by taxis_sim_snapshot_create for this sim: the renderer
- * draws from it while the simulation steps on. Returns 0, or -1 out of
- * memory for the links, or TAXIS_SIM_INTERRUPTED (snap then half made). */
-int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
+TAXIS_API const double *taxis_sim_phase_seconds(const struct taxis_sim *sim);
 
 #endif

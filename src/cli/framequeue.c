@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "progress.h"
-#include "taxis/video.h"
+#include "media/video.h"
 
 enum { SLOTS = 4, WRITERS = 3 }; /* SLOTS even: PNG writer w takes slots w, w + 2 */
 enum { W_PNG = 0, W_PNG2 = 1, W_VIDEO = 2 };

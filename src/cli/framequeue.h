@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "taxis/image.h"
+#include "media/image.h"
 
 struct taxis_video;
 struct taxis_framequeue;

@@ -15,7 +15,7 @@
 #include "reference.h"
 #include "run.h"
 #include "sweep.h"
-#include "taxis/image.h"
+#include "media/image.h"
 #include "core/scene_internal.h"
 #include "version.h"
 

@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "core/util.h"
-#include "taxis/output.h"
+#include "core/output.h"
 
 static int is_dir(const char *p)
 {

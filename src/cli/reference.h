@@ -7,7 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "taxis/image.h"
+#include "media/image.h"
 
 /* The steps of the frames NNNNNN.png in dir, ascending (diff images and
  * other files left out). *steps malloc'ed (NULL when none). Returns the

@@ -14,7 +14,7 @@
 #include "core/interrupt.h"
 #include "framequeue.h"
 #include "progress.h"
-#include "taxis/render.h"
+#include "render/renderer.h"
 #include "taxis/sim.h"
 
 enum { SNAPS = 2 };

@@ -23,14 +23,14 @@
 #include "reference.h"
 #include "renderstage.h"
 #include "rundir.h"
-#include "taxis/checkpoint.h"
-#include "taxis/detect.h"
-#include "taxis/image.h"
-#include "taxis/output.h"
-#include "taxis/render.h"
+#include "core/checkpoint_internal.h"
+#include "core/detect_internal.h"
+#include "media/image.h"
+#include "core/output.h"
+#include "render/renderer.h"
 #include "core/scene_internal.h"
 #include "taxis/sim.h"
-#include "taxis/video.h"
+#include "media/video.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -606,7 +606,7 @@ static int begin_resume(struct run *r)
         return 2;
     }
     snprintf(path, sizeof path, "%s/checkpoint", r->dir);
-    r->sim = taxis_checkpoint_load(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
+    r->sim = taxis_checkpoint_resume(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
     if (!r->sim) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;

@@ -3,7 +3,7 @@
 #ifndef TAXIS_RUN_H
 #define TAXIS_RUN_H
 
-#include "taxis/image.h"
+#include "media/image.h"
 
 struct taxis_run_args {
     const char *scene;       /* scene file */

@@ -29,8 +29,8 @@
 #include "progress.h"
 #include "sweep_mpi.h"
 #include "sweeptable.h"
-#include "taxis/checkpoint.h"
-#include "taxis/output.h"
+#include "core/checkpoint_internal.h"
+#include "core/output.h"
 
 static volatile sig_atomic_t interrupted = 0;
 static int this_rank = 0; /* recorded in each run's status */

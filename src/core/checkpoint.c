@@ -1,5 +1,5 @@
 /* checkpoint: the run's state in one file, and back (checkpoint.h). */
-#include "taxis/checkpoint.h"
+#include "checkpoint_internal.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -10,10 +10,10 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 #include "scene_internal.h"
 #include "taxis/sim.h"
-#include "taxis/snapshot.h"
+#include "core/snapshot.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "taxis_build_id.h"
@@ -714,8 +714,8 @@ void taxis_run_marks_free(struct taxis_run_marks *m)
     m->npanels = 0;
 }
 
-struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_scene *scene,
-                                        struct taxis_run_marks *marks, char *err, size_t errlen)
+struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_scene *scene,
+                                          struct taxis_run_marks *marks, char *err, size_t errlen)
 {
     size_t len = 0;
     unsigned char *buf = slurp(path, &len, err, errlen);
@@ -772,4 +772,23 @@ fail:
     taxis_sim_free(sim);
     free(buf);
     return NULL;
+}
+
+int taxis_checkpoint_save(const struct taxis_sim *sim, const char *path, char *err, size_t errlen)
+{
+    struct taxis_checkpoint c = { 0 };
+    const struct taxis_run_marks none = { 0 };
+    if (taxis_checkpoint_capture(&c, sim, &none, err, errlen) != 0) return TAXIS_E_NOMEM;
+    int rc = taxis_checkpoint_write(&c, path, err, errlen);
+    taxis_checkpoint_release(&c);
+    return rc == 0 ? TAXIS_OK : TAXIS_E_IO;
+}
+
+struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_scene *scene, char *err,
+                                        size_t errlen)
+{
+    struct taxis_run_marks marks = { 0 };
+    struct taxis_sim *sim = taxis_checkpoint_resume(path, scene, &marks, err, errlen);
+    if (sim) taxis_run_marks_free(&marks);
+    return sim;
 }

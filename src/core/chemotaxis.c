@@ -12,7 +12,7 @@
 #include <math.h>
 
 #include "lanes.h"
-#include "taxis/kernel.h"
+#include "core/kernel.h"
 #include "cubic.h"
 #include "scene_internal.h"
 #include "signal.h"

@@ -9,7 +9,7 @@
 #include <math.h>
 
 #include "lanes.h"
-#include "taxis/kernel.h"
+#include "core/kernel.h"
 #include "cubic.h"
 #include "neighbours.h"
 

@@ -12,7 +12,7 @@
 #ifndef TAXIS_DETECT_IMPL_H
 #define TAXIS_DETECT_IMPL_H
 
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 
 #include <math.h>
 #include <omp.h>

@@ -1,6 +1,6 @@
 /* kernel: the SPH kernels of docs/MODEL.md section 2. h is the support radius
  * (not half of it), q = r / h. */
-#include "taxis/kernel.h"
+#include "core/kernel.h"
 
 #include <math.h>
 

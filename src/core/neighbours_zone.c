@@ -736,7 +736,8 @@ int taxis_neighbours_all_zones(const struct taxis_neighbours *nb, int nu, double
                 r = e;
             }
             if (rc) {
-#pragma omp critical(taxis_zone_fail)
+/* unnamed: a named critical section is a global symbol of the library */
+#pragma omp critical
                 if (!failed) failed = rc;
             }
         }

@@ -1,5 +1,5 @@
 /* output: CSV data files of a run, each under `NAME.part` until complete. */
-#include "taxis/output.h"
+#include "core/output.h"
 
 #include <errno.h>
 #include <stdlib.h>
@@ -7,10 +7,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 #include "scene_internal.h"
 #include "taxis/sim.h"
-#include "taxis/vtk.h"
+#include "core/vtk.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "util.h"

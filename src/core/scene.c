@@ -4,7 +4,7 @@
  * The keys themselves, their defaults, reading, checking and writing are
  * in the scene_*.c files (scene_keys.h lists them). */
 #include "scene_internal.h"
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 #include "signal.h"
 
 #include <math.h>

@@ -3,7 +3,7 @@
  * file's scalars and lists (scene_yaml.c), for --set KEY=VALUE
  * (taxis_scene_set) and for the table's defaults. */
 #include "scene_keys.h"
-#include "taxis/output.h"
+#include "core/output.h"
 
 #include <ctype.h>
 #include <errno.h>

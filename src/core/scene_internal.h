@@ -6,9 +6,9 @@
 
 #include <stddef.h>
 #include <stdio.h>
-#include "taxis/detect.h"
-#include "taxis/kernel.h"
-#include "taxis/render_options.h"
+#include "core/detect_internal.h"
+#include "core/kernel.h"
+#include "render/render_options.h"
 #include "taxis/scene.h"
 
 #define TAXIS_MAX_DISKS 64

@@ -13,8 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/detect.h"
-#include "taxis/kernel.h"
+#include "core/detect_internal.h"
+#include "core/kernel.h"
 #include "chemotaxis.h"
 #include "density.h"
 #include "interrupt.h"

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "scene_internal.h"
+#include "snapshot.h"
 #include "taxis/sim.h"
 
 struct taxis_signal;

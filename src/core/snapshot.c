@@ -1,6 +1,6 @@
 /* snapshot: allocation of the read-only frame copy handed to the renderer,
  * and its cut to a window of the domain (render.view). */
-#include "taxis/snapshot.h"
+#include "core/snapshot.h"
 
 #include <math.h>
 #include <stdlib.h>

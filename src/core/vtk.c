@@ -2,15 +2,15 @@
  * Formats" (vtk.org's file-formats document): an XML header whose
  * DataArrays point by offset into one block of raw binary data appended
  * after it, each array there preceded by its length in bytes. */
-#include "taxis/vtk.h"
+#include "core/vtk.h"
 
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/detect.h"
-#include "taxis/output.h"
+#include "core/detect_internal.h"
+#include "core/output.h"
 #include "scene_internal.h"
 #include "taxis/sim.h"
 #include "signal.h"

@@ -10,11 +10,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/image.h"
-#include "taxis/output.h"
-#include "taxis/render.h"
+#include "media/image.h"
+#include "core/output.h"
+#include "render/renderer.h"
 #include "core/scene_internal.h"
-#include "taxis/snapshot.h"
+#include "core/snapshot.h"
 #include "render/text.h"
 #include "canvas.h"
 #include "render/ticks.h"

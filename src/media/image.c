@@ -1,6 +1,6 @@
 /* image: PNG writing (atomically, via path.tmp and rename) and reading with
  * libpng, and the comparison metrics used by golden tests and `taxis diff`. */
-#include "taxis/image.h"
+#include "media/image.h"
 
 #include <errno.h>
 #include <math.h>

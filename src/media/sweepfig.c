@@ -10,8 +10,8 @@
 #include "canvas.h"
 #include "render/text.h"
 #include "render/ticks.h"
-#include "taxis/image.h"
-#include "taxis/render.h"
+#include "media/image.h"
+#include "render/renderer.h"
 #include "core/scene_internal.h"
 
 enum { MAX_PANELS = 24, MAX_TILES = 64 };

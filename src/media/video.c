@@ -1,6 +1,6 @@
 /* video: RGBA frames -> BT.709 yuv420p -> H.264 (libx264, with fallbacks) ->
  * fragmented MP4, following FFmpeg's doc/examples/mux.c and encode_video.c. */
-#include "taxis/video.h"
+#include "media/video.h"
 #include "core/util.h"
 
 #include <libavcodec/avcodec.h>

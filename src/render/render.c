@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "render_internal.h"
+#include "taxis/sim.h"
 #include "colormap.h"
 
 /* ---- options ------------------------------------------------------------ */
@@ -303,3 +304,42 @@ int taxis_render_set_frame(struct taxis_renderer *r, uint8_t *frame)
 }
 
 const char *taxis_renderer_gl_info(const struct taxis_renderer *r) { return r->info; }
+
+/* ---- a simulation drawn (taxis/render.h) ------------------------------------ */
+
+struct taxis_renderer *taxis_renderer_for_scene(const struct taxis_scene *s, char *err, size_t errlen)
+{
+    struct taxis_render_options o;
+    taxis_render_options_from_scene(&o, s);
+    return taxis_renderer_create(&o, err, errlen);
+}
+
+void taxis_renderer_size(const struct taxis_renderer *r, int *width, int *height)
+{
+    if (width) *width = r->o.width;
+    if (height) *height = r->o.height;
+}
+
+int taxis_render_sim(struct taxis_renderer *r, const struct taxis_sim *sim, uint8_t *rgba, char *err,
+                     size_t errlen)
+{
+    struct taxis_snapshot *snap = taxis_sim_snapshot_create(sim);
+    if (!snap) {
+        snprintf(err, errlen, "renderer: out of memory for a snapshot");
+        return TAXIS_E_NOMEM;
+    }
+    const uint8_t *frame = NULL;
+    int rc = taxis_sim_snapshot(sim, snap);
+    if (rc == TAXIS_SIM_INTERRUPTED) rc = TAXIS_INTERRUPTED;
+    else if (rc != 0) {
+        snprintf(err, errlen, "renderer: out of memory for the links");
+        rc = TAXIS_E_NOMEM;
+    } else {
+        rc = taxis_render_frame(r, snap, &frame, err, errlen);
+        if (rc == TAXIS_RENDER_INTERRUPTED) rc = TAXIS_INTERRUPTED;
+        else if (rc != 0) rc = TAXIS_ERROR;
+        else memcpy(rgba, frame, (size_t)r->o.width * (size_t)r->o.height * 4);
+    }
+    taxis_snapshot_free(snap);
+    return rc;
+}

@@ -19,7 +19,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "taxis/render.h"
+#include "render/renderer.h"
 #include "core/scene_internal.h"
 #include "glctx.h"
 #include "linkraster.h"

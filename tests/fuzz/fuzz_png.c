@@ -1,6 +1,6 @@
 /* fuzz_png: the PNG reader on any bytes. Oracle: an image it accepts is
  * within the caps, and written back and read again it has the same pixels. */
-#include "taxis/image.h"
+#include "media/image.h"
 
 #include "fuzz_util.h"
 

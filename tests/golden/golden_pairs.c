@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/image.h"
-#include "taxis/render.h"
-#include "taxis/snapshot.h"
+#include "media/image.h"
+#include "render/renderer.h"
+#include "core/snapshot.h"
 
 #ifndef TAXIS_TEST_SHADER_DIR
 #define TAXIS_TEST_SHADER_DIR "shaders"

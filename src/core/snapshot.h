@@ -52,4 +52,15 @@ void taxis_snapshot_free(struct taxis_snapshot *s);
 struct taxis_view;
 int taxis_snapshot_view(struct taxis_snapshot *s, const struct taxis_view *v);
 
+/* A simulation's snapshots (made in sim.c). */
+struct taxis_sim;
+/* A snapshot sized for sim (core/snapshot.h), owned by the caller
+ * (taxis_snapshot_free). NULL out of memory. */
+struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);
+/* Copy what a frame needs (positions, densities, signal, states, links)
+ * into snap, made by taxis_sim_snapshot_create for this sim: the renderer
+ * draws from it while the simulation steps on. Returns 0, or -1 out of
+ * memory for the links, or TAXIS_SIM_INTERRUPTED (snap then half made). */
+int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
+
 #endif
