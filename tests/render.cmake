@@ -54,3 +54,18 @@ if(TARGET taxis_gfx AND TARGET taxis_image)
   add_executable(render_demo ${CMAKE_CURRENT_LIST_DIR}/render_demo.c)
   target_link_libraries(render_demo PRIVATE taxis_gfx taxis_image)
 endif()
+
+# A run through the public headers against libtaxis.so (test_api.c): the
+# frame taxis_render_sim draws is the one `taxis run` wrote; a checkpoint
+# saved and loaded steps on to the same bits.
+if(TARGET taxis)
+  add_executable(test_api ${CMAKE_CURRENT_LIST_DIR}/test_api.c)
+  target_link_libraries(test_api PRIVATE taxis::taxis PkgConfig::PNG)
+  target_include_directories(test_api PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+  add_test(NAME api COMMAND sh -c "rm -rf api-run && \"$1\" run \"$2\" --out api-run --quiet \
+--set agents.count=400 --set time.steps=20 --set render.every=10 --set render.width=96 \
+--set render.height=96 --set figure.steps= --set detection.enabled=true --set video.enabled=false \
+--set render.layers=signal,density,links,particles && \"$3\" api-run 20"
+    sh $<TARGET_FILE:taxis> ${CMAKE_SOURCE_DIR}/scenes/default.yaml $<TARGET_FILE:test_api>)
+  set_tests_properties(api PROPERTIES LABELS render ENVIRONMENT "TAXIS_GL_BACKEND=" TIMEOUT 300)
+endif()
