@@ -15,3 +15,11 @@ list(FILTER TAXIS_SHIPPED_SCENES EXCLUDE REGEX "/sweep-[^/]*$") # sweep files, n
 list(SORT TAXIS_SHIPPED_SCENES)
 add_test(NAME scene_api COMMAND test_scene_api ${TAXIS_SHIPPED_SCENES})
 set_tests_properties(scene_api PROPERTIES LABELS unit)
+
+# docs/SCENE.md against the key table: a row a key, the table's defaults,
+# and every bounded key's range the one enforced.
+add_executable(test_scene_doc tests/test_scene_doc.c)
+target_link_libraries(test_scene_doc PRIVATE taxis_core)
+target_include_directories(test_scene_doc PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+add_test(NAME scene_doc COMMAND test_scene_doc ${CMAKE_SOURCE_DIR}/docs/SCENE.md)
+set_tests_properties(scene_doc PROPERTIES LABELS docs)

@@ -51,6 +51,7 @@ struct taxis_key {
     char hi_kind; /* ']' value <= hi, 0 none */
     double hi;
     int flags;
+    const char *doc; /* one line: what the key means (taxis_scene_key_doc adds the default and range) */
 };
 
 /* The keys, grouped by section in the order taxis_scene_write prints them. */
