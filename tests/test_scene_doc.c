@@ -68,7 +68,8 @@ int main(int argc, char **argv)
         squeeze(c[2], def, sizeof def);
         squeeze(k->def, want, sizeof want);
         if (i > 0) /* (name's default is the file's name, said in words) */
-            CHECKF(!strcmp(def, want), "%s:%d: %s: default %s, the table's %s", argv[1], lineno, key, c[2], k->def);
+            CHECKF(!strcmp(def, want), "%s:%d: %s: default %s, the table's %s", argv[1], lineno, key, c[2],
+                   k->def);
         if (k->lo_kind) {
             char b[96];
             int integer = k->type == K_LONG || k->type == K_INT || k->type == K_ULONG || k->type == K_STEPS;
