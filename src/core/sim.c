@@ -310,9 +310,6 @@ static int alloc_agents(struct taxis_sim *sim)
     return 0;
 }
 
-/* Everything but the agents' places: the signal grid, the neighbour
- * search, the threads' scratch and detection. Returns 0, or -1 with err
- * (every failure here is out of memory: the scene was valid). */
 /* The public state and the step's own in one block, zeroed; freed as one
  * by taxis_sim_free. */
 static struct taxis_sim *sim_alloc(void)
@@ -326,6 +323,9 @@ static struct taxis_sim *sim_alloc(void)
     return &block->sim;
 }
 
+/* Everything but the agents' places: the signal grid, the neighbour
+ * search, the threads' scratch and detection. Returns 0, or -1 with err
+ * (every failure here is out of memory: the scene was valid). */
 static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;

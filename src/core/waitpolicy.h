@@ -4,10 +4,11 @@
  * which runs before any library's constructor, so before libgomp reads its
  * environment (setenv in main would be too late).
  *
- * Why: spinning threads take their core from whatever else runs there. Two
- * default runs side by side on 2 cores took 3.8x as long as one (each team's
- * waiting threads spun against the other's working ones); a team whose
- * threads sleep when idle shares the node (bench/load.sh measures it). */
+ * Why: spinning threads take their core from whatever else runs there: two
+ * runs side by side on as many cores as each has threads take several times
+ * as long as one (each team's waiting threads spin against the other's
+ * working ones); a team whose threads sleep when idle shares the node
+ * (bench/load.sh measures it; bench/HISTORY.md has the figures). */
 #ifndef TAXIS_WAITPOLICY_H
 #define TAXIS_WAITPOLICY_H
 

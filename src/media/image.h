@@ -51,14 +51,13 @@ struct taxis_diff_result {
 
 /* Defaults: min_psnr 40 dB, min_ssim 0.99, pixel_threshold 16, max_fraction
  * 2e-5 (1 pixel of 256x256, 5 of 512x512). They accept antialiasing and
- * rounding noise between GL backends (EGL vs OSMesa frames differ by at most
- * 2 levels on a few edge pixels: PSNR > 80) and reject any moved particle,
- * link or heatmap cell. The pixel threshold absorbs the noise; the fraction
- * must be that small because PSNR and SSIM barely see a few changed pixels:
- * in a 256x256 frame a particle moved by 2 px changes 8 pixels (PSNR 54 dB,
- * SSIM 0.9991, fraction 1.2e-4) and one signal patch raised by a quarter of
- * the colour range 25 pixels (48 dB, 0.9987, 3.8e-4); a fraction of 0.001
- * would let both pass (tests/golden, golden_neg_*). */
+ * rounding noise between GL backends (a few levels on a few edge pixels)
+ * and reject any moved particle, link or heatmap cell. The pixel threshold
+ * absorbs the noise; the fraction must be that small because PSNR and SSIM
+ * barely see a few changed pixels: a particle moved by 2 px changes about
+ * 8 pixels of a 256x256 frame, which leaves PSNR and SSIM above their
+ * limits (tests/golden's golden_neg_* cases hold the defaults to
+ * rejecting it). */
 void taxis_diff_tolerance_defaults(struct taxis_diff_tolerance *t);
 /* Compare two images of equal size; a pass needs psnr >= min_psnr, ssim >=
  * min_ssim and fraction <= max_fraction. SSIM: luminance Y = 0.2126 R +
