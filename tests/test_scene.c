@@ -444,7 +444,11 @@ static void other_value(const struct taxis_key *k, char *buf, size_t n)
     switch (k->type) {
     case K_DOUBLE: snprintf(buf, n, "%.17g", lo + (hi - lo) / 3); break;
     case K_LONG:
-    case K_INT: snprintf(buf, n, "%ld", (long)(lo + 1 + (hi > lo + 2))); break;
+    case K_INT: {
+        long v = (long)(lo + 1 + (hi > lo + 2));
+        snprintf(buf, n, "%ld", strtol(k->def, NULL, 10) == v ? (long)lo : v);
+        break;
+    }
     case K_ULONG: snprintf(buf, n, "123456789012"); break;
     case K_BOOL: snprintf(buf, n, "%s", !strcmp(k->def, "true") ? "false" : "true"); break;
     case K_ENUM: {
