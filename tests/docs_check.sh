@@ -32,7 +32,7 @@ for r in $refs; do
   fi
 done
 # 3. every relative link of the README and docs/*.md leads to a file
-for md in README.md docs/*.md scenes/paper/README.md; do
+for md in README.md CONVENTIONS.md docs/*.md scenes/paper/README.md; do
   dir=$(dirname "$md")
   for l in $(grep -o '\](\([^)#]*\)' "$md" | sed 's/^](//' | grep -v '^[a-z]*:' || true); do
     [ -e "$dir/$l" ] || { echo "FAIL: $md links to $l, which does not exist"; fail=1; }
