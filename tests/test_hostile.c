@@ -14,18 +14,9 @@
 #include <time.h>
 #include <unistd.h>
 
-static int failures;
-static char dir[256];
+#include "check.h"
 
-#define CHECK(cond, ...)                                                             \
-    do {                                                                             \
-        if (!(cond)) {                                                               \
-            failures++;                                                              \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                            \
-            fputc('\n', stderr);                                                     \
-        }                                                                            \
-    } while (0)
+static char dir[256];
 
 static struct taxis_scene sa, sb;
 
@@ -61,8 +52,8 @@ static void expect_fail(int at, const char *path, const char *set, const char *w
     char err[2048] = "";
     const char *sets[1] = { set };
     int rc = taxis_scene_load(&sa, path, sets, set ? 1 : 0, err, sizeof err);
-    CHECK(rc == -1, "(line %d) accepted", at);
-    CHECK(rc != -1 || strstr(err, want), "(line %d) got '%s', want '%s' in it", at, err, want);
+    CHECKF(rc == -1, "(line %d) accepted", at);
+    CHECKF(rc != -1 || strstr(err, want), "(line %d) got '%s', want '%s' in it", at, err, want);
 }
 
 /* Every numeric key of the written scene (a "  key: value" line whose value
@@ -74,7 +65,7 @@ static void test_every_number_bounded(void)
     taxis_scene_defaults(&sa);
     snprintf(path, sizeof path, "%s/defaults.yaml", dir);
     FILE *f = fopen(path, "w+");
-    CHECK(f && taxis_scene_write(&sa, f) == 0, "write");
+    CHECKF(f && taxis_scene_write(&sa, f) == 0, "write");
     if (!f) return;
     rewind(f);
     int tried = 0;
@@ -92,13 +83,13 @@ static void test_every_number_bounded(void)
             snprintf(set, sizeof set, "%s=%s", full, huge[h]);
             taxis_scene_defaults(&sb);
             int rc = taxis_scene_assign(&sb, set, err, sizeof err);
-            CHECK(rc == -1, "--set %s accepted: the key has no bound", set);
-            CHECK(rc == 0 || strstr(err, full), "--set %s: message '%s' lacks the key", set, err);
+            CHECKF(rc == -1, "--set %s accepted: the key has no bound", set);
+            CHECKF(rc == 0 || strstr(err, full), "--set %s: message '%s' lacks the key", set, err);
         }
         tried++;
     }
     fclose(f);
-    CHECK(tried >= 25, "only %d numeric keys found in the written scene", tried);
+    CHECKF(tried >= 25, "only %d numeric keys found in the written scene", tried);
 }
 
 /* 10^5 nested flow sequences: rejected for their depth, in well under a
@@ -117,7 +108,7 @@ static void test_deep_yaml(void)
     double t0 = now();
     expect_fail(__LINE__, p, NULL, "nested deeper than");
     double t = now() - t0;
-    CHECK(t < 1.0, "a 10^5-deep nesting took %.2f s to reject", t);
+    CHECKF(t < 1.0, "a 10^5-deep nesting took %.2f s to reject", t);
 
     /* block nesting too */
     char blk[64 * 80 + 64] = "";
@@ -174,7 +165,7 @@ static void test_strings_reload(void)
         taxis_scene_defaults(&sa);
         snprintf(set, sizeof set, "figure.caption=%s", vals[v]);
         int rc = taxis_scene_assign(&sa, set, err, sizeof err);
-        CHECK(rc == 0, "caption '%s' refused: %s", vals[v], err);
+        CHECKF(rc == 0, "caption '%s' refused: %s", vals[v], err);
         if (rc) continue;
         snprintf(p1, sizeof p1, "%s/rt1.yaml", dir);
         snprintf(p2, sizeof p2, "%s/rt2.yaml", dir);
@@ -182,9 +173,9 @@ static void test_strings_reload(void)
         taxis_scene_write(&sa, f);
         fclose(f);
         rc = taxis_scene_load(&sb, p1, NULL, 0, err, sizeof err);
-        CHECK(rc == 0, "caption %zu: the written scene does not reload: %s", v, err);
+        CHECKF(rc == 0, "caption %zu: the written scene does not reload: %s", v, err);
         if (rc) continue;
-        CHECK(!strcmp(sb.caption, vals[v]), "caption %zu reloads as '%s'", v, sb.caption);
+        CHECKF(!strcmp(sb.caption, vals[v]), "caption %zu reloads as '%s'", v, sb.caption);
         f = fopen(p2, "w");
         taxis_scene_write(&sb, f);
         fclose(f);
@@ -195,7 +186,7 @@ static void test_strings_reload(void)
         f = fopen(p2, "r");
         size_t nb = fread(b, 1, sizeof b, f);
         fclose(f);
-        CHECK(na == nb && !memcmp(a, b, na), "caption %zu: the second write differs", v);
+        CHECKF(na == nb && !memcmp(a, b, na), "caption %zu: the second write differs", v);
     }
 }
 
@@ -206,7 +197,7 @@ static void test_names(void)
         char set[64], err[1024];
         snprintf(set, sizeof set, "name=%s", bad[i]);
         taxis_scene_defaults(&sa);
-        CHECK(taxis_scene_assign(&sa, set, err, sizeof err) == -1, "name '%s' accepted", bad[i]);
+        CHECKF(taxis_scene_assign(&sa, set, err, sizeof err) == -1, "name '%s' accepted", bad[i]);
     }
     char text[64];
     snprintf(text, sizeof text, "name: \"..\"\n");
@@ -214,8 +205,8 @@ static void test_names(void)
     /* a file whose base name is unsafe gets a safe default name */
     char err[1024];
     const char *p = write_text("..yaml", "agents:\n  count: 10\n");
-    CHECK(taxis_scene_load(&sa, p, NULL, 0, err, sizeof err) == 0, "..yaml: %s", err);
-    CHECK(strcmp(sa.name, ".") && strcmp(sa.name, "..") && sa.name[0] != '.', "name '%s'", sa.name);
+    CHECKF(taxis_scene_load(&sa, p, NULL, 0, err, sizeof err) == 0, "..yaml: %s", err);
+    CHECKF(strcmp(sa.name, ".") && strcmp(sa.name, "..") && sa.name[0] != '.', "name '%s'", sa.name);
 }
 
 /* The pde scheme's sub-step count is capped: a huge diffusivity is an
@@ -229,9 +220,9 @@ static void test_pde_cap(void)
     taxis_scene_assign(&sa, "signal.scheme=pde", err, sizeof err);
     int rc = taxis_scene_assign(&sa, "signal.diffusivity=1e5", err, sizeof err);
     if (rc == 0) rc = taxis_scene_validate(&sa, err, sizeof err);
-    CHECK(rc != 0 && strstr(err, "signal.diffusivity") && strstr(err, "sub-steps"),
-          "pde with Ds = 1e5: rc %d '%s'", rc, err);
-    CHECK(taxis_scene_pde_substeps(&sa) >= 1, "sub-steps %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(rc != 0 && strstr(err, "signal.diffusivity") && strstr(err, "sub-steps"),
+           "pde with Ds = 1e5: rc %d '%s'", rc, err);
+    CHECKF(taxis_scene_pde_substeps(&sa) >= 1, "sub-steps %d", taxis_scene_pde_substeps(&sa));
 }
 
 /* Two discs, one so small its squared radius underflows: every agent is
@@ -242,10 +233,10 @@ static void test_tiny_disc(void)
     const char *sets[] = { "agents.init=disks", "agents.disks=0,0,0.2;0.3,0.3,1e-200", "agents.count=200",
                            "render.enabled=false" };
     int rc = taxis_scene_load(&sa, NULL, sets, 4, err, sizeof err);
-    CHECK(rc == 0, "tiny disc scene: %s", err);
+    CHECKF(rc == 0, "tiny disc scene: %s", err);
     if (rc) return;
     struct taxis_sim *sim = taxis_sim_create(&sa, err, sizeof err);
-    CHECK(sim != NULL, "sim: %s", err);
+    CHECKF(sim != NULL, "sim: %s", err);
     if (!sim) return;
     int placed = 1;
     for (size_t i = 0; i < sim->n; i++) {
@@ -254,7 +245,7 @@ static void test_tiny_disc(void)
         int in1 = (x - 0.3) * (x - 0.3) + (y - 0.3) * (y - 0.3) <= 1e-300;
         placed &= isfinite(x) && isfinite(y) && (in0 || in1);
     }
-    CHECK(sim->n == 200 && placed, "tiny disc: %zu agents, every one inside a disc: %d", sim->n, placed);
+    CHECKF(sim->n == 200 && placed, "tiny disc: %zu agents, every one inside a disc: %d", sim->n, placed);
     taxis_sim_free(sim);
 }
 
@@ -266,7 +257,7 @@ static void test_csv(void)
     double *x = NULL, *y = NULL;
     const char *p = write_text("empty.csv", "id,x,y\n1,0.1,0.2\n,0.3,0.4\n3,,0.5\n");
     long n = taxis_read_positions(p, &x, &y, err, sizeof err);
-    CHECK(n == -1 && strstr(err, ":4:"), "empty x field: n %ld '%s'", n, err);
+    CHECKF(n == -1 && strstr(err, ":4:"), "empty x field: n %ld '%s'", n, err);
     if (n >= 0) {
         free(x);
         free(y);
@@ -274,7 +265,7 @@ static void test_csv(void)
 
     p = write_text("shift.csv", "x,y,z\n0.1,,0.7\n");
     n = taxis_read_positions(p, &x, &y, err, sizeof err);
-    CHECK(n == -1 && strstr(err, ":2:"), "empty y field: n %ld '%s'", n, err);
+    CHECKF(n == -1 && strstr(err, ":2:"), "empty y field: n %ld '%s'", n, err);
     if (n >= 0) {
         free(x);
         free(y);
@@ -290,8 +281,8 @@ static void test_csv(void)
     p = write_bytes("long.csv", t, m);
     free(t);
     n = taxis_read_positions(p, &x, &y, err, sizeof err);
-    CHECK(n == 1, "a long row read as %ld agents (%s)", n, n < 0 ? err : "");
-    if (n == 1) CHECK(x[0] == 0.25 && y[0] == -0.125, "long row: %g %g", x[0], y[0]);
+    CHECKF(n == 1, "a long row read as %ld agents (%s)", n, n < 0 ? err : "");
+    if (n == 1) CHECKF(x[0] == 0.25 && y[0] == -0.125, "long row: %g %g", x[0], y[0]);
     if (n >= 0) {
         free(x);
         free(y);
@@ -316,8 +307,8 @@ int main(void)
     char cmd[512];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
-    if (failures) {
-        fprintf(stderr, "test_hostile: %d failures\n", failures);
+    if (check_failures) {
+        fprintf(stderr, "test_hostile: %d failures\n", check_failures);
         return 1;
     }
     printf("test_hostile: ok\n");

@@ -10,18 +10,9 @@
 #include <string.h>
 #include <unistd.h>
 
-static int failures;
-static char dir[256];
+#include "check.h"
 
-#define CHECK(cond, ...)                                                             \
-    do {                                                                             \
-        if (!(cond)) {                                                               \
-            failures++;                                                              \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                            \
-            fputc('\n', stderr);                                                     \
-        }                                                                            \
-    } while (0)
+static char dir[256];
 
 static struct taxis_scene sa, sb; /* large: static */
 
@@ -60,14 +51,14 @@ static void expect_error(int at, const char *text, const char *const *sets, int 
     char err[2048], want[1024];
     const char *path = write_file("bad.yaml", text);
     int rc = taxis_scene_load(&sa, path, sets, nsets, err, sizeof err);
-    CHECK(rc == -1, "(test at line %d) load accepted:\n%s", at, text);
+    CHECKF(rc == -1, "(test at line %d) load accepted:\n%s", at, text);
     if (rc != -1) return;
     if (line == TAXIS_LINE_SET) snprintf(want, sizeof want, "--set: %s: ", key);
     else if (line > 0) snprintf(want, sizeof want, "%s:%d: %s: ", path, line, key);
     else snprintf(want, sizeof want, "%s: %s: ", path, key);
-    CHECK(strncmp(err, want, strlen(want)) == 0, "(test at line %d) got '%s', want prefix '%s'", at, err,
-          want);
-    CHECK(strstr(err, msg) != NULL, "(test at line %d) got '%s', want '%s' in it", at, err, msg);
+    CHECKF(strncmp(err, want, strlen(want)) == 0, "(test at line %d) got '%s', want prefix '%s'", at, err,
+           want);
+    CHECKF(strstr(err, msg) != NULL, "(test at line %d) got '%s', want '%s' in it", at, err, msg);
 }
 
 #define BAD(text, line, key, msg) expect_error(__LINE__, text, NULL, 0, line, key, msg)
@@ -77,50 +68,50 @@ static void test_defaults(void)
     char err[1024];
     const char *path = write_file("fig3.yaml", "# nothing but defaults\n");
     int rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0, "%s", err);
-    CHECK(strcmp(sa.name, "fig3") == 0, "name %s", sa.name);
-    CHECK(strcmp(sa.path, path) == 0, "path %s", sa.path);
-    CHECK(sa.half_width == 0.5 && sa.boundary == TAXIS_PERIODIC, "domain");
-    CHECK(sa.count == 2500 && sa.mass == 4e-4 && sa.diffusivity == 1e-2 && sa.sensitivity == 0.1, "agents");
-    CHECK(sa.neighbours == 20 && sa.h_min == 0 && sa.kernel == TAXIS_KERNEL_CUBIC &&
-              sa.init == TAXIS_INIT_UNIFORM && sa.init_file[0] == '\0' && sa.ndisks == 0,
-          "agents 2");
-    CHECK(sa.patches == 100 && sa.scheme == TAXIS_SCHEME_NETLOGO && sa.signal_diffusivity == 0.2 &&
-              sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN &&
-              sa.deposit == TAXIS_DEPOSIT_AGENT,
-          "signal");
-    CHECK(!sa.detection && sa.learning && sa.learn_after == 40 && sa.lambda == 1 && sa.rho == 0.3 &&
-              sa.rho_prime == 0.1 && sa.threshold_count == TAXIS_THRESHOLD_NU &&
-              sa.zone_rule == TAXIS_ZONE_MAX,
-          "detection");
-    CHECK(sa.dt == 1e-3 && sa.steps == 1000 && sa.seed == 1 && sa.cfl_limit == 1 &&
-              sa.cfl_action == TAXIS_CFL_STOP,
-          "time");
-    CHECK(sa.render && sa.width == 512 && sa.height == 512 && sa.every == 10, "render");
-    CHECK(sa.layers ==
-              (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS),
-          "layers %u", sa.layers);
-    CHECK(sa.backend == TAXIS_BACKEND_OSMESA && sa.png && sa.colormap == TAXIS_CMAP_VIRIDIS &&
-              sa.scale == TAXIS_SCALE_LINEAR && sa.range_auto && sa.particle_radius == 0.004 &&
-              sa.color_by == TAXIS_COLOR_STRUCTURE && sa.particle_rgb[0] == 1 && sa.particle_rgb[1] == 1 &&
-              sa.particle_rgb[2] == 1 && sa.link_colormap == TAXIS_CMAP_GREYS && sa.link_width == 1.5 &&
-              !sa.font[0] && !sa.shader_dir[0],
-          "render 2");
-    CHECK(sa.video && sa.fps == 30 && sa.crf == 23 && !strcmp(sa.preset, "ultrafast") &&
-              !strcmp(sa.codec, "libx264"),
-          "video");
-    CHECK(sa.dump_every == 0 && sa.nmontage == 0 && sa.montage_columns == 0 && !sa.caption[0] && sa.plots,
-          "output/figure");
+    CHECKF(rc == 0, "%s", err);
+    CHECKF(strcmp(sa.name, "fig3") == 0, "name %s", sa.name);
+    CHECKF(strcmp(sa.path, path) == 0, "path %s", sa.path);
+    CHECKF(sa.half_width == 0.5 && sa.boundary == TAXIS_PERIODIC, "domain");
+    CHECKF(sa.count == 2500 && sa.mass == 4e-4 && sa.diffusivity == 1e-2 && sa.sensitivity == 0.1, "agents");
+    CHECKF(sa.neighbours == 20 && sa.h_min == 0 && sa.kernel == TAXIS_KERNEL_CUBIC &&
+               sa.init == TAXIS_INIT_UNIFORM && sa.init_file[0] == '\0' && sa.ndisks == 0,
+           "agents 2");
+    CHECKF(sa.patches == 100 && sa.scheme == TAXIS_SCHEME_NETLOGO && sa.signal_diffusivity == 0.2 &&
+               sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN &&
+               sa.deposit == TAXIS_DEPOSIT_AGENT,
+           "signal");
+    CHECKF(!sa.detection && sa.learning && sa.learn_after == 40 && sa.lambda == 1 && sa.rho == 0.3 &&
+               sa.rho_prime == 0.1 && sa.threshold_count == TAXIS_THRESHOLD_NU &&
+               sa.zone_rule == TAXIS_ZONE_MAX,
+           "detection");
+    CHECKF(sa.dt == 1e-3 && sa.steps == 1000 && sa.seed == 1 && sa.cfl_limit == 1 &&
+               sa.cfl_action == TAXIS_CFL_STOP,
+           "time");
+    CHECKF(sa.render && sa.width == 512 && sa.height == 512 && sa.every == 10, "render");
+    CHECKF(sa.layers ==
+               (TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES | TAXIS_LAYER_OVERLAYS),
+           "layers %u", sa.layers);
+    CHECKF(sa.backend == TAXIS_BACKEND_OSMESA && sa.png && sa.colormap == TAXIS_CMAP_VIRIDIS &&
+               sa.scale == TAXIS_SCALE_LINEAR && sa.range_auto && sa.particle_radius == 0.004 &&
+               sa.color_by == TAXIS_COLOR_STRUCTURE && sa.particle_rgb[0] == 1 && sa.particle_rgb[1] == 1 &&
+               sa.particle_rgb[2] == 1 && sa.link_colormap == TAXIS_CMAP_GREYS && sa.link_width == 1.5 &&
+               !sa.font[0] && !sa.shader_dir[0],
+           "render 2");
+    CHECKF(sa.video && sa.fps == 30 && sa.crf == 23 && !strcmp(sa.preset, "ultrafast") &&
+               !strcmp(sa.codec, "libx264"),
+           "video");
+    CHECKF(sa.dump_every == 0 && sa.nmontage == 0 && sa.montage_columns == 0 && !sa.caption[0] && sa.plots,
+           "output/figure");
 
     /* No file at all: defaults, and the same struct as taxis_scene_defaults. */
     rc = taxis_scene_load(&sa, NULL, NULL, 0, err, sizeof err);
     taxis_scene_defaults(&sb);
-    CHECK(rc == 0 && memcmp(&sa, &sb, sizeof sa) == 0, "load(NULL) differs from defaults: %s", err);
-    CHECK(taxis_scene_validate(&sb, err, sizeof err) == 0, "defaults invalid: %s", err);
-    CHECK(sb.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0 &&
-              sb.formats == TAXIS_FORMAT_CSV && sb.view_all && sb.range_auto &&
-              sb.link_raster == TAXIS_LINK_RASTER_CPU && sb.particle_raster == TAXIS_LINK_RASTER_CPU,
-          "defaults 2");
+    CHECKF(rc == 0 && memcmp(&sa, &sb, sizeof sa) == 0, "load(NULL) differs from defaults: %s", err);
+    CHECKF(taxis_scene_validate(&sb, err, sizeof err) == 0, "defaults invalid: %s", err);
+    CHECKF(sb.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0 &&
+               sb.formats == TAXIS_FORMAT_CSV && sb.view_all && sb.range_auto &&
+               sb.link_raster == TAXIS_LINK_RASTER_CPU && sb.particle_raster == TAXIS_LINK_RASTER_CPU,
+           "defaults 2");
 
     /* Each key's default in the table is a value the key accepts, and the
      * one the defaults hold: applied as --set, it leaves them as they were
@@ -131,20 +122,20 @@ static void test_defaults(void)
         snprintf(set, sizeof set, "%s=%s", k->name, k->def);
         sa = sb;
         rc = taxis_scene_assign(&sa, set, err, sizeof err);
-        CHECK(rc == 0, "default of %s: %s", k->name, err);
-        CHECK(sa.key_line[i] == TAXIS_LINE_SET, "%s: line %d", k->name, sa.key_line[i]);
+        CHECKF(rc == 0, "default of %s: %s", k->name, err);
+        CHECKF(sa.key_line[i] == TAXIS_LINE_SET, "%s: line %d", k->name, sa.key_line[i]);
         sa.key_line[i] = 0;
-        CHECK(memcmp(&sa, &sb, sizeof sa) == 0, "default of %s ('%s') is not what the defaults hold", k->name,
-              k->def);
+        CHECKF(memcmp(&sa, &sb, sizeof sa) == 0, "default of %s ('%s') is not what the defaults hold",
+               k->name, k->def);
     }
 
     /* An empty section and an explicit name. */
     path = write_file("other.scene.yaml", "name: my-run\nrender:\nvideo: {}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && !strcmp(sa.name, "my-run"), "%s / %s", err, sa.name);
+    CHECKF(rc == 0 && !strcmp(sa.name, "my-run"), "%s / %s", err, sa.name);
     path = write_file("other.scene.yaml", "render: {width: 64}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && !strcmp(sa.name, "other.scene") && sa.width == 64, "%s / %s", err, sa.name);
+    CHECKF(rc == 0 && !strcmp(sa.name, "other.scene") && sa.width == 64, "%s / %s", err, sa.name);
 }
 
 /* Compare the scene keys of two scenes (not path or the line bookkeeping). */
@@ -192,24 +183,24 @@ static void test_roundtrip(void)
              "figure:\n  steps: [0, 50, 300]\n  columns: 3\n  caption: \"a: b, c\"\n  plots: false\n");
     const char *path = write_file("full.yaml", text);
     int rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0, "full scene: %s", err);
+    CHECKF(rc == 0, "full scene: %s", err);
     if (rc != 0) return;
     snprintf(initpath, sizeof initpath, "%s/init.csv", dir);
-    CHECK(!strcmp(sa.init_file, initpath), "init_file %s, want %s", sa.init_file, initpath);
-    CHECK(!strcmp(sa.name, "full \"quoted\" \\ name"), "name %s", sa.name);
-    CHECK(sa.half_width == 0.75 && sa.boundary == TAXIS_REFLECT && sa.count == 1403 && sa.mass == 2e-4 &&
-              sa.kernel == TAXIS_KERNEL_WENDLAND && sa.init == TAXIS_INIT_FILE,
-          "values 1");
-    CHECK(sa.ndisks == 2 && sa.disks[1].x == 0.3 && sa.disks[1].y == -0.3 && sa.disks[1].r == 0.1, "disks");
-    CHECK(sa.detection == 1 && sa.learning == 0 && sa.seed == 18446744073709551UL, "values 2");
-    CHECK(sa.layers == (TAXIS_LAYER_DENSITY | TAXIS_LAYER_PARTICLES) && !sa.range_auto &&
-              sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5 && !sa.view_all &&
-              sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
-          "render values");
-    CHECK(sa.nmontage == 3 && sa.montage_steps[2] == 300 && !strcmp(sa.caption, "a: b, c") &&
-              !strcmp(sa.shader_dir, "shaders dir"),
-          "figure values");
-    CHECK(sa.key_line[0] == 1, "line of name %d", sa.key_line[0]);
+    CHECKF(!strcmp(sa.init_file, initpath), "init_file %s, want %s", sa.init_file, initpath);
+    CHECKF(!strcmp(sa.name, "full \"quoted\" \\ name"), "name %s", sa.name);
+    CHECKF(sa.half_width == 0.75 && sa.boundary == TAXIS_REFLECT && sa.count == 1403 && sa.mass == 2e-4 &&
+               sa.kernel == TAXIS_KERNEL_WENDLAND && sa.init == TAXIS_INIT_FILE,
+           "values 1");
+    CHECKF(sa.ndisks == 2 && sa.disks[1].x == 0.3 && sa.disks[1].y == -0.3 && sa.disks[1].r == 0.1, "disks");
+    CHECKF(sa.detection == 1 && sa.learning == 0 && sa.seed == 18446744073709551UL, "values 2");
+    CHECKF(sa.layers == (TAXIS_LAYER_DENSITY | TAXIS_LAYER_PARTICLES) && !sa.range_auto &&
+               sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5 && !sa.view_all &&
+               sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
+           "render values");
+    CHECKF(sa.nmontage == 3 && sa.montage_steps[2] == 300 && !strcmp(sa.caption, "a: b, c") &&
+               !strcmp(sa.shader_dir, "shaders dir"),
+           "figure values");
+    CHECKF(sa.key_line[0] == 1, "line of name %d", sa.key_line[0]);
 
     /* Values that need all 17 digits. */
     sa.dt = 0.1 + 0.2;
@@ -218,11 +209,11 @@ static void test_roundtrip(void)
 
     const char *out = write_file("resolved.yaml", "");
     FILE *f = fopen(out, "w");
-    CHECK(f && taxis_scene_write(&sa, f) == 0, "write");
+    CHECKF(f && taxis_scene_write(&sa, f) == 0, "write");
     fclose(f);
     rc = taxis_scene_load(&sb, out, NULL, 0, err, sizeof err);
-    CHECK(rc == 0, "reload: %s", err);
-    CHECK(same_keys(&sa, &sb), "round trip differs (see %s)", out);
+    CHECKF(rc == 0, "reload: %s", err);
+    CHECKF(same_keys(&sa, &sb), "round trip differs (see %s)", out);
 
     /* Defaults round-trip too (empty lists, auto range, empty strings). */
     taxis_scene_defaults(&sa);
@@ -230,12 +221,12 @@ static void test_roundtrip(void)
     taxis_scene_write(&sa, f);
     fclose(f);
     rc = taxis_scene_load(&sb, out, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && same_keys(&sa, &sb), "defaults round trip: %s", err);
+    CHECKF(rc == 0 && same_keys(&sa, &sb), "defaults round trip: %s", err);
 
     /* render.layers: [] draws nothing. */
     path = write_file("nolayers.yaml", "render:\n  layers: []\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && sa.layers == 0, "layers [] -> %u: %s", sa.layers, err);
+    CHECKF(rc == 0 && sa.layers == 0, "layers [] -> %u: %s", sa.layers, err);
 
     /* Booleans in every spelling. */
     static const char *const t[] = { "true", "yes", "on", "1", "True", "YES" };
@@ -244,19 +235,19 @@ static void test_roundtrip(void)
         snprintf(text, sizeof text, "render:\n  enabled: %s\nvideo:\n  enabled: %s\n", fl[i], t[i]);
         path = write_file("bool.yaml", text);
         rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-        CHECK(rc == 0 && sa.render == 0 && sa.video == 1, "booleans %s/%s: %s", t[i], fl[i], err);
+        CHECKF(rc == 0 && sa.render == 0 && sa.video == 1, "booleans %s/%s: %s", t[i], fl[i], err);
     }
     /* Integers written as exact floats, lists written as one string. */
     path = write_file("misc.yaml", "time: {steps: 1e3}\nrender:\n  layers: particles, links\n"
                                    "figure: {steps: '10, 20'}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && sa.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS) &&
-              sa.nmontage == 2 && sa.montage_steps[1] == 20,
-          "misc: %s", err);
+    CHECKF(rc == 0 && sa.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS) &&
+               sa.nmontage == 2 && sa.montage_steps[1] == 20,
+           "misc: %s", err);
     path = write_file("misc.yaml", "agents:\n  disks:\n    - 0.1, 0.1, 0.05\n    - {r: 0.1, x: 0, y: 0}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECK(rc == 0 && sa.ndisks == 2 && sa.disks[0].r == 0.05 && sa.disks[1].r == 0.1 && sa.disk_line[1] == 4,
-          "disks as text: %s", err);
+    CHECKF(rc == 0 && sa.ndisks == 2 && sa.disks[0].r == 0.05 && sa.disks[1].r == 0.1 && sa.disk_line[1] == 4,
+           "disks as text: %s", err);
 }
 
 static void test_errors(void)
@@ -378,33 +369,33 @@ static void test_set(void)
                            "figure.caption=x",
                            "video.preset=\"medium\"" };
     int rc = taxis_scene_load(&sa, path, sets, 8, err, sizeof err);
-    CHECK(rc == 0, "%s", err);
-    CHECK(sa.count == 200, "count %ld", sa.count);
-    CHECK(sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS), "layers %u", sa.layers);
-    CHECK(!sa.range_auto && sa.range_lo == 0 && sa.range_hi == 5, "range");
-    CHECK(sa.nmontage == 2 && sa.montage_steps[0] == 100 && sa.montage_steps[1] == 500, "steps");
-    CHECK(sa.ndisks == 2 && sa.disks[1].x == 0.2 && sa.disks[1].r == 0.1, "disks");
-    CHECK(sa.detection == 1, "detection");
-    CHECK(!strcmp(sa.caption, "x") && !strcmp(sa.preset, "medium"), "caption/preset");
-    CHECK(sa.key_line[1] == 0, "untouched key has line %d", sa.key_line[1]);
+    CHECKF(rc == 0, "%s", err);
+    CHECKF(sa.count == 200, "count %ld", sa.count);
+    CHECKF(sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS), "layers %u", sa.layers);
+    CHECKF(!sa.range_auto && sa.range_lo == 0 && sa.range_hi == 5, "range");
+    CHECKF(sa.nmontage == 2 && sa.montage_steps[0] == 100 && sa.montage_steps[1] == 500, "steps");
+    CHECKF(sa.ndisks == 2 && sa.disks[1].x == 0.2 && sa.disks[1].r == 0.1, "disks");
+    CHECKF(sa.detection == 1, "detection");
+    CHECKF(!strcmp(sa.caption, "x") && !strcmp(sa.preset, "medium"), "caption/preset");
+    CHECKF(sa.key_line[1] == 0, "untouched key has line %d", sa.key_line[1]);
 
     /* taxis_scene_set on its own; a rejected value leaves the scene alone. */
-    CHECK(taxis_scene_assign(&sa, "video.preset=\"medium\"", err, sizeof err) == 0 &&
-              !strcmp(sa.preset, "medium"),
-          "%s", err);
-    CHECK(taxis_scene_assign(&sa, "render.range=auto", err, sizeof err) == 0 && sa.range_auto, "%s", err);
-    CHECK(taxis_scene_assign(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
-    CHECK(taxis_scene_assign(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
-          "count=0 accepted");
-    CHECK(!strcmp(err, "--set: agents.count: must be in 1..1000000000, got 0"), "message '%s'", err);
-    CHECK(taxis_scene_assign(&sa, "agents.count", err, sizeof err) == -1, "no '='");
-    CHECK(strstr(err, "expected KEY=VALUE"), "%s", err);
+    CHECKF(taxis_scene_assign(&sa, "video.preset=\"medium\"", err, sizeof err) == 0 &&
+               !strcmp(sa.preset, "medium"),
+           "%s", err);
+    CHECKF(taxis_scene_assign(&sa, "render.range=auto", err, sizeof err) == 0 && sa.range_auto, "%s", err);
+    CHECKF(taxis_scene_assign(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
+    CHECKF(taxis_scene_assign(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
+           "count=0 accepted");
+    CHECKF(!strcmp(err, "--set: agents.count: must be in 1..1000000000, got 0"), "message '%s'", err);
+    CHECKF(taxis_scene_assign(&sa, "agents.count", err, sizeof err) == -1, "no '='");
+    CHECKF(strstr(err, "expected KEY=VALUE"), "%s", err);
 
     /* init_file from --set is relative to the cwd. */
     if (getcwd(cwd, sizeof cwd)) {
-        CHECK(taxis_scene_assign(&sa, "agents.init_file=data/x.csv", err, sizeof err) == 0, "%s", err);
+        CHECKF(taxis_scene_assign(&sa, "agents.init_file=data/x.csv", err, sizeof err) == 0, "%s", err);
         snprintf(want, sizeof want, "%s/data/x.csv", cwd);
-        CHECK(!strcmp(sa.init_file, want), "init_file %s, want %s", sa.init_file, want);
+        CHECKF(!strcmp(sa.init_file, want), "init_file %s, want %s", sa.init_file, want);
     }
 
     const char *s1[] = { "agents.count=0" };
@@ -473,7 +464,7 @@ static void test_get_set_every_key(void)
 {
     static struct taxis_scene a, b, d;
     char err[1024], v[1024], g[1024], g2[1024];
-    CHECK(taxis_scene_load(&d, NULL, NULL, 0, err, sizeof err) == 0, "%s", err);
+    CHECKF(taxis_scene_load(&d, NULL, NULL, 0, err, sizeof err) == 0, "%s", err);
     for (int i = 0; i < taxis_scene_nkeys; i++) {
         const struct taxis_key *k = &taxis_scene_keys[i];
         a = d;
@@ -481,29 +472,30 @@ static void test_get_set_every_key(void)
         other_value(k, v, sizeof v);
         if (k->type == K_RANGE) snprintf(v, sizeof v, "0.25,2");
         int rc = taxis_scene_set(&a, k->name, v, err, sizeof err);
-        CHECK(rc == TAXIS_OK, "%s = '%s': %s", k->name, v, err);
-        CHECK(taxis_scene_get(&a, k->name, g, sizeof g) == TAXIS_OK, "get %s", k->name);
-        CHECK(taxis_scene_set(&b, k->name, g, err, sizeof err) == TAXIS_OK, "%s = '%s': %s", k->name, g, err);
-        CHECK(taxis_scene_get(&b, k->name, g2, sizeof g2) == TAXIS_OK && !strcmp(g, g2), "%s: '%s' then '%s'",
-              k->name, g, g2);
-        CHECK(!memcmp(key_cfield(&a, k), key_cfield(&b, k), k->size), "%s: '%s' does not set back '%s'",
-              k->name, g, v);
-        CHECK(memcmp(key_cfield(&a, k), key_cfield(&d, k), k->size) || k->type == K_DISKS ||
-                  k->type == K_STEPS,
-              "%s: '%s' is the default", k->name, v);
+        CHECKF(rc == TAXIS_OK, "%s = '%s': %s", k->name, v, err);
+        CHECKF(taxis_scene_get(&a, k->name, g, sizeof g) == TAXIS_OK, "get %s", k->name);
+        CHECKF(taxis_scene_set(&b, k->name, g, err, sizeof err) == TAXIS_OK, "%s = '%s': %s", k->name, g,
+               err);
+        CHECKF(taxis_scene_get(&b, k->name, g2, sizeof g2) == TAXIS_OK && !strcmp(g, g2),
+               "%s: '%s' then '%s'", k->name, g, g2);
+        CHECKF(!memcmp(key_cfield(&a, k), key_cfield(&b, k), k->size), "%s: '%s' does not set back '%s'",
+               k->name, g, v);
+        CHECKF(memcmp(key_cfield(&a, k), key_cfield(&d, k), k->size) || k->type == K_DISKS ||
+                   k->type == K_STEPS,
+               "%s: '%s' is the default", k->name, v);
     }
     /* the list keys keep their count beside the values */
     a = d;
-    CHECK(taxis_scene_set(&a, "agents.disks", "0.1,-0.2,0.05;0,0,0.25", err, sizeof err) == TAXIS_OK &&
-              a.ndisks == 2 && a.disks[1].r == 0.25,
-          "disks: %s", err);
-    CHECK(taxis_scene_get(&a, "agents.disks", g, sizeof g) == TAXIS_OK &&
-              !strcmp(g, "0.1,-0.2,0.05;0.0,0.0,0.25"),
-          "disks '%s'", g);
-    CHECK(taxis_scene_set(&a, "figure.steps", "0,10,20", err, sizeof err) == TAXIS_OK && a.nmontage == 3,
-          "steps");
-    CHECK(taxis_scene_get(&a, "figure.steps", g, sizeof g) == TAXIS_OK && !strcmp(g, "0,10,20"), "steps '%s'",
-          g);
+    CHECKF(taxis_scene_set(&a, "agents.disks", "0.1,-0.2,0.05;0,0,0.25", err, sizeof err) == TAXIS_OK &&
+               a.ndisks == 2 && a.disks[1].r == 0.25,
+           "disks: %s", err);
+    CHECKF(taxis_scene_get(&a, "agents.disks", g, sizeof g) == TAXIS_OK &&
+               !strcmp(g, "0.1,-0.2,0.05;0.0,0.0,0.25"),
+           "disks '%s'", g);
+    CHECKF(taxis_scene_set(&a, "figure.steps", "0,10,20", err, sizeof err) == TAXIS_OK && a.nmontage == 3,
+           "steps");
+    CHECKF(taxis_scene_get(&a, "figure.steps", g, sizeof g) == TAXIS_OK && !strcmp(g, "0,10,20"),
+           "steps '%s'", g);
 }
 
 static void test_derived(void)
@@ -515,22 +507,22 @@ static void test_derived(void)
         struct taxis_scene v;
         struct taxis_view w;
         taxis_scene_defaults(&v);
-        CHECK(taxis_scene_view(&v, &w) == 0 && w.zoom == 1.0 && w.nv == 100, "view all");
+        CHECKF(taxis_scene_view(&v, &w) == 0 && w.zoom == 1.0 && w.nv == 100, "view all");
         v.view_all = 0;
         v.view_x = 0.254;
         v.view_y = 0.22;
         v.view_half = 0.013;
-        CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 3 && w.ix0 == 74 && w.iy0 == 71 &&
-                  fabs(w.cx - 0.255) < 1e-12 && fabs(w.cy - 0.225) < 1e-12 && fabs(w.half - 0.015) < 1e-12 &&
-                  fabs(w.zoom - 0.5 / 0.015) < 1e-9,
-              "view: nv %d from (%d, %d), centre (%g, %g), half %g", w.nv, w.ix0, w.iy0, w.cx, w.cy, w.half);
+        CHECKF(taxis_scene_view(&v, &w) == 1 && w.nv == 3 && w.ix0 == 74 && w.iy0 == 71 &&
+                   fabs(w.cx - 0.255) < 1e-12 && fabs(w.cy - 0.225) < 1e-12 && fabs(w.half - 0.015) < 1e-12 &&
+                   fabs(w.zoom - 0.5 / 0.015) < 1e-9,
+               "view: nv %d from (%d, %d), centre (%g, %g), half %g", w.nv, w.ix0, w.iy0, w.cx, w.cy, w.half);
         v.view_half = 0.02; /* an exact 4 patches */
-        CHECK(taxis_scene_view(&v, &w) == 1 && w.nv == 4 && w.ix0 == 73 && w.iy0 == 70, "view 4: %d", w.nv);
+        CHECKF(taxis_scene_view(&v, &w) == 1 && w.nv == 4 && w.ix0 == 73 && w.iy0 == 70, "view 4: %d", w.nv);
         v.view_x = -0.499; /* torus: the window passes the edge */
-        CHECK(taxis_scene_view(&v, &w) == 1 && w.ix0 == -2, "view at the edge: ix0 %d", w.ix0);
+        CHECKF(taxis_scene_view(&v, &w) == 1 && w.ix0 == -2, "view at the edge: ix0 %d", w.ix0);
         v.boundary = TAXIS_REFLECT;
-        CHECK(taxis_scene_view(&v, &w) == 1 && w.ix0 == 0 && fabs(w.cx + 0.48) < 1e-12,
-              "view at a wall: ix0 %d, cx %g", w.ix0, w.cx);
+        CHECKF(taxis_scene_view(&v, &w) == 1 && w.ix0 == 0 && fabs(w.cx + 0.48) < 1e-12,
+               "view at a wall: ix0 %d, cx %g", w.ix0, w.cx);
     }
     taxis_scene_defaults(&sa);
     sa.patches = 100;
@@ -538,32 +530,33 @@ static void test_derived(void)
     sa.dt = 1e-3;
     sa.signal_diffusivity = 0.2;
     /* Δ = 0.01; dt Ds / Δ² = 2, so k = 8 gives exactly 1/4. */
-    CHECK(fabs(taxis_scene_patch_size(&sa) - 0.01) < 1e-15, "patch size %g", taxis_scene_patch_size(&sa));
-    CHECK(taxis_scene_pde_substeps(&sa) == 8, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(fabs(taxis_scene_patch_size(&sa) - 0.01) < 1e-15, "patch size %g", taxis_scene_patch_size(&sa));
+    CHECKF(taxis_scene_pde_substeps(&sa) == 8, "k = %d", taxis_scene_pde_substeps(&sa));
     sa.signal_diffusivity = 0.2001;
-    CHECK(taxis_scene_pde_substeps(&sa) == 9, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(taxis_scene_pde_substeps(&sa) == 9, "k = %d", taxis_scene_pde_substeps(&sa));
     sa.signal_diffusivity = 0.01; /* r = 0.1: one step is enough */
-    CHECK(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
     sa.signal_diffusivity = 0;
-    CHECK(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
     sa.patches = 33; /* Δ = 1/33: r = 1e-3·0.2·1089 = 0.2178 -> k = 1 */
     sa.signal_diffusivity = 0.2;
-    CHECK(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
     sa.patches = 200; /* r = 8 -> k = 32 */
-    CHECK(taxis_scene_pde_substeps(&sa) == 32, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(taxis_scene_pde_substeps(&sa) == 32, "k = %d", taxis_scene_pde_substeps(&sa));
 
     /* θ = λρν + μρ′νn: defaults ν = 20, λ = 1, ρ = .3, ρ′ = .1. */
-    CHECK(fabs(taxis_scene_theta(&sa, 0) - 6.0) < 1e-12, "theta(0) %g", taxis_scene_theta(&sa, 0));
-    CHECK(fabs(taxis_scene_theta(&sa, 10) - 8.0) < 1e-12, "theta(10) %g", taxis_scene_theta(&sa, 10));
+    CHECKF(fabs(taxis_scene_theta(&sa, 0) - 6.0) < 1e-12, "theta(0) %g", taxis_scene_theta(&sa, 0));
+    CHECKF(fabs(taxis_scene_theta(&sa, 10) - 8.0) < 1e-12, "theta(10) %g", taxis_scene_theta(&sa, 10));
     sa.learning = 0;
-    CHECK(fabs(taxis_scene_theta(&sa, 10) - 6.0) < 1e-12, "theta no learning %g", taxis_scene_theta(&sa, 10));
+    CHECKF(fabs(taxis_scene_theta(&sa, 10) - 6.0) < 1e-12, "theta no learning %g",
+           taxis_scene_theta(&sa, 10));
 
     /* Zone radius: N = 2500 in the unit square, ν = 20: sqrt(20/(π 2500)). */
     double r = sqrt(20.0 / (3.14159265358979323846 * 2500.0));
-    CHECK(fabs(taxis_scene_expected_zone_radius(&sa) - r) < 1e-12, "zone %g vs %g",
-          taxis_scene_expected_zone_radius(&sa), r);
+    CHECKF(fabs(taxis_scene_expected_zone_radius(&sa) - r) < 1e-12, "zone %g vs %g",
+           taxis_scene_expected_zone_radius(&sa), r);
     sa.h_min = 0.12;
-    CHECK(taxis_scene_expected_zone_radius(&sa) == 0.12, "zone with h_min");
+    CHECKF(taxis_scene_expected_zone_radius(&sa) == 0.12, "zone with h_min");
 }
 
 int main(void)
@@ -580,8 +573,8 @@ int main(void)
     test_set();
     test_get_set_every_key();
     test_derived();
-    if (failures) {
-        fprintf(stderr, "test_scene: %d failed (files kept in %s)\n", failures, dir);
+    if (check_failures) {
+        fprintf(stderr, "test_scene: %d failed (files kept in %s)\n", check_failures, dir);
         return 1;
     }
     for (int i = 0; i < nwritten; i++) {

@@ -18,21 +18,11 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "check.h"
+
 #define N_FRAMES 45
 #define FPS 30
 #define SQ 16 /* side of the moving square */
-
-static int failures;
-
-#define CHECK(cond, ...)                                                             \
-    do {                                                                             \
-        if (!(cond)) {                                                               \
-            fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
-            fprintf(stderr, __VA_ARGS__);                                            \
-            fputc('\n', stderr);                                                     \
-            failures++;                                                              \
-        }                                                                            \
-    } while (0)
 
 /* ---- synthetic frames: pure red background, white square moving diagonally */
 
@@ -218,7 +208,7 @@ static int write_movie(const char *path, const struct taxis_video_params *p, int
             return -1;
         }
     }
-    CHECK(taxis_video_frames(v) == n, "frames %ld", taxis_video_frames(v));
+    CHECKF(taxis_video_frames(v) == n, "frames %ld", taxis_video_frames(v));
     free(rgba);
     if (taxis_video_close(v, err, sizeof err) < 0) {
         fprintf(stderr, "%s: close: %s\n", path, err);
@@ -235,16 +225,16 @@ static void encode_one(const char *dir, int w, int h)
         .width = w, .height = h, .fps = FPS, .crf = 20, .preset = "veryfast", .codec = "libx264"
     };
     if (write_movie(path, &p, N_FRAMES, note, sizeof note, codec, sizeof codec) < 0) {
-        failures++;
+        check_failures++;
         return;
     }
-    CHECK(strcmp(codec, "libx264") == 0, "codec %s", codec);
-    CHECK(note[0] == '\0', "unexpected note: %s", note);
+    CHECKF(strcmp(codec, "libx264") == 0, "codec %s", codec);
+    CHECKF(note[0] == '\0', "unexpected note: %s", note);
 
     struct luma_check lc = { .w = w, .h = h };
     struct decoded d;
     if (decode_file(path, &d, check_luma, &lc) < 0) {
-        failures++;
+        check_failures++;
         return;
     }
     int ew = (w + 1) & ~1, eh = (h + 1) & ~1;
@@ -252,20 +242,20 @@ static void encode_one(const char *dir, int w, int h)
            d.frames, d.width, d.height, avcodec_get_name(d.codec),
            av_get_pix_fmt_name(d.pix_fmt) ? av_get_pix_fmt_name(d.pix_fmt) : "?", d.duration_s, lc.sq_min,
            lc.bg_min, lc.bg_max);
-    CHECK(d.frames == N_FRAMES, "decoded %d frames", d.frames);
-    CHECK(d.width == ew && d.height == eh, "size %dx%d, want %dx%d", d.width, d.height, ew, eh);
-    CHECK(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
-    CHECK(d.pix_fmt == AV_PIX_FMT_YUV420P, "pixel format %d", d.pix_fmt);
-    CHECK(d.colorspace == AVCOL_SPC_BT709, "colorspace %d", d.colorspace);
-    CHECK(d.color_primaries == AVCOL_PRI_BT709, "primaries %d", d.color_primaries);
-    CHECK(d.color_range == AVCOL_RANGE_MPEG, "range %d", d.color_range);
-    CHECK(d.decode_errors == 0 && d.read_error == 0, "%d decode errors, read error %d", d.decode_errors,
-          d.read_error);
-    CHECK(fabs(d.duration_s - (double)N_FRAMES / FPS) < 1e-6, "duration %.6f s", d.duration_s);
-    CHECK(lc.bad_square == 0, "%d frames with a dark square (min Y %.1f)", lc.bad_square, lc.sq_min);
-    CHECK(lc.bad_bg == 0, "%d frames with background Y off BT.709 red (%.1f..%.1f)", lc.bad_bg, lc.bg_min,
-          lc.bg_max);
-    CHECK(lc.bad_pad == 0, "%d padded edges differ from their neighbour", lc.bad_pad);
+    CHECKF(d.frames == N_FRAMES, "decoded %d frames", d.frames);
+    CHECKF(d.width == ew && d.height == eh, "size %dx%d, want %dx%d", d.width, d.height, ew, eh);
+    CHECKF(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
+    CHECKF(d.pix_fmt == AV_PIX_FMT_YUV420P, "pixel format %d", d.pix_fmt);
+    CHECKF(d.colorspace == AVCOL_SPC_BT709, "colorspace %d", d.colorspace);
+    CHECKF(d.color_primaries == AVCOL_PRI_BT709, "primaries %d", d.color_primaries);
+    CHECKF(d.color_range == AVCOL_RANGE_MPEG, "range %d", d.color_range);
+    CHECKF(d.decode_errors == 0 && d.read_error == 0, "%d decode errors, read error %d", d.decode_errors,
+           d.read_error);
+    CHECKF(fabs(d.duration_s - (double)N_FRAMES / FPS) < 1e-6, "duration %.6f s", d.duration_s);
+    CHECKF(lc.bad_square == 0, "%d frames with a dark square (min Y %.1f)", lc.bad_square, lc.sq_min);
+    CHECKF(lc.bad_bg == 0, "%d frames with background Y off BT.709 red (%.1f..%.1f)", lc.bad_bg, lc.bg_min,
+           lc.bg_max);
+    CHECKF(lc.bad_pad == 0, "%d padded edges differ from their neighbour", lc.bad_pad);
 }
 
 static void case_encode(const char *dir)
@@ -293,13 +283,13 @@ static void case_kill(const char *dir, const char *writer)
     int fd[2];
     if (pipe(fd) < 0) {
         perror("pipe");
-        failures++;
+        check_failures++;
         return;
     }
     pid_t pid = fork();
     if (pid < 0) {
         perror("fork");
-        failures++;
+        check_failures++;
         return;
     }
     if (pid == 0) {
@@ -321,12 +311,12 @@ static void case_kill(const char *dir, const char *writer)
     int wst;
     waitpid(pid, &wst, 0);
     fclose(out);
-    CHECK(WIFSIGNALED(wst) && WTERMSIG(wst) == SIGKILL, "writer did not die of SIGKILL (status %d)", wst);
-    CHECK(packets >= want, "writer reached only %ld packets (%ld frames)", packets, frames);
+    CHECKF(WIFSIGNALED(wst) && WTERMSIG(wst) == SIGKILL, "writer did not die of SIGKILL (status %d)", wst);
+    CHECKF(packets >= want, "writer reached only %ld packets (%ld frames)", packets, frames);
 
     struct decoded d;
     if (decode_file(path, &d, NULL, NULL) < 0) {
-        failures++;
+        check_failures++;
         return;
     }
     char eb[AV_ERROR_MAX_STRING_SIZE];
@@ -336,9 +326,9 @@ static void case_kill(const char *dir, const char *writer)
            d.read_error ? averr(d.read_error, eb) : "none");
     /* Fragments close on each keyframe (1 s GOP): with >= 2.5 s muxed, the
      * first two seconds are in closed fragments. */
-    CHECK(d.frames >= 2 * FPS, "only %d frames decodable", d.frames);
-    CHECK(d.decode_errors == 0, "%d decode errors", d.decode_errors);
-    CHECK(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
+    CHECKF(d.frames >= 2 * FPS, "only %d frames decodable", d.frames);
+    CHECKF(d.decode_errors == 0, "%d decode errors", d.decode_errors);
+    CHECKF(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
 }
 
 /* ---- case: encoder fallback ---------------------------------------------- */
@@ -349,21 +339,21 @@ static void case_fallback(const char *dir)
     snprintf(path, sizeof path, "%s/fallback.mp4", dir);
     struct taxis_video_params p = { .width = 64, .height = 48, .fps = FPS, .codec = "nosuchcodec" };
     if (write_movie(path, &p, N_FRAMES, note, sizeof note, codec, sizeof codec) < 0) {
-        failures++;
+        check_failures++;
         return;
     }
     printf("fallback: encoder %s; note: %s\n", codec, note);
-    CHECK(strcmp(codec, "nosuchcodec") != 0 && codec[0], "codec '%s'", codec);
-    CHECK(strstr(note, "nosuchcodec") && strstr(note, codec), "note '%s'", note);
+    CHECKF(strcmp(codec, "nosuchcodec") != 0 && codec[0], "codec '%s'", codec);
+    CHECKF(strstr(note, "nosuchcodec") && strstr(note, codec), "note '%s'", note);
     struct decoded d;
     if (decode_file(path, &d, NULL, NULL) < 0) {
-        failures++;
+        check_failures++;
         return;
     }
-    CHECK(d.frames == N_FRAMES, "decoded %d frames", d.frames);
-    CHECK(d.decode_errors == 0 && d.read_error == 0, "decode errors");
+    CHECKF(d.frames == N_FRAMES, "decoded %d frames", d.frames);
+    CHECKF(d.decode_errors == 0 && d.read_error == 0, "decode errors");
     if (strcmp(codec, "libx264") == 0 || strcmp(codec, "libopenh264") == 0)
-        CHECK(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
+        CHECKF(d.codec == AV_CODEC_ID_H264, "codec %s", avcodec_get_name(d.codec));
 }
 
 /* ---- case: errors are reported, not crashes ------------------------------- */
@@ -373,41 +363,41 @@ static void case_errors(const char *dir)
     char err[512] = "", path[1024];
     struct taxis_video_params p = { .width = 64, .height = 48, .fps = 0 };
     snprintf(path, sizeof path, "%s/errors.mp4", dir);
-    CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "fps 0 accepted");
+    CHECKF(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "fps 0 accepted");
     printf("fps 0: %s\n", err);
 
     p.fps = FPS;
     err[0] = '\0';
-    CHECK(taxis_video_open("/nonexistent-dir/x.mp4", &p, NULL, 0, err, sizeof err) == NULL &&
-              strstr(err, "/nonexistent-dir/x.mp4"),
-          "bad directory: '%s'", err);
+    CHECKF(taxis_video_open("/nonexistent-dir/x.mp4", &p, NULL, 0, err, sizeof err) == NULL &&
+               strstr(err, "/nonexistent-dir/x.mp4"),
+           "bad directory: '%s'", err);
     printf("bad directory: %s\n", err);
 
     err[0] = '\0';
     snprintf(path, sizeof path, "%s/errors.nosuchcontainer", dir);
-    CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "bad container");
+    CHECKF(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "bad container");
     printf("bad container: %s\n", err);
 
     snprintf(path, sizeof path, "%s/errors.mp4", dir);
     p.preset = "bogus";
     err[0] = '\0';
-    CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && strstr(err, "bogus"),
-          "bad preset: '%s'", err);
+    CHECKF(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && strstr(err, "bogus"),
+           "bad preset: '%s'", err);
     printf("bad preset: %s\n", err);
     p.preset = NULL;
     p.crf = 60;
     err[0] = '\0';
-    CHECK(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "crf 60 accepted");
+    CHECKF(taxis_video_open(path, &p, NULL, 0, err, sizeof err) == NULL && err[0], "crf 60 accepted");
     printf("crf 60: %s\n", err);
     p.crf = 0;
 
-    CHECK(taxis_video_close(NULL, err, sizeof err) == 0, "close(NULL)");
+    CHECKF(taxis_video_close(NULL, err, sizeof err) == 0, "close(NULL)");
 
     /* Open then close at once: an empty but valid movie. */
     snprintf(path, sizeof path, "%s/empty.mp4", dir);
     struct taxis_video *v = taxis_video_open(path, &p, NULL, 0, err, sizeof err);
-    CHECK(v != NULL, "open: %s", err);
-    CHECK(taxis_video_close(v, err, sizeof err) == 0, "close empty: %s", err);
+    CHECKF(v != NULL, "open: %s", err);
+    CHECKF(taxis_video_close(v, err, sizeof err) == 0, "close empty: %s", err);
 }
 
 int main(int argc, char **argv)
@@ -425,7 +415,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "test_video: unknown case '%s'\n", c);
         return 2;
     }
-    if (failures) fprintf(stderr, "test_video %s: %d failure(s)\n", c, failures);
+    if (check_failures) fprintf(stderr, "test_video %s: %d failure(s)\n", c, check_failures);
     else printf("test_video %s: ok\n", c);
-    return failures ? 1 : 0;
+    return check_failures ? 1 : 0;
 }

@@ -9,16 +9,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "media/video.h"
+#include "check.h"
 
-static int failures = 0;
-#define CHECK(c)                                                                  \
-    do {                                                                          \
-        if (!(c)) {                                                               \
-            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #c); \
-            failures++;                                                           \
-        }                                                                         \
-    } while (0)
+#include "media/video.h"
 
 enum { W = 64, H = 48, FPS = 10 };
 
@@ -100,6 +93,6 @@ int main(int argc, char **argv)
     fprintf(stderr, "straight %ld bytes, resumed %ld bytes\n", nx, ny);
     free(x);
     free(y);
-    if (!failures) printf("test_video_resume: all checks passed\n");
-    return failures ? 1 : 0;
+    if (!check_failures) printf("test_video_resume: all checks passed\n");
+    return check_failures ? 1 : 0;
 }
