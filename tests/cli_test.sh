@@ -112,6 +112,16 @@ threads)
   for f in particles/000008.csv links/000008.csv series.csv; do
     cmp -s "$T/big1/$f" "$T/big2/$f" || fail "5000 agents: $f differs between 1 and 2 threads"
   done
+  # the zone maximum and similar pairs (docs/MODEL.md 6) the same for any thread count
+  for t in 1 2; do
+    "$TAXIS" run "$T/small.yaml" --out "$T/zone$t" --threads $t --quiet --set render.enabled=false \
+        --set agents.count=5000 --set agents.mass=0.0002 --set agents.h_min=0.06 --set time.steps=8 \
+        --set output.dump_every=8 --set detection.similarity=zone --set detection.pairs=similar ||
+      fail "zone reading, $t threads"
+  done
+  for f in particles/000008.csv links/000008.csv series.csv; do
+    cmp -s "$T/zone1/$f" "$T/zone2/$f" || fail "zone reading: $f differs between 1 and 2 threads"
+  done
   # the plain loops give the bits of the AVX2 and AVX-512 ones (those the
   # CPU has: big2 ran the fastest); tests/isa_check.sh compares frames too
   for v in plain avx2; do

@@ -68,6 +68,7 @@ run_case walls --set domain.boundary=reflect --set signal.scheme=pde --set signa
   --set detection.zone_rule=min --set detection.threshold_count=zone
 run_case kernels --set agents.kernel=wendland --set agents.diffusion_kernel=spiky \
   --set render.layers=density,links,particles,overlays --set render.particle_color=density
+run_case reading --set detection.similarity=zone --set detection.pairs=similar --set agents.h_min=0.06
 run_case tiny --set agents.h_min=0 --set signal.patches=8 --set agents.count=2500
 
 if [ $fails -eq 0 ]; then rm -rf "$T"; echo "isa_check: ok"; exit 0; fi

@@ -445,20 +445,51 @@ static void breathe(struct world *w, long step)
     }
 }
 
-static void test_weights(int learning, enum taxis_zone_rule rule)
+/* The reading of docs/MODEL.md 6 a test checks against: S_ij's denominator
+ * (detection.similarity) and the pairs that count (detection.pairs). */
+struct reading {
+    enum taxis_similarity similarity;
+    enum taxis_pairs pairs;
+};
+static const struct reading PAPER = { TAXIS_SIMILARITY_GLOBAL, TAXIS_PAIRS_ALL };
+
+/* M_i: the largest u of i and zone(i), by brute force. */
+static double zone_max_of(const struct world *w, size_t i)
+{
+    double m = w->u[i];
+    for (size_t k = w->start[i]; k < w->start[i + 1]; k++)
+        if (w->u[w->nbr[k]] > m) m = w->u[w->nbr[k]];
+    return m;
+}
+
+/* Whether the pair counts under reading r: |u_i - u_j| <= rho max(u_i, u_j)
+ * with pairs = similar (rho = 0.3, the scene default). */
+static int pair_counts(const struct world *w, struct reading r, size_t i, size_t j)
+{
+    const double ui = w->u[i], uj = w->u[j];
+    return r.pairs == TAXIS_PAIRS_ALL || fabs(ui - uj) <= 0.3 * (ui > uj ? ui : uj);
+}
+
+static void test_weights(int learning, enum taxis_zone_rule rule, struct reading r)
 {
     struct world w;
     struct taxis_scene s;
     two_blobs(&w, 0);
     scene_for(&s, learning, 4);
     s.zone_rule = rule;
+    s.similarity = r.similarity;
+    s.pairs = r.pairs;
+    const int zone = r.similarity == TAXIS_SIMILARITY_ZONE;
     struct taxis_detect *d = create(&s, w.n);
     struct linkset prev = { 0 }, cur = { 0 };
     int bad_input = 0, bad_set = 0, bad_w = 0;
+    size_t unlike = 0; /* pairs in zone, both active, not similar */
+    double *zmax = malloc(w.n * sizeof *zmax);
     for (long step = 0; step < 25; step++) {
         breathe(&w, step);
         world_zone(&w);
         double umax = umax_of(&w);
+        for (size_t i = 0; i < w.n; i++) zmax[i] = zone ? zone_max_of(&w, i) : umax;
         double mu = learning && step > 4 ? 1.0 / (double)(step - 4) : 0.0;
         CHECKF(taxis_detect_update(d, &w.z, step) == 0, "update");
         linkset_take(&cur, d);
@@ -467,7 +498,7 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
             double ss = 0, sp = 0;
             for (size_t k = w.start[i]; k < w.start[i + 1]; k++) {
                 size_t j = (size_t)w.nbr[k];
-                ss += sim_ij(&w, i, j, umax);
+                if (pair_counts(&w, r, i, j)) ss += sim_ij(&w, i, j, zmax[i]);
                 sp += i < j ? linkset_weight(&prev, (int)i, (int)j) : linkset_weight(&prev, (int)j, (int)i);
             }
             double want = ss + mu * sp;
@@ -479,12 +510,15 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
             for (size_t j = i + 1; j < w.n; j++) {
                 int zi = in_zone(&w, i, j), zj = in_zone(&w, j, i);
                 int pair = rule == TAXIS_ZONE_MIN ? zi && zj : zi || zj;
-                int want = step >= 4 && pair && e[i] && e[j];
+                int counts = pair_counts(&w, r, i, j);
+                unlike += step >= 4 && pair && e[i] && e[j] && !counts;
+                int want = step >= 4 && pair && e[i] && e[j] && counts;
                 double got = linkset_weight(&cur, (int)i, (int)j);
                 bad_set += want != (got > 0);
                 if (!want) continue;
                 expect_links++;
-                double ww = sim_ij(&w, i, j, umax) + (learning ? linkset_weight(&prev, (int)i, (int)j) : 0);
+                double m = zmax[i] > zmax[j] ? zmax[i] : zmax[j];
+                double ww = sim_ij(&w, i, j, m) + (learning ? linkset_weight(&prev, (int)i, (int)j) : 0);
                 bad_w += fabs(got - ww) > 1e-12 * ww;
                 bad_w += fabs(taxis_detect_link_weight(d, (int)j, (int)i) - got) != 0;
             }
@@ -493,12 +527,104 @@ static void test_weights(int learning, enum taxis_zone_rule rule)
         prev = cur;
         cur = t;
     }
-    CHECKF(bad_input == 0, "learning %d rule %d: %d inputs or states off", learning, rule, bad_input);
-    CHECKF(bad_set == 0, "learning %d rule %d: %d pairs linked wrongly", learning, rule, bad_set);
-    CHECKF(bad_w == 0, "learning %d rule %d: %d link weights off", learning, rule, bad_w);
-    CHECKF(prev.n > 500, "only %zu links", prev.n);
+    CHECKF(bad_input == 0, "learning %d rule %d reading %d/%d: %d inputs or states off", learning, rule,
+           r.similarity, r.pairs, bad_input);
+    CHECKF(bad_set == 0, "learning %d rule %d reading %d/%d: %d pairs linked wrongly", learning, rule,
+           r.similarity, r.pairs, bad_set);
+    CHECKF(bad_w == 0, "learning %d rule %d reading %d/%d: %d link weights off", learning, rule, r.similarity,
+           r.pairs, bad_w);
+    CHECKF(prev.n > 300, "reading %d/%d: only %zu links", r.similarity, r.pairs, prev.n);
+    /* the similar reading is tried where it has something to leave out */
+    CHECKF(r.pairs == TAXIS_PAIRS_ALL || unlike > 100, "only %zu active pairs of unlike densities", unlike);
+    free(zmax);
     linkset_free(&prev);
     linkset_free(&cur);
+    taxis_detect_free(d);
+    world_free(&w);
+}
+
+/* A disc of 120 agents (radius 0.03) and one stray 0.045 from its centre,
+ * zones of h_min = 0.06 and no other agent: the stray's zone holds about
+ * 40 members, its density is a fraction of theirs (checked below 0.5). With
+ * detection.pairs = all it scores the members as similar, passes theta and
+ * links to them; with similar no pair of its zone counts, it stays inactive
+ * and unlinked while the disc is one structure either way. */
+static void test_stray(enum taxis_pairs pairs)
+{
+    enum { NDISC = 120 };
+    struct world w;
+    struct taxis_scene s;
+    rng_state = 2463534242ull;
+    world_init(&w, NDISC + 1, 20);
+    w.h_min = 0.06;
+    for (size_t k = 0; k < NDISC; k++) { /* uniform in the disc, by a sunflower spiral */
+        double r = 0.03 * sqrt(((double)k + 0.5) / NDISC), t = (double)k * PI * (3 - sqrt(5.0));
+        w.x[k] = r * cos(t);
+        w.y[k] = r * sin(t);
+    }
+    const size_t stray = NDISC;
+    w.x[stray] = 0.045;
+    w.y[stray] = 0;
+    scene_for(&s, 1, 0);
+    s.pairs = pairs;
+    struct taxis_detect *d = create(&s, w.n);
+    for (long step = 0; step < 5; step++) update(d, &w, step);
+    double disc_min = 1e300;
+    for (size_t k = 0; k < NDISC; k++) disc_min = w.u[k] < disc_min ? w.u[k] : disc_min;
+    CHECKF(w.u[stray] < 0.5 * disc_min && w.start[stray + 1] - w.start[stray] > 30,
+           "the stray: u %g against the disc's least %g, %zu in its zone", w.u[stray], disc_min,
+           w.start[stray + 1] - w.start[stray]);
+    const int *of = taxis_detect_structure_of(d);
+    int stray_links = 0, outside = 0;
+    for (size_t k = 0; k < NDISC; k++) {
+        stray_links += taxis_detect_link_weight(d, (int)stray, (int)k) > 0;
+        outside += of[k] != of[0] || of[k] < 0;
+    }
+    CHECKF(taxis_detect_structure_count(d) == 1 && outside == 0, "pairs %d: %zu structures, %d members out",
+           pairs, taxis_detect_structure_count(d), outside);
+    if (pairs == TAXIS_PAIRS_SIMILAR)
+        CHECKF(stray_links == 0 && of[stray] == -1 && !taxis_detect_states(d)[stray],
+               "pairs similar: the stray has %d links, state %d, structure %d", stray_links,
+               taxis_detect_states(d)[stray], of[stray]);
+    else
+        CHECKF(stray_links > 30 && of[stray] == of[0], "pairs all: the stray has %d links, structure %d",
+               stray_links, of[stray]);
+    taxis_detect_free(d);
+    world_free(&w);
+}
+
+/* Two blobs of 60 agents, nothing else: A as two_blobs lays it out (sigma
+ * 0.02), B three times wider (sigma 0.06), so about 9 times less dense.
+ * With the global maximum B's members score S_ij ~ 0.1 against A's peak,
+ * their sums stay far below theta = 6 and only A is a structure; with the
+ * zone maximum each agent is measured against its own zone, S_ij ~ 1 in
+ * both blobs, and both are structures, exactly the blobs' agents. */
+static void test_zone_maximum(enum taxis_similarity similarity)
+{
+    struct world w;
+    struct taxis_scene s;
+    rng_state = 88172645463325252ull;
+    world_init(&w, 2 * NBLOB, 20);
+    place_blob(&w, 0, NBLOB, BLOB_X[0], BLOB_Y[0]);
+    place_blob(&w, NBLOB, NBLOB, 0, 0.2);
+    for (size_t k = NBLOB; k < 2 * NBLOB; k++) {
+        w.x[k] *= 3;
+        w.y[k] = 0.2 + 3 * (w.y[k] - 0.2);
+    }
+    scene_for(&s, 1, 0);
+    s.similarity = similarity;
+    struct taxis_detect *d = create(&s, w.n);
+    for (long step = 0; step < 5; step++) update(d, &w, step);
+    const int *of = taxis_detect_structure_of(d);
+    const int zone = similarity == TAXIS_SIMILARITY_ZONE;
+    CHECKF(taxis_detect_structure_count(d) == (size_t)(zone ? 2 : 1), "similarity %d: %zu structures",
+           similarity, taxis_detect_structure_count(d));
+    int wrong = 0;
+    for (size_t i = 0; i < w.n; i++) {
+        const int want = i < NBLOB ? of[0] : zone ? of[NBLOB] : -1;
+        wrong += of[i] != want || (i >= NBLOB && zone && of[NBLOB] == of[0]);
+    }
+    CHECKF(of[0] >= 0 && wrong == 0, "similarity %d: %d agents in the wrong structure", similarity, wrong);
     taxis_detect_free(d);
     world_free(&w);
 }
@@ -729,9 +855,16 @@ int main(void)
     check_margins();
     test_two_blobs();
     test_theta();
-    test_weights(1, TAXIS_ZONE_MAX);
-    test_weights(0, TAXIS_ZONE_MAX);
-    test_weights(1, TAXIS_ZONE_MIN);
+    test_weights(1, TAXIS_ZONE_MAX, PAPER);
+    test_weights(0, TAXIS_ZONE_MAX, PAPER);
+    test_weights(1, TAXIS_ZONE_MIN, PAPER);
+    test_weights(1, TAXIS_ZONE_MAX, (struct reading){ TAXIS_SIMILARITY_ZONE, TAXIS_PAIRS_ALL });
+    test_weights(1, TAXIS_ZONE_MAX, (struct reading){ TAXIS_SIMILARITY_GLOBAL, TAXIS_PAIRS_SIMILAR });
+    test_weights(0, TAXIS_ZONE_MIN, (struct reading){ TAXIS_SIMILARITY_ZONE, TAXIS_PAIRS_SIMILAR });
+    test_stray(TAXIS_PAIRS_ALL);
+    test_stray(TAXIS_PAIRS_SIMILAR);
+    test_zone_maximum(TAXIS_SIMILARITY_GLOBAL);
+    test_zone_maximum(TAXIS_SIMILARITY_ZONE);
     test_static_weight();
     test_move_apart();
     test_early_late();

@@ -19,6 +19,12 @@ enum taxis_threshold_count { TAXIS_THRESHOLD_NU = 0, TAXIS_THRESHOLD_ZONE };
 /* detection.zone_rule: a pair is within each other's zone when |xi - xj| <=
  * max(hi, hj) (max) or min(hi, hj) (min). */
 enum taxis_zone_rule { TAXIS_ZONE_MAX = 0, TAXIS_ZONE_MIN };
+/* detection.similarity: S_ij's denominator is the largest density of all
+ * agents (global), or M_i, the largest of agent i and its zone (zone). */
+enum taxis_similarity { TAXIS_SIMILARITY_GLOBAL = 0, TAXIS_SIMILARITY_ZONE };
+/* detection.pairs: every pair of a zone counts in the input and may link
+ * (all), or only those with |u_i - u_j| <= rho max(u_i, u_j) (similar). */
+enum taxis_pairs { TAXIS_PAIRS_ALL = 0, TAXIS_PAIRS_SIMILAR };
 
 /* What detection is told (docs/MODEL.md section 6): a scene's detection
  * keys and the two others it reads; taxis_scene_detect_params fills it
@@ -30,6 +36,8 @@ struct taxis_detect_params {
     int nu;                                     /* agents.neighbours: c in theta (>= 0) */
     enum taxis_threshold_count threshold_count; /* detection.threshold_count */
     enum taxis_zone_rule zone_rule;             /* detection.zone_rule */
+    enum taxis_similarity similarity;           /* detection.similarity */
+    enum taxis_pairs pairs;                     /* detection.pairs */
     int patches;                                /* signal.patches P (>= 1): a structure's area in cells */
 };
 

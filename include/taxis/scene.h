@@ -81,6 +81,8 @@ struct taxis_scene {
     double rho_prime;                           /* detection.rho_prime = 0.1 */
     enum taxis_threshold_count threshold_count; /* detection.threshold_count = nu */
     enum taxis_zone_rule zone_rule;             /* detection.zone_rule = max (|xi-xj| <= max(hi,hj)) */
+    enum taxis_similarity similarity;           /* detection.similarity = global (max u of all) */
+    enum taxis_pairs pairs;                     /* detection.pairs = all (or similar densities only) */
 
     /* time */
     double dt;                        /* time.dt = 1e-3 */

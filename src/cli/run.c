@@ -819,6 +819,13 @@ int taxis_info(const struct taxis_run_args *a)
         printf("# signal deposit pde: s_p += dt alpha (mass on p) / vol_p (a patch density)\n");
     }
     if (s.detection) {
+        printf("# detection reading                similarity %s (S_ij over %s), pairs %s (%s)\n",
+               s.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
+               s.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
+                                                     : "max u of all",
+               s.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
+               s.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
+                                              : "every pair of a zone");
         printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));
         if (s.learning)
             printf("# threshold theta while learning   %.6g (nu (lambda rho + rho'))\n",

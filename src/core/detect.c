@@ -26,6 +26,12 @@
  *   n = 0), and the links left by step t-1.
  * - Threshold. theta = lambda rho c + mu rho' c n with c = nu, or with
  *   threshold_count = zone c = n_i, agent i's own count of others in its zone.
+ * - Similarity and pairs (detection.similarity, detection.pairs). S_ij is
+ *   over the largest u of all agents, or (zone) over M_i, the largest of i
+ *   and zone(i), in I_i, and over max(M_i, M_j) in a link's R so that both
+ *   ends give the same weight. With pairs = similar only pairs with
+ *   |u_i - u_j| <= rho max(u_i, u_j) count in I_i's similarity sum and may
+ *   link; the linked sum of I_i is over the links as they are.
  *
  * Zone lists come in any order (the search's): nothing here depends on it
  * but the rounding of the similarity sum, taken in list order, which is the
@@ -68,12 +74,15 @@ struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, si
     d->nu = p->nu;
     d->threshold_count = p->threshold_count;
     d->zone_rule = p->zone_rule;
+    d->similarity = p->similarity;
+    d->pairs = p->pairs;
     d->patches = p->patches;
     d->sort_ids = taxis_detect_sort_ids_by_isa[taxis_isa()];
     size_t half = n / 2 + 1; /* a structure has >= 2 members */
     d->state = xcalloc(n, sizeof *d->state);
     d->input = xcalloc(n, sizeof *d->input);
     d->theta_i = xcalloc(n, sizeof *d->theta_i);
+    d->zone_max = xcalloc(n, sizeof *d->zone_max);
     d->link_start = xcalloc(n + 1, sizeof *d->link_start);
     d->next_start = xcalloc(n + 1, sizeof *d->next_start);
     d->own_count = xcalloc(n, sizeof *d->own_count);
@@ -101,11 +110,11 @@ struct taxis_detect *taxis_detect_create(const struct taxis_detect_params *p, si
     d->prev_sidx = xcalloc(n, sizeof *d->prev_sidx);
     d->rank = xcalloc(half, sizeof *d->rank);
     d->ev = xcalloc(2 * half, sizeof *d->ev);
-    if (!d->state || !d->input || !d->theta_i || !d->link_start || !d->next_start || !d->own_count ||
-        !d->parent || !d->comp || !d->comp_start || !d->member || !d->trig || !d->patch_stamp || !d->stamp ||
-        !d->st || !d->structure_of || !d->comp_id || !d->comp_continued || !d->best_prev || !d->best_count ||
-        !d->tally || !d->touched || !d->claim || !d->pbest_comp || !d->pbest_count || !d->prev ||
-        !d->prev_sidx || !d->rank || !d->ev)
+    if (!d->state || !d->input || !d->theta_i || !d->zone_max || !d->link_start || !d->next_start ||
+        !d->own_count || !d->parent || !d->comp || !d->comp_start || !d->member || !d->trig ||
+        !d->patch_stamp || !d->stamp || !d->st || !d->structure_of || !d->comp_id || !d->comp_continued ||
+        !d->best_prev || !d->best_count || !d->tally || !d->touched || !d->claim || !d->pbest_comp ||
+        !d->pbest_count || !d->prev || !d->prev_sidx || !d->rank || !d->ev)
         goto oom;
     for (size_t i = 0; i < n; i++) {
         d->structure_of[i] = -1;
@@ -127,6 +136,7 @@ void taxis_detect_free(struct taxis_detect *d)
     free(d->state);
     free(d->input);
     free(d->theta_i);
+    free(d->zone_max);
     free(d->link_start);
     free(d->link_j);
     free(d->link_w);
@@ -175,9 +185,54 @@ static inline size_t find_link(const int *lj, size_t b, size_t e, int j)
     return lo < e && lj[lo] == j ? lo : e;
 }
 
+/* Zone maximum, docs/MODEL.md 6 (detection.similarity = zone): M_i, the
+ * largest density of agent i and the agents of zone(i); an agent alone in
+ * its zone is its own maximum. */
+static void zone_maxima(struct taxis_detect *d, const struct taxis_zone_view *z)
+{
+    const long n = (long)d->n;
+#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+    for (long i = 0; i < n; i++) {
+        double m = z->u[i];
+        for (size_t k = z->nbr_start[i], e = zone_end(z, i); k < e; k++) {
+            const double uj = z->u[z->nbr[k]];
+            m = uj > m ? uj : m;
+        }
+        d->zone_max[i] = m;
+    }
+}
+
+/* The similarity sum of agent i's input over the pairs that count: n_i,
+ * the pairs' count, and sum u_j over them; with detection.pairs = all every
+ * agent of zone(i), with similar those of similar density. */
+static inline double zone_density_sum(const struct taxis_detect *d, const struct taxis_zone_view *z, long i,
+                                      size_t *count)
+{
+    const size_t b = z->nbr_start[i], e = zone_end(z, i);
+    double sum_u = 0;
+    if (d->pairs == TAXIS_PAIRS_SIMILAR) {
+        const double ui = z->u[i], rho = d->rho;
+        size_t c = 0;
+        for (size_t k = b; k < e; k++) {
+            const double uj = z->u[z->nbr[k]];
+            if (similar_densities(ui, uj, rho)) {
+                sum_u += uj;
+                c++;
+            }
+        }
+        *count = c;
+        return sum_u;
+    }
+    for (size_t k = b; k < e; k++) sum_u += z->u[z->nbr[k]];
+    *count = e - b;
+    return sum_u;
+}
+
 /* Input, docs/MODEL.md 6 (paper eq. 3, Algorithm 1):
  * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
- * with the links left by the previous step. The similarity sum is taken as
+ * with the links left by the previous step; j runs over the similar pairs
+ * only with detection.pairs = similar, and S_ij's denominator is M_i with
+ * detection.similarity = zone. The similarity sum is taken as
  * (n_i u_i + sum_j u_j) / 2 / max u, one division per agent instead of one
  * per pair (equal to the sum of S_ij up to rounding). The linked sum walks
  * i's link row (short, ascending j) and keeps the links whose other end is
@@ -185,20 +240,22 @@ static inline size_t find_link(const int *lj, size_t b, size_t e, int j)
 static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const long n = (long)d->n;
-    const double umax = d->umax, lambda = d->lambda, mu = d->mu;
+    const double lambda = d->lambda, mu = d->mu;
+    const double *umax = d->similarity == TAXIS_SIMILARITY_ZONE ? d->zone_max : &d->umax;
+    const size_t ustep = d->similarity == TAXIS_SIMILARITY_ZONE;
     const size_t *ls = d->link_start;
     const int *lj = d->link_j;
     const double *lw = d->link_w;
 #pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
     for (long i = 0; i < n; i++) {
         if (taxis_interrupted(d->interrupt)) continue; /* a zone may hold every agent */
-        const size_t b = z->nbr_start[i], e = zone_end(z, i);
-        double sum_u = 0, sum_p = 0;
-        for (size_t k = b; k < e; k++) sum_u += z->u[z->nbr[k]];
+        size_t count;
+        const double sum_u = zone_density_sum(d, z, i, &count), m = umax[(size_t)i * ustep];
+        double sum_p = 0;
         if (mu != 0)
             for (size_t l = ls[i]; l < ls[i + 1]; l++)
                 if (in_zone(z, (int)i, lj[l])) sum_p += lw[l];
-        const double sum_s = umax > 0 ? (((double)(e - b) * z->u[i] + sum_u) / 2) / umax : 0.0;
+        const double sum_s = m > 0 ? (((double)count * z->u[i] + sum_u) / 2) / m : 0.0;
         d->input[i] = lambda * sum_s + mu * sum_p;
     }
 }
@@ -264,6 +321,7 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     /* mu = 1/n after n learning steps, 0 before learning or with it off */
     d->mu = taxis_detect_learning_rate(d->learning, d->learning_steps);
 
+    if (d->similarity == TAXIS_SIMILARITY_ZONE) zone_maxima(d, z);
     zone_input(d, z);
     if (taxis_interrupted(d->interrupt)) return 1;
     thresholds(d, z);

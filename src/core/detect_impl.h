@@ -43,6 +43,8 @@ struct taxis_detect {
     int nu;                        /* agents.neighbours */
     enum taxis_threshold_count threshold_count;
     enum taxis_zone_rule zone_rule;
+    enum taxis_similarity similarity;
+    enum taxis_pairs pairs;
     int patches;                                  /* P, for the occupied-cell area */
     void (*sort_ids)(int *v, size_t m, int *tmp); /* built for the instruction set (isa.h) */
     double h_low;                                 /* the smallest h_i of this update */
@@ -54,6 +56,7 @@ struct taxis_detect {
     int *state;             /* E_i */
     double *input;          /* I_i */
     double *theta_i;        /* theta of agent i (threshold_count = zone) */
+    double *zone_max;       /* M_i, the largest u of i and zone(i) (similarity = zone) */
     size_t active;
 
     /* links: symmetric CSR (each link in both rows), rows ascending */
@@ -163,6 +166,22 @@ static inline int in_zone(const struct taxis_zone_view *z, int i, int j)
 static inline double similarity(double ui, double uj, double umax)
 {
     return umax > 0 ? ((ui + uj) / 2) / umax : 0.0;
+}
+
+/* The denominator of a link's rate R: max_k u_k, or with similarity = zone
+ * max(M_i, M_j), the same from either end (docs/MODEL.md 6). */
+static inline double pair_max(const struct taxis_detect *d, int i, int j)
+{
+    if (d->similarity != TAXIS_SIMILARITY_ZONE) return d->umax;
+    const double mi = d->zone_max[i], mj = d->zone_max[j];
+    return mi > mj ? mi : mj;
+}
+
+/* Whether two densities are similar (detection.pairs = similar):
+ * |u_i - u_j| <= rho max(u_i, u_j); symmetric bit for bit. */
+static inline int similar_densities(double ui, double uj, double rho)
+{
+    return fabs(ui - uj) <= rho * (ui > uj ? ui : uj);
 }
 
 /* v[0..n) replaced by its exclusive prefix sums; returns the total. */

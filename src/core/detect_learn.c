@@ -66,23 +66,25 @@ void (*const taxis_detect_sort_ids_by_isa[TAXIS_ISA_COUNT])(int *, size_t, int *
 #endif
 };
 
-/* The links owned by active agent i after learning: every unordered pair
- * within each other's zone is seen from exactly one end, its owner i, with
- * j in zone(i) and E_j = 1. zone_rule max (j in zone(i) or i in zone(j)):
- * i owns it if j > i or i is not in zone(j); zone_rule min (both): i owns it
- * if j > i and i is in zone(j). Writes j and the new weight, ascending j;
- * returns the count. */
-static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i, int *out_j,
-                          double *out_w, int *restrict slot)
+/* The candidates owned by active agent i, compacted into out_j: every
+ * unordered pair within each other's zone is seen from exactly one end,
+ * its owner i, with j in zone(i) and E_j = 1 (and, with `similar`, the
+ * densities similar). zone_rule max (j in zone(i) or i in zone(j)): i owns
+ * it if j > i or i is not in zone(j); zone_rule min (both): i owns it if
+ * j > i and i is in zone(j). Returns the count. Inlined with `similar` a
+ * constant, so that pairs = all runs the loop without the density test. */
+__attribute__((always_inline)) static inline size_t owned_ends(const struct taxis_detect *d,
+                                                               const struct taxis_zone_view *z, size_t i,
+                                                               int *out_j, const int similar)
 {
     const int ii = (int)i, max_rule = d->zone_rule != TAXIS_ZONE_MIN;
     const double hi = z->h[i];
-    /* the owned ends first, without a branch: which pairs i owns is a coin
-     * toss per neighbour (j > i, h_j >= h_i), so every test is computed and
-     * the list compacted by moving its end */
-    const double *restrict x = z->x, *restrict y = z->y, *restrict h = z->h;
+    /* without a branch: which pairs i owns is a coin toss per neighbour
+     * (j > i, h_j >= h_i), so every test is computed and the list
+     * compacted by moving its end */
+    const double *restrict x = z->x, *restrict y = z->y, *restrict h = z->h, *restrict u = z->u;
     const int *restrict nbr = z->nbr, *restrict state = d->state;
-    const double xi = x[i], yi = y[i], a = z->half_width;
+    const double xi = x[i], yi = y[i], a = z->half_width, ui = u[i], rho = d->rho;
     const int periodic = z->periodic;
     const size_t e = zone_end(z, i);
     size_t m = 0;
@@ -93,7 +95,7 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
         for (size_t k = z->nbr_start[i]; k < e; k++) {
             const int j = nbr[k];
             out_j[m] = j;
-            m += (size_t)(state[j] & (j > ii));
+            m += (size_t)(state[j] & (j > ii) & (!similar || similar_densities(ui, u[j], rho)));
         }
     } else {
         for (size_t k = z->nbr_start[i]; k < e; k++) {
@@ -103,9 +105,19 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
             const int mutual = (hj >= hi) || image_within(xi - x[j], yi - y[j], a, periodic, hj);
             const int own = max_rule ? (j > ii) | !mutual : (j > ii) & mutual;
             out_j[m] = j;
-            m += (size_t)(state[j] & own);
+            m += (size_t)(state[j] & own & (!similar || similar_densities(ui, u[j], rho)));
         }
     }
+    return m;
+}
+
+/* The links owned by active agent i after learning (owned_ends): writes j
+ * and the new weight, ascending j; returns the count. */
+static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_view *z, size_t i, int *out_j,
+                          double *out_w, int *restrict slot)
+{
+    const size_t m = d->pairs == TAXIS_PAIRS_SIMILAR ? owned_ends(d, z, i, out_j, 1)
+                                                     : owned_ends(d, z, i, out_j, 0);
     /* ascending j (out_w, not yet written, lends its room as scratch), so
      * that the rows come out nearly sorted */
     d->sort_ids(out_j, m, (int *)(void *)out_w);
@@ -114,7 +126,7 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
      * it whole for each); a
      * long one is first spread into slot (the thread's n entries, all -1
      * between calls: offset in the row by j), then cleared */
-    const double ui = z->u[i], umax = d->umax;
+    const double ui = z->u[i];
     const size_t lb = d->link_start[i], le = d->link_start[i + 1];
     const int *restrict lj = d->link_j;
     const double *restrict lw = d->link_w;
@@ -132,7 +144,7 @@ static size_t owned_links(const struct taxis_detect *d, const struct taxis_zone_
         } else if (learning) {
             at = slot[j] >= 0 ? lb + (size_t)slot[j] : le;
         }
-        const double r = similarity(ui, z->u[j], umax);
+        const double r = similarity(ui, z->u[j], pair_max(d, (int)i, j));
         out_w[k] = at < le ? lw[at] + r : r;
     }
     if (learning && !scan)
@@ -268,7 +280,8 @@ static void swap_in_rows(struct taxis_detect *d)
 }
 
 /* Learning, docs/MODEL.md 6 (Hebb's rule, paper Algorithm 3), on unordered pairs:
- * a link whose ends are not both active or not within each other's zone is
+ * a link whose ends are not both active or not within each other's zone
+ * (or, with detection.pairs = similar, not of similar densities) is
  * removed; a remaining link gets P_ij += R; an unlinked pair in zone with
  * E_i = E_j = 1 gets P_ij = R; R = S_ij of this step. So the links after the
  * step are exactly the active pairs in zone. With learning off every link

@@ -55,6 +55,8 @@ void taxis_scene_detect_params(const struct taxis_scene *s, struct taxis_detect_
         .nu = s->neighbours,
         .threshold_count = s->threshold_count,
         .zone_rule = s->zone_rule,
+        .similarity = s->similarity,
+        .pairs = s->pairs,
         .patches = s->patches,
     };
 }

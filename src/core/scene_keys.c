@@ -16,6 +16,8 @@ static const char *const gradient_names[] = { "plain", "difference", NULL };
 static const char *const deposit_names[] = { "agent", "patch", NULL };
 static const char *const count_names[] = { "nu", "zone", NULL };
 static const char *const zone_names[] = { "max", "min", NULL };
+static const char *const similarity_names[] = { "global", "zone", NULL };
+static const char *const pairs_names[] = { "all", "similar", NULL };
 static const char *const cfl_names[] = { "stop", "clamp", "warn", NULL };
 static const char *const backend_names[] = { "osmesa", "egl", NULL };
 static const char *const raster_names[] = { "cpu", "gl", NULL };
@@ -77,6 +79,8 @@ const struct taxis_key taxis_scene_keys[] = {
     { "detection.rho_prime", K_DOUBLE, "0.1", FIELD(rho_prime), NULL, IN(0, BIG), 0 },
     { "detection.threshold_count", K_ENUM, "nu", FIELD(threshold_count), count_names, ANY, 0 },
     { "detection.zone_rule", K_ENUM, "max", FIELD(zone_rule), zone_names, ANY, 0 },
+    { "detection.similarity", K_ENUM, "global", FIELD(similarity), similarity_names, ANY, 0 },
+    { "detection.pairs", K_ENUM, "all", FIELD(pairs), pairs_names, ANY, 0 },
 
     { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0 },
     { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0 },
