@@ -68,6 +68,7 @@ set(TAXIS_CORE_SOURCES
   src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c src/core/yaml_util.c
   src/core/kernel.c src/core/neighbours.c src/core/neighbours_zone.c src/core/signal.c src/core/sim.c
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
+  src/core/groups.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
   src/core/chemotaxis.c src/core/sim_access.c)

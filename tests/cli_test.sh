@@ -343,7 +343,7 @@ faults)
     left=$(find "$d" -name '*.part' -o -name '*.tmp')
     [ -z "$left" ] || fail "file size limit ${lim}k: left $left"
     [ -s "$d/series.csv" ] || fail "file size limit ${lim}k: no series.csv"
-    awk -F, '{ if (NF != 9) exit 1 }' "$d/series.csv" || fail "file size limit ${lim}k: a partial row in series.csv"
+    awk -F, '{ if (NF != 11) exit 1 }' "$d/series.csv" || fail "file size limit ${lim}k: a partial row in series.csv"
   done
   # SIGTERM at any moment of start-up: exit 130 with nothing half-written,
   # or (a signal before main, while the loader maps the GL and codec

@@ -43,11 +43,11 @@ col() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
 # check_table DIR: every row of DIR/results.csv against its run's series.csv
 check_table() {
   local d=$1 tab=$1/results.csv
-  head -1 "$tab" | grep -qx 'run,agents.diffusivity,agents.sensitivity,seed,status,message,steps,wall_seconds,structures,active,max_density,signal_total,cfl,structures_mean' \
+  head -1 "$tab" | grep -qx 'run,agents.diffusivity,agents.sensitivity,seed,status,message,steps,wall_seconds,structures,active,max_density,signal_total,cfl,structures_mean,groups,ari' \
     || fail "results.csv header: $(head -1 "$tab")"
   [ "$(tail -n +2 "$tab" | wc -l)" = 8 ] || fail "results.csv should have 8 rows"
-  local run D S seed st msg steps wall str act maxd sig cfl smean
-  while IFS=, read -r run D S seed st msg steps wall str act maxd sig cfl smean; do
+  local run D S seed st msg steps wall str act maxd sig cfl smean groups ari
+  while IFS=, read -r run D S seed st msg steps wall str act maxd sig cfl smean groups ari; do
     local s=$d/runs/$run/series.csv
     [ "$st" = ok ] || { fail "run $run: status $st"; continue; }
     [ -s "$s" ] || { fail "run $run: no series.csv"; continue; }
@@ -61,6 +61,10 @@ check_table() {
     local mean
     mean=$(awk -F, -v c="$(col "$s" structures)" 'NR > 1 { v[NR] = $c; n = NR } END { k = int((n - 1) / 10); if (k < 1) k = 1; for (i = n - k + 1; i <= n; i++) s += v[i]; printf "%.6f", s / k }' "$s")
     awk -v a="$smean" -v b="$mean" 'BEGIN { exit !((a - b) ^ 2 < 1e-12) }' || fail "run $run: structures_mean $smean, from series.csv $mean"
+    # groups and ari: the last row that counted them
+    local gwant
+    gwant=$(awk -F, -v g="$(col "$s" groups)" -v r="$(col "$s" ari)" 'NR > 1 && $g != "" { w = $g "," $r } END { print w }' "$s")
+    [ -n "$gwant" ] && [ "$groups,$ari" = "$gwant" ] || fail "run $run: table groups,ari $groups,$ari, series.csv $gwant"
     # the run was made with its row's keys
     grep -q "diffusivity: $(awk -v v="$D" 'BEGIN { printf "%g", v }')\$" "$d/runs/$run/scene.resolved.yaml" || fail "run $run: not Da = $D"
     grep -q "seed: $seed\$" "$d/runs/$run/scene.resolved.yaml" || fail "run $run: not seed $seed"

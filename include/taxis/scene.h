@@ -124,6 +124,9 @@ struct taxis_scene {
     /* output */
     long dump_every;       /* output.dump_every = 0 */
     long checkpoint_every; /* output.checkpoint_every = 0 (only at the end and on a signal) */
+    long groups_every;     /* output.groups_every = 10 (0: at the dumps only) */
+    double groups_link;    /* output.groups_link = 0.01 (of the domain's width) */
+    int groups_min;        /* output.groups_min = 10 (least members) */
     unsigned formats;      /* output.format = [csv] (bits of enum taxis_format) */
 
     /* figure (montage) */

@@ -57,6 +57,8 @@ struct taxis_step_stats {
     double signal_total; /* sum of s_p vol_p (the signal's mass) */
     double cfl;          /* max dt |V+A| / h_i */
     long clamped;        /* agents whose move was clamped (cfl_action clamp) */
+    long groups;         /* density groups (docs/OUTPUT.md), -1 on a step they were not counted */
+    double ari;          /* adjusted Rand index, groups vs structures; NAN when not computed */
 };
 
 /* ---- life ----------------------------------------------------------------- */

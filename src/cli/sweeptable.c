@@ -18,14 +18,14 @@ void taxis_sweep_row_clear(struct taxis_sweep_row *row)
 {
     memset(row, 0, sizeof *row);
     row->wall_seconds = row->structures = row->active = row->max_density = NAN;
-    row->signal_total = row->cfl = row->structures_mean = NAN;
+    row->signal_total = row->cfl = row->structures_mean = row->groups = row->ari = NAN;
 }
 
 /* ---- series.csv ------------------------------------------------------------ */
 
-enum { C_STEP, C_STRUCT, C_ACTIVE, C_MAXD, C_SIGNAL, C_CFL, NCOL };
-static const char *const series_cols[NCOL] = { "step",        "structures",   "active",
-                                               "max_density", "signal_total", "cfl" };
+enum { C_STEP, C_STRUCT, C_ACTIVE, C_MAXD, C_SIGNAL, C_CFL, C_GROUPS, C_ARI, NCOL };
+static const char *const series_cols[NCOL] = { "step",         "structures", "active", "max_density",
+                                               "signal_total", "cfl",        "groups", "ari" };
 
 void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
 {
@@ -44,14 +44,14 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
     /* every row's structure count (for the mean over the last tenth), the
      * last row's figures */
     size_t n = 0, cap = 0;
-    double *st = NULL, last[NCOL];
+    double *st = NULL, last[NCOL], groups = NAN, ari = NAN;
     while (col[C_STEP] >= 0 && col[C_STRUCT] >= 0 && fgets(line, sizeof line, f)) {
         double v[NCOL];
         for (int c = 0; c < NCOL; c++) v[c] = NAN;
         int i = 0;
         for (char *p = line; p && *p && *p != '\n'; i++) {
-            for (int c = 0; c < NCOL; c++)
-                if (col[c] == i) v[c] = strtod(p, NULL);
+            for (int c = 0; c < NCOL; c++) /* an empty cell (groups, ari) stays NaN */
+                if (col[c] == i && *p != ',' && *p != '\n' && *p != '\r') v[c] = strtod(p, NULL);
             p = strchr(p, ',');
             if (p) p++;
         }
@@ -64,6 +64,10 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
         }
         st[n++] = v[C_STRUCT];
         memcpy(last, v, sizeof last);
+        if (!isnan(v[C_GROUPS])) {
+            groups = v[C_GROUPS];
+            ari = v[C_ARI];
+        }
     }
     fclose(f);
     if (n > 0) {
@@ -77,6 +81,8 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
         double sum = 0.0;
         for (size_t k = n - tenth; k < n; k++) sum += st[k];
         row->structures_mean = sum / (double)tenth;
+        row->groups = groups;
+        row->ari = ari;
     }
     free(st);
 }
@@ -100,16 +106,17 @@ int taxis_sweep_row_format(const struct taxis_sweep_row *row, const char *name, 
         } else if (c >= 0x20) *q++ = (char)c;
     }
     *q = 0;
-    const double v[] = { row->wall_seconds, row->structures, row->active,         row->max_density,
-                         row->signal_total, row->cfl,        row->structures_mean };
-    char t[7][40];
-    for (int i = 0; i < 7; i++) num(t[i], sizeof t[i], v[i]);
+    const double v[] = { row->wall_seconds,    row->structures,   row->active,
+                         row->max_density,     row->signal_total, row->cfl,
+                         row->structures_mean, row->groups,       row->ari };
+    char t[9][40];
+    for (int i = 0; i < 9; i++) num(t[i], sizeof t[i], v[i]);
     int w = snprintf(buf, len,
                      "run: \"%s\"\nstatus: %s\nmessage: \"%s\"\nsteps: %ld\nwall_seconds: %s\n"
                      "structures: %s\nactive: %s\nmax_density: %s\nsignal_total: %s\ncfl: %s\n"
-                     "structures_mean: %s\nscene_hash: \"%016llx\"\nrank: %d\n",
+                     "structures_mean: %s\ngroups: %s\nari: %s\nscene_hash: \"%016llx\"\nrank: %d\n",
                      name, status_names[row->status], msg, row->steps, t[0], t[1], t[2], t[3], t[4], t[5],
-                     t[6], row->hash, row->rank);
+                     t[6], t[7], t[8], row->hash, row->rank);
     return w < 0 || (size_t)w >= len ? -1 : w;
 }
 
@@ -124,11 +131,13 @@ static double parse_num(const char *s)
 /* One "key: value" of a status mapping into the row. */
 static void row_field(struct taxis_sweep_row *row, const char *k, const char *v, int *have)
 {
-    double *nums[] = { &row->wall_seconds, &row->structures, &row->active,         &row->max_density,
-                       &row->signal_total, &row->cfl,        &row->structures_mean };
-    static const char *const names[] = { "wall_seconds", "structures", "active",         "max_density",
-                                         "signal_total", "cfl",        "structures_mean" };
-    for (int i = 0; i < 7; i++)
+    double *nums[] = { &row->wall_seconds,    &row->structures,   &row->active,
+                       &row->max_density,     &row->signal_total, &row->cfl,
+                       &row->structures_mean, &row->groups,       &row->ari };
+    static const char *const names[] = { "wall_seconds",    "structures",   "active",
+                                         "max_density",     "signal_total", "cfl",
+                                         "structures_mean", "groups",       "ari" };
+    for (int i = 0; i < 9; i++)
         if (!strcmp(k, names[i])) *nums[i] = parse_num(v);
     if (!strcmp(k, "status")) {
         for (int s = 0; s < 4; s++)
@@ -249,7 +258,7 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
     fprintf(f, "run");
     for (int k = 0; k < sw->nkeys; k++) fprintf(f, ",%s", sw->key[k].name);
     fprintf(f, ",seed,status,message,steps,wall_seconds,structures,active,max_density,"
-               "signal_total,cfl,structures_mean\n");
+               "signal_total,cfl,structures_mean,groups,ari\n");
     for (long r = 0; r < sw->nruns; r++) {
         const struct taxis_sweep_row *row = &rows[r];
         long p = taxis_sweep_point(sw, r);
@@ -270,6 +279,8 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
         put_num(f, row->signal_total, "%.17g");
         put_num(f, row->cfl, "%.17g");
         put_num(f, row->structures_mean, "%.17g");
+        put_num(f, row->groups, "%.17g");
+        put_num(f, row->ari, "%.17g");
         fputc('\n', f);
     }
     int bad = ferror(f);

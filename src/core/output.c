@@ -2,6 +2,7 @@
 #include "taxis/output.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -123,7 +124,8 @@ int taxis_output_open(struct taxis_output *o, const char *dir, int detection, ch
     snprintf(path, sizeof path, "%s/series.csv", dir);
     if (taxis_file_open(&o->series, path, err, errlen)) return -1;
     o->series.keep_rows = 1;
-    fprintf(o->series.f, "step,time,structures,active,mass,max_density,signal_total,cfl,clamped\n");
+    fprintf(o->series.f,
+            "step,time,structures,active,mass,max_density,signal_total,cfl,clamped,groups,ari\n");
     snprintf(path, sizeof path, "%s/structures.csv", dir);
     if (taxis_file_open(&o->structures, path, err, errlen)) return -1;
     o->structures.keep_rows = 1;
@@ -221,8 +223,13 @@ int taxis_output_flush(struct taxis_output *o)
 
 int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st)
 {
-    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld\n", st->step, st->time,
-            st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
+    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld,", st->step, st->time, st->structures,
+            st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
+    /* groups and ari only on the steps that count them, else empty cells */
+    if (st->groups >= 0) fprintf(o->series.f, "%ld", st->groups);
+    fputc(',', o->series.f);
+    if (!isnan(st->ari)) fprintf(o->series.f, "%.17g", st->ari);
+    fputc('\n', o->series.f);
     return taxis_file_check(&o->series);
 }
 

@@ -117,6 +117,9 @@ const struct taxis_key taxis_scene_keys[] = {
 
     { "output.dump_every", K_LONG, "0", FIELD(dump_every), NULL, IN(0, MANY), 0 },
     { "output.checkpoint_every", K_LONG, "0", FIELD(checkpoint_every), NULL, IN(0, MANY), 0 },
+    { "output.groups_every", K_LONG, "10", FIELD(groups_every), NULL, IN(0, MANY), 0 },
+    { "output.groups_link", K_DOUBLE, "0.01", FIELD(groups_link), NULL, GT_LE(0, 1), 0 },
+    { "output.groups_min", K_INT, "10", FIELD(groups_min), NULL, IN(2, 1e9), 0 },
     { "output.format", K_LAYERS, "csv", FIELD(formats), format_names, ANY, F_NONEMPTY },
 
     { "figure.steps", K_STEPS, "", FIELD(montage_steps), NULL, IN(0, MANY), 0 },

@@ -17,6 +17,7 @@
 #include "taxis/kernel.h"
 #include "chemotaxis.h"
 #include "density.h"
+#include "groups.h"
 #include "interrupt.h"
 #include "neighbours.h"
 #include "share.h"
@@ -318,6 +319,8 @@ static struct taxis_sim *sim_alloc(void)
     } *block = calloc(1, sizeof *block);
     if (!block) return NULL;
     block->sim.work = &block->work;
+    block->sim.stats.groups = -1; /* not counted yet */
+    block->sim.stats.ari = NAN;
     return &block->sim;
 }
 
@@ -335,7 +338,12 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
     sim->work->nthreads = omp_get_max_threads();
     sim->work->scratch = taxis_zone_results_alloc((size_t)sim->work->nthreads);
     sim->work->share = taxis_share_create(sim->work->nthreads);
-    if (!sim->nb || !sim->work->scratch || !sim->work->share) goto oom;
+    sim->work->groups = taxis_groups_create(sim->n);
+    sim->work->group_of = taxis_malloc2(sim->n ? sim->n : 1, sizeof *sim->work->group_of);
+    sim->work->structure_idx = taxis_malloc2(sim->n ? sim->n : 1, sizeof *sim->work->structure_idx);
+    if (!sim->nb || !sim->work->scratch || !sim->work->share || !sim->work->groups || !sim->work->group_of ||
+        !sim->work->structure_idx)
+        goto oom;
     if (s->detection) {
         struct taxis_detect_params dp;
         taxis_scene_detect_params(&sim->scene, &dp);
@@ -476,6 +484,9 @@ void taxis_sim_free(struct taxis_sim *sim)
     free(sim->work->lists);
     free(sim->work->list_off);
     free(sim->work->list_thr);
+    taxis_groups_free(sim->work->groups);
+    free(sim->work->group_of);
+    free(sim->work->structure_idx);
     if (sim->work->scratch)
         for (int t = 0; t < sim->work->nthreads; t++) taxis_zone_result_free(&sim->work->scratch[t]);
     free(sim->work->scratch);
@@ -785,6 +796,55 @@ int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen)
 
 /* ---- the step ------------------------------------------------------------ */
 
+/* Whether the step numbered `step` (1-based) counts the density groups:
+ * every output.groups_every steps, and at every dump. */
+static int groups_step(const struct taxis_scene *s, long step)
+{
+    return (s->groups_every > 0 && step % s->groups_every == 0) ||
+           (s->dump_every > 0 && step % s->dump_every == 0);
+}
+
+/* The structures of at least min members as a partition: agent i's
+ * structure index, or -1 (unlinked, or in a smaller structure). Returns
+ * the number of indices. */
+static int structure_partition(const struct taxis_detect *d, size_t n, int min, int *idx)
+{
+    const struct taxis_structure *st = taxis_detect_structures(d);
+    const size_t nst = taxis_detect_structure_count(d);
+    const int *of = taxis_detect_structure_of(d);
+    for (size_t i = 0; i < n; i++) {
+        idx[i] = -1;
+        if (of[i] < 0) continue;
+        size_t lo = 0, hi = nst; /* st is ordered by id */
+        while (lo < hi) {
+            const size_t mid = lo + (hi - lo) / 2;
+            if (st[mid].id < of[i]) lo = mid + 1;
+            else hi = mid;
+        }
+        if (lo < nst && st[lo].id == of[i] && st[lo].members >= min) idx[i] = (int)lo;
+    }
+    return (int)nst;
+}
+
+/* The density groups of the step about to end (friends-of-friends on the
+ * positions before the move, those the zones and detection saw: groups.h)
+ * and, with detection, the ARI between them and the structures; -1 and
+ * NAN on the steps that do not count them. */
+static void count_groups(struct taxis_sim *sim)
+{
+    const struct taxis_scene *s = &sim->scene;
+    struct taxis_sim_work *w = sim->work;
+    sim->stats.groups = -1;
+    sim->stats.ari = NAN;
+    if (!groups_step(s, sim->step + 1)) return;
+    const double b = s->groups_link * 2 * s->half_width;
+    const long g = taxis_groups_fof(w->groups, sim->nb, b, s->groups_min, w->group_of);
+    sim->stats.groups = g;
+    if (!sim->detect) return;
+    const int k = structure_partition(sim->detect, sim->n, s->groups_min, w->structure_idx);
+    sim->stats.ari = taxis_adjusted_rand(sim->n, w->group_of, (int)g, w->structure_idx, k);
+}
+
 int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
@@ -819,6 +879,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
             return -1;
         }
     }
+    /* the density groups, on the positions detection saw (docs/OUTPUT.md) */
+    count_groups(sim);
     LAP(TAXIS_PHASE_DETECT);
 
     /* 4. agents produce signal on their patch */

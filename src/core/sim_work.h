@@ -23,6 +23,8 @@ struct taxis_sim_work {
     struct taxis_zone_result *scratch; /* one per thread */
     struct taxis_share *share;         /* the per-agent loops' stretches (share.h) */
     const atomic_int *interrupt;       /* the caller's flag (taxis_sim_set_interrupt); NULL: none */
+    struct taxis_groups *groups;       /* the density groups' scratch (groups.h) */
+    int *group_of, *structure_idx;     /* per agent: its group, its structure's index (-1: none) */
 };
 
 #endif
