@@ -7,6 +7,10 @@
  *   taxis_bench paper T [STEPS]  the paper's run alone (its first STEPS steps)
  *   taxis_bench pair N STATE T [STEPS]  detection's cost: the same state
  *                               without and with it, steps alternated
+ *   taxis_bench reading SCENE T [STEPS]  the detection phase of a scene
+ *                               under the paper's reading (similarity
+ *                               global, pairs all) and under the scene's,
+ *                               steps alternated on the same states
  *
  * Each configuration runs in its own process, so its peak memory (maxrss)
  * is its own. Times are medians over the steps after one warm-up step.
@@ -317,6 +321,54 @@ static int pair(long n, int aggregated, int threads, int steps)
     return 0;
 }
 
+/* Detection's cost under two readings (docs/MODEL.md 6): scene `path` run
+ * twice, once with detection.similarity = global and pairs = all, once as
+ * the file says, steps alternated. Detection does not move the agents, so
+ * both runs see the same states; the detection phase of each step (the
+ * density groups off: output.groups_every = 0, no dumps), and the median
+ * of the steps' ratios, over the steps after learn_after. */
+static int reading(const char *path, int threads, int steps)
+{
+    char err[2048];
+    omp_set_num_threads(threads);
+    struct taxis_scene s, p;
+    if (taxis_scene_load(&s, path, NULL, 0, err, sizeof err) != 0) {
+        fprintf(stderr, "bench: %s\n", err);
+        return 1;
+    }
+    s.render = s.video = 0;
+    s.groups_every = s.dump_every = 0;
+    p = s;
+    p.similarity = TAXIS_SIMILARITY_GLOBAL;
+    p.pairs = TAXIS_PAIRS_ALL;
+    struct taxis_sim *a = taxis_sim_create(&p, err, sizeof err), *b = taxis_sim_create(&s, err, sizeof err);
+    if (!a || !b) return 1;
+    const long skip = s.learn_after + 1;
+    double *ta = malloc(3 * (size_t)steps * sizeof *ta), *tb = ta + steps, *q = tb + steps;
+    for (long k = -skip; k < steps; k++) {
+        const double da = a->phase_seconds[TAXIS_PHASE_DETECT], db = b->phase_seconds[TAXIS_PHASE_DETECT];
+        if (taxis_sim_step(a, err, sizeof err) || taxis_sim_step(b, err, sizeof err)) {
+            fprintf(stderr, "bench: %s\n", err);
+            return 1;
+        }
+        if (k < 0) continue;
+        ta[k] = a->phase_seconds[TAXIS_PHASE_DETECT] - da;
+        tb[k] = b->phase_seconds[TAXIS_PHASE_DETECT] - db;
+        q[k] = tb[k] / ta[k];
+    }
+    qsort(ta, (size_t)steps, sizeof *ta, cmp_double);
+    qsort(tb, (size_t)steps, sizeof *tb, cmp_double);
+    qsort(q, (size_t)steps, sizeof *q, cmp_double);
+    printf("%s %d  detect phase: paper %.3f  scene's %.3f ms/step  scene's/paper: median %.3f "
+           "(quartiles %.3f-%.3f)  links %zu / %zu\n",
+           path, threads, 1e3 * ta[steps / 2], 1e3 * tb[steps / 2], q[steps / 2], q[steps / 4],
+           q[3 * steps / 4], taxis_detect_link_count(a->detect), taxis_detect_link_count(b->detect));
+    free(ta);
+    taxis_sim_free(a);
+    taxis_sim_free(b);
+    return 0;
+}
+
 /* The paper's Fig. 3 run: 2500 agents, 1000 steps (or `steps` > 0), no
  * rendering. */
 static int paper(int threads, long steps)
@@ -368,6 +420,8 @@ static void run_child(char **argv0, const char *const *args)
 
 int main(int argc, char **argv)
 {
+    if (argc >= 4 && !strcmp(argv[1], "reading"))
+        return reading(argv[2], atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 100);
     if (argc >= 5) {
         if (!strcmp(argv[1], "pair"))
             return pair(atol(argv[2]), !strcmp(argv[3], "aggregated"), atoi(argv[4]),

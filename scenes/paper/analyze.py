@@ -32,6 +32,15 @@
         spread(t) = spread(0) + 4 Da t; prints the measured growth, 4 Da t
         and their ratio. Da and dt are read from scene.resolved.yaml.
 
+    analyze.py weights RUN_DIR [RUN_DIR...] [--link B] [--min M] [--steps ...]
+        Fig. 5's evidence, one line a run and dump: the groups, the
+        structures of >= M members and the ARI (as `groups` computes them
+        from the dump), series.csv's own groups and ari of that step, the
+        Spearman rank correlation between the structures' age (step -
+        birth_step) and their mean link weight (structures.csv, >= M
+        members; average ranks for ties), and the links' median weight
+        and coefficient of variation (sd / mean, links/NNNNNN.csv).
+
     analyze.py summary RUN_DIR [RUN_DIR...] [--link B] [--min M] [--steps ...]
         One line per run: the group counts at the chosen steps (default all
         dumps), plus the largest Courant number in series.csv and the
@@ -418,8 +427,63 @@ def cmd_spread(argv):
         print("%d %.6g %.6g %.6g %.4f" % (s, sp, sp - base[1], law, ratio))
 
 
+def ranks(v):
+    """Ranks 1..n of v, ties given their average rank."""
+    order = sorted(range(len(v)), key=lambda i: v[i])
+    r = [0.0] * len(v)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            r[order[k]] = (i + j) / 2.0 + 1
+        i = j + 1
+    return r
+
+
+def spearman(a, b):
+    """Spearman's rank correlation (Pearson's of the ranks); nan below 3 items
+    or when either side is constant."""
+    if len(a) < 3:
+        return float("nan")
+    ra, rb = ranks(a), ranks(b)
+    ma, mb = sum(ra) / len(ra), sum(rb) / len(rb)
+    sab = sum((x - ma) * (y - mb) for x, y in zip(ra, rb))
+    saa = sum((x - ma) ** 2 for x in ra)
+    sbb = sum((y - mb) ** 2 for y in rb)
+    return sab / math.sqrt(saa * sbb) if saa > 0 and sbb > 0 else float("nan")
+
+
+def cmd_weights(argv):
+    opts, runs = parse_opts(argv)
+    print("run step groups structures>=%d ari series_groups series_ari spearman_age_weight "
+          "link_median link_cv" % opts["min"])
+    for run in runs:
+        scene = read_scene(run)
+        series = {}
+        with open(os.path.join(run, "series.csv")) as f:
+            for r in csv.DictReader(f):
+                series[int(r["step"])] = (r.get("groups", ""), r.get("ari", ""))
+        rows = []
+        with open(os.path.join(run, "structures.csv")) as f:
+            rows = list(csv.DictReader(f))
+        for s in chosen_steps(run, opts):
+            g = group_stats(run, s, opts["link"], opts["min"], scene)
+            st = [r for r in rows if int(r["step"]) == s and int(r["members"]) >= opts["min"]]
+            rho = spearman([s - int(r["birth_step"]) for r in st], [float(r["mean_weight"]) for r in st])
+            with open(os.path.join(run, "links", "%06d.csv" % s)) as f:
+                w = sorted(float(r["weight"]) for r in csv.DictReader(f))
+            mean = sum(w) / len(w) if w else float("nan")
+            sd = math.sqrt(sum((x - mean) ** 2 for x in w) / len(w)) if w else float("nan")
+            sg, sa = series.get(s, ("", ""))
+            print("%s %d %d %d %.3f %s %s %.3f %.4g %.3f" % (
+                run, s, g["groups"], g.get("structures_m", 0), g.get("ari", float("nan")), sg or "-",
+                ("%.3f" % float(sa)) if sa else "-", rho, median(w), sd / mean if w and mean else float("nan")))
+
+
 def main():
-    cmds = {"groups": cmd_groups, "discs": cmd_discs, "spread": cmd_spread, "summary": cmd_summary}
+    cmds = {"weights": cmd_weights, "groups": cmd_groups, "discs": cmd_discs, "spread": cmd_spread, "summary": cmd_summary}
     if len(sys.argv) < 3 or sys.argv[1] not in cmds:
         print(__doc__)
         return 2

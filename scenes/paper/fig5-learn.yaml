@@ -7,6 +7,10 @@
 # (signal.deposit: patch), and the spiky kernel drives the diffusion: the
 # groups are flat discs with a sharp edge, as in the paper; the literal
 # reading is fig5-learn-agent.yaml (README.md, section 6).
+# Detection reads similarity against each agent's zone maximum and links
+# only pairs of similar density (detection.similarity, detection.pairs):
+# the reading under which structures match the density groups (README.md,
+# section 6).
 name: fig5-learn
 agents:
   count: 2500
@@ -26,6 +30,8 @@ detection:
   lambda: 1
   rho: 0.3
   rho_prime: 0.1
+  similarity: zone   # S_ij over each agent's zone maximum M_i (docs/MODEL.md 6)
+  pairs: similar     # only pairs of similar density count and link
 time:
   dt: 1e-3
   steps: 300

@@ -6,6 +6,10 @@
 # Fig. 3 d-f emergence (Da = 1e-2, h_min = 0.12 as support radius), where the
 # groups are well separated. The paper does not give the snapshot steps;
 # four panels at 50, 100, 200, 300 steps.
+# Detection reads similarity against each agent's zone maximum and links
+# only pairs of similar density (detection.similarity, detection.pairs):
+# the reading under which structures match the density groups (README.md,
+# section 6).
 name: fig5-nolearn-agent
 agents:
   count: 2500
@@ -23,6 +27,8 @@ detection:
   lambda: 1
   rho: 0.3
   rho_prime: 0.1
+  similarity: zone   # S_ij over each agent's zone maximum M_i (docs/MODEL.md 6)
+  pairs: similar     # only pairs of similar density count and link
 time:
   dt: 1e-3
   steps: 300
