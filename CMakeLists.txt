@@ -37,6 +37,9 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 # of its own functions), so the library's code is the command's code.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-fno-semantic-interposition)
+# Only the functions marked TAXIS_API (include/taxis/status.h) are seen
+# outside libtaxis.so; every other symbol of its objects stays inside.
+set(CMAKE_C_VISIBILITY_PRESET hidden)
 
 if(TAXIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -71,6 +74,7 @@ set(TAXIS_CORE_SOURCES
   src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c src/core/yaml_util.c
   src/core/kernel.c src/core/neighbours.c src/core/neighbours_zone.c src/core/signal.c src/core/sim.c
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
+  src/core/groups.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
   src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c)

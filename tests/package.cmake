@@ -53,6 +53,12 @@ if(TARGET taxis)
     FIXTURES_REQUIRED taxis_installed)
 endif()
 
+# libtaxis.so exports its public API only (label install): at most 70
+# symbols, all taxis_, exactly the TAXIS_API functions of include/taxis/.
+add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exports_check.sh $<TARGET_FILE:taxis_shared>
+  ${CMAKE_SOURCE_DIR})
+set_tests_properties(exports PROPERTIES LABELS install)
+
 # examples/behaviour.c: a rule of one's own through taxis_sim_add_velocity.
 add_executable(behaviour examples/behaviour.c)
 target_link_libraries(behaviour PRIVATE taxis::taxis m)

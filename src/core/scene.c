@@ -4,7 +4,7 @@
  * The keys themselves, their defaults, reading, checking and writing are
  * in the scene_*.c files (scene_keys.h lists them). */
 #include "scene_internal.h"
-#include "taxis/detect.h"
+#include "core/detect_internal.h"
 #include "signal.h"
 
 #include <math.h>
@@ -55,6 +55,8 @@ void taxis_scene_detect_params(const struct taxis_scene *s, struct taxis_detect_
         .nu = s->neighbours,
         .threshold_count = s->threshold_count,
         .zone_rule = s->zone_rule,
+        .similarity = s->similarity,
+        .pairs = s->pairs,
         .patches = s->patches,
     };
 }

@@ -6,9 +6,9 @@
 
 #include <stddef.h>
 #include <stdio.h>
-#include "taxis/detect.h"
-#include "taxis/kernel.h"
-#include "taxis/render_options.h"
+#include "core/detect_internal.h"
+#include "core/kernel.h"
+#include "render/render_options.h"
 #include "taxis/scene.h"
 
 #define TAXIS_MAX_DISKS 64
@@ -77,6 +77,8 @@ struct taxis_scene {
     double rho_prime;                           /* detection.rho_prime = 0.1 */
     enum taxis_threshold_count threshold_count; /* detection.threshold_count = nu */
     enum taxis_zone_rule zone_rule;             /* detection.zone_rule = max (|xi-xj| <= max(hi,hj)) */
+    enum taxis_similarity similarity;           /* detection.similarity = global (max u of all) */
+    enum taxis_pairs pairs;                     /* detection.pairs = all (or similar densities only) */
 
     /* time */
     double dt;                        /* time.dt = 1e-3 */
@@ -118,6 +120,9 @@ struct taxis_scene {
     /* output */
     long dump_every;       /* output.dump_every = 0 */
     long checkpoint_every; /* output.checkpoint_every = 0 (only at the end and on a signal) */
+    long groups_every;     /* output.groups_every = 10 (0: at the dumps only) */
+    double groups_link;    /* output.groups_link = 0.01 (of the domain's width) */
+    int groups_min;        /* output.groups_min = 10 (least members) */
     unsigned formats;      /* output.format = [csv] (bits of enum taxis_format) */
 
     /* figure (montage) */
@@ -126,7 +131,7 @@ struct taxis_scene {
     int montage_columns; /* figure.columns = 0 (auto) */
     char caption[512];   /* figure.caption = "" (auto from key parameters) */
     int plots;           /* figure.plots = true: series plots as PNG */
-    double figure_dpi;   /* figure.dpi = 0 (none): the montage's dots per inch, its fonts in points */
+    int figure_dpi;      /* figure.dpi = 0 (none): the montage's dots per inch, its fonts in points */
 
     /* Bookkeeping for error messages, not scene keys (not written, not
      * compared): where each key, disk and figure step was last set (see
