@@ -187,6 +187,8 @@ const struct taxis_key taxis_scene_keys[] = {
     { "figure.caption", K_STRING, "", FIELD(caption), NULL, ANY, 0,
       "montage caption, wrapped to the figure's width and broken at each newline" },
     { "figure.plots", K_BOOL, "true", FIELD(plots), NULL, ANY, 0, "write plots of the series as PNG" },
+    { "figure.dpi", K_DOUBLE, "0", FIELD(figure_dpi), NULL, IN(0, 4800), 0,
+      "dots per inch written into the figures' PNGs, which size their fonts in points (0: none)" },
 };
 
 #define NKEYS ((int)(sizeof taxis_scene_keys / sizeof taxis_scene_keys[0]))
