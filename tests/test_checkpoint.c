@@ -208,6 +208,14 @@ static void refusals(void)
 
     copy_file(good, bad, size - 1);
     expect_refused(bad, &s, "truncated");
+    /* one byte more than the header says: not "truncated" */
+    copy_file(good, bad, -1);
+    {
+        FILE *f = fopen(bad, "ab");
+        fputc(0, f);
+        fclose(f);
+    }
+    expect_refused(bad, &s, "1 byte past its end");
     copy_file(good, bad, 100);
     expect_refused(bad, &s, "not a taxis checkpoint");
     copy_file(good, bad, -1);

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/safefile.h"
 #include "core/util.h"
 #include "core/waitpolicy.h"
 #include "help.h"
@@ -31,6 +32,39 @@ static int parse_double(const char *s, double *v)
     char *end;
     *v = strtod(s, &end);
     return end != s && !*end && *v == *v; /* (not NaN) */
+}
+
+/* The most threads --threads takes. */
+#define TAXIS_THREADS_MAX 1024
+
+/* A path option given (NULL: not given) that is empty or the root folder:
+ * the message, 1 (exit 2 before anything is read or written). */
+static int path_option(const char *opt, const char *path)
+{
+    char err[1200];
+    if (!path || taxis_path_check(opt[0] ? opt : "the scene file", path, err, sizeof err) == 0) return 0;
+    fprintf(stderr, "taxis: %s\n", err);
+    return 1;
+}
+
+/* --out DIR: neither DIR nor a folder above it may be a file that is not a
+ * folder (the run would fail once it had begun). 1 with the message. */
+static int folder_option(const char *opt, const char *dir)
+{
+    char buf[4096];
+    if ((size_t)snprintf(buf, sizeof buf, "%s", dir) >= sizeof buf) return 0; /* taxis_run says it */
+    for (char *p = buf + 1;; p++) {
+        const char c = *p;
+        if (c != '/' && c != 0) continue;
+        *p = 0;
+        struct stat st;
+        if (stat(buf, &st) == 0 && !S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "taxis: %s %s: %s is a file, not a folder\n", opt, dir, buf);
+            return 1;
+        }
+        *p = c;
+        if (!c) return 0;
+    }
 }
 
 /* One of diff's tolerance flags at argv[*i] (with its value): 1 taken,
@@ -87,6 +121,9 @@ static int cmd_diff(int argc, char **argv)
         fprintf(stderr, "taxis diff: needs two PNG files or two folders (taxis diff --help)\n");
         return 2;
     }
+    if (path_option("the first image", files[0]) || path_option("the second image", files[1]) ||
+        path_option("--out", out))
+        return 2;
     struct stat st;
     if (stat(files[0], &st) == 0 && S_ISDIR(st.st_mode))
         return taxis_frames_diff(files[0], files[1], &tol, out, stdout);
@@ -162,6 +199,12 @@ static int cmd_figure(int argc, char **argv)
         free(runs);
         return 2;
     }
+    for (int k = 0; k < nruns; k++)
+        if (path_option("a run folder", runs[k])) out = NULL;
+    if (!out || path_option("the figure", out) || path_option("--font", font)) {
+        free(runs);
+        return 2;
+    }
     char err[2048];
     int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, err, sizeof err);
     if (rc) fprintf(stderr, "taxis figure: %s\n", err);
@@ -201,8 +244,9 @@ static int cmd_run(const char *cmd, int argc, char **argv)
         else if (run && !strcmp(s, "--threads") && i + 1 < argc) {
             char *end;
             long n = strtol(argv[++i], &end, 10);
-            if (*end || n < 1 || n > 1024) {
-                fprintf(stderr, "taxis: --threads: expected a positive integer, got '%s'\n", argv[i]);
+            if (!*argv[i] || *end || n < 1 || n > TAXIS_THREADS_MAX) {
+                fprintf(stderr, "taxis: --threads: expected an integer from 1 to %d, got '%s'\n",
+                        TAXIS_THREADS_MAX, argv[i]);
                 goto done;
             }
             a.threads = (int)n;
@@ -228,6 +272,9 @@ static int cmd_run(const char *cmd, int argc, char **argv)
                 a.update_reference ? "--update-reference" : "a tolerance flag");
         goto done;
     }
+    if (path_option("", a.scene) || path_option("--out", a.out) || path_option("--resume", a.resume) ||
+        path_option("--reference", a.reference) || (a.out && folder_option("--out", a.out)))
+        goto done;
     a.tol = &tol;
     rc = run ? taxis_run(&a) : taxis_info(&a);
 done:

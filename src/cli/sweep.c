@@ -9,6 +9,7 @@
 #define _GNU_SOURCE /* sched_getaffinity, nftw, prctl */
 #include "sweep.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
@@ -25,6 +26,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/safefile.h"
 #include "coreslots.h"
 #include "progress.h"
 #include "sweep_mpi.h"
@@ -55,6 +57,20 @@ static int cores_here(void)
     if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 ? (int)n : 1;
+}
+
+/* The sweep file's name less its folder, leading dots and extensions
+ * (".grid.yaml": "grid"): the default folder out/STEM and the Slurm job's
+ * name. A name of dots alone is "sweep", never "" (out/ itself). */
+#define TAXIS_STEM_MAX 256
+static void sweep_stem(const char *file, char *stem, size_t len)
+{
+    const char *b = strrchr(file, '/');
+    b = b ? b + 1 : file;
+    b += strspn(b, ".");
+    const int n = (int)strcspn(b, ".");
+    if (n == 0) snprintf(stem, len, "sweep");
+    else snprintf(stem, len, "%.*s", n < 200 ? n : 200, b);
 }
 
 /* ---- the sweep's state on the process that keeps the table ------------ */
@@ -681,6 +697,19 @@ static void put_shell(FILE *f, const char *s)
     fputc('\'', f);
 }
 
+/* A path for one of sbatch's --output options, single-quoted, its '%'
+ * doubled (Slurm's file name patterns begin with one). */
+static void put_shell_output(FILE *f, const char *s)
+{
+    fputc('\'', f);
+    for (; *s; s++) {
+        if (*s == '\'') fputs("'\\''", f);
+        else if (*s == '%') fputs("%%", f);
+        else fputc(*s, f);
+    }
+    fputc('\'', f);
+}
+
 /* The command line of the sweep with one more option (--task ... or
  * --collect), absolute paths, for the script. */
 static void put_command(FILE *f, const char *exe, const char *file, const char *dir,
@@ -717,6 +746,63 @@ static long slurm_max_array(void)
     return m >= 0 && m <= SLURM_MAX_ARRAY_BOUND ? m : SLURM_DEFAULT_MAX_ARRAY;
 }
 
+/* The text of a value that goes into the script (a path, a --set): any
+ * control character -- a newline above all, which would end the line it
+ * is quoted on -- is refused. 0, or -1 with err. */
+static int script_text(const char *what, const char *s, char *err, size_t errlen)
+{
+    for (const char *c = s; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f) {
+            snprintf(err, errlen, "%s holds a control character (byte %d at %ld): it cannot go into a script",
+                     what, (unsigned char)*c, (long)(c - s));
+            return -1;
+        }
+    return 0;
+}
+
+/* A path on an #SBATCH line: sbatch splits those lines at white space and
+ * takes quotes and backslashes as its own, so a path holding one is
+ * refused ('%' is escaped by put_sbatch_path). 0, or -1 with err. */
+static int sbatch_path(const char *what, const char *s, char *err, size_t errlen)
+{
+    if (script_text(what, s, err, errlen)) return -1;
+    const char *bad = strpbrk(s, " \t\"'\\");
+    if (bad) {
+        snprintf(err, errlen,
+                 "%s '%.900s' holds '%c', which an #SBATCH line cannot carry: give an --out without it", what,
+                 s, *bad);
+        return -1;
+    }
+    return 0;
+}
+
+/* A path on an #SBATCH --output line, its '%' doubled (Slurm's file name
+ * patterns begin with one). */
+static void put_sbatch_path(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '%') fputc('%', f);
+        fputc(*s, f);
+    }
+}
+
+/* What --slurm writes into the script, checked before anything is made:
+ * the sweep file's path, the folder's (as given and from the working
+ * folder), the program's and each --set. 0, or -1 with err. */
+static int slurm_check(const struct taxis_sweep_args *a, const char *dir, char *err, size_t errlen)
+{
+    char cwd[PATH_MAX], abs[PATH_MAX + TAXIS_PATH_MAX + 16];
+    if (script_text("the sweep file's path", a->file, err, errlen) ||
+        script_text("--out", dir, err, errlen) ||
+        script_text("the taxis program's path", a->exe, err, errlen))
+        return -1;
+    for (int j = 0; j < a->nsets; j++)
+        if (script_text("--set", a->sets[j], err, errlen)) return -1;
+    if (dir[0] == '/' || !getcwd(cwd, sizeof cwd)) snprintf(abs, sizeof abs, "%s/slurm", dir);
+    else snprintf(abs, sizeof abs, "%s/%s/slurm", cwd, dir);
+    return sbatch_path("--out's path", abs, err, errlen);
+}
+
 /* --slurm: an sbatch script. Its job array runs the first MaxArraySize
  * runs, one a task. Task 0 submits the same script again for each further
  * chunk of at most MaxArraySize runs (its first run as the script's
@@ -737,11 +823,20 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
                         "disabled (scontrol show config)\n");
         return 1;
     }
-    const char *b = strrchr(file, '/');
-    snprintf(base, sizeof base, "%.200s", b ? b + 1 : file);
-    base[strcspn(base, ".")] = 0;
+    /* the job's name: the file's stem in letters Slurm and the shell take
+     * as they are */
+    sweep_stem(file, base, sizeof base);
+    for (char *c = base; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '-' && *c != '_' && *c != '.') *c = '_';
     char sdir[PATH_MAX + 16], err[1024];
     snprintf(sdir, sizeof sdir, "%s/slurm", adir);
+    /* the resolved paths may hold what the given ones did not (a link) */
+    if (script_text("the sweep file's path", file, err, sizeof err) ||
+        script_text("--out's path", adir, err, sizeof err) ||
+        sbatch_path("--out's path", sdir, err, sizeof err)) {
+        fprintf(stderr, "taxis sweep: --slurm: %s\n", err);
+        return 2;
+    }
     if (taxis_mkdirs(sdir, err, sizeof err)) {
         fprintf(stderr, "taxis sweep: %s\n", err);
         return 1;
@@ -759,7 +854,9 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
             chunk, chunks, chunks > 1 ? "s" : "", chunk);
     fprintf(f, "#SBATCH --job-name=taxis-%s\n#SBATCH --array=0-%ld\n#SBATCH --cpus-per-task=1\n", base,
             (n < chunk ? n : chunk) - 1);
-    fprintf(f, "#SBATCH --output=%s/%%A_%%a.out\n", sdir);
+    fputs("#SBATCH --output=", f);
+    put_sbatch_path(f, sdir);
+    fputs("/%A_%a.out\n", f);
     fprintf(f, "set -eu\nfirst=${1:-0}\n");
     fprintf(f, "if [ \"$first\" = 0 ] && [ \"$SLURM_ARRAY_TASK_ID\" = 0 ] && mkdir ");
     put_shell(f, sdir);
@@ -776,7 +873,7 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
             "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$deps\" \\\n"
             "    --output=",
             base);
-    put_shell(f, sdir);
+    put_shell_output(f, sdir);
     fprintf(f, "/collect-%%j.out --wrap=\"$(cat <<'COLLECT'\n");
     put_command(f, a->exe, file, adir, a);
     fprintf(f, " --collect\nCOLLECT\n)\"\nfi\nexec ");
@@ -805,11 +902,13 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
     char err[4096], dir[TAXIS_PATH_MAX];
     int rc = taxis_sweep_load(&sw, a->file, a->sets, a->nsets, err, sizeof err) ? 2 : 0;
     if (rc && rank == 0) fprintf(stderr, "taxis sweep: %s\n", err);
+    char stem[TAXIS_STEM_MAX];
+    sweep_stem(a->file, stem, sizeof stem);
     if (a->out) snprintf(dir, sizeof dir, "%s", a->out);
-    else {
-        const char *b = strrchr(a->file, '/');
-        b = b ? b + 1 : a->file;
-        snprintf(dir, sizeof dir, "out/%.*s", (int)strcspn(b, "."), b);
+    else snprintf(dir, sizeof dir, "out/%s", stem);
+    if (!rc && a->slurm && slurm_check(a, dir, err, sizeof err)) {
+        if (rank == 0) fprintf(stderr, "taxis sweep: --slurm: %s\n", err);
+        rc = 2;
     }
     /* rank 0 makes the folder; the others see it on the shared file system */
     if (!rc && rank == 0 && prepare_dir(&sw, dir, err, sizeof err)) {
@@ -895,6 +994,12 @@ int taxis_sweep_command(int argc, char **argv)
     }
     if (!rc && !a.file) {
         fprintf(stderr, "taxis sweep: no sweep file given\n");
+        rc = 2;
+    }
+    char perr[1200];
+    if (!rc && (taxis_path_check("the sweep file", a.file, perr, sizeof perr) ||
+                (a.out && taxis_path_check("--out", a.out, perr, sizeof perr)))) {
+        fprintf(stderr, "taxis sweep: %s\n", perr);
         rc = 2;
     }
     if (!rc && (a.collect + a.slurm + (a.task >= 0)) > 1) {

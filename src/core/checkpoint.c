@@ -532,9 +532,16 @@ static int check_header(const unsigned char *buf, size_t len, const char *path, 
                  path, h->build_id, TAXIS_BUILD_ID);
         return -1;
     }
-    if (len - HEADER_BYTES != h->payload_bytes) {
+    if (len - HEADER_BYTES < h->payload_bytes) {
         snprintf(err, errlen, "%s: truncated checkpoint (%zu bytes of %llu)", path, len,
                  (unsigned long long)(h->payload_bytes + HEADER_BYTES));
+        return -1;
+    }
+    if (len - HEADER_BYTES > h->payload_bytes) {
+        const unsigned long long extra = (unsigned long long)(len - HEADER_BYTES - h->payload_bytes);
+        snprintf(err, errlen,
+                 "%s: bad checkpoint: %llu byte%s past its end (%zu bytes, its header says %llu)", path,
+                 extra, extra == 1 ? "" : "s", len, (unsigned long long)(h->payload_bytes + HEADER_BYTES));
         return -1;
     }
     if (crc_of(buf + HEADER_BYTES, len - HEADER_BYTES) != h->payload_crc) {
