@@ -70,7 +70,7 @@ set(TAXIS_CORE_SOURCES
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c src/core/safefile.c)
+  src/core/chemotaxis.c src/core/sim_access.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -102,9 +102,13 @@ function(taxis_part name)
   set_property(GLOBAL APPEND PROPERTY TAXIS_PARTS ${name}_obj)
 endfunction()
 
+# safe opens of a run folder's files, for the core, the image and the
+# video parts alike (src/core/safefile.h)
+taxis_part(taxis_safefile src/core/safefile.c)
 taxis_part(taxis_core ${TAXIS_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
 target_include_directories(taxis_core_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
+target_link_libraries(taxis_core PUBLIC taxis_safefile)
 set(TAXIS_PC_REQUIRES "yaml-0.1 zlib")
 
 enable_testing()
@@ -119,6 +123,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- image: PNG I/O and comparison (libpng only) -----------------------
   taxis_part(taxis_image src/media/image.c)
   target_link_libraries(taxis_image_obj PUBLIC PkgConfig::PNG m)
+  target_link_libraries(taxis_image PUBLIC taxis_safefile)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
   # The shaders are compiled into the library (cmake/embed_shaders.cmake):
@@ -155,6 +160,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- video: in-process H.264 ------------------------------------------
   taxis_part(taxis_video src/media/video.c)
   target_link_libraries(taxis_video_obj PUBLIC PkgConfig::AV)
+  target_link_libraries(taxis_video PUBLIC taxis_safefile)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c

@@ -105,6 +105,97 @@ dotsweep)
   [ -s out/yaml/results.csv ] || fail "no out/yaml/results.csv: $(ls out)"
   [ ! -e out/runs ] && [ ! -e out/results.csv ] || fail "a sweep wrote straight into out/"
   ;;
+links)
+  # class 2: a link planted at a temporary name (NAME.part, NAME.tmp) is
+  # removed, never followed; --force and --resume remove stale ones
+  small_scene s.yaml 20
+  printf 'render:\n  every: 10\nvideo:\n  enabled: false\nfigure:\n  plots: false\noutput:\n  dump_every: 10\n' >> s.yaml
+  echo victim > victim
+  "$TAXIS" run s.yaml --out o --quiet || fail "run"
+  for n in frames/000010.png.tmp frames/000020.png.part particles/000020.csv.part particles/000010.csv.tmp \
+      checkpoint.part series.csv.tmp links/000020.csv.part; do
+    ln -s "$T/victim" "o/$n"
+  done
+  "$TAXIS" run s.yaml --out o --quiet --force || fail "--force run"
+  [ "$(cat victim)" = victim ] || fail "--force wrote through a planted link: $(head -c 40 victim | od -c | head -2)"
+  for n in o/frames/*.tmp o/frames/*.part o/particles/*.part o/particles/*.tmp o/*.part o/*.tmp; do
+    [ -e "$n" ] || [ -L "$n" ] && fail "--force left $n"
+  done
+  for n in o/frames/000010.png o/particles/000020.csv o/links/000020.csv; do
+    [ -f "$n" ] && [ ! -L "$n" ] || fail "$n is not a file of the run"
+  done
+  # a resume: stale temporary names, links or not, go before it writes
+  "$TAXIS" run s.yaml --out r --quiet --set output.checkpoint_every=10 --set time.steps=10 || fail "short run"
+  for n in frames/000020.png.tmp particles/000020.csv.part links/000020.csv.tmp checkpoint.part; do
+    ln -s "$T/victim" "r/$n"
+  done
+  "$TAXIS" run --resume r --quiet --set time.steps=20 || fail "resume"
+  [ "$(cat victim)" = victim ] || fail "--resume wrote through a planted link"
+  [ -f r/frames/000020.png ] && [ ! -L r/frames/000020.png ] || fail "the resumed run's frame 20"
+  ;;
+force7)
+  # class 14: past step 999999 names have 7 digits (and more): --force
+  # removes those of an earlier run too, never a file the user named
+  quiet_scene s.yaml 5
+  "$TAXIS" run s.yaml --out o --quiet || fail "run"
+  mkdir -p o/frames o/particles o/links
+  for n in frames/1000000.png frames/12345678.png particles/1000000.csv particles/1000000.json \
+      links/1000000.csv particles/1000000.csv.part; do
+    echo old > "o/$n"
+  done
+  echo mine > o/frames/1000000-mine.png
+  "$TAXIS" run s.yaml --out o --quiet --force || fail "--force run"
+  for n in frames/1000000.png frames/12345678.png particles/1000000.csv particles/1000000.json \
+      links/1000000.csv particles/1000000.csv.part; do
+    [ -e "o/$n" ] && fail "--force left the earlier run's $n"
+  done
+  [ "$(cat o/frames/1000000-mine.png)" = mine ] || fail "--force removed the user's file"
+  ;;
+lock)
+  # classes 6 and 7: one process owns a run folder, a sweep's folder and
+  # each of a sweep's runs; the second says who holds it and exits 2,
+  # and a killed owner's lock is gone with it
+  quiet_scene s.yaml 100000
+  "$TAXIS" run s.yaml --out o --quiet --set output.checkpoint_every=5 &
+  pid=$!
+  for i in $(seq 100); do [ -s o/checkpoint ] && break; sleep 0.1; done
+  [ -s o/checkpoint ] || fail "the first run wrote no checkpoint"
+  expect_refused 2 "o is in use by process $pid" "$TAXIS" run --resume o --quiet
+  expect_refused 2 "o is in use by process $pid" "$TAXIS" run s.yaml --out o --force --quiet
+  [ -s o/checkpoint ] && [ -e o/series.csv.part ] || fail "a refused run changed the folder"
+  kill -KILL $pid
+  wait $pid 2> /dev/null
+  "$TAXIS" run --resume o --quiet --set time.steps=100000 > /dev/null 2>&1 &
+  pid=$!
+  sleep 0.5
+  kill -0 $pid 2> /dev/null || fail "the resume after a kill did not run (the lock outlived its process)"
+  kill -INT $pid
+  wait $pid
+  # sweeps: the sweep's folder, and each run
+  printf 'scene: s.yaml\nseeds: 2\n' > sw.yaml
+  "$TAXIS" sweep sw.yaml --out sw --jobs 1 --quiet &
+  pid=$!
+  for i in $(seq 100); do [ -e sw/runs/0000/series.csv.part ] && break; sleep 0.1; done
+  [ -e sw/runs/0000/series.csv.part ] || fail "the sweep's first run did not start"
+  expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --quiet
+  expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --collect --quiet
+  expect_refused 2 "run 0000 of sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --task 0 --quiet
+  expect_refused 2 "runs/0000 is in use by process" "$TAXIS" run --resume sw/runs/0000 --quiet
+  kill -INT $pid
+  wait $pid
+  # a --task running run 1 while a sweep is started: the sweep leaves
+  # run 1 to it, runs the others, and says so (exit 2)
+  printf 'scene: s.yaml\nseeds: 3\nset:\n  time.steps: 5\n' > sw3.yaml
+  mkdir -p sw3/status
+  exec 9> sw3/status/0001.lock
+  flock 9
+  expect_refused 2 "1 run left to the process running it" "$TAXIS" sweep sw3.yaml --out sw3
+  grep -q "run 0001 of sw3 is in use by process [0-9]" err.txt || fail "the sweep did not name the run in use: $(cat err.txt)"
+  [ -s sw3/status/0000.yaml ] && [ -s sw3/status/0002.yaml ] && [ ! -e sw3/status/0001.yaml ] \
+    || fail "the sweep did not run the runs no one else held, or ran the one held: $(ls sw3/status)"
+  exec 9>&-
+  "$TAXIS" sweep sw3.yaml --out sw3 --quiet || fail "the sweep once run 0001 was free"
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

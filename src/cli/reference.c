@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/safefile.h"
 #include "core/util.h"
 #include "taxis/output.h"
 
@@ -209,7 +210,7 @@ static int copy_file(const char *src, const char *dst, char *err, size_t errlen)
 {
     char tmp[4300];
     snprintf(tmp, sizeof tmp, "%s.tmp", dst);
-    FILE *in = fopen(src, "rb"), *out = in ? fopen(tmp, "wb") : NULL;
+    FILE *in = taxis_fopen_regular(src), *out = in ? taxis_fopen_fresh(tmp) : NULL;
     int ok = in && out;
     char buf[1 << 16];
     for (size_t k; ok && (k = fread(buf, 1, sizeof buf, in)) > 0;) ok = fwrite(buf, 1, k, out) == k;
@@ -218,7 +219,7 @@ static int copy_file(const char *src, const char *dst, char *err, size_t errlen)
     if (out && fclose(out) != 0) ok = 0;
     if (ok && rename(tmp, dst) != 0) ok = 0;
     if (!ok) {
-        snprintf(err, errlen, "copying %s to %s: %s", src, dst, strerror(errno));
+        snprintf(err, errlen, "copying %s to %s: %s", src, dst, taxis_open_why(errno));
         remove(tmp);
         return -1;
     }

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -102,6 +103,7 @@ struct run {
     pthread_t watchdog;
     int watching, closing, stepped;
     struct taxis_progress prog;
+    int lock; /* the run folder's lock (rundir.h), or -1 */
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -514,6 +516,8 @@ static void run_free(struct run *r)
     taxis_figure_free(r->fig);
     taxis_run_marks_free(&r->resume_marks);
     taxis_sim_free(r->sim);
+    if (r->lock >= 0) close(r->lock); /* the folder is given back last */
+    r->lock = -1;
 }
 
 /* A new run: the scene and its state at step 0; the folder refused (2)
@@ -536,6 +540,16 @@ static int begin_new(struct run *r)
     r->scene.count = taxis_sim_scene(r->sim)->count; /* an init file fixes the count */
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
+    /* one process owns the folder: the lock before anything in it is read,
+     * cleared or written */
+    if (taxis_mkdirs(r->dir, r->err, sizeof r->err)) {
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 1;
+    }
+    if ((r->lock = taxis_rundir_lock(r->dir, r->err, sizeof r->err)) < 0) {
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 2;
+    }
     char what[64];
     if (taxis_rundir_holds_run(r->dir, what, sizeof what)) {
         if (!a->force) {
@@ -583,6 +597,16 @@ static int begin_resume(struct run *r)
     const struct taxis_run_args *a = r->a;
     char path[1200];
     snprintf(r->dir, sizeof r->dir, "%s", a->resume);
+    struct stat st;
+    if (stat(r->dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "taxis: --resume %s: %s\n", r->dir,
+                errno == ENOENT ? "no such folder" : "not a folder");
+        return 2;
+    }
+    if ((r->lock = taxis_rundir_lock(r->dir, r->err, sizeof r->err)) < 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
     for (int k = 0; k < a->nsets; k++)
         if (strncmp(a->sets[k], "time.steps=", 11) != 0) {
@@ -692,6 +716,7 @@ int taxis_run(const struct taxis_run_args *a)
 {
     static struct run r; /* the watchdog thread may outlive this frame's return path */
     memset(&r, 0, sizeof r);
+    r.lock = -1;
     r.a = a;
     r.status = RUN_DONE;
     catch_signals();

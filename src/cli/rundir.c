@@ -3,8 +3,10 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -36,19 +38,38 @@ static int exists(const char *path)
     return lstat(path, &st) == 0;
 }
 
-/* name is NNNNNN.EXT (6 digits) with one of ext, optionally + ".part"; or
+/* A file or link there: a folder of a run file's name is the user's. */
+static int exists_not_folder(const char *path)
+{
+    struct stat st;
+    return lstat(path, &st) == 0 && !S_ISDIR(st.st_mode);
+}
+
+/* The temporary names a file of the run has while it is written: .part
+ * (data files, checkpoint) and .tmp (PNG files). */
+static const char *const temp_suffix[] = { ".part", ".tmp", NULL };
+
+/* rest is "" or one of temp_suffix. */
+static int final_or_temp(const char *rest)
+{
+    if (!rest[0]) return 1;
+    for (int k = 0; temp_suffix[k]; k++)
+        if (!strcmp(rest, temp_suffix[k])) return 1;
+    return 0;
+}
+
+/* name is NNNNNN.EXT (a step of 6 digits or more: past step 999999 the
+ * names grow) with one of ext, optionally with a temporary suffix; or
  * panels.txt in panels/. */
 static int run_file_name(const struct run_folder *f, const char *name)
 {
-    if (!strcmp(f->name, "panels") && (!strcmp(name, "panels.txt") || !strcmp(name, "panels.txt.part")))
-        return 1;
-    for (int k = 0; k < 6; k++)
-        if (name[k] < '0' || name[k] > '9') return 0;
-    if (name[6] != '.') return 0;
-    const char *rest = name + 7;
+    if (!strcmp(f->name, "panels") && !strncmp(name, "panels.txt", 10) && final_or_temp(name + 10)) return 1;
+    size_t digits = strspn(name, "0123456789");
+    if (digits < 6 || digits > 20 || name[digits] != '.') return 0;
+    const char *rest = name + digits + 1;
     for (int e = 0; f->ext[e]; e++) {
         size_t l = strlen(f->ext[e]);
-        if (!strncmp(rest, f->ext[e], l) && (!rest[l] || !strcmp(rest + l, ".part"))) return 1;
+        if (!strncmp(rest, f->ext[e], l) && final_or_temp(rest + l)) return 1;
     }
     return 0;
 }
@@ -57,10 +78,11 @@ int taxis_rundir_holds_run(const char *dir, char *what, size_t whatlen)
 {
     char path[2100];
     for (int k = 0; top_files[k]; k++) {
-        for (int part = 0; part < 2; part++) {
-            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], part ? ".part" : "");
-            if (exists(path)) {
-                snprintf(what, whatlen, "%s%s", top_files[k], part ? ".part" : "");
+        for (int t = -1; t < 0 || temp_suffix[t]; t++) {
+            const char *suffix = t < 0 ? "" : temp_suffix[t];
+            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], suffix);
+            if (exists_not_folder(path)) {
+                snprintf(what, whatlen, "%s%s", top_files[k], suffix);
                 return 1;
             }
         }
@@ -84,10 +106,14 @@ static int remove_file(const char *path, char *err, size_t errlen)
     return 0;
 }
 
-static int ends_with_part(const char *name)
+static int ends_with_temp(const char *name)
 {
     size_t l = strlen(name);
-    return l > 5 && !strcmp(name + l - 5, ".part");
+    for (int k = 0; temp_suffix[k]; k++) {
+        size_t t = strlen(temp_suffix[k]);
+        if (l > t && !strcmp(name + l - t, temp_suffix[k])) return 1;
+    }
+    return 0;
 }
 
 void taxis_rundir_clear_parts(const char *dir)
@@ -100,7 +126,7 @@ void taxis_rundir_clear_parts(const char *dir)
         if (!d) continue;
         struct dirent *e;
         while ((e = readdir(d)) != NULL)
-            if (ends_with_part(e->d_name) && run_file_name(&folders[k], e->d_name)) {
+            if (ends_with_temp(e->d_name) && run_file_name(&folders[k], e->d_name)) {
                 snprintf(path, sizeof path, "%s/%s", sub, e->d_name);
                 unlink(path);
             }
@@ -111,8 +137,10 @@ void taxis_rundir_clear_parts(const char *dir)
         if (!strcmp(top_files[k], "series.csv") || !strcmp(top_files[k], "structures.csv") ||
             !strcmp(top_files[k], "events.csv"))
             continue;
-        snprintf(path, sizeof path, "%s/%s.part", dir, top_files[k]);
-        unlink(path);
+        for (int t = 0; temp_suffix[t]; t++) {
+            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], temp_suffix[t]);
+            unlink(path);
+        }
     }
     snprintf(path, sizeof path, "%s/movie.mp4.resume", dir);
     unlink(path);
@@ -122,8 +150,8 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen)
 {
     char path[2100];
     for (int k = 0; top_files[k]; k++)
-        for (int part = 0; part < 2; part++) {
-            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], part ? ".part" : "");
+        for (int t = -1; t < 0 || temp_suffix[t]; t++) {
+            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], t < 0 ? "" : temp_suffix[t]);
             if (remove_file(path, err, errlen)) return -1;
         }
     for (int k = 0; k < NFOLDERS; k++) {
@@ -143,4 +171,59 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen)
         rmdir(sub); /* only if the user left nothing in it */
     }
     return 0;
+}
+
+/* The process holding an flock on the file of inode ino, from the
+ * kernel's table of locks (/proc/locks): this host's only; 0 if none is
+ * found (a holder on another host of a shared file system). */
+static long lock_holder(unsigned long ino)
+{
+    FILE *f = fopen("/proc/locks", "r");
+    char line[256];
+    long pid = 0;
+    while (f && !pid && fgets(line, sizeof line, f)) {
+        char kind[16], dev[64];
+        long p;
+        unsigned long i;
+        /* "1: FLOCK  ADVISORY  WRITE 4046 08:01:1234 0 EOF"; waiters have "->" */
+        if (sscanf(line, "%*d: %15s %*s %*s %ld %63s", kind, &p, dev) != 3 || strcmp(kind, "FLOCK")) continue;
+        const char *c = strrchr(dev, ':');
+        if (c && sscanf(c + 1, "%lu", &i) == 1 && i == ino) pid = p;
+    }
+    if (f) fclose(f);
+    return pid;
+}
+
+int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen)
+{
+    int fd = open(path, O_RDONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK, 0666);
+    struct stat st;
+    if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        snprintf(err, errlen, "%s: cannot make its lock file: %s", path,
+                 fd < 0 && errno != ELOOP ? strerror(errno) : "not a regular file");
+        if (fd >= 0) close(fd);
+        return -1;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int e = errno;
+        close(fd);
+        const long pid = e == EWOULDBLOCK ? lock_holder((unsigned long)st.st_ino) : 0;
+        if (e != EWOULDBLOCK) snprintf(err, errlen, "%s: cannot lock: %s", path, strerror(e));
+        else if (pid > 0)
+            snprintf(err, errlen, "%s is in use by process %ld: wait for it to end, or stop it", what,
+                     pid);
+        else
+            snprintf(err, errlen,
+                     "%s is in use by another process (on another host?): wait for it to end, or stop it",
+                     what);
+        return -1;
+    }
+    return fd;
+}
+
+int taxis_rundir_lock(const char *dir, char *err, size_t errlen)
+{
+    char path[2100];
+    snprintf(path, sizeof path, "%s/%s", dir, TAXIS_LOCK_NAME);
+    return taxis_lock_take(path, dir, err, errlen);
 }

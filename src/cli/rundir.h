@@ -18,4 +18,19 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen);
  * run's files, except the streaming CSV files a resume goes on with. */
 void taxis_rundir_clear_parts(const char *dir);
 
+/* The lock file of a run folder (and of a sweep's folder): one process
+ * owns the folder while it holds an flock(2) on it, which the kernel
+ * releases however the process ends. The file stays empty: its holder
+ * is found in the kernel's table of locks. */
+#define TAXIS_LOCK_NAME ".taxis-lock"
+
+/* Take the lock at path (made if need be, never through a link) for this
+ * process: its fd, kept open for as long as the process owns what it
+ * locks (close it to give it back). -1 with err: another process holds it
+ * ("WHAT is in use by taxis process PID"), or it cannot be made. */
+int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen);
+
+/* taxis_lock_take of DIR/.taxis-lock. */
+int taxis_rundir_lock(const char *dir, char *err, size_t errlen);
+
 #endif

@@ -29,6 +29,7 @@
 #include "core/safefile.h"
 #include "coreslots.h"
 #include "progress.h"
+#include "rundir.h"
 #include "sweep_mpi.h"
 #include "sweeptable.h"
 #include "taxis/checkpoint.h"
@@ -204,7 +205,34 @@ struct child {
     double start;
     int *slots;   /* its threads' core slots (coreslots.h) */
     int resuming; /* `taxis run --resume`: its exit 2 is a refused checkpoint */
+    int lock;     /* the run's lock (lock_run) */
 };
+
+/* Run r's lock, DIR/status/RUN.lock, held by the process that starts and
+ * ends the run (a sweep, a rank, a --task), so that two of them never run
+ * one run at once in one folder; and the run folder's own lock tried, so
+ * that a `taxis run --resume` of it by hand is not cleared away. The fd,
+ * or -1 with err (who holds it). */
+static int lock_run(const struct taxis_sweep *sw, const char *dir, long r, char *err, size_t errlen)
+{
+    char name[32], path[TAXIS_PATH_MAX + 64], what[TAXIS_PATH_MAX + 64];
+    taxis_sweep_run_name(sw, r, name, sizeof name);
+    snprintf(path, sizeof path, "%s/status/%s.lock", dir, name);
+    snprintf(what, sizeof what, "run %s of %s", name, dir);
+    int fd = taxis_lock_take(path, what, err, errlen);
+    if (fd < 0) return -1;
+    snprintf(path, sizeof path, "%s/runs/%s", dir, name);
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        int run = taxis_rundir_lock(path, err, errlen);
+        if (run < 0) {
+            close(fd);
+            return -1;
+        }
+        close(run); /* the run it starts takes it */
+    }
+    return fd;
+}
 
 /* The step of the checkpoint that run r's folder holds, if the run can go
  * on from it (`taxis run --resume`): the checkpoint's header reads and the
@@ -371,6 +399,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
     struct child *kids = calloc((size_t)jobs, sizeof *kids);
     if (!kids) return 1;
     int nkids = 0, exhausted = 0, forwarded = 0, rc = 0;
+    long busy = 0; /* runs another process holds */
     char err[2048];
     for (;;) {
         if (interrupted && !forwarded) {
@@ -389,9 +418,19 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 break;
             }
             long r = S ? next_run(S) : taxis_mpi_request();
-            int resuming = 0;
+            int resuming = 0, lock = r < 0 ? -1 : lock_run(sw, dir, r, err, sizeof err);
+            if (r >= 0 && lock < 0) {
+                /* another process runs it: this sweep leaves it to that one */
+                fprintf(stderr, "taxis sweep: %s\n", err);
+                taxis_coreslots_give(threads, slots);
+                free(slots);
+                busy++;
+                if (S) S->started--;
+                continue;
+            }
             pid_t pid = r < 0 ? -1 : run_start(sw, dir, a->exe, r, threads, 0, &resuming, err, sizeof err);
             if (pid < 0) {
+                if (lock >= 0) close(lock);
                 taxis_coreslots_give(threads, slots);
                 free(slots);
                 if (r >= 0) {
@@ -401,7 +440,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 exhausted = 1;
                 break;
             }
-            kids[nkids++] = (struct child){ pid, r, taxis_now(), slots, resuming };
+            kids[nkids++] = (struct child){ pid, r, taxis_now(), slots, resuming, lock };
             if (S) S->continued += resuming;
         }
         for (int i = 0; i < nkids; i++) {
@@ -413,8 +452,8 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 pid_t pid = interrupted ? -1
                                         : run_start(sw, dir, a->exe, kids[i].run, threads, 1, &resuming, err,
                                                     sizeof err);
-                if (pid > 0) { /* on the same core slots */
-                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), kids[i].slots, 0 };
+                if (pid > 0) { /* on the same core slots, under the same lock */
+                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), kids[i].slots, 0, kids[i].lock };
                     continue;
                 }
                 if (!interrupted) {
@@ -427,6 +466,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
             taxis_coreslots_give(threads, kids[i].slots);
             free(kids[i].slots);
             run_end(sw, dir, kids[i].run, ws, taxis_now() - kids[i].start, &row);
+            close(kids[i].lock); /* after its status is written */
             if (S) {
                 take_row(S, kids[i].run, &row);
             } else {
@@ -446,6 +486,13 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
         sleep_a_little();
     }
     free(kids);
+    if (busy && !rc) {
+        fprintf(stderr,
+                "taxis sweep: %ld run%s left to the process%s running %s: run the sweep again once %s done\n",
+                busy, busy > 1 ? "s" : "", busy > 1 ? "es" : "", busy > 1 ? "them" : "it",
+                busy > 1 ? "they are" : "it is");
+        rc = 2;
+    }
     return rc;
 }
 
@@ -593,6 +640,11 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
             fprintf(stderr, "taxis sweep: run %s already %s\n", name, taxis_run_status_name(row.status));
         return row.status == TAXIS_RUN_OK ? 0 : 1;
     }
+    int lock = lock_run(sw, dir, r, err, sizeof err);
+    if (lock < 0) {
+        fprintf(stderr, "taxis sweep: %s\n", err);
+        return 2;
+    }
     const char *cpt = getenv("SLURM_CPUS_PER_TASK");
     int threads = cpt && atoi(cpt) > 0 ? atoi(cpt) : cores_here();
     if (a->jobs > 0) threads = a->jobs; /* --jobs N with --task: N threads */
@@ -603,6 +655,7 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
         c.pid = run_start(sw, dir, a->exe, r, threads, fresh, &c.resuming, err, sizeof err);
         if (c.pid < 0) {
             fprintf(stderr, "taxis sweep: %s\n", err);
+            close(lock);
             return 1;
         }
         if (c.resuming && !a->quiet)
@@ -622,6 +675,7 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
         }
     }
     run_end(sw, dir, r, ws, taxis_now() - t0, &row);
+    close(lock);
     if (!a->quiet)
         fprintf(stderr, "taxis sweep: run %s %s%s%s (%.1f s)\n", name, taxis_run_status_name(row.status),
                 row.message[0] ? ": " : "", row.message, row.wall_seconds);
@@ -910,7 +964,19 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
         if (rank == 0) fprintf(stderr, "taxis sweep: --slurm: %s\n", err);
         rc = 2;
     }
-    /* rank 0 makes the folder; the others see it on the shared file system */
+    /* rank 0 makes the folder and, for a sweep or --collect, owns it (a
+     * --task owns its run alone); the others see it on the shared file
+     * system */
+    int lock = -1;
+    if (!rc && rank == 0 && !a->slurm && a->task < 0) {
+        if (taxis_mkdirs(dir, err, sizeof err)) {
+            fprintf(stderr, "taxis sweep: %s\n", err);
+            rc = 1;
+        } else if ((lock = taxis_rundir_lock(dir, err, sizeof err)) < 0) {
+            fprintf(stderr, "taxis sweep: %s\n", err);
+            rc = 2;
+        }
+    }
     if (!rc && rank == 0 && prepare_dir(&sw, dir, err, sizeof err)) {
         fprintf(stderr, "taxis sweep: %s\n", err);
         rc = 1;
@@ -925,6 +991,7 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
     }
     taxis_sweep_free(&sw);
     if (mpi) taxis_mpi_stop();
+    if (lock >= 0) close(lock);
     return rc;
 }
 

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/safefile.h"
 #include "core/yaml_util.h"
 
 /* ---- messages ------------------------------------------------------------ */
@@ -629,7 +630,7 @@ int taxis_write_atomic(const char *path, const char *text, size_t len, char *err
     char tmp[TAXIS_PATH_MAX + 64], host[64] = "";
     gethostname(host, sizeof host - 1);
     snprintf(tmp, sizeof tmp, "%s.tmp-%s-%ld", path, host, (long)getpid());
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int fd = taxis_create_fresh(tmp);
     if (fd < 0) {
         snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
         return -1;

@@ -2,6 +2,7 @@
 #include "taxis/output.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -11,6 +12,7 @@
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 #include "taxis/vtk.h"
+#include "safefile.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "util.h"
@@ -23,7 +25,7 @@ int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t e
         return -1;
     }
     snprintf(tf->part, sizeof tf->part, "%s.part", path);
-    tf->f = fopen(tf->part, "w");
+    tf->f = taxis_fopen_fresh(tf->part);
     if (!tf->f) {
         snprintf(err, errlen, "%s: cannot write: %s", tf->part, strerror(errno));
         return -1;
@@ -143,15 +145,16 @@ static const char *const stream_names[3] = { "series.csv", "structures.csv", "ev
 static int stream_file(const char *dir, const char *name, char *path, size_t len, long *size)
 {
     struct stat st;
+    /* lstat: a link in a run's folder is not a file the run wrote */
     snprintf(path, len, "%s/%s.part", dir, name);
-    if (stat(path, &st) == 0) {
+    if (lstat(path, &st) == 0) {
         *size = (long)st.st_size;
-        return 1;
+        return S_ISREG(st.st_mode) ? 1 : -2;
     }
     snprintf(path, len, "%s/%s", dir, name);
-    if (stat(path, &st) == 0) {
+    if (lstat(path, &st) == 0) {
         *size = (long)st.st_size;
-        return 0;
+        return S_ISREG(st.st_mode) ? 0 : -2;
     }
     return -1;
 }
@@ -161,7 +164,12 @@ int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, s
     char path[1200];
     for (int k = 0; k < 3; k++) {
         long size = 0;
-        if (stream_file(dir, stream_names[k], path, sizeof path, &size) < 0) {
+        const int got = stream_file(dir, stream_names[k], path, sizeof path, &size);
+        if (got == -2) {
+            snprintf(err, errlen, "%s: %s", path, taxis_open_why(TAXIS_ENOTREG));
+            return -1;
+        }
+        if (got < 0) {
             snprintf(err, errlen, "%s/%s: missing (the checkpoint needs its first %ld bytes)", dir,
                      stream_names[k], bytes[k]);
             return -1;
@@ -195,8 +203,10 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, 
             snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->path, tf->part, strerror(errno));
             return -1;
         }
-        if (truncate(tf->part, bytes[k]) != 0 || !(tf->f = fopen(tf->part, "a"))) {
-            snprintf(err, errlen, "%s: cannot go on writing it: %s", tf->part, strerror(errno));
+        const int fd = taxis_open_regular(tf->part, O_WRONLY | O_APPEND);
+        if (fd < 0 || ftruncate(fd, bytes[k]) != 0 || !(tf->f = fdopen(fd, "a"))) {
+            snprintf(err, errlen, "%s: cannot go on writing it: %s", tf->part, taxis_open_why(errno));
+            if (fd >= 0 && !tf->f) close(fd);
             return -1;
         }
     }

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/safefile.h"
 #include "core/util.h"
 
 /* ---- writing -------------------------------------------------------------- */
@@ -32,7 +33,7 @@ static int png_write(const char *path, const uint8_t *px, int channels, int widt
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp", 5);
 
-    FILE *f = fopen(tmp, "wb");
+    FILE *f = taxis_fopen_fresh(tmp);
     if (!f) {
         snprintf(err, errlen, "%s: cannot create: %s", tmp, strerror(errno));
         free(tmp);
@@ -225,9 +226,9 @@ int taxis_png_read(const char *path, struct taxis_image *img, char *err, size_t 
 
     img->width = img->height = 0;
     img->rgb = NULL;
-    FILE *f = fopen(path, "rb");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
         return -1;
     }
     int oom = 0;

@@ -1,6 +1,7 @@
 /* video: RGBA frames -> BT.709 yuv420p -> H.264 (libx264, with fallbacks) ->
  * fragmented MP4, following FFmpeg's doc/examples/mux.c and encode_video.c. */
 #include "taxis/video.h"
+#include "core/safefile.h"
 #include "core/util.h"
 
 #include <libavcodec/avcodec.h>
@@ -11,11 +12,14 @@
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #define DEFAULT_CODEC "libx264"
 #define DEFAULT_PRESET "ultrafast"
@@ -324,7 +328,18 @@ static int write_header(struct taxis_video *v, const char *path, char *err, size
     AVDictionary *opts = NULL;
     int ret;
     if (!(v->fmt->oformat->flags & AVFMT_NOFILE)) {
-        if ((ret = avio_open(&v->fmt->pb, path, AVIO_FLAG_WRITE)) < 0) {
+        /* the file made afresh, never through a link left at its name;
+         * "file:" so that a folder named like a protocol ("tcp:...") is a
+         * folder */
+        const int fd = taxis_create_fresh(path);
+        if (fd < 0) {
+            seterr(err, errlen, "%s: cannot create: %s", path, strerror(errno));
+            return -1;
+        }
+        close(fd);
+        char url[1300];
+        snprintf(url, sizeof url, "file:%s", path);
+        if ((ret = avio_open(&v->fmt->pb, url, AVIO_FLAG_WRITE)) < 0) {
             seterr_av(err, errlen, ret, path);
             return -1;
         }
@@ -434,7 +449,16 @@ bad:
 static int remux(struct taxis_video *v, const char *from, long frames, char *err, size_t errlen)
 {
     AVFormatContext *in = NULL;
-    int ret = avformat_open_input(&in, from, NULL, NULL);
+    char url[1300];
+    snprintf(url, sizeof url, "file:%s", from);
+    /* the movie a resume keeps: a regular file (a FIFO would block) */
+    const int fd = taxis_open_regular(from, O_RDONLY);
+    if (fd < 0) {
+        seterr(err, errlen, "%s: cannot open: %s", from, taxis_open_why(errno));
+        return -1;
+    }
+    close(fd);
+    int ret = avformat_open_input(&in, url, NULL, NULL);
     if (ret < 0) {
         seterr_av(err, errlen, ret, from);
         return -1;
