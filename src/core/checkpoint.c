@@ -2,6 +2,7 @@
 #include "taxis/checkpoint.h"
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +15,7 @@
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 #include "taxis/snapshot.h"
+#include "safefile.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "taxis_build_id.h"
@@ -367,7 +369,7 @@ int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, c
 {
     char part[TAXIS_PATH_MAX + 16];
     snprintf(part, sizeof part, "%s.part", path);
-    int fd = open(part, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    int fd = taxis_create_fresh(part);
     if (fd < 0) {
         snprintf(err, errlen, "%s: cannot write: %s", part, strerror(errno));
         return -1;
@@ -587,8 +589,74 @@ static int read_sim(struct in *all, struct taxis_sim *sim)
     return r.short_read || r.p != r.end ? -1 : 0;
 }
 
+/* ---- the values read, checked as a scene's keys are ---------------------- */
+
+/* A checkpoint is input: its CRCs say that it is whole, not that its
+ * values are ones a run makes. Every field is checked against the range
+ * a run keeps it in before a step may read it (an agent at infinity, a
+ * zone-radius guess of 1e300, a learning count past the step would index
+ * out of bounds or overflow). NULL, or what is wrong. */
+static int finite_all(const double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static int within(const double *v, size_t n, double lo, double hi)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!(v[i] >= lo && v[i] <= hi)) return 0; /* NaN fails too */
+    return 1;
+}
+
+static const char *sim_misfit(const struct taxis_sim *sim, long step)
+{
+    const size_t n = sim->n;
+    const double a = sim->scene.half_width, far = 8.0 * a; /* past the domain's diagonal */
+    const struct taxis_step_stats *st = &sim->stats;
+    if (sim->step != step) return "its step differs from its header's";
+    if (sim->cfl_warned != 0 && sim->cfl_warned != 1) return "the CFL warning flag is neither 0 nor 1";
+    if (!within(sim->x, n, -a, a) || !within(sim->y, n, -a, a)) return "an agent is outside the domain";
+    if (!finite_all(sim->u, n) || !within(sim->h, n, 0.0, far) || !within(sim->rguess, n, 0.0, far))
+        return "an agent's density, zone radius or zone-radius guess is out of range";
+    if (!finite_all(sim->vx, n) || !finite_all(sim->vy, n) || !finite_all(sim->ax, n) ||
+        !finite_all(sim->ay, n))
+        return "an agent's velocity is not finite";
+    const size_t np = (size_t)sim->signal->P * (size_t)sim->signal->P;
+    if (!finite_all(sim->signal->s, np)) return "a patch's signal is not finite";
+    const double stats_real[] = { st->time, st->mass, st->max_density, st->signal_total, st->cfl };
+    if (!finite_all(stats_real, 5) || st->step < 0 || st->step > step || st->structures < 0 ||
+        st->structures > (long)n || st->active < 0 || st->active > (long)n || st->clamped < 0 ||
+        st->clamped > (long)n)
+        return "the step's statistics are out of range";
+    return NULL;
+}
+
+static const char *detect_misfit(const struct taxis_detect_state *v, long step, int neighbours)
+{
+    const double reals[] = { v->mu, v->theta, v->umax, v->h_low };
+    if (v->learning_steps < 0 || v->learning_steps > step + 1) return "its learning count is out of range";
+    if (v->next_id < 0 || !finite_all(reals, 4)) return "its threshold or next structure id is out of range";
+    if (v->active > v->n) return "more active agents than agents";
+    if (v->nlinks > v->n * (size_t)(neighbours > 0 ? neighbours : 1)) return "more links than zones hold";
+    for (size_t i = 0; i < v->n; i++)
+        if (v->structure_of[i] < -1 || v->structure_of[i] >= v->next_id)
+            return "an agent's structure id is out of range";
+    if (!finite_all(v->link_w, 2 * v->nlinks)) return "a link's weight is not finite";
+    for (size_t k = 0; k < v->nst; k++) {
+        const struct taxis_structure *s = &v->st[k];
+        const double sr[] = { s->cx, s->cy, s->area, s->mean_weight, s->max_weight };
+        if (s->id < 0 || s->id >= v->next_id || s->members < 1 || (size_t)s->members > v->n ||
+            !finite_all(sr, 5) || s->birth_step < 0 || s->birth_step > step)
+            return "a structure's fields are out of range";
+    }
+    return NULL;
+}
+
 /* Detection's section into d. -1: malformed (why set) or out of memory. */
-static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *why, size_t whylen)
+static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, int neighbours, char *why,
+                       size_t whylen)
 {
     struct in r;
     if (section(all, TAG_DETECT, &r) != 0) return -1;
@@ -625,7 +693,9 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, char *w
     v.link_j = lj;
     v.link_w = lw;
     v.st = st;
-    rc = taxis_detect_state_restore(d, &v, why, whylen);
+    const char *bad = detect_misfit(&v, step, neighbours);
+    if (bad) snprintf(why, whylen, "detection state: %s", bad);
+    else rc = taxis_detect_state_restore(d, &v, why, whylen);
 end:
     free(state);
     free(ls);
@@ -637,7 +707,8 @@ end:
 
 /* A snapshot of the montage's, its counts bounded by what the section
  * holds before anything is allocated. NULL: malformed or out of memory. */
-static struct taxis_snapshot *get_snapshot(struct in *r)
+static struct taxis_snapshot *get_snapshot(struct in *r, const struct taxis_scene *scene, size_t agents,
+                                           long step)
 {
     struct taxis_snapshot h;
     memset(&h, 0, sizeof h);
@@ -647,6 +718,10 @@ static struct taxis_snapshot *get_snapshot(struct in *r)
     if (r->short_read || n < 1 || n > left / 16 || h.patches < 1 || h.patches > (1 << 16) ||
         (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 || has > 15 ||
         h.structures < 0 || (size_t)h.structures > n)
+        return NULL;
+    /* a panel of this run: its agents, its grid, its domain, a step before */
+    if (n != agents || h.patches != scene->patches || h.half_width != scene->half_width || h.step < 0 ||
+        h.step > step || !isfinite(h.time) || !isfinite(h.mean_density))
         return NULL;
     struct taxis_snapshot *s = taxis_snapshot_create(n, h.patches, nl);
     if (!s) return NULL;
@@ -688,6 +763,14 @@ static struct taxis_snapshot *get_snapshot(struct in *r)
     for (size_t k = 0; k < s->nlinks && !r->short_read; k++)
         if (s->link_i[k] < 0 || (size_t)s->link_i[k] >= n || s->link_j[k] < 0 || (size_t)s->link_j[k] >= n)
             r->short_read = 1; /* a link to no agent: malformed */
+    for (size_t i = 0; i < n && !r->short_read; i++)
+        if ((s->state && s->state[i] != 0 && s->state[i] != 1) || (s->structure && s->structure[i] < -1))
+            r->short_read = 1;
+    if (!r->short_read &&
+        (!finite_all(s->x, n) || !finite_all(s->y, n) || (s->u && !finite_all(s->u, n)) ||
+         !finite_all(s->signal, np) || (s->density_field && !finite_all(s->density_field, np)) ||
+         !finite_all(s->link_w, nl)))
+        r->short_read = 1;
     if (r->short_read) {
         taxis_snapshot_free(s);
         return NULL;
@@ -696,7 +779,8 @@ static struct taxis_snapshot *get_snapshot(struct in *r)
 }
 
 /* The montage's snapshots into marks. -1: malformed, or out of memory. */
-static int read_panels(struct in *all, struct taxis_run_marks *marks)
+static int read_panels(struct in *all, struct taxis_run_marks *marks, const struct taxis_scene *scene,
+                       size_t agents, long step)
 {
     struct in r;
     if (section(all, TAG_PANELS, &r) != 0) return -1;
@@ -707,7 +791,7 @@ static int read_panels(struct in *all, struct taxis_run_marks *marks)
     if (!p) return -1;
     marks->panels = p;
     for (int64_t k = 0; k < count; k++) {
-        if (!(p[k] = get_snapshot(&r))) return -1;
+        if (!(p[k] = get_snapshot(&r, scene, agents, step))) return -1;
         marks->npanels++;
     }
     return r.p == r.end ? 0 : -1;
@@ -737,9 +821,20 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
                  path, scene->path[0] ? scene->path : "this one");
         goto fail;
     }
-    if (h.agents < 1 || h.patches != scene->patches || h.detection != (scene->detection != 0) ||
-        (scene->init != TAXIS_INIT_FILE && h.agents != scene->count) || h.step < 0) {
-        snprintf(err, errlen, "%s: its agents, patches or detection do not match the scene", path);
+    if (h.agents != scene->count || h.patches != scene->patches || h.detection != (scene->detection != 0) ||
+        h.step < 0) {
+        snprintf(err, errlen,
+                 "%s: its agents (%lld), patches or detection do not match the scene's (%ld agents)", path,
+                 (long long)h.agents, scene->count);
+        goto fail;
+    }
+    /* the agents' arrays and the signal's grid fit in the payload: checked
+     * before anything of their size is allocated */
+    const uint64_t least = (uint64_t)h.agents * 9u * sizeof(double) +
+                           (uint64_t)scene->patches * (uint64_t)scene->patches * sizeof(double);
+    if (h.payload_bytes < least) {
+        snprintf(err, errlen, "%s: bad checkpoint: %llu bytes cannot hold %lld agents", path,
+                 (unsigned long long)h.payload_bytes, (long long)h.agents);
         goto fail;
     }
     if (h.step > scene->steps) {
@@ -751,8 +846,11 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
     if (!sim) goto fail;
     struct in all = { buf + HEADER_BYTES, buf + len, 0 };
     char why[256] = "malformed section";
-    if (read_sim(&all, sim) != 0 ||
-        (sim->detect && read_detect(&all, sim->detect, sim->n, why, sizeof why) != 0)) {
+    const char *bad = NULL;
+    if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
+        (sim->detect &&
+         read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0)) {
+        if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;
     }
@@ -768,7 +866,12 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
         snprintf(err, errlen, "%s: bad checkpoint: malformed pipeline marks", path);
         goto fail;
     }
-    if (read_panels(&all, marks) != 0) {
+    if (marks->frames < 0 || marks->series_bytes < 0 || marks->structures_bytes < 0 ||
+        marks->events_bytes < 0) {
+        snprintf(err, errlen, "%s: bad checkpoint: negative pipeline marks", path);
+        goto fail;
+    }
+    if (read_panels(&all, marks, scene, sim->n, (long)h.step) != 0) {
         taxis_run_marks_free(marks);
         snprintf(err, errlen, "%s: bad checkpoint: malformed montage snapshots (or out of memory)", path);
         goto fail;
