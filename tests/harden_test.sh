@@ -196,6 +196,39 @@ lock)
   exec 9>&-
   "$TAXIS" sweep sw3.yaml --out sw3 --quiet || fail "the sweep once run 0001 was free"
   ;;
+fifo)
+  # class 8: a FIFO (or another file that is not a regular one) where taxis
+  # reads a file is refused at once, never waited on
+  quiet_scene s.yaml 10
+  mkfifo f.yaml f.csv f.ttf
+  # within WAIT seconds, or it hangs
+  within() { timeout -k 2 10 "$@"; }
+  expect_refused 2 "not a regular file" within "$TAXIS" run f.yaml --out o1
+  expect_refused 2 "not a regular file" within "$TAXIS" info f.yaml
+  expect_refused 2 "not a regular file" within "$TAXIS" run s.yaml --out o2 --set agents.init=file --set agents.init_file=f.csv
+  printf 'scene: f.yaml\nseeds: 1\n' > sw.yaml
+  expect_refused 2 "not a regular file" within "$TAXIS" sweep f.yaml --out o3
+  expect_refused 2 "not a regular file" within "$TAXIS" sweep sw.yaml --out o4
+  "$TAXIS" run s.yaml --out r --quiet --set output.checkpoint_every=5 || fail "run"
+  mv r/checkpoint r/checkpoint.real
+  mkfifo r/checkpoint
+  expect_refused 2 "not a regular file" within "$TAXIS" run --resume r --set time.steps=20
+  rm r/checkpoint
+  mv r/checkpoint.real r/checkpoint
+  mv r/series.csv r/series.csv.real
+  mkfifo r/series.csv
+  expect_refused 2 "not a regular file" within "$TAXIS" run --resume r --set time.steps=20
+  rm r/series.csv
+  mv r/series.csv.real r/series.csv
+  # a reference frame, a font: the run fails (exit 1) saying which, at once
+  small_scene d.yaml 2
+  printf 'video:\n  enabled: false\nfigure:\n  plots: false\n' >> d.yaml
+  mkdir ref
+  mkfifo ref/000000.png
+  expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o5 --reference ref
+  expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o6 --set render.font="$T/f.ttf"
+  expect_refused 2 "not a regular file" within "$TAXIS" diff ref/000000.png ref/000000.png
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

@@ -337,7 +337,7 @@ static int resume_refused(const struct child *c, int ws)
 /* The last "taxis: ..." line of the run's log: what went wrong. */
 static void log_message(const char *path, char *msg, size_t len)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     char line[1024];
     while (f && fgets(line, sizeof line, f)) {
         line[strcspn(line, "\r\n")] = 0;

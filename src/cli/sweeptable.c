@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/safefile.h"
+
 static const char *const status_names[] = { "pending", "ok", "failed", "interrupted" };
 
 const char *taxis_run_status_name(enum taxis_run_status s) { return status_names[s]; }
@@ -31,7 +33,7 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
 {
     char path[TAXIS_PATH_MAX + 32], line[4096];
     snprintf(path, sizeof path, "%s/series.csv", rundir);
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) return;
     int col[NCOL];
     for (int c = 0; c < NCOL; c++) col[c] = -1;
@@ -198,7 +200,7 @@ int taxis_sweep_status_read(const char *dir, const char *name, struct taxis_swee
 {
     char path[TAXIS_PATH_MAX + 64], text[4096], e[512];
     snprintf(path, sizeof path, "%s/status/%s.yaml", dir, name);
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
         if (errno == ENOENT) return 0;
         snprintf(err, errlen, "%s: %s", path, strerror(errno));

@@ -469,9 +469,9 @@ static int section(struct in *all, uint32_t tag, struct in *r)
 /* The whole file in memory, in one allocation of its size. NULL with err. */
 static unsigned char *slurp(const char *path, size_t *len, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
         return NULL;
     }
     struct stat st;
@@ -555,9 +555,9 @@ static int check_header(const unsigned char *buf, size_t len, const char *path, 
 
 long taxis_checkpoint_step(const char *path, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
         return -1;
     }
     unsigned char buf[HEADER_BYTES];

@@ -204,7 +204,10 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, 
             return -1;
         }
         const int fd = taxis_open_regular(tf->part, O_WRONLY | O_APPEND);
-        if (fd < 0 || ftruncate(fd, bytes[k]) != 0 || !(tf->f = fdopen(fd, "a"))) {
+        /* at the end: ftell counts the bytes from there (O_APPEND alone
+         * moves the offset only with the first write) */
+        if (fd < 0 || ftruncate(fd, bytes[k]) != 0 || lseek(fd, 0, SEEK_END) != bytes[k] ||
+            !(tf->f = fdopen(fd, "a"))) {
             snprintf(err, errlen, "%s: cannot go on writing it: %s", tf->part, taxis_open_why(errno));
             if (fd >= 0 && !tf->f) close(fd);
             return -1;

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "safefile.h"
 #include "signal.h"
 #include "sim_internal.h"
 
@@ -114,8 +115,8 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
     if (s->init != TAXIS_INIT_FILE) return 0;
     if (!s->init_file[0])
         return taxis_scene_fail(c, line, k, "agents.init = file needs an init_file (CSV with x,y columns)");
-    f = fopen(s->init_file, "r");
-    if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, strerror(errno));
+    f = taxis_fopen_regular(s->init_file);
+    if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, taxis_open_why(errno));
     if (!fgets(head, sizeof head, f)) head[0] = '\0';
     fclose(f);
 

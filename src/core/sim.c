@@ -19,6 +19,7 @@
 #include "density.h"
 #include "interrupt.h"
 #include "neighbours.h"
+#include "safefile.h"
 #include "share.h"
 #include "signal.h"
 #include "sim_internal.h"
@@ -117,9 +118,9 @@ int taxis_positions_header(char *line, int *cx, int *cy)
 
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
         return -1;
     }
     char *line = NULL; /* rows of any length (getline) */

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "safefile.h"
 #include "util.h"
 
 static int problem(struct taxis_yaml_problem *pb, int line, const char *key, const char *fmt, ...)
@@ -31,8 +32,8 @@ static int line_at(const char *buf, size_t off)
 int taxis_yaml_read_text(const char *path, size_t max_bytes, const char *what, const char *whole, char **buf,
                          size_t *len, struct taxis_yaml_problem *pb)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return problem(pb, 0, NULL, "cannot open: %s", strerror(errno));
+    FILE *f = taxis_fopen_regular(path);
+    if (!f) return problem(pb, 0, NULL, "cannot open: %s", taxis_open_why(errno));
     /* room for the file as it is now (a file that grows meanwhile is read
      * up to the cap, in steps) */
     size_t cap = 4096, n = 0;

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/safefile.h"
 #include "taxis/image.h"
 #include "taxis/output.h"
 #include "taxis/render.h"
@@ -468,7 +469,7 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
     memset(b, 0, sizeof *b);
     snprintf(b->dir, sizeof b->dir, "%s", run);
     snprintf(path, sizeof path, "%s/panels/panels.txt", run);
-    FILE *fp = fopen(path, "r");
+    FILE *fp = taxis_fopen_regular(path);
     if (!fp) {
         snprintf(err, errlen, "%s: %s (was the run made with figure.steps?)", path, strerror(errno));
         return -1;
@@ -665,7 +666,7 @@ static long resolved_count(const char *dir, char *name, size_t namelen)
 }
 int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen)
 {
-    FILE *fp = fopen(series_csv, "r");
+    FILE *fp = taxis_fopen_regular(series_csv);
     if (!fp) {
         snprintf(err, errlen, "%s: %s", series_csv, strerror(errno));
         return -1;

@@ -3,14 +3,19 @@
 #include "text.h"
 
 #include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
+
+#include "core/safefile.h"
 
 #define FIRST_CHAR 32
 #define LAST_CHAR 126
@@ -78,6 +83,14 @@ struct taxis_font *taxis_font_load(const char *path, int pixel_size, char *err, 
         return NULL;
     }
     FT_Face face;
+    /* a FIFO or a device would block FreeType's open for ever */
+    const int fd = taxis_open_regular(path, O_RDONLY);
+    if (fd < 0) {
+        snprintf(err, errlen, "font: cannot open %s: %s", path, taxis_open_why(errno));
+        FT_Done_FreeType(lib);
+        return NULL;
+    }
+    close(fd);
     if (FT_New_Face(lib, path, 0, &face)) {
         snprintf(err, errlen, "font: cannot open %s", path);
         FT_Done_FreeType(lib);
