@@ -229,6 +229,41 @@ fifo)
   expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o6 --set render.font="$T/f.ttf"
   expect_refused 2 "not a regular file" within "$TAXIS" diff ref/000000.png ref/000000.png
   ;;
+yaml)
+  # class 16: a "\0" escape would cut a value short: refused with
+  # file:line: key:; class 17: a key both set and varied is an error
+  quiet_scene s.yaml 5
+  printf 'name: "ab\\0cd"\n' > n1.yaml
+  expect_refused 2 'n1.yaml:1: name: a NUL character' "$TAXIS" info n1.yaml
+  printf 'time:\n  steps: 5\nrender:\n  font: "/x\\0y"\n' > n2.yaml
+  expect_refused 2 'n2.yaml:4: render.font: a NUL character' "$TAXIS" run n2.yaml --out o
+  printf 'time:\n  steps: 5\n"a\\0b": 1\n' > n3.yaml
+  expect_refused 2 'n3.yaml:3: yaml: a NUL character ("\\0") in a key' "$TAXIS" info n3.yaml
+  printf 'scene: s.yaml\nset:\n  render.font: "a\\0b"\nseeds: 1\n' > w1.yaml
+  expect_refused 2 'w1.yaml:3: set.render.font: a NUL character' "$TAXIS" sweep w1.yaml --out o
+  printf 'scene: s.yaml\nvary:\n  agents.diffusivity: [1e-3, "2e-3\\0"]\n' > w2.yaml
+  expect_refused 2 'w2.yaml:3: vary.agents.diffusivity: a NUL character' "$TAXIS" sweep w2.yaml --out o
+  printf 'scene: s.yaml\nset:\n  agents.diffusivity: 1e-3\nvary:\n  agents.diffusivity: [2e-3, 3e-3]\n' > w3.yaml
+  expect_refused 2 'w3.yaml:5: agents.diffusivity: both set (line 3) and varied' "$TAXIS" sweep w3.yaml --out o
+  [ ! -e o ] || fail "a refused file made a folder"
+  ;;
+reference)
+  # class 12: a --reference inside the folder the run replaces or writes
+  # is an error (--force would delete the frames, then compare each new
+  # frame with itself: a pass)
+  small_scene d.yaml 4
+  printf 'render:\n  every: 2\nvideo:\n  enabled: false\nfigure:\n  plots: false\n' >> d.yaml
+  "$TAXIS" run d.yaml --out X --quiet || fail "run"
+  ln -s X Y
+  before=$(cd X && find . -type f | sort | xargs md5sum)
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out X --force --reference X
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out X --force --reference X/frames
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out Y --force --reference "$T/X/frames"
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out "$T/X/../X" --force --reference X
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out N --reference N/ref --update-reference
+  [ "$(cd X && find . -type f | sort | xargs md5sum)" = "$before" ] || fail "a refused run changed the reference"
+  "$TAXIS" run d.yaml --out Z --reference X --quiet 2> /dev/null || fail "a reference beside the run failed"
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

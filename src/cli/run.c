@@ -3,9 +3,11 @@
  * snapshot is drawn on a thread of its own (renderstage.h) and the frame
  * written as PNG and video on writer threads (framequeue.h), each stage
  * overlapping the next steps. */
+#define _GNU_SOURCE /* realpath */
 #include "run.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
 #include <pthread.h>
@@ -520,6 +522,43 @@ static void run_free(struct run *r)
     r->lock = -1;
 }
 
+/* path made absolute and free of links, as far as it exists (the rest
+ * appended as given): 0, or -1. */
+static int resolve_path(const char *path, char *out, size_t len)
+{
+    char head[PATH_MAX], real[PATH_MAX];
+    if ((size_t)snprintf(head, sizeof head, "%s", path) >= sizeof head) return -1;
+    const char *tail = "";
+    while (!realpath(head, real)) {
+        char *slash = strrchr(head, '/');
+        if (slash == head)
+            return (size_t)snprintf(out, len, "%s", path) < len ? 0 : -1; /* "/" alone exists */
+        if (!slash) { /* nothing of it exists: it is in the working folder */
+            if (!realpath(".", real)) return -1;
+            return (size_t)snprintf(out, len, "%s/%s", real, path) < len ? 0 : -1;
+        }
+        *slash = 0;
+        tail = path + (slash - head);
+    }
+    return (size_t)snprintf(out, len, "%s%s", real, tail) < len ? 0 : -1;
+}
+
+/* Whether the reference's frames lie in the run's folder: the run would
+ * replace (--force) or write the frames it compares with. 1 with the
+ * message printed. */
+static int reference_inside(const struct run *r)
+{
+    char ref[PATH_MAX + 64], dir[PATH_MAX + 64];
+    if (resolve_path(r->refdir, ref, sizeof ref) || resolve_path(r->dir, dir, sizeof dir)) return 0;
+    const size_t n = strlen(dir);
+    if (strncmp(ref, dir, n) != 0 || (ref[n] != '/' && ref[n] != 0 && strcmp(dir, "/") != 0)) return 0;
+    fprintf(stderr,
+            "taxis: --reference %s: inside the run's folder %s, which this run %s: the frames would "
+            "be compared with themselves; copy the reference elsewhere\n",
+            r->a->reference, r->dir, r->a->force ? "replaces (--force)" : "writes");
+    return 1;
+}
+
 /* A new run: the scene and its state at step 0; the folder refused (2)
  * if it holds an earlier run's files, unless --force clears them. */
 static int begin_new(struct run *r)
@@ -550,6 +589,7 @@ static int begin_new(struct run *r)
         fprintf(stderr, "taxis: %s\n", r->err);
         return 2;
     }
+    if (a->reference && reference_inside(r)) return 2;
     char what[64];
     if (taxis_rundir_holds_run(r->dir, what, sizeof what)) {
         if (!a->force) {

@@ -384,6 +384,10 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
                 sw->set_line[j] == TAXIS_LINE_SET)
                 return fail(sw, 0, key->name, err, errlen, "--set of a key the sweep varies (line %d)",
                             key->line);
+            /* a key given twice is an error: vary would win silently */
+            if (!strncmp(sw->sets[j], key->name, n) && sw->sets[j][n] == '=')
+                return fail(sw, key->line, key->name, err, errlen,
+                            "both set (line %d) and varied: give it in one of them", sw->set_line[j]);
         }
         for (int i = 0; i < key->nvalues; i++) {
             char a[TAXIS_SWEEP_VALUE_MAX + 80];

@@ -91,12 +91,44 @@ int taxis_yaml_read_text(const char *path, size_t max_bytes, const char *what, c
     return 0;
 }
 
+/* The mappings and sequences open while the events are read: which of
+ * them are mappings, whether a mapping's next scalar is a key, and its
+ * current key, so that a problem in a value names it ("section.key"). */
+enum { NEST_MAX = 64 };
+struct nest {
+    int map[NEST_MAX], want_key[NEST_MAX];
+    char key[NEST_MAX][64];
+};
+
+/* A value (a scalar, or a whole collection) ended at level d: its
+ * mapping's next scalar is a key again. */
+static void value_done(struct nest *n, int d)
+{
+    if (d > 0 && d <= NEST_MAX && n->map[d - 1]) n->want_key[d - 1] = 1;
+}
+
+/* The dotted key of the value at level d into buf. */
+static const char *key_path(const struct nest *n, int d, char *buf, size_t len)
+{
+    size_t at = 0;
+    buf[0] = 0;
+    for (int k = 0; k < d && k < NEST_MAX; k++)
+        if (n->map[k] && n->key[k][0] && at < len) {
+            int w = snprintf(buf + at, len - at, "%s%s", at ? "." : "", n->key[k]);
+            at += w > 0 ? (size_t)w : 0;
+        }
+    return buf[0] ? buf : "yaml";
+}
+
 int taxis_yaml_check_structure(const char *buf, size_t len, int max_depth, const char *what,
                                struct taxis_yaml_problem *pb)
 {
     yaml_parser_t parser;
     yaml_event_t ev;
     int depth = 0, docs = 0, rc = 0;
+    static struct nest none;
+    struct nest nest = none;
+    if (max_depth > NEST_MAX - 1) max_depth = NEST_MAX - 1;
 
     if (!yaml_parser_initialize(&parser)) return problem(pb, 0, "yaml", "cannot start the YAML parser");
     yaml_parser_set_input_string(&parser, (const unsigned char *)buf, len);
@@ -114,11 +146,37 @@ int taxis_yaml_check_structure(const char *buf, size_t len, int max_depth, const
             break;
         case YAML_SEQUENCE_START_EVENT:
         case YAML_MAPPING_START_EVENT:
-            if (++depth > max_depth)
+            if (++depth > max_depth) {
                 rc = problem(pb, line, "yaml", "nested deeper than %d levels: not a %s", max_depth, what);
+                break;
+            }
+            nest.map[depth - 1] = ev.type == YAML_MAPPING_START_EVENT;
+            nest.want_key[depth - 1] = 1;
+            nest.key[depth - 1][0] = 0;
             break;
         case YAML_SEQUENCE_END_EVENT:
-        case YAML_MAPPING_END_EVENT: depth--; break;
+        case YAML_MAPPING_END_EVENT:
+            depth--;
+            value_done(&nest, depth);
+            break;
+        case YAML_SCALAR_EVENT: {
+            const int is_key = depth > 0 && nest.map[depth - 1] && nest.want_key[depth - 1];
+            const char *v = (const char *)ev.data.scalar.value;
+            const size_t n = ev.data.scalar.length;
+            if (memchr(v, 0, n)) {
+                const char *key = is_key ? key_path(&nest, depth - 1, pb->keyname, sizeof pb->keyname)
+                                         : key_path(&nest, depth, pb->keyname, sizeof pb->keyname);
+                rc = problem(pb, line, key, "a NUL character (\"\\0\") in %s: a %s holds text",
+                             is_key ? "a key" : "its value", what);
+                break;
+            }
+            if (is_key) {
+                snprintf(nest.key[depth - 1], sizeof nest.key[depth - 1], "%.*s", (int)n, v);
+                nest.want_key[depth - 1] = 0;
+            } else value_done(&nest, depth);
+            break;
+        }
+        case YAML_ALIAS_EVENT: value_done(&nest, depth); break;
         case YAML_STREAM_END_EVENT: done = 1; break;
         default: break;
         }

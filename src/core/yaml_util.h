@@ -23,6 +23,7 @@ struct taxis_yaml_problem {
     int line;
     const char *key;
     char msg[256];
+    char keyname[128]; /* where key points when it names a key of the file */
 };
 
 /* The whole of path into *buf (NUL-terminated, *len bytes; free() it),
@@ -34,7 +35,8 @@ int taxis_yaml_read_text(const char *path, size_t max_bytes, const char *what, c
                          size_t *len, struct taxis_yaml_problem *pb);
 
 /* Parse the events of buf alone: one document at most, nested at most
- * max_depth deep, and YAML's own syntax. Stops at the first excess, so a
+ * max_depth deep, no scalar holding a NUL character (a "\0" escape, which
+ * would cut its value short without a word), and YAML's own syntax. Stops at the first excess, so a
  * hostile nesting is refused in the time a legal file is read (libyaml's
  * document loader is quadratic in the depth). Returns 0, or -1 with *pb. */
 int taxis_yaml_check_structure(const char *buf, size_t len, int max_depth, const char *what,
