@@ -264,6 +264,70 @@ reference)
   [ "$(cd X && find . -type f | sort | xargs md5sum)" = "$before" ] || fail "a refused run changed the reference"
   "$TAXIS" run d.yaml --out Z --reference X --quiet 2> /dev/null || fail "a reference beside the run failed"
   ;;
+resume)
+  # classes 9, 10, 11, 18: what a resume keeps is what the checkpoint
+  # recorded -- the CSV files' first bytes, the movie's, the frames and
+  # dumps before it, the init file it began with -- or it is refused; a
+  # run whose init file is gone goes on from the checkpoint's agents
+  points() { awk -v s="$2" 'BEGIN { srand(s); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > "$1"; }
+  points a.csv 1
+  points b.csv 2
+  small_scene s.yaml 100
+  cat >> s.yaml << 'YAML'
+render:
+  width: 64
+  height: 64
+  every: 10
+video:
+  fps: 2
+output:
+  dump_every: 10
+  checkpoint_every: 20
+figure:
+  plots: false
+YAML
+  init() { printf -- '--set\nagents.init=file\n--set\nagents.init_file=%s\n' "$T/$1"; }
+  mapfile -t A < <(init a.csv)
+  mapfile -t B < <(init b.csv)
+  "$TAXIS" run s.yaml --out ref --quiet "${A[@]}" || fail "reference run"
+  "$TAXIS" run s.yaml --out a --quiet "${A[@]}" --set time.steps=60 || fail "run a"
+  "$TAXIS" run s.yaml --out b --quiet "${B[@]}" --set time.steps=60 || fail "run b"
+  keep() { rm -rf a.keep && cp -a a a.keep; }
+  back() { rm -rf a && cp -a a.keep a; }
+  keep
+  # class 10: a kept CSV edited (a note, CRLF, a row changed)
+  sed -i '1s/$/\r/' a/series.csv
+  expect_refused 2 "series.csv: its first .* bytes are not the ones the checkpoint recorded" "$TAXIS" run --resume a --set time.steps=100
+  back
+  sed -i '1s/^step/Step/' a/events.csv
+  expect_refused 2 "events.csv: its first" "$TAXIS" run --resume a --set time.steps=100
+  back
+  sed -i '2s/,/;/' a/structures.csv
+  expect_refused 2 "structures.csv: its first" "$TAXIS" run --resume a --set time.steps=100
+  back
+  # class 11: a frame or a dump the checkpoint counts gone
+  rm a/frames/000020.png
+  expect_refused 2 "frames/000020.png: missing" "$TAXIS" run --resume a --set time.steps=100
+  back
+  rm a/particles/000030.csv
+  expect_refused 2 "particles/000030.csv: missing" "$TAXIS" run --resume a --set time.steps=100
+  back
+  # class 9: another run's checkpoint (another init file, the same count);
+  # the init file's contents changed since the run began
+  cp b/checkpoint a/checkpoint
+  expect_refused 2 "another scene" "$TAXIS" run --resume a --set time.steps=100
+  back
+  cp a.csv a.orig
+  points a.csv 3
+  expect_refused 2 "not the file this run began with" "$TAXIS" run --resume a --set time.steps=100
+  # class 18: the init file gone, the run goes on from its checkpoint
+  rm a.csv
+  "$TAXIS" run --resume a --set time.steps=100 2> err.txt || fail "resume without its init file: $(cat err.txt)"
+  grep -q "is gone: the agents are the checkpoint's" err.txt || fail "the resume did not say the init file is gone: $(cat err.txt)"
+  for f in series.csv events.csv structures.csv checkpoint movie.mp4 frames/000100.png particles/000100.csv; do
+    cmp -s "ref/$f" "a/$f" || fail "resumed without its init file: $f differs from the run that never stopped"
+  done
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

@@ -34,7 +34,7 @@ struct taxis_scene;
 
 struct taxis_snapshot;
 
-#define TAXIS_CHECKPOINT_VERSION 2
+#define TAXIS_CHECKPOINT_VERSION 3
 
 /* What the run pipeline records with the model's state to go on from it. */
 struct taxis_run_marks {
@@ -49,6 +49,14 @@ struct taxis_run_marks {
      * (taxis_run_marks_free frees them). */
     int npanels;
     struct taxis_snapshot *const *panels;
+    /* What a resume checks it keeps (version 3): the CRC-32 of the first
+     * *_bytes bytes of each CSV file; movie_bytes and movie_crc are kept
+     * 0 (a movie's bytes on disk at a step depend on its writer thread's
+     * timing); a 64-bit FNV-1a hash of the
+     * agents.init_file the run read at its start (0: none). */
+    long series_crc, structures_crc, events_crc;
+    long movie_bytes, movie_crc;
+    long init_hash;
 };
 
 /* Free the snapshots taxis_checkpoint_load gave marks. */

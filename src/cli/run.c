@@ -106,6 +106,11 @@ struct run {
     int watching, closing, stepped;
     struct taxis_progress prog;
     int lock; /* the run folder's lock (rundir.h), or -1 */
+    /* what a checkpoint records for a resume to check it keeps: the CSV
+     * files' first bytes and their CRC-32, followed as they grow; the
+     * init file's hash */
+    struct taxis_prefix logs[3];
+    long init_hash;
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -317,12 +322,40 @@ static int hand_over(struct run *r, long step)
  * where it holds whole GOPs (taxis_video_resume). */
 static int resumable(const struct run *r) { return !r->video || r->nframes % r->scene.fps == 0; }
 
+/* The CSV files' prefixes followed up to their lengths now (bytes), their
+ * rows flushed first. (Not the movie's: how much of it is on the disk at
+ * a step depends on the writer threads, and a checkpoint is the same
+ * bits whatever the timing.) 0, or -1. */
+static int follow_prefixes(struct run *r, const long bytes[3])
+{
+    const struct taxis_file *f[3] = { &r->out.series, &r->out.structures, &r->out.events };
+    if (taxis_output_flush(&r->out) != 0) {
+        snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed",
+                 taxis_sim_steps_done(r->sim));
+        return -1;
+    }
+    for (int k = 0; k < 3; k++)
+        if (taxis_prefix_extend(&r->logs[k], f[k]->part, bytes[k]) != 0) {
+            snprintf(r->err, sizeof r->err, "%s: cannot read it back for the checkpoint", f[k]->part);
+            return -1;
+        }
+    return 0;
+}
+
 /* The state now and the pipeline's marks, into c. */
 static int capture(struct run *r, struct taxis_checkpoint *c)
 {
     long bytes[3];
     taxis_output_lengths(&r->out, bytes);
-    struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2], 0, NULL };
+    if (follow_prefixes(r, bytes) != 0) return -1;
+    struct taxis_run_marks m = { .frames = r->nframes,
+                                 .series_bytes = bytes[0],
+                                 .structures_bytes = bytes[1],
+                                 .events_bytes = bytes[2],
+                                 .series_crc = (long)r->logs[0].crc,
+                                 .structures_crc = (long)r->logs[1].crc,
+                                 .events_crc = (long)r->logs[2].crc,
+                                 .init_hash = r->init_hash };
     m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
@@ -577,6 +610,7 @@ static int begin_new(struct run *r)
         return oom ? 1 : 2;
     }
     r->scene.count = taxis_sim_scene(r->sim)->count; /* an init file fixes the count */
+    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
     /* one process owns the folder: the lock before anything in it is read,
@@ -629,6 +663,93 @@ static int resume_montage(const struct run *r)
     return 1;
 }
 
+/* The file a resume goes on with: NAME.part if a run was writing it,
+ * else NAME. */
+static void stream_path(const char *dir, const char *name, char *path, size_t len)
+{
+    struct stat st;
+    snprintf(path, len, "%s/%s.part", dir, name);
+    if (lstat(path, &st) != 0) snprintf(path, len, "%s/%s", dir, name);
+}
+
+/* Whether a run file the checkpoint counts on is there. 0, or -1 with err. */
+static int kept_file(struct run *r, const char *sub, long step, const char *ext)
+{
+    char path[1300];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s/%06ld.%s", r->dir, sub, step, ext);
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode)) return 0;
+    snprintf(r->err, sizeof r->err, "%s: missing, though the checkpoint (step %ld) counts it", path,
+             taxis_sim_steps_done(r->sim));
+    return -1;
+}
+
+/* What a resume keeps is what the checkpoint recorded: the CSV files'
+ * first bytes (their CRC-32), the frames and dumps of the
+ * steps before it, the init file's contents if it is still there (a run
+ * whose init file is gone goes on from the checkpoint's agents). 0, or -1
+ * with r->err. */
+static int check_kept(struct run *r)
+{
+    const struct taxis_run_marks *m = &r->resume_marks;
+    const struct taxis_scene *s = &r->scene;
+    static const char *const names[3] = { "series.csv", "structures.csv", "events.csv" };
+    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
+    const long crcs[3] = { m->series_crc, m->structures_crc, m->events_crc };
+    char path[1200];
+    for (int k = 0; k < 3; k++) {
+        r->logs[k] = (struct taxis_prefix){ bytes[k], (unsigned long)crcs[k] & 0xffffffffUL };
+        stream_path(r->dir, names[k], path, sizeof path);
+        if (taxis_prefix_check(path, &r->logs[k], r->err, sizeof r->err) != 0) return -1;
+    }
+    const long step = taxis_sim_steps_done(r->sim);
+    for (long f = 0; s->render && s->png && f < m->frames; f++)
+        if (kept_file(r, "frames", f * s->every, "png") != 0) return -1;
+    for (long d = 0; s->dump_every > 0 && d <= step; d += s->dump_every) {
+        const int csv = (s->formats & TAXIS_FORMAT_CSV) != 0, vtk = (s->formats & TAXIS_FORMAT_VTK) != 0;
+        if (kept_file(r, "particles", d, "json") || (csv && kept_file(r, "particles", d, "csv")) ||
+            (csv && kept_file(r, "links", d, "csv")) || (vtk && kept_file(r, "particles", d, "vtu")) ||
+            (vtk && kept_file(r, "signal", d, "vti")) ||
+            (vtk && s->detection && kept_file(r, "structures", d, "vtp")))
+            return -1;
+    }
+    r->init_hash = m->init_hash;
+    if (s->init == TAXIS_INIT_FILE && access(s->init_file, F_OK) == 0 &&
+        taxis_file_hash(s->init_file) != m->init_hash) {
+        snprintf(
+            r->err, sizeof r->err,
+            "agents.init_file %s: not the file this run began with (its contents differ from the ones the "
+            "checkpoint recorded)",
+            s->init_file);
+        return -1;
+    }
+    return 0;
+}
+
+/* The resumed run's scene: DIR/scene.resolved.yaml with sets. Its
+ * agents come from the checkpoint, so a run whose agents.init_file is
+ * gone since it began is read with the file's check left out (its path
+ * is kept: the checkpoint's scene hash covers it, check_kept its
+ * contents). 0, or -1 with r->err. */
+static int load_resumed_scene(struct run *r, const char *path, const char *const *sets, int nsets,
+                              struct taxis_scene *s)
+{
+    if (taxis_scene_load(s, path, sets, nsets, r->err, sizeof r->err) == 0) return 0;
+    const char **more = malloc((size_t)(nsets + 1) * sizeof *more);
+    char err[sizeof r->err];
+    if (!more) return -1;
+    for (int k = 0; k < nsets; k++) more[k] = sets[k];
+    more[nsets] = "agents.init=uniform";
+    int rc = taxis_scene_load(s, path, more, nsets + 1, err, sizeof err);
+    free(more);
+    if (rc != 0 || !s->init_file[0] || access(s->init_file, F_OK) == 0) return -1; /* r->err says why */
+    s->init = TAXIS_INIT_FILE;
+    if (sets == NULL && !r->a->quiet)
+        fprintf(stderr, "taxis: --resume: agents.init_file %s is gone: the agents are the checkpoint's\n",
+                s->init_file);
+    return 0;
+}
+
 /* A resumed run: DIR's scene (only time.steps may be set, and only
  * larger) and its checkpoint; refused (2) with nothing changed if they do
  * not fit this build, or the files they count on are short. */
@@ -657,8 +778,8 @@ static int begin_resume(struct run *r)
             return 2;
         }
     struct taxis_scene before;
-    if (taxis_scene_load(&before, path, NULL, 0, r->err, sizeof r->err) != 0 ||
-        taxis_scene_load(&r->scene, path, a->sets, a->nsets, r->err, sizeof r->err) != 0) {
+    if (load_resumed_scene(r, path, NULL, 0, &before) != 0 ||
+        load_resumed_scene(r, path, a->sets, a->nsets, &r->scene) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
@@ -679,6 +800,10 @@ static int begin_resume(struct run *r)
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
     if (taxis_output_resume_check(r->dir, bytes, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
+    if (check_kept(r) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }

@@ -4,11 +4,15 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
+
+#include "core/safefile.h"
 
 /* Files at the top of the folder, each also under NAME.part while written. */
 static const char *const top_files[] = {
@@ -210,8 +214,7 @@ int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen
         const long pid = e == EWOULDBLOCK ? lock_holder((unsigned long)st.st_ino) : 0;
         if (e != EWOULDBLOCK) snprintf(err, errlen, "%s: cannot lock: %s", path, strerror(e));
         else if (pid > 0)
-            snprintf(err, errlen, "%s is in use by process %ld: wait for it to end, or stop it", what,
-                     pid);
+            snprintf(err, errlen, "%s is in use by process %ld: wait for it to end, or stop it", what, pid);
         else
             snprintf(err, errlen,
                      "%s is in use by another process (on another host?): wait for it to end, or stop it",
@@ -226,4 +229,60 @@ int taxis_rundir_lock(const char *dir, char *err, size_t errlen)
     char path[2100];
     snprintf(path, sizeof path, "%s/%s", dir, TAXIS_LOCK_NAME);
     return taxis_lock_take(path, dir, err, errlen);
+}
+
+int taxis_prefix_extend(struct taxis_prefix *p, const char *path, long upto)
+{
+    if (upto <= p->bytes) return 0;
+    const int fd = taxis_open_regular(path, O_RDONLY);
+    if (fd < 0) return -1;
+    unsigned char buf[1 << 16];
+    uLong crc = p->crc;
+    long at = p->bytes;
+    while (at < upto) {
+        const size_t want = (size_t)(upto - at) < sizeof buf ? (size_t)(upto - at) : sizeof buf;
+        const ssize_t got = pread(fd, buf, want, at);
+        if (got <= 0) {
+            close(fd);
+            return -1;
+        }
+        crc = crc32(crc, buf, (uInt)got);
+        at += got;
+    }
+    close(fd);
+    p->bytes = at;
+    p->crc = crc;
+    return 0;
+}
+
+int taxis_prefix_check(const char *path, const struct taxis_prefix *want, char *err, size_t errlen)
+{
+    struct taxis_prefix got = { 0, crc32(0L, Z_NULL, 0) };
+    if (taxis_prefix_extend(&got, path, want->bytes) != 0) {
+        snprintf(err, errlen, "%s: cannot read its first %ld bytes, which the checkpoint counts on", path,
+                 want->bytes);
+        return -1;
+    }
+    if (got.crc != want->crc) {
+        snprintf(err, errlen,
+                 "%s: its first %ld bytes are not the ones the checkpoint recorded (edited, or another "
+                 "run's): it cannot be continued",
+                 path, want->bytes);
+        return -1;
+    }
+    return 0;
+}
+
+long taxis_file_hash(const char *path)
+{
+    FILE *f = taxis_fopen_regular(path);
+    if (!f) return 0;
+    uint64_t h = 0xcbf29ce484222325ULL;
+    unsigned char buf[1 << 16];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;)
+        for (size_t i = 0; i < n; i++) h = (h ^ buf[i]) * 0x100000001b3ULL;
+    const int bad = ferror(f);
+    fclose(f);
+    if (bad) return 0;
+    return h ? (long)h : 1;
 }

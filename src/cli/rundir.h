@@ -33,4 +33,23 @@ int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen
 /* taxis_lock_take of DIR/.taxis-lock. */
 int taxis_rundir_lock(const char *dir, char *err, size_t errlen);
 
+/* A file's first bytes and their CRC-32, followed as it grows (a CSV log,
+ * the movie): what a checkpoint records and a resume checks it keeps. */
+struct taxis_prefix {
+    long bytes;
+    unsigned long crc;
+};
+
+/* Extend p over path's bytes up to upto (upto < p->bytes: p unchanged).
+ * 0, or -1 (the file is shorter or cannot be read). */
+int taxis_prefix_extend(struct taxis_prefix *p, const char *path, long upto);
+
+/* Whether path's first want->bytes bytes have the CRC-32 want->crc: 0,
+ * or -1 with err (shorter, other bytes, unreadable). */
+int taxis_prefix_check(const char *path, const struct taxis_prefix *want, char *err, size_t errlen);
+
+/* A 64-bit FNV-1a hash of a file's bytes (never 0), or 0 if it cannot be
+ * read. */
+long taxis_file_hash(const char *path);
+
 #endif

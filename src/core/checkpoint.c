@@ -113,18 +113,23 @@ static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, series_bytes, F_LONG),
     FIELD(struct taxis_run_marks, structures_bytes, F_LONG),
     FIELD(struct taxis_run_marks, events_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, series_crc, F_LONG),
+    FIELD(struct taxis_run_marks, structures_crc, F_LONG),
+    FIELD(struct taxis_run_marks, events_crc, F_LONG),
+    FIELD(struct taxis_run_marks, movie_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, movie_crc, F_LONG),
+    FIELD(struct taxis_run_marks, init_hash, F_LONG),
 };
 
 /* ---- hashing ----------------------------------------------------------- */
 
 uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
 {
-    /* the scene as resolved, less what a resume may change (time.steps) or
-     * does not read (the init file: the agents come from the checkpoint,
-     * and its path is resolved against the folder it is read from) */
+    /* the scene as resolved, less what a resume may change (time.steps);
+     * the init file's path is in (absolute once resolved), its contents
+     * are the marks' init_hash */
     struct taxis_scene s = *scene;
     s.steps = 0;
-    s.init_file[0] = 0;
     char *text = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&text, &len);
@@ -867,7 +872,7 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
         goto fail;
     }
     if (marks->frames < 0 || marks->series_bytes < 0 || marks->structures_bytes < 0 ||
-        marks->events_bytes < 0) {
+        marks->movie_bytes < 0 || marks->events_bytes < 0) {
         snprintf(err, errlen, "%s: bad checkpoint: negative pipeline marks", path);
         goto fail;
     }
