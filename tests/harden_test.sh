@@ -328,6 +328,33 @@ YAML
     cmp -s "ref/$f" "a/$f" || fail "resumed without its init file: $f differs from the run that never stopped"
   done
   ;;
+sweeppaths)
+  # class 13: path values in a sweep's set and vary resolve against the
+  # sweep file's folder (--set's against the working folder) and are
+  # absolute in sweep.resolved.yaml: the same sweep makes the same runs
+  # from any folder
+  mkdir -p sw elsewhere
+  quiet_scene sw/s.yaml 5
+  awk 'BEGIN { srand(1); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > sw/a.csv
+  awk 'BEGIN { srand(2); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > sw/b.csv
+  printf 'scene: s.yaml\nset:\n  agents.init: file\nvary:\n  agents.init_file: [a.csv, ./b.csv]\n' > sw/grid.yaml
+  (cd elsewhere && "$TAXIS" sweep ../sw/grid.yaml --out o --quiet) || fail "the sweep from another folder"
+  grep -q "agents.init_file: \[\"\?$T/sw/a.csv\"\?, \"\?$T/sw/b.csv\"\?\]" elsewhere/o/sweep.resolved.yaml \
+    || fail "sweep.resolved.yaml's paths: $(grep init_file elsewhere/o/sweep.resolved.yaml)"
+  for r in 0000 0001; do
+    grep -q "init_file: \"\?$T/sw/[ab].csv" elsewhere/o/runs/$r/scene.resolved.yaml || fail "run $r's init file: $(grep init_file elsewhere/o/runs/$r/scene.resolved.yaml)"
+  done
+  (cd sw && "$TAXIS" sweep grid.yaml --out o2 --quiet) || fail "the sweep from its folder"
+  cmp -s elsewhere/o/runs/0001/series.csv sw/o2/runs/0001/series.csv || fail "the same sweep made other runs from another folder"
+  # a resolved sweep run again from yet another folder: the same runs
+  (cd / && "$TAXIS" sweep "$T/elsewhere/o/sweep.resolved.yaml" --out "$T/o3" --quiet) || fail "the resolved sweep from /"
+  cmp -s elsewhere/o/runs/0000/series.csv o3/runs/0000/series.csv || fail "the resolved sweep made other runs"
+  # --set: against the working folder
+  (cd sw && "$TAXIS" sweep grid.yaml --out "$T/o4" --quiet --set agents.h_min=0.09) || fail "--set sweep"
+  printf 'scene: s.yaml\nset:\n  agents.init: file\nseeds: 1\n' > sw/one.yaml
+  (cd sw && "$TAXIS" sweep one.yaml --out "$T/o5" --quiet --set agents.init_file=b.csv) || fail "--set of a path"
+  grep -q "$T/sw/b.csv" o5/sweep.resolved.yaml || fail "--set's path is not absolute: $(grep init_file o5/sweep.resolved.yaml)"
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

@@ -17,6 +17,7 @@
 
 #include "core/safefile.h"
 #include "core/yaml_util.h"
+#include "taxis/output.h"
 
 /* ---- messages ------------------------------------------------------------ */
 
@@ -67,6 +68,33 @@ static char *dup_str(const char *s)
 
 /* A value as --set takes it: a scalar as it is, a sequence of scalars
  * comma-separated (render.layers: [signal, particles]). */
+/* The scene keys whose values name files: a relative one resolves
+ * against the folder of the file that gives it (a scene's, a sweep
+ * file's) or, on the command line, the working folder. */
+static int path_key(const char *key)
+{
+    return !strcmp(key, "agents.init_file") || !strcmp(key, "render.font") ||
+           !strcmp(key, "render.shader_dir");
+}
+
+/* buf, a path key's value, made absolute against the folder of file (NULL:
+ * the working folder), so that the same sweep makes the same runs from
+ * any folder and sweep.resolved.yaml says which files. 0, or -1 when the
+ * result does not fit len. */
+static int absolute_value(const char *key, const char *file, char *buf, size_t len)
+{
+    if (!path_key(key) || !buf[0] || buf[0] == '/') return 0;
+    char dir[TAXIS_PATH_MAX], real[PATH_MAX], out[TAXIS_PATH_MAX + PATH_MAX + 2];
+    taxis_path_dir(file ? file : "", dir, sizeof dir);
+    const char *base = realpath(dir, real) ? real : dir;
+    const char *rel = buf;
+    while (rel[0] == '.' && rel[1] == '/') rel += 2;
+    const int n = snprintf(out, sizeof out, "%s/%s", base, rel);
+    if (n < 0 || (size_t)n >= len) return -1;
+    memcpy(buf, out, (size_t)n + 1);
+    return 0;
+}
+
 static int value_text(const struct taxis_sweep *sw, yaml_document_t *doc, yaml_node_t *n, const char *key,
                       char *buf, size_t len, char *err, size_t errlen)
 {
@@ -74,6 +102,8 @@ static int value_text(const struct taxis_sweep *sw, yaml_document_t *doc, yaml_n
     if (s) {
         if (strlen(s) >= len) return fail(sw, line_of(n), key, err, errlen, "value is too long");
         snprintf(buf, len, "%s", s);
+        if (absolute_value(key, sw->path, buf, len))
+            return fail(sw, line_of(n), key, err, errlen, "value is too long once made absolute");
         return 0;
     }
     if (n->type != YAML_SEQUENCE_NODE)
@@ -443,6 +473,15 @@ int taxis_sweep_load(struct taxis_sweep *sw, const char *path, const char *const
         if (!eq || eq == cli_sets[j]) {
             snprintf(err, errlen, "--set: %s: expected KEY=VALUE", cli_sets[j]);
             return -1;
+        }
+        char key[256], value[TAXIS_SWEEP_VALUE_MAX];
+        snprintf(key, sizeof key, "%.*s", (int)(eq - cli_sets[j] < 255 ? eq - cli_sets[j] : 255),
+                 cli_sets[j]);
+        snprintf(value, sizeof value, "%s", eq + 1);
+        if (path_key(key) && absolute_value(key, NULL, value, sizeof value) == 0 && value[0] == '/') {
+            if (add_set(sw, key, value, TAXIS_LINE_SET))
+                return fail(sw, 0, "--set", err, errlen, "out of memory");
+            continue;
         }
         sw->sets[sw->nsets] = dup_str(cli_sets[j]);
         sw->set_line[sw->nsets++] = TAXIS_LINE_SET;
