@@ -355,6 +355,27 @@ sweeppaths)
   (cd sw && "$TAXIS" sweep one.yaml --out "$T/o5" --quiet --set agents.init_file=b.csv) || fail "--set of a path"
   grep -q "$T/sw/b.csv" o5/sweep.resolved.yaml || fail "--set's path is not absolute: $(grep init_file o5/sweep.resolved.yaml)"
   ;;
+firstsecond)
+  # a run with a movie interrupted before the movie's first whole second
+  # (fps x render.every steps) has no checkpoint: --resume starts it
+  # again from step 0, says so, and ends as the run that never stopped
+  small_scene s.yaml 420
+  printf 'render:\n  width: 64\n  height: 64\n  every: 20\nvideo:\n  fps: 20\nfigure:\n  plots: false\n' >> s.yaml
+  "$TAXIS" run s.yaml --out ref --quiet || fail "reference run"
+  "$TAXIS" run s.yaml --out i --quiet &
+  pid=$!
+  for k in $(seq 300); do [ -s i/frames/000040.png ] && break; sleep 0.02; done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "SIGINT: exit $rc, expected 130"
+  [ ! -e i/checkpoint ] || fail "a checkpoint before the movie's first whole second (the test needs none)"
+  "$TAXIS" run --resume i 2> err.txt || fail "--resume exited $?: $(cat err.txt)"
+  grep -q "holds no checkpoint .*starts again from step 0" err.txt || fail "the resume did not say it starts again: $(cat err.txt)"
+  for f in series.csv structures.csv events.csv movie.mp4 checkpoint frames/000000.png frames/000420.png; do
+    cmp -s "ref/$f" "i/$f" || fail "$f differs from the run that never stopped"
+  done
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

@@ -20,6 +20,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/safefile.h"
 #include "framequeue.h"
 #include "media/figure.h"
 #include "progress.h"
@@ -105,7 +106,8 @@ struct run {
     pthread_t watchdog;
     int watching, closing, stepped;
     struct taxis_progress prog;
-    int lock; /* the run folder's lock (rundir.h), or -1 */
+    int lock;     /* the run folder's lock (rundir.h), or -1 */
+    int resuming; /* from a checkpoint (--resume, a checkpoint there) */
     /* what a checkpoint records for a resume to check it keeps: the CSV
      * files' first bytes and their CRC-32, followed as they grow; the
      * init file's hash */
@@ -140,8 +142,8 @@ static int open_data(struct run *r)
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
-    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
-                     : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
+    if (r->resuming ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
+                    : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
         return -1;
     r->out_open = 1;
     return 0;
@@ -158,11 +160,11 @@ static int open_video(struct run *r)
                                      .codec = s->codec };
     char path[1200], note[512] = "";
     snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
-    r->video = r->a->resume
+    r->video = r->resuming
                    ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
                    : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
     if (!r->video) {
-        r->movie_refused = r->a->resume != NULL;
+        r->movie_refused = r->resuming;
         return -1;
     }
     if (note[0] && !r->a->quiet) fprintf(stderr, "taxis: %s\n", note);
@@ -726,6 +728,51 @@ static int check_kept(struct run *r)
     return 0;
 }
 
+/* Whether the run in r->dir stopped before its movie's first whole second
+ * (fps x render.every steps): its series.csv holds fewer rows. A run
+ * past it, or without a movie, wrote a checkpoint whenever it stopped:
+ * none there is one removed since, and the resume is refused. */
+static int before_first_second(const struct run *r)
+{
+    const struct taxis_scene *s = &r->scene;
+    if (!s->render || !s->video) return 0;
+    char path[1200];
+    stream_path(r->dir, "series.csv", path, sizeof path);
+    FILE *f = taxis_fopen_regular(path);
+    if (!f) return 0;
+    long rows = -1; /* the header */
+    for (int c; (c = getc(f)) != EOF;) rows += c == '\n';
+    fclose(f);
+    return rows >= 0 && rows < (long)s->fps * s->every;
+}
+
+/* --resume of a run stopped before its movie's first whole second: a
+ * checkpoint holds the state at the movie's last whole second, so it has
+ * none. The run starts again from step
+ * 0 in its folder, from its resolved scene (the same bits as the run that
+ * never stopped), the earlier run's files cleared first. */
+static int restart(struct run *r)
+{
+    r->sim = taxis_sim_create(&r->scene, r->err, sizeof r->err);
+    if (!r->sim) {
+        const int oom = errno == ENOMEM;
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return oom ? 1 : 2;
+    }
+    r->scene.count = taxis_sim_scene(r->sim)->count;
+    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
+    if (taxis_rundir_clear(r->dir, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 1;
+    }
+    if (!r->a->quiet)
+        fprintf(stderr,
+                "taxis: --resume: %s holds no checkpoint (it stopped before one was written: with a movie, "
+                "before its first whole second): the run starts again from step 0\n",
+                r->dir);
+    return 0;
+}
+
 /* The resumed run's scene: DIR/scene.resolved.yaml with sets. Its
  * agents come from the checkpoint, so a run whose agents.init_file is
  * gone since it began is read with the file's check left out (its path
@@ -791,11 +838,14 @@ static int begin_resume(struct run *r)
         return 2;
     }
     snprintf(path, sizeof path, "%s/checkpoint", r->dir);
+    struct stat cst;
+    if (lstat(path, &cst) != 0 && errno == ENOENT && before_first_second(r)) return restart(r);
     r->sim = taxis_checkpoint_load(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
     if (!r->sim) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
+    r->resuming = 1;
     r->scene.count = taxis_sim_scene(r->sim)->count;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
