@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # tools/fuzz.sh: the long fuzz campaigns and what their corpora cover
-# (docs/ROBUSTNESS.md, "Fuzzing"). Targets: scene csv png sweep.
+# (docs/ROBUSTNESS.md, "Fuzzing"). Targets: scene csv png sweep checkpoint.
 #
 #   tools/fuzz.sh campaign TARGET RUNS [BUILD]
 #       RUNS executions of TARGET from the checked-in seeds and dictionary,
@@ -26,7 +26,7 @@ usage() {
 [ $# -ge 2 ] || usage
 MODE=$1
 TARGET=$2
-case $TARGET in scene | csv | png | sweep) ;; *) echo "fuzz.sh: unknown target $TARGET" >&2 && usage ;; esac
+case $TARGET in scene | csv | png | sweep | checkpoint) ;; *) echo "fuzz.sh: unknown target $TARGET" >&2 && usage ;; esac
 
 # the reader each harness drives: the files coverage reports
 sources() {
@@ -35,6 +35,7 @@ sources() {
     csv) echo "$ROOT/src/core/sim.c" ;; # taxis_read_positions and its field splitters
     png) echo "$ROOT/src/media/image.c" ;;
     sweep) echo "$ROOT/src/cli/sweepfile.c $ROOT/src/core/yaml_util.c" ;;
+    checkpoint) echo "$ROOT/src/core/checkpoint.c" ;;
   esac
 }
 
