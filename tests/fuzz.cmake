@@ -1,13 +1,14 @@
-# libFuzzer harnesses (tests/fuzz/, label fuzz: scene, csv, png, sweep), built with -DTAXIS_FUZZ=ON
+# libFuzzer harnesses (tests/fuzz/, label fuzz: scene, csv, png, sweep, checkpoint), built with -DTAXIS_FUZZ=ON
 # and clang. Each test is a short smoke run from the checked-in seeds and
 # dictionary; a long campaign is the same binary with more time:
 #   BUILD/fuzz_scene -artifact_prefix=BUILD/ -dict=tests/fuzz/scene.dict CORPUS tests/fuzz/corpus/scene
 if(TAXIS_FUZZ)
   set(TAXIS_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz smoke test runs")
   set(_fz ${CMAKE_CURRENT_LIST_DIR}/fuzz)
-  set(_fuzz_targets scene csv)
+  set(_fuzz_targets scene csv checkpoint)
   set(fuzz_scene_libs taxis_core)
   set(fuzz_csv_libs taxis_core)
+  set(fuzz_checkpoint_libs taxis_core)
   if(TARGET taxis_image)
     list(APPEND _fuzz_targets png)
     set(fuzz_png_libs taxis_image)
