@@ -9,6 +9,7 @@
 #define _GNU_SOURCE /* sched_getaffinity, nftw, prctl */
 #include "sweep.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
@@ -25,8 +26,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/safefile.h"
 #include "coreslots.h"
 #include "progress.h"
+#include "rundir.h"
 #include "sweep_mpi.h"
 #include "sweeptable.h"
 #include "core/checkpoint_internal.h"
@@ -55,6 +58,20 @@ static int cores_here(void)
     if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 ? (int)n : 1;
+}
+
+/* The sweep file's name less its folder, leading dots and extensions
+ * (".grid.yaml": "grid"): the default folder out/STEM and the Slurm job's
+ * name. A name of dots alone is "sweep", never "" (out/ itself). */
+#define TAXIS_STEM_MAX 256
+static void sweep_stem(const char *file, char *stem, size_t len)
+{
+    const char *b = strrchr(file, '/');
+    b = b ? b + 1 : file;
+    b += strspn(b, ".");
+    const int n = (int)strcspn(b, ".");
+    if (n == 0) snprintf(stem, len, "sweep");
+    else snprintf(stem, len, "%.*s", n < 200 ? n : 200, b);
 }
 
 /* ---- the sweep's state on the process that keeps the table ------------ */
@@ -188,7 +205,34 @@ struct child {
     double start;
     int *slots;   /* its threads' core slots (coreslots.h) */
     int resuming; /* `taxis run --resume`: its exit 2 is a refused checkpoint */
+    int lock;     /* the run's lock (lock_run) */
 };
+
+/* Run r's lock, DIR/status/RUN.lock, held by the process that starts and
+ * ends the run (a sweep, a rank, a --task), so that two of them never run
+ * one run at once in one folder; and the run folder's own lock tried, so
+ * that a `taxis run --resume` of it by hand is not cleared away. The fd,
+ * or -1 with err (who holds it). */
+static int lock_run(const struct taxis_sweep *sw, const char *dir, long r, char *err, size_t errlen)
+{
+    char name[32], path[TAXIS_PATH_MAX + 64], what[TAXIS_PATH_MAX + 64];
+    taxis_sweep_run_name(sw, r, name, sizeof name);
+    snprintf(path, sizeof path, "%s/status/%s.lock", dir, name);
+    snprintf(what, sizeof what, "run %s of %s", name, dir);
+    int fd = taxis_lock_take(path, what, err, errlen);
+    if (fd < 0) return -1;
+    snprintf(path, sizeof path, "%s/runs/%s", dir, name);
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        int run = taxis_rundir_lock(path, err, errlen);
+        if (run < 0) {
+            close(fd);
+            return -1;
+        }
+        close(run); /* the run it starts takes it */
+    }
+    return fd;
+}
 
 /* The step of the checkpoint that run r's folder holds, if the run can go
  * on from it (`taxis run --resume`): the checkpoint's header reads and the
@@ -293,7 +337,7 @@ static int resume_refused(const struct child *c, int ws)
 /* The last "taxis: ..." line of the run's log: what went wrong. */
 static void log_message(const char *path, char *msg, size_t len)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     char line[1024];
     while (f && fgets(line, sizeof line, f)) {
         line[strcspn(line, "\r\n")] = 0;
@@ -355,6 +399,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
     struct child *kids = calloc((size_t)jobs, sizeof *kids);
     if (!kids) return 1;
     int nkids = 0, exhausted = 0, forwarded = 0, rc = 0;
+    long busy = 0; /* runs another process holds */
     char err[2048];
     for (;;) {
         if (interrupted && !forwarded) {
@@ -373,9 +418,19 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 break;
             }
             long r = S ? next_run(S) : taxis_mpi_request();
-            int resuming = 0;
+            int resuming = 0, lock = r < 0 ? -1 : lock_run(sw, dir, r, err, sizeof err);
+            if (r >= 0 && lock < 0) {
+                /* another process runs it: this sweep leaves it to that one */
+                fprintf(stderr, "taxis sweep: %s\n", err);
+                taxis_coreslots_give(threads, slots);
+                free(slots);
+                busy++;
+                if (S) S->started--;
+                continue;
+            }
             pid_t pid = r < 0 ? -1 : run_start(sw, dir, a->exe, r, threads, 0, &resuming, err, sizeof err);
             if (pid < 0) {
+                if (lock >= 0) close(lock);
                 taxis_coreslots_give(threads, slots);
                 free(slots);
                 if (r >= 0) {
@@ -385,7 +440,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 exhausted = 1;
                 break;
             }
-            kids[nkids++] = (struct child){ pid, r, taxis_now(), slots, resuming };
+            kids[nkids++] = (struct child){ pid, r, taxis_now(), slots, resuming, lock };
             if (S) S->continued += resuming;
         }
         for (int i = 0; i < nkids; i++) {
@@ -397,8 +452,8 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
                 pid_t pid = interrupted ? -1
                                         : run_start(sw, dir, a->exe, kids[i].run, threads, 1, &resuming, err,
                                                     sizeof err);
-                if (pid > 0) { /* on the same core slots */
-                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), kids[i].slots, 0 };
+                if (pid > 0) { /* on the same core slots, under the same lock */
+                    kids[i] = (struct child){ pid, kids[i].run, taxis_now(), kids[i].slots, 0, kids[i].lock };
                     continue;
                 }
                 if (!interrupted) {
@@ -411,6 +466,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
             taxis_coreslots_give(threads, kids[i].slots);
             free(kids[i].slots);
             run_end(sw, dir, kids[i].run, ws, taxis_now() - kids[i].start, &row);
+            close(kids[i].lock); /* after its status is written */
             if (S) {
                 take_row(S, kids[i].run, &row);
             } else {
@@ -430,6 +486,13 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
         sleep_a_little();
     }
     free(kids);
+    if (busy && !rc) {
+        fprintf(stderr,
+                "taxis sweep: %ld run%s left to the process%s running %s: run the sweep again once %s done\n",
+                busy, busy > 1 ? "s" : "", busy > 1 ? "es" : "", busy > 1 ? "them" : "it",
+                busy > 1 ? "they are" : "it is");
+        rc = 2;
+    }
     return rc;
 }
 
@@ -577,6 +640,11 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
             fprintf(stderr, "taxis sweep: run %s already %s\n", name, taxis_run_status_name(row.status));
         return row.status == TAXIS_RUN_OK ? 0 : 1;
     }
+    int lock = lock_run(sw, dir, r, err, sizeof err);
+    if (lock < 0) {
+        fprintf(stderr, "taxis sweep: %s\n", err);
+        return 2;
+    }
     const char *cpt = getenv("SLURM_CPUS_PER_TASK");
     int threads = cpt && atoi(cpt) > 0 ? atoi(cpt) : cores_here();
     if (a->jobs > 0) threads = a->jobs; /* --jobs N with --task: N threads */
@@ -587,6 +655,7 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
         c.pid = run_start(sw, dir, a->exe, r, threads, fresh, &c.resuming, err, sizeof err);
         if (c.pid < 0) {
             fprintf(stderr, "taxis sweep: %s\n", err);
+            close(lock);
             return 1;
         }
         if (c.resuming && !a->quiet)
@@ -606,6 +675,7 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
         }
     }
     run_end(sw, dir, r, ws, taxis_now() - t0, &row);
+    close(lock);
     if (!a->quiet)
         fprintf(stderr, "taxis sweep: run %s %s%s%s (%.1f s)\n", name, taxis_run_status_name(row.status),
                 row.message[0] ? ": " : "", row.message, row.wall_seconds);
@@ -681,6 +751,19 @@ static void put_shell(FILE *f, const char *s)
     fputc('\'', f);
 }
 
+/* A path for one of sbatch's --output options, single-quoted, its '%'
+ * doubled (Slurm's file name patterns begin with one). */
+static void put_shell_output(FILE *f, const char *s)
+{
+    fputc('\'', f);
+    for (; *s; s++) {
+        if (*s == '\'') fputs("'\\''", f);
+        else if (*s == '%') fputs("%%", f);
+        else fputc(*s, f);
+    }
+    fputc('\'', f);
+}
+
 /* The command line of the sweep with one more option (--task ... or
  * --collect), absolute paths, for the script. */
 static void put_command(FILE *f, const char *exe, const char *file, const char *dir,
@@ -717,6 +800,63 @@ static long slurm_max_array(void)
     return m >= 0 && m <= SLURM_MAX_ARRAY_BOUND ? m : SLURM_DEFAULT_MAX_ARRAY;
 }
 
+/* The text of a value that goes into the script (a path, a --set): any
+ * control character -- a newline above all, which would end the line it
+ * is quoted on -- is refused. 0, or -1 with err. */
+static int script_text(const char *what, const char *s, char *err, size_t errlen)
+{
+    for (const char *c = s; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f) {
+            snprintf(err, errlen, "%s holds a control character (byte %d at %ld): it cannot go into a script",
+                     what, (unsigned char)*c, (long)(c - s));
+            return -1;
+        }
+    return 0;
+}
+
+/* A path on an #SBATCH line: sbatch splits those lines at white space and
+ * takes quotes and backslashes as its own, so a path holding one is
+ * refused ('%' is escaped by put_sbatch_path). 0, or -1 with err. */
+static int sbatch_path(const char *what, const char *s, char *err, size_t errlen)
+{
+    if (script_text(what, s, err, errlen)) return -1;
+    const char *bad = strpbrk(s, " \t\"'\\");
+    if (bad) {
+        snprintf(err, errlen,
+                 "%s '%.900s' holds '%c', which an #SBATCH line cannot carry: give an --out without it", what,
+                 s, *bad);
+        return -1;
+    }
+    return 0;
+}
+
+/* A path on an #SBATCH --output line, its '%' doubled (Slurm's file name
+ * patterns begin with one). */
+static void put_sbatch_path(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '%') fputc('%', f);
+        fputc(*s, f);
+    }
+}
+
+/* What --slurm writes into the script, checked before anything is made:
+ * the sweep file's path, the folder's (as given and from the working
+ * folder), the program's and each --set. 0, or -1 with err. */
+static int slurm_check(const struct taxis_sweep_args *a, const char *dir, char *err, size_t errlen)
+{
+    char cwd[PATH_MAX], abs[PATH_MAX + TAXIS_PATH_MAX + 16];
+    if (script_text("the sweep file's path", a->file, err, errlen) ||
+        script_text("--out", dir, err, errlen) ||
+        script_text("the taxis program's path", a->exe, err, errlen))
+        return -1;
+    for (int j = 0; j < a->nsets; j++)
+        if (script_text("--set", a->sets[j], err, errlen)) return -1;
+    if (dir[0] == '/' || !getcwd(cwd, sizeof cwd)) snprintf(abs, sizeof abs, "%s/slurm", dir);
+    else snprintf(abs, sizeof abs, "%s/%s/slurm", cwd, dir);
+    return sbatch_path("--out's path", abs, err, errlen);
+}
+
 /* --slurm: an sbatch script. Its job array runs the first MaxArraySize
  * runs, one a task. Task 0 submits the same script again for each further
  * chunk of at most MaxArraySize runs (its first run as the script's
@@ -737,11 +877,20 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
                         "disabled (scontrol show config)\n");
         return 1;
     }
-    const char *b = strrchr(file, '/');
-    snprintf(base, sizeof base, "%.200s", b ? b + 1 : file);
-    base[strcspn(base, ".")] = 0;
+    /* the job's name: the file's stem in letters Slurm and the shell take
+     * as they are */
+    sweep_stem(file, base, sizeof base);
+    for (char *c = base; *c; c++)
+        if (!isalnum((unsigned char)*c) && *c != '-' && *c != '_' && *c != '.') *c = '_';
     char sdir[PATH_MAX + 16], err[1024];
     snprintf(sdir, sizeof sdir, "%s/slurm", adir);
+    /* the resolved paths may hold what the given ones did not (a link) */
+    if (script_text("the sweep file's path", file, err, sizeof err) ||
+        script_text("--out's path", adir, err, sizeof err) ||
+        sbatch_path("--out's path", sdir, err, sizeof err)) {
+        fprintf(stderr, "taxis sweep: --slurm: %s\n", err);
+        return 2;
+    }
     if (taxis_mkdirs(sdir, err, sizeof err)) {
         fprintf(stderr, "taxis sweep: %s\n", err);
         return 1;
@@ -759,7 +908,9 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
             chunk, chunks, chunks > 1 ? "s" : "", chunk);
     fprintf(f, "#SBATCH --job-name=taxis-%s\n#SBATCH --array=0-%ld\n#SBATCH --cpus-per-task=1\n", base,
             (n < chunk ? n : chunk) - 1);
-    fprintf(f, "#SBATCH --output=%s/%%A_%%a.out\n", sdir);
+    fputs("#SBATCH --output=", f);
+    put_sbatch_path(f, sdir);
+    fputs("/%A_%a.out\n", f);
     fprintf(f, "set -eu\nfirst=${1:-0}\n");
     fprintf(f, "if [ \"$first\" = 0 ] && [ \"$SLURM_ARRAY_TASK_ID\" = 0 ] && mkdir ");
     put_shell(f, sdir);
@@ -776,7 +927,7 @@ static int do_slurm(const struct taxis_sweep *sw, const struct taxis_sweep_args 
             "  sbatch --quiet --job-name=taxis-%s-collect --dependency=afterany:\"$deps\" \\\n"
             "    --output=",
             base);
-    put_shell(f, sdir);
+    put_shell_output(f, sdir);
     fprintf(f, "/collect-%%j.out --wrap=\"$(cat <<'COLLECT'\n");
     put_command(f, a->exe, file, adir, a);
     fprintf(f, " --collect\nCOLLECT\n)\"\nfi\nexec ");
@@ -805,13 +956,27 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
     char err[4096], dir[TAXIS_PATH_MAX];
     int rc = taxis_sweep_load(&sw, a->file, a->sets, a->nsets, err, sizeof err) ? 2 : 0;
     if (rc && rank == 0) fprintf(stderr, "taxis sweep: %s\n", err);
+    char stem[TAXIS_STEM_MAX];
+    sweep_stem(a->file, stem, sizeof stem);
     if (a->out) snprintf(dir, sizeof dir, "%s", a->out);
-    else {
-        const char *b = strrchr(a->file, '/');
-        b = b ? b + 1 : a->file;
-        snprintf(dir, sizeof dir, "out/%.*s", (int)strcspn(b, "."), b);
+    else snprintf(dir, sizeof dir, "out/%s", stem);
+    if (!rc && a->slurm && slurm_check(a, dir, err, sizeof err)) {
+        if (rank == 0) fprintf(stderr, "taxis sweep: --slurm: %s\n", err);
+        rc = 2;
     }
-    /* rank 0 makes the folder; the others see it on the shared file system */
+    /* rank 0 makes the folder and, for a sweep or --collect, owns it (a
+     * --task owns its run alone); the others see it on the shared file
+     * system */
+    int lock = -1;
+    if (!rc && rank == 0 && !a->slurm && a->task < 0) {
+        if (taxis_mkdirs(dir, err, sizeof err)) {
+            fprintf(stderr, "taxis sweep: %s\n", err);
+            rc = 1;
+        } else if ((lock = taxis_rundir_lock(dir, err, sizeof err)) < 0) {
+            fprintf(stderr, "taxis sweep: %s\n", err);
+            rc = 2;
+        }
+    }
     if (!rc && rank == 0 && prepare_dir(&sw, dir, err, sizeof err)) {
         fprintf(stderr, "taxis sweep: %s\n", err);
         rc = 1;
@@ -826,6 +991,7 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
     }
     taxis_sweep_free(&sw);
     if (mpi) taxis_mpi_stop();
+    if (lock >= 0) close(lock);
     return rc;
 }
 
@@ -902,6 +1068,12 @@ int taxis_sweep_command(int argc, char **argv)
     }
     if (!rc && !a.file) {
         fprintf(stderr, "taxis sweep: no sweep file given\n");
+        rc = 2;
+    }
+    char perr[1200];
+    if (!rc && (taxis_path_check("the sweep file", a.file, perr, sizeof perr) ||
+                (a.out && taxis_path_check("--out", a.out, perr, sizeof perr)))) {
+        fprintf(stderr, "taxis sweep: %s\n", perr);
         rc = 2;
     }
     if (!rc && (a.collect + a.slurm + (a.task >= 0)) > 1) {
