@@ -109,8 +109,14 @@ threads)
   for f in particles/000010.csv particles/000020.csv links/000020.csv series.csv structures.csv; do
     cmp -s "$T/t1/$f" "$T/t2/$f" || fail "$f differs between 1 and 2 threads"
   done
+  # the step's thread count switched every step (src/core/team.h): the bits
+  # of one thread throughout
+  TAXIS_ADAPT=alternate "$TAXIS" run "$T/small.yaml" --out "$T/bigalt" --threads 2 --quiet \
+      --set render.enabled=false --set agents.count=5000 --set agents.mass=0.0002 --set agents.h_min=0 \
+      --set time.steps=8 --set output.dump_every=8 || fail "5000 agents, switching threads"
   for f in particles/000008.csv links/000008.csv series.csv; do
     cmp -s "$T/big1/$f" "$T/big2/$f" || fail "5000 agents: $f differs between 1 and 2 threads"
+    cmp -s "$T/big1/$f" "$T/bigalt/$f" || fail "5000 agents: $f differs when the thread count switches"
   done
   # the plain loops give the bits of the AVX2 and AVX-512 ones (those the
   # CPU has: big2 ran the fastest); tests/isa_check.sh compares frames too

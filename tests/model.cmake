@@ -1,5 +1,5 @@
 # Unit tests of the simulation core (no GL, no libav), one program a module.
-foreach(m kernel neighbours signal sim)
+foreach(m kernel neighbours signal sim team)
   add_executable(test_${m} tests/test_${m}.c)
   target_include_directories(test_${m} PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
   target_link_libraries(test_${m} PRIVATE taxis_core)

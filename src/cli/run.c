@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/team.h"
 #include "framequeue.h"
 #include "media/figure.h"
 #include "progress.h"
@@ -705,7 +706,11 @@ int taxis_run(const struct taxis_run_args *a)
         watchdog_stop(&r);
         return 2;
     }
+    /* the team: --threads, else OMP_NUM_THREADS, else the CPUs this
+     * process may use (libgomp counts the affinity mask, not a cgroup
+     * quota); each step then takes what suits it (src/core/team.h) */
     if (a->threads > 0) omp_set_num_threads(a->threads);
+    else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
     if (!rc && interrupted) rc = 130; /* before anything was written */

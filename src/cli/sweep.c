@@ -6,7 +6,7 @@
  * this machine the runs go --jobs at a time; under mpirun every rank runs
  * its share (sweep_mpi.c); with --task one run (a Slurm array task), with
  * --collect none. */
-#define _GNU_SOURCE /* sched_getaffinity, nftw, prctl */
+#define _GNU_SOURCE /* nftw, prctl */
 #include "sweep.h"
 
 #include <errno.h>
@@ -14,7 +14,6 @@
 #include <ftw.h>
 #include <limits.h>
 #include <math.h>
-#include <sched.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +24,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/team.h"
 #include "coreslots.h"
 #include "progress.h"
 #include "sweep_mpi.h"
@@ -48,14 +48,8 @@ static void catch_signals(void)
 }
 
 /* The cores this process may use (its affinity mask: taskset, a Slurm or
- * MPI binding). */
-static int cores_here(void)
-{
-    cpu_set_t set;
-    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (int)n : 1;
-}
+ * MPI binding; bounded by a cgroup CPU quota). */
+static int cores_here(void) { return taxis_cpus_usable(); }
 
 /* ---- the sweep's state on the process that keeps the table ------------ */
 

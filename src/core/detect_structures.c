@@ -154,7 +154,9 @@ void taxis_detect_structure_stats(struct taxis_detect *d, const struct taxis_zon
      * the order of one walk over all links; occupied cells stamped in the
      * thread's own patch array */
     const size_t PP = (size_t)P * (size_t)P;
-#pragma omp parallel num_threads(d->stamp_threads) if (n >= TAXIS_DETECT_PAR_MIN)
+    const int stamp_threads = omp_get_max_threads() < d->stamp_threads ? omp_get_max_threads()
+                                                                       : d->stamp_threads;
+#pragma omp parallel num_threads(stamp_threads) if (n >= TAXIS_DETECT_PAR_MIN)
     {
         const int t = omp_get_thread_num();
         uint32_t *stamps = d->patch_stamp + (size_t)t * PP;

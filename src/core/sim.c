@@ -23,6 +23,7 @@
 #include "signal.h"
 #include "sim_internal.h"
 #include "sim_work.h"
+#include "team.h"
 #include "util.h"
 
 /* Below this many agents a phase runs on one thread: the fork/join and
@@ -333,6 +334,7 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
     }
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->work->nthreads = omp_get_max_threads();
+    taxis_team_init(&sim->work->team);
     sim->work->scratch = taxis_zone_results_alloc((size_t)sim->work->nthreads);
     sim->work->share = taxis_share_create(sim->work->nthreads);
     if (!sim->nb || !sim->work->scratch || !sim->work->share) goto oom;
@@ -626,13 +628,15 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     size_t n = sim->n;
     int want_lists = sim->detect != NULL;
     taxis_neighbours_build(sim->nb, sim->x, sim->y);
-    int nthreads = sim->work->nthreads;
+    /* the step's team (taxis_sim_step), within the buffers' */
+    const int nthreads = omp_get_max_threads() < sim->work->nthreads ? omp_get_max_threads()
+                                                                     : sim->work->nthreads;
     struct taxis_list_buf *bufs = want_lists ? sim->work->lists : NULL;
     size_t *src_off = sim->work->list_off;
     int *src_thr = sim->work->list_thr;
     int failed = 0;
     if (bufs) {
-        for (int t = 0; t < nthreads; t++) bufs[t].len = 0;
+        for (int t = 0; t < sim->work->nthreads; t++) bufs[t].len = 0;
         failed = csr_layout(sim) != 0;
     }
     if (!failed) {
@@ -776,16 +780,26 @@ static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
     return 0;
 }
 
+/* The step's team, within the buffers' (the caller's count when smaller). */
+static int team_most(const struct taxis_sim *sim)
+{
+    const int caller = omp_get_max_threads();
+    return caller < sim->work->nthreads ? caller : sim->work->nthreads;
+}
+
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const int rc = phase_zones(sim, err, errlen);
-    if (rc != 0) return rc;
-    return check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
+    const int caller = omp_get_max_threads();
+    omp_set_num_threads(taxis_team_chosen(&sim->work->team, sim->n, team_most(sim)));
+    int rc = phase_zones(sim, err, errlen);
+    if (rc == 0) rc = check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
+    omp_set_num_threads(caller);
+    return rc;
 }
 
 /* ---- the step ------------------------------------------------------------ */
 
-int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
+static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
     size_t n = sim->n;
@@ -889,6 +903,20 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
     return 0;
+}
+
+/* One step on the thread count the team controller chose (team.h): the
+ * caller's OpenMP thread count is put back after it. */
+int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const int caller = omp_get_max_threads();
+    const int threads = taxis_team_begin(&sim->work->team, sim->n, team_most(sim));
+    omp_set_num_threads(threads);
+    const double t0 = omp_get_wtime();
+    const int rc = step_phases(sim, err, errlen);
+    taxis_team_end(&sim->work->team, omp_get_wtime() - t0);
+    omp_set_num_threads(caller);
+    return rc;
 }
 
 /* ---- snapshots ------------------------------------------------------------ */

@@ -7,6 +7,8 @@
 #include <stdatomic.h>
 #include <stddef.h>
 
+#include "team.h"
+
 struct taxis_list_buf;
 struct taxis_zone_result;
 struct taxis_share;
@@ -19,7 +21,8 @@ struct taxis_sim_work {
     struct taxis_list_buf *lists; /* per-thread zone lists before the CSR, kept across steps */
     size_t *list_off;             /* agent i's list: lists[list_thr[i]] at list_off[i] */
     int *list_thr;
-    int nthreads;
+    int nthreads;                      /* the per-thread buffers' count */
+    struct taxis_team team;            /* each step's thread count (team.h) */
     struct taxis_zone_result *scratch; /* one per thread */
     struct taxis_share *share;         /* the per-agent loops' stretches (share.h) */
     const atomic_int *interrupt;       /* the caller's flag (taxis_sim_set_interrupt); NULL: none */
