@@ -163,21 +163,9 @@ if(NOT TAXIS_CORE_ONLY)
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
-  # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
-  # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
-  if(NOT TAXIS_MPI STREQUAL "OFF")
-    if(TAXIS_MPI STREQUAL "ON")
-      find_package(MPI REQUIRED COMPONENTS C)
-    else()
-      find_package(MPI QUIET COMPONENTS C)
-    endif()
-    if(MPI_C_FOUND)
-      target_link_libraries(taxis PRIVATE MPI::MPI_C)
-      set_source_files_properties(src/cli/sweep_mpi.c src/cli/version.c PROPERTIES
-        COMPILE_DEFINITIONS TAXIS_HAVE_MPI=1)
-    endif()
-  endif()
+  # the renderer, the movie writer and MPI are modules opened on first use
+  # (cmake/modules.cmake)
+  include(cmake/modules.cmake)
   target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
 
   # The git commit for --version, looked up at every build.

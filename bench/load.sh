@@ -1,55 +1,73 @@
 #!/usr/bin/env bash
-# load.sh [TAXIS [SCENE]]: how a run holds up on a shared node. Times, in
-# seconds (medians of REPS, default 3):
-#   solo     one run alone
-#   two      two runs started together, until both end, against two solo
-#            runs one after the other (the ratio: <= 1.15 is graceful)
-#   beside   one run with a busy loop on another process, against solo
-#            (speed kept: solo / beside, >= 0.45 is graceful)
-# Each configuration in ENVS (default: as built, then OMP_WAIT_POLICY=ACTIVE
-# to see what spinning costs) is measured in turn, alternated over REPS.
-# The run: scenes/default.yaml (2500 agents with detection, 300 steps,
-# 512x512 frames and the movie) unless SCENE is given; extra `taxis run` arguments in ARGS.
+# load.sh TAXIS...: how a run holds up on a shared node, for each build
+# given (e.g. main's and a branch's), alternated run by run. For each agent
+# count in NS (default "2500 10000 100000"), the default scene without
+# frames (agents.count=N, agents.mass=1/N, time.steps from STEPS_N, the
+# default 300 / 60 / 12), times in seconds, medians of REPS (default 3):
+#   solo     one run alone (the build's default thread count)
+#   one      the same with --threads 1           (default / one: <= 1.05)
+#   busy1    beside one busy loop                (busy1 / solo: <= 1.6)
+#   busy2    beside two busy loops               (busy2 / solo: <= 2.6)
+#   two      two runs started together, until both end (two / solo: the
+#            cost of sharing the node with a copy of oneself; 2 cores: ~1)
+# ENV (e.g. "OMP_WAIT_POLICY=ACTIVE" or "TAXIS_ADAPT=off") is set for
+# every run; ARGS are more `taxis run` arguments. The load average before
+# and after each agent count is printed beside its rows.
 set -u
-TAXIS=${1:-build/taxis}
-SCENE=${2:-}
+[ $# -ge 1 ] || { echo "usage: load.sh TAXIS..." >&2; exit 2; }
 REPS=${REPS:-3}
+NS=${NS:-"2500 10000 100000"}
 ARGS=${ARGS:-}
+ENV=${ENV:-}
+SCENE=$(cd "$(dirname "$0")/.." && pwd)/scenes/default.yaml
 T=$(mktemp -d "${TMPDIR:-/tmp}/taxis-load.XXXXXX")
-trap 'rm -rf "$T"' EXIT
-[ -n "$SCENE" ] || SCENE=$(cd "$(dirname "$0")/.." && pwd)/scenes/default.yaml
-IFS=';' read -r -a ENVS <<< "${ENVS:-as built;OMP_WAIT_POLICY=ACTIVE}"
+busy=()
+stop_busy() { for p in "${busy[@]}"; do kill "$p" 2> /dev/null; wait "$p" 2> /dev/null; done; busy=(); }
+trap 'stop_busy; rm -rf "$T"' EXIT
+steps_for() { case $1 in 2500) echo "${STEPS_2500:-300}" ;; 10000) echo "${STEPS_10000:-60}" ;;
+  100000) echo "${STEPS_100000:-12}" ;; *) echo 20 ;; esac; }
 
-now() { date +%s.%N; }
-one() {  # one run in env $1, output dir $2
-  if [ "$1" = "as built" ]; then "$TAXIS" run "$SCENE" --out "$2" --quiet $ARGS > /dev/null 2>&1
-  else env $1 "$TAXIS" run "$SCENE" --out "$2" --quiet $ARGS > /dev/null 2>&1; fi
+one() { # TAXIS N OUT [more args]: one run
+  local exe=$1 n=$2 out=$3
+  shift 3
+  env $ENV "$exe" run "$SCENE" --out "$out" --force --quiet --set render.enabled=false --set figure.steps=0 \
+    --set agents.count="$n" --set agents.mass="$(awk "BEGIN { print 1 / $n }")" \
+    --set time.steps="$(steps_for "$n")" $ARGS "$@" > /dev/null 2> "$out.err"
   local rc=$?
-  [ $rc = 0 ] || { echo "load.sh: run failed ($rc)" >&2; : > "$T/failed"; }
-  rm -rf "$2"
+  [ $rc = 0 ] || { echo "load.sh: $exe, $n agents: run failed ($rc): $(head -c 300 "$out.err")" >&2; : > "$T/failed"; }
+  rm -rf "$out" "$out.err"
 }
-median() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+timed() { local t0=$EPOCHREALTIME; "$@"; local t1=$EPOCHREALTIME; awk "BEGIN { print $t1 - $t0 }"; }
+both() { one "$1" "$2" "$T/a" & one "$1" "$2" "$T/b"; wait; }
+median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
 
-declare -A solo two beside
-for r in $(seq 1 "$REPS"); do
-  for e in "${ENVS[@]}"; do
-    t0=$(now); one "$e" "$T/s"; t1=$(now)
-    solo[$e]+="$(awk "BEGIN { print $t1 - $t0 }") "
-    t0=$(now); one "$e" "$T/a" & one "$e" "$T/b" & wait; t1=$(now)
-    two[$e]+="$(awk "BEGIN { print $t1 - $t0 }") "
-    sh -c 'while :; do :; done' & busy=$!
-    t0=$(now); one "$e" "$T/c"; t1=$(now)
-    kill $busy; wait $busy 2> /dev/null
-    beside[$e]+="$(awk "BEGIN { print $t1 - $t0 }") "
+printf '%-7s %-34s %7s %7s %7s %7s %7s %9s %8s %8s %8s\n' N build "solo s" "one s" "busy1 s" "busy2 s" "two s" \
+  "solo/one" "busy1/s" "busy2/s" "two/s"
+declare -A m
+for n in $NS; do
+  declare -A t=()
+  load0=$(cut -d' ' -f1-3 /proc/loadavg)
+  for r in $(seq 1 "$REPS"); do
+    for exe in "$@"; do
+      t[$exe,solo]+="$(timed one "$exe" "$n" "$T/s") "
+      t[$exe,one]+="$(timed one "$exe" "$n" "$T/o" --threads 1) "
+      for k in 1 2; do
+        for _ in $(seq 1 $k); do sh -c 'while :; do :; done' & busy+=($!); done
+        t[$exe,busy$k]+="$(timed one "$exe" "$n" "$T/c") "
+        stop_busy
+      done
+      t[$exe,two]+="$(timed both "$exe" "$n") "
+    done
   done
+  for exe in "$@"; do
+    for c in solo one busy1 busy2 two; do m[$c]=$(echo "${t[$exe,$c]}" | median); done
+    printf '%-7s %-34s %7.2f %7.2f %7.2f %7.2f %7.2f %9.2f %8.2f %8.2f %8.2f\n' "$n" "${exe: -34}" "${m[solo]}" \
+      "${m[one]}" "${m[busy1]}" "${m[busy2]}" "${m[two]}" "$(awk "BEGIN { print ${m[solo]} / ${m[one]} }")" \
+      "$(awk "BEGIN { print ${m[busy1]} / ${m[solo]} }")" "$(awk "BEGIN { print ${m[busy2]} / ${m[solo]} }")" \
+      "$(awk "BEGIN { print ${m[two]} / ${m[solo]} }")"
+  done
+  echo "        (load average $load0 before, $(cut -d' ' -f1-3 /proc/loadavg) after; $(steps_for "$n") steps)"
+  unset t
 done
-printf '%-28s %8s %8s %8s %12s %12s\n' "configuration" "solo s" "two s" "beside s" "two/(2 solo)" "solo/beside"
-for e in "${ENVS[@]}"; do
-  s=$(echo ${solo[$e]} | tr ' ' '\n' | median)
-  w=$(echo ${two[$e]} | tr ' ' '\n' | median)
-  b=$(echo ${beside[$e]} | tr ' ' '\n' | median)
-  printf '%-28s %8.2f %8.2f %8.2f %12.2f %12.2f\n' "$e" "$s" "$w" "$b" "$(awk "BEGIN { print $w / (2 * $s) }")" \
-         "$(awk "BEGIN { print $s / $b }")"
-done
-echo "($(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg), $REPS repetitions, medians)"
+echo "($(nproc) cores, $REPS alternated repetitions, medians; ENV '${ENV}')"
 if [ -e "$T/failed" ]; then echo "load.sh: a run failed: these figures are not valid" >&2; exit 1; fi

@@ -1,6 +1,6 @@
 # End-to-end tests of the taxis command line (label cli).
 if(TARGET taxis)
-  foreach(c errors run threads interrupt interrupt_big safety bounds faults memory)
+  foreach(c errors run threads modules interrupt interrupt_big safety bounds faults memory)
     add_test(NAME cli_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:taxis> ${c})
     set_tests_properties(cli_${c} PROPERTIES LABELS cli TIMEOUT 400)
   endforeach()

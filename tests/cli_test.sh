@@ -129,6 +129,24 @@ threads)
     done
   done
   ;;
+modules)
+  # the GL, video and MPI stacks are modules opened on first use
+  # (src/cli/modules.h): the command itself links none of them, `info`,
+  # `--help` and a run without frames open no module, a run with frames
+  # opens taxis-media.so and draws
+  heavy='libOSMesa|libavcodec|libavformat|libmpi|libfreetype|libLLVM'
+  ! ldd "$TAXIS" | grep -Eq "$heavy" || fail "taxis links $(ldd "$TAXIS" | grep -Eo "$heavy" | tr '\n' ' ')"
+  opened() { LD_DEBUG=files "$@" 2>&1 > /dev/null | grep -Eo 'file=[^ ]*(taxis-media|taxis-mpi|OSMesa|avcodec)[^ ]*' | sort -u; }
+  o=$(opened "$TAXIS" info "$T/small.yaml"); [ -z "$o" ] || fail "taxis info opened $o"
+  o=$(opened "$TAXIS" --help); [ -z "$o" ] || fail "taxis --help opened $o"
+  o=$(opened "$TAXIS" run "$T/small.yaml" --out "$T/nofr" --quiet --set render.enabled=false)
+  [ -z "$o" ] || fail "a run without frames opened $o"
+  [ -s "$T/nofr/series.csv" ] || fail "the run without frames wrote no series"
+  o=$(opened "$TAXIS" run "$T/small.yaml" --out "$T/fr" --quiet --set time.steps=5 --set figure.steps=0)
+  echo "$o" | grep -q 'taxis-media.so' || fail "a run with frames did not open taxis-media.so: $o"
+  [ -s "$T/fr/frames/000005.png" ] && [ -s "$T/fr/movie.mp4" ] || fail "the run with frames drew nothing"
+  "$TAXIS" --version | grep -Eq '^  GL +OSMesa' || fail "--version lacks the GL line (from taxis-media.so)"
+  ;;
 interrupt)
   # SIGINT mid-run: exit 130, frames so far, data files and a playable movie
   # (a background job of this script starts with SIGINT ignored until taxis

@@ -35,7 +35,7 @@ expect_layout() { # PREFIX LIBDIR: the installed files
            "$l"/cmake/taxis/taxisConfig.cmake "$l"/cmake/taxis/taxisConfigVersion.cmake \
            "$l"/cmake/taxis/taxisTargets.cmake include/taxis/sim.h include/taxis/scene.h \
            include/taxis/detect.h share/man/man1/taxis.1 share/bash-completion/completions/taxis \
-           share/doc/taxis/LICENSE share/doc/taxis/docs/MODEL.md; do
+           share/doc/taxis/LICENSE share/doc/taxis/docs/MODEL.md "$l"/taxis/taxis-media.so; do
     check "[ -f '$p/$f' ]" "installed $f"
   done
   check "[ \"\$(readlink '$p/$l/libtaxis.so')\" = libtaxis.so.0 ]" "libtaxis.so -> libtaxis.so.0"

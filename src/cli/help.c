@@ -39,8 +39,10 @@ static const struct taxis_help_option run_options[] = {
       "file; repeatable, later ones win. Lists are comma-separated: "
       "--set render.layers=particles,links." },
     { "--threads", "N",
-      "Threads for the simulation and the renderer (default: OpenMP's). The "
-      "results are the same bits for any N." },
+      "Threads for the simulation and the renderer (default: OMP_NUM_THREADS, else the CPUs "
+      "the process may use: its affinity and cgroup quota). Each step uses one thread when "
+      "that is measured to be faster (a busy machine, few agents). The results are the same "
+      "bits for any N." },
     { "--quiet", NULL,
       "Print nothing but errors (also -q). Otherwise a progress bar on a "
       "terminal, one summary line when not." },
@@ -177,7 +179,8 @@ const char taxis_help_exit_status[] =
 
 const char taxis_help_environment[] =
     "TAXIS_GL_BACKEND (osmesa or egl) overrides render.backend. OMP_NUM_THREADS sets the "
-    "default thread count. LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
+    "default thread count; TAXIS_ADAPT=off keeps that many threads on every step (no fallback "
+    "to one thread). LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
 
 const char taxis_help_files[] =
     "The scene keys, their types, defaults and ranges are in docs/SCENE.md; the model, every "

@@ -245,6 +245,7 @@ static int wants_help(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
     if (argc < 2) {
         taxis_help_print_usage(stderr);
         return 2;

@@ -223,7 +223,7 @@ static int check_reference(struct run *r)
 /* Installed before anything is read or written, so that SIGINT or SIGTERM
  * at any moment leaves finished files (exit 130), never .part ones. With
  * SA_RESTART a signal does not fail a write in flight on another thread. */
-static void catch_signals(void)
+void taxis_run_catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -695,8 +695,8 @@ int taxis_run(const struct taxis_run_args *a)
     memset(&r, 0, sizeof r);
     r.a = a;
     r.status = RUN_DONE;
-    catch_signals();
-    watchdog_start(&r); /* from here on r.mu is the main thread's, but inside steps */
+    taxis_run_catch_signals(); /* again: main's call is for `taxis run`, this for any caller */
+    watchdog_start(&r);        /* from here on r.mu is the main thread's, but inside steps */
     /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
      * bytes more: a directory too long for that is refused, never cut. */
     const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;

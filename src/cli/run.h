@@ -26,6 +26,10 @@ struct taxis_run_args {
 
 /* Each returns the process exit status (0, 1, 2 or 130). */
 int taxis_run(const struct taxis_run_args *a);
+/* SIGINT and SIGTERM from now on set the run's interrupt flag: a run
+ * interrupted before its first file is written exits 130 having written
+ * nothing. main calls it first thing for `taxis run`. */
+void taxis_run_catch_signals(void);
 int taxis_info(const struct taxis_run_args *a);
 
 #endif

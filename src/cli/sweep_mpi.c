@@ -28,6 +28,16 @@ enum { RESULT_MAX = 8192 };
 
 int taxis_mpi_built(void) { return 1; }
 
+int taxis_mpi_version(char *buf, size_t len)
+{
+    char v[MPI_MAX_LIBRARY_VERSION_STRING];
+    int n = 0;
+    MPI_Get_library_version(v, &n); /* allowed before MPI_Init */
+    while (n > 0 && (v[n - 1] == '\n' || v[n - 1] == '\0')) n--;
+    snprintf(buf, len, "%.*s", n, v);
+    return 0;
+}
+
 int taxis_mpi_start(int *rank, int *size, int *local_ranks)
 {
     if (MPI_Init(NULL, NULL) != MPI_SUCCESS) return -1;
@@ -99,9 +109,80 @@ int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, c
     }
 }
 
+#elif defined TAXIS_MPI_MODULE
+
+/* The command's side: each function forwards to the same function of
+ * taxis-mpi.so (this file built with TAXIS_HAVE_MPI), opened on the first
+ * call, which only a sweep under mpirun makes (modules.h). */
+#include "modules.h"
+
+#define FORWARD(name) TAXIS_FORWARD(TAXIS_MPI_MODULE_FILE, name)
+
+int taxis_mpi_built(void) { return taxis_module_available(TAXIS_MPI_MODULE_FILE); }
+
+int taxis_mpi_version(char *buf, size_t len)
+{
+    FORWARD(taxis_mpi_version);
+    return f_(buf, len);
+}
+
+int taxis_mpi_start(int *rank, int *size, int *local_ranks)
+{
+    FORWARD(taxis_mpi_start);
+    return f_(rank, size, local_ranks);
+}
+
+void taxis_mpi_stop(void)
+{
+    FORWARD(taxis_mpi_stop);
+    f_();
+}
+
+int taxis_mpi_agree(int rc)
+{
+    FORWARD(taxis_mpi_agree);
+    return f_(rc);
+}
+
+int taxis_mpi_share(int rc)
+{
+    FORWARD(taxis_mpi_share);
+    return f_(rc);
+}
+
+long taxis_mpi_request(void)
+{
+    FORWARD(taxis_mpi_request);
+    return f_();
+}
+
+void taxis_mpi_report(long run, const char *text)
+{
+    FORWARD(taxis_mpi_report);
+    f_(run, text);
+}
+
+void taxis_mpi_finished(void)
+{
+    FORWARD(taxis_mpi_finished);
+    f_();
+}
+
+int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text), void *ctx)
+{
+    FORWARD(taxis_mpi_serve);
+    return f_(next, done, ctx);
+}
+
 #else
 
 int taxis_mpi_built(void) { return 0; }
+int taxis_mpi_version(char *buf, size_t len)
+{
+    (void)buf;
+    (void)len;
+    return -1;
+}
 int taxis_mpi_start(int *rank, int *size, int *local_ranks)
 {
     *rank = 0;

@@ -2,13 +2,19 @@
  * rank 0 hands out run indices one at a time on request (so a long run
  * never holds back the others) and takes each finished run's status text;
  * it runs work of its own between messages. Without MPI in the build the
- * functions are stubs and taxis_mpi_built() is 0. */
+ * functions are stubs and taxis_mpi_built() is 0; with it, the command's
+ * functions forward to taxis-mpi.so (modules.h), which is only opened for
+ * a sweep under mpirun. */
 #ifndef TAXIS_SWEEP_MPI_H
 #define TAXIS_SWEEP_MPI_H
+
+#include <stddef.h>
 
 /* 1 when this process was started by mpirun/mpiexec among several ranks. */
 int taxis_mpi_launched(void);
 int taxis_mpi_built(void);
+/* The MPI library's version text; 0, or -1 without MPI. */
+int taxis_mpi_version(char *buf, size_t len);
 
 /* MPI_Init; this rank, the ranks, and the ranks on this host. */
 int taxis_mpi_start(int *rank, int *size, int *local_ranks);

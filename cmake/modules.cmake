@@ -1,0 +1,44 @@
+# modules.cmake: the command's modules (src/cli/modules.h). The renderer,
+# the text and the movie writer (the taxis_gfx and taxis_video parts, with
+# a copy of the core they call) are taxis-media.so; the sweep over MPI
+# ranks is taxis-mpi.so. The command links neither: it opens each on first
+# use, from beside itself (the build tree) or from LIBDIR/taxis (installed),
+# so that the commands that draw nothing never load GL, libav or OpenMPI.
+# Each module binds its own symbols (-Bsymbolic): the command's forwarding
+# functions of the same names are never called from inside it.
+find_package(Threads REQUIRED)
+file(RELATIVE_PATH TAXIS_MODULE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/taxis)
+
+add_library(taxis_media MODULE src/cli/version_media.c)
+target_link_libraries(taxis_media PRIVATE taxis_gfx_obj taxis_video_obj taxis_core_obj PkgConfig::PNG)
+target_include_directories(taxis_media PRIVATE src)
+set_target_properties(taxis_media PROPERTIES PREFIX "" OUTPUT_NAME taxis-media)
+target_link_options(taxis_media PRIVATE LINKER:-Bsymbolic LINKER:--no-undefined)
+
+target_sources(taxis PRIVATE src/cli/modules.c src/cli/lazy_media.c)
+target_link_libraries(taxis PRIVATE taxis_core taxis_image ${CMAKE_DL_LIBS} Threads::Threads)
+set_source_files_properties(src/cli/modules.c PROPERTIES
+  COMPILE_DEFINITIONS "TAXIS_MODULE_DIR=\"${TAXIS_MODULE_DIR}\"")
+add_dependencies(taxis taxis_media)
+set(TAXIS_MODULES taxis_media)
+
+# MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
+# ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
+if(NOT TAXIS_MPI STREQUAL "OFF")
+  if(TAXIS_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    add_library(taxis_mpi MODULE src/cli/sweep_mpi.c)
+    target_link_libraries(taxis_mpi PRIVATE MPI::MPI_C)
+    target_compile_definitions(taxis_mpi PRIVATE TAXIS_HAVE_MPI=1)
+    set_target_properties(taxis_mpi PROPERTIES PREFIX "" OUTPUT_NAME taxis-mpi)
+    target_link_options(taxis_mpi PRIVATE LINKER:-Bsymbolic LINKER:--no-undefined)
+    target_compile_definitions(taxis PRIVATE TAXIS_MPI_MODULE=1)
+    add_dependencies(taxis taxis_mpi)
+    list(APPEND TAXIS_MODULES taxis_mpi)
+  endif()
+endif()
+install(TARGETS ${TAXIS_MODULES} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/taxis)
