@@ -371,6 +371,7 @@ int main(int argc, char **argv)
     /* a thread count measured is the one asked for: no step falls back to
      * one thread (src/core/team.h) unless TAXIS_ADAPT says otherwise */
     setenv("TAXIS_ADAPT", "off", 0);
+    taxis_wait_policy(argv, 1);
     if (argc >= 5) {
         if (!strcmp(argv[1], "pair"))
             return pair(atol(argv[2]), !strcmp(argv[3], "aggregated"), atoi(argv[4]),

@@ -61,7 +61,7 @@ for n in $NS; do
   done
   for exe in "$@"; do
     for c in solo one busy1 busy2 two; do m[$c]=$(echo "${t[$exe,$c]}" | median); done
-    printf '%-7s %-34s %7.2f %7.2f %7.2f %7.2f %7.2f %9.2f %8.2f %8.2f %8.2f\n' "$n" "${exe: -34}" "${m[solo]}" \
+    printf '%-7s %-34s %7.2f %7.2f %7.2f %7.2f %7.2f %9.2f %8.2f %8.2f %8.2f\n' "$n" "$(echo "$exe" | tail -c 35)" "${m[solo]}" \
       "${m[one]}" "${m[busy1]}" "${m[busy2]}" "${m[two]}" "$(awk "BEGIN { print ${m[solo]} / ${m[one]} }")" \
       "$(awk "BEGIN { print ${m[busy1]} / ${m[solo]} }")" "$(awk "BEGIN { print ${m[busy2]} / ${m[solo]} }")" \
       "$(awk "BEGIN { print ${m[two]} / ${m[solo]} }")"

@@ -245,6 +245,9 @@ static int wants_help(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* a run's OpenMP threads must sleep when idle: run again with the
+     * variables libgomp reads (core/waitpolicy.h); others pass them on */
+    taxis_wait_policy(argv, argc >= 2 && !strcmp(argv[1], "run"));
     if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
     if (argc < 2) {
         taxis_help_print_usage(stderr);

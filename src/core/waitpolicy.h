@@ -1,28 +1,39 @@
 /* waitpolicy: OpenMP's idle threads sleep rather than spin, unless the
  * user chose (OMP_WAIT_POLICY or GOMP_SPINCOUNT set). Included once by each
- * executable (taxis, taxis_bench): it hooks the program's preinit array,
- * which runs before any library's constructor, so before libgomp reads its
- * environment (setenv in main would be too late).
+ * executable (taxis, taxis_bench), which calls taxis_wait_policy first
+ * thing in main.
  *
- * Why: spinning threads take their core from whatever else runs there. Two
- * default runs side by side on 2 cores took 3.8x as long as one (each team's
- * waiting threads spun against the other's working ones); a team whose
- * threads sleep when idle shares the node (bench/load.sh measures it). */
+ * Why: spinning threads take their core from whatever else runs there, and
+ * on a busy machine from their own team's working thread: libgomp's
+ * default spins 300000 times at every barrier, and a step has dozens of
+ * barriers. Beside a busy loop a 2-thread run of the default scene took
+ * over ten times its one-thread time, and its CPU time four times
+ * (bench/HISTORY.md, bench/load.sh).
+ *
+ * How: libgomp reads its environment in its constructor, before main, so
+ * the variables must be in the environment the process started with. An
+ * earlier version set them from the executable's preinit array, but glibc
+ * installs the startup environment again after the preinit functions run
+ * (libc's own initialisation), so that setenv was lost and libgomp kept
+ * spinning. Here the variables are set and, where the command runs OpenMP
+ * teams, the program executes itself again with them (a few milliseconds:
+ * the command loads only the model's libraries, src/cli/modules.h). */
 #ifndef TAXIS_WAITPOLICY_H
 #define TAXIS_WAITPOLICY_H
 
 #include <stdlib.h>
+#include <unistd.h>
 
-static void taxis_wait_policy_preinit(int argc, char **argv, char **envp)
+/* Sets OMP_WAIT_POLICY=PASSIVE and GOMP_SPINCOUNT=0 unless either is set
+ * (processes started from here inherit them); with reexec, then executes
+ * the program again (argv as given) so that its own OpenMP runtime takes
+ * them. Returns only when nothing was to be done or the exec failed. */
+static void taxis_wait_policy(char **argv, int reexec)
 {
-    (void)argc;
-    (void)argv;
-    (void)envp;
-    if (!getenv("OMP_WAIT_POLICY") && !getenv("GOMP_SPINCOUNT")) setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+    if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT")) return;
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+    setenv("GOMP_SPINCOUNT", "0", 0);
+    if (reexec) execv("/proc/self/exe", argv); /* on failure: go on, spinning */
 }
-
-__attribute__((section(".preinit_array"),
-               used)) static void (*const taxis_wait_policy_hook)(int, char **,
-                                                                  char **) = taxis_wait_policy_preinit;
 
 #endif
