@@ -4,16 +4,26 @@
 # ranks is taxis-mpi.so. The command links neither: it opens each on first
 # use, from beside itself (the build tree) or from LIBDIR/taxis (installed),
 # so that the commands that draw nothing never load GL, libav or OpenMPI.
-# Each module binds its own symbols (-Bsymbolic): the command's forwarding
-# functions of the same names are never called from inside it.
+# Each module exports one function, the getter of its table of functions
+# (src/cli/lazy_media.h, src/cli/sweep_mpi.c), and binds its own symbols
+# (-Bsymbolic): the command's forwarding functions of the same names are
+# never called from inside it.
 find_package(Threads REQUIRED)
 file(RELATIVE_PATH TAXIS_MODULE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/taxis)
+
+function(taxis_module_exports target getter)
+  set(map ${CMAKE_CURRENT_BINARY_DIR}/generated/${target}.map)
+  file(CONFIGURE OUTPUT ${map} CONTENT "{\n  global: ${getter};\n  local: *;\n};\n")
+  target_link_options(${target} PRIVATE LINKER:-Bsymbolic LINKER:--no-undefined LINKER:--version-script=${map})
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${map})
+  set_target_properties(${target} PROPERTIES PREFIX "")
+endfunction()
 
 add_library(taxis_media MODULE src/cli/version_media.c)
 target_link_libraries(taxis_media PRIVATE taxis_gfx_obj taxis_video_obj taxis_core_obj PkgConfig::PNG)
 target_include_directories(taxis_media PRIVATE src)
-set_target_properties(taxis_media PROPERTIES PREFIX "" OUTPUT_NAME taxis-media)
-target_link_options(taxis_media PRIVATE LINKER:-Bsymbolic LINKER:--no-undefined)
+set_target_properties(taxis_media PROPERTIES OUTPUT_NAME taxis-media)
+taxis_module_exports(taxis_media taxis_media_fns)
 
 target_sources(taxis PRIVATE src/cli/modules.c src/cli/lazy_media.c)
 target_link_libraries(taxis PRIVATE taxis_core taxis_image ${CMAKE_DL_LIBS} Threads::Threads)
@@ -34,8 +44,8 @@ if(NOT TAXIS_MPI STREQUAL "OFF")
     add_library(taxis_mpi MODULE src/cli/sweep_mpi.c)
     target_link_libraries(taxis_mpi PRIVATE MPI::MPI_C)
     target_compile_definitions(taxis_mpi PRIVATE TAXIS_HAVE_MPI=1)
-    set_target_properties(taxis_mpi PROPERTIES PREFIX "" OUTPUT_NAME taxis-mpi)
-    target_link_options(taxis_mpi PRIVATE LINKER:-Bsymbolic LINKER:--no-undefined)
+    set_target_properties(taxis_mpi PROPERTIES OUTPUT_NAME taxis-mpi)
+    taxis_module_exports(taxis_mpi taxis_mpi_fns)
     target_compile_definitions(taxis PRIVATE TAXIS_MPI_MODULE=1)
     add_dependencies(taxis taxis_mpi)
     list(APPEND TAXIS_MODULES taxis_mpi)

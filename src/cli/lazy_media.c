@@ -1,14 +1,16 @@
 /* lazy_media: the renderer's, the text's and the movie writer's functions
  * the command calls, each forwarding to the same function of
- * taxis-media.so, opened on the first call (modules.h). */
-#include "modules.h"
-#include "render/text.h"
-#include "render/ticks.h"
-#include "taxis/render.h"
-#include "taxis/video.h"
-#include "version.h"
+ * taxis-media.so, opened on the first call (lazy_media.h, modules.h). */
+#include "lazy_media.h"
 
-#define FORWARD(name) TAXIS_FORWARD(TAXIS_MEDIA_MODULE, name)
+#include "modules.h"
+
+static const struct taxis_media_fns *media(void)
+{
+    return taxis_module_table(TAXIS_MEDIA_MODULE, "taxis_media_fns");
+}
+
+#define FORWARD(name) __typeof__(&name) f_ = media()->name
 
 void taxis_render_options_from_scene(struct taxis_render_options *o, const struct taxis_scene *s)
 {

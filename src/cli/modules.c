@@ -7,6 +7,7 @@
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #ifndef TAXIS_MODULE_DIR
@@ -17,6 +18,7 @@ static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
 static struct {
     const char *name;
     void *handle;
+    const void *table; /* its getter's table, once asked */
     char why[PATH_MAX + 256];
 } opened[4];
 
@@ -52,22 +54,28 @@ static void *open_module(const char *module, char *why, size_t whylen)
     return NULL;
 }
 
+/* The module's slot in opened[], opening it on first use; under the lock. */
+static int slot_of(const char *module)
+{
+    int k = 0;
+    while (k < 4 && opened[k].name && strcmp(opened[k].name, module)) k++;
+    if (k == 4) {
+        fprintf(stderr, "taxis: cannot load %s: too many modules\n", module);
+        exit(1);
+    }
+    if (!opened[k].name) {
+        opened[k].name = module;
+        opened[k].handle = open_module(module, opened[k].why, sizeof opened[k].why);
+    }
+    return k;
+}
+
 static void *handle_of(const char *module, const char **why)
 {
     pthread_mutex_lock(&lock);
-    int k = 0;
-    while (k < 4 && opened[k].name && strcmp(opened[k].name, module)) k++;
-    void *h = NULL;
-    if (k < 4) {
-        if (!opened[k].name) {
-            opened[k].name = module;
-            opened[k].handle = open_module(module, opened[k].why, sizeof opened[k].why);
-        }
-        h = opened[k].handle;
-        *why = opened[k].why;
-    } else {
-        *why = "too many modules";
-    }
+    const int k = slot_of(module);
+    void *h = opened[k].handle;
+    *why = opened[k].why;
     pthread_mutex_unlock(&lock);
     return h;
 }
@@ -92,4 +100,21 @@ void *taxis_module_symbol(const char *module, const char *name)
         exit(1);
     }
     return f;
+}
+
+const void *taxis_module_table(const char *module, const char *getter)
+{
+    pthread_mutex_lock(&lock);
+    const int k = slot_of(module);
+    const void *t = opened[k].table;
+    pthread_mutex_unlock(&lock);
+    if (t) return t;
+    const void *(*get)(void);
+    void *p = taxis_module_symbol(module, getter);
+    memcpy(&get, &p, sizeof get); /* ISO C has no cast from void * to a function */
+    t = get();
+    pthread_mutex_lock(&lock);
+    opened[k].table = t;
+    pthread_mutex_unlock(&lock);
+    return t;
 }

@@ -12,24 +12,17 @@
 #ifndef TAXIS_CLI_MODULES_H
 #define TAXIS_CLI_MODULES_H
 
-#include <string.h>
 
 /* The address of function `name` of the module file `module` (opened
  * once, thread-safe). A module that cannot be opened, or lacks the
  * function, is fatal: the message names the file and the reason, exit 1. */
 void *taxis_module_symbol(const char *module, const char *name);
+/* The table of functions the module's function `getter` returns, looked
+ * up on the first call (thread-safe; fatal as taxis_module_symbol). Each
+ * module exports only its getter, so its functions may stay hidden. */
+const void *taxis_module_table(const char *module, const char *getter);
 /* 1 when the module can be opened (opening it). */
 int taxis_module_available(const char *module);
-
-/* In a forwarding function: f_, the module's function of the same name
- * and type. (A function pointer from dlsym's void *, copied as bytes: ISO
- * C has no cast between the two.) */
-#define TAXIS_FORWARD(module, name)                    \
-    __typeof__(&name) f_;                              \
-    do {                                               \
-        void *p_ = taxis_module_symbol(module, #name); \
-        memcpy(&f_, &p_, sizeof f_);                   \
-    } while (0)
 
 #define TAXIS_MEDIA_MODULE "taxis-media.so"
 #define TAXIS_MPI_MODULE_FILE "taxis-mpi.so"

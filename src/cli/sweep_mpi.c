@@ -8,6 +8,26 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The functions taxis-mpi.so hands the command, as one table (modules.h):
+ * the one name the module exports is its getter's. */
+#define TAXIS_MPI_FUNCTIONS(X) \
+    X(taxis_mpi_version)       \
+    X(taxis_mpi_start)         \
+    X(taxis_mpi_stop)          \
+    X(taxis_mpi_agree)         \
+    X(taxis_mpi_share)         \
+    X(taxis_mpi_request)       \
+    X(taxis_mpi_report)        \
+    X(taxis_mpi_finished)      \
+    X(taxis_mpi_serve)
+
+struct taxis_mpi_fns {
+#define TAXIS_MPI_MEMBER(name) __typeof__(&name) name;
+    TAXIS_MPI_FUNCTIONS(TAXIS_MPI_MEMBER)
+#undef TAXIS_MPI_MEMBER
+};
+__attribute__((visibility("default"))) const struct taxis_mpi_fns *taxis_mpi_fns(void);
+
 int taxis_mpi_launched(void)
 {
     /* OpenMPI's and the PMI launchers' variables for the world size */
@@ -109,6 +129,16 @@ int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, c
     }
 }
 
+const struct taxis_mpi_fns *taxis_mpi_fns(void)
+{
+    static const struct taxis_mpi_fns fns = {
+#define TAXIS_MPI_INIT(name) .name = name,
+        TAXIS_MPI_FUNCTIONS(TAXIS_MPI_INIT)
+#undef TAXIS_MPI_INIT
+    };
+    return &fns;
+}
+
 #elif defined TAXIS_MPI_MODULE
 
 /* The command's side: each function forwards to the same function of
@@ -116,7 +146,9 @@ int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, c
  * call, which only a sweep under mpirun makes (modules.h). */
 #include "modules.h"
 
-#define FORWARD(name) TAXIS_FORWARD(TAXIS_MPI_MODULE_FILE, name)
+#define FORWARD(name)      \
+    __typeof__(&name) f_ = \
+        ((const struct taxis_mpi_fns *)taxis_module_table(TAXIS_MPI_MODULE_FILE, "taxis_mpi_fns"))->name
 
 int taxis_mpi_built(void) { return taxis_module_available(TAXIS_MPI_MODULE_FILE); }
 

@@ -1,6 +1,7 @@
-/* version_media: the GL, libav, libpng, libyaml and FreeType lines of
- * `taxis --version` (version.h), asked of the libraries of the media
- * module that holds this file. */
+/* version_media: the media module's own part: the GL, libav, libpng,
+ * libyaml and FreeType lines of `taxis --version` (version.h), asked of its
+ * libraries, and the table of its functions the command calls
+ * (lazy_media.h). */
 #include <ft2build.h>
 #include FT_FREETYPE_H
 #include <libavcodec/avcodec.h>
@@ -8,6 +9,7 @@
 #include <png.h>
 #include <yaml.h>
 
+#include "lazy_media.h"
 #include "render/glctx.h"
 #include "version.h"
 
@@ -33,4 +35,14 @@ void taxis_version_media(FILE *f)
         fprintf(f, "  %-11s %d.%d.%d\n", "FreeType", (int)a, (int)b, (int)p);
         FT_Done_FreeType(ft);
     }
+}
+
+const struct taxis_media_fns *taxis_media_fns(void)
+{
+    static const struct taxis_media_fns fns = {
+#define TAXIS_MEDIA_INIT(name) .name = name,
+        TAXIS_MEDIA_FUNCTIONS(TAXIS_MEDIA_INIT)
+#undef TAXIS_MEDIA_INIT
+    };
+    return &fns;
 }
