@@ -12,7 +12,6 @@
 #ifndef TAXIS_CLI_MODULES_H
 #define TAXIS_CLI_MODULES_H
 
-
 /* The address of function `name` of the module file `module` (opened
  * once, thread-safe). A module that cannot be opened, or lacks the
  * function, is fatal: the message names the file and the reason, exit 1. */
