@@ -33,7 +33,14 @@ static void taxis_wait_policy(char **argv, int reexec)
     if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT")) return;
     setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
     setenv("GOMP_SPINCOUNT", "0", 0);
-    if (reexec) execv("/proc/self/exe", argv); /* on failure: go on, spinning */
+    if (!reexec) return;
+    /* the program's own path (under valgrind /proc/self/exe is the tool,
+     * but readlink gives the program) */
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0 || (size_t)n >= sizeof self - 1) return;
+    self[n] = '\0';
+    execv(self, argv); /* on failure: go on, spinning */
 }
 
 #endif
