@@ -33,7 +33,9 @@ static void taxis_wait_policy(char **argv, int reexec)
     if (getenv("OMP_WAIT_POLICY") || getenv("GOMP_SPINCOUNT")) return;
     setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
     setenv("GOMP_SPINCOUNT", "0", 0);
-    if (!reexec) return;
+    /* not under valgrind (without --trace-children its launcher cannot
+     * run the program again): there the threads spin */
+    if (!reexec || getenv("VALGRIND_LAUNCHER")) return;
     /* the program's own path (under valgrind /proc/self/exe is the tool,
      * but readlink gives the program) */
     char self[4096];
