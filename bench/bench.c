@@ -420,6 +420,10 @@ static void run_child(char **argv0, const char *const *args)
 
 int main(int argc, char **argv)
 {
+    /* a thread count measured is the one asked for: no step falls back to
+     * one thread (src/core/team.h) unless TAXIS_ADAPT says otherwise */
+    setenv("TAXIS_ADAPT", "off", 0);
+    taxis_wait_policy(argv, 1);
     if (argc >= 4 && !strcmp(argv[1], "reading"))
         return reading(argv[2], atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 100);
     if (argc >= 5) {

@@ -206,14 +206,14 @@ static int cmd_figure(int argc, char **argv)
         free(runs);
         return 2;
     }
-    if (taxis_figfmt_of(out) < 0) {
-        fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
-        free(runs);
-        return 2;
-    }
     for (int k = 0; k < nruns; k++)
         if (path_option("a run folder", runs[k])) out = NULL;
     if (!out || path_option("the figure", out) || path_option("--font", font)) {
+        free(runs);
+        return 2;
+    }
+    if (taxis_figfmt_of(out) < 0) { /* after the path's own checks: an empty or root path says so */
+        fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
         free(runs);
         return 2;
     }
@@ -304,6 +304,10 @@ static int wants_help(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* a run's OpenMP threads must sleep when idle: run again with the
+     * variables libgomp reads (core/waitpolicy.h); others pass them on */
+    taxis_wait_policy(argv, argc >= 2 && !strcmp(argv[1], "run"));
+    if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
     if (argc < 2) {
         taxis_help_print_usage(stderr);
         return 2;

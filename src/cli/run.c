@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "core/safefile.h"
+#include "core/team.h"
 #include "framequeue.h"
 #include "media/figure.h"
 #include "progress.h"
@@ -233,7 +234,7 @@ static int check_reference(struct run *r)
 /* Installed before anything is read or written, so that SIGINT or SIGTERM
  * at any moment leaves finished files (exit 130), never .part ones. With
  * SA_RESTART a signal does not fail a write in flight on another thread. */
-static void catch_signals(void)
+void taxis_run_catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -970,8 +971,8 @@ int taxis_run(const struct taxis_run_args *a)
     r.lock = -1;
     r.a = a;
     r.status = RUN_DONE;
-    catch_signals();
-    watchdog_start(&r); /* from here on r.mu is the main thread's, but inside steps */
+    taxis_run_catch_signals(); /* again: main's call is for `taxis run`, this for any caller */
+    watchdog_start(&r);        /* from here on r.mu is the main thread's, but inside steps */
     /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
      * bytes more: a directory too long for that is refused, never cut. */
     const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
@@ -981,7 +982,11 @@ int taxis_run(const struct taxis_run_args *a)
         watchdog_stop(&r);
         return 2;
     }
+    /* the team: --threads, else OMP_NUM_THREADS, else the CPUs this
+     * process may use (libgomp counts the affinity mask, not a cgroup
+     * quota); each step then takes what suits it (src/core/team.h) */
     if (a->threads > 0) omp_set_num_threads(a->threads);
+    else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
     if (!rc && interrupted) rc = 130; /* before anything was written */

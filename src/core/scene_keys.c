@@ -171,7 +171,8 @@ const struct taxis_key taxis_scene_keys[] = {
       "write the checkpoint taxis run --resume goes on from every this many steps (0: at the end and on a "
       "signal)" },
     { "output.groups_every", K_LONG, "10", FIELD(groups_every), NULL, IN(0, MANY), 0,
-      "count the density groups (groups, ari of series.csv) every this many steps and at every dump (0: at the "
+      "count the density groups (groups, ari of series.csv) every this many steps and at every dump (0: at "
+      "the "
       "dumps only)" },
     { "output.groups_link", K_DOUBLE, "0.01", FIELD(groups_link), NULL, GT_LE(0, 1), 0,
       "the groups' linking length, as a fraction of the domain's width 2a" },
