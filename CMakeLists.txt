@@ -70,7 +70,7 @@ set(TAXIS_CORE_SOURCES
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c)
+  src/core/chemotaxis.c src/core/sim_access.c src/core/behaviour.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -161,7 +161,7 @@ if(NOT TAXIS_CORE_ONLY)
     src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
     src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
-    src/cli/help.c src/cli/version.c src/cli/reference.c)
+    src/cli/help.c src/cli/version.c src/cli/reference.c src/cli/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
   # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the

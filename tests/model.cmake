@@ -26,3 +26,10 @@ target_include_directories(test_velocity PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../sr
 target_link_libraries(test_velocity PRIVATE taxis_core)
 add_test(NAME velocity COMMAND test_velocity)
 set_tests_properties(velocity PROPERTIES LABELS unit)
+
+# behaviour.prefer, the joins, their resume and refusals.
+add_executable(test_behaviour tests/test_behaviour.c)
+target_include_directories(test_behaviour PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
+target_link_libraries(test_behaviour PRIVATE taxis_core)
+add_test(NAME behaviour COMMAND test_behaviour)
+set_tests_properties(behaviour PROPERTIES LABELS unit)

@@ -43,11 +43,11 @@ col() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
 # check_table DIR: every row of DIR/results.csv against its run's series.csv
 check_table() {
   local d=$1 tab=$1/results.csv
-  head -1 "$tab" | grep -qx 'run,agents.diffusivity,agents.sensitivity,seed,status,message,steps,wall_seconds,structures,active,max_density,signal_total,cfl,structures_mean' \
+  head -1 "$tab" | grep -qx 'run,agents.diffusivity,agents.sensitivity,seed,status,message,steps,wall_seconds,structures,active,max_density,signal_total,cfl,structures_mean,joins,join_closest,join_youngest,join_least_dense,join_smallest' \
     || fail "results.csv header: $(head -1 "$tab")"
   [ "$(tail -n +2 "$tab" | wc -l)" = 8 ] || fail "results.csv should have 8 rows"
-  local run D S seed st msg steps wall str act maxd sig cfl smean
-  while IFS=, read -r run D S seed st msg steps wall str act maxd sig cfl smean; do
+  local run D S seed st msg steps wall str act maxd sig cfl smean joins jc jy jl js
+  while IFS=, read -r run D S seed st msg steps wall str act maxd sig cfl smean joins jc jy jl js; do
     local s=$d/runs/$run/series.csv
     [ "$st" = ok ] || { fail "run $run: status $st"; continue; }
     [ -s "$s" ] || { fail "run $run: no series.csv"; continue; }
@@ -61,6 +61,14 @@ check_table() {
     local mean
     mean=$(awk -F, -v c="$(col "$s" structures)" 'NR > 1 { v[NR] = $c; n = NR } END { k = int((n - 1) / 10); if (k < 1) k = 1; for (i = n - k + 1; i <= n; i++) s += v[i]; printf "%.6f", s / k }' "$s")
     awk -v a="$smean" -v b="$mean" 'BEGIN { exit !((a - b) ^ 2 < 1e-12) }' || fail "run $run: structures_mean $smean, from series.csv $mean"
+    # the joins: counted from joins.csv, empty without detection
+    local j=$d/runs/$run/joins.csv want_j=",,,,"
+    [ -f "$j" ] && want_j=$(awk -F, 'NR > 1 { n++; for (q = 9; q <= 12; q++) s[q] += $q }
+      END { if (n) printf "%d,%.6f,%.6f,%.6f,%.6f", n, s[9] / n, s[10] / n, s[11] / n, s[12] / n; else printf "0,,,," }' "$j")
+    local got_j
+    got_j=$(awk -F, -v a="$joins" -v b="$jc" -v c="$jy" -v e="$jl" -v f="$js" 'BEGIN {
+      if (b == "") printf "%s,,,,", a; else printf "%d,%.6f,%.6f,%.6f,%.6f", a, b, c, e, f }')
+    [ "$got_j" = "$want_j" ] || fail "run $run: joins $got_j in the table, $want_j in joins.csv"
     # the run was made with its row's keys
     grep -q "diffusivity: $(awk -v v="$D" 'BEGIN { printf "%g", v }')\$" "$d/runs/$run/scene.resolved.yaml" || fail "run $run: not Da = $D"
     grep -q "seed: $seed\$" "$d/runs/$run/scene.resolved.yaml" || fail "run $run: not seed $seed"

@@ -5,7 +5,8 @@
  * The file holds everything a later step reads -- the agents' positions
  * and per-agent fields, the next zone search's first radii, the signal
  * grid, detection's states, links with their weights, structures and
- * tracking memory -- and the step, plus the marks the run pipeline gives
+ * tracking memory, where each agent was last free (joins.csv's distances)
+ * -- and the step, plus the marks the run pipeline gives
  * (frames made, lengths of the streaming CSV files). The model draws random
  * numbers only to place the agents, so there is no running random state;
  * the seed is part of the scene.
@@ -34,7 +35,7 @@ struct taxis_scene;
 
 struct taxis_snapshot;
 
-#define TAXIS_CHECKPOINT_VERSION 2
+#define TAXIS_CHECKPOINT_VERSION 3
 
 /* What the run pipeline records with the model's state to go on from it. */
 struct taxis_run_marks {
@@ -42,6 +43,7 @@ struct taxis_run_marks {
     long series_bytes;     /* lengths of series.csv, structures.csv and */
     long structures_bytes; /* events.csv once the step's rows were written */
     long events_bytes;
+    long joins_bytes; /* and of joins.csv */
     /* The montage's snapshots taken by then (figure.steps, at most
      * TAXIS_MAX_MONTAGE): its panels are drawn at the end from all of them
      * with one colour range, so a run resumed after one of them needs it.

@@ -1,5 +1,5 @@
 /* output: the data files of a run (docs/SCENE.md, README): series.csv, particle and
- * link dumps, structures.csv, events.csv. Every file is written under a
+ * link dumps, structures.csv, events.csv, joins.csv. Every file is written under a
  * temporary name and renamed only once complete. */
 #ifndef TAXIS_OUTPUT_H
 #define TAXIS_OUTPUT_H
@@ -40,24 +40,30 @@ void taxis_path_dir(const char *path, char *dir, size_t len);
  * filled by taxis_output_open and closed by taxis_output_close. */
 struct taxis_output {
     char dir[1024];
-    struct taxis_file series, structures, events;
+    struct taxis_file series, structures, events, joins; /* joins: with detection only */
     int detection;
 };
 
+/* The streaming files: series.csv, structures.csv, events.csv, joins.csv. */
+#define TAXIS_OUTPUT_STREAMS 4
+
 /* Open series.csv, structures.csv and events.csv in dir (an existing
- * folder: taxis_mkdirs), each under NAME.part with its header row (the
- * last two stay empty of rows without detection). Returns 0, or -1 with
- * err filled (a file that cannot be created; a path too long). */
+ * folder: taxis_mkdirs), and with detection joins.csv, each under
+ * NAME.part with its header row (structures and events stay empty of rows
+ * without detection). Returns 0, or -1 with err filled (a file that
+ * cannot be created; a path too long). */
 int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen);
-/* Resuming a run in dir: whether series.csv, structures.csv and events.csv
- * (or their .part) hold at least bytes[0..2] (0 or -1 with err; nothing
- * changes), and then going on with them cut to those lengths (under
- * NAME.part until taxis_output_close, as when first written). */
-int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, size_t errlen);
-int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, const long bytes[3],
-                        char *err, size_t errlen);
-/* The streaming files' lengths so far, rows still buffered included. */
-void taxis_output_lengths(const struct taxis_output *o, long bytes[3]);
+/* Resuming a run in dir: whether the streaming files (or their .part)
+ * hold at least bytes[0..3] (joins.csv only with detection; 0 or -1 with
+ * err; nothing changes), and then going on with them cut to those lengths
+ * (under NAME.part until taxis_output_close, as when first written). */
+int taxis_output_resume_check(const char *dir, int detection, const long bytes[TAXIS_OUTPUT_STREAMS],
+                              char *err, size_t errlen);
+int taxis_output_resume(struct taxis_output *o, const char *dir, int detection,
+                        const long bytes[TAXIS_OUTPUT_STREAMS], char *err, size_t errlen);
+/* The streaming files' lengths so far, rows still buffered included (0:
+ * a file not written). */
+void taxis_output_lengths(const struct taxis_output *o, long bytes[TAXIS_OUTPUT_STREAMS]);
 /* Hand the rows buffered to the files. 0 or -1. */
 int taxis_output_flush(struct taxis_output *o);
 
@@ -69,6 +75,10 @@ int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *s
  * o->structures.err_no, o->events.err_no). */
 int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim);
 int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim);
+/* The rows of joins.csv for the sim's last step (taxis_sim_joins; nothing
+ * without detection). 0, or -1 once a write failed (errno in
+ * o->joins.err_no). */
+int taxis_output_joins(struct taxis_output *o, const struct taxis_sim *sim);
 /* The dump of the sim's last step in the scene's output.format:
  * particles/NNNNNN.csv and links/NNNNNN.csv (csv), the VTK files (vtk.h),
  * and always particles/NNNNNN.json, the dump's step, time and mass; each

@@ -32,6 +32,16 @@ enum taxis_gradient { TAXIS_GRADIENT_PLAIN = 0, TAXIS_GRADIENT_DIFFERENCE };
  * patch adds alpha max u_i of its agents once (patch); docs/MODEL.md section 3. */
 enum taxis_deposit { TAXIS_DEPOSIT_AGENT = 0, TAXIS_DEPOSIT_PATCH };
 enum taxis_cfl_action { TAXIS_CFL_STOP = 0, TAXIS_CFL_CLAMP, TAXIS_CFL_WARN };
+/* behaviour.prefer: the structure a free agent heads for among those it
+ * perceives (docs/MODEL.md section 2.8). */
+enum taxis_prefer {
+    TAXIS_PREFER_NONE = 0,
+    TAXIS_PREFER_CLOSER,     /* nearest centroid */
+    TAXIS_PREFER_YOUNGER,    /* latest birth */
+    TAXIS_PREFER_OLDER,      /* earliest birth */
+    TAXIS_PREFER_LESS_DENSE, /* lowest mean member density */
+    TAXIS_PREFER_SMALLER     /* fewest members */
+};
 
 /* Bits of output.format. */
 enum taxis_format { TAXIS_FORMAT_CSV = 1 << 0, TAXIS_FORMAT_VTK = 1 << 1 };
@@ -81,6 +91,11 @@ struct taxis_scene {
     double rho_prime;                           /* detection.rho_prime = 0.1 */
     enum taxis_threshold_count threshold_count; /* detection.threshold_count = nu */
     enum taxis_zone_rule zone_rule;             /* detection.zone_rule = max (|xi-xj| <= max(hi,hj)) */
+
+    /* behaviour (docs/MODEL.md section 2.8) */
+    enum taxis_prefer prefer; /* behaviour.prefer = none */
+    double prefer_speed;      /* behaviour.strength = 0.5 (domain units per unit time) */
+    double perception;        /* behaviour.perception = 0: each agent's zone radius h_i */
 
     /* time */
     double dt;                        /* time.dt = 1e-3 */

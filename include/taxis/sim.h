@@ -59,6 +59,24 @@ struct taxis_step_stats {
     long clamped;        /* agents whose move was clamped (cfl_action clamp) */
 };
 
+/* One row of joins.csv (docs/OUTPUT.md): an agent entering a structure,
+ * from none or from another, as this step's detection found it. */
+struct taxis_join {
+    long step;                /* 1-based number of the step */
+    int agent;                /* its id */
+    int structure;            /* the id of the structure it joined */
+    int from_structure;       /* the one it left, -1: none */
+    long structure_age;       /* steps since that structure's birth */
+    int structure_members;    /* its members, the agent among them */
+    double structure_density; /* the mean density u of its members */
+    double distance;          /* from the agent's anchor to its centroid (the shortest way) */
+    int first;                /* TAXIS_JOIN_* bits: it ranked first among those perceived */
+};
+/* Bits of taxis_join.first: no structure the agent perceived from its
+ * anchor (its previous structure aside) was closer, younger, less dense or
+ * smaller than the one it joined (ties: the lower id ranks first). */
+enum { TAXIS_JOIN_CLOSEST = 1, TAXIS_JOIN_YOUNGEST = 2, TAXIS_JOIN_LEAST_DENSE = 4, TAXIS_JOIN_SMALLEST = 8 };
+
 /* ---- life ----------------------------------------------------------------- */
 
 /* A new simulation of scene *s (copied: the caller's scene may change or go
@@ -174,6 +192,13 @@ const double *taxis_sim_signal(const struct taxis_sim *sim, int *patches);
  * NULL unless detection.enabled. Read it only through detect.h's
  * accessors (const: never update it). */
 const struct taxis_detect *taxis_sim_detect(const struct taxis_sim *sim);
+
+/* The joins of the last step (rows of joins.csv, by agent id), *count of
+ * them; NULL with *count = 0 unless detection.enabled. An agent's anchor
+ * is where it was the last step it was free, or where it joined the
+ * structure it leaves. A merge or a split, which changes the structure of
+ * agents that did not move, makes no join. Owned by sim. */
+const struct taxis_join *taxis_sim_joins(const struct taxis_sim *sim, size_t *count);
 
 /* The figures of the last step done (a row of series.csv): step, time,
  * structures, active agents, mass, max density, signal mass, Courant

@@ -127,8 +127,9 @@ const struct taxis_help_command taxis_help_commands[] = {
       "Simulates the scene step by step, renders a frame every render.every steps (and step 0), "
       "encodes them into movie.mp4 and writes the data files into DIR: scene.resolved.yaml (the "
       "scene as run, every key: running it again repeats the run bit for bit), frames/NNNNNN.png, "
-      "series.csv (a row a step), structures.csv, events.csv, particles/ and links/ dumps every "
-      "output.dump_every steps, and with figure.steps the montage figure.png and its panels/.\n\n"
+      "series.csv (a row a step), structures.csv, events.csv, with detection joins.csv (a row each "
+      "time an agent enters a structure), particles/ and links/ dumps every output.dump_every steps, "
+      "and with figure.steps the montage figure.png and its panels/.\n\n"
       "Every file is written under a temporary name and renamed when complete; the movie is "
       "written as fragments, playable even if the run is killed.",
       run_options },

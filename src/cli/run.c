@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "framequeue.h"
+#include "joinshares.h"
 #include "media/figure.h"
 #include "progress.h"
 #include "reference.h"
@@ -102,6 +103,7 @@ struct run {
     pthread_t watchdog;
     int watching, closing, stepped;
     struct taxis_progress prog;
+    struct taxis_join_shares shares; /* of the joins so far (a resume's earlier ones too) */
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -130,7 +132,8 @@ static int open_data(struct run *r)
     taxis_scene_write(taxis_sim_scene(r->sim), tf.f);
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
-    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
+    const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
+                                               m->joins_bytes };
     if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
                      : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
         return -1;
@@ -250,12 +253,18 @@ static int record(struct run *r, long step)
         if (!r->a->quiet) fprintf(stderr, "\ntaxis: %s\n", taxis_sim_warning(r->sim));
         taxis_sim_warning_clear(r->sim);
     }
-    if (taxis_output_series(&r->out, taxis_sim_stats(r->sim)) || taxis_output_events(&r->out, r->sim)) {
-        const struct taxis_file *f = r->out.series.err_no ? &r->out.series : &r->out.events;
+    if (taxis_output_series(&r->out, taxis_sim_stats(r->sim)) || taxis_output_events(&r->out, r->sim) ||
+        taxis_output_joins(&r->out, r->sim)) {
+        const struct taxis_file *f = r->out.series.err_no   ? &r->out.series
+                                     : r->out.events.err_no ? &r->out.events
+                                                            : &r->out.joins;
         snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step, f->path,
                  strerror(f->err_no ? f->err_no : EIO));
         return -1;
     }
+    size_t nj;
+    const struct taxis_join *joins = taxis_sim_joins(r->sim, &nj);
+    taxis_join_shares_add(&r->shares, joins, nj);
     return 0;
 }
 
@@ -316,9 +325,9 @@ static int resumable(const struct run *r) { return !r->video || r->nframes % r->
 /* The state now and the pipeline's marks, into c. */
 static int capture(struct run *r, struct taxis_checkpoint *c)
 {
-    long bytes[3];
+    long bytes[TAXIS_OUTPUT_STREAMS];
     taxis_output_lengths(&r->out, bytes);
-    struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2], 0, NULL };
+    struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2], bytes[3], 0, NULL };
     m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
@@ -417,6 +426,19 @@ static void run_close(struct run *r)
 
 static void report_reference(struct run *r);
 
+/* The summary's line on the joins: the paper's path kinds counted. */
+static void report_joins(const struct taxis_join_shares *sh)
+{
+    fprintf(stderr, "taxis: joins: %ld (%ld from another structure)", sh->joins, sh->from_other);
+    if (sh->joins)
+        fprintf(stderr,
+                "; the structure joined was the closest perceived in %.1f %%, the youngest in %.1f %%, "
+                "the least dense in %.1f %%, the smallest in %.1f %% (joins.csv)",
+                100 * taxis_join_share(sh, 0), 100 * taxis_join_share(sh, 1), 100 * taxis_join_share(sh, 2),
+                100 * taxis_join_share(sh, 3));
+    fprintf(stderr, "\n");
+}
+
 /* After the steps: the montage, the plots and the summary lines. */
 static void run_report(struct run *r, struct taxis_progress *prog)
 {
@@ -441,6 +463,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
         }
     }
     taxis_progress_end(prog, taxis_sim_steps_done(r->sim), r->nframes, status_name[r->status]);
+    if (s->detection && !a->quiet) report_joins(&r->shares);
     if (a->timing && r->nframes) {
         double png, video;
         taxis_framequeue_seconds(r->frames, &png, &video);
@@ -613,10 +636,18 @@ static int begin_resume(struct run *r)
     }
     r->scene.count = taxis_sim_scene(r->sim)->count;
     const struct taxis_run_marks *m = &r->resume_marks;
-    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
-    if (taxis_output_resume_check(r->dir, bytes, r->err, sizeof r->err) != 0) {
+    const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
+                                               m->joins_bytes };
+    if (taxis_output_resume_check(r->dir, r->scene.detection, bytes, r->err, sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
+    }
+    if (r->scene.detection) { /* the joins before the checkpoint, for the summary */
+        snprintf(path, sizeof path, "%s/joins.csv.part", r->dir);
+        if (taxis_join_shares_read(&r->shares, path, m->joins_bytes) != 0) {
+            snprintf(path, sizeof path, "%s/joins.csv", r->dir);
+            taxis_join_shares_read(&r->shares, path, m->joins_bytes);
+        }
     }
     r->nframes = m->frames;
     r->first_step = taxis_sim_steps_done(r->sim) + 1;

@@ -9,11 +9,11 @@
 #include <unistd.h>
 
 /* Files at the top of the folder, each also under NAME.part while written. */
-static const char *const top_files[] = {
-    "scene.resolved.yaml", "series.csv", "structures.csv", "events.csv", "movie.mp4",     "movie.mp4.resume",
-    "checkpoint",          "figure.png", "structures.png", "active.png", "particles.pvd", "signal.pvd",
-    "structures.pvd",      NULL
-};
+static const char *const top_files[] = { "scene.resolved.yaml", "series.csv",     "structures.csv",
+                                         "events.csv",          "joins.csv",      "movie.mp4",
+                                         "movie.mp4.resume",    "checkpoint",     "figure.png",
+                                         "structures.png",      "active.png",     "particles.pvd",
+                                         "signal.pvd",          "structures.pvd", NULL };
 
 /* Folders, and the extensions of the NNNNNN.EXT files a run writes in each. */
 struct run_folder {
@@ -109,7 +109,7 @@ void taxis_rundir_clear_parts(const char *dir)
     for (int k = 0; top_files[k]; k++) {
         /* the streaming CSV files' .part are what a resume goes on with */
         if (!strcmp(top_files[k], "series.csv") || !strcmp(top_files[k], "structures.csv") ||
-            !strcmp(top_files[k], "events.csv"))
+            !strcmp(top_files[k], "events.csv") || !strcmp(top_files[k], "joins.csv"))
             continue;
         snprintf(path, sizeof path, "%s/%s.part", dir, top_files[k]);
         unlink(path);

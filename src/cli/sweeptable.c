@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "joinshares.h"
+
 static const char *const status_names[] = { "pending", "ok", "failed", "interrupted" };
 
 const char *taxis_run_status_name(enum taxis_run_status s) { return status_names[s]; }
@@ -18,7 +20,20 @@ void taxis_sweep_row_clear(struct taxis_sweep_row *row)
 {
     memset(row, 0, sizeof *row);
     row->wall_seconds = row->structures = row->active = row->max_density = NAN;
-    row->signal_total = row->cfl = row->structures_mean = NAN;
+    row->signal_total = row->cfl = row->structures_mean = row->joins = NAN;
+    for (int q = 0; q < 4; q++) row->join_first[q] = NAN;
+}
+
+/* results.csv's and the status file's names of the join figures. */
+static const char *const join_names[5] = { "joins", "join_closest", "join_youngest", "join_least_dense",
+                                           "join_smallest" };
+static double *join_field(struct taxis_sweep_row *row, int k)
+{
+    return k ? &row->join_first[k - 1] : &row->joins;
+}
+static double join_value(const struct taxis_sweep_row *row, int k)
+{
+    return k ? row->join_first[k - 1] : row->joins;
 }
 
 /* ---- series.csv ------------------------------------------------------------ */
@@ -79,6 +94,12 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
         row->structures_mean = sum / (double)tenth;
     }
     free(st);
+    struct taxis_join_shares sh = { 0 };
+    snprintf(path, sizeof path, "%s/joins.csv", rundir);
+    if (taxis_join_shares_read(&sh, path, -1) == 0) {
+        row->joins = (double)sh.joins;
+        for (int q = 0; q < 4; q++) row->join_first[q] = taxis_join_share(&sh, q);
+    }
 }
 
 /* ---- status text ------------------------------------------------------------- */
@@ -110,6 +131,12 @@ int taxis_sweep_row_format(const struct taxis_sweep_row *row, const char *name, 
                      "structures_mean: %s\nscene_hash: \"%016llx\"\nrank: %d\n",
                      name, status_names[row->status], msg, row->steps, t[0], t[1], t[2], t[3], t[4], t[5],
                      t[6], row->hash, row->rank);
+    for (int k = 0; k < 5 && w >= 0 && (size_t)w < len; k++) {
+        char j[40];
+        num(j, sizeof j, join_value(row, k));
+        int more = snprintf(buf + w, len - (size_t)w, "%s: %s\n", join_names[k], j);
+        w = more < 0 ? -1 : w + more;
+    }
     return w < 0 || (size_t)w >= len ? -1 : w;
 }
 
@@ -130,6 +157,8 @@ static void row_field(struct taxis_sweep_row *row, const char *k, const char *v,
                                          "signal_total", "cfl",        "structures_mean" };
     for (int i = 0; i < 7; i++)
         if (!strcmp(k, names[i])) *nums[i] = parse_num(v);
+    for (int j = 0; j < 5; j++)
+        if (!strcmp(k, join_names[j])) *join_field(row, j) = parse_num(v);
     if (!strcmp(k, "status")) {
         for (int s = 0; s < 4; s++)
             if (!strcmp(v, status_names[s])) {
@@ -249,7 +278,8 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
     fprintf(f, "run");
     for (int k = 0; k < sw->nkeys; k++) fprintf(f, ",%s", sw->key[k].name);
     fprintf(f, ",seed,status,message,steps,wall_seconds,structures,active,max_density,"
-               "signal_total,cfl,structures_mean\n");
+               "signal_total,cfl,structures_mean,joins,join_closest,join_youngest,join_least_dense,"
+               "join_smallest\n");
     for (long r = 0; r < sw->nruns; r++) {
         const struct taxis_sweep_row *row = &rows[r];
         long p = taxis_sweep_point(sw, r);
@@ -270,6 +300,7 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
         put_num(f, row->signal_total, "%.17g");
         put_num(f, row->cfl, "%.17g");
         put_num(f, row->structures_mean, "%.17g");
+        for (int k = 0; k < 5; k++) put_num(f, join_value(row, k), k ? "%.17g" : "%.0f");
         fputc('\n', f);
     }
     int bad = ferror(f);

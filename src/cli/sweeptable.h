@@ -19,6 +19,8 @@ struct taxis_sweep_row {
     double wall_seconds;
     double structures, active, max_density, signal_total, cfl; /* the last step's */
     double structures_mean;                                    /* over the last tenth of the steps */
+    double joins;                                              /* rows of joins.csv (NaN: none written) */
+    double join_first[4];    /* shares of them closest, youngest, least dense, smallest (joinshares.h) */
     unsigned long long hash; /* taxis_sweep_run_hash of the keys it ran with */
     int rank;                /* the MPI rank that ran it (0 without MPI) */
     char message[512];
@@ -27,8 +29,9 @@ struct taxis_sweep_row {
 const char *taxis_run_status_name(enum taxis_run_status s);
 void taxis_sweep_row_clear(struct taxis_sweep_row *row);
 
-/* The last step's figures and structures_mean from rundir/series.csv;
- * the fields stay NaN (steps 0) when it has no rows. */
+/* The last step's figures and structures_mean from rundir/series.csv,
+ * and the joins from rundir/joins.csv; the fields stay NaN (steps 0) when
+ * it has no rows. */
 void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir);
 
 /* A row as status text (YAML) and back. parse returns 0, or -1 when the

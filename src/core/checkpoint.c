@@ -14,6 +14,7 @@
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 #include "taxis/snapshot.h"
+#include "behaviour.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "taxis_build_id.h"
@@ -38,6 +39,7 @@ enum { H_CRC = HEADER_BYTES - 4 }; /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_SIM TAG('S', 'I', 'M', ' ')
 #define TAG_SIGNAL TAG('S', 'I', 'G', 'N')
 #define TAG_DETECT TAG('D', 'E', 'T', 'E')
+#define TAG_BEHAVIOUR TAG('B', 'H', 'V', 'R')
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
 #define TAG_PANELS TAG('P', 'A', 'N', 'L')
 
@@ -111,6 +113,7 @@ static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, series_bytes, F_LONG),
     FIELD(struct taxis_run_marks, structures_bytes, F_LONG),
     FIELD(struct taxis_run_marks, events_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, joins_bytes, F_LONG),
 };
 
 /* ---- hashing ----------------------------------------------------------- */
@@ -263,6 +266,15 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     section_end(o, s);
 }
 
+/* What the joins read of earlier steps: each agent's anchor. */
+static void put_behaviour(struct out *o, const struct taxis_behaviour *b)
+{
+    size_t s = section_begin(o, TAG_BEHAVIOUR);
+    put(o, b->anchor_x, b->n * sizeof *b->anchor_x);
+    put(o, b->anchor_y, b->n * sizeof *b->anchor_y);
+    section_end(o, s);
+}
+
 /* Which of a snapshot's optional arrays it holds. */
 enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8 };
 
@@ -296,6 +308,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     put(&o, zero, sizeof zero); /* the header, filled last */
     put_sim(&o, sim);
     if (sim->detect) put_detect(&o, sim->detect);
+    if (sim->behaviour) put_behaviour(&o, sim->behaviour);
     size_t s = section_begin(&o, TAG_MARKS);
     put_record(&o, marks, marks_fields, COUNT(marks_fields));
     section_end(&o, s);
@@ -628,6 +641,15 @@ end:
     return rc;
 }
 
+static int read_behaviour(struct in *all, struct taxis_behaviour *b)
+{
+    struct in r;
+    if (section(all, TAG_BEHAVIOUR, &r) != 0) return -1;
+    get(&r, b->anchor_x, b->n * sizeof *b->anchor_x);
+    get(&r, b->anchor_y, b->n * sizeof *b->anchor_y);
+    return r.short_read || r.p != r.end ? -1 : 0;
+}
+
 /* A snapshot of the montage's, its counts bounded by what the section
  * holds before anything is allocated. NULL: malformed or out of memory. */
 static struct taxis_snapshot *get_snapshot(struct in *r)
@@ -745,7 +767,8 @@ struct taxis_sim *taxis_checkpoint_load(const char *path, const struct taxis_sce
     struct in all = { buf + HEADER_BYTES, buf + len, 0 };
     char why[256] = "malformed section";
     if (read_sim(&all, sim) != 0 ||
-        (sim->detect && read_detect(&all, sim->detect, sim->n, why, sizeof why) != 0)) {
+        (sim->detect && read_detect(&all, sim->detect, sim->n, why, sizeof why) != 0) ||
+        (sim->behaviour && read_behaviour(&all, sim->behaviour) != 0)) {
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;
     }

@@ -132,10 +132,20 @@ int taxis_output_open(struct taxis_output *o, const char *dir, int detection, ch
     if (taxis_file_open(&o->events, path, err, errlen)) return -1;
     o->events.keep_rows = 1;
     fprintf(o->events.f, "step,event,id,other\n");
+    if (!detection) return 0;
+    snprintf(path, sizeof path, "%s/joins.csv", dir);
+    if (taxis_file_open(&o->joins, path, err, errlen)) return -1;
+    o->joins.keep_rows = 1;
+    fprintf(o->joins.f, "step,agent,structure,from_structure,structure_age,structure_members,"
+                        "structure_density,distance,closest,youngest,least_dense,smallest\n");
     return 0;
 }
 
-static const char *const stream_names[3] = { "series.csv", "structures.csv", "events.csv" };
+static const char *const stream_names[TAXIS_OUTPUT_STREAMS] = { "series.csv", "structures.csv", "events.csv",
+                                                                "joins.csv" };
+
+/* The streams a run writes: joins.csv only with detection. */
+static int stream_count(int detection) { return detection ? TAXIS_OUTPUT_STREAMS : TAXIS_OUTPUT_STREAMS - 1; }
 
 /* The file a resume goes on with: NAME.part if a run was writing it, else
  * NAME if one finished it; its size in *size. 1 = NAME.part, 0 = NAME,
@@ -156,10 +166,11 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
     return -1;
 }
 
-int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, size_t errlen)
+int taxis_output_resume_check(const char *dir, int detection, const long bytes[TAXIS_OUTPUT_STREAMS],
+                              char *err, size_t errlen)
 {
     char path[1200];
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < stream_count(detection); k++) {
         long size = 0;
         if (stream_file(dir, stream_names[k], path, sizeof path, &size) < 0) {
             snprintf(err, errlen, "%s/%s: missing (the checkpoint needs its first %ld bytes)", dir,
@@ -175,15 +186,15 @@ int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, s
     return 0;
 }
 
-int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, const long bytes[3],
-                        char *err, size_t errlen)
+int taxis_output_resume(struct taxis_output *o, const char *dir, int detection,
+                        const long bytes[TAXIS_OUTPUT_STREAMS], char *err, size_t errlen)
 {
-    if (taxis_output_resume_check(dir, bytes, err, errlen) != 0) return -1;
+    if (taxis_output_resume_check(dir, detection, bytes, err, errlen) != 0) return -1;
     memset(o, 0, sizeof *o);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
     o->detection = detection;
-    struct taxis_file *files[3] = { &o->series, &o->structures, &o->events };
-    for (int k = 0; k < 3; k++) {
+    struct taxis_file *files[TAXIS_OUTPUT_STREAMS] = { &o->series, &o->structures, &o->events, &o->joins };
+    for (int k = 0; k < stream_count(detection); k++) {
         struct taxis_file *tf = files[k];
         char path[1200];
         long size;
@@ -203,11 +214,12 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, 
     return 0;
 }
 
-void taxis_output_lengths(const struct taxis_output *o, long bytes[3])
+void taxis_output_lengths(const struct taxis_output *o, long bytes[TAXIS_OUTPUT_STREAMS])
 {
     bytes[0] = o->series.f ? ftell(o->series.f) : 0;
     bytes[1] = o->structures.f ? ftell(o->structures.f) : 0;
     bytes[2] = o->events.f ? ftell(o->events.f) : 0;
+    bytes[3] = o->joins.f ? ftell(o->joins.f) : 0;
 }
 
 int taxis_output_flush(struct taxis_output *o)
@@ -216,6 +228,7 @@ int taxis_output_flush(struct taxis_output *o)
     if (o->series.f && fflush(o->series.f)) rc = -1;
     if (o->structures.f && fflush(o->structures.f)) rc = -1;
     if (o->events.f && fflush(o->events.f)) rc = -1;
+    if (o->joins.f && fflush(o->joins.f)) rc = -1;
     return rc;
 }
 
@@ -247,6 +260,20 @@ int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
         fprintf(o->events.f, "%ld,%s,%d,%d\n", ev[k].step, taxis_event_name(ev[k].kind), ev[k].id,
                 ev[k].other);
     return taxis_file_check(&o->events);
+}
+
+int taxis_output_joins(struct taxis_output *o, const struct taxis_sim *sim)
+{
+    size_t nj;
+    const struct taxis_join *j = taxis_sim_joins(sim, &nj);
+    if (!o->joins.f) return 0;
+    for (size_t k = 0; k < nj; k++)
+        fprintf(o->joins.f, "%ld,%d,%d,%d,%ld,%d,%.17g,%.17g,%d,%d,%d,%d\n", j[k].step, j[k].agent,
+                j[k].structure, j[k].from_structure, j[k].structure_age, j[k].structure_members,
+                j[k].structure_density, j[k].distance, !!(j[k].first & TAXIS_JOIN_CLOSEST),
+                !!(j[k].first & TAXIS_JOIN_YOUNGEST), !!(j[k].first & TAXIS_JOIN_LEAST_DENSE),
+                !!(j[k].first & TAXIS_JOIN_SMALLEST));
+    return taxis_file_check(&o->joins);
 }
 
 /* particles/NNNNNN.json: what a dump's rows do not say (docs/OUTPUT.md). */
@@ -324,5 +351,6 @@ int taxis_output_close(struct taxis_output *o, char *err, size_t errlen)
     if (taxis_file_commit(&o->series, err, errlen)) rc = -1;
     if (taxis_file_commit(&o->structures, err, errlen)) rc = -1;
     if (taxis_file_commit(&o->events, err, errlen)) rc = -1;
+    if (taxis_file_commit(&o->joins, err, errlen)) rc = -1;
     return rc;
 }

@@ -17,6 +17,8 @@ static const char *const deposit_names[] = { "agent", "patch", NULL };
 static const char *const count_names[] = { "nu", "zone", NULL };
 static const char *const zone_names[] = { "max", "min", NULL };
 static const char *const cfl_names[] = { "stop", "clamp", "warn", NULL };
+static const char *const prefer_names[] = { "none",       "closer",  "younger", "older",
+                                            "less_dense", "smaller", NULL };
 static const char *const backend_names[] = { "osmesa", "egl", NULL };
 static const char *const raster_names[] = { "cpu", "gl", NULL };
 static const char *const cmap_names[] = { "viridis", "magma", "inferno", "greys", NULL };
@@ -27,9 +29,10 @@ static const char *const layer_names[] = { "signal", "density", "links", "partic
 /* In the order of the TAXIS_FORMAT_* bits. */
 static const char *const format_names[] = { "csv", "vtk", NULL };
 
-const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = {
-    "domain", "agents", "signal", "detection", "time", "render", "video", "output", "figure", NULL
-};
+const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = { "domain",    "agents",    "signal",
+                                                                      "detection", "behaviour", "time",
+                                                                      "render",    "video",     "output",
+                                                                      "figure",    NULL };
 
 #define FIELD(f) offsetof(struct taxis_scene, f), sizeof(((struct taxis_scene *)0)->f)
 #define ANY 0, 0, 0, 0
@@ -77,6 +80,10 @@ const struct taxis_key taxis_scene_keys[] = {
     { "detection.rho_prime", K_DOUBLE, "0.1", FIELD(rho_prime), NULL, IN(0, BIG), 0 },
     { "detection.threshold_count", K_ENUM, "nu", FIELD(threshold_count), count_names, ANY, 0 },
     { "detection.zone_rule", K_ENUM, "max", FIELD(zone_rule), zone_names, ANY, 0 },
+
+    { "behaviour.prefer", K_ENUM, "none", FIELD(prefer), prefer_names, ANY, 0 },
+    { "behaviour.strength", K_DOUBLE, "0.5", FIELD(prefer_speed), NULL, IN(0, BIG), 0 },
+    { "behaviour.perception", K_DOUBLE, "0", FIELD(perception), NULL, IN(0, BIG), 0 },
 
     { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0 },
     { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0 },

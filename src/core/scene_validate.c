@@ -21,6 +21,17 @@ static int line_of(const struct taxis_scene *s, const char *a, const char *b)
     return la || !b ? la : s->key_line[taxis_scene_key_index(b)];
 }
 
+/* A preference reads the structures detection finds: none without it. */
+static int check_behaviour(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
+{
+    static const char *const names[] = { "none", "closer", "younger", "older", "less_dense", "smaller" };
+    if (s->prefer == TAXIS_PREFER_NONE || s->detection) return 0;
+    return taxis_scene_fail(c, line_of(s, "behaviour.prefer", "detection.enabled"), "behaviour.prefer",
+                            "%s needs detection.enabled = true (a free agent heads for a structure "
+                            "detection found): set detection.enabled: true, or behaviour.prefer: none",
+                            names[s->prefer]);
+}
+
 /* netlogo reads Ds and beta as per-tick fractions (docs/MODEL.md section 3). */
 static int check_netlogo_fractions(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
@@ -180,9 +191,9 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
     const struct taxis_scene_ctx c = { s->path, err, errlen };
     for (int i = 0; i < taxis_scene_nkeys; i++)
         if (taxis_scene_check_key(s, i, &c) < 0) return -1;
-    if (check_netlogo_fractions(s, &c) < 0 || check_pde(s, &c) < 0 || check_sizes(s, &c) < 0 ||
-        check_disks_inside(s, &c) < 0 || check_init_file(s, &c) < 0 || check_figure_steps(s, &c) < 0 ||
-        check_view_and_range(s, &c) < 0)
+    if (check_behaviour(s, &c) < 0 || check_netlogo_fractions(s, &c) < 0 || check_pde(s, &c) < 0 ||
+        check_sizes(s, &c) < 0 || check_disks_inside(s, &c) < 0 || check_init_file(s, &c) < 0 ||
+        check_figure_steps(s, &c) < 0 || check_view_and_range(s, &c) < 0)
         return -1;
     return 0;
 }

@@ -15,6 +15,7 @@
 
 #include "taxis/detect.h"
 #include "taxis/kernel.h"
+#include "behaviour.h"
 #include "chemotaxis.h"
 #include "density.h"
 #include "interrupt.h"
@@ -351,8 +352,13 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
         sim->work->lists = calloc((size_t)sim->work->nthreads, sizeof *sim->work->lists);
         sim->work->list_off = taxis_malloc2(sim->n, sizeof *sim->work->list_off);
         sim->work->list_thr = taxis_malloc2(sim->n, sizeof *sim->work->list_thr);
+        sim->behaviour = taxis_behaviour_create(sim->n);
         if (!sim->work->nbr_start || !sim->work->nbr_end || !sim->work->lists || !sim->work->list_off ||
-            !sim->work->list_thr)
+            !sim->work->list_thr || !sim->behaviour)
+            goto oom;
+        /* the built-in preference is the first velocity hook */
+        if (s->prefer != TAXIS_PREFER_NONE && s->prefer_speed > 0.0 &&
+            taxis_sim_add_velocity(sim, taxis_behaviour_prefer, sim->behaviour) != 0)
             goto oom;
     }
     /* rguess = 0: the first search radius is estimated from the local
@@ -408,6 +414,10 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) {
         snprintf(err, errlen, "out of memory for %zu agents", sim->n);
         goto fail_oom;
+    }
+    if (sim->behaviour) { /* every agent starts free, where it is placed */
+        memcpy(sim->behaviour->anchor_x, sim->x, sim->n * sizeof *sim->x);
+        memcpy(sim->behaviour->anchor_y, sim->y, sim->n * sizeof *sim->y);
     }
     return sim;
 fail_oom:
@@ -476,6 +486,7 @@ void taxis_sim_free(struct taxis_sim *sim)
     taxis_signal_free(sim->signal);
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
+    taxis_behaviour_free(sim->behaviour);
     free(sim->work->nbr_start);
     free(sim->work->nbr_end);
     free(sim->work->nbr);
@@ -881,7 +892,9 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
             .half_width = s->half_width,
             .periodic = s->boundary == TAXIS_PERIODIC,
         };
+        taxis_behaviour_before_detect(sim->behaviour, sim);
         rc = taxis_detect_update(sim->detect, &zv, sim->step);
+        if (rc == 0) rc = taxis_behaviour_after_detect(sim->behaviour, sim, sim->step);
         if (rc > 0 || interrupted(sim)) return left_off(sim, err, errlen);
         if (rc != 0) {
             snprintf(err, errlen, "step %ld: out of memory in detection", sim->step + 1);

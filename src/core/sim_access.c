@@ -2,6 +2,7 @@
  * so that struct taxis_sim stays the core's own (sim_internal.h). */
 #include "taxis/sim.h"
 
+#include "behaviour.h"
 #include "signal.h"
 #include "sim_internal.h"
 
@@ -51,3 +52,9 @@ const char *taxis_sim_warning(const struct taxis_sim *sim) { return sim->warning
 void taxis_sim_warning_clear(struct taxis_sim *sim) { sim->warning[0] = 0; }
 
 const double *taxis_sim_phase_seconds(const struct taxis_sim *sim) { return sim->phase_seconds; }
+
+const struct taxis_join *taxis_sim_joins(const struct taxis_sim *sim, size_t *count)
+{
+    *count = sim->behaviour ? sim->behaviour->njoins : 0;
+    return sim->behaviour ? sim->behaviour->joins : NULL;
+}
