@@ -18,6 +18,7 @@
 
 #include "check.h"
 #include "core/behaviour.h"
+#include "core/signal.h"
 #include "core/sim_internal.h"
 #include "taxis/checkpoint.h"
 #include "taxis/detect.h"
@@ -434,6 +435,92 @@ static void test_resume(void)
     taxis_sim_free(resumed);
 }
 
+/* Differentiation: an agent is of type 1 from the step it has stayed
+ * `after` steps in one structure (a merge or split keeps it there;
+ * counted here from the structures alone) and stays so; a differentiated
+ * agent moves by its own rates (0 here: V = A = 0 exactly) while the others
+ * keep theirs; the stats count them. */
+static void test_differentiation(void)
+{
+    struct taxis_scene s;
+    scene_clusters(&s);
+    s.differentiation = 1;
+    s.diff_after = 12;
+    s.diff_diffusivity = 0.0;
+    s.diff_sensitivity = 0.0;
+    s.diff_production = 0.0;
+    struct taxis_sim *sim = started_clusters(&s);
+    if (!sim) return;
+    const size_t n = taxis_sim_agent_count(sim);
+    int *prev = malloc(n * sizeof *prev), *type = calloc(n, sizeof *type);
+    long *steps = calloc(n, sizeof *steps);
+    for (size_t i = 0; i < n; i++) prev[i] = -1;
+    int bad = 0, moving = 0;
+    long seen_at_12 = -1;
+    for (int k = 0; k < 40; k++) {
+        CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
+        const struct taxis_detect *d = taxis_sim_detect(sim);
+        const int *of = taxis_detect_structure_of(d);
+        const struct taxis_event *ev = taxis_detect_events(d);
+        long count = 0;
+        for (size_t i = 0; i < n; i++) {
+            int renamed = 0;
+            for (size_t e = 0; e < taxis_detect_event_count(d); e++)
+                renamed |= (ev[e].kind == TAXIS_EVENT_MERGE || ev[e].kind == TAXIS_EVENT_SPLIT) &&
+                           ev[e].id == of[i] && ev[e].other == prev[i];
+            steps[i] = of[i] < 0 ? 0 : of[i] == prev[i] || (prev[i] >= 0 && renamed) ? steps[i] + 1 : 1;
+            if (steps[i] >= 12) type[i] = 1;
+            prev[i] = of[i];
+            count += type[i];
+        }
+        bad += memcmp(type, sim->behaviour->type, n * sizeof *type) != 0;
+        bad += taxis_sim_stats(sim)->differentiated != count;
+        const double *vx, *vy, *ax, *ay;
+        taxis_sim_chemotactic_velocity(sim, &vx, &vy);
+        taxis_sim_diffusion_velocity(sim, &ax, &ay);
+        for (size_t i = 0; i < n; i++) {
+            if (type[i]) bad += vx[i] != 0.0 || vy[i] != 0.0 || ax[i] != 0.0 || ay[i] != 0.0;
+            else moving += ax[i] != 0.0;
+        }
+        if (k == 11) seen_at_12 = count;
+    }
+    CHECKF(bad == 0, "%d differences in the types, their count or their rates", bad);
+    CHECKF(seen_at_12 == 0, "%ld differentiated at step 12, before any could", seen_at_12);
+    CHECKF(taxis_sim_stats(sim)->differentiated > 50, "only %ld differentiated by step 40",
+           taxis_sim_stats(sim)->differentiated);
+    CHECK(moving > 0);
+    free(prev);
+    free(type);
+    free(steps);
+    taxis_sim_free(sim);
+}
+
+/* Each agent's own production rate (signal.alpha_each): the agent reading
+ * adds alpha_i u_i, the patch reading max alpha_i u_i once, pde dt/vol sum
+ * m alpha_i; without rates each, alpha as before. */
+static void test_production_each(void)
+{
+    const double x[3] = { 0.01, 0.02, -0.3 }, y[3] = { 0.01, 0.03, 0.2 }, u[3] = { 2.0, 3.0, 1.5 };
+    const double each[3] = { 0.5, 0.25, 2.0 };
+    struct taxis_signal *g = taxis_signal_create(10, 0.5, 1);
+    const size_t p = taxis_signal_patch_of(g, x[0], y[0]), q = taxis_signal_patch_of(g, x[2], y[2]);
+    CHECK(p == taxis_signal_patch_of(g, x[1], y[1]) && p != q);
+    g->alpha_each = each;
+    taxis_signal_produce_netlogo(g, 3, x, y, u, 0.3);
+    CHECK(g->s[p] == 0.5 * 2.0 + 0.25 * 3.0 && g->s[q] == 2.0 * 1.5);
+    memset(g->s, 0, 100 * sizeof *g->s);
+    taxis_signal_produce_netlogo_patch(g, 3, x, y, u, 0.3);
+    CHECK(g->s[p] == 0.5 * 2.0 && g->s[q] == 2.0 * 1.5);
+    memset(g->s, 0, 100 * sizeof *g->s);
+    taxis_signal_produce_pde(g, 3, x, y, 0.1, 0.3, 0.01);
+    CHECK_NEAR(g->s[p], 0.01 / g->vol * (0.1 * 0.5 + 0.1 * 0.25), 1e-12);
+    g->alpha_each = NULL;
+    memset(g->s, 0, 100 * sizeof *g->s);
+    taxis_signal_produce_netlogo(g, 3, x, y, u, 0.3);
+    CHECK(g->s[p] == 0.3 * 2.0 + 0.3 * 3.0);
+    taxis_signal_free(g);
+}
+
 /* file:line: key: refusals: an unknown preference, negative strength or
  * perception, a preference without detection (naming detection.enabled). */
 static void test_refusals(void)
@@ -449,6 +536,9 @@ static void test_refusals(void)
           ":5: behaviour.strength:" },
         { "detection:\n  enabled: true\nbehaviour:\n  perception: -0.1\n", ":4: behaviour.perception:" },
         { "behaviour:\n  prefer: younger\n", ":2: behaviour.prefer: younger needs detection.enabled = true" },
+        { "differentiation:\n  enabled: true\n",
+          ":2: differentiation.enabled: needs detection.enabled = true" },
+        { "detection:\n  enabled: true\ndifferentiation:\n  after: 0\n", ":4: differentiation.after:" },
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         FILE *f = fopen(path, "w");
@@ -475,6 +565,8 @@ int main(void)
     test_threads();
     test_joins();
     test_resume();
+    test_differentiation();
+    test_production_each();
     test_refusals();
     if (check_failures) fprintf(stderr, "test_behaviour: %d checks failed\n", check_failures);
     return check_failures ? 1 : 0;

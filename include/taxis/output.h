@@ -41,25 +41,30 @@ void taxis_path_dir(const char *path, char *dir, size_t len);
 struct taxis_output {
     char dir[1024];
     struct taxis_file series, structures, events, joins; /* joins: with detection only */
-    int detection;
+    int detection, differentiation;
 };
+
+/* What a run writes beyond the plain files, for taxis_output_open's
+ * columns: structures, events and joins (detection.enabled), the series'
+ * `differentiated` (differentiation.enabled). */
+enum { TAXIS_OUTPUT_DETECTION = 1, TAXIS_OUTPUT_DIFFERENTIATION = 2 };
 
 /* The streaming files: series.csv, structures.csv, events.csv, joins.csv. */
 #define TAXIS_OUTPUT_STREAMS 4
 
 /* Open series.csv, structures.csv and events.csv in dir (an existing
- * folder: taxis_mkdirs), and with detection joins.csv, each under
- * NAME.part with its header row (structures and events stay empty of rows
- * without detection). Returns 0, or -1 with err filled (a file that
+ * folder: taxis_mkdirs), and with TAXIS_OUTPUT_DETECTION in columns
+ * joins.csv, each under NAME.part with its header row (structures and
+ * events stay empty of rows without detection). Returns 0, or -1 with err filled (a file that
  * cannot be created; a path too long). */
-int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen);
+int taxis_output_open(struct taxis_output *o, const char *dir, int columns, char *err, size_t errlen);
 /* Resuming a run in dir: whether the streaming files (or their .part)
  * hold at least bytes[0..3] (joins.csv only with detection; 0 or -1 with
  * err; nothing changes), and then going on with them cut to those lengths
  * (under NAME.part until taxis_output_close, as when first written). */
-int taxis_output_resume_check(const char *dir, int detection, const long bytes[TAXIS_OUTPUT_STREAMS],
-                              char *err, size_t errlen);
-int taxis_output_resume(struct taxis_output *o, const char *dir, int detection,
+int taxis_output_resume_check(const char *dir, int columns, const long bytes[TAXIS_OUTPUT_STREAMS], char *err,
+                              size_t errlen);
+int taxis_output_resume(struct taxis_output *o, const char *dir, int columns,
                         const long bytes[TAXIS_OUTPUT_STREAMS], char *err, size_t errlen);
 /* The streaming files' lengths so far, rows still buffered included (0:
  * a file not written). */

@@ -12,7 +12,13 @@ enum taxis_backend { TAXIS_BACKEND_OSMESA = 0, TAXIS_BACKEND_EGL };
 enum taxis_link_path { TAXIS_LINK_RASTER_CPU = 0, TAXIS_LINK_RASTER_GL };
 enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFERNO, TAXIS_CMAP_GREYS };
 enum taxis_scale { TAXIS_SCALE_LINEAR = 0, TAXIS_SCALE_LOG };
-enum taxis_color_by { TAXIS_COLOR_SINGLE = 0, TAXIS_COLOR_DENSITY, TAXIS_COLOR_STATE, TAXIS_COLOR_STRUCTURE };
+enum taxis_color_by {
+    TAXIS_COLOR_SINGLE = 0,
+    TAXIS_COLOR_DENSITY,
+    TAXIS_COLOR_STATE,
+    TAXIS_COLOR_STRUCTURE,
+    TAXIS_COLOR_TYPE /* differentiation: the agent's type (snapshot.state holds it) */
+};
 
 /* Bits of render.layers, in drawing order. */
 enum taxis_layer {

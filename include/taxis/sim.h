@@ -57,6 +57,7 @@ struct taxis_step_stats {
     double signal_total; /* sum of s_p vol_p (the signal's mass) */
     double cfl;          /* max dt |V+A| / h_i */
     long clamped;        /* agents whose move was clamped (cfl_action clamp) */
+    long differentiated; /* agents of type 1 (differentiation.enabled), 0 without */
 };
 
 /* One row of joins.csv (docs/OUTPUT.md): an agent entering a structure,

@@ -134,8 +134,10 @@ static int open_data(struct run *r)
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
                                                m->joins_bytes };
-    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
-                     : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
+    const int columns = (r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0) |
+                        (r->scene.differentiation ? TAXIS_OUTPUT_DIFFERENTIATION : 0);
+    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, columns, bytes, r->err, sizeof r->err)
+                     : taxis_output_open(&r->out, r->dir, columns, r->err, sizeof r->err))
         return -1;
     r->out_open = 1;
     return 0;
@@ -638,7 +640,8 @@ static int begin_resume(struct run *r)
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
                                                m->joins_bytes };
-    if (taxis_output_resume_check(r->dir, r->scene.detection, bytes, r->err, sizeof r->err) != 0) {
+    if (taxis_output_resume_check(r->dir, r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0, bytes, r->err,
+                                  sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }

@@ -28,7 +28,10 @@ struct taxis_behaviour *taxis_behaviour_create(size_t n)
     b->prev_of = taxis_malloc2(m, sizeof *b->prev_of);
     b->anchor_x = taxis_malloc2(m, sizeof *b->anchor_x);
     b->anchor_y = taxis_malloc2(m, sizeof *b->anchor_y);
-    if (!b->prev_of || !b->anchor_x || !b->anchor_y) {
+    b->member_steps = calloc(m, sizeof *b->member_steps);
+    b->type = calloc(m, sizeof *b->type);
+    b->production = taxis_malloc2(m, sizeof *b->production);
+    if (!b->prev_of || !b->anchor_x || !b->anchor_y || !b->member_steps || !b->type || !b->production) {
         taxis_behaviour_free(b);
         return NULL;
     }
@@ -41,6 +44,10 @@ void taxis_behaviour_free(struct taxis_behaviour *b)
     free(b->prev_of);
     free(b->anchor_x);
     free(b->anchor_y);
+    free(b->member_steps);
+    free(b->type);
+    free(b->production);
+    free(b->as_differentiated);
     free(b->density);
     free(b->joins);
     free(b->cell_start);
@@ -270,6 +277,8 @@ static struct taxis_join join_of(const struct taxis_behaviour *b, const struct t
     };
 }
 
+static void differentiate(struct taxis_behaviour *b, const struct taxis_sim *sim);
+
 int taxis_behaviour_after_detect(struct taxis_behaviour *b, const struct taxis_sim *sim, long step0)
 {
     const size_t ns = taxis_detect_structure_count(sim->detect);
@@ -293,7 +302,36 @@ int taxis_behaviour_after_detect(struct taxis_behaviour *b, const struct taxis_s
             b->anchor_x[i] = sim->x[i];
             b->anchor_y[i] = sim->y[i];
         }
+    differentiate(b, sim);
     return 0;
+}
+
+/* Each agent's steps in its structure -- one more while it stays (a merge
+ * or a split renames its structure, it stays), 1 in a structure just
+ * joined, 0 free -- and with differentiation on, type 1 from the step
+ * they reach differentiation.after; a type is kept for good (the agent
+ * leaving its structure stays what it became). Then this step's
+ * production rate of each agent. */
+static void differentiate(struct taxis_behaviour *b, const struct taxis_sim *sim)
+{
+    const struct taxis_scene *s = &sim->scene;
+    const int *of = taxis_detect_structure_of(sim->detect);
+    for (size_t i = 0; i < b->n; i++) {
+        if (of[i] < 0) b->member_steps[i] = 0;
+        else if (of[i] == b->prev_of[i] || (b->prev_of[i] >= 0 && renamed(sim->detect, b->prev_of[i], of[i])))
+            b->member_steps[i]++;
+        else b->member_steps[i] = 1;
+        if (s->differentiation && b->member_steps[i] >= s->diff_after) b->type[i] = 1;
+    }
+    if (s->differentiation)
+        for (size_t i = 0; i < b->n; i++) b->production[i] = b->type[i] ? s->diff_production : s->production;
+}
+
+long taxis_behaviour_differentiated(const struct taxis_behaviour *b)
+{
+    long k = 0;
+    for (size_t i = 0; i < b->n; i++) k += b->type[i];
+    return k;
 }
 
 /* The structure a free agent prefers, so far, among those it perceives. */

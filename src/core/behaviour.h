@@ -11,12 +11,17 @@
 #include "taxis/sim.h"
 
 struct taxis_structure;
+struct taxis_scene;
 
 struct taxis_behaviour {
     size_t n;
     int *prev_of;                /* each agent's structure before this step's detection */
     double *anchor_x, *anchor_y; /* where each agent was last free, or joined its structure (kept) */
-    double *density;             /* mean member density u of structure k (by index), this step */
+    long *member_steps;          /* steps each agent has stayed in its structure, 0: free (kept) */
+    int *type;                   /* 1: differentiated (differentiation.enabled; kept) */
+    double *production;          /* each agent's alpha this step (differentiation only) */
+    struct taxis_scene *as_differentiated; /* the scene with the differentiated rates (owned) */
+    double *density;                       /* mean member density u of structure k (by index), this step */
     size_t density_cap;
     struct taxis_join *joins; /* this step's */
     size_t njoins, joins_cap;
@@ -37,8 +42,8 @@ void taxis_behaviour_free(struct taxis_behaviour *b);
 /* Before detection's update of a step: keep each agent's structure. */
 void taxis_behaviour_before_detect(struct taxis_behaviour *b, const struct taxis_sim *sim);
 /* After it: the structures' mean member densities and centroid grid, the
- * joins of the step (step0: its 0-based number), then the anchors moved
- * on. 0; -1 out of memory; 1 when the interrupt flag was seen (the state
+ * joins of the step (step0: its 0-based number), then the anchors, the
+ * steps as a member and the types moved on. 0; -1 out of memory; 1 when the interrupt flag was seen (the state
  * is then half a step). */
 int taxis_behaviour_after_detect(struct taxis_behaviour *b, const struct taxis_sim *sim, long step0);
 
@@ -46,5 +51,8 @@ int taxis_behaviour_after_detect(struct taxis_behaviour *b, const struct taxis_s
  * sim's struct taxis_behaviour): behaviour.strength toward the centroid of
  * the structure each free agent prefers, the shortest way. */
 int taxis_behaviour_prefer(const struct taxis_sim *sim, double *bx, double *by, void *data);
+
+/* The differentiated agents (type 1): their number. */
+long taxis_behaviour_differentiated(const struct taxis_behaviour *b);
 
 #endif

@@ -73,6 +73,7 @@ static const struct field stats_fields[] = {
     FIELD(struct taxis_step_stats, signal_total, F_DOUBLE),
     FIELD(struct taxis_step_stats, cfl, F_DOUBLE),
     FIELD(struct taxis_step_stats, clamped, F_LONG),
+    FIELD(struct taxis_step_stats, differentiated, F_LONG),
 };
 /* the counts of the detection section, before its arrays */
 static const struct field detect_fields[] = {
@@ -266,12 +267,15 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     section_end(o, s);
 }
 
-/* What the joins read of earlier steps: each agent's anchor. */
+/* What the joins and differentiation read of earlier steps: each agent's
+ * anchor, its steps in its structure and its type. */
 static void put_behaviour(struct out *o, const struct taxis_behaviour *b)
 {
     size_t s = section_begin(o, TAG_BEHAVIOUR);
     put(o, b->anchor_x, b->n * sizeof *b->anchor_x);
     put(o, b->anchor_y, b->n * sizeof *b->anchor_y);
+    for (size_t i = 0; i < b->n; i++) put_i64(o, b->member_steps[i]);
+    for (size_t i = 0; i < b->n; i++) put_i64(o, b->type[i]);
     section_end(o, s);
 }
 
@@ -647,6 +651,11 @@ static int read_behaviour(struct in *all, struct taxis_behaviour *b)
     if (section(all, TAG_BEHAVIOUR, &r) != 0) return -1;
     get(&r, b->anchor_x, b->n * sizeof *b->anchor_x);
     get(&r, b->anchor_y, b->n * sizeof *b->anchor_y);
+    for (size_t i = 0; i < b->n; i++) {
+        const int64_t steps = get_i64(&r);
+        b->member_steps[i] = steps < 0 ? 0 : (long)steps;
+    }
+    for (size_t i = 0; i < b->n; i++) b->type[i] = get_i64(&r) != 0;
     return r.short_read || r.p != r.end ? -1 : 0;
 }
 

@@ -11,6 +11,7 @@
 #include "scene_internal.h"
 #include "taxis/sim.h"
 #include "taxis/vtk.h"
+#include "behaviour.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "util.h"
@@ -114,16 +115,18 @@ int taxis_mkdirs(const char *dir, char *err, size_t errlen)
     return 0;
 }
 
-int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen)
+int taxis_output_open(struct taxis_output *o, const char *dir, int columns, char *err, size_t errlen)
 {
     char path[1200];
     memset(o, 0, sizeof *o);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
-    o->detection = detection;
+    const int detection = o->detection = (columns & TAXIS_OUTPUT_DETECTION) != 0;
+    o->differentiation = (columns & TAXIS_OUTPUT_DIFFERENTIATION) != 0;
     snprintf(path, sizeof path, "%s/series.csv", dir);
     if (taxis_file_open(&o->series, path, err, errlen)) return -1;
     o->series.keep_rows = 1;
-    fprintf(o->series.f, "step,time,structures,active,mass,max_density,signal_total,cfl,clamped\n");
+    fprintf(o->series.f, "step,time,structures,active,mass,max_density,signal_total,cfl,clamped%s\n",
+            o->differentiation ? ",differentiated" : "");
     snprintf(path, sizeof path, "%s/structures.csv", dir);
     if (taxis_file_open(&o->structures, path, err, errlen)) return -1;
     o->structures.keep_rows = 1;
@@ -166,11 +169,11 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
     return -1;
 }
 
-int taxis_output_resume_check(const char *dir, int detection, const long bytes[TAXIS_OUTPUT_STREAMS],
-                              char *err, size_t errlen)
+int taxis_output_resume_check(const char *dir, int columns, const long bytes[TAXIS_OUTPUT_STREAMS], char *err,
+                              size_t errlen)
 {
     char path[1200];
-    for (int k = 0; k < stream_count(detection); k++) {
+    for (int k = 0; k < stream_count(columns & TAXIS_OUTPUT_DETECTION); k++) {
         long size = 0;
         if (stream_file(dir, stream_names[k], path, sizeof path, &size) < 0) {
             snprintf(err, errlen, "%s/%s: missing (the checkpoint needs its first %ld bytes)", dir,
@@ -186,13 +189,14 @@ int taxis_output_resume_check(const char *dir, int detection, const long bytes[T
     return 0;
 }
 
-int taxis_output_resume(struct taxis_output *o, const char *dir, int detection,
+int taxis_output_resume(struct taxis_output *o, const char *dir, int columns,
                         const long bytes[TAXIS_OUTPUT_STREAMS], char *err, size_t errlen)
 {
-    if (taxis_output_resume_check(dir, detection, bytes, err, errlen) != 0) return -1;
+    if (taxis_output_resume_check(dir, columns, bytes, err, errlen) != 0) return -1;
     memset(o, 0, sizeof *o);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
-    o->detection = detection;
+    const int detection = o->detection = (columns & TAXIS_OUTPUT_DETECTION) != 0;
+    o->differentiation = (columns & TAXIS_OUTPUT_DIFFERENTIATION) != 0;
     struct taxis_file *files[TAXIS_OUTPUT_STREAMS] = { &o->series, &o->structures, &o->events, &o->joins };
     for (int k = 0; k < stream_count(detection); k++) {
         struct taxis_file *tf = files[k];
@@ -234,8 +238,10 @@ int taxis_output_flush(struct taxis_output *o)
 
 int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st)
 {
-    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld\n", st->step, st->time,
-            st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
+    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld", st->step, st->time, st->structures,
+            st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
+    if (o->differentiation) fprintf(o->series.f, ",%ld", st->differentiated);
+    fputc('\n', o->series.f);
     return taxis_file_check(&o->series);
 }
 
@@ -311,11 +317,16 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     const int *state = sim->detect ? taxis_detect_states(sim->detect) : NULL;
     const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
-    fprintf(tf.f, "id,x,y,u,h,vx,vy,ax,ay,state,structure\n");
-    for (size_t i = 0; i < sim->n; i++)
-        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", i, sim->x[i], sim->y[i],
+    /* the type column with differentiation only: dumps without it stay as they were */
+    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
+    fprintf(tf.f, "id,x,y,u,h,vx,vy,ax,ay,state,structure%s\n", type ? ",type" : "");
+    for (size_t i = 0; i < sim->n; i++) {
+        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d", i, sim->x[i], sim->y[i],
                 sim->u[i], sim->h[i], sim->vx[i], sim->vy[i], sim->ax[i], sim->ay[i], state ? state[i] : 0,
                 sid ? sid[i] : -1);
+        if (type) fprintf(tf.f, ",%d", type[i]);
+        fputc('\n', tf.f);
+    }
     if (taxis_file_commit(&tf, err, errlen)) return -1;
 
     snprintf(dir, sizeof dir, "%s/links", o->dir);

@@ -93,6 +93,14 @@ struct taxis_scene {
     double prefer_speed;      /* behaviour.strength = 0.5 (domain units per unit time) */
     double perception;        /* behaviour.perception = 0: each agent's zone radius h_i */
 
+    /* differentiation (docs/MODEL.md section 2.9): the rates of an agent
+     * that has stayed `after` steps in one structure */
+    int differentiation;     /* differentiation.enabled = false */
+    long diff_after;         /* differentiation.after = 100 */
+    double diff_diffusivity; /* differentiation.diffusivity = 1e-2 */
+    double diff_sensitivity; /* differentiation.sensitivity = 0.1 */
+    double diff_production;  /* differentiation.production = 0.3 */
+
     /* time */
     double dt;                        /* time.dt = 1e-3 */
     long steps;                       /* time.steps = 1000 */

@@ -24,16 +24,16 @@ static const char *const backend_names[] = { "osmesa", "egl", NULL };
 static const char *const raster_names[] = { "cpu", "gl", NULL };
 static const char *const cmap_names[] = { "viridis", "magma", "inferno", "greys", NULL };
 static const char *const scale_names[] = { "linear", "log", NULL };
-static const char *const color_names[] = { "single", "density", "state", "structure", NULL };
+static const char *const color_names[] = { "single", "density", "state", "structure", "type", NULL };
 /* In the order of the TAXIS_LAYER_* bits. */
 static const char *const layer_names[] = { "signal", "density", "links", "particles", "overlays", NULL };
 /* In the order of the TAXIS_FORMAT_* bits. */
 static const char *const format_names[] = { "csv", "vtk", NULL };
 
-const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = { "domain",    "agents",    "signal",
-                                                                      "detection", "behaviour", "time",
-                                                                      "render",    "video",     "output",
-                                                                      "figure",    NULL };
+const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = {
+    "domain", "agents", "signal", "detection", "behaviour", "differentiation",
+    "time",   "render", "video",  "output",    "figure",    NULL
+};
 
 #define FIELD(f) offsetof(struct taxis_scene, f), sizeof(((struct taxis_scene *)0)->f)
 #define ANY 0, 0, 0, 0
@@ -85,6 +85,12 @@ const struct taxis_key taxis_scene_keys[] = {
     { "behaviour.prefer", K_ENUM, "none", FIELD(prefer), prefer_names, ANY, 0 },
     { "behaviour.strength", K_DOUBLE, "0.5", FIELD(prefer_speed), NULL, IN(0, BIG), 0 },
     { "behaviour.perception", K_DOUBLE, "0", FIELD(perception), NULL, IN(0, BIG), 0 },
+
+    { "differentiation.enabled", K_BOOL, "false", FIELD(differentiation), NULL, ANY, 0 },
+    { "differentiation.after", K_LONG, "100", FIELD(diff_after), NULL, IN(1, MANY), 0 },
+    { "differentiation.diffusivity", K_DOUBLE, "1e-2", FIELD(diff_diffusivity), NULL, IN(0, BIG), 0 },
+    { "differentiation.sensitivity", K_DOUBLE, "0.1", FIELD(diff_sensitivity), NULL, IN(0, BIG), 0 },
+    { "differentiation.production", K_DOUBLE, "0.3", FIELD(diff_production), NULL, IN(0, BIG), 0 },
 
     { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0 },
     { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0 },

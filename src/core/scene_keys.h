@@ -57,7 +57,7 @@ struct taxis_key {
 extern const struct taxis_key taxis_scene_keys[];
 extern const int taxis_scene_nkeys;
 /* The top-level sections, NULL-ended. */
-#define TAXIS_SCENE_NSECTIONS 10
+#define TAXIS_SCENE_NSECTIONS 11
 extern const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1];
 
 /* Index of the key with dotted name `name`, or -1. */

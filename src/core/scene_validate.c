@@ -21,15 +21,23 @@ static int line_of(const struct taxis_scene *s, const char *a, const char *b)
     return la || !b ? la : s->key_line[taxis_scene_key_index(b)];
 }
 
-/* A preference reads the structures detection finds: none without it. */
+/* A preference and differentiation read the structures detection finds:
+ * none without it. */
 static int check_behaviour(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     static const char *const names[] = { "none", "closer", "younger", "older", "less_dense", "smaller" };
-    if (s->prefer == TAXIS_PREFER_NONE || s->detection) return 0;
-    return taxis_scene_fail(c, line_of(s, "behaviour.prefer", "detection.enabled"), "behaviour.prefer",
-                            "%s needs detection.enabled = true (a free agent heads for a structure "
-                            "detection found): set detection.enabled: true, or behaviour.prefer: none",
-                            names[s->prefer]);
+    if (s->prefer != TAXIS_PREFER_NONE && !s->detection)
+        return taxis_scene_fail(c, line_of(s, "behaviour.prefer", "detection.enabled"), "behaviour.prefer",
+                                "%s needs detection.enabled = true (a free agent heads for a structure "
+                                "detection found): set detection.enabled: true, or behaviour.prefer: none",
+                                names[s->prefer]);
+    if (s->differentiation && !s->detection)
+        return taxis_scene_fail(c, line_of(s, "differentiation.enabled", "detection.enabled"),
+                                "differentiation.enabled",
+                                "needs detection.enabled = true (an agent differentiates after "
+                                "differentiation.after steps in one structure): set detection.enabled: true, "
+                                "or differentiation.enabled: false");
+    return 0;
 }
 
 /* netlogo reads Ds and beta as per-tick fractions (docs/MODEL.md section 3). */

@@ -81,7 +81,8 @@ void taxis_signal_produce_netlogo(struct taxis_signal *g, size_t n, const double
                                   const double *u, double alpha)
 {
     const size_t *own = agents_patches(g, n, x, y);
-    for (size_t i = 0; i < n; i++) g->s[patch(g, own, i, x, y)] += alpha * u[i];
+    const double *each = g->alpha_each;
+    for (size_t i = 0; i < n; i++) g->s[patch(g, own, i, x, y)] += (each ? each[i] : alpha) * u[i];
 }
 
 /* Per-patch reading (signal.deposit = patch): t_p = max u_i over the agents
@@ -96,13 +97,16 @@ void taxis_signal_produce_netlogo_patch(struct taxis_signal *g, size_t n, const 
     double *top = g->tmp; /* t_p; tmp is free between the phases */
     memset(top, 0, np * sizeof *top);
     const size_t *own = agents_patches(g, n, x, y);
+    const double *each = g->alpha_each;
+    /* with a rate each, t_p = max alpha_i u_i and the patch gains t_p */
     for (size_t i = 0; i < n; i++) {
         size_t p = patch(g, own, i, x, y);
-        if (u[i] > top[p]) top[p] = u[i];
+        const double v = each ? each[i] * u[i] : u[i];
+        if (v > top[p]) top[p] = v;
     }
     double *s = g->s;
 #pragma omp parallel for schedule(static) if (np >= 8192)
-    for (size_t p = 0; p < np; p++) s[p] += alpha * top[p];
+    for (size_t p = 0; p < np; p++) s[p] += each ? top[p] : alpha * top[p];
 }
 
 void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x, const double *y, double mass,
@@ -111,8 +115,10 @@ void taxis_signal_produce_pde(struct taxis_signal *g, size_t n, const double *x,
     size_t np = (size_t)g->P * (size_t)g->P;
     memset(g->tmp, 0, np * sizeof *g->tmp);
     const size_t *own = agents_patches(g, n, x, y);
-    for (size_t i = 0; i < n; i++) g->tmp[patch(g, own, i, x, y)] += mass;
-    double f = dt * alpha / g->vol;
+    const double *each = g->alpha_each;
+    /* with a rate each, the patch's mass is weighed by its agents' rates */
+    for (size_t i = 0; i < n; i++) g->tmp[patch(g, own, i, x, y)] += each ? mass * each[i] : mass;
+    double f = each ? dt / g->vol : dt * alpha / g->vol;
     for (size_t p = 0; p < np; p++) g->s[p] += f * g->tmp[p];
 }
 

@@ -21,6 +21,9 @@ struct taxis_signal {
     double *tmp; /* scratch of the same size */
     size_t *own; /* scratch of the deposits: each agent's patch */
     size_t own_cap;
+    /* each agent's production rate in place of the alpha the produce
+     * functions take (differentiation); NULL: alpha for every agent */
+    const double *alpha_each;
 };
 
 struct taxis_signal *taxis_signal_create(int P, double half_width, int periodic);

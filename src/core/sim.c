@@ -356,6 +356,14 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
         if (!sim->work->nbr_start || !sim->work->nbr_end || !sim->work->lists || !sim->work->list_off ||
             !sim->work->list_thr || !sim->behaviour)
             goto oom;
+        /* the scene a differentiated agent's V_i is computed with */
+        if (s->differentiation) {
+            struct taxis_scene *d = malloc(sizeof *d);
+            if (!d) goto oom;
+            *d = *s;
+            d->sensitivity = s->diff_sensitivity;
+            sim->behaviour->as_differentiated = d;
+        }
         /* the built-in preference is the first velocity hook */
         if (s->prefer != TAXIS_PREFER_NONE && s->prefer_speed > 0.0 &&
             taxis_sim_add_velocity(sim, taxis_behaviour_prefer, sim->behaviour) != 0)
@@ -680,12 +688,24 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 
 /* ---- phase 6: chemotactic velocity ---------------------------------------- */
 
+/* V_i again for the differentiated agents, with their own sensitivity
+ * (differentiation.sensitivity): the same loop, agent by agent. */
+static void differentiated_chemotaxis(struct taxis_sim *sim, taxis_chemotaxis_fn chemotaxis)
+{
+    const struct taxis_scene *d = sim->behaviour->as_differentiated;
+    const int *type = sim->behaviour->type;
+    for (size_t i = 0; i < sim->n; i++)
+        if (type[i]) chemotaxis(d, sim->signal, i, i + 1, sim->x, sim->y, sim->h, sim->vx, sim->vy);
+}
+
 /* ---- phase 8: diffusion velocity, motion, boundaries ---------------------- */
 
 /* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (docs/MODEL.md 2). */
 static void diffusion_velocity(const struct taxis_sim *sim, size_t i, double *ax, double *ay)
 {
-    double f = -sim->scene.diffusivity / sim->u[i];
+    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
+    const double Da = type && type[i] ? sim->scene.diff_diffusivity : sim->scene.diffusivity;
+    double f = -Da / sim->u[i];
     *ax = f * sim->gx[i];
     *ay = f * sim->gy[i];
 }
@@ -903,7 +923,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     }
     LAP(TAXIS_PHASE_DETECT);
 
-    /* 4. agents produce signal on their patch */
+    /* 4. agents produce signal on their patch (differentiated ones at their rate) */
+    sim->signal->alpha_each = s->differentiation ? sim->behaviour->production : NULL;
     if (s->scheme == TAXIS_SCHEME_NETLOGO && s->deposit == TAXIS_DEPOSIT_PATCH)
         taxis_signal_produce_netlogo_patch(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else if (s->scheme == TAXIS_SCHEME_NETLOGO)
@@ -944,6 +965,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
         }
     }
     if (interrupted(sim)) return left_off(sim, err, errlen);
+    if (s->differentiation) differentiated_chemotaxis(sim, chemotaxis);
     LAP(TAXIS_PHASE_GRADIENT);
 
     /* 7. patches evaporate */
@@ -971,6 +993,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
+    st->differentiated = s->differentiation ? taxis_behaviour_differentiated(sim->behaviour) : 0;
     if (hook_failed) {
         snprintf(err, errlen, "step %ld: a velocity hook failed", sim->step);
         return STATUS_E_HOOK;
@@ -1036,7 +1059,10 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
     snap->nlinks = 0;
     snap->structures = 0;
     if (sim->detect) {
-        memcpy(snap->state, taxis_detect_states(sim->detect), n * sizeof *snap->state);
+        /* coloured by type, the state slot carries the type (render_options.h) */
+        const int by_type = sim->scene.color_by == TAXIS_COLOR_TYPE && sim->scene.differentiation;
+        memcpy(snap->state, by_type ? sim->behaviour->type : taxis_detect_states(sim->detect),
+               n * sizeof *snap->state);
         memcpy(snap->structure, taxis_detect_structure_of(sim->detect), n * sizeof *snap->structure);
         size_t nl = taxis_detect_link_count(sim->detect);
         if (taxis_snapshot_reserve_links(snap, nl) != 0) return -1;

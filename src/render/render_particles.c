@@ -1,5 +1,5 @@
 /* render_particles: the agents as antialiased discs, coloured by
- * structure, state, density or one colour, in agent order over the links:
+ * structure, state, type, density or one colour, in agent order over the links:
  * GL points (points.frag) or, with render.particle_raster: cpu, discs of
  * the CPU raster into the layer over the heatmap (linkraster.c). Agents
  * the occlusion pass found hidden are left out. */
@@ -37,6 +37,11 @@ static void particle_rgb(const struct taxis_renderer *r, const struct taxis_snap
         } /* E = 0: white */
         return;
     case TAXIS_COLOR_STRUCTURE: taxis_structure_color(s->structure ? s->structure[i] : -1, out); return;
+    case TAXIS_COLOR_TYPE: { /* the snapshot's state slot holds the type */
+        static const uint8_t differentiated[3] = { 255, 150, 20 }, plain[3] = { 120, 190, 255 };
+        memcpy(out, s->state && s->state[i] ? differentiated : plain, 3);
+        return;
+    }
     case TAXIS_COLOR_SINGLE:
     default:
         for (int c = 0; c < 3; c++) out[c] = to_byte(r->o.particle_rgb[c]);
