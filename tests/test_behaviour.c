@@ -20,7 +20,7 @@
 #include "core/behaviour.h"
 #include "core/signal.h"
 #include "core/sim_internal.h"
-#include "taxis/checkpoint.h"
+#include "core/checkpoint_internal.h"
 #include "taxis/detect.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
@@ -402,7 +402,7 @@ static void test_resume(void)
     CHECKF(taxis_checkpoint_write(&c, path, err, sizeof err) == 0, "%s", err);
     taxis_checkpoint_release(&c);
     taxis_sim_free(part);
-    struct taxis_sim *resumed = taxis_checkpoint_load(path, &s, &back, err, sizeof err);
+    struct taxis_sim *resumed = taxis_checkpoint_resume(path, &s, &back, err, sizeof err);
     CHECKF(resumed != NULL, "%s", err);
     if (!resumed) return;
     taxis_run_marks_free(&back);
