@@ -276,7 +276,8 @@ static void test_threads(void)
 
 /* Each join against the structures and the anchors kept here: the agent
  * changed structure (and not by a merge or split), its figures are the
- * structure's, the distance runs from where it was last free (or joined),
+ * structure's, the distance runs from where its leg began (where it left
+ * a structure, or joined the one it leaves),
  * and the flags say whether a perceived structure ranked before. Every
  * change of structure that is no merge or split is a join. */
 static void test_joins(void)
@@ -352,8 +353,12 @@ static void test_joins(void)
             }
         }
         bad += next != nj;
+        for (size_t k = 0; k < nj; k++) { /* a join starts a leg */
+            anx[j[k].agent] = x0[j[k].agent];
+            any[j[k].agent] = y0[j[k].agent];
+        }
         for (size_t i = 0; i < n; i++) {
-            if (of[i] < 0 || of[i] != prev[i]) {
+            if (of[i] < 0 && prev[i] >= 0) { /* so does leaving a structure */
                 anx[i] = x0[i];
                 any[i] = y0[i];
             }

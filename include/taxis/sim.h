@@ -200,8 +200,9 @@ TAXIS_API const struct taxis_detect *taxis_sim_detect(const struct taxis_sim *si
 
 /* The joins of the last step (rows of joins.csv, by agent id), *count of
  * them; NULL with *count = 0 unless detection.enabled. An agent's anchor
- * is where it was the last step it was free, or where it joined the
- * structure it leaves. A merge or a split, which changes the structure of
+ * is where the leg of its path that ends in the join began: where it left
+ * its last structure (or stood at step 0), or where it joined the
+ * structure it now leaves for another. A merge or a split, which changes the structure of
  * agents that did not move, makes no join. Owned by sim. */
 TAXIS_API const struct taxis_join *taxis_sim_joins(const struct taxis_sim *sim, size_t *count);
 

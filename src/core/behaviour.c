@@ -295,13 +295,18 @@ int taxis_behaviour_after_detect(struct taxis_behaviour *b, const struct taxis_s
         if (taxis_grow((void **)&b->joins, &b->joins_cap, b->njoins + 1, sizeof *b->joins) != 0) return -1;
         b->joins[b->njoins++] = join_of(b, sim, i, j, step0);
     }
-    /* the anchors move on: a free agent's is where it is now, a joining
-     * agent's where it joined */
+    /* the anchors move on: where a leg of each agent's path began -- where
+     * it left its structure, or where it joined one */
     for (size_t i = 0; i < b->n; i++)
-        if (of[i] < 0 || of[i] != b->prev_of[i]) {
+        if (of[i] < 0 && b->prev_of[i] >= 0) {
             b->anchor_x[i] = sim->x[i];
             b->anchor_y[i] = sim->y[i];
         }
+    for (size_t k = 0; k < b->njoins; k++) {
+        const size_t i = (size_t)b->joins[k].agent;
+        b->anchor_x[i] = sim->x[i];
+        b->anchor_y[i] = sim->y[i];
+    }
     differentiate(b, sim);
     return 0;
 }

@@ -16,7 +16,7 @@ struct taxis_scene;
 struct taxis_behaviour {
     size_t n;
     int *prev_of;                /* each agent's structure before this step's detection */
-    double *anchor_x, *anchor_y; /* where each agent was last free, or joined its structure (kept) */
+    double *anchor_x, *anchor_y; /* where each agent's leg began: left or joined a structure (kept) */
     long *member_steps;          /* steps each agent has stayed in its structure, 0: free (kept) */
     int *type;                   /* 1: differentiated (differentiation.enabled; kept) */
     double *production;          /* each agent's alpha this step (differentiation only) */
