@@ -59,7 +59,26 @@ struct taxis_step_stats {
     long clamped;        /* agents whose move was clamped (cfl_action clamp) */
     long groups;         /* density groups (docs/OUTPUT.md), -1 on a step they were not counted */
     double ari;          /* adjusted Rand index, groups vs structures; NAN when not computed */
+    long differentiated; /* agents of type 1 (differentiation.enabled), 0 without */
 };
+
+/* One row of joins.csv (docs/OUTPUT.md): an agent entering a structure,
+ * from none or from another, as this step's detection found it. */
+struct taxis_join {
+    long step;                /* 1-based number of the step */
+    int agent;                /* its id */
+    int structure;            /* the id of the structure it joined */
+    int from_structure;       /* the one it left, -1: none */
+    long structure_age;       /* steps since that structure's birth */
+    int structure_members;    /* its members, the agent among them */
+    double structure_density; /* the mean density u of its members */
+    double distance;          /* from the agent's anchor to its centroid (the shortest way) */
+    int first;                /* TAXIS_JOIN_* bits: it ranked first among those perceived */
+};
+/* Bits of taxis_join.first: no structure the agent perceived from its
+ * anchor (its previous structure aside) was closer, younger, less dense or
+ * smaller than the one it joined (ties: the lower id ranks first). */
+enum { TAXIS_JOIN_CLOSEST = 1, TAXIS_JOIN_YOUNGEST = 2, TAXIS_JOIN_LEAST_DENSE = 4, TAXIS_JOIN_SMALLEST = 8 };
 
 /* ---- life ----------------------------------------------------------------- */
 
@@ -178,6 +197,14 @@ TAXIS_API const double *taxis_sim_signal(const struct taxis_sim *sim, int *patch
  * NULL unless detection.enabled. Read it only through detect.h's
  * accessors (const: never update it). */
 TAXIS_API const struct taxis_detect *taxis_sim_detect(const struct taxis_sim *sim);
+
+/* The joins of the last step (rows of joins.csv, by agent id), *count of
+ * them; NULL with *count = 0 unless detection.enabled. An agent's anchor
+ * is where the leg of its path that ends in the join began: where it left
+ * its last structure (or stood at step 0), or where it joined the
+ * structure it now leaves for another. A merge or a split, which changes the structure of
+ * agents that did not move, makes no join. Owned by sim. */
+TAXIS_API const struct taxis_join *taxis_sim_joins(const struct taxis_sim *sim, size_t *count);
 
 /* The figures of the last step done (a row of series.csv): step, time,
  * structures, active agents, mass, max density, signal mass, Courant

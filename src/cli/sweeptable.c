@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "core/safefile.h"
+#include "joinshares.h"
 
 static const char *const status_names[] = { "pending", "ok", "failed", "interrupted" };
 
@@ -20,7 +21,20 @@ void taxis_sweep_row_clear(struct taxis_sweep_row *row)
 {
     memset(row, 0, sizeof *row);
     row->wall_seconds = row->structures = row->active = row->max_density = NAN;
-    row->signal_total = row->cfl = row->structures_mean = row->groups = row->ari = NAN;
+    row->signal_total = row->cfl = row->structures_mean = row->groups = row->ari = row->joins = NAN;
+    for (int q = 0; q < 4; q++) row->join_first[q] = NAN;
+}
+
+/* results.csv's and the status file's names of the join figures. */
+static const char *const join_names[5] = { "joins", "join_closest", "join_youngest", "join_least_dense",
+                                           "join_smallest" };
+static double *join_field(struct taxis_sweep_row *row, int k)
+{
+    return k ? &row->join_first[k - 1] : &row->joins;
+}
+static double join_value(const struct taxis_sweep_row *row, int k)
+{
+    return k ? row->join_first[k - 1] : row->joins;
 }
 
 /* ---- series.csv ------------------------------------------------------------ */
@@ -87,6 +101,12 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
         row->ari = ari;
     }
     free(st);
+    struct taxis_join_shares sh = { 0 };
+    snprintf(path, sizeof path, "%s/joins.csv", rundir);
+    if (taxis_join_shares_read(&sh, path, -1) == 0) {
+        row->joins = (double)sh.joins;
+        for (int q = 0; q < 4; q++) row->join_first[q] = taxis_join_share(&sh, q);
+    }
 }
 
 /* ---- status text ------------------------------------------------------------- */
@@ -119,6 +139,12 @@ int taxis_sweep_row_format(const struct taxis_sweep_row *row, const char *name, 
                      "structures_mean: %s\ngroups: %s\nari: %s\nscene_hash: \"%016llx\"\nrank: %d\n",
                      name, status_names[row->status], msg, row->steps, t[0], t[1], t[2], t[3], t[4], t[5],
                      t[6], t[7], t[8], row->hash, row->rank);
+    for (int k = 0; k < 5 && w >= 0 && (size_t)w < len; k++) {
+        char j[40];
+        num(j, sizeof j, join_value(row, k));
+        int more = snprintf(buf + w, len - (size_t)w, "%s: %s\n", join_names[k], j);
+        w = more < 0 ? -1 : w + more;
+    }
     return w < 0 || (size_t)w >= len ? -1 : w;
 }
 
@@ -141,6 +167,8 @@ static void row_field(struct taxis_sweep_row *row, const char *k, const char *v,
                                          "structures_mean", "groups",       "ari" };
     for (int i = 0; i < 9; i++)
         if (!strcmp(k, names[i])) *nums[i] = parse_num(v);
+    for (int j = 0; j < 5; j++)
+        if (!strcmp(k, join_names[j])) *join_field(row, j) = parse_num(v);
     if (!strcmp(k, "status")) {
         for (int s = 0; s < 4; s++)
             if (!strcmp(v, status_names[s])) {
@@ -260,7 +288,8 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
     fprintf(f, "run");
     for (int k = 0; k < sw->nkeys; k++) fprintf(f, ",%s", sw->key[k].name);
     fprintf(f, ",seed,status,message,steps,wall_seconds,structures,active,max_density,"
-               "signal_total,cfl,structures_mean,groups,ari\n");
+               "signal_total,cfl,structures_mean,groups,ari,joins,join_closest,join_youngest,"
+               "join_least_dense,join_smallest\n");
     for (long r = 0; r < sw->nruns; r++) {
         const struct taxis_sweep_row *row = &rows[r];
         long p = taxis_sweep_point(sw, r);
@@ -283,6 +312,7 @@ int taxis_sweep_table_write(const struct taxis_sweep *sw, const struct taxis_swe
         put_num(f, row->structures_mean, "%.17g");
         put_num(f, row->groups, "%.17g");
         put_num(f, row->ari, "%.17g");
+        for (int k = 0; k < 5; k++) put_num(f, join_value(row, k), k ? "%.17g" : "%.0f");
         fputc('\n', f);
     }
     int bad = ferror(f);
