@@ -11,6 +11,9 @@
 #   share/man/man1/taxis.1               the manual (from the --help texts)
 #   share/bash-completion/completions/taxis
 #   share/doc/taxis/                     README, LICENSE, docs/*.md
+#   lib/python3/dist-packages/taxis/     the Python package (python/taxis;
+#                                        lib/python3.X/dist-packages but for
+#                                        the prefix /usr: TAXIS_PYTHON_DIR)
 # and the .deb: cpack -G DEB in a build folder configured with
 # -DCMAKE_INSTALL_PREFIX=/usr (or its `package` target).
 #
@@ -88,6 +91,29 @@ install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 if(TARGET taxis_manpage)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/taxis.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endif()
+
+# The Python package (python/, docs/PYTHON.md), with _installed.py naming
+# the library installed with it by a path relative to the package, so that
+# the prefix may move. Where Debian's python3 looks: lib/python3/dist-packages
+# under /usr, lib/python3.X/dist-packages under /usr/local (and any other
+# prefix, which then goes on PYTHONPATH).
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(_taxis_pydir lib/python3/dist-packages)
+else()
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_FOUND)
+    set(_taxis_pydir lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+  else()
+    set(_taxis_pydir lib/python3/dist-packages)
+  endif()
+endif()
+set(TAXIS_PYTHON_DIR ${_taxis_pydir} CACHE PATH "Where cmake --install puts the Python package (relative: under the prefix)")
+file(RELATIVE_PATH _taxis_py_to_lib "/${TAXIS_PYTHON_DIR}/taxis" "/${CMAKE_INSTALL_LIBDIR}")
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_installed.py
+  CONTENT "# written by cmake --install: libtaxis installed with this package, relative to it\nLIBRARY = \"${_taxis_py_to_lib}/$<TARGET_SONAME_FILE_NAME:taxis_shared>\"\n")
+install(DIRECTORY python/taxis DESTINATION ${TAXIS_PYTHON_DIR} PATTERN __pycache__ EXCLUDE)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_installed.py
+  DESTINATION ${TAXIS_PYTHON_DIR}/taxis RENAME _installed.py)
 
 # --- the .deb ---------------------------------------------------------------
 # A Debian package installs under /usr, its libraries into the multiarch

@@ -15,13 +15,14 @@ simulation runs while other Python threads go on.
 """
 
 import ctypes
+import glob
 import os
 import shutil
 import subprocess
 from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_int,
                     c_long, c_size_t, c_uint8, c_void_p)
 
-SONAME = "libtaxis.so.0"
+LIBNAME = "libtaxis.so"
 
 # enum taxis_status (taxis/status.h)
 OK = 0
@@ -83,14 +84,13 @@ def candidates():
         found.append(("installed", os.path.normpath(os.path.join(_here(), _installed.LIBRARY))))
     except ImportError:
         pass
-    for name in (SONAME, "libtaxis.so"):
-        found.append(("package", os.path.join(_here(), name)))
+    found += [("package", p) for p in sorted(glob.glob(os.path.join(_here(), LIBNAME + "*")))]
     libdir = _pkg_config_libdir()
     if libdir:
-        found.append(("pkg-config", os.path.join(libdir, SONAME)))
+        found.append(("pkg-config", os.path.join(libdir, LIBNAME)))
     for root in _source_trees():
-        found.append(("source tree", os.path.join(root, "build", SONAME)))
-    found.append(("loader", SONAME))
+        found.append(("source tree", os.path.join(root, "build", LIBNAME)))
+    found.append(("loader", LIBNAME))
     return found
 
 

@@ -41,16 +41,17 @@ def _column(values):
         return np.array(values, dtype=str)
 
 
-def read_table(path, frame=None):
+def read_table(path, frame=None, text=()):
     """A CSV file of a run (header row, then one row a record) as a pandas
     DataFrame when pandas is importable (frame=None) or asked for
     (frame=True), else as a NumPy record array (frame=False, or no pandas):
-    integer columns int64, numeric float64 (an empty cell NaN), others str."""
+    integer columns int64, numeric float64 (an empty cell NaN), others and
+    those named in text str."""
     pd = _pandas() if frame is not False else None
     if frame and pd is None:
         raise ImportError("frame=True needs pandas")
     if pd is not None:
-        return pd.read_csv(path)
+        return pd.read_csv(path, dtype={c: str for c in text})
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows:
@@ -59,7 +60,10 @@ def read_table(path, frame=None):
     cols = []
     for k in range(len(header)):
         vals = [r[k] if k < len(r) else "" for r in body]
-        cols.append(_column(vals) if body else np.zeros(0))
+        if header[k] in text:
+            cols.append(np.array(vals, dtype=str))
+        else:
+            cols.append(_column(vals) if body else np.zeros(0))
     return np.rec.fromarrays(cols, names=header)
 
 
@@ -211,7 +215,7 @@ def sweep(path, out=None, jobs=None, set=None, quiet=True, frame=None):
         if not os.path.isfile(results):
             raise SimError(_message(err) or f"taxis sweep exited {rc}")
         warnings.warn(f"taxis sweep: some runs failed: {_message(err)}", RuntimeWarning, stacklevel=2)
-    return read_table(results, frame)
+    return read_table(results, frame, text=("run",))  # run: the folder's name, 0000
 
 
 # ---- a run's folder --------------------------------------------------------
