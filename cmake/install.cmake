@@ -145,6 +145,7 @@ else()
 endif()
 set(TAXIS_PYTHON_DIR ${_taxis_pydir} CACHE PATH "Where cmake --install puts the Python package (relative: under the prefix)")
 file(RELATIVE_PATH _taxis_py_to_lib "/${TAXIS_PYTHON_DIR}/taxis" "/${CMAKE_INSTALL_LIBDIR}")
+string(REGEX REPLACE "/$" "" _taxis_py_to_lib "${_taxis_py_to_lib}")
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_installed.py
   CONTENT "# written by cmake --install: libtaxis installed with this package, relative to it\nLIBRARY = \"${_taxis_py_to_lib}/$<TARGET_SONAME_FILE_NAME:taxis_shared>\"\n")
 install(DIRECTORY python/taxis DESTINATION ${TAXIS_PYTHON_DIR} PATTERN __pycache__ EXCLUDE)

@@ -20,7 +20,7 @@ if(TARGET taxis AND NOT TAXIS_SANITIZE)
     get_filename_component(n ${f} NAME_WE)
     string(REGEX REPLACE "^test_" "python_" n ${n})
     add_test(NAME ${n} COMMAND ${TAXIS_PYTHON} -m pytest -q -p no:cacheprovider
-      --basetemp=${CMAKE_BINARY_DIR}/python-tests/${n} ${f})
+      --basetemp=${CMAKE_BINARY_DIR}/pytest-${n} ${f})
     set_tests_properties(${n} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT "${_py_env}")
   endforeach()
   set(_pyt ${CMAKE_CURRENT_LIST_DIR}/python_test.sh)

@@ -21,24 +21,28 @@ esac
 [ $# -le 1 ] || usage
 
 # Building and running: compiler, CMake, libyaml, OSMesa/EGL, libpng,
-# FreeType and a font, libavcodec, zlib, cairo (figures as PDF and SVG).
+# FreeType and a font, libavcodec, zlib, cairo (figures as PDF and SVG);
+# the Python package's NumPy, and venv, pip and setuptools to install it.
 pkgs=(build-essential cmake pkg-config git
       libyaml-dev zlib1g-dev
       libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
       libpng-dev libfreetype-dev fonts-dejavu-core libcairo2-dev
-      libavcodec-dev libavformat-dev libswscale-dev libavutil-dev)
+      libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
+      python3-numpy python3-venv python3-pip python3-setuptools)
 
 # The test suite: ffprobe reads the movies back, OpenMPI and a local Slurm
 # run the sweeps, VTK's Python reads the VTK files, poppler's pdftotext reads
 # the PDF figures, clang builds the fuzz harnesses, clang-format checks the
 # layout, man-db and dpkg-dev check the man page and the .deb, file the
-# binaries.
+# binaries; pytest, matplotlib (and Pillow), nbconvert and the IPython
+# kernel run the Python package's tests and its notebook.
 test_pkgs=(ffmpeg
            libopenmpi-dev openmpi-bin
            slurmctld slurmd slurm-client munge
            python3 python3-vtk9 poppler-utils
            clang libclang-rt-14-dev libomp-dev clang-format-14
-           man-db dpkg-dev file)
+           man-db dpkg-dev file
+           python3-pytest python3-matplotlib jupyter-nbconvert python3-ipykernel)
 [ "$test_too" -eq 0 ] || pkgs+=("${test_pkgs[@]}")
 
 missing=()

@@ -17,6 +17,7 @@ simulation runs while other Python threads go on.
 import ctypes
 import glob
 import os
+import re
 import shutil
 import subprocess
 from ctypes import (CFUNCTYPE, POINTER, Structure, c_char_p, c_double, c_int,
@@ -240,16 +241,26 @@ def encode(s):
 
 
 def _openmp():
-    """The OpenMP runtime libtaxis uses (to set its thread count), or None."""
-    for name in ("libgomp.so.1", "libomp.so.5", "libomp.so"):
+    """The OpenMP runtime libtaxis was linked with (libgomp for GCC, libomp
+    for clang), to set its thread count; None if there is none."""
+    names = []
+    try:
+        with open("/proc/self/maps") as f:
+            for line in f:
+                p = line.split()[-1]
+                if re.search(r"/lib(gomp|omp|iomp5)\.so", p) and p not in names:
+                    names.append(p)
+    except OSError:
+        pass
+    for name in names + ["libgomp.so.1", "libomp.so.5", "libomp.so"]:
         try:
             rt = ctypes.CDLL(name)
-        except OSError:
+            rt.omp_set_num_threads.argtypes = [c_int]
+            rt.omp_set_num_threads.restype = None
+            rt.omp_get_max_threads.argtypes = []
+            rt.omp_get_max_threads.restype = c_int
+        except (OSError, AttributeError):
             continue
-        rt.omp_set_num_threads.argtypes = [c_int]
-        rt.omp_set_num_threads.restype = None
-        rt.omp_get_max_threads.argtypes = []
-        rt.omp_get_max_threads.restype = c_int
         return rt
     return None
 

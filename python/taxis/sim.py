@@ -232,9 +232,9 @@ class Sim:
 
     def _step_failed(self, rc):
         msg = _lib.text(self._err)
-        if rc == _lib.E_HOOK and self._hook_error is not None:
+        if rc == _lib.E_HOOK:  # a whole step without the hooks' velocities: may go on
             e, self._hook_error = self._hook_error, None
-            raise e
+            raise e if e is not None else SimError(msg)
         self._failed = msg or f"status {rc}"
         raise SimError(msg)
 

@@ -120,3 +120,37 @@ def test_a_numpy_behaviour_toward_the_centre():
     r = np.hypot(*sim.positions.T).mean()
     r_ref = np.hypot(*ref.positions.T).mean()
     assert r < r_ref - 0.05, (r, r_ref)
+
+
+def test_threads_are_those_asked_for_inside_the_step():
+    from taxis import _lib
+    seen = []
+    for threads in (1, 2):
+        sim = taxis.Sim(still(), threads=threads)
+        sim.add_velocity(lambda s: seen.append(_lib.openmp.omp_get_max_threads()) or [0.0, 0.0])
+        sim.step(2)
+    assert seen == [1, 1, 2, 2]
+
+
+def test_sigint_with_a_hook_ends_on_a_whole_step_with_its_velocity():
+    import os
+    import signal
+    import threading
+    scene = taxis.Scene(DEFAULT, set={"agents.count": 20000, "detection.enabled": False,
+                                      "time.cfl_action": "clamp", "render.enabled": False,
+                                      "figure.steps": []})
+
+    def drift(s):
+        return np.array([0.25, 0.0])
+
+    sim = taxis.Sim(scene, threads=1)
+    sim.add_velocity(drift)
+    threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.step(200)
+    n = sim.steps
+    assert 0 < n < 200
+    ref = taxis.Sim(scene, threads=1)
+    ref.add_velocity(drift)
+    ref.step(n)
+    assert np.array_equal(ref.positions, sim.positions)   # every step with its drift

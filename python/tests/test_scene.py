@@ -7,17 +7,20 @@ import taxis
 from conftest import DEFAULT
 
 
-def test_defaults_and_file():
+def test_defaults_and_file(tmp_path):
     d = taxis.Scene()
     assert d["agents.count"] == 2500 and isinstance(d["agents.count"], int)
     assert d["agents.mass"] == 4e-4 and isinstance(d["agents.mass"], float)
     assert d["detection.enabled"] is False
-    s = taxis.Scene(DEFAULT, set={"agents.count": 600})
-    assert s["agents.count"] == 600
-    assert s["detection.enabled"] is True          # from the file
-    assert s["agents.h_min"] == 0.09
-    assert s["render.layers"] == ["signal", "links", "particles", "overlays"]
-    assert s.path == DEFAULT and s.sets == [("agents.count", "600")]
+    p = tmp_path / "mine.yaml"
+    p.write_text("agents:\n  count: 900\n  h_min: 0.07\ndetection:\n  enabled: true\n"
+                 "render:\n  layers: [particles, signal]\n")
+    s = taxis.Scene(p, set={"agents.count": 600})
+    assert s["agents.count"] == 600                 # set= after the file
+    assert s["detection.enabled"] is True and s["agents.h_min"] == 0.07
+    assert s["render.layers"] == ["signal", "particles"]
+    assert s["name"] == "mine"                      # the file's base name
+    assert s.path == str(p) and s.sets == [("agents.count", "600")]
 
 
 def test_set_typed_values():
