@@ -95,7 +95,18 @@ def candidates():
     return found
 
 
+def _passive_openmp():
+    """OpenMP's idle threads sleep rather than spin, as in the taxis command
+    (src/core/waitpolicy.h), unless the user chose (OMP_WAIT_POLICY or
+    GOMP_SPINCOUNT set): the runtime reads it when it is loaded, with
+    libtaxis. Spinning threads between the parallel loops of a step cost
+    several times the step's CPU time, and more wall time on a busy machine."""
+    if "OMP_WAIT_POLICY" not in os.environ and "GOMP_SPINCOUNT" not in os.environ:
+        os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
+
+
 def _load():
+    _passive_openmp()
     tried = []
     for how, path in candidates():
         if how != "loader" and how != "TAXIS_LIBRARY" and not os.path.exists(path):

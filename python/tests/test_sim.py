@@ -182,3 +182,29 @@ def test_no_leak_over_ten_thousand_create_free_cycles():
     # a sim of 64 agents holds ~100 KiB (the 16 x 16 grid, neighbour lists,
     # detection): leaking one a cycle would grow by hundreds of MiB
     assert grown < 4096, f"{grown} KiB more after 9000 cycles"
+
+
+def test_step_costs_the_commands_cpu_time(tmp_path):
+    """No per-agent Python work, and OpenMP's idle threads sleep as in the
+    command (spinning ones cost ~8x the CPU time on the paper's run)."""
+    import resource
+    import subprocess
+    paper = {"render.enabled": False, "video.enabled": False, "time.cfl_action": "warn",
+             "time.steps": 300, "figure.steps": [], "figure.plots": False}
+    scene = taxis.Scene(set=paper)
+    p = tmp_path / "paper.yaml"
+    scene.save(p)
+
+    def children():
+        r = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return r.ru_utime + r.ru_stime
+
+    c0 = children()
+    subprocess.run([taxis.command_path(), "run", str(p), "--out", str(tmp_path / "r"), "--threads", "1",
+                    "--quiet"], check=True)
+    command = children() - c0
+    sim = taxis.Sim(scene, threads=1)
+    c0 = time.process_time()
+    sim.step(300)
+    mine = time.process_time() - c0
+    assert mine < 1.5 * command + 0.05, (mine, command)
