@@ -112,9 +112,13 @@ function(taxis_part name)
   set_property(GLOBAL APPEND PROPERTY TAXIS_PARTS ${name}_obj)
 endfunction()
 
+# safe opens of a run folder's files, for the core, the image and the
+# video parts alike (src/core/safefile.h)
+taxis_part(taxis_safefile src/core/safefile.c)
 taxis_part(taxis_core ${TAXIS_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
 target_include_directories(taxis_core_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
+target_link_libraries(taxis_core PUBLIC taxis_safefile)
 set(TAXIS_PC_REQUIRES "yaml-0.1 zlib")
 
 enable_testing()
@@ -131,6 +135,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- image: PNG I/O and comparison (libpng only) -----------------------
   taxis_part(taxis_image src/media/image.c)
   target_link_libraries(taxis_image_obj PUBLIC PkgConfig::PNG m)
+  target_link_libraries(taxis_image PUBLIC taxis_safefile)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
   # The shaders are compiled into the library (cmake/embed_shaders.cmake):
@@ -167,6 +172,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- video: in-process H.264 ------------------------------------------
   taxis_part(taxis_video src/media/video.c)
   target_link_libraries(taxis_video_obj PUBLIC PkgConfig::AV)
+  target_link_libraries(taxis_video PUBLIC taxis_safefile)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c

@@ -16,6 +16,8 @@
 #include "render/renderer.h"
 #include "core/scene_internal.h"
 #include "core/snapshot.h"
+#include "core/safefile.h"
+#include "taxis/scene.h"
 #include "render/text.h"
 #include "canvas.h"
 #include "figdraw.h"
@@ -479,7 +481,7 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
     memset(b, 0, sizeof *b);
     snprintf(b->dir, sizeof b->dir, "%s", run);
     snprintf(path, sizeof path, "%s/panels/panels.txt", run);
-    FILE *fp = fopen(path, "r");
+    FILE *fp = taxis_fopen_regular(path);
     if (!fp) {
         snprintf(err, errlen, "%s: %s (was the run made with figure.steps?)", path, strerror(errno));
         return -1;
@@ -676,7 +678,7 @@ static long resolved_count(const char *dir, char *name, size_t namelen)
 }
 int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen)
 {
-    FILE *fp = fopen(series_csv, "r");
+    FILE *fp = taxis_fopen_regular(series_csv);
     if (!fp) {
         snprintf(err, errlen, "%s: %s", series_csv, strerror(errno));
         return -1;
