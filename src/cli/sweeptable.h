@@ -20,6 +20,8 @@ struct taxis_sweep_row {
     double structures, active, max_density, signal_total, cfl; /* the last step's */
     double structures_mean;                                    /* over the last tenth of the steps */
     double groups, ari;      /* the last values series.csv gives (the steps that count groups) */
+    double joins;            /* rows of joins.csv (NaN: none written) */
+    double join_first[4];    /* shares of them closest, youngest, least dense, smallest (joinshares.h) */
     unsigned long long hash; /* taxis_sweep_run_hash of the keys it ran with */
     int rank;                /* the MPI rank that ran it (0 without MPI) */
     char message[512];
@@ -29,8 +31,8 @@ const char *taxis_run_status_name(enum taxis_run_status s);
 void taxis_sweep_row_clear(struct taxis_sweep_row *row);
 
 /* The last step's figures, structures_mean and the last groups and ari
- * from rundir/series.csv; the fields stay NaN (steps 0) when it has no
- * rows (groups and ari: no value). */
+ * from rundir/series.csv, and the joins from rundir/joins.csv; the fields
+ * stay NaN (steps 0) when it has no rows (groups and ari: no value). */
 void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir);
 
 /* A row as status text (YAML) and back. parse returns 0, or -1 when the

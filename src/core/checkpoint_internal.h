@@ -6,7 +6,8 @@
  * The file holds everything a later step reads -- the agents' positions
  * and per-agent fields, the next zone search's first radii, the signal
  * grid, detection's states, links with their weights, structures and
- * tracking memory -- and the step, plus the marks the run pipeline gives
+ * tracking memory, each agent's anchor, steps as a member and type
+ * (behaviour.h) -- and the step, plus the marks the run pipeline gives
  * (frames made, lengths of the streaming CSV files). The model draws random
  * numbers only to place the agents, so there is no running random state;
  * the seed is part of the scene.
@@ -37,7 +38,7 @@ struct taxis_scene;
 
 struct taxis_snapshot;
 
-#define TAXIS_CHECKPOINT_VERSION 2
+#define TAXIS_CHECKPOINT_VERSION 4
 
 /* What the run pipeline records with the model's state to go on from it. */
 struct taxis_run_marks {
@@ -45,6 +46,7 @@ struct taxis_run_marks {
     long series_bytes;     /* lengths of series.csv, structures.csv and */
     long structures_bytes; /* events.csv once the step's rows were written */
     long events_bytes;
+    long joins_bytes; /* and of joins.csv */
     /* The montage's snapshots taken by then (figure.steps, at most
      * TAXIS_MAX_MONTAGE): its panels are drawn at the end from all of them
      * with one colour range, so a run resumed after one of them needs it.
@@ -52,6 +54,14 @@ struct taxis_run_marks {
      * (taxis_run_marks_free frees them). */
     int npanels;
     struct taxis_snapshot *const *panels;
+    /* What a resume checks it keeps (version 3): the CRC-32 of the first
+     * *_bytes bytes of each CSV file; movie_bytes and movie_crc are kept
+     * 0 (a movie's bytes on disk at a step depend on its writer thread's
+     * timing); a 64-bit FNV-1a hash of the
+     * agents.init_file the run read at its start (0: none). */
+    long series_crc, structures_crc, events_crc;
+    long movie_bytes, movie_crc;
+    long init_hash;
 };
 
 /* Free the snapshots taxis_checkpoint_load gave marks. */

@@ -15,15 +15,18 @@
 
 #include "core/detect_internal.h"
 #include "core/kernel.h"
+#include "behaviour.h"
 #include "chemotaxis.h"
 #include "density.h"
 #include "groups.h"
 #include "interrupt.h"
 #include "neighbours.h"
+#include "safefile.h"
 #include "share.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "sim_work.h"
+#include "team.h"
 #include "util.h"
 
 /* Below this many agents a phase runs on one thread: the fork/join and
@@ -123,9 +126,9 @@ int taxis_positions_header(char *line, int *cx, int *cy)
 
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
         return -1;
     }
     char *line = NULL; /* rows of any length (getline) */
@@ -341,6 +344,7 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
     }
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->work->nthreads = omp_get_max_threads();
+    taxis_team_init(&sim->work->team);
     sim->work->scratch = taxis_zone_results_alloc((size_t)sim->work->nthreads);
     sim->work->share = taxis_share_create(sim->work->nthreads);
     sim->work->groups = taxis_groups_create(sim->n);
@@ -359,8 +363,21 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
         sim->work->lists = calloc((size_t)sim->work->nthreads, sizeof *sim->work->lists);
         sim->work->list_off = taxis_malloc2(sim->n, sizeof *sim->work->list_off);
         sim->work->list_thr = taxis_malloc2(sim->n, sizeof *sim->work->list_thr);
+        sim->behaviour = taxis_behaviour_create(sim->n);
         if (!sim->work->nbr_start || !sim->work->nbr_end || !sim->work->lists || !sim->work->list_off ||
-            !sim->work->list_thr)
+            !sim->work->list_thr || !sim->behaviour)
+            goto oom;
+        /* the scene a differentiated agent's V_i is computed with */
+        if (s->differentiation) {
+            struct taxis_scene *d = malloc(sizeof *d);
+            if (!d) goto oom;
+            *d = *s;
+            d->sensitivity = s->diff_sensitivity;
+            sim->behaviour->as_differentiated = d;
+        }
+        /* the built-in preference is the first velocity hook */
+        if (s->prefer != TAXIS_PREFER_NONE && s->prefer_speed > 0.0 &&
+            taxis_sim_add_velocity(sim, taxis_behaviour_prefer, sim->behaviour) != 0)
             goto oom;
     }
     /* rguess = 0: the first search radius is estimated from the local
@@ -416,6 +433,10 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) {
         snprintf(err, errlen, "out of memory for %zu agents", sim->n);
         goto fail_oom;
+    }
+    if (sim->behaviour) { /* every agent starts free, where it is placed */
+        memcpy(sim->behaviour->anchor_x, sim->x, sim->n * sizeof *sim->x);
+        memcpy(sim->behaviour->anchor_y, sim->y, sim->n * sizeof *sim->y);
     }
     return sim;
 fail_oom:
@@ -484,6 +505,7 @@ void taxis_sim_free(struct taxis_sim *sim)
     taxis_signal_free(sim->signal);
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
+    taxis_behaviour_free(sim->behaviour);
     free(sim->work->nbr_start);
     free(sim->work->nbr_end);
     free(sim->work->nbr);
@@ -645,13 +667,15 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
     size_t n = sim->n;
     int want_lists = sim->detect != NULL;
     taxis_neighbours_build(sim->nb, sim->x, sim->y);
-    int nthreads = sim->work->nthreads;
+    /* the step's team (taxis_sim_step), within the buffers' */
+    const int nthreads = omp_get_max_threads() < sim->work->nthreads ? omp_get_max_threads()
+                                                                     : sim->work->nthreads;
     struct taxis_list_buf *bufs = want_lists ? sim->work->lists : NULL;
     size_t *src_off = sim->work->list_off;
     int *src_thr = sim->work->list_thr;
     int failed = 0;
     if (bufs) {
-        for (int t = 0; t < nthreads; t++) bufs[t].len = 0;
+        for (int t = 0; t < sim->work->nthreads; t++) bufs[t].len = 0;
         failed = csr_layout(sim) != 0;
     }
     if (!failed) {
@@ -680,12 +704,24 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 
 /* ---- phase 6: chemotactic velocity ---------------------------------------- */
 
+/* V_i again for the differentiated agents, with their own sensitivity
+ * (differentiation.sensitivity): the same loop, agent by agent. */
+static void differentiated_chemotaxis(struct taxis_sim *sim, taxis_chemotaxis_fn chemotaxis)
+{
+    const struct taxis_scene *d = sim->behaviour->as_differentiated;
+    const int *type = sim->behaviour->type;
+    for (size_t i = 0; i < sim->n; i++)
+        if (type[i]) chemotaxis(d, sim->signal, i, i + 1, sim->x, sim->y, sim->h, sim->vx, sim->vy);
+}
+
 /* ---- phase 8: diffusion velocity, motion, boundaries ---------------------- */
 
 /* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (docs/MODEL.md 2). */
 static void diffusion_velocity(const struct taxis_sim *sim, size_t i, double *ax, double *ay)
 {
-    double f = -sim->scene.diffusivity / sim->u[i];
+    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
+    const double Da = type && type[i] ? sim->scene.diff_diffusivity : sim->scene.diffusivity;
+    double f = -Da / sim->u[i];
     *ax = f * sim->gx[i];
     *ay = f * sim->gy[i];
 }
@@ -856,11 +892,21 @@ static int phase_move(struct taxis_sim *sim, int *hook_failed, char *err, size_t
     return 0;
 }
 
+/* The step's team, within the buffers' (the caller's count when smaller). */
+static int team_most(const struct taxis_sim *sim)
+{
+    const int caller = omp_get_max_threads();
+    return caller < sim->work->nthreads ? caller : sim->work->nthreads;
+}
+
 int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const int rc = phase_zones(sim, err, errlen);
-    if (rc != 0) return rc;
-    return check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
+    const int caller = omp_get_max_threads();
+    omp_set_num_threads(taxis_team_chosen(&sim->work->team, sim->n, team_most(sim)));
+    int rc = phase_zones(sim, err, errlen);
+    if (rc == 0) rc = check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
+    omp_set_num_threads(caller);
+    return rc;
 }
 
 /* ---- the step ------------------------------------------------------------ */
@@ -914,7 +960,7 @@ static void count_groups(struct taxis_sim *sim)
     sim->stats.ari = taxis_adjusted_rand(sim->n, w->group_of, (int)g, w->structure_idx, k);
 }
 
-int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
+static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
     size_t n = sim->n;
@@ -941,7 +987,9 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
             .half_width = s->half_width,
             .periodic = s->boundary == TAXIS_PERIODIC,
         };
+        taxis_behaviour_before_detect(sim->behaviour, sim);
         rc = taxis_detect_update(sim->detect, &zv, sim->step);
+        if (rc == 0) rc = taxis_behaviour_after_detect(sim->behaviour, sim, sim->step);
         if (rc > 0 || interrupted(sim)) return left_off(sim, err, errlen);
         if (rc != 0) {
             snprintf(err, errlen, "step %ld: out of memory in detection", sim->step + 1);
@@ -952,7 +1000,8 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     count_groups(sim);
     LAP(TAXIS_PHASE_DETECT);
 
-    /* 4. agents produce signal on their patch */
+    /* 4. agents produce signal on their patch (differentiated ones at their rate) */
+    sim->signal->alpha_each = s->differentiation ? sim->behaviour->production : NULL;
     if (s->scheme == TAXIS_SCHEME_NETLOGO && s->deposit == TAXIS_DEPOSIT_PATCH)
         taxis_signal_produce_netlogo_patch(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else if (s->scheme == TAXIS_SCHEME_NETLOGO)
@@ -993,6 +1042,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
         }
     }
     if (interrupted(sim)) return left_off(sim, err, errlen);
+    if (s->differentiation) differentiated_chemotaxis(sim, chemotaxis);
     LAP(TAXIS_PHASE_GRADIENT);
 
     /* 7. patches evaporate */
@@ -1020,11 +1070,26 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     st->signal_total = taxis_signal_total(sim->signal) * sim->signal->vol;
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
+    st->differentiated = s->differentiation ? taxis_behaviour_differentiated(sim->behaviour) : 0;
     if (hook_failed) {
         snprintf(err, errlen, "step %ld: a velocity hook failed", sim->step);
         return STATUS_E_HOOK;
     }
     return 0;
+}
+
+/* One step on the thread count the team controller chose (team.h): the
+ * caller's OpenMP thread count is put back after it. */
+int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const int caller = omp_get_max_threads();
+    const int threads = taxis_team_begin(&sim->work->team, sim->n, team_most(sim));
+    omp_set_num_threads(threads);
+    const double t0 = omp_get_wtime();
+    const int rc = step_phases(sim, err, errlen);
+    taxis_team_end(&sim->work->team, omp_get_wtime() - t0);
+    omp_set_num_threads(caller);
+    return rc;
 }
 
 /* ---- snapshots ------------------------------------------------------------ */
@@ -1085,7 +1150,10 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
     snap->nlinks = 0;
     snap->structures = 0;
     if (sim->detect) {
-        memcpy(snap->state, taxis_detect_states(sim->detect), n * sizeof *snap->state);
+        /* coloured by type, the state slot carries the type (render_options.h) */
+        const int by_type = sim->scene.color_by == TAXIS_COLOR_TYPE && sim->scene.differentiation;
+        memcpy(snap->state, by_type ? sim->behaviour->type : taxis_detect_states(sim->detect),
+               n * sizeof *snap->state);
         memcpy(snap->structure, taxis_detect_structure_of(sim->detect), n * sizeof *snap->structure);
         size_t nl = taxis_detect_link_count(sim->detect);
         if (taxis_snapshot_reserve_links(snap, nl) != 0) return -1;
