@@ -16,8 +16,8 @@
 #include <zlib.h>
 
 #include "check.h"
-#include "taxis/checkpoint.h"
-#include "taxis/scene.h"
+#include "core/checkpoint_internal.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/sim_internal.h"
 
@@ -68,7 +68,7 @@ static void expect_refused(const char *path, const struct taxis_scene *s, const 
 {
     char err[1024] = "";
     struct taxis_run_marks m;
-    struct taxis_sim *sim = taxis_checkpoint_load(path, s, &m, err, sizeof err);
+    struct taxis_sim *sim = taxis_checkpoint_resume(path, s, &m, err, sizeof err);
     CHECKF(sim == NULL, "%s: loaded, expected a refusal naming '%s'", word, word);
     CHECKF(sim != NULL || strstr(err, word) != NULL, "message '%s' does not say '%s'", err, word);
     if (sim) taxis_run_marks_free(&m);
@@ -79,7 +79,7 @@ static void expect_steps(const char *path, const struct taxis_scene *s)
 {
     char err[1024] = "";
     struct taxis_run_marks m;
-    struct taxis_sim *sim = taxis_checkpoint_load(path, s, &m, err, sizeof err);
+    struct taxis_sim *sim = taxis_checkpoint_resume(path, s, &m, err, sizeof err);
     CHECKF(sim != NULL, "a checkpoint within range was refused: %s", err);
     if (!sim) return;
     CHECKF(taxis_sim_step(sim, err, sizeof err) == 0, "its step failed: %s", err);

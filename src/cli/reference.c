@@ -10,7 +10,7 @@
 
 #include "core/safefile.h"
 #include "core/util.h"
-#include "taxis/output.h"
+#include "core/output.h"
 
 static int is_dir(const char *p)
 {

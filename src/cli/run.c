@@ -27,14 +27,14 @@
 #include "reference.h"
 #include "renderstage.h"
 #include "rundir.h"
-#include "taxis/checkpoint.h"
-#include "taxis/detect.h"
-#include "taxis/image.h"
-#include "taxis/output.h"
-#include "taxis/render.h"
-#include "taxis/scene.h"
+#include "core/checkpoint_internal.h"
+#include "core/detect_internal.h"
+#include "media/image.h"
+#include "core/output.h"
+#include "render/renderer.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
-#include "taxis/video.h"
+#include "media/video.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -840,7 +840,7 @@ static int begin_resume(struct run *r)
     snprintf(path, sizeof path, "%s/checkpoint", r->dir);
     struct stat cst;
     if (lstat(path, &cst) != 0 && errno == ENOENT && before_first_second(r)) return restart(r);
-    r->sim = taxis_checkpoint_load(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
+    r->sim = taxis_checkpoint_resume(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
     if (!r->sim) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
@@ -1059,6 +1059,13 @@ int taxis_info(const struct taxis_run_args *a)
         printf("# signal deposit pde: s_p += dt alpha (mass on p) / vol_p (a patch density)\n");
     }
     if (s.detection) {
+        printf("# detection reading                similarity %s (S_ij over %s), pairs %s (%s)\n",
+               s.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
+               s.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
+                                                     : "max u of all",
+               s.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
+               s.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
+                                              : "every pair of a zone");
         printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));
         if (s.learning)
             printf("# threshold theta while learning   %.6g (nu (lambda rho + rho'))\n",

@@ -4,6 +4,7 @@
  * and the suggestion for a misspelt one. */
 #include "scene_keys.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -16,6 +17,8 @@ static const char *const gradient_names[] = { "plain", "difference", NULL };
 static const char *const deposit_names[] = { "agent", "patch", NULL };
 static const char *const count_names[] = { "nu", "zone", NULL };
 static const char *const zone_names[] = { "max", "min", NULL };
+static const char *const similarity_names[] = { "global", "zone", NULL };
+static const char *const pairs_names[] = { "all", "similar", NULL };
 static const char *const cfl_names[] = { "stop", "clamp", "warn", NULL };
 static const char *const backend_names[] = { "osmesa", "egl", NULL };
 static const char *const raster_names[] = { "cpu", "gl", NULL };
@@ -44,81 +47,146 @@ const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = {
 /* Grouped by section, in the order taxis_scene_write prints them; each
  * default is the text a scene file would hold (docs/SCENE.md). */
 const struct taxis_key taxis_scene_keys[] = {
-    { "name", K_STRING, "scene", FIELD(name), NULL, ANY, F_NONEMPTY | F_FILENAME },
+    { "name", K_STRING, "scene", FIELD(name), NULL, ANY, F_NONEMPTY | F_FILENAME,
+      "the run's name; taxis run writes to out/<name> by default" },
 
-    { "domain.half_width", K_DOUBLE, "0.5", FIELD(half_width), NULL, IN(1e-6, BIG), 0 },
-    { "domain.boundary", K_ENUM, "periodic", FIELD(boundary), boundary_names, ANY, 0 },
+    { "domain.half_width", K_DOUBLE, "0.5", FIELD(half_width), NULL, IN(1e-6, BIG), 0,
+      "a: the domain is the square [−a, a]²" },
+    { "domain.boundary", K_ENUM, "periodic", FIELD(boundary), boundary_names, ANY, 0,
+      "torus (minimum image, wrap) or walls (positions mirror back, zero signal flux)" },
 
-    { "agents.count", K_LONG, "2500", FIELD(count), NULL, IN(1, 1e9), 0 },
-    { "agents.mass", K_DOUBLE, "4e-4", FIELD(mass), NULL, GT_LE(0, BIG), 0 },
-    { "agents.diffusivity", K_DOUBLE, "1e-2", FIELD(diffusivity), NULL, IN(0, BIG), 0 },
-    { "agents.sensitivity", K_DOUBLE, "0.1", FIELD(sensitivity), NULL, IN(0, BIG), 0 },
-    { "agents.neighbours", K_INT, "20", FIELD(neighbours), NULL, IN(1, 1e5), 0 },
-    { "agents.h_min", K_DOUBLE, "0", FIELD(h_min), NULL, IN(0, BIG), 0 },
-    { "agents.kernel", K_ENUM, "cubic", FIELD(kernel), kernel_names, ANY, 0 },
-    { "agents.diffusion_kernel", K_ENUM, "same", FIELD(diffusion_kernel), diffusion_kernel_names, ANY, 0 },
-    { "agents.init", K_ENUM, "uniform", FIELD(init), init_names, ANY, 0 },
-    { "agents.init_file", K_PATH, "", FIELD(init_file), NULL, ANY, 0 },
-    { "agents.disks", K_DISKS, "", FIELD(disks), NULL, ANY, 0 },
+    { "agents.count", K_LONG, "2500", FIELD(count), NULL, IN(1, 1e9), 0, "N, number of agents" },
+    { "agents.mass", K_DOUBLE, "4e-4", FIELD(mass), NULL, GT_LE(0, BIG), 0, "m, mass of each agent" },
+    { "agents.diffusivity", K_DOUBLE, "1e-2", FIELD(diffusivity), NULL, IN(0, BIG), 0,
+      "Da, agent diffusivity" },
+    { "agents.sensitivity", K_DOUBLE, "0.1", FIELD(sensitivity), NULL, IN(0, BIG), 0,
+      "χ, sensitivity to the signal gradient" },
+    { "agents.neighbours", K_INT, "20", FIELD(neighbours), NULL, IN(1, 1e5), 0,
+      "ν, other agents in a zone of influence" },
+    { "agents.h_min", K_DOUBLE, "0", FIELD(h_min), NULL, IN(0, BIG), 0,
+      "smallest zone radius (support radius of the kernel)" },
+    { "agents.kernel", K_ENUM, "cubic", FIELD(kernel), kernel_names, ANY, 0,
+      "SPH kernel W (density, and the gradients unless overridden)" },
+    { "agents.diffusion_kernel", K_ENUM, "same", FIELD(diffusion_kernel), diffusion_kernel_names, ANY, 0,
+      "kernel whose gradient drives the diffusion velocity A_i" },
+    { "agents.init", K_ENUM, "uniform", FIELD(init), init_names, ANY, 0,
+      "initial positions: uniform random, uniform in the discs of agents.disks, or read from "
+      "agents.init_file" },
+    { "agents.init_file", K_PATH, "", FIELD(init_file), NULL, ANY, 0, "CSV of initial positions" },
+    { "agents.disks", K_DISKS, "", FIELD(disks), NULL, ANY, 0, "discs x,y,r for agents.init = disks" },
 
-    { "signal.patches", K_INT, "100", FIELD(patches), NULL, IN(1, 1e5), 0 },
-    { "signal.scheme", K_ENUM, "netlogo", FIELD(scheme), scheme_names, ANY, 0 },
-    { "signal.diffusivity", K_DOUBLE, "0.2", FIELD(signal_diffusivity), NULL, IN(0, BIG), 0 },
-    { "signal.production", K_DOUBLE, "0.3", FIELD(production), NULL, IN(0, BIG), 0 },
-    { "signal.evaporation", K_DOUBLE, "0.1", FIELD(evaporation), NULL, IN(0, BIG), 0 },
-    { "signal.gradient", K_ENUM, "plain", FIELD(gradient), gradient_names, ANY, 0 },
-    { "signal.deposit", K_ENUM, "agent", FIELD(deposit), deposit_names, ANY, 0 },
+    { "signal.patches", K_INT, "100", FIELD(patches), NULL, IN(1, 1e5), 0,
+      "P: the grid has P × P patches of side Δ = 2a/P" },
+    { "signal.scheme", K_ENUM, "netlogo", FIELD(scheme), scheme_names, ANY, 0,
+      "discretisation of the signal (docs/MODEL.md section 3)" },
+    { "signal.diffusivity", K_DOUBLE, "0.2", FIELD(signal_diffusivity), NULL, IN(0, BIG), 0,
+      "Ds: with netlogo the fraction of a patch shared with its 8 neighbours a step, with pde the "
+      "diffusivity" },
+    { "signal.production", K_DOUBLE, "0.3", FIELD(production), NULL, IN(0, BIG), 0,
+      "α, signal production rate" },
+    { "signal.evaporation", K_DOUBLE, "0.1", FIELD(evaporation), NULL, IN(0, BIG), 0,
+      "β: with netlogo the fraction lost per step, with pde the rate" },
+    { "signal.gradient", K_ENUM, "plain", FIELD(gradient), gradient_names, ANY, 0,
+      "the paper's gradient sum, or the difference form that vanishes for a constant signal" },
+    { "signal.deposit", K_ENUM, "agent", FIELD(deposit), deposit_names, ANY, 0,
+      "netlogo production: every agent adds α·uᵢ to its patch (agent), or each occupied patch α·max uᵢ once "
+      "(patch)" },
 
-    { "detection.enabled", K_BOOL, "false", FIELD(detection), NULL, ANY, 0 },
-    { "detection.learning", K_BOOL, "true", FIELD(learning), NULL, ANY, 0 },
-    { "detection.learn_after", K_LONG, "40", FIELD(learn_after), NULL, IN(0, MANY), 0 },
-    { "detection.lambda", K_DOUBLE, "1", FIELD(lambda), NULL, IN(0, BIG), 0 },
-    { "detection.rho", K_DOUBLE, "0.3", FIELD(rho), NULL, IN(0, BIG), 0 },
-    { "detection.rho_prime", K_DOUBLE, "0.1", FIELD(rho_prime), NULL, IN(0, BIG), 0 },
-    { "detection.threshold_count", K_ENUM, "nu", FIELD(threshold_count), count_names, ANY, 0 },
-    { "detection.zone_rule", K_ENUM, "max", FIELD(zone_rule), zone_names, ANY, 0 },
+    { "detection.enabled", K_BOOL, "false", FIELD(detection), NULL, ANY, 0,
+      "run the Hopfield detection of structures" },
+    { "detection.learning", K_BOOL, "true", FIELD(learning), NULL, ANY, 0,
+      "μ = 1/n once learning has started (else μ = 0)" },
+    { "detection.learn_after", K_LONG, "40", FIELD(learn_after), NULL, IN(0, MANY), 0,
+      "steps before learning starts" },
+    { "detection.lambda", K_DOUBLE, "1", FIELD(lambda), NULL, IN(0, BIG), 0,
+      "λ, weight of the similarity term" },
+    { "detection.rho", K_DOUBLE, "0.3", FIELD(rho), NULL, IN(0, BIG), 0,
+      "ρ, tolerance ratio of the similarity term" },
+    { "detection.rho_prime", K_DOUBLE, "0.1", FIELD(rho_prime), NULL, IN(0, BIG), 0,
+      "ρ′, tolerance ratio of the link term" },
+    { "detection.threshold_count", K_ENUM, "nu", FIELD(threshold_count), count_names, ANY, 0,
+      "count in θ: ν (the paper) or each agent's own count of others in its zone" },
+    { "detection.zone_rule", K_ENUM, "max", FIELD(zone_rule), zone_names, ANY, 0,
+      "\"within each other's zone\": |xi − xj| ≤ max(hi, hj) or ≤ min(hi, hj)" },
+    { "detection.similarity", K_ENUM, "global", FIELD(similarity), similarity_names, ANY, 0,
+      "denominator of Sᵢⱼ: the largest density of all agents, or Mᵢ, the largest of i and its zone" },
+    { "detection.pairs", K_ENUM, "all", FIELD(pairs), pairs_names, ANY, 0,
+      "pairs of a zone that count in Iᵢ and may link: all, or those with |uᵢ − uⱼ| ≤ ρ max(uᵢ, uⱼ)" },
 
-    { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0 },
-    { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0 },
-    { "time.seed", K_ULONG, "1", FIELD(seed), NULL, ANY, 0 },
-    { "time.cfl_limit", K_DOUBLE, "1", FIELD(cfl_limit), NULL, GT_LE(0, BIG), 0 },
-    { "time.cfl_action", K_ENUM, "stop", FIELD(cfl_action), cfl_names, ANY, 0 },
+    { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0, "time step" },
+    { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0, "number of steps" },
+    { "time.seed", K_ULONG, "1", FIELD(seed), NULL, ANY, 0, "random seed (initial positions)" },
+    { "time.cfl_limit", K_DOUBLE, "1", FIELD(cfl_limit), NULL, GT_LE(0, BIG), 0,
+      "largest allowed Courant number c = max dt·|V+A|/h" },
+    { "time.cfl_action", K_ENUM, "stop", FIELD(cfl_action), cfl_names, ANY, 0,
+      "what happens above time.cfl_limit (docs/MODEL.md section 5b)" },
 
-    { "render.enabled", K_BOOL, "true", FIELD(render), NULL, ANY, 0 },
-    { "render.width", K_INT, "512", FIELD(width), NULL, IN(1, 8192), 0 },
-    { "render.height", K_INT, "512", FIELD(height), NULL, IN(1, 8192), 0 },
-    { "render.every", K_LONG, "10", FIELD(every), NULL, IN(1, MANY), 0 },
-    { "render.layers", K_LAYERS, "signal, links, particles, overlays", FIELD(layers), layer_names, ANY, 0 },
-    { "render.backend", K_ENUM, "osmesa", FIELD(backend), backend_names, ANY, 0 },
-    { "render.png", K_BOOL, "true", FIELD(png), NULL, ANY, 0 },
-    { "render.colormap", K_ENUM, "viridis", FIELD(colormap), cmap_names, ANY, 0 },
-    { "render.scale", K_ENUM, "linear", FIELD(scale), scale_names, ANY, 0 },
-    { "render.range", K_RANGE, "auto", FIELD(range_auto), NULL, ANY, 0 },
-    { "render.view", K_VIEW, "all", FIELD(view_all), NULL, ANY, 0 },
-    { "render.particle_radius", K_DOUBLE, "0.004", FIELD(particle_radius), NULL, GT_LE(0, BIG), 0 },
-    { "render.particle_color", K_ENUM, "structure", FIELD(color_by), color_names, ANY, 0 },
-    { "render.particle_rgb", K_RGB, "1, 1, 1", FIELD(particle_rgb), NULL, IN(0, 1), 0 },
-    { "render.link_colormap", K_ENUM, "greys", FIELD(link_colormap), cmap_names, ANY, 0 },
-    { "render.link_width", K_DOUBLE, "1.5", FIELD(link_width), NULL, GT_LE(0, 64), 0 },
-    { "render.link_raster", K_ENUM, "cpu", FIELD(link_raster), raster_names, ANY, 0 },
-    { "render.particle_raster", K_ENUM, "cpu", FIELD(particle_raster), raster_names, ANY, 0 },
-    { "render.font", K_STRING, "", FIELD(font), NULL, ANY, 0 },
-    { "render.shader_dir", K_STRING, "", FIELD(shader_dir), NULL, ANY, 0 },
+    { "render.enabled", K_BOOL, "true", FIELD(render), NULL, ANY, 0, "render frames" },
+    { "render.width", K_INT, "512", FIELD(width), NULL, IN(1, 8192), 0, "frame width in pixels" },
+    { "render.height", K_INT, "512", FIELD(height), NULL, IN(1, 8192), 0, "frame height in pixels" },
+    { "render.every", K_LONG, "10", FIELD(every), NULL, IN(1, MANY), 0,
+      "render one frame every this many steps" },
+    { "render.layers", K_LAYERS, "signal, links, particles, overlays", FIELD(layers), layer_names, ANY, 0,
+      "layers drawn, always in the order signal, density, links, particles, overlays" },
+    { "render.backend", K_ENUM, "osmesa", FIELD(backend), backend_names, ANY, 0,
+      "GL context (the environment variable TAXIS_GL_BACKEND overrides)" },
+    { "render.png", K_BOOL, "true", FIELD(png), NULL, ANY, 0, "write frames/NNNNNN.png" },
+    { "render.colormap", K_ENUM, "viridis", FIELD(colormap), cmap_names, ANY, 0,
+      "heat map of the signal/density layers" },
+    { "render.scale", K_ENUM, "linear", FIELD(scale), scale_names, ANY, 0, "heat-map scale" },
+    { "render.range", K_RANGE, "auto", FIELD(range_auto), NULL, ANY, 0,
+      "heat-map value range: auto, or lo,hi" },
+    { "render.view", K_VIEW, "all", FIELD(view_all), NULL, ANY, 0,
+      "the window a frame shows: all, or x,y,half (widened to whole patches)" },
+    { "render.particle_radius", K_DOUBLE, "0.004", FIELD(particle_radius), NULL, GT_LE(0, BIG), 0,
+      "particle radius in domain units" },
+    { "render.particle_color", K_ENUM, "structure", FIELD(color_by), color_names, ANY, 0,
+      "what colours a particle" },
+    { "render.particle_rgb", K_RGB, "1, 1, 1", FIELD(particle_rgb), NULL, IN(0, 1), 0,
+      "particle colour r,g,b for render.particle_color = single" },
+    { "render.link_colormap", K_ENUM, "greys", FIELD(link_colormap), cmap_names, ANY, 0,
+      "link colour by weight" },
+    { "render.link_width", K_DOUBLE, "1.5", FIELD(link_width), NULL, GT_LE(0, 64), 0,
+      "link width in pixels" },
+    { "render.link_raster", K_ENUM, "cpu", FIELD(link_raster), raster_names, ANY, 0,
+      "how links are drawn: into a CPU raster layer on all threads (cpu), or one GL line a link (gl)" },
+    { "render.particle_raster", K_ENUM, "cpu", FIELD(particle_raster), raster_names, ANY, 0,
+      "how particles are drawn: into the CPU raster layer (cpu), or one GL point an agent (gl)" },
+    { "render.font", K_STRING, "", FIELD(font), NULL, ANY, 0,
+      "font file for overlays (\"\": DejaVu Sans, found at run time); used as given" },
+    { "render.shader_dir", K_STRING, "", FIELD(shader_dir), NULL, ANY, 0,
+      "a folder of *.vert/*.frag shaders read instead of the ones compiled in (\"\": the built-in ones)" },
 
-    { "video.enabled", K_BOOL, "true", FIELD(video), NULL, ANY, 0 },
-    { "video.fps", K_INT, "30", FIELD(fps), NULL, IN(1, 1000), 0 },
-    { "video.crf", K_INT, "23", FIELD(crf), NULL, IN(0, 51), 0 },
-    { "video.preset", K_STRING, "ultrafast", FIELD(preset), NULL, ANY, F_NONEMPTY },
-    { "video.codec", K_STRING, "libx264", FIELD(codec), NULL, ANY, F_NONEMPTY },
+    { "video.enabled", K_BOOL, "true", FIELD(video), NULL, ANY, 0, "encode movie.mp4 from the frames" },
+    { "video.fps", K_INT, "30", FIELD(fps), NULL, IN(1, 1000), 0, "frames per second" },
+    { "video.crf", K_INT, "23", FIELD(crf), NULL, IN(0, 51), 0,
+      "H.264 constant rate factor (lower is better)" },
+    { "video.preset", K_STRING, "ultrafast", FIELD(preset), NULL, ANY, F_NONEMPTY,
+      "x264 preset (ultrafast … placebo)" },
+    { "video.codec", K_STRING, "libx264", FIELD(codec), NULL, ANY, F_NONEMPTY, "encoder name" },
 
-    { "output.dump_every", K_LONG, "0", FIELD(dump_every), NULL, IN(0, MANY), 0 },
-    { "output.checkpoint_every", K_LONG, "0", FIELD(checkpoint_every), NULL, IN(0, MANY), 0 },
-    { "output.format", K_LAYERS, "csv", FIELD(formats), format_names, ANY, F_NONEMPTY },
+    { "output.dump_every", K_LONG, "0", FIELD(dump_every), NULL, IN(0, MANY), 0,
+      "write a dump (particles/, links/ in the formats of output.format) every this many steps (0: never)" },
+    { "output.checkpoint_every", K_LONG, "0", FIELD(checkpoint_every), NULL, IN(0, MANY), 0,
+      "write the checkpoint taxis run --resume goes on from every this many steps (0: at the end and on a "
+      "signal)" },
+    { "output.groups_every", K_LONG, "10", FIELD(groups_every), NULL, IN(0, MANY), 0,
+      "count the density groups (groups, ari of series.csv) every this many steps and at every dump (0: at the "
+      "dumps only)" },
+    { "output.groups_link", K_DOUBLE, "0.01", FIELD(groups_link), NULL, GT_LE(0, 1), 0,
+      "the groups' linking length, as a fraction of the domain's width 2a" },
+    { "output.groups_min", K_INT, "10", FIELD(groups_min), NULL, IN(2, 1e9), 0,
+      "the least members of a group (and of a structure, for ari)" },
+    { "output.format", K_LAYERS, "csv", FIELD(formats), format_names, ANY, F_NONEMPTY,
+      "the dumps' formats: csv, vtk (for ParaView)" },
 
-    { "figure.steps", K_STEPS, "", FIELD(montage_steps), NULL, IN(0, MANY), 0 },
-    { "figure.columns", K_INT, "0", FIELD(montage_columns), NULL, IN(0, 64), 0 },
-    { "figure.caption", K_STRING, "", FIELD(caption), NULL, ANY, 0 },
-    { "figure.plots", K_BOOL, "true", FIELD(plots), NULL, ANY, 0 },
+    { "figure.steps", K_STEPS, "", FIELD(montage_steps), NULL, IN(0, MANY), 0,
+      "steps shown side by side in the montage" },
+    { "figure.columns", K_INT, "0", FIELD(montage_columns), NULL, IN(0, 64), 0,
+      "montage columns (0 = automatic)" },
+    { "figure.caption", K_STRING, "", FIELD(caption), NULL, ANY, 0,
+      "montage caption, wrapped to the figure's width and broken at each newline" },
+    { "figure.plots", K_BOOL, "true", FIELD(plots), NULL, ANY, 0, "write plots of the series as PNG" },
 };
 
 #define NKEYS ((int)(sizeof taxis_scene_keys / sizeof taxis_scene_keys[0]))
@@ -137,6 +205,50 @@ int taxis_scene_key_index(const char *name)
 int taxis_scene_key_count(void) { return NKEYS; }
 
 const char *taxis_scene_key_name(int i) { return i >= 0 && i < NKEYS ? taxis_scene_keys[i].name : NULL; }
+
+/* The words of taxis_scene_key_type, by enum taxis_key_type. */
+static const char *const type_words[] = {
+    [K_DOUBLE] = "real", [K_LONG] = "int",    [K_INT] = "int",     [K_ULONG] = "int",   [K_BOOL] = "bool",
+    [K_ENUM] = "choice", [K_STRING] = "text", [K_PATH] = "text",   [K_LAYERS] = "list", [K_DISKS] = "disks",
+    [K_RANGE] = "reals", [K_RGB] = "reals",   [K_STEPS] = "steps", [K_VIEW] = "reals",
+};
+
+const char *taxis_scene_key_type(int i)
+{
+    return i >= 0 && i < NKEYS ? type_words[taxis_scene_keys[i].type] : NULL;
+}
+
+/* One line a key: its meaning, its default and what it accepts (the bounds as a
+ * message says them, the names of a choice or a list), made once. */
+static char key_docs[NKEYS][512];
+static pthread_once_t key_docs_once = PTHREAD_ONCE_INIT;
+
+static void make_doc(const struct taxis_key *k, char *buf, size_t n)
+{
+    char what[400] = "";
+    int integer = k->type == K_LONG || k->type == K_INT || k->type == K_ULONG || k->type == K_STEPS;
+    if (k->names) {
+        char names[360];
+        taxis_scene_list_names(names, sizeof names, k->names);
+        snprintf(what, sizeof what, "; %s %s", k->type == K_ENUM ? "one of" : "any of", names);
+    } else if (k->lo_kind) {
+        char b[96];
+        snprintf(what, sizeof what, "; %s", taxis_scene_bound_text(k, integer, b, sizeof b));
+    }
+    snprintf(buf, n, "%s; default %s%s", k->doc, *k->def ? k->def : "empty", what);
+}
+
+static void make_docs(void)
+{
+    for (int i = 0; i < NKEYS; i++) make_doc(&taxis_scene_keys[i], key_docs[i], sizeof key_docs[i]);
+}
+
+const char *taxis_scene_key_doc(int i)
+{
+    if (i < 0 || i >= NKEYS) return NULL;
+    pthread_once(&key_docs_once, make_docs);
+    return key_docs[i];
+}
 
 /* Every key at its default: the table's text applied as --set would apply
  * it (test_scene checks that each one is a valid value). */
