@@ -4,6 +4,6 @@
 if(TARGET taxis)
   foreach(c slurm paths dotsweep links force7 lock fifo yaml reference resume sweeppaths firstsecond)
     add_test(NAME harden_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/harden_test.sh $<TARGET_FILE:taxis> ${c})
-    set_tests_properties(harden_${c} PROPERTIES LABELS "harden;cli" TIMEOUT 120)
+    set_tests_properties(harden_${c} PROPERTIES LABELS "harden;cli" TIMEOUT 300)
   endforeach()
 endif()

@@ -26,6 +26,19 @@ figure:
 YAML
 }
 
+# stop PID WHAT: SIGINT, then up to 30 s for PID to end (SIGKILL and a
+# failure past that), so that no case can hang the suite
+stop() {
+  kill -INT "$1" 2> /dev/null
+  local i
+  for i in $(seq 300); do kill -0 "$1" 2> /dev/null || break; sleep 0.1; done
+  if kill -0 "$1" 2> /dev/null; then
+    fail "$2 did not end within 30 s of SIGINT"
+    kill -KILL "$1"
+  fi
+  wait "$1" 2> /dev/null
+}
+
 # expect_refused CODE WORDS CMD...: CMD exits CODE and says WORDS on stderr
 expect_refused() {
   local code=$1 words=$2
@@ -169,8 +182,7 @@ lock)
   pid=$!
   sleep 0.5
   kill -0 $pid 2> /dev/null || fail "the resume after a kill did not run (the lock outlived its process)"
-  kill -INT $pid
-  wait $pid
+  stop $pid "the resume after a kill"
   # sweeps: the sweep's folder, and each run
   printf 'scene: s.yaml\nseeds: 2\n' > sw.yaml
   "$TAXIS" sweep sw.yaml --out sw --jobs 1 --quiet &
@@ -181,8 +193,7 @@ lock)
   expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --collect --quiet
   expect_refused 2 "run 0000 of sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --task 0 --quiet
   expect_refused 2 "runs/0000 is in use by process" "$TAXIS" run --resume sw/runs/0000 --quiet
-  kill -INT $pid
-  wait $pid
+  stop $pid "the sweep"
   # a --task running run 1 while a sweep is started: the sweep leaves
   # run 1 to it, runs the others, and says so (exit 2)
   printf 'scene: s.yaml\nseeds: 3\nset:\n  time.steps: 5\n' > sw3.yaml

@@ -176,7 +176,10 @@ int main(void)
     struct rlimit lim, cap = { (rlim_t)1 << 30, (rlim_t)1 << 30 };
     getrlimit(RLIMIT_AS, &lim);
     struct rlimit was = lim;
-    if (lim.rlim_cur == RLIM_INFINITY || lim.rlim_cur > cap.rlim_cur) setrlimit(RLIMIT_AS, &cap);
+    /* (not under the sanitizers, whose shadow memory needs the address
+     * space: TAXIS_SANITIZED, as the CLI tests) */
+    if (!getenv("TAXIS_SANITIZED") && (lim.rlim_cur == RLIM_INFINITY || lim.rlim_cur > cap.rlim_cur))
+        setrlimit(RLIMIT_AS, &cap);
     expect_refused(bad, &big, "cannot hold 30000000 agents");
     setrlimit(RLIMIT_AS, &was);
 
