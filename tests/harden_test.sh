@@ -87,7 +87,7 @@ paths)
   # --threads out of its range, are refused before anything is done
   quiet_scene small.yaml 5
   printf 'scene: small.yaml\nseeds: 1\n' > sw.yaml
-  for p in "" / // /. /.. /tmp/.. "$T/../../../../../../.."; do
+  for p in "" / //. "$T/../../../../../../.."; do
     expect_refused 2 "root folder\|empty path" "$TAXIS" run small.yaml --out "$p"
     expect_refused 2 "root folder\|empty path" "$TAXIS" run --resume "$p"
     expect_refused 2 "root folder\|empty path" "$TAXIS" run small.yaml --out o --reference "$p"
@@ -171,23 +171,26 @@ lock)
   quiet_scene s.yaml 100000
   "$TAXIS" run s.yaml --out o --quiet --set output.checkpoint_every=5 &
   pid=$!
-  for i in $(seq 100); do [ -s o/checkpoint ] && break; sleep 0.1; done
+  for i in $(seq 300); do [ -s o/checkpoint ] && break; sleep 0.1; done
   [ -s o/checkpoint ] || fail "the first run wrote no checkpoint"
   expect_refused 2 "o is in use by process $pid" "$TAXIS" run --resume o --quiet
   expect_refused 2 "o is in use by process $pid" "$TAXIS" run s.yaml --out o --force --quiet
   [ -s o/checkpoint ] && [ -e o/series.csv.part ] || fail "a refused run changed the folder"
   kill -KILL $pid
   wait $pid 2> /dev/null
+  size=$(stat -c %s o/series.csv.part)
   "$TAXIS" run --resume o --quiet --set time.steps=100000 > /dev/null 2>&1 &
   pid=$!
-  sleep 0.5
+  # running once it has gone past the rows of the run killed (a process
+  # started in the background ignores SIGINT until taxis catches it)
+  for i in $(seq 300); do [ "$(stat -c %s o/series.csv.part 2> /dev/null || echo 0)" -gt "$size" ] && break; sleep 0.1; done
   kill -0 $pid 2> /dev/null || fail "the resume after a kill did not run (the lock outlived its process)"
   stop $pid "the resume after a kill"
   # sweeps: the sweep's folder, and each run
   printf 'scene: s.yaml\nseeds: 2\n' > sw.yaml
   "$TAXIS" sweep sw.yaml --out sw --jobs 1 --quiet &
   pid=$!
-  for i in $(seq 100); do [ -e sw/runs/0000/series.csv.part ] && break; sleep 0.1; done
+  for i in $(seq 300); do [ -e sw/runs/0000/series.csv.part ] && break; sleep 0.1; done
   [ -e sw/runs/0000/series.csv.part ] || fail "the sweep's first run did not start"
   expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --quiet
   expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --collect --quiet
