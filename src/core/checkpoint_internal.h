@@ -55,8 +55,8 @@ struct taxis_run_marks {
     /* What a resume checks it keeps (version 3): the CRC-32 of the first
      * *_bytes bytes of each CSV file; movie_bytes and movie_crc are kept
      * 0 (a movie's bytes on disk at a step depend on its writer thread's
-     * timing); a 64-bit FNV-1a hash of the agents.init_file the run read
-     * at its start (0: none). */
+     * timing); a 64-bit FNV-1a hash of the
+     * agents.init_file the run read at its start (0: none). */
     long series_crc, structures_crc, events_crc;
     long movie_bytes, movie_crc;
     long init_hash;
