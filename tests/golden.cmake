@@ -20,7 +20,9 @@ if(TARGET taxis AND TARGET taxis_gfx AND TARGET taxis_image)
     "threads_t1 threads 1 1 0"
     "threads_t2 threads 2 1 0"
     "disc_t1 disc 1 1 1"
-    "disc_t2 disc 2 1 1")
+    "disc_t2 disc 2 1 1"
+    "structures_t1 structures 1 1 0"
+    "structures_t2 structures 2 2 0")
   foreach(spec ${GOLDEN_RUNS})
     separate_arguments(spec)
     list(GET spec 0 name)

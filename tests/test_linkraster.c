@@ -220,7 +220,7 @@ int main(void)
      * (20, 20): d = 0, full. (22, 20): d = 2, 0.5 -> alpha 128, colour
      * 200 * 128 / 255 = 100.4 -> 100. (21, 22): d = sqrt 5 = 2.236, 0.264
      * -> alpha 67. (23, 20): d = 3 and (22, 22): d = 2.83, none. */
-    struct taxis_disc dk = { 20.5f, 20.5f, { 200, 100, 0 } };
+    struct taxis_disc dk = { 20.5f, 20.5f, { 200, 100, 0 }, 0 };
     int lo = S, hi = -1;
     memset(img, 0, (size_t)S * S * 4);
     CHECK(taxis_link_raster_discs(lr, img, S, &dk, 1, 2.0, &lo, &hi) == 0);
@@ -235,23 +235,33 @@ int main(void)
      * 1). (30, 30): d = 0, 200. (33, 30): d = 3, t = 0.6, 200 * 0.61 = 122,
      * full coverage. (34, 30): d = 4, t = 1: 70, coverage 0.5 -> alpha 128,
      * 70 * 128 / 255 = 35.1 -> 35. */
-    struct taxis_disc rim = { 30.5f, 30.5f, { 200, 200, 200 } };
+    struct taxis_disc rim = { 30.5f, 30.5f, { 200, 200, 200 }, 0 };
     memset(img, 0, (size_t)S * S * 4);
     CHECK(taxis_link_raster_discs(lr, img, S, &rim, 1, 4.0, &lo, &hi) == 0);
     CHECKF(px(img, 30, 30)[0] == 200 && px(img, 33, 30)[0] == 122 && px(img, 33, 30)[3] == 255, "rim: %d %d",
            px(img, 30, 30)[0], px(img, 33, 30)[0]);
     CHECKF(px(img, 34, 30)[0] == 35 && px(img, 34, 30)[3] == 128, "rim edge: %d alpha %d", px(img, 34, 30)[0],
            px(img, 34, 30)[3]);
+    /* a flat disc (a structure's member over its area): no rim, the base
+     * colour to the edge, only the coverage falling off */
+    rim.flat = 1;
+    memset(img, 0, (size_t)S * S * 4);
+    CHECK(taxis_link_raster_discs(lr, img, S, &rim, 1, 4.0, &lo, &hi) == 0);
+    CHECKF(px(img, 33, 30)[0] == 200 && px(img, 33, 30)[3] == 255 && px(img, 34, 30)[0] == 100 &&
+               px(img, 34, 30)[3] == 128,
+           "flat: %d alpha %d, edge %d alpha %d", px(img, 33, 30)[0], px(img, 33, 30)[3], px(img, 34, 30)[0],
+           px(img, 34, 30)[3]);
     /* over the links already in the layer, and in order */
     draw(lr, img, pair, 1, 1.5); /* black line on row 40 */
-    struct taxis_disc two_discs[2] = { { 15.5f, 40.5f, { 10, 10, 10 } }, { 15.5f, 40.5f, { 250, 0, 0 } } };
+    struct taxis_disc two_discs[2] = { { 15.5f, 40.5f, { 10, 10, 10 }, 0 },
+                                       { 15.5f, 40.5f, { 250, 0, 0 }, 0 } };
     CHECK(taxis_link_raster_discs(lr, img, S, two_discs, 2, 2.0, &lo, &hi) == 0);
     CHECKF(px(img, 15, 40)[0] == 250 && px(img, 25, 40)[0] == 0 && px(img, 25, 40)[3] == 255,
            "later disc on top, line beside: %d, %d", px(img, 15, 40)[0], px(img, 25, 40)[0]);
     /* 1 and 2 threads: 3000 random discs over the random segments */
     struct taxis_disc *dd = malloc(n * sizeof *dd);
     for (size_t k = 0; k < n; k++)
-        dd[k] = (struct taxis_disc){ g[k].x0, g[k].y1, { (uint8_t)(k * 3), (uint8_t)k, 7 } };
+        dd[k] = (struct taxis_disc){ g[k].x0, g[k].y1, { (uint8_t)(k * 3), (uint8_t)k, 7 }, 0 };
     omp_set_num_threads(1);
     draw(lr, img, g, n, 1.5);
     CHECK(taxis_link_raster_discs(lr, img, S, dd, n, 3.5, &lo, &hi) == 0);

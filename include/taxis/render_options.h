@@ -14,13 +14,15 @@ enum taxis_colormap { TAXIS_CMAP_VIRIDIS = 0, TAXIS_CMAP_MAGMA, TAXIS_CMAP_INFER
 enum taxis_scale { TAXIS_SCALE_LINEAR = 0, TAXIS_SCALE_LOG };
 enum taxis_color_by { TAXIS_COLOR_SINGLE = 0, TAXIS_COLOR_DENSITY, TAXIS_COLOR_STATE, TAXIS_COLOR_STRUCTURE };
 
-/* Bits of render.layers, in drawing order. */
+/* Bits of render.layers, in drawing order (structures: between the heatmap
+ * and the links). */
 enum taxis_layer {
     TAXIS_LAYER_SIGNAL = 1 << 0,
     TAXIS_LAYER_DENSITY = 1 << 1,
     TAXIS_LAYER_LINKS = 1 << 2,
     TAXIS_LAYER_PARTICLES = 1 << 3,
-    TAXIS_LAYER_OVERLAYS = 1 << 4
+    TAXIS_LAYER_OVERLAYS = 1 << 4,
+    TAXIS_LAYER_STRUCTURES = 1 << 5 /* drawn under the links */
 };
 
 enum taxis_compose { TAXIS_COMPOSE_AUTO = 0, TAXIS_COMPOSE_GL, TAXIS_COMPOSE_CPU };

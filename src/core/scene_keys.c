@@ -25,7 +25,8 @@ static const char *const cmap_names[] = { "viridis", "magma", "inferno", "greys"
 static const char *const scale_names[] = { "linear", "log", NULL };
 static const char *const color_names[] = { "single", "density", "state", "structure", NULL };
 /* In the order of the TAXIS_LAYER_* bits. */
-static const char *const layer_names[] = { "signal", "density", "links", "particles", "overlays", NULL };
+static const char *const layer_names[] = { "signal",   "density",    "links", "particles",
+                                           "overlays", "structures", NULL };
 /* In the order of the TAXIS_FORMAT_* bits. */
 static const char *const format_names[] = { "csv", "vtk", NULL };
 

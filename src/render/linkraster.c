@@ -308,7 +308,7 @@ static void draw_disc(const struct taxis_raster_loops *lp, uint8_t *rgba, int S,
                       float rad, int r0, int r1)
 {
     const double cx = d->x, cy = d->y, reach = (double)rad + 0.5;
-    const int rim = rad >= 3.0f;
+    const int rim = rad >= 3.0f && !d->flat;
     const float base[3] = { d->rgb[0], d->rgb[1], d->rgb[2] };
     const int win = reach + 1.0 < 4.0 ? 8 : DISC_WIN;
     if (reach + 1.0 < 0.5 * win && lp->disc_window) {

@@ -61,6 +61,7 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S, c
 struct taxis_disc {
     float x, y;
     uint8_t rgb[3];
+    uint8_t flat; /* 1: no darker rim (a structure's member over its area) */
 };
 
 /* Composites the n discs over the S x S layer in order (the layer is not

@@ -338,7 +338,7 @@ seg_xmajor_avx512(uint8_t *rgba, int S, const struct seg_frame *f, int tw, int r
 __attribute__((target("avx2"))) static void draw_disc_win(uint8_t *rgba, int S, const struct taxis_disc *d,
                                                           float rad, int i0, int win, int r0, int r1)
 {
-    const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
+    const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f && !d->flat ? 1.0f : 0.0f;
     const __m256 vout = _mm256_set1_ps(outer), vin = _mm256_set1_ps(inner), one = _mm256_set1_ps(1.0f);
     const __m256 zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f), vcx = _mm256_set1_ps(d->x);
     const __m256 krim = _mm256_set1_ps(0.65f), vrim = _mm256_set1_ps(rimf);
@@ -376,7 +376,7 @@ __attribute__((target("avx2"))) static void draw_disc_win(uint8_t *rgba, int S, 
 __attribute__((target("avx512f,avx512bw"))) static void
 draw_disc_win16_avx512(uint8_t *rgba, int S, const struct taxis_disc *d, float rad, int i0, int r0, int r1)
 {
-    const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f ? 1.0f : 0.0f;
+    const float outer = rad + 0.5f, inner = rad - 1.6f, rimf = rad >= 3.0f && !d->flat ? 1.0f : 0.0f;
     const __m512 vout = _mm512_set1_ps(outer), vin = _mm512_set1_ps(inner), one = _mm512_set1_ps(1.0f);
     const __m512 zero = _mm512_setzero_ps(), half = _mm512_set1_ps(0.5f);
     const __m512 krim = _mm512_set1_ps(0.65f), vrim = _mm512_set1_ps(rimf);

@@ -288,6 +288,10 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->disc);
     free(r->chord_narrow);
     free(r->keep);
+    free(r->st_ids);
+    free(r->st_w);
+    free(r->st_rgb);
+    free(r->st_area);
     free(r);
 }
 

@@ -1,5 +1,6 @@
 /* render_frame: one frame, the layers in order -- heatmap (signal or
- * density), links, particles, overlays (text and colour bar) -- into the
+ * density), structures, links, particles, overlays (text and colour bar;
+ * the structures are drawn after the links, under them) -- into the
  * context's buffer, handed back as RGBA rows top-down. When every layer
  * over the heatmap is drawn on the CPU, the heatmap waits for them and
  * takes them in one pass (in GL, or on the CPU after the read). */
@@ -72,7 +73,7 @@ static void frame_begin(struct taxis_renderer *r)
 static void plan_heatmap(const struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
 {
     const unsigned L = r->o.layers;
-    f->merge = f->heat && (L & (TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES)) &&
+    f->merge = f->heat && (L & (TAXIS_LAYER_STRUCTURES | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES)) &&
                (!(L & TAXIS_LAYER_LINKS) || r->o.link_raster == TAXIS_LINK_RASTER_CPU) &&
                (!(L & TAXIS_LAYER_PARTICLES) || r->o.particle_raster == TAXIS_LINK_RASTER_CPU);
     f->grid[0] = (float)r->dom_x;
@@ -125,6 +126,8 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     int rc = (L & TAXIS_LAYER_LINKS) ? taxis_links_draw(r, s) : 0;
     if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
     if (rc != 0) return fail(err, errlen, "render: out of memory for %zu links", s->nlinks);
+    if ((L & TAXIS_LAYER_STRUCTURES) && taxis_structures_draw(r, s) != 0)
+        return fail(err, errlen, "render: out of memory for the structures");
     f.ms[2] = lap_ms(r, &f.t);
     rc = (L & TAXIS_LAYER_PARTICLES) ? taxis_particles_draw(r, s) : 0;
     if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;

@@ -105,6 +105,12 @@ struct taxis_renderer {
     struct taxis_row_bands occ_bands; /* and the discs of each band */
     size_t chord_wide_cap, chord_narrow_cap;
     uint8_t *keep;
+    /* the structures layer's scratch (render_structures.c) */
+    int *st_ids;
+    double *st_w;
+    uint8_t (*st_rgb)[3];
+    uint32_t *st_area;
+    size_t st_ids_cap, st_w_cap, st_rgb_cap, st_area_cap;
     size_t keep_cap; /* per agent: 1 = some pixel shows it */
     int cull;        /* 0 with the option no_cull */
     int timing;      /* the option timing */
@@ -204,6 +210,12 @@ int taxis_occlusion_segment_covered(const struct taxis_renderer *r, double x0, d
 /* The links of s, as GL lines or into the CPU layer. 0, or -1 out of
  * memory, or TAXIS_RENDER_INTERRUPTED (the options' interrupt flag). */
 int taxis_links_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
+
+/* ---- render_structures.c ---- */
+
+/* The structures of s as filled areas under what the CPU layer holds. 0,
+ * or -1 out of memory. */
+int taxis_structures_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
 
 /* ---- render_particles.c ---- */
 

@@ -111,7 +111,12 @@ static void particles_fill(struct taxis_renderer *r, const struct taxis_snapshot
                 double cx, cy;
                 particle_rgb(r, s, i, ulo, uhi, rgba);
                 to_dom_px(r, s->half_width, s->x[i], s->y[i], &cx, &cy);
-                r->disc[m] = (struct taxis_disc){ (float)cx, (float)cy, { rgba[0], rgba[1], rgba[2] } };
+                /* over its structure's area a member needs no rim: the
+                 * rims of a dense structure's overlapping discs would
+                 * blacken it */
+                const uint8_t flat = (r->o.layers & TAXIS_LAYER_STRUCTURES) && s->structure &&
+                                     s->structure[i] >= 0;
+                r->disc[m] = (struct taxis_disc){ (float)cx, (float)cy, { rgba[0], rgba[1], rgba[2] }, flat };
             } else {
                 r->pts[m].x = (float)s->x[i];
                 r->pts[m].y = (float)s->y[i];
