@@ -86,7 +86,7 @@ static void test_compose(const char *dir)
     const char *runs[2] = { path, path };
     char out[1200];
     snprintf(out, sizeof out, "%s/fig.png", dir);
-    CHECKF(taxis_figure_compose(out, runs, 2, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
+    CHECKF(taxis_figure_compose(out, runs, 2, NULL, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
     struct taxis_image im = { 0 };
     CHECKF(taxis_png_read(out, &im, err, sizeof err) == 0, "%s", err);
     if (im.rgb) {
@@ -116,9 +116,10 @@ static void test_compose(const char *dir)
     }
     char out2[1200];
     snprintf(out2, sizeof out2, "%s/fig2.png", dir);
-    CHECKF(taxis_figure_compose(out, many, 14, NULL, 0, NULL, err, sizeof err) == 0, "compose 28: %s", err);
-    CHECKF(taxis_figure_compose(out2, many, 14, caption, 0, NULL, err, sizeof err) == 0, "compose 28: %s",
+    CHECKF(taxis_figure_compose(out, many, 14, NULL, NULL, 0, NULL, err, sizeof err) == 0, "compose 28: %s",
            err);
+    CHECKF(taxis_figure_compose(out2, many, 14, caption, NULL, 0, NULL, err, sizeof err) == 0,
+           "compose 28: %s", err);
     struct taxis_image auto_cap = { 0 }, given = { 0 };
     CHECKF(taxis_png_read(out, &auto_cap, err, sizeof err) == 0 &&
                taxis_png_read(out2, &given, err, sizeof err) == 0,
@@ -128,16 +129,66 @@ static void test_compose(const char *dir)
            "the automatic caption of 28 panels differs from its lines given as the caption");
     taxis_image_free(&auto_cap);
     taxis_image_free(&given);
+    /* --labels: two runs that differ in one parameter, labelled a-b and
+     * 1-2: the automatic caption says what differs after each run's labels,
+     * then what they share, exactly as those lines given as the caption */
+    char path2[1200];
+    snprintf(path2, sizeof path2, "%s/run2/panels", dir);
+    CHECKF(taxis_mkdirs(path2, err, sizeof err) == 0, "%s", err);
+    for (int i = 0; i < 2; i++) {
+        snprintf(path2, sizeof path2, "%s/run2/panels/%06d.png", dir, 10 * (i + 1));
+        CHECKF(taxis_png_write_rgb(path2, rgb, S, S, 1, err, sizeof err) == 0, "%s", err);
+    }
+    snprintf(path2, sizeof path2, "%s/run2/panels/panels.txt", dir);
+    write_file(path2, "taxis-panels 1\nside 64\nfield signal\nscale linear\ncolormap 0\n"
+                      "range 0 2\nparams N = 10, learning on\npanel 10 0.01 1 000010.png\n"
+                      "panel 20 0.02 2 000020.png\n");
+    snprintf(path2, sizeof path2, "%s/run2", dir);
+    const char *rows[2] = { path, path2 };
+    CHECKF(taxis_figure_compose(out, rows, 2, NULL, "a-b,1-2", 0, NULL, err, sizeof err) == 0, "labels: %s",
+           err);
+    CHECKF(taxis_figure_compose(out2, rows, 2, "(a)-(b): test; (1)-(2): learning on\nN = 10", "a-b,1-2", 0,
+                                NULL, err, sizeof err) == 0,
+           "labels: %s", err);
+    CHECKF(taxis_png_read(out, &auto_cap, err, sizeof err) == 0 &&
+               taxis_png_read(out2, &given, err, sizeof err) == 0,
+           "%s", err);
+    CHECKF(auto_cap.rgb && given.rgb && auto_cap.width == given.width && auto_cap.height == given.height &&
+               !memcmp(auto_cap.rgb, given.rgb, (size_t)given.width * (size_t)given.height * 3),
+           "the caption of runs that differ is not 'what differs; what they share'");
+    taxis_image_free(&auto_cap);
+    taxis_image_free(&given);
+    CHECKF(taxis_figure_compose(out, rows, 2, NULL, "a-c", 0, NULL, err, sizeof err) == -1 &&
+               strstr(err, "--labels names 3 panels, the runs have 4"),
+           "3 labels for 4 panels: %s", err);
     snprintf(path, sizeof path, "%s/nowhere", dir);
     const char *bad[1] = { path };
-    CHECKF(taxis_figure_compose(out, bad, 1, NULL, 0, NULL, err, sizeof err) == -1 &&
+    CHECKF(taxis_figure_compose(out, bad, 1, NULL, NULL, 0, NULL, err, sizeof err) == -1 &&
                strstr(err, "panels.txt"),
            "missing panels: %s", err);
     free(rgb);
 }
 
+/* --labels lists: ranges of letters or integers and single labels. */
+static void test_labels(void)
+{
+    char lab[16][8], err[256];
+    CHECK(taxis_figure_labels("a-d,1-4", lab, 16, err, sizeof err) == 8);
+    CHECK(!strcmp(lab[0], "a") && !strcmp(lab[3], "d") && !strcmp(lab[4], "1") && !strcmp(lab[7], "4"));
+    CHECK(taxis_figure_labels("A-C, x,10-12", lab, 16, err, sizeof err) == 7);
+    CHECK(!strcmp(lab[2], "C") && !strcmp(lab[3], "x") && !strcmp(lab[4], "10") && !strcmp(lab[6], "12"));
+    const char *bad[] = { "d-a", "a-", "1-b", "a-D", "eightchr", "4-2", "", "," };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++)
+        CHECKF(taxis_figure_labels(bad[k], lab, 16, err, sizeof err) == -1 && strstr(err, "--labels"),
+               "'%s' taken: %s", bad[k], err);
+    CHECKF(taxis_figure_labels("a-z", lab, 16, err, sizeof err) == -1 &&
+               strstr(err, "more labels than panels"),
+           "26 labels into 16: %s", err);
+}
+
 int main(void)
 {
+    test_labels();
     char dir[] = "/tmp/test_figure.XXXXXX";
     if (!mkdtemp(dir)) {
         perror("mkdtemp");

@@ -91,7 +91,12 @@ static const struct taxis_help_option figure_options[] = {
     { "RUNDIR", NULL,
       "Run folders whose scenes had figure.steps: their panels/ are composed, "
       "one block of rows per run." },
-    { "--caption", "TEXT", "The caption, broken at each newline (default: each run's key parameters)." },
+    { "--caption", "TEXT",
+      "The caption, broken at each newline (default: the key parameters; with several runs what "
+      "differs between them after each run's labels, then what they share)." },
+    { "--labels", "LIST",
+      "The panels' labels in order: comma-separated labels or ranges of letters or integers, "
+      "e.g. a-d,1-4 for two runs of four panels (default: a, b, c, ...)." },
     { "--columns", "N", "Panels a row (default: automatic)." },
     { "--font", "TTF", "Font file for the labels (default: DejaVu Sans)." },
     { "--help", NULL, "Print this help and exit." },
@@ -144,7 +149,7 @@ const struct taxis_help_command taxis_help_commands[] = {
       "one line a frame that fails or is missing and one summary: frames compared, failed, "
       "missing, the worst frame. Exit 0 within the tolerance, 1 not, 2 on unreadable input.",
       diff_options },
-    { "figure", "OUT.png RUNDIR... [--caption TEXT] [--columns N] [--font TTF]",
+    { "figure", "OUT.png RUNDIR... [--caption TEXT] [--labels LIST] [--columns N] [--font TTF]",
       "compose the montage panels of several runs into one figure",
       "Composes the panels that runs with figure.steps saved in RUNDIR/panels into one figure, "
       "one block of rows per run, with one shared colorbar when the runs share a colour range "

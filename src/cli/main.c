@@ -137,7 +137,7 @@ static int cmd_diff(int argc, char **argv)
  * with figure.steps saved in RUNDIR/panels, one block of rows per run. */
 static int cmd_figure(int argc, char **argv)
 {
-    const char *out = NULL, *caption = NULL, *font = NULL;
+    const char *out = NULL, *caption = NULL, *font = NULL, *labels = NULL;
     const char **runs = calloc((size_t)argc, sizeof *runs);
     int nruns = 0, columns = 0;
     if (!runs) return 1;
@@ -146,6 +146,7 @@ static int cmd_figure(int argc, char **argv)
         double v;
         if (!strcmp(a, "--caption") && i + 1 < argc) caption = argv[++i];
         else if (!strcmp(a, "--font") && i + 1 < argc) font = argv[++i];
+        else if (!strcmp(a, "--labels") && i + 1 < argc) labels = argv[++i];
         else if (!strcmp(a, "--columns") && i + 1 < argc && parse_double(argv[i + 1], &v) && v >= 0 &&
                  v <= 64 && v == floor(v)) {
             columns = (int)v;
@@ -163,7 +164,7 @@ static int cmd_figure(int argc, char **argv)
         return 2;
     }
     char err[2048];
-    int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, err, sizeof err);
+    int rc = taxis_figure_compose(out, runs, nruns, caption, labels, columns, font, err, sizeof err);
     if (rc) fprintf(stderr, "taxis figure: %s\n", err);
     free(runs);
     return rc ? 1 : 0;

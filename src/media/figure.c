@@ -4,6 +4,7 @@
  * coverage from the glyph atlas of text.h, blended per pixel. */
 #include "figure.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -132,6 +133,67 @@ static double colorbar_width(const struct taxis_font *f, const struct block *b, 
  * labels and in the automatic caption alike. */
 static char panel_letter(int i) { return (char)(i < 26 ? 'a' + i : 'A' + (i - 26) % 26); }
 
+/* A panel's label: the letters above, or those --labels gave. */
+typedef char panel_label[8];
+
+/* One item of a --labels list into out (max labels at most): "a-d" or
+ * "A-D" (letters, in order), "1-4" (integers 0..9999, in order), or one
+ * label of up to 7 characters (no dash). Returns the labels written, -1
+ * when item is none of these, -2 when it names more than max. */
+static int label_item(const char *item, panel_label *out, int max)
+{
+    const char *dash = strchr(item, '-');
+    if (!dash) {
+        if (!item[0] || strlen(item) > 7) return -1;
+        if (max < 1) return -2;
+        snprintf(out[0], sizeof out[0], "%s", item);
+        return 1;
+    }
+    const char *b = dash + 1;
+    const size_t la = (size_t)(dash - item);
+    int n = 0;
+    if (la == 1 && strlen(b) == 1 && isalpha((unsigned char)item[0]) && isalpha((unsigned char)b[0]) &&
+        !!isupper((unsigned char)item[0]) == !!isupper((unsigned char)b[0]) && item[0] <= b[0]) {
+        for (char c = item[0]; c <= b[0] && n < max; c++, n++) snprintf(out[n], sizeof out[n], "%c", c);
+        return item[0] + n - 1 == b[0] ? n : -2;
+    }
+    char *e1, *e2;
+    const long lo = strtol(item, &e1, 10), hi = strtol(b, &e2, 10);
+    if (e1 != dash || *e2 || !isdigit((unsigned char)item[0]) || !isdigit((unsigned char)b[0]) || lo > hi ||
+        hi > 9999)
+        return -1;
+    for (long v = lo; v <= hi && n < max; v++, n++) snprintf(out[n], sizeof out[n], "%ld", v);
+    return lo + n - 1 == hi ? n : -2;
+}
+
+int taxis_figure_labels(const char *list, panel_label *out, int max, char *err, size_t errlen)
+{
+    char buf[512];
+    if (snprintf(buf, sizeof buf, "%s", list) >= (int)sizeof buf) {
+        snprintf(err, errlen, "--labels: the list is too long");
+        return -1;
+    }
+    int n = 0;
+    for (char *save = NULL, *item = strtok_r(buf, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
+        while (*item == ' ') item++;
+        const int k = label_item(item, out + n, max - n);
+        if (k == -2) {
+            snprintf(err, errlen, "--labels: more labels than panels (%d) by '%s'", max, item);
+            return -1;
+        }
+        if (k < 0) {
+            snprintf(err, errlen,
+                     "--labels: '%s' is not a label (up to 7 characters) or a range of letters or integers "
+                     "(a-d, 1-4)",
+                     item);
+            return -1;
+        }
+        n += k;
+    }
+    if (n == 0) snprintf(err, errlen, "--labels: no label in '%s'", list);
+    return n ? n : -1;
+}
+
 /* The blocks can share one grid: the same panel side, some panel at all. */
 static int check_blocks(const struct block *b, int nb, const char *path, int *maxn, char *err, size_t errlen)
 {
@@ -151,21 +213,74 @@ static int check_blocks(const struct block *b, int nb, const char *path, int *ma
     return 0;
 }
 
-/* The caption's lines, wrapped to width: the given text, or each block's
- * parameters after the letters of its panels. Returns the count. */
+/* Whether the parameter `item` (one of a params line's ", "-separated
+ * items) is in params. */
+static int has_param(const char *params, const char *item, size_t len)
+{
+    for (const char *p = params; *p;) {
+        const size_t l = strcspn(p, ",");
+        if (l == len && !strncmp(p, item, len)) return 1;
+        p += l;
+        while (*p == ',' || *p == ' ') p++;
+    }
+    return 0;
+}
+
+/* Into out, the items of block k's params that some other block lacks
+ * (common: 0), or that every block has (common: 1), ", "-separated. */
+static void params_part(const struct block *b, int nb, int k, int common, char *out, size_t len)
+{
+    size_t w = 0;
+    out[0] = 0;
+    for (const char *p = b[k].params; *p;) {
+        const size_t l = strcspn(p, ",");
+        int everywhere = 1;
+        for (int o = 0; o < nb; o++) everywhere &= has_param(b[o].params, p, l);
+        if (everywhere == common && w + l + 3 < len) {
+            w += (size_t)snprintf(out + w, len - w, "%s%.*s", w ? ", " : "", (int)l, p);
+        }
+        p += l;
+        while (*p == ',' || *p == ' ') p++;
+    }
+}
+
+/* The caption's lines, wrapped to width: the given text; or for one run
+ * its parameters; or for several, when their parameters differ, what
+ * differs after the labels of each run's panels ("(a)-(d): learning off;
+ * (1)-(4): learning on"), then what they share; else each run's
+ * parameters after its labels. Returns the count. */
 static int caption_lines(const struct taxis_font *f, const struct block *b, int nb, const char *caption,
-                         double width, char (*lines)[512], int max)
+                         panel_label *label, double width, char (*lines)[512], int max)
 {
     if (caption && caption[0]) return wrap(f, caption, width, lines, max);
-    int nl = 0, first = 0;
+    if (nb == 1) return wrap(f, b[0].params, width, lines, max);
+    int nl = 0, first = 0, differ = 0;
+    char buf[1400], part[512];
+    for (int k = 0; k < nb; k++) {
+        params_part(b, nb, k, 0, part, sizeof part);
+        differ |= part[0] != 0;
+    }
+    size_t w = 0;
     for (int k = 0; k < nb && nl < max; k++) {
-        char buf[700];
-        if (nb == 1) snprintf(buf, sizeof buf, "%s", b[k].params);
-        else
-            snprintf(buf, sizeof buf, "(%c)-(%c): %s", panel_letter(first), panel_letter(first + b[k].n - 1),
-                     b[k].params);
+        if (differ) params_part(b, nb, k, 0, part, sizeof part);
+        const char *what = differ ? part : b[k].params;
+        const int end = first + b[k].n - 1;
+        char labels[40];
+        snprintf(labels, sizeof labels, b[k].n > 1 ? "(%s)-(%s)" : "(%s)", label[first], label[end]);
+        if (differ)
+            w += (size_t)snprintf(buf + w, sizeof buf - w, "%s%s: %s", k ? "; " : "", labels,
+                                  part[0] ? what : "-");
+        else {
+            snprintf(buf, sizeof buf, "%s: %s", labels, what);
+            nl += wrap(f, buf, width, lines + nl, max - nl);
+        }
         first += b[k].n;
+        if (w >= sizeof buf - 1) break;
+    }
+    if (differ) {
         nl += wrap(f, buf, width, lines + nl, max - nl);
+        params_part(b, nb, 0, 1, part, sizeof part);
+        if (part[0] && nl < max) nl += wrap(f, part, width, lines + nl, max - nl);
     }
     return nl;
 }
@@ -182,7 +297,7 @@ struct layout {
  * it is shared; returns the y below the last row (or -1 in *rc on a text
  * that could not be drawn). */
 static int draw_blocks(struct taxis_canvas *c, const struct taxis_font *f, const struct block *b, int nb,
-                       const struct layout *L, int *rc)
+                       panel_label *labels, const struct layout *L, int *rc)
 {
     const int S = L->S, lh = taxis_font_line_height(f);
     int y = L->top, label = 0;
@@ -196,7 +311,7 @@ static int draw_blocks(struct taxis_canvas *c, const struct taxis_font *f, const
                        (size_t)S * 3);
             taxis_canvas_frame(c, px, py, S, S, TAXIS_INK);
             char buf[128];
-            snprintf(buf, sizeof buf, "(%c)  step %ld, t = %.4g", panel_letter(label++), p->step, p->time);
+            snprintf(buf, sizeof buf, "(%s)  step %ld, t = %.4g", labels[label++], p->step, p->time);
             *rc |= taxis_canvas_text(c, f, buf, px + S / 2.0, py + S + 0.3 * lh + taxis_font_ascent(f), 1, 0,
                                      TAXIS_INK);
         }
@@ -213,16 +328,37 @@ static int draw_blocks(struct taxis_canvas *c, const struct taxis_font *f, const
 /* Lay out blocks (one after the other, each on its own rows) and write the
  * PNG. The colorbar is shared when every block has the same one, else each
  * block gets its own at the right of its rows. */
-static int compose(const struct block *b, int nb, int columns, const char *caption, const char *font_path,
-                   const char *path, char *err, size_t errlen)
+static int compose(const struct block *b, int nb, int columns, const char *caption, const char *label_list,
+                   const char *font_path, const char *path, char *err, size_t errlen)
 {
     struct layout L = { .S = b[0].side };
     int maxn;
     if (check_blocks(b, nb, path, &maxn, err, errlen)) return -1;
+    int npanels = 0;
+    for (int k = 0; k < nb; k++) npanels += b[k].n;
+    panel_label *labels = calloc((size_t)npanels, sizeof *labels);
+    if (!labels) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    if (label_list && label_list[0]) {
+        const int n = taxis_figure_labels(label_list, labels, npanels, err, errlen);
+        if (n >= 0 && n != npanels)
+            snprintf(err, errlen, "--labels names %d panels, the runs have %d", n, npanels);
+        if (n != npanels) {
+            free(labels);
+            return -1;
+        }
+    } else {
+        for (int i = 0; i < npanels; i++) snprintf(labels[i], sizeof labels[i], "%c", panel_letter(i));
+    }
     L.cols = columns > 0 ? columns : nb == 1 ? auto_columns(b[0].n) : maxn;
     L.fs = fmin(22.0, fmax(12.0, round(L.S / 18.0)));
     struct taxis_font *f = taxis_font_load(font_path, (int)L.fs, err, errlen);
-    if (!f) return -1;
+    if (!f) {
+        free(labels);
+        return -1;
+    }
     int lh = taxis_font_line_height(f);
     L.margin = (int)L.fs, L.gap = (int)lround(0.8 * L.fs), L.lab = (int)lround(1.5 * lh);
     L.shared = 1;
@@ -241,21 +377,24 @@ static int compose(const struct block *b, int nb, int columns, const char *capti
     L.top = L.margin + (any_heat ? lh : 0);
     char(*lines)[512] = calloc(64, sizeof *lines);
     if (!lines) {
+        free(labels);
         taxis_font_free(f);
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    int nl = caption_lines(f, b, nb, caption, L.W - 2.0 * L.margin, lines, 64);
+    int nl = caption_lines(f, b, nb, caption, labels, L.W - 2.0 * L.margin, lines, 64);
     for (int k = 0; k < nb; k++) L.body += ((b[k].n + L.cols - 1) / L.cols) * (L.S + L.lab);
     L.H = L.top + L.body + (int)lround(0.4 * L.fs) + nl * lh + L.margin;
     struct taxis_canvas c;
     if (taxis_canvas_init(&c, L.W, L.H)) {
+        free(labels);
         free(lines);
         taxis_font_free(f);
         snprintf(err, errlen, "out of memory for a %dx%d figure", L.W, L.H);
         return -1;
     }
-    int rc = 0, y = draw_blocks(&c, f, b, nb, &L, &rc);
+    int rc = 0, y = draw_blocks(&c, f, b, nb, labels, &L, &rc);
+    free(labels);
     int cy = y + (int)lround(0.4 * L.fs) + taxis_font_ascent(f);
     for (int i = 0; i < nl; i++)
         rc |= taxis_canvas_text(&c, f, lines[i], L.margin, cy + (double)i * lh, 0, 0, TAXIS_INK);
@@ -349,7 +488,10 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
              s->scheme == TAXIS_SCHEME_PDE       ? "pde"
              : s->deposit == TAXIS_DEPOSIT_PATCH ? "netlogo (patch deposit)"
                                                  : "netlogo",
-             s->patches, s->dt, s->detection ? "on" : "off");
+             s->patches, s->dt,
+             !s->detection ? "off"
+             : s->learning ? "on, learning on"
+                           : "on, learning off");
 }
 
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
@@ -453,7 +595,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         if (taxis_png_write_rgb(ppath, p->rgb, f->side, f->side, 6, err, errlen)) goto end;
     }
     if (write_panels_txt(b, pdir, err, errlen)) goto end;
-    rc = compose(b, 1, s->montage_columns, s->caption, s->font, path, err, errlen);
+    rc = compose(b, 1, s->montage_columns, s->caption, NULL, s->font, path, err, errlen);
 end:
     taxis_renderer_free(r);
     block_free(b);
@@ -530,7 +672,7 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
 }
 
 int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns, const char *caption,
-                         int columns, const char *font, char *err, size_t errlen)
+                         const char *labels, int columns, const char *font, char *err, size_t errlen)
 {
     struct block *b = calloc((size_t)nruns, sizeof *b);
     if (!b) {
@@ -539,7 +681,7 @@ int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int n
     }
     int rc = 0;
     for (int k = 0; k < nruns && !rc; k++) rc = block_load(&b[k], run_dirs[k], err, errlen);
-    if (!rc) rc = compose(b, nruns, columns, caption, font, out_png, err, errlen);
+    if (!rc) rc = compose(b, nruns, columns, caption, labels, font, out_png, err, errlen);
     for (int k = 0; k < nruns; k++) block_free(&b[k]);
     free(b);
     return rc;

@@ -30,13 +30,20 @@ struct taxis_snapshot *const *taxis_figure_snapshots(const struct taxis_figure *
  * montage PNG to path. Returns 0 or -1 with err. */
 int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size_t errlen);
 
+/* A --labels list ("a-d,1-4": comma-separated labels of up to 7
+ * characters, or ranges of letters or of integers) expanded into at most
+ * max labels; their count, or -1 with err. */
+int taxis_figure_labels(const char *list, char (*out)[8], int max, char *err, size_t errlen);
+
 /* `taxis figure`: one montage from the saved panels of several runs, one
  * block of rows per run (the paper's Fig. 3: one row per Da). caption NULL
- * or "": one line of key parameters per run; columns 0: automatic (all of a
- * run's panels in one row). font NULL or "": DejaVu Sans. Returns 0 or -1
- * with err. */
+ * or "": the key parameters (with several runs, what differs between them
+ * after each run's labels, then what they share); labels NULL or "": a, b,
+ * c, ..., else a --labels list naming every panel in order ("a-d,1-4");
+ * columns 0: automatic (all of a run's panels in one row). font NULL or
+ * "": DejaVu Sans. Returns 0 or -1 with err. */
 int taxis_figure_compose(const char *out_png, const char *const *run_dirs, int nruns, const char *caption,
-                         int columns, const char *font, char *err, size_t errlen);
+                         const char *labels, int columns, const char *font, char *err, size_t errlen);
 
 /* Plots of a run's series.csv into dir: structures.png (structures vs step)
  * and active.png (active / N vs step, N from dir/scene.resolved.yaml). */
