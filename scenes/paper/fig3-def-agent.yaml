@@ -25,6 +25,7 @@ time:
 render:
   every: 5
   scale: log
+  range: [1e-4, 1000]   # fixed, so that one colorbar serves a figure of several runs
   layers: [signal, particles, overlays]
   particle_color: single
 output:

@@ -27,6 +27,7 @@ time:
 render:
   every: 5
   scale: log
+  range: [1e-5, 20]   # fixed, so that one colorbar serves a figure of several runs
   layers: [signal, particles, overlays]
   particle_color: single
 output:

@@ -35,7 +35,8 @@ time:
 render:
   every: 5
   scale: log
-  layers: [signal, links, particles, overlays]
+  range: [1e-4, 1000]   # fixed, so that one colorbar serves a figure of several runs
+  layers: [signal, structures, links, particles, overlays]
   particle_color: structure
 output:
   dump_every: 50
