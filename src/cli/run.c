@@ -833,6 +833,15 @@ int taxis_info(const struct taxis_run_args *a)
     } else {
         printf("# detection off (theta would be %.6g)\n", taxis_scene_theta(&s, 0));
     }
+    char when[96];
+    if (s.groups_every > 0)
+        snprintf(when, sizeof when, "every %ld steps%s", s.groups_every,
+                 s.dump_every > 0 ? " and at the dumps" : "");
+    else snprintf(when, sizeof when, "%s", s.dump_every > 0 ? "at the dumps" : "never (no dumps)");
+    printf("# density groups                   friends-of-friends, linking length %.6g (%g of 2a), >= %d "
+           "agents, "
+           "%s\n",
+           s.groups_link * 2 * s.half_width, s.groups_link, s.groups_min, when);
     long frames = s.render ? s.steps / s.every + 1 : 0;
     printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width, s.height,
            s.every);
