@@ -599,6 +599,45 @@ static void test_stray(enum taxis_pairs pairs)
  * their sums stay far below theta = 6 and only A is a structure; with the
  * zone maximum each agent is measured against its own zone, S_ij ~ 1 in
  * both blobs, and both are structures, exactly the blobs' agents. */
+/* The edges of the reading: an agent alone (an empty zone) is its own
+ * maximum, its input 0, no link; rho = 0 with similar pairs leaves only
+ * pairs of equal densities to link (theta is 0 then, so any agent with a
+ * positive input is active). */
+static void test_reading_edges(void)
+{
+    struct world w;
+    struct taxis_scene s;
+    world_init(&w, 1, 20);
+    w.h_min = 0.05;
+    scene_for(&s, 1, 0);
+    s.similarity = TAXIS_SIMILARITY_ZONE;
+    s.pairs = TAXIS_PAIRS_SIMILAR;
+    struct taxis_detect *d = create(&s, 1);
+    for (long step = 0; step < 3; step++) update(d, &w, step);
+    CHECKF(taxis_detect_input(d, 0) == 0 && !taxis_detect_states(d)[0] && taxis_detect_link_count(d) == 0,
+           "an agent alone: input %g, state %d, %zu links", taxis_detect_input(d, 0),
+           taxis_detect_states(d)[0], taxis_detect_link_count(d));
+    taxis_detect_free(d);
+    world_free(&w);
+
+    two_blobs(&w, 0);
+    scene_for(&s, 0, 0);
+    s.rho = 0;
+    s.pairs = TAXIS_PAIRS_SIMILAR;
+    d = create(&s, w.n);
+    for (long step = 0; step < 3; step++) update(d, &w, step);
+    struct linkset l = { 0 };
+    linkset_take(&l, d);
+    int unequal = 0, nan = 0;
+    for (size_t k = 0; k < l.n; k++) unequal += w.u[l.i[k]] != w.u[l.j[k]];
+    for (size_t i = 0; i < w.n; i++) nan += !isfinite(taxis_detect_input(d, i));
+    CHECKF(unequal == 0 && nan == 0, "rho = 0: %d links of unequal densities, %d inputs not finite", unequal,
+           nan);
+    linkset_free(&l);
+    taxis_detect_free(d);
+    world_free(&w);
+}
+
 static void test_zone_maximum(enum taxis_similarity similarity)
 {
     struct world w;
@@ -865,6 +904,7 @@ int main(void)
     test_stray(TAXIS_PAIRS_SIMILAR);
     test_zone_maximum(TAXIS_SIMILARITY_GLOBAL);
     test_zone_maximum(TAXIS_SIMILARITY_ZONE);
+    test_reading_edges();
     test_static_weight();
     test_move_apart();
     test_early_late();
