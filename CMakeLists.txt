@@ -12,8 +12,11 @@ option(TAXIS_FUZZ_COVERAGE "With TAXIS_FUZZ: clang's source coverage too, for to
 option(BUILD_TESTING "Build the tests and benchmarks" ON)
 
 include(GNUInstallDirs)
-# libtaxis.so.0: the ABI number, raised when a public function changes
-set(TAXIS_SOVERSION 0)
+# libtaxis.so.1: the ABI number, raised when a public function changes
+# (1: the scene opaque, set and read by key); the library's file is
+# libtaxis.so.ABI.REVISION.FIX
+set(TAXIS_SOVERSION 1)
+set(TAXIS_LIB_VERSION 1.0.0)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -34,6 +37,9 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L)
 # of its own functions), so the library's code is the command's code.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-fno-semantic-interposition)
+# Only the functions marked TAXIS_API (include/taxis/status.h) are seen
+# outside libtaxis.so; every other symbol of its objects stays inside.
+set(CMAKE_C_VISIBILITY_PRESET hidden)
 
 if(TAXIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -71,7 +77,7 @@ set(TAXIS_CORE_SOURCES
   src/core/groups.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c)
+  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -100,12 +106,19 @@ function(taxis_part name)
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   add_library(${name} STATIC)
   target_link_libraries(${name} PUBLIC ${name}_obj)
+  # the static parts are the library's insides: who links them (the
+  # command, the tests, the benches) reads its private headers too
+  target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   set_property(GLOBAL APPEND PROPERTY TAXIS_PARTS ${name}_obj)
 endfunction()
 
+# safe opens of a run folder's files, for the core, the image and the
+# video parts alike (src/core/safefile.h)
+taxis_part(taxis_safefile src/core/safefile.c)
 taxis_part(taxis_core ${TAXIS_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
 target_include_directories(taxis_core_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
+target_link_libraries(taxis_core PUBLIC taxis_safefile)
 set(TAXIS_PC_REQUIRES "yaml-0.1 zlib")
 
 enable_testing()
@@ -116,10 +129,13 @@ if(NOT TAXIS_CORE_ONLY)
   pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
   pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+  # cairo draws the command's figures as PDF and SVG (src/media/figdraw.c).
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf cairo-png)
 
   # --- image: PNG I/O and comparison (libpng only) -----------------------
   taxis_part(taxis_image src/media/image.c)
   target_link_libraries(taxis_image_obj PUBLIC PkgConfig::PNG m)
+  target_link_libraries(taxis_image PUBLIC taxis_safefile)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
   # The shaders are compiled into the library (cmake/embed_shaders.cmake):
@@ -156,15 +172,16 @@ if(NOT TAXIS_CORE_ONLY)
   # --- video: in-process H.264 ------------------------------------------
   taxis_part(taxis_video src/media/video.c)
   target_link_libraries(taxis_video_obj PUBLIC PkgConfig::AV)
+  target_link_libraries(taxis_video PUBLIC taxis_safefile)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-    src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
+    src/cli/rundir.c src/media/figure.c src/media/figdraw.c src/media/canvas.c src/cli/progress.c
     src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video PkgConfig::CAIRO)
   # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
   # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
   if(NOT TAXIS_MPI STREQUAL "OFF")

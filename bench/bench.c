@@ -32,8 +32,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "taxis/detect.h"
-#include "taxis/scene.h"
+#include "core/detect_internal.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/neighbours.h"
 #include "core/sim_internal.h"

@@ -1,7 +1,7 @@
 # install.cmake: libtaxis as a library others link, and what
 # `cmake --install` puts under the prefix (GNUInstallDirs):
 #   bin/taxis                            the command
-#   lib/libtaxis.so.0.1.0, .so.0, .so    the library (SONAME libtaxis.so.0;
+#   lib/libtaxis.so.1.0.0, .so.1, .so    the library (SONAME libtaxis.so.1;
 #                                        lib/x86_64-linux-gnu for the prefix /usr)
 #   lib/libtaxis.a                       the same objects, static
 #   include/taxis/*.h                    the public headers (libtaxis.so
@@ -10,7 +10,16 @@
 #   lib/cmake/taxis/                     find_package(taxis): taxis::taxis
 #   share/man/man1/taxis.1               the manual (from the --help texts)
 #   share/bash-completion/completions/taxis
-#   share/doc/taxis/                     README, LICENSE, docs/*.md
+#   share/doc/taxis/                     README, LICENSE, docs/*.md,
+#                                        bench/HISTORY.md, and links to the
+#                                        scenes and examples below, so that
+#                                        the docs' relative links resolve
+#   share/taxis/scenes/, examples/       the scenes (default.yaml, the
+#                                        paper's) and the example programs
+# An installed taxis finds its libraries by RPATH $ORIGIN/../lib, and
+# taxis.pc's Libs carry -Wl,-rpath to its libdir, so neither the command
+# nor a program built with pkg-config needs LD_LIBRARY_PATH in any prefix
+# (except /usr, where the loader looks anyway).
 # and the .deb: cpack -G DEB in a build folder configured with
 # -DCMAKE_INSTALL_PREFIX=/usr (or its `package` target).
 #
@@ -33,32 +42,11 @@ foreach(lib taxis_shared taxis_static)
   set_target_properties(${lib} PROPERTIES OUTPUT_NAME taxis)
 endforeach()
 set_target_properties(taxis_shared PROPERTIES EXPORT_NAME taxis
-  VERSION ${PROJECT_VERSION} SOVERSION ${TAXIS_SOVERSION})
-# libtaxis.so exports the public API only: the functions the installed
-# headers declare, listed at configure time in a linker version script;
-# the library's own functions (neighbour search, patch grid, tuned loops,
-# GL context) stay local to it. (The command and the tests link the static
-# parts, which keep every symbol.)
-file(GLOB _taxis_public_headers ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h)
-set(_taxis_api "")
-foreach(h ${_taxis_public_headers})
-  file(READ ${h} _text)
-  string(REGEX MATCHALL "taxis_[a-z0-9_]+[ \t]*[(]" _calls "${_text}")
-  foreach(c ${_calls})
-    string(REGEX REPLACE "[ \t]*[(]$" "" c "${c}")
-    list(APPEND _taxis_api ${c})
-  endforeach()
-endforeach()
-list(REMOVE_DUPLICATES _taxis_api)
-list(SORT _taxis_api)
-list(JOIN _taxis_api ";\n    " _taxis_api)
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/libtaxis.map
-  CONTENT "/* the public API of libtaxis.so (cmake/install.cmake) */\n{\n  global:\n    ${_taxis_api};\n  local: *;\n};\n")
-target_link_options(taxis_shared PRIVATE
-  "LINKER:--version-script=${CMAKE_CURRENT_BINARY_DIR}/generated/libtaxis.map")
-set_property(TARGET taxis_shared APPEND PROPERTY LINK_DEPENDS
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/libtaxis.map)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_taxis_public_headers})
+  VERSION ${TAXIS_LIB_VERSION} SOVERSION ${TAXIS_SOVERSION})
+# libtaxis.so exports the public API only: the functions marked TAXIS_API
+# in include/taxis/ (the objects are compiled with hidden visibility,
+# CMakeLists.txt); the library's own functions stay local to it. (The
+# command and the tests link the static parts, which keep every symbol.)
 # the build tree's alias, spelt as an installed package's
 add_library(taxis::taxis ALIAS taxis_shared)
 
@@ -72,8 +60,27 @@ install(TARGETS taxis_static ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET taxis)
   install(TARGETS taxis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
-install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  FILES_MATCHING PATTERN "*.h")
+# RPATH of the installed programs: their own prefix's library folder,
+# wherever the prefix is moved (a system prefix needs none).
+if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  file(RELATIVE_PATH _taxis_bin_to_lib "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}")
+  foreach(t taxis taxis_shared)
+    if(TARGET ${t})
+      set_target_properties(${t} PROPERTIES INSTALL_RPATH "$ORIGIN/${_taxis_bin_to_lib}")
+    endif()
+  endforeach()
+  set(TAXIS_PC_RPATH " -Wl,-rpath,\${libdir}")
+else()
+  set(TAXIS_PC_RPATH "")
+endif()
+if(TAXIS_CORE_ONLY)
+  # no renderer in the library: no header that declares it
+  install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h" PATTERN "render.h" EXCLUDE)
+else()
+  install(DIRECTORY include/taxis DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    FILES_MATCHING PATTERN "*.h")
+endif()
 
 # CMake package: taxisTargets.cmake (taxis::taxis), taxisConfig.cmake,
 # taxisConfigVersion.cmake. Relocatable: the paths are relative to the
@@ -95,8 +102,22 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/taxis.pc DESTINATION ${CMAKE_INSTALL_L
 
 install(FILES tools/taxis.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
   RENAME taxis)
-install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md CONVENTIONS.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES bench/HISTORY.md DESTINATION ${CMAKE_INSTALL_DOCDIR}/bench)
+# The scenes to start from and the examples to build, and the doc folder's
+# links to them (README.md links scenes/paper/README.md, examples/embed.c).
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/taxis/scenes)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/taxis/examples)
+file(RELATIVE_PATH _taxis_doc_to_data "/${CMAKE_INSTALL_DOCDIR}" "/${CMAKE_INSTALL_DATADIR}/taxis")
+foreach(d scenes examples)
+  install(CODE "file(CREATE_LINK \"${_taxis_doc_to_data}/${d}\"
+    \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/${d}\" SYMBOLIC)")
+endforeach()
+# (and back: scenes/paper/README.md links ../../docs/MODEL.md)
+file(RELATIVE_PATH _taxis_data_to_doc "/${CMAKE_INSTALL_DATADIR}/taxis" "/${CMAKE_INSTALL_DOCDIR}/docs")
+install(CODE "file(CREATE_LINK \"${_taxis_data_to_doc}\"
+  \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/taxis/docs\" SYMBOLIC)")
 
 # The man page, when the command is built: generated from the same help
 # texts as `taxis COMMAND --help` (src/cli/help.c) by taxis_manpage.

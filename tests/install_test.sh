@@ -18,6 +18,12 @@
 #               names the libraries taxis links; unpacked, its taxis.pc
 #               builds examples/embed.c against its library, which runs; and
 #               cpack refuses BUILD when it was configured for another prefix
+#   prefix      cmake --install BUILD into a prefix whose path has a space:
+#               it ships share/taxis/scenes/default.yaml and the examples;
+#               the installed docs' relative links all resolve; the
+#               installed taxis runs the installed default scene, and
+#               examples/embed.c built with the installed taxis.pc runs,
+#               both without LD_LIBRARY_PATH (RPATH)
 set -u
 case_=${1:?case}; src=$(cd "${2:?src}" && pwd); build=$(cd "${3:?build}" && pwd); taxis=${4:-}
 fail=0
@@ -25,21 +31,20 @@ check() { if eval "$1"; then echo "ok: $2"; else echo "FAIL: $2"; fail=1; fi; }
 work=$build/install-test
 mkdir -p "$work"
 # The public API, exactly: every other header is the library's own (src/).
-public_headers="checkpoint.h detect.h image.h kernel.h output.h render.h render_options.h scene.h sim.h snapshot.h
-  taxis.h video.h vtk.h"
+public_headers="checkpoint.h detect.h render.h scene.h sim.h status.h taxis.h"
 public_headers=$(echo $public_headers)
 
 expect_layout() { # PREFIX LIBDIR: the installed files
   local p=$1 l=$2
-  for f in bin/taxis "$l"/libtaxis.so.0.1.0 "$l"/libtaxis.a "$l"/pkgconfig/taxis.pc \
+  for f in bin/taxis "$l"/libtaxis.so.1.0.0 "$l"/libtaxis.a "$l"/pkgconfig/taxis.pc \
            "$l"/cmake/taxis/taxisConfig.cmake "$l"/cmake/taxis/taxisConfigVersion.cmake \
            "$l"/cmake/taxis/taxisTargets.cmake include/taxis/sim.h include/taxis/scene.h \
            include/taxis/detect.h share/man/man1/taxis.1 share/bash-completion/completions/taxis \
            share/doc/taxis/LICENSE share/doc/taxis/docs/MODEL.md; do
     check "[ -f '$p/$f' ]" "installed $f"
   done
-  check "[ \"\$(readlink '$p/$l/libtaxis.so')\" = libtaxis.so.0 ]" "libtaxis.so -> libtaxis.so.0"
-  check "[ \"\$(readlink '$p/$l/libtaxis.so.0')\" = libtaxis.so.0.1.0 ]" "libtaxis.so.0 -> libtaxis.so.0.1.0"
+  check "[ \"\$(readlink '$p/$l/libtaxis.so')\" = libtaxis.so.1 ]" "libtaxis.so -> libtaxis.so.1"
+  check "[ \"\$(readlink '$p/$l/libtaxis.so.1')\" = libtaxis.so.1.0.0 ]" "libtaxis.so.1 -> libtaxis.so.1.0.0"
 }
 
 case $case_ in
@@ -48,14 +53,14 @@ layout)
   rm -rf "$p"
   cmake --install "$build" --prefix "$p" > "$work/install.log" || { echo "FAIL: cmake --install"; exit 1; }
   expect_layout "$p" lib
-  check "readelf -d '$p/lib/libtaxis.so.0.1.0' | grep -q 'SONAME.*\[libtaxis.so.0\]'" "SONAME libtaxis.so.0"
-  for sym in taxis_sim_create taxis_sim_step taxis_scene_load taxis_detect_structure_count; do
-    check "nm -D --defined-only '$p/lib/libtaxis.so.0.1.0' | grep -qw $sym" "libtaxis.so exports $sym"
+  check "readelf -d '$p/lib/libtaxis.so.1.0.0' | grep -q 'SONAME.*\[libtaxis.so.1\]'" "SONAME libtaxis.so.1"
+  for sym in taxis_sim_create taxis_sim_step taxis_scene_create taxis_scene_set taxis_detect_structure_count; do
+    check "nm -D --defined-only '$p/lib/libtaxis.so.1.0.0' | grep -qw $sym" "libtaxis.so exports $sym"
     check "nm --defined-only '$p/lib/libtaxis.a' 2>/dev/null | grep -qw $sym" "libtaxis.a defines $sym"
   done
   # the library exports the functions the installed headers declare, and
   # nothing else (the library's own functions stay local to it)
-  nm -D --defined-only "$p/lib/libtaxis.so.0.1.0" | awk '$2 ~ /^[TtDdBbRrWVi]$/ {print $3}' \
+  nm -D --defined-only "$p/lib/libtaxis.so.1.0.0" | awk '$2 ~ /^[TtDdBbRrWVi]$/ {print $3}' \
     | sed 's/@.*//' | LC_ALL=C sort -u > "$work/exported.txt"
   cat "$p"/include/taxis/*.h | grep -oE '\btaxis_[a-z0-9_]+ *[(]' | tr -d ' (' | LC_ALL=C sort -u \
     > "$work/declared.txt"
@@ -63,7 +68,7 @@ layout)
   lack=$(LC_ALL=C comm -13 "$work/exported.txt" "$work/declared.txt" | tr '\n' ' ')
   check "[ -s '$work/declared.txt' ] && [ -z '$extra' ]" "libtaxis.so exports nothing the headers do not declare ($extra)"
   check "[ -z '$lack' ]" "libtaxis.so exports every function the headers declare ($lack)"
-  check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --libs taxis | grep -q -- '-L$p/lib/pkgconfig/../../lib -ltaxis'" "pkg-config --libs taxis"
+  check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --libs taxis | grep -q -- '-L$p/lib/pkgconfig/../../lib -Wl,-rpath,$p/lib/pkgconfig/../../lib -ltaxis'" "pkg-config --libs taxis"
   check "PKG_CONFIG_PATH='$p/lib/pkgconfig' pkg-config --modversion taxis | grep -qx 0.1.0" "pkg-config --modversion taxis"
   check "grep -q 'taxis::taxis' '$p/lib/cmake/taxis/taxisTargets.cmake'" "CMake package defines taxis::taxis"
   check "! grep -rq '$src' '$p/lib/pkgconfig' '$p/lib/cmake'" "no source path in the package files"
@@ -115,7 +120,7 @@ deb)
   ma=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
   L=./usr/lib/$ma
   dpkg-deb -c "$deb" > "$work/deb-contents.txt"
-  for f in ./usr/bin/taxis $L/libtaxis.so.0.1.0 $L/libtaxis.so.0 $L/libtaxis.so $L/libtaxis.a \
+  for f in ./usr/bin/taxis $L/libtaxis.so.1.0.0 $L/libtaxis.so.1 $L/libtaxis.so $L/libtaxis.a \
            $L/pkgconfig/taxis.pc $L/cmake/taxis/taxisConfig.cmake $L/cmake/taxis/taxisTargets.cmake \
            ./usr/include/taxis/sim.h ./usr/share/man/man1/taxis.1 \
            ./usr/share/bash-completion/completions/taxis ./usr/share/doc/taxis/LICENSE; do
@@ -144,8 +149,8 @@ deb)
     LD_LIBRARY_PATH=$root/usr/lib/$ma "$work/deb/embed" "$src/tests/golden/links.yaml" > "$work/deb/embed.txt"
     check "[ $? -eq 0 ] && grep -Eq '^60 steps, [1-9][0-9]* structures' '$work/deb/embed.txt'" \
       "the example built with the packaged taxis.pc runs on the packaged library"
-    check "LD_LIBRARY_PATH='$root/usr/lib/$ma' ldd '$work/deb/embed' | grep -q '$root/usr/lib/$ma/libtaxis.so.0'" \
-      "it loads libtaxis.so.0 from the package's /usr/lib/$ma"
+    check "LD_LIBRARY_PATH='$root/usr/lib/$ma' ldd '$work/deb/embed' | grep -q '$root/usr/lib/$ma/libtaxis.so.1'" \
+      "it loads libtaxis.so.1 from the package's /usr/lib/$ma"
   else
     check false "the example builds with the packaged taxis.pc"
   fi
@@ -159,6 +164,36 @@ deb)
       "cpack refuses the build tree configured for $bprefix"
     check "! ls '$build'/taxis_*.deb > /dev/null 2>&1" "and makes no .deb there"
   fi
+  ;;
+prefix)
+  p="$work/a prefix/with space"
+  rm -rf "$work/a prefix"
+  cmake --install "$build" --prefix "$p" > "$work/install-prefix.log" || { echo "FAIL: cmake --install"; exit 1; }
+  for f in share/taxis/scenes/default.yaml share/taxis/scenes/paper/fig3-def.yaml \
+           share/taxis/examples/embed.c share/taxis/examples/CMakeLists.txt; do
+    check "[ -f \"\$p/$f\" ]" "installed $f"
+  done
+  d="$p/share/doc/taxis"
+  n=0
+  for md in "$d"/README.md "$d"/docs/*.md "$d"/scenes/paper/README.md "$d"/bench/HISTORY.md; do
+    check "[ -f \"$md\" ]" "installed doc ${md#$d/}"
+    for l in $(grep -o '\](\([^)#]*\)' "$md" | sed 's/^](//' | grep -v '^[a-z]*:' || true); do
+      n=$((n + 1))
+      [ -e "$(dirname "$md")/$l" ] || { echo "FAIL: installed ${md#$d/} links to $l, which is not installed"; fail=1; }
+    done
+  done
+  check "[ $n -gt 20 ]" "the installed docs' $n relative links checked"
+  (cd "$work" && rm -rf prun && env -u LD_LIBRARY_PATH "$p/bin/taxis" run "$p/share/taxis/scenes/default.yaml" \
+     --set time.steps=6 --set figure.steps=0,6 --set video.enabled=false --out prun --quiet)
+  check "[ \$? -eq 0 ] && [ -s '$work/prun/figure.png' ]" "the installed taxis runs the installed default scene without LD_LIBRARY_PATH"
+  rm -f "$work/embed-prefix"
+  # (eval: pkg-config escapes the space of the prefix with a backslash)
+  eval cc -std=c11 '"$p/share/taxis/examples/embed.c"' \
+    "$(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs taxis)" -o '"$work/embed-prefix"'
+  check "[ -x '$work/embed-prefix' ]" "examples/embed.c builds with the installed taxis.pc"
+  check "readelf -d '$work/embed-prefix' | grep -qF 'with space/lib'" "the program's RUNPATH names the prefix's lib"
+  out=$(env -u LD_LIBRARY_PATH "$work/embed-prefix" "$p/share/taxis/scenes/default.yaml" 2>&1)
+  check "[ \$? -eq 0 ] && echo \"\$out\" | grep -q structures" "the program runs without LD_LIBRARY_PATH ($out)"
   ;;
 *) echo "unknown case $case_"; exit 2 ;;
 esac

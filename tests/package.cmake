@@ -15,6 +15,9 @@ if(TARGET taxis)
   # builds: its .deb is the one install_deb checks)
   set_tests_properties(install_standalone PROPERTIES LABELS install TIMEOUT 900
     ENVIRONMENT "TAXIS_GL_BACKEND=" FIXTURES_SETUP taxis_deb)
+  add_test(NAME install_prefix COMMAND bash ${_inst} prefix ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(install_prefix PROPERTIES LABELS install TIMEOUT 600
+    RESOURCE_LOCK taxis_build_install)
   add_test(NAME install_deb COMMAND bash ${_inst} deb ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(install_deb PROPERTIES LABELS install TIMEOUT 600
     FIXTURES_REQUIRED taxis_deb RESOURCE_LOCK taxis_build_install)
@@ -49,3 +52,16 @@ if(TARGET taxis)
   set_tests_properties(embed_pkgconfig embed_cmake PROPERTIES LABELS install TIMEOUT 300
     FIXTURES_REQUIRED taxis_installed)
 endif()
+
+# libtaxis.so exports its public API only (label install): at most 70
+# symbols, all taxis_, exactly the TAXIS_API functions of include/taxis/.
+add_test(NAME exports COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/exports_check.sh $<TARGET_FILE:taxis_shared>
+  ${CMAKE_SOURCE_DIR})
+set_tests_properties(exports PROPERTIES LABELS install)
+
+# examples/behaviour.c: a rule of one's own through taxis_sim_add_velocity.
+add_executable(behaviour examples/behaviour.c)
+target_link_libraries(behaviour PRIVATE taxis::taxis m)
+add_test(NAME behaviour_example COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/behaviour_example_test.sh
+  ${CMAKE_SOURCE_DIR} $<TARGET_FILE:behaviour>)
+set_tests_properties(behaviour_example PROPERTIES LABELS install TIMEOUT 300)

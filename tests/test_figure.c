@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include "media/figure.h"
-#include "taxis/image.h"
-#include "taxis/output.h"
-#include "taxis/render.h"
+#include "media/image.h"
+#include "core/output.h"
+#include "render/renderer.h"
 #include "check.h"
 
 static void write_file(const char *path, const char *text)
@@ -86,7 +86,8 @@ static void test_compose(const char *dir)
     const char *runs[2] = { path, path };
     char out[1200];
     snprintf(out, sizeof out, "%s/fig.png", dir);
-    CHECKF(taxis_figure_compose(out, runs, 2, NULL, NULL, 0, NULL, err, sizeof err) == 0, "compose: %s", err);
+    CHECKF(taxis_figure_compose(out, runs, 2, NULL, NULL, 0, NULL, 0, err, sizeof err) == 0, "compose: %s",
+           err);
     struct taxis_image im = { 0 };
     CHECKF(taxis_png_read(out, &im, err, sizeof err) == 0, "%s", err);
     if (im.rgb) {
@@ -116,9 +117,9 @@ static void test_compose(const char *dir)
     }
     char out2[1200];
     snprintf(out2, sizeof out2, "%s/fig2.png", dir);
-    CHECKF(taxis_figure_compose(out, many, 14, NULL, NULL, 0, NULL, err, sizeof err) == 0, "compose 28: %s",
-           err);
-    CHECKF(taxis_figure_compose(out2, many, 14, caption, NULL, 0, NULL, err, sizeof err) == 0,
+    CHECKF(taxis_figure_compose(out, many, 14, NULL, NULL, 0, NULL, 0, err, sizeof err) == 0,
+           "compose 28: %s", err);
+    CHECKF(taxis_figure_compose(out2, many, 14, caption, NULL, 0, NULL, 0, err, sizeof err) == 0,
            "compose 28: %s", err);
     struct taxis_image auto_cap = { 0 }, given = { 0 };
     CHECKF(taxis_png_read(out, &auto_cap, err, sizeof err) == 0 &&
@@ -145,10 +146,10 @@ static void test_compose(const char *dir)
                       "panel 20 0.02 2 000020.png\n");
     snprintf(path2, sizeof path2, "%s/run2", dir);
     const char *rows[2] = { path, path2 };
-    CHECKF(taxis_figure_compose(out, rows, 2, NULL, "a-b,1-2", 0, NULL, err, sizeof err) == 0, "labels: %s",
-           err);
+    CHECKF(taxis_figure_compose(out, rows, 2, NULL, "a-b,1-2", 0, NULL, 0, err, sizeof err) == 0,
+           "labels: %s", err);
     CHECKF(taxis_figure_compose(out2, rows, 2, "(a)-(b): test; (1)-(2): learning on\nN = 10", "a-b,1-2", 0,
-                                NULL, err, sizeof err) == 0,
+                                NULL, 0, err, sizeof err) == 0,
            "labels: %s", err);
     CHECKF(taxis_png_read(out, &auto_cap, err, sizeof err) == 0 &&
                taxis_png_read(out2, &given, err, sizeof err) == 0,
@@ -158,12 +159,12 @@ static void test_compose(const char *dir)
            "the caption of runs that differ is not 'what differs; what they share'");
     taxis_image_free(&auto_cap);
     taxis_image_free(&given);
-    CHECKF(taxis_figure_compose(out, rows, 2, NULL, "a-c", 0, NULL, err, sizeof err) == -1 &&
+    CHECKF(taxis_figure_compose(out, rows, 2, NULL, "a-c", 0, NULL, 0, err, sizeof err) == -1 &&
                strstr(err, "--labels names 3 panels, the runs have 4"),
            "3 labels for 4 panels: %s", err);
     snprintf(path, sizeof path, "%s/nowhere", dir);
     const char *bad[1] = { path };
-    CHECKF(taxis_figure_compose(out, bad, 1, NULL, NULL, 0, NULL, err, sizeof err) == -1 &&
+    CHECKF(taxis_figure_compose(out, bad, 1, NULL, NULL, 0, NULL, 0, err, sizeof err) == -1 &&
                strstr(err, "panels.txt"),
            "missing panels: %s", err);
     free(rgb);

@@ -7,8 +7,8 @@
 #include <string.h>
 
 #include "check.h"
-#include "taxis/scene.h"
-#include "taxis/snapshot.h"
+#include "core/scene_internal.h"
+#include "core/snapshot.h"
 
 int main(void)
 {

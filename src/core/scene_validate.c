@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "safefile.h"
 #include "signal.h"
 #include "sim_internal.h"
 
@@ -114,8 +115,8 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
     if (s->init != TAXIS_INIT_FILE) return 0;
     if (!s->init_file[0])
         return taxis_scene_fail(c, line, k, "agents.init = file needs an init_file (CSV with x,y columns)");
-    f = fopen(s->init_file, "r");
-    if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, strerror(errno));
+    f = taxis_fopen_regular(s->init_file);
+    if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, taxis_open_why(errno));
     if (!fgets(head, sizeof head, f)) head[0] = '\0';
     fclose(f);
 
@@ -179,10 +180,10 @@ int taxis_scene_validate(const struct taxis_scene *s, char *err, size_t errlen)
 {
     const struct taxis_scene_ctx c = { s->path, err, errlen };
     for (int i = 0; i < taxis_scene_nkeys; i++)
-        if (taxis_scene_check_key(s, i, &c) < 0) return -1;
+        if (taxis_scene_check_key(s, i, &c) < 0) return TAXIS_E_VALUE;
     if (check_netlogo_fractions(s, &c) < 0 || check_pde(s, &c) < 0 || check_sizes(s, &c) < 0 ||
         check_disks_inside(s, &c) < 0 || check_init_file(s, &c) < 0 || check_figure_steps(s, &c) < 0 ||
         check_view_and_range(s, &c) < 0)
-        return -1;
-    return 0;
+        return TAXIS_E_VALUE;
+    return TAXIS_OK;
 }

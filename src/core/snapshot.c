@@ -1,12 +1,12 @@
 /* snapshot: allocation of the read-only frame copy handed to the renderer,
  * and its cut to a window of the domain (render.view). */
-#include "taxis/snapshot.h"
+#include "core/snapshot.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "util.h"
 
 struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks)

@@ -19,8 +19,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "taxis/render.h"
-#include "taxis/scene.h"
+#include "render/renderer.h"
+#include "core/scene_internal.h"
 #include "glctx.h"
 #include "linkraster.h"
 #include "text.h"
