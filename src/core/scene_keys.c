@@ -28,7 +28,8 @@ static const char *const cmap_names[] = { "viridis", "magma", "inferno", "greys"
 static const char *const scale_names[] = { "linear", "log", NULL };
 static const char *const color_names[] = { "single", "density", "state", "structure", "type", NULL };
 /* In the order of the TAXIS_LAYER_* bits. */
-static const char *const layer_names[] = { "signal", "density", "links", "particles", "overlays", NULL };
+static const char *const layer_names[] = { "signal",   "density",    "links", "particles",
+                                           "overlays", "structures", NULL };
 /* In the order of the TAXIS_FORMAT_* bits. */
 static const char *const format_names[] = { "csv", "vtk", NULL };
 
@@ -148,7 +149,7 @@ const struct taxis_key taxis_scene_keys[] = {
     { "render.every", K_LONG, "10", FIELD(every), NULL, IN(1, MANY), 0,
       "render one frame every this many steps" },
     { "render.layers", K_LAYERS, "signal, links, particles, overlays", FIELD(layers), layer_names, ANY, 0,
-      "layers drawn, always in the order signal, density, links, particles, overlays" },
+      "layers drawn, always in the order signal, density, structures, links, particles, overlays" },
     { "render.backend", K_ENUM, "osmesa", FIELD(backend), backend_names, ANY, 0,
       "GL context (the environment variable TAXIS_GL_BACKEND overrides)" },
     { "render.png", K_BOOL, "true", FIELD(png), NULL, ANY, 0, "write frames/NNNNNN.png" },

@@ -20,13 +20,15 @@ enum taxis_color_by {
     TAXIS_COLOR_TYPE /* differentiation: the agent's type (snapshot.state holds it) */
 };
 
-/* Bits of render.layers, in drawing order. */
+/* Bits of render.layers, in drawing order (structures: between the heatmap
+ * and the links). */
 enum taxis_layer {
     TAXIS_LAYER_SIGNAL = 1 << 0,
     TAXIS_LAYER_DENSITY = 1 << 1,
     TAXIS_LAYER_LINKS = 1 << 2,
     TAXIS_LAYER_PARTICLES = 1 << 3,
-    TAXIS_LAYER_OVERLAYS = 1 << 4
+    TAXIS_LAYER_OVERLAYS = 1 << 4,
+    TAXIS_LAYER_STRUCTURES = 1 << 5 /* drawn under the links */
 };
 
 enum taxis_compose { TAXIS_COMPOSE_AUTO = 0, TAXIS_COMPOSE_GL, TAXIS_COMPOSE_CPU };
