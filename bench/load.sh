@@ -3,7 +3,9 @@
 # given (e.g. main's and a branch's), alternated run by run. For each agent
 # count in NS (default "2500 10000 100000"), the default scene without
 # frames (agents.count=N, agents.mass=1/N, time.steps from STEPS_N, the
-# default 300 / 60 / 12), times in seconds, medians of REPS (default 3):
+# default 300 / 60 / 12; time.cfl_action=clamp, as the larger counts pass
+# the Courant limit within a few steps), times in seconds, medians of REPS
+# (default 3):
 #   solo     one run alone (the build's default thread count)
 #   one      the same with --threads 1           (default / one: <= 1.05)
 #   busy1    beside one busy loop                (busy1 / solo: <= 1.6)
@@ -31,6 +33,7 @@ one() { # TAXIS N OUT [more args]: one run
   local exe=$1 n=$2 out=$3
   shift 3
   env $ENV "$exe" run "$SCENE" --out "$out" --force --quiet --set render.enabled=false --set figure.steps=0 \
+    --set time.cfl_action=clamp \
     --set agents.count="$n" --set agents.mass="$(awk "BEGIN { print 1 / $n }")" \
     --set time.steps="$(steps_for "$n")" $ARGS "$@" > /dev/null 2> "$out.err"
   local rc=$?

@@ -8,10 +8,10 @@
 
 #include <stdio.h>
 
+#include "media/video.h"
+#include "render/renderer.h"
 #include "render/text.h"
 #include "render/ticks.h"
-#include "taxis/render.h"
-#include "taxis/video.h"
 #include "version.h"
 
 #define TAXIS_MEDIA_FUNCTIONS(X)       \

@@ -12,9 +12,9 @@
 #include <math.h>
 
 #include "lanes.h"
-#include "taxis/kernel.h"
+#include "core/kernel.h"
 #include "cubic.h"
-#include "taxis/scene.h"
+#include "scene_internal.h"
 #include "signal.h"
 #include "util.h"
 

@@ -5,10 +5,8 @@
  *
  * Why: spinning threads take their core from whatever else runs there, and
  * on a busy machine from their own team's working thread: libgomp's
- * default spins 300000 times at every barrier, and a step has dozens of
- * barriers. Beside a busy loop a 2-thread run of the default scene took
- * over ten times its one-thread time, and its CPU time four times
- * (bench/HISTORY.md, bench/load.sh).
+ * default spins at every barrier, and a step has dozens of barriers
+ * (bench/load.sh measures it; bench/HISTORY.md has the figures).
  *
  * How: libgomp reads its environment in its constructor, before main, so
  * the variables must be in the environment the process started with. An
@@ -16,8 +14,8 @@
  * installs the startup environment again after the preinit functions run
  * (libc's own initialisation), so that setenv was lost and libgomp kept
  * spinning. Here the variables are set and, where the command runs OpenMP
- * teams, the program executes itself again with them (a few milliseconds:
- * the command loads only the model's libraries, src/cli/modules.h). */
+ * teams, the program executes itself again with them (cheap: the command
+ * loads only the model's libraries, src/cli/modules.h). */
 #ifndef TAXIS_WAITPOLICY_H
 #define TAXIS_WAITPOLICY_H
 

@@ -10,9 +10,9 @@
 #include "canvas.h"
 #include "render/text.h"
 #include "render/ticks.h"
-#include "taxis/image.h"
-#include "taxis/render.h"
-#include "taxis/scene.h"
+#include "media/image.h"
+#include "render/renderer.h"
+#include "core/scene_internal.h"
 
 enum { MAX_PANELS = 24, MAX_TILES = 64 };
 
