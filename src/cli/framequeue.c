@@ -4,6 +4,7 @@
  * the even slots to one and the odd ones to the other, and the movie to a
  * third. With --reference one PNG writer takes every frame, since it keeps
  * the comparison's tallies. */
+#include "core/taxis_limits.h"
 #include "framequeue.h"
 
 #include <pthread.h>
@@ -40,7 +41,7 @@ struct taxis_framequeue {
     int done;         /* no more frames */
     int finished;     /* the writers joined */
     int failed;       /* under mu, with err */
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     pthread_mutex_t mu;
     pthread_cond_t cv;
     pthread_t thread[WRITERS];
@@ -65,7 +66,7 @@ static void reference_tally(struct taxis_reference_summary *ref, const struct ta
 static void compare_reference(struct taxis_framequeue *q, const struct frame_slot *s)
 {
     const int width = q->p.width, height = q->p.height;
-    char path[1200], err[1024];
+    char path[TAXIS_FILE_MAX], err[1024];
     snprintf(path, sizeof path, "%s/%06ld.png", q->p.reference, s->step);
     struct taxis_image ref = { 0 };
     if (taxis_png_read(path, &ref, err, sizeof err) != 0) {
@@ -118,7 +119,7 @@ static void write_slot(struct taxis_framequeue *q, int w, const struct frame_slo
         return;
     }
     if (q->p.frames_dir) {
-        char path[1200];
+        char path[TAXIS_FILE_MAX];
         snprintf(path, sizeof path, "%s/%06ld.png", q->p.frames_dir, s->step);
         if (taxis_png_write_rgba(path, s->rgba, q->p.width, q->p.height, 1, err, sizeof err)) {
             queue_fail(q, "frame of step %ld: %s", s->step, err);

@@ -162,7 +162,7 @@ static int cmd_figure(int argc, char **argv)
         free(runs);
         return 2;
     }
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, err, sizeof err);
     if (rc) fprintf(stderr, "taxis figure: %s\n", err);
     free(runs);

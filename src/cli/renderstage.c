@@ -1,6 +1,7 @@
 /* renderstage: frames drawn on a thread of their own (renderstage.h). Two
  * snapshots are enough for the simulation to fill one while the other is
  * drawn. */
+#include "core/taxis_limits.h"
 #include "renderstage.h"
 
 #include <omp.h>
@@ -32,7 +33,7 @@ struct taxis_renderstage {
     int running;    /* the thread is to be joined */
     int done, failed;
     long dropped; /* snapshots not drawn: the run was interrupted */
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     double seconds; /* drawing */
     pthread_mutex_t mu;
     pthread_cond_t cv;
@@ -52,7 +53,7 @@ static void draw(struct taxis_renderstage *st, struct taxis_renderer *ren, int k
 {
     const struct taxis_snapshot *s = st->snap[k];
     const uint8_t *rgba;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     double t0 = taxis_now();
     /* a frame is drawn straight into the queue's next slot (waiting for
      * the writers if they are behind); if the context refuses the buffer,
@@ -76,7 +77,7 @@ static void draw(struct taxis_renderstage *st, struct taxis_renderer *ren, int k
 static void *stage_main(void *arg)
 {
     struct taxis_renderstage *st = arg;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     if (st->threads > 0) omp_set_num_threads(st->threads);
     struct taxis_renderer *ren = taxis_renderer_create(&st->ro, err, sizeof err);
     pthread_mutex_lock(&st->mu);
@@ -231,7 +232,7 @@ long taxis_renderstage_dropped(const struct taxis_renderstage *st) { return st->
 void taxis_renderstage_free(struct taxis_renderstage *st)
 {
     if (!st) return;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     taxis_renderstage_finish(st, err, sizeof err);
     pthread_mutex_destroy(&st->mu);
     pthread_cond_destroy(&st->cv);

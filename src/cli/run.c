@@ -51,7 +51,7 @@ static void on_signal(int sig)
 
 static int load_scene(const struct taxis_run_args *a, struct taxis_scene *s)
 {
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     if (taxis_scene_load(s, a->scene, a->sets, a->nsets, err, sizeof err) != 0) {
         fprintf(stderr, "taxis: %s\n", err);
         return 2;
@@ -87,13 +87,13 @@ struct run {
     struct taxis_checkpoint writing;     /* a copy of it, being written on its own thread */
     pthread_t ck_thread;
     int ck_busy, ck_rc; /* the thread runs; what it returned */
-    char ck_path[1200], ck_err[1024];
+    char ck_path[TAXIS_FILE_MAX], ck_err[1024];
     int checkpoints;   /* written */
     int movie_refused; /* a resume found the movie short or not this run's */
     int part_way;      /* interrupted inside a step or a snapshot: the state
                                            is half a step, never captured */
     enum run_status status;
-    char err[2048]; /* why it failed: the first failure */
+    char err[TAXIS_MSG_MAX]; /* why it failed: the first failure */
     /* The watchdog (below): mu is held by the main thread whenever it
      * touches the files, so the watchdog can close them only while the
      * main thread is inside a step; closing: the main thread has begun
@@ -122,7 +122,7 @@ static int is_montage_step(const struct taxis_scene *s, long step)
  * resume: the CSV files cut to the checkpoint's lengths). */
 static int open_data(struct run *r)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     if (taxis_mkdirs(r->dir, r->err, sizeof r->err)) return -1;
     struct taxis_file tf;
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
@@ -147,7 +147,7 @@ static int open_video(struct run *r)
                                      .crf = s->crf,
                                      .preset = s->preset,
                                      .codec = s->codec };
-    char path[1200], note[512] = "";
+    char path[TAXIS_FILE_MAX], note[512] = "";
     snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
     r->video = r->a->resume
                    ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
@@ -400,7 +400,7 @@ static int after_step(struct run *r, long step, long frames_before)
  * movie and the data files stay. */
 static void run_close(struct run *r)
 {
-    char e[2048];
+    char e[TAXIS_MSG_MAX];
     if (r->stage && taxis_renderstage_finish(r->stage, e, sizeof e)) run_fail(r, e);
     if (r->frames && taxis_framequeue_finish(r->frames, e, sizeof e)) run_fail(r, e);
     if (r->video && taxis_video_close(r->video, e, sizeof e)) {
@@ -422,12 +422,12 @@ static void run_report(struct run *r, struct taxis_progress *prog)
 {
     const struct taxis_scene *s = &r->scene;
     const struct taxis_run_args *a = r->a;
-    char path[1200], e[1024];
+    char path[TAXIS_FILE_MAX], e[1024];
     if (r->fig && r->status == RUN_DONE) {
         snprintf(path, sizeof path, "%s/figure.png", r->dir);
         /* a figure asked for and not made fails the run (exit 1) */
         if (taxis_figure_write(r->fig, path, e, sizeof e)) {
-            char why[1100];
+            char why[TAXIS_DIR_MAX];
             snprintf(why, sizeof why, "figure: %s", e);
             run_fail(r, why);
         }
@@ -435,7 +435,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
     if (s->plots && s->render) {
         snprintf(path, sizeof path, "%s/series.csv", r->dir);
         if (taxis_plot_series(path, r->dir, s->font, e, sizeof e)) {
-            char why[1100];
+            char why[TAXIS_DIR_MAX];
             snprintf(why, sizeof why, "plots: %s", e);
             run_fail(r, why);
         }
@@ -581,7 +581,7 @@ static int resume_montage(const struct run *r)
 static int begin_resume(struct run *r)
 {
     const struct taxis_run_args *a = r->a;
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     snprintf(r->dir, sizeof r->dir, "%s", a->resume);
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
     for (int k = 0; k < a->nsets; k++)

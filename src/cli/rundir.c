@@ -1,6 +1,9 @@
 /* rundir: which files of a folder a run wrote (rundir.h). */
 #include "rundir.h"
 
+#include "core/scene_internal.h"
+#include "core/util.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
@@ -66,8 +69,7 @@ int taxis_rundir_holds_run(const char *dir, char *what, size_t whatlen)
         }
     }
     for (int k = 0; k < NFOLDERS; k++) {
-        snprintf(path, sizeof path, "%s/%s", dir, folders[k].name);
-        if (exists(path)) {
+        if (taxis_path_join(path, sizeof path, dir, folders[k].name) == 0 && exists(path)) {
             snprintf(what, whatlen, "%s/", folders[k].name);
             return 1;
         }
@@ -94,16 +96,15 @@ void taxis_rundir_clear_parts(const char *dir)
 {
     char path[2100];
     for (int k = 0; k < NFOLDERS; k++) {
-        char sub[1100];
-        snprintf(sub, sizeof sub, "%s/%s", dir, folders[k].name);
+        char sub[TAXIS_DIR_MAX];
+        if (taxis_path_join(sub, sizeof sub, dir, folders[k].name)) continue;
         DIR *d = opendir(sub);
         if (!d) continue;
         struct dirent *e;
         while ((e = readdir(d)) != NULL)
-            if (ends_with_part(e->d_name) && run_file_name(&folders[k], e->d_name)) {
-                snprintf(path, sizeof path, "%s/%s", sub, e->d_name);
+            if (ends_with_part(e->d_name) && run_file_name(&folders[k], e->d_name) &&
+                taxis_path_join(path, sizeof path, sub, e->d_name) == 0)
                 unlink(path);
-            }
         closedir(d);
     }
     for (int k = 0; top_files[k]; k++) {
@@ -127,16 +128,23 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen)
             if (remove_file(path, err, errlen)) return -1;
         }
     for (int k = 0; k < NFOLDERS; k++) {
-        char sub[1100];
-        snprintf(sub, sizeof sub, "%s/%s", dir, folders[k].name);
+        char sub[TAXIS_DIR_MAX];
+        if (taxis_path_join(sub, sizeof sub, dir, folders[k].name)) {
+            snprintf(err, errlen, "%s: path too long", dir);
+            return -1;
+        }
         DIR *d = opendir(sub);
         if (!d) continue;
         struct dirent *e;
         int rc = 0;
         while (rc == 0 && (e = readdir(d)) != NULL) {
             if (!run_file_name(&folders[k], e->d_name)) continue;
-            snprintf(path, sizeof path, "%s/%s", sub, e->d_name);
-            rc = remove_file(path, err, errlen);
+            if (taxis_path_join(path, sizeof path, sub, e->d_name)) {
+                snprintf(err, errlen, "%s/%s: path too long", sub, e->d_name);
+                rc = -1;
+            } else {
+                rc = remove_file(path, err, errlen);
+            }
         }
         closedir(d);
         if (rc) return -1;

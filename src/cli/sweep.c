@@ -355,7 +355,7 @@ static int run_loop(struct sweep *S, const struct taxis_sweep *sw, const char *d
     struct child *kids = calloc((size_t)jobs, sizeof *kids);
     if (!kids) return 1;
     int nkids = 0, exhausted = 0, forwarded = 0, rc = 0;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     for (;;) {
         if (interrupted && !forwarded) {
             for (int i = 0; i < nkids; i++) kill(kids[i].pid, SIGINT);
@@ -507,7 +507,7 @@ static int exit_status(const struct taxis_sweep *sw, const struct taxis_sweep_ro
 static void write_outputs(struct sweep *S)
 {
     write_table(S);
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     if (taxis_sweep_figures(S->sw, S->rows, S->dir, err, sizeof err))
         fprintf(stderr, "taxis sweep: figure: %s\n", err);
 }
@@ -531,7 +531,7 @@ static int sweep_init(struct sweep *S, const struct taxis_sweep *sw, const struc
 static int do_collect(const struct taxis_sweep *sw, const struct taxis_sweep_args *a, const char *dir)
 {
     struct sweep S;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     if (sweep_init(&S, sw, a, dir)) return 1;
     int rc = scan_runs(sw, dir, S.rows, 1, &S.resumed, err, sizeof err);
     if (rc) {
@@ -554,7 +554,7 @@ static int do_collect(const struct taxis_sweep *sw, const struct taxis_sweep_arg
 /* --task I: run I alone in the foreground, with every core given to it. */
 static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *a, const char *dir)
 {
-    char err[2048], name[32];
+    char err[TAXIS_MSG_MAX], name[32];
     if (a->task >= sw->nruns) {
         fprintf(stderr, "taxis sweep: --task %ld: the sweep has runs 0 to %ld\n", a->task, sw->nruns - 1);
         return 2;
@@ -617,7 +617,7 @@ static int do_sweep(const struct taxis_sweep *sw, const struct taxis_sweep_args 
                     int nranks, int local_ranks)
 {
     struct sweep S;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     int rc = 0;
     if (rank == 0) {
         if (sweep_init(&S, sw, a, dir)) rc = 1;

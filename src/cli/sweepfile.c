@@ -342,7 +342,7 @@ static int line_for_key(const struct taxis_sweep *sw, long point, const char *ms
 static int culprit(const struct taxis_sweep *sw, const struct taxis_scene *base, long p, const char *msg)
 {
     struct taxis_scene s = *base;
-    char e[2048];
+    char e[TAXIS_MSG_MAX];
     if (taxis_scene_validate(&s, e, sizeof e)) return line_for_key(sw, p, msg);
     for (int k = 0; k < sw->nkeys; k++) {
         char a[TAXIS_SWEEP_VALUE_MAX + 80];
@@ -358,7 +358,7 @@ static int culprit(const struct taxis_sweep *sw, const struct taxis_scene *base,
 static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t errlen)
 {
     struct taxis_scene base, s;
-    char e[2048];
+    char e[TAXIS_MSG_MAX];
     if (taxis_scene_load(&base, sw->scene, NULL, 0, e, sizeof e)) {
         if (access(sw->scene, R_OK) != 0)
             return fail(sw, scene_line, "scene", err, errlen, "%s: %s", sw->scene, strerror(errno));
@@ -558,7 +558,7 @@ unsigned long long taxis_sweep_scene_hash(const struct taxis_scene *s)
 unsigned long long taxis_sweep_run_hash(const struct taxis_sweep *sw, long r)
 {
     struct taxis_scene s;
-    char err[2048];
+    char err[TAXIS_MSG_MAX];
     if (taxis_sweep_run_scene(sw, r, &s, err, sizeof err)) return 0;
     return taxis_sweep_scene_hash(&s);
 }

@@ -2,6 +2,7 @@
  * step's structure count of each ok run against the varied keys) and
  * montage.png (each point's last frame, from its first run that rendered
  * one). media/sweepfig.c draws them. */
+#include "core/util.h"
 #include "sweeptable.h"
 
 #include <dirent.h>
@@ -63,8 +64,7 @@ static int last_frame(const char *rundir, char *path, size_t len)
     }
     closedir(d);
     if (!best[0]) return 0;
-    snprintf(path, len, "%s/%s", frames, best);
-    return 1;
+    return taxis_path_join(path, len, frames, best) == 0;
 }
 
 static int montage(const struct taxis_sweep *sw, const struct taxis_sweep_row *rows, const char *dir,

@@ -189,7 +189,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const size_t *ls = d->link_start;
     const int *lj = d->link_j;
     const double *lw = d->link_w;
-#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         if (taxis_interrupted(d->interrupt)) continue; /* a zone may hold every agent */
         const size_t b = z->nbr_start[i], e = zone_end(z, i);
@@ -223,7 +223,7 @@ static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
     d->theta = threshold(d, (double)d->nu);
     const long n = (long)d->n;
     if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
-#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
         for (long i = 0; i < n; i++) d->theta_i[i] = threshold(d, (double)(zone_end(z, i) - z->nbr_start[i]));
     } else {
         for (long i = 0; i < n; i++) d->theta_i[i] = d->theta;
@@ -236,7 +236,7 @@ static void update_states(struct taxis_detect *d)
 {
     const long n = (long)d->n;
     long active = 0;
-#pragma omp parallel for schedule(static) reduction(+ : active) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(+ : active) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         d->state[i] = d->input[i] > d->theta_i[i];
         active += d->state[i];
@@ -252,9 +252,7 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     const long n = (long)d->n;
     double umax = 0;
     double hlow = INFINITY;
-#pragma omp parallel for schedule(static) reduction(max                   \
-                                                    : umax) reduction(min \
-                                                                      : hlow) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(max : umax) reduction(min : hlow) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         if (z->u[i] > umax) umax = z->u[i];
         if (z->h[i] < hlow) hlow = z->h[i];

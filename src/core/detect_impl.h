@@ -20,11 +20,9 @@
 
 #include "interrupt.h"
 #include "isa.h"
+#include "taxis_limits.h"
 #include "util.h"
 
-/* Below this many agents a loop runs on one thread: fork/join would cost
- * more than the work. Results are the same either way. */
-#define TAXIS_DETECT_PAR_MIN 2048
 /* Threads a detection loop runs on at most (more are not asked for). */
 #define TAXIS_DETECT_MAX_THREADS 256
 

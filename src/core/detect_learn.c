@@ -288,7 +288,7 @@ int taxis_detect_learn_links(struct taxis_detect *d, const struct taxis_zone_vie
     if (learn_scratch(d, z->nbr_start[n], maxt) != 0) return -1;
     size_t *start = d->next_start;
     int failed = 0;
-#pragma omp parallel num_threads(maxt) if (ln >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel num_threads(maxt) if (ln >= TAXIS_PAR_MIN)
     {
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
         const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
@@ -315,7 +315,7 @@ int taxis_detect_learn_links(struct taxis_detect *d, const struct taxis_zone_vie
     if (failed) return -1;
     if (taxis_interrupted(d->interrupt)) return 1;
         /* rows ascending */
-#pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(dynamic, 256) if (ln >= TAXIS_PAR_MIN)
     for (long i = 0; i < ln; i++)
         sort_row(d->next_j + start[i], d->next_w + start[i], start[i + 1] - start[i]);
     swap_in_rows(d);

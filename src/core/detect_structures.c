@@ -53,7 +53,7 @@ size_t taxis_detect_link_components(struct taxis_detect *d)
     size_t ncomp = 0;
     if (taxis_grow((void **)&d->row_cnt, &d->row_cnt_cap, (size_t)maxt * n, sizeof *d->row_cnt) != 0)
         return (size_t)-1;
-#pragma omp parallel num_threads(maxt) if (ln >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel num_threads(maxt) if (ln >= TAXIS_PAR_MIN)
     {
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
         const size_t lo = n * (size_t)t / (size_t)nt, hi = n * (size_t)(t + 1) / (size_t)nt;
@@ -140,7 +140,7 @@ void taxis_detect_structure_stats(struct taxis_detect *d, const struct taxis_zon
     const long n = (long)d->n;
     if (z->periodic) {
         const double k = PI / a;
-#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
         for (long i = 0; i < n; i++)
             if (d->comp[i] >= 0) {
                 d->trig[4 * i + 0] = cos((z->x[i] + a) * k);
@@ -154,7 +154,7 @@ void taxis_detect_structure_stats(struct taxis_detect *d, const struct taxis_zon
      * the order of one walk over all links; occupied cells stamped in the
      * thread's own patch array */
     const size_t PP = (size_t)P * (size_t)P;
-#pragma omp parallel num_threads(d->stamp_threads) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel num_threads(d->stamp_threads) if (n >= TAXIS_PAR_MIN)
     {
         const int t = omp_get_thread_num();
         uint32_t *stamps = d->patch_stamp + (size_t)t * PP;

@@ -116,7 +116,7 @@ int taxis_mkdirs(const char *dir, char *err, size_t errlen)
 
 int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     memset(o, 0, sizeof *o);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
     o->detection = detection;
@@ -148,8 +148,7 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
         *size = (long)st.st_size;
         return 1;
     }
-    snprintf(path, len, "%s/%s", dir, name);
-    if (stat(path, &st) == 0) {
+    if (taxis_path_join(path, len, dir, name) == 0 && stat(path, &st) == 0) {
         *size = (long)st.st_size;
         return 0;
     }
@@ -158,7 +157,7 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
 
 int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     for (int k = 0; k < 3; k++) {
         long size = 0;
         if (stream_file(dir, stream_names[k], path, sizeof path, &size) < 0) {
@@ -185,10 +184,11 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, 
     struct taxis_file *files[3] = { &o->series, &o->structures, &o->events };
     for (int k = 0; k < 3; k++) {
         struct taxis_file *tf = files[k];
-        char path[1200];
+        char path[TAXIS_FILE_MAX];
         long size;
         int part = stream_file(dir, stream_names[k], path, sizeof path, &size);
-        snprintf(tf->path, sizeof tf->path, "%s/%s", dir, stream_names[k]);
+        if (taxis_path_join(tf->path, sizeof tf->path, dir, stream_names[k]))
+            return snprintf(err, errlen, "%s: path too long", dir), -1;
         snprintf(tf->part, sizeof tf->part, "%s.part", tf->path);
         /* back under the temporary name while rows are added */
         if (!part && rename(tf->path, tf->part) != 0) {
@@ -252,7 +252,7 @@ int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
 /* particles/NNNNNN.json: what a dump's rows do not say (docs/OUTPUT.md). */
 static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     struct taxis_file tf;
     snprintf(path, sizeof path, "%s/%06ld.json", dir, sim->step);
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
@@ -271,7 +271,7 @@ static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err
 
 int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    char dir[1100], path[1200];
+    char dir[TAXIS_DIR_MAX], path[1200];
     struct taxis_file tf;
     snprintf(dir, sizeof dir, "%s/particles", o->dir);
     if (taxis_mkdirs(dir, err, errlen) || write_sidecar(dir, sim, err, errlen)) return -1;

@@ -6,6 +6,7 @@
 
 #include <stddef.h>
 #include <stdio.h>
+#include "core/taxis_limits.h"
 
 struct taxis_sim;
 struct taxis_step_stats;
@@ -13,8 +14,8 @@ struct taxis_step_stats;
 /* A file being written: `path.part` until taxis_file_commit renames it. */
 struct taxis_file {
     FILE *f;
-    char path[1200];
-    char part[1210];
+    char path[TAXIS_FILE_MAX];
+    char part[TAXIS_FILE_MAX + 10];
     int keep_rows; /* a log (series, structures, events): kept on failure */
     int err_no;    /* errno of the first failed write, 0 none */
 };

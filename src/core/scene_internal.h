@@ -8,12 +8,10 @@
 #include <stdio.h>
 #include "core/detect_internal.h"
 #include "core/kernel.h"
+#include "core/taxis_limits.h"
 #include "render/render_options.h"
 #include "taxis/scene.h"
 
-#define TAXIS_MAX_DISKS 64
-#define TAXIS_MAX_MONTAGE 16
-#define TAXIS_PATH_MAX 1024
 #define TAXIS_SCENE_NKEYS 80 /* room for every dotted key (scene.c checks) */
 
 /* Where a key was last set, in taxis_scene.key_line[]: 0 = default,

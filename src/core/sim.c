@@ -25,14 +25,10 @@
 #include "sim_work.h"
 #include "util.h"
 
-/* Below this many agents a phase runs on one thread: the fork/join and
- * barrier costs would exceed the work. (Not the chemotactic phase, whose
- * agents are dear when zones span several patches: it shares out its work
- * from two blocks of GRAD_AGENTS on; bench/HISTORY.md.) */
-#define TAXIS_PAR_MIN 2048
-/* a check pass (a read and a compare an element) pays its fork and join
- * only from here (bench/HISTORY.md) */
-#define TAXIS_CHECK_PAR_MIN 32768
+/* The phases run on one thread below TAXIS_PAR_MIN agents (core/taxis_limits.h);
+ * not the chemotactic phase, whose agents are dear when zones span several
+ * patches: it shares out its work from two blocks of GRAD_AGENTS on
+ * (bench/HISTORY.md). */
 #define GRAD_AGENTS 64 /* agents a work item of the chemotactic phase */
 /* TAXIS_E_VALUE, TAXIS_E_NOMEM and TAXIS_E_HOOK of the status codes
  * (taxis_sim_add_velocity, a failed hook) */

@@ -5,8 +5,22 @@
 #include <ctype.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* dst = "dir/name" in its n bytes. Returns 0, or -1 (dst then "") when it
+ * does not fit: a path is never cut short into another one. Every path
+ * made of a folder and a name goes through here. */
+static inline int taxis_path_join(char *dst, size_t n, const char *dir, const char *name)
+{
+    int k = snprintf(dst, n, "%s/%s", dir, name);
+    if (k < 0 || (size_t)k >= n) {
+        if (n) dst[0] = '\0';
+        return -1;
+    }
+    return 0;
+}
 
 /* *out = a * b; returns -1 (and *out = SIZE_MAX) when the product does not
  * fit a size_t. Every byte count made of a product goes through here or

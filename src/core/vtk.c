@@ -2,6 +2,7 @@
  * Formats" (vtk.org's file-formats document): an XML header whose
  * DataArrays point by offset into one block of raw binary data appended
  * after it, each array there preceded by its length in bytes. */
+#include "core/util.h"
 #include "core/vtk.h"
 
 #include <stdint.h>
@@ -286,7 +287,7 @@ end:
 static int write_collection(const char *dir, const char *name, const char *ext, const struct taxis_sim *sim,
                             long every, char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     snprintf(path, sizeof path, "%s/%s.pvd", dir, name);
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
@@ -303,9 +304,10 @@ int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every
     static const char *const names[] = { "particles", "signal", "structures" };
     static const char *const exts[] = { "vtu", "vti", "vtp" };
     const int kinds = sim->detect ? 3 : 2;
-    char sub[1100], path[1200];
+    char sub[TAXIS_DIR_MAX], path[1200];
     for (int k = 0; k < kinds; k++) {
-        snprintf(sub, sizeof sub, "%s/%s", dir, names[k]);
+        if (taxis_path_join(sub, sizeof sub, dir, names[k]))
+            return snprintf(err, errlen, "%s: path too long", dir), -1;
         if (taxis_mkdirs(sub, err, errlen)) return -1;
         snprintf(path, sizeof path, "%s/%06ld.%s", sub, sim->step, exts[k]);
         int rc = k == 0   ? write_particles(path, sim, err, errlen)

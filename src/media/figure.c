@@ -354,7 +354,7 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
 
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     snprintf(path, sizeof path, "%s/panels.txt", pdir);
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
@@ -426,7 +426,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
     ro.range_auto = 0;
     ro.range_lo = b->logscale ? pow(10.0, a) : a;
     ro.range_hi = b->logscale ? pow(10.0, z) : z;
-    char pdir[1100];
+    char pdir[TAXIS_DIR_MAX];
     snprintf(pdir, sizeof pdir, "%s/panels", b->dir);
     int rc = -1;
     struct taxis_renderer *r = NULL;
@@ -448,7 +448,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         p->time = f->snap[i]->time;
         p->structures = f->snap[i]->structures;
         b->n++;
-        char ppath[1200];
+        char ppath[TAXIS_FILE_MAX];
         snprintf(ppath, sizeof ppath, "%s/%06ld.png", pdir, p->step);
         if (taxis_png_write_rgb(ppath, p->rgb, f->side, f->side, 6, err, errlen)) goto end;
     }
@@ -464,7 +464,7 @@ end:
 /* Read RUNDIR/panels/panels.txt and its PNGs. */
 static int block_load(struct block *b, const char *run, char *err, size_t errlen)
 {
-    char path[1200], line[1024];
+    char path[TAXIS_FILE_MAX], line[1024];
     memset(b, 0, sizeof *b);
     snprintf(b->dir, sizeof b->dir, "%s", run);
     snprintf(path, sizeof path, "%s/panels/panels.txt", run);
@@ -651,7 +651,7 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
  * read by the scene parser. -1: no such file, or not a scene. */
 static long resolved_count(const char *dir, char *name, size_t namelen)
 {
-    char path[1200], err[2048];
+    char path[TAXIS_FILE_MAX], err[2048];
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
     struct taxis_scene *s = malloc(sizeof *s);
     if (!s) return -1;
@@ -732,7 +732,7 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
     char name[256] = "";
     long count = resolved_count(dir, name, sizeof name);
     for (size_t k = 0; k < n; k++) a[k] = count > 0 ? a[k] / (double)count : NAN;
-    char path[1200], title[400];
+    char path[TAXIS_FILE_MAX], title[400];
     snprintf(path, sizeof path, "%s/structures.png", dir);
     snprintf(title, sizeof title, "Structures detected%s%s%s", name[0] ? "  (scene " : "", name,
              name[0] ? ")" : "");

@@ -1,6 +1,7 @@
 /* video: RGBA frames -> BT.709 yuv420p -> H.264 (libx264, with fallbacks) ->
  * fragmented MP4, following FFmpeg's doc/examples/mux.c and encode_video.c. */
 #include "media/video.h"
+#include "core/taxis_limits.h"
 #include "core/util.h"
 
 #include <libavcodec/avcodec.h>
@@ -487,7 +488,7 @@ end:
 struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p, long frames,
                                        char *note, size_t notelen, char *err, size_t errlen)
 {
-    char tmp[1200];
+    char tmp[TAXIS_FILE_MAX];
     snprintf(tmp, sizeof tmp, "%s.resume", path);
     if (p->fps <= 0 || frames < 0 || frames % p->fps != 0) {
         seterr(err, errlen, "video: resume at frame %ld, not at the end of a GOP of %d", frames, p->fps);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/util.h"
 #include "render_internal.h"
 #include "shaders.h"
 
@@ -43,7 +44,10 @@ static const char *shader_text(const struct taxis_renderer *r, const char *name,
         return NULL;
     }
     char path[TAXIS_PATH_MAX + 64];
-    snprintf(path, sizeof path, "%s/%s", r->shader_dir, name);
+    if (taxis_path_join(path, sizeof path, r->shader_dir, name)) {
+        snprintf(err, errlen, "shader %s: render.shader_dir is too long", name);
+        return NULL;
+    }
     *owned = read_text(path);
     if (!*owned) snprintf(err, errlen, "shader %s: cannot read %s: %s", name, path, strerror(errno));
     return *owned;
@@ -66,7 +70,7 @@ static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *
     GLint ok = 0;
     gl->GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-        char log[2048] = "";
+        char log[TAXIS_MSG_MAX] = "";
         gl->GetShaderInfoLog(sh, sizeof log, NULL, log);
         snprintf(err, errlen, "shader %s: compile error: %s", path, log);
         gl->DeleteShader(sh);
@@ -98,7 +102,7 @@ GLuint taxis_render_program(struct taxis_renderer *r, const char *vbase, const c
     GLint ok = 0;
     gl->GetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
-        char log[2048] = "";
+        char log[TAXIS_MSG_MAX] = "";
         gl->GetProgramInfoLog(p, sizeof log, NULL, log);
         snprintf(err, errlen, "shader %s%s%s + %s: link error: %s", r->shader_dir,
                  r->shader_dir[0] ? "/" : "", vname, fname, log);
