@@ -76,7 +76,8 @@ set(TAXIS_CORE_SOURCES
   src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c)
+  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c
+  src/core/positions.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "scene_internal.h"
+#include "positions.h"
 #include "snapshot.h"
 #include "taxis/sim.h"
 
@@ -57,13 +58,5 @@ struct taxis_rng {
 };
 void taxis_rng_seed(struct taxis_rng *r, unsigned long long seed);
 double taxis_rng_uniform(struct taxis_rng *r); /* [0, 1) */
-
-/* The x,y columns of the CSV file path (agents.init_file): *x and *y are
- * malloc'ed, the caller's to free. Returns their count, or -1 with err
- * naming the file and line. */
-long taxis_read_positions(const char *path, double **x, double **y, char *err, size_t errlen);
-/* The columns of x and y in a CSV header line (names may be quoted; the
- * line is cut up in place). Returns 0, or -1 when either is missing. */
-int taxis_positions_header(char *line, int *cx, int *cy);
 
 #endif
