@@ -148,7 +148,7 @@ if(NOT TAXIS_CORE_ONLY)
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
     src/render/render_frame.c src/render/render_overlay.c src/render/render_heatmap.c
     src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c
-    src/render/render_compose.c src/render/compose_x86.c
+    src/render/render_compose.c src/render/render_snapshot.c src/render/compose_x86.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
   target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)

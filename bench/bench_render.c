@@ -154,7 +154,7 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
             return 1;
         }
         double b = now_ms();
-        if (taxis_sim_snapshot(sim, snap) != 0) {
+        if (taxis_frame_snapshot(sim, snap) != 0) {
             fprintf(stderr, "bench_render: snapshot\n");
             return 1;
         }

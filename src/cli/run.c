@@ -288,7 +288,7 @@ static int hand_over(struct run *r, long step)
     if (!frame && !capture) return 0;
     struct taxis_snapshot *snap = taxis_renderstage_acquire(r->stage);
     if (!snap) return TAXIS_SIM_INTERRUPTED;
-    const int rc = taxis_sim_snapshot(r->sim, snap);
+    const int rc = taxis_frame_snapshot(r->sim, snap);
     if (rc == TAXIS_SIM_INTERRUPTED) return rc; /* the snapshot is not drawn */
     if (rc != 0) {
         snprintf(r->err, sizeof r->err, "step %ld: out of memory for the snapshot", step);

@@ -835,37 +835,7 @@ struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim)
     return taxis_snapshot_create(sim->n, sim->scene.patches, 0);
 }
 
-/* SPH density sampled at the patch centres, scatter form with each agent's
- * own h_j (serial: deterministic). Returns TAXIS_SIM_INTERRUPTED if the
- * interrupt was seen (polled every 256 agents: a zone can cover the whole
- * grid), else 0. */
-static int density_field(const struct taxis_sim *sim, double *out)
-{
-    const struct taxis_signal *g = sim->signal;
-    int P = g->P, periodic = g->periodic;
-    double a = g->a, d = g->delta;
-    memset(out, 0, (size_t)P * P * sizeof *out);
-    for (size_t j = 0; j < sim->n; j++) {
-        if (j % 256 == 0 && interrupted(sim)) return TAXIS_SIM_INTERRUPTED;
-        double xj = sim->x[j], yj = sim->y[j], hj = sim->h[j];
-        int ix0 = (int)floor((xj - hj + a) / d - 0.5), ix1 = (int)floor((xj + hj + a) / d - 0.5) + 1;
-        int iy0 = (int)floor((yj - hj + a) / d - 0.5), iy1 = (int)floor((yj + hj + a) / d - 0.5) + 1;
-        for (int iy = iy0; iy <= iy1; iy++) {
-            if (!periodic && (iy < 0 || iy >= P)) continue;
-            double dy = -a + (iy + 0.5) * d - yj;
-            int wy = ((iy % P) + P) % P;
-            for (int ix = ix0; ix <= ix1; ix++) {
-                if (!periodic && (ix < 0 || ix >= P)) continue;
-                double dx = -a + (ix + 0.5) * d - xj;
-                double r = sqrt(dx * dx + dy * dy);
-                if (r > hj) continue;
-                int wx = ((ix % P) + P) % P;
-                out[(size_t)wy * P + wx] += sim->scene.mass * taxis_kernel_w(sim->scene.kernel, r, hj);
-            }
-        }
-    }
-    return 0;
-}
+const atomic_int *taxis_sim_interrupt_flag(const struct taxis_sim *sim) { return sim->work->interrupt; }
 
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
 {
@@ -880,8 +850,6 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
     memcpy(snap->u, sim->u, n * sizeof *snap->u);
     size_t np = (size_t)sim->scene.patches * sim->scene.patches;
     memcpy(snap->signal, sim->signal->s, np * sizeof *snap->signal);
-    if ((sim->scene.layers & TAXIS_LAYER_DENSITY) && density_field(sim, snap->density_field))
-        return TAXIS_SIM_INTERRUPTED;
     snap->mean_density = (double)n * sim->scene.mass / (4.0 * sim->scene.half_width * sim->scene.half_width);
     snap->nlinks = 0;
     snap->structures = 0;
@@ -897,8 +865,6 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
         memset(snap->state, 0, n * sizeof *snap->state);
         for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
     }
-    struct taxis_view v;
     snap->patches = sim->scene.patches;
-    if (taxis_scene_view(&sim->scene, &v)) return taxis_snapshot_view(snap, &v);
     return 0;
 }

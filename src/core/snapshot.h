@@ -3,6 +3,7 @@
 #ifndef TAXIS_SNAPSHOT_H
 #define TAXIS_SNAPSHOT_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 
 struct taxis_snapshot {
@@ -57,10 +58,14 @@ struct taxis_sim;
 /* A snapshot sized for sim (core/snapshot.h), owned by the caller
  * (taxis_snapshot_free). NULL out of memory. */
 struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim);
-/* Copy what a frame needs (positions, densities, signal, states, links)
- * into snap, made by taxis_sim_snapshot_create for this sim: the renderer
- * draws from it while the simulation steps on. Returns 0, or -1 out of
- * memory for the links, or TAXIS_SIM_INTERRUPTED (snap then half made). */
+/* Copy the state a frame shows (positions, densities, signal, states,
+ * links) into snap, made by taxis_sim_snapshot_create for this sim: the
+ * renderer draws from it while the simulation steps on. The whole domain;
+ * no density field (the renderer's taxis_frame_snapshot adds it and the
+ * window of render.view). Returns 0, or -1 out of memory for the links. */
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
+/* The flag taxis_sim_set_interrupt gave sim (NULL: none), for the work
+ * done on its behalf outside the step. */
+const atomic_int *taxis_sim_interrupt_flag(const struct taxis_sim *sim);
 
 #endif

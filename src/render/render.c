@@ -329,7 +329,7 @@ int taxis_render_sim(struct taxis_renderer *r, const struct taxis_sim *sim, uint
         return TAXIS_E_NOMEM;
     }
     const uint8_t *frame = NULL;
-    int rc = taxis_sim_snapshot(sim, snap);
+    int rc = taxis_frame_snapshot(sim, snap);
     if (rc == TAXIS_SIM_INTERRUPTED) rc = TAXIS_INTERRUPTED;
     else if (rc != 0) {
         snprintf(err, errlen, "renderer: out of memory for the links");

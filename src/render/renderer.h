@@ -67,4 +67,11 @@ void taxis_render_domain_rect(const struct taxis_renderer *r, int *left, int *to
 void taxis_render_colormap_rgb(enum taxis_colormap map, double t, uint8_t rgb[3]);
 void taxis_render_structure_rgb(int id, uint8_t rgb[3]);
 
+/* What a frame of sim shows, into snap (taxis_sim_snapshot_create): the
+ * state, the density field when render.layers has density, cut to
+ * render.view's window. Returns 0, -1 out of memory, or
+ * TAXIS_SIM_INTERRUPTED (the simulation's interrupt flag; snap then half
+ * made). */
+struct taxis_sim;
+int taxis_frame_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap);
 #endif
