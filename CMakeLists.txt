@@ -77,7 +77,7 @@ set(TAXIS_CORE_SOURCES
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
   src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c
-  src/core/positions.c)
+  src/core/positions.c src/core/file.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h

@@ -1,4 +1,5 @@
-/* output: CSV data files of a run, each under `NAME.part` until complete. */
+/* output: CSV data files of a run, each under `NAME.part` until complete
+ * (the files themselves: file.c). */
 #include "core/output.h"
 
 #include <errno.h>
@@ -11,108 +12,7 @@
 #include "scene_internal.h"
 #include "taxis/sim.h"
 #include "core/vtk.h"
-#include "signal.h"
-#include "sim_internal.h"
 #include "util.h"
-
-int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
-{
-    memset(tf, 0, sizeof *tf);
-    if ((size_t)snprintf(tf->path, sizeof tf->path, "%s", path) >= sizeof tf->path) {
-        snprintf(err, errlen, "%.200s...: path longer than %zu bytes", path, sizeof tf->path - 1);
-        return -1;
-    }
-    snprintf(tf->part, sizeof tf->part, "%s.part", path);
-    tf->f = fopen(tf->part, "w");
-    if (!tf->f) {
-        snprintf(err, errlen, "%s: cannot write: %s", tf->part, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-int taxis_file_check(struct taxis_file *tf)
-{
-    if (!tf->f || !ferror(tf->f)) return 0;
-    if (!tf->err_no) tf->err_no = errno ? errno : EIO;
-    return -1;
-}
-
-/* Cut a log back to its last complete row (a full disk can stop a write
- * in the middle of one). */
-static void keep_whole_rows(const char *path)
-{
-    FILE *f = fopen(path, "r+");
-    if (!f) return;
-    char buf[4096];
-    long end = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1, keep = 0;
-    for (long at = end; at > 0 && !keep;) {
-        long from = at > (long)sizeof buf ? at - (long)sizeof buf : 0;
-        size_t n = (size_t)(at - from);
-        if (fseek(f, from, SEEK_SET) != 0 || fread(buf, 1, n, f) != n) break;
-        for (size_t i = n; i > 0 && !keep; i--)
-            if (buf[i - 1] == '\n') keep = from + (long)i;
-        at = from;
-    }
-    if (end >= 0 && keep < end && ftruncate(fileno(f), keep) != 0) keep = -1;
-    fclose(f);
-}
-
-int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen)
-{
-    if (!tf->f) return 0;
-    errno = 0;
-    if (fflush(tf->f) != 0 && !tf->err_no) tf->err_no = errno ? errno : EIO;
-    if (ferror(tf->f) && !tf->err_no) tf->err_no = EIO;
-    if (fclose(tf->f) != 0 && !tf->err_no) tf->err_no = errno ? errno : EIO;
-    tf->f = NULL;
-    if (tf->err_no) {
-        snprintf(err, errlen, "%s: write failed: %s", tf->keep_rows ? tf->path : tf->part,
-                 strerror(tf->err_no));
-        if (tf->keep_rows) {
-            keep_whole_rows(tf->part);
-            rename(tf->part, tf->path);
-        }
-        remove(tf->part);
-        return -1;
-    }
-    if (rename(tf->part, tf->path) != 0) {
-        snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->part, tf->path, strerror(errno));
-        remove(tf->part);
-        return -1;
-    }
-    return 0;
-}
-
-void taxis_path_dir(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(dir, len, ".");
-    else if (slash == path) snprintf(dir, len, "/");
-    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
-}
-
-int taxis_mkdirs(const char *dir, char *err, size_t errlen)
-{
-    char buf[1024];
-    if ((size_t)snprintf(buf, sizeof buf, "%s", dir) >= sizeof buf) {
-        snprintf(err, errlen, "%.200s...: directory path longer than %zu bytes", dir, sizeof buf - 1);
-        return -1;
-    }
-    for (char *p = buf + 1;; p++) {
-        char c = *p;
-        if (c == '/' || c == 0) {
-            *p = 0;
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-                snprintf(err, errlen, "%s: cannot create directory: %s", buf, strerror(errno));
-                return -1;
-            }
-            *p = c;
-        }
-        if (!c) break;
-    }
-    return 0;
-}
 
 int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen)
 {
@@ -228,25 +128,37 @@ int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *s
 
 int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim)
 {
-    if (!sim->detect) return 0;
-    size_t ns = taxis_detect_structure_count(sim->detect);
-    const struct taxis_structure *st = taxis_detect_structures(sim->detect);
+    if (!taxis_sim_detect(sim)) return 0;
+    size_t ns = taxis_detect_structure_count(taxis_sim_detect(sim));
+    const struct taxis_structure *st = taxis_detect_structures(taxis_sim_detect(sim));
     for (size_t k = 0; k < ns; k++)
-        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", sim->step, st[k].id,
-                st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight, st[k].max_weight,
+        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", taxis_sim_steps_done(sim),
+                st[k].id, st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight, st[k].max_weight,
                 st[k].birth_step);
     return taxis_file_check(&o->structures);
 }
 
 int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
 {
-    if (!sim->detect) return 0;
-    size_t ne = taxis_detect_event_count(sim->detect);
-    const struct taxis_event *ev = taxis_detect_events(sim->detect);
+    if (!taxis_sim_detect(sim)) return 0;
+    size_t ne = taxis_detect_event_count(taxis_sim_detect(sim));
+    const struct taxis_event *ev = taxis_detect_events(taxis_sim_detect(sim));
     for (size_t k = 0; k < ne; k++)
         fprintf(o->events.f, "%ld,%s,%d,%d\n", ev[k].step, taxis_event_name(ev[k].kind), ev[k].id,
                 ev[k].other);
     return taxis_file_check(&o->events);
+}
+
+/* The signal's mass: the sum of s_p, in patch order, times the patch
+ * area (as series.csv's signal_total). */
+static double signal_mass(const struct taxis_sim *sim)
+{
+    int P;
+    const double *s = taxis_sim_signal(sim, &P);
+    const double d = taxis_scene_patch_size(taxis_sim_scene(sim));
+    double t = 0.0;
+    for (size_t p = 0; p < (size_t)P * (size_t)P; p++) t += s[p];
+    return t * (d * d);
 }
 
 /* particles/NNNNNN.json: what a dump's rows do not say (docs/OUTPUT.md). */
@@ -254,18 +166,18 @@ static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err
 {
     char path[TAXIS_FILE_MAX];
     struct taxis_file tf;
-    snprintf(path, sizeof path, "%s/%06ld.json", dir, sim->step);
+    snprintf(path, sizeof path, "%s/%06ld.json", dir, taxis_sim_steps_done(sim));
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_scene *s = taxis_sim_scene(sim);
     fprintf(tf.f,
             "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
             "\"mass\": %.17g, \"links\": %zu, \"structures\": %zu, \"signal_total\": %.17g, "
             "\"half_width\": %.17g, \"boundary\": \"%s\"}\n",
-            sim->step, sim->step * s->dt, sim->n, s->mass, (double)sim->n * s->mass,
-            sim->detect ? taxis_detect_link_count(sim->detect) : (size_t)0,
-            sim->detect ? taxis_detect_structure_count(sim->detect) : (size_t)0,
-            taxis_signal_total(sim->signal) * sim->signal->vol, s->half_width,
-            s->boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
+            taxis_sim_steps_done(sim), taxis_sim_steps_done(sim) * s->dt, taxis_sim_agent_count(sim), s->mass,
+            (double)taxis_sim_agent_count(sim) * s->mass,
+            taxis_sim_detect(sim) ? taxis_detect_link_count(taxis_sim_detect(sim)) : (size_t)0,
+            taxis_sim_detect(sim) ? taxis_detect_structure_count(taxis_sim_detect(sim)) : (size_t)0,
+            signal_mass(sim), s->half_width, s->boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
     return taxis_file_commit(&tf, err, errlen);
 }
 
@@ -275,29 +187,32 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     struct taxis_file tf;
     snprintf(dir, sizeof dir, "%s/particles", o->dir);
     if (taxis_mkdirs(dir, err, errlen) || write_sidecar(dir, sim, err, errlen)) return -1;
-    if ((sim->scene.formats & TAXIS_FORMAT_VTK) &&
-        taxis_vtk_dump(o->dir, sim, sim->scene.dump_every, err, errlen) != 0)
+    if ((taxis_sim_scene(sim)->formats & TAXIS_FORMAT_VTK) &&
+        taxis_vtk_dump(o->dir, sim, taxis_sim_scene(sim)->dump_every, err, errlen) != 0)
         return -1;
-    if (!(sim->scene.formats & TAXIS_FORMAT_CSV)) return 0;
+    if (!(taxis_sim_scene(sim)->formats & TAXIS_FORMAT_CSV)) return 0;
     if (taxis_mkdirs(dir, err, errlen)) return -1;
-    snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
+    snprintf(path, sizeof path, "%s/%06ld.csv", dir, taxis_sim_steps_done(sim));
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
-    const int *state = sim->detect ? taxis_detect_states(sim->detect) : NULL;
-    const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
+    const int *state = taxis_sim_detect(sim) ? taxis_detect_states(taxis_sim_detect(sim)) : NULL;
+    const int *sid = taxis_sim_detect(sim) ? taxis_detect_structure_of(taxis_sim_detect(sim)) : NULL;
     fprintf(tf.f, "id,x,y,u,h,vx,vy,ax,ay,state,structure\n");
-    for (size_t i = 0; i < sim->n; i++)
-        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", i, sim->x[i], sim->y[i],
-                sim->u[i], sim->h[i], sim->vx[i], sim->vy[i], sim->ax[i], sim->ay[i], state ? state[i] : 0,
-                sid ? sid[i] : -1);
+    const double *x, *y, *vx, *vy, *ax, *ay, *u = taxis_sim_density(sim), *h = taxis_sim_zone_radius(sim);
+    taxis_sim_positions(sim, &x, &y);
+    taxis_sim_chemotactic_velocity(sim, &vx, &vy);
+    taxis_sim_diffusion_velocity(sim, &ax, &ay);
+    for (size_t i = 0; i < taxis_sim_agent_count(sim); i++)
+        fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d\n", i, x[i], y[i], u[i],
+                h[i], vx[i], vy[i], ax[i], ay[i], state ? state[i] : 0, sid ? sid[i] : -1);
     if (taxis_file_commit(&tf, err, errlen)) return -1;
 
     snprintf(dir, sizeof dir, "%s/links", o->dir);
     if (taxis_mkdirs(dir, err, errlen)) return -1;
-    snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
+    snprintf(path, sizeof path, "%s/%06ld.csv", dir, taxis_sim_steps_done(sim));
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     fprintf(tf.f, "i,j,weight\n");
-    if (sim->detect) {
-        size_t nl = taxis_detect_link_count(sim->detect);
+    if (taxis_sim_detect(sim)) {
+        size_t nl = taxis_detect_link_count(taxis_sim_detect(sim));
         int *li = taxis_malloc2((nl ? nl : 1), sizeof *li), *lj = taxis_malloc2((nl ? nl : 1), sizeof *lj);
         double *w = taxis_malloc2((nl ? nl : 1), sizeof *w);
         if (!li || !lj || !w) {
@@ -309,7 +224,7 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
             snprintf(err, errlen, "out of memory writing %s", path);
             return -1;
         }
-        taxis_detect_links(sim->detect, li, lj, w);
+        taxis_detect_links(taxis_sim_detect(sim), li, lj, w);
         for (size_t k = 0; k < nl; k++) fprintf(tf.f, "%d,%d,%.17g\n", li[k], lj[k], w[k]);
         free(li);
         free(lj);

@@ -11,11 +11,9 @@
 #include <string.h>
 
 #include "core/detect_internal.h"
-#include "core/output.h"
+#include "core/file.h"
 #include "scene_internal.h"
 #include "taxis/sim.h"
-#include "signal.h"
-#include "sim_internal.h"
 
 /* One DataArray: its values, appended raw. */
 struct array {
@@ -93,7 +91,7 @@ static void particle_arrays_free(struct particle_arrays *p)
 /* Fill the cells: n vertices, then the nl links. -1 out of memory. */
 static int particle_cells(struct particle_arrays *p, const struct taxis_sim *sim, size_t nl)
 {
-    const size_t n = sim->n, nc = n + nl;
+    const size_t n = taxis_sim_agent_count(sim), nc = n + nl;
     p->conn = malloc((n + 2 * nl + 1) * sizeof *p->conn);
     p->offsets = malloc((nc + 1) * sizeof *p->offsets);
     p->types = malloc(nc + 1);
@@ -109,7 +107,7 @@ static int particle_cells(struct particle_arrays *p, const struct taxis_sim *sim
         p->is_link[i] = 0;
         p->weight[i] = 0.0;
     }
-    if (nl) taxis_detect_links(sim->detect, p->li, p->lj, p->weight + n);
+    if (nl) taxis_detect_links(taxis_sim_detect(sim), p->li, p->lj, p->weight + n);
     for (size_t k = 0; k < nl; k++) {
         p->conn[n + 2 * k] = p->li[k];
         p->conn[n + 2 * k + 1] = p->lj[k];
@@ -122,8 +120,12 @@ static int particle_cells(struct particle_arrays *p, const struct taxis_sim *sim
 
 static int write_particles(const char *path, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const size_t n = sim->n;
-    const size_t nl = sim->detect ? taxis_detect_link_count(sim->detect) : 0, nc = n + nl;
+    const size_t n = taxis_sim_agent_count(sim);
+    const size_t nl = taxis_sim_detect(sim) ? taxis_detect_link_count(taxis_sim_detect(sim)) : 0, nc = n + nl;
+    const double *x, *y, *vx, *vy, *ax, *ay;
+    taxis_sim_positions(sim, &x, &y);
+    taxis_sim_chemotactic_velocity(sim, &vx, &vy);
+    taxis_sim_diffusion_velocity(sim, &ax, &ay);
     struct particle_arrays p;
     memset(&p, 0, sizeof p);
     p.points = malloc((3 * n + 1) * sizeof *p.points);
@@ -135,11 +137,11 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
         snprintf(err, errlen, "%s: out of memory", path);
         return -1;
     }
-    const int *st = sim->detect ? taxis_detect_states(sim->detect) : NULL;
-    const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
+    const int *st = taxis_sim_detect(sim) ? taxis_detect_states(taxis_sim_detect(sim)) : NULL;
+    const int *sid = taxis_sim_detect(sim) ? taxis_detect_structure_of(taxis_sim_detect(sim)) : NULL;
     for (size_t i = 0; i < n; i++) {
-        p.points[3 * i] = sim->x[i];
-        p.points[3 * i + 1] = sim->y[i];
+        p.points[3 * i] = x[i];
+        p.points[3 * i + 1] = y[i];
         p.points[3 * i + 2] = 0.0;
         p.ids[i] = (int64_t)i;
         p.state[i] = st ? st[i] : 0;
@@ -149,14 +151,14 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
     const size_t d = n * sizeof(double);
     const struct array a[] = {
         { "id", "Int64", 1, p.ids, n * sizeof *p.ids },
-        { "x", "Float64", 1, sim->x, d },
-        { "y", "Float64", 1, sim->y, d },
-        { "u", "Float64", 1, sim->u, d },
-        { "h", "Float64", 1, sim->h, d },
-        { "vx", "Float64", 1, sim->vx, d },
-        { "vy", "Float64", 1, sim->vy, d },
-        { "ax", "Float64", 1, sim->ax, d },
-        { "ay", "Float64", 1, sim->ay, d },
+        { "x", "Float64", 1, x, d },
+        { "y", "Float64", 1, y, d },
+        { "u", "Float64", 1, taxis_sim_density(sim), d },
+        { "h", "Float64", 1, taxis_sim_zone_radius(sim), d },
+        { "vx", "Float64", 1, vx, d },
+        { "vy", "Float64", 1, vy, d },
+        { "ax", "Float64", 1, ax, d },
+        { "ay", "Float64", 1, ay, d },
         { "state", "Int32", 1, p.state, n * sizeof *p.state },
         { "structure", "Int32", 1, p.structure, n * sizeof *p.structure },
         { "weight", "Float64", 1, p.weight, nc * sizeof *p.weight },
@@ -192,9 +194,12 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
 
 static int write_signal(const char *path, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const struct taxis_signal *g = sim->signal;
-    const size_t np = (size_t)g->P * (size_t)g->P;
-    const struct array a[] = { { "signal", "Float64", 1, g->s, np * sizeof *g->s } };
+    int P;
+    const double *sig = taxis_sim_signal(sim, &P);
+    const double half = taxis_sim_scene(sim)->half_width,
+                 delta = taxis_scene_patch_size(taxis_sim_scene(sim));
+    const size_t np = (size_t)P * (size_t)P;
+    const struct array a[] = { { "signal", "Float64", 1, sig, np * sizeof *sig } };
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     FILE *f = tf.f;
@@ -205,7 +210,7 @@ static int write_signal(const char *path, const struct taxis_sim *sim, char *err
     fprintf(f,
             "  <ImageData WholeExtent=\"0 %d 0 %d 0 0\" Origin=\"%.17g %.17g 0\" "
             "Spacing=\"%.17g %.17g 1\">\n    <Piece Extent=\"0 %d 0 %d 0 0\">\n",
-            g->P, g->P, -g->a, -g->a, g->delta, g->delta, g->P, g->P);
+            P, P, -half, -half, delta, delta, P, P);
     fputs("    <CellData Scalars=\"signal\">\n", f);
     array_tags(f, a, 1, &off);
     fputs("    </CellData>\n    </Piece>\n  </ImageData>\n", f);
@@ -215,8 +220,8 @@ static int write_signal(const char *path, const struct taxis_sim *sim, char *err
 
 static int write_structures(const char *path, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const size_t ns = taxis_detect_structure_count(sim->detect);
-    const struct taxis_structure *st = taxis_detect_structures(sim->detect);
+    const size_t ns = taxis_detect_structure_count(taxis_sim_detect(sim));
+    const struct taxis_structure *st = taxis_detect_structures(taxis_sim_detect(sim));
     double *pts = malloc((3 * ns + 1) * sizeof *pts), *area = malloc((ns + 1) * sizeof *area);
     double *mean = malloc((ns + 1) * sizeof *mean), *max = malloc((ns + 1) * sizeof *max);
     int64_t *id = malloc((ns + 1) * sizeof *id), *members = malloc((ns + 1) * sizeof *members);
@@ -292,9 +297,9 @@ static int write_collection(const char *dir, const char *name, const char *ext, 
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n", tf.f);
-    for (long s = 0; s <= sim->step; s += every)
+    for (long s = 0; s <= taxis_sim_steps_done(sim); s += every)
         fprintf(tf.f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s/%06ld.%s\"/>\n",
-                s * sim->scene.dt, name, s, ext);
+                s * taxis_sim_scene(sim)->dt, name, s, ext);
     fputs("  </Collection>\n</VTKFile>\n", tf.f);
     return taxis_file_commit(&tf, err, errlen);
 }
@@ -303,13 +308,13 @@ int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every
 {
     static const char *const names[] = { "particles", "signal", "structures" };
     static const char *const exts[] = { "vtu", "vti", "vtp" };
-    const int kinds = sim->detect ? 3 : 2;
+    const int kinds = taxis_sim_detect(sim) ? 3 : 2;
     char sub[TAXIS_DIR_MAX], path[1200];
     for (int k = 0; k < kinds; k++) {
         if (taxis_path_join(sub, sizeof sub, dir, names[k]))
             return snprintf(err, errlen, "%s: path too long", dir), -1;
         if (taxis_mkdirs(sub, err, errlen)) return -1;
-        snprintf(path, sizeof path, "%s/%06ld.%s", sub, sim->step, exts[k]);
+        snprintf(path, sizeof path, "%s/%06ld.%s", sub, taxis_sim_steps_done(sim), exts[k]);
         int rc = k == 0   ? write_particles(path, sim, err, errlen)
                  : k == 1 ? write_signal(path, sim, err, errlen)
                           : write_structures(path, sim, err, errlen);
