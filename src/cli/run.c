@@ -3,9 +3,11 @@
  * snapshot is drawn on a thread of its own (renderstage.h) and the frame
  * written as PNG and video on writer threads (framequeue.h), each stage
  * overlapping the next steps. */
+#define _GNU_SOURCE /* realpath */
 #include "run.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
 #include <pthread.h>
@@ -14,9 +16,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "core/safefile.h"
 #include "framequeue.h"
 #include "media/figure.h"
 #include "progress.h"
@@ -102,6 +106,13 @@ struct run {
     pthread_t watchdog;
     int watching, closing, stepped;
     struct taxis_progress prog;
+    int lock;     /* the run folder's lock (rundir.h), or -1 */
+    int resuming; /* from a checkpoint (--resume, a checkpoint there) */
+    /* what a checkpoint records for a resume to check it keeps: the CSV
+     * files' first bytes and their CRC-32, followed as they grow; the
+     * init file's hash */
+    struct taxis_prefix logs[3];
+    long init_hash;
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -131,8 +142,8 @@ static int open_data(struct run *r)
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
-    if (r->a->resume ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
-                     : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
+    if (r->resuming ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
+                    : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
         return -1;
     r->out_open = 1;
     return 0;
@@ -149,11 +160,11 @@ static int open_video(struct run *r)
                                      .codec = s->codec };
     char path[TAXIS_FILE_MAX], note[512] = "";
     snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
-    r->video = r->a->resume
+    r->video = r->resuming
                    ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
                    : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
     if (!r->video) {
-        r->movie_refused = r->a->resume != NULL;
+        r->movie_refused = r->resuming;
         return -1;
     }
     if (note[0] && !r->a->quiet) fprintf(stderr, "taxis: %s\n", note);
@@ -313,12 +324,40 @@ static int hand_over(struct run *r, long step)
  * where it holds whole GOPs (taxis_video_resume). */
 static int resumable(const struct run *r) { return !r->video || r->nframes % r->scene.fps == 0; }
 
+/* The CSV files' prefixes followed up to their lengths now (bytes), their
+ * rows flushed first. (Not the movie's: how much of it is on the disk at
+ * a step depends on the writer threads, and a checkpoint is the same
+ * bits whatever the timing.) 0, or -1. */
+static int follow_prefixes(struct run *r, const long bytes[3])
+{
+    const struct taxis_file *f[3] = { &r->out.series, &r->out.structures, &r->out.events };
+    if (taxis_output_flush(&r->out) != 0) {
+        snprintf(r->err, sizeof r->err, "step %ld: writing the CSV files failed",
+                 taxis_sim_steps_done(r->sim));
+        return -1;
+    }
+    for (int k = 0; k < 3; k++)
+        if (taxis_prefix_extend(&r->logs[k], f[k]->part, bytes[k]) != 0) {
+            snprintf(r->err, sizeof r->err, "%s: cannot read it back for the checkpoint", f[k]->part);
+            return -1;
+        }
+    return 0;
+}
+
 /* The state now and the pipeline's marks, into c. */
 static int capture(struct run *r, struct taxis_checkpoint *c)
 {
     long bytes[3];
     taxis_output_lengths(&r->out, bytes);
-    struct taxis_run_marks m = { r->nframes, bytes[0], bytes[1], bytes[2], 0, NULL };
+    if (follow_prefixes(r, bytes) != 0) return -1;
+    struct taxis_run_marks m = { .frames = r->nframes,
+                                 .series_bytes = bytes[0],
+                                 .structures_bytes = bytes[1],
+                                 .events_bytes = bytes[2],
+                                 .series_crc = (long)r->logs[0].crc,
+                                 .structures_crc = (long)r->logs[1].crc,
+                                 .events_crc = (long)r->logs[2].crc,
+                                 .init_hash = r->init_hash };
     m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
@@ -514,6 +553,45 @@ static void run_free(struct run *r)
     taxis_figure_free(r->fig);
     taxis_run_marks_free(&r->resume_marks);
     taxis_sim_free(r->sim);
+    if (r->lock >= 0) close(r->lock); /* the folder is given back last */
+    r->lock = -1;
+}
+
+/* path made absolute and free of links, as far as it exists (the rest
+ * appended as given): 0, or -1. */
+static int resolve_path(const char *path, char *out, size_t len)
+{
+    char head[PATH_MAX], real[PATH_MAX];
+    if ((size_t)snprintf(head, sizeof head, "%s", path) >= sizeof head) return -1;
+    const char *tail = "";
+    while (!realpath(head, real)) {
+        char *slash = strrchr(head, '/');
+        if (slash == head)
+            return (size_t)snprintf(out, len, "%s", path) < len ? 0 : -1; /* "/" alone exists */
+        if (!slash) { /* nothing of it exists: it is in the working folder */
+            if (!realpath(".", real)) return -1;
+            return (size_t)snprintf(out, len, "%s/%s", real, path) < len ? 0 : -1;
+        }
+        *slash = 0;
+        tail = path + (slash - head);
+    }
+    return (size_t)snprintf(out, len, "%s%s", real, tail) < len ? 0 : -1;
+}
+
+/* Whether the reference's frames lie in the run's folder: the run would
+ * replace (--force) or write the frames it compares with. 1 with the
+ * message printed. */
+static int reference_inside(const struct run *r)
+{
+    char ref[PATH_MAX + 64], dir[PATH_MAX + 64];
+    if (resolve_path(r->refdir, ref, sizeof ref) || resolve_path(r->dir, dir, sizeof dir)) return 0;
+    const size_t n = strlen(dir);
+    if (strncmp(ref, dir, n) != 0 || (ref[n] != '/' && ref[n] != 0 && strcmp(dir, "/") != 0)) return 0;
+    fprintf(stderr,
+            "taxis: --reference %s: inside the run's folder %s, which this run %s: the frames would "
+            "be compared with themselves; copy the reference elsewhere\n",
+            r->a->reference, r->dir, r->a->force ? "replaces (--force)" : "writes");
+    return 1;
 }
 
 /* A new run: the scene and its state at step 0; the folder refused (2)
@@ -534,8 +612,20 @@ static int begin_new(struct run *r)
         return oom ? 1 : 2;
     }
     r->scene.count = taxis_sim_scene(r->sim)->count; /* an init file fixes the count */
+    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
+    /* one process owns the folder: the lock before anything in it is read,
+     * cleared or written */
+    if (taxis_mkdirs(r->dir, r->err, sizeof r->err)) {
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 1;
+    }
+    if ((r->lock = taxis_rundir_lock(r->dir, r->err, sizeof r->err)) < 0) {
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 2;
+    }
+    if (a->reference && reference_inside(r)) return 2;
     char what[64];
     if (taxis_rundir_holds_run(r->dir, what, sizeof what)) {
         if (!a->force) {
@@ -575,6 +665,173 @@ static int resume_montage(const struct run *r)
     return 1;
 }
 
+/* The last step that DIR/series.csv (or the .part a stopped run left) has
+ * a whole row of (-1: none): how far the run went past its checkpoint. */
+static long series_last_step(const char *dir)
+{
+    char path[1200], line[512];
+    snprintf(path, sizeof path, "%s/series.csv.part", dir); /* a run stopped while writing it */
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(path, sizeof path, "%s/series.csv", dir);
+        f = fopen(path, "r");
+    }
+    if (!f) return -1;
+    long last = -1;
+    while (fgets(line, sizeof line, f)) {
+        char *end;
+        long v = strtol(line, &end, 10);
+        if (end != line && *end == ',' && strchr(end, '\n')) last = v;
+    }
+    fclose(f);
+    return last;
+}
+
+/* "resuming DIR from step N of M", and the steps done after the checkpoint
+ * that are run again (a checkpoint with a movie is kept at the movie's last
+ * whole second, where it can go on from). */
+static void say_resuming(const struct run *r, long last)
+{
+    long from = taxis_sim_steps_done(r->sim);
+    fprintf(stderr, "taxis: resuming %s from step %ld of %ld", r->dir, from, r->scene.steps);
+    if (last > from)
+        fprintf(stderr, "; steps %ld-%ld (%ld) are run again, from %s", from + 1, last, last - from,
+                r->scene.video ? "the movie's last whole second" : "the last checkpoint");
+    fputc('\n', stderr);
+}
+
+/* The file a resume goes on with: NAME.part if a run was writing it,
+ * else NAME. */
+static void stream_path(const char *dir, const char *name, char *path, size_t len)
+{
+    struct stat st;
+    snprintf(path, len, "%s/%s.part", dir, name);
+    if (lstat(path, &st) != 0) snprintf(path, len, "%s/%s", dir, name);
+}
+
+/* Whether a run file the checkpoint counts on is there. 0, or -1 with err. */
+static int kept_file(struct run *r, const char *sub, long step, const char *ext)
+{
+    char path[1300];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s/%06ld.%s", r->dir, sub, step, ext);
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode)) return 0;
+    snprintf(r->err, sizeof r->err, "%s: missing, though the checkpoint (step %ld) counts it", path,
+             taxis_sim_steps_done(r->sim));
+    return -1;
+}
+
+/* What a resume keeps is what the checkpoint recorded: the CSV files'
+ * first bytes (their CRC-32), the frames and dumps of the
+ * steps before it, the init file's contents if it is still there (a run
+ * whose init file is gone goes on from the checkpoint's agents). 0, or -1
+ * with r->err. */
+static int check_kept(struct run *r)
+{
+    const struct taxis_run_marks *m = &r->resume_marks;
+    const struct taxis_scene *s = &r->scene;
+    static const char *const names[3] = { "series.csv", "structures.csv", "events.csv" };
+    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
+    const long crcs[3] = { m->series_crc, m->structures_crc, m->events_crc };
+    char path[1200];
+    for (int k = 0; k < 3; k++) {
+        r->logs[k] = (struct taxis_prefix){ bytes[k], (unsigned long)crcs[k] & 0xffffffffUL };
+        stream_path(r->dir, names[k], path, sizeof path);
+        if (taxis_prefix_check(path, &r->logs[k], r->err, sizeof r->err) != 0) return -1;
+    }
+    const long step = taxis_sim_steps_done(r->sim);
+    for (long f = 0; s->render && s->png && f < m->frames; f++)
+        if (kept_file(r, "frames", f * s->every, "png") != 0) return -1;
+    for (long d = 0; s->dump_every > 0 && d <= step; d += s->dump_every) {
+        const int csv = (s->formats & TAXIS_FORMAT_CSV) != 0, vtk = (s->formats & TAXIS_FORMAT_VTK) != 0;
+        if (kept_file(r, "particles", d, "json") || (csv && kept_file(r, "particles", d, "csv")) ||
+            (csv && kept_file(r, "links", d, "csv")) || (vtk && kept_file(r, "particles", d, "vtu")) ||
+            (vtk && kept_file(r, "signal", d, "vti")) ||
+            (vtk && s->detection && kept_file(r, "structures", d, "vtp")))
+            return -1;
+    }
+    r->init_hash = m->init_hash;
+    if (s->init == TAXIS_INIT_FILE && access(s->init_file, F_OK) == 0 &&
+        taxis_file_hash(s->init_file) != m->init_hash) {
+        snprintf(
+            r->err, sizeof r->err,
+            "agents.init_file %s: not the file this run began with (its contents differ from the ones the "
+            "checkpoint recorded)",
+            s->init_file);
+        return -1;
+    }
+    return 0;
+}
+
+/* Whether the run in r->dir stopped before its movie's first whole second
+ * (fps x render.every steps): its series.csv holds fewer rows. A run
+ * past it, or without a movie, wrote a checkpoint whenever it stopped:
+ * none there is one removed since, and the resume is refused. */
+static int before_first_second(const struct run *r)
+{
+    const struct taxis_scene *s = &r->scene;
+    if (!s->render || !s->video) return 0;
+    char path[1200];
+    stream_path(r->dir, "series.csv", path, sizeof path);
+    FILE *f = taxis_fopen_regular(path);
+    if (!f) return 0;
+    long rows = -1; /* the header */
+    for (int c; (c = getc(f)) != EOF;) rows += c == '\n';
+    fclose(f);
+    return rows >= 0 && rows < (long)s->fps * s->every;
+}
+
+/* --resume of a run stopped before its movie's first whole second: a
+ * checkpoint holds the state at the movie's last whole second, so it has
+ * none. The run starts again from step
+ * 0 in its folder, from its resolved scene (the same bits as the run that
+ * never stopped), the earlier run's files cleared first. */
+static int restart(struct run *r)
+{
+    r->sim = taxis_sim_create(&r->scene, r->err, sizeof r->err);
+    if (!r->sim) {
+        const int oom = errno == ENOMEM;
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return oom ? 1 : 2;
+    }
+    r->scene.count = taxis_sim_scene(r->sim)->count;
+    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
+    if (taxis_rundir_clear(r->dir, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 1;
+    }
+    if (!r->a->quiet)
+        fprintf(stderr,
+                "taxis: --resume: %s holds no checkpoint (it stopped before one was written: with a movie, "
+                "before its first whole second): the run starts again from step 0\n",
+                r->dir);
+    return 0;
+}
+
+/* The resumed run's scene: DIR/scene.resolved.yaml with sets. Its
+ * agents come from the checkpoint, so a run whose agents.init_file is
+ * gone since it began is read with the file's check left out (its path
+ * is kept: the checkpoint's scene hash covers it, check_kept its
+ * contents). 0, or -1 with r->err. */
+static int load_resumed_scene(struct run *r, const char *path, const char *const *sets, int nsets,
+                              struct taxis_scene *s)
+{
+    if (taxis_scene_load(s, path, sets, nsets, r->err, sizeof r->err) == 0) return 0;
+    const char **more = malloc((size_t)(nsets + 1) * sizeof *more);
+    char err[sizeof r->err];
+    if (!more) return -1;
+    for (int k = 0; k < nsets; k++) more[k] = sets[k];
+    more[nsets] = "agents.init=uniform";
+    int rc = taxis_scene_load(s, path, more, nsets + 1, err, sizeof err);
+    free(more);
+    if (rc != 0 || !s->init_file[0] || access(s->init_file, F_OK) == 0) return -1; /* r->err says why */
+    s->init = TAXIS_INIT_FILE;
+    if (sets == NULL && !r->a->quiet)
+        fprintf(stderr, "taxis: --resume: agents.init_file %s is gone: the agents are the checkpoint's\n",
+                s->init_file);
+    return 0;
+}
+
 /* A resumed run: DIR's scene (only time.steps may be set, and only
  * larger) and its checkpoint; refused (2) with nothing changed if they do
  * not fit this build, or the files they count on are short. */
@@ -583,6 +840,16 @@ static int begin_resume(struct run *r)
     const struct taxis_run_args *a = r->a;
     char path[TAXIS_FILE_MAX];
     snprintf(r->dir, sizeof r->dir, "%s", a->resume);
+    struct stat st;
+    if (stat(r->dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "taxis: --resume %s: %s\n", r->dir,
+                errno == ENOENT ? "no such folder" : "not a folder");
+        return 2;
+    }
+    if ((r->lock = taxis_rundir_lock(r->dir, r->err, sizeof r->err)) < 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
     for (int k = 0; k < a->nsets; k++)
         if (strncmp(a->sets[k], "time.steps=", 11) != 0) {
@@ -593,8 +860,8 @@ static int begin_resume(struct run *r)
             return 2;
         }
     struct taxis_scene before;
-    if (taxis_scene_load(&before, path, NULL, 0, r->err, sizeof r->err) != 0 ||
-        taxis_scene_load(&r->scene, path, a->sets, a->nsets, r->err, sizeof r->err) != 0) {
+    if (load_resumed_scene(r, path, NULL, 0, &before) != 0 ||
+        load_resumed_scene(r, path, a->sets, a->nsets, &r->scene) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
@@ -606,11 +873,14 @@ static int begin_resume(struct run *r)
         return 2;
     }
     snprintf(path, sizeof path, "%s/checkpoint", r->dir);
+    struct stat cst;
+    if (lstat(path, &cst) != 0 && errno == ENOENT && before_first_second(r)) return restart(r);
     r->sim = taxis_checkpoint_resume(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
     if (!r->sim) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
+    r->resuming = 1;
     r->scene.count = taxis_sim_scene(r->sim)->count;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
@@ -618,8 +888,13 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
+    if (check_kept(r) != 0) {
+        fprintf(stderr, "taxis: --resume: %s\n", r->err);
+        return 2;
+    }
     r->nframes = m->frames;
     r->first_step = taxis_sim_steps_done(r->sim) + 1;
+    if (!a->quiet) say_resuming(r, series_last_step(r->dir));
     taxis_rundir_clear_parts(r->dir);
     if (!resume_montage(r)) {
         if (!a->quiet)
@@ -692,6 +967,7 @@ int taxis_run(const struct taxis_run_args *a)
 {
     static struct run r; /* the watchdog thread may outlive this frame's return path */
     memset(&r, 0, sizeof r);
+    r.lock = -1;
     r.a = a;
     r.status = RUN_DONE;
     catch_signals();
@@ -819,6 +1095,13 @@ int taxis_info(const struct taxis_run_args *a)
         printf("# signal deposit pde: s_p += dt alpha (mass on p) / vol_p (a patch density)\n");
     }
     if (s.detection) {
+        printf("# detection reading                similarity %s (S_ij over %s), pairs %s (%s)\n",
+               s.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
+               s.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
+                                                     : "max u of all",
+               s.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
+               s.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
+                                              : "every pair of a zone");
         printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));
         if (s.learning)
             printf("# threshold theta while learning   %.6g (nu (lambda rho + rho'))\n",

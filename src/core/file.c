@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "safefile.h"
 #include "util.h"
 
 int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
@@ -19,7 +20,7 @@ int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t e
         return -1;
     }
     snprintf(tf->part, sizeof tf->part, "%s.part", path);
-    tf->f = fopen(tf->part, "w");
+    tf->f = taxis_fopen_fresh(tf->part);
     if (!tf->f) {
         snprintf(err, errlen, "%s: cannot write: %s", tf->part, strerror(errno));
         return -1;

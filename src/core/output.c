@@ -3,6 +3,8 @@
 #include "core/output.h"
 
 #include <errno.h>
+#include <math.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -12,6 +14,7 @@
 #include "scene_internal.h"
 #include "taxis/sim.h"
 #include "core/vtk.h"
+#include "safefile.h"
 #include "util.h"
 
 int taxis_output_open(struct taxis_output *o, const char *dir, int detection, char *err, size_t errlen)
@@ -23,7 +26,8 @@ int taxis_output_open(struct taxis_output *o, const char *dir, int detection, ch
     snprintf(path, sizeof path, "%s/series.csv", dir);
     if (taxis_file_open(&o->series, path, err, errlen)) return -1;
     o->series.keep_rows = 1;
-    fprintf(o->series.f, "step,time,structures,active,mass,max_density,signal_total,cfl,clamped\n");
+    fprintf(o->series.f,
+            "step,time,structures,active,mass,max_density,signal_total,cfl,clamped,groups,ari\n");
     snprintf(path, sizeof path, "%s/structures.csv", dir);
     if (taxis_file_open(&o->structures, path, err, errlen)) return -1;
     o->structures.keep_rows = 1;
@@ -43,14 +47,15 @@ static const char *const stream_names[3] = { "series.csv", "structures.csv", "ev
 static int stream_file(const char *dir, const char *name, char *path, size_t len, long *size)
 {
     struct stat st;
+    /* lstat: a link in a run's folder is not a file the run wrote */
     snprintf(path, len, "%s/%s.part", dir, name);
-    if (stat(path, &st) == 0) {
+    if (lstat(path, &st) == 0) {
         *size = (long)st.st_size;
-        return 1;
+        return S_ISREG(st.st_mode) ? 1 : -2;
     }
-    if (taxis_path_join(path, len, dir, name) == 0 && stat(path, &st) == 0) {
+    if (taxis_path_join(path, len, dir, name) == 0 && lstat(path, &st) == 0) {
         *size = (long)st.st_size;
-        return 0;
+        return S_ISREG(st.st_mode) ? 0 : -2;
     }
     return -1;
 }
@@ -60,7 +65,12 @@ int taxis_output_resume_check(const char *dir, const long bytes[3], char *err, s
     char path[TAXIS_FILE_MAX];
     for (int k = 0; k < 3; k++) {
         long size = 0;
-        if (stream_file(dir, stream_names[k], path, sizeof path, &size) < 0) {
+        const int got = stream_file(dir, stream_names[k], path, sizeof path, &size);
+        if (got == -2) {
+            snprintf(err, errlen, "%s: %s", path, taxis_open_why(TAXIS_ENOTREG));
+            return -1;
+        }
+        if (got < 0) {
             snprintf(err, errlen, "%s/%s: missing (the checkpoint needs its first %ld bytes)", dir,
                      stream_names[k], bytes[k]);
             return -1;
@@ -95,8 +105,13 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int detection, 
             snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->path, tf->part, strerror(errno));
             return -1;
         }
-        if (truncate(tf->part, bytes[k]) != 0 || !(tf->f = fopen(tf->part, "a"))) {
-            snprintf(err, errlen, "%s: cannot go on writing it: %s", tf->part, strerror(errno));
+        const int fd = taxis_open_regular(tf->part, O_WRONLY | O_APPEND);
+        /* at the end: ftell counts the bytes from there (O_APPEND alone
+         * moves the offset only with the first write) */
+        if (fd < 0 || ftruncate(fd, bytes[k]) != 0 || lseek(fd, 0, SEEK_END) != bytes[k] ||
+            !(tf->f = fdopen(fd, "a"))) {
+            snprintf(err, errlen, "%s: cannot go on writing it: %s", tf->part, taxis_open_why(errno));
+            if (fd >= 0 && !tf->f) close(fd);
             return -1;
         }
     }
@@ -121,8 +136,13 @@ int taxis_output_flush(struct taxis_output *o)
 
 int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *st)
 {
-    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld\n", st->step, st->time,
-            st->structures, st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
+    fprintf(o->series.f, "%ld,%.17g,%ld,%ld,%.17g,%.17g,%.17g,%.17g,%ld,", st->step, st->time, st->structures,
+            st->active, st->mass, st->max_density, st->signal_total, st->cfl, st->clamped);
+    /* groups and ari only on the steps that count them, else empty cells */
+    if (st->groups >= 0) fprintf(o->series.f, "%ld", st->groups);
+    fputc(',', o->series.f);
+    if (!isnan(st->ari)) fprintf(o->series.f, "%.17g", st->ari);
+    fputc('\n', o->series.f);
     return taxis_file_check(&o->series);
 }
 

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "safefile.h"
 #include "util.h"
 
 /* A CSV cell: white space and one pair of double quotes around it off. */
@@ -55,9 +56,9 @@ int taxis_positions_header(char *line, int *cx, int *cy)
 
 long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "r");
+    FILE *f = taxis_fopen_regular(path);
     if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
         return -1;
     }
     char *line = NULL; /* rows of any length (getline) */

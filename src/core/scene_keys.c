@@ -17,6 +17,8 @@ static const char *const gradient_names[] = { "plain", "difference", NULL };
 static const char *const deposit_names[] = { "agent", "patch", NULL };
 static const char *const count_names[] = { "nu", "zone", NULL };
 static const char *const zone_names[] = { "max", "min", NULL };
+static const char *const similarity_names[] = { "global", "zone", NULL };
+static const char *const pairs_names[] = { "all", "similar", NULL };
 static const char *const cfl_names[] = { "stop", "clamp", "warn", NULL };
 static const char *const backend_names[] = { "osmesa", "egl", NULL };
 static const char *const raster_names[] = { "cpu", "gl", NULL };
@@ -106,6 +108,10 @@ const struct taxis_key taxis_scene_keys[] = {
       "count in θ: ν (the paper) or each agent's own count of others in its zone" },
     { "detection.zone_rule", K_ENUM, "max", FIELD(zone_rule), zone_names, ANY, 0,
       "\"within each other's zone\": |xi − xj| ≤ max(hi, hj) or ≤ min(hi, hj)" },
+    { "detection.similarity", K_ENUM, "global", FIELD(similarity), similarity_names, ANY, 0,
+      "denominator of Sᵢⱼ: the largest density of all agents, or Mᵢ, the largest of i and its zone" },
+    { "detection.pairs", K_ENUM, "all", FIELD(pairs), pairs_names, ANY, 0,
+      "pairs of a zone that count in Iᵢ and may link: all, or those with |uᵢ − uⱼ| ≤ ρ max(uᵢ, uⱼ)" },
 
     { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0, "time step" },
     { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0, "number of steps" },
@@ -164,6 +170,14 @@ const struct taxis_key taxis_scene_keys[] = {
     { "output.checkpoint_every", K_LONG, "0", FIELD(checkpoint_every), NULL, IN(0, MANY), 0,
       "write the checkpoint taxis run --resume goes on from every this many steps (0: at the end and on a "
       "signal)" },
+    { "output.groups_every", K_LONG, "10", FIELD(groups_every), NULL, IN(0, MANY), 0,
+      "count the density groups (groups, ari of series.csv) every this many steps and at every dump (0: at "
+      "the "
+      "dumps only)" },
+    { "output.groups_link", K_DOUBLE, "0.01", FIELD(groups_link), NULL, GT_LE(0, 1), 0,
+      "the groups' linking length, as a fraction of the domain's width 2a" },
+    { "output.groups_min", K_INT, "10", FIELD(groups_min), NULL, IN(2, 1e9), 0,
+      "the least members of a group (and of a structure, for ari)" },
     { "output.format", K_LAYERS, "csv", FIELD(formats), format_names, ANY, F_NONEMPTY,
       "the dumps' formats: csv, vtk (for ParaView)" },
 
@@ -174,6 +188,8 @@ const struct taxis_key taxis_scene_keys[] = {
     { "figure.caption", K_STRING, "", FIELD(caption), NULL, ANY, 0,
       "montage caption, wrapped to the figure's width and broken at each newline" },
     { "figure.plots", K_BOOL, "true", FIELD(plots), NULL, ANY, 0, "write plots of the series as PNG" },
+    { "figure.dpi", K_DOUBLE, "0", FIELD(figure_dpi), NULL, IN(0, 4800), 0,
+      "dots per inch written into the figures' PNGs, which size their fonts in points (0: none)" },
 };
 
 #define NKEYS ((int)(sizeof taxis_scene_keys / sizeof taxis_scene_keys[0]))
