@@ -78,7 +78,7 @@ set(TAXIS_CORE_SOURCES
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
   src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c src/core/team.c
-  src/core/behaviour.c)
+  src/core/behaviour.c src/core/positions.c src/core/file.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -156,7 +156,7 @@ if(NOT TAXIS_CORE_ONLY)
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
     src/render/render_frame.c src/render/render_overlay.c src/render/render_heatmap.c
     src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c src/render/render_structures.c
-    src/render/render_compose.c src/render/compose_x86.c
+    src/render/render_compose.c src/render/render_snapshot.c src/render/compose_x86.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
   target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)
@@ -178,6 +178,7 @@ if(NOT TAXIS_CORE_ONLY)
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
     src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
+    src/render/render_snapshot.c
     src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c src/cli/joinshares.c)

@@ -191,7 +191,7 @@ static inline size_t find_link(const int *lj, size_t b, size_t e, int j)
 static void zone_maxima(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const long n = (long)d->n;
-#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         double m = z->u[i];
         for (size_t k = z->nbr_start[i], e = zone_end(z, i); k < e; k++) {
@@ -246,7 +246,7 @@ static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
     const size_t *ls = d->link_start;
     const int *lj = d->link_j;
     const double *lw = d->link_w;
-#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         if (taxis_interrupted(d->interrupt)) continue; /* a zone may hold every agent */
         size_t count;
@@ -280,7 +280,7 @@ static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
     d->theta = threshold(d, (double)d->nu);
     const long n = (long)d->n;
     if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
-#pragma omp parallel for schedule(static) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
         for (long i = 0; i < n; i++) d->theta_i[i] = threshold(d, (double)(zone_end(z, i) - z->nbr_start[i]));
     } else {
         for (long i = 0; i < n; i++) d->theta_i[i] = d->theta;
@@ -293,7 +293,7 @@ static void update_states(struct taxis_detect *d)
 {
     const long n = (long)d->n;
     long active = 0;
-#pragma omp parallel for schedule(static) reduction(+ : active) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(+ : active) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         d->state[i] = d->input[i] > d->theta_i[i];
         active += d->state[i];
@@ -309,9 +309,7 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     const long n = (long)d->n;
     double umax = 0;
     double hlow = INFINITY;
-#pragma omp parallel for schedule(static) reduction(max                   \
-                                                    : umax) reduction(min \
-                                                                      : hlow) if (n >= TAXIS_DETECT_PAR_MIN)
+#pragma omp parallel for schedule(static) reduction(max : umax) reduction(min : hlow) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
         if (z->u[i] > umax) umax = z->u[i];
         if (z->h[i] < hlow) hlow = z->h[i];

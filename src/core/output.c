@@ -1,4 +1,5 @@
-/* output: CSV data files of a run, each under `NAME.part` until complete. */
+/* output: CSV data files of a run, each under `NAME.part` until complete
+ * (the files themselves: file.c). */
 #include "core/output.h"
 
 #include <errno.h>
@@ -19,108 +20,9 @@
 #include "sim_internal.h"
 #include "util.h"
 
-int taxis_file_open(struct taxis_file *tf, const char *path, char *err, size_t errlen)
-{
-    memset(tf, 0, sizeof *tf);
-    if ((size_t)snprintf(tf->path, sizeof tf->path, "%s", path) >= sizeof tf->path) {
-        snprintf(err, errlen, "%.200s...: path longer than %zu bytes", path, sizeof tf->path - 1);
-        return -1;
-    }
-    snprintf(tf->part, sizeof tf->part, "%s.part", path);
-    tf->f = taxis_fopen_fresh(tf->part);
-    if (!tf->f) {
-        snprintf(err, errlen, "%s: cannot write: %s", tf->part, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-int taxis_file_check(struct taxis_file *tf)
-{
-    if (!tf->f || !ferror(tf->f)) return 0;
-    if (!tf->err_no) tf->err_no = errno ? errno : EIO;
-    return -1;
-}
-
-/* Cut a log back to its last complete row (a full disk can stop a write
- * in the middle of one). */
-static void keep_whole_rows(const char *path)
-{
-    FILE *f = fopen(path, "r+");
-    if (!f) return;
-    char buf[4096];
-    long end = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1, keep = 0;
-    for (long at = end; at > 0 && !keep;) {
-        long from = at > (long)sizeof buf ? at - (long)sizeof buf : 0;
-        size_t n = (size_t)(at - from);
-        if (fseek(f, from, SEEK_SET) != 0 || fread(buf, 1, n, f) != n) break;
-        for (size_t i = n; i > 0 && !keep; i--)
-            if (buf[i - 1] == '\n') keep = from + (long)i;
-        at = from;
-    }
-    if (end >= 0 && keep < end && ftruncate(fileno(f), keep) != 0) keep = -1;
-    fclose(f);
-}
-
-int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen)
-{
-    if (!tf->f) return 0;
-    errno = 0;
-    if (fflush(tf->f) != 0 && !tf->err_no) tf->err_no = errno ? errno : EIO;
-    if (ferror(tf->f) && !tf->err_no) tf->err_no = EIO;
-    if (fclose(tf->f) != 0 && !tf->err_no) tf->err_no = errno ? errno : EIO;
-    tf->f = NULL;
-    if (tf->err_no) {
-        snprintf(err, errlen, "%s: write failed: %s", tf->keep_rows ? tf->path : tf->part,
-                 strerror(tf->err_no));
-        if (tf->keep_rows) {
-            keep_whole_rows(tf->part);
-            rename(tf->part, tf->path);
-        }
-        remove(tf->part);
-        return -1;
-    }
-    if (rename(tf->part, tf->path) != 0) {
-        snprintf(err, errlen, "%s: cannot rename to %s: %s", tf->part, tf->path, strerror(errno));
-        remove(tf->part);
-        return -1;
-    }
-    return 0;
-}
-
-void taxis_path_dir(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(dir, len, ".");
-    else if (slash == path) snprintf(dir, len, "/");
-    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
-}
-
-int taxis_mkdirs(const char *dir, char *err, size_t errlen)
-{
-    char buf[1024];
-    if ((size_t)snprintf(buf, sizeof buf, "%s", dir) >= sizeof buf) {
-        snprintf(err, errlen, "%.200s...: directory path longer than %zu bytes", dir, sizeof buf - 1);
-        return -1;
-    }
-    for (char *p = buf + 1;; p++) {
-        char c = *p;
-        if (c == '/' || c == 0) {
-            *p = 0;
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
-                snprintf(err, errlen, "%s: cannot create directory: %s", buf, strerror(errno));
-                return -1;
-            }
-            *p = c;
-        }
-        if (!c) break;
-    }
-    return 0;
-}
-
 int taxis_output_open(struct taxis_output *o, const char *dir, int columns, char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     memset(o, 0, sizeof *o);
     snprintf(o->dir, sizeof o->dir, "%s", dir);
     const int detection = o->detection = (columns & TAXIS_OUTPUT_DETECTION) != 0;
@@ -166,8 +68,7 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
         *size = (long)st.st_size;
         return S_ISREG(st.st_mode) ? 1 : -2;
     }
-    snprintf(path, len, "%s/%s", dir, name);
-    if (lstat(path, &st) == 0) {
+    if (taxis_path_join(path, len, dir, name) == 0 && lstat(path, &st) == 0) {
         *size = (long)st.st_size;
         return S_ISREG(st.st_mode) ? 0 : -2;
     }
@@ -177,7 +78,7 @@ static int stream_file(const char *dir, const char *name, char *path, size_t len
 int taxis_output_resume_check(const char *dir, int columns, const long bytes[TAXIS_OUTPUT_STREAMS], char *err,
                               size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     for (int k = 0; k < stream_count(columns & TAXIS_OUTPUT_DETECTION); k++) {
         long size = 0;
         const int got = stream_file(dir, stream_names[k], path, sizeof path, &size);
@@ -210,10 +111,11 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int columns,
     struct taxis_file *files[TAXIS_OUTPUT_STREAMS] = { &o->series, &o->structures, &o->events, &o->joins };
     for (int k = 0; k < stream_count(detection); k++) {
         struct taxis_file *tf = files[k];
-        char path[1200];
+        char path[TAXIS_FILE_MAX];
         long size;
         int part = stream_file(dir, stream_names[k], path, sizeof path, &size);
-        snprintf(tf->path, sizeof tf->path, "%s/%s", dir, stream_names[k]);
+        if (taxis_path_join(tf->path, sizeof tf->path, dir, stream_names[k]))
+            return snprintf(err, errlen, "%s: path too long", dir), -1;
         snprintf(tf->part, sizeof tf->part, "%s.part", tf->path);
         /* back under the temporary name while rows are added */
         if (!part && rename(tf->path, tf->part) != 0) {
@@ -266,21 +168,21 @@ int taxis_output_series(struct taxis_output *o, const struct taxis_step_stats *s
 
 int taxis_output_structures(struct taxis_output *o, const struct taxis_sim *sim)
 {
-    if (!sim->detect) return 0;
-    size_t ns = taxis_detect_structure_count(sim->detect);
-    const struct taxis_structure *st = taxis_detect_structures(sim->detect);
+    if (!taxis_sim_detect(sim)) return 0;
+    size_t ns = taxis_detect_structure_count(taxis_sim_detect(sim));
+    const struct taxis_structure *st = taxis_detect_structures(taxis_sim_detect(sim));
     for (size_t k = 0; k < ns; k++)
-        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", sim->step, st[k].id,
-                st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight, st[k].max_weight,
+        fprintf(o->structures.f, "%ld,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", taxis_sim_steps_done(sim),
+                st[k].id, st[k].members, st[k].cx, st[k].cy, st[k].area, st[k].mean_weight, st[k].max_weight,
                 st[k].birth_step);
     return taxis_file_check(&o->structures);
 }
 
 int taxis_output_events(struct taxis_output *o, const struct taxis_sim *sim)
 {
-    if (!sim->detect) return 0;
-    size_t ne = taxis_detect_event_count(sim->detect);
-    const struct taxis_event *ev = taxis_detect_events(sim->detect);
+    if (!taxis_sim_detect(sim)) return 0;
+    size_t ne = taxis_detect_event_count(taxis_sim_detect(sim));
+    const struct taxis_event *ev = taxis_detect_events(taxis_sim_detect(sim));
     for (size_t k = 0; k < ne; k++)
         fprintf(o->events.f, "%ld,%s,%d,%d\n", ev[k].step, taxis_event_name(ev[k].kind), ev[k].id,
                 ev[k].other);
@@ -301,38 +203,50 @@ int taxis_output_joins(struct taxis_output *o, const struct taxis_sim *sim)
     return taxis_file_check(&o->joins);
 }
 
+/* The signal's mass: the sum of s_p, in patch order, times the patch
+ * area (as series.csv's signal_total). */
+static double signal_mass(const struct taxis_sim *sim)
+{
+    int P;
+    const double *s = taxis_sim_signal(sim, &P);
+    const double d = taxis_scene_patch_size(taxis_sim_scene(sim));
+    double t = 0.0;
+    for (size_t p = 0; p < (size_t)P * (size_t)P; p++) t += s[p];
+    return t * (d * d);
+}
+
 /* particles/NNNNNN.json: what a dump's rows do not say (docs/OUTPUT.md). */
 static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    char path[1200];
+    char path[TAXIS_FILE_MAX];
     struct taxis_file tf;
-    snprintf(path, sizeof path, "%s/%06ld.json", dir, sim->step);
+    snprintf(path, sizeof path, "%s/%06ld.json", dir, taxis_sim_steps_done(sim));
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_scene *s = taxis_sim_scene(sim);
     fprintf(tf.f,
             "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
             "\"mass\": %.17g, \"links\": %zu, \"structures\": %zu, \"signal_total\": %.17g, "
             "\"half_width\": %.17g, \"boundary\": \"%s\"}\n",
-            sim->step, sim->step * s->dt, sim->n, s->mass, (double)sim->n * s->mass,
-            sim->detect ? taxis_detect_link_count(sim->detect) : (size_t)0,
-            sim->detect ? taxis_detect_structure_count(sim->detect) : (size_t)0,
-            taxis_signal_total(sim->signal) * sim->signal->vol, s->half_width,
-            s->boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
+            taxis_sim_steps_done(sim), taxis_sim_steps_done(sim) * s->dt, taxis_sim_agent_count(sim), s->mass,
+            (double)taxis_sim_agent_count(sim) * s->mass,
+            taxis_sim_detect(sim) ? taxis_detect_link_count(taxis_sim_detect(sim)) : (size_t)0,
+            taxis_sim_detect(sim) ? taxis_detect_structure_count(taxis_sim_detect(sim)) : (size_t)0,
+            signal_mass(sim), s->half_width, s->boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
     return taxis_file_commit(&tf, err, errlen);
 }
 
 int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char *err, size_t errlen)
 {
-    char dir[1100], path[1200];
+    char dir[TAXIS_DIR_MAX], path[1200];
     struct taxis_file tf;
     snprintf(dir, sizeof dir, "%s/particles", o->dir);
     if (taxis_mkdirs(dir, err, errlen) || write_sidecar(dir, sim, err, errlen)) return -1;
-    if ((sim->scene.formats & TAXIS_FORMAT_VTK) &&
-        taxis_vtk_dump(o->dir, sim, sim->scene.dump_every, err, errlen) != 0)
+    if ((taxis_sim_scene(sim)->formats & TAXIS_FORMAT_VTK) &&
+        taxis_vtk_dump(o->dir, sim, taxis_sim_scene(sim)->dump_every, err, errlen) != 0)
         return -1;
-    if (!(sim->scene.formats & TAXIS_FORMAT_CSV)) return 0;
+    if (!(taxis_sim_scene(sim)->formats & TAXIS_FORMAT_CSV)) return 0;
     if (taxis_mkdirs(dir, err, errlen)) return -1;
-    snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
+    snprintf(path, sizeof path, "%s/%06ld.csv", dir, taxis_sim_steps_done(sim));
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     const int *state = sim->detect ? taxis_detect_states(sim->detect) : NULL;
     const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
@@ -350,11 +264,11 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
 
     snprintf(dir, sizeof dir, "%s/links", o->dir);
     if (taxis_mkdirs(dir, err, errlen)) return -1;
-    snprintf(path, sizeof path, "%s/%06ld.csv", dir, sim->step);
+    snprintf(path, sizeof path, "%s/%06ld.csv", dir, taxis_sim_steps_done(sim));
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     fprintf(tf.f, "i,j,weight\n");
-    if (sim->detect) {
-        size_t nl = taxis_detect_link_count(sim->detect);
+    if (taxis_sim_detect(sim)) {
+        size_t nl = taxis_detect_link_count(taxis_sim_detect(sim));
         int *li = taxis_malloc2((nl ? nl : 1), sizeof *li), *lj = taxis_malloc2((nl ? nl : 1), sizeof *lj);
         double *w = taxis_malloc2((nl ? nl : 1), sizeof *w);
         if (!li || !lj || !w) {
@@ -366,7 +280,7 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
             snprintf(err, errlen, "out of memory writing %s", path);
             return -1;
         }
-        taxis_detect_links(sim->detect, li, lj, w);
+        taxis_detect_links(taxis_sim_detect(sim), li, lj, w);
         for (size_t k = 0; k < nl; k++) fprintf(tf.f, "%d,%d,%.17g\n", li[k], lj[k], w[k]);
         free(li);
         free(lj);

@@ -29,14 +29,10 @@
 #include "team.h"
 #include "util.h"
 
-/* Below this many agents a phase runs on one thread: the fork/join and
- * barrier costs would exceed the work. (Not the chemotactic phase, whose
- * agents are dear when zones span several patches: it shares out its work
- * from two blocks of GRAD_AGENTS on; bench/HISTORY.md.) */
-#define TAXIS_PAR_MIN 2048
-/* a check pass (a read and a compare an element) pays its fork and join
- * only from here (bench/HISTORY.md) */
-#define TAXIS_CHECK_PAR_MIN 32768
+/* The phases run on one thread below TAXIS_PAR_MIN agents (core/taxis_limits.h);
+ * not the chemotactic phase, whose agents are dear when zones span several
+ * patches: it shares out its work from two blocks of GRAD_AGENTS on
+ * (bench/HISTORY.md). */
 #define GRAD_AGENTS 64 /* agents a work item of the chemotactic phase */
 /* TAXIS_E_VALUE, TAXIS_E_NOMEM and TAXIS_E_HOOK of the status codes
  * (taxis_sim_add_velocity, a failed hook) */
@@ -82,139 +78,6 @@ double taxis_rng_uniform(struct taxis_rng *r)
 }
 
 /* ---- initial conditions -------------------------------------------------- */
-
-/* A CSV cell: white space and one pair of double quotes around it off. */
-static char *csv_cell(char *s)
-{
-    s = taxis_trim(s);
-    size_t l = strlen(s);
-    if (l >= 2 && s[0] == '"' && s[l - 1] == '"') {
-        s[l - 1] = 0;
-        s = taxis_trim(s + 1);
-    }
-    return s;
-}
-
-/* The next field of a CSV row at *p: cut at the next comma (an empty field
- * stays a field: "1,,2" is three), *p moved past it, NULL past the last. */
-static char *next_field(char **p)
-{
-    char *f = *p;
-    if (!f) return NULL;
-    char *comma = strchr(f, ',');
-    if (comma) {
-        *comma = 0;
-        *p = comma + 1;
-    } else {
-        *p = NULL;
-    }
-    return f;
-}
-
-int taxis_positions_header(char *line, int *cx, int *cy)
-{
-    int col = 0;
-    char *rest = line;
-    *cx = *cy = -1;
-    for (char *tok; (tok = next_field(&rest)); col++) {
-        char *t = csv_cell(tok);
-        if (!strcmp(t, "x")) *cx = col;
-        if (!strcmp(t, "y")) *cy = col;
-    }
-    return *cx < 0 || *cy < 0 ? -1 : 0;
-}
-
-long taxis_read_positions(const char *path, double **px, double **py, char *err, size_t errlen)
-{
-    FILE *f = taxis_fopen_regular(path);
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, taxis_open_why(errno));
-        return -1;
-    }
-    char *line = NULL; /* rows of any length (getline) */
-    size_t linecap = 0;
-    int cx = -1, cy = -1;
-    size_t count = 0, cap = 0;
-    long lineno = 0;
-    double *x = NULL, *y = NULL;
-    if (getline(&line, &linecap, f) < 0) {
-        snprintf(err, errlen, "%s:1: empty file, expected a header with x,y columns", path);
-        goto fail;
-    }
-    lineno = 1;
-    if (taxis_positions_header(line, &cx, &cy) != 0) {
-        snprintf(err, errlen, "%s:1: header has no x and y columns", path);
-        goto fail;
-    }
-    while (getline(&line, &linecap, f) >= 0) {
-        lineno++;
-        char *t = taxis_trim(line);
-        if (!*t) continue;
-        double vx = NAN, vy = NAN;
-        int col = 0, seen = 0;
-        char *rest = t;
-        for (char *tok; (tok = next_field(&rest)); col++) {
-            if (col != cx && col != cy) continue;
-            char *end;
-            char *v = csv_cell(tok);
-            const char *what = col == cx ? "x" : "y";
-            if (!*v) {
-                snprintf(err, errlen, "%s:%ld: %s: empty field", path, lineno, what);
-                goto fail;
-            }
-            double d = strtod(v, &end);
-            if (end == v || *end || !isfinite(d)) {
-                snprintf(err, errlen, "%s:%ld: %s: not a finite number: '%.64s'", path, lineno, what, v);
-                goto fail;
-            }
-            if (col == cx) vx = d;
-            else vy = d;
-            seen++;
-        }
-        if (seen < 2) {
-            snprintf(err, errlen, "%s:%ld: missing x or y value", path, lineno);
-            goto fail;
-        }
-        size_t had = cap;
-        if (taxis_grow((void **)&x, &cap, count + 1, sizeof *x)) goto oom;
-        if (cap != had) {
-            double *ny = taxis_realloc2(y, cap, sizeof *y); /* fits: taxis_grow checked cap * 8 */
-            if (!ny) goto oom;
-            y = ny;
-        }
-        x[count] = vx;
-        y[count] = vy;
-        count++;
-    }
-    if (ferror(f)) {
-        snprintf(err, errlen, "%s: read error: %s", path, strerror(errno));
-        goto fail;
-    }
-    if (count > LONG_MAX) goto oom;
-    fclose(f);
-    free(line);
-    if (!x) { /* a header and no rows */
-        x = malloc(sizeof *x);
-        y = malloc(sizeof *y);
-        if (!x || !y) {
-            free(x);
-            free(y);
-            snprintf(err, errlen, "%s: out of memory", path);
-            return -1;
-        }
-    }
-    *px = x;
-    *py = y;
-    return (long)count;
-oom:
-    snprintf(err, errlen, "%s: out of memory", path);
-fail:
-    fclose(f);
-    free(line);
-    free(x);
-    free(y);
-    return -1;
-}
 
 static void init_uniform(struct taxis_sim *sim, struct taxis_rng *rng)
 {
@@ -1099,37 +962,7 @@ struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim)
     return taxis_snapshot_create(sim->n, sim->scene.patches, 0);
 }
 
-/* SPH density sampled at the patch centres, scatter form with each agent's
- * own h_j (serial: deterministic). Returns TAXIS_SIM_INTERRUPTED if the
- * interrupt was seen (polled every 256 agents: a zone can cover the whole
- * grid), else 0. */
-static int density_field(const struct taxis_sim *sim, double *out)
-{
-    const struct taxis_signal *g = sim->signal;
-    int P = g->P, periodic = g->periodic;
-    double a = g->a, d = g->delta;
-    memset(out, 0, (size_t)P * P * sizeof *out);
-    for (size_t j = 0; j < sim->n; j++) {
-        if (j % 256 == 0 && interrupted(sim)) return TAXIS_SIM_INTERRUPTED;
-        double xj = sim->x[j], yj = sim->y[j], hj = sim->h[j];
-        int ix0 = (int)floor((xj - hj + a) / d - 0.5), ix1 = (int)floor((xj + hj + a) / d - 0.5) + 1;
-        int iy0 = (int)floor((yj - hj + a) / d - 0.5), iy1 = (int)floor((yj + hj + a) / d - 0.5) + 1;
-        for (int iy = iy0; iy <= iy1; iy++) {
-            if (!periodic && (iy < 0 || iy >= P)) continue;
-            double dy = -a + (iy + 0.5) * d - yj;
-            int wy = ((iy % P) + P) % P;
-            for (int ix = ix0; ix <= ix1; ix++) {
-                if (!periodic && (ix < 0 || ix >= P)) continue;
-                double dx = -a + (ix + 0.5) * d - xj;
-                double r = sqrt(dx * dx + dy * dy);
-                if (r > hj) continue;
-                int wx = ((ix % P) + P) % P;
-                out[(size_t)wy * P + wx] += sim->scene.mass * taxis_kernel_w(sim->scene.kernel, r, hj);
-            }
-        }
-    }
-    return 0;
-}
+const atomic_int *taxis_sim_interrupt_flag(const struct taxis_sim *sim) { return sim->work->interrupt; }
 
 int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
 {
@@ -1144,8 +977,6 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
     memcpy(snap->u, sim->u, n * sizeof *snap->u);
     size_t np = (size_t)sim->scene.patches * sim->scene.patches;
     memcpy(snap->signal, sim->signal->s, np * sizeof *snap->signal);
-    if ((sim->scene.layers & TAXIS_LAYER_DENSITY) && density_field(sim, snap->density_field))
-        return TAXIS_SIM_INTERRUPTED;
     snap->mean_density = (double)n * sim->scene.mass / (4.0 * sim->scene.half_width * sim->scene.half_width);
     snap->nlinks = 0;
     snap->structures = 0;
@@ -1164,8 +995,6 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
         memset(snap->state, 0, n * sizeof *snap->state);
         for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
     }
-    struct taxis_view v;
     snap->patches = sim->scene.patches;
-    if (taxis_scene_view(&sim->scene, &v)) return taxis_snapshot_view(snap, &v);
     return 0;
 }
