@@ -122,11 +122,14 @@ def test_a_numpy_behaviour_toward_the_centre():
     assert r < r_ref - 0.05, (r, r_ref)
 
 
-def test_threads_are_those_asked_for_inside_the_step():
+def test_threads_are_those_asked_for_inside_the_step(monkeypatch):
+    # A step runs on at most the threads asked for; with TAXIS_ADAPT=off and
+    # enough agents (two grains of 1024) on exactly those, hook included.
     from taxis import _lib
+    monkeypatch.setenv("TAXIS_ADAPT", "off")
     seen = []
     for threads in (1, 2):
-        sim = taxis.Sim(still(), threads=threads)
+        sim = taxis.Sim(still(**{"agents.count": 4096}), threads=threads)
         sim.add_velocity(lambda s: seen.append(_lib.openmp.omp_get_max_threads()) or [0.0, 0.0])
         sim.step(2)
     assert seen == [1, 1, 2, 2]
