@@ -109,8 +109,14 @@ threads)
   for f in particles/000010.csv particles/000020.csv links/000020.csv series.csv structures.csv; do
     cmp -s "$T/t1/$f" "$T/t2/$f" || fail "$f differs between 1 and 2 threads"
   done
+  # the step's thread count switched every step (src/core/team.h): the bits
+  # of one thread throughout
+  TAXIS_ADAPT=alternate "$TAXIS" run "$T/small.yaml" --out "$T/bigalt" --threads 2 --quiet \
+      --set render.enabled=false --set agents.count=5000 --set agents.mass=0.0002 --set agents.h_min=0 \
+      --set time.steps=8 --set output.dump_every=8 || fail "5000 agents, switching threads"
   for f in particles/000008.csv links/000008.csv series.csv; do
     cmp -s "$T/big1/$f" "$T/big2/$f" || fail "5000 agents: $f differs between 1 and 2 threads"
+    cmp -s "$T/big1/$f" "$T/bigalt/$f" || fail "5000 agents: $f differs when the thread count switches"
   done
   # the zone maximum and similar pairs (docs/MODEL.md 6) the same for any thread count
   for t in 1 2; do
@@ -132,6 +138,24 @@ threads)
       cmp -s "$T/big2/$f" "$T/$v/$f" || fail "5000 agents: $f differs with TAXIS_ISA=$v"
     done
   done
+  ;;
+modules)
+  # the GL, video and MPI stacks are modules opened on first use
+  # (src/cli/modules.h): the command itself links none of them, `info`,
+  # `--help` and a run without frames open no module, a run with frames
+  # opens taxis-media.so and draws
+  heavy='libOSMesa|libavcodec|libavformat|libmpi|libfreetype|libLLVM'
+  ! ldd "$TAXIS" | grep -Eq "$heavy" || fail "taxis links $(ldd "$TAXIS" | grep -Eo "$heavy" | tr '\n' ' ')"
+  opened() { LD_DEBUG=files "$@" 2>&1 > /dev/null | grep -Eo 'file=[^ ]*(taxis-media|taxis-mpi|OSMesa|avcodec)[^ ]*' | sort -u; }
+  o=$(opened "$TAXIS" info "$T/small.yaml"); [ -z "$o" ] || fail "taxis info opened $o"
+  o=$(opened "$TAXIS" --help); [ -z "$o" ] || fail "taxis --help opened $o"
+  o=$(opened "$TAXIS" run "$T/small.yaml" --out "$T/nofr" --quiet --set render.enabled=false)
+  [ -z "$o" ] || fail "a run without frames opened $o"
+  [ -s "$T/nofr/series.csv" ] || fail "the run without frames wrote no series"
+  o=$(opened "$TAXIS" run "$T/small.yaml" --out "$T/fr" --quiet --set time.steps=5 --set figure.steps=0)
+  echo "$o" | grep -q 'taxis-media.so' || fail "a run with frames did not open taxis-media.so: $o"
+  [ -s "$T/fr/frames/000005.png" ] && [ -s "$T/fr/movie.mp4" ] || fail "the run with frames drew nothing"
+  "$TAXIS" --version | grep -Eq '^  GL +OSMesa' || fail "--version lacks the GL line (from taxis-media.so)"
   ;;
 interrupt)
   # SIGINT mid-run: exit 130, frames so far, data files and a playable movie

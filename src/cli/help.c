@@ -39,8 +39,10 @@ static const struct taxis_help_option run_options[] = {
       "file; repeatable, later ones win. Lists are comma-separated: "
       "--set render.layers=particles,links." },
     { "--threads", "N",
-      "Threads for the simulation and the renderer (default: OpenMP's). The "
-      "results are the same bits for any N." },
+      "Threads for the simulation and the renderer (default: OMP_NUM_THREADS, else the CPUs "
+      "the process may use: its affinity and cgroup quota). Each step uses one thread when "
+      "that is measured to be faster (a busy machine, few agents). The results are the same "
+      "bits for any N." },
     { "--quiet", NULL,
       "Print nothing but errors (also -q). Otherwise a progress bar on a "
       "terminal, one summary line when not." },
@@ -140,8 +142,9 @@ const struct taxis_help_command taxis_help_commands[] = {
       "Simulates the scene step by step, renders a frame every render.every steps (and step 0), "
       "encodes them into movie.mp4 and writes the data files into DIR: scene.resolved.yaml (the "
       "scene as run, every key: running it again repeats the run bit for bit), frames/NNNNNN.png, "
-      "series.csv (a row a step), structures.csv, events.csv, particles/ and links/ dumps every "
-      "output.dump_every steps, and with figure.steps the montage figure.png and its panels/.\n\n"
+      "series.csv (a row a step), structures.csv, events.csv, with detection joins.csv (a row each "
+      "time an agent enters a structure), particles/ and links/ dumps every output.dump_every steps, "
+      "and with figure.steps the montage figure.png and its panels/.\n\n"
       "Every file is written under a temporary name and renamed when complete; the movie is "
       "written as fragments, playable even if the run is killed.",
       run_options, NULL },
@@ -199,7 +202,8 @@ const char taxis_help_exit_status[] =
 
 const char taxis_help_environment[] =
     "TAXIS_GL_BACKEND (osmesa or egl) overrides render.backend. OMP_NUM_THREADS sets the "
-    "default thread count. LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
+    "default thread count; TAXIS_ADAPT=off keeps that many threads on every step (no fallback "
+    "to one thread). LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
 
 const char taxis_help_files[] =
     "The scene keys, their types, defaults and ranges are in docs/SCENE.md; the model, every "

@@ -21,7 +21,9 @@
 #include <unistd.h>
 
 #include "core/safefile.h"
+#include "core/team.h"
 #include "framequeue.h"
+#include "joinshares.h"
 #include "media/figure.h"
 #include "progress.h"
 #include "reference.h"
@@ -113,6 +115,7 @@ struct run {
      * init file's hash */
     struct taxis_prefix logs[3];
     long init_hash;
+    struct taxis_join_shares shares; /* of the joins so far (a resume's earlier ones too) */
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -141,9 +144,12 @@ static int open_data(struct run *r)
     taxis_scene_write(taxis_sim_scene(r->sim), tf.f);
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
-    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
-    if (r->resuming ? taxis_output_resume(&r->out, r->dir, r->scene.detection, bytes, r->err, sizeof r->err)
-                    : taxis_output_open(&r->out, r->dir, r->scene.detection, r->err, sizeof r->err))
+    const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
+                                               m->joins_bytes };
+    const int columns = (r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0) |
+                        (r->scene.differentiation ? TAXIS_OUTPUT_DIFFERENTIATION : 0);
+    if (r->resuming ? taxis_output_resume(&r->out, r->dir, columns, bytes, r->err, sizeof r->err)
+                    : taxis_output_open(&r->out, r->dir, columns, r->err, sizeof r->err))
         return -1;
     r->out_open = 1;
     return 0;
@@ -233,7 +239,7 @@ static int check_reference(struct run *r)
 /* Installed before anything is read or written, so that SIGINT or SIGTERM
  * at any moment leaves finished files (exit 130), never .part ones. With
  * SA_RESTART a signal does not fail a write in flight on another thread. */
-static void catch_signals(void)
+void taxis_run_catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -261,12 +267,18 @@ static int record(struct run *r, long step)
         if (!r->a->quiet) fprintf(stderr, "\ntaxis: %s\n", taxis_sim_warning(r->sim));
         taxis_sim_warning_clear(r->sim);
     }
-    if (taxis_output_series(&r->out, taxis_sim_stats(r->sim)) || taxis_output_events(&r->out, r->sim)) {
-        const struct taxis_file *f = r->out.series.err_no ? &r->out.series : &r->out.events;
+    if (taxis_output_series(&r->out, taxis_sim_stats(r->sim)) || taxis_output_events(&r->out, r->sim) ||
+        taxis_output_joins(&r->out, r->sim)) {
+        const struct taxis_file *f = r->out.series.err_no   ? &r->out.series
+                                     : r->out.events.err_no ? &r->out.events
+                                                            : &r->out.joins;
         snprintf(r->err, sizeof r->err, "step %ld: writing %s failed: %s", step, f->path,
                  strerror(f->err_no ? f->err_no : EIO));
         return -1;
     }
+    size_t nj;
+    const struct taxis_join *joins = taxis_sim_joins(r->sim, &nj);
+    taxis_join_shares_add(&r->shares, joins, nj);
     return 0;
 }
 
@@ -347,13 +359,14 @@ static int follow_prefixes(struct run *r, const long bytes[3])
 /* The state now and the pipeline's marks, into c. */
 static int capture(struct run *r, struct taxis_checkpoint *c)
 {
-    long bytes[3];
+    long bytes[TAXIS_OUTPUT_STREAMS];
     taxis_output_lengths(&r->out, bytes);
     if (follow_prefixes(r, bytes) != 0) return -1;
     struct taxis_run_marks m = { .frames = r->nframes,
                                  .series_bytes = bytes[0],
                                  .structures_bytes = bytes[1],
                                  .events_bytes = bytes[2],
+                                 .joins_bytes = bytes[3],
                                  .series_crc = (long)r->logs[0].crc,
                                  .structures_crc = (long)r->logs[1].crc,
                                  .events_crc = (long)r->logs[2].crc,
@@ -456,6 +469,19 @@ static void run_close(struct run *r)
 
 static void report_reference(struct run *r);
 
+/* The summary's line on the joins: the paper's path kinds counted. */
+static void report_joins(const struct taxis_join_shares *sh)
+{
+    fprintf(stderr, "taxis: joins: %ld (%ld from another structure)", sh->joins, sh->from_other);
+    if (sh->joins)
+        fprintf(stderr,
+                "; the structure joined was the closest perceived in %.1f %%, the youngest in %.1f %%, "
+                "the least dense in %.1f %%, the smallest in %.1f %% (joins.csv)",
+                100 * taxis_join_share(sh, 0), 100 * taxis_join_share(sh, 1), 100 * taxis_join_share(sh, 2),
+                100 * taxis_join_share(sh, 3));
+    fprintf(stderr, "\n");
+}
+
 /* After the steps: the montage, the plots and the summary lines. */
 static void run_report(struct run *r, struct taxis_progress *prog)
 {
@@ -480,6 +506,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
         }
     }
     taxis_progress_end(prog, taxis_sim_steps_done(r->sim), r->nframes, status_name[r->status]);
+    if (s->detection && !a->quiet) report_joins(&r->shares);
     if (a->timing && r->nframes) {
         double png, video;
         taxis_framequeue_seconds(r->frames, &png, &video);
@@ -883,14 +910,23 @@ static int begin_resume(struct run *r)
     r->resuming = 1;
     r->scene.count = taxis_sim_scene(r->sim)->count;
     const struct taxis_run_marks *m = &r->resume_marks;
-    const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
-    if (taxis_output_resume_check(r->dir, bytes, r->err, sizeof r->err) != 0) {
+    const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
+                                               m->joins_bytes };
+    if (taxis_output_resume_check(r->dir, r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0, bytes, r->err,
+                                  sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
     if (check_kept(r) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
+    }
+    if (r->scene.detection) { /* the joins before the checkpoint, for the summary */
+        snprintf(path, sizeof path, "%s/joins.csv.part", r->dir);
+        if (taxis_join_shares_read(&r->shares, path, m->joins_bytes) != 0) {
+            snprintf(path, sizeof path, "%s/joins.csv", r->dir);
+            taxis_join_shares_read(&r->shares, path, m->joins_bytes);
+        }
     }
     r->nframes = m->frames;
     r->first_step = taxis_sim_steps_done(r->sim) + 1;
@@ -970,8 +1006,8 @@ int taxis_run(const struct taxis_run_args *a)
     r.lock = -1;
     r.a = a;
     r.status = RUN_DONE;
-    catch_signals();
-    watchdog_start(&r); /* from here on r.mu is the main thread's, but inside steps */
+    taxis_run_catch_signals(); /* again: main's call is for `taxis run`, this for any caller */
+    watchdog_start(&r);        /* from here on r.mu is the main thread's, but inside steps */
     /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
      * bytes more: a directory too long for that is refused, never cut. */
     const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
@@ -981,7 +1017,11 @@ int taxis_run(const struct taxis_run_args *a)
         watchdog_stop(&r);
         return 2;
     }
+    /* the team: --threads, else OMP_NUM_THREADS, else the CPUs this
+     * process may use (libgomp counts the affinity mask, not a cgroup
+     * quota); each step then takes what suits it (src/core/team.h) */
     if (a->threads > 0) omp_set_num_threads(a->threads);
+    else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
     if (!rc && interrupted) rc = 130; /* before anything was written */

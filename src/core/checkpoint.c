@@ -16,6 +16,7 @@
 #include "taxis/sim.h"
 #include "core/snapshot.h"
 #include "safefile.h"
+#include "behaviour.h"
 #include "signal.h"
 #include "sim_internal.h"
 #include "taxis_build_id.h"
@@ -40,6 +41,7 @@ enum { H_CRC = HEADER_BYTES - 4 }; /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_SIM TAG('S', 'I', 'M', ' ')
 #define TAG_SIGNAL TAG('S', 'I', 'G', 'N')
 #define TAG_DETECT TAG('D', 'E', 'T', 'E')
+#define TAG_BEHAVIOUR TAG('B', 'H', 'V', 'R')
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
 #define TAG_PANELS TAG('P', 'A', 'N', 'L')
 
@@ -73,6 +75,7 @@ static const struct field stats_fields[] = {
     FIELD(struct taxis_step_stats, signal_total, F_DOUBLE),
     FIELD(struct taxis_step_stats, cfl, F_DOUBLE),
     FIELD(struct taxis_step_stats, clamped, F_LONG),
+    FIELD(struct taxis_step_stats, differentiated, F_LONG),
 };
 /* the counts of the detection section, before its arrays */
 static const struct field detect_fields[] = {
@@ -113,6 +116,7 @@ static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, series_bytes, F_LONG),
     FIELD(struct taxis_run_marks, structures_bytes, F_LONG),
     FIELD(struct taxis_run_marks, events_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, joins_bytes, F_LONG),
     FIELD(struct taxis_run_marks, series_crc, F_LONG),
     FIELD(struct taxis_run_marks, structures_crc, F_LONG),
     FIELD(struct taxis_run_marks, events_crc, F_LONG),
@@ -270,6 +274,18 @@ static void put_detect(struct out *o, const struct taxis_detect *d)
     section_end(o, s);
 }
 
+/* What the joins and differentiation read of earlier steps: each agent's
+ * anchor, its steps in its structure and its type. */
+static void put_behaviour(struct out *o, const struct taxis_behaviour *b)
+{
+    size_t s = section_begin(o, TAG_BEHAVIOUR);
+    put(o, b->anchor_x, b->n * sizeof *b->anchor_x);
+    put(o, b->anchor_y, b->n * sizeof *b->anchor_y);
+    for (size_t i = 0; i < b->n; i++) put_i64(o, b->member_steps[i]);
+    for (size_t i = 0; i < b->n; i++) put_i64(o, b->type[i]);
+    section_end(o, s);
+}
+
 /* Which of a snapshot's optional arrays it holds. */
 enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8 };
 
@@ -303,6 +319,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     put(&o, zero, sizeof zero); /* the header, filled last */
     put_sim(&o, sim);
     if (sim->detect) put_detect(&o, sim->detect);
+    if (sim->behaviour) put_behaviour(&o, sim->behaviour);
     size_t s = section_begin(&o, TAG_MARKS);
     put_record(&o, marks, marks_fields, COUNT(marks_fields));
     section_end(&o, s);
@@ -710,6 +727,20 @@ end:
     return rc;
 }
 
+static int read_behaviour(struct in *all, struct taxis_behaviour *b)
+{
+    struct in r;
+    if (section(all, TAG_BEHAVIOUR, &r) != 0) return -1;
+    get(&r, b->anchor_x, b->n * sizeof *b->anchor_x);
+    get(&r, b->anchor_y, b->n * sizeof *b->anchor_y);
+    for (size_t i = 0; i < b->n; i++) {
+        const int64_t steps = get_i64(&r);
+        b->member_steps[i] = steps < 0 ? 0 : (long)steps;
+    }
+    for (size_t i = 0; i < b->n; i++) b->type[i] = get_i64(&r) != 0;
+    return r.short_read || r.p != r.end ? -1 : 0;
+}
+
 /* A snapshot of the montage's, its counts bounded by what the section
  * holds before anything is allocated. NULL: malformed or out of memory. */
 static struct taxis_snapshot *get_snapshot(struct in *r, const struct taxis_scene *scene, size_t agents,
@@ -854,7 +885,8 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     const char *bad = NULL;
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
         (sim->detect &&
-         read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0)) {
+         read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0) ||
+        (sim->behaviour && read_behaviour(&all, sim->behaviour) != 0)) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;

@@ -20,11 +20,13 @@ static const char *const zone_names[] = { "max", "min", NULL };
 static const char *const similarity_names[] = { "global", "zone", NULL };
 static const char *const pairs_names[] = { "all", "similar", NULL };
 static const char *const cfl_names[] = { "stop", "clamp", "warn", NULL };
+static const char *const prefer_names[] = { "none",       "closer",  "younger", "older",
+                                            "less_dense", "smaller", NULL };
 static const char *const backend_names[] = { "osmesa", "egl", NULL };
 static const char *const raster_names[] = { "cpu", "gl", NULL };
 static const char *const cmap_names[] = { "viridis", "magma", "inferno", "greys", NULL };
 static const char *const scale_names[] = { "linear", "log", NULL };
-static const char *const color_names[] = { "single", "density", "state", "structure", NULL };
+static const char *const color_names[] = { "single", "density", "state", "structure", "type", NULL };
 /* In the order of the TAXIS_LAYER_* bits. */
 static const char *const layer_names[] = { "signal",   "density",    "links", "particles",
                                            "overlays", "structures", NULL };
@@ -32,7 +34,8 @@ static const char *const layer_names[] = { "signal",   "density",    "links", "p
 static const char *const format_names[] = { "csv", "vtk", NULL };
 
 const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = {
-    "domain", "agents", "signal", "detection", "time", "render", "video", "output", "figure", NULL
+    "domain", "agents", "signal", "detection", "behaviour", "differentiation",
+    "time",   "render", "video",  "output",    "figure",    NULL
 };
 
 #define FIELD(f) offsetof(struct taxis_scene, f), sizeof(((struct taxis_scene *)0)->f)
@@ -113,6 +116,24 @@ const struct taxis_key taxis_scene_keys[] = {
       "denominator of Sᵢⱼ: the largest density of all agents, or Mᵢ, the largest of i and its zone" },
     { "detection.pairs", K_ENUM, "all", FIELD(pairs), pairs_names, ANY, 0,
       "pairs of a zone that count in Iᵢ and may link: all, or those with |uᵢ − uⱼ| ≤ ρ max(uᵢ, uⱼ)" },
+
+    { "behaviour.prefer", K_ENUM, "none", FIELD(prefer), prefer_names, ANY, 0,
+      "the structure a free agent heads for among those it perceives (docs/MODEL.md section 2.8)" },
+    { "behaviour.strength", K_DOUBLE, "0.5", FIELD(prefer_speed), NULL, IN(0, BIG), 0,
+      "speed of that velocity, domain units per unit time" },
+    { "behaviour.perception", K_DOUBLE, "0", FIELD(perception), NULL, IN(0, BIG), 0,
+      "radius within which an agent sees structures' centroids; 0: its zone radius h_i" },
+
+    { "differentiation.enabled", K_BOOL, "false", FIELD(differentiation), NULL, ANY, 0,
+      "agents that stayed differentiation.after steps in one structure take the rates below" },
+    { "differentiation.after", K_LONG, "100", FIELD(diff_after), NULL, IN(1, MANY), 0,
+      "steps as a member of one structure before an agent differentiates" },
+    { "differentiation.diffusivity", K_DOUBLE, "1e-2", FIELD(diff_diffusivity), NULL, IN(0, BIG), 0,
+      "Da of a differentiated agent" },
+    { "differentiation.sensitivity", K_DOUBLE, "0.1", FIELD(diff_sensitivity), NULL, IN(0, BIG), 0,
+      "χ of a differentiated agent" },
+    { "differentiation.production", K_DOUBLE, "0.3", FIELD(diff_production), NULL, IN(0, BIG), 0,
+      "α of a differentiated agent" },
 
     { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0, "time step" },
     { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0, "number of steps" },

@@ -11,12 +11,23 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
+#include <strings.h>
 
 enum taxis_figfmt { TAXIS_FIG_PNG, TAXIS_FIG_PDF, TAXIS_FIG_SVG };
 
 /* The format of path by its extension (case-insensitive): .png, .pdf,
- * .svg; -1 for any other. */
-int taxis_figfmt_of(const char *path);
+ * .svg; -1 for any other. Inline: the command checks a name without
+ * opening the module that draws (lazy_media.h). */
+static inline int taxis_figfmt_of(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    if (!dot || strchr(dot, '/')) return -1;
+    if (!strcasecmp(dot, ".png")) return TAXIS_FIG_PNG;
+    if (!strcasecmp(dot, ".pdf")) return TAXIS_FIG_PDF;
+    if (!strcasecmp(dot, ".svg")) return TAXIS_FIG_SVG;
+    return -1;
+}
 
 /* Dots per inch of a PDF or SVG page drawn without a dpi of its own. */
 #define TAXIS_FIG_VECTOR_DPI 150.0
