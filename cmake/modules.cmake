@@ -1,6 +1,7 @@
 # modules.cmake: the command's modules (src/cli/modules.h). The renderer,
-# the text and the movie writer (the taxis_gfx and taxis_video parts, with
-# a copy of the core they call) are taxis-media.so; the sweep over MPI
+# the text, the movie writer and the figures' cairo drawing (the taxis_gfx
+# and taxis_video parts and figdraw.c, with a copy of the core, image and
+# canvas code they call) are taxis-media.so; the sweep over MPI
 # ranks is taxis-mpi.so. The command links neither: it opens each on first
 # use, from beside itself (the build tree) or from LIBDIR/taxis (installed),
 # so that the commands that draw nothing never load GL, libav or OpenMPI.
@@ -19,14 +20,15 @@ function(taxis_module_exports target getter)
   set_target_properties(${target} PROPERTIES PREFIX "")
 endfunction()
 
-add_library(taxis_media MODULE src/cli/version_media.c)
-target_link_libraries(taxis_media PRIVATE taxis_gfx_obj taxis_video_obj taxis_core_obj PkgConfig::PNG)
+add_library(taxis_media MODULE src/cli/version_media.c src/media/figdraw.c src/media/canvas.c)
+target_link_libraries(taxis_media PRIVATE taxis_gfx_obj taxis_video_obj taxis_image_obj taxis_core_obj
+  taxis_safefile_obj PkgConfig::PNG PkgConfig::CAIRO)
 target_include_directories(taxis_media PRIVATE src)
 set_target_properties(taxis_media PROPERTIES OUTPUT_NAME taxis-media)
 taxis_module_exports(taxis_media taxis_media_fns)
 
 target_sources(taxis PRIVATE src/cli/modules.c src/cli/lazy_media.c)
-target_link_libraries(taxis PRIVATE taxis_core taxis_image ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(taxis PRIVATE taxis_core taxis_image taxis_safefile ${CMAKE_DL_LIBS} Threads::Threads)
 set_source_files_properties(src/cli/modules.c PROPERTIES
   COMPILE_DEFINITIONS "TAXIS_MODULE_DIR=\"${TAXIS_MODULE_DIR}\"")
 add_dependencies(taxis taxis_media)

@@ -1,5 +1,6 @@
 /* lazy_media: the renderer's, the text's and the movie writer's functions
- * the command calls, each forwarding to the same function of
+ * the command calls (and the figures' drawing, figdraw.h), each forwarding
+ * to the same function of
  * taxis-media.so, opened on the first call (lazy_media.h, modules.h). */
 #include "lazy_media.h"
 
@@ -132,4 +133,77 @@ void taxis_version_media(FILE *f)
 {
     FORWARD(taxis_version_media);
     f_(f);
+}
+
+int taxis_figfmt_of(const char *path)
+{
+    FORWARD(taxis_figfmt_of);
+    return f_(path);
+}
+
+struct figdraw *figdraw_open(int fmt, const char *font_path, double fs, double dpi, char *err, size_t errlen)
+{
+    FORWARD(figdraw_open);
+    return f_(fmt, font_path, fs, dpi, err, errlen);
+}
+
+void figdraw_free(struct figdraw *d)
+{
+    if (!d) return;
+    FORWARD(figdraw_free);
+    f_(d);
+}
+
+int figdraw_ascent(const struct figdraw *d)
+{
+    FORWARD(figdraw_ascent);
+    return f_(d);
+}
+
+int figdraw_line_height(const struct figdraw *d)
+{
+    FORWARD(figdraw_line_height);
+    return f_(d);
+}
+
+double figdraw_text_width(const struct figdraw *d, const char *s)
+{
+    FORWARD(figdraw_text_width);
+    return f_(d, s);
+}
+
+int figdraw_begin(struct figdraw *d, const char *path, int W, int H, char *err, size_t errlen)
+{
+    FORWARD(figdraw_begin);
+    return f_(d, path, W, H, err, errlen);
+}
+
+int figdraw_image(struct figdraw *d, const uint8_t *rgb, int w, int h, int x, int y)
+{
+    FORWARD(figdraw_image);
+    return f_(d, rgb, w, h, x, y);
+}
+
+void figdraw_fill(struct figdraw *d, int x0, int y0, int x1, int y1, const uint8_t col[3])
+{
+    FORWARD(figdraw_fill);
+    f_(d, x0, y0, x1, y1, col);
+}
+
+void figdraw_frame(struct figdraw *d, int x, int y, int w, int h, const uint8_t col[3])
+{
+    FORWARD(figdraw_frame);
+    f_(d, x, y, w, h, col);
+}
+
+int figdraw_text(struct figdraw *d, const char *s, double x, double y, int align, const uint8_t col[3])
+{
+    FORWARD(figdraw_text);
+    return f_(d, s, x, y, align, col);
+}
+
+int figdraw_finish(struct figdraw *d, char *err, size_t errlen)
+{
+    FORWARD(figdraw_finish);
+    return f_(d, err, errlen);
 }

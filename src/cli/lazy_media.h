@@ -8,6 +8,7 @@
 
 #include <stdio.h>
 
+#include "media/figdraw.h"
 #include "media/video.h"
 #include "render/renderer.h"
 #include "render/text.h"
@@ -33,7 +34,19 @@
     X(taxis_video_resume)              \
     X(taxis_video_write)               \
     X(taxis_video_close)               \
-    X(taxis_version_media)
+    X(taxis_version_media)             \
+    X(taxis_figfmt_of)                 \
+    X(figdraw_open)                    \
+    X(figdraw_free)                    \
+    X(figdraw_ascent)                  \
+    X(figdraw_line_height)             \
+    X(figdraw_text_width)              \
+    X(figdraw_begin)                   \
+    X(figdraw_image)                   \
+    X(figdraw_fill)                    \
+    X(figdraw_frame)                   \
+    X(figdraw_text)                    \
+    X(figdraw_finish)
 
 struct taxis_media_fns {
 #define TAXIS_MEDIA_MEMBER(name) __typeof__(&name) name;

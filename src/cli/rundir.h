@@ -18,4 +18,38 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen);
  * run's files, except the streaming CSV files a resume goes on with. */
 void taxis_rundir_clear_parts(const char *dir);
 
+/* The lock file of a run folder (and of a sweep's folder): one process
+ * owns the folder while it holds an flock(2) on it, which the kernel
+ * releases however the process ends. The file stays empty: its holder
+ * is found in the kernel's table of locks. */
+#define TAXIS_LOCK_NAME ".taxis-lock"
+
+/* Take the lock at path (made if need be, never through a link) for this
+ * process: its fd, kept open for as long as the process owns what it
+ * locks (close it to give it back). -1 with err: another process holds it
+ * ("WHAT is in use by taxis process PID"), or it cannot be made. */
+int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen);
+
+/* taxis_lock_take of DIR/.taxis-lock. */
+int taxis_rundir_lock(const char *dir, char *err, size_t errlen);
+
+/* A file's first bytes and their CRC-32, followed as it grows (a CSV log,
+ * the movie): what a checkpoint records and a resume checks it keeps. */
+struct taxis_prefix {
+    long bytes;
+    unsigned long crc;
+};
+
+/* Extend p over path's bytes up to upto (upto < p->bytes: p unchanged).
+ * 0, or -1 (the file is shorter or cannot be read). */
+int taxis_prefix_extend(struct taxis_prefix *p, const char *path, long upto);
+
+/* Whether path's first want->bytes bytes have the CRC-32 want->crc: 0,
+ * or -1 with err (shorter, other bytes, unreadable). */
+int taxis_prefix_check(const char *path, const struct taxis_prefix *want, char *err, size_t errlen);
+
+/* A 64-bit FNV-1a hash of a file's bytes (never 0), or 0 if it cannot be
+ * read. */
+long taxis_file_hash(const char *path);
+
 #endif
