@@ -113,9 +113,13 @@ function(taxis_part name)
   set_property(GLOBAL APPEND PROPERTY TAXIS_PARTS ${name}_obj)
 endfunction()
 
+# safe opens of a run folder's files, for the core, the image and the
+# video parts alike (src/core/safefile.h)
+taxis_part(taxis_safefile src/core/safefile.c)
 taxis_part(taxis_core ${TAXIS_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
 target_include_directories(taxis_core_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
+target_link_libraries(taxis_core PUBLIC taxis_safefile)
 set(TAXIS_PC_REQUIRES "yaml-0.1 zlib")
 
 enable_testing()
@@ -126,10 +130,13 @@ if(NOT TAXIS_CORE_ONLY)
   pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
   pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+  # cairo draws the command's figures as PDF and SVG (src/media/figdraw.c).
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf cairo-png)
 
   # --- image: PNG I/O and comparison (libpng only) -----------------------
   taxis_part(taxis_image src/media/image.c)
   target_link_libraries(taxis_image_obj PUBLIC PkgConfig::PNG m)
+  target_link_libraries(taxis_image PUBLIC taxis_safefile)
 
   # --- gfx: GL context (OSMesa, EGL), renderer, text ---------------------
   # The shaders are compiled into the library (cmake/embed_shaders.cmake):
@@ -166,15 +173,16 @@ if(NOT TAXIS_CORE_ONLY)
   # --- video: in-process H.264 ------------------------------------------
   taxis_part(taxis_video src/media/video.c)
   target_link_libraries(taxis_video_obj PUBLIC PkgConfig::AV)
+  target_link_libraries(taxis_video PUBLIC taxis_safefile)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-    src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
+    src/cli/rundir.c src/media/figure.c src/media/figdraw.c src/media/canvas.c src/cli/progress.c
     src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c src/cli/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video)
+  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video PkgConfig::CAIRO)
   # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
   # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
   if(NOT TAXIS_MPI STREQUAL "OFF")

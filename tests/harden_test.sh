@@ -1,0 +1,384 @@
+#!/usr/bin/env bash
+# harden_test.sh TAXIS CASE: what no input, neighbour or crafted file may
+# turn against the user (docs/ROBUSTNESS.md, "Run folders, checkpoints,
+# sweeps"): each case one class of defect, refused with exit 2 and a
+# message naming the cause, or handled, with nothing written outside the
+# run's folder and nothing lost.
+set -u
+TAXIS=$1
+CASE=$2
+HERE=$(cd "$(dirname "$0")" && pwd)
+. "$HERE/lib.sh"
+test_begin harden
+export TMPDIR=$T
+cd "$T" || exit 1
+
+# A tiny scene without frames: 300 agents, STEPS steps.
+quiet_scene() {
+  small_scene "$1" "$2"
+  cat >> "$1" << 'YAML'
+render:
+  enabled: false
+video:
+  enabled: false
+figure:
+  plots: false
+YAML
+}
+
+# expect_refused CODE WORDS CMD...: CMD exits CODE and says WORDS on stderr
+expect_refused() {
+  local code=$1 words=$2
+  shift 2
+  "$@" > "$T/out.txt" 2> "$T/err.txt"
+  local rc=$?
+  [ "$rc" = "$code" ] || fail "$* exited $rc, not $code: $(head -c 600 "$T/err.txt")"
+  grep -q -- "$words" "$T/err.txt" || fail "$*: no '$words' in: $(head -c 600 "$T/err.txt")"
+}
+
+case $CASE in
+slurm)
+  # class 1: the sweep file's name and --out go into the script quoted
+  # for the shell, the job's name in letters of its own, '%' doubled
+  quiet_scene small.yaml 5
+  printf 'scene: small.yaml\nseeds: 2\n' > 'a;touch INJ1;b.yaml'
+  OUT='o$(touch${IFS}INJ2)`touch${IFS}INJ3`%j'
+  mkdir bin
+  printf '#!/bin/sh\nprintf "%%s\\n" "$@" >> "%s/sbatch.log"\necho 123\n' "$T" > bin/sbatch
+  chmod +x bin/sbatch
+  "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out 'o$(touch${IFS}INJ2)`touch${IFS}INJ3`%j' --slurm > job.sh \
+    || fail "--slurm exited $?"
+  bash -n job.sh || fail "the script is not valid bash"
+  grep -q '^#SBATCH --job-name=taxis-a_touch_INJ1_b$' job.sh || fail "job name: $(grep job-name job.sh)"
+  grep -q '^#SBATCH --output=.*`touch${IFS}INJ3`%%j/slurm/%A_%a.out$' job.sh || fail "#SBATCH --output: $(grep output job.sh)"
+  SLURM_ARRAY_TASK_ID=0 SLURM_ARRAY_JOB_ID=7 PATH="$T/bin:$PATH" bash job.sh > task.txt 2>&1 \
+    || fail "task 0 exited $?: $(cat task.txt)"
+  for f in INJ1 INJ2 INJ3; do [ ! -e "$f" ] && [ ! -e "$OUT/$f" ] || fail "the script ran a command of a name ($f)"; done
+  grep -qx -- '--job-name=taxis-a_touch_INJ1_b-collect' sbatch.log || fail "collect job: $(cat sbatch.log)"
+  grep -qxF -- "--output=$T/${OUT//%/%%}/slurm/collect-%j.out" sbatch.log || fail "collect --output: $(cat sbatch.log)"
+  [ -s "$OUT/status/0000.yaml" ] || fail "task 0 did not run its run"
+  # what a script line cannot carry: refused before anything is made
+  nl='new
+line'
+  cp 'a;touch INJ1;b.yaml' "x${nl}touch INJ4.yaml"
+  expect_refused 2 "control character" "$TAXIS" sweep "x${nl}touch INJ4.yaml" --out o2 --slurm
+  expect_refused 2 "control character" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out "o3${nl}x" --slurm
+  expect_refused 2 "control character" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out o4 --set "render.font=a${nl}b" --slurm
+  expect_refused 2 "#SBATCH line" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out 'o 5' --slurm
+  expect_refused 2 "#SBATCH line" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out 'o"6' --slurm
+  for d in o2 o3* o4 'o 5' 'o"6' out; do [ ! -e "$d" ] || fail "a refused --slurm made $d"; done
+  ;;
+paths)
+  # class 3: an empty path (an unset variable) or the root folder, for
+  # every folder and file option; class 19: --out naming a file, and
+  # --threads out of its range, are refused before anything is done
+  quiet_scene small.yaml 5
+  printf 'scene: small.yaml\nseeds: 1\n' > sw.yaml
+  for p in "" / // /. /.. /tmp/.. "$T/../../../../../../.."; do
+    expect_refused 2 "root folder\|empty path" "$TAXIS" run small.yaml --out "$p"
+    expect_refused 2 "root folder\|empty path" "$TAXIS" run --resume "$p"
+    expect_refused 2 "root folder\|empty path" "$TAXIS" run small.yaml --out o --reference "$p"
+    expect_refused 2 "root folder\|empty path" "$TAXIS" sweep sw.yaml --out "$p"
+    expect_refused 2 "root folder\|empty path" "$TAXIS" diff "$p" small.yaml
+    expect_refused 2 "root folder\|empty path" "$TAXIS" figure "$p" o
+  done
+  expect_refused 2 "empty path" "$TAXIS" run ""
+  expect_refused 2 "empty path" "$TAXIS" info ""
+  expect_refused 2 "empty path" "$TAXIS" sweep ""
+  [ ! -e o ] || fail "a refused run made its folder"
+  : > afile
+  expect_refused 2 "afile is a file, not a folder" "$TAXIS" run small.yaml --out afile
+  expect_refused 2 "afile is a file, not a folder" "$TAXIS" run small.yaml --out afile/sub
+  [ "$(stat -c %s afile)" = 0 ] || fail "--out FILE wrote into it"
+  expect_refused 2 "from 1 to 1024, got '100000'" "$TAXIS" run small.yaml --out o --threads 100000
+  expect_refused 2 "from 1 to 1024, got ''" "$TAXIS" run small.yaml --out o --threads ""
+  ;;
+dotsweep)
+  # class 15: a sweep file whose name begins with a dot gets a folder of
+  # its own under out/, never out/ itself
+  quiet_scene small.yaml 5
+  printf 'scene: small.yaml\nseeds: 1\n' > .hidden.yaml
+  printf 'scene: small.yaml\nseeds: 1\n' > ...yaml
+  "$TAXIS" sweep .hidden.yaml --quiet || fail ".hidden.yaml exited $?"
+  [ -s out/hidden/results.csv ] || fail "no out/hidden/results.csv: $(ls out)"
+  "$TAXIS" sweep ...yaml --quiet || fail "...yaml exited $?"
+  [ -s out/yaml/results.csv ] || fail "no out/yaml/results.csv: $(ls out)"
+  [ ! -e out/runs ] && [ ! -e out/results.csv ] || fail "a sweep wrote straight into out/"
+  ;;
+links)
+  # class 2: a link planted at a temporary name (NAME.part, NAME.tmp) is
+  # removed, never followed; --force and --resume remove stale ones
+  small_scene s.yaml 20
+  printf 'render:\n  every: 10\nvideo:\n  enabled: false\nfigure:\n  plots: false\noutput:\n  dump_every: 10\n' >> s.yaml
+  echo victim > victim
+  "$TAXIS" run s.yaml --out o --quiet || fail "run"
+  for n in frames/000010.png.tmp frames/000020.png.part particles/000020.csv.part particles/000010.csv.tmp \
+      checkpoint.part series.csv.tmp links/000020.csv.part; do
+    ln -s "$T/victim" "o/$n"
+  done
+  "$TAXIS" run s.yaml --out o --quiet --force || fail "--force run"
+  [ "$(cat victim)" = victim ] || fail "--force wrote through a planted link: $(head -c 40 victim | od -c | head -2)"
+  for n in o/frames/*.tmp o/frames/*.part o/particles/*.part o/particles/*.tmp o/*.part o/*.tmp; do
+    [ -e "$n" ] || [ -L "$n" ] && fail "--force left $n"
+  done
+  for n in o/frames/000010.png o/particles/000020.csv o/links/000020.csv; do
+    [ -f "$n" ] && [ ! -L "$n" ] || fail "$n is not a file of the run"
+  done
+  # a resume: stale temporary names, links or not, go before it writes
+  "$TAXIS" run s.yaml --out r --quiet --set output.checkpoint_every=10 --set time.steps=10 || fail "short run"
+  for n in frames/000020.png.tmp particles/000020.csv.part links/000020.csv.tmp checkpoint.part; do
+    ln -s "$T/victim" "r/$n"
+  done
+  "$TAXIS" run --resume r --quiet --set time.steps=20 || fail "resume"
+  [ "$(cat victim)" = victim ] || fail "--resume wrote through a planted link"
+  [ -f r/frames/000020.png ] && [ ! -L r/frames/000020.png ] || fail "the resumed run's frame 20"
+  ;;
+force7)
+  # class 14: past step 999999 names have 7 digits (and more): --force
+  # removes those of an earlier run too, never a file the user named
+  quiet_scene s.yaml 5
+  "$TAXIS" run s.yaml --out o --quiet || fail "run"
+  mkdir -p o/frames o/particles o/links
+  for n in frames/1000000.png frames/12345678.png particles/1000000.csv particles/1000000.json \
+      links/1000000.csv particles/1000000.csv.part; do
+    echo old > "o/$n"
+  done
+  echo mine > o/frames/1000000-mine.png
+  "$TAXIS" run s.yaml --out o --quiet --force || fail "--force run"
+  for n in frames/1000000.png frames/12345678.png particles/1000000.csv particles/1000000.json \
+      links/1000000.csv particles/1000000.csv.part; do
+    [ -e "o/$n" ] && fail "--force left the earlier run's $n"
+  done
+  [ "$(cat o/frames/1000000-mine.png)" = mine ] || fail "--force removed the user's file"
+  ;;
+lock)
+  # classes 6 and 7: one process owns a run folder, a sweep's folder and
+  # each of a sweep's runs; the second says who holds it and exits 2,
+  # and a killed owner's lock is gone with it
+  quiet_scene s.yaml 100000
+  "$TAXIS" run s.yaml --out o --quiet --set output.checkpoint_every=5 &
+  pid=$!
+  for i in $(seq 100); do [ -s o/checkpoint ] && break; sleep 0.1; done
+  [ -s o/checkpoint ] || fail "the first run wrote no checkpoint"
+  expect_refused 2 "o is in use by process $pid" "$TAXIS" run --resume o --quiet
+  expect_refused 2 "o is in use by process $pid" "$TAXIS" run s.yaml --out o --force --quiet
+  [ -s o/checkpoint ] && [ -e o/series.csv.part ] || fail "a refused run changed the folder"
+  kill -KILL $pid
+  wait $pid 2> /dev/null
+  "$TAXIS" run --resume o --quiet --set time.steps=100000 > /dev/null 2>&1 &
+  pid=$!
+  sleep 0.5
+  kill -0 $pid 2> /dev/null || fail "the resume after a kill did not run (the lock outlived its process)"
+  kill -INT $pid
+  wait $pid
+  # sweeps: the sweep's folder, and each run
+  printf 'scene: s.yaml\nseeds: 2\n' > sw.yaml
+  "$TAXIS" sweep sw.yaml --out sw --jobs 1 --quiet &
+  pid=$!
+  for i in $(seq 100); do [ -e sw/runs/0000/series.csv.part ] && break; sleep 0.1; done
+  [ -e sw/runs/0000/series.csv.part ] || fail "the sweep's first run did not start"
+  expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --quiet
+  expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --collect --quiet
+  expect_refused 2 "run 0000 of sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --task 0 --quiet
+  expect_refused 2 "runs/0000 is in use by process" "$TAXIS" run --resume sw/runs/0000 --quiet
+  kill -INT $pid
+  wait $pid
+  # a --task running run 1 while a sweep is started: the sweep leaves
+  # run 1 to it, runs the others, and says so (exit 2)
+  printf 'scene: s.yaml\nseeds: 3\nset:\n  time.steps: 5\n' > sw3.yaml
+  mkdir -p sw3/status
+  exec 9> sw3/status/0001.lock
+  flock 9
+  expect_refused 2 "1 run left to the process running it" "$TAXIS" sweep sw3.yaml --out sw3
+  grep -q "run 0001 of sw3 is in use by process [0-9]" err.txt || fail "the sweep did not name the run in use: $(cat err.txt)"
+  [ -s sw3/status/0000.yaml ] && [ -s sw3/status/0002.yaml ] && [ ! -e sw3/status/0001.yaml ] \
+    || fail "the sweep did not run the runs no one else held, or ran the one held: $(ls sw3/status)"
+  exec 9>&-
+  "$TAXIS" sweep sw3.yaml --out sw3 --quiet || fail "the sweep once run 0001 was free"
+  ;;
+fifo)
+  # class 8: a FIFO (or another file that is not a regular one) where taxis
+  # reads a file is refused at once, never waited on
+  quiet_scene s.yaml 10
+  mkfifo f.yaml f.csv f.ttf
+  # within WAIT seconds, or it hangs
+  within() { timeout -k 2 10 "$@"; }
+  expect_refused 2 "not a regular file" within "$TAXIS" run f.yaml --out o1
+  expect_refused 2 "not a regular file" within "$TAXIS" info f.yaml
+  expect_refused 2 "not a regular file" within "$TAXIS" run s.yaml --out o2 --set agents.init=file --set agents.init_file=f.csv
+  printf 'scene: f.yaml\nseeds: 1\n' > sw.yaml
+  expect_refused 2 "not a regular file" within "$TAXIS" sweep f.yaml --out o3
+  expect_refused 2 "not a regular file" within "$TAXIS" sweep sw.yaml --out o4
+  "$TAXIS" run s.yaml --out r --quiet --set output.checkpoint_every=5 || fail "run"
+  mv r/checkpoint r/checkpoint.real
+  mkfifo r/checkpoint
+  expect_refused 2 "not a regular file" within "$TAXIS" run --resume r --set time.steps=20
+  rm r/checkpoint
+  mv r/checkpoint.real r/checkpoint
+  mv r/series.csv r/series.csv.real
+  mkfifo r/series.csv
+  expect_refused 2 "not a regular file" within "$TAXIS" run --resume r --set time.steps=20
+  rm r/series.csv
+  mv r/series.csv.real r/series.csv
+  # a reference frame, a font: the run fails (exit 1) saying which, at once
+  small_scene d.yaml 2
+  printf 'video:\n  enabled: false\nfigure:\n  plots: false\n' >> d.yaml
+  mkdir ref
+  mkfifo ref/000000.png
+  expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o5 --reference ref
+  expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o6 --set render.font="$T/f.ttf"
+  expect_refused 2 "not a regular file" within "$TAXIS" diff ref/000000.png ref/000000.png
+  ;;
+yaml)
+  # class 16: a "\0" escape would cut a value short: refused with
+  # file:line: key:; class 17: a key both set and varied is an error
+  quiet_scene s.yaml 5
+  printf 'name: "ab\\0cd"\n' > n1.yaml
+  expect_refused 2 'n1.yaml:1: name: a NUL character' "$TAXIS" info n1.yaml
+  printf 'time:\n  steps: 5\nrender:\n  font: "/x\\0y"\n' > n2.yaml
+  expect_refused 2 'n2.yaml:4: render.font: a NUL character' "$TAXIS" run n2.yaml --out o
+  printf 'time:\n  steps: 5\n"a\\0b": 1\n' > n3.yaml
+  expect_refused 2 'n3.yaml:3: yaml: a NUL character ("\\0") in a key' "$TAXIS" info n3.yaml
+  printf 'scene: s.yaml\nset:\n  render.font: "a\\0b"\nseeds: 1\n' > w1.yaml
+  expect_refused 2 'w1.yaml:3: set.render.font: a NUL character' "$TAXIS" sweep w1.yaml --out o
+  printf 'scene: s.yaml\nvary:\n  agents.diffusivity: [1e-3, "2e-3\\0"]\n' > w2.yaml
+  expect_refused 2 'w2.yaml:3: vary.agents.diffusivity: a NUL character' "$TAXIS" sweep w2.yaml --out o
+  printf 'scene: s.yaml\nset:\n  agents.diffusivity: 1e-3\nvary:\n  agents.diffusivity: [2e-3, 3e-3]\n' > w3.yaml
+  expect_refused 2 'w3.yaml:5: agents.diffusivity: both set (line 3) and varied' "$TAXIS" sweep w3.yaml --out o
+  [ ! -e o ] || fail "a refused file made a folder"
+  ;;
+reference)
+  # class 12: a --reference inside the folder the run replaces or writes
+  # is an error (--force would delete the frames, then compare each new
+  # frame with itself: a pass)
+  small_scene d.yaml 4
+  printf 'render:\n  every: 2\nvideo:\n  enabled: false\nfigure:\n  plots: false\n' >> d.yaml
+  "$TAXIS" run d.yaml --out X --quiet || fail "run"
+  ln -s X Y
+  before=$(cd X && find . -type f | sort | xargs md5sum)
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out X --force --reference X
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out X --force --reference X/frames
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out Y --force --reference "$T/X/frames"
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out "$T/X/../X" --force --reference X
+  expect_refused 2 "inside the run's folder" "$TAXIS" run d.yaml --out N --reference N/ref --update-reference
+  [ "$(cd X && find . -type f | sort | xargs md5sum)" = "$before" ] || fail "a refused run changed the reference"
+  "$TAXIS" run d.yaml --out Z --reference X --quiet 2> /dev/null || fail "a reference beside the run failed"
+  ;;
+resume)
+  # classes 9, 10, 11, 18: what a resume keeps is what the checkpoint
+  # recorded -- the CSV files' first bytes, the movie's, the frames and
+  # dumps before it, the init file it began with -- or it is refused; a
+  # run whose init file is gone goes on from the checkpoint's agents
+  points() { awk -v s="$2" 'BEGIN { srand(s); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > "$1"; }
+  points a.csv 1
+  points b.csv 2
+  small_scene s.yaml 100
+  cat >> s.yaml << 'YAML'
+render:
+  width: 64
+  height: 64
+  every: 10
+video:
+  fps: 2
+output:
+  dump_every: 10
+  checkpoint_every: 20
+figure:
+  plots: false
+YAML
+  init() { printf -- '--set\nagents.init=file\n--set\nagents.init_file=%s\n' "$T/$1"; }
+  mapfile -t A < <(init a.csv)
+  mapfile -t B < <(init b.csv)
+  "$TAXIS" run s.yaml --out ref --quiet "${A[@]}" || fail "reference run"
+  "$TAXIS" run s.yaml --out a --quiet "${A[@]}" --set time.steps=60 || fail "run a"
+  "$TAXIS" run s.yaml --out b --quiet "${B[@]}" --set time.steps=60 || fail "run b"
+  keep() { rm -rf a.keep && cp -a a a.keep; }
+  back() { rm -rf a && cp -a a.keep a; }
+  keep
+  # class 10: a kept CSV edited (a note, CRLF, a row changed)
+  sed -i '1s/$/\r/' a/series.csv
+  expect_refused 2 "series.csv: its first .* bytes are not the ones the checkpoint recorded" "$TAXIS" run --resume a --set time.steps=100
+  back
+  sed -i '1s/^step/Step/' a/events.csv
+  expect_refused 2 "events.csv: its first" "$TAXIS" run --resume a --set time.steps=100
+  back
+  sed -i '2s/,/;/' a/structures.csv
+  expect_refused 2 "structures.csv: its first" "$TAXIS" run --resume a --set time.steps=100
+  back
+  # class 11: a frame or a dump the checkpoint counts gone
+  rm a/frames/000020.png
+  expect_refused 2 "frames/000020.png: missing" "$TAXIS" run --resume a --set time.steps=100
+  back
+  rm a/particles/000030.csv
+  expect_refused 2 "particles/000030.csv: missing" "$TAXIS" run --resume a --set time.steps=100
+  back
+  # class 9: another run's checkpoint (another init file, the same count);
+  # the init file's contents changed since the run began
+  cp b/checkpoint a/checkpoint
+  expect_refused 2 "another scene" "$TAXIS" run --resume a --set time.steps=100
+  back
+  cp a.csv a.orig
+  points a.csv 3
+  expect_refused 2 "not the file this run began with" "$TAXIS" run --resume a --set time.steps=100
+  # class 18: the init file gone, the run goes on from its checkpoint
+  rm a.csv
+  "$TAXIS" run --resume a --set time.steps=100 2> err.txt || fail "resume without its init file: $(cat err.txt)"
+  grep -q "is gone: the agents are the checkpoint's" err.txt || fail "the resume did not say the init file is gone: $(cat err.txt)"
+  for f in series.csv events.csv structures.csv checkpoint movie.mp4 frames/000100.png particles/000100.csv; do
+    cmp -s "ref/$f" "a/$f" || fail "resumed without its init file: $f differs from the run that never stopped"
+  done
+  ;;
+sweeppaths)
+  # class 13: path values in a sweep's set and vary resolve against the
+  # sweep file's folder (--set's against the working folder) and are
+  # absolute in sweep.resolved.yaml: the same sweep makes the same runs
+  # from any folder
+  mkdir -p sw elsewhere
+  quiet_scene sw/s.yaml 5
+  awk 'BEGIN { srand(1); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > sw/a.csv
+  awk 'BEGIN { srand(2); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > sw/b.csv
+  printf 'scene: s.yaml\nset:\n  agents.init: file\nvary:\n  agents.init_file: [a.csv, ./b.csv]\n' > sw/grid.yaml
+  (cd elsewhere && "$TAXIS" sweep ../sw/grid.yaml --out o --quiet) || fail "the sweep from another folder"
+  grep -q "agents.init_file: \[\"\?$T/sw/a.csv\"\?, \"\?$T/sw/b.csv\"\?\]" elsewhere/o/sweep.resolved.yaml \
+    || fail "sweep.resolved.yaml's paths: $(grep init_file elsewhere/o/sweep.resolved.yaml)"
+  for r in 0000 0001; do
+    grep -q "init_file: \"\?$T/sw/[ab].csv" elsewhere/o/runs/$r/scene.resolved.yaml || fail "run $r's init file: $(grep init_file elsewhere/o/runs/$r/scene.resolved.yaml)"
+  done
+  (cd sw && "$TAXIS" sweep grid.yaml --out o2 --quiet) || fail "the sweep from its folder"
+  cmp -s elsewhere/o/runs/0001/series.csv sw/o2/runs/0001/series.csv || fail "the same sweep made other runs from another folder"
+  # a resolved sweep run again from yet another folder: the same runs
+  (cd / && "$TAXIS" sweep "$T/elsewhere/o/sweep.resolved.yaml" --out "$T/o3" --quiet) || fail "the resolved sweep from /"
+  cmp -s elsewhere/o/runs/0000/series.csv o3/runs/0000/series.csv || fail "the resolved sweep made other runs"
+  # --set: against the working folder
+  (cd sw && "$TAXIS" sweep grid.yaml --out "$T/o4" --quiet --set agents.h_min=0.09) || fail "--set sweep"
+  printf 'scene: s.yaml\nset:\n  agents.init: file\nseeds: 1\n' > sw/one.yaml
+  (cd sw && "$TAXIS" sweep one.yaml --out "$T/o5" --quiet --set agents.init_file=b.csv) || fail "--set of a path"
+  grep -q "$T/sw/b.csv" o5/sweep.resolved.yaml || fail "--set's path is not absolute: $(grep init_file o5/sweep.resolved.yaml)"
+  ;;
+firstsecond)
+  # a run with a movie interrupted before the movie's first whole second
+  # (fps x render.every steps) has no checkpoint: --resume starts it
+  # again from step 0, says so, and ends as the run that never stopped
+  small_scene s.yaml 420
+  printf 'render:\n  width: 64\n  height: 64\n  every: 20\nvideo:\n  fps: 20\nfigure:\n  plots: false\n' >> s.yaml
+  "$TAXIS" run s.yaml --out ref --quiet || fail "reference run"
+  "$TAXIS" run s.yaml --out i --quiet &
+  pid=$!
+  for k in $(seq 300); do [ -s i/frames/000040.png ] && break; sleep 0.02; done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  [ "$rc" = 130 ] || fail "SIGINT: exit $rc, expected 130"
+  [ ! -e i/checkpoint ] || fail "a checkpoint before the movie's first whole second (the test needs none)"
+  "$TAXIS" run --resume i 2> err.txt || fail "--resume exited $?: $(cat err.txt)"
+  grep -q "holds no checkpoint .*starts again from step 0" err.txt || fail "the resume did not say it starts again: $(cat err.txt)"
+  for f in series.csv structures.csv events.csv movie.mp4 checkpoint frames/000000.png frames/000420.png; do
+    cmp -s "ref/$f" "i/$f" || fail "$f differs from the run that never stopped"
+  done
+  ;;
+*)
+  fail "unknown case $CASE"
+  ;;
+esac
+
+test_end "harden $CASE"
