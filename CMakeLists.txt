@@ -77,7 +77,7 @@ set(TAXIS_CORE_SOURCES
   src/core/groups.c
   src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
   src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c
+  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c src/core/team.c
   src/core/behaviour.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
@@ -155,7 +155,7 @@ if(NOT TAXIS_CORE_ONLY)
 
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
     src/render/render_frame.c src/render/render_overlay.c src/render/render_heatmap.c
-    src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c
+    src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c src/render/render_structures.c
     src/render/render_compose.c src/render/compose_x86.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
@@ -177,26 +177,14 @@ if(NOT TAXIS_CORE_ONLY)
 
   # --- the taxis command -------------------------------------------------
   add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-    src/cli/rundir.c src/media/figure.c src/media/figdraw.c src/media/canvas.c src/cli/progress.c
+    src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
     src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
     src/cli/sweep_mpi.c src/media/sweepfig.c
     src/cli/help.c src/cli/version.c src/cli/reference.c src/cli/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(taxis PRIVATE taxis_core taxis_gfx taxis_image taxis_video PkgConfig::CAIRO)
-  # MPI (OpenMPI): `taxis sweep` under mpirun shares its runs among the
-  # ranks (src/cli/sweep_mpi.c); without it the sweep runs on one machine.
-  if(NOT TAXIS_MPI STREQUAL "OFF")
-    if(TAXIS_MPI STREQUAL "ON")
-      find_package(MPI REQUIRED COMPONENTS C)
-    else()
-      find_package(MPI QUIET COMPONENTS C)
-    endif()
-    if(MPI_C_FOUND)
-      target_link_libraries(taxis PRIVATE MPI::MPI_C)
-      set_source_files_properties(src/cli/sweep_mpi.c src/cli/version.c PROPERTIES
-        COMPILE_DEFINITIONS TAXIS_HAVE_MPI=1)
-    endif()
-  endif()
+  # the renderer, the movie writer and MPI are modules opened on first use
+  # (cmake/modules.cmake)
+  include(cmake/modules.cmake)
   target_compile_definitions(taxis PRIVATE TAXIS_VERSION="${PROJECT_VERSION}")
 
   # The git commit for --version, looked up at every build.

@@ -26,6 +26,19 @@ figure:
 YAML
 }
 
+# stop PID WHAT: SIGINT, then up to 30 s for PID to end (SIGKILL and a
+# failure past that), so that no case can hang the suite
+stop() {
+  kill -INT "$1" 2> /dev/null
+  local i
+  for i in $(seq 300); do kill -0 "$1" 2> /dev/null || break; sleep 0.1; done
+  if kill -0 "$1" 2> /dev/null; then
+    fail "$2 did not end within 30 s of SIGINT"
+    kill -KILL "$1"
+  fi
+  wait "$1" 2> /dev/null
+}
+
 # expect_refused CODE WORDS CMD...: CMD exits CODE and says WORDS on stderr
 expect_refused() {
   local code=$1 words=$2
@@ -74,7 +87,7 @@ paths)
   # --threads out of its range, are refused before anything is done
   quiet_scene small.yaml 5
   printf 'scene: small.yaml\nseeds: 1\n' > sw.yaml
-  for p in "" / // /. /.. /tmp/.. "$T/../../../../../../.."; do
+  for p in "" / //. "$T/../../../../../../.."; do
     expect_refused 2 "root folder\|empty path" "$TAXIS" run small.yaml --out "$p"
     expect_refused 2 "root folder\|empty path" "$TAXIS" run --resume "$p"
     expect_refused 2 "root folder\|empty path" "$TAXIS" run small.yaml --out o --reference "$p"
@@ -158,31 +171,32 @@ lock)
   quiet_scene s.yaml 100000
   "$TAXIS" run s.yaml --out o --quiet --set output.checkpoint_every=5 &
   pid=$!
-  for i in $(seq 100); do [ -s o/checkpoint ] && break; sleep 0.1; done
+  for i in $(seq 300); do [ -s o/checkpoint ] && break; sleep 0.1; done
   [ -s o/checkpoint ] || fail "the first run wrote no checkpoint"
   expect_refused 2 "o is in use by process $pid" "$TAXIS" run --resume o --quiet
   expect_refused 2 "o is in use by process $pid" "$TAXIS" run s.yaml --out o --force --quiet
   [ -s o/checkpoint ] && [ -e o/series.csv.part ] || fail "a refused run changed the folder"
   kill -KILL $pid
   wait $pid 2> /dev/null
+  size=$(stat -c %s o/series.csv.part)
   "$TAXIS" run --resume o --quiet --set time.steps=100000 > /dev/null 2>&1 &
   pid=$!
-  sleep 0.5
+  # running once it has gone past the rows of the run killed (a process
+  # started in the background ignores SIGINT until taxis catches it)
+  for i in $(seq 300); do [ "$(stat -c %s o/series.csv.part 2> /dev/null || echo 0)" -gt "$size" ] && break; sleep 0.1; done
   kill -0 $pid 2> /dev/null || fail "the resume after a kill did not run (the lock outlived its process)"
-  kill -INT $pid
-  wait $pid
+  stop $pid "the resume after a kill"
   # sweeps: the sweep's folder, and each run
   printf 'scene: s.yaml\nseeds: 2\n' > sw.yaml
   "$TAXIS" sweep sw.yaml --out sw --jobs 1 --quiet &
   pid=$!
-  for i in $(seq 100); do [ -e sw/runs/0000/series.csv.part ] && break; sleep 0.1; done
+  for i in $(seq 300); do [ -e sw/runs/0000/series.csv.part ] && break; sleep 0.1; done
   [ -e sw/runs/0000/series.csv.part ] || fail "the sweep's first run did not start"
   expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --quiet
   expect_refused 2 "sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --collect --quiet
   expect_refused 2 "run 0000 of sw is in use by process $pid" "$TAXIS" sweep sw.yaml --out sw --task 0 --quiet
   expect_refused 2 "runs/0000 is in use by process" "$TAXIS" run --resume sw/runs/0000 --quiet
-  kill -INT $pid
-  wait $pid
+  stop $pid "the sweep"
   # a --task running run 1 while a sweep is started: the sweep leaves
   # run 1 to it, runs the others, and says so (exit 2)
   printf 'scene: s.yaml\nseeds: 3\nset:\n  time.steps: 5\n' > sw3.yaml

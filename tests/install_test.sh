@@ -40,7 +40,7 @@ expect_layout() { # PREFIX LIBDIR: the installed files
            "$l"/cmake/taxis/taxisConfig.cmake "$l"/cmake/taxis/taxisConfigVersion.cmake \
            "$l"/cmake/taxis/taxisTargets.cmake include/taxis/sim.h include/taxis/scene.h \
            include/taxis/detect.h share/man/man1/taxis.1 share/bash-completion/completions/taxis \
-           share/doc/taxis/LICENSE share/doc/taxis/docs/MODEL.md; do
+           share/doc/taxis/LICENSE share/doc/taxis/docs/MODEL.md "$l"/taxis/taxis-media.so; do
     check "[ -f '$p/$f' ]" "installed $f"
   done
   check "[ \"\$(readlink '$p/$l/libtaxis.so')\" = libtaxis.so.1 ]" "libtaxis.so -> libtaxis.so.1"
@@ -175,7 +175,7 @@ prefix)
   done
   d="$p/share/doc/taxis"
   n=0
-  for md in "$d"/README.md "$d"/docs/*.md "$d"/scenes/paper/README.md "$d"/bench/HISTORY.md; do
+  for md in "$d"/README.md "$d"/CONVENTIONS.md "$d"/docs/*.md "$d"/scenes/paper/README.md "$d"/bench/HISTORY.md; do
     check "[ -f \"$md\" ]" "installed doc ${md#$d/}"
     for l in $(grep -o '\](\([^)#]*\)' "$md" | sed 's/^](//' | grep -v '^[a-z]*:' || true); do
       n=$((n + 1))

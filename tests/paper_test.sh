@@ -18,10 +18,13 @@ check "grep -q '^runs/def_h0.12_s1  groups 10:' '$o/tables/2-hmin.txt' && grep -
 check "[ \$(grep -c '^[0-9]' '$o/tables/3-fig2.txt') -eq 11 ]" "table 3: Fig. 2's spread at 11 dumps"
 check "[ \$(grep -c '^== ' '$o/tables/4-fig5.txt') -eq 6 ] && grep -q ' ari' '$o/tables/4-fig5.txt'" "table 4: Fig. 5's six runs with the ARI"
 check "[ \$(grep -c '^== ' '$o/tables/6-deposit.txt') -eq 7 ]" "table 6: the seven deposit/kernel/dt runs"
-for f in fig3-abc-123.pdf fig3-def-456.pdf fig2.pdf fig5.pdf; do
+for f in fig3-abc-123.pdf fig2.pdf fig5.pdf; do
   check "pdftotext '$o/figures/$f' - | grep -q '(a) *step'" "figures/$f: panels labelled, as text"
 done
-for f in fig3-def-456.png fig5-learn-discs.png; do
+# the paper's labels (taxis figure --labels)
+check "pdftotext '$o/figures/fig3-def-456.pdf' - | grep -q '(d) *step' && pdftotext '$o/figures/fig3-def-456.pdf' - | grep -q '(6) *step'" "figures/fig3-def-456.pdf: labelled d-f, 4-6"
+check "pdftotext '$o/figures/fig5.pdf' - | grep -q '(1) *step'" "figures/fig5.pdf: labelled a-d, 1-4"
+for f in fig3-def-456.png fig5.png; do
   check "[ -s '$o/figures/$f' ]" "figures/$f"
 done
 check "[ \$(tail -n +2 '$o/sweep-da/results.csv' | wc -l) -eq 25 ] && [ -s '$o/sweep-da/sweep.png' ]" "the sweep: 25 runs and its figure"

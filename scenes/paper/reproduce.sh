@@ -98,8 +98,8 @@ for h in "${hmins[@]}"; do
 done
 run def_h0.12_diff fig3-def.yaml --set signal.gradient=difference "${short[@]}"
 $A summary "${names[@]}" "$R/def_h0.12_diff" --steps $at_short > "$out/tables/2-hmin.txt"
-"$T" figure "$out/figures/fig3-def-456.pdf" "$R/def_h0.12_s1" "$R/456_h0.12_s1" --columns 3
-"$T" figure "$out/figures/fig3-def-456.png" "$R/def_h0.12_s1" "$R/456_h0.12_s1" --columns 3
+"$T" figure "$out/figures/fig3-def-456.pdf" "$R/def_h0.12_s1" "$R/456_h0.12_s1" --columns 3 --labels d-f,4-6
+"$T" figure "$out/figures/fig3-def-456.png" "$R/def_h0.12_s1" "$R/456_h0.12_s1" --columns 3 --labels d-f,4-6
 
 # ---- 3. Fig. 2: diffusion, spread against 4 Da t --------------------------
 run fig2 fig2-diffusion.yaml "${fig2[@]}"
@@ -117,8 +117,8 @@ for n in f5_nolearn f5_learn f5_learn_zone f5_learn_h0 f5a_nolearn f5a_learn; do
   echo "== $n"
   $A groups "$R/$n" --steps $at_f5
 done > "$out/tables/4-fig5.txt"
-"$T" figure "$out/figures/fig5.pdf" "$R/f5_nolearn" "$R/f5_learn"
-"$T" figure "$out/figures/fig5-learn-discs.png" "$R/f5_learn"
+"$T" figure "$out/figures/fig5.pdf" "$R/f5_nolearn" "$R/f5_learn" --labels a-d,1-4
+"$T" figure "$out/figures/fig5.png" "$R/f5_nolearn" "$R/f5_learn" --labels a-d,1-4
 
 # ---- 6. The deposit: per agent or per patch (1000 steps) ------------------
 if [ $quick -eq 1 ]; then

@@ -39,8 +39,10 @@ static const struct taxis_help_option run_options[] = {
       "file; repeatable, later ones win. Lists are comma-separated: "
       "--set render.layers=particles,links." },
     { "--threads", "N",
-      "Threads for the simulation and the renderer (default: OpenMP's). The "
-      "results are the same bits for any N." },
+      "Threads for the simulation and the renderer (default: OMP_NUM_THREADS, else the CPUs "
+      "the process may use: its affinity and cgroup quota). Each step uses one thread when "
+      "that is measured to be faster (a busy machine, few agents). The results are the same "
+      "bits for any N." },
     { "--quiet", NULL,
       "Print nothing but errors (also -q). Otherwise a progress bar on a "
       "terminal, one summary line when not." },
@@ -93,7 +95,12 @@ static const struct taxis_help_option figure_options[] = {
     { "RUNDIR", NULL,
       "Run folders whose scenes had figure.steps: their panels/ are composed, "
       "one block of rows per run." },
-    { "--caption", "TEXT", "The caption, broken at each newline (default: each run's key parameters)." },
+    { "--caption", "TEXT",
+      "The caption, broken at each newline (default: the key parameters; with several runs what "
+      "differs between them after each run's labels, then what they share)." },
+    { "--labels", "LIST",
+      "The panels' labels in order: comma-separated labels or ranges of letters or integers, "
+      "e.g. a-d,1-4 for two runs of four panels (default: a, b, c, ...)." },
     { "--columns", "N", "Panels a row (default: automatic)." },
     { "--font", "TTF", "Font file for the labels (default: DejaVu Sans)." },
     { "--dpi", "N",
@@ -154,7 +161,9 @@ const struct taxis_help_command taxis_help_commands[] = {
       "one line a frame that fails or is missing and one summary: frames compared, failed, "
       "missing, the worst frame.",
       diff_options, "0 within the tolerance; 1 not; 2 unreadable input or a bad command line." },
-    { "figure", "OUT.png|OUT.pdf|OUT.svg RUNDIR... [--caption TEXT] [--columns N] [--font TTF] [--dpi N]",
+    { "figure",
+      "OUT.png|OUT.pdf|OUT.svg RUNDIR... [--caption TEXT] [--labels LIST] [--columns N] [--font TTF] [--dpi "
+      "N]",
       "compose the montage panels of several runs into one figure",
       "Composes the panels that runs with figure.steps saved in RUNDIR/panels into one figure, "
       "one block of rows per run, with one shared colorbar when the runs share a colour range "
@@ -193,7 +202,8 @@ const char taxis_help_exit_status[] =
 
 const char taxis_help_environment[] =
     "TAXIS_GL_BACKEND (osmesa or egl) overrides render.backend. OMP_NUM_THREADS sets the "
-    "default thread count. LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
+    "default thread count; TAXIS_ADAPT=off keeps that many threads on every step (no fallback "
+    "to one thread). LP_NUM_THREADS sets llvmpipe's rasteriser threads.";
 
 const char taxis_help_files[] =
     "The scene keys, their types, defaults and ranges are in docs/SCENE.md; the model, every "

@@ -176,7 +176,7 @@ static int cmd_diff(int argc, char **argv)
  * run. */
 static int cmd_figure(int argc, char **argv)
 {
-    const char *out = NULL, *caption = NULL, *font = NULL;
+    const char *out = NULL, *caption = NULL, *font = NULL, *labels = NULL;
     const char **runs = calloc((size_t)argc, sizeof *runs);
     int nruns = 0, columns = 0;
     double dpi = 0.0;
@@ -186,6 +186,7 @@ static int cmd_figure(int argc, char **argv)
         double v;
         if (!strcmp(a, "--caption") && i + 1 < argc) caption = argv[++i];
         else if (!strcmp(a, "--font") && i + 1 < argc) font = argv[++i];
+        else if (!strcmp(a, "--labels") && i + 1 < argc) labels = argv[++i];
         else if (!strcmp(a, "--columns") && i + 1 < argc && parse_double(argv[i + 1], &v) && v >= 0 &&
                  v <= 64 && v == floor(v)) {
             columns = (int)v;
@@ -206,19 +207,19 @@ static int cmd_figure(int argc, char **argv)
         free(runs);
         return 2;
     }
-    if (taxis_figfmt_of(out) < 0) {
-        fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
-        free(runs);
-        return 2;
-    }
     for (int k = 0; k < nruns; k++)
         if (path_option("a run folder", runs[k])) out = NULL;
     if (!out || path_option("the figure", out) || path_option("--font", font)) {
         free(runs);
         return 2;
     }
+    if (taxis_figfmt_of(out) < 0) { /* after the path's own checks: an empty or root path says so */
+        fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
+        free(runs);
+        return 2;
+    }
     char err[2048];
-    int rc = taxis_figure_compose(out, runs, nruns, caption, columns, font, dpi, err, sizeof err);
+    int rc = taxis_figure_compose(out, runs, nruns, caption, labels, columns, font, dpi, err, sizeof err);
     if (rc) fprintf(stderr, "taxis figure: %s\n", err);
     free(runs);
     return rc ? 1 : 0;
@@ -304,6 +305,10 @@ static int wants_help(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* a run's OpenMP threads must sleep when idle: run again with the
+     * variables libgomp reads (core/waitpolicy.h); others pass them on */
+    taxis_wait_policy(argv, argc >= 2 && !strcmp(argv[1], "run"));
+    if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
     if (argc < 2) {
         taxis_help_print_usage(stderr);
         return 2;

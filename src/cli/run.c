@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "core/safefile.h"
+#include "core/team.h"
 #include "framequeue.h"
 #include "joinshares.h"
 #include "media/figure.h"
@@ -107,14 +108,14 @@ struct run {
     pthread_t watchdog;
     int watching, closing, stepped;
     struct taxis_progress prog;
-    struct taxis_join_shares shares; /* of the joins so far (a resume's earlier ones too) */
-    int lock;                        /* the run folder's lock (rundir.h), or -1 */
-    int resuming;                    /* from a checkpoint (--resume, a checkpoint there) */
+    int lock;     /* the run folder's lock (rundir.h), or -1 */
+    int resuming; /* from a checkpoint (--resume, a checkpoint there) */
     /* what a checkpoint records for a resume to check it keeps: the CSV
      * files' first bytes and their CRC-32, followed as they grow; the
      * init file's hash */
     struct taxis_prefix logs[3];
     long init_hash;
+    struct taxis_join_shares shares; /* of the joins so far (a resume's earlier ones too) */
 };
 
 static void run_fail(struct run *r, const char *why)
@@ -238,7 +239,7 @@ static int check_reference(struct run *r)
 /* Installed before anything is read or written, so that SIGINT or SIGTERM
  * at any moment leaves finished files (exit 130), never .part ones. With
  * SA_RESTART a signal does not fail a write in flight on another thread. */
-static void catch_signals(void)
+void taxis_run_catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -365,10 +366,10 @@ static int capture(struct run *r, struct taxis_checkpoint *c)
                                  .series_bytes = bytes[0],
                                  .structures_bytes = bytes[1],
                                  .events_bytes = bytes[2],
+                                 .joins_bytes = bytes[3],
                                  .series_crc = (long)r->logs[0].crc,
                                  .structures_crc = (long)r->logs[1].crc,
                                  .events_crc = (long)r->logs[2].crc,
-                                 .joins_bytes = bytes[3],
                                  .init_hash = r->init_hash };
     m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
@@ -1005,8 +1006,8 @@ int taxis_run(const struct taxis_run_args *a)
     r.lock = -1;
     r.a = a;
     r.status = RUN_DONE;
-    catch_signals();
-    watchdog_start(&r); /* from here on r.mu is the main thread's, but inside steps */
+    taxis_run_catch_signals(); /* again: main's call is for `taxis run`, this for any caller */
+    watchdog_start(&r);        /* from here on r.mu is the main thread's, but inside steps */
     /* Every file's path is the directory and at most TAXIS_RUN_SUFFIX_MAX
      * bytes more: a directory too long for that is refused, never cut. */
     const size_t most = sizeof r.dir - TAXIS_RUN_SUFFIX_MAX;
@@ -1016,7 +1017,11 @@ int taxis_run(const struct taxis_run_args *a)
         watchdog_stop(&r);
         return 2;
     }
+    /* the team: --threads, else OMP_NUM_THREADS, else the CPUs this
+     * process may use (libgomp counts the affinity mask, not a cgroup
+     * quota); each step then takes what suits it (src/core/team.h) */
     if (a->threads > 0) omp_set_num_threads(a->threads);
+    else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
     if (!rc && interrupted) rc = 130; /* before anything was written */
@@ -1144,6 +1149,15 @@ int taxis_info(const struct taxis_run_args *a)
     } else {
         printf("# detection off (theta would be %.6g)\n", taxis_scene_theta(&s, 0));
     }
+    char when[96];
+    if (s.groups_every > 0)
+        snprintf(when, sizeof when, "every %ld steps%s", s.groups_every,
+                 s.dump_every > 0 ? " and at the dumps" : "");
+    else snprintf(when, sizeof when, "%s", s.dump_every > 0 ? "at the dumps" : "never (no dumps)");
+    printf("# density groups                   friends-of-friends, linking length %.6g (%g of 2a), >= %d "
+           "agents, "
+           "%s\n",
+           s.groups_link * 2 * s.half_width, s.groups_link, s.groups_min, when);
     long frames = s.render ? s.steps / s.every + 1 : 0;
     printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width, s.height,
            s.every);

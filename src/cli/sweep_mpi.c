@@ -8,6 +8,26 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The functions taxis-mpi.so hands the command, as one table (modules.h):
+ * the one name the module exports is its getter's. */
+#define TAXIS_MPI_FUNCTIONS(X) \
+    X(taxis_mpi_version)       \
+    X(taxis_mpi_start)         \
+    X(taxis_mpi_stop)          \
+    X(taxis_mpi_agree)         \
+    X(taxis_mpi_share)         \
+    X(taxis_mpi_request)       \
+    X(taxis_mpi_report)        \
+    X(taxis_mpi_finished)      \
+    X(taxis_mpi_serve)
+
+struct taxis_mpi_fns {
+#define TAXIS_MPI_MEMBER(name) __typeof__(&name) name;
+    TAXIS_MPI_FUNCTIONS(TAXIS_MPI_MEMBER)
+#undef TAXIS_MPI_MEMBER
+};
+__attribute__((visibility("default"))) const struct taxis_mpi_fns *taxis_mpi_fns(void);
+
 int taxis_mpi_launched(void)
 {
     /* OpenMPI's and the PMI launchers' variables for the world size */
@@ -27,6 +47,16 @@ enum { TAG_REQUEST = 1, TAG_RUN, TAG_RESULT, TAG_FINISHED };
 enum { RESULT_MAX = 8192 };
 
 int taxis_mpi_built(void) { return 1; }
+
+int taxis_mpi_version(char *buf, size_t len)
+{
+    char v[MPI_MAX_LIBRARY_VERSION_STRING];
+    int n = 0;
+    MPI_Get_library_version(v, &n); /* allowed before MPI_Init */
+    while (n > 0 && (v[n - 1] == '\n' || v[n - 1] == '\0')) n--;
+    snprintf(buf, len, "%.*s", n, v);
+    return 0;
+}
 
 int taxis_mpi_start(int *rank, int *size, int *local_ranks)
 {
@@ -99,9 +129,92 @@ int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, c
     }
 }
 
+const struct taxis_mpi_fns *taxis_mpi_fns(void)
+{
+    static const struct taxis_mpi_fns fns = {
+#define TAXIS_MPI_INIT(name) .name = name,
+        TAXIS_MPI_FUNCTIONS(TAXIS_MPI_INIT)
+#undef TAXIS_MPI_INIT
+    };
+    return &fns;
+}
+
+#elif defined TAXIS_MPI_MODULE
+
+/* The command's side: each function forwards to the same function of
+ * taxis-mpi.so (this file built with TAXIS_HAVE_MPI), opened on the first
+ * call, which only a sweep under mpirun makes (modules.h). */
+#include "modules.h"
+
+#define FORWARD(name)      \
+    __typeof__(&name) f_ = \
+        ((const struct taxis_mpi_fns *)taxis_module_table(TAXIS_MPI_MODULE_FILE, "taxis_mpi_fns"))->name
+
+int taxis_mpi_built(void) { return taxis_module_available(TAXIS_MPI_MODULE_FILE); }
+
+int taxis_mpi_version(char *buf, size_t len)
+{
+    FORWARD(taxis_mpi_version);
+    return f_(buf, len);
+}
+
+int taxis_mpi_start(int *rank, int *size, int *local_ranks)
+{
+    FORWARD(taxis_mpi_start);
+    return f_(rank, size, local_ranks);
+}
+
+void taxis_mpi_stop(void)
+{
+    FORWARD(taxis_mpi_stop);
+    f_();
+}
+
+int taxis_mpi_agree(int rc)
+{
+    FORWARD(taxis_mpi_agree);
+    return f_(rc);
+}
+
+int taxis_mpi_share(int rc)
+{
+    FORWARD(taxis_mpi_share);
+    return f_(rc);
+}
+
+long taxis_mpi_request(void)
+{
+    FORWARD(taxis_mpi_request);
+    return f_();
+}
+
+void taxis_mpi_report(long run, const char *text)
+{
+    FORWARD(taxis_mpi_report);
+    f_(run, text);
+}
+
+void taxis_mpi_finished(void)
+{
+    FORWARD(taxis_mpi_finished);
+    f_();
+}
+
+int taxis_mpi_serve(long (*next)(void *ctx), void (*done)(void *ctx, long run, const char *text), void *ctx)
+{
+    FORWARD(taxis_mpi_serve);
+    return f_(next, done, ctx);
+}
+
 #else
 
 int taxis_mpi_built(void) { return 0; }
+int taxis_mpi_version(char *buf, size_t len)
+{
+    (void)buf;
+    (void)len;
+    return -1;
+}
 int taxis_mpi_start(int *rank, int *size, int *local_ranks)
 {
     *rank = 0;

@@ -75,6 +75,7 @@ static const struct field stats_fields[] = {
     FIELD(struct taxis_step_stats, signal_total, F_DOUBLE),
     FIELD(struct taxis_step_stats, cfl, F_DOUBLE),
     FIELD(struct taxis_step_stats, clamped, F_LONG),
+    FIELD(struct taxis_step_stats, differentiated, F_LONG),
 };
 /* the counts of the detection section, before its arrays */
 static const struct field detect_fields[] = {
@@ -115,13 +116,13 @@ static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, series_bytes, F_LONG),
     FIELD(struct taxis_run_marks, structures_bytes, F_LONG),
     FIELD(struct taxis_run_marks, events_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, joins_bytes, F_LONG),
     FIELD(struct taxis_run_marks, series_crc, F_LONG),
     FIELD(struct taxis_run_marks, structures_crc, F_LONG),
     FIELD(struct taxis_run_marks, events_crc, F_LONG),
     FIELD(struct taxis_run_marks, movie_bytes, F_LONG),
     FIELD(struct taxis_run_marks, movie_crc, F_LONG),
     FIELD(struct taxis_run_marks, init_hash, F_LONG),
-    FIELD(struct taxis_run_marks, joins_bytes, F_LONG),
 };
 
 /* ---- hashing ----------------------------------------------------------- */

@@ -38,16 +38,6 @@ struct figdraw {
     char path[1024], tmp[1100];
 };
 
-int taxis_figfmt_of(const char *path)
-{
-    const char *dot = strrchr(path, '.');
-    if (!dot || strchr(dot, '/')) return -1;
-    if (!strcasecmp(dot, ".png")) return TAXIS_FIG_PNG;
-    if (!strcasecmp(dot, ".pdf")) return TAXIS_FIG_PDF;
-    if (!strcasecmp(dot, ".svg")) return TAXIS_FIG_SVG;
-    return -1;
-}
-
 static const char default_font[] = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 static int open_cairo_font(struct figdraw *d, const char *font_path, char *err, size_t errlen)

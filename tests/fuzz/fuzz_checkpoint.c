@@ -10,8 +10,8 @@
 #include <math.h>
 #include <zlib.h>
 
-#include "taxis/checkpoint.h"
-#include "taxis/scene.h"
+#include "core/checkpoint_internal.h"
+#include "core/scene_internal.h"
 #include "taxis/sim.h"
 #include "core/sim_internal.h"
 
@@ -94,7 +94,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     char err[2048] = "";
     struct taxis_run_marks m = { 0 };
-    struct taxis_sim *sim = taxis_checkpoint_load(path, &scene, &m, err, sizeof err);
+    struct taxis_sim *sim = taxis_checkpoint_resume(path, &scene, &m, err, sizeof err);
     if (!sim) {
         if (!strstr(err, path)) abort();
         return 0;
