@@ -727,8 +727,10 @@ end:
     return rc;
 }
 
-static int read_behaviour(struct in *all, struct taxis_behaviour *b)
+/* (the last step's count of differentiated agents follows from the types) */
+static int read_behaviour(struct in *all, struct taxis_sim *sim)
 {
+    struct taxis_behaviour *b = sim->behaviour;
     struct in r;
     if (section(all, TAG_BEHAVIOUR, &r) != 0) return -1;
     get(&r, b->anchor_x, b->n * sizeof *b->anchor_x);
@@ -738,6 +740,7 @@ static int read_behaviour(struct in *all, struct taxis_behaviour *b)
         b->member_steps[i] = steps < 0 ? 0 : (long)steps;
     }
     for (size_t i = 0; i < b->n; i++) b->type[i] = get_i64(&r) != 0;
+    sim->stats.differentiated = sim->scene.differentiation ? taxis_behaviour_differentiated(b) : 0;
     return r.short_read || r.p != r.end ? -1 : 0;
 }
 
@@ -886,7 +889,7 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
         (sim->detect &&
          read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0) ||
-        (sim->behaviour && read_behaviour(&all, sim->behaviour) != 0)) {
+        (sim->behaviour && read_behaviour(&all, sim) != 0)) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;
