@@ -70,19 +70,20 @@ find_package(ZLIB REQUIRED)
 
 # --- core: model, neighbours, signal, detection, scene, output ------------
 set(TAXIS_CORE_SOURCES
-  src/core/scene.c src/core/scene_keys.c src/core/scene_apply.c src/core/scene_check.c
-  src/core/scene_validate.c src/core/scene_yaml.c src/core/scene_write.c src/core/yaml_util.c
-  src/core/kernel.c src/core/neighbours.c src/core/neighbours_zone.c src/core/signal.c src/core/sim.c
-  src/core/detect.c src/core/detect_learn.c src/core/detect_structures.c src/core/detect_track.c
-  src/core/groups.c
-  src/core/output.c src/core/snapshot.c src/core/share.c src/core/checkpoint.c src/core/vtk.c
-  src/core/isa.c src/core/neighbours_avx2.c src/core/neighbours_avx512.c src/core/density.c
-  src/core/chemotaxis.c src/core/sim_access.c src/core/scene_api.c src/core/status.c src/core/team.c
-  src/core/behaviour.c src/core/positions.c src/core/file.c)
+  src/scene/scene.c src/scene/scene_keys.c src/scene/scene_apply.c src/scene/scene_check.c
+  src/scene/scene_validate.c src/scene/scene_yaml.c src/scene/scene_write.c src/scene/yaml_util.c
+  src/model/kernel.c src/model/neighbours.c src/model/neighbours_zone.c src/model/signal.c src/model/sim.c
+  src/model/detect.c src/model/detect_learn.c src/model/detect_structures.c src/model/detect_track.c
+  src/model/groups.c
+  src/io/output.c src/model/snapshot.c src/model/share.c src/io/checkpoint.c src/io/vtk.c
+  src/model/isa.c src/model/neighbours_avx2.c src/model/neighbours_avx512.c src/model/density.c
+  src/model/chemotaxis.c src/model/sim_access.c src/scene/scene_api.c src/model/status.c src/model/team.c
+  src/model/behaviour.c src/io/positions.c src/io/file.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.h)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.h ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.h)
 set(TAXIS_ID_FILES ${TAXIS_CORE_SOURCES} ${TAXIS_CORE_HEADERS})
 list(TRANSFORM TAXIS_ID_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ REGEX "^src/")
 string(REPLACE ";" "|" TAXIS_ID_FILE_LIST "${TAXIS_ID_FILES}")
@@ -114,8 +115,8 @@ function(taxis_part name)
 endfunction()
 
 # safe opens of a run folder's files, for the core, the image and the
-# video parts alike (src/core/safefile.h)
-taxis_part(taxis_safefile src/core/safefile.c)
+# video parts alike (src/model/safefile.h)
+taxis_part(taxis_safefile src/model/safefile.c)
 taxis_part(taxis_core ${TAXIS_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
 target_include_directories(taxis_core_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
@@ -130,7 +131,7 @@ if(NOT TAXIS_CORE_ONLY)
   pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
   pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
-  # cairo draws the command's figures as PDF and SVG (src/media/figdraw.c).
+  # cairo draws the command's figures as PDF and SVG (src/figure/figdraw.c).
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-ft cairo-pdf cairo-png)
 
   # --- image: PNG I/O and comparison (libpng only) -----------------------
@@ -176,12 +177,12 @@ if(NOT TAXIS_CORE_ONLY)
   target_link_libraries(taxis_video PUBLIC taxis_safefile)
 
   # --- the taxis command -------------------------------------------------
-  add_executable(taxis src/cli/main.c src/cli/run.c src/cli/framequeue.c src/cli/renderstage.c
-    src/cli/rundir.c src/media/figure.c src/media/canvas.c src/cli/progress.c
+  add_executable(taxis src/cli/main.c src/run/run.c src/run/framequeue.c src/run/renderstage.c
+    src/run/rundir.c src/figure/figure.c src/figure/canvas.c src/run/progress.c
     src/render/render_snapshot.c
-    src/cli/sweep.c src/cli/coreslots.c src/cli/sweepfile.c src/cli/sweeptable.c src/cli/sweepplot.c
-    src/cli/sweep_mpi.c src/media/sweepfig.c
-    src/cli/help.c src/cli/version.c src/cli/reference.c src/cli/joinshares.c)
+    src/sweep/sweep.c src/sweep/coreslots.c src/sweep/sweepfile.c src/sweep/sweeptable.c src/sweep/sweepplot.c
+    src/sweep/sweep_mpi.c src/figure/sweepfig.c
+    src/cli/help.c src/run/version.c src/run/reference.c src/run/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   # the renderer, the movie writer and MPI are modules opened on first use
   # (cmake/modules.cmake)

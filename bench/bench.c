@@ -32,12 +32,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "core/detect_internal.h"
-#include "core/scene_internal.h"
+#include "model/detect_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/neighbours.h"
-#include "core/sim_internal.h"
-#include "core/waitpolicy.h"
+#include "model/neighbours.h"
+#include "model/sim_internal.h"
+#include "model/waitpolicy.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -92,7 +92,7 @@ static double clock_ghz(void)
  * windows, 59-104 ns in one (a pointer chase took 80-120 ns a line
  * written by the other core, 5-11 ns a line of its own L2), and a 2-thread
  * step's speed depends on how rarely its threads read what the other
- * wrote (src/core/share.h): the paper's run scaled 1.38x to 2 threads in the
+ * wrote (src/model/share.h): the paper's run scaled 1.38x to 2 threads in the
  * first, 1.68x in the second. */
 static double xcore_ns(void)
 {
@@ -421,7 +421,7 @@ static void run_child(char **argv0, const char *const *args)
 int main(int argc, char **argv)
 {
     /* a thread count measured is the one asked for: no step falls back to
-     * one thread (src/core/team.h) unless TAXIS_ADAPT says otherwise */
+     * one thread (src/model/team.h) unless TAXIS_ADAPT says otherwise */
     setenv("TAXIS_ADAPT", "off", 0);
     taxis_wait_policy(argv, 1);
     if (argc >= 4 && !strcmp(argv[1], "reading"))

@@ -22,14 +22,14 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "core/checkpoint_internal.h"
-#include "core/detect_internal.h"
-#include "core/scene_internal.h"
+#include "io/checkpoint_internal.h"
+#include "model/detect_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/vtk.h"
-#include "core/signal.h"
-#include "core/sim_internal.h"
-#include "core/sim_work.h"
+#include "io/vtk.h"
+#include "model/signal.h"
+#include "model/sim_internal.h"
+#include "model/sim_work.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -25,9 +25,9 @@
 
 #include "media/image.h"
 #include "render/renderer.h"
-#include "core/scene_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/snapshot.h"
+#include "model/snapshot.h"
 #include "media/video.h"
 
 #define W 1920

@@ -6,7 +6,7 @@ if(TARGET taxis)
   endforeach()
 endif()
 
-# The tuned loops give their plain references' bytes (src/core/isa.h).
+# The tuned loops give their plain references' bytes (src/model/isa.h).
 if(TARGET taxis)
   add_test(NAME isa_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/isa_check.sh $<TARGET_FILE:taxis>)
   set_tests_properties(isa_check PROPERTIES LABELS cli TIMEOUT 300)

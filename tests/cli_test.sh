@@ -109,7 +109,7 @@ threads)
   for f in particles/000010.csv particles/000020.csv links/000020.csv series.csv structures.csv; do
     cmp -s "$T/t1/$f" "$T/t2/$f" || fail "$f differs between 1 and 2 threads"
   done
-  # the step's thread count switched every step (src/core/team.h): the bits
+  # the step's thread count switched every step (src/model/team.h): the bits
   # of one thread throughout
   TAXIS_ADAPT=alternate "$TAXIS" run "$T/small.yaml" --out "$T/bigalt" --threads 2 --quiet \
       --set render.enabled=false --set agents.count=5000 --set agents.mass=0.0002 --set agents.h_min=0 \
@@ -141,7 +141,7 @@ threads)
   ;;
 modules)
   # the GL, video and MPI stacks are modules opened on first use
-  # (src/cli/modules.h): the command itself links none of them, `info`,
+  # (src/run/modules.h): the command itself links none of them, `info`,
   # `--help` and a run without frames open no module, a run with frames
   # opens taxis-media.so and draws
   heavy='libOSMesa|libavcodec|libavformat|libmpi|libfreetype|libLLVM'

@@ -80,8 +80,8 @@ if(TARGET taxis AND TARGET taxis_gfx AND TARGET taxis_image)
 
   # The figure code alone (no GL): plots and montage composition on pixels.
   add_executable(test_figure ${CMAKE_CURRENT_LIST_DIR}/test_figure.c
-    ${CMAKE_CURRENT_LIST_DIR}/../src/media/figure.c ${CMAKE_CURRENT_LIST_DIR}/../src/media/figdraw.c
-    ${CMAKE_CURRENT_LIST_DIR}/../src/media/canvas.c)
+    ${CMAKE_CURRENT_LIST_DIR}/../src/figure/figure.c ${CMAKE_CURRENT_LIST_DIR}/../src/figure/figdraw.c
+    ${CMAKE_CURRENT_LIST_DIR}/../src/figure/canvas.c)
   target_include_directories(test_figure PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
   target_link_libraries(test_figure PRIVATE taxis_gfx taxis_image PkgConfig::CAIRO m)
   add_test(NAME figure COMMAND test_figure)

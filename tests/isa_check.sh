@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # isa_check.sh TAXIS: every tuned loop gives the bytes of its plain
-# reference (src/core/isa.h). Runs the same scenes with TAXIS_ISA=plain,
+# reference (src/model/isa.h). Runs the same scenes with TAXIS_ISA=plain,
 # avx2 and avx512 -- each that this CPU has -- and compares every dump,
 # series and frame with the plain run's, byte for byte. The scenes go
 # through each tuned path: the zone search (split, keep_zone, scan), the

@@ -13,7 +13,7 @@
 
 #include "media/image.h"
 #include "render/renderer.h"
-#include "core/snapshot.h"
+#include "model/snapshot.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 

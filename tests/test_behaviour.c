@@ -17,10 +17,10 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "core/behaviour.h"
-#include "core/signal.h"
-#include "core/sim_internal.h"
-#include "core/checkpoint_internal.h"
+#include "model/behaviour.h"
+#include "model/signal.h"
+#include "model/sim_internal.h"
+#include "io/checkpoint_internal.h"
 #include "taxis/detect.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"

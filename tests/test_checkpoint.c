@@ -13,12 +13,12 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "core/checkpoint_internal.h"
-#include "core/detect_internal.h"
-#include "core/scene_internal.h"
+#include "io/checkpoint_internal.h"
+#include "model/detect_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/signal.h"
-#include "core/sim_internal.h"
+#include "model/signal.h"
+#include "model/sim_internal.h"
 
 static char dir[256];
 

@@ -16,10 +16,10 @@
 #include <zlib.h>
 
 #include "check.h"
-#include "core/checkpoint_internal.h"
-#include "core/scene_internal.h"
+#include "io/checkpoint_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/sim_internal.h"
+#include "model/sim_internal.h"
 
 static char dir[256];
 

@@ -9,10 +9,10 @@
 #include <string.h>
 
 #include "check.h"
-#include "core/scene_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/signal.h"
-#include "core/sim_internal.h"
+#include "model/signal.h"
+#include "model/sim_internal.h"
 
 static char err[2048];
 

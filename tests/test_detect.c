@@ -1,8 +1,8 @@
 /* test_detect: known answers for the detection module (docs/MODEL.md section 6)
  * on configurations whose zone views (h_i, u_i, zone lists) are built here by
  * brute force; agents move only where a test moves them. */
-#include "core/detect_internal.h"
-#include "core/scene_internal.h"
+#include "model/detect_internal.h"
+#include "model/scene_internal.h"
 
 #include <math.h>
 #include <omp.h>

@@ -6,9 +6,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "media/figure.h"
+#include "figure/figure.h"
 #include "media/image.h"
-#include "core/output.h"
+#include "io/output.h"
 #include "render/renderer.h"
 #include "check.h"
 

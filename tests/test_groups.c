@@ -1,4 +1,4 @@
-/* test_groups: taxis's density groups (src/core/groups.c) -- friends-of-
+/* test_groups: taxis's density groups (src/model/groups.c) -- friends-of-
  * friends on the zone search's grid against a brute-force O(N^2)
  * reference, and the adjusted Rand index on partitions whose value is
  * known exactly. */
@@ -7,9 +7,9 @@
 #include <string.h>
 
 #include "check.h"
-#include "core/groups.h"
-#include "core/neighbours.h"
-#include "core/sim_internal.h"
+#include "model/groups.h"
+#include "model/neighbours.h"
+#include "model/sim_internal.h"
 
 /* Friends-of-friends by brute force: every pair tested, union-find, then
  * the components of >= min members numbered by their smallest agent. */

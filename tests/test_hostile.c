@@ -3,9 +3,9 @@
  * deep, repeated, doubled or cut by a NUL rejected (and quickly), strings
  * that reload, unsafe names refused, the pde sub-step count capped, discs
  * whose squared radius underflows, CSV rows with empty fields or too long. */
-#include "core/scene_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/sim_internal.h"
+#include "model/sim_internal.h"
 
 #include <math.h>
 #include <stdio.h>

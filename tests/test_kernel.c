@@ -6,15 +6,15 @@
 #include <string.h>
 
 #include "check.h"
-#include "core/share.h"
-#include "core/sim_work.h"
-#include "core/detect_internal.h"
-#include "core/kernel.h"
-#include "core/scene_internal.h"
+#include "model/share.h"
+#include "model/sim_work.h"
+#include "model/detect_internal.h"
+#include "model/kernel.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/neighbours.h"
-#include "core/signal.h"
-#include "core/sim_internal.h"
+#include "model/neighbours.h"
+#include "model/signal.h"
+#include "model/sim_internal.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

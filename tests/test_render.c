@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "render/renderer.h"
-#include "core/snapshot.h"
+#include "model/snapshot.h"
 #include "check.h"
 
 #ifndef TAXIS_TEST_SHADER_DIR

@@ -8,7 +8,7 @@
 
 #include "media/image.h"
 #include "render/renderer.h"
-#include "core/snapshot.h"
+#include "model/snapshot.h"
 
 #define W 160
 #define H 120

@@ -1,8 +1,8 @@
 /* test_scene: defaults, round trip through write/load, every kind of bad
  * value (file:line: key: message), --set overrides, derived numbers. */
-#include "core/scene_internal.h"
+#include "model/scene_internal.h"
 
-#include "core/scene_keys.h"
+#include "scene/scene_keys.h"
 
 #include <math.h>
 #include <stdio.h>

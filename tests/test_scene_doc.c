@@ -6,7 +6,7 @@
  * same bounds.
  *
  *   test_scene_doc docs/SCENE.md */
-#include "core/scene_keys.h"
+#include "scene/scene_keys.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,10 +1,10 @@
-/* The step's thread count (src/core/team.h): the grain, the choice of the
+/* The step's thread count (src/model/team.h): the grain, the choice of the
  * faster way on synthetic step times, the back-off of lost team probes, the
  * TAXIS_ADAPT modes, and the CPUs the process may use. */
 #include <stdlib.h>
 
 #include "check.h"
-#include "core/team.h"
+#include "model/team.h"
 
 /* Runs steps of a run where a team step takes team_s and a one-thread
  * step one_s; returns how many of the steps used one thread. */

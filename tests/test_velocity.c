@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "core/scene_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 

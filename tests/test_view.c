@@ -7,8 +7,8 @@
 #include <string.h>
 
 #include "check.h"
-#include "core/scene_internal.h"
-#include "core/snapshot.h"
+#include "model/scene_internal.h"
+#include "model/snapshot.h"
 
 int main(void)
 {

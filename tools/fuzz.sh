@@ -31,11 +31,11 @@ case $TARGET in scene | csv | png | sweep | checkpoint) ;; *) echo "fuzz.sh: unk
 # the reader each harness drives: the files coverage reports
 sources() {
   case $1 in
-    scene) ls "$ROOT"/src/core/scene*.c "$ROOT"/src/core/yaml_util.c ;;
-    csv) echo "$ROOT/src/core/sim.c" ;; # taxis_read_positions and its field splitters
+    scene) ls "$ROOT"/src/scene/scene*.c "$ROOT"/src/scene/yaml_util.c ;;
+    csv) echo "$ROOT/src/model/sim.c" ;; # taxis_read_positions and its field splitters
     png) echo "$ROOT/src/media/image.c" ;;
-    sweep) echo "$ROOT/src/cli/sweepfile.c $ROOT/src/core/yaml_util.c" ;;
-    checkpoint) echo "$ROOT/src/core/checkpoint.c" ;;
+    sweep) echo "$ROOT/src/sweep/sweepfile.c $ROOT/src/scene/yaml_util.c" ;;
+    checkpoint) echo "$ROOT/src/io/checkpoint.c" ;;
   esac
 }
 

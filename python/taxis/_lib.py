@@ -97,7 +97,7 @@ def candidates():
 
 def _passive_openmp():
     """OpenMP's idle threads sleep rather than spin, as in the taxis command
-    (src/core/waitpolicy.h), unless the user chose (OMP_WAIT_POLICY or
+    (src/model/waitpolicy.h), unless the user chose (OMP_WAIT_POLICY or
     GOMP_SPINCOUNT set): the runtime reads it when it is loaded, with
     libtaxis. Spinning threads between the parallel loops of a step cost
     several times the step's CPU time, and more wall time on a busy machine."""

@@ -8,18 +8,18 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "core/safefile.h"
-#include "core/util.h"
-#include "core/waitpolicy.h"
+#include "model/safefile.h"
+#include "model/util.h"
+#include "model/waitpolicy.h"
 #include "help.h"
-#include "media/figure.h"
-#include "media/figdraw.h"
-#include "reference.h"
-#include "run.h"
-#include "sweep.h"
+#include "figure/figure.h"
+#include "figure/figdraw.h"
+#include "run/reference.h"
+#include "run/run.h"
+#include "sweep/sweep.h"
 #include "media/image.h"
-#include "core/scene_internal.h"
-#include "version.h"
+#include "model/scene_internal.h"
+#include "run/version.h"
 
 /* a bad argument: the message, the pointer to the help, status 2 */
 static int bad(const char *cmd, const char *what, const char *arg)
@@ -306,7 +306,7 @@ static int wants_help(int argc, char **argv)
 int main(int argc, char **argv)
 {
     /* a run's OpenMP threads must sleep when idle: run again with the
-     * variables libgomp reads (core/waitpolicy.h); others pass them on */
+     * variables libgomp reads (model/waitpolicy.h); others pass them on */
     taxis_wait_policy(argv, argc >= 2 && !strcmp(argv[1], "run"));
     if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
     if (argc < 2) {

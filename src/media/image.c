@@ -1,6 +1,6 @@
 /* image: PNG writing (atomically, via path.tmp and rename) and reading with
  * libpng, and the comparison metrics used by golden tests and `taxis diff`. */
-#include "media/image.h"
+#include "image.h"
 
 #include <errno.h>
 #include <math.h>
@@ -8,9 +8,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "core/safefile.h"
-#include "core/util.h"
-#include "media/png_dpi.h"
+#include "model/safefile.h"
+#include "model/util.h"
+#include "png_dpi.h"
 
 /* ---- writing -------------------------------------------------------------- */
 

@@ -1,9 +1,9 @@
 /* video: RGBA frames -> BT.709 yuv420p -> H.264 (libx264, with fallbacks) ->
  * fragmented MP4, following FFmpeg's doc/examples/mux.c and encode_video.c. */
-#include "media/video.h"
-#include "core/taxis_limits.h"
-#include "core/safefile.h"
-#include "core/util.h"
+#include "video.h"
+#include "model/taxis_limits.h"
+#include "model/safefile.h"
+#include "model/util.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>

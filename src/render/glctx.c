@@ -13,7 +13,7 @@
 #ifdef TAXIS_HAVE_EGL
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-#include "core/util.h"
+#include "model/util.h"
 #endif
 
 struct taxis_glctx {

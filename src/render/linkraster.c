@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/interrupt.h"
+#include "model/interrupt.h"
 
 enum { BAND = 16 }; /* rows a band: one task of the parallel loop */
 
@@ -284,7 +284,7 @@ __attribute__((target("avx2"))) void taxis_disc_run_avx2(uint8_t *row, const flo
 }
 #endif
 
-/* The raster loops for each instruction set (core/isa.h). */
+/* The raster loops for each instruction set (model/isa.h). */
 static const struct taxis_raster_loops raster_loops_plain = { seg_ymajor_plain, seg_xmajor_plain, NULL,
                                                               disc_run_plain };
 static const struct taxis_raster_loops *raster_loops(void)

@@ -1,6 +1,6 @@
 /* linkraster_loops: the inner loops of the CPU rasters (linkraster.c):
  * the pixels of a segment and of a small disc, as one table per
- * instruction set (core/isa.h). The plain loops, the reference, are in
+ * instruction set (model/isa.h). The plain loops, the reference, are in
  * linkraster.c; the AVX2 and AVX-512 ones, which give the same bytes, in
  * linkraster_x86.c. Internal to the renderer. */
 #ifndef TAXIS_LINKRASTER_LOOPS_H
@@ -13,8 +13,8 @@
 #include <emmintrin.h>
 #endif
 
-#include "core/isa.h"
-#include "core/util.h"
+#include "model/isa.h"
+#include "model/util.h"
 #include "linkraster.h"
 
 /* x / 255 rounded, for x <= 255 * 255 (exact) */

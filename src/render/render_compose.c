@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "render_internal.h"
-#include "core/util.h"
+#include "model/util.h"
 
 /* The CPU layer over the domain (links and/or particles rasterised on the
  * CPU): one premultiplied texture, uploaded for the rows that were drawn,
@@ -74,7 +74,7 @@ void taxis_compose_row_plain(uint8_t *restrict out, const uint8_t *restrict o, c
     }
 }
 
-/* The composite's row loop for each instruction set (core/isa.h). */
+/* The composite's row loop for each instruction set (model/isa.h). */
 static taxis_compose_row_fn *compose_row(void)
 {
     static taxis_compose_row_fn *const by_isa[TAXIS_ISA_COUNT] = {

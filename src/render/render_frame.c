@@ -9,7 +9,7 @@
 #include <time.h>
 
 #include "render_internal.h"
-#include "core/interrupt.h"
+#include "model/interrupt.h"
 
 /* What one frame draws and how the domain joins the frame. */
 struct frame_plan {

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "render_internal.h"
-#include "core/util.h"
+#include "model/util.h"
 
 /* Scale the field (log10 with a floor for the log scale), find the colour
  * range and colour the cells through the colormap table (t quantised to

@@ -19,12 +19,12 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "render/renderer.h"
-#include "core/scene_internal.h"
+#include "renderer.h"
+#include "model/scene_internal.h"
 #include "glctx.h"
 #include "linkraster.h"
 #include "text.h"
-#include "core/isa.h"
+#include "model/isa.h"
 
 struct point_vertex {
     float x, y;

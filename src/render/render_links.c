@@ -7,8 +7,8 @@
 #include <string.h>
 
 #include "render_internal.h"
-#include "core/interrupt.h"
-#include "core/util.h"
+#include "model/interrupt.h"
+#include "model/util.h"
 
 /* Non-antialiased wide lines are rasterised with vertical (x-major) or
  * horizontal ends, so at 45 degrees only 1/sqrt(2) of the width lies across

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "render_internal.h"
-#include "core/util.h"
+#include "model/util.h"
 
 /* The rows of pixel centres a disc of radius rad around (cx, cy) may
  * reach, and on one row the columns whose centres lie within the chord

@@ -8,7 +8,7 @@
 
 #include "render_internal.h"
 #include "ticks.h"
-#include "core/util.h"
+#include "model/util.h"
 
 /* ---- layout --------------------------------------------------------------- */
 

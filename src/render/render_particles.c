@@ -9,7 +9,7 @@
 
 #include "render_internal.h"
 #include "colormap.h"
-#include "core/util.h"
+#include "model/util.h"
 
 static uint8_t to_byte(double v) { return (uint8_t)lround((v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v) * 255.0); }
 

@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/safefile.h"
-#include "core/util.h"
+#include "model/safefile.h"
+#include "model/util.h"
 #include "render_internal.h"
 #include "shaders.h"
 

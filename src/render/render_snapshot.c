@@ -2,9 +2,9 @@
  * state (taxis_sim_snapshot), the SPH density sampled at the patch centres
  * when the density layer is drawn, and the cut to render.view's window.
  * The model knows nothing of layers and windows: they are read here. */
-#include "core/kernel.h"
-#include "core/scene_internal.h"
-#include "core/interrupt.h"
+#include "model/kernel.h"
+#include "model/scene_internal.h"
+#include "model/interrupt.h"
 #include "renderer.h"
 #include "taxis/sim.h"
 

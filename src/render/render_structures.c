@@ -12,7 +12,7 @@
 
 #include "render_internal.h"
 #include "colormap.h"
-#include "core/util.h"
+#include "model/util.h"
 
 /* How much the heaviest structure is darkened (0: not at all, 1: black). */
 static const double SHADE_DEPTH = 0.55;

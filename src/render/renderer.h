@@ -8,8 +8,8 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
-#include "render/render_options.h"
-#include "core/snapshot.h"
+#include "render_options.h"
+#include "model/snapshot.h"
 #include "taxis/render.h"
 
 struct taxis_renderer;

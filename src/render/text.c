@@ -15,7 +15,7 @@
 #include <ft2build.h>
 #include FT_FREETYPE_H
 
-#include "core/safefile.h"
+#include "model/safefile.h"
 
 #define FIRST_CHAR 32
 #define LAST_CHAR 126

@@ -10,10 +10,10 @@
 #include <math.h>
 #include <zlib.h>
 
-#include "core/checkpoint_internal.h"
-#include "core/scene_internal.h"
+#include "io/checkpoint_internal.h"
+#include "model/scene_internal.h"
 #include "taxis/sim.h"
-#include "core/sim_internal.h"
+#include "model/sim_internal.h"
 
 #include "fuzz_util.h"
 

@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "taxis/sim.h"
-#include "core/sim_internal.h"
+#include "model/sim_internal.h"
 
 #include "fuzz_util.h"
 

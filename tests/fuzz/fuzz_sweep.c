@@ -1,11 +1,11 @@
-/* fuzz_sweep: the sweep file reader (src/cli/sweepfile.c) on any bytes,
+/* fuzz_sweep: the sweep file reader (src/sweep/sweepfile.c) on any bytes,
  * next to a small scene.yaml it may name. The input's first line, when it
  * starts with "--set ", is also applied as a command-line override.
  * Oracles: a refusal says why; an accepted sweep's runs all have a point,
  * values and a name; and the round trip -- the sweep written as
  * sweep.resolved.yaml reloads, writes back the same text and makes the
  * same runs (the same scene hash for its first and last run). */
-#include "cli/sweep.h"
+#include "sweep/sweep.h"
 
 #include "fuzz_util.h"
 

@@ -14,7 +14,7 @@
 
 #include "media/image.h"
 #include "render/renderer.h"
-#include "core/snapshot.h"
+#include "model/snapshot.h"
 
 #ifndef TAXIS_TEST_SHADER_DIR
 #define TAXIS_TEST_SHADER_DIR "shaders"
