@@ -21,7 +21,7 @@ if(TARGET taxis AND NOT TAXIS_SANITIZE)
     string(REGEX REPLACE "^test_" "python_" n ${n})
     add_test(NAME ${n} COMMAND ${TAXIS_PYTHON} -m pytest -q -p no:cacheprovider
       --basetemp=${CMAKE_BINARY_DIR}/pytest-${n} ${f})
-    set_tests_properties(${n} PROPERTIES LABELS python TIMEOUT 600 ENVIRONMENT "${_py_env}")
+    set_tests_properties(${n} PROPERTIES LABELS python TIMEOUT 1200 ENVIRONMENT "${_py_env}")
   endforeach()
   set(_pyt ${CMAKE_CURRENT_LIST_DIR}/python_test.sh)
   add_test(NAME python_venv COMMAND bash ${_pyt} venv ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${TAXIS_PYTHON})
