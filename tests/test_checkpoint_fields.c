@@ -27,9 +27,9 @@ static char dir[256];
  * header_bytes, payload_crc (4 each), payload_bytes, scene_hash (8 each),
  * step, agents (8 each); the header's CRC-32 in its last 4 of 256. */
 enum { PAYLOAD_CRC = 20, SCENE_HASH = 32, AGENTS = 48, HEADER = 256, HEADER_CRC = 252 };
-/* The payload: the SIM section's tag and length (12), its 2 + 9 fields
- * (88), then the agents' arrays x, y, u, h, vx, vy, ax, ay, rguess. */
-enum { ARRAYS = HEADER + 12 + 88 };
+/* The payload: the SIM section's tag and length (12), its 2 + 10 fields
+ * (96), then the agents' arrays x, y, u, h, vx, vy, ax, ay, rguess. */
+enum { ARRAYS = HEADER + 12 + 96 };
 
 static unsigned char *slurp(const char *path, size_t *len)
 {
@@ -176,7 +176,10 @@ int main(void)
     struct rlimit lim, cap = { (rlim_t)1 << 30, (rlim_t)1 << 30 };
     getrlimit(RLIMIT_AS, &lim);
     struct rlimit was = lim;
-    if (lim.rlim_cur == RLIM_INFINITY || lim.rlim_cur > cap.rlim_cur) setrlimit(RLIMIT_AS, &cap);
+    /* (not under the sanitizers, whose shadow memory needs the address
+     * space: TAXIS_SANITIZED, as the CLI tests) */
+    if (!getenv("TAXIS_SANITIZED") && (lim.rlim_cur == RLIM_INFINITY || lim.rlim_cur > cap.rlim_cur))
+        setrlimit(RLIMIT_AS, &cap);
     expect_refused(bad, &big, "cannot hold 30000000 agents");
     setrlimit(RLIMIT_AS, &was);
 
