@@ -73,9 +73,10 @@ class Sim:
 
     scene: a ``taxis.Scene``, a scene file's path, or None (the defaults);
     set: keys to set on it first, as ``Scene(path, set=...)``.
-    threads: OpenMP threads for the steps (None: the library's default,
-    ``OMP_NUM_THREADS`` or every core); the results are the same bits with
-    any number.
+    threads: at most this many OpenMP threads for the steps (None: the
+    library's default, ``OMP_NUM_THREADS`` or every core; the library picks
+    each step's team within it); the results are the same bits with any
+    number.
 
     Every array property (``positions``, ``density``, ``signal``, ...) is a
     new NumPy array, a copy of the state when it is read: it stays valid
@@ -94,7 +95,8 @@ class Sim:
             scene.update(set)
         self._origin = (scene.path, scene.sets)
         err = self._err
-        ptr = _lib.sim_create(scene._ptr, err, _lib.ERRLEN)
+        with self._threads():  # the simulation sizes its buffers for this many
+            ptr = _lib.sim_create(scene._ptr, err, _lib.ERRLEN)
         if not ptr:
             raise SceneError(_lib.text(err), status=_lib.ERROR)
         self._ptr = ptr
@@ -144,7 +146,8 @@ class Sim:
         self = cls.__new__(cls)
         self._blank(threads)
         self._origin = (scene.path, scene.sets)
-        ptr = _lib.checkpoint_load(_lib.encode(path), scene._ptr, err, _lib.ERRLEN)
+        with self._threads():
+            ptr = _lib.checkpoint_load(_lib.encode(path), scene._ptr, err, _lib.ERRLEN)
         if not ptr:
             raise SimError(_lib.text(err))
         self._ptr = ptr

@@ -122,14 +122,19 @@ def test_a_numpy_behaviour_toward_the_centre():
     assert r < r_ref - 0.05, (r, r_ref)
 
 
-def test_threads_are_those_asked_for_inside_the_step():
+def test_threads_cap_the_steps_team():
+    # the library picks each step's team (never slower than one thread), at
+    # most the threads asked for; the caller's own count is left as it was
     from taxis import _lib
-    seen = []
+    outside = _lib.openmp.omp_get_max_threads()
+    seen = {}
     for threads in (1, 2):
         sim = taxis.Sim(still(), threads=threads)
-        sim.add_velocity(lambda s: seen.append(_lib.openmp.omp_get_max_threads()) or [0.0, 0.0])
-        sim.step(2)
-    assert seen == [1, 1, 2, 2]
+        sim.add_velocity(lambda s: seen.setdefault(threads, []).append(
+            _lib.openmp.omp_get_max_threads()) or [0.0, 0.0])
+        sim.step(3)
+    assert seen[1] == [1, 1, 1] and all(1 <= t <= 2 for t in seen[2])
+    assert _lib.openmp.omp_get_max_threads() == outside
 
 
 def test_sigint_with_a_hook_ends_on_a_whole_step_with_its_velocity():
