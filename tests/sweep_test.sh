@@ -156,12 +156,14 @@ resolved)
   [ -e "$T/never" ] && fail "a refused sweep wrote output"
   ;;
 resume)
-  printf 'scene: small.yaml\nset:\n  time.steps: 80\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2]\nseeds: 1\n' > "$T/r.yaml"
+  # runs long enough (about 0.8 s each on a quiet machine) that the kill,
+  # once results.csv shows two done, comes before the last has ended
+  printf 'scene: small.yaml\nset:\n  time.steps: 800\nvary:\n  agents.diffusivity: [1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2]\nseeds: 1\n' > "$T/r.yaml"
   "$TAXIS" sweep "$T/r.yaml" --out "$T/r" --jobs 1 --quiet &
   pid=$!
   for i in $(seq 1 300); do [ -e "$T/r/status/0001.yaml" ] && break; sleep 0.1; done
   # the table follows the runs as they finish (rewritten at most once a second)
-  for i in $(seq 1 30); do [ "$(grep -c ',ok,' "$T/r/results.csv" 2> /dev/null)" -ge 2 ] && break; sleep 0.1; done
+  for i in $(seq 1 300); do [ "$(grep -c ',ok,' "$T/r/results.csv" 2> /dev/null)" -ge 2 ] && break; sleep 0.1; done
   [ "$(grep -c ',ok,' "$T/r/results.csv" 2> /dev/null)" -ge 2 ] || fail "results.csv does not show the finished runs while the sweep runs"
   kill -KILL $pid
   wait $pid 2> /dev/null
@@ -178,7 +180,7 @@ resume)
     || fail "summary does not count $done_before done before: $(cat "$T/err.txt")"
   [ "$(grep -c ',ok,' "$T/r/results.csv")" = 6 ] || fail "after resume not every run is ok: $(cat "$T/r/results.csv")"
   # a changed sweep that would reuse the folders for other keys is refused
-  sed 's/time.steps: 80/time.steps: 81/' "$T/r.yaml" > "$T/r2.yaml"
+  sed 's/time.steps: 800/time.steps: 801/' "$T/r.yaml" > "$T/r2.yaml"
   "$TAXIS" sweep "$T/r2.yaml" --out "$T/r" --quiet 2> "$T/err.txt"
   [ $? = 2 ] || fail "a changed sweep into the same DIR: not exit 2"
   grep -q "other keys" "$T/err.txt" || fail "changed sweep: $(cat "$T/err.txt")"
