@@ -187,8 +187,10 @@ prefix)
      --set time.steps=6 --set figure.steps=0,6 --set video.enabled=false --out prun --quiet)
   check "[ \$? -eq 0 ] && [ -s '$work/prun/figure.png' ]" "the installed taxis runs the installed default scene without LD_LIBRARY_PATH"
   rm -f "$work/embed-prefix"
+  # a sanitized libtaxis needs its runtime in the program too
+  xflags=""; [ -n "${TAXIS_SANITIZED:-}" ] && xflags="-fsanitize=address,undefined"
   # (eval: pkg-config escapes the space of the prefix with a backslash)
-  eval cc -std=c11 '"$p/share/taxis/examples/embed.c"' \
+  eval cc -std=c11 $xflags '"$p/share/taxis/examples/embed.c"' \
     "$(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs taxis)" -o '"$work/embed-prefix"'
   check "[ -x '$work/embed-prefix' ]" "examples/embed.c builds with the installed taxis.pc"
   check "readelf -d '$work/embed-prefix' | grep -qF 'with space/lib'" "the program's RUNPATH names the prefix's lib"
