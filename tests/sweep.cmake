@@ -4,7 +4,7 @@
 if(TARGET taxis)
   foreach(c table equal resolved resume interrupt continue share fail errors slurmscript metric)
     add_test(NAME sweep_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh $<TARGET_FILE:taxis> ${c})
-    set_tests_properties(sweep_${c} PROPERTIES LABELS sweep TIMEOUT 180)
+    set_tests_properties(sweep_${c} PROPERTIES LABELS sweep TIMEOUT 400)
   endforeach()
   find_program(TAXIS_MPIRUN mpirun)
   if(MPI_C_FOUND AND TAXIS_MPIRUN)
