@@ -5,8 +5,8 @@
  * count may change from one step to the next. A team pays for its forks and
  * barriers; on a quiet machine that is a small share of a step of a few
  * thousand agents, but when another process holds a core, every barrier
- * waits for a descheduled thread's next slice, and a step of ~1 ms of work
- * takes many times that (bench/HISTORY.md, bench/load.sh). So:
+ * waits for a descheduled thread's next slice, which can be longer than a
+ * whole step of a few thousand agents (bench/load.sh measures it). So:
  *
  *   - a step has at most n / TAXIS_GRAIN threads (one below 2 TAXIS_GRAIN
  *     agents), the team's size otherwise (the OpenMP thread count, which
