@@ -31,6 +31,9 @@ set(CMAKE_C_EXTENSIONS OFF)
 # sqrt and division vectorise: the values are the same IEEE results).
 set(CMAKE_C_FLAGS_RELEASE "-O3")
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math)
+# C accepts these with a warning and builds wrong code (a pointer's
+# pointer passed on, an int taken for a pointer): they are errors here.
+add_compile_options(-Werror=implicit-function-declaration -Werror=incompatible-pointer-types -Werror=int-conversion)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
 # Every object goes into libtaxis.so as well as into the command: position
 # independent, and calls inside the library bound directly (no interposition
@@ -68,17 +71,22 @@ pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 find_package(ZLIB REQUIRED)
 
-# --- core: model, neighbours, signal, detection, scene, output ------------
-set(TAXIS_CORE_SOURCES
+# --- core: the model, the scene, io --------------------------------------
+# Three parts, one a folder, each linking only the one below it (the
+# folders' order is CONVENTIONS.md's; tests/layers_check.sh checks it).
+set(TAXIS_MODEL_SOURCES
+  src/model/params.c src/model/kernel.c src/model/neighbours.c src/model/neighbours_zone.c
+  src/model/neighbours_avx2.c src/model/neighbours_avx512.c src/model/isa.c src/model/signal.c
+  src/model/sim.c src/model/sim_access.c src/model/density.c src/model/chemotaxis.c src/model/detect.c
+  src/model/detect_learn.c src/model/detect_structures.c src/model/detect_track.c src/model/groups.c
+  src/model/behaviour.c src/model/snapshot.c src/model/share.c src/model/status.c src/model/team.c)
+set(TAXIS_SCENE_SOURCES
   src/scene/scene.c src/scene/scene_keys.c src/scene/scene_apply.c src/scene/scene_check.c
   src/scene/scene_validate.c src/scene/scene_yaml.c src/scene/scene_write.c src/scene/yaml_util.c
-  src/model/kernel.c src/model/neighbours.c src/model/neighbours_zone.c src/model/signal.c src/model/sim.c
-  src/model/detect.c src/model/detect_learn.c src/model/detect_structures.c src/model/detect_track.c
-  src/model/groups.c
-  src/io/output.c src/model/snapshot.c src/model/share.c src/io/checkpoint.c src/io/vtk.c
-  src/model/isa.c src/model/neighbours_avx2.c src/model/neighbours_avx512.c src/model/density.c
-  src/model/chemotaxis.c src/model/sim_access.c src/scene/scene_api.c src/model/status.c src/model/team.c
-  src/model/behaviour.c src/io/positions.c src/io/file.c)
+  src/scene/scene_api.c src/scene/positions.c)
+set(TAXIS_IO_SOURCES
+  src/io/file.c src/io/sim_create.c src/io/output.c src/io/checkpoint.c src/io/vtk.c)
+set(TAXIS_CORE_SOURCES ${TAXIS_MODEL_SOURCES} ${TAXIS_SCENE_SOURCES} ${TAXIS_IO_SOURCES})
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -117,10 +125,19 @@ endfunction()
 # safe opens of a run folder's files, for the core, the image and the
 # video parts alike (src/model/safefile.h)
 taxis_part(taxis_safefile src/model/safefile.c)
-taxis_part(taxis_core ${TAXIS_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
-target_include_directories(taxis_core_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(taxis_core_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
-target_link_libraries(taxis_core PUBLIC taxis_safefile)
+taxis_part(taxis_model ${TAXIS_MODEL_SOURCES})
+target_link_libraries(taxis_model_obj PUBLIC OpenMP::OpenMP_C m)
+target_link_libraries(taxis_model PUBLIC taxis_safefile)
+taxis_part(taxis_scene ${TAXIS_SCENE_SOURCES})
+target_link_libraries(taxis_scene_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C m)
+target_link_libraries(taxis_scene PUBLIC taxis_model)
+taxis_part(taxis_io ${TAXIS_IO_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/taxis_build_id.h)
+target_include_directories(taxis_io_obj PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(taxis_io_obj PUBLIC PkgConfig::YAML OpenMP::OpenMP_C ZLIB::ZLIB m)
+target_link_libraries(taxis_io PUBLIC taxis_scene)
+# the three together: what the command, the tests and the benches link
+add_library(taxis_core INTERFACE)
+target_link_libraries(taxis_core INTERFACE taxis_io)
 set(TAXIS_PC_REQUIRES "yaml-0.1 zlib")
 
 enable_testing()
@@ -162,7 +179,7 @@ if(NOT TAXIS_CORE_ONLY)
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
   target_compile_definitions(taxis_gfx_obj PRIVATE GL_GLEXT_PROTOTYPES)
   # Link only OSMesa for GL: it exports the gl* entry points (Debian 12: libOSMesa carries the GL dispatch itself).
-  target_link_libraries(taxis_gfx_obj PUBLIC taxis_core_obj PkgConfig::OSMESA PkgConfig::FREETYPE m)
+  target_link_libraries(taxis_gfx_obj PUBLIC taxis_model_obj taxis_scene_obj taxis_io_obj PkgConfig::OSMESA PkgConfig::FREETYPE m)
   target_link_libraries(taxis_gfx PUBLIC taxis_core)
   string(APPEND TAXIS_PC_REQUIRES " osmesa freetype2 libpng libavcodec libavformat libswscale libavutil")
   if(EGL_FOUND)
@@ -182,7 +199,7 @@ if(NOT TAXIS_CORE_ONLY)
     src/render/render_snapshot.c
     src/sweep/sweep.c src/sweep/coreslots.c src/sweep/sweepfile.c src/sweep/sweeptable.c src/sweep/sweepplot.c
     src/sweep/sweep_mpi.c src/figure/sweepfig.c
-    src/cli/help.c src/run/version.c src/run/reference.c src/run/joinshares.c)
+    src/cli/help.c src/cli/version.c src/run/reference.c src/run/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   # the renderer, the movie writer and MPI are modules opened on first use
   # (cmake/modules.cmake)

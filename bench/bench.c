@@ -33,7 +33,7 @@
 #include <unistd.h>
 
 #include "model/detect_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/neighbours.h"
 #include "model/sim_internal.h"
@@ -171,7 +171,7 @@ static void aggregate(struct taxis_sim *sim, unsigned long long seed)
 {
     struct taxis_rng rng;
     taxis_rng_seed(&rng, seed);
-    double a = sim->scene.half_width, px[50], py[50], cx[50], cy[50];
+    double a = sim->model.half_width, px[50], py[50], cx[50], cy[50];
     for (int k = 0; k < 50; k++) {
         px[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
         py[k] = -0.45 + 0.9 * taxis_rng_uniform(&rng);
@@ -205,19 +205,19 @@ static struct taxis_sim *bench_sim(long n, int aggregated, int detect)
     char err[2048];
     struct taxis_scene s;
     taxis_scene_defaults(&s);
-    s.count = n;
-    s.mass = 1.0 / n;
+    s.model.count = n;
+    s.model.mass = 1.0 / n;
     s.render = 0;
     s.video = 0;
-    s.detection = detect;
-    s.learn_after = 0;
+    s.model.detection = detect;
+    s.model.learn_after = 0;
     /* chi = 0 and a tiny Da keep the measured state as built (Courant number
      * << 1: a synthetic clump at Da = 1e-2 would fly apart at c ~ 10-40)
      * while every phase still runs at full cost: V and A are computed, then
      * scaled by chi and Da. */
-    s.sensitivity = 0.0;
-    s.diffusivity = 1e-6;
-    s.cfl_action = TAXIS_CFL_WARN;
+    s.model.sensitivity = 0.0;
+    s.model.diffusivity = 1e-6;
+    s.model.cfl_action = TAXIS_CFL_WARN;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     if (!sim) {
         fprintf(stderr, "bench: %s\n", err);
@@ -233,7 +233,7 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     omp_set_num_threads(threads);
     struct taxis_sim *sim = bench_sim(n, aggregated, detect);
     if (!sim) return 1;
-    const struct taxis_scene s = sim->scene;
+    const struct taxis_scene s = *sim->scene;
     double *t = malloc((size_t)steps * sizeof *t);
     double phases[TAXIS_PHASE_COUNT] = { 0 };
     struct machine_mark mark = { -1, 0, 0, 0.0 };
@@ -251,7 +251,7 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     }
     const double cpu = (cpu_seconds() - mark.cpu) / steps;
     qsort(t, (size_t)steps, sizeof *t, cmp_double);
-    double umax = sim->stats.max_density, umean = 1.0 / (4 * s.half_width * s.half_width);
+    double umax = sim->stats.max_density, umean = 1.0 / (4 * s.model.half_width * s.model.half_width);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, aggregated ? "aggregated" : "uniform", threads,
@@ -337,13 +337,13 @@ static int reading(const char *path, int threads, int steps)
         return 1;
     }
     s.render = s.video = 0;
-    s.groups_every = s.dump_every = 0;
+    s.model.groups_every = s.dump_every = 0;
     p = s;
-    p.similarity = TAXIS_SIMILARITY_GLOBAL;
-    p.pairs = TAXIS_PAIRS_ALL;
+    p.model.similarity = TAXIS_SIMILARITY_GLOBAL;
+    p.model.pairs = TAXIS_PAIRS_ALL;
     struct taxis_sim *a = taxis_sim_create(&p, err, sizeof err), *b = taxis_sim_create(&s, err, sizeof err);
     if (!a || !b) return 1;
-    const long skip = s.learn_after + 1;
+    const long skip = s.model.learn_after + 1;
     double *ta = malloc(3 * (size_t)steps * sizeof *ta), *tb = ta + steps, *q = tb + steps;
     for (long k = -skip; k < steps; k++) {
         const double da = a->phase_seconds[TAXIS_PHASE_DETECT], db = b->phase_seconds[TAXIS_PHASE_DETECT];
@@ -379,22 +379,22 @@ static int paper(int threads, long steps)
     taxis_scene_defaults(&s);
     s.render = 0;
     s.video = 0;
-    s.cfl_action = TAXIS_CFL_WARN;
-    if (steps > 0) s.steps = steps;
+    s.model.cfl_action = TAXIS_CFL_WARN;
+    if (steps > 0) s.model.steps = steps;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     const struct machine_mark mark = machine_mark();
     const double t0 = omp_get_wtime();
-    for (long k = 0; k < s.steps; k++)
+    for (long k = 0; k < s.model.steps; k++)
         if (taxis_sim_step(sim, err, sizeof err)) {
             fprintf(stderr, "bench: %s\n", err);
             return 1;
         }
     double el = omp_get_wtime() - t0;
-    printf("paper run: 2500 agents, %ld steps, %d thread(s): %.3f s (%.3f ms/step;", s.steps, threads, el,
-           el / (double)s.steps * 1e3);
+    printf("paper run: 2500 agents, %ld steps, %d thread(s): %.3f s (%.3f ms/step;", s.model.steps, threads,
+           el, el / (double)s.model.steps * 1e3);
     static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
-        if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
+        if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.model.steps);
     printf(")  cpu %.3f s", cpu_seconds() - mark.cpu);
     print_machine(&mark);
     printf("\n");

@@ -24,7 +24,7 @@
 
 #include "io/checkpoint_internal.h"
 #include "model/detect_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "io/vtk.h"
 #include "model/signal.h"
@@ -61,7 +61,7 @@ static void clump(struct taxis_sim *sim)
 {
     struct taxis_rng rng;
     taxis_rng_seed(&rng, 7);
-    const double a = sim->scene.half_width, sigma = 0.02;
+    const double a = sim->model.half_width, sigma = 0.02;
     double cx[20], cy[20];
     for (int k = 0; k < 20; k++) {
         cx[k] = -0.4 + 0.8 * taxis_rng_uniform(&rng);
@@ -114,15 +114,15 @@ static int big(long n, const char *dir)
     char err[2048], path[1200];
     struct taxis_scene s;
     taxis_scene_defaults(&s);
-    s.count = n;
-    s.mass = 1.0 / (double)n;
-    s.detection = 1;
-    s.learn_after = 0;
-    s.h_min = 0.0;
+    s.model.count = n;
+    s.model.mass = 1.0 / (double)n;
+    s.model.detection = 1;
+    s.model.learn_after = 0;
+    s.model.h_min = 0.0;
     s.render = 0;
     s.video = 0;
-    s.cfl_action = TAXIS_CFL_CLAMP;
-    s.rho = 0.05; /* a low threshold: many agents active, many links */
+    s.model.cfl_action = TAXIS_CFL_CLAMP;
+    s.model.rho = 0.05; /* a low threshold: many agents active, many links */
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     if (!sim) {
         fprintf(stderr, "bench: %s\n", err);
@@ -157,7 +157,7 @@ static int big(long n, const char *dir)
         }
         double t2 = omp_get_wtime(), c2 = cpu_now();
         struct taxis_run_marks back;
-        struct taxis_sim *again = taxis_checkpoint_resume(path, &sim->scene, &back, err, sizeof err);
+        struct taxis_sim *again = taxis_checkpoint_resume(path, sim->scene, &back, err, sizeof err);
         double t3 = omp_get_wtime(), c3 = cpu_now();
         if (!again) {
             fprintf(stderr, "bench: %s\n", err);
@@ -215,13 +215,13 @@ static double paper_once(long every, const char *path)
     taxis_scene_defaults(&s);
     s.render = 0;
     s.video = 0;
-    s.cfl_action = TAXIS_CFL_WARN;
+    s.model.cfl_action = TAXIS_CFL_WARN;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     struct taxis_checkpoint c = { 0 };
     struct taxis_run_marks m = { 0 };
     double t0 = omp_get_wtime();
     if (!sim || taxis_sim_prepare(sim, err, sizeof err)) return -1;
-    for (long k = 1; k <= s.steps; k++) {
+    for (long k = 1; k <= s.model.steps; k++) {
         if (taxis_sim_step(sim, err, sizeof err)) return -1;
         if (every > 0 && k % every == 0 &&
             (taxis_checkpoint_capture(&c, sim, &m, err, sizeof err) ||

@@ -25,7 +25,7 @@
 
 #include "media/image.h"
 #include "render/renderer.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/snapshot.h"
 #include "media/video.h"
@@ -99,17 +99,17 @@ static int run_case(const char *label, long count, double h_min2500, int warmup,
     struct taxis_scene sc;
     taxis_scene_defaults(&sc);
     /* Fig. 5 (scenes/paper/fig5-learn.yaml) parameters, total mass 1. */
-    sc.count = count;
-    sc.mass = 1.0 / (double)count;
-    sc.diffusivity = 1e-2;
-    sc.h_min = h_min2500 * sqrt(2500.0 / (double)count);
-    sc.detection = 1;
-    sc.learning = 1;
-    sc.learn_after = 40;
+    sc.model.count = count;
+    sc.model.mass = 1.0 / (double)count;
+    sc.model.diffusivity = 1e-2;
+    sc.model.h_min = h_min2500 * sqrt(2500.0 / (double)count);
+    sc.model.detection = 1;
+    sc.model.learning = 1;
+    sc.model.learn_after = 40;
     sc.width = W;
     sc.height = H;
     sc.every = 1;
-    sc.cfl_action = TAXIS_CFL_CLAMP; /* 1e5 agents at dt = 1e-3 exceed the CFL limit */
+    sc.model.cfl_action = TAXIS_CFL_CLAMP; /* 1e5 agents at dt = 1e-3 exceed the CFL limit */
     if (synth_links) sc.layers = TAXIS_LAYER_SIGNAL | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES;
     /* BENCH_LINK_RASTER=gl: GL lines instead of the CPU link layer */
     if (getenv("BENCH_LINK_RASTER") && !strcmp(getenv("BENCH_LINK_RASTER"), "gl"))

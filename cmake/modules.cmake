@@ -22,7 +22,7 @@ endfunction()
 # figdraw (cairo: figures as PDF and SVG) and the canvas it draws PNGs on
 # are in it too, so cairo is loaded only by a figure.
 add_library(taxis_media MODULE src/run/version_media.c src/figure/figdraw.c src/figure/canvas.c)
-target_link_libraries(taxis_media PRIVATE taxis_gfx_obj taxis_video_obj taxis_core_obj taxis_safefile_obj taxis_image_obj PkgConfig::PNG PkgConfig::CAIRO)
+target_link_libraries(taxis_media PRIVATE taxis_gfx_obj taxis_video_obj taxis_model_obj taxis_scene_obj taxis_io_obj taxis_safefile_obj taxis_image_obj PkgConfig::PNG PkgConfig::CAIRO)
 target_include_directories(taxis_media PRIVATE src)
 set_target_properties(taxis_media PROPERTIES OUTPUT_NAME taxis-media)
 taxis_module_exports(taxis_media taxis_media_fns)

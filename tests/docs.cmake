@@ -19,3 +19,7 @@ if(TARGET taxis)
            ${CMAKE_CURRENT_LIST_DIR}/.. ${CMAKE_BINARY_DIR})
   set_tests_properties(readme_commands PROPERTIES LABELS "docs;cli" TIMEOUT 900)
 endif()
+
+# layers: src/'s folders include only downward (tests/layers_check.sh).
+add_test(NAME layers_check COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/layers_check.sh ${CMAKE_CURRENT_LIST_DIR}/..)
+set_tests_properties(layers_check PROPERTIES LABELS docs)

@@ -15,12 +15,6 @@ target_link_libraries(test_deposit PRIVATE taxis_core)
 add_test(NAME deposit COMMAND test_deposit)
 set_tests_properties(deposit PROPERTIES LABELS unit)
 
-# A snapshot cut to a window of the domain (render.view).
-add_executable(test_view tests/test_view.c)
-target_link_libraries(test_view PRIVATE taxis_core)
-add_test(NAME view COMMAND test_view)
-set_tests_properties(view PROPERTIES LABELS unit)
-
 # The velocity hooks (taxis_sim_add_velocity).
 add_executable(test_velocity tests/test_velocity.c)
 target_include_directories(test_velocity PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)

@@ -69,3 +69,11 @@ if(TARGET taxis)
     sh $<TARGET_FILE:taxis> ${CMAKE_SOURCE_DIR}/scenes/default.yaml $<TARGET_FILE:test_api>)
   set_tests_properties(api PROPERTIES LABELS render ENVIRONMENT "TAXIS_GL_BACKEND=" TIMEOUT 300)
 endif()
+
+# A snapshot cut to a window of the domain (render.view): the renderer's.
+if(TARGET taxis_gfx)
+  add_executable(test_view tests/test_view.c)
+  target_link_libraries(test_view PRIVATE taxis_core taxis_gfx)
+  add_test(NAME view COMMAND test_view)
+  set_tests_properties(view PROPERTIES LABELS unit)
+endif()

@@ -20,6 +20,7 @@
 #include "model/behaviour.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
+#include "scene/scene_internal.h"
 #include "io/checkpoint_internal.h"
 #include "taxis/detect.h"
 #include "taxis/scene.h"
@@ -33,13 +34,13 @@ static void scene_small(struct taxis_scene *s)
     taxis_scene_defaults(s);
     s->render = 0;
     s->video = 0;
-    s->count = 300;
-    s->diffusivity = 0.001;
-    s->patches = 40;
-    s->detection = 1;
-    s->learn_after = 10;
-    s->seed = 7;
-    s->cfl_action = TAXIS_CFL_CLAMP;
+    s->model.count = 300;
+    s->model.diffusivity = 0.001;
+    s->model.patches = 40;
+    s->model.detection = 1;
+    s->model.learn_after = 10;
+    s->model.seed = 7;
+    s->model.cfl_action = TAXIS_CFL_CLAMP;
 }
 
 static struct taxis_sim *started(const struct taxis_scene *s)
@@ -57,11 +58,11 @@ static struct taxis_sim *started(const struct taxis_scene *s)
 static void scene_clusters(struct taxis_scene *s)
 {
     scene_small(s);
-    s->count = 460;
-    s->mass = 2e-3;
-    s->h_min = 0.01;
-    s->learn_after = 5;
-    s->threshold_count = TAXIS_THRESHOLD_ZONE;
+    s->model.count = 460;
+    s->model.mass = 2e-3;
+    s->model.h_min = 0.01;
+    s->model.learn_after = 5;
+    s->model.threshold_count = TAXIS_THRESHOLD_ZONE;
 }
 
 static struct taxis_sim *started_clusters(const struct taxis_scene *s)
@@ -148,20 +149,20 @@ static long step_checked(struct taxis_sim *sim, const struct taxis_scene *s)
     const struct taxis_structure *st = taxis_detect_structures(d);
     const size_t ns = taxis_detect_structure_count(d);
     const int *of = taxis_detect_structure_of(d);
-    const double *vx, *vy, *ax, *ay, *h = taxis_sim_zone_radius(sim), a = s->half_width;
+    const double *vx, *vy, *ax, *ay, *h = taxis_sim_zone_radius(sim), a = s->model.half_width;
     taxis_sim_chemotactic_velocity(sim, &vx, &vy);
     taxis_sim_diffusion_velocity(sim, &ax, &ay);
     long heading = 0;
     size_t bad = 0;
     for (size_t i = 0; i < n; i++) {
         double bx = 0.0, by = 0.0;
-        if (of[i] < 0 && s->prefer != TAXIS_PREFER_NONE && s->prefer_speed > 0) {
-            const double r = s->perception > 0 ? s->perception : h[i];
+        if (of[i] < 0 && s->model.prefer != TAXIS_PREFER_NONE && s->model.prefer_speed > 0) {
+            const double r = s->model.perception > 0 ? s->model.perception : h[i];
             long best = -1, seen = 0;
             double bk = 0.0, bdx = 0.0, bdy = 0.0;
             for (size_t k = 0; k < ns; k++) {
                 double dx = shortest(st[k].cx - x0[i], a), dy = shortest(st[k].cy - y0[i], a);
-                double dist = sqrt(dx * dx + dy * dy), key = key_of(s->prefer, sim, &st[k], dist);
+                double dist = sqrt(dx * dx + dy * dy), key = key_of(s->model.prefer, sim, &st[k], dist);
                 if (dist > r) continue;
                 seen++;
                 if (best < 0 || key < bk || (key == bk && st[k].id < st[best].id)) {
@@ -174,14 +175,14 @@ static long step_checked(struct taxis_sim *sim, const struct taxis_scene *s)
             choices += seen >= 2;
             if (best >= 0) {
                 double len = sqrt(bdx * bdx + bdy * bdy);
-                bx = s->prefer_speed * bdx / len;
-                by = s->prefer_speed * bdy / len;
+                bx = s->model.prefer_speed * bdx / len;
+                by = s->model.prefer_speed * bdy / len;
                 heading++;
             }
         }
         double ex = vx[i] + ax[i] + bx, ey = vy[i] + ay[i] + by;
         if (bx == 0.0 && by == 0.0) ex = vx[i] + ax[i], ey = vy[i] + ay[i];
-        bad += x[i] != wrap(x0[i] + s->dt * ex, a) || y[i] != wrap(y0[i] + s->dt * ey, a);
+        bad += x[i] != wrap(x0[i] + s->model.dt * ex, a) || y[i] != wrap(y0[i] + s->model.dt * ey, a);
     }
     CHECKF(bad == 0, "step %ld: %zu agents off dt (V + A + b)", taxis_sim_steps_done(sim), bad);
     free(x0);
@@ -196,10 +197,10 @@ static void test_rule(void)
     for (int p = TAXIS_PREFER_CLOSER; p <= TAXIS_PREFER_SMALLER; p++) {
         struct taxis_scene s;
         scene_clusters(&s);
-        s.cfl_action = TAXIS_CFL_WARN; /* no clamp: the move is dt (V + A + b) as it is */
-        s.prefer = (enum taxis_prefer)p;
-        s.prefer_speed = 0.5;
-        s.perception = 0.3;
+        s.model.cfl_action = TAXIS_CFL_WARN; /* no clamp: the move is dt (V + A + b) as it is */
+        s.model.prefer = (enum taxis_prefer)p;
+        s.model.prefer_speed = 0.5;
+        s.model.perception = 0.3;
         struct taxis_sim *sim = started_clusters(&s);
         if (!sim) return;
         long heading = 0;
@@ -212,7 +213,7 @@ static void test_rule(void)
     /* the default perception: each agent's own zone radius */
     struct taxis_scene s;
     scene_small(&s);
-    s.prefer = TAXIS_PREFER_CLOSER;
+    s.model.prefer = TAXIS_PREFER_CLOSER;
     struct taxis_sim *sim = started(&s);
     for (int k = 0; sim && k < 30; k++) step_checked(sim, &s);
     taxis_sim_free(sim);
@@ -234,10 +235,10 @@ static void test_off(void)
     struct taxis_scene s;
     scene_small(&s);
     struct taxis_scene zero = s, on = s;
-    zero.prefer = TAXIS_PREFER_YOUNGER;
-    zero.prefer_speed = 0.0;
-    on.prefer = TAXIS_PREFER_YOUNGER;
-    on.perception = 0.3;
+    zero.model.prefer = TAXIS_PREFER_YOUNGER;
+    zero.model.prefer_speed = 0.0;
+    on.model.prefer = TAXIS_PREFER_YOUNGER;
+    on.model.perception = 0.3;
     struct taxis_sim *a = started(&s), *b = started(&zero), *c = started(&on);
     if (!a || !b || !c) return;
     for (int k = 0; k < 40; k++) {
@@ -257,10 +258,10 @@ static void test_threads(void)
 {
     struct taxis_scene s;
     scene_small(&s);
-    s.count = 3000;
-    s.mass = 1.0 / 3000;
-    s.prefer = TAXIS_PREFER_LESS_DENSE;
-    s.perception = 0.2;
+    s.model.count = 3000;
+    s.model.mass = 1.0 / 3000;
+    s.model.prefer = TAXIS_PREFER_LESS_DENSE;
+    s.model.perception = 0.2;
     const int keep = omp_get_max_threads();
     struct taxis_sim *sims[3];
     for (int t = 0; t < 3; t++) {
@@ -284,12 +285,12 @@ static void test_joins(void)
 {
     struct taxis_scene s;
     scene_clusters(&s);
-    s.prefer = TAXIS_PREFER_CLOSER;
-    s.perception = 0.3;
+    s.model.prefer = TAXIS_PREFER_CLOSER;
+    s.model.perception = 0.3;
     struct taxis_sim *sim = started_clusters(&s);
     if (!sim) return;
     const size_t n = taxis_sim_agent_count(sim);
-    const double a = s.half_width;
+    const double a = s.model.half_width;
     double *anx = malloc(n * sizeof *anx), *any = malloc(n * sizeof *any);
     int *prev = malloc(n * sizeof *prev);
     const double *x, *y;
@@ -341,7 +342,7 @@ static void test_joins(void)
                         if (o == m || st[o].id == prev[i]) continue;
                         double ox = shortest(st[o].cx - anx[i], a), oy = shortest(st[o].cy - any[i], a);
                         double od = sqrt(ox * ox + oy * oy), ko = key_of(kinds[q], sim, &st[o], od);
-                        if (od <= (s.perception > 0 ? s.perception : h[i]) &&
+                        if (od <= (s.model.perception > 0 ? s.model.perception : h[i]) &&
                             (ko < kj || (ko == kj && st[o].id < st[m].id)))
                             first = 0;
                     }
@@ -389,9 +390,9 @@ static void test_resume(void)
 {
     struct taxis_scene s;
     scene_clusters(&s);
-    s.prefer = TAXIS_PREFER_SMALLER;
-    s.perception = 0.25;
-    s.steps = 50;
+    s.model.prefer = TAXIS_PREFER_SMALLER;
+    s.model.perception = 0.25;
+    s.model.steps = 50;
     struct taxis_sim *ref = started_clusters(&s), *part = started_clusters(&s);
     if (!ref || !part) return;
     for (int k = 0; k < 8; k++) {
@@ -449,11 +450,11 @@ static void test_differentiation(void)
 {
     struct taxis_scene s;
     scene_clusters(&s);
-    s.differentiation = 1;
-    s.diff_after = 12;
-    s.diff_diffusivity = 0.0;
-    s.diff_sensitivity = 0.0;
-    s.diff_production = 0.0;
+    s.model.differentiation = 1;
+    s.model.diff_after = 12;
+    s.model.diff_diffusivity = 0.0;
+    s.model.diff_sensitivity = 0.0;
+    s.model.diff_production = 0.0;
     struct taxis_sim *sim = started_clusters(&s);
     if (!sim) return;
     const size_t n = taxis_sim_agent_count(sim);

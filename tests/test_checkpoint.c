@@ -15,7 +15,7 @@
 #include "check.h"
 #include "io/checkpoint_internal.h"
 #include "model/detect_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
@@ -26,17 +26,17 @@ static void small_scene(struct taxis_scene *s, int reflect, int pde)
 {
     taxis_scene_defaults(s);
     snprintf(s->name, sizeof s->name, "ckpt");
-    s->count = 600;
-    s->mass = 1.0 / 600;
-    s->h_min = 0.06;
-    s->patches = 40;
-    s->detection = 1;
-    s->learn_after = 4;
-    s->steps = 40;
-    s->cfl_action = TAXIS_CFL_CLAMP;
-    s->sensitivity = 0.3;
-    s->boundary = reflect ? TAXIS_REFLECT : TAXIS_PERIODIC;
-    s->scheme = pde ? TAXIS_SCHEME_PDE : TAXIS_SCHEME_NETLOGO;
+    s->model.count = 600;
+    s->model.mass = 1.0 / 600;
+    s->model.h_min = 0.06;
+    s->model.patches = 40;
+    s->model.detection = 1;
+    s->model.learn_after = 4;
+    s->model.steps = 40;
+    s->model.cfl_action = TAXIS_CFL_CLAMP;
+    s->model.sensitivity = 0.3;
+    s->model.boundary = reflect ? TAXIS_REFLECT : TAXIS_PERIODIC;
+    s->model.scheme = pde ? TAXIS_SCHEME_PDE : TAXIS_SCHEME_NETLOGO;
 }
 
 static int run_to(struct taxis_sim *sim, long step)
@@ -117,7 +117,7 @@ static void resume_case(int reflect, int pde, int threads, long k)
     struct taxis_sim *part = taxis_sim_create(&s, err, sizeof err);
     CHECK(ref && part);
     if (!ref || !part) return;
-    CHECK(run_to(ref, s.steps) == 0);
+    CHECK(run_to(ref, s.model.steps) == 0);
     CHECK(run_to(part, k) == 0);
     struct taxis_checkpoint c = { 0 };
     struct taxis_run_marks marks = { .frames = 7,
@@ -136,7 +136,7 @@ static void resume_case(int reflect, int pde, int threads, long k)
     if (resumed) {
         CHECK(resumed->step == k);
         CHECK(memcmp(&marks, &back, sizeof marks) == 0);
-        CHECK(run_to(resumed, s.steps) == 0);
+        CHECK(run_to(resumed, s.model.steps) == 0);
         compare(ref, resumed, label);
     }
     taxis_sim_free(resumed);
@@ -200,7 +200,7 @@ static void refusals(void)
 
     /* whole: loads; time.steps may differ (a finished run extended) */
     struct taxis_scene longer = s;
-    longer.steps = 500;
+    longer.model.steps = 500;
     struct taxis_run_marks back;
     struct taxis_sim *ok = taxis_checkpoint_resume(good, &longer, &back, err, sizeof err);
     CHECKF(ok != NULL, "%s", err);
@@ -252,7 +252,7 @@ static void refusals(void)
     expect_refused(bad, &s, "another build");
     /* another scene */
     struct taxis_scene other = s;
-    other.diffusivity *= 2;
+    other.model.diffusivity *= 2;
     expect_refused(good, &other, "another scene");
     expect_refused("/nonexistent/checkpoint", &s, "cannot open");
     taxis_checkpoint_release(&c);

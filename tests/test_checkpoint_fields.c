@@ -17,7 +17,7 @@
 
 #include "check.h"
 #include "io/checkpoint_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/sim_internal.h"
 
@@ -95,14 +95,14 @@ int main(void)
     struct taxis_scene s;
     taxis_scene_defaults(&s);
     snprintf(s.name, sizeof s.name, "ckf");
-    s.count = 300;
-    s.mass = 1.0 / 300;
-    s.h_min = 0.06;
-    s.patches = 20;
-    s.detection = 1;
-    s.learn_after = 2;
-    s.steps = 40;
-    s.cfl_action = TAXIS_CFL_CLAMP;
+    s.model.count = 300;
+    s.model.mass = 1.0 / 300;
+    s.model.h_min = 0.06;
+    s.model.patches = 20;
+    s.model.detection = 1;
+    s.model.learn_after = 2;
+    s.model.steps = 40;
+    s.model.cfl_action = TAXIS_CFL_CLAMP;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECKF(sim != NULL, "%s", err);
     CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
@@ -113,8 +113,8 @@ int main(void)
     snprintf(good, sizeof good, "%s/good", dir);
     snprintf(bad, sizeof bad, "%s/bad", dir);
     CHECK(taxis_checkpoint_write(&c, good, err, sizeof err) == 0);
-    const size_t n = (size_t)s.count, P = (size_t)s.patches;
-    const double a = s.half_width, x0 = sim->x[0];
+    const size_t n = (size_t)s.model.count, P = (size_t)s.model.patches;
+    const double a = s.model.half_width, x0 = sim->x[0];
 
     /* the craft itself changes nothing: the same bytes load and step */
     craft_double(good, bad, ARRAYS, x0);
@@ -163,8 +163,8 @@ int main(void)
     craft(good, bad, AGENTS, &many, 8);
     expect_refused(bad, &s, "agents");
     struct taxis_scene big = s;
-    big.count = (long)many;
-    big.mass = 1.0 / many;
+    big.model.count = (long)many;
+    big.model.mass = 1.0 / many;
     const uint64_t h = taxis_checkpoint_scene_hash(&big);
     char mid[512];
     snprintf(mid, sizeof mid, "%s/mid", dir);

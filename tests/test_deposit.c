@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
@@ -74,23 +74,24 @@ static double disc_deposit(int per, enum taxis_deposit reading)
 {
     struct taxis_scene s;
     taxis_scene_defaults(&s);
-    s.render = s.video = s.detection = 0;
-    s.patches = 100;
-    const double delta = 2.0 * s.half_width / s.patches, R = 0.05;
+    s.render = s.video = s.model.detection = 0;
+    s.model.patches = 100;
+    const double delta = 2.0 * s.model.half_width / s.model.patches, R = 0.05;
     int disc[400], nd = 0; /* the disc's patches, iy * P + ix */
-    for (int iy = 0; iy < s.patches; iy++)
-        for (int ix = 0; ix < s.patches; ix++) {
-            double cx = -s.half_width + (ix + 0.5) * delta, cy = -s.half_width + (iy + 0.5) * delta;
-            if (cx * cx + cy * cy <= R * R && nd < 400) disc[nd++] = iy * s.patches + ix;
+    for (int iy = 0; iy < s.model.patches; iy++)
+        for (int ix = 0; ix < s.model.patches; ix++) {
+            double cx = -s.model.half_width + (ix + 0.5) * delta,
+                   cy = -s.model.half_width + (iy + 0.5) * delta;
+            if (cx * cx + cy * cy <= R * R && nd < 400) disc[nd++] = iy * s.model.patches + ix;
         }
-    s.count = (long)per * nd;
-    s.mass = 0.2 / (double)s.count;
-    s.diffusivity = 0.0;
-    s.sensitivity = 0.0;
-    s.signal_diffusivity = 0.0;
-    s.evaporation = 0.0;
-    s.h_min = 0.12; /* u smooth over the disc */
-    s.deposit = reading;
+    s.model.count = (long)per * nd;
+    s.model.mass = 0.2 / (double)s.model.count;
+    s.model.diffusivity = 0.0;
+    s.model.sensitivity = 0.0;
+    s.model.signal_diffusivity = 0.0;
+    s.model.evaporation = 0.0;
+    s.model.h_min = 0.12; /* u smooth over the disc */
+    s.model.deposit = reading;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECKF(sim != NULL, "%s", err);
     if (!sim) return NAN;
@@ -98,8 +99,8 @@ static double disc_deposit(int per, enum taxis_deposit reading)
     taxis_rng_seed(&rng, 11);
     for (size_t i = 0; i < sim->n; i++) {
         int p = disc[i / (size_t)per];
-        sim->x[i] = -s.half_width + (p % s.patches + taxis_rng_uniform(&rng)) * delta;
-        sim->y[i] = -s.half_width + (p / s.patches + taxis_rng_uniform(&rng)) * delta;
+        sim->x[i] = -s.model.half_width + (p % s.model.patches + taxis_rng_uniform(&rng)) * delta;
+        sim->y[i] = -s.model.half_width + (p / s.model.patches + taxis_rng_uniform(&rng)) * delta;
     }
     double x0 = sim->x[7];
     CHECKF(taxis_sim_step(sim, err, sizeof err) == 0, "%s", err);
@@ -134,10 +135,10 @@ static struct taxis_sim *run_threads(int threads, enum taxis_deposit reading)
 {
     struct taxis_scene s;
     taxis_scene_defaults(&s);
-    s.render = s.video = s.detection = 0;
-    s.h_min = 0.12;
-    s.diffusion_kernel = TAXIS_KERNEL_SPIKY;
-    s.deposit = reading;
+    s.render = s.video = s.model.detection = 0;
+    s.model.h_min = 0.12;
+    s.model.diffusion_kernel = TAXIS_KERNEL_SPIKY;
+    s.model.deposit = reading;
     omp_set_num_threads(threads);
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECKF(sim != NULL, "%s", err);
@@ -151,7 +152,7 @@ static void test_threads(void)
     struct taxis_sim *two = run_threads(2, TAXIS_DEPOSIT_PATCH);
     struct taxis_sim *agent = run_threads(2, TAXIS_DEPOSIT_AGENT);
     if (one && two && agent) {
-        size_t n = one->n, np = (size_t)one->scene.patches * (size_t)one->scene.patches;
+        size_t n = one->n, np = (size_t)one->model.patches * (size_t)one->model.patches;
         CHECK(memcmp(one->x, two->x, n * sizeof(double)) == 0);
         CHECK(memcmp(one->y, two->y, n * sizeof(double)) == 0);
         CHECK(memcmp(one->u, two->u, n * sizeof(double)) == 0);

@@ -2,7 +2,7 @@
  * on configurations whose zone views (h_i, u_i, zone lists) are built here by
  * brute force; agents move only where a test moves them. */
 #include "model/detect_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 
 #include <math.h>
 #include <omp.h>
@@ -230,16 +230,16 @@ static void two_blobs(struct world *w, size_t nextra)
 static void scene_for(struct taxis_scene *s, int learning, long learn_after)
 {
     taxis_scene_defaults(s);
-    s->detection = 1;
-    s->learning = learning;
-    s->learn_after = learn_after;
+    s->model.detection = 1;
+    s->model.learning = learning;
+    s->model.learn_after = learn_after;
 }
 
 static struct taxis_detect *create(const struct taxis_scene *s, size_t n)
 {
     char err[256] = "";
     struct taxis_detect_params p;
-    taxis_scene_detect_params(s, &p);
+    taxis_model_detect_params(&s->model, &p);
     struct taxis_detect *d = taxis_detect_create(&p, n, err, sizeof err);
     if (!d) {
         fprintf(stderr, "taxis_detect_create: %s\n", err);
@@ -352,7 +352,7 @@ static void test_theta(void)
     for (int learning = 0; learning <= 1; learning++)
         for (int lam = 1; lam <= 2; lam++) {
             scene_for(&s, learning, 3);
-            s.lambda = lam;
+            s.model.lambda = lam;
             struct taxis_detect *d = create(&s, w.n);
             for (long step = 0; step < 8; step++) {
                 update(d, &w, step);
@@ -373,7 +373,7 @@ static void test_theta(void)
     /* threshold_count = zone: agent i counts its own zone (h_min fills it) */
     w.h_min = 0.12;
     scene_for(&s, 1, 0);
-    s.threshold_count = TAXIS_THRESHOLD_ZONE;
+    s.model.threshold_count = TAXIS_THRESHOLD_ZONE;
     struct taxis_detect *d = create(&s, w.n);
     for (long step = 0; step < 3; step++) {
         update(d, &w, step);
@@ -476,9 +476,9 @@ static void test_weights(int learning, enum taxis_zone_rule rule, struct reading
     struct taxis_scene s;
     two_blobs(&w, 0);
     scene_for(&s, learning, 4);
-    s.zone_rule = rule;
-    s.similarity = r.similarity;
-    s.pairs = r.pairs;
+    s.model.zone_rule = rule;
+    s.model.similarity = r.similarity;
+    s.model.pairs = r.pairs;
     const int zone = r.similarity == TAXIS_SIMILARITY_ZONE;
     struct taxis_detect *d = create(&s, w.n);
     struct linkset prev = { 0 }, cur = { 0 };
@@ -566,7 +566,7 @@ static void test_stray(enum taxis_pairs pairs)
     w.x[stray] = 0.045;
     w.y[stray] = 0;
     scene_for(&s, 1, 0);
-    s.pairs = pairs;
+    s.model.pairs = pairs;
     struct taxis_detect *d = create(&s, w.n);
     for (long step = 0; step < 5; step++) update(d, &w, step);
     double disc_min = 1e300;
@@ -610,8 +610,8 @@ static void test_reading_edges(void)
     world_init(&w, 1, 20);
     w.h_min = 0.05;
     scene_for(&s, 1, 0);
-    s.similarity = TAXIS_SIMILARITY_ZONE;
-    s.pairs = TAXIS_PAIRS_SIMILAR;
+    s.model.similarity = TAXIS_SIMILARITY_ZONE;
+    s.model.pairs = TAXIS_PAIRS_SIMILAR;
     struct taxis_detect *d = create(&s, 1);
     for (long step = 0; step < 3; step++) update(d, &w, step);
     CHECKF(taxis_detect_input(d, 0) == 0 && !taxis_detect_states(d)[0] && taxis_detect_link_count(d) == 0,
@@ -622,8 +622,8 @@ static void test_reading_edges(void)
 
     two_blobs(&w, 0);
     scene_for(&s, 0, 0);
-    s.rho = 0;
-    s.pairs = TAXIS_PAIRS_SIMILAR;
+    s.model.rho = 0;
+    s.model.pairs = TAXIS_PAIRS_SIMILAR;
     d = create(&s, w.n);
     for (long step = 0; step < 3; step++) update(d, &w, step);
     struct linkset l = { 0 };
@@ -651,7 +651,7 @@ static void test_zone_maximum(enum taxis_similarity similarity)
         w.y[k] = 0.2 + 3 * (w.y[k] - 0.2);
     }
     scene_for(&s, 1, 0);
-    s.similarity = similarity;
+    s.model.similarity = similarity;
     struct taxis_detect *d = create(&s, w.n);
     for (long step = 0; step < 5; step++) update(d, &w, step);
     const int *of = taxis_detect_structure_of(d);

@@ -3,9 +3,10 @@
  * deep, repeated, doubled or cut by a NUL rejected (and quickly), strings
  * that reload, unsafe names refused, the pde sub-step count capped, discs
  * whose squared radius underflows, CSV rows with empty fields or too long. */
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/sim_internal.h"
+#include "scene/positions.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -222,7 +223,7 @@ static void test_pde_cap(void)
     if (rc == 0) rc = taxis_scene_validate(&sa, err, sizeof err);
     CHECKF(rc != 0 && strstr(err, "signal.diffusivity") && strstr(err, "sub-steps"),
            "pde with Ds = 1e5: rc %d '%s'", rc, err);
-    CHECKF(taxis_scene_pde_substeps(&sa) >= 1, "sub-steps %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(taxis_model_pde_substeps(&sa.model) >= 1, "sub-steps %d", taxis_model_pde_substeps(&sa.model));
 }
 
 /* Two discs, one so small its squared radius underflows: every agent is

@@ -10,7 +10,7 @@
 #include "model/sim_work.h"
 #include "model/detect_internal.h"
 #include "model/kernel.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/neighbours.h"
 #include "model/signal.h"
@@ -66,7 +66,7 @@ static void scene_base(struct taxis_scene *s)
     taxis_scene_defaults(s);
     s->render = 0;
     s->video = 0;
-    s->detection = 0;
+    s->model.detection = 0;
 }
 
 /* The spiky kernel's gradient does not vanish at r = 0 (the cubic's does):
@@ -81,11 +81,11 @@ static void test_spiky_repulsion(void)
         struct taxis_scene s;
         scene_base(&s);
         int L = 10;
-        s.count = L * L + 1;
-        s.mass = 1.0 / s.count;
-        s.sensitivity = 0.0;
-        s.boundary = TAXIS_PERIODIC;
-        s.diffusion_kernel = spiky ? TAXIS_KERNEL_SPIKY : TAXIS_KERNEL_SAME;
+        s.model.count = L * L + 1;
+        s.model.mass = 1.0 / s.model.count;
+        s.model.sensitivity = 0.0;
+        s.model.boundary = TAXIS_PERIODIC;
+        s.model.diffusion_kernel = spiky ? TAXIS_KERNEL_SPIKY : TAXIS_KERNEL_SAME;
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
         CHECK(sim != NULL);
         if (!sim) return;

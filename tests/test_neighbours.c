@@ -10,7 +10,7 @@
 #include "model/sim_work.h"
 #include "model/detect_internal.h"
 #include "model/kernel.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/neighbours.h"
 #include "model/signal.h"

@@ -1,6 +1,6 @@
 /* test_scene: defaults, round trip through write/load, every kind of bad
  * value (file:line: key: message), --set overrides, derived numbers. */
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 
 #include "scene/scene_keys.h"
 
@@ -71,21 +71,24 @@ static void test_defaults(void)
     CHECKF(rc == 0, "%s", err);
     CHECKF(strcmp(sa.name, "fig3") == 0, "name %s", sa.name);
     CHECKF(strcmp(sa.path, path) == 0, "path %s", sa.path);
-    CHECKF(sa.half_width == 0.5 && sa.boundary == TAXIS_PERIODIC, "domain");
-    CHECKF(sa.count == 2500 && sa.mass == 4e-4 && sa.diffusivity == 1e-2 && sa.sensitivity == 0.1, "agents");
-    CHECKF(sa.neighbours == 20 && sa.h_min == 0 && sa.kernel == TAXIS_KERNEL_CUBIC &&
-               sa.init == TAXIS_INIT_UNIFORM && sa.init_file[0] == '\0' && sa.ndisks == 0,
+    CHECKF(sa.model.half_width == 0.5 && sa.model.boundary == TAXIS_PERIODIC, "domain");
+    CHECKF(sa.model.count == 2500 && sa.model.mass == 4e-4 && sa.model.diffusivity == 1e-2 &&
+               sa.model.sensitivity == 0.1,
+           "agents");
+    CHECKF(sa.model.neighbours == 20 && sa.model.h_min == 0 && sa.model.kernel == TAXIS_KERNEL_CUBIC &&
+               sa.model.init == TAXIS_INIT_UNIFORM && sa.model.init_file[0] == '\0' && sa.model.ndisks == 0,
            "agents 2");
-    CHECKF(sa.patches == 100 && sa.scheme == TAXIS_SCHEME_NETLOGO && sa.signal_diffusivity == 0.2 &&
-               sa.production == 0.3 && sa.evaporation == 0.1 && sa.gradient == TAXIS_GRADIENT_PLAIN &&
-               sa.deposit == TAXIS_DEPOSIT_AGENT,
+    CHECKF(sa.model.patches == 100 && sa.model.scheme == TAXIS_SCHEME_NETLOGO &&
+               sa.model.signal_diffusivity == 0.2 && sa.model.production == 0.3 &&
+               sa.model.evaporation == 0.1 && sa.model.gradient == TAXIS_GRADIENT_PLAIN &&
+               sa.model.deposit == TAXIS_DEPOSIT_AGENT,
            "signal");
-    CHECKF(!sa.detection && sa.learning && sa.learn_after == 40 && sa.lambda == 1 && sa.rho == 0.3 &&
-               sa.rho_prime == 0.1 && sa.threshold_count == TAXIS_THRESHOLD_NU &&
-               sa.zone_rule == TAXIS_ZONE_MAX,
+    CHECKF(!sa.model.detection && sa.model.learning && sa.model.learn_after == 40 && sa.model.lambda == 1 &&
+               sa.model.rho == 0.3 && sa.model.rho_prime == 0.1 &&
+               sa.model.threshold_count == TAXIS_THRESHOLD_NU && sa.model.zone_rule == TAXIS_ZONE_MAX,
            "detection");
-    CHECKF(sa.dt == 1e-3 && sa.steps == 1000 && sa.seed == 1 && sa.cfl_limit == 1 &&
-               sa.cfl_action == TAXIS_CFL_STOP,
+    CHECKF(sa.model.dt == 1e-3 && sa.model.steps == 1000 && sa.model.seed == 1 && sa.model.cfl_limit == 1 &&
+               sa.model.cfl_action == TAXIS_CFL_STOP,
            "time");
     CHECKF(sa.render && sa.width == 512 && sa.height == 512 && sa.every == 10, "render");
     CHECKF(sa.layers ==
@@ -108,7 +111,7 @@ static void test_defaults(void)
     taxis_scene_defaults(&sb);
     CHECKF(rc == 0 && memcmp(&sa, &sb, sizeof sa) == 0, "load(NULL) differs from defaults: %s", err);
     CHECKF(taxis_scene_validate(&sb, err, sizeof err) == 0, "defaults invalid: %s", err);
-    CHECKF(sb.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0 &&
+    CHECKF(sb.model.diffusion_kernel == TAXIS_KERNEL_SAME && sb.checkpoint_every == 0 &&
                sb.formats == TAXIS_FORMAT_CSV && sb.view_all && sb.range_auto &&
                sb.link_raster == TAXIS_LINK_RASTER_CPU && sb.particle_raster == TAXIS_LINK_RASTER_CPU,
            "defaults 2");
@@ -186,13 +189,17 @@ static void test_roundtrip(void)
     CHECKF(rc == 0, "full scene: %s", err);
     if (rc != 0) return;
     snprintf(initpath, sizeof initpath, "%s/init.csv", dir);
-    CHECKF(!strcmp(sa.init_file, initpath), "init_file %s, want %s", sa.init_file, initpath);
+    CHECKF(!strcmp(sa.model.init_file, initpath), "init_file %s, want %s", sa.model.init_file, initpath);
     CHECKF(!strcmp(sa.name, "full \"quoted\" \\ name"), "name %s", sa.name);
-    CHECKF(sa.half_width == 0.75 && sa.boundary == TAXIS_REFLECT && sa.count == 1403 && sa.mass == 2e-4 &&
-               sa.kernel == TAXIS_KERNEL_WENDLAND && sa.init == TAXIS_INIT_FILE,
+    CHECKF(sa.model.half_width == 0.75 && sa.model.boundary == TAXIS_REFLECT && sa.model.count == 1403 &&
+               sa.model.mass == 2e-4 && sa.model.kernel == TAXIS_KERNEL_WENDLAND &&
+               sa.model.init == TAXIS_INIT_FILE,
            "values 1");
-    CHECKF(sa.ndisks == 2 && sa.disks[1].x == 0.3 && sa.disks[1].y == -0.3 && sa.disks[1].r == 0.1, "disks");
-    CHECKF(sa.detection == 1 && sa.learning == 0 && sa.seed == 18446744073709551UL, "values 2");
+    CHECKF(sa.model.ndisks == 2 && sa.model.disks[1].x == 0.3 && sa.model.disks[1].y == -0.3 &&
+               sa.model.disks[1].r == 0.1,
+           "disks");
+    CHECKF(sa.model.detection == 1 && sa.model.learning == 0 && sa.model.seed == 18446744073709551UL,
+           "values 2");
     CHECKF(sa.layers == (TAXIS_LAYER_DENSITY | TAXIS_LAYER_PARTICLES) && !sa.range_auto &&
                sa.range_lo == 0.001 && sa.range_hi == 7.5 && sa.particle_rgb[1] == 0.5 && !sa.view_all &&
                sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
@@ -203,8 +210,8 @@ static void test_roundtrip(void)
     CHECKF(sa.key_line[0] == 1, "line of name %d", sa.key_line[0]);
 
     /* Values that need all 17 digits. */
-    sa.dt = 0.1 + 0.2;
-    sa.mass = 1.0 / 3.0;
+    sa.model.dt = 0.1 + 0.2;
+    sa.model.mass = 1.0 / 3.0;
     sa.range_hi = 1e300;
 
     const char *out = write_file("resolved.yaml", "");
@@ -241,12 +248,13 @@ static void test_roundtrip(void)
     path = write_file("misc.yaml", "time: {steps: 1e3}\nrender:\n  layers: particles, links\n"
                                    "figure: {steps: '10, 20'}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECKF(rc == 0 && sa.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS) &&
+    CHECKF(rc == 0 && sa.model.steps == 1000 && sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS) &&
                sa.nmontage == 2 && sa.montage_steps[1] == 20,
            "misc: %s", err);
     path = write_file("misc.yaml", "agents:\n  disks:\n    - 0.1, 0.1, 0.05\n    - {r: 0.1, x: 0, y: 0}\n");
     rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
-    CHECKF(rc == 0 && sa.ndisks == 2 && sa.disks[0].r == 0.05 && sa.disks[1].r == 0.1 && sa.disk_line[1] == 4,
+    CHECKF(rc == 0 && sa.model.ndisks == 2 && sa.model.disks[0].r == 0.05 && sa.model.disks[1].r == 0.1 &&
+               sa.disk_line[1] == 4,
            "disks as text: %s", err);
 }
 
@@ -370,12 +378,12 @@ static void test_set(void)
                            "video.preset=\"medium\"" };
     int rc = taxis_scene_load(&sa, path, sets, 8, err, sizeof err);
     CHECKF(rc == 0, "%s", err);
-    CHECKF(sa.count == 200, "count %ld", sa.count);
+    CHECKF(sa.model.count == 200, "count %ld", sa.model.count);
     CHECKF(sa.layers == (TAXIS_LAYER_PARTICLES | TAXIS_LAYER_LINKS), "layers %u", sa.layers);
     CHECKF(!sa.range_auto && sa.range_lo == 0 && sa.range_hi == 5, "range");
     CHECKF(sa.nmontage == 2 && sa.montage_steps[0] == 100 && sa.montage_steps[1] == 500, "steps");
-    CHECKF(sa.ndisks == 2 && sa.disks[1].x == 0.2 && sa.disks[1].r == 0.1, "disks");
-    CHECKF(sa.detection == 1, "detection");
+    CHECKF(sa.model.ndisks == 2 && sa.model.disks[1].x == 0.2 && sa.model.disks[1].r == 0.1, "disks");
+    CHECKF(sa.model.detection == 1, "detection");
     CHECKF(!strcmp(sa.caption, "x") && !strcmp(sa.preset, "medium"), "caption/preset");
     CHECKF(sa.key_line[1] == 0, "untouched key has line %d", sa.key_line[1]);
 
@@ -385,7 +393,7 @@ static void test_set(void)
            "%s", err);
     CHECKF(taxis_scene_assign(&sa, "render.range=auto", err, sizeof err) == 0 && sa.range_auto, "%s", err);
     CHECKF(taxis_scene_assign(&sa, "render.layers=", err, sizeof err) == 0 && sa.layers == 0, "%s", err);
-    CHECKF(taxis_scene_assign(&sa, "agents.count=0", err, sizeof err) == -1 && sa.count == 200,
+    CHECKF(taxis_scene_assign(&sa, "agents.count=0", err, sizeof err) == -1 && sa.model.count == 200,
            "count=0 accepted");
     CHECKF(!strcmp(err, "--set: agents.count: must be in 1..1000000000, got 0"), "message '%s'", err);
     CHECKF(taxis_scene_assign(&sa, "agents.count", err, sizeof err) == -1, "no '='");
@@ -395,7 +403,7 @@ static void test_set(void)
     if (getcwd(cwd, sizeof cwd)) {
         CHECKF(taxis_scene_assign(&sa, "agents.init_file=data/x.csv", err, sizeof err) == 0, "%s", err);
         snprintf(want, sizeof want, "%s/data/x.csv", cwd);
-        CHECKF(!strcmp(sa.init_file, want), "init_file %s, want %s", sa.init_file, want);
+        CHECKF(!strcmp(sa.model.init_file, want), "init_file %s, want %s", sa.model.init_file, want);
     }
 
     const char *s1[] = { "agents.count=0" };
@@ -487,7 +495,7 @@ static void test_get_set_every_key(void)
     /* the list keys keep their count beside the values */
     a = d;
     CHECKF(taxis_scene_set(&a, "agents.disks", "0.1,-0.2,0.05;0,0,0.25", err, sizeof err) == TAXIS_OK &&
-               a.ndisks == 2 && a.disks[1].r == 0.25,
+               a.model.ndisks == 2 && a.model.disks[1].r == 0.25,
            "disks: %s", err);
     CHECKF(taxis_scene_get(&a, "agents.disks", g, sizeof g) == TAXIS_OK &&
                !strcmp(g, "0.1,-0.2,0.05;0.0,0.0,0.25"),
@@ -520,43 +528,46 @@ static void test_derived(void)
         CHECKF(taxis_scene_view(&v, &w) == 1 && w.nv == 4 && w.ix0 == 73 && w.iy0 == 70, "view 4: %d", w.nv);
         v.view_x = -0.499; /* torus: the window passes the edge */
         CHECKF(taxis_scene_view(&v, &w) == 1 && w.ix0 == -2, "view at the edge: ix0 %d", w.ix0);
-        v.boundary = TAXIS_REFLECT;
+        v.model.boundary = TAXIS_REFLECT;
         CHECKF(taxis_scene_view(&v, &w) == 1 && w.ix0 == 0 && fabs(w.cx + 0.48) < 1e-12,
                "view at a wall: ix0 %d, cx %g", w.ix0, w.cx);
     }
     taxis_scene_defaults(&sa);
-    sa.patches = 100;
-    sa.half_width = 0.5;
-    sa.dt = 1e-3;
-    sa.signal_diffusivity = 0.2;
+    sa.model.patches = 100;
+    sa.model.half_width = 0.5;
+    sa.model.dt = 1e-3;
+    sa.model.signal_diffusivity = 0.2;
     /* Δ = 0.01; dt Ds / Δ² = 2, so k = 8 gives exactly 1/4. */
-    CHECKF(fabs(taxis_scene_patch_size(&sa) - 0.01) < 1e-15, "patch size %g", taxis_scene_patch_size(&sa));
-    CHECKF(taxis_scene_pde_substeps(&sa) == 8, "k = %d", taxis_scene_pde_substeps(&sa));
-    sa.signal_diffusivity = 0.2001;
-    CHECKF(taxis_scene_pde_substeps(&sa) == 9, "k = %d", taxis_scene_pde_substeps(&sa));
-    sa.signal_diffusivity = 0.01; /* r = 0.1: one step is enough */
-    CHECKF(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
-    sa.signal_diffusivity = 0;
-    CHECKF(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
-    sa.patches = 33; /* Δ = 1/33: r = 1e-3·0.2·1089 = 0.2178 -> k = 1 */
-    sa.signal_diffusivity = 0.2;
-    CHECKF(taxis_scene_pde_substeps(&sa) == 1, "k = %d", taxis_scene_pde_substeps(&sa));
-    sa.patches = 200; /* r = 8 -> k = 32 */
-    CHECKF(taxis_scene_pde_substeps(&sa) == 32, "k = %d", taxis_scene_pde_substeps(&sa));
+    CHECKF(fabs(taxis_model_patch_size(&sa.model) - 0.01) < 1e-15, "patch size %g",
+           taxis_model_patch_size(&sa.model));
+    CHECKF(taxis_model_pde_substeps(&sa.model) == 8, "k = %d", taxis_model_pde_substeps(&sa.model));
+    sa.model.signal_diffusivity = 0.2001;
+    CHECKF(taxis_model_pde_substeps(&sa.model) == 9, "k = %d", taxis_model_pde_substeps(&sa.model));
+    sa.model.signal_diffusivity = 0.01; /* r = 0.1: one step is enough */
+    CHECKF(taxis_model_pde_substeps(&sa.model) == 1, "k = %d", taxis_model_pde_substeps(&sa.model));
+    sa.model.signal_diffusivity = 0;
+    CHECKF(taxis_model_pde_substeps(&sa.model) == 1, "k = %d", taxis_model_pde_substeps(&sa.model));
+    sa.model.patches = 33; /* Δ = 1/33: r = 1e-3·0.2·1089 = 0.2178 -> k = 1 */
+    sa.model.signal_diffusivity = 0.2;
+    CHECKF(taxis_model_pde_substeps(&sa.model) == 1, "k = %d", taxis_model_pde_substeps(&sa.model));
+    sa.model.patches = 200; /* r = 8 -> k = 32 */
+    CHECKF(taxis_model_pde_substeps(&sa.model) == 32, "k = %d", taxis_model_pde_substeps(&sa.model));
 
     /* θ = λρν + μρ′νn: defaults ν = 20, λ = 1, ρ = .3, ρ′ = .1. */
-    CHECKF(fabs(taxis_scene_theta(&sa, 0) - 6.0) < 1e-12, "theta(0) %g", taxis_scene_theta(&sa, 0));
-    CHECKF(fabs(taxis_scene_theta(&sa, 10) - 8.0) < 1e-12, "theta(10) %g", taxis_scene_theta(&sa, 10));
-    sa.learning = 0;
-    CHECKF(fabs(taxis_scene_theta(&sa, 10) - 6.0) < 1e-12, "theta no learning %g",
-           taxis_scene_theta(&sa, 10));
+    CHECKF(fabs(taxis_model_theta(&sa.model, 0) - 6.0) < 1e-12, "theta(0) %g",
+           taxis_model_theta(&sa.model, 0));
+    CHECKF(fabs(taxis_model_theta(&sa.model, 10) - 8.0) < 1e-12, "theta(10) %g",
+           taxis_model_theta(&sa.model, 10));
+    sa.model.learning = 0;
+    CHECKF(fabs(taxis_model_theta(&sa.model, 10) - 6.0) < 1e-12, "theta no learning %g",
+           taxis_model_theta(&sa.model, 10));
 
     /* Zone radius: N = 2500 in the unit square, ν = 20: sqrt(20/(π 2500)). */
     double r = sqrt(20.0 / (3.14159265358979323846 * 2500.0));
-    CHECKF(fabs(taxis_scene_expected_zone_radius(&sa) - r) < 1e-12, "zone %g vs %g",
-           taxis_scene_expected_zone_radius(&sa), r);
-    sa.h_min = 0.12;
-    CHECKF(taxis_scene_expected_zone_radius(&sa) == 0.12, "zone with h_min");
+    CHECKF(fabs(taxis_model_expected_zone_radius(&sa.model) - r) < 1e-12, "zone %g vs %g",
+           taxis_model_expected_zone_radius(&sa.model), r);
+    sa.model.h_min = 0.12;
+    CHECKF(taxis_model_expected_zone_radius(&sa.model) == 0.12, "zone with h_min");
 }
 
 int main(void)

@@ -10,7 +10,7 @@
 #include "model/sim_work.h"
 #include "model/detect_internal.h"
 #include "model/kernel.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/neighbours.h"
 #include "model/signal.h"
@@ -89,20 +89,20 @@ static void test_pde_substeps_info_equals_run(void)
 {
     struct taxis_scene s;
     taxis_scene_defaults(&s);
-    s.scheme = TAXIS_SCHEME_PDE;
-    s.half_width = 0.5;
-    s.patches = 100;
-    s.dt = 1e-3;
+    s.model.scheme = TAXIS_SCHEME_PDE;
+    s.model.half_width = 0.5;
+    s.model.patches = 100;
+    s.model.dt = 1e-3;
     const double ratios[] = { 2.0000000001, 2.0, 0.5, 0.25, 0.2500000001, 13.1072, 1e-3 };
     for (size_t i = 0; i < sizeof ratios / sizeof *ratios; i++) {
-        const double delta = taxis_scene_patch_size(&s);
-        s.signal_diffusivity = ratios[i] * delta * delta / s.dt;
-        const int run = taxis_signal_pde_substeps(s.signal_diffusivity, s.dt, delta);
-        CHECK(taxis_scene_pde_substeps(&s) == run);
+        const double delta = taxis_model_patch_size(&s.model);
+        s.model.signal_diffusivity = ratios[i] * delta * delta / s.model.dt;
+        const int run = taxis_signal_pde_substeps(s.model.signal_diffusivity, s.model.dt, delta);
+        CHECK(taxis_model_pde_substeps(&s.model) == run);
     }
-    s.signal_diffusivity = 2.0000000001 * 1e-4 / 1e-3;
-    CHECK(taxis_signal_pde_substeps(s.signal_diffusivity, s.dt, 0.01) == 9);
-    CHECK(taxis_scene_pde_substeps(&s) == 9);
+    s.model.signal_diffusivity = 2.0000000001 * 1e-4 / 1e-3;
+    CHECK(taxis_signal_pde_substeps(s.model.signal_diffusivity, s.model.dt, 0.01) == 9);
+    CHECK(taxis_model_pde_substeps(&s.model) == 9);
 }
 
 int main(void)

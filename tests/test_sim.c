@@ -16,7 +16,7 @@
 #include "model/sim_work.h"
 #include "model/detect_internal.h"
 #include "model/kernel.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/neighbours.h"
 #include "model/signal.h"
@@ -33,7 +33,7 @@ static void scene_base(struct taxis_scene *s)
     taxis_scene_defaults(s);
     s->render = 0;
     s->video = 0;
-    s->detection = 0;
+    s->model.detection = 0;
 }
 
 /* Agents on a periodic L x L lattice of spacing d: h_i is the nu-th
@@ -45,23 +45,23 @@ static void test_lattice(void)
     int L = 40;
     struct taxis_scene s;
     scene_base(&s);
-    s.count = L * L;
-    s.mass = 1.0 / (L * L);
-    s.boundary = TAXIS_PERIODIC;
+    s.model.count = L * L;
+    s.model.mass = 1.0 / (L * L);
+    s.model.boundary = TAXIS_PERIODIC;
     struct {
         int nu;
         double shell;
     } cases[] = { { 4, 1.0 }, { 8, sqrt(2.0) }, { 12, 2.0 }, { 20, sqrt(5.0) } };
     for (size_t c = 0; c < 4; c++) {
-        s.neighbours = cases[c].nu;
+        s.model.neighbours = cases[c].nu;
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
         CHECK(sim != NULL);
         if (!sim) return;
-        double d = 2.0 * s.half_width / L;
+        double d = 2.0 * s.model.half_width / L;
         for (int iy = 0; iy < L; iy++)
             for (int ix = 0; ix < L; ix++) {
-                sim->x[iy * L + ix] = -s.half_width + (ix + 0.5) * d;
-                sim->y[iy * L + ix] = -s.half_width + (iy + 0.5) * d;
+                sim->x[iy * L + ix] = -s.model.half_width + (ix + 0.5) * d;
+                sim->y[iy * L + ix] = -s.model.half_width + (iy + 0.5) * d;
             }
         CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
         double hmax = 0, hmin = 1e9, umax = 0, umin = 1e9;
@@ -75,8 +75,8 @@ static void test_lattice(void)
         CHECK_REL(hmax, cases[c].shell * d, 1e-9);
         if (cases[c].nu == 20) {
             /* h = sqrt5 d: the cubic spline's lattice sum is within 1% */
-            CHECK_REL(umin, s.mass / (d * d), 0.01);
-            CHECK_REL(umax, s.mass / (d * d), 0.01);
+            CHECK_REL(umin, s.model.mass / (d * d), 0.01);
+            CHECK_REL(umax, s.model.mass / (d * d), 0.01);
         }
         taxis_sim_free(sim);
     }
@@ -107,18 +107,18 @@ static void test_hand_case(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 3;
-    s.mass = 1e-3;
-    s.boundary = TAXIS_REFLECT;
-    s.neighbours = 1;
-    s.h_min = 0.25;
-    s.patches = 10;
-    s.diffusivity = 0.01;
-    s.sensitivity = 0.1;
-    s.production = 0.0;
-    s.signal_diffusivity = 0.0;
-    s.evaporation = 0.0;
-    s.dt = 1e-3;
+    s.model.count = 3;
+    s.model.mass = 1e-3;
+    s.model.boundary = TAXIS_REFLECT;
+    s.model.neighbours = 1;
+    s.model.h_min = 0.25;
+    s.model.patches = 10;
+    s.model.diffusivity = 0.01;
+    s.model.sensitivity = 0.1;
+    s.model.production = 0.0;
+    s.model.signal_diffusivity = 0.0;
+    s.model.evaporation = 0.0;
+    s.model.dt = 1e-3;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECK(sim != NULL);
     if (!sim) return;
@@ -165,12 +165,12 @@ static void test_spread_law(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 1500;
-    s.mass = 1.0 / 1500;
-    s.sensitivity = 0.0;
-    s.diffusivity = 1e-2;
-    s.boundary = TAXIS_REFLECT;
-    s.dt = 1e-3;
+    s.model.count = 1500;
+    s.model.mass = 1.0 / 1500;
+    s.model.sensitivity = 0.0;
+    s.model.diffusivity = 1e-2;
+    s.model.boundary = TAXIS_REFLECT;
+    s.model.dt = 1e-3;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECK(sim != NULL);
     if (!sim) return;
@@ -185,7 +185,7 @@ static void test_spread_law(void)
     double s0 = spread(sim);
     int steps = 200;
     for (int k = 0; k < steps; k++) CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
-    double ratio = (spread(sim) - s0) / (4.0 * s.diffusivity * steps * s.dt);
+    double ratio = (spread(sim) - s0) / (4.0 * s.model.diffusivity * steps * s.model.dt);
     fprintf(stderr, "spread law: growth / (4 Da t) = %.4f\n", ratio);
     CHECK(ratio > 0.9 && ratio < 1.1);
     taxis_sim_free(sim);
@@ -198,14 +198,14 @@ static void test_containment(void)
     for (int b = 0; b <= 1; b++) {
         struct taxis_scene s;
         scene_base(&s);
-        s.count = 600;
-        s.mass = 1.0 / 600;
-        s.boundary = b ? TAXIS_REFLECT : TAXIS_PERIODIC;
-        s.sensitivity = 5.0; /* strong pull: agents race to the walls too */
-        s.patches = 20;
-        s.cfl_action = TAXIS_CFL_CLAMP;
-        s.h_min = 0.03; /* keeps the clumps from collapsing to points */
-        s.dt = 1e-2;
+        s.model.count = 600;
+        s.model.mass = 1.0 / 600;
+        s.model.boundary = b ? TAXIS_REFLECT : TAXIS_PERIODIC;
+        s.model.sensitivity = 5.0; /* strong pull: agents race to the walls too */
+        s.model.patches = 20;
+        s.model.cfl_action = TAXIS_CFL_CLAMP;
+        s.model.h_min = 0.03; /* keeps the clumps from collapsing to points */
+        s.model.dt = 1e-2;
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
         CHECK(sim != NULL);
         if (!sim) return;
@@ -217,7 +217,7 @@ static void test_containment(void)
                 break;
             }
             for (size_t i = 0; i < sim->n; i++) {
-                double a = s.half_width;
+                double a = s.model.half_width;
                 if (b ? (fabs(sim->x[i]) > a || fabs(sim->y[i]) > a)
                       : (sim->x[i] < -a || sim->x[i] >= a || sim->y[i] < -a || sim->y[i] >= a))
                     outside++;
@@ -234,10 +234,10 @@ static void test_cfl_stop(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 400;
-    s.mass = 1.0 / 400;
-    s.sensitivity = 50.0;
-    s.dt = 0.05;
+    s.model.count = 400;
+    s.model.mass = 1.0 / 400;
+    s.model.sensitivity = 50.0;
+    s.model.dt = 0.05;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     int rc = 0;
     for (int k = 0; k < 50 && rc == 0; k++) rc = taxis_sim_step(sim, err, sizeof err);
@@ -253,11 +253,11 @@ static void test_threads_identical(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 2000;
-    s.mass = 1.0 / 2000;
-    s.detection = 1;
-    s.learn_after = 5;
-    s.cfl_action = TAXIS_CFL_CLAMP;
+    s.model.count = 2000;
+    s.model.mass = 1.0 / 2000;
+    s.model.detection = 1;
+    s.model.learn_after = 5;
+    s.model.cfl_action = TAXIS_CFL_CLAMP;
     /* 1, 2 and 3 threads (3: stretches of the shared loops, share.h, that
      * do not split the work in halves; on 2 cores, oversubscribed) */
     enum { RUNS = 3 };
@@ -275,7 +275,7 @@ static void test_threads_identical(void)
         CHECKF(memcmp(sims[0]->y, sims[t]->y, n * sizeof(double)) == 0, "%d threads", t + 1);
         CHECKF(memcmp(sims[0]->u, sims[t]->u, n * sizeof(double)) == 0, "%d threads", t + 1);
         CHECKF(memcmp(sims[0]->signal->s, sims[t]->signal->s,
-                      (size_t)s.patches * s.patches * sizeof(double)) == 0,
+                      (size_t)s.model.patches * s.model.patches * sizeof(double)) == 0,
                "%d threads", t + 1);
         CHECK(taxis_detect_link_count(sims[0]->detect) == taxis_detect_link_count(sims[t]->detect));
         CHECK(memcmp(taxis_detect_states(sims[0]->detect), taxis_detect_states(sims[t]->detect),
@@ -300,11 +300,11 @@ static void test_zone_lists(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 3000;
-    s.mass = 1.0 / 3000;
-    s.detection = 1;
-    s.learn_after = 1;
-    s.cfl_action = TAXIS_CFL_CLAMP;
+    s.model.count = 3000;
+    s.model.mass = 1.0 / 3000;
+    s.model.detection = 1;
+    s.model.learn_after = 1;
+    s.model.cfl_action = TAXIS_CFL_CLAMP;
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECK(sim != NULL);
     if (!sim) return;
@@ -313,10 +313,10 @@ static void test_zone_lists(void)
      * do): each time rebuild at the current positions and compare */
     double hmins[2] = { 0.055, 0.08 };
     for (int c = 0; c < 2; c++) {
-        sim->scene.h_min = hmins[c];
+        sim->model.h_min = hmins[c];
         CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);
         int bad = 0;
-        double a = s.half_width;
+        double a = s.model.half_width;
         for (size_t i = 0; i < sim->n && bad < 5; i++) {
             /* the list in the search's order: sorted here, then it must
              * hold exactly the agents with r <= h_i (r the minimum image
@@ -462,9 +462,9 @@ static void test_nonfinite_stop(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 5000;
-    s.mass = 1.0 / 5000;
-    s.patches = 200;
+    s.model.count = 5000;
+    s.model.mass = 1.0 / 5000;
+    s.model.patches = 200;
     for (int t = 1; t <= 2; t++) {
         omp_set_num_threads(t);
         struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
@@ -473,7 +473,7 @@ static void test_nonfinite_stop(void)
         /* the netlogo diffusion spreads each to its eight neighbours, the
          * first of which is one row and one column before it: patch 3050
          * (column 50 of row 15) makes 3050 - P - 1 the first bad one */
-        const int P = s.patches;
+        const int P = s.model.patches;
         sim->signal->s[30050] = INFINITY;
         sim->signal->s[3050] = NAN;
         CHECK(taxis_sim_step(sim, err, sizeof err) == -1);
@@ -506,13 +506,13 @@ static void test_interrupt(void)
 {
     struct taxis_scene s;
     scene_base(&s);
-    s.count = 2000;
-    s.mass = 1.0 / 2000;
-    s.detection = 1;
-    s.learn_after = 2;
-    s.scheme = TAXIS_SCHEME_PDE;
-    s.signal_diffusivity = 0.5; /* several sub-steps a step */
-    s.cfl_action = TAXIS_CFL_CLAMP;
+    s.model.count = 2000;
+    s.model.mass = 1.0 / 2000;
+    s.model.detection = 1;
+    s.model.learn_after = 2;
+    s.model.scheme = TAXIS_SCHEME_PDE;
+    s.model.signal_diffusivity = 0.5; /* several sub-steps a step */
+    s.model.cfl_action = TAXIS_CFL_CLAMP;
     struct taxis_sim *a = taxis_sim_create(&s, err, sizeof err), *b = taxis_sim_create(&s, err, sizeof err);
     CHECK(a && b);
     if (!a || !b) return;
@@ -525,7 +525,8 @@ static void test_interrupt(void)
     }
     const size_t n = a->n;
     CHECK(memcmp(a->x, b->x, n * sizeof(double)) == 0 && memcmp(a->y, b->y, n * sizeof(double)) == 0);
-    CHECK(memcmp(a->signal->s, b->signal->s, (size_t)s.patches * s.patches * sizeof(double)) == 0);
+    CHECK(memcmp(a->signal->s, b->signal->s, (size_t)s.model.patches * s.model.patches * sizeof(double)) ==
+          0);
     CHECK(taxis_detect_link_count(a->detect) == taxis_detect_link_count(b->detect));
     CHECK(memcmp(taxis_detect_states(a->detect), taxis_detect_states(b->detect), n * sizeof(int)) == 0);
     taxis_sim_free(a);
@@ -534,15 +535,15 @@ static void test_interrupt(void)
     /* long steps: every zone holds about a fifth of the agents, and there
      * are agents enough (doubled until it is so on this machine) that a
      * prepare and a step take a good part of a second */
-    s.detection = 0;
-    s.scheme = TAXIS_SCHEME_NETLOGO;
-    s.signal_diffusivity = 0.5;
-    s.h_min = 0.5;
+    s.model.detection = 0;
+    s.model.scheme = TAXIS_SCHEME_NETLOGO;
+    s.model.signal_diffusivity = 0.5;
+    s.model.h_min = 0.5;
     struct taxis_sim *sim = NULL;
     double whole = 0.0, t0; /* a prepare and a step */
     for (long count = 6000; count <= 96000; count *= 2) {
-        s.count = count;
-        s.mass = 1.0 / (double)count;
+        s.model.count = count;
+        s.model.mass = 1.0 / (double)count;
         sim = taxis_sim_create(&s, err, sizeof err);
         CHECK(sim != NULL);
         if (!sim) return;

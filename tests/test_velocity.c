@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "check.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/scene.h"
 #include "taxis/sim.h"
 
@@ -20,10 +20,10 @@ static void scene_small(struct taxis_scene *s)
     taxis_scene_defaults(s);
     s->render = 0;
     s->video = 0;
-    s->detection = 1;
-    s->count = 400;
-    s->mass = 1.0 / 400;
-    s->boundary = TAXIS_PERIODIC;
+    s->model.detection = 1;
+    s->model.count = 400;
+    s->model.mass = 1.0 / 400;
+    s->model.boundary = TAXIS_PERIODIC;
 }
 
 struct drift {
@@ -74,7 +74,7 @@ static void test_drift(void)
     CHECK(taxis_sim_add_velocity(with, add_drift, &d) == 0);
     const size_t n = taxis_sim_agent_count(with);
     double *x0 = malloc(n * sizeof *x0), *y0 = malloc(n * sizeof *y0);
-    const double a = s.half_width, dt = s.dt;
+    const double a = s.model.half_width, dt = s.model.dt;
     for (int k = 0; k < 5; k++) {
         const double *x, *y, *vx, *vy, *ax, *ay;
         taxis_sim_positions(with, &x, &y);
@@ -208,8 +208,8 @@ static void test_failure(void)
     taxis_sim_diffusion_velocity(sim, &ax, &ay);
     size_t bad = 0;
     for (size_t i = 0; i < n; i++)
-        bad += x[i] != wrap(x0[i] + s.dt * (vx[i] + ax[i]), s.half_width) ||
-               y[i] != wrap(y0[i] + s.dt * (vy[i] + ay[i]), s.half_width);
+        bad += x[i] != wrap(x0[i] + s.model.dt * (vx[i] + ax[i]), s.model.half_width) ||
+               y[i] != wrap(y0[i] + s.model.dt * (vy[i] + ay[i]), s.model.half_width);
     CHECKF(bad == 0, "%zu agents moved by more than dt (V + A) in the failed step", bad);
     CHECK(taxis_sim_step(sim, err, sizeof err) == 0);
     CHECK(d.calls == 4);
@@ -259,9 +259,9 @@ static void test_threads(void)
 {
     struct taxis_scene s;
     scene_small(&s);
-    s.count = 5000;
-    s.mass = 1.0 / 5000;
-    s.cfl_action = TAXIS_CFL_CLAMP;
+    s.model.count = 5000;
+    s.model.mass = 1.0 / 5000;
+    s.model.cfl_action = TAXIS_CFL_CLAMP;
     const int keep = omp_get_max_threads();
     struct taxis_sim *sims[2];
     for (int t = 0; t < 2; t++) {
@@ -275,7 +275,7 @@ static void test_threads(void)
     const double *x1, *y1, *x2, *y2;
     taxis_sim_positions(sims[0], &x1, &y1);
     taxis_sim_positions(sims[1], &x2, &y2);
-    CHECK(memcmp(x1, x2, s.count * sizeof *x1) == 0 && memcmp(y1, y2, s.count * sizeof *y1) == 0);
+    CHECK(memcmp(x1, x2, s.model.count * sizeof *x1) == 0 && memcmp(y1, y2, s.model.count * sizeof *y1) == 0);
     taxis_sim_free(sims[0]);
     taxis_sim_free(sims[1]);
 }

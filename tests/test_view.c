@@ -7,14 +7,15 @@
 #include <string.h>
 
 #include "check.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "model/snapshot.h"
+#include "render/renderer.h"
 
 int main(void)
 {
     struct taxis_scene sc;
     taxis_scene_defaults(&sc);
-    sc.patches = 10; /* delta = 0.1 */
+    sc.model.patches = 10; /* delta = 0.1 */
     sc.view_all = 0;
     sc.view_x = -0.5; /* on the left edge: patches 9 and 0 */
     sc.view_y = 0.0;

@@ -18,7 +18,7 @@
 #include "run/run.h"
 #include "sweep/sweep.h"
 #include "media/image.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "run/version.h"
 
 /* a bad argument: the message, the pointer to the help, status 2 */

@@ -15,7 +15,7 @@
 #include "media/image.h"
 #include "io/output.h"
 #include "render/renderer.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "model/snapshot.h"
 #include "model/safefile.h"
 #include "taxis/scene.h"
@@ -498,14 +498,14 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
     snprintf(buf, len,
              "N = %ld, Da = %g, χ = %g, h_min = %g, scheme %s, P = %d, dt = %g, "
              "detection %s",
-             s->count, s->diffusivity, s->sensitivity, s->h_min,
-             s->scheme == TAXIS_SCHEME_PDE       ? "pde"
-             : s->deposit == TAXIS_DEPOSIT_PATCH ? "netlogo (patch deposit)"
-                                                 : "netlogo",
-             s->patches, s->dt,
-             !s->detection ? "off"
-             : s->learning ? "on, learning on"
-                           : "on, learning off");
+             s->model.count, s->model.diffusivity, s->model.sensitivity, s->model.h_min,
+             s->model.scheme == TAXIS_SCHEME_PDE       ? "pde"
+             : s->model.deposit == TAXIS_DEPOSIT_PATCH ? "netlogo (patch deposit)"
+                                                       : "netlogo",
+             s->model.patches, s->model.dt,
+             !s->model.detection ? "off"
+             : s->model.learning ? "on, learning on"
+                                 : "on, learning off");
 }
 
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
@@ -815,7 +815,7 @@ static long resolved_count(const char *dir, char *name, size_t namelen)
     long n = -1;
     if (taxis_scene_load(s, path, NULL, 0, err, sizeof err) == 0) {
         snprintf(name, namelen, "%s", s->name);
-        n = s->count;
+        n = s->model.count;
     }
     free(s);
     return n;

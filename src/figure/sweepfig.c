@@ -12,7 +12,7 @@
 #include "render/ticks.h"
 #include "media/image.h"
 #include "render/renderer.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 
 enum { MAX_PANELS = 24, MAX_TILES = 64 };
 

@@ -12,13 +12,14 @@
 #include <zlib.h>
 
 #include "model/detect_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/snapshot.h"
 #include "model/safefile.h"
 #include "model/behaviour.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
+#include "sim_create.h"
 #include "taxis_build_id.h"
 #include "model/util.h"
 
@@ -133,7 +134,7 @@ uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
      * the init file's path is in (absolute once resolved), its contents
      * are the marks' init_hash */
     struct taxis_scene s = *scene;
-    s.steps = 0;
+    s.model.steps = 0;
     char *text = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&text, &len);
@@ -338,10 +339,10 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     h.header_bytes = HEADER_BYTES;
     h.payload_bytes = c->len - HEADER_BYTES;
     h.payload_crc = crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES);
-    h.scene_hash = taxis_checkpoint_scene_hash(&sim->scene);
+    h.scene_hash = taxis_checkpoint_scene_hash(sim->scene);
     h.step = sim->step;
     h.agents = (int64_t)sim->n;
-    h.patches = sim->scene.patches;
+    h.patches = sim->model.patches;
     h.detection = sim->detect != NULL;
     snprintf(h.build_id, sizeof h.build_id, "%s", TAXIS_BUILD_ID);
     _Static_assert(sizeof MAGIC + sizeof h <= H_CRC, "header too large");
@@ -635,7 +636,7 @@ static int within(const double *v, size_t n, double lo, double hi)
 static const char *sim_misfit(const struct taxis_sim *sim, long step)
 {
     const size_t n = sim->n;
-    const double a = sim->scene.half_width, far = 8.0 * a; /* past the domain's diagonal */
+    const double a = sim->model.half_width, far = 8.0 * a; /* past the domain's diagonal */
     const struct taxis_step_stats *st = &sim->stats;
     if (sim->step != step) return "its step differs from its header's";
     if (sim->cfl_warned != 0 && sim->cfl_warned != 1) return "the CFL warning flag is neither 0 nor 1";
@@ -740,7 +741,7 @@ static int read_behaviour(struct in *all, struct taxis_sim *sim)
         b->member_steps[i] = steps < 0 ? 0 : (long)steps;
     }
     for (size_t i = 0; i < b->n; i++) b->type[i] = get_i64(&r) != 0;
-    sim->stats.differentiated = sim->scene.differentiation ? taxis_behaviour_differentiated(b) : 0;
+    sim->stats.differentiated = sim->model.differentiation ? taxis_behaviour_differentiated(b) : 0;
     return r.short_read || r.p != r.end ? -1 : 0;
 }
 
@@ -759,8 +760,8 @@ static struct taxis_snapshot *get_snapshot(struct in *r, const struct taxis_scen
         h.structures < 0 || (size_t)h.structures > n)
         return NULL;
     /* a panel of this run: its agents, its grid, its domain, a step before */
-    if (n != agents || h.patches != scene->patches || h.half_width != scene->half_width || h.step < 0 ||
-        h.step > step || !isfinite(h.time) || !isfinite(h.mean_density))
+    if (n != agents || h.patches != scene->model.patches || h.half_width != scene->model.half_width ||
+        h.step < 0 || h.step > step || !isfinite(h.time) || !isfinite(h.mean_density))
         return NULL;
     struct taxis_snapshot *s = taxis_snapshot_create(n, h.patches, nl);
     if (!s) return NULL;
@@ -860,35 +861,35 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
                  path, scene->path[0] ? scene->path : "this one");
         goto fail;
     }
-    if (h.agents != scene->count || h.patches != scene->patches || h.detection != (scene->detection != 0) ||
-        h.step < 0) {
+    if (h.agents != scene->model.count || h.patches != scene->model.patches ||
+        h.detection != (scene->model.detection != 0) || h.step < 0) {
         snprintf(err, errlen,
                  "%s: its agents (%lld), patches or detection do not match the scene's (%ld agents)", path,
-                 (long long)h.agents, scene->count);
+                 (long long)h.agents, scene->model.count);
         goto fail;
     }
     /* the agents' arrays and the signal's grid fit in the payload: checked
      * before anything of their size is allocated */
     const uint64_t least = (uint64_t)h.agents * 9u * sizeof(double) +
-                           (uint64_t)scene->patches * (uint64_t)scene->patches * sizeof(double);
+                           (uint64_t)scene->model.patches * (uint64_t)scene->model.patches * sizeof(double);
     if (h.payload_bytes < least) {
         snprintf(err, errlen, "%s: bad checkpoint: %llu bytes cannot hold %lld agents", path,
                  (unsigned long long)h.payload_bytes, (long long)h.agents);
         goto fail;
     }
-    if (h.step > scene->steps) {
+    if (h.step > scene->model.steps) {
         snprintf(err, errlen, "%s: at step %lld, past time.steps = %ld", path, (long long)h.step,
-                 scene->steps);
+                 scene->model.steps);
         goto fail;
     }
-    sim = taxis_sim_create_blank(scene, (size_t)h.agents, err, errlen);
-    if (!sim) goto fail;
+    sim = taxis_sim_create_blank(&scene->model, (size_t)h.agents, err, errlen);
+    if (!sim || taxis_sim_attach_scene(sim, scene, err, errlen) != 0) goto fail;
     struct in all = { buf + HEADER_BYTES, buf + len, 0 };
     char why[256] = "malformed section";
     const char *bad = NULL;
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
-        (sim->detect &&
-         read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0) ||
+        (sim->detect && read_detect(&all, sim->detect, sim->n, (long)h.step, scene->model.neighbours, why,
+                                    sizeof why) != 0) ||
         (sim->behaviour && read_behaviour(&all, sim) != 0)) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);

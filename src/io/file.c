@@ -81,14 +81,6 @@ int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen)
     return 0;
 }
 
-void taxis_path_dir(const char *path, char *dir, size_t len)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(dir, len, ".");
-    else if (slash == path) snprintf(dir, len, "/");
-    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
-}
-
 int taxis_mkdirs(const char *dir, char *err, size_t errlen)
 {
     char buf[1024];

@@ -30,8 +30,5 @@ int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen);
 
 /* mkdir -p. Returns 0 or -1 with err. */
 int taxis_mkdirs(const char *dir, char *err, size_t errlen);
-/* The directory part of path: "." when it has no '/', "/" for a file at
- * the root. */
-void taxis_path_dir(const char *path, char *dir, size_t len);
 
 #endif

@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "model/detect_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "vtk.h"
 #include "model/safefile.h"
@@ -209,7 +209,7 @@ static double signal_mass(const struct taxis_sim *sim)
 {
     int P;
     const double *s = taxis_sim_signal(sim, &P);
-    const double d = taxis_scene_patch_size(taxis_sim_scene(sim));
+    const double d = taxis_model_patch_size(&taxis_sim_scene(sim)->model);
     double t = 0.0;
     for (size_t p = 0; p < (size_t)P * (size_t)P; p++) t += s[p];
     return t * (d * d);
@@ -227,11 +227,12 @@ static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err
             "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
             "\"mass\": %.17g, \"links\": %zu, \"structures\": %zu, \"signal_total\": %.17g, "
             "\"half_width\": %.17g, \"boundary\": \"%s\"}\n",
-            taxis_sim_steps_done(sim), taxis_sim_steps_done(sim) * s->dt, taxis_sim_agent_count(sim), s->mass,
-            (double)taxis_sim_agent_count(sim) * s->mass,
+            taxis_sim_steps_done(sim), taxis_sim_steps_done(sim) * s->model.dt, taxis_sim_agent_count(sim),
+            s->model.mass, (double)taxis_sim_agent_count(sim) * s->model.mass,
             taxis_sim_detect(sim) ? taxis_detect_link_count(taxis_sim_detect(sim)) : (size_t)0,
             taxis_sim_detect(sim) ? taxis_detect_structure_count(taxis_sim_detect(sim)) : (size_t)0,
-            signal_mass(sim), s->half_width, s->boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
+            signal_mass(sim), s->model.half_width,
+            s->model.boundary == TAXIS_PERIODIC ? "periodic" : "reflect");
     return taxis_file_commit(&tf, err, errlen);
 }
 
@@ -251,7 +252,7 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     const int *state = sim->detect ? taxis_detect_states(sim->detect) : NULL;
     const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
     /* the type column with differentiation only: dumps without it stay as they were */
-    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
+    const int *type = taxis_sim_types(sim);
     fprintf(tf.f, "id,x,y,u,h,vx,vy,ax,ay,state,structure%s\n", type ? ",type" : "");
     for (size_t i = 0; i < sim->n; i++) {
         fprintf(tf.f, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d", i, sim->x[i], sim->y[i],

@@ -12,7 +12,7 @@
 
 #include "model/detect_internal.h"
 #include "file.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 
 /* One DataArray: its values, appended raw. */
@@ -196,8 +196,8 @@ static int write_signal(const char *path, const struct taxis_sim *sim, char *err
 {
     int P;
     const double *sig = taxis_sim_signal(sim, &P);
-    const double half = taxis_sim_scene(sim)->half_width,
-                 delta = taxis_scene_patch_size(taxis_sim_scene(sim));
+    const double half = taxis_sim_scene(sim)->model.half_width,
+                 delta = taxis_model_patch_size(&taxis_sim_scene(sim)->model);
     const size_t np = (size_t)P * (size_t)P;
     const struct array a[] = { { "signal", "Float64", 1, sig, np * sizeof *sig } };
     struct taxis_file tf;
@@ -299,7 +299,7 @@ static int write_collection(const char *dir, const char *name, const char *ext, 
     fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n", tf.f);
     for (long s = 0; s <= taxis_sim_steps_done(sim); s += every)
         fprintf(tf.f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s/%06ld.%s\"/>\n",
-                s * taxis_sim_scene(sim)->dt, name, s, ext);
+                s * taxis_sim_scene(sim)->model.dt, name, s, ext);
     fputs("  </Collection>\n</VTKFile>\n", tf.f);
     return taxis_file_commit(&tf, err, errlen);
 }

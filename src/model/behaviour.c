@@ -97,7 +97,7 @@ static int ranks_before(enum taxis_prefer kind, const struct candidate *p, const
  * or (0) its zone radius h_i. */
 static double perception_of(const struct taxis_sim *sim, size_t i)
 {
-    return sim->scene.perception > 0.0 ? sim->scene.perception : sim->h[i];
+    return sim->model.perception > 0.0 ? sim->model.perception : sim->h[i];
 }
 
 /* Structure k seen from (px, py): its offset, distance and density. */
@@ -105,8 +105,8 @@ static struct candidate seen_from(const struct taxis_sim *sim, const struct taxi
                                   const struct taxis_structure *st, size_t k, double px, double py,
                                   double *dx, double *dy)
 {
-    const double a = sim->scene.half_width;
-    const int periodic = sim->scene.boundary == TAXIS_PERIODIC;
+    const double a = sim->model.half_width;
+    const int periodic = sim->model.boundary == TAXIS_PERIODIC;
     *dx = toward(px, st[k].cx, a, periodic);
     *dy = toward(py, st[k].cy, a, periodic);
     return (struct candidate){ &st[k], sqrt(*dx * *dx + *dy * *dy), b->density[k] };
@@ -127,8 +127,8 @@ static int centroid_grid(struct taxis_behaviour *b, const struct taxis_sim *sim)
 {
     const size_t ns = taxis_detect_structure_count(sim->detect);
     const struct taxis_structure *st = taxis_detect_structures(sim->detect);
-    const double a = sim->scene.half_width;
-    double rmax = sim->scene.perception;
+    const double a = sim->model.half_width;
+    double rmax = sim->model.perception;
     if (rmax <= 0.0)
         for (size_t i = 0; i < b->n; i++) rmax = fmax(rmax, sim->h[i]);
     int G = rmax > 0.0 ? (int)fmin(GRID_MAX, floor(2.0 * a / rmax)) : GRID_MAX;
@@ -158,8 +158,8 @@ static int centroid_grid(struct taxis_behaviour *b, const struct taxis_sim *sim)
 static void near_structures(const struct taxis_behaviour *b, const struct taxis_sim *sim, double px,
                             double py, double r, void (*visit)(size_t k, void *ctx), void *ctx)
 {
-    const double a = sim->scene.half_width;
-    const int periodic = sim->scene.boundary == TAXIS_PERIODIC, G = b->G;
+    const double a = sim->model.half_width;
+    const int periodic = sim->model.boundary == TAXIS_PERIODIC, G = b->G;
     const int reach = (int)fmin(G, ceil(r / b->cell)), cx = cell_of(b, px, a), cy = cell_of(b, py, a);
     const int all = 2 * reach + 1 >= G; /* the disc spans the grid: every cell once */
     const int x0 = all ? 0 : cx - reach, x1 = all ? G - 1 : cx + reach;
@@ -319,7 +319,7 @@ int taxis_behaviour_after_detect(struct taxis_behaviour *b, const struct taxis_s
  * production rate of each agent. */
 static void differentiate(struct taxis_behaviour *b, const struct taxis_sim *sim)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     const int *of = taxis_detect_structure_of(sim->detect);
     for (size_t i = 0; i < b->n; i++) {
         if (of[i] < 0) b->member_steps[i] = 0;
@@ -354,7 +354,7 @@ static void consider(size_t k, void *vctx)
     struct prefer_ctx *c = vctx;
     double dx, dy;
     const struct candidate o = seen_from(c->sim, c->b, c->st, k, c->px, c->py, &dx, &dy);
-    if (!(o.distance <= c->r) || (c->best.s && !ranks_before(c->sim->scene.prefer, &o, &c->best))) return;
+    if (!(o.distance <= c->r) || (c->best.s && !ranks_before(c->sim->model.prefer, &o, &c->best))) return;
     c->best = o;
     c->dx = dx;
     c->dy = dy;
@@ -366,7 +366,7 @@ int taxis_behaviour_prefer(const struct taxis_sim *sim, double *bx, double *by, 
     const size_t n = sim->n;
     const struct taxis_structure *st = taxis_detect_structures(sim->detect);
     const int *of = taxis_detect_structure_of(sim->detect);
-    const double speed = sim->scene.prefer_speed;
+    const double speed = sim->model.prefer_speed;
     if (taxis_detect_structure_count(sim->detect) == 0) return 0;
 #pragma omp parallel for schedule(static) if (n >= BEHAVIOUR_PAR_MIN)
     for (size_t i = 0; i < n; i++) {

@@ -11,7 +11,7 @@
 #include "taxis/sim.h"
 
 struct taxis_structure;
-struct taxis_scene;
+struct taxis_model;
 
 struct taxis_behaviour {
     size_t n;
@@ -20,7 +20,7 @@ struct taxis_behaviour {
     long *member_steps;          /* steps each agent has stayed in its structure, 0: free (kept) */
     int *type;                   /* 1: differentiated (differentiation.enabled; kept) */
     double *production;          /* each agent's alpha this step (differentiation only) */
-    struct taxis_scene *as_differentiated; /* the scene with the differentiated rates (owned) */
+    struct taxis_model *as_differentiated; /* the scene with the differentiated rates (owned) */
     double *density;                       /* mean member density u of structure k (by index), this step */
     size_t density_cap;
     struct taxis_join *joins; /* this step's */

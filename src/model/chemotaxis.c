@@ -14,7 +14,7 @@
 #include "lanes.h"
 #include "kernel.h"
 #include "cubic.h"
-#include "scene_internal.h"
+#include "params.h"
 #include "signal.h"
 #include "util.h"
 
@@ -100,7 +100,7 @@ __attribute__((always_inline)) static inline struct patch_box zone_box(const str
 
 /* V_i / chi for any kernel, one patch at a time: the reference. */
 __attribute__((always_inline)) static inline void
-chemotactic_velocity_any(const struct taxis_scene *s, const struct taxis_signal *g, double xi, double yi,
+chemotactic_velocity_any(const struct taxis_model *s, const struct taxis_signal *g, double xi, double yi,
                          const struct grad_zone *z, struct patch_box b, double *vx, double *vy)
 {
     const double a = g->a, d = g->delta, hi = z->hi, h2 = z->h2, ih = z->ih, sigma_ih = z->sigma_ih;
@@ -210,7 +210,7 @@ chemotactic_velocity_cubic(const struct taxis_signal *g, double xi, double yi, c
 }
 
 /* V_i for the agent at (xi, yi) with zone radius hi. */
-__attribute__((always_inline)) static inline void chemotactic_velocity(const struct taxis_scene *s,
+__attribute__((always_inline)) static inline void chemotactic_velocity(const struct taxis_model *s,
                                                                        const struct taxis_signal *g,
                                                                        double xi, double yi, double hi,
                                                                        double *vx, double *vy)
@@ -247,20 +247,20 @@ __attribute__((always_inline)) static inline void chemotactic_velocity(const str
 
 /* The agents [i0, i1), built once per instruction set below. */
 __attribute__((always_inline)) static inline void
-chemotaxis_range(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1,
+chemotaxis_range(const struct taxis_model *s, const struct taxis_signal *g, size_t i0, size_t i1,
                  const double *x, const double *y, const double *h, double *vx, double *vy)
 {
     for (size_t i = i0; i < i1; i++) chemotactic_velocity(s, g, x[i], y[i], h[i], &vx[i], &vy[i]);
 }
 
-static void chemotaxis_plain(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1,
+static void chemotaxis_plain(const struct taxis_model *s, const struct taxis_signal *g, size_t i0, size_t i1,
                              const double *x, const double *y, const double *h, double *vx, double *vy)
 {
     chemotaxis_range(s, g, i0, i1, x, y, h, vx, vy);
 }
 
 #if TAXIS_X86
-__attribute__((target("avx2"))) static void chemotaxis_avx2(const struct taxis_scene *s,
+__attribute__((target("avx2"))) static void chemotaxis_avx2(const struct taxis_model *s,
                                                             const struct taxis_signal *g, size_t i0,
                                                             size_t i1, const double *x, const double *y,
                                                             const double *h, double *vx, double *vy)
@@ -269,7 +269,7 @@ __attribute__((target("avx2"))) static void chemotaxis_avx2(const struct taxis_s
 }
 
 __attribute__((target("arch=x86-64-v4"))) static void
-chemotaxis_avx512(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0, size_t i1,
+chemotaxis_avx512(const struct taxis_model *s, const struct taxis_signal *g, size_t i0, size_t i1,
                   const double *x, const double *y, const double *h, double *vx, double *vy)
 {
     chemotaxis_range(s, g, i0, i1, x, y, h, vx, vy);

@@ -7,11 +7,11 @@
 
 #include "isa.h"
 
-struct taxis_scene;
+struct taxis_model;
 struct taxis_signal;
 
 /* V_i for the agents [i0, i1): positions x, y, zone radii h; into vx, vy. */
-typedef void (*taxis_chemotaxis_fn)(const struct taxis_scene *s, const struct taxis_signal *g, size_t i0,
+typedef void (*taxis_chemotaxis_fn)(const struct taxis_model *s, const struct taxis_signal *g, size_t i0,
                                     size_t i1, const double *x, const double *y, const double *h, double *vx,
                                     double *vy);
 

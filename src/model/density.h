@@ -5,7 +5,7 @@
 #define TAXIS_DENSITY_H
 
 #include "isa.h"
-#include "scene_internal.h"
+#include "params.h"
 
 struct taxis_zone_result;
 

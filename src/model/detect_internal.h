@@ -23,7 +23,7 @@ enum taxis_similarity { TAXIS_SIMILARITY_GLOBAL = 0, TAXIS_SIMILARITY_ZONE };
 enum taxis_pairs { TAXIS_PAIRS_ALL = 0, TAXIS_PAIRS_SIMILAR };
 
 /* What detection is told (docs/MODEL.md section 6): a scene's detection
- * keys and the two others it reads; taxis_scene_detect_params fills it
+ * keys and the two others it reads; taxis_model_detect_params fills it
  * from a scene. */
 struct taxis_detect_params {
     int learning;                               /* detection.learning: mu = 1/n, or 0 */

@@ -81,7 +81,7 @@ double taxis_rng_uniform(struct taxis_rng *r)
 
 static void init_uniform(struct taxis_sim *sim, struct taxis_rng *rng)
 {
-    double a = sim->scene.half_width;
+    double a = sim->model.half_width;
     for (size_t i = 0; i < sim->n; i++) {
         sim->x[i] = -a + 2.0 * a * taxis_rng_uniform(rng);
         sim->y[i] = -a + 2.0 * a * taxis_rng_uniform(rng);
@@ -92,7 +92,7 @@ static void init_uniform(struct taxis_sim *sim, struct taxis_rng *rng)
  * remainders get the leftover agents), uniform inside each disc. */
 static void init_disks(struct taxis_sim *sim, struct taxis_rng *rng)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     double total = 0.0, rmax = 0.0, w[TAXIS_MAX_DISKS];
     for (int k = 0; k < s->ndisks; k++) total += s->disks[k].r * s->disks[k].r;
     for (int k = 0; k < s->ndisks; k++) rmax = fmax(rmax, s->disks[k].r);
@@ -197,7 +197,7 @@ static struct taxis_sim *sim_alloc(void)
  * (every failure here is out of memory: the scene was valid). */
 static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     int periodic = s->boundary == TAXIS_PERIODIC;
     if (alloc_agents(sim) != 0) goto oom;
     sim->signal = taxis_signal_create(s->patches, s->half_width, periodic);
@@ -218,7 +218,7 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
         goto oom;
     if (s->detection) {
         struct taxis_detect_params dp;
-        taxis_scene_detect_params(&sim->scene, &dp);
+        taxis_model_detect_params(&sim->model, &dp);
         sim->detect = taxis_detect_create(&dp, sim->n, err, errlen);
         if (!sim->detect) return -1; /* a valid scene: only memory can fail it */
         sim->work->nbr_start = calloc(sim->n + 1, sizeof *sim->work->nbr_start);
@@ -232,7 +232,7 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
             goto oom;
         /* the scene a differentiated agent's V_i is computed with */
         if (s->differentiation) {
-            struct taxis_scene *d = malloc(sizeof *d);
+            struct taxis_model *d = malloc(sizeof *d);
             if (!d) goto oom;
             *d = *s;
             d->sensitivity = s->diff_sensitivity;
@@ -251,48 +251,42 @@ oom:
     return -1;
 }
 
-struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_t errlen)
+struct taxis_sim *taxis_sim_create_model(const struct taxis_model *s, const double *x0, const double *y0,
+                                         long n0, char *err, size_t errlen)
 {
     struct taxis_sim *sim = sim_alloc();
     if (!sim) {
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
-    sim->scene = *s;
-    double *fx = NULL, *fy = NULL;
+    sim->model = *s;
     int oom = 0;
     if (s->init == TAXIS_INIT_FILE) {
-        long cnt = taxis_read_positions(s->init_file, &fx, &fy, err, errlen);
-        if (cnt < 0) goto fail;
-        if (cnt < 1) {
+        if (n0 < 1) {
             snprintf(err, errlen, "%s: agents.init_file: no agents in the file", s->init_file);
             goto fail;
         }
-        for (long i = 0; i < cnt; i++) {
-            if (fabs(fx[i]) > s->half_width || fabs(fy[i]) > s->half_width) {
+        for (long i = 0; i < n0; i++) {
+            if (fabs(x0[i]) > s->half_width || fabs(y0[i]) > s->half_width) {
                 snprintf(err, errlen, "%s:%ld: agent %ld at (%g, %g) is outside the domain [-%g, %g]^2",
-                         s->init_file, i + 2, i, fx[i], fy[i], s->half_width, s->half_width);
+                         s->init_file, i + 2, i, x0[i], y0[i], s->half_width, s->half_width);
                 goto fail;
             }
         }
-        sim->scene.count = cnt;
+        sim->model.count = n0; /* the file fixes the count */
     }
-    sim->n = (size_t)sim->scene.count;
+    sim->n = (size_t)sim->model.count;
     if (sim_build(sim, err, errlen) != 0) goto fail_oom;
     struct taxis_rng rng;
     taxis_rng_seed(&rng, s->seed);
     switch (s->init) {
     case TAXIS_INIT_FILE:
-        memcpy(sim->x, fx, sim->n * sizeof *fx);
-        memcpy(sim->y, fy, sim->n * sizeof *fy);
+        memcpy(sim->x, x0, sim->n * sizeof *x0);
+        memcpy(sim->y, y0, sim->n * sizeof *y0);
         break;
     case TAXIS_INIT_DISKS: init_disks(sim, &rng); break;
     default: init_uniform(sim, &rng); break;
     }
-    free(fx);
-    fx = NULL;
-    free(fy);
-    fy = NULL;
     if (s->init != TAXIS_INIT_FILE && number_spatially(sim) != 0) {
         snprintf(err, errlen, "out of memory for %zu agents", sim->n);
         goto fail_oom;
@@ -305,23 +299,21 @@ struct taxis_sim *taxis_sim_create(const struct taxis_scene *s, char *err, size_
 fail_oom:
     oom = 1;
 fail:
-    free(fx);
-    free(fy);
     taxis_sim_free(sim);
     /* the caller tells a scene it cannot run (exit 1) from a bad one */
     errno = oom ? ENOMEM : EINVAL;
     return NULL;
 }
 
-struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err, size_t errlen)
+struct taxis_sim *taxis_sim_create_blank(const struct taxis_model *s, size_t n, char *err, size_t errlen)
 {
     struct taxis_sim *sim = sim_alloc();
     if (!sim) {
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
-    sim->scene = *s;
-    sim->scene.count = (long)n;
+    sim->model = *s;
+    sim->model.count = (long)n;
     sim->n = n;
     if (sim_build(sim, err, errlen) != 0) {
         taxis_sim_free(sim);
@@ -329,6 +321,13 @@ struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, 
         return NULL;
     }
     return sim;
+}
+
+void taxis_sim_keep_scene(struct taxis_sim *sim, struct taxis_scene *s, void (*free_fn)(struct taxis_scene *))
+{
+    if (sim->scene_free) sim->scene_free(sim->scene);
+    sim->scene = s;
+    sim->scene_free = free_fn;
 }
 
 void taxis_sim_set_interrupt(struct taxis_sim *sim, const atomic_int *flag)
@@ -351,6 +350,7 @@ static int left_off(const struct taxis_sim *sim, char *err, size_t errlen)
 void taxis_sim_free(struct taxis_sim *sim)
 {
     if (!sim) return;
+    if (sim->scene_free) sim->scene_free(sim->scene);
     free(sim->x);
     free(sim->y);
     free(sim->u);
@@ -437,7 +437,7 @@ static int visit_zone(void *vctx, int t, int i, const struct taxis_zone_result *
      * search is the work of a whole ordinary step */
     if (interrupted(sim)) return TAXIS_SIM_INTERRUPTED;
     sim->h[i] = z->h;
-    c->density(sim->scene.kernel, sim->scene.diffusion_kernel, sim->scene.mass, z, &sim->u[i], &sim->gx[i],
+    c->density(sim->model.kernel, sim->model.diffusion_kernel, sim->model.mass, z, &sim->u[i], &sim->gx[i],
                &sim->gy[i]);
     if (c->bufs) {
         /* straight into the agent's slot of the CSR when it fits, in the
@@ -469,7 +469,7 @@ static int csr_layout(struct taxis_sim *sim)
     int first = sim->step == 0 && sim->work->nbr_start[n] == 0;
     size_t total = 0;
     for (size_t i = 0; i < n; i++) {
-        size_t last = first ? 2 * (size_t)sim->scene.neighbours
+        size_t last = first ? 2 * (size_t)sim->model.neighbours
                             : sim->work->nbr_end[i] - sim->work->nbr_start[i];
         sim->work->nbr_start[i] = total;
         total += last + last / 4 + 4;
@@ -526,7 +526,7 @@ static int csr_place_overflow(struct taxis_sim *sim)
 
 static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     size_t n = sim->n;
     int want_lists = sim->detect != NULL;
     taxis_neighbours_build(sim->nb, sim->x, sim->y);
@@ -571,7 +571,7 @@ static int phase_zones(struct taxis_sim *sim, char *err, size_t errlen)
  * (differentiation.sensitivity): the same loop, agent by agent. */
 static void differentiated_chemotaxis(struct taxis_sim *sim, taxis_chemotaxis_fn chemotaxis)
 {
-    const struct taxis_scene *d = sim->behaviour->as_differentiated;
+    const struct taxis_model *d = sim->behaviour->as_differentiated;
     const int *type = sim->behaviour->type;
     for (size_t i = 0; i < sim->n; i++)
         if (type[i]) chemotaxis(d, sim->signal, i, i + 1, sim->x, sim->y, sim->h, sim->vx, sim->vy);
@@ -582,8 +582,8 @@ static void differentiated_chemotaxis(struct taxis_sim *sim, taxis_chemotaxis_fn
 /* A_i = -(Da / u_i) sum_j m grad_i W(x_i - x_j, h_i) (docs/MODEL.md 2). */
 static void diffusion_velocity(const struct taxis_sim *sim, size_t i, double *ax, double *ay)
 {
-    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
-    const double Da = type && type[i] ? sim->scene.diff_diffusivity : sim->scene.diffusivity;
+    const int *type = sim->model.differentiation ? sim->behaviour->type : NULL;
+    const double Da = type && type[i] ? sim->model.diff_diffusivity : sim->model.diffusivity;
     double f = -Da / sim->u[i];
     *ax = f * sim->gx[i];
     *ay = f * sim->gy[i];
@@ -675,7 +675,7 @@ static inline void agent_move(const struct taxis_sim *sim, size_t i, double dt, 
  * moves without any added velocity). */
 static int phase_move(struct taxis_sim *sim, int *hook_failed, char *err, size_t errlen)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     size_t n = sim->n;
     double dt = s->dt, a = s->half_width;
     int periodic = s->boundary == TAXIS_PERIODIC;
@@ -775,11 +775,17 @@ int taxis_sim_prepare(struct taxis_sim *sim, char *err, size_t errlen)
 /* ---- the step ------------------------------------------------------------ */
 
 /* Whether the step numbered `step` (1-based) counts the density groups:
- * every output.groups_every steps, and at every dump. */
-static int groups_step(const struct taxis_scene *s, long step)
+ * every output.groups_every steps, and at every dump (every
+ * sim->groups_dump_every steps: taxis_sim_count_groups_every). */
+static int groups_step(const struct taxis_sim *sim, long step)
 {
-    return (s->groups_every > 0 && step % s->groups_every == 0) ||
-           (s->dump_every > 0 && step % s->dump_every == 0);
+    const long every = sim->model.groups_every, dumps = sim->groups_dump_every;
+    return (every > 0 && step % every == 0) || (dumps > 0 && step % dumps == 0);
+}
+
+void taxis_sim_count_groups_every(struct taxis_sim *sim, long dump_every)
+{
+    sim->groups_dump_every = dump_every;
 }
 
 /* The structures of at least min members as a partition: agent i's
@@ -810,11 +816,11 @@ static int structure_partition(const struct taxis_detect *d, size_t n, int min, 
  * NAN on the steps that do not count them. */
 static void count_groups(struct taxis_sim *sim)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     struct taxis_sim_work *w = sim->work;
     sim->stats.groups = -1;
     sim->stats.ari = NAN;
-    if (!groups_step(s, sim->step + 1)) return;
+    if (!groups_step(sim, sim->step + 1)) return;
     const double b = s->groups_link * 2 * s->half_width;
     const long g = taxis_groups_fof(w->groups, sim->nb, b, s->groups_min, w->group_of);
     sim->stats.groups = g;
@@ -825,7 +831,7 @@ static void count_groups(struct taxis_sim *sim)
 
 static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
 {
-    const struct taxis_scene *s = &sim->scene;
+    const struct taxis_model *s = &sim->model;
     size_t n = sim->n;
     double t0 = omp_get_wtime(), t1;
 #define LAP(phase) (t1 = omp_get_wtime(), sim->phase_seconds[phase] += t1 - t0, t0 = t1)
@@ -959,7 +965,7 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
 
 struct taxis_snapshot *taxis_sim_snapshot_create(const struct taxis_sim *sim)
 {
-    return taxis_snapshot_create(sim->n, sim->scene.patches, 0);
+    return taxis_snapshot_create(sim->n, sim->model.patches, 0);
 }
 
 const atomic_int *taxis_sim_interrupt_flag(const struct taxis_sim *sim) { return sim->work->interrupt; }
@@ -968,23 +974,20 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
 {
     size_t n = sim->n;
     snap->step = sim->step;
-    snap->time = sim->step * sim->scene.dt;
-    snap->half_width = sim->scene.half_width;
-    snap->periodic = sim->scene.boundary == TAXIS_PERIODIC;
+    snap->time = sim->step * sim->model.dt;
+    snap->half_width = sim->model.half_width;
+    snap->periodic = sim->model.boundary == TAXIS_PERIODIC;
     snap->n = n;
     memcpy(snap->x, sim->x, n * sizeof *snap->x);
     memcpy(snap->y, sim->y, n * sizeof *snap->y);
     memcpy(snap->u, sim->u, n * sizeof *snap->u);
-    size_t np = (size_t)sim->scene.patches * sim->scene.patches;
+    size_t np = (size_t)sim->model.patches * sim->model.patches;
     memcpy(snap->signal, sim->signal->s, np * sizeof *snap->signal);
-    snap->mean_density = (double)n * sim->scene.mass / (4.0 * sim->scene.half_width * sim->scene.half_width);
+    snap->mean_density = (double)n * sim->model.mass / (4.0 * sim->model.half_width * sim->model.half_width);
     snap->nlinks = 0;
     snap->structures = 0;
     if (sim->detect) {
-        /* coloured by type, the state slot carries the type (render_options.h) */
-        const int by_type = sim->scene.color_by == TAXIS_COLOR_TYPE && sim->scene.differentiation;
-        memcpy(snap->state, by_type ? sim->behaviour->type : taxis_detect_states(sim->detect),
-               n * sizeof *snap->state);
+        memcpy(snap->state, taxis_detect_states(sim->detect), n * sizeof *snap->state);
         memcpy(snap->structure, taxis_detect_structure_of(sim->detect), n * sizeof *snap->structure);
         size_t nl = taxis_detect_link_count(sim->detect);
         if (taxis_snapshot_reserve_links(snap, nl) != 0) return -1;
@@ -995,6 +998,6 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
         memset(snap->state, 0, n * sizeof *snap->state);
         for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
     }
-    snap->patches = sim->scene.patches;
+    snap->patches = sim->model.patches;
     return 0;
 }

@@ -6,14 +6,21 @@
 #include "signal.h"
 #include "sim_internal.h"
 
-const struct taxis_scene *taxis_sim_scene(const struct taxis_sim *sim) { return &sim->scene; }
+const struct taxis_scene *taxis_sim_scene(const struct taxis_sim *sim) { return sim->scene; }
+
+const struct taxis_model *taxis_sim_model(const struct taxis_sim *sim) { return &sim->model; }
+
+const int *taxis_sim_types(const struct taxis_sim *sim)
+{
+    return sim->behaviour && sim->model.differentiation ? sim->behaviour->type : NULL;
+}
 
 size_t taxis_sim_agent_count(const struct taxis_sim *sim) { return sim->n; }
 
 long taxis_sim_steps_done(const struct taxis_sim *sim) { return sim->step; }
 
 /* (the product taxis_sim_step writes into the stats, so the two agree) */
-double taxis_sim_time(const struct taxis_sim *sim) { return sim->step * sim->scene.dt; }
+double taxis_sim_time(const struct taxis_sim *sim) { return sim->step * sim->model.dt; }
 
 void taxis_sim_positions(const struct taxis_sim *sim, const double **x, const double **y)
 {

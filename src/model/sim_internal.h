@@ -7,8 +7,7 @@
 
 #include <stddef.h>
 
-#include "scene_internal.h"
-#include "io/positions.h"
+#include "params.h"
 #include "snapshot.h"
 #include "taxis/sim.h"
 
@@ -25,15 +24,21 @@ struct taxis_velocity_hook {
 };
 
 struct taxis_sim {
-    struct taxis_scene scene; /* the scene as run */
-    size_t n;                 /* agents */
-    long step;                /* steps done */
-    double *x, *y;            /* positions */
-    double *u, *h;            /* density u_i and zone radius h_i (phase 1) */
-    double *gx, *gy;          /* sum_j m grad_i W(x_i - x_j, h_i) (phase 1) */
-    double *vx, *vy;          /* chemotactic velocity V_i (phase 6) */
-    double *ax, *ay;          /* diffusion velocity A_i (phase 8) */
-    double *rguess;           /* next step's first search radius: h_i plus the move */
+    struct taxis_model model; /* the parameters as run */
+    /* The scene the run was made from, for taxis_sim_scene: opaque here,
+     * owned, released by scene_free (the layer that made the simulation
+     * from a scene attaches it: taxis_sim_keep_scene). */
+    struct taxis_scene *scene;
+    void (*scene_free)(struct taxis_scene *);
+    long groups_dump_every; /* the dumps' period: groups are counted at each (0: none) */
+    size_t n;               /* agents */
+    long step;              /* steps done */
+    double *x, *y;          /* positions */
+    double *u, *h;          /* density u_i and zone radius h_i (phase 1) */
+    double *gx, *gy;        /* sum_j m grad_i W(x_i - x_j, h_i) (phase 1) */
+    double *vx, *vy;        /* chemotactic velocity V_i (phase 6) */
+    double *ax, *ay;        /* diffusion velocity A_i (phase 8) */
+    double *rguess;         /* next step's first search radius: h_i plus the move */
     struct taxis_signal *signal;
     struct taxis_neighbours *nb;
     struct taxis_detect *detect;       /* NULL unless detection.enabled */
@@ -48,10 +53,35 @@ struct taxis_sim {
     char warning[512]; /* set when a step emits a warning (cfl warn); caller clears */
 };
 
+/* A simulation of the parameters *m, its agents placed by agents.init:
+ * for agents.init = file, the n0 positions (x0, y0) read from the file
+ * (the caller reads it: the model reads no file), which must lie in the
+ * domain. The caller owns it (taxis_sim_free). NULL with err filled and
+ * errno ENOMEM (out of memory) or EINVAL (positions it cannot run). */
+struct taxis_sim *taxis_sim_create_model(const struct taxis_model *m, const double *x0, const double *y0,
+                                         long n0, char *err, size_t errlen);
+
 /* A state of n agents at the origin, agents.init not applied, for a
  * checkpoint to fill (checkpoint.c). The caller owns it (taxis_sim_free).
  * NULL with err filled and errno ENOMEM. */
-struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
+struct taxis_sim *taxis_sim_create_blank(const struct taxis_model *m, size_t n, char *err, size_t errlen);
+
+/* The parameters the simulation runs (agents.count as placed: an init
+ * file fixes it). */
+const struct taxis_model *taxis_sim_model(const struct taxis_sim *sim);
+
+/* The types of the agents (0, 1: differentiated), N of them; NULL
+ * without differentiation. */
+const int *taxis_sim_types(const struct taxis_sim *sim);
+
+/* Count the density groups at every dump too, every dump_every steps (the
+ * dumps are the run's, output.dump_every; 0: at groups_every only). */
+void taxis_sim_count_groups_every(struct taxis_sim *sim, long dump_every);
+
+/* Give the simulation the scene it was made from (owned from now on,
+ * released with free_fn by taxis_sim_free): what taxis_sim_scene returns. */
+void taxis_sim_keep_scene(struct taxis_sim *sim, struct taxis_scene *s,
+                          void (*free_fn)(struct taxis_scene *));
 
 /* Deterministic random numbers (splitmix64 seeding xoshiro256**): the
  * agents' initial places. */

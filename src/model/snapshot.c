@@ -1,12 +1,11 @@
-/* snapshot: allocation of the read-only frame copy handed to the renderer,
- * and its cut to a window of the domain (render.view). */
+/* snapshot: allocation of the read-only frame copy handed to the renderer
+ * (the renderer cuts it to render.view's window: render_snapshot.c). */
 #include "snapshot.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "scene_internal.h"
 #include "util.h"
 
 struct taxis_snapshot *taxis_snapshot_create(size_t n, int patches, size_t nlinks)
@@ -66,54 +65,4 @@ void taxis_snapshot_free(struct taxis_snapshot *s)
     free(s->link_j);
     free(s->link_w);
     free(s);
-}
-
-/* The window's nv x nv patches of a P x P grid, in place (through tmp). */
-static void cut_grid(double *g, double *tmp, int P, const struct taxis_view *v)
-{
-    for (int jy = 0; jy < v->nv; jy++) {
-        int iy = ((v->iy0 + jy) % P + P) % P;
-        for (int jx = 0; jx < v->nv; jx++) {
-            int ix = ((v->ix0 + jx) % P + P) % P;
-            tmp[(size_t)jy * v->nv + jx] = g[(size_t)iy * P + ix];
-        }
-    }
-    memcpy(g, tmp, (size_t)v->nv * v->nv * sizeof *g);
-}
-
-int taxis_snapshot_view(struct taxis_snapshot *s, const struct taxis_view *v)
-{
-    const double a = s->half_width, L = 2.0 * a;
-    const int P = s->patches;
-    double *tmp = malloc((size_t)v->nv * v->nv * sizeof *tmp);
-    if (!tmp) return -1;
-    cut_grid(s->signal, tmp, P, v);
-    cut_grid(s->density_field, tmp, P, v);
-    free(tmp);
-    s->patches = v->nv;
-    for (size_t i = 0; i < s->n; i++) {
-        double dx = s->x[i] - v->cx, dy = s->y[i] - v->cy;
-        if (s->periodic) {
-            dx -= L * round(dx / L);
-            dy -= L * round(dy / L);
-        }
-        s->x[i] = dx * v->zoom;
-        s->y[i] = dy * v->zoom;
-    }
-    /* A link is shorter than a zone: ends now more than a apart on an axis
-     * were parted by the seam opposite the window's centre, at least a - h
-     * from the window; drop those links. */
-    const double far = a * v->zoom;
-    size_t kept = 0;
-    for (size_t l = 0; l < s->nlinks; l++) {
-        int i = s->link_i[l], j = s->link_j[l];
-        if (s->periodic && (fabs(s->x[i] - s->x[j]) > far || fabs(s->y[i] - s->y[j]) > far)) continue;
-        s->link_i[kept] = i;
-        s->link_j[kept] = j;
-        s->link_w[kept] = s->link_w[l];
-        kept++;
-    }
-    s->nlinks = kept;
-    s->periodic = 0;
-    return 0;
 }

@@ -43,16 +43,6 @@ int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks);
 /* Free s and its arrays. NULL: nothing. */
 void taxis_snapshot_free(struct taxis_snapshot *s);
 
-/* Turn a snapshot of the whole domain (P x P patches) into one of the window
- * v (scene.h, render.view): positions relative to the window's centre
- * (minimum image on a torus) times v->zoom, the signal and density grids cut
- * to the window's nv x nv patches, links parted by the seam opposite the
- * window dropped;
- * the snapshot is then drawn as a domain of the same half width without
- * wrapping. Agents outside the window stay, drawn clipped. 0, -1 no memory. */
-struct taxis_view;
-int taxis_snapshot_view(struct taxis_snapshot *s, const struct taxis_view *v);
-
 /* A simulation's snapshots (made in sim.c). */
 struct taxis_sim;
 /* A snapshot sized for sim (model/snapshot.h), owned by the caller

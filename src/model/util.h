@@ -22,6 +22,16 @@ static inline int taxis_path_join(char *dst, size_t n, const char *dir, const ch
     return 0;
 }
 
+/* The directory part of path: "." when it has no '/', "/" for a file at
+ * the root. */
+static inline void taxis_path_dir(const char *path, char *dir, size_t len)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(dir, len, ".");
+    else if (slash == path) snprintf(dir, len, "/");
+    else snprintf(dir, len, "%.*s", (int)(slash - path), path);
+}
+
 /* *out = a * b; returns -1 (and *out = SIZE_MAX) when the product does not
  * fit a size_t. Every byte count made of a product goes through here or
  * taxis_mul3, so an overflow is an out-of-memory error, never a short

@@ -4,7 +4,7 @@
 #define TAXIS_COLORMAP_H
 
 #include <stdint.h>
-#include "render_options.h"
+#include "scene/render_options.h"
 
 /* 256 RGBA8 entries, entry k for t = k/255 (alpha 255). */
 void taxis_colormap_table(enum taxis_colormap map, uint8_t rgba[256 * 4]);

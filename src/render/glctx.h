@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
-#include "render_options.h"
+#include "scene/render_options.h"
 
 /* X(return type, name without the gl prefix, parameter list) */
 #define TAXIS_GL_FUNCS(X)                                                                                 \

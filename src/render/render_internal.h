@@ -20,7 +20,7 @@
 #include <stdint.h>
 
 #include "renderer.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "glctx.h"
 #include "linkraster.h"
 #include "text.h"

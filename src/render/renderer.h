@@ -8,7 +8,7 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
-#include "render_options.h"
+#include "scene/render_options.h"
 #include "model/snapshot.h"
 #include "taxis/render.h"
 
@@ -66,6 +66,16 @@ void taxis_render_domain_rect(const struct taxis_renderer *r, int *left, int *to
  * by structure. For tests and figure legends. */
 void taxis_render_colormap_rgb(enum taxis_colormap map, double t, uint8_t rgb[3]);
 void taxis_render_structure_rgb(int id, uint8_t rgb[3]);
+
+/* Turn a snapshot of the whole domain (P x P patches) into one of the window
+ * v (scene.h, render.view): positions relative to the window's centre
+ * (minimum image on a torus) times v->zoom, the signal and density grids cut
+ * to the window's nv x nv patches, links parted by the seam opposite the
+ * window dropped;
+ * the snapshot is then drawn as a domain of the same half width without
+ * wrapping. Agents outside the window stay, drawn clipped. 0, -1 no memory. */
+struct taxis_view;
+int taxis_snapshot_view(struct taxis_snapshot *s, const struct taxis_view *v);
 
 /* What a frame of sim shows, into snap (taxis_sim_snapshot_create): the
  * state, the density field when render.layers has density, cut to

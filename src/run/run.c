@@ -34,7 +34,7 @@
 #include "media/image.h"
 #include "io/output.h"
 #include "render/renderer.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "media/video.h"
 
@@ -146,8 +146,8 @@ static int open_data(struct run *r)
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
                                                m->joins_bytes };
-    const int columns = (r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0) |
-                        (r->scene.differentiation ? TAXIS_OUTPUT_DIFFERENTIATION : 0);
+    const int columns = (r->scene.model.detection ? TAXIS_OUTPUT_DETECTION : 0) |
+                        (r->scene.model.differentiation ? TAXIS_OUTPUT_DIFFERENTIATION : 0);
     if (r->resuming ? taxis_output_resume(&r->out, r->dir, columns, bytes, r->err, sizeof r->err)
                     : taxis_output_open(&r->out, r->dir, columns, r->err, sizeof r->err))
         return -1;
@@ -444,7 +444,8 @@ static int after_step(struct run *r, long step, long frames_before)
 {
     if (r->video && r->nframes > frames_before && resumable(r) && capture(r, &r->held) != 0) return -1;
     const long every = r->scene.checkpoint_every;
-    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.steps) return write_checkpoint(r, 0);
+    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.model.steps)
+        return write_checkpoint(r, 0);
     return 0;
 }
 
@@ -506,7 +507,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
         }
     }
     taxis_progress_end(prog, taxis_sim_steps_done(r->sim), r->nframes, status_name[r->status]);
-    if (s->detection && !a->quiet) report_joins(&r->shares);
+    if (s->model.detection && !a->quiet) report_joins(&r->shares);
     if (a->timing && r->nframes) {
         double png, video;
         taxis_framequeue_seconds(r->frames, &png, &video);
@@ -638,8 +639,8 @@ static int begin_new(struct run *r)
         fprintf(stderr, "taxis: %s\n", r->err);
         return oom ? 1 : 2;
     }
-    r->scene.count = taxis_sim_scene(r->sim)->count; /* an init file fixes the count */
-    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
+    r->scene.model.count = taxis_sim_scene(r->sim)->model.count; /* an init file fixes the count */
+    if (r->scene.model.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.model.init_file);
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
     /* one process owns the folder: the lock before anything in it is read,
@@ -720,7 +721,7 @@ static long series_last_step(const char *dir)
 static void say_resuming(const struct run *r, long last)
 {
     long from = taxis_sim_steps_done(r->sim);
-    fprintf(stderr, "taxis: resuming %s from step %ld of %ld", r->dir, from, r->scene.steps);
+    fprintf(stderr, "taxis: resuming %s from step %ld of %ld", r->dir, from, r->scene.model.steps);
     if (last > from)
         fprintf(stderr, "; steps %ld-%ld (%ld) are run again, from %s", from + 1, last, last - from,
                 r->scene.video ? "the movie's last whole second" : "the last checkpoint");
@@ -774,17 +775,17 @@ static int check_kept(struct run *r)
         if (kept_file(r, "particles", d, "json") || (csv && kept_file(r, "particles", d, "csv")) ||
             (csv && kept_file(r, "links", d, "csv")) || (vtk && kept_file(r, "particles", d, "vtu")) ||
             (vtk && kept_file(r, "signal", d, "vti")) ||
-            (vtk && s->detection && kept_file(r, "structures", d, "vtp")))
+            (vtk && s->model.detection && kept_file(r, "structures", d, "vtp")))
             return -1;
     }
     r->init_hash = m->init_hash;
-    if (s->init == TAXIS_INIT_FILE && access(s->init_file, F_OK) == 0 &&
-        taxis_file_hash(s->init_file) != m->init_hash) {
+    if (s->model.init == TAXIS_INIT_FILE && access(s->model.init_file, F_OK) == 0 &&
+        taxis_file_hash(s->model.init_file) != m->init_hash) {
         snprintf(
             r->err, sizeof r->err,
             "agents.init_file %s: not the file this run began with (its contents differ from the ones the "
             "checkpoint recorded)",
-            s->init_file);
+            s->model.init_file);
         return -1;
     }
     return 0;
@@ -821,8 +822,8 @@ static int restart(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return oom ? 1 : 2;
     }
-    r->scene.count = taxis_sim_scene(r->sim)->count;
-    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
+    r->scene.model.count = taxis_sim_scene(r->sim)->model.count;
+    if (r->scene.model.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.model.init_file);
     if (taxis_rundir_clear(r->dir, r->err, sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 1;
@@ -851,11 +852,12 @@ static int load_resumed_scene(struct run *r, const char *path, const char *const
     more[nsets] = "agents.init=uniform";
     int rc = taxis_scene_load(s, path, more, nsets + 1, err, sizeof err);
     free(more);
-    if (rc != 0 || !s->init_file[0] || access(s->init_file, F_OK) == 0) return -1; /* r->err says why */
-    s->init = TAXIS_INIT_FILE;
+    if (rc != 0 || !s->model.init_file[0] || access(s->model.init_file, F_OK) == 0)
+        return -1; /* r->err says why */
+    s->model.init = TAXIS_INIT_FILE;
     if (sets == NULL && !r->a->quiet)
         fprintf(stderr, "taxis: --resume: agents.init_file %s is gone: the agents are the checkpoint's\n",
-                s->init_file);
+                s->model.init_file);
     return 0;
 }
 
@@ -892,11 +894,11 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    if (r->scene.steps < before.steps) {
+    if (r->scene.model.steps < before.model.steps) {
         fprintf(stderr,
                 "taxis: --resume: time.steps = %ld is less than the run's %ld (it can "
                 "only be extended)\n",
-                r->scene.steps, before.steps);
+                r->scene.model.steps, before.model.steps);
         return 2;
     }
     snprintf(path, sizeof path, "%s/checkpoint", r->dir);
@@ -908,12 +910,12 @@ static int begin_resume(struct run *r)
         return 2;
     }
     r->resuming = 1;
-    r->scene.count = taxis_sim_scene(r->sim)->count;
+    r->scene.model.count = taxis_sim_scene(r->sim)->model.count;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
                                                m->joins_bytes };
-    if (taxis_output_resume_check(r->dir, r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0, bytes, r->err,
-                                  sizeof r->err) != 0) {
+    if (taxis_output_resume_check(r->dir, r->scene.model.detection ? TAXIS_OUTPUT_DETECTION : 0, bytes,
+                                  r->err, sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
@@ -921,7 +923,7 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    if (r->scene.detection) { /* the joins before the checkpoint, for the summary */
+    if (r->scene.model.detection) { /* the joins before the checkpoint, for the summary */
         snprintf(path, sizeof path, "%s/joins.csv.part", r->dir);
         if (taxis_join_shares_read(&r->shares, path, m->joins_bytes) != 0) {
             snprintf(path, sizeof path, "%s/joins.csv", r->dir);
@@ -1049,9 +1051,9 @@ int taxis_run(const struct taxis_run_args *a)
         r.status = RUN_FAILED;
         goto end;
     }
-    taxis_progress_begin(&r.prog, r.scene.steps, a->quiet);
+    taxis_progress_begin(&r.prog, r.scene.model.steps, a->quiet);
     r.stepped = 1;
-    for (long step = r.first_step; step <= r.scene.steps; step++) {
+    for (long step = r.first_step; step <= r.scene.model.steps; step++) {
         if (interrupted) {
             r.status = RUN_INTERRUPTED;
             break;
@@ -1102,63 +1104,64 @@ int taxis_info(const struct taxis_run_args *a)
     if (rc) return rc;
     printf("# scene %s, resolved\n", s.path);
     taxis_scene_write(&s, stdout);
-    double delta = taxis_scene_patch_size(&s);
-    double area = 4.0 * s.half_width * s.half_width;
+    double delta = taxis_model_patch_size(&s.model);
+    double area = 4.0 * s.model.half_width * s.model.half_width;
     printf("\n# derived\n");
     printf("# patch size delta = 2a/P          %.6g\n", delta);
     printf("# patch area                       %.6g\n", delta * delta);
-    printf("# mean agent density N m / (2a)^2  %.6g\n", s.count * s.mass / area);
-    double number_density = s.count / area;
-    double r_nu = sqrt(s.neighbours / (M_PI * number_density));
-    double h_exp = taxis_scene_expected_zone_radius(&s);
+    printf("# mean agent density N m / (2a)^2  %.6g\n", s.model.count * s.model.mass / area);
+    double number_density = s.model.count / area;
+    double r_nu = sqrt(s.model.neighbours / (M_PI * number_density));
+    double h_exp = taxis_model_expected_zone_radius(&s.model);
     printf("# zone radius at the mean density  %.6g (the disc holding nu = %d others); "
            "with h_min = %g: %.6g, about %.0f others in a zone\n",
-           r_nu, s.neighbours, s.h_min, h_exp, M_PI * h_exp * h_exp * number_density);
-    if (s.scheme == TAXIS_SCHEME_NETLOGO) {
+           r_nu, s.model.neighbours, s.model.h_min, h_exp, M_PI * h_exp * h_exp * number_density);
+    if (s.model.scheme == TAXIS_SCHEME_NETLOGO) {
         printf("# signal scheme netlogo: per step keep 1-Ds = %g, give Ds/8 = %g to each neighbour, "
                "evaporate factor 1-beta = %g (stable for 0 <= Ds, beta <= 1)\n",
-               1.0 - s.signal_diffusivity, s.signal_diffusivity / 8.0, 1.0 - s.evaporation);
-        if (s.deposit == TAXIS_DEPOSIT_PATCH)
+               1.0 - s.model.signal_diffusivity, s.model.signal_diffusivity / 8.0, 1.0 - s.model.evaporation);
+        if (s.model.deposit == TAXIS_DEPOSIT_PATCH)
             printf("# signal deposit patch: each patch holding agents gains alpha max u_i = %g max u_i "
                    "once a step, however many agents it holds\n",
-                   s.production);
+                   s.model.production);
         else
             printf("# signal deposit agent: each agent adds alpha u_i = %g u_i to its patch "
                    "(a patch of k agents gains about k alpha u)\n",
-                   s.production);
+                   s.model.production);
     } else {
-        int k = taxis_scene_pde_substeps(&s);
+        int k = taxis_model_pde_substeps(&s.model);
         printf("# signal scheme pde: dt Ds / delta^2 = %.6g; sub-steps k = %d, "
                "(dt/k) Ds / delta^2 = %.6g <= 1/4; evaporate factor 1 - beta dt = %g\n",
-               s.dt * s.signal_diffusivity / (delta * delta), k,
-               s.dt / k * s.signal_diffusivity / (delta * delta), 1.0 - s.evaporation * s.dt);
+               s.model.dt * s.model.signal_diffusivity / (delta * delta), k,
+               s.model.dt / k * s.model.signal_diffusivity / (delta * delta),
+               1.0 - s.model.evaporation * s.model.dt);
         printf("# signal deposit pde: s_p += dt alpha (mass on p) / vol_p (a patch density)\n");
     }
-    if (s.detection) {
+    if (s.model.detection) {
         printf("# detection reading                similarity %s (S_ij over %s), pairs %s (%s)\n",
-               s.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
-               s.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
-                                                     : "max u of all",
-               s.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
-               s.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
-                                              : "every pair of a zone");
-        printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));
-        if (s.learning)
+               s.model.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
+               s.model.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
+                                                           : "max u of all",
+               s.model.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
+               s.model.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
+                                                    : "every pair of a zone");
+        printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_model_theta(&s.model, 0));
+        if (s.model.learning)
             printf("# threshold theta while learning   %.6g (nu (lambda rho + rho'))\n",
-                   taxis_scene_theta(&s, 1));
+                   taxis_model_theta(&s.model, 1));
     } else {
-        printf("# detection off (theta would be %.6g)\n", taxis_scene_theta(&s, 0));
+        printf("# detection off (theta would be %.6g)\n", taxis_model_theta(&s.model, 0));
     }
     char when[96];
-    if (s.groups_every > 0)
-        snprintf(when, sizeof when, "every %ld steps%s", s.groups_every,
+    if (s.model.groups_every > 0)
+        snprintf(when, sizeof when, "every %ld steps%s", s.model.groups_every,
                  s.dump_every > 0 ? " and at the dumps" : "");
     else snprintf(when, sizeof when, "%s", s.dump_every > 0 ? "at the dumps" : "never (no dumps)");
     printf("# density groups                   friends-of-friends, linking length %.6g (%g of 2a), >= %d "
            "agents, "
            "%s\n",
-           s.groups_link * 2 * s.half_width, s.groups_link, s.groups_min, when);
-    long frames = s.render ? s.steps / s.every + 1 : 0;
+           s.model.groups_link * 2 * s.model.half_width, s.model.groups_link, s.model.groups_min, when);
+    long frames = s.render ? s.model.steps / s.every + 1 : 0;
     printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width, s.height,
            s.every);
     struct taxis_view v;

@@ -1,7 +1,7 @@
 /* rundir: which files of a folder a run wrote (rundir.h). */
 #include "rundir.h"
 
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "model/util.h"
 
 #include <dirent.h>

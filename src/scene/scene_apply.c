@@ -3,7 +3,7 @@
  * file's scalars and lists (scene_yaml.c), for --set KEY=VALUE
  * (taxis_scene_set) and for the table's defaults. */
 #include "scene_keys.h"
-#include "io/output.h"
+#include "model/util.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -310,16 +310,16 @@ int taxis_scene_apply_disks(struct taxis_scene *s, int i, struct taxis_scene_ite
             if (parse_double(d[j][e].str, &v[e]) < 0)
                 return taxis_scene_fail(c, d[j][e].line, k->name, "disk %d: expected a number, got '%s'",
                                         j + 1, d[j][e].str);
-        s->disks[j].x = v[0];
-        s->disks[j].y = v[1];
-        s->disks[j].r = v[2];
+        s->model.disks[j].x = v[0];
+        s->model.disks[j].y = v[1];
+        s->model.disks[j].r = v[2];
         s->disk_line[j] = dline[j];
     }
     for (int j = n; j < TAXIS_MAX_DISKS; j++) {
-        memset(&s->disks[j], 0, sizeof s->disks[j]);
+        memset(&s->model.disks[j], 0, sizeof s->model.disks[j]);
         s->disk_line[j] = 0;
     }
-    s->ndisks = n;
+    s->model.ndisks = n;
     s->key_line[i] = line;
     return taxis_scene_check_key(s, i, c);
 }

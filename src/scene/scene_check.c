@@ -168,11 +168,11 @@ static int check_disks(const struct check *x)
 {
     const struct taxis_scene *s = x->s;
     char g[40];
-    if (s->ndisks < 0 || s->ndisks > TAXIS_MAX_DISKS)
+    if (s->model.ndisks < 0 || s->model.ndisks > TAXIS_MAX_DISKS)
         return taxis_scene_fail(x->c, x->line, x->k->name, "at most %d disks, got %d", TAXIS_MAX_DISKS,
-                                s->ndisks);
-    for (int d = 0; d < s->ndisks; d++) {
-        const struct taxis_disk *dk = &s->disks[d];
+                                s->model.ndisks);
+    for (int d = 0; d < s->model.ndisks; d++) {
+        const struct taxis_disk *dk = &s->model.disks[d];
         int dl = s->disk_line[d] ? s->disk_line[d] : x->line;
         if (!isfinite(dk->x) || !isfinite(dk->y) || !isfinite(dk->r))
             return taxis_scene_fail(x->c, dl, x->k->name, "disk %d: must be finite numbers", d + 1);

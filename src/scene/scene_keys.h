@@ -14,7 +14,7 @@
 #ifndef TAXIS_SCENE_KEYS_H
 #define TAXIS_SCENE_KEYS_H
 
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 
 #include <stddef.h>
 #include <string.h>

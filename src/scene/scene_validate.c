@@ -12,7 +12,9 @@
 
 #include "model/safefile.h"
 #include "model/signal.h"
+#include "positions.h"
 #include "model/sim_internal.h"
+#include "scene/scene_internal.h"
 
 /* Line of key a, or of key b when a was never set (a cross-key error
  * caused by b). */
@@ -27,12 +29,12 @@ static int line_of(const struct taxis_scene *s, const char *a, const char *b)
 static int check_behaviour(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     static const char *const names[] = { "none", "closer", "younger", "older", "less_dense", "smaller" };
-    if (s->prefer != TAXIS_PREFER_NONE && !s->detection)
+    if (s->model.prefer != TAXIS_PREFER_NONE && !s->model.detection)
         return taxis_scene_fail(c, line_of(s, "behaviour.prefer", "detection.enabled"), "behaviour.prefer",
                                 "%s needs detection.enabled = true (a free agent heads for a structure "
                                 "detection found): set detection.enabled: true, or behaviour.prefer: none",
-                                names[s->prefer]);
-    if (s->differentiation && !s->detection)
+                                names[s->model.prefer]);
+    if (s->model.differentiation && !s->model.detection)
         return taxis_scene_fail(c, line_of(s, "differentiation.enabled", "detection.enabled"),
                                 "differentiation.enabled",
                                 "needs detection.enabled = true (an agent differentiates after "
@@ -45,9 +47,9 @@ static int check_behaviour(const struct taxis_scene *s, const struct taxis_scene
 static int check_netlogo_fractions(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     static const char *const frac[] = { "signal.diffusivity", "signal.evaporation" };
-    const double v[2] = { s->signal_diffusivity, s->evaporation };
+    const double v[2] = { s->model.signal_diffusivity, s->model.evaporation };
     char g[40];
-    if (s->scheme != TAXIS_SCHEME_NETLOGO) return 0;
+    if (s->model.scheme != TAXIS_SCHEME_NETLOGO) return 0;
     for (int j = 0; j < 2; j++)
         if (v[j] < 0 || v[j] > 1) {
             taxis_scene_fmt_num(g, sizeof g, v[j]);
@@ -64,12 +66,12 @@ static int check_netlogo_fractions(const struct taxis_scene *s, const struct tax
  * diffusion needs sub-steps, at most TAXIS_PDE_MAX_SUBSTEPS of them. */
 static int check_pde(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
-    if (s->scheme != TAXIS_SCHEME_PDE) return 0;
-    if (s->deposit == TAXIS_DEPOSIT_PATCH)
+    if (s->model.scheme != TAXIS_SCHEME_PDE) return 0;
+    if (s->model.deposit == TAXIS_DEPOSIT_PATCH)
         return taxis_scene_fail(c, line_of(s, "signal.deposit", "signal.scheme"), "signal.deposit",
                                 "patch needs signal.scheme = netlogo (pde's deposit is already a patch "
                                 "density)");
-    int k = taxis_scene_pde_substeps(s);
+    int k = taxis_model_pde_substeps(&s->model);
     if (k > TAXIS_PDE_MAX_SUBSTEPS)
         return taxis_scene_fail(c, line_of(s, "signal.diffusivity", "signal.scheme"), "signal.diffusivity",
                                 "with signal.scheme = pde a step would need %d%s sub-steps (at most %d): "
@@ -84,15 +86,15 @@ static int check_pde(const struct taxis_scene *s, const struct taxis_scene_ctx *
 static int check_sizes(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     char g[40], h[40];
-    if (s->h_min > 2 * sqrt(2) * s->half_width) {
-        taxis_scene_fmt_num(g, sizeof g, s->h_min);
-        taxis_scene_fmt_num(h, sizeof h, 2 * sqrt(2) * s->half_width);
+    if (s->model.h_min > 2 * sqrt(2) * s->model.half_width) {
+        taxis_scene_fmt_num(g, sizeof g, s->model.h_min);
+        taxis_scene_fmt_num(h, sizeof h, 2 * sqrt(2) * s->model.half_width);
         return taxis_scene_fail(c, line_of(s, "agents.h_min", "domain.half_width"), "agents.h_min",
                                 "must be at most the domain's diagonal 2 sqrt(2) a = %s, got %s", h, g);
     }
-    if (s->particle_radius > s->half_width / 2) {
+    if (s->particle_radius > s->model.half_width / 2) {
         taxis_scene_fmt_num(g, sizeof g, s->particle_radius);
-        taxis_scene_fmt_num(h, sizeof h, s->half_width / 2);
+        taxis_scene_fmt_num(h, sizeof h, s->model.half_width / 2);
         return taxis_scene_fail(c, line_of(s, "render.particle_radius", "domain.half_width"),
                                 "render.particle_radius",
                                 "must be at most domain.half_width / 2 = %s, got %s", h, g);
@@ -103,12 +105,12 @@ static int check_sizes(const struct taxis_scene *s, const struct taxis_scene_ctx
 /* agents.init = disks has disks, and every disk lies inside the domain. */
 static int check_disks_inside(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
-    if (s->init == TAXIS_INIT_DISKS && s->ndisks == 0)
+    if (s->model.init == TAXIS_INIT_DISKS && s->model.ndisks == 0)
         return taxis_scene_fail(c, line_of(s, "agents.disks", "agents.init"), "agents.disks",
                                 "agents.init = disks needs at least one disk");
-    for (int d = 0; d < s->ndisks; d++) {
-        const struct taxis_disk *dk = &s->disks[d];
-        double a = s->half_width;
+    for (int d = 0; d < s->model.ndisks; d++) {
+        const struct taxis_disk *dk = &s->model.disks[d];
+        double a = s->model.half_width;
         if (fabs(dk->x) + dk->r > a || fabs(dk->y) + dk->r > a) {
             char x[40], y[40], r[40], g[40];
             taxis_scene_fmt_num(x, sizeof x, dk->x);
@@ -131,17 +133,19 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
     char head[4096];
     FILE *f;
 
-    if (s->init != TAXIS_INIT_FILE) return 0;
-    if (!s->init_file[0])
+    if (s->model.init != TAXIS_INIT_FILE) return 0;
+    if (!s->model.init_file[0])
         return taxis_scene_fail(c, line, k, "agents.init = file needs an init_file (CSV with x,y columns)");
-    f = taxis_fopen_regular(s->init_file);
-    if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, taxis_open_why(errno));
+    f = taxis_fopen_regular(s->model.init_file);
+    if (!f)
+        return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->model.init_file,
+                                taxis_open_why(errno));
     if (!fgets(head, sizeof head, f)) head[0] = '\0';
     fclose(f);
 
     int cx, cy;
     if (taxis_positions_header(head, &cx, &cy) != 0)
-        return taxis_scene_fail(c, line, k, "'%s' has no x,y header columns", s->init_file);
+        return taxis_scene_fail(c, line, k, "'%s' has no x,y header columns", s->model.init_file);
     return 0;
 }
 
@@ -150,21 +154,21 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
 static int check_figure_steps(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     for (int j = 0; j < s->nmontage; j++) {
-        if (s->montage_steps[j] <= s->steps) continue;
+        if (s->montage_steps[j] <= s->model.steps) continue;
         char kept[256] = "";
         size_t len = 0;
         long last = 0;
         for (int k = 0; k < s->nmontage; k++)
             if (s->montage_steps[k] > last) last = s->montage_steps[k];
         for (int k = 0; k < s->nmontage && len < sizeof kept; k++)
-            if (s->montage_steps[k] <= s->steps)
+            if (s->montage_steps[k] <= s->model.steps)
                 len += (size_t)snprintf(kept + len, sizeof kept - len, "%s%ld", len ? "," : "",
                                         s->montage_steps[k]);
         return taxis_scene_fail(c, s->montage_line[j] ? s->montage_line[j] : line_of(s, "figure.steps", NULL),
                                 "figure.steps",
                                 "%ld is past time.steps = %ld: set time.steps to %ld or more, "
                                 "or keep figure.steps within the run (--set figure.steps=%s)",
-                                s->montage_steps[j], s->steps, last, len ? kept : "");
+                                s->montage_steps[j], s->model.steps, last, len ? kept : "");
     }
     return 0;
 }
@@ -174,13 +178,13 @@ static int check_figure_steps(const struct taxis_scene *s, const struct taxis_sc
 static int check_view_and_range(const struct taxis_scene *s, const struct taxis_scene_ctx *c)
 {
     char g[40], h[40];
-    if (!s->view_all && (s->view_half > s->half_width || fabs(s->view_x) > s->half_width ||
-                         fabs(s->view_y) > s->half_width)) {
+    if (!s->view_all && (s->view_half > s->model.half_width || fabs(s->view_x) > s->model.half_width ||
+                         fabs(s->view_y) > s->model.half_width)) {
         char x[40], y[40];
         taxis_scene_fmt_num(x, sizeof x, s->view_x);
         taxis_scene_fmt_num(y, sizeof y, s->view_y);
         taxis_scene_fmt_num(g, sizeof g, s->view_half);
-        taxis_scene_fmt_num(h, sizeof h, s->half_width);
+        taxis_scene_fmt_num(h, sizeof h, s->model.half_width);
         return taxis_scene_fail(c, line_of(s, "render.view", NULL), "render.view",
                                 "[%s, %s, %s]: the centre must lie in the domain and the half width be "
                                 "<= a = %s",

@@ -93,8 +93,9 @@ static void write_list(const struct taxis_scene *s, const struct taxis_key *k, s
     }
     case K_DISKS:
         taxis_yaml_seq(e, 1);
-        for (int j = 0; j < s->ndisks; j++)
-            write_numbers(e, (const double[3]){ s->disks[j].x, s->disks[j].y, s->disks[j].r }, 3);
+        for (int j = 0; j < s->model.ndisks; j++)
+            write_numbers(
+                e, (const double[3]){ s->model.disks[j].x, s->model.disks[j].y, s->model.disks[j].r }, 3);
         taxis_yaml_seq(e, 0);
         break;
     case K_RANGE:
@@ -249,9 +250,10 @@ static void get_list(const struct taxis_scene *s, const struct taxis_key *k, str
         break;
     }
     case K_DISKS:
-        for (int j = 0; j < s->ndisks; j++) {
+        for (int j = 0; j < s->model.ndisks; j++) {
             if (j) put(t, ";");
-            put_reals(t, (const double[3]){ s->disks[j].x, s->disks[j].y, s->disks[j].r }, 3);
+            put_reals(t, (const double[3]){ s->model.disks[j].x, s->model.disks[j].y, s->model.disks[j].r },
+                      3);
         }
         break;
     case K_RANGE:

@@ -10,7 +10,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 
 /* Bounds on a sweep file (a bad or hostile file cannot make us allocate
  * without limit). */

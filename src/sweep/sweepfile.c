@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "model/safefile.h"
+#include "model/util.h"
 #include "scene/yaml_util.h"
 #include "io/output.h"
 
@@ -403,7 +404,7 @@ static int validate(struct taxis_sweep *sw, int scene_line, char *err, size_t er
             return -1;
         }
     }
-    sw->scene_seed = base.seed;
+    sw->scene_seed = base.model.seed;
     for (int k = 0; k < sw->nkeys; k++) {
         const struct taxis_sweep_key *key = &sw->key[k];
         if (sw->nseeds && !strcmp(key->name, "time.seed"))

@@ -11,7 +11,7 @@
 #include <zlib.h>
 
 #include "io/checkpoint_internal.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "model/sim_internal.h"
 

@@ -3,7 +3,7 @@
  * reloaded scene gives the same text (scene.resolved.yaml reruns the run).
  * The input's first line, when it starts with "--set ", is also applied as
  * an override. Crashes, sanitizer reports and a broken round trip abort. */
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 
 #include "fuzz_util.h"
 

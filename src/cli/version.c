@@ -1,7 +1,7 @@
 /* version: what `taxis --version` prints (see version.h). The library
  * versions are those the process runs with (asked of the libraries), the
  * GL renderer that of a context made for the question. */
-#include "version.h"
+#include "run/version.h"
 
 #include "sweep/sweep_mpi.h"
 #include "taxis_git.h"
