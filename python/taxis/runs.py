@@ -220,6 +220,11 @@ def sweep(path, out=None, jobs=None, set=None, quiet=True, frame=None):
 
 # ---- a run's folder --------------------------------------------------------
 
+def _table_property(name, doc):
+    """A Run property reading the run's table `name` once."""
+    return property(lambda run: run._table(name), doc=f"{name}: {doc}")
+
+
 class Run:
     """A run's folder (``taxis run``'s, or a sweep's ``runs/RUN``), read
     lazily: ``series``, ``structures``, ``events``, ``joins`` (tables as
@@ -242,25 +247,10 @@ class Run:
             self._cache[name] = read_table(p, self._frame) if os.path.isfile(p) else None
         return self._cache[name]
 
-    @property
-    def series(self):
-        """series.csv: one row a step."""
-        return self._table("series.csv")
-
-    @property
-    def structures(self):
-        """structures.csv: one row a structure a dumped step."""
-        return self._table("structures.csv")
-
-    @property
-    def events(self):
-        """events.csv: births, deaths, merges and splits."""
-        return self._table("events.csv")
-
-    @property
-    def joins(self):
-        """joins.csv: an agent entering a structure (None if not written)."""
-        return self._table("joins.csv")
+    series = _table_property("series.csv", "one row a step.")
+    structures = _table_property("structures.csv", "one row a structure a dumped step.")
+    events = _table_property("events.csv", "births, deaths, merges and splits.")
+    joins = _table_property("joins.csv", "an agent entering a structure (None if not written).")
 
     @property
     def scene(self):
