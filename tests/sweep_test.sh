@@ -418,6 +418,10 @@ slurmscript)
     || fail "the collect job does not wait for every array: $(cat "$T/job.sh")"
   grep -q -- "--task \"\$((first + SLURM_ARRAY_TASK_ID))\"\$" "$T/job.sh" || fail "a task does not run its array's first run plus its index"
   [ "$(grep -c -- '--collect$' "$T/job.sh")" = 1 ] || fail "not one collect command"
+  # --metric goes on to the collect job, which draws sweep.png
+  PATH="$T/nothing" "$TAXIS" sweep "$T/big.yaml" --out "$T/big2" --slurm --metric max_density > "$T/job2.sh" \
+    || fail "--slurm --metric exited $?"
+  grep -q -- "--metric 'max_density' --collect\$" "$T/job2.sh" || fail "the collect job lost --metric: $(grep -- --collect "$T/job2.sh")"
   ;;
 *)
   fail "unknown case $CASE"

@@ -772,6 +772,10 @@ static void put_command(FILE *f, const char *exe, const char *file, const char *
         fputs(" --set ", f);
         put_shell(f, a->sets[j]);
     }
+    if (a->metric) { /* the collect job's sweep.png plots what was asked */
+        fputs(" --metric ", f);
+        put_shell(f, a->metric);
+    }
 }
 
 /* Slurm's bound on a job array's size (its indices are 0 to MaxArraySize
