@@ -96,9 +96,9 @@ struct taxis_model {
     enum taxis_cfl_action cfl_action; /* time.cfl_action = stop */
 
     /* density groups (output.groups_*), counted by the step */
-    long groups_every;     /* output.groups_every = 10 (0: at the dumps only) */
-    double groups_link;    /* output.groups_link = 0.01 (of the domain's width) */
-    int groups_min;        /* output.groups_min = 10 (least members) */
+    long groups_every;  /* output.groups_every = 10 (0: at the dumps only) */
+    double groups_link; /* output.groups_link = 0.01 (of the domain's width) */
+    int groups_min;     /* output.groups_min = 10 (least members) */
 };
 
 /* Numbers derived from the parameters (docs/MODEL.md), as the run uses
