@@ -182,7 +182,7 @@ if(NOT TAXIS_CORE_ONLY)
     src/render/render_snapshot.c
     src/sweep/sweep.c src/sweep/coreslots.c src/sweep/sweepfile.c src/sweep/sweeptable.c src/sweep/sweepplot.c
     src/sweep/sweep_mpi.c src/figure/sweepfig.c
-    src/cli/help.c src/run/version.c src/run/reference.c src/run/joinshares.c)
+    src/cli/help.c src/cli/options.c src/run/version.c src/run/reference.c src/run/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   # the renderer, the movie writer and MPI are modules opened on first use
   # (cmake/modules.cmake)
@@ -199,6 +199,7 @@ if(NOT TAXIS_CORE_ONLY)
 
   # The man page, from the same help table as `taxis COMMAND --help`.
   add_executable(taxis_manpage src/cli/manpage.c src/cli/help.c)
+  target_include_directories(taxis_manpage PRIVATE src include)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/taxis.1
     COMMAND taxis_manpage ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/taxis.1
     DEPENDS taxis_manpage COMMENT "Writing the man page taxis.1" VERBATIM)

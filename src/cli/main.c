@@ -2,41 +2,28 @@
  * arguments of each command; only this file decides the exit status. The
  * help texts are the table of help.c. */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "model/safefile.h"
 #include "model/util.h"
 #include "model/waitpolicy.h"
 #include "help.h"
+#include "options.h"
 #include "figure/figure.h"
 #include "figure/figdraw.h"
 #include "run/reference.h"
 #include "run/run.h"
 #include "sweep/sweep.h"
+#include "sweep/sweeptable.h"
 #include "media/image.h"
 #include "model/scene_internal.h"
 #include "run/version.h"
-
-/* a bad argument: the message, the pointer to the help, status 2 */
-static int bad(const char *cmd, const char *what, const char *arg)
-{
-    fprintf(stderr, "taxis %s: %s '%s' (taxis %s --help lists the options)\n", cmd, what, arg, cmd);
-    return 2;
-}
-
-static int parse_double(const char *s, double *v)
-{
-    char *end;
-    *v = strtod(s, &end);
-    return end != s && !*end && *v == *v; /* (not NaN) */
-}
-
-/* The most threads --threads takes. */
-#define TAXIS_THREADS_MAX 1024
 
 /* A path option given (NULL: not given) that is empty or the root folder:
  * the message, 1 (exit 2 before anything is read or written). */
@@ -68,57 +55,11 @@ static int folder_option(const char *opt, const char *dir)
     }
 }
 
-/* One of diff's tolerance flags at argv[*i] (with its value): 1 taken,
- * 0 not one of them, -1 taken but its value is missing or out of range. */
-static int tolerance_flag(int argc, char **argv, int *i, struct taxis_diff_tolerance *t)
+static int cmd_diff(struct taxis_cli_args *o)
 {
-    static const struct {
-        const char *flag;
-        double lo, hi;
-        int integer;
-    } flags[] = {
-        { "--min-psnr", 0, INFINITY, 0 }, /* identical images: an infinite PSNR */
-        { "--min-ssim", -1, 1, 0 },
-        { "--pixel-threshold", 0, 255, 1 },
-        { "--max-fraction", 0, 1, 0 },
-    };
-    const char *a = argv[*i];
-    int k = 0;
-    while (k < 4 && strcmp(a, flags[k].flag)) k++;
-    if (k == 4) return 0;
-    double v;
-    if (*i + 1 >= argc || !parse_double(argv[*i + 1], &v) || v < flags[k].lo || v > flags[k].hi ||
-        (flags[k].integer && v != floor(v))) {
-        fprintf(stderr, "taxis: %s: expected %s in [%g, %g], got '%s'\n", a,
-                flags[k].integer ? "an integer" : "a number", flags[k].lo, flags[k].hi,
-                *i + 1 < argc ? argv[*i + 1] : "");
-        return -1;
-    }
-    (*i)++;
-    if (k == 0) t->min_psnr = v;
-    else if (k == 1) t->min_ssim = v;
-    else if (k == 2) t->pixel_threshold = (int)v;
-    else t->max_fraction = v;
-    return 1;
-}
-
-static int cmd_diff(int argc, char **argv)
-{
-    const char *files[2] = { NULL, NULL };
-    const char *out = NULL;
-    int nfiles = 0;
-    struct taxis_diff_tolerance tol;
-    taxis_diff_tolerance_defaults(&tol);
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        int t = tolerance_flag(argc, argv, &i, &tol);
-        if (t < 0) return bad("diff", "bad or missing value of", a);
-        if (t > 0) continue;
-        if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
-        else if (a[0] != '-' && nfiles < 2) files[nfiles++] = a;
-        else return bad("diff", "bad argument", a);
-    }
-    if (nfiles != 2) {
+    const char *const *files = o->diff_files;
+    const char *out = o->diff_out;
+    if (o->ndiff_files != 2) {
         fprintf(stderr, "taxis diff: needs two PNG files or two folders (taxis diff --help)\n");
         return 2;
     }
@@ -127,7 +68,7 @@ static int cmd_diff(int argc, char **argv)
         return 2;
     struct stat st;
     if (stat(files[0], &st) == 0 && S_ISDIR(st.st_mode))
-        return taxis_frames_diff(files[0], files[1], &tol, out, stdout);
+        return taxis_frames_diff(files[0], files[1], &o->tol, out, stdout);
     char err[1024];
     struct taxis_image a = { 0 }, b = { 0 };
     if (taxis_png_read(files[0], &a, err, sizeof err) || taxis_png_read(files[1], &b, err, sizeof err)) {
@@ -147,6 +88,7 @@ static int cmd_diff(int argc, char **argv)
     }
     unsigned char *diff = out ? taxis_malloc2((size_t)a.width * a.height, 3) : NULL;
     struct taxis_diff_result r;
+    const struct taxis_diff_tolerance tol = o->tol;
     if ((out && !diff) || taxis_image_compare(&a, &b, &tol, &r, diff) != 0) {
         /* no verdict: an error, not a FAIL */
         fprintf(stderr, "taxis diff: out of memory comparing two %dx%d images\n", a.width, a.height);
@@ -174,133 +116,120 @@ static int cmd_diff(int argc, char **argv)
 /* taxis figure OUT.png|.pdf|.svg RUNDIR...: one montage from the panels
  * that runs with figure.steps saved in RUNDIR/panels, one block of rows per
  * run. */
-static int cmd_figure(int argc, char **argv)
+static int cmd_figure(struct taxis_cli_args *o)
 {
-    const char *out = NULL, *caption = NULL, *font = NULL, *labels = NULL;
-    const char **runs = calloc((size_t)argc, sizeof *runs);
-    int nruns = 0, columns = 0;
-    double dpi = 0.0;
-    if (!runs) return 1;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        double v;
-        if (!strcmp(a, "--caption") && i + 1 < argc) caption = argv[++i];
-        else if (!strcmp(a, "--font") && i + 1 < argc) font = argv[++i];
-        else if (!strcmp(a, "--labels") && i + 1 < argc) labels = argv[++i];
-        else if (!strcmp(a, "--columns") && i + 1 < argc && parse_double(argv[i + 1], &v) && v >= 0 &&
-                 v <= 64 && v == floor(v)) {
-            columns = (int)v;
-            i++;
-        } else if (!strcmp(a, "--dpi") && i + 1 < argc && parse_double(argv[i + 1], &v) && v >= 1 &&
-                   v <= 4800) {
-            dpi = v;
-            i++;
-        } else if (a[0] != '-' && !out) out = a;
-        else if (a[0] != '-') runs[nruns++] = a;
-        else {
-            free(runs);
-            return bad("figure", "bad argument", a);
-        }
-    }
+    const char *out = o->figure_out;
+    const char *const *runs = o->figure_runs;
+    const int nruns = o->nfigure_runs;
     if (!out || nruns == 0) {
         fprintf(stderr, "taxis figure: needs OUT.png (or .pdf, .svg) and at least one run directory\n");
-        free(runs);
         return 2;
     }
     for (int k = 0; k < nruns; k++)
         if (path_option("a run folder", runs[k])) out = NULL;
-    if (!out || path_option("the figure", out) || path_option("--font", font)) {
-        free(runs);
-        return 2;
-    }
+    if (!out || path_option("the figure", out) || path_option("--font", o->font)) return 2;
     if (taxis_figfmt_of(out) < 0) { /* after the path's own checks: an empty or root path says so */
         fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
-        free(runs);
         return 2;
     }
     char err[TAXIS_MSG_MAX];
-    int rc = taxis_figure_compose(out, runs, nruns, caption, labels, columns, font, dpi, err, sizeof err);
+    int rc = taxis_figure_compose(out, runs, nruns, o->caption, o->labels, o->columns, o->font, o->dpi, err,
+                                  sizeof err);
     if (rc) fprintf(stderr, "taxis figure: %s\n", err);
-    free(runs);
     return rc ? 1 : 0;
 }
 
-/* taxis run and taxis info: SCENE and the options of help.c's tables. */
-static int cmd_run(const char *cmd, int argc, char **argv)
+/* taxis run and taxis info: SCENE and the options of the help table. */
+static int cmd_run(const struct taxis_help_command *c, struct taxis_cli_args *o)
 {
-    struct taxis_run_args a = { 0 };
-    struct taxis_diff_tolerance tol;
-    taxis_diff_tolerance_defaults(&tol);
-    const int run = !strcmp(cmd, "run");
-    const char **sets = calloc((size_t)argc, sizeof *sets);
-    if (!sets) return 1;
-    a.sets = sets;
-    int tol_given = 0, rc = 2;
-    for (int i = 2; i < argc; i++) {
-        const char *s = argv[i];
-        int t = run ? tolerance_flag(argc, argv, &i, &tol) : 0;
-        if (t < 0) {
-            rc = bad(cmd, "bad or missing value of", s);
-            goto done;
-        }
-        if (t > 0) {
-            tol_given = 1;
-            continue;
-        }
-        if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
-        else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
-        else if (run && !strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
-        else if (run && !strcmp(s, "--reference") && i + 1 < argc) a.reference = argv[++i];
-        else if (run && !strcmp(s, "--update-reference")) a.update_reference = 1;
-        else if (run && !strcmp(s, "--resume") && i + 1 < argc) a.resume = argv[++i];
-        else if (run && !strcmp(s, "--force")) a.force = 1;
-        else if (run && !strcmp(s, "--threads") && i + 1 < argc) {
-            char *end;
-            long n = strtol(argv[++i], &end, 10);
-            if (!*argv[i] || *end || n < 1 || n > TAXIS_THREADS_MAX) {
-                fprintf(stderr, "taxis: --threads: expected an integer from 1 to %d, got '%s'\n",
-                        TAXIS_THREADS_MAX, argv[i]);
-                goto done;
-            }
-            a.threads = (int)n;
-        } else if (run && (!strcmp(s, "--quiet") || !strcmp(s, "-q"))) a.quiet = 1;
-        else if (run && !strcmp(s, "--timing")) a.timing = 1;
-        else if (s[0] != '-' && !a.scene) a.scene = s;
-        else {
-            rc = bad(cmd, "bad argument", s);
-            goto done;
-        }
-    }
-    if (a.resume && (a.scene || a.out || a.force || a.reference)) {
+    const char *cmd = c->name;
+    struct taxis_run_args *a = &o->run;
+    const int tol_given = taxis_options_given(c, o, offsetof(struct taxis_cli_args, tol), sizeof o->tol);
+    if (a->resume && (a->scene || a->out || a->force || a->reference)) {
         fprintf(stderr, "taxis run: --resume DIR takes no scene, --out, --force or --reference "
                         "(the scene is DIR/scene.resolved.yaml)\n");
-        goto done;
+        return 2;
     }
-    if (!a.scene && !a.resume) {
+    if (!a->scene && !a->resume) {
         fprintf(stderr, "taxis %s: no scene file given (taxis %s --help)\n", cmd, cmd);
-        goto done;
+        return 2;
     }
-    if ((a.update_reference || tol_given) && !a.reference) {
+    if ((a->update_reference || tol_given) && !a->reference) {
         fprintf(stderr, "taxis run: %s needs --reference DIR\n",
-                a.update_reference ? "--update-reference" : "a tolerance flag");
-        goto done;
+                a->update_reference ? "--update-reference" : "a tolerance flag");
+        return 2;
     }
-    if (path_option("", a.scene) || path_option("--out", a.out) || path_option("--resume", a.resume) ||
-        path_option("--reference", a.reference) || (a.out && folder_option("--out", a.out)))
-        goto done;
-    a.tol = &tol;
-    rc = run ? taxis_run(&a) : taxis_info(&a);
-done:
-    free(sets);
-    return rc;
+    if (path_option("", a->scene) || path_option("--out", a->out) || path_option("--resume", a->resume) ||
+        path_option("--reference", a->reference) || (a->out && folder_option("--out", a->out)))
+        return 2;
+    a->tol = &o->tol;
+    return c->bit == TAXIS_CMD_RUN ? taxis_run(a) : taxis_info(a);
 }
 
-/* COMMAND --help (or -h) anywhere among the arguments */
-static int wants_help(int argc, char **argv)
+/* taxis sweep's command line as a whole: 0, or 2 with the message. */
+static int sweep_args_check(const struct taxis_sweep_args *a)
 {
-    for (int i = 2; i < argc; i++)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
+    if (a->metric && !taxis_sweep_metric_known(a->metric)) {
+        fprintf(stderr, "taxis sweep: --metric %s: not a column sweep.png can plot (%s)\n", a->metric,
+                taxis_sweep_metric_names());
+        return 2;
+    }
+    if (!a->file) {
+        fprintf(stderr, "taxis sweep: no sweep file given\n");
+        return 2;
+    }
+    char perr[1200];
+    if (taxis_path_check("the sweep file", a->file, perr, sizeof perr) ||
+        (a->out && taxis_path_check("--out", a->out, perr, sizeof perr))) {
+        fprintf(stderr, "taxis sweep: %s\n", perr);
+        return 2;
+    }
+    if ((a->collect + a->slurm + (a->task >= 0)) > 1) {
+        fprintf(stderr, "taxis sweep: --task, --collect and --slurm exclude each other\n");
+        return 2;
+    }
     return 0;
+}
+
+/* taxis sweep: the sweep file and the options of the help table. */
+static int cmd_sweep(const struct taxis_help_command *c, struct taxis_cli_args *o)
+{
+    if (sweep_args_check(&o->sweep)) {
+        fputs(c->error_usage, stderr);
+        return 2;
+    }
+    return taxis_sweep_main(&o->sweep);
+}
+
+/* Command c's arguments in the help table's rows, then its own checks
+ * and work. */
+static int command(const struct taxis_help_command *c, int argc, char **argv)
+{
+    struct taxis_cli_args o = { 0 };
+    char exe[PATH_MAX];
+    taxis_diff_tolerance_defaults(&o.tol);
+    o.sweep.task = -1;
+    if (c->bit == TAXIS_CMD_SWEEP) { /* the runs are started with this binary */
+        const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+        if (n <= 0) {
+            fprintf(stderr, "taxis sweep: cannot find the taxis binary\n");
+            return 1;
+        }
+        exe[n] = 0;
+        o.sweep.exe = exe;
+    }
+    int rc = taxis_options_parse(c, argc, argv, &o);
+    if (rc == 2 && c->error_usage) fputs(c->error_usage, stderr);
+    if (rc == 0) {
+        switch (c->bit) {
+        case TAXIS_CMD_DIFF: rc = cmd_diff(&o); break;
+        case TAXIS_CMD_FIGURE: rc = cmd_figure(&o); break;
+        case TAXIS_CMD_SWEEP: rc = cmd_sweep(c, &o); break;
+        default: rc = cmd_run(c, &o); break;
+        }
+    }
+    taxis_options_free(c, &o);
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -331,12 +260,9 @@ int main(int argc, char **argv)
         taxis_help_print_usage(stderr);
         return 2;
     }
-    if (wants_help(argc, argv)) {
+    if (taxis_options_want_help(c, argc, argv)) {
         taxis_help_print_command(stdout, c);
         return 0;
     }
-    if (!strcmp(cmd, "diff")) return cmd_diff(argc, argv);
-    if (!strcmp(cmd, "figure")) return cmd_figure(argc, argv);
-    if (!strcmp(cmd, "sweep")) return taxis_sweep_command(argc, argv);
-    return cmd_run(cmd, argc, argv);
+    return command(c, argc, argv);
 }

@@ -42,7 +42,8 @@ static void word(const char *w)
 
 static void options(const struct taxis_help_command *c)
 {
-    for (const struct taxis_help_option *o = c->options; o->flag; o++) {
+    for (const struct taxis_help_option *o = taxis_help_next_option(c, NULL); o;
+         o = taxis_help_next_option(c, o)) {
         fputs(".TP\n.BI \"", stdout);
         word(o->flag);
         fputs(o->arg ? " \" \"" : "\"", stdout);

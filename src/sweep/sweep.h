@@ -105,7 +105,5 @@ struct taxis_sweep_args {
 /* Returns the process exit status: 0 every run ok, 1 some run failed, 2 a
  * bad sweep file, key or command line, 130 interrupted. */
 int taxis_sweep_main(const struct taxis_sweep_args *a);
-/* `taxis sweep ...` from main's argv (argv[1] is "sweep"). */
-int taxis_sweep_command(int argc, char **argv);
 
 #endif
