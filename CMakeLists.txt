@@ -78,7 +78,7 @@ set(TAXIS_CORE_SOURCES
   src/io/output.c src/model/snapshot.c src/model/share.c src/io/checkpoint.c src/io/vtk.c
   src/model/isa.c src/model/neighbours_avx2.c src/model/neighbours_avx512.c src/model/density.c
   src/model/chemotaxis.c src/model/sim_access.c src/scene/scene_api.c src/model/status.c src/model/team.c
-  src/model/behaviour.c src/io/positions.c src/io/file.c)
+  src/model/behaviour.c src/io/positions.c src/io/file.c src/io/runfiles.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h

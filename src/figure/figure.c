@@ -14,6 +14,7 @@
 
 #include "media/image.h"
 #include "io/output.h"
+#include "io/runfiles.h"
 #include "render/renderer.h"
 #include "model/scene_internal.h"
 #include "model/snapshot.h"
@@ -511,7 +512,7 @@ static void scene_params(const struct taxis_scene *s, char *buf, size_t len)
 static int write_panels_txt(const struct block *b, const char *pdir, char *err, size_t errlen)
 {
     char path[TAXIS_FILE_MAX];
-    snprintf(path, sizeof path, "%s/panels.txt", pdir);
+    snprintf(path, sizeof path, "%s/%s", pdir, taxis_runfiles[TAXIS_RUNFILE_PANELS_TXT].name);
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     fprintf(tf.f, "# taxis montage panels: read by `taxis figure OUT.png RUNDIR...`\n");
@@ -521,9 +522,11 @@ static int write_panels_txt(const struct block *b, const char *pdir, char *err, 
                            : "none",
             b->logscale ? "log" : "linear", b->colormap, b->lo, b->hi);
     fprintf(tf.f, "params %s\n", b->params);
-    for (int i = 0; i < b->n; i++)
-        fprintf(tf.f, "panel %ld %.17g %d %06ld.png\n", b->p[i].step, b->p[i].time, b->p[i].structures,
-                b->p[i].step);
+    for (int i = 0; i < b->n; i++) {
+        char name[64];
+        taxis_runfile_step_name(name, sizeof name, TAXIS_RUNFILE_PANEL, b->p[i].step);
+        fprintf(tf.f, "panel %ld %.17g %d %s\n", b->p[i].step, b->p[i].time, b->p[i].structures, name);
+    }
     return taxis_file_commit(&tf, err, errlen);
 }
 
@@ -583,7 +586,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
     ro.range_lo = b->logscale ? pow(10.0, a) : a;
     ro.range_hi = b->logscale ? pow(10.0, z) : z;
     char pdir[TAXIS_DIR_MAX];
-    snprintf(pdir, sizeof pdir, "%s/panels", b->dir);
+    taxis_runfile_path(pdir, sizeof pdir, b->dir, TAXIS_RUNFILE_PANELS, 0);
     int rc = -1;
     struct taxis_renderer *r = NULL;
     if (taxis_mkdirs(pdir, err, errlen)) goto end;
@@ -605,7 +608,7 @@ int taxis_figure_write(struct taxis_figure *f, const char *path, char *err, size
         p->structures = f->snap[i]->structures;
         b->n++;
         char ppath[TAXIS_FILE_MAX];
-        snprintf(ppath, sizeof ppath, "%s/%06ld.png", pdir, p->step);
+        taxis_runfile_step_in(ppath, sizeof ppath, pdir, TAXIS_RUNFILE_PANEL, p->step);
         if (taxis_png_write_rgb(ppath, p->rgb, f->side, f->side, 6, err, errlen)) goto end;
     }
     if (write_panels_txt(b, pdir, err, errlen)) goto end;
@@ -623,7 +626,7 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
     char path[TAXIS_FILE_MAX], line[1024];
     memset(b, 0, sizeof *b);
     snprintf(b->dir, sizeof b->dir, "%s", run);
-    snprintf(path, sizeof path, "%s/panels/panels.txt", run);
+    taxis_runfile_path(path, sizeof path, run, TAXIS_RUNFILE_PANELS_TXT, 0);
     FILE *fp = taxis_fopen_regular(path);
     if (!fp) {
         snprintf(err, errlen, "%s: %s (was the run made with figure.steps?)", path, strerror(errno));
@@ -655,7 +658,8 @@ static int block_load(struct block *b, const char *run, char *err, size_t errlen
             if (ok) {
                 struct taxis_image img = { 0 };
                 char ppath[1600];
-                snprintf(ppath, sizeof ppath, "%s/panels/%s", run, name);
+                snprintf(ppath, sizeof ppath, "%s/%s/%s", run, taxis_runfiles[TAXIS_RUNFILE_PANELS].name,
+                         name);
                 if (taxis_png_read(ppath, &img, err, errlen)) {
                     fclose(fp);
                     return -1;
@@ -809,7 +813,7 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
 static long resolved_count(const char *dir, char *name, size_t namelen)
 {
     char path[TAXIS_FILE_MAX], err[2048];
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
+    taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_SCENE, 0);
     struct taxis_scene *s = malloc(sizeof *s);
     if (!s) return -1;
     long n = -1;
@@ -890,16 +894,17 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
     long count = resolved_count(dir, name, sizeof name);
     for (size_t k = 0; k < n; k++) a[k] = count > 0 ? a[k] / (double)count : NAN;
     char path[TAXIS_FILE_MAX], title[400];
-    snprintf(path, sizeof path, "%s/structures.png", dir);
+    taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_STRUCTURES_PNG, 0);
     snprintf(title, sizeof title, "Structures detected%s%s%s", name[0] ? "  (scene " : "", name,
              name[0] ? ")" : "");
     struct plot ps = { title, "step", "number of structures", 0.0, NAN, 1.0 };
     if (plot_write(path, &ps, xs, s, n, font, err, errlen)) goto end;
     if (count <= 0) {
-        snprintf(err, errlen, "%s/scene.resolved.yaml: no agents.count: active.png not written", dir);
+        snprintf(err, errlen, "%s/%s: no agents.count: %s not written", dir,
+                 taxis_runfiles[TAXIS_RUNFILE_SCENE].name, taxis_runfiles[TAXIS_RUNFILE_ACTIVE_PNG].name);
         goto end;
     }
-    snprintf(path, sizeof path, "%s/active.png", dir);
+    taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_ACTIVE_PNG, 0);
     snprintf(title, sizeof title, "Active agents (E = 1) out of N = %ld%s%s%s", count,
              name[0] ? "  (scene " : "", name, name[0] ? ")" : "");
     struct plot pa = { title, "step", "active fraction", 0.0, 1.0, 0.0 };

@@ -13,12 +13,37 @@
 #include "model/detect_internal.h"
 #include "model/scene_internal.h"
 #include "taxis/sim.h"
+#include "runfiles.h"
 #include "vtk.h"
 #include "model/safefile.h"
 #include "model/behaviour.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
 #include "model/util.h"
+
+/* The streams' rows in the run folder's table, in the order of struct
+ * taxis_output's files. */
+static const enum taxis_runfile_id stream_ids[TAXIS_OUTPUT_STREAMS] = {
+    TAXIS_RUNFILE_SERIES, TAXIS_RUNFILE_STRUCTURES_CSV, TAXIS_RUNFILE_EVENTS, TAXIS_RUNFILE_JOINS
+};
+
+static const char *stream_name(int k) { return taxis_runfiles[stream_ids[k]].name; }
+
+/* DIR's file of row id (of step), -1 with err if too long. */
+static int runfile(char *path, size_t len, const char *dir, enum taxis_runfile_id id, long step, char *err,
+                   size_t errlen)
+{
+    if (taxis_runfile_path(path, len, dir, id, step) == 0) return 0;
+    snprintf(err, errlen, "%s: path too long", dir);
+    return -1;
+}
+
+/* DIR's folder of row id, made if need be. */
+static int runfolder(char *path, size_t len, const char *dir, enum taxis_runfile_id id, char *err,
+                     size_t errlen)
+{
+    return runfile(path, len, dir, id, 0, err, errlen) || taxis_mkdirs(path, err, errlen);
+}
 
 int taxis_output_open(struct taxis_output *o, const char *dir, int columns, char *err, size_t errlen)
 {
@@ -27,31 +52,32 @@ int taxis_output_open(struct taxis_output *o, const char *dir, int columns, char
     snprintf(o->dir, sizeof o->dir, "%s", dir);
     const int detection = o->detection = (columns & TAXIS_OUTPUT_DETECTION) != 0;
     o->differentiation = (columns & TAXIS_OUTPUT_DIFFERENTIATION) != 0;
-    snprintf(path, sizeof path, "%s/series.csv", dir);
-    if (taxis_file_open(&o->series, path, err, errlen)) return -1;
+    if (runfile(path, sizeof path, dir, stream_ids[0], 0, err, errlen) ||
+        taxis_file_open(&o->series, path, err, errlen))
+        return -1;
     o->series.keep_rows = 1;
     fprintf(o->series.f,
             "step,time,structures,active,mass,max_density,signal_total,cfl,clamped,groups,ari%s\n",
             o->differentiation ? ",differentiated" : "");
-    snprintf(path, sizeof path, "%s/structures.csv", dir);
-    if (taxis_file_open(&o->structures, path, err, errlen)) return -1;
+    if (runfile(path, sizeof path, dir, stream_ids[1], 0, err, errlen) ||
+        taxis_file_open(&o->structures, path, err, errlen))
+        return -1;
     o->structures.keep_rows = 1;
     fprintf(o->structures.f, "step,id,members,cx,cy,area,mean_weight,max_weight,birth_step\n");
-    snprintf(path, sizeof path, "%s/events.csv", dir);
-    if (taxis_file_open(&o->events, path, err, errlen)) return -1;
+    if (runfile(path, sizeof path, dir, stream_ids[2], 0, err, errlen) ||
+        taxis_file_open(&o->events, path, err, errlen))
+        return -1;
     o->events.keep_rows = 1;
     fprintf(o->events.f, "step,event,id,other\n");
     if (!detection) return 0;
-    snprintf(path, sizeof path, "%s/joins.csv", dir);
-    if (taxis_file_open(&o->joins, path, err, errlen)) return -1;
+    if (runfile(path, sizeof path, dir, stream_ids[3], 0, err, errlen) ||
+        taxis_file_open(&o->joins, path, err, errlen))
+        return -1;
     o->joins.keep_rows = 1;
     fprintf(o->joins.f, "step,agent,structure,from_structure,structure_age,structure_members,"
                         "structure_density,distance,closest,youngest,least_dense,smallest\n");
     return 0;
 }
-
-static const char *const stream_names[TAXIS_OUTPUT_STREAMS] = { "series.csv", "structures.csv", "events.csv",
-                                                                "joins.csv" };
 
 /* The streams a run writes: joins.csv only with detection. */
 static int stream_count(int detection) { return detection ? TAXIS_OUTPUT_STREAMS : TAXIS_OUTPUT_STREAMS - 1; }
@@ -81,14 +107,14 @@ int taxis_output_resume_check(const char *dir, int columns, const long bytes[TAX
     char path[TAXIS_FILE_MAX];
     for (int k = 0; k < stream_count(columns & TAXIS_OUTPUT_DETECTION); k++) {
         long size = 0;
-        const int got = stream_file(dir, stream_names[k], path, sizeof path, &size);
+        const int got = stream_file(dir, stream_name(k), path, sizeof path, &size);
         if (got == -2) {
             snprintf(err, errlen, "%s: %s", path, taxis_open_why(TAXIS_ENOTREG));
             return -1;
         }
         if (got < 0) {
             snprintf(err, errlen, "%s/%s: missing (the checkpoint needs its first %ld bytes)", dir,
-                     stream_names[k], bytes[k]);
+                     stream_name(k), bytes[k]);
             return -1;
         }
         if (size < bytes[k]) {
@@ -113,8 +139,8 @@ int taxis_output_resume(struct taxis_output *o, const char *dir, int columns,
         struct taxis_file *tf = files[k];
         char path[TAXIS_FILE_MAX];
         long size;
-        int part = stream_file(dir, stream_names[k], path, sizeof path, &size);
-        if (taxis_path_join(tf->path, sizeof tf->path, dir, stream_names[k]))
+        int part = stream_file(dir, stream_name(k), path, sizeof path, &size);
+        if (taxis_path_join(tf->path, sizeof tf->path, dir, stream_name(k)))
             return snprintf(err, errlen, "%s: path too long", dir), -1;
         snprintf(tf->part, sizeof tf->part, "%s.part", tf->path);
         /* back under the temporary name while rows are added */
@@ -220,8 +246,9 @@ static int write_sidecar(const char *dir, const struct taxis_sim *sim, char *err
 {
     char path[TAXIS_FILE_MAX];
     struct taxis_file tf;
-    snprintf(path, sizeof path, "%s/%06ld.json", dir, taxis_sim_steps_done(sim));
-    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    if (runfile(path, sizeof path, dir, TAXIS_RUNFILE_DUMP_JSON, taxis_sim_steps_done(sim), err, errlen) ||
+        taxis_file_open(&tf, path, err, errlen))
+        return -1;
     const struct taxis_scene *s = taxis_sim_scene(sim);
     fprintf(tf.f,
             "{\"step\": %ld, \"time\": %.17g, \"agents\": %zu, \"agent_mass\": %.17g, "
@@ -239,15 +266,18 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
 {
     char dir[TAXIS_DIR_MAX], path[1200];
     struct taxis_file tf;
-    snprintf(dir, sizeof dir, "%s/particles", o->dir);
-    if (taxis_mkdirs(dir, err, errlen) || write_sidecar(dir, sim, err, errlen)) return -1;
+    const long step = taxis_sim_steps_done(sim);
+    if (runfolder(dir, sizeof dir, o->dir, TAXIS_RUNFILE_PARTICLES, err, errlen) ||
+        write_sidecar(o->dir, sim, err, errlen))
+        return -1;
     if ((taxis_sim_scene(sim)->formats & TAXIS_FORMAT_VTK) &&
         taxis_vtk_dump(o->dir, sim, taxis_sim_scene(sim)->dump_every, err, errlen) != 0)
         return -1;
     if (!(taxis_sim_scene(sim)->formats & TAXIS_FORMAT_CSV)) return 0;
-    if (taxis_mkdirs(dir, err, errlen)) return -1;
-    snprintf(path, sizeof path, "%s/%06ld.csv", dir, taxis_sim_steps_done(sim));
-    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    if (runfolder(dir, sizeof dir, o->dir, TAXIS_RUNFILE_PARTICLES, err, errlen) ||
+        runfile(path, sizeof path, o->dir, TAXIS_RUNFILE_DUMP_CSV, step, err, errlen) ||
+        taxis_file_open(&tf, path, err, errlen))
+        return -1;
     const int *state = sim->detect ? taxis_detect_states(sim->detect) : NULL;
     const int *sid = sim->detect ? taxis_detect_structure_of(sim->detect) : NULL;
     /* the type column with differentiation only: dumps without it stay as they were */
@@ -262,10 +292,10 @@ int taxis_output_dump(struct taxis_output *o, const struct taxis_sim *sim, char 
     }
     if (taxis_file_commit(&tf, err, errlen)) return -1;
 
-    snprintf(dir, sizeof dir, "%s/links", o->dir);
-    if (taxis_mkdirs(dir, err, errlen)) return -1;
-    snprintf(path, sizeof path, "%s/%06ld.csv", dir, taxis_sim_steps_done(sim));
-    if (taxis_file_open(&tf, path, err, errlen)) return -1;
+    if (runfolder(dir, sizeof dir, o->dir, TAXIS_RUNFILE_LINKS, err, errlen) ||
+        runfile(path, sizeof path, o->dir, TAXIS_RUNFILE_LINKS_CSV, step, err, errlen) ||
+        taxis_file_open(&tf, path, err, errlen))
+        return -1;
     fprintf(tf.f, "i,j,weight\n");
     if (taxis_sim_detect(sim)) {
         size_t nl = taxis_detect_link_count(taxis_sim_detect(sim));

@@ -12,6 +12,7 @@
 
 #include "model/detect_internal.h"
 #include "file.h"
+#include "runfiles.h"
 #include "model/scene_internal.h"
 #include "taxis/sim.h"
 
@@ -288,37 +289,47 @@ end:
     return rc;
 }
 
+/* The three kinds of VTK file: a dump's folder file and the collection
+ * that lists them (rows of the run folder's table, io/runfiles.h). */
+static const struct {
+    enum taxis_runfile_id step, collection;
+} kinds[] = {
+    { TAXIS_RUNFILE_DUMP_VTU, TAXIS_RUNFILE_PARTICLES_PVD },
+    { TAXIS_RUNFILE_SIGNAL_VTI, TAXIS_RUNFILE_SIGNAL_PVD },
+    { TAXIS_RUNFILE_STRUCTURES_VTP, TAXIS_RUNFILE_STRUCTURES_PVD },
+};
+
 /* DIR/NAME.pvd: every dump from step 0 to this one. */
-static int write_collection(const char *dir, const char *name, const char *ext, const struct taxis_sim *sim,
-                            long every, char *err, size_t errlen)
+static int write_collection(const char *dir, int k, const struct taxis_sim *sim, long every, char *err,
+                            size_t errlen)
 {
-    char path[TAXIS_FILE_MAX];
-    snprintf(path, sizeof path, "%s/%s.pvd", dir, name);
+    char path[TAXIS_FILE_MAX], name[128];
+    if (taxis_runfile_path(path, sizeof path, dir, kinds[k].collection, 0))
+        return snprintf(err, errlen, "%s: path too long", dir), -1;
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n", tf.f);
     for (long s = 0; s <= taxis_sim_steps_done(sim); s += every)
-        fprintf(tf.f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s/%06ld.%s\"/>\n",
-                s * taxis_sim_scene(sim)->dt, name, s, ext);
+        if (taxis_runfile_name(name, sizeof name, kinds[k].step, s) == 0)
+            fprintf(tf.f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s\"/>\n",
+                    s * taxis_sim_scene(sim)->dt, name);
     fputs("  </Collection>\n</VTKFile>\n", tf.f);
     return taxis_file_commit(&tf, err, errlen);
 }
 
 int taxis_vtk_dump(const char *dir, const struct taxis_sim *sim, long dump_every, char *err, size_t errlen)
 {
-    static const char *const names[] = { "particles", "signal", "structures" };
-    static const char *const exts[] = { "vtu", "vti", "vtp" };
-    const int kinds = taxis_sim_detect(sim) ? 3 : 2;
+    const int nkinds = taxis_sim_detect(sim) ? 3 : 2;
     char sub[TAXIS_DIR_MAX], path[1200];
-    for (int k = 0; k < kinds; k++) {
-        if (taxis_path_join(sub, sizeof sub, dir, names[k]))
+    for (int k = 0; k < nkinds; k++) {
+        if (taxis_runfile_path(sub, sizeof sub, dir, taxis_runfiles[kinds[k].step].in, 0) ||
+            taxis_runfile_path(path, sizeof path, dir, kinds[k].step, taxis_sim_steps_done(sim)))
             return snprintf(err, errlen, "%s: path too long", dir), -1;
         if (taxis_mkdirs(sub, err, errlen)) return -1;
-        snprintf(path, sizeof path, "%s/%06ld.%s", sub, taxis_sim_steps_done(sim), exts[k]);
         int rc = k == 0   ? write_particles(path, sim, err, errlen)
                  : k == 1 ? write_signal(path, sim, err, errlen)
                           : write_structures(path, sim, err, errlen);
-        if (rc != 0 || write_collection(dir, names[k], exts[k], sim, dump_every, err, errlen) != 0) return -1;
+        if (rc != 0 || write_collection(dir, k, sim, dump_every, err, errlen) != 0) return -1;
     }
     return 0;
 }

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "progress.h"
+#include "io/runfiles.h"
 #include "media/video.h"
 
 enum { SLOTS = 4, WRITERS = 3 }; /* SLOTS even: PNG writer w takes slots w, w + 2 */
@@ -67,7 +68,7 @@ static void compare_reference(struct taxis_framequeue *q, const struct frame_slo
 {
     const int width = q->p.width, height = q->p.height;
     char path[TAXIS_FILE_MAX], err[1024];
-    snprintf(path, sizeof path, "%s/%06ld.png", q->p.reference, s->step);
+    taxis_runfile_step_in(path, sizeof path, q->p.reference, TAXIS_RUNFILE_FRAME, s->step);
     struct taxis_image ref = { 0 };
     if (taxis_png_read(path, &ref, err, sizeof err) != 0) {
         q->ref.missing++;
@@ -92,7 +93,7 @@ static void compare_reference(struct taxis_framequeue *q, const struct frame_slo
     taxis_image_free(&ref);
     reference_tally(&q->ref, &r, s->step);
     if (!r.pass && q->p.frames_dir) {
-        snprintf(path, sizeof path, "%s/%06ld.diff.png", q->p.frames_dir, s->step);
+        taxis_runfile_step_in(path, sizeof path, q->p.frames_dir, TAXIS_RUNFILE_FRAME_DIFF, s->step);
         if (taxis_png_write_rgb(path, q->diff, width, height, 1, err, sizeof err))
             fprintf(stderr, "taxis: %s\n", err);
     }
@@ -120,7 +121,7 @@ static void write_slot(struct taxis_framequeue *q, int w, const struct frame_slo
     }
     if (q->p.frames_dir) {
         char path[TAXIS_FILE_MAX];
-        snprintf(path, sizeof path, "%s/%06ld.png", q->p.frames_dir, s->step);
+        taxis_runfile_step_in(path, sizeof path, q->p.frames_dir, TAXIS_RUNFILE_FRAME, s->step);
         if (taxis_png_write_rgba(path, s->rgba, q->p.width, q->p.height, 1, err, sizeof err)) {
             queue_fail(q, "frame of step %ld: %s", s->step, err);
             return;

@@ -11,6 +11,7 @@
 #include "model/safefile.h"
 #include "model/util.h"
 #include "io/output.h"
+#include "io/runfiles.h"
 
 static int is_dir(const char *p)
 {
@@ -23,7 +24,8 @@ static long frame_step(const char *name)
 {
     size_t d = 0;
     while (name[d] >= '0' && name[d] <= '9') d++;
-    if (d < 6 || d > 12 || strcmp(name + d, ".png")) return -1;
+    if (d < 6 || d > 12 || name[d] != '.' || strcmp(name + d + 1, taxis_runfiles[TAXIS_RUNFILE_FRAME].name))
+        return -1;
     return strtol(name, NULL, 10);
 }
 
@@ -68,7 +70,7 @@ int taxis_frames_resolve(const char *path, char *dir, size_t dirlen, int allow_e
                          size_t errlen)
 {
     char sub[4096];
-    snprintf(sub, sizeof sub, "%s/frames", path);
+    taxis_runfile_path(sub, sizeof sub, path, TAXIS_RUNFILE_FRAMES, 0);
     if (!is_dir(path)) {
         if (allow_empty && access(path, F_OK) != 0) {
             snprintf(dir, dirlen, "%s", path);
@@ -97,8 +99,8 @@ static int diff_one(const char *a, const char *b, const char *outdir, long step,
                     const struct taxis_diff_tolerance *tol, struct taxis_diff_result *r, FILE *f)
 {
     char pa[4200], pb[4200], err[1024];
-    snprintf(pa, sizeof pa, "%s/%06ld.png", a, step);
-    snprintf(pb, sizeof pb, "%s/%06ld.png", b, step);
+    taxis_runfile_step_in(pa, sizeof pa, a, TAXIS_RUNFILE_FRAME, step);
+    taxis_runfile_step_in(pb, sizeof pb, b, TAXIS_RUNFILE_FRAME, step);
     struct taxis_image ia = { 0 }, ib = { 0 };
     if (taxis_png_read(pa, &ia, err, sizeof err) || taxis_png_read(pb, &ib, err, sizeof err)) {
         const int oom = errno == ENOMEM;
@@ -126,7 +128,7 @@ static int diff_one(const char *a, const char *b, const char *outdir, long step,
                 r->ssim, r->max_diff, 100.0 * r->fraction);
         rc = DIFF_FAIL;
         if (diff) {
-            snprintf(pa, sizeof pa, "%s/%06ld.diff.png", outdir, step);
+            taxis_runfile_step_in(pa, sizeof pa, outdir, TAXIS_RUNFILE_FRAME_DIFF, step);
             if (taxis_png_write_rgb(pa, diff, ia.width, ia.height, 6, err, sizeof err))
                 fprintf(f, "%06ld: %s\n", step, err);
         }
@@ -245,15 +247,15 @@ int taxis_frames_update(const char *frames, const char *refdir, long *copied, lo
     char a[4200], b[4200];
     int rc = 0;
     for (long i = 0; i < nf && !rc; i++) {
-        snprintf(a, sizeof a, "%s/%06ld.png", frames, sf[i]);
-        snprintf(b, sizeof b, "%s/%06ld.png", refdir, sf[i]);
+        taxis_runfile_step_in(a, sizeof a, frames, TAXIS_RUNFILE_FRAME, sf[i]);
+        taxis_runfile_step_in(b, sizeof b, refdir, TAXIS_RUNFILE_FRAME, sf[i]);
         rc = copy_file(a, b, err, errlen);
         if (!rc) (*copied)++;
     }
     for (long j = 0, i = 0; j < nr && !rc; j++) {
         while (i < nf && sf[i] < sr[j]) i++;
         if (i < nf && sf[i] == sr[j]) continue;
-        snprintf(b, sizeof b, "%s/%06ld.png", refdir, sr[j]);
+        taxis_runfile_step_in(b, sizeof b, refdir, TAXIS_RUNFILE_FRAME, sr[j]);
         if (remove(b) != 0) {
             snprintf(err, errlen, "removing %s: %s", b, strerror(errno));
             rc = -1;

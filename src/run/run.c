@@ -30,6 +30,7 @@
 #include "renderstage.h"
 #include "rundir.h"
 #include "io/checkpoint_internal.h"
+#include "io/runfiles.h"
 #include "model/detect_internal.h"
 #include "media/image.h"
 #include "io/output.h"
@@ -139,7 +140,7 @@ static int open_data(struct run *r)
     char path[TAXIS_FILE_MAX];
     if (taxis_mkdirs(r->dir, r->err, sizeof r->err)) return -1;
     struct taxis_file tf;
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SCENE, 0);
     if (taxis_file_open(&tf, path, r->err, sizeof r->err)) return -1;
     taxis_scene_write(taxis_sim_scene(r->sim), tf.f);
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
@@ -165,7 +166,7 @@ static int open_video(struct run *r)
                                      .preset = s->preset,
                                      .codec = s->codec };
     char path[TAXIS_FILE_MAX], note[512] = "";
-    snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_MOVIE, 0);
     r->video = r->resuming
                    ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
                    : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
@@ -194,7 +195,7 @@ static int open_drawing(struct run *r)
         .width = s->width, .height = s->height, .reference = a->reference ? r->refdir : NULL, .tol = a->tol
     };
     if (s->png || a->reference) {
-        snprintf(r->frames_dir, sizeof r->frames_dir, "%s/frames", r->dir);
+        taxis_runfile_path(r->frames_dir, sizeof r->frames_dir, r->dir, TAXIS_RUNFILE_FRAMES, 0);
         if (taxis_mkdirs(r->frames_dir, r->err, sizeof r->err)) return -1;
         fp.frames_dir = s->png ? r->frames_dir : NULL;
     }
@@ -426,7 +427,7 @@ static int write_checkpoint(struct run *r, int wait)
     memcpy(w->buf, r->held.buf, r->held.len);
     w->len = r->held.len;
     w->step = r->held.step;
-    snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
+    taxis_runfile_path(r->ck_path, sizeof r->ck_path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
     r->checkpoints++;
     if (!wait && pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
         r->ck_busy = 1;
@@ -489,7 +490,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
     const struct taxis_run_args *a = r->a;
     char path[TAXIS_FILE_MAX], e[1024];
     if (r->fig && r->status == RUN_DONE) {
-        snprintf(path, sizeof path, "%s/figure.png", r->dir);
+        taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_FIGURE, 0);
         /* a figure asked for and not made fails the run (exit 1) */
         if (taxis_figure_write(r->fig, path, e, sizeof e)) {
             char why[TAXIS_DIR_MAX];
@@ -498,7 +499,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
         }
     }
     if (s->plots && s->render) {
-        snprintf(path, sizeof path, "%s/series.csv", r->dir);
+        taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SERIES, 0);
         if (taxis_plot_series(path, r->dir, s->font, e, sizeof e)) {
             char why[TAXIS_DIR_MAX];
             snprintf(why, sizeof why, "plots: %s", e);
@@ -692,17 +693,22 @@ static int resume_montage(const struct run *r)
     return 1;
 }
 
+/* The file a resume goes on with: NAME.part if a run was writing it,
+ * else NAME. */
+static void stream_path(const char *dir, enum taxis_runfile_id id, char *path, size_t len)
+{
+    struct stat st;
+    snprintf(path, len, "%s/%s.part", dir, taxis_runfiles[id].name);
+    if (lstat(path, &st) != 0) taxis_runfile_path(path, len, dir, id, 0);
+}
+
 /* The last step that DIR/series.csv (or the .part a stopped run left) has
  * a whole row of (-1: none): how far the run went past its checkpoint. */
 static long series_last_step(const char *dir)
 {
     char path[1200], line[512];
-    snprintf(path, sizeof path, "%s/series.csv.part", dir); /* a run stopped while writing it */
+    stream_path(dir, TAXIS_RUNFILE_SERIES, path, sizeof path); /* .part: a run stopped while writing it */
     FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(path, sizeof path, "%s/series.csv", dir);
-        f = fopen(path, "r");
-    }
     if (!f) return -1;
     long last = -1;
     while (fgets(line, sizeof line, f)) {
@@ -727,21 +733,12 @@ static void say_resuming(const struct run *r, long last)
     fputc('\n', stderr);
 }
 
-/* The file a resume goes on with: NAME.part if a run was writing it,
- * else NAME. */
-static void stream_path(const char *dir, const char *name, char *path, size_t len)
-{
-    struct stat st;
-    snprintf(path, len, "%s/%s.part", dir, name);
-    if (lstat(path, &st) != 0) snprintf(path, len, "%s/%s", dir, name);
-}
-
 /* Whether a run file the checkpoint counts on is there. 0, or -1 with err. */
-static int kept_file(struct run *r, const char *sub, long step, const char *ext)
+static int kept_file(struct run *r, enum taxis_runfile_id id, long step)
 {
     char path[1300];
     struct stat st;
-    snprintf(path, sizeof path, "%s/%s/%06ld.%s", r->dir, sub, step, ext);
+    taxis_runfile_path(path, sizeof path, r->dir, id, step);
     if (lstat(path, &st) == 0 && S_ISREG(st.st_mode)) return 0;
     snprintf(r->err, sizeof r->err, "%s: missing, though the checkpoint (step %ld) counts it", path,
              taxis_sim_steps_done(r->sim));
@@ -757,24 +754,26 @@ static int check_kept(struct run *r)
 {
     const struct taxis_run_marks *m = &r->resume_marks;
     const struct taxis_scene *s = &r->scene;
-    static const char *const names[3] = { "series.csv", "structures.csv", "events.csv" };
+    static const enum taxis_runfile_id logs[3] = { TAXIS_RUNFILE_SERIES, TAXIS_RUNFILE_STRUCTURES_CSV,
+                                                   TAXIS_RUNFILE_EVENTS };
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
     const long crcs[3] = { m->series_crc, m->structures_crc, m->events_crc };
     char path[1200];
     for (int k = 0; k < 3; k++) {
         r->logs[k] = (struct taxis_prefix){ bytes[k], (unsigned long)crcs[k] & 0xffffffffUL };
-        stream_path(r->dir, names[k], path, sizeof path);
+        stream_path(r->dir, logs[k], path, sizeof path);
         if (taxis_prefix_check(path, &r->logs[k], r->err, sizeof r->err) != 0) return -1;
     }
     const long step = taxis_sim_steps_done(r->sim);
     for (long f = 0; s->render && s->png && f < m->frames; f++)
-        if (kept_file(r, "frames", f * s->every, "png") != 0) return -1;
+        if (kept_file(r, TAXIS_RUNFILE_FRAME, f * s->every) != 0) return -1;
     for (long d = 0; s->dump_every > 0 && d <= step; d += s->dump_every) {
         const int csv = (s->formats & TAXIS_FORMAT_CSV) != 0, vtk = (s->formats & TAXIS_FORMAT_VTK) != 0;
-        if (kept_file(r, "particles", d, "json") || (csv && kept_file(r, "particles", d, "csv")) ||
-            (csv && kept_file(r, "links", d, "csv")) || (vtk && kept_file(r, "particles", d, "vtu")) ||
-            (vtk && kept_file(r, "signal", d, "vti")) ||
-            (vtk && s->detection && kept_file(r, "structures", d, "vtp")))
+        if (kept_file(r, TAXIS_RUNFILE_DUMP_JSON, d) || (csv && kept_file(r, TAXIS_RUNFILE_DUMP_CSV, d)) ||
+            (csv && kept_file(r, TAXIS_RUNFILE_LINKS_CSV, d)) ||
+            (vtk && kept_file(r, TAXIS_RUNFILE_DUMP_VTU, d)) ||
+            (vtk && kept_file(r, TAXIS_RUNFILE_SIGNAL_VTI, d)) ||
+            (vtk && s->detection && kept_file(r, TAXIS_RUNFILE_STRUCTURES_VTP, d)))
             return -1;
     }
     r->init_hash = m->init_hash;
@@ -799,7 +798,7 @@ static int before_first_second(const struct run *r)
     const struct taxis_scene *s = &r->scene;
     if (!s->render || !s->video) return 0;
     char path[1200];
-    stream_path(r->dir, "series.csv", path, sizeof path);
+    stream_path(r->dir, TAXIS_RUNFILE_SERIES, path, sizeof path);
     FILE *f = taxis_fopen_regular(path);
     if (!f) return 0;
     long rows = -1; /* the header */
@@ -877,7 +876,7 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SCENE, 0);
     for (int k = 0; k < a->nsets; k++)
         if (strncmp(a->sets[k], "time.steps=", 11) != 0) {
             fprintf(stderr,
@@ -899,7 +898,7 @@ static int begin_resume(struct run *r)
                 r->scene.steps, before.steps);
         return 2;
     }
-    snprintf(path, sizeof path, "%s/checkpoint", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
     struct stat cst;
     if (lstat(path, &cst) != 0 && errno == ENOENT && before_first_second(r)) return restart(r);
     r->sim = taxis_checkpoint_resume(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
@@ -922,9 +921,9 @@ static int begin_resume(struct run *r)
         return 2;
     }
     if (r->scene.detection) { /* the joins before the checkpoint, for the summary */
-        snprintf(path, sizeof path, "%s/joins.csv.part", r->dir);
+        snprintf(path, sizeof path, "%s/%s.part", r->dir, taxis_runfiles[TAXIS_RUNFILE_JOINS].name);
         if (taxis_join_shares_read(&r->shares, path, m->joins_bytes) != 0) {
-            snprintf(path, sizeof path, "%s/joins.csv", r->dir);
+            taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_JOINS, 0);
             taxis_join_shares_read(&r->shares, path, m->joins_bytes);
         }
     }

@@ -15,29 +15,8 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "io/runfiles.h"
 #include "model/safefile.h"
-
-/* Files at the top of the folder, each also under NAME.part while written. */
-static const char *const top_files[] = { "scene.resolved.yaml", "series.csv",     "structures.csv",
-                                         "events.csv",          "joins.csv",      "movie.mp4",
-                                         "movie.mp4.resume",    "checkpoint",     "figure.png",
-                                         "structures.png",      "active.png",     "particles.pvd",
-                                         "signal.pvd",          "structures.pvd", NULL };
-
-/* Folders, and the extensions of the NNNNNN.EXT files a run writes in each. */
-struct run_folder {
-    const char *name;
-    const char *const ext[4];
-};
-static const struct run_folder folders[] = {
-    { "frames", { "png", "diff.png", NULL } },
-    { "particles", { "csv", "json", "vtu", NULL } },
-    { "links", { "csv", NULL } },
-    { "signal", { "vti", NULL } },
-    { "structures", { "vtp", NULL } },
-    { "panels", { "png", NULL } },
-};
-enum { NFOLDERS = sizeof folders / sizeof folders[0] };
 
 static int exists(const char *path)
 {
@@ -52,51 +31,36 @@ static int exists_not_folder(const char *path)
     return lstat(path, &st) == 0 && !S_ISDIR(st.st_mode);
 }
 
-/* The temporary names a file of the run has while it is written: .part
- * (data files, checkpoint) and .tmp (PNG files). */
-static const char *const temp_suffix[] = { ".part", ".tmp", NULL };
-
-/* rest is "" or one of temp_suffix. */
-static int final_or_temp(const char *rest)
+/* Row k is a file of the run at the top of its folder / one of its folders. */
+static int top_file(int k)
 {
-    if (!rest[0]) return 1;
-    for (int k = 0; temp_suffix[k]; k++)
-        if (!strcmp(rest, temp_suffix[k])) return 1;
-    return 0;
+    const struct taxis_runfile *f = &taxis_runfiles[k];
+    return f->forced && f->in == TAXIS_RUNFILE_TOP && f->kind == TAXIS_RUNFILE_FILE;
 }
 
-/* name is NNNNNN.EXT (a step of 6 digits or more: past step 999999 the
- * names grow) with one of ext, optionally with a temporary suffix; or
- * panels.txt in panels/. */
-static int run_file_name(const struct run_folder *f, const char *name)
+static int run_folder(int k)
 {
-    if (!strcmp(f->name, "panels") && !strncmp(name, "panels.txt", 10) && final_or_temp(name + 10)) return 1;
-    size_t digits = strspn(name, "0123456789");
-    if (digits < 6 || digits > 20 || name[digits] != '.') return 0;
-    const char *rest = name + digits + 1;
-    for (int e = 0; f->ext[e]; e++) {
-        size_t l = strlen(f->ext[e]);
-        if (!strncmp(rest, f->ext[e], l) && final_or_temp(rest + l)) return 1;
-    }
-    return 0;
+    const struct taxis_runfile *f = &taxis_runfiles[k];
+    return f->forced && f->kind == TAXIS_RUNFILE_FOLDER;
 }
 
 int taxis_rundir_holds_run(const char *dir, char *what, size_t whatlen)
 {
     char path[2100];
-    for (int k = 0; top_files[k]; k++) {
-        for (int t = -1; t < 0 || temp_suffix[t]; t++) {
-            const char *suffix = t < 0 ? "" : temp_suffix[t];
-            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], suffix);
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++) {
+        if (!top_file(k)) continue;
+        for (int t = -1; t < 0 || taxis_runfile_temp[t]; t++) {
+            const char *suffix = t < 0 ? "" : taxis_runfile_temp[t];
+            snprintf(path, sizeof path, "%s/%s%s", dir, taxis_runfiles[k].name, suffix);
             if (exists_not_folder(path)) {
-                snprintf(what, whatlen, "%s%s", top_files[k], suffix);
+                snprintf(what, whatlen, "%s%s", taxis_runfiles[k].name, suffix);
                 return 1;
             }
         }
     }
-    for (int k = 0; k < NFOLDERS; k++) {
-        if (taxis_path_join(path, sizeof path, dir, folders[k].name) == 0 && exists(path)) {
-            snprintf(what, whatlen, "%s/", folders[k].name);
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++) {
+        if (run_folder(k) && taxis_runfile_path(path, sizeof path, dir, k, 0) == 0 && exists(path)) {
+            snprintf(what, whatlen, "%s/", taxis_runfiles[k].name);
             return 1;
         }
     }
@@ -112,65 +76,66 @@ static int remove_file(const char *path, char *err, size_t errlen)
     return 0;
 }
 
-static int ends_with_temp(const char *name)
+/* The name in the run's folder `folder` is the run's file: its row, that
+ * row's file under a temporary name in *temp. -1: the user's. */
+static int run_file(int folder, const char *name, int *temp)
 {
-    size_t l = strlen(name);
-    for (int k = 0; temp_suffix[k]; k++) {
-        size_t t = strlen(temp_suffix[k]);
-        if (l > t && !strcmp(name + l - t, temp_suffix[k])) return 1;
-    }
-    return 0;
+    const int k = taxis_runfile_match(folder, name, temp);
+    return k >= 0 && taxis_runfiles[k].forced ? k : -1;
 }
 
 void taxis_rundir_clear_parts(const char *dir)
 {
     char path[2100];
-    for (int k = 0; k < NFOLDERS; k++) {
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++) {
         char sub[TAXIS_DIR_MAX];
-        if (taxis_path_join(sub, sizeof sub, dir, folders[k].name)) continue;
+        if (!run_folder(k) || taxis_runfile_path(sub, sizeof sub, dir, k, 0)) continue;
         DIR *d = opendir(sub);
         if (!d) continue;
         struct dirent *e;
+        int temp;
         while ((e = readdir(d)) != NULL)
-            if (ends_with_temp(e->d_name) && run_file_name(&folders[k], e->d_name) &&
+            if (run_file(k, e->d_name, &temp) >= 0 && temp &&
                 taxis_path_join(path, sizeof path, sub, e->d_name) == 0)
                 unlink(path);
         closedir(d);
     }
-    for (int k = 0; top_files[k]; k++) {
-        /* the streaming CSV files' .part are what a resume goes on with */
-        if (!strcmp(top_files[k], "series.csv") || !strcmp(top_files[k], "structures.csv") ||
-            !strcmp(top_files[k], "events.csv") || !strcmp(top_files[k], "joins.csv"))
-            continue;
-        for (int t = 0; temp_suffix[t]; t++) {
-            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], temp_suffix[t]);
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++) {
+        /* a file a resume goes on with keeps its .part */
+        if (!top_file(k) || taxis_runfiles[k].resume == TAXIS_RESUME_CONTINUES) continue;
+        for (int t = 0; taxis_runfile_temp[t]; t++) {
+            snprintf(path, sizeof path, "%s/%s%s", dir, taxis_runfiles[k].name, taxis_runfile_temp[t]);
             unlink(path);
         }
     }
-    snprintf(path, sizeof path, "%s/movie.mp4.resume", dir);
-    unlink(path);
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++)
+        if (top_file(k) && taxis_runfiles[k].resume == TAXIS_RESUME_REMOVES &&
+            taxis_runfile_path(path, sizeof path, dir, k, 0) == 0)
+            unlink(path);
 }
 
 int taxis_rundir_clear(const char *dir, char *err, size_t errlen)
 {
     char path[2100];
-    for (int k = 0; top_files[k]; k++)
-        for (int t = -1; t < 0 || temp_suffix[t]; t++) {
-            snprintf(path, sizeof path, "%s/%s%s", dir, top_files[k], t < 0 ? "" : temp_suffix[t]);
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++)
+        for (int t = -1; top_file(k) && (t < 0 || taxis_runfile_temp[t]); t++) {
+            snprintf(path, sizeof path, "%s/%s%s", dir, taxis_runfiles[k].name,
+                     t < 0 ? "" : taxis_runfile_temp[t]);
             if (remove_file(path, err, errlen)) return -1;
         }
-    for (int k = 0; k < NFOLDERS; k++) {
+    for (int k = 0; k < TAXIS_RUNFILE_COUNT; k++) {
         char sub[TAXIS_DIR_MAX];
-        if (taxis_path_join(sub, sizeof sub, dir, folders[k].name)) {
+        if (!run_folder(k)) continue;
+        if (taxis_runfile_path(sub, sizeof sub, dir, k, 0)) {
             snprintf(err, errlen, "%s: path too long", dir);
             return -1;
         }
         DIR *d = opendir(sub);
         if (!d) continue;
         struct dirent *e;
-        int rc = 0;
+        int rc = 0, temp;
         while (rc == 0 && (e = readdir(d)) != NULL) {
-            if (!run_file_name(&folders[k], e->d_name)) continue;
+            if (run_file(k, e->d_name, &temp) < 0) continue;
             if (taxis_path_join(path, sizeof path, sub, e->d_name)) {
                 snprintf(err, errlen, "%s/%s: path too long", sub, e->d_name);
                 rc = -1;
@@ -235,7 +200,10 @@ int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen
 int taxis_rundir_lock(const char *dir, char *err, size_t errlen)
 {
     char path[2100];
-    snprintf(path, sizeof path, "%s/%s", dir, TAXIS_LOCK_NAME);
+    if (taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_LOCK, 0)) {
+        snprintf(err, errlen, "%s: path too long", dir);
+        return -1;
+    }
     return taxis_lock_take(path, dir, err, errlen);
 }
 

@@ -1,6 +1,7 @@
 /* rundir: the files a run writes in its folder (INTERFACE.md), known by
- * name so that a new run does not mix its files with an earlier run's
- * and --force removes exactly those, never a file the user put there. */
+ * the table of io/runfiles.h so that a new run does not mix its files
+ * with an earlier run's and --force removes exactly those, never a file
+ * the user put there. */
 #ifndef TAXIS_RUNDIR_H
 #define TAXIS_RUNDIR_H
 
@@ -18,11 +19,11 @@ int taxis_rundir_clear(const char *dir, char *err, size_t errlen);
  * run's files, except the streaming CSV files a resume goes on with. */
 void taxis_rundir_clear_parts(const char *dir);
 
-/* The lock file of a run folder (and of a sweep's folder): one process
- * owns the folder while it holds an flock(2) on it, which the kernel
- * releases however the process ends. The file stays empty: its holder
- * is found in the kernel's table of locks. */
-#define TAXIS_LOCK_NAME ".taxis-lock"
+/* The lock file of a run folder (and of a sweep's folder), the row
+ * TAXIS_RUNFILE_LOCK of io/runfiles.h: one process owns the folder while
+ * it holds an flock(2) on it, which the kernel releases however the
+ * process ends. The file stays empty: its holder is found in the
+ * kernel's table of locks. */
 
 /* Take the lock at path (made if need be, never through a link) for this
  * process: its fd, kept open for as long as the process owns what it
@@ -30,7 +31,7 @@ void taxis_rundir_clear_parts(const char *dir);
  * ("WHAT is in use by taxis process PID"), or it cannot be made. */
 int taxis_lock_take(const char *path, const char *what, char *err, size_t errlen);
 
-/* taxis_lock_take of DIR/.taxis-lock. */
+/* taxis_lock_take of DIR/.taxis-lock (TAXIS_RUNFILE_LOCK). */
 int taxis_rundir_lock(const char *dir, char *err, size_t errlen);
 
 /* A file's first bytes and their CRC-32, followed as it grows (a CSV log,

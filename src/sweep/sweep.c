@@ -34,6 +34,7 @@
 #include "sweeptable.h"
 #include "io/checkpoint_internal.h"
 #include "io/output.h"
+#include "io/runfiles.h"
 
 static volatile sig_atomic_t interrupted = 0;
 static int this_rank = 0; /* recorded in each run's status */
@@ -237,11 +238,11 @@ static int lock_run(const struct taxis_sweep *sw, const char *dir, long r, char 
 static long resume_step(const struct taxis_sweep *sw, const char *rundir, long r)
 {
     char path[TAXIS_PATH_MAX + 96], err[2048];
-    snprintf(path, sizeof path, "%s/checkpoint", rundir);
+    taxis_runfile_path(path, sizeof path, rundir, TAXIS_RUNFILE_CHECKPOINT, 0);
     if (access(path, R_OK) != 0) return -1;
     long step = taxis_checkpoint_step(path, err, sizeof err);
     if (step < 0) return -1;
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", rundir);
+    taxis_runfile_path(path, sizeof path, rundir, TAXIS_RUNFILE_SCENE, 0);
     struct taxis_scene s;
     if (taxis_scene_load(&s, path, NULL, 0, err, sizeof err) != 0) return -1;
     return taxis_sweep_scene_hash(&s) == taxis_sweep_run_hash(sw, r) ? step : -1;

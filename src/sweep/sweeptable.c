@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "model/safefile.h"
+#include "io/runfiles.h"
 #include "run/joinshares.h"
 
 static const char *const status_names[] = { "pending", "ok", "failed", "interrupted" };
@@ -46,7 +47,7 @@ static const char *const series_cols[NCOL] = { "step",         "structures", "ac
 void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
 {
     char path[TAXIS_PATH_MAX + 32], line[4096];
-    snprintf(path, sizeof path, "%s/series.csv", rundir);
+    taxis_runfile_path(path, sizeof path, rundir, TAXIS_RUNFILE_SERIES, 0);
     FILE *f = taxis_fopen_regular(path);
     if (!f) return;
     int col[NCOL];
@@ -102,7 +103,7 @@ void taxis_sweep_row_summarize(struct taxis_sweep_row *row, const char *rundir)
     }
     free(st);
     struct taxis_join_shares sh = { 0 };
-    snprintf(path, sizeof path, "%s/joins.csv", rundir);
+    taxis_runfile_path(path, sizeof path, rundir, TAXIS_RUNFILE_JOINS, 0);
     if (taxis_join_shares_read(&sh, path, -1) == 0) {
         row->joins = (double)sh.joins;
         for (int q = 0; q < 4; q++) row->join_first[q] = taxis_join_share(&sh, q);
