@@ -72,6 +72,7 @@ find_package(ZLIB REQUIRED)
 set(TAXIS_CORE_SOURCES
   src/scene/scene.c src/scene/scene_keys.c src/scene/scene_apply.c src/scene/scene_check.c
   src/scene/scene_validate.c src/scene/scene_yaml.c src/scene/scene_write.c src/scene/yaml_util.c
+  src/scene/scene_types.c
   src/model/kernel.c src/model/neighbours.c src/model/neighbours_zone.c src/model/signal.c src/model/sim.c
   src/model/detect.c src/model/detect_learn.c src/model/detect_structures.c src/model/detect_track.c
   src/model/groups.c

@@ -231,16 +231,9 @@ int taxis_scene_key_count(void) { return NKEYS; }
 
 const char *taxis_scene_key_name(int i) { return i >= 0 && i < NKEYS ? taxis_scene_keys[i].name : NULL; }
 
-/* The words of taxis_scene_key_type, by enum taxis_key_type. */
-static const char *const type_words[] = {
-    [K_DOUBLE] = "real", [K_LONG] = "int",    [K_INT] = "int",     [K_ULONG] = "int",   [K_BOOL] = "bool",
-    [K_ENUM] = "choice", [K_STRING] = "text", [K_PATH] = "text",   [K_LAYERS] = "list", [K_DISKS] = "disks",
-    [K_RANGE] = "reals", [K_RGB] = "reals",   [K_STEPS] = "steps", [K_VIEW] = "reals",
-};
-
 const char *taxis_scene_key_type(int i)
 {
-    return i >= 0 && i < NKEYS ? type_words[taxis_scene_keys[i].type] : NULL;
+    return i >= 0 && i < NKEYS ? taxis_key_type_ops[taxis_scene_keys[i].type].api : NULL;
 }
 
 /* One line a key: its meaning, its default and what it accepts (the bounds as a
@@ -251,7 +244,7 @@ static pthread_once_t key_docs_once = PTHREAD_ONCE_INIT;
 static void make_doc(const struct taxis_key *k, char *buf, size_t n)
 {
     char what[400] = "";
-    int integer = k->type == K_LONG || k->type == K_INT || k->type == K_ULONG || k->type == K_STEPS;
+    int integer = taxis_key_type_ops[k->type].integer;
     if (k->names) {
         char names[360];
         taxis_scene_list_names(names, sizeof names, k->names);
@@ -283,7 +276,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     memset(s, 0, sizeof *s);
     for (int i = 0; i < NKEYS; i++) {
         const struct taxis_key *k = &taxis_scene_keys[i];
-        if (taxis_scene_is_list_key(k)) taxis_scene_apply_text(s, i, k->def, 0, 0, &c);
+        if (taxis_key_type_ops[k->type].list) taxis_scene_apply_text(s, i, k->def, 0, 0, &c);
         else taxis_scene_apply_scalar(s, i, k->def, 0, 0, 0, &c);
     }
 }

@@ -5,8 +5,9 @@
  * "file:line: key: what is wrong".
  *
  *   scene_keys.c      the table, key lookup and suggestions, the defaults
+ *   scene_types.c     each type's parse, check, write and get: one entry a type
  *   scene_apply.c     a value's text onto its field (--set, and the YAML's)
- *   scene_check.c     one key's value within its bounds; the messages
+ *   scene_check.c     one key's value checked by its type; the messages
  *   scene_validate.c  the checks that involve several keys
  *   scene_yaml.c      reading a scene file (libyaml)
  *   scene_write.c     writing the scene back resolved (libyaml's emitter)
@@ -140,10 +141,6 @@ int taxis_scene_copy_str(char *dst, size_t size, const char *src);
 int taxis_scene_parse_enum(const char *str, const char *const *names);
 /* A YAML null as a plain scalar ("", ~, null). */
 int taxis_scene_is_null(const char *str);
-/* Whether key k takes a list (layers, disks, range, rgb, steps, view). */
-int taxis_scene_is_list_key(const struct taxis_key *k);
-/* "a number", "an integer", ... : what a key of type t expects. */
-const char *taxis_scene_type_word(enum taxis_key_type t);
 /* text cut at sep into trimmed items; "" gives none, more than max gives max + 1. */
 int taxis_scene_split(char *text, char sep, struct taxis_scene_item *it, int max, int line);
 
@@ -163,5 +160,54 @@ int taxis_scene_apply_disks(struct taxis_scene *s, int i, struct taxis_scene_ite
                             int n, int line, const struct taxis_scene_ctx *c);
 int taxis_scene_apply_text(struct taxis_scene *s, int i, const char *value, int plain, int line,
                            const struct taxis_scene_ctx *c);
+
+/* ---- the types (scene_types.c) ------------------------------------------- */
+
+struct taxis_yaml_emit;
+
+/* What a type's check reads: the scene, the key, the line it was set at. */
+struct taxis_scene_check {
+    const struct taxis_scene *s;
+    const struct taxis_key *k;
+    int line;
+    const struct taxis_scene_ctx *c;
+};
+
+/* Text appended to a bounded buffer (taxis_scene_get); once it does not
+ * fit, every later append is refused too. */
+struct taxis_scene_text {
+    char *buf;
+    size_t len, cap;
+    int over;
+};
+
+/* What one type of key does, every step of a value in one entry. Each
+ * parse sets the field only (taxis_scene_apply_* then record the line and
+ * run check); each returns 0, or -1 with the message. */
+struct taxis_key_ops {
+    const char *api;   /* taxis_scene_key_type's word: "real", "int", "list", ... */
+    const char *word;  /* what a scalar of it must be: "a number", "an integer", ... */
+    int integer;       /* its numbers are integers (bounds said without a fraction) */
+    int list;          /* its value is a list (or one word standing for it: auto, all) */
+    int text;          /* its value is text: --set keeps its spaces */
+    const char *items; /* what a list's entries are ("names", "numbers"), for a message */
+    /* one scalar's text onto the field; plain: a plain YAML scalar (null
+     * applies); from_file: a path resolves against the scene's folder */
+    int (*parse)(struct taxis_scene *s, const struct taxis_key *k, const char *str, int plain, int line,
+                 int from_file, const struct taxis_scene_ctx *c);
+    /* a list's items onto the field */
+    int (*parse_list)(struct taxis_scene *s, const struct taxis_key *k, const struct taxis_scene_item *it,
+                      int n, int line, const struct taxis_scene_ctx *c);
+    /* a list written as one string ("a,b", "[a, b]", "x,y,r;x,y,r"), t
+     * trimmed and writable; applied and checked (NULL: not a list) */
+    int (*parse_text)(struct taxis_scene *s, const struct taxis_key *k, char *t, int line,
+                      const struct taxis_scene_ctx *c);
+    int (*check)(const struct taxis_scene_check *x); /* NULL: any value parsed is valid */
+    void (*write)(const struct taxis_scene *s, const struct taxis_key *k, struct taxis_yaml_emit *e);
+    void (*get)(const struct taxis_scene *s, const struct taxis_key *k, struct taxis_scene_text *t);
+};
+
+/* The entries, by enum taxis_key_type. */
+extern const struct taxis_key_ops taxis_key_type_ops[];
 
 #endif

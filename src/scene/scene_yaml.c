@@ -74,14 +74,14 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
     const struct taxis_key *k = &taxis_scene_keys[i];
 
     if (v->type == YAML_SCALAR_NODE) {
-        if (taxis_scene_is_list_key(k))
+        if (taxis_key_type_ops[k->type].list)
             return taxis_scene_apply_text(s, i, node_str(v), node_plain(v), line, c);
         return taxis_scene_apply_scalar(s, i, node_str(v), node_plain(v), line, 1, c);
     }
-    if (v->type == YAML_MAPPING_NODE || !taxis_scene_is_list_key(k))
-        return taxis_scene_fail(c, line, k->name, "expected %s, got %s",
-                                taxis_scene_is_list_key(k) ? "a list" : taxis_scene_type_word(k->type),
-                                kind_word(v));
+    if (v->type == YAML_MAPPING_NODE || !taxis_key_type_ops[k->type].list)
+        return taxis_scene_fail(
+            c, line, k->name, "expected %s, got %s",
+            taxis_key_type_ops[k->type].list ? "a list" : taxis_key_type_ops[k->type].word, kind_word(v));
 
     int n = (int)(v->data.sequence.items.top - v->data.sequence.items.start);
     if (k->type == K_DISKS) {
@@ -114,7 +114,7 @@ static int apply_node(struct taxis_scene *s, int i, yaml_document_t *doc, yaml_n
         yaml_node_t *e = yaml_document_get_node(doc, v->data.sequence.items.start[j]);
         if (e->type != YAML_SCALAR_NODE)
             return taxis_scene_fail(c, node_line(e), k->name, "expected a list of %s, got %s in it",
-                                    k->type == K_LAYERS ? "names" : "numbers", kind_word(e));
+                                    taxis_key_type_ops[k->type].items, kind_word(e));
         it[j].str = node_str(e);
         it[j].line = node_line(e);
     }
