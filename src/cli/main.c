@@ -22,7 +22,7 @@
 #include "sweep/sweep.h"
 #include "sweep/sweeptable.h"
 #include "media/image.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "run/version.h"
 
 /* A path option given (NULL: not given) that is empty or the root folder:

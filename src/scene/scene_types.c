@@ -17,7 +17,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "io/file.h"
 #include "model/util.h"
 #include "yaml_util.h"
 
@@ -526,16 +525,16 @@ static int set_disks(struct taxis_scene *s, const struct taxis_key *k, struct ta
             if (parse_double(d[j][e].str, &v[e]) < 0)
                 return taxis_scene_fail(c, d[j][e].line, k->name, "disk %d: expected a number, got '%s'",
                                         j + 1, d[j][e].str);
-        s->disks[j].x = v[0];
-        s->disks[j].y = v[1];
-        s->disks[j].r = v[2];
+        s->model.disks[j].x = v[0];
+        s->model.disks[j].y = v[1];
+        s->model.disks[j].r = v[2];
         s->disk_line[j] = dline[j];
     }
     for (int j = n; j < TAXIS_MAX_DISKS; j++) {
-        memset(&s->disks[j], 0, sizeof s->disks[j]);
+        memset(&s->model.disks[j], 0, sizeof s->model.disks[j]);
         s->disk_line[j] = 0;
     }
-    s->ndisks = n;
+    s->model.ndisks = n;
     return 0;
 }
 
@@ -582,11 +581,11 @@ static int check_disks(const struct taxis_scene_check *x)
 {
     const struct taxis_scene *s = x->s;
     char g[40];
-    if (s->ndisks < 0 || s->ndisks > TAXIS_MAX_DISKS)
+    if (s->model.ndisks < 0 || s->model.ndisks > TAXIS_MAX_DISKS)
         return taxis_scene_fail(x->c, x->line, x->k->name, "at most %d disks, got %d", TAXIS_MAX_DISKS,
-                                s->ndisks);
-    for (int d = 0; d < s->ndisks; d++) {
-        const struct taxis_disk *dk = &s->disks[d];
+                                s->model.ndisks);
+    for (int d = 0; d < s->model.ndisks; d++) {
+        const struct taxis_disk *dk = &s->model.disks[d];
         int dl = s->disk_line[d] ? s->disk_line[d] : x->line;
         if (!isfinite(dk->x) || !isfinite(dk->y) || !isfinite(dk->r))
             return taxis_scene_fail(x->c, dl, x->k->name, "disk %d: must be finite numbers", d + 1);
@@ -602,17 +601,18 @@ static void write_disks(const struct taxis_scene *s, const struct taxis_key *k, 
 {
     (void)k;
     taxis_yaml_seq(e, 1);
-    for (int j = 0; j < s->ndisks; j++)
-        write_numbers(e, (const double[3]){ s->disks[j].x, s->disks[j].y, s->disks[j].r }, 3);
+    for (int j = 0; j < s->model.ndisks; j++)
+        write_numbers(e, (const double[3]){ s->model.disks[j].x, s->model.disks[j].y, s->model.disks[j].r },
+                      3);
     taxis_yaml_seq(e, 0);
 }
 
 static void get_disks(const struct taxis_scene *s, const struct taxis_key *k, struct taxis_scene_text *t)
 {
     (void)k;
-    for (int j = 0; j < s->ndisks; j++) {
+    for (int j = 0; j < s->model.ndisks; j++) {
         if (j) put(t, ";");
-        put_reals(t, (const double[3]){ s->disks[j].x, s->disks[j].y, s->disks[j].r }, 3);
+        put_reals(t, (const double[3]){ s->model.disks[j].x, s->model.disks[j].y, s->model.disks[j].r }, 3);
     }
 }
 
