@@ -655,13 +655,16 @@ static const char *sim_misfit(const struct taxis_sim *sim, long step)
     return NULL;
 }
 
-static const char *detect_misfit(const struct taxis_detect_state *v, long step, int neighbours)
+static const char *detect_misfit(const struct taxis_detect_state *v, long step)
 {
     const double reals[] = { v->mu, v->theta, v->umax, v->h_low };
     if (v->learning_steps < 0 || v->learning_steps > step + 1) return "its learning count is out of range";
     if (v->next_id < 0 || !finite_all(reals, 4)) return "its threshold or next structure id is out of range";
     if (v->active > v->n) return "more active agents than agents";
-    if (v->nlinks > v->n * (size_t)(neighbours > 0 ? neighbours : 1)) return "more links than zones hold";
+    /* a link joins two agents once: at most n (n - 1) / 2 of them (a zone
+     * of radius h_min may hold far more than the nu neighbours) */
+    if ((uint64_t)v->nlinks > (uint64_t)v->n * (v->n > 0 ? v->n - 1 : 0) / 2)
+        return "more links than pairs of agents";
     for (size_t i = 0; i < v->n; i++)
         if (v->structure_of[i] < -1 || v->structure_of[i] >= v->next_id)
             return "an agent's structure id is out of range";
@@ -677,8 +680,7 @@ static const char *detect_misfit(const struct taxis_detect_state *v, long step, 
 }
 
 /* Detection's section into d. -1: malformed (why set) or out of memory. */
-static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, int neighbours, char *why,
-                       size_t whylen)
+static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, char *why, size_t whylen)
 {
     struct in r;
     if (section(all, TAG_DETECT, &r) != 0) return -1;
@@ -715,7 +717,7 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long st
     v.link_j = lj;
     v.link_w = lw;
     v.st = st;
-    const char *bad = detect_misfit(&v, step, neighbours);
+    const char *bad = detect_misfit(&v, step);
     if (bad) snprintf(why, whylen, "detection state: %s", bad);
     else rc = taxis_detect_state_restore(d, &v, why, whylen);
 end:
@@ -887,8 +889,7 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     char why[256] = "malformed section";
     const char *bad = NULL;
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
-        (sim->detect &&
-         read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0) ||
+        (sim->detect && read_detect(&all, sim->detect, sim->n, (long)h.step, why, sizeof why) != 0) ||
         (sim->behaviour && read_behaviour(&all, sim) != 0)) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
