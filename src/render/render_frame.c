@@ -1,9 +1,9 @@
-/* render_frame: one frame, the layers in order -- heatmap (signal or
- * density), structures, links, particles, overlays (text and colour bar;
- * the structures are drawn after the links, under them) -- into the
- * context's buffer, handed back as RGBA rows top-down. When every layer
- * over the heatmap is drawn on the CPU, the heatmap waits for them and
- * takes them in one pass (in GL, or on the CPU after the read). */
+/* render_frame: one frame -- the layers of render_options.h's table, in
+ * its order (heatmap, links, structures under them, particles,
+ * overlays), each row's draw function called when its bit is on -- into
+ * the context's buffer, handed back as RGBA rows top-down. When every
+ * layer over the heatmap is drawn on the CPU, the heatmap waits for them
+ * and takes them in one pass (in GL, or on the CPU after the read). */
 #include <stdarg.h>
 #include <stdio.h>
 #include <time.h>
@@ -13,14 +13,17 @@
 
 /* What one frame draws and how the domain joins the frame. */
 struct frame_plan {
-    int heat;        /* heatmap: 2 density field, 1 signal, 0 none */
-    double lo, hi;   /* its colour range */
-    float grid[3];   /* its cells: origin (GL pixels), size (pixels) */
-    int merge;       /* 1: every layer over it on the CPU, joined in one pass */
-    int overlays;    /* 1: text and colour bar drawn */
-    int cpu_compose; /* 1: the join done on the CPU after the read */
-    int cpu_layered; /* ... with rows of the CPU layer in it */
-    double t, ms[5]; /* the option timing: the clock, each layer's ms */
+    int heat;                         /* heatmap: 2 density field, 1 signal, 0 none */
+    double lo, hi;                    /* its colour range */
+    float grid[3];                    /* its cells: origin (GL pixels), size (pixels) */
+    int merge;                        /* 1: every layer over it on the CPU, joined in one pass */
+    int heat_drawn;                   /* the heatmap's row has been drawn (signal and density share it) */
+    int joined;                       /* the domain joined to the frame (join_domain) */
+    int overlays;                     /* 1: text and colour bar drawn */
+    int cpu_compose;                  /* 1: the join done on the CPU after the read */
+    int cpu_layered;                  /* ... with rows of the CPU layer in it */
+    double t;                         /* the option timing: the clock, */
+    double ms[TAXIS_LAYER_COUNT + 2]; /* the occlusion pass, each row, the read */
 };
 
 __attribute__((format(printf, 3, 4))) static int fail(char *err, size_t errlen, const char *fmt, ...)
@@ -68,14 +71,54 @@ static void frame_begin(struct taxis_renderer *r)
     gl->Enable(GL_SCISSOR_TEST);
 }
 
+/* How each layer meets the heatmap (the table's `where`). */
+static int not_over(const struct taxis_renderer *r)
+{
+    (void)r;
+    return -1;
+}
+static int in_layer(const struct taxis_renderer *r)
+{
+    (void)r;
+    return 1;
+}
+static int links_where(const struct taxis_renderer *r) { return r->o.link_raster == TAXIS_LINK_RASTER_CPU; }
+static int particles_where(const struct taxis_renderer *r)
+{
+    return r->o.particle_raster == TAXIS_LINK_RASTER_CPU;
+}
+
+static int draw_heatmap(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
+static int draw_links(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
+static int draw_structures(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
+static int draw_particles(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
+static int draw_overlays(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
+
+/* One layer of the table: its bit and name, how it is drawn (0, -1 out of memory, or
+ * TAXIS_RENDER_INTERRUPTED) and how it meets the heatmap. */
+struct layer_row {
+    unsigned bit;
+    const char *name;
+    int (*draw)(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f);
+    int (*where)(const struct taxis_renderer *r);
+};
+
+#define LAYER_ROW(ID, BIT, name, draw, where, doc) { TAXIS_LAYER_##ID, #name, draw, where },
+static const struct layer_row layers[TAXIS_LAYER_COUNT] = { TAXIS_LAYER_TABLE(LAYER_ROW) };
+#undef LAYER_ROW
+
 /* Every layer over the heatmap drawn on the CPU: the heatmap waits for
  * them and takes them in the same pass (shaders/heatlayer.frag). */
 static void plan_heatmap(const struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
 {
-    const unsigned L = r->o.layers;
-    f->merge = f->heat && (L & (TAXIS_LAYER_STRUCTURES | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES)) &&
-               (!(L & TAXIS_LAYER_LINKS) || r->o.link_raster == TAXIS_LINK_RASTER_CPU) &&
-               (!(L & TAXIS_LAYER_PARTICLES) || r->o.particle_raster == TAXIS_LINK_RASTER_CPU);
+    int cpu = 0, gl = 0;
+    for (int k = 0; k < TAXIS_LAYER_COUNT; k++) {
+        if (!(r->o.layers & layers[k].bit)) continue;
+        const int w = layers[k].where(r);
+        cpu |= w == 1;
+        gl |= w == 0;
+    }
+    f->merge = f->heat && cpu && !gl;
     f->grid[0] = (float)r->dom_x;
     f->grid[1] = (float)(r->o.height - (r->dom_y + r->dom_s));
     f->grid[2] = f->heat ? (float)((double)r->dom_s / s->patches) : 1.0f;
@@ -86,6 +129,7 @@ static void plan_heatmap(const struct taxis_renderer *r, const struct taxis_snap
  * heatmap when it waited, or as a quad over what is drawn. */
 static void join_domain(struct taxis_renderer *r, struct frame_plan *f)
 {
+    f->joined = 1;
     f->cpu_compose = f->merge && r->compose_cpu && !(f->overlays && taxis_overlays_meet_domain(r));
     if (f->cpu_compose) {
         f->cpu_layered = r->layer_on && r->layer_hi >= r->layer_lo;
@@ -95,6 +139,51 @@ static void join_domain(struct taxis_renderer *r, struct frame_plan *f)
     } else if (r->layer_on) {
         taxis_layer_composite(r);
     }
+}
+
+/* ---- the rows' draw functions ---- */
+
+/* The heatmap, once (signal's row or density's): blending off meanwhile;
+ * when it waits for the CPU layer, join_domain draws it. */
+static int draw_heatmap(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
+{
+    (void)s;
+    if (f->heat_drawn) return 0;
+    f->heat_drawn = 1;
+    if (!f->heat || f->merge) return 0;
+    r->gl->Disable(GL_BLEND);
+    taxis_heatmap_draw(r, f->grid);
+    r->gl->Enable(GL_BLEND);
+    return 0;
+}
+
+static int draw_links(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
+{
+    (void)f;
+    return taxis_links_draw(r, s);
+}
+
+static int draw_structures(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
+{
+    (void)f;
+    return taxis_structures_draw(r, s);
+}
+
+static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
+{
+    (void)f;
+    return taxis_particles_draw(r, s);
+}
+
+/* The overlays over the joined domain: laid out first, since the CPU
+ * composite needs to know that none reaches into the domain. */
+static int draw_overlays(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
+{
+    f->overlays = r->font != NULL;
+    if (f->overlays && taxis_overlays_build(r, s, f->heat, f->lo, f->hi) != 0) return -1;
+    join_domain(r, f);
+    if (f->overlays) taxis_overlays_draw(r, f->heat);
+    return 0;
 }
 
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s, const uint8_t **rgba,
@@ -112,35 +201,22 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     if (taxis_heatmap_upload(r, s, &f.heat, &f.lo, &f.hi) != 0)
         return fail(err, errlen, "render: out of memory for a %dx%d field", s->patches, s->patches);
     plan_heatmap(r, s, &f);
-    if (f.heat && !f.merge) taxis_heatmap_draw(r, f.grid);
-    f.ms[0] = lap_ms(r, &f.t);
-
     taxis_particles_geometry(r, s);
     if (taxis_occlusion_pass(r, s, (L & TAXIS_LAYER_PARTICLES) != 0) != 0)
         return fail(err, errlen, "render: out of memory for %zu particles", s->n);
-    f.ms[1] = lap_ms(r, &f.t);
+    f.ms[0] = lap_ms(r, &f.t);
     gl->Enable(GL_BLEND);
     /* Keep the destination alpha at 1 so the buffer stays opaque. */
     gl->BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    /* the long layers poll the interrupt inside (and are looked at after) */
-    int rc = (L & TAXIS_LAYER_LINKS) ? taxis_links_draw(r, s) : 0;
-    if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
-    if (rc != 0) return fail(err, errlen, "render: out of memory for %zu links", s->nlinks);
-    if ((L & TAXIS_LAYER_STRUCTURES) && taxis_structures_draw(r, s) != 0)
-        return fail(err, errlen, "render: out of memory for the structures");
-    f.ms[2] = lap_ms(r, &f.t);
-    rc = (L & TAXIS_LAYER_PARTICLES) ? taxis_particles_draw(r, s) : 0;
-    if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
-    if (rc != 0) return fail(err, errlen, "render: out of memory for %zu particles", s->n);
-
-    /* the overlays laid out now: the CPU composite needs to know that none
-     * reaches into the domain */
-    f.overlays = (L & TAXIS_LAYER_OVERLAYS) && r->font;
-    if (f.overlays && taxis_overlays_build(r, s, f.heat, f.lo, f.hi) != 0)
-        return fail(err, errlen, "render: out of memory for overlays");
-    join_domain(r, &f);
-    f.ms[3] = lap_ms(r, &f.t);
-    if (f.overlays) taxis_overlays_draw(r, f.heat);
+    for (int k = 0; k < TAXIS_LAYER_COUNT; k++) {
+        if (!(L & layers[k].bit)) continue;
+        /* the long layers poll the interrupt inside (and are looked at after) */
+        const int rc = layers[k].draw(r, s, &f);
+        if (rc > 0 || taxis_interrupted(r->o.interrupt)) return TAXIS_RENDER_INTERRUPTED;
+        if (rc != 0) return fail(err, errlen, "render: out of memory for the %s layer", layers[k].name);
+        f.ms[1 + k] = lap_ms(r, &f.t);
+    }
+    if (!f.joined) join_domain(r, &f);
     gl->BindVertexArray(0);
 
     GLenum e = gl->GetError();
@@ -149,11 +225,12 @@ int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s,
     if (f.cpu_compose && taxis_layer_compose_domain(r, frame, s->patches, f.grid[2], f.cpu_layered) != 0)
         return fail(err, errlen, "render: out of memory for the composite");
     *rgba = frame;
-    f.ms[4] = lap_ms(r, &f.t);
-    if (r->timing)
-        fprintf(stderr,
-                "render timing: heatmap %.1f occlusion %.1f links %.1f particles %.1f "
-                "overlays+read %.1f ms\n",
-                f.ms[0], f.ms[1], f.ms[2], f.ms[3], f.ms[4]);
+    f.ms[1 + TAXIS_LAYER_COUNT] = lap_ms(r, &f.t);
+    if (r->timing) {
+        fprintf(stderr, "render timing: occlusion %.1f", f.ms[0]);
+        for (int k = 0; k < TAXIS_LAYER_COUNT; k++)
+            if (L & layers[k].bit) fprintf(stderr, " %s %.1f", layers[k].name, f.ms[1 + k]);
+        fprintf(stderr, " read %.1f ms\n", f.ms[1 + TAXIS_LAYER_COUNT]);
+    }
     return 0;
 }

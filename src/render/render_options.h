@@ -20,16 +20,34 @@ enum taxis_color_by {
     TAXIS_COLOR_TYPE /* differentiation: the agent's type (snapshot.state holds it) */
 };
 
-/* Bits of render.layers, in drawing order (structures: between the heatmap
- * and the links). */
-enum taxis_layer {
-    TAXIS_LAYER_SIGNAL = 1 << 0,
-    TAXIS_LAYER_DENSITY = 1 << 1,
-    TAXIS_LAYER_LINKS = 1 << 2,
-    TAXIS_LAYER_PARTICLES = 1 << 3,
-    TAXIS_LAYER_OVERLAYS = 1 << 4,
-    TAXIS_LAYER_STRUCTURES = 1 << 5 /* drawn under the links */
-};
+/* The render layers, one row each, in drawing order:
+ *   X(ID, BIT, name, draw, where, what it draws)
+ * ID names the bit TAXIS_LAYER_ID = 1 << BIT; BIT is the layer's place in
+ * render.layers' name list (the resolved YAML lists the layers in that
+ * order), so a new layer takes the next free bit and keeps every scene's
+ * bits; its row goes where it is drawn (the structures after the links,
+ * under them). `draw` draws it; `where` says how it meets the heatmap:
+ * into the CPU layer (1), in GL (0), or not over it (-1). Both are
+ * render_frame.c's functions; the scene reads the names only. */
+#define TAXIS_LAYER_TABLE(X)                                                                                 \
+    X(SIGNAL, 0, signal, draw_heatmap, not_over, "the signal field through render.colormap")                 \
+    X(DENSITY, 1, density, draw_heatmap, not_over, "the SPH density at the patch centres, not the signal")   \
+    X(LINKS, 2, links, draw_links, links_where, "detection's links, coloured by weight")                     \
+    X(STRUCTURES, 5, structures, draw_structures, in_layer, "each structure a filled area, under the links") \
+    X(PARTICLES, 3, particles, draw_particles, particles_where, "the agents as discs")                       \
+    X(OVERLAYS, 4, overlays, draw_overlays, not_over, "the step, the counts and the colour bar")
+
+#define TAXIS_LAYER_BIT_(ID, BIT, name, draw, where, doc) TAXIS_LAYER_##ID = 1 << (BIT),
+enum taxis_layer { TAXIS_LAYER_TABLE(TAXIS_LAYER_BIT_) };
+#undef TAXIS_LAYER_BIT_
+#define TAXIS_LAYER_ONE_(ID, BIT, name, draw, where, doc) +1
+enum { TAXIS_LAYER_COUNT = 0 TAXIS_LAYER_TABLE(TAXIS_LAYER_ONE_) };
+#undef TAXIS_LAYER_ONE_
+#define TAXIS_LAYER_SUM_(ID, BIT, name, draw, where, doc) +TAXIS_LAYER_##ID
+/* the bits are 0 .. TAXIS_LAYER_COUNT - 1, each once: the name list has no hole */
+_Static_assert((0 TAXIS_LAYER_TABLE(TAXIS_LAYER_SUM_)) == (1 << TAXIS_LAYER_COUNT) - 1,
+               "render layers: the bits must be 0 .. count - 1, each once");
+#undef TAXIS_LAYER_SUM_
 
 enum taxis_compose { TAXIS_COMPOSE_AUTO = 0, TAXIS_COMPOSE_GL, TAXIS_COMPOSE_CPU };
 

@@ -27,9 +27,13 @@ static const char *const raster_names[] = { "cpu", "gl", NULL };
 static const char *const cmap_names[] = { "viridis", "magma", "inferno", "greys", NULL };
 static const char *const scale_names[] = { "linear", "log", NULL };
 static const char *const color_names[] = { "single", "density", "state", "structure", "type", NULL };
-/* In the order of the TAXIS_LAYER_* bits. */
-static const char *const layer_names[] = { "signal",   "density",    "links", "particles",
-                                           "overlays", "structures", NULL };
+/* Indexed by the TAXIS_LAYER_* bits (render_options.h's table). */
+#define LAYER_NAME(ID, BIT, name, draw, where, doc) [BIT] = #name,
+static const char *const layer_names[TAXIS_LAYER_COUNT + 1] = { TAXIS_LAYER_TABLE(LAYER_NAME) };
+#undef LAYER_NAME
+/* render.layers' doc: each layer's name and what it draws, in drawing order */
+#define LAYER_IN_ORDER(ID, BIT, name, draw, where, doc) " " #name " (" doc ")"
+#define LAYERS_DOC "layers drawn, in this order:" TAXIS_LAYER_TABLE(LAYER_IN_ORDER)
 /* In the order of the TAXIS_FORMAT_* bits. */
 static const char *const format_names[] = { "csv", "vtk", NULL };
 
@@ -149,7 +153,7 @@ const struct taxis_key taxis_scene_keys[] = {
     { "render.every", K_LONG, "10", FIELD(every), NULL, IN(1, MANY), 0,
       "render one frame every this many steps" },
     { "render.layers", K_LAYERS, "signal, links, particles, overlays", FIELD(layers), layer_names, ANY, 0,
-      "layers drawn, always in the order signal, density, structures, links, particles, overlays" },
+      LAYERS_DOC },
     { "render.backend", K_ENUM, "osmesa", FIELD(backend), backend_names, ANY, 0,
       "GL context (the environment variable TAXIS_GL_BACKEND overrides)" },
     { "render.png", K_BOOL, "true", FIELD(png), NULL, ANY, 0, "write frames/NNNNNN.png" },
