@@ -78,7 +78,7 @@ set(TAXIS_CORE_SOURCES
   src/io/output.c src/model/snapshot.c src/model/share.c src/io/checkpoint.c src/io/vtk.c
   src/model/isa.c src/model/neighbours_avx2.c src/model/neighbours_avx512.c src/model/density.c
   src/model/chemotaxis.c src/model/sim_access.c src/scene/scene_api.c src/model/status.c src/model/team.c
-  src/model/behaviour.c src/io/positions.c src/io/file.c)
+  src/model/behaviour.c src/model/trails.c src/io/positions.c src/io/file.c)
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
 file(GLOB TAXIS_CORE_HEADERS ${CMAKE_CURRENT_SOURCE_DIR}/include/taxis/*.h
@@ -157,6 +157,7 @@ if(NOT TAXIS_CORE_ONLY)
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
     src/render/render_frame.c src/render/render_overlay.c src/render/render_heatmap.c
     src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c src/render/render_structures.c
+    src/render/render_paths.c
     src/render/render_compose.c src/render/render_snapshot.c src/render/compose_x86.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})

@@ -22,7 +22,9 @@ if(TARGET taxis AND TARGET taxis_gfx AND TARGET taxis_image)
     "disc_t1 disc 1 1 1"
     "disc_t2 disc 2 1 1"
     "structures_t1 structures 1 1 0"
-    "structures_t2 structures 2 2 0")
+    "structures_t2 structures 2 2 0"
+    "paths_t1 paths 1 1 0"
+    "paths_t2 paths 2 2 0")
   foreach(spec ${GOLDEN_RUNS})
     separate_arguments(spec)
     list(GET spec 0 name)
@@ -44,6 +46,15 @@ if(TARGET taxis AND TARGET taxis_gfx AND TARGET taxis_image)
     -DOUT=${GOLDEN_OUT}/neg_run_radius -DSET=render.particle_radius=0.005 -DEXPECT=fail
     -P ${GOLDEN_SRC}/run_golden.cmake)
   set_tests_properties(golden_neg_run_radius PROPERTIES LABELS golden TIMEOUT 120
+    ENVIRONMENT "TAXIS_GL_BACKEND=")
+
+  # Trails of 10 positions leave out every join of the paths frames (at
+  # steps 11-19, drawn at step 30): the frames must fail.
+  add_test(NAME golden_neg_paths_length COMMAND ${GOLDEN_RUN}
+    -DSCENE=${GOLDEN_SRC}/paths.yaml -DREF=${GOLDEN_SRC}/ref/paths
+    -DOUT=${GOLDEN_OUT}/neg_paths_length -DSET=render.paths_length=10 -DEXPECT=fail
+    -P ${GOLDEN_SRC}/run_golden.cmake)
+  set_tests_properties(golden_neg_paths_length PROPERTIES LABELS golden TIMEOUT 120
     ENVIRONMENT "TAXIS_GL_BACKEND=")
 
   # The Fig. 3-f disc with the agent deposit in place of the patch one

@@ -14,6 +14,8 @@
 #   message  a resume says "resuming DIR from step N of M" and which steps
 #            done before it stopped it runs again (from the movie's last
 #            whole second); --quiet says nothing
+#   paths    the paths layer changes no bit of the model, and a run
+#            extended from its checkpoint draws the same trails
 #   force    a folder holding a run is refused (exit 2, naming --force and
 #            --resume, unchanged); --force removes the run's files and only
 #            those
@@ -183,6 +185,24 @@ threads)
   cmp "$T/t1/movie.mp4" "$T/t2/movie.mp4" || fail "movie.mp4 differs between --threads 1 and 2"
   cmp "$T/t1/movie.mp4" "$T/c0/movie.mp4" || fail "movie.mp4 differs under taskset -c 0 (one core)"
   cmp -s "$T/t1/frames/000120.png" "$T/c0/frames/000120.png" || fail "the frames themselves differ"
+  ;;
+paths)
+  # The paths layer's trails: a run with them has the model's bits of one
+  # without them (data files and dumps), and a run extended from its
+  # checkpoint at step 20 draws the frames of steps 30-60 (trails of steps
+  # 1-30 and on) as the run that never stopped, whatever the threads.
+  P=$(cd "$(dirname "$0")" && pwd)/golden/paths.yaml
+  keys=(--set render.every=10 --set output.dump_every=20)
+  "$TAXIS" run "$P" --out "$T/p-ref" --quiet --threads 1 "${keys[@]}" || fail "paths: reference run"
+  "$TAXIS" run "$P" --out "$T/p-none" --quiet --threads 2 "${keys[@]}" \
+    --set render.layers=signal,structures,particles,overlays || fail "paths: the run without the layer"
+  for f in series.csv joins.csv structures.csv events.csv particles/000060.csv; do
+    cmp -s "$T/p-ref/$f" "$T/p-none/$f" || fail "paths: $f differs from the run without the layer"
+  done
+  cmp -s "$T/p-ref/frames/000030.png" "$T/p-none/frames/000030.png" && fail "paths: the layer draws nothing"
+  "$TAXIS" run "$P" --out "$T/p-ext" --quiet --threads 2 "${keys[@]}" --set time.steps=20 || fail "paths: short run"
+  "$TAXIS" run --resume "$T/p-ext" --set time.steps=60 --threads 1 --quiet || fail "paths: extension"
+  same_tree "$T/p-ref" "$T/p-ext"
   ;;
 *)
   echo "unknown case $CASE" >&2

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "render/renderer.h"
+#include "render/colormap.h"
 #include "model/snapshot.h"
 #include "check.h"
 
@@ -679,6 +680,49 @@ static void test_threads_big(void)
     taxis_snapshot_free(s);
 }
 
+/* The paths layer: a trail of three points in its structure's colour
+ * (the colormap's), nothing off it, and its step across a periodic edge
+ * left out. */
+static void test_paths(void)
+{
+    struct taxis_render_options o;
+    base_options(&o, TAXIS_LAYER_PATHS);
+    struct taxis_renderer *r = make(&o);
+    struct taxis_snapshot *s = taxis_snapshot_create(1, 4, 0);
+    s->half_width = 0.5;
+    s->periodic = 1;
+    CHECK(taxis_snapshot_reserve_paths(s, 1, 4) == 0);
+    const double tx[4] = { -0.3, 0.0, 0.3, -0.45 }, ty[4] = { -0.2, -0.2, 0.2, 0.2 };
+    memcpy(s->path_x, tx, sizeof tx);
+    memcpy(s->path_y, ty, sizeof ty);
+    s->npaths = 1;
+    s->path_start[0] = 0;
+    s->path_start[1] = 4;
+    s->path_structure[0] = 7;
+    uint8_t want[3];
+    taxis_structure_color(7, want);
+    const uint8_t *px = draw(r, s);
+    double x, y;
+    taxis_render_domain_to_pixel(r, -0.15, -0.2, 0.5, &x, &y); /* on the first step */
+    int full = 0;
+    for (int dy = -1; dy <= 1; dy++) full += near_rgb(pix(px, N, x, y + dy), want, 2);
+    CHECKF(full >= 1, "trail at (-0.15, -0.2) in structure 7's colour %d %d %d: got %d %d %d", want[0],
+           want[1], want[2], pix(px, N, x, y)[0], pix(px, N, x, y)[1], pix(px, N, x, y)[2]);
+    taxis_render_domain_to_pixel(r, 0.15, 0.0, 0.5, &x, &y); /* on the second */
+    CHECKF(!is_white(pix(px, N, x, y)), "trail at (0.15, 0)");
+    taxis_render_domain_to_pixel(r, 0.0, 0.2, 0.5, &x, &y); /* the third, across the edge: none */
+    CHECKF(is_white(pix(px, N, x, y)), "the step across the periodic edge is left out");
+    taxis_render_domain_to_pixel(r, 0.0, 0.3, 0.5, &x, &y);
+    CHECKF(is_white(pix(px, N, x, y)), "off the trail");
+    s->npaths = 0;
+    px = draw(r, s);
+    int drawn = 0;
+    for (size_t k = 0; k < (size_t)N * N; k++) drawn += !is_white(px + 4 * k);
+    CHECKF(drawn == 0, "no trail: nothing drawn (%d pixels)", drawn);
+    taxis_renderer_free(r);
+    taxis_snapshot_free(s);
+}
+
 int main(void)
 {
     test_heatmap();
@@ -687,6 +731,7 @@ int main(void)
     test_links(TAXIS_LINK_RASTER_GL);
     test_link_paths_agree();
     test_overlays();
+    test_paths();
     test_shader_errors();
     test_deterministic();
     test_culling_exact();

@@ -315,7 +315,7 @@ static void test_errors(void)
     BAD("render:\n  particle_color: rainbow\n", 2, "render.particle_color",
         "single, density, state, structure");
     BAD("render:\n  layers:\n    - signal\n    - glow\n", 4, "render.layers",
-        "expected one of signal, density, links, particles, overlays, structures, got 'glow'");
+        "expected one of signal, density, links, particles, overlays, structures, paths, got 'glow'");
     BAD("render:\n  particle_rgb: [1, 1.5, 0]\n", 2, "render.particle_rgb", "must be in [0, 1]");
     BAD("render:\n  particle_rgb: [1, 1]\n", 2, "render.particle_rgb", "expected [r, g, b]");
     BAD("video:\n  fps: 0\n", 2, "video.fps", "must be in 1..1000, got 0");

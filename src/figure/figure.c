@@ -478,6 +478,10 @@ int taxis_figure_capture(struct taxis_figure *f, const struct taxis_snapshot *s)
     c->nlinks = s->nlinks;
     c->structures = s->structures;
     c->mean_density = s->mean_density;
+    if (taxis_snapshot_copy_paths(c, s) != 0) {
+        taxis_snapshot_free(c);
+        return -1;
+    }
     f->snap[f->n++] = c;
     return 0;
 }

@@ -17,6 +17,7 @@
 #include "model/snapshot.h"
 #include "model/safefile.h"
 #include "model/behaviour.h"
+#include "model/trails.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
 #include "taxis_build_id.h"
@@ -42,6 +43,7 @@ enum { H_CRC = HEADER_BYTES - 4 }; /* CRC-32 of bytes [0, H_CRC) */
 #define TAG_SIGNAL TAG('S', 'I', 'G', 'N')
 #define TAG_DETECT TAG('D', 'E', 'T', 'E')
 #define TAG_BEHAVIOUR TAG('B', 'H', 'V', 'R')
+#define TAG_TRAILS TAG('T', 'R', 'L', 'S')
 #define TAG_MARKS TAG('M', 'A', 'R', 'K')
 #define TAG_PANELS TAG('P', 'A', 'N', 'L')
 
@@ -286,8 +288,24 @@ static void put_behaviour(struct out *o, const struct taxis_behaviour *b)
     section_end(o, s);
 }
 
+/* The paths layer's trails, when the run keeps them (only then: a run
+ * without that layer writes the checkpoint it always did): K, the steps
+ * recorded, the positions and each agent's last join. */
+static void put_trails(struct out *o, const struct taxis_trails *t)
+{
+    size_t s = section_begin(o, TAG_TRAILS);
+    put_i64(o, t->K);
+    put_i64(o, t->first);
+    put_i64(o, t->last);
+    put(o, t->x, (size_t)t->K * t->n * sizeof *t->x);
+    put(o, t->y, (size_t)t->K * t->n * sizeof *t->y);
+    for (size_t i = 0; i < t->n; i++) put_i64(o, t->joined_at[i]);
+    for (size_t i = 0; i < t->n; i++) put_i64(o, t->joined_to[i]);
+    section_end(o, s);
+}
+
 /* Which of a snapshot's optional arrays it holds. */
-enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8 };
+enum { SNAP_U = 1, SNAP_STATE = 2, SNAP_STRUCTURE = 4, SNAP_DENSITY = 8, SNAP_PATHS = 16 };
 
 /* One of the montage's snapshots (figure.steps), as its panel is drawn
  * from it. */
@@ -296,7 +314,7 @@ static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
     const size_t n = s->n, np = (size_t)s->patches * (size_t)s->patches, nl = s->nlinks;
     put_record(o, s, snapshot_fields, COUNT(snapshot_fields));
     put_i64(o, (s->u ? SNAP_U : 0) | (s->state ? SNAP_STATE : 0) | (s->structure ? SNAP_STRUCTURE : 0) |
-                   (s->density_field ? SNAP_DENSITY : 0));
+                   (s->density_field ? SNAP_DENSITY : 0) | (s->npaths ? SNAP_PATHS : 0));
     put(o, s->x, n * sizeof *s->x);
     put(o, s->y, n * sizeof *s->y);
     if (s->u) put(o, s->u, n * sizeof *s->u);
@@ -307,6 +325,13 @@ static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
     put(o, s->link_i, nl * sizeof *s->link_i);
     put(o, s->link_j, nl * sizeof *s->link_j);
     put(o, s->link_w, nl * sizeof *s->link_w);
+    if (s->npaths) {
+        put_i64(o, (int64_t)s->npaths);
+        for (size_t k = 0; k <= s->npaths; k++) put_i64(o, (int64_t)s->path_start[k]);
+        put(o, s->path_structure, s->npaths * sizeof *s->path_structure);
+        put(o, s->path_x, s->path_start[s->npaths] * sizeof *s->path_x);
+        put(o, s->path_y, s->path_start[s->npaths] * sizeof *s->path_y);
+    }
 }
 
 int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim *sim,
@@ -320,6 +345,7 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     put_sim(&o, sim);
     if (sim->detect) put_detect(&o, sim->detect);
     if (sim->behaviour) put_behaviour(&o, sim->behaviour);
+    if (sim->trails) put_trails(&o, sim->trails);
     size_t s = section_begin(&o, TAG_MARKS);
     put_record(&o, marks, marks_fields, COUNT(marks_fields));
     section_end(&o, s);
@@ -746,6 +772,73 @@ static int read_behaviour(struct in *all, struct taxis_sim *sim)
     return r.short_read || r.p != r.end ? -1 : 0;
 }
 
+/* 1 if the next section is `tag` (nothing read). */
+static int next_is(const struct in *all, uint32_t tag)
+{
+    uint32_t t;
+    if (all->end - all->p < (ptrdiff_t)sizeof t) return 0;
+    memcpy(&t, all->p, sizeof t);
+    return t == tag;
+}
+
+/* The trails section, when there is one: the simulation keeps them again. */
+static int read_trails(struct in *all, struct taxis_sim *sim)
+{
+    if (!next_is(all, TAG_TRAILS)) return 0;
+    struct in r;
+    if (section(all, TAG_TRAILS, &r) != 0) return -1;
+    const int64_t K = get_i64(&r), first = get_i64(&r), last = get_i64(&r);
+    const size_t n = sim->n, left = (size_t)(r.end - r.p);
+    if (r.short_read || K < 1 || K > TAXIS_MAX_PATHS_LENGTH || first < 0 || last < first ||
+        last != sim->step || (size_t)K * n > left / 8)
+        return -1;
+    if (taxis_sim_keep_trails(sim, (int)K) != 0) return -1;
+    struct taxis_trails *t = sim->trails;
+    t->first = (long)first;
+    t->last = (long)last;
+    get(&r, t->x, (size_t)K * n * sizeof *t->x);
+    get(&r, t->y, (size_t)K * n * sizeof *t->y);
+    for (size_t i = 0; i < n; i++) {
+        const int64_t at = get_i64(&r);
+        t->joined_at[i] = at < 0 || at > last ? 0 : (long)at;
+    }
+    for (size_t i = 0; i < n; i++) {
+        const int64_t to = get_i64(&r);
+        t->joined_to[i] = to < -1 || to > INT_MAX ? -1 : (int)to;
+    }
+    return r.short_read || r.p != r.end ? -1 : 0;
+}
+
+/* A panel's trails, their counts bounded by what is left. -1: malformed
+ * or out of memory. */
+static int get_paths(struct in *r, struct taxis_snapshot *s)
+{
+    const int64_t m = get_i64(r);
+    if (r->short_read || m < 1 || (uint64_t)m > (size_t)(r->end - r->p) / 8) return -1;
+    const size_t np = (size_t)m;
+    size_t *start = malloc((np + 1) * sizeof *start);
+    if (!start) return -1;
+    for (size_t k = 0; k <= np; k++) {
+        const int64_t v = get_i64(r);
+        start[k] = v < 0 ? SIZE_MAX : (size_t)v;
+        if (r->short_read || (k == 0 ? v != 0 : start[k] < start[k - 1])) r->short_read = 1;
+    }
+    const size_t points = r->short_read ? 0 : start[np];
+    if (r->short_read || points > (size_t)(r->end - r->p) / 16 ||
+        taxis_snapshot_reserve_paths(s, np, points) != 0) {
+        free(start);
+        return -1;
+    }
+    memcpy(s->path_start, start, (np + 1) * sizeof *start);
+    free(start);
+    get(r, s->path_structure, np * sizeof *s->path_structure);
+    get(r, s->path_x, points * sizeof *s->path_x);
+    get(r, s->path_y, points * sizeof *s->path_y);
+    if (r->short_read || !finite_all(s->path_x, points) || !finite_all(s->path_y, points)) return -1;
+    s->npaths = np;
+    return 0;
+}
+
 /* A snapshot of the montage's, its counts bounded by what the section
  * holds before anything is allocated. NULL: malformed or out of memory. */
 static struct taxis_snapshot *get_snapshot(struct in *r, const struct taxis_scene *scene, size_t agents,
@@ -757,7 +850,7 @@ static struct taxis_snapshot *get_snapshot(struct in *r, const struct taxis_scen
     const int64_t has = get_i64(r);
     const size_t n = h.n, nl = h.nlinks, left = (size_t)(r->end - r->p);
     if (r->short_read || n < 1 || n > left / 16 || h.patches < 1 || h.patches > (1 << 16) ||
-        (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 || has > 15 ||
+        (size_t)h.patches * (size_t)h.patches > left / 8 || nl > left / 16 || has < 0 || has > 31 ||
         h.structures < 0 || (size_t)h.structures > n)
         return NULL;
     /* a panel of this run: its agents, its grid, its domain, a step before */
@@ -801,6 +894,7 @@ static struct taxis_snapshot *get_snapshot(struct in *r, const struct taxis_scen
     get(r, s->link_i, s->nlinks * sizeof *s->link_i);
     get(r, s->link_j, s->nlinks * sizeof *s->link_j);
     get(r, s->link_w, s->nlinks * sizeof *s->link_w);
+    if ((has & SNAP_PATHS) && get_paths(r, s) != 0) r->short_read = 1;
     for (size_t k = 0; k < s->nlinks && !r->short_read; k++)
         if (s->link_i[k] < 0 || (size_t)s->link_i[k] >= n || s->link_j[k] < 0 || (size_t)s->link_j[k] >= n)
             r->short_read = 1; /* a link to no agent: malformed */
@@ -890,7 +984,7 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     const char *bad = NULL;
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
         (sim->detect && read_detect(&all, sim->detect, sim->n, (long)h.step, why, sizeof why) != 0) ||
-        (sim->behaviour && read_behaviour(&all, sim) != 0)) {
+        (sim->behaviour && read_behaviour(&all, sim) != 0) || read_trails(&all, sim) != 0) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;

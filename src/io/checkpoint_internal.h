@@ -22,7 +22,8 @@
  * (magic, version, byte-order mark, payload length, CRC-32 of the payload,
  * scene hash, step, agents, patches, build id, CRC-32 of the header), then
  * the payload: tagged sections (a 4-byte tag, an 8-byte length, the bytes):
- * the model's state, the pipeline's marks and the montage's snapshots.
+ * the model's state, the paths layer's trails when the run keeps them
+ * (model/trails.h), the pipeline's marks and the montage's snapshots.
  * It is written under NAME.part, fsync'ed, renamed, and its folder
  * fsync'ed: a crash leaves the previous checkpoint or the new one, whole. */
 #ifndef TAXIS_CHECKPOINT_INTERNAL_H

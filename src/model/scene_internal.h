@@ -12,7 +12,7 @@
 #include "render/render_options.h"
 #include "taxis/scene.h"
 
-#define TAXIS_SCENE_NKEYS 80 /* room for every dotted key (scene.c checks) */
+#define TAXIS_SCENE_NKEYS 81 /* room for every dotted key (scene.c checks) */
 
 /* Where a key was last set, in taxis_scene.key_line[]: 0 = default,
  * > 0 = that 1-based line of taxis_scene.path, TAXIS_LINE_SET = by --set. */
@@ -113,6 +113,7 @@ struct taxis_scene {
     int width, height;            /* render.width/height = 512 x 512 */
     long every;                   /* render.every = 10 */
     unsigned layers;              /* render.layers = signal,links,particles,overlays */
+    int paths_length;             /* render.paths_length = 30 (the paths layer's K) */
     enum taxis_backend backend;   /* render.backend = osmesa (env TAXIS_GL_BACKEND overrides) */
     int png;                      /* render.png = true: write frames/NNNNNN.png */
     enum taxis_colormap colormap; /* render.colormap = viridis (heatmap) */

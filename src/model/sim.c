@@ -16,6 +16,7 @@
 #include "detect_internal.h"
 #include "kernel.h"
 #include "behaviour.h"
+#include "trails.h"
 #include "chemotaxis.h"
 #include "density.h"
 #include "groups.h"
@@ -369,6 +370,7 @@ void taxis_sim_free(struct taxis_sim *sim)
     taxis_neighbours_free(sim->nb);
     taxis_detect_free(sim->detect);
     taxis_behaviour_free(sim->behaviour);
+    taxis_trails_free(sim->trails);
     free(sim->work->nbr_start);
     free(sim->work->nbr_end);
     free(sim->work->nbr);
@@ -934,6 +936,9 @@ static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
     st->differentiated = s->differentiation ? taxis_behaviour_differentiated(sim->behaviour) : 0;
+    if (sim->trails)
+        taxis_trails_record(sim->trails, sim->step, sim->behaviour ? sim->behaviour->joins : NULL,
+                            sim->behaviour ? sim->behaviour->njoins : 0, sim->x, sim->y);
     if (hook_failed) {
         snprintf(err, errlen, "step %ld: a velocity hook failed", sim->step);
         return STATUS_E_HOOK;
@@ -953,6 +958,14 @@ int taxis_sim_step(struct taxis_sim *sim, char *err, size_t errlen)
     taxis_team_end(&sim->work->team, omp_get_wtime() - t0);
     omp_set_num_threads(caller);
     return rc;
+}
+
+int taxis_sim_keep_trails(struct taxis_sim *sim, int K)
+{
+    if (sim->trails && sim->trails->K == K) return 0;
+    taxis_trails_free(sim->trails);
+    sim->trails = taxis_trails_create(sim->n, K, sim->step, sim->x, sim->y);
+    return sim->trails ? 0 : -1;
 }
 
 /* ---- snapshots ------------------------------------------------------------ */
@@ -996,5 +1009,6 @@ int taxis_sim_snapshot(const struct taxis_sim *sim, struct taxis_snapshot *snap)
         for (size_t i = 0; i < n; i++) snap->structure[i] = -1;
     }
     snap->patches = sim->scene.patches;
-    return 0;
+    snap->npaths = 0;
+    return sim->trails ? taxis_trails_snapshot(sim->trails, snap) : 0;
 }

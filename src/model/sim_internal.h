@@ -17,6 +17,7 @@ struct taxis_neighbours;
 struct taxis_detect;
 struct taxis_sim_work;
 struct taxis_behaviour;
+struct taxis_trails;
 
 /* A velocity hook added by taxis_sim_add_velocity. */
 struct taxis_velocity_hook {
@@ -39,6 +40,7 @@ struct taxis_sim {
     struct taxis_detect *detect;       /* NULL unless detection.enabled */
     struct taxis_sim_work *work;       /* the step's own: zone lists, thread buffers (sim_work.h) */
     struct taxis_behaviour *behaviour; /* joins and behaviour.prefer (behaviour.h); NULL unless detection */
+    struct taxis_trails *trails;       /* the paths layer's (trails.h); NULL unless kept */
     struct taxis_velocity_hook *hooks; /* in the order added (behaviour.prefer's first); NULL: none */
     int nhooks;
     double *bx, *by;               /* the hooks' added velocity b_i of the last step (NULL: no hook) */

@@ -52,9 +52,42 @@ int taxis_snapshot_reserve_links(struct taxis_snapshot *s, size_t nlinks)
     return 0;
 }
 
+int taxis_snapshot_reserve_paths(struct taxis_snapshot *s, size_t npaths, size_t npoints)
+{
+    size_t cap = s->path_cap;
+    if (taxis_grow((void **)&s->path_start, &cap, npaths + 1, sizeof *s->path_start) != 0) return -1;
+    cap = s->path_cap;
+    if (taxis_grow((void **)&s->path_structure, &cap, npaths + 1, sizeof *s->path_structure) != 0) return -1;
+    s->path_cap = cap;
+    cap = s->point_cap;
+    if (taxis_grow((void **)&s->path_x, &cap, npoints ? npoints : 1, sizeof *s->path_x) != 0) return -1;
+    cap = s->point_cap;
+    if (taxis_grow((void **)&s->path_y, &cap, npoints ? npoints : 1, sizeof *s->path_y) != 0) return -1;
+    s->point_cap = cap;
+    return 0;
+}
+
+int taxis_snapshot_copy_paths(struct taxis_snapshot *to, const struct taxis_snapshot *from)
+{
+    to->npaths = 0;
+    if (!from->npaths) return 0;
+    const size_t m = from->npaths, points = from->path_start[m];
+    if (taxis_snapshot_reserve_paths(to, m, points) != 0) return -1;
+    memcpy(to->path_start, from->path_start, (m + 1) * sizeof *to->path_start);
+    memcpy(to->path_structure, from->path_structure, m * sizeof *to->path_structure);
+    memcpy(to->path_x, from->path_x, points * sizeof *to->path_x);
+    memcpy(to->path_y, from->path_y, points * sizeof *to->path_y);
+    to->npaths = m;
+    return 0;
+}
+
 void taxis_snapshot_free(struct taxis_snapshot *s)
 {
     if (!s) return;
+    free(s->path_start);
+    free(s->path_structure);
+    free(s->path_x);
+    free(s->path_y);
     free(s->x);
     free(s->y);
     free(s->u);
@@ -99,6 +132,17 @@ int taxis_snapshot_view(struct taxis_snapshot *s, const struct taxis_view *v)
         }
         s->x[i] = dx * v->zoom;
         s->y[i] = dy * v->zoom;
+    }
+    /* the trails' points alike: a step across the seam opposite the
+     * window's centre is then longer than a, and not drawn (render_paths.c) */
+    for (size_t p = 0; s->npaths && p < s->path_start[s->npaths]; p++) {
+        double dx = s->path_x[p] - v->cx, dy = s->path_y[p] - v->cy;
+        if (s->periodic) {
+            dx -= L * round(dx / L);
+            dy -= L * round(dy / L);
+        }
+        s->path_x[p] = dx * v->zoom;
+        s->path_y[p] = dy * v->zoom;
     }
     /* A link is shorter than a zone: ends now more than a apart on an axis
      * were parted by the seam opposite the window's centre, at least a - h

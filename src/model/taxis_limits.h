@@ -18,6 +18,9 @@
 /* agents.disks and figure.steps hold at most this many entries. */
 #define TAXIS_MAX_DISKS 64
 #define TAXIS_MAX_MONTAGE 16
+/* render.paths_length: the positions a trail keeps (the simulation keeps
+ * 8 bytes an agent for each). */
+#define TAXIS_MAX_PATHS_LENGTH 1000
 
 /* Below this many agents a phase of the step or of detection runs on one
  * thread: the fork/join and barrier costs would exceed the work (results

@@ -373,8 +373,10 @@ int taxis_link_raster_discs(struct taxis_link_raster *lr, uint8_t *rgba, int S, 
     return stopped;
 }
 
-int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
-                           size_t n, double width, int *rows_lo, int *rows_hi)
+/* The segments over rgba (cleared first when `clear`), *rows_lo and
+ * *rows_hi set to the rows touched (clear) or widened to them. */
+static int raster_segments(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
+                           size_t n, double width, int clear, int *rows_lo, int *rows_hi)
 {
     double reach = 0.5 * width + 0.5;
     if (taxis_grow((void **)&lr->span, &lr->span_cap, 2 * (n ? n : 1), sizeof *lr->span) != 0) return -1;
@@ -390,9 +392,21 @@ int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S, c
     }
     if (taxis_row_bands_fill(&lr->bands, lr->span, n, BAND, S) != 0) return -1;
     if (taxis_interrupted(lr->interrupt)) return 1;
-    memset(rgba, 0, (size_t)S * (size_t)S * 4);
+    if (clear) memset(rgba, 0, (size_t)S * (size_t)S * 4);
     const int stopped = draw_bands(lr, rgba, S, seg, NULL, reach);
-    *rows_lo = lo;
-    *rows_hi = hi;
+    *rows_lo = clear || lo < *rows_lo ? lo : *rows_lo;
+    *rows_hi = clear || hi > *rows_hi ? hi : *rows_hi;
     return stopped;
+}
+
+int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
+                           size_t n, double width, int *rows_lo, int *rows_hi)
+{
+    return raster_segments(lr, rgba, S, seg, n, width, 1, rows_lo, rows_hi);
+}
+
+int taxis_link_raster_over(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
+                           size_t n, double width, int *rows_lo, int *rows_hi)
+{
+    return raster_segments(lr, rgba, S, seg, n, width, 0, rows_lo, rows_hi);
 }

@@ -56,6 +56,11 @@ void taxis_link_raster_set_interrupt(struct taxis_link_raster *lr, const atomic_
 int taxis_link_raster_draw(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
                            size_t n, double width, int *rows_lo, int *rows_hi);
 
+/* The same segments over what the layer holds (not cleared): *rows_lo,
+ * *rows_hi widen to the rows touched. */
+int taxis_link_raster_over(struct taxis_link_raster *lr, uint8_t *rgba, int S, const struct taxis_seg *seg,
+                           size_t n, double width, int *rows_lo, int *rows_hi);
+
 /* One particle disc: centre in layer pixels, colour (straight, not
  * premultiplied). */
 struct taxis_disc {

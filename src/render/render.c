@@ -293,6 +293,7 @@ void taxis_renderer_free(struct taxis_renderer *r)
     free(r->st_w);
     free(r->st_rgb);
     free(r->st_area);
+    free(r->path_seg);
     free(r);
 }
 

@@ -1,5 +1,5 @@
 /* render_frame: one frame -- the layers of render_options.h's table, in
- * its order (heatmap, links, structures under them, particles,
+ * its order (heatmap, links, structures under them, paths, particles,
  * overlays), each row's draw function called when its bit is on -- into
  * the context's buffer, handed back as RGBA rows top-down. When every
  * layer over the heatmap is drawn on the CPU, the heatmap waits for them
@@ -91,6 +91,7 @@ static int particles_where(const struct taxis_renderer *r)
 static int draw_heatmap(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
 static int draw_links(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
 static int draw_structures(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
+static int draw_paths(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
 static int draw_particles(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
 static int draw_overlays(struct taxis_renderer *, const struct taxis_snapshot *, struct frame_plan *);
 
@@ -167,6 +168,12 @@ static int draw_structures(struct taxis_renderer *r, const struct taxis_snapshot
 {
     (void)f;
     return taxis_structures_draw(r, s);
+}
+
+static int draw_paths(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)
+{
+    (void)f;
+    return taxis_paths_draw(r, s);
 }
 
 static int draw_particles(struct taxis_renderer *r, const struct taxis_snapshot *s, struct frame_plan *f)

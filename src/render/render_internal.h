@@ -9,6 +9,8 @@
  *   render_heatmap.c   the signal or density field through the colormap
  *   render_occlusion.c which particles and links opaque discs hide
  *   render_links.c     the links, as GL lines or CPU raster segments
+ *   render_structures.c the structures as filled areas, under the links
+ *   render_paths.c     the trails of the agents that joined lately
  *   render_particles.c the particles, as GL points or CPU raster discs
  *   render_compose.c   the CPU layer: uploaded, or composited on the CPU
  *                      (compose_x86.c: the AVX2 row of that composite)
@@ -111,6 +113,8 @@ struct taxis_renderer {
     uint8_t (*st_rgb)[3];
     uint32_t *st_area;
     size_t st_ids_cap, st_w_cap, st_rgb_cap, st_area_cap;
+    struct taxis_seg *path_seg; /* the paths layer's segments (render_paths.c) */
+    size_t path_seg_cap;
     size_t keep_cap; /* per agent: 1 = some pixel shows it */
     int cull;        /* 0 with the option no_cull */
     int timing;      /* the option timing */
@@ -216,6 +220,13 @@ int taxis_links_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
 /* The structures of s as filled areas under what the CPU layer holds. 0,
  * or -1 out of memory. */
 int taxis_structures_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
+
+/* ---- render_paths.c ---- */
+
+/* The trails of s, each in the colour of the structure its agent joined,
+ * into the CPU layer over what it holds. 0, or -1 out of memory, or
+ * TAXIS_RENDER_INTERRUPTED. */
+int taxis_paths_draw(struct taxis_renderer *r, const struct taxis_snapshot *s);
 
 /* ---- render_particles.c ---- */
 

@@ -34,6 +34,7 @@ enum taxis_color_by {
     X(DENSITY, 1, density, draw_heatmap, not_over, "the SPH density at the patch centres, not the signal")   \
     X(LINKS, 2, links, draw_links, links_where, "detection's links, coloured by weight")                     \
     X(STRUCTURES, 5, structures, draw_structures, in_layer, "each structure a filled area, under the links") \
+    X(PATHS, 6, paths, draw_paths, in_layer, "the trails of the agents that joined in the last K steps")     \
     X(PARTICLES, 3, particles, draw_particles, particles_where, "the agents as discs")                       \
     X(OVERLAYS, 4, overlays, draw_overlays, not_over, "the step, the counts and the colour bar")
 

@@ -186,6 +186,12 @@ static int open_drawing(struct run *r)
     const struct taxis_run_args *a = r->a;
     const int framing = s->png || s->video || a->reference;
     if (!s->render || !(framing || s->nmontage)) return 0;
+    /* the paths layer's trails, from the first step this run makes (a
+     * resumed run's checkpoint holds those of the steps before it) */
+    if ((s->layers & TAXIS_LAYER_PATHS) && taxis_sim_keep_trails(r->sim, s->paths_length) != 0) {
+        snprintf(r->err, sizeof r->err, "out of memory for the paths layer's trails");
+        return -1;
+    }
     taxis_render_options_from_scene(&r->ro, s);
     r->ro.interrupt = &interrupted; /* frames can take seconds: no waiting for one then */
     r->stage = taxis_renderstage_start(&r->ro, a->threads, r->sim, r->err, sizeof r->err);

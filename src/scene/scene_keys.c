@@ -154,6 +154,8 @@ const struct taxis_key taxis_scene_keys[] = {
       "render one frame every this many steps" },
     { "render.layers", K_LAYERS, "signal, links, particles, overlays", FIELD(layers), layer_names, ANY, 0,
       LAYERS_DOC },
+    { "render.paths_length", K_INT, "30", FIELD(paths_length), NULL, IN(1, 1000), 0,
+      "the paths layer's K: each trail's last K positions, of the agents that joined in the last K steps" },
     { "render.backend", K_ENUM, "osmesa", FIELD(backend), backend_names, ANY, 0,
       "GL context (the environment variable TAXIS_GL_BACKEND overrides)" },
     { "render.png", K_BOOL, "true", FIELD(png), NULL, ANY, 0, "write frames/NNNNNN.png" },

@@ -10,7 +10,7 @@ taxis="$build/taxis"
 [ -x "$taxis" ] || { echo "update.sh: no $taxis (build first)" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for scene in links density threads disc structures; do
+for scene in links density threads disc structures paths; do
   "$taxis" run "$here/$scene.yaml" --out "$tmp/$scene" --threads 1 --quiet
   rm -rf "$here/ref/$scene"
   mkdir -p "$here/ref/$scene"
