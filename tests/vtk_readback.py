@@ -3,7 +3,8 @@
 readers, hold the same numbers as its CSV dumps, to the bit.
 
 For every dump listed in particles.pvd: the .vtu's points and point data
-equal particles/NNNNNN.csv column for column (CSV values are written with
+equal particles/NNNNNN.csv column for column (the agents' type with
+differentiation, and no type array without it) (CSV values are written with
 17 significant digits, so Python's float() gives back the very double);
 its line cells and their weights equal links/NNNNNN.csv; every agent has a
 vertex cell. The .vti spans the domain with P x P cells whose signal adds
@@ -100,7 +101,11 @@ for time, rel in particles:
     pd = grid.GetPointData()
     for col in ("x", "y", "u", "h", "vx", "vy", "ax", "ay"):
         same(f"{rel} {col}", values(pd.GetArray(col)), [float(a[col]) for a in agents])
-    for col in ("id", "state", "structure"):
+    # type: with differentiation only, in both or in neither
+    typed = "type" in agents[0] if agents else False
+    if (pd.GetArray("type") is not None) != typed:
+        fail(f"{rel}: a type array {'missing' if typed else 'without differentiation'}")
+    for col in ("id", "state", "structure") + (("type",) if typed else ()):
         same(f"{rel} {col}", values(pd.GetArray(col)), [int(a[col]) for a in agents])
     # cells: a vertex an agent, then a line a link with its weight
     links = rows(os.path.join(run, "links", f"{step:06d}.csv"))

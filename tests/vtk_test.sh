@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # vtk_test.sh TAXIS PYTHON: a small run with output.format [csv, vtk], its
 # VTK files read back with VTK's Python readers (vtk_readback.py) equal to
-# its CSV dumps to the bit; then a run with [vtk] alone writes no CSV dump.
+# its CSV dumps to the bit; then a run with [vtk] alone writes no CSV dump;
+# then a run with differentiation, whose type array is read back too.
 set -u
 TAXIS=$1
 PY=$2
@@ -36,4 +37,11 @@ if ls "$T/vtk/particles/"*.csv > /dev/null 2>&1 || [ -e "$T/vtk/links" ]; then
   echo "FAIL: output.format = [vtk] wrote CSV dumps"; exit 1
 fi
 cmp "$T/run/particles/000024.vtu" "$T/vtk/particles/000024.vtu" || { echo "FAIL: .vtu differs"; exit 1; }
+# differentiation after 8 steps: the type array equals the CSV's type column,
+# and some agents are of type 1 by step 24
+"$TAXIS" run "$T/s.yaml" --out "$T/diff" --quiet --set differentiation.enabled=true \
+  --set differentiation.after=8 || { echo "FAIL: differentiated run"; exit 1; }
+"$PY" "$HERE/vtk_readback.py" "$T/diff" || exit 1
+typed=$(awk -F, 'NR > 1 && $NF == 1' "$T/diff/particles/000024.csv" | wc -l)
+[ "$typed" -gt 0 ] || { echo "FAIL: no differentiated agent at step 24"; exit 1; }
 echo "vtk_test: ok"

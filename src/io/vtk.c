@@ -10,9 +10,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/behaviour.h"
 #include "model/detect_internal.h"
 #include "file.h"
 #include "model/scene_internal.h"
+#include "model/sim_internal.h"
 #include "taxis/sim.h"
 
 /* One DataArray: its values, appended raw. */
@@ -68,7 +70,7 @@ static void appended(FILE *f, const struct array *a, int n)
 struct particle_arrays {
     double *points, *weight;
     int64_t *ids, *conn, *offsets;
-    int32_t *state, *structure;
+    int32_t *state, *structure, *type;
     uint8_t *types, *is_link;
     int *li, *lj;
 };
@@ -82,6 +84,7 @@ static void particle_arrays_free(struct particle_arrays *p)
     free(p->offsets);
     free(p->state);
     free(p->structure);
+    free(p->type);
     free(p->types);
     free(p->is_link);
     free(p->li);
@@ -132,13 +135,17 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
     p.ids = malloc((n + 1) * sizeof *p.ids);
     p.state = malloc((n + 1) * sizeof *p.state);
     p.structure = malloc((n + 1) * sizeof *p.structure);
-    if (!p.points || !p.ids || !p.state || !p.structure || particle_cells(&p, sim, nl) != 0) {
+    p.type = malloc((n + 1) * sizeof *p.type);
+    if (!p.points || !p.ids || !p.state || !p.structure || !p.type || particle_cells(&p, sim, nl) != 0) {
         particle_arrays_free(&p);
         snprintf(err, errlen, "%s: out of memory", path);
         return -1;
     }
     const int *st = taxis_sim_detect(sim) ? taxis_detect_states(taxis_sim_detect(sim)) : NULL;
     const int *sid = taxis_sim_detect(sim) ? taxis_detect_structure_of(taxis_sim_detect(sim)) : NULL;
+    /* the type with differentiation only, as the CSV dump's column: files
+     * without it stay as they were */
+    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
     for (size_t i = 0; i < n; i++) {
         p.points[3 * i] = x[i];
         p.points[3 * i + 1] = y[i];
@@ -146,10 +153,11 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
         p.ids[i] = (int64_t)i;
         p.state[i] = st ? st[i] : 0;
         p.structure[i] = sid ? sid[i] : -1;
+        p.type[i] = type ? type[i] : 0;
     }
     /* in the order of the appended block: point data, cell data, points, cells */
     const size_t d = n * sizeof(double);
-    const struct array a[] = {
+    struct array a[] = {
         { "id", "Int64", 1, p.ids, n * sizeof *p.ids },
         { "x", "Float64", 1, x, d },
         { "y", "Float64", 1, y, d },
@@ -161,6 +169,7 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
         { "ay", "Float64", 1, ay, d },
         { "state", "Int32", 1, p.state, n * sizeof *p.state },
         { "structure", "Int32", 1, p.structure, n * sizeof *p.structure },
+        { "type", "Int32", 1, p.type, n * sizeof *p.type },
         { "weight", "Float64", 1, p.weight, nc * sizeof *p.weight },
         { "link", "UInt8", 1, p.is_link, nc },
         { NULL, "Float64", 3, p.points, 3 * d },
@@ -168,7 +177,13 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
         { "offsets", "Int64", 1, p.offsets, nc * sizeof *p.offsets },
         { "types", "UInt8", 1, p.types, nc },
     };
-    enum { POINT_DATA = 11, CELL_DATA = 2, NA = sizeof a / sizeof a[0] };
+    enum { TYPE = 11, CELL_DATA = 2 };
+    int point_data = TYPE + 1, na = (int)(sizeof a / sizeof a[0]);
+    if (!type) { /* no type array: the ones after it move up */
+        memmove(&a[TYPE], &a[TYPE + 1], (size_t)(na - TYPE - 1) * sizeof a[0]);
+        point_data--;
+        na--;
+    }
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) {
         particle_arrays_free(&p);
@@ -179,15 +194,15 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
     file_header(f, "UnstructuredGrid");
     fprintf(f, "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n", n, nc);
     fputs("    <PointData Scalars=\"u\">\n", f);
-    array_tags(f, a, POINT_DATA, &off);
+    array_tags(f, a, point_data, &off);
     fputs("    </PointData>\n    <CellData Scalars=\"weight\">\n", f);
-    array_tags(f, a + POINT_DATA, CELL_DATA, &off);
+    array_tags(f, a + point_data, CELL_DATA, &off);
     fputs("    </CellData>\n    <Points>\n", f);
-    array_tags(f, a + POINT_DATA + CELL_DATA, 1, &off);
+    array_tags(f, a + point_data + CELL_DATA, 1, &off);
     fputs("    </Points>\n    <Cells>\n", f);
-    array_tags(f, a + POINT_DATA + CELL_DATA + 1, 3, &off);
+    array_tags(f, a + point_data + CELL_DATA + 1, 3, &off);
     fputs("    </Cells>\n    </Piece>\n  </UnstructuredGrid>\n", f);
-    appended(f, a, NA);
+    appended(f, a, na);
     particle_arrays_free(&p);
     return taxis_file_commit(&tf, err, errlen);
 }
@@ -199,7 +214,7 @@ static int write_signal(const char *path, const struct taxis_sim *sim, char *err
     const double half = taxis_sim_scene(sim)->half_width,
                  delta = taxis_scene_patch_size(taxis_sim_scene(sim));
     const size_t np = (size_t)P * (size_t)P;
-    const struct array a[] = { { "signal", "Float64", 1, sig, np * sizeof *sig } };
+    struct array a[] = { { "signal", "Float64", 1, sig, np * sizeof *sig } };
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     FILE *f = tf.f;
@@ -246,7 +261,7 @@ static int write_structures(const char *path, const struct taxis_sim *sim, char 
         offs[k] = (int64_t)k + 1;
     }
     const size_t d = ns * sizeof(double), l = ns * sizeof(int64_t);
-    const struct array a[] = {
+    struct array a[] = {
         { "id", "Int64", 1, id, l },
         { "members", "Int64", 1, members, l },
         { "area", "Float64", 1, area, d },
