@@ -10,10 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/behaviour.h"
 #include "model/detect_internal.h"
 #include "file.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "model/sim_internal.h"
 #include "taxis/sim.h"
 
@@ -145,7 +144,7 @@ static int write_particles(const char *path, const struct taxis_sim *sim, char *
     const int *sid = taxis_sim_detect(sim) ? taxis_detect_structure_of(taxis_sim_detect(sim)) : NULL;
     /* the type with differentiation only, as the CSV dump's column: files
      * without it stay as they were */
-    const int *type = sim->scene.differentiation ? sim->behaviour->type : NULL;
+    const int *type = taxis_sim_types(sim);
     for (size_t i = 0; i < n; i++) {
         p.points[3 * i] = x[i];
         p.points[3 * i + 1] = y[i];
@@ -211,10 +210,10 @@ static int write_signal(const char *path, const struct taxis_sim *sim, char *err
 {
     int P;
     const double *sig = taxis_sim_signal(sim, &P);
-    const double half = taxis_sim_scene(sim)->half_width,
-                 delta = taxis_scene_patch_size(taxis_sim_scene(sim));
+    const double half = taxis_sim_scene(sim)->model.half_width,
+                 delta = taxis_model_patch_size(&taxis_sim_scene(sim)->model);
     const size_t np = (size_t)P * (size_t)P;
-    struct array a[] = { { "signal", "Float64", 1, sig, np * sizeof *sig } };
+    const struct array a[] = { { "signal", "Float64", 1, sig, np * sizeof *sig } };
     struct taxis_file tf;
     if (taxis_file_open(&tf, path, err, errlen)) return -1;
     FILE *f = tf.f;
@@ -261,7 +260,7 @@ static int write_structures(const char *path, const struct taxis_sim *sim, char 
         offs[k] = (int64_t)k + 1;
     }
     const size_t d = ns * sizeof(double), l = ns * sizeof(int64_t);
-    struct array a[] = {
+    const struct array a[] = {
         { "id", "Int64", 1, id, l },
         { "members", "Int64", 1, members, l },
         { "area", "Float64", 1, area, d },
@@ -314,7 +313,7 @@ static int write_collection(const char *dir, const char *name, const char *ext, 
     fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n", tf.f);
     for (long s = 0; s <= taxis_sim_steps_done(sim); s += every)
         fprintf(tf.f, "    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s/%06ld.%s\"/>\n",
-                s * taxis_sim_scene(sim)->dt, name, s, ext);
+                s * taxis_sim_scene(sim)->model.dt, name, s, ext);
     fputs("  </Collection>\n</VTKFile>\n", tf.f);
     return taxis_file_commit(&tf, err, errlen);
 }
