@@ -79,7 +79,7 @@ set(TAXIS_MODEL_SOURCES
   src/model/neighbours_avx2.c src/model/neighbours_avx512.c src/model/isa.c src/model/signal.c
   src/model/sim.c src/model/sim_access.c src/model/density.c src/model/chemotaxis.c src/model/detect.c
   src/model/detect_learn.c src/model/detect_structures.c src/model/detect_track.c src/model/groups.c
-  src/model/behaviour.c src/model/snapshot.c src/model/share.c src/model/status.c src/model/team.c)
+  src/model/behaviour.c src/model/trails.c src/model/snapshot.c src/model/share.c src/model/status.c src/model/team.c)
 set(TAXIS_SCENE_SOURCES
   src/scene/scene.c src/scene/scene_keys.c src/scene/scene_apply.c src/scene/scene_check.c
   src/scene/scene_validate.c src/scene/scene_yaml.c src/scene/scene_write.c src/scene/yaml_util.c
@@ -174,6 +174,7 @@ if(NOT TAXIS_CORE_ONLY)
   taxis_part(taxis_gfx src/render/glctx.c src/render/render.c src/render/render_program.c
     src/render/render_frame.c src/render/render_overlay.c src/render/render_heatmap.c
     src/render/render_occlusion.c src/render/render_links.c src/render/render_particles.c src/render/render_structures.c
+    src/render/render_paths.c
     src/render/render_compose.c src/render/render_snapshot.c src/render/compose_x86.c
     src/render/linkraster.c src/render/text.c src/render/colormap.c src/render/ticks.c
     src/render/linkraster_x86.c ${TAXIS_SHADERS_C})
