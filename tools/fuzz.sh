@@ -32,7 +32,7 @@ case $TARGET in scene | csv | png | sweep | checkpoint) ;; *) echo "fuzz.sh: unk
 sources() {
   case $1 in
     scene) ls "$ROOT"/src/scene/scene*.c "$ROOT"/src/scene/yaml_util.c ;;
-    csv) echo "$ROOT/src/model/sim.c" ;; # taxis_read_positions and its field splitters
+    csv) echo "$ROOT/src/scene/positions.c" ;; # taxis_read_positions and its field splitters
     png) echo "$ROOT/src/media/image.c" ;;
     sweep) echo "$ROOT/src/sweep/sweepfile.c $ROOT/src/scene/yaml_util.c" ;;
     checkpoint) echo "$ROOT/src/io/checkpoint.c" ;;
