@@ -20,3 +20,13 @@ if(TARGET taxis)
     set_tests_properties(figure_formats PROPERTIES LABELS cli TIMEOUT 300)
   endif()
 endif()
+
+# Every row of the command line's table parses as the row says
+# (src/cli/help.c, src/cli/options.c).
+if(TARGET taxis)
+  add_executable(test_options tests/test_options.c src/cli/options.c src/cli/help.c)
+  target_include_directories(test_options PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src ${CMAKE_CURRENT_LIST_DIR}/../include)
+  target_link_libraries(test_options PRIVATE m)
+  add_test(NAME cli_options COMMAND test_options)
+  set_tests_properties(cli_options PROPERTIES LABELS "cli;unit" TIMEOUT 60)
+endif()
