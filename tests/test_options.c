@@ -119,9 +119,25 @@ static void check_list(const struct taxis_help_command *c, const struct taxis_he
     }
 }
 
+/* The size of the field a row of that kind stores into. */
+static size_t kind_size(enum taxis_option_kind k)
+{
+    switch (k) {
+    case TAXIS_OPT_HELP: return 0;
+    case TAXIS_OPT_TEXT:
+    case TAXIS_OPT_LIST: return sizeof(const char *);
+    case TAXIS_OPT_LONG: return sizeof(long);
+    case TAXIS_OPT_REAL: return sizeof(double);
+    default: return sizeof(int);
+    }
+}
+
 static void check_row(const struct taxis_help_command *c, const struct taxis_help_option *o,
                       struct taxis_cli_args *a)
 {
+    CHECKF(o->size == kind_size(o->kind), "%s %s: a field of %zu bytes for a value of %zu", c->name, o->flag,
+           o->size, kind_size(o->kind));
+    if (o->size != kind_size(o->kind)) return; /* storing it would overrun the field */
     switch (o->kind) {
     case TAXIS_OPT_HELP: {
         char *argv[] = { "taxis", (char *)c->name, "x", (char *)o->flag, NULL };

@@ -4,7 +4,10 @@
 #include <math.h>
 #include <string.h>
 
-#define AT(field) offsetof(struct taxis_cli_args, field)
+/* where a row's value is stored: its offset and size (test_options checks
+ * the size is its kind's) */
+#define AT(field) offsetof(struct taxis_cli_args, field), sizeof(((struct taxis_cli_args *)0)->field)
+#define OFF(field) offsetof(struct taxis_cli_args, field)
 #define RUN TAXIS_CMD_RUN
 #define INFO TAXIS_CMD_INFO
 #define DIFF TAXIS_CMD_DIFF
@@ -28,7 +31,7 @@ const struct taxis_help_option taxis_help_options[] = {
       "DIR/scene.resolved.yaml; no SCENE, --out, --force or --reference): "
       "frames, dumps, series and movie end as if the run had never stopped. "
       "With --set time.steps=N (larger) a finished run is extended." },
-    { RUN, "--set", NULL, "KEY=VALUE", TAXIS_OPT_LIST, AT(run.sets), AT(run.nsets), 0, 0,
+    { RUN, "--set", NULL, "KEY=VALUE", TAXIS_OPT_LIST, AT(run.sets), OFF(run.nsets), 0, 0,
       "Override one scene key after the file is read, validated like the "
       "file; repeatable, later ones win. Lists are comma-separated: "
       "--set render.layers=particles,links." },
@@ -50,7 +53,7 @@ const struct taxis_help_option taxis_help_options[] = {
     { RUN, "--timing", NULL, NULL, TAXIS_OPT_FLAG, AT(run.timing), 0, 0, 0,
       "At the end, print each stage's milliseconds a frame (simulate, draw, "
       "PNG, encode) on stderr." },
-    { DIFF, "A B", NULL, NULL, TAXIS_OPT_LIST, AT(diff_files), AT(ndiff_files), 0, 2,
+    { DIFF, "A B", NULL, NULL, TAXIS_OPT_LIST, AT(diff_files), OFF(ndiff_files), 0, 2,
       "Two PNG files, or two folders: every NNNNNN.png of A is compared with the "
       "one of the same name in B (a run folder stands for its frames/); a frame "
       "present on one side only is a failure (missing)." },
@@ -78,12 +81,12 @@ const struct taxis_help_option taxis_help_options[] = {
       "updating a project's own references on purpose: look at the "
       "frames first." },
     { INFO, "SCENE", NULL, NULL, TAXIS_OPT_TEXT, AT(run.scene), 0, 0, 0, "The scene file." },
-    { INFO, "--set", NULL, "KEY=VALUE", TAXIS_OPT_LIST, AT(run.sets), AT(run.nsets), 0, 0,
+    { INFO, "--set", NULL, "KEY=VALUE", TAXIS_OPT_LIST, AT(run.sets), OFF(run.nsets), 0, 0,
       "Override one scene key, as for run; repeatable." },
     { FIGURE, "OUT", NULL, NULL, TAXIS_OPT_TEXT, AT(figure_out), 0, 0, 0,
       "The figure to write, by its extension: OUT.png (pixels), OUT.pdf or OUT.svg (the panels "
       "as images at their resolution; labels, caption, colorbar and ticks as text and lines)." },
-    { FIGURE, "RUNDIR", NULL, NULL, TAXIS_OPT_LIST, AT(figure_runs), AT(nfigure_runs), 0, 0,
+    { FIGURE, "RUNDIR", NULL, NULL, TAXIS_OPT_LIST, AT(figure_runs), OFF(nfigure_runs), 0, 0,
       "Run folders whose scenes had figure.steps: their panels/ are composed, "
       "one block of rows per run." },
     { FIGURE, "--caption", NULL, "TEXT", TAXIS_OPT_TEXT, AT(caption), 0, 0, 0,
@@ -108,7 +111,7 @@ const struct taxis_help_option taxis_help_options[] = {
       "results.csv, sweep.png. Running it again into DIR resumes it." },
     { SWEEP, "--jobs", NULL, "N", TAXIS_OPT_INT, AT(sweep.jobs), 0, 1, 4096,
       "Runs at a time on this machine." },
-    { SWEEP, "--set", NULL, "KEY=VALUE", TAXIS_OPT_LIST, AT(sweep.sets), AT(sweep.nsets), 0, 0,
+    { SWEEP, "--set", NULL, "KEY=VALUE", TAXIS_OPT_LIST, AT(sweep.sets), OFF(sweep.nsets), 0, 0,
       "Override one scene key in every run; repeatable." },
     { SWEEP, "--task", NULL, "I", TAXIS_OPT_LONG, AT(sweep.task), 0, 0, TAXIS_SWEEP_MAX_RUNS - 1,
       "Run only run I (0-based): one task of a Slurm job array." },
@@ -122,8 +125,8 @@ const struct taxis_help_option taxis_help_options[] = {
       "job that depends on it." },
     { SWEEP, "--quiet", "-q", NULL, TAXIS_OPT_FLAG, AT(sweep.quiet), 0, 0, 0,
       "Print nothing but errors (also -q)." },
-    { TAXIS_CMD_ALL, "--help", "-h", NULL, TAXIS_OPT_HELP, 0, 0, 0, 0, "Print this help and exit." },
-    { 0, NULL, NULL, NULL, TAXIS_OPT_HELP, 0, 0, 0, 0, NULL }
+    { TAXIS_CMD_ALL, "--help", "-h", NULL, TAXIS_OPT_HELP, 0, 0, 0, 0, 0, "Print this help and exit." },
+    { 0, NULL, NULL, NULL, TAXIS_OPT_HELP, 0, 0, 0, 0, 0, NULL }
 };
 
 _Static_assert(sizeof taxis_help_options / sizeof taxis_help_options[0] <=

@@ -63,9 +63,10 @@ struct taxis_help_option {
     const char *alias; /* "-q", or NULL */
     const char *arg;   /* its argument ("DIR"), or NULL */
     enum taxis_option_kind kind;
-    size_t at, count_at; /* offsetof(struct taxis_cli_args, ...): the value, a LIST's count */
-    double lo, hi;       /* the range of a number, a LIST's most entries */
-    const char *text;    /* what it does: one paragraph, no line breaks */
+    size_t at, size;  /* the value: offsetof(struct taxis_cli_args, ...), the field's size */
+    size_t count_at;  /* a LIST's count: offsetof(struct taxis_cli_args, ...) */
+    double lo, hi;    /* the range of a number, a LIST's most entries */
+    const char *text; /* what it does: one paragraph, no line breaks */
 };
 
 struct taxis_help_command {
