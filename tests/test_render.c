@@ -719,6 +719,17 @@ static void test_paths(void)
     int drawn = 0;
     for (size_t k = 0; k < (size_t)N * N; k++) drawn += !is_white(px + 4 * k);
     CHECKF(drawn == 0, "no trail: nothing drawn (%d pixels)", drawn);
+    s->npaths = 1;
+    /* links and particles in GL: the trails still have their raster */
+    taxis_renderer_free(r);
+    o.layers = TAXIS_LAYER_PATHS | TAXIS_LAYER_LINKS | TAXIS_LAYER_PARTICLES;
+    o.link_raster = o.particle_raster = TAXIS_LINK_RASTER_GL;
+    r = make(&o);
+    px = draw(r, s);
+    taxis_render_domain_to_pixel(r, -0.15, -0.2, 0.5, &x, &y);
+    full = 0;
+    for (int dy = -1; dy <= 1; dy++) full += near_rgb(pix(px, N, x, y + dy), want, 2);
+    CHECKF(full >= 1, "trail with links and particles in GL");
     taxis_renderer_free(r);
     taxis_snapshot_free(s);
 }

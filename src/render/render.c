@@ -230,7 +230,10 @@ struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *
     taxis_render_layout(r);
     if (open_context(r, err, errlen) != 0) goto fail;
     if (load_programs(r, err, errlen) != 0) goto fail;
-    if ((r->o.link_raster == TAXIS_LINK_RASTER_CPU || r->o.particle_raster == TAXIS_LINK_RASTER_CPU) &&
+    /* the CPU raster: links or particles drawn on the CPU, or the paths
+     * (always drawn with its segments) */
+    if ((r->o.link_raster == TAXIS_LINK_RASTER_CPU || r->o.particle_raster == TAXIS_LINK_RASTER_CPU ||
+         (r->o.layers & TAXIS_LAYER_PATHS)) &&
         !(r->raster = taxis_link_raster_create())) {
         snprintf(err, errlen, "renderer: out of memory");
         goto fail;
