@@ -83,9 +83,9 @@ set(TAXIS_MODEL_SOURCES
 set(TAXIS_SCENE_SOURCES
   src/scene/scene.c src/scene/scene_keys.c src/scene/scene_apply.c src/scene/scene_check.c
   src/scene/scene_validate.c src/scene/scene_yaml.c src/scene/scene_write.c src/scene/yaml_util.c
-  src/scene/scene_api.c src/scene/positions.c)
+  src/scene/scene_api.c src/scene/positions.c src/scene/scene_types.c)
 set(TAXIS_IO_SOURCES
-  src/io/file.c src/io/sim_create.c src/io/output.c src/io/checkpoint.c src/io/vtk.c)
+  src/io/file.c src/io/sim_create.c src/io/output.c src/io/checkpoint.c src/io/vtk.c src/io/runfiles.c)
 set(TAXIS_CORE_SOURCES ${TAXIS_MODEL_SOURCES} ${TAXIS_SCENE_SOURCES} ${TAXIS_IO_SOURCES})
 # The build id a checkpoint records: the model's sources and headers, the
 # compiler and its flags (cmake/build_id.cmake).
@@ -200,7 +200,7 @@ if(NOT TAXIS_CORE_ONLY)
     src/render/render_snapshot.c
     src/sweep/sweep.c src/sweep/coreslots.c src/sweep/sweepfile.c src/sweep/sweeptable.c src/sweep/sweepplot.c
     src/sweep/sweep_mpi.c src/figure/sweepfig.c
-    src/cli/help.c src/cli/version.c src/run/reference.c src/run/joinshares.c)
+    src/cli/help.c src/cli/options.c src/cli/version.c src/run/reference.c src/run/joinshares.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   # the renderer, the movie writer and MPI are modules opened on first use
   # (cmake/modules.cmake)
@@ -217,6 +217,7 @@ if(NOT TAXIS_CORE_ONLY)
 
   # The man page, from the same help table as `taxis COMMAND --help`.
   add_executable(taxis_manpage src/cli/manpage.c src/cli/help.c)
+  target_include_directories(taxis_manpage PRIVATE src include)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/taxis.1
     COMMAND taxis_manpage ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/taxis.1
     DEPENDS taxis_manpage COMMENT "Writing the man page taxis.1" VERBATIM)

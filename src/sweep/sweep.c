@@ -34,6 +34,7 @@
 #include "sweeptable.h"
 #include "io/checkpoint_internal.h"
 #include "io/output.h"
+#include "io/runfiles.h"
 
 static volatile sig_atomic_t interrupted = 0;
 static int this_rank = 0; /* recorded in each run's status */
@@ -237,11 +238,11 @@ static int lock_run(const struct taxis_sweep *sw, const char *dir, long r, char 
 static long resume_step(const struct taxis_sweep *sw, const char *rundir, long r)
 {
     char path[TAXIS_PATH_MAX + 96], err[2048];
-    snprintf(path, sizeof path, "%s/checkpoint", rundir);
+    taxis_runfile_path(path, sizeof path, rundir, TAXIS_RUNFILE_CHECKPOINT, 0);
     if (access(path, R_OK) != 0) return -1;
     long step = taxis_checkpoint_step(path, err, sizeof err);
     if (step < 0) return -1;
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", rundir);
+    taxis_runfile_path(path, sizeof path, rundir, TAXIS_RUNFILE_SCENE, 0);
     struct taxis_scene s;
     if (taxis_scene_load(&s, path, NULL, 0, err, sizeof err) != 0) return -1;
     return taxis_sweep_scene_hash(&s) == taxis_sweep_run_hash(sw, r) ? step : -1;
@@ -772,6 +773,10 @@ static void put_command(FILE *f, const char *exe, const char *file, const char *
         fputs(" --set ", f);
         put_shell(f, a->sets[j]);
     }
+    if (a->metric) { /* the collect job's sweep.png plots what was asked */
+        fputs(" --metric ", f);
+        put_shell(f, a->metric);
+    }
 }
 
 /* Slurm's bound on a job array's size (its indices are 0 to MaxArraySize
@@ -986,96 +991,5 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
     taxis_sweep_free(&sw);
     if (mpi) taxis_mpi_stop();
     if (lock >= 0) close(lock);
-    return rc;
-}
-
-static void sweep_usage(FILE *f)
-{
-    fprintf(f, "usage: taxis sweep SWEEP.yaml [--out DIR] [--jobs N] [--set KEY=VALUE]... [--quiet]\n"
-               "       taxis sweep SWEEP.yaml [--out DIR] --task I | --collect | --slurm\n"
-               "       mpirun -np R taxis sweep SWEEP.yaml [--out DIR] ...\n"
-               "Runs the sweep file's scene over every combination of its varied values and seeds,\n"
-               "each run a `taxis run` folder in DIR/runs, the table in DIR/results.csv and the\n"
-               "figure in DIR/sweep.png (docs/SWEEPS.md). Running it again resumes it.\n");
-}
-
-static int parse_count(const char *opt, const char *s, long lo, long hi, long *v)
-{
-    char *end;
-    errno = 0;
-    long x = strtol(s, &end, 10);
-    if (!*s || *end || errno || x < lo || x > hi) {
-        fprintf(stderr, "taxis sweep: %s: expected an integer from %ld to %ld, got '%s'\n", opt, lo, hi, s);
-        return -1;
-    }
-    *v = x;
-    return 0;
-}
-
-int taxis_sweep_command(int argc, char **argv)
-{
-    struct taxis_sweep_args a = { 0 };
-    a.task = -1;
-    const char **sets = calloc((size_t)argc, sizeof *sets);
-    char exe[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (!sets || n <= 0) {
-        free(sets);
-        fprintf(stderr, "taxis sweep: cannot find the taxis binary\n");
-        return 1;
-    }
-    exe[n] = 0;
-    a.exe = exe;
-    a.sets = sets;
-    int rc = 0;
-    for (int i = 2; i < argc && !rc; i++) {
-        const char *s = argv[i];
-        long v = 0;
-        if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
-            sweep_usage(stdout);
-            free(sets);
-            return 0;
-        } else if (!strcmp(s, "--set") && i + 1 < argc) sets[a.nsets++] = argv[++i];
-        else if (!strncmp(s, "--set=", 6)) sets[a.nsets++] = s + 6;
-        else if (!strcmp(s, "--out") && i + 1 < argc) a.out = argv[++i];
-        else if (!strcmp(s, "--jobs") && i + 1 < argc) {
-            if (parse_count("--jobs", argv[++i], 1, 4096, &v)) rc = 2;
-            a.jobs = (int)v;
-        } else if (!strcmp(s, "--task") && i + 1 < argc) {
-            if (parse_count("--task", argv[++i], 0, TAXIS_SWEEP_MAX_RUNS - 1, &v)) rc = 2;
-            a.task = v;
-        } else if (!strcmp(s, "--metric") && i + 1 < argc) {
-            a.metric = argv[++i];
-            if (!taxis_sweep_metric_known(a.metric)) {
-                fprintf(stderr, "taxis sweep: --metric %s: not a column sweep.png can plot (%s)\n", a.metric,
-                        taxis_sweep_metric_names());
-                rc = 2;
-            }
-        } else if (!strcmp(s, "--collect")) a.collect = 1;
-        else if (!strcmp(s, "--slurm")) a.slurm = 1;
-        else if (!strcmp(s, "--quiet") || !strcmp(s, "-q")) a.quiet = 1;
-        else if (s[0] != '-' && !a.file) a.file = s;
-        else {
-            fprintf(stderr, "taxis sweep: bad argument '%s'\n", s);
-            rc = 2;
-        }
-    }
-    if (!rc && !a.file) {
-        fprintf(stderr, "taxis sweep: no sweep file given\n");
-        rc = 2;
-    }
-    char perr[1200];
-    if (!rc && (taxis_path_check("the sweep file", a.file, perr, sizeof perr) ||
-                (a.out && taxis_path_check("--out", a.out, perr, sizeof perr)))) {
-        fprintf(stderr, "taxis sweep: %s\n", perr);
-        rc = 2;
-    }
-    if (!rc && (a.collect + a.slurm + (a.task >= 0)) > 1) {
-        fprintf(stderr, "taxis sweep: --task, --collect and --slurm exclude each other\n");
-        rc = 2;
-    }
-    if (rc) sweep_usage(stderr);
-    else rc = taxis_sweep_main(&a);
-    free(sets);
     return rc;
 }
