@@ -256,10 +256,9 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     getrusage(RUSAGE_SELF, &ru);
     printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, aggregated ? "aggregated" : "uniform", threads,
            detect ? "on" : "off", 1e3 * t[steps / 2]);
-    static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++) {
         if (p == 1 && !detect) continue;
-        printf("%s %.2f%s", names[p], 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
+        printf("%s %.2f%s", taxis_sim_phase_name(p), 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
                p + 1 < TAXIS_PHASE_COUNT ? " " : "");
     }
     printf(")  cpu %.3f ms/step  max u/mean %.0f  peak %.0f B/agent", 1e3 * cpu, umax / umean,
@@ -392,9 +391,9 @@ static int paper(int threads, long steps)
     double el = omp_get_wtime() - t0;
     printf("paper run: 2500 agents, %ld steps, %d thread(s): %.3f s (%.3f ms/step;", s.steps, threads, el,
            el / (double)s.steps * 1e3);
-    static const char *names[] = { "zones", "detect", "produce", "diffuse", "gradient", "evap", "move" };
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++)
-        if (p != 1) printf(" %s %.2f", names[p], 1e3 * sim->phase_seconds[p] / (double)s.steps);
+        if (p != 1)
+            printf(" %s %.2f", taxis_sim_phase_name(p), 1e3 * sim->phase_seconds[p] / (double)s.steps);
     printf(")  cpu %.3f s", cpu_seconds() - mark.cpu);
     print_machine(&mark);
     printf("\n");

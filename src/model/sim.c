@@ -671,25 +671,44 @@ static inline void agent_move(const struct taxis_sim *sim, size_t i, double dt, 
     }
 }
 
-/* Phase 8. *hook_failed is set when a velocity hook failed (the step then
- * moves without any added velocity). */
-static int phase_move(struct taxis_sim *sim, int *hook_failed, char *err, size_t errlen)
+/* Agent i's Courant number |dt (V_i + A_i + b_i)| / h_i (NaN: infinite). */
+static inline double courant(const struct taxis_sim *sim, size_t i, double dt)
+{
+    double dx, dy;
+    agent_move(sim, i, dt, &dx, &dy);
+    const double c = sqrt(dx * dx + dy * dy) / sim->h[i];
+    return c != c ? INFINITY : c;
+}
+
+/* Phase 8. A velocity hook that failed is noted in work->hook_failed (the
+ * step then moves without any added velocity and says so once whole). */
+static int phase_move(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
     size_t n = sim->n;
     double dt = s->dt, a = s->half_width;
     int periodic = s->boundary == TAXIS_PERIODIC;
     double cfl = 0.0;
-#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
-    for (size_t i = 0; i < n; i++) diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
-    /* the hooks, from this thread, with V and A of this step at hand */
-    *hook_failed = sim->nhooks > 0 && added_velocity(sim) != 0;
+    sim->work->hook_failed = 0;
+    if (sim->nhooks == 0) {
+        /* no hook: A_i and the Courant number in one pass (a max is the same
+         * bits in any order) */
 #pragma omp parallel for schedule(static) reduction(max : cfl) if (n >= TAXIS_PAR_MIN)
-    for (size_t i = 0; i < n; i++) {
-        double dx, dy;
-        agent_move(sim, i, dt, &dx, &dy);
-        double c = sqrt(dx * dx + dy * dy) / sim->h[i];
-        if (c > cfl || c != c) cfl = c != c ? INFINITY : c;
+        for (size_t i = 0; i < n; i++) {
+            diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
+            const double c = courant(sim, i, dt);
+            if (c > cfl) cfl = c;
+        }
+    } else {
+#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
+        for (size_t i = 0; i < n; i++) diffusion_velocity(sim, i, &sim->ax[i], &sim->ay[i]);
+        /* the hooks, from this thread, with V and A of this step at hand */
+        sim->work->hook_failed = added_velocity(sim) != 0;
+#pragma omp parallel for schedule(static) reduction(max : cfl) if (n >= TAXIS_PAR_MIN)
+        for (size_t i = 0; i < n; i++) {
+            const double c = courant(sim, i, dt);
+            if (c > cfl) cfl = c;
+        }
     }
     sim->stats.cfl = cfl;
     sim->stats.clamped = 0;
@@ -823,23 +842,22 @@ static void count_groups(struct taxis_sim *sim)
     sim->stats.ari = taxis_adjusted_rand(sim->n, w->group_of, (int)g, w->structure_idx, k);
 }
 
-static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
+/* Phase 1: neighbours, h_i, u_i. */
+static int phase_neighbours(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const int rc = phase_zones(sim, err, errlen);
+    if (rc != 0) return rc;
+    return check_finite(sim, sim->u, sim->n, "density u", "agent", err, errlen);
+}
+
+/* Phases 2-3: detection's input and state, then learning; and the density
+ * groups, on the positions detection saw (docs/OUTPUT.md). */
+static int phase_detect(struct taxis_sim *sim, char *err, size_t errlen)
 {
     const struct taxis_scene *s = &sim->scene;
-    size_t n = sim->n;
-    double t0 = omp_get_wtime(), t1;
-#define LAP(phase) (t1 = omp_get_wtime(), sim->phase_seconds[phase] += t1 - t0, t0 = t1)
-
-    /* 1. neighbours, h_i, u_i */
-    int rc = phase_zones(sim, err, errlen);
-    if (rc != 0) return rc;
-    if (check_finite(sim, sim->u, n, "density u", "agent", err, errlen)) return -1;
-    LAP(TAXIS_PHASE_NEIGHBOURS);
-
-    /* 2-3. detection input and state, then learning */
     if (sim->detect) {
         struct taxis_zone_view zv = {
-            .n = n,
+            .n = sim->n,
             .x = sim->x,
             .y = sim->y,
             .u = sim->u,
@@ -851,7 +869,7 @@ static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
             .periodic = s->boundary == TAXIS_PERIODIC,
         };
         taxis_behaviour_before_detect(sim->behaviour, sim);
-        rc = taxis_detect_update(sim->detect, &zv, sim->step);
+        int rc = taxis_detect_update(sim->detect, &zv, sim->step);
         if (rc == 0) rc = taxis_behaviour_after_detect(sim->behaviour, sim, sim->step);
         if (rc > 0 || interrupted(sim)) return left_off(sim, err, errlen);
         if (rc != 0) {
@@ -859,40 +877,56 @@ static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
             return -1;
         }
     }
-    /* the density groups, on the positions detection saw (docs/OUTPUT.md) */
     count_groups(sim);
-    LAP(TAXIS_PHASE_DETECT);
+    return 0;
+}
 
-    /* 4. agents produce signal on their patch (differentiated ones at their rate) */
+/* Phase 4: agents produce signal on their patch (differentiated ones at
+ * their rate). */
+static int phase_produce(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    (void)err;
+    (void)errlen;
+    const struct taxis_scene *s = &sim->scene;
+    const size_t n = sim->n;
     sim->signal->alpha_each = s->differentiation ? sim->behaviour->production : NULL;
     if (s->scheme == TAXIS_SCHEME_NETLOGO && s->deposit == TAXIS_DEPOSIT_PATCH)
         taxis_signal_produce_netlogo_patch(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else if (s->scheme == TAXIS_SCHEME_NETLOGO)
         taxis_signal_produce_netlogo(sim->signal, n, sim->x, sim->y, sim->u, s->production);
     else taxis_signal_produce_pde(sim->signal, n, sim->x, sim->y, s->mass, s->production, s->dt);
-    LAP(TAXIS_PHASE_PRODUCE);
+    return 0;
+}
 
-    /* 5. patches diffuse */
+/* Phase 5: patches diffuse. */
+static int phase_diffuse(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
     if (s->scheme == TAXIS_SCHEME_NETLOGO) {
         taxis_signal_diffuse_netlogo(sim->signal, s->signal_diffusivity);
-    } else {
-        /* k sub-steps of dt/k, one call each so that the interrupt is
-         * polled between them (up to TAXIS_PDE_MAX_SUBSTEPS of them over
-         * the whole grid): the same bits as one call of k, whose every
-         * sub-step uses (dt/k) too */
-        const int k = taxis_signal_pde_substeps(s->signal_diffusivity, s->dt, sim->signal->delta);
-        const double dt_sub = s->dt / k;
-        for (int sub = 0; sub < k; sub++) {
-            if (interrupted(sim)) return left_off(sim, err, errlen);
-            taxis_signal_diffuse_pde(sim->signal, s->signal_diffusivity, dt_sub, 1);
-        }
+        return 0;
     }
-    LAP(TAXIS_PHASE_DIFFUSE);
+    /* k sub-steps of dt/k, one call each so that the interrupt is polled
+     * between them (up to TAXIS_PDE_MAX_SUBSTEPS of them over the whole
+     * grid): the same bits as one call of k, whose every sub-step uses
+     * (dt/k) too */
+    const int k = taxis_signal_pde_substeps(s->signal_diffusivity, s->dt, sim->signal->delta);
+    const double dt_sub = s->dt / k;
+    for (int sub = 0; sub < k; sub++) {
+        if (interrupted(sim)) return left_off(sim, err, errlen);
+        taxis_signal_diffuse_pde(sim->signal, s->signal_diffusivity, dt_sub, 1);
+    }
+    return 0;
+}
 
-    /* 6. agents read the gradient (chemotaxis.c) */
+/* Phase 6: agents read the gradient (chemotaxis.c), in blocks of
+ * GRAD_AGENTS, each thread those of its stretch first: the agents whose
+ * zones it has just found (share.h). */
+static int phase_gradient(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
+    const size_t n = sim->n;
     const taxis_chemotaxis_fn chemotaxis = taxis_chemotaxis_for(taxis_isa());
-/* (blocks of GRAD_AGENTS, each thread those of its stretch first: the
-     * agents whose zones it has just found, share.h) */
 #pragma omp parallel if (n >= 2 * GRAD_AGENTS)
     {
         const int t = omp_get_thread_num();
@@ -906,22 +940,46 @@ static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
     }
     if (interrupted(sim)) return left_off(sim, err, errlen);
     if (s->differentiation) differentiated_chemotaxis(sim, chemotaxis);
-    LAP(TAXIS_PHASE_GRADIENT);
+    return 0;
+}
 
-    /* 7. patches evaporate */
+/* Phase 7: patches evaporate. */
+static int phase_evaporate(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    const struct taxis_scene *s = &sim->scene;
     taxis_signal_evaporate(sim->signal, s->scheme == TAXIS_SCHEME_NETLOGO ? 1.0 - s->evaporation
                                                                           : 1.0 - s->evaporation * s->dt);
-    size_t np = (size_t)s->patches * (size_t)s->patches;
-    if (check_finite(sim, sim->signal->s, np, "signal", "patch", err, errlen)) return -1;
-    LAP(TAXIS_PHASE_EVAPORATE);
+    const size_t np = (size_t)s->patches * (size_t)s->patches;
+    return check_finite(sim, sim->signal->s, np, "signal", "patch", err, errlen);
+}
 
-    /* 8. agents compute A_i, the hooks add b_i, agents move */
-    int hook_failed = 0;
-    if (phase_move(sim, &hook_failed, err, errlen) != 0) return -1;
-    LAP(TAXIS_PHASE_MOVE);
-#undef LAP
+/* The step: its phases in order (docs/MODEL.md), each timed into
+ * sim->phase_seconds[lap]. A phase returns 0, or with err a nonzero status
+ * (TAXIS_SIM_INTERRUPTED, or -1) that stops the step there. */
+static const struct step_phase {
+    const char *name; /* as the benchmarks print it */
+    enum taxis_phase lap;
+    int (*run)(struct taxis_sim *sim, char *err, size_t errlen);
+} step_table[TAXIS_PHASE_COUNT] = {
+    { "zones", TAXIS_PHASE_NEIGHBOURS, phase_neighbours },
+    { "detect", TAXIS_PHASE_DETECT, phase_detect },
+    { "produce", TAXIS_PHASE_PRODUCE, phase_produce },
+    { "diffuse", TAXIS_PHASE_DIFFUSE, phase_diffuse },
+    { "gradient", TAXIS_PHASE_GRADIENT, phase_gradient },
+    { "evap", TAXIS_PHASE_EVAPORATE, phase_evaporate },
+    { "move", TAXIS_PHASE_MOVE, phase_move },
+};
 
-    sim->step++;
+const char *taxis_sim_phase_name(int phase)
+{
+    return phase >= 0 && phase < TAXIS_PHASE_COUNT ? step_table[phase].name : "?";
+}
+
+/* The step's statistics once its phases are done. */
+static void step_stats(struct taxis_sim *sim)
+{
+    const struct taxis_scene *s = &sim->scene;
+    const size_t n = sim->n;
     struct taxis_step_stats *st = &sim->stats;
     st->step = sim->step;
     st->time = sim->step * s->dt;
@@ -934,7 +992,21 @@ static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
     st->structures = sim->detect ? (long)taxis_detect_structure_count(sim->detect) : 0;
     st->active = sim->detect ? (long)taxis_detect_active(sim->detect) : 0;
     st->differentiated = s->differentiation ? taxis_behaviour_differentiated(sim->behaviour) : 0;
-    if (hook_failed) {
+}
+
+static int step_phases(struct taxis_sim *sim, char *err, size_t errlen)
+{
+    double t0 = omp_get_wtime();
+    for (int p = 0; p < TAXIS_PHASE_COUNT; p++) {
+        const int rc = step_table[p].run(sim, err, errlen);
+        if (rc != 0) return rc;
+        const double t1 = omp_get_wtime();
+        sim->phase_seconds[step_table[p].lap] += t1 - t0;
+        t0 = t1;
+    }
+    sim->step++;
+    step_stats(sim);
+    if (sim->work->hook_failed) {
         snprintf(err, errlen, "step %ld: a velocity hook failed", sim->step);
         return STATUS_E_HOOK;
     }

@@ -53,6 +53,10 @@ struct taxis_sim {
  * NULL with err filled and errno ENOMEM. */
 struct taxis_sim *taxis_sim_create_blank(const struct taxis_scene *s, size_t n, char *err, size_t errlen);
 
+/* The name of step phase `phase` (enum taxis_phase) as the benchmarks
+ * print it; "?" out of range. */
+const char *taxis_sim_phase_name(int phase);
+
 /* Deterministic random numbers (splitmix64 seeding xoshiro256**): the
  * agents' initial places. */
 struct taxis_rng {

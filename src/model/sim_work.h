@@ -28,6 +28,7 @@ struct taxis_sim_work {
     const atomic_int *interrupt;       /* the caller's flag (taxis_sim_set_interrupt); NULL: none */
     struct taxis_groups *groups;       /* the density groups' scratch (groups.h) */
     int *group_of, *structure_idx;     /* per agent: its group, its structure's index (-1: none) */
+    int hook_failed;                   /* the step under way's velocity hook failed */
 };
 
 #endif
