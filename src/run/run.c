@@ -413,6 +413,17 @@ static int write_checkpoint(struct run *r, int wait)
         return -1;
     }
     if (checkpoint_join(r) != 0) return -1;
+    snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
+    if (wait) {
+        /* here and now: from the state itself, no copy (a copy of a
+         * checkpoint is 72 B an agent, a third of a large run's memory) */
+        taxis_checkpoint_release(&r->writing);
+        r->checkpoints++;
+        r->ck_rc = taxis_checkpoint_write(&r->held, r->ck_path, r->ck_err, sizeof r->ck_err);
+        if (r->ck_rc == 0) return 0;
+        snprintf(r->err, sizeof r->err, "%s", r->ck_err);
+        return -1;
+    }
     struct taxis_checkpoint *w = &r->writing;
     if (w->cap < r->held.len) {
         unsigned char *b = realloc(w->buf, r->held.len);
@@ -426,9 +437,8 @@ static int write_checkpoint(struct run *r, int wait)
     memcpy(w->buf, r->held.buf, r->held.len);
     w->len = r->held.len;
     w->step = r->held.step;
-    snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
     r->checkpoints++;
-    if (!wait && pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
+    if (pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
         r->ck_busy = 1;
         return 0;
     }
