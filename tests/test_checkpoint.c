@@ -104,6 +104,36 @@ static void compare(const struct taxis_sim *a, const struct taxis_sim *b, const 
                "%s: events differ", label);
 }
 
+/* Whether files a and b hold the same bytes. */
+static int same_bytes(const char *a, const char *b)
+{
+    FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+    int same = fa && fb;
+    for (int ca = 0, cb = 0; same && ca != EOF;) {
+        ca = fgetc(fa);
+        cb = fgetc(fb);
+        same = ca == cb;
+    }
+    if (fa) fclose(fa);
+    if (fb) fclose(fb);
+    return same;
+}
+
+/* The checkpoint written straight from the state (taxis_checkpoint_write_now)
+ * is the captured one byte for byte. */
+static void check_streamed(const struct taxis_sim *sim, const struct taxis_run_marks *m, const char *label)
+{
+    char err[1024], held[512], streamed[512];
+    struct taxis_checkpoint c = { 0 };
+    snprintf(held, sizeof held, "%s/held", dir);
+    snprintf(streamed, sizeof streamed, "%s/streamed", dir);
+    CHECK(taxis_checkpoint_capture(&c, sim, m, err, sizeof err) == 0);
+    CHECKF(taxis_checkpoint_write(&c, held, err, sizeof err) == 0, "%s", err);
+    CHECKF(taxis_checkpoint_write_now(sim, m, streamed, err, sizeof err) == 0, "%s: %s", label, err);
+    CHECKF(same_bytes(held, streamed), "%s: the streamed checkpoint differs from the captured one", label);
+    taxis_checkpoint_release(&c);
+}
+
 /* Run to 40 steps straight; and to K, save, load (on `threads` threads),
  * run on to 40: the same bits. */
 static void resume_case(int reflect, int pde, int threads, long k)
@@ -126,6 +156,7 @@ static void resume_case(int reflect, int pde, int threads, long k)
                                      .events_bytes = 300 },
                            back;
     CHECK(taxis_checkpoint_capture(&c, part, &marks, err, sizeof err) == 0);
+    check_streamed(part, &marks, label);
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     CHECKF(taxis_checkpoint_write(&c, path, err, sizeof err) == 0, "%s", err);
     CHECK(taxis_checkpoint_step(path, err, sizeof err) == k);
@@ -268,6 +299,17 @@ int main(void)
     resume_case(1, 1, 1, 9);
     resume_case(1, 1, 2, 3); /* before learning starts */
     refusals();
+    /* a checkpoint of several staging buffers (1 MiB each) */
+    struct taxis_scene s;
+    small_scene(&s, 0, 0);
+    s.count = 40000;
+    s.mass = 1.0 / 40000;
+    char err[1024];
+    struct taxis_sim *big = taxis_sim_create(&s, err, sizeof err);
+    CHECKF(big && taxis_sim_prepare(big, err, sizeof err) == 0, "%s", err);
+    struct taxis_run_marks none = { 0 };
+    if (big) check_streamed(big, &none, "40000 agents");
+    taxis_sim_free(big);
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) return 1;

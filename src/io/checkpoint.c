@@ -161,17 +161,58 @@ static uint32_t crc_of(const unsigned char *p, size_t n)
     return (uint32_t)c;
 }
 
-/* ---- writing into memory ------------------------------------------------ */
+/* ---- writing ------------------------------------------------------------ */
 
+/* Where the bytes go: into c's buffer; or (c NULL) counted only, each
+ * section's length noted, then, with fd >= 0, through a staging buffer
+ * straight into a file, each section's length taken from the count and
+ * the payload's CRC kept on the way. */
+#define SECTIONS_MAX 8
+#define STAGE_BYTES (1u << 20)
 struct out {
     struct taxis_checkpoint *c;
+    int fd;     /* the file (c NULL); -1: count only */
+    size_t len; /* bytes put (c NULL) */
+    uint64_t sec_len[SECTIONS_MAX];
+    int nsec;         /* sections begun */
+    size_t sec_start; /* the open section's first byte (counting) */
+    unsigned char *stage;
+    size_t staged;
+    uLong crc; /* of the payload flushed so far */
     int failed;
 };
+
+static int write_all(int fd, const unsigned char *p, size_t n);
+
+/* The staged bytes into the file (and the payload's CRC). */
+static void flush_stage(struct out *o)
+{
+    if (o->failed || !o->staged) return;
+    const size_t done = o->len - o->staged; /* bytes before the staged ones */
+    const size_t skip = done < HEADER_BYTES ? HEADER_BYTES - done : 0;
+    if (skip < o->staged) o->crc = crc32(o->crc, o->stage + skip, (uInt)(o->staged - skip));
+    if (write_all(o->fd, o->stage, o->staged) != 0) o->failed = 1;
+    o->staged = 0;
+}
 
 static void put(struct out *o, const void *p, size_t n)
 {
     struct taxis_checkpoint *c = o->c;
     if (o->failed) return;
+    if (!c) { /* counted, or through the staging buffer into the file */
+        const unsigned char *q = p;
+        while (o->fd >= 0 && n) {
+            const size_t k = n < STAGE_BYTES - o->staged ? n : STAGE_BYTES - o->staged;
+            memcpy(o->stage + o->staged, q, k);
+            o->staged += k;
+            o->len += k;
+            q += k;
+            n -= k;
+            if (o->staged == STAGE_BYTES) flush_stage(o);
+        }
+        o->len += n;
+        return;
+    }
     if (c->len + n > c->cap) {
         size_t cap = c->cap, need = c->len + n;
         void *b = c->buf;
@@ -185,6 +226,8 @@ static void put(struct out *o, const void *p, size_t n)
     if (n) memcpy(c->buf + c->len, p, n);
     c->len += n;
 }
+
+static size_t out_len(const struct out *o) { return o->c ? o->c->len : o->len; }
 
 static void put_i64(struct out *o, int64_t v) { put(o, &v, sizeof v); }
 static void put_f64(struct out *o, double v) { put(o, &v, sizeof v); }
@@ -224,20 +267,24 @@ static void put_record(struct out *o, const void *rec, const struct field *f, si
     }
 }
 
-/* A section: its tag, then its length, patched in by section_end. */
+/* A section: its tag, then its length: patched in by section_end in
+ * memory, noted by it when counting, from the count when streaming. */
 static size_t section_begin(struct out *o, uint32_t tag)
 {
     put(o, &tag, sizeof tag);
     uint64_t len = 0;
+    if (!o->c && o->fd >= 0) len = o->nsec < SECTIONS_MAX ? o->sec_len[o->nsec] : 0;
+    o->nsec++;
     put(o, &len, sizeof len);
-    return o->c->len;
+    return out_len(o);
 }
 
 static void section_end(struct out *o, size_t start)
 {
     if (o->failed) return;
-    uint64_t len = o->c->len - start;
-    memcpy(o->c->buf + start - sizeof len, &len, sizeof len);
+    uint64_t len = out_len(o) - start;
+    if (o->c) memcpy(o->c->buf + start - sizeof len, &len, sizeof len);
+    else if (o->fd < 0 && o->nsec <= SECTIONS_MAX) o->sec_len[o->nsec - 1] = len;
 }
 
 static void put_sim(struct out *o, const struct taxis_sim *sim)
@@ -309,35 +356,34 @@ static void put_snapshot(struct out *o, const struct taxis_snapshot *s)
     put(o, s->link_w, nl * sizeof *s->link_w);
 }
 
-int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim *sim,
-                             const struct taxis_run_marks *marks, char *err, size_t errlen)
+/* Everything but the header's fields: its room, then the sections. */
+static void put_all(struct out *o, const struct taxis_sim *sim, const struct taxis_run_marks *marks)
 {
-    struct out o = { c, 0 };
-    c->len = 0;
-    c->step = sim->step;
     unsigned char zero[HEADER_BYTES] = { 0 };
-    put(&o, zero, sizeof zero); /* the header, filled last */
-    put_sim(&o, sim);
-    if (sim->detect) put_detect(&o, sim->detect);
-    if (sim->behaviour) put_behaviour(&o, sim->behaviour);
-    size_t s = section_begin(&o, TAG_MARKS);
-    put_record(&o, marks, marks_fields, COUNT(marks_fields));
-    section_end(&o, s);
-    s = section_begin(&o, TAG_PANELS);
-    put_i64(&o, marks->npanels);
-    for (int k = 0; k < marks->npanels; k++) put_snapshot(&o, marks->panels[k]);
-    section_end(&o, s);
-    if (o.failed) {
-        snprintf(err, errlen, "checkpoint of step %ld: out of memory", sim->step);
-        return -1;
-    }
+    put(o, zero, sizeof zero); /* the header, filled last */
+    put_sim(o, sim);
+    if (sim->detect) put_detect(o, sim->detect);
+    if (sim->behaviour) put_behaviour(o, sim->behaviour);
+    size_t s = section_begin(o, TAG_MARKS);
+    put_record(o, marks, marks_fields, COUNT(marks_fields));
+    section_end(o, s);
+    s = section_begin(o, TAG_PANELS);
+    put_i64(o, marks->npanels);
+    for (int k = 0; k < marks->npanels; k++) put_snapshot(o, marks->panels[k]);
+    section_end(o, s);
+}
+
+/* The header of sim's checkpoint of payload bytes with CRC crc, into hdr. */
+static void fill_header(unsigned char hdr[HEADER_BYTES], const struct taxis_sim *sim, size_t payload,
+                        uint32_t crc)
+{
     struct header h;
     memset(&h, 0, sizeof h);
     h.version = TAXIS_CHECKPOINT_VERSION;
     h.order = BYTE_ORDER_MARK;
     h.header_bytes = HEADER_BYTES;
-    h.payload_bytes = c->len - HEADER_BYTES;
-    h.payload_crc = crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES);
+    h.payload_bytes = payload;
+    h.payload_crc = crc;
     h.scene_hash = taxis_checkpoint_scene_hash(&sim->scene);
     h.step = sim->step;
     h.agents = (int64_t)sim->n;
@@ -345,10 +391,25 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     h.detection = sim->detect != NULL;
     snprintf(h.build_id, sizeof h.build_id, "%s", TAXIS_BUILD_ID);
     _Static_assert(sizeof MAGIC + sizeof h <= H_CRC, "header too large");
-    memcpy(c->buf, MAGIC, sizeof MAGIC);
-    memcpy(c->buf + sizeof MAGIC, &h, sizeof h);
-    uint32_t hc = crc_of(c->buf, H_CRC);
-    memcpy(c->buf + H_CRC, &hc, sizeof hc);
+    memset(hdr, 0, HEADER_BYTES);
+    memcpy(hdr, MAGIC, sizeof MAGIC);
+    memcpy(hdr + sizeof MAGIC, &h, sizeof h);
+    uint32_t hc = crc_of(hdr, H_CRC);
+    memcpy(hdr + H_CRC, &hc, sizeof hc);
+}
+
+int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim *sim,
+                             const struct taxis_run_marks *marks, char *err, size_t errlen)
+{
+    struct out o = { .c = c, .fd = -1 };
+    c->len = 0;
+    c->step = sim->step;
+    put_all(&o, sim, marks);
+    if (o.failed) {
+        snprintf(err, errlen, "checkpoint of step %ld: out of memory", sim->step);
+        return -1;
+    }
+    fill_header(c->buf, sim, c->len - HEADER_BYTES, crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES));
     return 0;
 }
 
@@ -387,7 +448,10 @@ static void sync_folder(const char *path)
     }
 }
 
-int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err, size_t errlen)
+/* path.part, written by fill(fd, arg) (0, or -1 with errno), fsync'ed,
+ * renamed to path, its folder fsync'ed. 0, or -1 with err. */
+static int write_atomically(const char *path, int (*fill)(int fd, void *arg), void *arg, char *err,
+                            size_t errlen)
 {
     char part[TAXIS_PATH_MAX + 16];
     snprintf(part, sizeof part, "%s.part", path);
@@ -396,7 +460,7 @@ int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, c
         snprintf(err, errlen, "%s: cannot write: %s", part, strerror(errno));
         return -1;
     }
-    if (write_all(fd, c->buf, c->len) != 0 || fsync(fd) != 0) {
+    if (fill(fd, arg) != 0 || fsync(fd) != 0) {
         snprintf(err, errlen, "%s: write failed: %s", part, strerror(errno));
         close(fd);
         unlink(part);
@@ -409,6 +473,60 @@ int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, c
     }
     sync_folder(path);
     return 0;
+}
+
+static int fill_from_buffer(int fd, void *arg)
+{
+    const struct taxis_checkpoint *c = arg;
+    return write_all(fd, c->buf, c->len);
+}
+
+int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err, size_t errlen)
+{
+    return write_atomically(path, fill_from_buffer, (void *)c, err, errlen);
+}
+
+struct stream_arg {
+    const struct taxis_sim *sim;
+    const struct taxis_run_marks *marks;
+};
+
+/* The checkpoint straight into fd: a counting pass for the sections'
+ * lengths, then the bytes through the staging buffer, then the header. */
+static int fill_streamed(int fd, void *arg)
+{
+    const struct stream_arg *a = arg;
+    struct out o = { .fd = -1 };
+    put_all(&o, a->sim, a->marks);
+    if (o.nsec > SECTIONS_MAX) {
+        errno = EOVERFLOW;
+        return -1;
+    }
+    struct out w = { .fd = fd, .crc = crc32(0L, Z_NULL, 0) };
+    memcpy(w.sec_len, o.sec_len, sizeof w.sec_len);
+    w.stage = malloc(STAGE_BYTES);
+    if (!w.stage) {
+        errno = ENOMEM;
+        return -1;
+    }
+    put_all(&w, a->sim, a->marks);
+    flush_stage(&w);
+    free(w.stage);
+    if (w.failed) return -1;
+    if (w.len != o.len) { /* the state changed between the passes: never */
+        errno = EIO;
+        return -1;
+    }
+    unsigned char hdr[HEADER_BYTES];
+    fill_header(hdr, a->sim, w.len - HEADER_BYTES, (uint32_t)w.crc);
+    return pwrite(fd, hdr, sizeof hdr, 0) == (ssize_t)sizeof hdr ? 0 : -1;
+}
+
+int taxis_checkpoint_write_now(const struct taxis_sim *sim, const struct taxis_run_marks *marks,
+                               const char *path, char *err, size_t errlen)
+{
+    struct stream_arg a = { sim, marks };
+    return write_atomically(path, fill_streamed, &a, err, errlen);
 }
 
 /* ---- reading ------------------------------------------------------------- */

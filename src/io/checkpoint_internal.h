@@ -83,6 +83,12 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
 /* Write c to path atomically (path.part, fsync, rename, fsync of the
  * folder). Returns 0, or -1 with err. */
 int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err, size_t errlen);
+/* Capture sim and marks and write them to path as taxis_checkpoint_write
+ * does, the same bytes, without holding them in memory (a checkpoint is
+ * 72 B an agent and more; this needs a counting pass and 1 MiB). Returns
+ * 0, or -1 with err. */
+int taxis_checkpoint_write_now(const struct taxis_sim *sim, const struct taxis_run_marks *marks,
+                               const char *path, char *err, size_t errlen);
 /* Free c's buffer and zero c (it may be captured into again). */
 void taxis_checkpoint_release(struct taxis_checkpoint *c);
 

@@ -356,22 +356,31 @@ static int follow_prefixes(struct run *r, const long bytes[3])
     return 0;
 }
 
-/* The state now and the pipeline's marks, into c. */
-static int capture(struct run *r, struct taxis_checkpoint *c)
+/* The pipeline's marks now (the CSV files flushed and their prefixes
+ * followed). 0, or -1. */
+static int marks_now(struct run *r, struct taxis_run_marks *m)
 {
     long bytes[TAXIS_OUTPUT_STREAMS];
     taxis_output_lengths(&r->out, bytes);
     if (follow_prefixes(r, bytes) != 0) return -1;
-    struct taxis_run_marks m = { .frames = r->nframes,
-                                 .series_bytes = bytes[0],
-                                 .structures_bytes = bytes[1],
-                                 .events_bytes = bytes[2],
-                                 .joins_bytes = bytes[3],
-                                 .series_crc = (long)r->logs[0].crc,
-                                 .structures_crc = (long)r->logs[1].crc,
-                                 .events_crc = (long)r->logs[2].crc,
-                                 .init_hash = r->init_hash };
-    m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
+    *m = (struct taxis_run_marks){ .frames = r->nframes,
+                                   .series_bytes = bytes[0],
+                                   .structures_bytes = bytes[1],
+                                   .events_bytes = bytes[2],
+                                   .joins_bytes = bytes[3],
+                                   .series_crc = (long)r->logs[0].crc,
+                                   .structures_crc = (long)r->logs[1].crc,
+                                   .events_crc = (long)r->logs[2].crc,
+                                   .init_hash = r->init_hash };
+    m->panels = taxis_figure_snapshots(r->fig, &m->npanels);
+    return 0;
+}
+
+/* The state now and the pipeline's marks, into c. */
+static int capture(struct run *r, struct taxis_checkpoint *c)
+{
+    struct taxis_run_marks m;
+    if (marks_now(r, &m) != 0) return -1;
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
 
@@ -400,8 +409,11 @@ static int checkpoint_join(struct run *r)
  * the steps go on, from a copy; `wait`: here, at the end. */
 static int write_checkpoint(struct run *r, int wait)
 {
-    if (!r->part_way && resumable(r) && capture(r, &r->held) != 0) return -1;
-    if (!r->held.buf) return 0; /* the movie's first GOP is not whole yet */
+    /* at the end, of the state now: straight from it into the file, as a
+     * checkpoint held in memory is 72 B an agent and more */
+    const int stream = wait && !r->part_way && resumable(r);
+    if (!stream && !r->part_way && resumable(r) && capture(r, &r->held) != 0) return -1;
+    if (!stream && !r->held.buf) return 0; /* the movie's first GOP is not whole yet */
     if (r->stage) taxis_renderstage_drain(r->stage);
     /* interrupted with frames not drawn: a checkpoint now would count them
      * (the one written last stays) */
@@ -415,11 +427,16 @@ static int write_checkpoint(struct run *r, int wait)
     if (checkpoint_join(r) != 0) return -1;
     snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
     if (wait) {
-        /* here and now: from the state itself, no copy (a copy of a
-         * checkpoint is 72 B an agent, a third of a large run's memory) */
+        /* here and now, no copy: the steps are over */
         taxis_checkpoint_release(&r->writing);
+        struct taxis_run_marks m = { 0 };
+        if (stream) {
+            taxis_checkpoint_release(&r->held);
+            if (marks_now(r, &m) != 0) return -1;
+        }
         r->checkpoints++;
-        r->ck_rc = taxis_checkpoint_write(&r->held, r->ck_path, r->ck_err, sizeof r->ck_err);
+        r->ck_rc = stream ? taxis_checkpoint_write_now(r->sim, &m, r->ck_path, r->ck_err, sizeof r->ck_err)
+                          : taxis_checkpoint_write(&r->held, r->ck_path, r->ck_err, sizeof r->ck_err);
         if (r->ck_rc == 0) return 0;
         snprintf(r->err, sizeof r->err, "%s", r->ck_err);
         return -1;
