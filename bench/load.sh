@@ -2,10 +2,11 @@
 # load.sh TAXIS...: how a run holds up on a shared node, for each build
 # given (e.g. main's and a branch's), alternated run by run. For each agent
 # count in NS (default "2500 10000 100000"), the default scene without
-# frames (agents.count=N, agents.mass=1/N, time.steps from STEPS_N, the
-# default 300 / 60 / 12; time.cfl_action=clamp, as the larger counts pass
-# the Courant limit within a few steps), times in seconds, medians of REPS
-# (default 3):
+# frames (agents.count=N, agents.mass=1/N, agents.h_min=0.12 sqrt(2500/N)
+# so that a zone holds as many agents as the scene's at every N, time.steps
+# from STEPS_N, the default 300 / 60 / 20; time.cfl_action=clamp, as the
+# larger counts pass the Courant limit within a few steps), times in
+# seconds, medians of REPS (default 3):
 #   solo     one run alone (the build's default thread count)
 #   one      the same with --threads 1           (default / one: <= 1.05)
 #   busy1    beside one busy loop                (busy1 / solo: <= 1.6)
@@ -27,7 +28,7 @@ busy=()
 stop_busy() { for p in "${busy[@]}"; do kill "$p" 2> /dev/null; wait "$p" 2> /dev/null; done; busy=(); }
 trap 'stop_busy; rm -rf "$T"' EXIT
 steps_for() { case $1 in 2500) echo "${STEPS_2500:-300}" ;; 10000) echo "${STEPS_10000:-60}" ;;
-  100000) echo "${STEPS_100000:-12}" ;; *) echo 20 ;; esac; }
+  100000) echo "${STEPS_100000:-20}" ;; *) echo 20 ;; esac; }
 
 one() { # TAXIS N OUT [more args]: one run
   local exe=$1 n=$2 out=$3
@@ -35,6 +36,7 @@ one() { # TAXIS N OUT [more args]: one run
   env $ENV "$exe" run "$SCENE" --out "$out" --force --quiet --set render.enabled=false --set figure.steps=0 \
     --set time.cfl_action=clamp \
     --set agents.count="$n" --set agents.mass="$(awk "BEGIN { print 1 / $n }")" \
+    --set agents.h_min="$(awk "BEGIN { print 0.12 * sqrt(2500 / $n) }")" \
     --set time.steps="$(steps_for "$n")" $ARGS "$@" > /dev/null 2> "$out.err"
   local rc=$?
   [ $rc = 0 ] || { echo "load.sh: $exe, $n agents: run failed ($rc): $(head -c 300 "$out.err")" >&2; : > "$T/failed"; }
