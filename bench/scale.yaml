@@ -1,0 +1,14 @@
+# The scale runs of bench/HISTORY.md through the command: the model's
+# defaults (as taxis_bench's, detection off), uniform start, no frames;
+# set agents.count, agents.mass = 1/count and time.steps with --set.
+name: scale
+agents:
+  count: 1000000
+  mass: 1e-6
+render:
+  enabled: false
+figure:
+  steps: []
+time:
+  steps: 2
+  cfl_action: clamp
