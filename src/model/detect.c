@@ -228,38 +228,6 @@ static inline double zone_density_sum(const struct taxis_detect *d, const struct
     return sum_u;
 }
 
-/* Input, docs/MODEL.md 6 (paper eq. 3, Algorithm 1):
- * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
- * with the links left by the previous step; j runs over the similar pairs
- * only with detection.pairs = similar, and S_ij's denominator is M_i with
- * detection.similarity = zone. The similarity sum is taken as
- * (n_i u_i + sum_j u_j) / 2 / max u, one division per agent instead of one
- * per pair (equal to the sum of S_ij up to rounding). The linked sum walks
- * i's link row (short, ascending j) and keeps the links whose other end is
- * in this step's zone(i). */
-static void zone_input(struct taxis_detect *d, const struct taxis_zone_view *z)
-{
-    const long n = (long)d->n;
-    const double lambda = d->lambda, mu = d->mu;
-    const double *umax = d->similarity == TAXIS_SIMILARITY_ZONE ? d->zone_max : &d->umax;
-    const size_t ustep = d->similarity == TAXIS_SIMILARITY_ZONE;
-    const size_t *ls = d->link_start;
-    const int *lj = d->link_j;
-    const double *lw = d->link_w;
-#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
-    for (long i = 0; i < n; i++) {
-        if (taxis_interrupted(d->interrupt)) continue; /* a zone may hold every agent */
-        size_t count;
-        const double sum_u = zone_density_sum(d, z, i, &count), m = umax[(size_t)i * ustep];
-        double sum_p = 0;
-        if (mu != 0)
-            for (size_t l = ls[i]; l < ls[i + 1]; l++)
-                if (in_zone(z, (int)i, lj[l])) sum_p += lw[l];
-        const double sum_s = m > 0 ? (((double)count * z->u[i] + sum_u) / 2) / m : 0.0;
-        d->input[i] = lambda * sum_s + mu * sum_p;
-    }
-}
-
 /* Threshold, docs/MODEL.md 6 (paper eq. 6): theta = lambda rho c + mu rho' c n,
  * c = nu, or c = n_i (others in i's zone) with threshold_count = zone.
  * For mu = 1/n this is c (lambda rho + rho'); for mu = 0, lambda rho c. */
@@ -275,26 +243,47 @@ static double threshold(const struct taxis_detect *d, double count)
     return taxis_detect_threshold(d->lambda, d->rho, d->rho_prime, d->mu, count, d->learning_steps);
 }
 
-static void thresholds(struct taxis_detect *d, const struct taxis_zone_view *z)
+/* Input, docs/MODEL.md 6 (paper eq. 3, Algorithm 1):
+ * I_i = lambda sum_{j in zone(i)} S_ij + mu sum_{j in zone(i), linked} P_ij,
+ * with the links left by the previous step; j runs over the similar pairs
+ * only with detection.pairs = similar, and S_ij's denominator is M_i with
+ * detection.similarity = zone. The similarity sum is taken as
+ * (n_i u_i + sum_j u_j) / 2 / max u, one division per agent instead of one
+ * per pair (equal to the sum of S_ij up to rounding). The linked sum walks
+ * i's link row (short, ascending j) and keeps the links whose other end is
+ * in this step's zone(i). */
+static double zone_input(const struct taxis_detect *d, const struct taxis_zone_view *z, long i)
 {
-    d->theta = threshold(d, (double)d->nu);
-    const long n = (long)d->n;
-    if (d->threshold_count == TAXIS_THRESHOLD_ZONE) {
-#pragma omp parallel for schedule(static) if (n >= TAXIS_PAR_MIN)
-        for (long i = 0; i < n; i++) d->theta_i[i] = threshold(d, (double)(zone_end(z, i) - z->nbr_start[i]));
-    } else {
-        for (long i = 0; i < n; i++) d->theta_i[i] = d->theta;
-    }
+    const double *umax = d->similarity == TAXIS_SIMILARITY_ZONE ? d->zone_max : &d->umax;
+    const size_t ustep = d->similarity == TAXIS_SIMILARITY_ZONE;
+    const size_t *ls = d->link_start;
+    const int *lj = d->link_j;
+    const double *lw = d->link_w;
+    size_t count;
+    const double sum_u = zone_density_sum(d, z, i, &count), m = umax[(size_t)i * ustep];
+    double sum_p = 0;
+    if (d->mu != 0)
+        for (size_t l = ls[i]; l < ls[i + 1]; l++)
+            if (in_zone(z, (int)i, lj[l])) sum_p += lw[l];
+    const double sum_s = m > 0 ? (((double)count * z->u[i] + sum_u) / 2) / m : 0.0;
+    return d->lambda * sum_s + d->mu * sum_p;
 }
 
-/* State update, docs/MODEL.md 6 (paper Algorithm 2), synchronous: all inputs are
- * computed before any state changes, E_i = [I_i > theta]. */
-static void update_states(struct taxis_detect *d)
+/* State update, docs/MODEL.md 6 (paper Algorithm 2), synchronous: E_i =
+ * [I_i > theta_i] from the links of the previous step, so agent by agent
+ * in one pass (input, threshold, state): no agent's state is read before
+ * all are computed. */
+static void update_states(struct taxis_detect *d, const struct taxis_zone_view *z)
 {
     const long n = (long)d->n;
+    d->theta = threshold(d, (double)d->nu);
+    const int by_zone = d->threshold_count == TAXIS_THRESHOLD_ZONE;
     long active = 0;
 #pragma omp parallel for schedule(static) reduction(+ : active) if (n >= TAXIS_PAR_MIN)
     for (long i = 0; i < n; i++) {
+        if (taxis_interrupted(d->interrupt)) continue; /* a zone may hold every agent */
+        d->input[i] = zone_input(d, z, i);
+        d->theta_i[i] = by_zone ? threshold(d, (double)(zone_end(z, i) - z->nbr_start[i])) : d->theta;
         d->state[i] = d->input[i] > d->theta_i[i];
         active += d->state[i];
     }
@@ -320,10 +309,8 @@ int taxis_detect_update(struct taxis_detect *d, const struct taxis_zone_view *z,
     d->mu = taxis_detect_learning_rate(d->learning, d->learning_steps);
 
     if (d->similarity == TAXIS_SIMILARITY_ZONE) zone_maxima(d, z);
-    zone_input(d, z);
+    update_states(d, z);
     if (taxis_interrupted(d->interrupt)) return 1;
-    thresholds(d, z);
-    update_states(d);
     const int rc = step >= d->learn_after ? taxis_detect_learn_links(d, z) : 0;
     if (rc != 0) return rc;
     const size_t ncomp = taxis_detect_link_components(d);
