@@ -291,6 +291,14 @@ safety)
   "$TAXIS" run "$T/small.yaml" --out "$T/warn" --set agents.h_min=0 --set agents.sensitivity=50 --set time.dt=0.05 \
       --set time.cfl_action=warn --set render.enabled=false --set time.steps=3 2> "$T/warn.txt"
   grep -q "warning: step" "$T/warn.txt" || fail "cfl_action=warn printed no warning"
+  # a zone of h_min holding most agents (a step of 3e8 pairs) is said
+  # before the first step; the run is stopped there
+  timeout -s INT 2 "$TAXIS" run "$T/small.yaml" --out "$T/wide" --set agents.count=20000 --set agents.mass=5e-5 \
+      --set agents.h_min=0.5 --set detection.enabled=false --set render.enabled=false --set time.steps=1 \
+      2> "$T/wide.txt"
+  grep -q "warning: agents.h_min = 0.5 puts about 15708 agents in each zone (agents.neighbours = 20)" "$T/wide.txt" ||
+    fail "a zone of most agents was not said: $(cat "$T/wide.txt")"
+  grep -q "warning: agents.h_min" "$T/warn.txt" && fail "a zone of 300 agents was said to be wide"
   # all agents on one point: the zone radius is 0, the run stops with the step
   printf 'x,y\n' > "$T/one.csv"
   for i in $(seq 1 30); do echo "0.1,0.1" >> "$T/one.csv"; done

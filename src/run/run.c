@@ -1026,6 +1026,24 @@ static void watchdog_stop(struct run *r)
     r->watching = 0;
 }
 
+/* A step's zone sums cost N times the agents of a zone, and agents.h_min
+ * is a length: at many agents a zone of h_min holds a share of all of
+ * them, and a step's cost grows as N squared. Said once, before the first
+ * step, from the mean density, when a zone holds ten times agents.neighbours
+ * and a step sums WIDE_ZONE_PAIRS pairs or more (seconds a step). */
+#define WIDE_ZONE_PAIRS 1e8
+static void warn_wide_zones(const struct taxis_scene *s, int quiet)
+{
+    const double area = 4.0 * s->half_width * s->half_width, h = taxis_scene_expected_zone_radius(s);
+    const double others = fmin(M_PI * h * h / area, 1.0) * (double)s->count;
+    if (quiet || others <= 10.0 * s->neighbours || others * (double)s->count < WIDE_ZONE_PAIRS) return;
+    fprintf(stderr,
+            "taxis: warning: agents.h_min = %g puts about %.0f agents in each zone (agents.neighbours = %d): "
+            "a step sums about %.2g pairs, a cost that grows as agents.count squared; with a smaller "
+            "h_min a zone holds the %d nearest and the cost grows as agents.count\n",
+            s->h_min, others, s->neighbours, others * (double)s->count, s->neighbours);
+}
+
 int taxis_run(const struct taxis_run_args *a)
 {
     static struct run r; /* the watchdog thread may outlive this frame's return path */
@@ -1051,6 +1069,7 @@ int taxis_run(const struct taxis_run_args *a)
     else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
+    if (!rc) warn_wide_zones(&r.scene, a->quiet);
     if (!rc && interrupted) rc = 130; /* before anything was written */
     if (rc) {
         watchdog_stop(&r);
