@@ -30,11 +30,12 @@
 #include "renderstage.h"
 #include "rundir.h"
 #include "io/checkpoint_internal.h"
+#include "io/runfiles.h"
 #include "model/detect_internal.h"
 #include "media/image.h"
 #include "io/output.h"
 #include "render/renderer.h"
-#include "model/scene_internal.h"
+#include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "media/video.h"
 
@@ -139,15 +140,15 @@ static int open_data(struct run *r)
     char path[TAXIS_FILE_MAX];
     if (taxis_mkdirs(r->dir, r->err, sizeof r->err)) return -1;
     struct taxis_file tf;
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SCENE, 0);
     if (taxis_file_open(&tf, path, r->err, sizeof r->err)) return -1;
     taxis_scene_write(taxis_sim_scene(r->sim), tf.f);
     if (taxis_file_commit(&tf, r->err, sizeof r->err)) return -1;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
                                                m->joins_bytes };
-    const int columns = (r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0) |
-                        (r->scene.differentiation ? TAXIS_OUTPUT_DIFFERENTIATION : 0);
+    const int columns = (r->scene.model.detection ? TAXIS_OUTPUT_DETECTION : 0) |
+                        (r->scene.model.differentiation ? TAXIS_OUTPUT_DIFFERENTIATION : 0);
     if (r->resuming ? taxis_output_resume(&r->out, r->dir, columns, bytes, r->err, sizeof r->err)
                     : taxis_output_open(&r->out, r->dir, columns, r->err, sizeof r->err))
         return -1;
@@ -165,7 +166,7 @@ static int open_video(struct run *r)
                                      .preset = s->preset,
                                      .codec = s->codec };
     char path[TAXIS_FILE_MAX], note[512] = "";
-    snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_MOVIE, 0);
     r->video = r->resuming
                    ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
                    : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
@@ -194,7 +195,7 @@ static int open_drawing(struct run *r)
         .width = s->width, .height = s->height, .reference = a->reference ? r->refdir : NULL, .tol = a->tol
     };
     if (s->png || a->reference) {
-        snprintf(r->frames_dir, sizeof r->frames_dir, "%s/frames", r->dir);
+        taxis_runfile_path(r->frames_dir, sizeof r->frames_dir, r->dir, TAXIS_RUNFILE_FRAMES, 0);
         if (taxis_mkdirs(r->frames_dir, r->err, sizeof r->err)) return -1;
         fp.frames_dir = s->png ? r->frames_dir : NULL;
     }
@@ -425,7 +426,7 @@ static int write_checkpoint(struct run *r, int wait)
         return -1;
     }
     if (checkpoint_join(r) != 0) return -1;
-    snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
+    taxis_runfile_path(r->ck_path, sizeof r->ck_path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
     if (wait) {
         /* here and now, no copy: the steps are over */
         taxis_checkpoint_release(&r->writing);
@@ -471,7 +472,8 @@ static int after_step(struct run *r, long step, long frames_before)
 {
     if (r->video && r->nframes > frames_before && resumable(r) && capture(r, &r->held) != 0) return -1;
     const long every = r->scene.checkpoint_every;
-    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.steps) return write_checkpoint(r, 0);
+    if (every > 0 && step > 0 && step % every == 0 && step < r->scene.model.steps)
+        return write_checkpoint(r, 0);
     return 0;
 }
 
@@ -516,7 +518,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
     const struct taxis_run_args *a = r->a;
     char path[TAXIS_FILE_MAX], e[1024];
     if (r->fig && r->status == RUN_DONE) {
-        snprintf(path, sizeof path, "%s/figure.png", r->dir);
+        taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_FIGURE, 0);
         /* a figure asked for and not made fails the run (exit 1) */
         if (taxis_figure_write(r->fig, path, e, sizeof e)) {
             char why[TAXIS_DIR_MAX];
@@ -525,7 +527,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
         }
     }
     if (s->plots && s->render) {
-        snprintf(path, sizeof path, "%s/series.csv", r->dir);
+        taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SERIES, 0);
         if (taxis_plot_series(path, r->dir, s->font, e, sizeof e)) {
             char why[TAXIS_DIR_MAX];
             snprintf(why, sizeof why, "plots: %s", e);
@@ -533,7 +535,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
         }
     }
     taxis_progress_end(prog, taxis_sim_steps_done(r->sim), r->nframes, status_name[r->status]);
-    if (s->detection && !a->quiet) report_joins(&r->shares);
+    if (s->model.detection && !a->quiet) report_joins(&r->shares);
     if (a->timing && r->nframes) {
         double png, video;
         taxis_framequeue_seconds(r->frames, &png, &video);
@@ -665,8 +667,8 @@ static int begin_new(struct run *r)
         fprintf(stderr, "taxis: %s\n", r->err);
         return oom ? 1 : 2;
     }
-    r->scene.count = taxis_sim_scene(r->sim)->count; /* an init file fixes the count */
-    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
+    r->scene.model.count = taxis_sim_scene(r->sim)->model.count; /* an init file fixes the count */
+    if (r->scene.model.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.model.init_file);
     if (a->out) snprintf(r->dir, sizeof r->dir, "%s", a->out);
     else snprintf(r->dir, sizeof r->dir, "out/%s", r->scene.name);
     /* one process owns the folder: the lock before anything in it is read,
@@ -719,17 +721,22 @@ static int resume_montage(const struct run *r)
     return 1;
 }
 
+/* The file a resume goes on with: NAME.part if a run was writing it,
+ * else NAME. */
+static void stream_path(const char *dir, enum taxis_runfile_id id, char *path, size_t len)
+{
+    struct stat st;
+    snprintf(path, len, "%s/%s.part", dir, taxis_runfiles[id].name);
+    if (lstat(path, &st) != 0) taxis_runfile_path(path, len, dir, id, 0);
+}
+
 /* The last step that DIR/series.csv (or the .part a stopped run left) has
  * a whole row of (-1: none): how far the run went past its checkpoint. */
 static long series_last_step(const char *dir)
 {
     char path[1200], line[512];
-    snprintf(path, sizeof path, "%s/series.csv.part", dir); /* a run stopped while writing it */
+    stream_path(dir, TAXIS_RUNFILE_SERIES, path, sizeof path); /* .part: a run stopped while writing it */
     FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(path, sizeof path, "%s/series.csv", dir);
-        f = fopen(path, "r");
-    }
     if (!f) return -1;
     long last = -1;
     while (fgets(line, sizeof line, f)) {
@@ -747,28 +754,19 @@ static long series_last_step(const char *dir)
 static void say_resuming(const struct run *r, long last)
 {
     long from = taxis_sim_steps_done(r->sim);
-    fprintf(stderr, "taxis: resuming %s from step %ld of %ld", r->dir, from, r->scene.steps);
+    fprintf(stderr, "taxis: resuming %s from step %ld of %ld", r->dir, from, r->scene.model.steps);
     if (last > from)
         fprintf(stderr, "; steps %ld-%ld (%ld) are run again, from %s", from + 1, last, last - from,
                 r->scene.video ? "the movie's last whole second" : "the last checkpoint");
     fputc('\n', stderr);
 }
 
-/* The file a resume goes on with: NAME.part if a run was writing it,
- * else NAME. */
-static void stream_path(const char *dir, const char *name, char *path, size_t len)
-{
-    struct stat st;
-    snprintf(path, len, "%s/%s.part", dir, name);
-    if (lstat(path, &st) != 0) snprintf(path, len, "%s/%s", dir, name);
-}
-
 /* Whether a run file the checkpoint counts on is there. 0, or -1 with err. */
-static int kept_file(struct run *r, const char *sub, long step, const char *ext)
+static int kept_file(struct run *r, enum taxis_runfile_id id, long step)
 {
     char path[1300];
     struct stat st;
-    snprintf(path, sizeof path, "%s/%s/%06ld.%s", r->dir, sub, step, ext);
+    taxis_runfile_path(path, sizeof path, r->dir, id, step);
     if (lstat(path, &st) == 0 && S_ISREG(st.st_mode)) return 0;
     snprintf(r->err, sizeof r->err, "%s: missing, though the checkpoint (step %ld) counts it", path,
              taxis_sim_steps_done(r->sim));
@@ -784,34 +782,36 @@ static int check_kept(struct run *r)
 {
     const struct taxis_run_marks *m = &r->resume_marks;
     const struct taxis_scene *s = &r->scene;
-    static const char *const names[3] = { "series.csv", "structures.csv", "events.csv" };
+    static const enum taxis_runfile_id logs[3] = { TAXIS_RUNFILE_SERIES, TAXIS_RUNFILE_STRUCTURES_CSV,
+                                                   TAXIS_RUNFILE_EVENTS };
     const long bytes[3] = { m->series_bytes, m->structures_bytes, m->events_bytes };
     const long crcs[3] = { m->series_crc, m->structures_crc, m->events_crc };
     char path[1200];
     for (int k = 0; k < 3; k++) {
         r->logs[k] = (struct taxis_prefix){ bytes[k], (unsigned long)crcs[k] & 0xffffffffUL };
-        stream_path(r->dir, names[k], path, sizeof path);
+        stream_path(r->dir, logs[k], path, sizeof path);
         if (taxis_prefix_check(path, &r->logs[k], r->err, sizeof r->err) != 0) return -1;
     }
     const long step = taxis_sim_steps_done(r->sim);
     for (long f = 0; s->render && s->png && f < m->frames; f++)
-        if (kept_file(r, "frames", f * s->every, "png") != 0) return -1;
+        if (kept_file(r, TAXIS_RUNFILE_FRAME, f * s->every) != 0) return -1;
     for (long d = 0; s->dump_every > 0 && d <= step; d += s->dump_every) {
         const int csv = (s->formats & TAXIS_FORMAT_CSV) != 0, vtk = (s->formats & TAXIS_FORMAT_VTK) != 0;
-        if (kept_file(r, "particles", d, "json") || (csv && kept_file(r, "particles", d, "csv")) ||
-            (csv && kept_file(r, "links", d, "csv")) || (vtk && kept_file(r, "particles", d, "vtu")) ||
-            (vtk && kept_file(r, "signal", d, "vti")) ||
-            (vtk && s->detection && kept_file(r, "structures", d, "vtp")))
+        if (kept_file(r, TAXIS_RUNFILE_DUMP_JSON, d) || (csv && kept_file(r, TAXIS_RUNFILE_DUMP_CSV, d)) ||
+            (csv && kept_file(r, TAXIS_RUNFILE_LINKS_CSV, d)) ||
+            (vtk && kept_file(r, TAXIS_RUNFILE_DUMP_VTU, d)) ||
+            (vtk && kept_file(r, TAXIS_RUNFILE_SIGNAL_VTI, d)) ||
+            (vtk && s->model.detection && kept_file(r, TAXIS_RUNFILE_STRUCTURES_VTP, d)))
             return -1;
     }
     r->init_hash = m->init_hash;
-    if (s->init == TAXIS_INIT_FILE && access(s->init_file, F_OK) == 0 &&
-        taxis_file_hash(s->init_file) != m->init_hash) {
+    if (s->model.init == TAXIS_INIT_FILE && access(s->model.init_file, F_OK) == 0 &&
+        taxis_file_hash(s->model.init_file) != m->init_hash) {
         snprintf(
             r->err, sizeof r->err,
             "agents.init_file %s: not the file this run began with (its contents differ from the ones the "
             "checkpoint recorded)",
-            s->init_file);
+            s->model.init_file);
         return -1;
     }
     return 0;
@@ -826,7 +826,7 @@ static int before_first_second(const struct run *r)
     const struct taxis_scene *s = &r->scene;
     if (!s->render || !s->video) return 0;
     char path[1200];
-    stream_path(r->dir, "series.csv", path, sizeof path);
+    stream_path(r->dir, TAXIS_RUNFILE_SERIES, path, sizeof path);
     FILE *f = taxis_fopen_regular(path);
     if (!f) return 0;
     long rows = -1; /* the header */
@@ -848,8 +848,8 @@ static int restart(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return oom ? 1 : 2;
     }
-    r->scene.count = taxis_sim_scene(r->sim)->count;
-    if (r->scene.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.init_file);
+    r->scene.model.count = taxis_sim_scene(r->sim)->model.count;
+    if (r->scene.model.init == TAXIS_INIT_FILE) r->init_hash = taxis_file_hash(r->scene.model.init_file);
     if (taxis_rundir_clear(r->dir, r->err, sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 1;
@@ -878,11 +878,12 @@ static int load_resumed_scene(struct run *r, const char *path, const char *const
     more[nsets] = "agents.init=uniform";
     int rc = taxis_scene_load(s, path, more, nsets + 1, err, sizeof err);
     free(more);
-    if (rc != 0 || !s->init_file[0] || access(s->init_file, F_OK) == 0) return -1; /* r->err says why */
-    s->init = TAXIS_INIT_FILE;
+    if (rc != 0 || !s->model.init_file[0] || access(s->model.init_file, F_OK) == 0)
+        return -1; /* r->err says why */
+    s->model.init = TAXIS_INIT_FILE;
     if (sets == NULL && !r->a->quiet)
         fprintf(stderr, "taxis: --resume: agents.init_file %s is gone: the agents are the checkpoint's\n",
-                s->init_file);
+                s->model.init_file);
     return 0;
 }
 
@@ -904,7 +905,7 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SCENE, 0);
     for (int k = 0; k < a->nsets; k++)
         if (strncmp(a->sets[k], "time.steps=", 11) != 0) {
             fprintf(stderr,
@@ -919,14 +920,14 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    if (r->scene.steps < before.steps) {
+    if (r->scene.model.steps < before.model.steps) {
         fprintf(stderr,
                 "taxis: --resume: time.steps = %ld is less than the run's %ld (it can "
                 "only be extended)\n",
-                r->scene.steps, before.steps);
+                r->scene.model.steps, before.model.steps);
         return 2;
     }
-    snprintf(path, sizeof path, "%s/checkpoint", r->dir);
+    taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
     struct stat cst;
     if (lstat(path, &cst) != 0 && errno == ENOENT && before_first_second(r)) return restart(r);
     r->sim = taxis_checkpoint_resume(path, &r->scene, &r->resume_marks, r->err, sizeof r->err);
@@ -935,12 +936,12 @@ static int begin_resume(struct run *r)
         return 2;
     }
     r->resuming = 1;
-    r->scene.count = taxis_sim_scene(r->sim)->count;
+    r->scene.model.count = taxis_sim_scene(r->sim)->model.count;
     const struct taxis_run_marks *m = &r->resume_marks;
     const long bytes[TAXIS_OUTPUT_STREAMS] = { m->series_bytes, m->structures_bytes, m->events_bytes,
                                                m->joins_bytes };
-    if (taxis_output_resume_check(r->dir, r->scene.detection ? TAXIS_OUTPUT_DETECTION : 0, bytes, r->err,
-                                  sizeof r->err) != 0) {
+    if (taxis_output_resume_check(r->dir, r->scene.model.detection ? TAXIS_OUTPUT_DETECTION : 0, bytes,
+                                  r->err, sizeof r->err) != 0) {
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
@@ -948,10 +949,10 @@ static int begin_resume(struct run *r)
         fprintf(stderr, "taxis: --resume: %s\n", r->err);
         return 2;
     }
-    if (r->scene.detection) { /* the joins before the checkpoint, for the summary */
-        snprintf(path, sizeof path, "%s/joins.csv.part", r->dir);
+    if (r->scene.model.detection) { /* the joins before the checkpoint, for the summary */
+        snprintf(path, sizeof path, "%s/%s.part", r->dir, taxis_runfiles[TAXIS_RUNFILE_JOINS].name);
         if (taxis_join_shares_read(&r->shares, path, m->joins_bytes) != 0) {
-            snprintf(path, sizeof path, "%s/joins.csv", r->dir);
+            taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_JOINS, 0);
             taxis_join_shares_read(&r->shares, path, m->joins_bytes);
         }
     }
@@ -1032,9 +1033,9 @@ static void watchdog_stop(struct run *r)
  * step, from the mean density, when a zone holds ten times agents.neighbours
  * and a step sums WIDE_ZONE_PAIRS pairs or more (seconds a step). */
 #define WIDE_ZONE_PAIRS 1e8
-static void warn_wide_zones(const struct taxis_scene *s, int quiet)
+static void warn_wide_zones(const struct taxis_model *s, int quiet)
 {
-    const double area = 4.0 * s->half_width * s->half_width, h = taxis_scene_expected_zone_radius(s);
+    const double area = 4.0 * s->half_width * s->half_width, h = taxis_model_expected_zone_radius(s);
     const double others = fmin(M_PI * h * h / area, 1.0) * (double)s->count;
     if (quiet || others <= 10.0 * s->neighbours || others * (double)s->count < WIDE_ZONE_PAIRS) return;
     fprintf(stderr,
@@ -1069,7 +1070,7 @@ int taxis_run(const struct taxis_run_args *a)
     else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
-    if (!rc) warn_wide_zones(&r.scene, a->quiet);
+    if (!rc) warn_wide_zones(&r.scene.model, a->quiet);
     if (!rc && interrupted) rc = 130; /* before anything was written */
     if (rc) {
         watchdog_stop(&r);
@@ -1095,9 +1096,9 @@ int taxis_run(const struct taxis_run_args *a)
         r.status = RUN_FAILED;
         goto end;
     }
-    taxis_progress_begin(&r.prog, r.scene.steps, a->quiet);
+    taxis_progress_begin(&r.prog, r.scene.model.steps, a->quiet);
     r.stepped = 1;
-    for (long step = r.first_step; step <= r.scene.steps; step++) {
+    for (long step = r.first_step; step <= r.scene.model.steps; step++) {
         if (interrupted) {
             r.status = RUN_INTERRUPTED;
             break;
@@ -1148,63 +1149,64 @@ int taxis_info(const struct taxis_run_args *a)
     if (rc) return rc;
     printf("# scene %s, resolved\n", s.path);
     taxis_scene_write(&s, stdout);
-    double delta = taxis_scene_patch_size(&s);
-    double area = 4.0 * s.half_width * s.half_width;
+    double delta = taxis_model_patch_size(&s.model);
+    double area = 4.0 * s.model.half_width * s.model.half_width;
     printf("\n# derived\n");
     printf("# patch size delta = 2a/P          %.6g\n", delta);
     printf("# patch area                       %.6g\n", delta * delta);
-    printf("# mean agent density N m / (2a)^2  %.6g\n", s.count * s.mass / area);
-    double number_density = s.count / area;
-    double r_nu = sqrt(s.neighbours / (M_PI * number_density));
-    double h_exp = taxis_scene_expected_zone_radius(&s);
+    printf("# mean agent density N m / (2a)^2  %.6g\n", s.model.count * s.model.mass / area);
+    double number_density = s.model.count / area;
+    double r_nu = sqrt(s.model.neighbours / (M_PI * number_density));
+    double h_exp = taxis_model_expected_zone_radius(&s.model);
     printf("# zone radius at the mean density  %.6g (the disc holding nu = %d others); "
            "with h_min = %g: %.6g, about %.0f others in a zone\n",
-           r_nu, s.neighbours, s.h_min, h_exp, M_PI * h_exp * h_exp * number_density);
-    if (s.scheme == TAXIS_SCHEME_NETLOGO) {
+           r_nu, s.model.neighbours, s.model.h_min, h_exp, M_PI * h_exp * h_exp * number_density);
+    if (s.model.scheme == TAXIS_SCHEME_NETLOGO) {
         printf("# signal scheme netlogo: per step keep 1-Ds = %g, give Ds/8 = %g to each neighbour, "
                "evaporate factor 1-beta = %g (stable for 0 <= Ds, beta <= 1)\n",
-               1.0 - s.signal_diffusivity, s.signal_diffusivity / 8.0, 1.0 - s.evaporation);
-        if (s.deposit == TAXIS_DEPOSIT_PATCH)
+               1.0 - s.model.signal_diffusivity, s.model.signal_diffusivity / 8.0, 1.0 - s.model.evaporation);
+        if (s.model.deposit == TAXIS_DEPOSIT_PATCH)
             printf("# signal deposit patch: each patch holding agents gains alpha max u_i = %g max u_i "
                    "once a step, however many agents it holds\n",
-                   s.production);
+                   s.model.production);
         else
             printf("# signal deposit agent: each agent adds alpha u_i = %g u_i to its patch "
                    "(a patch of k agents gains about k alpha u)\n",
-                   s.production);
+                   s.model.production);
     } else {
-        int k = taxis_scene_pde_substeps(&s);
+        int k = taxis_model_pde_substeps(&s.model);
         printf("# signal scheme pde: dt Ds / delta^2 = %.6g; sub-steps k = %d, "
                "(dt/k) Ds / delta^2 = %.6g <= 1/4; evaporate factor 1 - beta dt = %g\n",
-               s.dt * s.signal_diffusivity / (delta * delta), k,
-               s.dt / k * s.signal_diffusivity / (delta * delta), 1.0 - s.evaporation * s.dt);
+               s.model.dt * s.model.signal_diffusivity / (delta * delta), k,
+               s.model.dt / k * s.model.signal_diffusivity / (delta * delta),
+               1.0 - s.model.evaporation * s.model.dt);
         printf("# signal deposit pde: s_p += dt alpha (mass on p) / vol_p (a patch density)\n");
     }
-    if (s.detection) {
+    if (s.model.detection) {
         printf("# detection reading                similarity %s (S_ij over %s), pairs %s (%s)\n",
-               s.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
-               s.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
-                                                     : "max u of all",
-               s.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
-               s.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
-                                              : "every pair of a zone");
-        printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_scene_theta(&s, 0));
-        if (s.learning)
+               s.model.similarity == TAXIS_SIMILARITY_ZONE ? "zone" : "global",
+               s.model.similarity == TAXIS_SIMILARITY_ZONE ? "M_i, the largest u of i and its zone"
+                                                           : "max u of all",
+               s.model.pairs == TAXIS_PAIRS_SIMILAR ? "similar" : "all",
+               s.model.pairs == TAXIS_PAIRS_SIMILAR ? "|u_i - u_j| <= rho max(u_i, u_j) in I_i and the links"
+                                                    : "every pair of a zone");
+        printf("# threshold theta before learning  %.6g (lambda rho nu)\n", taxis_model_theta(&s.model, 0));
+        if (s.model.learning)
             printf("# threshold theta while learning   %.6g (nu (lambda rho + rho'))\n",
-                   taxis_scene_theta(&s, 1));
+                   taxis_model_theta(&s.model, 1));
     } else {
-        printf("# detection off (theta would be %.6g)\n", taxis_scene_theta(&s, 0));
+        printf("# detection off (theta would be %.6g)\n", taxis_model_theta(&s.model, 0));
     }
     char when[96];
-    if (s.groups_every > 0)
-        snprintf(when, sizeof when, "every %ld steps%s", s.groups_every,
+    if (s.model.groups_every > 0)
+        snprintf(when, sizeof when, "every %ld steps%s", s.model.groups_every,
                  s.dump_every > 0 ? " and at the dumps" : "");
     else snprintf(when, sizeof when, "%s", s.dump_every > 0 ? "at the dumps" : "never (no dumps)");
     printf("# density groups                   friends-of-friends, linking length %.6g (%g of 2a), >= %d "
            "agents, "
            "%s\n",
-           s.groups_link * 2 * s.half_width, s.groups_link, s.groups_min, when);
-    long frames = s.render ? s.steps / s.every + 1 : 0;
+           s.model.groups_link * 2 * s.model.half_width, s.model.groups_link, s.model.groups_min, when);
+    long frames = s.render ? s.model.steps / s.every + 1 : 0;
     printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width, s.height,
            s.every);
     struct taxis_view v;

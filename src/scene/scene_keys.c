@@ -39,6 +39,8 @@ const char *const taxis_scene_sections[TAXIS_SCENE_NSECTIONS + 1] = {
 };
 
 #define FIELD(f) offsetof(struct taxis_scene, f), sizeof(((struct taxis_scene *)0)->f)
+/* a field of the model's parameters (model/params.h) */
+#define MODEL(f) FIELD(model.f)
 #define ANY 0, 0, 0, 0
 #define IN(a, b) '[', (a), ']', (b)
 #define GT_LE(a, b) '(', (a), ']', (b)
@@ -54,93 +56,93 @@ const struct taxis_key taxis_scene_keys[] = {
     { "name", K_STRING, "scene", FIELD(name), NULL, ANY, F_NONEMPTY | F_FILENAME,
       "the run's name; taxis run writes to out/<name> by default" },
 
-    { "domain.half_width", K_DOUBLE, "0.5", FIELD(half_width), NULL, IN(1e-6, BIG), 0,
+    { "domain.half_width", K_DOUBLE, "0.5", MODEL(half_width), NULL, IN(1e-6, BIG), 0,
       "a: the domain is the square [−a, a]²" },
-    { "domain.boundary", K_ENUM, "periodic", FIELD(boundary), boundary_names, ANY, 0,
+    { "domain.boundary", K_ENUM, "periodic", MODEL(boundary), boundary_names, ANY, 0,
       "torus (minimum image, wrap) or walls (positions mirror back, zero signal flux)" },
 
-    { "agents.count", K_LONG, "2500", FIELD(count), NULL, IN(1, 1e9), 0, "N, number of agents" },
-    { "agents.mass", K_DOUBLE, "4e-4", FIELD(mass), NULL, GT_LE(0, BIG), 0, "m, mass of each agent" },
-    { "agents.diffusivity", K_DOUBLE, "1e-2", FIELD(diffusivity), NULL, IN(0, BIG), 0,
+    { "agents.count", K_LONG, "2500", MODEL(count), NULL, IN(1, 1e9), 0, "N, number of agents" },
+    { "agents.mass", K_DOUBLE, "4e-4", MODEL(mass), NULL, GT_LE(0, BIG), 0, "m, mass of each agent" },
+    { "agents.diffusivity", K_DOUBLE, "1e-2", MODEL(diffusivity), NULL, IN(0, BIG), 0,
       "Da, agent diffusivity" },
-    { "agents.sensitivity", K_DOUBLE, "0.1", FIELD(sensitivity), NULL, IN(0, BIG), 0,
+    { "agents.sensitivity", K_DOUBLE, "0.1", MODEL(sensitivity), NULL, IN(0, BIG), 0,
       "χ, sensitivity to the signal gradient" },
-    { "agents.neighbours", K_INT, "20", FIELD(neighbours), NULL, IN(1, 1e5), 0,
+    { "agents.neighbours", K_INT, "20", MODEL(neighbours), NULL, IN(1, 1e5), 0,
       "ν, other agents in a zone of influence" },
-    { "agents.h_min", K_DOUBLE, "0", FIELD(h_min), NULL, IN(0, BIG), 0,
+    { "agents.h_min", K_DOUBLE, "0", MODEL(h_min), NULL, IN(0, BIG), 0,
       "smallest zone radius (support radius of the kernel)" },
-    { "agents.kernel", K_ENUM, "cubic", FIELD(kernel), kernel_names, ANY, 0,
+    { "agents.kernel", K_ENUM, "cubic", MODEL(kernel), kernel_names, ANY, 0,
       "SPH kernel W (density, and the gradients unless overridden)" },
-    { "agents.diffusion_kernel", K_ENUM, "same", FIELD(diffusion_kernel), diffusion_kernel_names, ANY, 0,
+    { "agents.diffusion_kernel", K_ENUM, "same", MODEL(diffusion_kernel), diffusion_kernel_names, ANY, 0,
       "kernel whose gradient drives the diffusion velocity A_i" },
-    { "agents.init", K_ENUM, "uniform", FIELD(init), init_names, ANY, 0,
+    { "agents.init", K_ENUM, "uniform", MODEL(init), init_names, ANY, 0,
       "initial positions: uniform random, uniform in the discs of agents.disks, or read from "
       "agents.init_file" },
-    { "agents.init_file", K_PATH, "", FIELD(init_file), NULL, ANY, 0, "CSV of initial positions" },
-    { "agents.disks", K_DISKS, "", FIELD(disks), NULL, ANY, 0, "discs x,y,r for agents.init = disks" },
+    { "agents.init_file", K_PATH, "", MODEL(init_file), NULL, ANY, 0, "CSV of initial positions" },
+    { "agents.disks", K_DISKS, "", MODEL(disks), NULL, ANY, 0, "discs x,y,r for agents.init = disks" },
 
-    { "signal.patches", K_INT, "100", FIELD(patches), NULL, IN(1, 1e5), 0,
+    { "signal.patches", K_INT, "100", MODEL(patches), NULL, IN(1, 1e5), 0,
       "P: the grid has P × P patches of side Δ = 2a/P" },
-    { "signal.scheme", K_ENUM, "netlogo", FIELD(scheme), scheme_names, ANY, 0,
+    { "signal.scheme", K_ENUM, "netlogo", MODEL(scheme), scheme_names, ANY, 0,
       "discretisation of the signal (docs/MODEL.md section 3)" },
-    { "signal.diffusivity", K_DOUBLE, "0.2", FIELD(signal_diffusivity), NULL, IN(0, BIG), 0,
+    { "signal.diffusivity", K_DOUBLE, "0.2", MODEL(signal_diffusivity), NULL, IN(0, BIG), 0,
       "Ds: with netlogo the fraction of a patch shared with its 8 neighbours a step, with pde the "
       "diffusivity" },
-    { "signal.production", K_DOUBLE, "0.3", FIELD(production), NULL, IN(0, BIG), 0,
+    { "signal.production", K_DOUBLE, "0.3", MODEL(production), NULL, IN(0, BIG), 0,
       "α, signal production rate" },
-    { "signal.evaporation", K_DOUBLE, "0.1", FIELD(evaporation), NULL, IN(0, BIG), 0,
+    { "signal.evaporation", K_DOUBLE, "0.1", MODEL(evaporation), NULL, IN(0, BIG), 0,
       "β: with netlogo the fraction lost per step, with pde the rate" },
-    { "signal.gradient", K_ENUM, "plain", FIELD(gradient), gradient_names, ANY, 0,
+    { "signal.gradient", K_ENUM, "plain", MODEL(gradient), gradient_names, ANY, 0,
       "the paper's gradient sum, or the difference form that vanishes for a constant signal" },
-    { "signal.deposit", K_ENUM, "agent", FIELD(deposit), deposit_names, ANY, 0,
+    { "signal.deposit", K_ENUM, "agent", MODEL(deposit), deposit_names, ANY, 0,
       "netlogo production: every agent adds α·uᵢ to its patch (agent), or each occupied patch α·max uᵢ once "
       "(patch)" },
 
-    { "detection.enabled", K_BOOL, "false", FIELD(detection), NULL, ANY, 0,
+    { "detection.enabled", K_BOOL, "false", MODEL(detection), NULL, ANY, 0,
       "run the Hopfield detection of structures" },
-    { "detection.learning", K_BOOL, "true", FIELD(learning), NULL, ANY, 0,
+    { "detection.learning", K_BOOL, "true", MODEL(learning), NULL, ANY, 0,
       "μ = 1/n once learning has started (else μ = 0)" },
-    { "detection.learn_after", K_LONG, "40", FIELD(learn_after), NULL, IN(0, MANY), 0,
+    { "detection.learn_after", K_LONG, "40", MODEL(learn_after), NULL, IN(0, MANY), 0,
       "steps before learning starts" },
-    { "detection.lambda", K_DOUBLE, "1", FIELD(lambda), NULL, IN(0, BIG), 0,
+    { "detection.lambda", K_DOUBLE, "1", MODEL(lambda), NULL, IN(0, BIG), 0,
       "λ, weight of the similarity term" },
-    { "detection.rho", K_DOUBLE, "0.3", FIELD(rho), NULL, IN(0, BIG), 0,
+    { "detection.rho", K_DOUBLE, "0.3", MODEL(rho), NULL, IN(0, BIG), 0,
       "ρ, tolerance ratio of the similarity term" },
-    { "detection.rho_prime", K_DOUBLE, "0.1", FIELD(rho_prime), NULL, IN(0, BIG), 0,
+    { "detection.rho_prime", K_DOUBLE, "0.1", MODEL(rho_prime), NULL, IN(0, BIG), 0,
       "ρ′, tolerance ratio of the link term" },
-    { "detection.threshold_count", K_ENUM, "nu", FIELD(threshold_count), count_names, ANY, 0,
+    { "detection.threshold_count", K_ENUM, "nu", MODEL(threshold_count), count_names, ANY, 0,
       "count in θ: ν (the paper) or each agent's own count of others in its zone" },
-    { "detection.zone_rule", K_ENUM, "max", FIELD(zone_rule), zone_names, ANY, 0,
+    { "detection.zone_rule", K_ENUM, "max", MODEL(zone_rule), zone_names, ANY, 0,
       "\"within each other's zone\": |xi − xj| ≤ max(hi, hj) or ≤ min(hi, hj)" },
-    { "detection.similarity", K_ENUM, "global", FIELD(similarity), similarity_names, ANY, 0,
+    { "detection.similarity", K_ENUM, "global", MODEL(similarity), similarity_names, ANY, 0,
       "denominator of Sᵢⱼ: the largest density of all agents, or Mᵢ, the largest of i and its zone" },
-    { "detection.pairs", K_ENUM, "all", FIELD(pairs), pairs_names, ANY, 0,
+    { "detection.pairs", K_ENUM, "all", MODEL(pairs), pairs_names, ANY, 0,
       "pairs of a zone that count in Iᵢ and may link: all, or those with |uᵢ − uⱼ| ≤ ρ max(uᵢ, uⱼ)" },
 
-    { "behaviour.prefer", K_ENUM, "none", FIELD(prefer), prefer_names, ANY, 0,
+    { "behaviour.prefer", K_ENUM, "none", MODEL(prefer), prefer_names, ANY, 0,
       "the structure a free agent heads for among those it perceives (docs/MODEL.md section 2.8)" },
-    { "behaviour.strength", K_DOUBLE, "0.5", FIELD(prefer_speed), NULL, IN(0, BIG), 0,
+    { "behaviour.strength", K_DOUBLE, "0.5", MODEL(prefer_speed), NULL, IN(0, BIG), 0,
       "speed of that velocity, domain units per unit time" },
-    { "behaviour.perception", K_DOUBLE, "0", FIELD(perception), NULL, IN(0, BIG), 0,
+    { "behaviour.perception", K_DOUBLE, "0", MODEL(perception), NULL, IN(0, BIG), 0,
       "radius within which an agent sees structures' centroids; 0: its zone radius h_i" },
 
-    { "differentiation.enabled", K_BOOL, "false", FIELD(differentiation), NULL, ANY, 0,
+    { "differentiation.enabled", K_BOOL, "false", MODEL(differentiation), NULL, ANY, 0,
       "agents that stayed differentiation.after steps in one structure take the rates below" },
-    { "differentiation.after", K_LONG, "100", FIELD(diff_after), NULL, IN(1, MANY), 0,
+    { "differentiation.after", K_LONG, "100", MODEL(diff_after), NULL, IN(1, MANY), 0,
       "steps as a member of one structure before an agent differentiates" },
-    { "differentiation.diffusivity", K_DOUBLE, "1e-2", FIELD(diff_diffusivity), NULL, IN(0, BIG), 0,
+    { "differentiation.diffusivity", K_DOUBLE, "1e-2", MODEL(diff_diffusivity), NULL, IN(0, BIG), 0,
       "Da of a differentiated agent" },
-    { "differentiation.sensitivity", K_DOUBLE, "0.1", FIELD(diff_sensitivity), NULL, IN(0, BIG), 0,
+    { "differentiation.sensitivity", K_DOUBLE, "0.1", MODEL(diff_sensitivity), NULL, IN(0, BIG), 0,
       "χ of a differentiated agent" },
-    { "differentiation.production", K_DOUBLE, "0.3", FIELD(diff_production), NULL, IN(0, BIG), 0,
+    { "differentiation.production", K_DOUBLE, "0.3", MODEL(diff_production), NULL, IN(0, BIG), 0,
       "α of a differentiated agent" },
 
-    { "time.dt", K_DOUBLE, "1e-3", FIELD(dt), NULL, GT_LE(0, BIG), 0, "time step" },
-    { "time.steps", K_LONG, "1000", FIELD(steps), NULL, IN(0, MANY), 0, "number of steps" },
-    { "time.seed", K_ULONG, "1", FIELD(seed), NULL, ANY, 0, "random seed (initial positions)" },
-    { "time.cfl_limit", K_DOUBLE, "1", FIELD(cfl_limit), NULL, GT_LE(0, BIG), 0,
+    { "time.dt", K_DOUBLE, "1e-3", MODEL(dt), NULL, GT_LE(0, BIG), 0, "time step" },
+    { "time.steps", K_LONG, "1000", MODEL(steps), NULL, IN(0, MANY), 0, "number of steps" },
+    { "time.seed", K_ULONG, "1", MODEL(seed), NULL, ANY, 0, "random seed (initial positions)" },
+    { "time.cfl_limit", K_DOUBLE, "1", MODEL(cfl_limit), NULL, GT_LE(0, BIG), 0,
       "largest allowed Courant number c = max dt·|V+A|/h" },
-    { "time.cfl_action", K_ENUM, "stop", FIELD(cfl_action), cfl_names, ANY, 0,
+    { "time.cfl_action", K_ENUM, "stop", MODEL(cfl_action), cfl_names, ANY, 0,
       "what happens above time.cfl_limit (docs/MODEL.md section 5b)" },
 
     { "render.enabled", K_BOOL, "true", FIELD(render), NULL, ANY, 0, "render frames" },
@@ -192,13 +194,13 @@ const struct taxis_key taxis_scene_keys[] = {
     { "output.checkpoint_every", K_LONG, "0", FIELD(checkpoint_every), NULL, IN(0, MANY), 0,
       "write the checkpoint taxis run --resume goes on from every this many steps (0: at the end and on a "
       "signal)" },
-    { "output.groups_every", K_LONG, "10", FIELD(groups_every), NULL, IN(0, MANY), 0,
+    { "output.groups_every", K_LONG, "10", MODEL(groups_every), NULL, IN(0, MANY), 0,
       "count the density groups (groups, ari of series.csv) every this many steps and at every dump (0: at "
       "the "
       "dumps only)" },
-    { "output.groups_link", K_DOUBLE, "0.01", FIELD(groups_link), NULL, GT_LE(0, 1), 0,
+    { "output.groups_link", K_DOUBLE, "0.01", MODEL(groups_link), NULL, GT_LE(0, 1), 0,
       "the groups' linking length, as a fraction of the domain's width 2a" },
-    { "output.groups_min", K_INT, "10", FIELD(groups_min), NULL, IN(2, 1e9), 0,
+    { "output.groups_min", K_INT, "10", MODEL(groups_min), NULL, IN(2, 1e9), 0,
       "the least members of a group (and of a structure, for ari)" },
     { "output.format", K_LAYERS, "csv", FIELD(formats), format_names, ANY, F_NONEMPTY,
       "the dumps' formats: csv, vtk (for ParaView)" },
@@ -231,16 +233,9 @@ int taxis_scene_key_count(void) { return NKEYS; }
 
 const char *taxis_scene_key_name(int i) { return i >= 0 && i < NKEYS ? taxis_scene_keys[i].name : NULL; }
 
-/* The words of taxis_scene_key_type, by enum taxis_key_type. */
-static const char *const type_words[] = {
-    [K_DOUBLE] = "real", [K_LONG] = "int",    [K_INT] = "int",     [K_ULONG] = "int",   [K_BOOL] = "bool",
-    [K_ENUM] = "choice", [K_STRING] = "text", [K_PATH] = "text",   [K_LAYERS] = "list", [K_DISKS] = "disks",
-    [K_RANGE] = "reals", [K_RGB] = "reals",   [K_STEPS] = "steps", [K_VIEW] = "reals",
-};
-
 const char *taxis_scene_key_type(int i)
 {
-    return i >= 0 && i < NKEYS ? type_words[taxis_scene_keys[i].type] : NULL;
+    return i >= 0 && i < NKEYS ? taxis_key_type_ops[taxis_scene_keys[i].type].api : NULL;
 }
 
 /* One line a key: its meaning, its default and what it accepts (the bounds as a
@@ -251,7 +246,7 @@ static pthread_once_t key_docs_once = PTHREAD_ONCE_INIT;
 static void make_doc(const struct taxis_key *k, char *buf, size_t n)
 {
     char what[400] = "";
-    int integer = k->type == K_LONG || k->type == K_INT || k->type == K_ULONG || k->type == K_STEPS;
+    int integer = taxis_key_type_ops[k->type].integer;
     if (k->names) {
         char names[360];
         taxis_scene_list_names(names, sizeof names, k->names);
@@ -283,7 +278,7 @@ void taxis_scene_defaults(struct taxis_scene *s)
     memset(s, 0, sizeof *s);
     for (int i = 0; i < NKEYS; i++) {
         const struct taxis_key *k = &taxis_scene_keys[i];
-        if (taxis_scene_is_list_key(k)) taxis_scene_apply_text(s, i, k->def, 0, 0, &c);
+        if (taxis_key_type_ops[k->type].list) taxis_scene_apply_text(s, i, k->def, 0, 0, &c);
         else taxis_scene_apply_scalar(s, i, k->def, 0, 0, 0, &c);
     }
 }
