@@ -85,6 +85,10 @@ void taxis_sim_count_groups_every(struct taxis_sim *sim, long dump_every);
 void taxis_sim_keep_scene(struct taxis_sim *sim, struct taxis_scene *s,
                           void (*free_fn)(struct taxis_scene *));
 
+/* The name of step phase `phase` (enum taxis_phase) as the benchmarks
+ * print it; "?" out of range. */
+const char *taxis_sim_phase_name(int phase);
+
 /* Deterministic random numbers (splitmix64 seeding xoshiro256**): the
  * agents' initial places. */
 struct taxis_rng {

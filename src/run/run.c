@@ -363,22 +363,31 @@ static int follow_prefixes(struct run *r, const long bytes[3])
     return 0;
 }
 
-/* The state now and the pipeline's marks, into c. */
-static int capture(struct run *r, struct taxis_checkpoint *c)
+/* The pipeline's marks now (the CSV files flushed and their prefixes
+ * followed). 0, or -1. */
+static int marks_now(struct run *r, struct taxis_run_marks *m)
 {
     long bytes[TAXIS_OUTPUT_STREAMS];
     taxis_output_lengths(&r->out, bytes);
     if (follow_prefixes(r, bytes) != 0) return -1;
-    struct taxis_run_marks m = { .frames = r->nframes,
-                                 .series_bytes = bytes[0],
-                                 .structures_bytes = bytes[1],
-                                 .events_bytes = bytes[2],
-                                 .joins_bytes = bytes[3],
-                                 .series_crc = (long)r->logs[0].crc,
-                                 .structures_crc = (long)r->logs[1].crc,
-                                 .events_crc = (long)r->logs[2].crc,
-                                 .init_hash = r->init_hash };
-    m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
+    *m = (struct taxis_run_marks){ .frames = r->nframes,
+                                   .series_bytes = bytes[0],
+                                   .structures_bytes = bytes[1],
+                                   .events_bytes = bytes[2],
+                                   .joins_bytes = bytes[3],
+                                   .series_crc = (long)r->logs[0].crc,
+                                   .structures_crc = (long)r->logs[1].crc,
+                                   .events_crc = (long)r->logs[2].crc,
+                                   .init_hash = r->init_hash };
+    m->panels = taxis_figure_snapshots(r->fig, &m->npanels);
+    return 0;
+}
+
+/* The state now and the pipeline's marks, into c. */
+static int capture(struct run *r, struct taxis_checkpoint *c)
+{
+    struct taxis_run_marks m;
+    if (marks_now(r, &m) != 0) return -1;
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
 
@@ -407,8 +416,11 @@ static int checkpoint_join(struct run *r)
  * the steps go on, from a copy; `wait`: here, at the end. */
 static int write_checkpoint(struct run *r, int wait)
 {
-    if (!r->part_way && resumable(r) && capture(r, &r->held) != 0) return -1;
-    if (!r->held.buf) return 0; /* the movie's first GOP is not whole yet */
+    /* at the end, of the state now: straight from it into the file, as a
+     * checkpoint held in memory is 72 B an agent and more */
+    const int stream = wait && !r->part_way && resumable(r);
+    if (!stream && !r->part_way && resumable(r) && capture(r, &r->held) != 0) return -1;
+    if (!stream && !r->held.buf) return 0; /* the movie's first GOP is not whole yet */
     if (r->stage) taxis_renderstage_drain(r->stage);
     /* interrupted with frames not drawn: a checkpoint now would count them
      * (the one written last stays) */
@@ -420,6 +432,22 @@ static int write_checkpoint(struct run *r, int wait)
         return -1;
     }
     if (checkpoint_join(r) != 0) return -1;
+    taxis_runfile_path(r->ck_path, sizeof r->ck_path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
+    if (wait) {
+        /* here and now, no copy: the steps are over */
+        taxis_checkpoint_release(&r->writing);
+        struct taxis_run_marks m = { 0 };
+        if (stream) {
+            taxis_checkpoint_release(&r->held);
+            if (marks_now(r, &m) != 0) return -1;
+        }
+        r->checkpoints++;
+        r->ck_rc = stream ? taxis_checkpoint_write_now(r->sim, &m, r->ck_path, r->ck_err, sizeof r->ck_err)
+                          : taxis_checkpoint_write(&r->held, r->ck_path, r->ck_err, sizeof r->ck_err);
+        if (r->ck_rc == 0) return 0;
+        snprintf(r->err, sizeof r->err, "%s", r->ck_err);
+        return -1;
+    }
     struct taxis_checkpoint *w = &r->writing;
     if (w->cap < r->held.len) {
         unsigned char *b = realloc(w->buf, r->held.len);
@@ -433,9 +461,8 @@ static int write_checkpoint(struct run *r, int wait)
     memcpy(w->buf, r->held.buf, r->held.len);
     w->len = r->held.len;
     w->step = r->held.step;
-    taxis_runfile_path(r->ck_path, sizeof r->ck_path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
     r->checkpoints++;
-    if (!wait && pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
+    if (pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
         r->ck_busy = 1;
         return 0;
     }
@@ -1006,6 +1033,24 @@ static void watchdog_stop(struct run *r)
     r->watching = 0;
 }
 
+/* A step's zone sums cost N times the agents of a zone, and agents.h_min
+ * is a length: at many agents a zone of h_min holds a share of all of
+ * them, and a step's cost grows as N squared. Said once, before the first
+ * step, from the mean density, when a zone holds ten times agents.neighbours
+ * and a step sums WIDE_ZONE_PAIRS pairs or more (seconds a step). */
+#define WIDE_ZONE_PAIRS 1e8
+static void warn_wide_zones(const struct taxis_model *s, int quiet)
+{
+    const double area = 4.0 * s->half_width * s->half_width, h = taxis_model_expected_zone_radius(s);
+    const double others = fmin(M_PI * h * h / area, 1.0) * (double)s->count;
+    if (quiet || others <= 10.0 * s->neighbours || others * (double)s->count < WIDE_ZONE_PAIRS) return;
+    fprintf(stderr,
+            "taxis: warning: agents.h_min = %g puts about %.0f agents in each zone (agents.neighbours = %d): "
+            "a step sums about %.2g pairs, a cost that grows as agents.count squared; with a smaller "
+            "h_min a zone holds the %d nearest and the cost grows as agents.count\n",
+            s->h_min, others, s->neighbours, others * (double)s->count, s->neighbours);
+}
+
 int taxis_run(const struct taxis_run_args *a)
 {
     static struct run r; /* the watchdog thread may outlive this frame's return path */
@@ -1031,6 +1076,7 @@ int taxis_run(const struct taxis_run_args *a)
     else if (!getenv("OMP_NUM_THREADS")) omp_set_num_threads(taxis_cpus_usable());
     int rc = a->resume ? begin_resume(&r) : begin_new(&r);
     if (!rc) taxis_sim_set_interrupt(r.sim, &interrupted);
+    if (!rc) warn_wide_zones(&r.scene.model, a->quiet);
     if (!rc && interrupted) rc = 130; /* before anything was written */
     if (rc) {
         watchdog_stop(&r);
