@@ -59,6 +59,28 @@ static void craft(const char *good, const char *bad, size_t at, const void *what
     free(b);
 }
 
+/* Where the payload section tagged a,b,c,d of the checkpoint at path
+ * begins (past its tag and length), and its length: the sections follow
+ * each other, each a 4-byte tag and an 8-byte length. */
+static size_t section_of(const char *path, const char tag[4], size_t *len)
+{
+    size_t n, at = HEADER;
+    unsigned char *b = slurp(path, &n);
+    while (at + 12 <= n) {
+        uint64_t l;
+        memcpy(&l, b + at + 4, 8);
+        if (!memcmp(b + at, tag, 4)) {
+            free(b);
+            *len = (size_t)l;
+            return at + 12;
+        }
+        at += 12 + (size_t)l;
+    }
+    free(b);
+    CHECKF(0, "no section %.4s", tag);
+    return 0;
+}
+
 static void craft_double(const char *good, const char *bad, size_t at, double v)
 {
     craft(good, bad, at, &v, 8);
@@ -156,6 +178,26 @@ int main(void)
     expect_refused(bad, &s, "threshold");
     craft(good, bad, detect + 48, &huge, 8); /* active */
     expect_refused(bad, &s, "active agents");
+    /* a structure's centroid (its last record ends the section: id,
+     * members, cx, cy, area, ... 8 bytes each) outside the domain */
+    size_t dlen, blen;
+    const size_t dstart = section_of(good, "DETE", &dlen);
+    CHECKF(sim->detect && taxis_detect_structure_count(sim->detect) > 0, "no structure to craft");
+    craft_double(good, bad, dstart + dlen - 64 + 16, -1e60);
+    expect_refused(bad, &s, "centroid or area");
+    craft_double(good, bad, dstart + dlen - 64 + 32, 1e300); /* area */
+    expect_refused(bad, &s, "centroid or area");
+    /* behaviour: an agent's anchor (anchor_x, anchor_y, then the steps
+     * each agent has spent in a structure) outside the domain, or a count
+     * past the steps run (a perception grid of the domain bins anchors) */
+    const size_t bstart = section_of(good, "BHVR", &blen);
+    CHECK(blen == 32 * n);
+    craft_double(good, bad, bstart + 8 * 2, -1e60); /* anchor_x[2] */
+    expect_refused(bad, &s, "anchor");
+    craft_double(good, bad, bstart + 8 * n + 8 * 4, NAN); /* anchor_y[4] */
+    expect_refused(bad, &s, "anchor");
+    craft(good, bad, bstart + 16 * n, &huge, 8); /* member_steps[0] */
+    expect_refused(bad, &s, "steps in a structure");
 
     /* the header's agent count: against the scene's, and against what the
      * payload can hold before anything of that size is allocated */

@@ -655,7 +655,7 @@ static const char *sim_misfit(const struct taxis_sim *sim, long step)
     return NULL;
 }
 
-static const char *detect_misfit(const struct taxis_detect_state *v, long step, int neighbours)
+static const char *detect_misfit(const struct taxis_detect_state *v, long step, int neighbours, double a)
 {
     const double reals[] = { v->mu, v->theta, v->umax, v->h_low };
     if (v->learning_steps < 0 || v->learning_steps > step + 1) return "its learning count is out of range";
@@ -672,13 +672,17 @@ static const char *detect_misfit(const struct taxis_detect_state *v, long step, 
         if (s->id < 0 || s->id >= v->next_id || s->members < 1 || (size_t)s->members > v->n ||
             !finite_all(sr, 5) || s->birth_step < 0 || s->birth_step > step)
             return "a structure's fields are out of range";
+        /* a centroid is a mean of agents inside the domain, an area at
+         * most the domain's (behaviour bins centroids on a grid of it) */
+        if (!(fabs(s->cx) <= a && fabs(s->cy) <= a) || !(s->area >= 0 && s->area <= 4 * a * a))
+            return "a structure's centroid or area is outside the domain";
     }
     return NULL;
 }
 
 /* Detection's section into d. -1: malformed (why set) or out of memory. */
-static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, int neighbours, char *why,
-                       size_t whylen)
+static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, int neighbours, double a,
+                       char *why, size_t whylen)
 {
     struct in r;
     if (section(all, TAG_DETECT, &r) != 0) return -1;
@@ -715,7 +719,7 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long st
     v.link_j = lj;
     v.link_w = lw;
     v.st = st;
-    const char *bad = detect_misfit(&v, step, neighbours);
+    const char *bad = detect_misfit(&v, step, neighbours, a);
     if (bad) snprintf(why, whylen, "detection state: %s", bad);
     else rc = taxis_detect_state_restore(d, &v, why, whylen);
 end:
@@ -727,21 +731,34 @@ end:
     return rc;
 }
 
-/* (the last step's count of differentiated agents follows from the types) */
-static int read_behaviour(struct in *all, struct taxis_sim *sim)
+/* (the last step's count of differentiated agents follows from the
+ * types). An anchor is where an agent was (inside the domain: perception
+ * bins it on a grid of the domain), its steps in a structure at most the
+ * steps run (they are counted on). -1: malformed or out of range (why). */
+static int read_behaviour(struct in *all, struct taxis_sim *sim, long step, char *why, size_t whylen)
 {
     struct taxis_behaviour *b = sim->behaviour;
+    const double a = sim->scene.half_width;
     struct in r;
     if (section(all, TAG_BEHAVIOUR, &r) != 0) return -1;
     get(&r, b->anchor_x, b->n * sizeof *b->anchor_x);
     get(&r, b->anchor_y, b->n * sizeof *b->anchor_y);
+    int in_range = 1;
     for (size_t i = 0; i < b->n; i++) {
         const int64_t steps = get_i64(&r);
-        b->member_steps[i] = steps < 0 ? 0 : (long)steps;
+        in_range &= steps >= 0 && steps <= step + 1;
+        b->member_steps[i] = in_range ? (long)steps : 0;
     }
     for (size_t i = 0; i < b->n; i++) b->type[i] = get_i64(&r) != 0;
     sim->stats.differentiated = sim->scene.differentiation ? taxis_behaviour_differentiated(b) : 0;
-    return r.short_read || r.p != r.end ? -1 : 0;
+    if (r.short_read || r.p != r.end) return -1;
+    if (!within(b->anchor_x, b->n, -a, a) || !within(b->anchor_y, b->n, -a, a) || !in_range) {
+        snprintf(why, whylen,
+                 "behaviour: an agent's anchor is outside the domain, or its steps in a "
+                 "structure more than the steps run");
+        return -1;
+    }
+    return 0;
 }
 
 /* A snapshot of the montage's, its counts bounded by what the section
@@ -887,9 +904,9 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     char why[256] = "malformed section";
     const char *bad = NULL;
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
-        (sim->detect &&
-         read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours, why, sizeof why) != 0) ||
-        (sim->behaviour && read_behaviour(&all, sim) != 0)) {
+        (sim->detect && read_detect(&all, sim->detect, sim->n, (long)h.step, scene->neighbours,
+                                    scene->half_width, why, sizeof why) != 0) ||
+        (sim->behaviour && read_behaviour(&all, sim, (long)h.step, why, sizeof why) != 0)) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;
