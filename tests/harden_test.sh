@@ -76,6 +76,7 @@ line'
   cp 'a;touch INJ1;b.yaml' "x${nl}touch INJ4.yaml"
   expect_refused 2 "control character" "$TAXIS" sweep "x${nl}touch INJ4.yaml" --out o2 --slurm
   expect_refused 2 "control character" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out "o3${nl}x" --slurm
+  cp /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf "a${nl}b" # a font, of a name no script line carries
   expect_refused 2 "control character" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out o4 --set "render.font=a${nl}b" --slurm
   expect_refused 2 "#SBATCH line" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out 'o 5' --slurm
   expect_refused 2 "#SBATCH line" "$TAXIS" sweep 'a;touch INJ1;b.yaml' --out 'o"6' --slurm
@@ -234,13 +235,14 @@ fifo)
   expect_refused 2 "not a regular file" within "$TAXIS" run --resume r --set time.steps=20
   rm r/series.csv
   mv r/series.csv.real r/series.csv
-  # a reference frame, a font: the run fails (exit 1) saying which, at once
+  # a reference frame: the run fails (exit 1) saying which, at once; a
+  # font: refused with the scene (exit 2)
   small_scene d.yaml 2
   printf 'video:\n  enabled: false\nfigure:\n  plots: false\n' >> d.yaml
   mkdir ref
   mkfifo ref/000000.png
   expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o5 --reference ref
-  expect_refused 1 "not a regular file" within "$TAXIS" run d.yaml --out o6 --set render.font="$T/f.ttf"
+  expect_refused 2 "render.font: .* is a FIFO, not a regular file" within "$TAXIS" run d.yaml --out o6 --set render.font="$T/f.ttf"
   expect_refused 2 "not a regular file" within "$TAXIS" diff ref/000000.png ref/000000.png
   ;;
 yaml)
@@ -389,6 +391,60 @@ firstsecond)
   for f in series.csv structures.csv events.csv movie.mp4 checkpoint frames/000000.png frames/000420.png; do
     cmp -s "ref/$f" "i/$f" || fail "$f differs from the run that never stopped"
   done
+  ;;
+pathkeys)
+  # a path key or option names a file or folder taxis reads: what is not
+  # one, or cannot be read, is refused when the scene or command line is
+  # read -- "file:line: key: what is wrong", exit 2, nothing written --
+  # never when the first frame needs it
+  small_scene base.yaml 5
+  mkfifo fifo
+  : > notafont
+  mkdir emptydir
+  # scene KEY VALUE: base.yaml with KEY (section.name) set to VALUE, as s.yaml
+  scene() {
+    cp base.yaml s.yaml
+    printf '%s:\n  %s: %s\n' "${1%%.*}" "${1#*.}" "$2" >> s.yaml
+  }
+  line=$(($(wc -l < base.yaml) + 2))
+  refused() { # KEY VALUE WORDS: from the scene's line, and from --set
+    scene "$1" "$2"
+    expect_refused 2 "s.yaml:$line: $1: .*$3" "$TAXIS" run s.yaml --out o
+    expect_refused 2 "^taxis: --set: $1: .*$3" "$TAXIS" run base.yaml --out o --set "$1=$2"
+    [ ! -e o ] || fail "$1: $2: a refused run made its folder"
+    rm -rf o
+  }
+  refused render.font / "'/' is a folder, not a file"
+  refused render.font "$T" "is a folder, not a file"
+  refused render.font "$T/nothere.ttf" "no such file"
+  refused render.font fifo "is a FIFO, not a regular file"
+  refused render.font /dev/null "is a device, not a regular file"
+  refused render.font notafont "is not a font FreeType can read"
+  refused render.shader_dir notafont "is not a folder"
+  refused render.shader_dir "$T/nothere" "no such folder"
+  refused render.shader_dir emptydir "the folder must hold every shader"
+  if [ "$(id -u)" != 0 ]; then # root reads any file
+    cp /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf locked.ttf && chmod 000 locked.ttf
+    refused render.font locked.ttf "cannot be read"
+  fi
+  # taxis info reads the scene as run does
+  scene render.font /
+  expect_refused 2 "s.yaml:$line: render.font: '/' is a folder" "$TAXIS" info s.yaml
+  # agents.init_file, read when agents.init = file (a resume whose init
+  # file is gone takes the checkpoint's agents)
+  expect_refused 2 "^taxis: --set: agents.init_file: '.*/fifo' is a FIFO, not a regular file" \
+    "$TAXIS" run base.yaml --out o --set agents.init=file --set agents.init_file=fifo
+  # a sweep's set and vary: each run's scene, before any run is made
+  quiet_scene q.yaml 5
+  printf 'scene: q.yaml\nseeds: 1\nset:\n  render.font: /\n' > sw.yaml
+  expect_refused 2 "render.font: '/' is a folder, not a file" "$TAXIS" sweep sw.yaml --out so
+  printf 'scene: q.yaml\nseeds: 1\nvary:\n  render.shader_dir: [emptydir, notafont]\n' > sw2.yaml
+  expect_refused 2 "render.shader_dir: '.*notafont' is not a folder" "$TAXIS" sweep sw2.yaml --out so
+  [ ! -e so ] || fail "a refused sweep made its folder"
+  # the figure's font and run folders
+  expect_refused 2 "^taxis figure: --font: '$T' is a folder, not a file" "$TAXIS" figure f.png emptydir --font "$T"
+  expect_refused 2 "^taxis figure: a run folder: 'notafont' is not a folder" "$TAXIS" figure f.png notafont
+  [ ! -e f.png ] || fail "a refused figure was written"
   ;;
 *)
   fail "unknown case $CASE"

@@ -48,6 +48,17 @@ static int path_option(const char *opt, const char *path)
     return 1;
 }
 
+/* An option that names what taxis reads (a font file, a run folder): it
+ * must be one, readable, or the command stops here with exit 2, before it
+ * writes anything. 1 with the message. */
+static int read_option(const char *cmd, const char *opt, const char *path, enum taxis_read_kind kind)
+{
+    char why[4200];
+    if (!path || taxis_path_readable(path, kind, why, sizeof why) == 0) return 0;
+    fprintf(stderr, "taxis %s: %s: %s\n", cmd, opt, why);
+    return 1;
+}
+
 /* --out DIR: neither DIR nor a folder above it may be a file that is not a
  * folder (the run would fail once it had begun). 1 with the message. */
 static int folder_option(const char *opt, const char *dir)
@@ -210,6 +221,12 @@ static int cmd_figure(int argc, char **argv)
     for (int k = 0; k < nruns; k++)
         if (path_option("a run folder", runs[k])) out = NULL;
     if (!out || path_option("the figure", out) || path_option("--font", font)) {
+        free(runs);
+        return 2;
+    }
+    for (int k = 0; k < nruns; k++)
+        if (read_option("figure", "a run folder", runs[k], TAXIS_READ_DIR)) out = NULL;
+    if (!out || read_option("figure", "--font", font, TAXIS_READ_FILE)) {
         free(runs);
         return 2;
     }

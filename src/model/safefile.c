@@ -96,3 +96,44 @@ int taxis_path_check(const char *what, const char *path, char *err, size_t errle
     }
     return 0;
 }
+
+/* Why path, which the open refused as not a regular file, is not one. */
+static const char *not_regular_why(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) return "is not a regular file";
+    if (S_ISDIR(st.st_mode)) return "is a folder, not a file";
+    if (S_ISFIFO(st.st_mode)) return "is a FIFO, not a regular file";
+    if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return "is a device, not a regular file";
+    if (S_ISSOCK(st.st_mode)) return "is a socket, not a regular file";
+    return "is not a regular file";
+}
+
+int taxis_path_readable(const char *path, enum taxis_read_kind kind, char *why, size_t n)
+{
+    if (kind == TAXIS_READ_FILE) {
+        /* opened as its reader will open it: a FIFO cannot block here */
+        const int fd = taxis_open_regular(path, O_RDONLY);
+        if (fd >= 0) return close(fd), 0;
+        const int e = errno;
+        if (e == TAXIS_ENOTREG) snprintf(why, n, "'%s' %s", path, not_regular_why(path));
+        else if (e == ENOENT) snprintf(why, n, "'%s': no such file", path);
+        else snprintf(why, n, "'%s' cannot be read: %s", path, strerror(e));
+        return -1;
+    }
+    const int fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) {
+        const int e = errno;
+        if (e == ENOTDIR) snprintf(why, n, "'%s' is not a folder", path);
+        else if (e == ENOENT) snprintf(why, n, "'%s': no such folder", path);
+        else snprintf(why, n, "'%s' cannot be read: %s", path, strerror(e));
+        return -1;
+    }
+    close(fd);
+    /* its files are opened by name: the folder must be searchable too */
+    if (access(path, X_OK) != 0) {
+        snprintf(why, n, "'%s' cannot be searched: %s", path, strerror(errno));
+        return -1;
+    }
+    return 0;
+}

@@ -39,4 +39,13 @@ FILE *taxis_fopen_regular(const char *path);
  * with err "WHAT: ..." */
 int taxis_path_check(const char *what, const char *path, char *err, size_t errlen);
 
+/* What a path key or option names must be: a regular file taxis can open
+ * for reading (TAXIS_READ_FILE: a font, an init file), or a folder whose
+ * entries it can list and open (TAXIS_READ_DIR: render.shader_dir).
+ * Checked when the scene or command line is read, so that "/" or a typo
+ * is refused before anything is written, not when a frame is drawn. 0,
+ * or -1 with why ("'/' is a folder, not a file", "no such file", ...). */
+enum taxis_read_kind { TAXIS_READ_FILE, TAXIS_READ_DIR };
+int taxis_path_readable(const char *path, enum taxis_read_kind kind, char *why, size_t n);
+
 #endif

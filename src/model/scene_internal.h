@@ -176,6 +176,12 @@ void taxis_scene_defaults(struct taxis_scene *s);
 int taxis_scene_load(struct taxis_scene *s, const char *path, const char *const *sets, int nsets, char *err,
                      size_t errlen);
 
+/* Fill err as the scene's own checks would for key of s ("file:line:
+ * key: what is wrong", at the line key was set from): for a check only a
+ * layer above the scene can make (a font FreeType cannot read). Returns -1. */
+int taxis_scene_key_error(const struct taxis_scene *s, const char *key, char *err, size_t errlen,
+                          const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+
 /* Apply one "key=value" override (--set) to *s: taxis_scene_set of the
  * key and value either side of the first '='. Returns 0, or -1 with err
  * filled ("--set: key: what is wrong"); a rejected value leaves *s as it

@@ -31,6 +31,13 @@ static char *read_text(const char *path)
     return buf;
 }
 
+const char *taxis_renderer_shader_name(int i)
+{
+    for (int k = 0; taxis_embedded_shaders[k].name; k++)
+        if (k == i) return taxis_embedded_shaders[k].name;
+    return NULL;
+}
+
 /* The source of shader `name`: from r->shader_dir when one is set (a copy
  * to free), else the one embedded at build time (not to free). NULL with
  * err filled when there is none. */

@@ -31,6 +31,10 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
  * quoted), the font cannot be loaded, or memory ran out. */
 struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *o, char *err, size_t errlen);
 
+/* The name of shader i (0, 1, ...; NULL past the last): the files a
+ * render.shader_dir folder must hold. */
+const char *taxis_renderer_shader_name(int i);
+
 /* What taxis_render_frame returns when it saw the interrupt flag set. */
 #define TAXIS_RENDER_INTERRUPTED 1
 

@@ -31,6 +31,12 @@ void taxis_renderer_free(struct taxis_renderer *r)
     f_(r);
 }
 
+const char *taxis_renderer_shader_name(int i)
+{
+    FORWARD(taxis_renderer_shader_name);
+    return f_(i);
+}
+
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s, const uint8_t **rgba,
                        char *err, size_t errlen)
 {

@@ -22,6 +22,7 @@
 
 #include "model/safefile.h"
 #include "model/team.h"
+#include "model/util.h"
 #include "framequeue.h"
 #include "joinshares.h"
 #include "figure/figure.h"
@@ -34,6 +35,7 @@
 #include "media/image.h"
 #include "io/output.h"
 #include "render/renderer.h"
+#include "render/text.h"
 #include "model/scene_internal.h"
 #include "taxis/sim.h"
 #include "media/video.h"
@@ -621,13 +623,46 @@ static int reference_inside(const struct run *r)
     return 1;
 }
 
+/* render.font and render.shader_dir as the renderer will read them, for
+ * a run that draws, before anything is written: the scene's checks tell a
+ * file from a folder, not a font from another file, nor which files a
+ * shader folder must hold. 0, or 2 with the message at the key's line. */
+static int check_render_files(struct run *r)
+{
+    const struct taxis_scene *s = &r->scene;
+    if (!s->render || !(s->png || s->video || r->a->reference || s->nmontage)) return 0;
+    char why[TAXIS_MSG_MAX];
+    if (s->font[0]) {
+        struct taxis_font *f = taxis_font_load(s->font, 12, why, sizeof why);
+        if (!f) {
+            taxis_scene_key_error(s, "render.font", r->err, sizeof r->err,
+                                  "'%s' is not a font FreeType can read", s->font);
+            fprintf(stderr, "taxis: %s\n", r->err);
+            return 2;
+        }
+        taxis_font_free(f);
+    }
+    const char *name;
+    for (int i = 0; s->shader_dir[0] && (name = taxis_renderer_shader_name(i)); i++) {
+        char path[TAXIS_PATH_MAX + 64];
+        if (taxis_path_join(path, sizeof path, s->shader_dir, name) == 0 &&
+            taxis_path_readable(path, TAXIS_READ_FILE, why, sizeof why) == 0)
+            continue;
+        taxis_scene_key_error(s, "render.shader_dir", r->err, sizeof r->err,
+                              "the folder must hold every shader (%s): %s", name, why);
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 2;
+    }
+    return 0;
+}
+
 /* A new run: the scene and its state at step 0; the folder refused (2)
  * if it holds an earlier run's files, unless --force clears them. */
 static int begin_new(struct run *r)
 {
     const struct taxis_run_args *a = r->a;
     int rc = load_scene(a, &r->scene);
-    if (rc) return rc;
+    if (rc || (rc = check_render_files(r))) return rc;
     /* the reference is checked before anything is run or written */
     if (a->reference && check_reference(r)) return 2;
     /* The simulation first: a bad init file is a scene error (exit 2),

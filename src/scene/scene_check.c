@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model/safefile.h"
 #include "model/util.h"
 
 /* ---- messages -------------------------------------------------------- */
@@ -40,6 +41,19 @@ int taxis_scene_fail(const struct taxis_scene_ctx *c, int line, const char *key,
     fmt_loc(loc, sizeof loc, c->file, line);
     if (c->err && c->errlen) snprintf(c->err, c->errlen, "%s: %s: %s", loc, key, msg);
     return -1;
+}
+
+int taxis_scene_key_error(const struct taxis_scene *s, const char *key, char *err, size_t errlen,
+                          const char *fmt, ...)
+{
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    const int i = taxis_scene_key_index(key);
+    const struct taxis_scene_ctx c = { s->path, err, errlen };
+    return taxis_scene_fail(&c, i < 0 ? 0 : s->key_line[i], key, "%s", msg);
 }
 
 void taxis_scene_list_names(char *buf, size_t n, const char *const *names)
@@ -146,6 +160,10 @@ static int check_string(const struct check *x)
         return taxis_scene_fail(x->c, x->line, k->name,
                                 "must be a plain file name (not starting with '.' or '-', without '/' or "
                                 "control characters)");
+    char why[TAXIS_PATH_MAX + 80];
+    if ((k->flags & (F_READ_FILE | F_READ_DIR)) && *str &&
+        taxis_path_readable(str, k->flags & F_READ_DIR ? TAXIS_READ_DIR : TAXIS_READ_FILE, why, sizeof why))
+        return taxis_scene_fail(x->c, x->line, k->name, "%s", why);
     return 0;
 }
 

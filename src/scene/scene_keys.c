@@ -174,9 +174,9 @@ const struct taxis_key taxis_scene_keys[] = {
       "how links are drawn: into a CPU raster layer on all threads (cpu), or one GL line a link (gl)" },
     { "render.particle_raster", K_ENUM, "cpu", FIELD(particle_raster), raster_names, ANY, 0,
       "how particles are drawn: into the CPU raster layer (cpu), or one GL point an agent (gl)" },
-    { "render.font", K_STRING, "", FIELD(font), NULL, ANY, 0,
+    { "render.font", K_STRING, "", FIELD(font), NULL, ANY, F_READ_FILE,
       "font file for overlays (\"\": DejaVu Sans, found at run time); used as given" },
-    { "render.shader_dir", K_STRING, "", FIELD(shader_dir), NULL, ANY, 0,
+    { "render.shader_dir", K_STRING, "", FIELD(shader_dir), NULL, ANY, F_READ_DIR,
       "a folder of *.vert/*.frag shaders read instead of the ones compiled in (\"\": the built-in ones)" },
 
     { "video.enabled", K_BOOL, "true", FIELD(video), NULL, ANY, 0, "encode movie.mp4 from the frames" },

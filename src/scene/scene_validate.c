@@ -134,6 +134,9 @@ static int check_init_file(const struct taxis_scene *s, const struct taxis_scene
     if (s->init != TAXIS_INIT_FILE) return 0;
     if (!s->init_file[0])
         return taxis_scene_fail(c, line, k, "agents.init = file needs an init_file (CSV with x,y columns)");
+    char why[TAXIS_PATH_MAX + 80];
+    if (taxis_path_readable(s->init_file, TAXIS_READ_FILE, why, sizeof why))
+        return taxis_scene_fail(c, line, k, "%s", why);
     f = taxis_fopen_regular(s->init_file);
     if (!f) return taxis_scene_fail(c, line, k, "cannot open '%s': %s", s->init_file, taxis_open_why(errno));
     if (!fgets(head, sizeof head, f)) head[0] = '\0';
