@@ -446,6 +446,52 @@ pathkeys)
   expect_refused 2 "^taxis figure: a run folder: 'notafont' is not a folder" "$TAXIS" figure f.png notafont
   [ ! -e f.png ] || fail "a refused figure was written"
   ;;
+sigrace)
+  # SIGINT between a sweep's fork and its run's exec (the child holds the
+  # sweep's handler then: strace holds its dup2 of the log for a second to
+  # open that window wide), or before the run has its own handlers, is
+  # neither swallowed by the run nor lost by the sweep: the sweep ends
+  # within seconds, its runs marked interrupted, nothing half-written; the
+  # same through --task
+  command -v strace > /dev/null || { echo "harden sigrace: skipped (no strace)"; exit 0; }
+  quiet_scene long.yaml 1000000
+  printf 'scene: long.yaml\nseeds: 2\n' > sw.yaml
+  # sweep_held OUT ARGS...: the sweep under strace, SIGINT once both runs
+  # are in the window (their logs are open; their execve is held)
+  sweep_held() {
+    local out=$1
+    shift
+    strace -f -qq -o /dev/null -e trace=dup2 -e inject=dup2:delay_exit=1000000 \
+      "$TAXIS" sweep sw.yaml --out "$out" --quiet "$@" 2> "$out.err" &
+    local tracer=$! sweep="" k logs
+    [ "$1" = --task ] && logs=1 || logs=2
+    for k in $(seq 200); do
+      sweep=$(pgrep -P $tracer | head -1)
+      [ -n "$sweep" ] && [ "$(ls "$out"/status/*.log 2> /dev/null | wc -l)" -ge "$logs" ] && break
+      sleep 0.05
+    done
+    [ -n "$sweep" ] || fail "$out: no sweep process under strace"
+    kill -INT "$sweep"
+    for k in $(seq 200); do kill -0 $tracer 2> /dev/null || break; sleep 0.1; done
+    if kill -0 $tracer 2> /dev/null; then
+      fail "$out: the sweep did not end within 20 s of SIGINT (the signal was lost)"
+      kill -KILL $(pgrep -P "$sweep") "$sweep" $tracer
+    fi
+    wait $tracer
+    rc=$?
+  }
+  sweep_held o --jobs 2
+  [ "$rc" = 130 ] || fail "SIGINT: the sweep exited $rc, not 130: $(cat o.err)"
+  for r in 0000 0001; do
+    grep -q 'status: interrupted' "o/status/$r.yaml" 2> /dev/null \
+      || fail "run $r is not marked interrupted: $(cat "o/status/$r.yaml" 2> /dev/null)"
+  done
+  [ -z "$(find o -name '*.part' -o -name '*.tmp')" ] || fail "half-written files: $(find o -name '*.part' -o -name '*.tmp')"
+  sweep_held t --task 1
+  [ "$rc" = 130 ] || fail "SIGINT: --task 1 exited $rc, not 130: $(cat t.err)"
+  grep -q 'status: interrupted' t/status/0001.yaml 2> /dev/null \
+    || fail "--task 1: the run is not marked interrupted: $(cat t/status/0001.yaml 2> /dev/null)"
+  ;;
 *)
   fail "unknown case $CASE"
   ;;

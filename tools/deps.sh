@@ -34,14 +34,14 @@ pkgs=(build-essential cmake pkg-config git
 # run the sweeps, VTK's Python reads the VTK files, poppler's pdftotext reads
 # the PDF figures, clang builds the fuzz harnesses, clang-format checks the
 # layout, man-db and dpkg-dev check the man page and the .deb, file the
-# binaries; pytest, matplotlib (and Pillow), nbconvert and the IPython
+# binaries, strace holds a sweep's child in its signal window; pytest, matplotlib (and Pillow), nbconvert and the IPython
 # kernel run the Python package's tests and its notebook.
 test_pkgs=(ffmpeg
            libopenmpi-dev openmpi-bin
            slurmctld slurmd slurm-client munge
            python3 python3-vtk9 poppler-utils
            clang libclang-rt-14-dev libomp-dev clang-format-14
-           man-db dpkg-dev file
+           man-db dpkg-dev file strace
            python3-pytest python3-matplotlib jupyter-nbconvert python3-ipykernel)
 [ "$test_too" -eq 0 ] || pkgs+=("${test_pkgs[@]}")
 

@@ -3,6 +3,7 @@
  * help texts are the table of help.c. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -325,7 +326,16 @@ int main(int argc, char **argv)
     /* a run's OpenMP threads must sleep when idle: run again with the
      * variables libgomp reads (model/waitpolicy.h); others pass them on */
     taxis_wait_policy(argv, argc >= 2 && !strcmp(argv[1], "run"));
-    if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
+    if (argc >= 2 && !strcmp(argv[1], "run")) {
+        taxis_run_catch_signals(); /* no window before the run's own */
+        /* a sweep starts its runs with SIGINT and SIGTERM blocked (sweep.c,
+         * run_start): one that came since waits for these handlers */
+        sigset_t stop;
+        sigemptyset(&stop);
+        sigaddset(&stop, SIGINT);
+        sigaddset(&stop, SIGTERM);
+        sigprocmask(SIG_UNBLOCK, &stop, NULL);
+    }
     if (argc < 2) {
         taxis_help_print_usage(stderr);
         return 2;

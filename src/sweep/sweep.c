@@ -15,6 +15,7 @@
 #include <ftw.h>
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -292,8 +293,20 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
     char sdir[TAXIS_PATH_MAX + 16];
     snprintf(sdir, sizeof sdir, "%s/status/%s.yaml", dir, name);
     unlink(sdir); /* no status: the run is not over */
+    /* SIGINT and SIGTERM blocked from before the fork until the run has
+     * its own handlers (the command unblocks them then): one that
+     * comes meanwhile -- the sweep's forward, the terminal's -- waits,
+     * pending through exec, instead of reaching the sweep's handler in
+     * the child, where it would be lost, or killing a run half-started */
+    sigset_t stop, was;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop, &was);
     pid_t parent = getpid(), pid = fork();
     if (pid == 0) {
+        signal(SIGINT, SIG_DFL); /* not the sweep's handler, should exec fail */
+        signal(SIGTERM, SIG_DFL);
         /* the run ends with this process, even if it is killed outright */
         prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (getppid() != parent) _exit(130);
@@ -316,8 +329,10 @@ static pid_t run_start(const struct taxis_sweep *sw, const char *dir, const char
         fprintf(stderr, "taxis: cannot start %s: %s\n", exe, strerror(errno));
         _exit(1);
     }
+    const int e = errno;
+    pthread_sigmask(SIG_SETMASK, &was, NULL); /* a signal held meanwhile is handled now */
     free(argv);
-    if (pid < 0) snprintf(err, errlen, "run %s: cannot start a process: %s", name, strerror(errno));
+    if (pid < 0) snprintf(err, errlen, "run %s: cannot start a process: %s", name, strerror(e));
     return pid;
 }
 
@@ -654,13 +669,17 @@ static int do_task(const struct taxis_sweep *sw, const struct taxis_sweep_args *
         }
         if (c.resuming && !a->quiet)
             fprintf(stderr, "taxis sweep: run %s resumes from its checkpoint\n", name);
+        /* polled, as run_loop does: a signal handled between a check of
+         * the flag and a blocking wait would be noticed only when the run
+         * ended by itself */
         int forwarded = 0;
-        while (waitpid(c.pid, &ws, 0) < 0) {
-            if (errno != EINTR) break;
+        pid_t got;
+        while ((got = waitpid(c.pid, &ws, WNOHANG)) == 0 || (got < 0 && errno == EINTR)) {
             if (interrupted && !forwarded) {
                 kill(c.pid, SIGINT);
                 forwarded = 1;
             }
+            sleep_a_little();
         }
         if (!resume_refused(&c, ws)) break;
         if (interrupted) {
