@@ -282,7 +282,7 @@ reference)
   ;;
 resume)
   # classes 9, 10, 11, 18: what a resume keeps is what the checkpoint
-  # recorded -- the CSV files' first bytes, the movie's, the frames and
+  # recorded -- the CSV files' first bytes, the movie's packets, the frames and
   # dumps before it, the init file it began with -- or it is refused; a
   # run whose init file is gone goes on from the checkpoint's agents
   points() { awk -v s="$2" 'BEGIN { srand(s); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > "$1"; }
@@ -327,6 +327,13 @@ YAML
   back
   rm a/particles/000030.csv
   expect_refused 2 "particles/000030.csv: missing" "$TAXIS" run --resume a --set time.steps=100
+  back
+  # class 11: another run's movie of the same settings and length (the
+  # checkpoint records the CRC-32 of the packets of the frames it keeps)
+  cp b/movie.mp4 a/movie.mp4
+  expect_refused 2 "movie.mp4: not the movie of this run (its first .* frames are not the ones its checkpoint recorded)" \
+    "$TAXIS" run --resume a --set time.steps=100
+  cmp -s b/movie.mp4 a/movie.mp4 || fail "a refused movie was changed"
   back
   # class 9: another run's checkpoint (another init file, the same count);
   # the init file's contents changed since the run began

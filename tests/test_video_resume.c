@@ -63,28 +63,46 @@ int main(int argc, char **argv)
     snprintf(a, sizeof a, "%s/straight.mp4", dir);
     snprintf(b, sizeof b, "%s/resumed.mp4", dir);
     struct taxis_video_params p = { .width = W, .height = H, .fps = FPS, .threads = 2 };
-    /* the movie without a stop: 4.5 GOPs */
+    /* the movie without a stop: 4.5 GOPs; the CRC-32 of its packets of
+     * 20 frames (two GOPs), as a checkpoint records it */
     struct taxis_video *v = taxis_video_open(a, &p, note, sizeof note, err, sizeof err);
-    CHECK(v && write_frames(v, 0, 45) == 0 && taxis_video_close(v, err, sizeof err) == 0);
+    uint32_t crc20 = 0, crc40 = 0, got = 0;
+    CHECK(v && write_frames(v, 0, 45) == 0);
+    CHECK(taxis_video_crc(v, 20, &crc20) == 0 && taxis_video_crc(v, 40, &crc40) == 0 && crc20 != crc40);
+    CHECK(taxis_video_crc(v, 50, &got) != 0 && taxis_video_crc(v, 15, &got) != 0); /* not closed, not a GOP */
+    CHECK(taxis_video_close(v, err, sizeof err) == 0);
     /* stopped at frame 27 (as an interruption closes it), resumed at 20 */
     v = taxis_video_open(b, &p, note, sizeof note, err, sizeof err);
     CHECK(v && write_frames(v, 0, 27) == 0 && taxis_video_close(v, err, sizeof err) == 0);
     /* more frames than it holds: refused, the file unchanged */
     unsigned char *before = NULL, *after = NULL;
     long nb = slurp(b, &before);
-    v = taxis_video_resume(b, &p, 30, note, sizeof note, err, sizeof err);
+    v = taxis_video_resume(b, &p, 30, -1, note, sizeof note, err, sizeof err);
     CHECK(v == NULL && strstr(err, "holds 27 frames") != NULL);
     long na = slurp(b, &after);
     CHECK(na == nb && nb > 0 && memcmp(before, after, (size_t)nb) == 0);
     free(before);
     free(after);
     /* not at a GOP's end: refused */
-    CHECK(taxis_video_resume(b, &p, 15, note, sizeof note, err, sizeof err) == NULL);
-    v = taxis_video_resume(b, &p, 20, note, sizeof note, err, sizeof err);
-    CHECK(v != NULL);
+    CHECK(taxis_video_resume(b, &p, 15, -1, note, sizeof note, err, sizeof err) == NULL);
+    /* another CRC than its packets': not this run's movie, the file unchanged */
+    nb = slurp(b, &before);
+    CHECK(taxis_video_resume(b, &p, 20, (long)(crc20 ^ 1u), note, sizeof note, err, sizeof err) == NULL);
+    CHECK(strstr(err, "not the movie of this run") != NULL);
+    na = slurp(b, &after);
+    CHECK(na == nb && nb > 0 && memcmp(before, after, (size_t)nb) == 0);
+    free(before);
+    free(after);
+    /* its own CRC: copied (start codes rewritten by the MP4 and back
+     * change nothing), and the frames after give the same CRC as the
+     * movie that never stopped */
+    v = taxis_video_resume(b, &p, 20, (long)crc20, note, sizeof note, err, sizeof err);
+    CHECKF(v != NULL, "%s", err);
     if (v) {
         CHECK(taxis_video_frames(v) == 20);
-        CHECK(write_frames(v, 20, 45) == 0 && taxis_video_close(v, err, sizeof err) == 0);
+        CHECK(write_frames(v, 20, 40) == 0 && taxis_video_crc(v, 40, &got) == 0 && got == crc40);
+        CHECK(write_frames(v, 40, 45) == 0);
+        CHECK(taxis_video_close(v, err, sizeof err) == 0);
     }
     unsigned char *x = NULL, *y = NULL;
     long nx = slurp(a, &x), ny = slurp(b, &y);

@@ -34,8 +34,9 @@ pkgs=(build-essential cmake pkg-config git
 # run the sweeps, VTK's Python reads the VTK files, poppler's pdftotext reads
 # the PDF figures, clang builds the fuzz harnesses, clang-format checks the
 # layout, man-db and dpkg-dev check the man page and the .deb, file the
-# binaries, strace holds a sweep's child in its signal window; pytest, matplotlib (and Pillow), nbconvert and the IPython
-# kernel run the Python package's tests and its notebook.
+# binaries, strace holds a sweep's child in its signal window; pytest,
+# matplotlib (and Pillow), nbconvert and the IPython kernel run the Python
+# package's tests and its notebook.
 test_pkgs=(ffmpeg
            libopenmpi-dev openmpi-bin
            slurmctld slurmd slurm-client munge

@@ -120,7 +120,7 @@ static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, series_crc, F_LONG),
     FIELD(struct taxis_run_marks, structures_crc, F_LONG),
     FIELD(struct taxis_run_marks, events_crc, F_LONG),
-    FIELD(struct taxis_run_marks, movie_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, movie_frames, F_LONG),
     FIELD(struct taxis_run_marks, movie_crc, F_LONG),
     FIELD(struct taxis_run_marks, init_hash, F_LONG),
 };
@@ -348,6 +348,37 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
     memcpy(c->buf, MAGIC, sizeof MAGIC);
     memcpy(c->buf + sizeof MAGIC, &h, sizeof h);
     uint32_t hc = crc_of(c->buf, H_CRC);
+    memcpy(c->buf + H_CRC, &hc, sizeof hc);
+    return 0;
+}
+
+/* The index of the marks' field at offset off: its place in the section. */
+static size_t marks_field_index(size_t off)
+{
+    for (size_t k = 0; k < COUNT(marks_fields); k++)
+        if (marks_fields[k].off == off) return k;
+    return 0;
+}
+
+int taxis_checkpoint_set_movie(struct taxis_checkpoint *c, long frames, uint32_t crc)
+{
+    size_t at = HEADER_BYTES;
+    for (;;) {
+        uint32_t tag;
+        uint64_t len;
+        if (at + 12 > c->len) return -1;
+        memcpy(&tag, c->buf + at, sizeof tag);
+        memcpy(&len, c->buf + at + 4, sizeof len);
+        if (tag == TAG_MARKS) break;
+        at += 12 + (size_t)len;
+    }
+    /* each field of the marks is 8 bytes (put_record) */
+    const int64_t f = frames, v = crc;
+    memcpy(c->buf + at + 12 + 8 * marks_field_index(offsetof(struct taxis_run_marks, movie_frames)), &f, 8);
+    memcpy(c->buf + at + 12 + 8 * marks_field_index(offsetof(struct taxis_run_marks, movie_crc)), &v, 8);
+    const uint32_t pc = crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES);
+    memcpy(c->buf + sizeof MAGIC + offsetof(struct header, payload_crc), &pc, sizeof pc);
+    const uint32_t hc = crc_of(c->buf, H_CRC);
     memcpy(c->buf + H_CRC, &hc, sizeof hc);
     return 0;
 }
@@ -924,7 +955,7 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
         goto fail;
     }
     if (marks->frames < 0 || marks->series_bytes < 0 || marks->structures_bytes < 0 ||
-        marks->movie_bytes < 0 || marks->events_bytes < 0) {
+        marks->movie_frames < 0 || marks->movie_frames > marks->frames || marks->events_bytes < 0) {
         snprintf(err, errlen, "%s: bad checkpoint: negative pipeline marks", path);
         goto fail;
     }

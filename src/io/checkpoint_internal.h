@@ -55,12 +55,15 @@ struct taxis_run_marks {
     int npanels;
     struct taxis_snapshot *const *panels;
     /* What a resume checks it keeps (version 3): the CRC-32 of the first
-     * *_bytes bytes of each CSV file; movie_bytes and movie_crc are kept
-     * 0 (a movie's bytes on disk at a step depend on its writer thread's
-     * timing); a 64-bit FNV-1a hash of the
+     * *_bytes bytes of each CSV file; movie_crc, the CRC-32 of the
+     * movie's packets of its first movie_frames frames (0: not recorded;
+     * set by taxis_checkpoint_set_movie when the checkpoint is written,
+     * once the movie holds them: how far the movie is at the step of the
+     * capture depends on its writer thread's timing, what its first
+     * frames are does not); a 64-bit FNV-1a hash of the
      * agents.init_file the run read at its start (0: none). */
     long series_crc, structures_crc, events_crc;
-    long movie_bytes, movie_crc;
+    long movie_frames, movie_crc;
     long init_hash;
 };
 
@@ -83,6 +86,10 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
 /* Write c to path atomically (path.part, fsync, rename, fsync of the
  * folder). Returns 0, or -1 with err. */
 int taxis_checkpoint_write(const struct taxis_checkpoint *c, const char *path, char *err, size_t errlen);
+/* Record in c, captured before, the CRC-32 of the movie's packets of its
+ * first `frames` frames (marks' movie_frames and movie_crc; both CRC-32s
+ * of the file made right again). 0, or -1 when c holds no marks. */
+int taxis_checkpoint_set_movie(struct taxis_checkpoint *c, long frames, uint32_t crc);
 /* Free c's buffer and zero c (it may be captured into again). */
 void taxis_checkpoint_release(struct taxis_checkpoint *c);
 

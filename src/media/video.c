@@ -8,6 +8,7 @@
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/avutil.h>
+#include <libavutil/crc.h>
 #include <libavutil/error.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
@@ -50,7 +51,57 @@ struct taxis_video {
     int flushed; /* NULL frame sent */
     double convert_ms, encode_ms;
     char codec_name[64];
+    /* the CRC-32 of the packets so far (packet_crc), and its value at the
+     * end of each GOP: gop_crc[k] covers the first (k + 1) * gop frames */
+    uint32_t crc;
+    uint32_t *gop_crc;
+    long ngops, gop_cap;
 };
+
+/* crc on with the packet's NAL units, each less its start code and the
+ * zero bytes before the next: the same for the encoder's Annex B packets
+ * and for the ones a resume reads back from the MP4 (length-prefixed
+ * there, given start codes again, perhaps of another length). Data with
+ * no start code (MPEG-4 part 2 passes unchanged) is covered whole. */
+static uint32_t packet_crc(uint32_t crc, const uint8_t *d, size_t n)
+{
+    const AVCRC *table = av_crc_get_table(AV_CRC_32_IEEE_LE);
+    size_t i = 0;
+    while (i < n) {
+        size_t j = i;
+        while (j < n && d[j] == 0) j++;
+        if (j < n && d[j] == 1 && j - i >= 2) i = j + 1; /* a start code */
+        size_t k = i;
+        while (k + 2 < n && !(d[k] == 0 && d[k + 1] == 0 && d[k + 2] == 1)) k++;
+        const size_t end = k + 2 < n ? k : n;
+        size_t e = end;
+        while (e > i && d[e - 1] == 0) e--;
+        crc = av_crc(table, crc, d + i, e - i);
+        i = end > i ? end : n;
+    }
+    return crc;
+}
+
+/* The end of a GOP: the CRC so far kept for it. 0, or -1 out of memory. */
+static int keep_gop_crc(struct taxis_video *v)
+{
+    if (v->ngops == v->gop_cap) {
+        const long cap = v->gop_cap ? 2 * v->gop_cap : 64;
+        uint32_t *g = realloc(v->gop_crc, (size_t)cap * sizeof *g);
+        if (!g) return -1;
+        v->gop_crc = g;
+        v->gop_cap = cap;
+    }
+    v->gop_crc[v->ngops++] = v->crc;
+    return 0;
+}
+
+int taxis_video_crc(const struct taxis_video *v, long frames, uint32_t *crc)
+{
+    if (!v || frames <= 0 || frames % v->gop != 0 || frames / v->gop > v->ngops) return -1;
+    *crc = v->gop_crc[frames / v->gop - 1];
+    return 0;
+}
 
 /* av_err2str uses a compound literal in a macro argument; this is the same in
  * plain C11 with a caller-owned buffer. */
@@ -221,6 +272,7 @@ static void video_free(struct taxis_video *v)
     av_packet_free(&v->pkt);
     sws_freeContext(v->sws);
     free(v->pad);
+    free(v->gop_crc);
     free(v);
 }
 
@@ -495,6 +547,10 @@ static int remux(struct taxis_video *v, const char *from, long frames, char *err
         }
         if (mux_packet(v, pkt, err, errlen) != 0) goto end;
         if ((k + 1) % v->gop == 0) {
+            if (keep_gop_crc(v) != 0) {
+                seterr(err, errlen, "video: out of memory");
+                goto end;
+            }
             if ((ret = av_write_frame(v->fmt, NULL)) < 0) {
                 seterr_av(err, errlen, ret, "video: closing a fragment");
                 goto end;
@@ -510,7 +566,7 @@ end:
 }
 
 struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p, long frames,
-                                       char *note, size_t notelen, char *err, size_t errlen)
+                                       long crc, char *note, size_t notelen, char *err, size_t errlen)
 {
     char tmp[TAXIS_FILE_MAX];
     snprintf(tmp, sizeof tmp, "%s.resume", path);
@@ -520,8 +576,21 @@ struct taxis_video *taxis_video_resume(const char *path, const struct taxis_vide
     }
     struct taxis_video *v = video_open_at(tmp, path, p, note, notelen, err, errlen);
     if (!v) return NULL;
-    if (remux(v, path, frames, err, errlen) != 0 || rename(tmp, path) != 0) {
-        if (!err[0]) seterr(err, errlen, "%s: cannot rename to %s", tmp, path);
+    uint32_t kept;
+    int rc = remux(v, path, frames, err, errlen);
+    if (rc == 0 && crc >= 0 && frames > 0 &&
+        (taxis_video_crc(v, frames, &kept) != 0 || kept != (uint32_t)crc)) {
+        seterr(
+            err, errlen,
+            "%s: not the movie of this run (its first %ld frames are not the ones its checkpoint recorded)",
+            path, frames);
+        rc = -1;
+    }
+    if (rc == 0 && rename(tmp, path) != 0) {
+        seterr(err, errlen, "%s: cannot rename to %s", tmp, path);
+        rc = -1;
+    }
+    if (rc != 0) {
         v->flushed = 1; /* no trailer for a file that goes */
         video_free(v);
         remove(tmp);
@@ -536,6 +605,7 @@ static int mux_packet(struct taxis_video *v, AVPacket *pkt, char *err, size_t er
     pkt->duration = 1; /* one tick of 1/fps, rescaled below */
     av_packet_rescale_ts(pkt, v->tb, v->st->time_base);
     pkt->stream_index = v->st->index;
+    v->crc = packet_crc(v->crc, pkt->data, (size_t)pkt->size);
     int ret = av_interleaved_write_frame(v->fmt, pkt); /* takes the packet's reference */
     if (ret < 0) {
         seterr_av(err, errlen, ret, "video: writing a packet");
@@ -574,6 +644,10 @@ static int end_gop(struct taxis_video *v, char *err, size_t errlen)
 {
     int rc = encode(v, NULL, err, errlen);
     avcodec_free_context(&v->enc);
+    if (rc == 0 && keep_gop_crc(v) != 0) {
+        seterr(err, errlen, "video: out of memory");
+        rc = -1;
+    }
     int ret = av_write_frame(v->fmt, NULL);
     if (ret < 0 && rc == 0) {
         seterr_av(err, errlen, ret, "video: closing a fragment");

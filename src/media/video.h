@@ -73,10 +73,19 @@ struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_
  * params: its first `frames` frames (a whole number of GOPs) are copied,
  * not re-encoded, into path.resume, which then replaces path and takes the
  * next frames. As every GOP has an encoder of its own, the file ends as
- * the one written without a stop, byte for byte. NULL with err if the
- * movie holds fewer frames or is not this run's (path is left as it was). */
+ * the one written without a stop, byte for byte. crc (>= 0): what
+ * taxis_video_crc said of those frames when they were written; -1: not
+ * known. NULL with err if the movie holds fewer frames or is not this
+ * run's -- another codec or size, or packets of another CRC (path is left
+ * as it was). */
 struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p, long frames,
-                                       char *note, size_t notelen, char *err, size_t errlen);
+                                       long crc, char *note, size_t notelen, char *err, size_t errlen);
+/* The CRC-32 of the movie's packets of its first `frames` frames (a whole
+ * number of GOPs it has closed, encoded or copied), their NAL units less
+ * their start codes: the same bits whatever the threads' timing, and the
+ * same for a movie resumed and one that never stopped. 0, or -1 when the
+ * movie has not closed those GOPs. Not while a frame is being written. */
+int taxis_video_crc(const struct taxis_video *v, long frames, uint32_t *crc);
 /* Encode one frame: RGBA, stride width*4, row 0 at the top. Returns 0 or -1. */
 int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, size_t errlen);
 /* Flush and write the trailer. Returns 0 or -1. Frees v in any case; NULL is

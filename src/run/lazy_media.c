@@ -115,10 +115,16 @@ struct taxis_video *taxis_video_open(const char *path, const struct taxis_video_
 }
 
 struct taxis_video *taxis_video_resume(const char *path, const struct taxis_video_params *p, long frames,
-                                       char *note, size_t notelen, char *err, size_t errlen)
+                                       long crc, char *note, size_t notelen, char *err, size_t errlen)
 {
     FORWARD(taxis_video_resume);
-    return f_(path, p, frames, note, notelen, err, errlen);
+    return f_(path, p, frames, crc, note, notelen, err, errlen);
+}
+
+int taxis_video_crc(const struct taxis_video *v, long frames, uint32_t *crc)
+{
+    FORWARD(taxis_video_crc);
+    return f_(v, frames, crc);
 }
 
 int taxis_video_write(struct taxis_video *v, const uint8_t *rgba, char *err, size_t errlen)

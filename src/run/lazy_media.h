@@ -33,6 +33,7 @@
     X(taxis_font_layout)               \
     X(taxis_video_open)                \
     X(taxis_video_resume)              \
+    X(taxis_video_crc)                 \
     X(taxis_video_write)               \
     X(taxis_video_close)               \
     X(taxis_version_media)             \

@@ -92,6 +92,7 @@ struct run {
     long first_step;                     /* 0, or the step after the one resumed from */
     struct taxis_run_marks resume_marks; /* what the checkpoint resumed from recorded */
     struct taxis_checkpoint held;        /* the last state the movie can go on from */
+    long held_frames;                    /* the frames handed on by then */
     struct taxis_checkpoint writing;     /* a copy of it, being written on its own thread */
     pthread_t ck_thread;
     int ck_busy, ck_rc; /* the thread runs; what it returned */
@@ -157,6 +158,14 @@ static int open_data(struct run *r)
     return 0;
 }
 
+/* What the checkpoint resumed from recorded of the movie's frames it
+ * keeps (-1: nothing, a checkpoint written without a movie so far). */
+static long movie_crc(const struct run *r)
+{
+    const struct taxis_run_marks *m = &r->resume_marks;
+    return m->movie_frames > 0 && m->movie_frames == r->nframes ? m->movie_crc : -1;
+}
+
 static int open_video(struct run *r)
 {
     const struct taxis_scene *s = &r->scene;
@@ -168,9 +177,9 @@ static int open_video(struct run *r)
                                      .codec = s->codec };
     char path[TAXIS_FILE_MAX], note[512] = "";
     snprintf(path, sizeof path, "%s/movie.mp4", r->dir);
-    r->video = r->resuming
-                   ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
-                   : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
+    r->video = r->resuming ? taxis_video_resume(path, &vp, r->nframes, movie_crc(r), note, sizeof note,
+                                                r->err, sizeof r->err)
+                           : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
     if (!r->video) {
         r->movie_refused = r->resuming;
         return -1;
@@ -374,6 +383,7 @@ static int capture(struct run *r, struct taxis_checkpoint *c)
                                  .events_crc = (long)r->logs[2].crc,
                                  .init_hash = r->init_hash };
     m.panels = taxis_figure_snapshots(r->fig, &m.npanels);
+    if (c == &r->held) r->held_frames = r->nframes;
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
 
@@ -428,6 +438,14 @@ static int write_checkpoint(struct run *r, int wait)
     memcpy(w->buf, r->held.buf, r->held.len);
     w->len = r->held.len;
     w->step = r->held.step;
+    /* the movie's first frames, now that the frame queue has written them:
+     * a resume copies them only from the movie they came from */
+    uint32_t crc;
+    if (r->video && r->held_frames > 0 && taxis_video_crc(r->video, r->held_frames, &crc) == 0 &&
+        taxis_checkpoint_set_movie(w, r->held_frames, crc) != 0) {
+        snprintf(r->err, sizeof r->err, "the checkpoint holds no marks");
+        return -1;
+    }
     snprintf(r->ck_path, sizeof r->ck_path, "%s/checkpoint", r->dir);
     r->checkpoints++;
     if (!wait && pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
