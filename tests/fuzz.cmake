@@ -21,7 +21,7 @@ if(TAXIS_FUZZ)
   add_custom_target(fuzz_targets)
   foreach(t ${_fuzz_targets})
     add_executable(fuzz_${t} ${_fz}/fuzz_${t}.c ${fuzz_${t}_src})
-    target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src)
+    target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src ${CMAKE_CURRENT_LIST_DIR})
     target_link_libraries(fuzz_${t} PRIVATE ${fuzz_${t}_libs})
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzz_targets fuzz_${t})
@@ -30,6 +30,15 @@ if(TAXIS_FUZZ)
       "mkdir -p '${_corpus}' && exec '$<TARGET_FILE:fuzz_${t}>' -artifact_prefix='${CMAKE_CURRENT_BINARY_DIR}/fuzz-artifacts-' -max_total_time=${TAXIS_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 -dict='${_fz}/${t}.dict' '${_corpus}' '${_fz}/corpus/${t}'")
     set_tests_properties(fuzz_${t} PROPERTIES LABELS fuzz TIMEOUT 300)
   endforeach()
+  # fuzz_checkpoint's seeds are real checkpoints of its scene: once the
+  # format changes they are refused before any value is read (the fuzzer
+  # then explores the refusal alone), so the checked-in ones must be what
+  # the harness writes today (TAXIS_FUZZ_SEED_OUT=DIR; copy them over)
+  set(_seeds ${CMAKE_BINARY_DIR}/fuzz-seeds/checkpoint)
+  add_test(NAME fuzz_checkpoint_seeds COMMAND sh -c
+    "rm -rf '${_seeds}' && mkdir -p '${_seeds}' && TAXIS_FUZZ_SEED_OUT='${_seeds}' '$<TARGET_FILE:fuzz_checkpoint>' -runs=0 '${_seeds}' > /dev/null 2>&1 && \
+     for f in step0 step4 step8; do cmp '${_seeds}/'$f '${_fz}/corpus/checkpoint/'$f || { echo \"stale seed $f: cp ${_seeds}/* ${_fz}/corpus/checkpoint/\"; exit 1; }; done")
+  set_tests_properties(fuzz_checkpoint_seeds PROPERTIES LABELS fuzz TIMEOUT 60)
   # tools/fuzz.sh itself: a short campaign into this build, then the source
   # coverage of its corpus (a build of its own, under the test's folder)
   if(TARGET fuzz_sweep)

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "small_scene.h"
 #include "io/checkpoint_internal.h"
 #include "model/detect_internal.h"
 #include "model/scene_internal.h"
@@ -24,16 +25,7 @@ static char dir[256];
 
 static void small_scene(struct taxis_scene *s, int reflect, int pde)
 {
-    taxis_scene_defaults(s);
-    snprintf(s->name, sizeof s->name, "ckpt");
-    s->count = 600;
-    s->mass = 1.0 / 600;
-    s->h_min = 0.06;
-    s->patches = 40;
-    s->detection = 1;
-    s->learn_after = 4;
-    s->steps = 40;
-    s->cfl_action = TAXIS_CFL_CLAMP;
+    test_small_scene(s, "ckpt", 600, 0.06, 40, 4, 40);
     s->sensitivity = 0.3;
     s->boundary = reflect ? TAXIS_REFLECT : TAXIS_PERIODIC;
     s->scheme = pde ? TAXIS_SCHEME_PDE : TAXIS_SCHEME_NETLOGO;

@@ -16,6 +16,7 @@
 #include <zlib.h>
 
 #include "check.h"
+#include "small_scene.h"
 #include "io/checkpoint_internal.h"
 #include "model/scene_internal.h"
 #include "taxis/sim.h"
@@ -115,16 +116,7 @@ int main(void)
     if (!mkdtemp(dir)) return 1;
     char err[1024], good[512], bad[512];
     struct taxis_scene s;
-    taxis_scene_defaults(&s);
-    snprintf(s.name, sizeof s.name, "ckf");
-    s.count = 300;
-    s.mass = 1.0 / 300;
-    s.h_min = 0.06;
-    s.patches = 20;
-    s.detection = 1;
-    s.learn_after = 2;
-    s.steps = 40;
-    s.cfl_action = TAXIS_CFL_CLAMP;
+    test_small_scene(&s, "ckf", 300, 0.06, 20, 2, 40);
     struct taxis_sim *sim = taxis_sim_create(&s, err, sizeof err);
     CHECKF(sim != NULL, "%s", err);
     CHECK(taxis_sim_prepare(sim, err, sizeof err) == 0);

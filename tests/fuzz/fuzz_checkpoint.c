@@ -16,6 +16,7 @@
 #include "model/sim_internal.h"
 
 #include "fuzz_util.h"
+#include "small_scene.h"
 
 /* The header's layout (checkpoint.c): payload_crc at 20, payload_bytes
  * at 24, step at 40; its own CRC-32 in its last 4 of 256 bytes. */
@@ -28,17 +29,8 @@ static unsigned char header[HEADER];
  * learning under way by step 4. */
 static void make_scene(struct taxis_scene *s)
 {
-    taxis_scene_defaults(s);
-    snprintf(s->name, sizeof s->name, "fuzz");
-    s->count = 40;
-    s->mass = 1.0 / 40;
-    s->h_min = 0.1;
+    test_small_scene(s, "fuzz", 40, 0.1, 8, 3, 50);
     s->neighbours = 8;
-    s->patches = 8;
-    s->detection = 1;
-    s->learn_after = 3;
-    s->steps = 50;
-    s->cfl_action = TAXIS_CFL_CLAMP;
 }
 
 static void write_seed(const char *dir, long step, const struct taxis_checkpoint *c)
