@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -157,8 +158,13 @@ static int same_keys(const struct taxis_scene *a, const struct taxis_scene *b)
 
 static void test_roundtrip(void)
 {
-    char err[1024], text[4096], initpath[600];
+    char err[1024], text[4096], initpath[600], shaders[600];
     write_file("init.csv", "id,x,y\n0,0.1,0.2\n1,-0.1,0.3\n");
+    /* a font and a shader folder that are there (a path key names what it
+     * reads: checked when the scene is read) */
+    write_file("x y.ttf", "");
+    snprintf(shaders, sizeof shaders, "%s/shaders dir", dir);
+    mkdir(shaders, 0755);
     snprintf(text, sizeof text,
              "name: full \"quoted\" \\ name\n"
              "domain: {half_width: 0.75, boundary: reflect}\n"
@@ -177,10 +183,11 @@ static void test_roundtrip(void)
              "  layers: [density, particles]\n  backend: egl\n  png: 0\n  colormap: magma\n"
              "  scale: log\n  range: [0.001, 7.5]\n  view: [0.1, -0.2, 0.05]\n  particle_radius: 0.01\n"
              "  particle_color: single\n  particle_rgb: [1, 0.5, 0.1]\n  link_colormap: inferno\n"
-             "  link_width: 2\n  font: /usr/share/fonts/x.ttf\n  shader_dir: 'shaders dir'\n"
+             "  link_width: 2\n  font: %s/x y.ttf\n  shader_dir: '%s'\n"
              "video:\n  enabled: no\n  fps: 24\n  crf: 0\n  preset: slow\n  codec: libx265\n"
              "output:\n  dump_every: 50\n"
-             "figure:\n  steps: [0, 50, 300]\n  columns: 3\n  caption: \"a: b, c\"\n  plots: false\n");
+             "figure:\n  steps: [0, 50, 300]\n  columns: 3\n  caption: \"a: b, c\"\n  plots: false\n",
+             dir, shaders);
     const char *path = write_file("full.yaml", text);
     int rc = taxis_scene_load(&sa, path, NULL, 0, err, sizeof err);
     CHECKF(rc == 0, "full scene: %s", err);
@@ -198,7 +205,7 @@ static void test_roundtrip(void)
                sa.view_x == 0.1 && sa.view_y == -0.2 && sa.view_half == 0.05,
            "render values");
     CHECKF(sa.nmontage == 3 && sa.montage_steps[2] == 300 && !strcmp(sa.caption, "a: b, c") &&
-               !strcmp(sa.shader_dir, "shaders dir"),
+               !strcmp(sa.shader_dir, shaders),
            "figure values");
     CHECKF(sa.key_line[0] == 1, "line of name %d", sa.key_line[0]);
 
@@ -341,7 +348,7 @@ static void test_errors(void)
     BAD("agents:\n  disks:\n    - [0, zero, 0.1]\n", 3, "agents.disks", "expected a number, got 'zero'");
     BAD("agents:\n  init: circle\n", 2, "agents.init", "uniform, disks, file");
     BAD("agents:\n  init: file\n", 2, "agents.init_file", "needs an init_file");
-    BAD("agents:\n  init: file\n  init_file: no-such-file.csv\n", 3, "agents.init_file", "cannot open");
+    BAD("agents:\n  init: file\n  init_file: no-such-file.csv\n", 3, "agents.init_file", "no such file");
     write_file("noheader.csv", "a,b\n0.1,0.2\n");
     BAD("agents:\n  init_file: noheader.csv\n  init: file\n", 2, "agents.init_file",
         "has no x,y header columns");
@@ -453,7 +460,12 @@ static void other_value(const struct taxis_key *k, char *buf, size_t n)
     case K_VIEW: snprintf(buf, n, "0.1,-0.1,0.2"); break;
     case K_RGB: snprintf(buf, n, "0.1,0.5,1"); break;
     case K_STEPS: snprintf(buf, n, "0,10,20"); break;
-    default: snprintf(buf, n, "x y"); break;
+    default:
+        /* a path key names what is there (test_roundtrip made them) */
+        if (k->flags & F_READ_FILE) snprintf(buf, n, "%s/x y.ttf", dir);
+        else if (k->flags & F_READ_DIR) snprintf(buf, n, "%s/shaders dir", dir);
+        else snprintf(buf, n, "x y");
+        break;
     }
 }
 
@@ -582,6 +594,9 @@ int main(void)
         snprintf(p, sizeof p, "%s/%s", dir, written[i]);
         unlink(p);
     }
+    char shaders[600];
+    snprintf(shaders, sizeof shaders, "%s/shaders dir", dir);
+    rmdir(shaders);
     rmdir(dir);
     printf("test_scene: all passed\n");
     return 0;
