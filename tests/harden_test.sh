@@ -460,7 +460,7 @@ sigrace)
   # neither swallowed by the run nor lost by the sweep: the sweep ends
   # within seconds, its runs marked interrupted, nothing half-written; the
   # same through --task
-  command -v strace > /dev/null || { echo "harden sigrace: skipped (no strace)"; exit 0; }
+  strace -f -qq -o /dev/null true 2> /dev/null || { echo "harden sigrace: skipped (no strace, or no ptrace here)"; exit 0; }
   quiet_scene long.yaml 1000000
   printf 'scene: long.yaml\nseeds: 2\n' > sw.yaml
   # sweep_held OUT ARGS...: the sweep under strace, SIGINT once both runs
