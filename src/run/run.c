@@ -663,6 +663,7 @@ static int check_render_files(struct run *r)
     const char *name;
     for (int i = 0; s->shader_dir[0] && (name = taxis_renderer_shader_name(i)); i++) {
         char path[TAXIS_PATH_MAX + 64];
+        snprintf(why, sizeof why, "its path is too long");
         if (taxis_path_join(path, sizeof path, s->shader_dir, name) == 0 &&
             taxis_path_readable(path, TAXIS_READ_FILE, why, sizeof why) == 0)
             continue;
