@@ -450,6 +450,7 @@ pathkeys)
   [ ! -e so ] || fail "a refused sweep made its folder"
   # the figure's font and run folders
   expect_refused 2 "^taxis figure: --font: '$T' is a folder, not a file" "$TAXIS" figure f.png emptydir --font "$T"
+  expect_refused 2 "^taxis figure: --font: 'notafont' is not a font FreeType can read" "$TAXIS" figure f.png emptydir --font notafont
   expect_refused 2 "^taxis figure: a run folder: 'notafont' is not a folder" "$TAXIS" figure f.png notafont
   [ ! -e f.png ] || fail "a refused figure was written"
   ;;

@@ -19,6 +19,7 @@
 #include "run/run.h"
 #include "sweep/sweep.h"
 #include "media/image.h"
+#include "render/text.h"
 #include "model/scene_internal.h"
 #include "run/version.h"
 
@@ -57,6 +58,17 @@ static int read_option(const char *cmd, const char *opt, const char *path, enum 
     char why[4200];
     if (!path || taxis_path_readable(path, kind, why, sizeof why) == 0) return 0;
     fprintf(stderr, "taxis %s: %s: %s\n", cmd, opt, why);
+    return 1;
+}
+
+/* --font FILE: a font FreeType reads, or exit 2 before anything is
+ * written (not when the first label is drawn). 1 with the message. */
+static int not_a_font(const char *cmd, const char *path)
+{
+    char why[TAXIS_MSG_MAX];
+    struct taxis_font *f = path ? taxis_font_load(path, 12, why, sizeof why) : NULL;
+    if (!path || f) return taxis_font_free(f), 0;
+    fprintf(stderr, "taxis %s: --font: '%s' is not a font FreeType can read\n", cmd, path);
     return 1;
 }
 
@@ -227,7 +239,7 @@ static int cmd_figure(int argc, char **argv)
     }
     for (int k = 0; k < nruns; k++)
         if (read_option("figure", "a run folder", runs[k], TAXIS_READ_DIR)) out = NULL;
-    if (!out || read_option("figure", "--font", font, TAXIS_READ_FILE)) {
+    if (!out || read_option("figure", "--font", font, TAXIS_READ_FILE) || not_a_font("figure", font)) {
         free(runs);
         return 2;
     }
