@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "small_scene.h"
 #include "io/checkpoint_internal.h"
 #include "model/detect_internal.h"
 #include "scene/scene_internal.h"
@@ -24,16 +25,7 @@ static char dir[256];
 
 static void small_scene(struct taxis_scene *s, int reflect, int pde)
 {
-    taxis_scene_defaults(s);
-    snprintf(s->name, sizeof s->name, "ckpt");
-    s->model.count = 600;
-    s->model.mass = 1.0 / 600;
-    s->model.h_min = 0.06;
-    s->model.patches = 40;
-    s->model.detection = 1;
-    s->model.learn_after = 4;
-    s->model.steps = 40;
-    s->model.cfl_action = TAXIS_CFL_CLAMP;
+    test_small_scene(s, "ckpt", 600, 0.06, 40, 4, 40);
     s->model.sensitivity = 0.3;
     s->model.boundary = reflect ? TAXIS_REFLECT : TAXIS_PERIODIC;
     s->model.scheme = pde ? TAXIS_SCHEME_PDE : TAXIS_SCHEME_NETLOGO;

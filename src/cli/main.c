@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,6 +23,7 @@
 #include "sweep/sweep.h"
 #include "sweep/sweeptable.h"
 #include "media/image.h"
+#include "render/text.h"
 #include "scene/scene_internal.h"
 #include "run/version.h"
 
@@ -32,6 +34,28 @@ static int path_option(const char *opt, const char *path)
     char err[1200];
     if (!path || taxis_path_check(opt[0] ? opt : "the scene file", path, err, sizeof err) == 0) return 0;
     fprintf(stderr, "taxis: %s\n", err);
+    return 1;
+}
+
+/* An option that names what taxis reads (a font file, a run folder): it
+ * must be one, readable, or the command stops here with exit 2, before it
+ * writes anything. 1 with the message. */
+static int read_option(const char *cmd, const char *opt, const char *path, enum taxis_read_kind kind)
+{
+    char why[4200];
+    if (!path || taxis_path_readable(path, kind, why, sizeof why) == 0) return 0;
+    fprintf(stderr, "taxis %s: %s: %s\n", cmd, opt, why);
+    return 1;
+}
+
+/* --font FILE: a font FreeType reads, or exit 2 before anything is
+ * written (not when the first label is drawn). 1 with the message. */
+static int not_a_font(const char *cmd, const char *path)
+{
+    char why[TAXIS_MSG_MAX];
+    struct taxis_font *f = path ? taxis_font_load(path, 12, why, sizeof why) : NULL;
+    if (!path || f) return taxis_font_free(f), 0;
+    fprintf(stderr, "taxis %s: --font: '%s' is not a font FreeType can read\n", cmd, path);
     return 1;
 }
 
@@ -128,6 +152,10 @@ static int cmd_figure(struct taxis_cli_args *o)
     for (int k = 0; k < nruns; k++)
         if (path_option("a run folder", runs[k])) out = NULL;
     if (!out || path_option("the figure", out) || path_option("--font", o->font)) return 2;
+    for (int k = 0; k < nruns; k++)
+        if (read_option("figure", "a run folder", runs[k], TAXIS_READ_DIR)) out = NULL;
+    if (!out || read_option("figure", "--font", o->font, TAXIS_READ_FILE) || not_a_font("figure", o->font))
+        return 2;
     if (taxis_figfmt_of(out) < 0) { /* after the path's own checks: an empty or root path says so */
         fprintf(stderr, "taxis figure: %s: the figure's name must end in .png, .pdf or .svg\n", out);
         return 2;
@@ -237,7 +265,16 @@ int main(int argc, char **argv)
     /* a run's OpenMP threads must sleep when idle: run again with the
      * variables libgomp reads (model/waitpolicy.h); others pass them on */
     taxis_wait_policy(argv, argc >= 2 && !strcmp(argv[1], "run"));
-    if (argc >= 2 && !strcmp(argv[1], "run")) taxis_run_catch_signals(); /* no window before the run's own */
+    if (argc >= 2 && !strcmp(argv[1], "run")) {
+        taxis_run_catch_signals(); /* no window before the run's own */
+        /* a sweep starts its runs with SIGINT and SIGTERM blocked (sweep.c,
+         * run_start): one that came since waits for these handlers */
+        sigset_t stop;
+        sigemptyset(&stop);
+        sigaddset(&stop, SIGINT);
+        sigaddset(&stop, SIGTERM);
+        sigprocmask(SIG_UNBLOCK, &stop, NULL);
+    }
     if (argc < 2) {
         taxis_help_print_usage(stderr);
         return 2;

@@ -123,7 +123,7 @@ static const struct field marks_fields[] = {
     FIELD(struct taxis_run_marks, series_crc, F_LONG),
     FIELD(struct taxis_run_marks, structures_crc, F_LONG),
     FIELD(struct taxis_run_marks, events_crc, F_LONG),
-    FIELD(struct taxis_run_marks, movie_bytes, F_LONG),
+    FIELD(struct taxis_run_marks, movie_frames, F_LONG),
     FIELD(struct taxis_run_marks, movie_crc, F_LONG),
     FIELD(struct taxis_run_marks, init_hash, F_LONG),
 };
@@ -437,6 +437,37 @@ int taxis_checkpoint_capture(struct taxis_checkpoint *c, const struct taxis_sim 
         return -1;
     }
     fill_header(c->buf, sim, c->len - HEADER_BYTES, crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES));
+    return 0;
+}
+
+/* The index of the marks' field at offset off: its place in the section. */
+static size_t marks_field_index(size_t off)
+{
+    for (size_t k = 0; k < COUNT(marks_fields); k++)
+        if (marks_fields[k].off == off) return k;
+    return 0;
+}
+
+int taxis_checkpoint_set_movie(struct taxis_checkpoint *c, long frames, uint32_t crc)
+{
+    size_t at = HEADER_BYTES;
+    for (;;) {
+        uint32_t tag;
+        uint64_t len;
+        if (at + 12 > c->len) return -1;
+        memcpy(&tag, c->buf + at, sizeof tag);
+        memcpy(&len, c->buf + at + 4, sizeof len);
+        if (tag == TAG_MARKS) break;
+        at += 12 + (size_t)len;
+    }
+    /* each field of the marks is 8 bytes (put_record) */
+    const int64_t f = frames, v = crc;
+    memcpy(c->buf + at + 12 + 8 * marks_field_index(offsetof(struct taxis_run_marks, movie_frames)), &f, 8);
+    memcpy(c->buf + at + 12 + 8 * marks_field_index(offsetof(struct taxis_run_marks, movie_crc)), &v, 8);
+    const uint32_t pc = crc_of(c->buf + HEADER_BYTES, c->len - HEADER_BYTES);
+    memcpy(c->buf + sizeof MAGIC + offsetof(struct header, payload_crc), &pc, sizeof pc);
+    const uint32_t hc = crc_of(c->buf, H_CRC);
+    memcpy(c->buf + H_CRC, &hc, sizeof hc);
     return 0;
 }
 
@@ -800,7 +831,7 @@ static const char *sim_misfit(const struct taxis_sim *sim, long step)
     return NULL;
 }
 
-static const char *detect_misfit(const struct taxis_detect_state *v, long step)
+static const char *detect_misfit(const struct taxis_detect_state *v, long step, double a)
 {
     const double reals[] = { v->mu, v->theta, v->umax, v->h_low };
     if (v->learning_steps < 0 || v->learning_steps > step + 1) return "its learning count is out of range";
@@ -820,12 +851,17 @@ static const char *detect_misfit(const struct taxis_detect_state *v, long step)
         if (s->id < 0 || s->id >= v->next_id || s->members < 1 || (size_t)s->members > v->n ||
             !finite_all(sr, 5) || s->birth_step < 0 || s->birth_step > step)
             return "a structure's fields are out of range";
+        /* a centroid is a mean of agents inside the domain, an area at
+         * most the domain's (behaviour bins centroids on a grid of it) */
+        if (!(fabs(s->cx) <= a && fabs(s->cy) <= a) || !(s->area >= 0 && s->area <= 4 * a * a))
+            return "a structure's centroid or area is outside the domain";
     }
     return NULL;
 }
 
 /* Detection's section into d. -1: malformed (why set) or out of memory. */
-static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, char *why, size_t whylen)
+static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long step, double a, char *why,
+                       size_t whylen)
 {
     struct in r;
     if (section(all, TAG_DETECT, &r) != 0) return -1;
@@ -862,7 +898,7 @@ static int read_detect(struct in *all, struct taxis_detect *d, size_t n, long st
     v.link_j = lj;
     v.link_w = lw;
     v.st = st;
-    const char *bad = detect_misfit(&v, step);
+    const char *bad = detect_misfit(&v, step, a);
     if (bad) snprintf(why, whylen, "detection state: %s", bad);
     else rc = taxis_detect_state_restore(d, &v, why, whylen);
 end:
@@ -874,21 +910,34 @@ end:
     return rc;
 }
 
-/* (the last step's count of differentiated agents follows from the types) */
-static int read_behaviour(struct in *all, struct taxis_sim *sim)
+/* (the last step's count of differentiated agents follows from the
+ * types). An anchor is where an agent was (inside the domain: perception
+ * bins it on a grid of the domain), its steps in a structure at most the
+ * steps run (they are counted on). -1: malformed or out of range (why). */
+static int read_behaviour(struct in *all, struct taxis_sim *sim, long step, char *why, size_t whylen)
 {
     struct taxis_behaviour *b = sim->behaviour;
+    const double a = sim->model.half_width;
     struct in r;
     if (section(all, TAG_BEHAVIOUR, &r) != 0) return -1;
     get(&r, b->anchor_x, b->n * sizeof *b->anchor_x);
     get(&r, b->anchor_y, b->n * sizeof *b->anchor_y);
+    int in_range = 1;
     for (size_t i = 0; i < b->n; i++) {
         const int64_t steps = get_i64(&r);
-        b->member_steps[i] = steps < 0 ? 0 : (long)steps;
+        in_range &= steps >= 0 && steps <= step + 1;
+        b->member_steps[i] = in_range ? (long)steps : 0;
     }
     for (size_t i = 0; i < b->n; i++) b->type[i] = get_i64(&r) != 0;
     sim->stats.differentiated = sim->model.differentiation ? taxis_behaviour_differentiated(b) : 0;
-    return r.short_read || r.p != r.end ? -1 : 0;
+    if (r.short_read || r.p != r.end) return -1;
+    if (!within(b->anchor_x, b->n, -a, a) || !within(b->anchor_y, b->n, -a, a) || !in_range) {
+        snprintf(why, whylen,
+                 "behaviour: an agent's anchor is outside the domain, or its steps in a "
+                 "structure more than the steps run");
+        return -1;
+    }
+    return 0;
 }
 
 /* 1 if the next section is `tag` (nothing read). */
@@ -1102,8 +1151,10 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     char why[256] = "malformed section";
     const char *bad = NULL;
     if (read_sim(&all, sim) != 0 || (bad = sim_misfit(sim, (long)h.step)) ||
-        (sim->detect && read_detect(&all, sim->detect, sim->n, (long)h.step, why, sizeof why) != 0) ||
-        (sim->behaviour && read_behaviour(&all, sim) != 0) || read_trails(&all, sim) != 0) {
+        (sim->detect && read_detect(&all, sim->detect, sim->n, (long)h.step, scene->model.half_width, why,
+                                    sizeof why) != 0) ||
+        (sim->behaviour && read_behaviour(&all, sim, (long)h.step, why, sizeof why) != 0) ||
+        read_trails(&all, sim) != 0) {
         if (bad) snprintf(why, sizeof why, "%s", bad);
         snprintf(err, errlen, "%s: bad checkpoint: %s", path, why);
         goto fail;
@@ -1121,7 +1172,7 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
         goto fail;
     }
     if (marks->frames < 0 || marks->series_bytes < 0 || marks->structures_bytes < 0 ||
-        marks->movie_bytes < 0 || marks->events_bytes < 0) {
+        marks->movie_frames < 0 || marks->movie_frames > marks->frames || marks->events_bytes < 0) {
         snprintf(err, errlen, "%s: bad checkpoint: negative pipeline marks", path);
         goto fail;
     }

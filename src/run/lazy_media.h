@@ -19,6 +19,7 @@
     X(taxis_render_options_from_scene) \
     X(taxis_renderer_create)           \
     X(taxis_renderer_free)             \
+    X(taxis_renderer_shader_name)      \
     X(taxis_render_frame)              \
     X(taxis_render_set_frame)          \
     X(taxis_render_colormap_rgb)       \
@@ -32,6 +33,7 @@
     X(taxis_font_layout)               \
     X(taxis_video_open)                \
     X(taxis_video_resume)              \
+    X(taxis_video_crc)                 \
     X(taxis_video_write)               \
     X(taxis_video_close)               \
     X(taxis_version_media)             \

@@ -22,6 +22,7 @@
 
 #include "model/safefile.h"
 #include "model/team.h"
+#include "model/util.h"
 #include "framequeue.h"
 #include "joinshares.h"
 #include "figure/figure.h"
@@ -35,6 +36,7 @@
 #include "media/image.h"
 #include "io/output.h"
 #include "render/renderer.h"
+#include "render/text.h"
 #include "scene/scene_internal.h"
 #include "taxis/sim.h"
 #include "media/video.h"
@@ -91,6 +93,7 @@ struct run {
     long first_step;                     /* 0, or the step after the one resumed from */
     struct taxis_run_marks resume_marks; /* what the checkpoint resumed from recorded */
     struct taxis_checkpoint held;        /* the last state the movie can go on from */
+    long held_frames;                    /* the frames handed on by then */
     struct taxis_checkpoint writing;     /* a copy of it, being written on its own thread */
     pthread_t ck_thread;
     int ck_busy, ck_rc; /* the thread runs; what it returned */
@@ -156,6 +159,14 @@ static int open_data(struct run *r)
     return 0;
 }
 
+/* What the checkpoint resumed from recorded of the movie's frames it
+ * keeps (-1: nothing, a checkpoint written without a movie so far). */
+static long movie_crc(const struct run *r)
+{
+    const struct taxis_run_marks *m = &r->resume_marks;
+    return m->movie_frames > 0 && m->movie_frames == r->nframes ? m->movie_crc : -1;
+}
+
 static int open_video(struct run *r)
 {
     const struct taxis_scene *s = &r->scene;
@@ -167,9 +178,9 @@ static int open_video(struct run *r)
                                      .codec = s->codec };
     char path[TAXIS_FILE_MAX], note[512] = "";
     taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_MOVIE, 0);
-    r->video = r->resuming
-                   ? taxis_video_resume(path, &vp, r->nframes, note, sizeof note, r->err, sizeof r->err)
-                   : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
+    r->video = r->resuming ? taxis_video_resume(path, &vp, r->nframes, movie_crc(r), note, sizeof note,
+                                                r->err, sizeof r->err)
+                           : taxis_video_open(path, &vp, note, sizeof note, r->err, sizeof r->err);
     if (!r->video) {
         r->movie_refused = r->resuming;
         return -1;
@@ -388,6 +399,7 @@ static int capture(struct run *r, struct taxis_checkpoint *c)
 {
     struct taxis_run_marks m;
     if (marks_now(r, &m) != 0) return -1;
+    if (c == &r->held) r->held_frames = r->nframes;
     return taxis_checkpoint_capture(c, r->sim, &m, r->err, sizeof r->err);
 }
 
@@ -407,6 +419,15 @@ static int checkpoint_join(struct run *r)
     if (r->ck_rc == 0) return 0;
     snprintf(r->err, sizeof r->err, "%s", r->ck_err);
     return -1;
+}
+
+/* The CRC-32 of the movie's packets of its first `frames` frames, into
+ * *crc, once the frame queue has written them: a resume copies them only
+ * from the movie they came from. 1, or 0 when there is no movie or no
+ * frame to record. */
+static int movie_mark(struct run *r, long frames, uint32_t *crc)
+{
+    return r->video && frames > 0 && taxis_video_crc(r->video, frames, crc) == 0;
 }
 
 /* DIR/checkpoint: the latest state the run can go on from -- now, or with
@@ -437,9 +458,18 @@ static int write_checkpoint(struct run *r, int wait)
         /* here and now, no copy: the steps are over */
         taxis_checkpoint_release(&r->writing);
         struct taxis_run_marks m = { 0 };
+        uint32_t crc;
         if (stream) {
             taxis_checkpoint_release(&r->held);
             if (marks_now(r, &m) != 0) return -1;
+            if (movie_mark(r, r->nframes, &crc)) {
+                m.movie_frames = r->nframes;
+                m.movie_crc = crc;
+            }
+        } else if (movie_mark(r, r->held_frames, &crc) &&
+                   taxis_checkpoint_set_movie(&r->held, r->held_frames, crc) != 0) {
+            snprintf(r->err, sizeof r->err, "the checkpoint holds no marks");
+            return -1;
         }
         r->checkpoints++;
         r->ck_rc = stream ? taxis_checkpoint_write_now(r->sim, &m, r->ck_path, r->ck_err, sizeof r->ck_err)
@@ -461,6 +491,11 @@ static int write_checkpoint(struct run *r, int wait)
     memcpy(w->buf, r->held.buf, r->held.len);
     w->len = r->held.len;
     w->step = r->held.step;
+    uint32_t crc;
+    if (movie_mark(r, r->held_frames, &crc) && taxis_checkpoint_set_movie(w, r->held_frames, crc) != 0) {
+        snprintf(r->err, sizeof r->err, "the checkpoint holds no marks");
+        return -1;
+    }
     r->checkpoints++;
     if (pthread_create(&r->ck_thread, NULL, checkpoint_main, r) == 0) {
         r->ck_busy = 1;
@@ -656,13 +691,47 @@ static int reference_inside(const struct run *r)
     return 1;
 }
 
+/* render.font and render.shader_dir as the renderer will read them, for
+ * a run that draws, before anything is written: the scene's checks tell a
+ * file from a folder, not a font from another file, nor which files a
+ * shader folder must hold. 0, or 2 with the message at the key's line. */
+static int check_render_files(struct run *r)
+{
+    const struct taxis_scene *s = &r->scene;
+    if (!s->render || !(s->png || s->video || r->a->reference || s->nmontage)) return 0;
+    char why[TAXIS_MSG_MAX];
+    if (s->font[0]) {
+        struct taxis_font *f = taxis_font_load(s->font, 12, why, sizeof why);
+        if (!f) {
+            taxis_scene_key_error(s, "render.font", r->err, sizeof r->err,
+                                  "'%s' is not a font FreeType can read", s->font);
+            fprintf(stderr, "taxis: %s\n", r->err);
+            return 2;
+        }
+        taxis_font_free(f);
+    }
+    const char *name;
+    for (int i = 0; s->shader_dir[0] && (name = taxis_renderer_shader_name(i)); i++) {
+        char path[TAXIS_PATH_MAX + 64];
+        snprintf(why, sizeof why, "its path is too long");
+        if (taxis_path_join(path, sizeof path, s->shader_dir, name) == 0 &&
+            taxis_path_readable(path, TAXIS_READ_FILE, why, sizeof why) == 0)
+            continue;
+        taxis_scene_key_error(s, "render.shader_dir", r->err, sizeof r->err,
+                              "the folder must hold every shader (%s): %s", name, why);
+        fprintf(stderr, "taxis: %s\n", r->err);
+        return 2;
+    }
+    return 0;
+}
+
 /* A new run: the scene and its state at step 0; the folder refused (2)
  * if it holds an earlier run's files, unless --force clears them. */
 static int begin_new(struct run *r)
 {
     const struct taxis_run_args *a = r->a;
     int rc = load_scene(a, &r->scene);
-    if (rc) return rc;
+    if (rc || (rc = check_render_files(r))) return rc;
     /* the reference is checked before anything is run or written */
     if (a->reference && check_reference(r)) return 2;
     /* The simulation first: a bad init file is a scene error (exit 2),

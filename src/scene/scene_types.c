@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "model/safefile.h"
 #include "model/util.h"
 #include "yaml_util.h"
 
@@ -439,6 +440,10 @@ static int check_text(const struct taxis_scene_check *x)
         return taxis_scene_fail(x->c, x->line, k->name,
                                 "must be a plain file name (not starting with '.' or '-', without '/' or "
                                 "control characters)");
+    char why[TAXIS_PATH_MAX + 80];
+    if ((k->flags & (F_READ_FILE | F_READ_DIR)) && *str &&
+        taxis_path_readable(str, k->flags & F_READ_DIR ? TAXIS_READ_DIR : TAXIS_READ_FILE, why, sizeof why))
+        return taxis_scene_fail(x->c, x->line, k->name, "%s", why);
     return 0;
 }
 
