@@ -32,6 +32,7 @@ A, NU, P, DA, CHI, DS, ALPHA, BETA, DT = 0.5, 20, 100, 1e-2, 0.1, 0.2, 0.3, 0.1,
 M = 1.0 / N
 DELTA = 2 * A / P
 SIGMA = 40.0 / (7.0 * np.pi)
+BLOCK = 4096  # agents whose patch windows are formed at once
 SCENE = """name: peer
 agents: {count: %d, mass: %r}
 render: {enabled: false}
@@ -57,6 +58,20 @@ def cubic(q, h):
     return w, g
 
 
+def chemotaxis(x, y, h, px, py, s):
+    """V_i = chi sum_p (s_p - s_p(i)) vol_p grad W(x_i - x_p, h_i) (docs/MODEL.md 2.5)."""
+    k = min(int(np.ceil(h.max() / DELTA)), (P - 1) // 2)
+    off = np.arange(-k, k + 1)
+    cx = (px[:, None] + off[None, :]) % P
+    cy = (py[:, None] + off[None, :]) % P
+    ddx = wrap(x[:, None] - (-A + (cx + 0.5) * DELTA))[:, None, :]
+    ddy = wrap(y[:, None] - (-A + (cy + 0.5) * DELTA))[:, :, None]
+    r = np.sqrt(ddx**2 + ddy**2)
+    _, gp = cubic(r / h[:, None, None], h[:, None, None])
+    sp = (s[cy[:, :, None], cx[:, None, :]] - s[py, px][:, None, None]) * DELTA**2
+    return CHI * (sp * gp * ddx).sum(axis=(1, 2)), CHI * (sp * gp * ddy).sum(axis=(1, 2))
+
+
 def step(x, y, s):
     """One step of the model (docs/MODEL.md 5) on positions x, y and signal s."""
     pos = np.stack([x + A, y + A], axis=1) % (2 * A)
@@ -73,17 +88,12 @@ def step(x, y, s):
     s = s + np.bincount(py * P + px, weights=ALPHA * u, minlength=P * P).reshape(P, P)
     nb = sum(np.roll(np.roll(s, i, 0), j, 1) for i in (-1, 0, 1) for j in (-1, 0, 1) if i or j)
     s = (1 - DS) * s + DS / 8 * nb
-    # V from the patch centres within each zone
-    k = int(np.ceil(h.max() / DELTA))
-    off = np.arange(-k, k + 1)
-    cx = (px[:, None] + off[None, :]) % P
-    cy = (py[:, None] + off[None, :]) % P
-    ddx = wrap(x[:, None] - (-A + (cx + 0.5) * DELTA))[:, None, :]
-    ddy = wrap(y[:, None] - (-A + (cy + 0.5) * DELTA))[:, :, None]
-    r = np.sqrt(ddx**2 + ddy**2)
-    _, gp = cubic(r / h[:, None, None], h[:, None, None])
-    sp = (s[cy[:, :, None], cx[:, None, :]] - s[py, px][:, None, None]) * DELTA**2
-    vx, vy = CHI * (sp * gp * ddx).sum(axis=(1, 2)), CHI * (sp * gp * ddy).sum(axis=(1, 2))
+    # V from the patch centres within each zone, a window of patches around
+    # the agent's own as wide as the widest zone of a block of agents
+    vx, vy = np.empty(len(x)), np.empty(len(x))
+    for b in range(0, len(x), BLOCK):
+        e = slice(b, b + BLOCK)
+        vx[e], vy[e] = chemotaxis(x[e], y[e], h[e], px[e], py[e], s)
     s = (1 - BETA) * s
     ax, ay = -DA / u * gx, -DA / u * gy
     mx, my = DT * (vx + ax), DT * (vy + ay)
