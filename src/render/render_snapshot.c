@@ -79,6 +79,17 @@ int taxis_snapshot_view(struct taxis_snapshot *s, const struct taxis_view *v)
         s->x[i] = dx * v->zoom;
         s->y[i] = dy * v->zoom;
     }
+    /* the trails' points alike: a step across the seam opposite the
+     * window's centre is then longer than a, and not drawn (render_paths.c) */
+    for (size_t p = 0; s->npaths && p < s->path_start[s->npaths]; p++) {
+        double dx = s->path_x[p] - v->cx, dy = s->path_y[p] - v->cy;
+        if (s->periodic) {
+            dx -= L * round(dx / L);
+            dy -= L * round(dy / L);
+        }
+        s->path_x[p] = dx * v->zoom;
+        s->path_y[p] = dy * v->zoom;
+    }
     /* A link is shorter than a zone: ends now more than a apart on an axis
      * were parted by the seam opposite the window's centre, at least a - h
      * from the window; drop those links. */
