@@ -103,7 +103,9 @@ def step(x, y, s):
 
 
 def run_taxis(scene, out, steps, init=None):
-    args = [taxis, "run", scene, "--out", out, "--force", "--quiet", "--set", "time.steps=%d" % steps]
+    # the peer counts no density groups: neither does taxis here
+    args = [taxis, "run", scene, "--out", out, "--force", "--quiet", "--set", "time.steps=%d" % steps,
+            "--set", "output.groups_every=0"]
     if init:
         args += ["--set", "agents.init=file", "--set", "agents.init_file=" + init]
     t0 = time.perf_counter()
