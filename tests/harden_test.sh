@@ -462,6 +462,9 @@ sigrace)
   # within seconds, its runs marked interrupted, nothing half-written; the
   # same through --task
   strace -f -qq -o /dev/null true 2> /dev/null || { echo "harden sigrace: skipped (no strace, or no ptrace here)"; exit 0; }
+  # LeakSanitizer cannot run under ptrace (it stops every process at exit
+  # with a fatal error): in a sanitized build the traced ones go without it
+  export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
   quiet_scene long.yaml 1000000
   printf 'scene: long.yaml\nseeds: 2\n' > sw.yaml
   # sweep_held OUT ARGS...: the sweep under strace, SIGINT once both runs
