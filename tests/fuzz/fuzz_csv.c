@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "taxis/sim.h"
-#include "model/sim_internal.h"
+#include "scene/positions.h"
 
 #include "fuzz_util.h"
 
