@@ -30,7 +30,7 @@ static unsigned char header[HEADER];
 static void make_scene(struct taxis_scene *s)
 {
     test_small_scene(s, "fuzz", 40, 0.1, 8, 3, 50);
-    s->neighbours = 8;
+    s->model.neighbours = 8;
 }
 
 static void write_seed(const char *dir, long step, const struct taxis_checkpoint *c)
@@ -91,7 +91,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!strstr(err, path)) abort();
         return 0;
     }
-    const double a = scene.half_width;
+    const double a = scene.model.half_width;
     for (size_t i = 0; i < sim->n; i++)
         if (!(fabs(sim->x[i]) <= a && fabs(sim->y[i]) <= a)) abort();
     /* a step from it: may stop for the model's own reasons (the CFL guard,
