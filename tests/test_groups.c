@@ -146,6 +146,61 @@ static void test_fof_edges(void)
     }
 }
 
+/* The two ways of taxis_groups_fof give the same labels, agent for agent:
+ * a dense uniform sea (one giant component), discs like the paper's on a
+ * sparse background, friends exactly b apart along the cells' edges, on
+ * both boundaries and for linking lengths about the cells' own width
+ * (b / w = sqrt(2) .. 2 sqrt(2), where the reach changes). */
+static void test_fof_cells_equal_pairs(void)
+{
+    const double links[] = { 0.0029, 0.004, 0.0055, 0.0078125, 0.011, 0.02 };
+    const size_t n = 60000;
+    const double a = 0.5;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    int *got = malloc(n * sizeof *got), *want = malloc(n * sizeof *want);
+    for (int layout = 0; layout < 3; layout++)
+        for (int periodic = 0; periodic <= 1; periodic++) {
+            struct taxis_rng rng;
+            taxis_rng_seed(&rng, 7 + (uint64_t)layout);
+            for (size_t i = 0; i < n; i++) {
+                const double u = taxis_rng_uniform(&rng), v = taxis_rng_uniform(&rng);
+                if (layout == 0 || i % 8 == 0) { /* uniform (the sea, or the background) */
+                    x[i] = -a + 2 * a * u;
+                    y[i] = -a + 2 * a * v;
+                } else if (layout == 1) { /* 24 discs of radius 0.03 */
+                    const double cx = -0.4 + 0.16 * (double)(i % 6), cy = -0.3 + 0.2 * (double)(i / 6 % 4);
+                    const double r = 0.03 * sqrt(u), t = 2 * acos(-1.0) * v;
+                    x[i] = cx + r * cos(t);
+                    y[i] = cy + r * sin(t);
+                } else { /* on the 1/256 grid's lines: friends exactly k / 256 apart */
+                    x[i] = -a + (double)(i % 256) / 256.0;
+                    y[i] = -a + (double)((i / 256) % 256) / 256.0 * (u < 0.5 ? 1 : 2);
+                    if (y[i] >= a) y[i] -= 2 * a;
+                }
+            }
+            struct taxis_neighbours *nb = taxis_neighbours_create(n, a, periodic);
+            taxis_neighbours_build(nb, x, y);
+            struct taxis_groups *g = taxis_groups_create(n);
+            for (size_t t = 0; t < sizeof links / sizeof links[0]; t++) {
+                const double b = links[t];
+                const long nc = taxis_groups_fof_cells(g, nb, b, 2, got);
+                const long np = taxis_groups_fof_pairs(g, nb, b, 2, want);
+                CHECKF(nc >= 0, "layout %d, b %g: the cells' way declined", layout, b);
+                CHECKF(nc == np && !memcmp(got, want, n * sizeof *got),
+                       "layout %d, periodic %d, b %g: %ld groups by cells, %ld by pairs (or other labels)",
+                       layout, periodic, b, nc, np);
+            }
+            /* b near half the domain: too few cells an axis for the reach */
+            CHECK(taxis_groups_fof_cells(g, nb, 0.45, 2, got) == -1);
+            taxis_groups_free(g);
+            taxis_neighbours_free(nb);
+        }
+    free(x);
+    free(y);
+    free(got);
+    free(want);
+}
+
 /* The ARI on partitions computed by hand. */
 static void test_ari(void)
 {
@@ -181,6 +236,7 @@ int main(void)
 {
     test_fof_brute_force();
     test_fof_edges();
+    test_fof_cells_equal_pairs();
     test_ari();
     if (check_failures) {
         fprintf(stderr, "test_groups: %d checks failed\n", check_failures);

@@ -78,13 +78,30 @@ static int fof_level(double a, double b)
     return l < 2 ? 0 : l;
 }
 
-long taxis_groups_fof(struct taxis_groups *g, const struct taxis_neighbours *nb, double b, int min_members,
-                      int *label)
+/* The groups of the components the union-find holds: a root is its
+ * component's smallest rank, so numbering the roots in rank order numbers
+ * the groups by their first agent. */
+static long label_groups(struct taxis_groups *g, const struct taxis_neighbours *nb, int min_members,
+                         int *label)
+{
+    const size_t n = nb->n;
+    int *parent = g->parent, *size = g->size;
+    memset(size, 0, n * sizeof *size);
+    for (size_t r = 0; r < n; r++) size[find_root(parent, (int)r)]++;
+    long count = 0;
+    for (size_t r = 0; r < n; r++)
+        if (parent[r] == (int)r) size[r] = size[r] >= min_members ? (int)count++ : -1;
+    for (size_t r = 0; r < n; r++) label[nb->order[r]] = size[find_root(parent, (int)r)];
+    return count;
+}
+
+long taxis_groups_fof_pairs(struct taxis_groups *g, const struct taxis_neighbours *nb, double b,
+                            int min_members, int *label)
 {
     const size_t n = nb->n;
     const int l = fof_level(nb->a, b), cells = 1 << l, shift = LEVELS - l;
     const double b2 = b * b;
-    int *parent = g->parent, *size = g->size;
+    int *parent = g->parent;
     for (size_t r = 0; r < n; r++) parent[r] = (int)r;
     for (size_t r = 0; r < n; r++) {
         const long cx = (long)(quantise(nb->xs[r], nb->a) >> shift);
@@ -106,13 +123,98 @@ long taxis_groups_fof(struct taxis_groups *g, const struct taxis_neighbours *nb,
                     if (friends(nb, r, s, b2)) unite(parent, (int)r, (int)s);
             }
     }
-    memset(size, 0, n * sizeof *size);
-    for (size_t r = 0; r < n; r++) size[find_root(parent, (int)r)]++;
-    long count = 0;
-    for (size_t r = 0; r < n; r++) /* roots in rank order: a root is its component's first rank */
-        if (parent[r] == (int)r) size[r] = size[r] >= min_members ? (int)count++ : -1;
-    for (size_t r = 0; r < n; r++) label[nb->order[r]] = size[find_root(parent, (int)r)];
-    return count;
+    return label_groups(g, nb, min_members, label);
+}
+
+/* ---- the same components from whole cells ------------------------------ */
+
+/* Slack on the cells' geometry: quantise() places an agent in its cell to
+ * within rounding, so a cell is taken as a little wider than it is. */
+#define CELL_SLACK 1e-9
+
+/* The coarsest level whose cells are at most b / sqrt(2) wide, so that any
+ * two agents of one cell are friends; -1 where even the finest is wider. */
+static int whole_level(double a, double b)
+{
+    for (int l = 0; l <= LEVELS; l++)
+        if (2 * a / (double)(1u << l) * sqrt(2.0) * (1 + CELL_SLACK) <= b) return l;
+    return -1;
+}
+
+/* The even bits of v, packed: a Morton code's x (v) or y (v >> 1). */
+static uint32_t compact(uint64_t v)
+{
+    uint32_t c = 0;
+    for (int k = 0; k < LEVELS; k++) c |= (uint32_t)((v >> (2 * k)) & 1) << k;
+    return c;
+}
+
+/* Whether any agent of the cell [a0, a1) is a friend of one of [b0, b1). */
+static int cells_touch(const struct taxis_neighbours *nb, size_t a0, size_t a1, size_t b0, size_t b1,
+                       double b2)
+{
+    for (size_t r = a0; r < a1; r++)
+        for (size_t s = b0; s < b1; s++)
+            if (friends(nb, r, s, b2)) return 1;
+    return 0;
+}
+
+long taxis_groups_fof_cells(struct taxis_groups *g, const struct taxis_neighbours *nb, double b,
+                            int min_members, int *label)
+{
+    const size_t n = nb->n;
+    const double a = nb->a, b2 = b * b;
+    const int l = whole_level(a, b);
+    if (l < 0) return -1;
+    const long cells = 1L << l;
+    /* cells o apart on an axis hold agents at least (o - 1) w apart on it
+     * (a little less, w the slack's narrower width) */
+    const double w = 2 * a / (double)cells * (1 - CELL_SLACK);
+    const int reach = (int)floor(b / w) + 1; /* the most cells apart two friends can be, per axis */
+    if (cells < 2 * reach + 1) return -1;    /* the cells about one would repeat */
+    const int shift = 2 * (LEVELS - l);
+    int *parent = g->parent;
+    /* every cell is one component: its agents' root is its first rank */
+    for (size_t r0 = 0, r1; r0 < n; r0 = r1) {
+        prefix_range(nb, l, nb->code[r0] >> shift, &r0, &r1);
+        for (size_t r = r0; r < r1; r++) parent[r] = (int)r0;
+    }
+    /* two cells within b of each other merge at the first pair of friends;
+     * each pair of cells once, from the first in the offsets' order */
+    for (size_t a0 = 0, a1; a0 < n; a0 = a1) {
+        const uint64_t prefix = nb->code[a0] >> shift;
+        prefix_range(nb, l, prefix, &a0, &a1);
+        const long cx = compact(prefix), cy = compact(prefix >> 1);
+        for (int oy = 0; oy <= reach; oy++)
+            for (int ox = -reach; ox <= reach; ox++) {
+                if (oy == 0 && ox <= 0) continue;
+                const double gx = abs(ox) > 0 ? (abs(ox) - 1) * w : 0, gy = oy > 0 ? (oy - 1) * w : 0;
+                if (gx * gx + gy * gy > b2) continue; /* no pair can be friends */
+                long qx = cx + ox, qy = cy + oy;
+                if (nb->periodic) {
+                    qx = (qx + cells) % cells;
+                    qy %= cells;
+                } else if (qx < 0 || qx >= cells || qy >= cells) {
+                    continue;
+                }
+                size_t b0, b1;
+                prefix_range(nb, l, morton((uint32_t)qx, (uint32_t)qy), &b0, &b1);
+                if (b0 == b1) continue;
+                const int ra = find_root(parent, (int)a0), rb = find_root(parent, (int)b0);
+                if (ra != rb && cells_touch(nb, a0, a1, b0, b1, b2)) unite(parent, ra, rb);
+            }
+    }
+    return label_groups(g, nb, min_members, label);
+}
+
+/* The components by whole cells where the linking length allows it (it
+ * tests a pair of cells until their first friends, not every pair), the
+ * readable form otherwise; the same labels (test groups). */
+long taxis_groups_fof(struct taxis_groups *g, const struct taxis_neighbours *nb, double b, int min_members,
+                      int *label)
+{
+    const long count = taxis_groups_fof_cells(g, nb, b, min_members, label);
+    return count >= 0 ? count : taxis_groups_fof_pairs(g, nb, b, min_members, label);
 }
 
 /* ---- adjusted Rand index ---------------------------------------------- */
