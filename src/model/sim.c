@@ -208,7 +208,7 @@ static int sim_build(struct taxis_sim *sim, char *err, size_t errlen)
     }
     sim->nb = taxis_neighbours_create(sim->n, s->half_width, periodic);
     sim->work->nthreads = omp_get_max_threads();
-    taxis_team_init(&sim->work->team);
+    taxis_team_init(&sim->work->team, sim->n);
     sim->work->scratch = taxis_zone_results_alloc((size_t)sim->work->nthreads);
     sim->work->share = taxis_share_create(sim->work->nthreads);
     sim->work->groups = taxis_groups_create(sim->n);

@@ -14,16 +14,19 @@
 #define PROBE_SHARE 64      /* a lost team probe of r steps' time waits r x this many steps */
 #define MARGIN 0.05         /* the other way must be this much faster to be chosen */
 
-void taxis_team_init(struct taxis_team *tm)
+void taxis_team_init(struct taxis_team *tm, size_t n)
 {
     memset(tm, 0, sizeof *tm);
     const char *e = getenv("TAXIS_ADAPT");
     tm->mode = e && !strcmp(e, "off")         ? TAXIS_TEAM_FIXED
                : e && !strcmp(e, "alternate") ? TAXIS_TEAM_ALTERNATE
                                               : TAXIS_TEAM_ADAPT;
-    /* one thread first: a team's first steps pay for starting its threads,
-     * which on a busy machine takes many steps' time */
-    tm->one = tm->mode == TAXIS_TEAM_ADAPT;
+    /* one thread first where a step is short: a team's first steps pay for
+     * starting its threads, which on a busy machine takes many such steps'
+     * time; from TAXIS_TEAM_FIRST agents a step on one thread costs more
+     * than that, and a run that started on one thread would pay it for
+     * its first steps and the preparing zone pass */
+    tm->one = tm->mode == TAXIS_TEAM_ADAPT && n < TAXIS_TEAM_FIRST;
     tm->period = PERIOD_START;
     tm->until = PERIOD_START - 1;
 }

@@ -14,7 +14,8 @@
  *   - the controller times every step, and now and then runs one step the
  *     other way (one thread while the team is chosen, the team while one
  *     thread is): the faster by a margin is chosen from then on. It starts
- *     on one thread and tries the team after a few steps. A probe of
+ *     on one thread and tries the team after a few steps (from
+ *     TAXIS_TEAM_FIRST agents the other way round). A probe of
  *     the team that lost makes the next one wait longer, in proportion to
  *     what it cost, so a busy machine pays a few percent for the probes.
  *
@@ -29,6 +30,10 @@
 /* Agents a thread must have for a step to use it: below 2 TAXIS_GRAIN
  * agents a step runs on one thread. */
 #define TAXIS_GRAIN 1024
+/* Agents from which the controller starts on the team: a one-thread step
+ * of that many agents takes longer than starting a team's threads beside
+ * busy neighbours. */
+#define TAXIS_TEAM_FIRST 65536
 #define TAXIS_TEAM_RECENT 8 /* chosen steps whose median a probe is held against */
 
 enum taxis_team_mode { TAXIS_TEAM_ADAPT, TAXIS_TEAM_FIXED, TAXIS_TEAM_ALTERNATE };
@@ -48,9 +53,10 @@ struct taxis_team {
     int nrecent;
 };
 
-/* A controller that starts on one thread and soon tries the team; mode
+/* A controller for a run of n agents: on one thread first and soon trying
+ * the team, or (from TAXIS_TEAM_FIRST agents) the other way round; mode
  * from TAXIS_ADAPT. */
-void taxis_team_init(struct taxis_team *tm);
+void taxis_team_init(struct taxis_team *tm, size_t n);
 /* The thread count chosen for n agents (no probe): for work between steps. */
 int taxis_team_chosen(const struct taxis_team *tm, size_t n, int most);
 /* Threads for the next step of n agents, most the team's size. */
