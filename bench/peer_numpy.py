@@ -1,7 +1,7 @@
 """peer_numpy.py: taxis against a vectorised NumPy/SciPy version of its model
 on collapsing dynamics (not a test).
 
-    /usr/bin/python3 bench/peer_numpy.py build/taxis [N] [STEPS] [ROUNDS]
+    /usr/bin/python3 bench/peer_numpy.py TAXIS[:TAXIS...] [N] [STEPS] [ROUNDS]
 
 The state: `taxis run` of N agents (default 10^5) with the model's defaults
 (periodic, netlogo scheme, per-agent deposit, whose groups collapse:
@@ -11,9 +11,12 @@ one point: docs/MODEL.md 2.5), for 300 steps; its last dump is the start of both
 alternated: the NumPy step (cKDTree zones of nu + 1 agents, the cubic
 kernel's density and gradient sums, the netlogo signal, V from the patch
 centres within each zone (the difference form), the clamped Euler move) for STEPS steps (default
-5), and `taxis run` from the dump for 5 and for 5 + STEPS steps (the
-difference is STEPS steps without the start-up). Prints seconds a step of
-each, medians, their ratio and the load average.
+5), and `taxis run` from the dump for 5 and for 5 + TAXIS_STEPS steps
+(environment, default 8 STEPS: the difference is that many steps without
+the start-up, long enough that a few milliseconds of noise in either run
+do not count) for each build given (colon-separated, e.g. main's and a
+branch's, alternated). Prints seconds a step of each, medians, the ratios
+and the load average.
 """
 import os
 import subprocess
@@ -24,10 +27,12 @@ import time
 import numpy as np
 from scipy.spatial import cKDTree
 
-taxis = sys.argv[1] if len(sys.argv) > 1 else "build/taxis"
+builds = (sys.argv[1] if len(sys.argv) > 1 else "build/taxis").split(":")
+taxis = builds[0]
 N = int(sys.argv[2]) if len(sys.argv) > 2 else 100000
 STEPS = int(sys.argv[3]) if len(sys.argv) > 3 else 5
 ROUNDS = int(sys.argv[4]) if len(sys.argv) > 4 else 3
+TAXIS_STEPS = int(os.environ.get("TAXIS_STEPS", 8 * STEPS))
 A, NU, P, DA, CHI, DS, ALPHA, BETA, DT = 0.5, 20, 100, 1e-2, 0.1, 0.2, 0.3, 0.1, 1e-3
 M = 1.0 / N
 DELTA = 2 * A / P
@@ -102,9 +107,9 @@ def step(x, y, s):
     return (x + f * mx + A) % (2 * A) - A, (y + f * my + A) % (2 * A) - A, s
 
 
-def run_taxis(scene, out, steps, init=None):
+def run_taxis(scene, out, steps, init=None, exe=None):
     # the peer counts no density groups: neither does taxis here
-    args = [taxis, "run", scene, "--out", out, "--force", "--quiet", "--set", "time.steps=%d" % steps,
+    args = [exe or taxis, "run", scene, "--out", out, "--force", "--quiet", "--set", "time.steps=%d" % steps,
             "--set", "output.groups_every=0"]
     if init:
         args += ["--set", "agents.init=file", "--set", "agents.init_file=" + init]
@@ -127,21 +132,27 @@ def main():
     xy = np.loadtxt(dump, delimiter=",", skiprows=1, usecols=(cols.index("x"), cols.index("y")))
     init = os.path.join(tmp, "init.csv")
     np.savetxt(init, xy, delimiter=",", header="x,y", comments="", fmt="%.17g")
-    tn, tt = [], []
+    tn, tt = [], {exe: [] for exe in builds}
+    load0 = open("/proc/loadavg").read().split()[:3]
     for _ in range(ROUNDS):
         x, y, s = xy[:, 0].copy(), xy[:, 1].copy(), np.zeros((P, P))
         t0 = time.perf_counter()
         for _ in range(STEPS):
             x, y, s = step(x, y, s)
         tn.append((time.perf_counter() - t0) / STEPS)
-        a = run_taxis(scene, os.path.join(tmp, "a"), 5, init)
-        b = run_taxis(scene, os.path.join(tmp, "b"), 5 + STEPS, init)
-        tt.append(max(b - a, 1e-9) / STEPS)
-    n, t = float(np.median(tn)), float(np.median(tt))
-    print("N %d, %d steps from a collapsing state (300 steps of taxis), %d rounds, medians:" % (N, STEPS, ROUNDS))
+        for exe in builds:
+            a = run_taxis(scene, os.path.join(tmp, "a"), 5, init, exe)
+            b = run_taxis(scene, os.path.join(tmp, "b"), 5 + TAXIS_STEPS, init, exe)
+            tt[exe].append(max(b - a, 1e-9) / TAXIS_STEPS)
+    n = float(np.median(tn))
+    print("N %d from a collapsing state (300 steps of taxis), %d rounds, medians; NumPy %d steps, taxis %d:"
+          % (N, ROUNDS, STEPS, TAXIS_STEPS))
     print("  numpy/scipy %.4f s a step (%s)" % (n, " ".join("%.4f" % v for v in tn)))
-    print("  taxis       %.4f s a step (%s)" % (t, " ".join("%.4f" % v for v in tt)))
-    print("  ratio %.1f; load average %s" % (n / t, open("/proc/loadavg").read().split()[:3]))
+    for exe in builds:
+        t = float(np.median(tt[exe]))
+        print("  taxis       %.4f s a step (%s), ratio %.1f: %s"
+              % (t, " ".join("%.4f" % v for v in tt[exe]), n / t, exe))
+    print("  load average %s before, %s after" % (load0, open("/proc/loadavg").read().split()[:3]))
     subprocess.run(["rm", "-rf", tmp], check=False)
 
 
