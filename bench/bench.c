@@ -7,6 +7,9 @@
  *   taxis_bench paper T [STEPS]  the paper's run alone (its first STEPS steps)
  *   taxis_bench pair N STATE T [STEPS]  detection's cost: the same state
  *                               without and with it, steps alternated
+ *   taxis_bench checkpoint RUNDIR T [STEPS]  STEPS steps (default 10) from
+ *                               the checkpoint of a real run (its scene as
+ *                               resolved; bench/states.sh makes them)
  *   taxis_bench reading SCENE T [STEPS]  the detection phase of a scene
  *                               under the paper's reading (similarity
  *                               global, pairs all) and under the scene's,
@@ -34,6 +37,7 @@
 
 #include "model/detect_internal.h"
 #include "scene/scene_internal.h"
+#include "taxis/checkpoint.h"
 #include "taxis/sim.h"
 #include "model/neighbours.h"
 #include "model/sim_internal.h"
@@ -227,13 +231,14 @@ static struct taxis_sim *bench_sim(long n, int aggregated, int detect)
     return sim;
 }
 
-static int one(long n, int aggregated, int threads, int detect, int steps)
+/* Steps sim one warm-up step, then `steps` more, and prints the median
+ * wall time a step, the phases' means and the machine's marks on one line
+ * that starts with n, state and threads. */
+static int measure(struct taxis_sim *sim, const char *state, int threads, int steps)
 {
     char err[2048];
-    omp_set_num_threads(threads);
-    struct taxis_sim *sim = bench_sim(n, aggregated, detect);
-    if (!sim) return 1;
     const struct taxis_scene s = *sim->scene;
+    const int detect = sim->model.detection;
     double *t = malloc((size_t)steps * sizeof *t);
     double phases[TAXIS_PHASE_COUNT] = { 0 };
     struct machine_mark mark = { -1, 0, 0, 0.0 };
@@ -245,17 +250,18 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
         double t0 = omp_get_wtime();
         if (taxis_sim_step(sim, err, sizeof err)) {
             fprintf(stderr, "bench: %s\n", err);
+            free(t);
             return 1;
         }
         if (k >= 0) t[k] = omp_get_wtime() - t0;
     }
     const double cpu = (cpu_seconds() - mark.cpu) / steps;
     qsort(t, (size_t)steps, sizeof *t, cmp_double);
+    const long n = (long)sim->n;
     double umax = sim->stats.max_density, umean = 1.0 / (4 * s.model.half_width * s.model.half_width);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
-    printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, aggregated ? "aggregated" : "uniform", threads,
-           detect ? "on" : "off", 1e3 * t[steps / 2]);
+    printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, state, threads, detect ? "on" : "off", 1e3 * t[steps / 2]);
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++) {
         if (p == 1 && !detect) continue;
         printf("%s %.2f%s", taxis_sim_phase_name(p), 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
@@ -267,8 +273,42 @@ static int one(long n, int aggregated, int threads, int detect, int steps)
     printf("\n");
     fflush(stdout);
     free(t);
-    taxis_sim_free(sim);
     return 0;
+}
+
+static int one(long n, int aggregated, int threads, int detect, int steps)
+{
+    omp_set_num_threads(threads);
+    struct taxis_sim *sim = bench_sim(n, aggregated, detect);
+    if (!sim) return 1;
+    const int rc = measure(sim, aggregated ? "aggregated" : "uniform", threads, steps);
+    taxis_sim_free(sim);
+    return rc;
+}
+
+/* A real run's state: the checkpoint of run folder dir (bench/states.sh
+ * makes them), with the scene it was run with (dir/scene.resolved.yaml),
+ * so every phase runs as in that run from its last saved step on. */
+static int from_checkpoint(const char *dir, int threads, int steps)
+{
+    char err[2048], path[4096];
+    omp_set_num_threads(threads);
+    struct taxis_scene s;
+    snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
+    if (taxis_scene_load(&s, path, NULL, 0, err, sizeof err) != 0) {
+        fprintf(stderr, "bench: %s\n", err);
+        return 1;
+    }
+    snprintf(path, sizeof path, "%s/checkpoint", dir);
+    struct taxis_sim *sim = taxis_checkpoint_load(path, &s, err, sizeof err);
+    if (!sim) {
+        fprintf(stderr, "bench: %s: %s\n", path, err);
+        return 1;
+    }
+    const char *name = strrchr(dir, '/');
+    const int rc = measure(sim, name && name[1] ? name + 1 : dir, threads, steps);
+    taxis_sim_free(sim);
+    return rc;
 }
 
 /* Detection's cost, measured so that the machine's drift cancels: two
@@ -425,6 +465,8 @@ int main(int argc, char **argv)
     taxis_wait_policy(argv, 1);
     if (argc >= 4 && !strcmp(argv[1], "reading"))
         return reading(argv[2], atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 100);
+    if (argc >= 4 && !strcmp(argv[1], "checkpoint"))
+        return from_checkpoint(argv[2], atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 10);
     if (argc >= 5) {
         if (!strcmp(argv[1], "pair"))
             return pair(atol(argv[2]), !strcmp(argv[3], "aggregated"), atoi(argv[4]),
