@@ -302,7 +302,7 @@ static int from_checkpoint(const char *dir, int threads, int steps)
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     struct taxis_sim *sim = taxis_checkpoint_load(path, &s, err, sizeof err);
     if (!sim) {
-        fprintf(stderr, "bench: %s: %s\n", path, err);
+        fprintf(stderr, "bench: %s\n", err);
         return 1;
     }
     const char *name = strrchr(dir, '/');
