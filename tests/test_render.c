@@ -328,7 +328,12 @@ static void test_shader_errors(void)
     CHECKF(r == NULL, "broken shader must fail");
     CHECKF(strstr(err, "points.frag") && strstr(err, "compile") && strstr(err, "undefined_thing"), "err: %s",
            err);
+    CHECKF(!strchr(err, '\n'), "GL's log is one line of the message: %s", err);
     taxis_renderer_free(r);
+    /* the check a run makes before it writes: the same answer, no renderer */
+    CHECKF(taxis_renderer_check_shaders(&o, err, sizeof err) == TAXIS_SHADERS_BAD &&
+               strstr(err, "points.frag") && strstr(err, "undefined_thing"),
+           "check of a broken shader: %s", err);
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         snprintf(to, sizeof to, "%s/%s", dir, names[i]);
         remove(to);
@@ -337,11 +342,14 @@ static void test_shader_errors(void)
     remove(to);
     rmdir(dir);
 
-    setenv("TAXIS_GL_BACKEND", "vulkan", 1);
     o.shader_dir = NULL;
+    CHECKF(taxis_renderer_check_shaders(&o, err, sizeof err) == 0, "check of the built-in shaders: %s", err);
+    setenv("TAXIS_GL_BACKEND", "vulkan", 1);
     r = taxis_renderer_create(&o, err, sizeof err);
     CHECKF(r == NULL && strstr(err, "TAXIS_GL_BACKEND"), "bad backend env: %s", err);
     taxis_renderer_free(r);
+    CHECKF(taxis_renderer_check_shaders(&o, err, sizeof err) == -1 && strstr(err, "TAXIS_GL_BACKEND"),
+           "check without a context: %s", err);
     unsetenv("TAXIS_GL_BACKEND");
 }
 

@@ -112,14 +112,28 @@ static int open_context(struct taxis_renderer *r, char *err, size_t errlen)
     return 0;
 }
 
+/* The renderer's programs: the shaders VERT.vert and FRAG.frag of each,
+ * and the field that keeps it. The one list the renderer and the check
+ * before a run (taxis_renderer_check_shaders) build. */
+static const struct {
+    const char *vert, *frag;
+    size_t field;
+} programs[] = {
+    { "heatmap", "heatmap", offsetof(struct taxis_renderer, prog_heat) },
+    { "points", "points", offsetof(struct taxis_renderer, prog_points) },
+    { "links", "links", offsetof(struct taxis_renderer, prog_links) },
+    { "overlay", "overlay", offsetof(struct taxis_renderer, prog_overlay) },
+    { "heatmap", "layer", offsetof(struct taxis_renderer, prog_layer) },
+    { "heatmap", "heatlayer", offsetof(struct taxis_renderer, prog_heatlayer) },
+};
+
 static int load_programs(struct taxis_renderer *r, char *err, size_t errlen)
 {
-    if (!(r->prog_heat = taxis_render_program(r, "heatmap", "heatmap", err, errlen))) return -1;
-    if (!(r->prog_points = taxis_render_program(r, "points", "points", err, errlen))) return -1;
-    if (!(r->prog_links = taxis_render_program(r, "links", "links", err, errlen))) return -1;
-    if (!(r->prog_overlay = taxis_render_program(r, "overlay", "overlay", err, errlen))) return -1;
-    if (!(r->prog_layer = taxis_render_program(r, "heatmap", "layer", err, errlen))) return -1;
-    if (!(r->prog_heatlayer = taxis_render_program(r, "heatmap", "heatlayer", err, errlen))) return -1;
+    for (size_t k = 0; k < sizeof programs / sizeof *programs; k++) {
+        GLuint p = taxis_render_program(r, programs[k].vert, programs[k].frag, err, errlen);
+        if (!p) return -1;
+        memcpy((char *)r + programs[k].field, &p, sizeof p);
+    }
     return 0;
 }
 
@@ -253,16 +267,35 @@ fail:
     return NULL;
 }
 
+/* The programs built in a small context of their own, then freed with it:
+ * what taxis_renderer_create would say of the shaders, without a frame's
+ * buffers, font or textures. */
+int taxis_renderer_check_shaders(const struct taxis_render_options *o, char *err, size_t errlen)
+{
+    struct taxis_renderer *r = calloc(1, sizeof *r);
+    if (!r) {
+        snprintf(err, errlen, "renderer: out of memory");
+        return -1;
+    }
+    keep_options(r, o);
+    r->o.width = r->o.height = 16; /* the programs do not depend on the frame's size */
+    int rc = -1;
+    if (open_context(r, err, errlen) == 0) rc = load_programs(r, err, errlen) == 0 ? 0 : TAXIS_SHADERS_BAD;
+    taxis_renderer_free(r);
+    return rc;
+}
+
 void taxis_renderer_free(struct taxis_renderer *r)
 {
     if (!r) return;
     if (r->ctx) {
         const struct taxis_gl *gl = r->gl;
         taxis_glctx_bind_target(r->ctx);
-        GLuint progs[6] = { r->prog_heat,    r->prog_points, r->prog_links,
-                            r->prog_overlay, r->prog_layer,  r->prog_heatlayer };
-        for (size_t i = 0; i < sizeof progs / sizeof progs[0]; i++)
-            if (progs[i]) gl->DeleteProgram(progs[i]);
+        for (size_t k = 0; k < sizeof programs / sizeof *programs; k++) {
+            GLuint p;
+            memcpy(&p, (const char *)r + programs[k].field, sizeof p);
+            if (p) gl->DeleteProgram(p);
+        }
         GLuint vaos[4] = { r->vao_empty, r->vao_points, r->vao_links, r->vao_overlay };
         gl->DeleteVertexArrays(4, vaos);
         GLuint vbos[3] = { r->vbo_points, r->vbo_links, r->vbo_overlay };

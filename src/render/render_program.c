@@ -61,6 +61,24 @@ static const char *shader_text(const struct taxis_renderer *r, const char *name,
     return *owned;
 }
 
+/* GL's info log as one line of a message: its lines joined by "; ", the
+ * white space at its end dropped. */
+static void log_line(const char *log, char *out, size_t n)
+{
+    size_t used = 0;
+    for (const char *p = log; *p && used + 3 < n;) {
+        if (*p != '\n') {
+            out[used++] = *p++;
+            continue;
+        }
+        while (used > 0 && (out[used - 1] == ' ' || out[used - 1] == '\r')) used--;
+        p += strspn(p, "\r\n");
+        if (*p) used += (size_t)snprintf(out + used, n - used, "; ");
+    }
+    while (used > 0 && (out[used - 1] == ' ' || out[used - 1] == '\r')) used--;
+    out[used] = '\0';
+}
+
 static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *name, char *err,
                              size_t errlen)
 {
@@ -78,9 +96,10 @@ static GLuint compile_shader(struct taxis_renderer *r, GLenum type, const char *
     GLint ok = 0;
     gl->GetShaderiv(sh, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-        char log[TAXIS_MSG_MAX] = "";
+        char log[TAXIS_MSG_MAX] = "", line[TAXIS_MSG_MAX];
         gl->GetShaderInfoLog(sh, sizeof log, NULL, log);
-        snprintf(err, errlen, "shader %s: compile error: %s", path, log);
+        log_line(log, line, sizeof line);
+        snprintf(err, errlen, "shader %s: compile error: %s", path, line);
         gl->DeleteShader(sh);
         return 0;
     }
@@ -110,10 +129,11 @@ GLuint taxis_render_program(struct taxis_renderer *r, const char *vbase, const c
     GLint ok = 0;
     gl->GetProgramiv(p, GL_LINK_STATUS, &ok);
     if (!ok) {
-        char log[TAXIS_MSG_MAX] = "";
+        char log[TAXIS_MSG_MAX] = "", line[TAXIS_MSG_MAX];
         gl->GetProgramInfoLog(p, sizeof log, NULL, log);
+        log_line(log, line, sizeof line);
         snprintf(err, errlen, "shader %s%s%s + %s: link error: %s", r->shader_dir,
-                 r->shader_dir[0] ? "/" : "", vname, fname, log);
+                 r->shader_dir[0] ? "/" : "", vname, fname, line);
         gl->DeleteProgram(p);
         return 0;
     }

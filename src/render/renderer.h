@@ -31,6 +31,15 @@ void taxis_render_options_from_scene(struct taxis_render_options *o, const struc
  * quoted), the font cannot be loaded, or memory ran out. */
 struct taxis_renderer *taxis_renderer_create(const struct taxis_render_options *o, char *err, size_t errlen);
 
+/* Whether the programs of o's shaders (o->shader_dir's, or the built-in
+ * ones when it is "") compile and link, in a GL context of o->backend
+ * made for the check and freed: 0; TAXIS_SHADERS_BAD with err naming the
+ * shader's file and quoting GL's log; -1 when no GL context can be made
+ * (err says why). For a run to refuse a bad render.shader_dir before it
+ * writes anything. */
+#define TAXIS_SHADERS_BAD 1
+int taxis_renderer_check_shaders(const struct taxis_render_options *o, char *err, size_t errlen);
+
 /* The name of shader i (0, 1, ...; NULL past the last): the files a
  * render.shader_dir folder must hold. */
 const char *taxis_renderer_shader_name(int i);

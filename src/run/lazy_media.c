@@ -37,6 +37,12 @@ const char *taxis_renderer_shader_name(int i)
     return f_(i);
 }
 
+int taxis_renderer_check_shaders(const struct taxis_render_options *o, char *err, size_t errlen)
+{
+    FORWARD(taxis_renderer_check_shaders);
+    return f_(o, err, errlen);
+}
+
 int taxis_render_frame(struct taxis_renderer *r, const struct taxis_snapshot *s, const uint8_t **rgba,
                        char *err, size_t errlen)
 {

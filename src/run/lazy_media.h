@@ -20,6 +20,7 @@
     X(taxis_renderer_create)           \
     X(taxis_renderer_free)             \
     X(taxis_renderer_shader_name)      \
+    X(taxis_renderer_check_shaders)    \
     X(taxis_render_frame)              \
     X(taxis_render_set_frame)          \
     X(taxis_render_colormap_rgb)       \
