@@ -200,7 +200,8 @@ if(NOT TAXIS_CORE_ONLY)
     src/render/render_snapshot.c
     src/sweep/sweep.c src/sweep/coreslots.c src/sweep/sweepfile.c src/sweep/sweeptable.c src/sweep/sweepplot.c
     src/sweep/sweep_mpi.c src/figure/sweepfig.c
-    src/cli/help.c src/cli/options.c src/cli/version.c src/run/reference.c src/run/joinshares.c)
+    src/cli/help.c src/cli/options.c src/cli/version.c src/run/reference.c src/run/joinshares.c
+    src/run/drawcheck.c)
   target_include_directories(taxis PRIVATE src ${CMAKE_CURRENT_BINARY_DIR}/generated)
   # the renderer, the movie writer and MPI are modules opened on first use
   # (cmake/modules.cmake)

@@ -49,6 +49,26 @@ expect_refused() {
   grep -q -- "$words" "$T/err.txt" || fail "$*: no '$words' in: $(head -c 600 "$T/err.txt")"
 }
 
+# draw_scene FILE: the small scene, 10 steps, a 64x64 frame every 5 steps
+# without a movie, its font (f.ttf) and shaders (sh/) given relative
+draw_scene() {
+  small_scene "$1" 10
+  cat >> "$1" << 'YAML'
+render:
+  width: 64
+  height: 64
+  every: 5
+  font: f.ttf
+  shader_dir: sh
+video:
+  enabled: false
+figure:
+  plots: false
+YAML
+  cp /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf f.ttf
+  cp -r "$HERE/../shaders" sh
+}
+
 case $CASE in
 slurm)
   # class 1: the sweep file's name and --out go into the script quoted
@@ -453,6 +473,132 @@ pathkeys)
   expect_refused 2 "^taxis figure: --font: 'notafont' is not a font FreeType can read" "$TAXIS" figure f.png emptydir --font notafont
   expect_refused 2 "^taxis figure: a run folder: 'notafont' is not a folder" "$TAXIS" figure f.png notafont
   [ ! -e f.png ] || fail "a refused figure was written"
+  ;;
+shaders)
+  # a shader that does not compile or link is refused before anything is
+  # written -- exit 2, the scene's line of render.shader_dir, the shader's
+  # file and GL's log on one line -- by a new run (--force too: the earlier
+  # run's files stay), a sweep (each point, before any run; --task: its
+  # run); never at the first frame, after the run has started. `info`
+  # does not load the GL stack to compile them
+  small_scene base.yaml 5
+  cat >> base.yaml << 'YAML'
+render:
+  width: 64
+  height: 64
+  every: 5
+video:
+  enabled: false
+figure:
+  plots: false
+YAML
+  cp -r "$HERE/../shaders" good
+  cp -r good bad && printf 'void main() { this is not glsl; }\n' > bad/points.frag
+  cp -r good nolink && printf '#version 330 core\nout vec4 c;\nvoid nomain() { c = vec4(1.0); }\n' > nolink/points.frag
+  sed 's/^render:$/render:\n  shader_dir: bad/' base.yaml > s.yaml
+  line=$(($(grep -n '^render:' base.yaml | cut -d: -f1) + 1))
+  expect_refused 2 "^taxis: s.yaml:$line: render.shader_dir: shader [^ ]*bad/points.frag: compile error: .*error.*; .*syntax error" \
+    "$TAXIS" run s.yaml --out o
+  [ "$(wc -l < "$T/err.txt")" = 1 ] || fail "the compile error is not one line: $(cat "$T/err.txt")"
+  [ ! -e o ] || fail "a run refused for its shader made its folder"
+  expect_refused 2 "^taxis: --set: render.shader_dir: shader [^ ]*nolink/points.vert + points.frag: link error: .*main" \
+    "$TAXIS" run base.yaml --out o --set render.shader_dir=nolink
+  [ ! -e o ] || fail "a run refused for its shader's link made its folder"
+  # --force over an earlier run: refused before the earlier run is cleared
+  "$TAXIS" run base.yaml --out o --quiet --set render.shader_dir=good || fail "a run with good shaders"
+  [ -s o/frames/000005.png ] || fail "the run with good shaders drew no frame"
+  listing() { (cd "$1" && find . -type f -printf '%p %s %T@\n' | sort && find . -type f -exec md5sum {} + | sort); }
+  listing o > o.before
+  expect_refused 2 "render.shader_dir: shader [^ ]*bad/points.frag: compile error" "$TAXIS" run s.yaml --out o --force
+  listing o > o.after
+  cmp -s o.before o.after || fail "--force with a bad shader changed the earlier run: $(diff o.before o.after | head -5)"
+  # a sweep: every point's shaders, before any run starts
+  printf 'scene: base.yaml\nseeds: 1\nvary:\n  render.shader_dir: [good, bad]\n' > sw.yaml
+  expect_refused 2 "^taxis sweep: sw.yaml:4: render.shader_dir: shader .*/bad/points.frag: compile error" \
+    "$TAXIS" sweep sw.yaml --out so
+  [ ! -e so ] || fail "a sweep refused for a shader made its folder"
+  rm -rf so
+  expect_refused 2 "sw.yaml:4: render.shader_dir: shader .*/bad/points.frag: compile error" \
+    "$TAXIS" sweep sw.yaml --out so --task 1
+  [ ! -e so/runs ] || fail "a --task refused for a shader made its run"
+  "$TAXIS" sweep sw.yaml --out so --task 0 --quiet || fail "--task 0 (good shaders) was refused"
+  rm -rf so
+  # info reads the scene as run does, but loads no GL to compile shaders
+  # (docs/ROBUSTNESS.md): it says so
+  opened() { LD_DEBUG=files "$@" 2>&1 > /dev/null | grep -Eo 'file=[^ ]*(taxis-media|OSMesa)[^ ]*' | sort -u; }
+  "$TAXIS" info s.yaml > info.txt || fail "info of a scene with a bad shader exited $?"
+  grep -q "^# render.shader_dir .*compiled by a run" info.txt || fail "info does not say the shaders are not compiled: $(tail -3 info.txt)"
+  o=$(opened "$TAXIS" info s.yaml); [ -z "$o" ] || fail "taxis info opened $o"
+  # a sweep whose runs draw nothing does not build their shaders
+  quiet_scene q.yaml 5
+  printf 'scene: q.yaml\nseeds: 1\nvary:\n  render.shader_dir: [good, bad]\n' > swq.yaml
+  "$TAXIS" sweep swq.yaml --out sq --quiet || fail "a sweep of runs that draw nothing, with a bad shader folder, failed"
+  ;;
+recheck)
+  # a resume checks what a fresh run checks before it draws -- the font
+  # FreeType reads, the shaders GL builds -- exit 2 before it touches the
+  # folder; the font of the plots, read after the last step, is checked
+  # before the first
+  draw_scene base.yaml
+  "$TAXIS" run base.yaml --out r --quiet || fail "the first run"
+  listing() { (cd "$1" && find . -printf '%p %s %T@\n' | sort && find . -type f -exec md5sum {} + | sort); }
+  listing r > r.before
+  unchanged() { listing r > r.after; cmp -s r.before r.after || fail "$1: the refused resume changed the folder: $(diff r.before r.after | head -4)"; }
+  fline=$(grep -n '^  font:' r/scene.resolved.yaml | cut -d: -f1)
+  sline=$(grep -n '^  shader_dir:' r/scene.resolved.yaml | cut -d: -f1)
+  cp f.ttf f.keep
+  : > f.ttf
+  expect_refused 2 "^taxis: --resume: .*r/scene.resolved.yaml:$fline: render.font: '.*f.ttf' is not a font FreeType can read" \
+    "$TAXIS" run --resume r --set time.steps=20
+  unchanged "an empty font"
+  echo not-a-font > f.ttf
+  expect_refused 2 "render.font: '.*f.ttf' is not a font FreeType can read" "$TAXIS" run --resume r --set time.steps=20
+  unchanged "a text file as the font"
+  cp f.keep f.ttf
+  cp sh/points.frag points.keep
+  printf 'void main() { this is not glsl; }\n' > sh/points.frag
+  expect_refused 2 "^taxis: --resume: .*r/scene.resolved.yaml:$sline: render.shader_dir: shader .*sh/points.frag: compile error" \
+    "$TAXIS" run --resume r --set time.steps=20
+  unchanged "a shader that does not compile"
+  rm sh/points.frag
+  expect_refused 2 "render.shader_dir: the folder must hold every shader (points.frag)" "$TAXIS" run --resume r --set time.steps=20
+  unchanged "a shader gone"
+  cp points.keep sh/points.frag
+  "$TAXIS" run --resume r --set time.steps=20 --quiet || fail "the resume once the files are back"
+  # the plots' font (render.enabled, no frames), read after the last step
+  echo not-a-font > bad.ttf
+  expect_refused 2 "^taxis: --set: render.font: '.*bad.ttf' is not a font FreeType can read" \
+    "$TAXIS" run base.yaml --out p --set render.png=false --set figure.plots=true --set render.font=bad.ttf
+  [ ! -e p ] || fail "a run refused for its plots' font made its folder"
+  ;;
+relpaths)
+  # relative render.font and render.shader_dir are the working folder's,
+  # recorded absolute, so that a resume (or a rerun of scene.resolved.yaml)
+  # from another folder reads the files the run began with; the plots at
+  # the end take the run's own name and count, not its scene.resolved.yaml
+  # read again with a new run's checks
+  draw_scene base.yaml
+  "$TAXIS" run base.yaml --out r --quiet || fail "the first run"
+  "$TAXIS" run base.yaml --out whole --quiet --set time.steps=20 || fail "the unbroken run"
+  grep -q "^  font: \"$T/f.ttf\"" r/scene.resolved.yaml || fail "render.font not recorded absolute: $(grep font: r/scene.resolved.yaml)"
+  grep -q "^  shader_dir: \"$T/sh\"" r/scene.resolved.yaml || fail "render.shader_dir not recorded absolute: $(grep shader_dir: r/scene.resolved.yaml)"
+  # from another folder, where f.ttf is not a font and sh is not there:
+  # the files the run began with, and the frames of the unbroken run
+  mkdir elsewhere && echo not-a-font > elsewhere/f.ttf
+  (cd elsewhere && "$TAXIS" run --resume ../r --set time.steps=20 --quiet) || fail "a resume from another folder"
+  for f in 000010.png 000015.png 000020.png; do
+    cmp -s r/frames/$f whole/frames/$f || fail "resumed from another folder: frames/$f differs from the unbroken run's"
+  done
+  (cd elsewhere && "$TAXIS" run ../r/scene.resolved.yaml --out ../again --quiet --set time.steps=20) || fail "a rerun of scene.resolved.yaml from another folder"
+  cmp -s again/frames/000020.png whole/frames/000020.png || fail "scene.resolved.yaml rerun from another folder: another frame"
+  # a run whose init file is gone since it began resumes (from the
+  # checkpoint's agents) and ends with its plots
+  awk 'BEGIN { srand(3); print "x,y"; for (i = 0; i < 300; i++) printf "%.6f,%.6f\n", rand() - 0.5, rand() - 0.5 }' > init.csv
+  "$TAXIS" run base.yaml --out i --quiet --set render.png=false --set figure.plots=true \
+    --set agents.init=file --set agents.init_file=init.csv || fail "a run from an init file"
+  rm init.csv i/active.png i/structures.png
+  "$TAXIS" run --resume i --set time.steps=20 --quiet > /dev/null 2> i.err || fail "the resume of a run whose init file is gone exited $?: $(cat i.err)"
+  [ -s i/active.png ] && [ -s i/structures.png ] || fail "the resume of a run whose init file is gone made no plots"
   ;;
 sigrace)
   # SIGINT between a sweep's fork and its run's exec (the child holds the

@@ -36,14 +36,12 @@ static int count_color(const struct taxis_image *im, int r, int g, int b, int to
 static void test_plots(const char *dir)
 {
     char path[1200], err[1024];
-    snprintf(path, sizeof path, "%s/scene.resolved.yaml", dir);
-    write_file(path, "name: \"t\"\ndomain:\n  half_width: 0.5\nagents:\n  count: 200\n  mass: 1\n");
     snprintf(path, sizeof path, "%s/series.csv", dir);
     FILE *f = fopen(path, "w");
     fprintf(f, "step,time,structures,active,mass,max_density,signal_total\n");
     for (int s = 1; s <= 100; s++) fprintf(f, "%d,%g,%d,%d,1,1,1\n", s, s * 1e-3, s / 20, 2 * s);
     fclose(f);
-    CHECKF(taxis_plot_series(path, dir, NULL, err, sizeof err) == 0, "plots: %s", err);
+    CHECKF(taxis_plot_series(path, dir, "t", 200, NULL, err, sizeof err) == 0, "plots: %s", err);
     const char *names[2] = { "structures.png", "active.png" };
     for (int i = 0; i < 2; i++) {
         struct taxis_image im = { 0 };
@@ -58,7 +56,7 @@ static void test_plots(const char *dir)
     }
     /* A missing series is an error with the file named. */
     snprintf(path, sizeof path, "%s/none.csv", dir);
-    CHECKF(taxis_plot_series(path, dir, NULL, err, sizeof err) == -1 && strstr(err, "none.csv"),
+    CHECKF(taxis_plot_series(path, dir, "t", 200, NULL, err, sizeof err) == -1 && strstr(err, "none.csv"),
            "missing series: %s", err);
 }
 

@@ -812,23 +812,8 @@ static int plot_write(const char *path, const struct plot *pl, const double *xs,
     return rc;
 }
 
-/* agents.count and the scene name of a run, from its scene.resolved.yaml
- * read by the scene parser. -1: no such file, or not a scene. */
-static long resolved_count(const char *dir, char *name, size_t namelen)
-{
-    char path[TAXIS_FILE_MAX], err[2048];
-    taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_SCENE, 0);
-    struct taxis_scene *s = malloc(sizeof *s);
-    if (!s) return -1;
-    long n = -1;
-    if (taxis_scene_load(s, path, NULL, 0, err, sizeof err) == 0) {
-        snprintf(name, namelen, "%s", s->name);
-        n = s->model.count;
-    }
-    free(s);
-    return n;
-}
-int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen)
+int taxis_plot_series(const char *series_csv, const char *dir, const char *name, long count, const char *font,
+                      char *err, size_t errlen)
 {
     FILE *fp = taxis_fopen_regular(series_csv);
     if (!fp) {
@@ -894,8 +879,6 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
         }
         if (got == 7) n++;
     }
-    char name[256] = "";
-    long count = resolved_count(dir, name, sizeof name);
     for (size_t k = 0; k < n; k++) a[k] = count > 0 ? a[k] / (double)count : NAN;
     char path[TAXIS_FILE_MAX], title[400];
     taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_STRUCTURES_PNG, 0);
@@ -904,8 +887,8 @@ int taxis_plot_series(const char *series_csv, const char *dir, const char *font,
     struct plot ps = { title, "step", "number of structures", 0.0, NAN, 1.0 };
     if (plot_write(path, &ps, xs, s, n, font, err, errlen)) goto end;
     if (count <= 0) {
-        snprintf(err, errlen, "%s/%s: no agents.count: %s not written", dir,
-                 taxis_runfiles[TAXIS_RUNFILE_SCENE].name, taxis_runfiles[TAXIS_RUNFILE_ACTIVE_PNG].name);
+        snprintf(err, errlen, "%s: no agents (agents.count %ld): %s not written", dir, count,
+                 taxis_runfiles[TAXIS_RUNFILE_ACTIVE_PNG].name);
         goto end;
     }
     taxis_runfile_path(path, sizeof path, dir, TAXIS_RUNFILE_ACTIVE_PNG, 0);

@@ -50,7 +50,11 @@ int taxis_figure_compose(const char *out, const char *const *run_dirs, int nruns
                          size_t errlen);
 
 /* Plots of a run's series.csv into dir: structures.png (structures vs step)
- * and active.png (active / N vs step, N from dir/scene.resolved.yaml). */
-int taxis_plot_series(const char *series_csv, const char *dir, const char *font, char *err, size_t errlen);
+ * and active.png (active / N vs step), titled with the scene's name, N
+ * its agents.count: the run's own, not read again from
+ * dir/scene.resolved.yaml, whose path keys (an init file gone since the
+ * run began) need not pass a new run's checks. */
+int taxis_plot_series(const char *series_csv, const char *dir, const char *name, long count, const char *font,
+                      char *err, size_t errlen);
 
 #endif

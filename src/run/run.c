@@ -28,6 +28,7 @@
 #include "figure/figure.h"
 #include "progress.h"
 #include "reference.h"
+#include "drawcheck.h"
 #include "renderstage.h"
 #include "rundir.h"
 #include "io/checkpoint_internal.h"
@@ -569,7 +570,7 @@ static void run_report(struct run *r, struct taxis_progress *prog)
     }
     if (s->plots && s->render) {
         taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_SERIES, 0);
-        if (taxis_plot_series(path, r->dir, s->font, e, sizeof e)) {
+        if (taxis_plot_series(path, r->dir, s->name, s->model.count, s->font, e, sizeof e)) {
             char why[TAXIS_DIR_MAX];
             snprintf(why, sizeof why, "plots: %s", e);
             run_fail(r, why);
@@ -691,38 +692,14 @@ static int reference_inside(const struct run *r)
     return 1;
 }
 
-/* render.font and render.shader_dir as the renderer will read them, for
- * a run that draws, before anything is written: the scene's checks tell a
- * file from a folder, not a font from another file, nor which files a
- * shader folder must hold. 0, or 2 with the message at the key's line. */
-static int check_render_files(struct run *r)
+/* What the run reads once it draws (drawcheck.h), checked before anything
+ * is written: 0, or the exit status (2 a wrong file, 1 no GL) with the
+ * message printed after prefix. */
+static int check_drawing(struct run *r, const char *prefix)
 {
-    const struct taxis_scene *s = &r->scene;
-    if (!s->render || !(s->png || s->video || r->a->reference || s->nmontage)) return 0;
-    char why[TAXIS_MSG_MAX];
-    if (s->font[0]) {
-        struct taxis_font *f = taxis_font_load(s->font, 12, why, sizeof why);
-        if (!f) {
-            taxis_scene_key_error(s, "render.font", r->err, sizeof r->err,
-                                  "'%s' is not a font FreeType can read", s->font);
-            fprintf(stderr, "taxis: %s\n", r->err);
-            return 2;
-        }
-        taxis_font_free(f);
-    }
-    const char *name;
-    for (int i = 0; s->shader_dir[0] && (name = taxis_renderer_shader_name(i)); i++) {
-        char path[TAXIS_PATH_MAX + 64];
-        snprintf(why, sizeof why, "its path is too long");
-        if (taxis_path_join(path, sizeof path, s->shader_dir, name) == 0 &&
-            taxis_path_readable(path, TAXIS_READ_FILE, why, sizeof why) == 0)
-            continue;
-        taxis_scene_key_error(s, "render.shader_dir", r->err, sizeof r->err,
-                              "the folder must hold every shader (%s): %s", name, why);
-        fprintf(stderr, "taxis: %s\n", r->err);
-        return 2;
-    }
-    return 0;
+    const int rc = taxis_run_check_drawing(&r->scene, r->a->reference != NULL, r->err, sizeof r->err);
+    if (rc) fprintf(stderr, "taxis: %s%s\n", prefix, r->err);
+    return rc;
 }
 
 /* A new run: the scene and its state at step 0; the folder refused (2)
@@ -731,7 +708,7 @@ static int begin_new(struct run *r)
 {
     const struct taxis_run_args *a = r->a;
     int rc = load_scene(a, &r->scene);
-    if (rc || (rc = check_render_files(r))) return rc;
+    if (rc || (rc = check_drawing(r, ""))) return rc;
     /* the reference is checked before anything is run or written */
     if (a->reference && check_reference(r)) return 2;
     /* The simulation first: a bad init file is a scene error (exit 2),
@@ -1002,6 +979,10 @@ static int begin_resume(struct run *r)
                 r->scene.model.steps, before.model.steps);
         return 2;
     }
+    /* the files it reads once it draws, as a new run checks them: before
+     * the folder is cleared (restart) or anything in it changed */
+    int rc = check_drawing(r, "--resume: ");
+    if (rc) return rc;
     taxis_runfile_path(path, sizeof path, r->dir, TAXIS_RUNFILE_CHECKPOINT, 0);
     struct stat cst;
     if (lstat(path, &cst) != 0 && errno == ENOENT && before_first_second(r)) return restart(r);
@@ -1284,6 +1265,15 @@ int taxis_info(const struct taxis_run_args *a)
     long frames = s.render ? s.model.steps / s.every + 1 : 0;
     printf("# frames                           %ld (%dx%d, every %ld steps)\n", frames, s.width, s.height,
            s.every);
+    /* info loads no GL nor FreeType (modules.h): what only they can tell
+     * of these files is checked when a run starts (drawcheck.h) */
+    const int draws = taxis_run_draws(&s, 0);
+    if ((draws & TAXIS_DRAWS_FONT) && s.font[0])
+        printf("# render.font                      read by FreeType when a run starts, before it writes "
+               "anything (not here)\n");
+    if ((draws & TAXIS_DRAWS_GL) && s.shader_dir[0])
+        printf("# render.shader_dir                its shaders compiled by a run when it starts, before it "
+               "writes anything (not here)\n");
     struct taxis_view v;
     if (taxis_scene_view(&s, &v))
         printf("# view                             %d x %d patches from (%d, %d): centre (%g, %g), "

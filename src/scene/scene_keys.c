@@ -182,10 +182,12 @@ const struct taxis_key taxis_scene_keys[] = {
       "how links are drawn: into a CPU raster layer on all threads (cpu), or one GL line a link (gl)" },
     { "render.particle_raster", K_ENUM, "cpu", FIELD(particle_raster), raster_names, ANY, 0,
       "how particles are drawn: into the CPU raster layer (cpu), or one GL point an agent (gl)" },
-    { "render.font", K_STRING, "", FIELD(font), NULL, ANY, F_READ_FILE,
-      "font file for overlays (\"\": DejaVu Sans, found at run time); used as given" },
-    { "render.shader_dir", K_STRING, "", FIELD(shader_dir), NULL, ANY, F_READ_DIR,
-      "a folder of *.vert/*.frag shaders read instead of the ones compiled in (\"\": the built-in ones)" },
+    { "render.font", K_PATH, "", FIELD(font), NULL, ANY, F_READ_FILE | F_FROM_CWD,
+      "font file for overlays (\"\": DejaVu Sans, found at run time); a relative path is the working "
+      "folder's, recorded absolute" },
+    { "render.shader_dir", K_PATH, "", FIELD(shader_dir), NULL, ANY, F_READ_DIR | F_FROM_CWD,
+      "a folder of *.vert/*.frag shaders read instead of the ones compiled in (\"\": the built-in ones); a "
+      "relative path is the working folder's, recorded absolute" },
 
     { "video.enabled", K_BOOL, "true", FIELD(video), NULL, ANY, 0, "encode movie.mp4 from the frames" },
     { "video.fps", K_INT, "30", FIELD(fps), NULL, IN(1, 1000), 0, "frames per second" },

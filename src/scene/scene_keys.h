@@ -40,8 +40,11 @@ enum taxis_key_type {
 /* F_NONEMPTY: a string or a set of bits must not be empty; F_FILENAME: a
  * string is one plain directory entry; F_READ_FILE, F_READ_DIR: a string,
  * when set, names a regular file taxis can read, or a folder it can list
- * (checked when the scene is read, not when a frame first needs it). */
-enum { F_NONEMPTY = 1, F_FILENAME = 2, F_READ_FILE = 4, F_READ_DIR = 8 };
+ * (checked when the scene is read, not when a frame first needs it);
+ * F_FROM_CWD: a relative path, in a scene file too, is the working
+ * folder's (made absolute all the same, so that a resume or a rerun of
+ * scene.resolved.yaml from another folder reads the same file). */
+enum { F_NONEMPTY = 1, F_FILENAME = 2, F_READ_FILE = 4, F_READ_DIR = 8, F_FROM_CWD = 16 };
 
 struct taxis_key {
     const char *name; /* dotted path */

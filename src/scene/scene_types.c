@@ -408,6 +408,7 @@ static int parse_text(struct taxis_scene *s, const struct taxis_key *k, const ch
     int r;
     if (k->type == K_PATH) {
         char dir[TAXIS_PATH_MAX];
+        if (k->flags & F_FROM_CWD) from_file = 0;
         taxis_path_dir(from_file ? c->file : "", dir, sizeof dir);
         r = resolve_path(key_field(s, k), k->size, v, from_file ? dir : NULL);
     } else {

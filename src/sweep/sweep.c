@@ -29,6 +29,7 @@
 #include "model/safefile.h"
 #include "model/team.h"
 #include "coreslots.h"
+#include "run/drawcheck.h"
 #include "run/progress.h"
 #include "run/rundir.h"
 #include "sweep_mpi.h"
@@ -858,6 +859,80 @@ static void put_sbatch_path(FILE *f, const char *s)
     }
 }
 
+/* ---- what the runs read once they draw ------------------------------------------ */
+
+/* A pair of drawing files checked, so that each is checked once. */
+struct drawn {
+    char font[TAXIS_PATH_MAX], shader_dir[TAXIS_PATH_MAX];
+    int backend, uses;
+};
+#define DRAWN_KEPT 32
+
+static int is_drawing_key(const char *key)
+{
+    return !strcmp(key, "render.font") || !strcmp(key, "render.shader_dir");
+}
+
+/* Point p's scene from the base (the scene and the sets): its values
+ * assigned as its runs' --set gives them (taxis_sweep_run_sets). */
+static void point_scene(const struct taxis_sweep *sw, const struct taxis_scene *base, long p,
+                        struct taxis_scene *s)
+{
+    char a[TAXIS_SWEEP_VALUE_MAX + 80], e[TAXIS_MSG_MAX];
+    *s = *base;
+    for (int k = 0; k < sw->nkeys; k++) {
+        snprintf(a, sizeof a, "%s=%s", sw->key[k].name, sw->key[k].values[taxis_sweep_value_index(sw, p, k)]);
+        taxis_scene_assign(s, a, e, sizeof e); /* each was checked when the sweep was read */
+    }
+}
+
+/* What each run reads once it draws (run/drawcheck.h: render.font through
+ * FreeType, render.shader_dir's shaders built by GL), checked for every
+ * point -- a --task: its run's -- before any run starts, so that a file
+ * each of its runs would refuse (exit 2, after the sweep had made its
+ * folder, or a resumed run refused and started afresh) is refused here,
+ * at the sweep file's line. Only a sweep that names such a file, or whose
+ * scene does, loads the media module for it. No GL context to build the
+ * shaders in is left to the runs to say. 0, or 2 with err. */
+static int check_drawing(const struct taxis_sweep *sw, long task, char *err, size_t errlen)
+{
+    struct taxis_scene *base = malloc(sizeof *base), *s = malloc(sizeof *s);
+    struct drawn *seen = calloc(DRAWN_KEPT, sizeof *seen);
+    int nseen = 0, rc = 0, varied = 0;
+    if (!base || !s || !seen ||
+        taxis_scene_load(base, sw->scene, (const char *const *)sw->sets, sw->nsets, err, errlen) != 0) {
+        free(base); /* the sweep's own reading says what is wrong with it */
+        free(s);
+        free(seen);
+        return 0;
+    }
+    for (int k = 0; k < sw->nkeys; k++) varied |= is_drawing_key(sw->key[k].name);
+    const long first = task >= 0 ? taxis_sweep_point(sw, task) : 0,
+               last = task >= 0 ? first : sw->npoints - 1;
+    for (long p = first; (varied || base->font[0] || base->shader_dir[0]) && p <= last && !rc; p++) {
+        point_scene(sw, base, p, s);
+        const struct drawn d0 = { .backend = (int)s->backend, .uses = taxis_run_draws(s, 0) };
+        int again = 0;
+        for (int i = 0; i < nseen && !again; i++)
+            again = seen[i].backend == d0.backend && seen[i].uses == d0.uses &&
+                    !strcmp(seen[i].font, s->font) && !strcmp(seen[i].shader_dir, s->shader_dir);
+        if (again) continue;
+        if (taxis_run_check_drawing(s, 0, err, errlen) == 2) {
+            taxis_sweep_locate(sw, p, err, errlen);
+            rc = 2;
+        } else if (nseen < DRAWN_KEPT) {
+            seen[nseen] = d0;
+            snprintf(seen[nseen].font, sizeof seen[nseen].font, "%s", s->font);
+            snprintf(seen[nseen].shader_dir, sizeof seen[nseen].shader_dir, "%s", s->shader_dir);
+            nseen++;
+        }
+    }
+    free(base);
+    free(s);
+    free(seen);
+    return rc;
+}
+
 /* What --slurm writes into the script, checked before anything is made:
  * the sweep file's path, the folder's (as given and from the working
  * folder), the program's and each --set. 0, or -1 with err. */
@@ -978,6 +1053,10 @@ int taxis_sweep_main(const struct taxis_sweep_args *a)
     sweep_stem(a->file, stem, sizeof stem);
     if (a->out) snprintf(dir, sizeof dir, "%s", a->out);
     else snprintf(dir, sizeof dir, "out/%s", stem);
+    if (!rc && rank == 0 && !a->collect && check_drawing(&sw, a->task, err, sizeof err)) {
+        fprintf(stderr, "taxis sweep: %s\n", err);
+        rc = 2;
+    }
     if (!rc && a->slurm && slurm_check(a, dir, err, sizeof err)) {
         if (rank == 0) fprintf(stderr, "taxis sweep: --slurm: %s\n", err);
         rc = 2;

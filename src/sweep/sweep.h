@@ -67,6 +67,11 @@ void taxis_sweep_run_name(const struct taxis_sweep *sw, long r, char *buf, size_
 int taxis_sweep_run_sets(const struct taxis_sweep *sw, long r, const char **sets, int max, char *buf,
                          size_t buflen);
 
+/* A message of point p's scene that names a key as "--set: KEY: ...":
+ * the sweep file's line of the set or value it came from instead, where
+ * it came from that file. */
+void taxis_sweep_locate(const struct taxis_sweep *sw, long point, char *err, size_t errlen);
+
 /* Run r's scene, resolved (0, or -1 with err), and a hash of its resolved
  * text: what a run folder is checked against before it is reused. */
 int taxis_sweep_run_scene(const struct taxis_sweep *sw, long r, struct taxis_scene *s, char *err,

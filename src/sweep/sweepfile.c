@@ -368,6 +368,11 @@ static int line_for_key(const struct taxis_sweep *sw, long point, const char *ms
     return 0;
 }
 
+void taxis_sweep_locate(const struct taxis_sweep *sw, long point, char *err, size_t errlen)
+{
+    if (!strncmp(err, "--set: ", 7)) locate(sw, line_for_key(sw, point, err + 7), err, errlen);
+}
+
 /* The line of the value that makes point p invalid: the first varied key
  * whose value, added to the base, fails the cross-key checks; else the
  * override the message names. */
