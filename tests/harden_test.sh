@@ -401,9 +401,11 @@ sweeppaths)
 firstsecond)
   # a run with a movie interrupted before the movie's first whole second
   # (fps x render.every steps) has no checkpoint: --resume starts it
-  # again from step 0, says so, and ends as the run that never stopped
+  # again from step 0, says so, and ends as the run that never stopped;
+  # what it draws with is checked before it clears the folder
   small_scene s.yaml 420
-  printf 'render:\n  width: 64\n  height: 64\n  every: 20\nvideo:\n  fps: 20\nfigure:\n  plots: false\n' >> s.yaml
+  printf 'render:\n  width: 64\n  height: 64\n  every: 20\n  shader_dir: sh\nvideo:\n  fps: 20\nfigure:\n  plots: false\n' >> s.yaml
+  cp -r "$HERE/../shaders" sh
   "$TAXIS" run s.yaml --out ref --quiet || fail "reference run"
   "$TAXIS" run s.yaml --out i --quiet &
   pid=$!
@@ -413,6 +415,15 @@ firstsecond)
   rc=$?
   [ "$rc" = 130 ] || fail "SIGINT: exit $rc, expected 130"
   [ ! -e i/checkpoint ] || fail "a checkpoint before the movie's first whole second (the test needs none)"
+  # a shader broken since: refused before the folder is cleared to start again
+  listing() { (cd "$1" && find . -printf '%p %s %T@\n' | sort && find . -type f -exec md5sum {} + | sort); }
+  listing i > i.before
+  cp sh/points.frag points.keep
+  printf 'void main() { this is not glsl; }\n' > sh/points.frag
+  expect_refused 2 "^taxis: --resume: .*render.shader_dir: shader .*sh/points.frag: compile error" "$TAXIS" run --resume i
+  listing i > i.after
+  cmp -s i.before i.after || fail "a resume refused for its shader changed the folder: $(diff i.before i.after | head -4)"
+  cp points.keep sh/points.frag
   "$TAXIS" run --resume i 2> err.txt || fail "--resume exited $?: $(cat err.txt)"
   grep -q "holds no checkpoint .*starts again from step 0" err.txt || fail "the resume did not say it starts again: $(cat err.txt)"
   for f in series.csv structures.csv events.csv movie.mp4 checkpoint frames/000000.png frames/000420.png; do
