@@ -261,7 +261,8 @@ static int measure(struct taxis_sim *sim, const char *state, int threads, int st
     double umax = sim->stats.max_density, umean = 1.0 / (4 * s.model.half_width * s.model.half_width);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
-    printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, state, threads, detect ? "on" : "off", 1e3 * t[steps / 2]);
+    printf("%8ld %-10s %d %-3s %9.3f ms/step  (", n, state, threads, detect ? "on" : "off",
+           1e3 * t[steps / 2]);
     for (int p = 0; p < TAXIS_PHASE_COUNT; p++) {
         if (p == 1 && !detect) continue;
         printf("%s %.2f%s", taxis_sim_phase_name(p), 1e3 * (sim->phase_seconds[p] - phases[p]) / steps,
