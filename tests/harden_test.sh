@@ -582,6 +582,33 @@ recheck)
     "$TAXIS" run base.yaml --out p --set render.png=false --set figure.plots=true --set render.font=bad.ttf
   [ ! -e p ] || fail "a run refused for its plots' font made its folder"
   ;;
+drawhash)
+  # the contents of render.font and render.shader_dir decide the frames
+  # after a resume as the keys do: a resume with another font that
+  # FreeType reads, or a shader edited that still compiles, is refused
+  # with exit 2 before the folder is touched, not drawn otherwise
+  draw_scene base.yaml
+  "$TAXIS" run base.yaml --out r --quiet || fail "the first run"
+  "$TAXIS" run base.yaml --out whole --quiet --set time.steps=20 || fail "the unbroken run"
+  listing() { (cd "$1" && find . -printf '%p %s %T@\n' | sort && find . -type f -exec md5sum {} + | sort); }
+  listing r > r.before
+  cp f.ttf f.keep
+  cp /usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf f.ttf
+  expect_refused 2 "written for another scene .*render.font or render.shader_dir" \
+    "$TAXIS" run --resume r --set time.steps=20
+  cp f.keep f.ttf
+  cp sh/points.frag points.keep
+  printf '\n// an edit that still compiles\n' >> sh/points.frag
+  expect_refused 2 "written for another scene .*render.font or render.shader_dir" \
+    "$TAXIS" run --resume r --set time.steps=20
+  cp points.keep sh/points.frag
+  listing r > r.after
+  cmp -s r.before r.after || fail "a refused resume changed the folder: $(diff r.before r.after | head -4)"
+  "$TAXIS" run --resume r --set time.steps=20 --quiet || fail "the resume with the files as they were"
+  for f in 000015.png 000020.png; do
+    cmp -s r/frames/$f whole/frames/$f || fail "resumed with the same files: frames/$f differs from the unbroken run's"
+  done
+  ;;
 relpaths)
   # relative render.font and render.shader_dir are the working folder's,
   # recorded absolute, so that a resume (or a rerun of scene.resolved.yaml)

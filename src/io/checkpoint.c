@@ -20,6 +20,7 @@
 #include "model/trails.h"
 #include "model/signal.h"
 #include "model/sim_internal.h"
+#include "file.h"
 #include "sim_create.h"
 #include "taxis_build_id.h"
 #include "model/util.h"
@@ -134,7 +135,10 @@ uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
 {
     /* the scene as resolved, less what a resume may change (time.steps);
      * the init file's path is in (absolute once resolved), its contents
-     * are the marks' init_hash */
+     * are the marks' init_hash (a resume may go on without the file); and
+     * the contents of the font and shader files a scene names, which
+     * decide the frames after a resume as the keys do ("" is the
+     * system's font and the built-in shaders, which the build fixes) */
     struct taxis_scene s = *scene;
     s.model.steps = 0;
     char *text = NULL;
@@ -146,6 +150,8 @@ uint64_t taxis_checkpoint_scene_hash(const struct taxis_scene *scene)
     uint64_t h = 0xcbf29ce484222325ULL;
     for (size_t i = 0; i < len; i++) h = (h ^ (unsigned char)text[i]) * 0x100000001b3ULL;
     free(text);
+    if (scene->font[0]) h = taxis_fold_file(h, scene->font);
+    if (scene->shader_dir[0]) h = taxis_fold_folder(h, scene->shader_dir);
     return h;
 }
 
@@ -1120,7 +1126,7 @@ struct taxis_sim *taxis_checkpoint_resume(const char *path, const struct taxis_s
     if (h.scene_hash != taxis_checkpoint_scene_hash(scene)) {
         snprintf(err, errlen,
                  "%s: written for another scene than %s (a key other than "
-                 "time.steps differs)",
+                 "time.steps differs, or the contents of its render.font or render.shader_dir)",
                  path, scene->path[0] ? scene->path : "this one");
         goto fail;
     }

@@ -2,7 +2,9 @@
  * the folders it goes into (file.h). */
 #include "file.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,4 +103,70 @@ int taxis_mkdirs(const char *dir, char *err, size_t errlen)
         if (!c) break;
     }
     return 0;
+}
+
+/* ---- hashes of files ----------------------------------------------------- */
+
+#define FNV_OFFSET 0xcbf29ce484222325ULL
+#define FNV_PRIME 0x100000001b3ULL
+
+static uint64_t fold_bytes(uint64_t h, const unsigned char *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++) h = (h ^ p[i]) * FNV_PRIME;
+    return h;
+}
+
+/* h with the bytes of the regular file at path; *ok 0 when it cannot be
+ * read through. */
+static uint64_t fold_contents(uint64_t h, const char *path, int *ok)
+{
+    *ok = 0;
+    FILE *f = taxis_fopen_regular(path);
+    if (!f) return h;
+    unsigned char buf[1 << 16];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;) h = fold_bytes(h, buf, n);
+    *ok = !ferror(f);
+    fclose(f);
+    return h;
+}
+
+long taxis_file_hash(const char *path)
+{
+    int ok;
+    const uint64_t h = fold_contents(FNV_OFFSET, path, &ok);
+    if (!ok) return 0;
+    return h ? (long)h : 1;
+}
+
+uint64_t taxis_fold_file(uint64_t h, const char *path)
+{
+    int ok;
+    h = fold_contents(h, path, &ok);
+    return ok ? h : fold_bytes(h, (const unsigned char *)"\0unreadable", 11);
+}
+
+static int by_name(const struct dirent **a, const struct dirent **b)
+{
+    return strcmp((*a)->d_name, (*b)->d_name);
+}
+
+static int not_dots(const struct dirent *e) { return strcmp(e->d_name, ".") && strcmp(e->d_name, ".."); }
+
+uint64_t taxis_fold_folder(uint64_t h, const char *dir)
+{
+    struct dirent **names = NULL;
+    const int n = scandir(dir, &names, not_dots, by_name);
+    if (n < 0) return fold_bytes(h, (const unsigned char *)"\0unlistable", 11);
+    for (int k = 0; k < n; k++) {
+        char path[TAXIS_FILE_MAX];
+        struct stat st;
+        const int fits = snprintf(path, sizeof path, "%s/%s", dir, names[k]->d_name) < (int)sizeof path;
+        if (fits && stat(path, &st) == 0 && S_ISREG(st.st_mode)) {
+            h = fold_bytes(h, (const unsigned char *)names[k]->d_name, strlen(names[k]->d_name) + 1);
+            h = taxis_fold_file(h, path);
+        }
+        free(names[k]);
+    }
+    free(names);
+    return h;
 }

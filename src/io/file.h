@@ -5,6 +5,7 @@
 #define TAXIS_FILE_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 #include "model/taxis_limits.h"
 
@@ -30,5 +31,17 @@ int taxis_file_commit(struct taxis_file *tf, char *err, size_t errlen);
 
 /* mkdir -p. Returns 0 or -1 with err. */
 int taxis_mkdirs(const char *dir, char *err, size_t errlen);
+
+/* A 64-bit FNV-1a hash of a file's bytes (never 0), or 0 if it cannot be
+ * read. */
+long taxis_file_hash(const char *path);
+
+/* Hashes of what a run reads besides its scene, for a checkpoint to say
+ * whether a resume reads the same: folded into h (FNV-1a 64), a regular
+ * file's bytes (taxis_fold_file), a folder's regular files', name and
+ * bytes, in the order of their names (taxis_fold_folder); something
+ * unreadable folds in as a marker of its own. */
+uint64_t taxis_fold_file(uint64_t h, const char *path);
+uint64_t taxis_fold_folder(uint64_t h, const char *dir);
 
 #endif

@@ -30,6 +30,7 @@
 #include "reference.h"
 #include "drawcheck.h"
 #include "renderstage.h"
+#include "io/file.h"
 #include "rundir.h"
 #include "io/checkpoint_internal.h"
 #include "io/runfiles.h"

@@ -248,17 +248,3 @@ int taxis_prefix_check(const char *path, const struct taxis_prefix *want, char *
     }
     return 0;
 }
-
-long taxis_file_hash(const char *path)
-{
-    FILE *f = taxis_fopen_regular(path);
-    if (!f) return 0;
-    uint64_t h = 0xcbf29ce484222325ULL;
-    unsigned char buf[1 << 16];
-    for (size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;)
-        for (size_t i = 0; i < n; i++) h = (h ^ buf[i]) * 0x100000001b3ULL;
-    const int bad = ferror(f);
-    fclose(f);
-    if (bad) return 0;
-    return h ? (long)h : 1;
-}

@@ -49,8 +49,4 @@ int taxis_prefix_extend(struct taxis_prefix *p, const char *path, long upto);
  * or -1 with err (shorter, other bytes, unreadable). */
 int taxis_prefix_check(const char *path, const struct taxis_prefix *want, char *err, size_t errlen);
 
-/* A 64-bit FNV-1a hash of a file's bytes (never 0), or 0 if it cannot be
- * read. */
-long taxis_file_hash(const char *path);
-
 #endif
